@@ -1,0 +1,325 @@
+/*
+ * grasp — how to approach an unknown object to grasp it, learned from human demonstrations.
+ *
+ * This is the library's stable C ABI (C99). It implements Balaguer & Carpin's three-layer
+ * learner ("A learning method to determine how to approach an unknown object to be grasped"):
+ * from one organized point cloud of an object on a table and a grasp point p_g, it removes the
+ * table and outliers, classifies the object (one-against-one polynomial SVM on a grid feature),
+ * estimates its rotation about the vertical, and returns the hand orientation of the nearest
+ * human-demonstrated grasp — and joint angles, when an arm is attached.
+ *
+ * Conventions (valid for every function in this header)
+ * ------------------------------------------------------
+ * Units        metres, radians, seconds (durations in results: nanoseconds, as uint64_t).
+ * Frames       right-handed. The base frame has z up (normal to the support surface), x forward,
+ *              y left (ROS REP 103). Rotations are 3x3 row-major double[9]; poses are 4x4
+ *              row-major double[16] with the last row 0 0 0 1.
+ * Tool frame   z = approach direction (from the palm towards the object), y = finger closing
+ *              direction, x = y × z, so that (x, y, z) is right-handed.
+ * Status       every fallible function returns int: GRASP_OK (0) or one of the negative
+ *              GRASP_E_* codes below. On error, out-parameters are left untouched and
+ *              grasp_error_message() describes the failure on the calling thread.
+ * Ownership    `T **out` parameters hand ownership to the caller, who releases the object with
+ *              the matching grasp_*_destroy(). Destroy functions accept NULL and return void.
+ *              Pointers returned as "borrowed" state how long they stay valid.
+ * Structs      options and description structs start with `uint32_t struct_size`. Initialise
+ *              them with the *_INIT macro or the grasp_*_init() function; fields are only ever
+ *              appended, and the library accepts every older struct_size, using defaults for the
+ *              fields an older caller does not know. A struct_size larger than this library knows
+ *              (a caller compiled against a newer header) is refused with GRASP_E_VERSION.
+ * Exceptions   no C++ exception, abort or exit crosses this boundary.
+ * Threads      every function may be called from any thread. Objects are not internally locked:
+ *              a handle may be used by several threads at once only where its section says so.
+ *
+ * Linking: `pkg-config --cflags --libs grasp`, CMake `find_package(grasp CONFIG)` then
+ * `target_link_libraries(app grasp::grasp)`, or dlopen("libgrasp.so.1") and dlsym().
+ */
+#ifndef GRASP_GRASP_H
+#define GRASP_GRASP_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The one export macro. Everything not marked GRASP_API is hidden inside the library. */
+#if defined(_WIN32)
+#if defined(GRASP_BUILDING_LIBRARY)
+#define GRASP_API __declspec(dllexport)
+#else
+#define GRASP_API __declspec(dllimport)
+#endif
+#elif defined(__GNUC__) || defined(__clang__)
+#define GRASP_API __attribute__((visibility("default")))
+#else
+#define GRASP_API
+#endif
+
+/* ------------------------------------------------------------------------------------------ */
+/* Versions                                                                                   */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Release version of this header. */
+#define GRASP_VERSION_MAJOR 0
+#define GRASP_VERSION_MINOR 1
+#define GRASP_VERSION_PATCH 0
+
+/* ABI major: changes only when a binary built against an older header could break. It is the
+ * number in the SONAME (libgrasp.so.1). */
+#define GRASP_ABI_VERSION 1
+
+/* API minor: grows by one each time functions or struct fields are appended. A library accepts
+ * callers compiled with an API minor up to its own. */
+#define GRASP_API_MINOR 1
+
+/* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
+ * as major * 1000 + minor. */
+#define GRASP_API_VERSION (GRASP_ABI_VERSION * 1000 + GRASP_API_MINOR)
+
+/* Release version of the loaded library, "MAJOR.MINOR.PATCH". Static storage, never NULL. */
+GRASP_API const char *grasp_version(void);
+
+/* ABI major of the loaded library (compare with GRASP_ABI_VERSION). */
+GRASP_API uint32_t grasp_abi_version(void);
+
+/* API version of the loaded library, encoded as GRASP_API_VERSION is. */
+GRASP_API uint32_t grasp_api_version(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Status codes and errors                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+#define GRASP_OK 0
+/* An argument is NULL, out of range, or inconsistent (e.g. a stride smaller than a row). */
+#define GRASP_E_INVALID_ARGUMENT (-1)
+/* The context has no trained model (grasp_train or grasp_model_load first). */
+#define GRASP_E_NOT_TRAINED (-2)
+/* Preprocessing left no object near the grasp point (or too few points to work with). */
+#define GRASP_E_NO_OBJECT (-3)
+/* The arm cannot reach the requested pose within its joint limits. */
+#define GRASP_E_UNREACHABLE (-4)
+/* A file could not be opened, read, written or renamed. */
+#define GRASP_E_IO (-5)
+/* A file is truncated, fails its checksum, or holds an impossible value. */
+#define GRASP_E_CORRUPT (-6)
+/* Incompatible versions: a newer file format, struct, header or plugin than this library. */
+#define GRASP_E_VERSION (-7)
+/* A driver plugin could not be loaded or reported a failure. */
+#define GRASP_E_PLUGIN (-8)
+/* A progress callback asked to stop. */
+#define GRASP_E_CANCELLED (-9)
+/* Memory could not be allocated. */
+#define GRASP_E_NO_MEMORY (-10)
+/* A defect inside the library (an unexpected internal failure). Please report it. */
+#define GRASP_E_INTERNAL (-11)
+
+/* Symbolic name of a status code ("GRASP_E_IO", ...); "GRASP_E_UNKNOWN" for other values.
+ * Static storage, never NULL. */
+GRASP_API const char *grasp_status_name(int status);
+
+/* One-line description of the last failure on the calling thread, naming the function and the
+ * cause, e.g. "grasp_dataset_add_view: frame->xyz is NULL". Never NULL; "" when no call on this
+ * thread has failed yet. The text stays valid until the next failing grasp_* call on the same
+ * thread. A successful call does not clear it. */
+GRASP_API const char *grasp_error_message(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Frames                                                                                     */
+/* ------------------------------------------------------------------------------------------ */
+
+/* How a frame's coordinates are expressed. */
+#define GRASP_COORDS_BASE 0   /* base frame: z is up (normal to the table). */
+#define GRASP_COORDS_SENSOR 1 /* sensor frame, "up" unknown: the dominant plane is taken as the
+                                 support surface and the up direction is estimated from it. */
+
+/* One organized view: width x height pixels, one xyz triple per pixel (metres, float), NaN
+ * where the sensor measured nothing; optionally an RGB colour image of the same size.
+ * The frame only describes caller-owned memory: functions that keep a frame copy what they
+ * need before returning.
+ *
+ * Pixel (u, v) (column u, row v) has its point at
+ *   (const float *)((const char *)xyz + v * xyz_stride) + 3 * u
+ * and its colour at rgb + v * rgb_stride + 3 * u. */
+typedef struct grasp_frame {
+  uint32_t struct_size; /* sizeof(grasp_frame) */
+  uint32_t width;       /* pixels per row, 1..GRASP_MAX_FRAME_SIDE */
+  uint32_t height;      /* rows, 1..GRASP_MAX_FRAME_SIDE */
+  uint32_t coords;      /* GRASP_COORDS_BASE or GRASP_COORDS_SENSOR */
+  const float *xyz;     /* required: width * 3 floats per row */
+  size_t xyz_stride;    /* bytes from one row to the next; 0 means packed (width * 12) */
+  const uint8_t *rgb;   /* optional (NULL): width * 3 bytes per row, R G B */
+  size_t rgb_stride;    /* bytes from one row to the next; 0 means packed (width * 3) */
+} grasp_frame;
+
+/* Largest width or height accepted for a frame. */
+#define GRASP_MAX_FRAME_SIDE 8192
+
+#define GRASP_FRAME_INIT {sizeof(grasp_frame), 0, 0, GRASP_COORDS_BASE, NULL, 0, NULL, 0}
+
+/* Set *frame to GRASP_FRAME_INIT for the given struct_size (pass sizeof(grasp_frame)).
+ * Errors: GRASP_E_INVALID_ARGUMENT (frame NULL, struct_size too small),
+ *         GRASP_E_VERSION (struct_size larger than this library knows). */
+GRASP_API int grasp_frame_init(grasp_frame *frame, uint32_t struct_size);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Context                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A context holds one trained model and the options it was created with. It is the unit of
+ * thread safety: once trained (or loaded), a context is read-only and may be used by any
+ * number of threads at once for orienting; training replaces its model and must not overlap
+ * any other call on the same context. */
+typedef struct grasp_ctx grasp_ctx;
+
+/* Severity of a log line passed to grasp_log_fn. */
+#define GRASP_LOG_ERROR 0
+#define GRASP_LOG_WARNING 1
+#define GRASP_LOG_INFO 2
+#define GRASP_LOG_DEBUG 3
+
+/* Receives the library's log lines (one line, no trailing newline, valid only during the
+ * call). It may be called from any thread that calls into the context; it must not call back
+ * into the same context. */
+typedef void (*grasp_log_fn)(int level, const char *message, void *user_data);
+
+typedef struct grasp_ctx_options {
+  uint32_t struct_size; /* sizeof(grasp_ctx_options) */
+  uint32_t log_level;   /* lines up to this level reach log_fn; default GRASP_LOG_WARNING */
+  uint64_t seed;        /* seed of every randomised step (RANSAC, cross-validation folds);
+                           the same seed and inputs give the same results. Default 1. */
+  grasp_log_fn log_fn;  /* NULL (default): log lines are dropped */
+  void *log_user_data;  /* passed to log_fn */
+} grasp_ctx_options;
+
+#define GRASP_CTX_OPTIONS_INIT {sizeof(grasp_ctx_options), GRASP_LOG_WARNING, 1u, NULL, NULL}
+
+/* Set *options to GRASP_CTX_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_ctx_options_init(grasp_ctx_options *options, uint32_t struct_size);
+
+/* Create an untrained context.
+ *   out          receives the context; the caller owns it (grasp_ctx_destroy).
+ *   api_version  pass GRASP_API_VERSION: the library refuses a different ABI major or a newer
+ *                API minor than its own with GRASP_E_VERSION and a message naming both.
+ *   options      NULL for defaults; copied, need not outlive the call.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_ctx_create(grasp_ctx **out, uint32_t api_version,
+                               const grasp_ctx_options *options);
+
+/* Release a context and everything it owns. NULL is a no-op. The context must not be in use
+ * by another thread. */
+GRASP_API void grasp_ctx_destroy(grasp_ctx *ctx);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Datasets: what training learns from                                                         */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A training dataset, as in the paper, holds two kinds of records:
+ *  - views: (class name, rotation α of the object about the base z axis, frame) — used to
+ *    train classification (layer 1) and rotation estimation (layer 2);
+ *  - demonstrations: (class name, α of the view it was shown on, end-effector pose T_E in the
+ *    base frame, and the object it was recorded against) — used by the approach layer (3).
+ * The dataset copies every frame and string it is given. A dataset is not internally locked:
+ * concurrent reads are safe, a write must not overlap any other call on the same dataset. */
+typedef struct grasp_dataset grasp_dataset;
+
+/* Largest number of classes, views and demonstrations a dataset accepts. */
+#define GRASP_MAX_CLASSES 1024
+#define GRASP_MAX_VIEWS 100000
+#define GRASP_MAX_DEMONSTRATIONS 10000000
+/* Longest class name, in bytes (UTF-8, without the terminating NUL). */
+#define GRASP_MAX_NAME_LENGTH 255
+
+/* Create an empty dataset. The caller owns *out (grasp_dataset_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT (out NULL), GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_dataset_create(grasp_dataset **out);
+
+/* Release a dataset. NULL is a no-op. */
+GRASP_API void grasp_dataset_destroy(grasp_dataset *dataset);
+
+/* Append a view.
+ *   class_name  non-empty, at most GRASP_MAX_NAME_LENGTH bytes; a new name creates a class.
+ *   alpha       rotation of the object about the base z axis, radians, finite; stored
+ *               wrapped into [0, 2π).
+ *   frame       the view; its pixels are copied. Its coords must be GRASP_COORDS_BASE (a
+ *               training view must know "up").
+ *   out_index   optional (NULL): receives the new view's index (0-based, in insertion order).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, empty or long name, non-finite alpha, bad frame
+ *         sizes or strides, too many records), GRASP_E_VERSION (frame struct too new),
+ *         GRASP_E_NO_MEMORY. On error the dataset is unchanged. */
+GRASP_API int grasp_dataset_add_view(grasp_dataset *dataset, const char *class_name, double alpha,
+                                     const grasp_frame *frame, uint32_t *out_index);
+
+/* What a demonstration's grasp position is relative to. */
+#define GRASP_DEMO_REF_VIEW 0 /* the object of this dataset's view with the same class and α:
+                                 its preprocessed cloud mean is computed at training time
+                                 (training fails if no such view exists) */
+#define GRASP_DEMO_REF_MEAN 1 /* object_mean below: the object's cloud mean, base frame */
+
+typedef struct grasp_demonstration {
+  uint32_t struct_size;   /* sizeof(grasp_demonstration) */
+  uint32_t reference;     /* GRASP_DEMO_REF_VIEW (default) or GRASP_DEMO_REF_MEAN */
+  const char *class_name; /* as for views */
+  double alpha;           /* rotation of the object when the grasp was shown, radians */
+  double pose[16];        /* T_E: tool pose in the base frame (see "Tool frame" above), 4x4
+                             row-major; its rotation must be orthonormal (|RᵀR − I| < 1e-6)
+                             with det +1, its last row 0 0 0 1 */
+  double object_mean[3];  /* used when reference == GRASP_DEMO_REF_MEAN, metres */
+} grasp_demonstration;
+
+#define GRASP_DEMONSTRATION_INIT                                                               \
+  {sizeof(grasp_demonstration),                                                                \
+   GRASP_DEMO_REF_VIEW,                                                                        \
+   NULL,                                                                                       \
+   0.0,                                                                                        \
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},                                           \
+   {0, 0, 0}}
+
+/* Set *demo to GRASP_DEMONSTRATION_INIT (identity pose) for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_demonstration_init(grasp_demonstration *demo, uint32_t struct_size);
+
+/* Append a demonstration (copied; demo need not outlive the call).
+ *   out_index  optional (NULL): receives its index (0-based, in insertion order).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, bad name, non-finite numbers, a pose that is not a
+ *         rigid transform, unknown reference), GRASP_E_VERSION, GRASP_E_NO_MEMORY.
+ * On error the dataset is unchanged. */
+GRASP_API int grasp_dataset_add_demonstration(grasp_dataset *dataset,
+                                              const grasp_demonstration *demo,
+                                              uint32_t *out_index);
+
+/* Counts of classes, views and demonstrations. Errors: GRASP_E_INVALID_ARGUMENT. */
+GRASP_API int grasp_dataset_class_count(const grasp_dataset *dataset, uint32_t *out_count);
+GRASP_API int grasp_dataset_view_count(const grasp_dataset *dataset, uint32_t *out_count);
+GRASP_API int grasp_dataset_demonstration_count(const grasp_dataset *dataset,
+                                                uint32_t *out_count);
+
+/* Name of class `index` (classes are numbered in order of first appearance). *out_name is
+ * borrowed: valid until the dataset is destroyed (names are never removed or moved).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range). */
+GRASP_API int grasp_dataset_class_name(const grasp_dataset *dataset, uint32_t index,
+                                       const char **out_name);
+
+/* Read back view `index`: *out_class receives its class index, *out_alpha its α (radians, in
+ * [0, 2π)), and *out_frame a description of the dataset's own copy of the pixels (packed
+ * strides; rgb NULL when the view had none). The pointers in *out_frame are borrowed: valid
+ * until the dataset is destroyed. out_frame->struct_size must be set by the caller; only that
+ * many bytes are written. Any of the out pointers may be NULL.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_dataset_get_view(const grasp_dataset *dataset, uint32_t index,
+                                     uint32_t *out_class, double *out_alpha,
+                                     grasp_frame *out_frame);
+
+/* Read back demonstration `index` into *out_demo (out_demo->struct_size set by the caller;
+ * only that many bytes are written). out_demo->class_name is borrowed, valid until the dataset
+ * is destroyed. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint32_t index,
+                                              grasp_demonstration *out_demo);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* GRASP_GRASP_H */

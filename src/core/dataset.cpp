@@ -1,0 +1,108 @@
+#include "core/dataset.h"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace grasp {
+
+double wrap_angle_2pi(double a) {
+  constexpr double kTwoPi = 2.0 * M_PI;
+  double w = std::fmod(a, kTwoPi);
+  if (w < 0) w += kTwoPi;
+  if (w >= kTwoPi) w = 0.0;  // fmod of a value just below a multiple can round up
+  return w;
+}
+
+void validate_rigid_pose(const Eigen::Matrix4d& pose, const std::string& what) {
+  require(pose.allFinite(), what + " has a non-finite entry");
+  require(pose(3, 0) == 0 && pose(3, 1) == 0 && pose(3, 2) == 0 && pose(3, 3) == 1,
+          what + " does not end with the row 0 0 0 1");
+  const Eigen::Matrix3d r = pose.topLeftCorner<3, 3>();
+  const double ortho = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  require(ortho < 1e-6, what + " rotation is not orthonormal (|RᵀR − I| = " + std::to_string(ortho) + ")");
+  require(r.determinant() > 0, what + " rotation is a reflection (det < 0)");
+}
+
+int Dataset::find_class(std::string_view name) const {
+  for (size_t i = 0; i < classes_.size(); ++i)
+    if (classes_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+uint32_t Dataset::intern(std::string_view name, bool* created) {
+  require(!name.empty(), "class name is empty");
+  require(name.size() <= kMaxNameLength, "class name is longer than " +
+                                             std::to_string(kMaxNameLength) + " bytes");
+  require(name.find('\0') == std::string_view::npos, "class name contains a NUL byte");
+  const int id = find_class(name);
+  *created = id < 0;
+  if (id >= 0) return static_cast<uint32_t>(id);
+  require(classes_.size() < kMaxClasses,
+          "dataset already has the maximum of " + std::to_string(kMaxClasses) + " classes");
+  classes_.emplace_back(name);
+  return static_cast<uint32_t>(classes_.size() - 1);
+}
+
+void Dataset::rollback_class(bool created) {
+  if (created) classes_.pop_back();
+}
+
+uint32_t Dataset::add_view(std::string_view class_name, double alpha, const FrameView& frame) {
+  // Validate everything before copying the pixels.
+  require(std::isfinite(alpha), "view alpha is not finite");
+  require(frame.coords() == Coords::kBase,
+          "a training view must be in base coordinates (GRASP_COORDS_BASE): its \"up\" must be known");
+  return add_view(class_name, alpha, Frame(frame));
+}
+
+uint32_t Dataset::add_view(std::string_view class_name, double alpha, Frame frame) {
+  require(std::isfinite(alpha), "view alpha is not finite");
+  require(frame.width() > 0 && frame.height() > 0, "view frame is empty");
+  require(frame.coords() == Coords::kBase,
+          "a training view must be in base coordinates (GRASP_COORDS_BASE): its \"up\" must be known");
+  require(views_.size() < kMaxViews,
+          "dataset already has the maximum of " + std::to_string(kMaxViews) + " views");
+  bool created = false;
+  const uint32_t id = intern(class_name, &created);
+  try {
+    views_.push_back(View{id, wrap_angle_2pi(alpha), std::move(frame)});
+  } catch (...) {
+    rollback_class(created);
+    throw;
+  }
+  return static_cast<uint32_t>(views_.size() - 1);
+}
+
+uint32_t Dataset::add_demonstration(std::string_view class_name, double alpha,
+                                    const Eigen::Matrix4d& pose, DemoReference reference,
+                                    const Eigen::Vector3d& object_mean) {
+  require(std::isfinite(alpha), "demonstration alpha is not finite");
+  validate_rigid_pose(pose, "demonstration pose");
+  require(reference == DemoReference::kView || reference == DemoReference::kMean,
+          "demonstration reference " + std::to_string(static_cast<uint32_t>(reference)) +
+              " is neither GRASP_DEMO_REF_VIEW nor GRASP_DEMO_REF_MEAN");
+  require(reference != DemoReference::kMean || object_mean.allFinite(),
+          "demonstration object_mean is not finite");
+  require(demos_.size() < kMaxDemonstrations, "dataset already has the maximum of " +
+                                                  std::to_string(kMaxDemonstrations) +
+                                                  " demonstrations");
+  bool created = false;
+  const uint32_t id = intern(class_name, &created);
+  try {
+    Demonstration d;
+    d.class_id = id;
+    d.alpha = wrap_angle_2pi(alpha);
+    d.pose = pose;
+    d.reference = reference;
+    d.object_mean = reference == DemoReference::kMean ? object_mean : Eigen::Vector3d::Zero();
+    demos_.push_back(d);
+  } catch (...) {
+    rollback_class(created);
+    throw;
+  }
+  return static_cast<uint32_t>(demos_.size() - 1);
+}
+
+}  // namespace grasp

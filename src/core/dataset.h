@@ -1,0 +1,88 @@
+// The training dataset: views (class, α, frame) for layers 1 and 2, demonstrations (class, α,
+// tool pose, reference object) for layer 3 — the two kinds of records of the paper.
+//
+// A Dataset owns copies of everything added to it. Storage is stable: references to class
+// names, views and demonstrations stay valid until the Dataset is destroyed, whatever is
+// appended later (the C ABI hands out borrowed pointers on that promise). Not internally
+// locked: concurrent const access is safe, writes need exclusive access.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <string_view>
+
+#include "core/frame.h"
+
+namespace grasp {
+
+// Limits (GRASP_MAX_* in grasp.h).
+inline constexpr uint32_t kMaxClasses = 1024;
+inline constexpr uint32_t kMaxViews = 100000;
+inline constexpr uint32_t kMaxDemonstrations = 10000000;
+inline constexpr size_t kMaxNameLength = 255;
+
+struct View {
+  uint32_t class_id = 0;
+  double alpha = 0.0;  // radians, in [0, 2π)
+  Frame frame;
+};
+
+enum class DemoReference : uint32_t {
+  kView = 0,  // the object of the view with the same class and α (mean computed at training)
+  kMean = 1,  // an explicit object mean
+};
+
+struct Demonstration {
+  uint32_t class_id = 0;
+  double alpha = 0.0;                                   // radians, in [0, 2π)
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T_E, tool in base frame
+  DemoReference reference = DemoReference::kView;
+  Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // base frame, used for kMean
+};
+
+// Wrap an angle into [0, 2π). Requires a finite angle.
+double wrap_angle_2pi(double a);
+
+class Dataset {
+ public:
+  // Append a view; copies the frame. Returns its index. Throws kInvalidArgument (bad name,
+  // non-finite alpha, frame not in base coords, limits) leaving the dataset unchanged.
+  uint32_t add_view(std::string_view class_name, double alpha, const FrameView& frame);
+  // Append a view, taking an owned frame (no copy).
+  uint32_t add_view(std::string_view class_name, double alpha, Frame frame);
+
+  // Append a demonstration; `class_name` is interned. Validates the pose (rigid transform),
+  // finiteness of alpha and mean. Returns its index.
+  uint32_t add_demonstration(std::string_view class_name, double alpha, const Eigen::Matrix4d& pose,
+                             DemoReference reference, const Eigen::Vector3d& object_mean);
+
+  size_t class_count() const { return classes_.size(); }
+  size_t view_count() const { return views_.size(); }
+  size_t demonstration_count() const { return demos_.size(); }
+
+  const std::string& class_name(size_t id) const { return classes_.at(id); }
+  // Index of a class name, or -1.
+  int find_class(std::string_view name) const;
+  const View& view(size_t i) const { return views_.at(i); }
+  const Demonstration& demonstration(size_t i) const { return demos_.at(i); }
+  const std::deque<View>& views() const { return views_; }
+  const std::deque<Demonstration>& demonstrations() const { return demos_; }
+
+ private:
+  // Validates a name and returns its id, creating the class if new and `create` is true;
+  // checks limits before anything changes.
+  uint32_t intern(std::string_view name, bool* created);
+  void rollback_class(bool created);
+
+  std::deque<std::string> classes_;
+  std::deque<View> views_;
+  std::deque<Demonstration> demos_;
+};
+
+// Throws kInvalidArgument unless `pose` is a rigid transform: finite, orthonormal rotation
+// (|RᵀR − I|∞ < 1e-6), det +1, last row 0 0 0 1. `what` names the pose in the message.
+void validate_rigid_pose(const Eigen::Matrix4d& pose, const std::string& what);
+
+}  // namespace grasp
