@@ -1,0 +1,82 @@
+# grasp — learning how to approach an unknown object to grasp it (Balaguer & Carpin).
+#
+# Targets: grasp (libgrasp.so.1, the C ABI), tests, examples, benchmarks, Python bindings.
+# Build through the top-level Makefile (`make build`, `make test`, `make demo`), or directly:
+#   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's PCL config needs it (its VTK/MPI targets) and for the C99
+# header and dlopen tests.
+project(grasp VERSION 0.1.0 LANGUAGES C CXX)
+
+option(GRASP_BUILD_TESTS "Build the test suites" ON)
+option(GRASP_BUILD_PYTHON "Build the pybind11 module" ON)
+option(GRASP_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(GRASP_WERROR "Treat compiler warnings as errors" ON)
+set(GRASP_SANITIZE "" CACHE STRING "Sanitizer build: address, thread, undefined, or empty")
+set_property(CACHE GRASP_SANITIZE PROPERTY STRINGS "" address thread undefined)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Hidden by default: only GRASP_API symbols leave the library.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Debian's interpreter: it has numpy; the first python3 on PATH may not.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter")
+endif()
+if(NOT DEFINED PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE FILEPATH "Python interpreter (pybind11)")
+endif()
+
+include(GNUInstallDirs)
+include(cmake/warnings.cmake)
+include(cmake/sanitizers.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where installed driver plugins live; the plugin host searches it last.
+set(GRASP_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/grasp/plugins")
+
+add_subdirectory(src)
+add_subdirectory(examples)
+if(GRASP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(GRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install and package export -------------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS grasp EXPORT graspTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/grasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT graspTargets NAMESPACE grasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grasp)
+configure_package_config_file(cmake/graspConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/graspConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grasp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/graspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grasp)
+# Relocatable: the prefix is found from the .pc file's own location.
+file(RELATIVE_PATH GRASP_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file(cmake/grasp.pc.in ${CMAKE_CURRENT_BINARY_DIR}/grasp.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/grasp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

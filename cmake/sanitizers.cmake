@@ -1,0 +1,15 @@
+# GRASP_SANITIZE=address|thread|undefined instruments every target of the build.
+# "address" also enables UndefinedBehaviorSanitizer (and LeakSanitizer, part of ASan on Linux).
+if(GRASP_SANITIZE STREQUAL "address")
+  set(_grasp_san "-fsanitize=address,undefined" "-fno-sanitize-recover=undefined")
+elseif(GRASP_SANITIZE STREQUAL "thread")
+  set(_grasp_san "-fsanitize=thread")
+elseif(GRASP_SANITIZE STREQUAL "undefined")
+  set(_grasp_san "-fsanitize=undefined" "-fno-sanitize-recover=undefined")
+elseif(NOT GRASP_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "GRASP_SANITIZE must be address, thread, undefined or empty, not '${GRASP_SANITIZE}'")
+endif()
+if(_grasp_san)
+  add_compile_options(${_grasp_san} -fno-omit-frame-pointer -g)
+  add_link_options(${_grasp_san})
+endif()

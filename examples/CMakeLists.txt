@@ -1,0 +1,12 @@
+# A plain C program that dlopens libgrasp.so.1 (no link-time dependency on it).
+add_executable(dlopen_client dlopen_client.c)
+target_include_directories(dlopen_client PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(dlopen_client PRIVATE ${CMAKE_DL_LIBS} m)
+set_target_properties(dlopen_client PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_definitions(dlopen_client PRIVATE _POSIX_C_SOURCE=200809L)
+grasp_target_warnings(dlopen_client)
+add_dependencies(dlopen_client grasp)
+if(GRASP_BUILD_TESTS)
+  add_test(NAME dlopen_client COMMAND dlopen_client $<TARGET_SONAME_FILE:grasp>)
+  set_tests_properties(dlopen_client PROPERTIES LABELS capi)
+endif()

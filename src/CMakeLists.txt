@@ -1,0 +1,34 @@
+# grasp_core: the C++ pipeline (namespace grasp), a static PIC library shared by libgrasp, the
+# C++ tests and the Python module. grasp: libgrasp.so.1, the C ABI over it.
+add_library(grasp_core STATIC
+  core/error.cpp
+  core/frame.cpp
+  core/dataset.cpp
+  core/context.cpp
+)
+target_include_directories(grasp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(grasp_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(grasp_core PUBLIC GRASP_BUILDING_LIBRARY)
+grasp_target_warnings(grasp_core)
+
+add_library(grasp SHARED
+  capi/capi.cpp
+  capi/version.cpp
+  capi/context.cpp
+  capi/dataset.cpp
+)
+target_include_directories(grasp PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_core>)
+target_link_options(grasp PRIVATE
+  "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
+  "LINKER:--no-undefined" "LINKER:--exclude-libs,ALL")
+set_target_properties(grasp PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION 1
+  LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/grasp.map)
+grasp_target_warnings(grasp)
+add_library(grasp::grasp ALIAS grasp)

@@ -1,0 +1,164 @@
+#include <Eigen/Core>
+
+#include "capi/structs.h"
+#include "core/dataset.h"
+
+struct grasp_dataset {
+  grasp::Dataset impl;
+};
+
+namespace {
+
+constexpr grasp_demonstration kDefaultDemo = GRASP_DEMONSTRATION_INIT;
+
+grasp::FrameView to_view(const grasp_frame* frame) {
+  const grasp_frame defaults = GRASP_FRAME_INIT;
+  const grasp_frame f = grasp::capi::read_versioned(frame, defaults, "frame");
+  return grasp::FrameView(f.width, f.height, static_cast<grasp::Coords>(f.coords), f.xyz,
+                          f.xyz_stride, f.rgb, f.rgb_stride);
+}
+
+const grasp::Dataset& checked(const grasp_dataset* ds) {
+  grasp::capi::require_arg(ds, "dataset");
+  return ds->impl;
+}
+
+void check_index(uint32_t index, size_t count, const char* what) {
+  grasp::require(index < count, std::string(what) + " index " + std::to_string(index) +
+                                    " is out of range (the dataset has " +
+                                    std::to_string(count) + ")");
+}
+
+}  // namespace
+
+extern "C" {
+
+GRASP_API int grasp_dataset_create(grasp_dataset** out) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(out, "out");
+  *out = new grasp_dataset();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API void grasp_dataset_destroy(grasp_dataset* dataset) { delete dataset; }
+
+GRASP_API int grasp_dataset_add_view(grasp_dataset* dataset, const char* class_name, double alpha,
+                                     const grasp_frame* frame, uint32_t* out_index) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(dataset, "dataset");
+  grasp::capi::require_arg(class_name, "class_name");
+  const grasp::FrameView view = to_view(frame);
+  const uint32_t index = dataset->impl.add_view(class_name, alpha, view);
+  if (out_index) *out_index = index;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_demonstration_init(grasp_demonstration* demo, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::init_versioned(demo, struct_size, kDefaultDemo, "demo");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_add_demonstration(grasp_dataset* dataset,
+                                              const grasp_demonstration* demo,
+                                              uint32_t* out_index) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(dataset, "dataset");
+  const grasp_demonstration d = grasp::capi::read_versioned(demo, kDefaultDemo, "demo");
+  grasp::capi::require_arg(d.class_name, "demo->class_name");
+  const Eigen::Matrix4d pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(d.pose);
+  const Eigen::Vector3d mean(d.object_mean[0], d.object_mean[1], d.object_mean[2]);
+  const uint32_t index = dataset->impl.add_demonstration(
+      d.class_name, d.alpha, pose, static_cast<grasp::DemoReference>(d.reference), mean);
+  if (out_index) *out_index = index;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_class_count(const grasp_dataset* dataset, uint32_t* out_count) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out_count, "out_count");
+  *out_count = static_cast<uint32_t>(ds.class_count());
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_view_count(const grasp_dataset* dataset, uint32_t* out_count) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out_count, "out_count");
+  *out_count = static_cast<uint32_t>(ds.view_count());
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_demonstration_count(const grasp_dataset* dataset,
+                                                uint32_t* out_count) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out_count, "out_count");
+  *out_count = static_cast<uint32_t>(ds.demonstration_count());
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_class_name(const grasp_dataset* dataset, uint32_t index,
+                                       const char** out_name) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out_name, "out_name");
+  check_index(index, ds.class_count(), "class");
+  *out_name = ds.class_name(index).c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_get_view(const grasp_dataset* dataset, uint32_t index,
+                                     uint32_t* out_class, double* out_alpha,
+                                     grasp_frame* out_frame) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  check_index(index, ds.view_count(), "view");
+  if (out_frame) grasp::capi::check_out_size<grasp_frame>(out_frame->struct_size, "out_frame");
+  const grasp::View& v = ds.view(index);
+  if (out_frame) {
+    grasp_frame f = GRASP_FRAME_INIT;
+    f.width = v.frame.width();
+    f.height = v.frame.height();
+    f.coords = static_cast<uint32_t>(v.frame.coords());
+    f.xyz = v.frame.xyz().data();
+    f.xyz_stride = size_t(f.width) * 3 * sizeof(float);
+    f.rgb = v.frame.rgb().empty() ? nullptr : v.frame.rgb().data();
+    f.rgb_stride = f.rgb ? size_t(f.width) * 3 : 0;
+    grasp::capi::write_versioned(f, out_frame, out_frame->struct_size);
+  }
+  if (out_class) *out_class = v.class_id;
+  if (out_alpha) *out_alpha = v.alpha;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset* dataset, uint32_t index,
+                                              grasp_demonstration* out_demo) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out_demo, "out_demo");
+  check_index(index, ds.demonstration_count(), "demonstration");
+  grasp::capi::check_out_size<grasp_demonstration>(out_demo->struct_size, "out_demo");
+  const grasp::Demonstration& d = ds.demonstration(index);
+  grasp_demonstration o = kDefaultDemo;
+  o.reference = static_cast<uint32_t>(d.reference);
+  o.class_name = ds.class_name(d.class_id).c_str();
+  o.alpha = d.alpha;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o.pose) = d.pose;
+  for (int i = 0; i < 3; ++i) o.object_mean[i] = d.object_mean[i];
+  grasp::capi::write_versioned(o, out_demo, out_demo->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+}  // extern "C"

@@ -1,0 +1,47 @@
+// Versioned public structs: the size of each one's first version (the smallest struct_size the
+// library accepts) and static_asserts that freeze their layouts. A field may only be appended;
+// appending one adds an assert here and leaves the first-version size alone.
+#pragma once
+
+#include <cstddef>
+
+#include "capi/capi.h"
+
+namespace grasp::capi {
+
+template <>
+constexpr size_t first_version_size<grasp_frame>() { return offsetof(grasp_frame, rgb_stride) + sizeof(size_t); }
+template <>
+constexpr size_t first_version_size<grasp_ctx_options>() {
+  return offsetof(grasp_ctx_options, log_user_data) + sizeof(void*);
+}
+template <>
+constexpr size_t first_version_size<grasp_demonstration>() {
+  return offsetof(grasp_demonstration, object_mean) + 3 * sizeof(double);
+}
+
+}  // namespace grasp::capi
+
+// x86-64 / AArch64 LP64 layouts of API minor 1.
+static_assert(offsetof(grasp_frame, struct_size) == 0);
+static_assert(offsetof(grasp_frame, width) == 4);
+static_assert(offsetof(grasp_frame, height) == 8);
+static_assert(offsetof(grasp_frame, coords) == 12);
+static_assert(offsetof(grasp_frame, xyz) == 16);
+static_assert(offsetof(grasp_frame, xyz_stride) == 24);
+static_assert(offsetof(grasp_frame, rgb) == 32);
+static_assert(offsetof(grasp_frame, rgb_stride) == 40);
+static_assert(sizeof(grasp_frame) == 48);
+
+static_assert(offsetof(grasp_ctx_options, log_level) == 4);
+static_assert(offsetof(grasp_ctx_options, seed) == 8);
+static_assert(offsetof(grasp_ctx_options, log_fn) == 16);
+static_assert(offsetof(grasp_ctx_options, log_user_data) == 24);
+static_assert(sizeof(grasp_ctx_options) == 32);
+
+static_assert(offsetof(grasp_demonstration, reference) == 4);
+static_assert(offsetof(grasp_demonstration, class_name) == 8);
+static_assert(offsetof(grasp_demonstration, alpha) == 16);
+static_assert(offsetof(grasp_demonstration, pose) == 24);
+static_assert(offsetof(grasp_demonstration, object_mean) == 152);
+static_assert(sizeof(grasp_demonstration) == 176);

@@ -1,0 +1,58 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# C++ core tests: link the internal grasp_core directly.
+add_executable(core_tests
+  core/frame_test.cpp
+  core/dataset_test.cpp
+)
+target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
+grasp_target_warnings(core_tests)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# C ABI tests: the public headers and the shared library only (no src/ include path).
+add_executable(capi_tests
+  capi/version_test.cpp
+  capi/context_test.cpp
+  capi/dataset_test.cpp
+)
+target_link_libraries(capi_tests PRIVATE grasp GTest::gtest_main)
+grasp_target_warnings(capi_tests)
+gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS capi)
+
+# Every public header compiles on its own as C99 (-pedantic -Werror) and as C++17.
+file(GLOB GRASP_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/grasp/*.h)
+set(_hdr_sources)
+foreach(header ${GRASP_PUBLIC_HEADERS})
+  get_filename_component(name ${header} NAME_WE)
+  foreach(lang c cpp)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/c_header/${name}_only.${lang})
+    file(WRITE ${src}.in "#include <grasp/${name}.h>\nint grasp_header_${name}_${lang}(void);\nint grasp_header_${name}_${lang}(void) { return 0; }\n")
+    configure_file(${src}.in ${src} COPYONLY)
+    list(APPEND _hdr_sources ${src})
+  endforeach()
+endforeach()
+add_library(c_header_tests OBJECT ${_hdr_sources} c_header/all_headers.c)
+target_include_directories(c_header_tests PRIVATE ${PROJECT_SOURCE_DIR}/include)
+set_target_properties(c_header_tests PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(c_header_tests PRIVATE
+  $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -pedantic -Werror>
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Werror>)
+# A test that fails when the header object library does not build (e.g. a stale build tree).
+add_test(NAME c_header_compile
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target c_header_tests)
+set_tests_properties(c_header_compile PROPERTIES LABELS capi)
+
+# Only grasp_* symbols are exported.
+add_test(NAME exported_symbols_are_grasp_only
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:grasp> -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_exports.cmake)
+add_test(NAME soname_is_abi_major
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:grasp> -DEXPECT=libgrasp.so.1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_soname.cmake)
+set_tests_properties(exported_symbols_are_grasp_only soname_is_abi_major PROPERTIES LABELS capi)
+
+# Install into a scratch prefix, then build consumers with find_package(grasp) and pkg-config.
+add_test(NAME install_find_package_pkgconfig
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/install-scratch ${CMAKE_CURRENT_SOURCE_DIR}/install)
+set_tests_properties(install_find_package_pkgconfig PROPERTIES LABELS install TIMEOUT 300)

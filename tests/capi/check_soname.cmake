@@ -1,0 +1,7 @@
+execute_process(COMMAND objdump -p ${LIB} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+if(NOT out MATCHES "SONAME +([^\n ]+)")
+  message(FATAL_ERROR "${LIB} has no SONAME")
+endif()
+if(NOT CMAKE_MATCH_1 STREQUAL EXPECT)
+  message(FATAL_ERROR "${LIB} SONAME is ${CMAKE_MATCH_1}, expected ${EXPECT}")
+endif()

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.22)
+project(grasp_consumer LANGUAGES C)
+find_package(grasp 0.1 CONFIG REQUIRED)
+add_executable(consumer main.c)
+target_link_libraries(consumer PRIVATE grasp::grasp)
