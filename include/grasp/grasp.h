@@ -318,6 +318,15 @@ GRASP_API int grasp_dataset_get_view(const grasp_dataset *dataset, uint32_t inde
 GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint32_t index,
                                               grasp_demonstration *out_demo);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Drivers                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A camera or an arm driven by a plugin (include/grasp/plugin.h), opened and used through the
+ * grasp_camera_* and grasp_arm_* functions. Opaque; owned by the caller who opened it. */
+typedef struct grasp_camera grasp_camera;
+typedef struct grasp_arm grasp_arm;
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
