@@ -5,6 +5,14 @@ add_library(grasp_core STATIC
   core/frame.cpp
   core/dataset.cpp
   core/context.cpp
+  core/preprocess.cpp
+  core/feature.cpp
+  core/classifier.cpp
+  core/rotation.cpp
+  core/kdtree.cpp
+  core/approach.cpp
+  core/model.cpp
+  core/model_io.cpp
 )
 target_include_directories(grasp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -18,6 +26,7 @@ add_library(grasp SHARED
   capi/version.cpp
   capi/context.cpp
   capi/dataset.cpp
+  capi/pipeline.cpp
 )
 target_include_directories(grasp PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

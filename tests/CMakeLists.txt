@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(core_tests
   core/frame_test.cpp
   core/dataset_test.cpp
+  core/preprocess_test.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
 grasp_target_warnings(core_tests)

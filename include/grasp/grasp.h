@@ -319,6 +319,242 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint
                                               grasp_demonstration *out_demo);
 
 /* ------------------------------------------------------------------------------------------ */
+/* Preprocessing (step 1 alone)                                                               */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Parameters of table removal, object isolation and the outlier rule. The defaults are the
+ * paper's where it gives one (IQR step 1.5) and measured values elsewhere (see
+ * src/core/preprocess.h for the measurement behind each). */
+typedef struct grasp_preprocess_options {
+  uint32_t struct_size;          /* sizeof(grasp_preprocess_options) */
+  uint32_t neighbourhood_size;   /* side of the pixel window a plane is fitted to; odd, 3..101.
+                                    Default 9 */
+  double table_tolerance;        /* largest angle between the table normal and up, radians,
+                                    (0, π/2). Default 10° */
+  double table_epsilon;          /* ε_T: points nearer the table plane are table, metres.
+                                    Default 0.01 */
+  uint32_t table_neighbourhoods; /* most neighbourhoods tried, 1..100000. Default 200 */
+  uint32_t remove_below_table;   /* nonzero: also drop points below the table. Default 1 */
+  double table_stop_fraction;    /* stop once a plane holds this share of the points, (0, 1].
+                                    Default 0.6 */
+  double cluster_distance;       /* neighbouring pixels nearer than this are one object,
+                                    metres. Default 0.015 */
+  double max_grasp_point_distance; /* p_g farther than this from every point left: no object,
+                                      metres. Default 0.05 */
+  double iqr_step;               /* outlier rule: drop p < Q1 − k·IQR or p > Q3 + k·IQR, k > 0.
+                                    Default 1.5 (paper) */
+  uint32_t min_object_points;    /* fewer points left: no object, ≥ 3. Default 30 */
+  uint32_t reserved0;            /* 0 */
+} grasp_preprocess_options;
+
+#define GRASP_PREPROCESS_OPTIONS_INIT                                                          \
+  {sizeof(grasp_preprocess_options), 9, 0.17453292519943295, 0.01, 200, 1, 0.6, 0.015, 0.05,  \
+   1.5, 30, 0}
+
+/* Set *options to GRASP_PREPROCESS_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_preprocess_options_init(grasp_preprocess_options *options,
+                                            uint32_t struct_size);
+
+typedef struct grasp_preprocess_result {
+  uint32_t struct_size;       /* set by the caller: sizeof(grasp_preprocess_result) */
+  uint32_t measured;          /* finite points in the frame */
+  uint32_t removed_table;     /* points within ε_T of the table, or below it */
+  uint32_t removed_isolation; /* points above the table in other clusters */
+  uint32_t removed_outliers;  /* points removed by the IQR rule */
+  uint32_t kept;              /* object points */
+  uint32_t neighbourhoods_tried;
+  uint32_t bbox[4];           /* object's pixel box: u_min, v_min, u_max, v_max (inclusive) */
+  double table_plane[4];      /* a, b, c, d with a x + b y + c z + d = 0, (a, b, c) a unit normal
+                                 pointing up; in the frame's own coordinates */
+  double object_mean[3];      /* mean of the object points, frame coordinates, metres */
+  double working_from_frame[16]; /* 4x4: identity for GRASP_COORDS_BASE; for a sensor-frame
+                                    capture the frame implied by its table: z up (the table
+                                    normal), x the viewing direction along the table, origin
+                                    below the camera on the table */
+} grasp_preprocess_result;
+
+/* Runs step 1 of the pipeline alone: table removal, isolation of the object nearest
+ * grasp_point, and the IQR outlier rule.
+ *   ctx          any context (trained or not); its seed drives the sampling.
+ *   frame        the capture (not kept).
+ *   grasp_point  3 doubles, metres, frame coordinates; NULL keeps the largest object.
+ *   options      NULL: the trained model's preprocessing options, or the defaults when the
+ *                context is untrained.
+ *   out          receives the counts and geometry (out->struct_size set by the caller).
+ *   mask         optional (NULL): width × height bytes, row-major, caller-owned; receives 1
+ *                for each object pixel and 0 elsewhere.
+ * Thread safety: may run concurrently with other preprocess and orient calls on the context.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_NO_OBJECT (no support plane,
+ *         nothing near p_g, too few points — the message says which), GRASP_E_NO_MEMORY.
+ *         On error *out and mask are untouched. */
+GRASP_API int grasp_preprocess(grasp_ctx *ctx, const grasp_frame *frame,
+                               const double *grasp_point,
+                               const grasp_preprocess_options *options,
+                               grasp_preprocess_result *out, uint8_t *mask);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Training                                                                                   */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Training stages passed to the progress callback. */
+#define GRASP_STAGE_VIEWS 0          /* preprocessing views, computing features */
+#define GRASP_STAGE_CLASSIFIER 1     /* SVM model selection and training */
+#define GRASP_STAGE_DEMONSTRATIONS 2 /* indexing demonstrations */
+
+/* Progress of a long call: stage (GRASP_STAGE_*) and the fraction of the whole call done, in
+ * [0, 1]. Called on the calling thread. Return 0 to go on, nonzero to cancel (the call then
+ * returns GRASP_E_CANCELLED and changes nothing). It must not call into the same context. */
+typedef int (*grasp_progress_fn)(int stage, double fraction, void *user_data);
+
+typedef struct grasp_train_options {
+  uint32_t struct_size;      /* sizeof(grasp_train_options) */
+  uint32_t grid_size;        /* feature grid side, 2..256; features = 3·grid². Default 50 */
+  const grasp_preprocess_options *preprocess; /* NULL: defaults. Copied; kept in the model
+                                                 and used again when orienting */
+  uint32_t svm_select;       /* nonzero (default): choose degree ∈ {1,2,3,4}, C ∈ {0.1, 1, 10,
+                                100, 1000}, coef0 ∈ {0, 1} by stratified k-fold
+                                cross-validation; 0: use the three fields below */
+  uint32_t svm_folds;        /* folds for selection, 2..100 (capped at the smallest class's
+                                view count). Default 5 */
+  uint32_t svm_degree;       /* polynomial degree, 1..10. Default 3 */
+  uint32_t rotation_candidates; /* views compared by moments in layer 2, 1..16. Default 6 */
+  double svm_c;              /* box constraint C > 0. Default 10 */
+  double svm_coef0;          /* kernel (γ xᵀy + coef0)^degree, coef0 ≥ 0. Default 1 */
+  double svm_gamma;          /* γ ≥ 0; 0 (default): 1 / (features · variance of the features) */
+  uint32_t normalize_moments; /* nonzero (default): distance-invariant moments in layer 2
+                                 (half's pixel share and μ11/√(μ20 μ02)); 0: the paper's raw
+                                 μ00, μ11 */
+  uint32_t reserved0;        /* 0 */
+} grasp_train_options;
+
+#define GRASP_TRAIN_OPTIONS_INIT                                                               \
+  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 0}
+
+/* Set *options to GRASP_TRAIN_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_train_options_init(grasp_train_options *options, uint32_t struct_size);
+
+/* Train the context on a dataset: every view is preprocessed (the largest object above its
+ * table), its grid feature, plane normal and moments computed; the SVM is trained (with model
+ * selection by default); demonstrations are indexed per class and view. The dataset is read,
+ * not kept: it may be destroyed afterwards.
+ * Requirements: at least one view; every class has views and demonstrations; a
+ * GRASP_DEMO_REF_VIEW demonstration has a view of its class at its α (within 0.001 rad).
+ *   options   NULL: defaults.
+ *   progress  optional (NULL); user_data is passed to it.
+ * On success the new model replaces the context's previous one; on any error the context keeps
+ * its previous model (or stays untrained).
+ * Thread safety: must not overlap any other call on the same context.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, bad options, unusable dataset — named in the
+ *         message), GRASP_E_VERSION, GRASP_E_NO_OBJECT (a view whose object could not be
+ *         found; the message names it), GRASP_E_CANCELLED, GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_train(grasp_ctx *ctx, const grasp_dataset *dataset,
+                          const grasp_train_options *options, grasp_progress_fn progress,
+                          void *user_data);
+
+/* What the context's model holds. */
+typedef struct grasp_model_info {
+  uint32_t struct_size;     /* set by the caller */
+  uint32_t trained;         /* 0: untrained (then the other fields are 0) */
+  uint32_t classes, views, demonstrations;
+  uint32_t grid_size;
+  uint32_t svm_degree;
+  uint32_t support_vectors;
+  double svm_c, svm_coef0, svm_gamma;
+  double cv_accuracy;       /* held-out accuracy of the chosen SVM parameters, or −1 when they
+                               were given rather than selected */
+} grasp_model_info;
+
+/* Describe the context's model. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_ctx_model_info(const grasp_ctx *ctx, grasp_model_info *out);
+
+/* Name of class `index` of the trained model. *out_name is borrowed: valid until the context is
+ * trained again, loads a model, or is destroyed.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range), GRASP_E_NOT_TRAINED. */
+GRASP_API int grasp_ctx_class_name(const grasp_ctx *ctx, uint32_t index, const char **out_name);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Orienting                                                                                  */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Largest number of joints of an arm, and of rotation candidates in a result. */
+#define GRASP_MAX_DOF 16
+#define GRASP_MAX_CANDIDATES 16
+
+typedef struct grasp_orient_options {
+  uint32_t struct_size; /* sizeof(grasp_orient_options) */
+  uint32_t reserved0;   /* 0 */
+} grasp_orient_options;
+
+#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0}
+
+/* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_orient_options_init(grasp_orient_options *options, uint32_t struct_size);
+
+typedef struct grasp_orient_result {
+  uint32_t struct_size;   /* set by the caller: sizeof(grasp_orient_result) */
+  uint32_t class_id;      /* layer 1: the class (index into the model's classes) */
+  const char *class_name; /* borrowed: valid until the context is retrained, reloaded or
+                             destroyed */
+  double confidence;      /* share of the one-against-one votes the class won, (0, 1] */
+  uint32_t votes;
+  uint32_t candidate_count;                  /* layer 2: views compared by moments */
+  uint32_t candidate_view[GRASP_MAX_CANDIDATES];  /* dataset view indices, nearest normal first */
+  double candidate_normal_angle[GRASP_MAX_CANDIDATES]; /* radians */
+  double candidate_moment_rms[GRASP_MAX_CANDIDATES];
+  uint32_t rotation_view;  /* the chosen view (dataset view index) */
+  uint32_t demonstration;  /* layer 3: dataset index of the demonstration used */
+  double alpha_g;          /* estimated rotation of the object about up, radians [0, 2π) */
+  double view_alpha;       /* α_d of the demonstrated view used, radians [0, 2π) */
+  double alpha_t;          /* α_d − α_g wrapped into (−π, π], radians */
+  double demonstration_distance; /* metres between p_p and the demonstrated position */
+  double projected_point[3];     /* p_p, frame coordinates, metres */
+  double object_mean[3];         /* p_m, frame coordinates, metres */
+  double rotation[9];            /* R_g, 3x3 row-major, frame coordinates (tool frame axes) */
+  double pose[16];               /* T = [R_g | p_g], 4x4 row-major, frame coordinates */
+  uint32_t kept_points;          /* object points after preprocessing */
+  uint32_t reserved0;
+  uint64_t ns_preprocess, ns_classify, ns_rotation, ns_approach, ns_total; /* wall time, ns */
+} grasp_orient_result;
+
+/* Orient: the approach for grasping the object at grasp_point in frame.
+ *   ctx          a trained context.
+ *   frame        the capture, in base coordinates (z up) or sensor coordinates (then up is
+ *                estimated from the dominant plane, α is measured in the frame it implies,
+ *                and the result is expressed back in sensor coordinates). Not kept.
+ *   grasp_point  p_g, 3 doubles, metres, frame coordinates: a point on the object.
+ *   options      NULL for defaults.
+ *   out          the result (out->struct_size set by the caller; only that many bytes are
+ *                written).
+ * Thread safety: any number of threads may orient on one trained context at once. After the
+ * first call on a thread for a given frame size, a call allocates no memory.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_NOT_TRAINED, GRASP_E_NO_OBJECT
+ *         (no table, or nothing near p_g), GRASP_E_NO_MEMORY. On error *out is untouched. */
+GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const double *grasp_point,
+                           const grasp_orient_options *options, grasp_orient_result *out);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Model files                                                                                */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Write the trained model to `path` (UTF-8 file name). The file is written beside its
+ * destination under a temporary name, flushed to disk and renamed over `path`: a crash at
+ * any moment leaves either the old file or the new one, complete.
+ * Thread safety: may run concurrently with orient calls on the context.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_NOT_TRAINED, GRASP_E_IO. */
+GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);
+
+/* Replace the context's model with the one in `path`. Every field is checked: a truncated,
+ * corrupted or foreign file is refused and the context keeps its previous model.
+ * Thread safety: must not overlap any other call on the same context.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (cannot open or read), GRASP_E_CORRUPT
+ *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format),
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_model_load(grasp_ctx *ctx, const char *path);
+
+/* ------------------------------------------------------------------------------------------ */
 /* Drivers                                                                                    */
 /* ------------------------------------------------------------------------------------------ */
 

@@ -1,10 +1,5 @@
+#include "capi/handles.h"
 #include "capi/structs.h"
-#include "core/context.h"
-
-struct grasp_ctx {
-  explicit grasp_ctx(grasp::ContextOptions o) : impl(std::move(o)) {}
-  grasp::Context impl;
-};
 
 namespace {
 constexpr grasp_ctx_options kDefaultOptions = GRASP_CTX_OPTIONS_INIT;

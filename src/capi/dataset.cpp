@@ -1,22 +1,11 @@
 #include <Eigen/Core>
 
+#include "capi/handles.h"
 #include "capi/structs.h"
-#include "core/dataset.h"
-
-struct grasp_dataset {
-  grasp::Dataset impl;
-};
 
 namespace {
 
 constexpr grasp_demonstration kDefaultDemo = GRASP_DEMONSTRATION_INIT;
-
-grasp::FrameView to_view(const grasp_frame* frame) {
-  const grasp_frame defaults = GRASP_FRAME_INIT;
-  const grasp_frame f = grasp::capi::read_versioned(frame, defaults, "frame");
-  return grasp::FrameView(f.width, f.height, static_cast<grasp::Coords>(f.coords), f.xyz,
-                          f.xyz_stride, f.rgb, f.rgb_stride);
-}
 
 const grasp::Dataset& checked(const grasp_dataset* ds) {
   grasp::capi::require_arg(ds, "dataset");
@@ -48,7 +37,7 @@ GRASP_API int grasp_dataset_add_view(grasp_dataset* dataset, const char* class_n
   GRASP_CAPI_BEGIN
   grasp::capi::require_arg(dataset, "dataset");
   grasp::capi::require_arg(class_name, "class_name");
-  const grasp::FrameView view = to_view(frame);
+  const grasp::FrameView view = grasp::capi::frame_view(frame);
   const uint32_t index = dataset->impl.add_view(class_name, alpha, view);
   if (out_index) *out_index = index;
   return GRASP_OK;

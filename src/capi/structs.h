@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "capi/capi.h"
+#include "core/frame.h"
 
 namespace grasp::capi {
 
@@ -18,6 +19,26 @@ constexpr size_t first_version_size<grasp_ctx_options>() {
 template <>
 constexpr size_t first_version_size<grasp_demonstration>() {
   return offsetof(grasp_demonstration, object_mean) + 3 * sizeof(double);
+}
+template <>
+constexpr size_t first_version_size<grasp_preprocess_options>() { return sizeof(grasp_preprocess_options); }
+template <>
+constexpr size_t first_version_size<grasp_preprocess_result>() { return sizeof(grasp_preprocess_result); }
+template <>
+constexpr size_t first_version_size<grasp_train_options>() { return sizeof(grasp_train_options); }
+template <>
+constexpr size_t first_version_size<grasp_model_info>() { return sizeof(grasp_model_info); }
+template <>
+constexpr size_t first_version_size<grasp_orient_options>() { return sizeof(grasp_orient_options); }
+template <>
+constexpr size_t first_version_size<grasp_orient_result>() { return sizeof(grasp_orient_result); }
+
+// A validated view of a caller's frame (versioned struct, sizes, strides, pointers).
+inline FrameView frame_view(const grasp_frame* frame) {
+  const grasp_frame defaults = GRASP_FRAME_INIT;
+  const grasp_frame f = read_versioned(frame, defaults, "frame");
+  return FrameView(f.width, f.height, static_cast<Coords>(f.coords), f.xyz, f.xyz_stride, f.rgb,
+                   f.rgb_stride);
 }
 
 }  // namespace grasp::capi
@@ -45,3 +66,26 @@ static_assert(offsetof(grasp_demonstration, alpha) == 16);
 static_assert(offsetof(grasp_demonstration, pose) == 24);
 static_assert(offsetof(grasp_demonstration, object_mean) == 152);
 static_assert(sizeof(grasp_demonstration) == 176);
+
+static_assert(offsetof(grasp_preprocess_options, table_tolerance) == 8);
+static_assert(offsetof(grasp_preprocess_options, min_object_points) == 64);
+static_assert(sizeof(grasp_preprocess_options) == 72);
+static_assert(offsetof(grasp_preprocess_result, bbox) == 28);
+static_assert(offsetof(grasp_preprocess_result, table_plane) == 48);
+static_assert(offsetof(grasp_preprocess_result, working_from_frame) == 104);
+static_assert(sizeof(grasp_preprocess_result) == 232);
+static_assert(offsetof(grasp_train_options, preprocess) == 8);
+static_assert(offsetof(grasp_train_options, svm_c) == 32);
+static_assert(offsetof(grasp_train_options, normalize_moments) == 56);
+static_assert(sizeof(grasp_train_options) == 64);
+static_assert(offsetof(grasp_model_info, svm_c) == 32);
+static_assert(sizeof(grasp_model_info) == 64);
+static_assert(sizeof(grasp_orient_options) == 8);
+static_assert(offsetof(grasp_orient_result, class_name) == 8);
+static_assert(offsetof(grasp_orient_result, candidate_view) == 32);
+static_assert(offsetof(grasp_orient_result, candidate_normal_angle) == 96);
+static_assert(offsetof(grasp_orient_result, rotation_view) == 352);
+static_assert(offsetof(grasp_orient_result, alpha_g) == 360);
+static_assert(offsetof(grasp_orient_result, pose) == 512);
+static_assert(offsetof(grasp_orient_result, ns_preprocess) == 648);
+static_assert(sizeof(grasp_orient_result) == 688);

@@ -1,0 +1,280 @@
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstring>
+
+#include "capi/handles.h"
+#include "capi/structs.h"
+
+namespace {
+
+using grasp::capi::read_versioned;
+using grasp::capi::require_arg;
+
+constexpr grasp_preprocess_options kDefaultPreprocess = GRASP_PREPROCESS_OPTIONS_INIT;
+constexpr grasp_train_options kDefaultTrain = GRASP_TRAIN_OPTIONS_INIT;
+constexpr grasp_orient_options kDefaultOrient = GRASP_ORIENT_OPTIONS_INIT;
+
+grasp::PreprocessOptions to_core(const grasp_preprocess_options& o) {
+  grasp::PreprocessOptions p;
+  p.neighbourhood_size = o.neighbourhood_size;
+  p.table_tolerance = o.table_tolerance;
+  p.table_epsilon = o.table_epsilon;
+  p.table_neighbourhoods = o.table_neighbourhoods;
+  p.remove_below_table = o.remove_below_table != 0;
+  p.table_stop_fraction = o.table_stop_fraction;
+  p.cluster_distance = o.cluster_distance;
+  p.max_grasp_point_distance = o.max_grasp_point_distance;
+  p.iqr_step = o.iqr_step;
+  p.min_object_points = o.min_object_points;
+  p.validate();
+  return p;
+}
+
+grasp::TrainOptions to_core(const grasp_train_options& o) {
+  grasp::TrainOptions t;
+  t.preprocess = to_core(o.preprocess ? read_versioned(o.preprocess, kDefaultPreprocess, "options->preprocess")
+                                      : kDefaultPreprocess);
+  t.grid_size = o.grid_size;
+  t.svm.select = o.svm_select != 0;
+  t.svm.folds = o.svm_folds;
+  t.svm.params.degree = o.svm_degree;
+  t.svm.params.c = o.svm_c;
+  t.svm.params.coef0 = o.svm_coef0;
+  t.svm.params.gamma = o.svm_gamma;
+  t.rotation.candidates = o.rotation_candidates;
+  t.rotation.normalize_moments = o.normalize_moments != 0;
+  t.validate();
+  return t;
+}
+
+Eigen::Vector3d point3(const double* p) {
+  const Eigen::Vector3d v(p[0], p[1], p[2]);
+  grasp::require(v.allFinite(), "grasp_point has a non-finite coordinate");
+  return v;
+}
+
+const grasp::Model& trained(const std::shared_ptr<const grasp::Model>& m) {
+  if (!m) grasp::fail(grasp::Status::kNotTrained, "the context has no model: call grasp_train or grasp_model_load first");
+  return *m;
+}
+
+template <int R, int C>
+void to_row_major(const Eigen::Matrix<double, R, C>& m, double* out) {
+  Eigen::Map<Eigen::Matrix<double, R, C, Eigen::RowMajor>> dst(out);
+  dst = m;
+}
+
+}  // namespace
+
+extern "C" {
+
+GRASP_API int grasp_preprocess_options_init(grasp_preprocess_options* options, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::init_versioned(options, struct_size, kDefaultPreprocess, "options");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_train_options_init(grasp_train_options* options, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::init_versioned(options, struct_size, kDefaultTrain, "options");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_orient_options_init(grasp_orient_options* options, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::init_versioned(options, struct_size, kDefaultOrient, "options");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_preprocess(grasp_ctx* ctx, const grasp_frame* frame, const double* grasp_point,
+                               const grasp_preprocess_options* options,
+                               grasp_preprocess_result* out, uint8_t* mask) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_preprocess_result>(out->struct_size, "out");
+  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  grasp::PreprocessOptions po;
+  const auto model = ctx->current();
+  if (options)
+    po = to_core(read_versioned(options, kDefaultPreprocess, "options"));
+  else if (model)
+    po = model->options.preprocess;
+  Eigen::Vector3d gp;
+  if (grasp_point) gp = point3(grasp_point);
+  thread_local grasp::PreprocessWorkspace ws;
+  thread_local grasp::PreprocessResult r;
+  grasp::preprocess(view, grasp_point ? &gp : nullptr, po, ctx->impl.options().seed, ws, r);
+
+  grasp_preprocess_result o;
+  std::memset(&o, 0, sizeof o);
+  o.measured = r.measured;
+  o.removed_table = r.removed_table;
+  o.removed_isolation = r.removed_isolation;
+  o.removed_outliers = r.removed_outliers;
+  o.kept = uint32_t(r.points.size());
+  o.neighbourhoods_tried = r.neighbourhoods_tried;
+  std::copy(r.bbox, r.bbox + 4, o.bbox);
+  // The plane and mean back in frame coordinates.
+  const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
+  const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
+  const Eigen::Vector3d on_plane = in_from_w * (-r.table.offset * r.table.normal);
+  o.table_plane[0] = n.x();
+  o.table_plane[1] = n.y();
+  o.table_plane[2] = n.z();
+  o.table_plane[3] = -n.dot(on_plane);
+  const Eigen::Vector3d mean = in_from_w * r.mean;
+  for (int i = 0; i < 3; ++i) o.object_mean[i] = mean[i];
+  to_row_major<4, 4>(r.working_from_input.matrix(), o.working_from_frame);
+  if (mask) {
+    std::memset(mask, 0, view.pixel_count());
+    for (uint32_t px : r.pixels) mask[px] = 1;
+  }
+  grasp::capi::write_versioned(o, out, out->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_train(grasp_ctx* ctx, const grasp_dataset* dataset,
+                          const grasp_train_options* options, grasp_progress_fn progress,
+                          void* user_data) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(dataset, "dataset");
+  const grasp::TrainOptions to =
+      to_core(options ? read_versioned(options, kDefaultTrain, "options") : kDefaultTrain);
+  grasp::TrainProgress cb;
+  if (progress)
+    cb = [progress, user_data](grasp::TrainStage stage, double fraction) {
+      return progress(static_cast<int>(stage), fraction, user_data) == 0;
+    };
+  grasp::TrainReport report;
+  auto model = grasp::train(dataset->impl, to, ctx->impl.options().seed, cb, &report);
+  ctx->replace(std::move(model));
+  if (ctx->impl.logs(grasp::LogLevel::kInfo))
+    ctx->impl.log(grasp::LogLevel::kInfo,
+                  "grasp_train: " + std::to_string(report.classes) + " classes, " +
+                      std::to_string(report.views) + " views, " + std::to_string(report.demonstrations) +
+                      " demonstrations; SVM degree " + std::to_string(report.svm.chosen.degree) +
+                      ", C " + std::to_string(report.svm.chosen.c) + ", coef0 " +
+                      std::to_string(report.svm.chosen.coef0) + ", cross-validated accuracy " +
+                      std::to_string(report.svm.cv_accuracy));
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_ctx_model_info(const grasp_ctx* ctx, grasp_model_info* out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_model_info>(out->struct_size, "out");
+  grasp_model_info o;
+  std::memset(&o, 0, sizeof o);
+  if (const auto m = ctx->current()) {
+    o.trained = 1;
+    o.classes = m->class_count();
+    o.views = uint32_t(m->view_shapes.size());
+    o.demonstrations = uint32_t(m->approach.records().size());
+    o.grid_size = m->options.grid_size;
+    const grasp::SvmParams& p = m->classifier.params();
+    o.svm_degree = p.degree;
+    o.svm_c = p.c;
+    o.svm_coef0 = p.coef0;
+    o.svm_gamma = p.gamma;
+    o.support_vectors = uint32_t(m->classifier.support_vector_count());
+    o.cv_accuracy = m->report.svm.cv_accuracy;
+  }
+  grasp::capi::write_versioned(o, out, out->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_ctx_class_name(const grasp_ctx* ctx, uint32_t index, const char** out_name) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out_name, "out_name");
+  const auto m = ctx->current();
+  const grasp::Model& model = trained(m);
+  grasp::require(index < model.class_count(), "class index " + std::to_string(index) +
+                                                  " is out of range (the model has " +
+                                                  std::to_string(model.class_count()) + ")");
+  *out_name = model.class_names[index].c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const double* grasp_point,
+                           const grasp_orient_options* options, grasp_orient_result* out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(grasp_point, "grasp_point");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_orient_result>(out->struct_size, "out");
+  if (options) (void)read_versioned(options, kDefaultOrient, "options");
+  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  const Eigen::Vector3d gp = point3(grasp_point);
+  const auto m = ctx->current();
+  const grasp::Model& model = trained(m);
+  thread_local grasp::OrientWorkspace ws;
+  thread_local grasp::OrientResult r;
+  grasp::OrientOptions oo;
+  grasp::orient(model, view, gp, oo, ws, r);
+
+  grasp_orient_result o;
+  std::memset(&o, 0, sizeof o);
+  o.class_id = r.class_id;
+  o.class_name = model.class_names[r.class_id].c_str();
+  o.confidence = r.confidence;
+  o.votes = r.votes;
+  o.candidate_count = r.rotation.candidate_count;
+  for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {
+    o.candidate_view[c] = r.rotation.candidates[c].view;
+    o.candidate_normal_angle[c] = r.rotation.candidates[c].normal_angle;
+    o.candidate_moment_rms[c] = r.rotation.candidates[c].moment_rms;
+  }
+  o.rotation_view = r.rotation.view;
+  o.demonstration = r.approach.demonstration;
+  o.alpha_g = r.alpha_g;
+  o.view_alpha = r.approach.view_alpha;
+  o.alpha_t = r.approach.alpha_t;
+  o.demonstration_distance = r.approach.distance;
+  for (int i = 0; i < 3; ++i) {
+    o.projected_point[i] = r.approach.projected_point[i];
+    o.object_mean[i] = r.object_mean[i];
+  }
+  to_row_major<3, 3>(r.approach.rotation, o.rotation);
+  to_row_major<4, 4>(r.pose, o.pose);
+  o.kept_points = uint32_t(ws.object.points.size());
+  o.ns_preprocess = r.ns_preprocess;
+  o.ns_classify = r.ns_classify;
+  o.ns_rotation = r.ns_rotation;
+  o.ns_approach = r.ns_approach;
+  o.ns_total = r.ns_total;
+  grasp::capi::write_versioned(o, out, out->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_model_save(const grasp_ctx* ctx, const char* path) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(path, "path");
+  const auto m = ctx->current();
+  grasp::save_model(trained(m), path);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_model_load(grasp_ctx* ctx, const char* path) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(path, "path");
+  ctx->replace(grasp::load_model(path));
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+}  // extern "C"

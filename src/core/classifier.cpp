@@ -1,0 +1,354 @@
+#include "core/classifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace grasp {
+
+void SvmOptions::validate() const {
+  auto check_params = [](const SvmParams& p) {
+    require(p.degree >= 1 && p.degree <= 10, "svm degree must be in 1..10");
+    require(std::isfinite(p.c) && p.c > 0, "svm C must be positive");
+    require(std::isfinite(p.coef0) && p.coef0 >= 0, "svm coef0 must be finite and ≥ 0");
+    require(std::isfinite(p.gamma) && p.gamma >= 0, "svm gamma must be finite and ≥ 0 (0: auto)");
+  };
+  check_params(params);
+  require(std::isfinite(tolerance) && tolerance > 0, "svm tolerance must be positive");
+  require(max_iterations >= 10, "svm max_iterations must be at least 10");
+  if (select) {
+    require(folds >= 2 && folds <= 100, "svm folds must be in 2..100");
+    require(!degrees.empty() && !cs.empty() && !coef0s.empty(), "svm selection grids must not be empty");
+    for (uint32_t d : degrees) check_params(SvmParams{d, 1, 0, 0});
+    for (double c : cs) check_params(SvmParams{1, c, 0, 0});
+    for (double c0 : coef0s) check_params(SvmParams{1, 1, c0, 0});
+  }
+}
+
+namespace {
+
+using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// A binary C-SVM on the samples `idx` of the kernel matrix K, labels y = ±1 (per entry of
+// idx). Returns α·y per entry of idx and rho: f(x) = Σ α_s y_s K(s, x) − rho.
+struct BinarySvm {
+  std::vector<double> alpha_y;
+  double rho = 0;
+};
+
+BinarySvm smo(const Eigen::MatrixXd& kernel, const std::vector<uint32_t>& idx,
+              const std::vector<int8_t>& y, double c, double tol, uint32_t max_iter) {
+  const size_t n = idx.size();
+  std::vector<double> alpha(n, 0.0), grad(n, -1.0);
+  auto q = [&](size_t i, size_t j) { return double(y[i] * y[j]) * kernel(idx[i], idx[j]); };
+  auto upper = [&](size_t t) { return alpha[t] >= c; };
+  auto lower = [&](size_t t) { return alpha[t] <= 0; };
+  constexpr double kTau = 1e-12;
+  for (uint32_t iter = 0; iter < max_iter; ++iter) {
+    // Second-order working-set selection (Fan, Chen & Lin 2005, as in libsvm).
+    double gmax = -INFINITY, gmax2 = -INFINITY;
+    long i = -1, j = -1;
+    for (size_t t = 0; t < n; ++t) {
+      if (y[t] == +1) {
+        if (!upper(t) && -grad[t] >= gmax) { gmax = -grad[t]; i = long(t); }
+      } else {
+        if (!lower(t) && grad[t] >= gmax) { gmax = grad[t]; i = long(t); }
+      }
+    }
+    if (i < 0) break;
+    double obj_min = INFINITY;
+    const double qii = q(size_t(i), size_t(i));
+    for (size_t t = 0; t < n; ++t) {
+      const double qit = kernel(idx[size_t(i)], idx[t]);
+      if (y[t] == +1) {
+        if (lower(t)) continue;
+        const double diff = gmax + grad[t];
+        gmax2 = std::max(gmax2, grad[t]);
+        if (diff > 0) {
+          double a = qii + q(t, t) - 2.0 * y[size_t(i)] * qit;
+          if (a <= 0) a = kTau;
+          const double obj = -(diff * diff) / a;
+          if (obj <= obj_min) { obj_min = obj; j = long(t); }
+        }
+      } else {
+        if (upper(t)) continue;
+        const double diff = gmax - grad[t];
+        gmax2 = std::max(gmax2, -grad[t]);
+        if (diff > 0) {
+          double a = qii + q(t, t) + 2.0 * y[size_t(i)] * qit;
+          if (a <= 0) a = kTau;
+          const double obj = -(diff * diff) / a;
+          if (obj <= obj_min) { obj_min = obj; j = long(t); }
+        }
+      }
+    }
+    if (gmax + gmax2 < tol || j < 0) break;
+    const size_t a = size_t(i), b = size_t(j);
+    const double old_a = alpha[a], old_b = alpha[b];
+    const double qab = q(a, b);
+    if (y[a] != y[b]) {
+      double quad = q(a, a) + q(b, b) + 2 * qab;
+      if (quad <= 0) quad = kTau;
+      const double delta = (-grad[a] - grad[b]) / quad;
+      const double diff = alpha[a] - alpha[b];
+      alpha[a] += delta;
+      alpha[b] += delta;
+      if (diff > 0) {
+        if (alpha[b] < 0) { alpha[b] = 0; alpha[a] = diff; }
+      } else {
+        if (alpha[a] < 0) { alpha[a] = 0; alpha[b] = -diff; }
+      }
+      if (diff > 0) {
+        if (alpha[a] > c) { alpha[a] = c; alpha[b] = c - diff; }
+      } else {
+        if (alpha[b] > c) { alpha[b] = c; alpha[a] = c + diff; }
+      }
+    } else {
+      double quad = q(a, a) + q(b, b) - 2 * qab;
+      if (quad <= 0) quad = kTau;
+      const double delta = (grad[a] - grad[b]) / quad;
+      const double sum = alpha[a] + alpha[b];
+      alpha[a] -= delta;
+      alpha[b] += delta;
+      if (sum > c) {
+        if (alpha[a] > c) { alpha[a] = c; alpha[b] = sum - c; }
+      } else {
+        if (alpha[b] < 0) { alpha[b] = 0; alpha[a] = sum; }
+      }
+      if (sum > c) {
+        if (alpha[b] > c) { alpha[b] = c; alpha[a] = sum - c; }
+      } else {
+        if (alpha[a] < 0) { alpha[a] = 0; alpha[b] = sum; }
+      }
+    }
+    const double da = alpha[a] - old_a, db = alpha[b] - old_b;
+    for (size_t t = 0; t < n; ++t) grad[t] += q(t, a) * da + q(t, b) * db;
+  }
+  // rho from the free vectors (or the midpoint of the feasible interval).
+  double ub = INFINITY, lb = -INFINITY, sum_free = 0;
+  size_t free = 0;
+  for (size_t t = 0; t < n; ++t) {
+    const double yg = y[t] * grad[t];
+    if (upper(t)) {
+      if (y[t] == -1) ub = std::min(ub, yg); else lb = std::max(lb, yg);
+    } else if (lower(t)) {
+      if (y[t] == +1) ub = std::min(ub, yg); else lb = std::max(lb, yg);
+    } else {
+      ++free;
+      sum_free += yg;
+    }
+  }
+  BinarySvm out;
+  out.rho = free > 0 ? sum_free / double(free) : (std::isfinite(ub) && std::isfinite(lb) ? (ub + lb) / 2 : 0.0);
+  out.alpha_y.resize(n);
+  for (size_t t = 0; t < n; ++t) out.alpha_y[t] = alpha[t] * y[t];
+  return out;
+}
+
+// All pairwise machines on the samples `train` (indices into K), by class.
+std::vector<BinarySvm> train_pairs(const Eigen::MatrixXd& kernel, const std::vector<uint32_t>& train,
+                                   const std::vector<uint32_t>& labels, uint32_t classes,
+                                   double c, const SvmOptions& o,
+                                   std::vector<std::vector<uint32_t>>* pair_idx) {
+  std::vector<BinarySvm> machines;
+  pair_idx->clear();
+  for (uint32_t a = 0; a < classes; ++a)
+    for (uint32_t b = a + 1; b < classes; ++b) {
+      std::vector<uint32_t> idx;
+      std::vector<int8_t> y;
+      for (uint32_t s : train) {
+        if (labels[s] == a) { idx.push_back(s); y.push_back(+1); }
+        else if (labels[s] == b) { idx.push_back(s); y.push_back(-1); }
+      }
+      machines.push_back(smo(kernel, idx, y, c, o.tolerance, o.max_iterations));
+      pair_idx->push_back(std::move(idx));
+    }
+  return machines;
+}
+
+uint32_t vote(const std::vector<double>& decisions, uint32_t classes, std::vector<uint32_t>& votes) {
+  votes.assign(classes, 0);
+  size_t p = 0;
+  for (uint32_t a = 0; a < classes; ++a)
+    for (uint32_t b = a + 1; b < classes; ++b, ++p) ++votes[decisions[p] > 0 ? a : b];
+  return uint32_t(std::max_element(votes.begin(), votes.end()) - votes.begin());
+}
+
+}  // namespace
+
+SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
+                                   const std::vector<uint32_t>& labels, uint32_t classes,
+                                   const SvmOptions& o, uint64_t seed,
+                                   const std::function<bool(double)>& progress, SvmReport* report) {
+  o.validate();
+  const size_t n = size_t(x.rows()), d = size_t(x.cols());
+  require(n >= 1 && d >= 1, "svm training needs at least one sample and one feature");
+  require(labels.size() == n, "svm labels and samples differ in number");
+  require(classes >= 1, "svm needs at least one class");
+  std::vector<uint32_t> per_class(classes, 0);
+  for (uint32_t l : labels) {
+    require(l < classes, "svm label out of range");
+    ++per_class[l];
+  }
+  for (uint32_t k = 0; k < classes; ++k)
+    require(per_class[k] > 0, "class " + std::to_string(k) + " has no training view");
+  require(x.allFinite(), "svm features contain a non-finite value");
+
+  const Eigen::MatrixXd dots = (x * x.transpose()).cast<double>();
+  SvmParams base = o.params;
+  if (base.gamma == 0) {
+    const double mean = double(x.cast<double>().mean());
+    const double var = double(x.cast<double>().array().square().mean()) - mean * mean;
+    base.gamma = var > 0 ? 1.0 / (double(d) * var) : 1.0 / double(d);
+  }
+
+  SvmReport rep;
+  SvmParams chosen = base;
+  const uint32_t smallest = *std::min_element(per_class.begin(), per_class.end());
+  const uint32_t folds = std::min(o.folds, smallest);
+  if (o.select && classes > 1 && folds >= 2) {
+    // Stratified folds: each class's samples shuffled, then dealt round-robin.
+    Rng rng(seed);
+    std::vector<uint32_t> fold(n);
+    for (uint32_t k = 0; k < classes; ++k) {
+      std::vector<uint32_t> members;
+      for (uint32_t s = 0; s < n; ++s)
+        if (labels[s] == k) members.push_back(s);
+      for (size_t i = members.size(); i > 1; --i) std::swap(members[i - 1], members[rng.below(uint32_t(i))]);
+      for (size_t i = 0; i < members.size(); ++i) fold[members[i]] = uint32_t(i % folds);
+    }
+    const size_t total = o.degrees.size() * o.cs.size() * o.coef0s.size();
+    double best_acc = -1;
+    Eigen::MatrixXd kernel(n, n);
+    std::vector<std::vector<uint32_t>> pair_idx;
+    std::vector<double> decisions;
+    std::vector<uint32_t> votes;
+    for (uint32_t degree : o.degrees)
+      for (double coef0 : o.coef0s) {
+        SvmParams p = base;
+        p.degree = degree;
+        p.coef0 = coef0;
+        for (Eigen::Index r = 0; r < kernel.rows(); ++r)
+          for (Eigen::Index cc = 0; cc < kernel.cols(); ++cc) kernel(r, cc) = poly_kernel(dots(r, cc), p);
+        for (double c : o.cs) {
+          p.c = c;
+          size_t correct = 0;
+          for (uint32_t f = 0; f < folds; ++f) {
+            std::vector<uint32_t> train_set;
+            for (uint32_t s = 0; s < n; ++s)
+              if (fold[s] != f) train_set.push_back(s);
+            const auto machines = train_pairs(kernel, train_set, labels, classes, c, o, &pair_idx);
+            for (uint32_t t = 0; t < n; ++t) {
+              if (fold[t] != f) continue;
+              decisions.resize(machines.size());
+              for (size_t m = 0; m < machines.size(); ++m) {
+                double sum = -machines[m].rho;
+                for (size_t s = 0; s < pair_idx[m].size(); ++s)
+                  sum += machines[m].alpha_y[s] * kernel(pair_idx[m][s], t);
+                decisions[m] = sum;
+              }
+              if (vote(decisions, classes, votes) == labels[t]) ++correct;
+            }
+          }
+          const double acc = double(correct) / double(n);
+          ++rep.candidates_tried;
+          if (acc > best_acc) {  // strict: ties keep the earlier (simpler) candidate
+            best_acc = acc;
+            chosen = p;
+          }
+          if (progress && !progress(0.95 * rep.candidates_tried / double(total)))
+            fail(Status::kCancelled, "training was cancelled by the progress callback");
+        }
+      }
+    rep.cv_accuracy = best_acc;
+  }
+
+  // Final machines on every sample.
+  Eigen::MatrixXd kernel(n, n);
+  for (Eigen::Index r = 0; r < kernel.rows(); ++r)
+    for (Eigen::Index cc = 0; cc < kernel.cols(); ++cc) kernel(r, cc) = poly_kernel(dots(r, cc), chosen);
+  std::vector<uint32_t> all(n);
+  for (uint32_t s = 0; s < n; ++s) all[s] = s;
+  std::vector<std::vector<uint32_t>> pair_idx;
+  const auto machines = train_pairs(kernel, all, labels, classes, chosen.c, o, &pair_idx);
+
+  // Support vectors: samples with a nonzero coefficient in any pair.
+  std::vector<int32_t> sv_of(n, -1);
+  std::vector<uint32_t> svs;
+  for (size_t m = 0; m < machines.size(); ++m)
+    for (size_t s = 0; s < pair_idx[m].size(); ++s)
+      if (machines[m].alpha_y[s] != 0 && sv_of[pair_idx[m][s]] < 0) {
+        sv_of[pair_idx[m][s]] = int32_t(svs.size());
+        svs.push_back(pair_idx[m][s]);
+      }
+  if (svs.empty()) svs.push_back(0), sv_of[0] = 0;  // one class: keep a row so shapes are valid
+  State st;
+  st.params = chosen;
+  st.classes = classes;
+  st.support.resize(Eigen::Index(svs.size()), Eigen::Index(d));
+  for (size_t i = 0; i < svs.size(); ++i) st.support.row(Eigen::Index(i)) = x.row(Eigen::Index(svs[i]));
+  st.coef = Eigen::MatrixXd::Zero(Eigen::Index(machines.size()), Eigen::Index(svs.size()));
+  st.rho.resize(machines.size());
+  for (size_t m = 0; m < machines.size(); ++m) {
+    st.rho[m] = machines[m].rho;
+    for (size_t s = 0; s < pair_idx[m].size(); ++s)
+      if (machines[m].alpha_y[s] != 0) st.coef(Eigen::Index(m), sv_of[pair_idx[m][s]]) = machines[m].alpha_y[s];
+  }
+  rep.chosen = chosen;
+  rep.support_vectors = uint32_t(svs.size());
+  if (report) *report = rep;
+  if (progress && !progress(1.0)) fail(Status::kCancelled, "training was cancelled by the progress callback");
+  return from_state(std::move(st));
+}
+
+SvmClassifier SvmClassifier::from_state(State st) {
+  auto corrupt = [](const std::string& what) { fail(Status::kCorrupt, "classifier: " + what); };
+  if (st.classes < 1 || st.classes > 1024) corrupt("class count out of range");
+  const size_t pairs = size_t(st.classes) * (st.classes - 1) / 2;
+  if (st.support.rows() < 1 || st.support.cols() < 1) corrupt("no support vectors");
+  if (st.rho.size() != pairs || size_t(st.coef.rows()) != pairs ||
+      (pairs > 0 && st.coef.cols() != st.support.rows()))
+    corrupt("pair tables do not match the class count");
+  if (!st.support.allFinite() || !st.coef.allFinite()) corrupt("non-finite coefficient");
+  for (double r : st.rho)
+    if (!std::isfinite(r)) corrupt("non-finite rho");
+  const SvmParams& p = st.params;
+  if (p.degree < 1 || p.degree > 10 || !(p.c > 0) || !std::isfinite(p.c) || !(p.gamma > 0) ||
+      !std::isfinite(p.gamma) || !std::isfinite(p.coef0) || p.coef0 < 0)
+    corrupt("kernel parameters out of range");
+  SvmClassifier out;
+  out.s_ = std::move(st);
+  return out;
+}
+
+SvmPrediction SvmClassifier::predict(const float* x, std::vector<double>& k,
+                                     std::vector<uint32_t>& votes) const {
+  SvmPrediction out;
+  if (s_.classes == 1) {
+    out.label = 0;
+    out.confidence = 1;
+    return out;
+  }
+  const Eigen::Index m = s_.support.rows();
+  k.resize(size_t(m));
+  const Eigen::Map<const Eigen::VectorXf> q(x, s_.support.cols());
+  for (Eigen::Index i = 0; i < m; ++i) k[size_t(i)] = poly_kernel(double(s_.support.row(i).dot(q.transpose())), s_.params);
+  votes.assign(s_.classes, 0);
+  const Eigen::Map<const Eigen::VectorXd> kv(k.data(), m);
+  size_t p = 0;
+  for (uint32_t a = 0; a < s_.classes; ++a)
+    for (uint32_t b = a + 1; b < s_.classes; ++b, ++p) {
+      const double f = s_.coef.row(Eigen::Index(p)).dot(kv) - s_.rho[p];
+      ++votes[f > 0 ? a : b];
+    }
+  out.label = uint32_t(std::max_element(votes.begin(), votes.end()) - votes.begin());
+  out.votes = votes[out.label];
+  out.confidence = double(out.votes) / double(s_.classes - 1);
+  return out;
+}
+
+}  // namespace grasp

@@ -1,0 +1,216 @@
+#include "core/model.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace grasp {
+
+namespace {
+
+uint64_t now_ns() {
+  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::steady_clock::now().time_since_epoch())
+                      .count());
+}
+
+std::string describe_view(const Dataset& ds, size_t i) {
+  const View& v = ds.view(i);
+  return "view " + std::to_string(i) + " (class \"" + ds.class_name(v.class_id) + "\", α " +
+         std::to_string(v.alpha * 180 / M_PI) + "°)";
+}
+
+}  // namespace
+
+void TrainOptions::validate() const {
+  preprocess.validate();
+  require(grid_size >= 2 && grid_size <= kMaxGridSize,
+          "grid_size must be in 2.." + std::to_string(kMaxGridSize));
+  svm.validate();
+  rotation.validate();
+  require(std::isfinite(view_match_tolerance) && view_match_tolerance > 0 && view_match_tolerance < M_PI,
+          "view_match_tolerance must be in (0, π) radians");
+}
+
+std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& options, uint64_t seed,
+                                   const TrainProgress& progress, TrainReport* report_out) {
+  options.validate();
+  require(ds.view_count() > 0, "the dataset has no views");
+  const uint32_t classes = uint32_t(ds.class_count());
+  std::vector<uint32_t> views_per_class(classes, 0), demos_per_class(classes, 0);
+  for (const View& v : ds.views()) ++views_per_class[v.class_id];
+  for (const Demonstration& d : ds.demonstrations()) ++demos_per_class[d.class_id];
+  for (uint32_t c = 0; c < classes; ++c) {
+    require(views_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has demonstrations but no views");
+    require(demos_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has views but no demonstrations");
+  }
+  auto report = [&](TrainStage stage, double fraction) {
+    if (progress && !progress(stage, fraction))
+      fail(Status::kCancelled, "training was cancelled by the progress callback");
+  };
+
+  auto model = std::make_shared<Model>();
+  model->options = options;
+  model->seed = seed;
+  for (uint32_t c = 0; c < classes; ++c) model->class_names.push_back(ds.class_name(c));
+  TrainReport rep;
+  rep.classes = classes;
+  rep.views = uint32_t(ds.view_count());
+  rep.demonstrations = uint32_t(ds.demonstration_count());
+
+  // Views: preprocess, feature, shape signature, cloud mean.
+  uint64_t t0 = now_ns();
+  const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features{Eigen::Index(n), Eigen::Index(dim)};
+  std::vector<ShapeSignature> shapes(n);
+  std::vector<Eigen::Vector3d> means(n);
+  std::vector<uint32_t> labels(n);
+  PreprocessWorkspace pws;
+  PreprocessResult obj;
+  std::vector<uint32_t> counts;
+  for (size_t i = 0; i < n; ++i) {
+    const View& v = ds.view(i);
+    const FrameView fv = v.frame.view();
+    try {
+      preprocess(fv, nullptr, options.preprocess, seed + i, pws, obj);
+    } catch (const Error& e) {
+      fail(e.status(), describe_view(ds, i) + ": " + e.what());
+    }
+    grid_feature(obj, fv.width(), options.grid_size, features.row(Eigen::Index(i)).data(), counts);
+    shapes[i] = shape_signature(obj, fv.width(), options.rotation.normalize_moments);
+    means[i] = obj.mean;
+    labels[i] = v.class_id;
+    report(TrainStage::kViews, 0.3 * double(i + 1) / double(n));
+  }
+  rep.ns_views = now_ns() - t0;
+
+  // Layer 1.
+  t0 = now_ns();
+  model->classifier = SvmClassifier::train(
+      features, labels, classes, options.svm, seed,
+      [&](double f) { return !progress || progress(TrainStage::kClassifier, 0.3 + 0.65 * f); },
+      &rep.svm);
+  rep.ns_classifier = now_ns() - t0;
+
+  // Layer 2: signatures grouped by class, in dataset order within a class.
+  model->class_view_begin.assign(classes + 1, 0);
+  for (uint32_t c = 0; c < classes; ++c)
+    model->class_view_begin[c + 1] = model->class_view_begin[c] + views_per_class[c];
+  model->view_shapes.resize(n);
+  model->view_alphas.resize(n);
+  model->view_dataset_index.resize(n);
+  std::vector<uint32_t> fill(model->class_view_begin.begin(), model->class_view_begin.end() - 1);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t slot = fill[labels[i]]++;
+    model->view_shapes[slot] = shapes[i];
+    model->view_alphas[slot] = ds.view(i).alpha;
+    model->view_dataset_index[slot] = uint32_t(i);
+  }
+
+  // Layer 3: demonstrations relative to their object's cloud mean.
+  t0 = now_ns();
+  std::vector<ApproachRecord> records;
+  records.reserve(ds.demonstration_count());
+  for (size_t k = 0; k < ds.demonstration_count(); ++k) {
+    const Demonstration& d = ds.demonstration(k);
+    Eigen::Vector3d mean = d.object_mean;
+    if (d.reference == DemoReference::kView) {
+      long match = -1;
+      for (size_t i = 0; i < n && match < 0; ++i)
+        if (labels[i] == d.class_id &&
+            std::abs(wrap_angle_pi(ds.view(i).alpha - d.alpha)) <= options.view_match_tolerance)
+          match = long(i);
+      require(match >= 0, "demonstration " + std::to_string(k) + " (class \"" +
+                              ds.class_name(d.class_id) + "\", α " +
+                              std::to_string(d.alpha * 180 / M_PI) +
+                              "°) refers to its view, but the class has no view at that α");
+      mean = means[size_t(match)];
+    }
+    ApproachRecord r;
+    r.class_id = d.class_id;
+    r.alpha = d.alpha;
+    r.relative_position = d.pose.topRightCorner<3, 1>() - mean;
+    r.rotation = d.pose.topLeftCorner<3, 3>();
+    r.demonstration = uint32_t(k);
+    records.push_back(r);
+  }
+  model->approach = ApproachTable(std::move(records), classes);
+  rep.ns_demonstrations = now_ns() - t0;
+  report(TrainStage::kDemonstrations, 1.0);
+  model->report = rep;
+  if (report_out) *report_out = rep;
+  return model;
+}
+
+void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp_point,
+            const OrientOptions& options, OrientWorkspace& ws, OrientResult& out) {
+  require(grasp_point.allFinite(), "the grasp point is not finite");
+  require(!options.arm || frame.coords() == Coords::kBase,
+          "joint angles need a base-frame capture (GRASP_COORDS_BASE): the arm's base is "
+          "unknown in a sensor-frame capture");
+  const uint64_t t_start = now_ns();
+
+  // Step 1.
+  preprocess(frame, &grasp_point, m.options.preprocess, m.seed, ws.pre, ws.object);
+  const Eigen::Isometry3d& w_from_in = ws.object.working_from_input;
+  const Eigen::Vector3d p_g = w_from_in * grasp_point;
+  const uint64_t t_pre = now_ns();
+
+  // Layer 1.
+  ws.feature.resize(feature_length(m.options.grid_size));
+  grid_feature(ws.object, frame.width(), m.options.grid_size, ws.feature.data(), ws.counts);
+  const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
+  out.class_id = pred.label;
+  out.votes = pred.votes;
+  out.confidence = pred.confidence;
+  const uint64_t t_cls = now_ns();
+
+  // Layer 2.
+  const ShapeSignature shape = shape_signature(ws.object, frame.width(), m.options.rotation.normalize_moments);
+  const uint32_t begin = m.class_view_begin[pred.label], end = m.class_view_begin[pred.label + 1];
+  out.rotation = estimate_rotation(shape, m.view_shapes.data() + begin, m.view_alphas.data() + begin,
+                                   end - begin, m.options.rotation);
+  for (uint32_t c = 0; c < out.rotation.candidate_count; ++c)
+    out.rotation.candidates[c].view = m.view_dataset_index[begin + out.rotation.candidates[c].view];
+  out.rotation.view = m.view_dataset_index[begin + out.rotation.view];
+  out.alpha_g = out.rotation.alpha;
+  const uint64_t t_rot = now_ns();
+
+  // Layer 3.
+  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean);
+  Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
+  t_work.topLeftCorner<3, 3>() = out.approach.rotation;
+  t_work.topRightCorner<3, 1>() = p_g;
+  const Eigen::Matrix4d in_from_w = w_from_in.inverse().matrix();
+  out.pose = in_from_w * t_work;
+  out.object_mean = w_from_in.inverse() * ws.object.mean;
+  out.approach.projected_point = w_from_in.inverse() * out.approach.projected_point;
+  out.approach.rotation = out.pose.topLeftCorner<3, 3>();
+  const uint64_t t_app = now_ns();
+
+  // Joint angles.
+  out.ik_status = Status::kOk;
+  out.dof = 0;
+  for (double& q : out.q) q = 0;
+  if (options.arm) {
+    out.dof = options.arm->dof();
+    try {
+      options.arm->inverse_kinematics(out.pose, options.ik_seed, out.q);
+    } catch (const Error& e) {
+      if (e.status() != Status::kUnreachable) throw;
+      out.ik_status = Status::kUnreachable;
+      for (double& q : out.q) q = 0;
+    }
+  }
+  const uint64_t t_ik = now_ns();
+  out.ns_preprocess = t_pre - t_start;
+  out.ns_classify = t_cls - t_pre;
+  out.ns_rotation = t_rot - t_cls;
+  out.ns_approach = t_app - t_rot;
+  out.ns_ik = t_ik - t_app;
+  out.ns_total = t_ik - t_start;
+}
+
+}  // namespace grasp

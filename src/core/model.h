@@ -1,0 +1,118 @@
+// The trained model and the two operations on it: train (dataset → model) and orient
+// (model + frame + p_g → approach). A Model is immutable once built: any number of threads may
+// orient with one Model at once, each with its own OrientWorkspace.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/approach.h"
+#include "core/arm.h"
+#include "core/classifier.h"
+#include "core/dataset.h"
+#include "core/error.h"
+#include "core/feature.h"
+#include "core/preprocess.h"
+#include "core/rotation.h"
+
+namespace grasp {
+
+struct TrainOptions {
+  PreprocessOptions preprocess;  // also used when orienting with the model
+  uint32_t grid_size = 50;       // paper: 50 → 7500 features
+  SvmOptions svm;
+  RotationOptions rotation;
+  // A GRASP_DEMO_REF_VIEW demonstration belongs to the view of its class whose α is within
+  // this of its own (radians).
+  double view_match_tolerance = 1e-3;
+  void validate() const;
+};
+
+// Training stages reported to the progress callback.
+enum class TrainStage : int { kViews = 0, kClassifier = 1, kDemonstrations = 2 };
+
+// progress(stage, fraction of the whole training in [0, 1]) returns false to cancel.
+using TrainProgress = std::function<bool(TrainStage, double)>;
+
+struct TrainReport {
+  SvmReport svm;
+  uint32_t classes = 0, views = 0, demonstrations = 0;
+  uint64_t ns_views = 0, ns_classifier = 0, ns_demonstrations = 0;
+};
+
+struct Model {
+  TrainOptions options;
+  uint64_t seed = 1;
+  std::vector<std::string> class_names;
+  SvmClassifier classifier;
+  // Per training view, grouped by class (class c owns [class_view_begin[c], class_view_begin[c+1])).
+  std::vector<uint32_t> class_view_begin;
+  std::vector<ShapeSignature> view_shapes;
+  std::vector<double> view_alphas;
+  std::vector<uint32_t> view_dataset_index;
+  ApproachTable approach;
+  TrainReport report;
+
+  uint32_t class_count() const { return uint32_t(class_names.size()); }
+};
+
+// Trains on every view and demonstration of `dataset`. Throws Error: kInvalidArgument for an
+// unusable dataset (no views, a class without demonstrations, a demonstration without its
+// view), kNoObject naming the view whose object could not be found, kCancelled.
+std::shared_ptr<const Model> train(const Dataset& dataset, const TrainOptions& options,
+                                   uint64_t seed, const TrainProgress& progress,
+                                   TrainReport* report = nullptr);
+
+struct OrientOptions {
+  const Arm* arm = nullptr;        // when set, joint angles are computed
+  const double* ik_seed = nullptr; // arm->dof() values, or null: the arm's current joints
+};
+
+struct OrientResult {
+  uint32_t class_id = 0;
+  uint32_t votes = 0;
+  double confidence = 0;
+  RotationEstimate rotation;  // candidate views as dataset view indices
+  double alpha_g = 0;
+  ApproachResult approach;
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p_g], input coordinates
+  Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // p_m, input coordinates
+  // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
+  Status ik_status = Status::kOk;
+  uint32_t dof = 0;
+  double q[kMaxDof] = {};
+  uint64_t ns_preprocess = 0, ns_classify = 0, ns_rotation = 0, ns_approach = 0, ns_ik = 0, ns_total = 0;
+};
+
+// Per-thread scratch: after the first call for a frame size, orienting allocates nothing.
+struct OrientWorkspace {
+  PreprocessWorkspace pre;
+  PreprocessResult object;
+  std::vector<float> feature;
+  std::vector<uint32_t> counts;
+  std::vector<double> kernel;
+  std::vector<uint32_t> votes;
+};
+
+// Orients on one frame. grasp_point is in the frame's coordinates. Throws Error: kNoObject
+// (preprocessing found nothing near p_g), kInvalidArgument (non-finite p_g, an arm with a
+// sensor-frame capture whose base frame is unknown), kPlugin (the arm driver failed).
+void orient(const Model& model, const FrameView& frame, const Eigen::Vector3d& grasp_point,
+            const OrientOptions& options, OrientWorkspace& ws, OrientResult& out);
+
+// Model files: one file, magic + format version + CRC-32-checked sections; written to a
+// temporary file in the same folder, fsync'ed and renamed over `path`, so a crash leaves the
+// old file or the new one. load validates every field: kIo (cannot read), kCorrupt
+// (truncated, checksum, impossible value), kVersion (a newer format).
+void save_model(const Model& model, const std::string& path);
+std::shared_ptr<const Model> load_model(const std::string& path);
+
+// The same in memory (what save/load use; fuzzers use these directly).
+std::string serialize_model(const Model& model);
+std::shared_ptr<const Model> deserialize_model(const std::string& bytes);
+
+}  // namespace grasp

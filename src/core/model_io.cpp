@@ -1,0 +1,399 @@
+// Model file format, version 1 (all integers and floats little-endian):
+//
+//   "GRASPMDL"            8 bytes magic
+//   u32 format_version    1
+//   u32 section_count     4
+//   section × count:      u32 tag, u32 crc32 of payload, u64 payload length, payload
+//   nothing after the last section
+//
+// Sections, in this order: 1 META (seed, options, class names), 2 SVM (kernel parameters,
+// support vectors, pair coefficients), 3 VIEWS (per-class view signatures and α), 4 DEMOS
+// (approach records). Every count is bounded and every value checked on load.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "core/model.h"
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "model files assume a little-endian host");
+
+namespace grasp {
+
+namespace {
+
+constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
+constexpr uint32_t kFormatVersion = 1;
+enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
+
+uint32_t crc32(const char* data, size_t n) {
+  static uint32_t table[256];
+  static const bool init = [] {
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      table[i] = c;
+    }
+    return true;
+  }();
+  (void)init;
+  uint32_t c = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ uint8_t(data[i])) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(T v) {
+    static_assert(std::is_trivially_copyable<T>::value);
+    buf_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_bytes(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+  void put_string(const std::string& s) {
+    put<uint32_t>(uint32_t(s.size()));
+    buf_ += s;
+  }
+  std::string& str() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class Reader {
+ public:
+  Reader(const char* p, size_t n, const char* what) : p_(p), n_(n), what_(what) {}
+  template <class T>
+  T get() {
+    T v;
+    need(sizeof v);
+    std::memcpy(&v, p_ + off_, sizeof v);
+    off_ += sizeof v;
+    return v;
+  }
+  void get_bytes(void* out, size_t n) {
+    need(n);
+    std::memcpy(out, p_ + off_, n);
+    off_ += n;
+  }
+  std::string get_string(size_t max_len) {
+    const uint32_t len = get<uint32_t>();
+    check(len <= max_len, "string longer than allowed");
+    need(len);
+    std::string s(p_ + off_, len);
+    off_ += len;
+    return s;
+  }
+  double get_finite() {
+    const double v = get<double>();
+    check(std::isfinite(v), "non-finite value");
+    return v;
+  }
+  uint32_t get_count(uint64_t max, size_t bytes_each) {
+    const uint32_t c = get<uint32_t>();
+    check(c <= max, "count out of range");
+    check(uint64_t(c) * bytes_each <= n_ - off_, "count larger than the section");
+    return c;
+  }
+  void check(bool ok, const char* why) const {
+    if (!ok) fail(Status::kCorrupt, std::string("model file section ") + what_ + ": " + why);
+  }
+  void finish() const { check(off_ == n_, "unexpected trailing bytes"); }
+
+ private:
+  void need(size_t n) const { check(n <= n_ - off_, "truncated"); }
+  const char* p_;
+  size_t n_, off_ = 0;
+  const char* what_;
+};
+
+void put_preprocess(Writer& w, const PreprocessOptions& o) {
+  w.put(o.table_tolerance);
+  w.put(o.table_epsilon);
+  w.put(o.neighbourhood_size);
+  w.put(o.table_neighbourhoods);
+  w.put(o.table_stop_fraction);
+  w.put<uint8_t>(o.remove_below_table);
+  w.put(o.cluster_distance);
+  w.put(o.max_grasp_point_distance);
+  w.put(o.iqr_step);
+  w.put(o.min_object_points);
+}
+
+PreprocessOptions get_preprocess(Reader& r) {
+  PreprocessOptions o;
+  o.table_tolerance = r.get_finite();
+  o.table_epsilon = r.get_finite();
+  o.neighbourhood_size = r.get<uint32_t>();
+  o.table_neighbourhoods = r.get<uint32_t>();
+  o.table_stop_fraction = r.get_finite();
+  o.remove_below_table = r.get<uint8_t>() != 0;
+  o.cluster_distance = r.get_finite();
+  o.max_grasp_point_distance = r.get_finite();
+  o.iqr_step = r.get_finite();
+  o.min_object_points = r.get<uint32_t>();
+  return o;
+}
+
+void put_section(Writer& file, Tag tag, const std::string& payload) {
+  file.put<uint32_t>(tag);
+  file.put<uint32_t>(crc32(payload.data(), payload.size()));
+  file.put<uint64_t>(payload.size());
+  file.put_bytes(payload.data(), payload.size());
+}
+
+}  // namespace
+
+std::string serialize_model(const Model& m) {
+  Writer meta;
+  meta.put<uint64_t>(m.seed);
+  put_preprocess(meta, m.options.preprocess);
+  meta.put(m.options.grid_size);
+  meta.put(m.options.rotation.candidates);
+  meta.put<uint8_t>(m.options.rotation.normalize_moments);
+  meta.put(m.options.view_match_tolerance);
+  meta.put<uint32_t>(m.class_count());
+  for (const std::string& name : m.class_names) meta.put_string(name);
+  meta.put(m.report.svm.cv_accuracy);
+  meta.put(m.report.svm.candidates_tried);
+
+  Writer svm;
+  const SvmClassifier::State& s = m.classifier.state();
+  svm.put(s.params.degree);
+  svm.put(s.params.c);
+  svm.put(s.params.coef0);
+  svm.put(s.params.gamma);
+  svm.put(s.classes);
+  svm.put<uint32_t>(uint32_t(s.support.rows()));
+  svm.put<uint32_t>(uint32_t(s.support.cols()));
+  svm.put_bytes(s.support.data(), sizeof(float) * size_t(s.support.size()));
+  for (double r : s.rho) svm.put(r);
+  for (Eigen::Index p = 0; p < s.coef.rows(); ++p)
+    for (Eigen::Index j = 0; j < s.coef.cols(); ++j) svm.put(s.coef(p, j));
+
+  Writer views;
+  for (uint32_t b : m.class_view_begin) views.put(b);
+  for (size_t i = 0; i < m.view_shapes.size(); ++i) {
+    views.put_bytes(m.view_shapes[i].normal.data(), sizeof(float) * 3);
+    views.put_bytes(m.view_shapes[i].moments, sizeof(float) * 4);
+    views.put(m.view_alphas[i]);
+    views.put(m.view_dataset_index[i]);
+  }
+
+  Writer demos;
+  const auto& recs = m.approach.records();
+  demos.put<uint32_t>(uint32_t(recs.size()));
+  for (const ApproachRecord& r : recs) {
+    demos.put(r.class_id);
+    demos.put(r.alpha);
+    demos.put_bytes(r.relative_position.data(), sizeof(double) * 3);
+    demos.put_bytes(r.rotation.data(), sizeof(double) * 9);
+    demos.put(r.demonstration);
+  }
+
+  Writer file;
+  file.put_bytes(kMagic, sizeof kMagic);
+  file.put<uint32_t>(kFormatVersion);
+  file.put<uint32_t>(4);
+  put_section(file, kMeta, meta.str());
+  put_section(file, kSvm, svm.str());
+  put_section(file, kViews, views.str());
+  put_section(file, kDemos, demos.str());
+  return std::move(file.str());
+}
+
+std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
+  Reader head(bytes.data(), bytes.size(), "header");
+  char magic[8];
+  head.get_bytes(magic, 8);
+  if (std::memcmp(magic, kMagic, 8) != 0) fail(Status::kCorrupt, "not a grasp model file (bad magic)");
+  const uint32_t version = head.get<uint32_t>();
+  if (version > kFormatVersion)
+    fail(Status::kVersion, "model file format " + std::to_string(version) +
+                               " is newer than this library's " + std::to_string(kFormatVersion));
+  head.check(version == kFormatVersion, "unknown format version");
+  head.check(head.get<uint32_t>() == 4, "unexpected section count");
+
+  // Sections, in order, each checked against its CRC before it is parsed.
+  const char* names[4] = {"META", "SVM", "VIEWS", "DEMOS"};
+  std::string payload[4];
+  size_t off = 16;
+  for (uint32_t i = 0; i < 4; ++i) {
+    Reader sh(bytes.data() + off, bytes.size() - off, names[i]);
+    sh.check(sh.get<uint32_t>() == i + 1, "section out of order");
+    const uint32_t crc = sh.get<uint32_t>();
+    const uint64_t len = sh.get<uint64_t>();
+    sh.check(len <= bytes.size() - off - 16, "truncated");
+    payload[i].assign(bytes.data() + off + 16, size_t(len));
+    if (crc32(payload[i].data(), payload[i].size()) != crc)
+      fail(Status::kCorrupt, std::string("model file section ") + names[i] + ": checksum mismatch");
+    off += 16 + size_t(len);
+  }
+  if (off != bytes.size()) fail(Status::kCorrupt, "model file has trailing bytes after the last section");
+
+  auto m = std::make_shared<Model>();
+  try {
+    Reader r(payload[0].data(), payload[0].size(), "META");
+    m->seed = r.get<uint64_t>();
+    m->options.preprocess = get_preprocess(r);
+    m->options.grid_size = r.get<uint32_t>();
+    m->options.rotation.candidates = r.get<uint32_t>();
+    m->options.rotation.normalize_moments = r.get<uint8_t>() != 0;
+    m->options.view_match_tolerance = r.get_finite();
+    m->options.svm.select = false;
+    m->options.validate();
+    const uint32_t classes = r.get_count(kMaxClasses, 4);
+    r.check(classes >= 1, "no classes");
+    for (uint32_t c = 0; c < classes; ++c) {
+      m->class_names.push_back(r.get_string(kMaxNameLength));
+      r.check(!m->class_names.back().empty(), "empty class name");
+    }
+    m->report.svm.cv_accuracy = r.get<double>();
+    m->report.svm.candidates_tried = r.get<uint32_t>();
+    r.finish();
+  } catch (const Error& e) {
+    if (e.status() == Status::kInvalidArgument) fail(Status::kCorrupt, std::string("model file META: ") + e.what());
+    throw;
+  }
+  const uint32_t classes = m->class_count();
+
+  {
+    Reader r(payload[1].data(), payload[1].size(), "SVM");
+    SvmClassifier::State s;
+    s.params.degree = r.get<uint32_t>();
+    s.params.c = r.get_finite();
+    s.params.coef0 = r.get_finite();
+    s.params.gamma = r.get_finite();
+    s.classes = r.get<uint32_t>();
+    r.check(s.classes == classes, "class count differs from META");
+    const uint32_t rows = r.get_count(kMaxViews, 1), cols = r.get<uint32_t>();
+    r.check(cols == feature_length(m->options.grid_size), "feature length differs from the grid size");
+    r.check(uint64_t(rows) * cols * 4 <= payload[1].size(), "support vectors larger than the section");
+    s.support.resize(rows, cols);
+    r.get_bytes(s.support.data(), sizeof(float) * size_t(rows) * cols);
+    const size_t pairs = size_t(classes) * (classes - 1) / 2;
+    r.check(pairs * (8 + uint64_t(rows) * 8) <= payload[1].size(), "pair tables larger than the section");
+    s.rho.resize(pairs);
+    for (double& x : s.rho) x = r.get_finite();
+    s.coef.resize(Eigen::Index(pairs), rows);
+    for (size_t p = 0; p < pairs; ++p)
+      for (uint32_t j = 0; j < rows; ++j) s.coef(Eigen::Index(p), j) = r.get_finite();
+    r.finish();
+    m->classifier = SvmClassifier::from_state(std::move(s));
+  }
+
+  {
+    Reader r(payload[2].data(), payload[2].size(), "VIEWS");
+    m->class_view_begin.resize(classes + 1);
+    for (uint32_t& b : m->class_view_begin) b = r.get<uint32_t>();
+    r.check(m->class_view_begin[0] == 0, "view table does not start at 0");
+    for (uint32_t c = 0; c < classes; ++c)
+      r.check(m->class_view_begin[c + 1] > m->class_view_begin[c], "a class has no views");
+    const uint32_t n = m->class_view_begin[classes];
+    r.check(n <= kMaxViews && uint64_t(n) * 40 <= payload[2].size(), "view count larger than the section");
+    m->view_shapes.resize(n);
+    m->view_alphas.resize(n);
+    m->view_dataset_index.resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      r.get_bytes(m->view_shapes[i].normal.data(), sizeof(float) * 3);
+      r.get_bytes(m->view_shapes[i].moments, sizeof(float) * 4);
+      r.check(m->view_shapes[i].normal.allFinite() &&
+                  std::abs(m->view_shapes[i].normal.norm() - 1) < 1e-3,
+              "view normal is not a unit vector");
+      for (float x : m->view_shapes[i].moments) r.check(std::isfinite(x), "non-finite moment");
+      m->view_alphas[i] = r.get_finite();
+      r.check(m->view_alphas[i] >= 0 && m->view_alphas[i] < 2 * M_PI, "view α outside [0, 2π)");
+      m->view_dataset_index[i] = r.get<uint32_t>();
+    }
+    r.finish();
+  }
+
+  {
+    Reader r(payload[3].data(), payload[3].size(), "DEMOS");
+    const uint32_t n = r.get_count(kMaxDemonstrations, 8 + 8 + 24 + 72 + 4);
+    std::vector<ApproachRecord> recs(n);
+    for (ApproachRecord& rec : recs) {
+      rec.class_id = r.get<uint32_t>();
+      r.check(rec.class_id < classes, "demonstration class out of range");
+      rec.alpha = r.get_finite();
+      r.get_bytes(rec.relative_position.data(), sizeof(double) * 3);
+      r.get_bytes(rec.rotation.data(), sizeof(double) * 9);
+      r.check(rec.relative_position.allFinite() && rec.rotation.allFinite(), "non-finite demonstration");
+      r.check((rec.rotation.transpose() * rec.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+                  rec.rotation.determinant() > 0,
+              "demonstration rotation is not a rotation");
+      rec.demonstration = r.get<uint32_t>();
+    }
+    r.finish();
+    m->approach = ApproachTable(std::move(recs), classes);
+    for (uint32_t c = 0; c < classes; ++c)
+      if (!m->approach.has_class(c)) fail(Status::kCorrupt, "model file DEMOS: a class has no demonstrations");
+  }
+  m->report.classes = classes;
+  m->report.views = uint32_t(m->view_shapes.size());
+  m->report.demonstrations = uint32_t(m->approach.records().size());
+  return m;
+}
+
+void save_model(const Model& model, const std::string& path) {
+  require(!path.empty(), "model path is empty");
+  const std::string bytes = serialize_model(model);
+  static std::atomic<uint64_t> counter{0};
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(Status::kIo, "cannot create " + tmp + ": " + std::strerror(errno));
+  auto fail_io = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail(Status::kIo, what + " " + tmp + ": " + std::strerror(err));
+  };
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t k = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) fail_io("cannot write");
+    done += size_t(k);
+  }
+  if (::fsync(fd) != 0) fail_io("cannot sync");
+  if (::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    fail(Status::kIo, "cannot close " + tmp);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(Status::kIo, "cannot rename " + tmp + " to " + path + ": " + std::strerror(err));
+  }
+  // Make the rename itself durable.
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+std::shared_ptr<const Model> load_model(const std::string& path) {
+  require(!path.empty(), "model path is empty");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) fail(Status::kIo, "cannot read " + path);
+  try {
+    return deserialize_model(ss.str());
+  } catch (const Error& e) {
+    fail(e.status(), path + ": " + e.what());
+  }
+}
+
+}  // namespace grasp

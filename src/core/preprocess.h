@@ -1,0 +1,107 @@
+// Step 1 of the pipeline: from an organized frame to the object's points.
+//
+//  1. table removal (paper §III-A): fit planes to small pixel neighbourhoods; a plane whose
+//     normal is within `table_tolerance` of "up" is a table candidate; the candidate with the
+//     most points within `table_epsilon` of it (scored on a subsample) is the support surface;
+//     drop every point within `table_epsilon` of it, and every point below it. The search stops
+//     when a candidate explains `table_stop_fraction` of the measured points or
+//     `table_neighbourhoods` neighbourhoods were tried — a RANSAC over neighbourhood fits,
+//     constrained to near-horizontal planes.
+//     Without "up" (a frame in sensor coordinates) the dominant plane is the support surface,
+//     "up" is its normal turned towards the camera, and the frame it implies is reported.
+//  2. object isolation (an extension of the paper): connected clusters over the pixel grid,
+//     neighbours joined when closer than `cluster_distance`; keep the cluster of the point
+//     nearest p_g (or the largest cluster when no p_g is given).
+//  3. outliers (paper §III-A): per axis, drop points outside [Q1 − k·IQR, Q3 + k·IQR],
+//     k = `iqr_step`.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "core/frame.h"
+
+namespace grasp {
+
+struct PreprocessOptions {
+  // Largest angle between a table candidate's normal and "up", radians. 10° keeps tables
+  // tilted by a badly known extrinsic calibration and refuses vertical faces.
+  double table_tolerance = 10.0 * M_PI / 180.0;
+  // ε_T: points closer than this to the table plane are table, metres. 1 cm is ~3σ of stereo
+  // depth noise at 1 m for a 12 cm baseline (σ_z = z²σ_d/(f b) ≈ 3 mm).
+  double table_epsilon = 0.01;
+  // Side of the square pixel neighbourhood a plane is fitted to (pixels, odd, ≥ 3).
+  uint32_t neighbourhood_size = 9;
+  // Most neighbourhoods tried.
+  uint32_t table_neighbourhoods = 200;
+  // Stop once a candidate holds this share of the measured points.
+  double table_stop_fraction = 0.6;
+  // Also drop points below the table plane (the support surface hides nothing an object could
+  // be grasped by).
+  bool remove_below_table = true;
+  // Isolation: neighbouring pixels closer than this (metres) are in one cluster.
+  double cluster_distance = 0.015;
+  // Isolation: a p_g farther than this from every remaining point finds no object (metres).
+  double max_grasp_point_distance = 0.05;
+  // IQR rule step k (paper: 1.5).
+  double iqr_step = 1.5;
+  // Fewer points than this left at the end means no object.
+  uint32_t min_object_points = 30;
+
+  // Throws Error(kInvalidArgument) naming the first field out of range.
+  void validate() const;
+};
+
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; points up (towards the object)
+  double offset = 0.0;                                 // plane: normal · p + offset = 0
+  double signed_distance(const Eigen::Vector3d& p) const { return normal.dot(p) + offset; }
+};
+
+struct PreprocessResult {
+  Plane table;  // in the working frame (the base frame, or the implied frame for sensor input)
+  // Working frame from the input frame: identity for base-frame input; for sensor input a
+  // rigid transform whose z is the estimated up, x the camera's viewing direction projected on
+  // the table, origin the camera centre's projection on the table.
+  Eigen::Isometry3d working_from_input = Eigen::Isometry3d::Identity();
+  uint32_t measured = 0;         // finite points in the frame
+  uint32_t removed_table = 0;    // within ε_T of the table or below it
+  uint32_t removed_isolation = 0;  // in other clusters
+  uint32_t removed_outliers = 0;   // by the IQR rule
+  uint32_t neighbourhoods_tried = 0;
+  std::vector<uint32_t> pixels;        // kept pixel indices (v * width + u), ascending
+  std::vector<Eigen::Vector3f> points;  // their points, working frame, same order
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  // mean of `points`
+  uint32_t bbox[4] = {0, 0, 0, 0};                 // u_min, v_min, u_max, v_max (inclusive)
+};
+
+// Scratch memory reused across calls (one per thread): after the first call on a frame size,
+// preprocessing allocates nothing.
+struct PreprocessWorkspace {
+  std::vector<Eigen::Vector3f> transformed;  // sensor input moved into the working frame
+  std::vector<uint32_t> samples;             // subsample for plane scoring
+  std::vector<int32_t> labels;               // cluster label per pixel
+  std::vector<uint32_t> queue;
+  std::vector<uint32_t> cluster_sizes;
+  std::vector<float> axis;                   // IQR scratch
+  std::vector<uint8_t> keep;
+};
+
+// Runs the three steps on `frame`. `grasp_point` (input-frame coordinates, metres) may be
+// null: the largest cluster is kept. `seed` seeds the neighbourhood sampling: the same seed
+// and input give the same result. Throws Error(kNoObject) with the reason when no support
+// plane is found, when p_g is farther than max_grasp_point_distance from every point left, or
+// when fewer than min_object_points remain; Error(kInvalidArgument) for invalid options.
+void preprocess(const FrameView& frame, const Eigen::Vector3d* grasp_point,
+                const PreprocessOptions& options, uint64_t seed, PreprocessWorkspace& ws,
+                PreprocessResult& out);
+
+// Least-squares (orthogonal distance regression) plane through points: the normal is the
+// eigenvector of the smallest eigenvalue of their covariance. Returns false for fewer than 3
+// points or degenerate (collinear) sets. The normal's sign is arbitrary.
+bool fit_plane(const Eigen::Vector3d& sum, const Eigen::Matrix3d& sum_outer, double count,
+               Plane* plane);
+
+}  // namespace grasp

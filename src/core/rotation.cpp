@@ -1,0 +1,112 @@
+#include "core/rotation.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace grasp {
+
+void RotationOptions::validate() const {
+  require(candidates >= 1 && candidates <= kMaxCandidates,
+          "rotation candidates must be in 1.." + std::to_string(kMaxCandidates));
+}
+
+namespace {
+
+struct HalfMoments {
+  double m00 = 0, su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
+  void add(double u, double v) {
+    m00 += 1;
+    su += u;
+    sv += v;
+    suu += u * u;
+    svv += v * v;
+    suv += u * v;
+  }
+  // Central moments about the half's own centroid.
+  double mu11() const { return m00 > 0 ? suv - su * sv / m00 : 0; }
+  double mu20() const { return m00 > 0 ? suu - su * su / m00 : 0; }
+  double mu02() const { return m00 > 0 ? svv - sv * sv / m00 : 0; }
+};
+
+}  // namespace
+
+ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_width,
+                               bool normalize_moments) {
+  ShapeSignature s;
+  // Plane by orthogonal distance regression.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& p : object.points) {
+    const Eigen::Vector3d d = p.cast<double>() - object.mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  if (es.info() == Eigen::Success) s.normal = es.eigenvectors().col(0).normalized().cast<float>();
+
+  // Left / right halves of the mask, split at the bounding box's middle column.
+  const double split = 0.5 * (double(object.bbox[0]) + double(object.bbox[2]));
+  HalfMoments left, right;
+  for (uint32_t px : object.pixels) {
+    const double u = px % frame_width, v = px / frame_width;
+    (u <= split ? left : right).add(u, v);
+  }
+  auto correlation = [](const HalfMoments& h) {
+    const double den = std::sqrt(h.mu20() * h.mu02());
+    return den > 0 ? h.mu11() / den : 0.0;
+  };
+  if (normalize_moments) {
+    const double total = left.m00 + right.m00;
+    s.moments[0] = float(left.m00 / total);
+    s.moments[1] = float(correlation(left));
+    s.moments[2] = float(right.m00 / total);
+    s.moments[3] = float(correlation(right));
+  } else {
+    s.moments[0] = float(left.m00);
+    s.moments[1] = float(left.mu11());
+    s.moments[2] = float(right.m00);
+    s.moments[3] = float(right.mu11());
+  }
+  return s;
+}
+
+RotationEstimate estimate_rotation(const ShapeSignature& query, const ShapeSignature* views,
+                                   const double* alphas, uint32_t count,
+                                   const RotationOptions& options) {
+  require(count >= 1, "rotation estimate needs at least one training view of the class");
+  RotationEstimate out;
+  const uint32_t k = std::min(options.candidates, count);
+  // Keep the k smallest normal angles by insertion into a short sorted array.
+  for (uint32_t i = 0; i < count; ++i) {
+    const float c = std::min(1.0f, std::abs(query.normal.dot(views[i].normal)));
+    const float angle = std::acos(c);
+    uint32_t pos = out.candidate_count;
+    if (pos == k && angle >= out.candidates[k - 1].normal_angle) continue;
+    if (pos == k) --pos;
+    while (pos > 0 && out.candidates[pos - 1].normal_angle > angle) {
+      out.candidates[pos] = out.candidates[pos - 1];
+      --pos;
+    }
+    out.candidates[pos] = RotationCandidate{i, angle, 0};
+    if (out.candidate_count < k) ++out.candidate_count;
+  }
+  float best = INFINITY;
+  for (uint32_t c = 0; c < out.candidate_count; ++c) {
+    RotationCandidate& cand = out.candidates[c];
+    double sq = 0;
+    for (int m = 0; m < 4; ++m) {
+      const double d = double(query.moments[m]) - double(views[cand.view].moments[m]);
+      sq += d * d;
+    }
+    cand.moment_rms = float(std::sqrt(sq / 4));
+    if (cand.moment_rms < best) {
+      best = cand.moment_rms;
+      out.view = cand.view;
+    }
+  }
+  out.alpha = alphas[out.view];
+  return out;
+}
+
+}  // namespace grasp

@@ -1,0 +1,156 @@
+#include "core/preprocess.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "synthetic_scene.h"
+
+using namespace grasp;
+using grasp::test::render;
+
+namespace {
+
+// Pixels where the object (not the table, not the floor) is the first surface hit.
+size_t object_pixel_count(const Frame& f) {
+  size_t n = 0;
+  for (size_t i = 0; i < f.xyz().size(); i += 3)
+    if (std::isfinite(f.xyz()[i]) && f.xyz()[i + 2] > 0.002f) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(Preprocess, FindsTheTableAndKeepsTheObject) {
+  const Frame f = render(test::can());
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  const Eigen::Vector3d gp(0.6, 0, 0.1);
+  preprocess(f.view(), &gp, PreprocessOptions{}, 1, ws, r);
+  EXPECT_NEAR(r.table.normal.z(), 1.0, 1e-6);
+  EXPECT_NEAR(r.table.offset, 0.0, 1e-4);  // float pixels: 0.1 mm
+  const size_t truth = object_pixel_count(f);
+  // Everything above the table belongs to the can; only points within ε_T of the table go.
+  EXPECT_GT(r.points.size(), truth * 85 / 100);
+  EXPECT_LE(r.points.size(), truth);
+  for (const Eigen::Vector3f& p : r.points) EXPECT_GT(p.z(), 0.0099f);
+  EXPECT_NEAR(r.mean.x(), 0.6 - 0.02, 0.03);  // the camera sees the can's near side
+  EXPECT_NEAR(r.mean.y(), 0.0, 0.005);
+  EXPECT_EQ(r.measured, r.removed_table + r.removed_isolation + r.removed_outliers + r.points.size());
+  // Pixels ascending and matching points.
+  for (size_t i = 1; i < r.pixels.size(); ++i) ASSERT_LT(r.pixels[i - 1], r.pixels[i]);
+}
+
+TEST(Preprocess, RecoversATiltedTablesNormal) {
+  // The whole scene tilted by 6° about x: the table normal is known exactly.
+  const Eigen::Isometry3d tilt(Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitX()));
+  const Frame f = test::transformed(render(test::box()), tilt, Coords::kBase);
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  const Eigen::Vector3d gp = tilt * Eigen::Vector3d(0.6, 0, 0.1);
+  preprocess(f.view(), &gp, PreprocessOptions{}, 3, ws, r);
+  const Eigen::Vector3d expected = tilt.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, r.table.normal.dot(expected))), 0.2 * M_PI / 180);
+  // A tilt beyond the tolerance is not a table.
+  const Eigen::Isometry3d steep(Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitX()));
+  const Frame g = test::transformed(render(test::box()), steep, Coords::kBase);
+  EXPECT_THROW(preprocess(g.view(), nullptr, PreprocessOptions{}, 3, ws, r), Error);
+}
+
+TEST(Preprocess, IqrRuleRemovesInjectedOutliersAndKeepsInliers) {
+  Frame clean = render(test::can());
+  std::vector<float> xyz = clean.xyz();
+  // Throw 40 object pixels 0.5 m up along z: far outside Q3 + 1.5 IQR of z.
+  std::vector<size_t> moved;
+  for (size_t i = 0; i < xyz.size() && moved.size() < 40; i += 3 * 37)
+    if (std::isfinite(xyz[i]) && xyz[i + 2] > 0.02f) {
+      xyz[i + 2] += 0.5f;
+      moved.push_back(i / 3);
+    }
+  ASSERT_EQ(moved.size(), 40u);
+  const Frame f(clean.width(), clean.height(), Coords::kBase, xyz);
+  PreprocessOptions o;
+  o.cluster_distance = 0.9;  // let isolation keep them: this test is about the IQR rule
+  PreprocessWorkspace ws;
+  PreprocessResult with, without;
+  const Eigen::Vector3d gp(0.6, 0, 0.1);
+  preprocess(f.view(), &gp, o, 1, ws, with);
+  preprocess(clean.view(), &gp, o, 1, ws, without);
+  for (size_t px : moved)
+    EXPECT_FALSE(std::binary_search(with.pixels.begin(), with.pixels.end(), uint32_t(px))) << px;
+  EXPECT_GE(with.removed_outliers, 40u);
+  // Inliers stay: all but the moved pixels of the clean result survive.
+  EXPECT_GE(with.points.size() + 40, without.points.size());
+  EXPECT_LT(without.removed_outliers, without.points.size() / 50);
+}
+
+TEST(Preprocess, IsolatesTheObjectNearTheGraspPoint) {
+  // Two objects: a can at y = −0.15 and a box at y = +0.15; p_g on each picks each.
+  test::SceneObject both = test::can();
+  both.parts[0].center.y() = -0.15;
+  test::Part b = test::box().parts[0];
+  b.center.y() = 0.15;
+  both.parts.push_back(b);
+  const Frame f = render(both);
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  const Eigen::Vector3d on_can(0.6, -0.15, 0.1), on_box(0.6, 0.15, 0.08);
+  preprocess(f.view(), &on_can, PreprocessOptions{}, 1, ws, r);
+  EXPECT_NEAR(r.mean.y(), -0.15, 0.01);
+  EXPECT_GT(r.removed_isolation, 100u);
+  preprocess(f.view(), &on_box, PreprocessOptions{}, 1, ws, r);
+  EXPECT_NEAR(r.mean.y(), 0.15, 0.01);
+  // A grasp point far from everything finds no object.
+  const Eigen::Vector3d nowhere(0.6, 0.0, 0.5);
+  try {
+    preprocess(f.view(), &nowhere, PreprocessOptions{}, 1, ws, r);
+    FAIL() << "expected kNoObject";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kNoObject);
+  }
+}
+
+TEST(Preprocess, SensorFrameCaptureEstimatesUp) {
+  const test::Camera cam;
+  const Frame base = render(test::can(), cam);
+  const Frame sensor = test::transformed(base, cam.pose().inverse(), Coords::kSensor);
+  PreprocessWorkspace ws;
+  PreprocessResult rb, rs;
+  const Eigen::Vector3d gp(0.6, 0, 0.1);
+  const Eigen::Vector3d gp_sensor = cam.pose().inverse() * gp;
+  preprocess(base.view(), &gp, PreprocessOptions{}, 1, ws, rb);
+  preprocess(sensor.view(), &gp_sensor, PreprocessOptions{}, 1, ws, rs);
+  // The implied frame's up is the base's up, seen from the camera.
+  const Eigen::Vector3d up_in_sensor = rs.working_from_input.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d truth = cam.pose().linear().transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT((up_in_sensor - truth).norm(), 1e-3);
+  // Same object pixels, up to a handful at the table boundary.
+  EXPECT_NEAR(double(rs.pixels.size()), double(rb.pixels.size()), rb.pixels.size() * 0.01);
+}
+
+TEST(Preprocess, ReportsWhyNothingWasFound) {
+  std::vector<float> nan(64 * 48 * 3, NAN);
+  const Frame empty(64, 48, Coords::kBase, nan);
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  try {
+    preprocess(empty.view(), nullptr, PreprocessOptions{}, 1, ws, r);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kNoObject);
+    EXPECT_NE(std::string(e.what()).find("plane"), std::string::npos) << e.what();
+  }
+  PreprocessOptions bad;
+  bad.iqr_step = -1;
+  const Frame f = render(test::can());
+  EXPECT_THROW(preprocess(f.view(), nullptr, bad, 1, ws, r), Error);
+}
+
+TEST(Preprocess, SameSeedSameResult) {
+  const Frame f = render(test::mug(), {}, test::Noise{0.002, 0.01, 3});
+  PreprocessWorkspace ws;
+  PreprocessResult a, b;
+  preprocess(f.view(), nullptr, PreprocessOptions{}, 42, ws, a);
+  preprocess(f.view(), nullptr, PreprocessOptions{}, 42, ws, b);
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_EQ(a.table.normal, b.table.normal);
+}
