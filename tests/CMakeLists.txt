@@ -6,6 +6,9 @@ add_executable(core_tests
   core/frame_test.cpp
   core/dataset_test.cpp
   core/preprocess_test.cpp
+  core/feature_test.cpp
+  core/classifier_test.cpp
+  core/rotation_test.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
 grasp_target_warnings(core_tests)

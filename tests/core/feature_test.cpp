@@ -1,0 +1,86 @@
+#include "core/feature.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_scene.h"
+
+using namespace grasp;
+
+namespace {
+
+std::vector<float> feature_of(const Frame& f, uint32_t grid, PreprocessResult* keep = nullptr) {
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
+  std::vector<float> out(feature_length(grid));
+  std::vector<uint32_t> counts;
+  grid_feature(r, f.width(), grid, out.data(), counts);
+  if (keep) *keep = r;
+  return out;
+}
+
+double relative_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    num += double(a[i] - b[i]) * double(a[i] - b[i]);
+    den += double(a[i]) * double(a[i]);
+  }
+  return std::sqrt(num / den);
+}
+
+}  // namespace
+
+TEST(Feature, LengthIsThreeGridSquared) { EXPECT_EQ(feature_length(50), 7500u); }
+
+TEST(Feature, InvariantUnderTranslation) {
+  const Frame f = test::render(test::mug());
+  const Eigen::Isometry3d shift(Eigen::Translation3d(0.3, -0.2, 0.1));
+  const Frame g = test::transformed(f, shift, Coords::kBase);
+  const auto a = feature_of(f, 50), b = feature_of(g, 50);
+  EXPECT_LT(relative_difference(a, b), 1e-4);
+}
+
+TEST(Feature, NearlyInvariantUnderAChangeOfDistance) {
+  // The same mug seen from 1.5× farther along the same line of sight: the pixel box shrinks,
+  // the grid follows it, the cells average the same parts of the object.
+  test::Camera near_cam, far_cam;
+  far_cam.eye = near_cam.target + 1.5 * (near_cam.eye - near_cam.target);
+  const auto near_f = feature_of(test::render(test::mug(), near_cam), 20);
+  const auto far_f = feature_of(test::render(test::mug(), far_cam), 20);
+  const auto other = feature_of(test::render(test::box(), near_cam), 20);
+  const double same = relative_difference(near_f, far_f), different = relative_difference(near_f, other);
+  EXPECT_LT(same, 0.5);  // measured 0.42: perspective and cell aliasing
+  EXPECT_LT(same, different / 2) << same << " vs " << different;
+}
+
+TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
+  // A 3 × 2 pixel object: the paper's floor(Δ) would be 0. Every pixel lands in a cell inside
+  // the grid, the last pixel column in the last grid column, and the cells are the points.
+  PreprocessResult r;
+  const uint32_t width = 10;
+  for (uint32_t v = 4; v < 6; ++v)
+    for (uint32_t u = 2; u < 5; ++u) {
+      r.pixels.push_back(v * width + u);
+      r.points.emplace_back(float(u), float(v), 1.0f);
+    }
+  r.mean = Eigen::Vector3d(3, 4.5, 1);
+  r.bbox[0] = 2, r.bbox[1] = 4, r.bbox[2] = 4, r.bbox[3] = 5;
+  const uint32_t g = 50;
+  std::vector<float> out(feature_length(g), -99.f);
+  std::vector<uint32_t> counts;
+  grid_feature(r, width, g, out.data(), counts);
+  uint32_t filled = 0;
+  for (uint32_t c : counts) filled += c > 0;
+  EXPECT_EQ(filled, 6u);
+  // Pixel (u=4, v=5) — last column and row of the box — is cell (49 * 2/2 ...) row 25, col 33.
+  const size_t last = size_t(25) * g + 33;
+  EXPECT_EQ(counts[last], 1u);
+  EXPECT_FLOAT_EQ(out[3 * last + 0], 1.0f);   // 4 − 3
+  EXPECT_FLOAT_EQ(out[3 * last + 1], 0.5f);   // 5 − 4.5
+  // Empty cells are exactly 0.
+  EXPECT_EQ(out[3 * (size_t(49) * g + 49)], 0.f);
+  // Grid equal to the box: one pixel per cell, the last index is G − 1, never G.
+  grid_feature(r, width, 3, out.data(), counts);
+  EXPECT_EQ(counts.size(), 9u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(counts[i], 1u);
+}

@@ -1,0 +1,123 @@
+#include "core/rotation.h"
+
+#include <gtest/gtest.h>
+
+#include "core/approach.h"
+#include "core/error.h"
+#include "synthetic_scene.h"
+
+using namespace grasp;
+
+namespace {
+
+struct Views {
+  std::vector<ShapeSignature> shapes;
+  std::vector<double> alphas;
+};
+
+ShapeSignature signature_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
+  const Frame f = test::render(obj, {}, noise);
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
+  return shape_signature(r, f.width(), true);
+}
+
+// 36 training views at 10°, as in the paper.
+Views training_views(test::SceneObject obj) {
+  Views v;
+  for (int i = 0; i < 36; ++i) {
+    obj.theta = i * 10 * M_PI / 180;
+    v.shapes.push_back(signature_of(obj));
+    v.alphas.push_back(obj.theta);
+  }
+  return v;
+}
+
+double angle_error_deg(double a, double b) { return std::abs(wrap_angle_pi(a - b)) * 180 / M_PI; }
+
+}  // namespace
+
+TEST(Rotation, RecoversTheRotationOfAnAsymmetricObject) {
+  const Views views = training_views(test::ell());
+  int within_one_step = 0, total = 0;
+  for (int deg = 5; deg < 360; deg += 25) {
+    test::SceneObject q = test::ell();
+    q.theta = (deg + 3) * M_PI / 180;  // off the training grid, noisy
+    const RotationEstimate e = estimate_rotation(signature_of(q, test::Noise{0.001, 0, uint64_t(deg)}),
+                                                 views.shapes.data(), views.alphas.data(), 36, RotationOptions{});
+    ++total;
+    within_one_step += angle_error_deg(e.alpha, q.theta) <= 10.0;
+    EXPECT_EQ(e.candidate_count, 6u);
+    for (uint32_t c = 1; c < e.candidate_count; ++c)
+      EXPECT_LE(e.candidates[c - 1].normal_angle, e.candidates[c].normal_angle);
+  }
+  // The paper reports 87.5% within one step for asymmetric objects.
+  EXPECT_GE(within_one_step * 100, total * 80) << within_one_step << "/" << total;
+}
+
+TEST(Rotation, ASymmetricObjectIsConfusedOnlyByItsSymmetry) {
+  // The box is symmetric under a half turn: errors are near 0° or near 180°.
+  const Views views = training_views(test::box());
+  for (int deg = 10; deg < 360; deg += 40) {
+    test::SceneObject q = test::box();
+    q.theta = deg * M_PI / 180;
+    const RotationEstimate e = estimate_rotation(signature_of(q), views.shapes.data(), views.alphas.data(), 36,
+                                                 RotationOptions{});
+    const double err = angle_error_deg(e.alpha, q.theta);
+    EXPECT_TRUE(err <= 10.0 || err >= 170.0) << deg << "° estimated as " << e.alpha * 180 / M_PI << "°";
+  }
+}
+
+TEST(Rotation, SignatureHalvesAndNormal) {
+  const ShapeSignature s = signature_of(test::box());
+  EXPECT_NEAR(s.moments[0] + s.moments[2], 1.0, 1e-6);  // shares of the pixels
+  EXPECT_NEAR(s.normal.norm(), 1.0, 1e-5);
+}
+
+TEST(Approach, BackProjectsTheDemonstratedRotationExactly) {
+  // One class, demonstrations at 0° and 90°; the query object is at α_g = 80°.
+  std::vector<ApproachRecord> recs;
+  const Eigen::Matrix3d r0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d r90 = Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  recs.push_back({0, 0.0, Eigen::Vector3d(0.05, 0, 0), r0, 10});
+  recs.push_back({0, 0.0, Eigen::Vector3d(-0.05, 0, 0), r0.transpose(), 11});
+  recs.push_back({0, M_PI / 2, Eigen::Vector3d(0, 0.05, 0.02), r90, 20});
+  recs.push_back({0, M_PI / 2, Eigen::Vector3d(0, -0.05, 0.02), r90.transpose(), 21});
+  const ApproachTable table(recs, 1);
+  const Eigen::Vector3d mean(0.6, 0.1, 0.05);
+  const double alpha_g = 80 * M_PI / 180;
+  // p_g chosen so that, rotated by α_t = +10° about the mean, it lands on demonstration 20.
+  const double alpha_t = 10 * M_PI / 180;
+  const Eigen::Vector3d p_g = mean + rotation_z(-alpha_t) * Eigen::Vector3d(0, 0.05, 0.02);
+  const ApproachResult r = table.lookup(0, alpha_g, p_g, mean);
+  EXPECT_NEAR(r.alpha_t, alpha_t, 1e-12);
+  EXPECT_NEAR(r.view_alpha, M_PI / 2, 1e-12);
+  EXPECT_EQ(r.demonstration, 20u);
+  EXPECT_NEAR(r.distance, 0.0, 1e-6);
+  EXPECT_TRUE(r.projected_point.isApprox(mean + Eigen::Vector3d(0, 0.05, 0.02), 1e-9));
+  EXPECT_TRUE(r.rotation.isApprox(rotation_z(-alpha_t) * r90, 1e-12));
+  // The smallest rotation wraps around: α_g = 350° goes to the 0° view by +10°.
+  const ApproachResult w = table.lookup(0, 350 * M_PI / 180, mean + Eigen::Vector3d(0.05, 0, 0), mean);
+  EXPECT_NEAR(w.alpha_t, alpha_t, 1e-12);
+  EXPECT_EQ(w.demonstration, 10u);
+  EXPECT_THROW(table.lookup(1, 0, p_g, mean), Error);
+}
+
+TEST(KdTree, MatchesBruteForce) {
+  Rng rng(4);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(float(rng.uniform()), float(rng.uniform()), float(rng.uniform() * 0.1));
+  const KdTree3 tree(pts);
+  for (int q = 0; q < 300; ++q) {
+    const Eigen::Vector3f p(float(rng.uniform() * 1.2 - 0.1), float(rng.uniform()), float(rng.uniform()));
+    int64_t best = -1;
+    float bd = INFINITY;
+    for (size_t i = 0; i < pts.size(); ++i)
+      if ((pts[i] - p).squaredNorm() < bd) bd = (pts[i] - p).squaredNorm(), best = int64_t(i);
+    float d2;
+    EXPECT_EQ(tree.nearest(p, &d2), best);
+    EXPECT_FLOAT_EQ(d2, bd);
+  }
+  EXPECT_EQ(KdTree3().nearest(Eigen::Vector3f::Zero()), -1);
+}
