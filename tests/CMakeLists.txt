@@ -9,6 +9,7 @@ add_executable(core_tests
   core/feature_test.cpp
   core/classifier_test.cpp
   core/rotation_test.cpp
+  core/model_test.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
 grasp_target_warnings(core_tests)

@@ -317,7 +317,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
 
   {
     Reader r(payload[3].data(), payload[3].size(), "DEMOS");
-    const uint32_t n = r.get_count(kMaxDemonstrations, 8 + 8 + 24 + 72 + 4);
+    const uint32_t n = r.get_count(kMaxDemonstrations, 4 + 8 + 24 + 72 + 4);
     std::vector<ApproachRecord> recs(n);
     for (ApproachRecord& rec : recs) {
       rec.class_id = r.get<uint32_t>();

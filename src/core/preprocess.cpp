@@ -264,23 +264,31 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   };
   int32_t chosen = 0;
   if (grasp_point) {
-    uint32_t nearest = 0;
-    double best = INFINITY;
+    // The nearest point may be a lone speckle: take the nearest point not yet in a cluster,
+    // grow its cluster, and accept the first one large enough to be an object.
     const Eigen::Vector3f g = gp.cast<float>();
-    for (uint32_t i = 0; i < n; ++i) {
-      if (!ws.keep[i]) continue;
-      const Eigen::Map<const Eigen::Vector3f> p(f.point(i % w, i / w));
-      const double d2 = (p - g).squaredNorm();
-      if (d2 < best) {
-        best = d2;
-        nearest = i;
+    for (int32_t label = 0;; ++label) {
+      uint32_t nearest = 0;
+      double best = INFINITY;
+      for (uint32_t i = 0; i < n; ++i) {
+        if (!ws.keep[i] || ws.labels[i] != -1) continue;
+        const Eigen::Map<const Eigen::Vector3f> p(f.point(i % w, i / w));
+        const double d2 = (p - g).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          nearest = i;
+        }
+      }
+      if (!(std::sqrt(best) <= o.max_grasp_point_distance))
+        fail(Status::kNoObject, "no object of at least " + std::to_string(o.min_object_points) +
+                                    " points lies within " +
+                                    std::to_string(o.max_grasp_point_distance) +
+                                    " m of the grasp point above the table");
+      if (grow(nearest, label) >= o.min_object_points) {
+        chosen = label;
+        break;
       }
     }
-    if (!(std::sqrt(best) <= o.max_grasp_point_distance))
-      fail(Status::kNoObject, "the grasp point is " + std::to_string(std::sqrt(best)) +
-                                  " m from the nearest point above the table (at most " +
-                                  std::to_string(o.max_grasp_point_distance) + " m allowed)");
-    grow(nearest, 0);
   } else {
     uint32_t best_size = 0;
     int32_t next = 0;

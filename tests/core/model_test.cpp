@@ -1,0 +1,148 @@
+#include "core/model.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/error.h"
+#include "training_set.h"
+
+using namespace grasp;
+
+namespace {
+
+const Dataset& dataset() {
+  static const Dataset ds = test::training_set();
+  return ds;
+}
+
+std::shared_ptr<const Model> trained_model() {
+  static const std::shared_ptr<const Model> m = [] {
+    TrainOptions o;
+    return train(dataset(), o, 1, nullptr);
+  }();
+  return m;
+}
+
+Status status_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.status();
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
+TEST(Model, TrainsAndClassifiesNewPlacements) {
+  const auto m = trained_model();
+  EXPECT_EQ(m->class_count(), 4u);
+  EXPECT_GE(m->report.svm.cv_accuracy, 0.9);
+  OrientWorkspace ws;
+  OrientResult r;
+  int correct = 0, total = 0, rotation_ok = 0, asymmetric = 0, approach_ok = 0;
+  Rng rng(11);
+  for (auto& [name, shape] : test::classes()) {
+    for (int k = 0; k < 6; ++k) {
+      test::SceneObject o = shape;
+      o.x = 0.55 + 0.1 * rng.uniform();
+      o.y = -0.05 + 0.1 * rng.uniform();
+      o.theta = 2 * M_PI * rng.uniform();
+      const Frame f = test::render(o, test::vga_camera(), test::Noise{0.0015, 0.002, uint64_t(100 + total)});
+      // p_g on the side of the object facing the camera, 4 cm up.
+      const double phi = M_PI + 0.3 * (rng.uniform() - 0.5);
+      const Eigen::Vector3d gp(o.x + 0.03 * std::cos(phi), o.y + 0.03 * std::sin(phi), 0.04);
+      orient(*m, f.view(), gp, OrientOptions{}, ws, r);
+      ++total;
+      const bool right_class = m->class_names[r.class_id] == name;
+      correct += right_class;
+      if (name == "ell" || name == "mug") {
+        ++asymmetric;
+        rotation_ok += std::abs(wrap_angle_pi(r.alpha_g - o.theta)) <= 10.5 * M_PI / 180;
+      }
+      // The approach points into the object, horizontally, from near p_g's side.
+      const Eigen::Vector3d approach = r.pose.col(2).head<3>();
+      const Eigen::Vector3d inward = -Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
+      approach_ok += right_class && approach.dot(inward) > std::cos(50 * M_PI / 180);
+      EXPECT_TRUE((r.pose.topRightCorner<3, 1>().isApprox(gp, 1e-12)));
+      EXPECT_GT(r.confidence, 0);
+    }
+  }
+  EXPECT_GE(correct * 100, total * 90) << correct << "/" << total;
+  EXPECT_GE(rotation_ok * 100, asymmetric * 75) << rotation_ok << "/" << asymmetric;
+  EXPECT_GE(approach_ok * 100, total * 70) << approach_ok << "/" << total;
+}
+
+TEST(Model, TrainingIsDeterministicForASeed) {
+  const auto a = train(dataset(), TrainOptions{}, 1, nullptr);
+  EXPECT_EQ(serialize_model(*a), serialize_model(*trained_model()));
+}
+
+TEST(Model, RefusesUnusableDatasets) {
+  Dataset empty;
+  EXPECT_EQ(status_of([&] { train(empty, TrainOptions{}, 1, nullptr); }), Status::kInvalidArgument);
+  Dataset no_demos;
+  no_demos.add_view("can", 0, test::render(test::can()));
+  EXPECT_EQ(status_of([&] { train(no_demos, TrainOptions{}, 1, nullptr); }), Status::kInvalidArgument);
+  Dataset orphan = Dataset();
+  orphan.add_view("can", 0, test::render(test::can()));
+  orphan.add_demonstration("can", 1.0, Eigen::Matrix4d::Identity(), DemoReference::kView, {});
+  try {
+    train(orphan, TrainOptions{}, 1, nullptr);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("no view at that α"), std::string::npos) << e.what();
+  }
+  TrainOptions bad;
+  bad.grid_size = 1;
+  EXPECT_EQ(status_of([&] { train(dataset(), bad, 1, nullptr); }), Status::kInvalidArgument);
+  // Cancellation.
+  EXPECT_EQ(status_of([&] { train(dataset(), TrainOptions{}, 1, [](TrainStage, double f) { return f < 0.5; }); }),
+            Status::kCancelled);
+}
+
+TEST(ModelFile, SaveLoadGivesIdenticalResults) {
+  const auto m = trained_model();
+  const std::string path = testing::TempDir() + "/grasp_model_test.graspmodel";
+  save_model(*m, path);
+  const auto loaded = load_model(path);
+  EXPECT_EQ(serialize_model(*loaded), serialize_model(*m));
+  OrientWorkspace ws;
+  OrientResult a, b;
+  for (int k = 0; k < 8; ++k) {
+    test::SceneObject o = test::classes()[size_t(k % 4)].second;
+    o.theta = k * 0.7;
+    const Frame f = test::render(o, test::vga_camera());
+    const Eigen::Vector3d gp(0.57, 0, 0.04);
+    orient(*m, f.view(), gp, OrientOptions{}, ws, a);
+    orient(*loaded, f.view(), gp, OrientOptions{}, ws, b);
+    EXPECT_EQ(a.class_id, b.class_id);
+    EXPECT_EQ(a.alpha_g, b.alpha_g);
+    EXPECT_EQ(a.approach.demonstration, b.approach.demonstration);
+    EXPECT_EQ(a.pose, b.pose);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
+  const std::string bytes = serialize_model(*trained_model());
+  // Every truncation is an error, never a crash.
+  for (size_t len = 0; len < bytes.size(); len += 1 + len / 7)
+    EXPECT_EQ(status_of([&] { deserialize_model(bytes.substr(0, len)); }), Status::kCorrupt) << len;
+  // Bit flips anywhere are caught (magic, header or checksums).
+  for (size_t pos = 0; pos < bytes.size(); pos += (pos < 64 ? 3 : bytes.size() / 61)) {
+    std::string b = bytes;
+    b[pos] = char(b[pos] ^ 0x10);
+    const Status s = status_of([&] { deserialize_model(b); });
+    EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
+  }
+  std::string future = bytes;
+  future[8] = 2;  // format version 2
+  EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
+  EXPECT_EQ(status_of([&] { deserialize_model(bytes + "x"); }), Status::kCorrupt);
+  EXPECT_EQ(status_of([&] { load_model("/nonexistent/dir/model"); }), Status::kIo);
+  EXPECT_EQ(status_of([&] { save_model(*trained_model(), "/nonexistent/dir/model"); }), Status::kIo);
+}
