@@ -20,6 +20,7 @@ add_executable(capi_tests
   capi/version_test.cpp
   capi/context_test.cpp
   capi/dataset_test.cpp
+  capi/pipeline_test.cpp
 )
 target_link_libraries(capi_tests PRIVATE grasp GTest::gtest_main)
 grasp_target_warnings(capi_tests)

@@ -1,0 +1,316 @@
+// Training, orienting, preprocessing and model files through the C ABI alone.
+// Scenes are height maps seen straight from above (orthographic): every pixel is a point of the
+// table (z = 0) or of the top of an object footprint — enough geometry to train on.
+#include <grasp/grasp.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+constexpr uint32_t kW = 200, kH = 150;
+constexpr double kPixel = 0.002;  // metres per pixel; the view is 0.4 × 0.3 m around (0.6, 0)
+
+struct Shape {
+  const char* name;
+  double length, width, height;  // a box footprint rotated by α about its centre
+  bool round;                    // a cylinder of diameter `length` instead
+  bool notch;                    // a 3 cm notch in one end (breaks the box's symmetry)
+};
+const Shape kShapes[] = {{"slab", 0.16, 0.05, 0.04, false, true},
+                         {"tower", 0.06, 0.06, 0.12, false, false},
+                         {"drum", 0.09, 0.09, 0.08, true, false}};
+
+double height_at(const Shape& s, double alpha, double x, double y) {
+  const double dx = x - 0.6, dy = y;
+  if (s.round) return dx * dx + dy * dy <= s.length * s.length / 4 ? s.height : 0.0;
+  const double c = std::cos(alpha), sn = std::sin(alpha);
+  const double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
+  if (std::abs(lx) <= s.length / 2 && std::abs(ly) <= s.width / 2 && !(s.notch && lx > s.length / 2 - 0.03 && ly > 0))
+    return s.height;
+  return 0.0;
+}
+
+struct Scene {
+  std::vector<float> xyz;
+  grasp_frame frame = GRASP_FRAME_INIT;
+  Scene(const Shape& s, double alpha) : xyz(size_t(kW) * kH * 3) {
+    for (uint32_t v = 0; v < kH; ++v)
+      for (uint32_t u = 0; u < kW; ++u) {
+        const double x = 0.6 + (double(v) - kH / 2.0) * kPixel, y = (double(u) - kW / 2.0) * kPixel;
+        float* p = &xyz[(size_t(v) * kW + u) * 3];
+        p[0] = float(x);
+        p[1] = float(y);
+        p[2] = float(height_at(s, alpha, x, y));
+      }
+    frame.width = kW;
+    frame.height = kH;
+    frame.xyz = xyz.data();
+  }
+};
+
+struct Ctx {
+  grasp_ctx* ctx = nullptr;
+  Ctx() { EXPECT_EQ(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), GRASP_OK); }
+  ~Ctx() { grasp_ctx_destroy(ctx); }
+};
+
+struct Ds {
+  grasp_dataset* ds = nullptr;
+  Ds() { EXPECT_EQ(grasp_dataset_create(&ds), GRASP_OK); }
+  ~Ds() { grasp_dataset_destroy(ds); }
+};
+
+// 3 classes × 12 views at 30°, 4 demonstrations per view (top grasps across the footprint).
+void fill(grasp_dataset* ds) {
+  for (const Shape& s : kShapes)
+    for (int i = 0; i < 12; ++i) {
+      const double alpha = i * M_PI / 6;
+      Scene scene(s, alpha);
+      ASSERT_EQ(grasp_dataset_add_view(ds, s.name, alpha, &scene.frame, nullptr), GRASP_OK) << grasp_error_message();
+      for (int k = 0; k < 4; ++k) {
+        grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+        d.class_name = s.name;
+        d.alpha = alpha;
+        const double yaw = alpha + k * M_PI / 2;
+        // Tool z straight down, closing direction along yaw.
+        const double c = std::cos(yaw), sn = std::sin(yaw);
+        // Columns: y = (c, sn, 0), z = (0, 0, −1), x = y × z = (−sn, c, 0).
+        const double pose[16] = {-sn, c, 0, 0.6 + 0.02 * c, c, sn, 0, 0.02 * sn, 0, 0, -1, s.height, 0, 0, 0, 1};
+        std::memcpy(d.pose, pose, sizeof pose);
+        ASSERT_EQ(grasp_dataset_add_demonstration(ds, &d, nullptr), GRASP_OK) << grasp_error_message();
+      }
+    }
+}
+
+std::string err() { return grasp_error_message(); }
+
+}  // namespace
+
+TEST(Pipeline, TrainOrientSaveLoad) {
+  Ctx c;
+  Ds d;
+  fill(d.ds);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.trained, 0u);
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  Scene probe(kShapes[0], 1.0);
+  const double gp[3] = {0.6, 0.0, 0.04};
+  EXPECT_EQ(grasp_orient(c.ctx, &probe.frame, gp, nullptr, &r), GRASP_E_NOT_TRAINED);
+
+  int calls = 0;
+  auto progress = [](int stage, double fraction, void* user) {
+    EXPECT_GE(stage, GRASP_STAGE_VIEWS);
+    EXPECT_LE(stage, GRASP_STAGE_DEMONSTRATIONS);
+    EXPECT_GE(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    ++*static_cast<int*>(user);
+    return 0;
+  };
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, progress, &calls), GRASP_OK) << err();
+  EXPECT_GT(calls, 36);
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.trained, 1u);
+  EXPECT_EQ(info.classes, 3u);
+  EXPECT_EQ(info.views, 36u);
+  EXPECT_EQ(info.demonstrations, 144u);
+  EXPECT_EQ(info.grid_size, 50u);
+  EXPECT_GE(info.cv_accuracy, 0.9);
+
+  // Every shape at an off-grid rotation is recognised.
+  for (const Shape& s : kShapes) {
+    Scene scene(s, 0.4);
+    const double p[3] = {0.6, 0.0, s.height};
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &r), GRASP_OK) << err();
+    EXPECT_STREQ(r.class_name, s.name);
+    EXPECT_GT(r.confidence, 0.0);
+    EXPECT_GT(r.kept_points, 100u);
+    EXPECT_GE(r.candidate_count, 1u);
+    EXPECT_LE(r.ns_preprocess, r.ns_total);
+    EXPECT_DOUBLE_EQ(r.pose[3], p[0]);
+    EXPECT_DOUBLE_EQ(r.pose[15], 1.0);
+    // R_g is a rotation.
+    double det = r.rotation[0] * (r.rotation[4] * r.rotation[8] - r.rotation[5] * r.rotation[7]) -
+                 r.rotation[1] * (r.rotation[3] * r.rotation[8] - r.rotation[5] * r.rotation[6]) +
+                 r.rotation[2] * (r.rotation[3] * r.rotation[7] - r.rotation[4] * r.rotation[6]);
+    EXPECT_NEAR(det, 1.0, 1e-9);
+  }
+
+  const std::string path = testing::TempDir() + "/capi_pipeline.graspmodel";
+  ASSERT_EQ(grasp_model_save(c.ctx, path.c_str()), GRASP_OK) << err();
+  Ctx other;
+  ASSERT_EQ(grasp_model_load(other.ctx, path.c_str()), GRASP_OK) << err();
+  grasp_orient_result r2 = {};
+  r2.struct_size = sizeof r2;
+  Scene scene(kShapes[0], 2.0);
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, gp, nullptr, &r), GRASP_OK);
+  ASSERT_EQ(grasp_orient(other.ctx, &scene.frame, gp, nullptr, &r2), GRASP_OK);
+  EXPECT_EQ(r.class_id, r2.class_id);
+  EXPECT_EQ(r.alpha_g, r2.alpha_g);
+  EXPECT_EQ(r.demonstration, r2.demonstration);
+  EXPECT_EQ(0, std::memcmp(r.pose, r2.pose, sizeof r.pose));
+
+  // A corrupted file is refused and the context keeps its model.
+  {
+    FILE* f = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(f, nullptr);
+    std::fseek(f, 100, SEEK_SET);
+    std::fputc(0x55, f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(grasp_model_load(other.ctx, path.c_str()), GRASP_E_CORRUPT);
+  EXPECT_NE(err().find("checksum"), std::string::npos) << err();
+  EXPECT_EQ(grasp_orient(other.ctx, &scene.frame, gp, nullptr, &r2), GRASP_OK);
+  EXPECT_EQ(grasp_model_load(other.ctx, (path + ".missing").c_str()), GRASP_E_IO);
+  std::remove(path.c_str());
+
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_ctx_class_name(c.ctx, 2, &name), GRASP_OK);
+  EXPECT_STREQ(name, "drum");
+  EXPECT_EQ(grasp_ctx_class_name(c.ctx, 3, &name), GRASP_E_INVALID_ARGUMENT);
+}
+
+TEST(Pipeline, ConcurrentOrientOnOneContextMatchesSequential) {
+  Ctx c;
+  Ds d;
+  fill(d.ds);
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  std::vector<Scene> scenes;
+  std::vector<std::array<double, 3>> points;
+  for (int i = 0; i < 6; ++i) {
+    scenes.emplace_back(kShapes[i % 3], 0.3 + i);
+    points.push_back({0.6, 0.0, kShapes[i % 3].height});
+  }
+  std::vector<grasp_orient_result> expected(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    expected[i] = {};
+    expected[i].struct_size = sizeof(grasp_orient_result);
+    ASSERT_EQ(grasp_orient(c.ctx, &scenes[i].frame, points[i].data(), nullptr, &expected[i]), GRASP_OK) << err();
+  }
+  std::vector<std::thread> threads;
+  std::vector<int> mismatches(4, 0);
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 5; ++rep)
+        for (size_t i = 0; i < scenes.size(); ++i) {
+          grasp_orient_result r = {};
+          r.struct_size = sizeof r;
+          if (grasp_orient(c.ctx, &scenes[i].frame, points[i].data(), nullptr, &r) != GRASP_OK ||
+              r.class_id != expected[i].class_id || r.alpha_g != expected[i].alpha_g ||
+              std::memcmp(r.pose, expected[i].pose, sizeof r.pose) != 0)
+            ++mismatches[size_t(t)];
+        }
+    });
+  for (auto& th : threads) th.join();
+  for (int m : mismatches) EXPECT_EQ(m, 0);
+}
+
+TEST(Pipeline, PreprocessReportsTheTableAndTheMask) {
+  Ctx c;
+  Scene scene(kShapes[1], 0.0);
+  grasp_preprocess_result r = {};
+  r.struct_size = sizeof r;
+  std::vector<uint8_t> mask(kW * kH, 7);
+  ASSERT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, nullptr, &r, mask.data()), GRASP_OK) << err();
+  EXPECT_NEAR(r.table_plane[2], 1.0, 1e-9);
+  EXPECT_NEAR(r.table_plane[3], 0.0, 1e-6);
+  // A 6 × 6 cm tower at 2 mm per pixel: 30 × 30 top pixels (±1 row/column on the edges).
+  EXPECT_NEAR(double(r.kept), 900.0, 70.0);
+  EXPECT_EQ(r.measured, kW * kH);
+  EXPECT_EQ(r.measured, r.removed_table + r.removed_isolation + r.removed_outliers + r.kept);
+  size_t ones = 0;
+  for (uint8_t m : mask) {
+    ASSERT_TRUE(m == 0 || m == 1);
+    ones += m;
+  }
+  EXPECT_EQ(ones, r.kept);
+  EXPECT_NEAR(r.object_mean[0], 0.6, 0.003);
+  EXPECT_NEAR(r.object_mean[2], 0.12, 1e-6);
+  EXPECT_EQ(r.working_from_frame[0], 1.0);
+
+  // Bad options and arguments.
+  grasp_preprocess_options o;
+  ASSERT_EQ(grasp_preprocess_options_init(&o, sizeof o), GRASP_OK);
+  o.iqr_step = -1;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &o, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("iqr_step"), std::string::npos) << err();
+  EXPECT_EQ(grasp_preprocess(nullptr, &scene.frame, nullptr, nullptr, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_preprocess(c.ctx, nullptr, nullptr, nullptr, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  const double far_point[3] = {0.6, 0.0, 0.9};
+  const uint32_t kept_before = r.kept;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, far_point, nullptr, &r, nullptr), GRASP_E_NO_OBJECT);
+  EXPECT_EQ(r.kept, kept_before);  // untouched on error
+  const double nan_point[3] = {NAN, 0, 0};
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nan_point, nullptr, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  // An all-NaN frame has no table.
+  std::vector<float> nan(kW * kH * 3, NAN);
+  grasp_frame empty = scene.frame;
+  empty.xyz = nan.data();
+  EXPECT_EQ(grasp_preprocess(c.ctx, &empty, nullptr, nullptr, &r, nullptr), GRASP_E_NO_OBJECT);
+}
+
+TEST(Pipeline, TrainAndOrientRejectBadArguments) {
+  Ctx c;
+  Ds d;
+  EXPECT_EQ(grasp_train(nullptr, d.ds, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_train(c.ctx, nullptr, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);  // empty
+  EXPECT_NE(err().find("no views"), std::string::npos) << err();
+  fill(d.ds);
+  grasp_train_options o;
+  ASSERT_EQ(grasp_train_options_init(&o, sizeof o), GRASP_OK);
+  const grasp_train_options macro = GRASP_TRAIN_OPTIONS_INIT;
+  EXPECT_EQ(0, std::memcmp(&o, &macro, sizeof o));
+  o.grid_size = 0;
+  EXPECT_EQ(grasp_train(c.ctx, d.ds, &o, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  o = macro;
+  o.struct_size = sizeof o + 8;
+  EXPECT_EQ(grasp_train(c.ctx, d.ds, &o, nullptr, nullptr), GRASP_E_VERSION);
+  // Cancelled: the context stays untrained.
+  auto cancel = [](int, double f, void*) { return f > 0.1 ? 1 : 0; };
+  EXPECT_EQ(grasp_train(c.ctx, d.ds, nullptr, cancel, nullptr), GRASP_E_CANCELLED);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.trained, 0u);
+  EXPECT_EQ(grasp_model_save(c.ctx, "/tmp/never.graspmodel"), GRASP_E_NOT_TRAINED);
+
+  o = macro;
+  o.svm_select = 0;
+  o.svm_degree = 2;
+  o.grid_size = 20;
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, &o, nullptr, nullptr), GRASP_OK) << err();
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.svm_degree, 2u);
+  EXPECT_EQ(info.grid_size, 20u);
+  EXPECT_EQ(info.cv_accuracy, -1.0);
+
+  Scene scene(kShapes[0], 0.0);
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  const double gp[3] = {0.6, 0, 0.04};
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, nullptr, nullptr, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, gp, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  r.struct_size = 3;
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, gp, nullptr, &r), GRASP_E_INVALID_ARGUMENT);
+  r.struct_size = sizeof r + 8;
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, gp, nullptr, &r), GRASP_E_VERSION);
+  r.struct_size = sizeof r;
+  grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, gp, &oo, &r), GRASP_OK) << err();
+  const double inf_point[3] = {INFINITY, 0, 0};
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, inf_point, nullptr, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_model_load(c.ctx, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_model_save(nullptr, "x"), GRASP_E_INVALID_ARGUMENT);
+}
