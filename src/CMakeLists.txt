@@ -13,6 +13,7 @@ add_library(grasp_core STATIC
   core/approach.cpp
   core/model.cpp
   core/model_io.cpp
+  core/dataset_io.cpp
 )
 target_include_directories(grasp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -10,6 +10,7 @@ add_executable(core_tests
   core/classifier_test.cpp
   core/rotation_test.cpp
   core/model_test.cpp
+  core/dataset_io_test.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
 grasp_target_warnings(core_tests)

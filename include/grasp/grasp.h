@@ -318,6 +318,21 @@ GRASP_API int grasp_dataset_get_view(const grasp_dataset *dataset, uint32_t inde
 GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint32_t index,
                                               grasp_demonstration *out_demo);
 
+/* Write the dataset to `folder` (created if missing; an existing dataset there is replaced):
+ * dataset.json (index), views/NNN.pcd (one organized binary PCD per view, base frame, metres,
+ * readable by PCL) and a demonstrations CSV — the format is described in docs/DATASET.md.
+ * Crash-safe: the new files are written beside the old ones and dataset.json is replaced last,
+ * so an interrupted save leaves the previous dataset or the new one, complete.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (naming the path). */
+GRASP_API int grasp_dataset_save(const grasp_dataset *dataset, const char *folder);
+
+/* Read a dataset folder written by grasp_dataset_save (or by hand in that format). The caller
+ * owns *out (grasp_dataset_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (a missing or unreadable file, named),
+ *         GRASP_E_CORRUPT (malformed index, cloud or CSV line, named), GRASP_E_VERSION (a
+ *         newer format), GRASP_E_NO_MEMORY. On error *out is untouched. */
+GRASP_API int grasp_dataset_load(const char *folder, grasp_dataset **out);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Preprocessing (step 1 alone)                                                               */
 /* ------------------------------------------------------------------------------------------ */

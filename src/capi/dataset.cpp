@@ -1,7 +1,9 @@
 #include <Eigen/Core>
+#include <memory>
 
 #include "capi/handles.h"
 #include "capi/structs.h"
+#include "core/dataset_io.h"
 
 namespace {
 
@@ -146,6 +148,26 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset* dataset, uint
   Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o.pose) = d.pose;
   for (int i = 0; i < 3; ++i) o.object_mean[i] = d.object_mean[i];
   grasp::capi::write_versioned(o, out_demo, out_demo->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_save(const grasp_dataset* dataset, const char* folder) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(folder, "folder");
+  grasp::save_dataset(ds, folder);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_load(const char* folder, grasp_dataset** out) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(folder, "folder");
+  grasp::capi::require_arg(out, "out");
+  auto ds = std::make_unique<grasp_dataset>();
+  ds->impl = grasp::load_dataset(folder);
+  *out = ds.release();
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -35,7 +35,9 @@ uint32_t Dataset::intern(std::string_view name, bool* created) {
   require(!name.empty(), "class name is empty");
   require(name.size() <= kMaxNameLength, "class name is longer than " +
                                              std::to_string(kMaxNameLength) + " bytes");
-  require(name.find('\0') == std::string_view::npos, "class name contains a NUL byte");
+  for (char c : name)
+    require(static_cast<unsigned char>(c) >= 0x20 && c != 0x7f,
+            "class name contains a control character (NUL, newline, tab, ...)");
   const int id = find_class(name);
   *created = id < 0;
   if (id >= 0) return static_cast<uint32_t>(id);

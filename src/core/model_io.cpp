@@ -9,9 +9,6 @@
 // Sections, in this order: 1 META (seed, options, class names), 2 SVM (kernel parameters,
 // support vectors, pair coefficients), 3 VIEWS (per-class view signatures and α), 4 DEMOS
 // (approach records). Every count is bounded and every value checked on load.
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -20,6 +17,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/model.h"
 
@@ -344,42 +342,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
 
 void save_model(const Model& model, const std::string& path) {
   require(!path.empty(), "model path is empty");
-  const std::string bytes = serialize_model(model);
-  static std::atomic<uint64_t> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(Status::kIo, "cannot create " + tmp + ": " + std::strerror(errno));
-  auto fail_io = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, what + " " + tmp + ": " + std::strerror(err));
-  };
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t k = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) fail_io("cannot write");
-    done += size_t(k);
-  }
-  if (::fsync(fd) != 0) fail_io("cannot sync");
-  if (::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, "cannot close " + tmp);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, "cannot rename " + tmp + " to " + path + ": " + std::strerror(err));
-  }
-  // Make the rename itself durable.
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  write_file_atomically(path, serialize_model(model));
 }
 
 std::shared_ptr<const Model> load_model(const std::string& path) {

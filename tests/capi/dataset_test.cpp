@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -235,3 +236,36 @@ TEST(Dataset, AccessorsRejectNullAndOutOfRange) {
 }
 
 TEST(Dataset, DestroyAcceptsNull) { grasp_dataset_destroy(nullptr); }
+
+TEST(Dataset, SavesAndLoadsFolders) {
+  auto ds = make_dataset();
+  TestFrame f;
+  ASSERT_EQ(grasp_dataset_add_view(ds.get(), "mug", 0.25, &f.frame, nullptr), GRASP_OK);
+  grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+  d.class_name = "mug";
+  d.alpha = 0.25;
+  ASSERT_EQ(grasp_dataset_add_demonstration(ds.get(), &d, nullptr), GRASP_OK);
+  const std::string dir = testing::TempDir() + "/capi_dataset_folder";
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ASSERT_EQ(grasp_dataset_save(ds.get(), dir.c_str()), GRASP_OK) << last_error();
+  grasp_dataset* back = nullptr;
+  ASSERT_EQ(grasp_dataset_load(dir.c_str(), &back), GRASP_OK) << last_error();
+  DatasetPtr owned(back);
+  uint32_t n = 0;
+  ASSERT_EQ(grasp_dataset_view_count(back, &n), GRASP_OK);
+  EXPECT_EQ(n, 1u);
+  grasp_frame out = GRASP_FRAME_INIT;
+  double alpha = 0;
+  ASSERT_EQ(grasp_dataset_get_view(back, 0, nullptr, &alpha, &out), GRASP_OK);
+  EXPECT_DOUBLE_EQ(alpha, 0.25);
+  EXPECT_EQ(out.xyz[3 * 5 + 1], 1.f);  // pixel (1, 1).y
+  ASSERT_NE(out.rgb, nullptr);
+
+  grasp_dataset* none = reinterpret_cast<grasp_dataset*>(0x1);
+  EXPECT_EQ(grasp_dataset_load((dir + "/missing").c_str(), &none), GRASP_E_IO);
+  EXPECT_NE(last_error().find("dataset.json"), std::string::npos) << last_error();
+  EXPECT_EQ(none, reinterpret_cast<grasp_dataset*>(0x1));
+  EXPECT_EQ(grasp_dataset_load(nullptr, &none), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_dataset_save(ds.get(), nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_dataset_save(ds.get(), "/proc/no/such/place"), GRASP_E_IO);
+}

@@ -40,6 +40,7 @@ TEST(Dataset, FailedAddLeavesTheDatasetUnchanged) {
   Dataset ds;
   EXPECT_THROW(ds.add_view("", 0.0, small_frame()), Error);
   EXPECT_THROW(ds.add_view(std::string(256, 'a'), 0.0, small_frame()), Error);
+  EXPECT_THROW(ds.add_view("two\nlines", 0.0, small_frame()), Error);
   EXPECT_THROW(ds.add_view("mug", NAN, small_frame()), Error);
   EXPECT_THROW(ds.add_view("mug", 0.0, small_frame(Coords::kSensor)), Error);
   Eigen::Matrix4d bad = Eigen::Matrix4d::Identity();
