@@ -14,6 +14,7 @@ add_library(grasp_core STATIC
   core/model.cpp
   core/model_io.cpp
   core/dataset_io.cpp
+  core/evaluation.cpp
 )
 target_include_directories(grasp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -489,6 +489,33 @@ GRASP_API int grasp_ctx_model_info(const grasp_ctx *ctx, grasp_model_info *out);
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range), GRASP_E_NOT_TRAINED. */
 GRASP_API int grasp_ctx_class_name(const grasp_ctx *ctx, uint32_t index, const char **out_name);
 
+/* Summary of a cross-validation (grasp_cross_validate). */
+typedef struct grasp_cv_result {
+  uint32_t struct_size;   /* set by the caller */
+  uint32_t folds;         /* folds run (the view count for leave-one-out) */
+  uint32_t views;
+  uint32_t svm_degree;    /* kernel parameters every fold used */
+  double svm_c, svm_coef0, svm_gamma;
+  double accuracy;        /* share of views whose class was predicted right */
+} grasp_cv_result;
+
+/* The paper's leave-one-out protocol on a labelled dataset (classification, Table 2; rotation,
+ * Fig. 9). Views are preprocessed once; SVM parameters are chosen once on the whole dataset
+ * (when options->svm_select, the default) and fixed; each fold trains the SVM on the other
+ * views and estimates each held-out view's rotation among the other views of its true class.
+ * The context is not changed (its seed and log are used).
+ *   folds            0: leave-one-out; k ≥ 2: stratified k-fold.
+ *   predicted_class  optional (NULL): view_count entries, the class predicted for each view.
+ *   confidence       optional: view_count entries, the vote share of that prediction.
+ *   estimated_alpha  optional: view_count entries, layer 2's α for each view, radians.
+ *   out              the summary (out->struct_size set by the caller).
+ * Errors: as grasp_train (demonstrations are not needed), GRASP_E_CANCELLED. */
+GRASP_API int grasp_cross_validate(grasp_ctx *ctx, const grasp_dataset *dataset,
+                                   const grasp_train_options *options, uint32_t folds,
+                                   uint32_t *predicted_class, double *confidence,
+                                   double *estimated_alpha, grasp_cv_result *out,
+                                   grasp_progress_fn progress, void *user_data);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Orienting                                                                                  */
 /* ------------------------------------------------------------------------------------------ */

@@ -4,6 +4,7 @@
 
 #include "capi/handles.h"
 #include "capi/structs.h"
+#include "core/evaluation.h"
 
 namespace {
 
@@ -162,6 +163,44 @@ GRASP_API int grasp_train(grasp_ctx* ctx, const grasp_dataset* dataset,
                       ", C " + std::to_string(report.svm.chosen.c) + ", coef0 " +
                       std::to_string(report.svm.chosen.coef0) + ", cross-validated accuracy " +
                       std::to_string(report.svm.cv_accuracy));
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_cross_validate(grasp_ctx* ctx, const grasp_dataset* dataset,
+                                   const grasp_train_options* options, uint32_t folds,
+                                   uint32_t* predicted_class, double* confidence,
+                                   double* estimated_alpha, grasp_cv_result* out,
+                                   grasp_progress_fn progress, void* user_data) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(dataset, "dataset");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_cv_result>(out->struct_size, "out");
+  const grasp::TrainOptions to =
+      to_core(options ? read_versioned(options, kDefaultTrain, "options") : kDefaultTrain);
+  std::function<bool(double)> cb;
+  if (progress)
+    cb = [progress, user_data](double f) {
+      return progress(GRASP_STAGE_CLASSIFIER, f, user_data) == 0;
+    };
+  const grasp::CrossValidation cv = grasp::cross_validate(dataset->impl, to, ctx->impl.options().seed, folds, cb);
+  const size_t n = cv.true_class.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (predicted_class) predicted_class[i] = cv.predicted_class[i];
+    if (confidence) confidence[i] = cv.confidence[i];
+    if (estimated_alpha) estimated_alpha[i] = cv.estimated_alpha[i];
+  }
+  grasp_cv_result o;
+  std::memset(&o, 0, sizeof o);
+  o.folds = cv.folds;
+  o.views = uint32_t(n);
+  o.svm_degree = cv.params.degree;
+  o.svm_c = cv.params.c;
+  o.svm_coef0 = cv.params.coef0;
+  o.svm_gamma = cv.params.gamma;
+  o.accuracy = cv.accuracy();
+  grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
 }

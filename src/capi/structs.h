@@ -29,6 +29,8 @@ constexpr size_t first_version_size<grasp_train_options>() { return sizeof(grasp
 template <>
 constexpr size_t first_version_size<grasp_model_info>() { return sizeof(grasp_model_info); }
 template <>
+constexpr size_t first_version_size<grasp_cv_result>() { return sizeof(grasp_cv_result); }
+template <>
 constexpr size_t first_version_size<grasp_orient_options>() { return sizeof(grasp_orient_options); }
 template <>
 constexpr size_t first_version_size<grasp_orient_result>() { return sizeof(grasp_orient_result); }
@@ -89,3 +91,5 @@ static_assert(offsetof(grasp_orient_result, alpha_g) == 360);
 static_assert(offsetof(grasp_orient_result, pose) == 512);
 static_assert(offsetof(grasp_orient_result, ns_preprocess) == 648);
 static_assert(sizeof(grasp_orient_result) == 688);
+static_assert(offsetof(grasp_cv_result, svm_c) == 16);
+static_assert(sizeof(grasp_cv_result) == 48);

@@ -24,6 +24,34 @@ std::string describe_view(const Dataset& ds, size_t i) {
 
 }  // namespace
 
+ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t seed,
+                       const std::function<void(double)>& progress) {
+  const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
+  ViewData vd;
+  vd.features.resize(Eigen::Index(n), Eigen::Index(dim));
+  vd.shapes.resize(n);
+  vd.means.resize(n);
+  vd.labels.resize(n);
+  PreprocessWorkspace pws;
+  PreprocessResult obj;
+  std::vector<uint32_t> counts;
+  for (size_t i = 0; i < n; ++i) {
+    const View& v = ds.view(i);
+    const FrameView fv = v.frame.view();
+    try {
+      preprocess(fv, nullptr, options.preprocess, seed + i, pws, obj);
+    } catch (const Error& e) {
+      fail(e.status(), describe_view(ds, i) + ": " + e.what());
+    }
+    grid_feature(obj, fv.width(), options.grid_size, vd.features.row(Eigen::Index(i)).data(), counts);
+    vd.shapes[i] = shape_signature(obj, fv.width(), options.rotation.normalize_moments);
+    vd.means[i] = obj.mean;
+    vd.labels[i] = v.class_id;
+    if (progress) progress(double(i + 1) / double(n));
+  }
+  return vd;
+}
+
 void TrainOptions::validate() const {
   preprocess.validate();
   require(grid_size >= 2 && grid_size <= kMaxGridSize,
@@ -62,28 +90,12 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
 
   // Views: preprocess, feature, shape signature, cloud mean.
   uint64_t t0 = now_ns();
-  const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features{Eigen::Index(n), Eigen::Index(dim)};
-  std::vector<ShapeSignature> shapes(n);
-  std::vector<Eigen::Vector3d> means(n);
-  std::vector<uint32_t> labels(n);
-  PreprocessWorkspace pws;
-  PreprocessResult obj;
-  std::vector<uint32_t> counts;
-  for (size_t i = 0; i < n; ++i) {
-    const View& v = ds.view(i);
-    const FrameView fv = v.frame.view();
-    try {
-      preprocess(fv, nullptr, options.preprocess, seed + i, pws, obj);
-    } catch (const Error& e) {
-      fail(e.status(), describe_view(ds, i) + ": " + e.what());
-    }
-    grid_feature(obj, fv.width(), options.grid_size, features.row(Eigen::Index(i)).data(), counts);
-    shapes[i] = shape_signature(obj, fv.width(), options.rotation.normalize_moments);
-    means[i] = obj.mean;
-    labels[i] = v.class_id;
-    report(TrainStage::kViews, 0.3 * double(i + 1) / double(n));
-  }
+  const size_t n = ds.view_count();
+  ViewData vd = process_views(ds, options, seed, [&](double f) { report(TrainStage::kViews, 0.3 * f); });
+  const auto& features = vd.features;
+  const auto& shapes = vd.shapes;
+  const auto& means = vd.means;
+  const auto& labels = vd.labels;
   rep.ns_views = now_ns() - t0;
 
   // Layer 1.

@@ -60,6 +60,20 @@ struct Model {
   uint32_t class_count() const { return uint32_t(class_names.size()); }
 };
 
+// What training computes for each view of a dataset: its grid feature (one row each), shape
+// signature, preprocessed cloud mean and class.
+struct ViewData {
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features;
+  std::vector<ShapeSignature> shapes;
+  std::vector<Eigen::Vector3d> means;
+  std::vector<uint32_t> labels;
+};
+
+// Preprocesses every view (the largest object above its table; view i seeded with seed + i).
+// Throws Error naming the view that failed. progress(fraction) after each view.
+ViewData process_views(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
+                       const std::function<void(double)>& progress);
+
 // Trains on every view and demonstration of `dataset`. Throws Error: kInvalidArgument for an
 // unusable dataset (no views, a class without demonstrations, a demonstration without its
 // view), kNoObject naming the view whose object could not be found, kCancelled.

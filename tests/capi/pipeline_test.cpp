@@ -314,3 +314,34 @@ TEST(Pipeline, TrainAndOrientRejectBadArguments) {
   EXPECT_EQ(grasp_model_load(c.ctx, nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_model_save(nullptr, "x"), GRASP_E_INVALID_ARGUMENT);
 }
+
+TEST(Pipeline, CrossValidateLeaveOneOut) {
+  Ctx c;
+  Ds d;
+  fill(d.ds);
+  std::vector<uint32_t> predicted(36, 99);
+  std::vector<double> conf(36, -1), alpha(36, -1);
+  grasp_cv_result r = {};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_cross_validate(c.ctx, d.ds, nullptr, 0, predicted.data(), conf.data(), alpha.data(), &r,
+                                 nullptr, nullptr),
+            GRASP_OK)
+      << err();
+  EXPECT_EQ(r.folds, 36u);
+  EXPECT_EQ(r.views, 36u);
+  EXPECT_GE(r.accuracy, 0.9);
+  size_t right = 0;
+  for (uint32_t i = 0; i < 36; ++i) {
+    right += predicted[i] == i / 12;
+    EXPECT_GT(conf[i], 0.0);
+    EXPECT_GE(alpha[i], 0.0);
+  }
+  EXPECT_NEAR(double(right) / 36, r.accuracy, 1e-12);
+  // The context stays untrained.
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.trained, 0u);
+  EXPECT_EQ(grasp_cross_validate(c.ctx, d.ds, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
+            GRASP_E_INVALID_ARGUMENT);
+}

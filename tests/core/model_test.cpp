@@ -1,4 +1,5 @@
 #include "core/model.h"
+#include "core/evaluation.h"
 
 #include <gtest/gtest.h>
 
@@ -145,4 +146,23 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
   EXPECT_EQ(status_of([&] { deserialize_model(bytes + "x"); }), Status::kCorrupt);
   EXPECT_EQ(status_of([&] { load_model("/nonexistent/dir/model"); }), Status::kIo);
   EXPECT_EQ(status_of([&] { save_model(*trained_model(), "/nonexistent/dir/model"); }), Status::kIo);
+}
+
+TEST(CrossValidation, LeaveOneOutMatchesThePapersProtocol) {
+  const CrossValidation cv = cross_validate(dataset(), TrainOptions{}, 1, 0, nullptr);
+  EXPECT_EQ(cv.folds, dataset().view_count());
+  EXPECT_GE(cv.accuracy(), 0.95);  // paper, Table 2: 97.69%
+  // Rotation of the asymmetric classes within one 10° step of the truth (paper: 87.5%); the
+  // held-out view itself is not a candidate, so ±10° is the best possible.
+  int ok = 0, total = 0;
+  for (size_t i = 0; i < cv.true_class.size(); ++i) {
+    const std::string& name = dataset().class_name(cv.true_class[i]);
+    if (name != "ell" && name != "mug") continue;
+    ++total;
+    ok += std::abs(wrap_angle_pi(cv.estimated_alpha[i] - cv.true_alpha[i])) <= 10.5 * M_PI / 180;
+  }
+  EXPECT_GE(ok * 100, total * 75) << ok << "/" << total;
+  const CrossValidation five = cross_validate(dataset(), TrainOptions{}, 1, 5, nullptr);
+  EXPECT_EQ(five.folds, 5u);
+  EXPECT_GE(five.accuracy(), 0.9);
 }

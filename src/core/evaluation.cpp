@@ -1,0 +1,108 @@
+#include "core/evaluation.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace grasp {
+
+double CrossValidation::accuracy() const {
+  if (true_class.empty()) return 0;
+  size_t ok = 0;
+  for (size_t i = 0; i < true_class.size(); ++i) ok += true_class[i] == predicted_class[i];
+  return double(ok) / double(true_class.size());
+}
+
+CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, uint64_t seed,
+                               uint32_t folds, const std::function<bool(double)>& progress) {
+  options.validate();
+  const size_t n = ds.view_count();
+  require(n >= 2, "cross-validation needs at least two views");
+  const uint32_t classes = uint32_t(ds.class_count());
+  auto step = [&](double f) {
+    if (progress && !progress(f)) fail(Status::kCancelled, "evaluation was cancelled by the progress callback");
+  };
+  const ViewData vd = process_views(ds, options, seed, [&](double f) { step(0.3 * f); });
+
+  // Kernel parameters: chosen once on the whole set, then fixed.
+  SvmOptions fixed = options.svm;
+  if (options.svm.select && classes > 1) {
+    SvmReport rep;
+    SvmClassifier::train(vd.features, vd.labels, classes, options.svm, seed,
+                         [&](double f) { return !progress || progress(0.3 + 0.3 * f); }, &rep);
+    fixed.params = rep.chosen;
+  }
+  fixed.select = false;
+
+  // Fold of each view.
+  std::vector<uint32_t> fold(n);
+  if (folds == 0 || folds >= n) {
+    folds = uint32_t(n);
+    for (uint32_t i = 0; i < n; ++i) fold[i] = i;
+  } else {
+    require(folds >= 2, "cross-validation needs at least 2 folds");
+    Rng rng(seed);
+    for (uint32_t k = 0; k < classes; ++k) {
+      std::vector<uint32_t> members;
+      for (uint32_t s = 0; s < n; ++s)
+        if (vd.labels[s] == k) members.push_back(s);
+      for (size_t i = members.size(); i > 1; --i) std::swap(members[i - 1], members[rng.below(uint32_t(i))]);
+      for (size_t i = 0; i < members.size(); ++i) fold[members[i]] = uint32_t(i % folds);
+    }
+  }
+
+  CrossValidation cv;
+  cv.folds = folds;
+  cv.params = fixed.params;
+  cv.true_class = vd.labels;
+  cv.predicted_class.assign(n, 0);
+  cv.confidence.assign(n, 0);
+  cv.true_alpha.resize(n);
+  cv.estimated_alpha.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) cv.true_alpha[i] = ds.view(i).alpha;
+
+  std::vector<double> kernel;
+  std::vector<uint32_t> votes;
+  for (uint32_t f = 0; f < folds; ++f) {
+    std::vector<uint32_t> train_rows, test_rows;
+    for (uint32_t i = 0; i < n; ++i) (fold[i] == f ? test_rows : train_rows).push_back(i);
+    if (test_rows.empty()) continue;
+    // Classes absent from the training part cannot be predicted; relabel the present ones.
+    std::vector<int32_t> to_local(classes, -1);
+    std::vector<uint32_t> to_global;
+    for (uint32_t r : train_rows)
+      if (to_local[vd.labels[r]] < 0) {
+        to_local[vd.labels[r]] = int32_t(to_global.size());
+        to_global.push_back(vd.labels[r]);
+      }
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> x(Eigen::Index(train_rows.size()), vd.features.cols());
+    std::vector<uint32_t> y(train_rows.size());
+    for (size_t k = 0; k < train_rows.size(); ++k) {
+      x.row(Eigen::Index(k)) = vd.features.row(Eigen::Index(train_rows[k]));
+      y[k] = uint32_t(to_local[vd.labels[train_rows[k]]]);
+    }
+    const SvmClassifier svm = SvmClassifier::train(x, y, uint32_t(to_global.size()), fixed, seed, nullptr, nullptr);
+    for (uint32_t t : test_rows) {
+      const SvmPrediction p = svm.predict(vd.features.row(Eigen::Index(t)).data(), kernel, votes);
+      cv.predicted_class[t] = to_global[p.label];
+      cv.confidence[t] = p.confidence;
+      // Layer 2 among the other views of the true class that are not in this fold.
+      std::vector<ShapeSignature> shapes;
+      std::vector<double> alphas;
+      for (uint32_t r : train_rows)
+        if (vd.labels[r] == vd.labels[t]) {
+          shapes.push_back(vd.shapes[r]);
+          alphas.push_back(ds.view(r).alpha);
+        }
+      cv.estimated_alpha[t] = shapes.empty() ? 0.0
+                                             : estimate_rotation(vd.shapes[t], shapes.data(), alphas.data(),
+                                                                 uint32_t(shapes.size()), options.rotation)
+                                                   .alpha;
+    }
+    step(0.6 + 0.4 * double(f + 1) / double(folds));
+  }
+  return cv;
+}
+
+}  // namespace grasp

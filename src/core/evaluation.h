@@ -1,0 +1,32 @@
+// The paper's leave-one-out protocol on a labelled dataset (§IV: Table 2 for classification,
+// Fig. 9 for rotation), computed without retraining from scratch for every fold: views are
+// preprocessed once, SVM parameters are chosen once on the whole set (as the paper tuned its
+// kernel once), then each fold trains the SVM on the other views and estimates the held-out
+// view's rotation among the other views of its true class.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/model.h"
+
+namespace grasp {
+
+struct CrossValidation {
+  uint32_t folds = 0;                    // folds used (views, for leave-one-out)
+  std::vector<uint32_t> true_class;      // per view
+  std::vector<uint32_t> predicted_class; // per view, by the SVM trained without its fold
+  std::vector<double> confidence;        // per view
+  std::vector<double> true_alpha;        // per view, radians
+  std::vector<double> estimated_alpha;   // per view: layer 2 among the other views of its class
+  SvmParams params;                      // the kernel parameters every fold used
+  double accuracy() const;
+};
+
+// folds = 0: leave-one-out; otherwise stratified k-fold (seeded). Throws as train() does;
+// kCancelled when progress(fraction) returns false.
+CrossValidation cross_validate(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
+                               uint32_t folds, const std::function<bool(double)>& progress);
+
+}  // namespace grasp
