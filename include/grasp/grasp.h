@@ -319,8 +319,9 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint
                                               grasp_demonstration *out_demo);
 
 /* Write the dataset to `folder` (created if missing; an existing dataset there is replaced):
- * dataset.json (index), views/NNN.pcd (one organized binary PCD per view, base frame, metres,
- * readable by PCL) and a demonstrations CSV — the format is described in docs/DATASET.md.
+ * dataset.json (the index: classes, views, demonstrations with their poses) and views/NNN.pcd
+ * (one organized binary PCD per view, base frame, metres, readable by PCL) — the format is
+ * described in docs/dataset-format.md.
  * Crash-safe: the new files are written beside the old ones and dataset.json is replaced last,
  * so an interrupted save leaves the previous dataset or the new one, complete.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (naming the path). */

@@ -69,42 +69,6 @@ float pack_rgb(const uint8_t* c) {
   return f;
 }
 
-// RFC 4180 quoting of one field (class names may hold commas and quotes).
-std::string csv_quote(const std::string& s) {
-  if (s.find_first_of(",\"") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::vector<std::string> csv_split(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cells.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.emplace_back();
-    } else if (c != '\r') {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
@@ -294,22 +258,13 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   make_folder(folder);
   make_folder(folder + "/views");
   // The previous generation, removed once the new one is in place.
-  std::string previous;
-  {
-    std::ifstream in(folder + "/dataset.json");
-    if (in) {
-      try {
-        previous = nlohmann::json::parse(in).value("generation", "");
-      } catch (const std::exception&) {
-        previous.clear();
-      }
-    }
-  }
   const std::string gen = generation_token();
   nlohmann::json j;
   j["format"] = "grasp-dataset";
   j["version"] = 1;
   j["generation"] = gen;
+  j["frame"] = "base: right-handed, z up (normal to the table), x forward, y left; metres, radians";
+  j["tool_frame"] = "z = approach (palm towards object), y = finger closing, x = y × z";
   j["classes"] = nlohmann::json::array();
   for (size_t c = 0; c < ds.class_count(); ++c) j["classes"].push_back(ds.class_name(c));
   j["views"] = nlohmann::json::array();
@@ -320,23 +275,19 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
     write_pcd(v.frame.view(), folder + "/" + name);
     j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", name}});
   }
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "class,alpha,reference";
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) csv << ",t" << r << c;
-  csv << ",mean_x,mean_y,mean_z\n";
+  j["demonstrations"] = nlohmann::json::array();
   for (const Demonstration& d : ds.demonstrations()) {
-    csv << csv_quote(ds.class_name(d.class_id)) << ',' << d.alpha << ','
-        << (d.reference == DemoReference::kView ? "view" : "mean");
+    nlohmann::json pose = nlohmann::json::array();
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) csv << ',' << d.pose(r, c);
-    for (int k = 0; k < 3; ++k) csv << ',' << d.object_mean[k];
-    csv << '\n';
+      for (int c = 0; c < 4; ++c) pose.push_back(d.pose(r, c));
+    nlohmann::json rec = {{"class", ds.class_name(d.class_id)},
+                          {"alpha", d.alpha},
+                          {"reference", d.reference == DemoReference::kView ? "view" : "mean"},
+                          {"pose", pose}};
+    if (d.reference == DemoReference::kMean)
+      rec["object_mean"] = {d.object_mean.x(), d.object_mean.y(), d.object_mean.z()};
+    j["demonstrations"].push_back(std::move(rec));
   }
-  const std::string demos = "demonstrations-" + gen + ".csv";
-  write_file_atomically(folder + "/" + demos, csv.str());
-  j["demonstrations"] = demos;
   write_file_atomically(folder + "/dataset.json", j.dump(1) + "\n");  // the commit point
 
   // Remove files of other generations (the previous dataset, and leftovers of crashed writes).
@@ -350,7 +301,6 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
     }
     ::closedir(dir);
   }
-  if (!previous.empty() && previous != gen) ::unlink((folder + "/demonstrations-" + previous + ".csv").c_str());
 }
 
 Dataset load_dataset(const std::string& folder) {
@@ -367,47 +317,50 @@ Dataset load_dataset(const std::string& folder) {
   if (!j["version"].is_number_unsigned()) corrupt("no format version");
   if (j["version"].get<uint64_t>() > 1)
     fail(Status::kVersion, index + ": dataset format " + j["version"].dump() + " is newer than this library's 1");
-  if (!j["views"].is_array() || !j["demonstrations"].is_string()) corrupt("views or demonstrations missing");
+  if (!j["views"].is_array() || !j["demonstrations"].is_array()) corrupt("views or demonstrations missing");
   Dataset ds;
   try {
+    size_t vi = 0;
     for (const auto& v : j["views"]) {
+      const std::string where = "view " + std::to_string(vi++);
       if (!v.is_object() || !v["class"].is_string() || !v["alpha"].is_number() || !v["file"].is_string())
-        corrupt("a view needs class, alpha and file");
+        corrupt(where + " needs class, alpha and file");
       const std::string file = v["file"].get<std::string>();
-      if (file.find("..") != std::string::npos || file.empty() || file[0] == '/') corrupt("view file " + file + " is outside the dataset");
+      if (file.find("..") != std::string::npos || file.empty() || file[0] == '/')
+        corrupt(where + ": file " + file + " is outside the dataset");
       ds.add_view(v["class"].get<std::string>(), v["alpha"].get<double>(),
                   read_pcd(folder + "/" + file, Coords::kBase));
     }
-    const std::string demos_name = j["demonstrations"].get<std::string>();
-    if (demos_name.find('/') != std::string::npos) corrupt("demonstrations file is outside the dataset");
-    const std::string demos_path = folder + "/" + demos_name;
-    std::istringstream csv(read_file(demos_path));
-    std::string line;
-    std::getline(csv, line);  // header
-    size_t line_no = 1;
-    while (std::getline(csv, line)) {
-      ++line_no;
-      if (line.empty()) continue;
-      const std::vector<std::string> cells = csv_split(line);
-      if (cells.size() != 3 + 16 + 3)
-        fail(Status::kCorrupt, demos_path + ":" + std::to_string(line_no) + ": expected 22 columns, found " +
-                                   std::to_string(cells.size()));
-      auto num = [&](size_t c) {
-        char* end = nullptr;
-        const double v = std::strtod(cells[c].c_str(), &end);
-        if (end == cells[c].c_str() || *end != '\0')
-          fail(Status::kCorrupt, demos_path + ":" + std::to_string(line_no) + ": \"" + cells[c] + "\" is not a number");
-        return v;
-      };
+    size_t k = 0;
+    for (const auto& d : j["demonstrations"]) {
+      const std::string where = index + ": demonstration " + std::to_string(k++);
+      if (!d.is_object() || !d["class"].is_string() || !d["alpha"].is_number() || !d["reference"].is_string() ||
+          !d["pose"].is_array() || d["pose"].size() != 16)
+        fail(Status::kCorrupt, where + " needs class, alpha, reference and a 16-number pose");
       Eigen::Matrix4d pose;
       for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) pose(r, c) = num(size_t(3 + r * 4 + c));
-      const Eigen::Vector3d mean(num(19), num(20), num(21));
-      DemoReference ref;
-      if (cells[2] == "view") ref = DemoReference::kView;
-      else if (cells[2] == "mean") ref = DemoReference::kMean;
-      else fail(Status::kCorrupt, demos_path + ":" + std::to_string(line_no) + ": reference must be view or mean");
-      ds.add_demonstration(cells[0], num(1), pose, ref, mean);
+        for (int c = 0; c < 4; ++c) {
+          const auto& x = d["pose"][size_t(r * 4 + c)];
+          if (!x.is_number()) fail(Status::kCorrupt, where + ": pose entries must be numbers");
+          pose(r, c) = x.get<double>();
+        }
+      const std::string ref_name = d["reference"].get<std::string>();
+      DemoReference ref = DemoReference::kView;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      if (ref_name == "mean") {
+        ref = DemoReference::kMean;
+        const auto& m = d["object_mean"];
+        if (!m.is_array() || m.size() != 3 || !m[0].is_number() || !m[1].is_number() || !m[2].is_number())
+          fail(Status::kCorrupt, where + ": reference \"mean\" needs object_mean [x, y, z]");
+        mean = Eigen::Vector3d(m[0].get<double>(), m[1].get<double>(), m[2].get<double>());
+      } else if (ref_name != "view") {
+        fail(Status::kCorrupt, where + ": reference must be \"view\" or \"mean\"");
+      }
+      try {
+        ds.add_demonstration(d["class"].get<std::string>(), d["alpha"].get<double>(), pose, ref, mean);
+      } catch (const Error& e) {
+        fail(Status::kCorrupt, where + ": " + e.what());
+      }
     }
   } catch (const Error& e) {
     // A value the dataset refuses (bad pose, long name) is a corrupt file here.

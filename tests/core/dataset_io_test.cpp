@@ -105,11 +105,23 @@ TEST(DatasetIo, MissingAndCorruptFilesAreNamed) {
   save_dataset(small(), d2);
   std::ofstream(d2 + "/dataset.json") << "{\"format\": \"grasp-dataset\", \"version\": 1, \"views\": [";
   EXPECT_EQ(status_of([&] { load_dataset(d2); }), Status::kCorrupt);
-  std::ofstream(d2 + "/dataset.json") << "{\"format\": \"grasp-dataset\", \"version\": 9, \"views\": [], \"demonstrations\": \"x\"}";
+  std::ofstream(d2 + "/dataset.json") << "{\"format\": \"grasp-dataset\", \"version\": 9, \"views\": [], \"demonstrations\": []}";
   EXPECT_EQ(status_of([&] { load_dataset(d2); }), Status::kVersion);
   std::ofstream(d2 + "/dataset.json")
-      << "{\"format\": \"grasp-dataset\", \"version\": 1, \"views\": [{\"class\": \"a\", \"alpha\": 0, \"file\": \"../../etc/passwd\"}], \"demonstrations\": \"x\"}";
+      << "{\"format\": \"grasp-dataset\", \"version\": 1, \"views\": [{\"class\": \"a\", \"alpha\": 0, \"file\": \"../../etc/passwd\"}], \"demonstrations\": []}";
   EXPECT_EQ(status_of([&] { load_dataset(d2); }), Status::kCorrupt);
+  // A NaN pose is named with its record.
+  std::ofstream(d2 + "/dataset.json")
+      << "{\"format\": \"grasp-dataset\", \"version\": 1, \"views\": [], \"demonstrations\": ["
+         "{\"class\": \"a\", \"alpha\": 0, \"reference\": \"view\", \"pose\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]},"
+         "{\"class\": \"a\", \"alpha\": 0, \"reference\": \"view\", \"pose\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,\"x\"]}]}";
+  try {
+    load_dataset(d2);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kCorrupt);
+    EXPECT_NE(std::string(e.what()).find("demonstration 1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Pcd, ReadsAsciiWithRgbAndRefusesCompressed) {
