@@ -51,6 +51,7 @@ set(GRASP_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/grasp/plugins")
 
 add_subdirectory(src)
 add_subdirectory(examples)
+add_subdirectory(tools/grasp)
 if(GRASP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,6 @@
+# The `grasp` command-line tool: written against the public C ABI only.
+add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp)
+set_target_properties(grasp_tool PROPERTIES OUTPUT_NAME grasp)
+target_link_libraries(grasp_tool PRIVATE grasp nlohmann_json::nlohmann_json)
+grasp_target_warnings(grasp_tool)
+install(TARGETS grasp_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

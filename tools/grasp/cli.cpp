@@ -1,0 +1,123 @@
+#include "cli.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace cli {
+
+void check(int rc, const std::string& what) {
+  if (rc != GRASP_OK)
+    throw Failure(what + ": " + grasp_error_message() + " (" + grasp_status_name(rc) + ")", rc);
+}
+
+Args::Args(int argc, char** argv, int first, const std::vector<std::string>& switches) {
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) == 0 && a.size() > 2) {
+      const size_t eq = a.find('=');
+      if (eq != std::string::npos) {
+        values_[a.substr(0, eq)] = a.substr(eq + 1);
+        continue;
+      }
+      bool is_switch = false;
+      for (const auto& s : switches) is_switch |= s == a;
+      if (is_switch) {
+        values_[a] = "1";
+      } else {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        values_[a] = argv[++i];
+      }
+    } else {
+      positional_.push_back(a);
+    }
+  }
+}
+
+std::string Args::get(const std::string& flag, const std::string& fallback) const {
+  const auto it = values_.find(flag);
+  return it == values_.end() ? fallback : it->second;
+}
+
+std::string Args::require(const std::string& flag) const {
+  if (!has(flag)) throw UsageError("missing " + flag);
+  return get(flag);
+}
+
+double Args::number(const std::string& flag, double fallback) const {
+  if (!has(flag)) return fallback;
+  char* end = nullptr;
+  const std::string v = get(flag);
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x)) throw UsageError(flag + " needs a number, not \"" + v + "\"");
+  return x;
+}
+
+long Args::integer(const std::string& flag, long fallback) const {
+  if (!has(flag)) return fallback;
+  char* end = nullptr;
+  const std::string v = get(flag);
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0') throw UsageError(flag + " needs an integer, not \"" + v + "\"");
+  return x;
+}
+
+void Args::only(const std::vector<std::string>& known) const {
+  for (const auto& [flag, value] : values_) {
+    bool ok = false;
+    for (const auto& k : known) ok |= k == flag;
+    if (!ok) throw UsageError("unknown option " + flag + " (see --help)");
+  }
+}
+
+void parse_point(const std::string& text, double out[3]) {
+  double v[3];
+  char tail;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3 || !std::isfinite(v[0]) ||
+      !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    throw UsageError("a point is written x,y,z in metres, not \"" + text + "\"");
+  for (int i = 0; i < 3; ++i) out[i] = v[i];
+}
+
+Progress::Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
+
+Progress::~Progress() {
+  if (tty_ && last_ >= 0) std::fprintf(stderr, "\n");
+}
+
+void Progress::update(double fraction) {
+  if (!tty_) return;
+  const int pct = int(std::lround(std::min(1.0, std::max(0.0, fraction)) * 100));
+  if (pct == last_) return;
+  last_ = pct;
+  const int width = 30, filled = pct * width / 100;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled, "##############################",
+               width - filled, "", pct);
+  std::fflush(stderr);
+}
+
+int Progress::callback(int, double fraction, void* user_data) {
+  static_cast<Progress*>(user_data)->update(fraction);
+  return 0;
+}
+
+Ctx make_context(uint64_t seed) {
+  grasp_ctx_options o = GRASP_CTX_OPTIONS_INIT;
+  o.seed = seed;
+  grasp_ctx* c = nullptr;
+  check(grasp_ctx_create(&c, GRASP_API_VERSION, &o), "cannot create a context");
+  return Ctx(c);
+}
+
+Dataset load_dataset(const std::string& folder) {
+  grasp_dataset* d = nullptr;
+  check(grasp_dataset_load(folder.c_str(), &d), "cannot read dataset " + folder);
+  return Dataset(d);
+}
+
+void print_json(const nlohmann::json& doc) { std::cout << doc.dump(2) << std::endl; }
+
+}  // namespace cli

@@ -1,0 +1,96 @@
+// Shared pieces of the `grasp` command: argument parsing, output (human text or one JSON
+// document on stdout), progress bars on stderr, and C ABI error handling. The tool uses the
+// public C ABI only (include/grasp/*.h), as any other robot stack would.
+#pragma once
+
+#include <grasp/grasp.h>
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+// Exit codes of every subcommand.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;  // the library or the environment failed (message says why)
+constexpr int kExitUsage = 2;    // bad command line
+
+// Thrown for a bad command line (exit 2) or a failed call (exit 1).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct Failure : std::runtime_error {
+  Failure(const std::string& what, int code = GRASP_E_INTERNAL) : std::runtime_error(what), status(code) {}
+  int status;
+};
+
+// Throws Failure("<what>: <grasp_error_message()>") unless rc is GRASP_OK.
+void check(int rc, const std::string& what);
+
+// A parsed command line: --flag value, --switch, and positional arguments.
+class Args {
+ public:
+  // `switches`: flags that take no value. Anything else starting with "--" takes one.
+  Args(int argc, char** argv, int first, const std::vector<std::string>& switches);
+  bool has(const std::string& flag) const { return values_.count(flag) > 0; }
+  std::string get(const std::string& flag, const std::string& fallback = "") const;
+  std::string require(const std::string& flag) const;  // UsageError when missing
+  double number(const std::string& flag, double fallback) const;
+  long integer(const std::string& flag, long fallback) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+  // UsageError naming the first flag not in `known`.
+  void only(const std::vector<std::string>& known) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+// Parses "x,y,z" into three doubles (UsageError otherwise).
+void parse_point(const std::string& text, double out[3]);
+
+// Progress bar on stderr when it is a terminal (silent otherwise).
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();
+  void update(double fraction);
+  // grasp_progress_fn adapter: user_data is a Progress*.
+  static int callback(int stage, double fraction, void* user_data);
+
+ private:
+  std::string label_;
+  bool tty_;
+  int last_ = -1;
+};
+
+// RAII owners of C handles.
+struct CtxDeleter {
+  void operator()(grasp_ctx* c) const { grasp_ctx_destroy(c); }
+};
+struct DatasetDeleter {
+  void operator()(grasp_dataset* d) const { grasp_dataset_destroy(d); }
+};
+using Ctx = std::unique_ptr<grasp_ctx, CtxDeleter>;
+using Dataset = std::unique_ptr<grasp_dataset, DatasetDeleter>;
+
+Ctx make_context(uint64_t seed);
+Dataset load_dataset(const std::string& folder);
+
+// Writes `doc` to stdout when --json was given (one document, then a newline).
+void print_json(const nlohmann::json& doc);
+
+// Training options from --grid, --degree, --c, --coef0, --folds (any SVM value fixes the SVM).
+grasp_train_options train_options(const Args& a);
+
+// Subcommands: argc/argv are the whole command line; argv[1] is the subcommand.
+int cmd_version(int argc, char** argv);
+int cmd_info(int argc, char** argv);
+int cmd_train(int argc, char** argv);
+int cmd_eval(int argc, char** argv);
+
+}  // namespace cli

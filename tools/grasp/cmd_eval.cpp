@@ -1,0 +1,153 @@
+// grasp eval: the paper's protocol on any labelled dataset.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "cli.h"
+
+namespace cli {
+
+namespace {
+
+double wrap_pi(double a) {
+  double w = std::remainder(a, 2 * M_PI);
+  if (w <= -M_PI) w += 2 * M_PI;
+  return w;
+}
+
+struct Scores {
+  std::vector<std::string> classes;
+  std::vector<uint32_t> truth, predicted;
+  std::vector<double> rotation_error_deg;  // |α estimate − α|, degrees
+};
+
+nlohmann::json to_json(const Scores& s, const std::string& protocol) {
+  const size_t k = s.classes.size();
+  std::vector<std::vector<uint32_t>> confusion(k, std::vector<uint32_t>(k, 0));
+  size_t right = 0;
+  for (size_t i = 0; i < s.truth.size(); ++i) {
+    if (s.predicted[i] < k) ++confusion[s.truth[i]][s.predicted[i]];
+    right += s.truth[i] == s.predicted[i];
+  }
+  nlohmann::json per_class = nlohmann::json::object();
+  for (size_t c = 0; c < k; ++c) {
+    std::vector<double> errs;
+    for (size_t i = 0; i < s.truth.size(); ++i)
+      if (s.truth[i] == c) errs.push_back(s.rotation_error_deg[i]);
+    size_t within = 0;
+    for (double e : errs) within += e <= 10.0 + 1e-6;
+    per_class[s.classes[c]] = {{"views", errs.size()},
+                               {"rotation_within_one_step", errs.empty() ? 0.0 : double(within) / double(errs.size())}};
+  }
+  return {{"protocol", protocol},
+          {"views", s.truth.size()},
+          {"accuracy", s.truth.empty() ? 0.0 : double(right) / double(s.truth.size())},
+          {"classes", s.classes},
+          {"confusion", confusion},
+          {"rotation_error_deg", s.rotation_error_deg},
+          {"per_class", per_class}};
+}
+
+void print_text(const nlohmann::json& j) {
+  std::printf("%s: %zu views, classification accuracy %.2f%%\n", j["protocol"].get<std::string>().c_str(),
+              j["views"].get<size_t>(), 100 * j["accuracy"].get<double>());
+  const auto& classes = j["classes"];
+  std::printf("confusion (rows: true class, columns: predicted)\n%16s", "");
+  for (size_t c = 0; c < classes.size(); ++c) std::printf(" %5zu", c);
+  std::printf("\n");
+  for (size_t r = 0; r < classes.size(); ++r) {
+    std::printf("%2zu %-13.13s", r, classes[r].get<std::string>().c_str());
+    for (size_t c = 0; c < classes.size(); ++c) std::printf(" %5u", j["confusion"][r][c].get<uint32_t>());
+    std::printf("   rotation within 10°: %5.1f%%\n",
+                100 * j["per_class"][classes[r].get<std::string>()]["rotation_within_one_step"].get<double>());
+  }
+}
+
+}  // namespace
+
+int cmd_eval(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (a.has("--help")) {
+    std::fputs("usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
+               "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
+               "  classified by an SVM trained on the others, its rotation estimated among the\n"
+               "  other views of its class); --folds K for K-fold instead.\n"
+               "  With --model: the model scored on every view of the dataset.\n"
+               "  Prints accuracy, the confusion matrix and rotation errors per class.\n",
+               stdout);
+    return kExitOk;
+  }
+  a.only({"--json", "--help", "--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
+  const std::string folder = a.require("--dataset");
+  Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
+  Dataset ds = load_dataset(folder);
+  uint32_t views = 0, classes = 0;
+  check(grasp_dataset_view_count(ds.get(), &views), "dataset");
+  check(grasp_dataset_class_count(ds.get(), &classes), "dataset");
+  Scores s;
+  for (uint32_t c = 0; c < classes; ++c) {
+    const char* name = nullptr;
+    check(grasp_dataset_class_name(ds.get(), c, &name), "dataset");
+    s.classes.push_back(name);
+  }
+  std::vector<double> alpha(views);
+  s.truth.resize(views);
+  for (uint32_t i = 0; i < views; ++i)
+    check(grasp_dataset_get_view(ds.get(), i, &s.truth[i], &alpha[i], nullptr), "dataset view");
+  std::string protocol;
+  if (!a.has("--model")) {
+    const grasp_train_options o = train_options(a);
+    const uint32_t folds = uint32_t(a.integer("--folds", 0));
+    s.predicted.resize(views);
+    std::vector<double> estimated(views);
+    grasp_cv_result r = {};
+    r.struct_size = sizeof r;
+    Progress bar("evaluating");
+    check(grasp_cross_validate(ctx.get(), ds.get(), &o, folds, s.predicted.data(), nullptr, estimated.data(), &r,
+                               Progress::callback, &bar),
+          "evaluation failed");
+    for (uint32_t i = 0; i < views; ++i) s.rotation_error_deg.push_back(std::abs(wrap_pi(estimated[i] - alpha[i])) * 180 / M_PI);
+    protocol = folds == 0 ? "leave-one-out" : std::to_string(folds) + "-fold";
+  } else {
+    const std::string model = a.get("--model");
+    check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
+    // The model's classes, mapped to the dataset's by name.
+    grasp_model_info info = {};
+    info.struct_size = sizeof info;
+    check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+    std::vector<uint32_t> to_dataset(info.classes, uint32_t(classes));
+    for (uint32_t c = 0; c < info.classes; ++c) {
+      const char* name = nullptr;
+      check(grasp_ctx_class_name(ctx.get(), c, &name), "model class");
+      for (uint32_t d = 0; d < classes; ++d)
+        if (s.classes[d] == name) to_dataset[c] = d;
+    }
+    Progress bar("evaluating");
+    for (uint32_t i = 0; i < views; ++i) {
+      grasp_frame f = GRASP_FRAME_INIT;
+      check(grasp_dataset_get_view(ds.get(), i, nullptr, nullptr, &f), "dataset view");
+      // p_g: the mean of the view's largest object (the point the tool is asked to grasp).
+      grasp_preprocess_result pre = {};
+      pre.struct_size = sizeof pre;
+      grasp_orient_result r = {};
+      r.struct_size = sizeof r;
+      if (grasp_preprocess(ctx.get(), &f, nullptr, nullptr, &pre, nullptr) != GRASP_OK ||
+          grasp_orient(ctx.get(), &f, pre.object_mean, nullptr, &r) != GRASP_OK) {
+        std::fprintf(stderr, "view %u: %s\n", i, grasp_error_message());
+        s.predicted.push_back(uint32_t(classes));  // counted as wrong
+        s.rotation_error_deg.push_back(180);
+      } else {
+        s.predicted.push_back(to_dataset[r.class_id]);
+        s.rotation_error_deg.push_back(std::abs(wrap_pi(r.alpha_g - alpha[i])) * 180 / M_PI);
+      }
+      bar.update(double(i + 1) / views);
+    }
+    protocol = "model " + model;
+  }
+  const nlohmann::json j = to_json(s, protocol);
+  if (a.has("--json")) print_json(j);
+  else print_text(j);
+  return kExitOk;
+}
+
+}  // namespace cli

@@ -1,0 +1,117 @@
+// grasp version, grasp info MODEL, grasp train.
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+
+namespace cli {
+
+namespace {
+bool help(const Args& a, const char* text) {
+  if (!a.has("--help")) return false;
+  std::fputs(text, stdout);
+  return true;
+}
+}  // namespace
+
+int cmd_version(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (help(a, "usage: grasp version [--json]\n  Library release, ABI major and API version.\n")) return kExitOk;
+  a.only({"--json", "--help"});
+  if (a.has("--json")) {
+    print_json({{"version", grasp_version()}, {"abi", grasp_abi_version()}, {"api", grasp_api_version()}});
+  } else {
+    std::printf("grasp %s (ABI %u, API %u)\n", grasp_version(), grasp_abi_version(), grasp_api_version());
+  }
+  return kExitOk;
+}
+
+int cmd_info(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (help(a, "usage: grasp info MODEL [--json]\n  Classes, views, demonstrations and SVM parameters of a model file.\n"))
+    return kExitOk;
+  a.only({"--json", "--help"});
+  if (a.positional().size() != 1) throw UsageError("give one model file");
+  Ctx ctx = make_context(1);
+  const std::string path = a.positional()[0];
+  check(grasp_model_load(ctx.get(), path.c_str()), "cannot load " + path);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  nlohmann::json classes = nlohmann::json::array();
+  for (uint32_t i = 0; i < info.classes; ++i) {
+    const char* name = nullptr;
+    check(grasp_ctx_class_name(ctx.get(), i, &name), "class name");
+    classes.push_back(name);
+  }
+  if (a.has("--json")) {
+    print_json({{"model", path},
+                {"classes", classes},
+                {"views", info.views},
+                {"demonstrations", info.demonstrations},
+                {"grid_size", info.grid_size},
+                {"svm", {{"degree", info.svm_degree}, {"c", info.svm_c}, {"coef0", info.svm_coef0},
+                         {"gamma", info.svm_gamma}, {"support_vectors", info.support_vectors},
+                         {"cv_accuracy", info.cv_accuracy}}}});
+  } else {
+    std::printf("%s: %u classes, %u views, %u demonstrations, grid %u×%u\n", path.c_str(), info.classes,
+                info.views, info.demonstrations, info.grid_size, info.grid_size);
+    std::printf("  classes: ");
+    for (size_t i = 0; i < classes.size(); ++i) std::printf("%s%s", i ? ", " : "", classes[i].get<std::string>().c_str());
+    std::printf("\n  SVM: polynomial degree %u, C %g, coef0 %g, gamma %g, %u support vectors", info.svm_degree,
+                info.svm_c, info.svm_coef0, info.svm_gamma, info.support_vectors);
+    if (info.cv_accuracy >= 0) std::printf(", cross-validated accuracy %.2f%%", 100 * info.cv_accuracy);
+    std::printf("\n");
+  }
+  return kExitOk;
+}
+
+// Training options from the command line (shared by train and eval).
+grasp_train_options train_options(const Args& a) {
+  grasp_train_options o = GRASP_TRAIN_OPTIONS_INIT;
+  o.grid_size = uint32_t(a.integer("--grid", o.grid_size));
+  if (a.has("--degree") || a.has("--c") || a.has("--coef0")) o.svm_select = 0;
+  o.svm_degree = uint32_t(a.integer("--degree", o.svm_degree));
+  o.svm_c = a.number("--c", o.svm_c);
+  o.svm_coef0 = a.number("--coef0", o.svm_coef0);
+  o.svm_folds = uint32_t(a.integer("--folds", o.svm_folds));
+  return o;
+}
+
+int cmd_train(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (help(a, "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
+              "                   [--folds K] [--seed N] [--json]\n"
+              "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
+              "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
+              "  giving any of --degree/--c/--coef0 fixes them instead.\n"))
+    return kExitOk;
+  a.only({"--json", "--help", "--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
+  const std::string dataset = a.require("--dataset"), out = a.require("--out");
+  const grasp_train_options o = train_options(a);
+  Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
+  Dataset ds = load_dataset(dataset);
+  {
+    Progress bar("training");
+    check(grasp_train(ctx.get(), ds.get(), &o, Progress::callback, &bar), "training on " + dataset + " failed");
+  }
+  check(grasp_model_save(ctx.get(), out.c_str()), "cannot write " + out);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  if (a.has("--json")) {
+    print_json({{"model", out}, {"classes", info.classes}, {"views", info.views},
+                {"demonstrations", info.demonstrations},
+                {"svm", {{"degree", info.svm_degree}, {"c", info.svm_c}, {"coef0", info.svm_coef0},
+                         {"cv_accuracy", info.cv_accuracy}}}});
+  } else {
+    std::printf("trained on %u views and %u demonstrations of %u classes → %s\n", info.views, info.demonstrations,
+                info.classes, out.c_str());
+    std::printf("SVM: degree %u, C %g, coef0 %g", info.svm_degree, info.svm_c, info.svm_coef0);
+    if (info.cv_accuracy >= 0) std::printf(" (cross-validated accuracy %.2f%%)", 100 * info.cv_accuracy);
+    std::printf("\n");
+  }
+  return kExitOk;
+}
+
+}  // namespace cli
