@@ -48,8 +48,34 @@ find_package(Threads REQUIRED)
 
 # Where installed driver plugins live; the plugin host searches it last.
 set(GRASP_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/grasp/plugins")
+set(GRASP_PLUGIN_INSTALL_FULL_DIR "${CMAKE_INSTALL_PREFIX}/${GRASP_PLUGIN_INSTALL_DIR}")
+# In the build tree every driver lands in one folder, so tests and tools find them by name.
+set(GRASP_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/plugins")
+
+# grasp_add_plugin(<target> SOURCES...): a driver shared object named grasp_<name>.so, built
+# into GRASP_PLUGIN_BUILD_DIR and installed into GRASP_PLUGIN_INSTALL_DIR. Drivers never link
+# libgrasp; only their entry symbols are exported.
+function(grasp_add_plugin target)
+  add_library(${target} MODULE ${ARGN})
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${target}
+    LIBRARY_OUTPUT_DIRECTORY ${GRASP_PLUGIN_BUILD_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  grasp_plugin_link_options(${target})
+  grasp_target_warnings(${target})
+  install(TARGETS ${target} LIBRARY DESTINATION ${GRASP_PLUGIN_INSTALL_DIR})
+endfunction()
+
+# Link options every driver (shipped, test or template) gets in this build: no undefined
+# symbols, and only the entry symbols exported.
+function(grasp_plugin_link_options target)
+  target_link_options(${target} PRIVATE "LINKER:--no-undefined"
+    "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/plugin.map")
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/plugin.map)
+endfunction()
 
 add_subdirectory(src)
+add_subdirectory(plugins)
+add_subdirectory(tools)
 add_subdirectory(examples)
 if(GRASP_BUILD_BENCH)
   add_subdirectory(bench)

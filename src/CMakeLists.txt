@@ -13,8 +13,22 @@ target_link_libraries(grasp_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlo
 target_compile_definitions(grasp_core PUBLIC GRASP_BUILDING_LIBRARY)
 grasp_target_warnings(grasp_core)
 
+# grasp_plugins: the driver plugin host (dlopen, handshake, checked calls), static PIC.
+add_library(grasp_plugins STATIC
+  plugins/library.cpp
+  plugins/arm.cpp
+  plugins/camera.cpp
+  plugins/host.cpp
+)
+target_link_libraries(grasp_plugins PUBLIC grasp_core ${CMAKE_DL_LIBS})
+target_compile_definitions(grasp_plugins PRIVATE
+  GRASP_PLUGIN_INSTALL_PATH="${GRASP_PLUGIN_INSTALL_FULL_DIR}"
+  GRASP_PLUGIN_BUILD_PATH="${GRASP_PLUGIN_BUILD_DIR}")
+grasp_target_warnings(grasp_plugins)
+
 add_library(grasp SHARED
   capi/capi.cpp
+  capi/drivers.cpp
   capi/version.cpp
   capi/context.cpp
   capi/dataset.cpp
@@ -22,7 +36,7 @@ add_library(grasp SHARED
 target_include_directories(grasp PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_core>)
+target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_plugins> $<BUILD_INTERFACE:grasp_core>)
 target_link_options(grasp PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
   "LINKER:--no-undefined" "LINKER:--exclude-libs,ALL")

@@ -327,6 +327,166 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint
 typedef struct grasp_camera grasp_camera;
 typedef struct grasp_arm grasp_arm;
 
+/* Finding a driver. `path_or_name` is either a path (it contains a '/': only that file is
+ * tried) or a driver name such as "arm_dh" or "camera_files", looked up as grasp_<name>.so,
+ * libgrasp_<name>.so and <name>.so (or the name itself when it ends in ".so") in, in order:
+ *   1. each folder of the environment variable GRASP_PLUGIN_PATH (':'-separated);
+ *   2. the plugin folder next to the loaded library (<dir of libgrasp.so.1>/grasp/plugins);
+ *   3. the installed plugin folder (<prefix>/<libdir>/grasp/plugins);
+ *   4. the build tree's plugin folder (for running tests and tools uninstalled).
+ * The first file that exists is loaded (dlopen, RTLD_NOW | RTLD_LOCAL) and must pass the
+ * handshake of plugin.h; a file that fails it is not skipped over, so a broken driver is
+ * reported rather than silently shadowed.
+ *
+ * Refusals and their codes (the message names the file and says which check failed):
+ *   GRASP_E_PLUGIN    no such file or driver name (the message lists the folders searched), not a
+ *                     loadable shared object, no entry symbol, a table smaller than the first
+ *                     version's, a mandatory entry NULL, empty name or version;
+ *   GRASP_E_VERSION   the driver returned no table for this host's plugin ABI, or a table with a
+ *                     different ABI major;
+ *   and whatever the driver's open() reports (GRASP_E_INVALID_ARGUMENT for a bad
+ *   configuration, GRASP_E_IO for an unreadable file, GRASP_E_PLUGIN otherwise).
+ *
+ * Every value a driver returns is checked: wrong sizes, NULL buffers, NaN or non-rigid poses,
+ * joints outside the limits give GRASP_E_PLUGIN with a message naming the driver and the
+ * entry, never a crash. Driver failures carry the driver's own last_error text.
+ *
+ * Threads: a camera or arm handle may be used by several threads at once; calls into one
+ * driver handle are serialised by the library. */
+
+/* Longest configuration text accepted by the open functions, in bytes. */
+#define GRASP_MAX_CONFIG_LENGTH (1u << 20)
+
+/* A camera's description (grasp_camera_describe). */
+typedef struct grasp_camera_info {
+  uint32_t struct_size;        /* sizeof(grasp_camera_info) */
+  uint32_t width;              /* pixels per row of every captured frame */
+  uint32_t height;             /* rows */
+  uint32_t coords;             /* GRASP_COORDS_BASE when the camera knows its extrinsics, else
+                                  GRASP_COORDS_SENSOR (camera optical frame: x right, y down,
+                                  z forward; "up" is estimated from the data) */
+  uint32_t has_intrinsics;     /* 1 when fx, fy, cx, cy are known, else 0 */
+  uint32_t has_extrinsics;     /* 1 when extrinsics is known, else 0 */
+  double fx, fy, cx, cy;       /* pinhole intrinsics, pixels */
+  double extrinsics[16];       /* camera-to-base pose, 4x4 row-major (identity when unknown) */
+  const char *driver_name;     /* borrowed: valid until grasp_camera_close */
+  const char *driver_version;  /* borrowed: valid until grasp_camera_close */
+  const char *driver_path;     /* file that was loaded; borrowed: until grasp_camera_close */
+} grasp_camera_info;
+
+#define GRASP_CAMERA_INFO_INIT                                                                 \
+  {sizeof(grasp_camera_info), 0, 0, GRASP_COORDS_SENSOR, 0, 0, 0.0, 0.0, 0.0, 0.0,             \
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, NULL, NULL, NULL}
+
+/* Set *info to GRASP_CAMERA_INFO_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_camera_info_init(grasp_camera_info *info, uint32_t struct_size);
+
+/* Load a camera driver (see "Finding a driver") and open a camera with it.
+ *   path_or_name  driver file or name, e.g. "camera_files".
+ *   config_json   the driver's configuration, a JSON text (NULL means "{}"), at most
+ *                 GRASP_MAX_CONFIG_LENGTH bytes; copied. For camera_files, e.g.
+ *                 {"path": "captures/blue_mug", "extrinsics": [16 numbers, row-major]}.
+ *   out           receives the camera; the caller owns it (grasp_camera_close).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_PLUGIN, GRASP_E_VERSION, GRASP_E_IO,
+ *         GRASP_E_NO_MEMORY (see "Finding a driver"). */
+GRASP_API int grasp_camera_open(const char *path_or_name, const char *config_json,
+                                grasp_camera **out);
+
+/* Describe the camera into *out_info (out_info->struct_size set by the caller; only that many
+ * bytes are written). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_PLUGIN. */
+GRASP_API int grasp_camera_describe(grasp_camera *camera, grasp_camera_info *out_info);
+
+/* Capture the next frame. *out_frame (out_frame->struct_size set by the caller) receives a
+ * description of driver-owned pixels: borrowed, valid until the next grasp_camera_capture or
+ * grasp_camera_close on this camera, whichever thread makes it. Its coords are as described,
+ * NaN marks pixels without a measurement; it can be passed to any function taking a frame.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_IO (a recorded file could not be
+ *         read), GRASP_E_PLUGIN (the driver failed, delivered an inconsistent frame, or has no
+ *         more frames). On error *out_frame is untouched and the previous frame is released. */
+GRASP_API int grasp_camera_capture(grasp_camera *camera, grasp_frame *out_frame);
+
+/* Close a camera and release the driver's buffers. NULL is a no-op. No other call on this
+ * camera may be running. */
+GRASP_API void grasp_camera_close(grasp_camera *camera);
+
+/* Largest number of joints of an arm. */
+#define GRASP_MAX_DOF 16
+
+/* An arm's description (grasp_arm_describe). */
+typedef struct grasp_arm_info {
+  uint32_t struct_size;        /* sizeof(grasp_arm_info) */
+  uint32_t dof;                /* number of joints, 1..GRASP_MAX_DOF */
+  double lower[GRASP_MAX_DOF]; /* joint limits, radians (metres for prismatic joints); */
+  double upper[GRASP_MAX_DOF]; /* the first dof entries are used, lower < upper */
+  double base[16];             /* arm base (kinematic frame 0) in the base frame, 4x4 */
+  double tool[16];             /* tool frame (ARCHITECTURE §2) relative to the flange, 4x4 */
+  uint32_t driver_ik;          /* 1: the driver solves IK; 0: the library's numeric solver */
+  uint32_t can_set_teach_joints; /* 1: grasp_arm_teach_set_joints is supported */
+  const char *driver_name;     /* borrowed: valid until grasp_arm_close */
+  const char *driver_version;  /* borrowed: valid until grasp_arm_close */
+  const char *driver_path;     /* borrowed: valid until grasp_arm_close */
+} grasp_arm_info;
+
+#define GRASP_ARM_INFO_INIT                                                                    \
+  {sizeof(grasp_arm_info), 0, {0}, {0},                                                        \
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},                                           \
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, 0, 0, NULL, NULL, NULL}
+
+/* Set *info to GRASP_ARM_INFO_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_arm_info_init(grasp_arm_info *info, uint32_t struct_size);
+
+/* Load an arm driver (see "Finding a driver") and open an arm with it.
+ *   path_or_name  driver file or name, e.g. "arm_dh".
+ *   config_json   as for grasp_camera_open. For arm_dh, e.g. {"preset": "wam7"}.
+ *   out           receives the arm; the caller owns it (grasp_arm_close).
+ * Errors: as for grasp_camera_open. */
+GRASP_API int grasp_arm_open(const char *path_or_name, const char *config_json, grasp_arm **out);
+
+/* Describe the arm into *out_info (out_info->struct_size set by the caller).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_arm_describe(grasp_arm *arm, grasp_arm_info *out_info);
+
+/* Forward kinematics: out_pose (4x4 row-major) receives the tool pose in the base frame for
+ * joints q[0..q_count) (q_count must equal the arm's dof; q may lie outside the limits).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, wrong q_count, non-finite q), GRASP_E_PLUGIN. */
+GRASP_API int grasp_arm_fk(grasp_arm *arm, const double *q, uint32_t q_count, double *out_pose);
+
+/* Inverse kinematics: out_q[0..q_count) receives joints within the limits whose forward
+ * kinematics is `pose` (tool pose in the base frame, 4x4 row-major, rigid), preferring the
+ * solution nearest `seed` (q_count values, or NULL for the arm's current joints). It does not
+ * move the arm. The driver's own solver is used when it has one (its answer is checked against
+ * fk), else the library's: damped least squares over the driver's fk with a finite-difference
+ * Jacobian, restarted from several seeds, converged to 1e-9 m and 1e-9 rad (see README).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, wrong q_count, a pose that is not rigid),
+ *         GRASP_E_UNREACHABLE (no in-limit solution found), GRASP_E_PLUGIN. */
+GRASP_API int grasp_arm_ik(grasp_arm *arm, const double *pose, const double *seed,
+                           double *out_q, uint32_t q_count);
+
+/* Current joints into out_q[0..q_count) (in teach mode: where the operator moved the arm).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_PLUGIN. */
+GRASP_API int grasp_arm_read_joints(grasp_arm *arm, double *out_q, uint32_t q_count);
+
+/* Move to joints q[0..q_count) (within the limits); returns when the driver reports the motion
+ * finished. Errors: GRASP_E_INVALID_ARGUMENT (NULL, wrong count, non-finite or outside the
+ * limits), GRASP_E_PLUGIN (driver failure, or the arm is in teach mode). */
+GRASP_API int grasp_arm_move_to(grasp_arm *arm, const double *q, uint32_t q_count);
+
+/* Teach mode on (nonzero) or off (0). In teach mode an operator moves the arm by hand (as the
+ * paper's gravity-compensation mode) to record demonstrations; grasp_arm_move_to is refused
+ * and grasp_arm_read_joints reports where the arm was moved. Errors: GRASP_E_INVALID_ARGUMENT,
+ * GRASP_E_PLUGIN. */
+GRASP_API int grasp_arm_teach(grasp_arm *arm, int on);
+
+/* Teach mode only, for simulated arms (info.can_set_teach_joints): set the joints from outside,
+ * as an operator moving the arm would (q within the limits). Errors: GRASP_E_INVALID_ARGUMENT,
+ * GRASP_E_PLUGIN (not in teach mode, or the driver does not support it). */
+GRASP_API int grasp_arm_teach_set_joints(grasp_arm *arm, const double *q, uint32_t q_count);
+
+/* Close an arm (it is left where it is). NULL is a no-op. No other call on it may be running. */
+GRASP_API void grasp_arm_close(grasp_arm *arm);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

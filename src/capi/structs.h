@@ -20,6 +20,15 @@ constexpr size_t first_version_size<grasp_demonstration>() {
   return offsetof(grasp_demonstration, object_mean) + 3 * sizeof(double);
 }
 
+template <>
+constexpr size_t first_version_size<grasp_camera_info>() {
+  return offsetof(grasp_camera_info, driver_path) + sizeof(const char*);
+}
+template <>
+constexpr size_t first_version_size<grasp_arm_info>() {
+  return offsetof(grasp_arm_info, driver_path) + sizeof(const char*);
+}
+
 }  // namespace grasp::capi
 
 // x86-64 / AArch64 LP64 layouts of API minor 1.
@@ -45,3 +54,29 @@ static_assert(offsetof(grasp_demonstration, alpha) == 16);
 static_assert(offsetof(grasp_demonstration, pose) == 24);
 static_assert(offsetof(grasp_demonstration, object_mean) == 152);
 static_assert(sizeof(grasp_demonstration) == 176);
+
+static_assert(offsetof(grasp_camera_info, width) == 4);
+static_assert(offsetof(grasp_camera_info, height) == 8);
+static_assert(offsetof(grasp_camera_info, coords) == 12);
+static_assert(offsetof(grasp_camera_info, has_intrinsics) == 16);
+static_assert(offsetof(grasp_camera_info, has_extrinsics) == 20);
+static_assert(offsetof(grasp_camera_info, fx) == 24);
+static_assert(offsetof(grasp_camera_info, cy) == 48);
+static_assert(offsetof(grasp_camera_info, extrinsics) == 56);
+static_assert(offsetof(grasp_camera_info, driver_name) == 184);
+static_assert(offsetof(grasp_camera_info, driver_version) == 192);
+static_assert(offsetof(grasp_camera_info, driver_path) == 200);
+static_assert(sizeof(grasp_camera_info) == 208);
+
+static_assert(offsetof(grasp_arm_info, dof) == 4);
+static_assert(offsetof(grasp_arm_info, lower) == 8);
+static_assert(offsetof(grasp_arm_info, upper) == 136);
+static_assert(offsetof(grasp_arm_info, base) == 264);
+static_assert(offsetof(grasp_arm_info, tool) == 392);
+static_assert(offsetof(grasp_arm_info, driver_ik) == 520);
+static_assert(offsetof(grasp_arm_info, can_set_teach_joints) == 524);
+static_assert(offsetof(grasp_arm_info, driver_name) == 528);
+static_assert(offsetof(grasp_arm_info, driver_version) == 536);
+static_assert(offsetof(grasp_arm_info, driver_path) == 544);
+static_assert(sizeof(grasp_arm_info) == 552);
+static_assert(GRASP_MAX_DOF == 16);

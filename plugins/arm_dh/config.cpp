@@ -1,0 +1,176 @@
+#include "config.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+
+#include "presets.h"
+
+namespace grasp::arm_dh {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
+
+void only_keys(const json& object, std::initializer_list<const char*> keys, const std::string& where) {
+  if (!object.is_object()) bad(where + " must be a JSON object");
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    bool known = false;
+    for (const char* k : keys) known = known || it.key() == k;
+    if (!known) bad("unknown key '" + it.key() + "' in " + where);
+  }
+}
+
+double number(const json& object, const char* key, const std::string& where, double fallback, bool required) {
+  const auto it = object.find(key);
+  if (it == object.end()) {
+    if (required) bad(where + " needs '" + key + "'");
+    return fallback;
+  }
+  if (!it->is_number()) bad(where + "." + key + " must be a number");
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) bad(where + "." + key + " must be finite");
+  return v;
+}
+
+DhRow parse_row(const json& j, const std::string& where) {
+  DhRow row;
+  row.a = number(j, "a", where, 0, false);
+  row.alpha = number(j, "alpha", where, 0, false);
+  row.d = number(j, "d", where, 0, false);
+  row.theta = number(j, "theta", where, 0, false);
+  return row;
+}
+
+Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (j.is_array()) {
+    if (j.size() != 16) bad(where + " must have 16 numbers (4x4 row-major)");
+    for (int k = 0; k < 16; ++k) {
+      if (!j[k].is_number()) bad(where + " must hold numbers");
+      m(k / 4, k % 4) = j[k].get<double>();
+    }
+    if (!m.allFinite()) bad(where + " must be finite");
+    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || r.determinant() < 0 ||
+        m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
+      bad(where + " is not a rigid transform (orthonormal rotation within 1e-6, last row 0 0 0 1)");
+    return m;
+  }
+  only_keys(j, {"xyz", "rpy"}, where);
+  auto vec3 = [&](const char* key) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    const auto it = j.find(key);
+    if (it == j.end()) return v;
+    if (!it->is_array() || it->size() != 3) bad(where + "." + key + " must have 3 numbers");
+    for (int k = 0; k < 3; ++k) {
+      if (!(*it)[k].is_number()) bad(where + "." + key + " must hold numbers");
+      v[k] = (*it)[k].get<double>();
+    }
+    if (!v.allFinite()) bad(where + "." + key + " must be finite");
+    return v;
+  };
+  const Eigen::Vector3d xyz = vec3("xyz"), rpy = vec3("rpy");
+  m.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  m.block<3, 1>(0, 3) = xyz;
+  return m;
+}
+
+}  // namespace
+
+ArmConfig parse_config(const std::string& json_text) {
+  json user;
+  try {
+    user = json::parse(json_text.empty() ? std::string("{}") : json_text);
+  } catch (const json::exception& e) {
+    bad(std::string("configuration is not valid JSON: ") + e.what());
+  }
+  only_keys(user, {"preset", "convention", "joints", "flange", "base", "tool", "initial_joints", "ik"},
+            "the configuration");
+  json config = json::object();
+  if (user.contains("preset")) {
+    if (!user["preset"].is_string()) bad("'preset' must be a string");
+    const std::string name = user["preset"].get<std::string>();
+    const char* text = preset_config(name);
+    if (text == nullptr) {
+      std::string known;
+      for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+      bad("unknown preset '" + name + "' (known: " + known + ")");
+    }
+    config = json::parse(text);
+    user.erase("preset");
+  }
+  config.merge_patch(user);
+
+  ArmConfig out;
+  DhChain& chain = out.chain;
+  const std::string convention = config.value("convention", std::string("standard"));
+  if (convention == "standard") chain.convention = Convention::kStandard;
+  else if (convention == "modified" || convention == "craig") chain.convention = Convention::kModified;
+  else bad("'convention' must be \"standard\" or \"modified\", not \"" + convention + "\"");
+
+  if (!config.contains("joints") || !config["joints"].is_array() || config["joints"].empty())
+    bad("the configuration needs a non-empty 'joints' array (or a 'preset')");
+  const json& joints = config["joints"];
+  if (joints.size() > size_t(kinematics::kMaxJoints))
+    bad("at most " + std::to_string(kinematics::kMaxJoints) + " joints are supported");
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const std::string where = "joints[" + std::to_string(i) + "]";
+    only_keys(joints[i], {"a", "alpha", "d", "theta", "type", "lower", "upper"}, where);
+    DhJoint j;
+    j.row = parse_row(joints[i], where);
+    const std::string type = joints[i].value("type", std::string("revolute"));
+    if (type == "prismatic") j.prismatic = true;
+    else if (type != "revolute") bad(where + ".type must be \"revolute\" or \"prismatic\"");
+    j.lower = number(joints[i], "lower", where, 0, true);
+    j.upper = number(joints[i], "upper", where, 0, true);
+    if (!(j.lower < j.upper)) bad(where + " needs lower < upper");
+    chain.joints.push_back(j);
+  }
+  if (config.contains("flange")) {
+    only_keys(config["flange"], {"a", "alpha", "d", "theta"}, "flange");
+    chain.has_flange = true;
+    chain.flange = parse_row(config["flange"], "flange");
+  }
+  if (config.contains("base")) chain.base = parse_pose(config["base"], "base");
+  if (config.contains("tool")) chain.tool = parse_pose(config["tool"], "tool");
+
+  const int n = chain.dof();
+  out.initial_joints.resize(n);
+  if (config.contains("initial_joints")) {
+    const json& q = config["initial_joints"];
+    if (!q.is_array() || q.size() != size_t(n))
+      bad("'initial_joints' must have " + std::to_string(n) + " numbers (one per joint)");
+    for (int i = 0; i < n; ++i) {
+      if (!q[i].is_number()) bad("'initial_joints' must hold numbers");
+      out.initial_joints[i] = q[i].get<double>();
+      if (!(out.initial_joints[i] >= chain.joints[i].lower && out.initial_joints[i] <= chain.joints[i].upper))
+        bad("initial_joints[" + std::to_string(i) + "] is outside the joint limits");
+    }
+  } else {
+    for (int i = 0; i < n; ++i)
+      out.initial_joints[i] = std::min(std::max(0.0, chain.joints[i].lower), chain.joints[i].upper);
+  }
+
+  out.ik.revolute_mask = chain.revolute_mask();
+  if (config.contains("ik")) {
+    const json& ik = config["ik"];
+    only_keys(ik, {"max_iterations", "max_starts", "extra_starts", "position_tolerance", "orientation_tolerance"}, "ik");
+    out.ik.max_iterations = int(number(ik, "max_iterations", "ik", out.ik.max_iterations, false));
+    out.ik.max_starts = int(number(ik, "max_starts", "ik", out.ik.max_starts, false));
+    out.ik.extra_starts = int(number(ik, "extra_starts", "ik", out.ik.extra_starts, false));
+    out.ik.position_tolerance = number(ik, "position_tolerance", "ik", out.ik.position_tolerance, false);
+    out.ik.orientation_tolerance = number(ik, "orientation_tolerance", "ik", out.ik.orientation_tolerance, false);
+    if (out.ik.max_iterations < 1 || out.ik.max_starts < 1 || out.ik.extra_starts < 0 ||
+        !(out.ik.position_tolerance > 0) || !(out.ik.orientation_tolerance > 0))
+      bad("ik: iterations and starts must be >= 1, extra_starts >= 0, tolerances > 0");
+  }
+  return out;
+}
+
+}  // namespace grasp::arm_dh

@@ -1,0 +1,50 @@
+// One recorded capture of the camera_files driver, and the readers for each kind of recording.
+//
+//   PCD     an organized .pcd file (x y z, optional rgb or rgba; ascii, binary or
+//           binary_compressed), read with PCL (pcd_reader.cpp, the only file including PCL).
+//   RGB-D   a folder holding color.png (8-bit RGB, optional), depth.png (16-bit, depth_unit_m
+//           per count, 0 = no measurement) and intrinsics.json (width, height, fx, fy, cx, cy,
+//           depth_unit_m), as ../shared/data/captures/realsense_tabletop/*; read with OpenCV
+//           (rgbd_reader.cpp). Pixel (u, v) with depth z becomes ((u − cx) z / fx,
+//           (v − cy) z / fy, z) in the camera optical frame (x right, y down, z forward).
+//
+// Points come out in the camera frame; NaN where nothing was measured.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace grasp::camera_files {
+
+// What is known about a capture before its pixels are read.
+struct CaptureHeader {
+  uint32_t width = 0, height = 0;
+  bool has_intrinsics = false;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+};
+
+// Decoded pixels: width*height*3 floats (packed), rgb width*height*3 bytes or empty.
+struct CapturePixels {
+  uint32_t width = 0, height = 0;
+  std::vector<float> xyz;
+  std::vector<uint8_t> rgb;
+};
+
+// A failure to read a recording (maps to GRASP_PLUGIN_E_IO) ...
+struct ReadError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// ... and a recording that is readable but unusable (GRASP_PLUGIN_E_INVALID_ARGUMENT).
+struct FormatError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+CaptureHeader read_pcd_header(const std::string& file);
+void read_pcd(const std::string& file, CapturePixels& out);
+
+CaptureHeader read_rgbd_header(const std::string& folder);
+void read_rgbd(const std::string& folder, CapturePixels& out);
+
+}  // namespace grasp::camera_files

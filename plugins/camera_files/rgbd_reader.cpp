@@ -1,0 +1,116 @@
+// RGB-D capture folders: depth.png + color.png through OpenCV imgcodecs, intrinsics.json.
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sys/stat.h>
+
+#include "capture.h"
+
+namespace grasp::camera_files {
+namespace {
+
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+struct Intrinsics {
+  CaptureHeader header;
+  double depth_unit = 0.001;
+};
+
+Intrinsics read_intrinsics(const std::string& folder) {
+  const std::string file = folder + "/intrinsics.json";
+  std::ifstream in(file);
+  if (!in) throw ReadError("cannot open '" + file + "'");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError("'" + file + "' is not valid JSON: " + e.what());
+  }
+  Intrinsics out;
+  auto num = [&](const char* key, bool required, double fallback) {
+    if (!j.contains(key)) {
+      if (required) throw FormatError("'" + file + "' has no '" + key + "'");
+      return fallback;
+    }
+    if (!j[key].is_number()) throw FormatError("'" + file + "': '" + key + "' must be a number");
+    return j[key].get<double>();
+  };
+  const double w = num("width", true, 0), h = num("height", true, 0);
+  if (!(w >= 1 && w <= 8192 && h >= 1 && h <= 8192 && w == std::floor(w) && h == std::floor(h)))
+    throw FormatError("'" + file + "': width and height must be integers in 1..8192");
+  out.header.width = uint32_t(w);
+  out.header.height = uint32_t(h);
+  out.header.fx = num("fx", true, 0);
+  out.header.fy = num("fy", true, 0);
+  out.header.cx = num("cx", true, 0);
+  out.header.cy = num("cy", true, 0);
+  out.header.has_intrinsics = true;
+  out.depth_unit = num("depth_unit_m", false, 0.001);
+  if (!(out.header.fx > 0 && out.header.fy > 0 && std::isfinite(out.header.fx) && std::isfinite(out.header.fy) &&
+        std::isfinite(out.header.cx) && std::isfinite(out.header.cy)))
+    throw FormatError("'" + file + "': fx, fy must be positive and cx, cy finite");
+  if (!(out.depth_unit > 0 && std::isfinite(out.depth_unit)))
+    throw FormatError("'" + file + "': depth_unit_m must be positive");
+  return out;
+}
+
+}  // namespace
+
+CaptureHeader read_rgbd_header(const std::string& folder) {
+  if (!exists(folder + "/depth.png")) throw ReadError("'" + folder + "' has no depth.png");
+  return read_intrinsics(folder).header;
+}
+
+void read_rgbd(const std::string& folder, CapturePixels& out) {
+  const Intrinsics in = read_intrinsics(folder);
+  const CaptureHeader& h = in.header;
+  const std::string depth_file = folder + "/depth.png";
+  const cv::Mat depth = cv::imread(depth_file, cv::IMREAD_ANYDEPTH);
+  if (depth.empty()) throw ReadError("cannot read '" + depth_file + "'");
+  if (depth.type() != CV_16UC1)
+    throw FormatError("'" + depth_file + "' is not a 16-bit single-channel PNG");
+  if (uint32_t(depth.cols) != h.width || uint32_t(depth.rows) != h.height)
+    throw FormatError("'" + depth_file + "' is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+                      " but intrinsics.json says " + std::to_string(h.width) + "x" + std::to_string(h.height));
+  out.width = h.width;
+  out.height = h.height;
+  out.xyz.resize(size_t(h.width) * h.height * 3);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (uint32_t v = 0; v < h.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(int(v));
+    for (uint32_t u = 0; u < h.width; ++u) {
+      float* p = &out.xyz[(size_t(v) * h.width + u) * 3];
+      if (row[u] == 0) {
+        p[0] = p[1] = p[2] = nan;
+        continue;
+      }
+      const double z = row[u] * in.depth_unit;
+      p[0] = float((u - h.cx) * z / h.fx);
+      p[1] = float((v - h.cy) * z / h.fy);
+      p[2] = float(z);
+    }
+  }
+  out.rgb.clear();
+  const std::string color_file = folder + "/color.png";
+  if (exists(color_file)) {
+    const cv::Mat bgr = cv::imread(color_file, cv::IMREAD_COLOR);
+    if (bgr.empty()) throw ReadError("cannot read '" + color_file + "'");
+    if (bgr.cols != depth.cols || bgr.rows != depth.rows)
+      throw FormatError("'" + color_file + "' is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                        ", not the depth image's size");
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    out.rgb.resize(size_t(h.width) * h.height * 3);
+    for (uint32_t v = 0; v < h.height; ++v)
+      std::memcpy(&out.rgb[size_t(v) * h.width * 3], rgb.ptr<uint8_t>(int(v)), size_t(h.width) * 3);
+  }
+}
+
+}  // namespace grasp::camera_files
