@@ -56,3 +56,4 @@ add_test(NAME install_find_package_pkgconfig
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install-scratch ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install_find_package_pkgconfig PROPERTIES LABELS install TIMEOUT 300)
+add_subdirectory(plugins)

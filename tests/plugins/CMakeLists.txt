@@ -1,0 +1,44 @@
+# Plugin tests. host_capi_tests and camera_files_tests use the public headers and libgrasp.so
+# only (plus nlohmann_json / OpenCV to read reference data); plugin_internal_tests link the
+# internal host and arm_dh code.
+set(GRASP_TEST_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
+
+# Deliberately broken drivers, one defect each ("none": the correct baseline).
+set(_broken_targets)
+foreach(defect none no_symbol null_table abi_major small_table null_fk no_name open_fails
+               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik)
+  string(TOUPPER ${defect} DEFECT)
+  add_library(broken_arm_${defect} MODULE broken/broken_arm.c)
+  target_compile_definitions(broken_arm_${defect} PRIVATE DEFECT_${DEFECT})
+  target_link_libraries(broken_arm_${defect} PRIVATE m)
+  list(APPEND _broken_targets broken_arm_${defect})
+endforeach()
+foreach(defect none null_capture bad_describe null_xyz wrong_size small_stride inf_point capture_io)
+  string(TOUPPER ${defect} DEFECT)
+  add_library(broken_camera_${defect} MODULE broken/broken_camera.c)
+  target_compile_definitions(broken_camera_${defect} PRIVATE DEFECT_${DEFECT})
+  target_link_libraries(broken_camera_${defect} PRIVATE m)
+  list(APPEND _broken_targets broken_camera_${defect})
+endforeach()
+foreach(t ${_broken_targets})
+  set_target_properties(${t} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${BROKEN_DIR}
+    C_STANDARD 99 C_EXTENSIONS OFF)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  grasp_target_warnings(${t})
+  # Each defect variant leaves some of the shared functions unused.
+  target_compile_options(${t} PRIVATE -Wno-unused-function -Wno-unused-variable)
+endforeach()
+
+set(_plugin_test_defs
+  GRASP_TEST_BROKEN_DIR="${BROKEN_DIR}"
+  GRASP_TEST_PLUGIN_DIR="${GRASP_PLUGIN_BUILD_DIR}"
+  GRASP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRASP_TEST_SHARED_DATA="${GRASP_TEST_SHARED_DATA}")
+
+add_executable(host_capi_tests host_capi_test.cpp)
+target_link_libraries(host_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
+target_compile_definitions(host_capi_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(host_capi_tests ${_broken_targets} grasp_arm_dh grasp_arm_dh_fk_only grasp_camera_files)
+grasp_target_warnings(host_capi_tests)
+gtest_discover_tests(host_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
