@@ -1,0 +1,217 @@
+// camera_files through the public C ABI: a hand-written PCD (always), a real stereo PCD and
+// real RGB-D captures from ../shared/data (skipped when absent). OpenCV is used only to read
+// the reference depth and colour images.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "grasp/grasp.h"
+#include "test_support.h"
+
+using grasp_test::message;
+
+namespace {
+
+struct Camera {
+  grasp_camera* camera = nullptr;
+  ~Camera() { grasp_camera_close(camera); }
+};
+
+std::string config_for(const std::string& path, const std::string& extra = "") {
+  return "{\"path\": \"" + path + "\"" + extra + "}";
+}
+
+const float* point(const grasp_frame& f, uint32_t u, uint32_t v) {
+  return reinterpret_cast<const float*>(reinterpret_cast<const char*>(f.xyz) + v * f.xyz_stride) + 3 * u;
+}
+
+TEST(CameraFiles, ReplaysAHandWrittenOrganizedPcd) {
+  Camera c;
+  const std::string file = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd";
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  ASSERT_EQ(grasp_camera_describe(c.camera, &info), GRASP_OK);
+  EXPECT_EQ(info.width, 4u);
+  EXPECT_EQ(info.height, 3u);
+  EXPECT_EQ(info.coords, uint32_t(GRASP_COORDS_SENSOR));  // no extrinsics: says so
+  EXPECT_EQ(info.has_extrinsics, 0u);
+  EXPECT_STREQ(info.driver_name, "camera_files");
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  ASSERT_EQ(f.width, 4u);
+  ASSERT_EQ(f.height, 3u);
+  ASSERT_NE(f.rgb, nullptr);
+  for (uint32_t v = 0; v < 3; ++v)
+    for (uint32_t u = 0; u < 4; ++u) {
+      const float* p = point(f, u, v);
+      const uint8_t* rgb = f.rgb + v * f.rgb_stride + 3 * u;
+      if ((u == 1 && v == 1) || (u == 3 && v == 2)) {
+        EXPECT_TRUE(std::isnan(p[0]) && std::isnan(p[1]) && std::isnan(p[2]));
+      } else {
+        EXPECT_NEAR(p[0], 0.1 * u, 1e-6);
+        EXPECT_NEAR(p[1], 0.1 * v, 1e-6);
+        EXPECT_NEAR(p[2], 1 + 0.01 * (u + 4 * v), 1e-6);
+      }
+      EXPECT_EQ(rgb[0], 10 * u);
+      EXPECT_EQ(rgb[1], 20 * v);
+      EXPECT_EQ(rgb[2], 100);
+    }
+}
+
+TEST(CameraFiles, ExtrinsicsPutPointsInTheBaseFrame) {
+  Camera c;
+  const std::string file = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd";
+  // Camera looking forward along base x from 1 m height: camera z → base x, camera x → -base y,
+  // camera y → -base z.
+  const std::string extr = ", \"extrinsics\": [0,0,1,0.2, -1,0,0,0, 0,-1,0,1.0, 0,0,0,1]";
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file, extr).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  ASSERT_EQ(grasp_camera_describe(c.camera, &info), GRASP_OK);
+  EXPECT_EQ(info.coords, uint32_t(GRASP_COORDS_BASE));
+  EXPECT_EQ(info.has_extrinsics, 1u);
+  EXPECT_EQ(info.extrinsics[3], 0.2);
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  EXPECT_EQ(f.coords, uint32_t(GRASP_COORDS_BASE));
+  const float* p = point(f, 2, 1);  // camera (0.2, 0.1, 1.06)
+  EXPECT_NEAR(p[0], 0.2 + 1.06, 1e-6);
+  EXPECT_NEAR(p[1], -0.2, 1e-6);
+  EXPECT_NEAR(p[2], 1.0 - 0.1, 1e-6);
+  EXPECT_TRUE(std::isnan(point(f, 1, 1)[0]));
+}
+
+TEST(CameraFiles, RefusesBadConfigurations) {
+  grasp_camera* camera = nullptr;
+  EXPECT_EQ(grasp_camera_open("camera_files", "{}", &camera), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("needs \"path\""), std::string::npos) << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for("/nonexistent/capture").c_str(), &camera), GRASP_E_IO);
+  EXPECT_NE(message().find("does not exist"), std::string::npos) << message();
+  const std::string file = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd";
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(file, ", \"extrinsics\": [1,2,3]").c_str(), &camera),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("16 numbers"), std::string::npos) << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(file, ", \"extrinsics\": [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]").c_str(), &camera),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("not a rigid transform"), std::string::npos) << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(file, ", \"lopo\": true").c_str(), &camera),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("unknown key 'lopo'"), std::string::npos) << message();
+  EXPECT_EQ(camera, nullptr);
+}
+
+TEST(CameraFiles, RealStereoPcd) {
+  const std::string data = grasp_test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  Camera c;
+  const std::string file = data + "/clouds/pcl/table_scene_mug_stereo_textured.pcd";
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  EXPECT_EQ(f.width, 640u);
+  EXPECT_EQ(f.height, 480u);
+  EXPECT_NE(f.rgb, nullptr);
+  size_t valid = 0;
+  double max_z = 0;
+  for (uint32_t v = 0; v < f.height; ++v)
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const float* p = point(f, u, v);
+      const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+      // A pixel is either fully measured or fully NaN.
+      EXPECT_TRUE(finite || (std::isnan(p[0]) && std::isnan(p[1]) && std::isnan(p[2])));
+      if (finite) {
+        ++valid;
+        max_z = std::max(max_z, double(p[2]));
+      }
+    }
+  const double fraction = double(valid) / (640.0 * 480.0);
+  EXPECT_GT(fraction, 0.6);  // the data's README: about 68% valid
+  EXPECT_LT(fraction, 0.75);
+  EXPECT_GT(max_z, 1.5);  // structure up to 2.6 m
+  EXPECT_LT(max_z, 3.0);
+}
+
+void check_rgbd_frame(const grasp_frame& f, const grasp_camera_info& info, const std::string& folder) {
+  const cv::Mat depth = cv::imread(folder + "/depth.png", cv::IMREAD_ANYDEPTH);
+  const cv::Mat bgr = cv::imread(folder + "/color.png", cv::IMREAD_COLOR);
+  ASSERT_EQ(depth.type(), CV_16UC1);
+  ASSERT_EQ(uint32_t(depth.cols), f.width);
+  ASSERT_EQ(uint32_t(depth.rows), f.height);
+  ASSERT_NE(f.rgb, nullptr);
+  size_t zeros = 0, nans = 0, mismatched = 0;
+  double worst_pixel = 0, worst_z = 0;
+  for (uint32_t v = 0; v < f.height; ++v)
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const uint16_t d = depth.at<uint16_t>(int(v), int(u));
+      const float* p = point(f, u, v);
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(int(v), int(u));
+      const uint8_t* rgb = f.rgb + v * f.rgb_stride + 3 * u;
+      if (rgb[0] != c[2] || rgb[1] != c[1] || rgb[2] != c[0]) ++mismatched;
+      if (d == 0) ++zeros;
+      if (std::isnan(p[2])) ++nans;
+      if (d == 0) {
+        EXPECT_TRUE(std::isnan(p[0]) && std::isnan(p[1]) && std::isnan(p[2])) << u << "," << v;
+        continue;
+      }
+      worst_z = std::max(worst_z, std::abs(p[2] - d * 0.001));
+      // Back-project: the point lands on its own pixel.
+      const double pu = info.fx * p[0] / p[2] + info.cx, pv = info.fy * p[1] / p[2] + info.cy;
+      worst_pixel = std::max({worst_pixel, std::abs(pu - u), std::abs(pv - v)});
+    }
+  EXPECT_EQ(nans, zeros);
+  EXPECT_GT(zeros, 0u);
+  EXPECT_LT(zeros, size_t(f.width) * f.height);
+  EXPECT_EQ(mismatched, 0u);
+  EXPECT_LT(worst_pixel, 1e-3);
+  EXPECT_LT(worst_z, 1e-6);
+}
+
+TEST(CameraFiles, RealRgbdCaptureBackProjectsToItsPixels) {
+  const std::string data = grasp_test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string folder = data + "/captures/realsense_tabletop/blue_mug";
+  Camera c;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  ASSERT_EQ(grasp_camera_describe(c.camera, &info), GRASP_OK);
+  EXPECT_EQ(info.width, 640u);
+  EXPECT_EQ(info.height, 480u);
+  EXPECT_EQ(info.has_intrinsics, 1u);
+  EXPECT_NEAR(info.fx, 616.3652954101562, 1e-9);
+  EXPECT_EQ(info.coords, uint32_t(GRASP_COORDS_SENSOR));
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  check_rgbd_frame(f, info, folder);
+}
+
+TEST(CameraFiles, FolderOfCapturesIsPlayedInOrderAndLoops) {
+  const std::string data = grasp_test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string root = data + "/captures/realsense_tabletop";
+  const char* names[] = {"blue_mug", "cheezit", "cylinder", "green_bowl", "mustard",
+                         "pepper", "red_mug", "sugar", "white_bowl", "white_mug"};
+  for (bool loop : {true, false}) {
+    Camera c;
+    ASSERT_EQ(grasp_camera_open("camera_files", config_for(root, loop ? "" : ", \"loop\": false").c_str(), &c.camera),
+              GRASP_OK)
+        << message();
+    grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+    ASSERT_EQ(grasp_camera_describe(c.camera, &info), GRASP_OK);
+    for (int i = 0; i < 10; ++i) {
+      grasp_frame f = GRASP_FRAME_INIT;
+      ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+      if (!loop && (i == 0 || i == 9)) check_rgbd_frame(f, info, root + "/" + names[i]);
+    }
+    grasp_frame f = GRASP_FRAME_INIT;
+    if (loop) {
+      ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+      check_rgbd_frame(f, info, root + "/" + names[0]);
+    } else {
+      EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_PLUGIN);
+      EXPECT_NE(message().find("all 10 captures were played"), std::string::npos) << message();
+    }
+  }
+}
+
+}  // namespace
