@@ -50,3 +50,11 @@ target_compile_definitions(camera_files_tests PRIVATE ${_plugin_test_defs})
 add_dependencies(camera_files_tests grasp_camera_files)
 grasp_target_warnings(camera_files_tests)
 gtest_discover_tests(camera_files_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# Internal code: the host (grasp_plugins) and arm_dh's kinematics, linked statically.
+add_executable(plugin_internal_tests internal_test.cpp alloc_counter.cpp)
+target_link_libraries(plugin_internal_tests PRIVATE grasp_plugins arm_dh_kinematics GTest::gtest_main)
+target_compile_definitions(plugin_internal_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(plugin_internal_tests grasp_arm_dh grasp_arm_dh_fk_only)
+grasp_target_warnings(plugin_internal_tests)
+gtest_discover_tests(plugin_internal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)

@@ -60,6 +60,21 @@ TEST(CameraFiles, ReplaysAHandWrittenOrganizedPcd) {
     }
 }
 
+TEST(CameraFiles, ReplaysABinaryPcdWithoutColour) {
+  Camera c;
+  const std::string file = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized_binary.pcd";
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  ASSERT_EQ(f.width, 4u);
+  ASSERT_EQ(f.height, 3u);
+  EXPECT_EQ(f.rgb, nullptr);
+  EXPECT_TRUE(std::isnan(point(f, 1, 1)[2]));
+  EXPECT_TRUE(std::isnan(point(f, 3, 2)[0]));
+  EXPECT_NEAR(point(f, 2, 2)[2], 1.10, 1e-6);
+  EXPECT_NEAR(point(f, 3, 0)[0], 0.3, 1e-6);
+}
+
 TEST(CameraFiles, ExtrinsicsPutPointsInTheBaseFrame) {
   Camera c;
   const std::string file = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd";
