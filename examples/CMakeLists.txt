@@ -10,3 +10,14 @@ if(GRASP_BUILD_TESTS)
   add_test(NAME dlopen_client COMMAND dlopen_client $<TARGET_SONAME_FILE:grasp>)
   set_tests_properties(dlopen_client PROPERTIES LABELS capi)
 endif()
+
+# The driver template, built in this tree with the project's warnings (it also builds on its
+# own with its five-line CMakeLists.txt; a test checks that too).
+add_subdirectory(driver_template)
+foreach(t grasp_template_arm grasp_template_camera)
+  set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRASP_PLUGIN_BUILD_DIR}
+    C_STANDARD 99 C_EXTENSIONS OFF)
+  target_link_libraries(${t} PRIVATE m)
+  grasp_plugin_link_options(${t})
+  grasp_target_warnings(${t})
+endforeach()

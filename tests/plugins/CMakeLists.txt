@@ -58,3 +58,38 @@ target_compile_definitions(plugin_internal_tests PRIVATE ${_plugin_test_defs})
 add_dependencies(plugin_internal_tests grasp_arm_dh grasp_arm_dh_fk_only)
 grasp_target_warnings(plugin_internal_tests)
 gtest_discover_tests(plugin_internal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# Every shipped driver and the template pass the conformance checker.
+set(_check $<TARGET_FILE:grasp_plugin_check>)
+set(_pdir ${GRASP_PLUGIN_BUILD_DIR})
+foreach(preset wam7 panda ur5)
+  add_test(NAME plugin_check_arm_dh_${preset}
+    COMMAND ${_check} --config "{\"preset\": \"${preset}\"}" ${_pdir}/grasp_arm_dh.so)
+  add_test(NAME plugin_check_arm_dh_fk_only_${preset}
+    COMMAND ${_check} --samples 20 --config "{\"preset\": \"${preset}\"}" ${_pdir}/grasp_arm_dh_fk_only.so)
+endforeach()
+add_test(NAME plugin_check_camera_files_pcd
+  COMMAND ${_check} --config "{\"path\": \"${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_organized.pcd\"}"
+          ${_pdir}/grasp_camera_files.so)
+# Real captures: a folder of RGB-D captures (skipped, i.e. not registered, without ../shared/data).
+if(EXISTS ${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop)
+  add_test(NAME plugin_check_camera_files_rgbd_folder
+    COMMAND ${_check} --config "{\"path\": \"${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop\"}"
+            ${_pdir}/grasp_camera_files.so)
+  set_tests_properties(plugin_check_camera_files_rgbd_folder PROPERTIES LABELS plugins)
+endif()
+add_test(NAME plugin_check_template_arm COMMAND ${_check} ${_pdir}/libgrasp_template_arm.so)
+add_test(NAME plugin_check_template_camera COMMAND ${_check} ${_pdir}/libgrasp_template_camera.so)
+# A driver with a defect fails the checker (the checker can fail).
+add_test(NAME plugin_check_detects_a_broken_driver COMMAND ${_check} ${BROKEN_DIR}/broken_arm_wrong_ik.so)
+set_tests_properties(plugin_check_detects_a_broken_driver PROPERTIES WILL_FAIL TRUE)
+# The template builds on its own with its five-line CMakeLists.txt, and passes the checker.
+add_test(NAME driver_template_builds_standalone
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/template_standalone.sh ${PROJECT_SOURCE_DIR}/examples/driver_template
+          ${CMAKE_CURRENT_BINARY_DIR}/template-standalone ${_check})
+set_tests_properties(
+  plugin_check_arm_dh_wam7 plugin_check_arm_dh_panda plugin_check_arm_dh_ur5
+  plugin_check_arm_dh_fk_only_wam7 plugin_check_arm_dh_fk_only_panda plugin_check_arm_dh_fk_only_ur5
+  plugin_check_camera_files_pcd plugin_check_template_arm plugin_check_template_camera
+  plugin_check_detects_a_broken_driver driver_template_builds_standalone
+  PROPERTIES LABELS plugins)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(grasp_driver_template LANGUAGES C)
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/../../include)  # grasp/plugin.h (or install it)
+add_library(grasp_template_arm MODULE template_arm.c)
+add_library(grasp_template_camera MODULE template_camera.c)
