@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -236,6 +237,24 @@ TEST(BrokenCamera, CorrectDriverDelivers) {
   EXPECT_EQ(frame.height, 3u);
   EXPECT_EQ(frame.xyz_stride, 48u);
   EXPECT_EQ(frame.coords, uint32_t(GRASP_COORDS_SENSOR));
+}
+
+// ---- versioned structs ------------------------------------------------------------------------
+
+TEST(DriverStructs, InitMatchesTheMacroByteForByte) {
+  const grasp_camera_info camera_macro = GRASP_CAMERA_INFO_INIT;
+  grasp_camera_info camera;
+  std::memset(&camera, 0xAB, sizeof camera);
+  ASSERT_EQ(grasp_camera_info_init(&camera, sizeof camera), GRASP_OK);
+  EXPECT_EQ(std::memcmp(&camera, &camera_macro, sizeof camera), 0);
+  const grasp_arm_info arm_macro = GRASP_ARM_INFO_INIT;
+  grasp_arm_info arm;
+  std::memset(&arm, 0xAB, sizeof arm);
+  ASSERT_EQ(grasp_arm_info_init(&arm, sizeof arm), GRASP_OK);
+  EXPECT_EQ(std::memcmp(&arm, &arm_macro, sizeof arm), 0);
+  EXPECT_EQ(grasp_arm_info_init(&arm, sizeof arm + 8), GRASP_E_VERSION);
+  EXPECT_EQ(grasp_arm_info_init(&arm, 4), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_camera_info_init(nullptr, sizeof camera), GRASP_E_INVALID_ARGUMENT);
 }
 
 // ---- arm_dh -----------------------------------------------------------------------------------
