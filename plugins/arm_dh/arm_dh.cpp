@@ -4,8 +4,9 @@
 // reports; in teach mode move_to is refused and teach_set_joints sets the joints from outside,
 // as an operator moving the arm in gravity-compensation mode would. FK and the analytic
 // Jacobian come from dh_chain.h; IK is kinematics::solve_ik (damped least squares with
-// restarts, nearest solution to the seed, converged to 1e-9 m / 1e-9 rad, 150 iterations per
-// start, 48 starts at most). Configuration: config.h; presets: presets.h.
+// restarts, nearest solution to the seed, converged to 1e-9 m / 1e-9 rad, 80 iterations per
+// start, 100 starts at most; see README.md for measured figures). Configuration: config.h;
+// presets: presets.h.
 //
 // Built twice: grasp_arm_dh (with ik) and, for the host's numeric fallback tests,
 // grasp_arm_dh_fk_only (GRASP_ARM_DH_FK_ONLY: the ik entry is NULL).

@@ -7,8 +7,10 @@
 //
 // Algorithm. The pose error e = [p* − p; log(R* Rᵀ)] (metres; radians, base frame) is driven
 // to zero by steps Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e, each step clamped to ±max_step per joint and the
-// result projected onto the joint limits. λ adapts as in Levenberg–Marquardt: ×0.3 after a step
-// that lowers |e|, ×10 after one that does not (the step is then retried). A start ends when
+// result projected onto the joint limits; a joint resting on a limit that the step would push
+// further out is frozen for that step (its Jacobian column removed) and the step re-solved.
+// λ adapts as in Levenberg–Marquardt: ×0.3 after a step that lowers |e|, ×10 after one that
+// does not (the step is then retried). A start ends when
 // |e_p| ≤ position_tolerance and |e_r| ≤ orientation_tolerance (converged), after
 // max_iterations steps, or when λ exceeds max_damping (stuck at a limit or a singularity).
 // Starts: the seed, then the middle of the limits, then uniformly random in-limit vectors
@@ -16,6 +18,10 @@
 // starts are tried (extra_starts) unless the solution came from the seed itself, and the
 // solution nearest the seed wins; a revolute joint whose range exceeds 2π is moved by ±2π
 // towards the seed when that stays within its limits.
+//
+// Defaults were chosen by measurement (README.md, "IK accuracy and cost"): over 5000 random
+// reachable poses per preset (WAM, Panda, UR5) 80 steps x 100 starts found every pose, where
+// 150 x 48 without freezing limit-bound joints missed 2 in 1000 WAM poses.
 //
 // Allocation-free: every matrix is fixed-size or bounded by kMaxJoints.
 #pragma once
@@ -36,8 +42,8 @@ using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 struct DlsOptions {
-  int max_iterations = 150;               // steps per start
-  int max_starts = 48;                    // seed + middle + random starts
+  int max_iterations = 80;                // steps per start
+  int max_starts = 100;                   // seed + middle + random starts
   int extra_starts = 4;                   // starts tried after the first solution
   double position_tolerance = 1e-9;       // metres
   double orientation_tolerance = 1e-9;    // radians
@@ -117,7 +123,7 @@ DlsResult solve_ik(const Model& model, const Eigen::Matrix4d& target, const doub
   JointVector seed_q(n), q(n), q_try(n), best(n), dq(n);
   for (int i = 0; i < n; ++i) seed_q[i] = seed[i];
   Eigen::Matrix4d pose, pose_try;
-  Jacobian jac(6, n);
+  Jacobian jac(6, n), active(6, n);
   uint64_t rng = options.random_seed;
   bool have_best = false;
   bool best_from_seed = false;
@@ -152,10 +158,26 @@ DlsResult solve_ik(const Model& model, const Eigen::Matrix4d& target, const doub
       if (lambda > options.max_damping) break;
       ++result.iterations;
       if (need_jacobian) model.jacobian(q, pose, jac);
-      Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
-      a.diagonal().array() += lambda;
-      const Vector6 y = a.ldlt().solve(e);
-      dq.noalias() = jac.transpose() * y;
+      // Joints resting on a limit and pushed outwards are frozen (their column removed) and
+      // the step re-solved, so the others compensate instead of the clamp eating the step.
+      active = jac;
+      for (int pass = 0; pass < 3; ++pass) {
+        Eigen::Matrix<double, 6, 6> a = active * active.transpose();
+        a.diagonal().array() += lambda;
+        const Vector6 y = a.ldlt().solve(e);
+        dq.noalias() = active.transpose() * y;
+        bool froze = false;
+        for (int i = 0; i < n; ++i) {
+          const bool at_lower = q[i] <= lower[i] && dq[i] < 0, at_upper = q[i] >= upper[i] && dq[i] > 0;
+          if ((at_lower || at_upper) && !active.col(i).isZero(0)) {
+            active.col(i).setZero();
+            froze = true;
+          }
+        }
+        if (!froze) break;
+      }
+      for (int i = 0; i < n; ++i)
+        if (active.col(i).isZero(0)) dq[i] = 0;
       const double largest = dq.cwiseAbs().maxCoeff();
       if (largest > options.max_step) dq *= options.max_step / largest;
       q_try = q + dq;
