@@ -59,7 +59,7 @@ function(grasp_add_plugin target)
   add_library(${target} MODULE ${ARGN})
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${target}
     LIBRARY_OUTPUT_DIRECTORY ${GRASP_PLUGIN_BUILD_DIR})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/plugins)
   grasp_plugin_link_options(${target})
   grasp_target_warnings(${target})
   install(TARGETS ${target} LIBRARY DESTINATION ${GRASP_PLUGIN_INSTALL_DIR})

@@ -16,6 +16,7 @@ grasp_target_warnings(grasp_core)
 # grasp_plugins: the driver plugin host (dlopen, handshake, checked calls), static PIC.
 add_library(grasp_plugins STATIC
   plugins/library.cpp
+  plugins/driver_call.cpp
   plugins/arm.cpp
   plugins/camera.cpp
   plugins/host.cpp

@@ -13,7 +13,7 @@ target_link_libraries(grasp_arm_dh PRIVATE arm_dh_kinematics)
 # Not installed: it lives in the build tree's plugin folder only.
 add_library(grasp_arm_dh_fk_only MODULE arm_dh.cpp)
 set_target_properties(grasp_arm_dh_fk_only PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${GRASP_PLUGIN_BUILD_DIR})
-target_include_directories(grasp_arm_dh_fk_only PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(grasp_arm_dh_fk_only PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/plugins)
 target_compile_definitions(grasp_arm_dh_fk_only PRIVATE GRASP_ARM_DH_FK_ONLY)
 target_link_libraries(grasp_arm_dh_fk_only PRIVATE arm_dh_kinematics)
 grasp_plugin_link_options(grasp_arm_dh_fk_only)

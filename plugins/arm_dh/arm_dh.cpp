@@ -12,10 +12,10 @@
 // grasp_arm_dh_fk_only (GRASP_ARM_DH_FK_ONLY: the ik entry is NULL).
 #include <algorithm>
 #include <cstring>
-#include <exception>
-#include <new>
+#include <memory>
 #include <string>
 
+#include "common/driver_support.h"
 #include "config.h"
 #include "grasp/plugin.h"
 
@@ -33,31 +33,14 @@ struct ArmDh {
 
 thread_local std::string t_open_error;
 
-int fail(ArmDh* arm, int code, const std::string& message) {
-  try {
-    arm->error = message;
-  } catch (...) {
-  }
-  return code;
-}
+int fail(ArmDh* arm, int code, const std::string& message) { return grasp::driver::record(arm->error, code, message); }
 
-// Runs `body` and turns exceptions into a status and the handle's message.
+// Runs an entry's body on the handle, exceptions turned into a status and message.
 template <class F>
 int guarded(void* handle, F&& body) {
-  if (handle == nullptr) {
-    t_open_error = "handle is NULL";
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  }
+  if (handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
   auto* arm = static_cast<ArmDh*>(handle);
-  try {
-    return body(*arm);
-  } catch (const std::bad_alloc&) {
-    return fail(arm, GRASP_PLUGIN_E_FAILED, "out of memory");
-  } catch (const std::exception& e) {
-    return fail(arm, GRASP_PLUGIN_E_FAILED, e.what());
-  } catch (...) {
-    return fail(arm, GRASP_PLUGIN_E_FAILED, "unknown exception");
-  }
+  return grasp::driver::guarded(arm->error, [&] { return body(*arm); });
 }
 
 int check_joints(ArmDh& arm, const double* q, const char* what) {
@@ -80,31 +63,14 @@ void write_pose(const Eigen::Matrix4d& m, double* out) {
 extern "C" {
 
 int arm_open(const char* config_json, void** out_handle) {
-  if (out_handle == nullptr) {
-    t_open_error = "out_handle is NULL";
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  }
-  try {
-    auto* arm = new ArmDh();
-    try {
-      arm->config = grasp::arm_dh::parse_config(config_json ? config_json : "{}");
-    } catch (...) {
-      delete arm;
-      throw;
-    }
+  if (out_handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "out_handle is NULL");
+  return grasp::driver::guarded(t_open_error, [&] {
+    auto arm = std::make_unique<ArmDh>();
+    arm->config = grasp::arm_dh::parse_config(config_json ? config_json : "{}");
     arm->q = arm->config.initial_joints;
-    *out_handle = arm;
+    *out_handle = arm.release();
     return GRASP_PLUGIN_OK;
-  } catch (const std::invalid_argument& e) {
-    t_open_error = e.what();
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  } catch (const std::exception& e) {
-    t_open_error = std::string("arm_dh: ") + e.what();
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  } catch (...) {
-    t_open_error = "arm_dh: unknown exception";
-    return GRASP_PLUGIN_E_FAILED;
-  }
+  });
 }
 
 void arm_close(void* handle) { delete static_cast<ArmDh*>(handle); }
@@ -127,11 +93,7 @@ int arm_describe(void* handle, grasp_plugin_arm_info* info) {
     }
     write_pose(chain.base, full.base);
     write_pose(chain.tool, full.tool);
-    // Write only the fields within the host's struct_size (plugin.h, "Structs").
-    const size_t size = std::min<size_t>(info->struct_size, sizeof(full));
-    if (size > sizeof(uint32_t))
-      std::memcpy(reinterpret_cast<char*>(info) + sizeof(uint32_t),
-                  reinterpret_cast<const char*>(&full) + sizeof(uint32_t), size - sizeof(uint32_t));
+    grasp::driver::write_within_size(full, info);
     return GRASP_PLUGIN_OK;
   });
 }

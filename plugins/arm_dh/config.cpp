@@ -83,7 +83,18 @@ Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
 
 }  // namespace
 
+static ArmConfig parse_config_checked(const std::string& json_text);
+
 ArmConfig parse_config(const std::string& json_text) {
+  try {
+    return parse_config_checked(json_text);
+  } catch (const json::exception& e) {
+    // A value of the wrong JSON type somewhere the checks above do not look.
+    bad(std::string("configuration: ") + e.what());
+  }
+}
+
+static ArmConfig parse_config_checked(const std::string& json_text) {
   json user;
   try {
     user = json::parse(json_text.empty() ? std::string("{}") : json_text);

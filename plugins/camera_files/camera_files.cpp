@@ -18,9 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <memory>
-#include <new>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -170,52 +168,25 @@ void to_base(const double* m, CapturePixels& px) {
 }
 
 int fail(CameraFiles* cam, int code, const std::string& message) {
-  try {
-    cam->error = message;
-  } catch (...) {
-  }
-  return code;
+  return grasp::driver::record(cam->error, code, message);
 }
 
+// Runs an entry's body on the handle, exceptions turned into a status and message.
 template <class F>
 int guarded(void* handle, F&& body) {
-  if (handle == nullptr) return GRASP_PLUGIN_E_INVALID_ARGUMENT;
+  if (handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
   auto* cam = static_cast<CameraFiles*>(handle);
-  try {
-    return body(*cam);
-  } catch (const ReadError& e) {
-    return fail(cam, GRASP_PLUGIN_E_IO, e.what());
-  } catch (const FormatError& e) {
-    return fail(cam, GRASP_PLUGIN_E_FAILED, e.what());
-  } catch (const std::bad_alloc&) {
-    return fail(cam, GRASP_PLUGIN_E_FAILED, "out of memory");
-  } catch (const std::exception& e) {
-    return fail(cam, GRASP_PLUGIN_E_FAILED, e.what());
-  } catch (...) {
-    return fail(cam, GRASP_PLUGIN_E_FAILED, "unknown exception");
-  }
+  return grasp::driver::guarded(cam->error, [&] { return body(*cam); });
 }
 
 extern "C" {
 
 int camera_open(const char* config_json, void** out_handle) {
-  if (out_handle == nullptr) {
-    t_open_error = "out_handle is NULL";
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  }
-  try {
+  if (out_handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "out_handle is NULL");
+  return grasp::driver::guarded(t_open_error, [&] {
     *out_handle = open_camera(config_json ? config_json : "{}");
     return GRASP_PLUGIN_OK;
-  } catch (const ReadError& e) {
-    t_open_error = e.what();
-    return GRASP_PLUGIN_E_IO;
-  } catch (const std::exception& e) {
-    t_open_error = e.what();
-    return GRASP_PLUGIN_E_INVALID_ARGUMENT;
-  } catch (...) {
-    t_open_error = "unknown exception";
-    return GRASP_PLUGIN_E_FAILED;
-  }
+  });
 }
 
 void camera_close(void* handle) { delete static_cast<CameraFiles*>(handle); }
@@ -240,10 +211,7 @@ int camera_describe(void* handle, grasp_plugin_camera_info* info) {
     full.cx = cam.header.cx;
     full.cy = cam.header.cy;
     std::memcpy(full.extrinsics, cam.extrinsics, sizeof(full.extrinsics));
-    const size_t size = std::min<size_t>(info->struct_size, sizeof(full));
-    if (size > sizeof(uint32_t))
-      std::memcpy(reinterpret_cast<char*>(info) + sizeof(uint32_t), reinterpret_cast<const char*>(&full) + sizeof(uint32_t),
-                  size - sizeof(uint32_t));
+    grasp::driver::write_within_size(full, info);
     return GRASP_PLUGIN_OK;
   });
 }
@@ -275,10 +243,7 @@ int camera_capture(void* handle, grasp_plugin_frame* frame) {
     f.rgb_stride = cam.pixels.rgb.empty() ? 0 : size_t(f.width) * 3;
     f.timestamp = 0;
     f.sequence = cam.sequence++;
-    const size_t size = std::min<size_t>(frame->struct_size, sizeof(f));
-    if (size > sizeof(uint32_t))
-      std::memcpy(reinterpret_cast<char*>(frame) + sizeof(uint32_t), reinterpret_cast<const char*>(&f) + sizeof(uint32_t),
-                  size - sizeof(uint32_t));
+    grasp::driver::write_within_size(f, frame);
     return GRASP_PLUGIN_OK;
   });
 }

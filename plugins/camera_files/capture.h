@@ -12,7 +12,7 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
+#include "common/driver_support.h"
 #include <string>
 #include <vector>
 
@@ -32,13 +32,13 @@ struct CapturePixels {
   std::vector<uint8_t> rgb;
 };
 
-// A failure to read a recording (maps to GRASP_PLUGIN_E_IO) ...
-struct ReadError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// A failure to read a recording (GRASP_PLUGIN_E_IO) ...
+struct ReadError : driver::Failure {
+  explicit ReadError(const std::string& message) : driver::Failure(GRASP_PLUGIN_E_IO, message) {}
 };
 // ... and a recording that is readable but unusable (GRASP_PLUGIN_E_INVALID_ARGUMENT).
-struct FormatError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct FormatError : driver::Failure {
+  explicit FormatError(const std::string& message) : driver::Failure(GRASP_PLUGIN_E_INVALID_ARGUMENT, message) {}
 };
 
 CaptureHeader read_pcd_header(const std::string& file);

@@ -6,23 +6,9 @@
 #include "core/error.h"
 #include "kinematics/dls_ik.h"
 #include "plugins/checks.h"
+#include "plugins/driver_call.h"
 
 namespace grasp::plugins {
-
-Status driver_status(int rc) {
-  switch (rc) {
-    case GRASP_PLUGIN_E_INVALID_ARGUMENT: return Status::kInvalidArgument;
-    case GRASP_PLUGIN_E_UNREACHABLE: return Status::kUnreachable;
-    case GRASP_PLUGIN_E_IO: return Status::kIo;
-    default: return Status::kPlugin;
-  }
-}
-
-std::string driver_message(const char* (*last_error)(void*), void* handle) {
-  const char* text = last_error(handle);
-  if (text == nullptr || text[0] == '\0') return "(the driver gave no message)";
-  return std::string(text, ::strnlen(text, 1023));
-}
 
 namespace {
 
@@ -55,12 +41,7 @@ struct DriverFkModel {
 PluginArm::PluginArm(std::shared_ptr<Library> library, const std::string& config_json)
     : library_(std::move(library)), api_(&library_->arm()) {
   const std::string who = library_->describe();
-  void* handle = nullptr;
-  const int rc = api_->open(config_json.c_str(), &handle);
-  if (rc != GRASP_PLUGIN_OK)
-    fail(driver_status(rc), who + " open failed: " + driver_message(api_->last_error, nullptr));
-  if (handle == nullptr) fail(Status::kPlugin, who + " open reported success but returned a NULL handle");
-  handle_ = handle;
+  handle_ = open_driver_handle(*library_, api_->open, api_->last_error, config_json);
   try {
     grasp_plugin_arm_info info{};
     info.struct_size = sizeof(info);
@@ -91,9 +72,7 @@ PluginArm::~PluginArm() {
 }
 
 void PluginArm::check(int rc, const char* entry) const {
-  if (rc == GRASP_PLUGIN_OK) return;
-  fail(driver_status(rc), library_->describe() + " " + entry + ": " +
-                              driver_message(api_->last_error, handle_));
+  check_driver_call(*library_, api_->last_error, handle_, rc, entry);
 }
 
 void PluginArm::check_in_limits(const double* q, const char* what) const {

@@ -68,11 +68,4 @@ class PluginArm final : public Arm {
   mutable std::mutex mutex_;
 };
 
-// Maps a GRASP_PLUGIN_E_* code to the library's status.
-Status driver_status(int rc);
-
-// The driver's last_error text for `handle`, never NULL-derived garbage: "(no message)" when
-// the driver returns NULL or "", at most 1023 bytes.
-std::string driver_message(const char* (*last_error)(void*), void* handle);
-
 }  // namespace grasp::plugins

@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "core/frame.h"
-#include "plugins/arm.h"
+#include "plugins/driver_call.h"
 #include "plugins/checks.h"
 
 namespace grasp::plugins {
@@ -12,12 +12,7 @@ namespace grasp::plugins {
 PluginCamera::PluginCamera(std::shared_ptr<Library> library, const std::string& config_json)
     : library_(std::move(library)), api_(&library_->camera()) {
   const std::string who = library_->describe();
-  void* handle = nullptr;
-  const int rc = api_->open(config_json.c_str(), &handle);
-  if (rc != GRASP_PLUGIN_OK)
-    fail(driver_status(rc), who + " open failed: " + driver_message(api_->last_error, nullptr));
-  if (handle == nullptr) fail(Status::kPlugin, who + " open reported success but returned a NULL handle");
-  handle_ = handle;
+  handle_ = open_driver_handle(*library_, api_->open, api_->last_error, config_json);
   try {
     grasp_plugin_camera_info info{};
     info.struct_size = sizeof(info);
@@ -55,9 +50,7 @@ PluginCamera::~PluginCamera() {
 }
 
 void PluginCamera::check(int rc, const char* entry) const {
-  if (rc == GRASP_PLUGIN_OK) return;
-  fail(driver_status(rc), library_->describe() + " " + entry + ": " +
-                              driver_message(api_->last_error, handle_));
+  check_driver_call(*library_, api_->last_error, handle_, rc, entry);
 }
 
 grasp_frame PluginCamera::capture() {

@@ -1,0 +1,62 @@
+// Helpers for the C++ drivers shipped with grasp (arm_dh, camera_files): no exception may
+// leave a driver, so every entry runs its body through guarded(), which turns exceptions into
+// a GRASP_PLUGIN_E_* code and the handle's last_error text. Header-only; drivers include
+// plugin.h and this, never libgrasp.
+#pragma once
+
+#include <cstring>
+#include <exception>
+#include <new>
+#include <stdexcept>
+#include <string>
+
+#include "grasp/plugin.h"
+
+namespace grasp::driver {
+
+// A failure with the code the entry should return.
+struct Failure : std::runtime_error {
+  Failure(int status, const std::string& message) : std::runtime_error(message), code(status) {}
+  int code;
+};
+
+// Stores `message` in `error` (keeping the old text if even that fails) and returns `code`.
+inline int record(std::string& error, int code, const std::string& message) noexcept {
+  try {
+    error = message;
+  } catch (...) {
+  }
+  return code;
+}
+
+// Runs body() (returning a status); maps Failure to its code, std::invalid_argument (a bad
+// configuration or argument) to GRASP_PLUGIN_E_INVALID_ARGUMENT and anything else to
+// GRASP_PLUGIN_E_FAILED, with the message stored in `error`.
+template <class F>
+int guarded(std::string& error, F&& body) noexcept {
+  try {
+    return body();
+  } catch (const Failure& e) {
+    return record(error, e.code, e.what());
+  } catch (const std::invalid_argument& e) {
+    return record(error, GRASP_PLUGIN_E_INVALID_ARGUMENT, e.what());
+  } catch (const std::bad_alloc&) {
+    return record(error, GRASP_PLUGIN_E_FAILED, "out of memory");
+  } catch (const std::exception& e) {
+    return record(error, GRASP_PLUGIN_E_FAILED, e.what());
+  } catch (...) {
+    return record(error, GRASP_PLUGIN_E_FAILED, "unknown exception");
+  }
+}
+
+// Copies the fields of `full` that lie within the host's struct_size into *out, leaving
+// out->struct_size alone (plugin.h, "Structs").
+template <class T>
+void write_within_size(const T& full, T* out) {
+  const size_t size = out->struct_size < sizeof(T) ? out->struct_size : sizeof(T);
+  if (size > sizeof(uint32_t))
+    std::memcpy(reinterpret_cast<char*>(out) + sizeof(uint32_t), reinterpret_cast<const char*>(&full) + sizeof(uint32_t),
+                size - sizeof(uint32_t));
+}
+
+}  // namespace grasp::driver
