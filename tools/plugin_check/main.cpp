@@ -119,27 +119,42 @@ void check_null_handling(const Api& api, const char* kind) {
   }
 }
 
-// ---- camera ---------------------------------------------------------------------------------
-
-void check_camera(const char* file, const grasp_camera_plugin_api& api, const std::string& config) {
-  check_null_handling(api, "camera");
+// Opens a driver handle directly and checks describe() against canaries: it writes within the
+// full struct_size and within a small one (8 bytes), never changing struct_size. Returns the
+// handle (nullptr when open failed) and the full description in *out.
+template <class Api, class Info>
+void* open_and_describe(const Api& api, const std::string& config, const char* kind, Info* out) {
+  const std::string k = kind;
   void* handle = nullptr;
-  if (!expect(api.open(config.c_str(), &handle) == GRASP_PLUGIN_OK && handle != nullptr, "camera open",
+  if (!expect(api.open(config.c_str(), &handle) == GRASP_PLUGIN_OK && handle != nullptr, k + " open",
               std::string(api.last_error(nullptr) ? api.last_error(nullptr) : "")))
-    return;
-  alignas(8) unsigned char buffer[1024];
+    return nullptr;
+  alignas(8) unsigned char buffer[2048];
+  static_assert(sizeof(Info) < sizeof(buffer), "canary buffer too small");
   std::memset(buffer, 0xA5, sizeof buffer);
-  auto* info = reinterpret_cast<grasp_plugin_camera_info*>(buffer);
-  info->struct_size = sizeof(grasp_plugin_camera_info);
-  expect(api.describe(handle, info) == GRASP_PLUGIN_OK, "camera describe", api.last_error(handle));
-  expect(info->struct_size == sizeof(grasp_plugin_camera_info) && canary_intact(buffer, sizeof(*info), sizeof buffer),
-         "camera describe writes within struct_size", "wrote past the struct or changed struct_size");
-  const uint32_t width = info->width, height = info->height;
+  auto* info = reinterpret_cast<Info*>(buffer);
+  info->struct_size = sizeof(Info);
+  expect(api.describe(handle, info) == GRASP_PLUGIN_OK, k + " describe", api.last_error(handle));
+  expect(info->struct_size == sizeof(Info) && canary_intact(buffer, sizeof(Info), sizeof buffer),
+         k + " describe writes within struct_size", "wrote past the struct or changed struct_size");
+  *out = *info;
   std::memset(buffer, 0xA5, sizeof buffer);
   info->struct_size = 8;
   api.describe(handle, info);
   expect(info->struct_size == 8 && canary_intact(buffer, 8, sizeof buffer),
-         "camera describe honours a small struct_size (8)", "wrote past byte 8");
+         k + " describe honours a small struct_size (8)", "wrote past byte 8");
+  return handle;
+}
+
+// ---- camera ---------------------------------------------------------------------------------
+
+void check_camera(const char* file, const grasp_camera_plugin_api& api, const std::string& config) {
+  check_null_handling(api, "camera");
+  grasp_plugin_camera_info described{};
+  void* handle = open_and_describe(api, config, "camera", &described);
+  if (handle == nullptr) return;
+  const uint32_t width = described.width, height = described.height;
+  alignas(8) unsigned char buffer[1024];
   std::memset(buffer, 0xA5, sizeof buffer);
   auto* frame = reinterpret_cast<grasp_plugin_frame*>(buffer);
   frame->struct_size = 16;
@@ -212,23 +227,9 @@ double position_distance(const double* a, const double* b) {
 
 void check_arm(const char* file, const grasp_arm_plugin_api& api, const std::string& config, int samples, bool motion) {
   check_null_handling(api, "arm");
-  void* handle = nullptr;
-  if (!expect(api.open(config.c_str(), &handle) == GRASP_PLUGIN_OK && handle != nullptr, "arm open",
-              std::string(api.last_error(nullptr) ? api.last_error(nullptr) : "")))
-    return;
-  alignas(8) unsigned char buffer[2048];
-  std::memset(buffer, 0xA5, sizeof buffer);
-  auto* info = reinterpret_cast<grasp_plugin_arm_info*>(buffer);
-  info->struct_size = sizeof(grasp_plugin_arm_info);
-  expect(api.describe(handle, info) == GRASP_PLUGIN_OK, "arm describe", api.last_error(handle));
-  expect(info->struct_size == sizeof(grasp_plugin_arm_info) && canary_intact(buffer, sizeof(*info), sizeof buffer),
-         "arm describe writes within struct_size", "wrote past the struct or changed struct_size");
-  const grasp_plugin_arm_info described = *info;
-  std::memset(buffer, 0xA5, sizeof buffer);
-  info->struct_size = 8;
-  api.describe(handle, info);
-  expect(info->struct_size == 8 && canary_intact(buffer, 8, sizeof buffer), "arm describe honours a small struct_size (8)",
-         "wrote past byte 8");
+  grasp_plugin_arm_info described{};
+  void* handle = open_and_describe(api, config, "arm", &described);
+  if (handle == nullptr) return;
   const uint32_t n = described.dof;
   if (!expect(n >= 1 && n <= GRASP_PLUGIN_MAX_DOF, "arm dof", std::to_string(n))) {
     api.close(handle);
