@@ -11,6 +11,21 @@ if(GRASP_BUILD_TESTS)
   set_tests_properties(dlopen_client PROPERTIES LABELS capi)
 endif()
 
+# A C program that dlopens libgrasp and drives the camera_files and arm_dh plugins.
+add_executable(drivers_client drivers_client.c)
+target_include_directories(drivers_client PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(drivers_client PRIVATE ${CMAKE_DL_LIBS} m)
+set_target_properties(drivers_client PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_definitions(drivers_client PRIVATE _POSIX_C_SOURCE=200809L)
+grasp_target_warnings(drivers_client)
+add_dependencies(drivers_client grasp grasp_camera_files grasp_arm_dh)
+set(_capture ${PROJECT_SOURCE_DIR}/../shared/data/captures/realsense_tabletop/blue_mug)
+if(GRASP_BUILD_TESTS AND EXISTS ${_capture})
+  add_test(NAME drivers_client_real_capture_wam
+    COMMAND drivers_client $<TARGET_SONAME_FILE:grasp> ${_capture})
+  set_tests_properties(drivers_client_real_capture_wam PROPERTIES LABELS plugins)
+endif()
+
 # The driver template, built in this tree with the project's warnings (it also builds on its
 # own with its five-line CMakeLists.txt; a test checks that too).
 add_subdirectory(driver_template)
