@@ -5,9 +5,15 @@
 #include "plugins/checks.h"
 #include "plugins/host.h"
 
+// plugin.h and grasp.h describe the same frames and joint counts.
+static_assert(GRASP_PLUGIN_COORDS_BASE == GRASP_COORDS_BASE);
+static_assert(GRASP_PLUGIN_COORDS_SENSOR == GRASP_COORDS_SENSOR);
+static_assert(GRASP_PLUGIN_MAX_DOF == GRASP_MAX_DOF);
+static_assert(GRASP_MAX_DOF == grasp::kMaxDof);
+static_assert(sizeof(grasp_plugin_frame) >= sizeof(grasp_frame));
+
 namespace {
 
-using grasp::Status;
 using grasp::plugins::Kind;
 using grasp::plugins::Library;
 

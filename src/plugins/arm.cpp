@@ -10,6 +10,8 @@
 
 namespace grasp::plugins {
 
+static_assert(kinematics::kMaxJoints >= int(kMaxDof), "the solver must handle every arm");
+
 namespace {
 
 // The driver's FK as a kinematics::solve_ik model, with a central-difference Jacobian
