@@ -73,6 +73,12 @@ function(grasp_plugin_link_options target)
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/plugin.map)
 endfunction()
 
+# Before any add_subdirectory: tests registered in examples/ (dlopen_client, drivers_client)
+# are only kept when testing is already enabled.
+if(GRASP_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(src)
 add_subdirectory(plugins)
 add_subdirectory(tools)
@@ -81,7 +87,6 @@ if(GRASP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(GRASP_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
