@@ -64,3 +64,11 @@ add_test(NAME install_find_package_pkgconfig
           ${CMAKE_CURRENT_BINARY_DIR}/install-scratch ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install_find_package_pkgconfig PROPERTIES LABELS install TIMEOUT 300)
 add_subdirectory(plugins)
+
+# Real captures through the public ABI and the camera_files driver (skip without ../shared/data).
+add_executable(real_data_tests capi/real_data_test.cpp)
+target_link_libraries(real_data_tests PRIVATE grasp Eigen3::Eigen GTest::gtest_main)
+target_compile_definitions(real_data_tests PRIVATE GRASP_TEST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(real_data_tests grasp_camera_files)
+grasp_target_warnings(real_data_tests)
+gtest_discover_tests(real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "capi;real")

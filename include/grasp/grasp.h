@@ -173,6 +173,12 @@ GRASP_API int grasp_frame_init(grasp_frame *frame, uint32_t struct_size);
  * any other call on the same context. */
 typedef struct grasp_ctx grasp_ctx;
 
+/* A camera or an arm driven by a plugin (include/grasp/plugin.h), opened with
+ * grasp_camera_open / grasp_arm_open (section "Drivers"). Opaque; owned by the caller who
+ * opened it. */
+typedef struct grasp_camera grasp_camera;
+typedef struct grasp_arm grasp_arm;
+
 /* Severity of a log line passed to grasp_log_fn. */
 #define GRASP_LOG_ERROR 0
 #define GRASP_LOG_WARNING 1
@@ -360,12 +366,14 @@ typedef struct grasp_preprocess_options {
   double iqr_step;               /* outlier rule: drop p < Q1 − k·IQR or p > Q3 + k·IQR, k > 0.
                                     Default 1.5 (paper) */
   uint32_t min_object_points;    /* fewer points left: no object, ≥ 3. Default 30 */
-  uint32_t reserved0;            /* 0 */
+  uint32_t cluster_gap;          /* pixels up to this far apart (row, column, diagonal) are
+                                    neighbours, bridging holes in the depth image, 1..16.
+                                    Default 4 */
 } grasp_preprocess_options;
 
 #define GRASP_PREPROCESS_OPTIONS_INIT                                                          \
   {sizeof(grasp_preprocess_options), 9, 0.17453292519943295, 0.01, 200, 1, 0.6, 0.015, 0.05,  \
-   1.5, 30, 0}
+   1.5, 30, 4}
 
 /* Set *options to GRASP_PREPROCESS_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -526,11 +534,16 @@ GRASP_API int grasp_cross_validate(grasp_ctx *ctx, const grasp_dataset *dataset,
 #define GRASP_MAX_CANDIDATES 16
 
 typedef struct grasp_orient_options {
-  uint32_t struct_size; /* sizeof(grasp_orient_options) */
-  uint32_t reserved0;   /* 0 */
+  uint32_t struct_size;   /* sizeof(grasp_orient_options) */
+  uint32_t ik_seed_count; /* entries of ik_seed (the arm's dof), or 0 */
+  grasp_arm *arm;         /* optional (NULL): an opened arm; the result then carries joint
+                             angles reaching T (borrowed for the call; calls into one arm are
+                             serialised by the library) */
+  const double *ik_seed;  /* optional: joints the IK solution should be nearest (radians);
+                             NULL: the arm's current joints */
 } grasp_orient_options;
 
-#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0}
+#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL}
 
 /* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -560,6 +573,12 @@ typedef struct grasp_orient_result {
   uint32_t kept_points;          /* object points after preprocessing */
   uint32_t reserved0;
   uint64_t ns_preprocess, ns_classify, ns_rotation, ns_approach, ns_total; /* wall time, ns */
+  /* Inverse kinematics (when options->arm was given). */
+  int32_t ik_status;      /* GRASP_OK: q holds joints reaching T within the limits;
+                             GRASP_E_UNREACHABLE: no in-limit solution (the pose is still valid) */
+  uint32_t dof;           /* joints of the arm, 0 without one */
+  double q[GRASP_MAX_DOF]; /* the first dof entries, radians (metres for prismatic joints) */
+  uint64_t ns_ik;         /* wall time of the IK, ns (included in ns_total) */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.
@@ -571,10 +590,15 @@ typedef struct grasp_orient_result {
  *   options      NULL for defaults.
  *   out          the result (out->struct_size set by the caller; only that many bytes are
  *                written).
+ * With options->arm, joint angles for T follow (an unreachable pose is reported in
+ * out->ik_status, not as a failure); the frame must then be in base coordinates, the arm's
+ * base frame.
  * Thread safety: any number of threads may orient on one trained context at once. After the
  * first call on a thread for a given frame size, a call allocates no memory.
- * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_NOT_TRAINED, GRASP_E_NO_OBJECT
- *         (no table, or nothing near p_g), GRASP_E_NO_MEMORY. On error *out is untouched. */
+ * Errors: GRASP_E_INVALID_ARGUMENT (also: an arm with a sensor-frame capture, ik_seed_count
+ *         not the arm's dof), GRASP_E_VERSION, GRASP_E_NOT_TRAINED, GRASP_E_NO_OBJECT (no
+ *         table, or nothing near p_g), GRASP_E_PLUGIN (the arm driver failed),
+ *         GRASP_E_NO_MEMORY. On error *out is untouched. */
 GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const double *grasp_point,
                            const grasp_orient_options *options, grasp_orient_result *out);
 
@@ -601,10 +625,8 @@ GRASP_API int grasp_model_load(grasp_ctx *ctx, const char *path);
 /* Drivers                                                                                    */
 /* ------------------------------------------------------------------------------------------ */
 
-/* A camera or an arm driven by a plugin (include/grasp/plugin.h), opened and used through the
- * grasp_camera_* and grasp_arm_* functions. Opaque; owned by the caller who opened it. */
-typedef struct grasp_camera grasp_camera;
-typedef struct grasp_arm grasp_arm;
+/* grasp_camera and grasp_arm (declared with the context above) are opened and used through
+ * the grasp_camera_* and grasp_arm_* functions below. */
 
 /* Finding a driver. `path_or_name` is either a path (it contains a '/': only that file is
  * tried) or a driver name such as "arm_dh" or "camera_files", looked up as grasp_<name>.so,

@@ -5,6 +5,7 @@
 #include "capi/handles.h"
 #include "capi/structs.h"
 #include "core/evaluation.h"
+#include "plugins/host.h"
 
 namespace {
 
@@ -27,6 +28,7 @@ grasp::PreprocessOptions to_core(const grasp_preprocess_options& o) {
   p.max_grasp_point_distance = o.max_grasp_point_distance;
   p.iqr_step = o.iqr_step;
   p.min_object_points = o.min_object_points;
+  p.cluster_gap = o.cluster_gap;
   p.validate();
   return p;
 }
@@ -252,7 +254,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   require_arg(grasp_point, "grasp_point");
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_orient_result>(out->struct_size, "out");
-  if (options) (void)read_versioned(options, kDefaultOrient, "options");
+  const grasp_orient_options oo_c = options ? read_versioned(options, kDefaultOrient, "options") : kDefaultOrient;
   const grasp::FrameView view = grasp::capi::frame_view(frame);
   const Eigen::Vector3d gp = point3(grasp_point);
   const auto m = ctx->current();
@@ -260,6 +262,15 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
   grasp::OrientOptions oo;
+  if (oo_c.arm) {
+    oo.arm = &grasp::plugins::arm_impl(oo_c.arm);
+    if (oo_c.ik_seed) {
+      grasp::require(oo_c.ik_seed_count == oo.arm->dof(),
+                     "options->ik_seed_count " + std::to_string(oo_c.ik_seed_count) +
+                         " is not the arm's " + std::to_string(oo.arm->dof()) + " joints");
+      oo.ik_seed = oo_c.ik_seed;
+    }
+  }
   grasp::orient(model, view, gp, oo, ws, r);
 
   grasp_orient_result o;
@@ -292,6 +303,10 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.ns_rotation = r.ns_rotation;
   o.ns_approach = r.ns_approach;
   o.ns_total = r.ns_total;
+  o.ik_status = static_cast<int32_t>(r.ik_status);
+  o.dof = r.dof;
+  for (uint32_t j = 0; j < r.dof && j < GRASP_MAX_DOF; ++j) o.q[j] = r.q[j];
+  o.ns_ik = r.ns_ik;
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

@@ -120,6 +120,7 @@ void put_preprocess(Writer& w, const PreprocessOptions& o) {
   w.put(o.table_stop_fraction);
   w.put<uint8_t>(o.remove_below_table);
   w.put(o.cluster_distance);
+  w.put(o.cluster_gap);
   w.put(o.max_grasp_point_distance);
   w.put(o.iqr_step);
   w.put(o.min_object_points);
@@ -134,6 +135,7 @@ PreprocessOptions get_preprocess(Reader& r) {
   o.table_stop_fraction = r.get_finite();
   o.remove_below_table = r.get<uint8_t>() != 0;
   o.cluster_distance = r.get_finite();
+  o.cluster_gap = r.get<uint32_t>();
   o.max_grasp_point_distance = r.get_finite();
   o.iqr_step = r.get_finite();
   o.min_object_points = r.get<uint32_t>();

@@ -23,6 +23,7 @@ void PreprocessOptions::validate() const {
           "preprocess table_stop_fraction must be in (0, 1]");
   require(std::isfinite(cluster_distance) && cluster_distance > 0 && cluster_distance < 1,
           "preprocess cluster_distance must be in (0, 1) metres");
+  require(cluster_gap >= 1 && cluster_gap <= 16, "preprocess cluster_gap must be in 1..16 pixels");
   require(std::isfinite(max_grasp_point_distance) && max_grasp_point_distance > 0,
           "preprocess max_grasp_point_distance must be positive");
   require(std::isfinite(iqr_step) && iqr_step > 0, "preprocess iqr_step must be positive");
@@ -234,6 +235,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
 
   // 2. Isolation: the cluster of the point nearest p_g, or the largest cluster.
   const float cd2 = float(o.cluster_distance * o.cluster_distance);
+  const int gap = int(o.cluster_gap);
   ws.labels.assign(n, -1);
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
     ws.queue.clear();
@@ -245,10 +247,10 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       ++size;
       const int u0 = int(i % w), v0 = int(i / w);
       const float* p = f.point(uint32_t(u0), uint32_t(v0));
-      // 8 directions, 1 and 2 pixels away: bridges single-pixel stereo holes.
+      // 8 directions, 1..gap pixels away: bridges holes in the depth image.
       static const int du[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
       for (int dir = 0; dir < 8; ++dir)
-        for (int step = 1; step <= 2; ++step) {
+        for (int step = 1; step <= gap; ++step) {
           const int u = u0 + du[dir] * step, v = v0 + dv[dir] * step;
           if (u < 0 || v < 0 || u >= int(w) || v >= int(h)) break;
           const uint32_t j = uint32_t(v) * w + uint32_t(u);

@@ -345,3 +345,51 @@ TEST(Pipeline, CrossValidateLeaveOneOut) {
   EXPECT_EQ(grasp_cross_validate(c.ctx, d.ds, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
             GRASP_E_INVALID_ARGUMENT);
 }
+
+TEST(Pipeline, OrientWithAnArmGivesJointsReachingThePose) {
+  Ctx c;
+  Ds d;
+  fill(d.ds);
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  // The WAM's shoulder (its DH frame 0) 0.5 m behind the objects and 0.35 m above the table
+  // top, so that the scene (x ≈ 0.6 m, z ≈ 0–0.12 m) lies in its workspace.
+  grasp_arm* arm = nullptr;
+  ASSERT_EQ(grasp_arm_open("arm_dh", "{\"preset\": \"wam7\", \"base\": {\"xyz\": [0.1, 0, 0.35], \"rpy\": [0, 0, 0]}}", &arm),
+            GRASP_OK)
+      << err();
+  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  o.arm = arm;
+  int reached = 0;
+  for (int i = 0; i < 6; ++i) {
+    const Shape& s = kShapes[i % 3];
+    Scene scene(s, 0.5 * i);
+    const double p[3] = {0.6, 0.0, s.height};
+    grasp_orient_result r = {};
+    r.struct_size = sizeof r;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_OK) << err();
+    EXPECT_EQ(r.dof, 7u);
+    ASSERT_TRUE(r.ik_status == GRASP_OK || r.ik_status == GRASP_E_UNREACHABLE) << r.ik_status;
+    if (r.ik_status != GRASP_OK) continue;
+    ++reached;
+    double fk[16];
+    ASSERT_EQ(grasp_arm_fk(arm, r.q, r.dof, fk), GRASP_OK) << err();
+    for (int k = 0; k < 16; ++k) EXPECT_NEAR(fk[k], r.pose[k], 1e-5) << k;
+    EXPECT_LE(r.ns_ik, r.ns_total);
+  }
+  EXPECT_GE(reached, 4);
+  // A seed of the wrong length, and an arm with a sensor-frame capture, are refused.
+  double seed[3] = {0, 0, 0};
+  o.ik_seed = seed;
+  o.ik_seed_count = 3;
+  Scene scene(kShapes[0], 0.0);
+  const double p[3] = {0.6, 0.0, 0.04};
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("ik_seed_count"), std::string::npos) << err();
+  o.ik_seed = nullptr;
+  o.ik_seed_count = 0;
+  scene.frame.coords = GRASP_COORDS_SENSOR;
+  EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_E_INVALID_ARGUMENT);
+  grasp_arm_close(arm);
+}

@@ -1,0 +1,151 @@
+// Preprocessing on real captures (../shared/data; skipped when absent), through the public C
+// ABI and the camera_files driver: the real stereo cloud of a mug on a table (camera frame, no
+// "up" given) and RealSense RGB-D captures with their authors' reference segmentation.
+#include <grasp/grasp.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
+#include <fstream>
+#include <unordered_map>
+#include <vector>
+
+#include "../plugins/test_support.h"
+
+namespace {
+
+struct Capture {
+  grasp_ctx* ctx = nullptr;
+  grasp_camera* camera = nullptr;
+  grasp_frame frame = GRASP_FRAME_INIT;
+  std::vector<uint8_t> mask;
+  grasp_preprocess_result result{};
+  int status = GRASP_OK;
+
+  explicit Capture(const std::string& path, const double* grasp_point = nullptr) {
+    EXPECT_EQ(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), GRASP_OK);
+    const std::string config = "{\"path\": \"" + path + "\"}";
+    EXPECT_EQ(grasp_camera_open("camera_files", config.c_str(), &camera), GRASP_OK) << grasp_error_message();
+    EXPECT_EQ(grasp_camera_capture(camera, &frame), GRASP_OK) << grasp_error_message();
+    mask.assign(size_t(frame.width) * frame.height, 0);
+    result.struct_size = sizeof result;
+    status = grasp_preprocess(ctx, &frame, grasp_point, nullptr, &result, mask.data());
+  }
+  ~Capture() {
+    grasp_camera_close(camera);
+    grasp_ctx_destroy(ctx);
+  }
+  const float* point(size_t i) const {
+    return reinterpret_cast<const float*>(reinterpret_cast<const char*>(frame.xyz) + (i / frame.width) * frame.xyz_stride) +
+           3 * (i % frame.width);
+  }
+  std::vector<Eigen::Vector3d> object_points() const {
+    std::vector<Eigen::Vector3d> out;
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) out.emplace_back(point(i)[0], point(i)[1], point(i)[2]);
+    return out;
+  }
+};
+
+// Object points in the frame implied by the table (z up): their extent.
+Eigen::Vector3d extent_up(const Capture& c) {
+  Eigen::Matrix4d w;
+  for (int i = 0; i < 16; ++i) w(i / 4, i % 4) = c.result.working_from_frame[i];
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const auto& p : c.object_points()) {
+    const Eigen::Vector3d q = (w * p.homogeneous()).head<3>();
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  return hi - lo;
+}
+
+// Share of the points of `a` within `radius` of some point of `b` (brute force on a grid hash).
+double covered(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, double radius) {
+  std::unordered_multimap<long long, size_t> grid;
+  auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const long long x = (long long)std::floor(p.x() / radius) + dx, y = (long long)std::floor(p.y() / radius) + dy,
+                    z = (long long)std::floor(p.z() / radius) + dz;
+    return (x * 73856093LL) ^ (y * 19349663LL) ^ (z * 83492791LL);
+  };
+  for (size_t i = 0; i < b.size(); ++i) grid.emplace(key(b[i], 0, 0, 0), i);
+  size_t hit = 0;
+  for (const auto& p : a) {
+    bool found = false;
+    for (int dx = -1; dx <= 1 && !found; ++dx)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dz = -1; dz <= 1 && !found; ++dz) {
+          auto range = grid.equal_range(key(p, dx, dy, dz));
+          for (auto it = range.first; it != range.second && !found; ++it) found = (b[it->second] - p).norm() <= radius;
+        }
+    hit += found;
+  }
+  return a.empty() ? 0 : double(hit) / double(a.size());
+}
+
+}  // namespace
+
+TEST(RealData, StereoMugOnATable) {
+  const std::string data = grasp_test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string pcd = data + "/clouds/pcl/table_scene_mug_stereo_textured.pcd";
+  Capture c(pcd);
+  ASSERT_EQ(c.status, GRASP_OK) << grasp_error_message();
+  ASSERT_EQ(c.frame.coords, uint32_t(GRASP_COORDS_SENSOR));
+  // The plane against an independent least-squares fit of the points it calls table, near the
+  // object (within 0.4 m of it) so far-away structure cannot tilt the comparison.
+  const Eigen::Vector3d n(c.result.table_plane[0], c.result.table_plane[1], c.result.table_plane[2]);
+  const Eigen::Vector3d mean(c.result.object_mean[0], c.result.object_mean[1], c.result.object_mean[2]);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double count = 0;
+  for (size_t i = 0; i < c.mask.size(); ++i) {
+    const Eigen::Vector3d p(c.point(i)[0], c.point(i)[1], c.point(i)[2]);
+    if (!p.allFinite() || std::abs(n.dot(p) + c.result.table_plane[3]) > 0.01 || (p - mean).norm() > 0.4) continue;
+    sum += p;
+    outer += p * p.transpose();
+    count += 1;
+  }
+  ASSERT_GT(count, 10000);
+  const Eigen::Vector3d m = sum / count;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(outer / count - m * m.transpose());
+  const Eigen::Vector3d lsq = es.eigenvectors().col(0);
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(lsq.dot(n)))) * 180 / M_PI, 1.0);
+  // "Up" points towards the camera (the origin of the camera frame).
+  EXPECT_GT(c.result.table_plane[3], 0);
+  // A mug: 8–15 cm tall, 8–20 cm across with its handle, a few thousand points or more.
+  const Eigen::Vector3d e = extent_up(c);
+  EXPECT_GT(e.z(), 0.07);
+  EXPECT_LT(e.z(), 0.15);
+  EXPECT_GT(std::max(e.x(), e.y()), 0.08);
+  EXPECT_LT(std::max(e.x(), e.y()), 0.20);
+  EXPECT_GT(c.result.kept, 3000u);
+  EXPECT_GT(c.result.removed_table, 100000u);
+
+  // A grasp point on the mug finds the same object.
+  Capture near(pcd, c.result.object_mean);
+  ASSERT_EQ(near.status, GRASP_OK) << grasp_error_message();
+  EXPECT_NEAR(double(near.result.kept), double(c.result.kept), 0.02 * c.result.kept);
+}
+
+TEST(RealData, RealSenseCapturesMatchTheReferenceSegmentation) {
+  const std::string data = grasp_test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  for (const char* name : {"blue_mug", "mustard", "cheezit", "sugar", "red_mug"}) {
+    const std::string dir = data + "/captures/realsense_tabletop/" + name;
+    std::ifstream ref_in(dir + "/object_points.xyz");
+    ASSERT_TRUE(ref_in) << dir;
+    std::vector<Eigen::Vector3d> reference;
+    for (double x, y, z; ref_in >> x >> y >> z;) reference.emplace_back(x, y, z);
+    Capture c(dir);
+    ASSERT_EQ(c.status, GRASP_OK) << name << ": " << grasp_error_message();
+    const std::vector<Eigen::Vector3d> ours = c.object_points();
+    // Precision: what we keep is the object. Recall: most of the object is kept (the bottom
+    // ε_T = 1 cm touching the table goes with the table).
+    const double precision = covered(ours, reference, 0.004), recall = covered(reference, ours, 0.004);
+    EXPECT_GT(precision, 0.97) << name;
+    EXPECT_GT(recall, 0.70) << name;
+    std::printf("%-9s kept %6zu reference %6zu precision %.3f recall %.3f\n", name, ours.size(), reference.size(),
+                precision, recall);
+  }
+}
