@@ -1,1 +1,2 @@
 add_subdirectory(plugin_check)
+add_subdirectory(grasp)

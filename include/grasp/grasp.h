@@ -163,6 +163,13 @@ typedef struct grasp_frame {
  *         GRASP_E_VERSION (struct_size larger than this library knows). */
 GRASP_API int grasp_frame_init(grasp_frame *frame, uint32_t struct_size);
 
+/* Write a frame to an organized PCD file (v0.7, DATA binary, FIELDS x y z [rgb]), readable by
+ * PCL and most point-cloud tools. With `mask` (width × height bytes, nonzero = keep), the other
+ * pixels are written as NaN — e.g. the object mask of grasp_preprocess. Written atomically
+ * (temporary file, fsync, rename).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_IO. */
+GRASP_API int grasp_frame_write_pcd(const grasp_frame *frame, const uint8_t *mask, const char *path);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Context                                                                                    */
 /* ------------------------------------------------------------------------------------------ */

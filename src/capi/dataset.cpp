@@ -1,5 +1,7 @@
 #include <Eigen/Core>
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "capi/handles.h"
 #include "capi/structs.h"
@@ -148,6 +150,24 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset* dataset, uint
   Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o.pose) = d.pose;
   for (int i = 0; i < 3; ++i) o.object_mean[i] = d.object_mean[i];
   grasp::capi::write_versioned(o, out_demo, out_demo->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_frame_write_pcd(const grasp_frame* frame, const uint8_t* mask, const char* path) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(path, "path");
+  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  if (!mask) {
+    grasp::write_pcd(view, path);
+    return GRASP_OK;
+  }
+  grasp::Frame copy(view);
+  std::vector<float> xyz = copy.xyz();
+  for (size_t i = 0; i < view.pixel_count(); ++i)
+    if (!mask[i]) xyz[3 * i] = xyz[3 * i + 1] = xyz[3 * i + 2] = NAN;
+  const grasp::Frame masked(copy.width(), copy.height(), copy.coords(), std::move(xyz), copy.rgb());
+  grasp::write_pcd(masked.view(), path);
   return GRASP_OK;
   GRASP_CAPI_END
 }

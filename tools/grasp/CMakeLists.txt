@@ -1,5 +1,7 @@
 # The `grasp` command-line tool: written against the public C ABI only.
-add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp)
+add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp
+  ${PROJECT_SOURCE_DIR}/tools/plugin_check/plugin_check.cpp)
+target_link_libraries(grasp_tool PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(grasp_tool PROPERTIES OUTPUT_NAME grasp)
 target_link_libraries(grasp_tool PRIVATE grasp nlohmann_json::nlohmann_json)
 grasp_target_warnings(grasp_tool)

@@ -92,5 +92,8 @@ int cmd_version(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 int cmd_train(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
+int cmd_orient(int argc, char** argv);
+int cmd_segment(int argc, char** argv);
+int cmd_plugin(int argc, char** argv);
 
 }  // namespace cli

@@ -18,7 +18,10 @@ struct Command {
 const Command kCommands[] = {
     {"train", cli::cmd_train, "train a model on a dataset folder"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)"},
+    {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)"},
+    {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object"},
     {"info", cli::cmd_info, "describe a model file"},
+    {"plugin", cli::cmd_plugin, "plugin check FILE.so: conformance run of a driver"},
     {"version", cli::cmd_version, "library and ABI versions"},
 };
 

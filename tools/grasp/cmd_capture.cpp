@@ -1,0 +1,222 @@
+// grasp orient, grasp segment, grasp plugin check: working on one capture from a camera
+// driver (the camera_files driver for --cloud and --capture).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "cli.h"
+
+int grasp_plugin_check_main(int argc, char** argv);
+
+namespace cli {
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Failure("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct CameraDeleter {
+  void operator()(grasp_camera* c) const { grasp_camera_close(c); }
+};
+struct ArmDeleter {
+  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
+};
+
+// The camera a command line names: --cloud FILE.pcd, --capture DIR, or --camera PLUGIN with
+// --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) applies to the
+// file camera.
+std::unique_ptr<grasp_camera, CameraDeleter> open_camera(const Args& a) {
+  const int sources = int(a.has("--cloud")) + int(a.has("--capture")) + int(a.has("--camera"));
+  if (sources != 1) throw UsageError("give exactly one of --cloud FILE.pcd, --capture DIR, --camera PLUGIN");
+  std::string plugin = "camera_files", config;
+  if (a.has("--camera")) {
+    plugin = a.get("--camera");
+    config = a.has("--camera-config") ? read_text(a.get("--camera-config")) : "{}";
+  } else {
+    nlohmann::json c = {{"path", a.has("--cloud") ? a.get("--cloud") : a.get("--capture")}};
+    if (a.has("--extrinsics")) c["extrinsics"] = nlohmann::json::parse(read_text(a.get("--extrinsics")));
+    config = c.dump();
+  }
+  grasp_camera* cam = nullptr;
+  check(grasp_camera_open(plugin.c_str(), config.c_str(), &cam), "cannot open camera " + plugin);
+  return std::unique_ptr<grasp_camera, CameraDeleter>(cam);
+}
+
+// p_g in the frame's coordinates: --frame base (default) or camera.
+void grasp_point_in_frame(const Args& a, grasp_camera* cam, const grasp_frame& f, double p[3]) {
+  parse_point(a.require("--point"), p);
+  const std::string frame = a.get("--frame", f.coords == GRASP_COORDS_BASE ? "base" : "camera");
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  check(grasp_camera_describe(cam, &info), "camera describe");
+  if (frame == "camera") {
+    if (f.coords == GRASP_COORDS_BASE) {  // the frame is in base coordinates: move p there
+      const double q[3] = {p[0], p[1], p[2]};
+      for (int r = 0; r < 3; ++r)
+        p[r] = info.extrinsics[4 * r] * q[0] + info.extrinsics[4 * r + 1] * q[1] + info.extrinsics[4 * r + 2] * q[2] +
+               info.extrinsics[4 * r + 3];
+    }
+  } else if (frame == "base") {
+    if (f.coords != GRASP_COORDS_BASE)
+      throw UsageError("--frame base needs a camera that knows its extrinsics (this capture is in the camera "
+                       "frame; give --extrinsics, or the point with --frame camera)");
+  } else {
+    throw UsageError("--frame is base or camera");
+  }
+}
+
+nlohmann::json preprocess_json(const grasp_preprocess_result& r) {
+  return {{"measured", r.measured},
+          {"removed_table", r.removed_table},
+          {"removed_isolation", r.removed_isolation},
+          {"removed_outliers", r.removed_outliers},
+          {"kept", r.kept},
+          {"table_plane", {r.table_plane[0], r.table_plane[1], r.table_plane[2], r.table_plane[3]}},
+          {"object_mean", {r.object_mean[0], r.object_mean[1], r.object_mean[2]}},
+          {"bbox", {r.bbox[0], r.bbox[1], r.bbox[2], r.bbox[3]}}};
+}
+
+const std::vector<std::string> kCameraFlags = {"--cloud", "--capture", "--camera", "--camera-config", "--extrinsics"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+int cmd_segment(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (a.has("--help")) {
+    std::fputs("usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F])\n"
+               "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd] [--json]\n"
+               "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
+               "  object isolated near --point (the largest object without it). --out writes the object\n"
+               "  as an organized PCD (other pixels NaN).\n",
+               stdout);
+    return kExitOk;
+  }
+  a.only(with(kCameraFlags, {"--json", "--help", "--point", "--frame", "--out", "--seed"}));
+  auto cam = open_camera(a);
+  grasp_frame f = GRASP_FRAME_INIT;
+  check(grasp_camera_capture(cam.get(), &f), "capture");
+  double p[3];
+  const bool has_point = a.has("--point");
+  if (has_point) grasp_point_in_frame(a, cam.get(), f, p);
+  Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
+  grasp_preprocess_result r = {};
+  r.struct_size = sizeof r;
+  std::vector<uint8_t> mask(size_t(f.width) * f.height);
+  check(grasp_preprocess(ctx.get(), &f, has_point ? p : nullptr, nullptr, &r, mask.data()), "preprocessing");
+  if (a.has("--out")) check(grasp_frame_write_pcd(&f, mask.data(), a.get("--out").c_str()), "cannot write " + a.get("--out"));
+  nlohmann::json j = preprocess_json(r);
+  j["frame"] = f.coords == GRASP_COORDS_BASE ? "base" : "camera";
+  if (a.has("--json")) {
+    print_json(j);
+  } else {
+    std::printf("%ux%u frame (%s coordinates), %u points measured\n", f.width, f.height,
+                f.coords == GRASP_COORDS_BASE ? "base" : "camera", r.measured);
+    std::printf("table: %.4f x %+.4f y %+.4f z %+.4f = 0, %u points removed (with everything below it)\n",
+                r.table_plane[0], r.table_plane[1], r.table_plane[2], r.table_plane[3], r.removed_table);
+    std::printf("isolation: %u points of other objects removed\noutliers: %u points removed (IQR rule)\n",
+                r.removed_isolation, r.removed_outliers);
+    std::printf("object: %u points, mean (%.3f, %.3f, %.3f) m, pixels %u..%u × %u..%u\n", r.kept, r.object_mean[0],
+                r.object_mean[1], r.object_mean[2], r.bbox[0], r.bbox[2], r.bbox[1], r.bbox[3]);
+  }
+  return kExitOk;
+}
+
+int cmd_orient(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help"});
+  if (a.has("--help")) {
+    std::fputs("usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
+               "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
+               "                    [--arm PLUGIN [--arm-config F]] [--json]\n"
+               "  The approach for grasping the object at --point: class and confidence, rotation α,\n"
+               "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
+               "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n",
+               stdout);
+    return kExitOk;
+  }
+  a.only(with(kCameraFlags, {"--json", "--help", "--model", "--point", "--frame", "--arm", "--arm-config", "--seed"}));
+  const std::string model = a.require("--model");
+  Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
+  check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
+  auto cam = open_camera(a);
+  grasp_frame f = GRASP_FRAME_INIT;
+  check(grasp_camera_capture(cam.get(), &f), "capture");
+  double p[3];
+  grasp_point_in_frame(a, cam.get(), f, p);
+  std::unique_ptr<grasp_arm, ArmDeleter> arm;
+  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  if (a.has("--arm")) {
+    std::string config = a.get("--arm-config", "{}");
+    if (!config.empty() && config[0] != '{') config = read_text(config);
+    grasp_arm* h = nullptr;
+    check(grasp_arm_open(a.get("--arm").c_str(), config.c_str(), &h), "cannot open arm " + a.get("--arm"));
+    arm.reset(h);
+    o.arm = h;
+  }
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  check(grasp_orient(ctx.get(), &f, p, &o, &r), "orienting");
+  std::vector<double> pose(r.pose, r.pose + 16), q(r.q, r.q + r.dof);
+  if (a.has("--json")) {
+    nlohmann::json j = {{"class", r.class_name},
+                        {"class_id", r.class_id},
+                        {"confidence", r.confidence},
+                        {"alpha_g", r.alpha_g},
+                        {"alpha_t", r.alpha_t},
+                        {"demonstration", r.demonstration},
+                        {"pose", pose},
+                        {"frame", f.coords == GRASP_COORDS_BASE ? "base" : "camera"},
+                        {"timing_ns", {{"preprocess", r.ns_preprocess}, {"classify", r.ns_classify},
+                                       {"rotation", r.ns_rotation}, {"approach", r.ns_approach},
+                                       {"ik", r.ns_ik}, {"total", r.ns_total}}}};
+    if (arm) {
+      j["ik_status"] = grasp_status_name(r.ik_status);
+      j["q"] = q;
+    }
+    print_json(j);
+  } else {
+    std::printf("class %s (confidence %.2f), rotation α = %.1f°\n", r.class_name, r.confidence, r.alpha_g * 180 / M_PI);
+    std::printf("approach: demonstration %u of the view at %.0f° (rotated by %+.1f°)\n", r.demonstration,
+                r.view_alpha * 180 / M_PI, r.alpha_t * 180 / M_PI);
+    std::printf("hand pose T (%s frame):\n", f.coords == GRASP_COORDS_BASE ? "base" : "camera");
+    for (int i = 0; i < 4; ++i)
+      std::printf("  %9.5f %9.5f %9.5f %9.5f\n", pose[size_t(4 * i)], pose[size_t(4 * i + 1)], pose[size_t(4 * i + 2)],
+                  pose[size_t(4 * i + 3)]);
+    if (arm) {
+      if (r.ik_status == GRASP_OK) {
+        std::printf("joints:");
+        for (double x : q) std::printf(" %.4f", x);
+        std::printf(" rad\n");
+      } else {
+        std::printf("joints: unreachable within the arm's limits\n");
+      }
+    }
+    std::printf("time: %.3f ms (preprocess %.3f, classify %.3f, rotation %.3f, approach %.3f, IK %.3f)\n",
+                r.ns_total / 1e6, r.ns_preprocess / 1e6, r.ns_classify / 1e6, r.ns_rotation / 1e6,
+                r.ns_approach / 1e6, r.ns_ik / 1e6);
+  }
+  return kExitOk;
+}
+
+int cmd_plugin(int argc, char** argv) {
+  if (argc < 3 || std::string(argv[2]) != "check") {
+    std::fputs("usage: grasp plugin check [--config JSON] [--samples N] [--no-motion] FILE.so\n"
+               "  The driver conformance run (the same as grasp-plugin-check).\n",
+               argc >= 3 && std::string(argv[2]) == "--help" ? stdout : stderr);
+    return argc >= 3 && std::string(argv[2]) == "--help" ? kExitOk : kExitUsage;
+  }
+  // argv[2] ("check") becomes the program name of the checker.
+  return grasp_plugin_check_main(argc - 2, argv + 2);
+}
+
+}  // namespace cli
