@@ -13,16 +13,19 @@ target_link_libraries(grasp_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlo
 target_compile_definitions(grasp_core PUBLIC GRASP_BUILDING_LIBRARY)
 grasp_target_warnings(grasp_core)
 
+add_subdirectory(sim)
+
 add_library(grasp SHARED
   capi/capi.cpp
   capi/version.cpp
   capi/context.cpp
   capi/dataset.cpp
+  capi/sim.cpp
 )
 target_include_directories(grasp PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_core>)
+target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_core> $<BUILD_INTERFACE:grasp_sim>)
 target_link_options(grasp PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
   "LINKER:--no-undefined" "LINKER:--exclude-libs,ALL")

@@ -1,11 +1,8 @@
 #include <Eigen/Core>
 
+#include "capi/handles.h"
 #include "capi/structs.h"
 #include "core/dataset.h"
-
-struct grasp_dataset {
-  grasp::Dataset impl;
-};
 
 namespace {
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "capi/capi.h"
+#include "grasp/sim.h"
 
 namespace grasp::capi {
 
@@ -18,6 +19,38 @@ constexpr size_t first_version_size<grasp_ctx_options>() {
 template <>
 constexpr size_t first_version_size<grasp_demonstration>() {
   return offsetof(grasp_demonstration, object_mean) + 3 * sizeof(double);
+}
+
+// sim.h (API minor 1).
+template <>
+constexpr size_t first_version_size<grasp_sim_builtin_info>() {
+  return offsetof(grasp_sim_builtin_info, demos_per_view) + sizeof(uint32_t);
+}
+template <>
+constexpr size_t first_version_size<grasp_sim_camera>() { return offsetof(grasp_sim_camera, max_depth) + sizeof(double); }
+template <>
+constexpr size_t first_version_size<grasp_sim_scene_options>() {
+  return offsetof(grasp_sim_scene_options, arm) + sizeof(void*);
+}
+template <>
+constexpr size_t first_version_size<grasp_sim_noise>() { return offsetof(grasp_sim_noise, speckle_max) + sizeof(double); }
+template <>
+constexpr size_t first_version_size<grasp_sim_image>() {
+  return offsetof(grasp_sim_image, depth_stride) + sizeof(size_t);
+}
+template <>
+constexpr size_t first_version_size<grasp_sim_hand>() {
+  return offsetof(grasp_sim_hand, contact_tolerance) + sizeof(double);
+}
+template <>
+constexpr size_t first_version_size<grasp_sim_grasp_result>() { return sizeof(grasp_sim_grasp_result); }
+template <>
+constexpr size_t first_version_size<grasp_sim_teacher_options>() {
+  return offsetof(grasp_sim_teacher_options, hand) + sizeof(void*);
+}
+template <>
+constexpr size_t first_version_size<grasp_sim_dataset_options>() {
+  return offsetof(grasp_sim_dataset_options, progress_user_data) + sizeof(void*);
 }
 
 }  // namespace grasp::capi
@@ -45,3 +78,99 @@ static_assert(offsetof(grasp_demonstration, alpha) == 16);
 static_assert(offsetof(grasp_demonstration, pose) == 24);
 static_assert(offsetof(grasp_demonstration, object_mean) == 152);
 static_assert(sizeof(grasp_demonstration) == 176);
+
+// sim.h layouts of API minor 1.
+static_assert(offsetof(grasp_sim_builtin_info, set) == 4);
+static_assert(offsetof(grasp_sim_builtin_info, name) == 8);
+static_assert(offsetof(grasp_sim_builtin_info, similar_to) == 16);
+static_assert(offsetof(grasp_sim_builtin_info, demos_per_view) == 24);
+static_assert(sizeof(grasp_sim_builtin_info) == 32);
+
+static_assert(offsetof(grasp_sim_camera, width) == 4);
+static_assert(offsetof(grasp_sim_camera, height) == 8);
+static_assert(offsetof(grasp_sim_camera, reserved) == 12);
+static_assert(offsetof(grasp_sim_camera, fx) == 16);
+static_assert(offsetof(grasp_sim_camera, fy) == 24);
+static_assert(offsetof(grasp_sim_camera, cx) == 32);
+static_assert(offsetof(grasp_sim_camera, cy) == 40);
+static_assert(offsetof(grasp_sim_camera, baseline) == 48);
+static_assert(offsetof(grasp_sim_camera, pose) == 56);
+static_assert(offsetof(grasp_sim_camera, min_depth) == 184);
+static_assert(offsetof(grasp_sim_camera, max_depth) == 192);
+static_assert(sizeof(grasp_sim_camera) == 200);
+
+static_assert(offsetof(grasp_sim_scene_options, reserved) == 4);
+static_assert(offsetof(grasp_sim_scene_options, table_height) == 8);
+static_assert(offsetof(grasp_sim_scene_options, table_center) == 16);
+static_assert(offsetof(grasp_sim_scene_options, table_size) == 32);
+static_assert(offsetof(grasp_sim_scene_options, arm) == 48);
+static_assert(sizeof(grasp_sim_scene_options) == 56);
+
+static_assert(offsetof(grasp_sim_noise, enabled) == 4);
+static_assert(offsetof(grasp_sim_noise, sigma_disparity) == 8);
+static_assert(offsetof(grasp_sim_noise, grazing_start) == 16);
+static_assert(offsetof(grasp_sim_noise, grazing_end) == 24);
+static_assert(offsetof(grasp_sim_noise, dropout) == 32);
+static_assert(offsetof(grasp_sim_noise, edge_threshold) == 40);
+static_assert(offsetof(grasp_sim_noise, mixed_pixel) == 48);
+static_assert(offsetof(grasp_sim_noise, speckle) == 56);
+static_assert(offsetof(grasp_sim_noise, speckle_min) == 64);
+static_assert(offsetof(grasp_sim_noise, speckle_max) == 72);
+static_assert(sizeof(grasp_sim_noise) == 80);
+
+static_assert(offsetof(grasp_sim_image, width) == 4);
+static_assert(offsetof(grasp_sim_image, height) == 8);
+static_assert(offsetof(grasp_sim_image, reserved) == 12);
+static_assert(offsetof(grasp_sim_image, xyz) == 16);
+static_assert(offsetof(grasp_sim_image, xyz_stride) == 24);
+static_assert(offsetof(grasp_sim_image, rgb) == 32);
+static_assert(offsetof(grasp_sim_image, rgb_stride) == 40);
+static_assert(offsetof(grasp_sim_image, label) == 48);
+static_assert(offsetof(grasp_sim_image, label_stride) == 56);
+static_assert(offsetof(grasp_sim_image, depth) == 64);
+static_assert(offsetof(grasp_sim_image, depth_stride) == 72);
+static_assert(sizeof(grasp_sim_image) == 80);
+
+static_assert(offsetof(grasp_sim_hand, reserved) == 4);
+static_assert(offsetof(grasp_sim_hand, max_aperture) == 8);
+static_assert(offsetof(grasp_sim_hand, min_width) == 16);
+static_assert(offsetof(grasp_sim_hand, finger_length) == 24);
+static_assert(offsetof(grasp_sim_hand, finger_width) == 32);
+static_assert(offsetof(grasp_sim_hand, finger_thickness) == 40);
+static_assert(offsetof(grasp_sim_hand, palm_width) == 48);
+static_assert(offsetof(grasp_sim_hand, palm_depth) == 56);
+static_assert(offsetof(grasp_sim_hand, approach_distance) == 64);
+static_assert(offsetof(grasp_sim_hand, friction) == 72);
+static_assert(offsetof(grasp_sim_hand, table_clearance) == 80);
+static_assert(offsetof(grasp_sim_hand, contact_tolerance) == 88);
+static_assert(sizeof(grasp_sim_hand) == 96);
+
+static_assert(offsetof(grasp_sim_grasp_result, reason) == 4);
+static_assert(offsetof(grasp_sim_grasp_result, width) == 8);
+static_assert(offsetof(grasp_sim_grasp_result, contact) == 16);
+static_assert(offsetof(grasp_sim_grasp_result, normal) == 64);
+static_assert(offsetof(grasp_sim_grasp_result, normal_angle) == 112);
+static_assert(offsetof(grasp_sim_grasp_result, message) == 128);
+static_assert(sizeof(grasp_sim_grasp_result) == 384);
+
+static_assert(offsetof(grasp_sim_teacher_options, count) == 4);
+static_assert(offsetof(grasp_sim_teacher_options, seed) == 8);
+static_assert(offsetof(grasp_sim_teacher_options, max_attempts) == 16);
+static_assert(offsetof(grasp_sim_teacher_options, reserved) == 20);
+static_assert(offsetof(grasp_sim_teacher_options, max_heading) == 24);
+static_assert(offsetof(grasp_sim_teacher_options, hand) == 32);
+static_assert(sizeof(grasp_sim_teacher_options) == 40);
+
+static_assert(offsetof(grasp_sim_dataset_options, view_count) == 4);
+static_assert(offsetof(grasp_sim_dataset_options, demo_stride) == 8);
+static_assert(offsetof(grasp_sim_dataset_options, noisy) == 12);
+static_assert(offsetof(grasp_sim_dataset_options, position) == 16);
+static_assert(offsetof(grasp_sim_dataset_options, seed) == 32);
+static_assert(offsetof(grasp_sim_dataset_options, demo_scale) == 40);
+static_assert(offsetof(grasp_sim_dataset_options, noise) == 48);
+static_assert(offsetof(grasp_sim_dataset_options, camera) == 56);
+static_assert(offsetof(grasp_sim_dataset_options, scene) == 64);
+static_assert(offsetof(grasp_sim_dataset_options, hand) == 72);
+static_assert(offsetof(grasp_sim_dataset_options, progress) == 80);
+static_assert(offsetof(grasp_sim_dataset_options, progress_user_data) == 88);
+static_assert(sizeof(grasp_sim_dataset_options) == 96);

@@ -1,0 +1,511 @@
+/*
+ * grasp simulator — a simulated table-top world to train, run and measure the method without a
+ * robot (ARCHITECTURE §6, §7). C99.
+ *
+ * A scene holds a table, one object standing on it at (x, y, θ_z), a stereo camera and an arm
+ * base placement. From a scene you can
+ *   - render what the camera sees: organized xyz in the base frame (a grasp_frame for
+ *     grasp_orient / grasp_dataset_add_view), a colour image and a per-pixel label image, with
+ *     a stereo noise model (grasp_sim_render);
+ *   - check whether a hand pose would grasp the object, and why not (grasp_sim_check_grasp);
+ *   - have a simulated teacher demonstrate many valid grasps (grasp_sim_teach);
+ * and in one call generate the paper's whole training set into a grasp_dataset
+ * (grasp_sim_generate_dataset).
+ *
+ * Conventions: those of grasp.h (units metres/radians, base frame z up / x forward / y left,
+ * 4x4 row-major poses, int status codes with grasp_error_message(), versioned structs with
+ * struct_size + *_INIT + *_init(), outputs untouched on error, no exception crosses the ABI).
+ * In addition:
+ * Object frame  z up, the object resting on z = 0, origin at the centre of its footprint: a
+ *               placement (x, y, θ) puts that origin at (x, y, table height), rotated by θ about z.
+ * Camera frame  the optical frame of the left (reference) camera: x right, y down, z forward.
+ * Tool frame    origin at the centre of the palm face; z = approach, y = finger closing
+ *               direction, x = y × z (grasp.h "Tool frame").
+ * Threads       objects are immutable once created and may be shared by any number of threads
+ *               and scenes. Functions taking a `const grasp_sim_scene *` (rendering, grasp
+ *               check, teacher, getters) may run concurrently on one scene; the setters need
+ *               exclusive access to it.
+ * Determinism   every randomised function takes a seed; the same inputs and seed give
+ *               bit-identical outputs on the same build (the simulator uses its own PRNG, not
+ *               the C++ standard library's distributions).
+ */
+#ifndef GRASP_SIM_H
+#define GRASP_SIM_H
+
+#include <grasp/grasp.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------ */
+/* Objects                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* An immutable triangle mesh in the object frame, with a name and the grasp families the
+ * teacher demonstrates on it. Scenes keep their own reference: an object may be destroyed
+ * while scenes that hold it live on. */
+typedef struct grasp_sim_object grasp_sim_object;
+
+/* Which group a built-in object belongs to. */
+#define GRASP_SIM_SET_TRAINING 0 /* the paper's six training objects */
+#define GRASP_SIM_SET_NOVEL 1    /* the paper's eight novel objects */
+#define GRASP_SIM_SET_MESH 2     /* loaded from a file */
+
+/* The built-in library: procedural analogues of the paper's objects, sized like the real
+ * ones. Training: "coffee_can", "drill" (standing on its battery), "mouthwash", "mug" (with
+ * handle), "detergent" (jug with handle), "plastic_bottle". Novel: "dvd_case", "drill2",
+ * "shampoo", "mug2", "detergent2", "water_bottle", "salt", "box". */
+typedef struct grasp_sim_builtin_info {
+  uint32_t struct_size;   /* sizeof(grasp_sim_builtin_info) */
+  uint32_t set;           /* GRASP_SIM_SET_TRAINING or GRASP_SIM_SET_NOVEL */
+  const char *name;       /* static storage */
+  const char *similar_to; /* novel objects: the training object it resembles (the paper's
+                             "similar novel objects"), "" when completely novel; static */
+  uint32_t demos_per_view; /* demonstrations the teacher records per view by default */
+} grasp_sim_builtin_info;
+
+#define GRASP_SIM_BUILTIN_INFO_INIT {sizeof(grasp_sim_builtin_info), 0, NULL, NULL, 0}
+
+/* Set *info to GRASP_SIM_BUILTIN_INFO_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, struct_size too small), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_builtin_info_init(grasp_sim_builtin_info *info, uint32_t struct_size);
+
+/* Number of built-in objects (14). Errors: GRASP_E_INVALID_ARGUMENT (out_count NULL). */
+GRASP_API int grasp_sim_builtin_count(uint32_t *out_count);
+
+/* Describe built-in object `index` (0-based: the six training objects first, in the order
+ * above). out_info->struct_size must be set; only that many bytes are written.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_builtin_info_get(uint32_t index, grasp_sim_builtin_info *out_info);
+
+/* Create built-in object `name` (see above). The caller owns *out (grasp_sim_object_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name: the message lists the valid ones),
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_object_create_builtin(grasp_sim_object **out, const char *name);
+
+/* Flags of grasp_sim_object_load. */
+#define GRASP_SIM_LOAD_RECENTER 1u /* after the correction, translate the mesh so it rests on
+                                      z = 0 with the centre of its x-y bounds at the origin */
+
+/* Load a triangle mesh (OBJ, PLY, STL and the other formats Assimp reads; textures and
+ * materials are ignored, the mesh is drawn in one grey) as an object named `name` (NULL: the
+ * file name without directory and extension).
+ *   correction  optional (NULL: identity): 4x4 row-major affine transform applied to every
+ *               vertex first, in the file's units — e.g. a rotation that stands up a scan lying
+ *               on its side (the YCB drill) or a 0.001 scale for a file in millimetres. Its
+ *               3x3 part must be invertible and its last row 0 0 0 1.
+ *   flags       0 or GRASP_SIM_LOAD_RECENTER.
+ * Grasp families for the teacher are derived from the mesh's bounds (side grasps around the
+ * vertical line through its footprint centre, top grasps), 333 demonstrations per view.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL path or out, bad correction or flags),
+ *         GRASP_E_IO (unreadable file, unknown format, no triangles), GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_object_load(grasp_sim_object **out, const char *path, const char *name,
+                                    const double correction[16], uint32_t flags);
+
+/* Create an object from caller arrays (copied): `vertex_count` xyz triples (metres, object
+ * frame) and `triangle_count` index triples (0-based, each < vertex_count).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, zero counts, an index out of range, non-finite
+ *         vertex, name NULL/empty/longer than GRASP_MAX_NAME_LENGTH), GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_object_create_mesh(grasp_sim_object **out, const char *name,
+                                           const double *vertices, uint32_t vertex_count,
+                                           const uint32_t *triangles, uint32_t triangle_count);
+
+/* Release an object. NULL is a no-op. Scenes holding it keep their own reference. */
+GRASP_API void grasp_sim_object_destroy(grasp_sim_object *object);
+
+/* The object's name; *out_name is borrowed, valid until the object is destroyed.
+ * Errors: GRASP_E_INVALID_ARGUMENT. */
+GRASP_API int grasp_sim_object_name(const grasp_sim_object *object, const char **out_name);
+
+/* Triangle count and axis-aligned bounds in the object frame (metres). Any out pointer may
+ * be NULL. Errors: GRASP_E_INVALID_ARGUMENT (object NULL). */
+GRASP_API int grasp_sim_object_geometry(const grasp_sim_object *object, uint32_t *out_triangles,
+                                        double out_min[3], double out_max[3]);
+
+/* Write the object's mesh (object frame, metres) as a Wavefront OBJ file.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO. */
+GRASP_API int grasp_sim_object_save_obj(const grasp_sim_object *object, const char *path);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Cameras                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A pinhole stereo camera: intrinsics of the left (reference) image, the baseline the noise
+ * model needs, and the pose of its optical frame in the base frame. Pixel (u, v) has its
+ * centre at image coordinates (u, v); a point (x, y, z) of the optical frame projects to
+ * (fx x / z + cx, fy y / z + cy). */
+typedef struct grasp_sim_camera {
+  uint32_t struct_size; /* sizeof(grasp_sim_camera) */
+  uint32_t width;       /* pixels, 1..GRASP_MAX_FRAME_SIDE */
+  uint32_t height;      /* pixels, 1..GRASP_MAX_FRAME_SIDE */
+  uint32_t reserved;    /* must be 0 */
+  double fx, fy;        /* focal lengths, pixels, > 0 */
+  double cx, cy;        /* principal point, pixels */
+  double baseline;      /* metres between the left and right cameras, > 0 */
+  double pose[16];      /* optical frame in the base frame, 4x4 row-major rigid transform */
+  double min_depth;     /* the stereo matcher's range along the optical axis, metres: */
+  double max_depth;     /*   0 < min_depth < max_depth; outside it nothing is measured */
+} grasp_sim_camera;
+
+/* The default, preset "bumblebee2_head": a Point Grey BumbleBee2 (BB2-03S2C-60: 640x480,
+ * 6 mm lens, 7.4 um pixels → f = 810.8 px, 43° horizontal field of view; 12 cm baseline) on
+ * the robot's head 0.70 m above the table, straight above the arm base, pitched 45° down: its
+ * optical axis meets the scene at (0.60, 0, 0.10), 0.85 m away. Matching range 0.3..4 m. */
+#define GRASP_SIM_SQRT1_2 0.70710678118654752440
+#define GRASP_SIM_CAMERA_INIT                                                                  \
+  {sizeof(grasp_sim_camera),                                                                   \
+   640u,                                                                                       \
+   480u,                                                                                       \
+   0u,                                                                                         \
+   810.8,                                                                                      \
+   810.8,                                                                                      \
+   319.5,                                                                                      \
+   239.5,                                                                                      \
+   0.12,                                                                                       \
+   {0.0, -GRASP_SIM_SQRT1_2, GRASP_SIM_SQRT1_2, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0,                 \
+    -GRASP_SIM_SQRT1_2, -GRASP_SIM_SQRT1_2, 0.70, 0.0, 0.0, 0.0, 1.0},                         \
+   0.3,                                                                                        \
+   4.0}
+
+/* Set *camera to GRASP_SIM_CAMERA_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, struct_size too small), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_camera_init(grasp_sim_camera *camera, uint32_t struct_size);
+
+/* Fill *camera (its struct_size set by the caller) with a preset: "bumblebee2_head" (the
+ * default above) or "bumblebee2_wide_head" (the same with the 3.8 mm lens: f = 513.5 px, 66°).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_camera_preset(grasp_sim_camera *camera, const char *name);
+
+/* Set camera->pose to look from `eye` at `target` (base frame, metres) with the image's up
+ * towards +z; other fields are kept. camera->struct_size must be set.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, eye == target, vertical view, non-finite),
+ *         GRASP_E_VERSION. */
+GRASP_API int grasp_sim_camera_look_at(grasp_sim_camera *camera, const double eye[3],
+                                       const double target[3]);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Scenes                                                                                     */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct grasp_sim_scene grasp_sim_scene;
+
+typedef struct grasp_sim_scene_options {
+  uint32_t struct_size;   /* sizeof(grasp_sim_scene_options) */
+  uint32_t reserved;      /* must be 0 */
+  double table_height;    /* z of the table top in the base frame, metres; default 0 (the arm
+                             is mounted on the table top at the base-frame origin) */
+  double table_center[2]; /* x, y of the table top's centre; default (0.6, 0) */
+  double table_size[2];   /* extent along x and y, metres, > 0; default (1.0, 1.4) */
+  const char *arm;        /* arm preset: "wam" (default, NULL means "wam"), "panda", "ur5" */
+} grasp_sim_scene_options;
+
+#define GRASP_SIM_SCENE_OPTIONS_INIT                                                           \
+  {sizeof(grasp_sim_scene_options), 0u, 0.0, {0.6, 0.0}, {1.0, 1.4}, NULL}
+
+/* Set *options to GRASP_SIM_SCENE_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_scene_options_init(grasp_sim_scene_options *options, uint32_t struct_size);
+
+/* Create a scene: the table of `options` (NULL: defaults), no object, the default camera
+ * (GRASP_SIM_CAMERA_INIT) and the arm preset's base placement. The caller owns *out
+ * (grasp_sim_scene_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT (bad options, unknown arm), GRASP_E_VERSION,
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_scene_create(grasp_sim_scene **out, const grasp_sim_scene_options *options);
+
+/* Release a scene. NULL is a no-op. */
+GRASP_API void grasp_sim_scene_destroy(grasp_sim_scene *scene);
+
+/* Stand `object` on the table with its origin at (x, y) (base frame, metres) rotated by
+ * `theta` (radians) about z; replaces the previous object. The scene keeps its own reference.
+ * object NULL removes the object.
+ * Errors: GRASP_E_INVALID_ARGUMENT (scene NULL, non-finite placement, (x, y) off the table). */
+GRASP_API int grasp_sim_scene_set_object(grasp_sim_scene *scene, const grasp_sim_object *object,
+                                         double x, double y, double theta);
+
+/* The object's pose (object frame in the base frame, 4x4 row-major) into out_pose[16].
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL), GRASP_E_NO_OBJECT (the scene has no object). */
+GRASP_API int grasp_sim_scene_object_pose(const grasp_sim_scene *scene, double out_pose[16]);
+
+/* Replace the scene's camera (copied). Errors: GRASP_E_INVALID_ARGUMENT (NULL, invalid
+ * intrinsics, size, depth range or a pose that is not a rigid transform), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_scene_set_camera(grasp_sim_scene *scene, const grasp_sim_camera *camera);
+
+/* The scene's camera into *out_camera (its struct_size set by the caller; only that many
+ * bytes are written). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_scene_get_camera(const grasp_sim_scene *scene, grasp_sim_camera *out_camera);
+
+/* The arm placement: *out_preset (borrowed, valid until the scene is destroyed or its arm is
+ * changed) and out_base_pose[16], the pose of the arm's kinematic frame 0 in the base frame
+ * ("wam": the shoulder, 0.346 m above its base_link at the origin; "panda": its base; "ur5":
+ * its DH base, rotated 180° about z from base_link). Either out pointer may be NULL.
+ * Errors: GRASP_E_INVALID_ARGUMENT (scene NULL). */
+GRASP_API int grasp_sim_scene_arm(const grasp_sim_scene *scene, const char **out_preset,
+                                  double out_base_pose[16]);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Rendering                                                                                  */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The stereo noise model, applied per pixel to the ideal depth z (optical-frame z), in order:
+ *  1. z outside the camera's [min_depth, max_depth] is not measured (always, even disabled);
+ *  2. grazing dropout: with θ the angle between pixel ray and surface normal, lost with
+ *     probability (θ − grazing_start)/(grazing_end − grazing_start), clamped to [0, 1];
+ *  3. random dropout with probability `dropout` (low texture, specularities);
+ *  4. mixed pixels: next to a depth jump > edge_threshold in the 4-neighbourhood, with
+ *     probability mixed_pixel the depth becomes z + w (z_n − z), w ~ U(0, 1); next to nothing
+ *     (background) the pixel is dropped instead;
+ *  5. disparity noise: d = fx·baseline/z + σ_d·N(0, 1), z' = fx·baseline/d — to first order
+ *     σ_z = z²·σ_d/(fx·baseline), along the pixel's ray;
+ *  6. speckle: with probability `speckle`, z' ± U(speckle_min, speckle_max) (wrong matches).
+ * Each pixel draws from its own stream of the seed: a frame is a pure function of the scene,
+ * the parameters and the seed. */
+typedef struct grasp_sim_noise {
+  uint32_t struct_size;   /* sizeof(grasp_sim_noise) */
+  uint32_t enabled;       /* 0: the ideal frame (only step 1); default 1 */
+  double sigma_disparity; /* σ_d, pixels, >= 0; default 0.2 (SAD block matching on texture) */
+  double grazing_start;   /* radians, default 70° */
+  double grazing_end;     /* radians, > grazing_start, <= π/2; default 85° */
+  double dropout;         /* probability, default 0.01 */
+  double edge_threshold;  /* metres, > 0; default 0.02 */
+  double mixed_pixel;     /* probability, default 0.5 */
+  double speckle;         /* probability, default 0.002 */
+  double speckle_min;     /* metres, default 0.05 */
+  double speckle_max;     /* metres, >= speckle_min; default 0.4 */
+} grasp_sim_noise;
+
+#define GRASP_SIM_NOISE_INIT                                                                   \
+  {sizeof(grasp_sim_noise), 1u, 0.2, 1.2217304763960306, 1.4835298641951802, 0.01, 0.02, 0.5,    \
+   0.002, 0.05, 0.4}
+
+/* Set *noise to GRASP_SIM_NOISE_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_noise_init(grasp_sim_noise *noise, uint32_t struct_size);
+
+/* Per-pixel labels of the label image: what the pixel's ray truly hits (independent of
+ * noise: a dropped pixel keeps its label). */
+#define GRASP_SIM_LABEL_BACKGROUND 0
+#define GRASP_SIM_LABEL_TABLE 1
+#define GRASP_SIM_LABEL_OBJECT 2
+
+/* Caller-owned output images of width x height pixels (the camera's size). Every pointer but
+ * xyz may be NULL (that image is not produced). Strides are bytes from one row to the next;
+ * 0 means packed. */
+typedef struct grasp_sim_image {
+  uint32_t struct_size; /* sizeof(grasp_sim_image) */
+  uint32_t width;       /* must equal the scene camera's width */
+  uint32_t height;      /* must equal the scene camera's height */
+  uint32_t reserved;    /* must be 0 */
+  float *xyz;           /* required: 3 floats per pixel, base frame, NaN where nothing measured;
+                           4-byte aligned, stride >= width * 12 */
+  size_t xyz_stride;
+  uint8_t *rgb; /* optional: R G B per pixel (left image); stride >= width * 3 */
+  size_t rgb_stride;
+  uint8_t *label; /* optional: one GRASP_SIM_LABEL_* per pixel; stride >= width */
+  size_t label_stride;
+  float *depth; /* optional: measured optical-frame z, NaN where none; stride >= width * 4 */
+  size_t depth_stride;
+} grasp_sim_image;
+
+#define GRASP_SIM_IMAGE_INIT {sizeof(grasp_sim_image), 0u, 0u, 0u, NULL, 0, NULL, 0, NULL, 0, NULL, 0}
+
+/* Set *image to GRASP_SIM_IMAGE_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_image_init(grasp_sim_image *image, uint32_t struct_size);
+
+/* Render what the scene's camera sees (z-buffer rasterisation of the table and the object)
+ * into the caller's buffers.
+ *   noise      NULL: the ideal frame (depth range only); else the model above.
+ *   seed       seed of the noise; same scene, noise and seed → bit-identical images.
+ *   image      caller buffers; written only on success.
+ *   out_frame  optional (NULL): receives a grasp_frame describing image->xyz/rgb (coords
+ *              GRASP_COORDS_BASE), ready for grasp_orient or grasp_dataset_add_view; its
+ *              struct_size must be set by the caller. It borrows the caller's buffers.
+ * A scene without object renders the table alone.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, size different from the camera's, bad strides or
+ *         alignment, invalid noise parameters), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_render(const grasp_sim_scene *scene, const grasp_sim_noise *noise,
+                               uint64_t seed, grasp_sim_image *image, grasp_frame *out_frame);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Grasp check                                                                                */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The hand: a parallel-jaw gripper in the tool frame. Two finger plates (finger_width along
+ * x, finger_thickness along y) reach from the palm face (z = 0) to z = finger_length; open,
+ * their inner faces are at y = ±max_aperture/2. The palm is a box behind the palm face
+ * (z in [−palm_depth, 0], x in ±palm_width/2) spanning both fingers. Metres. */
+typedef struct grasp_sim_hand {
+  uint32_t struct_size;     /* sizeof(grasp_sim_hand) */
+  uint32_t reserved;        /* must be 0 */
+  double max_aperture;      /* widest object the open fingers pass around */
+  double min_width;         /* a thinner object is not held (the plates meet); < max_aperture */
+  double finger_length;
+  double finger_width;
+  double finger_thickness;
+  double palm_width;
+  double palm_depth;
+  double approach_distance; /* the open hand moves in along +z from this far back, >= 0 */
+  double friction;          /* Coulomb μ: contact normals within atan(μ) of the closing axis */
+  double table_clearance;   /* the hand must stay this far above the table top */
+  double contact_tolerance; /* surface within this of a plate's first touch is in contact, > 0 */
+} grasp_sim_hand;
+
+/* The default, preset "barrett": the Barrett BH8-280 as a parallel jaw (fingers 1+2 against
+ * finger 3): 15 cm opening, 7 cm reach, 2.5 cm wide and 2 cm thick fingers, 6 cm x 8 cm palm,
+ * 10 cm approach, μ = 0.5, 2 mm table clearance, 2 mm contact tolerance. */
+#define GRASP_SIM_HAND_INIT                                                                    \
+  {sizeof(grasp_sim_hand), 0u, 0.15, 0.003, 0.07, 0.025, 0.02, 0.06, 0.08, 0.10, 0.5, 0.002,     \
+   0.002}
+
+/* Set *hand to GRASP_SIM_HAND_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_hand_init(grasp_sim_hand *hand, uint32_t struct_size);
+
+/* Fill *hand (struct_size set by the caller) with a preset: "barrett" (the default above) or
+ * "panda" (Franka Hand: 8 cm opening, 4.5 cm fingers).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_hand_preset(grasp_sim_hand *hand, const char *name);
+
+/* Why a grasp fails (grasp_sim_grasp_result.reason); the first rule broken, in this order. */
+#define GRASP_SIM_GRASP_OK 0               /* the grasp holds */
+#define GRASP_SIM_GRASP_TABLE_COLLISION 1  /* the swept hand goes below the table top */
+#define GRASP_SIM_GRASP_OBJECT_COLLISION 2 /* the palm or a finger hits the object on approach
+                                              (or a finger would land on it) */
+#define GRASP_SIM_GRASP_TOO_WIDE 3         /* the object is wider than the aperture there */
+#define GRASP_SIM_GRASP_NO_CONTACT 4       /* nothing of the object between the fingers */
+#define GRASP_SIM_GRASP_TOO_THIN 5         /* thinner than min_width between the fingers */
+#define GRASP_SIM_GRASP_FRICTION_CONE 6    /* a contact normal lies outside the friction cone */
+
+/* Symbolic name of a reason ("ok", "table_collision", ...); "unknown" otherwise. Static. */
+GRASP_API const char *grasp_sim_grasp_reason_name(int reason);
+
+typedef struct grasp_sim_grasp_result {
+  uint32_t struct_size; /* sizeof(grasp_sim_grasp_result), set by the caller */
+  int32_t reason;       /* GRASP_SIM_GRASP_* */
+  double width;         /* object width between the contacts, metres (0 if not reached) */
+  double contact[2][3]; /* contacts of the +y plate [0] and the −y plate [1], base frame */
+  double normal[2][3];  /* unit contact normals (out of the object, towards the plate), base */
+  double normal_angle[2]; /* angle between each normal and the closing axis, radians */
+  char message[256];    /* one line saying why it fails (NUL-terminated, "" when it holds) */
+} grasp_sim_grasp_result;
+
+#define GRASP_SIM_GRASP_RESULT_INIT                                                            \
+  {sizeof(grasp_sim_grasp_result), 0, 0.0, {{0, 0, 0}, {0, 0, 0}}, {{0, 0, 0}, {0, 0, 0}},      \
+   {0, 0}, {0}}
+
+/* Set *result to GRASP_SIM_GRASP_RESULT_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_grasp_result_init(grasp_sim_grasp_result *result, uint32_t struct_size);
+
+/* Would the hand, at tool pose `pose` (4x4 row-major, base frame), grasp the scene's object?
+ * Against the object's true mesh and the table: (1) the open hand's volume swept along its
+ * approach axis stays above the table; (2) the object's cross-section between the plates
+ * fits the aperture and lies between the open fingers; (3) the swept palm and fingers do not
+ * penetrate the object; (4) closing, both plates touch it; (5) it is at least min_width thick
+ * there; (6) each plate's mean contact normal lies within atan(μ) of the closing axis.
+ * A failing grasp is a successful check: the function returns GRASP_OK with
+ * out_result->reason != GRASP_SIM_GRASP_OK and a message.
+ *   hand  NULL: GRASP_SIM_HAND_INIT.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, invalid hand, pose not a rigid transform),
+ *         GRASP_E_NO_OBJECT (the scene has no object), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene *scene, const grasp_sim_hand *hand,
+                                    const double pose[16], grasp_sim_grasp_result *out_result);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Teacher                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct grasp_sim_teacher_options {
+  uint32_t struct_size;  /* sizeof(grasp_sim_teacher_options) */
+  uint32_t count;        /* demonstrations wanted; 0 (default): the object's demos_per_view */
+  uint64_t seed;         /* default 1 */
+  uint32_t max_attempts; /* candidate poses tried at most; 0 (default): 60 x count */
+  uint32_t reserved;     /* must be 0 */
+  double max_heading;    /* radians: approaches whose horizontal heading is further than this
+                            from the direction arm base → object are not demonstrated (the
+                            operator guides the arm from its side); default 100° */
+  const grasp_sim_hand *hand; /* NULL (default): GRASP_SIM_HAND_INIT; copied during the call */
+} grasp_sim_teacher_options;
+
+#define GRASP_SIM_TEACHER_OPTIONS_INIT                                                         \
+  {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL}
+
+/* Set *options to GRASP_SIM_TEACHER_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_teacher_options_init(grasp_sim_teacher_options *options,
+                                             uint32_t struct_size);
+
+/* Demonstrate grasps on the scene's object as the paper's operator did: side grasps at
+ * various heights and azimuths, top grasps on caps and handles, with human-like jitter; each
+ * pose is a tool pose (4x4 row-major, base frame) that passes grasp_sim_check_grasp with the
+ * same hand. Poses are written to out_poses[16 * i .. 16 * i + 15] for i < *out_count, where
+ * *out_count <= min(wanted, capacity) (fewer when the attempts ran out; possibly 0).
+ * Deterministic for a seed.
+ *   options  NULL: defaults.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL scene/out_poses/out_count, capacity 0, invalid
+ *         options or hand), GRASP_E_NO_OBJECT (no object in the scene), GRASP_E_VERSION,
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_teach(const grasp_sim_scene *scene, const grasp_sim_teacher_options *options,
+                              double *out_poses, uint32_t capacity, uint32_t *out_count);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Training sets                                                                              */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Progress of grasp_sim_generate_dataset: `done` of `total` views rendered. Return nonzero to
+ * cancel. Called on the calling thread. */
+typedef int (*grasp_sim_progress_fn)(uint32_t done, uint32_t total, void *user_data);
+
+typedef struct grasp_sim_dataset_options {
+  uint32_t struct_size;   /* sizeof(grasp_sim_dataset_options) */
+  uint32_t view_count;    /* views per object at α = 2πk/view_count; default 36 (10°) */
+  uint32_t demo_stride;   /* demonstrations at every demo_stride-th view; default 3 (→ 12
+                             views at 30°) */
+  uint32_t noisy;         /* 1 (default): render with `noise`; 0: ideal frames */
+  double position[2];     /* where each object stands (x, y), base frame; default (0.6, 0) */
+  uint64_t seed;          /* default 1 */
+  double demo_scale;      /* demonstrations per demonstrated view: the object's demos_per_view
+                             x demo_scale, varied by ±25 % per view; 0 = none; default 1 */
+  const grasp_sim_noise *noise;   /* NULL (default): GRASP_SIM_NOISE_INIT */
+  const grasp_sim_camera *camera; /* NULL (default): GRASP_SIM_CAMERA_INIT */
+  const grasp_sim_scene_options *scene; /* NULL (default): GRASP_SIM_SCENE_OPTIONS_INIT */
+  const grasp_sim_hand *hand;     /* NULL (default): GRASP_SIM_HAND_INIT */
+  grasp_sim_progress_fn progress; /* optional */
+  void *progress_user_data;
+} grasp_sim_dataset_options;
+
+#define GRASP_SIM_DATASET_OPTIONS_INIT                                                         \
+  {sizeof(grasp_sim_dataset_options), 36u, 3u, 1u, {0.6, 0.0}, 1u, 1.0, NULL, NULL, NULL, NULL, \
+   NULL, NULL}
+
+/* Set *options to GRASP_SIM_DATASET_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_sim_dataset_options_init(grasp_sim_dataset_options *options,
+                                             uint32_t struct_size);
+
+/* Generate the paper's training set into `dataset`: for each object, view_count views
+ * (class name, α, rendered frame) and, at every demo_stride-th view, the teacher's
+ * demonstrations (class name, α, tool pose, GRASP_DEMO_REF_VIEW). Appended object by object,
+ * views before demonstrations. With the defaults and the six built-in training objects:
+ * 216 views and about 24,000 demonstrations (paper: 23,984).
+ *   objects      `object_count` objects, or NULL with object_count 0 for the six built-in
+ *                training objects.
+ *   class_names  NULL: each object's name; else object_count names (non-empty).
+ *   out_views, out_demonstrations  optional (NULL): how many records were appended.
+ * Memory: each 640x480 view keeps 4.6 MB in the dataset (about 1 GB for 216 views).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL dataset, bad options, a NULL object or name, too many
+ *         records), GRASP_E_CANCELLED (progress returned nonzero), GRASP_E_VERSION,
+ *         GRASP_E_NO_MEMORY. On error the dataset is unchanged. */
+GRASP_API int grasp_sim_generate_dataset(grasp_dataset *dataset,
+                                         const grasp_sim_object *const *objects,
+                                         const char *const *class_names, uint32_t object_count,
+                                         const grasp_sim_dataset_options *options,
+                                         uint32_t *out_views, uint32_t *out_demonstrations);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* GRASP_SIM_H */

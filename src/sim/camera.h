@@ -1,0 +1,38 @@
+// A pinhole stereo camera: intrinsics of the (left, reference) image, the stereo baseline the
+// noise model needs, and the pose of its optical frame in the base frame.
+//
+// Optical frame: x right, y down, z forward (the OpenCV / ROS "_optical_frame" convention).
+// Pixel (u, v) has its centre at image coordinates (u, v); a point (x, y, z) in the optical
+// frame projects to (fx x / z + cx, fy y / z + cy).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+
+namespace grasp::sim {
+
+struct Camera {
+  uint32_t width = 640, height = 480;
+  double fx = 810.8, fy = 810.8, cx = 319.5, cy = 239.5;  // pixels
+  double baseline = 0.12;                                 // metres, left to right camera
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // optical frame in the base frame
+  double min_depth = 0.3, max_depth = 4.0;                 // matcher's range along z, metres
+
+  // Throws kInvalidArgument naming the first bad field.
+  void validate() const;
+};
+
+// "bumblebee2_head" (the default): a Point Grey BumbleBee2 BB2-03S2C-60 — 640x480, 6 mm lens
+// with 7.4 µm pixels (f = 810.8 px, 43° horizontal field of view), 12 cm baseline — mounted on
+// the robot's head 0.70 m above the table, above the arm base, pitched 45° down: its optical
+// axis meets the table-top scene at (0.60, 0, 0.10), 0.85 m away.
+// "bumblebee2_wide_head": the same with the 3.8 mm lens (f = 513.5 px, 66°).
+// Throws kInvalidArgument for another name.
+Camera camera_preset(const std::string& name);
+
+// Optical-frame pose of a camera at `eye` looking at `target` with the image's "up" towards
+// +z of the base frame. Throws when eye == target or the view is vertical.
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
+
+}  // namespace grasp::sim

@@ -1,0 +1,282 @@
+#include "sim/grasp_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "core/dataset.h"
+#include "core/error.h"
+
+namespace grasp::sim {
+namespace {
+
+using Eigen::Vector3d;
+
+// An axis-aligned box in the tool frame.
+struct Box {
+  Vector3d lo, hi;
+  const char* name;
+};
+
+// Akenine-Möller's separating-axis test of a triangle against an axis-aligned box.
+bool triangle_overlaps_box(const Vector3d& center, const Vector3d& half, const Vector3d& a, const Vector3d& b,
+                           const Vector3d& c) {
+  const Vector3d v0 = a - center, v1 = b - center, v2 = c - center;
+  const Vector3d e[3] = {v1 - v0, v2 - v1, v0 - v2};
+  // Nine edge-cross-axis tests.
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      Vector3d axis = Vector3d::Zero();
+      axis[(k + 1) % 3] = -e[i][(k + 2) % 3];
+      axis[(k + 2) % 3] = e[i][(k + 1) % 3];
+      // axis = unit_k × e_i
+      const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
+      const double r = half[(k + 1) % 3] * std::abs(axis[(k + 1) % 3]) + half[(k + 2) % 3] * std::abs(axis[(k + 2) % 3]);
+      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
+    }
+  }
+  // The box's face normals.
+  for (int k = 0; k < 3; ++k)
+    if (std::min({v0[k], v1[k], v2[k]}) > half[k] || std::max({v0[k], v1[k], v2[k]}) < -half[k]) return false;
+  // The triangle's plane.
+  const Vector3d n = e[0].cross(e[1]);
+  const double r = half.x() * std::abs(n.x()) + half.y() * std::abs(n.y()) + half.z() * std::abs(n.z());
+  return std::abs(n.dot(v0)) <= r;
+}
+
+struct ToolMesh {
+  std::vector<Vector3d> v;  // object vertices in the tool frame
+  const TriangleMesh* mesh;
+};
+
+ToolMesh to_tool(const Scene& scene, const Eigen::Isometry3d& tool_pose) {
+  ToolMesh t;
+  t.mesh = &scene.world_mesh();
+  const Eigen::Isometry3d inv = tool_pose.inverse();
+  t.v.reserve(t.mesh->vertices.size());
+  for (const auto& p : t.mesh->vertices) t.v.push_back(inv * p);
+  return t;
+}
+
+// Samples of the closing profile: lines parallel to y at (x_i, z_j) over the plates.
+constexpr int kNx = 5, kNz = 15;
+
+struct Sample {
+  double x, z;
+  double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
+  size_t tri_max = 0, tri_min = 0;
+  bool hit() const { return y_max >= y_min; }
+};
+
+std::vector<Sample> sample_profile(const ToolMesh& tm, const Hand& hand) {
+  std::vector<Sample> s;
+  s.reserve(kNx * kNz);
+  const double w2 = hand.finger_width / 2, z0 = 0.001, z1 = hand.finger_length;
+  for (int j = 0; j < kNz; ++j)
+    for (int i = 0; i < kNx; ++i) {
+      Sample p;
+      p.x = -w2 + hand.finger_width * i / (kNx - 1);
+      p.z = z0 + (z1 - z0) * j / (kNz - 1);
+      s.push_back(p);
+    }
+  const auto& tris = tm.mesh->triangles;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Vector3d& a = tm.v[tris[t][0]];
+    const Vector3d& b = tm.v[tris[t][1]];
+    const Vector3d& c = tm.v[tris[t][2]];
+    const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
+    const double zmin = std::min({a.z(), b.z(), c.z()}), zmax = std::max({a.z(), b.z(), c.z()});
+    if (xmax < -w2 || xmin > w2 || zmax < z0 || zmin > z1) continue;
+    // Barycentric coordinates in the x–z projection.
+    const double d = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
+    if (std::abs(d) < 1e-14) continue;  // edge-on to the closing axis
+    for (auto& p : s) {
+      if (p.x < xmin || p.x > xmax || p.z < zmin || p.z > zmax) continue;
+      const double l1 = ((p.x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (p.z - a.z())) / d;
+      const double l2 = ((b.x() - a.x()) * (p.z - a.z()) - (p.x - a.x()) * (b.z() - a.z())) / d;
+      if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+      const double y = a.y() + l1 * (b.y() - a.y()) + l2 * (c.y() - a.y());
+      if (y > p.y_max) {
+        p.y_max = y;
+        p.tri_max = t;
+      }
+      if (y < p.y_min) {
+        p.y_min = y;
+        p.tri_min = t;
+      }
+    }
+  }
+  return s;
+}
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+const char* failure_name(GraspFailure f) {
+  switch (f) {
+    case GraspFailure::kNone: return "ok";
+    case GraspFailure::kTableCollision: return "table_collision";
+    case GraspFailure::kObjectCollision: return "object_collision";
+    case GraspFailure::kTooWide: return "too_wide";
+    case GraspFailure::kNoContact: return "no_contact";
+    case GraspFailure::kTooThin: return "too_thin";
+    case GraspFailure::kFrictionCone: return "friction_cone";
+  }
+  return "unknown";
+}
+
+double ray_cast(const TriangleMesh& mesh, const Vector3d& origin, const Vector3d& dir) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles) {
+    // Möller–Trumbore.
+    const Vector3d& a = mesh.vertices[t[0]];
+    const Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+    const Vector3d p = dir.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-15) continue;
+    const double inv = 1.0 / det;
+    const Vector3d s = origin - a;
+    const double u = s.dot(p) * inv;
+    if (u < 0 || u > 1) continue;
+    const Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) * inv;
+    if (v < 0 || u + v > 1) continue;
+    const double dist = e2.dot(q) * inv;
+    if (dist > 0 && dist < best) best = dist;
+  }
+  return std::isfinite(best) ? best : -1.0;
+}
+
+ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  ClosingProfile p;
+  p.y_min = std::numeric_limits<double>::infinity();
+  p.y_max = -std::numeric_limits<double>::infinity();
+  for (const auto& s : sample_profile(tm, hand)) {
+    if (!s.hit()) continue;
+    p.hit = true;
+    p.y_min = std::min(p.y_min, s.y_min);
+    p.y_max = std::max(p.y_max, s.y_max);
+  }
+  if (!p.hit) p.y_min = p.y_max = 0;
+  return p;
+}
+
+GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  hand.validate();
+  require(scene.has_object(), "the scene has no object to grasp");
+  validate_rigid_pose(tool_pose.matrix(), "tool pose");
+  GraspCheckResult r;
+  auto failed = [&r](GraspFailure f, std::string msg) {
+    r.reason = f;
+    r.message = std::move(msg);
+    return r;
+  };
+  const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
+  const double L = hand.finger_length, D = hand.approach_distance;
+  const Box boxes[3] = {
+      {Vector3d(-w2, a2, -D), Vector3d(w2, a2 + t, L), "the +y finger"},
+      {Vector3d(-w2, -a2 - t, -D), Vector3d(w2, -a2, L), "the -y finger"},
+      {Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth - D), Vector3d(hand.palm_width / 2, a2 + t, 0),
+       "the palm"},
+  };
+
+  // 1. The swept hand stays above the table (convex boxes: their corners suffice).
+  const double table_z = scene.table.height + hand.table_clearance;
+  for (const Box& b : boxes)
+    for (int c = 0; c < 8; ++c) {
+      const Vector3d corner(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), c & 4 ? b.hi.z() : b.lo.z());
+      const Vector3d p = tool_pose * corner;
+      if (p.z() < table_z)
+        return failed(GraspFailure::kTableCollision,
+                      std::string(b.name) + " reaches z = " + fmt(p.z()) + " m, below the table top at " +
+                          fmt(scene.table.height) + " m (+" + fmt(hand.table_clearance) + " m clearance)");
+    }
+
+  // 2. The cross-section between the plates.
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  const std::vector<Sample> samples = sample_profile(tm, hand);
+  double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
+  for (const auto& s : samples)
+    if (s.hit()) {
+      y_max = std::max(y_max, s.y_max);
+      y_min = std::min(y_min, s.y_min);
+    }
+  const bool any = y_max >= y_min;
+  if (any && y_max - y_min > hand.max_aperture)
+    return failed(GraspFailure::kTooWide, "the object is " + fmt(y_max - y_min) +
+                                              " m wide between the fingers, more than the aperture of " +
+                                              fmt(hand.max_aperture) + " m");
+  if (any && (y_max > a2 || y_min < -a2))
+    return failed(GraspFailure::kObjectCollision,
+                  std::string(y_max > a2 ? "the +y" : "the -y") +
+                      " finger would land on the object: it spans y = [" + fmt(y_min) + ", " + fmt(y_max) +
+                      "] m in the tool frame, the open fingers are at ±" + fmt(a2) + " m (not centred)");
+
+  // 3. The swept palm and fingers against the object.
+  const auto& tris = tm.mesh->triangles;
+  for (const Box& b : boxes) {
+    const Vector3d center = (b.lo + b.hi) / 2, half = (b.hi - b.lo) / 2;
+    for (size_t k = 0; k < tris.size(); ++k) {
+      const Vector3d& p0 = tm.v[tris[k][0]];
+      const Vector3d& p1 = tm.v[tris[k][1]];
+      const Vector3d& p2 = tm.v[tris[k][2]];
+      if (triangle_overlaps_box(center, half, p0, p1, p2)) {
+        const Vector3d hit = tool_pose * ((p0 + p1 + p2) / 3);
+        return failed(GraspFailure::kObjectCollision,
+                      std::string(b.name) + " hits the object on the approach (near " + fmt(hit.x()) + ", " +
+                          fmt(hit.y()) + ", " + fmt(hit.z()) + ")");
+      }
+    }
+  }
+
+  // 4. Closing: both plates touch.
+  if (!any)
+    return failed(GraspFailure::kNoContact, "nothing of the object lies between the fingers (within " +
+                                                fmt(L) + " m of the palm)");
+  r.width = y_max - y_min;
+  // 5. Wide enough to hold.
+  if (r.width < hand.min_width)
+    return failed(GraspFailure::kTooThin, "the object is only " + fmt(r.width) + " m thick between the fingers (< " +
+                                              fmt(hand.min_width) + " m)");
+  // 6. Contact normals within the friction cone.
+  const double cone = std::atan(hand.friction);
+  const Eigen::Matrix3d R = tool_pose.linear();
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    Vector3d n_sum = Vector3d::Zero(), p_sum = Vector3d::Zero();
+    int count = 0;
+    for (const auto& s : samples) {
+      if (!s.hit()) continue;
+      const double y = side == 0 ? s.y_max : s.y_min;
+      const double extreme = side == 0 ? y_max : y_min;
+      if (std::abs(y - extreme) > hand.contact_tolerance) continue;
+      Vector3d n = R.transpose() * tm.mesh->normal(side == 0 ? s.tri_max : s.tri_min);
+      if (n.y() * sign < 0) n = -n;  // out of the object, towards this plate
+      n_sum += n;
+      p_sum += Vector3d(s.x, y, s.z);
+      ++count;
+    }
+    const Vector3d n = n_sum.norm() > 0 ? Vector3d(n_sum.normalized()) : Vector3d(0, sign, 0);
+    r.angle[side] = std::acos(std::clamp(n.y() * sign, -1.0, 1.0));
+    r.normal[side] = R * n;
+    r.contact[side] = tool_pose * (p_sum / std::max(count, 1));
+  }
+  for (int side = 0; side < 2; ++side)
+    if (r.angle[side] > cone)
+      return failed(GraspFailure::kFrictionCone,
+                    std::string(side == 0 ? "the +y" : "the -y") + " contact normal is " +
+                        fmt(r.angle[side] * 180 / M_PI) + "° off the closing axis, outside the friction cone of " +
+                        fmt(cone * 180 / M_PI) + "° (μ = " + fmt(hand.friction) + ")");
+  return r;
+}
+
+}  // namespace grasp::sim

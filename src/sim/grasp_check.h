@@ -1,0 +1,65 @@
+// The grasp check: would the hand, at a given pose, grasp the scene's object?
+//
+// The success criterion of end-to-end evaluation (ARCHITECTURE §6). For a tool pose in the
+// base frame (hand.h), against the object's true mesh and the table, in this order:
+//  1. the open hand's swept volume (palm and fingers moved in along +z from
+//     approach_distance back) stays above the table top;
+//  2. the object's cross-section between the finger plates is at most max_aperture wide and
+//     lies between the open fingers (else a finger would land on it);
+//  3. the swept palm and fingers do not penetrate the object;
+//  4. closing, both plates touch the object (their first contacts, within contact_tolerance);
+//  5. the object is wider than min_width there;
+//  6. the mean contact normal of each plate lies within the friction cone, atan(μ), of the
+//     closing axis (antipodal within friction).
+// The first rule broken is reported, with a message saying why.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "sim/hand.h"
+#include "sim/scene.h"
+
+namespace grasp::sim {
+
+enum class GraspFailure : int {
+  kNone = 0,
+  kTableCollision = 1,
+  kObjectCollision = 2,
+  kTooWide = 3,
+  kNoContact = 4,
+  kTooThin = 5,
+  kFrictionCone = 6,
+};
+
+const char* failure_name(GraspFailure f);
+
+struct GraspCheckResult {
+  GraspFailure reason = GraspFailure::kNone;
+  std::string message;  // one line; "" when the grasp holds
+  double width = 0;     // object width between the contacts, metres (0 when unknown)
+  // Contact of the +y plate [0] and the −y plate [1], base frame; normals point out of the
+  // object towards the plate; angles between normal and closing axis, radians.
+  Eigen::Vector3d contact[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d normal[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double angle[2] = {0, 0};
+  bool ok() const { return reason == GraspFailure::kNone; }
+};
+
+// Throws kInvalidArgument for a scene without object, an invalid hand or a non-rigid pose.
+GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
+
+// The object's material between the finger plates, sampled along lines parallel to the
+// closing axis: y_min/y_max (tool frame) of the extreme surface, hit = false when nothing is
+// between the plates' x–z extent. Used by the teacher to centre a hand on its object.
+struct ClosingProfile {
+  bool hit = false;
+  double y_min = 0, y_max = 0;
+};
+ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
+
+// Distance along the unit ray (origin, dir) to the first surface of the object, or a
+// negative value when the ray misses. Base frame.
+double ray_cast(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir);
+
+}  // namespace grasp::sim

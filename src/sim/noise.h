@@ -1,0 +1,52 @@
+// The stereo noise model: what a block-matching stereo camera does to an ideal depth image.
+//
+// Applied per pixel to the ideal depth z (optical-frame z, metres) of GeometryBuffer, in this
+// order, each pixel drawing from its own SplitMix64 stream (derive_seed(seed, pixel index)), so a
+// frame is a pure function of (scene, parameters, seed):
+//  1. range: z outside the camera's [min_depth, max_depth] is not measured;
+//  2. grazing dropout: with θ the angle between the pixel ray and the surface normal, a pixel
+//     is lost with probability (θ − grazing_start) / (grazing_end − grazing_start), clamped to
+//     [0, 1] — matching fails on strongly foreshortened surfaces;
+//  3. random dropout with probability `dropout` (low texture, specularities);
+//  4. mixed pixels: a pixel whose 4-neighbourhood holds a depth jump larger than
+//     edge_threshold (or an unmeasured neighbour) is, with probability `mixed_pixel`, replaced
+//     by z + w (z_n − z), w ~ U(0, 1), z_n the neighbour across the largest jump; next to
+//     nothing at all it is dropped instead — the matching window straddles the edge;
+//  5. disparity noise: d = f b / z, d' = d + σ_d N(0, 1), z' = f b / d' (so that to first order
+//     σ_z = z² σ_d / (f b), growing with z²); d' ≤ 0 is not measured;
+//  6. speckle: with probability `speckle`, z' += ±U(speckle_min, speckle_max) (a wrong match).
+// The point is then placed on the pixel's ray at the measured z, so errors lie along the ray.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/camera.h"
+#include "sim/rasterizer.h"
+
+namespace grasp::sim {
+
+struct NoiseParams {
+  bool enabled = true;
+  // σ_d: 0.2 px, a typical sub-pixel accuracy of SAD block matching on textured surfaces
+  // (Point Grey quotes ~0.1–0.25 px for Triclops); gives σ_z ≈ 1.5 mm at 0.85 m.
+  double sigma_disparity = 0.2;
+  double grazing_start = 70.0 * M_PI / 180.0;  // radians
+  double grazing_end = 85.0 * M_PI / 180.0;    // radians
+  double dropout = 0.01;
+  double edge_threshold = 0.02;  // metres
+  double mixed_pixel = 0.5;
+  double speckle = 0.002;
+  double speckle_min = 0.05, speckle_max = 0.4;  // metres
+
+  // Throws kInvalidArgument naming the first bad parameter.
+  void validate() const;
+};
+
+// Measured depth per pixel (NaN where nothing is measured) from the ideal buffer, written to
+// out[0 .. width*height). With noise == nullptr or !noise->enabled only the camera's depth
+// range applies.
+void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const NoiseParams* noise, uint64_t seed,
+                   float* out);
+
+}  // namespace grasp::sim

@@ -1,0 +1,69 @@
+// Simulated objects: a triangle mesh in the object frame plus what the teacher needs to
+// demonstrate grasps on it.
+//
+// Object frame: z up, the object resting on z = 0, origin at the centre of its footprint (the
+// point a placement (x, y, θ_z) puts at (x, y) and rotates about). Metres.
+//
+// The built-in library holds procedural analogues of the paper's objects (Balaguer & Carpin,
+// Fig. 5–6): six training objects and eight novel ones, sized like the real household items.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/mesh.h"
+
+namespace grasp::sim {
+
+enum class ObjectSet : uint32_t {
+  kTraining = 0,  // the paper's six training objects
+  kNovel = 1,     // the paper's eight novel objects
+  kMesh = 2,      // loaded from a file or given by the user
+};
+
+// A family of human-like grasps the teacher samples from (object frame).
+struct GraspHint {
+  enum class Kind {
+    kSide,  // hand approaches (about) horizontally towards the vertical line through `axis`
+    kTop,   // hand approaches (about) downwards onto the point above `axis`
+  };
+  Kind kind = Kind::kSide;
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();  // x, y of the aimed-at vertical line
+  double z_min = 0, z_max = 0;                     // height range of the aimed-at point
+  double tilt_max = 0;  // side: downward tilt of the approach; top: tilt from vertical (rad)
+  // Yaws of the finger closing axis in the object frame (modulo π) the hand aligns with, each
+  // ± yaw_jitter; empty: any yaw.
+  std::vector<double> closing_yaws;
+  double yaw_jitter = 0;
+  double weight = 1;  // relative sampling frequency among the object's hints
+};
+
+struct ObjectModel {
+  std::string name;
+  ObjectSet set = ObjectSet::kMesh;
+  // For a novel object: the training class it resembles ("" when completely novel), the
+  // grouping of the paper's end-to-end experiment (similar vs completely novel objects).
+  std::string similar_to;
+  TriangleMesh mesh;
+  std::vector<GraspHint> hints;
+  // Demonstrations per demonstrated view the teacher records by default (the paper recorded
+  // 126–525 per view).
+  uint32_t demos_per_view = 333;
+};
+
+// Names of the built-in objects: the six training objects first (in the paper's order),
+// then the eight novel ones.
+const std::vector<std::string>& builtin_names();
+// The built-in object `name`; throws kInvalidArgument listing the valid names otherwise.
+ObjectModel make_builtin(std::string_view name);
+
+// An object from a mesh (a loaded file, user triangles): set kMesh, generic grasp hints.
+// Throws kInvalidArgument for an empty mesh, non-finite vertices or bad indices.
+ObjectModel make_mesh_object(std::string name, TriangleMesh mesh);
+
+// Grasp hints for an object without any (a loaded mesh): side grasps around the vertical line
+// through its footprint centre and top grasps from above, sized from its bounds.
+std::vector<GraspHint> generic_hints(const TriangleMesh& mesh);
+
+}  // namespace grasp::sim

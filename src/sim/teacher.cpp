@@ -1,0 +1,106 @@
+#include "sim/teacher.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/rng.h"
+
+namespace grasp::sim {
+namespace {
+
+using Eigen::Vector3d;
+
+double angle_diff(double a, double b) { return std::remainder(a - b, 2 * M_PI); }
+
+// One candidate: the approach direction, the closing axis and the aimed-at point (base frame).
+struct Candidate {
+  Vector3d approach, closing, target;
+};
+
+bool sample_candidate(const Scene& scene, const GraspHint& h, double bearing, double max_heading, Rng& rng,
+                      Candidate* out) {
+  const double theta = scene.object_theta();
+  const Eigen::Isometry3d& obj = scene.object_pose();
+  const double z = rng.uniform(h.z_min, h.z_max);
+  double closing_yaw = rng.uniform(0, 2 * M_PI);  // base frame
+  const bool aligned = !h.closing_yaws.empty();
+  if (aligned)
+    closing_yaw = theta + h.closing_yaws[rng.below(uint32_t(h.closing_yaws.size()))] +
+                  rng.uniform(-h.yaw_jitter, h.yaw_jitter);
+  if (h.kind == GraspHint::Kind::kSide) {
+    // Heading of the approach: perpendicular to the closing axis when aligned, else anywhere
+    // the operator would guide the arm.
+    double heading = bearing + rng.uniform(-max_heading, max_heading);
+    if (aligned) {
+      heading = closing_yaw + M_PI / 2 + (rng.uniform() < 0.5 ? M_PI : 0.0);
+      if (std::abs(angle_diff(heading, bearing)) > max_heading) return false;
+    }
+    const double tilt = rng.uniform(0, h.tilt_max);
+    out->approach = Vector3d(std::cos(heading) * std::cos(tilt), std::sin(heading) * std::cos(tilt), -std::sin(tilt));
+    const Vector3d horizontal(-std::sin(heading), std::cos(heading), 0);
+    const double roll = rng.uniform(-5, 5) * M_PI / 180;
+    out->closing = Eigen::AngleAxisd(roll, out->approach) * horizontal;
+    out->target = obj * Vector3d(h.axis.x(), h.axis.y(), z);
+  } else {
+    const double tilt = rng.uniform(0, h.tilt_max), dir = rng.uniform(0, 2 * M_PI);
+    out->approach = Vector3d(std::sin(tilt) * std::cos(dir), std::sin(tilt) * std::sin(dir), -std::cos(tilt));
+    Vector3d y0(std::cos(closing_yaw), std::sin(closing_yaw), 0);
+    y0 -= y0.dot(out->approach) * out->approach;
+    out->closing = y0.normalized();
+    const double r = rng.uniform(0, 0.005), phi = rng.uniform(0, 2 * M_PI);
+    out->target = obj * Vector3d(h.axis.x() + r * std::cos(phi), h.axis.y() + r * std::sin(phi), z);
+  }
+  return true;
+}
+
+Eigen::Isometry3d pose_from(const Vector3d& approach, const Vector3d& closing, const Vector3d& origin) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Vector3d z = approach.normalized();
+  const Vector3d y = (closing - closing.dot(z) * z).normalized();
+  T.linear().col(0) = y.cross(z);
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = origin;
+  return T;
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& options) {
+  const ObjectModel& object = scene.object();
+  options.hand.validate();
+  require(std::isfinite(options.max_heading) && options.max_heading > 0, "teacher max_heading must be > 0");
+  const uint32_t wanted = options.count ? options.count : object.demos_per_view;
+  const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
+  const std::vector<GraspHint> hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
+  double total_weight = 0;
+  for (const auto& h : hints) total_weight += h.weight;
+  require(total_weight > 0, "object \"" + object.name + "\" has no usable grasp hints");
+
+  const Vector3d arm = scene.arm.base_pose.translation();
+  const double bearing = std::atan2(scene.object_y() - arm.y(), scene.object_x() - arm.x());
+  Rng rng(options.seed);
+  std::vector<Eigen::Isometry3d> poses;
+  poses.reserve(wanted);
+  for (uint64_t k = 0; k < attempts && poses.size() < wanted; ++k) {
+    double pick = rng.uniform(0, total_weight);
+    size_t hi = 0;
+    while (hi + 1 < hints.size() && pick >= hints[hi].weight) pick -= hints[hi++].weight;
+    Candidate c;
+    if (!sample_candidate(scene, hints[hi], bearing, options.max_heading, rng, &c)) continue;
+    // Move in along the approach until the palm is a few millimetres from the surface.
+    const Vector3d start = c.target - 0.5 * c.approach;
+    const double hit = ray_cast(scene.world_mesh(), start, c.approach);
+    if (hit < 0) continue;
+    const double standoff = rng.uniform(0.003, 0.015);
+    Eigen::Isometry3d pose = pose_from(c.approach, c.closing, start + (hit - standoff) * c.approach);
+    // Centre the object between the fingers.
+    const ClosingProfile p = closing_profile(scene, options.hand, pose);
+    if (!p.hit) continue;
+    pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
+    if (check_grasp(scene, options.hand, pose).ok()) poses.push_back(pose);
+  }
+  return poses;
+}
+
+}  // namespace grasp::sim
