@@ -20,6 +20,26 @@ target_link_libraries(capi_tests PRIVATE grasp GTest::gtest_main)
 grasp_target_warnings(capi_tests)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS capi)
 
+# Simulator: C++ tests on grasp_sim, and C ABI tests of sim.h (public headers and the .so only).
+# Tests that use ../shared/data skip when it is absent.
+add_executable(sim_tests
+  sim/objects_test.cpp
+  sim/render_test.cpp
+  sim/grasp_check_test.cpp
+  sim/teacher_test.cpp
+)
+target_link_libraries(sim_tests PRIVATE grasp_sim GTest::gtest_main)
+target_compile_definitions(sim_tests PRIVATE GRASP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+grasp_target_warnings(sim_tests)
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
+
+add_executable(sim_capi_tests
+  sim/sim_capi_test.cpp
+)
+target_link_libraries(sim_capi_tests PRIVATE grasp GTest::gtest_main)
+grasp_target_warnings(sim_capi_tests)
+gtest_discover_tests(sim_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim;capi")
+
 # Every public header compiles on its own as C99 (-pedantic -Werror) and as C++17.
 file(GLOB GRASP_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/grasp/*.h)
 set(_hdr_sources)

@@ -70,6 +70,13 @@ struct Sample {
   bool hit() const { return y_max >= y_min; }
 };
 
+// A line counts when its material overlaps the space between the fingers' outer faces:
+// material wholly beyond a finger is never touched by it.
+bool in_reach(const Sample& s, const Hand& hand) {
+  const double reach = hand.max_aperture / 2 + hand.finger_thickness;
+  return s.hit() && s.y_max >= -reach && s.y_min <= reach;
+}
+
 std::vector<Sample> sample_profile(const ToolMesh& tm, const Hand& hand) {
   std::vector<Sample> s;
   s.reserve(kNx * kNz);
@@ -161,7 +168,7 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
   p.y_min = std::numeric_limits<double>::infinity();
   p.y_max = -std::numeric_limits<double>::infinity();
   for (const auto& s : sample_profile(tm, hand)) {
-    if (!s.hit()) continue;
+    if (!in_reach(s, hand)) continue;
     p.hit = true;
     p.y_min = std::min(p.y_min, s.y_min);
     p.y_max = std::max(p.y_max, s.y_max);
@@ -206,7 +213,7 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
   const std::vector<Sample> samples = sample_profile(tm, hand);
   double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
   for (const auto& s : samples)
-    if (s.hit()) {
+    if (in_reach(s, hand)) {
       y_max = std::max(y_max, s.y_max);
       y_min = std::min(y_min, s.y_min);
     }
@@ -255,7 +262,7 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
     Vector3d n_sum = Vector3d::Zero(), p_sum = Vector3d::Zero();
     int count = 0;
     for (const auto& s : samples) {
-      if (!s.hit()) continue;
+      if (!in_reach(s, hand)) continue;
       const double y = side == 0 ? s.y_max : s.y_min;
       const double extreme = side == 0 ? y_max : y_min;
       if (std::abs(y - extreme) > hand.contact_tolerance) continue;

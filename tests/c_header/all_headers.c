@@ -1,6 +1,8 @@
 /* All public headers together, twice each (include guards), as C99. */
 #include <grasp/grasp.h>
+#include <grasp/sim.h>
 #include <grasp/grasp.h>
+#include <grasp/sim.h>
 
 /* Every *_INIT macro is a valid C initialiser. */
 int grasp_all_headers_init_macros(void);
@@ -8,5 +10,16 @@ int grasp_all_headers_init_macros(void) {
   grasp_frame frame = GRASP_FRAME_INIT;
   grasp_ctx_options options = GRASP_CTX_OPTIONS_INIT;
   grasp_demonstration demo = GRASP_DEMONSTRATION_INIT;
-  return (int)(frame.struct_size + options.struct_size + demo.struct_size);
+  grasp_sim_builtin_info info = GRASP_SIM_BUILTIN_INFO_INIT;
+  grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
+  grasp_sim_scene_options scene = GRASP_SIM_SCENE_OPTIONS_INIT;
+  grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+  grasp_sim_image image = GRASP_SIM_IMAGE_INIT;
+  grasp_sim_hand hand = GRASP_SIM_HAND_INIT;
+  grasp_sim_grasp_result result = GRASP_SIM_GRASP_RESULT_INIT;
+  grasp_sim_teacher_options teacher = GRASP_SIM_TEACHER_OPTIONS_INIT;
+  grasp_sim_dataset_options dataset = GRASP_SIM_DATASET_OPTIONS_INIT;
+  return (int)(frame.struct_size + options.struct_size + demo.struct_size + info.struct_size +
+               camera.struct_size + scene.struct_size + noise.struct_size + image.struct_size +
+               hand.struct_size + result.struct_size + teacher.struct_size + dataset.struct_size);
 }

@@ -1,0 +1,131 @@
+// The grasp check on a cylinder: a known antipodal grasp holds; grasps that hit the table,
+// are too wide, or squeeze outside the friction cone are rejected with their reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/grasp_check.h"
+#include "test_scenes.h"
+
+namespace grasp::sim {
+namespace {
+
+using testing::cylinder_object;
+
+// A horizontal side grasp approaching along +x at height z, palm `standoff` from a cylinder
+// of radius r at (0.6, 0), fingers closing along base y, rolled by `roll` about the approach.
+Eigen::Isometry3d side_grasp(double r, double z, double standoff = 0.01, double roll = 0) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, 0, -1);  // x = y × z
+  R.col(1) = Eigen::Vector3d(0, 1, 0);   // closing
+  R.col(2) = Eigen::Vector3d(1, 0, 0);   // approach
+  T.linear() = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix() * R;
+  T.translation() = Eigen::Vector3d(0.6 - r - standoff, 0, z);
+  return T;
+}
+
+Scene cylinder_scene(double r, double h = 0.2) {
+  Scene s;
+  s.set_object(cylinder_object(r, h), 0.6, 0.0, 0.0);
+  return s;
+}
+
+TEST(GraspCheck, AcceptsAnAntipodalGraspOnACylinder) {
+  const Scene s = cylinder_scene(0.04);
+  const Hand hand;
+  const GraspCheckResult r = check_grasp(s, hand, side_grasp(0.04, 0.1));
+  ASSERT_TRUE(r.ok()) << failure_name(r.reason) << ": " << r.message;
+  EXPECT_NEAR(r.width, 0.08, 1e-3);
+  EXPECT_LT(r.angle[0], 0.05);
+  EXPECT_LT(r.angle[1], 0.05);
+  EXPECT_NEAR(r.contact[0].y(), 0.04, 1e-3);
+  EXPECT_NEAR(r.contact[1].y(), -0.04, 1e-3);
+  EXPECT_GT(r.normal[0].y(), 0.99);   // out of the object, towards the +y plate
+  EXPECT_LT(r.normal[1].y(), -0.99);
+  EXPECT_TRUE(r.message.empty());
+}
+
+TEST(GraspCheck, RejectsAGraspThatHitsTheTable) {
+  const Scene s = cylinder_scene(0.04);
+  const GraspCheckResult r = check_grasp(s, Hand(), side_grasp(0.04, 0.015));
+  EXPECT_EQ(r.reason, GraspFailure::kTableCollision) << r.message;
+  EXPECT_NE(r.message.find("table"), std::string::npos);
+}
+
+TEST(GraspCheck, RejectsAnObjectTooWideForTheAperture) {
+  const Scene s = cylinder_scene(0.1);  // 20 cm across, the Barrett opens 15 cm
+  const GraspCheckResult r = check_grasp(s, Hand(), side_grasp(0.1, 0.1));
+  EXPECT_EQ(r.reason, GraspFailure::kTooWide) << r.message;
+  EXPECT_NE(r.message.find("wide"), std::string::npos);
+}
+
+TEST(GraspCheck, RejectsContactsOutsideTheFrictionCone) {
+  const Scene s = cylinder_scene(0.04);
+  // Closing axis 45° off the horizontal: the plates touch the wall, whose normal is
+  // horizontal, 45° from the closing axis — outside atan(0.5) = 26.6°.
+  const GraspCheckResult r = check_grasp(s, Hand(), side_grasp(0.04, 0.1, 0.01, M_PI / 4));
+  EXPECT_EQ(r.reason, GraspFailure::kFrictionCone) << r.message;
+  EXPECT_GT(r.angle[0], 0.6);
+  // With enough friction the same grasp holds.
+  Hand sticky;
+  sticky.friction = 1.5;
+  EXPECT_TRUE(check_grasp(s, sticky, side_grasp(0.04, 0.1, 0.01, M_PI / 4)).ok());
+}
+
+TEST(GraspCheck, RejectsAPalmInsideTheObject) {
+  const Scene s = cylinder_scene(0.04);
+  const GraspCheckResult r = check_grasp(s, Hand(), side_grasp(0.04, 0.1, -0.03));
+  EXPECT_EQ(r.reason, GraspFailure::kObjectCollision) << r.message;
+}
+
+TEST(GraspCheck, RejectsAnOffCentreGraspWhoseFingerLandsOnTheObject) {
+  const Scene s = cylinder_scene(0.04);
+  Eigen::Isometry3d T = side_grasp(0.04, 0.1);
+  T.translation().y() += 0.06;
+  const GraspCheckResult r = check_grasp(s, Hand(), T);
+  EXPECT_EQ(r.reason, GraspFailure::kObjectCollision) << r.message;
+  EXPECT_NE(r.message.find("finger"), std::string::npos);
+}
+
+TEST(GraspCheck, ReportsNoContactWhenNothingIsBetweenTheFingers) {
+  const Scene s = cylinder_scene(0.04);
+  Eigen::Isometry3d T = side_grasp(0.04, 0.1);
+  T.translation().y() += 0.3;
+  const GraspCheckResult aside = check_grasp(s, Hand(), T);
+  EXPECT_EQ(aside.reason, GraspFailure::kNoContact) << aside.message;
+  // Too far back: the fingers (7 cm) do not reach the object.
+  const GraspCheckResult far = check_grasp(s, Hand(), side_grasp(0.04, 0.1, 0.09));
+  EXPECT_EQ(far.reason, GraspFailure::kNoContact) << far.message;
+}
+
+TEST(GraspCheck, RejectsAnObjectThinnerThanMinWidth) {
+  Scene s;
+  TriangleMesh sheet;
+  sheet.append(make_box(0.1, 0.001, 0.2, {1, 2, 3}), translation(0, 0, 0.1));
+  s.set_object(std::make_shared<const ObjectModel>(make_mesh_object("sheet", sheet)), 0.6, 0, 0);
+  const GraspCheckResult r = check_grasp(s, Hand(), side_grasp(0.05, 0.1));
+  EXPECT_EQ(r.reason, GraspFailure::kTooThin) << r.message;
+}
+
+TEST(GraspCheck, PandaHandIsNarrowerThanTheBarrett) {
+  const Scene s = cylinder_scene(0.045);  // 9 cm: fits the Barrett, not the Panda
+  EXPECT_TRUE(check_grasp(s, hand_preset("barrett"), side_grasp(0.045, 0.1)).ok());
+  EXPECT_EQ(check_grasp(s, hand_preset("panda"), side_grasp(0.045, 0.1)).reason, GraspFailure::kTooWide);
+}
+
+TEST(GraspCheck, RefusesMisuse) {
+  Scene empty;
+  EXPECT_THROW(check_grasp(empty, Hand(), side_grasp(0.04, 0.1)), Error);
+  const Scene s = cylinder_scene(0.04);
+  Eigen::Isometry3d skew = side_grasp(0.04, 0.1);
+  skew.matrix()(0, 0) = 2;
+  EXPECT_THROW(check_grasp(s, Hand(), skew), Error);
+  Hand bad;
+  bad.max_aperture = -1;
+  EXPECT_THROW(check_grasp(s, bad, side_grasp(0.04, 0.1)), Error);
+}
+
+}  // namespace
+}  // namespace grasp::sim

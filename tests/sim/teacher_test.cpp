@@ -1,0 +1,130 @@
+// The teacher: every demonstration passes the grasp check, frames are right-handed tool
+// frames, approaches come from the robot's side, and the result is deterministic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/teacher.h"
+#include "sim/training_set.h"
+#include "test_scenes.h"
+
+namespace grasp::sim {
+namespace {
+
+class TeacherOnBuiltins : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TeacherOnBuiltins, EveryDemonstrationPassesTheCheck) {
+  for (double theta : {0.0, 2.1}) {
+    Scene s;
+    s.set_object(std::make_shared<const ObjectModel>(make_builtin(GetParam())), 0.6, 0.0, theta);
+    TeacherOptions o;
+    o.count = 60;
+    o.seed = 9;
+    const std::vector<Eigen::Isometry3d> poses = teach(s, o);
+    EXPECT_EQ(poses.size(), 60u) << GetParam() << " at θ = " << theta;
+    for (const auto& T : poses) {
+      const GraspCheckResult r = check_grasp(s, o.hand, T);
+      ASSERT_TRUE(r.ok()) << GetParam() << ": " << r.message;
+      const Eigen::Matrix3d R = T.linear();
+      ASSERT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0, 1e-9);
+      ASSERT_NEAR(R.determinant(), 1, 1e-9);
+      ASSERT_TRUE(R.col(0).isApprox(R.col(1).cross(R.col(2)), 1e-9));  // x = y × z
+      // Horizontal heading of the approach within max_heading of arm → object.
+      const Eigen::Vector3d z = R.col(2);
+      if (std::hypot(z.x(), z.y()) > 0.5) {
+        const double heading = std::atan2(z.y(), z.x());
+        EXPECT_LE(std::abs(std::remainder(heading, 2 * M_PI)), o.max_heading + 1e-9);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBuiltins, TeacherOnBuiltins, ::testing::ValuesIn(builtin_names()));
+
+TEST(Teacher, DemonstrationsVaryInHeightAndAzimuthAndIncludeTopGrasps) {
+  Scene s;
+  s.set_object(std::make_shared<const ObjectModel>(make_builtin("plastic_bottle")), 0.6, 0.0, 0.0);
+  TeacherOptions o;
+  o.count = 200;
+  const auto poses = teach(s, o);
+  ASSERT_EQ(poses.size(), 200u);
+  double zmin = 1, zmax = -1, hmin = 10, hmax = -10;
+  int top = 0;
+  for (const auto& T : poses) {
+    zmin = std::min(zmin, T.translation().z());
+    zmax = std::max(zmax, T.translation().z());
+    const Eigen::Vector3d a = T.linear().col(2);
+    if (a.z() < -0.9) {
+      ++top;
+    } else {
+      hmin = std::min(hmin, std::atan2(a.y(), a.x()));
+      hmax = std::max(hmax, std::atan2(a.y(), a.x()));
+    }
+  }
+  EXPECT_GT(zmax - zmin, 0.08);
+  EXPECT_GT(hmax - hmin, 2.0);
+  EXPECT_GT(top, 10);
+}
+
+TEST(Teacher, SameSeedSamePoses) {
+  Scene s;
+  s.set_object(std::make_shared<const ObjectModel>(make_builtin("mug")), 0.6, 0.0, 0.4);
+  TeacherOptions o;
+  o.count = 30;
+  const auto a = teach(s, o), b = teach(s, o);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].matrix(), b[i].matrix());
+  o.seed = 2;
+  const auto c = teach(s, o);
+  EXPECT_NE(a[0].matrix(), c[0].matrix());
+}
+
+TEST(TrainingSet, ViewsAndDemonstrationsForEachObject) {
+  std::vector<TrainingObject> objects = builtin_training_objects();
+  ASSERT_EQ(objects.size(), 6u);
+  objects.resize(2);
+  TrainingSetOptions o;
+  o.views = 6;
+  o.demo_stride = 3;
+  o.demo_scale = 0.1;
+  Dataset ds;
+  const TrainingSetSummary sum = generate_training_set(ds, objects, o);
+  EXPECT_EQ(sum.views, 12u);
+  EXPECT_EQ(ds.view_count(), 12u);
+  EXPECT_EQ(ds.class_count(), 2u);
+  EXPECT_EQ(ds.class_name(0), "coffee_can");
+  EXPECT_NEAR(ds.view(1).alpha, M_PI / 3, 1e-12);
+  EXPECT_EQ(ds.demonstration_count(), sum.demonstrations);
+  // 2 objects x 2 demonstrated views x (about 10% of 300-420).
+  EXPECT_GT(sum.demonstrations, 4u * 20u);
+  for (const auto& d : ds.demonstrations()) {
+    EXPECT_EQ(d.reference, DemoReference::kView);
+    const double k = d.alpha / (M_PI / 3);
+    EXPECT_NEAR(k, std::round(k), 1e-9);
+    EXPECT_EQ(int(std::round(k)) % 3, 0);  // only at demonstrated views
+  }
+  // The frames are the rendered views: organized 640x480, in base coordinates.
+  EXPECT_EQ(ds.view(0).frame.width(), 640u);
+  EXPECT_EQ(ds.view(0).frame.coords(), Coords::kBase);
+  EXPECT_EQ(ds.view(0).frame.rgb().size(), 640u * 480u * 3u);
+}
+
+TEST(TrainingSet, CancellingLeavesTheDatasetUnchanged) {
+  TrainingSetOptions o;
+  o.views = 4;
+  o.demo_scale = 0.05;
+  o.progress = [](uint32_t done, uint32_t) { return done < 3; };
+  Dataset ds;
+  try {
+    generate_training_set(ds, builtin_training_objects(), o);
+    FAIL() << "not cancelled";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kCancelled);
+  }
+  EXPECT_EQ(ds.view_count(), 0u);
+  EXPECT_EQ(ds.demonstration_count(), 0u);
+}
+
+}  // namespace
+}  // namespace grasp::sim
