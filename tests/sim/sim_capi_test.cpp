@@ -1,0 +1,452 @@
+// The simulator's C ABI (grasp/sim.h) against the public headers and libgrasp.so only:
+// *_INIT equals *_init(), argument checks leave outputs untouched, and the whole path
+// scene → render → dataset → teacher → grasp check works through it.
+#include <grasp/grasp.h>
+#include <grasp/sim.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string last_error() { return grasp_error_message(); }
+
+struct ObjectDeleter {
+  void operator()(grasp_sim_object* o) const { grasp_sim_object_destroy(o); }
+};
+struct SceneDeleter {
+  void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
+};
+struct DatasetDeleter {
+  void operator()(grasp_dataset* d) const { grasp_dataset_destroy(d); }
+};
+using ObjectPtr = std::unique_ptr<grasp_sim_object, ObjectDeleter>;
+using ScenePtr = std::unique_ptr<grasp_sim_scene, SceneDeleter>;
+using DatasetPtr = std::unique_ptr<grasp_dataset, DatasetDeleter>;
+
+ObjectPtr builtin(const char* name) {
+  grasp_sim_object* o = nullptr;
+  EXPECT_EQ(grasp_sim_object_create_builtin(&o, name), GRASP_OK) << last_error();
+  return ObjectPtr(o);
+}
+
+ScenePtr scene_with(const grasp_sim_object* object, double theta = 0.0) {
+  grasp_sim_scene* s = nullptr;
+  EXPECT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK) << last_error();
+  if (object) {
+    EXPECT_EQ(grasp_sim_scene_set_object(s, object, 0.6, 0.0, theta), GRASP_OK) << last_error();
+  }
+  return ScenePtr(s);
+}
+
+// Packed buffers for a 640x480 render.
+struct Buffers {
+  std::vector<float> xyz = std::vector<float>(640 * 480 * 3, -7.f);
+  std::vector<uint8_t> rgb = std::vector<uint8_t>(640 * 480 * 3, 9);
+  std::vector<uint8_t> label = std::vector<uint8_t>(640 * 480, 9);
+  grasp_sim_image image = GRASP_SIM_IMAGE_INIT;
+  Buffers() {
+    image.width = 640;
+    image.height = 480;
+    image.xyz = xyz.data();
+    image.rgb = rgb.data();
+    image.label = label.data();
+  }
+};
+
+template <class T>
+void expect_init_matches_macro(int (*init)(T*, uint32_t), const T& macro) {
+  T a;
+  std::memset(&a, 0xAB, sizeof a);
+  ASSERT_EQ(init(&a, sizeof(T)), GRASP_OK) << last_error();
+  EXPECT_EQ(std::memcmp(&a, &macro, sizeof(T)), 0);
+  T b;
+  std::memset(&b, 0, sizeof b);
+  EXPECT_EQ(init(&b, sizeof(T) + 8), GRASP_E_VERSION);
+  EXPECT_EQ(init(&b, 2), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(init(nullptr, sizeof(T)), GRASP_E_INVALID_ARGUMENT);
+}
+
+}  // namespace
+
+TEST(SimCapi, InitFunctionsMatchInitMacros) {
+  expect_init_matches_macro<grasp_sim_builtin_info>(grasp_sim_builtin_info_init, GRASP_SIM_BUILTIN_INFO_INIT);
+  expect_init_matches_macro<grasp_sim_camera>(grasp_sim_camera_init, GRASP_SIM_CAMERA_INIT);
+  expect_init_matches_macro<grasp_sim_scene_options>(grasp_sim_scene_options_init, GRASP_SIM_SCENE_OPTIONS_INIT);
+  expect_init_matches_macro<grasp_sim_noise>(grasp_sim_noise_init, GRASP_SIM_NOISE_INIT);
+  expect_init_matches_macro<grasp_sim_image>(grasp_sim_image_init, GRASP_SIM_IMAGE_INIT);
+  expect_init_matches_macro<grasp_sim_hand>(grasp_sim_hand_init, GRASP_SIM_HAND_INIT);
+  expect_init_matches_macro<grasp_sim_grasp_result>(grasp_sim_grasp_result_init, GRASP_SIM_GRASP_RESULT_INIT);
+  expect_init_matches_macro<grasp_sim_teacher_options>(grasp_sim_teacher_options_init,
+                                                       GRASP_SIM_TEACHER_OPTIONS_INIT);
+  expect_init_matches_macro<grasp_sim_dataset_options>(grasp_sim_dataset_options_init,
+                                                       GRASP_SIM_DATASET_OPTIONS_INIT);
+}
+
+TEST(SimCapi, PresetsEqualTheirDefaults) {
+  grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
+  std::memset(cam.pose, 0, sizeof cam.pose);
+  ASSERT_EQ(grasp_sim_camera_preset(&cam, "bumblebee2_head"), GRASP_OK) << last_error();
+  const grasp_sim_camera def = GRASP_SIM_CAMERA_INIT;
+  EXPECT_EQ(std::memcmp(&cam, &def, sizeof cam), 0);
+  ASSERT_EQ(grasp_sim_camera_preset(&cam, "bumblebee2_wide_head"), GRASP_OK);
+  EXPECT_EQ(cam.fx, 513.5);
+  EXPECT_EQ(grasp_sim_camera_preset(&cam, "kinect"), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("bumblebee2_head"), std::string::npos);
+
+  grasp_sim_hand hand = GRASP_SIM_HAND_INIT;
+  hand.friction = 9;
+  ASSERT_EQ(grasp_sim_hand_preset(&hand, "barrett"), GRASP_OK);
+  const grasp_sim_hand barrett = GRASP_SIM_HAND_INIT;
+  EXPECT_EQ(std::memcmp(&hand, &barrett, sizeof hand), 0);
+  ASSERT_EQ(grasp_sim_hand_preset(&hand, "panda"), GRASP_OK);
+  EXPECT_EQ(hand.max_aperture, 0.08);
+}
+
+TEST(SimCapi, CameraLookAt) {
+  grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
+  const double eye[3] = {0, 0, 1}, target[3] = {1, 0, 1};
+  ASSERT_EQ(grasp_sim_camera_look_at(&cam, eye, target), GRASP_OK) << last_error();
+  EXPECT_NEAR(cam.pose[2], 1.0, 1e-12);   // optical z = base x
+  EXPECT_NEAR(cam.pose[3], 0.0, 1e-12);
+  EXPECT_NEAR(cam.pose[11], 1.0, 1e-12);  // translation z
+  EXPECT_EQ(grasp_sim_camera_look_at(&cam, eye, eye), GRASP_E_INVALID_ARGUMENT);
+}
+
+TEST(SimCapi, BuiltinCatalogue) {
+  uint32_t n = 0;
+  ASSERT_EQ(grasp_sim_builtin_count(&n), GRASP_OK);
+  ASSERT_EQ(n, 14u);
+  int training = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    grasp_sim_builtin_info info = GRASP_SIM_BUILTIN_INFO_INIT;
+    ASSERT_EQ(grasp_sim_builtin_info_get(i, &info), GRASP_OK) << last_error();
+    ASSERT_NE(info.name, nullptr);
+    ASSERT_NE(info.similar_to, nullptr);
+    training += info.set == GRASP_SIM_SET_TRAINING;
+    auto o = builtin(info.name);
+    const char* name = nullptr;
+    ASSERT_EQ(grasp_sim_object_name(o.get(), &name), GRASP_OK);
+    EXPECT_STREQ(name, info.name);
+  }
+  EXPECT_EQ(training, 6);
+  grasp_sim_builtin_info info = GRASP_SIM_BUILTIN_INFO_INIT;
+  EXPECT_EQ(grasp_sim_builtin_info_get(n, &info), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(info.name, nullptr);
+}
+
+TEST(SimCapi, BadObjectArgumentsLeaveOutputsUntouched) {
+  grasp_sim_object* sentinel = reinterpret_cast<grasp_sim_object*>(0x1);
+  grasp_sim_object* o = sentinel;
+  EXPECT_EQ(grasp_sim_object_create_builtin(&o, "teapot"), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("grasp_sim_object_create_builtin"), std::string::npos);
+  EXPECT_NE(last_error().find("coffee_can"), std::string::npos);
+  EXPECT_EQ(o, sentinel);
+  EXPECT_EQ(grasp_sim_object_create_builtin(&o, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_object_create_builtin(nullptr, "mug"), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_object_load(&o, "/nonexistent/mesh.obj", nullptr, nullptr, 0), GRASP_E_IO);
+  EXPECT_EQ(o, sentinel);
+  const double v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint32_t bad[3] = {0, 1, 3};
+  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "tri", v, 3, bad, 1), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(o, sentinel);
+  grasp_sim_object_destroy(nullptr);
+  grasp_sim_scene_destroy(nullptr);
+}
+
+TEST(SimCapi, MeshSavedAndLoadedRendersLikeTheBuiltin) {
+  auto mug = builtin("mug");
+  const std::string path = ::testing::TempDir() + "grasp_sim_capi_mug.obj";
+  ASSERT_EQ(grasp_sim_object_save_obj(mug.get(), path.c_str()), GRASP_OK) << last_error();
+  grasp_sim_object* loaded = nullptr;
+  ASSERT_EQ(grasp_sim_object_load(&loaded, path.c_str(), nullptr, nullptr, 0), GRASP_OK) << last_error();
+  ObjectPtr owner(loaded);
+  std::remove(path.c_str());
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_sim_object_name(loaded, &name), GRASP_OK);
+  EXPECT_STREQ(name, "grasp_sim_capi_mug");
+  uint32_t ta = 0, tb = 0;
+  double lo[3], hi[3];
+  ASSERT_EQ(grasp_sim_object_geometry(mug.get(), &ta, lo, hi), GRASP_OK);
+  ASSERT_EQ(grasp_sim_object_geometry(loaded, &tb, nullptr, nullptr), GRASP_OK);
+  EXPECT_EQ(ta, tb);
+  EXPECT_NEAR(lo[2], 0.0, 1e-12);
+
+  auto sa = scene_with(mug.get(), 0.5), sb = scene_with(loaded, 0.5);
+  Buffers a, b;
+  ASSERT_EQ(grasp_sim_render(sa.get(), nullptr, 1, &a.image, nullptr), GRASP_OK) << last_error();
+  ASSERT_EQ(grasp_sim_render(sb.get(), nullptr, 1, &b.image, nullptr), GRASP_OK) << last_error();
+  EXPECT_EQ(a.label, b.label);
+  for (size_t i = 0; i < a.xyz.size(); ++i) {
+    if (std::isnan(a.xyz[i])) {
+      ASSERT_TRUE(std::isnan(b.xyz[i]));
+    } else {
+      ASSERT_NEAR(a.xyz[i], b.xyz[i], 1e-5);
+    }
+  }
+}
+
+TEST(SimCapi, RenderIntoStridedBuffersAndAddTheFrameToADataset) {
+  auto can = builtin("coffee_can");
+  auto scene = scene_with(can.get());
+  // Rows padded by 16 pixels.
+  const size_t xs = (640 + 16) * 12, cs = (640 + 16) * 3, ls = 640 + 16;
+  std::vector<float> xyz(xs / 4 * 480, -7.f);
+  std::vector<uint8_t> rgb(cs * 480), label(ls * 480, 9);
+  std::vector<float> depth(640 * 480);
+  grasp_sim_image img = GRASP_SIM_IMAGE_INIT;
+  img.width = 640;
+  img.height = 480;
+  img.xyz = xyz.data();
+  img.xyz_stride = xs;
+  img.rgb = rgb.data();
+  img.rgb_stride = cs;
+  img.label = label.data();
+  img.label_stride = ls;
+  img.depth = depth.data();
+  grasp_frame frame = GRASP_FRAME_INIT;
+  const grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+  ASSERT_EQ(grasp_sim_render(scene.get(), &noise, 3, &img, &frame), GRASP_OK) << last_error();
+  EXPECT_EQ(frame.width, 640u);
+  EXPECT_EQ(frame.height, 480u);
+  EXPECT_EQ(frame.coords, static_cast<uint32_t>(GRASP_COORDS_BASE));
+  EXPECT_EQ(frame.xyz, xyz.data());
+  EXPECT_EQ(frame.xyz_stride, xs);
+  EXPECT_EQ(frame.rgb_stride, cs);
+  size_t object = 0;
+  for (uint32_t v = 0; v < 480; ++v)
+    for (uint32_t u = 0; u < 640; ++u) {
+      const uint8_t l = label[v * ls + u];
+      ASSERT_LE(l, GRASP_SIM_LABEL_OBJECT);
+      object += l == GRASP_SIM_LABEL_OBJECT;
+    }
+  EXPECT_GT(object, 5000u);
+  EXPECT_EQ(xyz[640 * 3], -7.f);  // the padding is not written
+  EXPECT_EQ(label[640], 9);
+
+  grasp_dataset* ds = nullptr;
+  ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
+  DatasetPtr owner(ds);
+  ASSERT_EQ(grasp_dataset_add_view(ds, "coffee_can", 0.0, &frame, nullptr), GRASP_OK) << last_error();
+}
+
+TEST(SimCapi, RenderRefusesBadBuffersWithoutWriting) {
+  auto scene = scene_with(nullptr);
+  Buffers b;
+  b.image.width = 320;
+  grasp_frame frame = GRASP_FRAME_INIT;
+  EXPECT_EQ(grasp_sim_render(scene.get(), nullptr, 1, &b.image, &frame), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("640x480"), std::string::npos);
+  b.image.width = 640;
+  b.image.xyz_stride = 100;
+  EXPECT_EQ(grasp_sim_render(scene.get(), nullptr, 1, &b.image, &frame), GRASP_E_INVALID_ARGUMENT);
+  b.image.xyz_stride = 0;
+  grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+  noise.dropout = 2;
+  EXPECT_EQ(grasp_sim_render(scene.get(), &noise, 1, &b.image, &frame), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("dropout"), std::string::npos);
+  noise.struct_size = sizeof(noise) + 8;
+  EXPECT_EQ(grasp_sim_render(scene.get(), &noise, 1, &b.image, &frame), GRASP_E_VERSION);
+  EXPECT_EQ(grasp_sim_render(nullptr, nullptr, 1, &b.image, &frame), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(b.xyz[0], -7.f);
+  EXPECT_EQ(b.label[0], 9);
+  EXPECT_EQ(frame.xyz, nullptr);
+  // The table alone renders.
+  ASSERT_EQ(grasp_sim_render(scene.get(), nullptr, 1, &b.image, &frame), GRASP_OK) << last_error();
+  EXPECT_EQ(b.label[240 * 640 + 320], GRASP_SIM_LABEL_TABLE);
+}
+
+TEST(SimCapi, SameSeedSameFrame) {
+  auto mug = builtin("mug");
+  auto scene = scene_with(mug.get(), 1.2);
+  Buffers a, b;
+  const grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+  ASSERT_EQ(grasp_sim_render(scene.get(), &noise, 11, &a.image, nullptr), GRASP_OK);
+  ASSERT_EQ(grasp_sim_render(scene.get(), &noise, 11, &b.image, nullptr), GRASP_OK);
+  EXPECT_EQ(std::memcmp(a.xyz.data(), b.xyz.data(), a.xyz.size() * sizeof(float)), 0);
+}
+
+TEST(SimCapi, SceneOptionsCameraAndArm) {
+  grasp_sim_scene_options o = GRASP_SIM_SCENE_OPTIONS_INIT;
+  o.table_height = 0.75;
+  o.arm = "ur5";
+  grasp_sim_scene* s = nullptr;
+  ASSERT_EQ(grasp_sim_scene_create(&s, &o), GRASP_OK) << last_error();
+  ScenePtr owner(s);
+  const char* preset = nullptr;
+  double base[16];
+  ASSERT_EQ(grasp_sim_scene_arm(s, &preset, base), GRASP_OK);
+  EXPECT_STREQ(preset, "ur5");
+  EXPECT_NEAR(base[0], -1.0, 1e-12);  // rotated 180° about z
+  auto box = builtin("box");
+  ASSERT_EQ(grasp_sim_scene_set_object(s, box.get(), 0.5, 0.1, 0.3), GRASP_OK);
+  box.reset();  // the scene keeps its own reference
+  double pose[16];
+  ASSERT_EQ(grasp_sim_scene_object_pose(s, pose), GRASP_OK);
+  EXPECT_NEAR(pose[3], 0.5, 1e-12);
+  EXPECT_NEAR(pose[7], 0.1, 1e-12);
+  EXPECT_NEAR(pose[11], 0.75, 1e-12);
+  EXPECT_NEAR(pose[0], std::cos(0.3), 1e-12);
+  auto can = builtin("coffee_can");
+  EXPECT_EQ(grasp_sim_scene_set_object(s, can.get(), 5.0, 0.0, 0.0), GRASP_E_INVALID_ARGUMENT);  // off the table
+  EXPECT_EQ(grasp_sim_scene_set_object(s, can.get(), 0.5, NAN, 0.0), GRASP_E_INVALID_ARGUMENT);
+
+  grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
+  cam.width = 320;
+  cam.height = 240;
+  cam.cx = 159.5;
+  cam.cy = 119.5;
+  ASSERT_EQ(grasp_sim_scene_set_camera(s, &cam), GRASP_OK) << last_error();
+  grasp_sim_camera back = GRASP_SIM_CAMERA_INIT;
+  ASSERT_EQ(grasp_sim_scene_get_camera(s, &back), GRASP_OK);
+  EXPECT_EQ(std::memcmp(&cam, &back, sizeof cam), 0);
+  cam.pose[0] = 3;  // not a rotation
+  EXPECT_EQ(grasp_sim_scene_set_camera(s, &cam), GRASP_E_INVALID_ARGUMENT);
+  cam = back;
+  cam.fx = -1;
+  EXPECT_EQ(grasp_sim_scene_set_camera(s, &cam), GRASP_E_INVALID_ARGUMENT);
+
+  o.arm = "robby";
+  grasp_sim_scene* s2 = nullptr;
+  EXPECT_EQ(grasp_sim_scene_create(&s2, &o), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(s2, nullptr);
+}
+
+TEST(SimCapi, GraspCheckOnACylinder) {
+  // A 48-sided cylinder, r = 4 cm, 20 cm tall, from caller arrays.
+  std::vector<double> v;
+  std::vector<uint32_t> t;
+  const int n = 48;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    v.insert(v.end(), {0.04 * std::cos(a), 0.04 * std::sin(a), 0.0, 0.04 * std::cos(a), 0.04 * std::sin(a), 0.2});
+  }
+  v.insert(v.end(), {0, 0, 0, 0, 0, 0.2});
+  for (uint32_t i = 0; i < uint32_t(n); ++i) {
+    const uint32_t j = (i + 1) % n;
+    t.insert(t.end(), {2 * i, 2 * j, 2 * j + 1, 2 * i, 2 * j + 1, 2 * i + 1, 2u * n, 2 * j, 2 * i, 2u * n + 1,
+                       2 * i + 1, 2 * j + 1});
+  }
+  grasp_sim_object* cyl = nullptr;
+  ASSERT_EQ(grasp_sim_object_create_mesh(&cyl, "cylinder", v.data(), uint32_t(v.size() / 3), t.data(),
+                                         uint32_t(t.size() / 3)),
+            GRASP_OK)
+      << last_error();
+  ObjectPtr owner(cyl);
+  auto scene = scene_with(cyl);
+  // Approach along +x at 10 cm, closing along y, x = y × z = -z; palm 1 cm from the surface.
+  double pose[16] = {0, 0, 1, 0.55, 0, 1, 0, 0, -1, 0, 0, 0.1, 0, 0, 0, 1};
+  grasp_sim_grasp_result r = GRASP_SIM_GRASP_RESULT_INIT;
+  ASSERT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, pose, &r), GRASP_OK) << last_error();
+  EXPECT_EQ(r.reason, GRASP_SIM_GRASP_OK) << r.message;
+  EXPECT_NEAR(r.width, 0.08, 1e-3);
+  EXPECT_STREQ(r.message, "");
+  pose[11] = 0.015;  // the palm hits the table
+  ASSERT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, pose, &r), GRASP_OK);
+  EXPECT_EQ(r.reason, GRASP_SIM_GRASP_TABLE_COLLISION);
+  EXPECT_STREQ(grasp_sim_grasp_reason_name(r.reason), "table_collision");
+  EXPECT_NE(std::strstr(r.message, "table"), nullptr);
+  EXPECT_STREQ(grasp_sim_grasp_reason_name(99), "unknown");
+
+  grasp_sim_grasp_result untouched = GRASP_SIM_GRASP_RESULT_INIT;
+  untouched.width = 123;
+  pose[0] = 2;  // not rigid
+  EXPECT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, pose, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(untouched.width, 123);
+  pose[0] = 0;
+  auto empty = scene_with(nullptr);
+  EXPECT_EQ(grasp_sim_check_grasp(empty.get(), nullptr, pose, &untouched), GRASP_E_NO_OBJECT);
+  grasp_sim_hand hand = GRASP_SIM_HAND_INIT;
+  hand.max_aperture = 0;
+  EXPECT_EQ(grasp_sim_check_grasp(scene.get(), &hand, pose, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(untouched.width, 123);
+}
+
+TEST(SimCapi, TeacherPosesPassTheCheck) {
+  auto bottle = builtin("plastic_bottle");
+  auto scene = scene_with(bottle.get(), 0.8);
+  grasp_sim_teacher_options o = GRASP_SIM_TEACHER_OPTIONS_INIT;
+  o.count = 40;
+  std::vector<double> poses(16 * 40);
+  uint32_t n = 0;
+  grasp_dataset* ds = nullptr;
+  ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
+  DatasetPtr owner(ds);
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &o, poses.data(), 40, &n), GRASP_OK) << last_error();
+  EXPECT_EQ(n, 40u);
+  for (uint32_t i = 0; i < n; ++i) {
+    grasp_sim_grasp_result r = GRASP_SIM_GRASP_RESULT_INIT;
+    ASSERT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, poses.data() + 16 * i, &r), GRASP_OK);
+    EXPECT_EQ(r.reason, GRASP_SIM_GRASP_OK) << r.message;
+    // Demonstrations are valid dataset records (rigid tool poses).
+    grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+    d.class_name = "plastic_bottle";
+    d.reference = GRASP_DEMO_REF_MEAN;
+    std::memcpy(d.pose, poses.data() + 16 * i, sizeof d.pose);
+    ASSERT_EQ(grasp_dataset_add_demonstration(ds, &d, nullptr), GRASP_OK) << last_error();
+  }
+  // Capacity bounds the count.
+  uint32_t m = 0;
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &o, poses.data(), 5, &m), GRASP_OK);
+  EXPECT_EQ(m, 5u);
+  EXPECT_EQ(grasp_sim_teach(scene.get(), &o, poses.data(), 0, &m), GRASP_E_INVALID_ARGUMENT);
+  auto empty = scene_with(nullptr);
+  EXPECT_EQ(grasp_sim_teach(empty.get(), &o, poses.data(), 5, &m), GRASP_E_NO_OBJECT);
+  EXPECT_EQ(m, 5u);
+}
+
+namespace {
+int cancel_after_two(uint32_t done, uint32_t, void* user) {
+  ++*static_cast<int*>(user);
+  return done >= 2;
+}
+}  // namespace
+
+TEST(SimCapi, GenerateDatasetFromObjectsAndCancel) {
+  auto mug = builtin("mug");
+  auto can = builtin("coffee_can");
+  const grasp_sim_object* objects[2] = {mug.get(), can.get()};
+  const char* names[2] = {"cup", "can"};
+  grasp_sim_dataset_options o = GRASP_SIM_DATASET_OPTIONS_INIT;
+  o.view_count = 4;
+  o.demo_stride = 2;
+  o.demo_scale = 0.05;
+  grasp_dataset* ds = nullptr;
+  ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
+  DatasetPtr owner(ds);
+  uint32_t views = 0, demos = 0;
+  ASSERT_EQ(grasp_sim_generate_dataset(ds, objects, names, 2, &o, &views, &demos), GRASP_OK) << last_error();
+  EXPECT_EQ(views, 8u);
+  uint32_t count = 0;
+  ASSERT_EQ(grasp_dataset_view_count(ds, &count), GRASP_OK);
+  EXPECT_EQ(count, 8u);
+  ASSERT_EQ(grasp_dataset_demonstration_count(ds, &count), GRASP_OK);
+  EXPECT_EQ(count, demos);
+  EXPECT_GT(demos, 20u);
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_dataset_class_name(ds, 1, &name), GRASP_OK);
+  EXPECT_STREQ(name, "can");
+  grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+  ASSERT_EQ(grasp_dataset_get_demonstration(ds, 0, &d), GRASP_OK);
+  EXPECT_EQ(d.reference, static_cast<uint32_t>(GRASP_DEMO_REF_VIEW));
+
+  int calls = 0;
+  o.progress = cancel_after_two;
+  o.progress_user_data = &calls;
+  EXPECT_EQ(grasp_sim_generate_dataset(ds, nullptr, nullptr, 0, &o, &views, &demos), GRASP_E_CANCELLED);
+  EXPECT_EQ(calls, 2);
+  ASSERT_EQ(grasp_dataset_view_count(ds, &count), GRASP_OK);
+  EXPECT_EQ(count, 8u);  // unchanged
+
+  EXPECT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 0, &o, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  const grasp_sim_object* with_null[1] = {nullptr};
+  EXPECT_EQ(grasp_sim_generate_dataset(ds, with_null, nullptr, 1, nullptr, nullptr, nullptr),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_generate_dataset(nullptr, nullptr, nullptr, 0, nullptr, nullptr, nullptr),
+            GRASP_E_INVALID_ARGUMENT);
+}
