@@ -10,3 +10,10 @@ if(GRASP_BUILD_TESTS)
   add_test(NAME dlopen_client COMMAND dlopen_client $<TARGET_SONAME_FILE:grasp>)
   set_tests_properties(dlopen_client PROPERTIES LABELS capi)
 endif()
+
+# The simulator from C: training-set generation, rendering and grasp checks, with timings.
+add_executable(sim_training_set sim_training_set.c)
+target_link_libraries(sim_training_set PRIVATE grasp)
+set_target_properties(sim_training_set PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_definitions(sim_training_set PRIVATE _POSIX_C_SOURCE=200809L)
+grasp_target_warnings(sim_training_set)

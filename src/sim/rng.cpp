@@ -1,11 +1,10 @@
 #include "sim/rng.h"
 
-#include <vector>
 
 namespace grasp::sim {
 namespace {
 
-constexpr int kBits = 16;
+constexpr int kBits = 12;  // 4096 intervals: 32 KB, stays in L1
 constexpr size_t kSize = size_t(1) << kBits;
 
 // Φ⁻¹ by bisection-free Newton iteration on erfc, from Acklam's rational start.
@@ -38,30 +37,28 @@ double inverse_normal_cdf(double p) {
   return x - u / (1 + x * u / 2);
 }
 
-const std::vector<double>& table() {
-  static const std::vector<double> t = [] {
-    std::vector<double> v(kSize + 1);
+// Outside [kTail, 1 - kTail] the quantile curves too fast for the table: computed exactly.
+constexpr double kTail = 1.0 / 64;
+
+struct Table {
+  double v[kSize + 1];
+  Table() {
     for (size_t i = 0; i <= kSize; ++i) {
-      double p = double(i) / double(kSize);
-      // Clamp the end points into the open interval (half an interval in).
-      if (i == 0) p = 0.5 / double(kSize);
-      if (i == kSize) p = 1.0 - 0.5 / double(kSize);
-      v[i] = inverse_normal_cdf(p);
+      const double p = double(i) / double(kSize);
+      v[i] = (i == 0 || i == kSize) ? 0.0 : inverse_normal_cdf(p);  // ends are never read
     }
-    return v;
-  }();
-  return t;
-}
+  }
+};
+const Table kTable;
 
 }  // namespace
 
 double normal_quantile(double u) {
-  const std::vector<double>& t = table();
+  if (u < kTail || u > 1.0 - kTail) return inverse_normal_cdf(u > 0.0 ? u : 0x1.0p-53);
   const double x = u * double(kSize);
-  size_t i = size_t(x);
-  if (i >= kSize) i = kSize - 1;
+  const size_t i = size_t(x);
   const double f = x - double(i);
-  return t[i] + f * (t[i + 1] - t[i]);
+  return kTable.v[i] + f * (kTable.v[i + 1] - kTable.v[i]);
 }
 
 }  // namespace grasp::sim

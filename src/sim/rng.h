@@ -37,10 +37,10 @@ double polar_normal(G& g) {
   }
 }
 
-// Standard normal quantile of u in (0, 1) from a 65,536-interval table with linear
-// interpolation (|error| < 1e-6 inside ±3.9 σ; the tails beyond u < 2^-17 are clamped, which
-// lowers the variance by < 0.01 %). Several times faster than the polar method per draw; the
-// per-pixel noise uses it.
+// Standard normal quantile Φ⁻¹(u), u in [0, 1): a 4096-interval table with linear interpolation
+// for u in [1/64, 63/64] (|error| < 2e-7), Acklam's rational approximation refined by a Halley
+// step in the tails (|error| < 1e-12; u = 0 is taken as 2^-53). One uniform per normal, no
+// rejection; the per-pixel noise uses it.
 double normal_quantile(double u);
 
 // A tiny generator for a few draws per stream (one per pixel): SplitMix64 itself.
