@@ -17,3 +17,9 @@ target_link_libraries(sim_training_set PRIVATE grasp)
 set_target_properties(sim_training_set PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 target_compile_definitions(sim_training_set PRIVATE _POSIX_C_SOURCE=200809L)
 grasp_target_warnings(sim_training_set)
+
+# One simulated depth frame for scripts/sim_vs_real.py (docs/SIMULATOR.md).
+add_executable(sim_render_frame sim_render_frame.c)
+target_link_libraries(sim_render_frame PRIVATE grasp)
+set_target_properties(sim_render_frame PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+grasp_target_warnings(sim_render_frame)

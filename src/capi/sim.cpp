@@ -106,6 +106,9 @@ sim::NoiseParams to_noise(const grasp_sim_noise* in) {
   out.speckle = n.speckle;
   out.speckle_min = n.speckle_min;
   out.speckle_max = n.speckle_max;
+  out.max_disparity = n.max_disparity;
+  out.window_border = n.window_border;
+  require_reserved(n.reserved, "noise");
   out.validate();
   return out;
 }

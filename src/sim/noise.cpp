@@ -19,6 +19,8 @@ void NoiseParams::validate() const {
   require(std::isfinite(edge_threshold) && edge_threshold > 0, "noise edge_threshold must be > 0");
   require(prob(mixed_pixel), "noise mixed_pixel must be a probability in [0, 1]");
   require(prob(speckle), "noise speckle must be a probability in [0, 1]");
+  require(std::isfinite(max_disparity) && max_disparity >= 0, "noise max_disparity must be >= 0");
+  require(window_border <= 64, "noise window_border must be at most 64 pixels");
   require(std::isfinite(speckle_min) && std::isfinite(speckle_max) && speckle_min >= 0 && speckle_max >= speckle_min,
           "noise speckle range must satisfy 0 <= speckle_min <= speckle_max");
 }
@@ -41,6 +43,10 @@ void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const Nois
         continue;
       }
       const NoiseParams& n = *noise;
+      // 1. the matcher's search range and window.
+      const uint32_t b = n.window_border;
+      if (u < b || v < b || u + b >= W || v + b >= H) continue;
+      if (n.max_disparity > 0 && (u < n.max_disparity || fb / z > n.max_disparity)) continue;
       SplitMix rng(derive_seed(seed, i));
       // 2. grazing angles.
       const double c = ideal.cos_incidence[i];

@@ -3,7 +3,10 @@
 // Applied per pixel to the ideal depth z (optical-frame z, metres) of GeometryBuffer, in this
 // order, each pixel drawing from its own SplitMix64 stream (derive_seed(seed, pixel index)), so a
 // frame is a pure function of (scene, parameters, seed):
-//  1. range: z outside the camera's [min_depth, max_depth] is not measured;
+//  1. range: z outside the camera's [min_depth, max_depth] is not measured; with noise enabled
+//     also, as a block matcher searching disparities 0..max_disparity with a window: the
+//     leftmost max_disparity columns (their match would lie left of the right image), a
+//     window_border-pixel frame around the image, and points closer than f b / max_disparity;
 //  2. grazing dropout: with θ the angle between the pixel ray and the surface normal, a pixel
 //     is lost with probability (θ − grazing_start) / (grazing_end − grazing_start), clamped to
 //     [0, 1] — matching fails on strongly foreshortened surfaces;
@@ -38,6 +41,11 @@ struct NoiseParams {
   double mixed_pixel = 0.5;
   double speckle = 0.002;
   double speckle_min = 0.05, speckle_max = 0.4;  // metres
+  // Disparity search range in pixels (0: unlimited). 160 (a multiple of 16, as block matchers
+  // require) keeps everything beyond f b / 160 = 0.61 m for the default camera; the real PCL
+  // stereo capture shows the same unmeasured band over its leftmost ~130 columns.
+  double max_disparity = 160;
+  uint32_t window_border = 4;  // half the matching window, pixels
 
   // Throws kInvalidArgument naming the first bad parameter.
   void validate() const;

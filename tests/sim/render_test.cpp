@@ -112,6 +112,8 @@ NoiseParams disparity_only(double sigma) {
   n.speckle = 0;
   n.grazing_start = 89.0 * M_PI / 180;
   n.grazing_end = 90.0 * M_PI / 180;
+  n.max_disparity = 0;
+  n.window_border = 0;
   return n;
 }
 
@@ -178,6 +180,26 @@ TEST(Noise, DropoutAndSpeckleRatesMatchTheirProbabilities) {
     }
   }
   EXPECT_NEAR(double(outliers) / double(n), 0.05, 0.005);
+}
+
+TEST(Noise, MatcherRangeLeavesTheLeftBandAndTheBorderUnmeasured) {
+  Scene s;
+  s.set_object(box_object(0.1, 0.1, 0.2), 0.6, 0, 0);
+  NoiseParams noise = disparity_only(0.0);
+  noise.max_disparity = 160;
+  noise.window_border = 4;
+  const RenderedFrame ideal = render(s, nullptr, 1), f = render(s, &noise, 1);
+  const double fb = s.camera.fx * s.camera.baseline;
+  size_t kept = 0;
+  for (uint32_t v = 0; v < f.height; ++v)
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const size_t i = size_t(v) * f.width + u;
+      if (!std::isfinite(ideal.depth[i])) continue;
+      const bool inside = u >= 160 && v >= 4 && u + 4 < f.width && v + 4 < f.height && fb / ideal.depth[i] <= 160;
+      ASSERT_EQ(std::isfinite(f.depth[i]), inside) << u << ", " << v;
+      kept += inside;
+    }
+  EXPECT_GT(kept, 150000u);
 }
 
 TEST(Noise, GrazingSurfacesDropOut) {

@@ -1,0 +1,208 @@
+#!/usr/bin/python3
+"""Compare a simulated stereo frame with real captures (docs/SIMULATOR.md, "Simulated vs real").
+
+Statistics, computed the same way on every organized depth image (optical frame, metres):
+  valid        fraction of pixels with a measurement
+  table        the dominant plane (RANSAC): its distance and the viewing angle, and the
+               residual noise of its points, robust sd (1.4826 MAD) per depth bin, with
+               K = sd / z^2 (the simulator's model: K = sigma_d / (f b))
+  isolated     fraction of measured pixels more than 5 cm from all 8 neighbours (speckle)
+  flying       fraction of measured pixels lying between two neighbours that differ by
+               more than 4 cm, more than 1 cm from both (mixed pixels)
+  holes        fraction of unmeasured pixels inside the table's image region
+
+Usage: sim_vs_real.py SIM_FRAME.bin [SHARED_DATA_DIR]
+SIM_FRAME.bin is written by examples/sim_render_frame (header line "w h fx fy cx cy", then
+float32 depth per pixel, NaN where unmeasured). Prints a Markdown table.
+"""
+import json
+import os
+import struct
+import sys
+
+import numpy as np
+
+
+def lzf_decompress(data, out_len):
+    out = bytearray(out_len)
+    i = o = 0
+    n = len(data)
+    while i < n:
+        ctrl = data[i]
+        i += 1
+        if ctrl < 32:
+            ln = ctrl + 1
+            out[o:o + ln] = data[i:i + ln]
+            i += ln
+            o += ln
+        else:
+            ln = ctrl >> 5
+            ref = o - ((ctrl & 0x1F) << 8) - 1
+            if ln == 7:
+                ln += data[i]
+                i += 1
+            ref -= data[i]
+            i += 1
+            ln += 2
+            for k in range(ln):  # may overlap
+                out[o + k] = out[ref + k]
+            o += ln
+    return bytes(out)
+
+
+def read_pcd_xyz(path):
+    with open(path, 'rb') as f:
+        header = {}
+        while True:
+            line = f.readline().decode('ascii').strip()
+            if line.startswith('#') or not line:
+                continue
+            key, *vals = line.split()
+            header[key] = vals
+            if key == 'DATA':
+                break
+        body = f.read()
+    w, h = int(header['WIDTH'][0]), int(header['HEIGHT'][0])
+    fields = header['FIELDS']
+    sizes = [int(s) for s in header['SIZE']]
+    n = w * h
+    kind = header['DATA'][0]
+    if kind == 'binary_compressed':
+        csize, usize = struct.unpack('<II', body[:8])
+        raw = lzf_decompress(body[8:8 + csize], usize)
+        cols, off = {}, 0
+        for name, size in zip(fields, sizes):  # field-major (SoA)
+            cols[name] = raw[off:off + n * size]
+            off += n * size
+        get = lambda k: np.frombuffer(cols[k], dtype=np.float32)
+    elif kind == 'binary':
+        rec = np.frombuffer(body[:n * sum(sizes)], dtype=np.uint8).reshape(n, sum(sizes))
+        offs = np.cumsum([0] + sizes)
+        get = lambda k: rec[:, offs[fields.index(k)]:offs[fields.index(k)] + 4].copy().view(np.float32)[:, 0]
+    else:
+        raise SystemExit('unsupported PCD data ' + kind)
+    xyz = np.stack([get('x'), get('y'), get('z')], axis=1).reshape(h, w, 3)
+    return xyz
+
+
+def xyz_from_depth(depth, fx, fy, cx, cy):
+    h, w = depth.shape
+    u, v = np.meshgrid(np.arange(w), np.arange(h))
+    return np.stack([(u - cx) / fx * depth, (v - cy) / fy * depth, depth], axis=2)
+
+
+def read_png16(path):
+    from PIL import Image  # Debian python3-pil
+    return np.array(Image.open(path), dtype=np.float64)
+
+
+def ransac_plane(pts, iters=400, tol=0.01, seed=1):
+    rng = np.random.default_rng(seed)
+    best, best_n = None, -1
+    for _ in range(iters):
+        s = pts[rng.choice(len(pts), 3, replace=False)]
+        n = np.cross(s[1] - s[0], s[2] - s[0])
+        if np.linalg.norm(n) < 1e-9:
+            continue
+        n /= np.linalg.norm(n)
+        d = -n @ s[0]
+        cnt = np.count_nonzero(np.abs(pts @ n + d) < tol)
+        if cnt > best_n:
+            best, best_n = (n, d), cnt
+    n, d = best
+    inl = pts[np.abs(pts @ n + d) < tol]
+    c = inl.mean(axis=0)
+    n = np.linalg.svd(inl - c, full_matrices=False)[2][2]  # least-squares refit
+    return n, -n @ c
+
+
+def stats(name, xyz):
+    h, w, _ = xyz.shape
+    z = xyz[:, :, 2]
+    valid = np.isfinite(z) & (z > 0)
+    pts = xyz[valid]
+    n, d = ransac_plane(pts[pts[:, 2] < 2.0])
+    if d < 0:
+        n, d = -n, -d
+    res = xyz @ n + d
+    table = valid & (np.abs(res) < 0.02)
+    out = {'name': name, 'valid': valid.mean()}
+    out['plane_dist'] = abs(d)
+    out['view_angle'] = np.degrees(np.arccos(abs(n[2])))  # optical axis vs plane normal
+    # Noise of the table points vs depth: robust sd of the residual per 10 cm depth bin.
+    zt, rt = z[table], res[table]
+    ks = []
+    rows = []
+    for lo in np.arange(0.4, 2.0, 0.1):
+        sel = (zt >= lo) & (zt < lo + 0.1)
+        if sel.sum() < 2000:
+            continue
+        r = rt[sel] - np.median(rt[sel])
+        sd = 1.4826 * np.median(np.abs(r))
+        # Residual is along the normal; convert to along the ray: divide by |cos| of ray vs normal.
+        p = xyz[table][sel]
+        cosang = np.abs(p @ n) / np.linalg.norm(p, axis=1)
+        sd_ray = sd / np.median(cosang)
+        zm = np.median(zt[sel])
+        rows.append((zm, sd_ray))
+        ks.append(sd_ray / zm ** 2)
+    out['noise_rows'] = rows
+    out['K'] = float(np.median(ks)) if ks else float('nan')
+    # Isolated and flying pixels.
+    zz = np.where(valid, z, np.nan)
+    pad = np.pad(zz, 1, constant_values=np.nan)
+    neigh = np.stack([pad[1 + dv:h + 1 + dv, 1 + du:w + 1 + du]
+                      for dv in (-1, 0, 1) for du in (-1, 0, 1) if (du, dv) != (0, 0)])
+    with np.errstate(invalid='ignore'):
+        diff = np.abs(neigh - zz[None])
+        isolated = valid & np.all(~(diff <= 0.05), axis=0) & np.any(np.isfinite(neigh), axis=0)
+        fly = np.zeros_like(valid)
+        for a, b in ((3, 4), (1, 6)):  # left/right, up/down
+            za, zb = neigh[a], neigh[b]
+            jump = np.abs(za - zb) > 0.04
+            between = (zz > np.minimum(za, zb) + 0.01) & (zz < np.maximum(za, zb) - 0.01)
+            fly |= valid & jump & between
+    out['isolated'] = isolated.sum() / valid.sum()
+    out['flying'] = fly.sum() / valid.sum()
+    # Holes inside the table's image region: unmeasured pixels whose neighbours (within 2 px)
+    # are mostly table points.
+    tb = table.astype(float)
+    k = 5
+    box = sum(np.pad(tb, k // 2)[dv:dv + h, du:du + w] for dv in range(k) for du in range(k)) / k ** 2
+    region = box > 0.5
+    out['holes'] = float((~valid & region).sum() / region.sum())
+    return out
+
+
+def main():
+    if len(sys.argv) < 2:
+        raise SystemExit(__doc__)
+    root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), '..', '..', 'shared', 'data')
+    results = []
+    with open(sys.argv[1], 'rb') as f:
+        w, h, fx, fy, cx, cy = f.readline().split()
+        w, h = int(w), int(h)
+        depth = np.frombuffer(f.read(w * h * 4), dtype=np.float32).reshape(h, w).astype(np.float64)
+    results.append(stats('simulated (grasp_sim)', xyz_from_depth(depth, float(fx), float(fy), float(cx), float(cy))))
+    pcd = os.path.join(root, 'clouds/pcl/table_scene_mug_stereo_textured.pcd')
+    if os.path.exists(pcd):
+        results.append(stats('real stereo (PCL table_scene_mug)', read_pcd_xyz(pcd).astype(np.float64)))
+    cap = os.path.join(root, 'captures/realsense_tabletop/blue_mug')
+    if os.path.exists(cap):
+        intr = json.load(open(os.path.join(cap, 'intrinsics.json')))
+        d = read_png16(os.path.join(cap, 'depth.png')) * intr['depth_unit_m']
+        d[d == 0] = np.nan
+        results.append(stats('real RealSense (blue_mug)', xyz_from_depth(d, intr['fx'], intr['fy'], intr['cx'], intr['cy'])))
+    print('| frame | valid | table dist (m) | view angle (°) | K = σ_z/z² (1/m) | isolated | flying | holes in table |')
+    print('|---|---|---|---|---|---|---|---|')
+    for r in results:
+        print(f"| {r['name']} | {100 * r['valid']:.1f} % | {r['plane_dist']:.3f} | {r['view_angle']:.1f} | "
+              f"{r['K']:.2e} | {100 * r['isolated']:.2f} % | {100 * r['flying']:.2f} % | {100 * r['holes']:.1f} % |")
+    print()
+    for r in results:
+        print(r['name'] + ': table noise along the ray, ' +
+              ', '.join(f'z={z:.2f} m: {1000 * s:.2f} mm' for z, s in r['noise_rows']))
+
+
+if __name__ == '__main__':
+    main()
