@@ -1,6 +1,5 @@
 #include "sim/noise.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,13 +28,13 @@ void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const Nois
                    float* out) {
   const uint32_t W = ideal.width, H = ideal.height;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::fill(out, out + size_t(W) * H, nan);
   const bool noisy = noise != nullptr && noise->enabled;
   const double fb = camera.fx * camera.baseline;
   const double cos_start = noisy ? std::cos(noise->grazing_start) : 0;
   for (uint32_t v = 0; v < H; ++v) {
     for (uint32_t u = 0; u < W; ++u) {
       const size_t i = size_t(v) * W + u;
+      out[i] = nan;  // until measured
       double z = ideal.depth[i];
       if (!std::isfinite(z) || z < camera.min_depth || z > camera.max_depth) continue;
       if (!noisy) {

@@ -16,13 +16,14 @@ void GeometryBuffer::reset(uint32_t w, uint32_t h) {
   height = h;
   const size_t n = size_t(w) * h;
   depth.assign(n, std::numeric_limits<float>::infinity());
-  cos_incidence.assign(n, 0.f);
-  label.assign(n, kLabelBackground);
-  rgb.assign(3 * n, 0);
+  face.assign(n, -1);
+  cos_incidence.resize(n);
+  label.resize(n);
+  rgb.resize(3 * n);
 }
 
 Rasterizer::Rasterizer(const Camera& camera, GeometryBuffer& out)
-    : camera_(camera), out_(out), cam_from_base_(camera.pose.inverse()) {
+    : camera_(camera), out_(out), cam_from_base_(camera.pose.inverse()), face_of_pixel_(out.face) {
   out_.reset(camera.width, camera.height);
 }
 
@@ -35,11 +36,12 @@ void Rasterizer::draw(const TriangleMesh& mesh, const Material& material) {
     Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
     const double len = n.norm();
     if (!(len > 0)) continue;
-    n /= len;
     const int behind = (v[0].z() < kNear) + (v[1].z() < kNear) + (v[2].z() < kNear);
     if (behind == 3) continue;
+    const int32_t face = static_cast<int32_t>(faces_.size());
+    faces_.push_back({n / len, mesh.colors[t], material});
     if (behind == 0) {
-      draw_triangle(v, n, mesh.colors[t], material);
+      draw_triangle(v, face);
       continue;
     }
     // Clip the polygon against z >= kNear (Sutherland–Hodgman, one plane) and fan it.
@@ -54,13 +56,12 @@ void Rasterizer::draw(const TriangleMesh& mesh, const Material& material) {
     }
     for (int i = 1; i + 1 < count; ++i) {
       Eigen::Vector3d f[3] = {poly[0], poly[i], poly[i + 1]};
-      draw_triangle(f, n, mesh.colors[t], material);
+      draw_triangle(f, face);
     }
   }
 }
 
-void Rasterizer::draw_triangle(const Eigen::Vector3d* v, const Eigen::Vector3d& normal, const Rgb& color,
-                               const Material& material) {
+void Rasterizer::draw_triangle(const Eigen::Vector3d* v, int32_t face) {
   const double fx = camera_.fx, fy = camera_.fy, cx = camera_.cx, cy = camera_.cy;
   double pu[3], pv[3], iz[3];
   for (int i = 0; i < 3; ++i) {
@@ -91,34 +92,69 @@ void Rasterizer::draw_triangle(const Eigen::Vector3d* v, const Eigen::Vector3d& 
   const double Bz = B[0] * iz[0] + B[1] * iz[1] + B[2] * iz[2];
   const double Cz = C[0] * iz[0] + C[1] * iz[1] + C[2] * iz[2];
   const double eps = -1e-9;
-  const Eigen::Matrix3d rot = camera_.pose.linear();
-  const Eigen::Vector3d trans = camera_.pose.translation();
+  float* depth = out_.depth.data();
+  int32_t* faces = face_of_pixel_.data();
   for (int y = v0; y <= v1; ++y) {
-    double e0 = A[0] * u0 + B[0] * y + C[0];
-    double e1 = A[1] * u0 + B[1] * y + C[1];
-    double e2 = A[2] * u0 + B[2] * y + C[2];
+    // The covered span of this row: where all three edge functions are >= eps.
+    double lo = u0, hi = u1;
+    for (int i = 0; i < 3; ++i) {
+      const double c = B[i] * y + C[i];
+      if (A[i] > 0) {
+        lo = std::max(lo, std::ceil((eps - c) / A[i]));
+      } else if (A[i] < 0) {
+        hi = std::min(hi, std::floor((eps - c) / A[i]));
+      } else if (c < eps) {
+        lo = hi + 1;
+      }
+    }
+    if (lo > hi) continue;
     const size_t row = size_t(y) * out_.width;
-    for (int x = u0; x <= u1; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
-      if (e0 < eps || e1 < eps || e2 < eps) continue;
+    for (int x = int(lo); x <= int(hi); ++x) {
       const double inv_z = Az * x + Bz * y + Cz;
       if (!(inv_z > 0)) continue;
       const float z = float(1.0 / inv_z);
       const size_t i = row + size_t(x);
-      if (!(z < out_.depth[i])) continue;
-      out_.depth[i] = z;
-      const double rx = (x - cx) / fx, ry = (y - cy) / fy;
-      const double cosi = std::abs(normal.x() * rx + normal.y() * ry + normal.z()) / std::sqrt(rx * rx + ry * ry + 1.0);
+      if (z < depth[i]) {
+        depth[i] = z;
+        faces[i] = face;
+      }
+    }
+  }
+}
+
+void Rasterizer::finish() {
+  const double fx = camera_.fx, fy = camera_.fy, cx = camera_.cx, cy = camera_.cy;
+  const Eigen::Matrix3d rot = camera_.pose.linear();
+  const Eigen::Vector3d trans = camera_.pose.translation();
+  const uint32_t W = out_.width, H = out_.height;
+  for (uint32_t y = 0; y < H; ++y) {
+    const double ry = (y - cy) / fy;
+    for (uint32_t x = 0; x < W; ++x) {
+      const size_t i = size_t(y) * W + x;
+      const int32_t f = face_of_pixel_[i];
+      uint8_t* rgb = &out_.rgb[3 * i];
+      if (f < 0) {
+        out_.cos_incidence[i] = 0;
+        out_.label[i] = kLabelBackground;
+        rgb[0] = rgb[1] = rgb[2] = 0;
+        continue;
+      }
+      const Face& face = faces_[size_t(f)];
+      const double rx = (x - cx) / fx;
+      const Eigen::Vector3d& n = face.normal;
+      const double cosi = std::abs(n.x() * rx + n.y() * ry + n.z()) / std::sqrt(rx * rx + ry * ry + 1.0);
       out_.cos_incidence[i] = float(cosi);
-      out_.label[i] = material.label;
+      out_.label[i] = face.material.label;
       // Headlight shading (the light sits at the camera), plus ambient.
       double shade = 0.35 + 0.65 * cosi;
-      if (material.wood_grain) {
+      if (face.material.wood_grain) {
+        const double z = out_.depth[i];
         const Eigen::Vector3d p = rot * Eigen::Vector3d(rx * z, ry * z, z) + trans;
         // Planks 11 cm wide along x with a triangle-wave grain across them.
         const double g = 8.8 * p.x() + 0.37 * std::floor(p.y() * 9.0);
         shade *= 0.82 + 0.18 * std::abs(2.0 * (g - std::floor(g)) - 1.0);
       }
-      for (int c = 0; c < 3; ++c) out_.rgb[3 * i + c] = uint8_t(std::min(255.0, color[c] * shade + 0.5));
+      for (int c = 0; c < 3; ++c) rgb[c] = uint8_t(std::min(255.0, face.color[c] * shade + 0.5));
     }
   }
 }

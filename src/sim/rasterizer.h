@@ -24,7 +24,10 @@ struct GeometryBuffer {
   std::vector<float> cos_incidence;  // |cos| of the angle between the pixel ray and the surface normal
   std::vector<uint8_t> label;        // Label per pixel
   std::vector<uint8_t> rgb;          // shaded colour, black where nothing was hit
+  std::vector<int32_t> face;         // scratch of the rasteriser: nearest face per pixel, -1 none
 
+  // Sizes the buffers; clears depth (to +inf) and face (to -1) only: the rest is written by
+  // Rasterizer::finish().
   void reset(uint32_t w, uint32_t h);
 };
 
@@ -34,19 +37,29 @@ struct Material {
   bool wood_grain = false;  // modulate colours by a procedural wood texture (the table)
 };
 
+// Draw meshes, then finish(): the z-buffer pass keeps only depth and the nearest triangle per
+// pixel; finish() shades each pixel once (deferred shading).
 class Rasterizer {
  public:
-  // Starts a frame for `camera` (validated by the caller), clearing `out`.
+  // Starts a frame for `camera` (validated by the caller).
   Rasterizer(const Camera& camera, GeometryBuffer& out);
   // Draws the triangles of `mesh` (base-frame vertices) with their per-triangle colours.
   void draw(const TriangleMesh& mesh, const Material& material);
+  // Fills out.cos_incidence, out.label and out.rgb from the nearest triangles.
+  void finish();
 
  private:
-  void draw_triangle(const Eigen::Vector3d* v, const Eigen::Vector3d& normal, const Rgb& color,
-                     const Material& material);
+  struct Face {
+    Eigen::Vector3d normal;  // optical frame, unit
+    Rgb color;
+    Material material;
+  };
+  void draw_triangle(const Eigen::Vector3d* v, int32_t face);
   const Camera& camera_;
   GeometryBuffer& out_;
   Eigen::Isometry3d cam_from_base_;
+  std::vector<Face> faces_;
+  std::vector<int32_t>& face_of_pixel_;
 };
 
 }  // namespace grasp::sim

@@ -30,6 +30,7 @@ void rasterize_scene(const Scene& scene, GeometryBuffer& out) {
     object.label = kLabelObject;
     r.draw(scene.world_mesh(), object);
   }
+  r.finish();
 }
 
 namespace {

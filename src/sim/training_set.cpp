@@ -34,7 +34,8 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   struct PendingView {
     std::string name;
     double alpha;
-    RenderedFrame frame;
+    std::vector<float> xyz;
+    std::vector<uint8_t> rgb;
   };
   struct PendingDemo {
     std::string name;
@@ -44,6 +45,7 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   std::vector<PendingView> views;
   std::vector<PendingDemo> demos;
   const uint32_t total = uint32_t(objects.size()) * options.views;
+  const size_t pixels = size_t(options.camera.width) * options.camera.height;
   uint32_t done = 0;
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const TrainingObject& obj = objects[oi];
@@ -55,8 +57,13 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
       const double alpha = 2 * M_PI * k / options.views;
       scene.set_object(obj.model, options.position.x(), options.position.y(), alpha);
       const uint64_t stream = uint64_t(oi) * 100000 + k;
-      views.push_back({name, alpha, render(scene, options.noisy ? &options.noise : nullptr,
-                                           derive_seed(options.seed, 2 * stream))});
+      // Only what a dataset view keeps: xyz and colour.
+      PendingView pv{name, alpha, std::vector<float>(pixels * 3), std::vector<uint8_t>(pixels * 3)};
+      RenderTargets targets;
+      targets.xyz = pv.xyz.data();
+      targets.rgb = pv.rgb.data();
+      render_into(scene, options.noisy ? &options.noise : nullptr, derive_seed(options.seed, 2 * stream), targets);
+      views.push_back(std::move(pv));
       if (k % options.demo_stride == 0 && options.demo_scale > 0) {
         Rng rng(derive_seed(options.seed, 2 * stream + 1));
         TeacherOptions t;
@@ -78,8 +85,8 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
           "the training set would exceed the dataset's demonstration limit");
   TrainingSetSummary s;
   for (auto& v : views) {
-    out.add_view(v.name, v.alpha, Frame(v.frame.width, v.frame.height, Coords::kBase, std::move(v.frame.xyz),
-                                        std::move(v.frame.rgb)));
+    out.add_view(v.name, v.alpha, Frame(options.camera.width, options.camera.height, Coords::kBase, std::move(v.xyz),
+                                        std::move(v.rgb)));
     ++s.views;
   }
   for (const auto& d : demos) {
