@@ -169,6 +169,14 @@ void require_object(const sim::Scene& scene) {
   if (!scene.has_object()) grasp::fail(grasp::Status::kNoObject, "the scene has no object (grasp_sim_scene_set_object)");
 }
 
+// Writes `value` into the caller's versioned output struct (its struct_size decides how much).
+template <class T>
+void write_out(T* out, const T& value, const char* name) {
+  require_arg(out, name);
+  grasp::capi::check_out_size<T>(out->struct_size, name);
+  grasp::capi::write_versioned(value, out, out->struct_size);
+}
+
 void copy_message(const std::string& msg, char* out, size_t size) {
   const size_t n = std::min(msg.size(), size - 1);
   std::memcpy(out, msg.data(), n);
@@ -215,7 +223,7 @@ GRASP_API int grasp_sim_builtin_info_get(uint32_t index, grasp_sim_builtin_info*
   info.name = m.name.c_str();
   info.similar_to = m.similar_to.c_str();
   info.demos_per_view = m.demos_per_view;
-  grasp::capi::write_versioned(info, out_info, out_info->struct_size);
+  write_out(out_info, info, "out_info");
   return GRASP_OK;
   GRASP_CAPI_END
 }
@@ -335,8 +343,7 @@ GRASP_API int grasp_sim_camera_preset(grasp_sim_camera* camera, const char* name
   GRASP_CAPI_BEGIN
   require_arg(camera, "camera");
   require_arg(name, "name");
-  grasp::capi::check_out_size<grasp_sim_camera>(camera->struct_size, "camera");
-  grasp::capi::write_versioned(from_camera(sim::camera_preset(name)), camera, camera->struct_size);
+  write_out(camera, from_camera(sim::camera_preset(name)), "camera");
   return GRASP_OK;
   GRASP_CAPI_END
 }
@@ -410,9 +417,7 @@ GRASP_API int grasp_sim_scene_set_camera(grasp_sim_scene* scene, const grasp_sim
 GRASP_API int grasp_sim_scene_get_camera(const grasp_sim_scene* scene, grasp_sim_camera* out_camera) {
   GRASP_CAPI_BEGIN
   const sim::Scene& s = checked(scene);
-  require_arg(out_camera, "out_camera");
-  grasp::capi::check_out_size<grasp_sim_camera>(out_camera->struct_size, "out_camera");
-  grasp::capi::write_versioned(from_camera(s.camera), out_camera, out_camera->struct_size);
+  write_out(out_camera, from_camera(s.camera), "out_camera");
   return GRASP_OK;
   GRASP_CAPI_END
 }
@@ -507,8 +512,7 @@ GRASP_API int grasp_sim_hand_preset(grasp_sim_hand* hand, const char* name) {
   GRASP_CAPI_BEGIN
   require_arg(hand, "hand");
   require_arg(name, "name");
-  grasp::capi::check_out_size<grasp_sim_hand>(hand->struct_size, "hand");
-  grasp::capi::write_versioned(from_hand(sim::hand_preset(name)), hand, hand->struct_size);
+  write_out(hand, from_hand(sim::hand_preset(name)), "hand");
   return GRASP_OK;
   GRASP_CAPI_END
 }
@@ -547,7 +551,7 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene* scene, const grasp_si
     o.normal_angle[k] = r.angle[k];
   }
   copy_message(r.message, o.message, sizeof(o.message));
-  grasp::capi::write_versioned(o, out_result, out_result->struct_size);
+  write_out(out_result, o, "out_result");
   return GRASP_OK;
   GRASP_CAPI_END
 }

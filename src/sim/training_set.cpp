@@ -18,6 +18,10 @@ std::vector<TrainingObject> builtin_training_objects() {
   return list;
 }
 
+namespace {
+const std::string& class_of(const TrainingObject& o) { return o.class_name.empty() ? o.model->name : o.class_name; }
+}  // namespace
+
 TrainingSetSummary generate_training_set(Dataset& out, const std::vector<TrainingObject>& objects,
                                          const TrainingSetOptions& options) {
   require(!objects.empty(), "no objects to generate a training set from");
@@ -49,7 +53,7 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   uint32_t done = 0;
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const TrainingObject& obj = objects[oi];
-    const std::string name = obj.class_name.empty() ? obj.model->name : obj.class_name;
+    const std::string& name = class_of(obj);
     Scene scene;
     scene.table = options.table;
     scene.camera = options.camera;
@@ -83,6 +87,13 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   require(out.view_count() + views.size() <= kMaxViews, "the training set would exceed the dataset's view limit");
   require(out.demonstration_count() + demos.size() <= kMaxDemonstrations,
           "the training set would exceed the dataset's demonstration limit");
+  size_t new_classes = 0;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    bool seen = out.find_class(class_of(objects[i])) >= 0;
+    for (size_t j = 0; j < i && !seen; ++j) seen = class_of(objects[j]) == class_of(objects[i]);
+    new_classes += !seen;
+  }
+  require(out.class_count() + new_classes <= kMaxClasses, "the training set would exceed the dataset's class limit");
   TrainingSetSummary s;
   for (auto& v : views) {
     out.add_view(v.name, v.alpha, Frame(options.camera.width, options.camera.height, Coords::kBase, std::move(v.xyz),
