@@ -236,6 +236,9 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
       const Vector3d& p0 = tm.v[tris[k][0]];
       const Vector3d& p1 = tm.v[tris[k][1]];
       const Vector3d& p2 = tm.v[tris[k][2]];
+      // Bounding-box rejection first: most triangles are nowhere near the hand.
+      const Vector3d tmax = p0.cwiseMax(p1).cwiseMax(p2), tmin = p0.cwiseMin(p1).cwiseMin(p2);
+      if ((tmax.array() < b.lo.array()).any() || (tmin.array() > b.hi.array()).any()) continue;
       if (triangle_overlaps_box(center, half, p0, p1, p2)) {
         const Vector3d hit = tool_pose * ((p0 + p1 + p2) / 3);
         return failed(GraspFailure::kObjectCollision,

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "core/error.h"
+#include "sim/mesh_io.h"
 #include "sim/teacher.h"
 #include "sim/training_set.h"
 #include "test_scenes.h"
@@ -124,6 +126,38 @@ TEST(TrainingSet, CancellingLeavesTheDatasetUnchanged) {
   }
   EXPECT_EQ(ds.view_count(), 0u);
   EXPECT_EQ(ds.demonstration_count(), 0u);
+}
+
+}  // namespace
+}  // namespace grasp::sim
+
+namespace grasp::sim {
+namespace {
+
+TEST(TrainingSet, FromYcbMeshes) {
+  std::vector<TrainingObject> objects;
+  for (const char* name : {"002_master_chef_can", "025_mug"}) {
+    const std::string path = testing::shared_data(std::string("meshes/ycb/") + name + "/textured.obj");
+    if (!std::ifstream(path)) GTEST_SKIP() << path << " is absent";
+    objects.push_back({std::make_shared<const ObjectModel>(make_mesh_object(name, load_mesh(path))), ""});
+  }
+  TrainingSetOptions o;
+  o.views = 2;
+  o.demo_stride = 2;
+  o.demo_scale = 0.06;  // 20 of the generic 333 per view
+  Dataset ds;
+  const TrainingSetSummary sum = generate_training_set(ds, objects, o);
+  EXPECT_EQ(sum.views, 4u);
+  EXPECT_EQ(ds.class_name(1), "025_mug");
+  EXPECT_GE(sum.demonstrations, 2u * 15u);
+  Scene s;
+  s.set_object(objects[1].model, o.position.x(), o.position.y(), 0.0);
+  for (const auto& d : ds.demonstrations()) {
+    if (d.class_id != 1) continue;
+    Eigen::Isometry3d T;
+    T.matrix() = d.pose;
+    EXPECT_TRUE(check_grasp(s, o.hand, T).ok());
+  }
 }
 
 }  // namespace
