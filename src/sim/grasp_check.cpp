@@ -60,62 +60,82 @@ ToolMesh to_tool(const Scene& scene, const Eigen::Isometry3d& tool_pose) {
   return t;
 }
 
-// Samples of the closing profile: lines parallel to y at (x_i, z_j) over the plates.
-constexpr int kNx = 5, kNz = 15;
-
-struct Sample {
-  double x, z;
-  double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
-  size_t tri_max = 0, tri_min = 0;
-  bool hit() const { return y_max >= y_min; }
+// A line parallel to one tool axis through a point (p, q) of the other two, and the extreme
+// object surface points along it.
+struct Line {
+  double p, q;
+  double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
+  size_t tri_hi = 0, tri_lo = 0;
+  bool hit() const { return hi >= lo; }
 };
 
-// A line counts when its material overlaps the space between the fingers' outer faces:
-// material wholly beyond a finger is never touched by it.
-bool in_reach(const Sample& s, const Hand& hand) {
-  const double reach = hand.max_aperture / 2 + hand.finger_thickness;
-  return s.hit() && s.y_max >= -reach && s.y_min <= reach;
-}
-
-std::vector<Sample> sample_profile(const ToolMesh& tm, const Hand& hand) {
-  std::vector<Sample> s;
-  s.reserve(kNx * kNz);
-  const double w2 = hand.finger_width / 2, z0 = 0.001, z1 = hand.finger_length;
-  for (int j = 0; j < kNz; ++j)
-    for (int i = 0; i < kNx; ++i) {
-      Sample p;
-      p.x = -w2 + hand.finger_width * i / (kNx - 1);
-      p.z = z0 + (z1 - z0) * j / (kNz - 1);
-      s.push_back(p);
-    }
+// Intersects the lines (parallel to tool axis `r`; p, q are the coordinates on axes P, Q) with
+// every object triangle, keeping the extreme hits: an orthographic rasterisation.
+template <int P, int Q, int R>
+void cast_lines(const ToolMesh& tm, std::vector<Line>& lines) {
+  double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin, qmin = pmin, qmax = -pmin;
+  for (const auto& l : lines) {
+    pmin = std::min(pmin, l.p);
+    pmax = std::max(pmax, l.p);
+    qmin = std::min(qmin, l.q);
+    qmax = std::max(qmax, l.q);
+  }
   const auto& tris = tm.mesh->triangles;
   for (size_t t = 0; t < tris.size(); ++t) {
     const Vector3d& a = tm.v[tris[t][0]];
     const Vector3d& b = tm.v[tris[t][1]];
     const Vector3d& c = tm.v[tris[t][2]];
-    const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
-    const double zmin = std::min({a.z(), b.z(), c.z()}), zmax = std::max({a.z(), b.z(), c.z()});
-    if (xmax < -w2 || xmin > w2 || zmax < z0 || zmin > z1) continue;
-    // Barycentric coordinates in the x–z projection.
-    const double d = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
-    if (std::abs(d) < 1e-14) continue;  // edge-on to the closing axis
-    for (auto& p : s) {
-      if (p.x < xmin || p.x > xmax || p.z < zmin || p.z > zmax) continue;
-      const double l1 = ((p.x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (p.z - a.z())) / d;
-      const double l2 = ((b.x() - a.x()) * (p.z - a.z()) - (p.x - a.x()) * (b.z() - a.z())) / d;
+    const double tpmin = std::min({a[P], b[P], c[P]}), tpmax = std::max({a[P], b[P], c[P]});
+    const double tqmin = std::min({a[Q], b[Q], c[Q]}), tqmax = std::max({a[Q], b[Q], c[Q]});
+    if (tpmax < pmin || tpmin > pmax || tqmax < qmin || tqmin > qmax) continue;
+    // Barycentric coordinates in the P–Q projection.
+    const double d = (b[P] - a[P]) * (c[Q] - a[Q]) - (c[P] - a[P]) * (b[Q] - a[Q]);
+    if (std::abs(d) < 1e-14) continue;  // edge-on to the lines
+    for (auto& l : lines) {
+      if (l.p < tpmin || l.p > tpmax || l.q < tqmin || l.q > tqmax) continue;
+      const double l1 = ((l.p - a[P]) * (c[Q] - a[Q]) - (c[P] - a[P]) * (l.q - a[Q])) / d;
+      const double l2 = ((b[P] - a[P]) * (l.q - a[Q]) - (l.p - a[P]) * (b[Q] - a[Q])) / d;
       if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-      const double y = a.y() + l1 * (b.y() - a.y()) + l2 * (c.y() - a.y());
-      if (y > p.y_max) {
-        p.y_max = y;
-        p.tri_max = t;
+      const double r = a[R] + l1 * (b[R] - a[R]) + l2 * (c[R] - a[R]);
+      if (r > l.hi) {
+        l.hi = r;
+        l.tri_hi = t;
       }
-      if (y < p.y_min) {
-        p.y_min = y;
-        p.tri_min = t;
+      if (r < l.lo) {
+        l.lo = r;
+        l.tri_lo = t;
       }
     }
   }
-  return s;
+}
+
+// A grid of n_p x n_q lines over [p0, p1] x [q0, q1].
+std::vector<Line> grid(double p0, double p1, int n_p, double q0, double q1, int n_q) {
+  std::vector<Line> lines;
+  lines.reserve(size_t(n_p) * n_q);
+  for (int j = 0; j < n_q; ++j)
+    for (int i = 0; i < n_p; ++i) {
+      Line l;
+      l.p = p0 + (p1 - p0) * i / (n_p - 1);
+      l.q = q0 + (q1 - q0) * j / (n_q - 1);
+      lines.push_back(l);
+    }
+  return lines;
+}
+
+// The closing profile: lines parallel to the closing axis y at (x, z) over the finger plates
+// (5 across the finger width, 15 along its length); hi/lo are y_max/y_min.
+std::vector<Line> sample_profile(const ToolMesh& tm, const Hand& hand) {
+  std::vector<Line> lines = grid(-hand.finger_width / 2, hand.finger_width / 2, 5, 0.001, hand.finger_length, 15);
+  cast_lines<0, 2, 1>(tm, lines);
+  return lines;
+}
+
+// A line counts when its material overlaps the space between the fingers' outer faces:
+// material wholly beyond a finger is never touched by it.
+bool in_reach(const Line& s, const Hand& hand) {
+  const double reach = hand.max_aperture / 2 + hand.finger_thickness;
+  return s.hit() && s.hi >= -reach && s.lo <= reach;
 }
 
 std::string fmt(double v) {
@@ -170,11 +190,22 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
   for (const auto& s : sample_profile(tm, hand)) {
     if (!in_reach(s, hand)) continue;
     p.hit = true;
-    p.y_min = std::min(p.y_min, s.y_min);
-    p.y_max = std::max(p.y_max, s.y_max);
+    p.y_min = std::min(p.y_min, s.lo);
+    p.y_max = std::max(p.y_max, s.hi);
   }
   if (!p.hit) p.y_min = p.y_max = 0;
   return p;
+}
+
+double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  const double half_y = hand.max_aperture / 2 + hand.finger_thickness;
+  std::vector<Line> lines = grid(-hand.palm_width / 2, hand.palm_width / 2, 3, -half_y, half_y, 9);
+  cast_lines<0, 1, 2>(tm, lines);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& l : lines)
+    if (l.hit()) nearest = std::min(nearest, l.lo);
+  return nearest;
 }
 
 GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
@@ -210,12 +241,12 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
 
   // 2. The cross-section between the plates.
   const ToolMesh tm = to_tool(scene, tool_pose);
-  const std::vector<Sample> samples = sample_profile(tm, hand);
+  const std::vector<Line> samples = sample_profile(tm, hand);
   double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
   for (const auto& s : samples)
     if (in_reach(s, hand)) {
-      y_max = std::max(y_max, s.y_max);
-      y_min = std::min(y_min, s.y_min);
+      y_max = std::max(y_max, s.hi);
+      y_min = std::min(y_min, s.lo);
     }
   const bool any = y_max >= y_min;
   if (any && y_max - y_min > hand.max_aperture)
@@ -266,13 +297,13 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
     int count = 0;
     for (const auto& s : samples) {
       if (!in_reach(s, hand)) continue;
-      const double y = side == 0 ? s.y_max : s.y_min;
+      const double y = side == 0 ? s.hi : s.lo;
       const double extreme = side == 0 ? y_max : y_min;
       if (std::abs(y - extreme) > hand.contact_tolerance) continue;
-      Vector3d n = R.transpose() * tm.mesh->normal(side == 0 ? s.tri_max : s.tri_min);
+      Vector3d n = R.transpose() * tm.mesh->normal(side == 0 ? s.tri_hi : s.tri_lo);
       if (n.y() * sign < 0) n = -n;  // out of the object, towards this plate
       n_sum += n;
-      p_sum += Vector3d(s.x, y, s.z);
+      p_sum += Vector3d(s.p, y, s.q);
       ++count;
     }
     const Vector3d n = n_sum.norm() > 0 ? Vector3d(n_sum.normalized()) : Vector3d(0, sign, 0);

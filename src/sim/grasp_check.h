@@ -58,6 +58,11 @@ struct ClosingProfile {
 };
 ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
 
+// How far the palm face can move along +z before it touches the object: the smallest tool-
+// frame z of the object's surface over the palm face (a 3 x 9 grid of lines parallel to z over
+// palm_width x (max_aperture + 2 finger_thickness)); +inf when nothing is ahead of the palm.
+double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
+
 // Distance along the unit ray (origin, dir) to the first surface of the object, or a
 // negative value when the ray misses. Base frame.
 double ray_cast(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir);

@@ -45,6 +45,9 @@ bool sample_candidate(const Scene& scene, const GraspHint& h, double bearing, do
     const double tilt = rng.uniform(0, h.tilt_max), dir = rng.uniform(0, 2 * M_PI);
     out->approach = Vector3d(std::sin(tilt) * std::cos(dir), std::sin(tilt) * std::sin(dir), -std::cos(tilt));
     Vector3d y0(std::cos(closing_yaw), std::sin(closing_yaw), 0);
+    // A parallel jaw is symmetric: of the two closing directions take the one pointing left of
+    // the arm's bearing, as a wrist that does not twist over would (consistent rotations).
+    if (y0.dot(Vector3d(-std::sin(bearing), std::cos(bearing), 0)) < 0) y0 = -y0;
     y0 -= y0.dot(out->approach) * out->approach;
     out->closing = y0.normalized();
     const double r = rng.uniform(0, 0.005), phi = rng.uniform(0, 2 * M_PI);
@@ -82,23 +85,41 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   Rng rng(options.seed);
   std::vector<Eigen::Isometry3d> poses;
   poses.reserve(wanted);
-  for (uint64_t k = 0; k < attempts && poses.size() < wanted; ++k) {
+
+  // One candidate from hint h: aim, move in until the palm nearly touches, centre, check.
+  auto attempt = [&](const GraspHint& h) {
+    Candidate c;
+    if (!sample_candidate(scene, h, bearing, options.max_heading, rng, &c)) return false;
+    const Eigen::Isometry3d start = pose_from(c.approach, c.closing, c.target - 0.5 * c.approach);
+    const double clearance = palm_clearance(scene, options.hand, start);
+    if (!std::isfinite(clearance)) return false;
+    const double standoff = rng.uniform(0.003, 0.015);
+    Eigen::Isometry3d pose = start;
+    pose.translation() += (clearance - standoff) * c.approach;
+    const ClosingProfile p = closing_profile(scene, options.hand, pose);
+    if (!p.hit) return false;
+    pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
+    if (!check_grasp(scene, options.hand, pose).ok()) return false;
+    poses.push_back(pose);
+    return true;
+  };
+
+  // Each hint gets its share of the demonstrations (by weight), so the mix of side and top
+  // grasps does not depend on which family succeeds more often; a share a hint cannot fill
+  // within its attempts goes to the others afterwards.
+  uint64_t used = 0;
+  const uint64_t per_demo = std::max<uint64_t>(1, attempts / wanted);
+  for (const auto& h : hints) {
+    const uint32_t quota = uint32_t(std::round(wanted * h.weight / total_weight));
+    uint32_t got = 0;
+    for (uint64_t k = 0; k < per_demo * quota && got < quota && poses.size() < wanted && used < attempts; ++k, ++used)
+      got += attempt(h);
+  }
+  for (; used < attempts && poses.size() < wanted; ++used) {
     double pick = rng.uniform(0, total_weight);
     size_t hi = 0;
     while (hi + 1 < hints.size() && pick >= hints[hi].weight) pick -= hints[hi++].weight;
-    Candidate c;
-    if (!sample_candidate(scene, hints[hi], bearing, options.max_heading, rng, &c)) continue;
-    // Move in along the approach until the palm is a few millimetres from the surface.
-    const Vector3d start = c.target - 0.5 * c.approach;
-    const double hit = ray_cast(scene.world_mesh(), start, c.approach);
-    if (hit < 0) continue;
-    const double standoff = rng.uniform(0.003, 0.015);
-    Eigen::Isometry3d pose = pose_from(c.approach, c.closing, start + (hit - standoff) * c.approach);
-    // Centre the object between the fingers.
-    const ClosingProfile p = closing_profile(scene, options.hand, pose);
-    if (!p.hit) continue;
-    pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
-    if (check_grasp(scene, options.hand, pose).ok()) poses.push_back(pose);
+    attempt(hints[hi]);
   }
   return poses;
 }

@@ -1,9 +1,10 @@
 // The teacher: demonstrations like the paper's operator, who moved the arm in gravity
 // compensation to many valid grasps around the object at each demonstrated view.
 //
-// It samples the object's grasp hints (object.h): side grasps at various heights and
-// azimuths, top grasps on caps and handles, with human-like jitter in tilt and roll; moves the
-// open hand in along the approach until the palm is a few millimetres from the surface;
+// It samples the object's grasp hints (object.h), each hint getting its weight's share of the
+// demonstrations: side grasps at various heights and azimuths, top grasps on caps, lids and
+// handles, with human-like jitter in tilt and roll; moves the open hand in along the approach
+// until its palm is a few millimetres from touching the object anywhere on its face;
 // centres it on the object between the fingers (as a compliant hand closing would); and keeps
 // only poses that pass the grasp check. Approaches whose horizontal heading is more than
 // max_heading away from the direction from the arm's base to the object are not demonstrated
