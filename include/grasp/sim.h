@@ -252,7 +252,9 @@ GRASP_API int grasp_sim_scene_arm(const grasp_sim_scene *scene, const char **out
  *  1. z outside the camera's [min_depth, max_depth] is not measured (always, even disabled);
  *     enabled, the block matcher's limits too: the leftmost max_disparity columns (their match
  *     would lie left of the right image), a window_border frame around the image, and points
- *     closer than fx·baseline/max_disparity;
+ *     closer than fx·baseline/max_disparity; with `occlusion`, pixels whose surface point the
+ *     right camera (baseline to the right along the optical x axis) does not see — outside its
+ *     image or hidden behind a nearer surface: the shadow beside objects;
  *  2. grazing dropout: with θ the angle between pixel ray and surface normal, lost with
  *     probability (θ − grazing_start)/(grazing_end − grazing_start), clamped to [0, 1];
  *  3. random dropout with probability `dropout` (low texture, specularities);
@@ -278,12 +280,12 @@ typedef struct grasp_sim_noise {
   double speckle_max;     /* metres, >= speckle_min; default 0.4 */
   double max_disparity;   /* disparity search range, pixels, >= 0 (0: unlimited); default 160 */
   uint32_t window_border; /* half the matching window, pixels, <= 64; default 4 */
-  uint32_t reserved;      /* must be 0 */
+  uint32_t occlusion;     /* 1 (default): drop points the right camera cannot see; 0: keep */
 } grasp_sim_noise;
 
 #define GRASP_SIM_NOISE_INIT                                                                   \
   {sizeof(grasp_sim_noise), 1u, 0.2, 1.2217304763960306, 1.4835298641951802, 0.01, 0.02, 0.5,    \
-   0.002, 0.05, 0.4, 160.0, 4u, 0u}
+   0.002, 0.05, 0.4, 160.0, 4u, 1u}
 
 /* Set *noise to GRASP_SIM_NOISE_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

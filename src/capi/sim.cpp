@@ -108,7 +108,8 @@ sim::NoiseParams to_noise(const grasp_sim_noise* in) {
   out.speckle_max = n.speckle_max;
   out.max_disparity = n.max_disparity;
   out.window_border = n.window_border;
-  require_reserved(n.reserved, "noise");
+  grasp::require(n.occlusion <= 1, "noise->occlusion must be 0 or 1");
+  out.occlusion = n.occlusion != 0;
   out.validate();
   return out;
 }

@@ -33,7 +33,7 @@ constexpr size_t first_version_size<grasp_sim_scene_options>() {
   return offsetof(grasp_sim_scene_options, arm) + sizeof(void*);
 }
 template <>
-constexpr size_t first_version_size<grasp_sim_noise>() { return offsetof(grasp_sim_noise, reserved) + sizeof(uint32_t); }
+constexpr size_t first_version_size<grasp_sim_noise>() { return offsetof(grasp_sim_noise, occlusion) + sizeof(uint32_t); }
 template <>
 constexpr size_t first_version_size<grasp_sim_image>() {
   return offsetof(grasp_sim_image, depth_stride) + sizeof(size_t);
@@ -118,7 +118,7 @@ static_assert(offsetof(grasp_sim_noise, speckle_min) == 64);
 static_assert(offsetof(grasp_sim_noise, speckle_max) == 72);
 static_assert(offsetof(grasp_sim_noise, max_disparity) == 80);
 static_assert(offsetof(grasp_sim_noise, window_border) == 88);
-static_assert(offsetof(grasp_sim_noise, reserved) == 92);
+static_assert(offsetof(grasp_sim_noise, occlusion) == 92);
 static_assert(sizeof(grasp_sim_noise) == 96);
 
 static_assert(offsetof(grasp_sim_image, width) == 4);

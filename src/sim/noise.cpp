@@ -24,8 +24,16 @@ void NoiseParams::validate() const {
           "noise speckle range must satisfy 0 <= speckle_min <= speckle_max");
 }
 
+Camera right_camera(const Camera& left) {
+  Camera r = left;
+  r.pose = left.pose * Eigen::Translation3d(left.baseline, 0, 0);
+  return r;
+}
+
 void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const NoiseParams* noise, uint64_t seed,
-                   float* out) {
+                   float* out, const GeometryBuffer* right) {
+  require(noise == nullptr || !noise->enabled || !noise->occlusion || right != nullptr,
+          "occlusion needs the right camera's depth");
   const uint32_t W = ideal.width, H = ideal.height;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const bool noisy = noise != nullptr && noise->enabled;
@@ -46,6 +54,15 @@ void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const Nois
       const uint32_t b = n.window_border;
       if (u < b || v < b || u + b >= W || v + b >= H) continue;
       if (n.max_disparity > 0 && (u < n.max_disparity || fb / z > n.max_disparity)) continue;
+      if (n.occlusion) {
+        // The point seen by the right camera: same row, shifted by the disparity; visible
+        // when nothing there is nearer than it (1 % or 2 mm slack for rasterisation).
+        const double ur = u - fb / z;
+        const long ui = std::lround(ur);
+        if (ui < 0 || ui >= long(W)) continue;
+        const double zr = right->depth[size_t(v) * W + size_t(ui)];
+        if (zr < z - std::max(0.002, 0.01 * z)) continue;
+      }
       SplitMix rng(derive_seed(seed, i));
       // 2. grazing angles.
       const double c = ideal.cos_incidence[i];

@@ -7,6 +7,8 @@
 //     also, as a block matcher searching disparities 0..max_disparity with a window: the
 //     leftmost max_disparity columns (their match would lie left of the right image), a
 //     window_border-pixel frame around the image, and points closer than f b / max_disparity;
+//     and, with `occlusion`, pixels whose surface point the right camera does not see (outside
+//     its image, or hidden behind something nearer to it): the shadow beside objects;
 //  2. grazing dropout: with θ the angle between the pixel ray and the surface normal, a pixel
 //     is lost with probability (θ − grazing_start) / (grazing_end − grazing_start), clamped to
 //     [0, 1] — matching fails on strongly foreshortened surfaces;
@@ -46,15 +48,20 @@ struct NoiseParams {
   // stereo capture shows the same unmeasured band over its leftmost ~130 columns.
   double max_disparity = 160;
   uint32_t window_border = 4;  // half the matching window, pixels
+  bool occlusion = true;       // drop points the right camera cannot see
 
   // Throws kInvalidArgument naming the first bad parameter.
   void validate() const;
 };
 
+// The right camera of a stereo pair: the left camera moved by `baseline` along its optical x.
+Camera right_camera(const Camera& left);
+
 // Measured depth per pixel (NaN where nothing is measured) from the ideal buffer, written to
 // out[0 .. width*height). With noise == nullptr or !noise->enabled only the camera's depth
-// range applies.
+// range applies. `right` is the ideal depth of right_camera(camera), needed when
+// noise->occlusion is set (else it may be null).
 void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const NoiseParams* noise, uint64_t seed,
-                   float* out);
+                   float* out, const GeometryBuffer* right = nullptr);
 
 }  // namespace grasp::sim

@@ -17,10 +17,12 @@ TriangleMesh table_mesh(const Table& table) {
   return m;
 }
 
-void rasterize_scene(const Scene& scene, GeometryBuffer& out) {
-  scene.camera.validate();
+void rasterize_scene(const Scene& scene, GeometryBuffer& out) { rasterize_scene(scene, scene.camera, out, true); }
+
+void rasterize_scene(const Scene& scene, const Camera& camera, GeometryBuffer& out, bool shade) {
+  camera.validate();
   scene.table.validate();
-  Rasterizer r(scene.camera, out);
+  Rasterizer r(camera, out);
   Material table;
   table.label = kLabelTable;
   table.wood_grain = true;
@@ -30,7 +32,7 @@ void rasterize_scene(const Scene& scene, GeometryBuffer& out) {
     object.label = kLabelObject;
     r.draw(scene.world_mesh(), object);
   }
-  r.finish();
+  if (shade) r.finish();
 }
 
 namespace {
@@ -46,13 +48,15 @@ void render_into(const Scene& scene, const NoiseParams* noise, uint64_t seed, co
   if (noise) noise->validate();
   // Scratch reused across calls on this thread: fresh multi-megabyte buffers cost more in
   // page faults than the rendering itself.
-  thread_local GeometryBuffer ideal;
+  thread_local GeometryBuffer ideal, right;
   thread_local std::vector<float> depth;
   rasterize_scene(scene, ideal);
   const Camera& cam = scene.camera;
+  const bool occlusion = noise && noise->enabled && noise->occlusion;
+  if (occlusion) rasterize_scene(scene, right_camera(cam), right, false);
   const uint32_t W = ideal.width, H = ideal.height;
   depth.resize(size_t(W) * H);
-  measure_depth(ideal, cam, noise, seed, depth.data());
+  measure_depth(ideal, cam, noise, seed, depth.data(), occlusion ? &right : nullptr);
 
   const size_t xs = t.xyz_stride ? t.xyz_stride : size_t(W) * 3 * sizeof(float);
   const size_t cs = t.rgb_stride ? t.rgb_stride : size_t(W) * 3;

@@ -40,8 +40,10 @@ struct RenderedFrame {
 // The table top as two base-frame triangles.
 TriangleMesh table_mesh(const Table& table);
 
-// Ideal geometry of the scene (table + object) through the camera.
+// Ideal geometry of the scene (table + object) through the scene's camera, or through
+// `camera` (shade false: depth and faces only, no colour, labels or incidence).
 void rasterize_scene(const Scene& scene, GeometryBuffer& out);
+void rasterize_scene(const Scene& scene, const Camera& camera, GeometryBuffer& out, bool shade);
 
 // Renders the scene; `noise` nullptr (or disabled) gives the ideal frame. Deterministic for a
 // seed. Throws kInvalidArgument for an invalid camera, table or noise parameters, before

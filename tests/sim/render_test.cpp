@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "sim/grasp_check.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
 #include "test_scenes.h"
@@ -114,6 +115,7 @@ NoiseParams disparity_only(double sigma) {
   n.grazing_end = 90.0 * M_PI / 180;
   n.max_disparity = 0;
   n.window_border = 0;
+  n.occlusion = false;
   return n;
 }
 
@@ -200,6 +202,35 @@ TEST(Noise, MatcherRangeLeavesTheLeftBandAndTheBorderUnmeasured) {
       kept += inside;
     }
   EXPECT_GT(kept, 150000u);
+}
+
+TEST(Noise, PointsTheRightCameraCannotSeeAreNotMeasured) {
+  Scene s;
+  s.set_object(box_object(0.1, 0.1, 0.25), 0.6, 0, 0.4);
+  NoiseParams noise = disparity_only(0.0);
+  noise.occlusion = true;
+  const RenderedFrame ideal = render(s, nullptr, 1), f = render(s, &noise, 1);
+  const Eigen::Vector3d right_eye = right_camera(s.camera).pose.translation();
+  size_t shadow = 0, checked = 0, seen_anyway = 0;
+  for (size_t i = 0; i < f.depth.size(); i += 7) {
+    if (ideal.label[i] != kLabelTable) continue;
+    // Is the table point hidden from the right camera by the box? Cast a ray to find out.
+    const Eigen::Vector3d p(ideal.xyz[3 * i], ideal.xyz[3 * i + 1], ideal.xyz[3 * i + 2]);
+    const Eigen::Vector3d to_eye = right_eye - p;
+    const double hit = ray_cast(s.world_mesh(), p + 1e-4 * to_eye.normalized(), to_eye.normalized());
+    const bool hidden = hit > 0 && hit < to_eye.norm();
+    const size_t u = i % f.width;
+    if (u < 4 || u + 4 >= f.width) continue;  // the right image's edge
+    ++checked;
+    if (hidden) {
+      ++shadow;
+      seen_anyway += std::isfinite(f.depth[i]);
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(shadow, 50u);
+  // The right image is sampled at whole pixels: only the shadow's one-pixel rim may disagree.
+  EXPECT_LT(double(seen_anyway), 0.05 * double(shadow)) << seen_anyway << " of " << shadow;
 }
 
 TEST(Noise, GrazingSurfacesDropOut) {
