@@ -10,6 +10,8 @@ Statistics, computed the same way on every organized depth image (optical frame,
   flying       fraction of measured pixels lying between two neighbours that differ by
                more than 4 cm, more than 1 cm from both (mixed pixels)
   holes        fraction of unmeasured pixels inside the table's image region
+  shadow       valid fraction in the 10 pixels left vs right of the object (points 2–30 cm
+               off the table): the stereo occlusion shadow lies on the left
 
 Usage: sim_vs_real.py SIM_FRAME.bin [SHARED_DATA_DIR]
 SIM_FRAME.bin is written by examples/sim_render_frame (header line "w h fx fy cx cy", then
@@ -171,6 +173,18 @@ def stats(name, xyz):
     box = sum(np.pad(tb, k // 2)[dv:dv + h, du:du + w] for dv in range(k) for du in range(k)) / k ** 2
     region = box > 0.5
     out['holes'] = float((~valid & region).sum() / region.sum())
+    # The occlusion shadow: per image row through the object, the valid fraction of the 10
+    # pixels left of its leftmost and right of its rightmost point.
+    obj = valid & (np.abs(res) > 0.02) & (np.abs(res) < 0.3) & (z < 1.5)
+    left, right = [], []
+    for r in np.where(obj.sum(axis=1) > 10)[0]:
+        cols = np.where(obj[r])[0]
+        c0, c1 = cols.min(), cols.max()
+        if c1 - c0 > 200 or c0 < 12 or c1 + 13 > w:
+            continue
+        left.append(valid[r, c0 - 12:c0 - 2].mean())
+        right.append(valid[r, c1 + 3:c1 + 13].mean())
+    out['shadow'] = (float(np.mean(left)), float(np.mean(right))) if left else (float('nan'), float('nan'))
     return out
 
 
@@ -193,11 +207,12 @@ def main():
         d = read_png16(os.path.join(cap, 'depth.png')) * intr['depth_unit_m']
         d[d == 0] = np.nan
         results.append(stats('real RealSense (blue_mug)', xyz_from_depth(d, intr['fx'], intr['fy'], intr['cx'], intr['cy'])))
-    print('| frame | valid | table dist (m) | view angle (°) | K = σ_z/z² (1/m) | isolated | flying | holes in table |')
-    print('|---|---|---|---|---|---|---|---|')
+    print('| frame | valid | table dist (m) | view angle (°) | K = σ_z/z² (1/m) | isolated | flying | holes in table | valid left / right of object |')
+    print('|---|---|---|---|---|---|---|---|---|')
     for r in results:
         print(f"| {r['name']} | {100 * r['valid']:.1f} % | {r['plane_dist']:.3f} | {r['view_angle']:.1f} | "
-              f"{r['K']:.2e} | {100 * r['isolated']:.2f} % | {100 * r['flying']:.2f} % | {100 * r['holes']:.1f} % |")
+              f"{r['K']:.2e} | {100 * r['isolated']:.2f} % | {100 * r['flying']:.2f} % | {100 * r['holes']:.1f} % | "
+              f"{100 * r['shadow'][0]:.0f} % / {100 * r['shadow'][1]:.0f} % |")
     print()
     for r in results:
         print(r['name'] + ': table noise along the ray, ' +
