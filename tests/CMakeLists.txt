@@ -28,7 +28,7 @@ add_executable(sim_tests
   sim/grasp_check_test.cpp
   sim/teacher_test.cpp
 )
-target_link_libraries(sim_tests PRIVATE grasp_sim GTest::gtest_main)
+target_link_libraries(sim_tests PRIVATE grasp_sim GTest::gtest_main Threads::Threads)
 target_compile_definitions(sim_tests PRIVATE GRASP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 grasp_target_warnings(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
 #include "core/error.h"
 #include "sim/grasp_check.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
+#include "sim/teacher.h"
 #include "test_scenes.h"
 
 namespace grasp::sim {
@@ -342,6 +344,38 @@ TEST(MeshIo, YcbDrillStandsUpWithAPoseCorrection) {
   size_t object = 0;
   for (uint8_t l : f.label) object += l == kLabelObject;
   EXPECT_GT(object, 2000u);
+}
+
+}  // namespace
+}  // namespace grasp::sim
+
+namespace grasp::sim {
+namespace {
+
+// Const scenes may be rendered, checked and taught from several threads at once (sim.h).
+TEST(Threads, ConcurrentRendersAndTeachersOnOneSceneAgreeWithSerialOnes) {
+  Scene s;
+  s.set_object(std::make_shared<const ObjectModel>(make_builtin("detergent")), 0.6, 0.0, 0.9);
+  const NoiseParams noise;
+  const RenderedFrame serial = render(s, &noise, 5);
+  TeacherOptions t;
+  t.count = 40;
+  const std::vector<Eigen::Isometry3d> serial_poses = teach(s, t);
+  std::vector<RenderedFrame> frames(4);
+  std::vector<std::vector<Eigen::Isometry3d>> poses(4);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      frames[k] = render(s, &noise, 5);
+      poses[k] = teach(s, t);
+    });
+  for (auto& th : threads) th.join();
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(std::memcmp(frames[k].xyz.data(), serial.xyz.data(), serial.xyz.size() * sizeof(float)), 0);
+    EXPECT_EQ(frames[k].label, serial.label);
+    ASSERT_EQ(poses[k].size(), serial_poses.size());
+    for (size_t i = 0; i < poses[k].size(); ++i) EXPECT_EQ(poses[k][i].matrix(), serial_poses[i].matrix());
+  }
 }
 
 }  // namespace
