@@ -478,7 +478,8 @@ typedef struct grasp_sim_dataset_options {
                              x demo_scale, varied by ±25 % per view; 0 = none; default 1 */
   const grasp_sim_noise *noise;   /* NULL (default): GRASP_SIM_NOISE_INIT */
   const grasp_sim_camera *camera; /* NULL (default): GRASP_SIM_CAMERA_INIT */
-  const grasp_sim_scene_options *scene; /* NULL (default): GRASP_SIM_SCENE_OPTIONS_INIT */
+  const grasp_sim_scene_options *scene; /* table and arm (the teacher approaches from the
+                                           arm's side); NULL (default): the defaults */
   const grasp_sim_hand *hand;     /* NULL (default): GRASP_SIM_HAND_INIT */
   grasp_sim_progress_fn progress; /* optional */
   void *progress_user_data;

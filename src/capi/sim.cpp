@@ -621,8 +621,7 @@ GRASP_API int grasp_sim_generate_dataset(grasp_dataset* dataset, const grasp_sim
   t.demo_scale = o.demo_scale;
   t.noise = to_noise(o.noise ? o.noise : &kDefaultNoise);
   t.camera = to_camera(o.camera ? o.camera : &kDefaultCamera);
-  sim::ArmPlacement arm;
-  apply_scene_options(o.scene, &t.table, &arm);
+  apply_scene_options(o.scene, &t.table, &t.arm);
   t.hand = to_hand(o.hand);
   if (o.progress) {
     const grasp_sim_progress_fn fn = o.progress;

@@ -57,6 +57,7 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
     Scene scene;
     scene.table = options.table;
     scene.camera = options.camera;
+    scene.arm = options.arm;
     for (uint32_t k = 0; k < options.views; ++k) {
       const double alpha = 2 * M_PI * k / options.views;
       scene.set_object(obj.model, options.position.x(), options.position.y(), alpha);

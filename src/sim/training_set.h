@@ -32,6 +32,7 @@ struct TrainingSetOptions {
   NoiseParams noise;
   Camera camera = camera_preset("bumblebee2_head");
   Table table;
+  ArmPlacement arm = arm_preset("wam");  // the teacher approaches from the arm's side
   Hand hand;
   // Called after each rendered view with (done, total); returning false cancels (kCancelled),
   // leaving the dataset unchanged.
