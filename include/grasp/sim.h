@@ -63,9 +63,10 @@ typedef struct grasp_sim_builtin_info {
   const char *similar_to; /* novel objects: the training object it resembles (the paper's
                              "similar novel objects"), "" when completely novel; static */
   uint32_t demos_per_view; /* demonstrations the teacher records per view by default */
+  uint32_t reserved;       /* 0 */
 } grasp_sim_builtin_info;
 
-#define GRASP_SIM_BUILTIN_INFO_INIT {sizeof(grasp_sim_builtin_info), 0, NULL, NULL, 0}
+#define GRASP_SIM_BUILTIN_INFO_INIT {sizeof(grasp_sim_builtin_info), 0, NULL, NULL, 0, 0}
 
 /* Set *info to GRASP_SIM_BUILTIN_INFO_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, struct_size too small), GRASP_E_VERSION. */
