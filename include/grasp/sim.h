@@ -422,6 +422,18 @@ GRASP_API int grasp_sim_grasp_result_init(grasp_sim_grasp_result *result, uint32
 GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene *scene, const grasp_sim_hand *hand,
                                     const double pose[16], grasp_sim_grasp_result *out_result);
 
+/* A guarded approach, as an arm moving in until contact executes a grasp: `pose` (4x4
+ * row-major tool pose, base frame) slid along its own approach axis z so that the palm face
+ * stops `standoff` metres (>= 0) before it would first touch the object, coming in from 0.5 m
+ * behind `pose`. The rotation and the line of approach are kept. Use it to execute the pose a
+ * grasp_orient result gives (palm at the grasp point p_g, on the object's surface) before
+ * grasp_sim_check_grasp; the teacher places its hands this way with standoffs of 3-15 mm.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, invalid hand, pose not rigid, bad standoff),
+ *         GRASP_E_NO_OBJECT (no object in the scene, or the palm's path misses it; out_pose
+ *         untouched), GRASP_E_VERSION. */
+GRASP_API int grasp_sim_approach(const grasp_sim_scene *scene, const grasp_sim_hand *hand,
+                                 const double pose[16], double standoff, double out_pose[16]);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Teacher                                                                                    */
 /* ------------------------------------------------------------------------------------------ */

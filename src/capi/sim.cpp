@@ -557,6 +557,22 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene* scene, const grasp_si
   GRASP_CAPI_END
 }
 
+GRASP_API int grasp_sim_approach(const grasp_sim_scene* scene, const grasp_sim_hand* hand, const double pose[16],
+                                 double standoff, double out_pose[16]) {
+  GRASP_CAPI_BEGIN
+  const sim::Scene& s = checked(scene);
+  require_arg(pose, "pose");
+  require_arg(out_pose, "out_pose");
+  const sim::Hand h = to_hand(hand);
+  const Eigen::Isometry3d T = read_rigid(pose, "pose");
+  require_object(s);
+  const std::optional<Eigen::Isometry3d> placed = sim::approach_until_contact(s, h, T, standoff);
+  if (!placed) grasp::fail(grasp::Status::kNoObject, "the palm's path along the approach axis misses the object");
+  write_matrix(placed->matrix(), out_pose);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 // ---- teacher ------------------------------------------------------------------------------
 
 GRASP_API int grasp_sim_teacher_options_init(grasp_sim_teacher_options* options, uint32_t struct_size) {

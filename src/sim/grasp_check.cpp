@@ -208,6 +208,19 @@ double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometr
   return nearest;
 }
 
+std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
+                                                        const Eigen::Isometry3d& pose, double standoff, double back) {
+  require(std::isfinite(standoff) && standoff >= 0, "standoff must be >= 0");
+  require(std::isfinite(back) && back > 0, "back must be > 0");
+  const Vector3d z = pose.linear().col(2);
+  Eigen::Isometry3d start = pose;
+  start.translation() -= back * z;
+  const double clearance = palm_clearance(scene, hand, start);
+  if (!std::isfinite(clearance)) return std::nullopt;
+  start.translation() += (clearance - standoff) * z;
+  return start;
+}
+
 GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
   hand.validate();
   require(scene.has_object(), "the scene has no object to grasp");

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 
 #include "sim/hand.h"
@@ -62,6 +63,15 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
 // frame z of the object's surface over the palm face (a 3 x 9 grid of lines parallel to z over
 // palm_width x (max_aperture + 2 finger_thickness)); +inf when nothing is ahead of the palm.
 double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
+
+// A guarded approach: the pose slid along its own z axis so that the palm face stops `standoff`
+// before it would first touch the object, coming in from `back` metres behind `pose`
+// (rotation and the line of approach kept). Empty when the palm's path misses the object.
+// Used by the teacher, and by evaluation to execute a computed grasp the way an arm moving in
+// until contact would.
+std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
+                                                        const Eigen::Isometry3d& pose, double standoff,
+                                                        double back = 0.5);
 
 // Distance along the unit ray (origin, dir) to the first surface of the object, or a
 // negative value when the ray misses. Base frame.

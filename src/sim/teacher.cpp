@@ -90,12 +90,11 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   auto attempt = [&](const GraspHint& h) {
     Candidate c;
     if (!sample_candidate(scene, h, bearing, options.max_heading, rng, &c)) return false;
-    const Eigen::Isometry3d start = pose_from(c.approach, c.closing, c.target - 0.5 * c.approach);
-    const double clearance = palm_clearance(scene, options.hand, start);
-    if (!std::isfinite(clearance)) return false;
     const double standoff = rng.uniform(0.003, 0.015);
-    Eigen::Isometry3d pose = start;
-    pose.translation() += (clearance - standoff) * c.approach;
+    const std::optional<Eigen::Isometry3d> placed =
+        approach_until_contact(scene, options.hand, pose_from(c.approach, c.closing, c.target), standoff);
+    if (!placed) return false;
+    Eigen::Isometry3d pose = *placed;
     const ClosingProfile p = closing_profile(scene, options.hand, pose);
     if (!p.hit) return false;
     pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);

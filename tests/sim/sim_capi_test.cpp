@@ -353,6 +353,24 @@ TEST(SimCapi, GraspCheckOnACylinder) {
   EXPECT_NE(std::strstr(r.message, "table"), nullptr);
   EXPECT_STREQ(grasp_sim_grasp_reason_name(99), "unknown");
 
+  // A guarded approach from far back along the same line puts the palm 1 cm off the surface.
+  double far[16];
+  std::memcpy(far, pose, sizeof far);
+  far[3] = 0.2;
+  far[11] = 0.1;
+  double placed[16];
+  ASSERT_EQ(grasp_sim_approach(scene.get(), nullptr, far, 0.01, placed), GRASP_OK) << last_error();
+  EXPECT_NEAR(placed[3], 0.55, 1e-3);
+  EXPECT_NEAR(placed[7], 0.0, 1e-12);
+  ASSERT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, placed, &r), GRASP_OK);
+  EXPECT_EQ(r.reason, GRASP_SIM_GRASP_OK) << r.message;
+  far[7] = 0.5;  // beside the object: the palm's path misses it
+  placed[0] = 42;
+  EXPECT_EQ(grasp_sim_approach(scene.get(), nullptr, far, 0.01, placed), GRASP_E_NO_OBJECT);
+  EXPECT_EQ(placed[0], 42);
+  far[7] = 0;
+  EXPECT_EQ(grasp_sim_approach(scene.get(), nullptr, far, -1, placed), GRASP_E_INVALID_ARGUMENT);
+
   grasp_sim_grasp_result untouched = GRASP_SIM_GRASP_RESULT_INIT;
   untouched.width = 123;
   pose[0] = 2;  // not rigid
