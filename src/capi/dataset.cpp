@@ -6,6 +6,7 @@
 #include "capi/handles.h"
 #include "capi/structs.h"
 #include "core/dataset_io.h"
+#include "core/dataset.h"
 
 namespace {
 
