@@ -17,7 +17,8 @@
  * struct_size + *_INIT + *_init(), outputs untouched on error, no exception crosses the ABI).
  * In addition:
  * Object frame  z up, the object resting on z = 0, origin at the centre of its footprint: a
- *               placement (x, y, θ) puts that origin at (x, y, table height), rotated by θ about z.
+ *               placement (x, y, θ) puts that origin at (x, y, table height), rotated by θ
+ *               about z.
  * Camera frame  the optical frame of the left (reference) camera: x right, y down, z forward.
  * Tool frame    origin at the centre of the palm face; z = approach, y = finger closing
  *               direction, x = y × z (grasp.h "Tool frame").
@@ -235,12 +236,14 @@ GRASP_API int grasp_sim_scene_set_camera(grasp_sim_scene *scene, const grasp_sim
 
 /* The scene's camera into *out_camera (its struct_size set by the caller; only that many
  * bytes are written). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
-GRASP_API int grasp_sim_scene_get_camera(const grasp_sim_scene *scene, grasp_sim_camera *out_camera);
+GRASP_API int grasp_sim_scene_get_camera(const grasp_sim_scene *scene,
+                                         grasp_sim_camera *out_camera);
 
-/* The arm placement: *out_preset (borrowed, valid until the scene is destroyed or its arm is
- * changed) and out_base_pose[16], the pose of the arm's kinematic frame 0 in the base frame
- * ("wam": the shoulder, 0.346 m above its base_link at the origin; "panda": its base; "ur5":
- * its DH base, rotated 180° about z from base_link). Either out pointer may be NULL.
+/* The arm placement (chosen at grasp_sim_scene_create): *out_preset (borrowed, valid until the
+ * scene is destroyed) and out_base_pose[16], the pose of the arm's kinematic frame 0 in the
+ * base frame ("wam": the shoulder, 0.346 m above its base_link at the origin; "panda": its
+ * base; "ur5": its DH base, rotated 180° about z from base_link). Either out pointer may be
+ * NULL.
  * Errors: GRASP_E_INVALID_ARGUMENT (scene NULL). */
 GRASP_API int grasp_sim_scene_arm(const grasp_sim_scene *scene, const char **out_preset,
                                   double out_base_pose[16]);
@@ -317,7 +320,8 @@ typedef struct grasp_sim_image {
   size_t depth_stride;
 } grasp_sim_image;
 
-#define GRASP_SIM_IMAGE_INIT {sizeof(grasp_sim_image), 0u, 0u, 0u, NULL, 0, NULL, 0, NULL, 0, NULL, 0}
+#define GRASP_SIM_IMAGE_INIT                                                                   \
+  {sizeof(grasp_sim_image), 0u, 0u, 0u, NULL, 0, NULL, 0, NULL, 0, NULL, 0}
 
 /* Set *image to GRASP_SIM_IMAGE_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
@@ -468,8 +472,9 @@ GRASP_API int grasp_sim_teacher_options_init(grasp_sim_teacher_options *options,
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL scene/out_poses/out_count, capacity 0, invalid
  *         options or hand), GRASP_E_NO_OBJECT (no object in the scene), GRASP_E_VERSION,
  *         GRASP_E_NO_MEMORY. */
-GRASP_API int grasp_sim_teach(const grasp_sim_scene *scene, const grasp_sim_teacher_options *options,
-                              double *out_poses, uint32_t capacity, uint32_t *out_count);
+GRASP_API int grasp_sim_teach(const grasp_sim_scene *scene,
+                              const grasp_sim_teacher_options *options, double *out_poses,
+                              uint32_t capacity, uint32_t *out_count);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Training sets                                                                              */
