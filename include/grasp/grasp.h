@@ -456,11 +456,19 @@ typedef struct grasp_train_options {
   uint32_t normalize_moments; /* nonzero (default): distance-invariant moments in layer 2
                                  (half's pixel share and μ11/√(μ20 μ02)); 0: the paper's raw
                                  μ00, μ11 */
-  uint32_t reserved0;        /* 0 */
+  uint32_t rotation_method;  /* how layer 2 compares the candidate views with the query:
+                                GRASP_ROTATION_FEATURE (default) or GRASP_ROTATION_MOMENTS */
 } grasp_train_options;
 
+/* Layer 2's comparison of the candidate views (those with the nearest plane normals). */
+#define GRASP_ROTATION_MOMENTS 0 /* the paper: least RMS difference of the left/right halves'
+                                    moments */
+#define GRASP_ROTATION_FEATURE 1 /* least distance between the layer-1 grid features: on the
+                                    simulated training set it places asymmetric objects within
+                                    one view step far more often (docs/ARCHITECTURE.md §1) */
+
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
-  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 0}
+  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1}
 
 /* Set *options to GRASP_TRAIN_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -566,7 +574,9 @@ typedef struct grasp_orient_result {
   uint32_t candidate_count;                  /* layer 2: views compared by moments */
   uint32_t candidate_view[GRASP_MAX_CANDIDATES];  /* dataset view indices, nearest normal first */
   double candidate_normal_angle[GRASP_MAX_CANDIDATES]; /* radians */
-  double candidate_moment_rms[GRASP_MAX_CANDIDATES];
+  double candidate_score[GRASP_MAX_CANDIDATES];  /* what layer 2 compared: feature distance
+                                                   or moment RMS difference (see
+                                                   grasp_train_options.rotation_method) */
   uint32_t rotation_view;  /* the chosen view (dataset view index) */
   uint32_t demonstration;  /* layer 3: dataset index of the demonstration used */
   double alpha_g;          /* estimated rotation of the object about up, radians [0, 2π) */

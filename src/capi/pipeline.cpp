@@ -46,6 +46,7 @@ grasp::TrainOptions to_core(const grasp_train_options& o) {
   t.svm.params.gamma = o.svm_gamma;
   t.rotation.candidates = o.rotation_candidates;
   t.rotation.normalize_moments = o.normalize_moments != 0;
+  t.rotation.method = static_cast<grasp::RotationMethod>(o.rotation_method);
   t.validate();
   return t;
 }
@@ -283,7 +284,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {
     o.candidate_view[c] = r.rotation.candidates[c].view;
     o.candidate_normal_angle[c] = r.rotation.candidates[c].normal_angle;
-    o.candidate_moment_rms[c] = r.rotation.candidates[c].moment_rms;
+    o.candidate_score[c] = r.rotation.candidates[c].score;
   }
   o.rotation_view = r.rotation.view;
   o.demonstration = r.approach.demonstration;

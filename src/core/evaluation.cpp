@@ -90,15 +90,22 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
       // Layer 2 among the other views of the true class that are not in this fold.
       std::vector<ShapeSignature> shapes;
       std::vector<double> alphas;
+      std::vector<const float*> rows;
       for (uint32_t r : train_rows)
         if (vd.labels[r] == vd.labels[t]) {
           shapes.push_back(vd.shapes[r]);
           alphas.push_back(ds.view(r).alpha);
+          rows.push_back(vd.features.row(Eigen::Index(r)).data());
         }
-      cv.estimated_alpha[t] = shapes.empty() ? 0.0
-                                             : estimate_rotation(vd.shapes[t], shapes.data(), alphas.data(),
-                                                                 uint32_t(shapes.size()), options.rotation)
-                                                   .alpha;
+      RotationViews views;
+      views.shapes = shapes.data();
+      views.alphas = alphas.data();
+      views.features = rows.data();
+      views.count = uint32_t(shapes.size());
+      views.dim = size_t(vd.features.cols());
+      cv.estimated_alpha[t] =
+          shapes.empty() ? 0.0
+                         : estimate_rotation(vd.shapes[t], vd.features.row(Eigen::Index(t)).data(), views, options.rotation).alpha;
     }
     step(0.6 + 0.4 * double(f + 1) / double(folds));
   }

@@ -52,6 +52,22 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
   return vd;
 }
 
+RotationViews Model::rotation_views(uint32_t c) const {
+  RotationViews v;
+  const uint32_t begin = class_view_begin[c];
+  v.shapes = view_shapes.data() + begin;
+  v.alphas = view_alphas.data() + begin;
+  v.features = view_feature_rows.data() + begin;
+  v.count = class_view_begin[c + 1] - begin;
+  v.dim = size_t(view_features.cols());
+  return v;
+}
+
+void Model::index_view_features() {
+  view_feature_rows.resize(size_t(view_features.rows()));
+  for (Eigen::Index i = 0; i < view_features.rows(); ++i) view_feature_rows[size_t(i)] = view_features.row(i).data();
+}
+
 void TrainOptions::validate() const {
   preprocess.validate();
   require(grid_size >= 2 && grid_size <= kMaxGridSize,
@@ -113,13 +129,16 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   model->view_shapes.resize(n);
   model->view_alphas.resize(n);
   model->view_dataset_index.resize(n);
+  model->view_features.resize(features.rows(), features.cols());
   std::vector<uint32_t> fill(model->class_view_begin.begin(), model->class_view_begin.end() - 1);
   for (size_t i = 0; i < n; ++i) {
     const uint32_t slot = fill[labels[i]]++;
     model->view_shapes[slot] = shapes[i];
     model->view_alphas[slot] = ds.view(i).alpha;
     model->view_dataset_index[slot] = uint32_t(i);
+    model->view_features.row(slot) = features.row(Eigen::Index(i));
   }
+  model->index_view_features();
 
   // Layer 3: demonstrations relative to their object's cloud mean.
   t0 = now_ns();
@@ -181,9 +200,8 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
 
   // Layer 2.
   const ShapeSignature shape = shape_signature(ws.object, frame.width(), m.options.rotation.normalize_moments);
-  const uint32_t begin = m.class_view_begin[pred.label], end = m.class_view_begin[pred.label + 1];
-  out.rotation = estimate_rotation(shape, m.view_shapes.data() + begin, m.view_alphas.data() + begin,
-                                   end - begin, m.options.rotation);
+  const uint32_t begin = m.class_view_begin[pred.label];
+  out.rotation = estimate_rotation(shape, ws.feature.data(), m.rotation_views(pred.label), m.options.rotation);
   for (uint32_t c = 0; c < out.rotation.candidate_count; ++c)
     out.rotation.candidates[c].view = m.view_dataset_index[begin + out.rotation.candidates[c].view];
   out.rotation.view = m.view_dataset_index[begin + out.rotation.view];

@@ -54,6 +54,13 @@ struct Model {
   std::vector<ShapeSignature> view_shapes;
   std::vector<double> view_alphas;
   std::vector<uint32_t> view_dataset_index;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_features;  // same order
+  std::vector<const float*> view_feature_rows;  // row pointers into view_features
+
+  // Views of class c for layer 2 (pointers into this model).
+  RotationViews rotation_views(uint32_t c) const;
+  // Sets view_feature_rows from view_features (after building or loading).
+  void index_view_features();
   ApproachTable approach;
   TrainReport report;
 

@@ -158,6 +158,7 @@ std::string serialize_model(const Model& m) {
   meta.put(m.options.grid_size);
   meta.put(m.options.rotation.candidates);
   meta.put<uint8_t>(m.options.rotation.normalize_moments);
+  meta.put<uint32_t>(static_cast<uint32_t>(m.options.rotation.method));
   meta.put(m.options.view_match_tolerance);
   meta.put<uint32_t>(m.class_count());
   for (const std::string& name : m.class_names) meta.put_string(name);
@@ -186,6 +187,7 @@ std::string serialize_model(const Model& m) {
     views.put(m.view_alphas[i]);
     views.put(m.view_dataset_index[i]);
   }
+  views.put_bytes(m.view_features.data(), sizeof(float) * size_t(m.view_features.size()));
 
   Writer demos;
   const auto& recs = m.approach.records();
@@ -246,6 +248,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     m->options.grid_size = r.get<uint32_t>();
     m->options.rotation.candidates = r.get<uint32_t>();
     m->options.rotation.normalize_moments = r.get<uint8_t>() != 0;
+    m->options.rotation.method = static_cast<RotationMethod>(r.get<uint32_t>());
     m->options.view_match_tolerance = r.get_finite();
     m->options.svm.select = false;
     m->options.validate();
@@ -312,7 +315,13 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
       r.check(m->view_alphas[i] >= 0 && m->view_alphas[i] < 2 * M_PI, "view α outside [0, 2π)");
       m->view_dataset_index[i] = r.get<uint32_t>();
     }
+    const size_t dim = feature_length(m->options.grid_size);
+    r.check(uint64_t(n) * dim * 4 <= payload[2].size(), "view features larger than the section");
+    m->view_features.resize(n, Eigen::Index(dim));
+    r.get_bytes(m->view_features.data(), sizeof(float) * size_t(n) * dim);
+    r.check(m->view_features.allFinite(), "non-finite view feature");
     r.finish();
+    m->index_view_features();
   }
 
   {

@@ -11,6 +11,8 @@ namespace grasp {
 void RotationOptions::validate() const {
   require(candidates >= 1 && candidates <= kMaxCandidates,
           "rotation candidates must be in 1.." + std::to_string(kMaxCandidates));
+  require(method == RotationMethod::kMoments || method == RotationMethod::kFeature,
+          "rotation method must be moments (0) or feature (1)");
 }
 
 namespace {
@@ -71,15 +73,18 @@ ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_wi
   return s;
 }
 
-RotationEstimate estimate_rotation(const ShapeSignature& query, const ShapeSignature* views,
-                                   const double* alphas, uint32_t count,
-                                   const RotationOptions& options) {
+RotationEstimate estimate_rotation(const ShapeSignature& query, const float* query_feature,
+                                   const RotationViews& views, const RotationOptions& options) {
+  const uint32_t count = views.count;
   require(count >= 1, "rotation estimate needs at least one training view of the class");
+  const bool by_feature = options.method == RotationMethod::kFeature;
+  require(!by_feature || (query_feature && views.features && views.dim > 0),
+          "rotation by feature needs the query's and the views' features");
   RotationEstimate out;
   const uint32_t k = std::min(options.candidates, count);
   // Keep the k smallest normal angles by insertion into a short sorted array.
   for (uint32_t i = 0; i < count; ++i) {
-    const float c = std::min(1.0f, std::abs(query.normal.dot(views[i].normal)));
+    const float c = std::min(1.0f, std::abs(query.normal.dot(views.shapes[i].normal)));
     const float angle = std::acos(c);
     uint32_t pos = out.candidate_count;
     if (pos == k && angle >= out.candidates[k - 1].normal_angle) continue;
@@ -95,17 +100,26 @@ RotationEstimate estimate_rotation(const ShapeSignature& query, const ShapeSigna
   for (uint32_t c = 0; c < out.candidate_count; ++c) {
     RotationCandidate& cand = out.candidates[c];
     double sq = 0;
-    for (int m = 0; m < 4; ++m) {
-      const double d = double(query.moments[m]) - double(views[cand.view].moments[m]);
-      sq += d * d;
+    if (by_feature) {
+      const float* f = views.features[cand.view];
+      for (size_t j = 0; j < views.dim; ++j) {
+        const double d = double(query_feature[j]) - double(f[j]);
+        sq += d * d;
+      }
+      cand.score = float(std::sqrt(sq));
+    } else {
+      for (int m = 0; m < 4; ++m) {
+        const double d = double(query.moments[m]) - double(views.shapes[cand.view].moments[m]);
+        sq += d * d;
+      }
+      cand.score = float(std::sqrt(sq / 4));
     }
-    cand.moment_rms = float(std::sqrt(sq / 4));
-    if (cand.moment_rms < best) {
-      best = cand.moment_rms;
+    if (cand.score < best) {
+      best = cand.score;
       out.view = cand.view;
     }
   }
-  out.alpha = alphas[out.view];
+  out.alpha = views.alphas[out.view];
   return out;
 }
 

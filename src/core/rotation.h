@@ -25,9 +25,24 @@ namespace grasp {
 
 inline constexpr uint32_t kMaxCandidates = 16;
 
+// How the candidates (the views with the nearest plane normals) are compared with the query.
+enum class RotationMethod : uint32_t {
+  kMoments = 0,  // the paper: least RMS difference of the halves' moments
+  kFeature = 1,  // least Euclidean distance between the layer-1 grid features (an extension)
+};
+
 struct RotationOptions {
   uint32_t candidates = 6;        // paper: 6
   bool normalize_moments = true;  // see above
+  // Default kFeature, chosen by measurement: leave-one-out on the simulated paper training set
+  // (`grasp simulate --out D && grasp eval --dataset D`), share of views whose rotation is
+  // within one 10° step (modulo 180° for the half-turn-symmetric mouthwash and detergent):
+  //             drill   mug    mouthwash  detergent
+  //   moments   88.9%   69.4%  100%       88.9%
+  //   feature   100%    77.8%  100%       100%
+  // (the mug's misses are views whose handle is hidden behind the body; 16 candidates instead
+  // of 6 change nothing).
+  RotationMethod method = RotationMethod::kFeature;
   void validate() const;
 };
 
@@ -43,7 +58,7 @@ ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_wi
 struct RotationCandidate {
   uint32_t view = 0;      // index into the views given to estimate_rotation
   float normal_angle = 0; // radians
-  float moment_rms = 0;
+  float score = 0;        // what the method compares: moment RMS difference or feature distance
 };
 
 struct RotationEstimate {
@@ -53,9 +68,18 @@ struct RotationEstimate {
   RotationCandidate candidates[kMaxCandidates];  // nearest normals first
 };
 
-// Chooses among `count` views (signatures and α) of one class. count ≥ 1.
-RotationEstimate estimate_rotation(const ShapeSignature& query, const ShapeSignature* views,
-                                   const double* alphas, uint32_t count,
-                                   const RotationOptions& options);
+// The views of one class a query is compared with: `count` ≥ 1 signatures and α, and for
+// RotationMethod::kFeature their grid features (`features[i]` → dim floats).
+struct RotationViews {
+  const ShapeSignature* shapes = nullptr;
+  const double* alphas = nullptr;
+  const float* const* features = nullptr;
+  uint32_t count = 0;
+  size_t dim = 0;
+};
+
+// Chooses among the views. `query_feature` (dim floats) is needed for kFeature.
+RotationEstimate estimate_rotation(const ShapeSignature& query, const float* query_feature,
+                                   const RotationViews& views, const RotationOptions& options);
 
 }  // namespace grasp

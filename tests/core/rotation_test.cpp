@@ -4,48 +4,80 @@
 
 #include "core/approach.h"
 #include "core/error.h"
+#include "core/feature.h"
 #include "synthetic_scene.h"
 
 using namespace grasp;
 
 namespace {
 
-struct Views {
-  std::vector<ShapeSignature> shapes;
-  std::vector<double> alphas;
+struct Sample {
+  ShapeSignature shape;
+  std::vector<float> feature;
 };
 
-ShapeSignature signature_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
+constexpr uint32_t kGrid = 30;
+
+Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
   const Frame f = test::render(obj, {}, noise);
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
-  return shape_signature(r, f.width(), true);
+  Sample s;
+  s.shape = shape_signature(r, f.width(), true);
+  s.feature.resize(feature_length(kGrid));
+  std::vector<uint32_t> counts;
+  grid_feature(r, f.width(), kGrid, s.feature.data(), counts);
+  return s;
 }
 
 // 36 training views at 10°, as in the paper.
+struct Views {
+  std::vector<ShapeSignature> shapes;
+  std::vector<double> alphas;
+  std::vector<std::vector<float>> features;
+  std::vector<const float*> rows;
+  RotationViews view() {
+    rows.clear();
+    for (const auto& f : features) rows.push_back(f.data());
+    return RotationViews{shapes.data(), alphas.data(), rows.data(), uint32_t(shapes.size()), feature_length(kGrid)};
+  }
+};
+
 Views training_views(test::SceneObject obj) {
   Views v;
   for (int i = 0; i < 36; ++i) {
     obj.theta = i * 10 * M_PI / 180;
-    v.shapes.push_back(signature_of(obj));
+    Sample s = sample_of(obj);
+    v.shapes.push_back(s.shape);
+    v.features.push_back(std::move(s.feature));
     v.alphas.push_back(obj.theta);
   }
   return v;
+}
+
+RotationOptions with_method(RotationMethod m) {
+  RotationOptions o;
+  o.method = m;
+  return o;
 }
 
 double angle_error_deg(double a, double b) { return std::abs(wrap_angle_pi(a - b)) * 180 / M_PI; }
 
 }  // namespace
 
-TEST(Rotation, RecoversTheRotationOfAnAsymmetricObject) {
-  const Views views = training_views(test::ell());
+class RotationMethods : public testing::TestWithParam<RotationMethod> {};
+INSTANTIATE_TEST_SUITE_P(PaperAndFeature, RotationMethods,
+                         testing::Values(RotationMethod::kMoments, RotationMethod::kFeature));
+
+TEST_P(RotationMethods, RecoversTheRotationOfAnAsymmetricObject) {
+  Views views = training_views(test::ell());
   int within_one_step = 0, total = 0;
   for (int deg = 5; deg < 360; deg += 25) {
     test::SceneObject q = test::ell();
     q.theta = (deg + 3) * M_PI / 180;  // off the training grid, noisy
-    const RotationEstimate e = estimate_rotation(signature_of(q, test::Noise{0.001, 0, uint64_t(deg)}),
-                                                 views.shapes.data(), views.alphas.data(), 36, RotationOptions{});
+    const Sample s = sample_of(q, test::Noise{0.001, 0, uint64_t(deg)});
+    const RotationEstimate e = estimate_rotation(s.shape, s.feature.data(), views.view(), with_method(GetParam()));
     ++total;
     within_one_step += angle_error_deg(e.alpha, q.theta) <= 10.0;
     EXPECT_EQ(e.candidate_count, 6u);
@@ -56,21 +88,21 @@ TEST(Rotation, RecoversTheRotationOfAnAsymmetricObject) {
   EXPECT_GE(within_one_step * 100, total * 80) << within_one_step << "/" << total;
 }
 
-TEST(Rotation, ASymmetricObjectIsConfusedOnlyByItsSymmetry) {
+TEST_P(RotationMethods, ASymmetricObjectIsConfusedOnlyByItsSymmetry) {
   // The box is symmetric under a half turn: errors are near 0° or near 180°.
-  const Views views = training_views(test::box());
+  Views views = training_views(test::box());
   for (int deg = 10; deg < 360; deg += 40) {
     test::SceneObject q = test::box();
     q.theta = deg * M_PI / 180;
-    const RotationEstimate e = estimate_rotation(signature_of(q), views.shapes.data(), views.alphas.data(), 36,
-                                                 RotationOptions{});
+    const Sample s = sample_of(q);
+    const RotationEstimate e = estimate_rotation(s.shape, s.feature.data(), views.view(), with_method(GetParam()));
     const double err = angle_error_deg(e.alpha, q.theta);
     EXPECT_TRUE(err <= 10.0 || err >= 170.0) << deg << "° estimated as " << e.alpha * 180 / M_PI << "°";
   }
 }
 
 TEST(Rotation, SignatureHalvesAndNormal) {
-  const ShapeSignature s = signature_of(test::box());
+  const ShapeSignature s = sample_of(test::box()).shape;
   EXPECT_NEAR(s.moments[0] + s.moments[2], 1.0, 1e-6);  // shares of the pixels
   EXPECT_NEAR(s.normal.norm(), 1.0, 1e-5);
 }

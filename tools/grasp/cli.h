@@ -95,5 +95,6 @@ int cmd_eval(int argc, char** argv);
 int cmd_orient(int argc, char** argv);
 int cmd_segment(int argc, char** argv);
 int cmd_plugin(int argc, char** argv);
+int cmd_simulate(int argc, char** argv);
 
 }  // namespace cli

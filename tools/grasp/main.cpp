@@ -16,6 +16,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator"},
     {"train", cli::cmd_train, "train a model on a dataset folder"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)"},
     {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)"},
