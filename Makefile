@@ -25,8 +25,9 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 	@if [ -d tests/python ]; then $(PYTHON) -m pytest -q tests/python; fi
 
+# The main job: the paper's experiments in the simulator; the report lands in $(BUILD_DIR)/demo.
 demo: build
-	$(BUILD_DIR)/examples/dlopen_client $(BUILD_DIR)/src/libgrasp.so.1
+	$(BUILD_DIR)/tools/grasp/grasp demo --out $(BUILD_DIR)/demo
 
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench

@@ -96,5 +96,6 @@ int cmd_orient(int argc, char** argv);
 int cmd_segment(int argc, char** argv);
 int cmd_plugin(int argc, char** argv);
 int cmd_simulate(int argc, char** argv);
+int cmd_demo(int argc, char** argv);
 
 }  // namespace cli

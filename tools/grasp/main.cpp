@@ -16,6 +16,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"demo", cli::cmd_demo, "the main job: the paper's experiments in the simulator, with a report"},
     {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator"},
     {"train", cli::cmd_train, "train a model on a dataset folder"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)"},

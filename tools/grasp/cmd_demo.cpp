@@ -1,0 +1,483 @@
+// grasp demo: the main job. Builds the paper's training set in the simulator, trains, and runs
+// every experiment of ARCHITECTURE §7, printing each result beside the paper's figure and
+// writing report.md, results.json and figures into the output folder.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <vector>
+
+#include "cli.h"
+#include "report.h"
+#include "sim_objects.h"
+
+namespace cli {
+
+namespace {
+
+double wrap_pi(double a) {
+  double w = std::remainder(a, 2 * M_PI);
+  if (w <= -M_PI) w += 2 * M_PI;
+  return w;
+}
+
+// Rotational symmetry of the built-in shapes about their vertical axis, from their geometry
+// (src/sim/object.cpp): 0 = a solid of revolution (rotation is meaningless), 2 = a half turn
+// maps the shape onto itself, 1 = none. Meshes count as asymmetric.
+int symmetry_order(const std::string& name) {
+  static const std::map<std::string, int> table = {
+      {"coffee_can", 0}, {"plastic_bottle", 0}, {"water_bottle", 0}, {"salt", 0},
+      {"mouthwash", 2},  {"detergent", 2},      {"detergent2", 2},   {"shampoo", 2},
+      {"dvd_case", 2},   {"box", 2},            {"drill", 1},        {"drill2", 1},
+      {"mug", 1},        {"mug2", 1}};
+  const auto it = table.find(name);
+  return it == table.end() ? 1 : it->second;
+}
+
+// Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
+double rotation_error_deg(const std::string& name, double estimate, double truth) {
+  const int order = symmetry_order(name);
+  if (order == 0) return -1;
+  const double period = 2 * M_PI / order;
+  double e = std::abs(wrap_pi(estimate - truth));
+  e = std::fmod(e, period);
+  e = std::min(e, period - e);
+  return e * 180 / M_PI;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct SceneDeleter {
+  void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
+};
+struct ArmDeleter {
+  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
+};
+
+// One simulated scene with its frame buffers.
+class World {
+ public:
+  explicit World(const std::string& arm_preset) {
+    grasp_sim_scene_options o = GRASP_SIM_SCENE_OPTIONS_INIT;
+    o.arm = arm_preset.c_str();
+    grasp_sim_scene* s = nullptr;
+    check(grasp_sim_scene_create(&s, &o), "scene");
+    scene_.reset(s);
+    grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
+    check(grasp_sim_scene_get_camera(s, &cam), "camera");
+    width_ = cam.width;
+    height_ = cam.height;
+    xyz_.resize(size_t(width_) * height_ * 3);
+    rgb_.resize(size_t(width_) * height_ * 3);
+    label_.resize(size_t(width_) * height_);
+  }
+  grasp_sim_scene* scene() const { return scene_.get(); }
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  const std::vector<uint8_t>& rgb() const { return rgb_; }
+  const std::vector<uint8_t>& label() const { return label_; }
+
+  // Places `object` and renders a noisy frame.
+  grasp_frame render(const grasp_sim_object* object, double x, double y, double theta, uint64_t seed) {
+    check(grasp_sim_scene_set_object(scene_.get(), object, x, y, theta), "placing the object");
+    grasp_sim_image img = GRASP_SIM_IMAGE_INIT;
+    img.width = width_;
+    img.height = height_;
+    img.xyz = xyz_.data();
+    img.xyz_stride = size_t(width_) * 12;
+    img.rgb = rgb_.data();
+    img.rgb_stride = size_t(width_) * 3;
+    img.label = label_.data();
+    img.label_stride = width_;
+    grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+    grasp_frame f = GRASP_FRAME_INIT;
+    check(grasp_sim_render(scene_.get(), &noise, seed, &img, &f), "rendering");
+    return f;
+  }
+
+  // p_g as a user would click it: the measured object pixel nearest the centre of the object's
+  // pixels. False when the object is not visible.
+  bool grasp_point(const grasp_frame& f, double p[3], uint32_t* pixel) const {
+    double su = 0, sv = 0, n = 0;
+    for (uint32_t i = 0; i < width_ * height_; ++i)
+      if (label_[i] == GRASP_SIM_LABEL_OBJECT) su += i % width_, sv += i / width_, n += 1;
+    if (n == 0) return false;
+    su /= n;
+    sv /= n;
+    double best = INFINITY;
+    for (uint32_t i = 0; i < width_ * height_; ++i) {
+      if (label_[i] != GRASP_SIM_LABEL_OBJECT) continue;
+      const float* q = f.xyz + 3 * size_t(i);
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
+      const double du = double(i % width_) - su, dv = double(i / width_) - sv, d = du * du + dv * dv;
+      if (d < best) {
+        best = d;
+        for (int k = 0; k < 3; ++k) p[k] = q[k];
+        *pixel = i;
+      }
+    }
+    return std::isfinite(best);
+  }
+
+ private:
+  std::unique_ptr<grasp_sim_scene, SceneDeleter> scene_;
+  uint32_t width_ = 0, height_ = 0;
+  std::vector<float> xyz_;
+  std::vector<uint8_t> rgb_, label_;
+};
+
+struct Timings {
+  std::vector<double> pre, cls, rot, app, ik, total;
+  void add(const grasp_orient_result& r) {
+    pre.push_back(r.ns_preprocess / 1e6);
+    cls.push_back(r.ns_classify / 1e6);
+    rot.push_back(r.ns_rotation / 1e6);
+    app.push_back(r.ns_approach / 1e6);
+    ik.push_back(r.ns_ik / 1e6);
+    total.push_back(r.ns_total / 1e6);
+  }
+};
+
+// Deterministic placements: a tiny generator of our own (the library's is internal).
+struct Lcg {
+  uint64_t s;
+  double next() {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return double(s >> 11) * 0x1.0p-53;
+  }
+};
+
+const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_wide", "no_contact",
+                              "too_thin", "friction_cone"};
+
+}  // namespace
+
+int cmd_demo(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--help", "--quick"});
+  if (a.has("--help")) {
+    std::fputs("usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
+               "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
+               "  demonstrations), trains, and runs the paper's experiments — leave-one-out\n"
+               "  classification, random placements, novel objects, rotation errors, end-to-end\n"
+               "  grasp success with IK on the chosen arm, per-stage timing — printing each result\n"
+               "  beside the paper's. Writes report.md, results.json, model.grasp and figures to DIR\n"
+               "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n",
+               stdout);
+    return kExitOk;
+  }
+  a.only({"--json", "--help", "--quick", "--out", "--arm", "--seed"});
+  const bool quick = a.has("--quick");
+  const std::string out = a.get("--out", "grasp-demo");
+  const std::string arm_name = a.get("--arm", "wam7");
+  const uint64_t seed = uint64_t(a.integer("--seed", 1));
+  const std::map<std::string, std::string> sim_arm = {{"wam7", "wam"}, {"panda", "panda"}, {"ur5", "ur5"}};
+  if (!sim_arm.count(arm_name)) throw UsageError("--arm is wam7, panda or ur5");
+  if (::mkdir(out.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + out);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto log = [&](const char* what) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "[%6.1f s] %s\n", s, what);
+  };
+  nlohmann::json results;
+  results["quick"] = quick;
+  results["arm"] = arm_name;
+  results["seed"] = seed;
+
+  // ---- training set and model -------------------------------------------------------------
+  log("simulating the training set");
+  std::vector<SimObject> train_objects;
+  const std::vector<std::string> train_names = builtin_names("training");
+  for (const auto& n : train_names) train_objects.push_back(builtin_object(n));
+  std::vector<const grasp_sim_object*> ptrs;
+  for (const auto& o : train_objects) ptrs.push_back(o.get());
+  grasp_sim_scene_options scene_options = GRASP_SIM_SCENE_OPTIONS_INIT;
+  scene_options.arm = sim_arm.at(arm_name).c_str();
+  grasp_sim_dataset_options so = GRASP_SIM_DATASET_OPTIONS_INIT;
+  so.seed = seed;
+  so.scene = &scene_options;
+  if (quick) {
+    so.view_count = 12;
+    so.demo_stride = 1;
+    so.demo_scale = 0.25;
+  }
+  grasp_dataset* raw = nullptr;
+  check(grasp_dataset_create(&raw), "dataset");
+  Dataset ds(raw);
+  uint32_t n_views = 0, n_demos = 0;
+  check(grasp_sim_generate_dataset(ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &n_views, &n_demos),
+        "simulating the training set");
+  results["training_set"] = {{"objects", train_names}, {"views", n_views}, {"demonstrations", n_demos},
+                             {"paper", {{"views", 216}, {"demonstrations", 23984}}}};
+
+  log("training");
+  Ctx ctx = make_context(seed);
+  const auto t_train = std::chrono::steady_clock::now();
+  check(grasp_train(ctx.get(), ds.get(), nullptr, nullptr, nullptr), "training");
+  const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_train).count();
+  check(grasp_model_save(ctx.get(), (out + "/model.grasp").c_str()), "saving the model");
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  results["training"] = {{"seconds", train_s}, {"svm_degree", info.svm_degree}, {"svm_c", info.svm_c},
+                         {"svm_coef0", info.svm_coef0}, {"cv_accuracy", info.cv_accuracy},
+                         {"support_vectors", info.support_vectors}};
+  const uint32_t classes = info.classes;
+  std::vector<std::string> class_names;
+  for (uint32_t c = 0; c < classes; ++c) {
+    const char* n = nullptr;
+    check(grasp_ctx_class_name(ctx.get(), c, &n), "class");
+    class_names.push_back(n);
+  }
+
+  // ---- 1 and 4: leave-one-out classification and rotation ---------------------------------
+  log("leave-one-out");
+  std::vector<uint32_t> predicted(n_views);
+  std::vector<double> estimated(n_views);
+  grasp_cv_result cv = {};
+  cv.struct_size = sizeof cv;
+  check(grasp_cross_validate(ctx.get(), ds.get(), nullptr, 0, predicted.data(), nullptr, estimated.data(), &cv,
+                             nullptr, nullptr),
+        "leave-one-out");
+  std::vector<std::vector<uint32_t>> loo_confusion(classes, std::vector<uint32_t>(classes, 0));
+  std::vector<double> rot_asym, rot_partial;
+  nlohmann::json rot_per_class = nlohmann::json::object();
+  {
+    std::map<std::string, std::vector<double>> per;
+    for (uint32_t i = 0; i < n_views; ++i) {
+      uint32_t c = 0;
+      double alpha = 0;
+      check(grasp_dataset_get_view(ds.get(), i, &c, &alpha, nullptr), "view");
+      ++loo_confusion[c][predicted[i]];
+      const double e = rotation_error_deg(class_names[c], estimated[i], alpha);
+      if (e < 0) continue;
+      per[class_names[c]].push_back(e);
+      (symmetry_order(class_names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
+    }
+    for (auto& [name, v] : per) rot_per_class[name] = v;
+  }
+  const double step_deg = 360.0 / so.view_count;
+  auto within_step = [&](const std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    size_t k = 0;
+    for (double e : v) k += e <= step_deg + 1e-6;
+    return double(k) / double(v.size());
+  };
+  results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", loo_confusion}, {"classes", class_names},
+                              {"paper", 0.9769}, {"target", 0.99}};
+  results["rotation"] = {{"step_deg", step_deg},
+                         {"asymmetric_within_one_step", within_step(rot_asym)},
+                         {"partially_symmetric_within_one_step", within_step(rot_partial)},
+                         {"errors_deg", rot_per_class},
+                         {"paper", {{"asymmetric", 0.875}, {"partially_symmetric", 0.75}}},
+                         {"target", {{"asymmetric", 0.95}, {"partially_symmetric", 0.90}}}};
+
+  // ---- the arm -------------------------------------------------------------------------------
+  World world(sim_arm.at(arm_name));
+  const char* preset = nullptr;
+  double base[16];
+  check(grasp_sim_scene_arm(world.scene(), &preset, base), "arm placement");
+  nlohmann::json arm_config = {{"preset", arm_name}, {"base", std::vector<double>(base, base + 16)}};
+  grasp_arm* arm_raw = nullptr;
+  check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
+  std::unique_ptr<grasp_arm, ArmDeleter> arm(arm_raw);
+
+  Timings timings;
+  Lcg rng{seed * 7919 + 17};
+
+  // One trial: render, orient (with IK), execute the pose in the simulator, check the grasp.
+  struct Trial {
+    bool oriented = false;
+    std::string cls;
+    double confidence = 0, alpha_g = 0;
+    int ik = GRASP_E_INTERNAL;
+    int grasp = -1;
+    std::string failure;
+  };
+  auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute) {
+    Trial t;
+    grasp_frame f = world.render(object, x, y, theta, rng.s);
+    double p[3];
+    uint32_t pixel = 0;
+    if (!world.grasp_point(f, p, &pixel)) {
+      t.failure = "object not visible";
+      return t;
+    }
+    grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
+    oo.arm = execute ? arm.get() : nullptr;
+    grasp_orient_result r = {};
+    r.struct_size = sizeof r;
+    if (grasp_orient(ctx.get(), &f, p, &oo, &r) != GRASP_OK) {
+      t.failure = grasp_error_message();
+      return t;
+    }
+    timings.add(r);
+    t.oriented = true;
+    t.cls = r.class_name;
+    t.confidence = r.confidence;
+    t.alpha_g = r.alpha_g;
+    if (!execute) return t;
+    t.ik = r.ik_status;
+    double exec_pose[16];
+    grasp_sim_grasp_result g = GRASP_SIM_GRASP_RESULT_INIT;
+    if (grasp_sim_approach(world.scene(), nullptr, r.pose, 0.005, exec_pose) != GRASP_OK) {
+      t.failure = "approach misses the object";
+    } else if (grasp_sim_check_grasp(world.scene(), nullptr, exec_pose, &g) != GRASP_OK) {
+      t.failure = grasp_error_message();
+    } else {
+      t.grasp = g.reason;
+      if (g.reason != GRASP_SIM_GRASP_OK) t.failure = g.message;
+    }
+    if (t.ik != GRASP_OK && t.failure.empty()) t.failure = "unreachable for the arm";
+    return t;
+  };
+
+  // ---- 2: random placements of the trained objects ----------------------------------------
+  log("random placements");
+  const int placements = quick ? 5 : 30;
+  std::vector<std::vector<uint32_t>> placement_confusion(classes, std::vector<uint32_t>(classes + 1, 0));
+  size_t placed_right = 0, placed_total = 0;
+  std::vector<double> placement_rot_asym, placement_rot_partial;
+  for (size_t o = 0; o < train_objects.size(); ++o) {
+    for (int k = 0; k < placements; ++k) {
+      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next(), theta = 2 * M_PI * rng.next();
+      const Trial t = run_trial(train_objects[o].get(), x, y, theta, false);
+      uint32_t got = classes;  // "none"
+      for (uint32_t c = 0; c < classes; ++c)
+        if (t.oriented && class_names[c] == t.cls) got = c;
+      ++placement_confusion[o][got];
+      ++placed_total;
+      placed_right += got == o;
+      if (got == o) {
+        const double e = rotation_error_deg(train_names[o], t.alpha_g, theta);
+        if (e >= 0) (symmetry_order(train_names[o]) == 1 ? placement_rot_asym : placement_rot_partial).push_back(e);
+      }
+    }
+  }
+  results["random_placements"] = {{"trials", placed_total},
+                                  {"accuracy", double(placed_right) / double(placed_total)},
+                                  {"confusion", placement_confusion},
+                                  {"rotation_asymmetric_within_one_step", within_step(placement_rot_asym)},
+                                  {"rotation_partially_symmetric_within_one_step", within_step(placement_rot_partial)},
+                                  {"paper", 0.90},
+                                  {"target", 0.95}};
+
+  // ---- 3: novel objects: which class each is taken for -------------------------------------
+  log("novel objects");
+  const std::vector<std::string> novel_names = builtin_names("novel");
+  std::vector<SimObject> novel_objects;
+  for (const auto& n : novel_names) novel_objects.push_back(builtin_object(n));
+  nlohmann::json association = nlohmann::json::object();
+  const int novel_trials = quick ? 3 : 30;
+  size_t novel_matched = 0, novel_with_similar = 0;
+  std::map<std::string, std::string> similar_of;
+  {
+    uint32_t n = 0;
+    check(grasp_sim_builtin_count(&n), "built-ins");
+    for (uint32_t i = 0; i < n; ++i) {
+      grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
+      check(grasp_sim_builtin_info_get(i, &bi), "built-ins");
+      similar_of[bi.name] = bi.similar_to ? bi.similar_to : "";
+    }
+  }
+  for (size_t o = 0; o < novel_objects.size(); ++o) {
+    std::map<std::string, int> counts;
+    for (int k = 0; k < novel_trials; ++k) {
+      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next(), theta = 2 * M_PI * rng.next();
+      const Trial t = run_trial(novel_objects[o].get(), x, y, theta, false);
+      ++counts[t.oriented ? t.cls : "none"];
+      if (!similar_of[novel_names[o]].empty()) {
+        ++novel_with_similar;
+        novel_matched += t.cls == similar_of[novel_names[o]];
+      }
+    }
+    association[novel_names[o]] = {{"similar_to", similar_of[novel_names[o]]}, {"taken_for", counts}};
+  }
+  results["novel_objects"] = {{"trials_per_object", novel_trials},
+                              {"association", association},
+                              {"similar_taken_for_their_class", novel_with_similar ? double(novel_matched) / novel_with_similar : 0.0},
+                              {"paper_association_accuracy", 0.8417}};
+
+  // ---- 5: end-to-end grasp success with IK ------------------------------------------------
+  log("end-to-end grasps");
+  const int rotations = quick ? 3 : 10;
+  auto grasp_experiment = [&](const std::vector<const grasp_sim_object*>& objs, const std::vector<std::string>& names) {
+    size_t ok = 0, total = 0;
+    std::map<std::string, int> failures;
+    nlohmann::json per = nlohmann::json::object();
+    for (size_t o = 0; o < objs.size(); ++o) {
+      int obj_ok = 0;
+      for (int k = 0; k < rotations; ++k) {
+        const double theta = (k + 0.5) * 2 * M_PI / rotations;
+        const Trial t = run_trial(objs[o], 0.6, 0.0, theta, true);
+        const bool success = t.oriented && t.ik == GRASP_OK && t.grasp == GRASP_SIM_GRASP_OK;
+        ++total;
+        ok += success;
+        obj_ok += success;
+        if (!success) {
+          std::string why = !t.oriented ? "no orientation"
+                            : t.grasp > 0 && t.grasp < 7 ? kReasonNames[t.grasp]
+                            : t.ik != GRASP_OK ? "unreachable"
+                                               : "approach missed";
+          ++failures[why];
+        }
+      }
+      per[names[o]] = double(obj_ok) / rotations;
+    }
+    return nlohmann::json{{"trials", total}, {"success", total ? double(ok) / double(total) : 0.0},
+                          {"failures", failures}, {"per_object", per}};
+  };
+  std::vector<const grasp_sim_object*> similar, completely;
+  std::vector<std::string> similar_names, completely_names;
+  for (size_t o = 0; o < novel_objects.size(); ++o) {
+    if (!similar_of[novel_names[o]].empty()) {
+      similar.push_back(novel_objects[o].get());
+      similar_names.push_back(novel_names[o]);
+    } else {
+      completely.push_back(novel_objects[o].get());
+      completely_names.push_back(novel_names[o]);
+    }
+  }
+  nlohmann::json e2e;
+  e2e["trained"] = grasp_experiment(ptrs, train_names);
+  e2e["trained"]["paper"] = 0.8166;
+  e2e["trained"]["target"] = 0.90;
+  e2e["similar_novel"] = grasp_experiment(similar, similar_names);
+  e2e["similar_novel"]["paper"] = 0.7666;
+  e2e["similar_novel"]["target"] = 0.85;
+  e2e["completely_novel"] = grasp_experiment(completely, completely_names);
+  e2e["completely_novel"]["paper"] = 0.8333;
+  e2e["completely_novel"]["target"] = 0.85;
+  results["grasp_success"] = e2e;
+
+  // ---- 6: timing ------------------------------------------------------------------------------
+  results["timing_ms"] = {{"orients", timings.total.size()},
+                          {"preprocess", median(timings.pre)},
+                          {"classify", median(timings.cls)},
+                          {"rotation", median(timings.rot)},
+                          {"approach", median(timings.app)},
+                          {"ik", median(timings.ik)},
+                          {"total", median(timings.total)},
+                          {"paper", {{"outlier_removal", 361.3}, {"classification", 103.1}, {"nearest_neighbour", 6.5},
+                                     {"wrist", 4.4}, {"ik", 20.0}, {"total", 495.3}}}};
+  results["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  log("writing the report");
+  write_report(results, out);
+  {
+    std::ofstream j(out + "/results.json");
+    j << results.dump(2) << "\n";
+    if (!j) throw Failure("cannot write " + out + "/results.json");
+  }
+  if (a.has("--json")) print_json(results);
+  else print_summary(results, out);
+  return kExitOk;
+}
+
+}  // namespace cli

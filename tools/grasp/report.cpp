@@ -1,0 +1,154 @@
+#include "report.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "cli.h"
+
+namespace cli {
+
+namespace {
+
+struct Row {
+  std::string experiment, ours, paper, target;
+  bool met;  // ours reaches the target
+};
+
+std::string pct(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f%%", 100 * x);
+  return b;
+}
+std::string ms(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f ms", x);
+  return b;
+}
+
+std::vector<Row> rows(const nlohmann::json& r) {
+  std::vector<Row> out;
+  auto add = [&](const std::string& name, double ours, double paper, double target) {
+    out.push_back({name, pct(ours), pct(paper), "≥ " + pct(target), ours >= target});
+  };
+  add("1. leave-one-out classification", r["leave_one_out"]["accuracy"], 0.9769, 0.99);
+  add("2. random placements, trained objects", r["random_placements"]["accuracy"], 0.90, 0.95);
+  add("3. novel objects taken for their similar class", r["novel_objects"]["similar_taken_for_their_class"], 0.8417,
+      0.0);
+  out.back().target = "—";
+  add("4. rotation within one step, asymmetric", r["rotation"]["asymmetric_within_one_step"], 0.875, 0.95);
+  add("4. rotation within one step, partially symmetric", r["rotation"]["partially_symmetric_within_one_step"], 0.75,
+      0.90);
+  add("5. grasp success, trained objects", r["grasp_success"]["trained"]["success"], 0.8166, 0.90);
+  add("5. grasp success, similar novel objects", r["grasp_success"]["similar_novel"]["success"], 0.7666, 0.85);
+  add("5. grasp success, completely novel objects", r["grasp_success"]["completely_novel"]["success"], 0.8333, 0.85);
+  const auto& t = r["timing_ms"];
+  out.push_back({"6. time per grasp (median, total)", ms(t["total"]), ms(495.3), "≤ 5 ms", t["total"].get<double>() <= 5});
+  return out;
+}
+
+std::string table(const nlohmann::json& r, bool markdown) {
+  std::ostringstream s;
+  const auto rs = rows(r);
+  if (markdown) {
+    s << "| experiment | ours | paper | target | |\n|---|---|---|---|---|\n";
+    for (const Row& x : rs)
+      s << "| " << x.experiment << " | " << x.ours << " | " << x.paper << " | " << x.target << " | "
+        << (x.target == "—" ? "" : x.met ? "met" : "**missed**") << " |\n";
+  } else {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-50s %12s %12s %12s\n", "experiment", "ours", "paper", "target");
+    s << line;
+    for (const Row& x : rs) {
+      std::snprintf(line, sizeof line, "%-50s %12s %12s %12s %s\n", x.experiment.c_str(), x.ours.c_str(),
+                    x.paper.c_str(), x.target.c_str(), x.target == "—" ? "" : x.met ? "" : "  (missed)");
+      s << line;
+    }
+  }
+  return s.str();
+}
+
+std::string matrix_md(const nlohmann::json& m, const std::vector<std::string>& rows_names,
+                      const std::vector<std::string>& col_names) {
+  std::ostringstream s;
+  s << "| true \\ predicted |";
+  for (const auto& c : col_names) s << " " << c << " |";
+  s << "\n|---|";
+  for (size_t i = 0; i < col_names.size(); ++i) s << "---|";
+  s << "\n";
+  for (size_t r = 0; r < rows_names.size(); ++r) {
+    s << "| " << rows_names[r] << " |";
+    for (size_t c = 0; c < col_names.size(); ++c) s << " " << m[r][c].get<int>() << " |";
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace
+
+void write_report(const nlohmann::json& r, const std::string& folder) {
+  std::ostringstream md;
+  md << "# grasp demo report\n\n"
+     << "Balaguer & Carpin's method, reproduced in the built-in simulator"
+     << (r["quick"].get<bool>() ? " (**quick run**: reduced sizes, figures not comparable with the paper's)" : "")
+     << ". Arm: " << r["arm"].get<std::string>() << ", seed " << r["seed"].get<uint64_t>() << ", "
+     << r["seconds"].get<double>() << " s in all.\n\n"
+     << "Every figure below was computed by this run (`grasp demo`); only the paper's own figures are typed in.\n\n"
+     << table(r, true) << "\n";
+  const auto& ts = r["training_set"];
+  const auto& tr = r["training"];
+  md << "## Training\n\n" << ts["views"].get<int>() << " views and " << ts["demonstrations"].get<int>()
+     << " demonstrations of " << ts["objects"].size() << " objects (paper: 216 views, 23,984 demonstrations); "
+     << "trained in " << tr["seconds"].get<double>() << " s. SVM chosen by cross-validation: polynomial degree "
+     << tr["svm_degree"].get<int>() << ", C " << tr["svm_c"].get<double>() << ", coef0 "
+     << tr["svm_coef0"].get<double>() << " (cross-validated accuracy " << pct(tr["cv_accuracy"]) << ", "
+     << tr["support_vectors"].get<int>() << " support vectors).\n\n";
+  std::vector<std::string> classes = r["leave_one_out"]["classes"];
+  md << "## 1. Leave-one-out classification (paper Table 2)\n\n" << matrix_md(r["leave_one_out"]["confusion"], classes, classes)
+     << "\n## 2. Random placements (paper Table 3)\n\n";
+  std::vector<std::string> with_none = classes;
+  with_none.push_back("none");
+  md << matrix_md(r["random_placements"]["confusion"], classes, with_none) << "\nRotation of correctly classified "
+     << "placements within one step: asymmetric " << pct(r["random_placements"]["rotation_asymmetric_within_one_step"])
+     << ", partially symmetric " << pct(r["random_placements"]["rotation_partially_symmetric_within_one_step"])
+     << ".\n\n## 3. Novel objects (paper Table 4)\n\n| novel object | similar to | taken for |\n|---|---|---|\n";
+  for (const auto& [name, v] : r["novel_objects"]["association"].items()) {
+    std::string taken;
+    for (const auto& [cls, n] : v["taken_for"].items()) taken += cls + " " + std::to_string(n.get<int>()) + ", ";
+    if (!taken.empty()) taken.resize(taken.size() - 2);
+    md << "| " << name << " | " << v["similar_to"].get<std::string>() << " | " << taken << " |\n";
+  }
+  md << "\n## 4. Rotation (paper Fig. 9)\n\nLeave-one-out, error modulo each object's symmetry (solids of "
+        "revolution excluded), one step = "
+     << r["rotation"]["step_deg"].get<double>() << "°. Errors per class (degrees) are in results.json.\n\n"
+     << "## 5. End-to-end grasps\n\nThe chosen pose is executed in the simulator: inverse kinematics on the arm, a "
+        "guarded approach along the tool axis, then the grasp check (no collision with table or object, contacts on "
+        "both fingers inside the friction cone, width within the aperture).\n\n| set | success | failures |\n|---|---|---|\n";
+  for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
+    const auto& e = r["grasp_success"][set];
+    md << "| " << set << " | " << pct(e["success"]) << " of " << e["trials"].get<int>() << " | " << e["failures"].dump()
+       << " |\n";
+  }
+  const auto& t = r["timing_ms"];
+  md << "\n## 6. Time per grasp (paper Table 5, Matlab)\n\n| stage | ours (median of " << t["orients"].get<int>()
+     << ") | paper |\n|---|---|---|\n"
+     << "| preprocessing (outlier removal) | " << ms(t["preprocess"]) << " | 361.3 ms |\n"
+     << "| classification | " << ms(t["classify"]) << " | 103.1 ms |\n"
+     << "| rotation (wrist) | " << ms(t["rotation"]) << " | 4.4 ms |\n"
+     << "| nearest neighbour (approach) | " << ms(t["approach"]) << " | 6.5 ms |\n"
+     << "| inverse kinematics | " << ms(t["ik"]) << " | 20.0 ms |\n"
+     << "| total | " << ms(t["total"]) << " | 495.3 ms |\n\n"
+     << "Timings are wall-clock medians on this machine, measured inside grasp_orient; `make bench` gives the "
+        "benchmark figures.\n";
+  std::ofstream f(folder + "/report.md");
+  f << md.str();
+  if (!f) throw Failure("cannot write " + folder + "/report.md");
+}
+
+void print_summary(const nlohmann::json& r, const std::string& folder) {
+  std::printf("\n%s\nreport: %s/report.md, results: %s/results.json\n", table(r, false).c_str(), folder.c_str(),
+              folder.c_str());
+}
+
+}  // namespace cli
