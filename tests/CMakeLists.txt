@@ -92,3 +92,9 @@ target_compile_definitions(real_data_tests PRIVATE GRASP_TEST_SHARED_DATA="${PRO
 add_dependencies(real_data_tests grasp_camera_files)
 grasp_target_warnings(real_data_tests)
 gtest_discover_tests(real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "capi;real")
+
+# The `grasp` command end to end (small inputs, error paths, the quick demo).
+add_test(NAME grasp_cli
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(grasp_cli PROPERTIES LABELS tools TIMEOUT 600)

@@ -146,6 +146,8 @@ int cmd_orient(int argc, char** argv) {
   }
   a.only(with(kCameraFlags, {"--json", "--help", "--model", "--point", "--frame", "--arm", "--arm-config", "--seed"}));
   const std::string model = a.require("--model");
+  double checked_point[3];
+  parse_point(a.require("--point"), checked_point);  // usage errors before any work
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
   auto cam = open_camera(a);

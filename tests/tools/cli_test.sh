@@ -1,0 +1,97 @@
+#!/bin/sh
+# The `grasp` command end to end on small inputs: simulate → train → eval → info → orient →
+# segment, the quick demo (every section of results.json present), and error paths (bad flags,
+# missing files → the documented exit status and a one-line reason).
+# Usage: cli_test.sh GRASP_BINARY SCRATCH_DIR [SHARED_DATA_DIR]
+set -u
+G=$1
+T=$2
+DATA=${3:-}
+rm -rf "$T"
+mkdir -p "$T"
+failures=0
+
+# expect STATUS COMMAND...: runs COMMAND, fails the test unless it exits with STATUS.
+expect() {
+  want=$1
+  shift
+  "$@" >"$T/out" 2>"$T/err"
+  got=$?
+  if [ "$got" != "$want" ]; then
+    echo "FAIL: expected exit $want, got $got: $*" >&2
+    sed 's/^/  stderr: /' "$T/err" >&2
+    failures=$((failures + 1))
+  fi
+}
+# The one-line reason of the last command mentions $1.
+reason() {
+  if ! grep -q -- "$1" "$T/err"; then
+    echo "FAIL: stderr does not mention \"$1\":" >&2
+    sed 's/^/  stderr: /' "$T/err" >&2
+    failures=$((failures + 1))
+  fi
+}
+
+# Usage errors: exit 2.
+expect 2 "$G"
+expect 2 "$G" nosuchcommand
+reason "unknown command"
+expect 2 "$G" train --dataset "$T/x"
+reason "missing --out"
+expect 2 "$G" train --dataset "$T/x" --out "$T/m" --bogus 1
+reason "unknown option --bogus"
+expect 2 "$G" train --dataset "$T/x" --out "$T/m" --grid abc
+reason "integer"
+expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2
+reason "x,y,z"
+expect 2 "$G" demo --arm robot
+expect 0 "$G" --help
+expect 0 "$G" demo --help
+expect 0 "$G" version --json
+grep -q '"abi": 1' "$T/out" || { echo "FAIL: version --json" >&2; failures=$((failures + 1)); }
+
+# Failures: exit 1 with the reason.
+expect 1 "$G" train --dataset "$T/missing" --out "$T/m"
+reason "dataset.json"
+expect 1 "$G" info "$T/missing.grasp"
+reason "cannot load"
+printf 'not a model' >"$T/bad.grasp"
+expect 1 "$G" info "$T/bad.grasp"
+reason "GRASP_E_CORRUPT"
+expect 1 "$G" segment --cloud "$T/missing.pcd"
+expect 1 "$G" simulate --out "$T/ds" --objects nosuchobject
+
+# simulate → train → eval → info round trip on a small dataset.
+expect 0 "$G" simulate --out "$T/ds" --objects coffee_can,mug,drill --views 12 --demo-stride 2 --demo-scale 0.1
+expect 0 "$G" train --dataset "$T/ds" --out "$T/model.grasp" --json
+grep -q '"classes": 3' "$T/out" || { echo "FAIL: train --json" >&2; failures=$((failures + 1)); }
+expect 0 "$G" eval --dataset "$T/ds" --json
+grep -q '"protocol": "leave-one-out"' "$T/out" || { echo "FAIL: eval --json" >&2; failures=$((failures + 1)); }
+expect 0 "$G" eval --dataset "$T/ds" --model "$T/model.grasp"
+expect 0 "$G" info "$T/model.grasp"
+grep -q "3 classes" "$T/out" || { echo "FAIL: info" >&2; failures=$((failures + 1)); }
+
+# orient and segment on a real capture (camera frame, no extrinsics), when the data is there.
+if [ -n "$DATA" ] && [ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" ]; then
+  PCD="$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
+  expect 0 "$G" segment --cloud "$PCD" --out "$T/mug.pcd" --json
+  grep -q '"kept"' "$T/out" || { echo "FAIL: segment --json" >&2; failures=$((failures + 1)); }
+  [ -s "$T/mug.pcd" ] || { echo "FAIL: segment --out wrote nothing" >&2; failures=$((failures + 1)); }
+  expect 0 "$G" orient --model "$T/model.grasp" --cloud "$PCD" --point 0.063,0.064,0.755 --frame camera --json
+  grep -q '"class"' "$T/out" || { echo "FAIL: orient --json" >&2; failures=$((failures + 1)); }
+  expect 2 "$G" orient --model "$T/model.grasp" --cloud "$PCD" --point 0.06,0.06,0.75 --frame base
+  reason "extrinsics"
+fi
+
+# The quick demo: every section present.
+expect 0 "$G" demo --quick --out "$T/demo" --json
+for section in training_set training leave_one_out random_placements novel_objects rotation grasp_success timing_ms; do
+  grep -q "\"$section\"" "$T/demo/results.json" || { echo "FAIL: results.json lacks $section" >&2; failures=$((failures + 1)); }
+done
+[ -s "$T/demo/report.md" ] || { echo "FAIL: no report.md" >&2; failures=$((failures + 1)); }
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures check(s) failed" >&2
+  exit 1
+fi
+echo "grasp CLI: all checks passed"
