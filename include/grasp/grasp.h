@@ -556,9 +556,14 @@ typedef struct grasp_orient_options {
                              serialised by the library) */
   const double *ik_seed;  /* optional: joints the IK solution should be nearest (radians);
                              NULL: the arm's current joints */
+  uint32_t paper_position; /* 0 (default): T's position is where the demonstrated hand was,
+                              brought back like its rotation (the operator's placement relative
+                              to the object, so the fingers straddle it); nonzero: T's position
+                              is p_g, the paper's T = [R_g | p_g] */
+  uint32_t reserved0;      /* 0 */
 } grasp_orient_options;
 
-#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL}
+#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0}
 
 /* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -586,7 +591,8 @@ typedef struct grasp_orient_result {
   double projected_point[3];     /* p_p, frame coordinates, metres */
   double object_mean[3];         /* p_m, frame coordinates, metres */
   double rotation[9];            /* R_g, 3x3 row-major, frame coordinates (tool frame axes) */
-  double pose[16];               /* T = [R_g | p_g], 4x4 row-major, frame coordinates */
+  double pose[16];               /* T = [R_g | p], 4x4 row-major, frame coordinates; p is the
+                                    demonstrated position below, or p_g with paper_position */
   uint32_t kept_points;          /* object points after preprocessing */
   uint32_t reserved0;
   uint64_t ns_preprocess, ns_classify, ns_rotation, ns_approach, ns_total; /* wall time, ns */
@@ -596,6 +602,9 @@ typedef struct grasp_orient_result {
   uint32_t dof;           /* joints of the arm, 0 without one */
   double q[GRASP_MAX_DOF]; /* the first dof entries, radians (metres for prismatic joints) */
   uint64_t ns_ik;         /* wall time of the IK, ns (included in ns_total) */
+  double grasp_point[3];  /* p_g as given */
+  double demonstrated_position[3]; /* p_m + R_z(−α_t)(p_d − p_m,d): the chosen demonstration's
+                                      hand position brought back, frame coordinates */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

@@ -263,6 +263,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
   grasp::OrientOptions oo;
+  oo.demonstrated_position = oo_c.paper_position == 0;
   if (oo_c.arm) {
     oo.arm = &grasp::plugins::arm_impl(oo_c.arm);
     if (oo_c.ik_seed) {
@@ -308,6 +309,10 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.dof = r.dof;
   for (uint32_t j = 0; j < r.dof && j < GRASP_MAX_DOF; ++j) o.q[j] = r.q[j];
   o.ns_ik = r.ns_ik;
+  for (int i = 0; i < 3; ++i) {
+    o.grasp_point[i] = gp[i];
+    o.demonstrated_position[i] = r.demonstrated_position[i];
+  }
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

@@ -73,6 +73,7 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   out.demonstration = r.demonstration;
   out.distance = std::sqrt(double(d2));
   out.rotation = rotation_z(-alpha_t) * r.rotation;
+  out.demonstrated_position = object_mean + rotation_z(-alpha_t) * r.relative_position;
   return out;
 }
 

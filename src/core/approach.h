@@ -34,6 +34,8 @@ struct ApproachResult {
   uint32_t demonstration = 0;   // dataset index of the chosen demonstration
   double distance = 0;          // |demonstrated relative position − (p_p − p_m)|, metres
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_g
+  // Where the demonstrated hand was, brought back the same way: p_m + R_z(−α_t)·(p_d − p_m,d).
+  Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();
 };
 
 // Signed angle a wrapped into (−π, π].

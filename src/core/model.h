@@ -91,6 +91,12 @@ std::shared_ptr<const Model> train(const Dataset& dataset, const TrainOptions& o
 struct OrientOptions {
   const Arm* arm = nullptr;        // when set, joint angles are computed
   const double* ik_seed = nullptr; // arm->dof() values, or null: the arm's current joints
+  // Position of the returned pose: the demonstrated hand position brought back (true, the
+  // default: the hand is placed as the operator placed it relative to the object, which keeps
+  // its fingers around the object), or p_g itself (false: the paper's T = [R_g | p_g]).
+  // Measured on the simulated end-to-end experiment (grasp demo): trained objects 45% with p_g,
+  // see the issue log for the figure with the demonstrated position.
+  bool demonstrated_position = true;
 };
 
 struct OrientResult {
@@ -100,7 +106,8 @@ struct OrientResult {
   RotationEstimate rotation;  // candidate views as dataset view indices
   double alpha_g = 0;
   ApproachResult approach;
-  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p_g], input coordinates
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p], input coordinates
+  Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();  // input coordinates
   Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // p_m, input coordinates
   // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
   Status ik_status = Status::kOk;

@@ -137,7 +137,8 @@ TEST(Pipeline, TrainOrientSaveLoad) {
     EXPECT_GT(r.kept_points, 100u);
     EXPECT_GE(r.candidate_count, 1u);
     EXPECT_LE(r.ns_preprocess, r.ns_total);
-    EXPECT_DOUBLE_EQ(r.pose[3], p[0]);
+    EXPECT_DOUBLE_EQ(r.pose[3], r.demonstrated_position[0]);
+    EXPECT_DOUBLE_EQ(r.grasp_point[2], p[2]);
     EXPECT_DOUBLE_EQ(r.pose[15], 1.0);
     // R_g is a rotation.
     double det = r.rotation[0] * (r.rotation[4] * r.rotation[8] - r.rotation[5] * r.rotation[7]) -
@@ -392,4 +393,25 @@ TEST(Pipeline, OrientWithAnArmGivesJointsReachingThePose) {
   scene.frame.coords = GRASP_COORDS_SENSOR;
   EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_E_INVALID_ARGUMENT);
   grasp_arm_close(arm);
+}
+
+TEST(Pipeline, PaperPositionPutsTheHandAtTheGraspPoint) {
+  Ctx c;
+  Ds d;
+  fill(d.ds);
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  Scene scene(kShapes[1], 0.7);
+  const double p[3] = {0.59, 0.005, 0.12};
+  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  grasp_orient_result demo = {}, paper = {};
+  demo.struct_size = paper.struct_size = sizeof demo;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &demo), GRASP_OK) << err();
+  o.paper_position = 1;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &paper), GRASP_OK) << err();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(paper.pose[4 * i + 3], p[i]);
+    EXPECT_EQ(demo.pose[4 * i + 3], demo.demonstrated_position[i]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(paper.pose[4 * i + k], demo.pose[4 * i + k]);  // same R_g
+  }
+  EXPECT_EQ(paper.demonstration, demo.demonstration);
 }

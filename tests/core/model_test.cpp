@@ -67,7 +67,8 @@ TEST(Model, TrainsAndClassifiesNewPlacements) {
       const Eigen::Vector3d approach = r.pose.col(2).head<3>();
       const Eigen::Vector3d inward = -Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
       approach_ok += right_class && approach.dot(inward) > std::cos(50 * M_PI / 180);
-      EXPECT_TRUE((r.pose.topRightCorner<3, 1>().isApprox(gp, 1e-12)));
+      EXPECT_TRUE((r.pose.topRightCorner<3, 1>().isApprox(r.demonstrated_position, 1e-12)));
+      EXPECT_LT((r.demonstrated_position - gp).norm(), 0.1);
       EXPECT_GT(r.confidence, 0);
     }
   }
