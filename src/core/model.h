@@ -94,8 +94,8 @@ struct OrientOptions {
   // Position of the returned pose: the demonstrated hand position brought back (true, the
   // default: the hand is placed as the operator placed it relative to the object, which keeps
   // its fingers around the object), or p_g itself (false: the paper's T = [R_g | p_g]).
-  // Measured on the simulated end-to-end experiment (grasp demo): trained objects 45% with p_g,
-  // see the issue log for the figure with the demonstrated position.
+  // Measured on the simulated end-to-end experiment (`grasp demo`, 60 grasps of the trained
+  // objects with the WAM): 45.0% succeed with p_g, 76.7% with the demonstrated position.
   bool demonstrated_position = true;
 };
 

@@ -267,7 +267,7 @@ int cmd_demo(int argc, char** argv) {
   auto within_step = [&](const std::vector<double>& v) {
     if (v.empty()) return 0.0;
     size_t k = 0;
-    for (double e : v) k += e <= step_deg + 1e-6;
+    for (double e : v) k += e < 1.5 * step_deg;  // the true view or a neighbour
     return double(k) / double(v.size());
   };
   results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", loo_confusion}, {"classes", class_names},
