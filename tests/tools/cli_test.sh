@@ -83,6 +83,35 @@ if [ -n "$DATA" ] && [ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
   reason "extrinsics"
 fi
 
+# record, scripted, against the file camera (with the extrinsics its table implies) and the DH
+# arm; the dataset it writes trains.
+if [ -n "$DATA" ] && [ -d "$DATA/captures/realsense_tabletop/blue_mug" ]; then
+  CAP="$DATA/captures/realsense_tabletop/blue_mug"
+  expect 0 "$G" segment --capture "$CAP" --json
+  EXT=$(/usr/bin/python3 -c "import json,sys; print(json.dumps(json.load(open(sys.argv[1]))['working_from_frame']))" "$T/out")
+  printf '{"path": "%s", "extrinsics": %s}\n' "$CAP" "$EXT" >"$T/camera.json"
+  cat >"$T/record.txt" <<'SCRIPT'
+# two views of the mug, demonstrations shown by moving the arm
+class mug
+view 0
+joints 0 0.5 0 1.5 0 0.5 0
+pose
+joints 0.2 0.6 0 1.4 0 0.4 0
+pose
+view 30
+joints 0 0.7 0 1.2 0 0.5 0
+pose
+quit
+SCRIPT
+  expect 0 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
+    --arm-config '{"preset": "wam7"}' --out "$T/recorded" --script "$T/record.txt"
+  expect 0 "$G" train --dataset "$T/recorded" --out "$T/recorded.grasp" --json
+  grep -q '"demonstrations": 3' "$T/out" || { echo "FAIL: recorded dataset" >&2; failures=$((failures + 1)); }
+  printf 'pose\n' >"$T/bad.txt"
+  expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh --out "$T/r2" --script "$T/bad.txt"
+  reason "view first"
+fi
+
 # The quick demo: every section present.
 expect 0 "$G" demo --quick --out "$T/demo" --json
 for section in training_set training leave_one_out random_placements novel_objects rotation grasp_success timing_ms; do

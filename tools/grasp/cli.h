@@ -97,5 +97,6 @@ int cmd_segment(int argc, char** argv);
 int cmd_plugin(int argc, char** argv);
 int cmd_simulate(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
+int cmd_record(int argc, char** argv);
 
 }  // namespace cli

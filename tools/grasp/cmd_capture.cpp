@@ -79,7 +79,8 @@ nlohmann::json preprocess_json(const grasp_preprocess_result& r) {
           {"kept", r.kept},
           {"table_plane", {r.table_plane[0], r.table_plane[1], r.table_plane[2], r.table_plane[3]}},
           {"object_mean", {r.object_mean[0], r.object_mean[1], r.object_mean[2]}},
-          {"bbox", {r.bbox[0], r.bbox[1], r.bbox[2], r.bbox[3]}}};
+          {"bbox", {r.bbox[0], r.bbox[1], r.bbox[2], r.bbox[3]}},
+          {"working_from_frame", std::vector<double>(r.working_from_frame, r.working_from_frame + 16)}};
 }
 
 const std::vector<std::string> kCameraFlags = {"--cloud", "--capture", "--camera", "--camera-config", "--extrinsics"};

@@ -18,6 +18,7 @@ struct Command {
 const Command kCommands[] = {
     {"demo", cli::cmd_demo, "the main job: the paper's experiments in the simulator, with a report"},
     {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator"},
+    {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses"},
     {"train", cli::cmd_train, "train a model on a dataset folder"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)"},
     {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)"},

@@ -1,0 +1,153 @@
+// grasp record: the paper's teaching workflow on a robot. For each view the camera captures the
+// object, the arm goes into teach (gravity-compensation) mode, and every pose the operator
+// shows is recorded as a demonstration of that view. Interactive on a terminal, or scripted.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "cli.h"
+
+namespace cli {
+
+namespace {
+
+struct CameraDeleter {
+  void operator()(grasp_camera* c) const { grasp_camera_close(c); }
+};
+struct ArmDeleter {
+  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
+};
+
+std::string config_text(const Args& a, const std::string& flag) {
+  std::string c = a.get(flag, "{}");
+  if (!c.empty() && c[0] != '{') {
+    std::ifstream in(c);
+    if (!in) throw Failure("cannot read " + c);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    c = ss.str();
+  }
+  return c;
+}
+
+const char* kHelp =
+    "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
+    "                    --out DATASET [--script FILE]\n"
+    "  The teaching workflow. Commands, one per line (typed at the prompt, or read from --script):\n"
+    "    class NAME          the object now on the table\n"
+    "    view ALPHA          capture a view of it, rotated ALPHA degrees about the vertical, and put\n"
+    "                        the arm in teach mode\n"
+    "    pose  (or Enter)    record the arm's current tool pose as a demonstration of that view\n"
+    "    joints Q1 .. Qn     move a simulated arm's joints as an operator would (teach mode)\n"
+    "    save                write the dataset so far; quit (or end of input) saves and stops\n"
+    "  Captures must be in base coordinates (give the camera its extrinsics).\n";
+
+}  // namespace
+
+int cmd_record(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--help"});
+  if (a.has("--help")) {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
+  }
+  a.only({"--help", "--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
+  const std::string out = a.require("--out");
+  grasp_camera* cam_raw = nullptr;
+  check(grasp_camera_open(a.require("--camera").c_str(), config_text(a, "--camera-config").c_str(), &cam_raw),
+        "cannot open camera " + a.get("--camera"));
+  std::unique_ptr<grasp_camera, CameraDeleter> cam(cam_raw);
+  grasp_arm* arm_raw = nullptr;
+  check(grasp_arm_open(a.require("--arm").c_str(), config_text(a, "--arm-config").c_str(), &arm_raw),
+        "cannot open arm " + a.get("--arm"));
+  std::unique_ptr<grasp_arm, ArmDeleter> arm(arm_raw);
+  grasp_arm_info info = GRASP_ARM_INFO_INIT;
+  check(grasp_arm_describe(arm.get(), &info), "arm describe");
+
+  grasp_dataset* ds_raw = nullptr;
+  check(grasp_dataset_create(&ds_raw), "dataset");
+  Dataset ds(ds_raw);
+  std::ifstream script;
+  if (a.has("--script")) {
+    script.open(a.get("--script"));
+    if (!script) throw Failure("cannot read " + a.get("--script"));
+  }
+  std::istream& in = a.has("--script") ? static_cast<std::istream&>(script) : std::cin;
+  const bool interactive = !a.has("--script") && ::isatty(0);
+  std::string cls;
+  double alpha = NAN;
+  uint32_t views = 0, poses = 0, line_no = 0;
+  auto save = [&] {
+    check(grasp_dataset_save(ds.get(), out.c_str()), "cannot write " + out);
+    std::fprintf(stderr, "saved %u views and %u demonstrations to %s\n", views, poses, out.c_str());
+  };
+  for (std::string line;;) {
+    if (interactive) std::fprintf(stderr, "record> ");
+    if (!std::getline(in, line)) break;
+    ++line_no;
+    std::istringstream words(line);
+    std::string cmd;
+    words >> cmd;
+    const std::string where = a.has("--script") ? a.get("--script") + ":" + std::to_string(line_no) + ": " : "";
+    try {
+      if (cmd.empty() && !interactive) continue;
+      if (cmd == "#" || (!cmd.empty() && cmd[0] == '#')) continue;
+      if (cmd == "class") {
+        words >> cls;
+        if (cls.empty()) throw UsageError("class needs a name");
+        alpha = NAN;
+      } else if (cmd == "view") {
+        double deg;
+        if (cls.empty()) throw UsageError("say which object first: class NAME");
+        if (!(words >> deg)) throw UsageError("view needs the rotation in degrees");
+        grasp_frame f = GRASP_FRAME_INIT;
+        check(grasp_camera_capture(cam.get(), &f), "capture");
+        if (f.coords != GRASP_COORDS_BASE)
+          throw Failure("the capture is in camera coordinates: give the camera its extrinsics (camera to base)");
+        alpha = deg * M_PI / 180;
+        check(grasp_dataset_add_view(ds.get(), cls.c_str(), alpha, &f, nullptr), "adding the view");
+        check(grasp_arm_teach(arm.get(), 1), "teach mode");
+        ++views;
+        std::fprintf(stderr, "view %u: %s at %.1f°; move the arm to each grasp and record it\n", views, cls.c_str(), deg);
+      } else if (cmd == "pose" || cmd.empty()) {
+        if (std::isnan(alpha)) throw UsageError("capture a view first: view ALPHA");
+        double q[GRASP_MAX_DOF], pose[16];
+        check(grasp_arm_read_joints(arm.get(), q, info.dof), "reading the joints");
+        check(grasp_arm_fk(arm.get(), q, info.dof, pose), "forward kinematics");
+        grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+        d.class_name = cls.c_str();
+        d.alpha = alpha;
+        for (int i = 0; i < 16; ++i) d.pose[i] = pose[i];
+        check(grasp_dataset_add_demonstration(ds.get(), &d, nullptr), "adding the demonstration");
+        ++poses;
+        std::fprintf(stderr, "demonstration %u: tool at (%.3f, %.3f, %.3f) m\n", poses, pose[3], pose[7], pose[11]);
+      } else if (cmd == "joints") {
+        std::vector<double> q;
+        for (double x; words >> x;) q.push_back(x);
+        if (q.size() != info.dof) throw UsageError("joints needs " + std::to_string(info.dof) + " values (radians)");
+        check(grasp_arm_teach_set_joints(arm.get(), q.data(), info.dof), "moving the joints");
+      } else if (cmd == "save") {
+        save();
+      } else if (cmd == "quit") {
+        break;
+      } else {
+        throw UsageError("unknown command \"" + cmd + "\" (class, view, pose, joints, save, quit)");
+      }
+    } catch (const UsageError& e) {
+      if (!interactive) throw UsageError(where + e.what());
+      std::fprintf(stderr, "%s\n", e.what());
+    } catch (const Failure& e) {
+      if (!interactive) throw Failure(where + e.what(), e.status);
+      std::fprintf(stderr, "%s\n", e.what());
+    }
+  }
+  grasp_arm_teach(arm.get(), 0);
+  save();
+  return kExitOk;
+}
+
+}  // namespace cli
