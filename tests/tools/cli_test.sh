@@ -108,7 +108,8 @@ SCRIPT
   expect 0 "$G" train --dataset "$T/recorded" --out "$T/recorded.grasp" --json
   grep -q '"demonstrations": 3' "$T/out" || { echo "FAIL: recorded dataset" >&2; failures=$((failures + 1)); }
   printf 'pose\n' >"$T/bad.txt"
-  expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh --out "$T/r2" --script "$T/bad.txt"
+  expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
+    --arm-config '{"preset": "wam7"}' --out "$T/r2" --script "$T/bad.txt"
   reason "view first"
 fi
 
