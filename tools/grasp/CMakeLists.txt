@@ -1,8 +1,10 @@
 # The `grasp` command-line tool: written against the public C ABI only.
-add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp sim_objects.cpp cmd_demo.cpp report.cpp cmd_record.cpp
+add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp sim_objects.cpp cmd_demo.cpp report.cpp cmd_record.cpp figures.cpp
   ${PROJECT_SOURCE_DIR}/tools/plugin_check/plugin_check.cpp)
 target_link_libraries(grasp_tool PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(grasp_tool PROPERTIES OUTPUT_NAME grasp)
-target_link_libraries(grasp_tool PRIVATE grasp nlohmann_json::nlohmann_json)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(grasp_tool PRIVATE grasp nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(grasp_tool SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 grasp_target_warnings(grasp_tool)
 install(TARGETS grasp_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "figures.h"
 #include "report.h"
 #include "sim_objects.h"
 
@@ -141,7 +142,7 @@ struct Timings {
     cls.push_back(r.ns_classify / 1e6);
     rot.push_back(r.ns_rotation / 1e6);
     app.push_back(r.ns_approach / 1e6);
-    ik.push_back(r.ns_ik / 1e6);
+    if (r.dof > 0) ik.push_back(r.ns_ik / 1e6);
     total.push_back(r.ns_total / 1e6);
   }
 };
@@ -291,6 +292,9 @@ int cmd_demo(int argc, char** argv) {
 
   Timings timings;
   Lcg rng{seed * 7919 + 17};
+  std::vector<Snapshot> snapshots;
+  grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
+  check(grasp_sim_scene_get_camera(world.scene(), &camera), "camera");
 
   // One trial: render, orient (with IK), execute the pose in the simulator, check the grasp.
   struct Trial {
@@ -301,7 +305,8 @@ int cmd_demo(int argc, char** argv) {
     int grasp = -1;
     std::string failure;
   };
-  auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute) {
+  auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute,
+                       const std::string& snapshot_name = "") {
     Trial t;
     grasp_frame f = world.render(object, x, y, theta, rng.s);
     double p[3];
@@ -336,6 +341,22 @@ int cmd_demo(int argc, char** argv) {
       if (g.reason != GRASP_SIM_GRASP_OK) t.failure = g.message;
     }
     if (t.ik != GRASP_OK && t.failure.empty()) t.failure = "unreachable for the arm";
+    if (!snapshot_name.empty()) {
+      Snapshot snap;
+      snap.width = world.width();
+      snap.height = world.height();
+      snap.rgb = world.rgb();
+      snap.fx = camera.fx;
+      snap.fy = camera.fy;
+      snap.cx = camera.cx;
+      snap.cy = camera.cy;
+      std::copy(camera.pose, camera.pose + 16, snap.camera_pose);
+      std::copy(r.pose, r.pose + 16, snap.tool_pose);
+      std::string why = t.failure.empty() ? "grasp holds" : t.failure;
+      if (why.size() > 34) why = why.substr(0, 31) + "...";
+      snap.caption = snapshot_name + " -> " + t.cls + ": " + why;
+      snapshots.push_back(std::move(snap));
+    }
     return t;
   };
 
@@ -416,7 +437,7 @@ int cmd_demo(int argc, char** argv) {
       int obj_ok = 0;
       for (int k = 0; k < rotations; ++k) {
         const double theta = (k + 0.5) * 2 * M_PI / rotations;
-        const Trial t = run_trial(objs[o], 0.6, 0.0, theta, true);
+        const Trial t = run_trial(objs[o], 0.6, 0.0, theta, true, k == 0 && snapshots.size() < 8 ? names[o] : "");
         const bool success = t.oriented && t.ik == GRASP_OK && t.grasp == GRASP_SIM_GRASP_OK;
         ++total;
         ok += success;
@@ -469,6 +490,7 @@ int cmd_demo(int argc, char** argv) {
                                      {"wrist", 4.4}, {"ik", 20.0}, {"total", 495.3}}}};
   results["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   log("writing the report");
+  results["figures"] = write_figures(results, snapshots, out);
   write_report(results, out);
   {
     std::ofstream j(out + "/results.json");

@@ -140,7 +140,8 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
      << "| inverse kinematics | " << ms(t["ik"]) << " | 20.0 ms |\n"
      << "| total | " << ms(t["total"]) << " | 495.3 ms |\n\n"
      << "Timings are wall-clock medians on this machine, measured inside grasp_orient; `make bench` gives the "
-        "benchmark figures.\n";
+        "benchmark figures.\n\n## Figures\n\n";
+  for (const auto& f : r["figures"]) md << "![" << f.get<std::string>() << "](" << f.get<std::string>() << ")\n\n";
   std::ofstream f(folder + "/report.md");
   f << md.str();
   if (!f) throw Failure("cannot write " + folder + "/report.md");

@@ -1,0 +1,29 @@
+// The demo's figures (PNG, drawn with OpenCV): confusion matrices, the rotation-error
+// histogram split by symmetry, per-stage timing against the paper's Table 5, and rendered
+// frames with the chosen approach drawn as a gripper.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+// A rendered frame and the approach to draw on it: the tool pose (base frame) projected with
+// the camera (intrinsics, and optical frame in the base frame, 4x4 row-major).
+struct Snapshot {
+  uint32_t width = 0, height = 0;
+  std::vector<uint8_t> rgb;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  double camera_pose[16];
+  double tool_pose[16];
+  double aperture = 0.15, finger_length = 0.07;
+  std::string caption;
+};
+
+// Writes confusion_loo.png, confusion_placements.png, rotation_errors.png, timing.png and
+// frame_<k>.png into `folder`; returns the file names written.
+std::vector<std::string> write_figures(const nlohmann::json& results, const std::vector<Snapshot>& snapshots,
+                                       const std::string& folder);
+
+}  // namespace cli
