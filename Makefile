@@ -8,7 +8,7 @@ CMAKE_FLAGS ?=
 CONFIGURE := cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	-DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON) $(CMAKE_FLAGS)
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench clean test-asan test-tsan
 
 all: build
 
@@ -32,5 +32,21 @@ demo: build
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench
 
+# Sanitizer suites (C++ core, C ABI, plugins, simulator, tools) in their own build trees.
+test-asan: deps
+	@if [ ! -f build-asan/build.ninja ]; then cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DGRASP_SANITIZE=address -DGRASP_BUILD_PYTHON=OFF -DGRASP_BUILD_BENCH=OFF \
+	  -DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON); fi
+	cmake --build build-asan -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig
+
+test-tsan: deps
+	@if [ ! -f build-tsan/build.ninja ]; then cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DGRASP_SANITIZE=thread -DGRASP_BUILD_PYTHON=OFF -DGRASP_BUILD_BENCH=OFF \
+	  -DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON); fi
+	cmake --build build-tsan -j $(JOBS)
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -L "capi|core"
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-asan build-tsan
