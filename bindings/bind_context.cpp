@@ -1,0 +1,513 @@
+// The context: train, orient, preprocess, cross-validate, model files — over the same core
+// objects the C ABI's grasp_ctx wraps (src/capi/pipeline.cpp): an immutable Model behind a
+// shared_ptr swapped atomically, a thread_local OrientWorkspace per orienting thread. Long calls
+// release the GIL, so orienting from many Python threads runs in parallel.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <memory>
+
+#include "bindings.h"
+#include "core/context.h"
+#include "core/evaluation.h"
+#include "core/model.h"
+
+namespace grasp::py_bind {
+
+namespace {
+
+struct PyContext {
+  explicit PyContext(ContextOptions o) : impl(std::move(o)) {}
+  Context impl;
+  std::shared_ptr<const Model> model;
+
+  std::shared_ptr<const Model> current() const { return std::atomic_load(&model); }
+  void replace(std::shared_ptr<const Model> m) { std::atomic_store(&model, std::move(m)); }
+  std::shared_ptr<const Model> trained() const {
+    auto m = current();
+    if (!m) fail(Status::kNotTrained, "the context has no model: call train() or load() first");
+    return m;
+  }
+};
+
+struct PyOrientResult {
+  OrientResult r;
+  std::string class_name;
+  uint32_t kept_points = 0;
+};
+
+struct PyPreprocessResult {
+  uint32_t measured = 0, removed_table = 0, removed_isolation = 0, removed_outliers = 0,
+           neighbourhoods_tried = 0;
+  py::array bbox, table_plane, object_mean, working_from_frame, pixels, points, mask;
+};
+
+struct PyCrossValidation {
+  uint32_t folds = 0;
+  double accuracy = 0;
+  SvmParams params;
+  std::vector<std::string> class_names;
+  py::array true_class, predicted_class, confidence, true_alpha, estimated_alpha;
+};
+
+struct PyModelInfo {
+  uint32_t classes = 0, views = 0, demonstrations = 0, grid_size = 0, support_vectors = 0;
+  SvmParams svm;
+  double cv_accuracy = -1;
+  TrainOptions options;
+  std::vector<std::string> class_names;
+};
+
+// A shared_ptr<py::object> whose last release takes the GIL (it may be dropped without it).
+std::shared_ptr<py::object> gil_safe(py::object o) {
+  return std::shared_ptr<py::object>(new py::object(std::move(o)), [](py::object* p) {
+    py::gil_scoped_acquire gil;
+    delete p;
+  });
+}
+
+template <int R, int C>
+py::array matrix_copy(const Eigen::Matrix<double, R, C>& m) {
+  Eigen::Matrix<double, R, C, (C > 1 ? Eigen::RowMajor : Eigen::ColMajor)> rm = m;
+  std::vector<double> v(rm.data(), rm.data() + R * C);
+  if (C == 1) return owned_array(std::move(v), {R});
+  return owned_array(std::move(v), {R, C});
+}
+
+Eigen::Vector3d grasp_point_arg(const Eigen::Vector3d& p) {
+  require(p.allFinite(), "grasp_point has a non-finite coordinate");
+  return p;
+}
+
+constexpr const char* kOrientDoc = R"doc(
+Orient: the hand orientation with which to approach the object at ``grasp_point``.
+
+Runs the whole pipeline on one capture: table removal, isolation of the object nearest p_g and
+the IQR outlier rule (with the preprocessing options the model was trained with); layer 1
+classifies the object; layer 2 estimates its rotation α_g about the vertical; layer 3 takes the
+nearest human demonstration of that class and view and rotates it back: R_g.
+
+Args:
+    frame: a Frame, or a float32 (H, W, 3) xyz array (then base coordinates). In base
+        coordinates z is up; in sensor coordinates up is estimated from the dominant plane, α
+        is measured in the frame it implies, and the result is expressed back in sensor
+        coordinates. The pixels are read in place, not copied.
+    grasp_point: p_g, 3 floats, metres, in the frame's coordinates: a point on the object.
+
+Returns:
+    OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p_g]
+    (``pose``, 4×4, frame coordinates; tool z = approach direction, y = closing direction),
+    the demonstration used and per-stage timings.
+
+Raises:
+    NotTrainedError: the context has no model (train() or load() first).
+    NoObjectError: no table was found, or nothing near p_g (the message says which).
+    InvalidArgumentError: a non-finite grasp point or a bad frame size.
+    TypeError: a frame array of the wrong dtype or layout.
+
+Thread safety: releases the GIL; any number of threads may orient on one context at once,
+also while another thread trains it (each call uses the model current when it starts).
+)doc";
+
+}  // namespace
+
+void bind_context(py::module_& m) {
+  py::class_<SvmReport>(m, "SvmReport", "What SVM model selection found.")
+      .def_readonly("chosen", &SvmReport::chosen, "The kernel parameters used (SvmParams).")
+      .def_readonly("cv_accuracy", &SvmReport::cv_accuracy,
+                    "Mean held-out accuracy of the chosen parameters; −1 when they were given.")
+      .def_readonly("candidates_tried", &SvmReport::candidates_tried)
+      .def_readonly("support_vectors", &SvmReport::support_vectors);
+
+  py::class_<TrainReport>(m, "TrainReport", "What training did (counts, SVM selection, stage times).")
+      .def_readonly("svm", &TrainReport::svm)
+      .def_readonly("classes", &TrainReport::classes)
+      .def_readonly("views", &TrainReport::views)
+      .def_readonly("demonstrations", &TrainReport::demonstrations)
+      .def_property_readonly("seconds", [](const TrainReport& r) {
+        py::dict d;
+        d["views"] = double(r.ns_views) * 1e-9;
+        d["classifier"] = double(r.ns_classifier) * 1e-9;
+        d["demonstrations"] = double(r.ns_demonstrations) * 1e-9;
+        return d;
+      }, "Wall time per stage, seconds.")
+      .def("__repr__", [](const TrainReport& r) {
+        return "TrainReport(" + std::to_string(r.classes) + " classes, " + std::to_string(r.views) + " views, " +
+               std::to_string(r.demonstrations) + " demonstrations, cv_accuracy " +
+               std::to_string(r.svm.cv_accuracy) + ")";
+      });
+
+  py::class_<PyModelInfo>(m, "ModelInfo", "What a trained model holds.")
+      .def_readonly("classes", &PyModelInfo::classes)
+      .def_readonly("views", &PyModelInfo::views)
+      .def_readonly("demonstrations", &PyModelInfo::demonstrations)
+      .def_readonly("grid_size", &PyModelInfo::grid_size)
+      .def_readonly("support_vectors", &PyModelInfo::support_vectors)
+      .def_readonly("svm", &PyModelInfo::svm, "Kernel parameters (SvmParams).")
+      .def_readonly("cv_accuracy", &PyModelInfo::cv_accuracy,
+                    "Held-out accuracy of the selected SVM parameters, −1 when they were given.")
+      .def_readonly("options", &PyModelInfo::options, "The TrainOptions it was trained with (a copy).")
+      .def_readonly("class_names", &PyModelInfo::class_names)
+      .def("__repr__", [](const PyModelInfo& i) {
+        return "ModelInfo(" + std::to_string(i.classes) + " classes, " + std::to_string(i.views) + " views, " +
+               std::to_string(i.demonstrations) + " demonstrations, grid " + std::to_string(i.grid_size) +
+               ", degree " + std::to_string(i.svm.degree) + ")";
+      });
+
+  py::class_<PyOrientResult>(m, "OrientResult", R"doc(
+The result of Context.orient. Angles in radians, lengths in metres, vectors and matrices as
+numpy float64 arrays in the frame's coordinates, times in seconds.
+)doc")
+      .def_property_readonly("class_id", [](const PyOrientResult& o) { return o.r.class_id; },
+                             "Layer 1: the class (index into Context.class_names).")
+      .def_readonly("class_name", &PyOrientResult::class_name)
+      .def_property_readonly("confidence", [](const PyOrientResult& o) { return o.r.confidence; },
+                             "Share of the one-against-one votes the class won, (0, 1].")
+      .def_property_readonly("votes", [](const PyOrientResult& o) { return o.r.votes; })
+      .def_property_readonly("alpha_g", [](const PyOrientResult& o) { return o.r.alpha_g; },
+                             "Layer 2: estimated rotation of the object about up, [0, 2π).")
+      .def_property_readonly("rotation_view", [](const PyOrientResult& o) { return o.r.rotation.view; },
+                             "The training view (dataset index) whose α was chosen.")
+      .def_property_readonly("candidate_views", [](const PyOrientResult& o) {
+        std::vector<uint32_t> v;
+        for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].view);
+        const auto n = py::ssize_t(v.size());
+        return owned_array(std::move(v), {n});
+      }, "Views compared by moments (dataset indices), nearest plane normal first.")
+      .def_property_readonly("candidate_normal_angles", [](const PyOrientResult& o) {
+        std::vector<double> v;
+        for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].normal_angle);
+        const auto n = py::ssize_t(v.size());
+        return owned_array(std::move(v), {n});
+      }, "Angle between the object's plane normal and each candidate's, radians.")
+      .def_property_readonly("candidate_moment_rms", [](const PyOrientResult& o) {
+        std::vector<double> v;
+        for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].moment_rms);
+        const auto n = py::ssize_t(v.size());
+        return owned_array(std::move(v), {n});
+      }, "RMS moment difference of each candidate.")
+      .def_property_readonly("view_alpha", [](const PyOrientResult& o) { return o.r.approach.view_alpha; },
+                             "Layer 3: α_d of the demonstrated view used, [0, 2π).")
+      .def_property_readonly("alpha_t", [](const PyOrientResult& o) { return o.r.approach.alpha_t; },
+                             "α_d − α_g wrapped into (−π, π].")
+      .def_property_readonly("demonstration", [](const PyOrientResult& o) { return o.r.approach.demonstration; },
+                             "Dataset index of the demonstration used.")
+      .def_property_readonly("demonstration_distance", [](const PyOrientResult& o) { return o.r.approach.distance; },
+                             "Distance between p_p and the demonstrated position, metres.")
+      .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.approach.projected_point); },
+                             "p_p (3,), the grasp point seen in the demonstrated view.")
+      .def_property_readonly("object_mean", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.object_mean); },
+                             "p_m (3,), mean of the object's points.")
+      .def_property_readonly("rotation", [](const PyOrientResult& o) { return matrix_copy<3, 3>(o.r.approach.rotation); },
+                             "R_g (3, 3): columns are the tool axes x, y (closing), z (approach).")
+      .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
+                             "T = [R_g | p_g] (4, 4).")
+      .def_readonly("kept_points", &PyOrientResult::kept_points, "Object points after preprocessing.")
+      .def_property_readonly("timings", [](const PyOrientResult& o) {
+        py::dict d;
+        d["preprocess"] = double(o.r.ns_preprocess) * 1e-9;
+        d["classify"] = double(o.r.ns_classify) * 1e-9;
+        d["rotation"] = double(o.r.ns_rotation) * 1e-9;
+        d["approach"] = double(o.r.ns_approach) * 1e-9;
+        d["ik"] = double(o.r.ns_ik) * 1e-9;
+        d["total"] = double(o.r.ns_total) * 1e-9;
+        return d;
+      }, "Wall time per stage, seconds: preprocess, classify, rotation, approach, ik, total.")
+      .def("__repr__", [](const PyOrientResult& o) {
+        return "OrientResult(class '" + o.class_name + "', confidence " + std::to_string(o.r.confidence) +
+               ", alpha_g " + std::to_string(o.r.alpha_g) + ", demonstration " +
+               std::to_string(o.r.approach.demonstration) + ")";
+      });
+
+  py::class_<PyPreprocessResult>(m, "PreprocessResult", R"doc(
+Step 1 alone: what table removal, isolation and the outlier rule kept. Coordinates are the
+frame's own (metres).
+)doc")
+      .def_readonly("measured", &PyPreprocessResult::measured, "Finite points in the frame.")
+      .def_readonly("removed_table", &PyPreprocessResult::removed_table, "Points within ε_T of the table, or below it.")
+      .def_readonly("removed_isolation", &PyPreprocessResult::removed_isolation, "Points above the table in other clusters.")
+      .def_readonly("removed_outliers", &PyPreprocessResult::removed_outliers, "Points removed by the IQR rule.")
+      .def_readonly("neighbourhoods_tried", &PyPreprocessResult::neighbourhoods_tried)
+      .def_property_readonly("kept", [](const PyPreprocessResult& r) { return r.pixels.shape(0); }, "Object points.")
+      .def_readonly("bbox", &PyPreprocessResult::bbox, "Object pixel box (u_min, v_min, u_max, v_max), inclusive.")
+      .def_readonly("table_plane", &PyPreprocessResult::table_plane,
+                    "(a, b, c, d): a x + b y + c z + d = 0, (a, b, c) the unit normal pointing up.")
+      .def_readonly("object_mean", &PyPreprocessResult::object_mean, "Mean of the object points (3,).")
+      .def_readonly("working_from_frame", &PyPreprocessResult::working_from_frame,
+                    "4×4: identity for base coordinates; for a sensor-frame capture, the frame its table "
+                    "implies (z up, x the viewing direction along the table).")
+      .def_readonly("pixels", &PyPreprocessResult::pixels, "Object pixel indices v·width + u, ascending (uint32).")
+      .def_readonly("points", &PyPreprocessResult::points, "Object points (kept, 3), float32, same order.")
+      .def_readonly("mask", &PyPreprocessResult::mask, "Object mask (height, width), bool.")
+      .def("__repr__", [](const PyPreprocessResult& r) {
+        return "PreprocessResult(measured " + std::to_string(r.measured) + ", kept " +
+               std::to_string(r.pixels.shape(0)) + ")";
+      });
+
+  py::class_<PyCrossValidation>(m, "CrossValidation", R"doc(
+Per-view results of Context.cross_validate (numpy arrays, one entry per dataset view).
+)doc")
+      .def_readonly("folds", &PyCrossValidation::folds, "Folds run (the view count for leave-one-out).")
+      .def_readonly("accuracy", &PyCrossValidation::accuracy, "Share of views whose class was predicted right.")
+      .def_readonly("params", &PyCrossValidation::params, "Kernel parameters every fold used.")
+      .def_readonly("class_names", &PyCrossValidation::class_names)
+      .def_readonly("true_class", &PyCrossValidation::true_class, "uint32")
+      .def_readonly("predicted_class", &PyCrossValidation::predicted_class, "uint32, by the SVM trained without the view's fold.")
+      .def_readonly("confidence", &PyCrossValidation::confidence, "Vote share of each prediction.")
+      .def_readonly("true_alpha", &PyCrossValidation::true_alpha, "Radians.")
+      .def_readonly("estimated_alpha", &PyCrossValidation::estimated_alpha,
+                    "Layer 2's α among the other views of the true class, radians.")
+      .def("__repr__", [](const PyCrossValidation& c) {
+        return "CrossValidation(" + std::to_string(c.folds) + " folds, accuracy " + std::to_string(c.accuracy) + ")";
+      });
+
+  py::class_<PyContext>(m, "Context", R"doc(
+A context holds one trained model and the options it was created with: the object every
+operation of the library goes through (the C ABI's grasp_ctx).
+
+Once trained or loaded, its model is immutable: any number of threads may orient at once.
+Training and loading replace the model atomically; calls already running keep the model they
+started with. Every long call releases the GIL.
+)doc")
+      .def(py::init([](uint64_t seed, LogLevel log_level, const py::object& log) {
+             ContextOptions o;
+             o.seed = seed;
+             o.log_level = log_level;
+             if (!log.is_none()) {
+               auto fn = gil_safe(log);
+               o.log_sink = [fn](LogLevel level, const std::string& line) {
+                 py::gil_scoped_acquire gil;
+                 try {
+                   (*fn)(level, line);
+                 } catch (py::error_already_set& e) {
+                   e.discard_as_unraisable("grasp log callback");
+                 }
+               };
+             }
+             return std::make_unique<PyContext>(std::move(o));
+           }), py::arg("seed") = 1, py::arg("log_level") = LogLevel::kWarning, py::arg("log") = py::none(),
+           R"doc(
+Create an untrained context.
+
+Args:
+    seed: seeds every randomised step (table search, cross-validation folds): the same seed and
+        inputs give the same results.
+    log_level: lines up to this level reach ``log``.
+    log: optional callable(level: LogLevel, message: str); exceptions it raises are reported
+        as unraisable, never change the outcome of a call.
+)doc")
+      .def_property_readonly("seed", [](const PyContext& c) { return c.impl.options().seed; })
+      .def_property_readonly("trained", [](const PyContext& c) { return bool(c.current()); },
+                             "Whether the context has a model.")
+      .def_property_readonly("class_names", [](const PyContext& c) { return c.trained()->class_names; },
+                             "The model's class names (NotTrainedError when untrained).")
+      .def("model_info", [](const PyContext& c) {
+        const auto mdl = c.trained();
+        PyModelInfo i;
+        i.classes = mdl->class_count();
+        i.views = uint32_t(mdl->view_shapes.size());
+        i.demonstrations = uint32_t(mdl->approach.records().size());
+        i.grid_size = mdl->options.grid_size;
+        i.support_vectors = uint32_t(mdl->classifier.support_vector_count());
+        i.svm = mdl->classifier.params();
+        i.cv_accuracy = mdl->report.svm.cv_accuracy;
+        i.options = mdl->options;
+        i.class_names = mdl->class_names;
+        return i;
+      }, "Describe the model (ModelInfo). Raises NotTrainedError when untrained.")
+      .def("train", [](PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options,
+                       const py::object& progress) {
+             const TrainOptions to = options.value_or(TrainOptions());
+             ProgressBridge bridge(progress);
+             TrainReport report;
+             bridge.run([&] {
+               auto mdl = train(ds, to, c.impl.options().seed,
+                                [&](TrainStage s, double f) { return bridge.report(int(s), f); }, &report);
+               c.replace(std::move(mdl));
+               if (c.impl.logs(LogLevel::kInfo))
+                 c.impl.log(LogLevel::kInfo, "train: " + std::to_string(report.classes) + " classes, " +
+                                                 std::to_string(report.views) + " views, " +
+                                                 std::to_string(report.demonstrations) + " demonstrations");
+             });
+             return report;
+           }, py::arg("dataset"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+           R"doc(
+Train the context on a dataset; the new model replaces the previous one.
+
+Every view is preprocessed (the largest object above its table), its grid feature, plane
+normal and moments computed; the SVM is trained (with model selection by default);
+demonstrations are indexed per class and view. The dataset is read, not kept.
+
+Args:
+    dataset: at least one view; every class needs views and demonstrations; a
+        DemoReference.VIEW demonstration needs a view of its class at its α.
+    options: TrainOptions, or None for the defaults (the paper's).
+    progress: optional callable(stage: TrainStage, fraction: float) called on this thread with
+        the fraction of the whole training done. Returning True cancels (CancelledError); an
+        exception it raises cancels training and is re-raised here, unchanged.
+
+Returns:
+    TrainReport.
+
+Raises:
+    InvalidArgumentError: bad options or an unusable dataset (named in the message).
+    NoObjectError: a view whose object could not be found (named).
+    CancelledError, KeyboardInterrupt (Ctrl-C is honoured), or the progress callback's error.
+    On any error the context keeps its previous model.
+
+Releases the GIL while it runs.
+)doc")
+      .def("orient", [](const PyContext& c, const py::object& frame, const Eigen::Vector3d& grasp_point) {
+             const PyFrame f = frame_arg(frame);
+             const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
+             const auto mdl = c.trained();
+             PyOrientResult out;
+             {
+               py::gil_scoped_release nogil;
+               thread_local OrientWorkspace ws;
+               orient(*mdl, f.view(), gp, OrientOptions{}, ws, out.r);
+               out.kept_points = uint32_t(ws.object.points.size());
+             }
+             out.class_name = mdl->class_names[out.r.class_id];
+             return out;
+           }, py::arg("frame"), py::arg("grasp_point"), kOrientDoc)
+      .def("preprocess", [](const PyContext& c, const py::object& frame, const std::optional<Eigen::Vector3d>& grasp_point,
+                            const std::optional<PreprocessOptions>& options) {
+             const PyFrame f = frame_arg(frame);
+             const FrameView& view = f.view();
+             PreprocessOptions po;
+             const auto mdl = c.current();
+             if (options) po = *options;
+             else if (mdl) po = mdl->options.preprocess;
+             Eigen::Vector3d gp;
+             if (grasp_point) gp = grasp_point_arg(*grasp_point);
+             PreprocessResult r;
+             {
+               py::gil_scoped_release nogil;
+               thread_local PreprocessWorkspace ws;
+               preprocess(view, grasp_point ? &gp : nullptr, po, c.impl.options().seed, ws, r);
+               // Points back into the frame's coordinates.
+               const Eigen::Isometry3f in_from_w = r.working_from_input.inverse().cast<float>();
+               if (!r.working_from_input.isApprox(Eigen::Isometry3d::Identity()))
+                 for (auto& p : r.points) p = in_from_w * p;
+             }
+             PyPreprocessResult o;
+             o.measured = r.measured;
+             o.removed_table = r.removed_table;
+             o.removed_isolation = r.removed_isolation;
+             o.removed_outliers = r.removed_outliers;
+             o.neighbourhoods_tried = r.neighbourhoods_tried;
+             o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
+             const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
+             const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
+             const Eigen::Vector3d on_plane = in_from_w * (-r.table.offset * r.table.normal);
+             o.table_plane = owned_array(std::vector<double>{n.x(), n.y(), n.z(), -n.dot(on_plane)}, {4});
+             o.object_mean = matrix_copy<3, 1>(in_from_w * r.mean);
+             o.working_from_frame = matrix_copy<4, 4>(r.working_from_input.matrix());
+             auto* mask = new std::vector<uint8_t>(view.pixel_count(), 0);
+             for (uint32_t px : r.pixels) (*mask)[px] = 1;
+             py::capsule mask_owner(mask, [](void* p) { delete static_cast<std::vector<uint8_t>*>(p); });
+             o.mask = py::array(py::dtype::of<bool>(), {py::ssize_t(view.height()), py::ssize_t(view.width())},
+                                mask->data(), mask_owner);
+             const auto kept = py::ssize_t(r.pixels.size());
+             o.pixels = owned_array(std::move(r.pixels), {kept});
+             std::vector<float> pts(size_t(kept) * 3);
+             for (py::ssize_t i = 0; i < kept; ++i)
+               for (int k = 0; k < 3; ++k) pts[size_t(i) * 3 + size_t(k)] = r.points[size_t(i)][k];
+             o.points = owned_array(std::move(pts), {kept, 3});
+             return o;
+           }, py::arg("frame"), py::arg("grasp_point") = py::none(), py::arg("options") = py::none(), R"doc(
+Run step 1 of the pipeline alone: table removal, isolation of the object nearest grasp_point
+(the largest object when None) and the IQR outlier rule.
+
+Args:
+    frame: a Frame or a float32 (H, W, 3) xyz array (read in place).
+    grasp_point: optional p_g, metres, frame coordinates.
+    options: PreprocessOptions; None: the trained model's, or the defaults when untrained.
+
+Returns:
+    PreprocessResult (counts, mask, points, table plane, object mean).
+
+Raises:
+    NoObjectError: no support plane, nothing near p_g, or too few points (the message says which).
+    InvalidArgumentError: bad options or grasp point. TypeError: a frame of the wrong layout.
+
+Releases the GIL; may run concurrently with orient calls.
+)doc")
+      .def("cross_validate", [](const PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options,
+                                uint32_t folds, const py::object& progress) {
+             const TrainOptions to = options.value_or(TrainOptions());
+             ProgressBridge bridge(progress);
+             CrossValidation cv;
+             const py::object stage = py::cast(TrainStage::kClassifier);
+             bridge.run([&] {
+               cv = cross_validate(ds, to, c.impl.options().seed, folds,
+                                   [&](double f) { return bridge.report(stage, f); });
+             });
+             PyCrossValidation o;
+             o.folds = cv.folds;
+             o.accuracy = cv.accuracy();
+             o.params = cv.params;
+             for (size_t i = 0; i < ds.class_count(); ++i) o.class_names.push_back(ds.class_name(i));
+             const auto n = py::ssize_t(cv.true_class.size());
+             o.true_class = owned_array(std::move(cv.true_class), {n});
+             o.predicted_class = owned_array(std::move(cv.predicted_class), {n});
+             o.confidence = owned_array(std::move(cv.confidence), {n});
+             o.true_alpha = owned_array(std::move(cv.true_alpha), {n});
+             o.estimated_alpha = owned_array(std::move(cv.estimated_alpha), {n});
+             return o;
+           }, py::arg("dataset"), py::arg("options") = py::none(), py::arg("folds") = 0,
+           py::arg("progress") = py::none(), R"doc(
+The paper's leave-one-out protocol on a labelled dataset (classification, Table 2; rotation,
+Fig. 9). Views are preprocessed once; SVM parameters are chosen once on the whole dataset and
+fixed; each fold trains the SVM on the other views and estimates each held-out view's rotation
+among the other views of its true class. The context's model is not changed.
+
+Args:
+    dataset: labelled views (demonstrations are not needed).
+    options: TrainOptions or None.
+    folds: 0 for leave-one-out; k ≥ 2 for stratified k-fold (seeded by the context).
+    progress: as for train() (stage is TrainStage.CLASSIFIER).
+
+Returns:
+    CrossValidation with per-view true/predicted classes, confidences and α.
+
+Raises:
+    as train(); releases the GIL.
+)doc")
+      .def("save", [](const PyContext& c, const std::string& path) {
+             const auto mdl = c.trained();
+             py::gil_scoped_release nogil;
+             save_model(*mdl, path);
+           }, py::arg("path"), R"doc(
+Write the trained model to ``path``, atomically (a crash leaves the old file or the new one).
+
+Raises:
+    NotTrainedError, GraspIOError. May run concurrently with orient calls.
+)doc")
+      .def("load", [](PyContext& c, const std::string& path) {
+             std::shared_ptr<const Model> mdl;
+             {
+               py::gil_scoped_release nogil;
+               mdl = load_model(path);
+             }
+             c.replace(std::move(mdl));
+           }, py::arg("path"), R"doc(
+Replace the model with the one in ``path``. Every field is checked: on error the context keeps
+its previous model.
+
+Raises:
+    GraspIOError (cannot read), CorruptFileError (truncated, checksum, impossible value),
+    VersionError (a newer format).
+)doc")
+      .def("__repr__", [](const PyContext& c) {
+        const auto mdl = c.current();
+        return std::string("Context(seed ") + std::to_string(c.impl.options().seed) +
+               (mdl ? ", trained: " + std::to_string(mdl->class_count()) + " classes)" : ", untrained)");
+      });
+}
+
+}  // namespace grasp::py_bind

@@ -1,0 +1,144 @@
+// Options of each layer (with the paper's defaults) and the enums they use. Every options class
+// takes its fields as keyword arguments: TrainOptions(grid_size=40, svm=SvmOptions(select=False)).
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "core/context.h"
+#include "core/model.h"
+
+namespace grasp::py_bind {
+
+namespace {
+
+// __init__(**fields) and __repr__ listing `fields`, for a plain options struct.
+template <class T>
+void def_fields(py::class_<T>& cls, const char* name, std::vector<const char*> fields) {
+  cls.def(py::init([](const py::kwargs& kw) {
+            auto value = std::make_unique<T>();
+            py::object self = py::cast(value.get(), py::return_value_policy::reference);
+            for (auto item : kw) {
+              const std::string key = py::str(item.first);
+              if (key.empty() || key[0] == '_' || !py::hasattr(py::type::of(self), key.c_str()))
+                throw py::type_error(std::string(py::str(py::type::of(self).attr("__name__"))) +
+                                     "() got an unexpected keyword argument '" + key + "'");
+              py::setattr(self, item.first, item.second);
+            }
+            return value;
+          }),
+          "Defaults for every field not given as a keyword argument.");
+  cls.def("__repr__", [name, fields](const py::object& self) {
+    std::string s = std::string(name) + "(";
+    for (size_t i = 0; i < fields.size(); ++i)
+      s += (i ? ", " : "") + std::string(fields[i]) + "=" + std::string(py::repr(self.attr(fields[i])));
+    return s + ")";
+  });
+  cls.def("__copy__", [](const T& t) { return T(t); });
+  cls.def("__deepcopy__", [](const T& t, const py::dict&) { return T(t); }, py::arg("memo"));
+  cls.def("copy", [](const T& t) { return T(t); }, "An independent copy.");
+}
+
+}  // namespace
+
+void bind_options(py::module_& m) {
+  py::enum_<LogLevel>(m, "LogLevel", "Severity of a log line.")
+      .value("ERROR", LogLevel::kError)
+      .value("WARNING", LogLevel::kWarning)
+      .value("INFO", LogLevel::kInfo)
+      .value("DEBUG", LogLevel::kDebug);
+  py::enum_<TrainStage>(m, "TrainStage", "Stage of a long call, passed to progress callbacks.")
+      .value("VIEWS", TrainStage::kViews, "Preprocessing views and computing features.")
+      .value("CLASSIFIER", TrainStage::kClassifier, "SVM model selection and training.")
+      .value("DEMONSTRATIONS", TrainStage::kDemonstrations, "Indexing demonstrations.");
+
+  py::class_<PreprocessOptions> pre(m, "PreprocessOptions", R"doc(
+Step 1 of the pipeline: table removal, object isolation, outlier rule (metres, radians).
+
+The IQR step is the paper's (1.5); the others were measured (see src/core/preprocess.h).
+)doc");
+  def_fields(pre, "PreprocessOptions",
+             {"table_tolerance", "table_epsilon", "neighbourhood_size", "table_neighbourhoods",
+              "table_stop_fraction", "remove_below_table", "cluster_distance",
+              "max_grasp_point_distance", "iqr_step", "min_object_points"});
+  pre.def_readwrite("table_tolerance", &PreprocessOptions::table_tolerance,
+                    "Largest angle between a table candidate's normal and up, radians, (0, π/2). Default 10°.")
+      .def_readwrite("table_epsilon", &PreprocessOptions::table_epsilon,
+                     "ε_T: points nearer the table plane than this are table, metres. Default 0.01.")
+      .def_readwrite("neighbourhood_size", &PreprocessOptions::neighbourhood_size,
+                     "Side of the pixel window a plane is fitted to (odd, 3..101). Default 9.")
+      .def_readwrite("table_neighbourhoods", &PreprocessOptions::table_neighbourhoods,
+                     "Most neighbourhoods tried. Default 200.")
+      .def_readwrite("table_stop_fraction", &PreprocessOptions::table_stop_fraction,
+                     "Stop once a plane holds this share of the measured points, (0, 1]. Default 0.6.")
+      .def_readwrite("remove_below_table", &PreprocessOptions::remove_below_table,
+                     "Also drop points below the table plane. Default True.")
+      .def_readwrite("cluster_distance", &PreprocessOptions::cluster_distance,
+                     "Isolation: neighbouring pixels nearer than this are one object, metres. Default 0.015.")
+      .def_readwrite("max_grasp_point_distance", &PreprocessOptions::max_grasp_point_distance,
+                     "A p_g farther than this from every remaining point finds no object, metres. Default 0.05.")
+      .def_readwrite("iqr_step", &PreprocessOptions::iqr_step,
+                     "Outlier rule k: drop p < Q1 − k·IQR or p > Q3 + k·IQR per axis. Default 1.5 (paper).")
+      .def_readwrite("min_object_points", &PreprocessOptions::min_object_points,
+                     "Fewer points left than this means no object (≥ 3). Default 30.")
+      .def("validate", &PreprocessOptions::validate,
+           "Raise InvalidArgumentError naming the first field out of range.");
+
+  py::class_<SvmParams> params(m, "SvmParams",
+                               "Polynomial kernel K(x, y) = (γ·xᵀy + coef0)^degree and box constraint C.");
+  def_fields(params, "SvmParams", {"degree", "c", "coef0", "gamma"});
+  params.def_readwrite("degree", &SvmParams::degree, "Polynomial degree, 1..10. Default 3.")
+      .def_readwrite("c", &SvmParams::c, "Box constraint C > 0. Default 10.")
+      .def_readwrite("coef0", &SvmParams::coef0, "Kernel offset, ≥ 0. Default 1.")
+      .def_readwrite("gamma", &SvmParams::gamma,
+                     "γ ≥ 0; 0 means 1 / (features · variance of the feature values). Default 0.");
+
+  py::class_<SvmOptions> svm(m, "SvmOptions", R"doc(
+Layer 1: the one-against-one polynomial SVM (paper §III-B).
+
+With ``select`` (the default) degree, C and coef0 are chosen by stratified k-fold
+cross-validation over the grids ``degrees`` × ``cs`` × ``coef0s``; otherwise ``params`` is used.
+The grids are lists: assign a new list (``opts.degrees = [2, 3]``), in-place changes are lost.
+)doc");
+  def_fields(svm, "SvmOptions",
+             {"select", "folds", "degrees", "cs", "coef0s", "params", "tolerance", "max_iterations"});
+  svm.def_readwrite("select", &SvmOptions::select, "Choose the kernel parameters by cross-validation. Default True.")
+      .def_readwrite("folds", &SvmOptions::folds, "Folds for selection, 2..100. Default 5.")
+      .def_readwrite("degrees", &SvmOptions::degrees, "Degrees tried. Default [1, 2, 3, 4].")
+      .def_readwrite("cs", &SvmOptions::cs, "C values tried. Default [0.1, 1, 10, 100, 1000].")
+      .def_readwrite("coef0s", &SvmOptions::coef0s, "coef0 values tried. Default [0, 1].")
+      .def_readwrite("params", &SvmOptions::params, "Kernel parameters used when select is False.")
+      .def_readwrite("tolerance", &SvmOptions::tolerance, "SMO stopping tolerance. Default 1e-3.")
+      .def_readwrite("max_iterations", &SvmOptions::max_iterations, "SMO iteration cap. Default 100000.")
+      .def("validate", &SvmOptions::validate, "Raise InvalidArgumentError for an out-of-range field.");
+
+  py::class_<RotationOptions> rot(m, "RotationOptions", "Layer 2: rotation about the vertical (paper §III-C).");
+  def_fields(rot, "RotationOptions", {"candidates", "normalize_moments"});
+  rot.def_readwrite("candidates", &RotationOptions::candidates,
+                    "Views with the nearest plane normals compared by moments, 1..16. Default 6 (paper).")
+      .def_readwrite("normalize_moments", &RotationOptions::normalize_moments,
+                     "Distance-invariant moments (a half's pixel share and μ11/√(μ20 μ02)); False: the "
+                     "paper's raw μ00, μ11. Default True.")
+      .def("validate", &RotationOptions::validate, "Raise InvalidArgumentError for an out-of-range field.");
+
+  py::class_<TrainOptions> train(m, "TrainOptions", R"doc(
+Everything training needs: preprocessing (kept in the model and used again when orienting), the
+grid feature size, the SVM and the rotation layer.
+
+Nested options are edited in place: ``opts.svm.select = False``.
+)doc");
+  def_fields(train, "TrainOptions", {"preprocess", "grid_size", "svm", "rotation", "view_match_tolerance"});
+  train.def_readwrite("preprocess", &TrainOptions::preprocess, "PreprocessOptions.")
+      .def_readwrite("grid_size", &TrainOptions::grid_size,
+                     "Feature grid side G, 2..256; features = 3·G². Default 50 (paper: 7500 features).")
+      .def_readwrite("svm", &TrainOptions::svm, "SvmOptions.")
+      .def_readwrite("rotation", &TrainOptions::rotation, "RotationOptions.")
+      .def_readwrite("view_match_tolerance", &TrainOptions::view_match_tolerance,
+                     "A demonstration referring to its view matches the view of its class within this "
+                     "α, radians. Default 0.001.")
+      .def("validate", &TrainOptions::validate, "Raise InvalidArgumentError naming the first field out of range.");
+}
+
+}  // namespace grasp::py_bind
