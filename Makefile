@@ -8,7 +8,14 @@ CMAKE_FLAGS ?=
 CONFIGURE := cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	-DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON) $(CMAKE_FLAGS)
 
-.PHONY: all deps configure build test demo bench clean
+# The Python part of `make test` runs against the installed package: a venv in $(BUILD_DIR)/venv
+# (Debian's interpreter, --system-site-packages for numpy/matplotlib/tqdm/pytest/nbclient), pip
+# installs the project into it offline, reusing the CMake tree in $(BUILD_DIR).
+VENV := $(BUILD_DIR)/venv
+VENV_PYTHON := $(VENV)/bin/python
+NOTEBOOKS := examples/notebooks/train_and_evaluate.ipynb
+
+.PHONY: all deps configure build test python-test demo bench clean
 
 all: build
 
@@ -23,7 +30,15 @@ build: configure
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
-	@if [ -d tests/python ]; then $(PYTHON) -m pytest -q tests/python; fi
+	@$(MAKE) --no-print-directory python-test
+
+python-test: build
+	@test -x $(VENV_PYTHON) || $(PYTHON) -m venv --system-site-packages $(VENV)
+	GRASP_CMAKE_BUILD_DIR=$(abspath $(BUILD_DIR)) $(VENV_PYTHON) -m pip install --quiet \
+		--no-build-isolation --no-index --no-deps --no-cache-dir --force-reinstall .
+	GRASP_EXPECT_INSTALLED=1 GRASP_LIBRARY=$(abspath $(BUILD_DIR))/src/libgrasp.so.1 \
+		$(VENV_PYTHON) -m pytest -q -p no:cacheprovider tests/python
+	GRASP_NOTEBOOK_QUICK=1 MPLBACKEND=Agg $(VENV_PYTHON) scripts/run-notebook $(NOTEBOOKS)
 
 demo: build
 	$(BUILD_DIR)/examples/dlopen_client $(BUILD_DIR)/src/libgrasp.so.1

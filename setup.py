@@ -1,0 +1,65 @@
+"""Build the grasp Python package: setuptools for the package, CMake for the _grasp module.
+
+The extension is built by CMake (the project's own CMakeLists.txt, target _grasp), never by
+setuptools' compiler: the module links the static grasp_core with the project's flags.
+
+GRASP_CMAKE_BUILD_DIR  reuse this existing CMake build tree (configured with
+                       GRASP_BUILD_PYTHON=ON): only `_grasp` is built there, so `make test`
+                       compiles the C++ once. Unset: a fresh tree in build/pip/cmake.
+GRASP_BUILD_JOBS       parallel jobs for CMake (default 2).
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
+
+ROOT = Path(__file__).resolve().parent
+# Keep setuptools' scratch out of the source tree and away from the CMake tree's files.
+PIP_BUILD = ROOT / "build" / "pip"
+
+
+class CMakeExtension(Extension):
+    def __init__(self, name):
+        super().__init__(name, sources=[])
+
+
+class CMakeBuild(build_ext):
+    def build_extension(self, ext):
+        jobs = os.environ.get("GRASP_BUILD_JOBS", "2")
+        tree = os.environ.get("GRASP_CMAKE_BUILD_DIR")
+        if tree:
+            tree = Path(tree).resolve()
+            if not (tree / "CMakeCache.txt").exists():
+                raise RuntimeError(f"GRASP_CMAKE_BUILD_DIR={tree} is not a configured CMake build tree")
+        else:
+            tree = PIP_BUILD / "cmake"
+            if not (tree / "CMakeCache.txt").exists():
+                generator = ["-G", "Ninja"] if shutil.which("ninja") else []
+                subprocess.check_call(["cmake", "-S", str(ROOT), "-B", str(tree), *generator,
+                                       "-DCMAKE_BUILD_TYPE=Release",
+                                       f"-DPython3_EXECUTABLE={sys.executable}",
+                                       f"-DPYTHON_EXECUTABLE={sys.executable}",
+                                       "-DGRASP_BUILD_PYTHON=ON", "-DGRASP_BUILD_TESTS=OFF",
+                                       "-DGRASP_BUILD_BENCH=OFF"])
+        subprocess.check_call(["cmake", "--build", str(tree), "--target", "_grasp", "-j", jobs])
+        built = sorted((tree / "python" / "grasp").glob("_grasp*.so"))
+        if not built:
+            raise RuntimeError(f"CMake built no _grasp module in {tree / 'python' / 'grasp'}")
+        dest = Path(self.get_ext_fullpath(ext.name))
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(built[-1], dest)
+
+
+PIP_BUILD.mkdir(parents=True, exist_ok=True)
+setup(
+    ext_modules=[CMakeExtension("grasp._grasp")],
+    cmdclass={"build_ext": CMakeBuild},
+    options={"build": {"build_base": str(PIP_BUILD)},
+             "egg_info": {"egg_base": str(PIP_BUILD)}},
+    zip_safe=False,
+)
