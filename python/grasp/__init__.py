@@ -36,6 +36,7 @@ from ._grasp import (Context, Coords, CrossValidation, Dataset, Demonstration, D
                      TrainOptions, TrainReport, TrainStage, View, read_pcd, status_name,
                      write_pcd)
 from ._grasp import __version__
+from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotlib/tqdm lazily: import them explicitly)
 
 __all__ = [
     "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",

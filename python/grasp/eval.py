@@ -1,0 +1,353 @@
+"""The paper's experiments (ARCHITECTURE §7), each a function returning a result object.
+
+Every result carries the paper's figure beside its own (``paper``), and can be written as JSON
+and Markdown (``save(folder)``); :mod:`grasp.plot` draws them.
+
+1. :func:`classification` — leave-one-out classification, confusion matrix and accuracy
+   (paper Table 2: 97.69 %), from :func:`cross_validation`.
+2. :func:`placements` — random placements of trained objects: position, rotation, distance
+   (paper Table 3: 90.00 %).
+3. :func:`placements` on novel objects with ``expected`` — the association table
+   (paper Table 4: 84.17 %).
+4. :func:`rotation_errors` — layer 2 leave-one-out, errors split by symmetry (paper Fig. 9:
+   87.5 % of asymmetric and 75 % of partially symmetric views within one step).
+5. grasp success needs the simulator's grasp check (grasp.sim), not part of this build.
+6. :func:`timing` — per-stage times against the paper's Table 5 (Matlab).
+
+Scenes for 2, 3 and 6 are rendered with a ``render`` callable; the default is
+:func:`grasp.synthetic.render` (exact ray casting of box-and-cylinder objects).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable, Dict, List, Mapping, Optional, Sequence
+
+import numpy as np
+
+from . import _grasp
+from . import synthetic
+
+__all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResult",
+           "classification", "RotationResult", "rotation_errors", "rotation_error",
+           "PlacementResult", "placements", "TimingResult", "timing", "PAPER_TIMING_MS"]
+
+#: the paper's figures (Balaguer & Carpin), for comparison
+PAPER = {
+    "leave_one_out_accuracy": 0.9769,          # Table 2
+    "random_placements_accuracy": 0.9000,      # Table 3
+    "novel_objects_accuracy": 0.8417,          # Table 4
+    "rotation_within_one_step": {"asymmetric": 0.875, "partially symmetric": 0.75},  # Fig. 9
+    "grasp_success": {"trained": 0.8166, "similar novel": 0.7666, "completely novel": 0.8333},
+}
+
+#: paper Table 5, milliseconds per stage (Matlab implementation)
+PAPER_TIMING_MS = {"outlier removal": 361.3, "classification": 103.1, "nearest neighbour": 6.5,
+                   "wrist": 4.4, "IK": 20.0, "total": 495.3}
+
+# Our stages (OrientResult.timings keys) for each row of Table 5.
+_STAGE_OF_ROW = {"outlier removal": "preprocess", "classification": "classify",
+                 "nearest neighbour": "approach", "wrist": "rotation", "IK": "ik", "total": "total"}
+
+
+class _Result:
+    """JSON and Markdown output shared by the result classes."""
+
+    name = "result"
+
+    def to_dict(self) -> dict:
+        def conv(v):
+            if isinstance(v, np.ndarray):
+                return v.tolist()
+            if isinstance(v, (np.floating, np.integer)):
+                return v.item()
+            if isinstance(v, dict):
+                return {str(k): conv(x) for k, x in v.items()}
+            if isinstance(v, (list, tuple)):
+                return [conv(x) for x in v]
+            return v
+        return {k: conv(v) for k, v in asdict(self).items()}
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=1, allow_nan=True)
+
+    def to_markdown(self) -> str:  # overridden
+        return f"# {self.name}\n"
+
+    def save(self, folder) -> Path:
+        """Write <name>.json and <name>.md into folder (created); returns the folder."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / f"{self.name}.json").write_text(self.to_json())
+        (folder / f"{self.name}.md").write_text(self.to_markdown())
+        return folder
+
+    def __str__(self) -> str:
+        return self.to_markdown()
+
+
+def _progress_bar(enabled: bool, desc: str):
+    """A (callback, close) pair driving a tqdm bar from fraction-of-work callbacks."""
+    if not enabled:
+        return None, lambda: None
+    from tqdm.auto import tqdm
+    bar = tqdm(total=1000, desc=desc, unit="‰", leave=False)
+
+    def callback(stage, fraction):
+        bar.update(max(0, int(fraction * 1000) - bar.n))
+
+    return callback, bar.close
+
+
+def cross_validation(dataset: _grasp.Dataset, options: Optional[_grasp.TrainOptions] = None,
+                     context: Optional[_grasp.Context] = None, folds: int = 0,
+                     progress: bool = True) -> _grasp.CrossValidation:
+    """Context.cross_validate with a progress bar (folds=0: leave-one-out, the paper's)."""
+    context = context or _grasp.Context()
+    callback, close = _progress_bar(progress, "cross-validation")
+    try:
+        return context.cross_validate(dataset, options, folds, callback)
+    finally:
+        close()
+
+
+def confusion_matrix(true_class, predicted_class, classes: int) -> np.ndarray:
+    """counts[i, j] = views of true class i predicted as j."""
+    m = np.zeros((classes, classes), dtype=np.int64)
+    np.add.at(m, (np.asarray(true_class, int), np.asarray(predicted_class, int)), 1)
+    return m
+
+
+def _markdown_matrix(rows: Sequence[str], cols: Sequence[str], m: np.ndarray) -> str:
+    out = ["| true \\ predicted | " + " | ".join(cols) + " |",
+           "|---|" + "---|" * len(cols)]
+    for name, row in zip(rows, m):
+        out.append(f"| {name} | " + " | ".join(str(int(v)) for v in row) + " |")
+    return "\n".join(out)
+
+
+@dataclass
+class ClassificationResult(_Result):
+    """Leave-one-out classification (paper Table 2)."""
+    class_names: List[str]
+    confusion: np.ndarray            # (classes, classes) counts, rows = true class
+    accuracy: float
+    per_class_accuracy: np.ndarray
+    folds: int
+    svm: Dict[str, float]
+    paper_accuracy: float = PAPER["leave_one_out_accuracy"]
+    name = "classification"
+
+    def to_markdown(self) -> str:
+        return (f"# Leave-one-out classification ({self.folds} folds)\n\n"
+                f"accuracy **{self.accuracy:.2%}** (paper Table 2: {self.paper_accuracy:.2%}); "
+                f"SVM degree {self.svm['degree']}, C {self.svm['c']}, coef0 {self.svm['coef0']}\n\n"
+                + _markdown_matrix(self.class_names, self.class_names, self.confusion) + "\n")
+
+
+def classification(cv: _grasp.CrossValidation) -> ClassificationResult:
+    """Confusion matrix and accuracy of a cross-validation."""
+    n = len(cv.class_names)
+    m = confusion_matrix(cv.true_class, cv.predicted_class, n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        per = np.diag(m) / m.sum(axis=1)
+    p = cv.params
+    return ClassificationResult(list(cv.class_names), m, float(cv.accuracy), per, int(cv.folds),
+                                {"degree": p.degree, "c": p.c, "coef0": p.coef0, "gamma": p.gamma})
+
+
+def rotation_error(estimated, true, symmetry: int = 1) -> np.ndarray:
+    """Smallest rotation (radians, in [0, π/symmetry]) between estimated and true α, counting
+    rotations that map an object with `symmetry`-fold symmetry onto itself as equal."""
+    period = 2 * np.pi / max(int(symmetry), 1)
+    d = np.mod(np.asarray(estimated, float) - np.asarray(true, float), period)
+    return np.minimum(d, period - d)
+
+
+_GROUP = {1: "asymmetric", 2: "partially symmetric", 0: "symmetric"}
+
+
+@dataclass
+class RotationResult(_Result):
+    """Layer 2 leave-one-out errors (paper Fig. 9), split by the objects' symmetry."""
+    step: float                              # the training step, radians
+    errors: Dict[str, np.ndarray]            # group -> error per view, radians
+    classes: Dict[str, List[str]]            # group -> class names
+    within_one_step: Dict[str, float]        # group -> share of views with error <= one step
+    paper: Dict[str, float] = field(default_factory=lambda: dict(PAPER["rotation_within_one_step"]))
+    name = "rotation"
+
+    def to_markdown(self) -> str:
+        rows = ["| symmetry | classes | views | within one step | paper |", "|---|---|---|---|---|"]
+        for g, e in self.errors.items():
+            paper = self.paper.get(g)
+            rows.append(f"| {g} | {', '.join(self.classes[g])} | {len(e)} | "
+                        f"{self.within_one_step[g]:.1%} | {'' if paper is None else f'{paper:.1%}'} |")
+        return (f"# Rotation estimate, leave-one-out (step {math.degrees(self.step):.0f}°)\n\n"
+                "Symmetric objects are excluded from the figures: their rotation is not "
+                "observable.\n\n" + "\n".join(rows) + "\n")
+
+
+def rotation_errors(cv: _grasp.CrossValidation, symmetry: Mapping[str, int],
+                    step: Optional[float] = None) -> RotationResult:
+    """Errors of layer 2's α per view, grouped by symmetry order (1 asymmetric, 2 partially
+    symmetric, 0 symmetric). A partially symmetric object's error counts its half-turn as
+    equal. ``step`` defaults to the smallest spacing of the training α (10° for 36 views)."""
+    names = list(cv.class_names)
+    if step is None:
+        alphas = np.unique(np.round(np.asarray(cv.true_alpha), 9))
+        step = float(np.min(np.diff(np.concatenate([alphas, [alphas[0] + 2 * np.pi]])))) if len(alphas) > 1 else 2 * np.pi
+    errors: Dict[str, list] = {}
+    classes: Dict[str, list] = {}
+    for cid, name in enumerate(names):
+        if name not in symmetry:
+            raise KeyError(f"rotation_errors: no symmetry given for class '{name}'")
+        order = int(symmetry[name])
+        group = _GROUP.get(order, f"{order}-fold symmetric")
+        sel = np.asarray(cv.true_class) == cid
+        e = rotation_error(np.asarray(cv.estimated_alpha)[sel], np.asarray(cv.true_alpha)[sel],
+                           order if order > 0 else 1)
+        errors.setdefault(group, []).append(e)
+        classes.setdefault(group, []).append(name)
+    errs = {g: np.concatenate(v) for g, v in errors.items()}
+    within = {g: float(np.mean(e <= step + 1e-9)) if len(e) else float("nan") for g, e in errs.items()}
+    return RotationResult(step, errs, classes, within)
+
+
+@dataclass
+class PlacementResult(_Result):
+    """Objects at random placements on the table (paper Tables 3 and 4)."""
+    object_names: List[str]          # rows: the objects placed
+    class_names: List[str]           # columns: the model's classes
+    table: np.ndarray                # (objects, classes) counts of predicted classes
+    expected: Dict[str, str]         # object -> class counted as right
+    accuracy: float
+    trials: List[dict]               # per trial: object, x, y, theta, distance, predicted, alpha_error, ...
+    failures: int                    # trials where orient raised (no object found)
+    paper_accuracy: float = PAPER["random_placements_accuracy"]
+    name = "placements"
+
+    def to_markdown(self) -> str:
+        out = [f"# {self.name.replace('_', ' ').capitalize()}: {len(self.trials)} trials\n",
+               f"accuracy **{self.accuracy:.2%}** (paper: {self.paper_accuracy:.2%}); "
+               f"{self.failures} trials found no object\n",
+               _markdown_matrix(self.object_names, self.class_names, self.table), ""]
+        d = np.array([t["distance"] for t in self.trials]) if self.trials else np.zeros(0)
+        ok = np.array([t["correct"] for t in self.trials], bool) if self.trials else np.zeros(0, bool)
+        if len(d):
+            edges = np.quantile(d, [0, 1 / 3, 2 / 3, 1])
+            out.append("| camera distance (m) | trials | accuracy |\n|---|---|---|")
+            for lo, hi in zip(edges[:-1], edges[1:]):
+                sel = (d >= lo) & (d <= hi)
+                out.append(f"| {lo:.2f}–{hi:.2f} | {sel.sum()} | {ok[sel].mean():.1%} |")
+        return "\n".join(out) + "\n"
+
+
+def placements(context: _grasp.Context, objects: Mapping[str, "synthetic.SceneObject"],
+               trials: int = 30, expected: Optional[Mapping[str, str]] = None,
+               camera: "synthetic.Camera" = synthetic.Camera(),
+               noise: "synthetic.Noise" = synthetic.Noise(0.0015, 0.002),
+               x_range=(0.45, 0.75), y_range=(-0.2, 0.2), seed: int = 0,
+               render: Optional[Callable] = None, name: str = "random_placements",
+               paper_accuracy: Optional[float] = None, progress: bool = True) -> PlacementResult:
+    """Place each object `trials` times at a random (x, y, θ) on the table, render it, and
+    orient at a grasp point on it. A trial is right when the predicted class is
+    ``expected[object]`` (default: the object's own name — the trained-objects experiment;
+    give the similar trained class for novel objects, the association table of Table 4).
+
+    ``render(obj, camera, noise) -> (xyz, labels)`` defaults to grasp.synthetic.render.
+    """
+    expected = dict(expected or {n: n for n in objects})
+    render = render or (lambda o, c, n: synthetic.render(o, c, n, labels=True))
+    names = list(context.class_names)
+    rng = np.random.default_rng(seed)
+    table = np.zeros((len(objects), len(names)), dtype=np.int64)
+    records, failures = [], 0
+    jobs = [(i, n, s, k) for i, (n, s) in enumerate(objects.items()) for k in range(trials)]
+    if progress:
+        from tqdm.auto import tqdm
+        jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
+    eye = np.asarray(camera.eye)
+    for i, obj_name, shape, k in jobs:
+        o = shape.placed(x=rng.uniform(*x_range), y=rng.uniform(*y_range), theta=rng.uniform(0, 2 * np.pi))
+        xyz, labels = render(o, camera, synthetic.Noise(noise.sigma, noise.outliers, seed * 100003 + len(records) + failures))
+        p_g = synthetic.grasp_point(xyz, o, labels)
+        try:
+            r = context.orient(_grasp.Frame(xyz), p_g)
+        except _grasp_errors().NoObjectError:
+            failures += 1
+            continue
+        table[i, r.class_id] += 1
+        records.append({"object": obj_name, "x": o.x, "y": o.y, "theta": o.theta,
+                        "distance": float(np.linalg.norm(np.array([o.x, o.y, 0.0]) - eye)),
+                        "predicted": r.class_name, "confidence": r.confidence,
+                        "correct": r.class_name == expected[obj_name],
+                        "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, o.theta)),
+                        "ms_total": r.timings["total"] * 1e3})
+    acc = float(np.mean([t["correct"] for t in records])) if records else float("nan")
+    if paper_accuracy is None:
+        paper_accuracy = PAPER["novel_objects_accuracy"] if any(k != v for k, v in expected.items()) \
+            else PAPER["random_placements_accuracy"]
+    res = PlacementResult(list(objects), names, table, expected, acc, records, failures, paper_accuracy)
+    res.name = name
+    return res
+
+
+def _grasp_errors():
+    from . import errors
+    return errors
+
+
+@dataclass
+class TimingResult(_Result):
+    """Per-stage orient times (milliseconds) against the paper's Table 5."""
+    stages: List[str]                 # Table 5 rows
+    median_ms: Dict[str, float]
+    p90_ms: Dict[str, float]
+    paper_ms: Dict[str, float]
+    calls: int
+    frame_size: List[int]
+    name = "timing"
+
+    def to_markdown(self) -> str:
+        rows = ["| stage | median (ms) | 90th pct (ms) | paper (ms) |", "|---|---|---|---|"]
+        for s in self.stages:
+            med = self.median_ms[s]
+            rows.append(f"| {s} | {'n/a' if math.isnan(med) else f'{med:.2f}'} | "
+                        f"{'n/a' if math.isnan(self.p90_ms[s]) else f'{self.p90_ms[s]:.2f}'} | {self.paper_ms[s]:.1f} |")
+        return (f"# Per-stage timing ({self.calls} orient calls, {self.frame_size[1]}×{self.frame_size[0]} frames)\n\n"
+                "Paper: Matlab (Table 5). IK is n/a without an arm.\n\n" + "\n".join(rows) + "\n")
+
+
+def timing(context: _grasp.Context, scenes: Sequence, repeat: int = 5,
+           has_arm: bool = False) -> TimingResult:
+    """Median and 90th percentile of each stage over ``repeat`` orient calls per scene.
+
+    ``scenes``: (frame, grasp_point) pairs (frames as grasp.Frame or xyz arrays). The first
+    call per scene warms the workspace up and is not counted. Rows follow Table 5: outlier
+    removal = our preprocessing (table removal, isolation, IQR), classification = grid feature
+    and SVM, wrist = layer 2, nearest neighbour = layer 3, IK (n/a without an arm).
+    """
+    samples: Dict[str, list] = {row: [] for row in PAPER_TIMING_MS}
+    size = [0, 0]
+    calls = 0
+    for frame, p_g in scenes:
+        frame = frame if isinstance(frame, _grasp.Frame) else _grasp.Frame(frame)
+        size = [frame.height, frame.width]
+        context.orient(frame, p_g)
+        for _ in range(repeat):
+            t = context.orient(frame, p_g).timings
+            calls += 1
+            for row, stage in _STAGE_OF_ROW.items():
+                samples[row].append(t[stage] * 1e3)
+    med, p90 = {}, {}
+    for row, v in samples.items():
+        if row == "IK" and not has_arm:
+            med[row] = p90[row] = float("nan")
+        else:
+            med[row] = float(np.median(v)) if v else float("nan")
+            p90[row] = float(np.percentile(v, 90)) if v else float("nan")
+    return TimingResult(list(PAPER_TIMING_MS), med, p90, dict(PAPER_TIMING_MS), calls, size)
