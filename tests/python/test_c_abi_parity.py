@@ -1,0 +1,187 @@
+"""The bindings and the C ABI (libgrasp.so.1 through ctypes) give identical results on the same
+inputs: same dataset, same options, same seed → same model, same orient and cross-validation."""
+
+import ctypes as C
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import grasp
+from conftest import OPTIONS_GRID, scene
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def find_library():
+    env = os.environ.get("GRASP_LIBRARY")
+    if env:
+        return env
+    for candidate in (REPO / "build" / "src" / "libgrasp.so.1",):
+        if candidate.exists():
+            return str(candidate)
+    return None
+
+
+LIB_PATH = find_library()
+pytestmark = pytest.mark.skipif(LIB_PATH is None and not os.environ.get("GRASP_EXPECT_INSTALLED"),
+                                reason="libgrasp.so.1 not built (set GRASP_LIBRARY)")
+
+
+class Frame(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("width", C.c_uint32), ("height", C.c_uint32),
+                ("coords", C.c_uint32), ("xyz", C.c_void_p), ("xyz_stride", C.c_size_t),
+                ("rgb", C.c_void_p), ("rgb_stride", C.c_size_t)]
+
+
+class Demonstration(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("reference", C.c_uint32), ("class_name", C.c_char_p),
+                ("alpha", C.c_double), ("pose", C.c_double * 16), ("object_mean", C.c_double * 3)]
+
+
+class TrainOptions(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("grid_size", C.c_uint32), ("preprocess", C.c_void_p),
+                ("svm_select", C.c_uint32), ("svm_folds", C.c_uint32), ("svm_degree", C.c_uint32),
+                ("rotation_candidates", C.c_uint32), ("svm_c", C.c_double), ("svm_coef0", C.c_double),
+                ("svm_gamma", C.c_double), ("normalize_moments", C.c_uint32), ("reserved0", C.c_uint32)]
+
+
+class OrientResult(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("class_id", C.c_uint32), ("class_name", C.c_char_p),
+                ("confidence", C.c_double), ("votes", C.c_uint32), ("candidate_count", C.c_uint32),
+                ("candidate_view", C.c_uint32 * 16), ("candidate_normal_angle", C.c_double * 16),
+                ("candidate_moment_rms", C.c_double * 16), ("rotation_view", C.c_uint32),
+                ("demonstration", C.c_uint32), ("alpha_g", C.c_double), ("view_alpha", C.c_double),
+                ("alpha_t", C.c_double), ("demonstration_distance", C.c_double),
+                ("projected_point", C.c_double * 3), ("object_mean", C.c_double * 3),
+                ("rotation", C.c_double * 9), ("pose", C.c_double * 16), ("kept_points", C.c_uint32),
+                ("reserved0", C.c_uint32), ("ns", C.c_uint64 * 5)]
+
+
+class CvResult(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("folds", C.c_uint32), ("views", C.c_uint32),
+                ("svm_degree", C.c_uint32), ("svm_c", C.c_double), ("svm_coef0", C.c_double),
+                ("svm_gamma", C.c_double), ("accuracy", C.c_double)]
+
+
+@pytest.fixture(scope="module")
+def lib():
+    assert LIB_PATH, "GRASP_LIBRARY must name libgrasp.so.1"
+    lib = C.CDLL(LIB_PATH)
+    lib.grasp_error_message.restype = C.c_char_p
+    assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
+    assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 688 and C.sizeof(CvResult) == 48
+    return lib
+
+
+def check(lib, status):
+    assert status == 0, lib.grasp_error_message().decode()
+
+
+def c_frame(xyz):
+    f = Frame(C.sizeof(Frame), xyz.shape[1], xyz.shape[0], 0, xyz.ctypes.data, xyz.strides[0], None, 0)
+    return f
+
+
+def c_options(lib):
+    o = TrainOptions()
+    check(lib, lib.grasp_train_options_init(C.byref(o), C.sizeof(o)))
+    o.grid_size = OPTIONS_GRID
+    return o
+
+
+@pytest.fixture(scope="module")
+def c_context(lib, dataset):
+    """A C context trained on the Python dataset's records, read back through the bindings."""
+    ds = C.c_void_p()
+    check(lib, lib.grasp_dataset_create(C.byref(ds)))
+    keep = []
+    for i in range(dataset.view_count):
+        v = dataset.view(i)
+        xyz = v.frame.xyz
+        keep.append(xyz)
+        f = c_frame(xyz)
+        check(lib, lib.grasp_dataset_add_view(ds, v.class_name.encode(), C.c_double(v.alpha), C.byref(f), None))
+    for k in range(dataset.demonstration_count):
+        d = dataset.demonstration(k)
+        demo = Demonstration()
+        check(lib, lib.grasp_demonstration_init(C.byref(demo), C.sizeof(demo)))
+        demo.class_name = d.class_name.encode()
+        demo.alpha = d.alpha
+        demo.reference = int(d.reference.value)
+        demo.pose[:] = list(np.asarray(d.pose).reshape(-1))
+        check(lib, lib.grasp_dataset_add_demonstration(ds, C.byref(demo), None))
+    ctx = C.c_void_p()
+    check(lib, lib.grasp_ctx_create(C.byref(ctx), 1001, None))  # seed 1, as grasp.Context()
+    opts = c_options(lib)
+    check(lib, lib.grasp_train(ctx, ds, C.byref(opts), None, None))
+    yield ctx, ds
+    lib.grasp_ctx_destroy(ctx)
+    lib.grasp_dataset_destroy(ds)
+
+
+@pytest.fixture(scope="module")
+def py_context(dataset):
+    ctx = grasp.Context(seed=1)
+    ctx.train(dataset, grasp.TrainOptions(grid_size=OPTIONS_GRID))
+    return ctx
+
+
+@pytest.mark.parametrize("name, theta", [("mug", 0.4), ("box", 2.0), ("ell", 3.3), ("can", 5.0)])
+def test_orient_is_identical(lib, c_context, py_context, name, theta):
+    xyz, p = scene(name, theta=theta, seed=int(theta * 10))
+    r = py_context.orient(grasp.Frame(xyz), p)
+    out = OrientResult()
+    out.struct_size = C.sizeof(out)
+    gp = (C.c_double * 3)(*p)
+    check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), gp, None, C.byref(out)))
+    assert r.class_id == out.class_id and r.class_name == out.class_name.decode()
+    assert r.confidence == out.confidence and r.votes == out.votes
+    assert r.alpha_g == out.alpha_g and r.view_alpha == out.view_alpha and r.alpha_t == out.alpha_t
+    assert r.rotation_view == out.rotation_view and r.demonstration == out.demonstration
+    assert r.kept_points == out.kept_points
+    n = out.candidate_count
+    assert r.candidate_views.tolist() == list(out.candidate_view[:n])
+    assert r.candidate_normal_angles.tolist() == list(out.candidate_normal_angle[:n])
+    assert r.candidate_moment_rms.tolist() == list(out.candidate_moment_rms[:n])
+    np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
+    np.testing.assert_array_equal(r.rotation, np.array(out.rotation[:]).reshape(3, 3))
+    np.testing.assert_array_equal(r.object_mean, np.array(out.object_mean[:]))
+    np.testing.assert_array_equal(r.projected_point, np.array(out.projected_point[:]))
+    assert r.demonstration_distance == out.demonstration_distance
+
+
+def test_cross_validation_is_identical(lib, c_context, dataset):
+    n = dataset.view_count
+    pred = (C.c_uint32 * n)()
+    conf = (C.c_double * n)()
+    alpha = (C.c_double * n)()
+    out = CvResult()
+    out.struct_size = C.sizeof(out)
+    ctx = C.c_void_p()
+    check(lib, lib.grasp_ctx_create(C.byref(ctx), 1001, None))
+    opts = c_options(lib)
+    try:
+        check(lib, lib.grasp_cross_validate(ctx, c_context[1], C.byref(opts), 4, pred, conf, alpha,
+                                            C.byref(out), None, None))
+    finally:
+        lib.grasp_ctx_destroy(ctx)
+    cv = grasp.Context(seed=1).cross_validate(dataset, grasp.TrainOptions(grid_size=OPTIONS_GRID), folds=4)
+    assert cv.folds == out.folds == 4 and cv.accuracy == out.accuracy
+    assert cv.predicted_class.tolist() == list(pred)
+    assert cv.confidence.tolist() == list(conf)
+    assert cv.estimated_alpha.tolist() == list(alpha)
+    assert (cv.params.degree, cv.params.c, cv.params.coef0, cv.params.gamma) == \
+        (out.svm_degree, out.svm_c, out.svm_coef0, out.svm_gamma)
+
+
+def test_model_files_are_interchangeable(lib, c_context, py_context, tmp_path):
+    path = str(tmp_path / "c.model")
+    check(lib, lib.grasp_model_save(c_context[0], path.encode()))
+    loaded = grasp.Context(seed=1)
+    loaded.load(path)
+    xyz, p = scene("mug", theta=0.9)
+    np.testing.assert_array_equal(loaded.orient(xyz, p).pose, py_context.orient(xyz, p).pose)
+    info = loaded.model_info()
+    assert info.classes == 4 and info.grid_size == OPTIONS_GRID and info.class_names == py_context.class_names

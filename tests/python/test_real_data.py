@@ -1,0 +1,50 @@
+"""Real captures from ../shared/data (skipped when absent)."""
+
+import numpy as np
+import pytest
+
+import grasp
+from grasp.datasets import read_realsense_capture, shared_data_dir
+
+DATA = shared_data_dir()
+pytestmark = pytest.mark.skipif(DATA is None, reason="../shared/data is absent")
+CAPTURES = ["red_mug", "mustard", "cheezit"]
+
+
+def capture(name):
+    frame, intr = read_realsense_capture(DATA / "captures" / "realsense_tabletop" / name)
+    ref = intr["object_points"]
+    p_g = ref[np.argmin(np.linalg.norm(ref - ref.mean(axis=0), axis=1))]
+    return frame, intr, p_g
+
+
+def test_realsense_capture_reads_as_a_sensor_frame():
+    frame, intr, _ = capture("red_mug")
+    assert frame.coords == grasp.Coords.SENSOR and frame.shape == (intr["height"], intr["width"])
+    assert frame.rgb.dtype == np.uint8
+    z = frame.xyz[..., 2]
+    assert np.nanmax(z) < 1.0 and np.isnan(z).any()
+
+
+@pytest.mark.parametrize("name", CAPTURES)
+def test_preprocessing_finds_the_object_the_authors_segmented(name):
+    frame, intr, p_g = capture(name)
+    pre = grasp.Context().preprocess(frame, p_g)
+    ref = intr["object_points"]
+    assert np.linalg.norm(pre.object_mean - ref.mean(axis=0)) < 0.015
+    assert 0.5 * len(ref) < pre.kept < 2.0 * len(ref)
+    assert np.linalg.norm(pre.table_plane[:3]) == pytest.approx(1.0)
+
+
+def test_orient_on_a_real_capture(trained):
+    frame, _, p_g = capture("red_mug")
+    r = trained.orient(frame, p_g)
+    np.testing.assert_allclose(r.rotation.T @ r.rotation, np.eye(3), atol=1e-9)
+    assert np.linalg.det(r.rotation) == pytest.approx(1.0)
+    np.testing.assert_allclose(r.pose[:3, 3], p_g, atol=1e-9)
+    assert r.class_name in trained.class_names and r.kept_points > 1000
+
+
+def test_compressed_pcd_is_refused_with_how_to_convert():
+    with pytest.raises(grasp.CorruptFileError, match="binary_compressed"):
+        grasp.read_pcd(str(DATA / "clouds" / "pcl" / "table_scene_mug_stereo_textured.pcd"), grasp.Coords.SENSOR)
