@@ -346,8 +346,9 @@ Args:
         DemoReference.VIEW demonstration needs a view of its class at its α.
     options: TrainOptions, or None for the defaults (the paper's).
     progress: optional callable(stage: TrainStage, fraction: float) called on this thread with
-        the fraction of the whole training done. Returning True cancels (CancelledError); an
-        exception it raises cancels training and is re-raised here, unchanged.
+        the fraction of the whole training done; its return value is ignored. To cancel,
+        raise (e.g. grasp.CancelledError): training stops and that very exception is re-raised
+        here. Ctrl-C is honoured the same way (KeyboardInterrupt).
 
 Returns:
     TrainReport.
@@ -355,7 +356,7 @@ Returns:
 Raises:
     InvalidArgumentError: bad options or an unusable dataset (named in the message).
     NoObjectError: a view whose object could not be found (named).
-    CancelledError, KeyboardInterrupt (Ctrl-C is honoured), or the progress callback's error.
+    KeyboardInterrupt (Ctrl-C), or whatever the progress callback raised.
     On any error the context keeps its previous model.
 
 Releases the GIL while it runs.

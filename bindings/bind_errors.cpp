@@ -63,9 +63,10 @@ bool ProgressBridge::report(const py::handle& stage, double fraction) noexcept {
     PyErr_Fetch(&type_, &value_, &traceback_);
     return false;
   }
-  const bool cancel = (r == Py_True);
+  // The return value is ignored: callbacks are often lambdas returning whatever their last
+  // call returns (tqdm's update() returns True when it redraws). Cancelling is raising.
   Py_DECREF(r);
-  return !cancel;
+  return true;
 }
 
 void bind_errors(py::module_& m) {

@@ -68,8 +68,8 @@ void set_readonly(py::array& a);
 // Runs a long C++ call without the GIL while a Python progress callback (or None) may be called
 // from it. The callback is called as fn(stage, fraction) with the GIL held; before each call the
 // bridge checks for signals (Ctrl-C), so an interrupt or an exception raised by the callback
-// cancels the C++ call, and the very same Python exception is raised once it has returned. A
-// callback returning True cancels too (the call then raises CancelledError).
+// cancels the C++ call, and the very same Python exception is raised once it has returned.
+// The callback's return value is ignored (raise to cancel, e.g. grasp.CancelledError).
 class ProgressBridge {
  public:
   explicit ProgressBridge(py::object fn) : fn_(std::move(fn)) {}

@@ -73,7 +73,8 @@ class PluginError(GraspError):
 
 
 class CancelledError(GraspError):
-    """A progress callback asked to stop (GRASP_E_CANCELLED)."""
+    """A long call was cancelled by its progress callback (GRASP_E_CANCELLED). Raise it from a
+    Python progress callback to stop a call; it is re-raised unchanged."""
     status, status_name = -9, "GRASP_E_CANCELLED"
 
 

@@ -240,8 +240,11 @@ class PlacementResult(_Result):
         if len(d):
             edges = np.quantile(d, [0, 1 / 3, 2 / 3, 1])
             out.append("| camera distance (m) | trials | accuracy |\n|---|---|---|")
-            for lo, hi in zip(edges[:-1], edges[1:]):
-                sel = (d >= lo) & (d <= hi)
+            bins = np.clip(np.searchsorted(edges, d, side="right") - 1, 0, 2)
+            for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
+                sel = bins == k
+                if not sel.any():
+                    continue
                 out.append(f"| {lo:.2f}–{hi:.2f} | {sel.sum()} | {ok[sel].mean():.1%} |")
         return "\n".join(out) + "\n"
 

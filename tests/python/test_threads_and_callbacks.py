@@ -87,13 +87,21 @@ def test_an_exception_in_the_callback_stops_training_and_is_re_raised_unchanged(
     assert not ctx.trained          # training changed nothing
 
 
-def test_returning_true_cancels(dataset):
+def test_return_values_are_ignored_and_raising_cancelled_error_cancels(dataset):
     ctx = grasp.Context()
+    ctx.train(dataset, train_options(), progress=lambda s, f: True)  # e.g. tqdm.update() → True
+    assert ctx.trained
+
+    def stop(stage, fraction):
+        if fraction > 0.5:
+            raise grasp.CancelledError("enough")
+
+    with pytest.raises(grasp.CancelledError, match="enough"):
+        ctx.cross_validate(dataset, train_options(), progress=stop)
+    fresh = grasp.Context()
     with pytest.raises(grasp.CancelledError):
-        ctx.train(dataset, train_options(), progress=lambda s, f: True)
-    assert not ctx.trained
-    with pytest.raises(grasp.CancelledError):
-        ctx.cross_validate(dataset, train_options(), progress=lambda s, f: f > 0.5)
+        fresh.train(dataset, train_options(), progress=stop)
+    assert not fresh.trained
 
 
 def test_ctrl_c_during_training_cancels_it(dataset):
