@@ -5,7 +5,8 @@
 # copies the built module from there into a wheel.
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
-pybind11_add_module(_grasp
+# NO_EXTRAS: no LTO (its serial link would cost a minute on two cores for little gain here).
+pybind11_add_module(_grasp NO_EXTRAS
   module.cpp
   bind_errors.cpp
   bind_frame.cpp
@@ -14,6 +15,12 @@ pybind11_add_module(_grasp
   bind_context.cpp
 )
 target_link_libraries(_grasp PRIVATE grasp_core)
+# The simulator's bindings (grasp.sim) when the build has the simulator.
+if(TARGET grasp_sim)
+  target_sources(_grasp PRIVATE bind_sim.cpp)
+  target_link_libraries(_grasp PRIVATE grasp_sim)
+  target_compile_definitions(_grasp PRIVATE GRASP_PY_WITH_SIM)
+endif()
 target_compile_definitions(_grasp PRIVATE GRASP_VERSION_STRING="${PROJECT_VERSION}")
 grasp_target_warnings(_grasp)
 

@@ -361,8 +361,8 @@ Raises:
 
 Releases the GIL while it runs.
 )doc")
-      .def("orient", [](const PyContext& c, const py::object& frame, const Eigen::Vector3d& grasp_point) {
-             const PyFrame f = frame_arg(frame);
+      .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point) {
+             const PyFrame f = frame.get();
              const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
              const auto mdl = c.trained();
              PyOrientResult out;
@@ -375,9 +375,9 @@ Releases the GIL while it runs.
              out.class_name = mdl->class_names[out.r.class_id];
              return out;
            }, py::arg("frame"), py::arg("grasp_point"), kOrientDoc)
-      .def("preprocess", [](const PyContext& c, const py::object& frame, const std::optional<Eigen::Vector3d>& grasp_point,
+      .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
                             const std::optional<PreprocessOptions>& options) {
-             const PyFrame f = frame_arg(frame);
+             const PyFrame f = frame.get();
              const FrameView& view = f.view();
              PreprocessOptions po;
              const auto mdl = c.current();

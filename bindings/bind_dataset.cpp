@@ -109,8 +109,8 @@ views of the dataset's storage, valid as long as any of them or the dataset is a
 Not locked: do not add records from one thread while another reads.
 )doc")
       .def(py::init<>(), "An empty dataset.")
-      .def("add_view", [](Dataset& ds, const std::string& class_name, double alpha, const py::object& frame) {
-             const PyFrame f = frame_arg(frame);
+      .def("add_view", [](Dataset& ds, const std::string& class_name, double alpha, const FrameArg& frame) {
+             const PyFrame f = frame.get();
              py::gil_scoped_release nogil;
              return ds.add_view(class_name, alpha, f.view());
            }, py::arg("class_name"), py::arg("alpha"), py::arg("frame"), R"doc(

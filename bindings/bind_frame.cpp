@@ -171,8 +171,8 @@ Raises:
     GraspIOError: the file cannot be read. CorruptFileError: malformed content, or an
     unorganized cloud; binary_compressed files are refused with how to convert them.
 )doc");
-  m.def("write_pcd", [](const py::object& frame, const std::string& path) {
-        const PyFrame f = frame_arg(frame);
+  m.def("write_pcd", [](const FrameArg& frame, const std::string& path) {
+        const PyFrame f = frame.get();
         py::gil_scoped_release nogil;
         write_pcd(f.view(), path);
       }, py::arg("frame"), py::arg("path"),

@@ -25,6 +25,7 @@ void bind_frame(py::module_& m);
 void bind_options(py::module_& m);
 void bind_dataset(py::module_& m);
 void bind_context(py::module_& m);
+void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
 
 // Raise the grasp.errors exception for `status` (the translator of grasp::Error uses it).
 void set_python_error(Status status, const char* message);
@@ -53,6 +54,13 @@ class PyFrame {
 
 // A Frame, or an xyz array (coords: base) taken as one.
 PyFrame frame_arg(const py::handle& frame);
+
+// A frame argument as given (checked by frame_arg); its own type so that signatures read
+// "frame: grasp.Frame | numpy.ndarray[float32[H, W, 3]]" rather than "object".
+struct FrameArg {
+  py::object obj;
+  PyFrame get() const { return frame_arg(obj); }
+};
 
 // A numpy array taking ownership of `values` (moved; the array frees them).
 template <class T>
@@ -110,3 +118,15 @@ class ProgressBridge {
 };
 
 }  // namespace grasp::py_bind
+
+namespace pybind11::detail {
+template <>
+struct type_caster<grasp::py_bind::FrameArg> {
+  PYBIND11_TYPE_CASTER(grasp::py_bind::FrameArg, _("grasp.Frame | numpy.ndarray[float32[H, W, 3]]"));
+  bool load(handle src, bool) {
+    value.obj = reinterpret_borrow<object>(src);
+    return true;
+  }
+  static handle cast(const grasp::py_bind::FrameArg& f, return_value_policy, handle) { return f.obj.inc_ref(); }
+};
+}  // namespace pybind11::detail

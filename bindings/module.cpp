@@ -13,4 +13,7 @@ PYBIND11_MODULE(_grasp, m) {
   gb::bind_options(m);
   gb::bind_dataset(m);
   gb::bind_context(m);
+#ifdef GRASP_PY_WITH_SIM
+  gb::bind_sim(m);
+#endif
 }

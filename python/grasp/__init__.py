@@ -36,6 +36,10 @@ from ._grasp import (Context, Coords, CrossValidation, Dataset, Demonstration, D
                      TrainOptions, TrainReport, TrainStage, View, read_pcd, status_name,
                      write_pcd)
 from ._grasp import __version__
+from . import _grasp as _module
+
+#: whether the library was built with the simulator (grasp.sim)
+HAVE_SIM = hasattr(_module, "sim")
 from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotlib/tqdm lazily: import them explicitly)
 
 __all__ = [
@@ -45,5 +49,5 @@ __all__ = [
     "TrainReport", "TrainStage", "View", "read_pcd", "status_name", "write_pcd",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",
     "GraspIOError", "CorruptFileError", "VersionError", "PluginError", "CancelledError",
-    "OutOfMemoryError", "InternalError", "errors", "__version__",
+    "OutOfMemoryError", "InternalError", "errors", "__version__", "HAVE_SIM", "datasets", "synthetic",
 ]

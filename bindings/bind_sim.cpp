@@ -1,0 +1,389 @@
+// grasp.sim: the simulated world (src/sim) — built-in and mesh objects, scenes, rendering to
+// numpy (in place when arrays are given), the teacher, the grasp check and training-set
+// generation. Compiled when the build has the grasp_sim target.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "core/model.h"
+#include "sim/grasp_check.h"
+#include "sim/mesh_io.h"
+#include "sim/render.h"
+#include "sim/teacher.h"
+#include "sim/training_set.h"
+
+namespace grasp::py_bind {
+
+namespace {
+
+using sim::ObjectModel;
+using ObjectPtr = std::shared_ptr<ObjectModel>;
+
+Eigen::Matrix4d matrix_of(const Eigen::Isometry3d& t) { return t.matrix(); }
+
+Eigen::Isometry3d isometry_of(const Eigen::Matrix4d& m, const char* what) {
+  validate_rigid_pose(m, what);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = m;
+  return t;
+}
+
+// A writable output image of `channels` elements of T per pixel, (h, w[, channels]), packed
+// pixels, any row stride; returns its row stride in bytes. TypeError otherwise (no copies).
+template <class T>
+size_t check_output(const py::handle& obj, const char* name, const char* dtype, uint32_t w, uint32_t h,
+                    int channels, T** data) {
+  if (!py::isinstance<py::array>(obj)) throw py::type_error(std::string(name) + " must be a numpy.ndarray");
+  auto a = py::reinterpret_borrow<py::array>(obj);
+  const py::ssize_t item = sizeof(T);
+  const std::string want = std::string(" (") + dtype + ", shape (" + std::to_string(h) + ", " + std::to_string(w) +
+                           (channels > 1 ? ", " + std::to_string(channels) : std::string()) +
+                           "), packed pixels, writeable)";
+  const bool shape_ok = a.ndim() == (channels > 1 ? 3 : 2) && a.shape(0) == py::ssize_t(h) &&
+                        a.shape(1) == py::ssize_t(w) && (channels == 1 || a.shape(2) == channels);
+  if (!a.dtype().equal(py::dtype::of<T>()) || !shape_ok)
+    throw py::type_error(std::string(name) + " must be" + want);
+  if ((channels > 1 && a.strides(2) != item) || (w > 1 && a.strides(1) != channels * item) ||
+      (h > 1 && (a.strides(0) < py::ssize_t(w) * channels * item || a.strides(0) % item != 0)))
+    throw py::type_error(std::string(name) + " must have packed pixels and increasing rows" + want);
+  if (!a.writeable()) throw py::type_error(std::string(name) + " is read-only");
+  *data = static_cast<T*>(a.mutable_data());
+  return h > 1 ? size_t(a.strides(0)) : 0;
+}
+
+struct PyRendered {
+  py::array xyz, rgb, label, depth;
+};
+
+struct PyGraspCheck {
+  sim::GraspCheckResult r;
+};
+
+}  // namespace
+
+void bind_sim(py::module_& parent) {
+  py::module_ m = parent.def_submodule("sim", R"doc(
+The simulator: built-in objects (analogues of the paper's six training and eight novel
+objects) and meshes, a table scene seen by a simulated stereo camera with a noise model, the
+teacher that demonstrates grasps like the paper's operator, and the grasp check used as the
+success criterion of end-to-end evaluation. Base frame: z up, metres.
+)doc");
+
+  py::enum_<sim::ObjectSet>(m, "ObjectSet")
+      .value("TRAINING", sim::ObjectSet::kTraining)
+      .value("NOVEL", sim::ObjectSet::kNovel)
+      .value("MESH", sim::ObjectSet::kMesh);
+  m.attr("LABEL_BACKGROUND") = int(sim::kLabelBackground);
+  m.attr("LABEL_TABLE") = int(sim::kLabelTable);
+  m.attr("LABEL_OBJECT") = int(sim::kLabelObject);
+
+  py::class_<ObjectModel, ObjectPtr>(m, "Object", R"doc(
+A simulated object: a triangle mesh in its object frame (z up, resting on z = 0, origin at the
+centre of its footprint) and the grasp hints the teacher samples. Immutable.
+)doc")
+      .def_readonly("name", &ObjectModel::name)
+      .def_readonly("set", &ObjectModel::set)
+      .def_readonly("similar_to", &ObjectModel::similar_to,
+                    "For a novel object: the training class it resembles (\"\" when completely novel).")
+      .def_readonly("demos_per_view", &ObjectModel::demos_per_view)
+      .def_property_readonly("triangle_count", [](const ObjectModel& o) { return o.mesh.triangle_count(); })
+      .def_property_readonly("bounds", [](const ObjectModel& o) {
+        const Eigen::AlignedBox3d b = o.mesh.bounds();
+        return py::make_tuple(Eigen::Vector3d(b.min()), Eigen::Vector3d(b.max()));
+      }, "(min, max) corners of the mesh, object frame, metres.")
+      .def_property_readonly("vertices", [](const ObjectModel& o) {
+        std::vector<double> v;
+        v.reserve(o.mesh.vertices.size() * 3);
+        for (const auto& p : o.mesh.vertices) v.insert(v.end(), {p.x(), p.y(), p.z()});
+        return owned_array(std::move(v), {py::ssize_t(o.mesh.vertices.size()), 3});
+      }, "(n, 3) vertices, object frame (a copy).")
+      .def_property_readonly("triangles", [](const ObjectModel& o) {
+        std::vector<uint32_t> t;
+        t.reserve(o.mesh.triangles.size() * 3);
+        for (const auto& f : o.mesh.triangles) t.insert(t.end(), f.begin(), f.end());
+        return owned_array(std::move(t), {py::ssize_t(o.mesh.triangles.size()), 3});
+      }, "(m, 3) vertex indices (a copy).")
+      .def("__repr__", [](const ObjectModel& o) {
+        return "Object('" + o.name + "', " + std::to_string(o.mesh.triangle_count()) + " triangles)";
+      });
+
+  m.def("builtin_names", &sim::builtin_names,
+        "Names of the built-in objects: the six training objects (paper order), then the eight novel ones.");
+  m.def("builtin", [](const std::string& name) { return std::make_shared<ObjectModel>(sim::make_builtin(name)); },
+        py::arg("name"), "The built-in object `name` (InvalidArgumentError listing the valid names otherwise).");
+  m.def("load_mesh", [](const std::string& path, const std::string& name, const std::optional<Eigen::Matrix4d>& correction,
+                        bool recenter) {
+        sim::MeshLoadOptions o;
+        if (correction) o.correction.matrix() = *correction;
+        o.recenter = recenter;
+        sim::TriangleMesh mesh;
+        {
+          py::gil_scoped_release nogil;
+          mesh = sim::load_mesh(path, o);
+        }
+        return std::make_shared<ObjectModel>(sim::make_mesh_object(name.empty() ? path : name, std::move(mesh)));
+      }, py::arg("path"), py::arg("name") = "", py::arg("correction") = py::none(), py::arg("recenter") = true, R"doc(
+An object from a mesh file (OBJ, PLY, STL, ...), with generic grasp hints.
+
+Args:
+    path: the file (e.g. ../shared/data/meshes/ycb/025_mug/textured.obj).
+    name: the object's name (default: the path).
+    correction: optional 4×4 affine applied to the vertices first (e.g. to stand up a scan
+        lying on its side, or to scale).
+    recenter: rest the mesh on z = 0 with its footprint centre at the origin.
+
+Raises:
+    GraspIOError: the file cannot be read or holds no triangles.
+)doc");
+
+  py::class_<sim::Camera>(m, "Camera", "A pinhole stereo camera (left image intrinsics, baseline, optical-frame pose).")
+      .def(py::init<>())
+      .def_readwrite("width", &sim::Camera::width)
+      .def_readwrite("height", &sim::Camera::height)
+      .def_readwrite("fx", &sim::Camera::fx)
+      .def_readwrite("fy", &sim::Camera::fy)
+      .def_readwrite("cx", &sim::Camera::cx)
+      .def_readwrite("cy", &sim::Camera::cy)
+      .def_readwrite("baseline", &sim::Camera::baseline, "Metres, left to right camera.")
+      .def_property("pose", [](const sim::Camera& c) { return matrix_of(c.pose); },
+                    [](sim::Camera& c, const Eigen::Matrix4d& m4) { c.pose = isometry_of(m4, "camera pose"); },
+                    "Optical frame (x right, y down, z forward) in the base frame, 4×4.")
+      .def_readwrite("min_depth", &sim::Camera::min_depth)
+      .def_readwrite("max_depth", &sim::Camera::max_depth)
+      .def("validate", &sim::Camera::validate);
+  m.def("camera_preset", &sim::camera_preset, py::arg("name") = "bumblebee2_head",
+        "\"bumblebee2_head\" (default: the paper's head-mounted BumbleBee2, 6 mm lens) or \"bumblebee2_wide_head\".");
+  m.def("look_at", [](const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+        return matrix_of(sim::look_at(eye, target));
+      }, py::arg("eye"), py::arg("target"), "Optical-frame pose (4×4) of a camera at eye looking at target, image up towards +z.");
+
+  py::class_<sim::NoiseParams>(m, "NoiseParams", "The stereo noise model (see src/sim/noise.h for each step).")
+      .def(py::init<>())
+      .def_readwrite("enabled", &sim::NoiseParams::enabled)
+      .def_readwrite("sigma_disparity", &sim::NoiseParams::sigma_disparity, "Pixels.")
+      .def_readwrite("grazing_start", &sim::NoiseParams::grazing_start, "Radians.")
+      .def_readwrite("grazing_end", &sim::NoiseParams::grazing_end, "Radians.")
+      .def_readwrite("dropout", &sim::NoiseParams::dropout)
+      .def_readwrite("edge_threshold", &sim::NoiseParams::edge_threshold, "Metres.")
+      .def_readwrite("mixed_pixel", &sim::NoiseParams::mixed_pixel)
+      .def_readwrite("speckle", &sim::NoiseParams::speckle)
+      .def_readwrite("speckle_min", &sim::NoiseParams::speckle_min)
+      .def_readwrite("speckle_max", &sim::NoiseParams::speckle_max)
+      .def_readwrite("max_disparity", &sim::NoiseParams::max_disparity)
+      .def_readwrite("window_border", &sim::NoiseParams::window_border)
+      .def_readwrite("occlusion", &sim::NoiseParams::occlusion)
+      .def("validate", &sim::NoiseParams::validate);
+
+  py::class_<sim::Hand>(m, "Hand", "A parallel-jaw gripper model (tool frame: z approach, y closing). Metres.")
+      .def(py::init<>())
+      .def_readwrite("max_aperture", &sim::Hand::max_aperture)
+      .def_readwrite("min_width", &sim::Hand::min_width)
+      .def_readwrite("finger_length", &sim::Hand::finger_length)
+      .def_readwrite("finger_width", &sim::Hand::finger_width)
+      .def_readwrite("finger_thickness", &sim::Hand::finger_thickness)
+      .def_readwrite("palm_width", &sim::Hand::palm_width)
+      .def_readwrite("palm_depth", &sim::Hand::palm_depth)
+      .def_readwrite("approach_distance", &sim::Hand::approach_distance)
+      .def_readwrite("friction", &sim::Hand::friction, "Coulomb μ.")
+      .def_readwrite("table_clearance", &sim::Hand::table_clearance)
+      .def_readwrite("contact_tolerance", &sim::Hand::contact_tolerance)
+      .def("validate", &sim::Hand::validate);
+  m.def("hand_preset", &sim::hand_preset, py::arg("name") = "barrett", "\"barrett\" (default, BH8-280) or \"panda\".");
+
+  py::class_<sim::Table>(m, "Table", "The table top (base frame, metres).")
+      .def(py::init<>())
+      .def_readwrite("height", &sim::Table::height)
+      .def_readwrite("center", &sim::Table::center)
+      .def_readwrite("size", &sim::Table::size);
+  py::class_<sim::ArmPlacement>(m, "ArmPlacement", "Where an arm's base sits in the base frame.")
+      .def(py::init<>())
+      .def_readwrite("preset", &sim::ArmPlacement::preset)
+      .def_property("base_pose", [](const sim::ArmPlacement& a) { return matrix_of(a.base_pose); },
+                    [](sim::ArmPlacement& a, const Eigen::Matrix4d& m4) { a.base_pose = isometry_of(m4, "base_pose"); })
+      .def_readwrite("reach", &sim::ArmPlacement::reach);
+  m.def("arm_preset", &sim::arm_preset, py::arg("name") = "wam", "\"wam\" (default), \"panda\" or \"ur5\".");
+
+  py::class_<sim::Scene>(m, "Scene", R"doc(
+A table, one object standing on it at (x, y, θ_z), a camera and the arm's base placement.
+A value: copying is cheap (the object is shared).
+)doc")
+      .def(py::init<>())
+      .def_readwrite("table", &sim::Scene::table)
+      .def_readwrite("camera", &sim::Scene::camera)
+      .def_readwrite("arm", &sim::Scene::arm)
+      .def("set_object", [](sim::Scene& s, const ObjectPtr& o, double x, double y, double theta) {
+             s.set_object(o, x, y, theta);
+           }, py::arg("object"), py::arg("x") = 0.6, py::arg("y") = 0.0, py::arg("theta") = 0.0,
+           "Stand `object` at (x, y) (metres, base frame) rotated by theta (radians) about z.")
+      .def("clear_object", &sim::Scene::clear_object)
+      .def_property_readonly("has_object", &sim::Scene::has_object)
+      .def_property_readonly("object", [](const sim::Scene& s) -> py::object {
+        if (!s.has_object()) return py::none();
+        return py::cast(std::const_pointer_cast<ObjectModel>(s.object_ptr()));
+      })
+      .def_property_readonly("object_pose", [](const sim::Scene& s) { return matrix_of(s.object_pose()); })
+      .def_property_readonly("object_x", &sim::Scene::object_x)
+      .def_property_readonly("object_y", &sim::Scene::object_y)
+      .def_property_readonly("object_theta", &sim::Scene::object_theta)
+      .def("__copy__", [](const sim::Scene& s) { return sim::Scene(s); })
+      .def("copy", [](const sim::Scene& s) { return sim::Scene(s); });
+
+  py::class_<PyRendered>(m, "Rendered", "A rendered frame: numpy arrays owning the pixels.")
+      .def_readonly("xyz", &PyRendered::xyz, "(H, W, 3) float32, base frame, NaN where nothing was measured.")
+      .def_readonly("rgb", &PyRendered::rgb, "(H, W, 3) uint8, the left image.")
+      .def_readonly("label", &PyRendered::label, "(H, W) uint8: LABEL_BACKGROUND, LABEL_TABLE or LABEL_OBJECT.")
+      .def_readonly("depth", &PyRendered::depth, "(H, W) float32, measured optical-frame z.")
+      .def_property_readonly("frame", [](const PyRendered& r) { return PyFrame(r.xyz, r.rgb, Coords::kBase); },
+                             "A grasp.Frame over xyz and rgb (no copy).");
+
+  m.def("render", [](const sim::Scene& scene, const std::optional<sim::NoiseParams>& noise, uint64_t seed) {
+        sim::RenderedFrame f;
+        {
+          py::gil_scoped_release nogil;
+          f = sim::render(scene, noise ? &*noise : nullptr, seed);
+        }
+        const auto h = py::ssize_t(f.height), w = py::ssize_t(f.width);
+        PyRendered r;
+        r.xyz = owned_array(std::move(f.xyz), {h, w, 3});
+        r.rgb = owned_array(std::move(f.rgb), {h, w, 3});
+        r.label = owned_array(std::move(f.label), {h, w});
+        r.depth = owned_array(std::move(f.depth), {h, w});
+        return r;
+      }, py::arg("scene"), py::arg("noise") = sim::NoiseParams(), py::arg("seed") = 1, R"doc(
+Render the scene through its camera with the stereo noise model (None: the ideal frame).
+Deterministic for a seed; releases the GIL.
+
+Returns:
+    Rendered (xyz, rgb, label, depth arrays; ``.frame`` for orienting).
+)doc");
+  m.def("render_into", [](const sim::Scene& scene, const py::object& xyz, const py::object& rgb, const py::object& label,
+                          const py::object& depth, const std::optional<sim::NoiseParams>& noise, uint64_t seed) {
+        const uint32_t w = scene.camera.width, h = scene.camera.height;
+        sim::RenderTargets t;
+        t.xyz_stride = check_output<float>(xyz, "xyz", "float32", w, h, 3, &t.xyz);
+        if (!rgb.is_none()) t.rgb_stride = check_output<uint8_t>(rgb, "rgb", "uint8", w, h, 3, &t.rgb);
+        if (!label.is_none()) t.label_stride = check_output<uint8_t>(label, "label", "uint8", w, h, 1, &t.label);
+        if (!depth.is_none()) t.depth_stride = check_output<float>(depth, "depth", "float32", w, h, 1, &t.depth);
+        py::gil_scoped_release nogil;
+        sim::render_into(scene, noise ? &*noise : nullptr, seed, t);
+      }, py::arg("scene"), py::arg("xyz"), py::arg("rgb") = py::none(), py::arg("label") = py::none(),
+      py::arg("depth") = py::none(), py::arg("noise") = sim::NoiseParams(), py::arg("seed") = 1, R"doc(
+Render into caller arrays, in place (no allocation once they exist): xyz float32 (H, W, 3),
+rgb uint8 (H, W, 3), label uint8 (H, W), depth float32 (H, W), H × W the camera's size; any row
+stride, packed pixels, writeable — anything else is a TypeError. Releases the GIL.
+)doc");
+
+  m.def("teach", [](const sim::Scene& scene, uint32_t count, uint64_t seed, uint32_t max_attempts,
+                    double max_heading, const std::optional<sim::Hand>& hand) {
+        sim::TeacherOptions o;
+        o.count = count;
+        o.seed = seed;
+        o.max_attempts = max_attempts;
+        o.max_heading = max_heading;
+        if (hand) o.hand = *hand;
+        std::vector<Eigen::Isometry3d> poses;
+        {
+          py::gil_scoped_release nogil;
+          poses = sim::teach(scene, o);
+        }
+        std::vector<double> v(poses.size() * 16);
+        for (size_t k = 0; k < poses.size(); ++k)
+          Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(v.data() + 16 * k) = poses[k].matrix();
+        return owned_array(std::move(v), {py::ssize_t(poses.size()), 4, 4});
+      }, py::arg("scene"), py::arg("count") = 0, py::arg("seed") = 1, py::arg("max_attempts") = 0,
+      py::arg("max_heading") = 100.0 * M_PI / 180.0, py::arg("hand") = py::none(), R"doc(
+Demonstrations like the paper's operator: tool poses (n, 4, 4) in the base frame around the
+scene's object, each passing the grasp check. count 0: the object's demos_per_view; fewer
+when the attempts run out. Deterministic for a seed; releases the GIL.
+)doc");
+
+  py::enum_<sim::GraspFailure>(m, "GraspFailure", "Why a grasp check failed (the first rule broken).")
+      .value("NONE", sim::GraspFailure::kNone)
+      .value("TABLE_COLLISION", sim::GraspFailure::kTableCollision)
+      .value("OBJECT_COLLISION", sim::GraspFailure::kObjectCollision)
+      .value("TOO_WIDE", sim::GraspFailure::kTooWide)
+      .value("NO_CONTACT", sim::GraspFailure::kNoContact)
+      .value("TOO_THIN", sim::GraspFailure::kTooThin)
+      .value("FRICTION_CONE", sim::GraspFailure::kFrictionCone);
+  py::class_<PyGraspCheck>(m, "GraspCheck", "The outcome of check_grasp.")
+      .def_property_readonly("ok", [](const PyGraspCheck& g) { return g.r.ok(); })
+      .def("__bool__", [](const PyGraspCheck& g) { return g.r.ok(); })
+      .def_property_readonly("reason", [](const PyGraspCheck& g) { return g.r.reason; })
+      .def_property_readonly("message", [](const PyGraspCheck& g) { return g.r.message; })
+      .def_property_readonly("width", [](const PyGraspCheck& g) { return g.r.width; }, "Object width between the contacts, metres.")
+      .def_property_readonly("contacts", [](const PyGraspCheck& g) {
+        Eigen::Matrix<double, 2, 3, Eigen::RowMajor> c;
+        c.row(0) = g.r.contact[0];
+        c.row(1) = g.r.contact[1];
+        return Eigen::Matrix<double, 2, 3>(c);
+      }, "(2, 3): the +y and −y plates' contacts, base frame.")
+      .def_property_readonly("normals", [](const PyGraspCheck& g) {
+        Eigen::Matrix<double, 2, 3> c;
+        c.row(0) = g.r.normal[0];
+        c.row(1) = g.r.normal[1];
+        return c;
+      })
+      .def_property_readonly("angles", [](const PyGraspCheck& g) { return Eigen::Vector2d(g.r.angle[0], g.r.angle[1]); })
+      .def("__repr__", [](const PyGraspCheck& g) {
+        return g.r.ok() ? std::string("GraspCheck(ok, width ") + std::to_string(g.r.width) + ")"
+                        : "GraspCheck(" + std::string(sim::failure_name(g.r.reason)) + ": " + g.r.message + ")";
+      });
+  m.def("check_grasp", [](const sim::Scene& scene, const Eigen::Matrix4d& pose, const std::optional<sim::Hand>& hand) {
+        const Eigen::Isometry3d t = isometry_of(pose, "pose");
+        PyGraspCheck out;
+        const sim::Hand h = hand.value_or(sim::Hand());
+        py::gil_scoped_release nogil;
+        out.r = sim::check_grasp(scene, h, t);
+        return out;
+      }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), R"doc(
+Would the hand at ``pose`` (4×4 tool pose, base frame; z approach, y closing) grasp the scene's
+object? Checks the swept open hand against table and object, both plates touching, width
+within the aperture and contact normals within the friction cone; the first rule broken is
+reported.
+
+Returns:
+    GraspCheck (truthy when the grasp holds).
+)doc");
+
+  py::class_<sim::TrainingSetSummary>(m, "TrainingSetSummary")
+      .def_readonly("views", &sim::TrainingSetSummary::views)
+      .def_readonly("demonstrations", &sim::TrainingSetSummary::demonstrations);
+  m.def("generate_training_set", [](Dataset& ds, const std::optional<std::vector<ObjectPtr>>& objects,
+                                    uint32_t views, uint32_t demo_stride, double demo_scale, bool noisy, uint64_t seed,
+                                    const std::optional<sim::Camera>& camera, const Eigen::Vector2d& position,
+                                    const py::object& progress) {
+        std::vector<sim::TrainingObject> objs;
+        if (objects) {
+          for (const auto& o : *objects) objs.push_back({o, o->name});
+        } else {
+          objs = sim::builtin_training_objects();
+        }
+        sim::TrainingSetOptions o;
+        o.views = views;
+        o.demo_stride = demo_stride;
+        o.demo_scale = demo_scale;
+        o.noisy = noisy;
+        o.seed = seed;
+        o.position = position;
+        if (camera) o.camera = *camera;
+        ProgressBridge bridge(progress);
+        const py::object stage = py::cast(TrainStage::kViews);
+        o.progress = [&](uint32_t done, uint32_t total) { return bridge.report(stage, double(done) / double(total)); };
+        sim::TrainingSetSummary summary;
+        bridge.run([&] { summary = sim::generate_training_set(ds, objs, o); });
+        return summary;
+      }, py::arg("dataset"), py::arg("objects") = py::none(), py::arg("views") = 36, py::arg("demo_stride") = 3,
+      py::arg("demo_scale") = 1.0, py::arg("noisy") = true, py::arg("seed") = 1, py::arg("camera") = py::none(),
+      py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("progress") = py::none(), R"doc(
+Append the paper's training set to ``dataset``: each object at ``views`` rotations (36 at 10°)
+rendered by the stereo camera, and teacher demonstrations at every ``demo_stride``-th view (12
+at 30°), DemoReference.VIEW. ``objects`` defaults to the six built-in training objects.
+``demo_scale`` scales the demonstrations per view (the objects' demos_per_view).
+
+progress(stage, fraction) as for Context.train; raising cancels (the dataset is then
+unchanged) and is re-raised. Releases the GIL.
+)doc");
+}
+
+}  // namespace grasp::py_bind
