@@ -1,0 +1,95 @@
+# Plugin tests. host_capi_tests and camera_files_tests use the public headers and libgrasp.so
+# only (plus nlohmann_json / OpenCV to read reference data); plugin_internal_tests link the
+# internal host and arm_dh code.
+set(GRASP_TEST_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
+
+# Deliberately broken drivers, one defect each ("none": the correct baseline).
+set(_broken_targets)
+foreach(defect none no_symbol null_table abi_major small_table null_fk no_name open_fails
+               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik)
+  string(TOUPPER ${defect} DEFECT)
+  add_library(broken_arm_${defect} MODULE broken/broken_arm.c)
+  target_compile_definitions(broken_arm_${defect} PRIVATE DEFECT_${DEFECT})
+  target_link_libraries(broken_arm_${defect} PRIVATE m)
+  list(APPEND _broken_targets broken_arm_${defect})
+endforeach()
+foreach(defect none null_capture bad_describe null_xyz wrong_size small_stride inf_point capture_io)
+  string(TOUPPER ${defect} DEFECT)
+  add_library(broken_camera_${defect} MODULE broken/broken_camera.c)
+  target_compile_definitions(broken_camera_${defect} PRIVATE DEFECT_${DEFECT})
+  target_link_libraries(broken_camera_${defect} PRIVATE m)
+  list(APPEND _broken_targets broken_camera_${defect})
+endforeach()
+foreach(t ${_broken_targets})
+  set_target_properties(${t} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${BROKEN_DIR}
+    C_STANDARD 99 C_EXTENSIONS OFF)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  grasp_target_warnings(${t})
+  # Each defect variant leaves some of the shared functions unused.
+  target_compile_options(${t} PRIVATE -Wno-unused-function -Wno-unused-variable)
+endforeach()
+
+set(_plugin_test_defs
+  GRASP_TEST_BROKEN_DIR="${BROKEN_DIR}"
+  GRASP_TEST_PLUGIN_DIR="${GRASP_PLUGIN_BUILD_DIR}"
+  GRASP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRASP_TEST_SHARED_DATA="${GRASP_TEST_SHARED_DATA}")
+
+add_executable(host_capi_tests host_capi_test.cpp)
+target_link_libraries(host_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
+target_compile_definitions(host_capi_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(host_capi_tests ${_broken_targets} grasp_arm_dh grasp_arm_dh_fk_only grasp_camera_files)
+grasp_target_warnings(host_capi_tests)
+gtest_discover_tests(host_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+add_executable(camera_files_tests camera_files_test.cpp)
+target_link_libraries(camera_files_tests PRIVATE grasp opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(camera_files_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(camera_files_tests grasp_camera_files)
+grasp_target_warnings(camera_files_tests)
+gtest_discover_tests(camera_files_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# Internal code: the host (grasp_plugins) and arm_dh's kinematics, linked statically.
+add_executable(plugin_internal_tests internal_test.cpp alloc_counter.cpp)
+target_link_libraries(plugin_internal_tests PRIVATE grasp_plugins arm_dh_kinematics GTest::gtest_main)
+target_compile_definitions(plugin_internal_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(plugin_internal_tests grasp_arm_dh grasp_arm_dh_fk_only)
+grasp_target_warnings(plugin_internal_tests)
+gtest_discover_tests(plugin_internal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# Every shipped driver and the template pass the conformance checker.
+set(_check $<TARGET_FILE:grasp_plugin_check>)
+set(_pdir ${GRASP_PLUGIN_BUILD_DIR})
+foreach(preset wam7 panda ur5)
+  add_test(NAME plugin_check_arm_dh_${preset}
+    COMMAND ${_check} --config "{\"preset\": \"${preset}\"}" ${_pdir}/grasp_arm_dh.so)
+  add_test(NAME plugin_check_arm_dh_fk_only_${preset}
+    COMMAND ${_check} --samples 20 --config "{\"preset\": \"${preset}\"}" ${_pdir}/grasp_arm_dh_fk_only.so)
+endforeach()
+add_test(NAME plugin_check_camera_files_pcd
+  COMMAND ${_check} --config "{\"path\": \"${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_organized.pcd\"}"
+          ${_pdir}/grasp_camera_files.so)
+# Real captures: a folder of RGB-D captures (skipped, i.e. not registered, without ../shared/data).
+if(EXISTS ${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop)
+  add_test(NAME plugin_check_camera_files_rgbd_folder
+    COMMAND ${_check} --config "{\"path\": \"${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop\"}"
+            ${_pdir}/grasp_camera_files.so)
+  set_tests_properties(plugin_check_camera_files_rgbd_folder PROPERTIES LABELS plugins)
+endif()
+add_test(NAME plugin_check_template_arm COMMAND ${_check} ${_pdir}/libgrasp_template_arm.so)
+add_test(NAME plugin_check_template_camera COMMAND ${_check} ${_pdir}/libgrasp_template_camera.so)
+# A driver with a defect fails the checker (the checker can fail).
+add_test(NAME plugin_check_detects_a_broken_driver COMMAND ${_check} ${BROKEN_DIR}/broken_arm_wrong_ik.so)
+set_tests_properties(plugin_check_detects_a_broken_driver PROPERTIES WILL_FAIL TRUE)
+# The template builds on its own with its five-line CMakeLists.txt, and passes the checker.
+add_test(NAME driver_template_builds_standalone
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/template_standalone.sh ${PROJECT_SOURCE_DIR}/examples/driver_template
+          ${CMAKE_CURRENT_BINARY_DIR}/template-standalone ${_check})
+set_tests_properties(
+  plugin_check_arm_dh_wam7 plugin_check_arm_dh_panda plugin_check_arm_dh_ur5
+  plugin_check_arm_dh_fk_only_wam7 plugin_check_arm_dh_fk_only_panda plugin_check_arm_dh_fk_only_ur5
+  plugin_check_camera_files_pcd plugin_check_template_arm plugin_check_template_camera
+  plugin_check_detects_a_broken_driver driver_template_builds_standalone
+  PROPERTIES LABELS plugins)
