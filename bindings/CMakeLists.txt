@@ -12,9 +12,10 @@ pybind11_add_module(_grasp NO_EXTRAS
   bind_frame.cpp
   bind_options.cpp
   bind_dataset.cpp
+  bind_plugins.cpp
   bind_context.cpp
 )
-target_link_libraries(_grasp PRIVATE grasp_core)
+target_link_libraries(_grasp PRIVATE grasp_plugins grasp_core)
 # The simulator's bindings (grasp.sim) when the build has the simulator.
 if(TARGET grasp_sim)
   target_sources(_grasp PRIVATE bind_sim.cpp)

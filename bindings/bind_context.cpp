@@ -37,6 +37,7 @@ struct PyOrientResult {
   OrientResult r;
   std::string class_name;
   uint32_t kept_points = 0;
+  bool has_arm = false;
 };
 
 struct PyPreprocessResult {
@@ -96,16 +97,21 @@ Args:
         is measured in the frame it implies, and the result is expressed back in sensor
         coordinates. The pixels are read in place, not copied.
     grasp_point: p_g, 3 floats, metres, in the frame's coordinates: a point on the object.
+    arm: optional grasp.Arm: joint angles for the pose are computed (``q``, ``reachable``);
+        the frame must then be in base coordinates.
+    ik_seed: optional joints (arm.dof values) the IK solution should be nearest (default:
+        the arm's current joints).
 
 Returns:
     OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p_g]
     (``pose``, 4×4, frame coordinates; tool z = approach direction, y = closing direction),
-    the demonstration used and per-stage timings.
+    the demonstration used, per-stage timings and, with an arm, the joints ``q``.
 
 Raises:
     NotTrainedError: the context has no model (train() or load() first).
     NoObjectError: no table was found, or nothing near p_g (the message says which).
-    InvalidArgumentError: a non-finite grasp point or a bad frame size.
+    InvalidArgumentError: a non-finite grasp point, a bad frame size, an arm with a
+        sensor-frame capture. PluginError: the arm's driver failed.
     TypeError: a frame array of the wrong dtype or layout.
 
 Thread safety: releases the GIL; any number of threads may orient on one context at once,
@@ -206,6 +212,14 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
                              "T = [R_g | p_g] (4, 4).")
       .def_readonly("kept_points", &PyOrientResult::kept_points, "Object points after preprocessing.")
+      .def_property_readonly("q", [](const PyOrientResult& o) -> py::object {
+        if (!o.has_arm || o.r.ik_status != Status::kOk) return py::none();
+        return owned_array(std::vector<double>(o.r.q, o.r.q + o.r.dof), {py::ssize_t(o.r.dof)});
+      }, "Joint angles reaching ``pose`` (an arm was given and it is reachable), else None.")
+      .def_property_readonly("reachable", [](const PyOrientResult& o) -> py::object {
+        if (!o.has_arm) return py::none();
+        return py::bool_(o.r.ik_status == Status::kOk);
+      }, "With an arm: whether IK reached the pose within the joint limits; None without an arm.")
       .def_property_readonly("timings", [](const PyOrientResult& o) {
         py::dict d;
         d["preprocess"] = double(o.r.ns_preprocess) * 1e-9;
@@ -361,20 +375,31 @@ Raises:
 
 Releases the GIL while it runs.
 )doc")
-      .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point) {
+      .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point,
+                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed) {
              const PyFrame f = frame.get();
              const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
              const auto mdl = c.trained();
+             OrientOptions oo;
+             oo.arm = arm;
+             if (ik_seed) {
+               require(arm != nullptr, "ik_seed needs an arm");
+               require(ik_seed->size() == arm->dof(), "ik_seed has " + std::to_string(ik_seed->size()) +
+                                                          " values, the arm has " + std::to_string(arm->dof()) + " joints");
+               oo.ik_seed = ik_seed->data();
+             }
              PyOrientResult out;
              {
                py::gil_scoped_release nogil;
                thread_local OrientWorkspace ws;
-               orient(*mdl, f.view(), gp, OrientOptions{}, ws, out.r);
+               orient(*mdl, f.view(), gp, oo, ws, out.r);
                out.kept_points = uint32_t(ws.object.points.size());
              }
              out.class_name = mdl->class_names[out.r.class_id];
+             out.has_arm = arm != nullptr;
              return out;
-           }, py::arg("frame"), py::arg("grasp_point"), kOrientDoc)
+           }, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
+           kOrientDoc)
       .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
                             const std::optional<PreprocessOptions>& options) {
              const PyFrame f = frame.get();

@@ -24,6 +24,7 @@ void bind_errors(py::module_& m);
 void bind_frame(py::module_& m);
 void bind_options(py::module_& m);
 void bind_dataset(py::module_& m);
+void bind_plugins(py::module_& m);
 void bind_context(py::module_& m);
 void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
 

@@ -12,6 +12,7 @@ PYBIND11_MODULE(_grasp, m) {
   gb::bind_frame(m);
   gb::bind_options(m);
   gb::bind_dataset(m);
+  gb::bind_plugins(m);
   gb::bind_context(m);
 #ifdef GRASP_PY_WITH_SIM
   gb::bind_sim(m);

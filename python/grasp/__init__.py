@@ -30,7 +30,7 @@ from . import errors
 from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError, InternalError,
                      InvalidArgumentError, NoObjectError, NotTrainedError, OutOfMemoryError,
                      PluginError, UnreachableError, VersionError)
-from ._grasp import (Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
+from ._grasp import (Arm, ArmInterface, Camera, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
                      Frame, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
                      TrainOptions, TrainReport, TrainStage, View, read_pcd, status_name,
@@ -43,7 +43,7 @@ HAVE_SIM = hasattr(_module, "sim")
 from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotlib/tqdm lazily: import them explicitly)
 
 __all__ = [
-    "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
+    "Arm", "ArmInterface", "Camera", "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
     "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
     "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TrainOptions",
     "TrainReport", "TrainStage", "View", "read_pcd", "status_name", "write_pcd",

@@ -313,6 +313,7 @@ class TimingResult(_Result):
     paper_ms: Dict[str, float]
     calls: int
     frame_size: List[int]
+    arm: str = ""
     name = "timing"
 
     def to_markdown(self) -> str:
@@ -322,17 +323,19 @@ class TimingResult(_Result):
             rows.append(f"| {s} | {'n/a' if math.isnan(med) else f'{med:.2f}'} | "
                         f"{'n/a' if math.isnan(self.p90_ms[s]) else f'{self.p90_ms[s]:.2f}'} | {self.paper_ms[s]:.1f} |")
         return (f"# Per-stage timing ({self.calls} orient calls, {self.frame_size[1]}×{self.frame_size[0]} frames)\n\n"
-                "Paper: Matlab (Table 5). IK is n/a without an arm.\n\n" + "\n".join(rows) + "\n")
+                "Paper: Matlab (Table 5). " + (f"IK: {self.arm}." if self.arm else "IK is n/a without an arm.")
+                + "\n\n" + "\n".join(rows) + "\n")
 
 
 def timing(context: _grasp.Context, scenes: Sequence, repeat: int = 5,
-           has_arm: bool = False) -> TimingResult:
+           arm: Optional["_grasp.ArmInterface"] = None) -> TimingResult:
     """Median and 90th percentile of each stage over ``repeat`` orient calls per scene.
 
     ``scenes``: (frame, grasp_point) pairs (frames as grasp.Frame or xyz arrays). The first
     call per scene warms the workspace up and is not counted. Rows follow Table 5: outlier
     removal = our preprocessing (table removal, isolation, IQR), classification = grid feature
-    and SVM, wrist = layer 2, nearest neighbour = layer 3, IK (n/a without an arm).
+    and SVM, wrist = layer 2, nearest neighbour = layer 3, IK (with ``arm``, e.g.
+    ``grasp.Arm.open("arm_dh", {"preset": "wam7"})``; n/a without one).
     """
     samples: Dict[str, list] = {row: [] for row in PAPER_TIMING_MS}
     size = [0, 0]
@@ -340,17 +343,18 @@ def timing(context: _grasp.Context, scenes: Sequence, repeat: int = 5,
     for frame, p_g in scenes:
         frame = frame if isinstance(frame, _grasp.Frame) else _grasp.Frame(frame)
         size = [frame.height, frame.width]
-        context.orient(frame, p_g)
+        context.orient(frame, p_g, arm=arm)
         for _ in range(repeat):
-            t = context.orient(frame, p_g).timings
+            t = context.orient(frame, p_g, arm=arm).timings
             calls += 1
             for row, stage in _STAGE_OF_ROW.items():
                 samples[row].append(t[stage] * 1e3)
     med, p90 = {}, {}
     for row, v in samples.items():
-        if row == "IK" and not has_arm:
+        if row == "IK" and arm is None:
             med[row] = p90[row] = float("nan")
         else:
             med[row] = float(np.median(v)) if v else float("nan")
             p90[row] = float(np.percentile(v, 90)) if v else float("nan")
-    return TimingResult(list(PAPER_TIMING_MS), med, p90, dict(PAPER_TIMING_MS), calls, size)
+    return TimingResult(list(PAPER_TIMING_MS), med, p90, dict(PAPER_TIMING_MS), calls, size,
+                        repr(arm) if arm is not None else "")
