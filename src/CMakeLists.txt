@@ -37,6 +37,8 @@ target_compile_definitions(grasp_plugins PRIVATE
   GRASP_PLUGIN_BUILD_PATH="${GRASP_PLUGIN_BUILD_DIR}")
 grasp_target_warnings(grasp_plugins)
 
+add_subdirectory(sim)
+
 add_library(grasp SHARED
   capi/capi.cpp
   capi/drivers.cpp
@@ -44,11 +46,13 @@ add_library(grasp SHARED
   capi/context.cpp
   capi/dataset.cpp
   capi/pipeline.cpp
+  capi/sim.cpp
 )
 target_include_directories(grasp PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_plugins> $<BUILD_INTERFACE:grasp_core>)
+target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_plugins> $<BUILD_INTERFACE:grasp_core>
+  $<BUILD_INTERFACE:grasp_sim>)
 target_link_options(grasp PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
   "LINKER:--no-undefined" "LINKER:--exclude-libs,ALL")

@@ -1,0 +1,336 @@
+#include "sim/grasp_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "core/dataset.h"
+#include "core/error.h"
+
+namespace grasp::sim {
+namespace {
+
+using Eigen::Vector3d;
+
+// An axis-aligned box in the tool frame.
+struct Box {
+  Vector3d lo, hi;
+  const char* name;
+};
+
+// Akenine-Möller's separating-axis test of a triangle against an axis-aligned box.
+bool triangle_overlaps_box(const Vector3d& center, const Vector3d& half, const Vector3d& a, const Vector3d& b,
+                           const Vector3d& c) {
+  const Vector3d v0 = a - center, v1 = b - center, v2 = c - center;
+  const Vector3d e[3] = {v1 - v0, v2 - v1, v0 - v2};
+  // Nine edge-cross-axis tests.
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      Vector3d axis = Vector3d::Zero();
+      axis[(k + 1) % 3] = -e[i][(k + 2) % 3];
+      axis[(k + 2) % 3] = e[i][(k + 1) % 3];
+      // axis = unit_k × e_i
+      const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
+      const double r = half[(k + 1) % 3] * std::abs(axis[(k + 1) % 3]) + half[(k + 2) % 3] * std::abs(axis[(k + 2) % 3]);
+      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
+    }
+  }
+  // The box's face normals.
+  for (int k = 0; k < 3; ++k)
+    if (std::min({v0[k], v1[k], v2[k]}) > half[k] || std::max({v0[k], v1[k], v2[k]}) < -half[k]) return false;
+  // The triangle's plane.
+  const Vector3d n = e[0].cross(e[1]);
+  const double r = half.x() * std::abs(n.x()) + half.y() * std::abs(n.y()) + half.z() * std::abs(n.z());
+  return std::abs(n.dot(v0)) <= r;
+}
+
+struct ToolMesh {
+  std::vector<Vector3d> v;  // object vertices in the tool frame
+  const TriangleMesh* mesh;
+};
+
+ToolMesh to_tool(const Scene& scene, const Eigen::Isometry3d& tool_pose) {
+  ToolMesh t;
+  t.mesh = &scene.world_mesh();
+  const Eigen::Isometry3d inv = tool_pose.inverse();
+  t.v.reserve(t.mesh->vertices.size());
+  for (const auto& p : t.mesh->vertices) t.v.push_back(inv * p);
+  return t;
+}
+
+// A line parallel to one tool axis through a point (p, q) of the other two, and the extreme
+// object surface points along it.
+struct Line {
+  double p, q;
+  double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
+  size_t tri_hi = 0, tri_lo = 0;
+  bool hit() const { return hi >= lo; }
+};
+
+// Intersects the lines (parallel to tool axis `r`; p, q are the coordinates on axes P, Q) with
+// every object triangle, keeping the extreme hits: an orthographic rasterisation.
+template <int P, int Q, int R>
+void cast_lines(const ToolMesh& tm, std::vector<Line>& lines) {
+  double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin, qmin = pmin, qmax = -pmin;
+  for (const auto& l : lines) {
+    pmin = std::min(pmin, l.p);
+    pmax = std::max(pmax, l.p);
+    qmin = std::min(qmin, l.q);
+    qmax = std::max(qmax, l.q);
+  }
+  const auto& tris = tm.mesh->triangles;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Vector3d& a = tm.v[tris[t][0]];
+    const Vector3d& b = tm.v[tris[t][1]];
+    const Vector3d& c = tm.v[tris[t][2]];
+    const double tpmin = std::min({a[P], b[P], c[P]}), tpmax = std::max({a[P], b[P], c[P]});
+    const double tqmin = std::min({a[Q], b[Q], c[Q]}), tqmax = std::max({a[Q], b[Q], c[Q]});
+    if (tpmax < pmin || tpmin > pmax || tqmax < qmin || tqmin > qmax) continue;
+    // Barycentric coordinates in the P–Q projection.
+    const double d = (b[P] - a[P]) * (c[Q] - a[Q]) - (c[P] - a[P]) * (b[Q] - a[Q]);
+    if (std::abs(d) < 1e-14) continue;  // edge-on to the lines
+    for (auto& l : lines) {
+      if (l.p < tpmin || l.p > tpmax || l.q < tqmin || l.q > tqmax) continue;
+      const double l1 = ((l.p - a[P]) * (c[Q] - a[Q]) - (c[P] - a[P]) * (l.q - a[Q])) / d;
+      const double l2 = ((b[P] - a[P]) * (l.q - a[Q]) - (l.p - a[P]) * (b[Q] - a[Q])) / d;
+      if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+      const double r = a[R] + l1 * (b[R] - a[R]) + l2 * (c[R] - a[R]);
+      if (r > l.hi) {
+        l.hi = r;
+        l.tri_hi = t;
+      }
+      if (r < l.lo) {
+        l.lo = r;
+        l.tri_lo = t;
+      }
+    }
+  }
+}
+
+// A grid of n_p x n_q lines over [p0, p1] x [q0, q1].
+std::vector<Line> grid(double p0, double p1, int n_p, double q0, double q1, int n_q) {
+  std::vector<Line> lines;
+  lines.reserve(size_t(n_p) * n_q);
+  for (int j = 0; j < n_q; ++j)
+    for (int i = 0; i < n_p; ++i) {
+      Line l;
+      l.p = p0 + (p1 - p0) * i / (n_p - 1);
+      l.q = q0 + (q1 - q0) * j / (n_q - 1);
+      lines.push_back(l);
+    }
+  return lines;
+}
+
+// The closing profile: lines parallel to the closing axis y at (x, z) over the finger plates
+// (5 across the finger width, 15 along its length); hi/lo are y_max/y_min.
+std::vector<Line> sample_profile(const ToolMesh& tm, const Hand& hand) {
+  std::vector<Line> lines = grid(-hand.finger_width / 2, hand.finger_width / 2, 5, 0.001, hand.finger_length, 15);
+  cast_lines<0, 2, 1>(tm, lines);
+  return lines;
+}
+
+// A line counts when its material overlaps the space between the fingers' outer faces:
+// material wholly beyond a finger is never touched by it.
+bool in_reach(const Line& s, const Hand& hand) {
+  const double reach = hand.max_aperture / 2 + hand.finger_thickness;
+  return s.hit() && s.hi >= -reach && s.lo <= reach;
+}
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+const char* failure_name(GraspFailure f) {
+  switch (f) {
+    case GraspFailure::kNone: return "ok";
+    case GraspFailure::kTableCollision: return "table_collision";
+    case GraspFailure::kObjectCollision: return "object_collision";
+    case GraspFailure::kTooWide: return "too_wide";
+    case GraspFailure::kNoContact: return "no_contact";
+    case GraspFailure::kTooThin: return "too_thin";
+    case GraspFailure::kFrictionCone: return "friction_cone";
+  }
+  return "unknown";
+}
+
+double ray_cast(const TriangleMesh& mesh, const Vector3d& origin, const Vector3d& dir) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles) {
+    // Möller–Trumbore.
+    const Vector3d& a = mesh.vertices[t[0]];
+    const Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+    const Vector3d p = dir.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-15) continue;
+    const double inv = 1.0 / det;
+    const Vector3d s = origin - a;
+    const double u = s.dot(p) * inv;
+    if (u < 0 || u > 1) continue;
+    const Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) * inv;
+    if (v < 0 || u + v > 1) continue;
+    const double dist = e2.dot(q) * inv;
+    if (dist > 0 && dist < best) best = dist;
+  }
+  return std::isfinite(best) ? best : -1.0;
+}
+
+ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  ClosingProfile p;
+  p.y_min = std::numeric_limits<double>::infinity();
+  p.y_max = -std::numeric_limits<double>::infinity();
+  for (const auto& s : sample_profile(tm, hand)) {
+    if (!in_reach(s, hand)) continue;
+    p.hit = true;
+    p.y_min = std::min(p.y_min, s.lo);
+    p.y_max = std::max(p.y_max, s.hi);
+  }
+  if (!p.hit) p.y_min = p.y_max = 0;
+  return p;
+}
+
+double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  const double half_y = hand.max_aperture / 2 + hand.finger_thickness;
+  std::vector<Line> lines = grid(-hand.palm_width / 2, hand.palm_width / 2, 3, -half_y, half_y, 9);
+  cast_lines<0, 1, 2>(tm, lines);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& l : lines)
+    if (l.hit()) nearest = std::min(nearest, l.lo);
+  return nearest;
+}
+
+std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
+                                                        const Eigen::Isometry3d& pose, double standoff, double back) {
+  require(std::isfinite(standoff) && standoff >= 0, "standoff must be >= 0");
+  require(std::isfinite(back) && back > 0, "back must be > 0");
+  const Vector3d z = pose.linear().col(2);
+  Eigen::Isometry3d start = pose;
+  start.translation() -= back * z;
+  const double clearance = palm_clearance(scene, hand, start);
+  if (!std::isfinite(clearance)) return std::nullopt;
+  start.translation() += (clearance - standoff) * z;
+  return start;
+}
+
+GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  hand.validate();
+  require(scene.has_object(), "the scene has no object to grasp");
+  validate_rigid_pose(tool_pose.matrix(), "tool pose");
+  GraspCheckResult r;
+  auto failed = [&r](GraspFailure f, std::string msg) {
+    r.reason = f;
+    r.message = std::move(msg);
+    return r;
+  };
+  const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
+  const double L = hand.finger_length, D = hand.approach_distance;
+  const Box boxes[3] = {
+      {Vector3d(-w2, a2, -D), Vector3d(w2, a2 + t, L), "the +y finger"},
+      {Vector3d(-w2, -a2 - t, -D), Vector3d(w2, -a2, L), "the -y finger"},
+      {Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth - D), Vector3d(hand.palm_width / 2, a2 + t, 0),
+       "the palm"},
+  };
+
+  // 1. The swept hand stays above the table (convex boxes: their corners suffice).
+  const double table_z = scene.table.height + hand.table_clearance;
+  for (const Box& b : boxes)
+    for (int c = 0; c < 8; ++c) {
+      const Vector3d corner(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), c & 4 ? b.hi.z() : b.lo.z());
+      const Vector3d p = tool_pose * corner;
+      if (p.z() < table_z)
+        return failed(GraspFailure::kTableCollision,
+                      std::string(b.name) + " reaches z = " + fmt(p.z()) + " m, below the table top at " +
+                          fmt(scene.table.height) + " m (+" + fmt(hand.table_clearance) + " m clearance)");
+    }
+
+  // 2. The cross-section between the plates.
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  const std::vector<Line> samples = sample_profile(tm, hand);
+  double y_max = -std::numeric_limits<double>::infinity(), y_min = std::numeric_limits<double>::infinity();
+  for (const auto& s : samples)
+    if (in_reach(s, hand)) {
+      y_max = std::max(y_max, s.hi);
+      y_min = std::min(y_min, s.lo);
+    }
+  const bool any = y_max >= y_min;
+  if (any && y_max - y_min > hand.max_aperture)
+    return failed(GraspFailure::kTooWide, "the object is " + fmt(y_max - y_min) +
+                                              " m wide between the fingers, more than the aperture of " +
+                                              fmt(hand.max_aperture) + " m");
+  if (any && (y_max > a2 || y_min < -a2))
+    return failed(GraspFailure::kObjectCollision,
+                  std::string(y_max > a2 ? "the +y" : "the -y") +
+                      " finger would land on the object: it spans y = [" + fmt(y_min) + ", " + fmt(y_max) +
+                      "] m in the tool frame, the open fingers are at ±" + fmt(a2) + " m (not centred)");
+
+  // 3. The swept palm and fingers against the object.
+  const auto& tris = tm.mesh->triangles;
+  for (const Box& b : boxes) {
+    const Vector3d center = (b.lo + b.hi) / 2, half = (b.hi - b.lo) / 2;
+    for (size_t k = 0; k < tris.size(); ++k) {
+      const Vector3d& p0 = tm.v[tris[k][0]];
+      const Vector3d& p1 = tm.v[tris[k][1]];
+      const Vector3d& p2 = tm.v[tris[k][2]];
+      // Bounding-box rejection first: most triangles are nowhere near the hand.
+      const Vector3d tmax = p0.cwiseMax(p1).cwiseMax(p2), tmin = p0.cwiseMin(p1).cwiseMin(p2);
+      if ((tmax.array() < b.lo.array()).any() || (tmin.array() > b.hi.array()).any()) continue;
+      if (triangle_overlaps_box(center, half, p0, p1, p2)) {
+        const Vector3d hit = tool_pose * ((p0 + p1 + p2) / 3);
+        return failed(GraspFailure::kObjectCollision,
+                      std::string(b.name) + " hits the object on the approach (near " + fmt(hit.x()) + ", " +
+                          fmt(hit.y()) + ", " + fmt(hit.z()) + ")");
+      }
+    }
+  }
+
+  // 4. Closing: both plates touch.
+  if (!any)
+    return failed(GraspFailure::kNoContact, "nothing of the object lies between the fingers (within " +
+                                                fmt(L) + " m of the palm)");
+  r.width = y_max - y_min;
+  // 5. Wide enough to hold.
+  if (r.width < hand.min_width)
+    return failed(GraspFailure::kTooThin, "the object is only " + fmt(r.width) + " m thick between the fingers (< " +
+                                              fmt(hand.min_width) + " m)");
+  // 6. Contact normals within the friction cone.
+  const double cone = std::atan(hand.friction);
+  const Eigen::Matrix3d R = tool_pose.linear();
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    Vector3d n_sum = Vector3d::Zero(), p_sum = Vector3d::Zero();
+    int count = 0;
+    for (const auto& s : samples) {
+      if (!in_reach(s, hand)) continue;
+      const double y = side == 0 ? s.hi : s.lo;
+      const double extreme = side == 0 ? y_max : y_min;
+      if (std::abs(y - extreme) > hand.contact_tolerance) continue;
+      Vector3d n = R.transpose() * tm.mesh->normal(side == 0 ? s.tri_hi : s.tri_lo);
+      if (n.y() * sign < 0) n = -n;  // out of the object, towards this plate
+      n_sum += n;
+      p_sum += Vector3d(s.p, y, s.q);
+      ++count;
+    }
+    const Vector3d n = n_sum.norm() > 0 ? Vector3d(n_sum.normalized()) : Vector3d(0, sign, 0);
+    r.angle[side] = std::acos(std::clamp(n.y() * sign, -1.0, 1.0));
+    r.normal[side] = R * n;
+    r.contact[side] = tool_pose * (p_sum / std::max(count, 1));
+  }
+  for (int side = 0; side < 2; ++side)
+    if (r.angle[side] > cone)
+      return failed(GraspFailure::kFrictionCone,
+                    std::string(side == 0 ? "the +y" : "the -y") + " contact normal is " +
+                        fmt(r.angle[side] * 180 / M_PI) + "° off the closing axis, outside the friction cone of " +
+                        fmt(cone * 180 / M_PI) + "° (μ = " + fmt(hand.friction) + ")");
+  return r;
+}
+
+}  // namespace grasp::sim
