@@ -346,6 +346,28 @@ Returns:
     GraspCheck (truthy when the grasp holds).
 )doc");
 
+  m.def("approach", [](const sim::Scene& scene, const Eigen::Matrix4d& pose, double standoff,
+                       const std::optional<sim::Hand>& hand, double back) -> std::optional<Eigen::Matrix4d> {
+        const Eigen::Isometry3d t = isometry_of(pose, "pose");
+        const sim::Hand h = hand.value_or(sim::Hand());
+        std::optional<Eigen::Isometry3d> out;
+        {
+          py::gil_scoped_release nogil;
+          out = sim::approach_until_contact(scene, h, t, standoff, back);
+        }
+        if (!out) return std::nullopt;
+        return out->matrix();
+      }, py::arg("scene"), py::arg("pose"), py::arg("standoff") = 0.005, py::arg("hand") = py::none(),
+      py::arg("back") = 0.5, R"doc(
+A guarded approach, as an arm moving in until contact executes a grasp: ``pose`` (4×4 tool
+pose, base frame) slid along its own approach axis z so that the palm face stops ``standoff``
+metres before it would first touch the object, coming in from ``back`` metres behind ``pose``.
+Use it to execute a Context.orient pose (palm at p_g, on the surface) before check_grasp.
+
+Returns:
+    The executed 4×4 pose, or None when the palm's path misses the object.
+)doc");
+
   py::class_<sim::TrainingSetSummary>(m, "TrainingSetSummary")
       .def_readonly("views", &sim::TrainingSetSummary::views)
       .def_readonly("demonstrations", &sim::TrainingSetSummary::demonstrations);

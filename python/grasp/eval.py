@@ -11,10 +11,11 @@ and Markdown (``save(folder)``); :mod:`grasp.plot` draws them.
    (paper Table 4: 84.17 %).
 4. :func:`rotation_errors` — layer 2 leave-one-out, errors split by symmetry (paper Fig. 9:
    87.5 % of asymmetric and 75 % of partially symmetric views within one step).
-5. grasp success needs the simulator's grasp check (grasp.sim), not part of this build.
+5. :func:`grasp_success` — end-to-end grasping with the simulator's grasp check (paper:
+   81.66 % trained, 76.66 % similar novel, 83.33 % completely novel objects).
 6. :func:`timing` — per-stage times against the paper's Table 5 (Matlab).
 
-Scenes for 2, 3 and 6 are rendered with a ``render`` callable; the default is
+Scenes for 2, 3 and 6 are rendered by the simulator (grasp.sim objects) or by
 :func:`grasp.synthetic.render` (exact ray casting of box-and-cylinder objects).
 """
 
@@ -33,7 +34,8 @@ from . import synthetic
 
 __all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResult",
            "classification", "RotationResult", "rotation_errors", "rotation_error",
-           "PlacementResult", "placements", "TimingResult", "timing", "PAPER_TIMING_MS"]
+           "PlacementResult", "placements", "GraspSuccessResult", "grasp_success", "TimingResult",
+           "timing", "PAPER_TIMING_MS", "render_placement"]
 
 #: the paper's figures (Balaguer & Carpin), for comparison
 PAPER = {
@@ -236,10 +238,12 @@ class PlacementResult(_Result):
                f"{self.failures} trials found no object\n",
                _markdown_matrix(self.object_names, self.class_names, self.table), ""]
         d = np.array([t["distance"] for t in self.trials]) if self.trials else np.zeros(0)
-        ok = np.array([t["correct"] for t in self.trials], bool) if self.trials else np.zeros(0, bool)
+        ok = np.array([bool(t["correct"]) for t in self.trials], bool) if self.trials else np.zeros(0, bool)
+        judged = np.array([t["correct"] is not None for t in self.trials], bool) if self.trials else ok
+        d, ok = d[judged], ok[judged]
         if len(d):
             edges = np.quantile(d, [0, 1 / 3, 2 / 3, 1])
-            out.append("| camera distance (m) | trials | accuracy |\n|---|---|---|")
+            out.append("| camera distance (m) | judged trials | accuracy |\n|---|---|---|")
             bins = np.clip(np.searchsorted(edges, d, side="right") - 1, 0, 2)
             for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
                 sel = bins == k
@@ -249,22 +253,61 @@ class PlacementResult(_Result):
         return "\n".join(out) + "\n"
 
 
-def placements(context: _grasp.Context, objects: Mapping[str, "synthetic.SceneObject"],
-               trials: int = 30, expected: Optional[Mapping[str, str]] = None,
-               camera: "synthetic.Camera" = synthetic.Camera(),
-               noise: "synthetic.Noise" = synthetic.Noise(0.0015, 0.002),
-               x_range=(0.45, 0.75), y_range=(-0.2, 0.2), seed: int = 0,
-               render: Optional[Callable] = None, name: str = "random_placements",
-               paper_accuracy: Optional[float] = None, progress: bool = True) -> PlacementResult:
-    """Place each object `trials` times at a random (x, y, θ) on the table, render it, and
-    orient at a grasp point on it. A trial is right when the predicted class is
-    ``expected[object]`` (default: the object's own name — the trained-objects experiment;
-    give the similar trained class for novel objects, the association table of Table 4).
+def _visible_grasp_point(xyz: np.ndarray, labels: np.ndarray, object_label: int = 2) -> Optional[np.ndarray]:
+    """The measured object point nearest the centroid of the object's measured points (the
+    centre of its visible surface), or None when none is visible."""
+    pts = xyz.reshape(-1, 3).astype(float)
+    ok = np.isfinite(pts).all(axis=1) & (labels.reshape(-1) == object_label)
+    if not ok.any():
+        return None
+    cand = pts[ok]
+    return cand[np.argmin(np.linalg.norm(cand - cand.mean(axis=0), axis=1))]
 
-    ``render(obj, camera, noise) -> (xyz, labels)`` defaults to grasp.synthetic.render.
+
+def _is_sim_object(obj) -> bool:
+    return not hasattr(obj, "placed")
+
+
+def render_placement(obj, x: float, y: float, theta: float,
+                     camera: "synthetic.Camera" = synthetic.Camera(), noise=None, seed: int = 0,
+                     scene=None):
+    """Render ``obj`` standing at (x, y) rotated by theta: (xyz, labels, grasp_point, scene).
+
+    Simulator objects (grasp.sim.Object) are rendered by grasp.sim in a copy of ``scene``
+    (default grasp.sim.Scene(); the returned scene holds the placed object, for the grasp
+    check); synthetic ones (grasp.synthetic.SceneObject) by the ray-caster through ``camera``
+    (scene None). The grasp point is the centre of the object's visible surface (None when
+    it is not visible)."""
+    if _is_sim_object(obj):
+        from . import sim
+        scene = scene.copy() if scene is not None else sim.Scene()
+        scene.set_object(obj, x, y, theta)
+        shot = sim.render(scene, noise if noise is not None else sim.NoiseParams(), seed)
+        return shot.xyz, shot.label, _visible_grasp_point(shot.xyz, shot.label, sim.LABEL_OBJECT), scene
+    o = obj.placed(x=x, y=y, theta=theta)
+    noise = noise if noise is not None else synthetic.Noise(0.0015, 0.002)
+    xyz, labels = synthetic.render(o, camera, synthetic.Noise(noise.sigma, noise.outliers, seed), labels=True)
+    return xyz, labels, synthetic.grasp_point(xyz, o, labels), None
+
+
+def placements(context: _grasp.Context, objects: Mapping[str, object],
+               trials: int = 30, expected: Optional[Mapping[str, str]] = None,
+               camera: "synthetic.Camera" = synthetic.Camera(), noise=None,
+               x_range=(0.45, 0.75), y_range=(-0.2, 0.2), seed: int = 0,
+               name: str = "random_placements", paper_accuracy: Optional[float] = None,
+               scene=None, progress: bool = True) -> PlacementResult:
+    """Place each object `trials` times at a random (x, y, θ) on the table, render it, and
+    orient at a grasp point on it (the centre of its visible surface). A trial is right when
+    the predicted class is ``expected[object]`` (default: the object's own name — the
+    trained-objects experiment, Table 3; give the similar trained class for novel objects, the
+    association table of Table 4). Objects whose expected class is None or "" (completely
+    novel ones) are placed and tabulated but not counted in the accuracy.
+
+    ``objects`` maps names to grasp.sim.Object (rendered by the simulator, in ``scene``'s
+    table and camera, default grasp.sim.Scene()) or to grasp.synthetic.SceneObject (rendered
+    by the ray-caster through ``camera``). ``noise``: the renderer's noise (None: its default).
     """
     expected = dict(expected or {n: n for n in objects})
-    render = render or (lambda o, c, n: synthetic.render(o, c, n, labels=True))
     names = list(context.class_names)
     rng = np.random.default_rng(seed)
     table = np.zeros((len(objects), len(names)), dtype=np.int64)
@@ -273,30 +316,111 @@ def placements(context: _grasp.Context, objects: Mapping[str, "synthetic.SceneOb
     if progress:
         from tqdm.auto import tqdm
         jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
-    eye = np.asarray(camera.eye)
     for i, obj_name, shape, k in jobs:
-        o = shape.placed(x=rng.uniform(*x_range), y=rng.uniform(*y_range), theta=rng.uniform(0, 2 * np.pi))
-        xyz, labels = render(o, camera, synthetic.Noise(noise.sigma, noise.outliers, seed * 100003 + len(records) + failures))
-        p_g = synthetic.grasp_point(xyz, o, labels)
+        x, y, theta = rng.uniform(*x_range), rng.uniform(*y_range), rng.uniform(0, 2 * np.pi)
+        xyz, labels, p_g, sc = render_placement(shape, x, y, theta, camera, noise, seed * 100003 + i * 1009 + k, scene)
+        eye = (np.asarray(sc.camera.pose)[:3, 3] if sc is not None else np.asarray(camera.eye, float))
         try:
+            if p_g is None:
+                raise _grasp_errors().NoObjectError("the object is not visible")
             r = context.orient(_grasp.Frame(xyz), p_g)
         except _grasp_errors().NoObjectError:
             failures += 1
             continue
         table[i, r.class_id] += 1
-        records.append({"object": obj_name, "x": o.x, "y": o.y, "theta": o.theta,
-                        "distance": float(np.linalg.norm(np.array([o.x, o.y, 0.0]) - eye)),
+        records.append({"object": obj_name, "x": x, "y": y, "theta": theta,
+                        "distance": float(np.linalg.norm(np.array([x, y, 0.0]) - eye)),
                         "predicted": r.class_name, "confidence": r.confidence,
-                        "correct": r.class_name == expected[obj_name],
-                        "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, o.theta)),
+                        "correct": (r.class_name == expected[obj_name]) if expected.get(obj_name) else None,
+                        "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, theta)),
                         "ms_total": r.timings["total"] * 1e3})
-    acc = float(np.mean([t["correct"] for t in records])) if records else float("nan")
+    judged = [t["correct"] for t in records if t["correct"] is not None]
+    acc = float(np.mean(judged)) if judged else float("nan")
     if paper_accuracy is None:
         paper_accuracy = PAPER["novel_objects_accuracy"] if any(k != v for k, v in expected.items()) \
             else PAPER["random_placements_accuracy"]
     res = PlacementResult(list(objects), names, table, expected, acc, records, failures, paper_accuracy)
     res.name = name
     return res
+
+
+@dataclass
+class GraspSuccessResult(_Result):
+    """End-to-end grasping in the simulator (paper §IV: 81.66 % trained objects × 10
+    rotations, 76.66 % similar novel, 83.33 % completely novel objects)."""
+    rates: Dict[str, float]                # group -> share of successful grasps
+    trials: List[dict]                     # per trial: object, group, theta, class, ok, reason, ...
+    failures: Dict[str, int]               # grasp-check failure reason -> count
+    paper: Dict[str, float] = field(default_factory=lambda: dict(PAPER["grasp_success"]))
+    name = "grasp_success"
+
+    def to_markdown(self) -> str:
+        rows = ["| objects | trials | success | paper |", "|---|---|---|---|"]
+        for g, rate in self.rates.items():
+            n = sum(t["group"] == g for t in self.trials)
+            paper = self.paper.get(g)
+            rows.append(f"| {g} | {n} | {rate:.1%} | {'' if paper is None else f'{paper:.2%}'} |")
+        fails = ", ".join(f"{k}: {v}" for k, v in sorted(self.failures.items())) or "none"
+        return ("# End-to-end grasp success (simulator grasp check)\n\n" + "\n".join(rows) +
+                f"\n\nfailures: {fails}\n")
+
+
+def _group_of(obj) -> str:
+    from . import sim
+    if obj.set == sim.ObjectSet.TRAINING:
+        return "trained"
+    return "similar novel" if obj.similar_to else "completely novel"
+
+
+def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 10,
+                  x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
+                  standoff: float = 0.005, arm=None, progress: bool = True) -> GraspSuccessResult:
+    """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
+    ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
+    visible surface; execute the pose as an arm moving in until contact would
+    (grasp.sim.approach, stopping ``standoff`` before touching); success is the grasp check.
+    Objects are grouped as trained, similar novel (``similar_to`` set) and completely novel.
+    With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable")."""
+    from . import sim
+    hand = hand if hand is not None else sim.Hand()
+    base = scene if scene is not None else sim.Scene()
+    jobs = [(o, k) for o in objects for k in range(rotations)]
+    if progress:
+        from tqdm.auto import tqdm
+        jobs = tqdm(jobs, desc="grasp success", leave=False)
+    records, failures = [], {}
+    errors = _grasp_errors()
+    for obj, k in jobs:
+        theta = 2 * np.pi * k / rotations
+        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, sim.NoiseParams(), seed * 7919 + k, base)
+        rec = {"object": obj.name, "group": _group_of(obj), "theta": theta, "class": None, "ok": False}
+        try:
+            if p_g is None:
+                raise errors.NoObjectError("the object is not visible")
+            r = context.orient(_grasp.Frame(xyz), p_g, arm=arm)
+            rec["class"] = r.class_name
+            if arm is not None and not r.reachable:
+                reason = "unreachable"
+            else:
+                executed = sim.approach(sc, r.pose, standoff=standoff, hand=hand)
+                if executed is None:
+                    reason = "approach misses the object"
+                else:
+                    check = sim.check_grasp(sc, executed, hand)
+                    rec["ok"] = bool(check.ok)
+                    reason = "" if check.ok else str(check.reason.name).lower()
+        except errors.NoObjectError:
+            reason = "no object found"
+        rec["reason"] = reason
+        if reason:
+            failures[reason] = failures.get(reason, 0) + 1
+        records.append(rec)
+    groups = []
+    for r in records:
+        if r["group"] not in groups:
+            groups.append(r["group"])
+    rates = {g: float(np.mean([r["ok"] for r in records if r["group"] == g])) for g in groups}
+    return GraspSuccessResult(rates, records, failures)
 
 
 def _grasp_errors():

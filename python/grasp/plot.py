@@ -14,7 +14,7 @@ from typing import Optional, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["confusion_matrix", "rotation_error_histogram", "timing_bars", "approach",
+__all__ = ["confusion_matrix", "rotation_error_histogram", "timing_bars", "grasp_success_bars", "approach",
            "gripper_lines", "save", "to_png", "show"]
 
 
@@ -91,6 +91,22 @@ def timing_bars(result, ax=None, log: bool = True) -> Figure:
     ax.set_ylabel("milliseconds")
     ax.legend(fontsize="small")
     ax.set_title(f"Per-stage time, median of {result.calls} calls")
+    return fig
+
+
+def grasp_success_bars(result, ax=None) -> Figure:
+    """Grasp success per object group (eval.GraspSuccessResult) beside the paper's rates."""
+    fig, ax = _axes(ax, (6.0, 3.4))
+    groups = list(result.rates)
+    x = np.arange(len(groups))
+    paper = [result.paper.get(g, np.nan) for g in groups]
+    ax.bar(x - 0.2, np.nan_to_num(paper, nan=0.0), 0.4, label="paper", color="0.6")
+    ax.bar(x + 0.2, [result.rates[g] for g in groups], 0.4, label="grasp (simulated)", color="C2")
+    ax.set_xticks(x, groups)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("successful grasps")
+    ax.legend(fontsize="small")
+    ax.set_title("End-to-end grasp success")
     return fig
 
 

@@ -1,0 +1,107 @@
+"""grasp.sim through the bindings: objects, rendering (in place), teacher, grasp check,
+training sets, and the end-to-end experiment."""
+
+import numpy as np
+import pytest
+
+import grasp
+
+sim = pytest.importorskip("grasp.sim", reason="built without the simulator")
+
+
+@pytest.fixture(scope="module")
+def scene():
+    s = sim.Scene()
+    s.set_object(sim.builtin("mug"), 0.6, 0.02, 0.4)
+    return s
+
+
+def test_builtin_objects():
+    names = sim.builtin_names()
+    assert len(names) == 14 and len(sim.training_objects()) == 6 and len(sim.novel_objects()) == 8
+    assert set(sim.SYMMETRY) == set(names)
+    mug = sim.builtin("mug")
+    lo, hi = mug.bounds
+    assert lo[2] == pytest.approx(0.0, abs=1e-9) and hi[2] > 0.05
+    assert mug.vertices.shape[1] == 3 and mug.triangles.shape == (mug.triangle_count, 3)
+    assert {o.similar_to for o in sim.novel_objects()} >= {"", "mug"}
+    with pytest.raises(grasp.InvalidArgumentError, match="mug"):
+        sim.builtin("teapot")
+
+
+def test_render_is_deterministic_and_owned(scene):
+    a, b = sim.render(scene, seed=5), sim.render(scene, seed=5)
+    h, w = scene.camera.height, scene.camera.width
+    assert a.xyz.shape == (h, w, 3) and a.rgb.shape == (h, w, 3) and a.label.shape == (h, w)
+    np.testing.assert_array_equal(a.xyz, b.xyz)
+    assert (a.label == sim.LABEL_OBJECT).sum() > 500
+    assert a.frame.xyz is a.xyz and np.shares_memory(a.frame.rgb, a.rgb)
+    ideal = sim.render(scene, noise=None)
+    assert np.isfinite(ideal.xyz).all(axis=2).mean() > np.isfinite(a.xyz).all(axis=2).mean()
+
+
+def test_render_into_writes_the_given_arrays_in_place(scene):
+    h, w = scene.camera.height, scene.camera.width
+    big = np.zeros((h, w + 8, 3), np.float32)
+    xyz = big[:, 4:4 + w]                      # a strided view: still written in place
+    label = np.zeros((h, w), np.uint8)
+    address = xyz.__array_interface__["data"][0]
+    sim.render_into(scene, xyz, label=label, seed=5)
+    ref = sim.render(scene, seed=5)
+    assert xyz.__array_interface__["data"][0] == address
+    np.testing.assert_array_equal(xyz, ref.xyz)
+    np.testing.assert_array_equal(label, ref.label)
+    assert (big[:, :4] == 0).all()             # nothing outside the view was touched
+    with pytest.raises(TypeError, match="float32"):
+        sim.render_into(scene, np.zeros((h, w, 3), np.float64))
+    ro = np.zeros((h, w, 3), np.float32)
+    ro.flags.writeable = False
+    with pytest.raises(TypeError, match="read-only"):
+        sim.render_into(scene, ro)
+
+
+def test_teacher_poses_pass_the_grasp_check(scene):
+    poses = sim.teach(scene, count=10, seed=2)
+    assert poses.shape[1:] == (4, 4) and 0 < len(poses) <= 10
+    for p in poses:
+        assert sim.check_grasp(scene, p).ok
+    far = poses[0].copy()
+    far[:3, 3] += [0.0, 0.5, 0.0]
+    check = sim.check_grasp(scene, far)
+    assert not check and check.reason != sim.GraspFailure.NONE and check.message
+    executed = sim.approach(scene, poses[0], standoff=0.005)
+    assert executed is not None
+    np.testing.assert_allclose(executed[:3, :3], poses[0][:3, :3])
+
+
+def test_training_set_generation_and_cancellation():
+    ds = grasp.Dataset()
+    summary = sim.generate_training_set(ds, objects=[sim.builtin("mug"), sim.builtin("coffee_can")],
+                                        views=4, demo_stride=2, demo_scale=0.05)
+    assert ds.view_count == summary.views == 8 and ds.demonstration_count == summary.demonstrations > 0
+    assert ds.class_names == ["mug", "coffee_can"]
+    boom = RuntimeError("stop")
+
+    def progress(stage, fraction):
+        raise boom
+
+    fresh = grasp.Dataset()
+    with pytest.raises(RuntimeError) as e:
+        sim.generate_training_set(fresh, views=4, progress=progress)
+    assert e.value is boom and fresh.view_count == 0
+
+
+def test_end_to_end_grasp_success_on_a_simulated_training_set():
+    import grasp.eval as ge
+    objs = [sim.builtin("mug"), sim.builtin("mouthwash")]
+    ds = grasp.Dataset()
+    sim.generate_training_set(ds, objects=objs, views=12, demo_stride=1, demo_scale=0.05)
+    ctx = grasp.Context()
+    ctx.train(ds, grasp.TrainOptions(grid_size=25))
+    res = ge.grasp_success(ctx, objs + [sim.builtin("mug2")], rotations=2, progress=False)
+    assert set(res.rates) == {"trained", "similar novel"}
+    assert len(res.trials) == 6 and all(0 <= r <= 1 for r in res.rates.values())
+    assert sum(res.failures.values()) == sum(not t["ok"] for t in res.trials)
+    assert "81.66%" in res.to_markdown()
+    pl = ge.placements(ctx, {o.name: o for o in objs}, trials=2, progress=False)
+    assert pl.table.sum() + pl.failures == 4
