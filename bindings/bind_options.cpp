@@ -61,7 +61,7 @@ The IQR step is the paper's (1.5); the others were measured (see src/core/prepro
 )doc");
   def_fields(pre, "PreprocessOptions",
              {"table_tolerance", "table_epsilon", "neighbourhood_size", "table_neighbourhoods",
-              "table_stop_fraction", "remove_below_table", "cluster_distance",
+              "table_stop_fraction", "remove_below_table", "cluster_distance", "cluster_gap",
               "max_grasp_point_distance", "iqr_step", "min_object_points"});
   pre.def_readwrite("table_tolerance", &PreprocessOptions::table_tolerance,
                     "Largest angle between a table candidate's normal and up, radians, (0, π/2). Default 10°.")
@@ -77,6 +77,9 @@ The IQR step is the paper's (1.5); the others were measured (see src/core/prepro
                      "Also drop points below the table plane. Default True.")
       .def_readwrite("cluster_distance", &PreprocessOptions::cluster_distance,
                      "Isolation: neighbouring pixels nearer than this are one object, metres. Default 0.015.")
+      .def_readwrite("cluster_gap", &PreprocessOptions::cluster_gap,
+                     "Isolation: pixels up to this many apart along a row, column or diagonal are "
+                     "neighbours, so small holes do not split an object (1..16). Default 4.")
       .def_readwrite("max_grasp_point_distance", &PreprocessOptions::max_grasp_point_distance,
                      "A p_g farther than this from every remaining point finds no object, metres. Default 0.05.")
       .def_readwrite("iqr_step", &PreprocessOptions::iqr_step,

@@ -56,7 +56,13 @@ class OrientResult(C.Structure):
                 ("alpha_t", C.c_double), ("demonstration_distance", C.c_double),
                 ("projected_point", C.c_double * 3), ("object_mean", C.c_double * 3),
                 ("rotation", C.c_double * 9), ("pose", C.c_double * 16), ("kept_points", C.c_uint32),
-                ("reserved0", C.c_uint32), ("ns", C.c_uint64 * 5)]
+                ("reserved0", C.c_uint32), ("ns", C.c_uint64 * 5), ("ik_status", C.c_int32),
+                ("dof", C.c_uint32), ("q", C.c_double * 16), ("ns_ik", C.c_uint64)]
+
+
+class OrientOptions(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("ik_seed_count", C.c_uint32), ("arm", C.c_void_p),
+                ("ik_seed", C.c_void_p)]
 
 
 class CvResult(C.Structure):
@@ -71,7 +77,7 @@ def lib():
     lib = C.CDLL(LIB_PATH)
     lib.grasp_error_message.restype = C.c_char_p
     assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
-    assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 688 and C.sizeof(CvResult) == 48
+    assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 832 and C.sizeof(CvResult) == 48
     return lib
 
 
@@ -185,3 +191,21 @@ def test_model_files_are_interchangeable(lib, c_context, py_context, tmp_path):
     np.testing.assert_array_equal(loaded.orient(xyz, p).pose, py_context.orient(xyz, p).pose)
     info = loaded.model_info()
     assert info.classes == 4 and info.grid_size == OPTIONS_GRID and info.class_names == py_context.class_names
+
+
+def test_orient_with_an_arm_gives_the_same_joints(lib, c_context, py_context):
+    arm = C.c_void_p()
+    check(lib, lib.grasp_arm_open(b"arm_dh", b'{"preset": "wam7"}', C.byref(arm)))
+    try:
+        xyz, p = scene("box", theta=0.8)
+        opts = OrientOptions(C.sizeof(OrientOptions), 0, arm, None)
+        out = OrientResult()
+        out.struct_size = C.sizeof(out)
+        check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p),
+                                    C.byref(opts), C.byref(out)))
+    finally:
+        lib.grasp_arm_close(arm)
+    r = py_context.orient(xyz, p, arm=grasp.Arm.open("arm_dh", {"preset": "wam7"}))
+    assert out.dof == 7 and r.reachable == (out.ik_status == 0)
+    if r.reachable:
+        assert r.q.tolist() == list(out.q[:7])
