@@ -7,6 +7,10 @@ GRASP_CMAKE_BUILD_DIR  reuse this existing CMake build tree (configured with
                        GRASP_BUILD_PYTHON=ON): only `_grasp` is built there, so `make test`
                        compiles the C++ once. Unset: a fresh tree in build/pip/cmake.
 GRASP_BUILD_JOBS       parallel jobs for CMake (default 2).
+
+The shipped driver plugins (arm_dh, camera_files) are built too and packaged in
+grasp/plugins/, which the package puts on GRASP_PLUGIN_PATH when imported, so that
+``grasp.Arm.open("arm_dh", ...)`` works from any installation.
 """
 
 import os
@@ -19,6 +23,8 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
+# The driver plugins shipped in the package (CMake targets, built into <tree>/plugins).
+PLUGINS = ["grasp_arm_dh", "grasp_camera_files"]
 # Keep setuptools' scratch out of the source tree and away from the CMake tree's files.
 PIP_BUILD = ROOT / "build" / "pip"
 
@@ -46,13 +52,17 @@ class CMakeBuild(build_ext):
                                        f"-DPYTHON_EXECUTABLE={sys.executable}",
                                        "-DGRASP_BUILD_PYTHON=ON", "-DGRASP_BUILD_TESTS=OFF",
                                        "-DGRASP_BUILD_BENCH=OFF"])
-        subprocess.check_call(["cmake", "--build", str(tree), "--target", "_grasp", "-j", jobs])
+        subprocess.check_call(["cmake", "--build", str(tree), "--target", "_grasp", *PLUGINS, "-j", jobs])
         built = sorted((tree / "python" / "grasp").glob("_grasp*.so"))
         if not built:
             raise RuntimeError(f"CMake built no _grasp module in {tree / 'python' / 'grasp'}")
         dest = Path(self.get_ext_fullpath(ext.name))
         dest.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(built[-1], dest)
+        plugins = dest.parent / "plugins"
+        plugins.mkdir(exist_ok=True)
+        for name in PLUGINS:
+            shutil.copy2(tree / "plugins" / f"{name}.so", plugins / f"{name}.so")
 
 
 PIP_BUILD.mkdir(parents=True, exist_ok=True)

@@ -141,6 +141,13 @@ Raises:
                              "The arm's kinematic frame 0 in the base frame (4×4).")
       .def_property_readonly("tool", [](const PluginArm& a) { return row_major_16(a.info().tool); },
                              "The tool frame relative to the flange (4×4).")
+      .def_property_readonly("driver", [](const PluginArm& a) {
+        py::dict d;
+        d["name"] = a.library().name();
+        d["version"] = a.library().version();
+        d["path"] = a.library().path();
+        return d;
+      }, "The driver: name, version and the file that was loaded.")
       .def_property_readonly("driver_ik", &PluginArm::driver_ik,
                              "Whether the driver solves IK itself (else the library's numeric solver over its FK).")
       .def("fk", [](const PluginArm& a, const std::vector<double>& q) {

@@ -26,6 +26,15 @@ Submodules: :mod:`grasp.eval` (the paper's experiments), :mod:`grasp.plot` (figu
 numpy ray-caster of box-and-cylinder objects on a table).
 """
 
+import os as _os
+
+# Driver plugins shipped inside the package (an installed wheel): searched after the user's own
+# GRASP_PLUGIN_PATH folders. The plugin host reads the variable at each open.
+_PLUGINS = _os.path.join(_os.path.dirname(__file__), "plugins")
+if _os.path.isdir(_PLUGINS):
+    _os.environ["GRASP_PLUGIN_PATH"] = _os.pathsep.join(
+        p for p in (_os.environ.get("GRASP_PLUGIN_PATH", ""), _PLUGINS) if p)
+
 from . import errors
 from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError, InternalError,
                      InvalidArgumentError, NoObjectError, NotTrainedError, OutOfMemoryError,

@@ -55,3 +55,12 @@ def test_options_take_keywords_and_reject_unknown_ones():
     copy = o.copy()
     copy.grid_size = 7
     assert o.grid_size == 30
+
+
+@pytest.mark.skipif(not os.environ.get("GRASP_EXPECT_INSTALLED"), reason="only when testing the installed package")
+def test_installed_package_ships_its_drivers():
+    shipped = Path(grasp.__file__).resolve().parent / "plugins"
+    assert (shipped / "grasp_arm_dh.so").is_file() and (shipped / "grasp_camera_files.so").is_file()
+    arm = grasp.Arm.open("arm_dh", {"preset": "wam7"})
+    assert Path(arm.driver["path"]).resolve().parent == shipped
+    assert arm.driver["name"] == "arm_dh"
