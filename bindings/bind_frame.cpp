@@ -77,16 +77,14 @@ PyFrame::PyFrame(py::object xyz, py::object rgb, Coords coords) {
                     xyz_stride, rgb_data, rgb_stride);
 }
 
-PyFrame PyFrame::owning(Frame&& frame, bool writeable) {
+PyFrame PyFrame::owning(Frame&& frame) {
   auto* owned = new Frame(std::move(frame));
   py::capsule owner(owned, [](void* p) { delete static_cast<Frame*>(p); });
   const auto h = py::ssize_t(owned->height()), w = py::ssize_t(owned->width());
   PyFrame f;
   f.xyz_ = py::array_t<float>({h, w, py::ssize_t(3)}, const_cast<float*>(owned->xyz().data()), owner);
-  if (!writeable) set_readonly(f.xyz_);
   if (!owned->rgb().empty()) {
     py::array rgb = py::array_t<uint8_t>({h, w, py::ssize_t(3)}, const_cast<uint8_t*>(owned->rgb().data()), owner);
-    if (!writeable) set_readonly(rgb);
     f.rgb_ = rgb;
   }
   f.view_ = owned->view();
@@ -156,7 +154,7 @@ Raises:
           py::gil_scoped_release nogil;
           f = read_pcd(path, coords);
         }
-        return PyFrame::owning(std::move(f), true);
+        return PyFrame::owning(std::move(f));
       }, py::arg("path"), py::arg("coords") = Coords::kBase, R"doc(
 Read an organized PCD file (DATA ascii or binary; float x y z and optional rgb/rgba).
 

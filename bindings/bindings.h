@@ -40,7 +40,7 @@ class PyFrame {
  public:
   PyFrame(py::object xyz, py::object rgb, Coords coords);
   // A frame whose arrays own `frame`'s storage (e.g. read from a file): moved, not copied.
-  static PyFrame owning(Frame&& frame, bool writeable);
+  static PyFrame owning(Frame&& frame);
 
   const FrameView& view() const { return view_; }
   const py::array& xyz() const { return xyz_; }

@@ -238,6 +238,8 @@ def training_set(classes: Optional[Dict[str, SceneObject]] = None, views: int = 
     """A paper-style training set: each class at `views` rotations (10° for 36), and side-grasp
     demonstrations (8 azimuths × 2 heights) at `demo_views` rotations (30° for 12)."""
     from ._grasp import Dataset
+    if views % demo_views:
+        raise ValueError("views must be a multiple of demo_views (each demonstrated view needs a view)")
     classes = shapes() if classes is None else classes
     ds = Dataset()
     items = [(n, s, i) for n, s in classes.items() for i in range(views)]
@@ -247,12 +249,9 @@ def training_set(classes: Optional[Dict[str, SceneObject]] = None, views: int = 
     for name, shape, i in items:
         theta = i * 2 * np.pi / views
         ds.add_view(name, theta, render(shape.placed(theta=theta), camera, replace(noise, seed=noise.seed + i + 1)))
-    step = views // demo_views if views % demo_views == 0 else None
     for name, shape in classes.items():
         for j in range(demo_views):
             theta = j * 2 * np.pi / demo_views
-            if step is None:
-                raise ValueError("views must be a multiple of demo_views (each demonstrated view needs a view)")
             o = shape.placed(theta=theta)
             poses = np.stack([side_grasp(o, theta + k * np.pi / 4, h, 0.04)
                               for k in range(8) for h in (0.03, 0.06)])

@@ -2,7 +2,6 @@
 
 import json
 
-import matplotlib
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
@@ -63,7 +62,6 @@ def test_placements_and_timing(trained):
 
 
 def test_every_plot_function_draws_without_a_display(cv, trained):
-    assert matplotlib.get_backend().lower() in ("agg", "module://matplotlib_inline.backend_inline") or True
     xyz, p = scene()
     figures = [
         gp.confusion_matrix(ge.classification(cv)),
