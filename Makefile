@@ -40,8 +40,9 @@ python-test: build
 		$(VENV_PYTHON) -m pytest -q -p no:cacheprovider tests/python
 	GRASP_NOTEBOOK_QUICK=1 MPLBACKEND=Agg $(VENV_PYTHON) scripts/run-notebook $(NOTEBOOKS)
 
+# The main job: the paper's experiments in the simulator; the report lands in $(BUILD_DIR)/demo.
 demo: build
-	$(BUILD_DIR)/examples/dlopen_client $(BUILD_DIR)/src/libgrasp.so.1
+	$(BUILD_DIR)/tools/grasp/grasp demo --out $(BUILD_DIR)/demo
 
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench

@@ -456,11 +456,19 @@ typedef struct grasp_train_options {
   uint32_t normalize_moments; /* nonzero (default): distance-invariant moments in layer 2
                                  (half's pixel share and μ11/√(μ20 μ02)); 0: the paper's raw
                                  μ00, μ11 */
-  uint32_t reserved0;        /* 0 */
+  uint32_t rotation_method;  /* how layer 2 compares the candidate views with the query:
+                                GRASP_ROTATION_FEATURE (default) or GRASP_ROTATION_MOMENTS */
 } grasp_train_options;
 
+/* Layer 2's comparison of the candidate views (those with the nearest plane normals). */
+#define GRASP_ROTATION_MOMENTS 0 /* the paper: least RMS difference of the left/right halves'
+                                    moments */
+#define GRASP_ROTATION_FEATURE 1 /* least distance between the layer-1 grid features: on the
+                                    simulated training set it places asymmetric objects within
+                                    one view step far more often (docs/ARCHITECTURE.md §1) */
+
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
-  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 0}
+  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1}
 
 /* Set *options to GRASP_TRAIN_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -548,9 +556,14 @@ typedef struct grasp_orient_options {
                              serialised by the library) */
   const double *ik_seed;  /* optional: joints the IK solution should be nearest (radians);
                              NULL: the arm's current joints */
+  uint32_t paper_position; /* 0 (default): T's position is where the demonstrated hand was,
+                              brought back like its rotation (the operator's placement relative
+                              to the object, so the fingers straddle it); nonzero: T's position
+                              is p_g, the paper's T = [R_g | p_g] */
+  uint32_t reserved0;      /* 0 */
 } grasp_orient_options;
 
-#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL}
+#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0}
 
 /* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -566,7 +579,9 @@ typedef struct grasp_orient_result {
   uint32_t candidate_count;                  /* layer 2: views compared by moments */
   uint32_t candidate_view[GRASP_MAX_CANDIDATES];  /* dataset view indices, nearest normal first */
   double candidate_normal_angle[GRASP_MAX_CANDIDATES]; /* radians */
-  double candidate_moment_rms[GRASP_MAX_CANDIDATES];
+  double candidate_score[GRASP_MAX_CANDIDATES];  /* what layer 2 compared: feature distance
+                                                   or moment RMS difference (see
+                                                   grasp_train_options.rotation_method) */
   uint32_t rotation_view;  /* the chosen view (dataset view index) */
   uint32_t demonstration;  /* layer 3: dataset index of the demonstration used */
   double alpha_g;          /* estimated rotation of the object about up, radians [0, 2π) */
@@ -576,7 +591,8 @@ typedef struct grasp_orient_result {
   double projected_point[3];     /* p_p, frame coordinates, metres */
   double object_mean[3];         /* p_m, frame coordinates, metres */
   double rotation[9];            /* R_g, 3x3 row-major, frame coordinates (tool frame axes) */
-  double pose[16];               /* T = [R_g | p_g], 4x4 row-major, frame coordinates */
+  double pose[16];               /* T = [R_g | p], 4x4 row-major, frame coordinates; p is the
+                                    demonstrated position below, or p_g with paper_position */
   uint32_t kept_points;          /* object points after preprocessing */
   uint32_t reserved0;
   uint64_t ns_preprocess, ns_classify, ns_rotation, ns_approach, ns_total; /* wall time, ns */
@@ -586,6 +602,9 @@ typedef struct grasp_orient_result {
   uint32_t dof;           /* joints of the arm, 0 without one */
   double q[GRASP_MAX_DOF]; /* the first dof entries, radians (metres for prismatic joints) */
   uint64_t ns_ik;         /* wall time of the IK, ns (included in ns_total) */
+  double grasp_point[3];  /* p_g as given */
+  double demonstrated_position[3]; /* p_m + R_z(−α_t)(p_d − p_m,d): the chosen demonstration's
+                                      hand position brought back, frame coordinates */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

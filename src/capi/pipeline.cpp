@@ -46,6 +46,7 @@ grasp::TrainOptions to_core(const grasp_train_options& o) {
   t.svm.params.gamma = o.svm_gamma;
   t.rotation.candidates = o.rotation_candidates;
   t.rotation.normalize_moments = o.normalize_moments != 0;
+  t.rotation.method = static_cast<grasp::RotationMethod>(o.rotation_method);
   t.validate();
   return t;
 }
@@ -262,6 +263,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
   grasp::OrientOptions oo;
+  oo.demonstrated_position = oo_c.paper_position == 0;
   if (oo_c.arm) {
     oo.arm = &grasp::plugins::arm_impl(oo_c.arm);
     if (oo_c.ik_seed) {
@@ -283,7 +285,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {
     o.candidate_view[c] = r.rotation.candidates[c].view;
     o.candidate_normal_angle[c] = r.rotation.candidates[c].normal_angle;
-    o.candidate_moment_rms[c] = r.rotation.candidates[c].moment_rms;
+    o.candidate_score[c] = r.rotation.candidates[c].score;
   }
   o.rotation_view = r.rotation.view;
   o.demonstration = r.approach.demonstration;
@@ -307,6 +309,10 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.dof = r.dof;
   for (uint32_t j = 0; j < r.dof && j < GRASP_MAX_DOF; ++j) o.q[j] = r.q[j];
   o.ns_ik = r.ns_ik;
+  for (int i = 0; i < 3; ++i) {
+    o.grasp_point[i] = gp[i];
+    o.demonstrated_position[i] = r.demonstrated_position[i];
+  }
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

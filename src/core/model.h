@@ -54,6 +54,13 @@ struct Model {
   std::vector<ShapeSignature> view_shapes;
   std::vector<double> view_alphas;
   std::vector<uint32_t> view_dataset_index;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_features;  // same order
+  std::vector<const float*> view_feature_rows;  // row pointers into view_features
+
+  // Views of class c for layer 2 (pointers into this model).
+  RotationViews rotation_views(uint32_t c) const;
+  // Sets view_feature_rows from view_features (after building or loading).
+  void index_view_features();
   ApproachTable approach;
   TrainReport report;
 
@@ -84,6 +91,12 @@ std::shared_ptr<const Model> train(const Dataset& dataset, const TrainOptions& o
 struct OrientOptions {
   const Arm* arm = nullptr;        // when set, joint angles are computed
   const double* ik_seed = nullptr; // arm->dof() values, or null: the arm's current joints
+  // Position of the returned pose: the demonstrated hand position brought back (true, the
+  // default: the hand is placed as the operator placed it relative to the object, which keeps
+  // its fingers around the object), or p_g itself (false: the paper's T = [R_g | p_g]).
+  // Measured on the simulated end-to-end experiment (`grasp demo`, 60 grasps of the trained
+  // objects with the WAM): 45.0% succeed with p_g, 76.7% with the demonstrated position.
+  bool demonstrated_position = true;
 };
 
 struct OrientResult {
@@ -93,7 +106,8 @@ struct OrientResult {
   RotationEstimate rotation;  // candidate views as dataset view indices
   double alpha_g = 0;
   ApproachResult approach;
-  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p_g], input coordinates
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p], input coordinates
+  Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();  // input coordinates
   Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // p_m, input coordinates
   // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
   Status ik_status = Status::kOk;
