@@ -101,10 +101,14 @@ Args:
         the frame must then be in base coordinates.
     ik_seed: optional joints (arm.dof values) the IK solution should be nearest (default:
         the arm's current joints).
+    paper_position: False (default): the pose's position is where the demonstrated hand was,
+        brought back like its rotation (the operator's placement relative to the object, so the
+        fingers straddle it); True: p_g itself, the paper's T = [R_g | p_g].
 
 Returns:
-    OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p_g]
-    (``pose``, 4×4, frame coordinates; tool z = approach direction, y = closing direction),
+    OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p]
+    (``pose``, 4×4, frame coordinates; tool z = approach direction, y = closing direction;
+    p the demonstrated position, or p_g with paper_position),
     the demonstration used, per-stage timings and, with an arm, the joints ``q``.
 
 Raises:
@@ -189,12 +193,17 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
         const auto n = py::ssize_t(v.size());
         return owned_array(std::move(v), {n});
       }, "Angle between the object's plane normal and each candidate's, radians.")
-      .def_property_readonly("candidate_moment_rms", [](const PyOrientResult& o) {
+      .def_property_readonly("candidate_scores", [](const PyOrientResult& o) {
         std::vector<double> v;
-        for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].moment_rms);
+        for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].score);
         const auto n = py::ssize_t(v.size());
         return owned_array(std::move(v), {n});
-      }, "RMS moment difference of each candidate.")
+      }, "What layer 2 compared for each candidate: feature distance or moment RMS difference "
+         "(RotationOptions.method).")
+      .def_property_readonly("demonstrated_position", [](const PyOrientResult& o) {
+        return matrix_copy<3, 1>(o.r.demonstrated_position);
+      }, "The chosen demonstration's hand position brought back (3,): the pose's position unless "
+         "paper_position was set.")
       .def_property_readonly("view_alpha", [](const PyOrientResult& o) { return o.r.approach.view_alpha; },
                              "Layer 3: α_d of the demonstrated view used, [0, 2π).")
       .def_property_readonly("alpha_t", [](const PyOrientResult& o) { return o.r.approach.alpha_t; },
@@ -210,7 +219,7 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("rotation", [](const PyOrientResult& o) { return matrix_copy<3, 3>(o.r.approach.rotation); },
                              "R_g (3, 3): columns are the tool axes x, y (closing), z (approach).")
       .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
-                             "T = [R_g | p_g] (4, 4).")
+                             "T = [R_g | p] (4, 4): p the demonstrated position, or p_g with paper_position.")
       .def_readonly("kept_points", &PyOrientResult::kept_points, "Object points after preprocessing.")
       .def_property_readonly("q", [](const PyOrientResult& o) -> py::object {
         if (!o.has_arm || o.r.ik_status != Status::kOk) return py::none();
@@ -376,12 +385,13 @@ Raises:
 Releases the GIL while it runs.
 )doc")
       .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point,
-                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed) {
+                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position) {
              const PyFrame f = frame.get();
              const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
              const auto mdl = c.trained();
              OrientOptions oo;
              oo.arm = arm;
+             oo.demonstrated_position = !paper_position;
              if (ik_seed) {
                require(arm != nullptr, "ik_seed needs an arm");
                require(ik_seed->size() == arm->dof(), "ik_seed has " + std::to_string(ik_seed->size()) +
@@ -399,7 +409,7 @@ Releases the GIL while it runs.
              out.has_arm = arm != nullptr;
              return out;
            }, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
-           kOrientDoc)
+           py::arg("paper_position") = false, kOrientDoc)
       .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
                             const std::optional<PreprocessOptions>& options) {
              const PyFrame f = frame.get();

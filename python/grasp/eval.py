@@ -178,7 +178,7 @@ class RotationResult(_Result):
     step: float                              # the training step, radians
     errors: Dict[str, np.ndarray]            # group -> error per view, radians
     classes: Dict[str, List[str]]            # group -> class names
-    within_one_step: Dict[str, float]        # group -> share of views with error <= one step
+    within_one_step: Dict[str, float]        # group -> share of views within one step (error < 1.5 steps: the true view or a neighbour)
     paper: Dict[str, float] = field(default_factory=lambda: dict(PAPER["rotation_within_one_step"]))
     name = "rotation"
 
@@ -215,7 +215,8 @@ def rotation_errors(cv: _grasp.CrossValidation, symmetry: Mapping[str, int],
         errors.setdefault(group, []).append(e)
         classes.setdefault(group, []).append(name)
     errs = {g: np.concatenate(v) for g, v in errors.items()}
-    within = {g: float(np.mean(e <= step + 1e-9)) if len(e) else float("nan") for g, e in errs.items()}
+    # Within one step: the true view or a neighbour (an error under 1.5 steps).
+    within = {g: float(np.mean(e < 1.5 * step)) if len(e) else float("nan") for g, e in errs.items()}
     return RotationResult(step, errs, classes, within)
 
 

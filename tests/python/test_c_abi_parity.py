@@ -44,25 +44,26 @@ class TrainOptions(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("grid_size", C.c_uint32), ("preprocess", C.c_void_p),
                 ("svm_select", C.c_uint32), ("svm_folds", C.c_uint32), ("svm_degree", C.c_uint32),
                 ("rotation_candidates", C.c_uint32), ("svm_c", C.c_double), ("svm_coef0", C.c_double),
-                ("svm_gamma", C.c_double), ("normalize_moments", C.c_uint32), ("reserved0", C.c_uint32)]
+                ("svm_gamma", C.c_double), ("normalize_moments", C.c_uint32), ("rotation_method", C.c_uint32)]
 
 
 class OrientResult(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("class_id", C.c_uint32), ("class_name", C.c_char_p),
                 ("confidence", C.c_double), ("votes", C.c_uint32), ("candidate_count", C.c_uint32),
                 ("candidate_view", C.c_uint32 * 16), ("candidate_normal_angle", C.c_double * 16),
-                ("candidate_moment_rms", C.c_double * 16), ("rotation_view", C.c_uint32),
+                ("candidate_score", C.c_double * 16), ("rotation_view", C.c_uint32),
                 ("demonstration", C.c_uint32), ("alpha_g", C.c_double), ("view_alpha", C.c_double),
                 ("alpha_t", C.c_double), ("demonstration_distance", C.c_double),
                 ("projected_point", C.c_double * 3), ("object_mean", C.c_double * 3),
                 ("rotation", C.c_double * 9), ("pose", C.c_double * 16), ("kept_points", C.c_uint32),
                 ("reserved0", C.c_uint32), ("ns", C.c_uint64 * 5), ("ik_status", C.c_int32),
-                ("dof", C.c_uint32), ("q", C.c_double * 16), ("ns_ik", C.c_uint64)]
+                ("dof", C.c_uint32), ("q", C.c_double * 16), ("ns_ik", C.c_uint64),
+                ("grasp_point", C.c_double * 3), ("demonstrated_position", C.c_double * 3)]
 
 
 class OrientOptions(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("ik_seed_count", C.c_uint32), ("arm", C.c_void_p),
-                ("ik_seed", C.c_void_p)]
+                ("ik_seed", C.c_void_p), ("paper_position", C.c_uint32), ("reserved0", C.c_uint32)]
 
 
 class CvResult(C.Structure):
@@ -77,7 +78,7 @@ def lib():
     lib = C.CDLL(LIB_PATH)
     lib.grasp_error_message.restype = C.c_char_p
     assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
-    assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 832 and C.sizeof(CvResult) == 48
+    assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 880 and C.sizeof(OrientOptions) == 32 and C.sizeof(CvResult) == 48
     return lib
 
 
@@ -150,7 +151,8 @@ def test_orient_is_identical(lib, c_context, py_context, name, theta):
     n = out.candidate_count
     assert r.candidate_views.tolist() == list(out.candidate_view[:n])
     assert r.candidate_normal_angles.tolist() == list(out.candidate_normal_angle[:n])
-    assert r.candidate_moment_rms.tolist() == list(out.candidate_moment_rms[:n])
+    assert r.candidate_scores.tolist() == list(out.candidate_score[:n])
+    np.testing.assert_array_equal(r.demonstrated_position, np.array(out.demonstrated_position[:]))
     np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
     np.testing.assert_array_equal(r.rotation, np.array(out.rotation[:]).reshape(3, 3))
     np.testing.assert_array_equal(r.object_mean, np.array(out.object_mean[:]))
@@ -198,7 +200,7 @@ def test_orient_with_an_arm_gives_the_same_joints(lib, c_context, py_context):
     check(lib, lib.grasp_arm_open(b"arm_dh", b'{"preset": "wam7"}', C.byref(arm)))
     try:
         xyz, p = scene("box", theta=0.8)
-        opts = OrientOptions(C.sizeof(OrientOptions), 0, arm, None)
+        opts = OrientOptions(C.sizeof(OrientOptions), 0, arm, None, 0, 0)
         out = OrientResult()
         out.struct_size = C.sizeof(out)
         check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p),
@@ -209,3 +211,14 @@ def test_orient_with_an_arm_gives_the_same_joints(lib, c_context, py_context):
     assert out.dof == 7 and r.reachable == (out.ik_status == 0)
     if r.reachable:
         assert r.q.tolist() == list(out.q[:7])
+
+
+def test_paper_position_is_identical(lib, c_context, py_context):
+    xyz, p = scene("ell", theta=2.2)
+    opts = OrientOptions(C.sizeof(OrientOptions), 0, None, None, 1, 0)
+    out = OrientResult()
+    out.struct_size = C.sizeof(out)
+    check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), C.byref(out)))
+    r = py_context.orient(xyz, p, paper_position=True)
+    np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
+    np.testing.assert_allclose(r.pose[:3, 3], p, atol=1e-12)

@@ -41,7 +41,10 @@ def test_orient_on_a_real_capture(trained):
     r = trained.orient(frame, p_g)
     np.testing.assert_allclose(r.rotation.T @ r.rotation, np.eye(3), atol=1e-9)
     assert np.linalg.det(r.rotation) == pytest.approx(1.0)
-    np.testing.assert_allclose(r.pose[:3, 3], p_g, atol=1e-9)
+    np.testing.assert_allclose(r.pose[:3, 3], r.demonstrated_position, atol=1e-9)
+    paper = trained.orient(frame, p_g, paper_position=True)
+    np.testing.assert_allclose(paper.pose[:3, 3], p_g, atol=1e-9)
+    np.testing.assert_array_equal(paper.rotation, r.rotation)
     assert r.class_name in trained.class_names and r.kept_points > 1000
 
 
