@@ -30,6 +30,7 @@ demo: build
 
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench
+	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,8 +1,39 @@
-# Google Benchmark targets: `make bench` runs grasp_bench. Figures are medians of repetitions.
+# Google Benchmark targets: `make bench` runs grasp_bench (then grasp_orient_rss on the model it
+# saved). Figures are medians of repetitions. grasp_bench links libgrasp.so (the C ABI, as a
+# user would) and grasp_core (the stages on their own).
 find_package(benchmark REQUIRED)
 add_executable(grasp_bench
   bench_main.cpp
+  fixture.cpp
+  alloc_hook.cpp
   memory_pass_bench.cpp
+  pipeline_bench.cpp
+  scaling_bench.cpp
 )
-target_link_libraries(grasp_bench PRIVATE grasp_core benchmark::benchmark)
+target_link_libraries(grasp_bench PRIVATE grasp grasp_core benchmark::benchmark)
+target_compile_definitions(grasp_bench PRIVATE
+  GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRASP_BENCH_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 grasp_target_warnings(grasp_bench)
+
+# Peak memory of an orienting process: loads a model, orients, prints ru_maxrss.
+add_executable(grasp_orient_rss orient_rss.c)
+target_link_libraries(grasp_orient_rss PRIVATE grasp)
+grasp_target_warnings(grasp_orient_rss)
+
+# Side by side with scikit-learn: exports the model's view features (and a fixed stratified
+# 5-fold split), and times our SVM's training and prediction on the same folds
+# (bench/svm_vs_sklearn.py runs SVC(kernel="poly") on the export).
+add_executable(grasp_svm_export svm_export.cpp)
+target_link_libraries(grasp_svm_export PRIVATE grasp_core)
+grasp_target_warnings(grasp_svm_export)
+
+# Side by side with PCL (optional: built when PCL is installed). PCL stays out of libgrasp.
+find_package(PCL QUIET COMPONENTS common io filters sample_consensus segmentation)
+if(PCL_FOUND)
+  add_executable(grasp_pcl_compare pcl_compare.cpp)
+  target_include_directories(grasp_pcl_compare SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(grasp_pcl_compare PRIVATE grasp ${PCL_LIBRARIES})
+  target_compile_definitions(grasp_pcl_compare PRIVATE GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  grasp_target_warnings(grasp_pcl_compare)
+endif()

@@ -1,0 +1,418 @@
+// Every stage of grasp_orient on its own, the whole call end to end (simulated 640x480 frames
+// and the real stereo cloud), with the WAM arm, on two threads, and its allocations; training on
+// the paper-size set and model load. Targets (issue 8) are in bench/RESULTS.md.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "alloc_hook.h"
+#include "core/approach.h"
+#include "core/feature.h"
+#include "core/kdtree.h"
+#include "core/model.h"
+#include "core/preprocess.h"
+#include "core/rotation.h"
+#include "fixture.h"
+
+namespace {
+
+using bench::paper;
+using bench::Query;
+
+// The queries of the paper fixture, each preprocessed once (for the per-layer benchmarks).
+struct Prepared {
+  grasp::PreprocessResult object;
+  std::vector<float> feature;
+  Eigen::Vector3d grasp_point;
+  grasp::SvmPrediction pred;
+  double alpha_g = 0;
+  uint32_t width = 0;
+};
+
+const std::vector<Prepared>& prepared() {
+  static const std::vector<Prepared> v = [] {
+    std::vector<Prepared> out;
+    const grasp::Model& m = *paper().model;
+    grasp::PreprocessWorkspace ws;
+    std::vector<uint32_t> counts;
+    std::vector<double> kernel;
+    std::vector<uint32_t> votes;
+    for (const Query& q : paper().queries) {
+      Prepared p;
+      p.grasp_point = Eigen::Vector3d(q.grasp_point[0], q.grasp_point[1], q.grasp_point[2]);
+      grasp::preprocess(q.view(), &p.grasp_point, m.options.preprocess, m.seed, ws, p.object);
+      p.feature.resize(grasp::feature_length(m.options.grid_size));
+      grasp::grid_feature(p.object, q.width, m.options.grid_size, p.feature.data(), counts);
+      p.pred = m.classifier.predict(p.feature.data(), kernel, votes);
+      const grasp::ShapeSignature s = grasp::shape_signature(p.object, q.width, m.options.rotation.normalize_moments);
+      p.alpha_g = grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha;
+      p.width = q.width;
+      out.push_back(std::move(p));
+    }
+    return out;
+  }();
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stages
+
+void BM_Preprocess_Sim640x480(benchmark::State& state) {
+  auto& P = paper();
+  std::vector<grasp_frame> frames;
+  for (const Query& q : P.queries) frames.push_back(q.frame());
+  grasp_preprocess_result r;
+  r.struct_size = sizeof r;
+  size_t i = 0;
+  uint64_t kept = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    bench::check(grasp_preprocess(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r, nullptr), "grasp_preprocess");
+    kept += r.kept;
+  }
+  state.counters["kept_points"] = double(kept) / double(state.iterations());
+}
+BENCHMARK(BM_Preprocess_Sim640x480)->Unit(benchmark::kMillisecond);
+
+void BM_Preprocess_RealCloud(benchmark::State& state) {
+  std::string why;
+  const Query* q = bench::real_cloud(&why);
+  if (!q) {
+    state.SkipWithError(("real cloud " + why).c_str());
+    return;
+  }
+  auto& P = paper();
+  const grasp_frame f = q->frame();
+  grasp_preprocess_result r;
+  r.struct_size = sizeof r;
+  for (auto _ : state) bench::check(grasp_preprocess(P.ctx, &f, q->grasp_point, nullptr, &r, nullptr), "grasp_preprocess");
+  state.counters["kept_points"] = r.kept;
+  state.counters["measured"] = r.measured;
+}
+BENCHMARK(BM_Preprocess_RealCloud)->Unit(benchmark::kMillisecond);
+
+void BM_Feature(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  std::vector<float> f(grasp::feature_length(m.options.grid_size));
+  std::vector<uint32_t> counts;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    grasp::grid_feature(p.object, p.width, m.options.grid_size, f.data(), counts);
+    benchmark::DoNotOptimize(f.data());
+  }
+}
+BENCHMARK(BM_Feature)->Unit(benchmark::kMicrosecond);
+
+void BM_Classify(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  std::vector<double> kernel;
+  std::vector<uint32_t> votes;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    benchmark::DoNotOptimize(m.classifier.predict(p.feature.data(), kernel, votes));
+  }
+  state.counters["support_vectors"] = double(m.classifier.support_vector_count());
+}
+BENCHMARK(BM_Classify)->Unit(benchmark::kMicrosecond);
+
+void BM_FeatureAndClassify(benchmark::State& state) {  // what orient's ns_classify covers
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  std::vector<float> f(grasp::feature_length(m.options.grid_size));
+  std::vector<uint32_t> counts, votes;
+  std::vector<double> kernel;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    grasp::grid_feature(p.object, p.width, m.options.grid_size, f.data(), counts);
+    benchmark::DoNotOptimize(m.classifier.predict(f.data(), kernel, votes));
+  }
+}
+BENCHMARK(BM_FeatureAndClassify)->Unit(benchmark::kMicrosecond);
+
+void BM_Rotation(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    const grasp::ShapeSignature s = grasp::shape_signature(p.object, p.width, m.options.rotation.normalize_moments);
+    benchmark::DoNotOptimize(grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation));
+  }
+}
+BENCHMARK(BM_Rotation)->Unit(benchmark::kMicrosecond);
+
+void BM_Approach(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean));
+  }
+}
+BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
+
+void BM_RotationAndApproach(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    const grasp::ShapeSignature s = grasp::shape_signature(p.object, p.width, m.options.rotation.normalize_moments);
+    const grasp::RotationEstimate r =
+        grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation);
+    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, r.alpha, p.grasp_point, p.object.mean));
+  }
+}
+BENCHMARK(BM_RotationAndApproach)->Unit(benchmark::kMicrosecond);
+
+// kd-tree vs brute force over every demonstration position of the model (24k points), the
+// queries being the demonstrations' own positions jittered by 1 cm.
+struct NnSet {
+  std::vector<Eigen::Vector3f> points, queries;
+  grasp::KdTree3 tree;
+};
+const NnSet& nn_set(size_t n) {
+  static std::vector<std::unique_ptr<NnSet>> cache;
+  for (auto& c : cache)
+    if (c->points.size() == n) return *c;
+  auto s = std::make_unique<NnSet>();
+  const auto& recs = paper().model->approach.records();
+  uint64_t x = 88172645463325252ull;
+  auto rnd = [&] {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return float(double(x >> 11) / double(1ull << 53)) - 0.5f;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const auto& r = recs[i % recs.size()];
+    s->points.push_back(r.relative_position.cast<float>() + Eigen::Vector3f(rnd(), rnd(), rnd()) * (i < recs.size() ? 0.f : 0.02f));
+  }
+  for (size_t i = 0; i < 1024; ++i)
+    s->queries.push_back(s->points[(i * 7919) % n] + Eigen::Vector3f(rnd(), rnd(), rnd()) * 0.02f);
+  s->tree = grasp::KdTree3(s->points);
+  cache.push_back(std::move(s));
+  return *cache.back();
+}
+
+void BM_KdTreeNearest(benchmark::State& state) {
+  const NnSet& s = nn_set(size_t(state.range(0)));
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(s.tree.nearest(s.queries[i++ & 1023]));
+}
+BENCHMARK(BM_KdTreeNearest)->Arg(2000)->Arg(24004)->Arg(240040)->Unit(benchmark::kMicrosecond);
+
+void BM_BruteForceNearest(benchmark::State& state) {
+  const NnSet& s = nn_set(size_t(state.range(0)));
+  size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3f& q = s.queries[i++ & 1023];
+    float best = std::numeric_limits<float>::infinity();
+    int64_t bi = -1;
+    for (size_t k = 0; k < s.points.size(); ++k) {
+      const float d = (s.points[k] - q).squaredNorm();
+      if (d < best) best = d, bi = int64_t(k);
+    }
+    benchmark::DoNotOptimize(bi);
+  }
+}
+BENCHMARK(BM_BruteForceNearest)->Arg(2000)->Arg(24004)->Arg(240040)->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------------------------------------
+// IK on the WAM preset: the poses orient chose for the queries (reachable ones), seeded with the
+// arm's current joints; and an unreachable pose (2 m away), which runs to the iteration cap.
+
+grasp_arm* wam() {
+  static grasp_arm* arm = [] {
+    grasp_arm* a = nullptr;
+    bench::check(grasp_arm_open("arm_dh", "{\"preset\": \"wam7\"}", &a), "grasp_arm_open(arm_dh, wam7)");
+    return a;
+  }();
+  return arm;
+}
+
+struct IkPoses {
+  std::vector<std::vector<double>> reachable;  // 16 each
+  uint32_t dof = 0;
+};
+const IkPoses& ik_poses() {
+  static const IkPoses p = [] {
+    IkPoses out;
+    auto& P = paper();
+    grasp_arm_info info = GRASP_ARM_INFO_INIT;
+    bench::check(grasp_arm_describe(wam(), &info), "grasp_arm_describe");
+    out.dof = info.dof;
+    std::vector<double> q(info.dof);
+    for (const Query& qu : P.queries) {
+      grasp_orient_result r;
+      r.struct_size = sizeof r;
+      const grasp_frame f = qu.frame();
+      bench::check(grasp_orient(P.ctx, &f, qu.grasp_point, nullptr, &r), "grasp_orient");
+      if (grasp_arm_ik(wam(), r.pose, nullptr, q.data(), info.dof) == GRASP_OK)
+        out.reachable.emplace_back(r.pose, r.pose + 16);
+    }
+    return out;
+  }();
+  return p;
+}
+
+void BM_IK_Wam7(benchmark::State& state) {
+  const IkPoses& p = ik_poses();
+  if (p.reachable.empty()) {
+    state.SkipWithError("no reachable pose among the queries");
+    return;
+  }
+  std::vector<double> q(p.dof);
+  size_t i = 0;
+  for (auto _ : state)
+    bench::check(grasp_arm_ik(wam(), p.reachable[i++ % p.reachable.size()].data(), nullptr, q.data(), p.dof), "grasp_arm_ik");
+  state.counters["poses"] = double(p.reachable.size());
+}
+BENCHMARK(BM_IK_Wam7)->Unit(benchmark::kMicrosecond);
+
+void BM_IK_Wam7_UnreachableCap(benchmark::State& state) {
+  const IkPoses& p = ik_poses();
+  double pose[16] = {1, 0, 0, 2.5, 0, 1, 0, 0, 0, 0, 1, 0.3, 0, 0, 0, 1};
+  std::vector<double> q(p.dof);
+  for (auto _ : state) {
+    const int st = grasp_arm_ik(wam(), pose, nullptr, q.data(), p.dof);
+    if (st != GRASP_E_UNREACHABLE) {
+      state.SkipWithError("the 2.5 m pose was not reported unreachable");
+      return;
+    }
+  }
+}
+BENCHMARK(BM_IK_Wam7_UnreachableCap)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// ---------------------------------------------------------------------------------------------
+// End to end
+
+void orient_loop(benchmark::State& state, const std::vector<const Query*>& qs, const grasp_orient_options* oo) {
+  auto& P = paper();
+  std::vector<grasp_frame> frames;
+  for (const Query* q : qs) frames.push_back(q->frame());
+  grasp_orient_result r;
+  r.struct_size = sizeof r;
+  size_t i = 0;
+  uint64_t pre = 0, cls = 0, rot = 0, app = 0, ik = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    bench::check(grasp_orient(P.ctx, &frames[k], qs[k]->grasp_point, oo, &r), "grasp_orient");
+    pre += r.ns_preprocess, cls += r.ns_classify, rot += r.ns_rotation, app += r.ns_approach, ik += r.ns_ik;
+  }
+  const double n = double(state.iterations()) * 1e3;  // → µs per call
+  state.counters["us_preprocess"] = double(pre) / n;
+  state.counters["us_classify"] = double(cls) / n;
+  state.counters["us_rotation"] = double(rot) / n;
+  state.counters["us_approach"] = double(app) / n;
+  if (oo) state.counters["us_ik"] = double(ik) / n;
+}
+
+std::vector<const Query*> sim_queries() {
+  std::vector<const Query*> v;
+  for (const Query& q : paper().queries) v.push_back(&q);
+  return v;
+}
+
+void BM_Orient_Sim640x480(benchmark::State& state) { orient_loop(state, sim_queries(), nullptr); }
+BENCHMARK(BM_Orient_Sim640x480)->Unit(benchmark::kMillisecond);
+
+void BM_Orient_Sim640x480_Wam7(benchmark::State& state) {
+  grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
+  oo.arm = wam();
+  orient_loop(state, sim_queries(), &oo);
+}
+BENCHMARK(BM_Orient_Sim640x480_Wam7)->Unit(benchmark::kMillisecond);
+
+void BM_Orient_RealCloud(benchmark::State& state) {
+  std::string why;
+  const Query* q = bench::real_cloud(&why);
+  if (!q) {
+    state.SkipWithError(("real cloud " + why).c_str());
+    return;
+  }
+  paper();
+  orient_loop(state, {q}, nullptr);
+}
+BENCHMARK(BM_Orient_RealCloud)->Unit(benchmark::kMillisecond);
+
+// Throughput on one shared context: items_per_second with 1 and 2 threads (real time).
+void BM_Orient_Threads(benchmark::State& state) {
+  // The fixture is built before any benchmark starts (bench_main.cpp).
+  auto& P = paper();
+  std::vector<grasp_frame> frames;
+  for (const Query& q : P.queries) frames.push_back(q.frame());
+  grasp_orient_result r;
+  r.struct_size = sizeof r;
+  size_t i = size_t(state.thread_index());
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_Orient_Threads)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Heap allocations inside grasp_orient after the first call on this thread (target: 0).
+void BM_Orient_Allocations(benchmark::State& state) {
+  auto& P = paper();
+  grasp_orient_result r;
+  r.struct_size = sizeof r;
+  std::vector<grasp_frame> frames;
+  for (const Query& q : P.queries) frames.push_back(q.frame());
+  grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
+  oo.arm = state.range(0) ? wam() : nullptr;
+  for (size_t k = 0; k < frames.size(); ++k)  // warm-up: the first call on this thread
+    bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &oo, &r), "grasp_orient");
+  uint64_t allocs = 0, calls = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    bench::alloc_count_start();
+    const int st = grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &oo, &r);
+    allocs += bench::alloc_count_stop();
+    bench::check(st, "grasp_orient");
+    ++calls;
+  }
+  state.counters["allocs_per_call"] = double(allocs) / double(calls);
+}
+BENCHMARK(BM_Orient_Allocations)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------------------------------------
+// Training and model files
+
+void BM_Train_PaperSet(benchmark::State& state) {
+  auto& P = paper();
+  grasp_ctx* ctx = nullptr;
+  bench::check(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), "grasp_ctx_create");
+  for (auto _ : state) bench::check(grasp_train(ctx, P.dataset, nullptr, nullptr, nullptr), "grasp_train");
+  grasp_model_info mi;
+  mi.struct_size = sizeof mi;
+  bench::check(grasp_ctx_model_info(ctx, &mi), "grasp_ctx_model_info");
+  state.counters["views"] = mi.views;
+  state.counters["demonstrations"] = mi.demonstrations;
+  state.counters["cv_accuracy"] = mi.cv_accuracy;
+  state.counters["degree"] = mi.svm_degree;
+  state.counters["C"] = mi.svm_c;
+  grasp_ctx_destroy(ctx);
+}
+BENCHMARK(BM_Train_PaperSet)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_ModelLoad(benchmark::State& state) {
+  auto& P = paper();
+  grasp_ctx* ctx = nullptr;
+  bench::check(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), "grasp_ctx_create");
+  for (auto _ : state) bench::check(grasp_model_load(ctx, P.model_path.c_str()), "grasp_model_load");
+  grasp_ctx_destroy(ctx);
+}
+BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond);
+
+}  // namespace
