@@ -67,6 +67,8 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
                 Rng& rng, PreprocessWorkspace& ws, Plane* best, uint32_t* tried) {
   sample_measured(f, 3000, ws.samples);
   const size_t ns = ws.samples.size();
+  ws.sample_points.resize(ns);
+  for (size_t i = 0; i < ns; ++i) ws.sample_points[i] = point_d(f, ws.samples[i]);
   *tried = 0;
   if (ns < 10) return false;
   const int half = int(o.neighbourhood_size / 2);
@@ -100,8 +102,8 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
       }
     }
     size_t score = 0;
-    for (uint32_t s : ws.samples)
-      if (std::abs(cand.signed_distance(point_d(f, s))) < eps) ++score;
+    for (const Eigen::Vector3d& q : ws.sample_points)
+      if (std::abs(cand.signed_distance(q)) < eps) ++score;
     if (score > best_score) {
       best_score = score;
       *best = cand;
@@ -114,8 +116,7 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   double count = 0;
-  for (uint32_t s : ws.samples) {
-    const Eigen::Vector3d q = point_d(f, s);
+  for (const Eigen::Vector3d& q : ws.sample_points) {
     if (std::abs(best->signed_distance(q)) < eps) {
       sum += q;
       outer += q * q.transpose();
@@ -211,19 +212,26 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     fail(Status::kNoObject, "no support plane within " +
                                 std::to_string(o.table_tolerance * 180 / M_PI) +
                                 "° of up was found (too few measured points, or no table?)");
-  ws.keep.assign(n, 0);
+  // keep[i] for every pixel, and the above-table pixels in ascending order (`above`): the later
+  // steps visit only those instead of scanning all n pixels again (profile: the repeated full
+  // scans of keep[] were most of preprocessing's time).
+  ws.keep.resize(n);
+  ws.above.clear();
   uint32_t measured = 0, kept = 0;
   const Eigen::Vector3f nf = out.table.normal.cast<float>();
   const float off = float(out.table.offset), eps = float(o.table_epsilon);
   for (uint32_t v = 0; v < h; ++v) {
     const float* row = f.row(v);
+    uint8_t* keep_row = ws.keep.data() + size_t(v) * w;
     for (uint32_t u = 0; u < w; ++u) {
+      keep_row[u] = 0;
       const float* p = row + 3 * u;
       if (!is_measured(p)) continue;
       ++measured;
       const float d = nf[0] * p[0] + nf[1] * p[1] + nf[2] * p[2] + off;
       if (std::abs(d) < eps || (o.remove_below_table && d < 0)) continue;
-      ws.keep[size_t(v) * w + u] = 1;
+      keep_row[u] = 1;
+      ws.above.push_back(v * w + u);
       ++kept;
     }
   }
@@ -236,7 +244,8 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   // 2. Isolation: the cluster of the point nearest p_g, or the largest cluster.
   const float cd2 = float(o.cluster_distance * o.cluster_distance);
   const int gap = int(o.cluster_gap);
-  ws.labels.assign(n, -1);
+  ws.labels.resize(n);  // read only where keep[] is set: reset those
+  for (uint32_t i : ws.above) ws.labels[i] = -1;
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
     ws.queue.clear();
     ws.queue.push_back(start);
@@ -272,8 +281,8 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     for (int32_t label = 0;; ++label) {
       uint32_t nearest = 0;
       double best = INFINITY;
-      for (uint32_t i = 0; i < n; ++i) {
-        if (!ws.keep[i] || ws.labels[i] != -1) continue;
+      for (uint32_t i : ws.above) {
+        if (ws.labels[i] != -1) continue;
         const Eigen::Map<const Eigen::Vector3f> p(f.point(i % w, i / w));
         const double d2 = (p - g).squaredNorm();
         if (d2 < best) {
@@ -294,8 +303,8 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   } else {
     uint32_t best_size = 0;
     int32_t next = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-      if (!ws.keep[i] || ws.labels[i] != -1) continue;
+    for (uint32_t i : ws.above) {
+      if (ws.labels[i] != -1) continue;
       const uint32_t size = grow(i, next);
       if (size > best_size) {
         best_size = size;
@@ -304,19 +313,19 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       ++next;
     }
   }
-  uint32_t in_cluster = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    if (ws.keep[i] && ws.labels[i] != chosen) ws.keep[i] = 0;
-    in_cluster += ws.keep[i];
-  }
-  out.removed_isolation = kept - in_cluster;
+  // The chosen cluster's pixels, ascending (in place of `above`).
+  size_t in_cluster = 0;
+  for (uint32_t i : ws.above)
+    if (ws.labels[i] == chosen) ws.above[in_cluster++] = i;
+    else ws.keep[i] = 0;
+  ws.above.resize(in_cluster);
+  out.removed_isolation = kept - uint32_t(in_cluster);
 
   // 3. IQR rule, per axis.
   float lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     ws.axis.clear();
-    for (uint32_t i = 0; i < n; ++i)
-      if (ws.keep[i]) ws.axis.push_back(f.point(i % w, i / w)[a]);
+    for (uint32_t i : ws.above) ws.axis.push_back(f.point(i % w, i / w)[a]);
     float q1, q3;
     quartiles(ws.axis, &q1, &q3);
     const float step = float(o.iqr_step) * (q3 - q1);
@@ -325,8 +334,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   uint32_t umin = w, vmin = h, umax = 0, vmax = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    if (!ws.keep[i]) continue;
+  for (uint32_t i : ws.above) {
     const uint32_t u = i % w, v = i / w;
     const float* p = f.point(u, v);
     if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2]) {

@@ -87,6 +87,8 @@ struct PreprocessResult {
 struct PreprocessWorkspace {
   std::vector<Eigen::Vector3f> transformed;  // sensor input moved into the working frame
   std::vector<uint32_t> samples;             // subsample for plane scoring
+  std::vector<Eigen::Vector3d> sample_points;  // their points
+  std::vector<uint32_t> above;               // above-table pixels, then the object's, ascending
   std::vector<int32_t> labels;               // cluster label per pixel
   std::vector<uint32_t> queue;
   std::vector<uint32_t> cluster_sizes;
