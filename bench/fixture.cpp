@@ -90,6 +90,16 @@ bool render_query(const char* object, double alpha, uint32_t width, uint32_t hei
       const size_t i = size_t(v) * width + u;
       const float* p = &out->xyz[3 * i];
       if (label[i] != GRASP_SIM_LABEL_OBJECT || !grasp::is_measured(p)) continue;
+      // Inside the object: a 5x5 window of measured object pixels (not a mixed pixel or
+      // speckle at an edge).
+      bool inside = u >= 2 && v >= 2 && u + 2 < width && v + 2 < height;
+      for (int dv = -2; inside && dv <= 2; ++dv)
+        for (int du = -2; inside && du <= 2; ++du) {
+          const size_t j = size_t(int(v) + dv) * width + size_t(int(u) + du);
+          inside = label[j] == GRASP_SIM_LABEL_OBJECT && grasp::is_measured(&out->xyz[3 * j]) &&
+                   std::abs(out->xyz[3 * j + 2] - p[2]) < 0.01f;
+        }
+      if (!inside) continue;
       const double d = (u - su) * (u - su) + (v - sv) * (v - sv);
       if (d < best) {
         best = d;

@@ -45,7 +45,13 @@ class Error : public std::runtime_error {
 [[noreturn]] inline void fail(Status status, const std::string& message) { throw Error(status, message); }
 
 // Throw kInvalidArgument with `message` unless `condition` holds.
+// Build the message only on failure (a concatenated message is built by the caller on every
+// call: write `if (!cond) fail(...)` on paths that must not allocate, such as orienting).
 inline void require(bool condition, const std::string& message) {
+  if (!condition) fail(Status::kInvalidArgument, message);
+}
+// A literal message: no std::string (and no heap allocation) unless the condition fails.
+inline void require(bool condition, const char* message) {
   if (!condition) fail(Status::kInvalidArgument, message);
 }
 

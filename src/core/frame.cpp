@@ -12,13 +12,14 @@ FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float
   require(width >= 1 && width <= kMaxFrameSide && height >= 1 && height <= kMaxFrameSide,
           "frame size " + std::to_string(width) + "x" + std::to_string(height) +
               " is outside 1.." + std::to_string(kMaxFrameSide) + " per side");
-  require(coords == Coords::kBase || coords == Coords::kSensor,
-          "frame coords " + std::to_string(static_cast<uint32_t>(coords)) +
+  if (!(coords == Coords::kBase || coords == Coords::kSensor))
+    fail(Status::kInvalidArgument, "frame coords " + std::to_string(static_cast<uint32_t>(coords)) +
               " is neither GRASP_COORDS_BASE nor GRASP_COORDS_SENSOR");
   require(xyz != nullptr, "frame xyz is NULL");
   const size_t xyz_row = size_t(width) * 3 * sizeof(float);
   if (xyz_stride == 0) xyz_stride = xyz_row;
-  require(xyz_stride >= xyz_row, "frame xyz_stride " + std::to_string(xyz_stride) +
+  if (!(xyz_stride >= xyz_row))
+    fail(Status::kInvalidArgument, "frame xyz_stride " + std::to_string(xyz_stride) +
                                      " is smaller than a row of " + std::to_string(width) +
                                      " points (" + std::to_string(xyz_row) + " bytes)");
   require(xyz_stride % alignof(float) == 0 && reinterpret_cast<uintptr_t>(xyz) % alignof(float) == 0,
@@ -26,9 +27,9 @@ FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float
   if (rgb != nullptr) {
     const size_t rgb_row = size_t(width) * 3;
     if (rgb_stride == 0) rgb_stride = rgb_row;
-    require(rgb_stride >= rgb_row, "frame rgb_stride " + std::to_string(rgb_stride) +
-                                       " is smaller than a row of " + std::to_string(width) +
-                                       " pixels (" + std::to_string(rgb_row) + " bytes)");
+    if (!(rgb_stride >= rgb_row))
+      fail(Status::kInvalidArgument, "frame rgb_stride " + std::to_string(rgb_stride) + " is smaller than a row of " +
+                                         std::to_string(width) + " pixels (" + std::to_string(rgb_row) + " bytes)");
   } else {
     rgb_stride = 0;
   }

@@ -244,11 +244,13 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   // 2. Isolation: the cluster of the point nearest p_g, or the largest cluster.
   const float cd2 = float(o.cluster_distance * o.cluster_distance);
   const int gap = int(o.cluster_gap);
-  ws.labels.resize(n);  // read only where keep[] is set: reset those
-  for (uint32_t i : ws.above) ws.labels[i] = -1;
+  // keep[] from here: 0 not above the table, 1 above and not yet in a cluster, 2 in a cluster
+  // (labels[] then holds which; it is read only for those pixels).
+  ws.labels.resize(n);
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
     ws.queue.clear();
     ws.queue.push_back(start);
+    ws.keep[start] = 2;
     ws.labels[start] = label;
     uint32_t size = 0;
     for (size_t qi = 0; qi < ws.queue.size(); ++qi) {
@@ -258,18 +260,25 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       const float* p = f.point(uint32_t(u0), uint32_t(v0));
       // 8 directions, 1..gap pixels away: bridges holes in the depth image.
       static const int du[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-      for (int dir = 0; dir < 8; ++dir)
-        for (int step = 1; step <= gap; ++step) {
+      for (int dir = 0; dir < 8; ++dir) {
+        // The steps that stay inside the image (the walk stops at the border).
+        int steps = gap;
+        if (du[dir] > 0) steps = std::min(steps, int(w) - 1 - u0);
+        if (du[dir] < 0) steps = std::min(steps, u0);
+        if (dv[dir] > 0) steps = std::min(steps, int(h) - 1 - v0);
+        if (dv[dir] < 0) steps = std::min(steps, v0);
+        for (int step = 1; step <= steps; ++step) {
           const int u = u0 + du[dir] * step, v = v0 + dv[dir] * step;
-          if (u < 0 || v < 0 || u >= int(w) || v >= int(h)) break;
           const uint32_t j = uint32_t(v) * w + uint32_t(u);
-          if (!ws.keep[j] || ws.labels[j] != -1) continue;
+          if (ws.keep[j] != 1) continue;  // not above the table, or already in a cluster
           const float* q = f.point(uint32_t(u), uint32_t(v));
           const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
           if (dx * dx + dy * dy + dz * dz >= cd2 * float(step * step)) continue;
+          ws.keep[j] = 2;
           ws.labels[j] = label;
           ws.queue.push_back(j);
         }
+      }
     }
     return size;
   };
@@ -282,7 +291,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       uint32_t nearest = 0;
       double best = INFINITY;
       for (uint32_t i : ws.above) {
-        if (ws.labels[i] != -1) continue;
+        if (ws.keep[i] != 1) continue;
         const Eigen::Map<const Eigen::Vector3f> p(f.point(i % w, i / w));
         const double d2 = (p - g).squaredNorm();
         if (d2 < best) {
@@ -304,7 +313,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     uint32_t best_size = 0;
     int32_t next = 0;
     for (uint32_t i : ws.above) {
-      if (ws.labels[i] != -1) continue;
+      if (ws.keep[i] != 1) continue;
       const uint32_t size = grow(i, next);
       if (size > best_size) {
         best_size = size;
@@ -316,7 +325,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   // The chosen cluster's pixels, ascending (in place of `above`).
   size_t in_cluster = 0;
   for (uint32_t i : ws.above)
-    if (ws.labels[i] == chosen) ws.above[in_cluster++] = i;
+    if (ws.keep[i] == 2 && ws.labels[i] == chosen) ws.above[in_cluster++] = i;
     else ws.keep[i] = 0;
   ws.above.resize(in_cluster);
   out.removed_isolation = kept - uint32_t(in_cluster);

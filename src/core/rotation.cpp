@@ -9,8 +9,8 @@
 namespace grasp {
 
 void RotationOptions::validate() const {
-  require(candidates >= 1 && candidates <= kMaxCandidates,
-          "rotation candidates must be in 1.." + std::to_string(kMaxCandidates));
+  if (!(candidates >= 1 && candidates <= kMaxCandidates))
+    fail(Status::kInvalidArgument, "rotation candidates must be in 1.." + std::to_string(kMaxCandidates));
   require(method == RotationMethod::kMoments || method == RotationMethod::kFeature,
           "rotation method must be moments (0) or feature (1)");
 }
@@ -39,19 +39,29 @@ ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_wi
                                bool normalize_moments) {
   ShapeSignature s;
   // Plane by orthogonal distance regression.
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  // The six distinct sums of the (symmetric) scatter matrix, each summed in point order as the
+  // full d·dᵀ accumulation did (the same values, half the work).
+  double sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   for (const Eigen::Vector3f& p : object.points) {
-    const Eigen::Vector3d d = p.cast<double>() - object.mean;
-    cov += d * d.transpose();
+    const double dx = double(p.x()) - object.mean.x(), dy = double(p.y()) - object.mean.y(),
+                 dz = double(p.z()) - object.mean.z();
+    sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+    syy += dy * dy, syz += dy * dz, szz += dz * dz;
   }
+  Eigen::Matrix3d cov;
+  cov << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   if (es.info() == Eigen::Success) s.normal = es.eigenvectors().col(0).normalized().cast<float>();
 
   // Left / right halves of the mask, split at the bounding box's middle column.
   const double split = 0.5 * (double(object.bbox[0]) + double(object.bbox[2]));
   HalfMoments left, right;
+  // Pixels are ascending: follow the row instead of dividing each index by the width.
+  uint32_t row = 0, row_start = 0;
+  if (!object.pixels.empty()) row = object.pixels.front() / frame_width, row_start = row * frame_width;
   for (uint32_t px : object.pixels) {
-    const double u = px % frame_width, v = px / frame_width;
+    while (px - row_start >= frame_width) ++row, row_start += frame_width;
+    const double u = px - row_start, v = row;
     (u <= split ? left : right).add(u, v);
   }
   auto correlation = [](const HalfMoments& h) {
@@ -102,10 +112,20 @@ RotationEstimate estimate_rotation(const ShapeSignature& query, const float* que
     double sq = 0;
     if (by_feature) {
       const float* f = views.features[cand.view];
-      for (size_t j = 0; j < views.dim; ++j) {
+      // Four partial sums (the one serial chain of 7500 dependent double adds was most of this
+      // layer's time); the float score is unchanged but for the last bits of the double sum.
+      double part[4] = {0, 0, 0, 0};
+      size_t j = 0;
+      for (; j + 4 <= views.dim; j += 4)
+        for (int l = 0; l < 4; ++l) {
+          const double d = double(query_feature[j + l]) - double(f[j + l]);
+          part[l] += d * d;
+        }
+      for (; j < views.dim; ++j) {
         const double d = double(query_feature[j]) - double(f[j]);
-        sq += d * d;
+        part[0] += d * d;
       }
+      sq = (part[0] + part[1]) + (part[2] + part[3]);
       cand.score = float(std::sqrt(sq));
     } else {
       for (int m = 0; m < 4; ++m) {
