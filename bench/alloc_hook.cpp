@@ -1,7 +1,11 @@
 #include "alloc_hook.h"
 
+#include <execinfo.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cstddef>
+#include <cstdlib>
 
 extern "C" {
 void* __libc_malloc(size_t);
@@ -13,8 +17,20 @@ void* __libc_memalign(size_t, size_t);
 namespace {
 std::atomic<bool> g_on{false};
 std::atomic<uint64_t> g_count{0};
+std::atomic<bool> g_in_trace{false};
+// With GRASP_BENCH_ALLOC_TRACE set, each counted allocation prints its call stack to stderr
+// (backtrace_symbols_fd does not allocate).
 inline void note() {
-  if (g_on.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
+  if (!g_on.load(std::memory_order_relaxed)) return;
+  g_count.fetch_add(1, std::memory_order_relaxed);
+  static const bool trace = std::getenv("GRASP_BENCH_ALLOC_TRACE") != nullptr;
+  if (trace && !g_in_trace.exchange(true)) {
+    void* frames[24];
+    const int n = backtrace(frames, 24);
+    backtrace_symbols_fd(frames, n, 2);
+    (void)!write(2, "--\n", 3);
+    g_in_trace.store(false);
+  }
 }
 }  // namespace
 

@@ -4,7 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <limits>
 #include <string>
 #include <vector>
@@ -360,6 +363,48 @@ void BM_Orient_Threads(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
 BENCHMARK(BM_Orient_Threads)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The same as one unambiguous ratio: K calls on one thread against K calls on each of two
+// threads at once (std::thread, each warmed up first, released together), on one context:
+// speedup = 2 t1 / t2. Reported as the counter `speedup` (target ≥ 1.8).
+double orient_wall(int threads, int calls) {
+  auto& P = paper();
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> pool;
+  std::chrono::steady_clock::time_point t0;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      grasp_orient_result r;
+      r.struct_size = sizeof r;
+      std::vector<grasp_frame> frames;
+      for (const Query& q : P.queries) frames.push_back(q.frame());
+      for (size_t k = 0; k < frames.size(); ++k)
+        bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+      ready.fetch_add(1);
+      while (!go.load()) std::this_thread::yield();
+      for (int i = 0; i < calls; ++i) {
+        const size_t k = size_t(i + t) % frames.size();
+        bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+      }
+    });
+  while (ready.load() < threads) std::this_thread::yield();
+  t0 = std::chrono::steady_clock::now();
+  go.store(true);
+  for (auto& th : pool) th.join();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_Orient_TwoThreadSpeedup(benchmark::State& state) {
+  double speedup = 0;
+  for (auto _ : state) {
+    const double t1 = orient_wall(1, 120), t2 = orient_wall(2, 120);
+    speedup = 2 * t1 / t2;
+    state.SetIterationTime(t1 + t2);
+  }
+  state.counters["speedup"] = speedup;
+}
+BENCHMARK(BM_Orient_TwoThreadSpeedup)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 // Heap allocations inside grasp_orient after the first call on this thread (target: 0).
 void BM_Orient_Allocations(benchmark::State& state) {

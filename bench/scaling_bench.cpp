@@ -49,14 +49,27 @@ const std::vector<Query>& sized_queries(uint32_t width) {
       std::fprintf(stderr, "grasp_bench: rendering %s at width %u failed\n", objects[i], width);
       std::exit(2);
     }
-    qs.push_back(std::move(q));
+    // Keep the queries the pipeline finds an object in (reported: the counter `queries`).
+    grasp_orient_result r;
+    r.struct_size = sizeof r;
+    const grasp_frame f = q.frame();
+    if (grasp_orient(bench::paper().ctx, &f, q.grasp_point, nullptr, &r) == GRASP_OK)
+      qs.push_back(std::move(q));
+    else
+      std::fprintf(stderr, "scaling: %s at %ux%u: %s\n", objects[i], width, width * 3 / 4, grasp_error_message());
   }
   return cache[width] = std::move(qs);
 }
 
 void BM_Scale_ImageSize(benchmark::State& state) {
   const uint32_t w = uint32_t(state.range(0));
-  orient_queries(state, bench::paper().ctx, sized_queries(w));
+  const std::vector<Query>& qs = sized_queries(w);
+  if (qs.empty()) {
+    state.SkipWithError("no query found its object at this size");
+    return;
+  }
+  orient_queries(state, bench::paper().ctx, qs);
+  state.counters["queries"] = double(qs.size());
   state.counters["pixels"] = double(w) * (w * 3 / 4);
 }
 BENCHMARK(BM_Scale_ImageSize)->Arg(320)->Arg(640)->Arg(960)->Arg(1280)->Unit(benchmark::kMillisecond);

@@ -9,8 +9,8 @@ namespace grasp {
 
 FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float* xyz,
                      size_t xyz_stride, const uint8_t* rgb, size_t rgb_stride) {
-  require(width >= 1 && width <= kMaxFrameSide && height >= 1 && height <= kMaxFrameSide,
-          "frame size " + std::to_string(width) + "x" + std::to_string(height) +
+  if (!(width >= 1 && width <= kMaxFrameSide && height >= 1 && height <= kMaxFrameSide))
+    fail(Status::kInvalidArgument, "frame size " + std::to_string(width) + "x" + std::to_string(height) +
               " is outside 1.." + std::to_string(kMaxFrameSide) + " per side");
   if (!(coords == Coords::kBase || coords == Coords::kSensor))
     fail(Status::kInvalidArgument, "frame coords " + std::to_string(static_cast<uint32_t>(coords)) +
