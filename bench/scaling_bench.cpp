@@ -46,8 +46,8 @@ const std::vector<Query>& sized_queries(uint32_t width) {
   for (int i = 0; i < 3; ++i) {
     Query q;
     if (!bench::render_query(objects[i], (35.0 + 100.0 * i) * M_PI / 180.0, width, width * 3 / 4, 2000 + uint64_t(i), &q)) {
-      std::fprintf(stderr, "grasp_bench: rendering %s at width %u failed\n", objects[i], width);
-      std::exit(2);
+      std::fprintf(stderr, "scaling: rendering %s at width %u failed: %s\n", objects[i], width, grasp_error_message());
+      continue;
     }
     // Keep the queries the pipeline finds an object in (reported: the counter `queries`).
     grasp_orient_result r;

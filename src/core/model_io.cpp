@@ -31,19 +31,35 @@ constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
 constexpr uint32_t kFormatVersion = 1;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
+// CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8
+// bytes instead of one per byte (profile of grasp_model_load: the bytewise loop was a large
+// share of loading a 14.6 MB paper-size model). Same value as the bytewise definition.
 uint32_t crc32(const char* data, size_t n) {
-  static uint32_t table[256];
+  static uint32_t t[8][256];
   static const bool init = [] {
     for (uint32_t i = 0; i < 256; ++i) {
       uint32_t c = i;
       for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      table[i] = c;
+      t[0][i] = c;
     }
+    for (int k = 1; k < 8; ++k)
+      for (uint32_t i = 0; i < 256; ++i) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFF];
     return true;
   }();
   (void)init;
   uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < n; ++i) c = table[(c ^ uint8_t(data[i])) & 0xFF] ^ (c >> 8);
+  size_t i = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  for (; i + 8 <= n; i += 8) {
+    uint32_t lo, hi;
+    std::memcpy(&lo, data + i, 4);
+    std::memcpy(&hi, data + i + 4, 4);
+    lo ^= c;
+    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
+        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+  }
+#endif
+  for (; i < n; ++i) c = t[0][(c ^ uint8_t(data[i])) & 0xFF] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 
@@ -360,11 +376,16 @@ std::shared_ptr<const Model> load_model(const std::string& path) {
   require(!path.empty(), "model path is empty");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) fail(Status::kIo, "cannot read " + path);
+  // One read into a buffer of the file's size (not a stream that grows and is copied again).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) fail(Status::kIo, "cannot read " + path);
+  in.seekg(0, std::ios::beg);
+  std::string bytes(size_t(size), '\0');
+  in.read(bytes.data(), size);
+  if (in.bad() || in.gcount() != size) fail(Status::kIo, "cannot read " + path);
   try {
-    return deserialize_model(ss.str());
+    return deserialize_model(bytes);
   } catch (const Error& e) {
     fail(e.status(), path + ": " + e.what());
   }
