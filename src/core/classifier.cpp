@@ -333,16 +333,21 @@ SvmPrediction SvmClassifier::predict(const float* x, std::vector<double>& k,
     out.confidence = 1;
     return out;
   }
-  const Eigen::Index m = s_.support.rows();
-  k.resize(size_t(m));
+  const Eigen::Index m = s_.support.rows(), pairs = Eigen::Index(s_.rho.size());
+  k.resize(size_t(m + pairs));  // kernel values, then the pairs' decision values
   const Eigen::Map<const Eigen::VectorXf> q(x, s_.support.cols());
   for (Eigen::Index i = 0; i < m; ++i) k[size_t(i)] = poly_kernel(double(s_.support.row(i).dot(q.transpose())), s_.params);
   votes.assign(s_.classes, 0);
   const Eigen::Map<const Eigen::VectorXd> kv(k.data(), m);
+  // All pairs' sums at once: one column-major matrix-vector product over `coef` (a row-by-row
+  // dot walked the column-major matrix with a stride of `pairs`: at 60 classes most of the
+  // prediction time). Only the summation order of each decision value changes.
+  Eigen::Map<Eigen::VectorXd> dv(k.data() + m, pairs);
+  dv.noalias() = s_.coef * kv;
   size_t p = 0;
   for (uint32_t a = 0; a < s_.classes; ++a)
     for (uint32_t b = a + 1; b < s_.classes; ++b, ++p) {
-      const double f = s_.coef.row(Eigen::Index(p)).dot(kv) - s_.rho[p];
+      const double f = dv[Eigen::Index(p)] - s_.rho[p];
       ++votes[f > 0 ? a : b];
     }
   out.label = uint32_t(std::max_element(votes.begin(), votes.end()) - votes.begin());

@@ -63,8 +63,8 @@ class SvmClassifier {
                              const SvmOptions& options, uint64_t seed,
                              const std::function<bool(double)>& progress, SvmReport* report);
 
-  // Classifies one feature vector (d floats). `scratch` holds support_vector_count() doubles
-  // after the first call; no allocation once it has that size.
+  // Classifies one feature vector (d floats). `scratch` holds support_vector_count() + the
+  // number of class pairs doubles after the first call; no allocation once it has that size.
   SvmPrediction predict(const float* x, std::vector<double>& scratch, std::vector<uint32_t>& votes) const;
 
   uint32_t classes() const { return s_.classes; }
