@@ -46,6 +46,7 @@ demo: build
 
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench
+	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
 
 # Sanitizer suites (C++ core, C ABI, plugins, simulator, tools) in their own build trees.
 test-asan: deps
