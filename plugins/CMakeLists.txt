@@ -1,3 +1,4 @@
-# Driver plugins shipped with grasp (camera_sim lives with the simulator).
+# Driver plugins shipped with grasp.
 add_subdirectory(arm_dh)
 add_subdirectory(camera_files)
+add_subdirectory(camera_sim)

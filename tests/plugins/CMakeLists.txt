@@ -78,6 +78,9 @@ if(EXISTS ${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop)
             ${_pdir}/grasp_camera_files.so)
   set_tests_properties(plugin_check_camera_files_rgbd_folder PROPERTIES LABELS plugins)
 endif()
+add_test(NAME plugin_check_camera_sim
+  COMMAND ${_check} --config "{\"object\": \"mug\", \"turntable_step\": 0.5}" ${_pdir}/grasp_camera_sim.so)
+set_tests_properties(plugin_check_camera_sim PROPERTIES LABELS "plugins;sim")
 add_test(NAME plugin_check_template_arm COMMAND ${_check} ${_pdir}/libgrasp_template_arm.so)
 add_test(NAME plugin_check_template_camera COMMAND ${_check} ${_pdir}/libgrasp_template_camera.so)
 # A driver with a defect fails the checker (the checker can fail).

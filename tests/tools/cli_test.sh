@@ -71,6 +71,13 @@ expect 0 "$G" eval --dataset "$T/ds" --model "$T/model.grasp"
 expect 0 "$G" info "$T/model.grasp"
 grep -q "3 classes" "$T/out" || { echo "FAIL: info" >&2; failures=$((failures + 1)); }
 
+# orient through the simulated camera driver, with joints for the WAM.
+expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
+  --point 0.56,0,0.06 --arm arm_dh --arm-config '{"preset": "wam7"}' --json
+grep -q '"ik_status"' "$T/out" || { echo "FAIL: orient --camera camera_sim" >&2; failures=$((failures + 1)); }
+expect 1 "$G" segment --camera camera_sim --camera-config '{"object": "nosuchobject"}'
+reason "camera_sim"
+
 # orient and segment on a real capture (camera frame, no extrinsics), when the data is there.
 if [ -n "$DATA" ] && [ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" ]; then
   PCD="$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"

@@ -38,7 +38,8 @@ std::unique_ptr<grasp_camera, CameraDeleter> open_camera(const Args& a) {
   std::string plugin = "camera_files", config;
   if (a.has("--camera")) {
     plugin = a.get("--camera");
-    config = a.has("--camera-config") ? read_text(a.get("--camera-config")) : "{}";
+    config = a.get("--camera-config", "{}");
+    if (!config.empty() && config[0] != '{') config = read_text(config);  // a file, or inline JSON
   } else {
     nlohmann::json c = {{"path", a.has("--cloud") ? a.get("--cloud") : a.get("--capture")}};
     if (a.has("--extrinsics")) c["extrinsics"] = nlohmann::json::parse(read_text(a.get("--extrinsics")));
@@ -95,7 +96,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 int cmd_segment(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--help"});
   if (a.has("--help")) {
-    std::fputs("usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F])\n"
+    std::fputs("usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
                "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd] [--json]\n"
                "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
                "  object isolated near --point (the largest object without it). --out writes the object\n"
