@@ -13,6 +13,7 @@ add_library(grasp_core STATIC
   core/approach.cpp
   core/model.cpp
   core/model_io.cpp
+  core/file_io.cpp
   core/dataset_io.cpp
   core/evaluation.cpp
 )

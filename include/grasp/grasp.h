@@ -465,7 +465,8 @@ typedef struct grasp_train_options {
                                     moments */
 #define GRASP_ROTATION_FEATURE 1 /* least distance between the layer-1 grid features: on the
                                     simulated training set it places asymmetric objects within
-                                    one view step far more often (docs/ARCHITECTURE.md §1) */
+                                    one view step far more often (measurements beside
+                                    RotationOptions::method in src/core/rotation.h) */
 
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
   {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1}

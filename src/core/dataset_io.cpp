@@ -1,7 +1,6 @@
 #include "core/dataset_io.h"
 
 #include <dirent.h>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,30 +9,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/random.h"
 
 namespace grasp {
 
 namespace {
-
-std::string parent_of(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
-void sync_folder(const std::string& folder) {
-  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
 
 void make_folder(const std::string& folder) {
   if (::mkdir(folder.c_str(), 0755) != 0 && errno != EEXIST)
@@ -41,15 +27,6 @@ void make_folder(const std::string& folder) {
   struct stat st;
   if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     fail(Status::kIo, folder + " exists and is not a folder");
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) fail(Status::kIo, "cannot read " + path);
-  return ss.str();
 }
 
 // A token unique to this write: time, pid and a counter.
@@ -71,37 +48,6 @@ float pack_rgb(const uint8_t* c) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
-  require(!path.empty(), "file path is empty");
-  static std::atomic<uint64_t> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(Status::kIo, "cannot create " + tmp + ": " + std::strerror(errno));
-  auto fail_io = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, what + " " + tmp + ": " + std::strerror(err));
-  };
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t k = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) fail_io("cannot write");
-    done += size_t(k);
-  }
-  if (::fsync(fd) != 0) fail_io("cannot sync");
-  if (::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, "cannot close " + tmp);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(Status::kIo, "cannot rename " + tmp + " to " + path + ": " + std::strerror(err));
-  }
-  sync_folder(parent_of(path));
-}
 
 void write_pcd(const FrameView& f, const std::string& path) {
   const bool rgb = f.has_rgb();

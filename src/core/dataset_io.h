@@ -37,8 +37,4 @@ Dataset load_dataset(const std::string& folder);
 void write_pcd(const FrameView& frame, const std::string& path);
 Frame read_pcd(const std::string& path, Coords coords);
 
-// Writes `bytes` to `path` atomically (temporary file in the same folder, fsync, rename,
-// fsync of the folder). Throws kIo naming the path.
-void write_file_atomically(const std::string& path, const std::string& bytes);
-
 }  // namespace grasp

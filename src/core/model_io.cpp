@@ -9,15 +9,11 @@
 // Sections, in this order: 1 META (seed, options, class names), 2 SVM (kernel parameters,
 // support vectors, pair coefficients), 3 VIEWS (per-class view signatures and α), 4 DEMOS
 // (approach records). Every count is bounded and every value checked on load.
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
 
-#include "core/dataset_io.h"
+#include "core/file_io.h"
 #include "core/error.h"
 #include "core/model.h"
 
@@ -374,16 +370,7 @@ void save_model(const Model& model, const std::string& path) {
 
 std::shared_ptr<const Model> load_model(const std::string& path) {
   require(!path.empty(), "model path is empty");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
-  // One read into a buffer of the file's size (not a stream that grows and is copied again).
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail(Status::kIo, "cannot read " + path);
-  in.seekg(0, std::ios::beg);
-  std::string bytes(size_t(size), '\0');
-  in.read(bytes.data(), size);
-  if (in.bad() || in.gcount() != size) fail(Status::kIo, "cannot read " + path);
+  const std::string bytes = read_file(path);
   try {
     return deserialize_model(bytes);
   } catch (const Error& e) {

@@ -7,9 +7,11 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "status_of.h"
 #include "training_set.h"
 
 using namespace grasp;
+using grasp::test::status_of;
 
 namespace {
 
@@ -19,14 +21,6 @@ std::string scratch(const std::string& name) {
   return dir;
 }
 
-Status status_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.status();
-  }
-  return Status::kOk;
-}
 
 Dataset small() {
   Dataset ds;

@@ -5,19 +5,10 @@
 #include <limits>
 
 #include "core/error.h"
+#include "status_of.h"
 
 using namespace grasp;
-
-namespace {
-Status status_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.status();
-  }
-  return Status::kOk;
-}
-}  // namespace
+using grasp::test::status_of;
 
 TEST(FrameView, ValidatesSizesStridesAndPointers) {
   std::vector<float> xyz(4 * 3 * 3, 0.f);

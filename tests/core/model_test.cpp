@@ -7,9 +7,11 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "status_of.h"
 #include "training_set.h"
 
 using namespace grasp;
+using grasp::test::status_of;
 
 namespace {
 
@@ -26,14 +28,6 @@ std::shared_ptr<const Model> trained_model() {
   return m;
 }
 
-Status status_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.status();
-  }
-  return Status::kOk;
-}
 
 }  // namespace
 
@@ -146,6 +140,7 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
   EXPECT_EQ(status_of([&] { deserialize_model(bytes + "x"); }), Status::kCorrupt);
   EXPECT_EQ(status_of([&] { load_model("/nonexistent/dir/model"); }), Status::kIo);
+  EXPECT_EQ(status_of([&] { load_model(testing::TempDir()); }), Status::kIo);  // a folder
   EXPECT_EQ(status_of([&] { save_model(*trained_model(), "/nonexistent/dir/model"); }), Status::kIo);
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 
 namespace cli {
@@ -116,6 +118,25 @@ Dataset load_dataset(const std::string& folder) {
   grasp_dataset* d = nullptr;
   check(grasp_dataset_load(folder.c_str(), &d), "cannot read dataset " + folder);
   return Dataset(d);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Failure("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string config_argument(const Args& a, const std::string& flag) {
+  const std::string value = a.get(flag, "{}");
+  return !value.empty() && value[0] == '{' ? value : read_text(value);
+}
+
+double wrap_pi(double a) {
+  double w = std::remainder(a, 2 * M_PI);
+  if (w <= -M_PI) w += 2 * M_PI;
+  return w;
 }
 
 void print_json(const nlohmann::json& doc) { std::cout << doc.dump(2) << std::endl; }

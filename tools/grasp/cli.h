@@ -75,8 +75,26 @@ struct CtxDeleter {
 struct DatasetDeleter {
   void operator()(grasp_dataset* d) const { grasp_dataset_destroy(d); }
 };
+struct CameraDeleter {
+  void operator()(grasp_camera* c) const { grasp_camera_close(c); }
+};
+struct ArmDeleter {
+  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
+};
 using Ctx = std::unique_ptr<grasp_ctx, CtxDeleter>;
 using Dataset = std::unique_ptr<grasp_dataset, DatasetDeleter>;
+using Camera = std::unique_ptr<grasp_camera, CameraDeleter>;
+using Arm = std::unique_ptr<grasp_arm, ArmDeleter>;
+
+// The contents of a text file (Failure naming it when unreadable).
+std::string read_text(const std::string& path);
+
+// A driver configuration flag (--camera-config, --arm-config): inline JSON (it starts with
+// '{'), or the name of a file holding it; "{}" when the flag is absent.
+std::string config_argument(const Args& a, const std::string& flag);
+
+// An angle wrapped into (−π, π].
+double wrap_pi(double a);
 
 Ctx make_context(uint64_t seed);
 Dataset load_dataset(const std::string& folder);

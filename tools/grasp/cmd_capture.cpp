@@ -2,8 +2,6 @@
 // driver (the camera_files driver for --cloud and --capture).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "cli.h"
@@ -14,32 +12,16 @@ namespace cli {
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Failure("cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct CameraDeleter {
-  void operator()(grasp_camera* c) const { grasp_camera_close(c); }
-};
-struct ArmDeleter {
-  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
-};
-
 // The camera a command line names: --cloud FILE.pcd, --capture DIR, or --camera PLUGIN with
 // --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) applies to the
 // file camera.
-std::unique_ptr<grasp_camera, CameraDeleter> open_camera(const Args& a) {
+Camera open_camera(const Args& a) {
   const int sources = int(a.has("--cloud")) + int(a.has("--capture")) + int(a.has("--camera"));
   if (sources != 1) throw UsageError("give exactly one of --cloud FILE.pcd, --capture DIR, --camera PLUGIN");
   std::string plugin = "camera_files", config;
   if (a.has("--camera")) {
     plugin = a.get("--camera");
-    config = a.get("--camera-config", "{}");
-    if (!config.empty() && config[0] != '{') config = read_text(config);  // a file, or inline JSON
+    config = config_argument(a, "--camera-config");
   } else {
     nlohmann::json c = {{"path", a.has("--cloud") ? a.get("--cloud") : a.get("--capture")}};
     if (a.has("--extrinsics")) c["extrinsics"] = nlohmann::json::parse(read_text(a.get("--extrinsics")));
@@ -47,7 +29,7 @@ std::unique_ptr<grasp_camera, CameraDeleter> open_camera(const Args& a) {
   }
   grasp_camera* cam = nullptr;
   check(grasp_camera_open(plugin.c_str(), config.c_str(), &cam), "cannot open camera " + plugin);
-  return std::unique_ptr<grasp_camera, CameraDeleter>(cam);
+  return Camera(cam);
 }
 
 // p_g in the frame's coordinates: --frame base (default) or camera.
@@ -157,13 +139,12 @@ int cmd_orient(int argc, char** argv) {
   check(grasp_camera_capture(cam.get(), &f), "capture");
   double p[3];
   grasp_point_in_frame(a, cam.get(), f, p);
-  std::unique_ptr<grasp_arm, ArmDeleter> arm;
+  Arm arm;
   grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
   if (a.has("--arm")) {
-    std::string config = a.get("--arm-config", "{}");
-    if (!config.empty() && config[0] != '{') config = read_text(config);
     grasp_arm* h = nullptr;
-    check(grasp_arm_open(a.get("--arm").c_str(), config.c_str(), &h), "cannot open arm " + a.get("--arm"));
+    check(grasp_arm_open(a.get("--arm").c_str(), config_argument(a, "--arm-config").c_str(), &h),
+          "cannot open arm " + a.get("--arm"));
     arm.reset(h);
     o.arm = h;
   }

@@ -20,12 +20,6 @@ namespace cli {
 
 namespace {
 
-double wrap_pi(double a) {
-  double w = std::remainder(a, 2 * M_PI);
-  if (w <= -M_PI) w += 2 * M_PI;
-  return w;
-}
-
 // Rotational symmetry of the built-in shapes about their vertical axis, from their geometry
 // (src/sim/object.cpp): 0 = a solid of revolution (rotation is meaningless), 2 = a half turn
 // maps the shape onto itself, 1 = none. Meshes count as asymmetric.
@@ -59,10 +53,6 @@ double median(std::vector<double> v) {
 struct SceneDeleter {
   void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
 };
-struct ArmDeleter {
-  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
-};
-
 // One simulated scene with its frame buffers.
 class World {
  public:
@@ -288,7 +278,7 @@ int cmd_demo(int argc, char** argv) {
   nlohmann::json arm_config = {{"preset", arm_name}, {"base", std::vector<double>(base, base + 16)}};
   grasp_arm* arm_raw = nullptr;
   check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
-  std::unique_ptr<grasp_arm, ArmDeleter> arm(arm_raw);
+  Arm arm(arm_raw);
 
   Timings timings;
   Lcg rng{seed * 7919 + 17};
@@ -300,7 +290,7 @@ int cmd_demo(int argc, char** argv) {
   struct Trial {
     bool oriented = false;
     std::string cls;
-    double confidence = 0, alpha_g = 0;
+    double alpha_g = 0;
     int ik = GRASP_E_INTERNAL;
     int grasp = -1;
     std::string failure;
@@ -326,7 +316,6 @@ int cmd_demo(int argc, char** argv) {
     timings.add(r);
     t.oriented = true;
     t.cls = r.class_name;
-    t.confidence = r.confidence;
     t.alpha_g = r.alpha_g;
     if (!execute) return t;
     t.ik = r.ik_status;

@@ -9,12 +9,6 @@ namespace cli {
 
 namespace {
 
-double wrap_pi(double a) {
-  double w = std::remainder(a, 2 * M_PI);
-  if (w <= -M_PI) w += 2 * M_PI;
-  return w;
-}
-
 struct Scores {
   std::vector<std::string> classes;
   std::vector<uint32_t> truth, predicted;

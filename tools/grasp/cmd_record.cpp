@@ -16,25 +16,6 @@ namespace cli {
 
 namespace {
 
-struct CameraDeleter {
-  void operator()(grasp_camera* c) const { grasp_camera_close(c); }
-};
-struct ArmDeleter {
-  void operator()(grasp_arm* a) const { grasp_arm_close(a); }
-};
-
-std::string config_text(const Args& a, const std::string& flag) {
-  std::string c = a.get(flag, "{}");
-  if (!c.empty() && c[0] != '{') {
-    std::ifstream in(c);
-    if (!in) throw Failure("cannot read " + c);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    c = ss.str();
-  }
-  return c;
-}
-
 const char* kHelp =
     "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
     "                    --out DATASET [--script FILE]\n"
@@ -58,13 +39,13 @@ int cmd_record(int argc, char** argv) {
   a.only({"--help", "--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
   const std::string out = a.require("--out");
   grasp_camera* cam_raw = nullptr;
-  check(grasp_camera_open(a.require("--camera").c_str(), config_text(a, "--camera-config").c_str(), &cam_raw),
+  check(grasp_camera_open(a.require("--camera").c_str(), config_argument(a, "--camera-config").c_str(), &cam_raw),
         "cannot open camera " + a.get("--camera"));
-  std::unique_ptr<grasp_camera, CameraDeleter> cam(cam_raw);
+  Camera cam(cam_raw);
   grasp_arm* arm_raw = nullptr;
-  check(grasp_arm_open(a.require("--arm").c_str(), config_text(a, "--arm-config").c_str(), &arm_raw),
+  check(grasp_arm_open(a.require("--arm").c_str(), config_argument(a, "--arm-config").c_str(), &arm_raw),
         "cannot open arm " + a.get("--arm"));
-  std::unique_ptr<grasp_arm, ArmDeleter> arm(arm_raw);
+  Arm arm(arm_raw);
   grasp_arm_info info = GRASP_ARM_INFO_INIT;
   check(grasp_arm_describe(arm.get(), &info), "arm describe");
 
