@@ -29,6 +29,8 @@ using bench::Query;
 // The queries of the paper fixture, each preprocessed once (for the per-layer benchmarks).
 struct Prepared {
   grasp::PreprocessResult object;
+  grasp::FrameView frame;
+  grasp::ObjectView view;
   std::vector<float> feature;
   Eigen::Vector3d grasp_point;
   grasp::SvmPrediction pred;
@@ -49,10 +51,14 @@ const std::vector<Prepared>& prepared() {
       p.grasp_point = Eigen::Vector3d(q.grasp_point[0], q.grasp_point[1], q.grasp_point[2]);
       grasp::preprocess(q.view(), &p.grasp_point, m.options.preprocess, m.seed, ws, p.object);
       p.feature.resize(grasp::feature_length(m.options.grid_size));
-      grasp::grid_feature(p.object, q.width, m.options.grid_size, p.feature.data(), counts);
+      p.frame = q.view();
+      grasp::object_view(p.frame, p.object, p.view);
+      grasp::grid_feature(p.view, m.options.grid_size, p.feature.data(), counts);
       p.pred = m.classifier.predict(p.feature.data(), kernel, votes);
-      const grasp::ShapeSignature s = grasp::shape_signature(p.object, q.width, m.options.rotation.normalize_moments);
-      p.alpha_g = grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha;
+      const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
+      p.alpha_g = grasp::wrap_angle_2pi(
+          grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha +
+          p.view.bearing);
       p.width = q.width;
       out.push_back(std::move(p));
     }
@@ -103,10 +109,12 @@ void BM_Feature(benchmark::State& state) {
   const grasp::Model& m = *paper().model;
   std::vector<float> f(grasp::feature_length(m.options.grid_size));
   std::vector<uint32_t> counts;
+  grasp::ObjectView view;
   size_t i = 0;
-  for (auto _ : state) {
+  for (auto _ : state) {  // the canonical view (viewpoint estimate included) and the grid
     const Prepared& p = pr[i++ % pr.size()];
-    grasp::grid_feature(p.object, p.width, m.options.grid_size, f.data(), counts);
+    grasp::object_view(p.frame, p.object, view);
+    grasp::grid_feature(view, m.options.grid_size, f.data(), counts);
     benchmark::DoNotOptimize(f.data());
   }
 }
@@ -132,10 +140,12 @@ void BM_FeatureAndClassify(benchmark::State& state) {  // what orient's ns_class
   std::vector<float> f(grasp::feature_length(m.options.grid_size));
   std::vector<uint32_t> counts, votes;
   std::vector<double> kernel;
+  grasp::ObjectView view;
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
-    grasp::grid_feature(p.object, p.width, m.options.grid_size, f.data(), counts);
+    grasp::object_view(p.frame, p.object, view);
+    grasp::grid_feature(view, m.options.grid_size, f.data(), counts);
     benchmark::DoNotOptimize(m.classifier.predict(f.data(), kernel, votes));
   }
 }
@@ -147,7 +157,7 @@ void BM_Rotation(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
-    const grasp::ShapeSignature s = grasp::shape_signature(p.object, p.width, m.options.rotation.normalize_moments);
+    const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
     benchmark::DoNotOptimize(grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation));
   }
 }
@@ -170,7 +180,7 @@ void BM_RotationAndApproach(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
-    const grasp::ShapeSignature s = grasp::shape_signature(p.object, p.width, m.options.rotation.normalize_moments);
+    const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
     const grasp::RotationEstimate r =
         grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation);
     benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, r.alpha, p.grasp_point, p.object.mean));

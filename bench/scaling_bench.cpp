@@ -112,12 +112,13 @@ grasp_ctx* scaled_classes_ctx(uint32_t copies) {
           for (Eigen::Index j = 0; j < d; ++j) m->view_features(row, j) += float(0.1 * sd * gauss());
         m->view_shapes.push_back(base.view_shapes[v]);
         m->view_alphas.push_back(base.view_alphas[v]);
+        m->view_bearings.push_back(base.view_bearings[v]);
         m->view_dataset_index.push_back(uint32_t(labels.size()));
         labels.push_back(k * c0 + c);
       }
       m->class_view_begin.push_back(uint32_t(labels.size()));
     }
-  m->index_view_features();
+  m->index_views();
   grasp::SvmOptions so;
   so.select = false;
   so.params = base.classifier.params();

@@ -6,6 +6,7 @@ add_library(grasp_core STATIC
   core/dataset.cpp
   core/context.cpp
   core/preprocess.cpp
+  core/view.cpp
   core/feature.cpp
   core/classifier.cpp
   core/rotation.cpp

@@ -7,6 +7,7 @@ add_executable(core_tests
   core/dataset_test.cpp
   core/preprocess_test.cpp
   core/feature_test.cpp
+  core/view_test.cpp
   core/classifier_test.cpp
   core/rotation_test.cpp
   core/model_test.cpp

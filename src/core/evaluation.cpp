@@ -94,7 +94,7 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
       for (uint32_t r : train_rows)
         if (vd.labels[r] == vd.labels[t]) {
           shapes.push_back(vd.shapes[r]);
-          alphas.push_back(ds.view(r).alpha);
+          alphas.push_back(wrap_angle_2pi(ds.view(r).alpha - vd.bearings[r]));  // apparent rotation
           rows.push_back(vd.features.row(Eigen::Index(r)).data());
         }
       RotationViews views;
@@ -105,7 +105,9 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
       views.dim = size_t(vd.features.cols());
       cv.estimated_alpha[t] =
           shapes.empty() ? 0.0
-                         : estimate_rotation(vd.shapes[t], vd.features.row(Eigen::Index(t)).data(), views, options.rotation).alpha;
+                         : wrap_angle_2pi(estimate_rotation(vd.shapes[t], vd.features.row(Eigen::Index(t)).data(), views,
+                                                            options.rotation).alpha +
+                                          vd.bearings[t]);
     }
     step(0.6 + 0.4 * double(f + 1) / double(folds));
   }

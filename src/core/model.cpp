@@ -30,10 +30,12 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
   ViewData vd;
   vd.features.resize(Eigen::Index(n), Eigen::Index(dim));
   vd.shapes.resize(n);
+  vd.bearings.resize(n);
   vd.means.resize(n);
   vd.labels.resize(n);
   PreprocessWorkspace pws;
   PreprocessResult obj;
+  ObjectView view;
   std::vector<uint32_t> counts;
   for (size_t i = 0; i < n; ++i) {
     const View& v = ds.view(i);
@@ -43,8 +45,10 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
     } catch (const Error& e) {
       fail(e.status(), describe_view(ds, i) + ": " + e.what());
     }
-    grid_feature(obj, fv.width(), options.grid_size, vd.features.row(Eigen::Index(i)).data(), counts);
-    vd.shapes[i] = shape_signature(obj, fv.width(), options.rotation.normalize_moments);
+    object_view(fv, obj, view);
+    grid_feature(view, options.grid_size, vd.features.row(Eigen::Index(i)).data(), counts);
+    vd.shapes[i] = shape_signature(view, options.rotation.normalize_moments);
+    vd.bearings[i] = view.bearing;
     vd.means[i] = obj.mean;
     vd.labels[i] = v.class_id;
     if (progress) progress(double(i + 1) / double(n));
@@ -56,16 +60,18 @@ RotationViews Model::rotation_views(uint32_t c) const {
   RotationViews v;
   const uint32_t begin = class_view_begin[c];
   v.shapes = view_shapes.data() + begin;
-  v.alphas = view_alphas.data() + begin;
+  v.alphas = view_apparent.data() + begin;
   v.features = view_feature_rows.data() + begin;
   v.count = class_view_begin[c + 1] - begin;
   v.dim = size_t(view_features.cols());
   return v;
 }
 
-void Model::index_view_features() {
+void Model::index_views() {
   view_feature_rows.resize(size_t(view_features.rows()));
   for (Eigen::Index i = 0; i < view_features.rows(); ++i) view_feature_rows[size_t(i)] = view_features.row(i).data();
+  view_apparent.resize(view_alphas.size());
+  for (size_t i = 0; i < view_alphas.size(); ++i) view_apparent[i] = wrap_angle_2pi(view_alphas[i] - view_bearings[i]);
 }
 
 void TrainOptions::validate() const {
@@ -128,6 +134,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
     model->class_view_begin[c + 1] = model->class_view_begin[c] + views_per_class[c];
   model->view_shapes.resize(n);
   model->view_alphas.resize(n);
+  model->view_bearings.resize(n);
   model->view_dataset_index.resize(n);
   model->view_features.resize(features.rows(), features.cols());
   std::vector<uint32_t> fill(model->class_view_begin.begin(), model->class_view_begin.end() - 1);
@@ -135,10 +142,11 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
     const uint32_t slot = fill[labels[i]]++;
     model->view_shapes[slot] = shapes[i];
     model->view_alphas[slot] = ds.view(i).alpha;
+    model->view_bearings[slot] = vd.bearings[i];
     model->view_dataset_index[slot] = uint32_t(i);
     model->view_features.row(slot) = features.row(Eigen::Index(i));
   }
-  model->index_view_features();
+  model->index_views();
 
   // Layer 3: demonstrations relative to their object's cloud mean.
   t0 = now_ns();
@@ -191,7 +199,8 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
 
   // Layer 1.
   ws.feature.resize(feature_length(m.options.grid_size));
-  grid_feature(ws.object, frame.width(), m.options.grid_size, ws.feature.data(), ws.counts);
+  object_view(frame, ws.object, ws.view);
+  grid_feature(ws.view, m.options.grid_size, ws.feature.data(), ws.counts);
   const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
   out.class_id = pred.label;
   out.votes = pred.votes;
@@ -199,12 +208,14 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
   const uint64_t t_cls = now_ns();
 
   // Layer 2.
-  const ShapeSignature shape = shape_signature(ws.object, frame.width(), m.options.rotation.normalize_moments);
+  const ShapeSignature shape = shape_signature(ws.view, m.options.rotation.normalize_moments);
   const uint32_t begin = m.class_view_begin[pred.label];
   out.rotation = estimate_rotation(shape, ws.feature.data(), m.rotation_views(pred.label), m.options.rotation);
   for (uint32_t c = 0; c < out.rotation.candidate_count; ++c)
     out.rotation.candidates[c].view = m.view_dataset_index[begin + out.rotation.candidates[c].view];
   out.rotation.view = m.view_dataset_index[begin + out.rotation.view];
+  // The matched view's apparent rotation, seen from this camera's bearing.
+  out.rotation.alpha = wrap_angle_2pi(out.rotation.alpha + ws.view.bearing);
   out.alpha_g = out.rotation.alpha;
   const uint64_t t_rot = now_ns();
 

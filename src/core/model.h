@@ -53,14 +53,19 @@ struct Model {
   std::vector<uint32_t> class_view_begin;
   std::vector<ShapeSignature> view_shapes;
   std::vector<double> view_alphas;
+  // Bearing of each view's camera as seen from the object (core/view.h; 0 when unknown), and
+  // the apparent rotation α − bearing in [0, 2π) layer 2 matches on (set by index_views).
+  std::vector<double> view_bearings;
+  std::vector<double> view_apparent;
   std::vector<uint32_t> view_dataset_index;
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_features;  // same order
   std::vector<const float*> view_feature_rows;  // row pointers into view_features
 
   // Views of class c for layer 2 (pointers into this model).
   RotationViews rotation_views(uint32_t c) const;
-  // Sets view_feature_rows from view_features (after building or loading).
-  void index_view_features();
+  // Sets view_feature_rows and view_apparent from view_features, view_alphas and
+  // view_bearings (after building or loading).
+  void index_views();
   ApproachTable approach;
   TrainReport report;
 
@@ -68,10 +73,11 @@ struct Model {
 };
 
 // What training computes for each view of a dataset: its grid feature (one row each), shape
-// signature, preprocessed cloud mean and class.
+// signature, camera bearing, preprocessed cloud mean and class.
 struct ViewData {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features;
   std::vector<ShapeSignature> shapes;
+  std::vector<double> bearings;
   std::vector<Eigen::Vector3d> means;
   std::vector<uint32_t> labels;
 };
@@ -120,6 +126,7 @@ struct OrientResult {
 struct OrientWorkspace {
   PreprocessWorkspace pre;
   PreprocessResult object;
+  ObjectView view;
   std::vector<float> feature;
   std::vector<uint32_t> counts;
   std::vector<double> kernel;

@@ -1,13 +1,14 @@
-// Model file format, version 1 (all integers and floats little-endian):
+// Model file format, version 2 (all integers and floats little-endian):
 //
 //   "GRASPMDL"            8 bytes magic
-//   u32 format_version    1
+//   u32 format_version    2 (1: before the canonical view of core/view.h — its features are
+//                            not comparable with today's, so it is refused: retrain)
 //   u32 section_count     4
 //   section × count:      u32 tag, u32 crc32 of payload, u64 payload length, payload
 //   nothing after the last section
 //
 // Sections, in this order: 1 META (seed, options, class names), 2 SVM (kernel parameters,
-// support vectors, pair coefficients), 3 VIEWS (per-class view signatures and α), 4 DEMOS
+// support vectors, pair coefficients), 3 VIEWS (per-class view signatures, α and camera bearing), 4 DEMOS
 // (approach records). Every count is bounded and every value checked on load.
 #include <cmath>
 #include <cstring>
@@ -24,7 +25,7 @@ namespace grasp {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
 // CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8
@@ -197,6 +198,7 @@ std::string serialize_model(const Model& m) {
     views.put_bytes(m.view_shapes[i].normal.data(), sizeof(float) * 3);
     views.put_bytes(m.view_shapes[i].moments, sizeof(float) * 4);
     views.put(m.view_alphas[i]);
+    views.put(m.view_bearings[i]);
     views.put(m.view_dataset_index[i]);
   }
   views.put_bytes(m.view_features.data(), sizeof(float) * size_t(m.view_features.size()));
@@ -232,6 +234,9 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
   if (version > kFormatVersion)
     fail(Status::kVersion, "model file format " + std::to_string(version) +
                                " is newer than this library's " + std::to_string(kFormatVersion));
+  if (version == 1)
+    fail(Status::kVersion, "model file format 1 was written by an older grasp whose layer-1 features "
+                           "are not comparable with this library's (canonical views); train the model again");
   head.check(version == kFormatVersion, "unknown format version");
   head.check(head.get<uint32_t>() == 4, "unexpected section count");
 
@@ -312,9 +317,10 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     for (uint32_t c = 0; c < classes; ++c)
       r.check(m->class_view_begin[c + 1] > m->class_view_begin[c], "a class has no views");
     const uint32_t n = m->class_view_begin[classes];
-    r.check(n <= kMaxViews && uint64_t(n) * 40 <= payload[2].size(), "view count larger than the section");
+    r.check(n <= kMaxViews && uint64_t(n) * 48 <= payload[2].size(), "view count larger than the section");
     m->view_shapes.resize(n);
     m->view_alphas.resize(n);
+    m->view_bearings.resize(n);
     m->view_dataset_index.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
       r.get_bytes(m->view_shapes[i].normal.data(), sizeof(float) * 3);
@@ -325,6 +331,8 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
       for (float x : m->view_shapes[i].moments) r.check(std::isfinite(x), "non-finite moment");
       m->view_alphas[i] = r.get_finite();
       r.check(m->view_alphas[i] >= 0 && m->view_alphas[i] < 2 * M_PI, "view α outside [0, 2π)");
+      m->view_bearings[i] = r.get_finite();
+      r.check(std::abs(m->view_bearings[i]) <= M_PI + 1e-9, "view bearing outside [−π, π]");
       m->view_dataset_index[i] = r.get<uint32_t>();
     }
     const size_t dim = feature_length(m->options.grid_size);
@@ -333,7 +341,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     r.get_bytes(m->view_features.data(), sizeof(float) * size_t(n) * dim);
     r.check(m->view_features.allFinite(), "non-finite view feature");
     r.finish();
-    m->index_view_features();
+    m->index_views();
   }
 
   {

@@ -35,16 +35,13 @@ struct HalfMoments {
 
 }  // namespace
 
-ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_width,
-                               bool normalize_moments) {
+ShapeSignature shape_signature(const ObjectView& object, bool normalize_moments) {
   ShapeSignature s;
-  // Plane by orthogonal distance regression.
-  // The six distinct sums of the (symmetric) scatter matrix, each summed in point order as the
-  // full d·dᵀ accumulation did (the same values, half the work).
+  // Plane by orthogonal distance regression over the offsets (already centred on the mean).
+  // The six distinct sums of the (symmetric) scatter matrix.
   double sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-  for (const Eigen::Vector3f& p : object.points) {
-    const double dx = double(p.x()) - object.mean.x(), dy = double(p.y()) - object.mean.y(),
-                 dz = double(p.z()) - object.mean.z();
+  for (const Eigen::Vector3f& p : object.offsets) {
+    const double dx = p.x(), dy = p.y(), dz = p.z();
     sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
     syy += dy * dy, syz += dy * dz, szz += dz * dz;
   }
@@ -53,17 +50,10 @@ ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_wi
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   if (es.info() == Eigen::Success) s.normal = es.eigenvectors().col(0).normalized().cast<float>();
 
-  // Left / right halves of the mask, split at the bounding box's middle column.
-  const double split = 0.5 * (double(object.bbox[0]) + double(object.bbox[2]));
+  // Left / right halves of the canonical image, split at the box's middle.
+  const double split = object.box_min.x() + 0.5 * object.box_size.x();
   HalfMoments left, right;
-  // Pixels are ascending: follow the row instead of dividing each index by the width.
-  uint32_t row = 0, row_start = 0;
-  if (!object.pixels.empty()) row = object.pixels.front() / frame_width, row_start = row * frame_width;
-  for (uint32_t px : object.pixels) {
-    while (px - row_start >= frame_width) ++row, row_start += frame_width;
-    const double u = px - row_start, v = row;
-    (u <= split ? left : right).add(u, v);
-  }
+  for (const Eigen::Vector2f& q : object.image) (q.x() < split ? left : right).add(q.x(), q.y());
   auto correlation = [](const HalfMoments& h) {
     const double den = std::sqrt(h.mu20() * h.mu02());
     return den > 0 ? h.mu11() / den : 0.0;

@@ -2,12 +2,16 @@
 //
 // Every training view keeps a shape signature: the normal of its best-fit plane (orthogonal
 // distance regression: the direction of least spread of the centred object points) and the
-// central moments of the left and right halves of its binary pixel mask. For a query, the views
+// central moments of the left and right halves of its binary mask. For a query, the views
 // of the predicted class are ranked by the angle between normals (normals have no sign: the
 // angle uses |cos|), the `candidates` nearest are kept, and among them the view whose moments
 // differ least in RMS gives α_g.
 //
-// Moments: the mask is split at the middle column of the object's pixel bounding box. The
+// Both are taken in the object's canonical view (core/view.h): the offsets turned to the
+// camera's bearing and the mask in the virtual camera's image. The views' rotations are then
+// apparent ones (α − bearing): the caller adds the query's bearing back.
+//
+// Moments: the mask is split at the middle column of the object's bounding box. The
 // paper compares μ00 and μ11 of each half. By default they are normalised so that the
 // comparison does not depend on the object's distance from the camera (which changes between
 // training and use): μ00 becomes the half's share of the object's pixels, and μ11 the
@@ -19,7 +23,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/preprocess.h"
+#include "core/view.h"
 
 namespace grasp {
 
@@ -51,9 +55,8 @@ struct ShapeSignature {
   float moments[4] = {0, 0, 0, 0};                    // left μ00, left μ11, right μ00, right μ11
 };
 
-// Signature of a preprocessed object in a frame `frame_width` pixels wide.
-ShapeSignature shape_signature(const PreprocessResult& object, uint32_t frame_width,
-                               bool normalize_moments);
+// Signature of an object's canonical view (core/view.h).
+ShapeSignature shape_signature(const ObjectView& object, bool normalize_moments);
 
 struct RotationCandidate {
   uint32_t view = 0;      // index into the views given to estimate_rotation
@@ -63,7 +66,7 @@ struct RotationCandidate {
 
 struct RotationEstimate {
   uint32_t view = 0;   // the chosen view (index into the given views)
-  double alpha = 0;    // its α, radians in [0, 2π)
+  double alpha = 0;    // its entry of RotationViews::alphas
   uint32_t candidate_count = 0;
   RotationCandidate candidates[kMaxCandidates];  // nearest normals first
 };
@@ -72,7 +75,7 @@ struct RotationEstimate {
 // RotationMethod::kFeature their grid features (`features[i]` → dim floats).
 struct RotationViews {
   const ShapeSignature* shapes = nullptr;
-  const double* alphas = nullptr;
+  const double* alphas = nullptr;  // apparent rotations (α − bearing), radians
   const float* const* features = nullptr;
   uint32_t count = 0;
   size_t dim = 0;

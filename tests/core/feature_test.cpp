@@ -8,14 +8,16 @@ using namespace grasp;
 
 namespace {
 
-std::vector<float> feature_of(const Frame& f, uint32_t grid, PreprocessResult* keep = nullptr) {
+std::vector<float> feature_of(const Frame& f, uint32_t grid, ObjectView* keep = nullptr) {
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
+  ObjectView view;
+  object_view(f.view(), r, view);
   std::vector<float> out(feature_length(grid));
   std::vector<uint32_t> counts;
-  grid_feature(r, f.width(), grid, out.data(), counts);
-  if (keep) *keep = r;
+  grid_feature(view, grid, out.data(), counts);
+  if (keep) *keep = view;
   return out;
 }
 
@@ -56,8 +58,11 @@ TEST(Feature, NearlyInvariantUnderAChangeOfDistance) {
 TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
   // A 3 × 2 pixel object: the paper's floor(Δ) would be 0. Every pixel lands in a cell inside
   // the grid, the last pixel column in the last grid column, and the cells are the points.
+  // The frame around it measured nothing: no viewpoint, so the paper's pixel grid.
   PreprocessResult r;
   const uint32_t width = 10;
+  const std::vector<float> nothing(size_t(width) * 8 * 3, NAN);
+  const FrameView frame(width, 8, Coords::kBase, nothing.data(), 0);
   for (uint32_t v = 4; v < 6; ++v)
     for (uint32_t u = 2; u < 5; ++u) {
       r.pixels.push_back(v * width + u);
@@ -68,7 +73,10 @@ TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
   const uint32_t g = 50;
   std::vector<float> out(feature_length(g), -99.f);
   std::vector<uint32_t> counts;
-  grid_feature(r, width, g, out.data(), counts);
+  ObjectView view;
+  object_view(frame, r, view);
+  ASSERT_FALSE(view.from_viewpoint);
+  grid_feature(view, g, out.data(), counts);
   uint32_t filled = 0;
   for (uint32_t c : counts) filled += c > 0;
   EXPECT_EQ(filled, 6u);
@@ -80,7 +88,7 @@ TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
   // Empty cells are exactly 0.
   EXPECT_EQ(out[3 * (size_t(49) * g + 49)], 0.f);
   // Grid equal to the box: one pixel per cell, the last index is G − 1, never G.
-  grid_feature(r, width, 3, out.data(), counts);
+  grid_feature(view, 3, out.data(), counts);
   EXPECT_EQ(counts.size(), 9u);
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(counts[i], 1u);
 }

@@ -136,8 +136,11 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
     EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
   }
   std::string future = bytes;
-  future[8] = 2;  // format version 2
+  future[8] = 3;  // format version 3
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
+  std::string old = bytes;
+  old[8] = 1;  // format version 1: features of another kind, refused with a request to retrain
+  EXPECT_EQ(status_of([&] { deserialize_model(old); }), Status::kVersion);
   EXPECT_EQ(status_of([&] { deserialize_model(bytes + "x"); }), Status::kCorrupt);
   EXPECT_EQ(status_of([&] { load_model("/nonexistent/dir/model"); }), Status::kIo);
   EXPECT_EQ(status_of([&] { load_model(testing::TempDir()); }), Status::kIo);  // a folder

@@ -23,11 +23,13 @@ Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
+  ObjectView view;
+  object_view(f.view(), r, view);
   Sample s;
-  s.shape = shape_signature(r, f.width(), true);
+  s.shape = shape_signature(view, true);
   s.feature.resize(feature_length(kGrid));
   std::vector<uint32_t> counts;
-  grid_feature(r, f.width(), kGrid, s.feature.data(), counts);
+  grid_feature(view, kGrid, s.feature.data(), counts);
   return s;
 }
 
