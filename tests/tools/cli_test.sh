@@ -126,6 +126,22 @@ for section in training_set training leave_one_out random_placements novel_objec
   grep -q "\"$section\"" "$T/demo/results.json" || { echo "FAIL: results.json lacks $section" >&2; failures=$((failures + 1)); }
 done
 [ -s "$T/demo/report.md" ] || { echo "FAIL: no report.md" >&2; failures=$((failures + 1)); }
+expect 2 "$G" demo --train a,b  # --train needs --mesh-dir
+reason "need --mesh-dir"
+
+# The same experiments on the YCB scans (when the shared data is there): a mesh that is not
+# in the folder is a usage error naming what is; the quick run has every section.
+if [ -n "$DATA" ] && [ -d "$DATA/meshes/ycb/025_mug" ]; then
+  expect 2 "$G" demo --quick --mesh-dir "$DATA/meshes/ycb" --train 025_mug,no_such_thing --out "$T/ycb"
+  reason "no mesh \"no_such_thing\""
+  expect 0 "$G" demo --quick --mesh-dir "$DATA/meshes/ycb" --out "$T/ycb" --json
+  for section in training_set leave_one_out random_placements novel_objects rotation grasp_success timing_ms; do
+    grep -q "\"$section\"" "$T/ycb/results.json" || { echo "FAIL: YCB results.json lacks $section" >&2; failures=$((failures + 1)); }
+  done
+  grep -q '"035_power_drill"' "$T/ycb/results.json" || { echo "FAIL: YCB run without the drill" >&2; failures=$((failures + 1)); }
+else
+  echo "skipped: the YCB demo (no $DATA/meshes/ycb)"
+fi
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures check(s) failed" >&2

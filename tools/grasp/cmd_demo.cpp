@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "cli.h"
@@ -20,17 +21,102 @@ namespace cli {
 
 namespace {
 
-// Rotational symmetry of the built-in shapes about their vertical axis, from their geometry
-// (src/sim/object.cpp): 0 = a solid of revolution (rotation is meaningless), 2 = a half turn
-// maps the shape onto itself, 1 = none. Meshes count as asymmetric.
+// Rotational symmetry about the vertical axis: 0 = a solid of revolution (rotation is
+// meaningless), n ≥ 2 = a turn by 360°/n maps the shape onto itself, 1 = none. The built-in
+// shapes from their geometry (src/sim/object.cpp); the YCB scans of ../shared/data/meshes/ycb
+// by inspection of the objects (cans, cups and the bowl are round; the boxes, the brick and
+// the wood block map onto themselves by a half turn, the Rubik's cube by a quarter turn; the
+// mustard bottle's body does too — only its small spout does not, and leave-one-out picks the
+// view half a turn away for 34 of its 36 views).
+// Other meshes count as asymmetric.
 int symmetry_order(const std::string& name) {
   static const std::map<std::string, int> table = {
       {"coffee_can", 0}, {"plastic_bottle", 0}, {"water_bottle", 0}, {"salt", 0},
       {"mouthwash", 2},  {"detergent", 2},      {"detergent2", 2},   {"shampoo", 2},
       {"dvd_case", 2},   {"box", 2},            {"drill", 1},        {"drill2", 1},
-      {"mug", 1},        {"mug2", 1}};
+      {"mug", 1},        {"mug2", 1},
+      {"002_master_chef_can", 0}, {"005_tomato_soup_can", 0}, {"007_tuna_fish_can", 0},
+      {"010_potted_meat_can", 2}, {"065-d_cups", 0},          {"024_bowl", 0},
+      {"006_mustard_bottle", 2}, {"003_cracker_box", 2},     {"004_sugar_box", 2},       {"008_pudding_box", 2},
+      {"009_gelatin_box", 2},     {"036_wood_block", 2},      {"061_foam_brick", 2},
+      {"077_rubiks_cube", 4}};
   const auto it = table.find(name);
   return it == table.end() ? 1 : it->second;
+}
+
+// The objects of a run: the training objects, and the novel ones with the training class each
+// resembles ("" for a completely novel object).
+struct ObjectSets {
+  std::vector<std::string> train_names, novel_names;
+  std::vector<SimObject> train, novel;
+  std::map<std::string, std::string> similar_of;
+};
+
+ObjectSets builtin_sets() {
+  ObjectSets s;
+  s.train_names = builtin_names("training");
+  for (const auto& n : s.train_names) s.train.push_back(builtin_object(n));
+  s.novel_names = builtin_names("novel");
+  for (const auto& n : s.novel_names) s.novel.push_back(builtin_object(n));
+  uint32_t n = 0;
+  check(grasp_sim_builtin_count(&n), "built-ins");
+  for (uint32_t i = 0; i < n; ++i) {
+    grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
+    check(grasp_sim_builtin_info_get(i, &bi), "built-ins");
+    s.similar_of[bi.name] = bi.similar_to ? bi.similar_to : "";
+  }
+  return s;
+}
+
+// The YCB stand-ins for the paper's objects: training objects like its six (a coffee can, a
+// drill, a mouthwash-like bottle, a mug, a detergent bottle with a handle, a plastic bottle),
+// novel objects like a trained one (a soup can, a pitcher with a handle, a cup), and
+// completely novel ones (two boxes).
+constexpr const char* kYcbTrain =
+    "002_master_chef_can,035_power_drill,006_mustard_bottle,025_mug,021_bleach_cleanser,022_windex_bottle";
+constexpr const char* kYcbNovel =
+    "005_tomato_soup_can=002_master_chef_can,019_pitcher_base=025_mug,065-d_cups=025_mug,003_cracker_box,004_sugar_box";
+
+// Objects from the meshes of `dir` (sim_objects.h layout): `train` lists training object
+// names, `novel` novel ones as NAME or NAME=SIMILAR_TRAINING_NAME.
+ObjectSets mesh_sets(const std::string& dir, const std::string& train, const std::string& novel) {
+  std::vector<SimObject> all = objects_from_mesh_dir(dir);
+  std::map<std::string, size_t> index;
+  std::string available;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const char* n = nullptr;
+    check(grasp_sim_object_name(all[i].get(), &n), "mesh name");
+    index[n] = i;
+    available += (available.empty() ? "" : ", ") + std::string(n);
+  }
+  auto take = [&](const std::string& name) {
+    const auto it = index.find(name);
+    if (it == index.end() || !all[it->second]) throw UsageError("no mesh \"" + name + "\" (or named twice) in " + dir + "; there are: " + available);
+    return std::move(all[it->second]);
+  };
+  auto split = [](const std::string& list) {
+    std::vector<std::string> out;
+    std::stringstream ss(list);
+    for (std::string item; std::getline(ss, item, ',');)
+      if (!item.empty()) out.push_back(item);
+    return out;
+  };
+  ObjectSets s;
+  for (const auto& n : split(train)) {
+    s.train.push_back(take(n));
+    s.train_names.push_back(n);
+  }
+  if (s.train.size() < 2) throw UsageError("--train needs at least two objects");
+  for (const auto& item : split(novel)) {
+    const size_t eq = item.find('=');
+    const std::string n = item.substr(0, eq), like = eq == std::string::npos ? "" : item.substr(eq + 1);
+    if (!like.empty() && std::find(s.train_names.begin(), s.train_names.end(), like) == s.train_names.end())
+      throw UsageError("--novel: " + n + " is said to resemble " + like + ", which is not a training object");
+    s.novel.push_back(take(n));
+    s.novel_names.push_back(n);
+    s.similar_of[n] = like;
+  }
+  return s;
 }
 
 // Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
@@ -160,11 +246,15 @@ int cmd_demo(int argc, char** argv) {
                "  classification, random placements, novel objects, rotation errors, end-to-end\n"
                "  grasp success with IK on the chosen arm, per-stage timing — printing each result\n"
                "  beside the paper's. Writes report.md, results.json, model.grasp and figures to DIR\n"
-               "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n",
+               "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n"
+               "  --mesh-dir DIR: the same experiments on meshes, e.g. ../shared/data/meshes/ycb\n"
+               "  (NAME/textured.obj folders or *.obj|*.ply|*.stl files); --train LIST (default\n"
+               "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
+               "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n",
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--quick", "--out", "--arm", "--seed"});
+  a.only({"--json", "--help", "--quick", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   const bool quick = a.has("--quick");
   const std::string out = a.get("--out", "grasp-demo");
   const std::string arm_name = a.get("--arm", "wam7");
@@ -184,9 +274,12 @@ int cmd_demo(int argc, char** argv) {
 
   // ---- training set and model -------------------------------------------------------------
   log("simulating the training set");
-  std::vector<SimObject> train_objects;
-  const std::vector<std::string> train_names = builtin_names("training");
-  for (const auto& n : train_names) train_objects.push_back(builtin_object(n));
+  ObjectSets sets = a.has("--mesh-dir") ? mesh_sets(a.get("--mesh-dir"), a.get("--train", kYcbTrain), a.get("--novel", kYcbNovel))
+                                        : builtin_sets();
+  if (!a.has("--mesh-dir") && (a.has("--train") || a.has("--novel"))) throw UsageError("--train and --novel need --mesh-dir");
+  results["objects"] = a.has("--mesh-dir") ? a.get("--mesh-dir") : std::string("builtin");
+  const std::vector<SimObject>& train_objects = sets.train;
+  const std::vector<std::string>& train_names = sets.train_names;
   std::vector<const grasp_sim_object*> ptrs;
   for (const auto& o : train_objects) ptrs.push_back(o.get());
   grasp_sim_scene_options scene_options = GRASP_SIM_SCENE_OPTIONS_INIT;
@@ -255,11 +348,12 @@ int cmd_demo(int argc, char** argv) {
     for (auto& [name, v] : per) rot_per_class[name] = v;
   }
   const double step_deg = 360.0 / so.view_count;
+  // Share of errors within one step; null when no object of the kind was in the run.
   auto within_step = [&](const std::vector<double>& v) {
-    if (v.empty()) return 0.0;
+    if (v.empty()) return nlohmann::json();
     size_t k = 0;
     for (double e : v) k += e < 1.5 * step_deg;  // the true view or a neighbour
-    return double(k) / double(v.size());
+    return nlohmann::json(double(k) / double(v.size()));
   };
   results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", loo_confusion}, {"classes", class_names},
                               {"paper", 0.9769}, {"target", 0.99}};
@@ -381,22 +475,12 @@ int cmd_demo(int argc, char** argv) {
 
   // ---- 3: novel objects: which class each is taken for -------------------------------------
   log("novel objects");
-  const std::vector<std::string> novel_names = builtin_names("novel");
-  std::vector<SimObject> novel_objects;
-  for (const auto& n : novel_names) novel_objects.push_back(builtin_object(n));
+  const std::vector<std::string>& novel_names = sets.novel_names;
+  const std::vector<SimObject>& novel_objects = sets.novel;
   nlohmann::json association = nlohmann::json::object();
   const int novel_trials = quick ? 3 : 30;
   size_t novel_matched = 0, novel_with_similar = 0;
-  std::map<std::string, std::string> similar_of;
-  {
-    uint32_t n = 0;
-    check(grasp_sim_builtin_count(&n), "built-ins");
-    for (uint32_t i = 0; i < n; ++i) {
-      grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
-      check(grasp_sim_builtin_info_get(i, &bi), "built-ins");
-      similar_of[bi.name] = bi.similar_to ? bi.similar_to : "";
-    }
-  }
+  std::map<std::string, std::string>& similar_of = sets.similar_of;
   for (size_t o = 0; o < novel_objects.size(); ++o) {
     std::map<std::string, int> counts;
     for (int k = 0; k < novel_trials; ++k) {

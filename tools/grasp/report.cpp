@@ -21,6 +21,7 @@ std::string pct(double x) {
   std::snprintf(b, sizeof b, "%.2f%%", 100 * x);
   return b;
 }
+std::string pct(const nlohmann::json& x) { return x.is_null() ? "n/a" : pct(x.get<double>()); }
 std::string ms(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3f ms", x);
@@ -29,8 +30,10 @@ std::string ms(double x) {
 
 std::vector<Row> rows(const nlohmann::json& r) {
   std::vector<Row> out;
-  auto add = [&](const std::string& name, double ours, double paper, double target) {
-    out.push_back({name, pct(ours), pct(paper), "≥ " + pct(target), ours >= target});
+  // `ours` null: no object of the kind was in the run.
+  auto add = [&](const std::string& name, const nlohmann::json& ours, double paper, double target) {
+    if (ours.is_null()) out.push_back({name, "n/a", pct(paper), "—", true});
+    else out.push_back({name, pct(ours.get<double>()), pct(paper), "≥ " + pct(target), ours.get<double>() >= target});
   };
   add("1. leave-one-out classification", r["leave_one_out"]["accuracy"], 0.9769, 0.99);
   add("2. random placements, trained objects", r["random_placements"]["accuracy"], 0.90, 0.95);
