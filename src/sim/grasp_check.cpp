@@ -197,14 +197,54 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
   return p;
 }
 
+namespace {
+
+// Smallest z of the part of triangle (a, b, c) above the rectangle [x0, x1] × [y0, y1] (tool
+// frame), or +inf when the triangle does not cross it: the triangle clipped to the rectangle
+// (Sutherland–Hodgman, z interpolated along the clipped edges); z is linear over the triangle,
+// so its minimum is at a vertex of the clipped polygon.
+double lowest_over_rectangle(const Vector3d& a, const Vector3d& b, const Vector3d& c, double x0, double x1, double y0,
+                             double y1) {
+  Vector3d poly[8], next[8];
+  int n = 3;
+  poly[0] = a, poly[1] = b, poly[2] = c;
+  // Keep the side where sign * (p[axis] - bound) <= 0.
+  auto clip = [&](int axis, double bound, double sign) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const Vector3d& p = poly[i];
+      const Vector3d& q = poly[(i + 1) % n];
+      const double dp = sign * (p[axis] - bound), dq = sign * (q[axis] - bound);
+      if (dp <= 0) next[m++] = p;
+      if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) next[m++] = p + (q - p) * (dp / (dp - dq));
+    }
+    n = m;
+    for (int i = 0; i < n; ++i) poly[i] = next[i];
+  };
+  clip(0, x1, 1);
+  if (n) clip(0, x0, -1);
+  if (n) clip(1, y1, 1);
+  if (n) clip(1, y0, -1);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) lowest = std::min(lowest, poly[i].z());
+  return lowest;
+}
+
+}  // namespace
+
 double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
   const ToolMesh tm = to_tool(scene, tool_pose);
-  const double half_y = hand.max_aperture / 2 + hand.finger_thickness;
-  std::vector<Line> lines = grid(-hand.palm_width / 2, hand.palm_width / 2, 3, -half_y, half_y, 9);
-  cast_lines<0, 1, 2>(tm, lines);
+  const double half_x = hand.palm_width / 2, half_y = hand.max_aperture / 2 + hand.finger_thickness;
   double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& l : lines)
-    if (l.hit()) nearest = std::min(nearest, l.lo);
+  for (const auto& t : tm.mesh->triangles) {
+    const Vector3d& p0 = tm.v[t[0]];
+    const Vector3d& p1 = tm.v[t[1]];
+    const Vector3d& p2 = tm.v[t[2]];
+    // Rejection first: most triangles are beside the palm's path or behind what is found.
+    const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
+    if (hi.x() < -half_x || lo.x() > half_x || hi.y() < -half_y || lo.y() > half_y || lo.z() >= nearest) continue;
+    nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, -half_y, half_y));
+  }
   return nearest;
 }
 

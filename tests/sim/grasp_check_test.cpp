@@ -115,6 +115,37 @@ TEST(GraspCheck, PandaHandIsNarrowerThanTheBarrett) {
   EXPECT_EQ(check_grasp(s, hand_preset("panda"), side_grasp(0.045, 0.1)).reason, GraspFailure::kTooWide);
 }
 
+TEST(GraspCheck, AGuardedApproachStopsBeforeThePalmTouches) {
+  // Side and oblique approaches at many headings, tilts and offsets onto a cylinder's rim and a
+  // box's edges: the palm face stops `standoff` before the object, so the swept palm never hits
+  // it (a finger may still land on the object: that is the pose's fault, not the approach's).
+  const Hand hand;
+  int approached = 0;
+  for (const Scene& s : {cylinder_scene(0.05, 0.14), [] {
+         Scene b;
+         b.set_object(testing::box_object(0.09, 0.06, 0.2), 0.6, 0.0, 0.4);
+         return b;
+       }()}) {
+    for (int k = 0; k < 60; ++k) {
+      const double heading = (k % 12) * M_PI / 6, tilt = (k / 12) * 0.15, dz = 0.02 * ((k * 7) % 5) - 0.04;
+      const Eigen::Vector3d z(std::cos(heading) * std::cos(tilt), std::sin(heading) * std::cos(tilt), -std::sin(tilt));
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      const Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(z).normalized();
+      pose.linear().col(0) = y.cross(z);
+      pose.linear().col(1) = y;
+      pose.linear().col(2) = z;
+      pose.translation() = Eigen::Vector3d(0.6, 0.0, 0.12 + dz) - 0.3 * z;
+      const auto placed = approach_until_contact(s, hand, pose, 0.005);
+      if (!placed) continue;
+      ++approached;
+      EXPECT_NEAR(palm_clearance(s, hand, *placed), 0.005, 1e-9) << k;
+      const GraspCheckResult r = check_grasp(s, hand, *placed);
+      EXPECT_EQ(r.message.find("the palm hits"), std::string::npos) << k << ": " << r.message;
+    }
+  }
+  EXPECT_GT(approached, 100);
+}
+
 TEST(GraspCheck, RefusesMisuse) {
   Scene empty;
   EXPECT_THROW(check_grasp(empty, Hand(), side_grasp(0.04, 0.1)), Error);
