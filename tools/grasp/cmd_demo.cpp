@@ -180,8 +180,11 @@ class World {
     return f;
   }
 
-  // p_g as a user would click it: the measured object pixel nearest the centre of the object's
-  // pixels. False when the object is not visible.
+  // p_g as a user would click it: the object pixel nearest the centre of the object's pixels,
+  // its point read as a viewer reads the depth under a cursor — the per-axis median of the
+  // measured object points in the 5 × 5 pixels around it, so that a click on a stray stereo
+  // match (one point thrown far along its ray) still lands on the surface. False when the
+  // object is not visible.
   bool grasp_point(const grasp_frame& f, double p[3], uint32_t* pixel) const {
     double su = 0, sv = 0, n = 0;
     for (uint32_t i = 0; i < width_ * height_; ++i)
@@ -189,19 +192,32 @@ class World {
     if (n == 0) return false;
     su /= n;
     sv /= n;
+    auto measured = [&](uint32_t i) {
+      const float* q = f.xyz + 3 * size_t(i);
+      return label_[i] == GRASP_SIM_LABEL_OBJECT && std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+    };
     double best = INFINITY;
     for (uint32_t i = 0; i < width_ * height_; ++i) {
-      if (label_[i] != GRASP_SIM_LABEL_OBJECT) continue;
-      const float* q = f.xyz + 3 * size_t(i);
-      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
+      if (!measured(i)) continue;
       const double du = double(i % width_) - su, dv = double(i / width_) - sv, d = du * du + dv * dv;
-      if (d < best) {
-        best = d;
-        for (int k = 0; k < 3; ++k) p[k] = q[k];
-        *pixel = i;
-      }
+      if (d < best) best = d, *pixel = i;
     }
-    return std::isfinite(best);
+    if (!std::isfinite(best)) return false;
+    std::vector<float> axis[3];
+    const int u0 = int(*pixel % width_), v0 = int(*pixel / width_);
+    for (int dv = -2; dv <= 2; ++dv)
+      for (int du = -2; du <= 2; ++du) {
+        const int u = u0 + du, v = v0 + dv;
+        if (u < 0 || v < 0 || u >= int(width_) || v >= int(height_)) continue;
+        const uint32_t i = uint32_t(v) * width_ + uint32_t(u);
+        if (!measured(i)) continue;
+        for (int k = 0; k < 3; ++k) axis[k].push_back(f.xyz[3 * size_t(i) + size_t(k)]);
+      }
+    for (int k = 0; k < 3; ++k) {
+      std::nth_element(axis[k].begin(), axis[k].begin() + long(axis[k].size() / 2), axis[k].end());
+      p[k] = axis[k][axis[k].size() / 2];
+    }
+    return true;
   }
 
  private:
@@ -388,6 +404,8 @@ int cmd_demo(int argc, char** argv) {
     int ik = GRASP_E_INTERNAL;
     int grasp = -1;
     std::string failure;
+    double p_g[3] = {0, 0, 0};
+    uint32_t pixel = 0;
   };
   auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute,
                        const std::string& snapshot_name = "") {
@@ -399,6 +417,8 @@ int cmd_demo(int argc, char** argv) {
       t.failure = "object not visible";
       return t;
     }
+    std::copy(p, p + 3, t.p_g);
+    t.pixel = pixel;
     grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
     oo.arm = execute ? arm.get() : nullptr;
     grasp_orient_result r = {};
@@ -505,6 +525,7 @@ int cmd_demo(int argc, char** argv) {
   auto grasp_experiment = [&](const std::vector<const grasp_sim_object*>& objs, const std::vector<std::string>& names) {
     size_t ok = 0, total = 0;
     std::map<std::string, int> failures;
+    nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
     nlohmann::json per = nlohmann::json::object();
     for (size_t o = 0; o < objs.size(); ++o) {
       int obj_ok = 0;
@@ -521,12 +542,15 @@ int cmd_demo(int argc, char** argv) {
                             : t.ik != GRASP_OK ? "unreachable"
                                                : "approach missed";
           ++failures[why];
+          examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
+                              {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
+                              {"pixel", {t.pixel % world.width(), t.pixel / world.width()}}});
         }
       }
       per[names[o]] = double(obj_ok) / rotations;
     }
     return nlohmann::json{{"trials", total}, {"success", total ? double(ok) / double(total) : 0.0},
-                          {"failures", failures}, {"per_object", per}};
+                          {"failures", failures}, {"failed_trials", examples}, {"per_object", per}};
   };
   std::vector<const grasp_sim_object*> similar, completely;
   std::vector<std::string> similar_names, completely_names;
