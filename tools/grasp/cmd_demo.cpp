@@ -180,6 +180,20 @@ class World {
     return f;
   }
 
+  // Share of the object's pixels with a stereo measurement: low where the object stands
+  // outside the part of the table both cameras see (the right camera's view ends ~12 cm
+  // before the left one's on the +y side).
+  double measured_share(const grasp_frame& f) const {
+    size_t object = 0, measured = 0;
+    for (uint32_t i = 0; i < width_ * height_; ++i) {
+      if (label_[i] != GRASP_SIM_LABEL_OBJECT) continue;
+      ++object;
+      const float* q = f.xyz + 3 * size_t(i);
+      measured += std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+    }
+    return object ? double(measured) / double(object) : 0.0;
+  }
+
   // p_g as a user would click it: the object pixel nearest the centre of the object's pixels,
   // its point read as a viewer reads the depth under a cursor — the per-axis median of the
   // measured object points in the 5 × 5 pixels around it, so that a click on a stray stereo
@@ -247,6 +261,11 @@ struct Lcg {
     return double(s >> 11) * 0x1.0p-53;
   }
 };
+
+// A placement counts as seen by the stereo camera when this share of the object's pixels has a
+// measurement (inside both cameras' views 0.8–0.95 of them do, with the default noise's
+// dropouts; at the +y edge of the table 0.03–0.6).
+constexpr double kInView = 0.75;
 
 const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_wide", "no_contact",
                               "too_thin", "friction_cone"};
@@ -404,13 +423,19 @@ int cmd_demo(int argc, char** argv) {
     int ik = GRASP_E_INTERNAL;
     int grasp = -1;
     std::string failure;
+    bool out_of_view = false;  // fewer than kInView of the object's pixels measured
     double p_g[3] = {0, 0, 0};
     uint32_t pixel = 0;
   };
   auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute,
-                       const std::string& snapshot_name = "") {
+                       const std::string& snapshot_name = "", bool need_view = false) {
     Trial t;
     grasp_frame f = world.render(object, x, y, theta, rng.s);
+    if (need_view && world.measured_share(f) < kInView) {
+      t.out_of_view = true;
+      t.failure = "outside the stereo view";
+      return t;
+    }
     double p[3];
     uint32_t pixel = 0;
     if (!world.grasp_point(f, p, &pixel)) {
@@ -463,6 +488,23 @@ int cmd_demo(int argc, char** argv) {
     return t;
   };
 
+  // A random placement on the table in front of the robot (x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m,
+  // any θ) that the stereo camera sees: a draw with fewer than kInView of the object's pixels
+  // measured is drawn again (counted in `outside_view`), as an operator would put the object
+  // where the robot can see it. At most 50 draws.
+  size_t outside_view = 0;
+  auto placed_trial = [&](const grasp_sim_object* object, double* theta) {
+    Trial t;
+    for (int draw = 0; draw < 50; ++draw) {
+      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next();
+      *theta = 2 * M_PI * rng.next();
+      t = run_trial(object, x, y, *theta, false, "", true);
+      if (!t.out_of_view) break;
+      ++outside_view;
+    }
+    return t;
+  };
+
   // ---- 2: random placements of the trained objects ----------------------------------------
   log("random placements");
   const int placements = quick ? 5 : 30;
@@ -471,8 +513,8 @@ int cmd_demo(int argc, char** argv) {
   std::vector<double> placement_rot_asym, placement_rot_partial;
   for (size_t o = 0; o < train_objects.size(); ++o) {
     for (int k = 0; k < placements; ++k) {
-      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next(), theta = 2 * M_PI * rng.next();
-      const Trial t = run_trial(train_objects[o].get(), x, y, theta, false);
+      double theta = 0;
+      const Trial t = placed_trial(train_objects[o].get(), &theta);
       uint32_t got = classes;  // "none"
       for (uint32_t c = 0; c < classes; ++c)
         if (t.oriented && class_names[c] == t.cls) got = c;
@@ -486,6 +528,8 @@ int cmd_demo(int argc, char** argv) {
     }
   }
   results["random_placements"] = {{"trials", placed_total},
+                                  {"redrawn_outside_stereo_view", outside_view},
+                                  {"in_view_share", kInView},
                                   {"accuracy", double(placed_right) / double(placed_total)},
                                   {"confusion", placement_confusion},
                                   {"rotation_asymmetric_within_one_step", within_step(placement_rot_asym)},
@@ -504,8 +548,8 @@ int cmd_demo(int argc, char** argv) {
   for (size_t o = 0; o < novel_objects.size(); ++o) {
     std::map<std::string, int> counts;
     for (int k = 0; k < novel_trials; ++k) {
-      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next(), theta = 2 * M_PI * rng.next();
-      const Trial t = run_trial(novel_objects[o].get(), x, y, theta, false);
+      double theta = 0;
+      const Trial t = placed_trial(novel_objects[o].get(), &theta);
       ++counts[t.oriented ? t.cls : "none"];
       if (!similar_of[novel_names[o]].empty()) {
         ++novel_with_similar;

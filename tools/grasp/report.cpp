@@ -109,7 +109,11 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
      << tr["support_vectors"].get<int>() << " support vectors).\n\n";
   std::vector<std::string> classes = r["leave_one_out"]["classes"];
   md << "## 1. Leave-one-out classification (paper Table 2)\n\n" << matrix_md(r["leave_one_out"]["confusion"], classes, classes)
-     << "\n## 2. Random placements (paper Table 3)\n\n";
+     << "\n## 2. Random placements (paper Table 3)\n\n"
+     << "Each object at random (x, y, θ) on the table, x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m, where the stereo camera "
+     << "sees it: " << r["random_placements"]["redrawn_outside_stereo_view"].get<int>() << " draws (of these and the "
+     << "novel objects') had fewer than " << pct(r["random_placements"]["in_view_share"])
+     << " of the object's pixels measured — partly outside the right camera's view — and were drawn again.\n\n";
   std::vector<std::string> with_none = classes;
   with_none.push_back("none");
   md << matrix_md(r["random_placements"]["confusion"], classes, with_none) << "\nRotation of correctly classified "
