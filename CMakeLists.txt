@@ -12,6 +12,7 @@ option(GRASP_BUILD_TESTS "Build the test suites" ON)
 option(GRASP_BUILD_PYTHON "Build the pybind11 module" ON)
 option(GRASP_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GRASP_WERROR "Treat compiler warnings as errors" ON)
+option(GRASP_BUILD_FUZZERS "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)
 set(GRASP_SANITIZE "" CACHE STRING "Sanitizer build: address, thread, undefined, or empty")
 set_property(CACHE GRASP_SANITIZE PROPERTY STRINGS "" address thread undefined)
 
@@ -68,7 +69,7 @@ endfunction()
 # Link options every driver (shipped, test or template) gets in this build: no undefined
 # symbols, and only the entry symbols exported.
 function(grasp_plugin_link_options target)
-  target_link_options(${target} PRIVATE "LINKER:--no-undefined"
+  target_link_options(${target} PRIVATE ${GRASP_NO_UNDEFINED}
     "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/plugin.map")
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/plugin.map)
 endfunction()
@@ -91,6 +92,9 @@ if(GRASP_BUILD_PYTHON)
 endif()
 if(GRASP_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(GRASP_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install and package export -------------------------------------------------------------

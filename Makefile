@@ -15,7 +15,7 @@ VENV := $(BUILD_DIR)/venv
 VENV_PYTHON := $(VENV)/bin/python
 NOTEBOOKS := examples/notebooks/train_and_evaluate.ipynb
 
-.PHONY: all deps configure build test python-test demo bench clean test-asan test-tsan
+.PHONY: all deps configure build test python-test demo bench clean asan-build test-asan test-tsan fuzz
 
 all: build
 
@@ -48,21 +48,41 @@ bench: build
 	$(BUILD_DIR)/bench/grasp_bench
 	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
 
-# Sanitizer suites (C++ core, C ABI, plugins, simulator, tools) in their own build trees.
-test-asan: deps
-	@if [ ! -f build-asan/build.ninja ]; then cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DGRASP_SANITIZE=address -DGRASP_BUILD_PYTHON=OFF -DGRASP_BUILD_BENCH=OFF \
-	  -DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON); fi
-	cmake --build build-asan -j $(JOBS)
-	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig
+# Sanitizer suites in their own build trees (no Python module, no benchmarks).
+# build-asan: clang with AddressSanitizer + UndefinedBehaviorSanitizer (leaks checked at exit)
+# and libFuzzer's coverage instrumentation, so the same tree holds the ASan test suites and the
+# fuzzers (tests/fuzz). test-asan runs every ctest there: C++ core, C ABI, plugins, simulator,
+# tools, and each fuzzer over its corpus and for GRASP_FUZZ_SECONDS (5) seconds.
+ASAN_DIR := build-asan
+TSAN_DIR := build-tsan
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
+	LSAN_OPTIONS=suppressions=$(abspath tests/sanitizers/lsan.supp):print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$(abspath tests/sanitizers/tsan.supp)
+SANITIZER_CONFIGURE = cmake -S . -B $(1) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	-DGRASP_BUILD_PYTHON=OFF -DGRASP_BUILD_BENCH=OFF \
+	-DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON) $(2)
+
+asan-build: deps
+	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then $(call SANITIZER_CONFIGURE,$(ASAN_DIR), \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DGRASP_SANITIZE=address -DGRASP_BUILD_FUZZERS=ON); fi
+	cmake --build $(ASAN_DIR) -j $(JOBS)
+
+test-asan: asan-build
+	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig
 
 test-tsan: deps
-	@if [ ! -f build-tsan/build.ninja ]; then cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DGRASP_SANITIZE=thread -DGRASP_BUILD_PYTHON=OFF -DGRASP_BUILD_BENCH=OFF \
-	  -DPython3_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON); fi
-	cmake --build build-tsan -j $(JOBS)
-	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -L "capi|core"
+	@if [ ! -f $(TSAN_DIR)/build.ninja ]; then $(call SANITIZER_CONFIGURE,$(TSAN_DIR),-DGRASP_SANITIZE=thread); fi
+	cmake --build $(TSAN_DIR) -j $(JOBS)
+	$(SANITIZER_ENV) ctest --test-dir $(TSAN_DIR) --output-on-failure -j $(JOBS) -L "capi|core|plugins"
+
+# Every fuzzer for SECONDS seconds (default 60), one after the other; prints executions each.
+# New inputs stay in $(ASAN_DIR)/fuzz/<name>/corpus, crashes in $(ASAN_DIR)/fuzz/<name>/artifacts.
+SECONDS ?= 60
+FUZZERS := $(patsubst tests/fuzz/fuzz_%.cpp,%,$(wildcard tests/fuzz/fuzz_*.cpp))
+fuzz: asan-build
+	@status=0; for f in $(FUZZERS); do $(SANITIZER_ENV) sh tests/fuzz/run.sh $(ASAN_DIR)/tests/fuzz/fuzz_$$f \
+	  tests/fuzz/corpus/$$f $(ASAN_DIR)/fuzz/$$f $(SECONDS) || status=1; done; exit $$status
 
 clean:
-	rm -rf $(BUILD_DIR) build-asan build-tsan
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR)

@@ -56,7 +56,7 @@ target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_plugins> $<BUILD_INT
   $<BUILD_INTERFACE:grasp_sim>)
 target_link_options(grasp PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
-  "LINKER:--no-undefined" "LINKER:--exclude-libs,ALL")
+  ${GRASP_NO_UNDEFINED} "LINKER:--exclude-libs,ALL")
 set_target_properties(grasp PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION 1

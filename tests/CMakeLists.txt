@@ -22,6 +22,8 @@ add_executable(capi_tests
   capi/context_test.cpp
   capi/dataset_test.cpp
   capi/pipeline_test.cpp
+  capi/bad_input_test.cpp
+  capi/crash_safety_test.cpp
 )
 target_link_libraries(capi_tests PRIVATE grasp GTest::gtest_main)
 grasp_target_warnings(capi_tests)

@@ -30,6 +30,15 @@
  * Exceptions   no C++ exception, abort or exit crosses this boundary.
  * Threads      every function may be called from any thread. Objects are not internally locked:
  *              a handle may be used by several threads at once only where its section says so.
+ * Limits       every size the library accepts is bounded, and exceeding a bound is refused up
+ *              front with a status and a message naming the limit — never an allocation failure
+ *              deep inside: GRASP_MAX_FRAME_SIDE pixels per frame side (GRASP_E_INVALID_ARGUMENT;
+ *              from a driver GRASP_E_PLUGIN; in a file GRASP_E_CORRUPT), GRASP_MAX_CLASSES,
+ *              GRASP_MAX_VIEWS and GRASP_MAX_DEMONSTRATIONS per dataset, GRASP_MAX_NAME_LENGTH
+ *              bytes per class name, GRASP_MAX_MODEL_BYTES per model (training refuses a dataset
+ *              whose model could exceed it; loading refuses a larger file), GRASP_MAX_DOF joints,
+ *              GRASP_MAX_CONFIG_LENGTH bytes of driver configuration. GRASP_E_NO_MEMORY remains
+ *              possible within the limits when the machine itself runs out of memory.
  *
  * Linking: `pkg-config --cflags --libs grasp`, CMake `find_package(grasp CONFIG)` then
  * `target_link_libraries(app grasp::grasp)`, or dlopen("libgrasp.so.1") and dlsym().
@@ -153,7 +162,8 @@ typedef struct grasp_frame {
   size_t rgb_stride;    /* bytes from one row to the next; 0 means packed (width * 3) */
 } grasp_frame;
 
-/* Largest width or height accepted for a frame. */
+/* Largest width or height accepted for a frame (a frame of 8192 x 8192 pixels holds 805 MB of
+ * points). Larger sizes are GRASP_E_INVALID_ARGUMENT. */
 #define GRASP_MAX_FRAME_SIDE 8192
 
 #define GRASP_FRAME_INIT {sizeof(grasp_frame), 0, 0, GRASP_COORDS_BASE, NULL, 0, NULL, 0}
@@ -238,7 +248,9 @@ GRASP_API void grasp_ctx_destroy(grasp_ctx *ctx);
  * concurrent reads are safe, a write must not overlap any other call on the same dataset. */
 typedef struct grasp_dataset grasp_dataset;
 
-/* Largest number of classes, views and demonstrations a dataset accepts. */
+/* Largest number of classes, views and demonstrations a dataset accepts: adding one more is
+ * GRASP_E_INVALID_ARGUMENT (the dataset is unchanged), a dataset folder or model file declaring
+ * more is GRASP_E_CORRUPT. */
 #define GRASP_MAX_CLASSES 1024
 #define GRASP_MAX_VIEWS 100000
 #define GRASP_MAX_DEMONSTRATIONS 10000000
@@ -487,7 +499,7 @@ GRASP_API int grasp_train_options_init(grasp_train_options *options, uint32_t st
  * its previous model (or stays untrained).
  * Thread safety: must not overlap any other call on the same context.
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, bad options, unusable dataset — named in the
- *         message), GRASP_E_VERSION, GRASP_E_NO_OBJECT (a view whose object could not be
+ *         message —, a model that could exceed GRASP_MAX_MODEL_BYTES), GRASP_E_VERSION, GRASP_E_NO_OBJECT (a view whose object could not be
  *         found; the message names it), GRASP_E_CANCELLED, GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_train(grasp_ctx *ctx, const grasp_dataset *dataset,
                           const grasp_train_options *options, grasp_progress_fn progress,
@@ -632,6 +644,13 @@ GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const doubl
 /* ------------------------------------------------------------------------------------------ */
 /* Model files                                                                                */
 /* ------------------------------------------------------------------------------------------ */
+
+/* Largest model file, in bytes (2 GiB; a model of the paper's 216 views and 24,004
+ * demonstrations at grid size 50 takes 15 MB). The size grows with views × grid_size² and with
+ * classes² × views (the one-against-one tables): grasp_train refuses, before any work, a
+ * dataset whose model could exceed it (GRASP_E_INVALID_ARGUMENT, naming the sizes), and
+ * grasp_model_load refuses a larger file (GRASP_E_CORRUPT). */
+#define GRASP_MAX_MODEL_BYTES ((uint64_t)1 << 31)
 
 /* Write the trained model to `path` (UTF-8 file name). The file is written beside its
  * destination under a temporary name, flushed to disk and renamed over `path`: a crash at

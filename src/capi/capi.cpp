@@ -1,6 +1,10 @@
 #include "capi/capi.h"
 
 #include <new>
+
+#include "core/dataset.h"
+#include "core/frame.h"
+#include "core/model.h"
 #include <type_traits>
 
 namespace {
@@ -20,6 +24,14 @@ static_assert(GRASP_E_PLUGIN == static_cast<int>(grasp::Status::kPlugin));
 static_assert(GRASP_E_CANCELLED == static_cast<int>(grasp::Status::kCancelled));
 static_assert(GRASP_E_NO_MEMORY == static_cast<int>(grasp::Status::kNoMemory));
 static_assert(GRASP_E_INTERNAL == static_cast<int>(grasp::Status::kInternal));
+
+// The limits of grasp.h are the core's.
+static_assert(GRASP_MAX_FRAME_SIDE == grasp::kMaxFrameSide);
+static_assert(GRASP_MAX_CLASSES == grasp::kMaxClasses);
+static_assert(GRASP_MAX_VIEWS == grasp::kMaxViews);
+static_assert(GRASP_MAX_DEMONSTRATIONS == grasp::kMaxDemonstrations);
+static_assert(GRASP_MAX_NAME_LENGTH == grasp::kMaxNameLength);
+static_assert(GRASP_MAX_MODEL_BYTES == grasp::kMaxModelBytes);
 
 namespace grasp::capi {
 

@@ -29,13 +29,18 @@ void sync_folder(const std::string& folder) {
 
 }  // namespace
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, uint64_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
   struct stat st;
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
     fail(Status::kIo, "cannot read " + path + ": not a regular file");
+  }
+  if (uint64_t(st.st_size) > max_bytes) {
+    ::close(fd);
+    fail(Status::kCorrupt, path + " is " + std::to_string(st.st_size) + " bytes, more than the " +
+                               std::to_string(max_bytes) + " this kind of file may hold");
   }
   // One read into a buffer of the file's size.
   std::string bytes(size_t(st.st_size), '\0');

@@ -1,5 +1,6 @@
 #include "core/frame.h"
 
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -24,12 +25,20 @@ FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float
                                      " points (" + std::to_string(xyz_row) + " bytes)");
   require(xyz_stride % alignof(float) == 0 && reinterpret_cast<uintptr_t>(xyz) % alignof(float) == 0,
           "frame xyz or xyz_stride is not aligned to 4 bytes");
+  // The rows must fit in the address space (a wrapped-around negative or absurd stride).
+  auto fits = [&](size_t stride, size_t row) { return stride <= (size_t(PTRDIFF_MAX) - row) / height; };
+  if (!fits(xyz_stride, xyz_row))
+    fail(Status::kInvalidArgument, "frame xyz_stride " + std::to_string(xyz_stride) + " times " +
+                                       std::to_string(height) + " rows does not fit in memory");
   if (rgb != nullptr) {
     const size_t rgb_row = size_t(width) * 3;
     if (rgb_stride == 0) rgb_stride = rgb_row;
     if (!(rgb_stride >= rgb_row))
       fail(Status::kInvalidArgument, "frame rgb_stride " + std::to_string(rgb_stride) + " is smaller than a row of " +
                                          std::to_string(width) + " pixels (" + std::to_string(rgb_row) + " bytes)");
+    if (!fits(rgb_stride, rgb_row))
+      fail(Status::kInvalidArgument, "frame rgb_stride " + std::to_string(rgb_stride) + " times " +
+                                         std::to_string(height) + " rows does not fit in memory");
   } else {
     rgb_stride = 0;
   }

@@ -83,6 +83,14 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   options.validate();
   require(ds.view_count() > 0, "the dataset has no views");
   const uint32_t classes = uint32_t(ds.class_count());
+  const uint64_t bound = model_bytes_bound(classes, ds.view_count(), ds.demonstration_count(), options.grid_size);
+  if (bound > kMaxModelBytes)
+    fail(Status::kInvalidArgument,
+         "a model of " + std::to_string(classes) + " classes, " + std::to_string(ds.view_count()) + " views and " +
+             std::to_string(ds.demonstration_count()) + " demonstrations at grid_size " +
+             std::to_string(options.grid_size) + " could reach " + std::to_string(bound >> 20) +
+             " MiB, more than GRASP_MAX_MODEL_BYTES (" + std::to_string(kMaxModelBytes >> 20) +
+             " MiB): use fewer views or a smaller grid_size");
   std::vector<uint32_t> views_per_class(classes, 0), demos_per_class(classes, 0);
   for (const View& v : ds.views()) ++views_per_class[v.class_id];
   for (const Demonstration& d : ds.demonstrations()) ++demos_per_class[d.class_id];

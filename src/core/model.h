@@ -136,6 +136,14 @@ void orient(const Model& model, const FrameView& frame, const Eigen::Vector3d& g
 // temporary file in the same folder, fsync'ed and renamed over `path`, so a crash leaves the
 // old file or the new one. load validates every field: kIo (cannot read), kCorrupt
 // (truncated, checksum, impossible value), kVersion (a newer format).
+// Largest model file (and serialized model) in bytes: grasp.h's GRASP_MAX_MODEL_BYTES.
+inline constexpr uint64_t kMaxModelBytes = uint64_t(1) << 31;
+
+// An upper bound of the serialized size of a model trained on `views` views of `classes`
+// classes with `demonstrations` demonstrations at `grid_size`: train refuses (kInvalidArgument)
+// a dataset whose bound exceeds kMaxModelBytes before it allocates anything.
+uint64_t model_bytes_bound(uint64_t classes, uint64_t views, uint64_t demonstrations, uint32_t grid_size);
+
 void save_model(const Model& model, const std::string& path);
 std::shared_ptr<const Model> load_model(const std::string& path);
 

@@ -363,14 +363,27 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
   return m;
 }
 
+uint64_t model_bytes_bound(uint64_t classes, uint64_t views, uint64_t demonstrations, uint32_t grid_size) {
+  const uint64_t dim = feature_length(grid_size), pairs = classes * (classes > 0 ? classes - 1 : 0) / 2;
+  const uint64_t header = 16 + 4 * 16, meta = 256 + classes * (4 + kMaxNameLength);
+  const uint64_t svm = 64 + views * dim * 4 + pairs * (8 + views * 8);  // every view a support vector
+  const uint64_t view_table = (classes + 1) * 4 + views * (40 + dim * 4);
+  const uint64_t demos = 4 + demonstrations * (4 + 8 + 24 + 72 + 4);
+  return header + meta + svm + view_table + demos;
+}
+
 void save_model(const Model& model, const std::string& path) {
   require(!path.empty(), "model path is empty");
-  write_file_atomically(path, serialize_model(model));
+  const std::string bytes = serialize_model(model);
+  if (bytes.size() > kMaxModelBytes)
+    fail(Status::kInvalidArgument, "the model is " + std::to_string(bytes.size()) + " bytes, more than the " +
+                                       std::to_string(kMaxModelBytes) + " a model file may hold");
+  write_file_atomically(path, bytes);
 }
 
 std::shared_ptr<const Model> load_model(const std::string& path) {
   require(!path.empty(), "model path is empty");
-  const std::string bytes = read_file(path);
+  const std::string bytes = read_file(path, kMaxModelBytes);
   try {
     return deserialize_model(bytes);
   } catch (const Error& e) {

@@ -68,6 +68,8 @@ grasp_frame PluginCamera::capture() {
     fail(Status::kPlugin, who + " delivered coords " + std::to_string(f.coords) + " but describe said " +
                               std::to_string(info_.coords));
   if (f.xyz == nullptr) fail(Status::kPlugin, who + " delivered a frame with xyz NULL");
+  if (reinterpret_cast<uintptr_t>(f.xyz) % alignof(float) != 0)
+    fail(Status::kPlugin, who + " delivered xyz at an address not aligned to 4 bytes (floats)");
   const size_t xyz_row = size_t(f.width) * 3 * sizeof(float);
   const size_t xyz_stride = f.xyz_stride == 0 ? xyz_row : f.xyz_stride;
   if (xyz_stride < xyz_row || xyz_stride % sizeof(float) != 0)

@@ -4,7 +4,9 @@
 #include <grasp/grasp.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,82 +15,11 @@
 #include <thread>
 #include <vector>
 
+#include "height_map_scenes.h"
+
 namespace {
 
-constexpr uint32_t kW = 200, kH = 150;
-constexpr double kPixel = 0.002;  // metres per pixel; the view is 0.4 × 0.3 m around (0.6, 0)
-
-struct Shape {
-  const char* name;
-  double length, width, height;  // a box footprint rotated by α about its centre
-  bool round;                    // a cylinder of diameter `length` instead
-  bool notch;                    // a 3 cm notch in one end (breaks the box's symmetry)
-};
-const Shape kShapes[] = {{"slab", 0.16, 0.05, 0.04, false, true},
-                         {"tower", 0.06, 0.06, 0.12, false, false},
-                         {"drum", 0.09, 0.09, 0.08, true, false}};
-
-double height_at(const Shape& s, double alpha, double x, double y) {
-  const double dx = x - 0.6, dy = y;
-  if (s.round) return dx * dx + dy * dy <= s.length * s.length / 4 ? s.height : 0.0;
-  const double c = std::cos(alpha), sn = std::sin(alpha);
-  const double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
-  if (std::abs(lx) <= s.length / 2 && std::abs(ly) <= s.width / 2 && !(s.notch && lx > s.length / 2 - 0.03 && ly > 0))
-    return s.height;
-  return 0.0;
-}
-
-struct Scene {
-  std::vector<float> xyz;
-  grasp_frame frame = GRASP_FRAME_INIT;
-  Scene(const Shape& s, double alpha) : xyz(size_t(kW) * kH * 3) {
-    for (uint32_t v = 0; v < kH; ++v)
-      for (uint32_t u = 0; u < kW; ++u) {
-        const double x = 0.6 + (double(v) - kH / 2.0) * kPixel, y = (double(u) - kW / 2.0) * kPixel;
-        float* p = &xyz[(size_t(v) * kW + u) * 3];
-        p[0] = float(x);
-        p[1] = float(y);
-        p[2] = float(height_at(s, alpha, x, y));
-      }
-    frame.width = kW;
-    frame.height = kH;
-    frame.xyz = xyz.data();
-  }
-};
-
-struct Ctx {
-  grasp_ctx* ctx = nullptr;
-  Ctx() { EXPECT_EQ(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), GRASP_OK); }
-  ~Ctx() { grasp_ctx_destroy(ctx); }
-};
-
-struct Ds {
-  grasp_dataset* ds = nullptr;
-  Ds() { EXPECT_EQ(grasp_dataset_create(&ds), GRASP_OK); }
-  ~Ds() { grasp_dataset_destroy(ds); }
-};
-
-// 3 classes × 12 views at 30°, 4 demonstrations per view (top grasps across the footprint).
-void fill(grasp_dataset* ds) {
-  for (const Shape& s : kShapes)
-    for (int i = 0; i < 12; ++i) {
-      const double alpha = i * M_PI / 6;
-      Scene scene(s, alpha);
-      ASSERT_EQ(grasp_dataset_add_view(ds, s.name, alpha, &scene.frame, nullptr), GRASP_OK) << grasp_error_message();
-      for (int k = 0; k < 4; ++k) {
-        grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
-        d.class_name = s.name;
-        d.alpha = alpha;
-        const double yaw = alpha + k * M_PI / 2;
-        // Tool z straight down, closing direction along yaw.
-        const double c = std::cos(yaw), sn = std::sin(yaw);
-        // Columns: y = (c, sn, 0), z = (0, 0, −1), x = y × z = (−sn, c, 0).
-        const double pose[16] = {-sn, c, 0, 0.6 + 0.02 * c, c, sn, 0, 0.02 * sn, 0, 0, -1, s.height, 0, 0, 0, 1};
-        std::memcpy(d.pose, pose, sizeof pose);
-        ASSERT_EQ(grasp_dataset_add_demonstration(ds, &d, nullptr), GRASP_OK) << grasp_error_message();
-      }
-    }
-}
+using namespace grasp_test;
 
 std::string err() { return grasp_error_message(); }
 
@@ -97,7 +28,7 @@ std::string err() { return grasp_error_message(); }
 TEST(Pipeline, TrainOrientSaveLoad) {
   Ctx c;
   Ds d;
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   grasp_model_info info = {};
   info.struct_size = sizeof info;
   ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
@@ -181,39 +112,122 @@ TEST(Pipeline, TrainOrientSaveLoad) {
   EXPECT_EQ(grasp_ctx_class_name(c.ctx, 3, &name), GRASP_E_INVALID_ARGUMENT);
 }
 
+// 8 threads orient on one trained context, each over the same mixed list of frames — valid
+// scenes in base and sensor coordinates, a strided window, frames with NaN holes, and invalid
+// ones (all NaN, a grasp point in the air, a bad stride) — and every call gives exactly what
+// the sequential run gave: the same status, message and result. Run under TSan by test-tsan.
 TEST(Pipeline, ConcurrentOrientOnOneContextMatchesSequential) {
   Ctx c;
   Ds d;
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
-  std::vector<Scene> scenes;
-  std::vector<std::array<double, 3>> points;
-  for (int i = 0; i < 6; ++i) {
-    scenes.emplace_back(kShapes[i % 3], 0.3 + i);
-    points.push_back({0.6, 0.0, kShapes[i % 3].height});
+  struct Case {
+    Scene scene;
+    std::array<double, 3> point;
+  };
+  std::vector<Case> cases;
+  for (int i = 0; i < 6; ++i) cases.push_back({Scene(kShapes[i % 3], 0.3 + i), {0.6, 0.0, kShapes[i % 3].height}});
+  cases.push_back({Scene(kShapes[0], 1.0), {0.6, 0.0, 0.04}});
+  cases.back().scene.frame.coords = GRASP_COORDS_SENSOR;
+  cases.push_back({Scene(kShapes[1], 2.0), {0.6, 0.0, 0.12}});
+  cases.back().scene.frame.width = kW - 20;  // a window: stride larger than a row
+  cases.back().scene.frame.xyz_stride = size_t(kW) * 12;
+  cases.push_back({Scene(kShapes[2], 0.7), {0.6, 0.0, 0.08}});
+  for (size_t k = 0; k < cases.back().scene.xyz.size(); k += 33) cases.back().scene.xyz[k] = NAN;
+  cases.push_back({Scene(kShapes[0], 0.0), {0.6, 0.0, 0.04}});
+  std::fill(cases.back().scene.xyz.begin(), cases.back().scene.xyz.end(), NAN);  // nothing measured
+  cases.push_back({Scene(kShapes[1], 0.0), {0.6, 0.0, 0.9}});                    // nothing near p_g
+  cases.push_back({Scene(kShapes[2], 0.0), {0.6, 0.0, 0.08}});
+  cases.back().scene.frame.xyz_stride = 8;  // smaller than a row
+  cases.push_back({Scene(kShapes[0], 0.0), {NAN, 0.0, 0.0}});
+
+  struct Outcome {
+    int status;
+    std::string message;
+    grasp_orient_result result;
+  };
+  auto run = [&](const Case& k) {
+    Outcome o{};
+    o.result.struct_size = sizeof o.result;
+    o.status = grasp_orient(c.ctx, &k.scene.frame, k.point.data(), nullptr, &o.result);
+    if (o.status != GRASP_OK) o.message = grasp_error_message();
+    return o;
+  };
+  auto same = [](const Outcome& x, const Outcome& y) {
+    return x.status == y.status && x.message == y.message && x.result.class_id == y.result.class_id &&
+           x.result.alpha_g == y.result.alpha_g && x.result.demonstration == y.result.demonstration &&
+           x.result.kept_points == y.result.kept_points &&
+           std::memcmp(x.result.pose, y.result.pose, sizeof x.result.pose) == 0;
+  };
+  std::vector<Outcome> expected;
+  int failures = 0;
+  for (const Case& k : cases) {
+    expected.push_back(run(k));
+    failures += expected.back().status != GRASP_OK;
   }
-  std::vector<grasp_orient_result> expected(scenes.size());
-  for (size_t i = 0; i < scenes.size(); ++i) {
-    expected[i] = {};
-    expected[i].struct_size = sizeof(grasp_orient_result);
-    ASSERT_EQ(grasp_orient(c.ctx, &scenes[i].frame, points[i].data(), nullptr, &expected[i]), GRASP_OK) << err();
-  }
+  ASSERT_EQ(failures, 4);  // the four invalid cases, and only those
+  constexpr int kThreads = 8;
   std::vector<std::thread> threads;
-  std::vector<int> mismatches(4, 0);
-  for (int t = 0; t < 4; ++t)
+  std::vector<int> mismatches(kThreads, 0);
+  for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
-      for (int rep = 0; rep < 5; ++rep)
-        for (size_t i = 0; i < scenes.size(); ++i) {
-          grasp_orient_result r = {};
-          r.struct_size = sizeof r;
-          if (grasp_orient(c.ctx, &scenes[i].frame, points[i].data(), nullptr, &r) != GRASP_OK ||
-              r.class_id != expected[i].class_id || r.alpha_g != expected[i].alpha_g ||
-              std::memcmp(r.pose, expected[i].pose, sizeof r.pose) != 0)
-            ++mismatches[size_t(t)];
+      for (int rep = 0; rep < 3; ++rep)
+        for (size_t n = 0; n < cases.size(); ++n) {
+          const size_t i = (n + size_t(t)) % cases.size();  // threads start at different cases
+          if (!same(run(cases[i]), expected[i])) ++mismatches[size_t(t)];
         }
     });
   for (auto& th : threads) th.join();
   for (int m : mismatches) EXPECT_EQ(m, 0);
+}
+
+// Training one context while other threads orient on another, and saving a model while
+// orienting on it (grasp.h: save may overlap orient calls): no interference.
+TEST(Pipeline, TrainingOneContextWhileAnotherOrients) {
+  Ctx busy, serving;
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
+  grasp_train_options fast = GRASP_TRAIN_OPTIONS_INIT;
+  fast.svm_select = 0;
+  ASSERT_EQ(grasp_train(serving.ctx, d.ds, &fast, nullptr, nullptr), GRASP_OK) << err();
+  Scene scene(kShapes[1], 0.9);
+  const double gp[3] = {0.6, 0.0, 0.12};
+  grasp_orient_result expected = {};
+  expected.struct_size = sizeof expected;
+  ASSERT_EQ(grasp_orient(serving.ctx, &scene.frame, gp, nullptr, &expected), GRASP_OK) << err();
+  std::atomic<bool> training{true};
+  std::atomic<int> mismatches{0}, calls{0};
+  std::vector<std::thread> orienters;
+  for (int t = 0; t < 3; ++t)
+    orienters.emplace_back([&] {
+      do {
+        grasp_orient_result r = {};
+        r.struct_size = sizeof r;
+        if (grasp_orient(serving.ctx, &scene.frame, gp, nullptr, &r) != GRASP_OK || r.class_id != expected.class_id ||
+            std::memcmp(r.pose, expected.pose, sizeof r.pose) != 0)
+          ++mismatches;
+        ++calls;
+      } while (training.load());
+    });
+  const std::string path = testing::TempDir() + "/pipeline_concurrent_save.graspmodel";
+  std::thread saver([&] {
+    if (grasp_model_save(serving.ctx, path.c_str()) != GRASP_OK) ++mismatches;
+  });
+  const int rc = grasp_train(busy.ctx, d.ds, &fast, nullptr, nullptr);
+  saver.join();
+  training = false;
+  for (auto& th : orienters) th.join();
+  ASSERT_EQ(rc, GRASP_OK) << err();
+  EXPECT_EQ(mismatches.load(), 0);
+  EXPECT_GE(calls.load(), 3);
+  // Both contexts hold the same model (same data, options and seed).
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_orient(busy.ctx, &scene.frame, gp, nullptr, &r), GRASP_OK) << err();
+  EXPECT_EQ(0, std::memcmp(r.pose, expected.pose, sizeof r.pose));
+  Ctx loaded;
+  ASSERT_EQ(grasp_model_load(loaded.ctx, path.c_str()), GRASP_OK) << err();
+  std::remove(path.c_str());
 }
 
 TEST(Pipeline, PreprocessReportsTheTableAndTheMask) {
@@ -268,7 +282,7 @@ TEST(Pipeline, TrainAndOrientRejectBadArguments) {
   EXPECT_EQ(grasp_train(c.ctx, nullptr, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);  // empty
   EXPECT_NE(err().find("no views"), std::string::npos) << err();
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   grasp_train_options o;
   ASSERT_EQ(grasp_train_options_init(&o, sizeof o), GRASP_OK);
   const grasp_train_options macro = GRASP_TRAIN_OPTIONS_INIT;
@@ -319,7 +333,7 @@ TEST(Pipeline, TrainAndOrientRejectBadArguments) {
 TEST(Pipeline, CrossValidateLeaveOneOut) {
   Ctx c;
   Ds d;
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   std::vector<uint32_t> predicted(36, 99);
   std::vector<double> conf(36, -1), alpha(36, -1);
   grasp_cv_result r = {};
@@ -350,7 +364,7 @@ TEST(Pipeline, CrossValidateLeaveOneOut) {
 TEST(Pipeline, OrientWithAnArmGivesJointsReachingThePose) {
   Ctx c;
   Ds d;
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
   // The WAM's shoulder (its DH frame 0) 0.5 m behind the objects and 0.35 m above the table
   // top, so that the scene (x ≈ 0.6 m, z ≈ 0–0.12 m) lies in its workspace.
@@ -398,7 +412,7 @@ TEST(Pipeline, OrientWithAnArmGivesJointsReachingThePose) {
 TEST(Pipeline, PaperPositionPutsTheHandAtTheGraspPoint) {
   Ctx c;
   Ds d;
-  fill(d.ds);
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
   ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
   Scene scene(kShapes[1], 0.7);
   const double p[3] = {0.59, 0.005, 0.12};

@@ -7,14 +7,15 @@ set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 # Deliberately broken drivers, one defect each ("none": the correct baseline).
 set(_broken_targets)
 foreach(defect none no_symbol null_table abi_major small_table null_fk no_name open_fails
-               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik)
+               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik nan_joints flaky_fk)
   string(TOUPPER ${defect} DEFECT)
   add_library(broken_arm_${defect} MODULE broken/broken_arm.c)
   target_compile_definitions(broken_arm_${defect} PRIVATE DEFECT_${DEFECT})
   target_link_libraries(broken_arm_${defect} PRIVATE m)
   list(APPEND _broken_targets broken_arm_${defect})
 endforeach()
-foreach(defect none null_capture bad_describe null_xyz wrong_size small_stride inf_point capture_io)
+foreach(defect none null_capture bad_describe null_xyz wrong_size small_stride inf_point capture_io
+               huge_size nan_extrinsics fail_midway unaligned_xyz small_rgb_stride changes_struct_size)
   string(TOUPPER ${defect} DEFECT)
   add_library(broken_camera_${defect} MODULE broken/broken_camera.c)
   target_compile_definitions(broken_camera_${defect} PRIVATE DEFECT_${DEFECT})

@@ -138,6 +138,54 @@ TEST(BrokenArmRuntime, NanPoseFromFkIsAPluginError) {
   EXPECT_EQ(grasp_arm_ik(h.arm, target, nullptr, out, 3), GRASP_E_PLUGIN) << message();
 }
 
+TEST(BrokenArmRuntime, NanJointsAreAPluginError) {
+  ArmHandle h;
+  ASSERT_EQ(grasp_arm_open(broken_arm("nan_joints").c_str(), nullptr, &h.arm), GRASP_OK) << message();
+  double q[3] = {7, 7, 7};
+  EXPECT_EQ(grasp_arm_read_joints(h.arm, q, 3), GRASP_E_PLUGIN);
+  EXPECT_NE(message().find("non-finite joint"), std::string::npos) << message();
+  EXPECT_EQ(q[0], 7.0);  // untouched
+  // IK seeded from the current joints needs them: the same clear error.
+  const double target[16] = {1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  EXPECT_EQ(grasp_arm_ik(h.arm, target, nullptr, q, 3), GRASP_E_PLUGIN);
+  // Forward kinematics does not depend on the joint state and still works.
+  double pose[16];
+  const double zero[3] = {0, 0, 0};
+  EXPECT_EQ(grasp_arm_fk(h.arm, zero, 3, pose), GRASP_OK) << message();
+}
+
+// A driver whose fk fails now and then: the failing call reports the driver's message, the
+// numeric IK over it fails or succeeds cleanly, and later calls work.
+TEST(BrokenArmRuntime, IntermittentFkFailuresAreReportedAndRecovered) {
+  ArmHandle h;
+  ASSERT_EQ(grasp_arm_open(broken_arm("flaky_fk").c_str(), nullptr, &h.arm), GRASP_OK) << message();
+  const double q[3] = {0.3, 0.2, 0.1};
+  double pose[16];
+  int ok = 0, failed = 0;
+  for (int k = 0; k < 9; ++k) {
+    const int rc = grasp_arm_fk(h.arm, q, 3, pose);
+    if (rc == GRASP_OK) {
+      ++ok;
+    } else {
+      ++failed;
+      EXPECT_EQ(rc, GRASP_E_PLUGIN);
+      EXPECT_NE(message().find("encoder read timed out"), std::string::npos) << message();
+    }
+  }
+  EXPECT_EQ(ok, 6);
+  EXPECT_EQ(failed, 3);
+  double out[3];
+  const int ik = grasp_arm_ik(h.arm, pose, q, out, 3);
+  EXPECT_TRUE(ik == GRASP_OK || ik == GRASP_E_PLUGIN) << grasp_status_name(ik) << " " << message();
+  if (ik == GRASP_E_PLUGIN) {
+    EXPECT_NE(message().find("encoder read timed out"), std::string::npos) << message();
+  }
+  // Still usable.
+  int later_ok = 0;
+  for (int k = 0; k < 3; ++k) later_ok += grasp_arm_fk(h.arm, q, 3, pose) == GRASP_OK;
+  EXPECT_EQ(later_ok, 2);
+}
+
 TEST(BrokenArmRuntime, DriverWithoutMessageStillGetsOne) {
   ArmHandle h;
   ASSERT_EQ(grasp_arm_open(broken_arm("null_error").c_str(), nullptr, &h.arm), GRASP_OK) << message();
@@ -225,8 +273,82 @@ INSTANTIATE_TEST_SUITE_P(
                       CameraRefusal{"wrong_size", false, GRASP_E_PLUGIN, "but describe said 4x3"},
                       CameraRefusal{"small_stride", false, GRASP_E_PLUGIN, "xyz_stride 8"},
                       CameraRefusal{"inf_point", false, GRASP_E_PLUGIN, "infinite coordinate at pixel (2, 0)"},
-                      CameraRefusal{"capture_io", false, GRASP_E_IO, "cannot read recording.bin"}),
+                      CameraRefusal{"capture_io", false, GRASP_E_IO, "cannot read recording.bin"},
+                      CameraRefusal{"huge_size", true, GRASP_E_PLUGIN, "frame size 100000x3 is outside 1..8192"},
+                      CameraRefusal{"nan_extrinsics", true, GRASP_E_PLUGIN, "extrinsics is not a rigid transform"},
+                      CameraRefusal{"unaligned_xyz", false, GRASP_E_PLUGIN, "not aligned to 4 bytes"},
+                      CameraRefusal{"small_rgb_stride", false, GRASP_E_PLUGIN, "rgb_stride 5"},
+                      CameraRefusal{"changes_struct_size", false, GRASP_E_PLUGIN, "changed struct_size"}),
     [](const auto& param_info) { return std::string(param_info.param.defect); });
+
+// A camera that drops every second frame: each failure is a clear error, and the next capture
+// (and everything else in the process) works again.
+TEST(BrokenCamera, ErrorInTheMiddleOfASequenceLeavesAUsableCamera) {
+  CameraHandle h;
+  ASSERT_EQ(grasp_camera_open(broken_camera("fail_midway").c_str(), "{}", &h.camera), GRASP_OK) << message();
+  for (int k = 0; k < 6; ++k) {
+    grasp_frame frame = GRASP_FRAME_INIT;
+    const int rc = grasp_camera_capture(h.camera, &frame);
+    if (k % 2 == 0) {
+      ASSERT_EQ(rc, GRASP_OK) << k << ": " << message();
+      EXPECT_EQ(frame.width, 4u);
+      EXPECT_EQ(frame.xyz[2], 1.0f);
+    } else {
+      EXPECT_EQ(rc, GRASP_E_PLUGIN) << k;
+      EXPECT_NE(message().find("frame dropped"), std::string::npos) << message();
+      EXPECT_NE(message().find("capture"), std::string::npos) << message();
+      EXPECT_EQ(frame.xyz, nullptr);
+    }
+  }
+}
+
+// After every kind of broken driver was refused, the host still loads and uses good drivers.
+TEST(BrokenCamera, TheHostStaysUsableAfterEveryRefusal) {
+  for (const char* defect : {"null_capture", "bad_describe", "huge_size", "nan_extrinsics", "null_xyz", "wrong_size",
+                             "unaligned_xyz", "inf_point", "capture_io", "changes_struct_size"}) {
+    CameraHandle bad;
+    if (grasp_camera_open(broken_camera(defect).c_str(), nullptr, &bad.camera) == GRASP_OK) {
+      grasp_frame frame = GRASP_FRAME_INIT;
+      EXPECT_NE(grasp_camera_capture(bad.camera, &frame), GRASP_OK) << defect;
+    }
+  }
+  CameraHandle good;
+  const std::string config = std::string("{\"path\": \"") + GRASP_TEST_DATA_DIR + "/tiny_organized.pcd\"}";
+  ASSERT_EQ(grasp_camera_open("camera_files", config.c_str(), &good.camera), GRASP_OK) << message();
+  grasp_frame frame = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(good.camera, &frame), GRASP_OK) << message();
+  EXPECT_GT(frame.width, 1u);
+}
+
+// Distinct cameras captured from distinct threads at once deliver what each delivers alone.
+TEST(CameraThreads, ConcurrentCapturesOnDistinctCameras) {
+  const std::string files[2] = {std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd",
+                                std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized_binary.pcd"};
+  constexpr int kCameras = 4;
+  CameraHandle cams[kCameras];
+  std::vector<float> reference[kCameras];
+  for (int c = 0; c < kCameras; ++c) {
+    const std::string config = "{\"path\": \"" + files[c % 2] + "\"}";
+    ASSERT_EQ(grasp_camera_open("camera_files", config.c_str(), &cams[c].camera), GRASP_OK) << message();
+    grasp_frame f = GRASP_FRAME_INIT;
+    ASSERT_EQ(grasp_camera_capture(cams[c].camera, &f), GRASP_OK) << message();
+    reference[c].assign(f.xyz, f.xyz + size_t(f.width) * f.height * 3);
+  }
+  std::vector<int> mismatches(kCameras, 0);
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kCameras; ++c)
+    threads.emplace_back([&, c] {
+      for (int k = 0; k < 25; ++k) {
+        grasp_frame f = GRASP_FRAME_INIT;
+        if (grasp_camera_capture(cams[c].camera, &f) != GRASP_OK ||
+            size_t(f.width) * f.height * 3 != reference[c].size() ||
+            std::memcmp(f.xyz, reference[c].data(), reference[c].size() * sizeof(float)) != 0)
+          ++mismatches[size_t(c)];
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (int m : mismatches) EXPECT_EQ(m, 0);
+}
 
 TEST(BrokenCamera, CorrectDriverDelivers) {
   CameraHandle h;

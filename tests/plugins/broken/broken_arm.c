@@ -65,6 +65,14 @@ static int arm_describe(void *h, grasp_plugin_arm_info *info) {
 static int arm_fk(void *h, const double *q, double *pose) {
   double a = q[0] + q[1] + q[2];
   int i;
+#if defined(DEFECT_FLAKY_FK)
+  /* Every third call fails, as a driver losing its connection now and then would. */
+  static int calls;
+  if (++calls % 3 == 0) {
+    strcpy(((arm *)h)->error, "broken_arm: encoder read timed out");
+    return GRASP_PLUGIN_E_FAILED;
+  }
+#endif
 #if defined(DEFECT_NULL_ERROR)
   (void)h;
   (void)pose;
@@ -91,6 +99,9 @@ static int arm_fk(void *h, const double *q, double *pose) {
 
 static int arm_read(void *h, double *q) {
   memcpy(q, ((arm *)h)->q, sizeof ((arm *)h)->q);
+#if defined(DEFECT_NAN_JOINTS)
+  q[1] = NAN;
+#endif
   return GRASP_PLUGIN_OK;
 }
 

@@ -28,16 +28,35 @@ static int cam_describe(void *h, grasp_plugin_camera_info *info) {
   (void)h;
 #if defined(DEFECT_BAD_DESCRIBE)
   info->width = 0;
+#elif defined(DEFECT_HUGE_SIZE)
+  info->width = 100000;
 #else
   info->width = 4;
 #endif
   info->height = 3;
   info->coords = GRASP_PLUGIN_COORDS_SENSOR;
+#if defined(DEFECT_NAN_EXTRINSICS)
+  {
+    int i;
+    info->coords = GRASP_PLUGIN_COORDS_BASE;
+    info->has_extrinsics = 1;
+    for (i = 0; i < 16; ++i) info->extrinsics[i] = (i % 5 == 0) ? 1.0 : 0.0;
+    info->extrinsics[3] = NAN;
+  }
+#endif
   return GRASP_PLUGIN_OK;
 }
 
 static int cam_capture(void *h, grasp_plugin_frame *f) {
   int i;
+#if defined(DEFECT_FAIL_MIDWAY)
+  /* Every second capture fails, as a camera dropping frames would. */
+  static int calls;
+  if (++calls % 2 == 0) {
+    strcpy(error, "broken_camera: frame dropped (USB bandwidth)");
+    return GRASP_PLUGIN_E_FAILED;
+  }
+#endif
   (void)h;
 #if defined(DEFECT_CAPTURE_IO)
   (void)f;
@@ -62,6 +81,8 @@ static int cam_capture(void *h, grasp_plugin_frame *f) {
   f->coords = GRASP_PLUGIN_COORDS_SENSOR;
 #if defined(DEFECT_NULL_XYZ)
   f->xyz = NULL;
+#elif defined(DEFECT_UNALIGNED_XYZ)
+  f->xyz = (const float *)(const void *)((const char *)xyz + 2);
 #else
   f->xyz = xyz;
 #endif
@@ -69,6 +90,13 @@ static int cam_capture(void *h, grasp_plugin_frame *f) {
   f->xyz_stride = 8;
 #else
   f->xyz_stride = 0;
+#endif
+#if defined(DEFECT_SMALL_RGB_STRIDE)
+  f->rgb = (const uint8_t *)xyz;
+  f->rgb_stride = 5;
+#endif
+#if defined(DEFECT_CHANGES_STRUCT_SIZE)
+  f->struct_size = 8;
 #endif
   return GRASP_PLUGIN_OK;
 #endif

@@ -1,0 +1,24 @@
+// Fuzz target: the camera_files driver's PCD reader (PCL's pcd_io behind the driver), through the
+// host: grasp_camera_open on the input written as a .pcd file, describe, two captures. Whatever
+// the file holds, the host reports a documented status or delivers frames of the described size.
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string path = grasp_fuzz::scratch_folder() + "/input.pcd";
+  static const std::string config = "{\"path\": \"" + path + "\"}";
+  grasp_fuzz::write_file(path, data, size);
+  grasp_camera* cam = nullptr;
+  const int rc = grasp_camera_open("camera_files", config.c_str(), &cam);
+  grasp_fuzz::check_status(rc, "grasp_camera_open");
+  if (rc != GRASP_OK) return 0;
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  grasp_fuzz::check_status(grasp_camera_describe(cam, &info), "grasp_camera_describe");
+  for (int k = 0; k < 2; ++k) {
+    grasp_frame f = GRASP_FRAME_INIT;
+    const int crc = grasp_camera_capture(cam, &f);
+    grasp_fuzz::check_status(crc, "grasp_camera_capture");
+    if (crc == GRASP_OK && (f.width != info.width || f.height != info.height || f.xyz == nullptr)) std::abort();
+  }
+  grasp_camera_close(cam);
+  return 0;
+}

@@ -1,0 +1,31 @@
+// Fuzz target: the camera_files driver's RGB-D reader (intrinsics.json, depth.png, color.png via
+// OpenCV), through the host. The input packs the capture folder's files, separated by kSeparator
+// lines (fuzz_support.h): intrinsics.json, depth.png, then optionally color.png.
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string folder = [] {
+    const std::string f = grasp_fuzz::scratch_folder() + "/capture";
+    if (::mkdir(f.c_str(), 0755) != 0) std::abort();
+    return f;
+  }();
+  static const std::string config = "{\"path\": \"" + folder + "\"}";
+  const std::vector<std::string> parts = grasp_fuzz::split_parts(data, size);
+  if (parts.size() < 2 || parts.size() > 3) return -1;  // not a capture folder: reject the input
+  grasp_fuzz::write_file(folder + "/intrinsics.json", parts[0].data(), parts[0].size());
+  grasp_fuzz::write_file(folder + "/depth.png", parts[1].data(), parts[1].size());
+  if (parts.size() == 3) grasp_fuzz::write_file(folder + "/color.png", parts[2].data(), parts[2].size());
+  else ::unlink((folder + "/color.png").c_str());
+  grasp_camera* cam = nullptr;
+  const int rc = grasp_camera_open("camera_files", config.c_str(), &cam);
+  grasp_fuzz::check_status(rc, "grasp_camera_open");
+  if (rc != GRASP_OK) return 0;
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  grasp_fuzz::check_status(grasp_camera_describe(cam, &info), "grasp_camera_describe");
+  grasp_frame f = GRASP_FRAME_INIT;
+  const int crc = grasp_camera_capture(cam, &f);
+  grasp_fuzz::check_status(crc, "grasp_camera_capture");
+  if (crc == GRASP_OK && (f.width != info.width || f.height != info.height || f.xyz == nullptr)) std::abort();
+  grasp_camera_close(cam);
+  return 0;
+}
