@@ -12,6 +12,11 @@ endif()
 if(_grasp_san)
   add_compile_options(${_grasp_san} -fno-omit-frame-pointer -g)
   add_link_options(${_grasp_san})
+  # C programs (examples, C ABI clients) load libgrasp's C++ code, whose UBSan checks need the
+  # C++ part of the runtime; clang links it only into C++ links unless asked.
+  if(CMAKE_C_COMPILER_ID STREQUAL "Clang" AND NOT GRASP_SANITIZE STREQUAL "thread")
+    add_link_options($<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime>)
+  endif()
 endif()
 
 

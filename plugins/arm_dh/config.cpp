@@ -35,6 +35,13 @@ double number(const json& object, const char* key, const std::string& where, dou
   return v;
 }
 
+std::string text(const json& object, const char* key, const std::string& where, const char* fallback) {
+  const auto it = object.find(key);
+  if (it == object.end()) return fallback;
+  if (!it->is_string()) bad(where + "." + key + " must be a string");
+  return it->get<std::string>();
+}
+
 DhRow parse_row(const json& j, const std::string& where) {
   DhRow row;
   row.a = number(j, "a", where, 0, false);
@@ -120,7 +127,9 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
 
   ArmConfig out;
   DhChain& chain = out.chain;
-  const std::string convention = config.value("convention", std::string("standard"));
+  if (config.contains("convention") && !config["convention"].is_string())
+    bad("'convention' must be \"standard\" or \"modified\"");
+  const std::string convention = text(config, "convention", "the configuration", "standard");
   if (convention == "standard") chain.convention = Convention::kStandard;
   else if (convention == "modified" || convention == "craig") chain.convention = Convention::kModified;
   else bad("'convention' must be \"standard\" or \"modified\", not \"" + convention + "\"");
@@ -135,7 +144,7 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
     only_keys(joints[i], {"a", "alpha", "d", "theta", "type", "lower", "upper"}, where);
     DhJoint j;
     j.row = parse_row(joints[i], where);
-    const std::string type = joints[i].value("type", std::string("revolute"));
+    const std::string type = text(joints[i], "type", where, "revolute");
     if (type == "prismatic") j.prismatic = true;
     else if (type != "revolute") bad(where + ".type must be \"revolute\" or \"prismatic\"");
     j.lower = number(joints[i], "lower", where, 0, true);

@@ -18,6 +18,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "grasp/plugin.h"
@@ -41,9 +42,29 @@ struct SimCamera {
   std::string error;
 };
 
+// The value of `key`, or `fallback` when absent; a value of another JSON type is a bad
+// configuration naming the key (std::invalid_argument → GRASP_PLUGIN_E_INVALID_ARGUMENT).
 template <class T>
 T get(const nlohmann::json& j, const char* key, T fallback) {
-  return j.contains(key) ? j.at(key).get<T>() : fallback;
+  const auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  bool ok;
+  const char* expected;
+  if constexpr (std::is_same_v<T, std::string>) {
+    ok = it->is_string();
+    expected = "a string";
+  } else if constexpr (std::is_same_v<T, bool>) {
+    ok = it->is_boolean();
+    expected = "true or false";
+  } else if constexpr (std::is_same_v<T, uint64_t>) {
+    ok = it->is_number_unsigned();
+    expected = "a non-negative integer";
+  } else {
+    ok = it->is_number();
+    expected = "a number";
+  }
+  if (!ok) throw std::invalid_argument(std::string("'") + key + "' must be " + expected);
+  return it->get<T>();
 }
 
 int open_camera(const char* config_json, void** out_handle) {
@@ -59,12 +80,13 @@ int open_camera(const char* config_json, void** out_handle) {
     }
     auto cam = std::make_unique<SimCamera>();
     const std::string object = get<std::string>(j, "object", "mug");
+    const bool stand_up = get<bool>(j, "stand_up", false);  // checked even where unused
     const bool is_builtin = object.find('/') == std::string::npos && object.find('.') == std::string::npos;
     if (is_builtin) {
       cam->object = std::make_shared<const grasp::sim::ObjectModel>(grasp::sim::make_builtin(object));
     } else {
       grasp::sim::MeshLoadOptions lo;
-      if (get<bool>(j, "stand_up", false))
+      if (stand_up)
         lo.correction = Eigen::Affine3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
       cam->object = std::make_shared<const grasp::sim::ObjectModel>(
           grasp::sim::make_mesh_object(object, grasp::sim::load_mesh(object, lo)));

@@ -410,7 +410,29 @@ TEST(ArmDh, BadConfigurationIsAnInvalidArgumentThatNamesTheKey) {
   EXPECT_NE(message().find("not valid JSON"), std::string::npos) << message();
   EXPECT_EQ(grasp_arm_open("arm_dh", "{}", &arm), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(message().find("'joints'"), std::string::npos) << message();
+  // Values of the wrong JSON type name their key (found by fuzz_plugin_config).
+  EXPECT_EQ(grasp_arm_open("arm_dh", "{\"preset\": \"wam7\", \"convention\": 5}", &arm), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("'convention' must be"), std::string::npos) << message();
+  EXPECT_EQ(grasp_arm_open("arm_dh", "{\"joints\": [{\"type\": [], \"lower\": -1, \"upper\": 1}]}", &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("type must be"), std::string::npos) << message();
+  EXPECT_EQ(message().find("json.exception"), std::string::npos) << message();
   EXPECT_EQ(arm, nullptr);
+}
+
+TEST(CameraSim, BadConfigurationIsAnInvalidArgumentThatNamesTheKey) {
+  grasp_camera* cam = nullptr;
+  for (const char* key : {"object", "stand_up", "x", "y", "theta", "turntable_step", "camera", "noise", "seed"}) {
+    const std::string config = std::string("{\"") + key + "\": {\"nested\": 1}}";
+    EXPECT_EQ(grasp_camera_open("camera_sim", config.c_str(), &cam), GRASP_E_INVALID_ARGUMENT) << key;
+    EXPECT_NE(message().find(std::string("'") + key + "' must be"), std::string::npos) << message();
+    EXPECT_EQ(message().find("json.exception"), std::string::npos) << message();
+    grasp_camera_close(cam);
+    cam = nullptr;
+  }
+  EXPECT_EQ(grasp_camera_open("camera_sim", "{\"seed\": -3}", &cam), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("'seed' must be"), std::string::npos) << message();
+  EXPECT_EQ(cam, nullptr);
 }
 
 TEST(ArmDh, ForwardKinematicsMatchesTheReferencePoses) {
