@@ -15,7 +15,7 @@ if(_grasp_san)
   # C programs (examples, C ABI clients) load libgrasp's C++ code, whose UBSan checks need the
   # C++ part of the runtime; clang links it only into C++ links unless asked.
   if(CMAKE_C_COMPILER_ID STREQUAL "Clang" AND NOT GRASP_SANITIZE STREQUAL "thread")
-    add_link_options($<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime>)
+    add_link_options($<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime> $<$<LINK_LANGUAGE:C>:-lstdc++>)
   endif()
 endif()
 

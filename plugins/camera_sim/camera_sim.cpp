@@ -69,7 +69,12 @@ T get(const nlohmann::json& j, const char* key, T fallback) {
 
 int open_camera(const char* config_json, void** out_handle) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
+    }
     if (!j.is_object()) throw std::invalid_argument("the configuration must be a JSON object");
     for (const auto& [key, value] : j.items()) {
       (void)value;

@@ -259,43 +259,51 @@ Dataset load_dataset(const std::string& folder) {
     fail(Status::kCorrupt, index + ": " + e.what());
   }
   auto corrupt = [&](const std::string& why) { fail(Status::kCorrupt, index + ": " + why); };
-  if (!j.is_object() || j.value("format", "") != "grasp-dataset") corrupt("not a grasp dataset index");
+  if (!j.is_object() || !j["format"].is_string() || j["format"].get<std::string>() != "grasp-dataset")
+    corrupt("not a grasp dataset index (no \"format\": \"grasp-dataset\")");
   if (!j["version"].is_number_unsigned()) corrupt("no format version");
   if (j["version"].get<uint64_t>() > 1)
     fail(Status::kVersion, index + ": dataset format " + j["version"].dump() + " is newer than this library's 1");
   if (!j["views"].is_array() || !j["demonstrations"].is_array()) corrupt("views or demonstrations missing");
+  // A member of a JSON object, or null when absent (operator[] on a const object must not be
+  // given a missing key).
+  static const nlohmann::json kAbsent;
+  auto field = [](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
+    const auto it = o.find(key);
+    return it == o.end() ? kAbsent : *it;
+  };
   Dataset ds;
   try {
     size_t vi = 0;
     for (const auto& v : j["views"]) {
       const std::string where = "view " + std::to_string(vi++);
-      if (!v.is_object() || !v["class"].is_string() || !v["alpha"].is_number() || !v["file"].is_string())
+      if (!v.is_object() || !field(v, "class").is_string() || !field(v, "alpha").is_number() || !field(v, "file").is_string())
         corrupt(where + " needs class, alpha and file");
-      const std::string file = v["file"].get<std::string>();
+      const std::string file = field(v, "file").get<std::string>();
       if (file.find("..") != std::string::npos || file.empty() || file[0] == '/')
         corrupt(where + ": file " + file + " is outside the dataset");
-      ds.add_view(v["class"].get<std::string>(), v["alpha"].get<double>(),
+      ds.add_view(field(v, "class").get<std::string>(), field(v, "alpha").get<double>(),
                   read_pcd(folder + "/" + file, Coords::kBase));
     }
     size_t k = 0;
     for (const auto& d : j["demonstrations"]) {
       const std::string where = index + ": demonstration " + std::to_string(k++);
-      if (!d.is_object() || !d["class"].is_string() || !d["alpha"].is_number() || !d["reference"].is_string() ||
-          !d["pose"].is_array() || d["pose"].size() != 16)
+      if (!d.is_object() || !field(d, "class").is_string() || !field(d, "alpha").is_number() || !field(d, "reference").is_string() ||
+          !field(d, "pose").is_array() || field(d, "pose").size() != 16)
         fail(Status::kCorrupt, where + " needs class, alpha, reference and a 16-number pose");
       Eigen::Matrix4d pose;
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) {
-          const auto& x = d["pose"][size_t(r * 4 + c)];
+          const auto& x = field(d, "pose")[size_t(r * 4 + c)];
           if (!x.is_number()) fail(Status::kCorrupt, where + ": pose entries must be numbers");
           pose(r, c) = x.get<double>();
         }
-      const std::string ref_name = d["reference"].get<std::string>();
+      const std::string ref_name = field(d, "reference").get<std::string>();
       DemoReference ref = DemoReference::kView;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       if (ref_name == "mean") {
         ref = DemoReference::kMean;
-        const auto& m = d["object_mean"];
+        const auto& m = field(d, "object_mean");
         if (!m.is_array() || m.size() != 3 || !m[0].is_number() || !m[1].is_number() || !m[2].is_number())
           fail(Status::kCorrupt, where + ": reference \"mean\" needs object_mean [x, y, z]");
         mean = Eigen::Vector3d(m[0].get<double>(), m[1].get<double>(), m[2].get<double>());
@@ -303,11 +311,13 @@ Dataset load_dataset(const std::string& folder) {
         fail(Status::kCorrupt, where + ": reference must be \"view\" or \"mean\"");
       }
       try {
-        ds.add_demonstration(d["class"].get<std::string>(), d["alpha"].get<double>(), pose, ref, mean);
+        ds.add_demonstration(field(d, "class").get<std::string>(), field(d, "alpha").get<double>(), pose, ref, mean);
       } catch (const Error& e) {
         fail(Status::kCorrupt, where + ": " + e.what());
       }
     }
+  } catch (const nlohmann::json::exception& e) {
+    fail(Status::kCorrupt, index + ": malformed index: " + e.what());
   } catch (const Error& e) {
     // A value the dataset refuses (bad pose, long name) is a corrupt file here.
     if (e.status() == Status::kInvalidArgument) fail(Status::kCorrupt, folder + ": " + e.what());
