@@ -416,11 +416,14 @@ TEST(BadInput, DamagedModelFilesAreRefusedAndTheModelKept) {
     const int rc = grasp_model_load(other.ctx, bad.c_str());
     EXPECT_TRUE(rc == GRASP_E_CORRUPT || rc == GRASP_E_VERSION) << "bit flipped at " << at << ": " << grasp_status_name(rc);
   }
-  // A newer format version.
+  // A newer format version, and the older one whose features are of another kind.
   std::string future = bytes;
-  future[8] = 2;
+  future[8] = 3;
   write_bytes(bad, future);
   expect_refused(grasp_model_load(other.ctx, bad.c_str()), GRASP_E_VERSION, "grasp_model_load", "newer");
+  future[8] = 1;
+  write_bytes(bad, future);
+  expect_refused(grasp_model_load(other.ctx, bad.c_str()), GRASP_E_VERSION, "grasp_model_load", "train the model again");
   // Trailing bytes, an empty file, a folder, and a file larger than GRASP_MAX_MODEL_BYTES (sparse).
   write_bytes(bad, bytes + "x");
   expect_refused(grasp_model_load(other.ctx, bad.c_str()), GRASP_E_CORRUPT, "grasp_model_load", "trailing");
