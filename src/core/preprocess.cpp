@@ -2,8 +2,14 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <string>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#endif
 
 #include "core/error.h"
 #include "core/random.h"
@@ -46,29 +52,64 @@ bool fit_plane(const Eigen::Vector3d& sum, const Eigen::Matrix3d& sum_outer, dou
 
 namespace {
 
+// The points preprocessing works in: the input's own, or (sensor-frame input, once `move` was
+// called) the input's moved into the working frame by a rigid transform. Points are moved
+// where they are needed, not for the whole frame first.
+class WorkingPoints {
+ public:
+  explicit WorkingPoints(const FrameView& input) : input_(input) {}
+  void move(const Eigen::Isometry3d& working_from_input) {
+    moved_ = true;
+    r_ = working_from_input.linear().cast<float>();
+    t_ = working_from_input.translation().cast<float>();
+  }
+  bool moved() const { return moved_; }
+  // The working-frame point of input point p (NaN stays NaN).
+  Eigen::Vector3f at(const float* p) const {
+    const Eigen::Map<const Eigen::Vector3f> q(p);
+    if (!moved_) return q;
+    return r_ * q + t_;
+  }
+  Eigen::Vector3f at(uint32_t u, uint32_t v) const { return at(input_.point(u, v)); }
+  const FrameView& input() const { return input_; }
+
+ private:
+  const FrameView& input_;
+  bool moved_ = false;
+  Eigen::Matrix3f r_ = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f t_ = Eigen::Vector3f::Zero();
+};
+
+bool is_measured(const Eigen::Vector3f& p) { return grasp::is_measured(p.data()); }
+
 // Pixels sampled on a regular grid for plane scoring: about `target` of the measured ones.
-void sample_measured(const FrameView& f, uint32_t target, std::vector<uint32_t>& out) {
+void sample_measured(const WorkingPoints& wp, uint32_t target, std::vector<uint32_t>& out) {
+  const FrameView& f = wp.input();
   out.clear();
   const size_t n = f.pixel_count();
   const uint32_t stride = std::max<uint32_t>(1, uint32_t(std::sqrt(double(n) / target)));
   for (uint32_t v = stride / 2; v < f.height(); v += stride)
     for (uint32_t u = stride / 2; u < f.width(); u += stride)
-      if (is_measured(f.point(u, v))) out.push_back(v * f.width() + u);
-}
-
-Eigen::Vector3d point_d(const FrameView& f, uint32_t index) {
-  const float* p = f.point(index % f.width(), index / f.width());
-  return Eigen::Vector3d(p[0], p[1], p[2]);
+      if (is_measured(wp.at(u, v))) out.push_back(v * f.width() + u);
 }
 
 // The support plane: neighbourhood fits scored by inliers on the sample. When `up` is given,
 // only planes within the tolerance of it are candidates and the normal is turned to it.
-bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessOptions& o,
+bool find_plane(const WorkingPoints& wp, const Eigen::Vector3d* up, const PreprocessOptions& o,
                 Rng& rng, PreprocessWorkspace& ws, Plane* best, uint32_t* tried) {
-  sample_measured(f, 3000, ws.samples);
+  const FrameView& f = wp.input();
+  sample_measured(wp, 3000, ws.samples);
   const size_t ns = ws.samples.size();
-  ws.sample_points.resize(ns);
-  for (size_t i = 0; i < ns; ++i) ws.sample_points[i] = point_d(f, ws.samples[i]);
+  ws.sample_xyz.resize(3 * ns);
+  double* const sx = ws.sample_xyz.data();
+  double* const sy = sx + ns;
+  double* const sz = sy + ns;
+  for (size_t i = 0; i < ns; ++i) {
+    const Eigen::Vector3f p = wp.at(ws.samples[i] % f.width(), ws.samples[i] / f.width());
+    sx[i] = p.x();
+    sy[i] = p.y();
+    sz[i] = p.z();
+  }
   *tried = 0;
   if (ns < 10) return false;
   const int half = int(o.neighbourhood_size / 2);
@@ -79,18 +120,29 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
     ++*tried;
     const uint32_t c = ws.samples[rng.below(uint32_t(ns))];
     const int uc = int(c % f.width()), vc = int(c / f.width());
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    // Σq and Σqqᵀ: the six distinct products only (qᵢqⱼ = qⱼqᵢ exactly, so the matrix is the
+    // one q * q.transpose() would accumulate).
+    double s[3] = {0, 0, 0}, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     double count = 0;
     for (int v = std::max(0, vc - half); v <= std::min(int(f.height()) - 1, vc + half); ++v)
       for (int u = std::max(0, uc - half); u <= std::min(int(f.width()) - 1, uc + half); ++u) {
-        const float* p = f.point(uint32_t(u), uint32_t(v));
+        const Eigen::Vector3f p = wp.at(uint32_t(u), uint32_t(v));
         if (!is_measured(p)) continue;
-        const Eigen::Vector3d q(p[0], p[1], p[2]);
-        sum += q;
-        outer += q * q.transpose();
+        const double x = p.x(), y = p.y(), z = p.z();
+        s[0] += x;
+        s[1] += y;
+        s[2] += z;
+        xx += x * x;
+        xy += x * y;
+        xz += x * z;
+        yy += y * y;
+        yz += y * z;
+        zz += z * z;
         count += 1;
       }
+    const Eigen::Vector3d sum(s[0], s[1], s[2]);
+    Eigen::Matrix3d outer;
+    outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
     Plane cand;
     if (count < 6 || !fit_plane(sum, outer, count, &cand)) continue;
     if (up) {
@@ -101,9 +153,18 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
         cand.offset = -cand.offset;
       }
     }
+    // Inliers on the sample, in blocks; a candidate stops as soon as it can no longer beat the
+    // best (it would be rejected anyway). Structure of arrays so the distance loop vectorises;
+    // the sum is grouped as Eigen's Vector3d::dot groups it ((n₀x + n₁y) + n₂z), so the
+    // scores are those of Plane::signed_distance.
+    const double n0 = cand.normal.x(), n1 = cand.normal.y(), n2 = cand.normal.z(), d0 = cand.offset;
     size_t score = 0;
-    for (const Eigen::Vector3d& q : ws.sample_points)
-      if (std::abs(cand.signed_distance(q)) < eps) ++score;
+    for (size_t b = 0; b < ns && score + (ns - b) > best_score; b += 256) {
+      const size_t e = std::min(ns, b + 256);
+      double in = 0;  // a count (exact in any order); a double so that GCC vectorises the loop
+      for (size_t i = b; i < e; ++i) in += std::abs(((n0 * sx[i] + n1 * sy[i]) + n2 * sz[i]) + d0) < eps ? 1.0 : 0.0;
+      score += size_t(in);
+    }
     if (score > best_score) {
       best_score = score;
       *best = cand;
@@ -116,7 +177,8 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   double count = 0;
-  for (const Eigen::Vector3d& q : ws.sample_points) {
+  for (size_t i = 0; i < ns; ++i) {
+    const Eigen::Vector3d q(sx[i], sy[i], sz[i]);
     if (std::abs(best->signed_distance(q)) < eps) {
       sum += q;
       outer += q * q.transpose();
@@ -132,6 +194,77 @@ bool find_plane(const FrameView& f, const Eigen::Vector3d* up, const PreprocessO
     if (!up || refined.normal.dot(*up) >= cos_tol) *best = refined;
   }
   return true;
+}
+
+// The table test of one row, on the input's points: per pixel 0 unmeasured, 1 table (or below
+// it), 2 kept, 3 undecided (|d| within band_base + band_scale |p|₁ of ε, or |p|₁ ≥ 1e18: the
+// caller decides exactly). d = n · p + off is evaluated as off_table evaluates it.
+struct RowTableTest {
+  float n[3] = {0, 0, 1};
+  float off = 0, eps = 0;
+  float band_base = 0, band_scale = 0;  // 0, 0: the test is exact (undecided only at |d| = ε)
+  bool below = true;                     // points below the plane are table
+};
+
+inline uint32_t code_pixel(const float* p, const RowTableTest& t) {
+  if (!grasp::is_measured(p)) return 0;
+  const float x = p[0], y = p[1], z = p[2];
+  const float d = t.n[0] * x + t.n[1] * y + t.n[2] * z + t.off;
+  const float a = std::abs(d);
+  const float l1 = std::abs(x) + std::abs(y) + std::abs(z);
+  if (!(std::abs(a - t.eps) > t.band_base + t.band_scale * l1 && l1 < 1e18f)) return 3;
+  return a >= t.eps && !(t.below && d < 0) ? 2 : 1;
+}
+
+// Codes the pixels of a row; appends (u << 2 | code) for codes 2 and 3 to `out`, returns the
+// number of measured pixels. With SSE2, four points at a time: the same IEEE operations in the
+// same order as code_pixel, lane by lane (profile: the table pass is a third of
+// preprocessing; GCC's own vectorisation of the stride-3 loop was slower than scalar code).
+uint32_t code_row(const float* p, uint32_t w, const RowTableTest& t, std::vector<uint32_t>& out) {
+  out.clear();
+  uint32_t measured = 0, u = 0;
+#if defined(__SSE2__)
+  const __m128 n0 = _mm_set1_ps(t.n[0]), n1 = _mm_set1_ps(t.n[1]), n2 = _mm_set1_ps(t.n[2]);
+  const __m128 off = _mm_set1_ps(t.off), eps = _mm_set1_ps(t.eps);
+  const __m128 band_base = _mm_set1_ps(t.band_base), band_scale = _mm_set1_ps(t.band_scale);
+  const __m128 huge = _mm_set1_ps(1e18f), zero = _mm_setzero_ps();
+  const __m128 below = _mm_castsi128_ps(_mm_set1_epi32(t.below ? -1 : 0));
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  auto non_finite = [&](__m128 v) {
+    return _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(v), exponent), exponent);
+  };
+  // Four-float loads at each point: the last one reads p[3u + 12], inside the row while u + 5 ≤ w.
+  for (; u + 5 <= w; u += 4) {
+    const float* q = p + 3 * size_t(u);
+    __m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 3), z = _mm_loadu_ps(q + 6), rest = _mm_loadu_ps(q + 9);
+    _MM_TRANSPOSE4_PS(x, y, z, rest);
+    const __m128i bad = _mm_or_si128(_mm_or_si128(non_finite(x), non_finite(y)), non_finite(z));
+    const int finite = ~_mm_movemask_ps(_mm_castsi128_ps(bad)) & 15;
+    if (!finite) continue;
+    const __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(n0, x), _mm_mul_ps(n1, y)), _mm_mul_ps(n2, z)), off);
+    const __m128 a = _mm_and_ps(d, abs_mask);
+    const __m128 l1 = _mm_add_ps(_mm_add_ps(_mm_and_ps(x, abs_mask), _mm_and_ps(y, abs_mask)), _mm_and_ps(z, abs_mask));
+    const __m128 band = _mm_add_ps(band_base, _mm_mul_ps(band_scale, l1));
+    const __m128 decided = _mm_and_ps(_mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(a, eps), abs_mask), band), _mm_cmplt_ps(l1, huge));
+    const __m128 keep = _mm_andnot_ps(_mm_and_ps(below, _mm_cmplt_ps(d, zero)), _mm_cmpge_ps(a, eps));
+    const int dec = _mm_movemask_ps(decided), kept = _mm_movemask_ps(keep);
+    static const uint8_t bits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    measured += bits[finite];
+    int interesting = finite & (~dec | kept) & 15;  // undecided, or decided and kept
+    while (interesting) {
+      const int k = __builtin_ctz(unsigned(interesting));
+      interesting &= interesting - 1;
+      out.push_back((u + uint32_t(k)) << 2 | ((dec >> k & 1) ? 2u : 3u));
+    }
+  }
+#endif
+  for (; u < w; ++u) {
+    const uint32_t c = code_pixel(p + 3 * size_t(u), t);
+    measured += c != 0;
+    if (c >= 2) out.push_back(u << 2 | c);
+  }
+  return measured;
 }
 
 // The working frame of a sensor-frame capture: z = plane normal towards the camera, x = the
@@ -182,33 +315,23 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   out.working_from_input = Eigen::Isometry3d::Identity();
 
   // The working frame: the input itself, or the sensor capture moved onto its table.
-  FrameView f = input;
+  WorkingPoints wp(input);
   Eigen::Vector3d gp = Eigen::Vector3d::Zero();
   if (grasp_point) gp = *grasp_point;
   if (input.coords() == Coords::kSensor) {
     Plane dominant;
     uint32_t tried = 0;
-    if (!find_plane(input, nullptr, o, rng, ws, &dominant, &tried))
+    if (!find_plane(wp, nullptr, o, rng, ws, &dominant, &tried))
       fail(Status::kNoObject, "no dominant plane found in the sensor-frame capture (too few "
                               "measured points?)");
     out.working_from_input = implied_frame(dominant);
-    const Eigen::Matrix3f r = out.working_from_input.linear().cast<float>();
-    const Eigen::Vector3f t = out.working_from_input.translation().cast<float>();
-    ws.transformed.resize(n);
-    for (uint32_t v = 0; v < h; ++v) {
-      const float* row = input.row(v);
-      for (uint32_t u = 0; u < w; ++u) {
-        const Eigen::Map<const Eigen::Vector3f> p(row + 3 * u);
-        ws.transformed[size_t(v) * w + u] = r * p + t;  // NaN stays NaN
-      }
-    }
-    f = FrameView(w, h, Coords::kBase, ws.transformed.data()->data(), 0);
+    wp.move(out.working_from_input);
     if (grasp_point) gp = out.working_from_input * gp;
   }
 
   // 1. Table.
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  if (!find_plane(f, &up, o, rng, ws, &out.table, &out.neighbourhoods_tried))
+  if (!find_plane(wp, &up, o, rng, ws, &out.table, &out.neighbourhoods_tried))
     fail(Status::kNoObject, "no support plane within " +
                                 std::to_string(o.table_tolerance * 180 / M_PI) +
                                 "° of up was found (too few measured points, or no table?)");
@@ -220,21 +343,63 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   uint32_t measured = 0, kept = 0;
   const Eigen::Vector3f nf = out.table.normal.cast<float>();
   const float off = float(out.table.offset), eps = float(o.table_epsilon);
+  // The table test of a working-frame point q: true when q is kept (not table, not below it).
+  auto off_table = [&](const float* q) {
+    const float d = nf[0] * q[0] + nf[1] * q[1] + nf[2] * q[2] + off;
+    return !(std::abs(d) < eps || (o.remove_below_table && d < 0));
+  };
+  // Each row is coded by code_row (four points at a time), then its kept and undecided pixels
+  // are collected. Base-frame input: the test is exactly off_table. Sensor input: the
+  // plane is tested in input coordinates (d_in = n_in · p + off_in) — instead of moving all n
+  // points into the working frame first and testing them there (profile: that doubled the
+  // work) — and only the kept points are moved. Where the two tests could disagree, the pixel
+  // is left undecided and off_table decides on the moved point, which is what the whole-frame
+  // transform gave bit for bit: both are float evaluations of one exact distance and differ by
+  // less than ~25 u (|p|₁ + |t|₁ + |off| + |off_in|) (u = 2⁻²⁴; unit normals, rotation entries
+  // ≤ 1), so outside a band of 128 u (|p|₁ + ...) around ε the input-side test gives the same
+  // answer. The result is therefore the same as moving every point.
+  RowTableTest test;
+  test.eps = eps;
+  test.below = o.remove_below_table;
+  if (!wp.moved()) {
+    for (int k = 0; k < 3; ++k) test.n[k] = nf[k];
+    test.off = off;
+  } else {
+    const Eigen::Isometry3d& wfi = out.working_from_input;
+    const Eigen::Vector3d n_in = wfi.linear().transpose() * out.table.normal;
+    const double off_in = out.table.offset + out.table.normal.dot(wfi.translation());
+    for (int k = 0; k < 3; ++k) test.n[k] = float(n_in[k]);
+    test.off = float(off_in);
+    test.band_scale = 128.f * (FLT_EPSILON / 2);
+    test.band_base =
+        test.band_scale * float(wfi.translation().lpNorm<1>() + std::abs(out.table.offset) + std::abs(off_in));
+    ws.transformed.resize(n);  // written only at kept pixels: the later steps read no others
+  }
+  Eigen::Vector3f* const moved = wp.moved() ? ws.transformed.data() : nullptr;
+  ws.row_candidates.reserve(w);
+  std::memset(ws.keep.data(), 0, n);
   for (uint32_t v = 0; v < h; ++v) {
-    const float* row = f.row(v);
+    const float* row = input.row(v);
     uint8_t* keep_row = ws.keep.data() + size_t(v) * w;
-    for (uint32_t u = 0; u < w; ++u) {
-      keep_row[u] = 0;
+    measured += code_row(row, w, test, ws.row_candidates);
+    for (const uint32_t uc : ws.row_candidates) {
+      const uint32_t u = uc >> 2;
       const float* p = row + 3 * u;
-      if (!is_measured(p)) continue;
-      ++measured;
-      const float d = nf[0] * p[0] + nf[1] * p[1] + nf[2] * p[2] + off;
-      if (std::abs(d) < eps || (o.remove_below_table && d < 0)) continue;
+      const Eigen::Vector3f q = wp.at(p);
+      if ((uc & 3) == 3) {  // undecided: the test on the working-frame point decides
+        if (!is_measured(q)) {  // moved out of float range
+          --measured;
+          continue;
+        }
+        if (!off_table(q.data())) continue;
+      }
+      if (moved) moved[size_t(v) * w + u] = q;
       keep_row[u] = 1;
       ws.above.push_back(v * w + u);
       ++kept;
     }
   }
+  const FrameView f = moved ? FrameView(w, h, Coords::kBase, moved->data(), 0) : input;
   out.measured = measured;
   out.removed_table = measured - kept;
   if (kept < o.min_object_points)
@@ -247,10 +412,23 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   // keep[] from here: 0 not above the table, 1 above and not yet in a cluster, 2 in a cluster
   // (labels[] then holds which; it is read only for those pixels).
   ws.labels.resize(n);
+  // 8 directions, 1..gap pixels away: bridges holes in the depth image. Per direction the
+  // step in keep[] / labels[] and in the frame's floats, and per step the squared distance
+  // limit (cd² · step²).
+  static const int du[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  const ptrdiff_t row_floats = ptrdiff_t(f.xyz_stride() / sizeof(float));
+  ptrdiff_t dj[8], dq[8];
+  for (int dir = 0; dir < 8; ++dir) {
+    dj[dir] = ptrdiff_t(dv[dir]) * ptrdiff_t(w) + du[dir];
+    dq[dir] = ptrdiff_t(dv[dir]) * row_floats + 3 * du[dir];
+  }
+  float limit[17];
+  for (int step = 0; step <= gap; ++step) limit[step] = cd2 * float(step * step);
+  uint8_t* const keep = ws.keep.data();
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
     ws.queue.clear();
     ws.queue.push_back(start);
-    ws.keep[start] = 2;
+    keep[start] = 2;
     ws.labels[start] = label;
     uint32_t size = 0;
     for (size_t qi = 0; qi < ws.queue.size(); ++qi) {
@@ -258,25 +436,30 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       ++size;
       const int u0 = int(i % w), v0 = int(i / w);
       const float* p = f.point(uint32_t(u0), uint32_t(v0));
-      // 8 directions, 1..gap pixels away: bridges holes in the depth image.
-      static const int du[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+      const float px = p[0], py = p[1], pz = p[2];  // locals: keep[] stores may alias anything
+      // Away from the border every direction takes all `gap` steps.
+      const bool inside = u0 >= gap && v0 >= gap && u0 + gap < int(w) && v0 + gap < int(h);
       for (int dir = 0; dir < 8; ++dir) {
         // The steps that stay inside the image (the walk stops at the border).
         int steps = gap;
-        if (du[dir] > 0) steps = std::min(steps, int(w) - 1 - u0);
-        if (du[dir] < 0) steps = std::min(steps, u0);
-        if (dv[dir] > 0) steps = std::min(steps, int(h) - 1 - v0);
-        if (dv[dir] < 0) steps = std::min(steps, v0);
+        if (!inside) {
+          if (du[dir] > 0) steps = std::min(steps, int(w) - 1 - u0);
+          if (du[dir] < 0) steps = std::min(steps, u0);
+          if (dv[dir] > 0) steps = std::min(steps, int(h) - 1 - v0);
+          if (dv[dir] < 0) steps = std::min(steps, v0);
+        }
+        const ptrdiff_t step_j = dj[dir], step_q = dq[dir];
+        ptrdiff_t j = ptrdiff_t(i);
+        const float* q = p;
         for (int step = 1; step <= steps; ++step) {
-          const int u = u0 + du[dir] * step, v = v0 + dv[dir] * step;
-          const uint32_t j = uint32_t(v) * w + uint32_t(u);
-          if (ws.keep[j] != 1) continue;  // not above the table, or already in a cluster
-          const float* q = f.point(uint32_t(u), uint32_t(v));
-          const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-          if (dx * dx + dy * dy + dz * dz >= cd2 * float(step * step)) continue;
-          ws.keep[j] = 2;
-          ws.labels[j] = label;
-          ws.queue.push_back(j);
+          j += step_j;
+          q += step_q;
+          if (keep[j] != 1) continue;  // not above the table, or already in a cluster
+          const float dx = px - q[0], dy = py - q[1], dz = pz - q[2];
+          if (dx * dx + dy * dy + dz * dz >= limit[step]) continue;
+          keep[j] = 2;
+          ws.labels[size_t(j)] = label;
+          ws.queue.push_back(uint32_t(j));
         }
       }
     }

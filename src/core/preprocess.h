@@ -85,15 +85,17 @@ struct PreprocessResult {
 // Scratch memory reused across calls (one per thread): after the first call on a frame size,
 // preprocessing allocates nothing.
 struct PreprocessWorkspace {
-  std::vector<Eigen::Vector3f> transformed;  // sensor input moved into the working frame
+  std::vector<Eigen::Vector3f> transformed;  // sensor input: the kept points moved into the working
+                                             // frame (written at those pixels only)
   std::vector<uint32_t> samples;             // subsample for plane scoring
-  std::vector<Eigen::Vector3d> sample_points;  // their points
+  std::vector<double> sample_xyz;            // their points: all x, then all y, then all z
   std::vector<uint32_t> above;               // above-table pixels, then the object's, ascending
   std::vector<int32_t> labels;               // cluster label per pixel
   std::vector<uint32_t> queue;
   std::vector<uint32_t> cluster_sizes;
   std::vector<float> axis;                   // IQR scratch
   std::vector<uint8_t> keep;
+  std::vector<uint32_t> row_candidates;      // one row's kept and undecided pixels (table pass)
 };
 
 // Runs the three steps on `frame`. `grasp_point` (input-frame coordinates, metres) may be
