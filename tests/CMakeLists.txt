@@ -98,3 +98,7 @@ add_test(NAME grasp_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
           ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(grasp_cli PROPERTIES LABELS tools TIMEOUT 600)
+# `grasp bench --quick --json`: every headline field present (no timing asserted).
+add_test(NAME grasp_bench_json
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_test.sh $<TARGET_FILE:grasp_tool> ${CMAKE_CURRENT_BINARY_DIR}/bench-scratch)
+set_tests_properties(grasp_bench_json PROPERTIES LABELS tools TIMEOUT 600)

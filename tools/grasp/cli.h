@@ -116,5 +116,6 @@ int cmd_plugin(int argc, char** argv);
 int cmd_simulate(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
 int cmd_record(int argc, char** argv);
+int cmd_bench(int argc, char** argv);
 
 }  // namespace cli

@@ -25,6 +25,7 @@ const Command kCommands[] = {
     {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object"},
     {"info", cli::cmd_info, "describe a model file"},
     {"plugin", cli::cmd_plugin, "plugin check FILE.so: conformance run of a driver"},
+    {"bench", cli::cmd_bench, "the headline performance figures (train, load, orient, memory pass)"},
     {"version", cli::cmd_version, "library and ABI versions"},
 };
 
