@@ -425,20 +425,41 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   float limit[17];
   for (int step = 0; step <= gap; ++step) limit[step] = cd2 * float(step * step);
   uint8_t* const keep = ws.keep.data();
+  int32_t* const labels = ws.labels.data();
+  // A cluster holds at most the `kept` above-table pixels: the queue is an array of that size
+  // (no capacity checks while growing).
+  ws.queue.resize(kept);
+  uint32_t* const queue = ws.queue.data();
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
-    ws.queue.clear();
-    ws.queue.push_back(start);
+    size_t tail = 0;
+    queue[tail++] = start;
     keep[start] = 2;
-    ws.labels[start] = label;
-    uint32_t size = 0;
-    for (size_t qi = 0; qi < ws.queue.size(); ++qi) {
-      const uint32_t i = ws.queue[qi];
-      ++size;
+    labels[start] = label;
+    for (size_t qi = 0; qi < tail; ++qi) {
+      const uint32_t i = queue[qi];
       const int u0 = int(i % w), v0 = int(i / w);
       const float* p = f.point(uint32_t(u0), uint32_t(v0));
       const float px = p[0], py = p[1], pz = p[2];  // locals: keep[] stores may alias anything
-      // Away from the border every direction takes all `gap` steps.
+      // Joins pixel j, `step` steps away at q, when it is free and close enough.
+      auto visit = [&](ptrdiff_t j, const float* q, int step) {
+        if (keep[j] != 1) return;  // not above the table, or already in a cluster
+        const float dx = px - q[0], dy = py - q[1], dz = pz - q[2];
+        if (dx * dx + dy * dy + dz * dz >= limit[step]) return;
+        keep[j] = 2;
+        labels[j] = label;
+        queue[tail++] = uint32_t(j);
+      };
+      // Away from the border every direction takes all `gap` steps; for the default gap the
+      // walk has a constant length and unrolls. Same directions and steps in the same order.
       const bool inside = u0 >= gap && v0 >= gap && u0 + gap < int(w) && v0 + gap < int(h);
+      if (inside && gap == 4) {
+        for (int dir = 0; dir < 8; ++dir) {
+          const ptrdiff_t step_j = dj[dir], step_q = dq[dir];
+#pragma GCC unroll 4
+          for (int step = 1; step <= 4; ++step) visit(ptrdiff_t(i) + step * step_j, p + step * step_q, step);
+        }
+        continue;
+      }
       for (int dir = 0; dir < 8; ++dir) {
         // The steps that stay inside the image (the walk stops at the border).
         int steps = gap;
@@ -449,21 +470,10 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
           if (dv[dir] < 0) steps = std::min(steps, v0);
         }
         const ptrdiff_t step_j = dj[dir], step_q = dq[dir];
-        ptrdiff_t j = ptrdiff_t(i);
-        const float* q = p;
-        for (int step = 1; step <= steps; ++step) {
-          j += step_j;
-          q += step_q;
-          if (keep[j] != 1) continue;  // not above the table, or already in a cluster
-          const float dx = px - q[0], dy = py - q[1], dz = pz - q[2];
-          if (dx * dx + dy * dy + dz * dz >= limit[step]) continue;
-          keep[j] = 2;
-          ws.labels[size_t(j)] = label;
-          ws.queue.push_back(uint32_t(j));
-        }
+        for (int step = 1; step <= steps; ++step) visit(ptrdiff_t(i) + step * step_j, p + step * step_q, step);
       }
     }
-    return size;
+    return uint32_t(tail);
   };
   int32_t chosen = 0;
   if (grasp_point) {
