@@ -70,18 +70,31 @@ bool render_query(const char* object, double alpha, uint32_t width, uint32_t hei
   img.xyz = out->xyz.data();
   img.rgb = out->rgb.data();
   img.label = label.data();
+  // The stereo matcher scaled with the image as well: its disparity search range and window are
+  // in pixels, and disparities grow with fx. Unscaled, the default 160-pixel range drops every
+  // point nearer than fx·b/160 — 0.61 m at 640x480 but 0.91 m at 960x720 (the near half of the
+  // objects, which sit ~0.85 m away) and 1.22 m at 1280x960 (all of them).
   grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+  noise.max_disparity *= s;
+  noise.window_border = uint32_t(std::lround(noise.window_border * s));
   ok = ok && grasp_sim_render(scene, &noise, seed, &img, nullptr) == GRASP_OK;
   grasp_sim_scene_destroy(scene);
   grasp_sim_object_destroy(obj);
-  if (!ok) return false;
+  if (!ok) {
+    std::fprintf(stderr, "render_query: the simulator failed for %s at %ux%u: %s\n", object, width, height,
+                 grasp_error_message());
+    return false;
+  }
   // Grasp point: the measured object pixel nearest the object's pixel centroid.
   double su = 0, sv = 0;
   size_t n = 0;
   for (uint32_t v = 0; v < height; ++v)
     for (uint32_t u = 0; u < width; ++u)
       if (label[size_t(v) * width + u] == GRASP_SIM_LABEL_OBJECT) su += u, sv += v, ++n;
-  if (n == 0) return false;
+  if (n == 0) {
+    std::fprintf(stderr, "render_query: %s at %ux%u: no object pixel in the image\n", object, width, height);
+    return false;
+  }
   su /= double(n);
   sv /= double(n);
   double best = std::numeric_limits<double>::infinity();
@@ -106,6 +119,9 @@ bool render_query(const char* object, double alpha, uint32_t width, uint32_t hei
         for (int k = 0; k < 3; ++k) out->grasp_point[k] = p[k];
       }
     }
+  if (!std::isfinite(best))
+    std::fprintf(stderr, "render_query: %s at %ux%u: no measured object pixel inside a 5x5 window of them (%zu object pixels)\n",
+                 object, width, height, n);
   return std::isfinite(best);
 }
 

@@ -24,6 +24,7 @@ struct Query {
   std::vector<float> xyz;
   std::vector<uint8_t> rgb;
   double grasp_point[3] = {0, 0, 0};
+  bool classified_correctly = false;  // set by the scaling benchmark (grasp_orient's class == name)
   grasp_frame frame() const;
   grasp::FrameView view() const;
 };

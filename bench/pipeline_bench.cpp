@@ -7,7 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <thread>
+#include <time.h>
 #include <limits>
 #include <string>
 #include <vector>
@@ -366,45 +368,102 @@ BENCHMARK(BM_Orient_Threads)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchm
 
 // The same as one unambiguous ratio: K calls on one thread against K calls on each of two
 // threads at once (std::thread, each warmed up first, released together), on one context:
-// speedup = 2 t1 / t2. Reported as the counter `speedup` (target ≥ 1.8).
-double orient_wall(int threads, int calls) {
-  auto& P = paper();
+// speedup = 2 t1 / t2. Reported as the counter `speedup` (target ≥ 1.8). Beside it, what the
+// machine gives at that moment: the same ratio for a loop of pure arithmetic (no memory, nothing
+// shared) — `machine_speedup` — and each thread's CPU time per call with one and with two
+// threads: shared-state contention (a lock, a bouncing cache line) would raise the CPU time per
+// call or open a gap between speedup and machine_speedup; a machine that cannot give a second
+// core shows neither and lowers both.
+struct ThreadRun {
+  double wall_s = 0;
+  double cpu_s_per_unit = 0;  // mean over threads of thread CPU time / units
+};
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// `threads` threads each run `units` calls of work(thread, unit), released together.
+template <typename Work>
+ThreadRun run_threads(int threads, int units, Work work) {
   std::atomic<int> ready{0};
   std::atomic<bool> go{false};
+  std::vector<double> cpu(size_t(threads), 0.0);
   std::vector<std::thread> pool;
-  std::chrono::steady_clock::time_point t0;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&, t] {
-      grasp_orient_result r;
-      r.struct_size = sizeof r;
-      std::vector<grasp_frame> frames;
-      for (const Query& q : P.queries) frames.push_back(q.frame());
-      for (size_t k = 0; k < frames.size(); ++k)
-        bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+      work(t, -1);  // warm-up
       ready.fetch_add(1);
       while (!go.load()) std::this_thread::yield();
-      for (int i = 0; i < calls; ++i) {
-        const size_t k = size_t(i + t) % frames.size();
-        bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
-      }
+      const double c0 = thread_cpu_s();
+      for (int i = 0; i < units; ++i) work(t, i);
+      cpu[size_t(t)] = thread_cpu_s() - c0;
     });
   while (ready.load() < threads) std::this_thread::yield();
-  t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   go.store(true);
   for (auto& th : pool) th.join();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ThreadRun r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (double c : cpu) r.cpu_s_per_unit += c / double(units) / double(threads);
+  return r;
+}
+
+void orient_unit(int thread, int unit) {
+  auto& P = paper();
+  thread_local std::vector<grasp_frame> frames;
+  if (frames.empty())
+    for (const Query& q : P.queries) frames.push_back(q.frame());
+  grasp_orient_result r;
+  r.struct_size = sizeof r;
+  if (unit < 0) {  // warm-up: every frame once on this thread
+    for (size_t k = 0; k < frames.size(); ++k)
+      bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+    return;
+  }
+  const size_t k = size_t(unit + thread) % frames.size();
+  bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r), "grasp_orient");
+}
+
+// ~1 ms of dependent floating-point arithmetic: no memory traffic, nothing shared.
+void arithmetic_unit(int, int) {
+  double x = 1.0;
+  for (int i = 0; i < 400000; ++i) x = x * 1.0000001 + 1e-9;
+  benchmark::DoNotOptimize(x);
 }
 
 void BM_Orient_TwoThreadSpeedup(benchmark::State& state) {
-  double speedup = 0;
+  double speedup = 0, machine = 0, cpu1 = 0, cpu2 = 0;
   for (auto _ : state) {
-    const double t1 = orient_wall(1, 120), t2 = orient_wall(2, 120);
-    speedup = 2 * t1 / t2;
-    state.SetIterationTime(t1 + t2);
+    const ThreadRun o1 = run_threads(1, 120, orient_unit), o2 = run_threads(2, 120, orient_unit);
+    const ThreadRun a1 = run_threads(1, 120, arithmetic_unit), a2 = run_threads(2, 120, arithmetic_unit);
+    speedup = 2 * o1.wall_s / o2.wall_s;
+    machine = 2 * a1.wall_s / a2.wall_s;
+    cpu1 = o1.cpu_s_per_unit;
+    cpu2 = o2.cpu_s_per_unit;
+    state.SetIterationTime(o1.wall_s + o2.wall_s);
   }
   state.counters["speedup"] = speedup;
+  state.counters["machine_speedup"] = machine;
+  state.counters["cpu_ms_per_call_1t"] = 1e3 * cpu1;
+  state.counters["cpu_ms_per_call_2t"] = 1e3 * cpu2;
 }
 BENCHMARK(BM_Orient_TwoThreadSpeedup)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// The only state two orienting threads share for writing: the context's model pointer, read
+// with std::atomic_load (libstdc++: a lock from a global pool of mutexes, then a reference
+// count increment; the release decrements it). Its cost per orient call, with one thread and
+// with two threads hammering the same pointer.
+void BM_ModelPointerLoad(benchmark::State& state) {
+  static std::shared_ptr<const int> shared = std::make_shared<const int>(1);
+  for (auto _ : state) {
+    std::shared_ptr<const int> p = std::atomic_load(&shared);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_ModelPointerLoad)->Threads(1)->Threads(2)->UseRealTime();
 
 // Heap allocations inside grasp_orient after the first call on this thread (target: 0).
 void BM_Orient_Allocations(benchmark::State& state) {

@@ -46,15 +46,17 @@ const std::vector<Query>& sized_queries(uint32_t width) {
   for (int i = 0; i < 3; ++i) {
     Query q;
     if (!bench::render_query(objects[i], (35.0 + 100.0 * i) * M_PI / 180.0, width, width * 3 / 4, 2000 + uint64_t(i), &q)) {
-      std::fprintf(stderr, "scaling: rendering %s at width %u failed: %s\n", objects[i], width, grasp_error_message());
+      std::fprintf(stderr, "scaling: no query of %s at width %u (render_query says why)\n", objects[i], width);
       continue;
     }
     // Keep the queries the pipeline finds an object in (reported: the counter `queries`).
     grasp_orient_result r;
     r.struct_size = sizeof r;
     const grasp_frame f = q.frame();
-    if (grasp_orient(bench::paper().ctx, &f, q.grasp_point, nullptr, &r) == GRASP_OK)
+    if (grasp_orient(bench::paper().ctx, &f, q.grasp_point, nullptr, &r) == GRASP_OK) {
+      q.classified_correctly = q.name == r.class_name;
       qs.push_back(std::move(q));
+    }
     else
       std::fprintf(stderr, "scaling: %s at %ux%u: %s\n", objects[i], width, width * 3 / 4, grasp_error_message());
   }
@@ -71,6 +73,10 @@ void BM_Scale_ImageSize(benchmark::State& state) {
   orient_queries(state, bench::paper().ctx, qs);
   state.counters["queries"] = double(qs.size());
   state.counters["pixels"] = double(w) * (w * 3 / 4);
+  // Not a performance figure: how many of the queries the 640x480-trained model classifies right.
+  double correct = 0;
+  for (const Query& q : qs) correct += q.classified_correctly ? 1 : 0;
+  state.counters["correct"] = correct;
 }
 BENCHMARK(BM_Scale_ImageSize)->Arg(320)->Arg(640)->Arg(960)->Arg(1280)->Unit(benchmark::kMillisecond);
 
