@@ -45,8 +45,9 @@ demo: build
 	$(BUILD_DIR)/tools/grasp/grasp demo --out $(BUILD_DIR)/demo
 
 bench: build
-	$(BUILD_DIR)/bench/grasp_bench
+	$(BUILD_DIR)/bench/grasp_bench --benchmark_out=$(BUILD_DIR)/bench/grasp_bench.json --benchmark_out_format=json
 	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
+	MPLBACKEND=Agg $(PYTHON) bench/plot_scaling.py $(BUILD_DIR)/bench/grasp_bench.json $(BUILD_DIR)/bench/scaling.png
 
 # Sanitizer suites (C++ core, C ABI, plugins, simulator, tools) in their own build trees.
 test-asan: deps
