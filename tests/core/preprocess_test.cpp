@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "core/error.h"
 #include "synthetic_scene.h"
 
@@ -125,6 +129,65 @@ TEST(Preprocess, SensorFrameCaptureEstimatesUp) {
   EXPECT_LT((up_in_sensor - truth).norm(), 1e-3);
   // Same object pixels, up to a handful at the table boundary.
   EXPECT_NEAR(double(rs.pixels.size()), double(rb.pixels.size()), rb.pixels.size() * 0.01);
+}
+
+// Sensor input is tested against the table in input coordinates and only kept points are moved
+// into the working frame; the result must be exactly that of moving every point first (in
+// float, as the working frame is built) and testing it there. Stressed with points placed within
+// ±1 µm of ±ε from the table, in rows that no plane sample or neighbourhood fit reads (so the
+// plane, and hence where ±ε lies, is the same with and without them).
+TEST(Preprocess, SensorFrameTableTestIsTheTestOnMovedPoints) {
+  test::Camera cam;  // 640 x 480: the 9-pixel fits around the ~10-pixel sample grid leave free rows
+  cam.width = 640;
+  cam.height = 480;
+  cam.focal = 560;
+  const Frame sensor = test::transformed(render(test::can(), cam), cam.pose().inverse(), Coords::kSensor);
+  const PreprocessOptions o;
+  PreprocessWorkspace ws;
+  PreprocessResult first;
+  preprocess(sensor.view(), nullptr, o, 1, ws, first);
+  const uint32_t w = sensor.width(), h = sensor.height();
+  const int stride = std::max(1, int(std::sqrt(double(w) * h / 3000)));  // the plane sample's grid
+  const int half = int(o.neighbourhood_size / 2);
+  std::vector<float> xyz = sensor.xyz();
+  const Eigen::Isometry3d in_from_w = first.working_from_input.inverse();
+  int placed = 0;
+  for (uint32_t v = 0; v < h && placed < 404; ++v) {
+    if (std::abs(int(v % uint32_t(stride)) - stride / 2) <= half) continue;  // a fit may read this row
+    for (uint32_t u = 0; u < w && placed < 404; ++u) {
+      float* p = &xyz[3 * (size_t(v) * w + u)];
+      if (!is_measured(p)) continue;
+      const Eigen::Vector3d q = first.working_from_input * Eigen::Vector3d(p[0], p[1], p[2]);
+      const double d = first.table.signed_distance(q);
+      if (std::abs(d) >= o.table_epsilon) continue;  // table pixels only
+      const double target = ((placed / 101) % 2 ? -1 : 1) * o.table_epsilon + (placed % 101 - 50) * 2e-8;
+      const Eigen::Vector3d moved = in_from_w * (q + (target - d) * first.table.normal);
+      for (int k = 0; k < 3; ++k) p[k] = float(moved[k]);
+      ++placed;
+    }
+  }
+  ASSERT_EQ(placed, 404);
+  const Frame stressed(w, h, Coords::kSensor, xyz);
+  PreprocessResult r;
+  preprocess(stressed.view(), nullptr, o, 1, ws, r);
+  // The reference: every point moved with the reported transform, tested on the reported plane.
+  const Eigen::Matrix3f rot = r.working_from_input.linear().cast<float>();
+  const Eigen::Vector3f t = r.working_from_input.translation().cast<float>();
+  const Eigen::Vector3f n = r.table.normal.cast<float>();
+  const float off = float(r.table.offset), eps = float(o.table_epsilon);
+  uint32_t measured = 0, kept = 0, near_eps = 0;
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    const Eigen::Vector3f q = rot * Eigen::Map<const Eigen::Vector3f>(&xyz[3 * i]) + t;
+    if (!is_measured(q.data())) continue;
+    ++measured;
+    const float d = n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + off;
+    if (std::abs(std::abs(d) - eps) < 2e-6f) ++near_eps;
+    if (std::abs(d) < eps || d < 0) continue;
+    ++kept;
+  }
+  EXPECT_GE(near_eps, 400u);  // the placed points do straddle ±ε of the plane this run found
+  EXPECT_EQ(r.measured, measured);
+  EXPECT_EQ(r.measured - r.removed_table, kept);
 }
 
 TEST(Preprocess, ReportsWhyNothingWasFound) {
