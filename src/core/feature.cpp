@@ -15,14 +15,24 @@ void grid_feature(const ObjectView& object, uint32_t grid_size, float* out, std:
   const size_t cells = size_t(grid_size) * grid_size;
   counts.assign(cells, 0);
   std::memset(out, 0, sizeof(float) * 3 * cells);
-  // Exact for the pixel box: (x − x_min)·G is an integer and the quotient is correctly rounded,
-  // so floor gives the integer division's cell.
-  const double x0 = object.box_min.x(), y0 = object.box_min.y(), last = grid_size - 1;
+  // The pixel box (no viewpoint): the paper's integer cells. The virtual camera's box: one
+  // multiplication per axis (the division by the box size hoisted out of the loop).
+  const bool pixels = !object.from_viewpoint;
+  const uint64_t wb = uint64_t(object.box_size.x()), hb = uint64_t(object.box_size.y());
+  const float x0 = float(object.box_min.x()), y0 = float(object.box_min.y());
+  const float sx = float(grid_size / object.box_size.x()), sy = float(grid_size / object.box_size.y());
+  const uint32_t last = grid_size - 1;
   for (size_t i = 0; i < object.image.size(); ++i) {
-    const double fx = std::floor((double(object.image[i].x()) - x0) * grid_size / object.box_size.x());
-    const double fy = std::floor((double(object.image[i].y()) - y0) * grid_size / object.box_size.y());
-    const size_t c = size_t(std::clamp(fx, 0.0, last)), r = size_t(std::clamp(fy, 0.0, last));
-    const size_t cell = r * grid_size + c;
+    uint32_t c, r;
+    if (pixels) {
+      c = uint32_t(std::min<uint64_t>(last, (uint64_t(object.image[i].x() - x0) * grid_size) / wb));
+      r = uint32_t(std::min<uint64_t>(last, (uint64_t(object.image[i].y() - y0) * grid_size) / hb));
+    } else {
+      const float fx = (object.image[i].x() - x0) * sx, fy = (object.image[i].y() - y0) * sy;
+      c = fx <= 0 ? 0 : std::min(last, uint32_t(fx));
+      r = fy <= 0 ? 0 : std::min(last, uint32_t(fy));
+    }
+    const size_t cell = size_t(r) * grid_size + c;
     const Eigen::Vector3f& d = object.offsets[i];
     out[3 * cell + 0] += d.x();
     out[3 * cell + 1] += d.y();
