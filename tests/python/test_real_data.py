@@ -51,3 +51,20 @@ def test_orient_on_a_real_capture(trained):
 def test_compressed_pcd_is_refused_with_how_to_convert():
     with pytest.raises(grasp.CorruptFileError, match="binary_compressed"):
         grasp.read_pcd(str(DATA / "clouds" / "pcl" / "table_scene_mug_stereo_textured.pcd"), grasp.Coords.SENSOR)
+
+
+@pytest.mark.parametrize("name", CAPTURES)
+def test_a_base_frame_capture_orients_as_its_sensor_frame(trained, name):
+    # The same real capture moved into its own table frame and given as base coordinates: the
+    # camera centre is then recovered from the cloud's row and column planes (core/view.h), and
+    # the canonical view — hence class, rotation and pose — is the sensor frame's.
+    frame, _, p_g = capture(name)
+    from_sensor = trained.orient(frame, p_g)
+    w = np.asarray(trained.preprocess(frame, p_g).working_from_frame)
+    moved = (frame.xyz.reshape(-1, 3).astype(np.float64) @ w[:3, :3].T + w[:3, 3]).reshape(frame.xyz.shape)
+    base = grasp.Frame(np.ascontiguousarray(moved, dtype=np.float32), None, grasp.Coords.BASE)
+    from_base = trained.orient(base, w[:3, :3] @ p_g + w[:3, 3])
+    assert from_base.class_name == from_sensor.class_name
+    assert abs(np.angle(np.exp(1j * (from_base.alpha_g - from_sensor.alpha_g)))) < 1e-3
+    pose_in_base = w @ np.asarray(from_sensor.pose)
+    assert np.allclose(np.asarray(from_base.pose), pose_in_base, atol=2e-3)
