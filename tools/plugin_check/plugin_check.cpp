@@ -54,12 +54,14 @@ std::string error_text() { return grasp_error_message(); }
 constexpr size_t kFirstCameraTable = offsetof(grasp_camera_plugin_api, capture) + sizeof(void*);
 constexpr size_t kFirstArmTable = offsetof(grasp_arm_plugin_api, teach_set_joints) + sizeof(void*);
 
-using EntryFn = const void* (*)(uint32_t, uint32_t);
+// Each entry point is called through its own declared type (calling through another function
+// type is undefined behaviour, and clang's -fsanitize=function reports it).
 
 const grasp_plugin_header* header_of(const void* table) { return static_cast<const grasp_plugin_header*>(table); }
 
 bool valid_string(const char* s) { return s != nullptr && s[0] != '\0' && ::strnlen(s, 256) < 256; }
 
+template <class EntryFn>
 const void* check_handshake(EntryFn entry, const char* kind, size_t first_size) {
   const std::string k = std::string(kind) + " handshake";
   const void* table = entry(GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR);
@@ -391,8 +393,8 @@ int grasp_plugin_check_main(int argc, char** argv) {
     expect(false, "load", ::dlerror());
     return 1;
   }
-  auto camera_entry = reinterpret_cast<EntryFn>(::dlsym(lib, GRASP_CAMERA_PLUGIN_ENTRY));
-  auto arm_entry = reinterpret_cast<EntryFn>(::dlsym(lib, GRASP_ARM_PLUGIN_ENTRY));
+  auto camera_entry = reinterpret_cast<grasp_camera_plugin_entry_fn>(::dlsym(lib, GRASP_CAMERA_PLUGIN_ENTRY));
+  auto arm_entry = reinterpret_cast<grasp_arm_plugin_entry_fn>(::dlsym(lib, GRASP_ARM_PLUGIN_ENTRY));
   if (!expect(camera_entry != nullptr || arm_entry != nullptr, "entry symbol",
               "exports neither " GRASP_CAMERA_PLUGIN_ENTRY " nor " GRASP_ARM_PLUGIN_ENTRY))
     return 1;
