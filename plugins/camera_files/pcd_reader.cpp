@@ -4,7 +4,15 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <vector>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "capture.h"
@@ -26,6 +34,78 @@ void require_organized(const pcl::PCLPointCloud2& cloud, const std::string& file
                       std::to_string(cloud.height) + "); camera_files replays organized clouds only");
 }
 
+// The header's field description, checked before PCL parses the file: PCL 1.13's reader trusts
+// it, and a malformed one (a COUNT or SIZE token that is not a number, fewer tokens than
+// fields) corrupted the heap inside pcl::PCDReader::readBodyASCII (found by
+// tests/fuzz/fuzz_camera_pcd under AddressSanitizer: a bad free in PCL).
+void require_wellformed_header(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ReadError("cannot open '" + file + "'");
+  auto bad = [&](const std::string& why) { return FormatError("'" + file + "' has a malformed PCD header: " + why); };
+  std::map<std::string, std::vector<std::string>> keys;
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key, w;
+    words >> key;
+    std::vector<std::string> values;
+    while (words >> w) values.push_back(w);
+    keys[key] = values;
+    if (key == "DATA") break;
+  }
+  if (!keys.count("DATA")) throw bad("no DATA line within its first 64 lines");
+  const std::vector<std::string> fields = keys["FIELDS"];
+  if (fields.empty()) throw bad("no FIELDS");
+  auto each = [&](const char* key, bool required, const std::function<bool(const std::string&)>& ok) {
+    if (!keys.count(key)) {
+      if (required) throw bad(std::string("no ") + key);
+      return;
+    }
+    const auto& v = keys[key];
+    if (v.size() != fields.size())
+      throw bad(std::string(key) + " has " + std::to_string(v.size()) + " values for " + std::to_string(fields.size()) + " fields");
+    for (const auto& x : v)
+      if (!ok(x)) throw bad(std::string(key) + " value '" + x + "' is not valid");
+  };
+  auto integer = [](const std::string& x, long lo, long hi) {
+    char* end = nullptr;
+    const long v = std::strtol(x.c_str(), &end, 10);
+    return !x.empty() && *end == '\0' && v >= lo && v <= hi;
+  };
+  each("SIZE", true, [](const std::string& x) { return x == "1" || x == "2" || x == "4" || x == "8"; });
+  each("TYPE", true, [](const std::string& x) { return x == "I" || x == "U" || x == "F"; });
+  each("COUNT", false, [&](const std::string& x) { return integer(x, 1, 1 << 16); });
+  for (const char* key : {"WIDTH", "HEIGHT"})
+    if (!keys.count(key) || keys[key].size() != 1 || !integer(keys[key][0], 1, 1 << 20))
+      throw bad(std::string(key) + " is not one positive integer");
+}
+
+// The blob PCL's reader returns is not checked against its own header: a malformed file (a
+// SIZE that does not parse, ASCII lines with missing values) can leave fields that overrun the
+// point or a buffer shorter than width × height points, and pcl::fromPCLPointCloud2 then reads
+// past its end (found by tests/fuzz/fuzz_camera_pcd under AddressSanitizer).
+void require_consistent(const pcl::PCLPointCloud2& cloud, const std::string& file) {
+  auto bad = [&](const std::string& why) { return FormatError("'" + file + "' is malformed: " + why); };
+  if (cloud.point_step == 0) throw bad("its points have no size");
+  for (const auto& f : cloud.fields) {
+    const uint64_t size = pcl::getFieldSize(f.datatype);
+    if (size == 0) throw bad("field '" + f.name + "' has an unknown type");
+    if (uint64_t(f.offset) + size * std::max<uint64_t>(1, f.count) > cloud.point_step)
+      throw bad("field '" + f.name + "' runs past the end of a point (" + std::to_string(cloud.point_step) + " bytes)");
+    const bool coordinate = f.name == "x" || f.name == "y" || f.name == "z";
+    if (coordinate && f.datatype != pcl::PCLPointField::FLOAT32)
+      throw bad("field '" + f.name + "' is not a 4-byte float (TYPE F, SIZE 4)");
+    if ((f.name == "rgb" || f.name == "rgba") && size != 4) throw bad("field '" + f.name + "' is not 4 bytes");
+  }
+  const uint64_t row = uint64_t(cloud.width) * cloud.point_step;
+  if (cloud.row_step < row) throw bad("a row is shorter than its points");
+  if (uint64_t(cloud.data.size()) < uint64_t(cloud.row_step) * cloud.height)
+    throw bad("it holds " + std::to_string(cloud.data.size()) + " bytes of point data, fewer than its " +
+              std::to_string(cloud.width) + "x" + std::to_string(cloud.height) + " points need");
+}
+
 }  // namespace
 
 CaptureHeader read_pcd_header(const std::string& file) {
@@ -34,6 +114,7 @@ CaptureHeader read_pcd_header(const std::string& file) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
+  require_wellformed_header(file);
   pcl::PCDReader reader;
   if (reader.readHeader(file, cloud, origin, orientation, version, data_type, data_index) != 0)
     throw ReadError("cannot read the PCD header of '" + file + "'");
@@ -46,9 +127,11 @@ CaptureHeader read_pcd_header(const std::string& file) {
 
 void read_pcd(const std::string& file, CapturePixels& out) {
   pcl::PCLPointCloud2 blob;
+  require_wellformed_header(file);
   pcl::PCDReader reader;
   if (reader.read(file, blob) != 0) throw ReadError("cannot read PCD file '" + file + "'");
   require_organized(blob, file);
+  require_consistent(blob, file);
   const size_t n = size_t(blob.width) * blob.height;
   out.width = blob.width;
   out.height = blob.height;
