@@ -2,6 +2,7 @@
 interrupted, and their exception comes back unchanged."""
 
 import _thread
+import signal
 import sys
 import threading
 
@@ -105,17 +106,21 @@ def test_return_values_are_ignored_and_raising_cancelled_error_cancels(dataset):
 
 
 def test_ctrl_c_during_training_cancels_it(dataset):
+    # Python installs its KeyboardInterrupt handler only when SIGINT was not ignored at start-up
+    # (a background job of a non-interactive shell inherits SIG_IGN, and interrupt_main() then
+    # does nothing): install it for this test, as an interactive session has it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     ctx = grasp.Context()
     calls = []
 
     def progress(stage, fraction):
         calls.append(fraction)
-        if len(calls) >= 2:
-            # What Ctrl-C does: a pending SIGINT. Pressed again at every later call: once, on
-            # a loaded machine, a clean-clone run saw the first one have no effect (not
-            # reproduced in 7 reruns; see the session note), and a user would press again too.
-            _thread.interrupt_main()
+        if len(calls) == 2:
+            _thread.interrupt_main()  # what Ctrl-C does: a pending SIGINT
 
-    with pytest.raises(KeyboardInterrupt):
-        ctx.train(dataset, train_options(), progress=progress)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ctx.train(dataset, train_options(), progress=progress)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert not ctx.trained
