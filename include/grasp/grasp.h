@@ -632,6 +632,14 @@ typedef struct grasp_orient_result {
  * With options->arm, joint angles for T follow (an unreachable pose is reported in
  * out->ik_status, not as a failure); the frame must then be in base coordinates, the arm's
  * base frame.
+ * The frame must be an organized pinhole image (rectified stereo or depth: each pixel's point
+ * on that pixel's ray). Classification and rotation read the object as a virtual camera at the
+ * real camera's centre, looking straight at it, sees it; that centre is the origin of a
+ * sensor-frame capture and is recovered from a base-frame capture's own rows and columns (the
+ * points of a pixel row lie on one plane through the camera centre). When it cannot be
+ * recovered (fewer than 3 usable rows or columns, or planes more than 5 mm RMS from one point:
+ * not a pinhole image), the paper's pixel grid is used instead; the result is still valid,
+ * but an object far from the image centre is then classified less reliably.
  * Thread safety: any number of threads may orient on one trained context at once. After the
  * first call on a thread for a given frame size, a call allocates no memory.
  * Errors: GRASP_E_INVALID_ARGUMENT (also: an arm with a sensor-frame capture, ik_seed_count
@@ -663,7 +671,9 @@ GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);
  * corrupted or foreign file is refused and the context keeps its previous model.
  * Thread safety: must not overlap any other call on the same context.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (cannot open or read), GRASP_E_CORRUPT
- *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format),
+ *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format,
+ *         or format 1: models written before 2026-12-13, whose layer-1 features were taken on
+ *         the pixel grid instead of the canonical view — train them again from their dataset),
  *         GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_model_load(grasp_ctx *ctx, const char *path);
 
