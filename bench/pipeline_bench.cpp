@@ -37,7 +37,6 @@ struct Prepared {
   Eigen::Vector3d grasp_point;
   grasp::SvmPrediction pred;
   double alpha_g = 0;
-  uint32_t width = 0;
 };
 
 const std::vector<Prepared>& prepared() {
@@ -61,7 +60,6 @@ const std::vector<Prepared>& prepared() {
       p.alpha_g = grasp::wrap_angle_2pi(
           grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha +
           p.view.bearing);
-      p.width = q.width;
       out.push_back(std::move(p));
     }
     return out;
@@ -185,7 +183,8 @@ void BM_RotationAndApproach(benchmark::State& state) {
     const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
     const grasp::RotationEstimate r =
         grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation);
-    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, r.alpha, p.grasp_point, p.object.mean));
+    const double alpha_g = grasp::wrap_angle_2pi(r.alpha + p.view.bearing);  // as orient does
+    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, alpha_g, p.grasp_point, p.object.mean));
   }
 }
 BENCHMARK(BM_RotationAndApproach)->Unit(benchmark::kMicrosecond);

@@ -1,7 +1,6 @@
 #include "core/feature.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 
 #include "core/error.h"

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "file_bytes.h"
 #include "height_map_scenes.h"
 
 namespace {
@@ -43,16 +44,6 @@ std::vector<std::string> files_in(const std::string& dir) {
     ::closedir(d);
   }
   return out;
-}
-
-std::string read_bytes(const std::string& path) {
-  std::string s;
-  if (FILE* f = std::fopen(path.c_str(), "rb")) {
-    char buf[65536];
-    for (size_t k; (k = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, k);
-    std::fclose(f);
-  }
-  return s;
 }
 
 void write_bytes(const std::string& path, const std::string& bytes) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "file_bytes.h"
 #include "height_map_scenes.h"
 
 namespace {
@@ -26,16 +27,6 @@ using namespace grasp_test;
 constexpr int kIterations = 40;
 
 std::string err() { return grasp_error_message(); }
-
-std::string read_bytes(const std::string& path) {
-  std::string s;
-  if (FILE* f = std::fopen(path.c_str(), "rb")) {
-    char buf[65536];
-    for (size_t k; (k = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, k);
-    std::fclose(f);
-  }
-  return s;
-}
 
 // Runs `save(k)` for k = 0, 1, 2, ... in a child process until it is killed after `delay`.
 void kill_during(const std::function<void(uint64_t)>& save, std::chrono::microseconds delay) {

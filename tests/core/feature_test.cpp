@@ -21,15 +21,6 @@ std::vector<float> feature_of(const Frame& f, uint32_t grid, ObjectView* keep = 
   return out;
 }
 
-double relative_difference(const std::vector<float>& a, const std::vector<float>& b) {
-  double num = 0, den = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    num += double(a[i] - b[i]) * double(a[i] - b[i]);
-    den += double(a[i]) * double(a[i]);
-  }
-  return std::sqrt(num / den);
-}
-
 }  // namespace
 
 TEST(Feature, LengthIsThreeGridSquared) { EXPECT_EQ(feature_length(50), 7500u); }
@@ -39,7 +30,7 @@ TEST(Feature, InvariantUnderTranslation) {
   const Eigen::Isometry3d shift(Eigen::Translation3d(0.3, -0.2, 0.1));
   const Frame g = test::transformed(f, shift, Coords::kBase);
   const auto a = feature_of(f, 50), b = feature_of(g, 50);
-  EXPECT_LT(relative_difference(a, b), 1e-4);
+  EXPECT_LT(test::relative_difference(a, b), 1e-4);
 }
 
 TEST(Feature, NearlyInvariantUnderAChangeOfDistance) {
@@ -50,7 +41,7 @@ TEST(Feature, NearlyInvariantUnderAChangeOfDistance) {
   const auto near_f = feature_of(test::render(test::mug(), near_cam), 20);
   const auto far_f = feature_of(test::render(test::mug(), far_cam), 20);
   const auto other = feature_of(test::render(test::box(), near_cam), 20);
-  const double same = relative_difference(near_f, far_f), different = relative_difference(near_f, other);
+  const double same = test::relative_difference(near_f, far_f), different = test::relative_difference(near_f, other);
   EXPECT_LT(same, 0.5);  // measured 0.42: perspective and cell aliasing
   EXPECT_LT(same, different / 2) << same << " vs " << different;
 }

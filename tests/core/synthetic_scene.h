@@ -145,4 +145,14 @@ inline Frame transformed(const Frame& f, const Eigen::Isometry3d& t, Coords coor
   return Frame(f.width(), f.height(), coords, std::move(xyz));
 }
 
+// |a − b| / |a| of two features (vectors of one length).
+inline double relative_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    num += double(a[i] - b[i]) * double(a[i] - b[i]);
+    den += double(a[i]) * double(a[i]);
+  }
+  return std::sqrt(num / den);
+}
+
 }  // namespace grasp::test

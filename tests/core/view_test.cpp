@@ -41,15 +41,6 @@ ObjectView pixel_view(const Frame& f, const PreprocessResult& object) {
   return v;
 }
 
-double relative_difference(const std::vector<float>& a, const std::vector<float>& b) {
-  double num = 0, den = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    num += double(a[i] - b[i]) * double(a[i] - b[i]);
-    den += double(a[i]) * double(a[i]);
-  }
-  return std::sqrt(num / den);
-}
-
 }  // namespace
 
 TEST(View, RecoversTheCameraCentreOfABaseFrameCapture) {
@@ -97,9 +88,9 @@ TEST(View, AnObjectMovedSidewaysKeepsItsFeature) {
   const Frame fc = test::render(centre), fs = test::render(side);
   const Seen c = see(fc), s = see(fs);
   ASSERT_TRUE(c.view.from_viewpoint && s.view.from_viewpoint);
-  const double canonical = relative_difference(feature(c.view), feature(s.view));
-  const double pixels = relative_difference(feature(pixel_view(fc, c.object)), feature(pixel_view(fs, s.object)));
-  const double other = relative_difference(feature(c.view), feature(see(test::render(test::box())).view));
+  const double canonical = test::relative_difference(feature(c.view), feature(s.view));
+  const double pixels = test::relative_difference(feature(pixel_view(fc, c.object)), feature(pixel_view(fs, s.object)));
+  const double other = test::relative_difference(feature(c.view), feature(see(test::render(test::box())).view));
   EXPECT_LT(canonical, pixels / 2) << canonical << " vs " << pixels;
   EXPECT_LT(canonical, other / 4) << canonical << " vs another object " << other;
 }
@@ -112,7 +103,7 @@ TEST(View, SensorFrameCaptureHasTheSameView) {
   const Frame sensor = test::transformed(base, cam.pose().inverse(), Coords::kSensor);
   const Seen b = see(base), s = see(sensor);
   ASSERT_TRUE(b.view.from_viewpoint && s.view.from_viewpoint);
-  EXPECT_LT(relative_difference(feature(b.view), feature(s.view)), 0.05);
+  EXPECT_LT(test::relative_difference(feature(b.view), feature(s.view)), 0.05);
 }
 
 // Rotation estimates within one 10° step of `queries` mug placements turned by 22.5° steps at

@@ -11,14 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int rc = grasp_camera_open("camera_files", config.c_str(), &cam);
   grasp_fuzz::check_status(rc, "grasp_camera_open");
   if (rc != GRASP_OK) return 0;
-  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
-  grasp_fuzz::check_status(grasp_camera_describe(cam, &info), "grasp_camera_describe");
-  for (int k = 0; k < 2; ++k) {
-    grasp_frame f = GRASP_FRAME_INIT;
-    const int crc = grasp_camera_capture(cam, &f);
-    grasp_fuzz::check_status(crc, "grasp_camera_capture");
-    if (crc == GRASP_OK && (f.width != info.width || f.height != info.height || f.xyz == nullptr)) std::abort();
-  }
+  grasp_fuzz::capture_and_check(cam, 2);
   grasp_camera_close(cam);
   return 0;
 }

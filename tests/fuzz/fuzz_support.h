@@ -71,4 +71,17 @@ inline void check_status(int status, const char* function) {
   }
 }
 
+// Describes an opened camera and captures `captures` frames: every failure must be documented
+// (check_status), and a captured frame must have the described size and points.
+inline void capture_and_check(grasp_camera* cam, int captures) {
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  check_status(grasp_camera_describe(cam, &info), "grasp_camera_describe");
+  for (int k = 0; k < captures; ++k) {
+    grasp_frame f = GRASP_FRAME_INIT;
+    const int crc = grasp_camera_capture(cam, &f);
+    check_status(crc, "grasp_camera_capture");
+    if (crc == GRASP_OK && (f.width != info.width || f.height != info.height || f.xyz == nullptr)) std::abort();
+  }
+}
+
 }  // namespace grasp_fuzz
