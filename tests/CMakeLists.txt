@@ -12,8 +12,14 @@ add_executable(core_tests
   core/rotation_test.cpp
   core/model_test.cpp
   core/dataset_io_test.cpp
+  core/synthetic_scene.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
+# The fixture's ray caster makes the tests' input and is not under test: sanitizer builds
+# compile it plain (instrumented, it was 98% of a training test's time under ASan+UBSan).
+if(GRASP_SANITIZE OR GRASP_BUILD_FUZZERS)
+  set_source_files_properties(core/synthetic_scene.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
+endif()
 grasp_target_warnings(core_tests)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
