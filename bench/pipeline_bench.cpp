@@ -57,8 +57,10 @@ const std::vector<Prepared>& prepared() {
       grasp::grid_feature(p.view, m.options.grid_size, p.feature.data(), counts);
       p.pred = m.classifier.predict(p.feature.data(), kernel, votes);
       const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
+      std::vector<float> rf(grasp::rotation_feature_length(m.options.grid_size));
+      grasp::rotation_feature(p.feature.data(), m.options.grid_size, rf.data());
       p.alpha_g = grasp::wrap_angle_2pi(
-          grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha +
+          grasp::estimate_rotation(s, rf.data(), m.rotation_views(p.pred.label), m.options.rotation).alpha +
           p.view.bearing);
       out.push_back(std::move(p));
     }
@@ -154,11 +156,13 @@ BENCHMARK(BM_FeatureAndClassify)->Unit(benchmark::kMicrosecond);
 void BM_Rotation(benchmark::State& state) {
   const auto& pr = prepared();
   const grasp::Model& m = *paper().model;
+  std::vector<float> rf(grasp::rotation_feature_length(m.options.grid_size));
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
     const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
-    benchmark::DoNotOptimize(grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation));
+    grasp::rotation_feature(p.feature.data(), m.options.grid_size, rf.data());  // as orient does
+    benchmark::DoNotOptimize(grasp::estimate_rotation(s, rf.data(), m.rotation_views(p.pred.label), m.options.rotation));
   }
 }
 BENCHMARK(BM_Rotation)->Unit(benchmark::kMicrosecond);
@@ -177,12 +181,14 @@ BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
 void BM_RotationAndApproach(benchmark::State& state) {
   const auto& pr = prepared();
   const grasp::Model& m = *paper().model;
+  std::vector<float> rf(grasp::rotation_feature_length(m.options.grid_size));
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
     const grasp::ShapeSignature s = grasp::shape_signature(p.view, m.options.rotation.normalize_moments);
+    grasp::rotation_feature(p.feature.data(), m.options.grid_size, rf.data());
     const grasp::RotationEstimate r =
-        grasp::estimate_rotation(s, p.feature.data(), m.rotation_views(p.pred.label), m.options.rotation);
+        grasp::estimate_rotation(s, rf.data(), m.rotation_views(p.pred.label), m.options.rotation);
     const double alpha_g = grasp::wrap_angle_2pi(r.alpha + p.view.bearing);  // as orient does
     benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, alpha_g, p.grasp_point, p.object.mean));
   }

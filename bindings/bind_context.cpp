@@ -186,7 +186,8 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
         for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].view);
         const auto n = py::ssize_t(v.size());
         return owned_array(std::move(v), {n});
-      }, "Views compared by moments (dataset indices), nearest plane normal first.")
+      }, "Layer 2's candidates (dataset indices): for RotationMethod.MOMENTS the views compared, nearest "
+         "plane normal first; for FEATURE the nearest views, least score first.")
       .def_property_readonly("candidate_normal_angles", [](const PyOrientResult& o) {
         std::vector<double> v;
         for (uint32_t c = 0; c < o.r.rotation.candidate_count; ++c) v.push_back(o.r.rotation.candidates[c].normal_angle);

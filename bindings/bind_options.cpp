@@ -117,14 +117,19 @@ The grids are lists: assign a new list (``opts.degrees = [2, 3]``), in-place cha
       .def_readwrite("max_iterations", &SvmOptions::max_iterations, "SMO iteration cap. Default 100000.")
       .def("validate", &SvmOptions::validate, "Raise InvalidArgumentError for an out-of-range field.");
 
-  py::enum_<RotationMethod>(m, "RotationMethod", "How layer 2 compares the candidate views with the query.")
-      .value("MOMENTS", RotationMethod::kMoments, "The paper: least RMS difference of the mask halves' moments.")
+  py::enum_<RotationMethod>(m, "RotationMethod", "How layer 2 picks the training view whose α it returns.")
+      .value("MOMENTS", RotationMethod::kMoments,
+             "The paper: among the views with the nearest plane normals, least RMS difference of the mask "
+             "halves' moments.")
       .value("FEATURE", RotationMethod::kFeature,
-             "Least distance between the layer-1 grid features (an extension; the default).");
+             "Among every view of the class, least distance between the rotation features: the layer-1 grid "
+             "feature smoothed over (2R+1)² cells and sampled every R cells, R = round(G/12) (an extension; "
+             "the default).");
   py::class_<RotationOptions> rot(m, "RotationOptions", "Layer 2: rotation about the vertical (paper §III-C).");
   def_fields(rot, "RotationOptions", {"candidates", "normalize_moments", "method"});
   rot.def_readwrite("candidates", &RotationOptions::candidates,
-                    "Views with the nearest plane normals compared by moments, 1..16. Default 6 (paper).")
+                    "MOMENTS: views with the nearest plane normals compared by moments; FEATURE: how many of "
+                    "the nearest views are reported. 1..16. Default 6 (paper).")
       .def_readwrite("normalize_moments", &RotationOptions::normalize_moments,
                      "Distance-invariant moments (a half's pixel share and μ11/√(μ20 μ02)); False: the "
                      "paper's raw μ00, μ11. Default True.")

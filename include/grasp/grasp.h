@@ -461,7 +461,10 @@ typedef struct grasp_train_options {
   uint32_t svm_folds;        /* folds for selection, 2..100 (capped at the smallest class's
                                 view count). Default 5 */
   uint32_t svm_degree;       /* polynomial degree, 1..10. Default 3 */
-  uint32_t rotation_candidates; /* views compared by moments in layer 2, 1..16. Default 6 */
+  uint32_t rotation_candidates; /* layer 2, 1..16, default 6: GRASP_ROTATION_MOMENTS compares
+                                   this many views (the nearest plane normals);
+                                   GRASP_ROTATION_FEATURE compares every view of the class and
+                                   reports this many nearest */
   double svm_c;              /* box constraint C > 0. Default 10 */
   double svm_coef0;          /* kernel (γ xᵀy + coef0)^degree, coef0 ≥ 0. Default 1 */
   double svm_gamma;          /* γ ≥ 0; 0 (default): 1 / (features · variance of the features) */
@@ -472,12 +475,15 @@ typedef struct grasp_train_options {
                                 GRASP_ROTATION_FEATURE (default) or GRASP_ROTATION_MOMENTS */
 } grasp_train_options;
 
-/* Layer 2's comparison of the candidate views (those with the nearest plane normals). */
-#define GRASP_ROTATION_MOMENTS 0 /* the paper: least RMS difference of the left/right halves'
-                                    moments */
-#define GRASP_ROTATION_FEATURE 1 /* least distance between the layer-1 grid features: on the
-                                    simulated training set it places asymmetric objects within
-                                    one view step far more often (measurements beside
+/* How layer 2 picks the training view whose rotation it returns. */
+#define GRASP_ROTATION_MOMENTS 0 /* the paper: among the rotation_candidates views with the
+                                    nearest plane normals, least RMS difference of the left/right
+                                    halves' moments */
+#define GRASP_ROTATION_FEATURE 1 /* among every view of the class, least distance between the
+                                    layer-1 grid features smoothed over (2R+1)² cells and sampled
+                                    every R cells, R = round(grid_size / 12): on the simulated
+                                    training set it places asymmetric objects within one view
+                                    step far more often (measurements beside
                                     RotationOptions::method in src/core/rotation.h) */
 
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
@@ -589,8 +595,11 @@ typedef struct grasp_orient_result {
                              destroyed */
   double confidence;      /* share of the one-against-one votes the class won, (0, 1] */
   uint32_t votes;
-  uint32_t candidate_count;                  /* layer 2: views compared by moments */
-  uint32_t candidate_view[GRASP_MAX_CANDIDATES];  /* dataset view indices, nearest normal first */
+  uint32_t candidate_count;                  /* layer 2's candidates: GRASP_ROTATION_MOMENTS the
+                                                views compared, nearest normal first;
+                                                GRASP_ROTATION_FEATURE the nearest views, least
+                                                score first */
+  uint32_t candidate_view[GRASP_MAX_CANDIDATES];  /* dataset view indices */
   double candidate_normal_angle[GRASP_MAX_CANDIDATES]; /* radians */
   double candidate_score[GRASP_MAX_CANDIDATES];  /* what layer 2 compared: feature distance
                                                    or moment RMS difference (see

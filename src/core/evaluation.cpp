@@ -95,17 +95,17 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
         if (vd.labels[r] == vd.labels[t]) {
           shapes.push_back(vd.shapes[r]);
           alphas.push_back(wrap_angle_2pi(ds.view(r).alpha - vd.bearings[r]));  // apparent rotation
-          rows.push_back(vd.features.row(Eigen::Index(r)).data());
+          rows.push_back(vd.rotation_features.row(Eigen::Index(r)).data());
         }
       RotationViews views;
       views.shapes = shapes.data();
       views.alphas = alphas.data();
       views.features = rows.data();
       views.count = uint32_t(shapes.size());
-      views.dim = size_t(vd.features.cols());
+      views.dim = size_t(vd.rotation_features.cols());
       cv.estimated_alpha[t] =
           shapes.empty() ? 0.0
-                         : wrap_angle_2pi(estimate_rotation(vd.shapes[t], vd.features.row(Eigen::Index(t)).data(), views,
+                         : wrap_angle_2pi(estimate_rotation(vd.shapes[t], vd.rotation_features.row(Eigen::Index(t)).data(), views,
                                                             options.rotation).alpha +
                                           vd.bearings[t]);
     }

@@ -59,12 +59,15 @@ struct Model {
   std::vector<double> view_apparent;
   std::vector<uint32_t> view_dataset_index;
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_features;  // same order
-  std::vector<const float*> view_feature_rows;  // row pointers into view_features
+  // Layer 2's rotation features of the views (core/rotation.h), derived from view_features,
+  // and row pointers into them.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_rotation_features;
+  std::vector<const float*> view_feature_rows;
 
   // Views of class c for layer 2 (pointers into this model).
   RotationViews rotation_views(uint32_t c) const;
-  // Sets view_feature_rows and view_apparent from view_features, view_alphas and
-  // view_bearings (after building or loading).
+  // Sets view_rotation_features, view_feature_rows and view_apparent from view_features,
+  // view_alphas and view_bearings (after building or loading).
   void index_views();
   ApproachTable approach;
   TrainReport report;
@@ -76,6 +79,7 @@ struct Model {
 // signature, camera bearing, preprocessed cloud mean and class.
 struct ViewData {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rotation_features;  // core/rotation.h
   std::vector<ShapeSignature> shapes;
   std::vector<double> bearings;
   std::vector<Eigen::Vector3d> means;
@@ -127,7 +131,7 @@ struct OrientWorkspace {
   PreprocessWorkspace pre;
   PreprocessResult object;
   ObjectView view;
-  std::vector<float> feature;
+  std::vector<float> feature, rotation_feature;
   std::vector<uint32_t> counts;
   std::vector<double> kernel;
   std::vector<uint32_t> votes;

@@ -73,60 +73,113 @@ ShapeSignature shape_signature(const ObjectView& object, bool normalize_moments)
   return s;
 }
 
+uint32_t rotation_smoothing_radius(uint32_t grid_size) {
+  return std::max<uint32_t>(1, uint32_t(std::lround(double(grid_size) / 12)));
+}
+
+size_t rotation_feature_length(uint32_t grid_size) {
+  const uint32_t samples = (grid_size - 1) / rotation_smoothing_radius(grid_size) + 1;
+  return size_t(3) * samples * samples;
+}
+
+void rotation_feature(const float* grid, uint32_t grid_size, float* out) {
+  const int g = int(grid_size), r = int(rotation_smoothing_radius(grid_size));
+  const int samples = (g - 1) / r + 1;
+  // Direct sums over each sampled cell's window: for G = 50, 169 windows of 81 cells.
+  for (int sr = 0; sr < samples; ++sr) {
+    const int rc = sr * r, r0 = std::max(0, rc - r), r1 = std::min(g - 1, rc + r);
+    for (int sc = 0; sc < samples; ++sc) {
+      const int cc = sc * r, c0 = std::max(0, cc - r), c1 = std::min(g - 1, cc + r);
+      double sum[3] = {0, 0, 0};
+      for (int row = r0; row <= r1; ++row) {
+        const float* cell = grid + 3 * (size_t(row) * size_t(g) + size_t(c0));
+        for (int col = c0; col <= c1; ++col, cell += 3) {
+          sum[0] += cell[0];
+          sum[1] += cell[1];
+          sum[2] += cell[2];
+        }
+      }
+      const double n = double((r1 - r0 + 1) * (c1 - c0 + 1));
+      float* o = out + 3 * (size_t(sr) * size_t(samples) + size_t(sc));
+      for (int k = 0; k < 3; ++k) o[k] = float(sum[k] / n);
+    }
+  }
+}
+
+namespace {
+
+float normal_angle(const ShapeSignature& a, const ShapeSignature& b) {
+  return std::acos(std::min(1.0f, std::abs(a.normal.dot(b.normal))));
+}
+
+// Inserts {view, key} into the sorted (ascending key) list of at most k, where key is the
+// candidate's normal angle or its score.
+template <typename Key>
+void keep_smallest(RotationEstimate& out, uint32_t k, const RotationCandidate& cand, Key key) {
+  uint32_t pos = out.candidate_count;
+  if (pos == k && key(cand) >= key(out.candidates[k - 1])) return;
+  if (pos == k) --pos;
+  while (pos > 0 && key(out.candidates[pos - 1]) > key(cand)) {
+    out.candidates[pos] = out.candidates[pos - 1];
+    --pos;
+  }
+  out.candidates[pos] = cand;
+  if (out.candidate_count < k) ++out.candidate_count;
+}
+
+float feature_distance(const float* a, const float* b, size_t dim) {
+  // Four partial sums: one serial chain of dependent double adds would be most of the time.
+  double part[4] = {0, 0, 0, 0};
+  size_t j = 0;
+  for (; j + 4 <= dim; j += 4)
+    for (size_t l = 0; l < 4; ++l) {
+      const double d = double(a[j + l]) - double(b[j + l]);
+      part[l] += d * d;
+    }
+  for (; j < dim; ++j) {
+    const double d = double(a[j]) - double(b[j]);
+    part[0] += d * d;
+  }
+  return float(std::sqrt((part[0] + part[1]) + (part[2] + part[3])));
+}
+
+}  // namespace
+
 RotationEstimate estimate_rotation(const ShapeSignature& query, const float* query_feature,
                                    const RotationViews& views, const RotationOptions& options) {
   const uint32_t count = views.count;
   require(count >= 1, "rotation estimate needs at least one training view of the class");
   const bool by_feature = options.method == RotationMethod::kFeature;
   require(!by_feature || (query_feature && views.features && views.dim > 0),
-          "rotation by feature needs the query's and the views' features");
+          "rotation by feature needs the query's and the views' rotation features");
   RotationEstimate out;
   const uint32_t k = std::min(options.candidates, count);
-  // Keep the k smallest normal angles by insertion into a short sorted array.
-  for (uint32_t i = 0; i < count; ++i) {
-    const float c = std::min(1.0f, std::abs(query.normal.dot(views.shapes[i].normal)));
-    const float angle = std::acos(c);
-    uint32_t pos = out.candidate_count;
-    if (pos == k && angle >= out.candidates[k - 1].normal_angle) continue;
-    if (pos == k) --pos;
-    while (pos > 0 && out.candidates[pos - 1].normal_angle > angle) {
-      out.candidates[pos] = out.candidates[pos - 1];
-      --pos;
+  if (by_feature) {
+    // Every view; the k least distances are kept, the least first.
+    for (uint32_t i = 0; i < count; ++i) {
+      const RotationCandidate cand{i, normal_angle(query, views.shapes[i]),
+                                   feature_distance(query_feature, views.features[i], views.dim)};
+      keep_smallest(out, k, cand, [](const RotationCandidate& c) { return c.score; });
     }
-    out.candidates[pos] = RotationCandidate{i, angle, 0};
-    if (out.candidate_count < k) ++out.candidate_count;
-  }
-  float best = INFINITY;
-  for (uint32_t c = 0; c < out.candidate_count; ++c) {
-    RotationCandidate& cand = out.candidates[c];
-    double sq = 0;
-    if (by_feature) {
-      const float* f = views.features[cand.view];
-      // Four partial sums (the one serial chain of 7500 dependent double adds was most of this
-      // layer's time); the float score is unchanged but for the last bits of the double sum.
-      double part[4] = {0, 0, 0, 0};
-      size_t j = 0;
-      for (; j + 4 <= views.dim; j += 4)
-        for (int l = 0; l < 4; ++l) {
-          const double d = double(query_feature[j + l]) - double(f[j + l]);
-          part[l] += d * d;
-        }
-      for (; j < views.dim; ++j) {
-        const double d = double(query_feature[j]) - double(f[j]);
-        part[0] += d * d;
-      }
-      sq = (part[0] + part[1]) + (part[2] + part[3]);
-      cand.score = float(std::sqrt(sq));
-    } else {
+    out.view = out.candidates[0].view;
+  } else {
+    // The paper: the k nearest normals, then the least moment difference among them.
+    for (uint32_t i = 0; i < count; ++i)
+      keep_smallest(out, k, RotationCandidate{i, normal_angle(query, views.shapes[i]), 0},
+                    [](const RotationCandidate& c) { return c.normal_angle; });
+    float best = INFINITY;
+    for (uint32_t c = 0; c < out.candidate_count; ++c) {
+      RotationCandidate& cand = out.candidates[c];
+      double sq = 0;
       for (int m = 0; m < 4; ++m) {
         const double d = double(query.moments[m]) - double(views.shapes[cand.view].moments[m]);
         sq += d * d;
       }
       cand.score = float(std::sqrt(sq / 4));
-    }
-    if (cand.score < best) {
-      best = cand.score;
-      out.view = cand.view;
+      if (cand.score < best) {
+        best = cand.score;
+        out.view = cand.view;
+      }
     }
   }
   out.alpha = views.alphas[out.view];

@@ -13,7 +13,7 @@ namespace {
 
 struct Sample {
   ShapeSignature shape;
-  std::vector<float> feature;
+  std::vector<float> feature;  // the rotation feature
 };
 
 constexpr uint32_t kGrid = 30;
@@ -27,9 +27,11 @@ Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
   object_view(f.view(), r, view);
   Sample s;
   s.shape = shape_signature(view, true);
-  s.feature.resize(feature_length(kGrid));
+  std::vector<float> grid(feature_length(kGrid));
   std::vector<uint32_t> counts;
-  grid_feature(view, kGrid, s.feature.data(), counts);
+  grid_feature(view, kGrid, grid.data(), counts);
+  s.feature.resize(rotation_feature_length(kGrid));
+  rotation_feature(grid.data(), kGrid, s.feature.data());
   return s;
 }
 
@@ -42,7 +44,7 @@ struct Views {
   RotationViews view() {
     rows.clear();
     for (const auto& f : features) rows.push_back(f.data());
-    return RotationViews{shapes.data(), alphas.data(), rows.data(), uint32_t(shapes.size()), feature_length(kGrid)};
+    return RotationViews{shapes.data(), alphas.data(), rows.data(), uint32_t(shapes.size()), rotation_feature_length(kGrid)};
   }
 };
 
@@ -83,8 +85,16 @@ TEST_P(RotationMethods, RecoversTheRotationOfAnAsymmetricObject) {
     ++total;
     within_one_step += angle_error_deg(e.alpha, q.theta) <= 10.0;
     EXPECT_EQ(e.candidate_count, 6u);
-    for (uint32_t c = 1; c < e.candidate_count; ++c)
-      EXPECT_LE(e.candidates[c - 1].normal_angle, e.candidates[c].normal_angle);
+    for (uint32_t c = 1; c < e.candidate_count; ++c) {
+      if (GetParam() == RotationMethod::kMoments) {  // nearest normals first
+        EXPECT_LE(e.candidates[c - 1].normal_angle, e.candidates[c].normal_angle);
+      } else {  // least feature distance first, and the first is the chosen view
+        EXPECT_LE(e.candidates[c - 1].score, e.candidates[c].score);
+      }
+    }
+    if (GetParam() == RotationMethod::kFeature) {
+      EXPECT_EQ(e.view, e.candidates[0].view);
+    }
   }
   // The paper reports 87.5% within one step for asymmetric objects.
   EXPECT_GE(within_one_step * 100, total * 80) << within_one_step << "/" << total;
@@ -154,4 +164,86 @@ TEST(KdTree, MatchesBruteForce) {
     EXPECT_FLOAT_EQ(d2, bd);
   }
   EXPECT_EQ(KdTree3().nearest(Eigen::Vector3f::Zero()), -1);
+}
+
+TEST(RotationFeature, IsTheBoxMeanAtEverySampledCell) {
+  EXPECT_EQ(rotation_smoothing_radius(50), 4u);
+  EXPECT_EQ(rotation_feature_length(50), 3u * 13 * 13);
+  EXPECT_EQ(rotation_smoothing_radius(2), 1u);
+  EXPECT_EQ(rotation_feature_length(2), 3u * 2 * 2);
+  EXPECT_EQ(rotation_smoothing_radius(256), 21u);
+  EXPECT_EQ(rotation_feature_length(256), 3u * 13 * 13);
+  // A grid whose channel k at (r, c) is r + 100 c + 1000 k: the box mean at an inner sample
+  // is its centre's value, at the corner the mean of the cells on the grid.
+  const uint32_t g = 50;
+  std::vector<float> grid(feature_length(g));
+  for (uint32_t r = 0; r < g; ++r)
+    for (uint32_t c = 0; c < g; ++c)
+      for (uint32_t k = 0; k < 3; ++k) grid[3 * (r * g + c) + k] = float(r + 100 * c + 1000 * k);
+  std::vector<float> out(rotation_feature_length(g));
+  rotation_feature(grid.data(), g, out.data());
+  const uint32_t s = 13;
+  // Sample (2, 3) is cell (8, 12): window rows 4..12, columns 8..16.
+  for (uint32_t k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(out[3 * (2 * s + 3) + k], float(8 + 1200 + 1000 * k));
+  // Sample (0, 0): rows 0..4, columns 0..4, mean row 2, mean column 2.
+  EXPECT_FLOAT_EQ(out[0], 2 + 200);
+  // Sample (12, 12) is cell (48, 48): rows 44..49, columns 44..49, means 46.5.
+  EXPECT_FLOAT_EQ(out[3 * (12 * s + 12) + 1], float(46.5 + 4650 + 1000));
+}
+
+TEST(RotationFeature, AThinPartMovedByItsWidthIsNearerThanAPartHidden) {
+  // The synthetic mug's handle is 1.6 cm thick: one 10° step moves it by about that. Compared
+  // on the raw grid features, the views nearest a handle-in-sight query are often ones where
+  // the handle is hidden; on the smoothed rotation features they are its neighbours.
+  const test::SceneObject mug = test::mug();
+  std::vector<ShapeSignature> shapes;
+  std::vector<double> alphas;
+  std::vector<std::vector<float>> raw, smooth;
+  auto features_of = [&](const test::SceneObject& obj, const test::Noise& noise, ShapeSignature& shape,
+                         std::vector<float>& r, std::vector<float>& sm) {
+    const Frame f = test::render(obj, {}, noise);
+    PreprocessWorkspace ws;
+    PreprocessResult pr;
+    preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, pr);
+    ObjectView view;
+    object_view(f.view(), pr, view);
+    shape = shape_signature(view, true);
+    r.assign(feature_length(50), 0);
+    std::vector<uint32_t> counts;
+    grid_feature(view, 50, r.data(), counts);
+    sm.assign(rotation_feature_length(50), 0);
+    rotation_feature(r.data(), 50, sm.data());
+  };
+  for (int i = 0; i < 36; ++i) {
+    test::SceneObject o = mug;
+    o.theta = i * 10 * M_PI / 180;
+    ShapeSignature s;
+    std::vector<float> r, sm;
+    features_of(o, {}, s, r, sm);
+    shapes.push_back(s);
+    alphas.push_back(o.theta);
+    raw.push_back(std::move(r));
+    smooth.push_back(std::move(sm));
+  }
+  auto rows_of = [](const std::vector<std::vector<float>>& f) {
+    std::vector<const float*> rows;
+    for (const auto& x : f) rows.push_back(x.data());
+    return rows;
+  };
+  const std::vector<const float*> raw_rows = rows_of(raw), smooth_rows = rows_of(smooth);
+  const RotationViews raw_views{shapes.data(), alphas.data(), raw_rows.data(), 36, feature_length(50)};
+  const RotationViews smooth_views{shapes.data(), alphas.data(), smooth_rows.data(), 36, rotation_feature_length(50)};
+  int raw_right = 0, smooth_right = 0, queries = 0;
+  for (int deg = 4; deg < 360; deg += 10, ++queries) {
+    test::SceneObject q = mug;
+    q.theta = deg * M_PI / 180;
+    ShapeSignature s;
+    std::vector<float> r, sm;
+    features_of(q, test::Noise{0.001, 0, uint64_t(deg)}, s, r, sm);
+    raw_right += angle_error_deg(estimate_rotation(s, r.data(), raw_views, RotationOptions{}).alpha, q.theta) <= 10.0;
+    smooth_right += angle_error_deg(estimate_rotation(s, sm.data(), smooth_views, RotationOptions{}).alpha, q.theta) <= 10.0;
+  }
+  // Measured: raw 25, smoothed 32 of 36.
+  EXPECT_GT(smooth_right, raw_right);
+  EXPECT_GE(smooth_right, 30) << "of " << queries;
 }

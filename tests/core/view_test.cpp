@@ -32,6 +32,13 @@ std::vector<float> feature(const ObjectView& v, uint32_t grid = 30) {
   return out;
 }
 
+// Layer 2's rotation feature of a G = 30 grid feature.
+std::vector<float> rotation_of(const std::vector<float>& grid) {
+  std::vector<float> out(rotation_feature_length(30));
+  rotation_feature(grid.data(), 30, out.data());
+  return out;
+}
+
 // The paper's pixel grid for the same object: the view of a frame that measured nothing.
 ObjectView pixel_view(const Frame& f, const PreprocessResult& object) {
   const std::vector<float> nothing(f.xyz().size(), NAN);
@@ -124,17 +131,17 @@ int rotations_right(bool canonical, int queries) {
     const ObjectView v = view_of(test::render(obj));
     shapes.push_back(shape_signature(v, true));
     apparent.push_back(wrap_angle_2pi(obj.theta - v.bearing));
-    features.push_back(feature(v));
+    features.push_back(rotation_of(feature(v)));
   }
   for (const auto& f : features) rows.push_back(f.data());
-  const RotationViews views{shapes.data(), apparent.data(), rows.data(), 36, feature_length(30)};
+  const RotationViews views{shapes.data(), apparent.data(), rows.data(), 36, rotation_feature_length(30)};
   int right = 0;
   obj.y = 0.15;
   for (int k = 0; k < queries; ++k) {
     obj.theta = (k * 360.0 / queries + 5) * M_PI / 180;
     const ObjectView q = view_of(test::render(obj));
     EXPECT_EQ(canonical, std::abs(q.bearing) > 0.2);  // the camera sees it from 15° aside
-    const RotationEstimate e = estimate_rotation(shape_signature(q, true), feature(q).data(), views, RotationOptions{});
+    const RotationEstimate e = estimate_rotation(shape_signature(q, true), rotation_of(feature(q)).data(), views, RotationOptions{});
     right += std::abs(wrap_angle_pi(e.alpha + q.bearing - obj.theta)) <= 10 * M_PI / 180;
   }
   return right;
