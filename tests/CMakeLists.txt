@@ -102,12 +102,19 @@ add_dependencies(real_data_tests grasp_camera_files)
 grasp_target_warnings(real_data_tests)
 gtest_discover_tests(real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "capi;real")
 
-# The `grasp` command end to end (small inputs, error paths, the quick demo).
+# The `grasp` command end to end: every subcommand on small inputs with its error paths, and
+# the quick demos. Label "heavy": minutes under ASan (the simulator's rendering), left out of
+# make test's ASan pass.
 add_test(NAME grasp_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data)
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data commands)
 set_tests_properties(grasp_cli PROPERTIES LABELS tools TIMEOUT 600)
-# `grasp bench --quick --json`: every headline field present (no timing asserted).
+add_test(NAME grasp_cli_demo
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/../shared/data demo)
+set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT 600)
+# `grasp bench --quick --json`: every headline field present (no timing asserted). "heavy" as
+# above (165 s under ASan).
 add_test(NAME grasp_bench_json
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_test.sh $<TARGET_FILE:grasp_tool> ${CMAKE_CURRENT_BINARY_DIR}/bench-scratch)
-set_tests_properties(grasp_bench_json PROPERTIES LABELS tools TIMEOUT 600)
+set_tests_properties(grasp_bench_json PROPERTIES LABELS "tools;heavy" TIMEOUT 600)

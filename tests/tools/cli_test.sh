@@ -2,11 +2,14 @@
 # The `grasp` command end to end on small inputs: simulate → train → eval → info → orient →
 # segment, the quick demo (every section of results.json present), and error paths (bad flags,
 # missing files → the documented exit status and a one-line reason).
-# Usage: cli_test.sh GRASP_BINARY SCRATCH_DIR [SHARED_DATA_DIR]
+# Usage: cli_test.sh GRASP_BINARY SCRATCH_DIR [SHARED_DATA_DIR [commands|demo|all]]
+# PART: "commands" every subcommand but the demos, "demo" the quick demos, "all" (default) both.
 set -u
 G=$1
 T=$2
 DATA=${3:-}
+PART=${4:-all}
+case "$PART" in commands | demo | all) ;; *) echo "cli_test.sh: PART must be commands, demo or all" >&2; exit 2 ;; esac
 rm -rf "$T"
 mkdir -p "$T"
 failures=0
@@ -32,6 +35,7 @@ reason() {
   fi
 }
 
+if [ "$PART" != demo ]; then
 # Usage errors: exit 2.
 expect 2 "$G"
 expect 2 "$G" nosuchcommand
@@ -120,6 +124,9 @@ SCRIPT
   reason "view first"
 fi
 
+fi
+
+if [ "$PART" != commands ]; then
 # The quick demo: every section present.
 expect 0 "$G" demo --quick --out "$T/demo" --json
 for section in training_set training leave_one_out random_placements novel_objects rotation grasp_success timing_ms; do
@@ -141,6 +148,8 @@ if [ -n "$DATA" ] && [ -d "$DATA/meshes/ycb/025_mug" ]; then
   grep -q '"035_power_drill"' "$T/ycb/results.json" || { echo "FAIL: YCB run without the drill" >&2; failures=$((failures + 1)); }
 else
   echo "skipped: the YCB demo (no $DATA/meshes/ycb)"
+fi
+
 fi
 
 if [ "$failures" -ne 0 ]; then
