@@ -1,6 +1,7 @@
 # The two commands: `make demo` (the main job) and `make test` (every test). Both install the
 # Debian dependencies first when any is missing, configure a Release build in build/ with Ninja,
-# and build with two jobs. Also: make build, make bench, make clean.
+# and build with two jobs. `make test` then also builds build-asan/ and runs the ASan+UBSan
+# pass (test-asan-ci below; ASAN=0 skips it). Also: make build, make bench, make clean.
 BUILD_DIR ?= build
 JOBS ?= 2
 PYTHON := /usr/bin/python3
@@ -15,7 +16,8 @@ VENV := $(BUILD_DIR)/venv
 VENV_PYTHON := $(VENV)/bin/python
 NOTEBOOKS := examples/notebooks/train_and_evaluate.ipynb
 
-.PHONY: all deps configure build test python-test demo bench clean asan-build test-asan test-tsan fuzz
+.PHONY: all deps configure build test python-test demo bench clean asan-build test-asan test-asan-ci test-tsan fuzz
+ASAN ?= 1
 
 all: build
 
@@ -31,6 +33,7 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 	@$(MAKE) --no-print-directory python-test
+	@if [ "$(ASAN)" != 0 ]; then $(MAKE) --no-print-directory test-asan-ci; fi
 
 python-test: build
 	@test -x $(VENV_PYTHON) || $(PYTHON) -m venv --system-site-packages $(VENV)
@@ -71,6 +74,14 @@ asan-build: deps
 
 test-asan: asan-build
 	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig
+
+# The ASan+UBSan pass of `make test`: every ctest of build-asan/ but the "heavy" ones (the quick
+# demos and `grasp bench`, minutes each under ASan in the simulator's rendering; they run in the
+# plain build). A test that fails is run once more: LeakSanitizer's tracer has been seen to
+# crash (signal 11) at the exit of a test that had passed; a real defect fails twice.
+test-asan-ci: asan-build
+	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) \
+	  -E install_find_package_pkgconfig -LE heavy --repeat until-pass:2
 
 test-tsan: deps
 	@if [ ! -f $(TSAN_DIR)/build.ninja ]; then $(call SANITIZER_CONFIGURE,$(TSAN_DIR),-DGRASP_SANITIZE=thread); fi
