@@ -87,6 +87,11 @@ centre of its footprint) and the grasp hints the teacher samples. Immutable.
       .def_readonly("similar_to", &ObjectModel::similar_to,
                     "For a novel object: the training class it resembles (\"\" when completely novel).")
       .def_readonly("demos_per_view", &ObjectModel::demos_per_view)
+      .def_readonly("symmetry", &ObjectModel::symmetry,
+                    "Rotational symmetry about the vertical: 0 a solid of revolution, n ≥ 1 a turn by "
+                    "360°/n maps it onto itself (1 asymmetric; 2 also for the paper's partially symmetric "
+                    "objects, whose body a half turn maps onto itself). Built-ins from their geometry; 1 "
+                    "for meshes.")
       .def_property_readonly("triangle_count", [](const ObjectModel& o) { return o.mesh.triangle_count(); })
       .def_property_readonly("bounds", [](const ObjectModel& o) {
         const Eigen::AlignedBox3d b = o.mesh.bounds();

@@ -64,7 +64,13 @@ typedef struct grasp_sim_builtin_info {
   const char *similar_to; /* novel objects: the training object it resembles (the paper's
                              "similar novel objects"), "" when completely novel; static */
   uint32_t demos_per_view; /* demonstrations the teacher records per view by default */
-  uint32_t reserved;       /* 0 */
+  uint32_t symmetry;       /* rotational symmetry about the vertical, for scoring rotation
+                              estimates: 0 a solid of revolution (rotation not observable),
+                              n ≥ 1 a turn by 360°/n maps it onto itself (1: asymmetric).
+                              2 also for a body that a half turn maps onto itself while a
+                              small part does not (the detergent jug's handle and cap): the
+                              paper's "partially symmetric" objects (Fig. 9). Formerly a
+                              reserved field, always 0 */
 } grasp_sim_builtin_info;
 
 #define GRASP_SIM_BUILTIN_INFO_INIT {sizeof(grasp_sim_builtin_info), 0, NULL, NULL, 0, 0}

@@ -19,14 +19,10 @@ _sim = _grasp.sim
 __all__ = [n for n in dir(_sim) if not n.startswith("_")]
 globals().update({n: getattr(_sim, n) for n in __all__})
 
-#: rotational symmetry order about the vertical of the built-in objects (from their shapes in
-#: src/sim/object.cpp): 1 asymmetric, 2 partially symmetric (a half turn maps it onto itself),
-#: 0 symmetric (cans and round bottles: their rotation is not observable)
-SYMMETRY = {
-    "coffee_can": 0, "drill": 1, "mouthwash": 2, "mug": 1, "detergent": 1, "plastic_bottle": 0,
-    "dvd_case": 2, "drill2": 1, "shampoo": 2, "mug2": 1, "detergent2": 1, "water_bottle": 0,
-    "salt": 0, "box": 2,
-}
+#: rotational symmetry order about the vertical of the built-in objects (Object.symmetry, from
+#: their shapes in src/sim/object.cpp): 1 asymmetric, 2 partially symmetric (a half turn maps
+#: the body onto itself), 0 symmetric (cans and round bottles: their rotation is not observable)
+SYMMETRY = {n: builtin(n).symmetry for n in builtin_names()}
 
 
 def training_objects():

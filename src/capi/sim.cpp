@@ -224,6 +224,7 @@ GRASP_API int grasp_sim_builtin_info_get(uint32_t index, grasp_sim_builtin_info*
   info.name = m.name.c_str();
   info.similar_to = m.similar_to.c_str();
   info.demos_per_view = m.demos_per_view;
+  info.symmetry = m.symmetry;
   write_out(out_info, info, "out_info");
   return GRASP_OK;
   GRASP_CAPI_END

@@ -56,7 +56,7 @@ constexpr size_t first_version_size<grasp_arm_info>() {
 // sim.h (API minor 1).
 template <>
 constexpr size_t first_version_size<grasp_sim_builtin_info>() {
-  return offsetof(grasp_sim_builtin_info, reserved) + sizeof(uint32_t);
+  return offsetof(grasp_sim_builtin_info, symmetry) + sizeof(uint32_t);
 }
 template <>
 constexpr size_t first_version_size<grasp_sim_camera>() { return offsetof(grasp_sim_camera, max_depth) + sizeof(double); }
@@ -172,7 +172,7 @@ static_assert(offsetof(grasp_sim_builtin_info, set) == 4);
 static_assert(offsetof(grasp_sim_builtin_info, name) == 8);
 static_assert(offsetof(grasp_sim_builtin_info, similar_to) == 16);
 static_assert(offsetof(grasp_sim_builtin_info, demos_per_view) == 24);
-static_assert(offsetof(grasp_sim_builtin_info, reserved) == 28);
+static_assert(offsetof(grasp_sim_builtin_info, symmetry) == 28);
 static_assert(sizeof(grasp_sim_builtin_info) == 32);
 
 static_assert(offsetof(grasp_sim_camera, width) == 4);

@@ -109,77 +109,85 @@ ObjectModel model(std::string name, ObjectSet set, std::string similar, Triangle
 
 using Factory = std::function<ObjectModel()>;
 
-const std::vector<std::pair<std::string, Factory>>& factories() {
+// A built-in: its name, its rotational symmetry (ObjectModel::symmetry, from its geometry) and
+// how to make it.
+struct Builtin {
+  std::string name;
+  uint32_t symmetry;
+  Factory make;
+};
+
+const std::vector<Builtin>& factories() {
   const ObjectSet T = ObjectSet::kTraining, N = ObjectSet::kNovel;
   const double q = M_PI / 2;
-  static const std::vector<std::pair<std::string, Factory>> list = {
+  static const std::vector<Builtin> list = {
       // ---- training objects (paper Fig. 5) ----
-      {"coffee_can", [=] {  // 10.2 cm x 14 cm, like a 1 lb coffee can (YCB 002)
+      {"coffee_can", 0, [=] {  // 10.2 cm x 14 cm, like a 1 lb coffee can (YCB 002)
          TriangleMesh m = cylinder_at(0.051, 0, 0.134, {40, 70, 160});
          m.append(cylinder_at(0.052, 0.134, 0.006, {190, 190, 195}));
          return model("coffee_can", T, "", m, {side(0.05, 0.11), top(0.13, 0.14)}, 330);
        }},
-      {"drill", [=] {  // cordless drill standing on its battery, 24 cm tall
+      {"drill", 1, [=] {  // cordless drill standing on its battery, 24 cm tall
          TriangleMesh m = drill(0.11, 0.08, 0.065, 0.036, 0.105, 0.032, 0.17, {200, 70, 30});
          return model("drill", T, "", m,
                       {side(0.11, 0.125, {q}, 20 * kDeg, {-0.01, 0}, 2), top(0.22, 0.24, {q}, 15 * kDeg, {0.04, 0})},
                       420);
        }},
-      {"mouthwash", [=] {  // flat rectangular bottle, 8.5 x 5.5 x 22 cm
+      {"mouthwash", 2, [=] {  // flat rectangular bottle, 8.5 x 5.5 x 22 cm
          TriangleMesh m = box_at(0.085, 0.055, 0.17, 0, 0, 0, {40, 160, 90});
          m.append(cylinder_at(0.014, 0.17, 0.02, {40, 160, 90}));
          m.append(cylinder_at(0.02, 0.19, 0.03, {235, 235, 235}));
          return model("mouthwash", T, "", m, {side(0.06, 0.13, {q, 0}, 12 * kDeg, {0, 0}, 2), top(0.21, 0.22)}, 300);
        }},
-      {"mug", [=] {  // 8.2 cm mug, 9.6 cm tall, handle on +x
+      {"mug", 1, [=] {  // 8.2 cm mug, 9.6 cm tall, handle on +x
          TriangleMesh m = mug(0.041, 0.096, 0.032, 0.0065, {225, 225, 235});
          return model("mug", T, "", m, {side(0.05, 0.07, {}, 0, {0, 0}, 2), top(0.085, 0.09, {q}, 10 * kDeg, {0.068, 0})},
                       240);
        }},
-      {"detergent", [=] {  // laundry-detergent jug with a handle, 14 x 8.5 x 20 cm body
+      {"detergent", 2, [=] {  // laundry-detergent jug with a handle, 14 x 8.5 x 20 cm body
          TriangleMesh m = detergent(0.14, 0.085, 0.20, 0.035, 0.011, {240, 140, 20}, {30, 60, 200});
          return model("detergent", T, "", m,
                       {side(0.06, 0.15, {q}, 12 * kDeg, {0, 0}, 2), top(0.235, 0.245, {q}, 10 * kDeg, {-0.014, 0})}, 380);
        }},
-      {"plastic_bottle", [=] {  // 0.5 l soda bottle, 6.8 cm x 22.7 cm
+      {"plastic_bottle", 0, [=] {  // 0.5 l soda bottle, 6.8 cm x 22.7 cm
          TriangleMesh m = bottle(0.034, 0.034, 0.16, 0.045, 0.013, 0.022, {150, 190, 220}, {20, 80, 200});
          return model("plastic_bottle", T, "", m, {side(0.05, 0.14, {}, 0, {0, 0}, 2), top(0.22, 0.227)}, 330);
        }},
       // ---- novel objects (paper Fig. 6) ----
-      {"dvd_case", [=] {  // standing DVD case, 13.5 x 1.5 x 19 cm
+      {"dvd_case", 2, [=] {  // standing DVD case, 13.5 x 1.5 x 19 cm
          TriangleMesh m = box_at(0.135, 0.015, 0.19, 0, 0, 0, {20, 20, 25});
          return model("dvd_case", N, "", m, {side(0.06, 0.15, {q}, 15 * kDeg), top(0.185, 0.19, {q}, 10 * kDeg)}, 250);
        }},
-      {"drill2", [=] {  // a bigger drill
+      {"drill2", 1, [=] {  // a bigger drill
          TriangleMesh m = drill(0.12, 0.09, 0.07, 0.04, 0.115, 0.036, 0.2, {40, 110, 60});
          return model("drill2", N, "drill", m,
                       {side(0.11, 0.14, {q}, 20 * kDeg, {-0.01, 0}, 2), top(0.24, 0.26, {q}, 15 * kDeg, {0.04, 0})}, 420);
        }},
-      {"shampoo", [=] {  // oval bottle, 9 x 5.6 x 21 cm
+      {"shampoo", 2, [=] {  // oval bottle, 9 x 5.6 x 21 cm
          TriangleMesh m = bottle(0.045, 0.028, 0.17, 0.02, 0.015, 0.025, {230, 90, 160}, {250, 250, 250});
          return model("shampoo", N, "mouthwash", m, {side(0.06, 0.14, {q}, 15 * kDeg, {0, 0}, 2), top(0.2, 0.215)}, 300);
        }},
-      {"mug2", [=] {  // a wider, lower mug
+      {"mug2", 1, [=] {  // a wider, lower mug
          TriangleMesh m = mug(0.045, 0.088, 0.034, 0.007, {180, 40, 40});
          return model("mug2", N, "mug", m, {side(0.05, 0.065, {}, 0, {0, 0}, 2), top(0.078, 0.082, {q}, 10 * kDeg, {0.073, 0})},
                       240);
        }},
-      {"detergent2", [=] {  // a taller, narrower jug
+      {"detergent2", 2, [=] {  // a taller, narrower jug
          TriangleMesh m = detergent(0.12, 0.095, 0.24, 0.03, 0.012, {250, 240, 240}, {200, 30, 30});
          return model("detergent2", N, "detergent", m,
                       {side(0.06, 0.18, {q}, 12 * kDeg, {0, 0}, 2), top(0.27, 0.28, {q}, 10 * kDeg, {-0.018, 0})}, 380);
        }},
-      {"water_bottle", [=] {  // 6.4 cm x 25 cm water bottle
+      {"water_bottle", 0, [=] {  // 6.4 cm x 25 cm water bottle
          TriangleMesh m = bottle(0.032, 0.032, 0.19, 0.04, 0.014, 0.022, {200, 225, 245}, {30, 140, 230});
          return model("water_bottle", N, "plastic_bottle", m, {side(0.05, 0.16, {}, 0, {0, 0}, 2), top(0.245, 0.252)}, 330);
        }},
-      {"salt", [=] {  // round salt container, 9.2 cm x 13.5 cm
+      {"salt", 0, [=] {  // round salt container, 9.2 cm x 13.5 cm
          TriangleMesh m = cylinder_at(0.046, 0, 0.131, {30, 80, 190});
          m.append(cylinder_at(0.047, 0.131, 0.004, {220, 220, 225}));
          m.append(box_at(0.025, 0.012, 0.006, 0.025, 0, 0.135, {200, 200, 205}));
          return model("salt", N, "coffee_can", m, {side(0.05, 0.1), top(0.13, 0.14)}, 330);
        }},
-      {"box", [=] {  // a cereal/cracker box, 16 x 6 x 21 cm
+      {"box", 2, [=] {  // a cereal/cracker box, 16 x 6 x 21 cm
          TriangleMesh m = box_at(0.16, 0.06, 0.21, 0, 0, 0, {200, 40, 30});
          return model("box", N, "", m, {side(0.06, 0.17, {q}, 12 * kDeg, {0, 0}, 2), top(0.205, 0.21, {q}, 10 * kDeg)}, 300);
        }},
@@ -192,7 +200,7 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
 const std::vector<std::string>& builtin_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
-    for (const auto& f : factories()) n.push_back(f.first);
+    for (const auto& f : factories()) n.push_back(f.name);
     return n;
   }();
   return names;
@@ -200,7 +208,11 @@ const std::vector<std::string>& builtin_names() {
 
 ObjectModel make_builtin(std::string_view name) {
   for (const auto& f : factories())
-    if (f.first == name) return f.second();
+    if (f.name == name) {
+      ObjectModel o = f.make();
+      o.symmetry = f.symmetry;
+      return o;
+    }
   std::string all;
   for (const auto& n : builtin_names()) all += (all.empty() ? "" : ", ") + n;
   fail(Status::kInvalidArgument, "no built-in object named \"" + std::string(name) + "\" (there are: " + all + ")");

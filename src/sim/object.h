@@ -45,6 +45,12 @@ struct ObjectModel {
   // For a novel object: the training class it resembles ("" when completely novel), the
   // grouping of the paper's end-to-end experiment (similar vs completely novel objects).
   std::string similar_to;
+  // Rotational symmetry about the vertical, for scoring rotation estimates: 0 a solid of
+  // revolution (its rotation is not observable), n ≥ 1 a turn by 360°/n maps it onto itself
+  // (1: asymmetric). Objects whose body maps onto itself by a half turn and only a small part
+  // does not (the detergent jug's handle and cap, the mouthwash's cap) count as 2: the paper's
+  // "partially symmetric" group (Fig. 9). Set for the built-ins; 1 for meshes.
+  uint32_t symmetry = 1;
   TriangleMesh mesh;
   std::vector<GraspHint> hints;
   // Demonstrations per demonstrated view the teacher records by default (the paper recorded

@@ -20,6 +20,9 @@ def test_builtin_objects():
     names = sim.builtin_names()
     assert len(names) == 14 and len(sim.training_objects()) == 6 and len(sim.novel_objects()) == 8
     assert set(sim.SYMMETRY) == set(names)
+    # the same symmetry the C ABI reports (and grasp demo scores with)
+    assert sim.SYMMETRY["detergent"] == sim.builtin("detergent").symmetry == 2
+    assert sim.SYMMETRY["coffee_can"] == 0 and sim.SYMMETRY["mug"] == 1
     mug = sim.builtin("mug")
     lo, hi = mug.bounds
     assert lo[2] == pytest.approx(0.0, abs=1e-9) and hi[2] > 0.05

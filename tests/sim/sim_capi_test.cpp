@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -123,11 +124,19 @@ TEST(SimCapi, BuiltinCatalogue) {
   ASSERT_EQ(grasp_sim_builtin_count(&n), GRASP_OK);
   ASSERT_EQ(n, 14u);
   int training = 0;
+  // Symmetry from the shapes: round cans and bottles 0, the half-turn bodies 2, the rest 1.
+  const std::map<std::string, uint32_t> symmetry = {
+      {"coffee_can", 0}, {"plastic_bottle", 0}, {"water_bottle", 0}, {"salt", 0},
+      {"mouthwash", 2},  {"detergent", 2},      {"detergent2", 2},   {"shampoo", 2},
+      {"dvd_case", 2},   {"box", 2},            {"drill", 1},        {"drill2", 1},
+      {"mug", 1},        {"mug2", 1}};
   for (uint32_t i = 0; i < n; ++i) {
     grasp_sim_builtin_info info = GRASP_SIM_BUILTIN_INFO_INIT;
     ASSERT_EQ(grasp_sim_builtin_info_get(i, &info), GRASP_OK) << last_error();
     ASSERT_NE(info.name, nullptr);
     ASSERT_NE(info.similar_to, nullptr);
+    ASSERT_EQ(symmetry.count(info.name), 1u) << info.name;
+    EXPECT_EQ(info.symmetry, symmetry.at(info.name)) << info.name;
     training += info.set == GRASP_SIM_SET_TRAINING;
     auto o = builtin(info.name);
     const char* name = nullptr;

@@ -22,24 +22,30 @@ namespace cli {
 namespace {
 
 // Rotational symmetry about the vertical axis: 0 = a solid of revolution (rotation is
-// meaningless), n ≥ 2 = a turn by 360°/n maps the shape onto itself, 1 = none. The built-in
-// shapes from their geometry (src/sim/object.cpp); the YCB scans of ../shared/data/meshes/ycb
-// by inspection of the objects (cans, cups and the bowl are round; the boxes, the brick and
-// the wood block map onto themselves by a half turn, the Rubik's cube by a quarter turn; the
-// mustard bottle's body does too — only its small spout does not, and leave-one-out picks the
-// view half a turn away for 34 of its 36 views).
+// meaningless), n ≥ 2 = a turn by 360°/n maps the shape onto itself, 1 = none. The built-ins
+// report theirs (grasp_sim_builtin_info::symmetry, from their geometry); the YCB scans of
+// ../shared/data/meshes/ycb by inspection of the objects (cans, cups and the bowl are round;
+// the boxes, the brick and the wood block map onto themselves by a half turn, the Rubik's cube
+// by a quarter turn; the mustard bottle's body does too — only its small spout does not, and
+// leave-one-out picks the view half a turn away for 34 of its 36 views).
 // Other meshes count as asymmetric.
 int symmetry_order(const std::string& name) {
-  static const std::map<std::string, int> table = {
-      {"coffee_can", 0}, {"plastic_bottle", 0}, {"water_bottle", 0}, {"salt", 0},
-      {"mouthwash", 2},  {"detergent", 2},      {"detergent2", 2},   {"shampoo", 2},
-      {"dvd_case", 2},   {"box", 2},            {"drill", 1},        {"drill2", 1},
-      {"mug", 1},        {"mug2", 1},
-      {"002_master_chef_can", 0}, {"005_tomato_soup_can", 0}, {"007_tuna_fish_can", 0},
-      {"010_potted_meat_can", 2}, {"065-d_cups", 0},          {"024_bowl", 0},
-      {"006_mustard_bottle", 2}, {"003_cracker_box", 2},     {"004_sugar_box", 2},       {"008_pudding_box", 2},
-      {"009_gelatin_box", 2},     {"036_wood_block", 2},      {"061_foam_brick", 2},
-      {"077_rubiks_cube", 4}};
+  static const std::map<std::string, int> table = [] {
+    std::map<std::string, int> t = {
+        {"002_master_chef_can", 0}, {"005_tomato_soup_can", 0}, {"007_tuna_fish_can", 0},
+        {"010_potted_meat_can", 2}, {"065-d_cups", 0},          {"024_bowl", 0},
+        {"006_mustard_bottle", 2},  {"003_cracker_box", 2},     {"004_sugar_box", 2},
+        {"008_pudding_box", 2},     {"009_gelatin_box", 2},     {"036_wood_block", 2},
+        {"061_foam_brick", 2},      {"077_rubiks_cube", 4}};
+    uint32_t n = 0;
+    check(grasp_sim_builtin_count(&n), "built-ins");
+    for (uint32_t i = 0; i < n; ++i) {
+      grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
+      check(grasp_sim_builtin_info_get(i, &bi), "built-ins");
+      t[bi.name] = int(bi.symmetry);
+    }
+    return t;
+  }();
   const auto it = table.find(name);
   return it == table.end() ? 1 : it->second;
 }
