@@ -280,12 +280,13 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
 )doc");
 
   m.def("teach", [](const sim::Scene& scene, uint32_t count, uint64_t seed, uint32_t max_attempts,
-                    double max_heading, const std::optional<sim::Hand>& hand) {
+                    double max_heading, const std::optional<sim::Hand>& hand, double cone_share) {
         sim::TeacherOptions o;
         o.count = count;
         o.seed = seed;
         o.max_attempts = max_attempts;
         o.max_heading = max_heading;
+        o.cone_share = cone_share;
         if (hand) o.hand = *hand;
         std::vector<Eigen::Isometry3d> poses;
         {
@@ -297,10 +298,13 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
           Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(v.data() + 16 * k) = poses[k].matrix();
         return owned_array(std::move(v), {py::ssize_t(poses.size()), 4, 4});
       }, py::arg("scene"), py::arg("count") = 0, py::arg("seed") = 1, py::arg("max_attempts") = 0,
-      py::arg("max_heading") = 100.0 * M_PI / 180.0, py::arg("hand") = py::none(), R"doc(
+      py::arg("max_heading") = 100.0 * M_PI / 180.0, py::arg("hand") = py::none(), py::arg("cone_share") = 0.7,
+      R"doc(
 Demonstrations like the paper's operator: tool poses (n, 4, 4) in the base frame around the
-scene's object, each passing the grasp check. count 0: the object's demos_per_view; fewer
-when the attempts run out. Deterministic for a seed; releases the GIL.
+scene's object, each passing the grasp check with both contact normals within cone_share of
+the friction cone (a demonstrator shows firm grasps; 1: any pose the check accepts). count 0:
+the object's demos_per_view; fewer when the attempts run out. Deterministic for a seed;
+releases the GIL.
 )doc");
 
   py::enum_<sim::GraspFailure>(m, "GraspFailure", "Why a grasp check failed (the first rule broken).")

@@ -80,8 +80,10 @@ extern "C" {
 #define GRASP_ABI_VERSION 1
 
 /* API minor: grows by one each time functions or struct fields are appended. A library accepts
- * callers compiled with an API minor up to its own. */
-#define GRASP_API_MINOR 1
+ * callers compiled with an API minor up to its own.
+ *   2: grasp_sim_teacher_options.cone_share appended; grasp_sim_builtin_info's reserved field
+ *      became `symmetry` (same layout). */
+#define GRASP_API_MINOR 2
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

@@ -458,10 +458,15 @@ typedef struct grasp_sim_teacher_options {
                             from the direction arm base → object are not demonstrated (the
                             operator guides the arm from its side); default 100° */
   const grasp_sim_hand *hand; /* NULL (default): GRASP_SIM_HAND_INIT; copied during the call */
+  double cone_share;     /* (0, 1]: poses are kept only when both contact normals lie within
+                            cone_share · atan(μ) of the closing axis — a demonstrator shows firm
+                            grasps, not ones at the edge of slipping; 1: every pose the grasp
+                            check accepts. Default 0.7 (measurements in src/sim/teacher.h).
+                            Added in API minor 2: a caller's older, shorter struct gets 0.7 */
 } grasp_sim_teacher_options;
 
 #define GRASP_SIM_TEACHER_OPTIONS_INIT                                                         \
-  {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL}
+  {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL, 0.7}
 
 /* Set *options to GRASP_SIM_TEACHER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -598,6 +598,7 @@ GRASP_API int grasp_sim_teach(const grasp_sim_scene* scene, const grasp_sim_teac
   t.seed = o.seed;
   t.max_attempts = o.max_attempts;
   t.max_heading = o.max_heading;
+  t.cone_share = o.cone_share;
   t.hand = to_hand(o.hand);
   require_object(s);
   const uint32_t wanted = t.count ? t.count : s.object().demos_per_view;

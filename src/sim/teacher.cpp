@@ -73,6 +73,9 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   const ObjectModel& object = scene.object();
   options.hand.validate();
   require(std::isfinite(options.max_heading) && options.max_heading > 0, "teacher max_heading must be > 0");
+  require(std::isfinite(options.cone_share) && options.cone_share > 0 && options.cone_share <= 1,
+          "teacher cone_share must be in (0, 1]");
+  const double max_normal_angle = options.cone_share * std::atan(options.hand.friction);
   const uint32_t wanted = options.count ? options.count : object.demos_per_view;
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
   const std::vector<GraspHint> hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
@@ -98,7 +101,8 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
     const ClosingProfile p = closing_profile(scene, options.hand, pose);
     if (!p.hit) return false;
     pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
-    if (!check_grasp(scene, options.hand, pose).ok()) return false;
+    const GraspCheckResult g = check_grasp(scene, options.hand, pose);
+    if (!g.ok() || std::max(g.angle[0], g.angle[1]) > max_normal_angle) return false;
     poses.push_back(pose);
     return true;
   };

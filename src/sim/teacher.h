@@ -6,7 +6,10 @@
 // handles, with human-like jitter in tilt and roll; moves the open hand in along the approach
 // until its palm is a few millimetres from touching the object anywhere on its face;
 // centres it on the object between the fingers (as a compliant hand closing would); and keeps
-// only poses that pass the grasp check. Approaches whose horizontal heading is more than
+// only poses that pass the grasp check with a margin: both contact normals within cone_share
+// of the friction cone, as a demonstrator shows firm grasps rather than ones at the edge of
+// slipping (a pose the check accepts with a normal 25° off the closing axis, μ = 0.5 allowing
+// 26.6°, fails when the object is met 5 mm aside). Approaches whose horizontal heading is more than
 // max_heading away from the direction from the arm's base to the object are not demonstrated
 // (the operator stands by the robot and guides its arm).
 #pragma once
@@ -23,6 +26,15 @@ struct TeacherOptions {
   uint64_t seed = 1;
   uint32_t max_attempts = 0;  // candidates tried at most; 0: 60 × count
   double max_heading = 100.0 * M_PI / 180.0;
+  // Kept poses have both contact normals within cone_share · atan(hand.friction) of the
+  // closing axis; 1: every pose the grasp check accepts. Default 0.7, by measurement
+  // (`grasp demo`, grasp success trained / similar novel / completely novel):
+  //   cone_share 1     built-in objects 98.3 / 88.3 / 90.0 %   YCB scans 85.0 / 73.3 / 50.0 %
+  //   cone_share 0.7   built-in objects  100 / 91.7 /  100 %   YCB scans 91.7 / 80.0 / 50.0 %
+  //   cone_share 0.5   built-in objects 96.7 / 91.7 /  100 %   YCB scans 93.3 / 80.0 / 45.0 %
+  // (the YCB mug went 5 → 8 of 10 and the drill 6 → 8: the generic hints aim at the bounding
+  // box's centre, beside the mug's axis, and many accepted poses were at the cone's edge).
+  double cone_share = 0.7;
   Hand hand;
 };
 

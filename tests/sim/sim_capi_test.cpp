@@ -5,6 +5,7 @@
 #include <grasp/sim.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -425,6 +426,46 @@ TEST(SimCapi, TeacherPosesPassTheCheck) {
   auto empty = scene_with(nullptr);
   EXPECT_EQ(grasp_sim_teach(empty.get(), &o, poses.data(), 5, &m), GRASP_E_NO_OBJECT);
   EXPECT_EQ(m, 5u);
+}
+
+TEST(SimCapi, TeacherKeepsFirmGraspsWithinItsShareOfTheFrictionCone) {
+  // The mug, whose side grasps aimed beside its axis meet the wall obliquely: every kept pose
+  // has both contact normals within cone_share · atan(μ) of the closing axis.
+  auto mug = builtin("mug");
+  auto scene = scene_with(mug.get(), 0.3);
+  const double cone = std::atan(0.5);  // GRASP_SIM_HAND_INIT's μ
+  double widest[2] = {0, 0};
+  const double shares[2] = {1.0, 0.4};
+  for (int k = 0; k < 2; ++k) {
+    grasp_sim_teacher_options o = GRASP_SIM_TEACHER_OPTIONS_INIT;
+    EXPECT_DOUBLE_EQ(o.cone_share, 0.7);
+    o.count = 60;
+    o.cone_share = shares[k];
+    std::vector<double> poses(16 * 60);
+    uint32_t n = 0;
+    ASSERT_EQ(grasp_sim_teach(scene.get(), &o, poses.data(), 60, &n), GRASP_OK) << last_error();
+    EXPECT_GE(n, 30u);
+    for (uint32_t i = 0; i < n; ++i) {
+      grasp_sim_grasp_result r = GRASP_SIM_GRASP_RESULT_INIT;
+      ASSERT_EQ(grasp_sim_check_grasp(scene.get(), nullptr, poses.data() + 16 * i, &r), GRASP_OK);
+      ASSERT_EQ(r.reason, GRASP_SIM_GRASP_OK) << r.message;
+      for (double a : r.normal_angle) {
+        EXPECT_LE(a, shares[k] * cone + 1e-9);
+        widest[k] = std::max(widest[k], a);
+      }
+    }
+  }
+  EXPECT_GT(widest[0], 0.4 * cone);  // without the margin some poses are beyond it
+  // Out of range: a clear error, nothing written.
+  grasp_sim_teacher_options bad = GRASP_SIM_TEACHER_OPTIONS_INIT;
+  std::vector<double> poses(16);
+  uint32_t n = 7;
+  for (double share : {0.0, -0.5, 1.5, double(NAN)}) {
+    bad.cone_share = share;
+    EXPECT_EQ(grasp_sim_teach(scene.get(), &bad, poses.data(), 1, &n), GRASP_E_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(grasp_error_message()).find("cone_share"), std::string::npos) << grasp_error_message();
+    EXPECT_EQ(n, 7u);
+  }
 }
 
 namespace {
