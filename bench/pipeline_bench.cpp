@@ -385,10 +385,11 @@ BENCHMARK(BM_Orient_Threads)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchm
 // threads at once (std::thread, each warmed up first, released together), on one context:
 // speedup = 2 t1 / t2. Reported as the counter `speedup` (target ≥ 1.8). Beside it, what the
 // machine gives at that moment: the same ratio for a loop of pure arithmetic (no memory, nothing
-// shared) — `machine_speedup` — and each thread's CPU time per call with one and with two
-// threads: shared-state contention (a lock, a bouncing cache line) would raise the CPU time per
-// call or open a gap between speedup and machine_speedup; a machine that cannot give a second
-// core shows neither and lowers both.
+// shared) — `machine_speedup` —, for reads of a private L2-sized and of a private 64 MB buffer
+// (`cache_speedup`, `memory_speedup`; buffer_unit below), and each thread's CPU time per call
+// with one and with two threads: shared-state contention (a lock, a bouncing cache line) would
+// raise the CPU time per call or open a gap between speedup and the machine's ratios; a machine
+// that cannot give a second core (or its caches and memory) shows neither and lowers them all.
 struct ThreadRun {
   double wall_s = 0;
   double cpu_s_per_unit = 0;  // mean over threads of thread CPU time / units
@@ -449,19 +450,42 @@ void arithmetic_unit(int, int) {
   benchmark::DoNotOptimize(x);
 }
 
+// Reads of a private buffer, one float per 64-byte line, nothing shared between the threads:
+// 1 MB stays in the core's L2 (`cache_speedup`), 64 MB streams from memory (`memory_speedup`),
+// as orient streams its 3.7 MB frames. What two threads can gain on code that touches memory
+// at all: a dependent arithmetic chain (machine_speedup) leaves a shared core's units idle,
+// these do not.
+template <size_t Bytes, int Passes>
+void buffer_unit(int, int unit) {
+  thread_local std::vector<float> buffer;
+  if (buffer.empty()) buffer.assign(Bytes / sizeof(float), 1.0f);
+  if (unit < 0) return;
+  float s = 0;
+  for (int p = 0; p < Passes; ++p)
+    for (size_t i = 0; i < buffer.size(); i += 16) s += buffer[i];
+  benchmark::DoNotOptimize(s);
+}
+
 void BM_Orient_TwoThreadSpeedup(benchmark::State& state) {
-  double speedup = 0, machine = 0, cpu1 = 0, cpu2 = 0;
+  double speedup = 0, machine = 0, cache = 0, memory = 0, cpu1 = 0, cpu2 = 0;
   for (auto _ : state) {
     const ThreadRun o1 = run_threads(1, 120, orient_unit), o2 = run_threads(2, 120, orient_unit);
     const ThreadRun a1 = run_threads(1, 120, arithmetic_unit), a2 = run_threads(2, 120, arithmetic_unit);
+    constexpr size_t kL2 = size_t(1) << 20, kDram = size_t(64) << 20;
+    const ThreadRun c1 = run_threads(1, 60, buffer_unit<kL2, 40>), c2 = run_threads(2, 60, buffer_unit<kL2, 40>);
+    const ThreadRun m1 = run_threads(1, 20, buffer_unit<kDram, 1>), m2 = run_threads(2, 20, buffer_unit<kDram, 1>);
     speedup = 2 * o1.wall_s / o2.wall_s;
     machine = 2 * a1.wall_s / a2.wall_s;
+    cache = 2 * c1.wall_s / c2.wall_s;
+    memory = 2 * m1.wall_s / m2.wall_s;
     cpu1 = o1.cpu_s_per_unit;
     cpu2 = o2.cpu_s_per_unit;
     state.SetIterationTime(o1.wall_s + o2.wall_s);
   }
   state.counters["speedup"] = speedup;
   state.counters["machine_speedup"] = machine;
+  state.counters["cache_speedup"] = cache;
+  state.counters["memory_speedup"] = memory;
   state.counters["cpu_ms_per_call_1t"] = 1e3 * cpu1;
   state.counters["cpu_ms_per_call_2t"] = 1e3 * cpu2;
 }
