@@ -104,7 +104,12 @@ gtest_discover_tests(real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cap
 
 # The `grasp` command end to end: every subcommand on small inputs with its error paths, and
 # the quick demos. Label "heavy": minutes under ASan (the simulator's rendering), left out of
-# make test's ASan pass.
+# make test's ASan pass; `make test-asan` runs them with an hour's timeout.
+if(GRASP_SANITIZE)
+  set(_grasp_heavy_timeout 3600)
+else()
+  set(_grasp_heavy_timeout 600)
+endif()
 add_test(NAME grasp_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
           ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data commands)
@@ -112,9 +117,9 @@ set_tests_properties(grasp_cli PROPERTIES LABELS tools TIMEOUT 600)
 add_test(NAME grasp_cli_demo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
           ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/../shared/data demo)
-set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT 600)
+set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
 # `grasp bench --quick --json`: every headline field present (no timing asserted). "heavy" as
 # above (165 s under ASan).
 add_test(NAME grasp_bench_json
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_test.sh $<TARGET_FILE:grasp_tool> ${CMAKE_CURRENT_BINARY_DIR}/bench-scratch)
-set_tests_properties(grasp_bench_json PROPERTIES LABELS "tools;heavy" TIMEOUT 600)
+set_tests_properties(grasp_bench_json PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
