@@ -73,12 +73,14 @@ asan-build: deps
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 
 test-asan: asan-build
-	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig
+	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -E install_find_package_pkgconfig \
+	  --repeat until-pass:2
 
 # The ASan+UBSan pass of `make test`: every ctest of build-asan/ but the "heavy" ones (the quick
-# demos and `grasp bench`, minutes each under ASan in the simulator's rendering; they run in the
-# plain build). A test that fails is run once more: LeakSanitizer's tracer has been seen to
-# crash (signal 11) at the exit of a test that had passed; a real defect fails twice.
+# demos and `grasp bench`: 900 s and 92 s under ASan, in the simulator's rendering; they run in
+# the plain build). Here and in test-asan a test that fails is run once more: LeakSanitizer's
+# tracer has been seen to crash (signal 11) at the exit of a test that had passed; a real
+# defect fails twice.
 test-asan-ci: asan-build
 	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) \
 	  -E install_find_package_pkgconfig -LE heavy --repeat until-pass:2
