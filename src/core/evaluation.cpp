@@ -24,6 +24,7 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
     if (progress && !progress(f)) fail(Status::kCancelled, "evaluation was cancelled by the progress callback");
   };
   const ViewData vd = process_views(ds, options, seed, [&](double f) { step(0.3 * f); });
+  const FeatureRows rotation_rows = rotation_features(vd.features, options.grid_size);  // layer 2's input
 
   // Kernel parameters: chosen once on the whole set, then fixed.
   SvmOptions fixed = options.svm;
@@ -95,17 +96,17 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
         if (vd.labels[r] == vd.labels[t]) {
           shapes.push_back(vd.shapes[r]);
           alphas.push_back(wrap_angle_2pi(ds.view(r).alpha - vd.bearings[r]));  // apparent rotation
-          rows.push_back(vd.rotation_features.row(Eigen::Index(r)).data());
+          rows.push_back(rotation_rows.row(Eigen::Index(r)).data());
         }
       RotationViews views;
       views.shapes = shapes.data();
       views.alphas = alphas.data();
       views.features = rows.data();
       views.count = uint32_t(shapes.size());
-      views.dim = size_t(vd.rotation_features.cols());
+      views.dim = size_t(rotation_rows.cols());
       cv.estimated_alpha[t] =
           shapes.empty() ? 0.0
-                         : wrap_angle_2pi(estimate_rotation(vd.shapes[t], vd.rotation_features.row(Eigen::Index(t)).data(), views,
+                         : wrap_angle_2pi(estimate_rotation(vd.shapes[t], rotation_rows.row(Eigen::Index(t)).data(), views,
                                                             options.rotation).alpha +
                                           vd.bearings[t]);
     }

@@ -29,7 +29,6 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
   const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
   ViewData vd;
   vd.features.resize(Eigen::Index(n), Eigen::Index(dim));
-  vd.rotation_features.resize(Eigen::Index(n), Eigen::Index(rotation_feature_length(options.grid_size)));
   vd.shapes.resize(n);
   vd.bearings.resize(n);
   vd.means.resize(n);
@@ -48,8 +47,6 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
     }
     object_view(fv, obj, view);
     grid_feature(view, options.grid_size, vd.features.row(Eigen::Index(i)).data(), counts);
-    rotation_feature(vd.features.row(Eigen::Index(i)).data(), options.grid_size,
-                     vd.rotation_features.row(Eigen::Index(i)).data());
     vd.shapes[i] = shape_signature(view, options.rotation.normalize_moments);
     vd.bearings[i] = view.bearing;
     vd.means[i] = obj.mean;
@@ -71,12 +68,10 @@ RotationViews Model::rotation_views(uint32_t c) const {
 }
 
 void Model::index_views() {
-  view_rotation_features.resize(view_features.rows(), Eigen::Index(rotation_feature_length(options.grid_size)));
-  view_feature_rows.resize(size_t(view_features.rows()));
-  for (Eigen::Index i = 0; i < view_features.rows(); ++i) {
-    rotation_feature(view_features.row(i).data(), options.grid_size, view_rotation_features.row(i).data());
+  view_rotation_features = rotation_features(view_features, options.grid_size);
+  view_feature_rows.resize(size_t(view_rotation_features.rows()));
+  for (Eigen::Index i = 0; i < view_rotation_features.rows(); ++i)
     view_feature_rows[size_t(i)] = view_rotation_features.row(i).data();
-  }
   view_apparent.resize(view_alphas.size());
   for (size_t i = 0; i < view_alphas.size(); ++i) view_apparent[i] = wrap_angle_2pi(view_alphas[i] - view_bearings[i]);
 }
@@ -225,9 +220,13 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
   // Layer 2.
   const ShapeSignature shape = shape_signature(ws.view, m.options.rotation.normalize_moments);
   const uint32_t begin = m.class_view_begin[pred.label];
-  ws.rotation_feature.resize(rotation_feature_length(m.options.grid_size));
-  rotation_feature(ws.feature.data(), m.options.grid_size, ws.rotation_feature.data());
-  out.rotation = estimate_rotation(shape, ws.rotation_feature.data(), m.rotation_views(pred.label), m.options.rotation);
+  const float* rotation_input = nullptr;  // read by RotationMethod::kFeature only
+  if (m.options.rotation.method == RotationMethod::kFeature) {
+    ws.rotation_feature.resize(rotation_feature_length(m.options.grid_size));
+    rotation_feature(ws.feature.data(), m.options.grid_size, ws.rotation_feature.data());
+    rotation_input = ws.rotation_feature.data();
+  }
+  out.rotation = estimate_rotation(shape, rotation_input, m.rotation_views(pred.label), m.options.rotation);
   for (uint32_t c = 0; c < out.rotation.candidate_count; ++c)
     out.rotation.candidates[c].view = m.view_dataset_index[begin + out.rotation.candidates[c].view];
   out.rotation.view = m.view_dataset_index[begin + out.rotation.view];

@@ -61,7 +61,7 @@ struct Model {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_features;  // same order
   // Layer 2's rotation features of the views (core/rotation.h), derived from view_features,
   // and row pointers into them.
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> view_rotation_features;
+  FeatureRows view_rotation_features;
   std::vector<const float*> view_feature_rows;
 
   // Views of class c for layer 2 (pointers into this model).
@@ -79,7 +79,6 @@ struct Model {
 // signature, camera bearing, preprocessed cloud mean and class.
 struct ViewData {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features;
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rotation_features;  // core/rotation.h
   std::vector<ShapeSignature> shapes;
   std::vector<double> bearings;
   std::vector<Eigen::Vector3d> means;

@@ -106,6 +106,12 @@ void rotation_feature(const float* grid, uint32_t grid_size, float* out) {
   }
 }
 
+FeatureRows rotation_features(const FeatureRows& grid, uint32_t grid_size) {
+  FeatureRows out(grid.rows(), Eigen::Index(rotation_feature_length(grid_size)));
+  for (Eigen::Index i = 0; i < grid.rows(); ++i) rotation_feature(grid.row(i).data(), grid_size, out.row(i).data());
+  return out;
+}
+
 namespace {
 
 float normal_angle(const ShapeSignature& a, const ShapeSignature& b) {

@@ -74,6 +74,9 @@ struct RotationOptions {
 uint32_t rotation_smoothing_radius(uint32_t grid_size);
 size_t rotation_feature_length(uint32_t grid_size);
 void rotation_feature(const float* grid, uint32_t grid_size, float* out);
+using FeatureRows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// rotation_feature of each row of `grid` (one view's grid feature per row).
+FeatureRows rotation_features(const FeatureRows& grid, uint32_t grid_size);
 
 struct ShapeSignature {
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // unit, sign arbitrary

@@ -13,12 +13,13 @@ namespace {
 
 struct Sample {
   ShapeSignature shape;
-  std::vector<float> feature;  // the rotation feature
+  std::vector<float> grid;     // the layer-1 grid feature
+  std::vector<float> feature;  // its rotation feature
 };
 
 constexpr uint32_t kGrid = 30;
 
-Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
+Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}, uint32_t grid_size = kGrid) {
   const Frame f = test::render(obj, {}, noise);
   PreprocessWorkspace ws;
   PreprocessResult r;
@@ -27,11 +28,11 @@ Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}) {
   object_view(f.view(), r, view);
   Sample s;
   s.shape = shape_signature(view, true);
-  std::vector<float> grid(feature_length(kGrid));
+  s.grid.resize(feature_length(grid_size));
   std::vector<uint32_t> counts;
-  grid_feature(view, kGrid, grid.data(), counts);
-  s.feature.resize(rotation_feature_length(kGrid));
-  rotation_feature(grid.data(), kGrid, s.feature.data());
+  grid_feature(view, grid_size, s.grid.data(), counts);
+  s.feature.resize(rotation_feature_length(grid_size));
+  rotation_feature(s.grid.data(), grid_size, s.feature.data());
   return s;
 }
 
@@ -199,31 +200,14 @@ TEST(RotationFeature, AThinPartMovedByItsWidthIsNearerThanAPartHidden) {
   std::vector<ShapeSignature> shapes;
   std::vector<double> alphas;
   std::vector<std::vector<float>> raw, smooth;
-  auto features_of = [&](const test::SceneObject& obj, const test::Noise& noise, ShapeSignature& shape,
-                         std::vector<float>& r, std::vector<float>& sm) {
-    const Frame f = test::render(obj, {}, noise);
-    PreprocessWorkspace ws;
-    PreprocessResult pr;
-    preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, pr);
-    ObjectView view;
-    object_view(f.view(), pr, view);
-    shape = shape_signature(view, true);
-    r.assign(feature_length(50), 0);
-    std::vector<uint32_t> counts;
-    grid_feature(view, 50, r.data(), counts);
-    sm.assign(rotation_feature_length(50), 0);
-    rotation_feature(r.data(), 50, sm.data());
-  };
   for (int i = 0; i < 36; ++i) {
     test::SceneObject o = mug;
     o.theta = i * 10 * M_PI / 180;
-    ShapeSignature s;
-    std::vector<float> r, sm;
-    features_of(o, {}, s, r, sm);
-    shapes.push_back(s);
+    Sample s = sample_of(o, {}, 50);
+    shapes.push_back(s.shape);
     alphas.push_back(o.theta);
-    raw.push_back(std::move(r));
-    smooth.push_back(std::move(sm));
+    raw.push_back(std::move(s.grid));
+    smooth.push_back(std::move(s.feature));
   }
   auto rows_of = [](const std::vector<std::vector<float>>& f) {
     std::vector<const float*> rows;
@@ -237,11 +221,10 @@ TEST(RotationFeature, AThinPartMovedByItsWidthIsNearerThanAPartHidden) {
   for (int deg = 4; deg < 360; deg += 10, ++queries) {
     test::SceneObject q = mug;
     q.theta = deg * M_PI / 180;
-    ShapeSignature s;
-    std::vector<float> r, sm;
-    features_of(q, test::Noise{0.001, 0, uint64_t(deg)}, s, r, sm);
-    raw_right += angle_error_deg(estimate_rotation(s, r.data(), raw_views, RotationOptions{}).alpha, q.theta) <= 10.0;
-    smooth_right += angle_error_deg(estimate_rotation(s, sm.data(), smooth_views, RotationOptions{}).alpha, q.theta) <= 10.0;
+    const Sample s = sample_of(q, test::Noise{0.001, 0, uint64_t(deg)}, 50);
+    raw_right += angle_error_deg(estimate_rotation(s.shape, s.grid.data(), raw_views, RotationOptions{}).alpha, q.theta) <= 10.0;
+    smooth_right +=
+        angle_error_deg(estimate_rotation(s.shape, s.feature.data(), smooth_views, RotationOptions{}).alpha, q.theta) <= 10.0;
   }
   // Measured: raw 25, smoothed 32 of 36.
   EXPECT_GT(smooth_right, raw_right);
