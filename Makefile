@@ -59,7 +59,14 @@ bench: build
 # tools, and each fuzzer over its corpus and for GRASP_FUZZ_SECONDS (5) seconds.
 ASAN_DIR := build-asan
 TSAN_DIR := build-tsan
-SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
+# intercept_tls_get_addr=0: up to LLVM 16 (Debian 12 has clang 14) ASan's __tls_get_addr
+# interceptor takes a dynamic TLS block (a dlopen'ed plugin's thread_local) that lands 16 bytes
+# into a page for a pre-2.25 glibc header and reads two words before it as the block's bounds;
+# LeakSanitizer's tracer then crashed (signal 11) at the exit of tests that had passed, on
+# every run in a given memory layout (CI's `grasp record` under /check/work/main). Without the
+# interceptor a dynamic TLS block is still a heap block reachable from the thread's DTV, so it
+# and what it points to are still scanned.
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:intercept_tls_get_addr=0 \
 	LSAN_OPTIONS=suppressions=$(abspath tests/sanitizers/lsan.supp):print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$(abspath tests/sanitizers/tsan.supp)
