@@ -178,6 +178,32 @@ void BM_Approach(benchmark::State& state) {
 }
 BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
 
+// Layer 3 with the fit check for the Barrett (grasp_orient_options.hand_*): the normals of the
+// sampled object points, then candidates tried until one fits (up to 32). Counters: the mean
+// number tried, and the share of lookups that found a fit.
+void BM_ApproachFitCheck(benchmark::State& state) {
+  const auto& pr = prepared();
+  const grasp::Model& m = *paper().model;
+  grasp::HandFit hand;
+  hand.max_aperture = 0.15;
+  hand.friction = 0.5;
+  std::vector<Eigen::Vector3f> points, normals;
+  size_t i = 0, tried = 0, fits = 0, calls = 0;
+  for (auto _ : state) {
+    const Prepared& p = pr[i++ % pr.size()];
+    grasp::fit_samples(p.frame, p.object, p.view.from_viewpoint ? &p.view.viewpoint : nullptr, points, normals);
+    const grasp::ApproachResult r = m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean, hand,
+                                                      points.data(), points.size(), normals.data());
+    tried += r.fit_tried;
+    fits += r.fits;
+    ++calls;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["tried"] = double(tried) / double(std::max<size_t>(calls, 1));
+  state.counters["fit_share"] = double(fits) / double(std::max<size_t>(calls, 1));
+}
+BENCHMARK(BM_ApproachFitCheck)->Unit(benchmark::kMicrosecond);
+
 void BM_RotationAndApproach(benchmark::State& state) {
   const auto& pr = prepared();
   const grasp::Model& m = *paper().model;

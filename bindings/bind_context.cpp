@@ -104,6 +104,9 @@ Args:
     paper_position: False (default): the pose's position is where the demonstrated hand was,
         brought back like its rotation (the operator's placement relative to the object, so the
         fingers straddle it); True: p_g itself, the paper's T = [R_g | p_g].
+    hand: optional grasp.HandFit: layer 3 takes the nearest demonstration around which that
+        hand fits the observed object (``fits``, ``fit_tried``, ``fit_width``); None
+        (default): the nearest demonstration, as in the paper.
 
 Returns:
     OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p]
@@ -213,6 +216,13 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                              "Dataset index of the demonstration used.")
       .def_property_readonly("demonstration_distance", [](const PyOrientResult& o) { return o.r.approach.distance; },
                              "Distance between p_p and the demonstrated position, metres.")
+      .def_property_readonly("fit_tried", [](const PyOrientResult& o) { return o.r.approach.fit_tried; },
+                             "With a hand: demonstrations the fit check examined, nearest first; 0 without.")
+      .def_property_readonly("fits", [](const PyOrientResult& o) { return o.r.approach.fits; },
+                             "With a hand: whether it fits around the observed object at the returned "
+                             "demonstration (False: none tried did, the nearest is returned).")
+      .def_property_readonly("fit_width", [](const PyOrientResult& o) { return o.r.approach.fit_width; },
+                             "With a hand: the observed extent along the closing axis between the plates, metres.")
       .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.approach.projected_point); },
                              "p_p (3,), the grasp point seen in the demonstrated view.")
       .def_property_readonly("object_mean", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.object_mean); },
@@ -386,13 +396,18 @@ Raises:
 Releases the GIL while it runs.
 )doc")
       .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point,
-                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position) {
+                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position,
+                        const std::optional<HandFit>& hand) {
              const PyFrame f = frame.get();
              const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
              const auto mdl = c.trained();
              OrientOptions oo;
              oo.arm = arm;
              oo.demonstrated_position = !paper_position;
+             if (hand) {
+               hand->validate();
+               oo.hand = *hand;
+             }
              if (ik_seed) {
                require(arm != nullptr, "ik_seed needs an arm");
                require(ik_seed->size() == arm->dof(), "ik_seed has " + std::to_string(ik_seed->size()) +
@@ -410,7 +425,7 @@ Releases the GIL while it runs.
              out.has_arm = arm != nullptr;
              return out;
            }, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
-           py::arg("paper_position") = false, kOrientDoc)
+           py::arg("paper_position") = false, py::arg("hand") = py::none(), kOrientDoc)
       .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
                             const std::optional<PreprocessOptions>& options) {
              const PyFrame f = frame.get();

@@ -137,6 +137,29 @@ The grids are lists: assign a new list (``opts.degrees = [2, 3]``), in-place cha
                      "RotationMethod.FEATURE (default) or RotationMethod.MOMENTS (the paper's).")
       .def("validate", &RotationOptions::validate, "Raise InvalidArgumentError for an out-of-range field.");
 
+  py::class_<HandFit> hand(m, "HandFit", R"doc(
+Layer 3's fit check (not in the paper), for Context.orient(hand=...): the hand the approach is
+for, as a parallel jaw in the tool frame (z the approach, y the closing direction), metres.
+
+Of the ``candidates`` demonstrations of the chosen view nearest p_p (nearest first), the first
+is taken around which the hand fits the observed object: the hand at the demonstrated pose,
+brought back, is moved along its z until its palm face meets an observed point; the points
+then between the finger plates must lie within ±max_aperture/2 along y, and, with friction >
+0, the surface where each plate first touches must face it within atan(friction). When none
+fits, the nearest is returned and OrientResult.fits is False. One view: a fit is necessary,
+not sufficient.
+)doc");
+  def_fields(hand, "HandFit", {"max_aperture", "finger_length", "finger_width", "palm_width", "friction", "candidates"});
+  hand.def_readwrite("max_aperture", &HandFit::max_aperture,
+                     "Widest object the open fingers pass around; 0 (default): no check. Barrett: 0.15.")
+      .def_readwrite("finger_length", &HandFit::finger_length, "Palm face to finger tips. Default 0.07.")
+      .def_readwrite("finger_width", &HandFit::finger_width, "A finger plate's width along x. Default 0.025.")
+      .def_readwrite("palm_width", &HandFit::palm_width, "The palm face's width along x. Default 0.06.")
+      .def_readwrite("friction", &HandFit::friction,
+                     "Coulomb μ of the finger pads; 0 (default): contact normals are not checked.")
+      .def_readwrite("candidates", &HandFit::candidates, "Demonstrations tried, nearest first, 1..64. Default 32.")
+      .def("validate", &HandFit::validate, "Raise InvalidArgumentError naming the first bad field.");
+
   py::class_<TrainOptions> train(m, "TrainOptions", R"doc(
 Everything training needs: preprocessing (kept in the model and used again when orienting), the
 grid feature size, the SVM and the rotation layer.

@@ -82,8 +82,10 @@ extern "C" {
 /* API minor: grows by one each time functions or struct fields are appended. A library accepts
  * callers compiled with an API minor up to its own.
  *   2: grasp_sim_teacher_options.cone_share appended; grasp_sim_builtin_info's reserved field
- *      became `symmetry` (same layout). */
-#define GRASP_API_MINOR 2
+ *      became `symmetry` (same layout).
+ *   3: layer 3's fit check: grasp_orient_options.hand_* and fit_candidates, and
+ *      grasp_orient_result.fit_tried, fits and fit_width appended. */
+#define GRASP_API_MINOR 3
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -582,9 +584,33 @@ typedef struct grasp_orient_options {
                               to the object, so the fingers straddle it); nonzero: T's position
                               is p_g, the paper's T = [R_g | p_g] */
   uint32_t reserved0;      /* 0 */
+  /* API minor 3: layer 3's fit check (not in the paper). The nearest demonstration of the
+   * class the object is taken for may close the hand across a side the hand cannot span (a
+   * novel box taken for a can whose demonstrations close from every side). With hand_aperture
+   * > 0, of the fit_candidates demonstrations of the chosen view nearest p_p (nearest first)
+   * the first is taken around which the hand fits the observed object: the hand at the
+   * demonstrated pose, brought back, is moved along its approach axis (tool z) until its palm
+   * face (hand_palm_width along x, hand_aperture along y) meets an observed point, and the
+   * observed points then between the finger plates (|x| <= hand_finger_width/2, 0 <= z <=
+   * hand_finger_length from the palm face) must lie within +-hand_aperture/2 along y (the
+   * closing axis). When none fits, the nearest is returned and out->fits is 0. The cloud is one
+   * view, so a fit is necessary, not sufficient, for a grasp. At most 2048 of the object's
+   * points are read; the check costs up to ~10 us per candidate tried. All metres. */
+  double hand_aperture;      /* widest object the open hand passes around; 0 (default): off */
+  double hand_finger_length; /* palm face to finger tips; 0: 0.07 */
+  double hand_finger_width;  /* a finger plate's width along the tool x; 0: 0.025 */
+  double hand_palm_width;    /* the palm face's width along the tool x; 0: 0.06 */
+  double hand_friction;      /* Coulomb μ of the finger pads, or 0: contact normals are not
+                                checked. Else where each plate first touches (the observed
+                                points within 5 mm of the extreme along y, each one's normal
+                                from its image neighbours) the surface must face the plate
+                                within atan(μ) on average; a patch not seen is not judged */
+  uint32_t fit_candidates;   /* demonstrations tried, nearest first, 1..64; 0: 32 */
+  uint32_t reserved1;        /* 0 */
 } grasp_orient_options;
 
-#define GRASP_ORIENT_OPTIONS_INIT {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0}
+#define GRASP_ORIENT_OPTIONS_INIT \
+  {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0}
 
 /* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -629,6 +655,14 @@ typedef struct grasp_orient_result {
   double grasp_point[3];  /* p_g as given */
   double demonstrated_position[3]; /* p_m + R_z(−α_t)(p_d − p_m,d): the chosen demonstration's
                                       hand position brought back, frame coordinates */
+  /* API minor 3: the fit check (options->hand_aperture > 0). */
+  uint32_t fit_tried;      /* demonstrations examined, nearest first; 0 when the check is off */
+  uint32_t fits;           /* 1: the returned demonstration's hand fits around the observed
+                              object; 0: none of those tried did (the nearest is returned), or
+                              the check is off */
+  double fit_width;        /* metres: the observed points' extent along the closing axis
+                              between the returned demonstration's plates; 0 when off or when
+                              nothing is between them */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

@@ -40,7 +40,7 @@ from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError,
                      InvalidArgumentError, NoObjectError, NotTrainedError, OutOfMemoryError,
                      PluginError, UnreachableError, VersionError)
 from ._grasp import (Arm, ArmInterface, Camera, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
-                     Frame, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
+                     Frame, HandFit, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
                      TrainOptions, TrainReport, TrainStage, View, read_pcd, status_name,
                      write_pcd)
@@ -53,7 +53,7 @@ from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotli
 
 __all__ = [
     "Arm", "ArmInterface", "Camera", "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
-    "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
+    "HandFit", "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
     "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TrainOptions",
     "TrainReport", "TrainStage", "View", "read_pcd", "status_name", "write_pcd",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",

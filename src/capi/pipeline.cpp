@@ -264,6 +264,17 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   thread_local grasp::OrientResult r;
   grasp::OrientOptions oo;
   oo.demonstrated_position = oo_c.paper_position == 0;
+  {
+    const grasp::HandFit defaults;
+    const auto or_default = [](double v, double d) { return v == 0 ? d : v; };
+    oo.hand.max_aperture = oo_c.hand_aperture;
+    oo.hand.finger_length = or_default(oo_c.hand_finger_length, defaults.finger_length);
+    oo.hand.finger_width = or_default(oo_c.hand_finger_width, defaults.finger_width);
+    oo.hand.palm_width = or_default(oo_c.hand_palm_width, defaults.palm_width);
+    oo.hand.friction = oo_c.hand_friction;
+    oo.hand.candidates = oo_c.fit_candidates == 0 ? defaults.candidates : oo_c.fit_candidates;
+    oo.hand.validate();  // names the bad field before any work
+  }
   if (oo_c.arm) {
     oo.arm = &grasp::plugins::arm_impl(oo_c.arm);
     if (oo_c.ik_seed) {
@@ -313,6 +324,9 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
     o.grasp_point[i] = gp[i];
     o.demonstrated_position[i] = r.demonstrated_position[i];
   }
+  o.fit_tried = r.approach.fit_tried;
+  o.fits = r.approach.fits ? 1u : 0u;
+  o.fit_width = r.approach.fit_width;
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

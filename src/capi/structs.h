@@ -32,9 +32,13 @@ constexpr size_t first_version_size<grasp_model_info>() { return sizeof(grasp_mo
 template <>
 constexpr size_t first_version_size<grasp_cv_result>() { return sizeof(grasp_cv_result); }
 template <>
-constexpr size_t first_version_size<grasp_orient_options>() { return sizeof(grasp_orient_options); }
+constexpr size_t first_version_size<grasp_orient_options>() {
+  return offsetof(grasp_orient_options, reserved0) + sizeof(uint32_t);
+}
 template <>
-constexpr size_t first_version_size<grasp_orient_result>() { return sizeof(grasp_orient_result); }
+constexpr size_t first_version_size<grasp_orient_result>() {
+  return offsetof(grasp_orient_result, demonstrated_position) + 3 * sizeof(double);
+}
 
 // A validated view of a caller's frame (versioned struct, sizes, strides, pointers).
 inline FrameView frame_view(const grasp_frame* frame) {
@@ -127,7 +131,11 @@ static_assert(sizeof(grasp_model_info) == 64);
 static_assert(offsetof(grasp_orient_options, arm) == 8);
 static_assert(offsetof(grasp_orient_options, ik_seed) == 16);
 static_assert(offsetof(grasp_orient_options, paper_position) == 24);
-static_assert(sizeof(grasp_orient_options) == 32);
+static_assert(offsetof(grasp_orient_options, hand_aperture) == 32);  // API minor 3
+static_assert(offsetof(grasp_orient_options, hand_friction) == 64);
+static_assert(offsetof(grasp_orient_options, fit_candidates) == 72);
+static_assert(sizeof(grasp_orient_options) == 80);
+static_assert(grasp::capi::first_version_size<grasp_orient_options>() == 32);
 static_assert(offsetof(grasp_orient_result, class_name) == 8);
 static_assert(offsetof(grasp_orient_result, candidate_view) == 32);
 static_assert(offsetof(grasp_orient_result, candidate_normal_angle) == 96);
@@ -139,7 +147,10 @@ static_assert(offsetof(grasp_orient_result, ik_status) == 688);
 static_assert(offsetof(grasp_orient_result, q) == 696);
 static_assert(offsetof(grasp_orient_result, ns_ik) == 824);
 static_assert(offsetof(grasp_orient_result, grasp_point) == 832);
-static_assert(sizeof(grasp_orient_result) == 880);
+static_assert(offsetof(grasp_orient_result, fit_tried) == 880);  // API minor 3
+static_assert(offsetof(grasp_orient_result, fit_width) == 888);
+static_assert(sizeof(grasp_orient_result) == 896);
+static_assert(grasp::capi::first_version_size<grasp_orient_result>() == 880);
 static_assert(offsetof(grasp_cv_result, svm_c) == 16);
 static_assert(sizeof(grasp_cv_result) == 48);
 static_assert(offsetof(grasp_camera_info, width) == 4);

@@ -1,5 +1,6 @@
 #include "core/approach.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -18,6 +19,127 @@ Eigen::Matrix3d rotation_z(double theta) {
   Eigen::Matrix3d r;
   r << c, -s, 0, s, c, 0, 0, 0, 1;
   return r;
+}
+
+void HandFit::validate() const {
+  const auto check = [](double v, const char* name) {
+    require(std::isfinite(v) && v >= 0, std::string("hand ") + name + " must be finite and not negative");
+  };
+  check(max_aperture, "max_aperture");
+  check(finger_length, "finger_length");
+  check(finger_width, "finger_width");
+  check(palm_width, "palm_width");
+  check(friction, "friction");
+  if (!enabled()) return;
+  require(finger_length > 0 && finger_width > 0 && palm_width > 0,
+          "a hand with max_aperture > 0 needs finger_length, finger_width and palm_width > 0");
+  require(candidates >= 1 && candidates <= kMaxFitCandidates,
+          "hand fit candidates must be 1.." + std::to_string(kMaxFitCandidates));
+}
+
+namespace {
+
+// |cos| of the angle beyond which a normal is edge-on to the closing axis (80°).
+constexpr float kEdgeOn = 0.17364818f;
+
+struct FitMeasure {
+  bool touches = false;  // the palm path meets a point
+  float y_min = INFINITY, y_max = -INFINITY;  // of the points between the plates
+  bool facing = true;    // each contact patch with normals faces its plate within the cone
+  bool fits(const HandFit& h) const {
+    const float half = float(h.max_aperture / 2);
+    return touches && y_min <= y_max && y_max <= half && y_min >= -half && facing;
+  }
+};
+
+// The hand at (rotation, position), moved along its z until the palm face meets the points.
+FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
+                       const Eigen::Vector3f* points, size_t count, const Eigen::Vector3f* normals) {
+  const size_t stride = count > kFitPoints ? (count + kFitPoints - 1) / kFitPoints : 1;
+  const Eigen::Matrix3f rt = rotation.transpose().cast<float>();
+  const Eigen::Vector3f c = position.cast<float>();
+  const float palm_x = float(h.palm_width / 2), palm_y = float(h.max_aperture / 2);
+  const float finger_x = float(h.finger_width / 2), reach = float(h.finger_length);
+  float z0 = INFINITY;
+  for (size_t i = 0; i < count; i += stride) {
+    const Eigen::Vector3f q = rt * (points[i] - c);
+    if (std::abs(q.x()) <= palm_x && std::abs(q.y()) <= palm_y) z0 = std::min(z0, q.z());
+  }
+  FitMeasure m;
+  if (!(z0 < INFINITY)) return m;
+  m.touches = true;
+  for (size_t i = 0; i < count; i += stride) {
+    const Eigen::Vector3f q = rt * (points[i] - c);
+    const float z = q.z() - z0;
+    if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
+    m.y_min = std::min(m.y_min, q.y());
+    m.y_max = std::max(m.y_max, q.y());
+  }
+  if (!(h.friction > 0) || !normals || !(m.y_min <= m.y_max)) return m;
+  // The contact patches: the mean normal (tool frame) of the points within kContactDepth of
+  // each extreme, of those with a normal.
+  Eigen::Vector3f sum[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+  int with_normal[2] = {0, 0};
+  for (size_t i = 0; i < count; i += stride) {
+    if (normals[i].isZero()) continue;
+    const Eigen::Vector3f q = rt * (points[i] - c);
+    const float z = q.z() - z0;
+    if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
+    const Eigen::Vector3f n = rt * normals[i];
+    // A surface seen edge-on to the closing axis (a top face beside a side contact, a
+    // silhouette) says nothing about the face the plate meets, which is then not seen.
+    if (std::abs(n.y()) < kEdgeOn) continue;
+    for (int side = 0; side < 2; ++side) {
+      if (side == 0 ? q.y() < m.y_max - kContactDepth : q.y() > m.y_min + kContactDepth) continue;
+      sum[side] += n;
+      ++with_normal[side];
+    }
+  }
+  const float cos_cone = float(std::cos(std::atan(h.friction)));
+  for (int side = 0; side < 2; ++side) {
+    if (with_normal[side] < 3) continue;  // not seen: nothing to say
+    const float toward = side == 0 ? sum[side].y() : -sum[side].y();  // +y plate, −y plate
+    if (!(toward >= cos_cone * sum[side].norm())) m.facing = false;
+  }
+  return m;
+}
+
+}  // namespace
+
+void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+                 std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals) {
+  const size_t n = object.points.size();
+  const size_t stride = n > kFitPoints ? (n + kFitPoints - 1) / kFitPoints : 1;
+  points.clear();
+  normals.clear();
+  const Eigen::Matrix3f rotate = object.working_from_input.linear().cast<float>();
+  const Eigen::Vector3f mean = object.mean.cast<float>();
+  const uint32_t w = frame.width(), h = frame.height();
+  constexpr uint32_t kStep = 2;
+  constexpr float kNear2 = 0.02f * 0.02f;
+  for (size_t i = 0; i < n; i += stride) {
+    const Eigen::Vector3f& p = object.points[i];
+    points.push_back(p);
+    const uint32_t u = object.pixels[i] % w, v = object.pixels[i] / w;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    if (u >= kStep && v >= kStep && u + kStep < w && v + kStep < h) {
+      const Eigen::Map<const Eigen::Vector3f> centre(frame.point(u, v)), left(frame.point(u - kStep, v)),
+          right(frame.point(u + kStep, v)), up(frame.point(u, v - kStep)), down(frame.point(u, v + kStep));
+      const auto near = [&](const Eigen::Map<const Eigen::Vector3f>& q) {
+        return q.allFinite() && (q - centre).squaredNorm() <= kNear2;
+      };
+      if (near(left) && near(right) && near(up) && near(down)) {
+        const Eigen::Vector3f cross = rotate * (right - left).cross(down - up);
+        const float len = cross.norm();
+        if (len > 0) {
+          normal = cross / len;
+          const Eigen::Vector3f out = viewpoint ? Eigen::Vector3f(viewpoint->cast<float>() - p) : Eigen::Vector3f(p - mean);
+          if (normal.dot(out) < 0) normal = -normal;
+        }
+      }
+    }
+    normals.push_back(normal);
+  }
 }
 
 ApproachTable::ApproachTable(std::vector<ApproachRecord> records, uint32_t classes, double tol)
@@ -49,7 +171,9 @@ bool ApproachTable::has_class(uint32_t class_id) const {
 
 ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
                                      const Eigen::Vector3d& grasp_point,
-                                     const Eigen::Vector3d& object_mean) const {
+                                     const Eigen::Vector3d& object_mean, const HandFit& hand,
+                                     const Eigen::Vector3f* points, size_t count,
+                                     const Eigen::Vector3f* normals) const {
   if (!has_class(class_id))
     fail(Status::kNotTrained, "class " + std::to_string(class_id) + " has no demonstrations");
   // α_t: the smallest rotation onto a demonstrated view.
@@ -67,13 +191,37 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   out.alpha_t = alpha_t;
   const Eigen::Vector3d rel = rotation_z(alpha_t) * (grasp_point - object_mean);
   out.projected_point = rel + object_mean;
-  float d2 = 0;
-  const int64_t k = best->tree.nearest(rel.cast<float>(), &d2);
-  const ApproachRecord& r = records_[best->records[size_t(k)]];
-  out.demonstration = r.demonstration;
-  out.distance = std::sqrt(double(d2));
-  out.rotation = rotation_z(-alpha_t) * r.rotation;
-  out.demonstrated_position = object_mean + rotation_z(-alpha_t) * r.relative_position;
+  const Eigen::Matrix3d back = rotation_z(-alpha_t);
+  const auto take = [&](uint32_t point, float d2) {
+    const ApproachRecord& r = records_[best->records[point]];
+    out.demonstration = r.demonstration;
+    out.distance = std::sqrt(double(d2));
+    out.rotation = back * r.rotation;
+    out.demonstrated_position = object_mean + back * r.relative_position;
+  };
+  if (!hand.enabled() || !points || count == 0) {
+    float d2 = 0;
+    const int64_t k = best->tree.nearest(rel.cast<float>(), &d2);
+    take(uint32_t(k), d2);
+    return out;
+  }
+  uint32_t index[HandFit::kMaxFitCandidates];
+  float dist2[HandFit::kMaxFitCandidates];
+  const size_t n = best->tree.nearest_k(rel.cast<float>(), std::min<size_t>(hand.candidates, HandFit::kMaxFitCandidates),
+                                        index, dist2);
+  for (size_t i = 0; i < n; ++i) {
+    take(index[i], dist2[i]);
+    const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
+    out.fit_tried = uint32_t(i + 1);
+    if (m.fits(hand)) {
+      out.fits = true;
+      out.fit_width = double(m.y_max - m.y_min);
+      return out;
+    }
+  }
+  take(index[0], dist2[0]);  // none fits: the nearest, as without the check
+  const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
+  out.fit_width = m.y_min <= m.y_max ? double(m.y_max - m.y_min) : 0.0;
   return out;
 }
 

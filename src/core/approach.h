@@ -9,13 +9,30 @@
 //   p_p = R_z(α_t)(p_g − p_m) + p_m            (Eq. 8: the grasp point, seen in that view);
 //   the demonstration whose relative position is nearest p_p − p_m (kd-tree per group);
 //   R_g = R_z(−α_t) · R_E                      (Eq. 9: its rotation, brought back).
+//
+// The fit check (not in the paper; off unless a hand is given): a novel object is oriented
+// with the demonstrations of the class it resembles, and the nearest of them may close the
+// hand across a face the hand cannot span (the YCB cracker box, 16 cm wide, taken for the
+// can whose demonstrations close from every side). With HandFit::max_aperture > 0 the
+// lookup takes, of the `candidates` demonstrations of the chosen view nearest p_p − p_m
+// (nearest first), the first around which the hand fits the observed object:
+//   - the hand at the demonstration's pose, brought back, moved along its approach axis (tool
+//     z) until its palm face meets the observed points ahead of it (as a guarded approach
+//     would; a pose whose palm path meets no point does not fit);
+//   - the observed points then between the finger plates' x–z extent (|x| ≤ finger_width/2,
+//     0 ≤ z ≤ finger_length from the palm face) lie within ±max_aperture/2 along y.
+// When none fits, the nearest demonstration is returned and `fits` is false. The cloud is one
+// view: a width along a line the camera looks down is not seen, so a fit is necessary, not
+// sufficient.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
+#include "core/frame.h"
 #include "core/kdtree.h"
+#include "core/preprocess.h"
 
 namespace grasp {
 
@@ -27,6 +44,37 @@ struct ApproachRecord {
   uint32_t demonstration = 0;           // index in the training dataset
 };
 
+// The hand layer 3's fit check measures against, tool frame (ARCHITECTURE §2: z the approach,
+// y the closing direction), metres.
+struct HandFit {
+  double max_aperture = 0;      // widest the open fingers pass around; 0: no fit check
+  double finger_length = 0.07;  // palm face to finger tips
+  double finger_width = 0.025;  // along x
+  double palm_width = 0.06;     // along x; the palm face spans max_aperture along y
+  // Coulomb μ of the finger pads; 0: contact normals are not checked. Else the observed
+  // surface where each plate first touches (the points within kContactDepth of the extreme
+  // along y, with a normal) must face the plate within atan(μ) on average.
+  double friction = 0;
+  uint32_t candidates = 32;     // demonstrations tried, nearest first (1..kMaxFitCandidates)
+  static constexpr uint32_t kMaxFitCandidates = 64;
+  bool enabled() const { return max_aperture > 0; }
+  // Throws Error(kInvalidArgument) naming the first bad field (non-finite, negative, a zero
+  // finger or palm size with max_aperture > 0, candidates outside 1..kMaxFitCandidates).
+  void validate() const;
+};
+
+// Points the fit check reads: at most this many of the object's, evenly strided.
+inline constexpr uint32_t kFitPoints = 2048;
+// Depth of a plate's contact patch along the closing axis, metres.
+inline constexpr float kContactDepth = 0.005f;
+
+// The fit check's input from one capture: at most kFitPoints of the object's points, evenly
+// strided, working frame, and each one's surface normal from its organized neighbours (two
+// pixels away in u and v, within 2 cm), facing `viewpoint` when known, else away from the
+// object's mean; zero when a neighbour is missing. Allocation-free once the vectors have grown.
+void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+                 std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals);
+
 struct ApproachResult {
   double view_alpha = 0;   // α_d of the chosen demonstrated view
   double alpha_t = 0;      // radians, (−π, π]
@@ -36,6 +84,11 @@ struct ApproachResult {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_g
   // Where the demonstrated hand was, brought back the same way: p_m + R_z(−α_t)·(p_d − p_m,d).
   Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();
+  // The fit check (HandFit): candidates examined (0 when off), whether the returned one fits,
+  // and the observed width between its plates (metres; 0 when off or nothing is between them).
+  uint32_t fit_tried = 0;
+  bool fits = false;
+  double fit_width = 0;
 };
 
 // Signed angle a wrapped into (−π, π].
@@ -50,9 +103,15 @@ class ApproachTable {
   // Groups the records; views whose α differ by less than `alpha_tolerance` are one view.
   ApproachTable(std::vector<ApproachRecord> records, uint32_t classes, double alpha_tolerance = 1e-6);
 
-  // Throws Error(kNotTrained) when class_id has no demonstrations. Allocation-free.
+  // Throws Error(kNotTrained) when class_id has no demonstrations. Allocation-free. With
+  // hand.enabled(), points[0..count) is the observed object (the frame of grasp_point) the
+  // fit check reads, at most kFitPoints evenly strided of them, and normals[0..count) their
+  // normals (fit_samples; read when hand.friction > 0, may be null otherwise); otherwise
+  // neither is read.
   ApproachResult lookup(uint32_t class_id, double alpha_g, const Eigen::Vector3d& grasp_point,
-                        const Eigen::Vector3d& object_mean) const;
+                        const Eigen::Vector3d& object_mean, const HandFit& hand = {},
+                        const Eigen::Vector3f* points = nullptr, size_t count = 0,
+                        const Eigen::Vector3f* normals = nullptr) const;
 
   bool has_class(uint32_t class_id) const;
   const std::vector<ApproachRecord>& records() const { return records_; }

@@ -59,4 +59,40 @@ int64_t KdTree3::nearest(const Eigen::Vector3f& q, float* dist2) const {
   return best;
 }
 
+// The k best as a sorted array (k is small: insertion keeps it ordered nearest first).
+struct KdTree3::Heap {
+  uint32_t* index;
+  float* dist2;
+  size_t k, n = 0;
+  float worst() const { return n < k ? INFINITY : dist2[n - 1]; }
+  void offer(uint32_t i, float d2) {
+    const auto before = [&](size_t j) { return d2 < dist2[j] || (d2 == dist2[j] && i < index[j]); };
+    if (n == k && !before(n - 1)) return;
+    size_t j = n < k ? n++ : n - 1;
+    for (; j > 0 && before(j - 1); --j) {
+      index[j] = index[j - 1];
+      dist2[j] = dist2[j - 1];
+    }
+    index[j] = i;
+    dist2[j] = d2;
+  }
+};
+
+void KdTree3::search_k(int32_t node, const Eigen::Vector3f& q, Heap& heap) const {
+  if (node < 0) return;
+  const Node& n = nodes_[size_t(node)];
+  const Eigen::Vector3f& p = points_[n.index];
+  heap.offer(n.index, (p - q).squaredNorm());
+  const float delta = q[n.axis] - p[n.axis];
+  search_k(delta < 0 ? n.left : n.right, q, heap);
+  if (delta * delta <= heap.worst()) search_k(delta < 0 ? n.right : n.left, q, heap);
+}
+
+size_t KdTree3::nearest_k(const Eigen::Vector3f& q, size_t k, uint32_t* index, float* dist2) const {
+  if (k == 0) return 0;
+  Heap heap{index, dist2, k};
+  search_k(root_, q, heap);
+  return heap.n;
+}
+
 }  // namespace grasp

@@ -18,6 +18,11 @@ class KdTree3 {
   // in *dist2 when non-null.
   int64_t nearest(const Eigen::Vector3f& q, float* dist2 = nullptr) const;
 
+  // The min(k, size()) points nearest q, nearest first (ties: the lower index): their indices
+  // in index[0..n), squared distances in dist2[0..n) (both caller-owned, k entries). Returns n.
+  // Allocation-free.
+  size_t nearest_k(const Eigen::Vector3f& q, size_t k, uint32_t* index, float* dist2) const;
+
   size_t size() const { return points_.size(); }
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
 
@@ -29,6 +34,8 @@ class KdTree3 {
   };
   int32_t build(uint32_t* begin, uint32_t* end, int depth);
   void search(int32_t node, const Eigen::Vector3f& q, int64_t* best, float* best_d2) const;
+  struct Heap;  // the k best so far (nearest_k)
+  void search_k(int32_t node, const Eigen::Vector3f& q, Heap& heap) const;
 
   std::vector<Eigen::Vector3f> points_;
   std::vector<Node> nodes_;

@@ -196,6 +196,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
 void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out) {
   require(grasp_point.allFinite(), "the grasp point is not finite");
+  options.hand.validate();
   require(!options.arm || frame.coords() == Coords::kBase,
           "joint angles need a base-frame capture (GRASP_COORDS_BASE): the arm's base is "
           "unknown in a sensor-frame capture");
@@ -236,7 +237,11 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
   const uint64_t t_rot = now_ns();
 
   // Layer 3.
-  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean);
+  if (options.hand.enabled())
+    fit_samples(frame, ws.object, ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr, ws.fit_points,
+                ws.fit_normals);
+  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand,
+                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data());
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
   t_work.topRightCorner<3, 1>() = options.demonstrated_position ? out.approach.demonstrated_position : p_g;

@@ -106,6 +106,8 @@ struct OrientOptions {
   // Measured on the simulated end-to-end experiment (`grasp demo`, 60 grasps of the trained
   // objects with the WAM): 45.0% succeed with p_g, 76.7% with the demonstrated position.
   bool demonstrated_position = true;
+  // Layer 3's fit check (core/approach.h): off unless hand.max_aperture > 0.
+  HandFit hand;
 };
 
 struct OrientResult {
@@ -131,6 +133,7 @@ struct OrientWorkspace {
   PreprocessResult object;
   ObjectView view;
   std::vector<float> feature, rotation_feature;
+  std::vector<Eigen::Vector3f> fit_points, fit_normals;  // layer 3's fit check
   std::vector<uint32_t> counts;
   std::vector<double> kernel;
   std::vector<uint32_t> votes;

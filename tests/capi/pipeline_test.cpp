@@ -429,3 +429,107 @@ TEST(Pipeline, PaperPositionPutsTheHandAtTheGraspPoint) {
   }
   EXPECT_EQ(paper.demonstration, demo.demonstration);
 }
+
+// Layer 3's fit check through the C ABI (API minor 3). The slab (16 × 5 cm top, seen from
+// above) has demonstrations closing along its length and across it.
+TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
+  Ctx c;
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << grasp_error_message();
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  grasp_orient_options o;
+  ASSERT_EQ(grasp_orient_options_init(&o, sizeof o), GRASP_OK);
+  const grasp_orient_options macro = GRASP_ORIENT_OPTIONS_INIT;
+  EXPECT_EQ(0, std::memcmp(&o, &macro, sizeof o));
+  EXPECT_EQ(o.hand_aperture, 0.0);
+  const Shape& slab = kShapes[0];
+  int slabs = 0, along = 0, fitted = 0;
+  for (int i = 0; i < 12; ++i) {
+    const double alpha = 0.1 + i * M_PI / 6;
+    Scene scene(slab, alpha);
+    // p_g on the slab's top, 2 cm along its length: nearest to a demonstration closing along it.
+    const double p[3] = {0.6 + 0.02 * std::cos(alpha), 0.02 * std::sin(alpha), slab.height};
+    grasp_orient_result off = {}, on = {};
+    off.struct_size = on.struct_size = sizeof off;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &off), GRASP_OK) << err();
+    EXPECT_EQ(off.fit_tried, 0u);
+    if (std::string(off.class_name) != "slab") continue;  // another class's demonstrations
+    ++slabs;
+    EXPECT_EQ(off.fits, 0u);
+    // Closing direction (tool y, the pose's second column) against the slab's length.
+    const auto along_length = [&](const grasp_orient_result& r) {
+      return std::abs(r.pose[1] * std::cos(alpha) + r.pose[5] * std::sin(alpha)) > 0.7;
+    };
+    along += along_length(off);
+    o.hand_aperture = 0.15;  // the Barrett: spans the 5 cm width, not the 16 cm length
+    o.hand_friction = 0.5;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &on), GRASP_OK) << err();
+    EXPECT_GE(on.fit_tried, 1u);
+    if (!on.fits) continue;
+    ++fitted;
+    EXPECT_FALSE(along_length(on)) << "alpha " << alpha;
+    EXPECT_GT(on.fit_width, 0.03);
+    EXPECT_LE(on.fit_width, 0.15);
+    // A hand 24 cm wide spans the length even 2 cm off its centre, where the demonstrations
+    // hold the hand: the nearest demonstration, on the first try.
+    o.hand_aperture = 0.24;
+    grasp_orient_result wide = {};
+    wide.struct_size = sizeof wide;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &wide), GRASP_OK) << err();
+    EXPECT_EQ(wide.fits, 1u);
+    EXPECT_EQ(wide.fit_tried, 1u);
+    EXPECT_EQ(wide.demonstration, off.demonstration);
+    EXPECT_EQ(0, std::memcmp(wide.pose, off.pose, sizeof off.pose));
+  }
+  EXPECT_GE(slabs, 9);
+  EXPECT_GE(along, slabs / 2) << "p_g should mostly be nearest a demonstration along the length";
+  EXPECT_GE(fitted, slabs - 1);
+
+  // A hand too narrow for anything: the nearest, said not to fit.
+  Scene scene(slab, 0.3);
+  const double p[3] = {0.6, 0.0, slab.height};
+  o.hand_aperture = 0.01;
+  grasp_orient_result r = {}, off = {};
+  r.struct_size = off.struct_size = sizeof r;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &off), GRASP_OK) << err();
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.fits, 0u);
+  EXPECT_EQ(r.fit_tried, 4u);  // the view's 4 demonstrations
+  EXPECT_EQ(r.demonstration, off.demonstration);
+
+  // Bad hands are refused, naming the field, and *out is untouched.
+  const auto refused = [&](grasp_orient_options bad, const char* field) {
+    grasp_orient_result keep = {};
+    keep.struct_size = sizeof keep;
+    keep.class_id = 77;
+    EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &bad, &keep), GRASP_E_INVALID_ARGUMENT) << field;
+    EXPECT_NE(err().find(field), std::string::npos) << err();
+    EXPECT_EQ(keep.class_id, 77u);
+  };
+  grasp_orient_options bad = macro;
+  bad.hand_aperture = -0.1;
+  refused(bad, "max_aperture");
+  bad.hand_aperture = NAN;
+  refused(bad, "max_aperture");
+  bad = macro;
+  bad.hand_aperture = 0.15;
+  bad.hand_finger_length = -1;
+  refused(bad, "finger_length");
+  bad.hand_finger_length = 0;
+  bad.hand_friction = INFINITY;
+  refused(bad, "friction");
+  bad.hand_friction = 0;
+  bad.fit_candidates = 65;
+  refused(bad, "candidates");
+
+  // The first version of both structs (API minor 0..2) still works: no check, no fit fields.
+  grasp_orient_options v0 = macro;
+  v0.struct_size = 32;
+  grasp_orient_result head = {};
+  std::memset(&head, 0xAB, sizeof head);
+  head.struct_size = 880;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &v0, &head), GRASP_OK) << err();
+  EXPECT_EQ(head.demonstration, off.demonstration);
+  const auto* tail = reinterpret_cast<const unsigned char*>(&head) + 880;
+  for (size_t k = 0; k < sizeof head - 880; ++k) EXPECT_EQ(tail[k], 0xAB) << k;
+}

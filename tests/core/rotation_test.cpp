@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/approach.h"
 #include "core/error.h"
 #include "core/feature.h"
@@ -165,6 +167,154 @@ TEST(KdTree, MatchesBruteForce) {
     EXPECT_FLOAT_EQ(d2, bd);
   }
   EXPECT_EQ(KdTree3().nearest(Eigen::Vector3f::Zero()), -1);
+}
+
+TEST(KdTree, KNearestMatchesASortOfAllDistances) {
+  Rng rng(9);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 500; ++i) pts.emplace_back(float(rng.uniform()), float(rng.uniform()), float(rng.uniform()));
+  pts.push_back(pts[17]);  // a tie: the lower index comes first
+  const KdTree3 tree(pts);
+  uint32_t index[64];
+  float d2[64];
+  for (int q = 0; q < 100; ++q) {
+    const Eigen::Vector3f p = q == 0 ? pts[17] : Eigen::Vector3f(float(rng.uniform()), float(rng.uniform()), float(rng.uniform()));
+    std::vector<std::pair<float, uint32_t>> all;
+    for (uint32_t i = 0; i < pts.size(); ++i) all.push_back({(pts[i] - p).squaredNorm(), i});
+    std::sort(all.begin(), all.end());
+    for (size_t k : {size_t(1), size_t(7), size_t(64)}) {
+      ASSERT_EQ(tree.nearest_k(p, k, index, d2), k);
+      for (size_t j = 0; j < k; ++j) {
+        EXPECT_EQ(index[j], all[j].second) << "query " << q << " k " << k << " rank " << j;
+        EXPECT_FLOAT_EQ(d2[j], all[j].first);
+      }
+    }
+  }
+  EXPECT_EQ(tree.nearest_k(pts[17], 64, index, d2), 64u);
+  EXPECT_EQ(index[0], 17u);
+  EXPECT_EQ(index[1], 500u);
+  EXPECT_EQ(tree.nearest_k(pts[0], 0, index, d2), 0u);
+  EXPECT_EQ(KdTree3().nearest_k(Eigen::Vector3f::Zero(), 5, index, d2), 0u);
+  const KdTree3 three({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(3, 0, 0)});
+  ASSERT_EQ(three.nearest_k(Eigen::Vector3f(2.9f, 0, 0), 10, index, d2), 3u);  // fewer than k
+  EXPECT_EQ(index[0], 2u);
+  EXPECT_EQ(index[1], 1u);
+  EXPECT_EQ(index[2], 0u);
+}
+
+// The surface of an axis-aligned box (sx × sy × sz, on z = 0, centred on x = y = 0) seen from
+// +x: its front face and top, as one view would measure them, every 5 mm.
+static std::vector<Eigen::Vector3f> box_front_and_top(double sx, double sy, double sz) {
+  std::vector<Eigen::Vector3f> pts;
+  for (double y = -sy / 2; y <= sy / 2 + 1e-9; y += 0.005) {
+    for (double z = 0; z <= sz + 1e-9; z += 0.005) pts.emplace_back(float(sx / 2), float(y), float(z));
+    for (double x = -sx / 2; x <= sx / 2 + 1e-9; x += 0.005) pts.emplace_back(float(x), float(y), float(sz));
+  }
+  return pts;
+}
+
+// A tool rotation approaching along `approach` and closing along `closing` (unit, orthogonal):
+// columns x = y × z, y = closing, z = approach.
+static Eigen::Matrix3d tool_rotation(const Eigen::Vector3d& approach, const Eigen::Vector3d& closing) {
+  Eigen::Matrix3d r;
+  r.col(2) = approach;
+  r.col(1) = closing;
+  r.col(0) = closing.cross(approach);
+  return r;
+}
+
+TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
+  // A box 6 cm deep (x), 16 cm wide (y), 20 cm tall, seen from +x. Demonstration 1, the
+  // nearest to p_g, comes down from above closing along y: across 16 cm. Demonstration 2,
+  // 2 cm farther, comes down from above closing along x: across 6 cm. Demonstration 3 comes
+  // from beside the box, where the palm meets nothing.
+  const std::vector<Eigen::Vector3f> box = box_front_and_top(0.06, 0.16, 0.20);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : box) mean += p.cast<double>();
+  mean /= double(box.size());
+  const Eigen::Vector3d down(0, 0, -1);
+  std::vector<ApproachRecord> recs;
+  const Eigen::Vector3d top = Eigen::Vector3d(0, 0, 0.25) - mean;
+  recs.push_back({0, 0.0, top, tool_rotation(down, Eigen::Vector3d::UnitY()), 1});
+  recs.push_back({0, 0.0, top + Eigen::Vector3d(0, 0, 0.02), tool_rotation(down, Eigen::Vector3d::UnitX()), 2});
+  recs.push_back({0, 0.0, top + Eigen::Vector3d(0, 0.3, -0.1), tool_rotation(down, Eigen::Vector3d::UnitX()), 3});
+  const ApproachTable table(recs, 1);
+  const Eigen::Vector3d p_g = mean + top;  // on demonstration 1
+
+  // Off (the paper): the nearest.
+  const ApproachResult paper = table.lookup(0, 0.0, p_g, mean);
+  EXPECT_EQ(paper.demonstration, 1u);
+  EXPECT_EQ(paper.fit_tried, 0u);
+  EXPECT_FALSE(paper.fits);
+
+  HandFit barrett;
+  barrett.max_aperture = 0.15;
+  barrett.validate();
+  const ApproachResult fit = table.lookup(0, 0.0, p_g, mean, barrett, box.data(), box.size());
+  EXPECT_EQ(fit.demonstration, 2u);
+  EXPECT_TRUE(fit.fits);
+  EXPECT_EQ(fit.fit_tried, 2u);
+  EXPECT_NEAR(fit.fit_width, 0.06, 1e-6);  // front face to back edge of the top
+  EXPECT_NEAR(fit.distance, 0.02, 1e-6);
+  EXPECT_TRUE(fit.rotation.isApprox(recs[1].rotation, 1e-12));
+
+  // A wider hand spans the 16 cm side: the nearest fits.
+  HandFit wide = barrett;
+  wide.max_aperture = 0.17;
+  const ApproachResult w = table.lookup(0, 0.0, p_g, mean, wide, box.data(), box.size());
+  EXPECT_EQ(w.demonstration, 1u);
+  EXPECT_TRUE(w.fits);
+  EXPECT_NEAR(w.fit_width, 0.16, 1e-6);
+
+  // A hand narrower than both sides: none fits, the nearest is returned and says so.
+  HandFit narrow = barrett;
+  narrow.max_aperture = 0.05;
+  const ApproachResult n = table.lookup(0, 0.0, p_g, mean, narrow, box.data(), box.size());
+  EXPECT_EQ(n.demonstration, 1u);
+  EXPECT_FALSE(n.fits);
+  EXPECT_EQ(n.fit_tried, 3u);
+  EXPECT_NEAR(n.fit_width, 0.16, 1e-6);
+
+  // Only the palm path that misses the box left to try: no fit.
+  HandFit one = barrett;
+  one.candidates = 1;
+  const ApproachResult beside =
+      table.lookup(0, 0.0, mean + recs[2].relative_position, mean, one, box.data(), box.size());
+  EXPECT_EQ(beside.demonstration, 3u);
+  EXPECT_FALSE(beside.fits);
+  EXPECT_EQ(beside.fit_width, 0.0);
+
+  // The check reads at most kFitPoints points, evenly strided: a denser box gives the same.
+  std::vector<Eigen::Vector3f> dense;
+  for (const auto& p : box)
+    for (int k = 0; k < 8; ++k) dense.push_back(p + Eigen::Vector3f(0, 0, 1e-4f * float(k)));
+  ASSERT_GT(dense.size(), size_t(kFitPoints));
+  EXPECT_EQ(table.lookup(0, 0.0, p_g, mean, barrett, dense.data(), dense.size()).demonstration, 2u);
+}
+
+TEST(Approach, HandFitValidationNamesTheField) {
+  HandFit h;
+  h.validate();  // off: fine
+  h.max_aperture = -0.1;
+  EXPECT_THROW(h.validate(), Error);
+  h.max_aperture = NAN;
+  EXPECT_THROW(h.validate(), Error);
+  h.max_aperture = 0.15;
+  h.validate();
+  h.finger_length = 0;
+  try {
+    h.validate();
+    ADD_FAILURE() << "a zero finger length passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("finger_length"), std::string::npos) << e.what();
+  }
+  h.finger_length = 0.07;
+  h.candidates = 0;
+  EXPECT_THROW(h.validate(), Error);
+  h.candidates = HandFit::kMaxFitCandidates + 1;
+  EXPECT_THROW(h.validate(), Error);
+  h.candidates = HandFit::kMaxFitCandidates;
+  h.validate();
 }
 
 TEST(RotationFeature, IsTheBoxMeanAtEverySampledCell) {

@@ -66,6 +66,17 @@ class OrientOptions(C.Structure):
                 ("ik_seed", C.c_void_p), ("paper_position", C.c_uint32), ("reserved0", C.c_uint32)]
 
 
+class OrientOptions3(C.Structure):  # API minor 3: the fit check's hand appended
+    _fields_ = OrientOptions._fields_ + [
+        ("hand_aperture", C.c_double), ("hand_finger_length", C.c_double), ("hand_finger_width", C.c_double),
+        ("hand_palm_width", C.c_double), ("hand_friction", C.c_double), ("fit_candidates", C.c_uint32),
+        ("reserved1", C.c_uint32)]
+
+
+class OrientResult3(C.Structure):
+    _fields_ = OrientResult._fields_ + [("fit_tried", C.c_uint32), ("fits", C.c_uint32), ("fit_width", C.c_double)]
+
+
 class CvResult(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("folds", C.c_uint32), ("views", C.c_uint32),
                 ("svm_degree", C.c_uint32), ("svm_c", C.c_double), ("svm_coef0", C.c_double),
@@ -79,6 +90,7 @@ def lib():
     lib.grasp_error_message.restype = C.c_char_p
     assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
     assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 880 and C.sizeof(OrientOptions) == 32 and C.sizeof(CvResult) == 48
+    assert C.sizeof(OrientOptions3) == 80 and C.sizeof(OrientResult3) == 896
     return lib
 
 
@@ -222,3 +234,35 @@ def test_paper_position_is_identical(lib, c_context, py_context):
     r = py_context.orient(xyz, p, paper_position=True)
     np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
     np.testing.assert_allclose(r.pose[:3, 3], p, atol=1e-12)
+
+
+def test_the_fit_check_is_identical(lib, c_context, py_context):
+    """The hand's fields through the C ABI (API minor 3) and HandFit in Python choose the same
+    demonstration; a first-version result (880 bytes) is still filled without them."""
+    xyz, p = scene("box", theta=0.4)
+    hand = grasp.HandFit(max_aperture=0.15, finger_length=0.07, finger_width=0.025, palm_width=0.06,
+                         friction=0.5, candidates=16)
+    opts = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.07, 0.025, 0.06, 0.5, 16, 0)
+    out = OrientResult3()
+    out.struct_size = C.sizeof(out)
+    check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), C.byref(out)))
+    r = py_context.orient(xyz, p, hand=hand)
+    assert 1 <= r.fit_tried <= 16 and out.fit_tried == r.fit_tried
+    assert bool(out.fits) == r.fits and out.fit_width == r.fit_width and out.demonstration == r.demonstration
+    np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
+    if r.fits:
+        assert 0 < r.fit_width <= 0.15
+    off = py_context.orient(xyz, p)
+    assert off.fit_tried == 0 and not off.fits
+    # An old result struct: everything up to demonstrated_position, nothing past it.
+    buf = (C.c_uint8 * C.sizeof(OrientResult3))(*([0xAB] * C.sizeof(OrientResult3)))
+    old = C.cast(buf, C.POINTER(OrientResult3)).contents
+    old.struct_size = C.sizeof(OrientResult)
+    check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), buf))
+    assert old.demonstration == r.demonstration and bytes(buf[C.sizeof(OrientResult):]) == b"\xab" * 16
+    # A bad hand is refused, naming the field; a bad field in Python too.
+    bad = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.07, 0.025, 0.06, 0.5, 65, 0)
+    assert lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(bad), C.byref(out)) != 0
+    assert "candidates" in lib.grasp_error_message().decode()
+    with pytest.raises(grasp.InvalidArgumentError, match="max_aperture"):
+        py_context.orient(xyz, p, hand=grasp.HandFit(max_aperture=-1.0))

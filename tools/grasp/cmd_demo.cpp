@@ -279,7 +279,7 @@ const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_
 }  // namespace
 
 int cmd_demo(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--quick"});
+  const Args a(argc, argv, 2, {"--json", "--help", "--quick", "--no-fit-check"});
   if (a.has("--help")) {
     std::fputs("usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
                "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
@@ -291,12 +291,15 @@ int cmd_demo(int argc, char** argv) {
                "  --mesh-dir DIR: the same experiments on meshes, e.g. ../shared/data/meshes/ycb\n"
                "  (NAME/textured.obj folders or *.obj|*.ply|*.stl files); --train LIST (default\n"
                "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
-               "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n",
+               "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n"
+               "  Grasps are oriented with layer 3's fit check for the simulated hand\n"
+               "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n",
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--quick", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
+  a.only({"--json", "--help", "--quick", "--no-fit-check", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   const bool quick = a.has("--quick");
+  const bool fit_check = !a.has("--no-fit-check");
   const std::string out = a.get("--out", "grasp-demo");
   const std::string arm_name = a.get("--arm", "wam7");
   const uint64_t seed = uint64_t(a.integer("--seed", 1));
@@ -312,6 +315,7 @@ int cmd_demo(int argc, char** argv) {
   results["quick"] = quick;
   results["arm"] = arm_name;
   results["seed"] = seed;
+  results["fit_check"] = fit_check;
 
   // ---- training set and model -------------------------------------------------------------
   log("simulating the training set");
@@ -421,6 +425,8 @@ int cmd_demo(int argc, char** argv) {
   grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
   check(grasp_sim_scene_get_camera(world.scene(), &camera), "camera");
 
+  // The hand grasps are executed and checked with (NULL in the grasp_sim_* calls below).
+  const grasp_sim_hand hand = GRASP_SIM_HAND_INIT;
   // One trial: render, orient (with IK), execute the pose in the simulator, check the grasp.
   struct Trial {
     bool oriented = false;
@@ -452,6 +458,13 @@ int cmd_demo(int argc, char** argv) {
     t.pixel = pixel;
     grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
     oo.arm = execute ? arm.get() : nullptr;
+    if (fit_check) {  // the hand the grasps are checked with (grasp_sim_check_grasp's default)
+      oo.hand_aperture = hand.max_aperture;
+      oo.hand_finger_length = hand.finger_length;
+      oo.hand_finger_width = hand.finger_width;
+      oo.hand_palm_width = hand.palm_width;
+      oo.hand_friction = hand.friction;
+    }
     grasp_orient_result r = {};
     r.struct_size = sizeof r;
     if (grasp_orient(ctx.get(), &f, p, &oo, &r) != GRASP_OK) {
