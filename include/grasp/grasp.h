@@ -604,7 +604,9 @@ typedef struct grasp_orient_options {
                                 checked. Else where each plate first touches (the observed
                                 points within 5 mm of the extreme along y, each one's normal
                                 from its image neighbours) the surface must face the plate
-                                within atan(μ) on average; a patch not seen is not judged */
+                                within atan(μ) on average. Normals edge-on to the closing
+                                axis (over 80° off: a top face beside a side contact) are not
+                                counted; a patch without 3 others is not seen, not judged */
   uint32_t fit_candidates;   /* demonstrations tried, nearest first, 1..64; 0: 32 */
   uint32_t reserved1;        /* 0 */
 } grasp_orient_options;

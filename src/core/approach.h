@@ -20,7 +20,11 @@
 //     z) until its palm face meets the observed points ahead of it (as a guarded approach
 //     would; a pose whose palm path meets no point does not fit);
 //   - the observed points then between the finger plates' x–z extent (|x| ≤ finger_width/2,
-//     0 ≤ z ≤ finger_length from the palm face) lie within ±max_aperture/2 along y.
+//     0 ≤ z ≤ finger_length from the palm face) lie within ±max_aperture/2 along y;
+//   - with HandFit::friction > 0, each plate's contact patch (those points within
+//     kContactDepth of the extreme along y), of its normals not edge-on to y (within 80°),
+//     faces the plate within atan(μ) on average; a patch without 3 such normals is not seen
+//     and not judged.
 // When none fits, the nearest demonstration is returned and `fits` is false. The cloud is one
 // view: a width along a line the camera looks down is not seen, so a fit is necessary, not
 // sufficient.
