@@ -133,6 +133,8 @@ for section in training_set training leave_one_out random_placements novel_objec
   grep -q "\"$section\"" "$T/demo/results.json" || { echo "FAIL: results.json lacks $section" >&2; failures=$((failures + 1)); }
 done
 [ -s "$T/demo/report.md" ] || { echo "FAIL: no report.md" >&2; failures=$((failures + 1)); }
+grep -q '"fit_check": true' "$T/demo/results.json" || { echo "FAIL: the demo ran without the fit check" >&2; failures=$((failures + 1)); }
+grep -q 'fit check for the simulated hand' "$T/demo/report.md" || { echo "FAIL: report.md does not say the fit check ran" >&2; failures=$((failures + 1)); }
 expect 2 "$G" demo --train a,b  # --train needs --mesh-dir
 reason "need --mesh-dir"
 

@@ -131,7 +131,14 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
      << r["rotation"]["step_deg"].get<double>() << "°. Errors per class (degrees) are in results.json.\n\n"
      << "## 5. End-to-end grasps\n\nThe chosen pose is executed in the simulator: inverse kinematics on the arm, a "
         "guarded approach along the tool axis, then the grasp check (no collision with table or object, contacts on "
-        "both fingers inside the friction cone, width within the aperture).\n\n| set | success | failures |\n|---|---|---|\n";
+        "both fingers inside the friction cone, width within the aperture). "
+     << (r.value("fit_check", false)
+             ? "Layer 3 chose each demonstration with its fit check for the simulated hand "
+               "(grasp_orient_options.hand_*: the nearest of 32 that spans the observed object within the "
+               "aperture and meets contact patches facing the plates); `--no-fit-check` runs the paper's "
+               "nearest demonstration."
+             : "Layer 3 took the nearest demonstration, as the paper does (`--no-fit-check`).")
+     << "\n\n| set | success | failures |\n|---|---|---|\n";
   for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
     const auto& e = r["grasp_success"][set];
     md << "| " << set << " | " << pct(e["success"]) << " of " << e["trials"].get<int>() << " | " << e["failures"].dump()
