@@ -25,7 +25,7 @@ void HandFit::validate() const {
   const auto check = [](double v, const char* name) {
     require(std::isfinite(v) && v >= 0, std::string("hand ") + name + " must be finite and not negative");
   };
-  check(max_aperture, "max_aperture");
+  check(max_aperture, "max_aperture (grasp_orient_options.hand_aperture)");
   check(finger_length, "finger_length");
   check(finger_width, "finger_width");
   check(palm_width, "palm_width");
