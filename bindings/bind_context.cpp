@@ -207,7 +207,7 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("demonstrated_position", [](const PyOrientResult& o) {
         return matrix_copy<3, 1>(o.r.demonstrated_position);
       }, "The chosen demonstration's hand position brought back (3,): the pose's position unless "
-         "paper_position was set.")
+         "paper_position was set or the fit check shifted the hand (fit_shift).")
       .def_property_readonly("view_alpha", [](const PyOrientResult& o) { return o.r.approach.view_alpha; },
                              "Layer 3: α_d of the demonstrated view used, [0, 2π).")
       .def_property_readonly("alpha_t", [](const PyOrientResult& o) { return o.r.approach.alpha_t; },
@@ -223,6 +223,9 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                              "demonstration (False: none tried did, the nearest is returned).")
       .def_property_readonly("fit_width", [](const PyOrientResult& o) { return o.r.approach.fit_width; },
                              "With a hand: the observed extent along the closing axis between the plates, metres.")
+      .def_property_readonly("fit_shift", [](const PyOrientResult& o) { return o.r.approach.fit_shift; },
+                             "With a hand: metres along the closing axis (rotation[:, 1]) by which the pose's "
+                             "position was moved from demonstrated_position to fit the hand; 0 unshifted.")
       .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.approach.projected_point); },
                              "p_p (3,), the grasp point seen in the demonstrated view.")
       .def_property_readonly("object_mean", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.object_mean); },

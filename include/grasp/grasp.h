@@ -84,7 +84,7 @@ extern "C" {
  *   2: grasp_sim_teacher_options.cone_share appended; grasp_sim_builtin_info's reserved field
  *      became `symmetry` (same layout).
  *   3: layer 3's fit check: grasp_orient_options.hand_* and fit_candidates, and
- *      grasp_orient_result.fit_tried, fits and fit_width appended. */
+ *      grasp_orient_result.fit_tried, fits, fit_width and fit_shift appended. */
 #define GRASP_API_MINOR 3
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -593,7 +593,8 @@ typedef struct grasp_orient_options {
    * face (hand_palm_width along x, hand_aperture along y) meets an observed point, and the
    * observed points then between the finger plates (|x| <= hand_finger_width/2, 0 <= z <=
    * hand_finger_length from the palm face) must lie within +-hand_aperture/2 along y (the
-   * closing axis). When none fits, the nearest is returned and out->fits is 0. The cloud is one
+   * closing axis), the hand first shifted along y as out->fit_shift says. When none fits, the
+   * nearest is returned and out->fits is 0. The cloud is one
    * view, so a fit is necessary, not sufficient, for a grasp. At most 2048 of the object's
    * points are read; the check costs up to ~10 us per candidate tried. All metres. */
   double hand_aperture;      /* widest object the open hand passes around; 0 (default): off */
@@ -644,7 +645,8 @@ typedef struct grasp_orient_result {
   double object_mean[3];         /* p_m, frame coordinates, metres */
   double rotation[9];            /* R_g, 3x3 row-major, frame coordinates (tool frame axes) */
   double pose[16];               /* T = [R_g | p], 4x4 row-major, frame coordinates; p is the
-                                    demonstrated position below, or p_g with paper_position */
+                                    demonstrated position below (moved by fit_shift when the
+                                    fit check shifted the hand), or p_g with paper_position */
   uint32_t kept_points;          /* object points after preprocessing */
   uint32_t reserved0;
   uint64_t ns_preprocess, ns_classify, ns_rotation, ns_approach, ns_total; /* wall time, ns */
@@ -665,6 +667,12 @@ typedef struct grasp_orient_result {
   double fit_width;        /* metres: the observed points' extent along the closing axis
                               between the returned demonstration's plates; 0 when off or when
                               nothing is between them */
+  double fit_shift;        /* metres along the closing axis (R_g's y) by which T's position was
+                              moved from demonstrated_position to fit the hand (0 when off or
+                              unshifted): centred on what is seen between the plates when the
+                              line of sight crosses the closing axis; as far as it runs along
+                              it, the camera-side plate 1 cm from the near extreme, leaving the
+                              rest of the aperture to the far side the camera does not see */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

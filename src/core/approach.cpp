@@ -76,10 +76,12 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
     m.y_max = std::max(m.y_max, q.y());
   }
   if (!(h.friction > 0) || !normals || !(m.y_min <= m.y_max)) return m;
-  // The contact patches: the mean normal (tool frame) of the points within kContactDepth of
-  // each extreme, of those with a normal.
-  Eigen::Vector3f sum[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
-  int with_normal[2] = {0, 0};
+  // The contact patches: the points within kContactDepth of each extreme with a normal not
+  // edge-on; at least half of them (the median angle) must face the plate within the cone.
+  // (A mean would pass a box's edge met across: its two faces, 45° either side, average to
+  // the closing axis.)
+  const float cos_cone = float(std::cos(std::atan(h.friction)));
+  int seen[2] = {0, 0}, within[2] = {0, 0};
   for (size_t i = 0; i < count; i += stride) {
     if (normals[i].isZero()) continue;
     const Eigen::Vector3f q = rt * (points[i] - c);
@@ -91,16 +93,13 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
     if (std::abs(n.y()) < kEdgeOn) continue;
     for (int side = 0; side < 2; ++side) {
       if (side == 0 ? q.y() < m.y_max - kContactDepth : q.y() > m.y_min + kContactDepth) continue;
-      sum[side] += n;
-      ++with_normal[side];
+      ++seen[side];
+      const float toward = side == 0 ? n.y() : -n.y();  // +y plate, −y plate
+      within[side] += toward >= cos_cone * n.norm();
     }
   }
-  const float cos_cone = float(std::cos(std::atan(h.friction)));
-  for (int side = 0; side < 2; ++side) {
-    if (with_normal[side] < 3) continue;  // not seen: nothing to say
-    const float toward = side == 0 ? sum[side].y() : -sum[side].y();  // +y plate, −y plate
-    if (!(toward >= cos_cone * sum[side].norm())) m.facing = false;
-  }
+  for (int side = 0; side < 2; ++side)
+    if (seen[side] >= 3 && 2 * within[side] < seen[side]) m.facing = false;  // else not seen
   return m;
 }
 
@@ -173,7 +172,8 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
                                      const Eigen::Vector3d& grasp_point,
                                      const Eigen::Vector3d& object_mean, const HandFit& hand,
                                      const Eigen::Vector3f* points, size_t count,
-                                     const Eigen::Vector3f* normals) const {
+                                     const Eigen::Vector3f* normals,
+                                     const Eigen::Vector3d* viewpoint) const {
   if (!has_class(class_id))
     fail(Status::kNotTrained, "class " + std::to_string(class_id) + " has no demonstrations");
   // α_t: the smallest rotation onto a demonstrated view.
@@ -192,12 +192,16 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   const Eigen::Vector3d rel = rotation_z(alpha_t) * (grasp_point - object_mean);
   out.projected_point = rel + object_mean;
   const Eigen::Matrix3d back = rotation_z(-alpha_t);
+  Eigen::Vector3d sight = Eigen::Vector3d::Zero();
+  if (viewpoint && (object_mean - *viewpoint).norm() > 1e-9) sight = (object_mean - *viewpoint).normalized();
+  const Eigen::Vector3d* line_of_sight = sight.isZero() ? nullptr : &sight;
   const auto take = [&](uint32_t point, float d2) {
     const ApproachRecord& r = records_[best->records[point]];
     out.demonstration = r.demonstration;
     out.distance = std::sqrt(double(d2));
     out.rotation = back * r.rotation;
     out.demonstrated_position = object_mean + back * r.relative_position;
+    out.hand_position = out.demonstrated_position;
   };
   if (!hand.enabled() || !points || count == 0) {
     float d2 = 0;
@@ -211,8 +215,31 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
                                         index, dist2);
   for (size_t i = 0; i < n; ++i) {
     take(index[i], dist2[i]);
-    const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
     out.fit_tried = uint32_t(i + 1);
+    const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
+    if (m.touches && m.y_min <= m.y_max && m.facing) {
+      // Along the closing axis: centred on what is seen between the plates, or, as far as the
+      // line of sight runs along that axis, with the camera-side plate kNearClearance from the
+      // near extreme and the rest of the aperture left to the far side, which is not seen.
+      const double centre = 0.5 * (double(m.y_min) + double(m.y_max));
+      double shift = centre;
+      if (line_of_sight) {
+        const double along = (out.rotation.transpose() * *line_of_sight).y();  // camera → object
+        const double half = hand.max_aperture / 2;
+        const double near_plate = along > 0 ? double(m.y_min) - kNearClearance + half
+                                            : double(m.y_max) + kNearClearance - half;
+        shift = (1 - std::abs(along)) * centre + std::abs(along) * near_plate;
+      }
+      const Eigen::Vector3d moved = out.demonstrated_position + out.rotation.col(1) * shift;
+      const FitMeasure at = measure_fit(hand, out.rotation, moved, points, count, normals);
+      if (at.fits(hand)) {
+        out.fits = true;
+        out.fit_width = double(at.y_max - at.y_min);
+        out.fit_shift = shift;
+        out.hand_position = moved;
+        return out;
+      }
+    }
     if (m.fits(hand)) {
       out.fits = true;
       out.fit_width = double(m.y_max - m.y_min);

@@ -25,6 +25,11 @@
 //     kContactDepth of the extreme along y), of its normals not edge-on to y (within 80°),
 //     faces the plate within atan(μ) on average; a patch without 3 such normals is not seen
 //     and not judged.
+// The hand is first shifted along y: centred on the points seen between the plates when the
+// line of sight (camera → object mean, when the viewpoint is known) is across the closing
+// axis; as far as it runs along it, with the camera-side plate kNearClearance from the near
+// extreme, leaving the rest of the aperture to the far side the camera does not see (a box's
+// depth). A candidate that fits only unshifted is taken unshifted.
 // When none fits, the nearest demonstration is returned and `fits` is false. The cloud is one
 // view: a width along a line the camera looks down is not seen, so a fit is necessary, not
 // sufficient.
@@ -71,6 +76,8 @@ struct HandFit {
 inline constexpr uint32_t kFitPoints = 2048;
 // Depth of a plate's contact patch along the closing axis, metres.
 inline constexpr float kContactDepth = 0.005f;
+// The camera-side plate's clearance from the near extreme when the hand is shifted, metres.
+inline constexpr double kNearClearance = 0.01;
 
 // The fit check's input from one capture: at most kFitPoints of the object's points, evenly
 // strided, working frame, and each one's surface normal from its organized neighbours (two
@@ -93,6 +100,10 @@ struct ApproachResult {
   uint32_t fit_tried = 0;
   bool fits = false;
   double fit_width = 0;
+  // Where the hand goes: demonstrated_position moved fit_shift metres along the closing axis
+  // (R_g's y; 0 unless the check fitted the hand by shifting it, see above).
+  double fit_shift = 0;
+  Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();
 };
 
 // Signed angle a wrapped into (−π, π].
@@ -115,7 +126,8 @@ class ApproachTable {
   ApproachResult lookup(uint32_t class_id, double alpha_g, const Eigen::Vector3d& grasp_point,
                         const Eigen::Vector3d& object_mean, const HandFit& hand = {},
                         const Eigen::Vector3f* points = nullptr, size_t count = 0,
-                        const Eigen::Vector3f* normals = nullptr) const;
+                        const Eigen::Vector3f* normals = nullptr,
+                        const Eigen::Vector3d* viewpoint = nullptr) const;
 
   bool has_class(uint32_t class_id) const;
   const std::vector<ApproachRecord>& records() const { return records_; }

@@ -241,16 +241,18 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
     fit_samples(frame, ws.object, ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr, ws.fit_points,
                 ws.fit_normals);
   out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand,
-                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data());
+                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data(),
+                                   ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr);
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
-  t_work.topRightCorner<3, 1>() = options.demonstrated_position ? out.approach.demonstrated_position : p_g;
+  t_work.topRightCorner<3, 1>() = options.demonstrated_position ? out.approach.hand_position : p_g;
   const Eigen::Matrix4d in_from_w = w_from_in.inverse().matrix();
   out.pose = in_from_w * t_work;
   out.object_mean = w_from_in.inverse() * ws.object.mean;
   out.approach.projected_point = w_from_in.inverse() * out.approach.projected_point;
   out.approach.rotation = out.pose.topLeftCorner<3, 3>();
   out.demonstrated_position = w_from_in.inverse() * out.approach.demonstrated_position;
+  out.approach.hand_position = w_from_in.inverse() * out.approach.hand_position;
   const uint64_t t_app = now_ns();
 
   // Joint angles.

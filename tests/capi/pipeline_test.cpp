@@ -479,7 +479,14 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
     EXPECT_EQ(wide.fits, 1u);
     EXPECT_EQ(wide.fit_tried, 1u);
     EXPECT_EQ(wide.demonstration, off.demonstration);
-    EXPECT_EQ(0, std::memcmp(wide.pose, off.pose, sizeof off.pose));
+    EXPECT_EQ(0, std::memcmp(wide.rotation, off.rotation, sizeof off.rotation));
+    // T's position: the demonstrated one moved by fit_shift along the closing axis (R_g's y).
+    // Seen from above (no line of sight), the hand is centred on the slab: the demonstrations
+    // hold it 2 cm along the length, so the shift brings it back by about that.
+    for (const grasp_orient_result* res : {&on, &wide})
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(res->pose[4 * k + 3], res->demonstrated_position[k] + res->fit_shift * res->rotation[3 * k + 1], 1e-9);
+    EXPECT_NEAR(std::abs(wide.fit_shift), 0.02, 0.006);
   }
   EXPECT_GE(slabs, 9);
   EXPECT_GE(along, slabs / 2) << "p_g should mostly be nearest a demonstration along the length";
@@ -527,7 +534,7 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
   v0.struct_size = 32;
   grasp_orient_result head = {};
   std::memset(&head, 0xAB, sizeof head);
-  head.struct_size = 880;
+  head.struct_size = 880;  // up to demonstrated_position
   ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &v0, &head), GRASP_OK) << err();
   EXPECT_EQ(head.demonstration, off.demonstration);
   const auto* tail = reinterpret_cast<const unsigned char*>(&head) + 880;

@@ -292,6 +292,90 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   EXPECT_EQ(table.lookup(0, 0.0, p_g, mean, barrett, dense.data(), dense.size()).demonstration, 2u);
 }
 
+TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
+  // Only the front face of a box is seen (x = 0.03, 16 cm wide, 20 cm tall), from a camera
+  // on +x: how deep the box is, the camera does not see. The hand comes from above closing
+  // along x, the line of sight.
+  std::vector<Eigen::Vector3f> face;
+  for (double y = -0.08; y <= 0.08 + 1e-9; y += 0.005)
+    for (double z = 0; z <= 0.20 + 1e-9; z += 0.005) face.emplace_back(0.03f, float(y), float(z));
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : face) mean += p.cast<double>();
+  mean /= double(face.size());
+  const Eigen::Matrix3d r = tool_rotation(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d::UnitX());
+  const Eigen::Vector3d demo(0, 0, 0.25);  // the demonstrated hand, centred on x = 0
+  const ApproachTable table({{0, 0.0, demo - mean, r, 7}}, 1);
+  HandFit barrett;
+  barrett.max_aperture = 0.15;
+  const Eigen::Vector3d camera(1.0, 0, 0.5);
+  const ApproachResult seen = table.lookup(0, 0.0, demo, mean, barrett, face.data(), face.size(), nullptr, &camera);
+  const ApproachResult blind = table.lookup(0, 0.0, demo, mean, barrett, face.data(), face.size());
+  ASSERT_TRUE(seen.fits);
+  ASSERT_TRUE(blind.fits);
+  for (const ApproachResult* res : {&seen, &blind}) {
+    EXPECT_EQ(res->demonstration, 7u);
+    EXPECT_TRUE(res->demonstrated_position.isApprox(demo, 1e-12));
+    // The hand moves along its closing axis only, by fit_shift.
+    EXPECT_TRUE(res->hand_position.isApprox(demo + r.col(1) * res->fit_shift, 1e-12));
+  }
+  // Without a line of sight the hand is centred on what it sees: the face, at x = 0.03.
+  EXPECT_NEAR(blind.fit_shift, 0.03, 1e-6);
+  // With it, the camera-side plate (+x) stays near the face, and the far plate has room for
+  // a box more than 12 cm deep, against 7.5 cm centred.
+  const double near_plate = seen.hand_position.x() + barrett.max_aperture / 2;
+  const double far_plate = seen.hand_position.x() - barrett.max_aperture / 2;
+  EXPECT_GT(near_plate, 0.03);
+  EXPECT_LT(near_plate, 0.03 + 2 * kNearClearance);
+  EXPECT_GT(0.03 - far_plate, 0.12);
+  EXPECT_NEAR(0.03 - (blind.hand_position.x() - barrett.max_aperture / 2), 0.075, 1e-6);
+}
+
+TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
+  // A square prism turned 45° (a diamond, corners at (±a, 0) and (0, ±a)), every face seen
+  // with its normal. Demonstration 1, the nearest, closes along y: corner to corner, each
+  // plate meets two faces 45° off its axis (their mean normal is the axis itself).
+  // Demonstration 2, 1 cm farther, closes along (1, 1)/√2, across two faces.
+  const double a = 0.05, h = 0.10;
+  const Eigen::Vector3d corner[4] = {{a, 0, 0}, {0, a, 0}, {-a, 0, 0}, {0, -a, 0}};
+  std::vector<Eigen::Vector3f> pts, normals;
+  for (int f = 0; f < 4; ++f) {
+    const Eigen::Vector3d p0 = corner[f], p1 = corner[(f + 1) % 4];
+    const Eigen::Vector3d n = (0.5 * (p0 + p1)).normalized();
+    for (double t = 0; t <= 1 + 1e-9; t += 0.02)
+      for (double z = 0; z <= h + 1e-9; z += 0.005) {
+        pts.push_back((p0 + t * (p1 - p0) + Eigen::Vector3d(0, 0, z)).cast<float>());
+        normals.push_back(n.cast<float>());
+      }
+  }
+  for (double x = -a; x <= a + 1e-9; x += 0.005)
+    for (double y = -a; y <= a + 1e-9; y += 0.005)
+      if (std::abs(x) + std::abs(y) <= a) {
+        pts.emplace_back(float(x), float(y), float(h));
+        normals.emplace_back(0.f, 0.f, 1.f);
+      }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p.cast<double>();
+  mean /= double(pts.size());
+  const Eigen::Vector3d down(0, 0, -1), above = Eigen::Vector3d(0, 0, h + 0.05) - mean;
+  const ApproachTable table({{0, 0.0, above, tool_rotation(down, Eigen::Vector3d::UnitY()), 1},
+                             {0, 0.0, above + Eigen::Vector3d(0, 0, 0.01),
+                              tool_rotation(down, Eigen::Vector3d(1, 1, 0).normalized()), 2}},
+                            1);
+  HandFit hand;
+  hand.max_aperture = 0.15;
+  // Without friction both fit (10 cm corner to corner): the nearest.
+  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), normals.data()).demonstration, 1u);
+  hand.friction = 0.5;  // a 26.6° cone
+  const ApproachResult r = table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), normals.data());
+  EXPECT_EQ(r.demonstration, 2u);
+  EXPECT_TRUE(r.fits);
+  EXPECT_NEAR(r.fit_width, a * std::sqrt(2.0), 0.003);
+  // Normals edge-on to the closing axis are no evidence: with only the top face's normals
+  // (the sides seen edge-on, as from straight above), the nearest is kept.
+  std::vector<Eigen::Vector3f> up(normals.size(), Eigen::Vector3f(0, 0, 1));
+  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), up.data()).demonstration, 1u);
+}
+
 TEST(Approach, HandFitValidationNamesTheField) {
   HandFit h;
   h.validate();  // off: fine

@@ -74,7 +74,8 @@ class OrientOptions3(C.Structure):  # API minor 3: the fit check's hand appended
 
 
 class OrientResult3(C.Structure):
-    _fields_ = OrientResult._fields_ + [("fit_tried", C.c_uint32), ("fits", C.c_uint32), ("fit_width", C.c_double)]
+    _fields_ = OrientResult._fields_ + [("fit_tried", C.c_uint32), ("fits", C.c_uint32), ("fit_width", C.c_double),
+                                        ("fit_shift", C.c_double)]
 
 
 class CvResult(C.Structure):
@@ -90,7 +91,7 @@ def lib():
     lib.grasp_error_message.restype = C.c_char_p
     assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
     assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 880 and C.sizeof(OrientOptions) == 32 and C.sizeof(CvResult) == 48
-    assert C.sizeof(OrientOptions3) == 80 and C.sizeof(OrientResult3) == 896
+    assert C.sizeof(OrientOptions3) == 80 and C.sizeof(OrientResult3) == 904
     return lib
 
 
@@ -249,6 +250,8 @@ def test_the_fit_check_is_identical(lib, c_context, py_context):
     r = py_context.orient(xyz, p, hand=hand)
     assert 1 <= r.fit_tried <= 16 and out.fit_tried == r.fit_tried
     assert bool(out.fits) == r.fits and out.fit_width == r.fit_width and out.demonstration == r.demonstration
+    assert out.fit_shift == r.fit_shift
+    np.testing.assert_allclose(r.pose[:3, 3], r.demonstrated_position + r.fit_shift * r.rotation[:, 1], atol=1e-9)
     np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
     if r.fits:
         assert 0 < r.fit_width <= 0.15
@@ -259,7 +262,7 @@ def test_the_fit_check_is_identical(lib, c_context, py_context):
     old = C.cast(buf, C.POINTER(OrientResult3)).contents
     old.struct_size = C.sizeof(OrientResult)
     check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), buf))
-    assert old.demonstration == r.demonstration and bytes(buf[C.sizeof(OrientResult):]) == b"\xab" * 16
+    assert old.demonstration == r.demonstration and bytes(buf[C.sizeof(OrientResult):]) == b"\xab" * 24
     # A bad hand is refused, naming the field; a bad field in Python too.
     bad = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.07, 0.025, 0.06, 0.5, 65, 0)
     assert lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(bad), C.byref(out)) != 0

@@ -432,6 +432,8 @@ int cmd_demo(int argc, char** argv) {
     bool oriented = false;
     std::string cls;
     double alpha_g = 0;
+    uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
+    double fit_width = 0;
     int ik = GRASP_E_INTERNAL;
     int grasp = -1;
     std::string failure;
@@ -475,6 +477,9 @@ int cmd_demo(int argc, char** argv) {
     t.oriented = true;
     t.cls = r.class_name;
     t.alpha_g = r.alpha_g;
+    t.fit_tried = r.fit_tried;
+    t.fits = r.fits;
+    t.fit_width = r.fit_width;
     if (!execute) return t;
     t.ik = r.ik_status;
     double exec_pose[16];
@@ -607,6 +612,7 @@ int cmd_demo(int argc, char** argv) {
           ++failures[why];
           examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
                               {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
+                              {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width}}},
                               {"pixel", {t.pixel % world.width(), t.pixel / world.width()}}});
         }
       }
