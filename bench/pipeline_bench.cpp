@@ -179,7 +179,8 @@ void BM_Approach(benchmark::State& state) {
 BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
 
 // Layer 3 with the fit check for the Barrett (grasp_orient_options.hand_*): the normals of the
-// sampled object points, then candidates tried until one fits (up to 32). Counters: the mean
+// sampled object points, then candidates tried (each measured, shifted, measured again) until
+// one fits (up to 32), as orient does. Counters: the mean
 // number tried, and the share of lookups that found a fit.
 void BM_ApproachFitCheck(benchmark::State& state) {
   const auto& pr = prepared();
@@ -191,9 +192,10 @@ void BM_ApproachFitCheck(benchmark::State& state) {
   size_t i = 0, tried = 0, fits = 0, calls = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
-    grasp::fit_samples(p.frame, p.object, p.view.from_viewpoint ? &p.view.viewpoint : nullptr, points, normals);
+    const Eigen::Vector3d* viewpoint = p.view.from_viewpoint ? &p.view.viewpoint : nullptr;
+    grasp::fit_samples(p.frame, p.object, viewpoint, points, normals);
     const grasp::ApproachResult r = m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean, hand,
-                                                      points.data(), points.size(), normals.data());
+                                                      points.data(), points.size(), normals.data(), viewpoint);
     tried += r.fit_tried;
     fits += r.fits;
     ++calls;
