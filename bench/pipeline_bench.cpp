@@ -533,6 +533,7 @@ void BM_ModelPointerLoad(benchmark::State& state) {
 BENCHMARK(BM_ModelPointerLoad)->Threads(1)->Threads(2)->UseRealTime();
 
 // Heap allocations inside grasp_orient after the first call on this thread (target: 0).
+// Arg 0: no arm; 1: the WAM (IK); 2: the WAM and the fit check for the Barrett.
 void BM_Orient_Allocations(benchmark::State& state) {
   auto& P = paper();
   grasp_orient_result r;
@@ -541,6 +542,10 @@ void BM_Orient_Allocations(benchmark::State& state) {
   for (const Query& q : P.queries) frames.push_back(q.frame());
   grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
   oo.arm = state.range(0) ? wam() : nullptr;
+  if (state.range(0) == 2) {
+    oo.hand_aperture = 0.15;
+    oo.hand_friction = 0.5;
+  }
   for (size_t k = 0; k < frames.size(); ++k)  // warm-up: the first call on this thread
     bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &oo, &r), "grasp_orient");
   uint64_t allocs = 0, calls = 0;
@@ -555,7 +560,7 @@ void BM_Orient_Allocations(benchmark::State& state) {
   }
   state.counters["allocs_per_call"] = double(allocs) / double(calls);
 }
-BENCHMARK(BM_Orient_Allocations)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Orient_Allocations)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Training and model files

@@ -118,6 +118,14 @@ add_test(NAME grasp_cli_demo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
           ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/../shared/data demo)
 set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
+# No heap allocation inside grasp_orient after the first call (no arm, IK, the fit check),
+# counted by the benchmark binary's counting allocator.
+if(TARGET grasp_bench)
+  add_test(NAME orient_allocations
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/allocations_test.sh $<TARGET_FILE:grasp_bench>
+            ${CMAKE_CURRENT_BINARY_DIR}/allocations-scratch)
+  set_tests_properties(orient_allocations PROPERTIES LABELS "capi" TIMEOUT 600)
+endif()
 # `grasp bench --quick --json`: every headline field present (no timing asserted). "heavy" as
 # above (165 s under ASan).
 add_test(NAME grasp_bench_json

@@ -22,8 +22,9 @@ Eigen::Matrix3d rotation_z(double theta) {
 }
 
 void HandFit::validate() const {
+  // Runs on every orient call: the messages are built only on failure (allocation-free).
   const auto check = [](double v, const char* name) {
-    require(std::isfinite(v) && v >= 0, std::string("hand ") + name + " must be finite and not negative");
+    if (!(std::isfinite(v) && v >= 0)) fail(Status::kInvalidArgument, std::string("hand ") + name + " must be finite and not negative");
   };
   check(max_aperture, "max_aperture (grasp_orient_options.hand_aperture)");
   check(finger_length, "finger_length");
@@ -31,10 +32,10 @@ void HandFit::validate() const {
   check(palm_width, "palm_width");
   check(friction, "friction");
   if (!enabled()) return;
-  require(finger_length > 0 && finger_width > 0 && palm_width > 0,
-          "a hand with max_aperture > 0 needs finger_length, finger_width and palm_width > 0");
-  require(candidates >= 1 && candidates <= kMaxFitCandidates,
-          "hand fit candidates must be 1.." + std::to_string(kMaxFitCandidates));
+  if (!(finger_length > 0 && finger_width > 0 && palm_width > 0))
+    fail(Status::kInvalidArgument, "a hand with max_aperture > 0 needs finger_length, finger_width and palm_width > 0");
+  if (candidates < 1 || candidates > kMaxFitCandidates)
+    fail(Status::kInvalidArgument, "hand fit candidates must be 1.." + std::to_string(kMaxFitCandidates));
 }
 
 namespace {
