@@ -137,6 +137,8 @@ grep -q '"fit_check": true' "$T/demo/results.json" || { echo "FAIL: the demo ran
 grep -q 'fit check for the simulated hand' "$T/demo/report.md" || { echo "FAIL: report.md does not say the fit check ran" >&2; failures=$((failures + 1)); }
 expect 2 "$G" demo --train a,b  # --train needs --mesh-dir
 reason "need --mesh-dir"
+expect 2 "$G" demo --grasp-trials 0
+reason "1..360"
 
 # The same experiments on the YCB scans (when the shared data is there): a mesh that is not
 # in the folder is a usage error naming what is; the quick run has every section.

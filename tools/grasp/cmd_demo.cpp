@@ -293,13 +293,17 @@ int cmd_demo(int argc, char** argv) {
                "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
                "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n"
                "  Grasps are oriented with layer 3's fit check for the simulated hand\n"
-               "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n",
+               "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n"
+               "  --grasp-trials N: end-to-end grasps per object, at N rotations evenly spaced\n"
+               "  (default 10, the paper's; 3 with --quick).\n",
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--quick", "--no-fit-check", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
+  a.only({"--json", "--help", "--quick", "--no-fit-check", "--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   const bool quick = a.has("--quick");
   const bool fit_check = !a.has("--no-fit-check");
+  const int grasp_trials = int(a.integer("--grasp-trials", quick ? 3 : 10));
+  if (grasp_trials < 1 || grasp_trials > 360) throw UsageError("--grasp-trials is 1..360");
   const std::string out = a.get("--out", "grasp-demo");
   const std::string arm_name = a.get("--arm", "wam7");
   const uint64_t seed = uint64_t(a.integer("--seed", 1));
@@ -589,7 +593,7 @@ int cmd_demo(int argc, char** argv) {
 
   // ---- 5: end-to-end grasp success with IK ------------------------------------------------
   log("end-to-end grasps");
-  const int rotations = quick ? 3 : 10;
+  const int rotations = grasp_trials;
   auto grasp_experiment = [&](const std::vector<const grasp_sim_object*>& objs, const std::vector<std::string>& names) {
     size_t ok = 0, total = 0;
     std::map<std::string, int> failures;
