@@ -614,7 +614,12 @@ int cmd_demo(int argc, char** argv) {
                             : t.ik != GRASP_OK ? "unreachable"
                                                : "approach missed";
           ++failures[why];
+          // Layer 2's error, where the object was taken for its own class (a trained object).
+          const nlohmann::json rot_error = t.oriented && t.cls == names[o] && rotation_error_deg(names[o], t.alpha_g, theta) >= 0
+                                               ? nlohmann::json(rotation_error_deg(names[o], t.alpha_g, theta))
+                                               : nlohmann::json(nullptr);
           examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
+                              {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
                               {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
                               {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width}}},
                               {"pixel", {t.pixel % world.width(), t.pixel / world.width()}}});
