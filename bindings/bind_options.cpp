@@ -143,11 +143,14 @@ for, as a parallel jaw in the tool frame (z the approach, y the closing directio
 
 Of the ``candidates`` demonstrations of the chosen view nearest p_p (nearest first), the first
 is taken around which the hand fits the observed object: the hand at the demonstrated pose,
-brought back, is moved along its z until its palm face meets an observed point; the points
-then between the finger plates must lie within ±max_aperture/2 along y, and, with friction >
-0, the surface where each plate first touches must face it within atan(friction). When none
-fits, the nearest is returned and OrientResult.fits is False. One view: a fit is necessary,
-not sufficient.
+brought back, is moved along its z until its palm face meets an observed point, and shifted
+along y (centred on what it sees; as far as the line of sight runs along y, its camera-side
+plate 1 cm from the object, the rest of the aperture left to the unseen side:
+OrientResult.fit_shift); the points then between the finger plates must lie within
+±max_aperture/2 along y, and, with friction > 0, the surface where each plate first touches
+must face it within atan(friction) at its median normal (normals edge-on to y not counted).
+When none fits, the nearest is returned and OrientResult.fits is False. One view: a fit is
+necessary, not sufficient.
 )doc");
   def_fields(hand, "HandFit", {"max_aperture", "finger_length", "finger_width", "palm_width", "friction", "candidates"});
   hand.def_readwrite("max_aperture", &HandFit::max_aperture,

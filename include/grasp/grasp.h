@@ -596,7 +596,9 @@ typedef struct grasp_orient_options {
    * closing axis), the hand first shifted along y as out->fit_shift says. When none fits, the
    * nearest is returned and out->fits is 0. The cloud is one
    * view, so a fit is necessary, not sufficient, for a grasp. At most 2048 of the object's
-   * points are read; the check costs up to ~10 us per candidate tried. All metres. */
+   * points are read: on a 640x480 frame the check costs ~0.1 ms a call (the points' normals
+   * ~60 us, then ~15 us per candidate tried; 2.7 tried on average in grasp_bench's
+   * BM_ApproachFitCheck). All metres. */
   double hand_aperture;      /* widest object the open hand passes around; 0 (default): off */
   double hand_finger_length; /* palm face to finger tips; 0: 0.07 */
   double hand_finger_width;  /* a finger plate's width along the tool x; 0: 0.025 */
