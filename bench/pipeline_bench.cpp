@@ -533,7 +533,8 @@ void BM_ModelPointerLoad(benchmark::State& state) {
 BENCHMARK(BM_ModelPointerLoad)->Threads(1)->Threads(2)->UseRealTime();
 
 // Heap allocations inside grasp_orient after the first call on this thread (target: 0).
-// Arg 0: no arm; 1: the WAM (IK); 2: the WAM and the fit check for the Barrett.
+// Arg 0: no arm; 1: the WAM (IK); 2: the WAM and the fit check for the Barrett; 3: the same,
+// on fresh threads whose first calls had no hand (options changing between calls).
 void BM_Orient_Allocations(benchmark::State& state) {
   auto& P = paper();
   grasp_orient_result r;
@@ -542,13 +543,40 @@ void BM_Orient_Allocations(benchmark::State& state) {
   for (const Query& q : P.queries) frames.push_back(q.frame());
   grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
   oo.arm = state.range(0) ? wam() : nullptr;
-  if (state.range(0) == 2) {
+  const auto hand = [&] {
     oo.hand_aperture = 0.15;
     oo.hand_friction = 0.5;
-  }
+  };
+  if (state.range(0) == 2) hand();
   for (size_t k = 0; k < frames.size(); ++k)  // warm-up: the first call on this thread
     bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &oo, &r), "grasp_orient");
   uint64_t allocs = 0, calls = 0;
+  if (state.range(0) == 3) {
+    // Each iteration on a fresh thread (a fresh workspace): first calls without a hand, then
+    // counted calls with one.
+    for (auto _ : state) {
+      std::thread t([&] {
+        grasp_orient_options plain = oo;
+        grasp_orient_result rt;
+        rt.struct_size = sizeof rt;
+        for (size_t k = 0; k < frames.size(); ++k)
+          bench::check(grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &plain, &rt), "grasp_orient");
+        grasp_orient_options with_hand = oo;
+        with_hand.hand_aperture = 0.15;
+        with_hand.hand_friction = 0.5;
+        for (size_t k = 0; k < frames.size(); ++k) {
+          bench::alloc_count_start();
+          const int st = grasp_orient(P.ctx, &frames[k], P.queries[k].grasp_point, &with_hand, &rt);
+          allocs += bench::alloc_count_stop();
+          bench::check(st, "grasp_orient");
+          ++calls;
+        }
+      });
+      t.join();
+    }
+    state.counters["allocs_per_call"] = double(allocs) / double(calls);
+    return;
+  }
   size_t i = 0;
   for (auto _ : state) {
     const size_t k = i++ % frames.size();
@@ -560,7 +588,7 @@ void BM_Orient_Allocations(benchmark::State& state) {
   }
   state.counters["allocs_per_call"] = double(allocs) / double(calls);
 }
-BENCHMARK(BM_Orient_Allocations)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Orient_Allocations)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Training and model files

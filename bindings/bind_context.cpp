@@ -104,9 +104,11 @@ Args:
     paper_position: False (default): the pose's position is where the demonstrated hand was,
         brought back like its rotation (the operator's placement relative to the object, so the
         fingers straddle it); True: p_g itself, the paper's T = [R_g | p_g].
-    hand: optional grasp.HandFit: layer 3 takes the nearest demonstration around which that
-        hand fits the observed object (``fits``, ``fit_tried``, ``fit_width``); None
-        (default): the nearest demonstration, as in the paper.
+    hand: optional grasp.HandFit: layer 3 takes, of the hand.candidates nearest
+        demonstrations, the first around which that hand fits the observed object, its
+        position shifted along the closing axis by ``fit_shift`` (the pose moves with it),
+        else the nearest (``fits`` False); also ``fit_tried``, ``fit_width``. None (default):
+        the nearest demonstration, as in the paper.
 
 Returns:
     OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p]

@@ -148,7 +148,8 @@ along y (centred on what it sees; as far as the line of sight runs along y, its 
 plate 1 cm from the object, the rest of the aperture left to the unseen side:
 OrientResult.fit_shift); the points then between the finger plates must lie within
 ±max_aperture/2 along y, and, with friction > 0, the surface where each plate first touches
-must face it within atan(friction) at its median normal (normals edge-on to y not counted).
+must face it within atan(friction) at its median normal (normals edge-on to y, or facing the
+other plate, not counted).
 When none fits, the nearest is returned and OrientResult.fits is False. One view: a fit is
 necessary, not sufficient.
 )doc");

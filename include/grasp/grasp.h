@@ -593,7 +593,8 @@ typedef struct grasp_orient_options {
    * face (hand_palm_width along x, hand_aperture along y) meets an observed point, and the
    * observed points then between the finger plates (|x| <= hand_finger_width/2, 0 <= z <=
    * hand_finger_length from the palm face) must lie within +-hand_aperture/2 along y (the
-   * closing axis), the hand first shifted along y as out->fit_shift says. When none fits, the
+   * closing axis), the hand, once it passes the palm and normal tests where demonstrated,
+   * shifted along y as out->fit_shift says. When none fits, the
    * nearest is returned and out->fits is 0. The cloud is one
    * view, so a fit is necessary, not sufficient, for a grasp. At most 2048 of the object's
    * points are read: on a 640x480 frame the check costs ~0.1 ms a call (the points' normals
@@ -607,9 +608,10 @@ typedef struct grasp_orient_options {
                                 checked. Else where each plate first touches (the observed
                                 points within 5 mm of the extreme along y, each one's normal
                                 from its image neighbours) the surface must face the plate
-                                within atan(μ) on average. Normals edge-on to the closing
-                                axis (over 80° off: a top face beside a side contact) are not
-                                counted; a patch without 3 others is not seen, not judged */
+                                within atan(μ) at its median normal. Normals edge-on to the
+                                closing axis (over 80° off: a top face beside a side contact)
+                                or facing the other plate are not counted; a patch with fewer
+                                than 3 normals left is not seen, and not judged */
   uint32_t fit_candidates;   /* demonstrations tried, nearest first, 1..64; 0: 32 */
   uint32_t reserved1;        /* 0 */
 } grasp_orient_options;
@@ -670,8 +672,10 @@ typedef struct grasp_orient_result {
                               between the returned demonstration's plates; 0 when off or when
                               nothing is between them */
   double fit_shift;        /* metres along the closing axis (R_g's y) by which T's position was
-                              moved from demonstrated_position to fit the hand (0 when off or
-                              unshifted): centred on what is seen between the plates when the
+                              moved from demonstrated_position to fit the hand (0 when off,
+                              unshifted, or with paper_position: T's position is then p_g,
+                              and fits / fit_width describe the hand where demonstrated):
+                              centred on what is seen between the plates when the
                               line of sight crosses the closing axis; as far as it runs along
                               it, the camera-side plate 1 cm from the near extreme, leaving the
                               rest of the aperture to the far side the camera does not see */

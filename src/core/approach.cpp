@@ -91,11 +91,14 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
     const Eigen::Vector3f n = rt * normals[i];
     // A surface seen edge-on to the closing axis (a top face beside a side contact, a
     // silhouette) says nothing about the face the plate meets, which is then not seen.
-    if (std::abs(n.y()) < kEdgeOn) continue;
+    if (std::abs(n.y()) < kEdgeOn * n.norm()) continue;
     for (int side = 0; side < 2; ++side) {
       if (side == 0 ? q.y() < m.y_max - kContactDepth : q.y() > m.y_min + kContactDepth) continue;
-      ++seen[side];
       const float toward = side == 0 ? n.y() : -n.y();  // +y plate, −y plate
+      // A surface facing away from this plate is the other side's (a face seen along the
+      // closing axis is in both patches): this plate meets the object where it is not seen.
+      if (toward <= 0) continue;
+      ++seen[side];
       within[side] += toward >= cos_cone * n.norm();
     }
   }
@@ -112,6 +115,8 @@ void fit_samples(const FrameView& frame, const PreprocessResult& object, const E
   const size_t stride = n > kFitPoints ? (n + kFitPoints - 1) / kFitPoints : 1;
   points.clear();
   normals.clear();
+  points.reserve(kFitPoints);  // once per thread: later calls, whatever their size, allocate nothing
+  normals.reserve(kFitPoints);
   const Eigen::Matrix3f rotate = object.working_from_input.linear().cast<float>();
   const Eigen::Vector3f mean = object.mean.cast<float>();
   const uint32_t w = frame.width(), h = frame.height();
@@ -212,8 +217,8 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   }
   uint32_t index[HandFit::kMaxFitCandidates];
   float dist2[HandFit::kMaxFitCandidates];
-  const size_t n = best->tree.nearest_k(rel.cast<float>(), std::min<size_t>(hand.candidates, HandFit::kMaxFitCandidates),
-                                        index, dist2);
+  const size_t k = std::clamp<size_t>(hand.candidates, 1, HandFit::kMaxFitCandidates);
+  const size_t n = best->tree.nearest_k(rel.cast<float>(), k, index, dist2);  // >= 1: the group is not empty
   for (size_t i = 0; i < n; ++i) {
     take(index[i], dist2[i]);
     out.fit_tried = uint32_t(i + 1);

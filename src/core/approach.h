@@ -22,14 +22,15 @@
 //   - the observed points then between the finger plates' x–z extent (|x| ≤ finger_width/2,
 //     0 ≤ z ≤ finger_length from the palm face) lie within ±max_aperture/2 along y;
 //   - with HandFit::friction > 0, each plate's contact patch (those points within
-//     kContactDepth of the extreme along y), of its normals not edge-on to y (within 80°),
-//     faces the plate within atan(μ) on average; a patch without 3 such normals is not seen
-//     and not judged.
-// The hand is first shifted along y: centred on the points seen between the plates when the
-// line of sight (camera → object mean, when the viewpoint is known) is across the closing
-// axis; as far as it runs along it, with the camera-side plate kNearClearance from the near
-// extreme, leaving the rest of the aperture to the far side the camera does not see (a box's
-// depth). A candidate that fits only unshifted is taken unshifted.
+//     kContactDepth of the extreme along y whose normal is not edge-on to y, within 80°, and
+//     faces that plate) faces it within atan(μ) at its median normal; a patch with fewer than
+//     3 such normals is not seen and not judged.
+// A candidate that passes the palm and normal tests where it was demonstrated is then shifted
+// along y and measured again: centred on the points seen between the plates when the line of
+// sight (camera → object mean, when the viewpoint is known) is across the closing axis; as
+// far as it runs along it, with the camera-side plate kNearClearance from the near extreme,
+// leaving the rest of the aperture to the far side the camera does not see (a box's depth).
+// A candidate that fits only unshifted is taken unshifted.
 // When none fits, the nearest demonstration is returned and `fits` is false. The cloud is one
 // view: a width along a line the camera looks down is not seen, so a fit is necessary, not
 // sufficient.
@@ -62,7 +63,7 @@ struct HandFit {
   double palm_width = 0.06;     // along x; the palm face spans max_aperture along y
   // Coulomb μ of the finger pads; 0: contact normals are not checked. Else the observed
   // surface where each plate first touches (the points within kContactDepth of the extreme
-  // along y, with a normal) must face the plate within atan(μ) on average.
+  // along y, with a normal) must face the plate within atan(μ) at its median normal.
   double friction = 0;
   uint32_t candidates = 32;     // demonstrations tried, nearest first (1..kMaxFitCandidates)
   static constexpr uint32_t kMaxFitCandidates = 64;

@@ -197,6 +197,12 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out) {
   require(grasp_point.allFinite(), "the grasp point is not finite");
   options.hand.validate();
+  // The fit check's scratch, on the first call on this thread whatever the options: a later
+  // call that turns the check on allocates nothing either.
+  if (ws.fit_points.capacity() < kFitPoints) {
+    ws.fit_points.reserve(kFitPoints);
+    ws.fit_normals.reserve(kFitPoints);
+  }
   require(!options.arm || frame.coords() == Coords::kBase,
           "joint angles need a base-frame capture (GRASP_COORDS_BASE): the arm's base is "
           "unknown in a sensor-frame capture");
@@ -245,6 +251,10 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
                                    ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr);
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
+  if (!options.demonstrated_position) {  // the paper's T = [R_g | p_g]: no shift applies
+    out.approach.fit_shift = 0;
+    out.approach.hand_position = out.approach.demonstrated_position;
+  }
   t_work.topRightCorner<3, 1>() = options.demonstrated_position ? out.approach.hand_position : p_g;
   const Eigen::Matrix4d in_from_w = w_from_in.inverse().matrix();
   out.pose = in_from_w * t_work;

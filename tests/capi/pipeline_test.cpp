@@ -530,13 +530,16 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
   refused(bad, "candidates");
 
   // The first version of both structs (API minor 0..2) still works: no check, no fit fields.
-  grasp_orient_options v0 = macro;
+  // The hand fields past 32 bytes hold a hand that fits nothing: they must not be read.
+  grasp_orient_options v0 = o;
+  ASSERT_EQ(v0.hand_aperture, 0.01);
   v0.struct_size = 32;
   grasp_orient_result head = {};
   std::memset(&head, 0xAB, sizeof head);
   head.struct_size = 880;  // up to demonstrated_position
   ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &v0, &head), GRASP_OK) << err();
   EXPECT_EQ(head.demonstration, off.demonstration);
+  EXPECT_EQ(0, std::memcmp(head.pose, off.pose, sizeof off.pose));
   const auto* tail = reinterpret_cast<const unsigned char*>(&head) + 880;
   for (size_t k = 0; k < sizeof head - 880; ++k) EXPECT_EQ(tail[k], 0xAB) << k;
 }

@@ -328,6 +328,20 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   EXPECT_LT(near_plate, 0.03 + 2 * kNearClearance);
   EXPECT_GT(0.03 - far_plate, 0.12);
   EXPECT_NEAR(0.03 - (blind.hand_position.x() - barrett.max_aperture / 2), 0.075, 1e-6);
+
+  // With friction: the face's normals (towards the camera, +x) face the camera-side plate;
+  // the far plate meets the box where it is not seen, so that patch is not judged.
+  const std::vector<Eigen::Vector3f> facing_camera(face.size(), Eigen::Vector3f::UnitX());
+  HandFit firm = barrett;
+  firm.friction = 0.5;
+  const ApproachResult f =
+      table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), facing_camera.data(), &camera);
+  EXPECT_TRUE(f.fits);
+  EXPECT_EQ(f.fit_shift, seen.fit_shift);
+  // A face turned 60° from the closing axis is outside a 26.6° cone.
+  const Eigen::Vector3f oblique(0.5f, 0.8660254f, 0.f);
+  const std::vector<Eigen::Vector3f> turned(face.size(), oblique);
+  EXPECT_FALSE(table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), turned.data(), &camera).fits);
 }
 
 TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {

@@ -1,7 +1,7 @@
 // Fuzz target: grasp_orient on arbitrary frames, on a context trained once at start-up on the
 // height-map scenes of tests/capi/height_map_scenes.h. An input is
 //   byte 0      shape (mod 3); bit 2: sensor coords; bit 3: paper_position; bit 4: layer 3's
-//               fit check for the Barrett (μ = 0.5); bit 5 with it: a 1 cm hand (nothing fits)
+//               fit check for the Barrett (μ = 0.5); bit 5 with it: a 1 cm hand (most fail)
 //   byte 1      object rotation, × 2π/256
 //   bytes 2–3   window width − 1 and height − 1 (mod the scene's; the row stride stays the
 //               scene's, so windows exercise strides)
@@ -87,9 +87,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!std::isfinite(a.pose[i])) std::abort();
   if (a.class_id != b.class_id || a.alpha_g != b.alpha_g || a.demonstration != b.demonstration ||
       std::memcmp(a.pose, b.pose, sizeof a.pose) != 0 || a.fit_tried != b.fit_tried || a.fits != b.fits ||
-      a.fit_shift != b.fit_shift)
+      a.fit_shift != b.fit_shift || std::memcmp(&a.fit_width, &b.fit_width, sizeof a.fit_width) != 0)
     std::abort();
-  // The fit check: off, nothing reported; on, 1..32 tried, a width that is a width, a finite
+  // The fit check: off, nothing reported; on, 1..32 tried, a width that is not NaN, a finite
   // shift, and a fit no wider than the hand.
   if (!fit_check && (a.fit_tried != 0 || a.fits != 0 || a.fit_width != 0 || a.fit_shift != 0)) std::abort();
   if (fit_check && (a.fit_tried < 1 || a.fit_tried > 32 || !(a.fit_width >= 0) || !std::isfinite(a.fit_shift) ||

@@ -241,9 +241,9 @@ def test_the_fit_check_is_identical(lib, c_context, py_context):
     """The hand's fields through the C ABI (API minor 3) and HandFit in Python choose the same
     demonstration; a first-version result (880 bytes) is still filled without them."""
     xyz, p = scene("box", theta=0.4)
-    hand = grasp.HandFit(max_aperture=0.15, finger_length=0.07, finger_width=0.025, palm_width=0.06,
-                         friction=0.5, candidates=16)
-    opts = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.07, 0.025, 0.06, 0.5, 16, 0)
+    hand = grasp.HandFit(max_aperture=0.15, friction=0.5, candidates=16)  # the defaults otherwise
+    # Zero in C means the same defaults.
+    opts = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.0, 0.0, 0.0, 0.5, 16, 0)
     out = OrientResult3()
     out.struct_size = C.sizeof(out)
     check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), C.byref(out)))

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The promise of grasp.h's grasp_orient: after the first call on a thread for a frame size, a
-# call allocates no memory — without an arm, with the WAM's IK, and with the fit check for a
-# hand. Counted by grasp_bench's counting allocator (BM_Orient_Allocations); a count, not a
+# call allocates no memory — without an arm, with the WAM's IK, with the fit check for a
+# hand, and with the check turned on after a first call without it. Counted by grasp_bench's counting allocator (BM_Orient_Allocations); a count, not a
 # timing, so it is a test. Usage: allocations_test.sh GRASP_BENCH_BINARY SCRATCH_DIR
 set -u
 B=$1
@@ -19,8 +19,8 @@ import json, sys
 
 runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"] if b.get("run_type") == "iteration"]
 names = sorted(b["name"].split("/")[1] for b in runs)
-if names[:3] != ["0", "1", "2"]:
-    sys.exit("FAIL: expected BM_Orient_Allocations/0, /1 and /2, got %s" % names)
+if names != ["0", "1", "2", "3"]:
+    sys.exit("FAIL: expected BM_Orient_Allocations/0 to /3, got %s" % names)
 bad = [(b["name"], b["allocs_per_call"]) for b in runs if b["allocs_per_call"] != 0]
 if bad:
     sys.exit("FAIL: grasp_orient allocated after its first call: %s" % bad)
