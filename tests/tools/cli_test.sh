@@ -79,6 +79,17 @@ grep -q "3 classes" "$T/out" || { echo "FAIL: info" >&2; failures=$((failures + 
 expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
   --point 0.56,0,0.06 --arm arm_dh --arm-config '{"preset": "wam7"}' --json
 grep -q '"ik_status"' "$T/out" || { echo "FAIL: orient --camera camera_sim" >&2; failures=$((failures + 1)); }
+# ... with layer 3's fit check for the Barrett: the result says whether the hand fits.
+expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
+  --point 0.56,0,0.06 --hand-aperture 0.15 --hand-friction 0.5 --json
+grep -q '"fit"' "$T/out" && grep -q '"tried"' "$T/out" || { echo "FAIL: orient --hand-aperture" >&2; failures=$((failures + 1)); }
+expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
+  --point 0.56,0,0.06 --hand-aperture 0.15
+grep -q "fit check" "$T/out" || { echo "FAIL: orient --hand-aperture (text)" >&2; failures=$((failures + 1)); }
+expect 2 "$G" orient --model "$T/model.grasp" --camera camera_sim --point 0.56,0,0.06 --hand-aperture -1
+reason "hand-aperture"
+expect 2 "$G" orient --model "$T/model.grasp" --camera camera_sim --point 0.56,0,0.06 --hand-friction 0.5
+reason "needs --hand-aperture"
 expect 1 "$G" segment --camera camera_sim --camera-config '{"object": "nosuchobject"}'
 reason "camera_sim"
 

@@ -121,15 +121,26 @@ int cmd_orient(int argc, char** argv) {
   if (a.has("--help")) {
     std::fputs("usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
                "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
-               "                    [--arm PLUGIN [--arm-config F]] [--json]\n"
+               "                    [--arm PLUGIN [--arm-config F]] [--hand-aperture M [--hand-friction MU]]\n"
+               "                    [--json]\n"
                "  The approach for grasping the object at --point: class and confidence, rotation α,\n"
                "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
-               "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n",
+               "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n"
+               "  --hand-aperture: layer 3's fit check for a hand that opens M metres (the Barrett:\n"
+               "  0.15), with --hand-friction its pads' μ (grasp_orient_options.hand_*).\n",
                stdout);
     return kExitOk;
   }
-  a.only(with(kCameraFlags, {"--json", "--help", "--model", "--point", "--frame", "--arm", "--arm-config", "--seed"}));
+  a.only(with(kCameraFlags, {"--json", "--help", "--model", "--point", "--frame", "--arm", "--arm-config", "--seed",
+                             "--hand-aperture", "--hand-friction"}));
   const std::string model = a.require("--model");
+  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  if (a.has("--hand-friction") && !a.has("--hand-aperture")) throw UsageError("--hand-friction needs --hand-aperture");
+  o.hand_aperture = a.number("--hand-aperture", 0.0);
+  o.hand_friction = a.number("--hand-friction", 0.0);
+  if (a.has("--hand-aperture") && !(o.hand_aperture > 0 && o.hand_aperture < 10))
+    throw UsageError("--hand-aperture is the hand's opening in metres, > 0");
+  if (!(o.hand_friction >= 0 && o.hand_friction < 100)) throw UsageError("--hand-friction is a μ >= 0");
   double checked_point[3];
   parse_point(a.require("--point"), checked_point);  // usage errors before any work
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
@@ -140,7 +151,6 @@ int cmd_orient(int argc, char** argv) {
   double p[3];
   grasp_point_in_frame(a, cam.get(), f, p);
   Arm arm;
-  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
   if (a.has("--arm")) {
     grasp_arm* h = nullptr;
     check(grasp_arm_open(a.get("--arm").c_str(), config_argument(a, "--arm-config").c_str(), &h),
@@ -168,11 +178,20 @@ int cmd_orient(int argc, char** argv) {
       j["ik_status"] = grasp_status_name(r.ik_status);
       j["q"] = q;
     }
+    if (o.hand_aperture > 0)
+      j["fit"] = {{"fits", r.fits != 0}, {"tried", r.fit_tried}, {"width", r.fit_width}, {"shift", r.fit_shift}};
     print_json(j);
   } else {
     std::printf("class %s (confidence %.2f), rotation α = %.1f°\n", r.class_name, r.confidence, r.alpha_g * 180 / M_PI);
     std::printf("approach: demonstration %u of the view at %.0f° (rotated by %+.1f°)\n", r.demonstration,
                 r.view_alpha * 180 / M_PI, r.alpha_t * 180 / M_PI);
+    if (o.hand_aperture > 0) {
+      if (r.fits)
+        std::printf("fit check: the hand fits (%.1f cm between the plates, shifted %+.1f cm; %u tried)\n",
+                    r.fit_width * 100, r.fit_shift * 100, r.fit_tried);
+      else
+        std::printf("fit check: none of the %u nearest demonstrations fits; the nearest is returned\n", r.fit_tried);
+    }
     std::printf("hand pose T (%s frame):\n", f.coords == GRASP_COORDS_BASE ? "base" : "camera");
     for (int i = 0; i < 4; ++i)
       std::printf("  %9.5f %9.5f %9.5f %9.5f\n", pose[size_t(4 * i)], pose[size_t(4 * i + 1)], pose[size_t(4 * i + 2)],
