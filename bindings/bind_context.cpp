@@ -409,10 +409,7 @@ Releases the GIL while it runs.
              OrientOptions oo;
              oo.arm = arm;
              oo.demonstrated_position = !paper_position;
-             if (hand) {
-               hand->validate();
-               oo.hand = *hand;
-             }
+             if (hand) oo.hand = *hand;  // orient validates it before any work
              if (ik_seed) {
                require(arm != nullptr, "ik_seed needs an arm");
                require(ik_seed->size() == arm->dof(), "ik_seed has " + std::to_string(ik_seed->size()) +

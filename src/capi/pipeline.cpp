@@ -273,7 +273,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
     oo.hand.palm_width = or_default(oo_c.hand_palm_width, defaults.palm_width);
     oo.hand.friction = oo_c.hand_friction;
     oo.hand.candidates = oo_c.fit_candidates == 0 ? defaults.candidates : oo_c.fit_candidates;
-    oo.hand.validate();  // names the bad field before any work
+    oo.hand.validate();  // names a bad hand before the arm and seed checks (orient checks it again)
   }
   if (oo_c.arm) {
     oo.arm = &grasp::plugins::arm_impl(oo_c.arm);

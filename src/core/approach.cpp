@@ -40,6 +40,9 @@ void HandFit::validate() const {
 
 namespace {
 
+// Every stride-th of n points reads at most kFitPoints of them.
+size_t fit_stride(size_t n) { return n > kFitPoints ? (n + kFitPoints - 1) / kFitPoints : 1; }
+
 // |cos| of the angle beyond which a normal is edge-on to the closing axis (80°).
 constexpr float kEdgeOn = 0.17364818f;
 
@@ -56,7 +59,7 @@ struct FitMeasure {
 // The hand at (rotation, position), moved along its z until the palm face meets the points.
 FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
                        const Eigen::Vector3f* points, size_t count, const Eigen::Vector3f* normals) {
-  const size_t stride = count > kFitPoints ? (count + kFitPoints - 1) / kFitPoints : 1;
+  const size_t stride = fit_stride(count);
   const Eigen::Matrix3f rt = rotation.transpose().cast<float>();
   const Eigen::Vector3f c = position.cast<float>();
   const float palm_x = float(h.palm_width / 2), palm_y = float(h.max_aperture / 2);
@@ -112,11 +115,9 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
 void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
                  std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals) {
   const size_t n = object.points.size();
-  const size_t stride = n > kFitPoints ? (n + kFitPoints - 1) / kFitPoints : 1;
+  const size_t stride = fit_stride(n);
   points.clear();
   normals.clear();
-  points.reserve(kFitPoints);  // once per thread: later calls, whatever their size, allocate nothing
-  normals.reserve(kFitPoints);
   const Eigen::Matrix3f rotate = object.working_from_input.linear().cast<float>();
   const Eigen::Vector3f mean = object.mean.cast<float>();
   const uint32_t w = frame.width(), h = frame.height();
@@ -219,10 +220,12 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   float dist2[HandFit::kMaxFitCandidates];
   const size_t k = std::clamp<size_t>(hand.candidates, 1, HandFit::kMaxFitCandidates);
   const size_t n = best->tree.nearest_k(rel.cast<float>(), k, index, dist2);  // >= 1: the group is not empty
+  double nearest_width = 0;  // reported when none fits
   for (size_t i = 0; i < n; ++i) {
     take(index[i], dist2[i]);
     out.fit_tried = uint32_t(i + 1);
     const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
+    if (i == 0 && m.y_min <= m.y_max) nearest_width = double(m.y_max - m.y_min);
     if (m.touches && m.y_min <= m.y_max && m.facing) {
       // Along the closing axis: centred on what is seen between the plates, or, as far as the
       // line of sight runs along that axis, with the camera-side plate kNearClearance from the
@@ -253,8 +256,7 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
     }
   }
   take(index[0], dist2[0]);  // none fits: the nearest, as without the check
-  const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
-  out.fit_width = m.y_min <= m.y_max ? double(m.y_max - m.y_min) : 0.0;
+  out.fit_width = nearest_width;
   return out;
 }
 

@@ -83,7 +83,8 @@ inline constexpr double kNearClearance = 0.01;
 // The fit check's input from one capture: at most kFitPoints of the object's points, evenly
 // strided, working frame, and each one's surface normal from its organized neighbours (two
 // pixels away in u and v, within 2 cm), facing `viewpoint` when known, else away from the
-// object's mean; zero when a neighbour is missing. Allocation-free once the vectors have grown.
+// object's mean; zero when a neighbour is missing. Allocation-free once the vectors hold
+// kFitPoints (orient reserves that on a thread's first call).
 void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
                  std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals);
 

@@ -243,12 +243,10 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
   const uint64_t t_rot = now_ns();
 
   // Layer 3.
-  if (options.hand.enabled())
-    fit_samples(frame, ws.object, ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr, ws.fit_points,
-                ws.fit_normals);
+  const Eigen::Vector3d* viewpoint = ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr;
+  if (options.hand.enabled()) fit_samples(frame, ws.object, viewpoint, ws.fit_points, ws.fit_normals);
   out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand,
-                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data(),
-                                   ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr);
+                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data(), viewpoint);
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
   if (!options.demonstrated_position) {  // the paper's T = [R_g | p_g]: no shift applies

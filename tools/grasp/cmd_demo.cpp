@@ -615,9 +615,8 @@ int cmd_demo(int argc, char** argv) {
                                                : "approach missed";
           ++failures[why];
           // Layer 2's error, where the object was taken for its own class (a trained object).
-          const nlohmann::json rot_error = t.oriented && t.cls == names[o] && rotation_error_deg(names[o], t.alpha_g, theta) >= 0
-                                               ? nlohmann::json(rotation_error_deg(names[o], t.alpha_g, theta))
-                                               : nlohmann::json(nullptr);
+          const double e = t.oriented && t.cls == names[o] ? rotation_error_deg(names[o], t.alpha_g, theta) : -1;
+          const nlohmann::json rot_error = e >= 0 ? nlohmann::json(e) : nlohmann::json(nullptr);
           examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
                               {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
                               {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
