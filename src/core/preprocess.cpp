@@ -327,14 +327,26 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     out.working_from_input = implied_frame(dominant);
     wp.move(out.working_from_input);
     if (grasp_point) gp = out.working_from_input * gp;
+    // 1. Table: the dominant plane itself, moved into the working frame (whose z is its
+    // normal, so it is z = 0 there). A second search constrained to within the tolerance of
+    // that up found the same plane again, at a third of preprocessing's plane-search time
+    // (perf on the PCL stereo mug: find_plane 20 % of the samples for the two searches).
+    const Eigen::Isometry3d& wfi = out.working_from_input;
+    out.table.normal = wfi.linear() * dominant.normal;
+    out.table.offset = dominant.offset - out.table.normal.dot(wfi.translation());
+    if (out.table.normal.z() < 0) {
+      out.table.normal = -out.table.normal;
+      out.table.offset = -out.table.offset;
+    }
+    out.neighbourhoods_tried = tried;
+  } else {
+    // 1. Table.
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    if (!find_plane(wp, &up, o, rng, ws, &out.table, &out.neighbourhoods_tried))
+      fail(Status::kNoObject, "no support plane within " +
+                                  std::to_string(o.table_tolerance * 180 / M_PI) +
+                                  "° of up was found (too few measured points, or no table?)");
   }
-
-  // 1. Table.
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  if (!find_plane(wp, &up, o, rng, ws, &out.table, &out.neighbourhoods_tried))
-    fail(Status::kNoObject, "no support plane within " +
-                                std::to_string(o.table_tolerance * 180 / M_PI) +
-                                "° of up was found (too few measured points, or no table?)");
   // keep[i] for every pixel, and the above-table pixels in ascending order (`above`): the later
   // steps visit only those instead of scanning all n pixels again (profile: the repeated full
   // scans of keep[] were most of preprocessing's time).
