@@ -180,22 +180,25 @@ BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
 
 // Layer 3 with the fit check for the Barrett (grasp_orient_options.hand_*): the normals of the
 // sampled object points, then candidates tried (each measured, shifted, measured again) until
-// one fits (up to 32), as orient does. Counters: the mean
-// number tried, and the share of lookups that found a fit.
+// one fits (up to 32, then up to 48 turned ones), as orient does. Arg: the aperture in mm
+// (150: the Barrett; 20: a hand nothing fits, the worst case). Counters: the mean number
+// tried, and the share of lookups that found a fit.
 void BM_ApproachFitCheck(benchmark::State& state) {
   const auto& pr = prepared();
   const grasp::Model& m = *paper().model;
   grasp::HandFit hand;
-  hand.max_aperture = 0.15;
+  hand.max_aperture = double(state.range(0)) / 1000;
   hand.friction = 0.5;
-  std::vector<Eigen::Vector3f> points, normals;
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> pixels;
   size_t i = 0, tried = 0, fits = 0, calls = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
     const Eigen::Vector3d* viewpoint = p.view.from_viewpoint ? &p.view.viewpoint : nullptr;
-    grasp::fit_samples(p.frame, p.object, viewpoint, points, normals);
+    grasp::fit_samples(p.object, points, pixels);
+    const grasp::FrameNormals normals(p.frame, p.object, viewpoint, points.data(), pixels.data());
     const grasp::ApproachResult r = m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean, hand,
-                                                      points.data(), points.size(), normals.data(), viewpoint);
+                                                      points.data(), points.size(), &normals, viewpoint);
     tried += r.fit_tried;
     fits += r.fits;
     ++calls;
@@ -204,7 +207,7 @@ void BM_ApproachFitCheck(benchmark::State& state) {
   state.counters["tried"] = double(tried) / double(std::max<size_t>(calls, 1));
   state.counters["fit_share"] = double(fits) / double(std::max<size_t>(calls, 1));
 }
-BENCHMARK(BM_ApproachFitCheck)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ApproachFitCheck)->Arg(150)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 void BM_RotationAndApproach(benchmark::State& state) {
   const auto& pr = prepared();

@@ -107,7 +107,9 @@ Args:
     hand: optional grasp.HandFit: layer 3 takes, of the hand.candidates nearest
         demonstrations, the first around which that hand fits the observed object, its
         position shifted along the closing axis by ``fit_shift`` (the pose moves with it),
-        else the nearest (``fits`` False); also ``fit_tried``, ``fit_width``. None (default):
+        or, when none fits as demonstrated, the 4 nearest turned about the vertical
+        (``fit_yaw``), else the nearest (``fits`` False); also ``fit_tried``, ``fit_width``.
+        None (default):
         the nearest demonstration, as in the paper.
 
 Returns:
@@ -228,6 +230,10 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("fit_shift", [](const PyOrientResult& o) { return o.r.approach.fit_shift; },
                              "With a hand: metres along the closing axis (rotation[:, 1]) by which the pose's "
                              "position was moved from demonstrated_position to fit the hand; 0 unshifted.")
+      .def_property_readonly("fit_yaw", [](const PyOrientResult& o) { return o.r.approach.fit_yaw; },
+                             "With a hand: radians about the vertical through the object's mean by which the "
+                             "returned demonstration was turned to fit (rotation, pose and demonstrated_position "
+                             "include it); 0 when it fits as demonstrated, or none fits.")
       .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.approach.projected_point); },
                              "p_p (3,), the grasp point seen in the demonstrated view.")
       .def_property_readonly("object_mean", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.object_mean); },

@@ -150,8 +150,10 @@ OrientResult.fit_shift); the points then between the finger plates must lie with
 ±max_aperture/2 along y, and, with friction > 0, the surface where each plate first touches
 must face it within atan(friction) at its median normal (normals edge-on to y, or facing the
 other plate, not counted).
-When none fits, the nearest is returned and OrientResult.fits is False. One view: a fit is
-necessary, not sufficient.
+When none fits as demonstrated, the 4 nearest are tried turned about the vertical through the
+object's mean, 15° at a time out to ±90°, where the line of sight is at least 53° off the
+turned closing axis (OrientResult.fit_yaw). When none of those fits either, the nearest is
+returned and OrientResult.fits is False. One view: a fit is necessary, not sufficient.
 )doc");
   def_fields(hand, "HandFit", {"max_aperture", "finger_length", "finger_width", "palm_width", "friction", "candidates"});
   hand.def_readwrite("max_aperture", &HandFit::max_aperture,

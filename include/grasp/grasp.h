@@ -84,8 +84,10 @@ extern "C" {
  *   2: grasp_sim_teacher_options.cone_share appended; grasp_sim_builtin_info's reserved field
  *      became `symmetry` (same layout).
  *   3: layer 3's fit check: grasp_orient_options.hand_* and fit_candidates, and
- *      grasp_orient_result.fit_tried, fits, fit_width and fit_shift appended. */
-#define GRASP_API_MINOR 3
+ *      grasp_orient_result.fit_tried, fits, fit_width and fit_shift appended.
+ *   4: grasp_orient_result.fit_yaw appended (the fit check turns a demonstration when none
+ *      fits as shown). */
+#define GRASP_API_MINOR 4
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -594,12 +596,16 @@ typedef struct grasp_orient_options {
    * observed points then between the finger plates (|x| <= hand_finger_width/2, 0 <= z <=
    * hand_finger_length from the palm face) must lie within +-hand_aperture/2 along y (the
    * closing axis), the hand, once it passes the palm and normal tests where demonstrated,
-   * shifted along y as out->fit_shift says. When none fits, the
-   * nearest is returned and out->fits is 0. The cloud is one
-   * view, so a fit is necessary, not sufficient, for a grasp. At most 2048 of the object's
-   * points are read: on a 640x480 frame the check costs ~0.1 ms a call (the points' normals
-   * ~60 us, then ~15 us per candidate tried; 2.7 tried on average in grasp_bench's
-   * BM_ApproachFitCheck). All metres. */
+   * shifted along y as out->fit_shift says. When none fits as demonstrated (API minor 4),
+   * the 4 nearest are tried turned about the vertical through the object's mean, 15° at a
+   * time out to ±90° (out->fit_yaw), where the line of sight is at least 53° off the turned
+   * closing axis, so that the width the fit relies on is measured, not the unseen depth.
+   * When none of those fits either, the nearest is returned and out->fits is 0. The cloud is
+   * one view, so a fit is necessary, not sufficient, for a grasp. Up to 16384 of the
+   * object's points are read (all of them on a 640x480 frame); a normal is computed only for
+   * a point in a contact patch. Cost, grasp_bench's BM_ApproachFitCheck: ~0.2 ms a call
+   * for the Barrett (1.5 tried on average), ~1.8 ms when nothing fits (62 tried; a 2 cm
+   * aperture). All metres. */
   double hand_aperture;      /* widest object the open hand passes around; 0 (default): off */
   double hand_finger_length; /* palm face to finger tips; 0: 0.07 */
   double hand_finger_width;  /* a finger plate's width along the tool x; 0: 0.025 */
@@ -679,6 +685,11 @@ typedef struct grasp_orient_result {
                               line of sight crosses the closing axis; as far as it runs along
                               it, the camera-side plate 1 cm from the near extreme, leaving the
                               rest of the aperture to the far side the camera does not see */
+  /* API minor 4. */
+  double fit_yaw;          /* radians about the vertical (the working frame's z) through the
+                              object's mean by which the returned demonstration was turned to
+                              fit (rotation, pose and demonstrated_position include it);
+                              0 when it fits as demonstrated, or none fits, or off */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

@@ -328,6 +328,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.fits = r.approach.fits ? 1u : 0u;
   o.fit_width = r.approach.fit_width;
   o.fit_shift = r.approach.fit_shift;
+  o.fit_yaw = r.approach.fit_yaw;
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

@@ -150,7 +150,8 @@ static_assert(offsetof(grasp_orient_result, grasp_point) == 832);
 static_assert(offsetof(grasp_orient_result, fit_tried) == 880);  // API minor 3
 static_assert(offsetof(grasp_orient_result, fit_width) == 888);
 static_assert(offsetof(grasp_orient_result, fit_shift) == 896);
-static_assert(sizeof(grasp_orient_result) == 904);
+static_assert(offsetof(grasp_orient_result, fit_yaw) == 904);  // API minor 4
+static_assert(sizeof(grasp_orient_result) == 912);
 static_assert(grasp::capi::first_version_size<grasp_orient_result>() == 880);
 static_assert(offsetof(grasp_cv_result, svm_c) == 16);
 static_assert(sizeof(grasp_cv_result) == 48);

@@ -57,41 +57,57 @@ struct FitMeasure {
 };
 
 // The hand at (rotation, position), moved along its z until the palm face meets the points.
+// Every point is read, but a hand the object is too wide for is found from every stride-th
+// point between the plates first (a subset spans no more than the whole), and then reported
+// with that width, a lower bound.
 FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
-                       const Eigen::Vector3f* points, size_t count, const Eigen::Vector3f* normals) {
-  const size_t stride = fit_stride(count);
+                       const Eigen::Vector3f* points, size_t count, const FitNormals* normals) {
+  const size_t stride = count > kFitShapePoints ? (count + kFitShapePoints - 1) / kFitShapePoints : 1;
   const Eigen::Matrix3f rt = rotation.transpose().cast<float>();
   const Eigen::Vector3f c = position.cast<float>();
   const float palm_x = float(h.palm_width / 2), palm_y = float(h.max_aperture / 2);
   const float finger_x = float(h.finger_width / 2), reach = float(h.finger_length);
+  const float aperture = float(h.max_aperture);
   float z0 = INFINITY;
-  for (size_t i = 0; i < count; i += stride) {
+  for (size_t i = 0; i < count; ++i) {
     const Eigen::Vector3f q = rt * (points[i] - c);
     if (std::abs(q.x()) <= palm_x && std::abs(q.y()) <= palm_y) z0 = std::min(z0, q.z());
   }
   FitMeasure m;
   if (!(z0 < INFINITY)) return m;
   m.touches = true;
-  for (size_t i = 0; i < count; i += stride) {
-    const Eigen::Vector3f q = rt * (points[i] - c);
-    const float z = q.z() - z0;
-    if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
-    m.y_min = std::min(m.y_min, q.y());
-    m.y_max = std::max(m.y_max, q.y());
+  const auto extent = [&](size_t step) {
+    m.y_min = INFINITY;
+    m.y_max = -INFINITY;
+    for (size_t i = 0; i < count; i += step) {
+      const Eigen::Vector3f q = rt * (points[i] - c);
+      const float z = q.z() - z0;
+      if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
+      m.y_min = std::min(m.y_min, q.y());
+      m.y_max = std::max(m.y_max, q.y());
+    }
+  };
+  if (stride > 1) {
+    extent(stride);
+    if (m.y_min <= m.y_max && m.y_max - m.y_min > aperture) return m;  // too wide: it cannot fit
   }
-  if (!(h.friction > 0) || !normals || !(m.y_min <= m.y_max)) return m;
+  extent(1);
+  // Too wide, the normals cannot make it fit (lookup does not shift it either).
+  if (!(h.friction > 0) || !normals || !(m.y_min <= m.y_max) || m.y_max - m.y_min > aperture) return m;
   // The contact patches: the points within kContactDepth of each extreme with a normal not
   // edge-on; at least half of them (the median angle) must face the plate within the cone.
   // (A mean would pass a box's edge met across: its two faces, 45° either side, average to
   // the closing axis.)
   const float cos_cone = float(std::cos(std::atan(h.friction)));
   int seen[2] = {0, 0}, within[2] = {0, 0};
-  for (size_t i = 0; i < count; i += stride) {
-    if (normals[i].isZero()) continue;
+  for (size_t i = 0; i < count; ++i) {
     const Eigen::Vector3f q = rt * (points[i] - c);
     const float z = q.z() - z0;
     if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
-    const Eigen::Vector3f n = rt * normals[i];
+    if (q.y() < m.y_max - kContactDepth && q.y() > m.y_min + kContactDepth) continue;  // in no patch
+    const Eigen::Vector3f normal = normals->at(i);  // read only here: a patch holds a few points
+    if (normal.isZero()) continue;
+    const Eigen::Vector3f n = rt * normal;
     // A surface seen edge-on to the closing axis (a top face beside a side contact, a
     // silhouette) says nothing about the face the plate meets, which is then not seen.
     if (std::abs(n.y()) < kEdgeOn * n.norm()) continue;
@@ -112,40 +128,48 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
 
 }  // namespace
 
-void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
-                 std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals) {
+void fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
+                 std::vector<uint32_t>& pixels) {
   const size_t n = object.points.size();
   const size_t stride = fit_stride(n);
   points.clear();
-  normals.clear();
-  const Eigen::Matrix3f rotate = object.working_from_input.linear().cast<float>();
-  const Eigen::Vector3f mean = object.mean.cast<float>();
-  const uint32_t w = frame.width(), h = frame.height();
+  pixels.clear();
+  for (size_t i = 0; i < n; i += stride) {
+    points.push_back(object.points[i]);
+    pixels.push_back(object.pixels[i]);
+  }
+}
+
+FrameNormals::FrameNormals(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+                           const Eigen::Vector3f* points, const uint32_t* pixels)
+    : frame_(frame),
+      points_(points),
+      pixels_(pixels),
+      rotate_(object.working_from_input.linear().cast<float>()),
+      mean_(object.mean.cast<float>()),
+      viewpoint_(viewpoint ? Eigen::Vector3f(viewpoint->cast<float>()) : Eigen::Vector3f::Zero()),
+      has_viewpoint_(viewpoint != nullptr) {}
+
+Eigen::Vector3f FrameNormals::at(size_t i) const {
   constexpr uint32_t kStep = 2;
   constexpr float kNear2 = 0.02f * 0.02f;
-  for (size_t i = 0; i < n; i += stride) {
-    const Eigen::Vector3f& p = object.points[i];
-    points.push_back(p);
-    const uint32_t u = object.pixels[i] % w, v = object.pixels[i] / w;
-    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
-    if (u >= kStep && v >= kStep && u + kStep < w && v + kStep < h) {
-      const Eigen::Map<const Eigen::Vector3f> centre(frame.point(u, v)), left(frame.point(u - kStep, v)),
-          right(frame.point(u + kStep, v)), up(frame.point(u, v - kStep)), down(frame.point(u, v + kStep));
-      const auto near = [&](const Eigen::Map<const Eigen::Vector3f>& q) {
-        return q.allFinite() && (q - centre).squaredNorm() <= kNear2;
-      };
-      if (near(left) && near(right) && near(up) && near(down)) {
-        const Eigen::Vector3f cross = rotate * (right - left).cross(down - up);
-        const float len = cross.norm();
-        if (len > 0) {
-          normal = cross / len;
-          const Eigen::Vector3f out = viewpoint ? Eigen::Vector3f(viewpoint->cast<float>() - p) : Eigen::Vector3f(p - mean);
-          if (normal.dot(out) < 0) normal = -normal;
-        }
-      }
-    }
-    normals.push_back(normal);
-  }
+  const uint32_t w = frame_.width(), h = frame_.height();
+  const uint32_t u = pixels_[i] % w, v = pixels_[i] / w;
+  if (!(u >= kStep && v >= kStep && u + kStep < w && v + kStep < h)) return Eigen::Vector3f::Zero();
+  const Eigen::Map<const Eigen::Vector3f> centre(frame_.point(u, v)), left(frame_.point(u - kStep, v)),
+      right(frame_.point(u + kStep, v)), up(frame_.point(u, v - kStep)), down(frame_.point(u, v + kStep));
+  const auto near = [&](const Eigen::Map<const Eigen::Vector3f>& q) {
+    return q.allFinite() && (q - centre).squaredNorm() <= kNear2;
+  };
+  if (!(near(left) && near(right) && near(up) && near(down))) return Eigen::Vector3f::Zero();
+  const Eigen::Vector3f cross = rotate_ * (right - left).cross(down - up);
+  const float len = cross.norm();
+  if (!(len > 0)) return Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = cross / len;
+  const Eigen::Vector3f& p = points_[i];
+  const Eigen::Vector3f out = has_viewpoint_ ? Eigen::Vector3f(viewpoint_ - p) : Eigen::Vector3f(p - mean_);
+  if (normal.dot(out) < 0) normal = -normal;
+  return normal;
 }
 
 ApproachTable::ApproachTable(std::vector<ApproachRecord> records, uint32_t classes, double tol)
@@ -179,7 +203,7 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
                                      const Eigen::Vector3d& grasp_point,
                                      const Eigen::Vector3d& object_mean, const HandFit& hand,
                                      const Eigen::Vector3f* points, size_t count,
-                                     const Eigen::Vector3f* normals,
+                                     const FitNormals* normals,
                                      const Eigen::Vector3d* viewpoint) const {
   if (!has_class(class_id))
     fail(Status::kNotTrained, "class " + std::to_string(class_id) + " has no demonstrations");
@@ -209,6 +233,7 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
     out.rotation = back * r.rotation;
     out.demonstrated_position = object_mean + back * r.relative_position;
     out.hand_position = out.demonstrated_position;
+    out.fit_yaw = 0;
   };
   if (!hand.enabled() || !points || count == 0) {
     float d2 = 0;
@@ -221,12 +246,11 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
   const size_t k = std::clamp<size_t>(hand.candidates, 1, HandFit::kMaxFitCandidates);
   const size_t n = best->tree.nearest_k(rel.cast<float>(), k, index, dist2);  // >= 1: the group is not empty
   double nearest_width = 0;  // reported when none fits
-  for (size_t i = 0; i < n; ++i) {
-    take(index[i], dist2[i]);
-    out.fit_tried = uint32_t(i + 1);
+  // The hand at out's pose: true, with out's fit fields set, when it fits there or shifted.
+  const auto fit_here = [&]() {
     const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
-    if (i == 0 && m.y_min <= m.y_max) nearest_width = double(m.y_max - m.y_min);
-    if (m.touches && m.y_min <= m.y_max && m.facing) {
+    if (out.fit_tried == 1 && m.y_min <= m.y_max) nearest_width = double(m.y_max - m.y_min);
+    if (m.touches && m.y_min <= m.y_max && m.y_max - m.y_min <= float(hand.max_aperture) && m.facing) {
       // Along the closing axis: centred on what is seen between the plates, or, as far as the
       // line of sight runs along that axis, with the camera-side plate kNearClearance from the
       // near extreme and the rest of the aperture left to the far side, which is not seen.
@@ -246,15 +270,41 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
         out.fit_width = double(at.y_max - at.y_min);
         out.fit_shift = shift;
         out.hand_position = moved;
-        return out;
+        return true;
       }
     }
     if (m.fits(hand)) {
       out.fits = true;
       out.fit_width = double(m.y_max - m.y_min);
-      return out;
+      return true;
     }
+    return false;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    take(index[i], dist2[i]);
+    out.fit_tried = uint32_t(i + 1);
+    if (fit_here()) return out;
   }
+  // None fits as demonstrated: the kYawCandidates nearest turned about the vertical through
+  // the object's mean, kYawStep at a time (+ before −) up to kMaxYaw, where the camera sees
+  // across the closing axis (its width is then measured, not left to the unseen side).
+  const size_t turned = std::min(n, kYawCandidates);
+  for (int step = 1; step * kYawStep <= kMaxYaw + 1e-9; ++step)
+    for (const double sign : {1.0, -1.0}) {
+      const double yaw = sign * step * kYawStep;
+      const Eigen::Matrix3d turn = rotation_z(yaw);
+      for (size_t i = 0; i < turned; ++i) {
+        take(index[i], dist2[i]);
+        out.rotation = turn * out.rotation;
+        out.demonstrated_position = object_mean + turn * (out.demonstrated_position - object_mean);
+        out.hand_position = out.demonstrated_position;
+        out.fit_yaw = yaw;
+        if (line_of_sight && std::abs((out.rotation.transpose() * *line_of_sight).y()) > kYawSightLimit) continue;
+        ++out.fit_tried;
+        if (fit_here()) return out;
+      }
+    }
+  out.fit_yaw = 0;
   take(index[0], dist2[0]);  // none fits: the nearest, as without the check
   out.fit_width = nearest_width;
   return out;

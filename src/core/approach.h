@@ -31,12 +31,20 @@
 // far as it runs along it, with the camera-side plate kNearClearance from the near extreme,
 // leaving the rest of the aperture to the far side the camera does not see (a box's depth).
 // A candidate that fits only unshifted is taken unshifted.
-// When none fits, the nearest demonstration is returned and `fits` is false. The cloud is one
+// When none fits as demonstrated, the kYawCandidates nearest are tried turned about the
+// vertical through the object's mean (as a demonstration would be for the object turned),
+// kYawStep at a time, +kYawStep before −kYawStep, out to ±kMaxYaw; a turned pose is tried only
+// where the line of sight is at least acos(kYawSightLimit) off its closing axis, so that the
+// width it relies on is one the camera measures, not the unseen depth. (Layer 2 is good to a
+// step of 30° on trained objects, and a novel object taken for a round class has no
+// rotation at all; measured on the YCB scans, bench/RESULTS.md §0.0000.)
+// When none of those fits either, the nearest demonstration is returned and `fits` is false. The cloud is one
 // view: a width along a line the camera looks down is not seen, so a fit is necessary, not
 // sufficient.
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -73,20 +81,70 @@ struct HandFit {
   void validate() const;
 };
 
-// Points the fit check reads: at most this many of the object's, evenly strided.
-inline constexpr uint32_t kFitPoints = 2048;
+// Points the fit check reads: at most this many of the object's, evenly strided (all of them
+// for objects of up to this many points: a plate's contact patch, 5 mm deep, holds a handful
+// of 2048 strided points, too few to judge its normals; grasp demo on the YCB scans, 30 per
+// object: completely novel 65.00 % with 2048, 75.00 % with all).
+inline constexpr uint32_t kFitPoints = 16384;
+// Of those, the palm contact and the width between the plates read at most this many,
+// evenly strided (the contact patches read all).
+inline constexpr uint32_t kFitShapePoints = 2048;
 // Depth of a plate's contact patch along the closing axis, metres.
 inline constexpr float kContactDepth = 0.005f;
 // The camera-side plate's clearance from the near extreme when the hand is shifted, metres.
 inline constexpr double kNearClearance = 0.01;
+// The turned candidates (see the top of this file): how many, the step and the farthest turn
+// (radians), and the largest |cos| between the line of sight and a turned closing axis.
+inline constexpr size_t kYawCandidates = 4;
+inline constexpr double kYawStep = M_PI / 12;  // 15°
+inline constexpr double kMaxYaw = M_PI / 2;
+inline constexpr double kYawSightLimit = 0.6;  // 53° off the line of sight or more
 
-// The fit check's input from one capture: at most kFitPoints of the object's points, evenly
-// strided, working frame, and each one's surface normal from its organized neighbours (two
-// pixels away in u and v, within 2 cm), facing `viewpoint` when known, else away from the
-// object's mean; zero when a neighbour is missing. Allocation-free once the vectors hold
-// kFitPoints (orient reserves that on a thread's first call).
-void fit_samples(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
-                 std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals);
+// The surface normals the fit check reads (working frame, unit; zero where unknown), point by
+// point: only those of the points in a plate's contact patch are read.
+class FitNormals {
+ public:
+  virtual Eigen::Vector3f at(size_t i) const = 0;
+
+ protected:
+  ~FitNormals() = default;
+};
+
+// Normals held in an array: normals[i] is point i's.
+class ArrayNormals final : public FitNormals {
+ public:
+  explicit ArrayNormals(const Eigen::Vector3f* normals) : normals_(normals) {}
+  Eigen::Vector3f at(size_t i) const override { return normals_[i]; }
+
+ private:
+  const Eigen::Vector3f* normals_;
+};
+
+// The fit check's points from one capture: at most kFitPoints of the object's, evenly strided,
+// working frame, and their pixels. Allocation-free once the vectors hold kFitPoints (orient
+// reserves that on a thread's first call).
+void fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
+                 std::vector<uint32_t>& pixels);
+
+// The normals of fit_samples' points, each computed when read from its organized neighbours
+// in `frame` (two pixels away in u and v, within 2 cm), facing `viewpoint` when known, else
+// away from the object's mean; zero when a neighbour is missing. (Computing all of them
+// first was two thirds of the check's time with all of an object's points.) Holds the
+// pointers: frame, object, viewpoint, points and pixels must outlive it.
+class FrameNormals final : public FitNormals {
+ public:
+  FrameNormals(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+               const Eigen::Vector3f* points, const uint32_t* pixels);
+  Eigen::Vector3f at(size_t i) const override;
+
+ private:
+  const FrameView& frame_;
+  const Eigen::Vector3f* points_;
+  const uint32_t* pixels_;
+  Eigen::Matrix3f rotate_;
+  Eigen::Vector3f mean_, viewpoint_;
+  bool has_viewpoint_;
+};
 
 struct ApproachResult {
   double view_alpha = 0;   // α_d of the chosen demonstrated view
@@ -105,6 +163,10 @@ struct ApproachResult {
   // Where the hand goes: demonstrated_position moved fit_shift metres along the closing axis
   // (R_g's y; 0 unless the check fitted the hand by shifting it, see above).
   double fit_shift = 0;
+  // Radians about the vertical through the object's mean by which the returned
+  // demonstration was turned (rotation and demonstrated_position include it); 0 unless the
+  // check found a fit only for a turned one.
+  double fit_yaw = 0;
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();
 };
 
@@ -122,13 +184,12 @@ class ApproachTable {
 
   // Throws Error(kNotTrained) when class_id has no demonstrations. Allocation-free. With
   // hand.enabled(), points[0..count) is the observed object (the frame of grasp_point) the
-  // fit check reads, at most kFitPoints evenly strided of them, and normals[0..count) their
-  // normals (fit_samples; read when hand.friction > 0, may be null otherwise); otherwise
-  // neither is read.
+  // fit check reads, at most kFitPoints evenly strided of them (fit_samples), and `normals`
+  // theirs (read when hand.friction > 0, may be null otherwise); otherwise neither is read.
   ApproachResult lookup(uint32_t class_id, double alpha_g, const Eigen::Vector3d& grasp_point,
                         const Eigen::Vector3d& object_mean, const HandFit& hand = {},
                         const Eigen::Vector3f* points = nullptr, size_t count = 0,
-                        const Eigen::Vector3f* normals = nullptr,
+                        const FitNormals* normals = nullptr,
                         const Eigen::Vector3d* viewpoint = nullptr) const;
 
   bool has_class(uint32_t class_id) const;

@@ -201,7 +201,7 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
   // call that turns the check on allocates nothing either.
   if (ws.fit_points.capacity() < kFitPoints) {
     ws.fit_points.reserve(kFitPoints);
-    ws.fit_normals.reserve(kFitPoints);
+    ws.fit_pixels.reserve(kFitPoints);
   }
   require(!options.arm || frame.coords() == Coords::kBase,
           "joint angles need a base-frame capture (GRASP_COORDS_BASE): the arm's base is "
@@ -244,9 +244,10 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
 
   // Layer 3.
   const Eigen::Vector3d* viewpoint = ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr;
-  if (options.hand.enabled()) fit_samples(frame, ws.object, viewpoint, ws.fit_points, ws.fit_normals);
+  if (options.hand.enabled()) fit_samples(ws.object, ws.fit_points, ws.fit_pixels);
+  const FrameNormals normals(frame, ws.object, viewpoint, ws.fit_points.data(), ws.fit_pixels.data());
   out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand,
-                                   ws.fit_points.data(), ws.fit_points.size(), ws.fit_normals.data(), viewpoint);
+                                   ws.fit_points.data(), ws.fit_points.size(), &normals, viewpoint);
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
   if (!options.demonstrated_position) {  // the paper's T = [R_g | p_g]: no shift applies

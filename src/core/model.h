@@ -133,7 +133,8 @@ struct OrientWorkspace {
   PreprocessResult object;
   ObjectView view;
   std::vector<float> feature, rotation_feature;
-  std::vector<Eigen::Vector3f> fit_points, fit_normals;  // layer 3's fit check
+  std::vector<Eigen::Vector3f> fit_points;  // layer 3's fit check: fit_samples
+  std::vector<uint32_t> fit_pixels;
   std::vector<uint32_t> counts;
   std::vector<double> kernel;
   std::vector<uint32_t> votes;

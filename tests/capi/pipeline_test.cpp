@@ -501,8 +501,20 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
   ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &off), GRASP_OK) << err();
   ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_OK) << err();
   EXPECT_EQ(r.fits, 0u);
-  EXPECT_EQ(r.fit_tried, 4u);  // the view's 4 demonstrations
+  // The view's 4 demonstrations, then each turned 15° at a time out to ±90° (12 turns; seen
+  // from above, every turned closing axis is across the line of sight).
+  EXPECT_EQ(r.fit_tried, 4u + 4u * 12u);
+  EXPECT_EQ(r.fit_yaw, 0.0);
   EXPECT_EQ(r.demonstration, off.demonstration);
+  EXPECT_EQ(0, std::memcmp(r.pose, off.pose, sizeof off.pose));
+  // An API minor 3 result (904 bytes) gets nothing past fit_shift.
+  grasp_orient_result minor3 = {};
+  std::memset(&minor3, 0xAB, sizeof minor3);
+  minor3.struct_size = 904;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &minor3), GRASP_OK) << err();
+  EXPECT_EQ(minor3.fit_tried, r.fit_tried);
+  const auto* past = reinterpret_cast<const unsigned char*>(&minor3) + 904;
+  for (size_t k = 0; k < sizeof minor3 - 904; ++k) EXPECT_EQ(past[k], 0xAB) << k;
 
   // Bad hands are refused, naming the field, and *out is untouched.
   const auto refused = [&](grasp_orient_options bad, const char* field) {

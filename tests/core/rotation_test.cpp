@@ -272,8 +272,18 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   const ApproachResult n = table.lookup(0, 0.0, p_g, mean, narrow, box.data(), box.size());
   EXPECT_EQ(n.demonstration, 1u);
   EXPECT_FALSE(n.fits);
-  EXPECT_EQ(n.fit_tried, 3u);
+  EXPECT_EQ(n.fit_yaw, 0.0);
+  // The three as demonstrated, then each turned 15° at a time out to ±90° (12 turns).
+  EXPECT_EQ(n.fit_tried, 3u + 3u * 12u);
   EXPECT_NEAR(n.fit_width, 0.16, 1e-6);
+  // With the camera known (on +x, above), a turned pose is tried only where the line of sight
+  // is at least 53° off its closing axis (|cos| <= kYawSightLimit): demonstration 1 (closing
+  // along y) turned ±15° and ±30°, demonstrations 2 and 3 (along x, the line of sight) turned
+  // ±60°, ±75° and ±90°.
+  const Eigen::Vector3d camera(1.0, 0, 0.5);
+  const ApproachResult nc = table.lookup(0, 0.0, p_g, mean, narrow, box.data(), box.size(), nullptr, &camera);
+  EXPECT_FALSE(nc.fits);
+  EXPECT_EQ(nc.fit_tried, 3u + 4u + 6u + 6u);
 
   // Only the palm path that misses the box left to try: no fit.
   HandFit one = barrett;
@@ -287,7 +297,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   // The check reads at most kFitPoints points, evenly strided: a denser box gives the same.
   std::vector<Eigen::Vector3f> dense;
   for (const auto& p : box)
-    for (int k = 0; k < 8; ++k) dense.push_back(p + Eigen::Vector3f(0, 0, 1e-4f * float(k)));
+    for (int k = 0; k < 16; ++k) dense.push_back(p + Eigen::Vector3f(0, 0, 1e-4f * float(k)));
   ASSERT_GT(dense.size(), size_t(kFitPoints));
   EXPECT_EQ(table.lookup(0, 0.0, p_g, mean, barrett, dense.data(), dense.size()).demonstration, 2u);
 }
@@ -334,14 +344,25 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   const std::vector<Eigen::Vector3f> facing_camera(face.size(), Eigen::Vector3f::UnitX());
   HandFit firm = barrett;
   firm.friction = 0.5;
-  const ApproachResult f =
-      table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), facing_camera.data(), &camera);
+  const ArrayNormals toward_camera(facing_camera.data());
+  const ApproachResult f = table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), &toward_camera, &camera);
   EXPECT_TRUE(f.fits);
   EXPECT_EQ(f.fit_shift, seen.fit_shift);
-  // A face turned 60° from the closing axis is outside a 26.6° cone.
+  // A face turned 60° from the closing axis is outside a 26.6° cone: the demonstration does
+  // not fit as shown, and the hand is turned about the vertical until its closing axis is
+  // within the cone of the face's normal.
   const Eigen::Vector3f oblique(0.5f, 0.8660254f, 0.f);
   const std::vector<Eigen::Vector3f> turned(face.size(), oblique);
-  EXPECT_FALSE(table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), turned.data(), &camera).fits);
+  const ArrayNormals turned_normals(turned.data());
+  const ApproachResult t = table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), &turned_normals, &camera);
+  EXPECT_TRUE(t.fits);
+  EXPECT_NE(t.fit_yaw, 0.0);
+  EXPECT_GT(t.fit_tried, 1u);
+  EXPECT_TRUE(t.rotation.isApprox(rotation_z(t.fit_yaw) * r, 1e-12));
+  EXPECT_TRUE(t.demonstrated_position.isApprox(mean + rotation_z(t.fit_yaw) * (demo - mean), 1e-12));
+  EXPECT_GE(std::abs(t.rotation.col(1).dot(oblique.cast<double>())), std::cos(std::atan(0.5)));
+  EXPECT_TRUE(t.hand_position.isApprox(t.demonstrated_position + t.rotation.col(1) * t.fit_shift, 1e-12));
+  EXPECT_FALSE(f.fit_yaw != 0.0);  // the face seen square-on fits as demonstrated
 }
 
 TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
@@ -378,16 +399,18 @@ TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
   HandFit hand;
   hand.max_aperture = 0.15;
   // Without friction both fit (10 cm corner to corner): the nearest.
-  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), normals.data()).demonstration, 1u);
+  const ArrayNormals faces(normals.data());
+  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &faces).demonstration, 1u);
   hand.friction = 0.5;  // a 26.6° cone
-  const ApproachResult r = table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), normals.data());
+  const ApproachResult r = table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &faces);
   EXPECT_EQ(r.demonstration, 2u);
   EXPECT_TRUE(r.fits);
   EXPECT_NEAR(r.fit_width, a * std::sqrt(2.0), 0.003);
   // Normals edge-on to the closing axis are no evidence: with only the top face's normals
   // (the sides seen edge-on, as from straight above), the nearest is kept.
   std::vector<Eigen::Vector3f> up(normals.size(), Eigen::Vector3f(0, 0, 1));
-  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), up.data()).demonstration, 1u);
+  const ArrayNormals top_only(up.data());
+  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &top_only).demonstration, 1u);
 }
 
 TEST(Approach, HandFitValidationNamesTheField) {

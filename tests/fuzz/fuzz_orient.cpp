@@ -87,13 +87,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!std::isfinite(a.pose[i])) std::abort();
   if (a.class_id != b.class_id || a.alpha_g != b.alpha_g || a.demonstration != b.demonstration ||
       std::memcmp(a.pose, b.pose, sizeof a.pose) != 0 || a.fit_tried != b.fit_tried || a.fits != b.fits ||
-      a.fit_shift != b.fit_shift || std::memcmp(&a.fit_width, &b.fit_width, sizeof a.fit_width) != 0)
+      a.fit_shift != b.fit_shift || a.fit_yaw != b.fit_yaw ||
+      std::memcmp(&a.fit_width, &b.fit_width, sizeof a.fit_width) != 0)
     std::abort();
-  // The fit check: off, nothing reported; on, 1..32 tried, a width that is not NaN, a finite
-  // shift, and a fit no wider than the hand.
-  if (!fit_check && (a.fit_tried != 0 || a.fits != 0 || a.fit_width != 0 || a.fit_shift != 0)) std::abort();
-  if (fit_check && (a.fit_tried < 1 || a.fit_tried > 32 || !(a.fit_width >= 0) || !std::isfinite(a.fit_shift) ||
-                    (a.fits && a.fit_width > o.hand_aperture + 1e-6) || (!a.fits && a.fit_shift != 0)))
+  // The fit check: off, nothing reported; on, 1..32 tried as demonstrated and up to 4 × 12
+  // turned, a width that is not NaN, a finite shift, a turn within ±90°, a fit no wider than
+  // the hand, and neither shift nor turn without a fit.
+  if (!fit_check && (a.fit_tried != 0 || a.fits != 0 || a.fit_width != 0 || a.fit_shift != 0 || a.fit_yaw != 0))
+    std::abort();
+  if (fit_check && (a.fit_tried < 1 || a.fit_tried > 32 + 4 * 12 || !(a.fit_width >= 0) || !std::isfinite(a.fit_shift) ||
+                    !(std::abs(a.fit_yaw) <= M_PI / 2 + 1e-9) || (a.fits && a.fit_width > o.hand_aperture + 1e-6) ||
+                    (!a.fits && (a.fit_shift != 0 || a.fit_yaw != 0))))
     std::abort();
   return 0;
 }

@@ -78,6 +78,10 @@ class OrientResult3(C.Structure):
                                         ("fit_shift", C.c_double)]
 
 
+class OrientResult4(C.Structure):  # API minor 4: fit_yaw appended
+    _fields_ = OrientResult3._fields_ + [("fit_yaw", C.c_double)]
+
+
 class CvResult(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("folds", C.c_uint32), ("views", C.c_uint32),
                 ("svm_degree", C.c_uint32), ("svm_c", C.c_double), ("svm_coef0", C.c_double),
@@ -91,7 +95,7 @@ def lib():
     lib.grasp_error_message.restype = C.c_char_p
     assert C.sizeof(Frame) == 48 and C.sizeof(Demonstration) == 176
     assert C.sizeof(TrainOptions) == 64 and C.sizeof(OrientResult) == 880 and C.sizeof(OrientOptions) == 32 and C.sizeof(CvResult) == 48
-    assert C.sizeof(OrientOptions3) == 80 and C.sizeof(OrientResult3) == 904
+    assert C.sizeof(OrientOptions3) == 80 and C.sizeof(OrientResult3) == 904 and C.sizeof(OrientResult4) == 912
     return lib
 
 
@@ -244,13 +248,13 @@ def test_the_fit_check_is_identical(lib, c_context, py_context):
     hand = grasp.HandFit(max_aperture=0.15, friction=0.5, candidates=16)  # the defaults otherwise
     # Zero in C means the same defaults.
     opts = OrientOptions3(C.sizeof(OrientOptions3), 0, None, None, 0, 0, 0.15, 0.0, 0.0, 0.0, 0.5, 16, 0)
-    out = OrientResult3()
+    out = OrientResult4()
     out.struct_size = C.sizeof(out)
     check(lib, lib.grasp_orient(c_context[0], C.byref(c_frame(xyz)), (C.c_double * 3)(*p), C.byref(opts), C.byref(out)))
     r = py_context.orient(xyz, p, hand=hand)
-    assert 1 <= r.fit_tried <= 16 and out.fit_tried == r.fit_tried
+    assert 1 <= r.fit_tried <= 16 + 4 * 12 and out.fit_tried == r.fit_tried  # the 16, then 4 turned 12 ways
     assert bool(out.fits) == r.fits and out.fit_width == r.fit_width and out.demonstration == r.demonstration
-    assert out.fit_shift == r.fit_shift
+    assert out.fit_shift == r.fit_shift and out.fit_yaw == r.fit_yaw
     np.testing.assert_allclose(r.pose[:3, 3], r.demonstrated_position + r.fit_shift * r.rotation[:, 1], atol=1e-9)
     np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
     if r.fits:

@@ -179,18 +179,24 @@ int cmd_orient(int argc, char** argv) {
       j["q"] = q;
     }
     if (o.hand_aperture > 0)
-      j["fit"] = {{"fits", r.fits != 0}, {"tried", r.fit_tried}, {"width", r.fit_width}, {"shift", r.fit_shift}};
+      j["fit"] = {{"fits", r.fits != 0}, {"tried", r.fit_tried}, {"width", r.fit_width}, {"shift", r.fit_shift},
+                  {"yaw_deg", r.fit_yaw * 180 / M_PI}};
     print_json(j);
   } else {
     std::printf("class %s (confidence %.2f), rotation α = %.1f°\n", r.class_name, r.confidence, r.alpha_g * 180 / M_PI);
     std::printf("approach: demonstration %u of the view at %.0f° (rotated by %+.1f°)\n", r.demonstration,
                 r.view_alpha * 180 / M_PI, r.alpha_t * 180 / M_PI);
     if (o.hand_aperture > 0) {
-      if (r.fits)
+      if (r.fits && r.fit_yaw != 0)
+        std::printf("fit check: the hand fits with the demonstration turned %+.0f° about the vertical "
+                    "(%.1f cm between the plates, shifted %+.1f cm; %u tried)\n",
+                    r.fit_yaw * 180 / M_PI, r.fit_width * 100, r.fit_shift * 100, r.fit_tried);
+      else if (r.fits)
         std::printf("fit check: the hand fits (%.1f cm between the plates, shifted %+.1f cm; %u tried)\n",
                     r.fit_width * 100, r.fit_shift * 100, r.fit_tried);
       else
-        std::printf("fit check: none of the %u nearest demonstrations fits; the nearest is returned\n", r.fit_tried);
+        std::printf("fit check: none of the %u tried fits (nearest demonstrations, then turned); "
+                    "the nearest is returned\n", r.fit_tried);
     }
     std::printf("hand pose T (%s frame):\n", f.coords == GRASP_COORDS_BASE ? "base" : "camera");
     for (int i = 0; i < 4; ++i)

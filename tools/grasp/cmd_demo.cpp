@@ -437,7 +437,7 @@ int cmd_demo(int argc, char** argv) {
     std::string cls;
     double alpha_g = 0;
     uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
-    double fit_width = 0;
+    double fit_width = 0, fit_yaw = 0;
     int ik = GRASP_E_INTERNAL;
     int grasp = -1;
     std::string failure;
@@ -484,6 +484,7 @@ int cmd_demo(int argc, char** argv) {
     t.fit_tried = r.fit_tried;
     t.fits = r.fits;
     t.fit_width = r.fit_width;
+    t.fit_yaw = r.fit_yaw;
     if (!execute) return t;
     t.ik = r.ik_status;
     double exec_pose[16];
@@ -620,7 +621,8 @@ int cmd_demo(int argc, char** argv) {
           examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
                               {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
                               {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
-                              {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width}}},
+                              {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width},
+                                      {"yaw_deg", t.fit_yaw * 180 / M_PI}}},
                               {"pixel", {t.pixel % world.width(), t.pixel / world.width()}}});
         }
       }
