@@ -595,7 +595,7 @@ typedef struct grasp_orient_options {
    * face (hand_palm_width along x, hand_aperture along y) meets an observed point, and the
    * observed points then between the finger plates (|x| <= hand_finger_width/2, 0 <= z <=
    * hand_finger_length from the palm face) must lie within +-hand_aperture/2 along y (the
-   * closing axis), the hand, once it passes the palm and normal tests where demonstrated,
+   * closing axis), the hand, once it passes the palm, width and normal tests where demonstrated,
    * shifted along y as out->fit_shift says. When none fits as demonstrated (API minor 4),
    * the 4 nearest are tried turned about the vertical through the object's mean, 15° at a
    * time out to ±90° (out->fit_yaw), where the line of sight is at least 53° off the turned
