@@ -34,10 +34,25 @@ void require_organized(const pcl::PCLPointCloud2& cloud, const std::string& file
                       std::to_string(cloud.height) + "); camera_files replays organized clouds only");
 }
 
+// The header keyword PCL 1.13's reader takes a line's first token for: it matches keywords by
+// prefix (a "COUNTx" line sets COUNT); nullptr when none.
+const char* pcl_keyword(const std::string& token) {
+  if (token == "FIELDS" || token == "COLUMNS") return "FIELDS";
+  static const char* const kPrefixed[] = {"VERSION", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  for (const char* k : kPrefixed)
+    if (token.compare(0, std::char_traits<char>::length(k), k) == 0) return k;
+  return nullptr;
+}
+
 // The header's field description, checked before PCL parses the file: PCL 1.13's reader trusts
 // it, and a malformed one (a COUNT or SIZE token that is not a number, fewer tokens than
 // fields) corrupted the heap inside pcl::PCDReader::readBodyASCII (found by
-// tests/fuzz/fuzz_camera_pcd under AddressSanitizer: a bad free in PCL).
+// tests/fuzz/fuzz_camera_pcd under AddressSanitizer: a bad free in PCL). The lines are read as
+// PCL reads them: keywords by prefix, the last of a repeated one counting, and on past the
+// DATA line while lines start with a keyword (a FIELDS line after DATA redefined the fields
+// against the SIZE, TYPE and COUNT before it, and PCL's ASCII reader wrote past its buffer:
+// found by the same fuzzer, located with valgrind). Such a line after DATA, or a line before
+// it that is no keyword, is refused.
 void require_wellformed_header(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ReadError("cannot open '" + file + "'");
@@ -48,12 +63,17 @@ void require_wellformed_header(const std::string& file) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     std::istringstream words(line);
-    std::string key, w;
-    words >> key;
+    std::string token, w;
+    words >> token;
+    const char* key = pcl_keyword(token);
+    if (keys.count("DATA")) {
+      if (key) throw bad("a header line ('" + token + "') after DATA");
+      break;  // the body
+    }
+    if (!key) throw bad("line " + std::to_string(n + 1) + " ('" + token + "') is not a PCD header line");
     std::vector<std::string> values;
     while (words >> w) values.push_back(w);
     keys[key] = values;
-    if (key == "DATA") break;
   }
   if (!keys.count("DATA")) throw bad("no DATA line within its first 64 lines");
   const std::vector<std::string> fields = keys["FIELDS"];

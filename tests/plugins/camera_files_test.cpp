@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
@@ -95,6 +96,35 @@ TEST(CameraFiles, ExtrinsicsPutPointsInTheBaseFrame) {
   EXPECT_NEAR(p[1], -0.2, 1e-6);
   EXPECT_NEAR(p[2], 1.0 - 0.1, 1e-6);
   EXPECT_TRUE(std::isnan(point(f, 1, 1)[0]));
+}
+
+// Headers PCL 1.13's reader would misread are refused before it parses them. It matches
+// keywords by prefix and reads on past DATA while lines start with one: a FIELDS line after
+// DATA redefined the fields against the SIZE, TYPE and COUNT before it, and its ASCII reader
+// wrote past its buffer (fuzz_camera_pcd; corpus/camera_pcd/regression-fields-after-data).
+TEST(CameraFiles, RefusesPcdHeadersPclWouldMisread) {
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
+  const std::string body = "0 0 1\n0.1 0 1\n0 0.1 1\n0.1 0.1 1\n";
+  const auto open = [&](const std::string& text, const char* name) {
+    const std::string file = testing::TempDir() + "/" + name + ".pcd";
+    FILE* f = std::fopen(file.c_str(), "wb");
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+    grasp_camera* camera = nullptr;
+    const int rc = grasp_camera_open("camera_files", config_for(file).c_str(), &camera);
+    grasp_camera_close(camera);
+    return rc;
+  };
+  ASSERT_EQ(open(head + "DATA ascii\n" + body, "good"), GRASP_OK) << message();
+  EXPECT_NE(open(head + "DATA ascii\nFIELDS x y z a b c\n" + body, "fields_after_data"), GRASP_OK);
+  EXPECT_NE(message().find("a header line ('FIELDS') after DATA"), std::string::npos) << message();
+  // "COUNTS" is COUNT to PCL: its 0 is checked like COUNT's.
+  EXPECT_NE(open(head + "COUNTS 1 1 0\nDATA ascii\n" + body, "prefixed_count"), GRASP_OK);
+  EXPECT_NE(message().find("COUNT value '0' is not valid"), std::string::npos) << message();
+  EXPECT_NE(open("WIDE 4\n" + head + "DATA ascii\n" + body, "unknown_line"), GRASP_OK);
+  EXPECT_NE(message().find("line 1 ('WIDE') is not a PCD header line"), std::string::npos) << message();
 }
 
 TEST(CameraFiles, RefusesBadConfigurations) {
