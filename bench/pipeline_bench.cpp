@@ -195,10 +195,10 @@ void BM_ApproachFitCheck(benchmark::State& state) {
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
     const Eigen::Vector3d* viewpoint = p.view.from_viewpoint ? &p.view.viewpoint : nullptr;
-    grasp::fit_samples(p.object, points, pixels);
-    const grasp::FrameNormals normals(p.frame, p.object, viewpoint, points.data(), pixels.data());
+    const grasp::FitCloud cloud = grasp::fit_samples(p.object, points, pixels);
+    const grasp::FrameNormals normals(p.frame, p.object, viewpoint, cloud.points, cloud.pixels);
     const grasp::ApproachResult r = m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean, hand,
-                                                      points.data(), points.size(), &normals, viewpoint);
+                                                      cloud.points, cloud.count, &normals, viewpoint);
     tried += r.fit_tried;
     fits += r.fits;
     ++calls;

@@ -40,8 +40,8 @@ void HandFit::validate() const {
 
 namespace {
 
-// Every stride-th of n points reads at most kFitPoints of them.
-size_t fit_stride(size_t n) { return n > kFitPoints ? (n + kFitPoints - 1) / kFitPoints : 1; }
+// Every stride-th of n points reads at most `most` of them.
+size_t fit_stride(size_t n, size_t most) { return n > most ? (n + most - 1) / most : 1; }
 
 // |cos| of the angle beyond which a normal is edge-on to the closing axis (80°).
 constexpr float kEdgeOn = 0.17364818f;
@@ -62,7 +62,7 @@ struct FitMeasure {
 // with that width, a lower bound.
 FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
                        const Eigen::Vector3f* points, size_t count, const FitNormals* normals) {
-  const size_t stride = count > kFitShapePoints ? (count + kFitShapePoints - 1) / kFitShapePoints : 1;
+  const size_t stride = fit_stride(count, kFitShapePoints);
   const Eigen::Matrix3f rt = rotation.transpose().cast<float>();
   const Eigen::Vector3f c = position.cast<float>();
   const float palm_x = float(h.palm_width / 2), palm_y = float(h.max_aperture / 2);
@@ -128,16 +128,18 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
 
 }  // namespace
 
-void fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
-                 std::vector<uint32_t>& pixels) {
+FitCloud fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
+                     std::vector<uint32_t>& pixels) {
   const size_t n = object.points.size();
-  const size_t stride = fit_stride(n);
+  const size_t stride = fit_stride(n, kFitPoints);
+  if (stride == 1) return {object.points.data(), object.pixels.data(), n};
   points.clear();
   pixels.clear();
   for (size_t i = 0; i < n; i += stride) {
     points.push_back(object.points[i]);
     pixels.push_back(object.pixels[i]);
   }
+  return {points.data(), pixels.data(), points.size()};
 }
 
 FrameNormals::FrameNormals(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
@@ -304,7 +306,6 @@ ApproachResult ApproachTable::lookup(uint32_t class_id, double alpha_g,
         if (fit_here()) return out;
       }
     }
-  out.fit_yaw = 0;
   take(index[0], dist2[0]);  // none fits: the nearest, as without the check
   out.fit_width = nearest_width;
   return out;

@@ -121,11 +121,18 @@ class ArrayNormals final : public FitNormals {
   const Eigen::Vector3f* normals_;
 };
 
-// The fit check's points from one capture: at most kFitPoints of the object's, evenly strided,
-// working frame, and their pixels. Allocation-free once the vectors hold kFitPoints (orient
-// reserves that on a thread's first call).
-void fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
-                 std::vector<uint32_t>& pixels);
+// The fit check's points from one capture (working frame) and their pixels.
+struct FitCloud {
+  const Eigen::Vector3f* points;
+  const uint32_t* pixels;
+  size_t count;
+};
+// At most kFitPoints of the object's points: the object's own arrays when it has no more
+// (nothing copied), else every stride-th of them copied into `points` and `pixels`.
+// Allocation-free once the vectors hold kFitPoints (orient reserves that on a thread's first
+// call). The result points into `object` or the vectors, whichever holds it.
+FitCloud fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
+                     std::vector<uint32_t>& pixels);
 
 // The normals of fit_samples' points, each computed when read from its organized neighbours
 // in `frame` (two pixels away in u and v, within 2 cm), facing `viewpoint` when known, else

@@ -244,10 +244,11 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
 
   // Layer 3.
   const Eigen::Vector3d* viewpoint = ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr;
-  if (options.hand.enabled()) fit_samples(ws.object, ws.fit_points, ws.fit_pixels);
-  const FrameNormals normals(frame, ws.object, viewpoint, ws.fit_points.data(), ws.fit_pixels.data());
-  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand,
-                                   ws.fit_points.data(), ws.fit_points.size(), &normals, viewpoint);
+  const FitCloud cloud = options.hand.enabled() ? fit_samples(ws.object, ws.fit_points, ws.fit_pixels)
+                                                 : FitCloud{nullptr, nullptr, 0};
+  const FrameNormals normals(frame, ws.object, viewpoint, cloud.points, cloud.pixels);
+  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand, cloud.points,
+                                   cloud.count, &normals, viewpoint);
   Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
   t_work.topLeftCorner<3, 3>() = out.approach.rotation;
   if (!options.demonstrated_position) {  // the paper's T = [R_g | p_g]: no shift applies

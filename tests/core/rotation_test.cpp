@@ -294,7 +294,8 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   EXPECT_FALSE(beside.fits);
   EXPECT_EQ(beside.fit_width, 0.0);
 
-  // The check reads at most kFitPoints points, evenly strided: a denser box gives the same.
+  // A denser box (each point 16 times, 0.1 mm apart, more than kFitPoints in all) gives the
+  // same choice.
   std::vector<Eigen::Vector3f> dense;
   for (const auto& p : box)
     for (int k = 0; k < 16; ++k) dense.push_back(p + Eigen::Vector3f(0, 0, 1e-4f * float(k)));
@@ -362,7 +363,7 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   EXPECT_TRUE(t.demonstrated_position.isApprox(mean + rotation_z(t.fit_yaw) * (demo - mean), 1e-12));
   EXPECT_GE(std::abs(t.rotation.col(1).dot(oblique.cast<double>())), std::cos(std::atan(0.5)));
   EXPECT_TRUE(t.hand_position.isApprox(t.demonstrated_position + t.rotation.col(1) * t.fit_shift, 1e-12));
-  EXPECT_FALSE(f.fit_yaw != 0.0);  // the face seen square-on fits as demonstrated
+  EXPECT_EQ(f.fit_yaw, 0.0);  // the face seen square-on fits as demonstrated
 }
 
 TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
