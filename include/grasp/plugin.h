@@ -84,6 +84,10 @@ extern "C" {
 /* Largest number of joints an arm driver may have. */
 #define GRASP_PLUGIN_MAX_DOF 16
 
+/* Largest width or height of a frame the host accepts (GRASP_MAX_FRAME_SIDE of grasp.h). A
+ * driver reading recorded files should refuse a larger claim before allocating for it. */
+#define GRASP_PLUGIN_MAX_FRAME_SIDE 8192
+
 /* How the points of a frame are expressed (same values as grasp.h's GRASP_COORDS_*). */
 #define GRASP_PLUGIN_COORDS_BASE 0   /* base frame, z up: the camera knows its extrinsics */
 #define GRASP_PLUGIN_COORDS_SENSOR 1 /* camera frame; "up" unknown */

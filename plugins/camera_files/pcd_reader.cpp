@@ -5,6 +5,8 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -44,21 +46,30 @@ const char* pcl_keyword(const std::string& token) {
   return nullptr;
 }
 
-// The header's field description, checked before PCL parses the file: PCL 1.13's reader trusts
-// it, and a malformed one (a COUNT or SIZE token that is not a number, fewer tokens than
-// fields) corrupted the heap inside pcl::PCDReader::readBodyASCII (found by
-// tests/fuzz/fuzz_camera_pcd under AddressSanitizer: a bad free in PCL). The lines are read as
-// PCL reads them: keywords by prefix, the last of a repeated one counting, and on past the
-// DATA line while lines start with a keyword (a FIELDS line after DATA redefined the fields
-// against the SIZE, TYPE and COUNT before it, and PCL's ASCII reader wrote past its buffer:
-// found by the same fuzzer, located with valgrind). Such a line after DATA, or a line before
-// it that is no keyword, is refused.
+// Every claim of the header, checked against the limits and the file's size before PCL reads
+// it: PCL 1.13's reader trusts the header. A malformed field description (a COUNT or SIZE token
+// that is not a number, fewer tokens than fields) corrupted the heap inside
+// pcl::PCDReader::readBodyASCII; a FIELDS line after DATA redefined the fields against the SIZE,
+// TYPE and COUNT before it and its ASCII reader wrote past its buffer; a binary_compressed body
+// whose uncompressed size is 0 crashed readBodyBinary (SIGSEGV); and POINTS, WIDTH × HEIGHT or a
+// compressed body's uncompressed size are allocated before the body is read, so a 200-byte file
+// claiming 10^9 points took gigabytes. The lines are read as PCL reads them: keywords by
+// prefix, the last of a repeated one counting, and on past the DATA line while lines start
+// with a keyword. Such a line after DATA, or a line before it that is no keyword, is refused.
+//
+// What the body must then hold, as the file's size bounds it:
+//   ascii              at least 2 bytes per value (a digit and a separator) of every point;
+//   binary             points × point size bytes;
+//   binary_compressed  the 8-byte sizes, a compressed size within the file, and an uncompressed
+//                      size of exactly points × point size and at most 88 times the compressed
+//                      one (LZF's largest expansion: a 3-byte back reference yields 264 bytes).
 void require_wellformed_header(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ReadError("cannot open '" + file + "'");
   auto bad = [&](const std::string& why) { return FormatError("'" + file + "' has a malformed PCD header: " + why); };
   std::map<std::string, std::vector<std::string>> keys;
   std::string line;
+  std::streamoff body = -1;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
@@ -74,6 +85,7 @@ void require_wellformed_header(const std::string& file) {
     std::vector<std::string> values;
     while (words >> w) values.push_back(w);
     keys[key] = values;
+    if (std::strcmp(key, "DATA") == 0) body = in.tellg();
   }
   if (!keys.count("DATA")) throw bad("no DATA line within its first 64 lines");
   const std::vector<std::string> fields = keys["FIELDS"];
@@ -91,15 +103,67 @@ void require_wellformed_header(const std::string& file) {
   };
   auto integer = [](const std::string& x, long lo, long hi) {
     char* end = nullptr;
+    errno = 0;
     const long v = std::strtol(x.c_str(), &end, 10);
-    return !x.empty() && *end == '\0' && v >= lo && v <= hi;
+    return !x.empty() && *end == '\0' && errno == 0 && v >= lo && v <= hi;
   };
   each("SIZE", true, [](const std::string& x) { return x == "1" || x == "2" || x == "4" || x == "8"; });
   each("TYPE", true, [](const std::string& x) { return x == "I" || x == "U" || x == "F"; });
   each("COUNT", false, [&](const std::string& x) { return integer(x, 1, 1 << 16); });
+  constexpr long kSide = GRASP_PLUGIN_MAX_FRAME_SIDE;
   for (const char* key : {"WIDTH", "HEIGHT"})
-    if (!keys.count(key) || keys[key].size() != 1 || !integer(keys[key][0], 1, 1 << 20))
-      throw bad(std::string(key) + " is not one positive integer");
+    if (!keys.count(key) || keys[key].size() != 1 || !integer(keys[key][0], 1, kSide))
+      throw bad(std::string(key) + " is not one integer in 1.." + std::to_string(kSide));
+  const uint64_t width = std::stoul(keys["WIDTH"][0]), height = std::stoul(keys["HEIGHT"][0]);
+  const uint64_t points = width * height;
+  if (keys.count("POINTS") &&
+      (keys["POINTS"].size() != 1 || !integer(keys["POINTS"][0], 0, kSide * kSide) ||
+       uint64_t(std::stol(keys["POINTS"][0])) != points))
+    throw bad("POINTS is not WIDTH x HEIGHT = " + std::to_string(points));
+  uint64_t values = 0, point_size = 0;
+  for (size_t f = 0; f < fields.size(); ++f) {
+    const uint64_t count = keys.count("COUNT") ? std::stoul(keys["COUNT"][f]) : 1;
+    values += count;
+    point_size += count * std::stoul(keys["SIZE"][f]);
+  }
+  const std::vector<std::string>& data = keys["DATA"];
+  const std::string kind = data.size() == 1 ? data[0] : "";
+  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
+    throw bad("DATA is not ascii, binary or binary_compressed");
+
+  in.clear();
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  if (body < 0 || end < body) throw ReadError("cannot find the body of '" + file + "'");
+  const uint64_t body_bytes = uint64_t(end - body);
+  auto short_body = [&](const std::string& why) {
+    return FormatError("'" + file + "' claims " + std::to_string(width) + "x" + std::to_string(height) +
+                       " points but " + why);
+  };
+  if (kind == "ascii") {
+    if (points * values * 2 > body_bytes + 1)
+      throw short_body("its " + std::to_string(body_bytes) + " bytes of text cannot hold " +
+                       std::to_string(points * values) + " values");
+  } else if (kind == "binary") {
+    if (points * point_size > body_bytes)
+      throw short_body("holds " + std::to_string(body_bytes) + " bytes of points, not " +
+                       std::to_string(points * point_size));
+  } else {
+    uint32_t sizes[2] = {0, 0};
+    in.seekg(body);
+    if (body_bytes < 8 || !in.read(reinterpret_cast<char*>(sizes), 8))
+      throw short_body("its compressed body has no sizes");
+    const uint64_t compressed = sizes[0], uncompressed = sizes[1];
+    if (uncompressed != points * point_size)
+      throw short_body("its compressed body unpacks to " + std::to_string(uncompressed) + " bytes, not " +
+                       std::to_string(points * point_size));
+    if (compressed == 0 || compressed > body_bytes - 8)
+      throw short_body("its compressed body claims " + std::to_string(compressed) + " bytes of " +
+                       std::to_string(body_bytes - 8) + " in the file");
+    if (uncompressed > 88 * compressed)
+      throw short_body(std::to_string(compressed) + " compressed bytes cannot unpack to " +
+                       std::to_string(uncompressed) + " (LZF expands at most 88 times)");
+  }
 }
 
 // The blob PCL's reader returns is not checked against its own header: a malformed file (a

@@ -43,8 +43,9 @@ Intrinsics read_intrinsics(const std::string& folder) {
     return j[key].get<double>();
   };
   const double w = num("width", true, 0), h = num("height", true, 0);
-  if (!(w >= 1 && w <= 8192 && h >= 1 && h <= 8192 && w == std::floor(w) && h == std::floor(h)))
-    throw FormatError("'" + file + "': width and height must be integers in 1..8192");
+  constexpr double kSide = GRASP_PLUGIN_MAX_FRAME_SIDE;
+  if (!(w >= 1 && w <= kSide && h >= 1 && h <= kSide && w == std::floor(w) && h == std::floor(h)))
+    throw FormatError("'" + file + "': width and height must be integers in 1.." + std::to_string(int(kSide)));
   out.header.width = uint32_t(w);
   out.header.height = uint32_t(h);
   out.header.fx = num("fx", true, 0);
@@ -61,6 +62,25 @@ Intrinsics read_intrinsics(const std::string& folder) {
   return out;
 }
 
+// The size a PNG file's header (its IHDR chunk) claims, read before the image is decoded: a
+// 100-byte file claiming 60000 x 60000 pixels would otherwise be allocated for by the decoder.
+// Throws FormatError when the file is not a PNG.
+void require_png_of_size(const std::string& file, uint32_t width, uint32_t height) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ReadError("cannot open '" + file + "'");
+  unsigned char head[24] = {};
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head) || std::memcmp(head, kSignature, 8) != 0 ||
+      std::memcmp(head + 12, "IHDR", 4) != 0)
+    throw FormatError("'" + file + "' is not a PNG file");
+  auto be32 = [&](int at) {
+    return uint32_t(head[at]) << 24 | uint32_t(head[at + 1]) << 16 | uint32_t(head[at + 2]) << 8 | head[at + 3];
+  };
+  if (be32(16) != width || be32(20) != height)
+    throw FormatError("'" + file + "' is " + std::to_string(be32(16)) + "x" + std::to_string(be32(20)) +
+                      " but intrinsics.json says " + std::to_string(width) + "x" + std::to_string(height));
+}
+
 }  // namespace
 
 CaptureHeader read_rgbd_header(const std::string& folder) {
@@ -72,6 +92,7 @@ void read_rgbd(const std::string& folder, CapturePixels& out) {
   const Intrinsics in = read_intrinsics(folder);
   const CaptureHeader& h = in.header;
   const std::string depth_file = folder + "/depth.png";
+  require_png_of_size(depth_file, h.width, h.height);
   const cv::Mat depth = cv::imread(depth_file, cv::IMREAD_ANYDEPTH);
   if (depth.empty()) throw ReadError("cannot read '" + depth_file + "'");
   if (depth.type() != CV_16UC1)
@@ -100,6 +121,7 @@ void read_rgbd(const std::string& folder, CapturePixels& out) {
   out.rgb.clear();
   const std::string color_file = folder + "/color.png";
   if (exists(color_file)) {
+    require_png_of_size(color_file, h.width, h.height);
     const cv::Mat bgr = cv::imread(color_file, cv::IMREAD_COLOR);
     if (bgr.empty()) throw ReadError("cannot read '" + color_file + "'");
     if (bgr.cols != depth.cols || bgr.rows != depth.rows)

@@ -5,6 +5,7 @@
 #include "core/dataset.h"
 #include "core/frame.h"
 #include "core/model.h"
+#include "grasp/plugin.h"
 #include <type_traits>
 
 namespace {
@@ -27,6 +28,7 @@ static_assert(GRASP_E_INTERNAL == static_cast<int>(grasp::Status::kInternal));
 
 // The limits of grasp.h are the core's.
 static_assert(GRASP_MAX_FRAME_SIDE == grasp::kMaxFrameSide);
+static_assert(GRASP_PLUGIN_MAX_FRAME_SIDE == grasp::kMaxFrameSide);
 static_assert(GRASP_MAX_CLASSES == grasp::kMaxClasses);
 static_assert(GRASP_MAX_VIEWS == grasp::kMaxViews);
 static_assert(GRASP_MAX_DEMONSTRATIONS == grasp::kMaxDemonstrations);

@@ -3,6 +3,8 @@
 #
 # ctest, label "fuzz":
 #   fuzz_<name>_corpus  replays the seed corpus and every regression input in corpus/<name>
+#                       (with run.sh's memory limits: more than 1 GB resident or one
+#                       allocation over 256 MB fails)
 #   fuzz_<name>_run     fuzzes for GRASP_FUZZ_SECONDS seconds (environment; default below),
 #                       new inputs kept in the build tree, crashes in <build>/fuzz/artifacts
 set(GRASP_FUZZ_SECONDS 5 CACHE STRING "Default seconds of each fuzz_<name>_run test")
@@ -20,7 +22,8 @@ function(grasp_add_fuzzer name)
   if(F_DEPENDS)
     add_dependencies(${target} ${F_DEPENDS})
   endif()
-  add_test(NAME ${target}_corpus COMMAND ${target} -runs=0 -timeout=60 ${_corpus}/${name})
+  add_test(NAME ${target}_corpus COMMAND ${target} -runs=0 -timeout=60 -rss_limit_mb=1024 -malloc_limit_mb=256
+           ${_corpus}/${name})
   add_test(NAME ${target}_run
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${target}> ${_corpus}/${name} ${_work}/${name}
             ${GRASP_FUZZ_SECONDS})

@@ -3,6 +3,9 @@
 // the reference depth and colour images.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
@@ -125,6 +128,118 @@ TEST(CameraFiles, RefusesPcdHeadersPclWouldMisread) {
   EXPECT_NE(message().find("COUNT value '0' is not valid"), std::string::npos) << message();
   EXPECT_NE(open("WIDE 4\n" + head + "DATA ascii\n" + body, "unknown_line"), GRASP_OK);
   EXPECT_NE(message().find("line 1 ('WIDE') is not a PCD header line"), std::string::npos) << message();
+}
+
+// Writes `bytes` to a fresh file under the test's temporary folder and returns its path.
+std::string write_temp(const std::string& name, const std::string& bytes) {
+  const std::string file = testing::TempDir() + "/" + name;
+  FILE* f = std::fopen(file.c_str(), "wb");
+  std::fwrite(bytes.data(), 1, bytes.size(), f);
+  std::fclose(f);
+  return file;
+}
+
+// Peak resident memory of this process so far, bytes (ctest runs each test in its own process).
+size_t peak_rss() {
+  struct rusage usage;
+  ::getrusage(RUSAGE_SELF, &usage);
+  return size_t(usage.ru_maxrss) * 1024;
+}
+
+std::string le32(uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+// Files of a few hundred bytes whose headers claim what their bodies cannot hold: each is
+// refused at open, naming the claim, without allocating for it (a compressed body unpacking
+// to 0 bytes crashed PCL's reader; POINTS 999999999 took 11.8 GB before failing).
+TEST(CameraFiles, RefusesHeaderClaimsTheFileCannotHoldBeforeAllocating) {
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nVIEWPOINT 0 0 0 1 0 0 0\n";
+  struct Case {
+    const char* name;
+    std::string bytes;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"compressed_size_zero", head + "WIDTH 640\nHEIGHT 480\nPOINTS 307200\nDATA binary_compressed\n" +
+                                   std::string(8, '\0'),
+       "compressed body unpacks to 0 bytes, not 3686400"},
+      {"points_not_width_height", head + "WIDTH 2\nHEIGHT 2\nPOINTS 999999999\nDATA ascii\n1 2 3\n",
+       "POINTS is not WIDTH x HEIGHT = 4"},
+      {"negative_points", head + "WIDTH 2\nHEIGHT 2\nPOINTS -5\nDATA ascii\n1 2 3\n", "POINTS is not WIDTH x HEIGHT"},
+      {"short_ascii", head + "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n1 2 3\n", "cannot hold 12 values"},
+      {"short_binary", head + "WIDTH 4000\nHEIGHT 4000\nPOINTS 16000000\nDATA binary\n" + std::string(64, '\0'),
+       "holds 64 bytes of points, not 192000000"},
+      {"compressed_8000_squared", head + "WIDTH 8000\nHEIGHT 8000\nPOINTS 64000000\nDATA binary_compressed\n" +
+                                      le32(16) + le32(768000000) + "0123456789abcdef",
+       "16 compressed bytes cannot unpack to 768000000"},
+      {"compressed_past_the_file", head + "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA binary_compressed\n" + le32(4000) +
+                                       le32(48) + "0123",
+       "claims 4000 bytes of 4 in the file"},
+      {"width_over_limit", head + "WIDTH 10000\nHEIGHT 10000\nPOINTS 100000000\nDATA binary\n" + std::string(64, '\0'),
+       "WIDTH is not one integer in 1..8192"},
+  };
+  const size_t before = peak_rss();
+  for (const Case& c : cases) {
+    const std::string file = write_temp(std::string(c.name) + ".pcd", c.bytes);
+    grasp_camera* camera = nullptr;
+    EXPECT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &camera), GRASP_E_INVALID_ARGUMENT)
+        << c.name;
+    EXPECT_EQ(camera, nullptr);
+    EXPECT_NE(message().find(c.message), std::string::npos) << c.name << ": " << message();
+  }
+  EXPECT_LT(peak_rss() - before, size_t(64) << 20) << "peak RSS grew by " << ((peak_rss() - before) >> 20) << " MB";
+}
+
+// A binary_compressed cloud (LZF literal runs over the fields stored one after the other, as
+// PCL writes them) is read; corpus/camera_pcd/binary_compressed_xyz.pcd is the same file.
+TEST(CameraFiles, ReadsABinaryCompressedPcd) {
+  std::string raw;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 6; ++i) {
+      const float v[3] = {0.1f * i, 0.05f * i, 0.5f + 0.01f * i};
+      raw.append(reinterpret_cast<const char*>(&v[k]), 4);
+    }
+  std::string lzf;
+  for (size_t i = 0; i < raw.size(); i += 32) {
+    const std::string chunk = raw.substr(i, 32);
+    lzf += char(chunk.size() - 1) + chunk;
+  }
+  const std::string file = write_temp(
+      "compressed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 2\n"
+                        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA binary_compressed\n" +
+                            le32(uint32_t(lzf.size())) + le32(uint32_t(raw.size())) + lzf);
+  Camera c;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  ASSERT_EQ(f.width, 3u);
+  ASSERT_EQ(f.height, 2u);
+  EXPECT_NEAR(point(f, 2, 1)[0], 0.5, 1e-6);
+  EXPECT_NEAR(point(f, 2, 1)[1], 0.25, 1e-6);
+  EXPECT_NEAR(point(f, 2, 1)[2], 0.55, 1e-6);
+}
+
+// A PNG whose header claims another size than intrinsics.json is refused before decoding.
+TEST(CameraFiles, RefusesAPngLargerThanItsIntrinsicsBeforeDecoding) {
+  const std::string folder = testing::TempDir() + "/huge_png";
+  ::mkdir(folder.c_str(), 0755);
+  write_temp("huge_png/intrinsics.json", R"({"width": 4, "height": 3, "fx": 500, "fy": 500, "cx": 2, "cy": 1.5})");
+  auto be32 = [](uint32_t v) {
+    const char b[4] = {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    return std::string(b, 4);
+  };
+  write_temp("huge_png/depth.png", std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + "IHDR" + be32(60000) +
+                                       be32(60000) + std::string("\x10\x00\x00\x00\x00", 5) + std::string(64, '\0'));
+  Camera c;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  const size_t before = peak_rss();
+  EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("is 60000x60000 but intrinsics.json says 4x3"), std::string::npos) << message();
+  EXPECT_LT(peak_rss() - before, size_t(64) << 20);
+  write_temp("huge_png/depth.png", "GIF89a not a png at all, but long enough to be read");
+  EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("is not a PNG file"), std::string::npos) << message();
 }
 
 TEST(CameraFiles, RefusesBadConfigurations) {
