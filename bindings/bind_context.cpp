@@ -43,6 +43,8 @@ struct PyOrientResult {
 struct PyPreprocessResult {
   uint32_t measured = 0, removed_table = 0, removed_isolation = 0, removed_outliers = 0,
            neighbourhoods_tried = 0;
+  bool truncated = false;
+  double border_fraction = 0;
   py::array bbox, table_plane, object_mean, working_from_frame, pixels, points, mask;
 };
 
@@ -120,7 +122,8 @@ Returns:
 
 Raises:
     NotTrainedError: the context has no model (train() or load() first).
-    NoObjectError: no table was found, or nothing near p_g (the message says which).
+    NoObjectError: no table was found, nothing near p_g, or what is there is too small to be an
+        object (PreprocessOptions.min_object_*; the message says which).
     InvalidArgumentError: a non-finite grasp point, a bad frame size, an arm with a
         sensor-frame capture. PluginError: the arm's driver failed.
     TypeError: a frame array of the wrong dtype or layout.
@@ -243,6 +246,12 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
                              "T = [R_g | p] (4, 4): p the demonstrated position, or p_g with paper_position.")
       .def_readonly("kept_points", &PyOrientResult::kept_points, "Object points after preprocessing.")
+      .def_property_readonly("truncated", [](const PyOrientResult& o) { return o.r.truncated; },
+                             "True when the object's pixel box touches the image border: the object may be "
+                             "cut, and class and rotation then describe the part in view (re-capture with "
+                             "the whole object in view; see grasp.h, grasp_orient_result.truncated).")
+      .def_property_readonly("border_fraction", [](const PyOrientResult& o) { return o.r.border_fraction; },
+                             "Share of the object box's outline on the image border, [0, 1].")
       .def_property_readonly("q", [](const PyOrientResult& o) -> py::object {
         if (!o.has_arm || o.r.ik_status != Status::kOk) return py::none();
         return owned_array(std::vector<double>(o.r.q, o.r.q + o.r.dof), {py::ssize_t(o.r.dof)});
@@ -276,6 +285,10 @@ frame's own (metres).
       .def_readonly("removed_isolation", &PyPreprocessResult::removed_isolation, "Points above the table in other clusters.")
       .def_readonly("removed_outliers", &PyPreprocessResult::removed_outliers, "Points removed by the IQR rule.")
       .def_readonly("neighbourhoods_tried", &PyPreprocessResult::neighbourhoods_tried)
+      .def_readonly("truncated", &PyPreprocessResult::truncated,
+                    "True when the object's pixel box touches the image border (it may be cut).")
+      .def_readonly("border_fraction", &PyPreprocessResult::border_fraction,
+                    "Share of the object box's outline on the image border, [0, 1].")
       .def_property_readonly("kept", [](const PyPreprocessResult& r) { return r.pixels.shape(0); }, "Object points.")
       .def_readonly("bbox", &PyPreprocessResult::bbox, "Object pixel box (u_min, v_min, u_max, v_max), inclusive.")
       .def_readonly("table_plane", &PyPreprocessResult::table_plane,
@@ -460,6 +473,8 @@ Releases the GIL while it runs.
              o.removed_isolation = r.removed_isolation;
              o.removed_outliers = r.removed_outliers;
              o.neighbourhoods_tried = r.neighbourhoods_tried;
+             o.truncated = r.truncated;
+             o.border_fraction = r.border_fraction;
              o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
              const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
              const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
@@ -492,7 +507,7 @@ Returns:
     PreprocessResult (counts, mask, points, table plane, object mean).
 
 Raises:
-    NoObjectError: no support plane, nothing near p_g, or too few points (the message says which).
+    NoObjectError: no support plane, nothing near p_g, or an object too small (the message says which).
     InvalidArgumentError: bad options or grasp point. TypeError: a frame of the wrong layout.
 
 Releases the GIL; may run concurrently with orient calls.

@@ -62,7 +62,8 @@ The IQR step is the paper's (1.5); the others were measured (see src/core/prepro
   def_fields(pre, "PreprocessOptions",
              {"table_tolerance", "table_epsilon", "neighbourhood_size", "table_neighbourhoods",
               "table_stop_fraction", "remove_below_table", "cluster_distance", "cluster_gap",
-              "max_grasp_point_distance", "iqr_step", "min_object_points"});
+              "max_grasp_point_distance", "iqr_step", "min_object_points", "min_object_height",
+              "min_object_pixels"});
   pre.def_readwrite("table_tolerance", &PreprocessOptions::table_tolerance,
                     "Largest angle between a table candidate's normal and up, radians, (0, π/2). Default 10°.")
       .def_readwrite("table_epsilon", &PreprocessOptions::table_epsilon,
@@ -86,6 +87,12 @@ The IQR step is the paper's (1.5); the others were measured (see src/core/prepro
                      "Outlier rule k: drop p < Q1 − k·IQR or p > Q3 + k·IQR per axis. Default 1.5 (paper).")
       .def_readwrite("min_object_points", &PreprocessOptions::min_object_points,
                      "Fewer points left than this means no object (≥ 3). Default 30.")
+      .def_readwrite("min_object_height", &PreprocessOptions::min_object_height,
+                     "An object whose highest point is lower above the table is no object (a sliver "
+                     "of noise on a bare floor), metres, [0, 1). Default 0.025.")
+      .def_readwrite("min_object_pixels", &PreprocessOptions::min_object_pixels,
+                     "An object whose pixel box is narrower than this either way is no object, "
+                     "pixels. Default 8.")
       .def("validate", &PreprocessOptions::validate,
            "Raise InvalidArgumentError naming the first field out of range.");
 

@@ -15,6 +15,7 @@ add_executable(core_tests
   core/synthetic_scene.cpp
 )
 target_link_libraries(core_tests PRIVATE grasp_core GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE GRASP_TEST_CORE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/core/data")
 # The fixture's ray caster makes the tests' input and is not under test: sanitizer builds
 # compile it plain (instrumented, it was 98% of a training test's time under ASan+UBSan).
 if(GRASP_SANITIZE OR GRASP_BUILD_FUZZERS)

@@ -86,8 +86,11 @@ extern "C" {
  *   3: layer 3's fit check: grasp_orient_options.hand_* and fit_candidates, and
  *      grasp_orient_result.fit_tried, fits, fit_width and fit_shift appended.
  *   4: grasp_orient_result.fit_yaw appended (the fit check turns a demonstration when none
- *      fits as shown). */
-#define GRASP_API_MINOR 4
+ *      fits as shown).
+ *   5: the smallest object (grasp_preprocess_options.min_object_height, min_object_pixels)
+ *      and truncation by the image border (grasp_preprocess_result and grasp_orient_result
+ *      .truncated, border_fraction) appended. */
+#define GRASP_API_MINOR 5
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -111,7 +114,9 @@ GRASP_API uint32_t grasp_api_version(void);
 #define GRASP_E_INVALID_ARGUMENT (-1)
 /* The context has no trained model (grasp_train or grasp_model_load first). */
 #define GRASP_E_NOT_TRAINED (-2)
-/* Preprocessing left no object near the grasp point (or too few points to work with). */
+/* Preprocessing left no object near the grasp point: no table, nothing within reach of it,
+ * or what is there is too small to be an object (grasp_preprocess_options.min_object_*). A
+ * caller should not grasp; the message says which. */
 #define GRASP_E_NO_OBJECT (-3)
 /* The arm cannot reach the requested pose within its joint limits. */
 #define GRASP_E_UNREACHABLE (-4)
@@ -394,11 +399,21 @@ typedef struct grasp_preprocess_options {
   uint32_t cluster_gap;          /* pixels up to this far apart (row, column, diagonal) are
                                     neighbours, bridging holes in the depth image, 1..16.
                                     Default 4 */
+  /* API minor 5: the smallest object. What isolation finds near a grasp point on a bare
+   * floor or table is a sliver of sensor noise; below any of min_object_points, these two
+   * limits, there is no object (GRASP_E_NO_OBJECT), not a confident grasp of nothing. The
+   * defaults lie between the real objects and the slivers measured on real clouds
+   * (src/core/preprocess.h). */
+  double min_object_height;      /* the object's highest point above the table, metres,
+                                    [0, 1). Default 0.025 */
+  uint32_t min_object_pixels;    /* the shorter side of the object's pixel box, 1..
+                                    GRASP_MAX_FRAME_SIDE. Default 8 */
+  uint32_t reserved0;            /* 0 */
 } grasp_preprocess_options;
 
 #define GRASP_PREPROCESS_OPTIONS_INIT                                                          \
   {sizeof(grasp_preprocess_options), 9, 0.17453292519943295, 0.01, 200, 1, 0.6, 0.015, 0.05,  \
-   1.5, 30, 4}
+   1.5, 30, 4, 0.025, 8, 0}
 
 /* Set *options to GRASP_PREPROCESS_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -421,6 +436,10 @@ typedef struct grasp_preprocess_result {
                                     capture the frame implied by its table: z up (the table
                                     normal), x the viewing direction along the table, origin
                                     below the camera on the table */
+  /* API minor 5: an object cut by the image border (see grasp_orient_result.truncated). */
+  uint32_t truncated;            /* 1: the object's pixel box touches the image border */
+  uint32_t reserved0;
+  double border_fraction;        /* share of the box's outline on the border, [0, 1] */
 } grasp_preprocess_result;
 
 /* Runs step 1 of the pipeline alone: table removal, isolation of the object nearest
@@ -690,6 +709,17 @@ typedef struct grasp_orient_result {
                               object's mean by which the returned demonstration was turned to
                               fit (rotation, pose and demonstrated_position include it);
                               0 when it fits as demonstrated, or none fits, or off */
+  /* API minor 5: an object cut by the image border. Layer 1 and 2 read the object's outline
+   * in the image: a part outside it changes the feature, and with it the class and rotation
+   * (a real mug cut at column 450 of 640 turned α by 140°). The result is still computed, but
+   * it describes the part in view. What a caller should do: re-capture with the whole object
+   * in view (move the camera, or the object towards the image centre); where that is not
+   * possible, treat the class and rotation as unreliable — do not execute the grasp
+   * unattended when truncated is 1 and border_fraction is more than a few percent. */
+  uint32_t truncated;      /* 1: the object's pixel box touches the image border */
+  uint32_t reserved1;      /* 0 */
+  double border_fraction;  /* share of the box's outline lying on the image border, [0, 1]:
+                              0 inside the image, 0.25 one whole side of the box cut */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

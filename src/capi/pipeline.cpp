@@ -16,6 +16,23 @@ constexpr grasp_preprocess_options kDefaultPreprocess = GRASP_PREPROCESS_OPTIONS
 constexpr grasp_train_options kDefaultTrain = GRASP_TRAIN_OPTIONS_INIT;
 constexpr grasp_orient_options kDefaultOrient = GRASP_ORIENT_OPTIONS_INIT;
 
+// The C defaults are the core's: each default is defined in src/core/preprocess.h and the
+// C macro must say the same.
+constexpr grasp::PreprocessOptions kCorePreprocess{};
+static_assert(kDefaultPreprocess.neighbourhood_size == kCorePreprocess.neighbourhood_size);
+static_assert(kDefaultPreprocess.table_tolerance == kCorePreprocess.table_tolerance);
+static_assert(kDefaultPreprocess.table_epsilon == kCorePreprocess.table_epsilon);
+static_assert(kDefaultPreprocess.table_neighbourhoods == kCorePreprocess.table_neighbourhoods);
+static_assert((kDefaultPreprocess.remove_below_table != 0) == kCorePreprocess.remove_below_table);
+static_assert(kDefaultPreprocess.table_stop_fraction == kCorePreprocess.table_stop_fraction);
+static_assert(kDefaultPreprocess.cluster_distance == kCorePreprocess.cluster_distance);
+static_assert(kDefaultPreprocess.max_grasp_point_distance == kCorePreprocess.max_grasp_point_distance);
+static_assert(kDefaultPreprocess.iqr_step == kCorePreprocess.iqr_step);
+static_assert(kDefaultPreprocess.min_object_points == kCorePreprocess.min_object_points);
+static_assert(kDefaultPreprocess.cluster_gap == kCorePreprocess.cluster_gap);
+static_assert(kDefaultPreprocess.min_object_height == kCorePreprocess.min_object_height);
+static_assert(kDefaultPreprocess.min_object_pixels == kCorePreprocess.min_object_pixels);
+
 grasp::PreprocessOptions to_core(const grasp_preprocess_options& o) {
   grasp::PreprocessOptions p;
   p.neighbourhood_size = o.neighbourhood_size;
@@ -29,6 +46,8 @@ grasp::PreprocessOptions to_core(const grasp_preprocess_options& o) {
   p.iqr_step = o.iqr_step;
   p.min_object_points = o.min_object_points;
   p.cluster_gap = o.cluster_gap;
+  p.min_object_height = o.min_object_height;
+  p.min_object_pixels = o.min_object_pixels;
   p.validate();
   return p;
 }
@@ -133,6 +152,8 @@ GRASP_API int grasp_preprocess(grasp_ctx* ctx, const grasp_frame* frame, const d
   const Eigen::Vector3d mean = in_from_w * r.mean;
   for (int i = 0; i < 3; ++i) o.object_mean[i] = mean[i];
   to_row_major<4, 4>(r.working_from_input.matrix(), o.working_from_frame);
+  o.truncated = r.truncated ? 1u : 0u;
+  o.border_fraction = r.border_fraction;
   if (mask) {
     std::memset(mask, 0, view.pixel_count());
     for (uint32_t px : r.pixels) mask[px] = 1;
@@ -329,6 +350,8 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.fit_width = r.approach.fit_width;
   o.fit_shift = r.approach.fit_shift;
   o.fit_yaw = r.approach.fit_yaw;
+  o.truncated = r.truncated ? 1u : 0u;
+  o.border_fraction = r.border_fraction;
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

@@ -22,9 +22,13 @@ constexpr size_t first_version_size<grasp_demonstration>() {
   return offsetof(grasp_demonstration, object_mean) + 3 * sizeof(double);
 }
 template <>
-constexpr size_t first_version_size<grasp_preprocess_options>() { return sizeof(grasp_preprocess_options); }
+constexpr size_t first_version_size<grasp_preprocess_options>() {
+  return offsetof(grasp_preprocess_options, cluster_gap) + sizeof(uint32_t);
+}
 template <>
-constexpr size_t first_version_size<grasp_preprocess_result>() { return sizeof(grasp_preprocess_result); }
+constexpr size_t first_version_size<grasp_preprocess_result>() {
+  return offsetof(grasp_preprocess_result, working_from_frame) + 16 * sizeof(double);
+}
 template <>
 constexpr size_t first_version_size<grasp_train_options>() { return sizeof(grasp_train_options); }
 template <>
@@ -117,11 +121,17 @@ static_assert(sizeof(grasp_demonstration) == 176);
 
 static_assert(offsetof(grasp_preprocess_options, table_tolerance) == 8);
 static_assert(offsetof(grasp_preprocess_options, min_object_points) == 64);
-static_assert(sizeof(grasp_preprocess_options) == 72);
+static_assert(grasp::capi::first_version_size<grasp_preprocess_options>() == 72);
+static_assert(offsetof(grasp_preprocess_options, min_object_height) == 72);  // API minor 5
+static_assert(offsetof(grasp_preprocess_options, min_object_pixels) == 80);
+static_assert(sizeof(grasp_preprocess_options) == 88);
 static_assert(offsetof(grasp_preprocess_result, bbox) == 28);
 static_assert(offsetof(grasp_preprocess_result, table_plane) == 48);
 static_assert(offsetof(grasp_preprocess_result, working_from_frame) == 104);
-static_assert(sizeof(grasp_preprocess_result) == 232);
+static_assert(grasp::capi::first_version_size<grasp_preprocess_result>() == 232);
+static_assert(offsetof(grasp_preprocess_result, truncated) == 232);  // API minor 5
+static_assert(offsetof(grasp_preprocess_result, border_fraction) == 240);
+static_assert(sizeof(grasp_preprocess_result) == 248);
 static_assert(offsetof(grasp_train_options, preprocess) == 8);
 static_assert(offsetof(grasp_train_options, svm_c) == 32);
 static_assert(offsetof(grasp_train_options, normalize_moments) == 56);
@@ -151,7 +161,9 @@ static_assert(offsetof(grasp_orient_result, fit_tried) == 880);  // API minor 3
 static_assert(offsetof(grasp_orient_result, fit_width) == 888);
 static_assert(offsetof(grasp_orient_result, fit_shift) == 896);
 static_assert(offsetof(grasp_orient_result, fit_yaw) == 904);  // API minor 4
-static_assert(sizeof(grasp_orient_result) == 912);
+static_assert(offsetof(grasp_orient_result, truncated) == 912);  // API minor 5
+static_assert(offsetof(grasp_orient_result, border_fraction) == 920);
+static_assert(sizeof(grasp_orient_result) == 928);
 static_assert(grasp::capi::first_version_size<grasp_orient_result>() == 880);
 static_assert(offsetof(grasp_cv_result, svm_c) == 16);
 static_assert(sizeof(grasp_cv_result) == 48);

@@ -210,6 +210,8 @@ void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp
 
   // Step 1.
   preprocess(frame, &grasp_point, m.options.preprocess, m.seed, ws.pre, ws.object);
+  out.truncated = ws.object.truncated;
+  out.border_fraction = ws.object.border_fraction;
   const Eigen::Isometry3d& w_from_in = ws.object.working_from_input;
   const Eigen::Vector3d p_g = w_from_in * grasp_point;
   const uint64_t t_pre = now_ns();

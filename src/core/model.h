@@ -120,6 +120,8 @@ struct OrientResult {
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p], input coordinates
   Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();  // input coordinates
   Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // p_m, input coordinates
+  bool truncated = false;      // the object touches the image border (PreprocessResult)
+  double border_fraction = 0;  // share of its pixel box's outline on the border
   // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
   Status ik_status = Status::kOk;
   uint32_t dof = 0;

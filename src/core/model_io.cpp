@@ -1,8 +1,10 @@
-// Model file format, version 2 (all integers and floats little-endian):
+// Model file format, version 3 (all integers and floats little-endian):
 //
 //   "GRASPMDL"            8 bytes magic
-//   u32 format_version    2 (1: before the canonical view of core/view.h — its features are
-//                            not comparable with today's, so it is refused: retrain)
+//   u32 format_version    3 (2: the same without the smallest object's height and pixels in
+//                            META's preprocessing options — read with their defaults; 1: before
+//                            the canonical view of core/view.h — its features are not
+//                            comparable with today's, so it is refused: retrain)
 //   u32 section_count     4
 //   section × count:      u32 tag, u32 crc32 of payload, u64 payload length, payload
 //   nothing after the last section
@@ -25,7 +27,7 @@ namespace grasp {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
-constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kFormatVersion = 3;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
 // CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8
@@ -137,9 +139,11 @@ void put_preprocess(Writer& w, const PreprocessOptions& o) {
   w.put(o.max_grasp_point_distance);
   w.put(o.iqr_step);
   w.put(o.min_object_points);
+  w.put(o.min_object_height);
+  w.put(o.min_object_pixels);
 }
 
-PreprocessOptions get_preprocess(Reader& r) {
+PreprocessOptions get_preprocess(Reader& r, uint32_t format_version) {
   PreprocessOptions o;
   o.table_tolerance = r.get_finite();
   o.table_epsilon = r.get_finite();
@@ -152,6 +156,10 @@ PreprocessOptions get_preprocess(Reader& r) {
   o.max_grasp_point_distance = r.get_finite();
   o.iqr_step = r.get_finite();
   o.min_object_points = r.get<uint32_t>();
+  if (format_version >= 3) {
+    o.min_object_height = r.get_finite();
+    o.min_object_pixels = r.get<uint32_t>();
+  }
   return o;
 }
 
@@ -237,7 +245,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
   if (version == 1)
     fail(Status::kVersion, "model file format 1 was written by an older grasp whose layer-1 features "
                            "are not comparable with this library's (canonical views); train the model again");
-  head.check(version == kFormatVersion, "unknown format version");
+  head.check(version == 2 || version == kFormatVersion, "unknown format version");
   head.check(head.get<uint32_t>() == 4, "unexpected section count");
 
   // Sections, in order, each checked against its CRC before it is parsed.
@@ -261,7 +269,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
   try {
     Reader r(payload[0].data(), payload[0].size(), "META");
     m->seed = r.get<uint64_t>();
-    m->options.preprocess = get_preprocess(r);
+    m->options.preprocess = get_preprocess(r, version);
     m->options.grid_size = r.get<uint32_t>();
     m->options.rotation.candidates = r.get<uint32_t>();
     m->options.rotation.normalize_moments = r.get<uint8_t>() != 0;

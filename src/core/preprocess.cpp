@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #if defined(__SSE2__)
@@ -34,6 +35,11 @@ void PreprocessOptions::validate() const {
           "preprocess max_grasp_point_distance must be positive");
   require(std::isfinite(iqr_step) && iqr_step > 0, "preprocess iqr_step must be positive");
   require(min_object_points >= 3, "preprocess min_object_points must be at least 3");
+  require(std::isfinite(min_object_height) && min_object_height >= 0 && min_object_height < 1,
+          "preprocess min_object_height must be in [0, 1) metres");
+  require(min_object_pixels >= 1 && min_object_pixels <= kMaxFrameSide,
+          "preprocess min_object_pixels must be in 1..8192 (GRASP_MAX_FRAME_SIDE)");
+  static_assert(kMaxFrameSide == 8192, "the message above names the limit");
 }
 
 bool fit_plane(const Eigen::Vector3d& sum, const Eigen::Matrix3d& sum_outer, double count,
@@ -300,6 +306,28 @@ void quartiles(std::vector<float>& v, float* q1, float* q3) {
   *q3 = v[i3];
 }
 
+// The share of the object box's outline on the image border (PreprocessResult::truncated).
+void measure_truncation(uint32_t w, uint32_t h, PreprocessResult& out) {
+  const double bw = double(out.bbox[2] - out.bbox[0] + 1), bh = double(out.bbox[3] - out.bbox[1] + 1);
+  const double on_border = bh * (int(out.bbox[0] == 0) + int(out.bbox[2] + 1 == w)) +
+                           bw * (int(out.bbox[1] == 0) + int(out.bbox[3] + 1 == h));
+  out.border_fraction = on_border / (2 * (bw + bh));
+  out.truncated = on_border > 0;
+}
+
+// The smallest object (PreprocessOptions::min_object_*): a smaller one is no object.
+void require_object_size(const PreprocessOptions& o, const PreprocessResult& out) {
+  const uint32_t bw = out.bbox[2] - out.bbox[0] + 1, bh = out.bbox[3] - out.bbox[1] + 1;
+  if (out.height >= o.min_object_height && std::min(bw, bh) >= o.min_object_pixels) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "the object found is too small to be one: %zu points in a %ux%u pixel box, %.3f m above "
+                "the table (an object needs %u points, %u pixels each way and %.3f m)",
+                out.points.size(), bw, bh, out.height, o.min_object_points, o.min_object_pixels,
+                o.min_object_height);
+  fail(Status::kNoObject, text);
+}
+
 }  // namespace
 
 void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
@@ -548,6 +576,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   uint32_t umin = w, vmin = h, umax = 0, vmax = 0;
+  double height = 0;
   for (uint32_t i : ws.above) {
     const uint32_t u = i % w, v = i / w;
     const float* p = f.point(u, v);
@@ -558,6 +587,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     out.pixels.push_back(i);
     out.points.emplace_back(p[0], p[1], p[2]);
     sum += Eigen::Vector3d(p[0], p[1], p[2]);
+    height = std::max(height, out.table.signed_distance(Eigen::Vector3d(p[0], p[1], p[2])));
     umin = std::min(umin, u);
     umax = std::max(umax, u);
     vmin = std::min(vmin, v);
@@ -572,6 +602,9 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   out.bbox[1] = vmin;
   out.bbox[2] = umax;
   out.bbox[3] = vmax;
+  out.height = height;
+  measure_truncation(w, h, out);
+  require_object_size(o, out);
 }
 
 }  // namespace grasp

@@ -52,8 +52,19 @@ struct PreprocessOptions {
   double max_grasp_point_distance = 0.05;
   // IQR rule step k (paper: 1.5).
   double iqr_step = 1.5;
-  // Fewer points than this left at the end means no object.
+  // The smallest object: fewer points, a lower top or a narrower pixel box than these left at
+  // the end means no object (Error kNoObject), not a grasp of a sliver of noise. Measured on
+  // the real clouds of ../shared/data: the objects of the PCL stereo cloud and of the ten
+  // RealSense captures rise 0.051–0.265 m above their table and span 55 pixels or more each
+  // way; YCB's flattest objects stand 0.030 m. What isolation finds around a grasp point on
+  // the bare floor of the Kinect cloud (6,065 floor points tried) is a sliver 0.012–0.024 m
+  // high and 3–31 pixels on its short side.
   uint32_t min_object_points = 30;
+  // Highest object point above the table, metres.
+  double min_object_height = 0.025;
+  // Shorter side of the object's pixel box, pixels (a 3 cm object 2 m from a 525 px camera
+  // spans 8).
+  uint32_t min_object_pixels = 8;
 
   // Throws Error(kInvalidArgument) naming the first field out of range.
   void validate() const;
@@ -80,6 +91,12 @@ struct PreprocessResult {
   std::vector<Eigen::Vector3f> points;  // their points, working frame, same order
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();  // mean of `points`
   uint32_t bbox[4] = {0, 0, 0, 0};                 // u_min, v_min, u_max, v_max (inclusive)
+  double height = 0;  // the highest object point above the table, metres
+  // The object's pixel box touches the image border: the object may be cut by it, and its
+  // class, rotation and grasp then rest on part of it. border_fraction is the share of the
+  // box's outline lying on the border (0: inside the image; 1: the box is the whole image).
+  bool truncated = false;
+  double border_fraction = 0;
 };
 
 // Scratch memory reused across calls (one per thread): after the first call on a frame size,
@@ -102,7 +119,8 @@ struct PreprocessWorkspace {
 // null: the largest cluster is kept. `seed` seeds the neighbourhood sampling: the same seed
 // and input give the same result. Throws Error(kNoObject) with the reason when no support
 // plane is found, when p_g is farther than max_grasp_point_distance from every point left, or
-// when fewer than min_object_points remain; Error(kInvalidArgument) for invalid options.
+// when the object left is smaller than min_object_points, min_object_height or
+// min_object_pixels; Error(kInvalidArgument) for invalid options.
 void preprocess(const FrameView& frame, const Eigen::Vector3d* grasp_point,
                 const PreprocessOptions& options, uint64_t seed, PreprocessWorkspace& ws,
                 PreprocessResult& out);

@@ -275,6 +275,100 @@ TEST(Pipeline, PreprocessReportsTheTableAndTheMask) {
   EXPECT_EQ(grasp_preprocess(c.ctx, &empty, nullptr, nullptr, &r, nullptr), GRASP_E_NO_OBJECT);
 }
 
+// What isolation finds near a grasp point on a bare table can be a sliver of noise: below the
+// smallest object (points, height above the table, pixels each way) there is no object, a
+// status the caller branches on — not a confident grasp of nothing.
+TEST(Pipeline, ASliverIsNoObject) {
+  Ctx c;
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
+  grasp_train_options to;
+  ASSERT_EQ(grasp_train_options_init(&to, sizeof to), GRASP_OK);
+  to.svm_select = 0;
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, &to, nullptr, nullptr), GRASP_OK) << err();
+  grasp_preprocess_result pr = {};
+  pr.struct_size = sizeof pr;
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  // 1.5 cm high (above ε_T = 1 cm, so not table), 20 × 5 cm: lower than 2.5 cm.
+  const Shape low = {"low", 0.20, 0.05, 0.015, false, false};
+  Scene flat(low, 0.3);
+  const double on_it[3] = {0.6, 0.0, 0.015};
+  EXPECT_EQ(grasp_preprocess(c.ctx, &flat.frame, on_it, nullptr, &pr, nullptr), GRASP_E_NO_OBJECT);
+  EXPECT_NE(err().find("too small to be one"), std::string::npos) << err();
+  EXPECT_NE(err().find("0.015 m above the table"), std::string::npos) << err();
+  EXPECT_EQ(grasp_orient(c.ctx, &flat.frame, on_it, nullptr, &r), GRASP_E_NO_OBJECT);
+  EXPECT_EQ(r.class_name, nullptr);  // untouched
+  // 5 cm high but 8 mm (4 pixels) wide.
+  const Shape thin = {"thin", 0.10, 0.008, 0.05, false, false};
+  Scene strip(thin, 0.0);
+  const double on_strip[3] = {0.6, 0.0, 0.05};
+  EXPECT_EQ(grasp_preprocess(c.ctx, &strip.frame, on_strip, nullptr, &pr, nullptr), GRASP_E_NO_OBJECT);
+  EXPECT_NE(err().find("pixel box"), std::string::npos) << err();
+  // The limits are options: lowered, both are objects.
+  grasp_preprocess_options o;
+  ASSERT_EQ(grasp_preprocess_options_init(&o, sizeof o), GRASP_OK);
+  EXPECT_EQ(o.min_object_height, 0.025);
+  EXPECT_EQ(o.min_object_pixels, 8u);
+  o.min_object_height = 0.01;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &flat.frame, on_it, &o, &pr, nullptr), GRASP_OK) << err();
+  o.min_object_pixels = 3;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &strip.frame, on_strip, &o, &pr, nullptr), GRASP_OK) << err();
+  // An API minor 4 options struct (72 bytes) gets the defaults for the limits it does not know.
+  grasp_preprocess_options minor4 = o;
+  minor4.struct_size = 72;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &flat.frame, on_it, &minor4, &pr, nullptr), GRASP_E_NO_OBJECT);
+  o.min_object_pixels = 0;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &flat.frame, on_it, &o, &pr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("min_object_pixels"), std::string::npos) << err();
+  // A real object of the trained set still is one.
+  Scene tower(kShapes[1], 0.0);
+  const double on_tower[3] = {0.6, 0.0, 0.12};
+  EXPECT_EQ(grasp_orient(c.ctx, &tower.frame, on_tower, nullptr, &r), GRASP_OK) << err();
+}
+
+// An object cut by the image border is reported, with the share of its box's outline on the
+// border; the result is still computed.
+TEST(Pipeline, AnObjectCutByTheImageBorderIsTruncated) {
+  Ctx c;
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
+  grasp_train_options to;
+  ASSERT_EQ(grasp_train_options_init(&to, sizeof to), GRASP_OK);
+  to.svm_select = 0;
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, &to, nullptr, nullptr), GRASP_OK) << err();
+  Scene scene(kShapes[1], 0.0);  // a 6 × 6 cm tower at columns 85..115, rows 60..90
+  const double p[3] = {0.6, -0.01, 0.12};
+  grasp_preprocess_result pr = {};
+  pr.struct_size = sizeof pr;
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &scene.frame, p, nullptr, &pr, nullptr), GRASP_OK) << err();
+  EXPECT_EQ(pr.truncated, 0u);
+  EXPECT_EQ(pr.border_fraction, 0.0);
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.truncated, 0u);
+  // The same pixels, the image cut at column 100: the tower's right half is outside.
+  grasp_frame cut = scene.frame;
+  cut.width = 100;
+  cut.xyz_stride = size_t(kW) * 3 * sizeof(float);
+  ASSERT_EQ(grasp_preprocess(c.ctx, &cut, p, nullptr, &pr, nullptr), GRASP_OK) << err();
+  EXPECT_EQ(pr.truncated, 1u);
+  EXPECT_EQ(pr.bbox[2], 99u);
+  const double bw = pr.bbox[2] - pr.bbox[0] + 1, bh = pr.bbox[3] - pr.bbox[1] + 1;
+  EXPECT_DOUBLE_EQ(pr.border_fraction, bh / (2 * (bw + bh)));
+  ASSERT_EQ(grasp_orient(c.ctx, &cut, p, nullptr, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.truncated, 1u);
+  EXPECT_DOUBLE_EQ(r.border_fraction, pr.border_fraction);
+  // An API minor 4 result (912 bytes) gets nothing past fit_yaw.
+  grasp_orient_result minor4;
+  std::memset(&minor4, 0xAB, sizeof minor4);
+  minor4.struct_size = 912;
+  ASSERT_EQ(grasp_orient(c.ctx, &cut, p, nullptr, &minor4), GRASP_OK) << err();
+  const auto* past = reinterpret_cast<const unsigned char*>(&minor4) + 912;
+  for (size_t k = 0; k < sizeof minor4 - 912; ++k) EXPECT_EQ(past[k], 0xAB) << k;
+}
+
 TEST(Pipeline, TrainAndOrientRejectBadArguments) {
   Ctx c;
   Ds d;

@@ -123,6 +123,21 @@ TEST(ModelFile, SaveLoadGivesIdenticalResults) {
   std::remove(path.c_str());
 }
 
+// A model of format 2 (written before the smallest object's limits were options) loads, with
+// their defaults; data/model_format2.graspmodel was written by that release's fuzz_make_seeds.
+TEST(ModelFile, Format2LoadsWithTheDefaultsOfLaterOptions) {
+  const auto m = load_model(std::string(GRASP_TEST_CORE_DATA) + "/model_format2.graspmodel");
+  ASSERT_TRUE(m);
+  const PreprocessOptions defaults;
+  EXPECT_EQ(m->options.preprocess.min_object_height, defaults.min_object_height);
+  EXPECT_EQ(m->options.preprocess.min_object_pixels, defaults.min_object_pixels);
+  EXPECT_GE(m->class_count(), 1u);
+  // Written again, it is format 3 and reads back the same.
+  const std::string bytes = serialize_model(*m);
+  EXPECT_EQ(bytes[8], 3);
+  EXPECT_EQ(serialize_model(*deserialize_model(bytes)), bytes);
+}
+
 TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
   const std::string bytes = serialize_model(*trained_model());
   // Every truncation is an error, never a crash.
@@ -136,7 +151,7 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
     EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
   }
   std::string future = bytes;
-  future[8] = 3;  // format version 3
+  future[8] = 4;  // format version 4
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
   std::string old = bytes;
   old[8] = 1;  // format version 1: features of another kind, refused with a request to retrain

@@ -108,3 +108,33 @@ def test_pcd_round_trip_owns_its_pixels(tmp_path):
     assert back.xyz.flags.writeable and back.coords == grasp.Coords.BASE
     with pytest.raises(grasp.GraspIOError):
         grasp.read_pcd(str(tmp_path / "missing.pcd"))
+
+
+def test_an_object_cut_by_the_image_border_is_reported_truncated(trained):
+    xyz, p = scene()
+    whole = trained.orient(grasp.Frame(xyz), p)
+    assert not whole.truncated and whole.border_fraction == 0.0
+    pre = trained.preprocess(grasp.Frame(xyz), p)
+    u_mid = int(pre.bbox[0] + pre.bbox[2]) // 2
+    cut = grasp.Frame(xyz[:, :u_mid + 1])  # a view in place, the object's right half outside
+    r = trained.orient(cut, p)
+    pc = trained.preprocess(cut, p)
+    assert r.truncated and pc.truncated and pc.bbox[2] == u_mid
+    w, h = pc.bbox[2] - pc.bbox[0] + 1, pc.bbox[3] - pc.bbox[1] + 1
+    assert r.border_fraction == pytest.approx(h / (2 * (w + h))) == pc.border_fraction
+
+
+def test_a_sliver_is_no_object_and_the_limits_are_options(trained):
+    xyz, _ = scene()
+    flat = np.full((120, 160, 3), np.nan, np.float32)
+    v, u = np.mgrid[0:120, 0:160]
+    flat[..., 0] = 0.4 + 0.002 * v
+    flat[..., 1] = -0.16 + 0.002 * u
+    flat[..., 2] = np.where((abs(v - 60) < 8) & (abs(u - 80) < 20), 0.015, 0.0)  # 1.5 cm high
+    p = np.array([0.52, 0.0, 0.015])
+    with pytest.raises(grasp.NoObjectError, match="too small"):
+        trained.orient(grasp.Frame(flat), p)
+    o = grasp.PreprocessOptions()
+    assert (o.min_object_height, o.min_object_pixels) == (0.025, 8)
+    o.min_object_height = 0.01
+    assert trained.preprocess(grasp.Frame(flat), p, o).kept > 100

@@ -63,10 +63,20 @@ nlohmann::json preprocess_json(const grasp_preprocess_result& r) {
           {"table_plane", {r.table_plane[0], r.table_plane[1], r.table_plane[2], r.table_plane[3]}},
           {"object_mean", {r.object_mean[0], r.object_mean[1], r.object_mean[2]}},
           {"bbox", {r.bbox[0], r.bbox[1], r.bbox[2], r.bbox[3]}},
+          {"truncated", r.truncated != 0},
+          {"border_fraction", r.border_fraction},
           {"working_from_frame", std::vector<double>(r.working_from_frame, r.working_from_frame + 16)}};
 }
 
 const std::vector<std::string> kCameraFlags = {"--cloud", "--capture", "--camera", "--camera-config", "--extrinsics"};
+
+// One line on stderr when the object touches the image border (grasp.h: what to do about it).
+void warn_if_truncated(uint32_t truncated, double border_fraction) {
+  if (truncated)
+    std::fprintf(stderr, "grasp: warning: the object touches the image border (%.0f%% of its box's outline): "
+                         "it may be cut, and the result describes the part in view; re-capture with the "
+                         "whole object in view\n", border_fraction * 100);
+}
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -101,6 +111,7 @@ int cmd_segment(int argc, char** argv) {
   if (a.has("--out")) check(grasp_frame_write_pcd(&f, mask.data(), a.get("--out").c_str()), "cannot write " + a.get("--out"));
   nlohmann::json j = preprocess_json(r);
   j["frame"] = f.coords == GRASP_COORDS_BASE ? "base" : "camera";
+  warn_if_truncated(r.truncated, r.border_fraction);
   if (a.has("--json")) {
     print_json(j);
   } else {
@@ -162,6 +173,7 @@ int cmd_orient(int argc, char** argv) {
   r.struct_size = sizeof r;
   check(grasp_orient(ctx.get(), &f, p, &o, &r), "orienting");
   std::vector<double> pose(r.pose, r.pose + 16), q(r.q, r.q + r.dof);
+  warn_if_truncated(r.truncated, r.border_fraction);
   if (a.has("--json")) {
     nlohmann::json j = {{"class", r.class_name},
                         {"class_id", r.class_id},
@@ -171,6 +183,8 @@ int cmd_orient(int argc, char** argv) {
                         {"demonstration", r.demonstration},
                         {"pose", pose},
                         {"frame", f.coords == GRASP_COORDS_BASE ? "base" : "camera"},
+                        {"truncated", r.truncated != 0},
+                        {"border_fraction", r.border_fraction},
                         {"timing_ns", {{"preprocess", r.ns_preprocess}, {"classify", r.ns_classify},
                                        {"rotation", r.ns_rotation}, {"approach", r.ns_approach},
                                        {"ik", r.ns_ik}, {"total", r.ns_total}}}};
