@@ -21,6 +21,8 @@ add_library(grasp_core STATIC
 target_include_directories(grasp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+# plugins/common: header-only helpers shared with the drivers (strict JSON).
+target_include_directories(grasp_core PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(grasp_core PUBLIC GRASP_BUILDING_LIBRARY)
 grasp_target_warnings(grasp_core)

@@ -2,9 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
+#include "common/strict_json.h"
 #include "presets.h"
 
 namespace grasp::arm_dh {
@@ -23,6 +25,19 @@ void only_keys(const json& object, std::initializer_list<const char*> keys, cons
   }
 }
 
+// Magnitudes a configuration may hold: lengths within ±100 m and angles within ±4π, so that
+// forward kinematics stays well-conditioned (a base at 1e308 m was accepted, and made every
+// pose non-finite). A robot arm is a few metres; a joint turns a few times around at most.
+constexpr double kMaxLength = 100.0;     // metres
+constexpr double kMaxAngle = 4 * M_PI;   // radians
+
+void require_within(double v, double limit, const std::string& what, const char* unit) {
+  if (std::abs(v) <= limit) return;
+  char value[32];
+  std::snprintf(value, sizeof value, "%g", v);
+  bad(what + " = " + value + " is outside ±" + (limit == kMaxAngle ? "4π" : "100") + " " + unit);
+}
+
 double number(const json& object, const char* key, const std::string& where, double fallback, bool required) {
   const auto it = object.find(key);
   if (it == object.end()) {
@@ -35,6 +50,26 @@ double number(const json& object, const char* key, const std::string& where, dou
   return v;
 }
 
+double length(const json& object, const char* key, const std::string& where, double fallback, bool required) {
+  const double v = number(object, key, where, fallback, required);
+  require_within(v, kMaxLength, where + "." + key, "m");
+  return v;
+}
+
+double angle(const json& object, const char* key, const std::string& where, double fallback, bool required) {
+  const double v = number(object, key, where, fallback, required);
+  require_within(v, kMaxAngle, where + "." + key, "rad");
+  return v;
+}
+
+// A count within [lo, hi], checked before it is converted to an int.
+int count(const json& object, const char* key, const std::string& where, int fallback, int lo, int hi) {
+  const double v = number(object, key, where, fallback, false);
+  if (!(v >= lo && v <= hi && v == std::floor(v)))
+    bad(where + "." + key + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+  return int(v);
+}
+
 std::string text(const json& object, const char* key, const std::string& where, const char* fallback) {
   const auto it = object.find(key);
   if (it == object.end()) return fallback;
@@ -44,10 +79,10 @@ std::string text(const json& object, const char* key, const std::string& where, 
 
 DhRow parse_row(const json& j, const std::string& where) {
   DhRow row;
-  row.a = number(j, "a", where, 0, false);
-  row.alpha = number(j, "alpha", where, 0, false);
-  row.d = number(j, "d", where, 0, false);
-  row.theta = number(j, "theta", where, 0, false);
+  row.a = length(j, "a", where, 0, false);
+  row.alpha = angle(j, "alpha", where, 0, false);
+  row.d = length(j, "d", where, 0, false);
+  row.theta = angle(j, "theta", where, 0, false);
   return row;
 }
 
@@ -60,6 +95,7 @@ Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
       m(k / 4, k % 4) = j[k].get<double>();
     }
     if (!m.allFinite()) bad(where + " must be finite");
+    for (int k = 0; k < 3; ++k) require_within(m(k, 3), kMaxLength, where + " translation", "m");
     const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
     if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || r.determinant() < 0 ||
         m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
@@ -77,6 +113,8 @@ Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
       v[k] = (*it)[k].get<double>();
     }
     if (!v.allFinite()) bad(where + "." + key + " must be finite");
+    for (int k = 0; k < 3; ++k)
+      require_within(v[k], key[0] == 'x' ? kMaxLength : kMaxAngle, where + "." + key, key[0] == 'x' ? "m" : "rad");
     return v;
   };
   const Eigen::Vector3d xyz = vec3("xyz"), rpy = vec3("rpy");
@@ -104,7 +142,7 @@ ArmConfig parse_config(const std::string& json_text) {
 static ArmConfig parse_config_checked(const std::string& json_text) {
   json user;
   try {
-    user = json::parse(json_text.empty() ? std::string("{}") : json_text);
+    user = grasp::json::parse_strict(json_text.empty() ? std::string("{}") : json_text);
   } catch (const json::exception& e) {
     bad(std::string("configuration is not valid JSON: ") + e.what());
   }
@@ -147,8 +185,8 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
     const std::string type = text(joints[i], "type", where, "revolute");
     if (type == "prismatic") j.prismatic = true;
     else if (type != "revolute") bad(where + ".type must be \"revolute\" or \"prismatic\"");
-    j.lower = number(joints[i], "lower", where, 0, true);
-    j.upper = number(joints[i], "upper", where, 0, true);
+    j.lower = j.prismatic ? length(joints[i], "lower", where, 0, true) : angle(joints[i], "lower", where, 0, true);
+    j.upper = j.prismatic ? length(joints[i], "upper", where, 0, true) : angle(joints[i], "upper", where, 0, true);
     if (!(j.lower < j.upper)) bad(where + " needs lower < upper");
     chain.joints.push_back(j);
   }
@@ -181,14 +219,14 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
   if (config.contains("ik")) {
     const json& ik = config["ik"];
     only_keys(ik, {"max_iterations", "max_starts", "extra_starts", "position_tolerance", "orientation_tolerance"}, "ik");
-    out.ik.max_iterations = int(number(ik, "max_iterations", "ik", out.ik.max_iterations, false));
-    out.ik.max_starts = int(number(ik, "max_starts", "ik", out.ik.max_starts, false));
-    out.ik.extra_starts = int(number(ik, "extra_starts", "ik", out.ik.extra_starts, false));
+    out.ik.max_iterations = count(ik, "max_iterations", "ik", out.ik.max_iterations, 1, 1000000);
+    out.ik.max_starts = count(ik, "max_starts", "ik", out.ik.max_starts, 1, 10000);
+    out.ik.extra_starts = count(ik, "extra_starts", "ik", out.ik.extra_starts, 0, 10000);
     out.ik.position_tolerance = number(ik, "position_tolerance", "ik", out.ik.position_tolerance, false);
     out.ik.orientation_tolerance = number(ik, "orientation_tolerance", "ik", out.ik.orientation_tolerance, false);
-    if (out.ik.max_iterations < 1 || out.ik.max_starts < 1 || out.ik.extra_starts < 0 ||
-        !(out.ik.position_tolerance > 0) || !(out.ik.orientation_tolerance > 0))
-      bad("ik: iterations and starts must be >= 1, extra_starts >= 0, tolerances > 0");
+    if (!(out.ik.position_tolerance > 0 && out.ik.position_tolerance <= 1) ||
+        !(out.ik.orientation_tolerance > 0 && out.ik.orientation_tolerance <= 1))
+      bad("ik: tolerances must be in (0, 1] (metres, radians)");
   }
   return out;
 }

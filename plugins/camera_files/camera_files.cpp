@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "capture.h"
+#include "common/strict_json.h"
 #include "grasp/plugin.h"
 
 namespace {
@@ -97,7 +98,7 @@ std::vector<Recording> find_recordings(const std::string& path) {
 CameraFiles* open_camera(const std::string& config_text) {
   nlohmann::json config;
   try {
-    config = nlohmann::json::parse(config_text);
+    config = grasp::json::parse_strict(config_text);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
   }

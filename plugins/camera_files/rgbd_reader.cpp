@@ -3,12 +3,14 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sys/stat.h>
 
 #include "capture.h"
+#include "common/strict_json.h"
 
 namespace grasp::camera_files {
 namespace {
@@ -27,12 +29,17 @@ Intrinsics read_intrinsics(const std::string& folder) {
   const std::string file = folder + "/intrinsics.json";
   std::ifstream in(file);
   if (!in) throw ReadError("cannot open '" + file + "'");
+  std::stringstream text;
+  text << in.rdbuf();
   nlohmann::json j;
   try {
-    in >> j;
+    j = json::parse_strict(text.str());
   } catch (const nlohmann::json::exception& e) {
     throw FormatError("'" + file + "' is not valid JSON: " + e.what());
+  } catch (const json::DuplicateKey& e) {
+    throw FormatError("'" + file + "': " + e.what());
   }
+  if (!j.is_object()) throw FormatError("'" + file + "' must hold a JSON object");
   Intrinsics out;
   auto num = [&](const char* key, bool required, double fallback) {
     if (!j.contains(key)) {

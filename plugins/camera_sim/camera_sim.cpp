@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/strict_json.h"
 #include "grasp/plugin.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
@@ -71,7 +72,7 @@ int open_camera(const char* config_json, void** out_handle) {
   try {
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
+      j = grasp::json::parse_strict(config_json && *config_json ? config_json : "{}");
     } catch (const nlohmann::json::exception& e) {
       throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
     }

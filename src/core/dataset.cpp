@@ -47,6 +47,11 @@ uint32_t Dataset::intern(std::string_view name, bool* created) {
   return static_cast<uint32_t>(classes_.size() - 1);
 }
 
+uint32_t Dataset::add_class(std::string_view class_name) {
+  bool created = false;
+  return intern(class_name, &created);
+}
+
 void Dataset::rollback_class(bool created) {
   if (created) classes_.pop_back();
 }

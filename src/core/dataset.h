@@ -58,6 +58,10 @@ class Dataset {
   uint32_t add_demonstration(std::string_view class_name, double alpha, const Eigen::Matrix4d& pose,
                              DemoReference reference, const Eigen::Vector3d& object_mean);
 
+  // Declare a class (name checked as for views) without a record; returns its index. An
+  // existing name returns its index. Throws kInvalidArgument (bad name, limits).
+  uint32_t add_class(std::string_view class_name);
+
   size_t class_count() const { return classes_.size(); }
   size_t view_count() const { return views_.size(); }
   size_t demonstration_count() const { return demos_.size(); }

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/random.h"
+#include "common/strict_json.h"
 
 namespace grasp {
 
@@ -254,8 +255,10 @@ Dataset load_dataset(const std::string& folder) {
   const std::string index = folder + "/dataset.json";
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_file(index));
+    j = json::parse_strict(read_file(index));
   } catch (const nlohmann::json::exception& e) {
+    fail(Status::kCorrupt, index + ": " + e.what());
+  } catch (const json::DuplicateKey& e) {
     fail(Status::kCorrupt, index + ": " + e.what());
   }
   auto corrupt = [&](const std::string& why) { fail(Status::kCorrupt, index + ": " + why); };
@@ -274,6 +277,36 @@ Dataset load_dataset(const std::string& folder) {
   };
   Dataset ds;
   try {
+    // The classes, in their order (docs/dataset-format.md): every record's class must be one of
+    // them and each of them some record's. Without the list, classes are numbered in order of
+    // first appearance.
+    const nlohmann::json& classes = field(j, "classes");
+    const bool declared = !classes.is_null();
+    if (declared) {
+      if (!classes.is_array()) corrupt("\"classes\" must be an array of class names");
+      if (classes.size() > kMaxClasses)
+        corrupt("\"classes\" lists " + std::to_string(classes.size()) + " classes, more than the " +
+                std::to_string(kMaxClasses) + " a dataset may have");
+      for (size_t c = 0; c < classes.size(); ++c) {
+        if (!classes[c].is_string()) corrupt("classes[" + std::to_string(c) + "] is not a string");
+        const std::string& name = classes[c].get_ref<const std::string&>();
+        if (ds.find_class(name) >= 0) corrupt("\"classes\" lists '" + name + "' twice");
+        try {
+          ds.add_class(name);
+        } catch (const Error& e) {
+          corrupt("classes[" + std::to_string(c) + "]: " + e.what());
+        }
+      }
+    }
+    std::vector<bool> used(ds.class_count(), false);
+    auto known_class = [&](const nlohmann::json& name, const std::string& where) {
+      const std::string& n = name.get_ref<const std::string&>();
+      if (!declared) return n;
+      const int id = ds.find_class(n);
+      if (id < 0) corrupt(where + ": class '" + n + "' is not in \"classes\"");
+      used[size_t(id)] = true;
+      return n;
+    };
     size_t vi = 0;
     for (const auto& v : j["views"]) {
       const std::string where = "view " + std::to_string(vi++);
@@ -282,8 +315,8 @@ Dataset load_dataset(const std::string& folder) {
       const std::string file = field(v, "file").get<std::string>();
       if (file.find("..") != std::string::npos || file.empty() || file[0] == '/')
         corrupt(where + ": file " + file + " is outside the dataset");
-      ds.add_view(field(v, "class").get<std::string>(), field(v, "alpha").get<double>(),
-                  read_pcd(folder + "/" + file, Coords::kBase));
+      const std::string name = known_class(field(v, "class"), where);
+      ds.add_view(name, field(v, "alpha").get<double>(), read_pcd(folder + "/" + file, Coords::kBase));
     }
     size_t k = 0;
     for (const auto& d : j["demonstrations"]) {
@@ -310,12 +343,15 @@ Dataset load_dataset(const std::string& folder) {
       } else if (ref_name != "view") {
         fail(Status::kCorrupt, where + ": reference must be \"view\" or \"mean\"");
       }
+      const std::string name = known_class(field(d, "class"), "demonstration " + std::to_string(k - 1));
       try {
-        ds.add_demonstration(field(d, "class").get<std::string>(), field(d, "alpha").get<double>(), pose, ref, mean);
+        ds.add_demonstration(name, field(d, "alpha").get<double>(), pose, ref, mean);
       } catch (const Error& e) {
         fail(Status::kCorrupt, where + ": " + e.what());
       }
     }
+    for (size_t c = 0; c < used.size(); ++c)
+      if (!used[c]) corrupt("class '" + ds.class_name(c) + "' of \"classes\" has no view or demonstration");
   } catch (const nlohmann::json::exception& e) {
     fail(Status::kCorrupt, index + ": malformed index: " + e.what());
   } catch (const Error& e) {

@@ -269,3 +269,75 @@ TEST(Dataset, SavesAndLoadsFolders) {
   EXPECT_EQ(grasp_dataset_save(ds.get(), nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_dataset_save(ds.get(), "/proc/no/such/place"), GRASP_E_IO);
 }
+
+// dataset.json is read as docs/dataset-format.md says: a repeated key, or a "classes" list that
+// does not name exactly the records' classes, is a corrupt index naming what is wrong.
+TEST(Dataset, AnIndexWithRepeatedKeysOrWrongClassesIsCorrupt) {
+  auto ds = make_dataset();
+  TestFrame f;
+  ASSERT_EQ(grasp_dataset_add_view(ds.get(), "mug", 0.25, &f.frame, nullptr), GRASP_OK);
+  ASSERT_EQ(grasp_dataset_add_view(ds.get(), "can", 0.5, &f.frame, nullptr), GRASP_OK);
+  const std::string dir = testing::TempDir() + "/capi_dataset_index";
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ASSERT_EQ(grasp_dataset_save(ds.get(), dir.c_str()), GRASP_OK) << last_error();
+  const std::string index = dir + "/dataset.json";
+  std::string original;
+  {
+    FILE* in = std::fopen(index.c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) original.append(buf, n);
+    std::fclose(in);
+  }
+  const auto load_with = [&](const std::string& text) {
+    FILE* out = std::fopen(index.c_str(), "wb");
+    std::fwrite(text.data(), 1, text.size(), out);
+    std::fclose(out);
+    grasp_dataset* back = nullptr;
+    const int rc = grasp_dataset_load(dir.c_str(), &back);
+    grasp_dataset_destroy(back);
+    return rc;
+  };
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = original;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  ASSERT_EQ(load_with(original), GRASP_OK) << last_error();
+  const size_t classes_at = original.find("\"classes\"");
+  ASSERT_NE(classes_at, std::string::npos);
+  const size_t classes_end = original.find(']', classes_at) + 1;
+  const std::string classes = original.substr(classes_at, classes_end - classes_at);
+  // A second "views" (which made eval report 0 views) and a second "version".
+  EXPECT_EQ(load_with(replaced(classes, classes + ", \"views\": []")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("the key 'views' appears twice"), std::string::npos) << last_error();
+  EXPECT_EQ(load_with(replaced("\"version\"", "\"version\": 1, \"version\"")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("'version' appears twice"), std::string::npos) << last_error();
+  // A view of a class the list does not have (it became class 0).
+  EXPECT_EQ(load_with(replaced("\"class\": \"can\"", "\"class\": \"zzz\"")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("class 'zzz' is not in \"classes\""), std::string::npos) << last_error();
+  // Empty names, a newline in a name, a repeated name, a class without records, too many.
+  EXPECT_EQ(load_with(replaced(classes, "\"classes\": [\"mug\", \"can\", \"\"]")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("classes[2]: class name is empty"), std::string::npos) << last_error();
+  EXPECT_EQ(load_with(replaced(classes, "\"classes\": [\"mug\", \"can\", \"a\\nb\"]")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("control character"), std::string::npos) << last_error();
+  EXPECT_EQ(load_with(replaced(classes, "\"classes\": [\"mug\", \"can\", \"mug\"]")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("lists 'mug' twice"), std::string::npos) << last_error();
+  EXPECT_EQ(load_with(replaced(classes, "\"classes\": [\"mug\", \"can\", \"bowl\"]")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("class 'bowl' of \"classes\" has no view or demonstration"), std::string::npos)
+      << last_error();
+  std::string many = "\"classes\": [\"mug\", \"can\"";
+  for (int c = 0; c < 2000; ++c) many += ", \"c" + std::to_string(c) + "\"";
+  EXPECT_EQ(load_with(replaced(classes, many + "]")), GRASP_E_CORRUPT);
+  EXPECT_NE(last_error().find("lists 2002 classes, more than the 1024"), std::string::npos) << last_error();
+  // The classes' order is the list's.
+  ASSERT_EQ(load_with(replaced(classes, "\"classes\": [\"can\", \"mug\"]")), GRASP_OK) << last_error();
+  grasp_dataset* back = nullptr;
+  ASSERT_EQ(grasp_dataset_load(dir.c_str(), &back), GRASP_OK);
+  DatasetPtr owned(back);
+  const char* first = nullptr;
+  ASSERT_EQ(grasp_dataset_class_name(back, 0, &first), GRASP_OK);
+  EXPECT_STREQ(first, "can");
+}

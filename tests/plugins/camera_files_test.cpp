@@ -240,6 +240,11 @@ TEST(CameraFiles, RefusesAPngLargerThanItsIntrinsicsBeforeDecoding) {
   write_temp("huge_png/depth.png", "GIF89a not a png at all, but long enough to be read");
   EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(message().find("is not a PNG file"), std::string::npos) << message();
+  // intrinsics.json with a repeated key.
+  write_temp("huge_png/intrinsics.json", R"({"width": 4, "height": 3, "fx": 500, "fx": 600, "fy": 500, "cx": 2, "cy": 1.5})");
+  grasp_camera* other = nullptr;
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &other), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("the key 'fx' appears twice"), std::string::npos) << message();
 }
 
 TEST(CameraFiles, RefusesBadConfigurations) {

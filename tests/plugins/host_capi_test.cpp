@@ -420,6 +420,34 @@ TEST(ArmDh, BadConfigurationIsAnInvalidArgumentThatNamesTheKey) {
   EXPECT_EQ(arm, nullptr);
 }
 
+// A key given twice is refused, naming it (a plain JSON parse keeps the last: the first of
+// these opened a Panda); magnitudes no arm has are refused before they reach the kinematics.
+TEST(ArmDh, RepeatedKeysAndImpossibleMagnitudesAreRefused) {
+  grasp_arm* arm = nullptr;
+  EXPECT_EQ(grasp_arm_open("arm_dh", R"({"preset": "wam7", "preset": "panda"})", &arm), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("the key 'preset' appears twice"), std::string::npos) << message();
+  EXPECT_EQ(grasp_arm_open("arm_dh", R"({"preset": "wam7", "base": {"xyz": [0, 0, 0], "xyz": [1, 0, 0]}})", &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("the key 'base.xyz' appears twice"), std::string::npos) << message();
+  EXPECT_EQ(grasp_arm_open("arm_dh", R"({"preset": "wam7", "base": {"xyz": [1e308, 0, 0]}})", &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("base.xyz = 1e+308 is outside ±100 m"), std::string::npos) << message();
+  EXPECT_EQ(grasp_arm_open("arm_dh", R"({"joints": [{"a": 0.1, "theta": 1e9, "lower": -1, "upper": 1}]})", &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("joints[0].theta = 1e+09 is outside ±4π rad"), std::string::npos) << message();
+  EXPECT_EQ(grasp_arm_open("arm_dh", R"({"preset": "wam7", "ik": {"max_starts": 1e300}})", &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("ik.max_starts must be an integer in 1..10000"), std::string::npos) << message();
+  EXPECT_EQ(arm, nullptr);
+  // Repeated keys in the other drivers' configurations.
+  grasp_camera* cam = nullptr;
+  EXPECT_EQ(grasp_camera_open("camera_sim", R"({"object": "mug", "object": "drill"})", &cam), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("the key 'object' appears twice"), std::string::npos) << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", R"({"path": "a.pcd", "path": "b.pcd"})", &cam), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("the key 'path' appears twice"), std::string::npos) << message();
+  EXPECT_EQ(cam, nullptr);
+}
+
 TEST(CameraSim, BadConfigurationIsAnInvalidArgumentThatNamesTheKey) {
   grasp_camera* cam = nullptr;
   for (const char* key : {"object", "stand_up", "x", "y", "theta", "turntable_step", "camera", "noise", "seed"}) {

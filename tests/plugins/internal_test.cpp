@@ -143,7 +143,7 @@ TEST(ArmDhConfig, RefusesMistakesWithAMessage) {
   EXPECT_NE(message_of("{\"preset\": \"panda\", \"initial_joints\": [0,0,0,0,0,0,0]}").find("outside the joint limits"),
             std::string::npos);
   EXPECT_NE(message_of("{\"preset\": \"wam7\", \"base\": [1,0,0]}").find("16 numbers"), std::string::npos);
-  EXPECT_NE(message_of("{\"preset\": \"wam7\", \"ik\": {\"max_starts\": 0}}").find("ik:"), std::string::npos);
+  EXPECT_NE(message_of("{\"preset\": \"wam7\", \"ik\": {\"max_starts\": 0}}").find("ik.max_starts must be"), std::string::npos);
   EXPECT_EQ(message_of("{\"preset\": \"wam7\", \"ik\": {\"max_starts\": 8}}"), "(accepted)");
 }
 

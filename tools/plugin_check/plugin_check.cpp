@@ -49,6 +49,9 @@ bool expect(bool ok, const std::string& check, const std::string& detail = "") {
 
 std::string error_text() { return grasp_error_message(); }
 
+// A driver's last_error text; a NULL one (a driver bug: it must never be NULL) is said so.
+std::string driver_text(const char* text) { return text ? text : "(last_error returned NULL)"; }
+
 // ---- handshake ------------------------------------------------------------------------------
 
 constexpr size_t kFirstCameraTable = offsetof(grasp_camera_plugin_api, capture) + sizeof(void*);
@@ -128,15 +131,18 @@ template <class Api, class Info>
 void* open_and_describe(const Api& api, const std::string& config, const char* kind, Info* out) {
   const std::string k = kind;
   void* handle = nullptr;
-  if (!expect(api.open(config.c_str(), &handle) == GRASP_PLUGIN_OK && handle != nullptr, k + " open",
-              std::string(api.last_error(nullptr) ? api.last_error(nullptr) : "")))
-    return nullptr;
+  // The open runs before its message is read (as one call's arguments, the two were
+  // unsequenced, and the message could be the previous probe's).
+  const int rc = api.open(config.c_str(), &handle);
+  const std::string why = rc == GRASP_PLUGIN_OK ? "returned a NULL handle" : driver_text(api.last_error(nullptr));
+  if (!expect(rc == GRASP_PLUGIN_OK && handle != nullptr, k + " open", why)) return nullptr;
   alignas(8) unsigned char buffer[2048];
   static_assert(sizeof(Info) < sizeof(buffer), "canary buffer too small");
   std::memset(buffer, 0xA5, sizeof buffer);
   auto* info = reinterpret_cast<Info*>(buffer);
   info->struct_size = sizeof(Info);
-  expect(api.describe(handle, info) == GRASP_PLUGIN_OK, k + " describe", api.last_error(handle));
+  const int described = api.describe(handle, info);
+  expect(described == GRASP_PLUGIN_OK, k + " describe", driver_text(api.last_error(handle)));
   expect(info->struct_size == sizeof(Info) && canary_intact(buffer, sizeof(Info), sizeof buffer),
          k + " describe writes within struct_size", "wrote past the struct or changed struct_size");
   *out = *info;
@@ -161,7 +167,7 @@ void check_camera(const char* file, const grasp_camera_plugin_api& api, const st
   auto* frame = reinterpret_cast<grasp_plugin_frame*>(buffer);
   frame->struct_size = 16;
   const int rc = api.capture(handle, frame);
-  expect(rc == GRASP_PLUGIN_OK, "camera capture", rc == GRASP_PLUGIN_OK ? "" : api.last_error(handle));
+  expect(rc == GRASP_PLUGIN_OK, "camera capture", rc == GRASP_PLUGIN_OK ? "" : driver_text(api.last_error(handle)));
   expect(frame->struct_size == 16 && canary_intact(buffer, 16, sizeof buffer),
          "camera capture honours a small struct_size (16)", "wrote past byte 16");
   api.close(handle);
