@@ -359,7 +359,10 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint
  * (one organized binary PCD per view, base frame, metres, readable by PCL) — the format is
  * described in docs/dataset-format.md.
  * Crash-safe: the new files are written beside the old ones and dataset.json is replaced last,
- * so an interrupted save leaves the previous dataset or the new one, complete.
+ * so an interrupted save leaves the previous dataset or the new one, complete. What crashed
+ * or failed saves left (their view files and temporaries) is removed by the next save into
+ * the folder; a save that fails removes the views it wrote. Saves into one folder take turns
+ * (a file lock; a save waits up to 10 s for another, then fails with GRASP_E_IO).
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (naming the path). */
 GRASP_API int grasp_dataset_save(const grasp_dataset *dataset, const char *folder);
 
@@ -764,7 +767,9 @@ GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const doubl
 
 /* Write the trained model to `path` (UTF-8 file name). The file is written beside its
  * destination under a temporary name, flushed to disk and renamed over `path`: a crash at
- * any moment leaves either the old file or the new one, complete.
+ * any moment leaves either the old file or the new one, complete. The temporary name
+ * (".grasp-tmp.<pid>.<n>") does not grow with `path`, and temporaries that killed processes
+ * left in that folder are removed by the next save into it.
  * Thread safety: may run concurrently with orient calls on the context.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_NOT_TRAINED, GRASP_E_IO. */
 GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);

@@ -1,9 +1,13 @@
 #include "core/dataset_io.h"
 
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -38,6 +42,80 @@ std::string generation_token() {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng.next()));
   return std::string(buf, 12);
+}
+
+// Saves into one folder are serialised: the folder is flock()ed while a save runs, so that a
+// view file of this library's naming that the committed index does not list is a leftover of a
+// save that crashed or failed, never one in progress. Waits up to 10 s for another save.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& folder) {
+    fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) fail(Status::kIo, "cannot open folder " + folder + ": " + std::strerror(errno));
+    for (int tries = 0; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++tries) {
+      if (errno != EWOULDBLOCK || tries == 200) {
+        ::close(fd_);
+        fail(Status::kIo, "cannot lock " + folder + " for saving (another process has been saving a dataset "
+                                                    "there for 10 s)");
+      }
+      ::usleep(50000);
+    }
+  }
+  ~FolderLock() { ::close(fd_); }  // releases the lock
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// A view file name as save_dataset writes them: <12 hex digits>-<6 or more digits>.pcd.
+bool is_view_file_name(const std::string& f) {
+  if (f.size() < 12 + 1 + 6 + 4 || f.compare(f.size() - 4, 4, ".pcd") != 0 || f[12] != '-') return false;
+  for (size_t i = 0; i < 12; ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(f[i]))) return false;
+  for (size_t i = 13; i + 4 < f.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(f[i]))) return false;
+  return true;
+}
+
+// Removes what earlier saves into `folder` left when they crashed or failed: their
+// temporaries, and view files the committed dataset.json does not list (all of them when there
+// is no index yet). With an index that cannot be read, view files are left alone.
+void remove_leftovers(const std::string& folder) {
+  remove_stale_temporaries(folder);
+  remove_stale_temporaries(folder + "/views");
+  std::vector<std::string> committed;
+  struct stat st;
+  const std::string index = folder + "/dataset.json";
+  if (::stat(index.c_str(), &st) == 0) {
+    try {
+      const nlohmann::json j = nlohmann::json::parse(read_file(index));
+      for (const auto& v : j.at("views")) committed.push_back(v.at("file").get<std::string>());
+    } catch (const std::exception&) {
+      return;
+    }
+  }
+  std::sort(committed.begin(), committed.end());
+  DIR* dir = ::opendir((folder + "/views").c_str());
+  if (dir == nullptr) return;
+  while (const dirent* e = ::readdir(dir)) {
+    const std::string f = e->d_name;
+    if (is_view_file_name(f) && !std::binary_search(committed.begin(), committed.end(), "views/" + f))
+      ::unlink((folder + "/views/" + f).c_str());
+  }
+  ::closedir(dir);
+}
+
+// Removes the view files of generation `gen` (a save that failed before its commit).
+void remove_generation(const std::string& folder, const std::string& gen) {
+  DIR* dir = ::opendir((folder + "/views").c_str());
+  if (dir == nullptr) return;
+  while (const dirent* e = ::readdir(dir)) {
+    const std::string f = e->d_name;
+    if (is_view_file_name(f) && f.compare(0, 12, gen) == 0) ::unlink((folder + "/views/" + f).c_str());
+  }
+  ::closedir(dir);
 }
 
 float pack_rgb(const uint8_t* c) {
@@ -204,6 +282,8 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   require(!folder.empty(), "dataset folder is empty");
   make_folder(folder);
   make_folder(folder + "/views");
+  const FolderLock lock(folder);
+  remove_leftovers(folder);
   // The previous generation, removed once the new one is in place.
   const std::string gen = generation_token();
   nlohmann::json j;
@@ -216,11 +296,16 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   for (size_t c = 0; c < ds.class_count(); ++c) j["classes"].push_back(ds.class_name(c));
   j["views"] = nlohmann::json::array();
   char name[64];
-  for (size_t i = 0; i < ds.view_count(); ++i) {
-    const View& v = ds.view(i);
-    std::snprintf(name, sizeof name, "views/%s-%06zu.pcd", gen.c_str(), i);
-    write_pcd(v.frame.view(), folder + "/" + name);
-    j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", name}});
+  try {
+    for (size_t i = 0; i < ds.view_count(); ++i) {
+      const View& v = ds.view(i);
+      std::snprintf(name, sizeof name, "views/%s-%06zu.pcd", gen.c_str(), i);
+      write_pcd(v.frame.view(), folder + "/" + name);
+      j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", name}});
+    }
+  } catch (...) {
+    remove_generation(folder, gen);  // a failed save (a full disk) leaves the previous dataset only
+    throw;
   }
   j["demonstrations"] = nlohmann::json::array();
   for (const Demonstration& d : ds.demonstrations()) {
@@ -235,15 +320,19 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
       rec["object_mean"] = {d.object_mean.x(), d.object_mean.y(), d.object_mean.z()};
     j["demonstrations"].push_back(std::move(rec));
   }
-  write_file_atomically(folder + "/dataset.json", j.dump(1) + "\n");  // the commit point
+  try {
+    write_file_atomically(folder + "/dataset.json", j.dump(1) + "\n");  // the commit point
+  } catch (...) {
+    remove_generation(folder, gen);
+    throw;
+  }
 
   // Remove files of other generations (the previous dataset, and leftovers of crashed writes).
   const std::string prefix = gen + "-";
   if (DIR* dir = ::opendir((folder + "/views").c_str())) {
     while (dirent* e = ::readdir(dir)) {
       const std::string f = e->d_name;
-      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".pcd") == 0 && f.rfind(prefix, 0) != 0 &&
-          f.find('-') == 12)
+      if (is_view_file_name(f) && f.rfind(prefix, 0) != 0)
         ::unlink((folder + "/views/" + f).c_str());
     }
     ::closedir(dir);

@@ -394,6 +394,7 @@ void save_model(const Model& model, const std::string& path) {
   if (bytes.size() > kMaxModelBytes)
     fail(Status::kInvalidArgument, "the model is " + std::to_string(bytes.size()) + " bytes, more than the " +
                                        std::to_string(kMaxModelBytes) + " a model file may hold");
+  remove_stale_temporaries(parent_folder(path));
   write_file_atomically(path, bytes);
 }
 

@@ -5,10 +5,15 @@
 // temporary file, syncing, renaming, removing the previous generation) and between saves.
 #include <grasp/grasp.h>
 #include <gtest/gtest.h>
+#include <dirent.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstring>
+#include <vector>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +32,18 @@ using namespace grasp_test;
 constexpr int kIterations = 40;
 
 std::string err() { return grasp_error_message(); }
+
+// The names in `folder` (without "." and ".."), sorted.
+std::vector<std::string> files_in(const std::string& folder) {
+  std::vector<std::string> names;
+  if (DIR* dir = ::opendir(folder.c_str())) {
+    while (const dirent* e = ::readdir(dir))
+      if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) names.push_back(e->d_name);
+    ::closedir(dir);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 // Runs `save(k)` for k = 0, 1, 2, ... in a child process until it is killed after `delay`.
 void kill_during(const std::function<void(uint64_t)>& save, std::chrono::microseconds delay) {
@@ -91,6 +108,9 @@ TEST(CrashSafety, ModelSaveKilledAnywhereLeavesTheOldOrTheNewFile) {
   }
   RecordProperty("old_file_after_kill", saw_a);
   RecordProperty("new_file_after_kill", saw_b);
+  // The killed saves' temporaries are cleared by the next save: the model alone is left.
+  ASSERT_EQ(grasp_model_save(a.ctx, path.c_str()), GRASP_OK) << err();
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"model.grasp"});
   std::system(("rm -rf '" + dir + "'").c_str());
 }
 
@@ -142,5 +162,81 @@ TEST(CrashSafety, DatasetSaveKilledAnywhereLeavesTheOldOrTheNewDataset) {
     }
     grasp_dataset_destroy(back);
   }
+  // The next save clears what the killed ones left: its index and its own views only.
+  ASSERT_EQ(grasp_dataset_save(two.ds, dir.c_str()), GRASP_OK) << err();
+  EXPECT_EQ(files_in(dir), (std::vector<std::string>{"dataset.json", "views"}));
+  EXPECT_EQ(files_in(dir + "/views").size(), 2u);
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+// A save that fails half-way (here each file limited to 8 KB, as a full disk would stop it)
+// leaves the previous dataset, without the views it had written.
+TEST(CrashSafety, AFailedDatasetSaveLeavesThePreviousDatasetOnly) {
+  Ds small, large;
+  Scene scene(kShapes[0], 0.0);  // 200 x 150: 360 KB per view
+  std::vector<float> corner(4 * 3 * 3, 0.5f);
+  grasp_frame tiny = GRASP_FRAME_INIT;
+  tiny.width = 4;
+  tiny.height = 3;
+  tiny.xyz = corner.data();
+  ASSERT_EQ(grasp_dataset_add_view(small.ds, "slab", 0, &tiny, nullptr), GRASP_OK);
+  ASSERT_EQ(grasp_dataset_add_view(large.ds, "slab", 0, &tiny, nullptr), GRASP_OK);
+  ASSERT_EQ(grasp_dataset_add_view(large.ds, "slab", 1, &scene.frame, nullptr), GRASP_OK);
+  const std::string dir = testing::TempDir() + "/failed_dataset_save";
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ASSERT_EQ(grasp_dataset_save(small.ds, dir.c_str()), GRASP_OK) << err();
+  const std::vector<std::string> before = files_in(dir + "/views");
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // write() then fails with EFBIG instead of killing the process
+    const struct rlimit limit = {8192, 8192};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    const int rc = grasp_dataset_save(large.ds, dir.c_str());
+    std::fprintf(stderr, "%s\n", grasp_error_message());
+    _exit(rc == GRASP_E_IO ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the save should fail with GRASP_E_IO";
+  EXPECT_EQ(files_in(dir + "/views"), before);
+  grasp_dataset* back = nullptr;
+  ASSERT_EQ(grasp_dataset_load(dir.c_str(), &back), GRASP_OK) << err();
+  uint32_t views = 0;
+  EXPECT_EQ(grasp_dataset_view_count(back, &views), GRASP_OK);
+  EXPECT_EQ(views, 1u);
+  grasp_dataset_destroy(back);
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+// Temporaries of writers that died are removed by the next save into their folder; a live
+// writer's (this process's parent here) are left. Any name the file system takes can be saved:
+// the temporary's name does not grow with the destination's.
+TEST(CrashSafety, StaleTemporariesAreRemovedAndLongNamesSave) {
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
+  Ctx c;
+  grasp_train_options o = GRASP_TRAIN_OPTIONS_INIT;
+  o.svm_select = 0;
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, &o, nullptr, nullptr), GRASP_OK) << err();
+  const std::string dir = testing::TempDir() + "/stale_temporaries";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const pid_t dead = ::fork();
+  if (dead == 0) _exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string d_pid = std::to_string(dead), live = std::to_string(::getppid());
+  for (const std::string& name : {".grasp-tmp." + d_pid + ".0", "model.grasp.tmp." + d_pid + ".3",
+                                  ".grasp-tmp." + live + ".0", std::string("notes.tmp.txt")}) {
+    FILE* f = std::fopen((dir + "/" + name).c_str(), "wb");
+    std::fputs("leftover", f);
+    std::fclose(f);
+  }
+  ASSERT_EQ(grasp_model_save(c.ctx, (dir + "/model.grasp").c_str()), GRASP_OK) << err();
+  EXPECT_EQ(files_in(dir), (std::vector<std::string>{".grasp-tmp." + live + ".0", "model.grasp", "notes.tmp.txt"}));
+  // 255 bytes, the longest name a Linux file system takes.
+  const std::string longest = dir + "/" + std::string(249, 'm') + ".grasp";
+  ASSERT_EQ(grasp_model_save(c.ctx, longest.c_str()), GRASP_OK) << err();
+  EXPECT_EQ(grasp_model_load(c.ctx, longest.c_str()), GRASP_OK) << err();
   std::system(("rm -rf '" + dir + "'").c_str());
 }
