@@ -37,6 +37,10 @@ size_t check_image(const py::handle& obj, const char* name, const char* dtype_na
     throw py::type_error(std::string(name) + " must have dtype " + dtype_name + got);
   if (a.ndim() != 3 || a.shape(2) != 3)
     throw py::type_error(std::string(name) + " must have shape (height, width, 3)" + got);
+  // An empty image is a size out of range (its strides mean nothing).
+  if (a.shape(0) == 0 || a.shape(1) == 0)
+    fail(Status::kInvalidArgument, "frame size " + std::to_string(a.shape(1)) + " × " + std::to_string(a.shape(0)) +
+                                       " is outside 1.." + std::to_string(kMaxFrameSide));
   const py::ssize_t item = py::ssize_t(sizeof(T));
   if (a.strides(2) != item || (a.shape(1) > 1 && a.strides(1) != 3 * item))
     throw py::type_error(std::string(name) +

@@ -105,6 +105,19 @@ extrinsics are known, else SENSOR.
 Raises:
     PluginError (driver failure, or a frame that does not match the description).
 )doc")
+      .def("close", [](PluginCamera& c) {
+             py::gil_scoped_release nogil;
+             c.close();
+           }, R"doc(
+Close the camera now, releasing the driver's handle and buffers (otherwise done when the object
+is garbage-collected). A second close does nothing; capture() afterwards raises
+InvalidArgumentError. ``with Camera.open(...) as cam:`` closes it at the end of the block.
+)doc")
+      .def("__enter__", [](PluginCamera& c) -> PluginCamera& { return c; }, py::return_value_policy::reference)
+      .def("__exit__", [](PluginCamera& c, const py::object&, const py::object&, const py::object&) {
+             py::gil_scoped_release nogil;
+             c.close();
+           })
       .def("__repr__", [](const PluginCamera& c) {
         return "Camera(" + c.library().describe() + ", " + std::to_string(c.info().width) + "×" +
                std::to_string(c.info().height) + ")";
@@ -193,6 +206,19 @@ Raises:
              py::gil_scoped_release nogil;
              a.teach_set_joints(j.data());
            }, py::arg("q"), "In teach mode, play the operator moving the arm to q (when the driver supports it).")
+      .def("close", [](PluginArm& a) {
+             py::gil_scoped_release nogil;
+             a.close();
+           }, R"doc(
+Close the arm now (it is left where it is), releasing the driver's handle. A second close does
+nothing; other calls afterwards raise InvalidArgumentError. ``with Arm.open(...) as arm:``
+closes it at the end of the block.
+)doc")
+      .def("__enter__", [](PluginArm& a) -> PluginArm& { return a; }, py::return_value_policy::reference)
+      .def("__exit__", [](PluginArm& a, const py::object&, const py::object&, const py::object&) {
+             py::gil_scoped_release nogil;
+             a.close();
+           })
       .def("__repr__", [](const PluginArm& a) {
         return "Arm(" + a.library().describe() + ", " + std::to_string(a.dof()) + " joints)";
       });

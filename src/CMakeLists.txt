@@ -35,6 +35,7 @@ add_library(grasp_plugins STATIC
   plugins/camera.cpp
   plugins/host.cpp
 )
+target_include_directories(grasp_plugins PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_plugins PUBLIC grasp_core ${CMAKE_DL_LIBS})
 target_compile_definitions(grasp_plugins PRIVATE
   GRASP_PLUGIN_INSTALL_PATH="${GRASP_PLUGIN_INSTALL_FULL_DIR}"

@@ -243,7 +243,9 @@ GRASP_API int grasp_ctx_create(grasp_ctx **out, uint32_t api_version,
                                const grasp_ctx_options *options);
 
 /* Release a context and everything it owns. NULL is a no-op. The context must not be in use
- * by another thread. */
+ * by another thread. Like free(), it must be called once per
+ * handle: a second call on the freed pointer is undefined (it may crash the process); set
+ * your pointer to NULL after it. */
 GRASP_API void grasp_ctx_destroy(grasp_ctx *ctx);
 
 /* ------------------------------------------------------------------------------------------ */
@@ -272,7 +274,9 @@ typedef struct grasp_dataset grasp_dataset;
  * Errors: GRASP_E_INVALID_ARGUMENT (out NULL), GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_dataset_create(grasp_dataset **out);
 
-/* Release a dataset. NULL is a no-op. */
+/* Release a dataset. NULL is a no-op. Like free(), it must be called once per
+ * handle: a second call on the freed pointer is undefined (it may crash the process); set
+ * your pointer to NULL after it. */
 GRASP_API void grasp_dataset_destroy(grasp_dataset *dataset);
 
 /* Append a view.
@@ -871,7 +875,9 @@ GRASP_API int grasp_camera_describe(grasp_camera *camera, grasp_camera_info *out
 GRASP_API int grasp_camera_capture(grasp_camera *camera, grasp_frame *out_frame);
 
 /* Close a camera and release the driver's buffers. NULL is a no-op. No other call on this
- * camera may be running. */
+ * camera may be running. Like free(), it must be called once per
+ * handle: a second call on the freed pointer is undefined (it may crash the process); set
+ * your pointer to NULL after it. */
 GRASP_API void grasp_camera_close(grasp_camera *camera);
 
 /* An arm's description (grasp_arm_describe); GRASP_MAX_DOF is defined with orienting above. */
@@ -945,7 +951,9 @@ GRASP_API int grasp_arm_teach(grasp_arm *arm, int on);
  * GRASP_E_PLUGIN (not in teach mode, or the driver does not support it). */
 GRASP_API int grasp_arm_teach_set_joints(grasp_arm *arm, const double *q, uint32_t q_count);
 
-/* Close an arm (it is left where it is). NULL is a no-op. No other call on it may be running. */
+/* Close an arm (it is left where it is). NULL is a no-op. No other call on it may be running. Like free(), it must be called once per
+ * handle: a second call on the freed pointer is undefined (it may crash the process); set
+ * your pointer to NULL after it. */
 GRASP_API void grasp_arm_close(grasp_arm *arm);
 
 #ifdef __cplusplus

@@ -119,7 +119,8 @@ GRASP_API int grasp_sim_object_create_mesh(grasp_sim_object **out, const char *n
                                            const double *vertices, uint32_t vertex_count,
                                            const uint32_t *triangles, uint32_t triangle_count);
 
-/* Release an object. NULL is a no-op. Scenes holding it keep their own reference. */
+/* Release an object. NULL is a no-op. Scenes holding it keep their own reference. Like free(), once per handle:
+ * a second call on the freed pointer is undefined. */
 GRASP_API void grasp_sim_object_destroy(grasp_sim_object *object);
 
 /* The object's name; *out_name is borrowed, valid until the object is destroyed.
@@ -222,7 +223,8 @@ GRASP_API int grasp_sim_scene_options_init(grasp_sim_scene_options *options, uin
  *         GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_sim_scene_create(grasp_sim_scene **out, const grasp_sim_scene_options *options);
 
-/* Release a scene. NULL is a no-op. */
+/* Release a scene. NULL is a no-op. Like free(), once per handle:
+ * a second call on the freed pointer is undefined. */
 GRASP_API void grasp_sim_scene_destroy(grasp_sim_scene *scene);
 
 /* Stand `object` on the table with its origin at (x, y) (base frame, metres) rotated by

@@ -73,7 +73,10 @@ std::vector<Recording> find_recordings(const std::string& path) {
     if (!ends_with_pcd(path)) throw FormatError("'" + path + "' is not a .pcd file");
     return {{path, true}};
   }
-  if (!is_dir(path)) throw ReadError("'" + path + "' does not exist");
+  if (!is_dir(path)) {
+    const std::string problem = grasp::driver::path_problem(path);
+    throw ReadError("'" + path + "' " + (problem.empty() ? "cannot be read" : problem));
+  }
   if (is_file(path + "/depth.png")) return {{path, false}};
   std::vector<std::string> names;
   DIR* dir = ::opendir(path.c_str());

@@ -4,8 +4,8 @@
 //           binary_compressed), read with PCL (pcd_reader.cpp, the only file including PCL).
 //   RGB-D   a folder holding color.png (8-bit RGB, optional), depth.png (16-bit, depth_unit_m
 //           per count, 0 = no measurement) and intrinsics.json (width, height, fx, fy, cx, cy,
-//           depth_unit_m), as ../shared/data/captures/realsense_tabletop/*; read with OpenCV
-//           (rgbd_reader.cpp). Pixel (u, v) with depth z becomes ((u − cx) z / fx,
+//           depth_unit_m), as ../shared/data/captures/realsense_tabletop/*; read with libpng
+//           (rgbd_reader.cpp, png_reader.cpp). Pixel (u, v) with depth z becomes ((u − cx) z / fx,
 //           (v − cy) z / fy, z) in the camera optical frame (x right, y down, z forward).
 //
 // Points come out in the camera frame; NaN where nothing was measured.
@@ -46,5 +46,11 @@ void read_pcd(const std::string& file, CapturePixels& out);
 
 CaptureHeader read_rgbd_header(const std::string& folder);
 void read_rgbd(const std::string& folder, CapturePixels& out);
+
+// PNG files (png_reader.cpp, the only file including libpng): width x height checked against
+// the file's header before decoding; libpng's messages become the FormatError's. Depth: 16-bit
+// greyscale only; colour: any PNG, converted to 8-bit RGB.
+void read_png_gray16(const std::string& file, uint32_t width, uint32_t height, std::vector<uint16_t>& out);
+void read_png_rgb8(const std::string& file, uint32_t width, uint32_t height, std::vector<uint8_t>& out);
 
 }  // namespace grasp::camera_files

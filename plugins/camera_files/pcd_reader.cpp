@@ -1,5 +1,6 @@
 // PCD files through PCL's pcl_io. PCL headers are slow to compile: keep them in this file.
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -21,6 +22,20 @@
 
 namespace grasp::camera_files {
 namespace {
+
+// PCL prints its reader's complaints on stderr (lines beside the host's own); while the driver
+// reads, they are silenced and the driver's message says what failed instead. PCL's
+// verbosity is one process-wide setting: it is restored afterwards.
+class QuietPcl {
+ public:
+  QuietPcl() : level_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(level_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL level_;
+};
 
 bool has_field(const pcl::PCLPointCloud2& cloud, const char* name) {
   for (const auto& f : cloud.fields)
@@ -200,6 +215,7 @@ CaptureHeader read_pcd_header(const std::string& file) {
   unsigned int data_index = 0;
   require_wellformed_header(file);
   pcl::PCDReader reader;
+  const QuietPcl quiet;
   if (reader.readHeader(file, cloud, origin, orientation, version, data_type, data_index) != 0)
     throw ReadError("cannot read the PCD header of '" + file + "'");
   require_organized(cloud, file);
@@ -213,7 +229,12 @@ void read_pcd(const std::string& file, CapturePixels& out) {
   pcl::PCLPointCloud2 blob;
   require_wellformed_header(file);
   pcl::PCDReader reader;
-  if (reader.read(file, blob) != 0) throw ReadError("cannot read PCD file '" + file + "'");
+  {
+    const QuietPcl quiet;
+    if (reader.read(file, blob) != 0)
+      throw FormatError("cannot read PCD file '" + file + "': PCL could not decode its body (an ascii line with "
+                        "another number of values than the fields, or compressed data that does not unpack)");
+  }
   require_organized(blob, file);
   require_consistent(blob, file);
   const size_t n = size_t(blob.width) * blob.height;

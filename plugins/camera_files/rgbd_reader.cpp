@@ -1,12 +1,10 @@
-// RGB-D capture folders: depth.png + color.png through OpenCV imgcodecs, intrinsics.json.
+// RGB-D capture folders: depth.png + color.png (png_reader.cpp), intrinsics.json.
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sys/stat.h>
 
 #include "capture.h"
@@ -69,25 +67,6 @@ Intrinsics read_intrinsics(const std::string& folder) {
   return out;
 }
 
-// The size a PNG file's header (its IHDR chunk) claims, read before the image is decoded: a
-// 100-byte file claiming 60000 x 60000 pixels would otherwise be allocated for by the decoder.
-// Throws FormatError when the file is not a PNG.
-void require_png_of_size(const std::string& file, uint32_t width, uint32_t height) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ReadError("cannot open '" + file + "'");
-  unsigned char head[24] = {};
-  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!in.read(reinterpret_cast<char*>(head), sizeof head) || std::memcmp(head, kSignature, 8) != 0 ||
-      std::memcmp(head + 12, "IHDR", 4) != 0)
-    throw FormatError("'" + file + "' is not a PNG file");
-  auto be32 = [&](int at) {
-    return uint32_t(head[at]) << 24 | uint32_t(head[at + 1]) << 16 | uint32_t(head[at + 2]) << 8 | head[at + 3];
-  };
-  if (be32(16) != width || be32(20) != height)
-    throw FormatError("'" + file + "' is " + std::to_string(be32(16)) + "x" + std::to_string(be32(20)) +
-                      " but intrinsics.json says " + std::to_string(width) + "x" + std::to_string(height));
-}
-
 }  // namespace
 
 CaptureHeader read_rgbd_header(const std::string& folder) {
@@ -99,20 +78,14 @@ void read_rgbd(const std::string& folder, CapturePixels& out) {
   const Intrinsics in = read_intrinsics(folder);
   const CaptureHeader& h = in.header;
   const std::string depth_file = folder + "/depth.png";
-  require_png_of_size(depth_file, h.width, h.height);
-  const cv::Mat depth = cv::imread(depth_file, cv::IMREAD_ANYDEPTH);
-  if (depth.empty()) throw ReadError("cannot read '" + depth_file + "'");
-  if (depth.type() != CV_16UC1)
-    throw FormatError("'" + depth_file + "' is not a 16-bit single-channel PNG");
-  if (uint32_t(depth.cols) != h.width || uint32_t(depth.rows) != h.height)
-    throw FormatError("'" + depth_file + "' is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
-                      " but intrinsics.json says " + std::to_string(h.width) + "x" + std::to_string(h.height));
+  std::vector<uint16_t> depth;
+  read_png_gray16(depth_file, h.width, h.height, depth);
   out.width = h.width;
   out.height = h.height;
   out.xyz.resize(size_t(h.width) * h.height * 3);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (uint32_t v = 0; v < h.height; ++v) {
-    const uint16_t* row = depth.ptr<uint16_t>(int(v));
+    const uint16_t* row = depth.data() + size_t(v) * h.width;
     for (uint32_t u = 0; u < h.width; ++u) {
       float* p = &out.xyz[(size_t(v) * h.width + u) * 3];
       if (row[u] == 0) {
@@ -127,19 +100,7 @@ void read_rgbd(const std::string& folder, CapturePixels& out) {
   }
   out.rgb.clear();
   const std::string color_file = folder + "/color.png";
-  if (exists(color_file)) {
-    require_png_of_size(color_file, h.width, h.height);
-    const cv::Mat bgr = cv::imread(color_file, cv::IMREAD_COLOR);
-    if (bgr.empty()) throw ReadError("cannot read '" + color_file + "'");
-    if (bgr.cols != depth.cols || bgr.rows != depth.rows)
-      throw FormatError("'" + color_file + "' is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
-                        ", not the depth image's size");
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    out.rgb.resize(size_t(h.width) * h.height * 3);
-    for (uint32_t v = 0; v < h.height; ++v)
-      std::memcpy(&out.rgb[size_t(v) * h.width * 3], rgb.ptr<uint8_t>(int(v)), size_t(h.width) * 3);
-  }
+  if (exists(color_file)) read_png_rgb8(color_file, h.width, h.height, out.rgb);
 }
 
 }  // namespace grasp::camera_files

@@ -4,6 +4,9 @@
 // plugin.h and this, never libgrasp.
 #pragma once
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -57,6 +60,21 @@ void write_within_size(const T& full, T* out) {
   if (size > sizeof(uint32_t))
     std::memcpy(reinterpret_cast<char*>(out) + sizeof(uint32_t), reinterpret_cast<const char*>(&full) + sizeof(uint32_t),
                 size - sizeof(uint32_t));
+}
+
+// Why `path` is not a readable regular file or folder, for a message that follows its name:
+// "does not exist", "is a device, FIFO or socket, not a file or folder", "has a name longer
+// than the file system allows", or the system's reason. "" when it is a file or a folder.
+inline std::string path_problem(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return "does not exist";
+    if (errno == ENAMETOOLONG) return "has a name longer than the file system allows (255 bytes per name)";
+    if (errno == ENOTDIR) return "does not exist (a part of its path is not a folder)";
+    return std::string("cannot be reached: ") + std::strerror(errno);
+  }
+  if (S_ISREG(st.st_mode) || S_ISDIR(st.st_mode)) return "";
+  return "is a device, FIFO or socket, not a file or folder";
 }
 
 }  // namespace grasp::driver

@@ -69,8 +69,16 @@ PluginArm::PluginArm(std::shared_ptr<Library> library, const std::string& config
   }
 }
 
-PluginArm::~PluginArm() {
+PluginArm::~PluginArm() { close(); }
+
+void PluginArm::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (handle_ != nullptr) api_->close(handle_);
+  handle_ = nullptr;
+}
+
+void PluginArm::require_open() const {
+  if (handle_ == nullptr) fail(Status::kInvalidArgument, "the arm is closed");
 }
 
 void PluginArm::check(int rc, const char* entry) const {
@@ -91,6 +99,7 @@ void PluginArm::check_in_limits(const double* q, const char* what) const {
 void PluginArm::fk_locked(const double* q, Eigen::Matrix4d& pose) const {
   double out[16];
   for (double& v : out) v = std::nan("");
+  require_open();
   check(api_->fk(handle_, q, out), "fk");
   if (!is_rigid(out))
     fail(Status::kPlugin, library_->describe() +
@@ -111,6 +120,7 @@ Eigen::Matrix4d PluginArm::forward_kinematics(const double* q) const {
 void PluginArm::read_joints_locked(double* q) const {
   double out[GRASP_PLUGIN_MAX_DOF];
   for (double& v : out) v = std::nan("");
+  require_open();
   check(api_->read_joints(handle_, out), "read_joints");
   if (!all_finite(out, info_.dof))
     fail(Status::kPlugin, library_->describe() + " read_joints returned a non-finite joint value");
@@ -125,11 +135,13 @@ void PluginArm::read_joints(double* q) const {
 void PluginArm::move_to(const double* q) {
   check_in_limits(q, "q");
   std::lock_guard<std::mutex> lock(mutex_);
+  require_open();
   check(api_->move_to(handle_, q), "move_to");
 }
 
 void PluginArm::set_teach(bool on) {
   std::lock_guard<std::mutex> lock(mutex_);
+  require_open();
   check(api_->set_teach(handle_, on ? 1 : 0), "set_teach");
 }
 
@@ -138,6 +150,7 @@ void PluginArm::teach_set_joints(const double* q) {
     fail(Status::kPlugin, library_->describe() + " cannot have its joints set from outside (no teach_set_joints)");
   check_in_limits(q, "q");
   std::lock_guard<std::mutex> lock(mutex_);
+  require_open();
   check(api_->teach_set_joints(handle_, q), "teach_set_joints");
 }
 
@@ -159,6 +172,7 @@ void PluginArm::inverse_kinematics(const Eigen::Matrix4d& tool_pose, const doubl
   double out[GRASP_PLUGIN_MAX_DOF];
   if (has_ik_) {
     for (double& v : out) v = std::nan("");
+    require_open();
     check(api_->ik(handle_, target, start, out), "ik");
     if (!all_finite(out, n)) fail(Status::kPlugin, library_->describe() + " ik returned a non-finite joint value");
     for (uint32_t i = 0; i < n; ++i) {

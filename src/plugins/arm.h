@@ -40,6 +40,9 @@ class PluginArm final : public Arm {
   void move_to(const double* q);
   void set_teach(bool on);
   void teach_set_joints(const double* q);
+  // Closes the driver's handle now (the destructor does it otherwise); a second close is a
+  // no-op, and every other call then throws kInvalidArgument "the arm is closed".
+  void close();
 
   const grasp_plugin_arm_info& info() const { return info_; }
   bool driver_ik() const { return has_ik_; }
@@ -54,8 +57,11 @@ class PluginArm final : public Arm {
   void fk_locked(const double* q, Eigen::Matrix4d& pose) const;
 
  private:
-  // Throws the driver's failure (status mapped, message from last_error) unless rc is OK.
+  // Throws the driver's failure (status mapped, message from last_error) unless rc is OK;
+  // kInvalidArgument "the arm is closed" after close().
   void check(int rc, const char* entry) const;
+  // Called with mutex_ held before each driver call.
+  void require_open() const;
   void check_in_limits(const double* q, const char* what) const;
   void read_joints_locked(double* q) const;
 

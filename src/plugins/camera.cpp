@@ -45,8 +45,12 @@ PluginCamera::PluginCamera(std::shared_ptr<Library> library, const std::string& 
   }
 }
 
-PluginCamera::~PluginCamera() {
+PluginCamera::~PluginCamera() { close(); }
+
+void PluginCamera::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (handle_ != nullptr) api_->close(handle_);
+  handle_ = nullptr;
 }
 
 void PluginCamera::check(int rc, const char* entry) const {
@@ -55,6 +59,7 @@ void PluginCamera::check(int rc, const char* entry) const {
 
 grasp_frame PluginCamera::capture() {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (handle_ == nullptr) fail(Status::kInvalidArgument, "the camera is closed");
   const std::string who = library_->describe() + " capture";
   grasp_plugin_frame f{};
   f.struct_size = sizeof(f);

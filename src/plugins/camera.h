@@ -27,9 +27,13 @@ class PluginCamera {
   const Library& library() const { return *library_; }
 
   // Captures the next frame. The returned description borrows driver memory: valid until the
-  // next capture or the camera's destruction. Throws Error on a driver failure or a frame
-  // that does not match the description.
+  // next capture, close() or the camera's destruction. Throws Error on a driver failure or a
+  // frame that does not match the description, kInvalidArgument after close().
   grasp_frame capture();
+
+  // Closes the driver's handle now (the destructor does it otherwise); a second close is a
+  // no-op. Frames it delivered are released.
+  void close();
 
  private:
   void check(int rc, const char* entry) const;

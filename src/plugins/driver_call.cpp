@@ -18,7 +18,11 @@ Status driver_status(int rc) {
 std::string driver_message(LastErrorFn last_error, void* handle) {
   const char* text = last_error(handle);
   if (text == nullptr || text[0] == '\0') return "(the driver gave no message)";
-  return std::string(text, ::strnlen(text, 1023));
+  std::string line(text, ::strnlen(text, kMaxDriverMessage));
+  for (char& c : line)  // one line: grasp_error_message() is one
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  if (line.size() == kMaxDriverMessage) line += " (cut at " + std::to_string(kMaxDriverMessage) + " bytes)";
+  return line;
 }
 
 void* open_driver_handle(const Library& library, OpenFn open, LastErrorFn last_error,

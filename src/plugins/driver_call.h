@@ -15,8 +15,12 @@ using OpenFn = int (*)(const char*, void**);
 // Maps a GRASP_PLUGIN_E_* code to the library's status (unknown codes: kPlugin).
 Status driver_status(int rc);
 
-// The driver's last_error text for `handle`: "(the driver gave no message)" when it returns
-// NULL or "", at most 1023 bytes.
+// Longest driver message kept, bytes: a message names a path and the cause after it, and a
+// path alone may take 4096 bytes.
+constexpr size_t kMaxDriverMessage = 16384;
+
+// The driver's last_error text for `handle` as one line (control characters become spaces):
+// "(the driver gave no message)" when it returns NULL or "", cut at kMaxDriverMessage bytes.
 std::string driver_message(LastErrorFn last_error, void* handle);
 
 // Calls open(config_json) and returns the handle. Throws the driver's failure ("<driver> open

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "common/driver_support.h"
 #include "core/error.h"
 
 // Layouts of plugin.h, API minor 1 (LP64): frozen, entries are only appended.
@@ -118,8 +119,10 @@ std::shared_ptr<Library> Library::load(const std::string& path_or_name, Kind kin
   const std::vector<std::string> files = candidate_files(path_or_name);
   for (const std::string& file : files)
     if (file_exists(file)) return load_file(file, kind, GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR);
-  if (path_or_name.find('/') != std::string::npos)
-    fail(Status::kPlugin, "driver file '" + path_or_name + "' does not exist (or is not a regular file)");
+  if (path_or_name.find('/') != std::string::npos) {
+    const std::string problem = driver::path_problem(path_or_name);
+    fail(Status::kPlugin, "driver file '" + path_or_name + "' " + (problem.empty() ? "is a folder" : problem));
+  }
   std::string folders;
   for (const std::string& f : search_folders()) folders += (folders.empty() ? "" : ", ") + f;
   fail(Status::kPlugin, "no " + std::string(kind_name(kind)) + " driver named '" + path_or_name +
@@ -129,8 +132,10 @@ std::shared_ptr<Library> Library::load(const std::string& path_or_name, Kind kin
 
 std::shared_ptr<Library> Library::load_file(const std::string& path, Kind kind,
                                             uint32_t host_abi_major, uint32_t host_api_minor) {
-  if (!file_exists(path))
-    fail(Status::kPlugin, "driver file '" + path + "' does not exist (or is not a regular file)");
+  if (!file_exists(path)) {
+    const std::string problem = driver::path_problem(path);
+    fail(Status::kPlugin, "driver file '" + path + "' " + (problem.empty() ? "is a folder" : problem));
+  }
   std::shared_ptr<Library> lib(new Library());
   lib->path_ = path;
   lib->kind_ = kind;

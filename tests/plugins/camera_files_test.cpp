@@ -247,6 +247,65 @@ TEST(CameraFiles, RefusesAPngLargerThanItsIntrinsicsBeforeDecoding) {
   EXPECT_NE(message().find("the key 'fx' appears twice"), std::string::npos) << message();
 }
 
+// A damaged file is reported in the driver's message (libpng's and PCL's own complaints among
+// it), and nothing is printed on the host's stderr around it.
+TEST(CameraFiles, DamagedFilesAreExplainedInTheMessageNotOnStderr) {
+  const std::string folder = testing::TempDir() + "/damaged_png";
+  ::mkdir(folder.c_str(), 0755);
+  write_temp("damaged_png/intrinsics.json", R"({"width": 64, "height": 48, "fx": 50, "fy": 50, "cx": 32, "cy": 24})");
+  cv::Mat depth(48, 64, CV_16UC1);
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 64; ++u) depth.at<uint16_t>(v, u) = uint16_t(500 + 7 * u + 13 * v);
+  std::vector<uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", depth, png));
+  Camera c;
+  write_temp("damaged_png/depth.png", std::string(png.begin(), png.end()));
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
+  EXPECT_NEAR(point(f, 10, 20)[2], (500 + 70 + 260) * 0.001, 1e-6);
+  std::string damaged(png.begin(), png.end());
+  damaged.resize(damaged.size() / 2);  // the image data ends early
+  write_temp("damaged_png/depth.png", damaged);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_NE(message().find("cannot read '" + folder + "/depth.png': libpng: "), std::string::npos) << message();
+  // An 8-bit depth image is not a depth image.
+  cv::Mat eight(48, 64, CV_8UC1, cv::Scalar(9));
+  ASSERT_TRUE(cv::imencode(".png", eight, png));
+  write_temp("damaged_png/depth.png", std::string(png.begin(), png.end()));
+  EXPECT_EQ(grasp_camera_capture(c.camera, &f), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("not a 16-bit single-channel"), std::string::npos) << message();
+  // An ascii PCD whose lines hold other numbers of values than its fields.
+  const std::string pcd = write_temp(
+      "ragged.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n1 2 3 4 5 6 7 8 9 10 11 12\n");
+  Camera r;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(pcd).c_str(), &r.camera), GRASP_OK) << message();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(grasp_camera_capture(r.camera, &f), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_NE(message().find("PCL could not decode its body"), std::string::npos) << message();
+}
+
+// Paths say what is wrong with them, and a long message keeps its cause (it was cut at 1 KB)
+// on one line.
+TEST(CameraFiles, MessagesNameWhatIsWrongWithAPathInFull) {
+  grasp_camera* camera = nullptr;
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for("/dev/null").c_str(), &camera), GRASP_E_IO);
+  EXPECT_NE(message().find("'/dev/null' is a device, FIFO or socket"), std::string::npos) << message();
+  std::string deep = testing::TempDir() + "/no";
+  while (deep.size() < 3000) deep += "/such_folder";
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(deep).c_str(), &camera), GRASP_E_IO);
+  EXPECT_NE(message().find(deep + "' does not exist"), std::string::npos) << message().size();
+  const std::string with_newline = testing::TempDir() + "/two\\nlines";
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(with_newline).c_str(), &camera), GRASP_E_IO);
+  EXPECT_EQ(message().find('\n'), std::string::npos) << message();
+  EXPECT_NE(message().find("two lines' does not exist"), std::string::npos) << message();
+  EXPECT_EQ(camera, nullptr);
+}
+
 TEST(CameraFiles, RefusesBadConfigurations) {
   grasp_camera* camera = nullptr;
   EXPECT_EQ(grasp_camera_open("camera_files", "{}", &camera), GRASP_E_INVALID_ARGUMENT);

@@ -138,3 +138,9 @@ def test_a_sliver_is_no_object_and_the_limits_are_options(trained):
     assert (o.min_object_height, o.min_object_pixels) == (0.025, 8)
     o.min_object_height = 0.01
     assert trained.preprocess(grasp.Frame(flat), p, o).kept > 100
+
+
+@pytest.mark.parametrize("shape", [(0, 0, 3), (0, 5, 3), (4, 0, 3)])
+def test_an_empty_frame_is_a_size_error_not_a_stride_error(shape):
+    with pytest.raises(grasp.InvalidArgumentError, match="outside 1..8192"):
+        grasp.Frame(np.zeros(shape, np.float32))

@@ -83,3 +83,21 @@ def test_timing_table_has_an_ik_row_with_an_arm(trained, wam):
     import grasp.eval as ge
     t = ge.timing(trained, [scene("mug", theta=0.5)], repeat=2, arm=wam)
     assert not np.isnan(t.median_ms["IK"]) and "arm_dh" in t.to_markdown()
+
+
+def test_cameras_and_arms_close_and_work_as_context_managers(tmp_path):
+    with grasp.Camera.open("camera_sim", {"object": "mug"}) as cam:
+        assert cam.capture().shape == (cam.info["height"], cam.info["width"])
+    with pytest.raises(grasp.InvalidArgumentError, match="the camera is closed"):
+        cam.capture()
+    cam.close()  # a second close does nothing
+    arm = grasp.Arm.open("arm_dh", {"preset": "wam7"})
+    q = arm.read_joints()
+    arm.close()
+    arm.close()
+    with pytest.raises(grasp.InvalidArgumentError, match="the arm is closed"):
+        arm.fk(q)
+    with grasp.Arm.open("arm_dh", {"preset": "ur5"}) as ur5:
+        assert ur5.dof == 6
+    with pytest.raises(grasp.InvalidArgumentError, match="the arm is closed"):
+        ur5.read_joints()

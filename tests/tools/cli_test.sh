@@ -49,6 +49,20 @@ reason "integer"
 expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2
 reason "x,y,z"
 expect 2 "$G" demo --arm robot
+# A trailing unknown option is unknown, not "needs a value"; repeated options and extra
+# positional arguments are refused; a range names both ends.
+expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2,3 --bogus
+reason "unknown option --bogus"
+expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2,3 --point 0,0,0
+reason "point is given twice"
+expect 2 "$G" info "$T/a.grasp" "$T/b.grasp"
+reason "unexpected argument"
+expect 2 "$G" train --dataset "$T/x" --out "$T/m" extra
+reason "unexpected argument \"extra\""
+expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2,3 --hand-aperture 10
+reason "in (0, 10)"
+expect 2 "$G" version --json=yes
+reason "takes no value"
 expect 0 "$G" --help
 expect 0 "$G" demo --help
 expect 0 "$G" version --json
@@ -63,6 +77,12 @@ printf 'not a model' >"$T/bad.grasp"
 expect 1 "$G" info "$T/bad.grasp"
 reason "GRASP_E_CORRUPT"
 expect 1 "$G" segment --cloud "$T/missing.pcd"
+reason "does not exist"
+# Paths that are not files say what they are.
+expect 1 "$G" segment --cloud /dev/null
+reason "is a device, FIFO or socket"
+expect 1 "$G" segment --cloud "$T/$(printf '%0256d' 0).pcd"
+reason "name longer than the file system allows"
 expect 1 "$G" simulate --out "$T/ds" --objects nosuchobject
 
 # simulate → train → eval → info round trip on a small dataset.

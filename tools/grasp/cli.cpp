@@ -16,25 +16,35 @@ void check(int rc, const std::string& what) {
     throw Failure(what + ": " + grasp_error_message() + " (" + grasp_status_name(rc) + ")", rc);
 }
 
-Args::Args(int argc, char** argv, int first, const std::vector<std::string>& switches) {
+Args::Args(int argc, char** argv, int first, const std::vector<std::string>& switches,
+           const std::vector<std::string>& values, size_t max_positional) {
+  auto listed = [](const std::vector<std::string>& list, const std::string& flag) {
+    for (const auto& f : list)
+      if (f == flag) return true;
+    return false;
+  };
   for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--", 0) == 0 && a.size() > 2) {
-      const size_t eq = a.find('=');
-      if (eq != std::string::npos) {
-        values_[a.substr(0, eq)] = a.substr(eq + 1);
-        continue;
-      }
-      bool is_switch = false;
-      for (const auto& s : switches) is_switch |= s == a;
-      if (is_switch) {
-        values_[a] = "1";
-      } else {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        values_[a] = argv[++i];
-      }
-    } else {
+    if (a.rfind("--", 0) != 0 || a.size() <= 2) {
+      if (positional_.size() == max_positional)
+        throw UsageError("unexpected argument \"" + a + "\"" +
+                         (max_positional ? " (it takes " + std::to_string(max_positional) + ")" : "") + " (see --help)");
       positional_.push_back(a);
+      continue;
+    }
+    const size_t eq = a.find('=');
+    const std::string flag = a.substr(0, eq);
+    const bool is_switch = listed(switches, flag);
+    if (!is_switch && !listed(values, flag)) throw UsageError("unknown option " + flag + " (see --help)");
+    if (values_.count(flag)) throw UsageError(flag + " is given twice");
+    if (is_switch) {
+      if (eq != std::string::npos) throw UsageError(flag + " takes no value");
+      values_[flag] = "1";
+    } else if (eq != std::string::npos) {
+      values_[flag] = a.substr(eq + 1);
+    } else {
+      if (i + 1 >= argc) throw UsageError(flag + " needs a value");
+      values_[flag] = argv[++i];
     }
   }
 }
@@ -65,14 +75,6 @@ long Args::integer(const std::string& flag, long fallback) const {
   const long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0') throw UsageError(flag + " needs an integer, not \"" + v + "\"");
   return x;
-}
-
-void Args::only(const std::vector<std::string>& known) const {
-  for (const auto& [flag, value] : values_) {
-    bool ok = false;
-    for (const auto& k : known) ok |= k == flag;
-    if (!ok) throw UsageError("unknown option " + flag + " (see --help)");
-  }
 }
 
 void parse_point(const std::string& text, double out[3]) {

@@ -31,19 +31,21 @@ struct Failure : std::runtime_error {
 // Throws Failure("<what>: <grasp_error_message()>") unless rc is GRASP_OK.
 void check(int rc, const std::string& what);
 
-// A parsed command line: --flag value, --switch, and positional arguments.
+// A parsed command line: --flag value (or --flag=value), --switch, and positional arguments.
+// Everything is checked here, so a command refuses a bad line before any work (UsageError):
+// an option not in `switches` or `values` ("unknown option --bogus"), a value flag without its
+// value, a switch given a value, an option given twice, more than `max_positional`
+// positional arguments.
 class Args {
  public:
-  // `switches`: flags that take no value. Anything else starting with "--" takes one.
-  Args(int argc, char** argv, int first, const std::vector<std::string>& switches);
+  Args(int argc, char** argv, int first, const std::vector<std::string>& switches,
+       const std::vector<std::string>& values, size_t max_positional = 0);
   bool has(const std::string& flag) const { return values_.count(flag) > 0; }
   std::string get(const std::string& flag, const std::string& fallback = "") const;
   std::string require(const std::string& flag) const;  // UsageError when missing
   double number(const std::string& flag, double fallback) const;
   long integer(const std::string& flag, long fallback) const;
   const std::vector<std::string>& positional() const { return positional_; }
-  // UsageError naming the first flag not in `known`.
-  void only(const std::vector<std::string>& known) const;
 
  private:
   std::map<std::string, std::string> values_;

@@ -144,7 +144,7 @@ size_t memory_pass(const std::vector<float>& xyz, double* sum_out) {
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--quick"});
+  const Args a(argc, argv, 2, {"--json", "--help", "--quick"}, {"--calls", "--loads", "--keep-model"});
   if (a.has("--help")) {
     std::fputs("usage: grasp bench [--quick] [--calls 30] [--loads 5] [--keep-model FILE] [--json]\n"
                "  The headline performance figures in one run, through the C ABI: the simulator's\n"
@@ -158,7 +158,6 @@ int cmd_bench(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--quick", "--calls", "--loads", "--keep-model"});
   const bool quick = a.has("--quick");
   const long calls = a.integer("--calls", quick ? 3 : 30), loads = a.integer("--loads", quick ? 2 : 5);
   if (calls < 1 || loads < 1) throw UsageError("--calls and --loads must be at least 1");

@@ -86,7 +86,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 }  // namespace
 
 int cmd_segment(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"});
+  const Args a(argc, argv, 2, {"--json", "--help"}, with(kCameraFlags, {"--point", "--frame", "--out", "--seed"}));
   if (a.has("--help")) {
     std::fputs("usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
                "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd] [--json]\n"
@@ -96,7 +96,6 @@ int cmd_segment(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only(with(kCameraFlags, {"--json", "--help", "--point", "--frame", "--out", "--seed"}));
   auto cam = open_camera(a);
   grasp_frame f = GRASP_FRAME_INIT;
   check(grasp_camera_capture(cam.get(), &f), "capture");
@@ -128,7 +127,7 @@ int cmd_segment(int argc, char** argv) {
 }
 
 int cmd_orient(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"});
+  const Args a(argc, argv, 2, {"--json", "--help"}, with(kCameraFlags, {"--model", "--point", "--frame", "--arm", "--arm-config", "--seed", "--hand-aperture", "--hand-friction"}));
   if (a.has("--help")) {
     std::fputs("usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
                "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
@@ -142,16 +141,14 @@ int cmd_orient(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only(with(kCameraFlags, {"--json", "--help", "--model", "--point", "--frame", "--arm", "--arm-config", "--seed",
-                             "--hand-aperture", "--hand-friction"}));
   const std::string model = a.require("--model");
   grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
   if (a.has("--hand-friction") && !a.has("--hand-aperture")) throw UsageError("--hand-friction needs --hand-aperture");
   o.hand_aperture = a.number("--hand-aperture", 0.0);
   o.hand_friction = a.number("--hand-friction", 0.0);
   if (a.has("--hand-aperture") && !(o.hand_aperture > 0 && o.hand_aperture < 10))
-    throw UsageError("--hand-aperture is the hand's opening in metres, > 0");
-  if (!(o.hand_friction >= 0 && o.hand_friction < 100)) throw UsageError("--hand-friction is a μ >= 0");
+    throw UsageError("--hand-aperture is the hand's opening in metres, in (0, 10)");
+  if (!(o.hand_friction >= 0 && o.hand_friction < 100)) throw UsageError("--hand-friction is a μ in [0, 100)");
   double checked_point[3];
   parse_point(a.require("--point"), checked_point);  // usage errors before any work
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));

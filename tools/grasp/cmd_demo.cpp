@@ -279,7 +279,7 @@ const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_
 }  // namespace
 
 int cmd_demo(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--quick", "--no-fit-check"});
+  const Args a(argc, argv, 2, {"--json", "--help", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   if (a.has("--help")) {
     std::fputs("usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
                "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
@@ -299,7 +299,6 @@ int cmd_demo(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--quick", "--no-fit-check", "--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   const bool quick = a.has("--quick");
   const bool fit_check = !a.has("--no-fit-check");
   const int grasp_trials = int(a.integer("--grasp-trials", quick ? 3 : 10));

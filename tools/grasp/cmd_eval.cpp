@@ -60,7 +60,7 @@ void print_text(const nlohmann::json& j) {
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"});
+  const Args a(argc, argv, 2, {"--json", "--help"}, {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
   if (a.has("--help")) {
     std::fputs("usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
                "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
@@ -71,7 +71,6 @@ int cmd_eval(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   Dataset ds = load_dataset(folder);

@@ -31,12 +31,11 @@ const char* kHelp =
 }  // namespace
 
 int cmd_record(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--help"});
+  const Args a(argc, argv, 2, {"--help"}, {"--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
   if (a.has("--help")) {
     std::fputs(kHelp, stdout);
     return kExitOk;
   }
-  a.only({"--help", "--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
   const std::string out = a.require("--out");
   grasp_camera* cam_raw = nullptr;
   check(grasp_camera_open(a.require("--camera").c_str(), config_argument(a, "--camera-config").c_str(), &cam_raw),

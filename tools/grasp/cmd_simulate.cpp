@@ -7,7 +7,7 @@
 namespace cli {
 
 int cmd_simulate(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--ideal"});
+  const Args a(argc, argv, 2, {"--json", "--help", "--ideal"}, {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed"});
   if (a.has("--help")) {
     std::fputs("usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
                "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
@@ -18,8 +18,6 @@ int cmd_simulate(int argc, char** argv) {
                stdout);
     return kExitOk;
   }
-  a.only({"--json", "--help", "--ideal", "--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale",
-          "--seed"});
   const std::string out = a.require("--out");
   std::vector<SimObject> objects = a.has("--mesh-dir") ? objects_from_mesh_dir(a.get("--mesh-dir"))
                                                        : objects_from_list(a.get("--objects", "builtin"));
