@@ -34,6 +34,7 @@ add_library(grasp_plugins STATIC
   plugins/arm.cpp
   plugins/camera.cpp
   plugins/host.cpp
+  plugins/isolated.cpp
 )
 target_include_directories(grasp_plugins PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_plugins PUBLIC grasp_core ${CMAKE_DL_LIBS})
@@ -41,6 +42,15 @@ target_compile_definitions(grasp_plugins PRIVATE
   GRASP_PLUGIN_INSTALL_PATH="${GRASP_PLUGIN_INSTALL_FULL_DIR}"
   GRASP_PLUGIN_BUILD_PATH="${GRASP_PLUGIN_BUILD_DIR}")
 grasp_target_warnings(grasp_plugins)
+
+# grasp-driver-host: the child process of isolated mode (plugins/isolated.h), beside the drivers
+# in the build tree and installed with them, where the plugin host looks for it.
+add_executable(grasp_driver_host plugins/driver_host_main.cpp)
+set_target_properties(grasp_driver_host PROPERTIES OUTPUT_NAME grasp-driver-host
+  RUNTIME_OUTPUT_DIRECTORY ${GRASP_PLUGIN_BUILD_DIR})
+target_link_libraries(grasp_driver_host PRIVATE grasp_plugins)
+grasp_target_warnings(grasp_driver_host)
+install(TARGETS grasp_driver_host RUNTIME DESTINATION ${GRASP_PLUGIN_INSTALL_DIR})
 
 add_subdirectory(sim)
 

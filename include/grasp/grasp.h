@@ -89,7 +89,9 @@ extern "C" {
  *      fits as shown).
  *   5: the smallest object (grasp_preprocess_options.min_object_height, min_object_pixels)
  *      and truncation by the image border (grasp_preprocess_result and grasp_orient_result
- *      .truncated, border_fraction) appended. */
+ *      .truncated, border_fraction) appended; isolated drivers (grasp_driver_options,
+ *      grasp_camera_open_v2, grasp_arm_open_v2; grasp_camera_info and grasp_arm_info
+ *      .isolated, driver_pid). */
 #define GRASP_API_MINOR 5
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -820,10 +822,51 @@ GRASP_API int grasp_model_load(grasp_ctx *ctx, const char *path);
  * entry, never a crash. Driver failures carry the driver's own last_error text.
  *
  * Threads: a camera or arm handle may be used by several threads at once; calls into one
- * driver handle are serialised by the library. */
+ * driver handle are serialised by the library.
+ *
+ * Two modes (API minor 5), chosen per open with grasp_camera_open_v2 / grasp_arm_open_v2:
+ *   in process  (the default, and grasp_camera_open / grasp_arm_open): the driver is dlopen()ed
+ *               into the caller's process. Fastest; but a driver that crashes, aborts or calls
+ *               exit() takes the process with it, and one that hangs hangs its caller. Use it
+ *               for drivers you trust: the shipped ones, or yours once they pass
+ *               `grasp plugin check`.
+ *   isolated    the driver runs in a child process the library starts (grasp-driver-host,
+ *               installed beside the drivers; GRASP_DRIVER_HOST names another). The same
+ *               checks apply to everything it returns. When the driver crashes, exits or does
+ *               not answer within the options' timeout (the child is then killed), the call
+ *               returns GRASP_E_PLUGIN with a message naming the driver, the call and the
+ *               signal or exit status; every later call on that handle fails the same way,
+ *               and the caller goes on: close the handle and open it again. Frames cross by
+ *               shared memory (one copy of the pixels per capture, in the child); joints and
+ *               poses by a socket, one round trip per call. Costs measured by grasp_bench's
+ *               BM_Driver_* (bench/RESULTS.md). Use it for drivers in development, drivers of
+ *               others, and wherever the host must stay up (a robot's planning process). The
+ *               library's numeric IK calls fk many times per solve: with a driver without its
+ *               own ik, isolated IK costs that many round trips. */
 
 /* Longest configuration text accepted by the open functions, in bytes. */
 #define GRASP_MAX_CONFIG_LENGTH (1u << 20)
+
+/* How a driver is run (see the two modes above). */
+#define GRASP_DRIVER_IN_PROCESS 0
+#define GRASP_DRIVER_ISOLATED 1
+
+typedef struct grasp_driver_options {
+  uint32_t struct_size;        /* sizeof(grasp_driver_options) */
+  uint32_t mode;               /* GRASP_DRIVER_IN_PROCESS (default) or GRASP_DRIVER_ISOLATED */
+  /* Isolated mode: the longest wait for the child, milliseconds, 1..86400000 (0: default).
+   * A driver slower than this is treated as hung: its process is killed. */
+  uint32_t open_timeout_ms;    /* loading the driver and its open(). Default 30000 */
+  uint32_t call_timeout_ms;    /* describe, capture, fk, ik, read_joints, teach. Default 10000 */
+  uint32_t motion_timeout_ms;  /* move_to (an arm's motion). Default 300000 */
+  uint32_t reserved0;          /* 0 */
+} grasp_driver_options;
+
+#define GRASP_DRIVER_OPTIONS_INIT {sizeof(grasp_driver_options), GRASP_DRIVER_IN_PROCESS, 0, 0, 0, 0}
+
+/* Set *options to GRASP_DRIVER_OPTIONS_INIT for the given struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
+GRASP_API int grasp_driver_options_init(grasp_driver_options *options, uint32_t struct_size);
 
 /* A camera's description (grasp_camera_describe). */
 typedef struct grasp_camera_info {
@@ -840,11 +883,14 @@ typedef struct grasp_camera_info {
   const char *driver_name;     /* borrowed: valid until grasp_camera_close */
   const char *driver_version;  /* borrowed: valid until grasp_camera_close */
   const char *driver_path;     /* file that was loaded; borrowed: until grasp_camera_close */
+  /* API minor 5. */
+  uint32_t isolated;           /* 1: the driver runs in a child process (GRASP_DRIVER_ISOLATED) */
+  int32_t driver_pid;          /* that process's id, or 0 in process */
 } grasp_camera_info;
 
 #define GRASP_CAMERA_INFO_INIT                                                                 \
   {sizeof(grasp_camera_info), 0, 0, GRASP_COORDS_SENSOR, 0, 0, 0.0, 0.0, 0.0, 0.0,             \
-   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, NULL, NULL, NULL}
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, NULL, NULL, NULL, 0, 0}
 
 /* Set *info to GRASP_CAMERA_INFO_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -860,6 +906,14 @@ GRASP_API int grasp_camera_info_init(grasp_camera_info *info, uint32_t struct_si
  *         GRASP_E_NO_MEMORY (see "Finding a driver"). */
 GRASP_API int grasp_camera_open(const char *path_or_name, const char *config_json,
                                 grasp_camera **out);
+
+/* grasp_camera_open with options (API minor 5): options->mode GRASP_DRIVER_ISOLATED runs the
+ * driver in a child process (see "Drivers" above). options NULL: in process, as
+ * grasp_camera_open. Errors: as grasp_camera_open; GRASP_E_PLUGIN also when the child cannot be
+ * started (grasp-driver-host not found: the message lists where it was looked for) or dies or
+ * hangs while loading or opening. */
+GRASP_API int grasp_camera_open_v2(const char *path_or_name, const char *config_json,
+                                   const grasp_driver_options *options, grasp_camera **out);
 
 /* Describe the camera into *out_info (out_info->struct_size set by the caller; only that many
  * bytes are written). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION, GRASP_E_PLUGIN. */
@@ -893,12 +947,15 @@ typedef struct grasp_arm_info {
   const char *driver_name;     /* borrowed: valid until grasp_arm_close */
   const char *driver_version;  /* borrowed: valid until grasp_arm_close */
   const char *driver_path;     /* borrowed: valid until grasp_arm_close */
+  /* API minor 5. */
+  uint32_t isolated;           /* 1: the driver runs in a child process (GRASP_DRIVER_ISOLATED) */
+  int32_t driver_pid;          /* that process's id, or 0 in process */
 } grasp_arm_info;
 
 #define GRASP_ARM_INFO_INIT                                                                    \
   {sizeof(grasp_arm_info), 0, {0}, {0},                                                        \
    {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},                                           \
-   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, 0, 0, NULL, NULL, NULL}
+   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, 0, 0, NULL, NULL, NULL, 0, 0}
 
 /* Set *info to GRASP_ARM_INFO_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -910,6 +967,10 @@ GRASP_API int grasp_arm_info_init(grasp_arm_info *info, uint32_t struct_size);
  *   out           receives the arm; the caller owns it (grasp_arm_close).
  * Errors: as for grasp_camera_open. */
 GRASP_API int grasp_arm_open(const char *path_or_name, const char *config_json, grasp_arm **out);
+
+/* grasp_arm_open with options (API minor 5), as grasp_camera_open_v2. */
+GRASP_API int grasp_arm_open_v2(const char *path_or_name, const char *config_json,
+                                const grasp_driver_options *options, grasp_arm **out);
 
 /* Describe the arm into *out_info (out_info->struct_size set by the caller).
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -19,6 +19,26 @@ using grasp::plugins::Library;
 
 constexpr grasp_camera_info kDefaultCameraInfo = GRASP_CAMERA_INFO_INIT;
 constexpr grasp_arm_info kDefaultArmInfo = GRASP_ARM_INFO_INIT;
+constexpr grasp_driver_options kDefaultDriverOptions = GRASP_DRIVER_OPTIONS_INIT;
+constexpr grasp::plugins::IsolationOptions kCoreIsolation{};
+
+// The driver options' mode and timeouts (0: the core's defaults, plugins/isolated.h).
+std::shared_ptr<Library> load_driver(const char* path_or_name, Kind kind, const grasp_driver_options* options) {
+  const grasp_driver_options o =
+      options ? grasp::capi::read_versioned(options, kDefaultDriverOptions, "options") : kDefaultDriverOptions;
+  grasp::require(o.mode == GRASP_DRIVER_IN_PROCESS || o.mode == GRASP_DRIVER_ISOLATED,
+                 "options->mode must be GRASP_DRIVER_IN_PROCESS or GRASP_DRIVER_ISOLATED");
+  if (o.mode == GRASP_DRIVER_IN_PROCESS) return Library::load(path_or_name, kind);
+  auto timeout = [](uint32_t v, uint32_t fallback, const char* name) {
+    grasp::require(v <= 86400000u, std::string("options->") + name + " must be at most 86400000 ms (a day)");
+    return v == 0 ? fallback : v;
+  };
+  grasp::plugins::IsolationOptions iso;
+  iso.open_timeout_ms = timeout(o.open_timeout_ms, kCoreIsolation.open_timeout_ms, "open_timeout_ms");
+  iso.call_timeout_ms = timeout(o.call_timeout_ms, kCoreIsolation.call_timeout_ms, "call_timeout_ms");
+  iso.motion_timeout_ms = timeout(o.motion_timeout_ms, kCoreIsolation.motion_timeout_ms, "motion_timeout_ms");
+  return Library::load_isolated(path_or_name, kind, iso);
+}
 
 std::string config_text(const char* config_json) {
   if (config_json == nullptr) return "{}";
@@ -35,6 +55,39 @@ void check_count(const grasp_arm* arm, uint32_t count) {
                                    std::to_string(dof));
 }
 
+
+// The bodies of grasp_camera_open(_v2) and grasp_arm_open(_v2) (each export names itself in
+// its messages).
+int open_camera(const char* path_or_name, const char* config_json, const grasp_driver_options* options,
+                grasp_camera** out) {
+  grasp::capi::require_arg(path_or_name, "path_or_name");
+  grasp::capi::require_arg(out, "out");
+  const std::string config = config_text(config_json);
+  auto library = load_driver(path_or_name, Kind::kCamera, options);
+  auto camera = std::make_unique<grasp_camera>();
+  camera->name = library->name();
+  camera->version = library->version();
+  camera->path = library->path();
+  camera->impl = std::make_unique<grasp::plugins::PluginCamera>(std::move(library), config);
+  *out = camera.release();
+  return GRASP_OK;
+}
+
+int open_arm(const char* path_or_name, const char* config_json, const grasp_driver_options* options,
+             grasp_arm** out) {
+  grasp::capi::require_arg(path_or_name, "path_or_name");
+  grasp::capi::require_arg(out, "out");
+  const std::string config = config_text(config_json);
+  auto library = load_driver(path_or_name, Kind::kArm, options);
+  auto arm = std::make_unique<grasp_arm>();
+  arm->name = library->name();
+  arm->version = library->version();
+  arm->path = library->path();
+  arm->impl = std::make_unique<grasp::plugins::PluginArm>(std::move(library), config);
+  *out = arm.release();
+  return GRASP_OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -46,19 +99,23 @@ GRASP_API int grasp_camera_info_init(grasp_camera_info* info, uint32_t struct_si
   GRASP_CAPI_END
 }
 
+GRASP_API int grasp_driver_options_init(grasp_driver_options* options, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::init_versioned(options, struct_size, kDefaultDriverOptions, "options");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 GRASP_API int grasp_camera_open(const char* path_or_name, const char* config_json, grasp_camera** out) {
   GRASP_CAPI_BEGIN
-  grasp::capi::require_arg(path_or_name, "path_or_name");
-  grasp::capi::require_arg(out, "out");
-  const std::string config = config_text(config_json);
-  auto library = Library::load(path_or_name, Kind::kCamera);
-  auto camera = std::make_unique<grasp_camera>();
-  camera->name = library->name();
-  camera->version = library->version();
-  camera->path = library->path();
-  camera->impl = std::make_unique<grasp::plugins::PluginCamera>(std::move(library), config);
-  *out = camera.release();
-  return GRASP_OK;
+  return open_camera(path_or_name, config_json, nullptr, out);
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_camera_open_v2(const char* path_or_name, const char* config_json,
+                                   const grasp_driver_options* options, grasp_camera** out) {
+  GRASP_CAPI_BEGIN
+  return open_camera(path_or_name, config_json, options, out);
   GRASP_CAPI_END
 }
 
@@ -82,6 +139,8 @@ GRASP_API int grasp_camera_describe(grasp_camera* camera, grasp_camera_info* out
   info.driver_name = camera->name.c_str();
   info.driver_version = camera->version.c_str();
   info.driver_path = camera->path.c_str();
+  info.isolated = cam.library().isolated() ? 1u : 0u;
+  info.driver_pid = int32_t(cam.library().process_id());
   grasp::capi::write_versioned(info, out_info, out_info->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
@@ -109,17 +168,14 @@ GRASP_API int grasp_arm_info_init(grasp_arm_info* info, uint32_t struct_size) {
 
 GRASP_API int grasp_arm_open(const char* path_or_name, const char* config_json, grasp_arm** out) {
   GRASP_CAPI_BEGIN
-  grasp::capi::require_arg(path_or_name, "path_or_name");
-  grasp::capi::require_arg(out, "out");
-  const std::string config = config_text(config_json);
-  auto library = Library::load(path_or_name, Kind::kArm);
-  auto arm = std::make_unique<grasp_arm>();
-  arm->name = library->name();
-  arm->version = library->version();
-  arm->path = library->path();
-  arm->impl = std::make_unique<grasp::plugins::PluginArm>(std::move(library), config);
-  *out = arm.release();
-  return GRASP_OK;
+  return open_arm(path_or_name, config_json, nullptr, out);
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_arm_open_v2(const char* path_or_name, const char* config_json,
+                                const grasp_driver_options* options, grasp_arm** out) {
+  GRASP_CAPI_BEGIN
+  return open_arm(path_or_name, config_json, options, out);
   GRASP_CAPI_END
 }
 
@@ -140,6 +196,8 @@ GRASP_API int grasp_arm_describe(grasp_arm* arm, grasp_arm_info* out_info) {
   info.driver_name = arm->name.c_str();
   info.driver_version = arm->version.c_str();
   info.driver_path = arm->path.c_str();
+  info.isolated = impl.library().isolated() ? 1u : 0u;
+  info.driver_pid = int32_t(impl.library().process_id());
   grasp::capi::write_versioned(info, out_info, out_info->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

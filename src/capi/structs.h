@@ -57,6 +57,8 @@ constexpr size_t first_version_size<grasp_camera_info>() {
   return offsetof(grasp_camera_info, driver_path) + sizeof(const char*);
 }
 template <>
+constexpr size_t first_version_size<grasp_driver_options>() { return sizeof(grasp_driver_options); }
+template <>
 constexpr size_t first_version_size<grasp_arm_info>() {
   return offsetof(grasp_arm_info, driver_path) + sizeof(const char*);
 }
@@ -178,7 +180,9 @@ static_assert(offsetof(grasp_camera_info, extrinsics) == 56);
 static_assert(offsetof(grasp_camera_info, driver_name) == 184);
 static_assert(offsetof(grasp_camera_info, driver_version) == 192);
 static_assert(offsetof(grasp_camera_info, driver_path) == 200);
-static_assert(sizeof(grasp_camera_info) == 208);
+static_assert(offsetof(grasp_camera_info, isolated) == 208);  // API minor 5
+static_assert(sizeof(grasp_camera_info) == 216);
+static_assert(sizeof(grasp_driver_options) == 24);
 
 static_assert(offsetof(grasp_arm_info, dof) == 4);
 static_assert(offsetof(grasp_arm_info, lower) == 8);
@@ -190,7 +194,8 @@ static_assert(offsetof(grasp_arm_info, can_set_teach_joints) == 524);
 static_assert(offsetof(grasp_arm_info, driver_name) == 528);
 static_assert(offsetof(grasp_arm_info, driver_version) == 536);
 static_assert(offsetof(grasp_arm_info, driver_path) == 544);
-static_assert(sizeof(grasp_arm_info) == 552);
+static_assert(offsetof(grasp_arm_info, isolated) == 552);  // API minor 5
+static_assert(sizeof(grasp_arm_info) == 560);
 static_assert(GRASP_MAX_DOF == 16);
 // sim.h layouts of API minor 1.
 static_assert(offsetof(grasp_sim_builtin_info, set) == 4);

@@ -12,7 +12,7 @@ namespace grasp::plugins {
 PluginCamera::PluginCamera(std::shared_ptr<Library> library, const std::string& config_json)
     : library_(std::move(library)), api_(&library_->camera()) {
   const std::string who = library_->describe();
-  handle_ = open_driver_handle(*library_, api_->open, api_->last_error, config_json);
+  handle_ = library_->open_handle(config_json);
   try {
     grasp_plugin_camera_info info{};
     info.struct_size = sizeof(info);

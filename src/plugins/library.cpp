@@ -9,6 +9,7 @@
 
 #include "common/driver_support.h"
 #include "core/error.h"
+#include "plugins/driver_call.h"
 
 // Layouts of plugin.h, API minor 1 (LP64): frozen, entries are only appended.
 static_assert(offsetof(grasp_plugin_header, abi_major) == 4);
@@ -114,11 +115,53 @@ std::vector<std::string> candidate_files(const std::string& path_or_name) {
   return files;
 }
 
+namespace {
+
+// The driver file `path_or_name` names, as grasp.h's "Finding a driver" says; throws kPlugin
+// naming what was searched.
+std::string find_driver_file(const std::string& path_or_name, Kind kind);
+
+}  // namespace
+
 std::shared_ptr<Library> Library::load(const std::string& path_or_name, Kind kind) {
+  return load_file(find_driver_file(path_or_name, kind), kind, GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR);
+}
+
+std::shared_ptr<Library> Library::load_isolated(const std::string& path_or_name, Kind kind,
+                                                const IsolationOptions& options) {
+  const std::string file = find_driver_file(path_or_name, kind);
+  std::shared_ptr<Library> lib(new Library());
+  lib->path_ = file;
+  lib->kind_ = kind;
+  lib->process_ = DriverProcess::start(file, kind, options);
+  const isolation::Hello& h = lib->process_->hello();
+  lib->name_ = h.name;
+  lib->version_ = h.version;
+  lib->remote_api_minor_ = h.api_minor;
+  lib->remote_struct_size_ = h.struct_size;
+  lib->remote_optional_ = h.optional_entries;
+  return lib;
+}
+
+void* Library::open_handle(const std::string& config_json) {
+  if (!process_) {
+    const OpenFn open = kind_ == Kind::kCamera ? camera().open : arm().open;
+    const LastErrorFn last_error = kind_ == Kind::kCamera ? camera().last_error : arm().last_error;
+    return open_driver_handle(*this, open, last_error, config_json);
+  }
+  require(!opened_, "an isolated driver process serves one handle");
+  process_->open(config_json, describe());
+  opened_ = true;
+  return process_.get();
+}
+
+namespace {
+
+std::string find_driver_file(const std::string& path_or_name, Kind kind) {
   require(!path_or_name.empty(), "path_or_name is empty");
   const std::vector<std::string> files = candidate_files(path_or_name);
   for (const std::string& file : files)
-    if (file_exists(file)) return load_file(file, kind, GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR);
+    if (file_exists(file)) return file;
   if (path_or_name.find('/') != std::string::npos) {
     const std::string problem = driver::path_problem(path_or_name);
     fail(Status::kPlugin, "driver file '" + path_or_name + "' " + (problem.empty() ? "is a folder" : problem));
@@ -129,6 +172,8 @@ std::shared_ptr<Library> Library::load(const std::string& path_or_name, Kind kin
                             "' found; searched " + (folders.empty() ? "no folders" : folders) +
                             " (set GRASP_PLUGIN_PATH or pass a path)");
 }
+
+}  // namespace
 
 std::shared_ptr<Library> Library::load_file(const std::string& path, Kind kind,
                                             uint32_t host_abi_major, uint32_t host_api_minor) {
@@ -212,14 +257,22 @@ Library::~Library() {
 }
 
 const grasp_camera_plugin_api& Library::camera() const {
+  if (process_) return isolated_camera_table();
   return *reinterpret_cast<const grasp_camera_plugin_api*>(header_);
 }
 
 const grasp_arm_plugin_api& Library::arm() const {
+  if (process_) return isolated_arm_table();
   return *reinterpret_cast<const grasp_arm_plugin_api*>(header_);
 }
 
 bool Library::has_entry(size_t offset, uint32_t since_minor) const {
+  if (process_) {  // the child's driver has it: the handshake's answer
+    if (remote_api_minor_ < since_minor || remote_struct_size_ < offset + sizeof(void*)) return false;
+    if (offset == offsetof(grasp_arm_plugin_api, ik)) return remote_optional_ & 1u;
+    if (offset == offsetof(grasp_arm_plugin_api, teach_set_joints)) return remote_optional_ & 2u;
+    return true;
+  }
   if (header_->api_minor < since_minor || header_->struct_size < offset + sizeof(void*)) return false;
   void* fn = nullptr;
   std::memcpy(&fn, reinterpret_cast<const char*>(header_) + offset, sizeof(fn));

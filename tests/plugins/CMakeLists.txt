@@ -7,7 +7,8 @@ set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 # Deliberately broken drivers, one defect each ("none": the correct baseline).
 set(_broken_targets)
 foreach(defect none no_symbol null_table abi_major small_table null_fk no_name open_fails
-               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik nan_joints flaky_fk)
+               null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik nan_joints flaky_fk
+               crash abort exit hang)
   string(TOUPPER ${defect} DEFECT)
   add_library(broken_arm_${defect} MODULE broken/broken_arm.c)
   target_compile_definitions(broken_arm_${defect} PRIVATE DEFECT_${DEFECT})
@@ -15,7 +16,8 @@ foreach(defect none no_symbol null_table abi_major small_table null_fk no_name o
   list(APPEND _broken_targets broken_arm_${defect})
 endforeach()
 foreach(defect none null_capture bad_describe null_xyz wrong_size small_stride inf_point capture_io
-               huge_size nan_extrinsics fail_midway unaligned_xyz small_rgb_stride changes_struct_size)
+               huge_size nan_extrinsics fail_midway unaligned_xyz small_rgb_stride changes_struct_size
+               crash abort exit hang crash_on_load)
   string(TOUPPER ${defect} DEFECT)
   add_library(broken_camera_${defect} MODULE broken/broken_camera.c)
   target_compile_definitions(broken_camera_${defect} PRIVATE DEFECT_${DEFECT})
@@ -40,9 +42,19 @@ set(_plugin_test_defs
 add_executable(host_capi_tests host_capi_test.cpp)
 target_link_libraries(host_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 target_compile_definitions(host_capi_tests PRIVATE ${_plugin_test_defs})
-add_dependencies(host_capi_tests ${_broken_targets} grasp_arm_dh grasp_arm_dh_fk_only grasp_camera_files)
+add_dependencies(host_capi_tests ${_broken_targets} grasp_arm_dh grasp_arm_dh_fk_only grasp_camera_files
+  grasp_driver_host)
 grasp_target_warnings(host_capi_tests)
 gtest_discover_tests(host_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# Isolated drivers (child processes): the misbehaving broken drivers, and good drivers in both modes.
+add_executable(isolation_tests isolation_test.cpp)
+target_link_libraries(isolation_tests PRIVATE grasp GTest::gtest_main)
+target_compile_definitions(isolation_tests PRIVATE ${_plugin_test_defs})
+add_dependencies(isolation_tests ${_broken_targets} grasp_arm_dh grasp_arm_dh_fk_only grasp_camera_files
+  grasp_camera_sim grasp_driver_host)
+grasp_target_warnings(isolation_tests)
+gtest_discover_tests(isolation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 add_executable(camera_files_tests camera_files_test.cpp)

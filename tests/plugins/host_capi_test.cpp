@@ -25,6 +25,15 @@ const std::string kPlugins = GRASP_TEST_PLUGIN_DIR;
 std::string broken_arm(const std::string& defect) { return kBroken + "/broken_arm_" + defect + ".so"; }
 std::string broken_camera(const std::string& defect) { return kBroken + "/broken_camera_" + defect + ".so"; }
 
+// The two driver modes of grasp.h: the refusals below hold in both.
+constexpr uint32_t kModes[] = {GRASP_DRIVER_IN_PROCESS, GRASP_DRIVER_ISOLATED};
+const char* mode_name(uint32_t mode) { return mode == GRASP_DRIVER_ISOLATED ? "isolated" : "in process"; }
+grasp_driver_options driver_options(uint32_t mode) {
+  grasp_driver_options o = GRASP_DRIVER_OPTIONS_INIT;
+  o.mode = mode;
+  return o;
+}
+
 struct ArmHandle {
   grasp_arm* arm = nullptr;
   ~ArmHandle() { grasp_arm_close(arm); }
@@ -48,11 +57,18 @@ class BrokenArmLoad : public ::testing::TestWithParam<LoadRefusal> {};
 
 TEST_P(BrokenArmLoad, IsRefusedWithTheRightStatusAndMessage) {
   const LoadRefusal& p = GetParam();
-  grasp_arm* arm = reinterpret_cast<grasp_arm*>(0x1);  // must stay untouched
+  for (const uint32_t mode : kModes) {
+    SCOPED_TRACE(mode_name(mode));
+    const grasp_driver_options o = driver_options(mode);
+    grasp_arm* arm = reinterpret_cast<grasp_arm*>(0x1);  // must stay untouched
+    EXPECT_EQ(grasp_arm_open_v2(broken_arm(p.defect).c_str(), nullptr, &o, &arm), p.status) << message();
+    EXPECT_EQ(arm, reinterpret_cast<grasp_arm*>(0x1));
+    EXPECT_NE(message().find(p.says), std::string::npos) << message();
+    EXPECT_EQ(message().rfind("grasp_arm_open_v2: ", 0), 0u) << message();
+  }
+  grasp_arm* arm = nullptr;
   EXPECT_EQ(grasp_arm_open(broken_arm(p.defect).c_str(), nullptr, &arm), p.status) << message();
-  EXPECT_EQ(arm, reinterpret_cast<grasp_arm*>(0x1));
-  EXPECT_NE(message().find(p.says), std::string::npos) << message();
-  EXPECT_NE(message().find("grasp_arm_open"), std::string::npos) << message();
+  EXPECT_EQ(message().rfind("grasp_arm_open: ", 0), 0u) << message();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -251,18 +267,22 @@ class BrokenCamera : public ::testing::TestWithParam<CameraRefusal> {};
 
 TEST_P(BrokenCamera, IsRefusedWithTheRightStatusAndMessage) {
   const CameraRefusal& p = GetParam();
-  CameraHandle h;
-  const int rc = grasp_camera_open(broken_camera(p.defect).c_str(), nullptr, &h.camera);
-  if (p.at_open) {
-    EXPECT_EQ(rc, p.status) << message();
+  for (const uint32_t mode : kModes) {
+    SCOPED_TRACE(mode_name(mode));
+    const grasp_driver_options o = driver_options(mode);
+    CameraHandle h;
+    const int rc = grasp_camera_open_v2(broken_camera(p.defect).c_str(), nullptr, &o, &h.camera);
+    if (p.at_open) {
+      EXPECT_EQ(rc, p.status) << message();
+      EXPECT_NE(message().find(p.says), std::string::npos) << message();
+      continue;
+    }
+    ASSERT_EQ(rc, GRASP_OK) << message();
+    grasp_frame frame = GRASP_FRAME_INIT;
+    EXPECT_EQ(grasp_camera_capture(h.camera, &frame), p.status);
     EXPECT_NE(message().find(p.says), std::string::npos) << message();
-    return;
+    EXPECT_EQ(frame.xyz, nullptr);  // untouched
   }
-  ASSERT_EQ(rc, GRASP_OK) << message();
-  grasp_frame frame = GRASP_FRAME_INIT;
-  EXPECT_EQ(grasp_camera_capture(h.camera, &frame), p.status);
-  EXPECT_NE(message().find(p.says), std::string::npos) << message();
-  EXPECT_EQ(frame.xyz, nullptr);  // untouched
 }
 
 INSTANTIATE_TEST_SUITE_P(
