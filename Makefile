@@ -40,6 +40,7 @@ python-test: build
 	GRASP_CMAKE_BUILD_DIR=$(abspath $(BUILD_DIR)) $(VENV_PYTHON) -m pip install --quiet \
 		--no-build-isolation --no-index --no-deps --no-cache-dir --force-reinstall .
 	GRASP_EXPECT_INSTALLED=1 GRASP_LIBRARY=$(abspath $(BUILD_DIR))/src/libgrasp.so.1 \
+		GRASP_TEST_BROKEN_DIR=$(abspath $(BUILD_DIR))/tests/plugins/broken \
 		$(VENV_PYTHON) -m pytest -q -p no:cacheprovider tests/python
 	GRASP_NOTEBOOK_QUICK=1 MPLBACKEND=Agg $(VENV_PYTHON) scripts/run-notebook $(NOTEBOOKS)
 

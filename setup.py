@@ -10,7 +10,8 @@ GRASP_BUILD_JOBS       parallel jobs for CMake (default 2).
 
 The shipped driver plugins (arm_dh, camera_files) are built too and packaged in
 grasp/plugins/, which the package puts on GRASP_PLUGIN_PATH when imported, so that
-``grasp.Arm.open("arm_dh", ...)`` works from any installation.
+``grasp.Arm.open("arm_dh", ...)`` works from any installation; so is grasp-driver-host, the
+child process of ``isolated=True`` opens.
 """
 
 import os
@@ -23,8 +24,10 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
-# The driver plugins shipped in the package (CMake targets, built into <tree>/plugins).
+# The driver plugins shipped in the package (CMake targets, built into <tree>/plugins), and the
+# child process that runs a driver isolated (found beside them).
 PLUGINS = ["grasp_arm_dh", "grasp_camera_files"]
+DRIVER_HOST = ("grasp_driver_host", "grasp-driver-host")
 # Keep setuptools' scratch out of the source tree and away from the CMake tree's files.
 PIP_BUILD = ROOT / "build" / "pip"
 
@@ -52,7 +55,8 @@ class CMakeBuild(build_ext):
                                        f"-DPYTHON_EXECUTABLE={sys.executable}",
                                        "-DGRASP_BUILD_PYTHON=ON", "-DGRASP_BUILD_TESTS=OFF",
                                        "-DGRASP_BUILD_BENCH=OFF"])
-        subprocess.check_call(["cmake", "--build", str(tree), "--target", "_grasp", *PLUGINS, "-j", jobs])
+        subprocess.check_call(["cmake", "--build", str(tree), "--target", "_grasp", *PLUGINS, DRIVER_HOST[0],
+                               "-j", jobs])
         built = sorted((tree / "python" / "grasp").glob("_grasp*.so"))
         if not built:
             raise RuntimeError(f"CMake built no _grasp module in {tree / 'python' / 'grasp'}")
@@ -63,6 +67,7 @@ class CMakeBuild(build_ext):
         plugins.mkdir(exist_ok=True)
         for name in PLUGINS:
             shutil.copy2(tree / "plugins" / f"{name}.so", plugins / f"{name}.so")
+        shutil.copy2(tree / "plugins" / DRIVER_HOST[1], plugins / DRIVER_HOST[1])
 
 
 PIP_BUILD.mkdir(parents=True, exist_ok=True)

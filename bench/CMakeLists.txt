@@ -9,12 +9,14 @@ add_executable(grasp_bench
   memory_pass_bench.cpp
   pipeline_bench.cpp
   scaling_bench.cpp
+  drivers_bench.cpp
 )
 target_link_libraries(grasp_bench PRIVATE grasp grasp_core benchmark::benchmark)
 target_compile_definitions(grasp_bench PRIVATE
   GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRASP_BENCH_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 grasp_target_warnings(grasp_bench)
+add_dependencies(grasp_bench grasp_driver_host grasp_camera_files grasp_arm_dh grasp_arm_dh_fk_only)
 
 # Peak memory of an orienting process: loads a model, orients, prints ru_maxrss.
 add_executable(grasp_orient_rss orient_rss.c)

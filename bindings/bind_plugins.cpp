@@ -6,7 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
+#include <optional>
 
 #include "bindings.h"
 #include "plugins/arm.h"
@@ -36,6 +38,38 @@ std::vector<double> joints_arg(const std::vector<double>& q, uint32_t dof, const
   return q;
 }
 
+// The library for an open: in this process, or isolated in a child process (timeouts in
+// seconds; None: the library's defaults, plugins/isolated.h).
+std::shared_ptr<Library> load(const std::string& path_or_name, Kind kind, bool isolated,
+                              const std::optional<double>& open_timeout, const std::optional<double>& call_timeout,
+                              const std::optional<double>& motion_timeout) {
+  if (!isolated) {
+    if (open_timeout || call_timeout || motion_timeout)
+      fail(Status::kInvalidArgument, "timeouts apply to isolated drivers only (isolated=True)");
+    return Library::load(path_or_name, kind);
+  }
+  plugins::IsolationOptions o;
+  auto ms = [](const std::optional<double>& seconds, uint32_t fallback, const char* name) {
+    if (!seconds) return fallback;
+    if (!(*seconds > 0 && *seconds <= 86400))
+      fail(Status::kInvalidArgument, std::string(name) + " must be in (0, 86400] seconds");
+    return uint32_t(std::ceil(*seconds * 1000));
+  };
+  o.open_timeout_ms = ms(open_timeout, o.open_timeout_ms, "open_timeout");
+  o.call_timeout_ms = ms(call_timeout, o.call_timeout_ms, "call_timeout");
+  o.motion_timeout_ms = ms(motion_timeout, o.motion_timeout_ms, "motion_timeout");
+  return Library::load_isolated(path_or_name, kind, o);
+}
+
+constexpr const char* kIsolationDoc = R"doc(
+    isolated: run the driver in a child process (grasp.h, "Drivers"): a driver that crashes,
+        exits or hangs then raises PluginError naming it and the signal, and this process goes
+        on (open it again for a new one). Default False: in this process, faster.
+    open_timeout, call_timeout, motion_timeout: isolated only, seconds the library waits for
+        loading and open, for each call, and for move_to before it treats the driver as hung
+        (its process is killed). None: 30, 10 and 300.
+)doc";
+
 py::array joints_out(std::vector<double>&& q) {
   const auto n = py::ssize_t(q.size());
   return owned_array(std::move(q), {n});
@@ -53,22 +87,26 @@ A camera driven by a plugin (e.g. "camera_files", which replays real captures). 
 Camera.open; the driver is searched in GRASP_PLUGIN_PATH, next to the library, in the installed
 plugin folder and in the build tree (see grasp.h, "Finding a driver").
 )doc")
-      .def_static("open", [](const std::string& path_or_name, const py::object& config) {
+      .def_static("open", [](const std::string& path_or_name, const py::object& config, bool isolated,
+                             const std::optional<double>& open_timeout, const std::optional<double>& call_timeout,
+                             const std::optional<double>& motion_timeout) {
              const std::string text = config_text(config);
              py::gil_scoped_release nogil;
-             return std::make_unique<PluginCamera>(Library::load(path_or_name, Kind::kCamera), text);
-           }, py::arg("path_or_name"), py::arg("config") = py::none(), R"doc(
+             return std::make_unique<PluginCamera>(
+                 load(path_or_name, Kind::kCamera, isolated, open_timeout, call_timeout, motion_timeout), text);
+           }, py::arg("path_or_name"), py::arg("config") = py::none(), py::kw_only(), py::arg("isolated") = false,
+           py::arg("open_timeout") = py::none(), py::arg("call_timeout") = py::none(),
+           py::arg("motion_timeout") = py::none(), (std::string(R"doc(
 Open a camera.
 
 Args:
     path_or_name: a driver name ("camera_files") or a path to its .so.
     config: the driver's configuration, JSON text or a dict, e.g.
-        {"path": "../shared/data/captures/realsense_tabletop/blue_mug"}.
-
+        {"path": "../shared/data/captures/realsense_tabletop/blue_mug"}.)doc") + kIsolationDoc + R"doc(
 Raises:
     PluginError (no such driver, failed handshake — the message says which check),
     VersionError, InvalidArgumentError (bad configuration), GraspIOError.
-)doc")
+)doc").c_str())
       .def_property_readonly("info", [](const PluginCamera& c) {
         const grasp_plugin_camera_info& i = c.info();
         py::dict d;
@@ -85,6 +123,8 @@ Raises:
         d["driver"] = c.library().name();
         d["driver_version"] = c.library().version();
         d["driver_path"] = c.library().path();
+        d["isolated"] = c.library().isolated();
+        d["driver_pid"] = int(c.library().process_id());
         return d;
       }, "Size, coords, intrinsics (pixels) and extrinsics (camera-to-base 4×4) when known, driver.")
       .def("capture", [](PluginCamera& c) {
@@ -133,16 +173,24 @@ numpy float64 arrays of ``dof`` values (radians; metres for prismatic joints); p
 tool poses in the base frame (tool z = approach, y = closing). Pass it to Context.orient to get
 joint angles with the approach.
 )doc")
-      .def_static("open", [](const std::string& path_or_name, const py::object& config) {
+      .def_static("open", [](const std::string& path_or_name, const py::object& config, bool isolated,
+                             const std::optional<double>& open_timeout, const std::optional<double>& call_timeout,
+                             const std::optional<double>& motion_timeout) {
              const std::string text = config_text(config);
              py::gil_scoped_release nogil;
-             return std::make_unique<PluginArm>(Library::load(path_or_name, Kind::kArm), text);
-           }, py::arg("path_or_name"), py::arg("config") = py::none(), R"doc(
+             return std::make_unique<PluginArm>(
+                 load(path_or_name, Kind::kArm, isolated, open_timeout, call_timeout, motion_timeout), text);
+           }, py::arg("path_or_name"), py::arg("config") = py::none(), py::kw_only(), py::arg("isolated") = false,
+           py::arg("open_timeout") = py::none(), py::arg("call_timeout") = py::none(),
+           py::arg("motion_timeout") = py::none(), (std::string(R"doc(
 Open an arm, e.g. Arm.open("arm_dh", {"preset": "wam7"}).
 
+Args:
+    path_or_name: a driver name ("arm_dh") or a path to its .so.
+    config: the driver's configuration, JSON text or a dict.)doc") + kIsolationDoc + R"doc(
 Raises:
     PluginError, VersionError, InvalidArgumentError (bad configuration).
-)doc")
+)doc").c_str())
       .def_property_readonly("dof", &PluginArm::dof, "Number of joints.")
       .def_property_readonly("lower", [](const PluginArm& a) {
         return joints_out(std::vector<double>(a.info().lower, a.info().lower + a.dof()));
@@ -159,8 +207,10 @@ Raises:
         d["name"] = a.library().name();
         d["version"] = a.library().version();
         d["path"] = a.library().path();
+        d["isolated"] = a.library().isolated();
+        d["pid"] = int(a.library().process_id());
         return d;
-      }, "The driver: name, version and the file that was loaded.")
+      }, "The driver: name, version, the file that was loaded, whether it runs isolated and its process id.")
       .def_property_readonly("driver_ik", &PluginArm::driver_ik,
                              "Whether the driver solves IK itself (else the library's numeric solver over its FK).")
       .def("fk", [](const PluginArm& a, const std::vector<double>& q) {

@@ -68,9 +68,14 @@ bool read_all(void* data, size_t n, int* fd = nullptr) {
   return true;
 }
 
+// One write per reply (header and payload together): the library wakes once for it.
 bool reply(int rc, const void* payload = nullptr, size_t length = 0) {
   const ReplyHeader h = {rc, uint32_t(length)};
-  return write_all(&h, sizeof h) && (length == 0 || write_all(payload, length));
+  char small[512];
+  if (sizeof h + length > sizeof small) return write_all(&h, sizeof h) && write_all(payload, length);
+  std::memcpy(small, &h, sizeof h);
+  if (length > 0) std::memcpy(small + sizeof h, payload, length);
+  return write_all(small, sizeof h + length);
 }
 
 bool reply_error(int rc, const char* text) {

@@ -99,6 +99,38 @@ add_test(NAME plugin_check_template_camera COMMAND ${_check} ${_pdir}/libgrasp_t
 # A driver with a defect fails the checker (the checker can fail).
 add_test(NAME plugin_check_detects_a_broken_driver COMMAND ${_check} ${BROKEN_DIR}/broken_arm_wrong_ik.so)
 set_tests_properties(plugin_check_detects_a_broken_driver PROPERTIES WILL_FAIL TRUE)
+# A driver that crashes, exits or hangs, or whose last_error returns NULL, is reported by FAIL
+# lines and a FAILED summary: the checker itself survives (each phase runs in a child process).
+add_test(NAME plugin_check_survives_a_crashing_camera
+  COMMAND ${_check} ${BROKEN_DIR}/broken_camera_crash.so)
+add_test(NAME plugin_check_survives_an_exiting_camera
+  COMMAND ${_check} ${BROKEN_DIR}/broken_camera_exit.so)
+add_test(NAME plugin_check_survives_a_hanging_arm
+  COMMAND ${_check} --timeout 2 ${BROKEN_DIR}/broken_arm_hang.so)
+add_test(NAME plugin_check_survives_a_driver_crashing_on_load
+  COMMAND ${_check} ${BROKEN_DIR}/broken_camera_crash_on_load.so)
+add_test(NAME plugin_check_survives_a_null_last_error
+  COMMAND ${_check} ${BROKEN_DIR}/broken_arm_null_error.so)
+set_tests_properties(plugin_check_survives_a_crashing_camera PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL  driver process \\(camera checks\\): was killed by signal 11 \\(SIGSEGV\\).*FAILED: [0-9]+ check")
+set_tests_properties(plugin_check_survives_an_exiting_camera PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL  driver process \\(camera checks\\): exited with status 3.*FAILED: [0-9]+ check")
+set_tests_properties(plugin_check_survives_a_hanging_arm PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL  driver process \\(arm checks\\): printed nothing for 2 s.*FAILED: [0-9]+ check")
+set_tests_properties(plugin_check_survives_a_driver_crashing_on_load PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL  driver process \\(load\\): was killed by signal 11.*FAILED: 1 check")
+set_tests_properties(plugin_check_survives_a_null_last_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL  arm NULL handling: last_error\\(NULL\\) is not NULL.*FAILED: [0-9]+ check")
+set_tests_properties(plugin_check_survives_a_crashing_camera plugin_check_survives_an_exiting_camera
+  plugin_check_survives_a_hanging_arm plugin_check_survives_a_driver_crashing_on_load
+  plugin_check_survives_a_null_last_error PROPERTIES LABELS plugins)
+# `grasp segment --isolate` with a camera driver that crashes: exit 1 and a message naming the
+# signal (in process, the same driver kills the command).
+add_test(NAME grasp_cli_isolates_a_crashing_camera
+  COMMAND sh -c "\"$0\" segment --isolate --camera \"$1\"; echo \"exit=$?\"" $<TARGET_FILE:grasp_tool>
+          ${BROKEN_DIR}/broken_camera_crash.so)
+set_tests_properties(grasp_cli_isolates_a_crashing_camera PROPERTIES LABELS "plugins;tools"
+  PASS_REGULAR_EXPRESSION "killed by signal 11 \\(SIGSEGV.*exit=1")
 # The template builds on its own with its five-line CMakeLists.txt, and passes the checker.
 add_test(NAME driver_template_builds_standalone
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/template_standalone.sh ${PROJECT_SOURCE_DIR}/examples/driver_template

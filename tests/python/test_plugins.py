@@ -1,11 +1,16 @@
 """Driver plugins through the bindings: arm_dh kinematics, orient with an arm, camera_files."""
 
+import os
+
 import numpy as np
 import pytest
 
 import grasp
 from grasp.datasets import read_realsense_capture, shared_data_dir
 from conftest import scene
+
+# The deliberately broken test drivers (tests/plugins/broken), built beside the plugins.
+BROKEN = os.environ.get("GRASP_TEST_BROKEN_DIR", "")
 
 
 @pytest.fixture(scope="module")
@@ -101,3 +106,23 @@ def test_cameras_and_arms_close_and_work_as_context_managers(tmp_path):
         assert ur5.dof == 6
     with pytest.raises(grasp.InvalidArgumentError, match="the arm is closed"):
         ur5.read_joints()
+
+
+@pytest.mark.skipif(not BROKEN, reason="GRASP_TEST_BROKEN_DIR (the build's broken test drivers) is not set")
+def test_an_isolated_driver_that_crashes_raises_and_python_goes_on():
+    good = grasp.Camera.open("camera_sim", {"object": "mug"}, isolated=True)
+    assert good.info["isolated"] and good.info["driver_pid"] > 0
+    reference = grasp.Camera.open("camera_sim", {"object": "mug"}).capture()
+    np.testing.assert_array_equal(good.capture().xyz, reference.xyz)
+    good.close()
+    broken = grasp.Camera.open(BROKEN + "/broken_camera_crash.so", isolated=True)
+    with pytest.raises(grasp.PluginError, match=r"killed by signal 11 \(SIGSEGV"):
+        broken.capture()
+    with pytest.raises(grasp.PluginError, match="the driver is gone"):
+        broken.capture()
+    hang = grasp.Arm.open(BROKEN + "/broken_arm_hang.so", isolated=True, call_timeout=0.2)
+    with pytest.raises(grasp.PluginError, match="did not answer fk within 200 ms"):
+        hang.fk([0.0, 0.0, 0.0])
+    with pytest.raises(grasp.InvalidArgumentError, match="isolated drivers only"):
+        grasp.Arm.open("arm_dh", {"preset": "wam7"}, call_timeout=1.0)
+    assert grasp.Arm.open("arm_dh", {"preset": "wam7"}, isolated=True).driver["isolated"]

@@ -135,6 +135,12 @@ std::string config_argument(const Args& a, const std::string& flag) {
   return !value.empty() && value[0] == '{' ? value : read_text(value);
 }
 
+grasp_driver_options driver_options(const Args& a) {
+  grasp_driver_options o = GRASP_DRIVER_OPTIONS_INIT;
+  if (a.has("--isolate")) o.mode = GRASP_DRIVER_ISOLATED;
+  return o;
+}
+
 double wrap_pi(double a) {
   double w = std::remainder(a, 2 * M_PI);
   if (w <= -M_PI) w += 2 * M_PI;

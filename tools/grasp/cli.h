@@ -95,6 +95,10 @@ std::string read_text(const std::string& path);
 // '{'), or the name of a file holding it; "{}" when the flag is absent.
 std::string config_argument(const Args& a, const std::string& flag);
 
+// The driver mode a command line asks for: --isolate runs drivers in child processes
+// (grasp.h, "Drivers"), so one that crashes or hangs fails the command with a message.
+grasp_driver_options driver_options(const Args& a);
+
 // An angle wrapped into (−π, π].
 double wrap_pi(double a);
 

@@ -18,7 +18,7 @@ namespace {
 
 const char* kHelp =
     "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
-    "                    --out DATASET [--script FILE]\n"
+    "                    --out DATASET [--script FILE] [--isolate]\n"
     "  The teaching workflow. Commands, one per line (typed at the prompt, or read from --script):\n"
     "    class NAME          the object now on the table\n"
     "    view ALPHA          capture a view of it, rotated ALPHA degrees about the vertical, and put\n"
@@ -26,23 +26,27 @@ const char* kHelp =
     "    pose  (or Enter)    record the arm's current tool pose as a demonstration of that view\n"
     "    joints Q1 .. Qn     move a simulated arm's joints as an operator would (teach mode)\n"
     "    save                write the dataset so far; quit (or end of input) saves and stops\n"
-    "  Captures must be in base coordinates (give the camera its extrinsics).\n";
+    "  Captures must be in base coordinates (give the camera its extrinsics). --isolate runs the\n"
+    "  drivers in child processes: one that crashes or hangs fails the command with a message.\n";
 
 }  // namespace
 
 int cmd_record(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--help"}, {"--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
+  const Args a(argc, argv, 2, {"--help", "--isolate"},
+               {"--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
+  const grasp_driver_options drivers = driver_options(a);
   if (a.has("--help")) {
     std::fputs(kHelp, stdout);
     return kExitOk;
   }
   const std::string out = a.require("--out");
   grasp_camera* cam_raw = nullptr;
-  check(grasp_camera_open(a.require("--camera").c_str(), config_argument(a, "--camera-config").c_str(), &cam_raw),
+  check(grasp_camera_open_v2(a.require("--camera").c_str(), config_argument(a, "--camera-config").c_str(), &drivers,
+                             &cam_raw),
         "cannot open camera " + a.get("--camera"));
   Camera cam(cam_raw);
   grasp_arm* arm_raw = nullptr;
-  check(grasp_arm_open(a.require("--arm").c_str(), config_argument(a, "--arm-config").c_str(), &arm_raw),
+  check(grasp_arm_open_v2(a.require("--arm").c_str(), config_argument(a, "--arm-config").c_str(), &drivers, &arm_raw),
         "cannot open arm " + a.get("--arm"));
   Arm arm(arm_raw);
   grasp_arm_info info = GRASP_ARM_INFO_INIT;

@@ -1,6 +1,12 @@
 // grasp-plugin-check FILE.so — conformance run for a grasp driver plugin (plugin.h).
 //
-// Usage: grasp-plugin-check [--config JSON] [--samples N] [--no-motion] FILE.so
+// Usage: grasp-plugin-check [--config JSON] [--samples N] [--no-motion] [--in-process]
+//                           [--timeout SECONDS] FILE.so
+//
+// Loading, the camera checks and the arm checks each run in a child process, so a driver that
+// crashes, aborts, exits or hangs (nothing printed for --timeout seconds, default 120) is a FAIL
+// line naming the signal and the last check that reported, and the other phases still run;
+// --in-process runs everything in the checker's own process (to debug the driver).
 //
 // For each kind the file exports (camera, arm) it checks, talking to the driver directly
 // (dlopen) and through libgrasp's public API:
@@ -20,11 +26,16 @@
 // Prints one line per check (PASS / FAIL / WARN / SKIP) and exits 0 when nothing failed,
 // 1 when a check failed, 2 on a usage error.
 #include <dlfcn.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <random>
@@ -366,45 +377,35 @@ void check_arm(const char* file, const grasp_arm_plugin_api& api, const std::str
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: grasp-plugin-check [--config JSON] [--samples N] [--no-motion] FILE.so\n");
+  std::fprintf(stderr,
+               "usage: grasp-plugin-check [--config JSON] [--samples N] [--no-motion] [--in-process]\n"
+               "                          [--timeout SECONDS] FILE.so\n");
   return 2;
 }
 
-}  // namespace
+enum class Phase { kLoad, kCamera, kArm };
 
-// The conformance run; argv[0] is the program name, argv[1..] its arguments. Also reached as
-// `grasp plugin check ...`.
-int grasp_plugin_check_main(int argc, char** argv) {
-  std::string config = "{}";
-  int samples = 50;
-  bool motion = true;
-  const char* file = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) config = argv[++i];
-    else if (a == "--samples" && i + 1 < argc) samples = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--no-motion") motion = false;
-    else if (a == "-h" || a == "--help") return usage();
-    else if (!a.empty() && a[0] == '-') return usage();
-    else if (file == nullptr) file = argv[i];
-    else return usage();
-  }
-  if (file == nullptr) return usage();
-  const std::string path = std::strchr(file, '/') ? file : std::string("./") + file;
+// What the load phase found (its exit status when it ran in a child).
+constexpr int kHasCamera = 1, kHasArm = 2, kLoadFailed = 100;
 
-  std::printf("grasp-plugin-check %s (libgrasp %s, plugin ABI %d.%d)\n", path.c_str(), grasp_version(),
-              GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR);
+// One phase of the run, in this process. kLoad: load the file and find its entry symbols
+// (returns kHasCamera | kHasArm, or kLoadFailed); kCamera / kArm: that kind's checks (returns
+// the number of failures).
+int run_phase(Phase phase, const std::string& path, const std::string& config, int samples, bool motion) {
   void* lib = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (lib == nullptr) {
-    expect(false, "load", ::dlerror());
-    return 1;
+    if (phase == Phase::kLoad) expect(false, "load", ::dlerror());
+    return phase == Phase::kLoad ? kLoadFailed : 1;
   }
   auto camera_entry = reinterpret_cast<grasp_camera_plugin_entry_fn>(::dlsym(lib, GRASP_CAMERA_PLUGIN_ENTRY));
   auto arm_entry = reinterpret_cast<grasp_arm_plugin_entry_fn>(::dlsym(lib, GRASP_ARM_PLUGIN_ENTRY));
-  if (!expect(camera_entry != nullptr || arm_entry != nullptr, "entry symbol",
-              "exports neither " GRASP_CAMERA_PLUGIN_ENTRY " nor " GRASP_ARM_PLUGIN_ENTRY))
-    return 1;
-  if (camera_entry) {
+  if (phase == Phase::kLoad) {
+    if (!expect(camera_entry != nullptr || arm_entry != nullptr, "entry symbol",
+                "exports neither " GRASP_CAMERA_PLUGIN_ENTRY " nor " GRASP_ARM_PLUGIN_ENTRY))
+      return kLoadFailed;
+    return (camera_entry ? kHasCamera : 0) | (arm_entry ? kHasArm : 0);
+  }
+  if (phase == Phase::kCamera && camera_entry) {
     const void* t = check_handshake(camera_entry, "camera", kFirstCameraTable);
     if (t) {
       const auto& api = *static_cast<const grasp_camera_plugin_api*>(t);
@@ -413,7 +414,7 @@ int grasp_plugin_check_main(int argc, char** argv) {
         check_camera(path.c_str(), api, config);
     }
   }
-  if (arm_entry) {
+  if (phase == Phase::kArm && arm_entry) {
     const void* t = check_handshake(arm_entry, "arm", kFirstArmTable);
     if (t) {
       const auto& api = *static_cast<const grasp_arm_plugin_api*>(t);
@@ -423,6 +424,134 @@ int grasp_plugin_check_main(int argc, char** argv) {
         check_arm(path.c_str(), api, config, samples, motion);
     }
   }
+  return g_failures;
+}
+
+// The last line a phase's child prints when it finished by itself: this marker, then its
+// result. A child that ends without it was ended by its driver.
+constexpr const char* kDoneMarker = "\x1egrasp-plugin-check phase done ";
+
+// Runs a phase in a child process, passing its report lines through as they come (and
+// counting their FAILs). A child that ends without finishing (the driver crashed, aborted or
+// called exit) or prints nothing for `timeout` seconds (it is then killed) is a FAIL line
+// naming the phase, the signal or exit status, and the last check that reported. Returns the
+// phase's result (see run_phase), or -1 when the child did not finish.
+int run_isolated(Phase phase, const std::string& path, const std::string& config, int samples, bool motion,
+                 int timeout) {
+  static const char* const kNames[] = {"load", "camera checks", "arm checks"};
+  const char* name = kNames[int(phase)];
+  std::fflush(nullptr);
+  int out[2];
+  if (::pipe(out) != 0) {
+    expect(false, name, std::string("cannot start a child process: ") + std::strerror(errno));
+    return -1;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    expect(false, name, std::string("cannot start a child process: ") + std::strerror(errno));
+    return -1;
+  }
+  if (pid == 0) {
+    ::close(out[0]);
+    ::dup2(out[1], 1);
+    ::close(out[1]);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line reaches the parent at once
+    const int result = run_phase(phase, path, config, samples, motion);
+    std::printf("%s%d\n", kDoneMarker, result);
+    std::fflush(nullptr);
+    ::_exit(0);
+  }
+  ::close(out[1]);
+  std::string pending, last;
+  bool hung = false;
+  int result = -1;
+  for (;;) {
+    struct pollfd pfd = {out[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, timeout * 1000);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) {
+      hung = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    char buf[4096];
+    const ssize_t k = ::read(out[0], buf, sizeof buf);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) break;
+    pending.append(buf, size_t(k));
+    for (size_t nl; (nl = pending.find('\n')) != std::string::npos; pending.erase(0, nl + 1)) {
+      const std::string line = pending.substr(0, nl);
+      if (line.rfind(kDoneMarker, 0) == 0) {
+        result = std::atoi(line.c_str() + std::strlen(kDoneMarker));
+        continue;
+      }
+      std::printf("%s\n", line.c_str());
+      if (line.compare(0, 4, "FAIL") == 0) ++g_failures;
+      if (line.size() > 6 && (line.compare(0, 4, "PASS") == 0 || line.compare(0, 4, "FAIL") == 0 ||
+                              line.compare(0, 4, "WARN") == 0 || line.compare(0, 4, "SKIP") == 0))
+        last = "'" + line.substr(6) + "'";
+    }
+  }
+  ::close(out[0]);
+  if (!pending.empty()) std::printf("%s\n", pending.c_str());
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!hung && result >= 0) return result;
+  std::string how;
+  if (hung) {
+    how = "printed nothing for " + std::to_string(timeout) + " s (the driver hangs?) and was killed";
+  } else if (WIFSIGNALED(status)) {
+    const char* abbrev = ::sigabbrev_np(WTERMSIG(status));
+    how = "was killed by signal " + std::to_string(WTERMSIG(status)) + " (SIG" + (abbrev ? abbrev : "?") + ")";
+  } else {
+    how = "exited with status " + std::to_string(WEXITSTATUS(status)) + " (the driver called exit?)";
+  }
+  expect(false, std::string("driver process (") + name + ")",
+         how + (last.empty() ? " before any check reported" : " after " + last) + "; the rest of the " + name +
+             " did not run");
+  return -1;
+}
+
+}  // namespace
+
+// The conformance run; argv[0] is the program name, argv[1..] its arguments. Also reached as
+// `grasp plugin check ...`. Each phase (loading, the camera checks, the arm checks) runs in a
+// child process of its own, so a driver that crashes, exits or hangs is reported as a FAIL and
+// the other phases still run; --in-process runs them here (for a debugger).
+int grasp_plugin_check_main(int argc, char** argv) {
+  std::string config = "{}";
+  int samples = 50, timeout = 120;
+  bool motion = true, in_process = false;
+  const char* file = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) config = argv[++i];
+    else if (a == "--samples" && i + 1 < argc) samples = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--timeout" && i + 1 < argc) timeout = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--no-motion") motion = false;
+    else if (a == "--in-process") in_process = true;
+    else if (a == "-h" || a == "--help") return usage();
+    else if (!a.empty() && a[0] == '-') return usage();
+    else if (file == nullptr) file = argv[i];
+    else return usage();
+  }
+  if (file == nullptr) return usage();
+  const std::string path = std::strchr(file, '/') ? file : std::string("./") + file;
+
+  std::printf("grasp-plugin-check %s (libgrasp %s, plugin ABI %d.%d, %s)\n", path.c_str(), grasp_version(),
+              GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR,
+              in_process ? "in this process" : "each phase in a child process");
+  const auto run = [&](Phase phase) {
+    return in_process ? run_phase(phase, path, config, samples, motion)
+                      : run_isolated(phase, path, config, samples, motion, timeout);
+  };
+  const int kinds = run(Phase::kLoad);
+  if (kinds == kLoadFailed || kinds < 0) {
+    std::printf("FAILED: %d check(s) failed\n", g_failures);
+    return 1;
+  }
+  if (kinds & kHasCamera) run(Phase::kCamera);
+  if (kinds & kHasArm) run(Phase::kArm);
   std::printf("%s: %d check(s) failed\n", g_failures ? "FAILED" : "PASSED", g_failures);
   return g_failures ? 1 : 0;
 }
