@@ -248,6 +248,12 @@ int serve(Served& s) {
 
 }  // namespace
 
+// Under AddressSanitizer (sanitizer builds of the project) the driver's fatal signals are left
+// to the kernel, so that the library sees, and reports, the signal the driver died of.
+extern "C" __attribute__((visibility("default"))) const char* __asan_default_options() {
+  return "handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0";
+}
+
 int main(int argc, char** argv) {
   // Die with the library's process; if it is already gone, stop here.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
