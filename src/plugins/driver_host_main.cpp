@@ -248,17 +248,14 @@ int serve(Served& s) {
 
 }  // namespace
 
-// Under AddressSanitizer (sanitizer builds of the project) the driver's fatal signals are left
-// to the kernel, so that the library sees, and reports, the signal the driver died of.
-extern "C" __attribute__((visibility("default"))) const char* __asan_default_options() {
-  return "handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0";
-}
-
 int main(int argc, char** argv) {
   // Die with the library's process; if it is already gone, stop here.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() == 1) return 0;
   ::signal(SIGPIPE, SIG_IGN);
+  // The driver's fatal signals are left to the kernel (a sanitizer runtime installs handlers
+  // for them), so that the library sees, and reports, the signal the driver died of.
+  for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
   if (argc != 3 || (std::strcmp(argv[1], "camera") != 0 && std::strcmp(argv[1], "arm") != 0)) {
     std::fprintf(stderr, "usage: %s camera|arm DRIVER_FILE (started by libgrasp for an isolated driver)\n", argv[0]);
     return 2;

@@ -452,6 +452,9 @@ int run_isolated(Phase phase, const std::string& path, const std::string& config
     return -1;
   }
   if (pid == 0) {
+    // The driver's fatal signals end this child with that signal (a sanitizer runtime would
+    // report and exit otherwise), for the parent to name.
+    for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
     ::close(out[0]);
     ::dup2(out[1], 1);
     ::close(out[1]);
