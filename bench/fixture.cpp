@@ -159,7 +159,7 @@ Paper& paper() {
 
 std::string real_cloud_path() {
   const char* env = std::getenv("GRASP_BENCH_REAL_CLOUD");
-  return env ? env : GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/pcl/table_scene_mug_stereo_textured.pcd";
+  return env ? env : GRASP_BENCH_SOURCE_DIR "/data/clouds/pcl/table_scene_mug_stereo_textured.pcd";
 }
 
 const Query* real_cloud(std::string* why) {

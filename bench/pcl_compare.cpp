@@ -37,7 +37,7 @@ int fail(int st, const char* what) {
 
 int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1]
-                                    : GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/pcl/table_scene_mug_stereo_textured.pcd";
+                                    : GRASP_BENCH_SOURCE_DIR "/data/clouds/pcl/table_scene_mug_stereo_textured.pcd";
   const int reps = argc > 2 ? std::atoi(argv[2]) : 21;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   if (pcl::io::loadPCDFile<pcl::PointXYZ>(path, *cloud) != 0) {

@@ -102,7 +102,7 @@ Open a camera.
 Args:
     path_or_name: a driver name ("camera_files") or a path to its .so.
     config: the driver's configuration, JSON text or a dict, e.g.
-        {"path": "../shared/data/captures/realsense_tabletop/blue_mug"}.)doc") + kIsolationDoc + R"doc(
+        {"path": "data/captures/realsense_tabletop/blue_mug"}.)doc") + kIsolationDoc + R"doc(
 Raises:
     PluginError (no such driver, failed handshake — the message says which check),
     VersionError, InvalidArgumentError (bad configuration), GraspIOError.

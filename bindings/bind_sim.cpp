@@ -132,7 +132,7 @@ centre of its footprint) and the grasp hints the teacher samples. Immutable.
 An object from a mesh file (OBJ, PLY, STL, ...), with generic grasp hints.
 
 Args:
-    path: the file (e.g. ../shared/data/meshes/ycb/025_mug/textured.obj).
+    path: the file (e.g. data/meshes/ycb/025_mug/textured.obj).
     name: the object's name (default: the path).
     correction: optional 4×4 affine applied to the vertices first (e.g. to stand up a scan
         lying on its side, or to scale).

@@ -191,7 +191,7 @@ def stats(name, xyz):
 def main():
     if len(sys.argv) < 2:
         raise SystemExit(__doc__)
-    root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), '..', '..', 'shared', 'data')
+    root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), '..', 'data')
     results = []
     with open(sys.argv[1], 'rb') as f:
         w, h, fx, fy, cx, cy = f.readline().split()

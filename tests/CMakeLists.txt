@@ -38,7 +38,7 @@ grasp_target_warnings(capi_tests)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS capi)
 
 # Simulator: C++ tests on grasp_sim, and C ABI tests of sim.h (public headers and the .so only).
-# Tests that use ../shared/data skip when it is absent.
+# Tests that use real meshes read them from the repository's data/.
 add_executable(sim_tests
   sim/objects_test.cpp
   sim/render_test.cpp
@@ -46,7 +46,7 @@ add_executable(sim_tests
   sim/teacher_test.cpp
 )
 target_link_libraries(sim_tests PRIVATE grasp_sim GTest::gtest_main Threads::Threads)
-target_compile_definitions(sim_tests PRIVATE GRASP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(sim_tests PRIVATE GRASP_REAL_DATA="${PROJECT_SOURCE_DIR}/data")
 grasp_target_warnings(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 
@@ -95,10 +95,10 @@ add_test(NAME install_find_package_pkgconfig
 set_tests_properties(install_find_package_pkgconfig PROPERTIES LABELS install TIMEOUT 300)
 add_subdirectory(plugins)
 
-# Real captures through the public ABI and the camera_files driver (skip without ../shared/data).
+# Real captures (the repository's data/) through the public ABI and the camera_files driver.
 add_executable(real_data_tests capi/real_data_test.cpp)
 target_link_libraries(real_data_tests PRIVATE grasp Eigen3::Eigen GTest::gtest_main)
-target_compile_definitions(real_data_tests PRIVATE GRASP_TEST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(real_data_tests PRIVATE GRASP_TEST_REAL_DATA="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(real_data_tests grasp_camera_files)
 grasp_target_warnings(real_data_tests)
 gtest_discover_tests(real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "capi;real")
@@ -113,11 +113,11 @@ else()
 endif()
 add_test(NAME grasp_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/../shared/data commands)
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR}/data commands)
 set_tests_properties(grasp_cli PROPERTIES LABELS tools TIMEOUT 600)
 add_test(NAME grasp_cli_demo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
-          ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/../shared/data demo)
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/data demo)
 set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
 # No heap allocation inside grasp_orient after the first call (no arm, IK, the fit check),
 # counted by the benchmark binary's counting allocator.

@@ -1,5 +1,5 @@
 // Built-in arms of the arm_dh driver, compiled in (no data files at run time). The numbers are
-// those of ../shared/data/arms/README.md, each checked there against an independent URDF:
+// those of data/arms/README.md, each checked there against an independent URDF:
 //
 //   wam7   Barrett WAM 7-DOF (the paper's arm): libbarrett wam7w.conf, standard DH, tool plate
 //          d7 = 0.0609 m (libbarrett; the URDF's hand mount is 0.06 m — we follow libbarrett).

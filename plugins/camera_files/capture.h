@@ -4,7 +4,7 @@
 //           binary_compressed), read with PCL (pcd_reader.cpp, the only file including PCL).
 //   RGB-D   a folder holding color.png (8-bit RGB, optional), depth.png (16-bit, depth_unit_m
 //           per count, 0 = no measurement) and intrinsics.json (width, height, fx, fy, cx, cy,
-//           depth_unit_m), as ../shared/data/captures/realsense_tabletop/*; read with libpng
+//           depth_unit_m), as data/captures/realsense_tabletop/*; read with libpng
 //           (rgbd_reader.cpp, png_reader.cpp). Pixel (u, v) with depth z becomes ((u − cx) z / fx,
 //           (v − cy) z / fy, z) in the camera optical frame (x right, y down, z forward).
 //

@@ -1,6 +1,6 @@
-"""Dataset helpers: find the shared real data, read real captures, summarise datasets.
+"""Dataset helpers: find the real data, read real captures, summarise datasets.
 
-Real captures (``../shared/data`` beside a clone of the project, or ``$GRASP_DATA_DIR``) are
+Real captures (the ``data/`` folder of a clone of the project, or ``$GRASP_DATA_DIR``) are
 read in their sensor frame (``Coords.SENSOR``): no camera-to-table transform is known, and the
 library estimates "up" from the dominant plane.
 """
@@ -16,21 +16,26 @@ import numpy as np
 
 from . import _grasp
 
-__all__ = ["shared_data_dir", "depth_to_xyz", "read_realsense_capture", "summary"]
+__all__ = ["data_dir", "shared_data_dir", "depth_to_xyz", "read_realsense_capture", "summary"]
 
 
-def shared_data_dir() -> Optional[Path]:
-    """The shared real-data folder, or None when absent: $GRASP_DATA_DIR, else the first
-    ``shared/data`` found beside the current folder or one of its parents (or the package's)."""
+def data_dir() -> Optional[Path]:
+    """The real-data folder (YCB meshes, PCL clouds, RealSense captures, arm tables; see its
+    README.md), or None when absent: $GRASP_DATA_DIR, else the ``data/`` folder of the project
+    clone holding the current folder (or the package)."""
     env = os.environ.get("GRASP_DATA_DIR")
     if env:
         return Path(env) if Path(env).is_dir() else None
     for start in (Path.cwd().resolve(), Path(__file__).resolve().parent):
         for folder in (start, *start.parents):
-            candidate = folder / "shared" / "data"
-            if (candidate / "README.md").is_file():
+            candidate = folder / "data"
+            if (candidate / "README.md").is_file() and (candidate / "captures" / "realsense_tabletop").is_dir():
                 return candidate
     return None
+
+
+# The earlier name of data_dir (the data lived in ../shared/data then).
+shared_data_dir = data_dir
 
 
 def depth_to_xyz(depth_m: np.ndarray, fx: float, fy: float, cx: float, cy: float) -> np.ndarray:

@@ -45,7 +45,7 @@ struct PreprocessOptions {
   double cluster_distance = 0.015;
   // Isolation: pixels up to this many apart along a row, column or diagonal are neighbours, so
   // holes of up to gap − 1 unmeasured pixels inside an object do not split it (1..16).
-  // Measured on the RealSense blue_mug capture of ../shared/data: recall of the reference
+  // Measured on the RealSense blue_mug capture of data/: recall of the reference
   // segmentation 0.77 with 2, 0.95 with 4; precision 1.00 with both.
   uint32_t cluster_gap = 4;
   // Isolation: a p_g farther than this from every remaining point finds no object (metres).
@@ -54,7 +54,7 @@ struct PreprocessOptions {
   double iqr_step = 1.5;
   // The smallest object: fewer points, a lower top or a narrower pixel box than these left at
   // the end means no object (Error kNoObject), not a grasp of a sliver of noise. Measured on
-  // the real clouds of ../shared/data: the objects of the PCL stereo cloud and of the ten
+  // the real clouds of data/: the objects of the PCL stereo cloud and of the ten
   // RealSense captures rise 0.051–0.265 m above their table and span 55 pixels or more each
   // way; YCB's flattest objects stand 0.030 m. What isolation finds around a grasp point on
   // the bare floor of the Kinect cloud (6,065 floor points tried) is a sliver 0.012–0.024 m

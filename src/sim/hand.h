@@ -30,7 +30,7 @@ struct Hand {
 };
 
 // "barrett" (default): the Barrett BH8-280 as a parallel jaw — fingers 1+2 against finger 3,
-// 15 cm opening, 7 cm reach (the proximal link, ../shared/data/arms/README.md: 0.05 m + link),
+// 15 cm opening, 7 cm reach (the proximal link, data/arms/README.md: 0.05 m + link),
 // 2.5 cm wide fingers, a 6 cm palm; μ = 0.5 (rubber pads on plastic).
 // "panda": the Franka Hand — 8 cm opening, 4.5 cm fingers, 2 cm wide.
 // Throws kInvalidArgument for another name.

@@ -29,7 +29,7 @@ struct ArmPlacement {
   double reach = 1.0;  // metres from base_pose's origin the tool can reach (rough)
 };
 
-// Presets matching ../shared/data/arms/README.md, each mounted at the base-frame origin:
+// Presets matching data/arms/README.md, each mounted at the base-frame origin:
 // "wam" — Barrett WAM 7-DOF: DH frame 0 (the shoulder) 0.346 m above its base_link;
 // "panda" — Franka Panda: DH frame 0 at its base (reach 0.855 m);
 // "ur5" — UR5 CB3: DH frame 0 at its base_link rotated 180° about z (ur_kin.h), reach 0.85 m.

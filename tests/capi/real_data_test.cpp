@@ -1,4 +1,4 @@
-// Preprocessing on real captures (../shared/data; skipped when absent), through the public C
+// Preprocessing on real captures (the repository's data/), through the public C
 // ABI and the camera_files driver: the real stereo cloud of a mug on a table (camera frame, no
 // "up" given) and RealSense RGB-D captures with their authors' reference segmentation.
 #include <grasp/grasp.h>
@@ -86,8 +86,7 @@ double covered(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::V
 }  // namespace
 
 TEST(RealData, StereoMugOnATable) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   const std::string pcd = data + "/clouds/pcl/table_scene_mug_stereo_textured.pcd";
   Capture c(pcd);
   ASSERT_EQ(c.status, GRASP_OK) << grasp_error_message();
@@ -129,8 +128,7 @@ TEST(RealData, StereoMugOnATable) {
 }
 
 TEST(RealData, RealSenseCapturesMatchTheReferenceSegmentation) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   for (const char* name : {"blue_mug", "mustard", "cheezit", "sugar", "red_mug"}) {
     const std::string dir = data + "/captures/realsense_tabletop/" + name;
     std::ifstream ref_in(dir + "/object_points.xyz");

@@ -1,7 +1,7 @@
 # Plugin tests. host_capi_tests and camera_files_tests use the public headers and libgrasp.so
 # only (plus nlohmann_json / OpenCV to read reference data); plugin_internal_tests link the
 # internal host and arm_dh code.
-set(GRASP_TEST_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+set(GRASP_TEST_REAL_DATA "${PROJECT_SOURCE_DIR}/data")
 set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 
 # Deliberately broken drivers, one defect each ("none": the correct baseline).
@@ -37,7 +37,7 @@ set(_plugin_test_defs
   GRASP_TEST_BROKEN_DIR="${BROKEN_DIR}"
   GRASP_TEST_PLUGIN_DIR="${GRASP_PLUGIN_BUILD_DIR}"
   GRASP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  GRASP_TEST_SHARED_DATA="${GRASP_TEST_SHARED_DATA}")
+  GRASP_TEST_REAL_DATA="${GRASP_TEST_REAL_DATA}")
 
 add_executable(host_capi_tests host_capi_test.cpp)
 target_link_libraries(host_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
@@ -84,13 +84,11 @@ endforeach()
 add_test(NAME plugin_check_camera_files_pcd
   COMMAND ${_check} --config "{\"path\": \"${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_organized.pcd\"}"
           ${_pdir}/grasp_camera_files.so)
-# Real captures: a folder of RGB-D captures (skipped, i.e. not registered, without ../shared/data).
-if(EXISTS ${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop)
-  add_test(NAME plugin_check_camera_files_rgbd_folder
-    COMMAND ${_check} --config "{\"path\": \"${GRASP_TEST_SHARED_DATA}/captures/realsense_tabletop\"}"
-            ${_pdir}/grasp_camera_files.so)
-  set_tests_properties(plugin_check_camera_files_rgbd_folder PROPERTIES LABELS plugins)
-endif()
+# Real captures: the repository's folder of RGB-D captures.
+add_test(NAME plugin_check_camera_files_rgbd_folder
+  COMMAND ${_check} --config "{\"path\": \"${GRASP_TEST_REAL_DATA}/captures/realsense_tabletop\"}"
+          ${_pdir}/grasp_camera_files.so)
+set_tests_properties(plugin_check_camera_files_rgbd_folder PROPERTIES LABELS plugins)
 add_test(NAME plugin_check_camera_sim
   COMMAND ${_check} --config "{\"object\": \"mug\", \"turntable_step\": 0.5}" ${_pdir}/grasp_camera_sim.so)
 set_tests_properties(plugin_check_camera_sim PROPERTIES LABELS "plugins;sim")

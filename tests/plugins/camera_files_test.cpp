@@ -1,5 +1,5 @@
 // camera_files through the public C ABI: a hand-written PCD (always), a real stereo PCD and
-// real RGB-D captures from ../shared/data (skipped when absent). OpenCV is used only to read
+// real RGB-D captures from the repository's data/. OpenCV is used only to read
 // the reference depth and colour images.
 #include <gtest/gtest.h>
 
@@ -326,8 +326,7 @@ TEST(CameraFiles, RefusesBadConfigurations) {
 }
 
 TEST(CameraFiles, RealStereoPcd) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   Camera c;
   const std::string file = data + "/clouds/pcl/table_scene_mug_stereo_textured.pcd";
   ASSERT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &c.camera), GRASP_OK) << message();
@@ -392,8 +391,7 @@ void check_rgbd_frame(const grasp_frame& f, const grasp_camera_info& info, const
 }
 
 TEST(CameraFiles, RealRgbdCaptureBackProjectsToItsPixels) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   const std::string folder = data + "/captures/realsense_tabletop/blue_mug";
   Camera c;
   ASSERT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &c.camera), GRASP_OK) << message();
@@ -410,8 +408,7 @@ TEST(CameraFiles, RealRgbdCaptureBackProjectsToItsPixels) {
 }
 
 TEST(CameraFiles, FolderOfCapturesIsPlayedInOrderAndLoops) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   const std::string root = data + "/captures/realsense_tabletop";
   const char* names[] = {"blue_mug", "cheezit", "cylinder", "green_bowl", "mustard",
                          "pepper", "red_mug", "sugar", "white_bowl", "white_mug"};

@@ -484,8 +484,7 @@ TEST(CameraSim, BadConfigurationIsAnInvalidArgumentThatNamesTheKey) {
 }
 
 TEST(ArmDh, ForwardKinematicsMatchesTheReferencePoses) {
-  const std::string data = grasp_test::shared_data();
-  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const std::string data = grasp_test::real_data();
   std::ifstream in(data + "/arms/fk_crosscheck.json");
   ASSERT_TRUE(in);
   const nlohmann::json ref = nlohmann::json::parse(in);
@@ -509,7 +508,7 @@ TEST(ArmDh, ForwardKinematicsMatchesTheReferencePoses) {
 }
 
 TEST(ArmDh, SanityPosesAtZero) {
-  // The README's sanity values, which do not need ../shared/data.
+  // The README's sanity values, without the reference file.
   const double expect[3][3] = {{0, 0, 0.9109}, {0.088, 0, 0.926}, {-0.81725, -0.19145, -0.005491}};
   for (int i = 0; i < 3; ++i) {
     ArmHandle h;

@@ -15,11 +15,8 @@ inline bool exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
-// ../shared/data relative to the project root, or "" when absent (tests then skip).
-inline std::string shared_data() {
-  const std::string dir = GRASP_TEST_SHARED_DATA;
-  return exists(dir) ? dir : std::string();
-}
+// The repository's real data (data/: captures, clouds, meshes made by others).
+inline std::string real_data() { return GRASP_TEST_REAL_DATA; }
 
 inline std::string message() { return grasp_error_message(); }
 

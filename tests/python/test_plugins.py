@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 import grasp
-from grasp.datasets import read_realsense_capture, shared_data_dir
+from pathlib import Path
+
+from grasp.datasets import read_realsense_capture
 from conftest import scene
 
 # The deliberately broken test drivers (tests/plugins/broken), built beside the plugins.
@@ -67,10 +69,9 @@ def test_orient_with_an_arm_gives_joints_reaching_the_pose(trained, wam):
         trained.orient(xyz, p, arm=wam, ik_seed=[0.0])
 
 
-DATA = shared_data_dir()
+DATA = Path(__file__).resolve().parents[2] / "data"
 
 
-@pytest.mark.skipif(DATA is None, reason="../shared/data is absent")
 def test_camera_files_replays_the_capture_read_by_the_helper():
     folder = DATA / "captures" / "realsense_tabletop" / "blue_mug"
     cam = grasp.Camera.open("camera_files", {"path": str(folder)})

@@ -1,13 +1,14 @@
-"""Real captures from ../shared/data (skipped when absent)."""
+"""Real captures from the repository's data/."""
 
 import numpy as np
 import pytest
 
 import grasp
-from grasp.datasets import read_realsense_capture, shared_data_dir
+from pathlib import Path
 
-DATA = shared_data_dir()
-pytestmark = pytest.mark.skipif(DATA is None, reason="../shared/data is absent")
+from grasp.datasets import read_realsense_capture
+
+DATA = Path(__file__).resolve().parents[2] / "data"
 CAPTURES = ["red_mug", "mustard", "cheezit"]
 
 

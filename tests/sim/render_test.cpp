@@ -328,8 +328,8 @@ TEST(MeshIo, MissingFileIsAnIoError) {
 }
 
 TEST(MeshIo, YcbDrillStandsUpWithAPoseCorrection) {
-  const std::string path = testing::shared_data("meshes/ycb/035_power_drill/textured.obj");
-  if (!std::ifstream(path)) GTEST_SKIP() << path << " is absent";
+  const std::string path = testing::real_data("meshes/ycb/035_power_drill/textured.obj");
+  ASSERT_TRUE(std::ifstream(path)) << path << " is missing from the repository";
   MeshLoadOptions o;
   o.correction = Eigen::Affine3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
   const TriangleMesh m = load_mesh(path, o);

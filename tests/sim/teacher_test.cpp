@@ -137,8 +137,8 @@ namespace {
 TEST(TrainingSet, FromYcbMeshes) {
   std::vector<TrainingObject> objects;
   for (const char* name : {"002_master_chef_can", "025_mug"}) {
-    const std::string path = testing::shared_data(std::string("meshes/ycb/") + name + "/textured.obj");
-    if (!std::ifstream(path)) GTEST_SKIP() << path << " is absent";
+    const std::string path = testing::real_data(std::string("meshes/ycb/") + name + "/textured.obj");
+    ASSERT_TRUE(std::ifstream(path)) << path << " is missing from the repository";
     objects.push_back({std::make_shared<const ObjectModel>(make_mesh_object(name, load_mesh(path))), ""});
   }
   TrainingSetOptions o;

@@ -24,6 +24,7 @@ inline std::shared_ptr<const ObjectModel> box_object(double sx, double sy, doubl
   return std::make_shared<const ObjectModel>(make_mesh_object("box", std::move(m)));
 }
 
-inline std::string shared_data(const std::string& rel) { return std::string(GRASP_SHARED_DATA) + "/" + rel; }
+// A file of the repository's real data (data/).
+inline std::string real_data(const std::string& rel) { return std::string(GRASP_REAL_DATA) + "/" + rel; }
 
 }  // namespace grasp::sim::testing

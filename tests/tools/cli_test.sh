@@ -2,7 +2,8 @@
 # The `grasp` command end to end on small inputs: simulate → train → eval → info → orient →
 # segment, the quick demo (every section of results.json present), and error paths (bad flags,
 # missing files → the documented exit status and a one-line reason).
-# Usage: cli_test.sh GRASP_BINARY SCRATCH_DIR [SHARED_DATA_DIR [commands|demo|all]]
+# Usage: cli_test.sh GRASP_BINARY SCRATCH_DIR [DATA_DIR [commands|demo|all]] (DATA_DIR: the
+# repository's data/)
 # PART: "commands" every subcommand but the demos, "demo" the quick demos, "all" (default) both.
 set -u
 G=$1
@@ -10,6 +11,8 @@ T=$2
 DATA=${3:-}
 PART=${4:-all}
 case "$PART" in commands | demo | all) ;; *) echo "cli_test.sh: PART must be commands, demo or all" >&2; exit 2 ;; esac
+[ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" ] ||
+  { echo "cli_test.sh: DATA_DIR \"$DATA\" is not the repository's data/ folder" >&2; exit 2; }
 rm -rf "$T"
 mkdir -p "$T"
 failures=0
@@ -113,8 +116,8 @@ reason "needs --hand-aperture"
 expect 1 "$G" segment --camera camera_sim --camera-config '{"object": "nosuchobject"}'
 reason "camera_sim"
 
-# orient and segment on a real capture (camera frame, no extrinsics), when the data is there.
-if [ -n "$DATA" ] && [ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" ]; then
+# orient and segment on a real capture (camera frame, no extrinsics).
+{
   PCD="$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
   expect 0 "$G" segment --cloud "$PCD" --out "$T/mug.pcd" --json
   grep -q '"kept"' "$T/out" || { echo "FAIL: segment --json" >&2; failures=$((failures + 1)); }
@@ -123,11 +126,11 @@ if [ -n "$DATA" ] && [ -f "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
   grep -q '"class"' "$T/out" || { echo "FAIL: orient --json" >&2; failures=$((failures + 1)); }
   expect 2 "$G" orient --model "$T/model.grasp" --cloud "$PCD" --point 0.06,0.06,0.75 --frame base
   reason "extrinsics"
-fi
+}
 
 # record, scripted, against the file camera (with the extrinsics its table implies) and the DH
 # arm; the dataset it writes trains.
-if [ -n "$DATA" ] && [ -d "$DATA/captures/realsense_tabletop/blue_mug" ]; then
+{
   CAP="$DATA/captures/realsense_tabletop/blue_mug"
   expect 0 "$G" segment --capture "$CAP" --json
   EXT=$(/usr/bin/python3 -c "import json,sys; print(json.dumps(json.load(open(sys.argv[1]))['working_from_frame']))" "$T/out")
@@ -153,7 +156,7 @@ SCRIPT
   expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
     --arm-config '{"preset": "wam7"}' --out "$T/r2" --script "$T/bad.txt"
   reason "view first"
-fi
+}
 
 fi
 
@@ -171,9 +174,9 @@ reason "need --mesh-dir"
 expect 2 "$G" demo --grasp-trials 0
 reason "1..360"
 
-# The same experiments on the YCB scans (when the shared data is there): a mesh that is not
-# in the folder is a usage error naming what is; the quick run has every section.
-if [ -n "$DATA" ] && [ -d "$DATA/meshes/ycb/025_mug" ]; then
+# The same experiments on the YCB scans of the repository's data/: a mesh that is not in the
+# folder is a usage error naming what is; the quick run has every section.
+{
   expect 2 "$G" demo --quick --mesh-dir "$DATA/meshes/ycb" --train 025_mug,no_such_thing --out "$T/ycb"
   reason "no mesh \"no_such_thing\""
   expect 0 "$G" demo --quick --mesh-dir "$DATA/meshes/ycb" --out "$T/ycb" --json
@@ -181,9 +184,7 @@ if [ -n "$DATA" ] && [ -d "$DATA/meshes/ycb/025_mug" ]; then
     grep -q "\"$section\"" "$T/ycb/results.json" || { echo "FAIL: YCB results.json lacks $section" >&2; failures=$((failures + 1)); }
   done
   grep -q '"035_power_drill"' "$T/ycb/results.json" || { echo "FAIL: YCB run without the drill" >&2; failures=$((failures + 1)); }
-else
-  echo "skipped: the YCB demo (no $DATA/meshes/ycb)"
-fi
+}
 
 fi
 

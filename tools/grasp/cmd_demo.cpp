@@ -24,7 +24,7 @@ namespace {
 // Rotational symmetry about the vertical axis: 0 = a solid of revolution (rotation is
 // meaningless), n ≥ 2 = a turn by 360°/n maps the shape onto itself, 1 = none. The built-ins
 // report theirs (grasp_sim_builtin_info::symmetry, from their geometry); the YCB scans of
-// ../shared/data/meshes/ycb by inspection of the objects (cans, cups and the bowl are round;
+// data/meshes/ycb by inspection of the objects (cans, cups and the bowl are round;
 // the boxes, the brick and the wood block map onto themselves by a half turn, the Rubik's cube
 // by a quarter turn; the mustard bottle's body does too — only its small spout does not, and
 // leave-one-out picks the view half a turn away for 34 of its 36 views).
@@ -288,7 +288,7 @@ int cmd_demo(int argc, char** argv) {
                "  grasp success with IK on the chosen arm, per-stage timing — printing each result\n"
                "  beside the paper's. Writes report.md, results.json, model.grasp and figures to DIR\n"
                "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n"
-               "  --mesh-dir DIR: the same experiments on meshes, e.g. ../shared/data/meshes/ycb\n"
+               "  --mesh-dir DIR: the same experiments on meshes, e.g. data/meshes/ycb\n"
                "  (NAME/textured.obj folders or *.obj|*.ply|*.stl files); --train LIST (default\n"
                "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
                "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n"
