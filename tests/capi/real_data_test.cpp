@@ -147,3 +147,53 @@ TEST(RealData, RealSenseCapturesMatchTheReferenceSegmentation) {
                 precision, recall);
   }
 }
+
+// A grasp point on the bare carpet of PCL's Kinect cloud: isolation finds a sliver of the
+// floor's noise (35 points in an 18 x 3 pixel box, 1.3 cm above the floor plane), which was
+// classified and given a hand pose. It is no object.
+TEST(RealData, AGraspPointOnBareCarpetFindsNoObject) {
+  const std::string pcd = grasp_test::real_data() + "/clouds/pcl/milk_cartoon_all_small_clorox.pcd";
+  const double on_carpet[3] = {0.3447923958301544, -0.7799314856529236, 1.9359999895095825};  // pixel (413, 28)
+  Capture c(pcd, on_carpet);
+  EXPECT_EQ(c.status, GRASP_E_NO_OBJECT);
+  EXPECT_NE(std::string(grasp_error_message()).find("too small to be one: 35 points in a 18x3 pixel box"),
+            std::string::npos)
+      << grasp_error_message();
+  // Without the smallest object's limits the sliver is taken for one.
+  grasp_preprocess_options o;
+  ASSERT_EQ(grasp_preprocess_options_init(&o, sizeof o), GRASP_OK);
+  o.min_object_height = 0;
+  o.min_object_pixels = 1;
+  grasp_preprocess_result r{};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &c.frame, on_carpet, &o, &r, nullptr), GRASP_OK) << grasp_error_message();
+  EXPECT_EQ(r.kept, 35u);
+  // The objects standing on that floor are still objects.
+  Capture largest(pcd);
+  ASSERT_EQ(largest.status, GRASP_OK) << grasp_error_message();
+  EXPECT_GT(largest.result.kept, 10000u);
+}
+
+// The PCL stereo mug with the image cut at column 450 (its box spans columns 315..496): the
+// object is reported truncated, with the share of its box's outline on the cut.
+TEST(RealData, AMugCutByTheImageBorderIsTruncated) {
+  const std::string pcd = grasp_test::real_data() + "/clouds/pcl/table_scene_mug_stereo_textured.pcd";
+  Capture whole(pcd);
+  ASSERT_EQ(whole.status, GRASP_OK) << grasp_error_message();
+  EXPECT_EQ(whole.result.truncated, 0u);
+  EXPECT_EQ(whole.result.border_fraction, 0.0);
+  ASSERT_LT(whole.result.bbox[0], 450u);
+  ASSERT_GT(whole.result.bbox[2], 450u);
+  grasp_frame cut = whole.frame;
+  cut.width = 450;
+  cut.xyz_stride = whole.frame.xyz_stride;
+  if (cut.rgb) cut.rgb_stride = whole.frame.rgb_stride ? whole.frame.rgb_stride : size_t(whole.frame.width) * 3;
+  grasp_preprocess_result r{};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_preprocess(whole.ctx, &cut, whole.result.object_mean, nullptr, &r, nullptr), GRASP_OK)
+      << grasp_error_message();
+  EXPECT_EQ(r.truncated, 1u);
+  EXPECT_EQ(r.bbox[2], 449u);
+  EXPECT_GT(r.border_fraction, 0.15);
+  EXPECT_LT(r.border_fraction, 0.5);
+}
