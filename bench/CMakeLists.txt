@@ -18,6 +18,16 @@ target_compile_definitions(grasp_bench PRIVATE
 grasp_target_warnings(grasp_bench)
 add_dependencies(grasp_bench grasp_driver_host grasp_camera_files grasp_arm_dh grasp_arm_dh_fk_only)
 
+# Hashes of what the pipeline computes (model file, dataset index, preprocess and orient results
+# over fixed frames), to compare two builds bit for bit.
+add_executable(grasp_orient_fingerprint orient_fingerprint.cpp fixture.cpp)
+target_link_libraries(grasp_orient_fingerprint PRIVATE grasp grasp_core)
+target_compile_definitions(grasp_orient_fingerprint PRIVATE
+  GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRASP_BENCH_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+grasp_target_warnings(grasp_orient_fingerprint)
+add_dependencies(grasp_orient_fingerprint grasp_camera_files grasp_arm_dh)
+
 # Peak memory of an orienting process: loads a model, orients, prints ru_maxrss.
 add_executable(grasp_orient_rss orient_rss.c)
 target_link_libraries(grasp_orient_rss PRIVATE grasp)
