@@ -93,22 +93,30 @@ struct Served {
   uint32_t dof = 0;                // the last description (arm)
 };
 
+// The driver's describe into a buffer of the library's struct_size (the driver writes within
+// it), sent back whole; `seen` reads the description first.
+template <class Info, class Api, class Seen>
+bool describe(const Api& api, void* handle, uint32_t struct_size, Seen&& seen) {
+  alignas(8) unsigned char buffer[4096] = {};
+  if (struct_size < sizeof(uint32_t) || struct_size > sizeof buffer) return reply_error(GRASP_PLUGIN_E_FAILED, "bad struct_size");
+  std::memcpy(buffer, &struct_size, sizeof(uint32_t));
+  auto* info = reinterpret_cast<Info*>(buffer);
+  const int rc = api.describe(handle, info);
+  if (rc != GRASP_PLUGIN_OK) return reply_error(rc, api.last_error(handle));
+  seen(*info);
+  return reply(rc, buffer, struct_size);
+}
+
 bool serve_camera(Served& s, const Request& r) {
   const grasp_camera_plugin_api& api = s.library->camera();
   switch (r.op) {
-    case Op::kDescribe: {
-      alignas(8) unsigned char buffer[4096] = {};
-      if (r.struct_size < sizeof(uint32_t) || r.struct_size > sizeof buffer) return reply_error(GRASP_PLUGIN_E_FAILED, "bad struct_size");
-      std::memcpy(buffer, &r.struct_size, sizeof(uint32_t));
-      auto* info = reinterpret_cast<grasp_plugin_camera_info*>(buffer);
-      const int rc = api.describe(s.handle, info);
-      if (rc != GRASP_PLUGIN_OK) return reply_error(rc, api.last_error(s.handle));
-      if (r.struct_size >= offsetof(grasp_plugin_camera_info, coords)) {
-        s.width = info->width;
-        s.height = info->height;
-      }
-      return reply(rc, buffer, r.struct_size);
-    }
+    case Op::kDescribe:
+      return describe<grasp_plugin_camera_info>(api, s.handle, r.struct_size, [&](const grasp_plugin_camera_info& info) {
+        if (r.struct_size >= offsetof(grasp_plugin_camera_info, coords)) {
+          s.width = info.width;
+          s.height = info.height;
+        }
+      });
     case Op::kCapture: {
       grasp_plugin_frame f;
       std::memset(&f, 0, sizeof f);
@@ -156,16 +164,10 @@ bool serve_arm(Served& s, const Request& r) {
   for (double& v : out) v = std::nan("");
   int rc = GRASP_PLUGIN_OK;
   switch (r.op) {
-    case Op::kDescribe: {
-      alignas(8) unsigned char buffer[4096] = {};
-      if (r.struct_size < sizeof(uint32_t) || r.struct_size > sizeof buffer) return reply_error(GRASP_PLUGIN_E_FAILED, "bad struct_size");
-      std::memcpy(buffer, &r.struct_size, sizeof(uint32_t));
-      auto* info = reinterpret_cast<grasp_plugin_arm_info*>(buffer);
-      rc = api.describe(s.handle, info);
-      if (rc != GRASP_PLUGIN_OK) return reply_error(rc, api.last_error(s.handle));
-      if (r.struct_size >= offsetof(grasp_plugin_arm_info, lower)) s.dof = info->dof;
-      return reply(rc, buffer, r.struct_size);
-    }
+    case Op::kDescribe:
+      return describe<grasp_plugin_arm_info>(api, s.handle, r.struct_size, [&](const grasp_plugin_arm_info& info) {
+        if (r.struct_size >= offsetof(grasp_plugin_arm_info, lower)) s.dof = info.dof;
+      });
     case Op::kFk:
       rc = api.fk(s.handle, r.a, out);
       break;

@@ -88,4 +88,17 @@ inline int fill(grasp_dataset* ds) {
   return GRASP_OK;
 }
 
+// Trains `ctx` on fill()'s dataset with fixed SVM parameters (no model selection: fast).
+// Returns GRASP_OK or the status of the first call that failed.
+inline int train_fixed(grasp_ctx* ctx) {
+  grasp_dataset* ds = nullptr;
+  int rc = grasp_dataset_create(&ds);
+  if (rc == GRASP_OK) rc = fill(ds);
+  grasp_train_options to = GRASP_TRAIN_OPTIONS_INIT;
+  to.svm_select = 0;
+  if (rc == GRASP_OK) rc = grasp_train(ctx, ds, &to, nullptr, nullptr);
+  grasp_dataset_destroy(ds);
+  return rc;
+}
+
 }  // namespace grasp_test

@@ -280,12 +280,7 @@ TEST(Pipeline, PreprocessReportsTheTableAndTheMask) {
 // status the caller branches on — not a confident grasp of nothing.
 TEST(Pipeline, ASliverIsNoObject) {
   Ctx c;
-  Ds d;
-  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
-  grasp_train_options to;
-  ASSERT_EQ(grasp_train_options_init(&to, sizeof to), GRASP_OK);
-  to.svm_select = 0;
-  ASSERT_EQ(grasp_train(c.ctx, d.ds, &to, nullptr, nullptr), GRASP_OK) << err();
+  ASSERT_EQ(train_fixed(c.ctx), GRASP_OK) << err();
   grasp_preprocess_result pr = {};
   pr.struct_size = sizeof pr;
   grasp_orient_result r = {};
@@ -331,12 +326,7 @@ TEST(Pipeline, ASliverIsNoObject) {
 // border; the result is still computed.
 TEST(Pipeline, AnObjectCutByTheImageBorderIsTruncated) {
   Ctx c;
-  Ds d;
-  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
-  grasp_train_options to;
-  ASSERT_EQ(grasp_train_options_init(&to, sizeof to), GRASP_OK);
-  to.svm_select = 0;
-  ASSERT_EQ(grasp_train(c.ctx, d.ds, &to, nullptr, nullptr), GRASP_OK) << err();
+  ASSERT_EQ(train_fixed(c.ctx), GRASP_OK) << err();
   Scene scene(kShapes[1], 0.0);  // a 6 × 6 cm tower at columns 85..115, rows 60..90
   const double p[3] = {0.6, -0.01, 0.12};
   grasp_preprocess_result pr = {};

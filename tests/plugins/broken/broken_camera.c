@@ -6,33 +6,9 @@
 #include <string.h>
 
 #include "grasp/plugin.h"
+#include "misbehave.h"
 
 
-/* Misbehaviours that take a process down (isolated mode contains them): a crash, an abort, an
- * exit, and a hang. */
-#if defined(DEFECT_CRASH) || defined(DEFECT_ABORT) || defined(DEFECT_EXIT) || defined(DEFECT_HANG)
-#include <signal.h>
-#include <stdlib.h>
-#include <unistd.h>
-static void misbehave(void) {
-#if defined(DEFECT_CRASH)
-  raise(SIGSEGV);
-#elif defined(DEFECT_ABORT)
-  abort();
-#elif defined(DEFECT_EXIT)
-  exit(3);
-#else
-  for (;;) pause();
-#endif
-}
-#define MISBEHAVE() misbehave()
-#else
-#define MISBEHAVE() ((void)0)
-#endif
-#if defined(DEFECT_CRASH_ON_LOAD)
-#include <signal.h>
-__attribute__((constructor)) static void crash_on_load(void) { raise(SIGSEGV); }
-#endif
 
 static float xyz[3 * 4 * 3];
 static char error[128] = "";
