@@ -315,6 +315,13 @@ void measure_truncation(uint32_t w, uint32_t h, PreprocessResult& out) {
   out.truncated = on_border > 0;
 }
 
+// The highest of `points` above `table`, metres.
+double height_above(const Plane& table, const std::vector<Eigen::Vector3f>& points) {
+  double height = 0;
+  for (const Eigen::Vector3f& p : points) height = std::max(height, table.signed_distance(p.cast<double>()));
+  return height;
+}
+
 // The smallest object (PreprocessOptions::min_object_*): a smaller one is no object.
 void require_object_size(const PreprocessOptions& o, const PreprocessResult& out) {
   const uint32_t bw = out.bbox[2] - out.bbox[0] + 1, bh = out.bbox[3] - out.bbox[1] + 1;
@@ -330,22 +337,12 @@ void require_object_size(const PreprocessOptions& o, const PreprocessResult& out
 
 }  // namespace
 
-void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
-                const PreprocessOptions& o, uint64_t seed, PreprocessWorkspace& ws,
-                PreprocessResult& out) {
-  o.validate();
-  Rng rng(seed);
+FrameView remove_table(const FrameView& input, const PreprocessOptions& o, Rng& rng, PreprocessWorkspace& ws,
+                       PreprocessResult& out) {
   const uint32_t w = input.width(), h = input.height();
   const size_t n = input.pixel_count();
-  out.pixels.clear();
-  out.points.clear();
-  out.removed_table = out.removed_isolation = out.removed_outliers = 0;
-  out.working_from_input = Eigen::Isometry3d::Identity();
-
   // The working frame: the input itself, or the sensor capture moved onto its table.
   WorkingPoints wp(input);
-  Eigen::Vector3d gp = Eigen::Vector3d::Zero();
-  if (grasp_point) gp = *grasp_point;
   if (input.coords() == Coords::kSensor) {
     Plane dominant;
     uint32_t tried = 0;
@@ -354,7 +351,6 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
                               "measured points?)");
     out.working_from_input = implied_frame(dominant);
     wp.move(out.working_from_input);
-    if (grasp_point) gp = out.working_from_input * gp;
     // 1. Table: the dominant plane itself, moved into the working frame (whose z is its
     // normal, so it is z = 0 there). A second search constrained to within the tolerance of
     // that up found the same plane again, at a third of preprocessing's plane-search time
@@ -439,14 +435,19 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
       ++kept;
     }
   }
-  const FrameView f = moved ? FrameView(w, h, Coords::kBase, moved->data(), 0) : input;
   out.measured = measured;
   out.removed_table = measured - kept;
   if (kept < o.min_object_points)
     fail(Status::kNoObject, "only " + std::to_string(kept) + " points are left above the table (" +
                                 std::to_string(o.min_object_points) + " needed)");
+  return moved ? FrameView(w, h, Coords::kBase, moved->data(), 0) : input;
 
-  // 2. Isolation: the cluster of the point nearest p_g, or the largest cluster.
+}
+
+void isolate_object(const FrameView& f, const Eigen::Vector3d* grasp_point, const PreprocessOptions& o,
+                    PreprocessWorkspace& ws, PreprocessResult& out) {
+  const uint32_t w = f.width(), h = f.height();
+  const size_t n = f.pixel_count();
   const float cd2 = float(o.cluster_distance * o.cluster_distance);
   const int gap = int(o.cluster_gap);
   // keep[] from here: 0 not above the table, 1 above and not yet in a cluster, 2 in a cluster
@@ -468,6 +469,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   int32_t* const labels = ws.labels.data();
   // A cluster holds at most the `kept` above-table pixels: the queue is an array of that size
   // (no capacity checks while growing).
+  const uint32_t kept = uint32_t(ws.above.size());
   ws.queue.resize(kept);
   uint32_t* const queue = ws.queue.data();
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
@@ -519,7 +521,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   if (grasp_point) {
     // The nearest point may be a lone speckle: take the nearest point not yet in a cluster,
     // grow its cluster, and accept the first one large enough to be an object.
-    const Eigen::Vector3f g = gp.cast<float>();
+    const Eigen::Vector3f g = grasp_point->cast<float>();
     for (int32_t label = 0;; ++label) {
       uint32_t nearest = 0;
       double best = INFINITY;
@@ -563,7 +565,13 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   ws.above.resize(in_cluster);
   out.removed_isolation = kept - uint32_t(in_cluster);
 
-  // 3. IQR rule, per axis.
+}
+
+void remove_outliers(const FrameView& f, const PreprocessOptions& o, PreprocessWorkspace& ws, PreprocessResult& out) {
+  const uint32_t w = f.width(), h = f.height();
+  out.pixels.clear();
+  out.points.clear();
+  out.removed_outliers = 0;
   float lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     ws.axis.clear();
@@ -576,7 +584,6 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   uint32_t umin = w, vmin = h, umax = 0, vmax = 0;
-  double height = 0;
   for (uint32_t i : ws.above) {
     const uint32_t u = i % w, v = i / w;
     const float* p = f.point(u, v);
@@ -587,7 +594,6 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
     out.pixels.push_back(i);
     out.points.emplace_back(p[0], p[1], p[2]);
     sum += Eigen::Vector3d(p[0], p[1], p[2]);
-    height = std::max(height, out.table.signed_distance(Eigen::Vector3d(p[0], p[1], p[2])));
     umin = std::min(umin, u);
     umax = std::max(umax, u);
     vmin = std::min(vmin, v);
@@ -602,8 +608,23 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   out.bbox[1] = vmin;
   out.bbox[2] = umax;
   out.bbox[3] = vmax;
-  out.height = height;
-  measure_truncation(w, h, out);
+}
+
+void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
+                const PreprocessOptions& o, uint64_t seed, PreprocessWorkspace& ws,
+                PreprocessResult& out) {
+  o.validate();
+  Rng rng(seed);
+  out.pixels.clear();
+  out.points.clear();
+  out.removed_table = out.removed_isolation = out.removed_outliers = 0;
+  out.working_from_input = Eigen::Isometry3d::Identity();
+  const FrameView working = remove_table(input, o, rng, ws, out);
+  const Eigen::Vector3d p_g = grasp_point ? out.working_from_input * *grasp_point : Eigen::Vector3d::Zero();
+  isolate_object(working, grasp_point ? &p_g : nullptr, o, ws, out);
+  remove_outliers(working, o, ws, out);
+  out.height = height_above(out.table, out.points);
+  measure_truncation(input.width(), input.height(), out);
   require_object_size(o, out);
 }
 

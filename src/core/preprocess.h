@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/random.h"
 
 namespace grasp {
 
@@ -115,7 +116,28 @@ struct PreprocessWorkspace {
   std::vector<uint32_t> row_candidates;      // one row's kept and undecided pixels (table pass)
 };
 
-// Runs the three steps on `frame`. `grasp_point` (input-frame coordinates, metres) may be
+// The three steps, in the pipeline's order, each on the previous one's output; preprocess()
+// runs them. Each throws Error(kNoObject) with the reason when nothing is left to work with.
+//
+// 1. remove_table: finds the support plane (and, for a sensor-frame input, the working frame
+//    it implies: out.working_from_input), sets out.table, measured and removed_table, and
+//    leaves the above-table pixels, ascending, in ws.above (ws.keep[i] = 1 for them). Returns
+//    the points to go on with, in the working frame: `input` itself for base-frame input,
+//    else a view of ws.transformed (valid at the above-table pixels only).
+FrameView remove_table(const FrameView& input, const PreprocessOptions& options, Rng& rng, PreprocessWorkspace& ws,
+                       PreprocessResult& out);
+// 2. isolate_object: keeps the cluster of the above-table point nearest `grasp_point` (working
+//    frame; null: the largest cluster) in ws.above, and sets out.removed_isolation.
+void isolate_object(const FrameView& working, const Eigen::Vector3d* grasp_point, const PreprocessOptions& options,
+                    PreprocessWorkspace& ws, PreprocessResult& out);
+// 3. remove_outliers: the IQR rule per axis over ws.above's points (paper §III-A): drop a
+//    point outside [Q1 − k·IQR, Q3 + k·IQR] on any axis, k = options.iqr_step. The object that
+//    is left goes to out.pixels, points, mean and bbox; out.removed_outliers counts the rest.
+void remove_outliers(const FrameView& working, const PreprocessOptions& options, PreprocessWorkspace& ws,
+                     PreprocessResult& out);
+
+// Runs the three steps on `frame`, then reports truncation and refuses an object smaller than
+// the options' smallest one. `grasp_point` (input-frame coordinates, metres) may be
 // null: the largest cluster is kept. `seed` seeds the neighbourhood sampling: the same seed
 // and input give the same result. Throws Error(kNoObject) with the reason when no support
 // plane is found, when p_g is farther than max_grasp_point_distance from every point left, or

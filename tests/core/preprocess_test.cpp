@@ -87,6 +87,31 @@ TEST(Preprocess, IqrRuleRemovesInjectedOutliersAndKeepsInliers) {
   EXPECT_LT(without.removed_outliers, without.points.size() / 50);
 }
 
+// The IQR rule alone, on one row of known values along x: 0..40, with 100, −50 and 70 added.
+// Nearest-rank quartiles of the 44 values are 9 and 31 (IQR 22): k = 1.5 keeps [−24, 64], so the
+// three added values go; k = 3 keeps [−57, 97], so only 100 goes.
+TEST(RemoveOutliers, KeepsWhatLiesWithinKIqrOfTheQuartiles) {
+  std::vector<float> xyz;
+  for (int i = 0; i <= 40; ++i) xyz.insert(xyz.end(), {float(i), 0.f, 1.f});
+  xyz.insert(xyz.end(), {100.f, 0.f, 1.f, -50.f, 0.f, 1.f, 70.f, 0.f, 1.f});
+  const uint32_t n = uint32_t(xyz.size() / 3);
+  const Frame f(n, 1, Coords::kBase, xyz);
+  PreprocessWorkspace ws;
+  for (uint32_t i = 0; i < n; ++i) ws.above.push_back(i);
+  PreprocessOptions o;
+  PreprocessResult out;
+  remove_outliers(f.view(), o, ws, out);
+  EXPECT_EQ(out.removed_outliers, 3u);
+  EXPECT_EQ(out.points.size(), 41u);
+  EXPECT_EQ(out.bbox[0], 0u);
+  EXPECT_EQ(out.bbox[2], 40u);
+  EXPECT_FLOAT_EQ(float(out.mean.x()), 20.f);
+  o.iqr_step = 3.0;
+  remove_outliers(f.view(), o, ws, out);
+  EXPECT_EQ(out.removed_outliers, 1u);
+  EXPECT_EQ(out.points.size(), 43u);
+}
+
 TEST(Preprocess, IsolatesTheObjectNearTheGraspPoint) {
   // Two objects: a can at y = −0.15 and a box at y = +0.15; p_g on each picks each.
   test::SceneObject both = test::can();
