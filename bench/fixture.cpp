@@ -36,8 +36,8 @@ grasp_frame Query::frame() const {
   return f;
 }
 
-grasp::FrameView Query::view() const {
-  return grasp::FrameView(width, height, coords == GRASP_COORDS_BASE ? grasp::Coords::kBase : grasp::Coords::kSensor,
+grasp::FrameRef Query::view() const {
+  return grasp::FrameRef(width, height, coords == GRASP_COORDS_BASE ? grasp::Coords::kBase : grasp::Coords::kSensor,
                           xyz.data(), 0, rgb.empty() ? nullptr : rgb.data(), 0);
 }
 

@@ -26,7 +26,7 @@ struct Query {
   double grasp_point[3] = {0, 0, 0};
   bool classified_correctly = false;  // set by the scaling benchmark (grasp_orient's class == name)
   grasp_frame frame() const;
-  grasp::FrameView view() const;
+  grasp::FrameRef view() const;
 };
 
 struct Paper {

@@ -31,8 +31,8 @@ using bench::Query;
 // The queries of the paper fixture, each preprocessed once (for the per-layer benchmarks).
 struct Prepared {
   grasp::PreprocessResult object;
-  grasp::FrameView frame;
-  grasp::ObjectView view;
+  grasp::FrameRef frame;
+  grasp::CanonicalView view;
   std::vector<float> feature;
   Eigen::Vector3d grasp_point;
   grasp::SvmPrediction pred;
@@ -111,7 +111,7 @@ void BM_Feature(benchmark::State& state) {
   const grasp::Model& m = *paper().model;
   std::vector<float> f(grasp::feature_length(m.options.grid_size));
   std::vector<uint32_t> counts;
-  grasp::ObjectView view;
+  grasp::CanonicalView view;
   size_t i = 0;
   for (auto _ : state) {  // the canonical view (viewpoint estimate included) and the grid
     const Prepared& p = pr[i++ % pr.size()];
@@ -142,7 +142,7 @@ void BM_FeatureAndClassify(benchmark::State& state) {  // what orient's ns_class
   std::vector<float> f(grasp::feature_length(m.options.grid_size));
   std::vector<uint32_t> counts, votes;
   std::vector<double> kernel;
-  grasp::ObjectView view;
+  grasp::CanonicalView view;
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];

@@ -450,7 +450,7 @@ Releases the GIL while it runs.
       .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
                             const std::optional<PreprocessOptions>& options) {
              const PyFrame f = frame.get();
-             const FrameView& view = f.view();
+             const FrameRef& view = f.view();
              PreprocessOptions po;
              const auto mdl = c.current();
              if (options) po = *options;

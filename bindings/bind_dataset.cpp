@@ -41,7 +41,7 @@ PyView view_of(const py::object& self, size_t i) {
   if (i >= ds.view_count())
     throw py::index_error("view index " + std::to_string(i) + " is out of range (the dataset has " +
                           std::to_string(ds.view_count()) + ")");
-  const View& v = ds.view(i);
+  const ViewRecord& v = ds.view(i);
   const auto h = py::ssize_t(v.frame.height()), w = py::ssize_t(v.frame.width());
   // Storage is stable (Dataset's promise): the arrays stay valid while the dataset lives.
   py::array xyz = borrowed(v.frame.xyz().data(), {h, w, 3}, self);

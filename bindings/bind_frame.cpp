@@ -77,7 +77,7 @@ PyFrame::PyFrame(py::object xyz, py::object rgb, Coords coords) {
     rgb_ = rgb;
     rgb_data = static_cast<const uint8_t*>(c.data());
   }
-  view_ = FrameView(uint32_t(w), uint32_t(h), coords, static_cast<const float*>(xyz_.data()),
+  view_ = FrameRef(uint32_t(w), uint32_t(h), coords, static_cast<const float*>(xyz_.data()),
                     xyz_stride, rgb_data, rgb_stride);
 }
 

@@ -135,7 +135,7 @@ Raises:
         }
         // The driver's buffers live only until the next capture: the frame is copied (once,
         // packed) into arrays the Frame owns.
-        const FrameView view(f.width, f.height, static_cast<Coords>(f.coords), f.xyz, f.xyz_stride, f.rgb, f.rgb_stride);
+        const FrameRef view(f.width, f.height, static_cast<Coords>(f.coords), f.xyz, f.xyz_stride, f.rgb, f.rgb_stride);
         return PyFrame::owning(Frame(view));
       }, R"doc(
 Capture the next frame. Returns a Frame owning a copy of the driver's pixels (the driver's

@@ -32,7 +32,7 @@ void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_
 void set_python_error(Status status, const char* message);
 
 // An organized frame over numpy arrays: xyz float32 (H, W, 3), optional rgb uint8 (H, W, 3).
-// The FrameView points into the arrays' memory (no copy); the PyFrame holds references to the
+// The FrameRef points into the arrays' memory (no copy); the PyFrame holds references to the
 // arrays, so the memory lives as long as the frame. Any row stride is accepted (e.g. a crop of a
 // larger image); pixels and channels must be packed. Anything else is a TypeError naming the
 // problem: converting silently would hide a copy of every frame.
@@ -42,7 +42,7 @@ class PyFrame {
   // A frame whose arrays own `frame`'s storage (e.g. read from a file): moved, not copied.
   static PyFrame owning(Frame&& frame);
 
-  const FrameView& view() const { return view_; }
+  const FrameRef& view() const { return view_; }
   const py::array& xyz() const { return xyz_; }
   const py::object& rgb() const { return rgb_; }
 
@@ -50,7 +50,7 @@ class PyFrame {
   PyFrame() = default;
   py::array xyz_;
   py::object rgb_ = py::none();
-  FrameView view_;
+  FrameRef view_;
 };
 
 // A Frame, or an xyz array (coords: base) taken as one.

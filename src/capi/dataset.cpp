@@ -42,7 +42,7 @@ GRASP_API int grasp_dataset_add_view(grasp_dataset* dataset, const char* class_n
   GRASP_CAPI_BEGIN
   grasp::capi::require_arg(dataset, "dataset");
   grasp::capi::require_arg(class_name, "class_name");
-  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
   const uint32_t index = dataset->impl.add_view(class_name, alpha, view);
   if (out_index) *out_index = index;
   return GRASP_OK;
@@ -118,7 +118,7 @@ GRASP_API int grasp_dataset_get_view(const grasp_dataset* dataset, uint32_t inde
   const grasp::Dataset& ds = checked(dataset);
   check_index(index, ds.view_count(), "view");
   if (out_frame) grasp::capi::check_out_size<grasp_frame>(out_frame->struct_size, "out_frame");
-  const grasp::View& v = ds.view(index);
+  const grasp::ViewRecord& v = ds.view(index);
   if (out_frame) {
     grasp_frame f = GRASP_FRAME_INIT;
     f.width = v.frame.width();
@@ -158,7 +158,7 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset* dataset, uint
 GRASP_API int grasp_frame_write_pcd(const grasp_frame* frame, const uint8_t* mask, const char* path) {
   GRASP_CAPI_BEGIN
   grasp::capi::require_arg(path, "path");
-  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
   if (!mask) {
     grasp::write_pcd(view, path);
     return GRASP_OK;

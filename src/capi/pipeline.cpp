@@ -119,7 +119,7 @@ GRASP_API int grasp_preprocess(grasp_ctx* ctx, const grasp_frame* frame, const d
   require_arg(ctx, "ctx");
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_preprocess_result>(out->struct_size, "out");
-  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
   grasp::PreprocessOptions po;
   const auto model = ctx->current();
   if (options)
@@ -277,7 +277,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_orient_result>(out->struct_size, "out");
   const grasp_orient_options oo_c = options ? read_versioned(options, kDefaultOrient, "options") : kDefaultOrient;
-  const grasp::FrameView view = grasp::capi::frame_view(frame);
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
   const Eigen::Vector3d gp = point3(grasp_point);
   const auto m = ctx->current();
   const grasp::Model& model = trained(m);

@@ -45,10 +45,10 @@ constexpr size_t first_version_size<grasp_orient_result>() {
 }
 
 // A validated view of a caller's frame (versioned struct, sizes, strides, pointers).
-inline FrameView frame_view(const grasp_frame* frame) {
+inline FrameRef frame_view(const grasp_frame* frame) {
   const grasp_frame defaults = GRASP_FRAME_INIT;
   const grasp_frame f = read_versioned(frame, defaults, "frame");
-  return FrameView(f.width, f.height, static_cast<Coords>(f.coords), f.xyz, f.xyz_stride, f.rgb,
+  return FrameRef(f.width, f.height, static_cast<Coords>(f.coords), f.xyz, f.xyz_stride, f.rgb,
                    f.rgb_stride);
 }
 

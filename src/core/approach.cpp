@@ -142,7 +142,7 @@ FitCloud fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f
   return {points.data(), pixels.data(), points.size()};
 }
 
-FrameNormals::FrameNormals(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+FrameNormals::FrameNormals(const FrameRef& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
                            const Eigen::Vector3f* points, const uint32_t* pixels)
     : frame_(frame),
       points_(points),

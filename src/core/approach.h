@@ -141,12 +141,12 @@ FitCloud fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f
 // pointers: frame, object, viewpoint, points and pixels must outlive it.
 class FrameNormals final : public FitNormals {
  public:
-  FrameNormals(const FrameView& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
+  FrameNormals(const FrameRef& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
                const Eigen::Vector3f* points, const uint32_t* pixels);
   Eigen::Vector3f at(size_t i) const override;
 
  private:
-  const FrameView& frame_;
+  const FrameRef& frame_;
   const Eigen::Vector3f* points_;
   const uint32_t* pixels_;
   Eigen::Matrix3f rotate_;

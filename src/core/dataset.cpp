@@ -56,7 +56,7 @@ void Dataset::rollback_class(bool created) {
   if (created) classes_.pop_back();
 }
 
-uint32_t Dataset::add_view(std::string_view class_name, double alpha, const FrameView& frame) {
+uint32_t Dataset::add_view(std::string_view class_name, double alpha, const FrameRef& frame) {
   // Validate everything before copying the pixels.
   require(std::isfinite(alpha), "view alpha is not finite");
   require(frame.coords() == Coords::kBase,
@@ -74,7 +74,7 @@ uint32_t Dataset::add_view(std::string_view class_name, double alpha, Frame fram
   bool created = false;
   const uint32_t id = intern(class_name, &created);
   try {
-    views_.push_back(View{id, wrap_angle_2pi(alpha), std::move(frame)});
+    views_.push_back(ViewRecord{id, wrap_angle_2pi(alpha), std::move(frame)});
   } catch (...) {
     rollback_class(created);
     throw;

@@ -23,7 +23,7 @@ inline constexpr uint32_t kMaxViews = 100000;
 inline constexpr uint32_t kMaxDemonstrations = 10000000;
 inline constexpr size_t kMaxNameLength = 255;
 
-struct View {
+struct ViewRecord {
   uint32_t class_id = 0;
   double alpha = 0.0;  // radians, in [0, 2π)
   Frame frame;
@@ -49,7 +49,7 @@ class Dataset {
  public:
   // Append a view; copies the frame. Returns its index. Throws kInvalidArgument (bad name,
   // non-finite alpha, frame not in base coords, limits) leaving the dataset unchanged.
-  uint32_t add_view(std::string_view class_name, double alpha, const FrameView& frame);
+  uint32_t add_view(std::string_view class_name, double alpha, const FrameRef& frame);
   // Append a view, taking an owned frame (no copy).
   uint32_t add_view(std::string_view class_name, double alpha, Frame frame);
 
@@ -69,9 +69,9 @@ class Dataset {
   const std::string& class_name(size_t id) const { return classes_.at(id); }
   // Index of a class name, or -1.
   int find_class(std::string_view name) const;
-  const View& view(size_t i) const { return views_.at(i); }
+  const ViewRecord& view(size_t i) const { return views_.at(i); }
   const Demonstration& demonstration(size_t i) const { return demos_.at(i); }
-  const std::deque<View>& views() const { return views_; }
+  const std::deque<ViewRecord>& views() const { return views_; }
   const std::deque<Demonstration>& demonstrations() const { return demos_; }
 
  private:
@@ -81,7 +81,7 @@ class Dataset {
   void rollback_class(bool created);
 
   std::deque<std::string> classes_;
-  std::deque<View> views_;
+  std::deque<ViewRecord> views_;
   std::deque<Demonstration> demos_;
 };
 

@@ -128,7 +128,7 @@ float pack_rgb(const uint8_t* c) {
 }  // namespace
 
 
-void write_pcd(const FrameView& f, const std::string& path) {
+void write_pcd(const FrameRef& f, const std::string& path) {
   const bool rgb = f.has_rgb();
   std::ostringstream h;
   h << "# .PCD v0.7 - Point Cloud Data file format (written by grasp)\nVERSION 0.7\n"
@@ -298,7 +298,7 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   char name[64];
   try {
     for (size_t i = 0; i < ds.view_count(); ++i) {
-      const View& v = ds.view(i);
+      const ViewRecord& v = ds.view(i);
       std::snprintf(name, sizeof name, "views/%s-%06zu.pcd", gen.c_str(), i);
       write_pcd(v.frame.view(), folder + "/" + name);
       j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", name}});

@@ -34,7 +34,7 @@ Dataset load_dataset(const std::string& folder);
 // Organized PCD files (the view format above). read_pcd accepts DATA ascii and binary with
 // float x y z and optional rgb/rgba (other fields are skipped); binary_compressed is refused
 // with a message saying how to convert it. The frame's coords are `coords`.
-void write_pcd(const FrameView& frame, const std::string& path);
+void write_pcd(const FrameRef& frame, const std::string& path);
 Frame read_pcd(const std::string& path, Coords coords);
 
 }  // namespace grasp

@@ -23,7 +23,7 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
   auto step = [&](double f) {
     if (progress && !progress(f)) fail(Status::kCancelled, "evaluation was cancelled by the progress callback");
   };
-  const ViewData vd = process_views(ds, options, seed, [&](double f) { step(0.3 * f); });
+  const TrainingViews vd = process_views(ds, options, seed, [&](double f) { step(0.3 * f); });
   const FeatureRows rotation_rows = rotation_features(vd.features, options.grid_size);  // layer 2's input
 
   // Kernel parameters: chosen once on the whole set, then fixed.
@@ -98,7 +98,7 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
           alphas.push_back(wrap_angle_2pi(ds.view(r).alpha - vd.bearings[r]));  // apparent rotation
           rows.push_back(rotation_rows.row(Eigen::Index(r)).data());
         }
-      RotationViews views;
+      ClassRotationViews views;
       views.shapes = shapes.data();
       views.alphas = alphas.data();
       views.features = rows.data();

@@ -7,7 +7,7 @@
 
 namespace grasp {
 
-void grid_feature(const ObjectView& object, uint32_t grid_size, float* out, std::vector<uint32_t>& counts) {
+void grid_feature(const CanonicalView& object, uint32_t grid_size, float* out, std::vector<uint32_t>& counts) {
   if (!(grid_size >= 1 && grid_size <= kMaxGridSize))
     fail(Status::kInvalidArgument, "grid_size must be in 1.." + std::to_string(kMaxGridSize));
   require(!object.image.empty() && object.image.size() == object.offsets.size(), "feature of an empty object");

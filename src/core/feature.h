@@ -28,6 +28,6 @@ inline size_t feature_length(uint32_t grid_size) { return size_t(3) * grid_size 
 
 // Writes feature_length(grid_size) floats to `out` for the canonical view of an object.
 // `counts` is scratch (resized to G², reused across calls).
-void grid_feature(const ObjectView& object, uint32_t grid_size, float* out, std::vector<uint32_t>& counts);
+void grid_feature(const CanonicalView& object, uint32_t grid_size, float* out, std::vector<uint32_t>& counts);
 
 }  // namespace grasp

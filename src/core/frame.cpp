@@ -8,7 +8,7 @@
 
 namespace grasp {
 
-FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float* xyz,
+FrameRef::FrameRef(uint32_t width, uint32_t height, Coords coords, const float* xyz,
                      size_t xyz_stride, const uint8_t* rgb, size_t rgb_stride) {
   if (!(width >= 1 && width <= kMaxFrameSide && height >= 1 && height <= kMaxFrameSide))
     fail(Status::kInvalidArgument, "frame size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -51,7 +51,7 @@ FrameView::FrameView(uint32_t width, uint32_t height, Coords coords, const float
   rgb_stride_ = rgb_stride;
 }
 
-Frame::Frame(const FrameView& view)
+Frame::Frame(const FrameRef& view)
     : width_(view.width()), height_(view.height()), coords_(view.coords()) {
   const size_t row_floats = size_t(width_) * 3;
   xyz_.resize(row_floats * height_);
@@ -68,7 +68,7 @@ Frame::Frame(uint32_t width, uint32_t height, Coords coords, std::vector<float> 
              std::vector<uint8_t> rgb)
     : width_(width), height_(height), coords_(coords), xyz_(std::move(xyz)), rgb_(std::move(rgb)) {
   // Validate through a view (sizes, coords), then check the buffers hold exactly one image.
-  (void)FrameView(width, height, coords, xyz_.empty() ? nullptr : xyz_.data(), 0);
+  (void)FrameRef(width, height, coords, xyz_.empty() ? nullptr : xyz_.data(), 0);
   const size_t n = size_t(width) * height * 3;
   require(xyz_.size() == n, "frame xyz holds " + std::to_string(xyz_.size()) + " floats, expected " +
                                 std::to_string(n) + " for " + std::to_string(width) + "x" +
@@ -77,8 +77,8 @@ Frame::Frame(uint32_t width, uint32_t height, Coords coords, std::vector<float> 
                                                 " bytes, expected " + std::to_string(n));
 }
 
-FrameView Frame::view() const {
-  return FrameView(width_, height_, coords_, xyz_.data(), 0, rgb_.empty() ? nullptr : rgb_.data(), 0);
+FrameRef Frame::view() const {
+  return FrameRef(width_, height_, coords_, xyz_.data(), 0, rgb_.empty() ? nullptr : rgb_.data(), 0);
 }
 
 }  // namespace grasp

@@ -1,7 +1,7 @@
 // Organized frames: one xyz point (metres, float) per pixel, NaN where nothing was measured,
 // with an optional RGB image of the same size.
 //
-// FrameView borrows caller memory (what grasp_orient works on, without copying); Frame owns a
+// FrameRef borrows caller memory (what grasp_orient works on, without copying); Frame owns a
 // packed copy (what a Dataset keeps). Both index pixels as (u = column, v = row).
 #pragma once
 
@@ -21,12 +21,12 @@ enum class Coords : uint32_t {
 };
 
 // A non-owning, validated description of an organized frame.
-class FrameView {
+class FrameRef {
  public:
-  FrameView() = default;
+  FrameRef() = default;
   // Validates sizes and strides; throws Error(kInvalidArgument) naming the problem.
   // Strides are in bytes; 0 means packed.
-  FrameView(uint32_t width, uint32_t height, Coords coords, const float* xyz, size_t xyz_stride,
+  FrameRef(uint32_t width, uint32_t height, Coords coords, const float* xyz, size_t xyz_stride,
             const uint8_t* rgb = nullptr, size_t rgb_stride = 0);
 
   uint32_t width() const { return width_; }
@@ -64,12 +64,12 @@ class Frame {
  public:
   Frame() = default;
   // Copies the view's pixels (rgb too when present) into packed storage.
-  explicit Frame(const FrameView& view);
+  explicit Frame(const FrameRef& view);
   // Takes ownership of packed buffers; validates their sizes (rgb may be empty).
   Frame(uint32_t width, uint32_t height, Coords coords, std::vector<float> xyz,
         std::vector<uint8_t> rgb = {});
 
-  FrameView view() const;
+  FrameRef view() const;
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
   Coords coords() const { return coords_; }

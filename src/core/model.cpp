@@ -17,17 +17,17 @@ uint64_t now_ns() {
 }
 
 std::string describe_view(const Dataset& ds, size_t i) {
-  const View& v = ds.view(i);
+  const ViewRecord& v = ds.view(i);
   return "view " + std::to_string(i) + " (class \"" + ds.class_name(v.class_id) + "\", α " +
          std::to_string(v.alpha * 180 / M_PI) + "°)";
 }
 
 }  // namespace
 
-ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t seed,
+TrainingViews process_views(const Dataset& ds, const TrainOptions& options, uint64_t seed,
                        const std::function<void(double)>& progress) {
   const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
-  ViewData vd;
+  TrainingViews vd;
   vd.features.resize(Eigen::Index(n), Eigen::Index(dim));
   vd.shapes.resize(n);
   vd.bearings.resize(n);
@@ -35,11 +35,11 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
   vd.labels.resize(n);
   PreprocessWorkspace pws;
   PreprocessResult obj;
-  ObjectView view;
+  CanonicalView view;
   std::vector<uint32_t> counts;
   for (size_t i = 0; i < n; ++i) {
-    const View& v = ds.view(i);
-    const FrameView fv = v.frame.view();
+    const ViewRecord& v = ds.view(i);
+    const FrameRef fv = v.frame.view();
     try {
       preprocess(fv, nullptr, options.preprocess, seed + i, pws, obj);
     } catch (const Error& e) {
@@ -56,8 +56,8 @@ ViewData process_views(const Dataset& ds, const TrainOptions& options, uint64_t 
   return vd;
 }
 
-RotationViews Model::rotation_views(uint32_t c) const {
-  RotationViews v;
+ClassRotationViews Model::rotation_views(uint32_t c) const {
+  ClassRotationViews v;
   const uint32_t begin = class_view_begin[c];
   v.shapes = view_shapes.data() + begin;
   v.alphas = view_apparent.data() + begin;
@@ -100,7 +100,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
              " MiB, more than GRASP_MAX_MODEL_BYTES (" + std::to_string(kMaxModelBytes >> 20) +
              " MiB): use fewer views or a smaller grid_size");
   std::vector<uint32_t> views_per_class(classes, 0), demos_per_class(classes, 0);
-  for (const View& v : ds.views()) ++views_per_class[v.class_id];
+  for (const ViewRecord& v : ds.views()) ++views_per_class[v.class_id];
   for (const Demonstration& d : ds.demonstrations()) ++demos_per_class[d.class_id];
   for (uint32_t c = 0; c < classes; ++c) {
     require(views_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has demonstrations but no views");
@@ -123,7 +123,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   // Views: preprocess, feature, shape signature, cloud mean.
   uint64_t t0 = now_ns();
   const size_t n = ds.view_count();
-  ViewData vd = process_views(ds, options, seed, [&](double f) { report(TrainStage::kViews, 0.3 * f); });
+  TrainingViews vd = process_views(ds, options, seed, [&](double f) { report(TrainStage::kViews, 0.3 * f); });
   const auto& features = vd.features;
   const auto& shapes = vd.shapes;
   const auto& means = vd.means;
@@ -193,7 +193,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   return model;
 }
 
-void orient(const Model& m, const FrameView& frame, const Eigen::Vector3d& grasp_point,
+void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out) {
   require(grasp_point.allFinite(), "the grasp point is not finite");
   options.hand.validate();

@@ -65,7 +65,7 @@ struct Model {
   std::vector<const float*> view_feature_rows;
 
   // Views of class c for layer 2 (pointers into this model).
-  RotationViews rotation_views(uint32_t c) const;
+  ClassRotationViews rotation_views(uint32_t c) const;
   // Sets view_rotation_features, view_feature_rows and view_apparent from view_features,
   // view_alphas and view_bearings (after building or loading).
   void index_views();
@@ -77,7 +77,7 @@ struct Model {
 
 // What training computes for each view of a dataset: its grid feature (one row each), shape
 // signature, camera bearing, preprocessed cloud mean and class.
-struct ViewData {
+struct TrainingViews {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features;
   std::vector<ShapeSignature> shapes;
   std::vector<double> bearings;
@@ -87,7 +87,7 @@ struct ViewData {
 
 // Preprocesses every view (the largest object above its table; view i seeded with seed + i).
 // Throws Error naming the view that failed. progress(fraction) after each view.
-ViewData process_views(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
+TrainingViews process_views(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
                        const std::function<void(double)>& progress);
 
 // Trains on every view and demonstration of `dataset`. Throws Error: kInvalidArgument for an
@@ -133,7 +133,7 @@ struct OrientResult {
 struct OrientWorkspace {
   PreprocessWorkspace pre;
   PreprocessResult object;
-  ObjectView view;
+  CanonicalView view;
   std::vector<float> feature, rotation_feature;
   std::vector<Eigen::Vector3f> fit_points;  // layer 3's fit check: fit_samples
   std::vector<uint32_t> fit_pixels;
@@ -145,7 +145,7 @@ struct OrientWorkspace {
 // Orients on one frame. grasp_point is in the frame's coordinates. Throws Error: kNoObject
 // (preprocessing found nothing near p_g), kInvalidArgument (non-finite p_g, an arm with a
 // sensor-frame capture whose base frame is unknown), kPlugin (the arm driver failed).
-void orient(const Model& model, const FrameView& frame, const Eigen::Vector3d& grasp_point,
+void orient(const Model& model, const FrameRef& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out);
 
 // Model files: one file, magic + format version + CRC-32-checked sections; written to a

@@ -63,7 +63,7 @@ namespace {
 // where they are needed, not for the whole frame first.
 class WorkingPoints {
  public:
-  explicit WorkingPoints(const FrameView& input) : input_(input) {}
+  explicit WorkingPoints(const FrameRef& input) : input_(input) {}
   void move(const Eigen::Isometry3d& working_from_input) {
     moved_ = true;
     r_ = working_from_input.linear().cast<float>();
@@ -77,10 +77,10 @@ class WorkingPoints {
     return r_ * q + t_;
   }
   Eigen::Vector3f at(uint32_t u, uint32_t v) const { return at(input_.point(u, v)); }
-  const FrameView& input() const { return input_; }
+  const FrameRef& input() const { return input_; }
 
  private:
-  const FrameView& input_;
+  const FrameRef& input_;
   bool moved_ = false;
   Eigen::Matrix3f r_ = Eigen::Matrix3f::Identity();
   Eigen::Vector3f t_ = Eigen::Vector3f::Zero();
@@ -90,7 +90,7 @@ bool is_measured(const Eigen::Vector3f& p) { return grasp::is_measured(p.data())
 
 // Pixels sampled on a regular grid for plane scoring: about `target` of the measured ones.
 void sample_measured(const WorkingPoints& wp, uint32_t target, std::vector<uint32_t>& out) {
-  const FrameView& f = wp.input();
+  const FrameRef& f = wp.input();
   out.clear();
   const size_t n = f.pixel_count();
   const uint32_t stride = std::max<uint32_t>(1, uint32_t(std::sqrt(double(n) / target)));
@@ -103,7 +103,7 @@ void sample_measured(const WorkingPoints& wp, uint32_t target, std::vector<uint3
 // only planes within the tolerance of it are candidates and the normal is turned to it.
 bool find_plane(const WorkingPoints& wp, const Eigen::Vector3d* up, const PreprocessOptions& o,
                 Rng& rng, PreprocessWorkspace& ws, Plane* best, uint32_t* tried) {
-  const FrameView& f = wp.input();
+  const FrameRef& f = wp.input();
   sample_measured(wp, 3000, ws.samples);
   const size_t ns = ws.samples.size();
   ws.sample_xyz.resize(3 * ns);
@@ -337,7 +337,7 @@ void require_object_size(const PreprocessOptions& o, const PreprocessResult& out
 
 }  // namespace
 
-FrameView remove_table(const FrameView& input, const PreprocessOptions& o, Rng& rng, PreprocessWorkspace& ws,
+FrameRef remove_table(const FrameRef& input, const PreprocessOptions& o, Rng& rng, PreprocessWorkspace& ws,
                        PreprocessResult& out) {
   const uint32_t w = input.width(), h = input.height();
   const size_t n = input.pixel_count();
@@ -440,11 +440,11 @@ FrameView remove_table(const FrameView& input, const PreprocessOptions& o, Rng& 
   if (kept < o.min_object_points)
     fail(Status::kNoObject, "only " + std::to_string(kept) + " points are left above the table (" +
                                 std::to_string(o.min_object_points) + " needed)");
-  return moved ? FrameView(w, h, Coords::kBase, moved->data(), 0) : input;
+  return moved ? FrameRef(w, h, Coords::kBase, moved->data(), 0) : input;
 
 }
 
-void isolate_object(const FrameView& f, const Eigen::Vector3d* grasp_point, const PreprocessOptions& o,
+void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const PreprocessOptions& o,
                     PreprocessWorkspace& ws, PreprocessResult& out) {
   const uint32_t w = f.width(), h = f.height();
   const size_t n = f.pixel_count();
@@ -567,7 +567,7 @@ void isolate_object(const FrameView& f, const Eigen::Vector3d* grasp_point, cons
 
 }
 
-void remove_outliers(const FrameView& f, const PreprocessOptions& o, PreprocessWorkspace& ws, PreprocessResult& out) {
+void remove_outliers(const FrameRef& f, const PreprocessOptions& o, PreprocessWorkspace& ws, PreprocessResult& out) {
   const uint32_t w = f.width(), h = f.height();
   out.pixels.clear();
   out.points.clear();
@@ -610,7 +610,7 @@ void remove_outliers(const FrameView& f, const PreprocessOptions& o, PreprocessW
   out.bbox[3] = vmax;
 }
 
-void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
+void preprocess(const FrameRef& input, const Eigen::Vector3d* grasp_point,
                 const PreprocessOptions& o, uint64_t seed, PreprocessWorkspace& ws,
                 PreprocessResult& out) {
   o.validate();
@@ -619,7 +619,7 @@ void preprocess(const FrameView& input, const Eigen::Vector3d* grasp_point,
   out.points.clear();
   out.removed_table = out.removed_isolation = out.removed_outliers = 0;
   out.working_from_input = Eigen::Isometry3d::Identity();
-  const FrameView working = remove_table(input, o, rng, ws, out);
+  const FrameRef working = remove_table(input, o, rng, ws, out);
   const Eigen::Vector3d p_g = grasp_point ? out.working_from_input * *grasp_point : Eigen::Vector3d::Zero();
   isolate_object(working, grasp_point ? &p_g : nullptr, o, ws, out);
   remove_outliers(working, o, ws, out);

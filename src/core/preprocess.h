@@ -124,16 +124,16 @@ struct PreprocessWorkspace {
 //    leaves the above-table pixels, ascending, in ws.above (ws.keep[i] = 1 for them). Returns
 //    the points to go on with, in the working frame: `input` itself for base-frame input,
 //    else a view of ws.transformed (valid at the above-table pixels only).
-FrameView remove_table(const FrameView& input, const PreprocessOptions& options, Rng& rng, PreprocessWorkspace& ws,
+FrameRef remove_table(const FrameRef& input, const PreprocessOptions& options, Rng& rng, PreprocessWorkspace& ws,
                        PreprocessResult& out);
 // 2. isolate_object: keeps the cluster of the above-table point nearest `grasp_point` (working
 //    frame; null: the largest cluster) in ws.above, and sets out.removed_isolation.
-void isolate_object(const FrameView& working, const Eigen::Vector3d* grasp_point, const PreprocessOptions& options,
+void isolate_object(const FrameRef& working, const Eigen::Vector3d* grasp_point, const PreprocessOptions& options,
                     PreprocessWorkspace& ws, PreprocessResult& out);
 // 3. remove_outliers: the IQR rule per axis over ws.above's points (paper §III-A): drop a
 //    point outside [Q1 − k·IQR, Q3 + k·IQR] on any axis, k = options.iqr_step. The object that
 //    is left goes to out.pixels, points, mean and bbox; out.removed_outliers counts the rest.
-void remove_outliers(const FrameView& working, const PreprocessOptions& options, PreprocessWorkspace& ws,
+void remove_outliers(const FrameRef& working, const PreprocessOptions& options, PreprocessWorkspace& ws,
                      PreprocessResult& out);
 
 // Runs the three steps on `frame`, then reports truncation and refuses an object smaller than
@@ -143,7 +143,7 @@ void remove_outliers(const FrameView& working, const PreprocessOptions& options,
 // plane is found, when p_g is farther than max_grasp_point_distance from every point left, or
 // when the object left is smaller than min_object_points, min_object_height or
 // min_object_pixels; Error(kInvalidArgument) for invalid options.
-void preprocess(const FrameView& frame, const Eigen::Vector3d* grasp_point,
+void preprocess(const FrameRef& frame, const Eigen::Vector3d* grasp_point,
                 const PreprocessOptions& options, uint64_t seed, PreprocessWorkspace& ws,
                 PreprocessResult& out);
 

@@ -35,7 +35,7 @@ struct HalfMoments {
 
 }  // namespace
 
-ShapeSignature shape_signature(const ObjectView& object, bool normalize_moments) {
+ShapeSignature shape_signature(const CanonicalView& object, bool normalize_moments) {
   ShapeSignature s;
   // Plane by orthogonal distance regression over the offsets (already centred on the mean).
   // The six distinct sums of the (symmetric) scatter matrix.
@@ -152,7 +152,7 @@ float feature_distance(const float* a, const float* b, size_t dim) {
 }  // namespace
 
 RotationEstimate estimate_rotation(const ShapeSignature& query, const float* query_feature,
-                                   const RotationViews& views, const RotationOptions& options) {
+                                   const ClassRotationViews& views, const RotationOptions& options) {
   const uint32_t count = views.count;
   require(count >= 1, "rotation estimate needs at least one training view of the class");
   const bool by_feature = options.method == RotationMethod::kFeature;

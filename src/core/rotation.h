@@ -84,7 +84,7 @@ struct ShapeSignature {
 };
 
 // Signature of an object's canonical view (core/view.h).
-ShapeSignature shape_signature(const ObjectView& object, bool normalize_moments);
+ShapeSignature shape_signature(const CanonicalView& object, bool normalize_moments);
 
 struct RotationCandidate {
   uint32_t view = 0;      // index into the views given to estimate_rotation
@@ -95,7 +95,7 @@ struct RotationCandidate {
 
 struct RotationEstimate {
   uint32_t view = 0;   // the chosen view (index into the given views)
-  double alpha = 0;    // its entry of RotationViews::alphas
+  double alpha = 0;    // its entry of ClassRotationViews::alphas
   uint32_t candidate_count = 0;
   RotationCandidate candidates[kMaxCandidates];  // in the method's order (above)
 };
@@ -103,7 +103,7 @@ struct RotationEstimate {
 // The views of one class a query is compared with: `count` ≥ 1 signatures and α, and for
 // RotationMethod::kFeature their rotation features (`features[i]` → dim floats, dim =
 // rotation_feature_length(G)).
-struct RotationViews {
+struct ClassRotationViews {
   const ShapeSignature* shapes = nullptr;
   const double* alphas = nullptr;  // apparent rotations (α − bearing), radians
   const float* const* features = nullptr;
@@ -114,6 +114,6 @@ struct RotationViews {
 // Chooses among the views. `query_feature` (the query's rotation feature, dim floats) is
 // needed for kFeature.
 RotationEstimate estimate_rotation(const ShapeSignature& query, const float* query_feature,
-                                   const RotationViews& views, const RotationOptions& options);
+                                   const ClassRotationViews& views, const RotationOptions& options);
 
 }  // namespace grasp

@@ -24,7 +24,7 @@ struct LinePlane {
 };
 
 // Plane through the finite points of a line of pixels; false when they do not define one.
-bool line_plane(const FrameView& f, bool row, uint32_t index, uint32_t from, uint32_t to, LinePlane* out) {
+bool line_plane(const FrameRef& f, bool row, uint32_t index, uint32_t from, uint32_t to, LinePlane* out) {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero(), sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   double n = 0;
@@ -52,7 +52,7 @@ bool line_plane(const FrameView& f, bool row, uint32_t index, uint32_t from, uin
 
 }  // namespace
 
-bool estimate_viewpoint(const FrameView& f, const uint32_t bbox[4], Eigen::Vector3d* centre,
+bool estimate_viewpoint(const FrameRef& f, const uint32_t bbox[4], Eigen::Vector3d* centre,
                         uint32_t* row_planes, uint32_t* column_planes) {
   const uint32_t u0 = bbox[0], v0 = bbox[1], u1 = bbox[2], v1 = bbox[3];
   if (!(u0 <= u1 && v0 <= v1 && u1 < f.width() && v1 < f.height())) return false;
@@ -100,7 +100,7 @@ bool estimate_viewpoint(const FrameView& f, const uint32_t bbox[4], Eigen::Vecto
   return true;
 }
 
-void object_view(const FrameView& frame, const PreprocessResult& object, ObjectView& out) {
+void object_view(const FrameRef& frame, const PreprocessResult& object, CanonicalView& out) {
   const size_t n = object.points.size();
   out.image.resize(n);
   out.offsets.resize(n);

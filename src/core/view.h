@@ -38,7 +38,7 @@
 
 namespace grasp {
 
-struct ObjectView {
+struct CanonicalView {
   bool from_viewpoint = false;  // false: the paper's pixel grid (viewpoint unknown)
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // camera centre, working frame
   double bearing = 0;  // azimuth of the horizontal viewing direction C → mean, radians (0 unknown)
@@ -57,11 +57,11 @@ struct ObjectView {
 // (u_min, v_min, u_max, v_max). False when the planes do not pin down one point: fewer than 3
 // usable rows or columns, a singular system, or planes more than 5 mm from the solution on
 // average (RMS). Reads the frame only; allocates nothing.
-bool estimate_viewpoint(const FrameView& frame, const uint32_t bbox[4], Eigen::Vector3d* centre,
+bool estimate_viewpoint(const FrameRef& frame, const uint32_t bbox[4], Eigen::Vector3d* centre,
                         uint32_t* row_planes = nullptr, uint32_t* column_planes = nullptr);
 
 // The canonical view of a preprocessed object found in `frame` (the frame preprocess was given).
 // After the first call for an object size, allocates nothing (`out`'s vectors are reused).
-void object_view(const FrameView& frame, const PreprocessResult& object, ObjectView& out);
+void object_view(const FrameRef& frame, const PreprocessResult& object, CanonicalView& out);
 
 }  // namespace grasp

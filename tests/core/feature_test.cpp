@@ -8,11 +8,11 @@ using namespace grasp;
 
 namespace {
 
-std::vector<float> feature_of(const Frame& f, uint32_t grid, ObjectView* keep = nullptr) {
+std::vector<float> feature_of(const Frame& f, uint32_t grid, CanonicalView* keep = nullptr) {
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
-  ObjectView view;
+  CanonicalView view;
   object_view(f.view(), r, view);
   std::vector<float> out(feature_length(grid));
   std::vector<uint32_t> counts;
@@ -53,7 +53,7 @@ TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
   PreprocessResult r;
   const uint32_t width = 10;
   const std::vector<float> nothing(size_t(width) * 8 * 3, NAN);
-  const FrameView frame(width, 8, Coords::kBase, nothing.data(), 0);
+  const FrameRef frame(width, 8, Coords::kBase, nothing.data(), 0);
   for (uint32_t v = 4; v < 6; ++v)
     for (uint32_t u = 2; u < 5; ++u) {
       r.pixels.push_back(v * width + u);
@@ -64,7 +64,7 @@ TEST(Feature, ObjectNarrowerThanTheGridAndLastColumn) {
   const uint32_t g = 50;
   std::vector<float> out(feature_length(g), -99.f);
   std::vector<uint32_t> counts;
-  ObjectView view;
+  CanonicalView view;
   object_view(frame, r, view);
   ASSERT_FALSE(view.from_viewpoint);
   grid_feature(view, g, out.data(), counts);

@@ -10,25 +10,25 @@
 using namespace grasp;
 using grasp::test::status_of;
 
-TEST(FrameView, ValidatesSizesStridesAndPointers) {
+TEST(FrameRef, ValidatesSizesStridesAndPointers) {
   std::vector<float> xyz(4 * 3 * 3, 0.f);
-  EXPECT_EQ(status_of([&] { FrameView(4, 3, Coords::kBase, xyz.data(), 0); }), Status::kOk);
-  EXPECT_EQ(status_of([&] { FrameView(0, 3, Coords::kBase, xyz.data(), 0); }), Status::kInvalidArgument);
-  EXPECT_EQ(status_of([&] { FrameView(4, kMaxFrameSide + 1, Coords::kBase, xyz.data(), 0); }),
+  EXPECT_EQ(status_of([&] { FrameRef(4, 3, Coords::kBase, xyz.data(), 0); }), Status::kOk);
+  EXPECT_EQ(status_of([&] { FrameRef(0, 3, Coords::kBase, xyz.data(), 0); }), Status::kInvalidArgument);
+  EXPECT_EQ(status_of([&] { FrameRef(4, kMaxFrameSide + 1, Coords::kBase, xyz.data(), 0); }),
             Status::kInvalidArgument);
-  EXPECT_EQ(status_of([&] { FrameView(4, 3, Coords::kBase, nullptr, 0); }), Status::kInvalidArgument);
-  EXPECT_EQ(status_of([&] { FrameView(4, 3, Coords::kBase, xyz.data(), 47); }), Status::kInvalidArgument);
-  EXPECT_EQ(status_of([&] { FrameView(4, 3, static_cast<Coords>(7), xyz.data(), 0); }),
+  EXPECT_EQ(status_of([&] { FrameRef(4, 3, Coords::kBase, nullptr, 0); }), Status::kInvalidArgument);
+  EXPECT_EQ(status_of([&] { FrameRef(4, 3, Coords::kBase, xyz.data(), 47); }), Status::kInvalidArgument);
+  EXPECT_EQ(status_of([&] { FrameRef(4, 3, static_cast<Coords>(7), xyz.data(), 0); }),
             Status::kInvalidArgument);
 }
 
-TEST(FrameView, AddressesPixelsThroughStrides) {
+TEST(FrameRef, AddressesPixelsThroughStrides) {
   // 2x2 frame with a padded stride of 8 floats per row.
   std::vector<float> buf(16, -1.f);
   for (int v = 0; v < 2; ++v)
     for (int u = 0; u < 2; ++u)
       for (int c = 0; c < 3; ++c) buf[v * 8 + u * 3 + c] = float(100 * v + 10 * u + c);
-  FrameView view(2, 2, Coords::kBase, buf.data(), 8 * sizeof(float));
+  FrameRef view(2, 2, Coords::kBase, buf.data(), 8 * sizeof(float));
   EXPECT_EQ(view.point(1, 1)[2], 112.f);
   Frame copy(view);
   ASSERT_EQ(copy.xyz().size(), 12u);

@@ -26,7 +26,7 @@ Sample sample_of(const test::SceneObject& obj, const test::Noise& noise = {}, ui
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
-  ObjectView view;
+  CanonicalView view;
   object_view(f.view(), r, view);
   Sample s;
   s.shape = shape_signature(view, true);
@@ -44,10 +44,10 @@ struct Views {
   std::vector<double> alphas;
   std::vector<std::vector<float>> features;
   std::vector<const float*> rows;
-  RotationViews view() {
+  ClassRotationViews view() {
     rows.clear();
     for (const auto& f : features) rows.push_back(f.data());
-    return RotationViews{shapes.data(), alphas.data(), rows.data(), uint32_t(shapes.size()), rotation_feature_length(kGrid)};
+    return ClassRotationViews{shapes.data(), alphas.data(), rows.data(), uint32_t(shapes.size()), rotation_feature_length(kGrid)};
   }
 };
 
@@ -487,8 +487,8 @@ TEST(RotationFeature, AThinPartMovedByItsWidthIsNearerThanAPartHidden) {
     return rows;
   };
   const std::vector<const float*> raw_rows = rows_of(raw), smooth_rows = rows_of(smooth);
-  const RotationViews raw_views{shapes.data(), alphas.data(), raw_rows.data(), 36, feature_length(50)};
-  const RotationViews smooth_views{shapes.data(), alphas.data(), smooth_rows.data(), 36, rotation_feature_length(50)};
+  const ClassRotationViews raw_views{shapes.data(), alphas.data(), raw_rows.data(), 36, feature_length(50)};
+  const ClassRotationViews smooth_views{shapes.data(), alphas.data(), smooth_rows.data(), 36, rotation_feature_length(50)};
   int raw_right = 0, smooth_right = 0, queries = 0;
   for (int deg = 4; deg < 360; deg += 10, ++queries) {
     test::SceneObject q = mug;

@@ -14,7 +14,7 @@ namespace {
 
 struct Seen {
   PreprocessResult object;
-  ObjectView view;
+  CanonicalView view;
 };
 
 Seen see(const Frame& f) {
@@ -25,7 +25,7 @@ Seen see(const Frame& f) {
   return s;
 }
 
-std::vector<float> feature(const ObjectView& v, uint32_t grid = 30) {
+std::vector<float> feature(const CanonicalView& v, uint32_t grid = 30) {
   std::vector<float> out(feature_length(grid));
   std::vector<uint32_t> counts;
   grid_feature(v, grid, out.data(), counts);
@@ -40,17 +40,17 @@ std::vector<float> rotation_of(const std::vector<float>& grid) {
 }
 
 // The paper's pixel grid for the same object: the view of a frame that measured nothing.
-ObjectView pixel_view(const Frame& f, const PreprocessResult& object) {
+CanonicalView pixel_view(const Frame& f, const PreprocessResult& object) {
   const std::vector<float> nothing(f.xyz().size(), NAN);
-  ObjectView v;
-  object_view(FrameView(f.width(), f.height(), Coords::kBase, nothing.data(), 0), object, v);
+  CanonicalView v;
+  object_view(FrameRef(f.width(), f.height(), Coords::kBase, nothing.data(), 0), object, v);
   EXPECT_FALSE(v.from_viewpoint);
   return v;
 }
 
 }  // namespace
 
-TEST(View, RecoversTheCameraCentreOfABaseFrameCapture) {
+TEST(CanonicalView, RecoversTheCameraCentreOfABaseFrameCapture) {
   test::Camera cam;
   test::Noise noise;
   noise.sigma = 0.002;  // along the rays, as stereo depth noise is
@@ -65,7 +65,7 @@ TEST(View, RecoversTheCameraCentreOfABaseFrameCapture) {
   }
 }
 
-TEST(View, FallsBackToThePixelGridWhenTheCloudIsNoPinholeImage) {
+TEST(CanonicalView, FallsBackToThePixelGridWhenTheCloudIsNoPinholeImage) {
   // Noise across the rays: a row's points no longer lie on a plane through one centre.
   test::Camera cam;
   Frame f = test::render(test::mug(), cam);
@@ -79,7 +79,7 @@ TEST(View, FallsBackToThePixelGridWhenTheCloudIsNoPinholeImage) {
   po.table_epsilon = 0.02;
   PreprocessResult r;
   preprocess(g.view(), nullptr, po, 1, ws, r);
-  ObjectView v;
+  CanonicalView v;
   object_view(g.view(), r, v);
   EXPECT_FALSE(v.from_viewpoint);
   EXPECT_EQ(v.bearing, 0.0);
@@ -87,7 +87,7 @@ TEST(View, FallsBackToThePixelGridWhenTheCloudIsNoPinholeImage) {
   EXPECT_EQ(v.box_size.x(), double(r.bbox[2] - r.bbox[0] + 1));
 }
 
-TEST(View, AnObjectMovedSidewaysKeepsItsFeature) {
+TEST(CanonicalView, AnObjectMovedSidewaysKeepsItsFeature) {
   // A solid of revolution looks the same from every bearing; off the image centre the pixel
   // grid still sees it rolled and sheared by the tilted camera's perspective.
   test::SceneObject centre = test::can(), side = test::can();
@@ -102,7 +102,7 @@ TEST(View, AnObjectMovedSidewaysKeepsItsFeature) {
   EXPECT_LT(canonical, other / 4) << canonical << " vs another object " << other;
 }
 
-TEST(View, SensorFrameCaptureHasTheSameView) {
+TEST(CanonicalView, SensorFrameCaptureHasTheSameView) {
   // The same capture in the camera's own coordinates: the viewpoint is the origin, and the
   // canonical view does not depend on the working frame preprocessing chose for it.
   test::Camera cam;
@@ -128,18 +128,18 @@ int rotations_right(bool canonical, int queries) {
   test::SceneObject obj = test::mug();
   for (int i = 0; i < 36; ++i) {
     obj.theta = i * 10 * M_PI / 180;
-    const ObjectView v = view_of(test::render(obj));
+    const CanonicalView v = view_of(test::render(obj));
     shapes.push_back(shape_signature(v, true));
     apparent.push_back(wrap_angle_2pi(obj.theta - v.bearing));
     features.push_back(rotation_of(feature(v)));
   }
   for (const auto& f : features) rows.push_back(f.data());
-  const RotationViews views{shapes.data(), apparent.data(), rows.data(), 36, rotation_feature_length(30)};
+  const ClassRotationViews views{shapes.data(), apparent.data(), rows.data(), 36, rotation_feature_length(30)};
   int right = 0;
   obj.y = 0.15;
   for (int k = 0; k < queries; ++k) {
     obj.theta = (k * 360.0 / queries + 5) * M_PI / 180;
-    const ObjectView q = view_of(test::render(obj));
+    const CanonicalView q = view_of(test::render(obj));
     EXPECT_EQ(canonical, std::abs(q.bearing) > 0.2);  // the camera sees it from 15° aside
     const RotationEstimate e = estimate_rotation(shape_signature(q, true), rotation_of(feature(q)).data(), views, RotationOptions{});
     right += std::abs(wrap_angle_pi(e.alpha + q.bearing - obj.theta)) <= 10 * M_PI / 180;
@@ -147,7 +147,7 @@ int rotations_right(bool canonical, int queries) {
   return right;
 }
 
-TEST(View, RotationIsEstimatedFromAnotherBearing) {
+TEST(CanonicalView, RotationIsEstimatedFromAnotherBearing) {
   // The apparent rotation the views match on, plus the query's bearing, is the rotation.
   const int canonical = rotations_right(true, 16), pixels = rotations_right(false, 16);
   EXPECT_GT(canonical, pixels);
