@@ -173,7 +173,7 @@ void BM_Approach(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const Prepared& p = pr[i++ % pr.size()];
-    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean));
+    benchmark::DoNotOptimize(m.approach.lookup({p.pred.label, p.alpha_g, p.grasp_point, p.object.mean}));
   }
 }
 BENCHMARK(BM_Approach)->Unit(benchmark::kMicrosecond);
@@ -197,8 +197,8 @@ void BM_ApproachFitCheck(benchmark::State& state) {
     const Eigen::Vector3d* viewpoint = p.view.from_viewpoint ? &p.view.viewpoint : nullptr;
     const grasp::FitCloud cloud = grasp::fit_samples(p.object, points, pixels);
     const grasp::FrameNormals normals(p.frame, p.object, viewpoint, cloud.points, cloud.pixels);
-    const grasp::ApproachResult r = m.approach.lookup(p.pred.label, p.alpha_g, p.grasp_point, p.object.mean, hand,
-                                                      cloud.points, cloud.count, &normals, viewpoint);
+    const grasp::ApproachResult r = grasp::approach(m.approach, {p.pred.label, p.alpha_g, p.grasp_point, p.object.mean}, hand,
+                                                    {cloud.points, cloud.count, &normals, viewpoint});
     tried += r.fit_tried;
     fits += r.fits;
     ++calls;
@@ -221,7 +221,7 @@ void BM_RotationAndApproach(benchmark::State& state) {
     const grasp::RotationEstimate r =
         grasp::estimate_rotation(s, rf.data(), m.rotation_views(p.pred.label), m.options.rotation);
     const double alpha_g = grasp::wrap_angle_2pi(r.alpha + p.view.bearing);  // as orient does
-    benchmark::DoNotOptimize(m.approach.lookup(p.pred.label, alpha_g, p.grasp_point, p.object.mean));
+    benchmark::DoNotOptimize(m.approach.lookup({p.pred.label, alpha_g, p.grasp_point, p.object.mean}));
   }
 }
 BENCHMARK(BM_RotationAndApproach)->Unit(benchmark::kMicrosecond);

@@ -237,11 +237,11 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                              "With a hand: radians about the vertical through the object's mean by which the "
                              "returned demonstration was turned to fit (rotation, pose and demonstrated_position "
                              "include it); 0 when it fits as demonstrated, or none fits.")
-      .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.approach.projected_point); },
+      .def_property_readonly("projected_point", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.projected_point); },
                              "p_p (3,), the grasp point seen in the demonstrated view.")
       .def_property_readonly("object_mean", [](const PyOrientResult& o) { return matrix_copy<3, 1>(o.r.object_mean); },
                              "p_m (3,), mean of the object's points.")
-      .def_property_readonly("rotation", [](const PyOrientResult& o) { return matrix_copy<3, 3>(o.r.approach.rotation); },
+      .def_property_readonly("rotation", [](const PyOrientResult& o) { return matrix_copy<3, 3>(Eigen::Matrix3d(o.r.pose.topLeftCorner<3, 3>())); },
                              "R_g (3, 3): columns are the tool axes x, y (closing), z (approach).")
       .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
                              "T = [R_g | p] (4, 4): p the demonstrated position, or p_g with paper_position.")
@@ -425,16 +425,9 @@ Releases the GIL while it runs.
              const PyFrame f = frame.get();
              const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
              const auto mdl = c.trained();
-             OrientOptions oo;
-             oo.arm = arm;
-             oo.demonstrated_position = !paper_position;
-             if (hand) oo.hand = *hand;  // orient validates it before any work
-             if (ik_seed) {
-               require(arm != nullptr, "ik_seed needs an arm");
-               require(ik_seed->size() == arm->dof(), "ik_seed has " + std::to_string(ik_seed->size()) +
-                                                          " values, the arm has " + std::to_string(arm->dof()) + " joints");
-               oo.ik_seed = ik_seed->data();
-             }
+             const OrientOptions oo = orient_options(arm, ik_seed ? ik_seed->data() : nullptr,
+                                                     ik_seed ? ik_seed->size() : 0, paper_position,
+                                                     hand ? *hand : HandFit{});
              PyOrientResult out;
              {
                py::gil_scoped_release nogil;
@@ -476,11 +469,9 @@ Releases the GIL while it runs.
              o.truncated = r.truncated;
              o.border_fraction = r.border_fraction;
              o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
-             const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
-             const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
-             const Eigen::Vector3d on_plane = in_from_w * (-r.table.offset * r.table.normal);
-             o.table_plane = owned_array(std::vector<double>{n.x(), n.y(), n.z(), -n.dot(on_plane)}, {4});
-             o.object_mean = matrix_copy<3, 1>(in_from_w * r.mean);
+             const Eigen::Vector4d plane = table_plane_in_input(r);
+             o.table_plane = owned_array(std::vector<double>{plane[0], plane[1], plane[2], plane[3]}, {4});
+             o.object_mean = matrix_copy<3, 1>(object_mean_in_input(r));
              o.working_from_frame = matrix_copy<4, 4>(r.working_from_input.matrix());
              auto* mask = new std::vector<uint8_t>(view.pixel_count(), 0);
              for (uint32_t px : r.pixels) (*mask)[px] = 1;

@@ -2,6 +2,7 @@
 # C++ tests and the Python module. grasp: libgrasp.so.1, the C ABI over it.
 add_library(grasp_core STATIC
   core/error.cpp
+  core/angles.cpp
   core/frame.cpp
   core/dataset.cpp
   core/context.cpp
@@ -12,6 +13,7 @@ add_library(grasp_core STATIC
   core/rotation.cpp
   core/kdtree.cpp
   core/approach.cpp
+  core/hand_fit.cpp
   core/model.cpp
   core/model_io.cpp
   core/file_io.cpp

@@ -141,15 +141,9 @@ GRASP_API int grasp_preprocess(grasp_ctx* ctx, const grasp_frame* frame, const d
   o.kept = uint32_t(r.points.size());
   o.neighbourhoods_tried = r.neighbourhoods_tried;
   std::copy(r.bbox, r.bbox + 4, o.bbox);
-  // The plane and mean back in frame coordinates.
-  const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
-  const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
-  const Eigen::Vector3d on_plane = in_from_w * (-r.table.offset * r.table.normal);
-  o.table_plane[0] = n.x();
-  o.table_plane[1] = n.y();
-  o.table_plane[2] = n.z();
-  o.table_plane[3] = -n.dot(on_plane);
-  const Eigen::Vector3d mean = in_from_w * r.mean;
+  const Eigen::Vector4d plane = grasp::table_plane_in_input(r);
+  const Eigen::Vector3d mean = grasp::object_mean_in_input(r);
+  for (int i = 0; i < 4; ++i) o.table_plane[i] = plane[i];
   for (int i = 0; i < 3; ++i) o.object_mean[i] = mean[i];
   to_row_major<4, 4>(r.working_from_input.matrix(), o.working_from_frame);
   o.truncated = r.truncated ? 1u : 0u;
@@ -283,28 +277,18 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   const grasp::Model& model = trained(m);
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
-  grasp::OrientOptions oo;
-  oo.demonstrated_position = oo_c.paper_position == 0;
-  {
-    const grasp::HandFit defaults;
-    const auto or_default = [](double v, double d) { return v == 0 ? d : v; };
-    oo.hand.max_aperture = oo_c.hand_aperture;
-    oo.hand.finger_length = or_default(oo_c.hand_finger_length, defaults.finger_length);
-    oo.hand.finger_width = or_default(oo_c.hand_finger_width, defaults.finger_width);
-    oo.hand.palm_width = or_default(oo_c.hand_palm_width, defaults.palm_width);
-    oo.hand.friction = oo_c.hand_friction;
-    oo.hand.candidates = oo_c.fit_candidates == 0 ? defaults.candidates : oo_c.fit_candidates;
-    oo.hand.validate();  // names a bad hand before the arm and seed checks (orient checks it again)
-  }
-  if (oo_c.arm) {
-    oo.arm = &grasp::plugins::arm_impl(oo_c.arm);
-    if (oo_c.ik_seed) {
-      grasp::require(oo_c.ik_seed_count == oo.arm->dof(),
-                     "options->ik_seed_count " + std::to_string(oo_c.ik_seed_count) +
-                         " is not the arm's " + std::to_string(oo.arm->dof()) + " joints");
-      oo.ik_seed = oo_c.ik_seed;
-    }
-  }
+  // The C struct's zeros mean the hand's defaults.
+  grasp::HandFit hand;
+  const auto or_default = [](double v, double d) { return v == 0 ? d : v; };
+  hand.max_aperture = oo_c.hand_aperture;
+  hand.finger_length = or_default(oo_c.hand_finger_length, hand.finger_length);
+  hand.finger_width = or_default(oo_c.hand_finger_width, hand.finger_width);
+  hand.palm_width = or_default(oo_c.hand_palm_width, hand.palm_width);
+  hand.friction = oo_c.hand_friction;
+  if (oo_c.fit_candidates != 0) hand.candidates = oo_c.fit_candidates;
+  const grasp::Arm* arm = oo_c.arm ? &grasp::plugins::arm_impl(oo_c.arm) : nullptr;
+  const grasp::OrientOptions oo = grasp::orient_options(arm, arm ? oo_c.ik_seed : nullptr, oo_c.ik_seed_count,
+                                                        oo_c.paper_position != 0, hand);
   grasp::orient(model, view, gp, oo, ws, r);
 
   grasp_orient_result o;
@@ -326,10 +310,10 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.alpha_t = r.approach.alpha_t;
   o.demonstration_distance = r.approach.distance;
   for (int i = 0; i < 3; ++i) {
-    o.projected_point[i] = r.approach.projected_point[i];
+    o.projected_point[i] = r.projected_point[i];
     o.object_mean[i] = r.object_mean[i];
   }
-  to_row_major<3, 3>(r.approach.rotation, o.rotation);
+  to_row_major<3, 3>(Eigen::Matrix3d(r.pose.topLeftCorner<3, 3>()), o.rotation);
   to_row_major<4, 4>(r.pose, o.pose);
   o.kept_points = uint32_t(ws.object.points.size());
   o.ns_preprocess = r.ns_preprocess;

@@ -10,48 +10,16 @@
 //   the demonstration whose relative position is nearest p_p − p_m (kd-tree per group);
 //   R_g = R_z(−α_t) · R_E                      (Eq. 9: its rotation, brought back).
 //
-// The fit check (not in the paper; off unless a hand is given): a novel object is oriented
-// with the demonstrations of the class it resembles, and the nearest of them may close the
-// hand across a face the hand cannot span (the YCB cracker box, 16 cm wide, taken for the
-// can whose demonstrations close from every side). With HandFit::max_aperture > 0 the
-// lookup takes, of the `candidates` demonstrations of the chosen view nearest p_p − p_m
-// (nearest first), the first around which the hand fits the observed object:
-//   - the hand at the demonstration's pose, brought back, moved along its approach axis (tool
-//     z) until its palm face meets the observed points ahead of it (as a guarded approach
-//     would; a pose whose palm path meets no point does not fit);
-//   - the observed points then between the finger plates' x–z extent (|x| ≤ finger_width/2,
-//     0 ≤ z ≤ finger_length from the palm face) lie within ±max_aperture/2 along y;
-//   - with HandFit::friction > 0, each plate's contact patch (those points within
-//     kContactDepth of the extreme along y whose normal is not edge-on to y, within 80°, and
-//     faces that plate) faces it within atan(μ) at its median normal; a patch with fewer than
-//     3 such normals is not seen and not judged.
-// A candidate that passes the palm test, is no wider than the aperture and passes the normal
-// test where it was demonstrated is then shifted along y and measured again: centred on the
-// points seen between the plates when the line of sight (camera → object mean, when the
-// viewpoint is known) is across the closing axis; as far as it runs along it, with the
-// camera-side plate kNearClearance from the near extreme, leaving the rest of the aperture to
-// the far side the camera does not see (a box's depth).
-// A candidate that fits only unshifted is taken unshifted.
-// When none fits as demonstrated, the kYawCandidates nearest are tried turned about the
-// vertical through the object's mean (as a demonstration would be for the object turned),
-// kYawStep at a time, +kYawStep before −kYawStep, out to ±kMaxYaw; a turned pose is tried only
-// where the line of sight is at least acos(kYawSightLimit) off its closing axis, so that the
-// width it relies on is one the camera measures, not the unseen depth. (A novel object taken
-// for a round class, the YCB cracker box for the can, has no rotation to speak of; grasp demo
-// on the YCB scans, 30 per object: completely novel 75.00 % without the turns, 90.00 % with.)
-// When none of those fits either, the nearest demonstration is returned and `fits` is false.
-// The cloud is one view: a width along a line the camera looks down is not seen, so a fit is
-// necessary, not sufficient.
+// The fit check (core/hand_fit.h, not in the paper) chooses among the nearest demonstrations
+// the one the hand fits around; its fields of the result are here.
 #pragma once
 
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
-#include "core/frame.h"
+#include "core/angles.h"
 #include "core/kdtree.h"
-#include "core/preprocess.h"
 
 namespace grasp {
 
@@ -63,95 +31,31 @@ struct ApproachRecord {
   uint32_t demonstration = 0;           // index in the training dataset
 };
 
-// The hand layer 3's fit check measures against, tool frame (ARCHITECTURE §2: z the approach,
-// y the closing direction), metres.
-struct HandFit {
-  double max_aperture = 0;      // widest the open fingers pass around; 0: no fit check
-  double finger_length = 0.07;  // palm face to finger tips
-  double finger_width = 0.025;  // along x
-  double palm_width = 0.06;     // along x; the palm face spans max_aperture along y
-  // Coulomb μ of the finger pads; 0: contact normals are not checked. Else the observed
-  // surface where each plate first touches (the points within kContactDepth of the extreme
-  // along y, with a normal) must face the plate within atan(μ) at its median normal.
-  double friction = 0;
-  uint32_t candidates = 32;     // demonstrations tried, nearest first (1..kMaxFitCandidates)
-  static constexpr uint32_t kMaxFitCandidates = 64;
-  bool enabled() const { return max_aperture > 0; }
-  // Throws Error(kInvalidArgument) naming the first bad field (non-finite, negative, a zero
-  // finger or palm size with max_aperture > 0, candidates outside 1..kMaxFitCandidates).
-  void validate() const;
+// A query of layer 3 (working frame): the class, its estimated rotation α_g (radians), the
+// grasp point p_g and the object cloud's mean p_m (metres).
+struct ApproachQuery {
+  uint32_t class_id = 0;
+  double alpha_g = 0;
+  Eigen::Vector3d grasp_point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();
 };
 
-// Points the fit check reads: at most this many of the object's, evenly strided (all of them
-// for objects of up to this many points: a plate's contact patch, 5 mm deep, holds a handful
-// of 2048 strided points, too few to judge its normals; grasp demo on the YCB scans, 30 per
-// object: completely novel 65.00 % with 2048, 75.00 % with all).
-inline constexpr uint32_t kFitPoints = 16384;
-// Of those, the palm contact and the width between the plates read at most this many,
-// evenly strided (the contact patches read all).
-inline constexpr uint32_t kFitShapePoints = 2048;
-// Depth of a plate's contact patch along the closing axis, metres.
-inline constexpr float kContactDepth = 0.005f;
-// The camera-side plate's clearance from the near extreme when the hand is shifted, metres.
-inline constexpr double kNearClearance = 0.01;
-// The turned candidates (see the top of this file): how many, the step and the farthest turn
-// (radians), and the largest |cos| between the line of sight and a turned closing axis.
-inline constexpr size_t kYawCandidates = 4;
-inline constexpr double kYawStep = M_PI / 12;  // 15°
-inline constexpr double kMaxYaw = M_PI / 2;
-inline constexpr double kYawSightLimit = 0.6;  // 53° off the line of sight or more
-
-// The surface normals the fit check reads (working frame, unit; zero where unknown), point by
-// point: only those of the points in a plate's contact patch are read.
-class FitNormals {
- public:
-  virtual Eigen::Vector3f at(size_t i) const = 0;
-
- protected:
-  ~FitNormals() = default;
+// One demonstration brought back to the query: R_z(−α_t) R_E and p_m + R_z(−α_t)(p_d − p_m,d).
+struct DemonstratedGrasp {
+  uint32_t demonstration = 0;  // dataset index
+  double distance = 0;         // |its relative position − (p_p − p_m)|, metres
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
-// Normals held in an array: normals[i] is point i's.
-class ArrayNormals final : public FitNormals {
- public:
-  explicit ArrayNormals(const Eigen::Vector3f* normals) : normals_(normals) {}
-  Eigen::Vector3f at(size_t i) const override { return normals_[i]; }
-
- private:
-  const Eigen::Vector3f* normals_;
-};
-
-// The fit check's points from one capture (working frame) and their pixels.
-struct FitCloud {
-  const Eigen::Vector3f* points;
-  const uint32_t* pixels;
-  size_t count;
-};
-// At most kFitPoints of the object's points: the object's own arrays when it has no more
-// (nothing copied), else every stride-th of them copied into `points` and `pixels`.
-// Allocation-free once the vectors hold kFitPoints (orient reserves that on a thread's first
-// call). The result points into `object` or the vectors, whichever holds it.
-FitCloud fit_samples(const PreprocessResult& object, std::vector<Eigen::Vector3f>& points,
-                     std::vector<uint32_t>& pixels);
-
-// The normals of fit_samples' points, each computed when read from its organized neighbours
-// in `frame` (two pixels away in u and v, within 2 cm), facing `viewpoint` when known, else
-// away from the object's mean; zero when a neighbour is missing. (Computing all of them
-// first was two thirds of the check's time with all of an object's points.) Holds the
-// pointers: frame, object, viewpoint, points and pixels must outlive it.
-class FrameNormals final : public FitNormals {
- public:
-  FrameNormals(const FrameRef& frame, const PreprocessResult& object, const Eigen::Vector3d* viewpoint,
-               const Eigen::Vector3f* points, const uint32_t* pixels);
-  Eigen::Vector3f at(size_t i) const override;
-
- private:
-  const FrameRef& frame_;
-  const Eigen::Vector3f* points_;
-  const uint32_t* pixels_;
-  Eigen::Matrix3f rotate_;
-  Eigen::Vector3f mean_, viewpoint_;
-  bool has_viewpoint_;
+// The demonstrations of the chosen view nearest p_p, nearest first.
+struct NearestDemonstrations {
+  static constexpr size_t kMax = 64;  // the most asked for (HandFit::kMaxFitCandidates)
+  double view_alpha = 0;  // α_d of the chosen demonstrated view
+  double alpha_t = 0;     // radians, (−π, π]
+  Eigen::Vector3d projected_point = Eigen::Vector3d::Zero();  // p_p
+  size_t count = 0;
+  DemonstratedGrasp grasp[kMax];
 };
 
 struct ApproachResult {
@@ -178,27 +82,19 @@ struct ApproachResult {
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();
 };
 
-// Signed angle a wrapped into (−π, π].
-double wrap_angle_pi(double a);
-
-// R_z(θ).
-Eigen::Matrix3d rotation_z(double theta);
-
 class ApproachTable {
  public:
   ApproachTable() = default;
   // Groups the records; views whose α differ by less than `alpha_tolerance` are one view.
   ApproachTable(std::vector<ApproachRecord> records, uint32_t classes, double alpha_tolerance = 1e-6);
 
-  // Throws Error(kNotTrained) when class_id has no demonstrations. Allocation-free. With
-  // hand.enabled(), points[0..count) is the observed object (the frame of grasp_point) the
-  // fit check reads, at most kFitPoints evenly strided of them (fit_samples), and `normals`
-  // theirs (read when hand.friction > 0, may be null otherwise); otherwise neither is read.
-  ApproachResult lookup(uint32_t class_id, double alpha_g, const Eigen::Vector3d& grasp_point,
-                        const Eigen::Vector3d& object_mean, const HandFit& hand = {},
-                        const Eigen::Vector3f* points = nullptr, size_t count = 0,
-                        const FitNormals* normals = nullptr,
-                        const Eigen::Vector3d* viewpoint = nullptr) const;
+  // The `k` demonstrations (1..NearestDemonstrations::kMax) of the view nearest the query's
+  // rotation nearest p_p (Eq. 8), brought back (Eq. 9), nearest first; fewer when the view
+  // has fewer. Throws Error(kNotTrained) when class_id has no demonstrations. Allocation-free.
+  void nearest(const ApproachQuery& query, size_t k, NearestDemonstrations& out) const;
+
+  // The paper's layer 3: the nearest demonstration (the fit check's fields zero).
+  ApproachResult lookup(const ApproachQuery& query) const;
 
   bool has_class(uint32_t class_id) const;
   const std::vector<ApproachRecord>& records() const { return records_; }
@@ -210,9 +106,13 @@ class ApproachTable {
     std::vector<uint32_t> records;  // into records_, in kd-tree point order
     KdTree3 tree;
   };
+  const Group& view_group(const ApproachQuery& query, double* alpha_t) const;
   std::vector<ApproachRecord> records_;
   std::vector<Group> groups_;
   std::vector<std::vector<uint32_t>> class_groups_;  // group indices per class
 };
+
+// The result for one of `nearest`'s demonstrations (the fit check's fields zero).
+ApproachResult approach_result(const NearestDemonstrations& nearest, size_t i);
 
 }  // namespace grasp

@@ -7,14 +7,6 @@
 
 namespace grasp {
 
-double wrap_angle_2pi(double a) {
-  constexpr double kTwoPi = 2.0 * M_PI;
-  double w = std::fmod(a, kTwoPi);
-  if (w < 0) w += kTwoPi;
-  if (w >= kTwoPi) w = 0.0;  // fmod of a value just below a multiple can round up
-  return w;
-}
-
 void validate_rigid_pose(const Eigen::Matrix4d& pose, const std::string& what) {
   require(pose.allFinite(), what + " has a non-finite entry");
   require(pose(3, 0) == 0 && pose(3, 1) == 0 && pose(3, 2) == 0 && pose(3, 3) == 1,

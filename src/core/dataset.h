@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/angles.h"
 #include "core/frame.h"
 
 namespace grasp {
@@ -42,8 +43,6 @@ struct Demonstration {
   Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // base frame, used for kMean
 };
 
-// Wrap an angle into [0, 2π). Requires a finite angle.
-double wrap_angle_2pi(double a);
 
 class Dataset {
  public:

@@ -193,6 +193,42 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   return model;
 }
 
+OrientOptions orient_options(const Arm* arm, const double* ik_seed, size_t ik_seed_count, bool paper_position,
+                             const HandFit& hand) {
+  hand.validate();  // names a bad hand before the arm and seed checks
+  OrientOptions o;
+  o.arm = arm;
+  o.demonstrated_position = !paper_position;
+  o.hand = hand;
+  if (ik_seed) {
+    // Named as the C ABI (ik_seed, ik_seed_count) and Python (ik_seed) name it.
+    require(arm != nullptr, "an IK seed (ik_seed) needs an arm");
+    require(ik_seed_count == arm->dof(), "the IK seed (ik_seed, ik_seed_count) has " + std::to_string(ik_seed_count) +
+                                             " values; the arm has " + std::to_string(arm->dof()) + " joints");
+    o.ik_seed = ik_seed;
+  }
+  return o;
+}
+
+RotationEstimate Model::estimate_rotation(uint32_t c, const CanonicalView& view, const float* feature,
+                                          std::vector<float>& rotation_scratch) const {
+  const ShapeSignature shape = shape_signature(view, options.rotation.normalize_moments);
+  const float* rotation_input = nullptr;  // read by RotationMethod::kFeature only
+  if (options.rotation.method == RotationMethod::kFeature) {
+    rotation_scratch.resize(rotation_feature_length(options.grid_size));
+    rotation_feature(feature, options.grid_size, rotation_scratch.data());
+    rotation_input = rotation_scratch.data();
+  }
+  RotationEstimate r = grasp::estimate_rotation(shape, rotation_input, rotation_views(c), options.rotation);
+  // Class-local view indices to the dataset's.
+  const uint32_t begin = class_view_begin[c];
+  for (uint32_t k = 0; k < r.candidate_count; ++k) r.candidates[k].view = view_dataset_index[begin + r.candidates[k].view];
+  r.view = view_dataset_index[begin + r.view];
+  // The matched view's apparent rotation, seen from this camera's bearing.
+  r.alpha = wrap_angle_2pi(r.alpha + view.bearing);
+  return r;
+}
+
 void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out) {
   require(grasp_point.allFinite(), "the grasp point is not finite");
@@ -208,63 +244,54 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
           "unknown in a sensor-frame capture");
   const uint64_t t_start = now_ns();
 
-  // Step 1.
+  // Step 1: the object, in the working frame (the base frame, or the one a sensor-frame
+  // capture's table implies), and the grasp point there.
   preprocess(frame, &grasp_point, m.options.preprocess, m.seed, ws.pre, ws.object);
-  out.truncated = ws.object.truncated;
-  out.border_fraction = ws.object.border_fraction;
-  const Eigen::Isometry3d& w_from_in = ws.object.working_from_input;
-  const Eigen::Vector3d p_g = w_from_in * grasp_point;
+  const Eigen::Isometry3d& working_from_input = ws.object.working_from_input;
+  const Eigen::Vector3d p_g = working_from_input * grasp_point;
   const uint64_t t_pre = now_ns();
 
-  // Layer 1.
+  // Layer 1: the class, from the grid feature of the object as the virtual camera sees it.
   ws.feature.resize(feature_length(m.options.grid_size));
   object_view(frame, ws.object, ws.view);
   grid_feature(ws.view, m.options.grid_size, ws.feature.data(), ws.counts);
   const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
-  out.class_id = pred.label;
-  out.votes = pred.votes;
-  out.confidence = pred.confidence;
   const uint64_t t_cls = now_ns();
 
-  // Layer 2.
-  const ShapeSignature shape = shape_signature(ws.view, m.options.rotation.normalize_moments);
-  const uint32_t begin = m.class_view_begin[pred.label];
-  const float* rotation_input = nullptr;  // read by RotationMethod::kFeature only
-  if (m.options.rotation.method == RotationMethod::kFeature) {
-    ws.rotation_feature.resize(rotation_feature_length(m.options.grid_size));
-    rotation_feature(ws.feature.data(), m.options.grid_size, ws.rotation_feature.data());
-    rotation_input = ws.rotation_feature.data();
-  }
-  out.rotation = estimate_rotation(shape, rotation_input, m.rotation_views(pred.label), m.options.rotation);
-  for (uint32_t c = 0; c < out.rotation.candidate_count; ++c)
-    out.rotation.candidates[c].view = m.view_dataset_index[begin + out.rotation.candidates[c].view];
-  out.rotation.view = m.view_dataset_index[begin + out.rotation.view];
-  // The matched view's apparent rotation, seen from this camera's bearing.
-  out.rotation.alpha = wrap_angle_2pi(out.rotation.alpha + ws.view.bearing);
-  out.alpha_g = out.rotation.alpha;
+  // Layer 2: the rotation α_g, among the class's training views.
+  const RotationEstimate rotation = m.estimate_rotation(pred.label, ws.view, ws.feature.data(), ws.rotation_feature);
   const uint64_t t_rot = now_ns();
 
-  // Layer 3.
+  // Layer 3: the nearest demonstrations of the nearest view, and with a hand the first it fits.
   const Eigen::Vector3d* viewpoint = ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr;
   const FitCloud cloud = options.hand.enabled() ? fit_samples(ws.object, ws.fit_points, ws.fit_pixels)
                                                  : FitCloud{nullptr, nullptr, 0};
   const FrameNormals normals(frame, ws.object, viewpoint, cloud.points, cloud.pixels);
-  out.approach = m.approach.lookup(pred.label, out.alpha_g, p_g, ws.object.mean, options.hand, cloud.points,
-                                   cloud.count, &normals, viewpoint);
-  Eigen::Matrix4d t_work = Eigen::Matrix4d::Identity();
-  t_work.topLeftCorner<3, 3>() = out.approach.rotation;
+  const ApproachQuery query{pred.label, rotation.alpha, p_g, ws.object.mean};
+  ApproachResult approach =
+      grasp::approach(m.approach, query, options.hand, ObservedSurface{cloud.points, cloud.count, &normals, viewpoint});
   if (!options.demonstrated_position) {  // the paper's T = [R_g | p_g]: no shift applies
-    out.approach.fit_shift = 0;
-    out.approach.hand_position = out.approach.demonstrated_position;
+    approach.fit_shift = 0;
+    approach.hand_position = approach.demonstrated_position;
   }
-  t_work.topRightCorner<3, 1>() = options.demonstrated_position ? out.approach.hand_position : p_g;
-  const Eigen::Matrix4d in_from_w = w_from_in.inverse().matrix();
-  out.pose = in_from_w * t_work;
-  out.object_mean = w_from_in.inverse() * ws.object.mean;
-  out.approach.projected_point = w_from_in.inverse() * out.approach.projected_point;
-  out.approach.rotation = out.pose.topLeftCorner<3, 3>();
-  out.demonstrated_position = w_from_in.inverse() * out.approach.demonstrated_position;
-  out.approach.hand_position = w_from_in.inverse() * out.approach.hand_position;
+
+  // The answer, in the caller's frame.
+  const Eigen::Isometry3d input_from_working = working_from_input.inverse();
+  Eigen::Matrix4d pose_working = Eigen::Matrix4d::Identity();
+  pose_working.topLeftCorner<3, 3>() = approach.rotation;
+  pose_working.topRightCorner<3, 1>() = options.demonstrated_position ? approach.hand_position : p_g;
+  out.class_id = pred.label;
+  out.votes = pred.votes;
+  out.confidence = pred.confidence;
+  out.rotation = rotation;
+  out.alpha_g = rotation.alpha;
+  out.approach = approach;
+  out.pose = input_from_working.matrix() * pose_working;
+  out.object_mean = input_from_working * ws.object.mean;
+  out.projected_point = input_from_working * approach.projected_point;
+  out.demonstrated_position = input_from_working * approach.demonstrated_position;
+  out.truncated = ws.object.truncated;
+  out.border_fraction = ws.object.border_fraction;
   const uint64_t t_app = now_ns();
 
   // Joint angles.
@@ -289,5 +316,4 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   out.ns_ik = t_ik - t_app;
   out.ns_total = t_ik - t_start;
 }
-
 }  // namespace grasp

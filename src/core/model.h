@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/approach.h"
+#include "core/hand_fit.h"
 #include "core/arm.h"
 #include "core/classifier.h"
 #include "core/dataset.h"
@@ -66,6 +67,11 @@ struct Model {
 
   // Views of class c for layer 2 (pointers into this model).
   ClassRotationViews rotation_views(uint32_t c) const;
+  // Layer 2 for an object of class c seen as `view`, whose layer-1 grid feature is `feature`:
+  // the rotation estimate with dataset view indices and α as seen from this view's camera
+  // bearing. rotation_scratch holds the rotation feature (kFeature).
+  RotationEstimate estimate_rotation(uint32_t c, const CanonicalView& view, const float* feature,
+                                     std::vector<float>& rotation_scratch) const;
   // Sets view_rotation_features, view_feature_rows and view_apparent from view_features,
   // view_alphas and view_bearings (after building or loading).
   void index_views();
@@ -106,7 +112,7 @@ struct OrientOptions {
   // Measured on the simulated end-to-end experiment (`grasp demo`, 60 grasps of the trained
   // objects with the WAM): 45.0% succeed with p_g, 76.7% with the demonstrated position.
   bool demonstrated_position = true;
-  // Layer 3's fit check (core/approach.h): off unless hand.max_aperture > 0.
+  // Layer 3's fit check (core/hand_fit.h): off unless hand.max_aperture > 0.
   HandFit hand;
 };
 
@@ -114,12 +120,15 @@ struct OrientResult {
   uint32_t class_id = 0;
   uint32_t votes = 0;
   double confidence = 0;
-  RotationEstimate rotation;  // candidate views as dataset view indices
+  RotationEstimate rotation;  // candidate views as dataset view indices, α in this camera's bearing
   double alpha_g = 0;
-  ApproachResult approach;
-  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // T = [R_g | p], input coordinates
-  Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();  // input coordinates
-  Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();  // p_m, input coordinates
+  ApproachResult approach;    // layer 3, in the working frame
+  // The answer in the caller's (input) coordinates: T = [R_g | p] (R_g is its rotation), p_p,
+  // where the demonstrated hand was, and p_m.
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  Eigen::Vector3d projected_point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();
   bool truncated = false;      // the object touches the image border (PreprocessResult)
   double border_fraction = 0;  // share of its pixel box's outline on the border
   // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
@@ -141,6 +150,14 @@ struct OrientWorkspace {
   std::vector<double> kernel;
   std::vector<uint32_t> votes;
 };
+
+// The options of one orient call from what a caller gives (the C ABI's grasp_orient_options,
+// Python's keyword arguments): the arm (may be null), an IK seed of ik_seed_count values (may
+// be null; it needs an arm and must have its dof), the paper's T = [R_g | p_g] or the
+// demonstrated position, and the hand. Throws Error(kInvalidArgument) naming a bad hand
+// field, a seed without an arm, or a seed of the wrong length.
+OrientOptions orient_options(const Arm* arm, const double* ik_seed, size_t ik_seed_count, bool paper_position,
+                             const HandFit& hand);
 
 // Orients on one frame. grasp_point is in the frame's coordinates. Throws Error: kNoObject
 // (preprocessing found nothing near p_g), kInvalidArgument (non-finite p_g, an arm with a

@@ -610,6 +610,15 @@ void remove_outliers(const FrameRef& f, const PreprocessOptions& o, PreprocessWo
   out.bbox[3] = vmax;
 }
 
+Eigen::Vector4d table_plane_in_input(const PreprocessResult& r) {
+  const Eigen::Isometry3d in_from_w = r.working_from_input.inverse();
+  const Eigen::Vector3d n = in_from_w.linear() * r.table.normal;
+  const Eigen::Vector3d on_plane = in_from_w * (-r.table.offset * r.table.normal);
+  return Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(on_plane));
+}
+
+Eigen::Vector3d object_mean_in_input(const PreprocessResult& r) { return r.working_from_input.inverse() * r.mean; }
+
 void preprocess(const FrameRef& input, const Eigen::Vector3d* grasp_point,
                 const PreprocessOptions& o, uint64_t seed, PreprocessWorkspace& ws,
                 PreprocessResult& out) {

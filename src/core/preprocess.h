@@ -100,6 +100,12 @@ struct PreprocessResult {
   double border_fraction = 0;
 };
 
+// The result's table plane (a, b, c, d: a x + b y + c z + d = 0, (a, b, c) the unit normal
+// pointing up) and object mean in the input frame's own coordinates (for a sensor-frame
+// capture the result holds them in the working frame).
+Eigen::Vector4d table_plane_in_input(const PreprocessResult& result);
+Eigen::Vector3d object_mean_in_input(const PreprocessResult& result);
+
 // Scratch memory reused across calls (one per thread): after the first call on a frame size,
 // preprocessing allocates nothing.
 struct PreprocessWorkspace {

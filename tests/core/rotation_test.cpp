@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "core/approach.h"
+#include "core/hand_fit.h"
 #include "core/error.h"
 #include "core/feature.h"
 #include "synthetic_scene.h"
@@ -137,7 +138,7 @@ TEST(Approach, BackProjectsTheDemonstratedRotationExactly) {
   // p_g chosen so that, rotated by α_t = +10° about the mean, it lands on demonstration 20.
   const double alpha_t = 10 * M_PI / 180;
   const Eigen::Vector3d p_g = mean + rotation_z(-alpha_t) * Eigen::Vector3d(0, 0.05, 0.02);
-  const ApproachResult r = table.lookup(0, alpha_g, p_g, mean);
+  const ApproachResult r = table.lookup({0, alpha_g, p_g, mean});
   EXPECT_NEAR(r.alpha_t, alpha_t, 1e-12);
   EXPECT_NEAR(r.view_alpha, M_PI / 2, 1e-12);
   EXPECT_EQ(r.demonstration, 20u);
@@ -145,10 +146,10 @@ TEST(Approach, BackProjectsTheDemonstratedRotationExactly) {
   EXPECT_TRUE(r.projected_point.isApprox(mean + Eigen::Vector3d(0, 0.05, 0.02), 1e-9));
   EXPECT_TRUE(r.rotation.isApprox(rotation_z(-alpha_t) * r90, 1e-12));
   // The smallest rotation wraps around: α_g = 350° goes to the 0° view by +10°.
-  const ApproachResult w = table.lookup(0, 350 * M_PI / 180, mean + Eigen::Vector3d(0.05, 0, 0), mean);
+  const ApproachResult w = table.lookup({0, 350 * M_PI / 180, mean + Eigen::Vector3d(0.05, 0, 0), mean});
   EXPECT_NEAR(w.alpha_t, alpha_t, 1e-12);
   EXPECT_EQ(w.demonstration, 10u);
-  EXPECT_THROW(table.lookup(1, 0, p_g, mean), Error);
+  EXPECT_THROW(table.lookup({1, 0, p_g, mean}), Error);
 }
 
 TEST(KdTree, MatchesBruteForce) {
@@ -242,7 +243,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   const Eigen::Vector3d p_g = mean + top;  // on demonstration 1
 
   // Off (the paper): the nearest.
-  const ApproachResult paper = table.lookup(0, 0.0, p_g, mean);
+  const ApproachResult paper = table.lookup({0, 0.0, p_g, mean});
   EXPECT_EQ(paper.demonstration, 1u);
   EXPECT_EQ(paper.fit_tried, 0u);
   EXPECT_FALSE(paper.fits);
@@ -250,7 +251,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   HandFit barrett;
   barrett.max_aperture = 0.15;
   barrett.validate();
-  const ApproachResult fit = table.lookup(0, 0.0, p_g, mean, barrett, box.data(), box.size());
+  const ApproachResult fit = approach(table, {0, 0.0, p_g, mean}, barrett, {box.data(), box.size(), nullptr, nullptr});
   EXPECT_EQ(fit.demonstration, 2u);
   EXPECT_TRUE(fit.fits);
   EXPECT_EQ(fit.fit_tried, 2u);
@@ -261,7 +262,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   // A wider hand spans the 16 cm side: the nearest fits.
   HandFit wide = barrett;
   wide.max_aperture = 0.17;
-  const ApproachResult w = table.lookup(0, 0.0, p_g, mean, wide, box.data(), box.size());
+  const ApproachResult w = approach(table, {0, 0.0, p_g, mean}, wide, {box.data(), box.size(), nullptr, nullptr});
   EXPECT_EQ(w.demonstration, 1u);
   EXPECT_TRUE(w.fits);
   EXPECT_NEAR(w.fit_width, 0.16, 1e-6);
@@ -269,7 +270,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   // A hand narrower than both sides: none fits, the nearest is returned and says so.
   HandFit narrow = barrett;
   narrow.max_aperture = 0.05;
-  const ApproachResult n = table.lookup(0, 0.0, p_g, mean, narrow, box.data(), box.size());
+  const ApproachResult n = approach(table, {0, 0.0, p_g, mean}, narrow, {box.data(), box.size(), nullptr, nullptr});
   EXPECT_EQ(n.demonstration, 1u);
   EXPECT_FALSE(n.fits);
   EXPECT_EQ(n.fit_yaw, 0.0);
@@ -281,7 +282,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   // along y) turned ±15° and ±30°, demonstrations 2 and 3 (along x, the line of sight) turned
   // ±60°, ±75° and ±90°.
   const Eigen::Vector3d camera(1.0, 0, 0.5);
-  const ApproachResult nc = table.lookup(0, 0.0, p_g, mean, narrow, box.data(), box.size(), nullptr, &camera);
+  const ApproachResult nc = approach(table, {0, 0.0, p_g, mean}, narrow, {box.data(), box.size(), nullptr, &camera});
   EXPECT_FALSE(nc.fits);
   EXPECT_EQ(nc.fit_tried, 3u + 4u + 6u + 6u);
 
@@ -289,7 +290,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   HandFit one = barrett;
   one.candidates = 1;
   const ApproachResult beside =
-      table.lookup(0, 0.0, mean + recs[2].relative_position, mean, one, box.data(), box.size());
+      approach(table, {0, 0.0, mean + recs[2].relative_position, mean}, one, {box.data(), box.size(), nullptr, nullptr});
   EXPECT_EQ(beside.demonstration, 3u);
   EXPECT_FALSE(beside.fits);
   EXPECT_EQ(beside.fit_width, 0.0);
@@ -300,7 +301,7 @@ TEST(Approach, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   for (const auto& p : box)
     for (int k = 0; k < 16; ++k) dense.push_back(p + Eigen::Vector3f(0, 0, 1e-4f * float(k)));
   ASSERT_GT(dense.size(), size_t(kFitPoints));
-  EXPECT_EQ(table.lookup(0, 0.0, p_g, mean, barrett, dense.data(), dense.size()).demonstration, 2u);
+  EXPECT_EQ(approach(table, {0, 0.0, p_g, mean}, barrett, {dense.data(), dense.size(), nullptr, nullptr}).demonstration, 2u);
 }
 
 TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
@@ -319,8 +320,8 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   HandFit barrett;
   barrett.max_aperture = 0.15;
   const Eigen::Vector3d camera(1.0, 0, 0.5);
-  const ApproachResult seen = table.lookup(0, 0.0, demo, mean, barrett, face.data(), face.size(), nullptr, &camera);
-  const ApproachResult blind = table.lookup(0, 0.0, demo, mean, barrett, face.data(), face.size());
+  const ApproachResult seen = approach(table, {0, 0.0, demo, mean}, barrett, {face.data(), face.size(), nullptr, &camera});
+  const ApproachResult blind = approach(table, {0, 0.0, demo, mean}, barrett, {face.data(), face.size(), nullptr, nullptr});
   ASSERT_TRUE(seen.fits);
   ASSERT_TRUE(blind.fits);
   for (const ApproachResult* res : {&seen, &blind}) {
@@ -346,7 +347,7 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   HandFit firm = barrett;
   firm.friction = 0.5;
   const ArrayNormals toward_camera(facing_camera.data());
-  const ApproachResult f = table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), &toward_camera, &camera);
+  const ApproachResult f = approach(table, {0, 0.0, demo, mean}, firm, {face.data(), face.size(), &toward_camera, &camera});
   EXPECT_TRUE(f.fits);
   EXPECT_EQ(f.fit_shift, seen.fit_shift);
   // A face turned 60° from the closing axis is outside a 26.6° cone: the demonstration does
@@ -355,7 +356,7 @@ TEST(Approach, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   const Eigen::Vector3f oblique(0.5f, 0.8660254f, 0.f);
   const std::vector<Eigen::Vector3f> turned(face.size(), oblique);
   const ArrayNormals turned_normals(turned.data());
-  const ApproachResult t = table.lookup(0, 0.0, demo, mean, firm, face.data(), face.size(), &turned_normals, &camera);
+  const ApproachResult t = approach(table, {0, 0.0, demo, mean}, firm, {face.data(), face.size(), &turned_normals, &camera});
   EXPECT_TRUE(t.fits);
   EXPECT_NE(t.fit_yaw, 0.0);
   EXPECT_GT(t.fit_tried, 1u);
@@ -401,9 +402,9 @@ TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
   hand.max_aperture = 0.15;
   // Without friction both fit (10 cm corner to corner): the nearest.
   const ArrayNormals faces(normals.data());
-  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &faces).demonstration, 1u);
+  EXPECT_EQ(approach(table, {0, 0.0, mean + above, mean}, hand, {pts.data(), pts.size(), &faces, nullptr}).demonstration, 1u);
   hand.friction = 0.5;  // a 26.6° cone
-  const ApproachResult r = table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &faces);
+  const ApproachResult r = approach(table, {0, 0.0, mean + above, mean}, hand, {pts.data(), pts.size(), &faces, nullptr});
   EXPECT_EQ(r.demonstration, 2u);
   EXPECT_TRUE(r.fits);
   EXPECT_NEAR(r.fit_width, a * std::sqrt(2.0), 0.003);
@@ -411,7 +412,7 @@ TEST(Approach, TheFitCheckRejectsAnEdgeMetAcrossItsCorner) {
   // (the sides seen edge-on, as from straight above), the nearest is kept.
   std::vector<Eigen::Vector3f> up(normals.size(), Eigen::Vector3f(0, 0, 1));
   const ArrayNormals top_only(up.data());
-  EXPECT_EQ(table.lookup(0, 0.0, mean + above, mean, hand, pts.data(), pts.size(), &top_only).demonstration, 1u);
+  EXPECT_EQ(approach(table, {0, 0.0, mean + above, mean}, hand, {pts.data(), pts.size(), &top_only, nullptr}).demonstration, 1u);
 }
 
 TEST(Approach, HandFitValidationNamesTheField) {
