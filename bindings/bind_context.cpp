@@ -4,6 +4,7 @@
 // release the GIL, so orienting from many Python threads runs in parallel.
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -135,6 +136,12 @@ also while another thread trains it (each call uses the model current when it st
 }  // namespace
 
 void bind_context(py::module_& m) {
+  m.def("rotation_error", py::vectorize(&rotation_error), py::arg("estimate"), py::arg("truth"), py::arg("symmetry"),
+        R"doc(
+The error of rotation estimates about the vertical, radians in [0, π/symmetry] (element-wise
+over arrays): turns by 2π/symmetry count as none; −1 for symmetry 0 (a solid of revolution).
+grasp.eval.rotation_error wraps it.
+)doc");
   py::class_<SvmReport>(m, "SvmReport", "What SVM model selection found.")
       .def_readonly("chosen", &SvmReport::chosen, "The kernel parameters used (SvmParams).")
       .def_readonly("cv_accuracy", &SvmReport::cv_accuracy,

@@ -87,6 +87,13 @@ GRASP_API int grasp_sim_builtin_count(uint32_t *out_count);
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range), GRASP_E_VERSION. */
 GRASP_API int grasp_sim_builtin_info_get(uint32_t index, grasp_sim_builtin_info *out_info);
 
+/* The error of a rotation estimate about the vertical, for scoring layer 2 as the paper's
+ * Fig. 9 does (API minor 5): the smallest turn from `estimate` to `truth` (radians), counting
+ * turns by 2π/symmetry as none (grasp_sim_builtin_info.symmetry: 1 asymmetric, 2 partially
+ * symmetric); radians in [0, π/symmetry]. −1 for symmetry 0 (a solid of revolution: rotation is
+ * not observable). Never fails; non-finite angles give NaN. */
+GRASP_API double grasp_sim_rotation_error(double estimate, double truth, uint32_t symmetry);
+
 /* Create built-in object `name` (see above). The caller owns *out (grasp_sim_object_destroy).
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name: the message lists the valid ones),
  *         GRASP_E_NO_MEMORY. */

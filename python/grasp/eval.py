@@ -37,18 +37,13 @@ __all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResul
            "PlacementResult", "placements", "GraspSuccessResult", "grasp_success", "TimingResult",
            "timing", "PAPER_TIMING_MS", "render_placement"]
 
-#: the paper's figures (Balaguer & Carpin), for comparison
-PAPER = {
-    "leave_one_out_accuracy": 0.9769,          # Table 2
-    "random_placements_accuracy": 0.9000,      # Table 3
-    "novel_objects_accuracy": 0.8417,          # Table 4
-    "rotation_within_one_step": {"asymmetric": 0.875, "partially symmetric": 0.75},  # Fig. 9
-    "grasp_success": {"trained": 0.8166, "similar novel": 0.7666, "completely novel": 0.8333},
-}
+#: the paper's figures (Balaguer & Carpin), for comparison: Tables 2 (leave-one-out), 3 (random
+#: placements), 4 (novel objects), Fig. 9 (rotation) and §IV (grasp success); one table for the
+#: library, the CLI and this package (src/core/paper.h)
+PAPER = _grasp.PAPER
 
 #: paper Table 5, milliseconds per stage (Matlab implementation)
-PAPER_TIMING_MS = {"outlier removal": 361.3, "classification": 103.1, "nearest neighbour": 6.5,
-                   "wrist": 4.4, "IK": 20.0, "total": 495.3}
+PAPER_TIMING_MS = _grasp.PAPER_TIMING_MS
 
 # Our stages (OrientResult.timings keys) for each row of Table 5.
 _STAGE_OF_ROW = {"outlier removal": "preprocess", "classification": "classify",
@@ -163,10 +158,11 @@ def classification(cv: _grasp.CrossValidation) -> ClassificationResult:
 
 def rotation_error(estimated, true, symmetry: int = 1) -> np.ndarray:
     """Smallest rotation (radians, in [0, π/symmetry]) between estimated and true α, counting
-    rotations that map an object with `symmetry`-fold symmetry onto itself as equal."""
-    period = 2 * np.pi / max(int(symmetry), 1)
-    d = np.mod(np.asarray(estimated, float) - np.asarray(true, float), period)
-    return np.minimum(d, period - d)
+    rotations that map an object with `symmetry`-fold symmetry onto itself as equal (the
+    library's grasp_sim_rotation_error; symmetry 0, a solid of revolution, is scored as
+    asymmetric here)."""
+    return np.asarray(_grasp.rotation_error(np.asarray(estimated, float), np.asarray(true, float),
+                                            max(int(symmetry), 1)), float)
 
 
 _GROUP = {1: "asymmetric", 2: "partially symmetric", 0: "symmetric"}

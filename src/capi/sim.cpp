@@ -8,6 +8,7 @@
 
 #include "capi/handles.h"
 #include "capi/structs.h"
+#include "core/evaluation.h"
 #include "grasp/sim.h"
 #include "sim/grasp_check.h"
 #include "sim/mesh_io.h"
@@ -203,6 +204,10 @@ GRASP_API int grasp_sim_builtin_count(uint32_t* out_count) {
   *out_count = static_cast<uint32_t>(sim::builtin_names().size());
   return GRASP_OK;
   GRASP_CAPI_END
+}
+
+GRASP_API double grasp_sim_rotation_error(double estimate, double truth, uint32_t symmetry) {
+  return grasp::rotation_error(estimate, truth, symmetry);  // cannot throw
 }
 
 GRASP_API int grasp_sim_builtin_info_get(uint32_t index, grasp_sim_builtin_info* out_info) {

@@ -1,11 +1,20 @@
 #include "core/evaluation.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
 #include "core/random.h"
 
 namespace grasp {
+
+double rotation_error(double estimate, double truth, uint32_t symmetry) {
+  if (symmetry == 0) return -1;
+  const double period = 2 * M_PI / symmetry;
+  double e = std::abs(wrap_angle_pi(estimate - truth));
+  e = std::fmod(e, period);
+  return std::min(e, period - e);
+}
 
 double CrossValidation::accuracy() const {
   if (true_class.empty()) return 0;

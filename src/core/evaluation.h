@@ -24,6 +24,11 @@ struct CrossValidation {
   double accuracy() const;
 };
 
+// The error of a rotation estimate about the vertical, radians in [0, π/symmetry]: turns by
+// 2π/symmetry map an object of that symmetry onto itself and count as no error (symmetry 1:
+// asymmetric). −1 for symmetry 0, a solid of revolution, whose rotation is not observable.
+double rotation_error(double estimate, double truth, uint32_t symmetry);
+
 // folds = 0: leave-one-out; otherwise stratified k-fold (seeded). Throws as train() does;
 // kCancelled when progress(fraction) returns false.
 CrossValidation cross_validate(const Dataset& dataset, const TrainOptions& options, uint64_t seed,

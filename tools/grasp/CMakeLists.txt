@@ -1,4 +1,5 @@
-# The `grasp` command-line tool: written against the public C ABI only.
+# The `grasp` command-line tool: written against the public C ABI only (and the table of the
+# paper's figures, src/core/paper.h, header-only constants).
 add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp sim_objects.cpp cmd_demo.cpp report.cpp cmd_record.cpp figures.cpp cmd_bench.cpp
   ${PROJECT_SOURCE_DIR}/tools/plugin_check/plugin_check.cpp)
 target_link_libraries(grasp_tool PRIVATE ${CMAKE_DL_LIBS})
@@ -6,5 +7,6 @@ set_target_properties(grasp_tool PROPERTIES OUTPUT_NAME grasp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_link_libraries(grasp_tool PRIVATE grasp nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(grasp_tool SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_include_directories(grasp_tool PRIVATE ${PROJECT_SOURCE_DIR}/src)
 grasp_target_warnings(grasp_tool)
 install(TARGETS grasp_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "core/paper.h"
 #include "sim_objects.h"
 
 namespace cli {
@@ -246,7 +247,7 @@ int cmd_bench(int argc, char** argv) {
 
   const double orient_cpu = median(orient.cpu), pass_cpu = median(pass.cpu);
   const double orient_wall = median(orient.wall), pass_wall = median(pass.wall);
-  const double paper_ms = 495.3;  // the paper's Matlab prototype, Table 5
+  const double paper_ms = grasp::paper::kTotalMs;  // the paper's Matlab prototype, Table 5
   nlohmann::json doc = {
       {"quick", quick},
       {"machine", {{"cpus", long(sysconf(_SC_NPROCESSORS_ONLN))},
@@ -298,8 +299,8 @@ int cmd_bench(int argc, char** argv) {
               median(cls), median(rot), median(app));
   std::printf("  memory pass    %.3f ms [%.3f ms] over %.1f MB of floats\n", 1e3 * pass_wall, 1e3 * pass_cpu,
               double(queries[0].xyz.size() * sizeof(float)) / 1e6);
-  std::printf("  orient / pass  %.1fx [%.1fx]; the paper's 495.3 ms / orient: %.0fx [%.0fx]\n", orient_wall / pass_wall,
-              orient_cpu / pass_cpu, paper_ms / (1e3 * orient_wall), paper_ms / (1e3 * orient_cpu));
+  std::printf("  orient / pass  %.1fx [%.1fx]; the paper's %.1f ms / orient: %.0fx [%.0fx]\n", orient_wall / pass_wall,
+              orient_cpu / pass_cpu, paper_ms, paper_ms / (1e3 * orient_wall), paper_ms / (1e3 * orient_cpu));
   return kExitOk;
 }
 

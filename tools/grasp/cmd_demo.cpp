@@ -13,11 +13,14 @@
 #include <vector>
 
 #include "cli.h"
+#include "core/paper.h"
 #include "figures.h"
 #include "report.h"
 #include "sim_objects.h"
 
 namespace cli {
+
+namespace paper = grasp::paper;
 
 namespace {
 
@@ -127,13 +130,19 @@ ObjectSets mesh_sets(const std::string& dir, const std::string& train, const std
 
 // Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
 double rotation_error_deg(const std::string& name, double estimate, double truth) {
-  const int order = symmetry_order(name);
-  if (order == 0) return -1;
-  const double period = 2 * M_PI / order;
-  double e = std::abs(wrap_pi(estimate - truth));
-  e = std::fmod(e, period);
-  e = std::min(e, period - e);
-  return e * 180 / M_PI;
+  const double e = grasp_sim_rotation_error(estimate, truth, uint32_t(symmetry_order(name)));
+  return e < 0 ? -1 : e * 180 / M_PI;
+}
+
+// paper::kTimingMs as results.json keys them ("outlier removal" → "outlier_removal").
+nlohmann::json paper_timing_ms() {
+  nlohmann::json t;
+  for (const paper::StageMs& s : paper::kTimingMs) {
+    std::string key = s.stage;
+    for (char& c : key) c = c == ' ' ? '_' : char(std::tolower(static_cast<unsigned char>(c)));
+    t[key] = s.ms;
+  }
+  return t;
 }
 
 double median(std::vector<double> v) {
@@ -347,7 +356,7 @@ int cmd_demo(int argc, char** argv) {
   check(grasp_sim_generate_dataset(ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &n_views, &n_demos),
         "simulating the training set");
   results["training_set"] = {{"objects", train_names}, {"views", n_views}, {"demonstrations", n_demos},
-                             {"paper", {{"views", 216}, {"demonstrations", 23984}}}};
+                             {"paper", {{"views", paper::kViews}, {"demonstrations", paper::kDemonstrations}}}};
 
   log("training");
   Ctx ctx = make_context(seed);
@@ -404,13 +413,15 @@ int cmd_demo(int argc, char** argv) {
     return nlohmann::json(double(k) / double(v.size()));
   };
   results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", loo_confusion}, {"classes", class_names},
-                              {"paper", 0.9769}, {"target", 0.99}};
+                              {"paper", paper::kLeaveOneOutAccuracy}, {"target", paper::target::kLeaveOneOutAccuracy}};
   results["rotation"] = {{"step_deg", step_deg},
                          {"asymmetric_within_one_step", within_step(rot_asym)},
                          {"partially_symmetric_within_one_step", within_step(rot_partial)},
                          {"errors_deg", rot_per_class},
-                         {"paper", {{"asymmetric", 0.875}, {"partially_symmetric", 0.75}}},
-                         {"target", {{"asymmetric", 0.95}, {"partially_symmetric", 0.90}}}};
+                         {"paper", {{"asymmetric", paper::kRotationAsymmetric},
+                                    {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
+                         {"target", {{"asymmetric", paper::target::kRotationAsymmetric},
+                                     {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
 
   // ---- the arm -------------------------------------------------------------------------------
   World world(sim_arm.at(arm_name));
@@ -562,8 +573,8 @@ int cmd_demo(int argc, char** argv) {
                                   {"confusion", placement_confusion},
                                   {"rotation_asymmetric_within_one_step", within_step(placement_rot_asym)},
                                   {"rotation_partially_symmetric_within_one_step", within_step(placement_rot_partial)},
-                                  {"paper", 0.90},
-                                  {"target", 0.95}};
+                                  {"paper", paper::kPlacementAccuracy},
+                                  {"target", paper::target::kPlacementAccuracy}};
 
   // ---- 3: novel objects: which class each is taken for -------------------------------------
   log("novel objects");
@@ -589,7 +600,7 @@ int cmd_demo(int argc, char** argv) {
   results["novel_objects"] = {{"trials_per_object", novel_trials},
                               {"association", association},
                               {"similar_taken_for_their_class", novel_with_similar ? double(novel_matched) / novel_with_similar : 0.0},
-                              {"paper_association_accuracy", 0.8417}};
+                              {"paper_association_accuracy", paper::kNovelAssociation}};
 
   // ---- 5: end-to-end grasp success with IK ------------------------------------------------
   log("end-to-end grasps");
@@ -643,14 +654,14 @@ int cmd_demo(int argc, char** argv) {
   }
   nlohmann::json e2e;
   e2e["trained"] = grasp_experiment(ptrs, train_names);
-  e2e["trained"]["paper"] = 0.8166;
-  e2e["trained"]["target"] = 0.90;
+  e2e["trained"]["paper"] = paper::kGraspTrained;
+  e2e["trained"]["target"] = paper::target::kGraspTrained;
   e2e["similar_novel"] = grasp_experiment(similar, similar_names);
-  e2e["similar_novel"]["paper"] = 0.7666;
-  e2e["similar_novel"]["target"] = 0.85;
+  e2e["similar_novel"]["paper"] = paper::kGraspSimilarNovel;
+  e2e["similar_novel"]["target"] = paper::target::kGraspSimilarNovel;
   e2e["completely_novel"] = grasp_experiment(completely, completely_names);
-  e2e["completely_novel"]["paper"] = 0.8333;
-  e2e["completely_novel"]["target"] = 0.85;
+  e2e["completely_novel"]["paper"] = paper::kGraspCompletelyNovel;
+  e2e["completely_novel"]["target"] = paper::target::kGraspCompletelyNovel;
   results["grasp_success"] = e2e;
 
   // ---- 6: timing ------------------------------------------------------------------------------
@@ -661,8 +672,7 @@ int cmd_demo(int argc, char** argv) {
                           {"approach", median(timings.app)},
                           {"ik", median(timings.ik)},
                           {"total", median(timings.total)},
-                          {"paper", {{"outlier_removal", 361.3}, {"classification", 103.1}, {"nearest_neighbour", 6.5},
-                                     {"wrist", 4.4}, {"ik", 20.0}, {"total", 495.3}}}};
+                          {"paper", paper_timing_ms()}};
   results["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   log("writing the report");
   results["figures"] = write_figures(results, snapshots, out);

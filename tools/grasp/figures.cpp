@@ -82,9 +82,12 @@ cv::Mat histogram(const nlohmann::json& errors, double step, const std::string& 
 
 cv::Mat timing(const nlohmann::json& t) {
   const std::vector<std::pair<std::string, std::pair<double, double>>> rows = {
-      {"preprocessing", {t["preprocess"], 361.3}}, {"classification", {t["classify"], 103.1}},
-      {"rotation (wrist)", {t["rotation"], 4.4}},  {"nearest neighbour", {t["approach"], 6.5}},
-      {"inverse kinematics", {t["ik"], 20.0}},     {"total", {t["total"], 495.3}}};
+      {"preprocessing", {t["preprocess"], t["paper"]["outlier_removal"]}},
+      {"classification", {t["classify"], t["paper"]["classification"]}},
+      {"rotation (wrist)", {t["rotation"], t["paper"]["wrist"]}},
+      {"nearest neighbour", {t["approach"], t["paper"]["nearest_neighbour"]}},
+      {"inverse kinematics", {t["ik"], t["paper"]["ik"]}},
+      {"total", {t["total"], t["paper"]["total"]}}};
   const int w = 720, left = 170, right = 700, row = 46;
   cv::Mat img(70 + row * int(rows.size()), w, CV_8UC3, cv::Scalar(255, 255, 255));
   text(img, "time per grasp, ms (log scale): ours (blue) vs the paper's Matlab (orange)", {10, 22}, 0.5);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "core/paper.h"
 
 namespace cli {
 
@@ -27,27 +28,52 @@ std::string ms(double x) {
   std::snprintf(b, sizeof b, "%.3f ms", x);
   return b;
 }
+// 23984 → "23,984".
+std::string thousands(int n) {
+  std::string s = std::to_string(n);
+  for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(size_t(i), ",");
+  return s;
+}
+// The paper's own precision (Table 5 gives tenths of a millisecond).
+std::string ms_1(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f ms", x);
+  return b;
+}
 
 std::vector<Row> rows(const nlohmann::json& r) {
   std::vector<Row> out;
+  // The paper's figures and the targets are the results' own (cmd_demo.cpp, from core/paper.h).
   // `ours` null: no object of the kind was in the run.
   auto add = [&](const std::string& name, const nlohmann::json& ours, double paper, double target) {
     if (ours.is_null()) out.push_back({name, "n/a", pct(paper), "—", true});
     else out.push_back({name, pct(ours.get<double>()), pct(paper), "≥ " + pct(target), ours.get<double>() >= target});
   };
-  add("1. leave-one-out classification", r["leave_one_out"]["accuracy"], 0.9769, 0.99);
-  add("2. random placements, trained objects", r["random_placements"]["accuracy"], 0.90, 0.95);
-  add("3. novel objects taken for their similar class", r["novel_objects"]["similar_taken_for_their_class"], 0.8417,
-      0.0);
+  const auto& loo = r["leave_one_out"];
+  add("1. leave-one-out classification", loo["accuracy"], loo["paper"], loo["target"]);
+  const auto& rp = r["random_placements"];
+  add("2. random placements, trained objects", rp["accuracy"], rp["paper"], rp["target"]);
+  const auto& no = r["novel_objects"];
+  add("3. novel objects taken for their similar class", no["similar_taken_for_their_class"],
+      no["paper_association_accuracy"], 0.0);
   out.back().target = "—";
-  add("4. rotation within one step, asymmetric", r["rotation"]["asymmetric_within_one_step"], 0.875, 0.95);
-  add("4. rotation within one step, partially symmetric", r["rotation"]["partially_symmetric_within_one_step"], 0.75,
-      0.90);
-  add("5. grasp success, trained objects", r["grasp_success"]["trained"]["success"], 0.8166, 0.90);
-  add("5. grasp success, similar novel objects", r["grasp_success"]["similar_novel"]["success"], 0.7666, 0.85);
-  add("5. grasp success, completely novel objects", r["grasp_success"]["completely_novel"]["success"], 0.8333, 0.85);
+  const auto& ro = r["rotation"];
+  add("4. rotation within one step, asymmetric", ro["asymmetric_within_one_step"], ro["paper"]["asymmetric"],
+      ro["target"]["asymmetric"]);
+  add("4. rotation within one step, partially symmetric", ro["partially_symmetric_within_one_step"],
+      ro["paper"]["partially_symmetric"], ro["target"]["partially_symmetric"]);
+  for (const auto& [set, name] : {std::pair<const char*, const char*>{"trained", "5. grasp success, trained objects"},
+                                  {"similar_novel", "5. grasp success, similar novel objects"},
+                                  {"completely_novel", "5. grasp success, completely novel objects"}}) {
+    const auto& e = r["grasp_success"][set];
+    add(name, e["success"], e["paper"], e["target"]);
+  }
   const auto& t = r["timing_ms"];
-  out.push_back({"6. time per grasp (median, total)", ms(t["total"]), ms(495.3), "≤ 5 ms", t["total"].get<double>() <= 5});
+  const double target_ms = grasp::paper::target::kTotalMs;
+  char target[32];
+  std::snprintf(target, sizeof target, "≤ %g ms", target_ms);
+  out.push_back({"6. time per grasp (median, total)", ms(t["total"]), ms(t["paper"]["total"]), target,
+                 t["total"].get<double>() <= target_ms});
   return out;
 }
 
@@ -102,7 +128,8 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
   const auto& ts = r["training_set"];
   const auto& tr = r["training"];
   md << "## Training\n\n" << ts["views"].get<int>() << " views and " << ts["demonstrations"].get<int>()
-     << " demonstrations of " << ts["objects"].size() << " objects (paper: 216 views, 23,984 demonstrations); "
+     << " demonstrations of " << ts["objects"].size() << " objects (paper: " << ts["paper"]["views"].get<int>()
+     << " views, " << thousands(ts["paper"]["demonstrations"].get<int>()) << " demonstrations); "
      << "trained in " << tr["seconds"].get<double>() << " s. SVM chosen by cross-validation: polynomial degree "
      << tr["svm_degree"].get<int>() << ", C " << tr["svm_c"].get<double>() << ", coef0 "
      << tr["svm_coef0"].get<double>() << " (cross-validated accuracy " << pct(tr["cv_accuracy"]) << ", "
@@ -147,12 +174,12 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
   const auto& t = r["timing_ms"];
   md << "\n## 6. Time per grasp (paper Table 5, Matlab)\n\n| stage | ours (median of " << t["orients"].get<int>()
      << ") | paper |\n|---|---|---|\n"
-     << "| preprocessing (outlier removal) | " << ms(t["preprocess"]) << " | 361.3 ms |\n"
-     << "| classification | " << ms(t["classify"]) << " | 103.1 ms |\n"
-     << "| rotation (wrist) | " << ms(t["rotation"]) << " | 4.4 ms |\n"
-     << "| nearest neighbour (approach) | " << ms(t["approach"]) << " | 6.5 ms |\n"
-     << "| inverse kinematics | " << ms(t["ik"]) << " | 20.0 ms |\n"
-     << "| total | " << ms(t["total"]) << " | 495.3 ms |\n\n"
+     << "| preprocessing (outlier removal) | " << ms(t["preprocess"]) << " | " << ms_1(t["paper"]["outlier_removal"]) << " |\n"
+     << "| classification | " << ms(t["classify"]) << " | " << ms_1(t["paper"]["classification"]) << " |\n"
+     << "| rotation (wrist) | " << ms(t["rotation"]) << " | " << ms_1(t["paper"]["wrist"]) << " |\n"
+     << "| nearest neighbour (approach) | " << ms(t["approach"]) << " | " << ms_1(t["paper"]["nearest_neighbour"]) << " |\n"
+     << "| inverse kinematics | " << ms(t["ik"]) << " | " << ms_1(t["paper"]["ik"]) << " |\n"
+     << "| total | " << ms(t["total"]) << " | " << ms_1(t["paper"]["total"]) << " |\n\n"
      << "Timings are wall-clock medians on this machine, measured inside grasp_orient; `make bench` gives the "
         "benchmark figures.\n\n## Figures\n\n";
   for (const auto& f : r["figures"]) md << "![" << f.get<std::string>() << "](" << f.get<std::string>() << ")\n\n";
