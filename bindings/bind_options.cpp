@@ -15,6 +15,29 @@ namespace grasp::py_bind {
 namespace {
 
 // __init__(**fields) and __repr__ listing `fields`, for a plain options struct.
+// "<doc> Default <value><note>." for a docstring, the value formatted as Python prints it.
+std::string with_default(const char* doc, double v, const char* note = "") {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.12g", v);
+  return std::string(doc) + " Default " + b + note + ".";
+}
+std::string with_default(const char* doc, uint32_t v, const char* note = "") {
+  return std::string(doc) + " Default " + std::to_string(v) + note + ".";
+}
+std::string with_default(const char* doc, bool v, const char* note = "") {
+  return std::string(doc) + " Default " + (v ? "True" : "False") + note + ".";
+}
+// An angle's default in degrees.
+struct Degrees {
+  double radians;
+};
+Degrees degrees(double radians) { return {radians}; }
+std::string with_default(const char* doc, Degrees v, const char* note = "") {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.12g°", v.radians * 180 / M_PI);
+  return std::string(doc) + " Default " + b + note + ".";
+}
+
 template <class T>
 void def_fields(py::class_<T>& cls, const char* name, std::vector<const char*> fields) {
   cls.def(py::init([](const py::kwargs& kw) {
@@ -57,42 +80,43 @@ void bind_options(py::module_& m) {
   py::class_<PreprocessOptions> pre(m, "PreprocessOptions", R"doc(
 Step 1 of the pipeline: table removal, object isolation, outlier rule (metres, radians).
 
-The IQR step is the paper's (1.5); the others were measured (see src/core/preprocess.h).
+The IQR step is the paper's; the others were measured (see src/core/preprocess.h).
 )doc");
-  def_fields(pre, "PreprocessOptions",
-             {"table_tolerance", "table_epsilon", "neighbourhood_size", "table_neighbourhoods",
-              "table_stop_fraction", "remove_below_table", "cluster_distance", "cluster_gap",
-              "max_grasp_point_distance", "iqr_step", "min_object_points", "min_object_height",
-              "min_object_pixels"});
-  pre.def_readwrite("table_tolerance", &PreprocessOptions::table_tolerance,
-                    "Largest angle between a table candidate's normal and up, radians, (0, π/2). Default 10°.")
+#define GRASP_FIELD_NAME(field, since) #field,
+  def_fields(pre, "PreprocessOptions", {GRASP_PREPROCESS_OPTION_FIELDS(GRASP_FIELD_NAME)});
+#undef GRASP_FIELD_NAME
+  // Docstrings end with the C++ default (src/core/preprocess.h), never a copy of it.
+  const PreprocessOptions d;
+  pre
+      .def_readwrite("table_tolerance", &PreprocessOptions::table_tolerance,
+                     with_default("Largest angle between a table candidate's normal and up, radians, (0, π/2).", degrees(d.table_tolerance)).c_str())
       .def_readwrite("table_epsilon", &PreprocessOptions::table_epsilon,
-                     "ε_T: points nearer the table plane than this are table, metres. Default 0.01.")
+                     with_default("ε_T: points nearer the table plane than this are table, metres.", d.table_epsilon).c_str())
       .def_readwrite("neighbourhood_size", &PreprocessOptions::neighbourhood_size,
-                     "Side of the pixel window a plane is fitted to (odd, 3..101). Default 9.")
+                     with_default("Side of the pixel window a plane is fitted to (odd, 3..101).", d.neighbourhood_size).c_str())
       .def_readwrite("table_neighbourhoods", &PreprocessOptions::table_neighbourhoods,
-                     "Most neighbourhoods tried. Default 200.")
+                     with_default("Most neighbourhoods tried.", d.table_neighbourhoods).c_str())
       .def_readwrite("table_stop_fraction", &PreprocessOptions::table_stop_fraction,
-                     "Stop once a plane holds this share of the measured points, (0, 1]. Default 0.6.")
+                     with_default("Stop once a plane holds this share of the measured points, (0, 1].", d.table_stop_fraction).c_str())
       .def_readwrite("remove_below_table", &PreprocessOptions::remove_below_table,
-                     "Also drop points below the table plane. Default True.")
+                     with_default("Also drop points below the table plane.", d.remove_below_table).c_str())
       .def_readwrite("cluster_distance", &PreprocessOptions::cluster_distance,
-                     "Isolation: neighbouring pixels nearer than this are one object, metres. Default 0.015.")
+                     with_default("Isolation: neighbouring pixels nearer than this are one object, metres.", d.cluster_distance).c_str())
       .def_readwrite("cluster_gap", &PreprocessOptions::cluster_gap,
-                     "Isolation: pixels up to this many apart along a row, column or diagonal are "
-                     "neighbours, so small holes do not split an object (1..16). Default 4.")
+                     with_default("Isolation: pixels up to this many apart along a row, column or diagonal are "
+                     "neighbours, so small holes do not split an object (1..16).", d.cluster_gap).c_str())
       .def_readwrite("max_grasp_point_distance", &PreprocessOptions::max_grasp_point_distance,
-                     "A p_g farther than this from every remaining point finds no object, metres. Default 0.05.")
+                     with_default("A p_g farther than this from every remaining point finds no object, metres.", d.max_grasp_point_distance).c_str())
       .def_readwrite("iqr_step", &PreprocessOptions::iqr_step,
-                     "Outlier rule k: drop p < Q1 − k·IQR or p > Q3 + k·IQR per axis. Default 1.5 (paper).")
+                     with_default("Outlier rule k: drop p < Q1 − k·IQR or p > Q3 + k·IQR per axis.", d.iqr_step, " (the paper's)").c_str())
       .def_readwrite("min_object_points", &PreprocessOptions::min_object_points,
-                     "Fewer points left than this means no object (≥ 3). Default 30.")
+                     with_default("Fewer points left than this means no object (≥ 3).", d.min_object_points).c_str())
       .def_readwrite("min_object_height", &PreprocessOptions::min_object_height,
-                     "An object whose highest point is lower above the table is no object (a sliver "
-                     "of noise on a bare floor), metres, [0, 1). Default 0.025.")
+                     with_default("An object whose highest point is lower above the table is no object (a sliver "
+                     "of noise on a bare floor), metres, [0, 1).", d.min_object_height).c_str())
       .def_readwrite("min_object_pixels", &PreprocessOptions::min_object_pixels,
-                     "An object whose pixel box is narrower than this either way is no object, "
-                     "pixels. Default 8.")
+                     with_default("An object whose pixel box is narrower than this either way is no object, "
+                     "pixels.", d.min_object_pixels).c_str())
       .def("validate", &PreprocessOptions::validate,
            "Raise InvalidArgumentError naming the first field out of range.");
 

@@ -19,35 +19,28 @@ constexpr grasp_orient_options kDefaultOrient = GRASP_ORIENT_OPTIONS_INIT;
 // The C defaults are the core's: each default is defined in src/core/preprocess.h and the
 // C macro must say the same.
 constexpr grasp::PreprocessOptions kCorePreprocess{};
-static_assert(kDefaultPreprocess.neighbourhood_size == kCorePreprocess.neighbourhood_size);
-static_assert(kDefaultPreprocess.table_tolerance == kCorePreprocess.table_tolerance);
-static_assert(kDefaultPreprocess.table_epsilon == kCorePreprocess.table_epsilon);
-static_assert(kDefaultPreprocess.table_neighbourhoods == kCorePreprocess.table_neighbourhoods);
-static_assert((kDefaultPreprocess.remove_below_table != 0) == kCorePreprocess.remove_below_table);
-static_assert(kDefaultPreprocess.table_stop_fraction == kCorePreprocess.table_stop_fraction);
-static_assert(kDefaultPreprocess.cluster_distance == kCorePreprocess.cluster_distance);
-static_assert(kDefaultPreprocess.max_grasp_point_distance == kCorePreprocess.max_grasp_point_distance);
-static_assert(kDefaultPreprocess.iqr_step == kCorePreprocess.iqr_step);
-static_assert(kDefaultPreprocess.min_object_points == kCorePreprocess.min_object_points);
-static_assert(kDefaultPreprocess.cluster_gap == kCorePreprocess.cluster_gap);
-static_assert(kDefaultPreprocess.min_object_height == kCorePreprocess.min_object_height);
-static_assert(kDefaultPreprocess.min_object_pixels == kCorePreprocess.min_object_pixels);
+#define GRASP_SAME_DEFAULT(field, since)                                              \
+  static_assert(kDefaultPreprocess.field == decltype(kDefaultPreprocess.field)(kCorePreprocess.field), \
+                "GRASP_PREPROCESS_OPTIONS_INIT's " #field " is not the core's default");
+GRASP_PREPROCESS_OPTION_FIELDS(GRASP_SAME_DEFAULT)
+#undef GRASP_SAME_DEFAULT
+// TrainOptions itself is not a literal type (its SVM grids are vectors): its literal parts here,
+// the rest by tests/core/model_test.cpp (TrainOptions.CMacroDefaultsAreTheCores).
+constexpr grasp::SvmParams kCoreSvm{};
+constexpr grasp::RotationOptions kCoreRotation{};
+static_assert(kDefaultTrain.svm_degree == kCoreSvm.degree);
+static_assert(kDefaultTrain.svm_c == kCoreSvm.c);
+static_assert(kDefaultTrain.svm_coef0 == kCoreSvm.coef0);
+static_assert(kDefaultTrain.svm_gamma == kCoreSvm.gamma);
+static_assert(kDefaultTrain.rotation_candidates == kCoreRotation.candidates);
+static_assert((kDefaultTrain.normalize_moments != 0) == kCoreRotation.normalize_moments);
+static_assert(kDefaultTrain.rotation_method == uint32_t(kCoreRotation.method));
 
 grasp::PreprocessOptions to_core(const grasp_preprocess_options& o) {
   grasp::PreprocessOptions p;
-  p.neighbourhood_size = o.neighbourhood_size;
-  p.table_tolerance = o.table_tolerance;
-  p.table_epsilon = o.table_epsilon;
-  p.table_neighbourhoods = o.table_neighbourhoods;
-  p.remove_below_table = o.remove_below_table != 0;
-  p.table_stop_fraction = o.table_stop_fraction;
-  p.cluster_distance = o.cluster_distance;
-  p.max_grasp_point_distance = o.max_grasp_point_distance;
-  p.iqr_step = o.iqr_step;
-  p.min_object_points = o.min_object_points;
-  p.cluster_gap = o.cluster_gap;
-  p.min_object_height = o.min_object_height;
-  p.min_object_pixels = o.min_object_pixels;
+#define GRASP_COPY_FIELD(field, since) p.field = o.field;
+  GRASP_PREPROCESS_OPTION_FIELDS(GRASP_COPY_FIELD)
+#undef GRASP_COPY_FIELD
   p.validate();
   return p;
 }

@@ -127,39 +127,27 @@ class Reader {
   const char* what_;
 };
 
+// One option in a model file: doubles as 8 bytes (finite), counts as 4, switches as 1.
+void put_field(Writer& w, double v) { w.put(v); }
+void put_field(Writer& w, uint32_t v) { w.put(v); }
+void put_field(Writer& w, bool v) { w.put<uint8_t>(v); }
+void get_field(Reader& r, double& v) { v = r.get_finite(); }
+void get_field(Reader& r, uint32_t& v) { v = r.get<uint32_t>(); }
+void get_field(Reader& r, bool& v) { v = r.get<uint8_t>() != 0; }
+
 void put_preprocess(Writer& w, const PreprocessOptions& o) {
-  w.put(o.table_tolerance);
-  w.put(o.table_epsilon);
-  w.put(o.neighbourhood_size);
-  w.put(o.table_neighbourhoods);
-  w.put(o.table_stop_fraction);
-  w.put<uint8_t>(o.remove_below_table);
-  w.put(o.cluster_distance);
-  w.put(o.cluster_gap);
-  w.put(o.max_grasp_point_distance);
-  w.put(o.iqr_step);
-  w.put(o.min_object_points);
-  w.put(o.min_object_height);
-  w.put(o.min_object_pixels);
+#define GRASP_PUT_FIELD(field, since) put_field(w, o.field);
+  GRASP_PREPROCESS_OPTION_FIELDS(GRASP_PUT_FIELD)
+#undef GRASP_PUT_FIELD
 }
 
+// The options a file of `format_version` holds; the later ones keep their defaults.
 PreprocessOptions get_preprocess(Reader& r, uint32_t format_version) {
   PreprocessOptions o;
-  o.table_tolerance = r.get_finite();
-  o.table_epsilon = r.get_finite();
-  o.neighbourhood_size = r.get<uint32_t>();
-  o.table_neighbourhoods = r.get<uint32_t>();
-  o.table_stop_fraction = r.get_finite();
-  o.remove_below_table = r.get<uint8_t>() != 0;
-  o.cluster_distance = r.get_finite();
-  o.cluster_gap = r.get<uint32_t>();
-  o.max_grasp_point_distance = r.get_finite();
-  o.iqr_step = r.get_finite();
-  o.min_object_points = r.get<uint32_t>();
-  if (format_version >= 3) {
-    o.min_object_height = r.get_finite();
-    o.min_object_pixels = r.get<uint32_t>();
-  }
+#define GRASP_GET_FIELD(field, since) \
+  if (format_version >= since) get_field(r, o.field);
+  GRASP_PREPROCESS_OPTION_FIELDS(GRASP_GET_FIELD)
+#undef GRASP_GET_FIELD
   return o;
 }
 

@@ -71,6 +71,25 @@ struct PreprocessOptions {
   void validate() const;
 };
 
+// Every option of PreprocessOptions, once: X(field, model format it first appears in). The C
+// ABI copies them from grasp_preprocess_options (and checks its macro's defaults against the
+// ones above), model files store them in this order, the Python binding exposes them. A new
+// option: its field and default above, a line here, and the C struct and macro of grasp.h.
+#define GRASP_PREPROCESS_OPTION_FIELDS(X) \
+  X(table_tolerance, 2)                   \
+  X(table_epsilon, 2)                     \
+  X(neighbourhood_size, 2)                \
+  X(table_neighbourhoods, 2)              \
+  X(table_stop_fraction, 2)               \
+  X(remove_below_table, 2)                \
+  X(cluster_distance, 2)                  \
+  X(cluster_gap, 2)                       \
+  X(max_grasp_point_distance, 2)          \
+  X(iqr_step, 2)                          \
+  X(min_object_points, 2)                 \
+  X(min_object_height, 3)                 \
+  X(min_object_pixels, 3)
+
 struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; points up (towards the object)
   double offset = 0.0;                                 // plane: normal · p + offset = 0

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "grasp/grasp.h"
+
 #include <cstdio>
 #include <fstream>
 
@@ -179,4 +181,15 @@ TEST(CrossValidation, LeaveOneOutMatchesThePapersProtocol) {
   const CrossValidation five = cross_validate(dataset(), TrainOptions{}, 1, 5, nullptr);
   EXPECT_EQ(five.folds, 5u);
   EXPECT_GE(five.accuracy(), 0.9);
+}
+
+// grasp.h's GRASP_TRAIN_OPTIONS_INIT says what TrainOptions{} says (its literal parts are
+// checked at compile time in src/capi/pipeline.cpp; these are the others).
+TEST(TrainOptions, CMacroDefaultsAreTheCores) {
+  const grasp_train_options c = GRASP_TRAIN_OPTIONS_INIT;
+  const TrainOptions core;
+  EXPECT_EQ(c.grid_size, core.grid_size);
+  EXPECT_EQ(c.svm_select != 0, core.svm.select);
+  EXPECT_EQ(c.svm_folds, core.svm.folds);
+  EXPECT_EQ(c.preprocess, nullptr);  // the preprocessing defaults: GRASP_PREPROCESS_OPTIONS_INIT
 }
