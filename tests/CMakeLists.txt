@@ -10,6 +10,9 @@ add_executable(core_tests
   core/view_test.cpp
   core/classifier_test.cpp
   core/rotation_test.cpp
+  core/approach_test.cpp
+  core/hand_fit_test.cpp
+  core/kdtree_test.cpp
   core/model_test.cpp
   core/dataset_io_test.cpp
   core/synthetic_scene.cpp
