@@ -4,8 +4,6 @@
 
 #include <algorithm>
 
-#include "core/approach.h"
-#include "core/hand_fit.h"
 #include "core/error.h"
 #include "core/feature.h"
 #include "synthetic_scene.h"
