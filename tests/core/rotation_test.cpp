@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "core/angles.h"
 #include "core/error.h"
 #include "core/feature.h"
 #include "synthetic_scene.h"
