@@ -145,20 +145,7 @@ size_t memory_pass(const std::vector<float>& xyz, double* sum_out) {
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--quick"}, {"--calls", "--loads", "--keep-model"});
-  if (a.has("--help")) {
-    std::fputs("usage: grasp bench [--quick] [--calls 30] [--loads 5] [--keep-model FILE] [--json]\n"
-               "  The headline performance figures in one run, through the C ABI: the simulator's\n"
-               "  paper-size training set (6 objects x 36 views, ~24k demonstrations) generated and\n"
-               "  trained (SVM model selection included), the model saved and loaded --loads times,\n"
-               "  and --calls orients on each of six simulated 640x480 frames (after one warm-up\n"
-               "  call each), per stage, against one pass over the same frames' floats. Medians of\n"
-               "  wall and thread-CPU time, with the load average. --quick: a 12-view set and a few\n"
-               "  calls (a smoke test: its figures are not the paper-size ones). Progress on stderr.\n"
-               "  The full suite, with the side-by-side comparisons: make bench (bench/RESULTS.md).\n",
-               stdout);
-    return kExitOk;
-  }
+  const Args a(argc, argv, 2, {"--json", "--quick"}, {"--calls", "--loads", "--keep-model"});
   const bool quick = a.has("--quick");
   const long calls = a.integer("--calls", quick ? 3 : 30), loads = a.integer("--loads", quick ? 2 : 5);
   if (calls < 1 || loads < 1) throw UsageError("--calls and --loads must be at least 1");

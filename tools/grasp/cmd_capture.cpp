@@ -87,18 +87,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 }  // namespace
 
 int cmd_segment(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--isolate"}, with(kCameraFlags, {"--point", "--frame", "--out", "--seed"}));
-  if (a.has("--help")) {
-    std::fputs("usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
-               "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd]\n"
-               "                     [--isolate] [--json]\n"
-               "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
-               "  object isolated near --point (the largest object without it). --out writes the object\n"
-               "  as an organized PCD (other pixels NaN). --isolate runs the camera driver in a child\n"
-               "  process (a driver that crashes or hangs fails the command with a message).\n",
-               stdout);
-    return kExitOk;
-  }
+  const Args a(argc, argv, 2, {"--json", "--isolate"}, with(kCameraFlags, {"--point", "--frame", "--out", "--seed"}));
   auto cam = open_camera(a);
   grasp_frame f = GRASP_FRAME_INIT;
   check(grasp_camera_capture(cam.get(), &f), "capture");
@@ -130,23 +119,9 @@ int cmd_segment(int argc, char** argv) {
 }
 
 int cmd_orient(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--isolate"},
+  const Args a(argc, argv, 2, {"--json", "--isolate"},
                with(kCameraFlags, {"--model", "--point", "--frame", "--arm", "--arm-config", "--seed", "--hand-aperture",
                                    "--hand-friction"}));
-  if (a.has("--help")) {
-    std::fputs("usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
-               "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
-               "                    [--arm PLUGIN [--arm-config F]] [--hand-aperture M [--hand-friction MU]]\n"
-               "                    [--isolate] [--json]\n"
-               "  The approach for grasping the object at --point: class and confidence, rotation α,\n"
-               "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
-               "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n"
-               "  --hand-aperture: layer 3's fit check for a hand that opens M metres (the Barrett:\n"
-               "  0.15), with --hand-friction its pads' μ (grasp_orient_options.hand_*).\n"
-               "  --isolate: the drivers run in child processes (grasp.h, \"Drivers\").\n",
-               stdout);
-    return kExitOk;
-  }
   const std::string model = a.require("--model");
   grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
   if (a.has("--hand-friction") && !a.has("--hand-aperture")) throw UsageError("--hand-friction needs --hand-aperture");
@@ -237,14 +212,7 @@ int cmd_orient(int argc, char** argv) {
 }
 
 int cmd_plugin(int argc, char** argv) {
-  if (argc < 3 || std::string(argv[2]) != "check") {
-    std::fputs("usage: grasp plugin check [--config JSON] [--samples N] [--no-motion] [--in-process]\n"
-               "                          [--timeout SECONDS] FILE.so\n"
-               "  The driver conformance run (the same as grasp-plugin-check); each phase runs in a\n"
-               "  child process, so a driver that crashes or hangs is reported, not fatal.\n",
-               argc >= 3 && std::string(argv[2]) == "--help" ? stdout : stderr);
-    return argc >= 3 && std::string(argv[2]) == "--help" ? kExitOk : kExitUsage;
-  }
+  if (argc < 3 || std::string(argv[2]) != "check") throw UsageError("the plugin command is `grasp plugin check FILE.so`");
   // argv[2] ("check") becomes the program name of the checker.
   return grasp_plugin_check_main(argc - 2, argv + 2);
 }

@@ -288,26 +288,7 @@ const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_
 }  // namespace
 
 int cmd_demo(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
-  if (a.has("--help")) {
-    std::fputs("usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
-               "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
-               "  demonstrations), trains, and runs the paper's experiments — leave-one-out\n"
-               "  classification, random placements, novel objects, rotation errors, end-to-end\n"
-               "  grasp success with IK on the chosen arm, per-stage timing — printing each result\n"
-               "  beside the paper's. Writes report.md, results.json, model.grasp and figures to DIR\n"
-               "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n"
-               "  --mesh-dir DIR: the same experiments on meshes, e.g. data/meshes/ycb\n"
-               "  (NAME/textured.obj folders or *.obj|*.ply|*.stl files); --train LIST (default\n"
-               "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
-               "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n"
-               "  Grasps are oriented with layer 3's fit check for the simulated hand\n"
-               "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n"
-               "  --grasp-trials N: end-to-end grasps per object, at N rotations evenly spaced\n"
-               "  (default 10, the paper's; 3 with --quick).\n",
-               stdout);
-    return kExitOk;
-  }
+  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
   const bool quick = a.has("--quick");
   const bool fit_check = !a.has("--no-fit-check");
   const int grasp_trials = int(a.integer("--grasp-trials", quick ? 3 : 10));

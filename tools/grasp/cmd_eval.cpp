@@ -60,17 +60,7 @@ void print_text(const nlohmann::json& j) {
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"}, {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
-  if (a.has("--help")) {
-    std::fputs("usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
-               "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
-               "  classified by an SVM trained on the others, its rotation estimated among the\n"
-               "  other views of its class); --folds K for K-fold instead.\n"
-               "  With --model: the model scored on every view of the dataset.\n"
-               "  Prints accuracy, the confusion matrix and rotation errors per class.\n",
-               stdout);
-    return kExitOk;
-  }
+  const Args a(argc, argv, 2, {"--json"}, {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   Dataset ds = load_dataset(folder);

@@ -6,17 +6,9 @@
 
 namespace cli {
 
-namespace {
-bool help(const Args& a, const char* text) {
-  if (!a.has("--help")) return false;
-  std::fputs(text, stdout);
-  return true;
-}
-}  // namespace
 
 int cmd_version(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"}, {});
-  if (help(a, "usage: grasp version [--json]\n  Library release, ABI major and API version.\n")) return kExitOk;
+  const Args a(argc, argv, 2, {"--json"}, {});
   if (a.has("--json")) {
     print_json({{"version", grasp_version()}, {"abi", grasp_abi_version()}, {"api", grasp_api_version()}});
   } else {
@@ -26,9 +18,7 @@ int cmd_version(int argc, char** argv) {
 }
 
 int cmd_info(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"}, {}, 1);
-  if (help(a, "usage: grasp info MODEL [--json]\n  Classes, views, demonstrations and SVM parameters of a model file.\n"))
-    return kExitOk;
+  const Args a(argc, argv, 2, {"--json"}, {}, 1);
   if (a.positional().size() != 1) throw UsageError("give one model file");
   Ctx ctx = make_context(1);
   const std::string path = a.positional()[0];
@@ -77,13 +67,7 @@ grasp_train_options train_options(const Args& a) {
 }
 
 int cmd_train(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help"}, {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
-  if (help(a, "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
-              "                   [--folds K] [--seed N] [--json]\n"
-              "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
-              "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
-              "  giving any of --degree/--c/--coef0 fixes them instead.\n"))
-    return kExitOk;
+  const Args a(argc, argv, 2, {"--json"}, {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
   const std::string dataset = a.require("--dataset"), out = a.require("--out");
   const grasp_train_options o = train_options(a);
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));

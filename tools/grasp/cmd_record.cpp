@@ -16,29 +16,13 @@ namespace cli {
 
 namespace {
 
-const char* kHelp =
-    "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
-    "                    --out DATASET [--script FILE] [--isolate]\n"
-    "  The teaching workflow. Commands, one per line (typed at the prompt, or read from --script):\n"
-    "    class NAME          the object now on the table\n"
-    "    view ALPHA          capture a view of it, rotated ALPHA degrees about the vertical, and put\n"
-    "                        the arm in teach mode\n"
-    "    pose  (or Enter)    record the arm's current tool pose as a demonstration of that view\n"
-    "    joints Q1 .. Qn     move a simulated arm's joints as an operator would (teach mode)\n"
-    "    save                write the dataset so far; quit (or end of input) saves and stops\n"
-    "  Captures must be in base coordinates (give the camera its extrinsics). --isolate runs the\n"
-    "  drivers in child processes: one that crashes or hangs fails the command with a message.\n";
 
 }  // namespace
 
 int cmd_record(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--help", "--isolate"},
+  const Args a(argc, argv, 2, {"--isolate"},
                {"--camera", "--camera-config", "--arm", "--arm-config", "--out", "--script"});
   const grasp_driver_options drivers = driver_options(a);
-  if (a.has("--help")) {
-    std::fputs(kHelp, stdout);
-    return kExitOk;
-  }
   const std::string out = a.require("--out");
   grasp_camera* cam_raw = nullptr;
   check(grasp_camera_open_v2(a.require("--camera").c_str(), config_argument(a, "--camera-config").c_str(), &drivers,

@@ -7,17 +7,7 @@
 namespace cli {
 
 int cmd_simulate(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--help", "--ideal"}, {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed"});
-  if (a.has("--help")) {
-    std::fputs("usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
-               "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
-               "  The paper's training set from the simulator: per object, VIEWS rendered views at\n"
-               "  360°/VIEWS steps and the teacher's demonstrations at every DEMO-STRIDE-th view.\n"
-               "  LIST: comma-separated built-in names and mesh files; --mesh-dir: every mesh of a\n"
-               "  folder (YCB layout NAME/textured.obj). --ideal renders without sensor noise.\n",
-               stdout);
-    return kExitOk;
-  }
+  const Args a(argc, argv, 2, {"--json", "--ideal"}, {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed"});
   const std::string out = a.require("--out");
   std::vector<SimObject> objects = a.has("--mesh-dir") ? objects_from_mesh_dir(a.get("--mesh-dir"))
                                                        : objects_from_list(a.get("--objects", "builtin"));

@@ -9,24 +9,102 @@
 
 namespace {
 
+// Every command: its name, what runs it, a one-line summary (grasp --help) and its usage
+// (grasp COMMAND --help), in one place. A command line is parsed by the command (cli::Args).
 struct Command {
   const char* name;
   int (*run)(int, char**);
   const char* summary;
+  const char* usage;
 };
 
 const Command kCommands[] = {
-    {"demo", cli::cmd_demo, "the main job: the paper's experiments in the simulator, with a report"},
-    {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator"},
-    {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses"},
-    {"train", cli::cmd_train, "train a model on a dataset folder"},
-    {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)"},
-    {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)"},
-    {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object"},
-    {"info", cli::cmd_info, "describe a model file"},
-    {"plugin", cli::cmd_plugin, "plugin check FILE.so: conformance run of a driver"},
-    {"bench", cli::cmd_bench, "the headline performance figures (train, load, orient, memory pass)"},
-    {"version", cli::cmd_version, "library and ABI versions"},
+    {"demo", cli::cmd_demo, "the main job: the paper's experiments in the simulator, with a report",
+     "usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
+     "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
+     "  demonstrations), trains, and runs the paper's experiments — leave-one-out\n"
+     "  classification, random placements, novel objects, rotation errors, end-to-end\n"
+     "  grasp success with IK on the chosen arm, per-stage timing — printing each result\n"
+     "  beside the paper's. Writes report.md, results.json, model.grasp and figures to DIR\n"
+     "  (default grasp-demo). --quick: a reduced run (12 views, fewer trials).\n"
+     "  --mesh-dir DIR: the same experiments on meshes, e.g. data/meshes/ycb\n"
+     "  (NAME/textured.obj folders or *.obj|*.ply|*.stl files); --train LIST (default\n"
+     "  the YCB stand-ins for the paper's six) and --novel LIST (NAME or\n"
+     "  NAME=TRAINING_NAME for a novel object resembling a trained one) choose them.\n"
+     "  Grasps are oriented with layer 3's fit check for the simulated hand\n"
+     "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n"
+     "  --grasp-trials N: end-to-end grasps per object, at N rotations evenly spaced\n"
+     "  (default 10, the paper's; 3 with --quick).\n"},
+    {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator",
+     "usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
+     "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
+     "  The paper's training set from the simulator: per object, VIEWS rendered views at\n"
+     "  360°/VIEWS steps and the teacher's demonstrations at every DEMO-STRIDE-th view.\n"
+     "  LIST: comma-separated built-in names and mesh files; --mesh-dir: every mesh of a\n"
+     "  folder (YCB layout NAME/textured.obj). --ideal renders without sensor noise.\n"},
+    {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses",
+     "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
+     "                    --out DATASET [--script FILE] [--isolate]\n"
+     "  The teaching workflow. Commands, one per line (typed at the prompt, or read from --script):\n"
+     "    class NAME          the object now on the table\n"
+     "    view ALPHA          capture a view of it, rotated ALPHA degrees about the vertical, and put\n"
+     "                        the arm in teach mode\n"
+     "    pose  (or Enter)    record the arm's current tool pose as a demonstration of that view\n"
+     "    joints Q1 .. Qn     move a simulated arm's joints as an operator would (teach mode)\n"
+     "    save                write the dataset so far; quit (or end of input) saves and stops\n"
+     "  Captures must be in base coordinates (give the camera its extrinsics). --isolate runs the\n"
+     "  drivers in child processes: one that crashes or hangs fails the command with a message.\n"},
+    {"train", cli::cmd_train, "train a model on a dataset folder",
+     "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
+     "                   [--folds K] [--seed N] [--json]\n"
+     "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
+     "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
+     "  giving any of --degree/--c/--coef0 fixes them instead.\n"},
+    {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
+     "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
+     "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
+     "  classified by an SVM trained on the others, its rotation estimated among the\n"
+     "  other views of its class); --folds K for K-fold instead.\n"
+     "  With --model: the model scored on every view of the dataset.\n"
+     "  Prints accuracy, the confusion matrix and rotation errors per class.\n"},
+    {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)",
+     "usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
+     "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
+     "                    [--arm PLUGIN [--arm-config F]] [--hand-aperture M [--hand-friction MU]]\n"
+     "                    [--isolate] [--json]\n"
+     "  The approach for grasping the object at --point: class and confidence, rotation α,\n"
+     "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
+     "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n"
+     "  --hand-aperture: layer 3's fit check for a hand that opens M metres (the Barrett:\n"
+     "  0.15), with --hand-friction its pads' μ (grasp_orient_options.hand_*).\n"
+     "  --isolate: the drivers run in child processes (grasp.h, \"Drivers\").\n"},
+    {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object",
+     "usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
+     "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd]\n"
+     "                     [--isolate] [--json]\n"
+     "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
+     "  object isolated near --point (the largest object without it). --out writes the object\n"
+     "  as an organized PCD (other pixels NaN). --isolate runs the camera driver in a child\n"
+     "  process (a driver that crashes or hangs fails the command with a message).\n"},
+    {"info", cli::cmd_info, "describe a model file",
+     "usage: grasp info MODEL [--json]\n  Classes, views, demonstrations and SVM parameters of a model file.\n"},
+    {"plugin", cli::cmd_plugin, "plugin check FILE.so: conformance run of a driver",
+     "usage: grasp plugin check [--config JSON] [--samples N] [--no-motion] [--in-process]\n"
+     "                          [--timeout SECONDS] FILE.so\n"
+     "  The driver conformance run (the same as grasp-plugin-check); each phase runs in a\n"
+     "  child process, so a driver that crashes or hangs is reported, not fatal.\n"},
+    {"bench", cli::cmd_bench, "the headline performance figures (train, load, orient, memory pass)",
+     "usage: grasp bench [--quick] [--calls 30] [--loads 5] [--keep-model FILE] [--json]\n"
+     "  The headline performance figures in one run, through the C ABI: the simulator's\n"
+     "  paper-size training set (6 objects x 36 views, ~24k demonstrations) generated and\n"
+     "  trained (SVM model selection included), the model saved and loaded --loads times,\n"
+     "  and --calls orients on each of six simulated 640x480 frames (after one warm-up\n"
+     "  call each), per stage, against one pass over the same frames' floats. Medians of\n"
+     "  wall and thread-CPU time, with the load average. --quick: a 12-view set and a few\n"
+     "  calls (a smoke test: its figures are not the paper-size ones). Progress on stderr.\n"
+     "  The full suite, with the side-by-side comparisons: make bench (bench/RESULTS.md).\n"},
+    {"version", cli::cmd_version, "library and ABI versions",
+     "usage: grasp version [--json]\n  Library release, ABI major and API version.\n"},
 };
 
 void usage(FILE* out) {
@@ -50,6 +128,11 @@ int main(int argc, char** argv) {
   if (!std::strcmp(argv[1], "--version")) return cli::cmd_version(argc, argv);
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
+    for (int i = 2; i < argc; ++i)
+      if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+        std::fputs(c.usage, stdout);
+        return cli::kExitOk;
+      }
     try {
       return c.run(argc, argv);
     } catch (const cli::UsageError& e) {
