@@ -61,12 +61,10 @@ bench: build
 ASAN_DIR := build-asan
 TSAN_DIR := build-tsan
 # intercept_tls_get_addr=0: up to LLVM 16 (Debian 12 has clang 14) ASan's __tls_get_addr
-# interceptor takes a dynamic TLS block (a dlopen'ed plugin's thread_local) that lands 16 bytes
-# into a page for a pre-2.25 glibc header and reads two words before it as the block's bounds;
-# LeakSanitizer's tracer then crashed (signal 11) at the exit of tests that had passed, on
-# every run in a given memory layout (CI's `grasp record` under /check/work/main). Without the
-# interceptor a dynamic TLS block is still a heap block reachable from the thread's DTV, so it
-# and what it points to are still scanned.
+# interceptor can take a dynamic TLS block (a dlopen'ed plugin's thread_local) for one with a
+# pre-2.25 glibc header and read two words before it as its bounds, crashing LeakSanitizer's
+# tracer at exit. Without the interceptor a dynamic TLS block is still a heap block reachable
+# from the thread's DTV, so it and what it points to are still scanned for leaks.
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:intercept_tls_get_addr=0 \
 	LSAN_OPTIONS=suppressions=$(abspath tests/sanitizers/lsan.supp):print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -85,10 +83,10 @@ test-asan: asan-build
 	  --repeat until-pass:2
 
 # The ASan+UBSan pass of `make test`: every ctest of build-asan/ but the "heavy" ones (the quick
-# demos and `grasp bench`: 900 s and 92 s under ASan, in the simulator's rendering; they run in
-# the plain build). Here and in test-asan a test that fails is run once more: LeakSanitizer's
-# tracer has been seen to crash (signal 11) at the exit of a test that had passed; a real
-# defect fails twice.
+# demos and `grasp bench`, which spend a quarter of an hour and a minute and a half under ASan
+# in the simulator's rendering; they run in the plain build). Here and in test-asan a failing
+# test is run once more, for LeakSanitizer's tracer, which can crash at the exit of a test that
+# passed; a real defect fails twice.
 test-asan-ci: asan-build
 	$(SANITIZER_ENV) ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) \
 	  -E install_find_package_pkgconfig -LE heavy --repeat until-pass:2

@@ -631,9 +631,9 @@ typedef struct grasp_orient_options {
    * When none of those fits either, the nearest is returned and out->fits is 0. The cloud is
    * one view, so a fit is necessary, not sufficient, for a grasp. Up to 16384 of the
    * object's points are read (all of them on a 640x480 frame); a normal is computed only for
-   * a point in a contact patch. Cost, grasp_bench's BM_ApproachFitCheck: ~0.2 ms a call
-   * for the Barrett (1.5 tried on average), ~1.8 ms when nothing fits (62 tried; a 2 cm
-   * aperture). All metres. */
+   * a point in a contact patch. Its cost is grasp_bench's BM_ApproachFitCheck
+   * (bench/RESULTS.md): a fraction of a millisecond when the first candidates fit, more when
+   * nothing fits and every candidate and turn is tried. All metres. */
   double hand_aperture;      /* widest object the open hand passes around; 0 (default): off */
   double hand_finger_length; /* palm face to finger tips; 0: 0.07 */
   double hand_finger_width;  /* a finger plate's width along the tool x; 0: 0.025 */
@@ -785,8 +785,8 @@ GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);
  * Thread safety: must not overlap any other call on the same context.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (cannot open or read), GRASP_E_CORRUPT
  *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format,
- *         or format 1: models written before 2026-12-13, whose layer-1 features were taken on
- *         the pixel grid instead of the canonical view — train them again from their dataset),
+ *         or format 1, whose layer-1 features were taken on the pixel grid instead of the
+ *         canonical view: train such a model again from its dataset),
  *         GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_model_load(grasp_ctx *ctx, const char *path);
 

@@ -69,8 +69,8 @@ typedef struct grasp_sim_builtin_info {
                               n ≥ 1 a turn by 360°/n maps it onto itself (1: asymmetric).
                               2 also for a body that a half turn maps onto itself while a
                               small part does not (the detergent jug's handle and cap): the
-                              paper's "partially symmetric" objects (Fig. 9). Formerly a
-                              reserved field, always 0 */
+                              paper's "partially symmetric" objects (Fig. 9). API minor 2:
+                              a library of minor 1 leaves it 0 */
 } grasp_sim_builtin_info;
 
 #define GRASP_SIM_BUILTIN_INFO_INIT {sizeof(grasp_sim_builtin_info), 0, NULL, NULL, 0, 0}

@@ -61,9 +61,9 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
 
 // How far the palm face can move along +z before it touches the object: the smallest tool-
 // frame z of the object's surface over the palm face (palm_width x (max_aperture + 2
-// finger_thickness)), exact over the mesh's triangles; +inf when nothing is ahead of the palm.
-// (It sampled a 3 x 9 grid of lines until 2026-12-13: a rim or an edge between the lines was
-// missed, and a guarded approach could stop with the palm already inside the object.)
+// finger_thickness)), exact over the mesh's triangles (a grid of sampled lines misses a rim or
+// an edge between them, and a guarded approach could then stop with the palm inside the
+// object); +inf when nothing is ahead of the palm.
 double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
 
 // A guarded approach: the pose slid along its own z axis so that the palm face stops `standoff`
