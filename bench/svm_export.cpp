@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
       std::ofstream pf(out + "/params.txt");
       pf.precision(17);
       pf << n << ' ' << d << ' ' << p.degree << ' ' << p.c << ' ' << p.coef0 << ' ' << p.gamma << '\n';
+      if (!f || !l || !pf) {
+        std::fprintf(stderr, "%s: cannot write into %s (it must be an existing folder)\n", argv[0], out.c_str());
+        return 1;
+      }
     }
     grasp::SvmOptions opt;
     opt.select = false;
