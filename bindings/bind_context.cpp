@@ -135,13 +135,20 @@ also while another thread trains it (each call uses the model current when it st
 
 }  // namespace
 
-void bind_context(py::module_& m) {
+namespace {
+
+// Scoring helpers shared with grasp.eval.
+void bind_evaluation(py::module_& m) {
   m.def("rotation_error", py::vectorize(&rotation_error), py::arg("estimate"), py::arg("truth"), py::arg("symmetry"),
         R"doc(
 The error of rotation estimates about the vertical, radians in [0, π/symmetry] (element-wise
 over arrays): turns by 2π/symmetry count as none; −1 for symmetry 0 (a solid of revolution).
 grasp.eval.rotation_error wraps it.
 )doc");
+}
+
+// What training and model selection report.
+void bind_reports(py::module_& m) {
   py::class_<SvmReport>(m, "SvmReport", "What SVM model selection found.")
       .def_readonly("chosen", &SvmReport::chosen, "The kernel parameters used (SvmParams).")
       .def_readonly("cv_accuracy", &SvmReport::cv_accuracy,
@@ -166,7 +173,10 @@ grasp.eval.rotation_error wraps it.
                std::to_string(r.demonstrations) + " demonstrations, cv_accuracy " +
                std::to_string(r.svm.cv_accuracy) + ")";
       });
+}
 
+// What a trained model holds.
+void bind_model_info(py::module_& m) {
   py::class_<PyModelInfo>(m, "ModelInfo", "What a trained model holds.")
       .def_readonly("classes", &PyModelInfo::classes)
       .def_readonly("views", &PyModelInfo::views)
@@ -183,7 +193,10 @@ grasp.eval.rotation_error wraps it.
                std::to_string(i.demonstrations) + " demonstrations, grid " + std::to_string(i.grid_size) +
                ", degree " + std::to_string(i.svm.degree) + ")";
       });
+}
 
+// The result of Context.orient.
+void bind_orient_result(py::module_& m) {
   py::class_<PyOrientResult>(m, "OrientResult", R"doc(
 The result of Context.orient. Angles in radians, lengths in metres, vectors and matrices as
 numpy float64 arrays in the frame's coordinates, times in seconds.
@@ -282,7 +295,10 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                ", alpha_g " + std::to_string(o.r.alpha_g) + ", demonstration " +
                std::to_string(o.r.approach.demonstration) + ")";
       });
+}
 
+// The result of Context.preprocess (step 1 alone).
+void bind_preprocess_result(py::module_& m) {
   py::class_<PyPreprocessResult>(m, "PreprocessResult", R"doc(
 Step 1 alone: what table removal, isolation and the outlier rule kept. Coordinates are the
 frame's own (metres).
@@ -311,7 +327,10 @@ frame's own (metres).
         return "PreprocessResult(measured " + std::to_string(r.measured) + ", kept " +
                std::to_string(r.pixels.shape(0)) + ")";
       });
+}
 
+// The per-view results of Context.cross_validate.
+void bind_cross_validation(py::module_& m) {
   py::class_<PyCrossValidation>(m, "CrossValidation", R"doc(
 Per-view results of Context.cross_validate (numpy arrays, one entry per dataset view).
 )doc")
@@ -328,7 +347,118 @@ Per-view results of Context.cross_validate (numpy arrays, one entry per dataset 
       .def("__repr__", [](const PyCrossValidation& c) {
         return "CrossValidation(" + std::to_string(c.folds) + " folds, accuracy " + std::to_string(c.accuracy) + ")";
       });
+}
 
+// Context: train, orient, preprocess, cross-validate, save and load.
+// Context.train (its docstring below).
+auto context_train(PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options, const py::object& progress) {
+  const TrainOptions to = options.value_or(TrainOptions());
+  ProgressBridge bridge(progress);
+  TrainReport report;
+  bridge.run([&] {
+    auto mdl = train(ds, to, c.impl.options().seed,
+                     [&](TrainStage s, double f) { return bridge.report(int(s), f); }, &report);
+    c.replace(std::move(mdl));
+    if (c.impl.logs(LogLevel::kInfo))
+      c.impl.log(LogLevel::kInfo, "train: " + std::to_string(report.classes) + " classes, " +
+                                      std::to_string(report.views) + " views, " +
+                                      std::to_string(report.demonstrations) + " demonstrations");
+  });
+  return report;
+}
+
+// Context.orient (its docstring below).
+auto context_orient(const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point, const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position, const std::optional<HandFit>& hand) {
+  const PyFrame f = frame.get();
+  const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
+  const auto mdl = c.trained();
+  const OrientOptions oo = orient_options(arm, ik_seed ? ik_seed->data() : nullptr,
+                                          ik_seed ? ik_seed->size() : 0, paper_position,
+                                          hand ? *hand : HandFit{});
+  PyOrientResult out;
+  {
+    py::gil_scoped_release nogil;
+    thread_local OrientWorkspace ws;
+    orient(*mdl, f.view(), gp, oo, ws, out.r);
+    out.kept_points = uint32_t(ws.object.points.size());
+  }
+  out.class_name = mdl->class_names[out.r.class_id];
+  out.has_arm = arm != nullptr;
+  return out;
+}
+
+// Context.preprocess (its docstring below).
+auto context_preprocess(const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point, const std::optional<PreprocessOptions>& options) {
+  const PyFrame f = frame.get();
+  const FrameRef& view = f.view();
+  PreprocessOptions po;
+  const auto mdl = c.current();
+  if (options) po = *options;
+  else if (mdl) po = mdl->options.preprocess;
+  Eigen::Vector3d gp;
+  if (grasp_point) gp = grasp_point_arg(*grasp_point);
+  PreprocessResult r;
+  {
+    py::gil_scoped_release nogil;
+    thread_local PreprocessWorkspace ws;
+    preprocess(view, grasp_point ? &gp : nullptr, po, c.impl.options().seed, ws, r);
+    // Points back into the frame's coordinates.
+    const Eigen::Isometry3f in_from_w = r.working_from_input.inverse().cast<float>();
+    if (!r.working_from_input.isApprox(Eigen::Isometry3d::Identity()))
+      for (auto& p : r.points) p = in_from_w * p;
+  }
+  PyPreprocessResult o;
+  o.measured = r.measured;
+  o.removed_table = r.removed_table;
+  o.removed_isolation = r.removed_isolation;
+  o.removed_outliers = r.removed_outliers;
+  o.neighbourhoods_tried = r.neighbourhoods_tried;
+  o.truncated = r.truncated;
+  o.border_fraction = r.border_fraction;
+  o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
+  const Eigen::Vector4d plane = table_plane_in_input(r);
+  o.table_plane = owned_array(std::vector<double>{plane[0], plane[1], plane[2], plane[3]}, {4});
+  o.object_mean = matrix_copy<3, 1>(object_mean_in_input(r));
+  o.working_from_frame = matrix_copy<4, 4>(r.working_from_input.matrix());
+  auto* mask = new std::vector<uint8_t>(view.pixel_count(), 0);
+  for (uint32_t px : r.pixels) (*mask)[px] = 1;
+  py::capsule mask_owner(mask, [](void* p) { delete static_cast<std::vector<uint8_t>*>(p); });
+  o.mask = py::array(py::dtype::of<bool>(), {py::ssize_t(view.height()), py::ssize_t(view.width())},
+                     mask->data(), mask_owner);
+  const auto kept = py::ssize_t(r.pixels.size());
+  o.pixels = owned_array(std::move(r.pixels), {kept});
+  std::vector<float> pts(size_t(kept) * 3);
+  for (py::ssize_t i = 0; i < kept; ++i)
+    for (int k = 0; k < 3; ++k) pts[size_t(i) * 3 + size_t(k)] = r.points[size_t(i)][k];
+  o.points = owned_array(std::move(pts), {kept, 3});
+  return o;
+}
+
+// Context.cross_validate (its docstring below).
+auto context_cross_validate(const PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options, uint32_t folds, const py::object& progress) {
+  const TrainOptions to = options.value_or(TrainOptions());
+  ProgressBridge bridge(progress);
+  CrossValidation cv;
+  const py::object stage = py::cast(TrainStage::kClassifier);
+  bridge.run([&] {
+    cv = cross_validate(ds, to, c.impl.options().seed, folds,
+                        [&](double f) { return bridge.report(stage, f); });
+  });
+  PyCrossValidation o;
+  o.folds = cv.folds;
+  o.accuracy = cv.accuracy();
+  o.params = cv.params;
+  for (size_t i = 0; i < ds.class_count(); ++i) o.class_names.push_back(ds.class_name(i));
+  const auto n = py::ssize_t(cv.true_class.size());
+  o.true_class = owned_array(std::move(cv.true_class), {n});
+  o.predicted_class = owned_array(std::move(cv.predicted_class), {n});
+  o.confidence = owned_array(std::move(cv.confidence), {n});
+  o.true_alpha = owned_array(std::move(cv.true_alpha), {n});
+  o.estimated_alpha = owned_array(std::move(cv.estimated_alpha), {n});
+  return o;
+}
+
+void bind_context_class(py::module_& m) {
   py::class_<PyContext>(m, "Context", R"doc(
 A context holds one trained model and the options it was created with: the object every
 operation of the library goes through (the C ABI's grasp_ctx).
@@ -383,22 +513,7 @@ Args:
         i.class_names = mdl->class_names;
         return i;
       }, "Describe the model (ModelInfo). Raises NotTrainedError when untrained.")
-      .def("train", [](PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options,
-                       const py::object& progress) {
-             const TrainOptions to = options.value_or(TrainOptions());
-             ProgressBridge bridge(progress);
-             TrainReport report;
-             bridge.run([&] {
-               auto mdl = train(ds, to, c.impl.options().seed,
-                                [&](TrainStage s, double f) { return bridge.report(int(s), f); }, &report);
-               c.replace(std::move(mdl));
-               if (c.impl.logs(LogLevel::kInfo))
-                 c.impl.log(LogLevel::kInfo, "train: " + std::to_string(report.classes) + " classes, " +
-                                                 std::to_string(report.views) + " views, " +
-                                                 std::to_string(report.demonstrations) + " demonstrations");
-             });
-             return report;
-           }, py::arg("dataset"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+      .def("train", &context_train, py::arg("dataset"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
            R"doc(
 Train the context on a dataset; the new model replaces the previous one.
 
@@ -426,73 +541,9 @@ Raises:
 
 Releases the GIL while it runs.
 )doc")
-      .def("orient", [](const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point,
-                        const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position,
-                        const std::optional<HandFit>& hand) {
-             const PyFrame f = frame.get();
-             const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
-             const auto mdl = c.trained();
-             const OrientOptions oo = orient_options(arm, ik_seed ? ik_seed->data() : nullptr,
-                                                     ik_seed ? ik_seed->size() : 0, paper_position,
-                                                     hand ? *hand : HandFit{});
-             PyOrientResult out;
-             {
-               py::gil_scoped_release nogil;
-               thread_local OrientWorkspace ws;
-               orient(*mdl, f.view(), gp, oo, ws, out.r);
-               out.kept_points = uint32_t(ws.object.points.size());
-             }
-             out.class_name = mdl->class_names[out.r.class_id];
-             out.has_arm = arm != nullptr;
-             return out;
-           }, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
+      .def("orient", &context_orient, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
            py::arg("paper_position") = false, py::arg("hand") = py::none(), kOrientDoc)
-      .def("preprocess", [](const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point,
-                            const std::optional<PreprocessOptions>& options) {
-             const PyFrame f = frame.get();
-             const FrameRef& view = f.view();
-             PreprocessOptions po;
-             const auto mdl = c.current();
-             if (options) po = *options;
-             else if (mdl) po = mdl->options.preprocess;
-             Eigen::Vector3d gp;
-             if (grasp_point) gp = grasp_point_arg(*grasp_point);
-             PreprocessResult r;
-             {
-               py::gil_scoped_release nogil;
-               thread_local PreprocessWorkspace ws;
-               preprocess(view, grasp_point ? &gp : nullptr, po, c.impl.options().seed, ws, r);
-               // Points back into the frame's coordinates.
-               const Eigen::Isometry3f in_from_w = r.working_from_input.inverse().cast<float>();
-               if (!r.working_from_input.isApprox(Eigen::Isometry3d::Identity()))
-                 for (auto& p : r.points) p = in_from_w * p;
-             }
-             PyPreprocessResult o;
-             o.measured = r.measured;
-             o.removed_table = r.removed_table;
-             o.removed_isolation = r.removed_isolation;
-             o.removed_outliers = r.removed_outliers;
-             o.neighbourhoods_tried = r.neighbourhoods_tried;
-             o.truncated = r.truncated;
-             o.border_fraction = r.border_fraction;
-             o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
-             const Eigen::Vector4d plane = table_plane_in_input(r);
-             o.table_plane = owned_array(std::vector<double>{plane[0], plane[1], plane[2], plane[3]}, {4});
-             o.object_mean = matrix_copy<3, 1>(object_mean_in_input(r));
-             o.working_from_frame = matrix_copy<4, 4>(r.working_from_input.matrix());
-             auto* mask = new std::vector<uint8_t>(view.pixel_count(), 0);
-             for (uint32_t px : r.pixels) (*mask)[px] = 1;
-             py::capsule mask_owner(mask, [](void* p) { delete static_cast<std::vector<uint8_t>*>(p); });
-             o.mask = py::array(py::dtype::of<bool>(), {py::ssize_t(view.height()), py::ssize_t(view.width())},
-                                mask->data(), mask_owner);
-             const auto kept = py::ssize_t(r.pixels.size());
-             o.pixels = owned_array(std::move(r.pixels), {kept});
-             std::vector<float> pts(size_t(kept) * 3);
-             for (py::ssize_t i = 0; i < kept; ++i)
-               for (int k = 0; k < 3; ++k) pts[size_t(i) * 3 + size_t(k)] = r.points[size_t(i)][k];
-             o.points = owned_array(std::move(pts), {kept, 3});
-             return o;
-           }, py::arg("frame"), py::arg("grasp_point") = py::none(), py::arg("options") = py::none(), R"doc(
+      .def("preprocess", &context_preprocess, py::arg("frame"), py::arg("grasp_point") = py::none(), py::arg("options") = py::none(), R"doc(
 Run step 1 of the pipeline alone: table removal, isolation of the object nearest grasp_point
 (the largest object when None) and the IQR outlier rule.
 
@@ -510,29 +561,7 @@ Raises:
 
 Releases the GIL; may run concurrently with orient calls.
 )doc")
-      .def("cross_validate", [](const PyContext& c, const Dataset& ds, const std::optional<TrainOptions>& options,
-                                uint32_t folds, const py::object& progress) {
-             const TrainOptions to = options.value_or(TrainOptions());
-             ProgressBridge bridge(progress);
-             CrossValidation cv;
-             const py::object stage = py::cast(TrainStage::kClassifier);
-             bridge.run([&] {
-               cv = cross_validate(ds, to, c.impl.options().seed, folds,
-                                   [&](double f) { return bridge.report(stage, f); });
-             });
-             PyCrossValidation o;
-             o.folds = cv.folds;
-             o.accuracy = cv.accuracy();
-             o.params = cv.params;
-             for (size_t i = 0; i < ds.class_count(); ++i) o.class_names.push_back(ds.class_name(i));
-             const auto n = py::ssize_t(cv.true_class.size());
-             o.true_class = owned_array(std::move(cv.true_class), {n});
-             o.predicted_class = owned_array(std::move(cv.predicted_class), {n});
-             o.confidence = owned_array(std::move(cv.confidence), {n});
-             o.true_alpha = owned_array(std::move(cv.true_alpha), {n});
-             o.estimated_alpha = owned_array(std::move(cv.estimated_alpha), {n});
-             return o;
-           }, py::arg("dataset"), py::arg("options") = py::none(), py::arg("folds") = 0,
+      .def("cross_validate", &context_cross_validate, py::arg("dataset"), py::arg("options") = py::none(), py::arg("folds") = 0,
            py::arg("progress") = py::none(), R"doc(
 The paper's leave-one-out protocol on a labelled dataset (classification, Table 2; rotation,
 Fig. 9). Views are preprocessed once; SVM parameters are chosen once on the whole dataset and
@@ -581,6 +610,19 @@ Raises:
         return std::string("Context(seed ") + std::to_string(c.impl.options().seed) +
                (mdl ? ", trained: " + std::to_string(mdl->class_count()) + " classes)" : ", untrained)");
       });
+}
+
+}  // namespace
+
+// In dependency order: results before the Context that returns them.
+void bind_context(py::module_& m) {
+  bind_evaluation(m);
+  bind_reports(m);
+  bind_model_info(m);
+  bind_orient_result(m);
+  bind_preprocess_result(m);
+  bind_cross_validation(m);
+  bind_context_class(m);
 }
 
 }  // namespace grasp::py_bind
