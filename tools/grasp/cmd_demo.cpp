@@ -285,190 +285,195 @@ constexpr double kInView = 0.75;
 const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_wide", "no_contact",
                               "too_thin", "friction_cone"};
 
-}  // namespace
+// What `grasp demo` was asked to do.
+struct DemoOptions {
+  bool quick = false, fit_check = true, json = false;
+  int grasp_trials = 10;
+  std::string out, arm_name, sim_arm;
+  std::string mesh_dir, train, novel;  // mesh_dir "": the built-in objects
+  uint64_t seed = 1;
+};
 
-int cmd_demo(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
-  const bool quick = a.has("--quick");
-  const bool fit_check = !a.has("--no-fit-check");
-  const int grasp_trials = int(a.integer("--grasp-trials", quick ? 3 : 10));
-  if (grasp_trials < 1 || grasp_trials > 360) throw UsageError("--grasp-trials is 1..360");
-  const std::string out = a.get("--out", "grasp-demo");
-  const std::string arm_name = a.get("--arm", "wam7");
-  const uint64_t seed = uint64_t(a.integer("--seed", 1));
-  const std::map<std::string, std::string> sim_arm = {{"wam7", "wam"}, {"panda", "panda"}, {"ur5", "ur5"}};
-  if (!sim_arm.count(arm_name)) throw UsageError("--arm is wam7, panda or ur5");
-  if (::mkdir(out.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + out);
-  const auto t_start = std::chrono::steady_clock::now();
-  auto log = [&](const char* what) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::fprintf(stderr, "[%6.1f s] %s\n", s, what);
-  };
-  nlohmann::json results;
-  results["quick"] = quick;
-  results["arm"] = arm_name;
-  results["seed"] = seed;
-  results["fit_check"] = fit_check;
+// The objects `opt` names.
+ObjectSets object_sets(const DemoOptions& opt) {
+  return opt.mesh_dir.empty() ? builtin_sets() : mesh_sets(opt.mesh_dir, opt.train, opt.novel);
+}
 
-  // ---- training set and model -------------------------------------------------------------
-  log("simulating the training set");
-  ObjectSets sets = a.has("--mesh-dir") ? mesh_sets(a.get("--mesh-dir"), a.get("--train", kYcbTrain), a.get("--novel", kYcbNovel))
-                                        : builtin_sets();
-  if (!a.has("--mesh-dir") && (a.has("--train") || a.has("--novel"))) throw UsageError("--train and --novel need --mesh-dir");
-  results["objects"] = a.has("--mesh-dir") ? a.get("--mesh-dir") : std::string("builtin");
-  const std::vector<SimObject>& train_objects = sets.train;
-  const std::vector<std::string>& train_names = sets.train_names;
+// The training set (one dataset of simulated views and demonstrations) and the model trained on
+// it, with what the experiments need to know of both.
+struct Trained {
+  Dataset ds;
+  Ctx ctx;
+  uint32_t views = 0;          // in the dataset
+  uint32_t view_count = 0;     // views per object (one every 360°/view_count)
+  std::vector<std::string> class_names;
+};
+
+// Seconds since `start`.
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Share of rotation errors within one view step (the true view or a neighbour); null when no
+// object of the kind was in the run.
+nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
+  if (errors_deg.empty()) return nlohmann::json();
+  size_t k = 0;
+  for (double e : errors_deg) k += e < 1.5 * step_deg;
+  return nlohmann::json(double(k) / double(errors_deg.size()));
+}
+
+// Simulates the training set of `sets.train`. Writes results["training_set"].
+Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, nlohmann::json& results) {
   std::vector<const grasp_sim_object*> ptrs;
-  for (const auto& o : train_objects) ptrs.push_back(o.get());
+  for (const auto& o : sets.train) ptrs.push_back(o.get());
   grasp_sim_scene_options scene_options = GRASP_SIM_SCENE_OPTIONS_INIT;
-  scene_options.arm = sim_arm.at(arm_name).c_str();
+  scene_options.arm = opt.sim_arm.c_str();
   grasp_sim_dataset_options so = GRASP_SIM_DATASET_OPTIONS_INIT;
-  so.seed = seed;
+  so.seed = opt.seed;
   so.scene = &scene_options;
-  if (quick) {
+  if (opt.quick) {
     so.view_count = 12;
     so.demo_stride = 1;
     so.demo_scale = 0.25;
   }
   grasp_dataset* raw = nullptr;
   check(grasp_dataset_create(&raw), "dataset");
-  Dataset ds(raw);
-  uint32_t n_views = 0, n_demos = 0;
-  check(grasp_sim_generate_dataset(ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &n_views, &n_demos),
+  Trained t{Dataset(raw), Ctx(), 0, so.view_count, {}};
+  uint32_t n_demos = 0;
+  check(grasp_sim_generate_dataset(t.ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &t.views, &n_demos),
         "simulating the training set");
-  results["training_set"] = {{"objects", train_names}, {"views", n_views}, {"demonstrations", n_demos},
+  results["training_set"] = {{"objects", sets.train_names}, {"views", t.views}, {"demonstrations", n_demos},
                              {"paper", {{"views", paper::kViews}, {"demonstrations", paper::kDemonstrations}}}};
+  return t;
+}
 
-  log("training");
-  Ctx ctx = make_context(seed);
+// Trains t.ctx on t.ds and saves the model as OUT/model.grasp. Writes results["training"].
+void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
+  t.ctx = make_context(opt.seed);
   const auto t_train = std::chrono::steady_clock::now();
-  check(grasp_train(ctx.get(), ds.get(), nullptr, nullptr, nullptr), "training");
-  const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_train).count();
-  check(grasp_model_save(ctx.get(), (out + "/model.grasp").c_str()), "saving the model");
+  check(grasp_train(t.ctx.get(), t.ds.get(), nullptr, nullptr, nullptr), "training");
+  const double train_s = seconds_since(t_train);
+  check(grasp_model_save(t.ctx.get(), (opt.out + "/model.grasp").c_str()), "saving the model");
   grasp_model_info info = {};
   info.struct_size = sizeof info;
-  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  check(grasp_ctx_model_info(t.ctx.get(), &info), "model info");
   results["training"] = {{"seconds", train_s}, {"svm_degree", info.svm_degree}, {"svm_c", info.svm_c},
                          {"svm_coef0", info.svm_coef0}, {"cv_accuracy", info.cv_accuracy},
                          {"support_vectors", info.support_vectors}};
-  const uint32_t classes = info.classes;
-  std::vector<std::string> class_names;
-  for (uint32_t c = 0; c < classes; ++c) {
+  for (uint32_t c = 0; c < info.classes; ++c) {
     const char* n = nullptr;
-    check(grasp_ctx_class_name(ctx.get(), c, &n), "class");
-    class_names.push_back(n);
+    check(grasp_ctx_class_name(t.ctx.get(), c, &n), "class");
+    t.class_names.push_back(n);
   }
+}
 
-  // ---- 1 and 4: leave-one-out classification and rotation ---------------------------------
-  log("leave-one-out");
-  std::vector<uint32_t> predicted(n_views);
-  std::vector<double> estimated(n_views);
+// Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
+// each view is given by the others. Writes results["leave_one_out"] and results["rotation"].
+void leave_one_out(const Trained& t, nlohmann::json& results) {
+  const uint32_t classes = uint32_t(t.class_names.size());
+  std::vector<uint32_t> predicted(t.views);
+  std::vector<double> estimated(t.views);
   grasp_cv_result cv = {};
   cv.struct_size = sizeof cv;
-  check(grasp_cross_validate(ctx.get(), ds.get(), nullptr, 0, predicted.data(), nullptr, estimated.data(), &cv,
+  check(grasp_cross_validate(t.ctx.get(), t.ds.get(), nullptr, 0, predicted.data(), nullptr, estimated.data(), &cv,
                              nullptr, nullptr),
         "leave-one-out");
-  std::vector<std::vector<uint32_t>> loo_confusion(classes, std::vector<uint32_t>(classes, 0));
+  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes, 0));
   std::vector<double> rot_asym, rot_partial;
-  nlohmann::json rot_per_class = nlohmann::json::object();
-  {
-    std::map<std::string, std::vector<double>> per;
-    for (uint32_t i = 0; i < n_views; ++i) {
-      uint32_t c = 0;
-      double alpha = 0;
-      check(grasp_dataset_get_view(ds.get(), i, &c, &alpha, nullptr), "view");
-      ++loo_confusion[c][predicted[i]];
-      const double e = rotation_error_deg(class_names[c], estimated[i], alpha);
-      if (e < 0) continue;
-      per[class_names[c]].push_back(e);
-      (symmetry_order(class_names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
-    }
-    for (auto& [name, v] : per) rot_per_class[name] = v;
+  std::map<std::string, std::vector<double>> per_class;
+  for (uint32_t i = 0; i < t.views; ++i) {
+    uint32_t c = 0;
+    double alpha = 0;
+    check(grasp_dataset_get_view(t.ds.get(), i, &c, &alpha, nullptr), "view");
+    ++confusion[c][predicted[i]];
+    const double e = rotation_error_deg(t.class_names[c], estimated[i], alpha);
+    if (e < 0) continue;
+    per_class[t.class_names[c]].push_back(e);
+    (symmetry_order(t.class_names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
   }
-  const double step_deg = 360.0 / so.view_count;
-  // Share of errors within one step; null when no object of the kind was in the run.
-  auto within_step = [&](const std::vector<double>& v) {
-    if (v.empty()) return nlohmann::json();
-    size_t k = 0;
-    for (double e : v) k += e < 1.5 * step_deg;  // the true view or a neighbour
-    return nlohmann::json(double(k) / double(v.size()));
-  };
-  results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", loo_confusion}, {"classes", class_names},
+  nlohmann::json rot_per_class = nlohmann::json::object();
+  for (auto& [name, v] : per_class) rot_per_class[name] = v;
+  const double step_deg = 360.0 / t.view_count;
+  results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", confusion}, {"classes", t.class_names},
                               {"paper", paper::kLeaveOneOutAccuracy}, {"target", paper::target::kLeaveOneOutAccuracy}};
   results["rotation"] = {{"step_deg", step_deg},
-                         {"asymmetric_within_one_step", within_step(rot_asym)},
-                         {"partially_symmetric_within_one_step", within_step(rot_partial)},
+                         {"asymmetric_within_one_step", within_step(rot_asym, step_deg)},
+                         {"partially_symmetric_within_one_step", within_step(rot_partial, step_deg)},
                          {"errors_deg", rot_per_class},
                          {"paper", {{"asymmetric", paper::kRotationAsymmetric},
                                     {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
                          {"target", {{"asymmetric", paper::target::kRotationAsymmetric},
                                      {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
+}
 
-  // ---- the arm -------------------------------------------------------------------------------
-  World world(sim_arm.at(arm_name));
-  const char* preset = nullptr;
-  double base[16];
-  check(grasp_sim_scene_arm(world.scene(), &preset, base), "arm placement");
-  nlohmann::json arm_config = {{"preset", arm_name}, {"base", std::vector<double>(base, base + 16)}};
-  grasp_arm* arm_raw = nullptr;
-  check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
-  Arm arm(arm_raw);
+// What one trial came to.
+struct Trial {
+  bool oriented = false;
+  std::string cls;
+  double alpha_g = 0;
+  uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
+  double fit_width = 0, fit_yaw = 0;
+  int ik = GRASP_E_INTERNAL;
+  int grasp = -1;
+  std::string failure;
+  bool out_of_view = false;  // fewer than kInView of the object's pixels measured
+  double p_g[3] = {0, 0, 0};
+  uint32_t pixel = 0;
+};
 
-  Timings timings;
-  Lcg rng{seed * 7919 + 17};
-  std::vector<Snapshot> snapshots;
-  grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
-  check(grasp_sim_scene_get_camera(world.scene(), &camera), "camera");
+// Runs trials in one simulated scene with the trained model and the simulated arm: render,
+// orient (with IK), and where asked execute the pose in the simulator and check the grasp. One
+// generator draws every placement and noise seed, so a run is a function of --seed.
+class TrialRunner {
+ public:
+  TrialRunner(const DemoOptions& opt, grasp_ctx* ctx) : ctx_(ctx), fit_check_(opt.fit_check), world_(opt.sim_arm), rng_{opt.seed * 7919 + 17} {
+    const char* preset = nullptr;
+    double base[16];
+    check(grasp_sim_scene_arm(world_.scene(), &preset, base), "arm placement");
+    const nlohmann::json arm_config = {{"preset", opt.arm_name}, {"base", std::vector<double>(base, base + 16)}};
+    grasp_arm* arm_raw = nullptr;
+    check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
+    arm_.reset(arm_raw);
+    check(grasp_sim_scene_get_camera(world_.scene(), &camera_), "camera");
+  }
 
-  // The hand grasps are executed and checked with (NULL in the grasp_sim_* calls below).
-  const grasp_sim_hand hand = GRASP_SIM_HAND_INIT;
-  // One trial: render, orient (with IK), execute the pose in the simulator, check the grasp.
-  struct Trial {
-    bool oriented = false;
-    std::string cls;
-    double alpha_g = 0;
-    uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
-    double fit_width = 0, fit_yaw = 0;
-    int ik = GRASP_E_INTERNAL;
-    int grasp = -1;
-    std::string failure;
-    bool out_of_view = false;  // fewer than kInView of the object's pixels measured
-    double p_g[3] = {0, 0, 0};
-    uint32_t pixel = 0;
-  };
-  auto run_trial = [&](const grasp_sim_object* object, double x, double y, double theta, bool execute,
-                       const std::string& snapshot_name = "", bool need_view = false) {
+  // The object at (x, y) m turned by theta rad. `execute`: with IK, executed and checked.
+  // `snapshot_name`: keep a picture of the executed trial under that caption. `need_view`: give
+  // up (out_of_view) when fewer than kInView of the object's pixels are measured.
+  Trial run(const grasp_sim_object* object, double x, double y, double theta, bool execute,
+            const std::string& snapshot_name = "", bool need_view = false) {
     Trial t;
-    grasp_frame f = world.render(object, x, y, theta, rng.s);
-    if (need_view && world.measured_share(f) < kInView) {
+    grasp_frame f = world_.render(object, x, y, theta, rng_.s);
+    if (need_view && world_.measured_share(f) < kInView) {
       t.out_of_view = true;
       t.failure = "outside the stereo view";
       return t;
     }
     double p[3];
     uint32_t pixel = 0;
-    if (!world.grasp_point(f, p, &pixel)) {
+    if (!world_.grasp_point(f, p, &pixel)) {
       t.failure = "object not visible";
       return t;
     }
     std::copy(p, p + 3, t.p_g);
     t.pixel = pixel;
     grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
-    oo.arm = execute ? arm.get() : nullptr;
-    if (fit_check) {  // the hand the grasps are checked with (grasp_sim_check_grasp's default)
-      oo.hand_aperture = hand.max_aperture;
-      oo.hand_finger_length = hand.finger_length;
-      oo.hand_finger_width = hand.finger_width;
-      oo.hand_palm_width = hand.palm_width;
-      oo.hand_friction = hand.friction;
+    oo.arm = execute ? arm_.get() : nullptr;
+    if (fit_check_) {  // the hand the grasps are checked with (grasp_sim_check_grasp's default)
+      oo.hand_aperture = hand_.max_aperture;
+      oo.hand_finger_length = hand_.finger_length;
+      oo.hand_finger_width = hand_.finger_width;
+      oo.hand_palm_width = hand_.palm_width;
+      oo.hand_friction = hand_.friction;
     }
     grasp_orient_result r = {};
     r.struct_size = sizeof r;
-    if (grasp_orient(ctx.get(), &f, p, &oo, &r) != GRASP_OK) {
+    if (grasp_orient(ctx_, &f, p, &oo, &r) != GRASP_OK) {
       t.failure = grasp_error_message();
       return t;
     }
-    timings.add(r);
+    timings_.add(r);
     t.oriented = true;
     t.cls = r.class_name;
     t.alpha_g = r.alpha_g;
@@ -480,191 +485,266 @@ int cmd_demo(int argc, char** argv) {
     t.ik = r.ik_status;
     double exec_pose[16];
     grasp_sim_grasp_result g = GRASP_SIM_GRASP_RESULT_INIT;
-    if (grasp_sim_approach(world.scene(), nullptr, r.pose, 0.005, exec_pose) != GRASP_OK) {
+    if (grasp_sim_approach(world_.scene(), nullptr, r.pose, 0.005, exec_pose) != GRASP_OK) {
       t.failure = "approach misses the object";
-    } else if (grasp_sim_check_grasp(world.scene(), nullptr, exec_pose, &g) != GRASP_OK) {
+    } else if (grasp_sim_check_grasp(world_.scene(), nullptr, exec_pose, &g) != GRASP_OK) {
       t.failure = grasp_error_message();
     } else {
       t.grasp = g.reason;
       if (g.reason != GRASP_SIM_GRASP_OK) t.failure = g.message;
     }
     if (t.ik != GRASP_OK && t.failure.empty()) t.failure = "unreachable for the arm";
-    if (!snapshot_name.empty()) {
-      Snapshot snap;
-      snap.width = world.width();
-      snap.height = world.height();
-      snap.rgb = world.rgb();
-      snap.fx = camera.fx;
-      snap.fy = camera.fy;
-      snap.cx = camera.cx;
-      snap.cy = camera.cy;
-      std::copy(camera.pose, camera.pose + 16, snap.camera_pose);
-      std::copy(r.pose, r.pose + 16, snap.tool_pose);
-      std::string why = t.failure.empty() ? "grasp holds" : t.failure;
-      if (why.size() > 34) why = why.substr(0, 31) + "...";
-      snap.caption = snapshot_name + " -> " + t.cls + ": " + why;
-      snapshots.push_back(std::move(snap));
-    }
+    if (!snapshot_name.empty()) keep_snapshot(snapshot_name, t, r.pose);
     return t;
-  };
+  }
 
   // A random placement on the table in front of the robot (x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m,
-  // any θ) that the stereo camera sees: a draw with fewer than kInView of the object's pixels
-  // measured is drawn again (counted in `outside_view`), as an operator would put the object
-  // where the robot can see it. At most 50 draws.
-  size_t outside_view = 0;
-  auto placed_trial = [&](const grasp_sim_object* object, double* theta) {
+  // any θ, returned in *theta) that the stereo camera sees: a draw with fewer than kInView of the
+  // object's pixels measured is drawn again (counted in redrawn()), as an operator would put the
+  // object where the robot can see it. At most 50 draws.
+  Trial placed(const grasp_sim_object* object, double* theta) {
     Trial t;
     for (int draw = 0; draw < 50; ++draw) {
-      const double x = 0.45 + 0.3 * rng.next(), y = -0.2 + 0.4 * rng.next();
-      *theta = 2 * M_PI * rng.next();
-      t = run_trial(object, x, y, *theta, false, "", true);
+      const double x = 0.45 + 0.3 * rng_.next(), y = -0.2 + 0.4 * rng_.next();
+      *theta = 2 * M_PI * rng_.next();
+      t = run(object, x, y, *theta, false, "", true);
       if (!t.out_of_view) break;
-      ++outside_view;
+      ++redrawn_;
     }
     return t;
-  };
+  }
 
-  // ---- 2: random placements of the trained objects ----------------------------------------
-  log("random placements");
-  const int placements = quick ? 5 : 30;
-  std::vector<std::vector<uint32_t>> placement_confusion(classes, std::vector<uint32_t>(classes + 1, 0));
-  size_t placed_right = 0, placed_total = 0;
-  std::vector<double> placement_rot_asym, placement_rot_partial;
-  for (size_t o = 0; o < train_objects.size(); ++o) {
+  size_t redrawn() const { return redrawn_; }
+  const Timings& timings() const { return timings_; }
+  const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+  uint32_t image_width() const { return world_.width(); }
+
+ private:
+  void keep_snapshot(const std::string& name, const Trial& t, const double tool_pose[16]) {
+    Snapshot snap;
+    snap.width = world_.width();
+    snap.height = world_.height();
+    snap.rgb = world_.rgb();
+    snap.fx = camera_.fx;
+    snap.fy = camera_.fy;
+    snap.cx = camera_.cx;
+    snap.cy = camera_.cy;
+    std::copy(camera_.pose, camera_.pose + 16, snap.camera_pose);
+    std::copy(tool_pose, tool_pose + 16, snap.tool_pose);
+    std::string why = t.failure.empty() ? "grasp holds" : t.failure;
+    if (why.size() > 34) why = why.substr(0, 31) + "...";
+    snap.caption = name + " -> " + t.cls + ": " + why;
+    snapshots_.push_back(std::move(snap));
+  }
+
+  grasp_ctx* ctx_;
+  bool fit_check_;
+  World world_;
+  Arm arm_;
+  Lcg rng_;
+  grasp_sim_camera camera_ = GRASP_SIM_CAMERA_INIT;
+  // The hand the grasps are executed and checked with (NULL in the grasp_sim_* calls).
+  const grasp_sim_hand hand_ = GRASP_SIM_HAND_INIT;
+  Timings timings_;
+  std::vector<Snapshot> snapshots_;
+  size_t redrawn_ = 0;
+};
+
+// Experiment 2: random placements of the trained objects, classified and turned. Writes
+// results["random_placements"].
+void random_placements(const DemoOptions& opt, const ObjectSets& sets, const Trained& trained, TrialRunner& runner,
+                       nlohmann::json& results) {
+  const int placements = opt.quick ? 5 : 30;
+  const uint32_t classes = uint32_t(trained.class_names.size());
+  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes + 1, 0));
+  size_t right = 0, total = 0;
+  std::vector<double> rot_asym, rot_partial;
+  for (size_t o = 0; o < sets.train.size(); ++o) {
     for (int k = 0; k < placements; ++k) {
       double theta = 0;
-      const Trial t = placed_trial(train_objects[o].get(), &theta);
+      const Trial t = runner.placed(sets.train[o].get(), &theta);
       uint32_t got = classes;  // "none"
       for (uint32_t c = 0; c < classes; ++c)
-        if (t.oriented && class_names[c] == t.cls) got = c;
-      ++placement_confusion[o][got];
-      ++placed_total;
-      placed_right += got == o;
+        if (t.oriented && trained.class_names[c] == t.cls) got = c;
+      ++confusion[o][got];
+      ++total;
+      right += got == o;
       if (got == o) {
-        const double e = rotation_error_deg(train_names[o], t.alpha_g, theta);
-        if (e >= 0) (symmetry_order(train_names[o]) == 1 ? placement_rot_asym : placement_rot_partial).push_back(e);
+        const double e = rotation_error_deg(sets.train_names[o], t.alpha_g, theta);
+        if (e >= 0) (symmetry_order(sets.train_names[o]) == 1 ? rot_asym : rot_partial).push_back(e);
       }
     }
   }
-  results["random_placements"] = {{"trials", placed_total},
-                                  {"redrawn_outside_stereo_view", outside_view},
+  const double step_deg = 360.0 / trained.view_count;
+  results["random_placements"] = {{"trials", total},
+                                  {"redrawn_outside_stereo_view", runner.redrawn()},
                                   {"in_view_share", kInView},
-                                  {"accuracy", double(placed_right) / double(placed_total)},
-                                  {"confusion", placement_confusion},
-                                  {"rotation_asymmetric_within_one_step", within_step(placement_rot_asym)},
-                                  {"rotation_partially_symmetric_within_one_step", within_step(placement_rot_partial)},
+                                  {"accuracy", double(right) / double(total)},
+                                  {"confusion", confusion},
+                                  {"rotation_asymmetric_within_one_step", within_step(rot_asym, step_deg)},
+                                  {"rotation_partially_symmetric_within_one_step", within_step(rot_partial, step_deg)},
                                   {"paper", paper::kPlacementAccuracy},
                                   {"target", paper::target::kPlacementAccuracy}};
+}
 
-  // ---- 3: novel objects: which class each is taken for -------------------------------------
-  log("novel objects");
-  const std::vector<std::string>& novel_names = sets.novel_names;
-  const std::vector<SimObject>& novel_objects = sets.novel;
+// Experiment 3: which class each novel object is taken for. Writes results["novel_objects"].
+void novel_objects(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& runner, nlohmann::json& results) {
+  const int trials = opt.quick ? 3 : 30;
   nlohmann::json association = nlohmann::json::object();
-  const int novel_trials = quick ? 3 : 30;
-  size_t novel_matched = 0, novel_with_similar = 0;
-  std::map<std::string, std::string>& similar_of = sets.similar_of;
-  for (size_t o = 0; o < novel_objects.size(); ++o) {
+  size_t matched = 0, with_similar = 0;
+  for (size_t o = 0; o < sets.novel.size(); ++o) {
+    const std::string& similar = sets.similar_of.at(sets.novel_names[o]);
     std::map<std::string, int> counts;
-    for (int k = 0; k < novel_trials; ++k) {
+    for (int k = 0; k < trials; ++k) {
       double theta = 0;
-      const Trial t = placed_trial(novel_objects[o].get(), &theta);
+      const Trial t = runner.placed(sets.novel[o].get(), &theta);
       ++counts[t.oriented ? t.cls : "none"];
-      if (!similar_of[novel_names[o]].empty()) {
-        ++novel_with_similar;
-        novel_matched += t.cls == similar_of[novel_names[o]];
+      if (!similar.empty()) {
+        ++with_similar;
+        matched += t.cls == similar;
       }
     }
-    association[novel_names[o]] = {{"similar_to", similar_of[novel_names[o]]}, {"taken_for", counts}};
+    association[sets.novel_names[o]] = {{"similar_to", similar}, {"taken_for", counts}};
   }
-  results["novel_objects"] = {{"trials_per_object", novel_trials},
+  results["novel_objects"] = {{"trials_per_object", trials},
                               {"association", association},
-                              {"similar_taken_for_their_class", novel_with_similar ? double(novel_matched) / novel_with_similar : 0.0},
+                              {"similar_taken_for_their_class", with_similar ? double(matched) / with_similar : 0.0},
                               {"paper_association_accuracy", paper::kNovelAssociation}};
+}
 
-  // ---- 5: end-to-end grasp success with IK ------------------------------------------------
-  log("end-to-end grasps");
-  const int rotations = grasp_trials;
-  auto grasp_experiment = [&](const std::vector<const grasp_sim_object*>& objs, const std::vector<std::string>& names) {
-    size_t ok = 0, total = 0;
-    std::map<std::string, int> failures;
-    nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
-    nlohmann::json per = nlohmann::json::object();
-    for (size_t o = 0; o < objs.size(); ++o) {
-      int obj_ok = 0;
-      for (int k = 0; k < rotations; ++k) {
-        const double theta = (k + 0.5) * 2 * M_PI / rotations;
-        const Trial t = run_trial(objs[o], 0.6, 0.0, theta, true, k == 0 && snapshots.size() < 8 ? names[o] : "");
-        const bool success = t.oriented && t.ik == GRASP_OK && t.grasp == GRASP_SIM_GRASP_OK;
-        ++total;
-        ok += success;
-        obj_ok += success;
-        if (!success) {
-          std::string why = !t.oriented ? "no orientation"
-                            : t.grasp > 0 && t.grasp < 7 ? kReasonNames[t.grasp]
-                            : t.ik != GRASP_OK ? "unreachable"
-                                               : "approach missed";
-          ++failures[why];
-          // Layer 2's error, where the object was taken for its own class (a trained object).
-          const double e = t.oriented && t.cls == names[o] ? rotation_error_deg(names[o], t.alpha_g, theta) : -1;
-          const nlohmann::json rot_error = e >= 0 ? nlohmann::json(e) : nlohmann::json(nullptr);
-          examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
-                              {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
-                              {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
-                              {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width},
-                                      {"yaw_deg", t.fit_yaw * 180 / M_PI}}},
-                              {"pixel", {t.pixel % world.width(), t.pixel / world.width()}}});
-        }
-      }
-      per[names[o]] = double(obj_ok) / rotations;
+// End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
+// angles at (0.6, 0) m: success rate, failures by reason and every failed trial.
+nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_sim_object*>& objects,
+                            const std::vector<std::string>& names, int rotations) {
+  size_t ok = 0, total = 0;
+  std::map<std::string, int> failures;
+  nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
+  nlohmann::json per = nlohmann::json::object();
+  for (size_t o = 0; o < objects.size(); ++o) {
+    int obj_ok = 0;
+    for (int k = 0; k < rotations; ++k) {
+      const double theta = (k + 0.5) * 2 * M_PI / rotations;
+      const Trial t = runner.run(objects[o], 0.6, 0.0, theta, true, k == 0 && runner.snapshots().size() < 8 ? names[o] : "");
+      const bool success = t.oriented && t.ik == GRASP_OK && t.grasp == GRASP_SIM_GRASP_OK;
+      ++total;
+      ok += success;
+      obj_ok += success;
+      if (success) continue;
+      const std::string why = !t.oriented                  ? "no orientation"
+                              : t.grasp > 0 && t.grasp < 7 ? kReasonNames[t.grasp]
+                              : t.ik != GRASP_OK           ? "unreachable"
+                                                           : "approach missed";
+      ++failures[why];
+      // Layer 2's error, where the object was taken for its own class (a trained object).
+      const double e = t.oriented && t.cls == names[o] ? rotation_error_deg(names[o], t.alpha_g, theta) : -1;
+      const nlohmann::json rot_error = e >= 0 ? nlohmann::json(e) : nlohmann::json(nullptr);
+      examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
+                          {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
+                          {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
+                          {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width},
+                                   {"yaw_deg", t.fit_yaw * 180 / M_PI}}},
+                          {"pixel", {t.pixel % runner.image_width(), t.pixel / runner.image_width()}}});
     }
-    return nlohmann::json{{"trials", total}, {"success", total ? double(ok) / double(total) : 0.0},
-                          {"failures", failures}, {"failed_trials", examples}, {"per_object", per}};
-  };
-  std::vector<const grasp_sim_object*> similar, completely;
+    per[names[o]] = double(obj_ok) / rotations;
+  }
+  return nlohmann::json{{"trials", total}, {"success", total ? double(ok) / double(total) : 0.0},
+                        {"failures", failures}, {"failed_trials", examples}, {"per_object", per}};
+}
+
+// Experiment 5: end-to-end grasp success with IK, for the trained objects, the novel ones like
+// a trained one and the completely novel ones. Writes results["grasp_success"].
+void grasp_success(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& runner, nlohmann::json& results) {
+  std::vector<const grasp_sim_object*> trained, similar, completely;
   std::vector<std::string> similar_names, completely_names;
-  for (size_t o = 0; o < novel_objects.size(); ++o) {
-    if (!similar_of[novel_names[o]].empty()) {
-      similar.push_back(novel_objects[o].get());
-      similar_names.push_back(novel_names[o]);
-    } else {
-      completely.push_back(novel_objects[o].get());
-      completely_names.push_back(novel_names[o]);
-    }
+  for (const auto& o : sets.train) trained.push_back(o.get());
+  for (size_t o = 0; o < sets.novel.size(); ++o) {
+    const bool like = !sets.similar_of.at(sets.novel_names[o]).empty();
+    (like ? similar : completely).push_back(sets.novel[o].get());
+    (like ? similar_names : completely_names).push_back(sets.novel_names[o]);
   }
   nlohmann::json e2e;
-  e2e["trained"] = grasp_experiment(ptrs, train_names);
+  e2e["trained"] = grasp_trials(runner, trained, sets.train_names, opt.grasp_trials);
   e2e["trained"]["paper"] = paper::kGraspTrained;
   e2e["trained"]["target"] = paper::target::kGraspTrained;
-  e2e["similar_novel"] = grasp_experiment(similar, similar_names);
+  e2e["similar_novel"] = grasp_trials(runner, similar, similar_names, opt.grasp_trials);
   e2e["similar_novel"]["paper"] = paper::kGraspSimilarNovel;
   e2e["similar_novel"]["target"] = paper::target::kGraspSimilarNovel;
-  e2e["completely_novel"] = grasp_experiment(completely, completely_names);
+  e2e["completely_novel"] = grasp_trials(runner, completely, completely_names, opt.grasp_trials);
   e2e["completely_novel"]["paper"] = paper::kGraspCompletelyNovel;
   e2e["completely_novel"]["target"] = paper::target::kGraspCompletelyNovel;
   results["grasp_success"] = e2e;
+}
 
-  // ---- 6: timing ------------------------------------------------------------------------------
-  results["timing_ms"] = {{"orients", timings.total.size()},
-                          {"preprocess", median(timings.pre)},
-                          {"classify", median(timings.cls)},
-                          {"rotation", median(timings.rot)},
-                          {"approach", median(timings.app)},
-                          {"ik", median(timings.ik)},
-                          {"total", median(timings.total)},
-                          {"paper", paper_timing_ms()}};
-  results["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+// Experiment 6: median stage times of every orient of the run, beside the paper's.
+nlohmann::json timing_ms(const Timings& t) {
+  return {{"orients", t.total.size()},  {"preprocess", median(t.pre)}, {"classify", median(t.cls)},
+          {"rotation", median(t.rot)},  {"approach", median(t.app)},   {"ik", median(t.ik)},
+          {"total", median(t.total)},   {"paper", paper_timing_ms()}};
+}
+
+DemoOptions demo_options(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
+  DemoOptions o;
+  o.quick = a.has("--quick");
+  o.fit_check = !a.has("--no-fit-check");
+  o.json = a.has("--json");
+  o.grasp_trials = int(a.integer("--grasp-trials", o.quick ? 3 : 10));
+  if (o.grasp_trials < 1 || o.grasp_trials > 360) throw UsageError("--grasp-trials is 1..360");
+  o.out = a.get("--out", "grasp-demo");
+  o.arm_name = a.get("--arm", "wam7");
+  o.seed = uint64_t(a.integer("--seed", 1));
+  const std::map<std::string, std::string> sim_arm = {{"wam7", "wam"}, {"panda", "panda"}, {"ur5", "ur5"}};
+  if (!sim_arm.count(o.arm_name)) throw UsageError("--arm is wam7, panda or ur5");
+  o.sim_arm = sim_arm.at(o.arm_name);
+  if (!a.has("--mesh-dir") && (a.has("--train") || a.has("--novel"))) throw UsageError("--train and --novel need --mesh-dir");
+  o.mesh_dir = a.get("--mesh-dir", "");
+  if (a.has("--mesh-dir") && o.mesh_dir.empty()) throw UsageError("--mesh-dir needs a folder");
+  o.train = a.get("--train", kYcbTrain);
+  o.novel = a.get("--novel", kYcbNovel);
+  return o;
+}
+
+}  // namespace
+
+int cmd_demo(int argc, char** argv) {
+  const DemoOptions opt = demo_options(argc, argv);
+  if (::mkdir(opt.out.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + opt.out);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto log = [&](const char* what) { std::fprintf(stderr, "[%6.1f s] %s\n", seconds_since(t_start), what); };
+  nlohmann::json results;
+  results["quick"] = opt.quick;
+  results["arm"] = opt.arm_name;
+  results["seed"] = opt.seed;
+  results["fit_check"] = opt.fit_check;
+
+  log("simulating the training set");
+  const ObjectSets sets = object_sets(opt);
+  results["objects"] = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
+  Trained trained = simulate_training_set(opt, sets, results);
+  log("training");
+  train(opt, trained, results);
+  log("leave-one-out");
+  leave_one_out(trained, results);
+  TrialRunner runner(opt, trained.ctx.get());
+  log("random placements");
+  random_placements(opt, sets, trained, runner, results);
+  log("novel objects");
+  novel_objects(opt, sets, runner, results);
+  log("end-to-end grasps");
+  grasp_success(opt, sets, runner, results);
+  results["timing_ms"] = timing_ms(runner.timings());
+  results["seconds"] = seconds_since(t_start);
+
   log("writing the report");
-  results["figures"] = write_figures(results, snapshots, out);
-  write_report(results, out);
+  results["figures"] = write_figures(results, runner.snapshots(), opt.out);
+  write_report(results, opt.out);
   {
-    std::ofstream j(out + "/results.json");
+    std::ofstream j(opt.out + "/results.json");
     j << results.dump(2) << "\n";
-    if (!j) throw Failure("cannot write " + out + "/results.json");
+    if (!j) throw Failure("cannot write " + opt.out + "/results.json");
   }
-  if (a.has("--json")) print_json(results);
-  else print_summary(results, out);
+  if (opt.json) print_json(results);
+  else print_summary(results, opt.out);
   return kExitOk;
 }
 
