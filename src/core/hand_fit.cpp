@@ -172,14 +172,10 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
   if (surface.viewpoint && (object_mean - *surface.viewpoint).norm() > 1e-9)
     sight = (object_mean - *surface.viewpoint).normalized();
   const Eigen::Vector3d* line_of_sight = sight.isZero() ? nullptr : &sight;
-  const auto take = [&](size_t i) {
-    const DemonstratedGrasp& g = nearest.grasp[i];
-    out.demonstration = g.demonstration;
-    out.distance = g.distance;
-    out.rotation = g.rotation;
-    out.demonstrated_position = g.position;
-    out.hand_position = out.demonstrated_position;
-    out.fit_yaw = 0;
+  const auto take = [&](size_t i) {  // the i-th nearest as demonstrated, the count kept
+    const uint32_t tried = out.fit_tried;
+    out = approach_result(nearest, i);
+    out.fit_tried = tried;
   };
   const size_t n = nearest.count;
   double nearest_width = 0;  // reported when none fits
