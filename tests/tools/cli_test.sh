@@ -98,6 +98,33 @@ expect 0 "$G" eval --dataset "$T/ds" --model "$T/model.grasp"
 expect 0 "$G" info "$T/model.grasp"
 grep -q "3 classes" "$T/out" || { echo "FAIL: info" >&2; failures=$((failures + 1)); }
 
+# Objects are named as users name them: YCB scans by their folder, NAME=PATH explicitly; a
+# name two files would share implicitly is refused; --mesh-dir with --objects selects in it.
+Y="$DATA/meshes/ycb"
+expect 0 "$G" simulate --out "$T/ycb" --objects "$Y/025_mug/textured.obj,$Y/006_mustard_bottle/textured.obj" --views 2 --demo-stride 2 --demo-scale 0.02 --json
+grep -q '"025_mug"' "$T/out" && grep -q '"006_mustard_bottle"' "$T/out" ||
+  { echo "FAIL: YCB scans are not named by their folders" >&2; failures=$((failures + 1)); }
+expect 0 "$G" simulate --out "$T/ycb" --objects "cup=$Y/025_mug/textured.obj,cup=$Y/065-d_cups/textured.obj" --views 2 --demo-stride 2 --demo-scale 0.02 --json
+tr -d ' \n' <"$T/out" | grep -q '"cup":{"demonstrations":[1-9][0-9]*,"views":4}' ||
+  { echo "FAIL: two meshes given one NAME are not one class" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+expect 2 "$G" simulate --out "$T/ycb" --objects "$Y/025_mug/textured.obj,$Y/../ycb/025_mug/textured.obj"
+reason 'would both be named "025_mug"'
+expect 2 "$G" simulate --out "$T/ycb" --objects "=$Y/025_mug/textured.obj"
+reason "is not NAME=PATH"
+expect 2 "$G" simulate --out "$T/ycb" --mesh-dir "$Y" --objects 025_mug,nosuchmesh
+reason "there are: 002_master_chef_can"
+expect 2 "$G" simulate --out "$T/ycb" --mesh-dir "$Y" --objects builtin
+reason "names meshes in that folder"
+expect 2 "$G" simulate --out "$T/ycb" --mesh-dir "$Y" --objects 025_mug,025_mug
+reason "named twice"
+expect 2 "$G" simulate --out "$T/ycb" --objects "$Y/nosuchmesh/textured.obj"
+reason "no mesh file"
+expect 0 "$G" simulate --out "$T/ycb" --mesh-dir "$Y" --objects 025_mug,002_master_chef_can --views 2 --demo-stride 2 --demo-scale 0.02 --json
+tr -d ' \n' <"$T/out" | grep -q '"classes":{"002_master_chef_can"' && ! grep -q '"003_cracker_box"' "$T/out" ||
+  { echo "FAIL: --mesh-dir --objects does not select" >&2; failures=$((failures + 1)); }
+expect 2 "$G" demo --train 025_mug,002_master_chef_can
+reason "need --mesh-dir"
+
 # orient through the simulated camera driver, with joints for the WAM.
 expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
   --point 0.56,0,0.06 --arm arm_dh --arm-config '{"preset": "wam7"}' --json

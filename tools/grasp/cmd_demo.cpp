@@ -89,42 +89,23 @@ constexpr const char* kYcbNovel =
 // Objects from the meshes of `dir` (sim_objects.h layout): `train` lists training object
 // names, `novel` novel ones as NAME or NAME=SIMILAR_TRAINING_NAME.
 ObjectSets mesh_sets(const std::string& dir, const std::string& train, const std::string& novel) {
-  std::vector<SimObject> all = objects_from_mesh_dir(dir);
-  std::map<std::string, size_t> index;
-  std::string available;
-  for (size_t i = 0; i < all.size(); ++i) {
-    const char* n = nullptr;
-    check(grasp_sim_object_name(all[i].get(), &n), "mesh name");
-    index[n] = i;
-    available += (available.empty() ? "" : ", ") + std::string(n);
-  }
-  auto take = [&](const std::string& name) {
-    const auto it = index.find(name);
-    if (it == index.end() || !all[it->second]) throw UsageError("no mesh \"" + name + "\" (or named twice) in " + dir + "; there are: " + available);
-    return std::move(all[it->second]);
-  };
-  auto split = [](const std::string& list) {
-    std::vector<std::string> out;
-    std::stringstream ss(list);
-    for (std::string item; std::getline(ss, item, ',');)
-      if (!item.empty()) out.push_back(item);
-    return out;
-  };
   ObjectSets s;
-  for (const auto& n : split(train)) {
-    s.train.push_back(take(n));
-    s.train_names.push_back(n);
-  }
+  s.train = objects_from_mesh_dir(dir, train);
+  s.train_names = object_names(s.train);
   if (s.train.size() < 2) throw UsageError("--train needs at least two objects");
-  for (const auto& item : split(novel)) {
+  std::string novel_names;
+  for (const auto& item : split_list(novel)) {
     const size_t eq = item.find('=');
     const std::string n = item.substr(0, eq), like = eq == std::string::npos ? "" : item.substr(eq + 1);
     if (!like.empty() && std::find(s.train_names.begin(), s.train_names.end(), like) == s.train_names.end())
       throw UsageError("--novel: " + n + " is said to resemble " + like + ", which is not a training object");
-    s.novel.push_back(take(n));
+    if (std::find(s.train_names.begin(), s.train_names.end(), n) != s.train_names.end())
+      throw UsageError("--novel: " + n + " is a training object");
     s.novel_names.push_back(n);
     s.similar_of[n] = like;
+    novel_names += n + ",";
   }
+  if (!s.novel_names.empty()) s.novel = objects_from_mesh_dir(dir, novel_names);
   return s;
 }
 

@@ -1,15 +1,56 @@
 // grasp simulate: a training dataset folder from the simulator.
 #include <cstdio>
+#include <map>
 
 #include "cli.h"
 #include "sim_objects.h"
 
 namespace cli {
 
+namespace {
+
+// Views and demonstrations per class name of `ds`.
+struct ClassCounts {
+  uint32_t views = 0, demonstrations = 0;
+};
+std::map<std::string, ClassCounts> class_counts(const grasp_dataset* ds) {
+  std::map<std::string, ClassCounts> out;
+  uint32_t n = 0;
+  check(grasp_dataset_class_count(ds, &n), "dataset");
+  std::vector<std::string> names(n);
+  for (uint32_t c = 0; c < n; ++c) {
+    const char* name = nullptr;
+    check(grasp_dataset_class_name(ds, c, &name), "dataset");
+    names[c] = name;
+    out[name];
+  }
+  check(grasp_dataset_view_count(ds, &n), "dataset");
+  for (uint32_t i = 0; i < n; ++i) {
+    uint32_t c = 0;
+    check(grasp_dataset_get_view(ds, i, &c, nullptr, nullptr), "dataset");
+    ++out[names[c]].views;
+  }
+  check(grasp_dataset_demonstration_count(ds, &n), "dataset");
+  for (uint32_t i = 0; i < n; ++i) {
+    grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+    check(grasp_dataset_get_demonstration(ds, i, &d), "dataset");
+    ++out[d.class_name].demonstrations;
+  }
+  return out;
+}
+
+}  // namespace
+
 int cmd_simulate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--ideal"}, {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed"});
   const std::string out = a.require("--out");
-  std::vector<SimObject> objects = a.has("--mesh-dir") ? objects_from_mesh_dir(a.get("--mesh-dir"))
+  if (a.has("--mesh-dir") && a.has("--objects")) {
+    const std::string list = a.get("--objects");
+    if (list == "builtin" || list == "training" || list == "novel" || list.find('/') != std::string::npos ||
+        list.find('=') != std::string::npos)
+      throw UsageError("with --mesh-dir, --objects names meshes in that folder (NAME,NAME,...), not \"" + list + "\"");
+  }
+  std::vector<SimObject> objects = a.has("--mesh-dir") ? objects_from_mesh_dir(a.get("--mesh-dir"), a.get("--objects"))
                                                        : objects_from_list(a.get("--objects", "builtin"));
   std::vector<const grasp_sim_object*> ptrs;
   for (const auto& o : objects) ptrs.push_back(o.get());
@@ -32,11 +73,29 @@ int cmd_simulate(int argc, char** argv) {
   check(grasp_sim_generate_dataset(ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &o, &views, &demos),
         "simulation failed");
   check(grasp_dataset_save(ds.get(), out.c_str()), "cannot write " + out);
+
+  // Classes the teacher could not demonstrate: training refuses a class without
+  // demonstrations, so say which now.
+  const auto counts = class_counts(ds.get());
+  std::vector<std::string> undemonstrated;
+  nlohmann::json classes = nlohmann::json::object();
+  for (const auto& [name, c] : counts) {
+    classes[name] = {{"views", c.views}, {"demonstrations", c.demonstrations}};
+    if (c.demonstrations == 0 && o.demo_scale > 0) undemonstrated.push_back(name);
+  }
   if (a.has("--json")) {
-    print_json({{"dataset", out}, {"objects", objects.size()}, {"views", views}, {"demonstrations", demos}});
+    print_json({{"dataset", out}, {"objects", objects.size()}, {"views", views}, {"demonstrations", demos},
+                {"classes", classes}, {"undemonstrated", undemonstrated}});
   } else {
     std::printf("%zu objects: %u views, %u demonstrations → %s\n", objects.size(), views, demos, out.c_str());
+    for (const auto& [name, c] : counts) std::printf("  %-28s %4u views %6u demonstrations\n", name.c_str(), c.views, c.demonstrations);
   }
+  for (const auto& name : undemonstrated)
+    std::fprintf(stderr,
+                 "grasp simulate: warning: the teacher found no grasp of \"%s\" for the simulated hand; "
+                 "`grasp train` refuses a class without demonstrations (leave it out, or record demonstrations "
+                 "of it)\n",
+                 name.c_str());
   return kExitOk;
 }
 

@@ -40,8 +40,14 @@ const Command kCommands[] = {
      "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
      "  The paper's training set from the simulator: per object, VIEWS rendered views at\n"
      "  360°/VIEWS steps and the teacher's demonstrations at every DEMO-STRIDE-th view.\n"
-     "  LIST: comma-separated built-in names and mesh files; --mesh-dir: every mesh of a\n"
-     "  folder (YCB layout NAME/textured.obj). --ideal renders without sensor noise.\n"},
+     "  LIST: comma-separated built-in names, mesh files and NAME=FILE items. Each object's\n"
+     "  name is its class: a mesh is named NAME=FILE's NAME, else its YCB folder\n"
+     "  (NAME/textured.obj, NAME/google_16k/textured.obj), else its file's stem; two files\n"
+     "  that would get one name are an error unless both are given it with NAME=FILE.\n"
+     "  --mesh-dir DIR: the meshes of a folder (YCB layout, or *.obj|*.ply|*.stl), all of\n"
+     "  them or those --objects names (NAME,NAME,...). Prints views and demonstrations per\n"
+     "  class and warns of any class the teacher could not demonstrate. --ideal renders\n"
+     "  without sensor noise.\n"},
     {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses",
      "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
      "                    --out DATASET [--script FILE] [--isolate]\n"

@@ -4,6 +4,9 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "cli.h"
@@ -37,60 +40,141 @@ std::vector<std::string> builtin_names(const std::string& set) {
   return out;
 }
 
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<std::string> object_names(const std::vector<SimObject>& objects) {
+  std::vector<std::string> out;
+  for (const auto& o : objects) {
+    const char* n = nullptr;
+    check(grasp_sim_object_name(o.get(), &n), "object name");
+    out.push_back(n);
+  }
+  return out;
+}
+
 namespace {
+
 bool is_file(const std::string& p) {
   struct stat st;
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
-std::string stem(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  const size_t dot = base.find_last_of('.');
-  return dot == std::string::npos ? base : base.substr(0, dot);
+
+// The last path component of `path` without its extension, and the folders above it.
+std::vector<std::string> components(const std::string& path) {
+  std::vector<std::string> out;
+  std::stringstream ss(path);
+  for (std::string c; std::getline(ss, c, '/');)
+    if (!c.empty() && c != ".") out.push_back(c);
+  return out;
 }
+
+std::string without_extension(const std::string& base) {
+  const size_t dot = base.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
+
+bool stands_up(const std::string& name) { return name.find("power_drill") != std::string::npos; }
+
+// The mesh of YCB folder DIR/NAME: textured.obj, or the 16k scan's; "" when neither is there.
+std::string ycb_scan(const std::string& folder) {
+  for (const char* rel : {"/textured.obj", "/google_16k/textured.obj"})
+    if (is_file(folder + rel)) return folder + rel;
+  return "";
+}
+
 }  // namespace
+
+std::string mesh_name(const std::string& path) {
+  std::string full = path;  // absolute where it resolves, so that ./textured.obj has folders
+  if (char* r = ::realpath(path.c_str(), nullptr)) {
+    full = r;
+    std::free(r);
+  }
+  const std::vector<std::string> c = components(full);
+  if (c.empty()) return path;
+  static const std::set<std::string> generic = {"textured", "nontextured", "model", "mesh"};
+  static const std::set<std::string> scan_folders = {"google_16k", "google_64k", "google_512k", "poisson", "tsdf"};
+  const std::string stem = without_extension(c.back());
+  if (!generic.count(stem) || c.size() < 2) return stem;
+  size_t i = c.size() - 2;
+  if (scan_folders.count(c[i]) && i > 0) --i;
+  return c[i] == ".." ? stem : c[i];
+}
 
 std::vector<SimObject> objects_from_list(const std::string& list) {
   std::vector<SimObject> out;
-  if (list == "builtin" || list == "training") {
-    for (const auto& n : builtin_names("training")) out.push_back(builtin_object(n));
+  if (list == "builtin" || list == "training" || list == "novel") {
+    for (const auto& n : builtin_names(list == "novel" ? "novel" : "training")) out.push_back(builtin_object(n));
     return out;
   }
-  if (list == "novel") {
-    for (const auto& n : builtin_names("novel")) out.push_back(builtin_object(n));
-    return out;
-  }
-  std::stringstream ss(list);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (item.empty()) continue;
-    if (is_file(item)) out.push_back(mesh_object(item, stem(item)));
-    else out.push_back(builtin_object(item));
+  // name → (explicitly given, the item that gave it)
+  std::map<std::string, std::pair<bool, std::string>> seen;
+  for (const std::string& item : split_list(list)) {
+    const size_t eq = item.find('=');
+    const bool named = eq != std::string::npos;
+    const std::string path = named ? item.substr(eq + 1) : item;
+    if (named && (eq == 0 || path.empty())) throw UsageError("--objects: \"" + item + "\" is not NAME=PATH");
+    const bool file = is_file(path);
+    if (!file && (named || path.find('/') != std::string::npos))
+      throw UsageError("--objects: no mesh file " + path + (named ? " (in \"" + item + "\")" : ""));
+    const std::string name = named ? item.substr(0, eq) : file ? mesh_name(path) : path;
+    const auto it = seen.find(name);
+    if (it != seen.end() && !(named && it->second.first))
+      throw UsageError("--objects: \"" + it->second.second + "\" and \"" + item + "\" would both be named \"" + name +
+                       "\" (one class); name them with NAME=PATH, or give both NAME=PATH with one NAME to make "
+                       "them one class on purpose");
+    seen[name] = {named, item};
+    if (file) out.push_back(mesh_object(path, name, stands_up(name)));
+    else out.push_back(builtin_object(path));
   }
   if (out.empty()) throw UsageError("--objects lists no object");
   return out;
 }
 
-std::vector<SimObject> objects_from_mesh_dir(const std::string& dir) {
-  std::vector<std::string> names;
+std::vector<SimObject> objects_from_mesh_dir(const std::string& dir, const std::string& select) {
+  std::vector<std::string> entries;
   DIR* d = ::opendir(dir.c_str());
   if (!d) throw Failure("cannot read folder " + dir);
   while (dirent* e = ::readdir(d)) {
     const std::string n = e->d_name;
-    if (n[0] != '.') names.push_back(n);
+    if (n[0] != '.') entries.push_back(n);
   }
   ::closedir(d);
-  std::sort(names.begin(), names.end());
-  std::vector<SimObject> out;
-  for (const auto& n : names) {
-    const std::string scan = dir + "/" + n + "/textured.obj";
-    if (is_file(scan)) {
-      out.push_back(mesh_object(scan, n, n.find("power_drill") != std::string::npos));
-    } else if (is_file(dir + "/" + n)) {
+  std::sort(entries.begin(), entries.end());
+  std::map<std::string, std::string> meshes;  // name → path
+  std::vector<std::string> order;
+  for (const auto& n : entries) {
+    std::string path = ycb_scan(dir + "/" + n), name = n;
+    if (path.empty() && is_file(dir + "/" + n)) {
       const std::string ext = n.size() > 4 ? n.substr(n.size() - 4) : "";
-      if (ext == ".obj" || ext == ".ply" || ext == ".stl") out.push_back(mesh_object(dir + "/" + n, stem(n)));
+      if (ext == ".obj" || ext == ".ply" || ext == ".stl") path = dir + "/" + n, name = without_extension(n);
     }
+    if (path.empty()) continue;
+    if (meshes.count(name)) throw Failure("two meshes named \"" + name + "\" in " + dir + ": " + meshes[name] + " and " + path);
+    meshes[name] = path;
+    order.push_back(name);
   }
-  if (out.empty()) throw Failure("no meshes (NAME/textured.obj, *.obj, *.ply, *.stl) in " + dir);
+  if (meshes.empty()) throw Failure("no meshes (NAME/textured.obj, NAME/google_16k/textured.obj, *.obj, *.ply, *.stl) in " + dir);
+  if (!select.empty()) {
+    std::string available;
+    for (const auto& n : order) available += (available.empty() ? "" : ", ") + n;
+    std::vector<std::string> chosen;
+    for (const auto& n : split_list(select)) {
+      if (!meshes.count(n)) throw UsageError("no mesh \"" + n + "\" in " + dir + "; there are: " + available);
+      if (std::find(chosen.begin(), chosen.end(), n) != chosen.end()) throw UsageError("\"" + n + "\" is named twice");
+      chosen.push_back(n);
+    }
+    if (chosen.empty()) throw UsageError("the list of meshes to take from " + dir + " is empty");
+    order = chosen;
+  }
+  std::vector<SimObject> out;
+  for (const auto& n : order) out.push_back(mesh_object(meshes[n], n, stands_up(n)));
   return out;
 }
 
