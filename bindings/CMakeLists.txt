@@ -11,6 +11,7 @@ pybind11_add_module(_grasp NO_EXTRAS
   bind_errors.cpp
   bind_frame.cpp
   bind_options.cpp
+  bind_camera.cpp
   bind_dataset.cpp
   bind_plugins.cpp
   bind_context.cpp

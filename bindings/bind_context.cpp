@@ -499,6 +499,9 @@ Args:
                              "Whether the context has a model.")
       .def_property_readonly("class_names", [](const PyContext& c) { return c.trained()->class_names; },
                              "The model's class names (NotTrainedError when untrained).")
+      .def_property_readonly("training_camera", [](const PyContext& c) { return c.trained()->training_camera; },
+                             "The camera the model was trained for (CameraGeometry; source NONE when the model "
+                             "file records none). NotTrainedError when untrained.")
       .def("model_info", [](const PyContext& c) {
         const auto mdl = c.trained();
         PyModelInfo i;

@@ -171,6 +171,9 @@ Raises:
            "Append many demonstrations of one class and view at once: poses is (n, 4, 4).\n"
            "Every pose is validated first, so an invalid one leaves the dataset unchanged.\n"
            "Returns their indices (uint32 array).")
+      .def_property("camera", &Dataset::camera, &Dataset::set_camera,
+                    "The camera the views were taken with (CameraGeometry, source NONE when unknown); "
+                    "the simulator records its own. Setting validates it and keeps its recorded fields.")
       .def_property_readonly("class_count", &Dataset::class_count)
       .def_property_readonly("view_count", &Dataset::view_count)
       .def_property_readonly("demonstration_count", &Dataset::demonstration_count)

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "core/camera_geometry.h"
 #include "core/model.h"
 #include "sim/grasp_check.h"
 #include "sim/mesh_io.h"
@@ -157,6 +158,30 @@ Raises:
       .def_readwrite("min_depth", &sim::Camera::min_depth)
       .def_readwrite("max_depth", &sim::Camera::max_depth)
       .def("validate", &sim::Camera::validate);
+  m.def(
+      "camera_like",
+      [](const py::object& like, const Eigen::Vector2d& position, double table_height, const std::optional<sim::Camera>& base,
+         const std::optional<Eigen::Vector3d>& grasp_point) {
+        CameraGeometry g;
+        if (py::isinstance<CameraGeometry>(like)) {
+          g = like.cast<CameraGeometry>();
+        } else {
+          const PyFrame f = frame_arg(like);
+          const Eigen::Vector3d gp = grasp_point ? *grasp_point : Eigen::Vector3d::Zero();
+          g = measure_camera(f.view(), grasp_point ? &gp : nullptr, PreprocessOptions(), 1);
+        }
+        return sim::camera_like(g, position, table_height, base ? *base : sim::Camera());
+      },
+      py::arg("like"), py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("table_height") = 0.0,
+      py::arg("base") = py::none(), py::arg("grasp_point") = py::none(),
+      R"doc(
+A simulated camera like a real one, to train for that rig: ``like`` is a capture (Frame; its
+camera is measured with grasp.measure_camera, on the object nearest ``grasp_point`` or the
+largest) or a CameraGeometry. Image size and intrinsics; the pose relative to the object as
+measured, with the object standing at ``position`` on a table top at ``table_height`` (the
+camera looks along +x); a matching range around the measured depths. The baseline and what
+else a geometry does not describe come from ``base`` (default Camera()).
+)doc");
   m.def("camera_preset", &sim::camera_preset, py::arg("name") = "bumblebee2_head",
         "\"bumblebee2_head\" (default: the paper's head-mounted BumbleBee2, 6 mm lens) or \"bumblebee2_wide_head\".");
   m.def("look_at", [](const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {

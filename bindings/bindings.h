@@ -23,6 +23,7 @@ namespace py = pybind11;
 void bind_errors(py::module_& m);
 void bind_frame(py::module_& m);
 void bind_options(py::module_& m);
+void bind_camera(py::module_& m);
 void bind_dataset(py::module_& m);
 void bind_plugins(py::module_& m);
 void bind_context(py::module_& m);

@@ -41,6 +41,7 @@ PYBIND11_MODULE(_grasp, m) {
   gb::bind_errors(m);
   gb::bind_frame(m);
   gb::bind_options(m);
+  gb::bind_camera(m);
   gb::bind_dataset(m);
   gb::bind_plugins(m);
   gb::bind_context(m);

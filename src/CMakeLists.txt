@@ -7,6 +7,7 @@ add_library(grasp_core STATIC
   core/dataset.cpp
   core/context.cpp
   core/preprocess.cpp
+  core/camera_geometry.cpp
   core/view.cpp
   core/feature.cpp
   core/classifier.cpp

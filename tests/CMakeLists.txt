@@ -55,6 +55,7 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 
 add_executable(sim_capi_tests
   sim/sim_capi_test.cpp
+  sim/camera_like_test.cpp
 )
 target_link_libraries(sim_capi_tests PRIVATE grasp GTest::gtest_main)
 grasp_target_warnings(sim_capi_tests)

@@ -91,8 +91,12 @@ extern "C" {
  *      and truncation by the image border (grasp_preprocess_result and grasp_orient_result
  *      .truncated, border_fraction) appended; isolated drivers (grasp_driver_options,
  *      grasp_camera_open_v2, grasp_arm_open_v2; grasp_camera_info and grasp_arm_info
- *      .isolated, driver_pid). */
-#define GRASP_API_MINOR 5
+ *      .isolated, driver_pid).
+ *   6: the camera a frame was taken with (grasp_camera_geometry, grasp_measure_camera), the
+ *      camera a dataset and a model were made for (grasp_dataset_set_camera,
+ *      grasp_dataset_get_camera, grasp_ctx_training_camera); sim.h's
+ *      grasp_sim_camera_like. */
+#define GRASP_API_MINOR 6
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -251,6 +255,68 @@ GRASP_API int grasp_ctx_create(grasp_ctx **out, uint32_t api_version,
 GRASP_API void grasp_ctx_destroy(grasp_ctx *ctx);
 
 /* ------------------------------------------------------------------------------------------ */
+/* Camera geometry (API minor 6)                                                              */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The camera a frame was taken with, measured from the frame: every measured point of an
+ * organized cloud lies on its pixel's ray, so the pinhole projection that maps the points to
+ * their pixels is the camera (intrinsics and pose, fitted by a normalised direct linear
+ * transform, to a small fraction of a pixel on real RGB-D captures); its height, pitch and
+ * roll over the table plane that preprocessing finds; the object's distance. What a simulated
+ * training camera is made like (sim.h, grasp_sim_camera_like), what datasets and models
+ * record of the camera they were made for, and what `grasp orient` compares a capture with. */
+#define GRASP_CAMERA_SOURCE_NONE 0     /* not known (e.g. a model trained before API minor 6) */
+#define GRASP_CAMERA_SOURCE_MEASURED 1 /* measured from a frame (grasp_measure_camera) */
+#define GRASP_CAMERA_SOURCE_GIVEN 2    /* given exactly (the simulator's camera) */
+
+typedef struct grasp_camera_geometry {
+  uint32_t struct_size;    /* sizeof(grasp_camera_geometry) */
+  uint32_t source;         /* GRASP_CAMERA_SOURCE_*; the other fields are 0 for NONE */
+  uint32_t width, height;  /* image size, pixels */
+  double fx, fy, cx, cy;   /* pinhole intrinsics, pixels */
+  double skew;             /* fitted K[0][1], pixels: ≈ 0 for a real camera */
+  double reprojection_rms; /* pixels, over the points fitted (0 for GIVEN) */
+  double height_above_table; /* camera centre above the table plane, metres, > 0 */
+  double pitch;            /* optical axis below the table plane, radians (π/2: straight down) */
+  double roll;             /* about the optical axis, radians (0: image rows parallel to the
+                              table) */
+  double object_distance;  /* camera centre to the object's mean, metres */
+  double min_depth;        /* depth along the optical axis of the measured points, metres: */
+  double max_depth;        /*   1st and 99th percentiles */
+  double camera_in_object[16]; /* the optical frame (x right, y down, z forward) in the
+                                  object's table frame — origin the object mean's foot on the
+                                  table, z up, x along the table away from the camera —, 4x4
+                                  row-major */
+  /* Where the frame was measured; a record of a dataset or model holds the identity pose,
+   * the plane z = 0 (0, 0, 1, 0) and a zero mean here: */
+  double camera_pose[16];  /* the optical frame in the frame's coordinates, 4x4 row-major */
+  double table_plane[4];   /* as grasp_preprocess_result.table_plane */
+  double object_mean[3];   /* frame coordinates, metres */
+} grasp_camera_geometry;
+
+#define GRASP_CAMERA_GEOMETRY_INIT {sizeof(grasp_camera_geometry), GRASP_CAMERA_SOURCE_NONE}
+
+/* Set *geometry to GRASP_CAMERA_GEOMETRY_INIT (all zero, source NONE) for struct_size.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_camera_geometry_init(grasp_camera_geometry *geometry, uint32_t struct_size);
+
+/* Measure the camera `frame` was taken with (source MEASURED). Works for sensor-frame
+ * captures (camera_pose ≈ identity) and base-frame ones alike.
+ *   ctx          any context: its seed drives preprocessing's sampling; its model's
+ *                preprocessing options are used when it has one, else the defaults.
+ *   grasp_point  3 doubles, frame coordinates, the object to measure the distance to; NULL:
+ *                the largest object.
+ *   out          out->struct_size set by the caller.
+ * Cost: about one preprocessing of the frame plus a 12x12 fit over at most 40,000 points.
+ * Thread safety: as grasp_preprocess.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL; fewer than 100 measured points; points that do not
+ *         fit one pinhole camera within 2 pixels rms — a merged, resampled or undistorted
+ *         cloud —; a camera not above the table), GRASP_E_NO_OBJECT (as grasp_preprocess),
+ *         GRASP_E_VERSION, GRASP_E_NO_MEMORY. On error *out is untouched. */
+GRASP_API int grasp_measure_camera(grasp_ctx *ctx, const grasp_frame *frame,
+                                   const double *grasp_point, grasp_camera_geometry *out);
+
+/* ------------------------------------------------------------------------------------------ */
 /* Datasets: what training learns from                                                         */
 /* ------------------------------------------------------------------------------------------ */
 
@@ -378,6 +444,19 @@ GRASP_API int grasp_dataset_save(const grasp_dataset *dataset, const char *folde
  *         GRASP_E_CORRUPT (malformed index, cloud or CSV line, named), GRASP_E_VERSION (a
  *         newer format), GRASP_E_NO_MEMORY. On error *out is untouched. */
 GRASP_API int grasp_dataset_load(const char *folder, grasp_dataset **out);
+
+/* API minor 6: the camera the dataset's views were taken with (see "Camera geometry" below),
+ * kept in dataset.json's "camera". grasp_sim_generate_dataset records its camera (source
+ * GIVEN); `grasp record` the measurement of its first view. Only the recorded fields (source
+ * to camera_in_object) are kept; the ones that describe one frame (camera_pose, table_plane,
+ * object_mean) are not. NULL or source NONE clears it. Training takes the model's camera from
+ * here, or measures the views when the dataset has none.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL dataset, a source out of range, non-finite or out of
+ *         range fields), GRASP_E_VERSION. */
+GRASP_API int grasp_dataset_set_camera(grasp_dataset *dataset, const grasp_camera_geometry *camera);
+/* *out receives the recorded camera, or source NONE (the rest zero) when there is none.
+ * out->struct_size set by the caller. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+GRASP_API int grasp_dataset_get_camera(const grasp_dataset *dataset, grasp_camera_geometry *out);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Preprocessing (step 1 alone)                                                               */
@@ -565,6 +644,14 @@ GRASP_API int grasp_ctx_model_info(const grasp_ctx *ctx, grasp_model_info *out);
  * trained again, loads a model, or is destroyed.
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range), GRASP_E_NOT_TRAINED. */
 GRASP_API int grasp_ctx_class_name(const grasp_ctx *ctx, uint32_t index, const char **out_name);
+
+/* API minor 6: the camera the context's model was trained for (as grasp_dataset_get_camera):
+ * the dataset's recorded camera, else the camera measured from its views at training (the
+ * median-height measurement of the first view of each class, up to 8). source NONE for a
+ * model file that does not record one (format 3 and older), or when no view could be
+ * measured. out->struct_size set by the caller.
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_NOT_TRAINED, GRASP_E_VERSION. */
+GRASP_API int grasp_ctx_training_camera(const grasp_ctx *ctx, grasp_camera_geometry *out);
 
 /* Summary of a cross-validation (grasp_cross_validate). */
 typedef struct grasp_cv_result {

@@ -200,6 +200,24 @@ GRASP_API int grasp_sim_camera_preset(grasp_sim_camera *camera, const char *name
 GRASP_API int grasp_sim_camera_look_at(grasp_sim_camera *camera, const double eye[3],
                                        const double target[3]);
 
+/* API minor 6: a camera like the one `geometry` describes — a capture's (grasp_measure_camera)
+ * or the one a dataset or model records —, to simulate training data for that rig: the image
+ * size and intrinsics (skew dropped); the pose relative to the object as measured
+ * (geometry->camera_in_object, with the object's table frame at `position` on the table top
+ * of `scene`, its x along the base frame's +x: the camera looks along +x, as the head camera
+ * does); a matching range from half the nearest to twice the farthest measured depth (a GIVEN
+ * geometry's range as it is). camera->baseline and camera->struct_size are read (the rest is
+ * replaced): set them, e.g. by grasp_sim_camera_init, first.
+ *   scene     table height (NULL: the defaults).
+ *   position  x, y of where the objects stand, base frame (NULL: (0.6, 0), the training
+ *             position of grasp_sim_dataset_options).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, geometry->source NONE, a geometry or camera out of
+ *         range), GRASP_E_VERSION. */
+struct grasp_sim_scene_options; /* below */
+GRASP_API int grasp_sim_camera_like(const grasp_camera_geometry *geometry,
+                                    const struct grasp_sim_scene_options *scene,
+                                    const double position[2], grasp_sim_camera *camera);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Scenes                                                                                     */
 /* ------------------------------------------------------------------------------------------ */

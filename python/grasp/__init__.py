@@ -39,10 +39,10 @@ from . import errors
 from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError, InternalError,
                      InvalidArgumentError, NoObjectError, NotTrainedError, OutOfMemoryError,
                      PluginError, UnreachableError, VersionError)
-from ._grasp import (Arm, ArmInterface, Camera, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
+from ._grasp import (Arm, ArmInterface, Camera, CameraGeometry, CameraSource, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
                      Frame, HandFit, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
-                     TrainOptions, TrainReport, TrainStage, View, read_pcd, status_name,
+                     TrainOptions, TrainReport, TrainStage, View, measure_camera, read_pcd, status_name,
                      write_pcd)
 from ._grasp import __version__
 from . import _grasp as _module
@@ -52,10 +52,10 @@ HAVE_SIM = hasattr(_module, "sim")
 from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotlib/tqdm lazily: import them explicitly)
 
 __all__ = [
-    "Arm", "ArmInterface", "Camera", "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
+    "Arm", "ArmInterface", "Camera", "CameraGeometry", "CameraSource", "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
     "HandFit", "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
     "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TrainOptions",
-    "TrainReport", "TrainStage", "View", "read_pcd", "status_name", "write_pcd",
+    "TrainReport", "TrainStage", "View", "measure_camera", "read_pcd", "status_name", "write_pcd",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",
     "GraspIOError", "CorruptFileError", "VersionError", "PluginError", "CancelledError",
     "OutOfMemoryError", "InternalError", "errors", "__version__", "HAVE_SIM", "datasets", "synthetic",

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "capi/handles.h"
+#include "capi/camera_geometry.h"
 #include "capi/structs.h"
 #include "core/dataset_io.h"
 #include "core/dataset.h"
@@ -132,6 +133,30 @@ GRASP_API int grasp_dataset_get_view(const grasp_dataset* dataset, uint32_t inde
   }
   if (out_class) *out_class = v.class_id;
   if (out_alpha) *out_alpha = v.alpha;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_set_camera(grasp_dataset* dataset, const grasp_camera_geometry* camera) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(dataset, "dataset");
+  if (!camera) {
+    dataset->impl.set_camera(grasp::CameraGeometry());
+    return GRASP_OK;
+  }
+  const grasp_camera_geometry defaults = grasp::capi::to_c(grasp::CameraGeometry());
+  const grasp_camera_geometry c = grasp::capi::read_versioned(camera, defaults, "camera");
+  dataset->impl.set_camera(grasp::capi::recorded_from_c(c));
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_dataset_get_camera(const grasp_dataset* dataset, grasp_camera_geometry* out) {
+  GRASP_CAPI_BEGIN
+  const grasp::Dataset& ds = checked(dataset);
+  grasp::capi::require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_camera_geometry>(out->struct_size, "out");
+  grasp::capi::write_versioned(grasp::capi::to_c(ds.camera()), out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
 }

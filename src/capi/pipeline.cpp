@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "capi/handles.h"
+#include "capi/camera_geometry.h"
 #include "capi/structs.h"
 #include "core/evaluation.h"
 #include "plugins/host.h"
@@ -252,6 +253,43 @@ GRASP_API int grasp_ctx_class_name(const grasp_ctx* ctx, uint32_t index, const c
                                                   " is out of range (the model has " +
                                                   std::to_string(model.class_count()) + ")");
   *out_name = model.class_names[index].c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_ctx_training_camera(const grasp_ctx* ctx, grasp_camera_geometry* out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_camera_geometry>(out->struct_size, "out");
+  const auto m = ctx->current();
+  const grasp_camera_geometry o = grasp::capi::to_c(trained(m).training_camera);
+  grasp::capi::write_versioned(o, out, out->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_camera_geometry_init(grasp_camera_geometry* geometry, uint32_t struct_size) {
+  GRASP_CAPI_BEGIN
+  const grasp_camera_geometry defaults = grasp::capi::to_c(grasp::CameraGeometry());
+  grasp::capi::init_versioned(geometry, struct_size, defaults, "geometry");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_measure_camera(grasp_ctx* ctx, const grasp_frame* frame, const double* grasp_point,
+                                   grasp_camera_geometry* out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_camera_geometry>(out->struct_size, "out");
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
+  const auto model = ctx->current();
+  const grasp::PreprocessOptions po = model ? model->options.preprocess : grasp::PreprocessOptions();
+  Eigen::Vector3d gp;
+  if (grasp_point) gp = point3(grasp_point);
+  const grasp::CameraGeometry g = grasp::measure_camera(view, grasp_point ? &gp : nullptr, po, ctx->impl.options().seed);
+  grasp::capi::write_versioned(grasp::capi::to_c(g), out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "capi/handles.h"
+#include "capi/camera_geometry.h"
 #include "capi/structs.h"
 #include "core/evaluation.h"
 #include "grasp/sim.h"
@@ -365,6 +366,24 @@ GRASP_API int grasp_sim_camera_look_at(grasp_sim_camera* camera, const double ey
   grasp::require(e.allFinite() && t.allFinite(), "eye and target must be finite");
   write_matrix(sim::look_at(e, t).matrix(), c.pose);
   grasp::capi::write_versioned(c, camera, camera->struct_size);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_camera_like(const grasp_camera_geometry* geometry, const grasp_sim_scene_options* scene,
+                                    const double position[2], grasp_sim_camera* camera) {
+  GRASP_CAPI_BEGIN
+  require_arg(geometry, "geometry");
+  require_arg(camera, "camera");
+  const grasp_camera_geometry defaults = grasp::capi::to_c(grasp::CameraGeometry());
+  const grasp::CameraGeometry g =
+      grasp::capi::recorded_from_c(read_versioned(geometry, defaults, "geometry"));
+  const sim::Camera base = to_camera(camera);
+  sim::Table table;
+  sim::ArmPlacement arm;
+  apply_scene_options(scene, &table, &arm);
+  const Eigen::Vector2d at = position ? Eigen::Vector2d(position[0], position[1]) : Eigen::Vector2d(0.6, 0.0);
+  write_out(camera, from_camera(sim::camera_like(g, at, table.height, base)), "camera");
   return GRASP_OK;
   GRASP_CAPI_END
 }

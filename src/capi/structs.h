@@ -44,6 +44,10 @@ constexpr size_t first_version_size<grasp_orient_result>() {
   return offsetof(grasp_orient_result, demonstrated_position) + 3 * sizeof(double);
 }
 
+// API minor 6.
+template <>
+constexpr size_t first_version_size<grasp_camera_geometry>() { return sizeof(grasp_camera_geometry); }
+
 // A validated view of a caller's frame (versioned struct, sizes, strides, pointers).
 inline FrameRef frame_view(const grasp_frame* frame) {
   const grasp_frame defaults = GRASP_FRAME_INIT;

@@ -39,6 +39,11 @@ uint32_t Dataset::intern(std::string_view name, bool* created) {
   return static_cast<uint32_t>(classes_.size() - 1);
 }
 
+void Dataset::set_camera(const CameraGeometry& camera) {
+  validate_recorded(camera);
+  camera_ = recorded_part(camera);
+}
+
 uint32_t Dataset::add_class(std::string_view class_name) {
   bool created = false;
   return intern(class_name, &created);

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "core/angles.h"
+#include "core/camera_geometry.h"
 #include "core/frame.h"
 
 namespace grasp {
@@ -73,6 +74,11 @@ class Dataset {
   const std::deque<ViewRecord>& views() const { return views_; }
   const std::deque<Demonstration>& demonstrations() const { return demos_; }
 
+  // The camera the views were taken with (source kNone when unknown). set_camera validates
+  // (validate_recorded) and keeps the recorded part.
+  void set_camera(const CameraGeometry& camera);
+  const CameraGeometry& camera() const { return camera_; }
+
  private:
   // Validates a name and returns its id, creating the class if new and `create` is true;
   // checks limits before anything changes.
@@ -82,6 +88,7 @@ class Dataset {
   std::deque<std::string> classes_;
   std::deque<ViewRecord> views_;
   std::deque<Demonstration> demos_;
+  CameraGeometry camera_;
 };
 
 // Throws kInvalidArgument unless `pose` is a rigid transform: finite, orthonormal rotation

@@ -278,6 +278,81 @@ Frame read_pcd(const std::string& path, Coords coords) {
   return Frame(uint32_t(width), uint32_t(height), coords, std::move(xyz), std::move(rgb));
 }
 
+namespace {
+
+// dataset.json's "camera" (docs/dataset-format.md).
+nlohmann::json camera_to_json(const CameraGeometry& g) {
+  nlohmann::json pose = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) pose.push_back(g.camera_in_object.matrix()(r, c));
+  return {{"source", g.source == CameraSource::kGiven ? "given" : "measured"},
+          {"image_size", {g.width, g.height}},
+          {"intrinsics", {{"fx", g.fx}, {"fy", g.fy}, {"cx", g.cx}, {"cy", g.cy}, {"skew", g.skew}}},
+          {"reprojection_rms", g.reprojection_rms},
+          {"height_above_table", g.height_above_table},
+          {"pitch", g.pitch},
+          {"roll", g.roll},
+          {"object_distance", g.object_distance},
+          {"depth_range", {g.min_depth, g.max_depth}},
+          {"camera_in_object", pose}};
+}
+
+// Throws Error(kInvalidArgument) naming what is missing or out of range.
+CameraGeometry camera_from_json(const nlohmann::json& j) {
+  require(j.is_object(), "must be an object");
+  auto member = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
+    const auto it = o.find(key);
+    require(it != o.end(), std::string("has no \"") + key + "\"");
+    return *it;
+  };
+  auto number = [&](const nlohmann::json& o, const char* key) {
+    const nlohmann::json& x = member(o, key);
+    require(x.is_number(), std::string("\"") + key + "\" must be a number");
+    return x.get<double>();
+  };
+  auto numbers = [&](const char* key, size_t n) {
+    const nlohmann::json& a = member(j, key);
+    require(a.is_array() && a.size() == n, std::string("\"") + key + "\" must hold " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const auto& x : a) {
+      require(x.is_number(), std::string("\"") + key + "\" must hold numbers");
+      out.push_back(x.get<double>());
+    }
+    return out;
+  };
+  CameraGeometry g;
+  const nlohmann::json& source = member(j, "source");
+  require(source.is_string() && (source == "given" || source == "measured"), "\"source\" must be \"given\" or \"measured\"");
+  g.source = source == "given" ? CameraSource::kGiven : CameraSource::kMeasured;
+  const std::vector<double> size = numbers("image_size", 2);
+  require(size[0] >= 1 && size[0] <= kMaxFrameSide && size[1] >= 1 && size[1] <= kMaxFrameSide &&
+              size[0] == std::floor(size[0]) && size[1] == std::floor(size[1]),
+          "\"image_size\" must be two whole numbers 1.." + std::to_string(kMaxFrameSide));
+  g.width = uint32_t(size[0]);
+  g.height = uint32_t(size[1]);
+  const nlohmann::json& k = member(j, "intrinsics");
+  require(k.is_object(), "\"intrinsics\" must be an object");
+  g.fx = number(k, "fx");
+  g.fy = number(k, "fy");
+  g.cx = number(k, "cx");
+  g.cy = number(k, "cy");
+  g.skew = number(k, "skew");
+  g.reprojection_rms = number(j, "reprojection_rms");
+  g.height_above_table = number(j, "height_above_table");
+  g.pitch = number(j, "pitch");
+  g.roll = number(j, "roll");
+  g.object_distance = number(j, "object_distance");
+  const std::vector<double> depth = numbers("depth_range", 2);
+  g.min_depth = depth[0];
+  g.max_depth = depth[1];
+  const std::vector<double> pose = numbers("camera_in_object", 16);
+  g.camera_in_object.matrix() = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose.data());
+  validate_recorded(g);
+  return g;
+}
+
+}  // namespace
+
 void save_dataset(const Dataset& ds, const std::string& folder) {
   require(!folder.empty(), "dataset folder is empty");
   make_folder(folder);
@@ -307,6 +382,7 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
     remove_generation(folder, gen);  // a failed save (a full disk) leaves the previous dataset only
     throw;
   }
+  if (ds.camera().source != CameraSource::kNone) j["camera"] = camera_to_json(ds.camera());
   j["demonstrations"] = nlohmann::json::array();
   for (const Demonstration& d : ds.demonstrations()) {
     nlohmann::json pose = nlohmann::json::array();
@@ -396,6 +472,13 @@ Dataset load_dataset(const std::string& folder) {
       used[size_t(id)] = true;
       return n;
     };
+    if (const nlohmann::json& camera = field(j, "camera"); !camera.is_null()) {
+      try {
+        ds.set_camera(camera_from_json(camera));
+      } catch (const Error& e) {
+        corrupt(std::string("\"camera\": ") + e.what());
+      }
+    }
     size_t vi = 0;
     for (const auto& v : j["views"]) {
       const std::string where = "view " + std::to_string(vi++);

@@ -86,6 +86,29 @@ void TrainOptions::validate() const {
           "view_match_tolerance must be in (0, π) radians");
 }
 
+CameraGeometry training_camera(const Dataset& ds, const PreprocessOptions& options, uint64_t seed) {
+  if (ds.camera().source != CameraSource::kNone) return ds.camera();
+  constexpr size_t kMaxMeasured = 8;
+  std::vector<bool> seen(ds.class_count(), false);
+  std::vector<CameraGeometry> measured;
+  for (size_t i = 0; i < ds.view_count() && measured.size() < kMaxMeasured; ++i) {
+    const ViewRecord& v = ds.view(i);
+    if (seen[v.class_id]) continue;
+    seen[v.class_id] = true;
+    try {
+      measured.push_back(recorded_part(measure_camera(v.frame.view(), nullptr, options, seed)));
+    } catch (const Error&) {
+      // A view whose camera cannot be measured (e.g. one assembled from several cameras)
+      // says nothing about the camera; the others decide.
+    }
+  }
+  if (measured.empty()) return CameraGeometry();
+  std::sort(measured.begin(), measured.end(), [](const CameraGeometry& a, const CameraGeometry& b) {
+    return a.height_above_table < b.height_above_table;
+  });
+  return measured[measured.size() / 2];
+}
+
 std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& options, uint64_t seed,
                                    const TrainProgress& progress, TrainReport* report_out) {
   options.validate();
@@ -115,6 +138,7 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   model->options = options;
   model->seed = seed;
   for (uint32_t c = 0; c < classes; ++c) model->class_names.push_back(ds.class_name(c));
+  model->training_camera = training_camera(ds, options.preprocess, seed);
   TrainReport rep;
   rep.classes = classes;
   rep.views = uint32_t(ds.view_count());

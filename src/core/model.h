@@ -14,6 +14,7 @@
 #include "core/hand_fit.h"
 #include "core/arm.h"
 #include "core/classifier.h"
+#include "core/camera_geometry.h"
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/feature.h"
@@ -77,6 +78,9 @@ struct Model {
   void index_views();
   ApproachTable approach;
   TrainReport report;
+  // The camera the model was trained for: the dataset's, else measured from its views
+  // (training_camera()); source kNone when unknown (model files of format 3 and older).
+  CameraGeometry training_camera;
 
   uint32_t class_count() const { return uint32_t(class_names.size()); }
 };
@@ -95,6 +99,11 @@ struct TrainingViews {
 // Throws Error naming the view that failed. progress(fraction) after each view.
 TrainingViews process_views(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
                        const std::function<void(double)>& progress);
+
+// The camera `dataset`'s views were taken with: its recorded camera, else the median-height
+// measurement (measure_camera) of the first view of each class, up to 8; source kNone when
+// none could be measured.
+CameraGeometry training_camera(const Dataset& dataset, const PreprocessOptions& options, uint64_t seed);
 
 // Trains on every view and demonstration of `dataset`. Throws Error: kInvalidArgument for an
 // unusable dataset (no views, a class without demonstrations, a demonstration without its

@@ -1,15 +1,16 @@
-// Model file format, version 3 (all integers and floats little-endian):
+// Model file format, version 4 (all integers and floats little-endian):
 //
 //   "GRASPMDL"            8 bytes magic
-//   u32 format_version    3 (2: the same without the smallest object's height and pixels in
-//                            META's preprocessing options — read with their defaults; 1: before
+//   u32 format_version    4 (3: the same without the training camera at the end of META —
+//                            read as unknown; 2: also without the smallest object's height and
+//                            pixels in META's preprocessing options — read with their defaults; 1: before
 //                            the canonical view of core/view.h — its features are not
 //                            comparable with today's, so it is refused: retrain)
 //   u32 section_count     4
 //   section × count:      u32 tag, u32 crc32 of payload, u64 payload length, payload
 //   nothing after the last section
 //
-// Sections, in this order: 1 META (seed, options, class names), 2 SVM (kernel parameters,
+// Sections, in this order: 1 META (seed, options, class names, training camera), 2 SVM (kernel parameters,
 // support vectors, pair coefficients), 3 VIEWS (per-class view signatures, α and camera bearing), 4 DEMOS
 // (approach records). Every count is bounded and every value checked on load.
 #include <cmath>
@@ -27,7 +28,7 @@ namespace grasp {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
-constexpr uint32_t kFormatVersion = 3;
+constexpr uint32_t kFormatVersion = 4;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
 // CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8
@@ -151,6 +152,40 @@ PreprocessOptions get_preprocess(Reader& r, uint32_t format_version) {
   return o;
 }
 
+// The training camera (format 4): u32 source, then for a known one u32 width, height and
+// f64 fx, fy, cx, cy, skew, reprojection_rms, height_above_table, pitch, roll,
+// object_distance, min_depth, max_depth, camera_in_object (12: its top three rows).
+void put_camera(Writer& w, const CameraGeometry& g) {
+  w.put<uint32_t>(static_cast<uint32_t>(g.source));
+  if (g.source == CameraSource::kNone) return;
+  w.put(g.width);
+  w.put(g.height);
+  for (double x : {g.fx, g.fy, g.cx, g.cy, g.skew, g.reprojection_rms, g.height_above_table, g.pitch, g.roll,
+                   g.object_distance, g.min_depth, g.max_depth})
+    w.put(x);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) w.put(g.camera_in_object.matrix()(r, c));
+}
+
+CameraGeometry get_camera(Reader& r) {
+  CameraGeometry g;
+  const uint32_t source = r.get<uint32_t>();
+  r.check(source <= 2, "unknown camera source");
+  g.source = static_cast<CameraSource>(source);
+  if (g.source == CameraSource::kNone) return g;
+  g.width = r.get<uint32_t>();
+  g.height = r.get<uint32_t>();
+  for (double* x : {&g.fx, &g.fy, &g.cx, &g.cy, &g.skew, &g.reprojection_rms, &g.height_above_table, &g.pitch,
+                    &g.roll, &g.object_distance, &g.min_depth, &g.max_depth})
+    *x = r.get_finite();
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  for (int row = 0; row < 3; ++row)
+    for (int c = 0; c < 4; ++c) m(row, c) = r.get_finite();
+  g.camera_in_object.matrix() = m;
+  validate_recorded(g);
+  return g;
+}
+
 void put_section(Writer& file, Tag tag, const std::string& payload) {
   file.put<uint32_t>(tag);
   file.put<uint32_t>(crc32(payload.data(), payload.size()));
@@ -173,6 +208,7 @@ std::string serialize_model(const Model& m) {
   for (const std::string& name : m.class_names) meta.put_string(name);
   meta.put(m.report.svm.cv_accuracy);
   meta.put(m.report.svm.candidates_tried);
+  put_camera(meta, m.training_camera);
 
   Writer svm;
   const SvmClassifier::State& s = m.classifier.state();
@@ -233,7 +269,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
   if (version == 1)
     fail(Status::kVersion, "model file format 1 was written by an older grasp whose layer-1 features "
                            "are not comparable with this library's (canonical views); train the model again");
-  head.check(version == 2 || version == kFormatVersion, "unknown format version");
+  head.check(version >= 2 && version <= kFormatVersion, "unknown format version");
   head.check(head.get<uint32_t>() == 4, "unexpected section count");
 
   // Sections, in order, each checked against its CRC before it is parsed.
@@ -273,6 +309,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     }
     m->report.svm.cv_accuracy = r.get<double>();
     m->report.svm.candidates_tried = r.get<uint32_t>();
+    if (version >= 4) m->training_camera = get_camera(r);
     r.finish();
   } catch (const Error& e) {
     if (e.status() == Status::kInvalidArgument) fail(Status::kCorrupt, std::string("model file META: ") + e.what());
@@ -369,7 +406,8 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
 
 uint64_t model_bytes_bound(uint64_t classes, uint64_t views, uint64_t demonstrations, uint32_t grid_size) {
   const uint64_t dim = feature_length(grid_size), pairs = classes * (classes > 0 ? classes - 1 : 0) / 2;
-  const uint64_t header = 16 + 4 * 16, meta = 256 + classes * (4 + kMaxNameLength);
+  // META: seed, options and counts under 200 bytes, the training camera 204.
+  const uint64_t header = 16 + 4 * 16, meta = 512 + classes * (4 + kMaxNameLength);
   const uint64_t svm = 64 + views * dim * 4 + pairs * (8 + views * 8);  // every view a support vector
   const uint64_t view_table = (classes + 1) * 4 + views * (40 + dim * 4);
   const uint64_t demos = 4 + demonstrations * (4 + 8 + 24 + 72 + 4);

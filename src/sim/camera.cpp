@@ -55,4 +55,47 @@ Camera camera_preset(const std::string& name) {
        "no camera preset named \"" + name + "\" (there are: bumblebee2_head, bumblebee2_wide_head)");
 }
 
+Camera camera_like(const CameraGeometry& geometry, const Eigen::Vector2d& position, double table_height,
+                   const Camera& base) {
+  require(geometry.source != CameraSource::kNone, "camera geometry is unknown (source NONE)");
+  validate_recorded(geometry);
+  require(position.allFinite() && std::isfinite(table_height), "camera_like: position or table height is not finite");
+  Camera c = base;
+  c.width = geometry.width;
+  c.height = geometry.height;
+  c.fx = geometry.fx;
+  c.fy = geometry.fy;
+  c.cx = geometry.cx;
+  c.cy = geometry.cy;
+  Eigen::Isometry3d object_frame = Eigen::Isometry3d::Identity();
+  object_frame.translation() = Eigen::Vector3d(position.x(), position.y(), table_height);
+  c.pose = object_frame * geometry.camera_in_object;
+  if (geometry.source == CameraSource::kGiven) {
+    c.min_depth = geometry.min_depth;
+    c.max_depth = geometry.max_depth;
+  } else {
+    c.min_depth = std::max(0.01, 0.5 * geometry.min_depth);
+    c.max_depth = std::max(c.min_depth * 2, 2 * geometry.max_depth);
+  }
+  c.validate();
+  return c;
+}
+
+CameraGeometry geometry_of(const Camera& camera, const Eigen::Vector3d& object_mean, double table_height) {
+  camera.validate();
+  CameraGeometry g;
+  g.source = CameraSource::kGiven;
+  g.width = camera.width;
+  g.height = camera.height;
+  g.fx = camera.fx;
+  g.fy = camera.fy;
+  g.cx = camera.cx;
+  g.cy = camera.cy;
+  g.camera_pose = camera.pose;
+  g.min_depth = camera.min_depth;
+  g.max_depth = camera.max_depth;
+  place_camera(g, Eigen::Vector4d(0, 0, 1, -table_height), object_mean);
+  return g;
+}
+
 }  // namespace grasp::sim

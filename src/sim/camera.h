@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/camera_geometry.h"
+
 namespace grasp::sim {
 
 struct Camera {
@@ -34,5 +36,20 @@ Camera camera_preset(const std::string& name);
 // Optical-frame pose of a camera at `eye` looking at `target` with the image's "up" towards
 // +z of the base frame. Throws when eye == target or the view is vertical.
 Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
+
+// A camera like `geometry`'s (a measured capture's, or a recorded one) for an object standing
+// at `position` (x, y) on a table top at z = table_height: its image size and intrinsics (skew
+// dropped), its pose relative to the object as measured (geometry.camera_in_object with the
+// object's table frame at the position, x along base +x: the camera looks along +x, as the
+// head camera does), and a matching range around the measured depths (half the nearest, twice
+// the farthest; a GIVEN geometry's range as it is). The baseline and anything else the
+// geometry does not describe come from `base`. Throws kInvalidArgument for source kNone or an
+// invalid geometry.
+Camera camera_like(const CameraGeometry& geometry, const Eigen::Vector2d& position, double table_height,
+                   const Camera& base);
+
+// The geometry (source kGiven) of `camera` seen from an object whose mean is `object_mean`
+// (base frame) on a table top at z = table_height: what a simulated dataset records.
+CameraGeometry geometry_of(const Camera& camera, const Eigen::Vector3d& object_mean, double table_height);
 
 }  // namespace grasp::sim

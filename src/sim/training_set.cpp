@@ -95,7 +95,18 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
     new_classes += !seen;
   }
   require(out.class_count() + new_classes <= kMaxClasses, "the training set would exceed the dataset's class limit");
+  // The camera the views were taken with, seen from the objects' mean half height (what a
+  // measurement of a view would report, to the objects' spread).
+  double half_height = 0;
+  for (const auto& o : objects) {
+    const Eigen::AlignedBox3d b = o.model->mesh.bounds();
+    half_height += 0.5 * (b.max().z() - b.min().z()) / double(objects.size());
+  }
+  const CameraGeometry camera = geometry_of(
+      options.camera, Eigen::Vector3d(options.position.x(), options.position.y(), options.table.height + half_height),
+      options.table.height);
   TrainingSetSummary s;
+  if (out.camera().source == CameraSource::kNone) out.set_camera(camera);
   for (auto& v : views) {
     out.add_view(v.name, v.alpha, Frame(options.camera.width, options.camera.height, Coords::kBase, std::move(v.xyz),
                                         std::move(v.rgb)));

@@ -197,3 +197,48 @@ TEST(RealData, AMugCutByTheImageBorderIsTruncated) {
   EXPECT_GT(r.border_fraction, 0.15);
   EXPECT_LT(r.border_fraction, 0.5);
 }
+
+// The camera of each RealSense capture, measured from its organized points alone, is the one
+// its intrinsics.json records (the points were deprojected with it), and stands where the
+// captures' authors put it: ~0.3 m over the table, pitched ~30-50° down.
+TEST(RealData, MeasuredCameraOfRealSenseCapturesIsTheirIntrinsics) {
+  const std::string data = grasp_test::real_data();
+  for (const char* name : {"blue_mug", "cheezit", "cylinder", "green_bowl", "mustard", "pepper", "red_mug", "sugar",
+                           "white_bowl", "white_mug"}) {
+    const std::string dir = data + "/captures/realsense_tabletop/" + name;
+    std::ifstream in(dir + "/intrinsics.json");
+    ASSERT_TRUE(in) << dir;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto number = [&](const char* key) {
+      const size_t at = text.find(std::string("\"") + key + "\"");
+      EXPECT_NE(at, std::string::npos) << key;
+      return std::stod(text.substr(text.find(':', at) + 1));
+    };
+    Capture c(dir);
+    ASSERT_EQ(c.status, GRASP_OK) << name << ": " << grasp_error_message();
+    grasp_camera_geometry g;
+    ASSERT_EQ(grasp_camera_geometry_init(&g, sizeof g), GRASP_OK);
+    ASSERT_EQ(grasp_measure_camera(c.ctx, &c.frame, nullptr, &g), GRASP_OK) << name << ": " << grasp_error_message();
+    EXPECT_EQ(g.source, uint32_t(GRASP_CAMERA_SOURCE_MEASURED));
+    EXPECT_EQ(g.width, 640u);
+    EXPECT_EQ(g.height, 480u);
+    EXPECT_NEAR(g.fx, number("fx"), 0.001 * number("fx")) << name;
+    EXPECT_NEAR(g.fy, number("fy"), 0.001 * number("fy")) << name;
+    EXPECT_NEAR(g.cx, number("cx"), 0.5) << name;
+    EXPECT_NEAR(g.cy, number("cy"), 0.5) << name;
+    EXPECT_LT(g.reprojection_rms, 0.05) << name;
+    // The optical frame is the frame's own (a sensor-frame capture).
+    EXPECT_NEAR(g.camera_pose[3], 0, 1e-3);
+    EXPECT_NEAR(g.camera_pose[7], 0, 1e-3);
+    EXPECT_NEAR(g.camera_pose[11], 0, 1e-3);
+    EXPECT_NEAR(g.camera_pose[0] + g.camera_pose[5] + g.camera_pose[10], 3, 1e-4);
+    EXPECT_GT(g.height_above_table, 0.15) << name;
+    EXPECT_LT(g.height_above_table, 0.6) << name;
+    EXPECT_GT(g.pitch, 15 * M_PI / 180) << name;
+    EXPECT_LT(g.pitch, 70 * M_PI / 180) << name;
+    std::printf("%-10s fx %.2f (file %.2f) cx %.2f cy %.2f rms %.4f px  height %.3f m pitch %.1f deg roll %.1f deg "
+                "object %.3f m depth %.2f-%.2f m\n",
+                name, g.fx, number("fx"), g.cx, g.cy, g.reprojection_rms, g.height_above_table, g.pitch * 180 / M_PI,
+                g.roll * 180 / M_PI, g.object_distance, g.min_depth, g.max_depth);
+  }
+}

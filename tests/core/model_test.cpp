@@ -134,9 +134,11 @@ TEST(ModelFile, Format2LoadsWithTheDefaultsOfLaterOptions) {
   EXPECT_EQ(m->options.preprocess.min_object_height, defaults.min_object_height);
   EXPECT_EQ(m->options.preprocess.min_object_pixels, defaults.min_object_pixels);
   EXPECT_GE(m->class_count(), 1u);
-  // Written again, it is format 3 and reads back the same.
+  // It records no training camera (format 4 does).
+  EXPECT_EQ(m->training_camera.source, CameraSource::kNone);
+  // Written again, it is format 4 and reads back the same.
   const std::string bytes = serialize_model(*m);
-  EXPECT_EQ(bytes[8], 3);
+  EXPECT_EQ(bytes[8], 4);
   EXPECT_EQ(serialize_model(*deserialize_model(bytes)), bytes);
 }
 
@@ -153,7 +155,7 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
     EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
   }
   std::string future = bytes;
-  future[8] = 4;  // format version 4
+  future[8] = 5;  // format version 5
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
   std::string old = bytes;
   old[8] = 1;  // format version 1: features of another kind, refused with a request to retrain

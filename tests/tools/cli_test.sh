@@ -125,6 +125,29 @@ tr -d ' \n' <"$T/out" | grep -q '"classes":{"002_master_chef_can"' && ! grep -q 
 expect 2 "$G" demo --train 025_mug,002_master_chef_can
 reason "need --mesh-dir"
 
+# A training camera like a capture's: measured from the RealSense capture, recorded by the
+# dataset and the model, shown by info; a --camera file; contradictory camera options.
+R="$DATA/captures/realsense_tabletop"
+expect 0 "$G" simulate --out "$T/like" --objects mug,coffee_can --camera-like "$R/blue_mug" --views 2 --demo-stride 2 --demo-scale 0.05 --json
+tr -d ' \n' <"$T/out" | grep -q '"camera_like":{"camera_in_object"' && grep -q '"height_above_table": 0.29' "$T/out" ||
+  { echo "FAIL: simulate --camera-like does not record the capture's camera" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+printf '{"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 159.5, "cy": 119.5, "eye": [0.2, 0, 0.5], "target": [0.6, 0, 0.05], "baseline": 0.05}' >"$T/cam.json"
+expect 0 "$G" simulate --out "$T/camfile" --objects mug,coffee_can --camera "$T/cam.json" --views 2 --demo-stride 2 --demo-scale 0.05 --json
+tr -d ' \n' <"$T/out" | grep -q '"image_size":\[320,240\]' ||
+  { echo "FAIL: simulate --camera does not use the file's camera" >&2; failures=$((failures + 1)); }
+expect 0 "$G" train --dataset "$T/camfile" --out "$T/camfile.grasp"
+expect 0 "$G" info "$T/camfile.grasp"
+grep -q 'training camera: 320x240, f 300.0 px, 0.50 m above the table' "$T/out" ||
+  { echo "FAIL: info does not show the training camera" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+expect 2 "$G" simulate --out "$T/x" --camera-like "$R/blue_mug" --camera "$T/cam.json"
+reason "not both"
+printf '{"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 159.5, "cy": 119.5}' >"$T/cam_nopose.json"
+expect 2 "$G" simulate --out "$T/x" --camera "$T/cam_nopose.json"
+reason "give the pose"
+printf '{"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 1, "cy": 1, "eye": [0,0,1], "target": [1,0,0], "zoom": 2}' >"$T/cam_bad.json"
+expect 2 "$G" simulate --out "$T/x" --camera "$T/cam_bad.json"
+reason 'unknown key "zoom"'
+
 # orient through the simulated camera driver, with joints for the WAM.
 expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
   --point 0.56,0,0.06 --arm arm_dh --arm-config '{"preset": "wam7"}' --json
@@ -151,6 +174,10 @@ reason "camera_sim"
   [ -s "$T/mug.pcd" ] || { echo "FAIL: segment --out wrote nothing" >&2; failures=$((failures + 1)); }
   expect 0 "$G" orient --model "$T/model.grasp" --cloud "$PCD" --point 0.063,0.064,0.755 --frame camera --json
   grep -q '"class"' "$T/out" || { echo "FAIL: orient --json" >&2; failures=$((failures + 1)); }
+  # The model was trained for the head camera (0.70 m over the table); the capture was taken
+  # from 0.53 m, 33° down: one line says so.
+  grep -q "the capture's camera is unlike the training camera: .*looking 33° down (trained 45°)" "$T/err" ||
+    { echo "FAIL: orient does not warn of a capture camera unlike the training one" >&2; cat "$T/err" >&2; failures=$((failures + 1)); }
   expect 2 "$G" orient --model "$T/model.grasp" --cloud "$PCD" --point 0.06,0.06,0.75 --frame base
   reason "extrinsics"
 }

@@ -1,6 +1,6 @@
 # The `grasp` command-line tool: written against the public C ABI only (and the table of the
 # paper's figures, src/core/paper.h, header-only constants).
-add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp sim_objects.cpp cmd_demo.cpp report.cpp cmd_record.cpp figures.cpp cmd_bench.cpp
+add_executable(grasp_tool main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp sim_objects.cpp camera_rig.cpp cmd_demo.cpp report.cpp cmd_record.cpp figures.cpp cmd_bench.cpp
   ${PROJECT_SOURCE_DIR}/tools/plugin_check/plugin_check.cpp)
 target_link_libraries(grasp_tool PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(grasp_tool PROPERTIES OUTPUT_NAME grasp)

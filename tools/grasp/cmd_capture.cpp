@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "camera_rig.h"
 #include "cli.h"
 
 int grasp_plugin_check_main(int argc, char** argv);
@@ -153,6 +154,18 @@ int cmd_orient(int argc, char** argv) {
   check(grasp_orient(ctx.get(), &f, p, &o, &r), "orienting");
   std::vector<double> pose(r.pose, r.pose + 16), q(r.q, r.q + r.dof);
   warn_if_truncated(r.truncated, r.border_fraction);
+  // A capture taken from far elsewhere than the training camera: one line (the views the
+  // model learned from look unlike it; the result may be wrong).
+  grasp_camera_geometry trained, capture;
+  check(grasp_camera_geometry_init(&trained, sizeof trained), "camera geometry");
+  check(grasp_camera_geometry_init(&capture, sizeof capture), "camera geometry");
+  check(grasp_ctx_training_camera(ctx.get(), &trained), "training camera");
+  std::string camera_note;
+  if (trained.source != GRASP_CAMERA_SOURCE_NONE && grasp_measure_camera(ctx.get(), &f, p, &capture) == GRASP_OK)
+    camera_note = camera_mismatch(trained, capture);
+  if (!camera_note.empty())
+    std::fprintf(stderr, "grasp: warning: the capture's camera is unlike the training camera: %s; "
+                         "train for this rig (grasp simulate --camera-like CAPTURE)\n", camera_note.c_str());
   if (a.has("--json")) {
     nlohmann::json j = {{"class", r.class_name},
                         {"class_id", r.class_id},
@@ -164,6 +177,8 @@ int cmd_orient(int argc, char** argv) {
                         {"frame", f.coords == GRASP_COORDS_BASE ? "base" : "camera"},
                         {"truncated", r.truncated != 0},
                         {"border_fraction", r.border_fraction},
+                        {"camera", camera_json(capture)},
+                        {"camera_mismatch", camera_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(camera_note)},
                         {"timing_ns", {{"preprocess", r.ns_preprocess}, {"classify", r.ns_classify},
                                        {"rotation", r.ns_rotation}, {"approach", r.ns_approach},
                                        {"ik", r.ns_ik}, {"total", r.ns_total}}}};

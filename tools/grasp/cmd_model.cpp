@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "camera_rig.h"
 #include "cli.h"
 
 namespace cli {
@@ -32,8 +33,12 @@ int cmd_info(int argc, char** argv) {
     check(grasp_ctx_class_name(ctx.get(), i, &name), "class name");
     classes.push_back(name);
   }
+  grasp_camera_geometry camera;
+  check(grasp_camera_geometry_init(&camera, sizeof camera), "camera geometry");
+  check(grasp_ctx_training_camera(ctx.get(), &camera), "training camera");
   if (a.has("--json")) {
     print_json({{"model", path},
+                {"training_camera", camera_json(camera)},
                 {"classes", classes},
                 {"views", info.views},
                 {"demonstrations", info.demonstrations},
@@ -49,7 +54,7 @@ int cmd_info(int argc, char** argv) {
     std::printf("\n  SVM: polynomial degree %u, C %g, coef0 %g, gamma %g, %u support vectors", info.svm_degree,
                 info.svm_c, info.svm_coef0, info.svm_gamma, info.support_vectors);
     if (info.cv_accuracy >= 0) std::printf(", cross-validated accuracy %.2f%%", 100 * info.cv_accuracy);
-    std::printf("\n");
+    std::printf("\n  training camera: %s\n", camera_line(camera).c_str());
   }
   return kExitOk;
 }

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <map>
 
+#include "camera_rig.h"
 #include "cli.h"
 #include "sim_objects.h"
 
@@ -42,7 +43,9 @@ std::map<std::string, ClassCounts> class_counts(const grasp_dataset* ds) {
 }  // namespace
 
 int cmd_simulate(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--ideal"}, {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed"});
+  const Args a(argc, argv, 2, {"--json", "--ideal"},
+               {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed", "--camera-like",
+                "--camera"});
   const std::string out = a.require("--out");
   if (a.has("--mesh-dir") && a.has("--objects")) {
     const std::string list = a.get("--objects");
@@ -60,6 +63,19 @@ int cmd_simulate(int argc, char** argv) {
   o.demo_scale = a.number("--demo-scale", o.demo_scale);
   o.seed = uint64_t(a.integer("--seed", 1));
   o.noisy = a.has("--ideal") ? 0 : 1;
+  // The training camera: the head camera by default, one like a capture's, or one from a file.
+  if (a.has("--camera-like") && a.has("--camera")) throw UsageError("give --camera-like CAPTURE or --camera FILE.json, not both");
+  grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
+  grasp_camera_geometry measured;
+  check(grasp_camera_geometry_init(&measured, sizeof measured), "camera geometry");
+  if (a.has("--camera-like")) {
+    measured = measure_capture_camera(a.get("--camera-like"));
+    check(grasp_sim_camera_like(&measured, nullptr, o.position, &camera), "a camera like " + a.get("--camera-like"));
+    o.camera = &camera;
+  } else if (a.has("--camera")) {
+    camera = sim_camera_from_file(a.get("--camera"));
+    o.camera = &camera;
+  }
   Progress bar("simulating");
   o.progress = [](uint32_t done, uint32_t total, void* user) {
     static_cast<Progress*>(user)->update(total ? double(done) / total : 1.0);
@@ -73,6 +89,9 @@ int cmd_simulate(int argc, char** argv) {
   check(grasp_sim_generate_dataset(ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &o, &views, &demos),
         "simulation failed");
   check(grasp_dataset_save(ds.get(), out.c_str()), "cannot write " + out);
+  grasp_camera_geometry recorded;
+  check(grasp_camera_geometry_init(&recorded, sizeof recorded), "camera geometry");
+  check(grasp_dataset_get_camera(ds.get(), &recorded), "camera");
 
   // Classes the teacher could not demonstrate: training refuses a class without
   // demonstrations, so say which now.
@@ -84,10 +103,15 @@ int cmd_simulate(int argc, char** argv) {
     if (c.demonstrations == 0 && o.demo_scale > 0) undemonstrated.push_back(name);
   }
   if (a.has("--json")) {
-    print_json({{"dataset", out}, {"objects", objects.size()}, {"views", views}, {"demonstrations", demos},
-                {"classes", classes}, {"undemonstrated", undemonstrated}});
+    nlohmann::json doc = {{"dataset", out},         {"objects", objects.size()}, {"views", views},
+                          {"demonstrations", demos}, {"classes", classes},         {"undemonstrated", undemonstrated},
+                          {"camera", camera_json(recorded)}};
+    if (measured.source != GRASP_CAMERA_SOURCE_NONE) doc["camera_like"] = camera_json(measured);
+    print_json(doc);
   } else {
     std::printf("%zu objects: %u views, %u demonstrations → %s\n", objects.size(), views, demos, out.c_str());
+    if (measured.source != GRASP_CAMERA_SOURCE_NONE) std::printf("camera like the capture's: %s\n", camera_line(measured).c_str());
+    std::printf("camera: %s\n", camera_line(recorded).c_str());
     for (const auto& [name, c] : counts) std::printf("  %-28s %4u views %6u demonstrations\n", name.c_str(), c.views, c.demonstrations);
   }
   for (const auto& name : undemonstrated)

@@ -38,6 +38,7 @@ const Command kCommands[] = {
     {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator",
      "usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
      "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
+     "                      [--camera-like CAPTURE | --camera FILE.json]\n"
      "  The paper's training set from the simulator: per object, VIEWS rendered views at\n"
      "  360°/VIEWS steps and the teacher's demonstrations at every DEMO-STRIDE-th view.\n"
      "  LIST: comma-separated built-in names, mesh files and NAME=FILE items. Each object's\n"
@@ -47,7 +48,12 @@ const Command kCommands[] = {
      "  --mesh-dir DIR: the meshes of a folder (YCB layout, or *.obj|*.ply|*.stl), all of\n"
      "  them or those --objects names (NAME,NAME,...). Prints views and demonstrations per\n"
      "  class and warns of any class the teacher could not demonstrate. --ideal renders\n"
-     "  without sensor noise.\n"},
+     "  without sensor noise.\n"
+     "  The camera is the paper's head camera unless --camera-like CAPTURE (an RGB-D capture\n"
+     "  folder or an organized PCD: its intrinsics, image size, height, pitch and roll over\n"
+     "  the table and the object's distance, measured from the capture) or --camera FILE.json\n"
+     "  ({width, height, fx, fy, cx, cy} and eye + target, or camera_to_base as 16 numbers;\n"
+     "  optional baseline, min_depth, max_depth) gives another. The dataset records it.\n"},
     {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses",
      "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
      "                    --out DATASET [--script FILE] [--isolate]\n"
