@@ -183,11 +183,17 @@ camera looks along +x); a matching range around the measured depths. The baselin
 else a geometry does not describe come from ``base`` (default Camera()).
 )doc");
   m.def("camera_preset", &sim::camera_preset, py::arg("name") = "bumblebee2_head",
-        "\"bumblebee2_head\" (default: the paper's head-mounted BumbleBee2, 6 mm lens) or \"bumblebee2_wide_head\".");
+        "\"bumblebee2_head\" (default: the paper's head-mounted BumbleBee2, 6 mm lens), \"bumblebee2_wide_head\" "
+        "or \"realsense_d435\" (0.30 m over the table, 28.5° down; pair with noise_preset(\"active_stereo\")).");
   m.def("look_at", [](const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
         return matrix_of(sim::look_at(eye, target));
       }, py::arg("eye"), py::arg("target"), "Optical-frame pose (4×4) of a camera at eye looking at target, image up towards +z.");
 
+  py::enum_<sim::NoiseModel>(m, "NoiseModel")
+      .value("PASSIVE_STEREO", sim::NoiseModel::kPassiveStereo, "Two cameras matching the scene's texture (BumbleBee2).")
+      .value("ACTIVE_STEREO", sim::NoiseModel::kActiveStereo,
+             "An infrared pattern matched between two imagers (RealSense D4xx): no fixed left band, dark "
+             "dropout, edge pixels dropped rather than mixed.");
   py::class_<sim::NoiseParams>(m, "NoiseParams", "The stereo noise model (see src/sim/noise.h for each step).")
       .def(py::init<>())
       .def_readwrite("enabled", &sim::NoiseParams::enabled)
@@ -203,7 +209,16 @@ else a geometry does not describe come from ``base`` (default Camera()).
       .def_readwrite("max_disparity", &sim::NoiseParams::max_disparity)
       .def_readwrite("window_border", &sim::NoiseParams::window_border)
       .def_readwrite("occlusion", &sim::NoiseParams::occlusion)
+      .def_readwrite("model", &sim::NoiseParams::model, "NoiseModel.")
+      .def_readwrite("disparity_step", &sim::NoiseParams::disparity_step, "Pixels (0: continuous).")
+      .def_readwrite("depth_unit", &sim::NoiseParams::depth_unit, "Metres (0: continuous).")
+      .def_readwrite("dark_dropout", &sim::NoiseParams::dark_dropout, "Active model: loss probability of a black pixel.")
+      .def_readwrite("dark_threshold", &sim::NoiseParams::dark_threshold,
+                     "Active model: luminance (0..1) below which dark dropout applies.")
       .def("validate", &sim::NoiseParams::validate);
+  m.def("noise_preset", &sim::noise_preset, py::arg("name") = "passive_stereo",
+        "\"passive_stereo\" (the default NoiseParams(), BumbleBee2-like) or \"active_stereo\" (RealSense "
+        "D4xx-like, fitted to real captures: docs/SIMULATOR.md).");
 
   py::class_<sim::Hand>(m, "Hand", "A parallel-jaw gripper model (tool frame: z approach, y closing). Metres.")
       .def(py::init<>())

@@ -13,9 +13,21 @@ Statistics, computed the same way on every organized depth image (optical frame,
   shadow       valid fraction in the 10 pixels left vs right of the object (points 2–30 cm
                off the table): the stereo occlusion shadow lies on the left
 
-Usage: sim_vs_real.py SIM_FRAME.bin [SHARED_DATA_DIR]
+Usage: sim_vs_real.py SIM_FRAME.bin [DATA_DIR]
 SIM_FRAME.bin is written by examples/sim_render_frame (header line "w h fx fy cx cy", then
 float32 depth per pixel, NaN where unmeasured). Prints a Markdown table.
+
+       sim_vs_real.py realsense [tune|check|all] [DATA_DIR]
+The RealSense captures of DATA_DIR/captures/realsense_tabletop against the simulator with the
+active-stereo noise preset, capture by capture: each is simulated with a camera like its own
+(grasp.sim.camera_like, the realsense_d435 preset's baseline) and the YCB scan of its object
+(data/meshes/ycb) at ROTATIONS turns, and both are measured alike — the table statistics
+above and, for the object (the authors' segmentation object_points.xyz in the real frame, the
+object label in the simulated one): measured pixels, holes inside its silhouette (pixels
+unmeasured inside the morphological closing of its measured pixels) and the unmeasured
+fraction of the 4-pixel bands left of, right of and below it. "tune" is the five captures the
+active preset's values were chosen on, "check" the five held out. Needs the built Python
+module (PYTHONPATH=build/python).
 """
 import json
 import os
@@ -188,9 +200,145 @@ def stats(name, xyz):
     return out
 
 
+# Capture → the YCB scan of its object (None: no scan of it; table statistics only).
+REALSENSE_MESHES = {
+    'blue_mug': '025_mug', 'red_mug': '025_mug', 'white_mug': '025_mug',
+    'cheezit': '003_cracker_box', 'sugar': '004_sugar_box', 'mustard': '006_mustard_bottle',
+    'green_bowl': '024_bowl', 'white_bowl': '024_bowl',
+    'cylinder': '005_tomato_soup_can',  # a can of about its diameter (7.6 cm measured, 6.7 cm)
+    'pepper': None,
+}
+REALSENSE_TUNE = ['blue_mug', 'cheezit', 'green_bowl', 'mustard', 'pepper']
+REALSENSE_CHECK = ['red_mug', 'sugar', 'white_bowl', 'white_mug', 'cylinder']
+ROTATIONS = 4
+
+
+def object_stats(valid, obj):
+    """Measured pixels of the object mask `obj`, holes inside its closing, unmeasured fraction of
+    the 4-pixel bands left, right and below it (per row / column of the closed silhouette)."""
+    from scipy import ndimage as ndi
+    closed = ndi.binary_fill_holes(ndi.binary_closing(obj, iterations=3))
+    out = {'pixels': int((obj & valid).sum()), 'object_holes': float((closed & ~valid).sum() / max(1, closed.sum()))}
+    h, w = valid.shape
+    bands = {'left': [], 'right': [], 'below': []}
+    for r in np.where(closed.any(axis=1))[0]:
+        cols = np.where(closed[r])[0]
+        if cols[0] >= 5:
+            bands['left'].append(valid[r, cols[0] - 4:cols[0]])
+        if cols[-1] + 5 <= w:
+            bands['right'].append(valid[r, cols[-1] + 1:cols[-1] + 5])
+    for c in np.where(closed.any(axis=0))[0]:
+        rows = np.where(closed[:, c])[0]
+        if rows[-1] + 5 <= h:
+            bands['below'].append(valid[rows[-1] + 1:rows[-1] + 5, c])
+    for k, v in bands.items():
+        out['band_' + k] = float(1 - np.concatenate(v).mean()) if v else float('nan')
+    return out
+
+
+def realsense_real(cap):
+    from PIL import Image
+    intr = json.load(open(os.path.join(cap, 'intrinsics.json')))
+    d = read_png16(os.path.join(cap, 'depth.png')) * intr['depth_unit_m']
+    d[d == 0] = np.nan
+    out = stats('real', xyz_from_depth(d, intr['fx'], intr['fy'], intr['cx'], intr['cy']))
+    p = np.loadtxt(os.path.join(cap, 'object_points.xyz'))
+    u = np.round(p[:, 0] / p[:, 2] * intr['fx'] + intr['cx']).astype(int)
+    v = np.round(p[:, 1] / p[:, 2] * intr['fy'] + intr['cy']).astype(int)
+    obj = np.zeros(d.shape, bool)
+    obj[v, u] = True
+    out.update(object_stats(np.isfinite(d), obj))
+    return out
+
+
+def realsense_sim(cap, mesh, noise, seed=1):
+    import grasp
+    import grasp.sim as sim
+    with grasp.Camera.open('camera_files', {'path': cap}) as c:
+        frame = c.capture()
+    camera = sim.camera_like(frame, base=sim.camera_preset('realsense_d435'))
+    scene = sim.Scene()
+    scene.camera = camera
+    obj = sim.load_mesh(mesh, name=os.path.basename(os.path.dirname(mesh))) if mesh else None
+    runs = []
+    for k in range(ROTATIONS if mesh else 1):
+        if obj is not None:
+            scene.set_object(obj, 0.6, 0.0, 2 * np.pi * k / ROTATIONS)
+        else:
+            scene.clear_object()
+        r = sim.render(scene, noise, seed + k)
+        depth = r.depth.astype(np.float64)
+        out = stats('sim', xyz_from_depth(depth, camera.fx, camera.fy, camera.cx, camera.cy))
+        if obj is not None:
+            out.update(object_stats(np.isfinite(depth), r.label == sim.LABEL_OBJECT))
+        runs.append(out)
+    keys = [k for k in runs[0] if isinstance(runs[0][k], float) or isinstance(runs[0][k], int)]
+    return {k: float(np.mean([r[k] for r in runs])) for k in keys}
+
+
+REALSENSE_COLUMNS = [('valid', 'valid', 100, '%'), ('K', 'K (1/m)', 1, 'e'), ('pixels', 'object px', 1, 'd'),
+                     ('object_holes', 'holes in object', 100, '%'), ('band_left', 'unmeasured left', 100, '%'),
+                     ('band_right', 'right', 100, '%'), ('band_below', 'below', 100, '%')]
+
+
+def realsense_mesh(root, name):
+    """The YCB scan of capture `name`'s object, or None."""
+    mesh = REALSENSE_MESHES[name]
+    if mesh is None:
+        return None
+    path = os.path.join(root, 'meshes/ycb', mesh, 'google_16k/textured.obj')
+    return path if os.path.exists(path) else os.path.join(root, 'meshes/ycb', mesh, 'textured.obj')
+
+
+def realsense_error(real, simulated, key):
+    """|sim − real| of one statistic: relative for K and object pixels, else in percentage points."""
+    a, b = real[key], simulated[key]
+    return abs(b - a) / a if key in ('K', 'pixels') else 100 * abs(b - a)
+
+
+def realsense_main(which, root):
+    import grasp.sim as sim
+    names = {'tune': REALSENSE_TUNE, 'check': REALSENSE_CHECK, 'all': REALSENSE_TUNE + REALSENSE_CHECK}[which]
+    presets = ['active_stereo', 'passive_stereo']
+    print('| capture | set | ' + ' | '.join(c[1] + ' real / sim' for c in REALSENSE_COLUMNS) + ' |')
+    print('|---|---|' + '---|' * len(REALSENSE_COLUMNS))
+    errors = {(p, s): {c[0]: [] for c in REALSENSE_COLUMNS} for p in presets for s in ('tune', 'check')}
+    for name in names:
+        cap = os.path.join(root, 'captures/realsense_tabletop', name)
+        mesh_path = realsense_mesh(root, name)
+        real = realsense_real(cap)
+        group = 'tune' if name in REALSENSE_TUNE else 'check'
+        for preset in presets:
+            simulated = realsense_sim(cap, mesh_path, sim.noise_preset(preset))
+            cells = []
+            for key, _, scale, fmt in REALSENSE_COLUMNS:
+                if key not in simulated:
+                    cells.append('–')
+                    continue
+                a, b = real[key] * scale, simulated[key] * scale
+                errors[preset, group][key].append(realsense_error(real, simulated, key))
+                cells.append(f'{a:.2e} / {b:.2e}' if fmt == 'e' else f'{a:.0f} / {b:.0f}' if fmt == 'd' else f'{a:.1f} / {b:.1f}')
+            if preset == presets[0]:
+                print(f"| {name} | {group} | " + ' | '.join(cells) + ' |')
+    print()
+    print('Mean |sim − real| (K and object pixels relative, the rest in percentage points):')
+    print()
+    print('| noise preset | set | ' + ' | '.join(c[1] for c in REALSENSE_COLUMNS) + ' |')
+    print('|---|---|' + '---|' * len(REALSENSE_COLUMNS))
+    for (preset, group), cols in errors.items():
+        if not cols['valid']:
+            continue
+        cells = [f"{100 * np.mean(v):.0f} %" if k in ('K', 'pixels') else f"{np.mean(v):.1f}" for k, v in cols.items()]
+        print(f'| {preset} | {group} | ' + ' | '.join(cells) + ' |')
+
+
 def main():
     if len(sys.argv) < 2:
         raise SystemExit(__doc__)
+    if sys.argv[1] == 'realsense':
+        which = sys.argv[2] if len(sys.argv) > 2 else 'all'
+        root = sys.argv[3] if len(sys.argv) > 3 else os.path.join(os.path.dirname(__file__), '..', 'data')
+        return realsense_main(which, root)
     root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), '..', 'data')
     results = []
     with open(sys.argv[1], 'rb') as f:

@@ -95,8 +95,11 @@ extern "C" {
  *   6: the camera a frame was taken with (grasp_camera_geometry, grasp_measure_camera), the
  *      camera a dataset and a model were made for (grasp_dataset_set_camera,
  *      grasp_dataset_get_camera, grasp_ctx_training_camera); sim.h's
- *      grasp_sim_camera_like. */
-#define GRASP_API_MINOR 6
+ *      grasp_sim_camera_like.
+ *   7: sim.h's active-stereo noise model (grasp_sim_noise.model, disparity_step, depth_unit,
+ *      dark_dropout, dark_threshold appended; grasp_sim_noise_preset) and the camera preset
+ *      "realsense_d435". */
+#define GRASP_API_MINOR 7
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

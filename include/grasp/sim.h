@@ -189,7 +189,11 @@ typedef struct grasp_sim_camera {
 GRASP_API int grasp_sim_camera_init(grasp_sim_camera *camera, uint32_t struct_size);
 
 /* Fill *camera (its struct_size set by the caller) with a preset: "bumblebee2_head" (the
- * default above) or "bumblebee2_wide_head" (the same with the 3.8 mm lens: f = 513.5 px, 66°).
+ * default above), "bumblebee2_wide_head" (the same with the 3.8 mm lens: f = 513.5 px, 66°)
+ * or "realsense_d435" (an Intel RealSense D435, depth aligned to colour at 640x480: f = 615 px,
+ * 50 mm baseline, range 0.17..3 m; 0.30 m above the table looking 28.5° down at (0.60, 0,
+ * 0.05) from 0.52 m, like the RealSense captures of data/captures; pair it with the noise
+ * preset "active_stereo").
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name), GRASP_E_VERSION. */
 GRASP_API int grasp_sim_camera_preset(grasp_sim_camera *camera, const char *name);
 
@@ -300,9 +304,24 @@ GRASP_API int grasp_sim_scene_arm(const grasp_sim_scene *scene, const char **out
  *     (background) the pixel is dropped instead;
  *  5. disparity noise: d = fx·baseline/z + σ_d·N(0, 1), z' = fx·baseline/d — to first order
  *     σ_z = z²·σ_d/(fx·baseline), along the pixel's ray;
- *  6. speckle: with probability `speckle`, z' ± U(speckle_min, speckle_max) (wrong matches).
+ *  6. speckle: with probability `speckle`, z' ± U(speckle_min, speckle_max) (wrong matches);
+ *  7. quantisation: the disparity rounded to a multiple of disparity_step (the matcher's
+ *     sub-pixel resolution), then z' to a multiple of depth_unit (the sensor's output unit).
+ * model GRASP_SIM_NOISE_ACTIVE_STEREO (an infrared projector's pattern matched between two
+ * imagers, as in a RealSense D4xx) changes three steps:
+ *  1. no fixed band of max_disparity columns: only the pixels whose match would lie left of
+ *     the right imager (u − fx·baseline/z < 0) are lost;
+ *  3. dark dropout too: the pattern is faint on dark surfaces, so a pixel whose shaded
+ *     luminance L in [0, 1] (Rec. 601 of the rendered colour) is below dark_threshold is lost
+ *     with probability dark_dropout·(1 − L/dark_threshold);
+ *  4. next to a depth jump a pixel is dropped (probability mixed_pixel), not mixed: the sensor
+ *     invalidates what straddles an edge, leaving a band of holes around objects.
+ * Disparities are in pixels of the camera's (reference) image, whatever the sensor's own
+ * depth imager resolution: for depth aligned to a colour image, the colour image's pixels.
  * Each pixel draws from its own stream of the seed: a frame is a pure function of the scene,
  * the parameters and the seed. */
+#define GRASP_SIM_NOISE_PASSIVE_STEREO 0u
+#define GRASP_SIM_NOISE_ACTIVE_STEREO 1u
 typedef struct grasp_sim_noise {
   uint32_t struct_size;   /* sizeof(grasp_sim_noise) */
   uint32_t enabled;       /* 0: the ideal frame (only step 1); default 1 */
@@ -318,15 +337,36 @@ typedef struct grasp_sim_noise {
   double max_disparity;   /* disparity search range, pixels, >= 0 (0: unlimited); default 160 */
   uint32_t window_border; /* half the matching window, pixels, <= 64; default 4 */
   uint32_t occlusion;     /* 1 (default): drop points the right camera cannot see; 0: keep */
+  /* API minor 7 (a caller's smaller struct_size gets the defaults below): */
+  uint32_t model;         /* GRASP_SIM_NOISE_PASSIVE_STEREO (default) or _ACTIVE_STEREO */
+  uint32_t reserved;      /* must be 0 */
+  double disparity_step;  /* pixels, [0, 16]; 0 (default): continuous */
+  double depth_unit;      /* metres, [0, 0.1]; 0 (default): continuous */
+  double dark_dropout;    /* probability, active model only; default 0 */
+  double dark_threshold;  /* luminance, (0, 1]; default 0.15 */
 } grasp_sim_noise;
 
 #define GRASP_SIM_NOISE_INIT                                                                   \
   {sizeof(grasp_sim_noise), 1u, 0.2, 1.2217304763960306, 1.4835298641951802, 0.01, 0.02, 0.5,    \
-   0.002, 0.05, 0.4, 160.0, 4u, 1u}
+   0.002, 0.05, 0.4, 160.0, 4u, 1u, GRASP_SIM_NOISE_PASSIVE_STEREO, 0u, 0.0, 0.0, 0.0, 0.15}
 
 /* Set *noise to GRASP_SIM_NOISE_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
 GRASP_API int grasp_sim_noise_init(grasp_sim_noise *noise, uint32_t struct_size);
+
+/* Fill *noise (its struct_size set by the caller, at least through `dark_threshold`) with a
+ * preset:
+ *   "passive_stereo": GRASP_SIM_NOISE_INIT, a BumbleBee2-like passive stereo camera (the
+ *       comparison with a real stereo capture is in docs/SIMULATOR.md);
+ *   "active_stereo": a RealSense D4xx-like active stereo camera with depth aligned to its
+ *       colour image, in millimetres — the active model with σ_d, dropouts and edge band
+ *       fitted to five of the real RealSense captures of data/captures and checked on the
+ *       other five (docs/SIMULATOR.md, "Simulated vs real"). Use it with the camera preset
+ *       "realsense_d435" or a camera like such a capture (grasp_sim_camera_like) with a
+ *       ~5 cm baseline.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, unknown name), GRASP_E_VERSION (struct_size too
+ *         small to hold the preset's fields). */
+GRASP_API int grasp_sim_noise_preset(grasp_sim_noise *noise, const char *name);
 
 /* Per-pixel labels of the label image: what the pixel's ray truly hits (independent of
  * noise: a dropped pixel keeps its label). */

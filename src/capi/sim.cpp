@@ -112,7 +112,37 @@ sim::NoiseParams to_noise(const grasp_sim_noise* in) {
   out.window_border = n.window_border;
   grasp::require(n.occlusion <= 1, "noise->occlusion must be 0 or 1");
   out.occlusion = n.occlusion != 0;
+  grasp::require(n.model <= GRASP_SIM_NOISE_ACTIVE_STEREO, "noise->model must be GRASP_SIM_NOISE_PASSIVE_STEREO or _ACTIVE_STEREO");
+  grasp::require(n.reserved == 0, "noise->reserved must be 0");
+  out.model = static_cast<sim::NoiseModel>(n.model);
+  out.disparity_step = n.disparity_step;
+  out.depth_unit = n.depth_unit;
+  out.dark_dropout = n.dark_dropout;
+  out.dark_threshold = n.dark_threshold;
   out.validate();
+  return out;
+}
+
+grasp_sim_noise from_noise(const sim::NoiseParams& n) {
+  grasp_sim_noise out = kDefaultNoise;
+  out.enabled = n.enabled ? 1u : 0u;
+  out.sigma_disparity = n.sigma_disparity;
+  out.grazing_start = n.grazing_start;
+  out.grazing_end = n.grazing_end;
+  out.dropout = n.dropout;
+  out.edge_threshold = n.edge_threshold;
+  out.mixed_pixel = n.mixed_pixel;
+  out.speckle = n.speckle;
+  out.speckle_min = n.speckle_min;
+  out.speckle_max = n.speckle_max;
+  out.max_disparity = n.max_disparity;
+  out.window_border = n.window_border;
+  out.occlusion = n.occlusion ? 1u : 0u;
+  out.model = static_cast<uint32_t>(n.model);
+  out.disparity_step = n.disparity_step;
+  out.depth_unit = n.depth_unit;
+  out.dark_dropout = n.dark_dropout;
+  out.dark_threshold = n.dark_threshold;
   return out;
 }
 
@@ -462,6 +492,20 @@ GRASP_API int grasp_sim_scene_arm(const grasp_sim_scene* scene, const char** out
 GRASP_API int grasp_sim_noise_init(grasp_sim_noise* noise, uint32_t struct_size) {
   GRASP_CAPI_BEGIN
   grasp::capi::init_versioned(noise, struct_size, kDefaultNoise, "noise");
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_noise_preset(grasp_sim_noise* noise, const char* name) {
+  GRASP_CAPI_BEGIN
+  require_arg(noise, "noise");
+  require_arg(name, "name");
+  // A struct without the model fields would silently turn every preset into the passive model.
+  if (noise->struct_size < sizeof(grasp_sim_noise))
+    grasp::fail(grasp::Status::kVersion, "noise->struct_size " + std::to_string(noise->struct_size) +
+                                             " cannot hold a preset (API minor 7's " +
+                                             std::to_string(sizeof(grasp_sim_noise)) + " bytes)");
+  write_out(noise, from_noise(sim::noise_preset(name)), "noise");
   return GRASP_OK;
   GRASP_CAPI_END
 }

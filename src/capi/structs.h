@@ -242,7 +242,13 @@ static_assert(offsetof(grasp_sim_noise, speckle_max) == 72);
 static_assert(offsetof(grasp_sim_noise, max_disparity) == 80);
 static_assert(offsetof(grasp_sim_noise, window_border) == 88);
 static_assert(offsetof(grasp_sim_noise, occlusion) == 92);
-static_assert(sizeof(grasp_sim_noise) == 96);
+static_assert(offsetof(grasp_sim_noise, model) == 96);
+static_assert(offsetof(grasp_sim_noise, reserved) == 100);
+static_assert(offsetof(grasp_sim_noise, disparity_step) == 104);
+static_assert(offsetof(grasp_sim_noise, depth_unit) == 112);
+static_assert(offsetof(grasp_sim_noise, dark_dropout) == 120);
+static_assert(offsetof(grasp_sim_noise, dark_threshold) == 128);
+static_assert(sizeof(grasp_sim_noise) == 136);
 
 static_assert(offsetof(grasp_sim_image, width) == 4);
 static_assert(offsetof(grasp_sim_image, height) == 8);

@@ -51,8 +51,16 @@ Camera camera_preset(const std::string& name) {
     c.fx = c.fy = 513.5;
     return c;
   }
-  fail(Status::kInvalidArgument,
-       "no camera preset named \"" + name + "\" (there are: bumblebee2_head, bumblebee2_wide_head)");
+  if (name == "realsense_d435") {
+    c.fx = c.fy = 615.0;
+    c.baseline = 0.050;
+    c.min_depth = 0.17;
+    c.max_depth = 3.0;
+    c.pose = look_at(Eigen::Vector3d(0.14, 0.0, 0.30), Eigen::Vector3d(0.60, 0.0, 0.05));
+    return c;
+  }
+  fail(Status::kInvalidArgument, "no camera preset named \"" + name +
+                                     "\" (there are: bumblebee2_head, bumblebee2_wide_head, realsense_d435)");
 }
 
 Camera camera_like(const CameraGeometry& geometry, const Eigen::Vector2d& position, double table_height,

@@ -30,6 +30,12 @@ struct Camera {
 // the robot's head 0.70 m above the table, above the arm base, pitched 45° down: its optical
 // axis meets the table-top scene at (0.60, 0, 0.10), 0.85 m away.
 // "bumblebee2_wide_head": the same with the 3.8 mm lens (f = 513.5 px, 66°).
+// "realsense_d435": an Intel RealSense D435 with depth aligned to its colour image at 640x480
+// (f = 615 px, 55° horizontal; 50 mm stereo baseline; range 0.17..3 m, the D435's minimum
+// depth at that resolution), 0.30 m above the table and 0.46 m before the object, looking at
+// (0.60, 0, 0.05): 28.5° down, 0.52 m from it — the geometry grasp_measure_camera finds in the
+// RealSense captures of data/captures (0.30–0.36 m high, 21–34° down). Pair it with the
+// noise preset "active_stereo".
 // Throws kInvalidArgument for another name.
 Camera camera_preset(const std::string& name);
 

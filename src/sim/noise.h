@@ -1,4 +1,6 @@
-// The stereo noise model: what a block-matching stereo camera does to an ideal depth image.
+// The stereo noise models: what a block-matching stereo camera does to an ideal depth image,
+// passive (two cameras matching the scene's own texture, e.g. the paper's BumbleBee2) or
+// active (an infrared projector's pattern matched between two imagers, e.g. a RealSense D4xx).
 //
 // Applied per pixel to the ideal depth z (optical-frame z, metres) of GeometryBuffer, in this
 // order, each pixel drawing from its own SplitMix64 stream (derive_seed(seed, pixel index)), so a
@@ -20,10 +22,22 @@
 //  5. disparity noise: d = f b / z, d' = d + σ_d N(0, 1), z' = f b / d' (so that to first order
 //     σ_z = z² σ_d / (f b), growing with z²); d' ≤ 0 is not measured;
 //  6. speckle: with probability `speckle`, z' += ±U(speckle_min, speckle_max) (a wrong match).
+//  7. quantisation: the disparity rounded to a multiple of disparity_step (the matcher's
+//     sub-pixel resolution), the depth to a multiple of depth_unit (the sensor's output unit).
+// The active model differs where the projector changes what is matched:
+//  - step 1 keeps the left columns whose match lies inside the right imager's view (only the
+//    pixels whose disparity would reach past the image's left edge are lost, not a fixed band
+//    of max_disparity columns);
+//  - step 3 adds dark dropout: the projected pattern is faint on dark surfaces; a pixel whose
+//    shaded luminance L (0..1) is below dark_threshold is lost with probability
+//    dark_dropout · (1 − L / dark_threshold);
+//  - step 4 drops the pixels next to a depth jump (probability mixed_pixel) instead of mixing
+//    them: the sensor invalidates what straddles an edge, leaving a band of holes there.
 // The point is then placed on the pixel's ray at the measured z, so errors lie along the ray.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sim/camera.h"
@@ -31,8 +45,11 @@
 
 namespace grasp::sim {
 
+enum class NoiseModel : uint32_t { kPassiveStereo = 0, kActiveStereo = 1 };
+
 struct NoiseParams {
   bool enabled = true;
+  NoiseModel model = NoiseModel::kPassiveStereo;
   // σ_d: 0.2 px, a typical sub-pixel accuracy of SAD block matching on textured surfaces
   // (Point Grey quotes ~0.1–0.25 px for Triclops); gives σ_z ≈ 1.5 mm at 0.85 m.
   double sigma_disparity = 0.2;
@@ -49,10 +66,19 @@ struct NoiseParams {
   double max_disparity = 160;
   uint32_t window_border = 4;  // half the matching window, pixels
   bool occlusion = true;       // drop points the right camera cannot see
+  double disparity_step = 0;   // pixels (0: continuous)
+  double depth_unit = 0;       // metres (0: continuous)
+  double dark_dropout = 0;     // active model: loss probability of a black pixel
+  double dark_threshold = 0.15;  // active model: luminance below which dark_dropout applies
 
   // Throws kInvalidArgument naming the first bad parameter.
   void validate() const;
 };
+
+// "passive_stereo" (the defaults above: a BumbleBee2-like camera) or "active_stereo" (a
+// RealSense D4xx-like camera, depth aligned to its colour image: the active model with values
+// fitted to real captures, see noise.cpp). Throws kInvalidArgument for another name.
+NoiseParams noise_preset(const std::string& name);
 
 // The right camera of a stereo pair: the left camera moved by `baseline` along its optical x.
 Camera right_camera(const Camera& left);

@@ -291,6 +291,134 @@ TEST(Noise, MixedPixelsLieBetweenForegroundAndBackground) {
   EXPECT_GT(mixed, 50u);
 }
 
+// The active-stereo model (noise_preset("active_stereo")), each step alone where it can be.
+NoiseParams active_only(double sigma) {
+  NoiseParams n = disparity_only(sigma);
+  n.model = NoiseModel::kActiveStereo;
+  return n;
+}
+
+TEST(ActiveNoise, DepthComesInWholeUnitsWithTheModelsSpread) {
+  // A box face 0.5 m before a RealSense-like camera: σ_z = z² σ_d / (f b), plus the rounding
+  // to millimetres (variance unit² / 12).
+  Scene s = box_scene(0.5, 0.3);
+  s.camera.fx = s.camera.fy = 615;
+  s.camera.baseline = 0.05;
+  s.camera.min_depth = 0.17;
+  NoiseParams noise = active_only(0.5);
+  noise.depth_unit = 0.001;
+  noise.disparity_step = 1.0 / 32;
+  const double sd_disparity = 0.25 * std::hypot(noise.sigma_disparity, noise.disparity_step / std::sqrt(12.0)) /
+                              (s.camera.fx * s.camera.baseline);
+  const double expected = std::hypot(sd_disparity, noise.depth_unit / std::sqrt(12.0));
+  const Stats st = face_stats(s, noise, 0.5, 11);
+  ASSERT_GT(st.measured, 50000u);
+  EXPECT_NEAR(st.sd, expected, 0.04 * expected);
+  const RenderedFrame f = render(s, &noise, 11);
+  for (float z : f.depth)
+    if (std::isfinite(z)) {
+      ASSERT_NEAR(z * 1000.0, std::round(z * 1000.0), 1e-3) << z;
+    }
+}
+
+TEST(ActiveNoise, OnlyMatchesPastTheRightImagersEdgeAreLost) {
+  // No fixed band of max_disparity columns: a left pixel is lost only when u − f b / z < 0.
+  Scene s;
+  s.set_object(box_object(0.1, 0.1, 0.2), 0.6, 0, 0);
+  const NoiseParams noise = active_only(0.0);
+  const RenderedFrame ideal = render(s, nullptr, 1), f = render(s, &noise, 1);
+  const double fb = s.camera.fx * s.camera.baseline;
+  size_t kept_left = 0;
+  for (uint32_t v = 0; v < f.height; ++v)
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const size_t i = size_t(v) * f.width + u;
+      if (!std::isfinite(ideal.depth[i])) continue;
+      const bool matched = double(u) - fb / ideal.depth[i] >= 0;
+      ASSERT_EQ(std::isfinite(f.depth[i]), matched) << u << ", " << v;
+      kept_left += matched && u < 160;
+    }
+  EXPECT_GT(kept_left, 10000u);  // the passive model's band of 160 columns is measured here
+}
+
+TEST(ActiveNoise, PixelsAtDepthEdgesAreDroppedNotMixed) {
+  Scene s;
+  s.set_object(box_object(0.1, 0.1, 0.2), 0.6, 0, 0.3);
+  NoiseParams noise = active_only(0.0);
+  noise.mixed_pixel = 1.0;
+  const RenderedFrame ideal = render(s, nullptr, 1), f = render(s, &noise, 1);
+  size_t edge = 0;
+  for (uint32_t v = 1; v + 1 < f.height; ++v)
+    for (uint32_t u = 1; u + 1 < f.width; ++u) {
+      const size_t i = size_t(v) * f.width + u;
+      if (!std::isfinite(ideal.depth[i])) continue;
+      double jump = 0;
+      for (auto [du, dv] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        const size_t j = (v + dv) * f.width + (u + du);
+        if (std::isfinite(ideal.depth[j])) jump = std::max(jump, std::abs(double(ideal.depth[j]) - ideal.depth[i]));
+      }
+      if (std::isfinite(f.depth[i])) {
+        ASSERT_LE(jump, noise.edge_threshold) << u << ", " << v;  // nothing kept at an edge...
+        ASSERT_NEAR(f.depth[i], ideal.depth[i], 1e-6);            // ...and nothing mixed
+      } else if (jump > noise.edge_threshold) {
+        ++edge;
+      }
+    }
+  EXPECT_GT(edge, 100u);
+}
+
+TEST(ActiveNoise, DarkSurfacesDropOutByTheirLuminance) {
+  Scene s;
+  TriangleMesh m;
+  m.append(make_box(0.1, 0.1, 0.2, {0, 0, 0}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.1)));
+  s.set_object(std::make_shared<const ObjectModel>(make_mesh_object("black_box", std::move(m))), 0.6, 0, 0.3);
+  NoiseParams noise = active_only(0.0);
+  const RenderedFrame ideal = render(s, nullptr, 1);
+  // The measured fraction of `label`'s pixels, and the fraction the model expects from each
+  // pixel's luminance: kept with probability 1 − dark_dropout · (1 − L / dark_threshold).
+  auto measured = [&](const NoiseParams& n, uint8_t label, double* expected = nullptr) {
+    const RenderedFrame f = render(s, &n, 1);
+    size_t total = 0, kept = 0;
+    double keep = 0;
+    const double fb = s.camera.fx * s.camera.baseline;
+    for (size_t i = 0; i < f.depth.size(); ++i) {
+      if (ideal.label[i] != label || !std::isfinite(ideal.depth[i])) continue;
+      if (double(i % f.width) - fb / ideal.depth[i] < 0) continue;  // no match in the right imager
+      ++total;
+      kept += std::isfinite(f.depth[i]);
+      const uint8_t* c = &ideal.rgb[3 * i];
+      const double lum = (0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2]) / 255.0;
+      keep += lum < n.dark_threshold ? 1 - n.dark_dropout * (1 - lum / n.dark_threshold) : 1.0;
+    }
+    if (expected) *expected = keep / double(total);
+    return double(kept) / double(total);
+  };
+  EXPECT_EQ(measured(noise, kLabelObject), 1.0);  // dark_dropout 0: colour does not matter
+  noise.dark_dropout = 1.0;
+  EXPECT_EQ(measured(noise, kLabelObject), 0.0);  // black: lost with probability 1 · (1 − 0)
+  double expected = 0;
+  noise.dark_dropout = 0.5;
+  noise.dark_threshold = 0.6;  // the shaded wood's grain straddles it
+  const double table = measured(noise, kLabelTable, &expected);
+  EXPECT_LT(expected, 0.999);
+  EXPECT_GT(expected, 0.5);
+  EXPECT_NEAR(table, expected, 0.005);
+  noise.dark_dropout = 1.0;
+  noise.dark_threshold = 0.15;
+  NoiseParams passive = noise;
+  passive.model = NoiseModel::kPassiveStereo;     // the passive model has no dark dropout
+  passive.max_disparity = 0;
+  EXPECT_EQ(measured(passive, kLabelObject), 1.0);
+}
+
+TEST(ActiveNoise, PresetsAreNamedAndValid) {
+  EXPECT_NO_THROW(noise_preset("active_stereo").validate());
+  EXPECT_EQ(noise_preset("passive_stereo").sigma_disparity, NoiseParams().sigma_disparity);
+  EXPECT_THROW(noise_preset("kinect"), Error);
+  NoiseParams bad = noise_preset("active_stereo");
+  bad.depth_unit = -1;
+  EXPECT_THROW(bad.validate(), Error);
+}
+
 TEST(Render, MeshFileRendersLikeTheProceduralShape) {
   const ObjectModel mug = make_builtin("mug");
   const std::string path = ::testing::TempDir() + "grasp_sim_mug.obj";

@@ -108,6 +108,61 @@ TEST(SimCapi, PresetsEqualTheirDefaults) {
   EXPECT_EQ(std::memcmp(&hand, &barrett, sizeof hand), 0);
   ASSERT_EQ(grasp_sim_hand_preset(&hand, "panda"), GRASP_OK);
   EXPECT_EQ(hand.max_aperture, 0.08);
+
+  ASSERT_EQ(grasp_sim_camera_preset(&cam, "realsense_d435"), GRASP_OK) << last_error();
+  EXPECT_EQ(cam.baseline, 0.05);
+  EXPECT_EQ(cam.fx, 615.0);
+  EXPECT_NEAR(cam.pose[11], 0.30, 1e-12);  // 0.30 m above the table
+}
+
+TEST(SimCapi, NoisePresets) {
+  grasp_sim_noise noise;
+  ASSERT_EQ(grasp_sim_noise_init(&noise, sizeof noise), GRASP_OK);
+  noise.sigma_disparity = 9;
+  ASSERT_EQ(grasp_sim_noise_preset(&noise, "passive_stereo"), GRASP_OK) << last_error();
+  const grasp_sim_noise passive = GRASP_SIM_NOISE_INIT;
+  EXPECT_EQ(std::memcmp(&noise, &passive, sizeof noise), 0);
+
+  ASSERT_EQ(grasp_sim_noise_preset(&noise, "active_stereo"), GRASP_OK) << last_error();
+  EXPECT_EQ(noise.model, GRASP_SIM_NOISE_ACTIVE_STEREO);
+  EXPECT_EQ(noise.depth_unit, 0.001);
+  EXPECT_EQ(noise.max_disparity, 0.0);
+  EXPECT_GT(noise.sigma_disparity, 0.0);
+  // The preset renders (its values validate) and comes out in whole millimetres.
+  grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
+  ASSERT_EQ(grasp_sim_camera_preset(&cam, "realsense_d435"), GRASP_OK);
+  grasp_sim_scene* scene = nullptr;
+  ASSERT_EQ(grasp_sim_scene_create(&scene, nullptr), GRASP_OK) << last_error();
+  ASSERT_EQ(grasp_sim_scene_set_camera(scene, &cam), GRASP_OK) << last_error();
+  Buffers b;
+  std::vector<float> depth(640 * 480);
+  b.image.depth = depth.data();
+  ASSERT_EQ(grasp_sim_render(scene, &noise, 1, &b.image, nullptr), GRASP_OK) << last_error();
+  size_t measured = 0;
+  for (float z : depth) {
+    if (!std::isfinite(z)) continue;
+    ++measured;
+    ASSERT_NEAR(z * 1000.0, std::round(z * 1000.0), 1e-3) << z;
+  }
+  EXPECT_GT(measured, 100000u);
+  grasp_sim_scene_destroy(scene);
+
+  // A caller without the model fields cannot hold a preset; an unknown name is refused.
+  grasp_sim_noise old = GRASP_SIM_NOISE_INIT;
+  old.struct_size = offsetof(grasp_sim_noise, occlusion) + sizeof(uint32_t);
+  EXPECT_EQ(grasp_sim_noise_preset(&old, "active_stereo"), GRASP_E_VERSION);
+  EXPECT_EQ(grasp_sim_noise_preset(&noise, "kinect"), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("active_stereo"), std::string::npos);
+  // ...but renders with it: the appended fields take their (passive) defaults.
+  ASSERT_EQ(grasp_sim_scene_create(&scene, nullptr), GRASP_OK);
+  Buffers d;
+  EXPECT_EQ(grasp_sim_render(scene, &old, 1, &d.image, nullptr), GRASP_OK) << last_error();
+  noise.reserved = 1;
+  EXPECT_EQ(grasp_sim_render(scene, &noise, 1, &d.image, nullptr), GRASP_E_INVALID_ARGUMENT);
+  noise.reserved = 0;
+  noise.model = 7;
+  EXPECT_EQ(grasp_sim_render(scene, &noise, 1, &d.image, nullptr), GRASP_E_INVALID_ARGUMENT);
+  grasp_sim_scene_destroy(scene);
 }
 
 TEST(SimCapi, CameraLookAt) {

@@ -131,6 +131,15 @@ R="$DATA/captures/realsense_tabletop"
 expect 0 "$G" simulate --out "$T/like" --objects mug,coffee_can --camera-like "$R/blue_mug" --views 2 --demo-stride 2 --demo-scale 0.05 --json
 tr -d ' \n' <"$T/out" | grep -q '"camera_like":{"camera_in_object"' && grep -q '"height_above_table": 0.29' "$T/out" ||
   { echo "FAIL: simulate --camera-like does not record the capture's camera" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+grep -q '"noise": "active_stereo"' "$T/out" ||
+  { echo "FAIL: simulate --camera-like an RGB-D folder does not pick the active-stereo noise" >&2; failures=$((failures + 1)); }
+expect 0 "$G" simulate --out "$T/like_passive" --objects mug --camera-like "$R/blue_mug" --noise passive_stereo --views 1 --demo-scale 0 --json
+grep -q '"noise": "passive_stereo"' "$T/out" ||
+  { echo "FAIL: simulate --noise does not override --camera-like's model" >&2; failures=$((failures + 1)); }
+expect 2 "$G" simulate --out "$T/x" --objects mug --noise kinect
+reason 'no noise preset named "kinect"'
+expect 2 "$G" simulate --out "$T/x" --objects mug --noise active_stereo --ideal
+reason "not both"
 printf '{"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 159.5, "cy": 119.5, "eye": [0.2, 0, 0.5], "target": [0.6, 0, 0.05], "baseline": 0.05}' >"$T/cam.json"
 expect 0 "$G" simulate --out "$T/camfile" --objects mug,coffee_can --camera "$T/cam.json" --views 2 --demo-stride 2 --demo-scale 0.05 --json
 tr -d ' \n' <"$T/out" | grep -q '"image_size":\[320,240\]' ||

@@ -1,5 +1,6 @@
 // grasp simulate: a training dataset folder from the simulator.
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 #include "camera_rig.h"
@@ -45,7 +46,7 @@ std::map<std::string, ClassCounts> class_counts(const grasp_dataset* ds) {
 int cmd_simulate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--ideal"},
                {"--out", "--objects", "--mesh-dir", "--views", "--demo-stride", "--demo-scale", "--seed", "--camera-like",
-                "--camera"});
+                "--camera", "--noise"});
   const std::string out = a.require("--out");
   if (a.has("--mesh-dir") && a.has("--objects")) {
     const std::string list = a.get("--objects");
@@ -68,14 +69,30 @@ int cmd_simulate(int argc, char** argv) {
   grasp_sim_camera camera = GRASP_SIM_CAMERA_INIT;
   grasp_camera_geometry measured;
   check(grasp_camera_geometry_init(&measured, sizeof measured), "camera geometry");
+  // The sensor's noise: the passive model of the head camera's BumbleBee2 unless --noise, or
+  // --camera-like an RGB-D capture folder, which is an active-stereo camera (a RealSense-like
+  // D4xx: the realsense_d435 preset's baseline, the active_stereo noise preset).
+  if (a.has("--ideal") && a.has("--noise")) throw UsageError("give --ideal or --noise NAME, not both");
+  std::string noise_name = "passive_stereo";
   if (a.has("--camera-like")) {
-    measured = measure_capture_camera(a.get("--camera-like"));
-    check(grasp_sim_camera_like(&measured, nullptr, o.position, &camera), "a camera like " + a.get("--camera-like"));
+    const std::string like = a.get("--camera-like");
+    measured = measure_capture_camera(like);
+    if (std::filesystem::is_directory(like)) {
+      check(grasp_sim_camera_preset(&camera, "realsense_d435"), "camera preset");
+      noise_name = "active_stereo";
+    }
+    check(grasp_sim_camera_like(&measured, nullptr, o.position, &camera), "a camera like " + like);
     o.camera = &camera;
   } else if (a.has("--camera")) {
     camera = sim_camera_from_file(a.get("--camera"));
     o.camera = &camera;
   }
+  noise_name = a.get("--noise", noise_name);
+  grasp_sim_noise noise;
+  check(grasp_sim_noise_init(&noise, sizeof noise), "noise");
+  if (grasp_sim_noise_preset(&noise, noise_name.c_str()) != GRASP_OK)
+    throw UsageError("--noise: " + std::string(grasp_error_message()));
+  o.noise = &noise;
   Progress bar("simulating");
   o.progress = [](uint32_t done, uint32_t total, void* user) {
     static_cast<Progress*>(user)->update(total ? double(done) / total : 1.0);
@@ -105,13 +122,13 @@ int cmd_simulate(int argc, char** argv) {
   if (a.has("--json")) {
     nlohmann::json doc = {{"dataset", out},         {"objects", objects.size()}, {"views", views},
                           {"demonstrations", demos}, {"classes", classes},         {"undemonstrated", undemonstrated},
-                          {"camera", camera_json(recorded)}};
+                          {"camera", camera_json(recorded)}, {"noise", o.noisy ? noise_name : "ideal"}};
     if (measured.source != GRASP_CAMERA_SOURCE_NONE) doc["camera_like"] = camera_json(measured);
     print_json(doc);
   } else {
     std::printf("%zu objects: %u views, %u demonstrations → %s\n", objects.size(), views, demos, out.c_str());
     if (measured.source != GRASP_CAMERA_SOURCE_NONE) std::printf("camera like the capture's: %s\n", camera_line(measured).c_str());
-    std::printf("camera: %s\n", camera_line(recorded).c_str());
+    std::printf("camera: %s; noise: %s\n", camera_line(recorded).c_str(), o.noisy ? noise_name.c_str() : "none (ideal)");
     for (const auto& [name, c] : counts) std::printf("  %-28s %4u views %6u demonstrations\n", name.c_str(), c.views, c.demonstrations);
   }
   for (const auto& name : undemonstrated)

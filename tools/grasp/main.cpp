@@ -38,7 +38,7 @@ const Command kCommands[] = {
     {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator",
      "usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
      "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"
-     "                      [--camera-like CAPTURE | --camera FILE.json]\n"
+     "                      [--camera-like CAPTURE | --camera FILE.json] [--noise MODEL]\n"
      "  The paper's training set from the simulator: per object, VIEWS rendered views at\n"
      "  360°/VIEWS steps and the teacher's demonstrations at every DEMO-STRIDE-th view.\n"
      "  LIST: comma-separated built-in names, mesh files and NAME=FILE items. Each object's\n"
@@ -53,7 +53,10 @@ const Command kCommands[] = {
      "  folder or an organized PCD: its intrinsics, image size, height, pitch and roll over\n"
      "  the table and the object's distance, measured from the capture) or --camera FILE.json\n"
      "  ({width, height, fx, fy, cx, cy} and eye + target, or camera_to_base as 16 numbers;\n"
-     "  optional baseline, min_depth, max_depth) gives another. The dataset records it.\n"},
+     "  optional baseline, min_depth, max_depth) gives another. The dataset records it.\n"
+     "  --noise passive_stereo|active_stereo: the sensor noise model (docs/SIMULATOR.md);\n"
+     "  passive_stereo (a BumbleBee2) unless --camera-like is an RGB-D capture folder, which\n"
+     "  gets active_stereo and a RealSense D435's 5 cm baseline.\n"},
     {"record", cli::cmd_record, "teach on a robot: capture views, record demonstrated poses",
      "usage: grasp record --camera PLUGIN [--camera-config F|JSON] --arm PLUGIN [--arm-config F|JSON]\n"
      "                    --out DATASET [--script FILE] [--isolate]\n"
