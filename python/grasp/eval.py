@@ -14,6 +14,8 @@ and Markdown (``save(folder)``); :mod:`grasp.plot` draws them.
 5. :func:`grasp_success` — end-to-end grasping with the simulator's grasp check (paper:
    81.66 % trained, 76.66 % similar novel, 83.33 % completely novel objects).
 6. :func:`timing` — per-stage times against the paper's Table 5 (Matlab).
+7. :func:`real_captures` — a model judged on labelled real captures (``grasp eval
+   --captures``; the folder layout in docs/captures-format.md).
 
 Scenes for 2, 3 and 6 are rendered by the simulator (grasp.sim objects) or by
 :func:`grasp.synthetic.render` (exact ray casting of box-and-cylinder objects).
@@ -30,12 +32,13 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence
 import numpy as np
 
 from . import _grasp
-from . import synthetic
+from . import errors, synthetic
 
 __all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResult",
            "classification", "RotationResult", "rotation_errors", "rotation_error",
            "PlacementResult", "placements", "GraspSuccessResult", "grasp_success", "TimingResult",
-           "timing", "PAPER_TIMING_MS", "render_placement"]
+           "timing", "PAPER_TIMING_MS", "render_placement", "RealCapturesResult", "real_captures",
+           "labelled_captures"]
 
 #: the paper's figures (Balaguer & Carpin), for comparison: Tables 2 (leave-one-out), 3 (random
 #: placements), 4 (novel objects), Fig. 9 (rotation) and §IV (grasp success); one table for the
@@ -479,3 +482,136 @@ def timing(context: _grasp.Context, scenes: Sequence, repeat: int = 5,
             p90[row] = float(np.percentile(v, 90)) if v else float("nan")
     return TimingResult(list(PAPER_TIMING_MS), med, p90, dict(PAPER_TIMING_MS), calls, size,
                         repr(arm) if arm is not None else "")
+
+
+# ---- 7. real captures ---------------------------------------------------------------------
+
+_LABEL_KEYS = ("class", "grasp_point", "note")
+
+
+def _read_label(name: str, capture: Path, label_file: Path) -> dict:
+    try:
+        j = json.loads(label_file.read_text())
+    except ValueError as e:
+        raise ValueError(f"{label_file}: not JSON: {e}") from None
+    if not isinstance(j, dict):
+        raise ValueError(f"{label_file}: must hold a JSON object")
+    for k in j:
+        if k not in _LABEL_KEYS:
+            raise ValueError(f'{label_file}: unknown key "{k}" (there are: {", ".join(_LABEL_KEYS)})')
+    if not isinstance(j.get("class"), str) or not j["class"]:
+        raise ValueError(f'{label_file}: needs "class", the object\'s class name')
+    point = j.get("grasp_point")
+    if point is not None:
+        if (not isinstance(point, list) or len(point) != 3
+                or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in point)):
+            raise ValueError(f'{label_file}: "grasp_point" must hold 3 finite numbers (metres, the capture\'s coordinates)')
+        point = np.array(point, float)
+    return {"name": name, "path": str(capture), "label": j["class"], "grasp_point": point}
+
+
+def labelled_captures(folder) -> List[dict]:
+    """The labelled captures of ``folder``, by name (docs/captures-format.md): sub-folders
+    holding label.json (RGB-D capture folders) and FILE.pcd files beside FILE.label.json.
+    Each: {"name", "path", "label", "grasp_point" (None or (3,))}. ValueError when none is
+    labelled or a label file is malformed (naming it)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: not a folder")
+    out = []
+    for e in sorted(folder.iterdir()):
+        if e.is_dir() and (e / "label.json").exists():
+            out.append(_read_label(e.name, e, e / "label.json"))
+        elif e.suffix == ".pcd" and (e.parent / (e.stem + ".label.json")).exists():
+            out.append(_read_label(e.name, e, e.parent / (e.stem + ".label.json")))
+    if not out:
+        raise ValueError(f"{folder} holds no labelled capture (a folder with label.json, or FILE.pcd beside "
+                         "FILE.label.json: docs/captures-format.md)")
+    return out
+
+
+def _point_nearest_centre(context: _grasp.Context, frame) -> Optional[np.ndarray]:
+    """The object nearest the image centre, as ``grasp eval --captures`` picks it: of the pixels
+    2 cm to 0.5 m above the table preprocessing finds, the one nearest the centre."""
+    try:
+        pre = context.preprocess(frame)
+    except errors.NoObjectError:
+        return None
+    xyz = np.asarray(frame.xyz, float)
+    h = xyz @ np.asarray(pre.table_plane[:3], float) + pre.table_plane[3]
+    ok = np.isfinite(h) & (h >= 0.02) & (h <= 0.5)
+    if not ok.any():
+        return None
+    v, u = np.nonzero(ok)
+    d = (u - 0.5 * (frame.width - 1)) ** 2 + (v - 0.5 * (frame.height - 1)) ** 2
+    k = np.flatnonzero(d == d.min())
+    k = k[np.lexsort((u[k], v[k]))][0]  # the first in row-major order, as the CLI scans
+    return xyz[v[k], u[k]].copy()
+
+
+@dataclass
+class RealCapturesResult(_Result):
+    """A model judged on labelled real captures (``grasp eval --captures``)."""
+    class_names: List[str]           # the model's classes (columns)
+    object_names: List[str]          # rows: the model's classes, then labels it was not trained on
+    confusion: np.ndarray            # (rows, classes + 1) counts; the last column: failed
+    captures: List[dict]             # per capture: name, label, trained, predicted, confidence, time_ms (or error)
+    judged: int                      # captures whose label is a trained class
+    correct: int
+    accuracy: float                  # correct / judged (nan when none)
+    name = "real_captures"
+
+    def to_markdown(self) -> str:
+        lines = [f"# Real captures: {self.correct} of {self.judged} of trained classes right"
+                 + (f" ({self.accuracy:.1%})" if self.judged else ""), "",
+                 "| capture | label | predicted | confidence | ms |", "|---|---|---|---|---|"]
+        for c in self.captures:
+            label = c["label"] + ("" if c["trained"] else " (untrained)")
+            if "error" in c:
+                lines.append(f"| {c['name']} | {label} | failed: {c['error']} | | |")
+            else:
+                lines.append(f"| {c['name']} | {label} | {c['predicted']} | {c['confidence']:.2f} | {c['time_ms']:.2f} |")
+        return "\n".join(lines) + "\n\n" + _markdown_matrix(self.object_names, self.class_names + ["failed"],
+                                                          self.confusion) + "\n"
+
+
+def real_captures(context: _grasp.Context, folder, progress: bool = False) -> RealCapturesResult:
+    """Judge the trained ``context`` on the labelled captures of ``folder`` (see
+    :func:`labelled_captures`), as ``grasp eval --model M --captures DIR`` does: each capture is
+    read by the camera_files driver, its object is the one nearest the label's grasp point or,
+    without one, the one nearest the image centre; a capture orient fails on is counted in the
+    "failed" column with its error. :func:`grasp.plot.confusion_matrix` draws the result."""
+    items = labelled_captures(folder)
+    classes = list(context.class_names)
+    rows = classes + [c for c in dict.fromkeys(i["label"] for i in items) if c not in classes]
+    m = np.zeros((len(rows), len(classes) + 1), int)
+    out, judged, correct = [], 0, 0
+    bar, close = _progress_bar(progress, "captures")
+    for n, item in enumerate(items):
+        trained = item["label"] in classes
+        entry = {"name": item["name"], "label": item["label"], "trained": trained}
+        with _grasp.Camera.open("camera_files", {"path": item["path"]}) as cam:
+            frame = cam.capture()
+        point = item["grasp_point"]
+        try:
+            p = point if point is not None else _point_nearest_centre(context, frame)
+            if p is None:
+                raise errors.NoObjectError("no object stands on the table")
+            if point is None:
+                p = context.preprocess(frame, p).object_mean
+            r = context.orient(frame, p)
+        except errors.GraspError as e:
+            entry["error"] = str(e)
+            m[rows.index(item["label"]), len(classes)] += 1
+        else:
+            entry.update(predicted=r.class_name, confidence=float(r.confidence),
+                         time_ms=1e3 * r.timings["total"], truncated=bool(r.truncated))
+            m[rows.index(item["label"]), r.class_id] += 1
+            correct += trained and r.class_name == item["label"]
+        judged += trained
+        out.append(entry)
+        if bar:
+            bar(None, (n + 1) / len(items))
+    close()
+    return RealCapturesResult(classes, rows, m, out, judged, correct,
+                              correct / judged if judged else float("nan"))

@@ -26,11 +26,14 @@ def _axes(ax, figsize, projection=None):
 
 
 def confusion_matrix(result, ax=None, normalize: bool = True, title: Optional[str] = None) -> Figure:
-    """Confusion matrix (eval.ClassificationResult) or association table (eval.PlacementResult):
-    rows the true objects, columns the predicted classes; normalised per row by default."""
+    """Confusion matrix (eval.ClassificationResult, eval.RealCapturesResult) or association table
+    (eval.PlacementResult): rows the true objects, columns the predicted classes; normalised
+    per row by default."""
     m = np.asarray(result.confusion if hasattr(result, "confusion") else result.table, float)
     rows = list(getattr(result, "object_names", None) or result.class_names)
     cols = list(result.class_names)
+    if m.shape[1] == len(cols) + 1:  # eval.RealCapturesResult: the captures orient failed on
+        cols.append("failed")
     fig, ax = _axes(ax, (1.2 + 0.75 * len(cols), 1.0 + 0.6 * len(rows)))
     shown = m / np.maximum(m.sum(axis=1, keepdims=True), 1) if normalize else m
     im = ax.imshow(shown, cmap="Blues", vmin=0, vmax=1 if normalize else max(shown.max(), 1))

@@ -148,6 +148,46 @@ expect 0 "$G" train --dataset "$T/camfile" --out "$T/camfile.grasp"
 expect 0 "$G" info "$T/camfile.grasp"
 grep -q 'training camera: 320x240, f 300.0 px, 0.50 m above the table' "$T/out" ||
   { echo "FAIL: info does not show the training camera" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+# Judging a model on labelled real captures: the repository's ten, and a folder of a labelled
+# PCD, an unlabelled one and a bad label.
+expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$R" --json
+tr -d ' \n' <"$T/out" | grep -q '"judged":0' && tr -d ' \n' <"$T/out" | grep -q '"rows":\["mug","coffee_can","025_mug"' ||
+  { echo "FAIL: eval --captures: rows or counts" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+cp "$T/out" "$T/captures_cli.json"
+PY="$(dirname "$G")/../../python"
+if [ -d "$PY" ] && /usr/bin/python3 -c "import numpy" 2>/dev/null; then
+  PYTHONPATH="$PY" /usr/bin/python3 - "$T/camfile.grasp" "$R" "$T/captures_cli.json" <<'PYEOF' ||
+import json, sys
+import grasp, grasp.eval as ev
+ctx = grasp.Context()
+ctx.load(sys.argv[1])
+py = ev.real_captures(ctx, sys.argv[2])
+cli = json.load(open(sys.argv[3]))
+got = [(c["name"], c.get("predicted"), round(c.get("confidence", 0), 9)) for c in py.captures]
+want = [(c["capture"], c.get("predicted"), round(c.get("confidence", 0), 9)) for c in cli["captures"]]
+assert got == want, (got, want)
+assert py.confusion.tolist() == cli["confusion"]
+PYEOF
+    { echo "FAIL: grasp.eval.real_captures differs from grasp eval --captures" >&2; failures=$((failures + 1)); }
+fi
+mkdir -p "$T/caps/notes"
+cp "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" "$T/caps/mug_stereo.pcd"
+cp "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd" "$T/caps/unlabelled.pcd"
+printf '{"class": "mug", "note": "the PCL stereo mug"}' >"$T/caps/mug_stereo.label.json"
+expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
+grep -q " of 1 captures of trained classes right" "$T/out" && grep -q "^mug_stereo.pcd   mug " "$T/out" ||
+  { echo "FAIL: eval --captures on a labelled PCD" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+reason "unlabelled.pcd has no unlabelled.label.json: skipped"
+printf '{"class": "mug", "colour": "red"}' >"$T/caps/mug_stereo.label.json"
+expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
+reason 'unknown key "colour"'
+printf '{"class": "mug", "grasp_point": [0, 1]}' >"$T/caps/mug_stereo.label.json"
+expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
+reason '"grasp_point" must hold 3 numbers'
+expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps/notes"
+reason "holds no labelled capture"
+expect 2 "$G" eval --captures "$R"
+reason "needs --model"
 expect 2 "$G" simulate --out "$T/x" --camera-like "$R/blue_mug" --camera "$T/cam.json"
 reason "not both"
 printf '{"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 159.5, "cy": 119.5}' >"$T/cam_nopose.json"

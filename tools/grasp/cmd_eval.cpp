@@ -1,8 +1,11 @@
 // grasp eval: the paper's protocol on any labelled dataset.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
+#include "camera_rig.h"
 #include "cli.h"
 
 namespace cli {
@@ -57,10 +60,217 @@ void print_text(const nlohmann::json& j) {
   }
 }
 
+// ---- grasp eval --captures: a model judged on labelled real captures -----------------------
+
+// One labelled capture of a --captures folder (docs/captures-format.md).
+struct LabelledCapture {
+  std::string name;    // the folder's or the file's name
+  std::string path;    // what the camera_files driver opens
+  std::string label;   // the object's class name
+  bool has_point = false;
+  double point[3] = {0, 0, 0};  // the capture's own coordinates, metres
+};
+
+LabelledCapture read_label(const std::string& name, const std::string& capture, const std::string& label_file) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text(label_file));
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError(label_file + ": not JSON: " + e.what());
+  }
+  if (!j.is_object()) throw UsageError(label_file + ": must hold a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "class" && it.key() != "grasp_point" && it.key() != "note")
+      throw UsageError(label_file + ": unknown key \"" + it.key() + "\" (there are: class, grasp_point, note)");
+  if (!j.contains("class") || !j["class"].is_string() || j["class"].get<std::string>().empty())
+    throw UsageError(label_file + ": needs \"class\", the object's class name");
+  LabelledCapture c;
+  c.name = name;
+  c.path = capture;
+  c.label = j["class"].get<std::string>();
+  if (j.contains("grasp_point")) {
+    const auto& p = j["grasp_point"];
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+      throw UsageError(label_file + ": \"grasp_point\" must hold 3 numbers (metres, the capture's coordinates)");
+    for (int k = 0; k < 3; ++k) c.point[k] = p[k].get<double>();
+    if (!std::isfinite(c.point[0]) || !std::isfinite(c.point[1]) || !std::isfinite(c.point[2]))
+      throw UsageError(label_file + ": \"grasp_point\" must be finite");
+    c.has_point = true;
+  }
+  return c;
+}
+
+// The labelled captures of `dir`, by name: sub-folders holding label.json (an RGB-D capture
+// folder) and FILE.pcd files beside FILE.label.json. Unlabelled captures are named on stderr.
+std::vector<LabelledCapture> labelled_captures(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw UsageError("--captures " + dir + ": not a folder");
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path());
+  if (ec) throw Failure("cannot list " + dir + ": " + ec.message(), GRASP_E_IO);
+  std::sort(entries.begin(), entries.end());
+  std::vector<LabelledCapture> out;
+  for (const auto& e : entries) {
+    const std::string name = e.filename().string();
+    if (fs::is_directory(e)) {
+      if (fs::exists(e / "label.json")) out.push_back(read_label(name, e.string(), (e / "label.json").string()));
+      else if (fs::exists(e / "depth.png")) std::fprintf(stderr, "grasp eval: %s has no label.json: skipped\n", name.c_str());
+    } else if (e.extension() == ".pcd") {
+      const fs::path label = e.parent_path() / (e.stem().string() + ".label.json");
+      if (fs::exists(label)) out.push_back(read_label(name, e.string(), label.string()));
+      else std::fprintf(stderr, "grasp eval: %s has no %s: skipped\n", name.c_str(), label.filename().c_str());
+    }
+  }
+  if (out.empty())
+    throw UsageError("--captures " + dir + " holds no labelled capture (a folder with label.json, or FILE.pcd beside "
+                     "FILE.label.json: docs/captures-format.md)");
+  return out;
+}
+
+// The object nearest the image centre: preprocessing finds the table; of the pixels standing
+// 2 cm to 0.5 m above it, the one nearest the centre is the grasp point that picks the object.
+// False when there is none.
+bool point_nearest_centre(grasp_ctx* ctx, const grasp_frame& f, double p[3]) {
+  grasp_preprocess_result pre = {};
+  pre.struct_size = sizeof pre;
+  if (grasp_preprocess(ctx, &f, nullptr, nullptr, &pre, nullptr) != GRASP_OK) return false;
+  const double* n = pre.table_plane;
+  const double cu = 0.5 * (f.width - 1), cv = 0.5 * (f.height - 1);
+  const size_t stride = f.xyz_stride ? f.xyz_stride : size_t(f.width) * 12;
+  double best = -1;
+  for (uint32_t v = 0; v < f.height; ++v) {
+    const float* row = reinterpret_cast<const float*>(reinterpret_cast<const char*>(f.xyz) + stride * v);
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const float* q = row + 3 * u;
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
+      const double h = n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + n[3];
+      if (h < 0.02 || h > 0.5) continue;
+      const double d = (u - cu) * (u - cu) + (v - cv) * (v - cv);
+      if (best >= 0 && d >= best) continue;
+      best = d;
+      for (int k = 0; k < 3; ++k) p[k] = q[k];
+    }
+  }
+  return best >= 0;
+}
+
+int eval_captures(const Args& a) {
+  const std::string dir = a.get("--captures");
+  if (!a.has("--model")) throw UsageError("--captures needs --model MODEL (the model to judge)");
+  if (a.has("--dataset") || a.has("--folds")) throw UsageError("--captures judges a model: not with --dataset or --folds");
+  const std::vector<LabelledCapture> captures = labelled_captures(dir);
+  Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
+  const std::string model = a.get("--model");
+  check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  std::vector<std::string> classes;
+  for (uint32_t c = 0; c < info.classes; ++c) {
+    const char* name = nullptr;
+    check(grasp_ctx_class_name(ctx.get(), c, &name), "model class");
+    classes.push_back(name);
+  }
+  grasp_camera_geometry trained;
+  check(grasp_camera_geometry_init(&trained, sizeof trained), "camera geometry");
+  check(grasp_ctx_training_camera(ctx.get(), &trained), "training camera");
+  // Rows of the confusion matrix: the model's classes, then the labels it was not trained on.
+  std::vector<std::string> rows = classes;
+  for (const auto& c : captures)
+    if (std::find(rows.begin(), rows.end(), c.label) == rows.end()) rows.push_back(c.label);
+  std::vector<std::vector<uint32_t>> confusion(rows.size(), std::vector<uint32_t>(classes.size() + 1, 0));
+  nlohmann::json list = nlohmann::json::array();
+  size_t judged = 0, right = 0, failed = 0;
+  for (const auto& c : captures) {
+    nlohmann::json e = {{"capture", c.name}, {"label", c.label},
+                        {"trained", std::find(classes.begin(), classes.end(), c.label) != classes.end()}};
+    const size_t row = size_t(std::find(rows.begin(), rows.end(), c.label) - rows.begin());
+    Camera cam = open_file_camera(c.path);
+    grasp_frame f = GRASP_FRAME_INIT;
+    check(grasp_camera_capture(cam.get(), &f), "cannot read " + c.path);
+    double p[3] = {c.point[0], c.point[1], c.point[2]};
+    std::string error;
+    grasp_orient_result r = {};
+    r.struct_size = sizeof r;
+    grasp_preprocess_result pre = {};
+    pre.struct_size = sizeof pre;
+    if (!c.has_point && !point_nearest_centre(ctx.get(), f, p)) {
+      error = "no object stands on the table";
+    } else if (grasp_preprocess(ctx.get(), &f, p, nullptr, &pre, nullptr) != GRASP_OK ||
+               grasp_orient(ctx.get(), &f, c.has_point ? p : pre.object_mean, nullptr, &r) != GRASP_OK) {
+      error = grasp_error_message();
+    }
+    if (!error.empty()) {
+      e["error"] = error;
+      ++confusion[row][classes.size()];
+      ++failed;
+    } else {
+      e["predicted"] = classes[r.class_id];
+      e["confidence"] = r.confidence;
+      e["time_ms"] = double(r.ns_total) * 1e-6;
+      e["truncated"] = r.truncated != 0;
+      ++confusion[row][r.class_id];
+      grasp_camera_geometry g;
+      check(grasp_camera_geometry_init(&g, sizeof g), "camera geometry");
+      if (trained.source != GRASP_CAMERA_SOURCE_NONE && grasp_measure_camera(ctx.get(), &f, p, &g) == GRASP_OK) {
+        const std::string note = camera_mismatch(trained, g);
+        if (!note.empty()) e["camera_mismatch"] = note;
+      }
+    }
+    if (e["trained"].get<bool>()) {
+      ++judged;
+      right += e.contains("predicted") && e["predicted"] == c.label;
+    }
+    list.push_back(e);
+  }
+  nlohmann::json j = {{"protocol", "captures"},
+                      {"captures_folder", dir},
+                      {"model", model},
+                      {"classes", classes},
+                      {"rows", rows},
+                      {"confusion", confusion},
+                      {"judged", judged},
+                      {"correct", right},
+                      {"failed", failed},
+                      {"accuracy", judged ? nlohmann::json(double(right) / double(judged)) : nlohmann::json(nullptr)},
+                      {"captures", list}};
+  if (a.has("--json")) {
+    print_json(j);
+    return kExitOk;
+  }
+  std::printf("%-16s %-20s %-20s %10s %8s\n", "capture", "label", "predicted", "confidence", "ms");
+  for (const auto& e : list) {
+    const std::string label = e["label"].get<std::string>() + (e["trained"].get<bool>() ? "" : " (untrained)");
+    if (e.contains("error")) {
+      std::printf("%-16s %-20s failed: %s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
+                  e["error"].get<std::string>().c_str());
+      continue;
+    }
+    std::printf("%-16s %-20s %-20s %10.2f %8.2f%s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
+                e["predicted"].get<std::string>().c_str(), e["confidence"].get<double>(), e["time_ms"].get<double>(),
+                e.contains("camera_mismatch") ? "  (camera unlike the training camera)" : "");
+  }
+  std::printf("\n%zu of %zu captures of trained classes right", right, judged);
+  if (judged) std::printf(" (%.1f%%)", 100.0 * double(right) / double(judged));
+  std::printf("; %zu of untrained classes\n", list.size() - judged);
+  std::printf("confusion (rows: label, columns: predicted)\n%22s", "");
+  for (size_t c = 0; c < classes.size(); ++c) std::printf(" %4zu", c);
+  std::printf(" fail\n");
+  for (size_t r = 0; r < rows.size(); ++r) {
+    std::printf("%2s %-19.19s", r < classes.size() ? std::to_string(r).c_str() : "-", rows[r].c_str());
+    for (size_t c = 0; c <= classes.size(); ++c) std::printf(" %4u", confusion[r][c]);
+    std::printf("\n");
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json"}, {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0"});
+  const Args a(argc, argv, 2, {"--json"},
+               {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0", "--captures"});
+  if (a.has("--captures")) return eval_captures(a);
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   Dataset ds = load_dataset(folder);

@@ -77,11 +77,18 @@ const Command kCommands[] = {
      "  giving any of --degree/--c/--coef0 fixes them instead.\n"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
      "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
+     "       grasp eval --model MODEL --captures DIR [--json]\n"
      "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
      "  classified by an SVM trained on the others, its rotation estimated among the\n"
      "  other views of its class); --folds K for K-fold instead.\n"
      "  With --model: the model scored on every view of the dataset.\n"
-     "  Prints accuracy, the confusion matrix and rotation errors per class.\n"},
+     "  Prints accuracy, the confusion matrix and rotation errors per class.\n"
+     "  With --captures DIR: the model judged on labelled real captures, the sub-folders of\n"
+     "  DIR holding label.json (RGB-D capture folders) and the FILE.pcd files beside a\n"
+     "  FILE.label.json ({\"class\": NAME, optional \"grasp_point\": [x, y, z] in the\n"
+     "  capture's coordinates; without it the object nearest the image centre}): per capture\n"
+     "  the class, confidence and time, accuracy over captures of trained classes, and the\n"
+     "  confusion matrix (untrained labels as extra rows). docs/captures-format.md.\n"},
     {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)",
      "usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
      "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"

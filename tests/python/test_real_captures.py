@@ -1,0 +1,65 @@
+"""grasp.eval.real_captures on the repository's labelled RealSense captures (the CLI's
+`grasp eval --captures` is compared with it in tests/tools/cli_test.sh)."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import grasp
+import grasp.eval as ev
+import grasp.plot as gp
+
+DATA = Path(__file__).resolve().parents[2] / "data"
+CAPTURES = DATA / "captures" / "realsense_tabletop"
+
+
+def test_the_shipped_captures_are_labelled():
+    items = ev.labelled_captures(CAPTURES)
+    assert [i["name"] for i in items] == sorted(p.name for p in CAPTURES.iterdir() if p.is_dir())
+    assert {i["label"] for i in items} == {"025_mug", "003_cracker_box", "004_sugar_box", "006_mustard_bottle",
+                                           "024_bowl", "cylinder", "pepper"}
+
+
+def test_real_captures_counts_every_capture_once(trained):
+    r = ev.real_captures(trained, CAPTURES)
+    assert r.confusion.sum() == 10
+    assert r.object_names[:len(r.class_names)] == r.class_names
+    assert r.judged == 0 and np.isnan(r.accuracy)  # the synthetic classes are none of the labels
+    for c in r.captures:
+        assert "error" in c or (c["predicted"] in r.class_names and 0 < c["confidence"] <= 1)
+    assert "| blue_mug | 025_mug (untrained) |" in r.to_markdown()
+    fig = gp.confusion_matrix(r)
+    assert fig.axes[0].get_xticklabels()[-1].get_text() == "failed"
+
+
+def test_the_object_nearest_the_image_centre_is_judged(trained, tmp_path):
+    # The same capture with its object named by a grasp point on it gives the same result.
+    shutil.copytree(CAPTURES / "sugar", tmp_path / "sugar")
+    (tmp_path / "sugar" / "label.json").write_text(json.dumps({"class": "x"}))
+    default = ev.real_captures(trained, tmp_path).captures[0]
+    ref = np.loadtxt(CAPTURES / "sugar" / "object_points.xyz")
+    p = ref[np.argmin(np.linalg.norm(ref - ref.mean(axis=0), axis=1))]
+    (tmp_path / "sugar" / "label.json").write_text(json.dumps({"class": "x", "grasp_point": p.tolist()}))
+    pointed = ev.real_captures(trained, tmp_path).captures[0]
+    assert default["predicted"] == pointed["predicted"]
+
+
+@pytest.mark.parametrize("label, message", [
+    ({"class": "mug", "colour": "red"}, 'unknown key "colour"'),
+    ({"note": "no class"}, 'needs "class"'),
+    ({"class": "mug", "grasp_point": [0, 1]}, '"grasp_point" must hold 3 finite numbers'),
+])
+def test_bad_label_files_are_refused_naming_the_file(tmp_path, label, message):
+    (tmp_path / "cap").mkdir()
+    (tmp_path / "cap" / "label.json").write_text(json.dumps(label))
+    with pytest.raises(ValueError, match=message) as e:
+        ev.labelled_captures(tmp_path)
+    assert "label.json" in str(e.value)
+
+
+def test_a_folder_without_labels_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="holds no labelled capture"):
+        ev.labelled_captures(tmp_path)
