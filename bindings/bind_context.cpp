@@ -114,6 +114,8 @@ Args:
         (``fit_yaw``), else the nearest (``fits`` False); also ``fit_tried``, ``fit_width``.
         None (default):
         the nearest demonstration, as in the paper.
+    min_class_probability: in [0, 1); above 0, an object whose ``class_probability`` is
+        below it raises UnknownObjectError instead of returning a grasp (0: off).
 
 Returns:
     OrientResult: class, confidence, α_g, R_g (``rotation``), the pose T = [R_g | p]
@@ -125,6 +127,7 @@ Raises:
     NotTrainedError: the context has no model (train() or load() first).
     NoObjectError: no table was found, nothing near p_g, or what is there is too small to be an
         object (PreprocessOptions.min_object_*; the message says which).
+    UnknownObjectError: below min_class_probability (the message names class and probability).
     InvalidArgumentError: a non-finite grasp point, a bad frame size, an arm with a
         sensor-frame capture. PluginError: the arm's driver failed.
     TypeError: a frame array of the wrong dtype or layout.
@@ -207,6 +210,12 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def_property_readonly("confidence", [](const PyOrientResult& o) { return o.r.confidence; },
                              "Share of the one-against-one votes the class won, (0, 1].")
       .def_property_readonly("votes", [](const PyOrientResult& o) { return o.r.votes; })
+      .def_property_readonly("class_probability", [](const PyOrientResult& o) { return o.r.class_probability; },
+                             "P(class | object) by pairwise coupling of Platt-scaled one-against-one outputs, "
+                             "(0, 1]; −1 for a model without probabilities (an older model file: retrain). "
+                             "Unlike confidence, low for objects unlike every trained class.")
+      .def_property_readonly("most_probable_class", [](const PyOrientResult& o) { return o.r.most_probable_class; },
+                             "Argmax of the class probabilities (nearly always class_id, the vote winner).")
       .def_property_readonly("alpha_g", [](const PyOrientResult& o) { return o.r.alpha_g; },
                              "Layer 2: estimated rotation of the object about up, [0, 2π).")
       .def_property_readonly("rotation_view", [](const PyOrientResult& o) { return o.r.rotation.view; },
@@ -368,13 +377,15 @@ auto context_train(PyContext& c, const Dataset& ds, const std::optional<TrainOpt
 }
 
 // Context.orient (its docstring below).
-auto context_orient(const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point, const Arm* arm, const std::optional<std::vector<double>>& ik_seed, bool paper_position, const std::optional<HandFit>& hand) {
+auto context_orient(const PyContext& c, const FrameArg& frame, const Eigen::Vector3d& grasp_point, const Arm* arm,
+                    const std::optional<std::vector<double>>& ik_seed, bool paper_position,
+                    const std::optional<HandFit>& hand, double min_class_probability) {
   const PyFrame f = frame.get();
   const Eigen::Vector3d gp = grasp_point_arg(grasp_point);
   const auto mdl = c.trained();
   const OrientOptions oo = orient_options(arm, ik_seed ? ik_seed->data() : nullptr,
                                           ik_seed ? ik_seed->size() : 0, paper_position,
-                                          hand ? *hand : HandFit{});
+                                          hand ? *hand : HandFit{}, min_class_probability);
   PyOrientResult out;
   {
     py::gil_scoped_release nogil;
@@ -545,7 +556,8 @@ Raises:
 Releases the GIL while it runs.
 )doc")
       .def("orient", &context_orient, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
-           py::arg("paper_position") = false, py::arg("hand") = py::none(), kOrientDoc)
+           py::arg("paper_position") = false, py::arg("hand") = py::none(), py::arg("min_class_probability") = 0.0,
+           kOrientDoc)
       .def("preprocess", &context_preprocess, py::arg("frame"), py::arg("grasp_point") = py::none(), py::arg("options") = py::none(), R"doc(
 Run step 1 of the pipeline alone: table removal, isolation of the object nearest grasp_point
 (the largest object when None) and the IQR outlier rule.

@@ -92,7 +92,8 @@ void bind_errors(py::module_& m) {
       .value("PLUGIN", Status::kPlugin)
       .value("CANCELLED", Status::kCancelled)
       .value("NO_MEMORY", Status::kNoMemory)
-      .value("INTERNAL", Status::kInternal);
+      .value("INTERNAL", Status::kInternal)
+      .value("UNKNOWN_OBJECT", Status::kUnknownObject);
   // For tests of the error mapping: raise the exception a C++ failure with `status` becomes.
   m.def("_raise_status", [](int status, const std::string& message) {
         throw Error(static_cast<Status>(status), message);

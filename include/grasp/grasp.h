@@ -98,7 +98,9 @@ extern "C" {
  *      grasp_sim_camera_like.
  *   7: sim.h's active-stereo noise model (grasp_sim_noise.model, disparity_step, depth_unit,
  *      dark_dropout, dark_threshold appended; grasp_sim_noise_preset) and the camera preset
- *      "realsense_d435". */
+ *      "realsense_d435"; class probabilities (grasp_orient_result.class_probability,
+ *      most_probable_class; grasp_orient_options.min_class_probability and the status
+ *      GRASP_E_UNKNOWN_OBJECT; model file format 5). */
 #define GRASP_API_MINOR 7
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -143,6 +145,11 @@ GRASP_API uint32_t grasp_api_version(void);
 #define GRASP_E_NO_MEMORY (-10)
 /* A defect inside the library (an unexpected internal failure). Please report it. */
 #define GRASP_E_INTERNAL (-11)
+/* (API minor 7) grasp_orient with options->min_class_probability: the object is unlike every
+ * trained class — its most probable class is less probable than that. Not a failure of the
+ * call: the caller should not grasp it as any class (ask for a demonstration, or leave it).
+ * The message names the most probable class and its probability; the result is untouched. */
+#define GRASP_E_UNKNOWN_OBJECT (-12)
 
 /* Symbolic name of a status code ("GRASP_E_IO", ...); "GRASP_E_UNKNOWN" for other values.
  * Static storage, never NULL. */
@@ -738,10 +745,16 @@ typedef struct grasp_orient_options {
                                 than 3 normals left is not seen, and not judged */
   uint32_t fit_candidates;   /* demonstrations tried, nearest first, 1..64; 0: 32 */
   uint32_t reserved1;        /* 0 */
+  /* API minor 7. */
+  double min_class_probability; /* [0, 1); 0 (default): off. Else an object whose class
+                                   probability (grasp_orient_result.class_probability) is
+                                   below it is refused with GRASP_E_UNKNOWN_OBJECT, before
+                                   layers 2 and 3 run. A model without probabilities (a
+                                   format-4 file) is then GRASP_E_INVALID_ARGUMENT: retrain */
 } grasp_orient_options;
 
 #define GRASP_ORIENT_OPTIONS_INIT \
-  {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0}
+  {sizeof(grasp_orient_options), 0, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0.0}
 
 /* Set *options to GRASP_ORIENT_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -819,6 +832,18 @@ typedef struct grasp_orient_result {
   uint32_t reserved1;      /* 0 */
   double border_fraction;  /* share of the box's outline lying on the image border, [0, 1]:
                               0 inside the image, 0.25 one whole side of the box cut */
+  /* API minor 7: a class probability that means something. `confidence` (above) is the vote
+   * share: 1.00 whenever the class wins every pairwise vote, which on real captures it does
+   * for objects of no trained class too. class_probability is P(class_id | the object) by
+   * pairwise coupling (Wu, Lin & Weng 2004) of Platt-scaled one-against-one decision values,
+   * the sigmoids fitted by an internal 5-fold cross-validation at training (what libsvm's
+   * "-b 1" does). Calibration measured on held-out views: docs/ARCHITECTURE.md, "Class
+   * probabilities". */
+  double class_probability; /* (0, 1]; −1 for a model without probabilities (a format-4
+                               file: retrain to get them) */
+  uint32_t most_probable_class; /* argmax of the class probabilities; class_id when they are
+                                   absent. Nearly always class_id (the vote winner) */
+  uint32_t reserved2;       /* 0 */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.
@@ -871,7 +896,10 @@ GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const doubl
 GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);
 
 /* Replace the context's model with the one in `path`. Every field is checked: a truncated,
- * corrupted or foreign file is refused and the context keeps its previous model.
+ * corrupted or foreign file is refused and the context keeps its previous model. Files of
+ * older formats load: format 4 (before API minor 7) without class probabilities
+ * (grasp_orient_result.class_probability −1), format 3 also without a training camera,
+ * format 2 also with the smallest object's defaults; grasp_model_save writes format 5.
  * Thread safety: must not overlap any other call on the same context.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (cannot open or read), GRASP_E_CORRUPT
  *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format,

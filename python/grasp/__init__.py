@@ -38,7 +38,7 @@ if _os.path.isdir(_PLUGINS):
 from . import errors
 from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError, InternalError,
                      InvalidArgumentError, NoObjectError, NotTrainedError, OutOfMemoryError,
-                     PluginError, UnreachableError, VersionError)
+                     PluginError, UnknownObjectError, UnreachableError, VersionError)
 from ._grasp import (Arm, ArmInterface, Camera, CameraGeometry, CameraSource, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
                      Frame, HandFit, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
@@ -58,5 +58,5 @@ __all__ = [
     "TrainReport", "TrainStage", "View", "measure_camera", "read_pcd", "status_name", "write_pcd",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",
     "GraspIOError", "CorruptFileError", "VersionError", "PluginError", "CancelledError",
-    "OutOfMemoryError", "InternalError", "errors", "__version__", "HAVE_SIM", "datasets", "synthetic",
+    "OutOfMemoryError", "InternalError", "UnknownObjectError", "errors", "__version__", "HAVE_SIM", "datasets", "synthetic",
 ]

@@ -19,7 +19,7 @@ from __future__ import annotations
 __all__ = [
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",
     "GraspIOError", "CorruptFileError", "VersionError", "PluginError", "CancelledError",
-    "OutOfMemoryError", "InternalError", "error_for_status",
+    "OutOfMemoryError", "InternalError", "UnknownObjectError", "error_for_status",
 ]
 
 
@@ -88,9 +88,17 @@ class InternalError(GraspError):
     status, status_name = -11, "GRASP_E_INTERNAL"
 
 
+class UnknownObjectError(GraspError):
+    """orient with min_class_probability: the object is unlike every trained class, its class
+    probability below the threshold (GRASP_E_UNKNOWN_OBJECT). Do not grasp it as any class;
+    the message names the class and its probability."""
+    status, status_name = -12, "GRASP_E_UNKNOWN_OBJECT"
+
+
 _BY_STATUS = {cls.status: cls for cls in (
     InvalidArgumentError, NotTrainedError, NoObjectError, UnreachableError, GraspIOError,
-    CorruptFileError, VersionError, PluginError, CancelledError, OutOfMemoryError, InternalError)}
+    CorruptFileError, VersionError, PluginError, CancelledError, OutOfMemoryError, InternalError,
+    UnknownObjectError)}
 
 
 def error_for_status(status: int, message: str) -> GraspError:

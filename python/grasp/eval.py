@@ -38,7 +38,7 @@ __all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResul
            "classification", "RotationResult", "rotation_errors", "rotation_error",
            "PlacementResult", "placements", "GraspSuccessResult", "grasp_success", "TimingResult",
            "timing", "PAPER_TIMING_MS", "render_placement", "RealCapturesResult", "real_captures",
-           "labelled_captures"]
+           "labelled_captures", "CalibrationResult", "calibration"]
 
 #: the paper's figures (Balaguer & Carpin), for comparison: Tables 2 (leave-one-out), 3 (random
 #: placements), 4 (novel objects), Fig. 9 (rotation) and §IV (grasp success); one table for the
@@ -331,6 +331,7 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
         records.append({"object": obj_name, "x": x, "y": y, "theta": theta,
                         "distance": float(np.linalg.norm(np.array([x, y, 0.0]) - eye)),
                         "predicted": r.class_name, "confidence": r.confidence,
+                        "class_probability": r.class_probability,
                         "correct": (r.class_name == expected[obj_name]) if expected.get(obj_name) else None,
                         "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, theta)),
                         "ms_total": r.timings["total"] * 1e3})
@@ -554,8 +555,9 @@ class RealCapturesResult(_Result):
     """A model judged on labelled real captures (``grasp eval --captures``)."""
     class_names: List[str]           # the model's classes (columns)
     object_names: List[str]          # rows: the model's classes, then labels it was not trained on
-    confusion: np.ndarray            # (rows, classes + 1) counts; the last column: failed
-    captures: List[dict]             # per capture: name, label, trained, predicted, confidence, time_ms (or error)
+    confusion: np.ndarray            # (rows, classes + 2) counts; the last columns: unknown, failed
+    captures: List[dict]             # per capture: name, label, trained, predicted, class_probability,
+                                     # confidence, time_ms (or unknown / error)
     judged: int                      # captures whose label is a trained class
     correct: int
     accuracy: float                  # correct / judged (nan when none)
@@ -564,27 +566,32 @@ class RealCapturesResult(_Result):
     def to_markdown(self) -> str:
         lines = [f"# Real captures: {self.correct} of {self.judged} of trained classes right"
                  + (f" ({self.accuracy:.1%})" if self.judged else ""), "",
-                 "| capture | label | predicted | confidence | ms |", "|---|---|---|---|---|"]
+                 "| capture | label | predicted | probability | ms |", "|---|---|---|---|---|"]
         for c in self.captures:
             label = c["label"] + ("" if c["trained"] else " (untrained)")
             if "error" in c:
                 lines.append(f"| {c['name']} | {label} | failed: {c['error']} | | |")
+            elif "unknown" in c:
+                lines.append(f"| {c['name']} | {label} | unknown: {c['unknown']} | | |")
             else:
-                lines.append(f"| {c['name']} | {label} | {c['predicted']} | {c['confidence']:.2f} | {c['time_ms']:.2f} |")
-        return "\n".join(lines) + "\n\n" + _markdown_matrix(self.object_names, self.class_names + ["failed"],
+                lines.append(f"| {c['name']} | {label} | {c['predicted']} | {c['class_probability']:.2f} | "
+                             f"{c['time_ms']:.2f} |")
+        return "\n".join(lines) + "\n\n" + _markdown_matrix(self.object_names, self.class_names + ["unknown", "failed"],
                                                           self.confusion) + "\n"
 
 
-def real_captures(context: _grasp.Context, folder, progress: bool = False) -> RealCapturesResult:
+def real_captures(context: _grasp.Context, folder, progress: bool = False,
+                  min_class_probability: float = 0.0) -> RealCapturesResult:
     """Judge the trained ``context`` on the labelled captures of ``folder`` (see
     :func:`labelled_captures`), as ``grasp eval --model M --captures DIR`` does: each capture is
     read by the camera_files driver, its object is the one nearest the label's grasp point or,
     without one, the one nearest the image centre; a capture orient fails on is counted in the
-    "failed" column with its error. :func:`grasp.plot.confusion_matrix` draws the result."""
+    "failed" column with its error; with ``min_class_probability``, one refused as unlike every
+    trained class in the "unknown" column. :func:`grasp.plot.confusion_matrix` draws the result."""
     items = labelled_captures(folder)
     classes = list(context.class_names)
     rows = classes + [c for c in dict.fromkeys(i["label"] for i in items) if c not in classes]
-    m = np.zeros((len(rows), len(classes) + 1), int)
+    m = np.zeros((len(rows), len(classes) + 2), int)
     out, judged, correct = [], 0, 0
     bar, close = _progress_bar(progress, "captures")
     for n, item in enumerate(items):
@@ -599,12 +606,16 @@ def real_captures(context: _grasp.Context, folder, progress: bool = False) -> Re
                 raise errors.NoObjectError("no object stands on the table")
             if point is None:
                 p = context.preprocess(frame, p).object_mean
-            r = context.orient(frame, p)
+            r = context.orient(frame, p, min_class_probability=min_class_probability)
+        except errors.UnknownObjectError as e:
+            entry.update(predicted=None, unknown=str(e))
+            m[rows.index(item["label"]), len(classes)] += 1
         except errors.GraspError as e:
             entry["error"] = str(e)
-            m[rows.index(item["label"]), len(classes)] += 1
+            m[rows.index(item["label"]), len(classes) + 1] += 1
         else:
-            entry.update(predicted=r.class_name, confidence=float(r.confidence),
+            entry.update(predicted=r.class_name, class_probability=float(r.class_probability),
+                         confidence=float(r.confidence),
                          time_ms=1e3 * r.timings["total"], truncated=bool(r.truncated))
             m[rows.index(item["label"]), r.class_id] += 1
             correct += trained and r.class_name == item["label"]
@@ -615,3 +626,52 @@ def real_captures(context: _grasp.Context, folder, progress: bool = False) -> Re
     close()
     return RealCapturesResult(classes, rows, m, out, judged, correct,
                               correct / judged if judged else float("nan"))
+
+
+# ---- calibration of class probabilities ---------------------------------------------------
+
+
+@dataclass
+class CalibrationResult(_Result):
+    """How well class probabilities (OrientResult.class_probability) match how often the class
+    is right: per bin of probability, the mean probability and the accuracy; the expected
+    calibration error ECE = Σ_b (n_b / n) |accuracy_b − mean probability_b|."""
+    bins: List[dict]                 # per non-empty bin: lo, hi, count, mean_probability, accuracy
+    ece: float
+    count: int
+    accuracy: float
+    mean_probability: float
+    name = "calibration"
+
+    def to_markdown(self) -> str:
+        lines = [f"# Calibration: ECE {self.ece:.3f} over {self.count} predictions "
+                 f"(accuracy {self.accuracy:.1%}, mean probability {self.mean_probability:.1%})", "",
+                 "| probability | predictions | mean probability | accuracy |", "|---|---|---|---|"]
+        for b in self.bins:
+            lines.append(f"| {b['lo']:.1f}–{b['hi']:.1f} | {b['count']} | {b['mean_probability']:.3f} | "
+                         f"{b['accuracy']:.3f} |")
+        return "\n".join(lines) + "\n"
+
+
+def calibration(probability, correct, bins: int = 10) -> CalibrationResult:
+    """Reliability table and expected calibration error of predictions with ``probability``
+    (each in (0, 1]) of which ``correct`` (bools) were right, in ``bins`` equal-width bins
+    (a probability of exactly 1 falls in the last)."""
+    p = np.asarray(probability, float)
+    c = np.asarray(correct, bool)
+    if p.shape != c.shape or p.ndim != 1 or p.size == 0:
+        raise ValueError("calibration: probability and correct must be equal-length, non-empty 1-d sequences")
+    if np.any(~np.isfinite(p)) or np.any(p < 0) or np.any(p > 1):
+        raise ValueError("calibration: probabilities must lie in [0, 1] (a model without probabilities "
+                         "reports -1: retrain it)")
+    idx = np.minimum((p * bins).astype(int), bins - 1)
+    table, ece = [], 0.0
+    for b in range(bins):
+        sel = idx == b
+        if not sel.any():
+            continue
+        mp, acc = float(p[sel].mean()), float(c[sel].mean())
+        table.append({"lo": b / bins, "hi": (b + 1) / bins, "count": int(sel.sum()),
+                      "mean_probability": mp, "accuracy": acc})
+        ece += sel.sum() / p.size * abs(acc - mp)
+    return CalibrationResult(table, float(ece), int(p.size), float(c.mean()), float(p.mean()))

@@ -32,8 +32,8 @@ def confusion_matrix(result, ax=None, normalize: bool = True, title: Optional[st
     m = np.asarray(result.confusion if hasattr(result, "confusion") else result.table, float)
     rows = list(getattr(result, "object_names", None) or result.class_names)
     cols = list(result.class_names)
-    if m.shape[1] == len(cols) + 1:  # eval.RealCapturesResult: the captures orient failed on
-        cols.append("failed")
+    if m.shape[1] == len(cols) + 2:  # eval.RealCapturesResult: refused as unknown, and failed
+        cols += ["unknown", "failed"]
     fig, ax = _axes(ax, (1.2 + 0.75 * len(cols), 1.0 + 0.6 * len(rows)))
     shown = m / np.maximum(m.sum(axis=1, keepdims=True), 1) if normalize else m
     im = ax.imshow(shown, cmap="Blues", vmin=0, vmax=1 if normalize else max(shown.max(), 1))
@@ -110,6 +110,25 @@ def grasp_success_bars(result, ax=None) -> Figure:
     ax.set_ylabel("successful grasps")
     ax.legend(fontsize="small")
     ax.set_title("End-to-end grasp success")
+    return fig
+
+
+def reliability(result, ax=None, label: Optional[str] = None) -> Figure:
+    """Reliability diagram of an eval.CalibrationResult: accuracy against mean probability
+    per bin (marker area by count), the diagonal of perfect calibration, the ECE."""
+    fig, ax = _axes(ax, (4.5, 4.5))
+    mp = [b["mean_probability"] for b in result.bins]
+    acc = [b["accuracy"] for b in result.bins]
+    n = np.array([b["count"] for b in result.bins], float)
+    ax.plot([0, 1], [0, 1], color="0.6", lw=1, ls="--")
+    ax.plot(mp, acc, "-", color="C0", lw=1)
+    ax.scatter(mp, acc, s=20 + 200 * n / max(n.max(), 1), color="C0", zorder=3,
+               label=(label + ", " if label else "") + f"ECE {result.ece:.3f}")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("class probability (bin mean)")
+    ax.set_ylabel("accuracy")
+    ax.legend(loc="upper left")
     return fig
 
 

@@ -25,6 +25,7 @@ static_assert(GRASP_E_PLUGIN == static_cast<int>(grasp::Status::kPlugin));
 static_assert(GRASP_E_CANCELLED == static_cast<int>(grasp::Status::kCancelled));
 static_assert(GRASP_E_NO_MEMORY == static_cast<int>(grasp::Status::kNoMemory));
 static_assert(GRASP_E_INTERNAL == static_cast<int>(grasp::Status::kInternal));
+static_assert(GRASP_E_UNKNOWN_OBJECT == static_cast<int>(grasp::Status::kUnknownObject));
 
 // The limits of grasp.h are the core's.
 static_assert(GRASP_MAX_FRAME_SIDE == grasp::kMaxFrameSide);

@@ -319,7 +319,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   if (oo_c.fit_candidates != 0) hand.candidates = oo_c.fit_candidates;
   const grasp::Arm* arm = oo_c.arm ? &grasp::plugins::arm_impl(oo_c.arm) : nullptr;
   const grasp::OrientOptions oo = grasp::orient_options(arm, arm ? oo_c.ik_seed : nullptr, oo_c.ik_seed_count,
-                                                        oo_c.paper_position != 0, hand);
+                                                        oo_c.paper_position != 0, hand, oo_c.min_class_probability);
   grasp::orient(model, view, gp, oo, ws, r);
 
   grasp_orient_result o;
@@ -327,6 +327,8 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   o.class_id = r.class_id;
   o.class_name = model.class_names[r.class_id].c_str();
   o.confidence = r.confidence;
+  o.class_probability = r.class_probability;
+  o.most_probable_class = r.most_probable_class;
   o.votes = r.votes;
   o.candidate_count = r.rotation.candidate_count;
   for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {

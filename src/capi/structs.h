@@ -150,7 +150,8 @@ static_assert(offsetof(grasp_orient_options, paper_position) == 24);
 static_assert(offsetof(grasp_orient_options, hand_aperture) == 32);  // API minor 3
 static_assert(offsetof(grasp_orient_options, hand_friction) == 64);
 static_assert(offsetof(grasp_orient_options, fit_candidates) == 72);
-static_assert(sizeof(grasp_orient_options) == 80);
+static_assert(offsetof(grasp_orient_options, min_class_probability) == 80);  // API minor 7
+static_assert(sizeof(grasp_orient_options) == 88);
 static_assert(grasp::capi::first_version_size<grasp_orient_options>() == 32);
 static_assert(offsetof(grasp_orient_result, class_name) == 8);
 static_assert(offsetof(grasp_orient_result, candidate_view) == 32);
@@ -169,7 +170,9 @@ static_assert(offsetof(grasp_orient_result, fit_shift) == 896);
 static_assert(offsetof(grasp_orient_result, fit_yaw) == 904);  // API minor 4
 static_assert(offsetof(grasp_orient_result, truncated) == 912);  // API minor 5
 static_assert(offsetof(grasp_orient_result, border_fraction) == 920);
-static_assert(sizeof(grasp_orient_result) == 928);
+static_assert(offsetof(grasp_orient_result, class_probability) == 928);  // API minor 7
+static_assert(offsetof(grasp_orient_result, most_probable_class) == 936);
+static_assert(sizeof(grasp_orient_result) == 944);
 static_assert(grasp::capi::first_version_size<grasp_orient_result>() == 880);
 static_assert(offsetof(grasp_cv_result, svm_c) == 16);
 static_assert(sizeof(grasp_cv_result) == 48);

@@ -20,6 +20,7 @@ void SvmOptions::validate() const {
   check_params(params);
   require(std::isfinite(tolerance) && tolerance > 0, "svm tolerance must be positive");
   require(max_iterations >= 10, "svm max_iterations must be at least 10");
+  require(probability_folds >= 2 && probability_folds <= 20, "svm probability_folds must be in 2..20");
   if (select) {
     require(folds >= 2 && folds <= 100, "svm folds must be in 2..100");
     require(!degrees.empty() && !cs.empty() && !coef0s.empty(), "svm selection grids must not be empty");
@@ -170,6 +171,44 @@ std::vector<BinarySvm> train_pairs(const Eigen::MatrixXd& kernel, const std::vec
   return machines;
 }
 
+// Decision values of a pair's samples (idx, y) from machines trained without them: the
+// pair's samples shuffled and dealt into `folds` folds, each predicted by a machine on the
+// others. A fold whose training part holds one class only gets the value its label implies.
+std::vector<double> held_out_decisions(const Eigen::MatrixXd& kernel, const std::vector<uint32_t>& idx,
+                                       const std::vector<int8_t>& y, double c, const SvmOptions& o, Rng& rng) {
+  const size_t n = idx.size();
+  std::vector<uint32_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+  for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(uint32_t(i))]);
+  const uint32_t folds = std::min<uint32_t>(o.probability_folds, uint32_t(n));
+  std::vector<double> dec(n, 0.0);
+  for (uint32_t f = 0; f < folds; ++f) {
+    std::vector<uint32_t> tr_idx, te;
+    std::vector<int8_t> tr_y;
+    bool pos = false, neg = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (i % folds == f) {
+        te.push_back(order[i]);
+      } else {
+        tr_idx.push_back(idx[order[i]]);
+        tr_y.push_back(y[order[i]]);
+        (y[order[i]] > 0 ? pos : neg) = true;
+      }
+    }
+    if (!pos || !neg) {
+      for (uint32_t t : te) dec[t] = pos ? 1.0 : neg ? -1.0 : 0.0;
+      continue;
+    }
+    const BinarySvm m = smo(kernel, tr_idx, tr_y, c, o.tolerance, o.max_iterations);
+    for (uint32_t t : te) {
+      double sum = -m.rho;
+      for (size_t s = 0; s < tr_idx.size(); ++s) sum += m.alpha_y[s] * kernel(tr_idx[s], idx[t]);
+      dec[t] = sum;
+    }
+  }
+  return dec;
+}
+
 uint32_t vote(const std::vector<double>& decisions, uint32_t classes, std::vector<uint32_t>& votes) {
   votes.assign(classes, 0);
   size_t p = 0;
@@ -179,6 +218,120 @@ uint32_t vote(const std::vector<double>& decisions, uint32_t classes, std::vecto
 }
 
 }  // namespace
+
+Sigmoid fit_sigmoid(const std::vector<double>& f, const std::vector<int8_t>& y) {
+  require(f.size() == y.size() && !f.empty(), "fit_sigmoid: decision values and labels differ in number");
+  double n_pos = 0, n_neg = 0;
+  for (int8_t v : y) (v > 0 ? n_pos : n_neg) += 1;
+  // Platt's targets: (N+ + 1)/(N+ + 2) and 1/(N− + 2) instead of 1 and 0 (a prior that keeps
+  // a separable pair's sigmoid from becoming a step).
+  const double hi = (n_pos + 1) / (n_pos + 2), lo = 1 / (n_neg + 2);
+  const size_t n = f.size();
+  auto loss = [&](double a, double b) {
+    double v = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double t = y[i] > 0 ? hi : lo, z = f[i] * a + b;
+      v += z >= 0 ? t * z + std::log1p(std::exp(-z)) : (t - 1) * z + std::log1p(std::exp(z));
+    }
+    return v;
+  };
+  Sigmoid s;
+  s.a = 0;
+  s.b = std::log((n_neg + 1) / (n_pos + 1));
+  double value = loss(s.a, s.b);
+  constexpr double kSigma = 1e-12, kMinStep = 1e-10, kEps = 1e-5;
+  for (int iter = 0; iter < 100; ++iter) {
+    double h11 = kSigma, h22 = kSigma, h21 = 0, g1 = 0, g2 = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double t = y[i] > 0 ? hi : lo, z = f[i] * s.a + s.b;
+      // p = P(+1 | f) = 1 / (1 + e^z), q = 1 − p, computed without overflow.
+      double p, q;
+      if (z >= 0) {
+        const double e = std::exp(-z);
+        p = e / (1 + e);
+        q = 1 / (1 + e);
+      } else {
+        const double e = std::exp(z);
+        p = 1 / (1 + e);
+        q = e / (1 + e);
+      }
+      const double d2 = p * q, d1 = t - p;
+      h11 += f[i] * f[i] * d2;
+      h22 += d2;
+      h21 += f[i] * d2;
+      g1 += f[i] * d1;
+      g2 += d1;
+    }
+    if (std::abs(g1) < kEps && std::abs(g2) < kEps) break;
+    const double det = h11 * h22 - h21 * h21;
+    const double da = -(h22 * g1 - h21 * g2) / det, db = -(-h21 * g1 + h11 * g2) / det;
+    const double slope = g1 * da + g2 * db;
+    double step = 1;
+    while (step >= kMinStep) {
+      const double na = s.a + step * da, nb = s.b + step * db, nv = loss(na, nb);
+      if (nv < value + 1e-4 * step * slope) {
+        s.a = na;
+        s.b = nb;
+        value = nv;
+        break;
+      }
+      step /= 2;
+    }
+    if (step < kMinStep) break;  // no decrease along the Newton direction: as good as it gets
+  }
+  return s;
+}
+
+namespace {
+
+// couple_probabilities with the caller's k² + k doubles of scratch.
+void couple_into(const double* r, uint32_t k, double* p, double* scratch) {
+  // Q_tt = Σ_{j≠t} r_jt², Q_tj = −r_jt r_tj; minimise pᵀQp on the simplex by the fixed-point
+  // sweeps of Wu, Lin & Weng (2004): each p_t moves to zero its coordinate of the optimality
+  // condition (Qp)_t = pᵀQp, then p is renormalised.
+  double* q = scratch;
+  double* qp = q + size_t(k) * k;
+  for (uint32_t t = 0; t < k; ++t) {
+    p[t] = 1.0 / k;
+    q[size_t(t) * k + t] = 0;
+    for (uint32_t j = 0; j < k; ++j) {
+      if (j == t) continue;
+      const double r_jt = r[size_t(j) * k + t], r_tj = r[size_t(t) * k + j];
+      q[size_t(t) * k + t] += r_jt * r_jt;
+      q[size_t(t) * k + j] = -r_jt * r_tj;
+    }
+  }
+  const uint32_t sweeps = std::max<uint32_t>(100, k);
+  for (uint32_t it = 0; it < sweeps; ++it) {
+    double pqp = 0;
+    for (uint32_t t = 0; t < k; ++t) {
+      qp[t] = 0;
+      for (uint32_t j = 0; j < k; ++j) qp[t] += q[size_t(t) * k + j] * p[j];
+      pqp += p[t] * qp[t];
+    }
+    double worst = 0;
+    for (uint32_t t = 0; t < k; ++t) worst = std::max(worst, std::abs(qp[t] - pqp));
+    if (worst < 1e-9) break;
+    for (uint32_t t = 0; t < k; ++t) {
+      const double qtt = q[size_t(t) * k + t];
+      if (!(qtt > 0)) continue;
+      const double diff = (pqp - qp[t]) / qtt;
+      p[t] += diff;
+      pqp = (pqp + diff * (diff * qtt + 2 * qp[t])) / ((1 + diff) * (1 + diff));
+      for (uint32_t j = 0; j < k; ++j) {
+        qp[j] = (qp[j] + diff * q[size_t(t) * k + j]) / (1 + diff);
+        p[j] /= 1 + diff;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void couple_probabilities(const double* r, uint32_t k, double* p, std::vector<double>& scratch) {
+  if (scratch.size() < size_t(k) * k + k) scratch.resize(size_t(k) * k + k);
+  couple_into(r, k, p, scratch.data());
+}
 
 SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
                                    const std::vector<uint32_t>& labels, uint32_t classes,
@@ -298,6 +451,19 @@ SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
     for (size_t s = 0; s < pair_idx[m].size(); ++s)
       if (machines[m].alpha_y[s] != 0) st.coef(Eigen::Index(m), sv_of[pair_idx[m][s]]) = machines[m].alpha_y[s];
   }
+  if (o.probability && classes > 1) {
+    // The pairs' sigmoids, from held-out decision values (their own stream of the seed).
+    Rng rng(seed ^ 0x9e3779b97f4a7c15ull);
+    for (size_t m = 0; m < machines.size(); ++m) {
+      std::vector<int8_t> y;
+      y.reserve(pair_idx[m].size());
+      const uint32_t a = labels[pair_idx[m].front()];
+      for (uint32_t s : pair_idx[m]) y.push_back(labels[s] == a ? +1 : -1);
+      const Sigmoid sg = fit_sigmoid(held_out_decisions(kernel, pair_idx[m], y, chosen.c, o, rng), y);
+      st.prob_a.push_back(sg.a);
+      st.prob_b.push_back(sg.b);
+    }
+  }
   rep.chosen = chosen;
   rep.support_vectors = uint32_t(svs.size());
   if (report) *report = rep;
@@ -316,6 +482,10 @@ SvmClassifier SvmClassifier::from_state(State st) {
   if (!st.support.allFinite() || !st.coef.allFinite()) corrupt("non-finite coefficient");
   for (double r : st.rho)
     if (!std::isfinite(r)) corrupt("non-finite rho");
+  if (st.prob_a.size() != st.prob_b.size() || (!st.prob_a.empty() && st.prob_a.size() != pairs))
+    corrupt("probability tables do not match the class count");
+  for (size_t i = 0; i < st.prob_a.size(); ++i)
+    if (!std::isfinite(st.prob_a[i]) || !std::isfinite(st.prob_b[i])) corrupt("non-finite probability sigmoid");
   const SvmParams& p = st.params;
   if (p.degree < 1 || p.degree > 10 || !(p.c > 0) || !std::isfinite(p.c) || !(p.gamma > 0) ||
       !std::isfinite(p.gamma) || !std::isfinite(p.coef0) || p.coef0 < 0)
@@ -326,15 +496,21 @@ SvmClassifier SvmClassifier::from_state(State st) {
 }
 
 SvmPrediction SvmClassifier::predict(const float* x, std::vector<double>& k,
-                                     std::vector<uint32_t>& votes) const {
+                                     std::vector<uint32_t>& votes, std::vector<double>* probabilities) const {
   SvmPrediction out;
   if (s_.classes == 1) {
     out.label = 0;
     out.confidence = 1;
+    if (has_probability()) out.probability = 1;
+    if (probabilities) probabilities->assign(1, 1.0);
     return out;
   }
   const Eigen::Index m = s_.support.rows(), pairs = Eigen::Index(s_.rho.size());
-  k.resize(size_t(m + pairs));  // kernel values, then the pairs' decision values
+  const size_t nc = s_.classes;
+  // Kernel values, the pairs' decision values, then (probabilities) r, p and the coupling's
+  // k² + k.
+  const size_t need = size_t(m + pairs) + (has_probability() ? 2 * nc * nc + 2 * nc : 0);
+  if (k.size() < need) k.resize(need);
   const Eigen::Map<const Eigen::VectorXf> q(x, s_.support.cols());
   for (Eigen::Index i = 0; i < m; ++i) k[size_t(i)] = poly_kernel(double(s_.support.row(i).dot(q.transpose())), s_.params);
   votes.assign(s_.classes, 0);
@@ -353,6 +529,25 @@ SvmPrediction SvmClassifier::predict(const float* x, std::vector<double>& k,
   out.label = uint32_t(std::max_element(votes.begin(), votes.end()) - votes.begin());
   out.votes = votes[out.label];
   out.confidence = double(out.votes) / double(s_.classes - 1);
+  out.most_probable = out.label;
+  if (probabilities) probabilities->clear();
+  if (!has_probability()) return out;
+  double* r = k.data() + m + pairs;
+  double* prob = r + nc * nc;
+  p = 0;
+  for (uint32_t a = 0; a < s_.classes; ++a)
+    for (uint32_t b = a + 1; b < s_.classes; ++b, ++p) {
+      const double f = dv[Eigen::Index(p)] - s_.rho[p];
+      const double z = s_.prob_a[p] * f + s_.prob_b[p];
+      double pa = z >= 0 ? std::exp(-z) / (1 + std::exp(-z)) : 1 / (1 + std::exp(z));
+      pa = std::min(std::max(pa, 1e-7), 1 - 1e-7);  // libsvm's clamp: no pair is certain
+      r[a * nc + b] = pa;
+      r[b * nc + a] = 1 - pa;
+    }
+  couple_into(r, s_.classes, prob, prob + nc);  // its scratch lies after p inside k: no allocation
+  out.probability = prob[out.label];
+  out.most_probable = uint32_t(std::max_element(prob, prob + nc) - prob);
+  if (probabilities) probabilities->assign(prob, prob + nc);
   return out;
 }
 

@@ -5,6 +5,14 @@
 // matrix; a query is assigned to the class with most pairwise votes, and the vote share
 // votes / (classes − 1) is reported as the confidence.
 //
+// Class probabilities (libsvm's "-b 1"): each pair's decision value f is mapped to
+// P(a | a or b) = 1 / (1 + exp(A f + B)) by a sigmoid fitted to decision values of held-out
+// samples (Platt 2000, with the Newton method of Lin, Lin & Weng 2007), from an internal
+// 5-fold cross-validation of the pair's machine at training; the pairwise probabilities are
+// coupled into one distribution over the classes by Wu, Lin & Weng (2004), method 2:
+//   min_p Σ_i Σ_{j≠i} (r_ji p_i − r_ij p_j)²  subject to Σ p = 1.
+// The reported class stays the vote winner (its probability may, rarely, not be the largest).
+//
 // Why not OpenCV's ml::SVM: model selection here evaluates every (degree, C, coef0) on k folds
 // from one matrix of dot products (the polynomial kernel is a function of xᵀy), which keeps
 // training on the paper-size set (216 × 7500 features) well under the 3 s budget, and libgrasp
@@ -36,6 +44,9 @@ struct SvmOptions {
   SvmParams params;
   double tolerance = 1e-3;     // SMO stopping criterion (libsvm's default)
   uint32_t max_iterations = 100000;
+  // Fit the pairwise sigmoids that give class probabilities (5 more small machines per pair).
+  bool probability = true;
+  uint32_t probability_folds = 5;
 
   void validate() const;
 };
@@ -52,7 +63,24 @@ struct SvmPrediction {
   uint32_t label = 0;
   uint32_t votes = 0;
   double confidence = 0;  // votes / (classes − 1); 1 for a single class
+  // P(label | x) from the coupled pairwise probabilities, (0, 1]; −1 when the classifier has
+  // no probability model (trained with probability off, or read from an older model file).
+  double probability = -1;
+  uint32_t most_probable = 0;  // argmax of the probabilities (label when there are none)
 };
+
+// Platt's sigmoid P(+1 | f) = 1 / (1 + exp(a f + b)) fitted to decision values and labels ±1
+// (maximum likelihood with Platt's regularised targets; Newton with backtracking).
+struct Sigmoid {
+  double a = 0, b = 0;
+};
+Sigmoid fit_sigmoid(const std::vector<double>& decision, const std::vector<int8_t>& y);
+
+// Wu, Lin & Weng's method 2: the class distribution p (size k) from pairwise probabilities
+// r(i, j) = P(i | i or j) (r(j, i) = 1 − r(i, j)), k × k row-major, diagonal ignored.
+// `scratch` holds k² + k doubles after the call. Iterates to max_i |(Qp)_i − pᵀQp| < 1e-9 or
+// max(100, k) sweeps.
+void couple_probabilities(const double* r, uint32_t k, double* p, std::vector<double>& scratch);
 
 class SvmClassifier {
  public:
@@ -64,8 +92,12 @@ class SvmClassifier {
                              const std::function<bool(double)>& progress, SvmReport* report);
 
   // Classifies one feature vector (d floats). `scratch` holds support_vector_count() + the
-  // number of class pairs doubles after the first call; no allocation once it has that size.
-  SvmPrediction predict(const float* x, std::vector<double>& scratch, std::vector<uint32_t>& votes) const;
+  // number of class pairs doubles (+ 2 classes² + 2 classes with probabilities) after the
+  // first call; no allocation once it has that size. `probabilities`, when given, receives
+  // the classes() class probabilities (left empty without a probability model).
+  SvmPrediction predict(const float* x, std::vector<double>& scratch, std::vector<uint32_t>& votes,
+                        std::vector<double>* probabilities = nullptr) const;
+  bool has_probability() const { return !s_.prob_a.empty(); }
 
   uint32_t classes() const { return s_.classes; }
   size_t dimension() const { return size_t(s_.support.cols()); }
@@ -81,6 +113,9 @@ class SvmClassifier {
     // vector (α·y, 0 where the vector is not a support vector of that pair).
     std::vector<double> rho;
     Eigen::MatrixXd coef;  // pairs × support vectors
+    // Per pair, the sigmoid P(i | i or j) = 1 / (1 + exp(prob_a f + prob_b)) of its decision
+    // value f; both empty without a probability model.
+    std::vector<double> prob_a, prob_b;
   };
   const State& state() const { return s_; }
   // Throws Error(kCorrupt) when the state is inconsistent (sizes, non-finite values).

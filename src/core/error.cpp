@@ -16,6 +16,7 @@ const char* status_name(int status) noexcept {
     case Status::kCancelled: return "GRASP_E_CANCELLED";
     case Status::kNoMemory: return "GRASP_E_NO_MEMORY";
     case Status::kInternal: return "GRASP_E_INTERNAL";
+    case Status::kUnknownObject: return "GRASP_E_UNKNOWN_OBJECT";
   }
   return "GRASP_E_UNKNOWN";
 }

@@ -27,6 +27,7 @@ enum class Status : int {
   kCancelled = -9,
   kNoMemory = -10,
   kInternal = -11,
+  kUnknownObject = -12,
 };
 
 // Symbolic name, "GRASP_E_IO" style; "GRASP_E_UNKNOWN" for values outside the enum.

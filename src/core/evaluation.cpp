@@ -36,10 +36,12 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
   const FeatureRows rotation_rows = rotation_features(vd.features, options.grid_size);  // layer 2's input
 
   // Kernel parameters: chosen once on the whole set, then fixed.
+  // The folds report classes and vote shares, not probabilities: no sigmoids to fit.
   SvmOptions fixed = options.svm;
+  fixed.probability = false;
   if (options.svm.select && classes > 1) {
     SvmReport rep;
-    SvmClassifier::train(vd.features, vd.labels, classes, options.svm, seed,
+    SvmClassifier::train(vd.features, vd.labels, classes, fixed, seed,
                          [&](double f) { return !progress || progress(0.3 + 0.3 * f); }, &rep);
     fixed.params = rep.chosen;
   }

@@ -1,5 +1,7 @@
 #include "core/model.h"
 
+#include <cstdio>
+
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -218,9 +220,12 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
 }
 
 OrientOptions orient_options(const Arm* arm, const double* ik_seed, size_t ik_seed_count, bool paper_position,
-                             const HandFit& hand) {
+                             const HandFit& hand, double min_class_probability) {
   hand.validate();  // names a bad hand before the arm and seed checks
+  require(std::isfinite(min_class_probability) && min_class_probability >= 0 && min_class_probability < 1,
+          "min_class_probability must be in [0, 1) (0: off)");
   OrientOptions o;
+  o.min_class_probability = min_class_probability;
   o.arm = arm;
   o.demonstrated_position = !paper_position;
   o.hand = hand;
@@ -281,6 +286,18 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   grid_feature(ws.view, m.options.grid_size, ws.feature.data(), ws.counts);
   const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
   const uint64_t t_cls = now_ns();
+  if (options.min_class_probability > 0) {
+    require(m.classifier.has_probability(),
+            "min_class_probability: this model has no class probabilities (a model file of format 4 or "
+            "older); retrain it");
+    if (pred.probability < options.min_class_probability) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3f < min_class_probability %.3f", pred.probability,
+                    options.min_class_probability);
+      fail(Status::kUnknownObject, "the object is unlike every trained class: its class, \"" +
+                                       m.class_names[pred.label] + "\", has probability " + buf);
+    }
+  }
 
   // Layer 2: the rotation α_g, among the class's training views.
   const RotationEstimate rotation = m.estimate_rotation(pred.label, ws.view, ws.feature.data(), ws.rotation_feature);
@@ -307,6 +324,8 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   out.class_id = pred.label;
   out.votes = pred.votes;
   out.confidence = pred.confidence;
+  out.class_probability = pred.probability;
+  out.most_probable_class = pred.most_probable;
   out.rotation = rotation;
   out.alpha_g = rotation.alpha;
   out.approach = approach;

@@ -123,12 +123,17 @@ struct OrientOptions {
   bool demonstrated_position = true;
   // Layer 3's fit check (core/hand_fit.h): off unless hand.max_aperture > 0.
   HandFit hand;
+  // > 0: an object whose class probability is below it throws kUnknownObject after layer 1
+  // (kInvalidArgument when the model has no probabilities). [0, 1).
+  double min_class_probability = 0;
 };
 
 struct OrientResult {
   uint32_t class_id = 0;
   uint32_t votes = 0;
   double confidence = 0;
+  double class_probability = -1;  // SvmPrediction::probability
+  uint32_t most_probable_class = 0;
   RotationEstimate rotation;  // candidate views as dataset view indices, α in this camera's bearing
   double alpha_g = 0;
   ApproachResult approach;    // layer 3, in the working frame
@@ -166,10 +171,10 @@ struct OrientWorkspace {
 // demonstrated position, and the hand. Throws Error(kInvalidArgument) naming a bad hand
 // field, a seed without an arm, or a seed of the wrong length.
 OrientOptions orient_options(const Arm* arm, const double* ik_seed, size_t ik_seed_count, bool paper_position,
-                             const HandFit& hand);
+                             const HandFit& hand, double min_class_probability = 0);
 
 // Orients on one frame. grasp_point is in the frame's coordinates. Throws Error: kNoObject
-// (preprocessing found nothing near p_g), kInvalidArgument (non-finite p_g, an arm with a
+// (preprocessing found nothing near p_g), kUnknownObject (below min_class_probability), kInvalidArgument (non-finite p_g, an arm with a
 // sensor-frame capture whose base frame is unknown), kPlugin (the arm driver failed).
 void orient(const Model& model, const FrameRef& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out);

@@ -1,7 +1,8 @@
-// Model file format, version 4 (all integers and floats little-endian):
+// Model file format, version 5 (all integers and floats little-endian):
 //
 //   "GRASPMDL"            8 bytes magic
-//   u32 format_version    4 (3: the same without the training camera at the end of META —
+//   u32 format_version    5 (4: the same without the probability sigmoids at the end of SVM —
+//                            read without class probabilities; 3: also without the training camera at the end of META —
 //                            read as unknown; 2: also without the smallest object's height and
 //                            pixels in META's preprocessing options — read with their defaults; 1: before
 //                            the canonical view of core/view.h — its features are not
@@ -11,7 +12,8 @@
 //   nothing after the last section
 //
 // Sections, in this order: 1 META (seed, options, class names, training camera), 2 SVM (kernel parameters,
-// support vectors, pair coefficients), 3 VIEWS (per-class view signatures, α and camera bearing), 4 DEMOS
+// support vectors, pair coefficients; u32 has_probability, then per pair the sigmoid's a and b
+// when 1), 3 VIEWS (per-class view signatures, α and camera bearing), 4 DEMOS
 // (approach records). Every count is bounded and every value checked on load.
 #include <cmath>
 #include <cstring>
@@ -28,7 +30,7 @@ namespace grasp {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
-constexpr uint32_t kFormatVersion = 4;
+constexpr uint32_t kFormatVersion = 5;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
 // CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8
@@ -223,6 +225,11 @@ std::string serialize_model(const Model& m) {
   for (double r : s.rho) svm.put(r);
   for (Eigen::Index p = 0; p < s.coef.rows(); ++p)
     for (Eigen::Index j = 0; j < s.coef.cols(); ++j) svm.put(s.coef(p, j));
+  svm.put<uint32_t>(s.prob_a.empty() ? 0u : 1u);
+  for (size_t p = 0; p < s.prob_a.size(); ++p) {
+    svm.put(s.prob_a[p]);
+    svm.put(s.prob_b[p]);
+  }
 
   Writer views;
   for (uint32_t b : m.class_view_begin) views.put(b);
@@ -338,6 +345,17 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     s.coef.resize(Eigen::Index(pairs), rows);
     for (size_t p = 0; p < pairs; ++p)
       for (uint32_t j = 0; j < rows; ++j) s.coef(Eigen::Index(p), j) = r.get_finite();
+    if (version >= 5) {
+      const uint32_t has = r.get<uint32_t>();
+      r.check(has <= 1, "probability flag is not 0 or 1");
+      if (has) {
+        r.check(pairs * 16 <= payload[1].size(), "probability tables larger than the section");
+        for (size_t p = 0; p < pairs; ++p) {
+          s.prob_a.push_back(r.get_finite());
+          s.prob_b.push_back(r.get_finite());
+        }
+      }
+    }
     r.finish();
     m->classifier = SvmClassifier::from_state(std::move(s));
   }

@@ -639,3 +639,50 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
   const auto* tail = reinterpret_cast<const unsigned char*>(&head) + 880;
   for (size_t k = 0; k < sizeof head - 880; ++k) EXPECT_EQ(tail[k], 0xAB) << k;
 }
+
+// Class probabilities and the unknown-object refusal: the probability is reported with the
+// vote share; a threshold above it refuses the object with GRASP_E_UNKNOWN_OBJECT, naming the
+// class and its probability, and leaves the result untouched; one below it orients as before.
+TEST(Pipeline, ClassProbabilityAndUnknownObjects) {
+  Ctx c;
+  Ds d;
+  ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
+  ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  for (int i = 0; i < 3; ++i) {
+    Scene scene(kShapes[i], 0.3);
+    const double p[3] = {0.6, 0.0, kShapes[i].height};
+    grasp_orient_result r = {};
+    r.struct_size = sizeof r;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &r), GRASP_OK) << err();
+    EXPECT_GT(r.class_probability, 0.0);
+    EXPECT_LE(r.class_probability, 1.0);
+    EXPECT_LT(r.most_probable_class, 3u);
+
+    grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+    o.min_class_probability = r.class_probability + 0.5 * (1 - r.class_probability);
+    grasp_orient_result refused;
+    std::memset(&refused, 0x5A, sizeof refused);
+    refused.struct_size = sizeof refused;
+    const grasp_orient_result before = refused;
+    EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &refused), GRASP_E_UNKNOWN_OBJECT);
+    EXPECT_EQ(std::memcmp(&refused, &before, sizeof refused), 0);
+    EXPECT_NE(err().find(std::string("\"") + r.class_name + "\""), std::string::npos) << err();
+    EXPECT_NE(err().find("min_class_probability"), std::string::npos) << err();
+    o.min_class_probability = 0.5 * r.class_probability;
+    grasp_orient_result kept = {};
+    kept.struct_size = sizeof kept;
+    ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &kept), GRASP_OK) << err();
+    EXPECT_EQ(kept.class_id, r.class_id);
+    EXPECT_EQ(kept.class_probability, r.class_probability);
+  }
+  Scene scene(kShapes[0], 0.3);
+  const double p[3] = {0.6, 0.0, 0.04};
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  for (double bad : {1.0, -0.1, std::nan("")}) {
+    o.min_class_probability = bad;
+    EXPECT_EQ(grasp_orient(c.ctx, &scene.frame, p, &o, &r), GRASP_E_INVALID_ARGUMENT) << bad;
+    EXPECT_NE(err().find("min_class_probability"), std::string::npos) << err();
+  }
+}

@@ -18,10 +18,11 @@ TEST(Status, EveryCodeHasAName) {
   EXPECT_STREQ(grasp_status_name(GRASP_OK), "GRASP_OK");
   EXPECT_STREQ(grasp_status_name(GRASP_E_INVALID_ARGUMENT), "GRASP_E_INVALID_ARGUMENT");
   EXPECT_STREQ(grasp_status_name(GRASP_E_INTERNAL), "GRASP_E_INTERNAL");
-  for (int code = GRASP_E_INTERNAL; code <= GRASP_OK; ++code)
+  EXPECT_STREQ(grasp_status_name(GRASP_E_UNKNOWN_OBJECT), "GRASP_E_UNKNOWN_OBJECT");
+  for (int code = GRASP_E_UNKNOWN_OBJECT; code <= GRASP_OK; ++code)
     EXPECT_STRNE(grasp_status_name(code), "GRASP_E_UNKNOWN") << code;
   EXPECT_STREQ(grasp_status_name(42), "GRASP_E_UNKNOWN");
-  EXPECT_STREQ(grasp_status_name(-12), "GRASP_E_UNKNOWN");
+  EXPECT_STREQ(grasp_status_name(-13), "GRASP_E_UNKNOWN");
 }
 
 TEST(ErrorMessage, IsThreadLocalAndNamesTheFunction) {

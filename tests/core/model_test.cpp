@@ -136,9 +136,11 @@ TEST(ModelFile, Format2LoadsWithTheDefaultsOfLaterOptions) {
   EXPECT_GE(m->class_count(), 1u);
   // It records no training camera (format 4 does).
   EXPECT_EQ(m->training_camera.source, CameraSource::kNone);
-  // Written again, it is format 4 and reads back the same.
+  // Nor class probabilities (format 5 does): orient reports −1, and refuses a threshold.
+  EXPECT_FALSE(m->classifier.has_probability());
+  // Written again, it is format 5 and reads back the same.
   const std::string bytes = serialize_model(*m);
-  EXPECT_EQ(bytes[8], 4);
+  EXPECT_EQ(bytes[8], 5);
   EXPECT_EQ(serialize_model(*deserialize_model(bytes)), bytes);
 }
 
@@ -155,7 +157,7 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
     EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
   }
   std::string future = bytes;
-  future[8] = 5;  // format version 5
+  future[8] = 6;  // format version 6
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
   std::string old = bytes;
   old[8] = 1;  // format version 1: features of another kind, refused with a request to retrain

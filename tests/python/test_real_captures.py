@@ -32,7 +32,7 @@ def test_real_captures_counts_every_capture_once(trained):
         assert "error" in c or (c["predicted"] in r.class_names and 0 < c["confidence"] <= 1)
     assert "| blue_mug | 025_mug (untrained) |" in r.to_markdown()
     fig = gp.confusion_matrix(r)
-    assert fig.axes[0].get_xticklabels()[-1].get_text() == "failed"
+    assert [t.get_text() for t in fig.axes[0].get_xticklabels()[-2:]] == ["unknown", "failed"]
 
 
 def test_the_object_nearest_the_image_centre_is_judged(trained, tmp_path):
@@ -63,3 +63,35 @@ def test_bad_label_files_are_refused_naming_the_file(tmp_path, label, message):
 def test_a_folder_without_labels_is_refused(tmp_path):
     with pytest.raises(ValueError, match="holds no labelled capture"):
         ev.labelled_captures(tmp_path)
+
+
+def test_class_probability_and_the_unknown_object_refusal(trained):
+    import conftest
+    xyz, p_g = conftest.scene("mug")
+    r = trained.orient(xyz, p_g)
+    assert 0 < r.class_probability <= 1
+    assert 0 <= r.most_probable_class < len(trained.class_names)
+    with pytest.raises(grasp.UnknownObjectError, match=f'"{r.class_name}".*min_class_probability') as e:
+        trained.orient(xyz, p_g, min_class_probability=r.class_probability + 0.5 * (1 - r.class_probability))
+    assert e.value.status_name == "GRASP_E_UNKNOWN_OBJECT"
+    assert trained.orient(xyz, p_g, min_class_probability=0.5 * r.class_probability).class_id == r.class_id
+    with pytest.raises(grasp.InvalidArgumentError, match="min_class_probability"):
+        trained.orient(xyz, p_g, min_class_probability=1.0)
+
+
+def test_real_captures_counts_refusals_as_unknown(trained):
+    r = ev.real_captures(trained, CAPTURES, min_class_probability=0.999)
+    assert r.confusion[:, len(r.class_names)].sum() == sum("unknown" in c for c in r.captures)
+    assert sum("unknown" in c for c in r.captures) >= 8  # nothing here is 99.9 % any synthetic shape
+
+
+def test_calibration_table_and_ece():
+    # Two bins: 0.25 predicted, right 1 of 4 (|0.25 − 0.25| = 0); 0.95 predicted, right 2 of 4.
+    c = ev.calibration([0.25] * 4 + [0.95] * 4, [1, 0, 0, 0, 1, 1, 0, 0])
+    assert [b["count"] for b in c.bins] == [4, 4]
+    assert c.ece == pytest.approx(0.5 * 0 + 0.5 * abs(0.5 - 0.95))
+    assert ev.calibration([1.0], [True]).bins[0]["hi"] == 1.0  # 1 falls in the last bin
+    with pytest.raises(ValueError, match="retrain"):
+        ev.calibration([-1.0], [True])
+    fig = gp.reliability(c)
+    assert "ECE 0.225" in fig.axes[0].get_legend().get_texts()[0].get_text()

@@ -208,6 +208,19 @@ grep -q '"fit"' "$T/out" && grep -q '"tried"' "$T/out" || { echo "FAIL: orient -
 expect 0 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
   --point 0.56,0,0.06 --hand-aperture 0.15
 grep -q "fit check" "$T/out" || { echo "FAIL: orient --hand-aperture (text)" >&2; failures=$((failures + 1)); }
+# The class probability, and an object below --min-probability refused as unknown (no pair's
+# probability exceeds 1 − 1e-7, so 0.99999999 refuses every object).
+grep -q '"class_probability": 0\.' "$T/out" || grep -q "probability 0\." "$T/out" ||
+  { echo "FAIL: orient does not report the class probability" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+expect 1 "$G" orient --model "$T/model.grasp" --camera camera_sim --camera-config '{"object": "mug", "theta": 0.5}' \
+  --point 0.56,0,0.06 --min-probability 0.99999999
+reason "GRASP_E_UNKNOWN_OBJECT"
+reason "unlike every trained class"
+expect 2 "$G" orient --model "$T/model.grasp" --camera camera_sim --point 0.56,0,0.06 --min-probability 1
+reason "min-probability"
+expect 0 "$G" eval --model "$T/model.grasp" --captures "$DATA/captures/realsense_tabletop" --min-probability 0.99999999 --json
+tr -d ' \n' <"$T/out" | grep -q '"unknown":"' ||
+  { echo "FAIL: eval --captures --min-probability counts no unknown object" >&2; failures=$((failures + 1)); }
 expect 2 "$G" orient --model "$T/model.grasp" --camera camera_sim --point 0.56,0,0.06 --hand-aperture -1
 reason "hand-aperture"
 expect 2 "$G" orient --model "$T/model.grasp" --camera camera_sim --point 0.56,0,0.06 --hand-friction 0.5

@@ -122,9 +122,12 @@ int cmd_segment(int argc, char** argv) {
 int cmd_orient(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--isolate"},
                with(kCameraFlags, {"--model", "--point", "--frame", "--arm", "--arm-config", "--seed", "--hand-aperture",
-                                   "--hand-friction"}));
+                                   "--hand-friction", "--min-probability"}));
   const std::string model = a.require("--model");
   grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
+  o.min_class_probability = a.number("--min-probability", 0.0);
+  if (!(o.min_class_probability >= 0 && o.min_class_probability < 1))
+    throw UsageError("--min-probability is a class probability in [0, 1)");
   if (a.has("--hand-friction") && !a.has("--hand-aperture")) throw UsageError("--hand-friction needs --hand-aperture");
   o.hand_aperture = a.number("--hand-aperture", 0.0);
   o.hand_friction = a.number("--hand-friction", 0.0);
@@ -170,6 +173,7 @@ int cmd_orient(int argc, char** argv) {
     nlohmann::json j = {{"class", r.class_name},
                         {"class_id", r.class_id},
                         {"confidence", r.confidence},
+                        {"class_probability", r.class_probability},
                         {"alpha_g", r.alpha_g},
                         {"alpha_t", r.alpha_t},
                         {"demonstration", r.demonstration},
@@ -191,7 +195,8 @@ int cmd_orient(int argc, char** argv) {
                   {"yaw_deg", r.fit_yaw * 180 / M_PI}};
     print_json(j);
   } else {
-    std::printf("class %s (confidence %.2f), rotation α = %.1f°\n", r.class_name, r.confidence, r.alpha_g * 180 / M_PI);
+    std::printf("class %s (probability %.2f, vote share %.2f), rotation α = %.1f°\n", r.class_name, r.class_probability,
+                r.confidence, r.alpha_g * 180 / M_PI);
     std::printf("approach: demonstration %u of the view at %.0f° (rotated by %+.1f°)\n", r.demonstration,
                 r.view_alpha * 180 / M_PI, r.alpha_t * 180 / M_PI);
     if (o.hand_aperture > 0) {

@@ -179,7 +179,12 @@ int eval_captures(const Args& a) {
   std::vector<std::string> rows = classes;
   for (const auto& c : captures)
     if (std::find(rows.begin(), rows.end(), c.label) == rows.end()) rows.push_back(c.label);
-  std::vector<std::vector<uint32_t>> confusion(rows.size(), std::vector<uint32_t>(classes.size() + 1, 0));
+  // Columns: the model's classes, "unknown" (below --min-probability), "failed".
+  std::vector<std::vector<uint32_t>> confusion(rows.size(), std::vector<uint32_t>(classes.size() + 2, 0));
+  grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
+  oo.min_class_probability = a.number("--min-probability", 0.0);
+  if (!(oo.min_class_probability >= 0 && oo.min_class_probability < 1))
+    throw UsageError("--min-probability is a class probability in [0, 1)");
   nlohmann::json list = nlohmann::json::array();
   size_t judged = 0, right = 0, failed = 0;
   for (const auto& c : captures) {
@@ -191,23 +196,32 @@ int eval_captures(const Args& a) {
     check(grasp_camera_capture(cam.get(), &f), "cannot read " + c.path);
     double p[3] = {c.point[0], c.point[1], c.point[2]};
     std::string error;
+    bool unknown = false;
     grasp_orient_result r = {};
     r.struct_size = sizeof r;
     grasp_preprocess_result pre = {};
     pre.struct_size = sizeof pre;
     if (!c.has_point && !point_nearest_centre(ctx.get(), f, p)) {
       error = "no object stands on the table";
-    } else if (grasp_preprocess(ctx.get(), &f, p, nullptr, &pre, nullptr) != GRASP_OK ||
-               grasp_orient(ctx.get(), &f, c.has_point ? p : pre.object_mean, nullptr, &r) != GRASP_OK) {
+    } else if (grasp_preprocess(ctx.get(), &f, p, nullptr, &pre, nullptr) != GRASP_OK) {
       error = grasp_error_message();
+    } else {
+      const int rc = grasp_orient(ctx.get(), &f, c.has_point ? p : pre.object_mean, &oo, &r);
+      if (rc == GRASP_E_UNKNOWN_OBJECT) unknown = true;
+      else if (rc != GRASP_OK) error = grasp_error_message();
     }
-    if (!error.empty()) {
-      e["error"] = error;
+    if (unknown) {
+      e["predicted"] = nullptr;
+      e["unknown"] = grasp_error_message();
       ++confusion[row][classes.size()];
+    } else if (!error.empty()) {
+      e["error"] = error;
+      ++confusion[row][classes.size() + 1];
       ++failed;
     } else {
       e["predicted"] = classes[r.class_id];
       e["confidence"] = r.confidence;
+      e["class_probability"] = r.class_probability;
       e["time_ms"] = double(r.ns_total) * 1e-6;
       e["truncated"] = r.truncated != 0;
       ++confusion[row][r.class_id];
@@ -220,7 +234,7 @@ int eval_captures(const Args& a) {
     }
     if (e["trained"].get<bool>()) {
       ++judged;
-      right += e.contains("predicted") && e["predicted"] == c.label;
+      right += e.contains("predicted") && e["predicted"].is_string() && e["predicted"] == c.label;
     }
     list.push_back(e);
   }
@@ -233,13 +247,14 @@ int eval_captures(const Args& a) {
                       {"judged", judged},
                       {"correct", right},
                       {"failed", failed},
+                      {"min_class_probability", oo.min_class_probability},
                       {"accuracy", judged ? nlohmann::json(double(right) / double(judged)) : nlohmann::json(nullptr)},
                       {"captures", list}};
   if (a.has("--json")) {
     print_json(j);
     return kExitOk;
   }
-  std::printf("%-16s %-20s %-20s %10s %8s\n", "capture", "label", "predicted", "confidence", "ms");
+  std::printf("%-16s %-20s %-20s %11s %10s %8s\n", "capture", "label", "predicted", "probability", "vote share", "ms");
   for (const auto& e : list) {
     const std::string label = e["label"].get<std::string>() + (e["trained"].get<bool>() ? "" : " (untrained)");
     if (e.contains("error")) {
@@ -247,8 +262,14 @@ int eval_captures(const Args& a) {
                   e["error"].get<std::string>().c_str());
       continue;
     }
-    std::printf("%-16s %-20s %-20s %10.2f %8.2f%s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
-                e["predicted"].get<std::string>().c_str(), e["confidence"].get<double>(), e["time_ms"].get<double>(),
+    if (e.contains("unknown")) {
+      std::printf("%-16s %-20s unknown: %s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
+                  e["unknown"].get<std::string>().c_str());
+      continue;
+    }
+    std::printf("%-16s %-20s %-20s %11.2f %10.2f %8.2f%s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
+                e["predicted"].get<std::string>().c_str(), e["class_probability"].get<double>(),
+                e["confidence"].get<double>(), e["time_ms"].get<double>(),
                 e.contains("camera_mismatch") ? "  (camera unlike the training camera)" : "");
   }
   std::printf("\n%zu of %zu captures of trained classes right", right, judged);
@@ -256,10 +277,10 @@ int eval_captures(const Args& a) {
   std::printf("; %zu of untrained classes\n", list.size() - judged);
   std::printf("confusion (rows: label, columns: predicted)\n%22s", "");
   for (size_t c = 0; c < classes.size(); ++c) std::printf(" %4zu", c);
-  std::printf(" fail\n");
+  std::printf("  unkn fail\n");
   for (size_t r = 0; r < rows.size(); ++r) {
     std::printf("%2s %-19.19s", r < classes.size() ? std::to_string(r).c_str() : "-", rows[r].c_str());
-    for (size_t c = 0; c <= classes.size(); ++c) std::printf(" %4u", confusion[r][c]);
+    for (size_t c = 0; c < classes.size() + 2; ++c) std::printf(c == classes.size() ? "  %4u" : " %4u", confusion[r][c]);
     std::printf("\n");
   }
   return kExitOk;
@@ -269,7 +290,8 @@ int eval_captures(const Args& a) {
 
 int cmd_eval(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json"},
-               {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0", "--captures"});
+               {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0", "--captures",
+                "--min-probability"});
   if (a.has("--captures")) return eval_captures(a);
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));

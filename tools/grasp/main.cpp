@@ -77,7 +77,7 @@ const Command kCommands[] = {
      "  giving any of --degree/--c/--coef0 fixes them instead.\n"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
      "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
-     "       grasp eval --model MODEL --captures DIR [--json]\n"
+     "       grasp eval --model MODEL --captures DIR [--min-probability P] [--json]\n"
      "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
      "  classified by an SVM trained on the others, its rotation estimated among the\n"
      "  other views of its class); --folds K for K-fold instead.\n"
@@ -87,19 +87,24 @@ const Command kCommands[] = {
      "  DIR holding label.json (RGB-D capture folders) and the FILE.pcd files beside a\n"
      "  FILE.label.json ({\"class\": NAME, optional \"grasp_point\": [x, y, z] in the\n"
      "  capture's coordinates; without it the object nearest the image centre}): per capture\n"
-     "  the class, confidence and time, accuracy over captures of trained classes, and the\n"
-     "  confusion matrix (untrained labels as extra rows). docs/captures-format.md.\n"},
+     "  the class, its probability, the vote share and time, accuracy over captures of\n"
+     "  trained classes, and the confusion matrix (untrained labels as extra rows);\n"
+     "  --min-probability P: captures whose class probability is below P count as\n"
+     "  \"unknown\" (grasp_orient_options.min_class_probability). docs/captures-format.md.\n"},
     {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)",
      "usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
      "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
      "                    [--arm PLUGIN [--arm-config F]] [--hand-aperture M [--hand-friction MU]]\n"
-     "                    [--isolate] [--json]\n"
-     "  The approach for grasping the object at --point: class and confidence, rotation α,\n"
+     "                    [--min-probability P] [--isolate] [--json]\n"
+     "  The approach for grasping the object at --point: class, its probability and vote\n"
+     "  share, rotation α,\n"
      "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
      "  --arm-config wam.json, or --arm-config '{\"preset\": \"wam7\"}').\n"
      "  --hand-aperture: layer 3's fit check for a hand that opens M metres (the Barrett:\n"
      "  0.15), with --hand-friction its pads' μ (grasp_orient_options.hand_*).\n"
-     "  --isolate: the drivers run in child processes (grasp.h, \"Drivers\").\n"},
+     "  --isolate: the drivers run in child processes (grasp.h, \"Drivers\").\n"
+     "  --min-probability P: an object whose class probability is below P is refused as\n"
+     "  unknown (exit 1, GRASP_E_UNKNOWN_OBJECT) instead of given a grasp.\n"},
     {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object",
      "usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
      "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd]\n"
