@@ -1,10 +1,12 @@
 #include "sim/object.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 
 #include "core/error.h"
+#include "sim/grasp_check.h"
 
 namespace grasp::sim {
 namespace {
@@ -241,7 +243,32 @@ std::vector<GraspHint> generic_hints(const TriangleMesh& mesh) {
   // top grasps from just above the top.
   GraspHint s = side(std::max(0.05, 0.3 * h), std::max(0.05, 0.8 * h), {}, 0, c, 2);
   GraspHint t = top(0.9 * h, h, {}, 0, c, 1);
-  return {s, t};
+  std::vector<GraspHint> out = {s, t};
+  // An open container: straight down the middle, the first surface is its inside bottom.
+  const double above = b.max().z() + 0.05;
+  const double hit = ray_cast(mesh, Eigen::Vector3d(c.x(), c.y(), above), Eigen::Vector3d(0, 0, -1));
+  if (h > 0.02 && hit > 0 && above - hit < b.min().z() + 0.5 * h) {
+    // The rim: the outermost vertices within 5 mm of the top; the outer wall's slope from
+    // the outermost radius at half the height up to the rim's.
+    auto outer_radius = [&](double z0, double z1) {
+      double r = 0;
+      for (const auto& v : mesh.vertices)
+        if (v.z() >= z0 && v.z() <= z1) r = std::max(r, (v.head<2>() - c).norm());
+      return r;
+    };
+    const double top_z = b.max().z();
+    const double rim = outer_radius(top_z - 0.005, top_z);
+    const double mid = outer_radius(b.min().z() + 0.45 * h, b.min().z() + 0.55 * h);
+    if (rim > 0.01 && mid > 0) {
+      GraspHint r = side(top_z - 0.025, top_z - 0.01, {}, 0, c, 1);
+      r.kind = GraspHint::Kind::kRim;
+      r.rim_radius = rim;
+      r.wall_angle = std::clamp(std::atan2(rim - mid, 0.5 * h), 0.0, 60 * kDeg);
+      r.tilt_max = 10 * kDeg;
+      out.push_back(r);
+    }
+  }
+  return out;
 }
 
 }  // namespace grasp::sim

@@ -27,6 +27,8 @@ struct GraspHint {
   enum class Kind {
     kSide,  // hand approaches (about) horizontally towards the vertical line through `axis`
     kTop,   // hand approaches (about) downwards onto the point above `axis`
+    kRim,   // an open container's rim: the hand comes down along the outer wall on the arm's
+            // side, fingers either side of the wall, closing across it
   };
   Kind kind = Kind::kSide;
   Eigen::Vector2d axis = Eigen::Vector2d::Zero();  // x, y of the aimed-at vertical line
@@ -37,6 +39,9 @@ struct GraspHint {
   std::vector<double> closing_yaws;
   double yaw_jitter = 0;
   double weight = 1;  // relative sampling frequency among the object's hints
+  // kRim: the rim's radius about `axis` and the outer wall's angle from the vertical (the
+  // approach runs down along it, ± tilt_max); the pinched point lies z_min..z_max.
+  double rim_radius = 0, wall_angle = 0;
 };
 
 struct ObjectModel {
@@ -69,7 +74,10 @@ ObjectModel make_builtin(std::string_view name);
 ObjectModel make_mesh_object(std::string name, TriangleMesh mesh);
 
 // Grasp hints for an object without any (a loaded mesh): side grasps around the vertical line
-// through its footprint centre and top grasps from above, sized from its bounds.
+// through its footprint centre and top grasps from above, sized from its bounds; for an open
+// container (a ray down the footprint centre meets the inside bottom below half the height:
+// a bowl, a cup, a mug), rim grasps too, with the rim's radius and the outer wall's slope
+// measured on the mesh.
 std::vector<GraspHint> generic_hints(const TriangleMesh& mesh);
 
 }  // namespace grasp::sim

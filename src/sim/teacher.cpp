@@ -1,5 +1,6 @@
 #include "sim/teacher.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -41,6 +42,21 @@ bool sample_candidate(const Scene& scene, const GraspHint& h, double bearing, do
     const double roll = rng.uniform(-5, 5) * M_PI / 180;
     out->closing = Eigen::AngleAxisd(roll, out->approach) * horizontal;
     out->target = obj * Vector3d(h.axis.x(), h.axis.y(), z);
+  } else if (h.kind == GraspHint::Kind::kRim) {
+    // Down along the outer wall on the arm's side of the rim, heading inwards: the approach
+    // tilted from the vertical by the wall's angle, the closing axis across the wall.
+    const double limit = std::min(max_heading, 60 * M_PI / 180);
+    const double heading = bearing + rng.uniform(-limit, limit);
+    const double w = std::clamp(h.wall_angle + rng.uniform(-h.tilt_max, h.tilt_max), 0.0, 75 * M_PI / 180);
+    const Vector3d inward(std::cos(heading), std::sin(heading), 0);
+    out->approach = std::sin(w) * inward - std::cos(w) * Vector3d::UnitZ();
+    const double roll = rng.uniform(-5, 5) * M_PI / 180;
+    out->closing = Eigen::AngleAxisd(roll, out->approach) * (std::cos(w) * inward + std::sin(w) * Vector3d::UnitZ());
+    // The pinched point: on the outer wall z below the rim's top.
+    const double top = h.z_max + 0.01;
+    const Vector3d outward_local = obj.linear().transpose() * -inward;
+    const double r = h.rim_radius - (top - z) * std::tan(h.wall_angle);
+    out->target = obj * Vector3d(h.axis.x() + r * outward_local.x(), h.axis.y() + r * outward_local.y(), z);
   } else {
     const double tilt = rng.uniform(0, h.tilt_max), dir = rng.uniform(0, 2 * M_PI);
     out->approach = Vector3d(std::sin(tilt) * std::cos(dir), std::sin(tilt) * std::sin(dir), -std::cos(tilt));
@@ -78,9 +94,19 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   const double max_normal_angle = options.cone_share * std::atan(options.hand.friction);
   const uint32_t wanted = options.count ? options.count : object.demos_per_view;
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
-  const std::vector<GraspHint> hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
+  const std::vector<GraspHint> all_hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
+  // Rim grasps are the fallback of an object no other hint demonstrates (a bowl too wide and
+  // too shallow for the hand): an arm executing a grasp by moving in until its palm touches
+  // (approach_until_contact, as grasp_sim_approach does) would push a rim grasp's fingers
+  // past the rim into the container, so they are not mixed in where side and top grasps
+  // work. Measured on `grasp demo --mesh-dir data/meshes/ycb`: rim grasps as one more hint
+  // of the mug and the cup took grasp success from 91.7 / 86.7 % to 90.0 / 83.3 % (trained /
+  // similar novel).
+  std::vector<GraspHint> hints, fallback;
+  for (const auto& h : all_hints) (h.kind == GraspHint::Kind::kRim ? fallback : hints).push_back(h);
   double total_weight = 0;
   for (const auto& h : hints) total_weight += h.weight;
+  for (const auto& h : fallback) total_weight += h.weight;
   require(total_weight > 0, "object \"" + object.name + "\" has no usable grasp hints");
 
   const Vector3d arm = scene.arm.base_pose.translation();
@@ -89,15 +115,22 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   std::vector<Eigen::Isometry3d> poses;
   poses.reserve(wanted);
 
-  // One candidate from hint h: aim, move in until the palm nearly touches, centre, check.
+  // One candidate from hint h: aim, move in until the palm nearly touches (a rim grasp: until
+  // the finger tips are just past the pinched point, the palm clear above the rim), centre,
+  // check.
   auto attempt = [&](const GraspHint& h) {
     Candidate c;
     if (!sample_candidate(scene, h, bearing, options.max_heading, rng, &c)) return false;
     const double standoff = rng.uniform(0.003, 0.015);
-    const std::optional<Eigen::Isometry3d> placed =
-        approach_until_contact(scene, options.hand, pose_from(c.approach, c.closing, c.target), standoff);
-    if (!placed) return false;
-    Eigen::Isometry3d pose = *placed;
+    Eigen::Isometry3d pose = pose_from(c.approach, c.closing, c.target);
+    if (h.kind == GraspHint::Kind::kRim) {
+      pose.translation() -= (options.hand.finger_length - standoff) * c.approach.normalized();
+      if (palm_clearance(scene, options.hand, pose) < 0.002) return false;  // the palm would touch
+    } else {
+      const std::optional<Eigen::Isometry3d> placed = approach_until_contact(scene, options.hand, pose, standoff);
+      if (!placed) return false;
+      pose = *placed;
+    }
     const ClosingProfile p = closing_profile(scene, options.hand, pose);
     if (!p.hit) return false;
     pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
@@ -112,18 +145,31 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   // within its attempts goes to the others afterwards.
   uint64_t used = 0;
   const uint64_t per_demo = std::max<uint64_t>(1, attempts / wanted);
-  for (const auto& h : hints) {
-    const uint32_t quota = uint32_t(std::round(wanted * h.weight / total_weight));
-    uint32_t got = 0;
-    for (uint64_t k = 0; k < per_demo * quota && got < quota && poses.size() < wanted && used < attempts; ++k, ++used)
-      got += attempt(h);
-  }
-  for (; used < attempts && poses.size() < wanted; ++used) {
-    double pick = rng.uniform(0, total_weight);
-    size_t hi = 0;
-    while (hi + 1 < hints.size() && pick >= hints[hi].weight) pick -= hints[hi++].weight;
-    attempt(hints[hi]);
-  }
+  // `family` until `budget` attempts in all; none found after `give_up` of them: stop.
+  auto demonstrate = [&](const std::vector<GraspHint>& family, uint64_t budget, uint64_t give_up) {
+    double weight = 0;
+    for (const auto& h : family) weight += h.weight;
+    if (family.empty() || !(weight > 0)) return;
+    auto hopeless = [&] { return poses.empty() && used >= give_up; };
+    for (const auto& h : family) {
+      const uint32_t quota = uint32_t(std::round(wanted * h.weight / weight));
+      uint32_t got = 0;
+      for (uint64_t k = 0; k < per_demo * quota && got < quota && poses.size() < wanted && used < budget; ++k, ++used) {
+        if (hopeless()) return;
+        got += attempt(h);
+      }
+    }
+    for (; used < budget && poses.size() < wanted && !hopeless(); ++used) {
+      double pick = rng.uniform(0, weight);
+      size_t hi = 0;
+      while (hi + 1 < family.size() && pick >= family[hi].weight) pick -= family[hi++].weight;
+      attempt(family[hi]);
+    }
+  };
+  // Side and top grasps first; when a third of the attempts found none of them and there is
+  // a fallback, the fallback with a budget of its own.
+  demonstrate(hints, attempts, fallback.empty() ? attempts : attempts / 3);
+  if (poses.empty() && !fallback.empty()) demonstrate(fallback, used + attempts, used + attempts);
   return poses;
 }
 

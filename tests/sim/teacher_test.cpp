@@ -160,5 +160,49 @@ TEST(TrainingSet, FromYcbMeshes) {
   }
 }
 
+std::shared_ptr<const ObjectModel> ycb(const std::string& name) {
+  const std::string path = testing::real_data("meshes/ycb/" + name + "/textured.obj");
+  return std::make_shared<const ObjectModel>(make_mesh_object(name, load_mesh(path)));
+}
+
+TEST(Teacher, OpenContainersGetRimHintsMeasuredOnTheirMesh) {
+  // The YCB bowl: rim 8.1 cm in radius at 5.5 cm, the outer wall leaning out.
+  const auto bowl = ycb("024_bowl");
+  const GraspHint* rim = nullptr;
+  for (const auto& h : bowl->hints)
+    if (h.kind == GraspHint::Kind::kRim) rim = &h;
+  ASSERT_NE(rim, nullptr);
+  EXPECT_NEAR(rim->rim_radius, 0.081, 0.003);
+  EXPECT_GT(rim->wall_angle, 10 * M_PI / 180);
+  EXPECT_LT(rim->wall_angle, 50 * M_PI / 180);
+  EXPECT_LT(rim->z_max, 0.055);
+  // A closed can and box get none.
+  for (const char* closed : {"002_master_chef_can", "003_cracker_box"})
+    for (const auto& h : ycb(closed)->hints) EXPECT_NE(h.kind, GraspHint::Kind::kRim) << closed;
+}
+
+TEST(Teacher, DemonstratesTheBowlByItsRim) {
+  // Too wide (16 cm) for the Barrett's 15 cm across, too shallow (5.5 cm) for a top grasp
+  // into it with 7 cm fingers: without rim grasps the teacher found none.
+  const auto bowl = ycb("024_bowl");
+  for (double theta : {0.0, 2.0}) {
+    Scene s;
+    s.set_object(bowl, 0.6, 0.0, theta);
+    TeacherOptions o;
+    o.count = 60;
+    const auto poses = teach(s, o);
+    EXPECT_GE(poses.size(), 10u) << theta;
+    const Eigen::Vector3d centre(0.6, 0.0, 0.0);
+    for (const auto& T : poses) {
+      EXPECT_TRUE(check_grasp(s, o.hand, T).ok());
+      // The hand straddles the wall: the point between the fingers lies near the rim's radius,
+      // and the hand comes from above.
+      const Eigen::Vector3d grip = T * Eigen::Vector3d(0, 0, 0.5 * o.hand.finger_length);
+      EXPECT_NEAR((grip - centre).head<2>().norm(), 0.075, 0.02);
+      EXPECT_LT(T.linear()(2, 2), -0.5);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace grasp::sim

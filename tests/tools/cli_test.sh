@@ -107,6 +107,33 @@ grep -q '"025_mug"' "$T/out" && grep -q '"006_mustard_bottle"' "$T/out" ||
 expect 0 "$G" simulate --out "$T/ycb" --objects "cup=$Y/025_mug/textured.obj,cup=$Y/065-d_cups/textured.obj" --views 2 --demo-stride 2 --demo-scale 0.02 --json
 tr -d ' \n' <"$T/out" | grep -q '"cup":{"demonstrations":[1-9][0-9]*,"views":4}' ||
   { echo "FAIL: two meshes given one NAME are not one class" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+# The bowl is trainable by its rim; a 30 cm tray 1 cm high is not, and simulate says so.
+cat >"$T/tray.obj" <<'OBJ'
+v -0.15 -0.15 0
+v 0.15 -0.15 0
+v 0.15 0.15 0
+v -0.15 0.15 0
+v -0.15 -0.15 0.01
+v 0.15 -0.15 0.01
+v 0.15 0.15 0.01
+v -0.15 0.15 0.01
+f 1 3 2
+f 1 4 3
+f 5 6 7
+f 5 7 8
+f 1 2 6
+f 1 6 5
+f 2 3 7
+f 2 7 6
+f 3 4 8
+f 3 8 7
+f 4 1 5
+f 4 5 8
+OBJ
+expect 0 "$G" simulate --out "$T/bowl" --objects "$Y/024_bowl/textured.obj,tray=$T/tray.obj" --views 2 --demo-stride 1 --demo-scale 0.05 --json
+tr -d ' \n' <"$T/out" | grep -q '"024_bowl":{"demonstrations":[1-9][0-9]*,' && tr -d ' \n' <"$T/out" | grep -q '"undemonstrated":\["tray"\]' ||
+  { echo "FAIL: the bowl is not demonstrated, or the tray's lack of demonstrations not reported" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+reason 'no grasp of "tray"'
 expect 2 "$G" simulate --out "$T/ycb" --objects "$Y/025_mug/textured.obj,$Y/../ycb/025_mug/textured.obj"
 reason 'would both be named "025_mug"'
 expect 2 "$G" simulate --out "$T/ycb" --objects "=$Y/025_mug/textured.obj"
