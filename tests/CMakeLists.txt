@@ -4,6 +4,7 @@ include(GoogleTest)
 # C++ core tests: link the internal grasp_core directly.
 add_executable(core_tests
   core/frame_test.cpp
+  core/intervals_test.cpp
   core/dataset_test.cpp
   core/preprocess_test.cpp
   core/feature_test.cpp

@@ -317,6 +317,42 @@ reason "need --mesh-dir"
 expect 2 "$G" demo --grasp-trials 0
 reason "1..360"
 
+# Over seeds: one seed given as a range reproduces the single-seed run's figures exactly (the
+# quick demo above is seed 1); two seeds pool their trials with Wilson intervals.
+expect 0 "$G" demo --quick --seeds 1..1 --out "$T/demo1"
+/usr/bin/python3 - "$T/demo/results.json" "$T/demo1/results.json" <<'PYEOF' ||
+import json, sys
+def figures(path):
+    r = json.load(open(path))
+    for k in ("seconds", "timing_ms"):
+        r.pop(k)
+    r["training"].pop("seconds")
+    return r
+assert figures(sys.argv[1]) == figures(sys.argv[2])
+PYEOF
+  { echo "FAIL: demo --seeds 1..1 differs from the single-seed demo" >&2; failures=$((failures + 1)); }
+expect 0 "$G" demo --quick --seeds 2,3 --out "$T/demo23"
+/usr/bin/python3 - "$T/demo23/results.json" <<'PYEOF' ||
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["seeds"] == [2, 3] and [p["seed"] for p in r["per_seed"]] == [2, 3]
+for row in r["over_seeds"]["rows"]:
+    assert row["trials"] > 0 and 0 <= row["interval"][0] <= row["rate"] <= row["interval"][1] <= 1, row
+    assert len(row["per_seed"]) == 2
+    assert row["met"] == (row["target"] is None or row["interval"][0] >= row["target"])
+g = r["over_seeds"]["rows"][5]  # grasp success, trained: the seeds' trials pooled
+assert g["trials"] == sum(p["grasp_success"]["trained"]["trials"] for p in r["per_seed"])
+assert r["over_seeds"]["per_object"]["grasp_success"]
+PYEOF
+  { echo "FAIL: demo --seeds 2,3: over_seeds" >&2; failures=$((failures + 1)); }
+grep -q "## Over 2 seeds (2, 3)" "$T/demo23/report.md" || { echo "FAIL: report.md has no table over the seeds" >&2; failures=$((failures + 1)); }
+expect 2 "$G" demo --seed 1 --seeds 3
+reason "not both"
+expect 2 "$G" demo --seeds 2,2
+reason "twice"
+expect 2 "$G" demo --seeds 0
+reason "1..100"
+
 # The same experiments on the YCB scans of the repository's data/: a mesh that is not in the
 # folder is a usage error naming what is; the quick run has every section.
 {

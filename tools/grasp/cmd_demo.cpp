@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -273,6 +274,9 @@ struct DemoOptions {
   std::string out, arm_name, sim_arm;
   std::string mesh_dir, train, novel;  // mesh_dir "": the built-in objects
   uint64_t seed = 1;
+  // --seeds: every seed the demo runs (one: seed alone, the single-seed report).
+  std::vector<uint64_t> seeds = {1};
+  bool save_model = true;  // OUT/model.grasp (the first seed's)
 };
 
 // The objects `opt` names.
@@ -297,11 +301,14 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // Share of rotation errors within one view step (the true view or a neighbour); null when no
 // object of the kind was in the run.
-nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
-  if (errors_deg.empty()) return nlohmann::json();
+size_t count_within_step(const std::vector<double>& errors_deg, double step_deg) {
   size_t k = 0;
   for (double e : errors_deg) k += e < 1.5 * step_deg;
-  return nlohmann::json(double(k) / double(errors_deg.size()));
+  return k;
+}
+nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
+  if (errors_deg.empty()) return nlohmann::json();
+  return nlohmann::json(double(count_within_step(errors_deg, step_deg)) / double(errors_deg.size()));
 }
 
 // Simulates the training set of `sets.train`. Writes results["training_set"].
@@ -335,7 +342,7 @@ void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
   const auto t_train = std::chrono::steady_clock::now();
   check(grasp_train(t.ctx.get(), t.ds.get(), nullptr, nullptr, nullptr), "training");
   const double train_s = seconds_since(t_train);
-  check(grasp_model_save(t.ctx.get(), (opt.out + "/model.grasp").c_str()), "saving the model");
+  if (opt.save_model) check(grasp_model_save(t.ctx.get(), (opt.out + "/model.grasp").c_str()), "saving the model");
   grasp_model_info info = {};
   info.struct_size = sizeof info;
   check(grasp_ctx_model_info(t.ctx.get(), &info), "model info");
@@ -381,6 +388,9 @@ void leave_one_out(const Trained& t, nlohmann::json& results) {
   results["rotation"] = {{"step_deg", step_deg},
                          {"asymmetric_within_one_step", within_step(rot_asym, step_deg)},
                          {"partially_symmetric_within_one_step", within_step(rot_partial, step_deg)},
+                         {"counts", {{"asymmetric", {count_within_step(rot_asym, step_deg), rot_asym.size()}},
+                                     {"partially_symmetric",
+                                      {count_within_step(rot_partial, step_deg), rot_partial.size()}}}},
                          {"errors_deg", rot_per_class},
                          {"paper", {{"asymmetric", paper::kRotationAsymmetric},
                                     {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
@@ -663,8 +673,42 @@ nlohmann::json timing_ms(const Timings& t) {
           {"total", median(t.total)},   {"paper", paper_timing_ms()}};
 }
 
+// --seeds: "N" the N seeds 2..N+1 (seed 1, the one the demo's constants were chosen on, held
+// out), "A..B" a range, "A,B,C" a list; at most 100 seeds, none twice.
+std::vector<uint64_t> parse_seeds(const std::string& text) {
+  auto number = [&](const std::string& t) {
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 12)
+      throw UsageError("--seeds: \"" + text + "\" is not N, A..B or A,B,... (whole numbers)");
+    return uint64_t(std::stoull(t));
+  };
+  std::vector<uint64_t> seeds;
+  const size_t dots = text.find("..");
+  if (dots != std::string::npos) {
+    const uint64_t a = number(text.substr(0, dots)), b = number(text.substr(dots + 2));
+    if (b < a || b - a >= 100) throw UsageError("--seeds A..B needs A <= B and at most 100 seeds");
+    for (uint64_t k = a; k <= b; ++k) seeds.push_back(k);
+  } else if (text.find(',') != std::string::npos) {
+    size_t start = 0;
+    while (start <= text.size()) {
+      const size_t end = std::min(text.find(',', start), text.size());
+      seeds.push_back(number(text.substr(start, end - start)));
+      start = end + 1;
+    }
+  } else {
+    const uint64_t n = number(text);
+    if (n < 1 || n > 100) throw UsageError("--seeds N is 1..100");
+    for (uint64_t k = 0; k < n; ++k) seeds.push_back(2 + k);
+  }
+  std::vector<uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) throw UsageError("--seeds names a seed twice");
+  if (seeds.size() > 100) throw UsageError("--seeds: at most 100 seeds");
+  return seeds;
+}
+
 DemoOptions demo_options(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"}, {"--grasp-trials", "--out", "--arm", "--seed", "--mesh-dir", "--train", "--novel"});
+  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"},
+               {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel"});
   DemoOptions o;
   o.quick = a.has("--quick");
   o.fit_check = !a.has("--no-fit-check");
@@ -674,6 +718,9 @@ DemoOptions demo_options(int argc, char** argv) {
   o.out = a.get("--out", "grasp-demo");
   o.arm_name = a.get("--arm", "wam7");
   o.seed = uint64_t(a.integer("--seed", 1));
+  if (a.has("--seed") && a.has("--seeds")) throw UsageError("give --seed N or --seeds N|A..B|A,B,..., not both");
+  o.seeds = a.has("--seeds") ? parse_seeds(a.get("--seeds")) : std::vector<uint64_t>{o.seed};
+  o.seed = o.seeds.front();
   const std::map<std::string, std::string> sim_arm = {{"wam7", "wam"}, {"panda", "panda"}, {"ur5", "ur5"}};
   if (!sim_arm.count(o.arm_name)) throw UsageError("--arm is wam7, panda or ur5");
   o.sim_arm = sim_arm.at(o.arm_name);
@@ -687,19 +734,17 @@ DemoOptions demo_options(int argc, char** argv) {
 
 }  // namespace
 
-int cmd_demo(int argc, char** argv) {
-  const DemoOptions opt = demo_options(argc, argv);
-  if (::mkdir(opt.out.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + opt.out);
+// Every experiment with opt.seed: the results document of one seed. With `figures`, the
+// figures of the run are drawn into opt.out and listed in results["figures"].
+nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool figures,
+                        const std::function<void(const std::string&)>& log) {
   const auto t_start = std::chrono::steady_clock::now();
-  auto log = [&](const char* what) { std::fprintf(stderr, "[%6.1f s] %s\n", seconds_since(t_start), what); };
   nlohmann::json results;
   results["quick"] = opt.quick;
   results["arm"] = opt.arm_name;
   results["seed"] = opt.seed;
   results["fit_check"] = opt.fit_check;
-
   log("simulating the training set");
-  const ObjectSets sets = object_sets(opt);
   results["objects"] = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
   Trained trained = simulate_training_set(opt, sets, results);
   log("training");
@@ -715,9 +760,36 @@ int cmd_demo(int argc, char** argv) {
   grasp_success(opt, sets, runner, results);
   results["timing_ms"] = timing_ms(runner.timings());
   results["seconds"] = seconds_since(t_start);
+  if (figures) results["figures"] = write_figures(results, runner.snapshots(), opt.out);
+  return results;
+}
 
-  log("writing the report");
-  results["figures"] = write_figures(results, runner.snapshots(), opt.out);
+int cmd_demo(int argc, char** argv) {
+  const DemoOptions opt = demo_options(argc, argv);
+  if (::mkdir(opt.out.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + opt.out);
+  const auto t_start = std::chrono::steady_clock::now();
+  const ObjectSets sets = object_sets(opt);
+  // The first seed's run is the report's detailed one (its figures, its model file); with
+  // more seeds, every seed's figures are kept and the table gives them over all seeds.
+  std::vector<nlohmann::json> runs;
+  for (size_t k = 0; k < opt.seeds.size(); ++k) {
+    DemoOptions o = opt;
+    o.seed = opt.seeds[k];
+    o.save_model = k == 0;
+    const std::string prefix = opt.seeds.size() > 1 ? "seed " + std::to_string(o.seed) + ": " : "";
+    auto log = [&](const std::string& what) {
+      std::fprintf(stderr, "[%6.1f s] %s%s\n", seconds_since(t_start), prefix.c_str(), what.c_str());
+    };
+    runs.push_back(run_seed(o, sets, k == 0, log));
+  }
+  nlohmann::json results = runs.front();
+  if (runs.size() > 1) {
+    results["seeds"] = opt.seeds;
+    results["over_seeds"] = over_seeds(runs);
+    results["per_seed"] = runs;
+    results["seconds"] = seconds_since(t_start);
+  }
+  std::fprintf(stderr, "[%6.1f s] writing the report\n", seconds_since(t_start));
   write_report(results, opt.out);
   {
     std::ofstream j(opt.out + "/results.json");

@@ -20,7 +20,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"demo", cli::cmd_demo, "the main job: the paper's experiments in the simulator, with a report",
-     "usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N] [--json]\n"
+     "usage: grasp demo [--out DIR] [--arm wam7|panda|ur5] [--quick] [--seed N | --seeds N|A..B|A,B,...] [--json]\n"
      "  The main job: simulates the paper's training set (6 objects x 36 views, ~24k\n"
      "  demonstrations), trains, and runs the paper's experiments — leave-one-out\n"
      "  classification, random placements, novel objects, rotation errors, end-to-end\n"
@@ -34,7 +34,12 @@ const Command kCommands[] = {
      "  Grasps are oriented with layer 3's fit check for the simulated hand\n"
      "  (grasp_orient_options.hand_*); --no-fit-check: the paper's nearest demonstration.\n"
      "  --grasp-trials N: end-to-end grasps per object, at N rotations evenly spaced\n"
-     "  (default 10, the paper's; 3 with --quick).\n"},
+     "  (default 10, the paper's; 3 with --quick).\n"
+     "  --seeds: the whole demo once per seed (N: the seeds 2..N+1, seed 1 being the one\n"
+     "  the demo's constants were chosen on; A..B a range; A,B,... a list); the table gives\n"
+     "  each rate over the pooled trials with its 95% Wilson interval, a target met when\n"
+     "  the interval's lower bound reaches it, per object too; results.json keeps every\n"
+     "  seed's figures (per_seed) and the report details the first seed's run.\n"},
     {"simulate", cli::cmd_simulate, "write a training dataset folder from the simulator",
      "usage: grasp simulate --out DATASET [--objects builtin|novel|LIST] [--mesh-dir DIR]\n"
      "                      [--views 36] [--demo-stride 3] [--demo-scale 1] [--seed N] [--ideal] [--json]\n"

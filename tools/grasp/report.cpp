@@ -1,11 +1,14 @@
 #include "report.h"
 
 #include <cstdio>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <vector>
 
 #include "cli.h"
+#include "core/intervals.h"
 #include "core/paper.h"
 
 namespace cli {
@@ -114,7 +117,181 @@ std::string matrix_md(const nlohmann::json& m, const std::vector<std::string>& r
   return s.str();
 }
 
+// ---- over several seeds -------------------------------------------------------------------
+
+// One rate of one run: k of n, with the paper's figure and the target (target < 0: none).
+struct RateCount {
+  std::string name;
+  uint64_t k = 0, n = 0;
+  double paper = 0, target = -1;
+};
+
+uint64_t rounded(double x) { return uint64_t(std::llround(x)); }
+
+// The rates of the summary table as counts, read from one run's results.
+std::vector<RateCount> rate_counts(const nlohmann::json& r) {
+  std::vector<RateCount> out;
+  const auto& loo = r["leave_one_out"];
+  RateCount c{"1. leave-one-out classification", 0, 0, loo["paper"], loo["target"]};
+  for (size_t i = 0; i < loo["confusion"].size(); ++i)
+    for (size_t j = 0; j < loo["confusion"][i].size(); ++j) {
+      c.n += loo["confusion"][i][j].get<uint64_t>();
+      if (i == j) c.k += loo["confusion"][i][j].get<uint64_t>();
+    }
+  out.push_back(c);
+  const auto& rp = r["random_placements"];
+  c = {"2. random placements, trained objects", 0, rp["trials"].get<uint64_t>(), rp["paper"], rp["target"]};
+  for (size_t i = 0; i < rp["confusion"].size(); ++i) c.k += rp["confusion"][i][i].get<uint64_t>();
+  out.push_back(c);
+  const auto& no = r["novel_objects"];
+  c = {"3. novel objects taken for their similar class", 0, 0, no["paper_association_accuracy"], -1};
+  for (const auto& [name, v] : no["association"].items()) {
+    const std::string like = v["similar_to"];
+    if (like.empty()) continue;
+    for (const auto& [cls, n] : v["taken_for"].items()) {
+      c.n += n.get<uint64_t>();
+      if (cls == like) c.k += n.get<uint64_t>();
+    }
+  }
+  out.push_back(c);
+  const auto& ro = r["rotation"];
+  for (const auto& [key, name] : {std::pair<const char*, const char*>{"asymmetric", "4. rotation within one step, asymmetric"},
+                                  {"partially_symmetric", "4. rotation within one step, partially symmetric"}})
+    out.push_back({name, ro["counts"][key][0].get<uint64_t>(), ro["counts"][key][1].get<uint64_t>(), ro["paper"][key],
+                   ro["target"][key]});
+  for (const auto& [set, name] : {std::pair<const char*, const char*>{"trained", "5. grasp success, trained objects"},
+                                  {"similar_novel", "5. grasp success, similar novel objects"},
+                                  {"completely_novel", "5. grasp success, completely novel objects"}}) {
+    const auto& e = r["grasp_success"][set];
+    const uint64_t n = e["trials"].get<uint64_t>();
+    out.push_back({name, e["success"].is_null() ? 0 : rounded(e["success"].get<double>() * double(n)), n, e["paper"],
+                   e["target"]});
+  }
+  return out;
+}
+
+// Per object of one run: end-to-end grasps that held, and random placements classified right.
+void add_per_object(const nlohmann::json& r, std::map<std::string, std::pair<uint64_t, uint64_t>>& grasps,
+                    std::map<std::string, std::pair<uint64_t, uint64_t>>& placements) {
+  for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
+    const auto& e = r["grasp_success"][set];
+    if (!e.contains("per_object") || e["per_object"].empty()) continue;
+    const uint64_t each = e["trials"].get<uint64_t>() / e["per_object"].size();
+    for (const auto& [name, rate] : e["per_object"].items()) {
+      grasps[name].first += rounded(rate.get<double>() * double(each));
+      grasps[name].second += each;
+    }
+  }
+  const auto& rp = r["random_placements"];
+  const std::vector<std::string> classes = r["leave_one_out"]["classes"];
+  for (size_t i = 0; i < rp["confusion"].size() && i < classes.size(); ++i) {
+    uint64_t row = 0;
+    for (const auto& v : rp["confusion"][i]) row += v.get<uint64_t>();
+    placements[classes[i]].first += rp["confusion"][i][i].get<uint64_t>();
+    placements[classes[i]].second += row;
+  }
+}
+
+nlohmann::json rate_json(uint64_t k, uint64_t n) {
+  const grasp::Interval ci = grasp::wilson_interval(k, n);
+  return {{"successes", k}, {"trials", n}, {"rate", n ? nlohmann::json(double(k) / double(n)) : nlohmann::json()},
+          {"interval", {ci.lo, ci.hi}}};
+}
+
+std::string interval_text(const nlohmann::json& row) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f–%.1f%%", 100 * row["interval"][0].get<double>(), 100 * row["interval"][1].get<double>());
+  return b;
+}
+
+std::string seeds_table(const nlohmann::json& r, bool markdown) {
+  const auto& os = r["over_seeds"];
+  std::ostringstream s;
+  char line[320];
+  if (markdown)
+    s << "| experiment | pooled | 95 % interval | trials | per seed | paper | target | at the lower bound |\n"
+         "|---|---|---|---|---|---|---|---|\n";
+  else {
+    std::snprintf(line, sizeof line, "%-50s %9s %16s %7s %9s %10s\n", "experiment", "pooled", "95% interval", "trials",
+                  "paper", "target");
+    s << line;
+  }
+  for (const auto& row : os["rows"]) {
+    std::string per_seed;
+    for (const auto& x : row["per_seed"]) per_seed += (per_seed.empty() ? "" : " ") + (x.is_null() ? "n/a" : pct(x));
+    const bool has_target = !row["target"].is_null();
+    const std::string target = has_target ? "≥ " + pct(row["target"]) : "—";
+    const std::string verdict = !has_target ? "" : row["met"].get<bool>() ? "met" : "**missed**";
+    if (markdown)
+      s << "| " << row["experiment"].get<std::string>() << " | " << pct(row["rate"]) << " | " << interval_text(row)
+        << " | " << row["trials"].get<uint64_t>() << " | " << per_seed << " | " << pct(row["paper"]) << " | " << target
+        << " | " << verdict << " |\n";
+    else {
+      std::snprintf(line, sizeof line, "%-50s %9s %16s %7llu %9s %10s %s\n", row["experiment"].get<std::string>().c_str(),
+                    pct(row["rate"]).c_str(), interval_text(row).c_str(),
+                    static_cast<unsigned long long>(row["trials"].get<uint64_t>()), pct(row["paper"]).c_str(),
+                    target.c_str(), has_target && !row["met"].get<bool>() ? "  (missed at the lower bound)" : "");
+      s << line;
+    }
+  }
+  const auto& t = os["time_ms"];
+  char b[200];
+  std::snprintf(b, sizeof b, "6. time per grasp (median, total): mean of the seeds' medians %.3f ms, 95%% bootstrap "
+                             "interval %.3f–%.3f ms (target ≤ %g ms: %s)\n",
+                t["mean"].get<double>(), t["interval"][0].get<double>(), t["interval"][1].get<double>(),
+                grasp::paper::target::kTotalMs, t["met"].get<bool>() ? "met" : "missed");
+  s << (markdown ? "\n" : "") << b;
+  return s.str();
+}
+
 }  // namespace
+
+nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
+  std::vector<RateCount> pooled;
+  std::vector<std::vector<nlohmann::json>> per_seed;
+  std::map<std::string, std::pair<uint64_t, uint64_t>> grasps, placements;
+  std::vector<uint64_t> seeds;
+  std::vector<double> times;
+  for (const auto& r : runs) {
+    seeds.push_back(r["seed"].get<uint64_t>());
+    times.push_back(r["timing_ms"]["total"].get<double>());
+    const std::vector<RateCount> c = rate_counts(r);
+    if (pooled.empty()) {
+      pooled = c;
+      for (auto& p : pooled) p.k = p.n = 0;
+      per_seed.resize(c.size());
+    }
+    for (size_t i = 0; i < c.size(); ++i) {
+      pooled[i].k += c[i].k;
+      pooled[i].n += c[i].n;
+      per_seed[i].push_back(c[i].n ? nlohmann::json(double(c[i].k) / double(c[i].n)) : nlohmann::json());
+    }
+    add_per_object(r, grasps, placements);
+  }
+  nlohmann::json rows = nlohmann::json::array();
+  for (size_t i = 0; i < pooled.size(); ++i) {
+    nlohmann::json row = rate_json(pooled[i].k, pooled[i].n);
+    row["experiment"] = pooled[i].name;
+    row["paper"] = pooled[i].paper;
+    row["target"] = pooled[i].target >= 0 ? nlohmann::json(pooled[i].target) : nlohmann::json();
+    row["met"] = pooled[i].target < 0 || (pooled[i].n > 0 && row["interval"][0].get<double>() >= pooled[i].target);
+    row["per_seed"] = per_seed[i];
+    rows.push_back(row);
+  }
+  nlohmann::json per_object = {{"grasp_success", nlohmann::json::object()}, {"random_placements", nlohmann::json::object()}};
+  for (const auto& [name, kn] : grasps) per_object["grasp_success"][name] = rate_json(kn.first, kn.second);
+  for (const auto& [name, kn] : placements) per_object["random_placements"][name] = rate_json(kn.first, kn.second);
+  double mean = 0;
+  for (double t : times) mean += t / double(times.size());
+  const grasp::Interval ti = grasp::bootstrap_mean_interval(times);
+  return {{"seeds", seeds},
+          {"interval", "95 %: Wilson score over the trials pooled across seeds (rates); percentile bootstrap over "
+                       "the seeds (time)"},
+          {"rows", rows},
+          {"per_object", per_object},
+          {"time_ms", {{"per_seed", times}, {"mean", mean}, {"interval", {ti.lo, ti.hi}},
+                       {"target", grasp::paper::target::kTotalMs}, {"met", ti.hi <= grasp::paper::target::kTotalMs}}}};
+}
 
 void write_report(const nlohmann::json& r, const std::string& folder) {
   std::ostringstream md;
@@ -123,8 +300,22 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
      << (r["quick"].get<bool>() ? " (**quick run**: reduced sizes, figures not comparable with the paper's)" : "")
      << ". Arm: " << r["arm"].get<std::string>() << ", seed " << r["seed"].get<uint64_t>() << ", "
      << r["seconds"].get<double>() << " s in all.\n\n"
-     << "Every figure below was computed by this run (`grasp demo`); only the paper's own figures are typed in.\n\n"
-     << table(r, true) << "\n";
+     << "Every figure below was computed by this run (`grasp demo`); only the paper's own figures are typed in.\n\n";
+  if (r.contains("over_seeds")) {
+    std::string list;
+    for (const auto& x : r["seeds"]) list += (list.empty() ? "" : ", ") + std::to_string(x.get<uint64_t>());
+    md << "## Over " << r["seeds"].size() << " seeds (" << list << ")\n\n"
+       << "Each seed simulates its own training set and draws its own placements; a rate pools every seed's "
+          "trials, its 95 % interval is Wilson's score interval over them, and a target is met when the "
+          "interval's lower bound reaches it.\n\n"
+       << seeds_table(r, true) << "\n| object | end-to-end grasps held | 95 % interval |\n|---|---|---|\n";
+    for (const auto& [name, v] : r["over_seeds"]["per_object"]["grasp_success"].items())
+      md << "| " << name << " | " << v["successes"].get<uint64_t>() << " of " << v["trials"].get<uint64_t>() << " | "
+         << interval_text(v) << " |\n";
+    md << "\nThe sections below are seed " << r["seed"].get<uint64_t>() << "'s run; every seed's figures are in "
+       << "results.json (`per_seed`).\n\n## Seed " << r["seed"].get<uint64_t>() << "\n\n";
+  }
+  md << table(r, true) << "\n";
   const auto& ts = r["training_set"];
   const auto& tr = r["training"];
   md << "## Training\n\n" << ts["views"].get<int>() << " views and " << ts["demonstrations"].get<int>()
@@ -189,8 +380,10 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
 }
 
 void print_summary(const nlohmann::json& r, const std::string& folder) {
-  std::printf("\n%s\nreport: %s/report.md, results: %s/results.json\n", table(r, false).c_str(), folder.c_str(),
-              folder.c_str());
+  const std::string t = r.contains("over_seeds") ? "over " + std::to_string(r["seeds"].size()) + " seeds:\n" +
+                                                     seeds_table(r, false)
+                                               : table(r, false);
+  std::printf("\n%s\nreport: %s/report.md, results: %s/results.json\n", t.c_str(), folder.c_str(), folder.c_str());
 }
 
 }  // namespace cli
