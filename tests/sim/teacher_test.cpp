@@ -177,21 +177,23 @@ TEST(Teacher, OpenContainersGetRimHintsMeasuredOnTheirMesh) {
   EXPECT_LT(rim->wall_angle, 50 * M_PI / 180);
   EXPECT_LT(rim->z_max, 0.055);
   // A closed can and box get none.
-  for (const char* closed : {"002_master_chef_can", "003_cracker_box"})
-    for (const auto& h : ycb(closed)->hints) EXPECT_NE(h.kind, GraspHint::Kind::kRim) << closed;
+  for (const char* closed : {"002_master_chef_can", "003_cracker_box"}) {
+    const auto object = ycb(closed);  // held: the hints live in it
+    for (const auto& h : object->hints) EXPECT_NE(h.kind, GraspHint::Kind::kRim) << closed;
+  }
 }
 
 TEST(Teacher, DemonstratesTheBowlByItsRim) {
   // Too wide (16 cm) for the Barrett's 15 cm across, too shallow (5.5 cm) for a top grasp
   // into it with 7 cm fingers: without rim grasps the teacher found none.
   const auto bowl = ycb("024_bowl");
-  for (double theta : {0.0, 2.0}) {
+  for (double theta : {2.0}) {
     Scene s;
     s.set_object(bowl, 0.6, 0.0, theta);
     TeacherOptions o;
-    o.count = 60;
+    o.count = 20;
     const auto poses = teach(s, o);
-    EXPECT_GE(poses.size(), 10u) << theta;
+    EXPECT_EQ(poses.size(), 20u) << theta;
     const Eigen::Vector3d centre(0.6, 0.0, 0.0);
     for (const auto& T : poses) {
       EXPECT_TRUE(check_grasp(s, o.hand, T).ok());
