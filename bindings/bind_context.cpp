@@ -61,6 +61,7 @@ struct PyModelInfo {
   uint32_t classes = 0, views = 0, demonstrations = 0, grid_size = 0, support_vectors = 0;
   SvmParams svm;
   double cv_accuracy = -1;
+  bool class_probabilities = false;
   TrainOptions options;
   std::vector<std::string> class_names;
 };
@@ -189,6 +190,8 @@ void bind_model_info(py::module_& m) {
       .def_readonly("svm", &PyModelInfo::svm, "Kernel parameters (SvmParams).")
       .def_readonly("cv_accuracy", &PyModelInfo::cv_accuracy,
                     "Held-out accuracy of the selected SVM parameters, −1 when they were given.")
+      .def_readonly("class_probabilities", &PyModelInfo::class_probabilities,
+                    "True when orient reports class_probability (False: an older model file; retrain).")
       .def_readonly("options", &PyModelInfo::options, "The TrainOptions it was trained with (a copy).")
       .def_readonly("class_names", &PyModelInfo::class_names)
       .def("__repr__", [](const PyModelInfo& i) {
@@ -523,6 +526,7 @@ Args:
         i.support_vectors = uint32_t(mdl->classifier.support_vector_count());
         i.svm = mdl->classifier.params();
         i.cv_accuracy = mdl->report.svm.cv_accuracy;
+        i.class_probabilities = mdl->classifier.has_probability();
         i.options = mdl->options;
         i.class_names = mdl->class_names;
         return i;

@@ -645,9 +645,14 @@ typedef struct grasp_model_info {
   double svm_c, svm_coef0, svm_gamma;
   double cv_accuracy;       /* held-out accuracy of the chosen SVM parameters, or −1 when they
                                were given rather than selected */
+  /* API minor 7. */
+  uint32_t class_probabilities; /* 1: orient reports class_probability (model format 5);
+                                   0: an older model file (retrain to get them) */
+  uint32_t reserved;        /* 0 */
 } grasp_model_info;
 
-/* Describe the context's model. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
+/* Describe the context's model. out->struct_size set by the caller (a caller built before API
+ * minor 7 gets the fields it knows). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
 GRASP_API int grasp_ctx_model_info(const grasp_ctx *ctx, grasp_model_info *out);
 
 /* Name of class `index` of the trained model. *out_name is borrowed: valid until the context is

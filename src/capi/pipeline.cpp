@@ -237,6 +237,7 @@ GRASP_API int grasp_ctx_model_info(const grasp_ctx* ctx, grasp_model_info* out) 
     o.svm_gamma = p.gamma;
     o.support_vectors = uint32_t(m->classifier.support_vector_count());
     o.cv_accuracy = m->report.svm.cv_accuracy;
+    o.class_probabilities = m->classifier.has_probability() ? 1u : 0u;
   }
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;

@@ -32,7 +32,7 @@ constexpr size_t first_version_size<grasp_preprocess_result>() {
 template <>
 constexpr size_t first_version_size<grasp_train_options>() { return sizeof(grasp_train_options); }
 template <>
-constexpr size_t first_version_size<grasp_model_info>() { return sizeof(grasp_model_info); }
+constexpr size_t first_version_size<grasp_model_info>() { return offsetof(grasp_model_info, class_probabilities); }
 template <>
 constexpr size_t first_version_size<grasp_cv_result>() { return sizeof(grasp_cv_result); }
 template <>
@@ -143,7 +143,8 @@ static_assert(offsetof(grasp_train_options, svm_c) == 32);
 static_assert(offsetof(grasp_train_options, normalize_moments) == 56);
 static_assert(sizeof(grasp_train_options) == 64);
 static_assert(offsetof(grasp_model_info, svm_c) == 32);
-static_assert(sizeof(grasp_model_info) == 64);
+static_assert(offsetof(grasp_model_info, class_probabilities) == 64);  // API minor 7
+static_assert(sizeof(grasp_model_info) == 72);
 static_assert(offsetof(grasp_orient_options, arm) == 8);
 static_assert(offsetof(grasp_orient_options, ik_seed) == 16);
 static_assert(offsetof(grasp_orient_options, paper_position) == 24);

@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -648,6 +649,14 @@ TEST(Pipeline, ClassProbabilityAndUnknownObjects) {
   Ds d;
   ASSERT_EQ(fill(d.ds), GRASP_OK) << err();
   ASSERT_EQ(grasp_train(c.ctx, d.ds, nullptr, nullptr, nullptr), GRASP_OK) << err();
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK) << err();
+  EXPECT_EQ(info.class_probabilities, 1u);
+  grasp_model_info old = {};  // a caller built before API minor 7
+  old.struct_size = offsetof(grasp_model_info, class_probabilities);
+  EXPECT_EQ(grasp_ctx_model_info(c.ctx, &old), GRASP_OK) << err();
+  EXPECT_EQ(old.classes, info.classes);
   for (int i = 0; i < 3; ++i) {
     Scene scene(kShapes[i], 0.3);
     const double p[3] = {0.6, 0.0, kShapes[i].height};

@@ -68,6 +68,7 @@ def test_a_folder_without_labels_is_refused(tmp_path):
 def test_class_probability_and_the_unknown_object_refusal(trained):
     import conftest
     xyz, p_g = conftest.scene("mug")
+    assert trained.model_info().class_probabilities
     r = trained.orient(xyz, p_g)
     assert 0 < r.class_probability <= 1
     assert 0 <= r.most_probable_class < len(trained.class_names)

@@ -173,6 +173,7 @@ tr -d ' \n' <"$T/out" | grep -q '"image_size":\[320,240\]' ||
   { echo "FAIL: simulate --camera does not use the file's camera" >&2; failures=$((failures + 1)); }
 expect 0 "$G" train --dataset "$T/camfile" --out "$T/camfile.grasp"
 expect 0 "$G" info "$T/camfile.grasp"
+grep -q 'class probabilities: yes' "$T/out" || { echo "FAIL: info does not say the model has probabilities" >&2; failures=$((failures + 1)); }
 grep -q 'training camera: 320x240, f 300.0 px, 0.50 m above the table' "$T/out" ||
   { echo "FAIL: info does not show the training camera" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
 # Judging a model on labelled real captures: the repository's ten, and a folder of a labelled

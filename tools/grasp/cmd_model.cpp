@@ -45,7 +45,8 @@ int cmd_info(int argc, char** argv) {
                 {"grid_size", info.grid_size},
                 {"svm", {{"degree", info.svm_degree}, {"c", info.svm_c}, {"coef0", info.svm_coef0},
                          {"gamma", info.svm_gamma}, {"support_vectors", info.support_vectors},
-                         {"cv_accuracy", info.cv_accuracy}}}});
+                         {"cv_accuracy", info.cv_accuracy}}},
+                {"class_probabilities", info.class_probabilities != 0}});
   } else {
     std::printf("%s: %u classes, %u views, %u demonstrations, grid %u×%u\n", path.c_str(), info.classes,
                 info.views, info.demonstrations, info.grid_size, info.grid_size);
@@ -54,7 +55,11 @@ int cmd_info(int argc, char** argv) {
     std::printf("\n  SVM: polynomial degree %u, C %g, coef0 %g, gamma %g, %u support vectors", info.svm_degree,
                 info.svm_c, info.svm_coef0, info.svm_gamma, info.support_vectors);
     if (info.cv_accuracy >= 0) std::printf(", cross-validated accuracy %.2f%%", 100 * info.cv_accuracy);
-    std::printf("\n  training camera: %s\n", camera_line(camera).c_str());
+    std::printf("\n  class probabilities: %s\n", info.class_probabilities
+                                                  ? "yes"
+                                                  : "no (a model file older than format 5: retrain it for "
+                                                    "class_probability and --min-probability)");
+    std::printf("  training camera: %s\n", camera_line(camera).c_str());
   }
   return kExitOk;
 }
