@@ -344,6 +344,8 @@ for row in r["over_seeds"]["rows"]:
 g = r["over_seeds"]["rows"][5]  # grasp success, trained: the seeds' trials pooled
 assert g["trials"] == sum(p["grasp_success"]["trained"]["trials"] for p in r["per_seed"])
 assert r["over_seeds"]["per_object"]["grasp_success"]
+for name, v in r["over_seeds"]["per_object"]["grasp_success"].items():
+    assert sum(v["failures_by_layer"].values()) == v["trials"] - v["successes"], name
 PYEOF
   { echo "FAIL: demo --seeds 2,3: over_seeds" >&2; failures=$((failures + 1)); }
 grep -q "## Over 2 seeds (2, 3)" "$T/demo23/report.md" || { echo "FAIL: report.md has no table over the seeds" >&2; failures=$((failures + 1)); }

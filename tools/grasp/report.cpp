@@ -192,6 +192,30 @@ void add_per_object(const nlohmann::json& r, std::map<std::string, std::pair<uin
   }
 }
 
+// Which layer lost each failed end-to-end grasp of one run, per object: layer 1 when the
+// object was taken for a class other than its own (trained) or the one it resembles (similar
+// novel); layer 2 when, taken for its own class, its rotation was off by more than one and a
+// half view steps; else layer 3 and the execution, by the grasp check's reason. Completely
+// novel objects have no expected class: their failures count by reason.
+void add_failures_by_layer(const nlohmann::json& r, std::map<std::string, std::map<std::string, uint64_t>>& out) {
+  const double step = r["rotation"]["step_deg"].get<double>();
+  for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
+    for (const auto& t : r["grasp_success"][set]["failed_trials"]) {
+      const std::string object = t["object"], cls = t["class"];
+      std::string expected;
+      if (std::string(set) == "trained") expected = object;
+      else if (r["novel_objects"]["association"].contains(object))
+        expected = r["novel_objects"]["association"][object]["similar_to"];
+      std::string layer;
+      if (!expected.empty() && cls != expected) layer = "layer 1 (taken for " + cls + ")";
+      else if (!t["rotation_error_deg"].is_null() && t["rotation_error_deg"].get<double>() > 1.5 * step)
+        layer = "layer 2 (rotation)";
+      else layer = "layer 3 / execution (" + t["reason"].get<std::string>() + ")";
+      ++out[object][layer];
+    }
+  }
+}
+
 nlohmann::json rate_json(uint64_t k, uint64_t n) {
   const grasp::Interval ci = grasp::wilson_interval(k, n);
   return {{"successes", k}, {"trials", n}, {"rate", n ? nlohmann::json(double(k) / double(n)) : nlohmann::json()},
@@ -250,6 +274,7 @@ nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
   std::vector<RateCount> pooled;
   std::vector<std::vector<nlohmann::json>> per_seed;
   std::map<std::string, std::pair<uint64_t, uint64_t>> grasps, placements;
+  std::map<std::string, std::map<std::string, uint64_t>> failures;
   std::vector<uint64_t> seeds;
   std::vector<double> times;
   for (const auto& r : runs) {
@@ -267,6 +292,7 @@ nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
       per_seed[i].push_back(c[i].n ? nlohmann::json(double(c[i].k) / double(c[i].n)) : nlohmann::json());
     }
     add_per_object(r, grasps, placements);
+    add_failures_by_layer(r, failures);
   }
   nlohmann::json rows = nlohmann::json::array();
   for (size_t i = 0; i < pooled.size(); ++i) {
@@ -279,7 +305,11 @@ nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
     rows.push_back(row);
   }
   nlohmann::json per_object = {{"grasp_success", nlohmann::json::object()}, {"random_placements", nlohmann::json::object()}};
-  for (const auto& [name, kn] : grasps) per_object["grasp_success"][name] = rate_json(kn.first, kn.second);
+  for (const auto& [name, kn] : grasps) {
+    per_object["grasp_success"][name] = rate_json(kn.first, kn.second);
+    per_object["grasp_success"][name]["failures_by_layer"] = failures.count(name) ? nlohmann::json(failures.at(name))
+                                                                                  : nlohmann::json::object();
+  }
   for (const auto& [name, kn] : placements) per_object["random_placements"][name] = rate_json(kn.first, kn.second);
   double mean = 0;
   for (double t : times) mean += t / double(times.size());
@@ -308,10 +338,16 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
        << "Each seed simulates its own training set and draws its own placements; a rate pools every seed's "
           "trials, its 95 % interval is Wilson's score interval over them, and a target is met when the "
           "interval's lower bound reaches it.\n\n"
-       << seeds_table(r, true) << "\n| object | end-to-end grasps held | 95 % interval |\n|---|---|---|\n";
-    for (const auto& [name, v] : r["over_seeds"]["per_object"]["grasp_success"].items())
+       << seeds_table(r, true)
+       << "\n| object | end-to-end grasps held | 95 % interval | failures by the layer that lost them |\n"
+          "|---|---|---|---|\n";
+    for (const auto& [name, v] : r["over_seeds"]["per_object"]["grasp_success"].items()) {
+      std::string lost;
+      for (const auto& [layer, n] : v["failures_by_layer"].items())
+        lost += (lost.empty() ? "" : "; ") + layer + " " + std::to_string(n.get<uint64_t>());
       md << "| " << name << " | " << v["successes"].get<uint64_t>() << " of " << v["trials"].get<uint64_t>() << " | "
-         << interval_text(v) << " |\n";
+         << interval_text(v) << " | " << lost << " |\n";
+    }
     md << "\nThe sections below are seed " << r["seed"].get<uint64_t>() << "'s run; every seed's figures are in "
        << "results.json (`per_seed`).\n\n## Seed " << r["seed"].get<uint64_t>() << "\n\n";
   }
