@@ -874,9 +874,11 @@ typedef struct grasp_orient_result {
  * Thread safety: any number of threads may orient on one trained context at once. After the
  * first call on a thread for a given frame size, a call allocates no memory.
  * Errors: GRASP_E_INVALID_ARGUMENT (also: an arm with a sensor-frame capture, ik_seed_count
- *         not the arm's dof), GRASP_E_VERSION, GRASP_E_NOT_TRAINED, GRASP_E_NO_OBJECT (no
- *         table, or nothing near p_g), GRASP_E_PLUGIN (the arm driver failed),
- *         GRASP_E_NO_MEMORY. On error *out is untouched. */
+ *         not the arm's dof, min_class_probability outside [0, 1) or set for a model without
+ *         probabilities), GRASP_E_VERSION, GRASP_E_NOT_TRAINED, GRASP_E_NO_OBJECT (no
+ *         table, or nothing near p_g), GRASP_E_UNKNOWN_OBJECT (below
+ *         options->min_class_probability: do not grasp), GRASP_E_PLUGIN (the arm driver
+ *         failed), GRASP_E_NO_MEMORY. On error *out is untouched. */
 GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const double *grasp_point,
                            const grasp_orient_options *options, grasp_orient_result *out);
 
