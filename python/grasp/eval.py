@@ -597,10 +597,11 @@ def real_captures(context: _grasp.Context, folder, progress: bool = False,
     for n, item in enumerate(items):
         trained = item["label"] in classes
         entry = {"name": item["name"], "label": item["label"], "trained": trained}
-        with _grasp.Camera.open("camera_files", {"path": item["path"]}) as cam:
-            frame = cam.capture()
         point = item["grasp_point"]
         try:
+            # A capture that cannot be read is that capture's failure, not the evaluation's.
+            with _grasp.Camera.open("camera_files", {"path": item["path"]}) as cam:
+                frame = cam.capture()
             p = point if point is not None else _point_nearest_centre(context, frame)
             if p is None:
                 raise errors.NoObjectError("no object stands on the table")

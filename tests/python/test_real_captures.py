@@ -60,6 +60,16 @@ def test_bad_label_files_are_refused_naming_the_file(tmp_path, label, message):
     assert "label.json" in str(e.value)
 
 
+def test_an_unreadable_capture_fails_alone(trained, tmp_path):
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "label.json").write_text(json.dumps({"class": "x"}))
+    shutil.copytree(CAPTURES / "sugar", tmp_path / "sugar")
+    r = ev.real_captures(trained, tmp_path)
+    broken, sugar = r.captures
+    assert "error" in broken and "predicted" in sugar and sugar["predicted"] is not None
+    assert r.confusion[:, -1].sum() == 1
+
+
 def test_a_folder_without_labels_is_refused(tmp_path):
     with pytest.raises(ValueError, match="holds no labelled capture"):
         ev.labelled_captures(tmp_path)

@@ -214,6 +214,13 @@ expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
 reason '"grasp_point" must hold 3 numbers'
 expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps/notes"
 reason "holds no labelled capture"
+# A labelled capture that cannot be read fails alone; the others are still judged.
+mkdir -p "$T/caps2/broken"
+printf '{"class": "mug"}' >"$T/caps2/broken/label.json"
+cp -r "$R/sugar" "$T/caps2/sugar"
+expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps2" --json
+tr -d ' \n' <"$T/out" | grep -q '"failed":1' && grep -q '"predicted": "' "$T/out" ||
+  { echo "FAIL: eval --captures stops at an unreadable capture" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
 expect 2 "$G" eval --captures "$R"
 reason "needs --model"
 expect 2 "$G" simulate --out "$T/x" --camera-like "$R/blue_mug" --camera "$T/cam.json"

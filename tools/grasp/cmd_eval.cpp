@@ -191,17 +191,25 @@ int eval_captures(const Args& a) {
     nlohmann::json e = {{"capture", c.name}, {"label", c.label},
                         {"trained", std::find(classes.begin(), classes.end(), c.label) != classes.end()}};
     const size_t row = size_t(std::find(rows.begin(), rows.end(), c.label) - rows.begin());
-    Camera cam = open_file_camera(c.path);
-    grasp_frame f = GRASP_FRAME_INIT;
-    check(grasp_camera_capture(cam.get(), &f), "cannot read " + c.path);
-    double p[3] = {c.point[0], c.point[1], c.point[2]};
+    // A capture that cannot be read is that capture's failure, not the evaluation's.
     std::string error;
+    Camera cam;  // owns the frame's buffers until the next capture
+    grasp_frame f = GRASP_FRAME_INIT;
+    try {
+      cam = open_file_camera(c.path);
+      check(grasp_camera_capture(cam.get(), &f), "cannot read " + c.path);
+    } catch (const std::exception& x) {
+      error = x.what();
+    }
+    double p[3] = {c.point[0], c.point[1], c.point[2]};
     bool unknown = false;
     grasp_orient_result r = {};
     r.struct_size = sizeof r;
     grasp_preprocess_result pre = {};
     pre.struct_size = sizeof pre;
-    if (!c.has_point && !point_nearest_centre(ctx.get(), f, p)) {
+    if (!error.empty()) {
+      // reported below
+    } else if (!c.has_point && !point_nearest_centre(ctx.get(), f, p)) {
       error = "no object stands on the table";
     } else if (grasp_preprocess(ctx.get(), &f, p, nullptr, &pre, nullptr) != GRASP_OK) {
       error = grasp_error_message();
