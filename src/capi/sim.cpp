@@ -94,57 +94,39 @@ grasp_sim_camera from_camera(const sim::Camera& c) {
   return out;
 }
 
+// The grasp_sim_noise fields that are sim::NoiseParams fields of the same name and type; the
+// flags (enabled, occlusion) and the model are converted by hand.
+#define GRASP_SIM_NOISE_SAME_FIELDS(X)                                                             \
+  X(sigma_disparity) X(grazing_start) X(grazing_end) X(dropout) X(edge_threshold) X(mixed_pixel) \
+  X(speckle) X(speckle_min) X(speckle_max) X(max_disparity) X(window_border) X(disparity_step)   \
+  X(depth_unit) X(dark_dropout) X(dark_threshold)
+#define GRASP_COPY_FIELD(f) out.f = n.f;
+
 sim::NoiseParams to_noise(const grasp_sim_noise* in) {
   const grasp_sim_noise n = read_versioned(in, kDefaultNoise, "noise");
   grasp::require(n.enabled <= 1, "noise->enabled must be 0 or 1");
-  sim::NoiseParams out;
-  out.enabled = n.enabled != 0;
-  out.sigma_disparity = n.sigma_disparity;
-  out.grazing_start = n.grazing_start;
-  out.grazing_end = n.grazing_end;
-  out.dropout = n.dropout;
-  out.edge_threshold = n.edge_threshold;
-  out.mixed_pixel = n.mixed_pixel;
-  out.speckle = n.speckle;
-  out.speckle_min = n.speckle_min;
-  out.speckle_max = n.speckle_max;
-  out.max_disparity = n.max_disparity;
-  out.window_border = n.window_border;
   grasp::require(n.occlusion <= 1, "noise->occlusion must be 0 or 1");
-  out.occlusion = n.occlusion != 0;
   grasp::require(n.model <= GRASP_SIM_NOISE_ACTIVE_STEREO, "noise->model must be GRASP_SIM_NOISE_PASSIVE_STEREO or _ACTIVE_STEREO");
   grasp::require(n.reserved == 0, "noise->reserved must be 0");
+  sim::NoiseParams out;
+  GRASP_SIM_NOISE_SAME_FIELDS(GRASP_COPY_FIELD)
+  out.enabled = n.enabled != 0;
+  out.occlusion = n.occlusion != 0;
   out.model = static_cast<sim::NoiseModel>(n.model);
-  out.disparity_step = n.disparity_step;
-  out.depth_unit = n.depth_unit;
-  out.dark_dropout = n.dark_dropout;
-  out.dark_threshold = n.dark_threshold;
   out.validate();
   return out;
 }
 
 grasp_sim_noise from_noise(const sim::NoiseParams& n) {
   grasp_sim_noise out = kDefaultNoise;
+  GRASP_SIM_NOISE_SAME_FIELDS(GRASP_COPY_FIELD)
   out.enabled = n.enabled ? 1u : 0u;
-  out.sigma_disparity = n.sigma_disparity;
-  out.grazing_start = n.grazing_start;
-  out.grazing_end = n.grazing_end;
-  out.dropout = n.dropout;
-  out.edge_threshold = n.edge_threshold;
-  out.mixed_pixel = n.mixed_pixel;
-  out.speckle = n.speckle;
-  out.speckle_min = n.speckle_min;
-  out.speckle_max = n.speckle_max;
-  out.max_disparity = n.max_disparity;
-  out.window_border = n.window_border;
   out.occlusion = n.occlusion ? 1u : 0u;
   out.model = static_cast<uint32_t>(n.model);
-  out.disparity_step = n.disparity_step;
-  out.depth_unit = n.depth_unit;
-  out.dark_dropout = n.dark_dropout;
-  out.dark_threshold = n.dark_threshold;
   return out;
 }
+#undef GRASP_COPY_FIELD
+#undef GRASP_SIM_NOISE_SAME_FIELDS
 
 sim::Hand to_hand(const grasp_sim_hand* in) {
   if (in == nullptr) in = &kDefaultHand;

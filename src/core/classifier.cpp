@@ -171,6 +171,23 @@ std::vector<BinarySvm> train_pairs(const Eigen::MatrixXd& kernel, const std::vec
   return machines;
 }
 
+// f(sample) = Σ_s α_s y_s K(idx_s, sample) − rho of a machine trained on the samples `idx`.
+double decision_value(const BinarySvm& m, const std::vector<uint32_t>& idx, const Eigen::MatrixXd& kernel,
+                      uint32_t sample) {
+  double sum = -m.rho;
+  for (size_t s = 0; s < idx.size(); ++s) sum += m.alpha_y[s] * kernel(idx[s], sample);
+  return sum;
+}
+
+// P(+1 | f) = 1 / (1 + e^z) for z = a f + b of Platt's sigmoid, without overflow.
+double platt_probability(double z) {
+  if (z >= 0) {
+    const double e = std::exp(-z);
+    return e / (1 + e);
+  }
+  return 1 / (1 + std::exp(z));
+}
+
 // Decision values of a pair's samples (idx, y) from machines trained without them: the
 // pair's samples shuffled and dealt into `folds` folds, each predicted by a machine on the
 // others. A fold whose training part holds one class only gets the value its label implies.
@@ -200,11 +217,7 @@ std::vector<double> held_out_decisions(const Eigen::MatrixXd& kernel, const std:
       continue;
     }
     const BinarySvm m = smo(kernel, tr_idx, tr_y, c, o.tolerance, o.max_iterations);
-    for (uint32_t t : te) {
-      double sum = -m.rho;
-      for (size_t s = 0; s < tr_idx.size(); ++s) sum += m.alpha_y[s] * kernel(tr_idx[s], idx[t]);
-      dec[t] = sum;
-    }
+    for (uint32_t t : te) dec[t] = decision_value(m, tr_idx, kernel, idx[t]);
   }
   return dec;
 }
@@ -244,17 +257,7 @@ Sigmoid fit_sigmoid(const std::vector<double>& f, const std::vector<int8_t>& y) 
     double h11 = kSigma, h22 = kSigma, h21 = 0, g1 = 0, g2 = 0;
     for (size_t i = 0; i < n; ++i) {
       const double t = y[i] > 0 ? hi : lo, z = f[i] * s.a + s.b;
-      // p = P(+1 | f) = 1 / (1 + e^z), q = 1 − p, computed without overflow.
-      double p, q;
-      if (z >= 0) {
-        const double e = std::exp(-z);
-        p = e / (1 + e);
-        q = 1 / (1 + e);
-      } else {
-        const double e = std::exp(z);
-        p = 1 / (1 + e);
-        q = e / (1 + e);
-      }
+      const double p = platt_probability(z), q = platt_probability(-z);  // q = 1 − p, exactly where p ≈ 1
       const double d2 = p * q, d1 = t - p;
       h11 += f[i] * f[i] * d2;
       h22 += d2;
@@ -398,12 +401,8 @@ SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
             for (uint32_t t = 0; t < n; ++t) {
               if (fold[t] != f) continue;
               decisions.resize(machines.size());
-              for (size_t m = 0; m < machines.size(); ++m) {
-                double sum = -machines[m].rho;
-                for (size_t s = 0; s < pair_idx[m].size(); ++s)
-                  sum += machines[m].alpha_y[s] * kernel(pair_idx[m][s], t);
-                decisions[m] = sum;
-              }
+              for (size_t m = 0; m < machines.size(); ++m)
+                decisions[m] = decision_value(machines[m], pair_idx[m], kernel, t);
               if (vote(decisions, classes, votes) == labels[t]) ++correct;
             }
           }
@@ -538,9 +537,8 @@ SvmPrediction SvmClassifier::predict(const float* x, std::vector<double>& k,
   for (uint32_t a = 0; a < s_.classes; ++a)
     for (uint32_t b = a + 1; b < s_.classes; ++b, ++p) {
       const double f = dv[Eigen::Index(p)] - s_.rho[p];
-      const double z = s_.prob_a[p] * f + s_.prob_b[p];
-      double pa = z >= 0 ? std::exp(-z) / (1 + std::exp(-z)) : 1 / (1 + std::exp(z));
-      pa = std::min(std::max(pa, 1e-7), 1 - 1e-7);  // libsvm's clamp: no pair is certain
+      // libsvm's clamp: no pair is certain.
+      const double pa = std::clamp(platt_probability(s_.prob_a[p] * f + s_.prob_b[p]), 1e-7, 1 - 1e-7);
       r[a * nc + b] = pa;
       r[b * nc + a] = 1 - pa;
     }

@@ -93,6 +93,7 @@ void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const Nois
   const bool noisy = noise != nullptr && noise->enabled;
   const double fb = camera.fx * camera.baseline;
   const double cos_start = noisy ? std::cos(noise->grazing_start) : 0;
+  const bool active = noisy && noise->model == NoiseModel::kActiveStereo;
   for (uint32_t v = 0; v < H; ++v) {
     for (uint32_t u = 0; u < W; ++u) {
       const size_t i = size_t(v) * W + u;
@@ -107,7 +108,6 @@ void measure_depth(const GeometryBuffer& ideal, const Camera& camera, const Nois
       // 1. the matcher's search range and window.
       const uint32_t b = n.window_border;
       if (u < b || v < b || u + b >= W || v + b >= H) continue;
-      const bool active = n.model == NoiseModel::kActiveStereo;
       if (n.max_disparity > 0 && ((!active && u < n.max_disparity) || fb / z > n.max_disparity)) continue;
       if (active && double(u) - fb / z < 0) continue;  // the match lies left of the right imager
       if (n.occlusion) {

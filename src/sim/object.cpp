@@ -262,6 +262,7 @@ std::vector<GraspHint> generic_hints(const TriangleMesh& mesh) {
     if (rim > 0.01 && mid > 0) {
       GraspHint r = side(top_z - 0.025, top_z - 0.01, {}, 0, c, 1);
       r.kind = GraspHint::Kind::kRim;
+      r.rim_top = top_z;
       r.rim_radius = rim;
       r.wall_angle = std::clamp(std::atan2(rim - mid, 0.5 * h), 0.0, 60 * kDeg);
       r.tilt_max = 10 * kDeg;

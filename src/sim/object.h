@@ -39,9 +39,10 @@ struct GraspHint {
   std::vector<double> closing_yaws;
   double yaw_jitter = 0;
   double weight = 1;  // relative sampling frequency among the object's hints
-  // kRim: the rim's radius about `axis` and the outer wall's angle from the vertical (the
-  // approach runs down along it, ± tilt_max); the pinched point lies z_min..z_max.
-  double rim_radius = 0, wall_angle = 0;
+  // kRim: the rim's height and radius about `axis`, and the outer wall's angle from the
+  // vertical (the approach runs down along it, ± tilt_max); the pinched point lies
+  // z_min..z_max, below the rim.
+  double rim_top = 0, rim_radius = 0, wall_angle = 0;
 };
 
 struct ObjectModel {

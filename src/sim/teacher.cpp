@@ -53,9 +53,8 @@ bool sample_candidate(const Scene& scene, const GraspHint& h, double bearing, do
     const double roll = rng.uniform(-5, 5) * M_PI / 180;
     out->closing = Eigen::AngleAxisd(roll, out->approach) * (std::cos(w) * inward + std::sin(w) * Vector3d::UnitZ());
     // The pinched point: on the outer wall z below the rim's top.
-    const double top = h.z_max + 0.01;
     const Vector3d outward_local = obj.linear().transpose() * -inward;
-    const double r = h.rim_radius - (top - z) * std::tan(h.wall_angle);
+    const double r = h.rim_radius - (h.rim_top - z) * std::tan(h.wall_angle);
     out->target = obj * Vector3d(h.axis.x() + r * outward_local.x(), h.axis.y() + r * outward_local.y(), z);
   } else {
     const double tilt = rng.uniform(0, h.tilt_max), dir = rng.uniform(0, 2 * M_PI);

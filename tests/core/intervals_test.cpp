@@ -33,6 +33,11 @@ TEST(Intervals, BootstrapOfAMean) {
   EXPECT_GT(b.hi, 3.0);
   EXPECT_GE(b.lo, 1.0);
   EXPECT_LE(b.hi, 5.0);
-  // Deterministic for a seed.
-  EXPECT_DOUBLE_EQ(bootstrap_mean_interval({1, 2, 3, 4, 5}, 1000, 7).lo, bootstrap_mean_interval({1, 2, 3, 4, 5}, 1000, 7).lo);
+  // Near the normal approximation 3 ± 1.96 · sqrt(2 / 5) = 1.76 .. 4.24 (means of 5 draws move
+  // in steps of 0.2: 1.8 .. 4.2), whatever the seed.
+  for (uint64_t seed : {1u, 7u}) {
+    const Interval s = bootstrap_mean_interval({1, 2, 3, 4, 5}, 10000, seed);
+    EXPECT_NEAR(s.lo, 1.8, 0.2 + 1e-9) << seed;
+    EXPECT_NEAR(s.hi, 4.2, 0.2 + 1e-9) << seed;
+  }
 }

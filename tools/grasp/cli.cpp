@@ -116,6 +116,25 @@ Ctx make_context(uint64_t seed) {
   return Ctx(c);
 }
 
+std::vector<std::string> class_names(const grasp_ctx* ctx) {
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  check(grasp_ctx_model_info(ctx, &info), "model info");
+  std::vector<std::string> out;
+  for (uint32_t c = 0; c < info.classes; ++c) {
+    const char* name = nullptr;
+    check(grasp_ctx_class_name(ctx, c, &name), "model class");
+    out.push_back(name);
+  }
+  return out;
+}
+
+double min_probability_option(const Args& a) {
+  const double p = a.number("--min-probability", 0.0);
+  if (!(p >= 0 && p < 1)) throw UsageError("--min-probability is a class probability in [0, 1)");
+  return p;
+}
+
 Dataset load_dataset(const std::string& folder) {
   grasp_dataset* d = nullptr;
   check(grasp_dataset_load(folder.c_str(), &d), "cannot read dataset " + folder);

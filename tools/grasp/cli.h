@@ -105,6 +105,13 @@ double wrap_pi(double a);
 Ctx make_context(uint64_t seed);
 Dataset load_dataset(const std::string& folder);
 
+// The class names of the context's trained model, by class id.
+std::vector<std::string> class_names(const grasp_ctx* ctx);
+
+// --min-probability P (grasp_orient_options.min_class_probability), 0 when absent; a value
+// outside [0, 1) is a UsageError.
+double min_probability_option(const Args& a);
+
 // Writes `doc` to stdout when --json was given (one document, then a newline).
 void print_json(const nlohmann::json& doc);
 

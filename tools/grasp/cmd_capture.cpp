@@ -125,9 +125,7 @@ int cmd_orient(int argc, char** argv) {
                                    "--hand-friction", "--min-probability"}));
   const std::string model = a.require("--model");
   grasp_orient_options o = GRASP_ORIENT_OPTIONS_INIT;
-  o.min_class_probability = a.number("--min-probability", 0.0);
-  if (!(o.min_class_probability >= 0 && o.min_class_probability < 1))
-    throw UsageError("--min-probability is a class probability in [0, 1)");
+  o.min_class_probability = min_probability_option(a);
   if (a.has("--hand-friction") && !a.has("--hand-aperture")) throw UsageError("--hand-friction needs --hand-aperture");
   o.hand_aperture = a.number("--hand-aperture", 0.0);
   o.hand_friction = a.number("--hand-friction", 0.0);

@@ -349,11 +349,7 @@ void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
   results["training"] = {{"seconds", train_s}, {"svm_degree", info.svm_degree}, {"svm_c", info.svm_c},
                          {"svm_coef0", info.svm_coef0}, {"cv_accuracy", info.cv_accuracy},
                          {"support_vectors", info.support_vectors}};
-  for (uint32_t c = 0; c < info.classes; ++c) {
-    const char* n = nullptr;
-    check(grasp_ctx_class_name(t.ctx.get(), c, &n), "class");
-    t.class_names.push_back(n);
-  }
+  t.class_names = class_names(t.ctx.get());
 }
 
 // Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
@@ -610,7 +606,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
   size_t ok = 0, total = 0;
   std::map<std::string, int> failures;
   nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
-  nlohmann::json per = nlohmann::json::object();
+  nlohmann::json per = nlohmann::json::object(), per_held = nlohmann::json::object();
   for (size_t o = 0; o < objects.size(); ++o) {
     int obj_ok = 0;
     for (int k = 0; k < rotations; ++k) {
@@ -637,9 +633,11 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
                           {"pixel", {t.pixel % runner.image_width(), t.pixel / runner.image_width()}}});
     }
     per[names[o]] = double(obj_ok) / rotations;
+    per_held[names[o]] = obj_ok;
   }
-  return nlohmann::json{{"trials", total}, {"success", total ? double(ok) / double(total) : 0.0},
-                        {"failures", failures}, {"failed_trials", examples}, {"per_object", per}};
+  return nlohmann::json{{"trials", total},           {"successes", ok},           {"success", total ? double(ok) / double(total) : 0.0},
+                        {"failures", failures},      {"failed_trials", examples}, {"per_object", per},
+                        {"trials_per_object", rotations}, {"per_object_successes", per_held}};
 }
 
 // Experiment 5: end-to-end grasp success with IK, for the trained objects, the novel ones like

@@ -163,15 +163,7 @@ int eval_captures(const Args& a) {
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   const std::string model = a.get("--model");
   check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
-  grasp_model_info info = {};
-  info.struct_size = sizeof info;
-  check(grasp_ctx_model_info(ctx.get(), &info), "model info");
-  std::vector<std::string> classes;
-  for (uint32_t c = 0; c < info.classes; ++c) {
-    const char* name = nullptr;
-    check(grasp_ctx_class_name(ctx.get(), c, &name), "model class");
-    classes.push_back(name);
-  }
+  const std::vector<std::string> classes = class_names(ctx.get());
   grasp_camera_geometry trained;
   check(grasp_camera_geometry_init(&trained, sizeof trained), "camera geometry");
   check(grasp_ctx_training_camera(ctx.get(), &trained), "training camera");
@@ -182,9 +174,7 @@ int eval_captures(const Args& a) {
   // Columns: the model's classes, "unknown" (below --min-probability), "failed".
   std::vector<std::vector<uint32_t>> confusion(rows.size(), std::vector<uint32_t>(classes.size() + 2, 0));
   grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
-  oo.min_class_probability = a.number("--min-probability", 0.0);
-  if (!(oo.min_class_probability >= 0 && oo.min_class_probability < 1))
-    throw UsageError("--min-probability is a class probability in [0, 1)");
+  oo.min_class_probability = min_probability_option(a);
   nlohmann::json list = nlohmann::json::array();
   size_t judged = 0, right = 0, failed = 0;
   for (const auto& c : captures) {
@@ -335,16 +325,11 @@ int cmd_eval(int argc, char** argv) {
     const std::string model = a.get("--model");
     check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
     // The model's classes, mapped to the dataset's by name.
-    grasp_model_info info = {};
-    info.struct_size = sizeof info;
-    check(grasp_ctx_model_info(ctx.get(), &info), "model info");
-    std::vector<uint32_t> to_dataset(info.classes, uint32_t(classes));
-    for (uint32_t c = 0; c < info.classes; ++c) {
-      const char* name = nullptr;
-      check(grasp_ctx_class_name(ctx.get(), c, &name), "model class");
+    const std::vector<std::string> model_classes = class_names(ctx.get());
+    std::vector<uint32_t> to_dataset(model_classes.size(), uint32_t(classes));
+    for (size_t c = 0; c < model_classes.size(); ++c)
       for (uint32_t d = 0; d < classes; ++d)
-        if (s.classes[d] == name) to_dataset[c] = d;
-    }
+        if (s.classes[d] == model_classes[c]) to_dataset[c] = d;
     Progress bar("evaluating");
     for (uint32_t i = 0; i < views; ++i) {
       grasp_frame f = GRASP_FRAME_INIT;

@@ -27,12 +27,7 @@ int cmd_info(int argc, char** argv) {
   grasp_model_info info = {};
   info.struct_size = sizeof info;
   check(grasp_ctx_model_info(ctx.get(), &info), "model info");
-  nlohmann::json classes = nlohmann::json::array();
-  for (uint32_t i = 0; i < info.classes; ++i) {
-    const char* name = nullptr;
-    check(grasp_ctx_class_name(ctx.get(), i, &name), "class name");
-    classes.push_back(name);
-  }
+  const nlohmann::json classes = class_names(ctx.get());
   grasp_camera_geometry camera;
   check(grasp_camera_geometry_init(&camera, sizeof camera), "camera geometry");
   check(grasp_ctx_training_camera(ctx.get(), &camera), "training camera");

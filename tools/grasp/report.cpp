@@ -126,8 +126,6 @@ struct RateCount {
   double paper = 0, target = -1;
 };
 
-uint64_t rounded(double x) { return uint64_t(std::llround(x)); }
-
 // The rates of the summary table as counts, read from one run's results.
 std::vector<RateCount> rate_counts(const nlohmann::json& r) {
   std::vector<RateCount> out;
@@ -163,9 +161,7 @@ std::vector<RateCount> rate_counts(const nlohmann::json& r) {
                                   {"similar_novel", "5. grasp success, similar novel objects"},
                                   {"completely_novel", "5. grasp success, completely novel objects"}}) {
     const auto& e = r["grasp_success"][set];
-    const uint64_t n = e["trials"].get<uint64_t>();
-    out.push_back({name, e["success"].is_null() ? 0 : rounded(e["success"].get<double>() * double(n)), n, e["paper"],
-                   e["target"]});
+    out.push_back({name, e["successes"].get<uint64_t>(), e["trials"].get<uint64_t>(), e["paper"], e["target"]});
   }
   return out;
 }
@@ -175,11 +171,9 @@ void add_per_object(const nlohmann::json& r, std::map<std::string, std::pair<uin
                     std::map<std::string, std::pair<uint64_t, uint64_t>>& placements) {
   for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
     const auto& e = r["grasp_success"][set];
-    if (!e.contains("per_object") || e["per_object"].empty()) continue;
-    const uint64_t each = e["trials"].get<uint64_t>() / e["per_object"].size();
-    for (const auto& [name, rate] : e["per_object"].items()) {
-      grasps[name].first += rounded(rate.get<double>() * double(each));
-      grasps[name].second += each;
+    for (const auto& [name, held] : e["per_object_successes"].items()) {
+      grasps[name].first += held.get<uint64_t>();
+      grasps[name].second += e["trials_per_object"].get<uint64_t>();
     }
   }
   const auto& rp = r["random_placements"];
