@@ -78,6 +78,8 @@ success criterion of end-to-end evaluation. Base frame: z up, metres.
   m.attr("LABEL_BACKGROUND") = int(sim::kLabelBackground);
   m.attr("LABEL_TABLE") = int(sim::kLabelTable);
   m.attr("LABEL_OBJECT") = int(sim::kLabelObject);
+  // metres: the standoff grasp demo and grasp.eval execute a grasp with (sim.approach)
+  m.attr("EXECUTE_STANDOFF") = sim::kExecuteStandoff;
 
   py::class_<ObjectModel, ObjectPtr>(m, "Object", R"doc(
 A simulated object: a triangle mesh in its object frame (z up, resting on z = 0, origin at the
@@ -320,13 +322,15 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
 )doc");
 
   m.def("teach", [](const sim::Scene& scene, uint32_t count, uint64_t seed, uint32_t max_attempts,
-                    double max_heading, const std::optional<sim::Hand>& hand, double cone_share) {
+                    double max_heading, const std::optional<sim::Hand>& hand, double cone_share,
+                    const std::optional<double>& yaw_margin) {
         sim::TeacherOptions o;
         o.count = count;
         o.seed = seed;
         o.max_attempts = max_attempts;
         o.max_heading = max_heading;
         o.cone_share = cone_share;
+        if (yaw_margin) o.yaw_margin = *yaw_margin;
         if (hand) o.hand = *hand;
         std::vector<Eigen::Isometry3d> poses;
         {
@@ -339,12 +343,14 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
         return owned_array(std::move(v), {py::ssize_t(poses.size()), 4, 4});
       }, py::arg("scene"), py::arg("count") = 0, py::arg("seed") = 1, py::arg("max_attempts") = 0,
       py::arg("max_heading") = 100.0 * M_PI / 180.0, py::arg("hand") = py::none(), py::arg("cone_share") = 0.7,
+      py::arg("yaw_margin") = py::none(),
       R"doc(
 Demonstrations like the paper's operator: tool poses (n, 4, 4) in the base frame around the
 scene's object, each passing the grasp check with both contact normals within cone_share of
-the friction cone (a demonstrator shows firm grasps; 1: any pose the check accepts). count 0:
-the object's demos_per_view; fewer when the attempts run out. Deterministic for a seed;
-releases the GIL.
+the friction cone (a demonstrator shows firm grasps; 1: any pose the check accepts) and still
+holding with the object turned ±yaw_margin radians (None: the default, 5°; 0: not checked).
+count 0: the object's demos_per_view; fewer when the attempts run out. Deterministic for a
+seed; releases the GIL.
 )doc");
 
   py::enum_<sim::GraspFailure>(m, "GraspFailure", "Why a grasp check failed (the first rule broken).")

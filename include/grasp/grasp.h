@@ -100,8 +100,10 @@ extern "C" {
  *      dark_dropout, dark_threshold appended; grasp_sim_noise_preset) and the camera preset
  *      "realsense_d435"; class probabilities (grasp_orient_result.class_probability,
  *      most_probable_class; grasp_orient_options.min_class_probability and the status
- *      GRASP_E_UNKNOWN_OBJECT; model file format 5). */
-#define GRASP_API_MINOR 7
+ *      GRASP_E_UNKNOWN_OBJECT; model file format 5).
+ *   8: sim.h's grasp_sim_teacher_options.yaw_margin appended (demonstrations that hold with
+ *      the object turned a few degrees) and GRASP_SIM_EXECUTE_STANDOFF. */
+#define GRASP_API_MINOR 8
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

@@ -511,6 +511,11 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene *scene, const grasp_si
 GRASP_API int grasp_sim_approach(const grasp_sim_scene *scene, const grasp_sim_hand *hand,
                                  const double pose[16], double standoff, double out_pose[16]);
 
+/* The standoff, metres, with which `grasp demo` and grasp.eval execute a grasp_orient pose
+ * (grasp_sim_approach, then grasp_sim_check_grasp), and with which the teacher re-approaches
+ * the turned poses of grasp_sim_teacher_options.yaw_margin. */
+#define GRASP_SIM_EXECUTE_STANDOFF 0.005
+
 /* ------------------------------------------------------------------------------------------ */
 /* Teacher                                                                                    */
 /* ------------------------------------------------------------------------------------------ */
@@ -530,10 +535,20 @@ typedef struct grasp_sim_teacher_options {
                             grasps, not ones at the edge of slipping; 1: every pose the grasp
                             check accepts. Default 0.7 (measurements in src/sim/teacher.h).
                             Added in API minor 2: a caller's older, shorter struct gets 0.7 */
+  double yaw_margin;     /* radians, [0, π/4]: poses are kept only when they also hold (the
+                            grasp check, the full friction cone) with the object turned
+                            ±yaw_margin about its vertical axis, each turned pose re-approached
+                            with GRASP_SIM_EXECUTE_STANDOFF as an executing arm would — layer 2
+                            estimates the rotation to a few degrees, and a demonstration at the
+                            edge of holding fails when the object is met that far off. Rim
+                            grasps are not turned. 0: not checked. Default 5° (0.0872664626,
+                            measurements in src/sim/teacher.h). Added in API minor 8: a caller's
+                            older, shorter struct gets 5° */
 } grasp_sim_teacher_options;
 
 #define GRASP_SIM_TEACHER_OPTIONS_INIT                                                         \
-  {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL, 0.7}
+  {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL, 0.7,        \
+   0.087266462599716478}
 
 /* Set *options to GRASP_SIM_TEACHER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

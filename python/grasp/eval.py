@@ -375,15 +375,17 @@ def _group_of(obj) -> str:
 
 def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 10,
                   x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
-                  standoff: float = 0.005, arm=None, progress: bool = True) -> GraspSuccessResult:
+                  standoff: Optional[float] = None, arm=None, progress: bool = True) -> GraspSuccessResult:
     """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
     ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
     visible surface; execute the pose as an arm moving in until contact would
-    (grasp.sim.approach, stopping ``standoff`` before touching); success is the grasp check.
+    (grasp.sim.approach, stopping ``standoff`` metres before touching; None: grasp.sim's
+    EXECUTE_STANDOFF, as ``grasp demo`` does); success is the grasp check.
     Objects are grouped as trained, similar novel (``similar_to`` set) and completely novel.
     With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable")."""
     from . import sim
     hand = hand if hand is not None else sim.Hand()
+    standoff = sim.EXECUTE_STANDOFF if standoff is None else standoff
     base = scene if scene is not None else sim.Scene()
     jobs = [(o, k) for o in objects for k in range(rotations)]
     if progress:

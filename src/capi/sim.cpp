@@ -39,6 +39,7 @@ constexpr grasp_sim_image kDefaultImage = GRASP_SIM_IMAGE_INIT;
 constexpr grasp_sim_hand kDefaultHand = GRASP_SIM_HAND_INIT;
 constexpr grasp_sim_grasp_result kDefaultGraspResult = GRASP_SIM_GRASP_RESULT_INIT;
 constexpr grasp_sim_teacher_options kDefaultTeacherOptions = GRASP_SIM_TEACHER_OPTIONS_INIT;
+static_assert(GRASP_SIM_EXECUTE_STANDOFF == grasp::sim::kExecuteStandoff);
 constexpr grasp_sim_dataset_options kDefaultDatasetOptions = GRASP_SIM_DATASET_OPTIONS_INIT;
 
 using RowMajor4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
@@ -649,6 +650,7 @@ GRASP_API int grasp_sim_teach(const grasp_sim_scene* scene, const grasp_sim_teac
   t.max_attempts = o.max_attempts;
   t.max_heading = o.max_heading;
   t.cone_share = o.cone_share;
+  t.yaw_margin = o.yaw_margin;
   t.hand = to_hand(o.hand);
   require_object(s);
   const uint32_t wanted = t.count ? t.count : s.object().demos_per_view;

@@ -296,7 +296,8 @@ static_assert(offsetof(grasp_sim_teacher_options, reserved) == 20);
 static_assert(offsetof(grasp_sim_teacher_options, max_heading) == 24);
 static_assert(offsetof(grasp_sim_teacher_options, hand) == 32);
 static_assert(offsetof(grasp_sim_teacher_options, cone_share) == 40);
-static_assert(sizeof(grasp_sim_teacher_options) == 48);
+static_assert(offsetof(grasp_sim_teacher_options, yaw_margin) == 48);
+static_assert(sizeof(grasp_sim_teacher_options) == 56);
 
 static_assert(offsetof(grasp_sim_dataset_options, view_count) == 4);
 static_assert(offsetof(grasp_sim_dataset_options, demo_stride) == 8);

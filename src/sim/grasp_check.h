@@ -74,6 +74,10 @@ double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometr
 std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
                                                         const Eigen::Isometry3d& pose, double standoff,
                                                         double back = 0.5);
+// The standoff evaluation executes a computed grasp with (grasp demo, grasp.eval; sim.h's
+// GRASP_SIM_EXECUTE_STANDOFF), and the teacher its turned poses: an arm moving in until its
+// palm is 5 mm from the object, metres.
+inline constexpr double kExecuteStandoff = 0.005;
 
 // Distance along the unit ray (origin, dir) to the first surface of the object, or a
 // negative value when the ray misses. Base frame.

@@ -90,6 +90,8 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   require(std::isfinite(options.max_heading) && options.max_heading > 0, "teacher max_heading must be > 0");
   require(std::isfinite(options.cone_share) && options.cone_share > 0 && options.cone_share <= 1,
           "teacher cone_share must be in (0, 1]");
+  require(std::isfinite(options.yaw_margin) && options.yaw_margin >= 0 && options.yaw_margin <= M_PI / 4,
+          "teacher yaw_margin must be in [0, pi/4] radians");
   const double max_normal_angle = options.cone_share * std::atan(options.hand.friction);
   const uint32_t wanted = options.count ? options.count : object.demos_per_view;
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
@@ -114,6 +116,22 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   std::vector<Eigen::Isometry3d> poses;
   poses.reserve(wanted);
 
+  // A kept pose must also hold with the object turned ±yaw_margin about its vertical axis:
+  // the pose turned the other way about that axis, re-approached until contact as an arm
+  // executing it would, passes the grasp check (the full friction cone).
+  const Vector3d axis_point(scene.object_x(), scene.object_y(), 0);
+  auto holds_turned = [&](const Eigen::Isometry3d& pose) {
+    if (!(options.yaw_margin > 0)) return true;
+    for (const double sign : {-1.0, 1.0}) {
+      const Eigen::Isometry3d turned = Eigen::Translation3d(axis_point) *
+                                       Eigen::AngleAxisd(sign * options.yaw_margin, Vector3d::UnitZ()) *
+                                       Eigen::Translation3d(-axis_point) * pose;
+      const std::optional<Eigen::Isometry3d> placed = approach_until_contact(scene, options.hand, turned, kExecuteStandoff);
+      if (!placed || !check_grasp(scene, options.hand, *placed).ok()) return false;
+    }
+    return true;
+  };
+
   // One candidate from hint h: aim, move in until the palm nearly touches (a rim grasp: until
   // the finger tips are just past the pinched point, the palm clear above the rim), centre,
   // check.
@@ -135,6 +153,8 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
     pose.translation() += pose.linear().col(1) * ((p.y_min + p.y_max) / 2);
     const GraspCheckResult g = check_grasp(scene, options.hand, pose);
     if (!g.ok() || std::max(g.angle[0], g.angle[1]) > max_normal_angle) return false;
+    // (A rim grasp is placed, not approached until contact: it is not turned.)
+    if (h.kind != GraspHint::Kind::kRim && !holds_turned(pose)) return false;
     poses.push_back(pose);
     return true;
   };

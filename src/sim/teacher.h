@@ -9,7 +9,9 @@
 // only poses that pass the grasp check with a margin: both contact normals within cone_share
 // of the friction cone, as a demonstrator shows firm grasps rather than ones at the edge of
 // slipping (a pose the check accepts with a normal 25° off the closing axis, μ = 0.5 allowing
-// 26.6°, fails when the object is met 5 mm aside). Approaches whose horizontal heading is more than
+// 26.6°, fails when the object is met 5 mm aside), and that still hold with the object turned
+// a few degrees (yaw_margin), as a demonstrator shows grasps that do not depend on meeting the
+// object exactly as shown. Approaches whose horizontal heading is more than
 // max_heading away from the direction from the arm's base to the object are not demonstrated
 // (the operator stands by the robot and guides its arm).
 #pragma once
@@ -35,6 +37,21 @@ struct TeacherOptions {
   // (the YCB mug went 5 → 8 of 10 and the drill 6 → 8: the generic hints aim at the bounding
   // box's centre, beside the mug's axis, and many accepted poses were at the cone's edge).
   double cone_share = 0.7;
+  // Kept poses (other than rim grasps, which are placed, not approached) also pass the grasp
+  // check, with the full friction cone, with the object turned ±yaw_margin radians about its
+  // vertical axis: the pose turned the other way about that axis and re-approached until
+  // contact (kExecuteStandoff), as an arm executing it would. Layer 2 estimates the rotation
+  // to a few degrees, and a demonstration at the edge of holding — a plate on the YCB mug's
+  // handle, met 2° off, touches the handle's side 40–75° off the closing axis — fails when
+  // the object is met that far off. 0: not checked; at most π/4. Default 5°, chosen on seed 1
+  // (`grasp demo --grasp-trials 30`, grasp success trained / similar novel / completely novel):
+  //   yaw_margin 0    built-in 93.9 / 90.0 / 96.7 %   YCB scans 90.0 / 86.7 / 90.0 %
+  //   yaw_margin 3°                                   YCB scans 96.1 / 86.7 / 90.0 %
+  //   yaw_margin 5°   built-in 94.4 / 90.6 / 96.7 %   YCB scans 95.6 / 87.8 / 90.0 %
+  //   yaw_margin 8°                                   YCB scans 96.7 / 86.7 / 88.3 %
+  // (the YCB mug 20 → 29 of 30, the drill 23 → 28); on the seeds nothing was tuned on, the
+  // README's table.
+  double yaw_margin = 5.0 * M_PI / 180.0;
   Hand hand;
 };
 

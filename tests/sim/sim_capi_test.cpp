@@ -523,6 +523,56 @@ TEST(SimCapi, TeacherKeepsFirmGraspsWithinItsShareOfTheFrictionCone) {
   }
 }
 
+TEST(SimCapi, TeacherKeepsGraspsThatHoldWithTheObjectTurnedByItsYawMargin) {
+  // The mug: a plate on its handle holds where shown and slips off the handle's side when the
+  // mug is met a few degrees off. Every pose kept with the default margin, executed as an arm
+  // would (grasp_sim_approach), holds with the mug turned ±5°; without the margin some do not.
+  auto mug = builtin("mug");
+  const double theta = 0.3;
+  auto scene = scene_with(mug.get(), theta);
+  auto turned_minus = scene_with(mug.get(), theta - 5 * M_PI / 180), turned_plus = scene_with(mug.get(), theta + 5 * M_PI / 180);
+  size_t failing[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    grasp_sim_teacher_options o = GRASP_SIM_TEACHER_OPTIONS_INIT;
+    EXPECT_DOUBLE_EQ(o.yaw_margin, 5 * M_PI / 180);
+    o.count = 80;
+    if (k == 1) o.yaw_margin = 0;
+    std::vector<double> poses(16 * 80);
+    uint32_t n = 0;
+    ASSERT_EQ(grasp_sim_teach(scene.get(), &o, poses.data(), 80, &n), GRASP_OK) << last_error();
+    EXPECT_GE(n, 40u);
+    for (uint32_t i = 0; i < n; ++i)
+      for (const auto* s : {turned_minus.get(), turned_plus.get()}) {
+        double executed[16];
+        grasp_sim_grasp_result r = GRASP_SIM_GRASP_RESULT_INIT;
+        const bool holds = grasp_sim_approach(s, nullptr, poses.data() + 16 * i, GRASP_SIM_EXECUTE_STANDOFF, executed) == GRASP_OK &&
+                           grasp_sim_check_grasp(s, nullptr, executed, &r) == GRASP_OK && r.reason == GRASP_SIM_GRASP_OK;
+        failing[k] += !holds;
+      }
+  }
+  EXPECT_EQ(failing[0], 0u);
+  EXPECT_GT(failing[1], 0u);  // the margin is what keeps them
+  // A caller built before API minor 8 (a struct without yaw_margin) gets the default.
+  grasp_sim_teacher_options old_size = GRASP_SIM_TEACHER_OPTIONS_INIT, full = GRASP_SIM_TEACHER_OPTIONS_INIT;
+  old_size.struct_size = offsetof(grasp_sim_teacher_options, yaw_margin);
+  old_size.count = full.count = 10;
+  std::vector<double> a(160), b(160);
+  uint32_t na = 0, nb = 0;
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &old_size, a.data(), 10, &na), GRASP_OK) << last_error();
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &full, b.data(), 10, &nb), GRASP_OK) << last_error();
+  EXPECT_EQ(na, nb);
+  EXPECT_EQ(a, b);
+  // Out of range: a clear error naming the field, nothing written.
+  uint32_t untouched = 7;
+  for (double margin : {-0.01, M_PI / 4 + 0.01, double(NAN), double(INFINITY)}) {
+    grasp_sim_teacher_options bad = GRASP_SIM_TEACHER_OPTIONS_INIT;
+    bad.yaw_margin = margin;
+    EXPECT_EQ(grasp_sim_teach(scene.get(), &bad, a.data(), 1, &untouched), GRASP_E_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(grasp_error_message()).find("yaw_margin"), std::string::npos) << grasp_error_message();
+    EXPECT_EQ(untouched, 7u);
+  }
+}
+
 namespace {
 int cancel_after_two(uint32_t done, uint32_t, void* user) {
   ++*static_cast<int*>(user);

@@ -472,7 +472,7 @@ class TrialRunner {
     t.ik = r.ik_status;
     double exec_pose[16];
     grasp_sim_grasp_result g = GRASP_SIM_GRASP_RESULT_INIT;
-    if (grasp_sim_approach(world_.scene(), nullptr, r.pose, 0.005, exec_pose) != GRASP_OK) {
+    if (grasp_sim_approach(world_.scene(), nullptr, r.pose, GRASP_SIM_EXECUTE_STANDOFF, exec_pose) != GRASP_OK) {
       t.failure = "approach misses the object";
     } else if (grasp_sim_check_grasp(world_.scene(), nullptr, exec_pose, &g) != GRASP_OK) {
       t.failure = grasp_error_message();
