@@ -429,7 +429,7 @@ Returns:
   m.def("generate_training_set", [](Dataset& ds, const std::optional<std::vector<ObjectPtr>>& objects,
                                     uint32_t views, uint32_t demo_stride, double demo_scale, bool noisy, uint64_t seed,
                                     const std::optional<sim::Camera>& camera, const Eigen::Vector2d& position,
-                                    const py::object& progress) {
+                                    const py::object& progress, uint32_t threads) {
         std::vector<sim::TrainingObject> objs;
         if (objects) {
           for (const auto& o : *objects) objs.push_back({o, o->name});
@@ -443,6 +443,7 @@ Returns:
         o.noisy = noisy;
         o.seed = seed;
         o.position = position;
+        o.threads = threads;
         if (camera) o.camera = *camera;
         ProgressBridge bridge(progress);
         const py::object stage = py::cast(TrainStage::kViews);
@@ -452,11 +453,14 @@ Returns:
         return summary;
       }, py::arg("dataset"), py::arg("objects") = py::none(), py::arg("views") = 36, py::arg("demo_stride") = 3,
       py::arg("demo_scale") = 1.0, py::arg("noisy") = true, py::arg("seed") = 1, py::arg("camera") = py::none(),
-      py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("progress") = py::none(), R"doc(
+      py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("progress") = py::none(),
+      py::arg("threads") = 0, R"doc(
 Append the paper's training set to ``dataset``: each object at ``views`` rotations (36 at 10°)
 rendered by the stereo camera, and teacher demonstrations at every ``demo_stride``-th view (12
 at 30°), DemoReference.VIEW. ``objects`` defaults to the six built-in training objects.
-``demo_scale`` scales the demonstrations per view (the objects' demos_per_view).
+``demo_scale`` scales the demonstrations per view (the objects' demos_per_view). ``threads``
+render and teach the views (0: one per core; 1: on the calling thread); the dataset is the
+same for any count.
 
 progress(stage, fraction) as for Context.train; raising cancels (the dataset is then
 unchanged) and is re-raised. Releases the GIL.

@@ -102,7 +102,8 @@ extern "C" {
  *      most_probable_class; grasp_orient_options.min_class_probability and the status
  *      GRASP_E_UNKNOWN_OBJECT; model file format 5).
  *   8: sim.h's grasp_sim_teacher_options.yaw_margin appended (demonstrations that hold with
- *      the object turned a few degrees) and GRASP_SIM_EXECUTE_STANDOFF. */
+ *      the object turned a few degrees) and GRASP_SIM_EXECUTE_STANDOFF;
+ *      grasp_sim_dataset_options.threads (and a reserved field) appended. */
 #define GRASP_API_MINOR 8
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded

@@ -573,8 +573,9 @@ GRASP_API int grasp_sim_teach(const grasp_sim_scene *scene,
 /* Training sets                                                                              */
 /* ------------------------------------------------------------------------------------------ */
 
-/* Progress of grasp_sim_generate_dataset: `done` of `total` views rendered. Return nonzero to
- * cancel. Called on the calling thread. */
+/* Progress of grasp_sim_generate_dataset: `done` of `total` views rendered (and taught, where
+ * demonstrated). Return nonzero to cancel. Called on the calling thread, never on one of the
+ * generation's worker threads. */
 typedef int (*grasp_sim_progress_fn)(uint32_t done, uint32_t total, void *user_data);
 
 typedef struct grasp_sim_dataset_options {
@@ -594,11 +595,18 @@ typedef struct grasp_sim_dataset_options {
   const grasp_sim_hand *hand;     /* NULL (default): GRASP_SIM_HAND_INIT */
   grasp_sim_progress_fn progress; /* optional */
   void *progress_user_data;
+  uint32_t threads;       /* threads rendering and teaching the views: 0 (default): one per
+                             core; 1: all on the calling thread. The dataset is the same for
+                             any count (each view's noise and demonstrations are seeded by the
+                             seed, the object and the view alone); `progress` is always called
+                             on the calling thread. Added in API minor 8: an older, shorter
+                             struct gets 0 */
+  uint32_t reserved;      /* must be 0 */
 } grasp_sim_dataset_options;
 
 #define GRASP_SIM_DATASET_OPTIONS_INIT                                                         \
   {sizeof(grasp_sim_dataset_options), 36u, 3u, 1u, {0.6, 0.0}, 1u, 1.0, NULL, NULL, NULL, NULL, \
-   NULL, NULL}
+   NULL, NULL, 0u, 0u}
 
 /* Set *options to GRASP_SIM_DATASET_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -682,6 +682,7 @@ GRASP_API int grasp_sim_generate_dataset(grasp_dataset* dataset, const grasp_sim
   const grasp_sim_dataset_options o =
       options ? read_versioned(options, kDefaultDatasetOptions, "options") : kDefaultDatasetOptions;
   grasp::require(o.noisy <= 1, "options->noisy must be 0 or 1");
+  require_reserved(o.reserved, "options");
   sim::TrainingSetOptions t;
   t.views = o.view_count;
   t.demo_stride = o.demo_stride;
@@ -693,6 +694,7 @@ GRASP_API int grasp_sim_generate_dataset(grasp_dataset* dataset, const grasp_sim
   t.camera = to_camera(o.camera ? o.camera : &kDefaultCamera);
   apply_scene_options(o.scene, &t.table, &t.arm);
   t.hand = to_hand(o.hand);
+  t.threads = o.threads;
   if (o.progress) {
     const grasp_sim_progress_fn fn = o.progress;
     void* user = o.progress_user_data;

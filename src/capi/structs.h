@@ -311,4 +311,6 @@ static_assert(offsetof(grasp_sim_dataset_options, scene) == 64);
 static_assert(offsetof(grasp_sim_dataset_options, hand) == 72);
 static_assert(offsetof(grasp_sim_dataset_options, progress) == 80);
 static_assert(offsetof(grasp_sim_dataset_options, progress_user_data) == 88);
-static_assert(sizeof(grasp_sim_dataset_options) == 96);
+static_assert(offsetof(grasp_sim_dataset_options, threads) == 96);
+static_assert(offsetof(grasp_sim_dataset_options, reserved) == 100);
+static_assert(sizeof(grasp_sim_dataset_options) == 104);

@@ -34,9 +34,15 @@ struct TrainingSetOptions {
   Table table;
   ArmPlacement arm = arm_preset("wam");  // the teacher approaches from the arm's side
   Hand hand;
-  // Called after each rendered view with (done, total); returning false cancels (kCancelled),
-  // leaving the dataset unchanged.
+  // Called on the calling thread after each finished view (rendered and, where demonstrated,
+  // taught) with (done, total); returning false cancels (kCancelled), leaving the dataset
+  // unchanged.
   std::function<bool(uint32_t, uint32_t)> progress;
+  // Threads rendering and teaching the views: 0, one per core (hardware_concurrency); 1, all
+  // on the calling thread. The result does not depend on it (each view's seeds derive from
+  // the seed, the object and the view alone). The teacher is most of the time: the YCB scans'
+  // training set, 7 objects, takes 96 s on one thread here.
+  uint32_t threads = 0;
 };
 
 struct TrainingSetSummary {

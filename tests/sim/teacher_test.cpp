@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <stdexcept>
+#include <thread>
 
 #include "core/error.h"
 #include "sim/mesh_io.h"
@@ -112,20 +115,76 @@ TEST(TrainingSet, ViewsAndDemonstrationsForEachObject) {
   EXPECT_EQ(ds.view(0).frame.rgb().size(), 640u * 480u * 3u);
 }
 
+TEST(TrainingSet, TheSameOnAnyNumberOfThreadsWithProgressOnTheCallingThread) {
+  std::vector<TrainingObject> objects = builtin_training_objects();
+  objects.resize(3);
+  TrainingSetOptions o;
+  o.views = 4;
+  o.demo_stride = 2;
+  o.demo_scale = 0.05;
+  const std::thread::id caller = std::this_thread::get_id();
+  Dataset serial, parallel;
+  std::vector<uint32_t> reported[2];
+  for (const uint32_t threads : {1u, 3u}) {
+    o.threads = threads;
+    std::vector<uint32_t>& seen = reported[threads == 3];
+    o.progress = [&](uint32_t done, uint32_t total) {
+      EXPECT_EQ(std::this_thread::get_id(), caller);
+      EXPECT_EQ(total, 12u);
+      seen.push_back(done);
+      return true;
+    };
+    generate_training_set(threads == 1 ? serial : parallel, objects, o);
+  }
+  for (const auto& r : reported) {  // each view reported once, in order
+    ASSERT_EQ(r.size(), 12u);
+    for (uint32_t i = 0; i < 12; ++i) EXPECT_EQ(r[i], i + 1);
+  }
+  ASSERT_EQ(serial.view_count(), parallel.view_count());
+  for (size_t i = 0; i < serial.view_count(); ++i) {
+    EXPECT_EQ(serial.view(i).class_id, parallel.view(i).class_id);
+    EXPECT_EQ(serial.view(i).alpha, parallel.view(i).alpha);
+    const std::vector<float>&a = serial.view(i).frame.xyz(), &b = parallel.view(i).frame.xyz();
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << "view " << i;  // NaN holes too
+  }
+  ASSERT_EQ(serial.demonstration_count(), parallel.demonstration_count());
+  ASSERT_GT(serial.demonstration_count(), 0u);
+  for (size_t i = 0; i < serial.demonstration_count(); ++i) {
+    EXPECT_EQ(serial.demonstration(i).class_id, parallel.demonstration(i).class_id);
+    EXPECT_EQ(serial.demonstration(i).pose, parallel.demonstration(i).pose) << "demonstration " << i;
+  }
+  // A progress callback that throws on the calling thread stops the workers; the error is
+  // re-raised and the dataset is unchanged.
+  o.threads = 2;
+  o.progress = [](uint32_t done, uint32_t) -> bool {
+    if (done == 2) throw std::runtime_error("progress failed");
+    return true;
+  };
+  Dataset untouched;
+  EXPECT_THROW(generate_training_set(untouched, objects, o), std::runtime_error);
+  EXPECT_EQ(untouched.view_count(), 0u);
+  EXPECT_EQ(untouched.demonstration_count(), 0u);
+}
+
 TEST(TrainingSet, CancellingLeavesTheDatasetUnchanged) {
   TrainingSetOptions o;
   o.views = 4;
   o.demo_scale = 0.05;
   o.progress = [](uint32_t done, uint32_t) { return done < 3; };
-  Dataset ds;
-  try {
-    generate_training_set(ds, builtin_training_objects(), o);
-    FAIL() << "not cancelled";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.status(), Status::kCancelled);
+  for (const uint32_t threads : {1u, 2u}) {
+    o.threads = threads;
+    Dataset ds;
+    try {
+      generate_training_set(ds, builtin_training_objects(), o);
+      FAIL() << "not cancelled";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), Status::kCancelled);
+      EXPECT_NE(std::string(e.what()).find("after 3 of 24 views"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(ds.view_count(), 0u);
+    EXPECT_EQ(ds.demonstration_count(), 0u);
   }
-  EXPECT_EQ(ds.view_count(), 0u);
-  EXPECT_EQ(ds.demonstration_count(), 0u);
 }
 
 }  // namespace
