@@ -13,6 +13,8 @@ option(GRASP_BUILD_PYTHON "Build the pybind11 module" ON)
 option(GRASP_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GRASP_WERROR "Treat compiler warnings as errors" ON)
 option(GRASP_BUILD_FUZZERS "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)
+# The physics judge (libgrasp_physics, MuJoCo): AUTO builds it when MuJoCo is found.
+set(GRASP_BUILD_PHYSICS AUTO CACHE STRING "Build libgrasp_physics (MuJoCo): ON, OFF or AUTO")
 set(GRASP_SANITIZE "" CACHE STRING "Sanitizer build: address, thread, undefined, or empty")
 set_property(CACHE GRASP_SANITIZE PROPERTY STRINGS "" address thread undefined)
 

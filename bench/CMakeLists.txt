@@ -49,3 +49,11 @@ if(PCL_FOUND)
   target_compile_definitions(grasp_pcl_compare PRIVATE GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   grasp_target_warnings(grasp_pcl_compare)
 endif()
+
+# grasp_physics_bench: the MuJoCo grasp trial (libgrasp_physics), when it is built.
+if(TARGET grasp_physics)
+  add_executable(grasp_physics_bench physics_bench.cpp)
+  target_link_libraries(grasp_physics_bench PRIVATE grasp_physics grasp benchmark::benchmark)
+  target_compile_definitions(grasp_physics_bench PRIVATE GRASP_BENCH_YCB_DIR="${PROJECT_SOURCE_DIR}/data/meshes/ycb")
+  grasp_target_warnings(grasp_physics_bench)
+endif()

@@ -137,3 +137,11 @@ endif()
 add_test(NAME grasp_bench_json
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_test.sh $<TARGET_FILE:grasp_tool> ${CMAKE_CURRENT_BINARY_DIR}/bench-scratch)
 set_tests_properties(grasp_bench_json PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
+
+# The physics judge (libgrasp_physics, MuJoCo) through its C ABI and libgrasp's.
+if(TARGET grasp_physics)
+  add_executable(physics_tests physics/physics_test.cpp)
+  target_link_libraries(physics_tests PRIVATE grasp_physics grasp GTest::gtest_main)
+  grasp_target_warnings(physics_tests)
+  gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics;capi")
+endif()

@@ -103,7 +103,8 @@ extern "C" {
  *      GRASP_E_UNKNOWN_OBJECT; model file format 5).
  *   8: sim.h's grasp_sim_teacher_options.yaw_margin appended (demonstrations that hold with
  *      the object turned a few degrees) and GRASP_SIM_EXECUTE_STANDOFF;
- *      grasp_sim_dataset_options.threads (and a reserved field) appended. */
+ *      grasp_sim_dataset_options.threads (and a reserved field) appended; grasp_sim_scene_object_mesh
+ *      and grasp_sim_scene_table (what the physics library, grasp/physics.h, builds from). */
 #define GRASP_API_MINOR 8
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded

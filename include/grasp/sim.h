@@ -267,6 +267,24 @@ GRASP_API int grasp_sim_scene_set_object(grasp_sim_scene *scene, const grasp_sim
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL), GRASP_E_NO_OBJECT (the scene has no object). */
 GRASP_API int grasp_sim_scene_object_pose(const grasp_sim_scene *scene, double out_pose[16]);
 
+/* The scene's object mesh, object frame, metres (API minor 8; what a physics engine or a
+ * viewer needs to build the object the renderer and the grasp check use): *out_vertices
+ * points to *out_vertex_count x 3 doubles (x, y, z per vertex), *out_triangles to
+ * *out_triangle_count x 3 vertex indices, counter-clockwise seen from outside for a mesh
+ * with outward normals. Both arrays are borrowed: valid until the scene's object is replaced
+ * or removed or the scene is destroyed; the scene is not modified. Any out pointer may be
+ * NULL.
+ * Errors: GRASP_E_INVALID_ARGUMENT (scene NULL), GRASP_E_NO_OBJECT (no object). */
+GRASP_API int grasp_sim_scene_object_mesh(const grasp_sim_scene *scene, const double **out_vertices,
+                                          uint32_t *out_vertex_count, const uint32_t **out_triangles,
+                                          uint32_t *out_triangle_count);
+
+/* The scene's table (API minor 8): the top's height (z, base frame), its centre (x, y) and
+ * its extent along x and y, metres. Any out pointer may be NULL.
+ * Errors: GRASP_E_INVALID_ARGUMENT (scene NULL). */
+GRASP_API int grasp_sim_scene_table(const grasp_sim_scene *scene, double *out_height,
+                                    double out_center[2], double out_size[2]);
+
 /* Replace the scene's camera (copied). Errors: GRASP_E_INVALID_ARGUMENT (NULL, invalid
  * intrinsics, size, depth range or a pose that is not a rigid transform), GRASP_E_VERSION. */
 GRASP_API int grasp_sim_scene_set_camera(grasp_sim_scene *scene, const grasp_sim_camera *camera);

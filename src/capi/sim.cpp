@@ -1,5 +1,7 @@
 // extern "C" shims of include/grasp/sim.h over grasp::sim (src/sim): argument checks,
 // struct conversions and the catch-all; no simulation logic.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -441,6 +443,33 @@ GRASP_API int grasp_sim_scene_object_pose(const grasp_sim_scene* scene, double o
   require_arg(out_pose, "out_pose");
   require_object(s);
   write_matrix(s.object_pose().matrix(), out_pose);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_scene_object_mesh(const grasp_sim_scene* scene, const double** out_vertices,
+                                          uint32_t* out_vertex_count, const uint32_t** out_triangles,
+                                          uint32_t* out_triangle_count) {
+  GRASP_CAPI_BEGIN
+  const sim::Scene& s = checked(scene);
+  require_object(s);
+  const sim::TriangleMesh& mesh = s.object().mesh;
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double) && sizeof(std::array<uint32_t, 3>) == 3 * sizeof(uint32_t));
+  if (out_vertices) *out_vertices = mesh.vertices.empty() ? nullptr : mesh.vertices.front().data();
+  if (out_vertex_count) *out_vertex_count = static_cast<uint32_t>(mesh.vertices.size());
+  if (out_triangles) *out_triangles = mesh.triangles.empty() ? nullptr : mesh.triangles.front().data();
+  if (out_triangle_count) *out_triangle_count = static_cast<uint32_t>(mesh.triangles.size());
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_scene_table(const grasp_sim_scene* scene, double* out_height, double out_center[2],
+                                    double out_size[2]) {
+  GRASP_CAPI_BEGIN
+  const sim::Scene& s = checked(scene);
+  if (out_height) *out_height = s.table.height;
+  if (out_center) std::copy(s.table.center.data(), s.table.center.data() + 2, out_center);
+  if (out_size) std::copy(s.table.size.data(), s.table.size.data() + 2, out_size);
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -1,0 +1,160 @@
+/* grasp/physics.h — end-to-end grasp trials in a physics engine (MuJoCo), libgrasp_physics.
+ *
+ * A judge that shares no assumption with the planner: the table, the scene's object (its mesh,
+ * the one the simulator renders; a rigid free body) and the hand as a MuJoCo model the library
+ * generates, and one trial of a planned tool pose as a robot would execute it:
+ *   1. the open hand starts `approach_back` behind the planned pose along its approach (tool
+ *      z) and moves in along it at `approach_speed`, stopping at its first contact with the
+ *      object (or the table), or `approach_overshoot` past the planned pose;
+ *   2. the fingers close, each pushed by `grip_force`, until they stop (at most `close_time`);
+ *   3. the hand lifts `lift` straight up at `lift_speed` and holds for `hold` seconds;
+ *   4. success: the object rose with the hand (by at least lift − max_slip) and moved less than
+ *      max_slip relative to the hand between the closed grip and the end.
+ * A trial is deterministic: the same model, object pose, tool pose and options give the same
+ * result, bit for bit, on one machine and build.
+ *
+ * libgrasp_physics.so.1 is a separate library, built when MuJoCo (Debian's libmujoco-dev) is
+ * found, so that libgrasp and its C ABI stay free of MuJoCo; it uses only libgrasp's public
+ * C ABI (grasp/sim.h) to read the scene.
+ *
+ * The model. Metres, kilograms, seconds, newtons; the base frame is MuJoCo's world frame,
+ * gravity −9.81 m/s² along z.
+ *   - The table: a static box, its top at the scene's table height.
+ *   - The object: the scene's mesh on a free joint, at the scene's object pose. It collides as
+ *     the convex hull of its vertices (MuJoCo's mesh collision), which fills a mug's handle
+ *     opening and a bowl's inside; mass = density × the volume the mesh's triangles enclose,
+ *     inertia that of the hull with that mass. A mesh whose triangles enclose a negative
+ *     volume (wound clockwise seen from outside: inverted normals) is refused.
+ *   - The hand (GRASP_PHYSICS_HAND_PARALLEL_JAW): the grasp_sim_hand geometry — the palm box
+ *     (1 kg) behind the palm face, two finger plates (0.05 kg) on slide joints along the
+ *     closing axis (tool y), open at ±max_aperture/2, each pushed by a motor of grip_force,
+ *     damped so that a free finger closes at 0.15 m/s (the BH8-280 closes its range in about
+ *     a second). Each plate's pad is four spheres at its corners standing 1 mm proud of it:
+ *     MuJoCo gives two convex geoms one contact point, about which a held box pivoted and
+ *     crept 1.5 cm in 1 s; with the pads it holds still (tests/physics). The hand is a free
+ *     body held at the arm's commanded pose (a mocap body) by a stiff weld — a
+ *     position-controlled arm far stronger than the object — so that it moves with a velocity
+ *     friction acts on (a mocap hand itself drags nothing by friction).
+ *   - Contacts: Coulomb friction μ = the hand's `friction` on every pair, torsional friction
+ *     0.005 m (a soft pad: condim 4), elliptic cones; solref 0.004 s (critically damped) and
+ *     solimp 0.95 0.99 1 mm — stiffer than MuJoCo's default 0.02 s, under which a 15 N grip
+ *     sank the plates 1 cm into a 0.17 kg box; 0.004 s is the stiffest MuJoCo keeps stable at
+ *     the 2 ms step (twice the step). Newton solver, 30 iterations, tolerance 1e-6.
+ * Every default below says where it comes from.
+ *
+ * Threading: a grasp_physics handle is not thread-safe; use one per thread. Handles on
+ * different threads are independent.
+ * Errors: as in grasp.h — a GRASP_E_* status, with grasp_physics_error_message() (this
+ * library's thread-local message) describing it; nothing is written on error. MuJoCo's fatal-error handler (mju_user_error), when the host has not
+ * set one, is set on the first grasp_physics_create to one that turns the error into
+ * GRASP_E_INTERNAL for the call, so that nothing exits the host process. */
+#ifndef GRASP_PHYSICS_H
+#define GRASP_PHYSICS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "grasp/grasp.h"
+#include "grasp/sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Version of this header's API (grows when functions or fields are appended). */
+#define GRASP_PHYSICS_API_MINOR 1
+
+/* The hand model. */
+#define GRASP_PHYSICS_HAND_PARALLEL_JAW 0u /* two plates, the grasp_sim_hand geometry */
+
+typedef struct grasp_physics_options {
+  uint32_t struct_size;        /* sizeof(grasp_physics_options) */
+  uint32_t hand_model;         /* GRASP_PHYSICS_HAND_PARALLEL_JAW (default) */
+  const grasp_sim_hand *hand;  /* geometry and μ; NULL (default): GRASP_SIM_HAND_INIT (the
+                                  BH8-280 as a parallel jaw, μ 0.5); copied */
+  double grip_force;           /* N pushing each finger closed; default 15 (the BH8-282's
+                                  rated active fingertip force, Barrett's data sheet) */
+  double density;              /* kg/m³ of the object (uniform, filling the volume its mesh
+                                  encloses); default 400, an assumed bulk density of packaged
+                                  groceries, not yet checked against measured masses */
+  double timestep;             /* s, (0, 0.01]; default 0.002 (MuJoCo's default) */
+  double approach_back;        /* m behind the planned pose the hand starts; default 0.10 */
+  double approach_overshoot;   /* m past the planned pose the hand may go; default 0.05 */
+  double approach_speed;       /* m/s; default 0.25 */
+  double close_time;           /* s the fingers get to close; default 0.5 */
+  double lift;                 /* m; default 0.10 */
+  double lift_speed;           /* m/s; default 0.20 */
+  double hold;                 /* s held after the lift; default 1.0 */
+  double max_slip;             /* m; default 0.02 */
+} grasp_physics_options;
+
+#define GRASP_PHYSICS_OPTIONS_INIT                                                             \
+  {sizeof(grasp_physics_options), GRASP_PHYSICS_HAND_PARALLEL_JAW, NULL, 15.0, 400.0, 0.002,  \
+   0.10, 0.05, 0.25, 0.5, 0.10, 0.20, 1.0, 0.02}
+
+/* Why a trial failed (grasp_physics_result.reason). */
+#define GRASP_PHYSICS_OK 0          /* the object rose with the hand and held */
+#define GRASP_PHYSICS_NO_CONTACT 1  /* the approach met nothing and the fingers closed on air */
+#define GRASP_PHYSICS_DROPPED 2     /* the object did not rise with the hand */
+#define GRASP_PHYSICS_SLIPPED 3     /* it rose but moved max_slip or more in the hand */
+#define GRASP_PHYSICS_UNSTABLE 4    /* the simulation diverged (a state not finite) */
+
+/* Symbolic name of a reason ("ok", "no_contact", ...); "unknown" otherwise. Static. */
+GRASP_API const char *grasp_physics_reason_name(int reason);
+
+typedef struct grasp_physics_result {
+  uint32_t struct_size;   /* sizeof(grasp_physics_result), set by the caller */
+  int reason;             /* GRASP_PHYSICS_* */
+  double rise;            /* m the object's centre of mass rose, start to end */
+  double slip;            /* m the object moved relative to the hand, grip closed to end */
+  double approach_travel; /* m the hand moved in before it stopped */
+  double opening;         /* m between the finger plates' inner faces when closed */
+  double mass;            /* kg of the object */
+  uint32_t steps;         /* simulation steps taken */
+  uint32_t touched;       /* 1 when the approach stopped at a contact */
+  char message[192];      /* one line, NUL-terminated; "" on success */
+} grasp_physics_result;
+
+#define GRASP_PHYSICS_RESULT_INIT {sizeof(grasp_physics_result), 0, 0, 0, 0, 0, 0, 0u, 0u, {0}}
+
+typedef struct grasp_physics grasp_physics;
+
+/* Create a physics judge for trials with `options` (NULL: defaults; copied). The model is
+ * built on the first trial with a scene and rebuilt only when the scene's object mesh or
+ * table changes. The caller owns *out (grasp_physics_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT (out NULL, an option out of range, an invalid hand),
+ *         GRASP_E_VERSION (struct_size), GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_physics_create(grasp_physics **out, const grasp_physics_options *options);
+
+/* Release a judge. NULL is a no-op. */
+GRASP_API void grasp_physics_destroy(grasp_physics *physics);
+
+/* One trial of `tool_pose` (4x4 row-major, base frame, the tool frame of grasp.h: z the
+ * approach, y the closing axis, origin at the palm face's centre) on `scene`'s object at the
+ * scene's object pose. The scene is read, not modified. *out is written on GRASP_OK (a failed
+ * grasp is GRASP_OK with out->reason set).
+ * Cost: about 1,200 steps of timestep with the defaults (bench/physics_bench.cpp measures a
+ * trial); building the model for a new object takes longer (its convex hull, MuJoCo's data).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, a pose that is not rigid, an object mesh with
+ *         inverted triangles or no volume; the message says which), GRASP_E_NO_OBJECT (no
+ *         object in the scene), GRASP_E_VERSION, GRASP_E_INTERNAL (MuJoCo refused the
+ *         model or failed; its message included). */
+GRASP_API int grasp_physics_trial(grasp_physics *physics, const grasp_sim_scene *scene,
+                                  const double tool_pose[16], grasp_physics_result *out);
+
+/* Write the model for `scene` as the trials use it — an MJCF file (MuJoCo XML, the object's
+ * mesh inline) that MuJoCo's own `simulate` viewer opens, with the object and the hand at the
+ * origin (a trial sets their poses) — to `path`, atomically (a failed write leaves no file).
+ * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_NO_OBJECT, GRASP_E_IO. */
+GRASP_API int grasp_physics_save_mjcf(grasp_physics *physics, const grasp_sim_scene *scene,
+                                      const char *path);
+
+/* The calling thread's message for the last failed grasp_physics_* call ("" if none); valid
+ * until that thread's next grasp_physics_* call. */
+GRASP_API const char *grasp_physics_error_message(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GRASP_PHYSICS_H */

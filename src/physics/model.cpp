@@ -1,0 +1,167 @@
+// The trial model as MJCF text: table, object, parallel-jaw hand (physics.h, grasp/physics.h).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <sstream>
+
+#include "physics/physics.h"
+
+namespace grasp::physics {
+
+void fail(int status, const std::string& message) { throw Failure{status, message}; }
+
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc != GRASP_OK) fail(rc, std::string(what) + ": " + grasp_error_message());
+}
+
+void require_range(double v, double lo, double hi, const char* name, bool open_low = true) {
+  const bool ok = std::isfinite(v) && (open_low ? v > lo : v >= lo) && v <= hi;
+  if (!ok) {
+    std::ostringstream m;
+    m << "options->" << name << " must be in " << (open_low ? "(" : "[") << lo << ", " << hi << "] (got " << v << ")";
+    fail(GRASP_E_INVALID_ARGUMENT, m.str());
+  }
+}
+
+}  // namespace
+
+SceneGeometry read_scene(const grasp_sim_scene* scene) {
+  if (!scene) fail(GRASP_E_INVALID_ARGUMENT, "scene is NULL");
+  const double* v = nullptr;
+  const uint32_t* t = nullptr;
+  uint32_t nv = 0, nt = 0;
+  check(grasp_sim_scene_object_mesh(scene, &v, &nv, &t, &nt), "the scene's object");
+  SceneGeometry g;
+  g.vertices.resize(nv);
+  for (uint32_t i = 0; i < nv; ++i) g.vertices[i] = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  g.triangles.resize(nt);
+  for (uint32_t i = 0; i < nt; ++i) g.triangles[i] = {t[3 * i], t[3 * i + 1], t[3 * i + 2]};
+  check(grasp_sim_scene_table(scene, &g.table_height, g.table_center.data(), g.table_size.data()), "the scene's table");
+  if (nt < 4 || nv < 4) fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has fewer than 4 triangles: no volume to simulate");
+  return g;
+}
+
+double enclosed_volume(const SceneGeometry& g) {
+  // Divergence theorem over the triangles, about the vertices' mean (less cancellation).
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : g.vertices) c += p;
+  c /= double(g.vertices.size());
+  double six_v = 0;
+  for (const auto& t : g.triangles) {
+    const Eigen::Vector3d a = g.vertices[t[0]] - c, b = g.vertices[t[1]] - c, d = g.vertices[t[2]] - c;
+    six_v += a.dot(b.cross(d));
+  }
+  return six_v / 6;
+}
+
+Options checked_options(const grasp_physics_options* options) {
+  static const grasp_physics_options kDefaults = GRASP_PHYSICS_OPTIONS_INIT;
+  Options out{kDefaults, {}};
+  if (options) {
+    if (options->struct_size < offsetof(grasp_physics_options, max_slip) + sizeof(double) ||
+        options->struct_size > sizeof(grasp_physics_options))
+      fail(GRASP_E_VERSION, "options->struct_size " + std::to_string(options->struct_size) + " is not one this library knows (" +
+                                std::to_string(sizeof(grasp_physics_options)) + ")");
+    out.o = *options;
+  }
+  const grasp_physics_options& o = out.o;
+  if (o.hand_model != GRASP_PHYSICS_HAND_PARALLEL_JAW)
+    fail(GRASP_E_INVALID_ARGUMENT, "options->hand_model " + std::to_string(o.hand_model) + " is not a known hand model");
+  require_range(o.grip_force, 0, 1000, "grip_force");
+  require_range(o.density, 1, 25000, "density");
+  require_range(o.timestep, 0, 0.01, "timestep");
+  require_range(o.approach_back, 0, 1, "approach_back", false);
+  require_range(o.approach_overshoot, 0, 1, "approach_overshoot", false);
+  require_range(o.approach_speed, 0, 5, "approach_speed");
+  require_range(o.close_time, 0, 10, "close_time");
+  require_range(o.lift, 0, 1, "lift");
+  require_range(o.lift_speed, 0, 5, "lift_speed");
+  require_range(o.hold, 0, 60, "hold", false);
+  require_range(o.max_slip, 0, 1, "max_slip");
+  out.hand = grasp_sim_hand GRASP_SIM_HAND_INIT;
+  if (o.hand) {
+    check(grasp_sim_hand_init(&out.hand, sizeof out.hand), "hand");
+    const uint32_t size = o.hand->struct_size;
+    if (size < 8 || size > sizeof(grasp_sim_hand)) fail(GRASP_E_VERSION, "options->hand->struct_size is not one this library knows");
+    std::memcpy(&out.hand, o.hand, size);
+    out.hand.struct_size = sizeof(grasp_sim_hand);
+  }
+  const grasp_sim_hand& h = out.hand;
+  for (const double v : {h.max_aperture, h.finger_length, h.finger_width, h.finger_thickness, h.palm_width, h.palm_depth})
+    if (!(std::isfinite(v) && v > 0 && v < 1)) fail(GRASP_E_INVALID_ARGUMENT, "options->hand: a dimension is not in (0, 1) m");
+  if (!(std::isfinite(h.friction) && h.friction > 0 && h.friction <= 5))
+    fail(GRASP_E_INVALID_ARGUMENT, "options->hand->friction must be in (0, 5]");
+  out.o.hand = nullptr;  // copied into out.hand
+  return out;
+}
+
+std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass) {
+  const grasp_sim_hand& h = opt.hand;
+  const grasp_physics_options& o = opt.o;
+  std::ostringstream x;
+  x.precision(17);
+  const double a2 = h.max_aperture / 2, t2 = h.finger_thickness / 2, L2 = h.finger_length / 2;
+  // A free finger closes at 0.15 m/s under grip_force (the BH8-280 closes its range in about
+  // a second): joint damping grip_force / 0.15.
+  const double damping = o.grip_force / 0.15;
+  x << "<mujoco model=\"grasp_trial\">\n"
+    << "  <compiler angle=\"radian\"/>\n"
+    << "  <option timestep=\"" << o.timestep << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"1\" noslip_iterations=\"0\" iterations=\"30\" tolerance=\"1e-6\"/>\n"
+    << "  <size njmax=\"3000\" nconmax=\"600\"/>\n"
+    << "  <default>\n"
+    << "    <geom condim=\"4\" friction=\"" << h.friction << " 0.005 0.0001\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/>\n"
+    << "  </default>\n"
+    << "  <asset>\n    <mesh name=\"object\" vertex=\"";
+  for (size_t i = 0; i < g.vertices.size(); ++i)
+    x << (i ? " " : "") << g.vertices[i].x() << ' ' << g.vertices[i].y() << ' ' << g.vertices[i].z();
+  // Vertices only: MuJoCo collides a mesh as its convex hull anyway, and builds the hull (and
+  // the inertia, for the mass given) from them; scans' faces are not consistently oriented
+  // (MuJoCo refuses the YCB mug's with faces).
+  x << "\"/>\n  </asset>\n"
+    << "  <worldbody>\n"
+    << "    <geom name=\"table\" type=\"box\" pos=\"" << g.table_center.x() << ' ' << g.table_center.y() << ' '
+    << g.table_height - 0.025 << "\" size=\"" << g.table_size.x() / 2 << ' ' << g.table_size.y() / 2 << " 0.025\"/>\n"
+    << "    <body name=\"object\">\n"
+    << "      <freejoint name=\"object\"/>\n"
+    << "      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"" << mass << "\"/>\n"
+    << "    </body>\n"
+    << "    <body name=\"target\" mocap=\"true\"/>\n"
+    << "    <body name=\"hand\">\n"
+    << "      <freejoint name=\"hand\"/>\n"
+    << "      <geom name=\"palm\" type=\"box\" mass=\"1\" pos=\"0 0 " << -h.palm_depth / 2 << "\" size=\"" << h.palm_width / 2
+    << ' ' << a2 + 2 * t2 << ' ' << h.palm_depth / 2 << "\"/>\n";
+  for (const int side : {+1, -1}) {
+    const char* name = side > 0 ? "finger_pos" : "finger_neg";
+    x << "      <body name=\"" << name << "\">\n"
+      << "        <joint name=\"" << name << "\" type=\"slide\" axis=\"0 " << -side << " 0\" limited=\"true\" range=\"0 " << a2
+      << "\" damping=\"" << damping << "\"/>\n"
+      << "        <geom name=\"" << name << "\" type=\"box\" mass=\"0.05\" pos=\"0 " << side * (a2 + t2) << ' ' << L2
+      << "\" size=\"" << h.finger_width / 2 << ' ' << t2 << ' ' << L2 << "\"/>\n";
+    // The pad: MuJoCo gives a pair of convex geoms one contact point, about which a held
+    // object pivots and creeps; four spheres at the pad's corners, standing 1 mm proud of the
+    // plate, make the contact a patch.
+    const double r = std::min(0.004, h.finger_width / 4);
+    for (const double px : {-h.finger_width / 2 + r, h.finger_width / 2 - r})
+      for (const double pz : {0.15 * h.finger_length, 0.85 * h.finger_length})
+        x << "        <geom type=\"sphere\" mass=\"0.001\" size=\"" << r << "\" pos=\"" << px << ' '
+          << side * (a2 + r - 0.001) << ' ' << pz << "\"/>\n";
+    x << "      </body>\n";
+  }
+  x << "    </body>\n  </worldbody>\n"
+    << "  <actuator>\n";
+  for (const char* name : {"finger_pos", "finger_neg"})
+    x << "    <motor name=\"" << name << "\" joint=\"" << name << "\" ctrllimited=\"true\" ctrlrange=\"-1 1\" gear=\""
+      << o.grip_force << "\"/>\n";
+  x << "  </actuator>\n"
+    // The arm: the hand held at the target's pose by a stiff weld (a position-controlled arm
+    // far stronger than the object), so that it moves with a velocity friction acts on.
+    << "  <equality>\n    <weld body1=\"target\" body2=\"hand\" relpose=\"0 0 0 1 0 0 0\" solref=\"0.004 1\"/>\n  </equality>\n"
+    << "  <contact>\n    <exclude body1=\"hand\" body2=\"finger_pos\"/>\n    <exclude body1=\"hand\" body2=\"finger_neg\"/>\n"
+    << "  </contact>\n</mujoco>\n";
+  return x.str();
+}
+
+}  // namespace grasp::physics

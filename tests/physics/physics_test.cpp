@@ -1,0 +1,207 @@
+// libgrasp_physics through its C ABI (grasp/physics.h) and libgrasp's: trials in MuJoCo that
+// must hold, that must fail, determinism, and refused input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "grasp/physics.h"
+
+namespace {
+
+struct ObjectDeleter {
+  void operator()(grasp_sim_object* o) const { grasp_sim_object_destroy(o); }
+};
+struct SceneDeleter {
+  void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
+};
+struct PhysicsDeleter {
+  void operator()(grasp_physics* p) const { grasp_physics_destroy(p); }
+};
+using ObjectPtr = std::unique_ptr<grasp_sim_object, ObjectDeleter>;
+using ScenePtr = std::unique_ptr<grasp_sim_scene, SceneDeleter>;
+using PhysicsPtr = std::unique_ptr<grasp_physics, PhysicsDeleter>;
+
+// A box sx × sy × sz standing on z = 0, centred on the origin in x–y, triangles wound
+// counter-clockwise seen from outside (or clockwise: `inverted`).
+ObjectPtr box(double sx, double sy, double sz, bool inverted = false) {
+  std::vector<double> v;
+  for (int i = 0; i < 8; ++i) {
+    v.push_back((i & 1 ? 0.5 : -0.5) * sx);
+    v.push_back((i & 2 ? 0.5 : -0.5) * sy);
+    v.push_back(i & 4 ? sz : 0.0);
+  }
+  // Outward faces: -z, +z, -y, +y, -x, +x.
+  std::vector<uint32_t> t = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                             2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+  if (inverted)
+    for (size_t i = 0; i < t.size(); i += 3) std::swap(t[i + 1], t[i + 2]);
+  grasp_sim_object* o = nullptr;
+  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "box", v.data(), 8, t.data(), 12), GRASP_OK) << grasp_error_message();
+  return ObjectPtr(o);
+}
+
+ScenePtr scene_with(const grasp_sim_object* o) {
+  grasp_sim_scene* s = nullptr;
+  EXPECT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK) << grasp_error_message();
+  EXPECT_EQ(grasp_sim_scene_set_object(s, o, 0.6, 0.0, 0.0), GRASP_OK) << grasp_error_message();
+  return ScenePtr(s);
+}
+
+PhysicsPtr judge(const grasp_physics_options* o = nullptr) {
+  grasp_physics* p = nullptr;
+  EXPECT_EQ(grasp_physics_create(&p, o), GRASP_OK) << grasp_physics_error_message();
+  return PhysicsPtr(p);
+}
+
+// A side grasp: the hand coming in along +x (the tool's z) toward the object at (0.6, y), the
+// closing axis along the base's y, the palm face `back` metres before x = 0.6 − depth/2, at
+// height z.
+void side_pose(double depth, double y, double z, double back, double out[16]) {
+  // tool x = y × z = (0,1,0) × (1,0,0) = (0,0,−1).
+  const double m[16] = {0, 0, 1, 0.6 - depth / 2 - back,  //
+                        0, 1, 0, y,                       //
+                        -1, 0, 0, z,                      //
+                        0, 0, 0, 1};
+  std::memcpy(out, m, sizeof m);
+}
+
+grasp_physics_result run(grasp_physics* p, const grasp_sim_scene* s, const double pose[16]) {
+  grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
+  EXPECT_EQ(grasp_physics_trial(p, s, pose, &r), GRASP_OK) << grasp_physics_error_message();
+  return r;
+}
+
+}  // namespace
+
+TEST(Physics, ABoxSquarelyBetweenTheJawsIsLiftedAndHeld) {
+  auto b = box(0.06, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  auto p = judge();
+  double pose[16];
+  side_pose(0.06, 0.0, 0.06, 0.01, pose);
+  const grasp_physics_result r = run(p.get(), s.get(), pose);
+  EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << r.message;
+  EXPECT_EQ(r.touched, 1u);
+  EXPECT_GT(r.rise, 0.08);
+  EXPECT_LT(r.slip, 0.02);
+  EXPECT_NEAR(r.opening, 0.06, 0.005);  // the plates closed on the box's 6 cm
+  EXPECT_NEAR(r.mass, 400 * 0.06 * 0.06 * 0.12, 1e-9);
+  EXPECT_STREQ(r.message, "");
+}
+
+TEST(Physics, ClosingOnAirBesideTheBoxFails) {
+  auto b = box(0.06, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  auto p = judge();
+  double pose[16];
+  side_pose(0.06, 0.20, 0.06, 0.01, pose);  // 20 cm to the side: the hand passes it
+  const grasp_physics_result r = run(p.get(), s.get(), pose);
+  EXPECT_EQ(r.reason, GRASP_PHYSICS_NO_CONTACT) << r.message;
+  EXPECT_EQ(r.touched, 0u);
+  EXPECT_LT(std::abs(r.rise), 0.005);
+  EXPECT_STREQ(grasp_physics_reason_name(r.reason), "no_contact");
+}
+
+TEST(Physics, AGraspAcrossASideWiderThanTheApertureFails) {
+  auto b = box(0.06, 0.20, 0.12);  // 20 cm across the closing axis; the hand opens 15 cm
+  auto s = scene_with(b.get());
+  auto p = judge();
+  double pose[16];
+  side_pose(0.06, 0.0, 0.06, 0.01, pose);
+  const grasp_physics_result r = run(p.get(), s.get(), pose);
+  EXPECT_NE(r.reason, GRASP_PHYSICS_OK) << r.message;
+  EXPECT_LT(r.rise, 0.05);
+}
+
+TEST(Physics, TheSameTrialGivesTheSameResultAndAWeakGripDropsAHeavyBox) {
+  auto b = box(0.06, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  auto p = judge();
+  double pose[16];
+  side_pose(0.06, 0.005, 0.07, 0.02, pose);
+  const grasp_physics_result a = run(p.get(), s.get(), pose), c = run(p.get(), s.get(), pose);
+  EXPECT_EQ(std::memcmp(&a, &c, sizeof a), 0);
+  auto fresh = judge();
+  const grasp_physics_result d = run(fresh.get(), s.get(), pose);
+  EXPECT_EQ(std::memcmp(&a, &d, sizeof a), 0);
+  // 0.17 kg at μ 0.5 needs 1.7 N per finger; 0.5 N cannot hold it.
+  grasp_physics_options weak = GRASP_PHYSICS_OPTIONS_INIT;
+  weak.grip_force = 0.5;
+  auto w = judge(&weak);
+  const grasp_physics_result e = run(w.get(), s.get(), pose);
+  EXPECT_TRUE(e.reason == GRASP_PHYSICS_DROPPED || e.reason == GRASP_PHYSICS_SLIPPED) << e.message;
+}
+
+TEST(Physics, RefusesInvertedMeshesBadPosesAndBadOptions) {
+  auto inverted = box(0.06, 0.06, 0.12, true);
+  auto s = scene_with(inverted.get());
+  auto p = judge();
+  double pose[16];
+  side_pose(0.06, 0.0, 0.06, 0.01, pose);
+  grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
+  r.rise = 42;
+  EXPECT_EQ(grasp_physics_trial(p.get(), s.get(), pose, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("inverted normals"), std::string::npos)
+      << grasp_physics_error_message();
+  EXPECT_EQ(r.rise, 42);  // untouched
+
+  auto b = box(0.06, 0.06, 0.12);
+  auto good = scene_with(b.get());
+  double skew[16];
+  std::memcpy(skew, pose, sizeof skew);
+  skew[0] = 2;  // not a rotation
+  EXPECT_EQ(grasp_physics_trial(p.get(), good.get(), skew, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("tool_pose"), std::string::npos);
+  EXPECT_EQ(grasp_physics_trial(p.get(), good.get(), nullptr, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_trial(p.get(), nullptr, pose, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_trial(nullptr, good.get(), pose, &r), GRASP_E_INVALID_ARGUMENT);
+  grasp_sim_scene* empty = nullptr;
+  ASSERT_EQ(grasp_sim_scene_create(&empty, nullptr), GRASP_OK);
+  ScenePtr empty_owner(empty);
+  EXPECT_EQ(grasp_physics_trial(p.get(), empty, pose, &r), GRASP_E_NO_OBJECT);
+  grasp_physics_result small = GRASP_PHYSICS_RESULT_INIT;
+  small.struct_size = 8;
+  EXPECT_EQ(grasp_physics_trial(p.get(), good.get(), pose, &small), GRASP_E_VERSION);
+
+  const struct {
+    const char* field;
+    void (*set)(grasp_physics_options&);
+  } bad[] = {
+      {"timestep", [](grasp_physics_options& o) { o.timestep = 0; }},
+      {"timestep", [](grasp_physics_options& o) { o.timestep = NAN; }},
+      {"grip_force", [](grasp_physics_options& o) { o.grip_force = -1; }},
+      {"density", [](grasp_physics_options& o) { o.density = 0; }},
+      {"hold", [](grasp_physics_options& o) { o.hold = -1; }},
+      {"hand_model", [](grasp_physics_options& o) { o.hand_model = 7; }},
+  };
+  for (const auto& b2 : bad) {
+    grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+    b2.set(o);
+    grasp_physics* out = reinterpret_cast<grasp_physics*>(&o);
+    EXPECT_EQ(grasp_physics_create(&out, &o), GRASP_E_INVALID_ARGUMENT) << b2.field;
+    EXPECT_NE(std::string(grasp_physics_error_message()).find(b2.field), std::string::npos) << grasp_physics_error_message();
+    EXPECT_EQ(out, reinterpret_cast<grasp_physics*>(&o));  // untouched
+  }
+}
+
+TEST(Physics, WritesTheTrialModelAsMjcf) {
+  auto b = box(0.06, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  auto p = judge();
+  const std::string path = ::testing::TempDir() + "grasp_physics_trial.xml";
+  ASSERT_EQ(grasp_physics_save_mjcf(p.get(), s.get(), path.c_str()), GRASP_OK) << grasp_physics_error_message();
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_NE(text.str().find("<mujoco model=\"grasp_trial\">"), std::string::npos);
+  EXPECT_NE(text.str().find("name=\"finger_pos\""), std::string::npos);
+  std::remove(path.c_str());
+  EXPECT_EQ(grasp_physics_save_mjcf(p.get(), s.get(), "/nonexistent-dir/x.xml"), GRASP_E_IO);
+}
