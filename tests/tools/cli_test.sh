@@ -320,6 +320,42 @@ done
 [ -s "$T/demo/report.md" ] || { echo "FAIL: no report.md" >&2; failures=$((failures + 1)); }
 grep -q '"fit_check": true' "$T/demo/results.json" || { echo "FAIL: the demo ran without the fit check" >&2; failures=$((failures + 1)); }
 grep -q 'fit check for the simulated hand' "$T/demo/report.md" || { echo "FAIL: report.md does not say the fit check ran" >&2; failures=$((failures + 1)); }
+# The judges: with libgrasp_physics (MuJoCo) built, every executed grasp is also tried in
+# MuJoCo and the report gives its verdicts beside the check's with their agreement; without
+# it the report says so. --judge geometric runs the check alone.
+/usr/bin/python3 - "$T/demo/results.json" <<'PYEOF' ||
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["judge"] in ("physics", "geometric (built without MuJoCo)"), r["judge"]
+for s in ("trained", "similar_novel", "completely_novel"):
+    e = r["grasp_success"][s]
+    if r["judge"] != "physics":
+        assert "physics" not in e
+        continue
+    p = e["physics"]
+    a = p["agreement"]
+    assert sum(a.values()) == e["trials"] == p["trials"], (s, a)
+    assert a["both_hold"] + a["geometric_only"] == e["successes"], (s, a)
+    assert a["both_hold"] + a["physics_only"] == p["successes"], (s, a)
+    assert sum(p["failures"].values()) == p["trials"] - p["successes"], (s, p["failures"])
+    assert sum(p["per_object_successes"].values()) == p["successes"]
+PYEOF
+  { echo "FAIL: the physics judge's figures in results.json" >&2; failures=$((failures + 1)); }
+if grep -q '"judge": "physics"' "$T/demo/results.json"; then
+  grep -q "## 5b. End-to-end grasps judged in physics" "$T/demo/report.md" && grep -q "| trained | " "$T/demo/report.md" &&
+    grep -q "grasp success in physics, trained objects" "$T/demo/report.md" ||
+    { echo "FAIL: report.md lacks the physics table" >&2; failures=$((failures + 1)); }
+  expect 0 "$G" demo --quick --judge geometric --out "$T/demo_geo" --json
+  grep -q '"judge": "geometric"' "$T/demo_geo/results.json" && ! grep -q '"agreement"' "$T/demo_geo/results.json" &&
+    grep -q "Not judged in physics (\`--judge geometric\`)" "$T/demo_geo/report.md" ||
+    { echo "FAIL: --judge geometric" >&2; failures=$((failures + 1)); }
+else
+  grep -q "built without libgrasp_physics" "$T/demo/report.md" || { echo "FAIL: report.md does not say there is no physics judge" >&2; failures=$((failures + 1)); }
+  expect 2 "$G" demo --judge physics
+  reason "without the physics judge"
+fi
+expect 2 "$G" demo --judge dice
+reason "physics or geometric"
 expect 2 "$G" demo --train a,b  # --train needs --mesh-dir
 reason "need --mesh-dir"
 expect 2 "$G" demo --grasp-trials 0

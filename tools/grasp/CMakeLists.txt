@@ -10,3 +10,8 @@ target_include_directories(grasp_tool SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(grasp_tool PRIVATE ${PROJECT_SOURCE_DIR}/src)
 grasp_target_warnings(grasp_tool)
 install(TARGETS grasp_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# grasp demo --judge physics: the MuJoCo judge, through libgrasp_physics's C ABI, when it is built.
+if(TARGET grasp_physics)
+  target_link_libraries(grasp_tool PRIVATE grasp_physics)
+  target_compile_definitions(grasp_tool PRIVATE GRASP_TOOL_HAVE_PHYSICS)
+endif()

@@ -15,6 +15,9 @@
 
 #include "cli.h"
 #include "core/paper.h"
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+#include "grasp/physics.h"
+#endif
 #include "figures.h"
 #include "report.h"
 #include "sim_objects.h"
@@ -268,8 +271,17 @@ const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_
                               "too_thin", "friction_cone"};
 
 // What `grasp demo` was asked to do.
+// The judges of end-to-end grasps: the geometric grasp check always; MuJoCo beside it with
+// --judge physics (the default when the tool is built with libgrasp_physics).
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+constexpr bool kHavePhysics = true;
+#else
+constexpr bool kHavePhysics = false;
+#endif
+
 struct DemoOptions {
   bool quick = false, fit_check = true, json = false;
+  bool physics = kHavePhysics;  // --judge physics: every executed grasp also tried in MuJoCo
   int grasp_trials = 10;
   std::string out, arm_name, sim_arm;
   std::string mesh_dir, train, novel;  // mesh_dir "": the built-in objects
@@ -407,6 +419,8 @@ struct Trial {
   bool out_of_view = false;  // fewer than kInView of the object's pixels measured
   double p_g[3] = {0, 0, 0};
   uint32_t pixel = 0;
+  int physics = -1;  // GRASP_PHYSICS_* of the MuJoCo trial; -1: not tried (no physics, not oriented, unreachable)
+  std::string physics_message;
 };
 
 // Runs trials in one simulated scene with the trained model and the simulated arm: render,
@@ -423,6 +437,14 @@ class TrialRunner {
     check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
     arm_.reset(arm_raw);
     check(grasp_sim_scene_get_camera(world_.scene(), &camera_), "camera");
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+    if (opt.physics) {
+      grasp_physics* p = nullptr;
+      if (grasp_physics_create(&p, nullptr) != GRASP_OK)
+        throw Failure(std::string("cannot create the physics judge: ") + grasp_physics_error_message());
+      physics_.reset(p);
+    }
+#endif
   }
 
   // The object at (x, y) m turned by theta rad. `execute`: with IK, executed and checked.
@@ -481,6 +503,16 @@ class TrialRunner {
       if (g.reason != GRASP_SIM_GRASP_OK) t.failure = g.message;
     }
     if (t.ik != GRASP_OK && t.failure.empty()) t.failure = "unreachable for the arm";
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+    // The same planned pose in MuJoCo, executed as the trial does (its own guarded approach).
+    if (physics_ && t.ik == GRASP_OK) {
+      grasp_physics_result pr = GRASP_PHYSICS_RESULT_INIT;
+      if (grasp_physics_trial(physics_.get(), world_.scene(), r.pose, &pr) != GRASP_OK)
+        throw Failure(std::string("physics trial: ") + grasp_physics_error_message());
+      t.physics = pr.reason;
+      t.physics_message = pr.message;
+    }
+#endif
     if (!snapshot_name.empty()) keep_snapshot(snapshot_name, t, r.pose);
     return t;
   }
@@ -502,6 +534,11 @@ class TrialRunner {
   }
 
   size_t redrawn() const { return redrawn_; }
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  bool judges_physics() const { return physics_ != nullptr; }
+#else
+  bool judges_physics() const { return false; }
+#endif
   const Timings& timings() const { return timings_; }
   const std::vector<Snapshot>& snapshots() const { return snapshots_; }
   uint32_t image_width() const { return world_.width(); }
@@ -530,6 +567,12 @@ class TrialRunner {
   Arm arm_;
   Lcg rng_;
   grasp_sim_camera camera_ = GRASP_SIM_CAMERA_INIT;
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  struct PhysicsDeleter {
+    void operator()(grasp_physics* p) const { grasp_physics_destroy(p); }
+  };
+  std::unique_ptr<grasp_physics, PhysicsDeleter> physics_;
+#endif
   // The hand the grasps are executed and checked with (NULL in the grasp_sim_* calls).
   const grasp_sim_hand hand_ = GRASP_SIM_HAND_INIT;
   Timings timings_;
@@ -599,6 +642,15 @@ void novel_objects(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& 
                               {"paper_association_accuracy", paper::kNovelAssociation}};
 }
 
+// The name of a MuJoCo trial's reason (GRASP_PHYSICS_*).
+std::string physics_reason(int reason) {
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  return grasp_physics_reason_name(reason);
+#else
+  return "reason " + std::to_string(reason);
+#endif
+}
+
 // End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
 // angles at (0.6, 0) m: success rate, failures by reason and every failed trial.
 nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_sim_object*>& objects,
@@ -607,8 +659,16 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
   std::map<std::string, int> failures;
   nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
   nlohmann::json per = nlohmann::json::object(), per_held = nlohmann::json::object();
+  // MuJoCo's verdicts (when it judges): successes, failures by reason, per object, and the
+  // agreement with the geometric check over every trial (a trial not executed fails both).
+  bool physics = false;
+  size_t phys_ok = 0;
+  std::map<std::string, int> phys_failures;
+  nlohmann::json phys_per = nlohmann::json::object(), phys_held = nlohmann::json::object(),
+                 disagree = nlohmann::json::object(), phys_examples = nlohmann::json::array();
+  uint64_t agree[2][2] = {{0, 0}, {0, 0}};  // [geometric holds][physics holds]
   for (size_t o = 0; o < objects.size(); ++o) {
-    int obj_ok = 0;
+    int obj_ok = 0, obj_phys = 0, obj_disagree = 0;
     for (int k = 0; k < rotations; ++k) {
       const double theta = (k + 0.5) * 2 * M_PI / rotations;
       const Trial t = runner.run(objects[o], 0.6, 0.0, theta, true, k == 0 && runner.snapshots().size() < 8 ? names[o] : "");
@@ -616,6 +676,20 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
       ++total;
       ok += success;
       obj_ok += success;
+      if (runner.judges_physics()) {
+        physics = true;
+        const bool held = t.physics == 0;
+        phys_ok += held;
+        obj_phys += held;
+        ++agree[success][held];
+        obj_disagree += success != held;
+        if (!held) {
+          const std::string why = t.physics > 0 ? physics_reason(t.physics) : !t.oriented ? "no orientation" : "unreachable";
+          ++phys_failures[why];
+          phys_examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
+                                   {"reason", why}, {"message", t.physics_message}, {"geometric_holds", success}});
+        }
+      }
       if (success) continue;
       const std::string why = !t.oriented                  ? "no orientation"
                               : t.grasp > 0 && t.grasp < 7 ? kReasonNames[t.grasp]
@@ -634,10 +708,25 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
     }
     per[names[o]] = double(obj_ok) / rotations;
     per_held[names[o]] = obj_ok;
+    phys_per[names[o]] = double(obj_phys) / rotations;
+    phys_held[names[o]] = obj_phys;
+    disagree[names[o]] = obj_disagree;
   }
-  return nlohmann::json{{"trials", total},           {"successes", ok},           {"success", total ? double(ok) / double(total) : 0.0},
-                        {"failures", failures},      {"failed_trials", examples}, {"per_object", per},
-                        {"trials_per_object", rotations}, {"per_object_successes", per_held}};
+  nlohmann::json out{{"trials", total},           {"successes", ok},           {"success", total ? double(ok) / double(total) : 0.0},
+                     {"failures", failures},      {"failed_trials", examples}, {"per_object", per},
+                     {"trials_per_object", rotations}, {"per_object_successes", per_held}};
+  if (physics)
+    out["physics"] = {{"trials", total},
+                      {"successes", phys_ok},
+                      {"success", total ? double(phys_ok) / double(total) : 0.0},
+                      {"failures", phys_failures},
+                      {"failed_trials", phys_examples},
+                      {"per_object", phys_per},
+                      {"per_object_successes", phys_held},
+                      {"agreement", {{"both_hold", agree[1][1]}, {"geometric_only", agree[1][0]},
+                                     {"physics_only", agree[0][1]}, {"neither", agree[0][0]}}},
+                      {"disagreements_per_object", disagree}};
+  return out;
 }
 
 // Experiment 5: end-to-end grasp success with IK, for the trained objects, the novel ones like
@@ -706,10 +795,15 @@ std::vector<uint64_t> parse_seeds(const std::string& text) {
 
 DemoOptions demo_options(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"},
-               {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel"});
+               {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel", "--judge"});
   DemoOptions o;
   o.quick = a.has("--quick");
   o.fit_check = !a.has("--no-fit-check");
+  const std::string judge = a.get("--judge", kHavePhysics ? "physics" : "geometric");
+  if (judge != "physics" && judge != "geometric") throw UsageError("--judge is physics or geometric");
+  if (judge == "physics" && !kHavePhysics)
+    throw UsageError("--judge physics: this grasp was built without the physics judge (MuJoCo, libmujoco-dev, not found)");
+  o.physics = judge == "physics";
   o.json = a.has("--json");
   o.grasp_trials = int(a.integer("--grasp-trials", o.quick ? 3 : 10));
   if (o.grasp_trials < 1 || o.grasp_trials > 360) throw UsageError("--grasp-trials is 1..360");
@@ -742,6 +836,7 @@ nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool fig
   results["arm"] = opt.arm_name;
   results["seed"] = opt.seed;
   results["fit_check"] = opt.fit_check;
+  results["judge"] = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
   log("simulating the training set");
   results["objects"] = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
   Trained trained = simulate_training_set(opt, sets, results);

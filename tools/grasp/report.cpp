@@ -1,5 +1,6 @@
 #include "report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <fstream>
@@ -14,6 +15,12 @@
 namespace cli {
 
 namespace {
+
+// The summary's rows of end-to-end grasps judged in MuJoCo (grasp demo --judge physics).
+const std::pair<const char*, const char*> kPhysicsRows[] = {
+    {"trained", "5. grasp success in physics, trained objects"},
+    {"similar_novel", "5. grasp success in physics, similar novel objects"},
+    {"completely_novel", "5. grasp success in physics, completely novel objects"}};
 
 struct Row {
   std::string experiment, ours, paper, target;
@@ -70,6 +77,10 @@ std::vector<Row> rows(const nlohmann::json& r) {
                                   {"completely_novel", "5. grasp success, completely novel objects"}}) {
     const auto& e = r["grasp_success"][set];
     add(name, e["success"], e["paper"], e["target"]);
+  }
+  for (const auto& [set, name] : kPhysicsRows) {
+    const auto& e = r["grasp_success"][set];
+    if (e.contains("physics")) add(name, e["physics"]["success"], e["paper"], e["target"]);
   }
   const auto& t = r["timing_ms"];
   const double target_ms = grasp::paper::target::kTotalMs;
@@ -162,6 +173,12 @@ std::vector<RateCount> rate_counts(const nlohmann::json& r) {
                                   {"completely_novel", "5. grasp success, completely novel objects"}}) {
     const auto& e = r["grasp_success"][set];
     out.push_back({name, e["successes"].get<uint64_t>(), e["trials"].get<uint64_t>(), e["paper"], e["target"]});
+  }
+  for (const auto& [set, name] : kPhysicsRows) {
+    const auto& e = r["grasp_success"][set];
+    if (e.contains("physics"))
+      out.push_back({name, e["physics"]["successes"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(), e["paper"],
+                     e["target"]});
   }
   return out;
 }
@@ -317,6 +334,56 @@ nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
                        {"target", grasp::paper::target::kTotalMs}, {"met", ti.hi <= grasp::paper::target::kTotalMs}}}};
 }
 
+// The end-to-end grasps as MuJoCo judged them (libgrasp_physics, include/grasp/physics.h), the
+// geometric check's agreement with it per set (a 2x2 table) and the objects where they
+// disagree most; or why there is none.
+static std::string physics_section(const nlohmann::json& r) {
+  std::ostringstream md;
+  md << "## 5b. End-to-end grasps judged in physics (MuJoCo)\n\n";
+  const std::string judge = r.value("judge", std::string("geometric"));
+  if (!r["grasp_success"]["trained"].contains("physics")) {
+    md << (judge == "geometric (built without MuJoCo)"
+               ? "Not judged in physics: this grasp was built without libgrasp_physics (MuJoCo, Debian's "
+                 "libmujoco-dev, was not found); the grasps above are judged by the geometric grasp check alone.\n"
+               : "Not judged in physics (`--judge geometric`); the grasps above are judged by the geometric grasp "
+                 "check alone.\n");
+    return md.str();
+  }
+  md << "Each executed grasp's planned pose tried in MuJoCo (include/grasp/physics.h): the open hand 10 cm back along "
+        "its approach moves in until it touches, closes with 15 N per finger, lifts 10 cm and holds 1 s; it holds when "
+        "the object rose with the hand and moved less than 2 cm in it. A trial that was not executed (no orientation, "
+        "unreachable) fails both judges.\n\n"
+        "| set | physics | geometric check | both hold | geometric only | physics only | neither | agreement |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  std::map<std::string, uint64_t> disagree;
+  for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
+    const auto& e = r["grasp_success"][set];
+    const auto& p = e["physics"];
+    const auto& a = p["agreement"];
+    const uint64_t both = a["both_hold"], geo = a["geometric_only"], phys = a["physics_only"], none = a["neither"];
+    const uint64_t n = both + geo + phys + none;
+    char agreement[32];
+    std::snprintf(agreement, sizeof agreement, "%.1f%%", n ? 100.0 * double(both + none) / double(n) : 0.0);
+    md << "| " << set << " | " << pct(p["success"]) << " | " << pct(e["success"]) << " | " << both << " | " << geo << " | "
+       << phys << " | " << none << " | " << agreement << " |\n";
+    for (const auto& [name, k] : p["disagreements_per_object"].items()) disagree[name] += k.get<uint64_t>();
+  }
+  std::vector<std::pair<uint64_t, std::string>> worst;
+  for (const auto& [name, k] : disagree)
+    if (k > 0) worst.push_back({k, name});
+  std::sort(worst.begin(), worst.end(), [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); });
+  if (!worst.empty()) {
+    md << "\nWhere the judges disagree most (trials):";
+    for (size_t i = 0; i < worst.size() && i < 5; ++i) md << (i ? ", " : " ") << worst[i].second << " " << worst[i].first;
+    md << ".\n";
+  }
+  md << "\nFailures in physics by reason:";
+  for (const char* set : {"trained", "similar_novel", "completely_novel"})
+    md << " " << set << " " << r["grasp_success"][set]["physics"]["failures"].dump() << ";";
+  md << "\n";
+  return md.str();
+}
+
 void write_report(const nlohmann::json& r, const std::string& folder) {
   std::ostringstream md;
   md << "# grasp demo report\n\n"
@@ -392,6 +459,7 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
     md << "| " << set << " | " << pct(e["success"]) << " of " << e["trials"].get<int>() << " | " << e["failures"].dump()
        << " |\n";
   }
+  md << "\n" << physics_section(r);
   const auto& t = r["timing_ms"];
   md << "\n## 6. Time per grasp (paper Table 5, Matlab)\n\n| stage | ours (median of " << t["orients"].get<int>()
      << ") | paper |\n|---|---|---|\n"
