@@ -75,6 +75,11 @@ success criterion of end-to-end evaluation. Base frame: z up, metres.
       .value("TRAINING", sim::ObjectSet::kTraining)
       .value("NOVEL", sim::ObjectSet::kNovel)
       .value("MESH", sim::ObjectSet::kMesh);
+#ifdef GRASP_PY_WITH_PHYSICS
+  bind_physics(m);  // sets HAVE_PHYSICS
+#else
+  m.attr("HAVE_PHYSICS") = false;  // built without MuJoCo: no PhysicsJudge
+#endif
   m.attr("LABEL_BACKGROUND") = int(sim::kLabelBackground);
   m.attr("LABEL_TABLE") = int(sim::kLabelTable);
   m.attr("LABEL_OBJECT") = int(sim::kLabelObject);

@@ -28,6 +28,7 @@ void bind_dataset(py::module_& m);
 void bind_plugins(py::module_& m);
 void bind_context(py::module_& m);
 void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
+void bind_physics(py::module_& sim);  // into grasp.sim, when built with MuJoCo (GRASP_PY_WITH_PHYSICS)
 
 // Raise the grasp.errors exception for `status` (the translator of grasp::Error uses it).
 void set_python_error(Status status, const char* message);

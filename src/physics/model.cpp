@@ -1,4 +1,5 @@
-// The trial model as MJCF text: table, object, parallel-jaw hand (physics.h, grasp/physics.h).
+// The trial model as MJCF text (table, object, parallel-jaw hand), the options and the poses
+// checked (physics.h, include/grasp/physics.h).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -13,10 +14,6 @@ void fail(int status, const std::string& message) { throw Failure{status, messag
 
 namespace {
 
-void check(int rc, const char* what) {
-  if (rc != GRASP_OK) fail(rc, std::string(what) + ": " + grasp_error_message());
-}
-
 void require_range(double v, double lo, double hi, const char* name, bool open_low = true) {
   const bool ok = std::isfinite(v) && (open_low ? v > lo : v >= lo) && v <= hi;
   if (!ok) {
@@ -28,20 +25,15 @@ void require_range(double v, double lo, double hi, const char* name, bool open_l
 
 }  // namespace
 
-SceneGeometry read_scene(const grasp_sim_scene* scene) {
-  if (!scene) fail(GRASP_E_INVALID_ARGUMENT, "scene is NULL");
-  const double* v = nullptr;
-  const uint32_t* t = nullptr;
-  uint32_t nv = 0, nt = 0;
-  check(grasp_sim_scene_object_mesh(scene, &v, &nv, &t, &nt), "the scene's object");
-  SceneGeometry g;
-  g.vertices.resize(nv);
-  for (uint32_t i = 0; i < nv; ++i) g.vertices[i] = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-  g.triangles.resize(nt);
-  for (uint32_t i = 0; i < nt; ++i) g.triangles[i] = {t[3 * i], t[3 * i + 1], t[3 * i + 2]};
-  check(grasp_sim_scene_table(scene, &g.table_height, g.table_center.data(), g.table_size.data()), "the scene's table");
-  if (nt < 4 || nv < 4) fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has fewer than 4 triangles: no volume to simulate");
-  return g;
+const char* reason_name(int reason) {
+  switch (reason) {
+    case GRASP_PHYSICS_OK: return "ok";
+    case GRASP_PHYSICS_NO_CONTACT: return "no_contact";
+    case GRASP_PHYSICS_DROPPED: return "dropped";
+    case GRASP_PHYSICS_SLIPPED: return "slipped";
+    case GRASP_PHYSICS_UNSTABLE: return "unstable";
+    default: return "unknown";
+  }
 }
 
 double enclosed_volume(const SceneGeometry& g) {
@@ -83,7 +75,6 @@ Options checked_options(const grasp_physics_options* options) {
   require_range(o.max_slip, 0, 1, "max_slip");
   out.hand = grasp_sim_hand GRASP_SIM_HAND_INIT;
   if (o.hand) {
-    check(grasp_sim_hand_init(&out.hand, sizeof out.hand), "hand");
     const uint32_t size = o.hand->struct_size;
     if (size < 8 || size > sizeof(grasp_sim_hand)) fail(GRASP_E_VERSION, "options->hand->struct_size is not one this library knows");
     std::memcpy(&out.hand, o.hand, size);
@@ -95,6 +86,20 @@ Options checked_options(const grasp_physics_options* options) {
   if (!(std::isfinite(h.friction) && h.friction > 0 && h.friction <= 5))
     fail(GRASP_E_INVALID_ARGUMENT, "options->hand->friction must be in (0, 5]");
   out.o.hand = nullptr;  // copied into out.hand
+  return out;
+}
+
+Eigen::Isometry3d rigid_pose(const double m[16], const char* what) {
+  if (!m) fail(GRASP_E_INVALID_ARGUMENT, std::string(what) + " is NULL");
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = m[4 * r + c];
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if (!T.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
+      T.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+    fail(GRASP_E_INVALID_ARGUMENT, std::string(what) + " is not a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)");
+  Eigen::Isometry3d out;
+  out.matrix() = T;
   return out;
 }
 

@@ -1,10 +1,13 @@
-// libgrasp_physics internals: the MuJoCo model of a grasp trial (MJCF text) and the trial.
-// The only place in the project that includes MuJoCo is src/physics/*.cpp; this header does
-// not. Reads scenes through libgrasp's public C ABI only (grasp/sim.h).
+// The physics judge's C++ core: the MuJoCo model of a grasp trial (MJCF text) and the trial.
+// Shared by libgrasp_physics's C ABI (capi.cpp, include/grasp/physics.h) and the Python
+// module (grasp.sim.PhysicsJudge). The only code in the project that includes MuJoCo is
+// src/physics/*.cpp; this header does not. It uses no part of libgrasp: the callers give it
+// the scene's geometry.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,14 +15,15 @@
 
 namespace grasp::physics {
 
-// A status and a message: what the C ABI returns and keeps for grasp_physics_error_message.
+// A status (GRASP_E_*) and a message: what the core throws, the C ABI returns and keeps for
+// grasp_physics_error_message, and the Python module raises as grasp's error of that status.
 struct Failure {
   int status;
   std::string message;
 };
 [[noreturn]] void fail(int status, const std::string& message);
 
-// What the model is built from: the scene's object mesh (object frame) and table.
+// What the model is built from: the object's mesh (object frame) and the table.
 struct SceneGeometry {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<uint32_t, 3>> triangles;
@@ -31,14 +35,15 @@ struct SceneGeometry {
   }
 };
 
-// Reads the scene's object mesh and table (fail()s with the scene's error).
-SceneGeometry read_scene(const grasp_sim_scene* scene);
+// Symbolic name of a trial's reason (GRASP_PHYSICS_*: "ok", "no_contact", ...; "unknown").
+const char* reason_name(int reason);
 
 // Volume the mesh's triangles enclose (signed: negative for inward-wound triangles), m³.
 double enclosed_volume(const SceneGeometry& g);
 
-// The options checked (fail(GRASP_E_INVALID_ARGUMENT) naming the first bad field) and the hand
-// filled in (GRASP_SIM_HAND_INIT for NULL).
+// The options checked (fail(GRASP_E_INVALID_ARGUMENT) naming the first bad field, GRASP_E_VERSION
+// for a struct_size this library does not know) and the hand filled in (GRASP_SIM_HAND_INIT
+// for NULL).
 struct Options {
   grasp_physics_options o;
   grasp_sim_hand hand;
@@ -46,9 +51,35 @@ struct Options {
 Options checked_options(const grasp_physics_options* options);
 
 // The MJCF text of the trial model: table, object (mass `mass`), the hand at the origin (its
-// pose is set per trial). Names used by the trial: bodies "object", "hand"; joints "object",
-// "finger_pos", "finger_neg"; geoms "table", "object", "palm", "finger_pos", "finger_neg";
-// actuators "finger_pos", "finger_neg".
+// pose is set per trial). Names the trial uses: bodies "object", "hand", "target",
+// "finger_pos", "finger_neg"; joints "object", "hand", "finger_pos", "finger_neg"; geoms
+// "table", "object"; actuators "finger_pos", "finger_neg".
 std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass);
+
+// Rigid transform from a row-major 4x4 (fail(GRASP_E_INVALID_ARGUMENT) naming `what` otherwise).
+Eigen::Isometry3d rigid_pose(const double m[16], const char* what);
+
+// A judge: the options, and the MuJoCo model of the last scene geometry it was given, built on
+// first use and rebuilt only when the geometry changes. Not thread-safe: one per thread.
+class Judge {
+ public:
+  explicit Judge(const Options& options);
+  ~Judge();
+  Judge(const Judge&) = delete;
+  Judge& operator=(const Judge&) = delete;
+
+  // One trial (include/grasp/physics.h): the object at `object_pose`, the planned `tool` pose,
+  // both in the base frame. A failed grasp is a result with its reason; bad input fail()s.
+  grasp_physics_result trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool);
+  // The MJCF of the model for `g` (built if needed, so that its mass is known).
+  std::string mjcf(const SceneGeometry& g);
+  const Options& options() const { return options_; }
+
+ private:
+  struct Model;
+  void build(const SceneGeometry& g);
+  Options options_;
+  std::unique_ptr<Model> model_;
+};
 
 }  // namespace grasp::physics

@@ -1,4 +1,4 @@
-// The grasp trial in MuJoCo and the C ABI of libgrasp_physics (grasp/physics.h).
+// The grasp trial in MuJoCo (physics.h): the model built from its MJCF, the trial stepped.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -15,8 +15,6 @@
 
 namespace grasp::physics {
 namespace {
-
-thread_local std::string t_error;
 
 // MuJoCo's fatal errors (mju_error) end the process by default; ours become an exception that
 // the C ABI turns into GRASP_E_INTERNAL. Only when the host has not set a handler of its own.
@@ -41,26 +39,9 @@ struct VfsDeleter {
   }
 };
 
-Eigen::Isometry3d read_pose(const double m[16], const char* what) {
-  if (!m) fail(GRASP_E_INVALID_ARGUMENT, std::string(what) + " is NULL");
-  Eigen::Matrix4d T;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) T(r, c) = m[4 * r + c];
-  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-  if (!T.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
-      T.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
-    fail(GRASP_E_INVALID_ARGUMENT, std::string(what) + " is not a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)");
-  Eigen::Isometry3d out;
-  out.matrix() = T;
-  return out;
-}
-
 }  // namespace
-}  // namespace grasp::physics
 
-using namespace grasp::physics;
-
-struct grasp_physics {
+struct Judge::Model {
   Options options;
   SceneGeometry geometry;
   double mass = 0;
@@ -73,6 +54,11 @@ struct grasp_physics {
   // Builds the model for `g` (unless it is the one built).
   void build(const SceneGeometry& g) {
     if (built && geometry.same_as(g)) return;
+    if (g.triangles.size() < 4 || g.vertices.size() < 4)
+      fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has fewer than 4 triangles: no volume to simulate");
+    for (const auto& t : g.triangles)
+      if (t[0] >= g.vertices.size() || t[1] >= g.vertices.size() || t[2] >= g.vertices.size())
+        fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has a triangle with a vertex index out of range");
     const double volume = enclosed_volume(g);
     if (!(volume > 0)) {
       char m[200];
@@ -219,123 +205,50 @@ struct grasp_physics {
     for (double t = 0; t < o.hold && finite; t += dt)
       if (!step()) break;
     r.steps = steps;
-    auto say = [&r](int reason, const char* fmt, double a, double b) {
-      r.reason = reason;
-      std::snprintf(r.message, sizeof r.message, fmt, a, b);
-    };
+    // Each message's format takes exactly the arguments given (no format-argument mismatch).
     if (!finite) {
-      say(GRASP_PHYSICS_UNSTABLE, "the simulation diverged after %.0f steps%.0s", double(steps), 0.0);
+      r.reason = GRASP_PHYSICS_UNSTABLE;
+      std::snprintf(r.message, sizeof r.message, "the simulation diverged after %u steps", steps);
       return r;
     }
     r.rise = d->xipos[3 * object_body + 2] - z0;
     r.slip = (object_in_hand() - held).norm();
-    if (!gripping && r.rise < o.lift - o.max_slip)
-      say(GRASP_PHYSICS_NO_CONTACT, r.touched ? "the fingers closed without touching the object (%.3f m apart)%.0s"
-                                              : "the approach met nothing; the fingers closed on air (%.3f m apart)%.0s",
-          r.opening, 0.0);
-    else if (r.rise < o.lift - o.max_slip)
-      say(GRASP_PHYSICS_DROPPED, "the object rose %.3f m of the hand's %.3f m: it was not held", r.rise, o.lift);
-    else if (r.slip >= o.max_slip)
-      say(GRASP_PHYSICS_SLIPPED, "the object moved %.3f m in the hand (limit %.3f m)", r.slip, o.max_slip);
+    if (!gripping && r.rise < o.lift - o.max_slip) {
+      r.reason = GRASP_PHYSICS_NO_CONTACT;
+      std::snprintf(r.message, sizeof r.message,
+                    r.touched ? "the fingers closed without touching the object (%.3f m apart)"
+                              : "the approach met nothing; the fingers closed on air (%.3f m apart)",
+                    r.opening);
+    } else if (r.rise < o.lift - o.max_slip) {
+      r.reason = GRASP_PHYSICS_DROPPED;
+      std::snprintf(r.message, sizeof r.message, "the object rose %.3f m of the hand's %.3f m: it was not held", r.rise,
+                    o.lift);
+    } else if (r.slip >= o.max_slip) {
+      r.reason = GRASP_PHYSICS_SLIPPED;
+      std::snprintf(r.message, sizeof r.message, "the object moved %.3f m in the hand (limit %.3f m)", r.slip, o.max_slip);
+    }
     return r;
   }
 };
 
-namespace {
-
-template <typename F>
-int guarded(F&& f) {
-  t_error.clear();
-  try {
-    f();
-    return GRASP_OK;
-  } catch (const Failure& e) {
-    t_error = e.message;
-    return e.status;
-  } catch (const std::bad_alloc&) {
-    t_error = "out of memory";
-    return GRASP_E_NO_MEMORY;
-  } catch (const std::exception& e) {
-    t_error = e.what();
-    return GRASP_E_INTERNAL;
-  } catch (...) {
-    t_error = "unknown error";
-    return GRASP_E_INTERNAL;
-  }
+Judge::Judge(const Options& options) : options_(options), model_(std::make_unique<Model>()) {
+  install_error_handler();
+  model_->options = options_;
 }
 
-Eigen::Isometry3d object_pose_of(const grasp_sim_scene* scene) {
-  double m[16];
-  const int rc = grasp_sim_scene_object_pose(scene, m);
-  if (rc != GRASP_OK) fail(rc, std::string("the scene's object: ") + grasp_error_message());
-  return read_pose(m, "the object's pose");
+Judge::~Judge() = default;
+
+void Judge::build(const SceneGeometry& g) { model_->build(g); }
+
+grasp_physics_result Judge::trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose,
+                                  const Eigen::Isometry3d& tool) {
+  build(g);
+  return model_->trial(object_pose, tool);
 }
 
-}  // namespace
-
-extern "C" {
-
-GRASP_API const char* grasp_physics_reason_name(int reason) {
-  switch (reason) {
-    case GRASP_PHYSICS_OK: return "ok";
-    case GRASP_PHYSICS_NO_CONTACT: return "no_contact";
-    case GRASP_PHYSICS_DROPPED: return "dropped";
-    case GRASP_PHYSICS_SLIPPED: return "slipped";
-    case GRASP_PHYSICS_UNSTABLE: return "unstable";
-    default: return "unknown";
-  }
+std::string Judge::mjcf(const SceneGeometry& g) {
+  build(g);
+  return trial_mjcf(g, options_, model_->mass);
 }
 
-GRASP_API const char* grasp_physics_error_message(void) { return t_error.c_str(); }
-
-GRASP_API int grasp_physics_create(grasp_physics** out, const grasp_physics_options* options) {
-  return guarded([&] {
-    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
-    install_error_handler();
-    auto p = std::make_unique<grasp_physics>();
-    p->options = checked_options(options);
-    *out = p.release();
-  });
-}
-
-GRASP_API void grasp_physics_destroy(grasp_physics* physics) { delete physics; }
-
-GRASP_API int grasp_physics_trial(grasp_physics* physics, const grasp_sim_scene* scene, const double tool_pose[16],
-                                  grasp_physics_result* out) {
-  return guarded([&] {
-    if (!physics) fail(GRASP_E_INVALID_ARGUMENT, "physics is NULL");
-    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
-    if (out->struct_size != sizeof(grasp_physics_result))
-      fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not " +
-                                std::to_string(sizeof(grasp_physics_result)));
-    const Eigen::Isometry3d tool = read_pose(tool_pose, "tool_pose");
-    const SceneGeometry g = read_scene(scene);
-    const Eigen::Isometry3d object = object_pose_of(scene);
-    physics->build(g);
-    *out = physics->trial(object, tool);
-  });
-}
-
-GRASP_API int grasp_physics_save_mjcf(grasp_physics* physics, const grasp_sim_scene* scene, const char* path) {
-  return guarded([&] {
-    if (!physics) fail(GRASP_E_INVALID_ARGUMENT, "physics is NULL");
-    if (!path || !*path) fail(GRASP_E_INVALID_ARGUMENT, "path is NULL or empty");
-    const SceneGeometry g = read_scene(scene);
-    physics->build(g);
-    const std::string tmp = std::string(path) + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      f << trial_mjcf(g, physics->options, physics->mass);
-      if (!f.flush()) {
-        std::remove(tmp.c_str());
-        fail(GRASP_E_IO, std::string("cannot write ") + tmp);
-      }
-    }
-    if (std::rename(tmp.c_str(), path) != 0) {
-      std::remove(tmp.c_str());
-      fail(GRASP_E_IO, std::string("cannot rename ") + tmp + " to " + path);
-    }
-  });
-}
-
-}  // extern "C"
+}  // namespace grasp::physics

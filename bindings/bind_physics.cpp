@@ -1,0 +1,139 @@
+// grasp.sim.PhysicsJudge / grasp.sim.physics_trial: the MuJoCo grasp trial (src/physics,
+// include/grasp/physics.h) on a simulator scene, when the build has the physics judge.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+
+#include "bindings.h"
+#include "core/error.h"
+#include "physics/physics.h"
+#include "sim/hand.h"
+#include "sim/scene.h"
+
+namespace grasp::py_bind {
+namespace {
+
+namespace ph = grasp::physics;
+
+// The scene's object mesh and table, as the C ABI's read_scene gives them.
+ph::SceneGeometry geometry_of(const sim::Scene& scene) {
+  if (!scene.has_object()) fail(Status::kNoObject, "the scene has no object");
+  ph::SceneGeometry g;
+  g.vertices = scene.object().mesh.vertices;
+  g.triangles = scene.object().mesh.triangles;
+  g.table_height = scene.table.height;
+  g.table_center = scene.table.center;
+  g.table_size = scene.table.size;
+  return g;
+}
+
+// Runs `f`, turning the physics core's failures into grasp's errors of the same status.
+template <typename F>
+auto guarded(F&& f) {
+  try {
+    return f();
+  } catch (const ph::Failure& e) {
+    fail(Status(e.status), e.message);
+  }
+}
+
+ph::Options options_of(const std::optional<sim::Hand>& hand, double grip_force, double density, double timestep,
+                       double lift, double hold, double max_slip) {
+  grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+  grasp_sim_hand h = GRASP_SIM_HAND_INIT;
+  if (hand) {
+    hand->validate();
+    h.max_aperture = hand->max_aperture;
+    h.min_width = hand->min_width;
+    h.finger_length = hand->finger_length;
+    h.finger_width = hand->finger_width;
+    h.finger_thickness = hand->finger_thickness;
+    h.palm_width = hand->palm_width;
+    h.palm_depth = hand->palm_depth;
+    h.approach_distance = hand->approach_distance;
+    h.friction = hand->friction;
+    h.table_clearance = hand->table_clearance;
+    h.contact_tolerance = hand->contact_tolerance;
+  }
+  o.hand = &h;
+  o.grip_force = grip_force;
+  o.density = density;
+  o.timestep = timestep;
+  o.lift = lift;
+  o.hold = hold;
+  o.max_slip = max_slip;
+  return guarded([&] { return ph::checked_options(&o); });
+}
+
+py::dict result_dict(const grasp_physics_result& r) {
+  py::dict d;
+  d["held"] = r.reason == GRASP_PHYSICS_OK;
+  d["reason"] = ph::reason_name(r.reason);
+  d["message"] = std::string(r.message);
+  d["rise"] = r.rise;
+  d["slip"] = r.slip;
+  d["approach_travel"] = r.approach_travel;
+  d["opening"] = r.opening;
+  d["mass"] = r.mass;
+  d["steps"] = r.steps;
+  d["touched"] = r.touched != 0;
+  return d;
+}
+
+py::dict run_trial(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matrix4d& pose) {
+  Eigen::Matrix<double, 4, 4, Eigen::RowMajor> rm = pose;
+  const Eigen::Isometry3d tool = guarded([&] { return ph::rigid_pose(rm.data(), "pose"); });
+  const ph::SceneGeometry g = geometry_of(scene);
+  const Eigen::Isometry3d object = scene.object_pose();
+  grasp_physics_result r;
+  {
+    py::gil_scoped_release nogil;
+    r = guarded([&] { return judge.trial(g, object, tool); });
+  }
+  return result_dict(r);
+}
+
+}  // namespace
+
+void bind_physics(py::module_& m) {
+  m.attr("HAVE_PHYSICS") = true;
+  py::class_<ph::Judge, std::unique_ptr<ph::Judge>>(m, "PhysicsJudge", R"doc(
+Grasp trials in MuJoCo (include/grasp/physics.h documents the model): the open hand starts
+10 cm back along its approach, moves in until it touches, closes with ``grip_force`` newtons
+per finger, lifts ``lift`` metres and holds ``hold`` seconds; the grasp holds when the object
+rose with the hand and moved less than ``max_slip`` in it. The MuJoCo model of a scene's object
+is built on the first trial and kept until the object changes. Not thread-safe: one judge per
+thread.
+)doc")
+      .def(py::init([](const std::optional<sim::Hand>& hand, double grip_force, double density, double timestep,
+                       double lift, double hold, double max_slip) {
+             return std::make_unique<ph::Judge>(options_of(hand, grip_force, density, timestep, lift, hold, max_slip));
+           }),
+           py::arg("hand") = py::none(), py::arg("grip_force") = 15.0, py::arg("density") = 400.0,
+           py::arg("timestep") = 0.002, py::arg("lift") = 0.10, py::arg("hold") = 1.0, py::arg("max_slip") = 0.02)
+      .def("trial", &run_trial, py::arg("scene"), py::arg("pose"), R"doc(
+One trial of the planned ``pose`` (4×4 tool pose, base frame; z approach, y closing, the
+origin at the palm face) on the scene's object. Returns a dict: held, reason ("ok",
+"no_contact", "dropped", "slipped", "unstable"), message, rise and slip (m), approach_travel
+(m), opening (m between the plates), mass (kg), steps, touched. Raises InvalidArgumentError for
+a pose that is not rigid or a mesh with inverted triangles, NoObjectError without an object.
+Releases the GIL.
+)doc")
+      .def("mjcf", [](ph::Judge& judge, const sim::Scene& scene) {
+        const ph::SceneGeometry g = geometry_of(scene);
+        return guarded([&] { return judge.mjcf(g); });
+      }, py::arg("scene"), "The MJCF (MuJoCo XML) of the model for the scene's object, object and hand at the origin.");
+  m.def("physics_trial", [](const sim::Scene& scene, const Eigen::Matrix4d& pose, const std::optional<sim::Hand>& hand,
+                            double grip_force) {
+        ph::Judge judge(options_of(hand, grip_force, 400.0, 0.002, 0.10, 1.0, 0.02));
+        return run_trial(judge, scene, pose);
+      }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), py::arg("grip_force") = 15.0, R"doc(
+One MuJoCo trial with a judge of its own (PhysicsJudge(...).trial(scene, pose)): the model is
+built for this call, so use a PhysicsJudge for many trials on one object.
+)doc");
+}
+
+}  // namespace grasp::py_bind

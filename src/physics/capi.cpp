@@ -1,0 +1,124 @@
+// The C ABI of libgrasp_physics (include/grasp/physics.h) over the judge (physics.h): argument
+// checks, the scene read through libgrasp's public C ABI, failures turned into statuses.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <string>
+
+#include "physics/physics.h"
+
+using namespace grasp::physics;
+
+struct grasp_physics {
+  explicit grasp_physics(const Options& o) : judge(o) {}
+  Judge judge;
+};
+
+namespace {
+
+thread_local std::string t_error;
+
+void check(int rc, const char* what) {
+  if (rc != GRASP_OK) fail(rc, std::string(what) + ": " + grasp_error_message());
+}
+
+// The scene's object mesh and table, through libgrasp's C ABI.
+SceneGeometry read_scene(const grasp_sim_scene* scene) {
+  if (!scene) fail(GRASP_E_INVALID_ARGUMENT, "scene is NULL");
+  const double* v = nullptr;
+  const uint32_t* t = nullptr;
+  uint32_t nv = 0, nt = 0;
+  check(grasp_sim_scene_object_mesh(scene, &v, &nv, &t, &nt), "the scene's object");
+  SceneGeometry g;
+  g.vertices.resize(nv);
+  for (uint32_t i = 0; i < nv; ++i) g.vertices[i] = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  g.triangles.resize(nt);
+  for (uint32_t i = 0; i < nt; ++i) g.triangles[i] = {t[3 * i], t[3 * i + 1], t[3 * i + 2]};
+  check(grasp_sim_scene_table(scene, &g.table_height, g.table_center.data(), g.table_size.data()), "the scene's table");
+  return g;
+}
+
+template <typename F>
+int guarded(F&& f) {
+  t_error.clear();
+  try {
+    f();
+    return GRASP_OK;
+  } catch (const Failure& e) {
+    t_error = e.message;
+    return e.status;
+  } catch (const std::bad_alloc&) {
+    t_error = "out of memory";
+    return GRASP_E_NO_MEMORY;
+  } catch (const std::exception& e) {
+    t_error = e.what();
+    return GRASP_E_INTERNAL;
+  } catch (...) {
+    t_error = "unknown error";
+    return GRASP_E_INTERNAL;
+  }
+}
+
+Eigen::Isometry3d object_pose_of(const grasp_sim_scene* scene) {
+  double m[16];
+  check(grasp_sim_scene_object_pose(scene, m), "the scene's object");
+  return rigid_pose(m, "the object's pose");
+}
+
+}  // namespace
+
+extern "C" {
+
+GRASP_API const char* grasp_physics_reason_name(int reason) { return reason_name(reason); }
+
+GRASP_API const char* grasp_physics_error_message(void) { return t_error.c_str(); }
+
+GRASP_API int grasp_physics_create(grasp_physics** out, const grasp_physics_options* options) {
+  return guarded([&] {
+    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
+    *out = new grasp_physics(checked_options(options));
+  });
+}
+
+GRASP_API void grasp_physics_destroy(grasp_physics* physics) { delete physics; }
+
+GRASP_API int grasp_physics_trial(grasp_physics* physics, const grasp_sim_scene* scene, const double tool_pose[16],
+                                  grasp_physics_result* out) {
+  return guarded([&] {
+    if (!physics) fail(GRASP_E_INVALID_ARGUMENT, "physics is NULL");
+    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
+    if (out->struct_size != sizeof(grasp_physics_result))
+      fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not " +
+                                std::to_string(sizeof(grasp_physics_result)));
+    const Eigen::Isometry3d tool = rigid_pose(tool_pose, "tool_pose");
+    const SceneGeometry g = read_scene(scene);
+    const Eigen::Isometry3d object = object_pose_of(scene);
+    *out = physics->judge.trial(g, object, tool);
+  });
+}
+
+GRASP_API int grasp_physics_save_mjcf(grasp_physics* physics, const grasp_sim_scene* scene, const char* path) {
+  return guarded([&] {
+    if (!physics) fail(GRASP_E_INVALID_ARGUMENT, "physics is NULL");
+    if (!path || !*path) fail(GRASP_E_INVALID_ARGUMENT, "path is NULL or empty");
+    const std::string xml = physics->judge.mjcf(read_scene(scene));
+    const std::string tmp = std::string(path) + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      f << xml;
+      if (!f.flush()) {
+        std::remove(tmp.c_str());
+        fail(GRASP_E_IO, std::string("cannot write ") + tmp);
+      }
+    }
+    if (std::rename(tmp.c_str(), path) != 0) {
+      std::remove(tmp.c_str());
+      fail(GRASP_E_IO, std::string("cannot rename ") + tmp + " to " + path);
+    }
+  });
+}
+
+}  // extern "C"

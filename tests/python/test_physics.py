@@ -1,0 +1,70 @@
+"""grasp.sim.PhysicsJudge / physics_trial: grasp trials in MuJoCo from Python (the C++ core of
+libgrasp_physics). Skipped only when grasp was built without the physics judge."""
+
+import numpy as np
+import pytest
+
+import grasp
+
+sim = pytest.importorskip("grasp.sim")
+pytestmark = pytest.mark.skipif(not getattr(sim, "HAVE_PHYSICS", False),
+                                reason="grasp was built without the physics judge (MuJoCo, libmujoco-dev, not found)")
+
+
+def side_pose(x, y, z):
+    """The hand coming in along +x (tool z), closing along the base's y, palm face at x."""
+    return np.array([[0.0, 0, 1, x], [0, 1, 0, y], [-1, 0, 0, z], [0, 0, 0, 1]])
+
+
+def scene_with(obj):
+    sc = sim.Scene()
+    sc.set_object(obj, x=0.6, y=0.0, theta=0.0)
+    return sc
+
+
+def test_a_bottle_squarely_between_the_jaws_is_held_the_same_every_time():
+    sc = scene_with(sim.builtin("plastic_bottle"))  # 6.8 cm across, 22.7 cm tall
+    pose = side_pose(0.6 - 0.034 - 0.01, 0.0, 0.10)
+    judge = sim.PhysicsJudge()
+    r = judge.trial(sc, pose)
+    assert r["held"] and r["reason"] == "ok", r
+    assert r["touched"] and r["rise"] > 0.08 and r["slip"] < 0.02
+    assert abs(r["opening"] - 0.068) < 0.01
+    assert r["mass"] > 0
+    assert judge.trial(sc, pose) == r
+    assert sim.physics_trial(sc, pose) == r  # a judge of its own: the same trial
+
+
+def test_closing_on_air_beside_it_fails_and_a_weak_grip_drops_it():
+    sc = scene_with(sim.builtin("plastic_bottle"))
+    r = sim.physics_trial(sc, side_pose(0.6 - 0.034 - 0.01, 0.25, 0.10))
+    assert not r["held"] and r["reason"] == "no_contact" and not r["touched"], r
+    weak = sim.PhysicsJudge(grip_force=0.3).trial(sc, side_pose(0.6 - 0.034 - 0.01, 0.0, 0.10))
+    assert weak["reason"] in ("dropped", "slipped"), weak
+
+
+def test_bad_input_is_refused_with_the_cause(tmp_path):
+    judge = sim.PhysicsJudge()
+    sc = scene_with(sim.builtin("plastic_bottle"))
+    skew = side_pose(0.55, 0.0, 0.1)
+    skew[0, 0] = 2.0
+    with pytest.raises(grasp.InvalidArgumentError, match="pose"):
+        judge.trial(sc, skew)
+    with pytest.raises(grasp.NoObjectError):
+        judge.trial(sim.Scene(), side_pose(0.55, 0.0, 0.1))
+    with pytest.raises(grasp.InvalidArgumentError, match="grip_force"):
+        sim.PhysicsJudge(grip_force=-1.0)
+    # A cube whose faces are wound clockwise seen from outside: inverted normals.
+    cube = tmp_path / "inverted.obj"
+    v = [(x, y, z) for z in (0, 0.1) for y in (-0.03, 0.03) for x in (-0.03, 0.03)]
+    faces = [(1, 2, 3), (2, 4, 3), (5, 7, 6), (6, 7, 8), (1, 5, 2), (2, 5, 6),
+             (3, 4, 7), (4, 8, 7), (1, 3, 5), (3, 7, 5), (2, 6, 4), (4, 6, 8)]
+    cube.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in v) + "".join(f"f {a} {b} {c}\n" for a, b, c in faces))
+    inverted = scene_with(sim.load_mesh(str(cube), "inverted"))
+    with pytest.raises(grasp.InvalidArgumentError, match="inverted normals"):
+        judge.trial(inverted, side_pose(0.55, 0.0, 0.05))
+
+
+def test_the_model_as_mjcf():
+    xml = sim.PhysicsJudge().mjcf(scene_with(sim.builtin("mug")))
+    assert xml.startswith('<mujoco model="grasp_trial">') and 'name="finger_neg"' in xml
