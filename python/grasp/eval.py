@@ -349,20 +349,31 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
 class GraspSuccessResult(_Result):
     """End-to-end grasping in the simulator (paper §IV: 81.66 % trained objects × 10
     rotations, 76.66 % similar novel, 83.33 % completely novel objects)."""
-    rates: Dict[str, float]                # group -> share of successful grasps
+    rates: Dict[str, float]                # group -> share of successful grasps (the grasp check)
     trials: List[dict]                     # per trial: object, group, theta, class, ok, reason, ...
     failures: Dict[str, int]               # grasp-check failure reason -> count
     paper: Dict[str, float] = field(default_factory=lambda: dict(PAPER["grasp_success"]))
+    # judge="physics": group -> share held in MuJoCo (trials' physics_ok, physics_reason), and
+    # group -> the 2x2 agreement with the check {both_hold, geometric_only, physics_only, neither}
+    physics_rates: Optional[Dict[str, float]] = None
+    agreement: Optional[Dict[str, Dict[str, int]]] = None
     name = "grasp_success"
 
     def to_markdown(self) -> str:
-        rows = ["| objects | trials | success | paper |", "|---|---|---|---|"]
+        phys = self.physics_rates is not None
+        rows = ["| objects | trials | success | " + ("in physics | agreement | " if phys else "") + "paper |",
+                "|---|---|---|" + ("---|---|" if phys else "") + "---|"]
         for g, rate in self.rates.items():
             n = sum(t["group"] == g for t in self.trials)
             paper = self.paper.get(g)
-            rows.append(f"| {g} | {n} | {rate:.1%} | {'' if paper is None else f'{paper:.2%}'} |")
+            extra = ""
+            if phys:
+                a = self.agreement[g]
+                extra = f"{self.physics_rates[g]:.1%} | {(a['both_hold'] + a['neither']) / max(1, n):.1%} | "
+            rows.append(f"| {g} | {n} | {rate:.1%} | {extra}{'' if paper is None else f'{paper:.2%}'} |")
         fails = ", ".join(f"{k}: {v}" for k, v in sorted(self.failures.items())) or "none"
-        return ("# End-to-end grasp success (simulator grasp check)\n\n" + "\n".join(rows) +
+        title = "simulator grasp check" + (", and MuJoCo" if phys else "")
+        return (f"# End-to-end grasp success ({title})\n\n" + "\n".join(rows) +
                 f"\n\nfailures: {fails}\n")
 
 
@@ -375,16 +386,28 @@ def _group_of(obj) -> str:
 
 def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 10,
                   x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
-                  standoff: Optional[float] = None, arm=None, progress: bool = True) -> GraspSuccessResult:
+                  standoff: Optional[float] = None, arm=None, progress: bool = True,
+                  judge: Optional[str] = None) -> GraspSuccessResult:
     """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
     ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
     visible surface; execute the pose as an arm moving in until contact would
     (grasp.sim.approach, stopping ``standoff`` metres before touching; None: grasp.sim's
     EXECUTE_STANDOFF, as ``grasp demo`` does); success is the grasp check.
     Objects are grouped as trained, similar novel (``similar_to`` set) and completely novel.
-    With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable")."""
+    With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable").
+    ``judge``: "physics" also tries each oriented, reachable pose in MuJoCo
+    (grasp.sim.PhysicsJudge, as ``grasp demo --judge physics``) and gives physics_rates and the
+    agreement with the check; "geometric" the check alone; None: physics when the build has it
+    (grasp.sim.HAVE_PHYSICS)."""
     from . import sim
+    if judge is None:
+        judge = "physics" if sim.HAVE_PHYSICS else "geometric"
+    if judge not in ("physics", "geometric"):
+        raise ValueError(f"judge must be 'physics' or 'geometric', not {judge!r}")
+    if judge == "physics" and not sim.HAVE_PHYSICS:
+        raise ValueError("judge='physics': grasp was built without the physics judge (MuJoCo not found)")
     hand = hand if hand is not None else sim.Hand()
+    physics = sim.PhysicsJudge(hand=hand) if judge == "physics" else None
     standoff = sim.EXECUTE_STANDOFF if standoff is None else standoff
     base = scene if scene is not None else sim.Scene()
     jobs = [(o, k) for o in objects for k in range(rotations)]
@@ -397,6 +420,8 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         theta = 2 * np.pi * k / rotations
         xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, sim.NoiseParams(), seed * 7919 + k, base)
         rec = {"object": obj.name, "group": _group_of(obj), "theta": theta, "class": None, "ok": False}
+        if physics is not None:
+            rec["physics_ok"], rec["physics_reason"] = False, "not executed"
         try:
             if p_g is None:
                 raise errors.NoObjectError("the object is not visible")
@@ -405,6 +430,9 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
             if arm is not None and not r.reachable:
                 reason = "unreachable"
             else:
+                if physics is not None:
+                    trial = physics.trial(sc, r.pose)
+                    rec["physics_ok"], rec["physics_reason"] = trial["held"], trial["reason"]
                 executed = sim.approach(sc, r.pose, standoff=standoff, hand=hand)
                 if executed is None:
                     reason = "approach misses the object"
@@ -423,7 +451,17 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         if r["group"] not in groups:
             groups.append(r["group"])
     rates = {g: float(np.mean([r["ok"] for r in records if r["group"] == g])) for g in groups}
-    return GraspSuccessResult(rates, records, failures)
+    if physics is None:
+        return GraspSuccessResult(rates, records, failures)
+    physics_rates = {g: float(np.mean([r["physics_ok"] for r in records if r["group"] == g])) for g in groups}
+    agreement = {}
+    for g in groups:
+        mine = [r for r in records if r["group"] == g]
+        agreement[g] = {"both_hold": sum(r["ok"] and r["physics_ok"] for r in mine),
+                        "geometric_only": sum(r["ok"] and not r["physics_ok"] for r in mine),
+                        "physics_only": sum(not r["ok"] and r["physics_ok"] for r in mine),
+                        "neither": sum(not r["ok"] and not r["physics_ok"] for r in mine)}
+    return GraspSuccessResult(rates, records, failures, physics_rates=physics_rates, agreement=agreement)
 
 
 def _grasp_errors():

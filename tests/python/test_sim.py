@@ -106,5 +106,21 @@ def test_end_to_end_grasp_success_on_a_simulated_training_set():
     assert len(res.trials) == 6 and all(0 <= r <= 1 for r in res.rates.values())
     assert sum(res.failures.values()) == sum(not t["ok"] for t in res.trials)
     assert "81.66%" in res.to_markdown()
+    if sim.HAVE_PHYSICS:  # judged in MuJoCo too by default: the agreement accounts for every trial
+        assert set(res.physics_rates) == set(res.rates)
+        for g, a in res.agreement.items():
+            mine = [t for t in res.trials if t["group"] == g]
+            assert sum(a.values()) == len(mine)
+            assert a["both_hold"] + a["geometric_only"] == sum(t["ok"] for t in mine)
+            assert a["both_hold"] + a["physics_only"] == sum(t["physics_ok"] for t in mine)
+        assert "in physics" in res.to_markdown()
+        geometric = ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="geometric")
+        assert geometric.physics_rates is None and "physics_ok" not in geometric.trials[0]
+    else:
+        assert res.physics_rates is None
+        with pytest.raises(ValueError, match="without the physics judge"):
+            ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="physics")
+    with pytest.raises(ValueError, match="judge"):
+        ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="dice")
     pl = ge.placements(ctx, {o.name: o for o in objs}, trials=2, progress=False)
     assert pl.table.sum() + pl.failures == 4
