@@ -79,7 +79,7 @@ py::dict result_dict(const grasp_physics_result& r) {
   d["opening"] = r.opening;
   d["mass"] = r.mass;
   d["steps"] = r.steps;
-  d["touched"] = r.touched != 0;
+  d["touched"] = r.touched == GRASP_PHYSICS_TOUCHED_OBJECT ? "object" : r.touched == GRASP_PHYSICS_TOUCHED_TABLE ? "table" : "";
   return d;
 }
 
@@ -118,7 +118,8 @@ thread.
 One trial of the planned ``pose`` (4×4 tool pose, base frame; z approach, y closing, the
 origin at the palm face) on the scene's object. Returns a dict: held, reason ("ok",
 "no_contact", "dropped", "slipped", "unstable"), message, rise and slip (m), approach_travel
-(m), opening (m between the plates), mass (kg), steps, touched. Raises InvalidArgumentError for
+(m), opening (m between the plates), mass (kg), steps, touched (what the approach stopped at:
+"object", "table" or "" for nothing). Raises InvalidArgumentError for
 a pose that is not rigid or a mesh with inverted triangles, NoObjectError without an object.
 Releases the GIL.
 )doc")

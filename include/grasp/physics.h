@@ -99,6 +99,11 @@ typedef struct grasp_physics_options {
 #define GRASP_PHYSICS_SLIPPED 3     /* it rose but moved max_slip or more in the hand */
 #define GRASP_PHYSICS_UNSTABLE 4    /* the simulation diverged (a state not finite) */
 
+/* What the approach stopped at (grasp_physics_result.touched). */
+#define GRASP_PHYSICS_TOUCHED_NOTHING 0u /* nothing: it went approach_overshoot past the pose */
+#define GRASP_PHYSICS_TOUCHED_OBJECT 1u  /* a hand geom touched the object */
+#define GRASP_PHYSICS_TOUCHED_TABLE 2u   /* a hand geom touched the table (and not the object) */
+
 /* Symbolic name of a reason ("ok", "no_contact", ...); "unknown" otherwise. Static. */
 GRASP_API const char *grasp_physics_reason_name(int reason);
 
@@ -111,7 +116,7 @@ typedef struct grasp_physics_result {
   double opening;         /* m between the finger plates' inner faces when closed */
   double mass;            /* kg of the object */
   uint32_t steps;         /* simulation steps taken */
-  uint32_t touched;       /* 1 when the approach stopped at a contact */
+  uint32_t touched;       /* what the approach stopped at: GRASP_PHYSICS_TOUCHED_* */
   char message[192];      /* one line, NUL-terminated; "" on success */
 } grasp_physics_result;
 

@@ -109,16 +109,19 @@ struct Judge::Model {
     return b == finger_body[0] || b == finger_body[1];
   }
   bool is_hand(int geom) const { return model->geom_bodyid[geom] == hand_body || is_finger(geom); }
-  // Whether a hand geom touches the object (or, with `table`, the table).
-  bool hand_contact(bool table) const {
+  // What a hand geom touches: GRASP_PHYSICS_TOUCHED_OBJECT (before the table, when both),
+  // GRASP_PHYSICS_TOUCHED_TABLE, or GRASP_PHYSICS_TOUCHED_NOTHING.
+  uint32_t hand_contact() const {
     const mjData* d = data.get();
+    uint32_t what = GRASP_PHYSICS_TOUCHED_NOTHING;
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& c = d->contact[i];
       if (c.dist > 0) continue;
       const int other = is_hand(c.geom1) ? c.geom2 : is_hand(c.geom2) ? c.geom1 : -1;
-      if (other == object_geom || (table && other == table_geom)) return true;
+      if (other == object_geom) return GRASP_PHYSICS_TOUCHED_OBJECT;
+      if (other == table_geom) what = GRASP_PHYSICS_TOUCHED_TABLE;
     }
-    return false;
+    return what;
   }
   bool finger_touches_object() const {
     const mjData* d = data.get();
@@ -172,10 +175,7 @@ struct Judge::Model {
       travel = std::min(travel_max, travel + o.approach_speed * dt);
       place(start + travel * z);
       if (!step()) break;
-      if (hand_contact(true)) {
-        r.touched = 1;
-        break;
-      }
+      if ((r.touched = hand_contact()) != GRASP_PHYSICS_TOUCHED_NOTHING) break;
     }
     r.approach_travel = travel;
     // 2. Close until the fingers stop.
@@ -216,8 +216,11 @@ struct Judge::Model {
     if (!gripping && r.rise < o.lift - o.max_slip) {
       r.reason = GRASP_PHYSICS_NO_CONTACT;
       std::snprintf(r.message, sizeof r.message,
-                    r.touched ? "the fingers closed without touching the object (%.3f m apart)"
-                              : "the approach met nothing; the fingers closed on air (%.3f m apart)",
+                    r.touched == GRASP_PHYSICS_TOUCHED_OBJECT
+                        ? "the approach touched the object, and the fingers closed without touching it (%.3f m apart)"
+                    : r.touched == GRASP_PHYSICS_TOUCHED_TABLE
+                        ? "the approach stopped at the table; the fingers closed without touching the object (%.3f m apart)"
+                        : "the approach met nothing; the fingers closed on air (%.3f m apart)",
                     r.opening);
     } else if (r.rise < o.lift - o.max_slip) {
       r.reason = GRASP_PHYSICS_DROPPED;

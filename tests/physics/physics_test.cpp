@@ -88,7 +88,7 @@ TEST(Physics, ABoxSquarelyBetweenTheJawsIsLiftedAndHeld) {
   side_pose(0.06, 0.0, 0.06, 0.01, pose);
   const grasp_physics_result r = run(p.get(), s.get(), pose);
   EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << r.message;
-  EXPECT_EQ(r.touched, 1u);
+  EXPECT_EQ(r.touched, GRASP_PHYSICS_TOUCHED_OBJECT);
   EXPECT_GT(r.rise, 0.08);
   EXPECT_LT(r.slip, 0.02);
   EXPECT_NEAR(r.opening, 0.06, 0.005);  // the plates closed on the box's 6 cm
@@ -104,9 +104,18 @@ TEST(Physics, ClosingOnAirBesideTheBoxFails) {
   side_pose(0.06, 0.20, 0.06, 0.01, pose);  // 20 cm to the side: the hand passes it
   const grasp_physics_result r = run(p.get(), s.get(), pose);
   EXPECT_EQ(r.reason, GRASP_PHYSICS_NO_CONTACT) << r.message;
-  EXPECT_EQ(r.touched, 0u);
+  EXPECT_EQ(r.touched, GRASP_PHYSICS_TOUCHED_NOTHING);
   EXPECT_LT(std::abs(r.rise), 0.005);
   EXPECT_STREQ(grasp_physics_reason_name(r.reason), "no_contact");
+  // Too low: the fingers (2.5 cm wide about the tool's x) meet the table before the box, and
+  // the result says what the approach stopped at.
+  side_pose(0.06, 0.0, 0.008, 0.01, pose);
+  const grasp_physics_result low = run(p.get(), s.get(), pose);
+  EXPECT_EQ(low.touched, GRASP_PHYSICS_TOUCHED_TABLE);
+  EXPECT_NE(low.reason, GRASP_PHYSICS_OK);
+  if (low.reason == GRASP_PHYSICS_NO_CONTACT) {
+    EXPECT_NE(std::string(low.message).find("table"), std::string::npos) << low.message;
+  }
 }
 
 TEST(Physics, AGraspAcrossASideWiderThanTheApertureFails) {

@@ -28,7 +28,7 @@ def test_a_bottle_squarely_between_the_jaws_is_held_the_same_every_time():
     judge = sim.PhysicsJudge()
     r = judge.trial(sc, pose)
     assert r["held"] and r["reason"] == "ok", r
-    assert r["touched"] and r["rise"] > 0.08 and r["slip"] < 0.02
+    assert r["touched"] == "object" and r["rise"] > 0.08 and r["slip"] < 0.02
     assert abs(r["opening"] - 0.068) < 0.01
     assert r["mass"] > 0
     assert judge.trial(sc, pose) == r
