@@ -45,9 +45,11 @@
  * Threading: a grasp_physics handle is not thread-safe; use one per thread. Handles on
  * different threads are independent.
  * Errors: as in grasp.h — a GRASP_E_* status, with grasp_physics_error_message() (this
- * library's thread-local message) describing it; nothing is written on error. MuJoCo's fatal-error handler (mju_user_error), when the host has not
- * set one, is set on the first grasp_physics_create to one that turns the error into
- * GRASP_E_INTERNAL for the call, so that nothing exits the host process. */
+ * library's thread-local message) describing it; nothing is written on error. MuJoCo's
+ * fatal-error handler (mju_user_error, process-wide), when the host has not set one, is set
+ * on the first grasp_physics_create to one that turns the error into GRASP_E_INTERNAL for the
+ * call, so that nothing exits the host process.
+ * Python: grasp.sim.PhysicsJudge runs the same trial (the same C++ core) on a grasp.sim.Scene. */
 #ifndef GRASP_PHYSICS_H
 #define GRASP_PHYSICS_H
 
