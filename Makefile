@@ -51,6 +51,7 @@ demo: build
 bench: build
 	$(BUILD_DIR)/bench/grasp_bench --benchmark_out=$(BUILD_DIR)/bench/grasp_bench.json --benchmark_out_format=json
 	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
+	@if [ -x $(BUILD_DIR)/bench/grasp_physics_bench ]; then $(BUILD_DIR)/bench/grasp_physics_bench; fi
 	MPLBACKEND=Agg $(PYTHON) bench/plot_scaling.py $(BUILD_DIR)/bench/grasp_bench.json $(BUILD_DIR)/bench/scaling.png
 
 # Sanitizer suites in their own build trees (no Python module, no benchmarks).
