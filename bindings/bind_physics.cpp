@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "capi/sim_hand.h"
 #include "core/error.h"
 #include "physics/physics.h"
 #include "sim/hand.h"
@@ -17,6 +18,9 @@ namespace grasp::py_bind {
 namespace {
 
 namespace ph = grasp::physics;
+
+// The C ABI's defaults (GRASP_PHYSICS_OPTIONS_INIT), the Python arguments' defaults too.
+const grasp_physics_options kDefaults = GRASP_PHYSICS_OPTIONS_INIT;
 
 // The scene's object mesh and table, as the C ABI's read_scene gives them.
 ph::SceneGeometry geometry_of(const sim::Scene& scene) {
@@ -42,22 +46,9 @@ auto guarded(F&& f) {
 
 ph::Options options_of(const std::optional<sim::Hand>& hand, double grip_force, double density, double timestep,
                        double lift, double hold, double max_slip) {
-  grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
-  grasp_sim_hand h = GRASP_SIM_HAND_INIT;
-  if (hand) {
-    hand->validate();
-    h.max_aperture = hand->max_aperture;
-    h.min_width = hand->min_width;
-    h.finger_length = hand->finger_length;
-    h.finger_width = hand->finger_width;
-    h.finger_thickness = hand->finger_thickness;
-    h.palm_width = hand->palm_width;
-    h.palm_depth = hand->palm_depth;
-    h.approach_distance = hand->approach_distance;
-    h.friction = hand->friction;
-    h.table_clearance = hand->table_clearance;
-    h.contact_tolerance = hand->contact_tolerance;
-  }
+  grasp_physics_options o = kDefaults;
+  if (hand) hand->validate();
+  const grasp_sim_hand h = hand ? capi::from_hand(*hand) : grasp_sim_hand GRASP_SIM_HAND_INIT;
   o.hand = &h;
   o.grip_force = grip_force;
   o.density = density;
@@ -84,8 +75,7 @@ py::dict result_dict(const grasp_physics_result& r) {
 }
 
 py::dict run_trial(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matrix4d& pose) {
-  Eigen::Matrix<double, 4, 4, Eigen::RowMajor> rm = pose;
-  const Eigen::Isometry3d tool = guarded([&] { return ph::rigid_pose(rm.data(), "pose"); });
+  const Eigen::Isometry3d tool = isometry_of(pose, "pose");
   const ph::SceneGeometry g = geometry_of(scene);
   const Eigen::Isometry3d object = scene.object_pose();
   grasp_physics_result r;
@@ -112,8 +102,9 @@ thread.
                        double lift, double hold, double max_slip) {
              return std::make_unique<ph::Judge>(options_of(hand, grip_force, density, timestep, lift, hold, max_slip));
            }),
-           py::arg("hand") = py::none(), py::arg("grip_force") = 15.0, py::arg("density") = 400.0,
-           py::arg("timestep") = 0.002, py::arg("lift") = 0.10, py::arg("hold") = 1.0, py::arg("max_slip") = 0.02)
+           py::arg("hand") = py::none(), py::arg("grip_force") = kDefaults.grip_force,
+           py::arg("density") = kDefaults.density, py::arg("timestep") = kDefaults.timestep,
+           py::arg("lift") = kDefaults.lift, py::arg("hold") = kDefaults.hold, py::arg("max_slip") = kDefaults.max_slip)
       .def("trial", &run_trial, py::arg("scene"), py::arg("pose"), R"doc(
 One trial of the planned ``pose`` (4×4 tool pose, base frame; z approach, y closing, the
 origin at the palm face) on the scene's object. Returns a dict: held, reason ("ok",
@@ -129,9 +120,10 @@ Releases the GIL.
       }, py::arg("scene"), "The MJCF (MuJoCo XML) of the model for the scene's object, object and hand at the origin.");
   m.def("physics_trial", [](const sim::Scene& scene, const Eigen::Matrix4d& pose, const std::optional<sim::Hand>& hand,
                             double grip_force) {
-        ph::Judge judge(options_of(hand, grip_force, 400.0, 0.002, 0.10, 1.0, 0.02));
+        ph::Judge judge(options_of(hand, grip_force, kDefaults.density, kDefaults.timestep, kDefaults.lift,
+                                   kDefaults.hold, kDefaults.max_slip));
         return run_trial(judge, scene, pose);
-      }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), py::arg("grip_force") = 15.0, R"doc(
+      }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), py::arg("grip_force") = kDefaults.grip_force, R"doc(
 One MuJoCo trial with a judge of its own (PhysicsJudge(...).trial(scene, pose)): the model is
 built for this call, so use a PhysicsJudge for many trials on one object.
 )doc");

@@ -16,19 +16,19 @@
 
 namespace grasp::py_bind {
 
-namespace {
-
-using sim::ObjectModel;
-using ObjectPtr = std::shared_ptr<ObjectModel>;
-
-Eigen::Matrix4d matrix_of(const Eigen::Isometry3d& t) { return t.matrix(); }
-
 Eigen::Isometry3d isometry_of(const Eigen::Matrix4d& m, const char* what) {
   validate_rigid_pose(m, what);
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.matrix() = m;
   return t;
 }
+
+namespace {
+
+using sim::ObjectModel;
+using ObjectPtr = std::shared_ptr<ObjectModel>;
+
+Eigen::Matrix4d matrix_of(const Eigen::Isometry3d& t) { return t.matrix(); }
 
 // A writable output image of `channels` elements of T per pixel, (h, w[, channels]), packed
 // pixels, any row stride; returns its row stride in bytes. TypeError otherwise (no copies).
@@ -417,7 +417,7 @@ Returns:
         }
         if (!out) return std::nullopt;
         return out->matrix();
-      }, py::arg("scene"), py::arg("pose"), py::arg("standoff") = 0.005, py::arg("hand") = py::none(),
+      }, py::arg("scene"), py::arg("pose"), py::arg("standoff") = sim::kExecuteStandoff, py::arg("hand") = py::none(),
       py::arg("back") = 0.5, R"doc(
 A guarded approach, as an arm moving in until contact executes a grasp: ``pose`` (4×4 tool
 pose, base frame) slid along its own approach axis z so that the palm face stops ``standoff``

@@ -4,6 +4,7 @@
 // GIL is released around a long C++ call.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -29,6 +30,10 @@ void bind_plugins(py::module_& m);
 void bind_context(py::module_& m);
 void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
 void bind_physics(py::module_& sim);  // into grasp.sim, when built with MuJoCo (GRASP_PY_WITH_PHYSICS)
+
+// A 4x4 pose as a rigid transform; grasp's InvalidArgumentError naming `what` otherwise
+// (validate_rigid_pose). Defined with the simulator's bindings.
+Eigen::Isometry3d isometry_of(const Eigen::Matrix4d& m, const char* what);
 
 // Raise the grasp.errors exception for `status` (the translator of grasp::Error uses it).
 void set_python_error(Status status, const char* message);

@@ -28,10 +28,11 @@
  *   - The hand (GRASP_PHYSICS_HAND_PARALLEL_JAW): the grasp_sim_hand geometry — the palm box
  *     (1 kg) behind the palm face, two finger plates (0.05 kg) on slide joints along the
  *     closing axis (tool y), open at ±max_aperture/2, each pushed by a motor of grip_force,
- *     damped so that a free finger closes at 0.15 m/s (the BH8-280 closes its range in about
- *     a second). Each plate's pad is four spheres at its corners standing 1 mm proud of it:
- *     MuJoCo gives two convex geoms one contact point, about which a held box pivoted and
- *     crept 1.5 cm in 1 s; with the pads it holds still (tests/physics). The hand is a free
+ *     damped so that a free finger closes at 0.15 m/s (taken as the BH8-280 closing its range
+ *     in about a second; not measured). Each plate's pad is four spheres at its corners
+ *     standing 1 mm proud of it: MuJoCo gives two convex geoms one contact point, about which
+ *     the box of tests/physics pivoted and crept 1.5 cm in the 1 s hold; with the pads it
+ *     slipped 0.0 mm (measured on that trial). The hand is a free
  *     body held at the arm's commanded pose (a mocap body) by a stiff weld — a
  *     position-controlled arm far stronger than the object — so that it moves with a velocity
  *     friction acts on (a mocap hand itself drags nothing by friction).
@@ -74,8 +75,9 @@ typedef struct grasp_physics_options {
   uint32_t hand_model;         /* GRASP_PHYSICS_HAND_PARALLEL_JAW (default) */
   const grasp_sim_hand *hand;  /* geometry and μ; NULL (default): GRASP_SIM_HAND_INIT (the
                                   BH8-280 as a parallel jaw, μ 0.5); copied */
-  double grip_force;           /* N pushing each finger closed; default 15 (the BH8-282's
-                                  rated active fingertip force, Barrett's data sheet) */
+  double grip_force;           /* N pushing each finger closed; default 15, taken as the BH8
+                                  hand's fingertip force (a recollection of Barrett's data
+                                  sheet, not checked against it here) */
   double density;              /* kg/m³ of the object (uniform, filling the volume its mesh
                                   encloses); default 400, an assumed bulk density of packaged
                                   groceries, not yet checked against measured masses */

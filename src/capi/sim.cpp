@@ -10,6 +10,7 @@
 
 #include "capi/handles.h"
 #include "capi/camera_geometry.h"
+#include "capi/sim_hand.h"
 #include "capi/structs.h"
 #include "core/evaluation.h"
 #include "grasp/sim.h"
@@ -30,6 +31,7 @@ struct grasp_sim_scene {
 namespace {
 
 namespace sim = grasp::sim;
+using grasp::capi::from_hand;
 using grasp::capi::read_versioned;
 using grasp::capi::require_arg;
 
@@ -135,35 +137,8 @@ sim::Hand to_hand(const grasp_sim_hand* in) {
   if (in == nullptr) in = &kDefaultHand;
   const grasp_sim_hand h = read_versioned(in, kDefaultHand, "hand");
   require_reserved(h.reserved, "hand");
-  sim::Hand out;
-  out.max_aperture = h.max_aperture;
-  out.min_width = h.min_width;
-  out.finger_length = h.finger_length;
-  out.finger_width = h.finger_width;
-  out.finger_thickness = h.finger_thickness;
-  out.palm_width = h.palm_width;
-  out.palm_depth = h.palm_depth;
-  out.approach_distance = h.approach_distance;
-  out.friction = h.friction;
-  out.table_clearance = h.table_clearance;
-  out.contact_tolerance = h.contact_tolerance;
+  sim::Hand out = grasp::capi::hand_of(h);
   out.validate();
-  return out;
-}
-
-grasp_sim_hand from_hand(const sim::Hand& h) {
-  grasp_sim_hand out = kDefaultHand;
-  out.max_aperture = h.max_aperture;
-  out.min_width = h.min_width;
-  out.finger_length = h.finger_length;
-  out.finger_width = h.finger_width;
-  out.finger_thickness = h.finger_thickness;
-  out.palm_width = h.palm_width;
-  out.palm_depth = h.palm_depth;
-  out.approach_distance = h.approach_distance;
-  out.friction = h.friction;
-  out.table_clearance = h.table_clearance;
-  out.contact_tolerance = h.contact_tolerance;
   return out;
 }
 

@@ -1,11 +1,9 @@
 // The C ABI of libgrasp_physics (include/grasp/physics.h) over the judge (physics.h): argument
 // checks, the scene read through libgrasp's public C ABI, failures turned into statuses.
 #include <cstdio>
-#include <cstring>
+#include <exception>
 #include <fstream>
-#include <memory>
 #include <new>
-#include <stdexcept>
 #include <string>
 
 #include "physics/physics.h"

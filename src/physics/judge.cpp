@@ -5,11 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <mutex>
-#include <new>
-#include <stdexcept>
 
 #include "physics/physics.h"
 
@@ -42,7 +39,8 @@ struct VfsDeleter {
 }  // namespace
 
 struct Judge::Model {
-  Options options;
+  explicit Model(const Options& o) : options(o) {}
+  const Options& options;  // the Judge's
   SceneGeometry geometry;
   double mass = 0;
   std::unique_ptr<mjModel, ModelDeleter> model;
@@ -112,23 +110,16 @@ struct Judge::Model {
   // What a hand geom touches: GRASP_PHYSICS_TOUCHED_OBJECT (before the table, when both),
   // GRASP_PHYSICS_TOUCHED_TABLE, or GRASP_PHYSICS_TOUCHED_NOTHING.
   uint32_t hand_contact() const {
-    const mjData* d = data.get();
-    uint32_t what = GRASP_PHYSICS_TOUCHED_NOTHING;
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& c = d->contact[i];
-      if (c.dist > 0) continue;
-      const int other = is_hand(c.geom1) ? c.geom2 : is_hand(c.geom2) ? c.geom1 : -1;
-      if (other == object_geom) return GRASP_PHYSICS_TOUCHED_OBJECT;
-      if (other == table_geom) what = GRASP_PHYSICS_TOUCHED_TABLE;
-    }
-    return what;
+    if (touching(&Model::is_hand, object_geom)) return GRASP_PHYSICS_TOUCHED_OBJECT;
+    return touching(&Model::is_hand, table_geom) ? GRASP_PHYSICS_TOUCHED_TABLE : GRASP_PHYSICS_TOUCHED_NOTHING;
   }
-  bool finger_touches_object() const {
+  // Whether a geom for which `mine` holds touches geom `other` (a contact at distance <= 0).
+  bool touching(bool (Model::*mine)(int) const, int other) const {
     const mjData* d = data.get();
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& c = d->contact[i];
-      const bool f1 = is_finger(c.geom1), f2 = is_finger(c.geom2);
-      if (c.dist <= 0 && ((f1 && c.geom2 == object_geom) || (f2 && c.geom1 == object_geom))) return true;
+      if (c.dist <= 0 && (((this->*mine)(c.geom1) && c.geom2 == other) || ((this->*mine)(c.geom2) && c.geom1 == other)))
+        return true;
     }
     return false;
   }
@@ -185,7 +176,7 @@ struct Judge::Model {
       if (t > 0.05 && std::abs(d->qvel[finger_qvel[0]]) < 1e-3 && std::abs(d->qvel[finger_qvel[1]]) < 1e-3) break;
     }
     r.opening = std::max(0.0, options.hand.max_aperture - d->qpos[finger_qpos[0]] - d->qpos[finger_qpos[1]]);
-    const bool gripping = finger_touches_object();
+    const bool gripping = touching(&Model::is_finger, object_geom);
     const Eigen::Vector3d hand_at_grip(hp[0], hp[1], hp[2]);
     // The object's centre of mass in the hand's frame (the hand body as simulated).
     auto object_in_hand = [&] {
@@ -234,9 +225,8 @@ struct Judge::Model {
   }
 };
 
-Judge::Judge(const Options& options) : options_(options), model_(std::make_unique<Model>()) {
+Judge::Judge(const Options& options) : options_(options), model_(std::make_unique<Model>(options_)) {
   install_error_handler();
-  model_->options = options_;
 }
 
 Judge::~Judge() = default;

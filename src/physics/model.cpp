@@ -109,7 +109,7 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass) 
   std::ostringstream x;
   x.precision(17);
   const double a2 = h.max_aperture / 2, t2 = h.finger_thickness / 2, L2 = h.finger_length / 2;
-  // A free finger closes at 0.15 m/s under grip_force (the BH8-280 closes its range in about
+  // A free finger closes at 0.15 m/s under grip_force (taken as the BH8-280 closing its range in about
   // a second): joint damping grip_force / 0.15.
   const double damping = o.grip_force / 0.15;
   x << "<mujoco model=\"grasp_trial\">\n"

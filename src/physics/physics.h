@@ -73,7 +73,6 @@ class Judge {
   grasp_physics_result trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool);
   // The MJCF of the model for `g` (built if needed, so that its mass is known).
   std::string mjcf(const SceneGeometry& g);
-  const Options& options() const { return options_; }
 
  private:
   struct Model;

@@ -275,6 +275,8 @@ const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_
 // --judge physics (the default when the tool is built with libgrasp_physics).
 #ifdef GRASP_TOOL_HAVE_PHYSICS
 constexpr bool kHavePhysics = true;
+// The physics judge's options: its defaults, recorded in results.json (physics_trial).
+constexpr grasp_physics_options kPhysicsOptions = GRASP_PHYSICS_OPTIONS_INIT;
 #else
 constexpr bool kHavePhysics = false;
 #endif
@@ -440,7 +442,7 @@ class TrialRunner {
 #ifdef GRASP_TOOL_HAVE_PHYSICS
     if (opt.physics) {
       grasp_physics* p = nullptr;
-      if (grasp_physics_create(&p, nullptr) != GRASP_OK)
+      if (grasp_physics_create(&p, &kPhysicsOptions) != GRASP_OK)
         throw Failure(std::string("cannot create the physics judge: ") + grasp_physics_error_message());
       physics_.reset(p);
     }
@@ -661,7 +663,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
   nlohmann::json per = nlohmann::json::object(), per_held = nlohmann::json::object();
   // MuJoCo's verdicts (when it judges): successes, failures by reason, per object, and the
   // agreement with the geometric check over every trial (a trial not executed fails both).
-  bool physics = false;
+  const bool physics = runner.judges_physics();
   size_t phys_ok = 0;
   std::map<std::string, int> phys_failures;
   nlohmann::json phys_per = nlohmann::json::object(), phys_held = nlohmann::json::object(),
@@ -676,8 +678,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
       ++total;
       ok += success;
       obj_ok += success;
-      if (runner.judges_physics()) {
-        physics = true;
+      if (physics) {
         const bool held = t.physics == 0;
         phys_ok += held;
         obj_phys += held;
@@ -837,6 +838,14 @@ nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool fig
   results["seed"] = opt.seed;
   results["fit_check"] = opt.fit_check;
   results["judge"] = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  if (opt.physics) {
+    const grasp_physics_options& p = kPhysicsOptions;
+    results["physics_trial"] = {{"approach_back_m", p.approach_back}, {"grip_force_n", p.grip_force},
+                                {"lift_m", p.lift},                   {"hold_s", p.hold},
+                                {"max_slip_m", p.max_slip},           {"density_kg_m3", p.density}};
+  }
+#endif
   log("simulating the training set");
   results["objects"] = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
   Trained trained = simulate_training_set(opt, sets, results);

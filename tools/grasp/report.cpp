@@ -349,10 +349,17 @@ static std::string physics_section(const nlohmann::json& r) {
                  "check alone.\n");
     return md.str();
   }
-  md << "Each executed grasp's planned pose tried in MuJoCo (include/grasp/physics.h): the open hand 10 cm back along "
-        "its approach moves in until it touches, closes with 15 N per finger, lifts 10 cm and holds 1 s; it holds when "
-        "the object rose with the hand and moved less than 2 cm in it. A trial that was not executed (no orientation, "
-        "unreachable) fails both judges.\n\n"
+  const auto& pt = r["physics_trial"];
+  char trial[400];
+  std::snprintf(trial, sizeof trial,
+                "Each executed grasp's planned pose tried in MuJoCo (include/grasp/physics.h): the open hand %g cm back "
+                "along its approach moves in until it touches, closes with %g N per finger, lifts %g cm and holds %g s; "
+                "it holds when the object rose with the hand and moved less than %g cm in it (objects at %g kg/m³). ",
+                100 * pt["approach_back_m"].get<double>(), pt["grip_force_n"].get<double>(),
+                100 * pt["lift_m"].get<double>(), pt["hold_s"].get<double>(), 100 * pt["max_slip_m"].get<double>(),
+                pt["density_kg_m3"].get<double>());
+  md << trial
+     << "A trial that was not executed (no orientation, unreachable) fails both judges.\n\n"
         "| set | physics | geometric check | both hold | geometric only | physics only | neither | agreement |\n"
         "|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, uint64_t> disagree;
