@@ -16,6 +16,8 @@ using nlohmann::json;
 
 [[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
 
+}  // namespace
+
 void only_keys(const json& object, std::initializer_list<const char*> keys, const std::string& where) {
   if (!object.is_object()) bad(where + " must be a JSON object");
   for (auto it = object.begin(); it != object.end(); ++it) {
@@ -24,6 +26,8 @@ void only_keys(const json& object, std::initializer_list<const char*> keys, cons
     if (!known) bad("unknown key '" + it.key() + "' in " + where);
   }
 }
+
+namespace {
 
 // Magnitudes a configuration may hold: lengths within ±100 m and angles within ±4π, so that
 // forward kinematics stays well-conditioned (a base at 1e308 m was accepted, and made every
@@ -86,6 +90,8 @@ DhRow parse_row(const json& j, const std::string& where) {
   return row;
 }
 
+}  // namespace
+
 Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   if (j.is_array()) {
@@ -126,7 +132,48 @@ Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
   return m;
 }
 
-}  // namespace
+json parse_json(const std::string& json_text) {
+  try {
+    return grasp::json::parse_strict(json_text.empty() ? std::string("{}") : json_text);
+  } catch (const json::exception& e) {
+    bad(std::string("configuration is not valid JSON: ") + e.what());
+  }
+}
+
+kinematics::JointVector parse_initial_joints(const json& config, const double* lower, const double* upper, int n) {
+  kinematics::JointVector q(n);
+  if (config.contains("initial_joints")) {
+    const json& v = config["initial_joints"];
+    if (!v.is_array() || v.size() != size_t(n))
+      bad("'initial_joints' must have " + std::to_string(n) + " numbers (one per joint)");
+    for (int i = 0; i < n; ++i) {
+      if (!v[i].is_number()) bad("'initial_joints' must hold numbers");
+      q[i] = v[i].get<double>();
+      if (!(q[i] >= lower[i] && q[i] <= upper[i]))
+        bad("initial_joints[" + std::to_string(i) + "] is outside the joint limits");
+    }
+  } else {
+    for (int i = 0; i < n; ++i) q[i] = std::min(std::max(0.0, lower[i]), upper[i]);
+  }
+  return q;
+}
+
+kinematics::DlsOptions parse_ik(const json& config, uint32_t revolute_mask) {
+  kinematics::DlsOptions out;
+  out.revolute_mask = revolute_mask;
+  if (!config.contains("ik")) return out;
+  const json& ik = config["ik"];
+  only_keys(ik, {"max_iterations", "max_starts", "extra_starts", "position_tolerance", "orientation_tolerance"}, "ik");
+  out.max_iterations = count(ik, "max_iterations", "ik", out.max_iterations, 1, 1000000);
+  out.max_starts = count(ik, "max_starts", "ik", out.max_starts, 1, 10000);
+  out.extra_starts = count(ik, "extra_starts", "ik", out.extra_starts, 0, 10000);
+  out.position_tolerance = number(ik, "position_tolerance", "ik", out.position_tolerance, false);
+  out.orientation_tolerance = number(ik, "orientation_tolerance", "ik", out.orientation_tolerance, false);
+  if (!(out.position_tolerance > 0 && out.position_tolerance <= 1) ||
+      !(out.orientation_tolerance > 0 && out.orientation_tolerance <= 1))
+    bad("ik: tolerances must be in (0, 1] (metres, radians)");
+  return out;
+}
 
 static ArmConfig parse_config_checked(const std::string& json_text);
 
@@ -140,12 +187,7 @@ ArmConfig parse_config(const std::string& json_text) {
 }
 
 static ArmConfig parse_config_checked(const std::string& json_text) {
-  json user;
-  try {
-    user = grasp::json::parse_strict(json_text.empty() ? std::string("{}") : json_text);
-  } catch (const json::exception& e) {
-    bad(std::string("configuration is not valid JSON: ") + e.what());
-  }
+  json user = parse_json(json_text);
   only_keys(user, {"preset", "convention", "joints", "flange", "base", "tool", "initial_joints", "ik"},
             "the configuration");
   json config = json::object();
@@ -199,35 +241,13 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
   if (config.contains("tool")) chain.tool = parse_pose(config["tool"], "tool");
 
   const int n = chain.dof();
-  out.initial_joints.resize(n);
-  if (config.contains("initial_joints")) {
-    const json& q = config["initial_joints"];
-    if (!q.is_array() || q.size() != size_t(n))
-      bad("'initial_joints' must have " + std::to_string(n) + " numbers (one per joint)");
-    for (int i = 0; i < n; ++i) {
-      if (!q[i].is_number()) bad("'initial_joints' must hold numbers");
-      out.initial_joints[i] = q[i].get<double>();
-      if (!(out.initial_joints[i] >= chain.joints[i].lower && out.initial_joints[i] <= chain.joints[i].upper))
-        bad("initial_joints[" + std::to_string(i) + "] is outside the joint limits");
-    }
-  } else {
-    for (int i = 0; i < n; ++i)
-      out.initial_joints[i] = std::min(std::max(0.0, chain.joints[i].lower), chain.joints[i].upper);
+  double lower[kinematics::kMaxJoints], upper[kinematics::kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    lower[i] = chain.joints[size_t(i)].lower;
+    upper[i] = chain.joints[size_t(i)].upper;
   }
-
-  out.ik.revolute_mask = chain.revolute_mask();
-  if (config.contains("ik")) {
-    const json& ik = config["ik"];
-    only_keys(ik, {"max_iterations", "max_starts", "extra_starts", "position_tolerance", "orientation_tolerance"}, "ik");
-    out.ik.max_iterations = count(ik, "max_iterations", "ik", out.ik.max_iterations, 1, 1000000);
-    out.ik.max_starts = count(ik, "max_starts", "ik", out.ik.max_starts, 1, 10000);
-    out.ik.extra_starts = count(ik, "extra_starts", "ik", out.ik.extra_starts, 0, 10000);
-    out.ik.position_tolerance = number(ik, "position_tolerance", "ik", out.ik.position_tolerance, false);
-    out.ik.orientation_tolerance = number(ik, "orientation_tolerance", "ik", out.ik.orientation_tolerance, false);
-    if (!(out.ik.position_tolerance > 0 && out.ik.position_tolerance <= 1) ||
-        !(out.ik.orientation_tolerance > 0 && out.ik.orientation_tolerance <= 1))
-      bad("ik: tolerances must be in (0, 1] (metres, radians)");
-  }
+  out.initial_joints = parse_initial_joints(config, lower, upper, n);
+  out.ik = parse_ik(config, chain.revolute_mask());
   return out;
 }
 

@@ -15,6 +15,8 @@
 // Unknown keys are refused (a typo must not silently fall back to a default).
 #pragma once
 
+#include <initializer_list>
+#include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -31,5 +33,20 @@ struct ArmConfig {
 
 // Throws std::invalid_argument with a one-line message naming the offending key.
 ArmConfig parse_config(const std::string& json_text);
+
+// The pieces every serial-arm driver's configuration shares (arm_dh's and arm_urdf's), each
+// throwing std::invalid_argument with a message naming the key:
+//   parse_json            strict JSON ("" is {}); duplicate keys refused
+//   only_keys             refuses a key of `object` not in `keys` ("unknown key 'k' in where")
+//   parse_pose            16 numbers (4x4 row-major, rigid) or {"xyz", "rpy"} (URDF's rpy)
+//   parse_initial_joints  config's "initial_joints" (n values within [lower, upper]); absent:
+//                         0 clamped into each joint's limits
+//   parse_ik              config's "ik" object over kinematics::DlsOptions' defaults
+nlohmann::json parse_json(const std::string& json_text);
+void only_keys(const nlohmann::json& object, std::initializer_list<const char*> keys, const std::string& where);
+Eigen::Matrix4d parse_pose(const nlohmann::json& j, const std::string& where);
+kinematics::JointVector parse_initial_joints(const nlohmann::json& config, const double* lower, const double* upper,
+                                             int n);
+kinematics::DlsOptions parse_ik(const nlohmann::json& config, uint32_t revolute_mask);
 
 }  // namespace grasp::arm_dh
