@@ -19,3 +19,12 @@ target_compile_definitions(grasp_arm_dh_fk_only PRIVATE GRASP_ARM_DH_FK_ONLY)
 target_link_libraries(grasp_arm_dh_fk_only PRIVATE arm_dh_kinematics)
 grasp_plugin_link_options(grasp_arm_dh_fk_only)
 grasp_target_warnings(grasp_arm_dh_fk_only)
+
+# grasp-dh-to-urdf: the URDF of a DH configuration (data/arms/urdf/*.urdf are its output for
+# the presets; a test regenerates and compares them).
+add_executable(grasp_dh_to_urdf dh_to_urdf.cpp)
+set_target_properties(grasp_dh_to_urdf PROPERTIES OUTPUT_NAME grasp-dh-to-urdf)
+target_include_directories(grasp_dh_to_urdf PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+target_link_libraries(grasp_dh_to_urdf PRIVATE arm_dh_kinematics nlohmann_json::nlohmann_json)
+grasp_target_warnings(grasp_dh_to_urdf)
+install(TARGETS grasp_dh_to_urdf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -64,6 +64,30 @@ add_dependencies(camera_files_tests grasp_camera_files)
 grasp_target_warnings(camera_files_tests)
 gtest_discover_tests(camera_files_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
 
+set(_check $<TARGET_FILE:grasp_plugin_check>)
+set(_pdir ${GRASP_PLUGIN_BUILD_DIR})
+
+# arm_urdf (built when urdfdom is found): the generated URDFs of data/arms/urdf against arm_dh,
+# bad URDFs refused; the committed URDFs are what grasp-dh-to-urdf writes today.
+if(TARGET grasp_arm_urdf)
+  add_executable(arm_urdf_tests arm_urdf_test.cpp)
+  target_link_libraries(arm_urdf_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(arm_urdf_tests PRIVATE ${_plugin_test_defs})
+  add_dependencies(arm_urdf_tests grasp_arm_dh grasp_arm_urdf)
+  grasp_target_warnings(arm_urdf_tests)
+  gtest_discover_tests(arm_urdf_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+  foreach(preset wam7 panda ur5)
+    add_test(NAME arm_urdf_${preset}_is_generated_from_the_dh_preset
+      COMMAND sh -c "\"$0\" \"{\\\"preset\\\": \\\"$1\\\"}\" | cmp - \"$2\""
+              $<TARGET_FILE:grasp_dh_to_urdf> ${preset} ${GRASP_TEST_REAL_DATA}/arms/urdf/${preset}.urdf)
+    add_test(NAME plugin_check_arm_urdf_${preset}
+      COMMAND ${_check} --config "{\"urdf\": \"${GRASP_TEST_REAL_DATA}/arms/urdf/${preset}.urdf\"}"
+              ${_pdir}/grasp_arm_urdf.so)
+    set_tests_properties(arm_urdf_${preset}_is_generated_from_the_dh_preset plugin_check_arm_urdf_${preset}
+      PROPERTIES LABELS plugins)
+  endforeach()
+endif()
+
 # Internal code: the host (grasp_plugins) and arm_dh's kinematics, linked statically.
 add_executable(plugin_internal_tests internal_test.cpp alloc_counter.cpp)
 target_link_libraries(plugin_internal_tests PRIVATE grasp_plugins arm_dh_kinematics GTest::gtest_main)
@@ -73,8 +97,6 @@ grasp_target_warnings(plugin_internal_tests)
 gtest_discover_tests(plugin_internal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
 
 # Every shipped driver and the template pass the conformance checker.
-set(_check $<TARGET_FILE:grasp_plugin_check>)
-set(_pdir ${GRASP_PLUGIN_BUILD_DIR})
 foreach(preset wam7 panda ur5)
   add_test(NAME plugin_check_arm_dh_${preset}
     COMMAND ${_check} --config "{\"preset\": \"${preset}\"}" ${_pdir}/grasp_arm_dh.so)

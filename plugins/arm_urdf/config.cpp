@@ -1,0 +1,197 @@
+#include "config.h"
+
+#include <console_bridge/console.h>
+#include <sys/stat.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <urdf_parser/urdf_parser.h>
+
+#include "arm_dh/config.h"
+#include "common/driver_support.h"
+
+namespace grasp::arm_urdf {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
+
+// A URDF larger than this is refused before it is read: the largest robot descriptions
+// (humanoids with inline meshes aside) are a few hundred kB.
+constexpr std::streamoff kMaxUrdfBytes = 16 << 20;
+
+// urdfdom reports why a document is refused through console_bridge (to stderr by default);
+// while one document is parsed, its errors are collected here instead, for last_error. The
+// handler is process-global, hence the lock.
+class Collect : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
+  static std::mutex lock;
+  std::lock_guard<std::mutex> hold(lock);
+  Collect collect;
+  console_bridge::useOutputHandler(&collect);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (...) {
+    console_bridge::restorePreviousOutputHandler();
+    throw;
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) bad("the URDF is not valid: " + (collect.first_error.empty() ? std::string("urdfdom refused it") : collect.first_error));
+  return model;
+}
+
+Eigen::Matrix4d matrix(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  m(0, 3) = p.position.x;
+  m(1, 3) = p.position.y;
+  m(2, 3) = p.position.z;
+  return m;
+}
+
+std::string read_file(const std::string& path) {
+  const std::string problem = grasp::driver::path_problem(path);
+  if (!problem.empty()) bad("urdf '" + path + "' " + problem);
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) bad("urdf '" + path + "' is a folder, not a URDF file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad("urdf '" + path + "' cannot be opened");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) bad("urdf '" + path + "' cannot be read");
+  if (size > kMaxUrdfBytes) bad("urdf '" + path + "' is larger than 16 MB");
+  in.seekg(0);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string text(const json& config, const char* key) {
+  const auto it = config.find(key);
+  if (it == config.end()) return "";
+  if (!it->is_string() || it->get<std::string>().empty()) bad(std::string("'") + key + "' must be a non-empty string");
+  return it->get<std::string>();
+}
+
+}  // namespace
+
+SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base_link, const std::string& tip_link) {
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf(urdf_xml);
+  const std::string base = base_link.empty() ? model->getRoot()->name : base_link;
+  if (!model->getLink(base)) bad("base_link '" + base + "' is not a link of robot '" + model->getName() + "'");
+
+  std::string tip = tip_link;
+  if (tip.empty()) {
+    // Walk down from the base while the tree does not branch.
+    urdf::LinkConstSharedPtr link = model->getLink(base);
+    while (!link->child_links.empty()) {
+      if (link->child_links.size() > 1)
+        bad("the URDF branches at link '" + link->name + "' (" + link->child_links[0]->name + ", " +
+            link->child_links[1]->name + ", ...): say which link ends the arm with 'tip_link'");
+      link = link->child_links[0];
+    }
+    tip = link->name;
+  }
+  urdf::LinkConstSharedPtr link = model->getLink(tip);
+  if (!link) bad("tip_link '" + tip + "' is not a link of robot '" + model->getName() + "'");
+
+  std::vector<urdf::JointConstSharedPtr> path;
+  while (link->name != base) {
+    const urdf::JointConstSharedPtr joint = link->parent_joint;
+    if (!joint) bad("tip_link '" + tip + "' is not below base_link '" + base + "'");
+    path.push_back(joint);
+    link = model->getLink(joint->parent_link_name);
+  }
+
+  SerialChain chain;
+  Eigen::Matrix4d pending = Eigen::Matrix4d::Identity();
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const urdf::Joint& j = **it;
+    const Eigen::Matrix4d origin = matrix(j.parent_to_joint_origin_transform);
+    if (j.type == urdf::Joint::FIXED) {
+      pending = pending * origin;
+      continue;
+    }
+    const std::string where = "joint '" + j.name + "'";
+    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC)
+      bad(where + " is floating or planar: arm_urdf takes serial chains of revolute, continuous, prismatic and fixed joints");
+    if (j.mimic) bad(where + " mimics joint '" + j.mimic->joint_name + "': arm_urdf takes independent joints only");
+    ChainJoint c;
+    c.name = j.name;
+    c.origin = pending * origin;
+    pending.setIdentity();
+    c.prismatic = j.type == urdf::Joint::PRISMATIC;
+    const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+    if (!(axis.norm() > 1e-9) || !axis.allFinite()) bad(where + " has a zero axis");
+    c.axis = axis.normalized();
+    if (j.type == urdf::Joint::CONTINUOUS) {
+      c.lower = -2 * M_PI;
+      c.upper = 2 * M_PI;
+    } else {
+      if (!j.limits) bad(where + " has no <limit>");
+      c.lower = j.limits->lower;
+      c.upper = j.limits->upper;
+      if (!(std::isfinite(c.lower) && std::isfinite(c.upper) && c.lower < c.upper))
+        bad(where + " needs finite limits with lower < upper (it has [" + std::to_string(c.lower) + ", " +
+            std::to_string(c.upper) + "])");
+    }
+    chain.joints.push_back(c);
+  }
+  chain.tip = pending;
+  if (chain.joints.empty()) bad("no moving joint between base_link '" + base + "' and tip_link '" + tip + "'");
+  if (chain.dof() > kinematics::kMaxJoints)
+    bad("the chain has " + std::to_string(chain.dof()) + " moving joints; at most " +
+        std::to_string(kinematics::kMaxJoints) + " are supported");
+  return chain;
+}
+
+static ArmConfig parse_config_checked(const std::string& json_text) {
+  const json config = arm_dh::parse_json(json_text);
+  arm_dh::only_keys(config, {"urdf", "urdf_xml", "base_link", "tip_link", "base", "tool", "initial_joints", "ik"},
+                    "the configuration");
+  const std::string path = text(config, "urdf");
+  const std::string inline_xml = text(config, "urdf_xml");
+  if (path.empty() == inline_xml.empty())
+    bad("arm_urdf needs exactly one of 'urdf' (a file) and 'urdf_xml' (the document itself)");
+  ArmConfig out;
+  out.chain = chain_from_urdf(path.empty() ? inline_xml : read_file(path), text(config, "base_link"),
+                              text(config, "tip_link"));
+  SerialChain& chain = out.chain;
+  if (config.contains("base")) chain.base = arm_dh::parse_pose(config["base"], "base");
+  if (config.contains("tool")) chain.tool = arm_dh::parse_pose(config["tool"], "tool");
+  const int n = chain.dof();
+  double lower[kinematics::kMaxJoints], upper[kinematics::kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    lower[i] = chain.joints[size_t(i)].lower;
+    upper[i] = chain.joints[size_t(i)].upper;
+  }
+  out.initial_joints = arm_dh::parse_initial_joints(config, lower, upper, n);
+  out.ik = arm_dh::parse_ik(config, chain.revolute_mask());
+  return out;
+}
+
+ArmConfig parse_config(const std::string& json_text) {
+  try {
+    return parse_config_checked(json_text);
+  } catch (const json::exception& e) {
+    bad(std::string("configuration: ") + e.what());
+  }
+}
+
+}  // namespace grasp::arm_urdf
