@@ -1,0 +1,42 @@
+# grasp_ros: the ROS 1 node (docs/ros.md), against Debian's ROS 1 packages through pkg-config
+# (no catkin). Its two message types (msg/Result.msg, srv/Orient.srv, built from standard
+# messages) are generated here with ROS's own generators, gencpp and genpy, as catkin would.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GRASP_ROS_DEPS REQUIRED IMPORTED_TARGET roscpp tf2_ros sensor_msgs geometry_msgs
+  visualization_msgs std_msgs)
+
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(GRASP_ROS_PYTHON_DIR ${_gen}/py CACHE INTERNAL "generated grasp_ros Python messages")
+set(_inc -I std_msgs:/usr/share/std_msgs/msg -I sensor_msgs:/usr/share/sensor_msgs/msg
+         -I geometry_msgs:/usr/share/geometry_msgs/msg -I grasp_ros:${CMAKE_CURRENT_SOURCE_DIR}/msg)
+set(_msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/Result.msg)
+set(_srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/Orient.srv)
+add_custom_command(
+  OUTPUT ${_gen}/cpp/grasp_ros/Result.h ${_gen}/cpp/grasp_ros/Orient.h
+         ${_gen}/py/grasp_ros/__init__.py ${_gen}/py/grasp_ros/msg/_Result.py ${_gen}/py/grasp_ros/srv/_Orient.py
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${_msg} -p grasp_ros -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${_srv} -p grasp_ros -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/genmsg_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/msg ${_inc} ${_msg}
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/gensrv_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/srv ${_inc} ${_srv}
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/genmsg_py.py --initpy -p grasp_ros -o ${_gen}/py/grasp_ros/msg
+  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/gensrv_py.py --initpy -p grasp_ros -o ${_gen}/py/grasp_ros/srv
+  COMMAND ${CMAKE_COMMAND} -E touch ${_gen}/py/grasp_ros/__init__.py
+  DEPENDS ${_msg} ${_srv}
+  COMMENT "grasp_ros: generating the Result message and the Orient service (gencpp, genpy)")
+add_custom_target(grasp_ros_messages DEPENDS ${_gen}/cpp/grasp_ros/Orient.h ${_gen}/py/grasp_ros/__init__.py)
+
+# The middleware-free core, and the node.
+add_library(grasp_ros_core STATIC src/orienter.cpp)
+target_include_directories(grasp_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(grasp_ros_core PUBLIC grasp Eigen3::Eigen)
+grasp_target_warnings(grasp_ros_core)
+
+add_executable(grasp_ros src/node.cpp)
+add_dependencies(grasp_ros grasp_ros_messages)
+target_include_directories(grasp_ros PRIVATE ${_gen}/cpp)
+# ROS's headers are not warning-clean under -Wshadow -Wpedantic: include them as system headers.
+target_include_directories(grasp_ros SYSTEM PRIVATE ${GRASP_ROS_DEPS_INCLUDE_DIRS})
+target_link_libraries(grasp_ros PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS)
+grasp_target_warnings(grasp_ros)
+install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES launch/grasp_ros.launch config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros)

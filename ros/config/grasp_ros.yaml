@@ -1,0 +1,16 @@
+# grasp_ros parameters (private: ~name). Load with <rosparam file=... command="load" ns="grasp_ros"/>.
+model: /path/to/model.grasp          # required: a model trained by `grasp train`
+base_frame: base_link                # results in this frame; "" for the cloud's own frame
+cloud_topic: /camera/depth_registered/points   # organized sensor_msgs/PointCloud2
+point_topic: /clicked_point          # geometry_msgs/PointStamped (RViz "Publish Point")
+tf_timeout: 0.5                      # seconds to wait for a transform
+seed: 1                              # the grasp context's seed (as `grasp orient --seed`)
+min_class_probability: 0.0           # refuse objects less probable than this (0: never)
+hand_aperture: 0.0                   # the fit check's hand opening, metres (0: its default)
+hand_friction: 0.0                   # the fit check's pad friction μ
+marker_aperture: 0.08                # the hand drawn in RViz, metres
+# An arm for joints (optional): a driver by name and its JSON configuration, e.g. the UR5 of
+# data/arms/urdf as URDF. Joint names default to joint_1..joint_n (those of the generated URDFs).
+arm: arm_urdf
+arm_config: '{"urdf": "/usr/share/grasp/arms/urdf/ur5.urdf"}'
+# joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint]
