@@ -17,6 +17,10 @@ target_compile_definitions(grasp_bench PRIVATE
   GRASP_BENCH_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 grasp_target_warnings(grasp_bench)
 add_dependencies(grasp_bench grasp_driver_host grasp_camera_files grasp_arm_dh grasp_arm_dh_fk_only)
+if(TARGET grasp_arm_urdf)
+  add_dependencies(grasp_bench grasp_arm_urdf)
+  target_compile_definitions(grasp_bench PRIVATE GRASP_BENCH_ARM_URDF)
+endif()
 
 # Hashes of what the pipeline computes (model file, dataset index, preprocess and orient results
 # over fixed frames), to compare two builds bit for bit.

@@ -5,6 +5,7 @@
 //                           memory and one round trip)
 //   BM_Driver_Fk            arm_dh (WAM 7-DOF) forward kinematics: one round trip
 //   BM_Driver_Ik            arm_dh's own IK on reachable poses: one round trip plus its FK check
+//   BM_Driver_UrdfFk/UrdfIk the same WAM through arm_urdf (data/arms/urdf/wam7.urdf), when built
 //   BM_Driver_NumericIk     the library's numeric IK over arm_dh_fk_only's fk: a round trip per
 //                           fk, many per solve
 #include <benchmark/benchmark.h>
@@ -55,10 +56,14 @@ void BM_Driver_Capture(benchmark::State& state) {
 }
 BENCHMARK(BM_Driver_Capture)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The WAM 7-DOF: arm_dh's preset, or (arm_urdf) data/arms/urdf/wam7.urdf, the same arm.
 grasp_arm* open_arm(const char* driver, int64_t isolated) {
   const grasp_driver_options o = mode_options(isolated);
+  const std::string config = std::string(driver) == "arm_urdf"
+                                 ? "{\"urdf\": \"" GRASP_BENCH_SOURCE_DIR "/data/arms/urdf/wam7.urdf\"}"
+                                 : "{\"preset\": \"wam7\"}";
   grasp_arm* arm = nullptr;
-  bench::check(grasp_arm_open_v2(driver, "{\"preset\": \"wam7\"}", &o, &arm), "grasp_arm_open_v2");
+  bench::check(grasp_arm_open_v2(driver, config.c_str(), &o, &arm), "grasp_arm_open_v2");
   return arm;
 }
 
@@ -78,13 +83,15 @@ std::vector<std::vector<double>> reachable_poses(grasp_arm* arm, size_t n) {
   return poses;
 }
 
-void BM_Driver_Fk(benchmark::State& state) {
-  grasp_arm* arm = open_arm("arm_dh", state.range(0));
+void fk_loop(benchmark::State& state, const char* driver) {
+  grasp_arm* arm = open_arm(driver, state.range(0));
   const double q[7] = {0.1, -0.4, 0.3, 1.2, -0.5, 0.6, 0.2};
   double pose[16];
   for (auto _ : state) bench::check(grasp_arm_fk(arm, q, 7, pose), "grasp_arm_fk");
   grasp_arm_close(arm);
 }
+
+void BM_Driver_Fk(benchmark::State& state) { fk_loop(state, "arm_dh"); }
 BENCHMARK(BM_Driver_Fk)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void ik_loop(benchmark::State& state, const char* driver) {
@@ -99,6 +106,13 @@ void ik_loop(benchmark::State& state, const char* driver) {
 
 void BM_Driver_Ik(benchmark::State& state) { ik_loop(state, "arm_dh"); }
 BENCHMARK(BM_Driver_Ik)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+#ifdef GRASP_BENCH_ARM_URDF
+void BM_Driver_UrdfFk(benchmark::State& state) { fk_loop(state, "arm_urdf"); }
+BENCHMARK(BM_Driver_UrdfFk)->Arg(0)->Unit(benchmark::kMicrosecond);
+void BM_Driver_UrdfIk(benchmark::State& state) { ik_loop(state, "arm_urdf"); }
+BENCHMARK(BM_Driver_UrdfIk)->Arg(0)->Unit(benchmark::kMicrosecond);
+#endif
 
 void BM_Driver_NumericIk(benchmark::State& state) { ik_loop(state, "grasp_arm_dh_fk_only.so"); }
 BENCHMARK(BM_Driver_NumericIk)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

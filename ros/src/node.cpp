@@ -87,8 +87,9 @@ class Node {
     joints_pub_ = pnh_.advertise<sensor_msgs::JointState>("joints", 5);
     result_pub_ = pnh_.advertise<grasp_ros::Result>("result", 5);
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 2);
-    cloud_sub_ = nh_.subscribe(cloud_topic, 2, &Node::on_cloud, this);
-    point_sub_ = nh_.subscribe(point_topic, 10, &Node::on_point, this);
+    // TCP_NODELAY: without it Nagle's algorithm and delayed ACKs hold a small message ~40 ms.
+    cloud_sub_ = nh_.subscribe(cloud_topic, 2, &Node::on_cloud, this, ros::TransportHints().tcpNoDelay());
+    point_sub_ = nh_.subscribe(point_topic, 10, &Node::on_point, this, ros::TransportHints().tcpNoDelay());
     service_ = pnh_.advertiseService("orient", &Node::on_service, this);
     ROS_INFO("grasp_ros: model %s, clouds on %s, points on %s, base frame '%s'%s", o.model.c_str(),
              cloud_topic.c_str(), point_topic.c_str(), base_frame_.c_str(),

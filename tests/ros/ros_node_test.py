@@ -5,7 +5,11 @@ the published pose and joints compared with `grasp orient` on the same cloud (sa
 within 1e-6); the Orient service the same way; malformed clouds and points get a logged error
 and no crash, and the node keeps serving.
 
-usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR BUILD_PYTHON_DIR DATA_DIR PLUGIN_DIR
+usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR BUILD_PYTHON_DIR DATA_DIR PLUGIN_DIR [--bench N]
+
+--bench N: after the checks, the latency benchmark (bench/README.md): N rounds of a cloud
+published and then a grasp point, timed from the point's publish to the pose's arrival, beside
+the node's own time and grasp_orient's (Result.node_s, total_s); medians.
 """
 import json
 import math
@@ -19,6 +23,7 @@ import tempfile
 import time
 
 TOOL, NODE, GEN_PY, BUILD_PY, DATA, PLUGINS = sys.argv[1:7]
+BENCH = int(sys.argv[8]) if len(sys.argv) > 8 and sys.argv[7] == "--bench" else 0
 sys.path[:0] = [GEN_PY, BUILD_PY]
 
 PCD = os.path.join(DATA, "clouds/pcl/table_scene_mug_stereo_textured.pcd")
@@ -150,10 +155,10 @@ def main():
         got = {}
         def keep(name):
             return lambda msg: got.setdefault(name, []).append(msg)
-        rospy.Subscriber("/grasp_ros/pose", PoseStamped, keep("pose"))
-        rospy.Subscriber("/grasp_ros/joints", JointState, keep("joints"))
-        rospy.Subscriber("/grasp_ros/result", Result, keep("result"))
-        rospy.Subscriber("/grasp_ros/markers", MarkerArray, keep("markers"))
+        rospy.Subscriber("/grasp_ros/pose", PoseStamped, keep("pose"), tcp_nodelay=True)
+        rospy.Subscriber("/grasp_ros/joints", JointState, keep("joints"), tcp_nodelay=True)
+        rospy.Subscriber("/grasp_ros/result", Result, keep("result"), tcp_nodelay=True)
+        markers_sub = rospy.Subscriber("/grasp_ros/markers", MarkerArray, keep("markers"))
         cloud_pub = rospy.Publisher("/camera/depth_registered/points", PointCloud2, queue_size=2, latch=True)
         point_pub = rospy.Publisher("/clicked_point", PointStamped, queue_size=10)
 
@@ -190,7 +195,7 @@ def main():
                              (node.returncode, what, open(work + "/node.log").read()))
                 if time.time() > deadline:
                     sys.exit("timed out after %g s waiting for %s; node log:\n%s" % (TIMEOUT, what, open(work + "/node.log").read()))
-                time.sleep(0.05)
+                time.sleep(0.001)
 
         wait_for(lambda: cloud_pub.get_num_connections() > 0 and point_pub.get_num_connections() > 0 and
                  len(got) == 0 and rospy.client.get_published_topics() is not None, "the node's subscriptions")
@@ -298,6 +303,8 @@ def main():
         log = open(work + "/node.log").read()
         if "not organized" not in log:
             fail("the node's log has no error for the unorganized cloud")
+        if BENCH:
+            bench(BENCH, markers_sub, cloud_pub, point_pub, cloud_msg, points, pb, got, wait_for)
     finally:
         for p in reversed(procs):
             if p.poll() is None:
@@ -314,6 +321,35 @@ def main():
     if failures:
         sys.exit("%d check(s) failed" % len(failures))
     print("PASS")
+
+
+def bench(rounds, markers_sub, cloud_pub, point_pub, cloud_msg, points, pb, got, wait_for):
+    import rospy
+    import statistics
+    from geometry_msgs.msg import PointStamped
+    markers_sub.unregister()  # markers cost one more preprocessing pass: time the plain path
+    time.sleep(1.0)
+    from_point, node_s, orient_s = [], [], []
+    for _ in range(rounds):
+        msg = cloud_msg(points)
+        pt = PointStamped()
+        pt.header.frame_id = "base_link"
+        pt.point.x, pt.point.y, pt.point.z = pb
+        n = len(got.get("pose", []))
+        cloud_pub.publish(msg)
+        time.sleep(0.2)  # the cloud is in (its transport is inside from_cloud)
+        t1 = time.perf_counter()
+        point_pub.publish(pt)
+        wait_for(lambda: len(got.get("pose", [])) > n, "a pose")
+        t2 = time.perf_counter()
+        res = got["result"][-1]
+        from_point.append(t2 - t1)
+        node_s.append(res.node_s)
+        orient_s.append(res.total_s)
+    med = lambda v: statistics.median(v) * 1e3
+    print("bench (%d rounds, 640x480 mug cloud, UR5 IK, no markers): medians: point -> pose %.2f ms; "
+          "node (conversion, tf, orient) %.2f ms; grasp_orient alone %.2f ms; ratio node/orient %.2f" %
+          (rounds, med(from_point), med(node_s), med(orient_s), med(node_s) / med(orient_s)), flush=True)
 
 
 if __name__ == "__main__":
