@@ -25,10 +25,15 @@ add_custom_command(
   COMMENT "grasp_ros: generating the Result message and the Orient service (gencpp, genpy)")
 add_custom_target(grasp_ros_messages DEPENDS ${_gen}/cpp/grasp_ros/Orient.h ${_gen}/py/grasp_ros/__init__.py)
 
-# The middleware-free core, and the node.
+
+# The cloud conversion (no libgrasp: the camera_rosbag driver links it too), the core, the node.
+add_library(grasp_ros_cloud STATIC src/cloud.cpp)
+target_include_directories(grasp_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(grasp_ros_cloud PUBLIC Eigen3::Eigen)
+grasp_target_warnings(grasp_ros_cloud)
 add_library(grasp_ros_core STATIC src/orienter.cpp)
 target_include_directories(grasp_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(grasp_ros_core PUBLIC grasp Eigen3::Eigen)
+target_link_libraries(grasp_ros_core PUBLIC grasp grasp_ros_cloud Eigen3::Eigen)
 grasp_target_warnings(grasp_ros_core)
 
 add_executable(grasp_ros src/node.cpp)
@@ -40,3 +45,20 @@ target_link_libraries(grasp_ros PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS
 grasp_target_warnings(grasp_ros)
 install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES launch/grasp_ros.launch config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros)
+
+# camera_rosbag: a camera driver that plays PointCloud2 messages from a bag file (no master).
+# rosbag_storage's .pc names pluginlib, which Debian 12 ships without a .pc: link its libraries
+# by name.
+find_library(GRASP_ROSBAG_STORAGE rosbag_storage)
+find_library(GRASP_ROS_CLASS_LOADER class_loader)
+if(GRASP_ROSBAG_STORAGE AND GRASP_ROS_CLASS_LOADER AND EXISTS /usr/include/rosbag/view.h
+   AND EXISTS /usr/include/pluginlib/pluginlib/class_loader.hpp)
+  pkg_check_modules(GRASP_ROSBAG_DEPS REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common
+    console_bridge tf2_msgs sensor_msgs)
+  grasp_add_plugin(grasp_camera_rosbag ${PROJECT_SOURCE_DIR}/plugins/camera_rosbag/camera_rosbag.cpp)
+  target_include_directories(grasp_camera_rosbag SYSTEM PRIVATE ${GRASP_ROSBAG_DEPS_INCLUDE_DIRS} /usr/include/pluginlib /usr/include/class_loader
+    /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp)
+  target_link_libraries(grasp_camera_rosbag PRIVATE grasp_ros_cloud ${GRASP_ROSBAG_STORAGE} ${GRASP_ROS_CLASS_LOADER}
+    PkgConfig::GRASP_ROSBAG_DEPS nlohmann_json::nlohmann_json)
+  message(STATUS "grasp: the camera_rosbag driver is built")
+endif()

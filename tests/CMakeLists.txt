@@ -167,3 +167,13 @@ else()
     COMMAND sh -c "echo 'skipped: grasp_ros or arm_urdf was not built (ROS 1 or urdfdom not found; scripts/install-deps installs them)'; exit 77")
   set_tests_properties(ros_node_end_to_end PROPERTIES LABELS "ros" SKIP_RETURN_CODE 77)
 endif()
+# camera_rosbag: the repository's bag replays through `grasp orient` as the PCD it was made from.
+if(TARGET grasp_camera_rosbag)
+  add_test(NAME rosbag_camera_orients_as_the_pcd
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ros/rosbag_orient_test.sh $<TARGET_FILE:grasp_tool> ${PROJECT_SOURCE_DIR}/data
+            ${CMAKE_CURRENT_BINARY_DIR}/rosbag-scratch)
+  add_test(NAME plugin_check_camera_rosbag
+    COMMAND grasp_plugin_check --config "{\"path\": \"${PROJECT_SOURCE_DIR}/data/bags/mug_stereo.bag\"}"
+            ${GRASP_PLUGIN_BUILD_DIR}/grasp_camera_rosbag.so)
+  set_tests_properties(rosbag_camera_orients_as_the_pcd plugin_check_camera_rosbag PROPERTIES LABELS "ros;plugins")
+endif()

@@ -1,0 +1,35 @@
+#!/bin/sh
+# `grasp orient --camera camera_rosbag` on data/bags/mug_stereo.bag (the PCL mug cloud with its
+# /tf_static camera pose) gives the result of `grasp orient --cloud` on the PCD with the same
+# extrinsics; a file that is not a bag, and a bag without the topic, are refused with a reason.
+# usage: rosbag_orient_test.sh GRASP_TOOL DATA_DIR SCRATCH
+set -u
+G=$1; DATA=$2; T=$3
+rm -rf "$T" && mkdir -p "$T" || exit 1
+PCD="$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
+BAG="$DATA/bags/mug_stereo.bag"
+P=0.063,0.064,0.755
+"$G" simulate --out "$T/ds" --objects coffee_can,mug,drill --views 12 --demo-stride 2 --demo-scale 0.1 >/dev/null 2>&1 &&
+  "$G" train --dataset "$T/ds" --out "$T/model.grasp" >/dev/null 2>&1 || { echo "FAIL: making the model"; exit 1; }
+"$G" segment --cloud "$PCD" --point "$P" --json >"$T/seg.json" 2>/dev/null || { echo "FAIL: segment"; exit 1; }
+/usr/bin/python3 -c "import json,sys; print(json.dumps(json.load(open(sys.argv[1]))['working_from_frame']))" "$T/seg.json" >"$T/ext.json"
+"$G" orient --model "$T/model.grasp" --camera camera_rosbag --camera-config "{\"path\": \"$BAG\"}" --point "$P" --frame camera --json >"$T/bag.json" 2>"$T/bag.err" ||
+  { echo "FAIL: orient --camera camera_rosbag"; cat "$T/bag.err"; exit 1; }
+"$G" orient --model "$T/model.grasp" --cloud "$PCD" --extrinsics "$T/ext.json" --point "$P" --frame camera --json >"$T/pcd.json" 2>/dev/null ||
+  { echo "FAIL: orient --cloud"; exit 1; }
+/usr/bin/python3 - "$T/bag.json" "$T/pcd.json" <<'PY' || exit 1
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+worst = max(abs(x - y) for x, y in zip(a["pose"], b["pose"]))
+print("bag: class %s in the %s frame; PCD: class %s; max |pose difference| = %.3g" % (a["class"], a["frame"], b["class"], worst))
+if a["class"] != b["class"] or a["frame"] != "base" or worst > 1e-6:
+    sys.exit("FAIL: the bag's result differs from the PCD's")
+PY
+failures=0
+printf 'not a bag' >"$T/not.bag"
+"$G" orient --model "$T/model.grasp" --camera camera_rosbag --camera-config "{\"path\": \"$T/not.bag\"}" --point "$P" >"$T/o" 2>"$T/e"
+[ $? -eq 1 ] && grep -q "cannot be read" "$T/e" || { echo "FAIL: a file that is not a bag"; cat "$T/e"; failures=$((failures + 1)); }
+"$G" orient --model "$T/model.grasp" --camera camera_rosbag --camera-config "{\"path\": \"$BAG\", \"topic\": \"/nothing\"}" --point "$P" >"$T/o" 2>"$T/e"
+[ $? -eq 1 ] && grep -q "no message on '/nothing'" "$T/e" || { echo "FAIL: a bag without the topic"; cat "$T/e"; failures=$((failures + 1)); }
+[ $failures -eq 0 ] && echo PASS
+exit $failures
