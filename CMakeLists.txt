@@ -60,6 +60,17 @@ set(GRASP_PLUGIN_INSTALL_FULL_DIR "${CMAKE_INSTALL_PREFIX}/${GRASP_PLUGIN_INSTAL
 # In the build tree every driver lands in one folder, so tests and tools find them by name.
 set(GRASP_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/plugins")
 
+# grasp_find_optional(<option> <package> [args...]): find_package(<package> CONFIG [args...]) as
+# the AUTO/ON/OFF option says: OFF skips it, ON requires it, AUTO takes it when found. A macro,
+# so that <package>_FOUND is set in the caller's scope.
+macro(grasp_find_optional option package)
+  if(${option} STREQUAL "ON")
+    find_package(${package} CONFIG REQUIRED ${ARGN})
+  elseif(NOT ${option} STREQUAL "OFF")
+    find_package(${package} CONFIG QUIET ${ARGN})
+  endif()
+endmacro()
+
 # grasp_add_plugin(<target> SOURCES...): a driver shared object named grasp_<name>.so, built
 # into GRASP_PLUGIN_BUILD_DIR and installed into GRASP_PLUGIN_INSTALL_DIR. Drivers never link
 # libgrasp; only their entry symbols are exported.
@@ -91,17 +102,17 @@ add_subdirectory(src)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 add_subdirectory(examples)
-# grasp_ros (ROS 1): built when Debian's roscpp, tf2_ros and message packages are found.
-set(GRASP_HAVE_ROS FALSE)
+# grasp_ros (ROS 1): built when Debian's roscpp, tf2_ros and message packages are found (the
+# imported target PkgConfig::GRASP_ROS_DEPS is what ros/ links).
 if(NOT GRASP_BUILD_ROS STREQUAL "OFF")
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
-    pkg_check_modules(GRASP_ROS_PROBE QUIET roscpp tf2_ros sensor_msgs geometry_msgs visualization_msgs std_msgs)
+    pkg_check_modules(GRASP_ROS_DEPS QUIET IMPORTED_TARGET roscpp tf2_ros sensor_msgs geometry_msgs
+      visualization_msgs std_msgs)
   endif()
-  if(GRASP_ROS_PROBE_FOUND AND EXISTS /usr/lib/gencpp/gen_cpp.py AND EXISTS /usr/lib/genpy/genmsg_py.py)
-    set(GRASP_HAVE_ROS TRUE)
+  if(GRASP_ROS_DEPS_FOUND AND EXISTS /usr/lib/gencpp/gen_cpp.py AND EXISTS /usr/lib/genpy/genmsg_py.py)
     add_subdirectory(ros)
-    message(STATUS "grasp: the ROS 1 node grasp_ros is built (roscpp ${GRASP_ROS_PROBE_roscpp_VERSION})")
+    message(STATUS "grasp: the ROS 1 node grasp_ros is built (roscpp ${GRASP_ROS_DEPS_roscpp_VERSION})")
   elseif(GRASP_BUILD_ROS STREQUAL "ON")
     message(FATAL_ERROR "GRASP_BUILD_ROS=ON but ROS 1 was not found (scripts/install-deps installs it)")
   else()

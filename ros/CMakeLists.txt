@@ -1,9 +1,7 @@
 # grasp_ros: the ROS 1 node (docs/ros.md), against Debian's ROS 1 packages through pkg-config
 # (no catkin). Its two message types (msg/Result.msg, srv/Orient.srv, built from standard
 # messages) are generated here with ROS's own generators, gencpp and genpy, as catkin would.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(GRASP_ROS_DEPS REQUIRED IMPORTED_TARGET roscpp tf2_ros sensor_msgs geometry_msgs
-  visualization_msgs std_msgs)
+# PkgConfig::GRASP_ROS_DEPS comes from the top-level CMakeLists.txt, which found ROS.
 
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(GRASP_ROS_PYTHON_DIR ${_gen}/py CACHE INTERNAL "generated grasp_ros Python messages")
@@ -28,7 +26,8 @@ add_custom_target(grasp_ros_messages DEPENDS ${_gen}/cpp/grasp_ros/Orient.h ${_g
 
 # The cloud conversion (no libgrasp: the camera_rosbag driver links it too), the core, the node.
 add_library(grasp_ros_cloud STATIC src/cloud.cpp)
-target_include_directories(grasp_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(grasp_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_ros_cloud PUBLIC Eigen3::Eigen)
 grasp_target_warnings(grasp_ros_cloud)
 add_library(grasp_ros_core STATIC src/orienter.cpp)
@@ -44,7 +43,9 @@ target_include_directories(grasp_ros SYSTEM PRIVATE ${GRASP_ROS_DEPS_INCLUDE_DIR
 target_link_libraries(grasp_ros PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS)
 grasp_target_warnings(grasp_ros)
 install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES launch/grasp_ros.launch config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros)
+# launch/ and config/ keep their relative layout: the launch file finds the YAML as ../config.
+install(FILES launch/grasp_ros.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros/launch)
+install(FILES config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros/config)
 
 # camera_rosbag: a camera driver that plays PointCloud2 messages from a bag file (no master).
 # rosbag_storage's .pc names pluginlib, which Debian 12 ships without a .pc: link its libraries

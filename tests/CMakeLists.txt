@@ -156,16 +156,15 @@ endif()
 # grasp_ros against a real roscore on a free loopback port (tests/ros/ros_node_test.py), with
 # the real mug cloud and the UR5 of data/arms/urdf. Where ROS 1 is absent the test reports why
 # and is skipped (scripts/install-deps installs ROS, so CI runs it).
-# It reads the PCD through the Python module, so a build without it (the ASan tree) skips it.
-if(TARGET grasp_ros AND TARGET grasp_arm_urdf AND TARGET _grasp)
+if(TARGET grasp_ros AND TARGET grasp_arm_urdf)
   add_test(NAME ros_node_end_to_end
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
-            $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/data
+            $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
             ${GRASP_PLUGIN_BUILD_DIR})
   set_tests_properties(ros_node_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   add_test(NAME ros_node_end_to_end
-    COMMAND sh -c "echo 'skipped: grasp_ros, arm_urdf or the Python module was not built (ROS 1 or urdfdom not found: scripts/install-deps installs them; or GRASP_BUILD_PYTHON=OFF)'; exit 77")
+    COMMAND sh -c "echo 'skipped: grasp_ros or arm_urdf was not built (ROS 1 or urdfdom not found; scripts/install-deps installs them)'; exit 77")
   set_tests_properties(ros_node_end_to_end PROPERTIES LABELS "ros" SKIP_RETURN_CODE 77)
 endif()
 # camera_rosbag: the repository's bag replays through `grasp orient` as the PCD it was made from.

@@ -13,7 +13,6 @@
 // below 1e-15 (cos π/2 and the like) written as 0. Kinematics only: no inertia, collision or
 // visual elements, and effort and velocity limits of 0 (a DH table has neither; grasp uses
 // neither) — the file says so in its header.
-#include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -36,27 +35,6 @@ std::string num(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-Eigen::Matrix4d rz(double t) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return m;
-}
-Eigen::Matrix4d rx(double t) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return m;
-}
-Eigen::Matrix4d tz(double d) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m(2, 3) = d;
-  return m;
-}
-Eigen::Matrix4d tx(double a) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m(0, 3) = a;
-  return m;
 }
 
 // <origin xyz rpy> of a rigid transform (URDF: R = Rz(yaw)·Ry(pitch)·Rx(roll)).
@@ -103,9 +81,14 @@ std::string urdf(const DhChain& chain, const std::string& name, const std::strin
   for (int i = 0; i < chain.dof(); ++i) {
     const auto& j = chain.joints[size_t(i)];
     const DhRow& row = j.row;
+    // The row's fixed part, from DhChain::link: standard Rz(θ)·Tz(d) is the row with a = α = 0
+    // (Tx(a)·Rx(α), with θ = d = 0, follows as the next origin's tail); modified is the row at q = 0.
+    DhRow head = row, rest = row;
+    head.a = head.alpha = 0;
+    rest.theta = rest.d = 0;
     const Eigen::Matrix4d fixed =
-        standard ? Eigen::Matrix4d(tail * rz(row.theta) * tz(row.d)) : Eigen::Matrix4d(rx(row.alpha) * tx(row.a) * rz(row.theta) * tz(row.d));
-    tail = standard ? Eigen::Matrix4d(tx(row.a) * rx(row.alpha)) : Eigen::Matrix4d::Identity();
+        standard ? Eigen::Matrix4d(tail * chain.link(head, row.theta, row.d)) : chain.link(row, row.theta, row.d);
+    tail = standard ? chain.link(rest, 0, 0) : Eigen::Matrix4d::Identity();
     const std::string parent = i == 0 ? "base_link" : "link_" + std::to_string(i);
     out += "  <joint name=\"joint_" + std::to_string(i + 1) + "\" type=\"" + (j.prismatic ? "prismatic" : "revolute") +
            "\">\n    <parent link=\"" + parent + "\"/>\n    <child link=\"link_" + std::to_string(i + 1) +

@@ -9,3 +9,5 @@ grasp_target_warnings(arm_urdf_kinematics)
 
 grasp_add_plugin(grasp_arm_urdf arm_urdf.cpp)
 target_link_libraries(grasp_arm_urdf PRIVATE arm_urdf_kinematics)
+# The URDFs generated from arm_dh's presets, where ros/config/grasp_ros.yaml names them.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/arms/urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/arms)

@@ -41,15 +41,15 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
   static std::mutex lock;
   std::lock_guard<std::mutex> hold(lock);
   Collect collect;
-  console_bridge::useOutputHandler(&collect);
+  struct Redirect {  // the previous handler comes back however parseURDF returns
+    explicit Redirect(Collect* c) { console_bridge::useOutputHandler(c); }
+    ~Redirect() { console_bridge::restorePreviousOutputHandler(); }
+  };
   urdf::ModelInterfaceSharedPtr model;
-  try {
+  {
+    const Redirect redirect(&collect);
     model = urdf::parseURDF(xml);
-  } catch (...) {
-    console_bridge::restorePreviousOutputHandler();
-    throw;
   }
-  console_bridge::restorePreviousOutputHandler();
   if (!model) bad("the URDF is not valid: " + (collect.first_error.empty() ? std::string("urdfdom refused it") : collect.first_error));
   return model;
 }

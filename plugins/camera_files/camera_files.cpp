@@ -164,10 +164,7 @@ void to_base(const double* m, CapturePixels& px) {
   for (size_t i = 0; i < n; ++i) {
     float* p = &px.xyz[3 * i];
     if (std::isnan(p[0])) continue;
-    const double x = p[0], y = p[1], z = p[2];
-    p[0] = float(m[0] * x + m[1] * y + m[2] * z + m[3]);
-    p[1] = float(m[4] * x + m[5] * y + m[6] * z + m[7]);
-    p[2] = float(m[8] * x + m[9] * y + m[10] * z + m[11]);
+    grasp::driver::transform_point(m, p[0], p[1], p[2], p);
   }
 }
 
@@ -175,12 +172,9 @@ int fail(CameraFiles* cam, int code, const std::string& message) {
   return grasp::driver::record(cam->error, code, message);
 }
 
-// Runs an entry's body on the handle, exceptions turned into a status and message.
 template <class F>
 int guarded(void* handle, F&& body) {
-  if (handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
-  auto* cam = static_cast<CameraFiles*>(handle);
-  return grasp::driver::guarded(cam->error, [&] { return body(*cam); });
+  return grasp::driver::guarded_on<CameraFiles>(handle, t_open_error, body);
 }
 
 extern "C" {
@@ -236,18 +230,10 @@ int camera_capture(void* handle, grasp_plugin_frame* frame) {
       throw FormatError("'" + r.path + "' changed size since the camera was opened");
     if (cam.has_extrinsics) to_base(cam.extrinsics, cam.pixels);
     ++cam.next;
-    grasp_plugin_frame f;
-    std::memset(&f, 0, sizeof(f));
-    f.width = cam.pixels.width;
-    f.height = cam.pixels.height;
-    f.coords = cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR;
-    f.xyz = cam.pixels.xyz.data();
-    f.xyz_stride = size_t(f.width) * 3 * sizeof(float);
-    f.rgb = cam.pixels.rgb.empty() ? nullptr : cam.pixels.rgb.data();
-    f.rgb_stride = cam.pixels.rgb.empty() ? 0 : size_t(f.width) * 3;
-    f.timestamp = 0;
-    f.sequence = cam.sequence++;
-    grasp::driver::write_within_size(f, frame);
+    grasp::driver::write_frame(cam.pixels.width, cam.pixels.height,
+                               cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR,
+                               cam.pixels.xyz.data(), cam.pixels.rgb.empty() ? nullptr : cam.pixels.rgb.data(), 0,
+                               cam.sequence++, frame);
     return GRASP_PLUGIN_OK;
   });
 }

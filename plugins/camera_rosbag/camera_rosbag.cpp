@@ -17,7 +17,6 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include <Eigen/Geometry>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -25,7 +24,7 @@
 #include <set>
 #include <string>
 
-#include "cloud.h"
+#include "ros_messages.h"
 #include "common/driver_support.h"
 #include "common/strict_json.h"
 #include "grasp/plugin.h"
@@ -54,32 +53,7 @@ int fail(Camera& cam, int code, const std::string& message) { return grasp::driv
 
 template <class F>
 int guarded(void* handle, F&& body) {
-  if (handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
-  auto* cam = static_cast<Camera*>(handle);
-  return grasp::driver::guarded(cam->error, [&] { return body(*cam); });
-}
-
-grasp_orienter::CloudView view_of(const sensor_msgs::PointCloud2& c) {
-  grasp_orienter::CloudView v;
-  v.width = c.width;
-  v.height = c.height;
-  for (const auto& f : c.fields) v.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  v.is_bigendian = c.is_bigendian;
-  v.point_step = c.point_step;
-  v.row_step = c.row_step;
-  v.data = c.data.data();
-  v.size = c.data.size();
-  return v;
-}
-
-Eigen::Matrix4d matrix(const geometry_msgs::Transform& t) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() =
-      Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-  m(0, 3) = t.translation.x;
-  m(1, 3) = t.translation.y;
-  m(2, 3) = t.translation.z;
-  return m;
+  return grasp::driver::guarded_on<Camera>(handle, t_open_error, body);
 }
 
 // The pose of `frame` in `base` from the bag's /tf_static (parent → child edges), if the chain
@@ -92,7 +66,7 @@ bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& f
     if (!msg) continue;
     for (const auto& t : msg->transforms) {
       auto strip = [](std::string s) { return !s.empty() && s[0] == '/' ? s.substr(1) : s; };
-      parent[strip(t.child_frame_id)] = {strip(t.header.frame_id), matrix(t.transform)};
+      parent[strip(t.child_frame_id)] = {strip(t.header.frame_id), grasp_orienter::matrix(t.transform)};
     }
   }
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
@@ -165,7 +139,7 @@ int camera_open(const char* config_json, void** out_handle) {
     if (cam->count == 0) throw std::invalid_argument("bag '" + path + "' has no message on '" + cam->topic + "'");
     const sensor_msgs::PointCloud2::ConstPtr first = cloud_at(*cam->view->begin());
     // The first cloud's layout is checked now, so that a bad bag fails at open.
-    grasp_orienter::convert(view_of(*first), Eigen::Matrix4d::Identity(), false);
+    grasp_orienter::convert(grasp_orienter::cloud_view(*first), Eigen::Matrix4d::Identity(), false);
     cam->width = first->width;
     cam->height = first->height;
     std::string frame = first->header.frame_id;
@@ -215,24 +189,16 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
                                            std::to_string(c->height) + ", the first was " + std::to_string(cam.width) +
                                            "x" + std::to_string(cam.height) + "; a sequence must keep one size");
     try {
-      cam.frame = grasp_orienter::convert(view_of(*c), cam.extrinsics, cam.has_extrinsics);
+      cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(*c), cam.extrinsics, cam.has_extrinsics);
     } catch (const grasp_orienter::OrientError& e) {
       throw Failure(GRASP_PLUGIN_E_IO, "a cloud on " + cam.topic + ": " + e.what());
     }
     const double stamp = c->header.stamp.toSec();
     ++cam.next;
-    grasp_plugin_frame f;
-    std::memset(&f, 0, sizeof(f));
-    f.width = cam.width;
-    f.height = cam.height;
-    f.coords = cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR;
-    f.xyz = cam.frame.xyz.data();
-    f.xyz_stride = size_t(f.width) * 3 * sizeof(float);
-    f.rgb = cam.frame.rgb.empty() ? nullptr : cam.frame.rgb.data();
-    f.rgb_stride = cam.frame.rgb.empty() ? 0 : size_t(f.width) * 3;
-    f.timestamp = stamp;
-    f.sequence = cam.sequence++;
-    grasp::driver::write_within_size(f, out);
+    grasp::driver::write_frame(cam.width, cam.height,
+                               cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR,
+                               cam.frame.xyz.data(), cam.frame.rgb.empty() ? nullptr : cam.frame.rgb.data(), stamp,
+                               cam.sequence++, out);
     return GRASP_PLUGIN_OK;
   });
 }

@@ -62,6 +62,43 @@ void write_within_size(const T& full, T* out) {
                 size - sizeof(uint32_t));
 }
 
+// Runs an entry's body on a driver's handle, a T with a std::string `error` member: a NULL
+// handle is refused (its message into `open_error`, what last_error(NULL) returns), exceptions
+// become a status and the handle's message (guarded above).
+template <class T, class F>
+int guarded_on(void* handle, std::string& open_error, F&& body) noexcept {
+  if (handle == nullptr) return record(open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
+  T* t = static_cast<T*>(handle);
+  return guarded(t->error, [&] { return body(*t); });
+}
+
+// Writes a packed frame (xyz: width × 3 floats per row; rgb: NULL or width × 3 bytes per row)
+// into the host's struct (within its struct_size).
+inline void write_frame(uint32_t width, uint32_t height, uint32_t coords, const float* xyz, const uint8_t* rgb,
+                        double timestamp, uint64_t sequence, grasp_plugin_frame* out) {
+  grasp_plugin_frame f;
+  std::memset(&f, 0, sizeof(f));
+  f.width = width;
+  f.height = height;
+  f.coords = coords;
+  f.xyz = xyz;
+  f.xyz_stride = size_t(width) * 3 * sizeof(float);
+  f.rgb = rgb;
+  f.rgb_stride = rgb ? size_t(width) * 3 : 0;
+  f.timestamp = timestamp;
+  f.sequence = sequence;
+  write_within_size(f, out);
+}
+
+// A measured point (x, y, z) moved by the rigid transform m (4x4 row-major) into out: products
+// in double, rounded to float once. The one arithmetic by which camera_files, camera_rosbag and
+// grasp_ros move captures into the base frame, so that they agree to the bit.
+inline void transform_point(const double* m, double x, double y, double z, float* out) {
+  out[0] = float(m[0] * x + m[1] * y + m[2] * z + m[3]);
+  out[1] = float(m[4] * x + m[5] * y + m[6] * z + m[7]);
+  out[2] = float(m[8] * x + m[9] * y + m[10] * z + m[11]);
+}
+
 // Why `path` is not a readable regular file or folder, for a message that follows its name:
 // "does not exist", "is a device, FIFO or socket, not a file or folder", "has a name longer
 // than the file system allows", or the system's reason. "" when it is a file or a folder.

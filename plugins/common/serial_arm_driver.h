@@ -64,12 +64,9 @@ class SerialArmDriver {
 
   static int fail(Arm& arm, int code, const std::string& message) { return record(arm.error, code, message); }
 
-  // Runs an entry's body on the handle, exceptions turned into a status and message.
   template <class F>
   static int on_arm(void* handle, F&& body) {
-    if (handle == nullptr) return record(open_error(), GRASP_PLUGIN_E_INVALID_ARGUMENT, "handle is NULL");
-    Arm* arm = static_cast<Arm*>(handle);
-    return guarded(arm->error, [&] { return body(*arm); });
+    return guarded_on<Arm>(handle, open_error(), body);
   }
 
   static int check_joints(Arm& arm, const double* q, const char* what) {

@@ -6,7 +6,7 @@ point_topic: /clicked_point          # geometry_msgs/PointStamped (RViz "Publish
 tf_timeout: 0.5                      # seconds to wait for a transform
 seed: 1                              # the grasp context's seed (as `grasp orient --seed`)
 min_class_probability: 0.0           # refuse objects less probable than this (0: never)
-hand_aperture: 0.0                   # the fit check's hand opening, metres (0: its default)
+hand_aperture: 0.0                   # the fit check's hand opening, metres (0: the check is off)
 hand_friction: 0.0                   # the fit check's pad friction μ
 marker_aperture: 0.08                # the hand drawn in RViz, metres
 # An arm for joints (optional): a driver by name and its JSON configuration, e.g. the UR5 of

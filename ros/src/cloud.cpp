@@ -1,12 +1,14 @@
 #include "cloud.h"
 
+#include "common/driver_support.h"
+
 #include <cmath>
 #include <cstring>
 
 namespace grasp_orienter {
 namespace {
 
-constexpr uint8_t kFloat32 = 7, kFloat64 = 8, kUint32 = 6;
+constexpr uint8_t kFloat32 = 7, kUint32 = 6;  // sensor_msgs/PointField datatypes
 
 const Field* find(const CloudView& c, const char* name) {
   for (const Field& f : c.fields)
@@ -52,7 +54,6 @@ Frame convert(const CloudView& c, const Eigen::Matrix4d& m, bool base_coords) {
          std::to_string(uint64_t(c.row_step) * c.height) + ")");
   if (c.width > GRASP_MAX_FRAME_SIDE || c.height > GRASP_MAX_FRAME_SIDE)
     fail("the cloud is larger than " + std::to_string(GRASP_MAX_FRAME_SIDE) + " pixels a side");
-  (void)kFloat64;
 
   Frame out;
   out.width = c.width;
@@ -61,6 +62,8 @@ Frame convert(const CloudView& c, const Eigen::Matrix4d& m, bool base_coords) {
   out.xyz.resize(size_t(c.width) * c.height * 3);
   if (fc) out.rgb.resize(size_t(c.width) * c.height * 3);
   const bool identity = m == Eigen::Matrix4d::Identity();
+  double rows[16];  // row-major, as transform_point takes it
+  for (int k = 0; k < 16; ++k) rows[k] = m(k / 4, k % 4);
   for (uint32_t v = 0; v < c.height; ++v) {
     const uint8_t* row = c.data + size_t(v) * c.row_step;
     for (uint32_t u = 0; u < c.width; ++u) {
@@ -75,10 +78,7 @@ Frame convert(const CloudView& c, const Eigen::Matrix4d& m, bool base_coords) {
         o[1] = y;
         o[2] = z;
       } else {
-        const double X = x, Y = y, Z = z;
-        o[0] = float(m(0, 0) * X + m(0, 1) * Y + m(0, 2) * Z + m(0, 3));
-        o[1] = float(m(1, 0) * X + m(1, 1) * Y + m(1, 2) * Z + m(1, 3));
-        o[2] = float(m(2, 0) * X + m(2, 1) * Y + m(2, 2) * Z + m(2, 3));
+        grasp::driver::transform_point(rows, x, y, z, o);
       }
       if (fc) {
         uint32_t packed;

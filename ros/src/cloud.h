@@ -49,7 +49,7 @@ struct Frame {
 
 // Checks the layout (organized, little-endian, FLOAT32 x y z inside point_step, data as long as
 // height × row_step) and converts. `to_target` maps cloud coordinates to the target frame
-// (camera_files' arithmetic: double products, rounded to float once); base_coords says whether
+// (driver_support.h's transform_point, camera_files' arithmetic); base_coords says whether
 // the target frame is the robot's base (z up), else the pipeline finds "up" from the table.
 Frame convert(const CloudView& cloud, const Eigen::Matrix4d& to_target, bool base_coords);
 

@@ -28,34 +28,11 @@
 #include "grasp_ros/Orient.h"
 #include "grasp_ros/Result.h"
 #include "orienter.h"
+#include "ros_messages.h"
 
 namespace {
 
 using grasp_orienter::OrientError;
-
-Eigen::Matrix4d matrix(const geometry_msgs::TransformStamped& t) {
-  const auto& q = t.transform.rotation;
-  const auto& p = t.transform.translation;
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
-  m(0, 3) = p.x;
-  m(1, 3) = p.y;
-  m(2, 3) = p.z;
-  return m;
-}
-
-grasp_orienter::CloudView view(const sensor_msgs::PointCloud2& c) {
-  grasp_orienter::CloudView v;
-  v.width = c.width;
-  v.height = c.height;
-  for (const auto& f : c.fields) v.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  v.is_bigendian = c.is_bigendian;
-  v.point_step = c.point_step;
-  v.row_step = c.row_step;
-  v.data = c.data.data();
-  v.size = c.data.size();
-  return v;
-}
 
 class Node {
  public:
@@ -118,7 +95,7 @@ class Node {
     if (source.empty()) throw OrientError("a message has an empty frame_id");
     if (target == source) return Eigen::Matrix4d::Identity();
     try {
-      return matrix(tf_.lookupTransform(target, source, ros::Time(0), ros::Duration(tf_timeout_)));
+      return grasp_orienter::matrix(tf_.lookupTransform(target, source, ros::Time(0), ros::Duration(tf_timeout_)).transform);
     } catch (const tf2::TransformException& e) {
       throw OrientError("no transform from '" + source + "' to '" + target + "': " + e.what());
     }
@@ -132,14 +109,14 @@ class Node {
     out.header.frame_id = target;
     try {
       const Eigen::Matrix4d to_target = lookup(target, cloud.header.frame_id);
-      const grasp_orienter::Frame frame = grasp_orienter::convert(view(cloud), to_target, !base_frame_.empty());
+      const grasp_orienter::Frame frame = grasp_orienter::convert(grasp_orienter::cloud_view(cloud), to_target, !base_frame_.empty());
       const Eigen::Matrix4d point_to_target = lookup(target, point.header.frame_id);
       const Eigen::Vector3d p =
           (point_to_target * Eigen::Vector4d(point.point.x, point.point.y, point.point.z, 1)).head<3>();
       const bool want_points = markers_pub_.getNumSubscribers() > 0;
-      const std_msgs::Header header = out.header;
-      fill(orienter_->orient(frame, p, want_points), header, out);
-      if (want_points) markers(header);
+      const grasp_orienter::Result r = orienter_->orient(frame, p, want_points);
+      fill(r, out);
+      if (want_points) markers(out.header, out.pose.pose, r.object_points);
     } catch (const std::exception& e) {
       out.success = false;
       out.error = e.what();
@@ -149,7 +126,9 @@ class Node {
     return out;
   }
 
-  void fill(const grasp_orienter::Result& r, const std_msgs::Header& header, grasp_ros::Result& out) {
+  // The result message of r; out.header is set (the stamp and frame of every part).
+  void fill(const grasp_orienter::Result& r, grasp_ros::Result& out) {
+    const std_msgs::Header& header = out.header;
     const grasp_orient_result& g = r.r;
     out.success = true;
     out.class_name = r.class_name;
@@ -175,9 +154,9 @@ class Node {
     if (orienter_->dof() > 0) {
       out.ik_status = grasp_status_name(g.ik_status);
       out.joints.header = header;
-      if (!r.q.empty()) {
+      if (g.ik_status == GRASP_OK) {
         out.joints.name = joint_names_;
-        out.joints.position = r.q;
+        out.joints.position.assign(g.q, g.q + g.dof);
       }
     }
     out.kept_points = g.kept_points;
@@ -187,8 +166,6 @@ class Node {
     out.approach_s = g.ns_approach * 1e-9;
     out.ik_s = g.ns_ik * 1e-9;
     out.total_s = g.ns_total * 1e-9;
-    last_points_ = r.object_points;
-    last_pose_ = out.pose.pose;
   }
 
   void publish(const grasp_ros::Result& r) {
@@ -200,7 +177,8 @@ class Node {
 
   // The hand at the pose (palm and two fingers, opened to marker_aperture), the approach arrow
   // (along the tool's z, ending at the pose) and the isolated object's points.
-  void markers(const std_msgs::Header& header) {
+  void markers(const std_msgs::Header& header, const geometry_msgs::Pose& pose,
+               const std::vector<Eigen::Vector3f>& object_points) {
     visualization_msgs::MarkerArray array;
     auto marker = [&](int id, int type) {
       visualization_msgs::Marker m;
@@ -213,16 +191,15 @@ class Node {
       m.color.a = 1;
       return m;
     };
-    const Eigen::Quaterniond q(last_pose_.orientation.w, last_pose_.orientation.x, last_pose_.orientation.y,
-                               last_pose_.orientation.z);
-    const Eigen::Vector3d p(last_pose_.position.x, last_pose_.position.y, last_pose_.position.z);
+    const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
+    const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
     auto at = [&](const Eigen::Vector3d& local) {
-      geometry_msgs::Pose pose = last_pose_;
+      geometry_msgs::Pose moved = pose;
       const Eigen::Vector3d w = p + q * local;
-      pose.position.x = w.x();
-      pose.position.y = w.y();
-      pose.position.z = w.z();
-      return pose;
+      moved.position.x = w.x();
+      moved.position.y = w.y();
+      moved.position.z = w.z();
+      return moved;
     };
     const double half = marker_aperture_ / 2, finger = 0.05, thick = 0.01;
     visualization_msgs::Marker palm = marker(0, visualization_msgs::Marker::CUBE);
@@ -256,7 +233,7 @@ class Node {
     visualization_msgs::Marker points = marker(4, visualization_msgs::Marker::POINTS);
     points.scale.x = points.scale.y = 0.003;
     points.color.g = 1;
-    for (const Eigen::Vector3f& v : last_points_) {
+    for (const Eigen::Vector3f& v : object_points) {
       geometry_msgs::Point pt;
       pt.x = v.x(), pt.y = v.y(), pt.z = v.z();
       points.points.push_back(pt);
@@ -274,8 +251,6 @@ class Node {
   double tf_timeout_ = 0.5;
   double marker_aperture_ = 0.08;
   sensor_msgs::PointCloud2::ConstPtr latest_;
-  std::vector<Eigen::Vector3f> last_points_;
-  geometry_msgs::Pose last_pose_;
   ros::Publisher pose_pub_, joints_pub_, result_pub_, markers_pub_;
   ros::Subscriber cloud_sub_, point_sub_;
   ros::ServiceServer service_;

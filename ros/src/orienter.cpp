@@ -54,7 +54,6 @@ Result Orienter::orient(const Frame& frame, const Eigen::Vector3d& point, bool w
   const double p[3] = {point.x(), point.y(), point.z()};
   check(grasp_orient(ctx_, &f, p, &o, &out.r), "grasp_orient");
   out.class_name = out.r.class_name ? out.r.class_name : "";
-  if (arm_ && out.r.ik_status == GRASP_OK) out.q.assign(out.r.q, out.r.q + out.r.dof);
   if (want_points) {
     std::vector<uint8_t> mask(size_t(frame.width) * frame.height);
     grasp_preprocess_result pre = {};

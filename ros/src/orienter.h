@@ -22,7 +22,7 @@ struct Options {
   uint64_t seed = 1;            // the context's seed (as `grasp orient --seed`)
   std::string arm;              // arm driver name or path; "" for none
   std::string arm_config = "{}";
-  double hand_aperture = 0;     // grasp_orient_options.hand_aperture (0: the fit check's default)
+  double hand_aperture = 0;     // grasp_orient_options.hand_aperture (0: the fit check is off)
   double hand_friction = 0;
   double min_class_probability = 0;
 };
@@ -30,7 +30,6 @@ struct Options {
 struct Result {
   grasp_orient_result r;
   std::string class_name;       // copied out of the context
-  std::vector<double> q;        // r.q[0..dof) when IK succeeded
   std::vector<Eigen::Vector3f> object_points;  // the isolated object's points (want_points)
   double node_seconds = 0;
 };

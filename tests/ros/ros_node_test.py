@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """grasp_ros against a real roscore: the node started on a free loopback port, the real PCL
-stereo mug cloud published from rospy, a grasp point sent as RViz's "Publish Point" does, and
+stereo mug cloud (data/bags/mug_stereo.bag: the PCD's points as a PointCloud2, and the camera's
+pose on /tf_static) published from rospy, a grasp point sent as RViz's "Publish Point" does, and
 the published pose and joints compared with `grasp orient` on the same cloud (same class, pose
 within 1e-6); the Orient service the same way; malformed clouds and points get a logged error
 and no crash, and the node keeps serving.
 
-usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR BUILD_PYTHON_DIR DATA_DIR PLUGIN_DIR [--bench N]
+usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR DATA_DIR PLUGIN_DIR [--bench N]
 
 --bench N: after the checks, the latency benchmark (bench/README.md): N rounds of a cloud
 published and then a grasp point, timed from the point's publish to the pose's arrival, beside
@@ -22,11 +23,12 @@ import sys
 import tempfile
 import time
 
-TOOL, NODE, GEN_PY, BUILD_PY, DATA, PLUGINS = sys.argv[1:7]
-BENCH = int(sys.argv[8]) if len(sys.argv) > 8 and sys.argv[7] == "--bench" else 0
-sys.path[:0] = [GEN_PY, BUILD_PY]
+TOOL, NODE, GEN_PY, DATA, PLUGINS = sys.argv[1:6]
+BENCH = int(sys.argv[7]) if len(sys.argv) > 7 and sys.argv[6] == "--bench" else 0
+sys.path.insert(0, GEN_PY)
 
 PCD = os.path.join(DATA, "clouds/pcl/table_scene_mug_stereo_textured.pcd")
+BAG = os.path.join(DATA, "bags/mug_stereo.bag")  # the PCD's points, and the camera's pose
 URDF = os.path.join(DATA, "arms/urdf/ur5.urdf")
 POINT_CAMERA = (0.063, 0.064, 0.755)  # on the mug, camera frame (as tests/tools/cli_test.sh)
 TIMEOUT = 30.0
@@ -49,23 +51,6 @@ def run(*args):
     if r.returncode != 0:
         sys.exit("command failed: %s\n%s" % (" ".join(args), r.stderr))
     return r.stdout
-
-
-def quaternion(m):
-    """Unit quaternion (x, y, z, w) of a 3x3 rotation (Shepperd's method)."""
-    t = m[0][0] + m[1][1] + m[2][2]
-    if t > 0:
-        s = math.sqrt(t + 1) * 2
-        return ((m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, s / 4)
-    i = max(range(3), key=lambda k: m[k][k])
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = math.sqrt(1 + m[i][i] - m[j][j] - m[k][k]) * 2
-    q = [0, 0, 0, 0]
-    q[i] = s / 4
-    q[j] = (m[j][i] + m[i][j]) / s
-    q[k] = (m[k][i] + m[i][k]) / s
-    q[3] = (m[k][j] - m[j][k]) / s
-    return tuple(q)
 
 
 def rotation(q):
@@ -91,19 +76,23 @@ def main():
     os.environ.update(env)
     procs = []
     try:
-        # A model (three simulated objects, small), and the camera-to-base transform the mug
-        # cloud's table implies (grasp segment's working frame).
+        # A model (three simulated objects, small); the bag's cloud and camera pose, and the matrix
+        # the node rebuilds from that pose (the reference run gets the same matrix).
         run(TOOL, "simulate", "--out", work + "/ds", "--objects", "coffee_can,mug,drill", "--views", "12",
             "--demo-stride", "2", "--demo-scale", "0.1")
         model = work + "/model.grasp"
         run(TOOL, "train", "--dataset", work + "/ds", "--out", model)
-        seg = json.loads(run(TOOL, "segment", "--cloud", PCD, "--point", "%g,%g,%g" % POINT_CAMERA, "--json"))
-        m = seg["working_from_frame"]
-        # The transform as tf carries it (translation + quaternion), and the matrix the node
-        # rebuilds from it: the reference run gets the same matrix.
-        q = quaternion([m[0:3], m[4:7], m[8:11]])
+        import rosbag
+        from sensor_msgs.msg import PointCloud2
+        from tf2_msgs.msg import TFMessage
+        with rosbag.Bag(BAG) as bag:
+            raw = {topic: data for topic, data, _ in bag.read_messages(raw=True)}
+        cloud = PointCloud2().deserialize(raw["/camera/depth_registered/points"][1])
+        tf = TFMessage().deserialize(raw["/tf_static"][1]).transforms[0]
+        rot = tf.transform.rotation
+        q = (rot.x, rot.y, rot.z, rot.w)
         r = rotation(q)
-        t = (m[3], m[7], m[11])
+        t = (tf.transform.translation.x, tf.transform.translation.y, tf.transform.translation.z)
         extrinsics = [r[0][0], r[0][1], r[0][2], t[0], r[1][0], r[1][1], r[1][2], t[1],
                       r[2][0], r[2][1], r[2][2], t[2], 0.0, 0.0, 0.0, 1.0]
         with open(work + "/extrinsics.json", "w") as f:
@@ -124,12 +113,11 @@ def main():
                 sys.exit("roscore did not start within %g s" % TIMEOUT)
             time.sleep(0.2)
 
+        import copy
         import rospy
-        import numpy as np
-        import grasp
         import tf2_ros
-        from geometry_msgs.msg import PointStamped, PoseStamped, TransformStamped
-        from sensor_msgs.msg import JointState, PointCloud2, PointField
+        from geometry_msgs.msg import PointStamped, PoseStamped
+        from sensor_msgs.msg import JointState
         from visualization_msgs.msg import MarkerArray
         from grasp_ros.msg import Result
         from grasp_ros.srv import Orient
@@ -144,12 +132,7 @@ def main():
 
         rospy.init_node("grasp_ros_test", anonymous=True, disable_signals=True)
         static = tf2_ros.StaticTransformBroadcaster()
-        tf = TransformStamped()
         tf.header.stamp = rospy.Time.now()
-        tf.header.frame_id = "base_link"
-        tf.child_frame_id = "camera_depth_optical_frame"
-        tf.transform.translation.x, tf.transform.translation.y, tf.transform.translation.z = t
-        (tf.transform.rotation.x, tf.transform.rotation.y, tf.transform.rotation.z, tf.transform.rotation.w) = q
         static.sendTransform(tf)
 
         got = {}
@@ -162,29 +145,13 @@ def main():
         cloud_pub = rospy.Publisher("/camera/depth_registered/points", PointCloud2, queue_size=2, latch=True)
         point_pub = rospy.Publisher("/clicked_point", PointStamped, queue_size=10)
 
-        # The real cloud (camera_files reads the PCD) as an organized PointCloud2, xyz + rgb
-        # packed as PCL packs it.
-        cam = grasp.Camera.open("camera_files", json.dumps({"path": PCD}))
-        frame = cam.capture()
-        xyz = np.ascontiguousarray(frame.xyz, dtype=np.float32)
-        rgb = frame.rgb.astype(np.uint32)
-        packed = (rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2]
-        points = np.zeros((frame.height, frame.width), dtype=[("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rgb", "<u4")])
-        points["x"], points["y"], points["z"], points["rgb"] = xyz[..., 0], xyz[..., 1], xyz[..., 2], packed
-
-        def cloud_msg(arr, fields=("x", "y", "z", "rgb"), height=None):
-            msg = PointCloud2()
+        # The bag's cloud, restamped, and variants of it (changes: attributes to replace).
+        def cloud_msg(**changes):
+            msg = copy.copy(cloud)
+            msg.header = copy.copy(cloud.header)
             msg.header.stamp = rospy.Time.now()
-            msg.header.frame_id = "camera_depth_optical_frame"
-            msg.height = arr.shape[0] if height is None else height
-            msg.width = arr.size // msg.height
-            types = {"x": 7, "y": 7, "z": 7, "w": 7, "rgb": 6}
-            msg.fields = [PointField(name=n, offset=4 * i, datatype=types[n], count=1) for i, n in enumerate(fields)]
-            msg.is_bigendian = False
-            msg.point_step = 16
-            msg.row_step = 16 * msg.width
-            msg.is_dense = False
-            msg.data = arr.tobytes()
+            for key, value in changes.items():
+                setattr(msg, key, value)
             return msg
 
         def wait_for(cond, what):
@@ -197,9 +164,9 @@ def main():
                     sys.exit("timed out after %g s waiting for %s; node log:\n%s" % (TIMEOUT, what, open(work + "/node.log").read()))
                 time.sleep(0.001)
 
-        wait_for(lambda: cloud_pub.get_num_connections() > 0 and point_pub.get_num_connections() > 0 and
-                 len(got) == 0 and rospy.client.get_published_topics() is not None, "the node's subscriptions")
-        cloud_pub.publish(cloud_msg(points))
+        wait_for(lambda: cloud_pub.get_num_connections() > 0 and point_pub.get_num_connections() > 0,
+                 "the node's subscriptions")
+        cloud_pub.publish(cloud_msg())
         time.sleep(1.0)  # the latched cloud reaches the node
 
         def compare(result_pose, joints, cls, where):
@@ -215,7 +182,9 @@ def main():
                 fail("%s: pose differs from grasp orient's by %.3g" % (where, worst))
             if result_pose.header.frame_id != "base_link":
                 fail("%s: pose in frame '%s', not base_link" % (where, result_pose.header.frame_id))
-            if ref.get("ik_status") == "GRASP_OK":
+            if ref.get("ik_status") != "GRASP_OK":
+                fail("%s: grasp orient found no joints (%s): nothing to compare them with" % (where, ref.get("ik_status")))
+            else:
                 if joints is None or len(joints.position) != len(ref["q"]):
                     fail("%s: no joints published (grasp orient has %s)" % (where, ref["q"]))
                 else:
@@ -266,7 +235,7 @@ def main():
         pt = PointStamped()
         pt.header.frame_id = "camera_depth_optical_frame"
         pt.point.x, pt.point.y, pt.point.z = POINT_CAMERA
-        res = orient(cloud_msg(points), pt).result
+        res = orient(cloud_msg(), pt).result
         if not res.success:
             fail("service: " + res.error)
         else:
@@ -276,15 +245,15 @@ def main():
         nan_point = PointStamped()
         nan_point.header.frame_id = "base_link"
         nan_point.point.x = float("nan")
-        flat = cloud_msg(points, height=1)
-        no_z = cloud_msg(points, fields=("x", "y", "w", "rgb"))
-        short = cloud_msg(points)
-        short.data = short.data[: len(short.data) // 2]
+        flat = cloud_msg(height=1, width=cloud.width * cloud.height, row_step=cloud.row_step * cloud.height)
+        no_z = cloud_msg(fields=[copy.copy(f) for f in cloud.fields])
+        no_z.fields[2].name = "w"
+        short = cloud_msg(data=cloud.data[: len(cloud.data) // 2])
         unknown_frame = PointStamped()
         unknown_frame.header.frame_id = "nowhere"
         cases = [("unorganized", flat, pt, "not organized"), ("no z field", no_z, pt, "no x, y and z"),
-                 ("short data", short, pt, "shorter than"), ("NaN point", cloud_msg(points), nan_point, "not finite"),
-                 ("unknown frame", cloud_msg(points), unknown_frame, "no transform from 'nowhere'")]
+                 ("short data", short, pt, "shorter than"), ("NaN point", cloud_msg(), nan_point, "not finite"),
+                 ("unknown frame", cloud_msg(), unknown_frame, "no transform from 'nowhere'")]
         for name, cloud, point, says in cases:
             try:
                 bad = orient(cloud, point).result
@@ -297,14 +266,14 @@ def main():
                 print("%s: refused: %s" % (name, bad.error), flush=True)
         if node.poll() is not None:
             fail("grasp_ros died on malformed input (exit %s)" % node.returncode)
-        res = orient(cloud_msg(points), pt).result
+        res = orient(cloud_msg(), pt).result
         if not res.success:
             fail("after the malformed requests the node no longer serves: " + res.error)
         log = open(work + "/node.log").read()
         if "not organized" not in log:
             fail("the node's log has no error for the unorganized cloud")
         if BENCH:
-            bench(BENCH, markers_sub, cloud_pub, point_pub, cloud_msg, points, pb, got, wait_for)
+            bench(BENCH, markers_sub, cloud_pub, point_pub, cloud_msg, pb, got, wait_for)
     finally:
         for p in reversed(procs):
             if p.poll() is None:
@@ -323,7 +292,7 @@ def main():
     print("PASS")
 
 
-def bench(rounds, markers_sub, cloud_pub, point_pub, cloud_msg, points, pb, got, wait_for):
+def bench(rounds, markers_sub, cloud_pub, point_pub, cloud_msg, pb, got, wait_for):
     import rospy
     import statistics
     from geometry_msgs.msg import PointStamped
@@ -331,7 +300,7 @@ def bench(rounds, markers_sub, cloud_pub, point_pub, cloud_msg, points, pb, got,
     time.sleep(1.0)
     from_point, node_s, orient_s = [], [], []
     for _ in range(rounds):
-        msg = cloud_msg(points)
+        msg = cloud_msg()
         pt = PointStamped()
         pt.header.frame_id = "base_link"
         pt.point.x, pt.point.y, pt.point.z = pb
