@@ -192,6 +192,9 @@ Raises:
     PluginError, VersionError, InvalidArgumentError (bad configuration).
 )doc").c_str())
       .def_property_readonly("dof", &PluginArm::dof, "Number of joints.")
+      .def_property_readonly("joint_names", &PluginArm::joint_names,
+                             "The joints' names (list of dof str): the driver's (arm_urdf: the URDF's; arm_dh: its "
+                             "'joint_names'), or joint_1 .. joint_<dof> when the driver does not name them.")
       .def_property_readonly("lower", [](const PluginArm& a) {
         return joints_out(std::vector<double>(a.info().lower, a.info().lower + a.dof()));
       }, "Lower joint limits.")

@@ -169,6 +169,13 @@ static int arm_teach_set_joints(void *handle, const double *q) {
   return GRASP_PLUGIN_OK;
 }
 
+/* The names your robot's controller and URDF use (sensor_msgs/JointState.name in ROS). */
+static const char *arm_joint_name(void *handle, uint32_t index) {
+  static const char *const names[DOF] = {"shoulder", "elbow", "wrist"};
+  (void)handle;
+  return index < DOF ? names[index] : NULL;
+}
+
 static const grasp_arm_plugin_api table = {
     {(uint32_t)sizeof(grasp_arm_plugin_api), GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR, 0,
      "template_arm", "1.0.0"},
@@ -182,6 +189,7 @@ static const grasp_arm_plugin_api table = {
     arm_set_teach,
     NULL, /* ik: the host's numeric solver */
     arm_teach_set_joints, /* simulated arms only; a hardware driver leaves it NULL */
+    arm_joint_name,       /* API minor 2; NULL: the host names them joint_1 .. joint_3 */
 };
 
 GRASP_PLUGIN_EXPORT const grasp_arm_plugin_api *grasp_arm_plugin_v1(uint32_t host_abi_major,

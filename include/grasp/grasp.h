@@ -109,8 +109,9 @@ extern "C" {
  *      grasp_sim_scene_object_mass), free object poses (grasp_sim_scene_set_object_pose) and
  *      the teacher's demonstration filter (grasp_sim_demo_filter_fn;
  *      grasp_sim_teacher_options and grasp_sim_dataset_options .demo_filter and
- *      .demo_filter_user_data appended). */
-#define GRASP_API_MINOR 9
+ *      .demo_filter_user_data appended).
+ *  10: grasp_arm_joint_name (arm drivers of plugin API minor 2 name their joints). */
+#define GRASP_API_MINOR 10
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -1109,6 +1110,15 @@ GRASP_API int grasp_arm_open_v2(const char *path_or_name, const char *config_jso
 /* Describe the arm into *out_info (out_info->struct_size set by the caller).
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
 GRASP_API int grasp_arm_describe(grasp_arm *arm, grasp_arm_info *out_info);
+
+/* (API minor 10) Name of joint `index` (0 <= index < dof), e.g. for sensor_msgs/JointState:
+ * the driver's own name for it (arm_urdf: the URDF's <joint name>; arm_dh: its configuration's
+ * "joint_names"), or "joint_<index+1>" when the driver does not name its joints (plugin.h's
+ * joint_name). Printable ASCII without spaces, distinct per joint, at most 255 bytes.
+ * *out_name is borrowed: valid until grasp_arm_close. Same answer in process and isolated (the
+ * names are read once, at open). Thread-safe.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range; *out_name untouched). */
+GRASP_API int grasp_arm_joint_name(grasp_arm *arm, uint32_t index, const char **out_name);
 
 /* Forward kinematics: out_pose (4x4 row-major) receives the tool pose in the base frame for
  * joints q[0..q_count) (q_count must equal the arm's dof; q may lie outside the limits).

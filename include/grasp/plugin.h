@@ -61,7 +61,7 @@ extern "C" {
 /* The plugin ABI this header describes. The ABI major changes only when an existing driver
  * would break; the API minor grows each time entries or struct fields are appended. */
 #define GRASP_PLUGIN_ABI_VERSION 1
-#define GRASP_PLUGIN_API_MINOR 1
+#define GRASP_PLUGIN_API_MINOR 2
 
 /* Names of the entry symbols, for dlsym(). */
 #define GRASP_CAMERA_PLUGIN_ENTRY "grasp_camera_plugin_v1"
@@ -83,6 +83,9 @@ extern "C" {
 
 /* Largest number of joints an arm driver may have. */
 #define GRASP_PLUGIN_MAX_DOF 16
+
+/* Longest joint name an arm driver may give (joint_name), in bytes, terminating NUL included. */
+#define GRASP_PLUGIN_MAX_JOINT_NAME 256
 
 /* Largest width or height of a frame the host accepts (GRASP_MAX_FRAME_SIDE of grasp.h). A
  * driver reading recorded files should refuse a larger claim before allocating for it. */
@@ -209,6 +212,19 @@ typedef struct grasp_arm_plugin_api {
    * simulated arms, fed from a simulator or a recording). A hardware driver reads its encoders
    * instead and leaves this NULL. GRASP_PLUGIN_E_STATE outside teach mode. */
   int (*teach_set_joints)(void *handle, const double *q);
+
+  /* ---- API minor 2: optional entries (NULL when not provided) ---- */
+
+  /* The name of joint `index` (0 <= index < dof) as the arm's own description calls it (a
+   * URDF's <joint name>, a controller's joint), which the host reports to its callers (e.g.
+   * sensor_msgs/JointState.name). A NUL-terminated text of 1..GRASP_PLUGIN_MAX_JOINT_NAME-1
+   * printable ASCII characters other than space (0x21..0x7e), different from every other
+   * joint's name; owned by the driver, valid until close(). NULL for an index out of range.
+   * The host reads all names once, right after describe() at open, and refuses the driver
+   * (GRASP_E_PLUGIN, naming the joint) when one breaks these rules.
+   * NULL entry (or a driver built before API minor 2): the host names the joints
+   * "joint_1" .. "joint_<dof>". */
+  const char *(*joint_name)(void *handle, uint32_t index);
 } grasp_arm_plugin_api;
 
 /* The entry symbol of an arm driver (see the top of this file). */

@@ -3,7 +3,7 @@
 # internal tests; the driver itself links no grasp library.
 add_library(arm_dh_kinematics STATIC dh_chain.cpp presets.cpp config.cpp)
 target_include_directories(arm_dh_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
-  PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+  PRIVATE ${PROJECT_SOURCE_DIR}/plugins ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(arm_dh_kinematics PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 grasp_target_warnings(arm_dh_kinematics)
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/strict_json.h"
+#include "grasp/plugin.h"
 #include "presets.h"
 
 namespace grasp::arm_dh {
@@ -175,6 +176,37 @@ kinematics::DlsOptions parse_ik(const json& config, uint32_t revolute_mask) {
   return out;
 }
 
+void check_joint_names(const std::vector<std::string>& names, const std::string& where) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (name.empty()) bad(at + " is empty");
+    if (name.size() >= GRASP_PLUGIN_MAX_JOINT_NAME)
+      bad(at + " is longer than " + std::to_string(GRASP_PLUGIN_MAX_JOINT_NAME - 1) + " bytes");
+    for (const char c : name)
+      if (c < 0x21 || c > 0x7e) bad(at + " '" + name + "' has a character other than printable ASCII without spaces");
+    for (size_t k = 0; k < i; ++k)
+      if (names[k] == name) bad(at + " '" + name + "' is also the name of joint " + std::to_string(k));
+  }
+}
+
+std::vector<std::string> parse_joint_names(const json& config, int n) {
+  std::vector<std::string> names;
+  if (!config.contains("joint_names")) {
+    for (int i = 0; i < n; ++i) names.push_back("joint_" + std::to_string(i + 1));
+    return names;
+  }
+  const json& v = config["joint_names"];
+  if (!v.is_array() || v.size() != size_t(n))
+    bad("'joint_names' must have " + std::to_string(n) + " strings (one per joint)");
+  for (const json& name : v) {
+    if (!name.is_string()) bad("'joint_names' must hold strings");
+    names.push_back(name.get<std::string>());
+  }
+  check_joint_names(names, "joint_names");
+  return names;
+}
+
 static ArmConfig parse_config_checked(const std::string& json_text);
 
 ArmConfig parse_config(const std::string& json_text) {
@@ -188,7 +220,7 @@ ArmConfig parse_config(const std::string& json_text) {
 
 static ArmConfig parse_config_checked(const std::string& json_text) {
   json user = parse_json(json_text);
-  only_keys(user, {"preset", "convention", "joints", "flange", "base", "tool", "initial_joints", "ik"},
+  only_keys(user, {"preset", "convention", "joints", "flange", "base", "tool", "initial_joints", "joint_names", "ik"},
             "the configuration");
   json config = json::object();
   if (user.contains("preset")) {
@@ -202,6 +234,8 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
     }
     config = json::parse(text);
     user.erase("preset");
+    // A table of one's own replaces the preset's joints, and with them their names.
+    if (user.contains("joints") && !user.contains("joint_names")) config.erase("joint_names");
   }
   config.merge_patch(user);
 
@@ -248,6 +282,7 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
   }
   out.initial_joints = parse_initial_joints(config, lower, upper, n);
   out.ik = parse_ik(config, chain.revolute_mask());
+  out.joint_names = parse_joint_names(config, n);
   return out;
 }
 

@@ -9,6 +9,8 @@
 //                                                  {"xyz": [x,y,z], "rpy": [roll,pitch,yaw]}
 //                                                  (R = Rz(yaw)·Ry(pitch)·Rx(roll), as URDF)
 //    "initial_joints": [dof numbers within the limits],
+//    "joint_names": [dof names],                   the presets': their makers' URDF names (UR's
+//                                                  shoulder_pan_joint ...); else "joint_1" ..
 //    "ik": {"max_iterations", "max_starts", "extra_starts", "position_tolerance",
 //           "orientation_tolerance"}}
 //
@@ -19,6 +21,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dh_chain.h"
 #include "kinematics/dls_ik.h"
@@ -29,6 +32,7 @@ struct ArmConfig {
   DhChain chain;
   kinematics::JointVector initial_joints;
   kinematics::DlsOptions ik;
+  std::vector<std::string> joint_names;  // dof of them
 };
 
 // Throws std::invalid_argument with a one-line message naming the offending key.
@@ -42,11 +46,16 @@ ArmConfig parse_config(const std::string& json_text);
 //   parse_initial_joints  config's "initial_joints" (n values within [lower, upper]); absent:
 //                         0 clamped into each joint's limits
 //   parse_ik              config's "ik" object over kinematics::DlsOptions' defaults
+//   check_joint_names     refuses names breaking plugin.h's joint_name rules (empty, too
+//                         long, a character outside 0x21..0x7e, a repeat), naming `where`
+//   parse_joint_names     config's "joint_names" (n strings, checked); absent: joint_1..joint_n
 nlohmann::json parse_json(const std::string& json_text);
 void only_keys(const nlohmann::json& object, std::initializer_list<const char*> keys, const std::string& where);
 Eigen::Matrix4d parse_pose(const nlohmann::json& j, const std::string& where);
 kinematics::JointVector parse_initial_joints(const nlohmann::json& config, const double* lower, const double* upper,
                                              int n);
 kinematics::DlsOptions parse_ik(const nlohmann::json& config, uint32_t revolute_mask);
+void check_joint_names(const std::vector<std::string>& names, const std::string& where);
+std::vector<std::string> parse_joint_names(const nlohmann::json& config, int n);
 
 }  // namespace grasp::arm_dh

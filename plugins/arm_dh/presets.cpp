@@ -23,7 +23,9 @@ constexpr Preset kPresets[] = {
     {"a": 0,      "alpha":  1.5707963267948966, "d": 0,      "lower": -1.5707, "upper": 1.5707},
     {"a": 0,      "alpha": 0,                   "d": 0.0609, "lower": -3.0,   "upper": 3.0}
   ],
-  "initial_joints": [0, 0, 0, 0, 0, 0, 0]
+  "initial_joints": [0, 0, 0, 0, 0, 0, 0],
+  "joint_names": ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_yaw_joint", "wam/elbow_pitch_joint",
+                  "wam/wrist_yaw_joint", "wam/wrist_pitch_joint", "wam/palm_yaw_joint"]
 })"},
     {"panda", R"({
   "convention": "modified",
@@ -37,7 +39,9 @@ constexpr Preset kPresets[] = {
     {"a": 0.088,   "alpha":  1.5707963267948966, "d": 0,     "lower": -2.8973, "upper": 2.8973}
   ],
   "flange": {"a": 0, "alpha": 0, "d": 0.107},
-  "initial_joints": [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483]
+  "initial_joints": [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483],
+  "joint_names": ["panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6",
+                  "panda_joint7"]
 })"},
     {"ur5", R"({
   "convention": "standard",
@@ -49,7 +53,9 @@ constexpr Preset kPresets[] = {
     {"a": 0,        "alpha": -1.5707963267948966, "d": 0.09465,  "lower": -6.283185307179586, "upper": 6.283185307179586},
     {"a": 0,        "alpha": 0,                   "d": 0.0823,   "lower": -6.283185307179586, "upper": 6.283185307179586}
   ],
-  "initial_joints": [0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966, -1.5707963267948966, 0]
+  "initial_joints": [0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966, -1.5707963267948966, 0],
+  "joint_names": ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
+                  "wrist_3_joint"]
 })"},
 };
 

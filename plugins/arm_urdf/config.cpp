@@ -183,6 +183,8 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
   }
   out.initial_joints = arm_dh::parse_initial_joints(config, lower, upper, n);
   out.ik = arm_dh::parse_ik(config, chain.revolute_mask());
+  for (const ChainJoint& joint : chain.joints) out.joint_names.push_back(joint.name);
+  arm_dh::check_joint_names(out.joint_names, "the URDF's moving joints");
   return out;
 }
 

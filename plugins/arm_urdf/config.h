@@ -12,7 +12,9 @@
 // joints take their limits from the URDF's <limit lower upper>; continuous joints get
 // [-2π, 2π] (the range the IK's wrap-around uses, as UR arms' ±2π); fixed joints fold into the
 // next moving one. Floating and planar joints, and mimic joints, are refused: this driver is for
-// serial arms whose every moving joint is an independent actuator. Unknown keys are refused.
+// serial arms whose every moving joint is an independent actuator. The joints are named as in
+// the URDF (a name plugin.h's joint_name cannot carry, e.g. with a space, is refused). Unknown
+// keys are refused.
 #pragma once
 
 #include <string>
@@ -27,6 +29,7 @@ struct ArmConfig {
   SerialChain chain;
   kinematics::JointVector initial_joints;
   kinematics::DlsOptions ik;
+  std::vector<std::string> joint_names;  // the URDF's names of the chain's moving joints
 };
 
 // The chain from base_link to tip_link of a URDF document (its text). Throws

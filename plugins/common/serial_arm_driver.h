@@ -10,7 +10,8 @@
 //
 // A driver instantiates SerialArmDriver<Config, Parse> where
 //   Config  has  .chain (dof(), joints[i].lower/.upper, base, tool, pose(), jacobian()),
-//                .initial_joints (kinematics::JointVector) and .ik (kinematics::DlsOptions);
+//                .initial_joints (kinematics::JointVector), .ik (kinematics::DlsOptions) and
+//                .joint_names (dof names obeying plugin.h's joint_name rules);
 //   Parse   is   Config (*)(const std::string& json) throwing std::invalid_argument,
 // and returns SerialArmDriver<...>::table(name, version, with_ik) from its entry symbol.
 // Header-only; a driver links no grasp library.
@@ -45,6 +46,7 @@ class SerialArmDriver {
     t.set_teach = set_teach;
     t.ik = with_ik ? ik : nullptr;
     t.teach_set_joints = teach_set_joints;
+    t.joint_name = joint_name;
     return t;
   }
 
@@ -159,6 +161,12 @@ class SerialArmDriver {
       arm.teach = on != 0;
       return GRASP_PLUGIN_OK;
     });
+  }
+
+  static const char* joint_name(void* handle, uint32_t index) {
+    if (handle == nullptr) return nullptr;
+    const auto& names = static_cast<Arm*>(handle)->config.joint_names;
+    return index < names.size() ? names[index].c_str() : nullptr;
   }
 
   static int teach_set_joints(void* handle, const double* q) {

@@ -10,7 +10,8 @@ hand_aperture: 0.0                   # the fit check's hand opening, metres (0: 
 hand_friction: 0.0                   # the fit check's pad friction μ
 marker_aperture: 0.08                # the hand drawn in RViz, metres
 # An arm for joints (optional): a driver by name and its JSON configuration, e.g. the UR5 of
-# data/arms/urdf as URDF. Joint names default to joint_1..joint_n (those of the generated URDFs).
+# data/arms/urdf as URDF. The JointState names are the driver's (arm_urdf: the URDF's joint
+# names); joint_names renames them.
 arm: arm_urdf
 arm_config: '{"urdf": "/usr/share/grasp/arms/urdf/ur5.urdf"}'
 # joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint]

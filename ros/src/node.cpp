@@ -52,7 +52,7 @@ class Node {
     pnh_.param("marker_aperture", marker_aperture_, o.hand_aperture > 0 ? o.hand_aperture : 0.08);
     orienter_ = std::make_unique<grasp_orienter::Orienter>(o);
     if (!pnh_.getParam("joint_names", joint_names_)) {
-      for (uint32_t i = 1; i <= orienter_->dof(); ++i) joint_names_.push_back("joint_" + std::to_string(i));
+      joint_names_ = orienter_->joint_names();
     } else if (joint_names_.size() != orienter_->dof()) {
       throw OrientError("~joint_names has " + std::to_string(joint_names_.size()) + " names; the arm has " +
                         std::to_string(orienter_->dof()) + " joints");

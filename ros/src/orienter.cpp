@@ -26,6 +26,11 @@ Orienter::Orienter(const Options& options) : options_(options) {
       grasp_arm_info info = GRASP_ARM_INFO_INIT;
       check(grasp_arm_describe(arm_, &info), "arm describe");
       dof_ = info.dof;
+      for (uint32_t i = 0; i < dof_; ++i) {
+        const char* name = nullptr;
+        check(grasp_arm_joint_name(arm_, i, &name), "arm joint name");
+        joint_names_.push_back(name);
+      }
     }
   } catch (...) {
     grasp_arm_close(arm_);

@@ -46,11 +46,14 @@ class Orienter {
   Result orient(const Frame& frame, const Eigen::Vector3d& point, bool want_points) const;
 
   uint32_t dof() const { return dof_; }
+  // The arm driver's joint names (grasp_arm_joint_name), dof of them.
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
 
  private:
   grasp_ctx* ctx_ = nullptr;
   grasp_arm* arm_ = nullptr;
   uint32_t dof_ = 0;
+  std::vector<std::string> joint_names_;
   Options options_;
 };
 

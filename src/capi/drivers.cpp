@@ -203,6 +203,18 @@ GRASP_API int grasp_arm_describe(grasp_arm* arm, grasp_arm_info* out_info) {
   GRASP_CAPI_END
 }
 
+GRASP_API int grasp_arm_joint_name(grasp_arm* arm, uint32_t index, const char** out_name) {
+  GRASP_CAPI_BEGIN
+  const auto& impl = grasp::plugins::plugin_arm(arm);
+  grasp::capi::require_arg(out_name, "out_name");
+  const auto& names = impl.joint_names();
+  grasp::require(index < names.size(), "joint index " + std::to_string(index) + " is out of range (the arm has " +
+                                           std::to_string(names.size()) + " joints)");
+  *out_name = names[index].c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 GRASP_API int grasp_arm_fk(grasp_arm* arm, const double* q, uint32_t q_count, double* out_pose) {
   GRASP_CAPI_BEGIN
   const auto& impl = grasp::plugins::plugin_arm(arm);

@@ -38,6 +38,32 @@ struct DriverFkModel {
   }
 };
 
+// The driver's joint names (plugin.h's joint_name rules), or kPlugin naming the joint.
+std::vector<std::string> read_joint_names(const grasp_arm_plugin_api& api, void* handle, uint32_t dof,
+                                          const std::string& who) {
+  std::vector<std::string> names;
+  for (uint32_t i = 0; i < dof; ++i) {
+    const std::string joint = who + " joint_name(" + std::to_string(i) + ")";
+    const char* text = api.joint_name(handle, i);
+    if (text == nullptr) fail(Status::kPlugin, joint + " returned NULL");
+    const size_t length = ::strnlen(text, GRASP_PLUGIN_MAX_JOINT_NAME);
+    if (length == 0) fail(Status::kPlugin, joint + " returned an empty name");
+    if (length == GRASP_PLUGIN_MAX_JOINT_NAME)
+      fail(Status::kPlugin, joint + " returned a name of " + std::to_string(GRASP_PLUGIN_MAX_JOINT_NAME) +
+                                " or more bytes");
+    std::string name(text, length);
+    for (const char c : name)
+      if (c < 0x21 || c > 0x7e)
+        fail(Status::kPlugin, joint + " returned a name with a character other than printable ASCII (byte " +
+                                  std::to_string(int(static_cast<unsigned char>(c))) + ")");
+    for (uint32_t k = 0; k < i; ++k)
+      if (names[k] == name)
+        fail(Status::kPlugin, joint + " returned '" + name + "', the name of joint " + std::to_string(k) + " too");
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
 }  // namespace
 
 PluginArm::PluginArm(std::shared_ptr<Library> library, const std::string& config_json)
@@ -63,6 +89,12 @@ PluginArm::PluginArm(std::shared_ptr<Library> library, const std::string& config
     info_ = info;
     has_ik_ = library_->has_entry(offsetof(grasp_arm_plugin_api, ik), 1);
     has_teach_set_joints_ = library_->has_entry(offsetof(grasp_arm_plugin_api, teach_set_joints), 1);
+    driver_joint_names_ = library_->has_entry(offsetof(grasp_arm_plugin_api, joint_name), 2);
+    if (driver_joint_names_) {
+      joint_names_ = read_joint_names(*api_, handle_, info.dof, who);
+    } else {
+      for (uint32_t i = 0; i < info.dof; ++i) joint_names_.push_back("joint_" + std::to_string(i + 1));
+    }
   } catch (...) {
     api_->close(handle_);
     throw;

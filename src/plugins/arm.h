@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/arm.h"
 #include "core/error.h"
@@ -47,6 +48,9 @@ class PluginArm final : public Arm {
   const grasp_plugin_arm_info& info() const { return info_; }
   bool driver_ik() const { return has_ik_; }
   bool can_set_teach_joints() const { return has_teach_set_joints_; }
+  // dof names: the driver's (joint_name, checked at open), else "joint_1" .. "joint_<dof>".
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  bool driver_joint_names() const { return driver_joint_names_; }
   const Library& library() const { return *library_; }
 
   // How far the driver's IK answer may be from the target, checked by forward kinematics.
@@ -71,6 +75,8 @@ class PluginArm final : public Arm {
   grasp_plugin_arm_info info_{};
   bool has_ik_ = false;
   bool has_teach_set_joints_ = false;
+  bool driver_joint_names_ = false;
+  std::vector<std::string> joint_names_;
   mutable std::mutex mutex_;
 };
 

@@ -189,6 +189,15 @@ bool serve_arm(Served& s, const Request& r) {
         return reply_error(GRASP_PLUGIN_E_FAILED, "no teach_set_joints");
       rc = api.teach_set_joints(s.handle, r.a);
       break;
+    case Op::kJointName: {
+      if (!s.library->has_entry(offsetof(grasp_arm_plugin_api, joint_name), 2))
+        return reply_error(GRASP_PLUGIN_E_FAILED, "no joint_name");
+      grasp::plugins::isolation::JointNameReply name{};
+      const char* text = api.joint_name(s.handle, uint32_t(r.flag));
+      name.is_null = text == nullptr;
+      if (text) std::strncpy(name.text, text, GRASP_PLUGIN_MAX_JOINT_NAME);
+      return reply(GRASP_PLUGIN_OK, &name, sizeof name);
+    }
     default:
       return reply_error(GRASP_PLUGIN_E_FAILED, "not an arm request");
   }
@@ -275,7 +284,8 @@ int main(int argc, char** argv) {
     hello.struct_size = h.struct_size;
     if (s.kind == Kind::kArm) {
       hello.optional_entries = (s.library->has_entry(offsetof(grasp_arm_plugin_api, ik), 1) ? 1u : 0u) |
-                               (s.library->has_entry(offsetof(grasp_arm_plugin_api, teach_set_joints), 1) ? 2u : 0u);
+                               (s.library->has_entry(offsetof(grasp_arm_plugin_api, teach_set_joints), 1) ? 2u : 0u) |
+                               (s.library->has_entry(offsetof(grasp_arm_plugin_api, joint_name), 2) ? 4u : 0u);
     }
     std::snprintf(hello.name, sizeof hello.name, "%s", s.library->name().c_str());
     std::snprintf(hello.version, sizeof hello.version, "%s", s.library->version().c_str());

@@ -202,6 +202,21 @@ int proxy_ik(void* handle, const double* pose, const double* seed, double* out_q
 int proxy_teach_set_joints(void* handle, const double* q) {
   return arm_call(handle, Op::kTeachSetJoints, q, nullptr, nullptr, 0, "teach_set_joints");
 }
+// The text lives in the DriverProcess until the next joint_name call; the library copies it.
+// A dead child, like a NULL answer, gives NULL (the library then refuses the driver).
+const char* proxy_joint_name(void* handle, uint32_t index) {
+  auto* p = process_of(handle);
+  Request r = request(Op::kJointName);
+  r.flag = int32_t(index);
+  isolation::JointNameReply reply{};
+  reply.is_null = 1;
+  if (p->call(r, nullptr, &reply, sizeof reply, p->options().call_timeout_ms, "joint_name") != GRASP_PLUGIN_OK ||
+      reply.is_null)
+    return nullptr;
+  reply.text[GRASP_PLUGIN_MAX_JOINT_NAME] = '\0';
+  p->joint_name = reply.text;
+  return p->joint_name.c_str();
+}
 
 const grasp_camera_plugin_api kCameraTable = {
     {sizeof(grasp_camera_plugin_api), GRASP_PLUGIN_ABI_VERSION, GRASP_PLUGIN_API_MINOR, 0, "isolated", "1"},
@@ -224,6 +239,7 @@ const grasp_arm_plugin_api kArmTable = {
     proxy_set_teach,
     proxy_ik,
     proxy_teach_set_joints,
+    proxy_joint_name,
 };
 
 }  // namespace

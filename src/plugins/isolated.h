@@ -72,8 +72,9 @@ class DriverProcess {
   uint32_t frame_width() const { return frame_width_; }
   uint32_t frame_height() const { return frame_height_; }
 
-  // Arm: the joint count of the last description (0 before).
+  // Arm: the joint count of the last description (0 before); the last joint_name answer.
   uint32_t dof = 0;
+  std::string joint_name;
 
  private:
   DriverProcess() = default;

@@ -34,6 +34,7 @@ enum class Op : uint32_t {
   kSetTeach,        // flag = on
   kTeachSetJoints,  // a = q
   kClose,           // the driver's close(handle); then the child exits
+  kJointName,       // flag = joint index; reply: JointNameReply
 };
 
 struct Request {
@@ -56,7 +57,7 @@ struct Hello {
   int32_t status;          // 0: loaded; else a grasp::Status value of the refusal (text follows)
   uint32_t api_minor;
   uint32_t struct_size;
-  uint32_t optional_entries;  // bit 0: arm ik, bit 1: arm teach_set_joints
+  uint32_t optional_entries;  // bit 0: arm ik, bit 1: arm teach_set_joints, bit 2: arm joint_name
   char name[256];
   char version[256];
 };
@@ -71,6 +72,13 @@ struct FrameReply {
   uint64_t xyz_stride, rgb_stride;  // the driver's, when not copied
   double timestamp;
   uint64_t sequence;
+};
+
+// What joint_name returned: NULL, or its text up to GRASP_PLUGIN_MAX_JOINT_NAME bytes (a longer
+// one arrives cut there, without its NUL, and so is still refused as too long).
+struct JointNameReply {
+  uint32_t is_null;
+  char text[GRASP_PLUGIN_MAX_JOINT_NAME + 1];  // NUL-terminated
 };
 
 }  // namespace grasp::plugins::isolation

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "plugins/driver_call.h"
 
-// Layouts of plugin.h, API minor 1 (LP64): frozen, entries are only appended.
+// Layouts of plugin.h (LP64): frozen, entries are only appended.
 static_assert(offsetof(grasp_plugin_header, abi_major) == 4);
 static_assert(offsetof(grasp_plugin_header, api_minor) == 8);
 static_assert(offsetof(grasp_plugin_header, name) == 16);
@@ -24,7 +24,8 @@ static_assert(offsetof(grasp_arm_plugin_api, open) == 32);
 static_assert(offsetof(grasp_arm_plugin_api, set_teach) == 88);
 static_assert(offsetof(grasp_arm_plugin_api, ik) == 96);
 static_assert(offsetof(grasp_arm_plugin_api, teach_set_joints) == 104);
-static_assert(sizeof(grasp_arm_plugin_api) == 112);
+static_assert(offsetof(grasp_arm_plugin_api, joint_name) == 112);  // API minor 2
+static_assert(sizeof(grasp_arm_plugin_api) == 120);
 static_assert(offsetof(grasp_plugin_camera_info, fx) == 24);
 static_assert(offsetof(grasp_plugin_camera_info, extrinsics) == 56);
 static_assert(sizeof(grasp_plugin_camera_info) == 184);
@@ -271,6 +272,7 @@ bool Library::has_entry(size_t offset, uint32_t since_minor) const {
     if (remote_api_minor_ < since_minor || remote_struct_size_ < offset + sizeof(void*)) return false;
     if (offset == offsetof(grasp_arm_plugin_api, ik)) return remote_optional_ & 1u;
     if (offset == offsetof(grasp_arm_plugin_api, teach_set_joints)) return remote_optional_ & 2u;
+    if (offset == offsetof(grasp_arm_plugin_api, joint_name)) return remote_optional_ & 4u;
     return true;
   }
   if (header_->api_minor < since_minor || header_->struct_size < offset + sizeof(void*)) return false;

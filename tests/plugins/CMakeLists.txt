@@ -8,7 +8,7 @@ set(BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 set(_broken_targets)
 foreach(defect none no_symbol null_table abi_major small_table null_fk no_name open_fails
                null_handle bad_dof nan_limits nan_fk null_error bad_ik_limits wrong_ik nan_joints flaky_fk
-               crash abort exit hang)
+               crash abort exit hang duplicate_joint_names space_in_joint_name null_joint_name api_minor_1)
   string(TOUPPER ${defect} DEFECT)
   add_library(broken_arm_${defect} MODULE broken/broken_arm.c)
   target_compile_definitions(broken_arm_${defect} PRIVATE DEFECT_${DEFECT})

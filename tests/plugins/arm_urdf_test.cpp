@@ -156,6 +156,13 @@ TEST(ArmUrdf, FoldsFixedJointsAndTurnsAboutAnyAxis) {
   grasp_arm_info info = GRASP_ARM_INFO_INIT;
   ASSERT_EQ(grasp_arm_describe(h.arm, &info), GRASP_OK);
   ASSERT_EQ(info.dof, 2u);
+  // The moving joints' URDF names; fixed ones are not joints of the arm.
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 0, &name), GRASP_OK);
+  EXPECT_STREQ(name, "j1");
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 1, &name), GRASP_OK);
+  EXPECT_STREQ(name, "j2");
+  EXPECT_EQ(grasp_arm_joint_name(h.arm, 2, &name), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(info.lower[1], 0.0);
   EXPECT_EQ(info.upper[1], 0.5);
   const double q[2] = {0.4, 0.3};
@@ -234,6 +241,8 @@ TEST(ArmUrdf, RefusesBadUrdfsAndConfigurationsNamingTheProblem) {
        "zero axis"},
       {nlohmann::json{{"urdf_xml", joint(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint>)")}}.dump(),
        "lower < upper"},
+      {nlohmann::json{{"urdf_xml", joint(R"(<joint name="my joint" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)")}}.dump(),
+       "the URDF's moving joints[0] 'my joint' has a character other than printable ASCII without spaces"},
       {urdf_config("ur5", ", \"tip_link\": \"nowhere\""), "tip_link 'nowhere' is not a link"},
       {urdf_config("ur5", ", \"base_link\": \"nowhere\""), "base_link 'nowhere' is not a link"},
       {urdf_config("ur5", ", \"tip_link\": 3"), "'tip_link' must be a non-empty string"},

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "grasp/grasp.h"
@@ -82,7 +83,12 @@ INSTANTIATE_TEST_SUITE_P(
                       LoadRefusal{"open_fails", GRASP_E_INVALID_ARGUMENT, "bad config: no such robot"},
                       LoadRefusal{"null_handle", GRASP_E_PLUGIN, "NULL handle"},
                       LoadRefusal{"bad_dof", GRASP_E_PLUGIN, "dof 0"},
-                      LoadRefusal{"nan_limits", GRASP_E_PLUGIN, "has limits"}),
+                      LoadRefusal{"nan_limits", GRASP_E_PLUGIN, "has limits"},
+                      LoadRefusal{"duplicate_joint_names", GRASP_E_PLUGIN,
+                                  "joint_name(1) returned 'shoulder', the name of joint 0 too"},
+                      LoadRefusal{"space_in_joint_name", GRASP_E_PLUGIN,
+                                  "joint_name(1) returned a name with a character other than printable ASCII (byte 32)"},
+                      LoadRefusal{"null_joint_name", GRASP_E_PLUGIN, "joint_name(1) returned NULL"}),
     [](const auto& param_info) { return std::string(param_info.param.defect); });
 
 TEST(PluginLoad, MissingFileIsRefused) {
@@ -200,6 +206,37 @@ TEST(BrokenArmRuntime, IntermittentFkFailuresAreReportedAndRecovered) {
   int later_ok = 0;
   for (int k = 0; k < 3; ++k) later_ok += grasp_arm_fk(h.arm, q, 3, pose) == GRASP_OK;
   EXPECT_EQ(later_ok, 2);
+}
+
+// The driver's joint names, in both modes; a driver built before plugin API minor 2 (no
+// joint_name entry) gets joint_1 .. joint_<dof>.
+TEST(ArmJointNames, AreTheDriversOrJointN) {
+  const std::pair<const char*, std::vector<std::string>> cases[] = {
+      {"none", {"shoulder", "elbow", "wrist"}}, {"api_minor_1", {"joint_1", "joint_2", "joint_3"}}};
+  for (const auto& [defect, expected] : cases) {
+    for (const uint32_t mode : kModes) {
+      SCOPED_TRACE(std::string(defect) + ", " + mode_name(mode));
+      const grasp_driver_options o = driver_options(mode);
+      ArmHandle h;
+      ASSERT_EQ(grasp_arm_open_v2(broken_arm(defect).c_str(), nullptr, &o, &h.arm), GRASP_OK) << message();
+      for (uint32_t i = 0; i < 3; ++i) {
+        const char* name = nullptr;
+        ASSERT_EQ(grasp_arm_joint_name(h.arm, i, &name), GRASP_OK) << message();
+        EXPECT_EQ(std::string(name), expected[i]);
+      }
+      const char* untouched = "untouched";
+      EXPECT_EQ(grasp_arm_joint_name(h.arm, 3, &untouched), GRASP_E_INVALID_ARGUMENT);
+      EXPECT_NE(message().find("joint index 3 is out of range (the arm has 3 joints)"), std::string::npos) << message();
+      EXPECT_STREQ(untouched, "untouched");
+      EXPECT_EQ(grasp_arm_joint_name(h.arm, 0, nullptr), GRASP_E_INVALID_ARGUMENT);
+      // The old driver still works otherwise.
+      const double q[3] = {0.1, 0.2, 0.3};
+      double pose[16];
+      EXPECT_EQ(grasp_arm_fk(h.arm, q, 3, pose), GRASP_OK) << message();
+    }
+  }
+  const char* name = nullptr;
+  EXPECT_EQ(grasp_arm_joint_name(nullptr, 0, &name), GRASP_E_INVALID_ARGUMENT);
 }
 
 TEST(BrokenArmRuntime, DriverWithoutMessageStillGetsOne) {
@@ -417,6 +454,42 @@ TEST(ArmDh, DescribesThePresets) {
     EXPECT_EQ(info.can_set_teach_joints, 1u);
     EXPECT_STREQ(info.driver_name, "arm_dh");
     for (uint32_t j = 0; j < info.dof; ++j) EXPECT_LT(info.lower[j], info.upper[j]);
+  }
+}
+
+TEST(ArmDh, NamesItsJointsFromTheConfiguration) {
+  ArmHandle h;
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_arm_open("arm_dh", "{\"preset\": \"ur5\"}", &h.arm), GRASP_OK) << message();
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 0, &name), GRASP_OK);
+  EXPECT_STREQ(name, "shoulder_pan_joint");  // the preset's: Universal Robots' URDF names
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 5, &name), GRASP_OK);
+  EXPECT_STREQ(name, "wrist_3_joint");
+  grasp_arm_close(h.arm);
+  h.arm = nullptr;
+  const std::string renamed = "{\"preset\": \"ur5\", \"joint_names\": [\"a\", \"b\", \"c\", \"d\", \"e\", \"f\"]}";
+  ASSERT_EQ(grasp_arm_open("arm_dh", renamed.c_str(), &h.arm), GRASP_OK) << message();
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 5, &name), GRASP_OK);
+  EXPECT_STREQ(name, "f");
+  grasp_arm_close(h.arm);
+  h.arm = nullptr;
+  // A table of one's own: joint_1 ...
+  const std::string own = "{\"joints\": [{\"a\": 0.3, \"lower\": -1, \"upper\": 1}]}";
+  ASSERT_EQ(grasp_arm_open("arm_dh", own.c_str(), &h.arm), GRASP_OK) << message();
+  ASSERT_EQ(grasp_arm_joint_name(h.arm, 0, &name), GRASP_OK);
+  EXPECT_STREQ(name, "joint_1");
+  const std::pair<const char*, const char*> refused[] = {
+      {"[\"a\", \"b\"]", "'joint_names' must have 6 strings"},
+      {"[\"a\", \"b\", \"c\", \"d\", \"e\", 6]", "'joint_names' must hold strings"},
+      {"[\"a\", \"b\", \"c\", \"d\", \"e\", \"a\"]", "joint_names[5] 'a' is also the name of joint 0"},
+      {"[\"a\", \"b\", \"c\", \"d\", \"e\", \"\"]", "joint_names[5] is empty"},
+      {"[\"a\", \"b\", \"c\", \"d\", \"e\", \"f g\"]", "joint_names[5] 'f g' has a character"},
+  };
+  for (const auto& [names, says] : refused) {
+    grasp_arm* arm = nullptr;
+    const std::string config = std::string("{\"preset\": \"ur5\", \"joint_names\": ") + names + "}";
+    EXPECT_EQ(grasp_arm_open("arm_dh", config.c_str(), &arm), GRASP_E_INVALID_ARGUMENT) << config;
+    EXPECT_NE(message().find(says), std::string::npos) << message();
   }
 }
 

@@ -30,6 +30,14 @@ def test_fk_ik_round_trip(wam):
     np.testing.assert_allclose(wam.fk(q2), pose, atol=1e-6)
 
 
+def test_joint_names_are_the_drivers(wam):
+    # The wam7 preset's names are barrett_model's; arm_urdf gives the URDF's.
+    assert wam.joint_names[0] == "wam/base_yaw_joint" and len(wam.joint_names) == 7
+    urdf = Path(__file__).resolve().parents[2] / "data" / "arms" / "urdf" / "panda.urdf"
+    panda = grasp.Arm.open("arm_urdf", {"urdf": str(urdf)})
+    assert panda.joint_names == ["panda_joint%d" % i for i in range(1, 8)]
+
+
 def test_kinematics_errors(wam):
     far = np.eye(4)
     far[:3, 3] = [5.0, 0, 0]

@@ -22,6 +22,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import xml.etree.ElementTree as ElementTree
 
 TOOL, NODE, GEN_PY, DATA, PLUGINS = sys.argv[1:6]
 BENCH = int(sys.argv[7]) if len(sys.argv) > 7 and sys.argv[6] == "--bench" else 0
@@ -192,8 +193,11 @@ def main():
                     print("%s: max |q - grasp orient's| = %.3g, names %s" % (where, dq, list(joints.name)), flush=True)
                     if dq > 1e-6:
                         fail("%s: joints differ from grasp orient's by %.3g" % (where, dq))
-                    if list(joints.name) != ["joint_%d" % i for i in range(1, 7)]:
-                        fail("%s: joint names %s" % (where, list(joints.name)))
+                    # The arm driver's names: the URDF's moving joints, in chain order.
+                    urdf_names = [j.get("name") for j in ElementTree.parse(URDF).getroot().findall("joint")
+                                  if j.get("type") != "fixed"]
+                    if list(joints.name) != urdf_names:
+                        fail("%s: joint names %s, the URDF's are %s" % (where, list(joints.name), urdf_names))
 
         # 1. The topic path: a point in the base frame (tf carries it to the cloud's frame and
         #    back), as RViz's "Publish Point" sends it.

@@ -271,6 +271,26 @@ void check_arm(const char* file, const grasp_arm_plugin_api& api, const std::str
   expect(grasp_arm_describe(arm, &ai) == GRASP_OK, "arm describe through libgrasp", error_text());
   std::printf("      %s %s: %u joints, %s IK\n", ai.driver_name, ai.driver_version, ai.dof,
               ai.driver_ik ? "driver" : "host numeric");
+  // Joint names: libgrasp refused the open above when a name broke plugin.h's rules.
+  {
+    const bool named = api.header.api_minor >= 2 && api.header.struct_size >= offsetof(grasp_arm_plugin_api, joint_name) + sizeof(void*) &&
+                       api.joint_name != nullptr;
+    std::string names;
+    bool ok = true;
+    for (uint32_t j = 0; j < n && ok; ++j) {
+      const char* name = nullptr;
+      ok = grasp_arm_joint_name(arm, j, &name) == GRASP_OK;
+      if (ok) names += (j ? ", " : "") + std::string(name);
+    }
+    const char* past = nullptr;
+    const bool past_end_refused = grasp_arm_joint_name(arm, n, &past) == GRASP_E_INVALID_ARGUMENT;
+    if (named) {
+      expect(ok && past_end_refused, "arm joint_name names every joint", ok ? "index dof was accepted" : error_text());
+      if (ok) std::printf("      joints: %s\n", names.c_str());
+    } else {
+      report("SKIP", "arm joint_name", "not provided: libgrasp names the joints joint_1 .. joint_" + std::to_string(n));
+    }
+  }
   std::mt19937 rng(20261213);
   auto random_q = [&] {
     std::vector<double> q(n);

@@ -11,42 +11,42 @@
   <link name="link_5"/>
   <link name="link_6"/>
   <link name="flange"/>
-  <joint name="joint_1" type="revolute">
+  <joint name="shoulder_pan_joint" type="revolute">
     <parent link="base_link"/>
     <child link="link_1"/>
     <origin xyz="0 0 0.089159" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_2" type="revolute">
+  <joint name="shoulder_lift_joint" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_3" type="revolute">
+  <joint name="elbow_joint" type="revolute">
     <parent link="link_2"/>
     <child link="link_3"/>
     <origin xyz="-0.425 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_4" type="revolute">
+  <joint name="wrist_1_joint" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
     <origin xyz="-0.39225 0 0.10915" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_5" type="revolute">
+  <joint name="wrist_2_joint" type="revolute">
     <parent link="link_4"/>
     <child link="link_5"/>
     <origin xyz="0 -0.09465 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_6" type="revolute">
+  <joint name="wrist_3_joint" type="revolute">
     <parent link="link_5"/>
     <child link="link_6"/>
     <origin xyz="0 0.0823 0" rpy="-1.5707963267948966 0 0"/>

@@ -12,49 +12,49 @@
   <link name="link_6"/>
   <link name="link_7"/>
   <link name="flange"/>
-  <joint name="joint_1" type="revolute">
+  <joint name="wam/base_yaw_joint" type="revolute">
     <parent link="base_link"/>
     <child link="link_1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.6" upper="2.6" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_2" type="revolute">
+  <joint name="wam/shoulder_pitch_joint" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.985" upper="1.985" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_3" type="revolute">
+  <joint name="wam/shoulder_yaw_joint" type="revolute">
     <parent link="link_2"/>
     <child link="link_3"/>
     <origin xyz="0 -0.55 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8" upper="2.8" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_4" type="revolute">
+  <joint name="wam/elbow_pitch_joint" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
     <origin xyz="0.045 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.9" upper="3.141592653589793" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_5" type="revolute">
+  <joint name="wam/wrist_yaw_joint" type="revolute">
     <parent link="link_4"/>
     <child link="link_5"/>
     <origin xyz="-0.045 -0.3 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-4.55" upper="1.25" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_6" type="revolute">
+  <joint name="wam/wrist_pitch_joint" type="revolute">
     <parent link="link_5"/>
     <child link="link_6"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.5707" upper="1.5707" effort="0" velocity="0"/>
   </joint>
-  <joint name="joint_7" type="revolute">
+  <joint name="wam/palm_yaw_joint" type="revolute">
     <parent link="link_6"/>
     <child link="link_7"/>
     <origin xyz="0 -0.0609 0" rpy="1.5707963267948966 0 0"/>

@@ -139,6 +139,23 @@ static int arm_ik(void *h, const double *pose, const double *seed, double *q) {
 #define IK_ENTRY NULL
 #endif
 
+/* Joint names (API minor 2): "shoulder", "elbow", "wrist", or the defect's. */
+static const char *arm_joint_name(void *h, uint32_t index) {
+  static const char *const names[3] = {"shoulder",
+#if defined(DEFECT_DUPLICATE_JOINT_NAMES)
+                                       "shoulder",
+#elif defined(DEFECT_SPACE_IN_JOINT_NAME)
+                                       "left elbow",
+#elif defined(DEFECT_NULL_JOINT_NAME)
+                                       NULL,
+#else
+                                       "elbow",
+#endif
+                                       "wrist"};
+  (void)h;
+  return index < 3 ? names[index] : NULL;
+}
+
 #if defined(DEFECT_NULL_FK)
 #define FK_ENTRY NULL
 #else
@@ -147,8 +164,16 @@ static int arm_ik(void *h, const double *pose, const double *seed, double *q) {
 
 #if defined(DEFECT_SMALL_TABLE)
 #define TABLE_SIZE 40u
+#elif defined(DEFECT_API_MINOR_1)
+/* Not a defect: a driver built before API minor 2 (its table ends after teach_set_joints). */
+#define TABLE_SIZE ((uint32_t)offsetof(grasp_arm_plugin_api, joint_name))
 #else
 #define TABLE_SIZE ((uint32_t)sizeof(grasp_arm_plugin_api))
+#endif
+#if defined(DEFECT_API_MINOR_1)
+#define TABLE_MINOR 1u
+#else
+#define TABLE_MINOR GRASP_PLUGIN_API_MINOR
 #endif
 
 #if defined(DEFECT_ABI_MAJOR)
@@ -164,9 +189,9 @@ static int arm_ik(void *h, const double *pose, const double *seed, double *q) {
 #endif
 
 static const grasp_arm_plugin_api table = {
-    {TABLE_SIZE, TABLE_ABI, GRASP_PLUGIN_API_MINOR, 0, TABLE_NAME, "0.0.1"},
+    {TABLE_SIZE, TABLE_ABI, TABLE_MINOR, 0, TABLE_NAME, "0.0.1"},
     arm_open, arm_close, arm_last_error, arm_describe, FK_ENTRY, arm_read, arm_move, arm_teach,
-    IK_ENTRY, NULL};
+    IK_ENTRY, NULL, arm_joint_name};
 
 #if defined(DEFECT_NO_SYMBOL)
 GRASP_PLUGIN_EXPORT const grasp_arm_plugin_api *grasp_arm_plugin_v2(uint32_t abi, uint32_t minor);
