@@ -175,5 +175,14 @@ if(TARGET grasp_camera_rosbag)
   add_test(NAME plugin_check_camera_rosbag
     COMMAND grasp_plugin_check --config "{\"path\": \"${PROJECT_SOURCE_DIR}/data/bags/mug_stereo.bag\"}"
             ${GRASP_PLUGIN_BUILD_DIR}/grasp_camera_rosbag.so)
-  set_tests_properties(rosbag_camera_orients_as_the_pcd plugin_check_camera_rosbag PROPERTIES LABELS "ros;plugins")
+  add_test(NAME plugin_check_camera_rosbag_depth
+    COMMAND grasp_plugin_check --config "{\"path\": \"${PROJECT_SOURCE_DIR}/data/bags/blue_mug_depth.bag\"}"
+            ${GRASP_PLUGIN_BUILD_DIR}/grasp_camera_rosbag.so)
+  # Depth bags written by the test (rospy's rosbag): a 32FC1 copy reads as the 16UC1 original,
+  # malformed ones are refused with their reason.
+  add_test(NAME rosbag_depth_images_are_read_or_refused
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/rosbag_depth_test.py $<TARGET_FILE:grasp_tool>
+            ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/rosbag-depth-scratch)
+  set_tests_properties(rosbag_camera_orients_as_the_pcd plugin_check_camera_rosbag plugin_check_camera_rosbag_depth
+    rosbag_depth_images_are_read_or_refused PROPERTIES LABELS "ros;plugins")
 endif()

@@ -15,7 +15,6 @@ import sys
 import numpy as np
 import rosbag
 import rospy
-import grasp
 from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
@@ -38,7 +37,18 @@ def quaternion(m):
     return tuple(q)
 
 
+def static_transform(m, child, stamp):
+    """base_link → child for the camera-to-base pose m (16 numbers, row-major)."""
+    tf = TransformStamped()
+    tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, "base_link", child
+    tf.transform.translation.x, tf.transform.translation.y, tf.transform.translation.z = m[3], m[7], m[11]
+    q = quaternion([m[0:3], m[4:7], m[8:11]])
+    tf.transform.rotation.x, tf.transform.rotation.y, tf.transform.rotation.z, tf.transform.rotation.w = q
+    return tf
+
+
 def main():
+    import grasp
     tool, out = sys.argv[1:3]
     seg = json.loads(subprocess.run([tool, "segment", "--cloud", PCD, "--point", POINT, "--json"],
                                     check=True, capture_output=True, text=True).stdout)
@@ -55,13 +65,8 @@ def main():
     cloud.fields = [PointField(n, 4 * i, t, 1) for i, (n, t) in enumerate([("x", 7), ("y", 7), ("z", 7), ("rgb", 6)])]
     cloud.is_bigendian, cloud.point_step, cloud.row_step, cloud.is_dense = False, 16, 16 * frame.width, False
     cloud.data = pts.tobytes()
-    tf = TransformStamped()
-    tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, "base_link", "camera_depth_optical_frame"
-    tf.transform.translation.x, tf.transform.translation.y, tf.transform.translation.z = m[3], m[7], m[11]
-    q = quaternion([m[0:3], m[4:7], m[8:11]])
-    tf.transform.rotation.x, tf.transform.rotation.y, tf.transform.rotation.z, tf.transform.rotation.w = q
     with rosbag.Bag(out, "w", compression="lz4") as bag:
-        bag.write("/tf_static", TFMessage([tf]), stamp)
+        bag.write("/tf_static", TFMessage([static_transform(m, "camera_depth_optical_frame", stamp)]), stamp)
         bag.write("/camera/depth_registered/points", cloud, stamp)
 
 

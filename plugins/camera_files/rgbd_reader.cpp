@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "capture.h"
+#include "common/driver_support.h"
 #include "common/strict_json.h"
 
 namespace grasp::camera_files {
@@ -92,10 +93,7 @@ void read_rgbd(const std::string& folder, CapturePixels& out) {
         p[0] = p[1] = p[2] = nan;
         continue;
       }
-      const double z = row[u] * in.depth_unit;
-      p[0] = float((u - h.cx) * z / h.fx);
-      p[1] = float((v - h.cy) * z / h.fy);
-      p[2] = float(z);
+      grasp::driver::deproject(u, v, row[u] * in.depth_unit, h.fx, h.fy, h.cx, h.cy, p);
     }
   }
   out.rgb.clear();

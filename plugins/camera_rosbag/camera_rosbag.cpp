@@ -1,23 +1,36 @@
-// camera_rosbag: plays organized sensor_msgs/PointCloud2 messages from a ROS 1 bag file as a
-// grasp camera (plugin.h). No ROS master is needed: the bag is read with rosbag_storage.
+// camera_rosbag: plays a ROS 1 bag file as a grasp camera (plugin.h): organized
+// sensor_msgs/PointCloud2 messages, or depth sensor_msgs/Image messages with their
+// sensor_msgs/CameraInfo. No ROS master is needed: the bag is read with rosbag_storage.
 //
 // Configuration (JSON):
 //   "path":       the .bag file (required)
-//   "topic":      the PointCloud2 topic; default: the bag's only PointCloud2 topic
+//   "topic":      a PointCloud2 topic or a depth Image topic; default: the bag's only
+//                 PointCloud2 topic, else its only depth Image topic (16UC1/32FC1 beside a
+//                 camera_info topic)
+//   "info_topic": the CameraInfo of a depth Image topic; default: the image topic's namespace
+//                 + "/camera_info" (/camera/depth/image_rect_raw → /camera/depth/camera_info)
 //   "base_frame": the frame the camera's pose is looked up in, in the bag's /tf_static
-//                 (default "base_link"); when the chain from base_frame to the cloud's frame is
-//                 in /tf_static, frames are delivered in base coordinates (has_extrinsics),
+//                 (default "base_link"); when the chain from base_frame to the message's frame
+//                 is in /tf_static, frames are delivered in base coordinates (has_extrinsics),
 //                 else in the camera's (GRASP_PLUGIN_COORDS_SENSOR, "up" found from the table)
 //   "loop":       true (default): start again after the last message; false: then refuse
 // Every cloud must be organized, little-endian, FLOAT32 x y z (optional rgb/rgba), of one size.
-// Depth Image + CameraInfo topics are not read (a PointCloud2 is what ROS camera drivers and
-// depth_image_proc publish).
+// Depth images follow REP 118: 16UC1 (or mono16) in millimetres with 0 for no measurement, or
+// 32FC1 in metres with NaN (or 0) for none; little-endian, one size. They are deprojected with
+// the pinhole K of the first CameraInfo on info_topic (described as the camera's intrinsics),
+// as camera_files deprojects an RGB-D capture (driver_support.h's deproject): the image is taken
+// as rectified — its distortion D is not applied, as for the registered and rectified depth
+// images RealSense and Kinect drivers publish. No colour is read with a depth image.
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -33,11 +46,17 @@ namespace {
 
 using grasp::driver::Failure;
 
+constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
+constexpr const char* kImageType = "sensor_msgs/Image";
+constexpr const char* kInfoType = "sensor_msgs/CameraInfo";
+
 struct Camera {
   std::unique_ptr<rosbag::Bag> bag;
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator next;
   std::string topic;
+  bool depth = false;                 // depth Images (else PointCloud2)
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // depth: the CameraInfo's K
   bool loop = true;
   uint32_t width = 0, height = 0, count = 0;
   bool has_extrinsics = false;
@@ -56,6 +75,8 @@ int guarded(void* handle, F&& body) {
   return grasp::driver::guarded_on<Camera>(handle, t_open_error, body);
 }
 
+std::string strip_slash(std::string frame) { return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame; }
+
 // The pose of `frame` in `base` from the bag's /tf_static (parent → child edges), if the chain
 // from base down to frame is there.
 bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& frame, Eigen::Matrix4d& out) {
@@ -64,10 +85,8 @@ bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& f
   for (const rosbag::MessageInstance& m : tf) {
     const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;
-    for (const auto& t : msg->transforms) {
-      auto strip = [](std::string s) { return !s.empty() && s[0] == '/' ? s.substr(1) : s; };
-      parent[strip(t.child_frame_id)] = {strip(t.header.frame_id), grasp_orienter::matrix(t.transform)};
-    }
+    for (const auto& t : msg->transforms)
+      parent[strip_slash(t.child_frame_id)] = {strip_slash(t.header.frame_id), grasp_orienter::matrix(t.transform)};
   }
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
   std::string f = frame;
@@ -81,10 +100,124 @@ bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& f
   return true;
 }
 
-sensor_msgs::PointCloud2::ConstPtr cloud_at(const rosbag::MessageInstance& m) {
-  const sensor_msgs::PointCloud2::ConstPtr c = m.instantiate<sensor_msgs::PointCloud2>();
-  if (!c) throw Failure(GRASP_PLUGIN_E_IO, "a message on " + m.getTopic() + " is not a sensor_msgs/PointCloud2");
+template <class Message>
+typename Message::ConstPtr message_at(const rosbag::MessageInstance& m, const char* type) {
+  const typename Message::ConstPtr c = m.template instantiate<Message>();
+  if (!c) throw Failure(GRASP_PLUGIN_E_IO, "a message on " + m.getTopic() + " is not a " + type);
   return c;
+}
+
+// Topic → datatype of every connection in the bag.
+std::map<std::string, std::string> topic_types(rosbag::Bag& bag) {
+  std::map<std::string, std::string> types;
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
+  return types;
+}
+
+// "/camera/depth/image_rect_raw" → "/camera/depth/camera_info".
+std::string sibling_info_topic(const std::string& image_topic) {
+  const size_t slash = image_topic.rfind('/');
+  return (slash == std::string::npos ? std::string() : image_topic.substr(0, slash)) + "/camera_info";
+}
+
+// Bytes per pixel of a REP 118 depth encoding, 0 for any other encoding.
+int depth_bytes(const std::string& encoding) {
+  if (encoding == "16UC1" || encoding == "mono16") return 2;
+  if (encoding == "32FC1") return 4;
+  return 0;
+}
+
+bool is_depth_image_topic(rosbag::Bag& bag, const std::string& topic) {
+  rosbag::View view(bag, rosbag::TopicQuery(topic));
+  if (view.size() == 0) return false;
+  const sensor_msgs::Image::ConstPtr image = view.begin()->instantiate<sensor_msgs::Image>();
+  return image && depth_bytes(image->encoding) != 0;
+}
+
+// Checks a depth image (encoding, size, layout) and fills cam.frame with its points in the
+// camera's optical frame (NaN where nothing was measured).
+void depth_points(Camera& cam, const sensor_msgs::Image& image) {
+  const std::string where = "a depth image on " + cam.topic;
+  const int bytes = depth_bytes(image.encoding);
+  if (bytes == 0)
+    throw Failure(GRASP_PLUGIN_E_IO, where + " has encoding '" + image.encoding +
+                                         "'; depth images are 16UC1 (millimetres) or 32FC1 (metres), REP 118");
+  if (image.is_bigendian) throw Failure(GRASP_PLUGIN_E_IO, where + " is big-endian; little-endian images are read");
+  if (image.width == 0 || image.height <= 1 || image.width > GRASP_PLUGIN_MAX_FRAME_SIDE ||
+      image.height > GRASP_PLUGIN_MAX_FRAME_SIDE)
+    throw Failure(GRASP_PLUGIN_E_IO, where + " is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                         " (need 1..8192 by 2..8192 pixels)");
+  if (uint64_t(image.step) < uint64_t(image.width) * bytes)
+    throw Failure(GRASP_PLUGIN_E_IO, where + ": step " + std::to_string(image.step) + " is smaller than width × " +
+                                         std::to_string(bytes));
+  if (image.data.size() < uint64_t(image.step) * image.height)
+    throw Failure(GRASP_PLUGIN_E_IO, where + ": its data (" + std::to_string(image.data.size()) +
+                                         " bytes) is shorter than height × step");
+  grasp_orienter::Frame& f = cam.frame;
+  f.width = image.width;
+  f.height = image.height;
+  f.xyz.resize(size_t(image.width) * image.height * 3);
+  f.rgb.clear();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (uint32_t v = 0; v < image.height; ++v) {
+    const uint8_t* row = image.data.data() + size_t(v) * image.step;
+    for (uint32_t u = 0; u < image.width; ++u) {
+      float* p = &f.xyz[(size_t(v) * image.width + u) * 3];
+      double z;
+      if (bytes == 2) {
+        uint16_t mm;
+        std::memcpy(&mm, row + size_t(u) * 2, 2);
+        z = mm * 0.001;  // 0 → 0: no measurement
+      } else {
+        float metres;
+        std::memcpy(&metres, row + size_t(u) * 4, 4);
+        z = std::isfinite(metres) ? metres : 0.0;
+      }
+      if (!(z > 0)) {
+        p[0] = p[1] = p[2] = nan;
+        continue;
+      }
+      grasp::driver::deproject(u, v, z, cam.fx, cam.fy, cam.cx, cam.cy, p);
+    }
+  }
+}
+
+// The depth image's intrinsics: K of the first CameraInfo on `info_topic`, checked against
+// the image's size.
+void read_intrinsics(Camera& cam, const std::string& info_topic, const sensor_msgs::Image& image) {
+  rosbag::View view(*cam.bag, rosbag::TopicQuery(info_topic));
+  if (view.size() == 0)
+    throw std::invalid_argument("depth images need their sensor_msgs/CameraInfo: the bag has no message on '" +
+                                info_topic + "' (say where it is with 'info_topic')");
+  const sensor_msgs::CameraInfo::ConstPtr info = message_at<sensor_msgs::CameraInfo>(*view.begin(), kInfoType);
+  const std::string where = "the CameraInfo on " + info_topic;
+  if ((info->width != 0 || info->height != 0) && (info->width != image.width || info->height != image.height))
+    throw Failure(GRASP_PLUGIN_E_IO, where + " is for " + std::to_string(info->width) + "x" +
+                                         std::to_string(info->height) + " images, the depth images are " +
+                                         std::to_string(image.width) + "x" + std::to_string(image.height));
+  if (info->binning_x > 1 || info->binning_y > 1 ||
+      (info->roi.width != 0 && (info->roi.width != image.width || info->roi.height != image.height)))
+    throw Failure(GRASP_PLUGIN_E_IO, where + " describes a binned or cropped image (binning, roi): not supported");
+  cam.fx = info->K[0];
+  cam.fy = info->K[4];
+  cam.cx = info->K[2];
+  cam.cy = info->K[5];
+  if (!(cam.fx > 0 && cam.fy > 0 && std::isfinite(cam.fx) && std::isfinite(cam.fy) && std::isfinite(cam.cx) &&
+        std::isfinite(cam.cy)))
+    throw Failure(GRASP_PLUGIN_E_IO, where + " has no usable K (fx, fy must be positive, cx, cy finite)");
+}
+
+// Moves the captured points into the base frame (camera_files' to_base arithmetic).
+void to_base(Camera& cam) {
+  double m[16];
+  for (int k = 0; k < 16; ++k) m[k] = cam.extrinsics(k / 4, k % 4);
+  float* xyz = cam.frame.xyz.data();
+  const size_t n = size_t(cam.frame.width) * cam.frame.height;
+  for (size_t i = 0; i < n; ++i) {
+    float* p = xyz + 3 * i;
+    if (!std::isnan(p[0])) grasp::driver::transform_point(m, p[0], p[1], p[2], p);
+  }
 }
 
 extern "C" {
@@ -100,8 +233,9 @@ int camera_open(const char* config_json, void** out_handle) {
     }
     if (!config.is_object()) throw std::invalid_argument("the configuration must be a JSON object");
     for (auto it = config.begin(); it != config.end(); ++it)
-      if (it.key() != "path" && it.key() != "topic" && it.key() != "base_frame" && it.key() != "loop")
-        throw std::invalid_argument("unknown key '" + it.key() + "' (known: path, topic, base_frame, loop)");
+      if (it.key() != "path" && it.key() != "topic" && it.key() != "info_topic" && it.key() != "base_frame" &&
+          it.key() != "loop")
+        throw std::invalid_argument("unknown key '" + it.key() + "' (known: path, topic, info_topic, base_frame, loop)");
     auto text = [&](const char* key, const char* fallback) {
       if (!config.contains(key)) return std::string(fallback);
       if (!config[key].is_string() || config[key].get<std::string>().empty())
@@ -123,27 +257,52 @@ int camera_open(const char* config_json, void** out_handle) {
     } catch (const rosbag::BagException& e) {
       throw Failure(GRASP_PLUGIN_E_IO, "bag '" + path + "' cannot be read: " + e.what());
     }
+    const std::map<std::string, std::string> types = topic_types(*cam->bag);
     cam->topic = text("topic", "");
     if (cam->topic.empty()) {
-      rosbag::View all(*cam->bag);
-      std::set<std::string> clouds;
-      for (const rosbag::ConnectionInfo* c : all.getConnections())
-        if (c->datatype == "sensor_msgs/PointCloud2") clouds.insert(c->topic);
-      if (clouds.size() != 1)
-        throw std::invalid_argument("bag '" + path + "' has " + std::to_string(clouds.size()) +
-                                    " sensor_msgs/PointCloud2 topics: say which with 'topic'");
-      cam->topic = *clouds.begin();
+      std::set<std::string> clouds, depths;
+      for (const auto& [topic, type] : types) {
+        if (type == kCloudType) clouds.insert(topic);
+        const auto info = types.find(sibling_info_topic(topic));
+        if (type == kImageType && info != types.end() && info->second == kInfoType &&
+            is_depth_image_topic(*cam->bag, topic))
+          depths.insert(topic);
+      }
+      const std::set<std::string>& pick = clouds.empty() ? depths : clouds;
+      if (pick.size() != 1)
+        throw std::invalid_argument("bag '" + path + "' has " + std::to_string(clouds.size()) + " " + kCloudType +
+                                    " topics and " + std::to_string(depths.size()) +
+                                    " depth image topics with a camera_info: say which with 'topic'");
+      cam->topic = *pick.begin();
     }
+    const auto type = types.find(cam->topic);
+    if (type != types.end() && type->second != kCloudType && type->second != kImageType)
+      throw std::invalid_argument("topic '" + cam->topic + "' carries " + type->second + ", not a " + kCloudType +
+                                  " or a depth " + kImageType);
+    cam->depth = type != types.end() && type->second == kImageType;
+    if (config.contains("info_topic") && !cam->depth)
+      throw std::invalid_argument("'info_topic' is for depth image topics; '" + cam->topic + "' is a " + kCloudType);
     cam->view = std::make_unique<rosbag::View>(*cam->bag, rosbag::TopicQuery(cam->topic));
     cam->count = cam->view->size();
     if (cam->count == 0) throw std::invalid_argument("bag '" + path + "' has no message on '" + cam->topic + "'");
-    const sensor_msgs::PointCloud2::ConstPtr first = cloud_at(*cam->view->begin());
-    // The first cloud's layout is checked now, so that a bad bag fails at open.
-    grasp_orienter::convert(grasp_orienter::cloud_view(*first), Eigen::Matrix4d::Identity(), false);
-    cam->width = first->width;
-    cam->height = first->height;
-    std::string frame = first->header.frame_id;
-    if (!frame.empty() && frame[0] == '/') frame = frame.substr(1);
+    // The first message is checked now, so that a bad bag fails at open.
+    std::string frame;
+    if (cam->depth) {
+      const sensor_msgs::Image::ConstPtr first = message_at<sensor_msgs::Image>(*cam->view->begin(), kImageType);
+      read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic).c_str()), *first);
+      depth_points(*cam, *first);
+      cam->width = first->width;
+      cam->height = first->height;
+      frame = first->header.frame_id;
+    } else {
+      const sensor_msgs::PointCloud2::ConstPtr first =
+          message_at<sensor_msgs::PointCloud2>(*cam->view->begin(), kCloudType);
+      grasp_orienter::convert(grasp_orienter::cloud_view(*first), Eigen::Matrix4d::Identity(), false);
+      cam->width = first->width;
+      cam->height = first->height;
+      frame = first->header.frame_id;
+    }
+    frame = strip_slash(frame);
     cam->has_extrinsics = static_pose(*cam->bag, text("base_frame", "base_link"), frame, cam->extrinsics);
     cam->next = cam->view->begin();
     *out_handle = cam.release();
@@ -167,6 +326,13 @@ int camera_describe(void* handle, grasp_plugin_camera_info* info) {
     full.height = cam.height;
     full.coords = cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR;
     full.has_extrinsics = cam.has_extrinsics ? 1 : 0;
+    if (cam.depth) {
+      full.has_intrinsics = 1;
+      full.fx = cam.fx;
+      full.fy = cam.fy;
+      full.cx = cam.cx;
+      full.cy = cam.cy;
+    }
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) full.extrinsics[4 * r + c] = cam.extrinsics(r, c);
     grasp::driver::write_within_size(full, info);
@@ -180,20 +346,33 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
     if (cam.next == cam.view->end()) {
       if (!cam.loop)
         return fail(cam, GRASP_PLUGIN_E_STATE,
-                    "all " + std::to_string(cam.count) + " clouds on " + cam.topic + " were played (\"loop\": false)");
+                    "all " + std::to_string(cam.count) + " messages on " + cam.topic + " were played (\"loop\": false)");
       cam.next = cam.view->begin();
     }
-    const sensor_msgs::PointCloud2::ConstPtr c = cloud_at(*cam.next);
-    if (c->width != cam.width || c->height != cam.height)
-      throw Failure(GRASP_PLUGIN_E_IO, "a cloud on " + cam.topic + " is " + std::to_string(c->width) + "x" +
-                                           std::to_string(c->height) + ", the first was " + std::to_string(cam.width) +
-                                           "x" + std::to_string(cam.height) + "; a sequence must keep one size");
-    try {
-      cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(*c), cam.extrinsics, cam.has_extrinsics);
-    } catch (const grasp_orienter::OrientError& e) {
-      throw Failure(GRASP_PLUGIN_E_IO, "a cloud on " + cam.topic + ": " + e.what());
+    auto same_size = [&](uint32_t width, uint32_t height, const char* what) {
+      if (width != cam.width || height != cam.height)
+        throw Failure(GRASP_PLUGIN_E_IO, std::string("a ") + what + " on " + cam.topic + " is " + std::to_string(width) +
+                                             "x" + std::to_string(height) + ", the first was " +
+                                             std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                                             "; a sequence must keep one size");
+    };
+    double stamp = 0;
+    if (cam.depth) {
+      const sensor_msgs::Image::ConstPtr image = message_at<sensor_msgs::Image>(*cam.next, kImageType);
+      same_size(image->width, image->height, "depth image");
+      depth_points(cam, *image);
+      if (cam.has_extrinsics) to_base(cam);
+      stamp = image->header.stamp.toSec();
+    } else {
+      const sensor_msgs::PointCloud2::ConstPtr c = message_at<sensor_msgs::PointCloud2>(*cam.next, kCloudType);
+      same_size(c->width, c->height, "cloud");
+      try {
+        cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(*c), cam.extrinsics, cam.has_extrinsics);
+      } catch (const grasp_orienter::OrientError& e) {
+        throw Failure(GRASP_PLUGIN_E_IO, "a cloud on " + cam.topic + ": " + e.what());
+      }
+      stamp = c->header.stamp.toSec();
     }
-    const double stamp = c->header.stamp.toSec();
     ++cam.next;
     grasp::driver::write_frame(cam.width, cam.height,
                                cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR,

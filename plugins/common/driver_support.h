@@ -99,6 +99,16 @@ inline void transform_point(const double* m, double x, double y, double z, float
   out[2] = float(m[8] * x + m[9] * y + m[10] * z + m[11]);
 }
 
+// The point of pixel (u, v) measured at depth z metres (> 0) of a pinhole camera (fx, fy, cx,
+// cy in pixels), camera optical frame, in out[0..3): double arithmetic, rounded to float once.
+// The one deprojection of camera_files' RGB-D captures and camera_rosbag's depth images, so a
+// capture read either way is the same frame to the bit.
+inline void deproject(uint32_t u, uint32_t v, double z, double fx, double fy, double cx, double cy, float* out) {
+  out[0] = float((u - cx) * z / fx);
+  out[1] = float((v - cy) * z / fy);
+  out[2] = float(z);
+}
+
 // Why `path` is not a readable regular file or folder, for a message that follows its name:
 // "does not exist", "is a device, FIFO or socket, not a file or folder", "has a name longer
 // than the file system allows", or the system's reason. "" when it is a file or a folder.

@@ -15,12 +15,15 @@ namespace {
 
 // The camera a command line names: --cloud FILE.pcd, --capture DIR, or --camera PLUGIN with
 // --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) applies to the
-// file camera.
+// file camera (--cloud, --capture) only: with --camera it is refused, not ignored.
 Camera open_camera(const Args& a) {
   const int sources = int(a.has("--cloud")) + int(a.has("--capture")) + int(a.has("--camera"));
   if (sources != 1) throw UsageError("give exactly one of --cloud FILE.pcd, --capture DIR, --camera PLUGIN");
   std::string plugin = "camera_files", config;
   if (a.has("--camera")) {
+    if (a.has("--extrinsics"))
+      throw UsageError("--extrinsics is for --cloud and --capture; a --camera driver takes its pose in --camera-config "
+                       "(camera_files: \"extrinsics\")");
     plugin = a.get("--camera");
     config = config_argument(a, "--camera-config");
   } else {
