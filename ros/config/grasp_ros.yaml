@@ -13,5 +13,6 @@ marker_aperture: 0.08                # the hand drawn in RViz, metres
 # data/arms/urdf as URDF. The JointState names are the driver's (arm_urdf: the URDF's joint
 # names); joint_names renames them.
 arm: arm_urdf
-arm_config: '{"urdf": "/usr/share/grasp/arms/urdf/ur5.urdf"}'
+# initial_joints: where the arm starts, IK's seed (a URDF has no home pose).
+arm_config: '{"urdf": "/usr/share/grasp/arms/urdf/ur5.urdf", "initial_joints": [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]}'
 # joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint]

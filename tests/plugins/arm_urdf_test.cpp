@@ -130,13 +130,21 @@ TEST(ArmUrdf, SolvesIkAsArmDhDoesFromANearbySeed) {
   for (const char* preset : kPresets) EXPECT_EQ(same_ik_solutions(preset, "", true, 40), 40) << preset;
 }
 
-TEST(ArmUrdf, SolvesEveryPoseArmDhSolvesFromAFarSeed) {
-  // From a far seed the damped-least-squares path runs tens of iterations whose accept/reject
-  // steps compare nearly equal errors; 1e-15 differences in FK can tip one, and the path ends
-  // on another of the pose's solutions (a UR5 has up to 8, a Panda a continuum). Both drivers
-  // must still solve every pose (checked inside); how many agree is printed, not required.
-  for (const char* preset : kPresets)
-    std::printf("%s: %d of 30 far-seeded IK solutions equal arm_dh's\n", preset, same_ik_solutions(preset, "", false, 30));
+TEST(ArmUrdf, SolvesIkAsArmDhDoesFromTheSameStartJoints) {
+  // Seeded by the arm's start joints (a search over restarts, tens of iterations from far
+  // away): with the DH preset's start joints given to arm_urdf too (a URDF has no start pose;
+  // arm_urdf's default is 0 clamped into the limits), the 1e-15 FK differences do not change
+  // which of the pose's solutions is found.
+  for (const char* preset : kPresets) {
+    ArmHandle dh;
+    ASSERT_EQ(grasp_arm_open("arm_dh", dh_config(preset).c_str(), &dh.arm), GRASP_OK) << message();
+    grasp_arm_info info = GRASP_ARM_INFO_INIT;
+    ASSERT_EQ(grasp_arm_describe(dh.arm, &info), GRASP_OK);
+    std::vector<double> start(info.dof);
+    ASSERT_EQ(grasp_arm_read_joints(dh.arm, start.data(), info.dof), GRASP_OK);
+    const std::string extra = ", \"initial_joints\": " + nlohmann::json(start).dump();
+    EXPECT_EQ(same_ik_solutions(preset, extra, false, 30), 30) << preset;
+  }
 }
 
 TEST(ArmUrdf, FoldsFixedJointsAndTurnsAboutAnyAxis) {

@@ -2,8 +2,9 @@
 """grasp_ros against a real roscore: the node started on a free loopback port, the real PCL
 stereo mug cloud (data/bags/mug_stereo.bag: the PCD's points as a PointCloud2, and the camera's
 pose on /tf_static) published from rospy, a grasp point sent as RViz's "Publish Point" does, and
-the published pose and joints compared with `grasp orient` on the same cloud (same class, pose
-within 1e-6); the Orient service the same way; malformed clouds and points get a logged error
+the published pose and joints (the node's arm: the UR5 as URDF) compared with `grasp orient` on
+the same cloud with the UR5 as DH (same class, pose and joints within 1e-6, joint names the
+URDF's); the Orient service the same way; malformed clouds and points get a logged error
 and no crash, and the node keeps serving.
 
 usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR DATA_DIR PLUGIN_DIR [--bench N]
@@ -99,10 +100,14 @@ def main():
         with open(work + "/extrinsics.json", "w") as f:
             json.dump(extrinsics, f)
         pb = [sum(extrinsics[4 * i + k] * POINT_CAMERA[k] for k in range(3)) + extrinsics[4 * i + 3] for i in range(3)]
-        arm_config = json.dumps({"urdf": URDF})
+        # The node's arm is the UR5 as URDF; the reference's the UR5 as DH (arm_dh's preset):
+        # the same pose and joints say the URDF arm plans and solves as the DH one. Both start
+        # from one home pose (a URDF has none of its own; IK is seeded by the start joints).
+        home = [0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0]
+        arm_config = json.dumps({"urdf": URDF, "initial_joints": home})
         ref = json.loads(run(TOOL, "orient", "--model", model, "--cloud", PCD, "--extrinsics", work + "/extrinsics.json",
-                             "--point", "%.17g,%.17g,%.17g" % tuple(pb), "--frame", "base", "--arm", "arm_urdf",
-                             "--arm-config", arm_config, "--json"))
+                             "--point", "%.17g,%.17g,%.17g" % tuple(pb), "--frame", "base", "--arm", "arm_dh",
+                             "--arm-config", json.dumps({"preset": "ur5", "initial_joints": home}), "--json"))
 
         # roscore on the free port (its own ROS_HOME and log folder), waited for (bounded).
         procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
