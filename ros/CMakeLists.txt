@@ -42,10 +42,25 @@ target_include_directories(grasp_ros PRIVATE ${_gen}/cpp)
 target_include_directories(grasp_ros SYSTEM PRIVATE ${GRASP_ROS_DEPS_INCLUDE_DIRS})
 target_link_libraries(grasp_ros PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS)
 grasp_target_warnings(grasp_ros)
+# The ROS package grasp_ros, laid out as Debian's ROS packages are: the manifest, launch/ and
+# config/ in share/grasp_ros (the launch file finds the YAML as ../config), the node in
+# lib/grasp_ros (where roslaunch and rosrun look for a package's nodes), and on PATH.
+configure_file(package.xml.in ${CMAKE_CURRENT_BINARY_DIR}/package.xml @ONLY)
 install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# launch/ and config/ keep their relative layout: the launch file finds the YAML as ../config.
-install(FILES launch/grasp_ros.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros/launch)
-install(FILES config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp/ros/config)
+install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/grasp_ros)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros)
+install(FILES launch/grasp_ros.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros/launch)
+install(FILES config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros/config)
+# The same package in the build tree (ROS_PACKAGE_PATH=build/ros/package: the tests' roslaunch):
+# the manifest, links to the sources' launch/ and config/, and a link to the node.
+set(GRASP_ROS_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/package CACHE INTERNAL "grasp_ros in the build tree")
+file(MAKE_DIRECTORY ${GRASP_ROS_PACKAGE_DIR}/grasp_ros)
+configure_file(package.xml.in ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/package.xml @ONLY)
+foreach(_dir launch config)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${_dir} ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/${_dir} SYMBOLIC)
+endforeach()
+add_custom_command(TARGET grasp_ros POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/grasp_ros)
 
 # camera_rosbag: a camera driver that plays PointCloud2 messages from a bag file (no master).
 # rosbag_storage's .pc names pluginlib, which Debian 12 ships without a .pc: link its libraries

@@ -161,7 +161,14 @@ if(TARGET grasp_ros AND TARGET grasp_arm_urdf)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
             $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
             ${GRASP_PLUGIN_BUILD_DIR})
-  set_tests_properties(ros_node_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300 RUN_SERIAL TRUE)
+  # The same through the shipped launch file and YAML (roslaunch, grasp_ros found as a ROS
+  # package in the build tree).
+  add_test(NAME ros_launch_file_end_to_end
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
+            $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
+            ${GRASP_PLUGIN_BUILD_DIR} --launch ${GRASP_ROS_PACKAGE_DIR})
+  set_tests_properties(ros_node_end_to_end ros_launch_file_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300
+    RUN_SERIAL TRUE)
 else()
   add_test(NAME ros_node_end_to_end
     COMMAND sh -c "echo 'skipped: grasp_ros or arm_urdf was not built (ROS 1 or urdfdom not found; scripts/install-deps installs them)'; exit 77")

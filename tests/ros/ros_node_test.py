@@ -7,11 +7,16 @@ the same cloud with the UR5 as DH (same class, pose and joints within 1e-6, join
 URDF's); the Orient service the same way; malformed clouds and points get a logged error
 and no crash, and the node keeps serving.
 
-usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR DATA_DIR PLUGIN_DIR [--bench N]
+usage: ros_node_test.py GRASP_TOOL GRASP_ROS_NODE GEN_PY_DIR DATA_DIR PLUGIN_DIR
+                       [--bench N | --launch PACKAGE_PATH]
 
 --bench N: after the checks, the latency benchmark (bench/README.md): N rounds of a cloud
 published and then a grasp point, timed from the point's publish to the pose's arrival, beside
 the node's own time and grasp_orient's (Result.node_s, total_s); medians.
+--launch PACKAGE_PATH: the same checks with everything started by the shipped launch file
+(`roslaunch grasp_ros grasp_ros.launch`, grasp_ros found on ROS_PACKAGE_PATH=PACKAGE_PATH, its
+master on the free port): its YAML, and its static_transform_publisher carrying the bag's camera
+pose instead of the test's.
 """
 import json
 import math
@@ -27,6 +32,7 @@ import xml.etree.ElementTree as ElementTree
 
 TOOL, NODE, GEN_PY, DATA, PLUGINS = sys.argv[1:6]
 BENCH = int(sys.argv[7]) if len(sys.argv) > 7 and sys.argv[6] == "--bench" else 0
+LAUNCH = sys.argv[7] if len(sys.argv) > 7 and sys.argv[6] == "--launch" else ""
 sys.path.insert(0, GEN_PY)
 
 PCD = os.path.join(DATA, "clouds/pcl/table_scene_mug_stereo_textured.pcd")
@@ -109,9 +115,22 @@ def main():
                              "--point", "%.17g,%.17g,%.17g" % tuple(pb), "--frame", "base", "--arm", "arm_dh",
                              "--arm-config", json.dumps({"preset": "ur5", "initial_joints": home}), "--json"))
 
-        # roscore on the free port (its own ROS_HOME and log folder), waited for (bounded).
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.DEVNULL, start_new_session=True))
+        node_log = open(work + "/node.log", "w")
+        if LAUNCH:
+            # roslaunch starts the master on the free port, the launch file's two nodes, and
+            # loads its YAML; the model, the camera pose and the arm are given as its arguments.
+            env["ROS_PACKAGE_PATH"] = LAUNCH
+            pose = "%r %r %r %r %r %r %r" % (tf.transform.translation.x, tf.transform.translation.y,
+                                              tf.transform.translation.z, *q)
+            procs.append(subprocess.Popen(
+                ["roslaunch", "-p", str(port), "grasp_ros", "grasp_ros.launch", "model:=" + model,
+                 "camera_pose:=" + pose, "camera_frame:=" + tf.child_frame_id, "base_frame:=" + tf.header.frame_id,
+                 "arm_config:=" + arm_config], env=env, stdout=node_log, stderr=subprocess.STDOUT,
+                start_new_session=True))
+        else:
+            # roscore on the free port (its own ROS_HOME and log folder).
+            procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL, start_new_session=True))
         import rosgraph
         deadline = time.time() + TIMEOUT
         while not rosgraph.is_master_online():
@@ -128,18 +147,20 @@ def main():
         from grasp_ros.msg import Result
         from grasp_ros.srv import Orient
 
-        rospy.set_param("/grasp_ros/model", model)
-        rospy.set_param("/grasp_ros/base_frame", "base_link")
-        rospy.set_param("/grasp_ros/arm", "arm_urdf")
-        rospy.set_param("/grasp_ros/arm_config", arm_config)
-        node_log = open(work + "/node.log", "w")
-        node = subprocess.Popen([NODE], env=env, stdout=node_log, stderr=subprocess.STDOUT, start_new_session=True)
-        procs.append(node)
+        if not LAUNCH:
+            rospy.set_param("/grasp_ros/model", model)
+            rospy.set_param("/grasp_ros/base_frame", "base_link")
+            rospy.set_param("/grasp_ros/arm", "arm_urdf")
+            rospy.set_param("/grasp_ros/arm_config", arm_config)
+            procs.append(subprocess.Popen([NODE], env=env, stdout=node_log, stderr=subprocess.STDOUT,
+                                          start_new_session=True))
 
+        node = procs[-1]  # the node's process, or roslaunch's, which runs it
         rospy.init_node("grasp_ros_test", anonymous=True, disable_signals=True)
-        static = tf2_ros.StaticTransformBroadcaster()
-        tf.header.stamp = rospy.Time.now()
-        static.sendTransform(tf)
+        if not LAUNCH:
+            static = tf2_ros.StaticTransformBroadcaster()
+            tf.header.stamp = rospy.Time.now()
+            static.sendTransform(tf)
 
         got = {}
         def keep(name):
