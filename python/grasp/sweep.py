@@ -1,0 +1,463 @@
+"""Sweeps: many runs of simulate → train → experiments, each from its own configuration, run
+one after the other, on any ``concurrent.futures.Executor``, or on a Dask cluster
+(``dask.distributed.Client``, local or remote).
+
+A sweep is a base run configuration and a grid (every combination of the listed values) or a
+list of runs, from a YAML or JSON file or a dict::
+
+    base:  {objects: [mug, coffee_can, drill], views: 12, experiments: [classification]}
+    grid:  {camera.height: [0.4, 0.7], camera.pitch: [30, 45], seed: [1, 2]}
+
+Dotted keys set a field of a nested setting (``camera.height`` of ``camera``). The keys of a
+run, and what each means, are RUN_KEYS'; a sweep naming anything else is refused before any run
+starts, the message naming the key. Each run simulates its own dataset from its seed on the
+machine that runs it (nothing but its configuration is sent to a worker), trains a context,
+and runs its experiments; it returns a record ``{"id", "config", "metrics", "seconds", "host"}``
+whose metrics depend only on the configuration (same seeds: same numbers, whoever runs it).
+
+Results: each finished run is written at once to ``OUT/runs/<id>.json`` (atomically: a
+temporary file renamed), so a sweep stopped by a crash or Ctrl-C loses no finished run, and
+run again with the same OUT computes only what is missing. At the end ``OUT/results.jsonl``
+holds every run of the sweep, in the sweep's order. :func:`run_sweep` returns them as a table
+(a pandas DataFrame; a list of dicts without pandas).
+
+Command line::
+
+    python -m grasp.sweep SWEEP.yaml --out DIR [--scheduler tcp://HOST:8786 | --local N]
+"""
+
+import copy
+import hashlib
+import itertools
+import json
+import math
+import os
+import socket
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict, Iterable, List, Optional
+
+import numpy as np
+
+from . import _grasp
+
+#: The keys of a run and their defaults. objects: built-in simulator objects (grasp.sim
+#: builtin_names(); None: the six training objects). camera: a preset name (grasp.sim
+#: camera_preset), or {"preset": name, "height": metres above the table, "pitch": degrees
+#: down} for a camera looking along +x at the object's place (0.6, 0). views, demo_stride,
+#: demo_scale, noisy, seed: grasp.sim.generate_training_set's (seed also seeds the context).
+#: svm: fields of TrainOptions.svm (degrees, cs, coef0s, folds, ...). experiments: any of
+#: "classification" (cross-validation accuracy, `folds` folds, 0: leave-one-out),
+#: "real_captures" (accuracy on the labelled captures of `captures`, default the repository's)
+#: and "grasp_success" (grasp.eval.grasp_success over `rotations` rotations of the trained
+#: objects, judged by `judge`).
+RUN_KEYS = {
+    "objects": None,
+    "camera": "bumblebee2_head",
+    "views": 36,
+    "demo_stride": 3,
+    "demo_scale": 1.0,
+    "noisy": True,
+    "seed": 1,
+    "svm": {},
+    "experiments": ["classification"],
+    "folds": 0,
+    "captures": None,
+    "rotations": 10,
+    "judge": "geometric",
+}
+EXPERIMENTS = ("classification", "real_captures", "grasp_success")
+CAMERA_KEYS = ("preset", "height", "pitch")
+#: Where the simulated objects stand (generate_training_set's default position).
+OBJECT_PLACE = (0.6, 0.0)
+
+
+class SweepError(ValueError):
+    """A sweep that cannot run: a bad configuration (the message names the key), or runs that
+    failed (the message names them)."""
+
+
+# ---- configurations -----------------------------------------------------------------------
+
+
+def _default_captures() -> str:
+    from .datasets import data_dir
+    return str(Path(data_dir()) / "captures" / "realsense_tabletop")
+
+
+def _check_run(run: dict, where: str) -> dict:
+    """The run with defaults filled in; SweepError naming the key when something is wrong."""
+    from . import sim
+    for key in run:
+        if key not in RUN_KEYS:
+            raise SweepError(f"{where}: unknown key '{key}' (known: {', '.join(RUN_KEYS)})")
+    out = copy.deepcopy(RUN_KEYS)
+    out.update(copy.deepcopy(run))
+
+    def need(ok, key, what):
+        if not ok:
+            raise SweepError(f"{where}: '{key}' must be {what} (it is {out[key]!r})")
+
+    def integer(key, low):
+        need(isinstance(out[key], int) and not isinstance(out[key], bool) and out[key] >= low, key,
+             f"an integer >= {low}")
+
+    if out["objects"] is not None:
+        need(isinstance(out["objects"], list) and out["objects"] and all(isinstance(o, str) for o in out["objects"]),
+             "objects", "a non-empty list of names")
+        known = sim.builtin_names()
+        for o in out["objects"]:
+            if o not in known:
+                raise SweepError(f"{where}: 'objects' names '{o}', not a built-in object (known: {', '.join(known)})")
+    cam = out["camera"]
+    if isinstance(cam, str):
+        cam = {"preset": cam}
+    need(isinstance(cam, dict), "camera", "a preset name or {preset, height, pitch}")
+    for k in cam:
+        if k not in CAMERA_KEYS:
+            raise SweepError(f"{where}: unknown key 'camera.{k}' (known: {', '.join('camera.' + c for c in CAMERA_KEYS)})")
+    try:
+        sim.camera_preset(cam.get("preset", RUN_KEYS["camera"]))
+    except Exception as e:
+        raise SweepError(f"{where}: 'camera.preset': {e}") from None
+    if ("height" in cam) != ("pitch" in cam):
+        raise SweepError(f"{where}: 'camera.height' and 'camera.pitch' go together")
+    if "height" in cam:
+        for k, low, high in (("height", 0.05, 5.0), ("pitch", 5.0, 90.0)):
+            v = cam[k]
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and low <= v <= high):
+                raise SweepError(f"{where}: 'camera.{k}' must be a number in [{low}, {high}] (it is {v!r})")
+    out["camera"] = cam
+    integer("views", 1)
+    integer("demo_stride", 1)
+    integer("seed", 0)
+    integer("folds", 0)
+    integer("rotations", 1)
+    need(isinstance(out["demo_scale"], (int, float)) and out["demo_scale"] > 0, "demo_scale", "a positive number")
+    need(isinstance(out["noisy"], bool), "noisy", "true or false")
+    need(isinstance(out["svm"], dict), "svm", "a mapping of TrainOptions.svm fields")
+    svm = _grasp.TrainOptions().svm
+    for k, v in out["svm"].items():
+        if k.startswith("_") or not hasattr(svm, k) or callable(getattr(svm, k)):
+            raise SweepError(f"{where}: unknown key 'svm.{k}'")
+        try:
+            setattr(svm, k, v)
+        except Exception as e:
+            raise SweepError(f"{where}: 'svm.{k}': {e}") from None
+    need(isinstance(out["experiments"], list) and out["experiments"], "experiments", "a non-empty list")
+    for e in out["experiments"]:
+        if e not in EXPERIMENTS:
+            raise SweepError(f"{where}: 'experiments' names '{e}' (known: {', '.join(EXPERIMENTS)})")
+    need(out["judge"] in ("geometric", "physics"), "judge", '"geometric" or "physics"')
+    if "real_captures" in out["experiments"]:
+        if out["captures"] is None:
+            out["captures"] = _default_captures()
+        need(isinstance(out["captures"], str) and Path(out["captures"]).is_dir(), "captures",
+             "a folder of labelled captures that every worker can read")
+    return out
+
+
+def _set_dotted(run: dict, key: str, value, where: str):
+    head, _, field = key.partition(".")
+    if not field:
+        run[key] = value
+        return
+    if head != "camera" and head != "svm":
+        raise SweepError(f"{where}: '{key}': only camera.* and svm.* keys have fields")
+    if head == "camera" and isinstance(run.get("camera"), str):
+        run["camera"] = {"preset": run["camera"]}
+    run.setdefault(head, {})
+    if not isinstance(run[head], dict):
+        raise SweepError(f"{where}: '{key}' needs '{head}' to be a mapping")
+    run[head][field] = value
+
+
+def load(path) -> dict:
+    """A sweep file: YAML (.yaml, .yml) or JSON."""
+    path = Path(path)
+    text = path.read_text()
+    if path.suffix in (".yaml", ".yml"):
+        import yaml
+        spec = yaml.safe_load(text)
+    else:
+        spec = json.loads(text)
+    if not isinstance(spec, dict):
+        raise SweepError(f"{path}: a sweep is a mapping with 'base' and 'grid' or 'runs'")
+    return spec
+
+
+def expand(sweep) -> List[dict]:
+    """The sweep's runs, each complete and checked (SweepError naming the key otherwise), in
+    the sweep's order: the grid's combinations with its last key varying fastest, or the
+    list's runs, each over `base`. A path is read with :func:`load`."""
+    if not isinstance(sweep, dict):
+        sweep = load(sweep)
+    for k in sweep:
+        if k not in ("base", "grid", "runs"):
+            raise SweepError(f"unknown key '{k}' in the sweep (known: base, grid, runs)")
+    if "grid" in sweep and "runs" in sweep:
+        raise SweepError("a sweep has a 'grid' or a list of 'runs', not both")
+    base = sweep.get("base") or {}
+    if not isinstance(base, dict):
+        raise SweepError("'base' must be a mapping of run keys")
+    changes: List[dict] = [{}]
+    if "grid" in sweep:
+        grid = sweep["grid"]
+        if not isinstance(grid, dict) or not grid:
+            raise SweepError("'grid' must map keys to lists of values")
+        for k, values in grid.items():
+            if not isinstance(values, list) or not values:
+                raise SweepError(f"grid: '{k}' must be a non-empty list of values")
+        changes = [dict(zip(grid, combo)) for combo in itertools.product(*grid.values())]
+    elif "runs" in sweep:
+        if not isinstance(sweep["runs"], list) or not all(isinstance(r, dict) for r in sweep["runs"]):
+            raise SweepError("'runs' must be a list of mappings")
+        changes = sweep["runs"]
+    runs, seen = [], set()
+    for i, change in enumerate(changes):
+        where = f"run {i + 1}"
+        run = copy.deepcopy(base)
+        for k, v in change.items():
+            _set_dotted(run, k, v, where)
+        run = _check_run(run, where)
+        rid = run_id(run)
+        if rid in seen:
+            raise SweepError(f"{where} repeats an earlier run of the sweep")
+        seen.add(rid)
+        runs.append(run)
+    return runs
+
+
+def run_id(run: dict) -> str:
+    """A run's name: the first 16 hex digits of the SHA-256 of its canonical JSON."""
+    return hashlib.sha256(json.dumps(run, sort_keys=True).encode()).hexdigest()[:16]
+
+
+# ---- one run --------------------------------------------------------------------------------
+
+
+def _camera(spec: dict):
+    from . import sim
+    cam = sim.camera_preset(spec.get("preset", RUN_KEYS["camera"]))
+    if "height" in spec:
+        h, pitch = float(spec["height"]), math.radians(float(spec["pitch"]))
+        target = np.array([OBJECT_PLACE[0], OBJECT_PLACE[1], 0.0])
+        eye = target + np.array([-h / math.tan(pitch), 0.0, h])
+        cam.pose = sim.look_at(eye, target)
+    return cam
+
+
+def run(config: dict) -> dict:
+    """One run (a configuration from :func:`expand`): simulates its dataset, trains, runs its
+    experiments. Returns {"id", "config", "metrics", "seconds", "host"}. Everything random is
+    seeded by the configuration, and the work runs on the calling thread."""
+    from . import eval as ev
+    from . import sim
+    t0 = time.perf_counter()
+    seed = config["seed"]
+    objects = [sim.builtin(n) for n in config["objects"]] if config["objects"] else sim.training_objects()
+    dataset = _grasp.Dataset()
+    sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
+                              demo_scale=float(config["demo_scale"]), noisy=config["noisy"], seed=seed,
+                              camera=_camera(config["camera"]), position=np.array(OBJECT_PLACE), threads=1)
+    options = _grasp.TrainOptions()
+    for k, v in config["svm"].items():
+        setattr(options.svm, k, v)
+    metrics: Dict[str, float] = {}
+    experiments = config["experiments"]
+    if "classification" in experiments:
+        cv = ev.cross_validation(dataset, options, _grasp.Context(seed=seed), folds=config["folds"], progress=False)
+        metrics["classification_accuracy"] = float(cv.accuracy)
+    if "real_captures" in experiments or "grasp_success" in experiments:
+        context = _grasp.Context(seed=seed)
+        context.train(dataset, options)
+        if "real_captures" in experiments:
+            r = ev.real_captures(context, config["captures"])
+            metrics.update(real_captures_accuracy=float(r.accuracy), real_captures_correct=int(r.correct),
+                           real_captures_judged=int(r.judged))
+        if "grasp_success" in experiments:
+            g = ev.grasp_success(context, objects, rotations=config["rotations"], seed=seed, progress=False,
+                                 judge=config["judge"])
+            trials = len(g.trials)
+            metrics["grasp_success"] = sum(t["ok"] for t in g.trials) / trials if trials else float("nan")
+            for group, rate in g.rates.items():
+                metrics["grasp_success_" + group.replace(" ", "_")] = float(rate)
+    return {"id": run_id(config), "config": config, "metrics": metrics,
+            "seconds": time.perf_counter() - t0, "host": f"{socket.gethostname()}:{os.getpid()}"}
+
+
+# ---- running a sweep ------------------------------------------------------------------------
+
+
+def _write_atomically(path: Path, text: str):
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _flatten(record: dict) -> dict:
+    row = {"id": record["id"]}
+    for k, v in record["config"].items():
+        if isinstance(v, dict):
+            for f, x in v.items():
+                row[f"{k}.{f}"] = x
+        else:
+            row[k] = v if not isinstance(v, list) else ",".join(map(str, v))
+    row.update(record["metrics"])
+    row["seconds"] = record["seconds"]
+    return row
+
+
+def table(records: Iterable[dict]):
+    """Records as one row each (config keys dotted, metrics, seconds): a pandas DataFrame, or a
+    list of dicts without pandas."""
+    rows = [_flatten(r) for r in records]
+    try:
+        import pandas
+    except ImportError:
+        return rows
+    return pandas.DataFrame(rows)
+
+
+def _is_dask_client(executor) -> bool:
+    return type(executor).__module__.startswith("distributed") and hasattr(executor, "scheduler_info")
+
+
+def run_sweep(sweep, out, executor=None, progress: bool = True,
+              on_result: Optional[Callable[[dict], None]] = None, retries: int = 3):
+    """Runs every run of `sweep` (a dict or a file, see :func:`expand`) not already in `out`.
+
+    executor: None (one after the other, here), a concurrent.futures.Executor (e.g. a
+    ProcessPoolExecutor), or a dask.distributed.Client: each run is one task, and a task whose
+    worker dies is run again on another (up to `retries` times). on_result(record) is called
+    for each run as it is written. Returns the table of all the sweep's runs (:func:`table`);
+    raises SweepError naming the runs that failed, after writing every one that finished."""
+    runs = expand(sweep)
+    out = Path(out)
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    done: Dict[str, dict] = {}
+    for config in runs:
+        f = out / "runs" / f"{run_id(config)}.json"
+        if f.is_file():
+            try:
+                done[run_id(config)] = json.loads(f.read_text())
+            except ValueError:
+                pass  # unreadable: computed again
+    pending = [c for c in runs if run_id(c) not in done]
+    failures: List[str] = []
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=len(runs), initial=len(runs) - len(pending), desc="runs", unit="run")
+
+    def finished(record):
+        _write_atomically(out / "runs" / f"{record['id']}.json", json.dumps(record, allow_nan=True))
+        done[record["id"]] = record
+        if bar:
+            bar.update(1)
+        if on_result:
+            on_result(record)
+
+    def failed(config, error):
+        failures.append(f"{run_id(config)} ({error})")
+        if bar:
+            bar.update(1)
+
+    try:
+        if executor is None:
+            for config in pending:
+                try:
+                    record = run(config)
+                except Exception as e:  # noqa: BLE001  (a run's failure is reported with the others)
+                    failed(config, e)
+                else:
+                    finished(record)
+        elif _is_dask_client(executor):
+            import distributed
+            futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False, retries=retries): c
+                       for c in pending}
+            for future in distributed.as_completed(futures):
+                try:
+                    record = future.result()
+                except Exception as e:  # noqa: BLE001
+                    failed(futures[future], e)
+                else:
+                    finished(record)
+        else:
+            import concurrent.futures as cf
+            futures = {executor.submit(run, c): c for c in pending}
+            for future in cf.as_completed(futures):
+                try:
+                    record = future.result()
+                except Exception as e:  # noqa: BLE001
+                    failed(futures[future], e)
+                else:
+                    finished(record)
+    finally:
+        if bar:
+            bar.close()
+        ordered = [done[run_id(c)] for c in runs if run_id(c) in done]
+        _write_atomically(out / "results.jsonl", "".join(json.dumps(r, allow_nan=True) + "\n" for r in ordered))
+    if failures:
+        raise SweepError(f"{len(failures)} of {len(runs)} runs failed: " + "; ".join(failures))
+    return table(ordered)
+
+
+# ---- command line ---------------------------------------------------------------------------
+
+
+def main(argv=None) -> int:
+    import argparse
+    p = argparse.ArgumentParser(prog="python -m grasp.sweep", description=__doc__.split("\n\n")[0])
+    p.add_argument("sweep", help="the sweep: a YAML or JSON file")
+    p.add_argument("--out", required=True, help="results folder (runs/*.json, results.jsonl); reused to resume")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", help="a Dask scheduler's address, e.g. tcp://host:8786")
+    where.add_argument("--local", type=int, metavar="N", help="a local Dask cluster of N worker processes")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    a = p.parse_args(argv)
+    try:
+        runs = expand(a.sweep)
+    except (SweepError, OSError, ValueError) as e:
+        print(f"grasp.sweep: {e}", file=sys.stderr)
+        return 2
+    client = cluster = None
+    t0 = time.perf_counter()
+    try:
+        if a.scheduler or a.local:
+            import distributed
+            if a.local:
+                cluster = distributed.LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True,
+                                                   dashboard_address=None)
+                client = distributed.Client(cluster)
+            else:
+                client = distributed.Client(a.scheduler)
+        result = run_sweep(a.sweep, a.out, client, progress=not a.no_progress)
+    except SweepError as e:
+        print(f"grasp.sweep: {e}", file=sys.stderr)
+        return 1
+    finally:
+        if client:
+            client.close()
+        if cluster:
+            cluster.close()
+    rows = result if isinstance(result, list) else result.to_dict("records")
+    metrics = sorted({k for r in rows for k in r if k not in ("id", "seconds") and k not in _flatten_keys(runs)})
+    print(f"{len(rows)} runs in {time.perf_counter() - t0:.1f} s; results in {Path(a.out) / 'results.jsonl'}")
+    for m in metrics:
+        values = [r[m] for r in rows if isinstance(r.get(m), (int, float)) and not math.isnan(r[m])]
+        if values:
+            print(f"  {m}: mean {np.mean(values):.4g}, min {min(values):.4g}, max {max(values):.4g}")
+    return 0
+
+
+def _flatten_keys(runs) -> set:
+    return {k for r in runs for k in _flatten({"id": "", "config": r, "metrics": {}, "seconds": 0})}
+
+
+if __name__ == "__main__":
+    sys.exit(main())
