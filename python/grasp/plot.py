@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 __all__ = ["confusion_matrix", "rotation_error_histogram", "timing_bars", "grasp_success_bars", "approach",
-           "gripper_lines", "save", "to_png", "show"]
+           "gripper_lines", "sweep", "save", "to_png", "show"]
 
 
 def _axes(ax, figsize, projection=None):
@@ -129,6 +129,39 @@ def reliability(result, ax=None, label: Optional[str] = None) -> Figure:
     ax.set_xlabel("class probability (bin mean)")
     ax.set_ylabel("accuracy")
     ax.legend(loc="upper left")
+    return fig
+
+
+def sweep(table, metric: str, x: str, hue: Optional[str] = None, ax=None, title: Optional[str] = None) -> Figure:
+    """A metric of a sweep (grasp.sweep.run_sweep's table: a DataFrame or a list of dicts)
+    against one swept parameter ``x``, one line per value of a second one ``hue``: the mean
+    over the runs that share the point (e.g. seeds), and their range as a band."""
+    rows = table.to_dict("records") if hasattr(table, "to_dict") else list(table)
+    for key in [metric, x] + ([hue] if hue else []):
+        if not rows or key not in rows[0]:
+            known = ", ".join(rows[0]) if rows else "none: the table is empty"
+            raise KeyError(f"the sweep's table has no column '{key}' (columns: {known})")
+    fig, ax = _axes(ax, (5.0, 3.4))
+    groups = sorted({r[hue] for r in rows}, key=str) if hue else [None]
+    for g in groups:
+        points = {}
+        for r in rows:
+            if (hue is None or r[hue] == g) and r[metric] is not None and not (
+                    isinstance(r[metric], float) and math.isnan(r[metric])):
+                points.setdefault(r[x], []).append(float(r[metric]))
+        xs = sorted(points)
+        if not xs:
+            continue
+        mean = [np.mean(points[v]) for v in xs]
+        ax.plot(xs, mean, marker="o", label=None if hue is None else f"{hue} = {g}")
+        if any(len(points[v]) > 1 for v in xs):
+            ax.fill_between(xs, [min(points[v]) for v in xs], [max(points[v]) for v in xs], alpha=0.2)
+    ax.set_xlabel(x)
+    ax.set_ylabel(metric.replace("_", " "))
+    if hue:
+        ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.set_title(title or f"{metric.replace('_', ' ')} against {x}")
     return fig
 
 

@@ -105,3 +105,12 @@ def test_a_worker_killed_mid_sweep_loses_no_run(sequential, cluster, tmp_path):
     rows = sweep.run_sweep(SMALL, tmp_path / "killed", client, progress=False, on_result=kill_a_worker)
     assert killed and metrics(rows) == metrics(seq)
     assert len(list((tmp_path / "killed" / "runs").glob("*.json"))) == 4
+
+
+def test_plot_of_a_metric_against_swept_parameters(sequential):
+    import grasp.plot as plot
+    _, seq = sequential
+    fig = plot.sweep(seq, "classification_accuracy", "camera.height", hue="seed")
+    assert len(fig.axes[0].lines) == 2 and len(plot.to_png(fig)) > 1000
+    with pytest.raises(KeyError, match="no column 'camera.pitchh'"):
+        plot.sweep(seq, "classification_accuracy", "camera.pitchh")
