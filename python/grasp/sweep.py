@@ -376,21 +376,17 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
                     failed(config, e)
                 else:
                     finished(record)
-        elif _is_dask_client(executor):
-            import distributed
-            futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False, retries=retries): c
-                       for c in pending}
-            for future in distributed.as_completed(futures):
-                try:
-                    record = future.result()
-                except Exception as e:  # noqa: BLE001
-                    failed(futures[future], e)
-                else:
-                    finished(record)
         else:
-            import concurrent.futures as cf
-            futures = {executor.submit(run, c): c for c in pending}
-            for future in cf.as_completed(futures):
+            if _is_dask_client(executor):
+                import distributed
+                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False, retries=retries): c
+                           for c in pending}
+                completed = distributed.as_completed(futures)
+            else:
+                import concurrent.futures as cf
+                futures = {executor.submit(run, c): c for c in pending}
+                completed = cf.as_completed(futures)
+            for future in completed:
                 try:
                     record = future.result()
                 except Exception as e:  # noqa: BLE001

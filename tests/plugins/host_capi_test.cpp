@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -458,26 +459,20 @@ TEST(ArmDh, DescribesThePresets) {
 }
 
 TEST(ArmDh, NamesItsJointsFromTheConfiguration) {
-  ArmHandle h;
-  const char* name = nullptr;
-  ASSERT_EQ(grasp_arm_open("arm_dh", "{\"preset\": \"ur5\"}", &h.arm), GRASP_OK) << message();
-  ASSERT_EQ(grasp_arm_joint_name(h.arm, 0, &name), GRASP_OK);
-  EXPECT_STREQ(name, "shoulder_pan_joint");  // the preset's: Universal Robots' URDF names
-  ASSERT_EQ(grasp_arm_joint_name(h.arm, 5, &name), GRASP_OK);
-  EXPECT_STREQ(name, "wrist_3_joint");
-  grasp_arm_close(h.arm);
-  h.arm = nullptr;
-  const std::string renamed = "{\"preset\": \"ur5\", \"joint_names\": [\"a\", \"b\", \"c\", \"d\", \"e\", \"f\"]}";
-  ASSERT_EQ(grasp_arm_open("arm_dh", renamed.c_str(), &h.arm), GRASP_OK) << message();
-  ASSERT_EQ(grasp_arm_joint_name(h.arm, 5, &name), GRASP_OK);
-  EXPECT_STREQ(name, "f");
-  grasp_arm_close(h.arm);
-  h.arm = nullptr;
-  // A table of one's own: joint_1 ...
-  const std::string own = "{\"joints\": [{\"a\": 0.3, \"lower\": -1, \"upper\": 1}]}";
-  ASSERT_EQ(grasp_arm_open("arm_dh", own.c_str(), &h.arm), GRASP_OK) << message();
-  ASSERT_EQ(grasp_arm_joint_name(h.arm, 0, &name), GRASP_OK);
-  EXPECT_STREQ(name, "joint_1");
+  // config, joint index, its name
+  const std::tuple<std::string, uint32_t, const char*> cases[] = {
+      {"{\"preset\": \"ur5\"}", 0, "shoulder_pan_joint"},  // the preset's: Universal Robots' URDF names
+      {"{\"preset\": \"ur5\"}", 5, "wrist_3_joint"},
+      {"{\"preset\": \"ur5\", \"joint_names\": [\"a\", \"b\", \"c\", \"d\", \"e\", \"f\"]}", 5, "f"},
+      {"{\"joints\": [{\"a\": 0.3, \"lower\": -1, \"upper\": 1}]}", 0, "joint_1"},  // a table of one's own
+  };
+  for (const auto& [config, index, expected] : cases) {
+    ArmHandle h;
+    const char* name = nullptr;
+    ASSERT_EQ(grasp_arm_open("arm_dh", config.c_str(), &h.arm), GRASP_OK) << message();
+    ASSERT_EQ(grasp_arm_joint_name(h.arm, index, &name), GRASP_OK);
+    EXPECT_STREQ(name, expected) << config;
+  }
   const std::pair<const char*, const char*> refused[] = {
       {"[\"a\", \"b\"]", "'joint_names' must have 6 strings"},
       {"[\"a\", \"b\", \"c\", \"d\", \"e\", 6]", "'joint_names' must hold strings"},
