@@ -34,7 +34,7 @@ def main():
 
     times = {"sequential": [], "process pool (2)": [], "dask LocalCluster (2)": []}
     reference = None
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c, \
             distributed.Client(c) as client, concurrent.futures.ProcessPoolExecutor(2) as pool:
         timed(pool)  # warm: the pool's processes import grasp once
         client.run(lambda: __import__("grasp.sweep"))

@@ -427,7 +427,7 @@ def main(argv=None) -> int:
         if a.scheduler or a.local:
             import distributed
             if a.local:
-                cluster = distributed.LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True,
+                cluster = distributed.LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True, host="127.0.0.1",
                                                    dashboard_address=None)
                 client = distributed.Client(cluster)
             else:
