@@ -6,7 +6,8 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
-#include "common/strict_json.h"
+#include "common/driver_config.h"
+#include "common/driver_support.h"
 #include "grasp/plugin.h"
 #include "presets.h"
 
@@ -17,18 +18,7 @@ using nlohmann::json;
 
 [[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
 
-}  // namespace
-
-void only_keys(const json& object, std::initializer_list<const char*> keys, const std::string& where) {
-  if (!object.is_object()) bad(where + " must be a JSON object");
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    bool known = false;
-    for (const char* k : keys) known = known || it.key() == k;
-    if (!known) bad("unknown key '" + it.key() + "' in " + where);
-  }
-}
-
-namespace {
+using driver::only_keys;
 
 // Magnitudes a configuration may hold: lengths within ±100 m and angles within ±4π, so that
 // forward kinematics stays well-conditioned (a base at 1e308 m was accepted, and made every
@@ -133,14 +123,6 @@ Eigen::Matrix4d parse_pose(const json& j, const std::string& where) {
   return m;
 }
 
-json parse_json(const std::string& json_text) {
-  try {
-    return grasp::json::parse_strict(json_text.empty() ? std::string("{}") : json_text);
-  } catch (const json::exception& e) {
-    bad(std::string("configuration is not valid JSON: ") + e.what());
-  }
-}
-
 kinematics::JointVector parse_initial_joints(const json& config, const double* lower, const double* upper, int n) {
   kinematics::JointVector q(n);
   if (config.contains("initial_joints")) {
@@ -180,11 +162,12 @@ void check_joint_names(const std::vector<std::string>& names, const std::string&
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string& name = names[i];
     const std::string at = where + "[" + std::to_string(i) + "]";
-    if (name.empty()) bad(at + " is empty");
-    if (name.size() >= GRASP_PLUGIN_MAX_JOINT_NAME)
+    const driver::JointNameFault fault = driver::joint_name_fault(name.data(), name.size());
+    if (fault.kind == driver::JointNameFault::kEmpty) bad(at + " is empty");
+    if (fault.kind == driver::JointNameFault::kTooLong)
       bad(at + " is longer than " + std::to_string(GRASP_PLUGIN_MAX_JOINT_NAME - 1) + " bytes");
-    for (const char c : name)
-      if (c < 0x21 || c > 0x7e) bad(at + " '" + name + "' has a character other than printable ASCII without spaces");
+    if (fault.kind == driver::JointNameFault::kByte)
+      bad(at + " '" + name + "' has a character other than printable ASCII without spaces");
     for (size_t k = 0; k < i; ++k)
       if (names[k] == name) bad(at + " '" + name + "' is also the name of joint " + std::to_string(k));
   }
@@ -219,7 +202,7 @@ ArmConfig parse_config(const std::string& json_text) {
 }
 
 static ArmConfig parse_config_checked(const std::string& json_text) {
-  json user = parse_json(json_text);
+  json user = driver::parse_config(json_text);
   only_keys(user, {"preset", "convention", "joints", "flange", "base", "tool", "initial_joints", "joint_names", "ik"},
             "the configuration");
   json config = json::object();
@@ -276,12 +259,9 @@ static ArmConfig parse_config_checked(const std::string& json_text) {
 
   const int n = chain.dof();
   double lower[kinematics::kMaxJoints], upper[kinematics::kMaxJoints];
-  for (int i = 0; i < n; ++i) {
-    lower[i] = chain.joints[size_t(i)].lower;
-    upper[i] = chain.joints[size_t(i)].upper;
-  }
+  kinematics::joint_limits(chain.joints, lower, upper);
   out.initial_joints = parse_initial_joints(config, lower, upper, n);
-  out.ik = parse_ik(config, chain.revolute_mask());
+  out.ik = parse_ik(config, kinematics::revolute_mask(chain.joints));
   out.joint_names = parse_joint_names(config, n);
   return out;
 }

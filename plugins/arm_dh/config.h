@@ -17,7 +17,6 @@
 // Unknown keys are refused (a typo must not silently fall back to a default).
 #pragma once
 
-#include <initializer_list>
 #include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
@@ -38,10 +37,9 @@ struct ArmConfig {
 // Throws std::invalid_argument with a one-line message naming the offending key.
 ArmConfig parse_config(const std::string& json_text);
 
-// The pieces every serial-arm driver's configuration shares (arm_dh's and arm_urdf's), each
-// throwing std::invalid_argument with a message naming the key:
-//   parse_json            strict JSON ("" is {}); duplicate keys refused
-//   only_keys             refuses a key of `object` not in `keys` ("unknown key 'k' in where")
+// The pieces every serial-arm driver's configuration shares (arm_dh's and arm_urdf's; the
+// JSON itself and its keys: common/driver_config.h), each throwing std::invalid_argument with a
+// message naming the key:
 //   parse_pose            16 numbers (4x4 row-major, rigid) or {"xyz", "rpy"} (URDF's rpy)
 //   parse_initial_joints  config's "initial_joints" (n values within [lower, upper]); absent:
 //                         0 clamped into each joint's limits
@@ -49,8 +47,6 @@ ArmConfig parse_config(const std::string& json_text);
 //   check_joint_names     refuses names breaking plugin.h's joint_name rules (empty, too
 //                         long, a character outside 0x21..0x7e, a repeat), naming `where`
 //   parse_joint_names     config's "joint_names" (n strings, checked); absent: joint_1..joint_n
-nlohmann::json parse_json(const std::string& json_text);
-void only_keys(const nlohmann::json& object, std::initializer_list<const char*> keys, const std::string& where);
 Eigen::Matrix4d parse_pose(const nlohmann::json& j, const std::string& where);
 kinematics::JointVector parse_initial_joints(const nlohmann::json& config, const double* lower, const double* upper,
                                              int n);

@@ -48,23 +48,9 @@ void DhChain::jacobian(const kinematics::JointVector& q, const Eigen::Matrix4d& 
     const Eigen::Matrix4d& axis_frame = convention == Convention::kStandard ? t : next;
     const Eigen::Vector3d z = axis_frame.block<3, 1>(0, 2);
     const Eigen::Vector3d o = axis_frame.block<3, 1>(0, 3);
-    const Eigen::Index c = Eigen::Index(i);
-    if (j.prismatic) {
-      out.block<3, 1>(0, c) = z;
-      out.block<3, 1>(3, c).setZero();
-    } else {
-      out.block<3, 1>(0, c) = z.cross(tip - o);
-      out.block<3, 1>(3, c) = z;
-    }
+    kinematics::jacobian_column(out, Eigen::Index(i), z, o, tip, j.prismatic);
     t = next;
   }
-}
-
-uint32_t DhChain::revolute_mask() const {
-  uint32_t mask = 0;
-  for (size_t i = 0; i < joints.size(); ++i)
-    if (!joints[i].prismatic) mask |= 1u << i;
-  return mask;
 }
 
 }  // namespace grasp::arm_dh

@@ -54,9 +54,6 @@ struct DhChain {
   // q whose tool pose is `tool_pose`.
   void jacobian(const kinematics::JointVector& q, const Eigen::Matrix4d& tool_pose,
                 kinematics::Jacobian& out) const;
-
-  // Bit i set when joint i is revolute (for kinematics::DlsOptions::revolute_mask).
-  uint32_t revolute_mask() const;
 };
 
 }  // namespace grasp::arm_dh

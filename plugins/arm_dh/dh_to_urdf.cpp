@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "common/driver_config.h"
 #include "config.h"
 #include "dh_chain.h"
 
@@ -136,7 +137,7 @@ int main(int argc, char** argv) {
   }
   try {
     const grasp::arm_dh::ArmConfig arm = grasp::arm_dh::parse_config(config);
-    const nlohmann::json j = grasp::arm_dh::parse_json(config);
+    const nlohmann::json j = grasp::driver::parse_config(config);
     std::string source = "an arm_dh configuration";
     if (j.size() == 1 && j.contains("preset")) {
       const std::string preset = j["preset"].get<std::string>();

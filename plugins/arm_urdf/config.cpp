@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "arm_dh/config.h"
+#include "common/driver_config.h"
 #include "common/driver_support.h"
 
 namespace grasp::arm_urdf {
@@ -80,13 +81,6 @@ std::string read_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-std::string text(const json& config, const char* key) {
-  const auto it = config.find(key);
-  if (it == config.end()) return "";
-  if (!it->is_string() || it->get<std::string>().empty()) bad(std::string("'") + key + "' must be a non-empty string");
-  return it->get<std::string>();
 }
 
 }  // namespace
@@ -162,27 +156,24 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
 }
 
 static ArmConfig parse_config_checked(const std::string& json_text) {
-  const json config = arm_dh::parse_json(json_text);
-  arm_dh::only_keys(config, {"urdf", "urdf_xml", "base_link", "tip_link", "base", "tool", "initial_joints", "ik"},
+  const json config = driver::parse_config(json_text);
+  driver::only_keys(config, {"urdf", "urdf_xml", "base_link", "tip_link", "base", "tool", "initial_joints", "ik"},
                     "the configuration");
-  const std::string path = text(config, "urdf");
-  const std::string inline_xml = text(config, "urdf_xml");
+  const std::string path = driver::text(config, "urdf");
+  const std::string inline_xml = driver::text(config, "urdf_xml");
   if (path.empty() == inline_xml.empty())
     bad("arm_urdf needs exactly one of 'urdf' (a file) and 'urdf_xml' (the document itself)");
   ArmConfig out;
-  out.chain = chain_from_urdf(path.empty() ? inline_xml : read_file(path), text(config, "base_link"),
-                              text(config, "tip_link"));
+  out.chain = chain_from_urdf(path.empty() ? inline_xml : read_file(path), driver::text(config, "base_link"),
+                              driver::text(config, "tip_link"));
   SerialChain& chain = out.chain;
   if (config.contains("base")) chain.base = arm_dh::parse_pose(config["base"], "base");
   if (config.contains("tool")) chain.tool = arm_dh::parse_pose(config["tool"], "tool");
   const int n = chain.dof();
   double lower[kinematics::kMaxJoints], upper[kinematics::kMaxJoints];
-  for (int i = 0; i < n; ++i) {
-    lower[i] = chain.joints[size_t(i)].lower;
-    upper[i] = chain.joints[size_t(i)].upper;
-  }
+  kinematics::joint_limits(chain.joints, lower, upper);
   out.initial_joints = arm_dh::parse_initial_joints(config, lower, upper, n);
-  out.ik = arm_dh::parse_ik(config, chain.revolute_mask());
+  out.ik = arm_dh::parse_ik(config, kinematics::revolute_mask(chain.joints));
   for (const ChainJoint& joint : chain.joints) out.joint_names.push_back(joint.name);
   arm_dh::check_joint_names(out.joint_names, "the URDF's moving joints");
   return out;

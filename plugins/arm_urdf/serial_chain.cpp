@@ -29,23 +29,9 @@ void SerialChain::jacobian(const kinematics::JointVector& q, const Eigen::Matrix
     t = t * j.origin;  // the joint frame: the axis turns (or slides) here
     const Eigen::Vector3d axis = t.topLeftCorner<3, 3>() * j.axis;
     const Eigen::Vector3d o = t.block<3, 1>(0, 3);
-    const Eigen::Index c = Eigen::Index(i);
-    if (j.prismatic) {
-      out.block<3, 1>(0, c) = axis;
-      out.block<3, 1>(3, c).setZero();
-    } else {
-      out.block<3, 1>(0, c) = axis.cross(end - o);
-      out.block<3, 1>(3, c) = axis;
-    }
-    t = t * motion(j, q[c]);
+    kinematics::jacobian_column(out, Eigen::Index(i), axis, o, end, j.prismatic);
+    t = t * motion(j, q[Eigen::Index(i)]);
   }
-}
-
-uint32_t SerialChain::revolute_mask() const {
-  uint32_t mask = 0;
-  for (size_t i = 0; i < joints.size(); ++i)
-    if (!joints[i].prismatic) mask |= 1u << i;
-  return mask;
 }
 
 }  // namespace grasp::arm_urdf

@@ -39,8 +39,6 @@ struct SerialChain {
   // Geometric Jacobian (linear velocity of the tool point; angular velocity), base frame, at q
   // whose tool pose is `tool_pose`.
   void jacobian(const kinematics::JointVector& q, const Eigen::Matrix4d& tool_pose, kinematics::Jacobian& out) const;
-  // Bit i set when joint i is revolute.
-  uint32_t revolute_mask() const;
 };
 
 }  // namespace grasp::arm_urdf

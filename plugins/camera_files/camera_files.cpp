@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "capture.h"
-#include "common/strict_json.h"
+#include "common/driver_config.h"
 #include "grasp/plugin.h"
 
 namespace {
@@ -99,23 +99,12 @@ std::vector<Recording> find_recordings(const std::string& path) {
 }
 
 CameraFiles* open_camera(const std::string& config_text) {
-  nlohmann::json config;
-  try {
-    config = grasp::json::parse_strict(config_text);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
-  }
-  if (!config.is_object()) throw std::invalid_argument("the configuration must be a JSON object");
-  for (auto it = config.begin(); it != config.end(); ++it)
-    if (it.key() != "path" && it.key() != "extrinsics" && it.key() != "loop")
-      throw std::invalid_argument("unknown key '" + it.key() + "' (known: path, extrinsics, loop)");
+  const nlohmann::json config = grasp::driver::parse_config(config_text);
+  grasp::driver::only_keys(config, {"path", "extrinsics", "loop"}, "the configuration");
   if (!config.contains("path") || !config["path"].is_string() || config["path"].get<std::string>().empty())
     throw std::invalid_argument("the configuration needs \"path\": a .pcd file or a capture folder");
   auto cam = std::make_unique<CameraFiles>();
-  if (config.contains("loop")) {
-    if (!config["loop"].is_boolean()) throw std::invalid_argument("'loop' must be true or false");
-    cam->loop = config["loop"].get<bool>();
-  }
+  cam->loop = grasp::driver::flag(config, "loop", cam->loop);
   if (config.contains("extrinsics")) {
     const auto& e = config["extrinsics"];
     if (!e.is_array() || e.size() != 16) throw std::invalid_argument("'extrinsics' must have 16 numbers (4x4 row-major)");
@@ -159,14 +148,6 @@ CameraFiles* open_camera(const std::string& config_text) {
   return cam.release();
 }
 
-void to_base(const double* m, CapturePixels& px) {
-  const size_t n = size_t(px.width) * px.height;
-  for (size_t i = 0; i < n; ++i) {
-    float* p = &px.xyz[3 * i];
-    if (std::isnan(p[0])) continue;
-    grasp::driver::transform_point(m, p[0], p[1], p[2], p);
-  }
-}
 
 int fail(CameraFiles* cam, int code, const std::string& message) {
   return grasp::driver::record(cam->error, code, message);
@@ -228,7 +209,8 @@ int camera_capture(void* handle, grasp_plugin_frame* frame) {
     else grasp::camera_files::read_rgbd(r.path, cam.pixels);
     if (cam.pixels.width != cam.header.width || cam.pixels.height != cam.header.height)
       throw FormatError("'" + r.path + "' changed size since the camera was opened");
-    if (cam.has_extrinsics) to_base(cam.extrinsics, cam.pixels);
+    if (cam.has_extrinsics)
+      grasp::driver::transform_points(cam.extrinsics, cam.pixels.xyz.data(), size_t(cam.pixels.width) * cam.pixels.height);
     ++cam.next;
     grasp::driver::write_frame(cam.pixels.width, cam.pixels.height,
                                cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR,

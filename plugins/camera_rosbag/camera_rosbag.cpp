@@ -39,7 +39,7 @@
 
 #include "ros_messages.h"
 #include "common/driver_support.h"
-#include "common/strict_json.h"
+#include "common/driver_config.h"
 #include "grasp/plugin.h"
 
 namespace {
@@ -208,49 +208,20 @@ void read_intrinsics(Camera& cam, const std::string& info_topic, const sensor_ms
     throw Failure(GRASP_PLUGIN_E_IO, where + " has no usable K (fx, fy must be positive, cx, cy finite)");
 }
 
-// Moves the captured points into the base frame (camera_files' to_base arithmetic).
-void to_base(Camera& cam) {
-  double m[16];
-  for (int k = 0; k < 16; ++k) m[k] = cam.extrinsics(k / 4, k % 4);
-  float* xyz = cam.frame.xyz.data();
-  const size_t n = size_t(cam.frame.width) * cam.frame.height;
-  for (size_t i = 0; i < n; ++i) {
-    float* p = xyz + 3 * i;
-    if (!std::isnan(p[0])) grasp::driver::transform_point(m, p[0], p[1], p[2], p);
-  }
-}
-
 extern "C" {
 
 int camera_open(const char* config_json, void** out_handle) {
   if (out_handle == nullptr) return grasp::driver::record(t_open_error, GRASP_PLUGIN_E_INVALID_ARGUMENT, "out_handle is NULL");
   return grasp::driver::guarded(t_open_error, [&] {
-    nlohmann::json config;
-    try {
-      config = grasp::json::parse_strict(config_json && *config_json ? config_json : "{}");
-    } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
-    }
-    if (!config.is_object()) throw std::invalid_argument("the configuration must be a JSON object");
-    for (auto it = config.begin(); it != config.end(); ++it)
-      if (it.key() != "path" && it.key() != "topic" && it.key() != "info_topic" && it.key() != "base_frame" &&
-          it.key() != "loop")
-        throw std::invalid_argument("unknown key '" + it.key() + "' (known: path, topic, info_topic, base_frame, loop)");
-    auto text = [&](const char* key, const char* fallback) {
-      if (!config.contains(key)) return std::string(fallback);
-      if (!config[key].is_string() || config[key].get<std::string>().empty())
-        throw std::invalid_argument(std::string("'") + key + "' must be a non-empty string");
-      return config[key].get<std::string>();
-    };
+    const nlohmann::json config = grasp::driver::parse_config(config_json ? config_json : "");
+    grasp::driver::only_keys(config, {"path", "topic", "info_topic", "base_frame", "loop"}, "the configuration");
+    auto text = [&](const char* key, const std::string& fallback) { return grasp::driver::text(config, key, fallback); };
     const std::string path = text("path", "");
     if (path.empty()) throw std::invalid_argument("camera_rosbag needs 'path' (a .bag file)");
     const std::string problem = grasp::driver::path_problem(path);
     if (!problem.empty()) throw Failure(GRASP_PLUGIN_E_IO, "bag '" + path + "' " + problem);
     auto cam = std::make_unique<Camera>();
-    if (config.contains("loop")) {
-      if (!config["loop"].is_boolean()) throw std::invalid_argument("'loop' must be true or false");
-      cam->loop = config["loop"].get<bool>();
-    }
+    cam->loop = grasp::driver::flag(config, "loop", cam->loop);
     cam->bag = std::make_unique<rosbag::Bag>();
     try {
       cam->bag->open(path, rosbag::bagmode::Read);
@@ -289,7 +260,7 @@ int camera_open(const char* config_json, void** out_handle) {
     std::string frame;
     if (cam->depth) {
       const sensor_msgs::Image::ConstPtr first = message_at<sensor_msgs::Image>(*cam->view->begin(), kImageType);
-      read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic).c_str()), *first);
+      read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic)), *first);
       depth_points(*cam, *first);
       cam->width = first->width;
       cam->height = first->height;
@@ -361,7 +332,11 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
       const sensor_msgs::Image::ConstPtr image = message_at<sensor_msgs::Image>(*cam.next, kImageType);
       same_size(image->width, image->height, "depth image");
       depth_points(cam, *image);
-      if (cam.has_extrinsics) to_base(cam);
+      if (cam.has_extrinsics) {
+        double m[16];
+        for (int k = 0; k < 16; ++k) m[k] = cam.extrinsics(k / 4, k % 4);
+        grasp::driver::transform_points(m, cam.frame.xyz.data(), size_t(cam.width) * cam.height);
+      }
       stamp = image->header.stamp.toSec();
     } else {
       const sensor_msgs::PointCloud2::ConstPtr c = message_at<sensor_msgs::PointCloud2>(*cam.next, kCloudType);

@@ -21,7 +21,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "common/strict_json.h"
+#include "common/driver_config.h"
 #include "grasp/plugin.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
@@ -70,20 +70,9 @@ T get(const nlohmann::json& j, const char* key, T fallback) {
 
 int open_camera(const char* config_json, void** out_handle) {
   try {
-    nlohmann::json j;
-    try {
-      j = grasp::json::parse_strict(config_json && *config_json ? config_json : "{}");
-    } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument(std::string("configuration is not valid JSON: ") + e.what());
-    }
-    if (!j.is_object()) throw std::invalid_argument("the configuration must be a JSON object");
-    for (const auto& [key, value] : j.items()) {
-      (void)value;
-      static const char* known[] = {"object", "stand_up", "x", "y", "theta", "turntable_step", "camera", "noise", "seed"};
-      bool ok = false;
-      for (const char* k : known) ok |= key == k;
-      if (!ok) throw std::invalid_argument("unknown key '" + key + "'");
-    }
+    const nlohmann::json j = grasp::driver::parse_config(config_json ? config_json : "");
+    grasp::driver::only_keys(j, {"object", "stand_up", "x", "y", "theta", "turntable_step", "camera", "noise", "seed"},
+                             "the configuration");
     auto cam = std::make_unique<SimCamera>();
     const std::string object = get<std::string>(j, "object", "mug");
     const bool stand_up = get<bool>(j, "stand_up", false);  // checked even where unused

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -97,6 +98,38 @@ inline void transform_point(const double* m, double x, double y, double z, float
   out[0] = float(m[0] * x + m[1] * y + m[2] * z + m[3]);
   out[1] = float(m[4] * x + m[5] * y + m[6] * z + m[7]);
   out[2] = float(m[8] * x + m[9] * y + m[10] * z + m[11]);
+}
+
+// What breaks plugin.h's joint_name rule in one name (its repeats are for the caller): nothing,
+// no character, GRASP_PLUGIN_MAX_JOINT_NAME bytes or more, or a byte outside 0x21..0x7e
+// (printable ASCII other than space), given in `byte`. The host checks every driver's names
+// with it; arm_dh and arm_urdf check their configurations' with it.
+struct JointNameFault {
+  enum Kind { kNone, kEmpty, kTooLong, kByte } kind = kNone;
+  unsigned char byte = 0;
+};
+
+inline JointNameFault joint_name_fault(const char* name, size_t length) {
+  JointNameFault f;
+  if (length == 0) f.kind = JointNameFault::kEmpty;
+  else if (length >= GRASP_PLUGIN_MAX_JOINT_NAME) f.kind = JointNameFault::kTooLong;
+  for (size_t i = 0; f.kind == JointNameFault::kNone && i < length; ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c < 0x21 || c > 0x7e) {
+      f.kind = JointNameFault::kByte;
+      f.byte = c;
+    }
+  }
+  return f;
+}
+
+// Moves `points` packed xyz points in place by the rigid transform m (4x4 row-major) with
+// transform_point; points without a measurement (NaN) stay as they are.
+inline void transform_points(const double* m, float* xyz, size_t points) {
+  for (size_t i = 0; i < points; ++i) {
+    float* p = xyz + 3 * i;
+    if (!std::isnan(p[0])) transform_point(m, p[0], p[1], p[2], p);
+  }
 }
 
 // The point of pixel (u, v) measured at depth z metres (> 0) of a pinhole camera (fx, fy, cx,

@@ -9,7 +9,7 @@
 // analytic Jacobian.
 //
 // A driver instantiates SerialArmDriver<Config, Parse> where
-//   Config  has  .chain (dof(), joints[i].lower/.upper, base, tool, pose(), jacobian()),
+//   Config  has  .chain (dof(), joints[i].lower/.upper/.prismatic, base, tool, pose(), jacobian()),
 //                .initial_joints (kinematics::JointVector), .ik (kinematics::DlsOptions) and
 //                .joint_names (dof names obeying plugin.h's joint_name rules);
 //   Parse   is   Config (*)(const std::string& json) throwing std::invalid_argument,
@@ -113,10 +113,7 @@ class SerialArmDriver {
       std::memset(&full, 0, sizeof(full));
       const auto& chain = arm.config.chain;
       full.dof = uint32_t(chain.dof());
-      for (int i = 0; i < chain.dof(); ++i) {
-        full.lower[i] = chain.joints[size_t(i)].lower;
-        full.upper[i] = chain.joints[size_t(i)].upper;
-      }
+      kinematics::joint_limits(chain.joints, full.lower, full.upper);
       write_pose(chain.base, full.base);
       write_pose(chain.tool, full.tool);
       write_within_size(full, info);
@@ -189,10 +186,7 @@ class SerialArmDriver {
       if (!target.allFinite()) return fail(arm, GRASP_PLUGIN_E_INVALID_ARGUMENT, "pose is not finite");
       const auto& chain = arm.config.chain;
       double lower[kinematics::kMaxJoints], upper[kinematics::kMaxJoints];
-      for (int i = 0; i < chain.dof(); ++i) {
-        lower[i] = chain.joints[size_t(i)].lower;
-        upper[i] = chain.joints[size_t(i)].upper;
-      }
+      kinematics::joint_limits(chain.joints, lower, upper);
       const kinematics::DlsResult r = kinematics::solve_ik(chain, target, lower, upper, seed, out_q, arm.config.ik);
       if (!r.converged)
         return fail(arm, GRASP_PLUGIN_E_UNREACHABLE,

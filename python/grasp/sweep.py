@@ -417,7 +417,7 @@ def main(argv=None) -> int:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
     try:
-        runs = expand(a.sweep)
+        expand(a.sweep)  # a bad sweep is refused before any cluster starts
     except (SweepError, OSError, ValueError) as e:
         print(f"grasp.sweep: {e}", file=sys.stderr)
         return 2
@@ -432,7 +432,7 @@ def main(argv=None) -> int:
                 client = distributed.Client(cluster)
             else:
                 client = distributed.Client(a.scheduler)
-        result = run_sweep(a.sweep, a.out, client, progress=not a.no_progress)
+        run_sweep(a.sweep, a.out, client, progress=not a.no_progress)
     except SweepError as e:
         print(f"grasp.sweep: {e}", file=sys.stderr)
         return 1
@@ -441,18 +441,14 @@ def main(argv=None) -> int:
             client.close()
         if cluster:
             cluster.close()
-    rows = result if isinstance(result, list) else result.to_dict("records")
-    metrics = sorted({k for r in rows for k in r if k not in ("id", "seconds") and k not in _flatten_keys(runs)})
-    print(f"{len(rows)} runs in {time.perf_counter() - t0:.1f} s; results in {Path(a.out) / 'results.jsonl'}")
-    for m in metrics:
-        values = [r[m] for r in rows if isinstance(r.get(m), (int, float)) and not math.isnan(r[m])]
+    results = Path(a.out) / "results.jsonl"
+    records = [json.loads(line) for line in results.read_text().splitlines()]
+    print(f"{len(records)} runs in {time.perf_counter() - t0:.1f} s; results in {results}")
+    for m in sorted({k for r in records for k in r["metrics"]}):
+        values = [r["metrics"][m] for r in records if not math.isnan(r["metrics"].get(m, math.nan))]
         if values:
             print(f"  {m}: mean {np.mean(values):.4g}, min {min(values):.4g}, max {max(values):.4g}")
     return 0
-
-
-def _flatten_keys(runs) -> set:
-    return {k for r in runs for k in _flatten({"id": "", "config": r, "metrics": {}, "seconds": 0})}
 
 
 if __name__ == "__main__":

@@ -219,7 +219,6 @@ class Node {
       array.markers.push_back(f);
     }
     visualization_msgs::Marker arrow = marker(3, visualization_msgs::Marker::ARROW);
-    arrow.pose.orientation.w = 1;
     const Eigen::Vector3d from = p - q * Eigen::Vector3d(0, 0, 0.15);
     geometry_msgs::Point a, b;
     a.x = from.x(), a.y = from.y(), a.z = from.z();

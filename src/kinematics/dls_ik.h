@@ -72,6 +72,40 @@ inline Vector6 pose_error(const Eigen::Matrix4d& target, const Eigen::Matrix4d& 
   return e;
 }
 
+// For the chains the drivers build (arm_dh's DH chain, arm_urdf's URDF chain), whose joints
+// have .lower and .upper (radians; metres for prismatic joints) and .prismatic:
+//   joint_limits     their limits into lower[0..n), upper[0..n), as solve_ik takes them;
+//   revolute_mask    DlsOptions::revolute_mask (bit i: joint i is revolute);
+//   jacobian_column  column c of the geometric Jacobian (rows: linear velocity of tool_point,
+//                    angular velocity; base frame) of a joint turning about, or sliding along,
+//                    the unit `axis` through `origin`.
+template <class Joints>
+void joint_limits(const Joints& joints, double* lower, double* upper) {
+  for (size_t i = 0; i < joints.size(); ++i) {
+    lower[i] = joints[i].lower;
+    upper[i] = joints[i].upper;
+  }
+}
+
+template <class Joints>
+uint32_t revolute_mask(const Joints& joints) {
+  uint32_t mask = 0;
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (!joints[i].prismatic) mask |= 1u << i;
+  return mask;
+}
+
+inline void jacobian_column(Jacobian& out, Eigen::Index c, const Eigen::Vector3d& axis, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& tool_point, bool prismatic) {
+  if (prismatic) {
+    out.block<3, 1>(0, c) = axis;
+    out.block<3, 1>(3, c).setZero();
+  } else {
+    out.block<3, 1>(0, c) = axis.cross(tool_point - origin);
+    out.block<3, 1>(3, c) = axis;
+  }
+}
+
 namespace detail {
 
 // splitmix64: small, fast, good enough for restart seeds.

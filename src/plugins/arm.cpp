@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/driver_support.h"
 #include "core/error.h"
 #include "kinematics/dls_ik.h"
 #include "plugins/checks.h"
@@ -47,15 +48,15 @@ std::vector<std::string> read_joint_names(const grasp_arm_plugin_api& api, void*
     const char* text = api.joint_name(handle, i);
     if (text == nullptr) fail(Status::kPlugin, joint + " returned NULL");
     const size_t length = ::strnlen(text, GRASP_PLUGIN_MAX_JOINT_NAME);
-    if (length == 0) fail(Status::kPlugin, joint + " returned an empty name");
-    if (length == GRASP_PLUGIN_MAX_JOINT_NAME)
+    const driver::JointNameFault fault = driver::joint_name_fault(text, length);
+    if (fault.kind == driver::JointNameFault::kEmpty) fail(Status::kPlugin, joint + " returned an empty name");
+    if (fault.kind == driver::JointNameFault::kTooLong)
       fail(Status::kPlugin, joint + " returned a name of " + std::to_string(GRASP_PLUGIN_MAX_JOINT_NAME) +
                                 " or more bytes");
+    if (fault.kind == driver::JointNameFault::kByte)
+      fail(Status::kPlugin, joint + " returned a name with a character other than printable ASCII (byte " +
+                                std::to_string(int(fault.byte)) + ")");
     std::string name(text, length);
-    for (const char c : name)
-      if (c < 0x21 || c > 0x7e)
-        fail(Status::kPlugin, joint + " returned a name with a character other than printable ASCII (byte " +
-                                  std::to_string(int(static_cast<unsigned char>(c))) + ")");
     for (uint32_t k = 0; k < i; ++k)
       if (names[k] == name)
         fail(Status::kPlugin, joint + " returned '" + name + "', the name of joint " + std::to_string(k) + " too");
@@ -89,8 +90,7 @@ PluginArm::PluginArm(std::shared_ptr<Library> library, const std::string& config
     info_ = info;
     has_ik_ = library_->has_entry(offsetof(grasp_arm_plugin_api, ik), 1);
     has_teach_set_joints_ = library_->has_entry(offsetof(grasp_arm_plugin_api, teach_set_joints), 1);
-    driver_joint_names_ = library_->has_entry(offsetof(grasp_arm_plugin_api, joint_name), 2);
-    if (driver_joint_names_) {
+    if (library_->has_entry(offsetof(grasp_arm_plugin_api, joint_name), 2)) {
       joint_names_ = read_joint_names(*api_, handle_, info.dof, who);
     } else {
       for (uint32_t i = 0; i < info.dof; ++i) joint_names_.push_back("joint_" + std::to_string(i + 1));

@@ -50,7 +50,6 @@ class PluginArm final : public Arm {
   bool can_set_teach_joints() const { return has_teach_set_joints_; }
   // dof names: the driver's (joint_name, checked at open), else "joint_1" .. "joint_<dof>".
   const std::vector<std::string>& joint_names() const { return joint_names_; }
-  bool driver_joint_names() const { return driver_joint_names_; }
   const Library& library() const { return *library_; }
 
   // How far the driver's IK answer may be from the target, checked by forward kinematics.
@@ -75,7 +74,6 @@ class PluginArm final : public Arm {
   grasp_plugin_arm_info info_{};
   bool has_ik_ = false;
   bool has_teach_set_joints_ = false;
-  bool driver_joint_names_ = false;
   std::vector<std::string> joint_names_;
   mutable std::mutex mutex_;
 };

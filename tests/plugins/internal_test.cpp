@@ -75,7 +75,7 @@ TEST(DhChain, PrismaticJointsInBothConventions) {
                                      "{\"a\": 0.1, \"alpha\": 0.5, \"d\": 0.2, \"lower\": -2, \"upper\": 2},"
                                      "{\"type\": \"prismatic\", \"alpha\": -1.2, \"d\": 0.1, \"lower\": 0, \"upper\": 0.5},"
                                      "{\"a\": 0.3, \"alpha\": 1.0, \"theta\": 0.3, \"lower\": -2, \"upper\": 2}]}");
-    EXPECT_EQ(c.chain.revolute_mask(), 0b101u);
+    EXPECT_EQ(grasp::kinematics::revolute_mask(c.chain.joints), 0b101u);
     expect_jacobian_matches_finite_differences(c.chain);
   }
 }

@@ -52,7 +52,7 @@ def cluster():
     ({"base": {"experiments": ["real_captures"], "captures": "/nonexistent"}}, "'captures' must be a folder"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
-    with pytest.raises(sweep.SweepError, match=None) as e:
+    with pytest.raises(sweep.SweepError) as e:
         sweep.run_sweep(bad, tmp_path / "out", progress=False)
     assert says in str(e.value)
     assert not (tmp_path / "out").exists()
@@ -96,9 +96,10 @@ def test_a_worker_killed_mid_sweep_loses_no_run(sequential, cluster, tmp_path):
     killed = []
 
     def kill_a_worker(record):
-        if not killed:  # after the first finished run, one worker process dies (its nanny restarts it)
-            worker = sorted(client.scheduler_info()["workers"])[0]
-            pid = client.run(os.getpid, workers=[worker])[worker]
+        if not killed:  # after the first finished run, a worker running one dies (its nanny restarts it)
+            busy = sorted(w for w, tasks in client.processing().items() if tasks)
+            assert busy, "no worker had a run left to lose"
+            pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
             killed.append(pid)
             os.kill(pid, signal.SIGKILL)
 
