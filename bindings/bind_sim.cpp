@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "core/error.h"
 #include "core/model.h"
 #include "sim/grasp_check.h"
+#include "sim/mesh_folder.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
 #include "sim/teacher.h"
@@ -173,6 +175,54 @@ Args:
 Raises:
     GraspIOError: the file cannot be read or holds no triangles.
     InvalidArgumentError: a mass outside [0, 1000] kg.
+)doc");
+
+  m.def("mesh_folder_names", [](const std::string& dir) {
+        std::vector<std::string> names;
+        for (const auto& e : sim::read_mesh_folder(dir)) names.push_back(e.name);
+        return names;
+      }, py::arg("dir"), R"doc(
+The names of the meshes in folder ``dir``, in name order (the rules are mesh_folder's).
+
+Raises:
+    GraspIOError: the folder cannot be read, holds no mesh or two of one name, or has a
+        masses.csv line that is not "name,mass_kg".
+)doc");
+  m.def("mesh_folder", [](const std::string& dir, const std::optional<std::vector<std::string>>& names) {
+        std::vector<ObjectPtr> out;
+        {
+          py::gil_scoped_release nogil;
+          const std::vector<sim::MeshFolderEntry> folder = sim::read_mesh_folder(dir);
+          std::vector<const sim::MeshFolderEntry*> chosen;
+          if (!names) {
+            for (const auto& e : folder) chosen.push_back(&e);
+          } else {
+            grasp::require(!names->empty(), "the list of meshes to take from " + dir + " is empty");
+            for (const auto& n : *names) {
+              const sim::MeshFolderEntry* e = &sim::find_mesh(folder, n, dir);
+              grasp::require(std::find(chosen.begin(), chosen.end(), e) == chosen.end(), "\"" + n + "\" is named twice");
+              chosen.push_back(e);
+            }
+          }
+          for (const auto* e : chosen) out.push_back(sim::load_mesh_entry(*e));
+        }
+        return out;
+      }, py::arg("dir"), py::arg("names") = py::none(), R"doc(
+The objects of a folder of meshes, as ``grasp simulate --mesh-dir DIR [--objects NAMES]`` reads
+it (C: grasp_sim_mesh_folder_*): every DIR/NAME/textured.obj (or
+DIR/NAME/google_16k/textured.obj, a YCB scan as downloaded) and DIR/NAME.obj|.ply|.stl, named
+NAME (its class name); meshes named *power_drill* stood up; every one rested on z = 0 with its
+footprint centred; masses from DIR/masses.csv ("name,mass_kg" lines).
+
+Args:
+    dir: the folder (e.g. data/meshes/ycb).
+    names: the meshes to load, in this order (None: all, in name order).
+
+Raises:
+    GraspIOError: the folder cannot be read, holds no mesh or two of one name, a masses.csv
+        line is not "name,mass_kg", or a mesh cannot be read.
+    InvalidArgumentError: a name the folder does not hold (the message lists those it does),
+        or one named twice, or an empty list.
 )doc");
 
   py::class_<sim::Camera>(m, "Camera", "A pinhole stereo camera (left image intrinsics, baseline, optical-frame pose).")
@@ -467,7 +517,8 @@ Returns:
   m.def("generate_training_set", [](Dataset& ds, const std::optional<std::vector<ObjectPtr>>& objects,
                                     uint32_t views, uint32_t demo_stride, double demo_scale, bool noisy, uint64_t seed,
                                     const std::optional<sim::Camera>& camera, const Eigen::Vector2d& position,
-                                    const py::object& progress, uint32_t threads, const py::object& demo_filter) {
+                                    const py::object& progress, uint32_t threads, const py::object& demo_filter,
+                                    const std::optional<sim::NoiseParams>& noise) {
         std::vector<sim::TrainingObject> objs;
         if (objects) {
           for (const auto& o : *objects) objs.push_back({o, o->name});
@@ -484,6 +535,7 @@ Returns:
         o.threads = threads;
         o.keep = keep_of(demo_filter);
         if (camera) o.camera = *camera;
+        if (noise) o.noise = *noise;
         ProgressBridge bridge(progress);
         const py::object stage = py::cast(TrainStage::kViews);
         o.progress = [&](uint32_t done, uint32_t total) { return bridge.report(stage, double(done) / double(total)); };
@@ -493,14 +545,16 @@ Returns:
       }, py::arg("dataset"), py::arg("objects") = py::none(), py::arg("views") = 36, py::arg("demo_stride") = 3,
       py::arg("demo_scale") = 1.0, py::arg("noisy") = true, py::arg("seed") = 1, py::arg("camera") = py::none(),
       py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("progress") = py::none(),
-      py::arg("threads") = 0, py::arg("demo_filter") = py::none(), R"doc(
+      py::arg("threads") = 0, py::arg("demo_filter") = py::none(), py::arg("noise") = py::none(), R"doc(
 Append the paper's training set to ``dataset``: each object at ``views`` rotations (36 at 10°)
 rendered by the stereo camera, and teacher demonstrations at every ``demo_stride``-th view (12
 at 30°), DemoReference.VIEW. ``objects`` defaults to the six built-in training objects.
 ``demo_scale`` scales the demonstrations per view (the objects' demos_per_view). ``threads``
 render and teach the views (0: one per core; 1: on the calling thread); the dataset is the
 same for any count. ``demo_filter``: the teacher's last judge, as for ``teach`` (called from
-the generating threads, so it must be thread-safe: ``PhysicsFilter`` is).
+the generating threads, so it must be thread-safe: ``PhysicsFilter`` is). ``noise``: the
+stereo noise model of the frames when ``noisy`` (None: NoiseParams(), the passive-stereo
+default; ``noise_preset("active_stereo")`` for a RealSense-like camera).
 
 progress(stage, fraction) as for Context.train; raising cancels (the dataset is then
 unchanged) and is re-raised. Releases the GIL.

@@ -155,6 +155,43 @@ GRASP_API int grasp_sim_object_set_mass(grasp_sim_object *object, double kg);
 /* The object's mass, kg, into *out_kg (0: not known). Errors: GRASP_E_INVALID_ARGUMENT (NULL). */
 GRASP_API int grasp_sim_object_mass(const grasp_sim_object *object, double *out_kg);
 
+/* A folder of meshes (API minor 11), read as `grasp simulate|demo --mesh-dir DIR` reads one:
+ * one object per DIR/NAME/textured.obj (or DIR/NAME/google_16k/textured.obj, a YCB scan as
+ * downloaded) and per DIR/NAME.obj|.ply|.stl, named NAME (its class name), in name order.
+ * Meshes named *power_drill* are stood up (+90° about x: the YCB drill lies on its side);
+ * every mesh is rested on z = 0 with its footprint centred (GRASP_SIM_LOAD_RECENTER).
+ * DIR/masses.csv ("name,mass_kg" lines; '#' comments and a "name,..." header skipped) gives
+ * the objects it names their masses (grasp_sim_object_set_mass).
+ * The folder's listing and masses are read once, at open; meshes are read at load. A handle
+ * is immutable: any number of threads may use one at once. */
+typedef struct grasp_sim_mesh_folder grasp_sim_mesh_folder;
+
+/* Read folder `dir`. The caller owns *out (grasp_sim_mesh_folder_close).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL), GRASP_E_IO (the folder cannot be read, holds no
+ *         mesh or two meshes of one name, or has a masses.csv line it cannot read: the message
+ *         names the file and line), GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_mesh_folder_open(grasp_sim_mesh_folder **out, const char *dir);
+
+/* Release a folder. NULL is a no-op; once per handle, like free(). Objects loaded from it
+ * are not affected. */
+GRASP_API void grasp_sim_mesh_folder_close(grasp_sim_mesh_folder *folder);
+
+/* Number of meshes in the folder (at least 1). Errors: GRASP_E_INVALID_ARGUMENT (NULL). */
+GRASP_API int grasp_sim_mesh_folder_count(const grasp_sim_mesh_folder *folder, uint32_t *out_count);
+
+/* The name of mesh `index` (0 .. count-1, name order); *out_name is borrowed, valid until the
+ * folder is closed. Errors: GRASP_E_INVALID_ARGUMENT (NULL, index out of range). */
+GRASP_API int grasp_sim_mesh_folder_name(const grasp_sim_mesh_folder *folder, uint32_t index,
+                                         const char **out_name);
+
+/* Load the mesh named `name` as an object (stood up where the rules above say, rested, its
+ * mass set). The caller owns *out (grasp_sim_object_destroy).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL; no mesh of that name: the message lists the
+ *         folder's names), GRASP_E_IO (the mesh file cannot be read or holds no triangles),
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_sim_mesh_folder_load(const grasp_sim_mesh_folder *folder, const char *name,
+                                         grasp_sim_object **out);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Cameras                                                                                    */
 /* ------------------------------------------------------------------------------------------ */

@@ -16,6 +16,7 @@
 #include "core/evaluation.h"
 #include "grasp/sim.h"
 #include "sim/grasp_check.h"
+#include "sim/mesh_folder.h"
 #include "sim/mesh_io.h"
 #include "sim/render.h"
 #include "sim/teacher.h"
@@ -27,6 +28,11 @@ struct grasp_sim_object {
 
 struct grasp_sim_scene {
   grasp::sim::Scene impl;
+};
+
+struct grasp_sim_mesh_folder {
+  std::string dir;
+  std::vector<grasp::sim::MeshFolderEntry> entries;
 };
 
 namespace {
@@ -360,6 +366,58 @@ GRASP_API int grasp_sim_object_mass(const grasp_sim_object* object, double* out_
   require_arg(object, "object");
   require_arg(out_kg, "out_kg");
   *out_kg = object->model->mass;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_mesh_folder_open(grasp_sim_mesh_folder** out, const char* dir) {
+  GRASP_CAPI_BEGIN
+  require_arg(out, "out");
+  require_arg(dir, "dir");
+  auto folder = std::make_unique<grasp_sim_mesh_folder>();
+  folder->dir = dir;
+  folder->entries = sim::read_mesh_folder(dir);
+  for (const auto& e : folder->entries)
+    grasp::require(e.name.size() <= GRASP_MAX_NAME_LENGTH, "mesh name \"" + e.name + "\" in " + folder->dir +
+                                                               " is longer than " +
+                                                               std::to_string(GRASP_MAX_NAME_LENGTH) + " bytes");
+  *out = folder.release();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API void grasp_sim_mesh_folder_close(grasp_sim_mesh_folder* folder) { delete folder; }
+
+GRASP_API int grasp_sim_mesh_folder_count(const grasp_sim_mesh_folder* folder, uint32_t* out_count) {
+  GRASP_CAPI_BEGIN
+  require_arg(folder, "folder");
+  require_arg(out_count, "out_count");
+  *out_count = static_cast<uint32_t>(folder->entries.size());
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_mesh_folder_name(const grasp_sim_mesh_folder* folder, uint32_t index, const char** out_name) {
+  GRASP_CAPI_BEGIN
+  require_arg(folder, "folder");
+  require_arg(out_name, "out_name");
+  grasp::require(index < folder->entries.size(), "mesh index " + std::to_string(index) + " is out of range (" +
+                                                     folder->dir + " holds " +
+                                                     std::to_string(folder->entries.size()) + ")");
+  *out_name = folder->entries[index].name.c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_sim_mesh_folder_load(const grasp_sim_mesh_folder* folder, const char* name,
+                                         grasp_sim_object** out) {
+  GRASP_CAPI_BEGIN
+  require_arg(folder, "folder");
+  require_arg(name, "name");
+  require_arg(out, "out");
+  auto obj = std::make_unique<grasp_sim_object>();
+  obj->model = sim::load_mesh_entry(sim::find_mesh(folder->entries, name, folder->dir));
+  *out = obj.release();
   return GRASP_OK;
   GRASP_CAPI_END
 }

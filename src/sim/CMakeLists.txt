@@ -15,6 +15,7 @@ add_library(grasp_sim STATIC
   grasp_check.cpp
   teacher.cpp
   training_set.cpp
+  mesh_folder.cpp
 )
 target_include_directories(grasp_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(grasp_sim PUBLIC grasp_core PRIVATE assimp::assimp)

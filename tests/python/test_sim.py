@@ -132,3 +132,24 @@ def test_end_to_end_grasp_success_on_a_simulated_training_set():
         ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="dice")
     pl = ge.placements(ctx, {o.name: o for o in objs}, trials=2, progress=False)
     assert pl.table.sum() + pl.failures == 4
+
+
+def test_the_repository_ycb_folder_as_the_cli_reads_it():
+    """grasp.sim.mesh_folder: the names, the stood-up drill and the masses of data/meshes/ycb;
+    a name the folder lacks is refused listing those it has, and nothing is loaded."""
+    ycb = str(grasp.datasets.data_dir() / "meshes" / "ycb")
+    names = sim.mesh_folder_names(ycb)
+    assert names[0] == "002_master_chef_can" and "035_power_drill" in names and names == sorted(names)
+    drill, mug = sim.mesh_folder(ycb, ["035_power_drill", "025_mug"])
+    assert (drill.name, mug.name) == ("035_power_drill", "025_mug")
+    masses = dict(line.split(",") for line in (grasp.datasets.data_dir() / "meshes" / "ycb" / "masses.csv")
+                  .read_text().splitlines() if line and not line.startswith(("#", "name,")))
+    assert mug.mass == float(masses["025_mug"]) and drill.mass == float(masses["035_power_drill"])
+    lo, hi = drill.bounds  # stood up: the scan lies on its side, the drill stands taller than wide
+    assert lo[2] == pytest.approx(0.0, abs=1e-9) and hi[2] - lo[2] > 0.15
+    with pytest.raises(grasp.InvalidArgumentError, match="no mesh \"teapot\" in .*there are: 002_master_chef_can"):
+        sim.mesh_folder(ycb, ["025_mug", "teapot"])
+    with pytest.raises(grasp.InvalidArgumentError, match="named twice"):
+        sim.mesh_folder(ycb, ["025_mug", "025_mug"])
+    with pytest.raises(grasp.GraspIOError, match="cannot read folder"):
+        sim.mesh_folder_names("/nonexistent")

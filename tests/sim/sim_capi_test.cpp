@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -725,4 +726,93 @@ TEST(SimCapi, GenerateDatasetFromObjectsAndCancel) {
             GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_sim_generate_dataset(nullptr, nullptr, nullptr, 0, nullptr, nullptr, nullptr),
             GRASP_E_INVALID_ARGUMENT);
+}
+
+// A folder of meshes: YCB-style NAME/google_16k/textured.obj and NAME.obj entries in name
+// order, the drill stood up, masses from masses.csv; every malformed folder refused by name.
+TEST(SimCapi, MeshFolderListsStandsUpAndWeighsItsMeshes) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "grasp_sim_mesh_folder";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a_power_drill" / "google_16k");
+  auto box = builtin("box");  // 0.06 × 0.12 × 0.20 m (x, y, z)
+  ASSERT_EQ(grasp_sim_object_save_obj(box.get(), (dir / "a_power_drill/google_16k/textured.obj").c_str()), GRASP_OK);
+  ASSERT_EQ(grasp_sim_object_save_obj(box.get(), (dir / "b_box.obj").c_str()), GRASP_OK);
+  std::FILE* f = std::fopen((dir / "notes.txt").c_str(), "w");  // not a mesh: skipped
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  const auto write = [](const fs::path& p, const char* text) {
+    std::FILE* out = std::fopen(p.c_str(), "w");
+    ASSERT_NE(out, nullptr);
+    std::fputs(text, out);
+    std::fclose(out);
+  };
+  write(dir / "masses.csv", "name,mass_kg\n# the drill only\na_power_drill,1.5\n");
+
+  grasp_sim_mesh_folder* folder = nullptr;
+  ASSERT_EQ(grasp_sim_mesh_folder_open(&folder, dir.c_str()), GRASP_OK) << last_error();
+  std::unique_ptr<grasp_sim_mesh_folder, void (*)(grasp_sim_mesh_folder*)> owner(folder, grasp_sim_mesh_folder_close);
+  uint32_t n = 0;
+  ASSERT_EQ(grasp_sim_mesh_folder_count(folder, &n), GRASP_OK);
+  ASSERT_EQ(n, 2u);
+  const char* names[2] = {nullptr, nullptr};
+  for (uint32_t i = 0; i < 2; ++i) ASSERT_EQ(grasp_sim_mesh_folder_name(folder, i, &names[i]), GRASP_OK);
+  EXPECT_STREQ(names[0], "a_power_drill");
+  EXPECT_STREQ(names[1], "b_box");
+  const char* untouched = "x";
+  EXPECT_EQ(grasp_sim_mesh_folder_name(folder, 2, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_STREQ(untouched, "x");
+
+  double box_lo[3], box_hi[3];
+  ASSERT_EQ(grasp_sim_object_geometry(box.get(), nullptr, box_lo, box_hi), GRASP_OK);
+  grasp_sim_object* raw = nullptr;
+  ASSERT_EQ(grasp_sim_mesh_folder_load(folder, "a_power_drill", &raw), GRASP_OK) << last_error();
+  ObjectPtr drill(raw);
+  ASSERT_EQ(grasp_sim_mesh_folder_load(folder, "b_box", &raw), GRASP_OK) << last_error();
+  ObjectPtr plain(raw);
+  double kg = -1, lo[3], hi[3];
+  ASSERT_EQ(grasp_sim_object_mass(drill.get(), &kg), GRASP_OK);
+  EXPECT_EQ(kg, 1.5);
+  ASSERT_EQ(grasp_sim_object_mass(plain.get(), &kg), GRASP_OK);
+  EXPECT_EQ(kg, 0.0);
+  const char* name = nullptr;
+  ASSERT_EQ(grasp_sim_object_name(drill.get(), &name), GRASP_OK);
+  EXPECT_STREQ(name, "a_power_drill");
+  // Stood up (+90° about x): its height is the box's depth, its depth the box's height.
+  ASSERT_EQ(grasp_sim_object_geometry(drill.get(), nullptr, lo, hi), GRASP_OK);
+  EXPECT_NEAR(hi[2] - lo[2], box_hi[1] - box_lo[1], 1e-6);
+  EXPECT_NEAR(hi[1] - lo[1], box_hi[2] - box_lo[2], 1e-6);
+  EXPECT_NEAR(lo[2], 0.0, 1e-9);
+  ASSERT_EQ(grasp_sim_object_geometry(plain.get(), nullptr, lo, hi), GRASP_OK);
+  EXPECT_NEAR(hi[2] - lo[2], box_hi[2] - box_lo[2], 1e-6);
+
+  grasp_sim_object* sentinel = reinterpret_cast<grasp_sim_object*>(0x1);
+  raw = sentinel;
+  EXPECT_EQ(grasp_sim_mesh_folder_load(folder, "c_mug", &raw), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("there are: a_power_drill, b_box"), std::string::npos) << last_error();
+  EXPECT_EQ(raw, sentinel);
+  EXPECT_EQ(grasp_sim_mesh_folder_load(nullptr, "b_box", &raw), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_mesh_folder_load(folder, nullptr, &raw), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_mesh_folder_count(nullptr, &n), GRASP_E_INVALID_ARGUMENT);
+  grasp_sim_mesh_folder_close(nullptr);
+
+  // Refused at open, naming what is wrong; *out untouched.
+  const auto refused = [&](const fs::path& d, const std::string& reason) {
+    grasp_sim_mesh_folder* out = reinterpret_cast<grasp_sim_mesh_folder*>(0x1);
+    EXPECT_EQ(grasp_sim_mesh_folder_open(&out, d.c_str()), GRASP_E_IO) << d;
+    EXPECT_NE(last_error().find(reason), std::string::npos) << last_error();
+    EXPECT_EQ(out, reinterpret_cast<grasp_sim_mesh_folder*>(0x1));
+  };
+  refused(dir / "missing", "cannot read folder");
+  fs::create_directories(dir / "empty");
+  refused(dir / "empty", "no meshes");
+  write(dir / "masses.csv", "name,mass_kg\na_power_drill,heavy\n");
+  refused(dir, "masses.csv:2");
+  write(dir / "masses.csv", "a_power_drill,1.5\n");
+  fs::create_directories(dir / "b_box");
+  ASSERT_EQ(grasp_sim_object_save_obj(box.get(), (dir / "b_box/textured.obj").c_str()), GRASP_OK);
+  refused(dir, "two meshes named \"b_box\"");
+  EXPECT_EQ(grasp_sim_mesh_folder_open(nullptr, dir.c_str()), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_sim_mesh_folder_open(&folder, nullptr), GRASP_E_INVALID_ARGUMENT);
+  fs::remove_all(dir);
 }

@@ -1,11 +1,9 @@
 #include "sim_objects.h"
 
-#include <dirent.h>
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -61,6 +59,10 @@ std::vector<std::string> object_names(const std::vector<SimObject>& objects) {
 
 namespace {
 
+// A mesh file named on the command line is stood up as a folder's is (sim.h,
+// grasp_sim_mesh_folder): the YCB drill's scan lies on its side.
+bool stands_up(const std::string& name) { return name.find("power_drill") != std::string::npos; }
+
 bool is_file(const std::string& p) {
   struct stat st;
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
@@ -78,39 +80,6 @@ std::vector<std::string> components(const std::string& path) {
 std::string without_extension(const std::string& base) {
   const size_t dot = base.find_last_of('.');
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
-}
-
-bool stands_up(const std::string& name) { return name.find("power_drill") != std::string::npos; }
-
-// The mesh of YCB folder DIR/NAME: textured.obj, or the 16k scan's; "" when neither is there.
-std::string ycb_scan(const std::string& folder) {
-  for (const char* rel : {"/textured.obj", "/google_16k/textured.obj"})
-    if (is_file(folder + rel)) return folder + rel;
-  return "";
-}
-
-// DIR/masses.csv as name → kg (empty when there is no such file).
-std::map<std::string, double> read_masses(const std::string& dir) {
-  std::map<std::string, double> out;
-  const std::string path = dir + "/masses.csv";
-  if (!is_file(path)) return out;
-  std::ifstream in(path);
-  if (!in) throw Failure("cannot read " + path);
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0) continue;
-    const size_t comma = line.find(',');
-    char* end = nullptr;
-    const std::string value = comma == std::string::npos ? "" : line.substr(comma + 1);
-    const double kg = value.empty() ? -1 : std::strtod(value.c_str(), &end);
-    if (comma == 0 || comma == std::string::npos || !end || *end != '\0' || !(kg >= 0 && kg <= 1000))
-      throw Failure(path + ":" + std::to_string(line_no) + ": not \"name,mass_kg\" with a mass in [0, 1000] kg: \"" +
-                    line + "\"");
-    out[line.substr(0, comma)] = kg;
-  }
-  return out;
 }
 
 }  // namespace
@@ -163,47 +132,34 @@ std::vector<SimObject> objects_from_list(const std::string& list) {
 }
 
 std::vector<SimObject> objects_from_mesh_dir(const std::string& dir, const std::string& select) {
-  std::vector<std::string> entries;
-  DIR* d = ::opendir(dir.c_str());
-  if (!d) throw Failure("cannot read folder " + dir);
-  while (dirent* e = ::readdir(d)) {
-    const std::string n = e->d_name;
-    if (n[0] != '.') entries.push_back(n);
-  }
-  ::closedir(d);
-  std::sort(entries.begin(), entries.end());
-  std::map<std::string, std::string> meshes;  // name → path
-  std::vector<std::string> order;
-  for (const auto& n : entries) {
-    std::string path = ycb_scan(dir + "/" + n), name = n;
-    if (path.empty() && is_file(dir + "/" + n)) {
-      const std::string ext = n.size() > 4 ? n.substr(n.size() - 4) : "";
-      if (ext == ".obj" || ext == ".ply" || ext == ".stl") path = dir + "/" + n, name = without_extension(n);
-    }
-    if (path.empty()) continue;
-    if (meshes.count(name)) throw Failure("two meshes named \"" + name + "\" in " + dir + ": " + meshes[name] + " and " + path);
-    meshes[name] = path;
+  grasp_sim_mesh_folder* raw = nullptr;
+  check(grasp_sim_mesh_folder_open(&raw, dir.c_str()), "mesh folder " + dir);
+  const std::unique_ptr<grasp_sim_mesh_folder, void (*)(grasp_sim_mesh_folder*)> folder(raw, grasp_sim_mesh_folder_close);
+  uint32_t n = 0;
+  check(grasp_sim_mesh_folder_count(folder.get(), &n), "mesh folder " + dir);
+  std::vector<std::string> order, chosen;
+  for (uint32_t i = 0; i < n; ++i) {
+    const char* name = nullptr;
+    check(grasp_sim_mesh_folder_name(folder.get(), i, &name), "mesh folder " + dir);
     order.push_back(name);
   }
-  if (meshes.empty()) throw Failure("no meshes (NAME/textured.obj, NAME/google_16k/textured.obj, *.obj, *.ply, *.stl) in " + dir);
   if (!select.empty()) {
     std::string available;
-    for (const auto& n : order) available += (available.empty() ? "" : ", ") + n;
-    std::vector<std::string> chosen;
-    for (const auto& n : split_list(select)) {
-      if (!meshes.count(n)) throw UsageError("no mesh \"" + n + "\" in " + dir + "; there are: " + available);
-      if (std::find(chosen.begin(), chosen.end(), n) != chosen.end()) throw UsageError("\"" + n + "\" is named twice");
-      chosen.push_back(n);
+    for (const auto& name : order) available += (available.empty() ? "" : ", ") + name;
+    for (const auto& name : split_list(select)) {
+      if (std::find(order.begin(), order.end(), name) == order.end())
+        throw UsageError("no mesh \"" + name + "\" in " + dir + "; there are: " + available);
+      if (std::find(chosen.begin(), chosen.end(), name) != chosen.end()) throw UsageError("\"" + name + "\" is named twice");
+      chosen.push_back(name);
     }
     if (chosen.empty()) throw UsageError("the list of meshes to take from " + dir + " is empty");
     order = chosen;
   }
-  const std::map<std::string, double> masses = read_masses(dir);
   std::vector<SimObject> out;
-  for (const auto& n : order) {
-    out.push_back(mesh_object(meshes[n], n, stands_up(n)));
-    const auto m = masses.find(n);
-    if (m != masses.end()) check(grasp_sim_object_set_mass(out.back().get(), m->second), "mass of " + n);
+  for (const auto& name : order) {
+    grasp_sim_object* o = nullptr;
+    check(grasp_sim_mesh_folder_load(folder.get(), name.c_str(), &o), "cannot load mesh " + name + " of " + dir);
+    out.push_back(SimObject(o));
   }
   return out;
 }

@@ -1,0 +1,110 @@
+#include "sim/mesh_folder.h"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+
+#include "core/error.h"
+#include "sim/mesh_io.h"
+
+namespace grasp::sim {
+
+namespace {
+
+bool is_file(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool stands_up(const std::string& name) { return name.find("power_drill") != std::string::npos; }
+
+// The mesh of YCB folder DIR/NAME: textured.obj, or the 16k scan's; "" when neither is there.
+std::string ycb_scan(const std::string& folder) {
+  for (const char* rel : {"/textured.obj", "/google_16k/textured.obj"})
+    if (is_file(folder + rel)) return folder + rel;
+  return "";
+}
+
+// DIR/masses.csv as name → kg (empty when there is no such file).
+std::map<std::string, double> read_masses(const std::string& dir) {
+  std::map<std::string, double> out;
+  const std::string path = dir + "/masses.csv";
+  if (!is_file(path)) return out;
+  std::ifstream in(path);
+  if (!in) fail(Status::kIo, "cannot read " + path);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0) continue;
+    const size_t comma = line.find(',');
+    char* end = nullptr;
+    const std::string value = comma == std::string::npos ? "" : line.substr(comma + 1);
+    const double kg = value.empty() ? -1 : std::strtod(value.c_str(), &end);
+    if (comma == 0 || comma == std::string::npos || !end || *end != '\0' || !(kg >= 0 && kg <= 1000))
+      fail(Status::kIo, path + ":" + std::to_string(line_no) +
+                            ": not \"name,mass_kg\" with a mass in [0, 1000] kg: \"" + line + "\"");
+    out[line.substr(0, comma)] = kg;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir) {
+  std::vector<std::string> names;
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) fail(Status::kIo, "cannot read folder " + dir);
+  while (dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n[0] != '.') names.push_back(n);
+  }
+  ::closedir(d);
+  std::sort(names.begin(), names.end());
+  std::vector<MeshFolderEntry> out;
+  for (const auto& n : names) {
+    MeshFolderEntry e;
+    e.path = ycb_scan(dir + "/" + n);
+    e.name = n;
+    if (e.path.empty() && is_file(dir + "/" + n)) {
+      const std::string ext = n.size() > 4 ? n.substr(n.size() - 4) : "";
+      if (ext == ".obj" || ext == ".ply" || ext == ".stl") e.path = dir + "/" + n, e.name = n.substr(0, n.size() - 4);
+    }
+    if (e.path.empty()) continue;
+    for (const auto& o : out)
+      if (o.name == e.name) fail(Status::kIo, "two meshes named \"" + e.name + "\" in " + dir + ": " + o.path + " and " + e.path);
+    e.stand_up = stands_up(e.name);
+    out.push_back(std::move(e));
+  }
+  if (out.empty())
+    fail(Status::kIo, "no meshes (NAME/textured.obj, NAME/google_16k/textured.obj, *.obj, *.ply, *.stl) in " + dir);
+  const std::map<std::string, double> masses = read_masses(dir);
+  for (auto& e : out) {
+    const auto m = masses.find(e.name);
+    if (m != masses.end()) e.mass = m->second;
+  }
+  return out;
+}
+
+const MeshFolderEntry& find_mesh(const std::vector<MeshFolderEntry>& folder, const std::string& name,
+                                 const std::string& dir) {
+  std::string available;
+  for (const auto& e : folder) {
+    if (e.name == name) return e;
+    available += (available.empty() ? "" : ", ") + e.name;
+  }
+  fail(Status::kInvalidArgument, "no mesh \"" + name + "\" in " + dir + "; there are: " + available);
+}
+
+std::shared_ptr<ObjectModel> load_mesh_entry(const MeshFolderEntry& entry) {
+  MeshLoadOptions o;
+  if (entry.stand_up) o.correction.matrix() << 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1;  // +90° about x
+  o.recenter = true;
+  return with_mass(make_mesh_object(entry.name, load_mesh(entry.path, o)), entry.mass);
+}
+
+}  // namespace grasp::sim
