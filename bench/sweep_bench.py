@@ -1,10 +1,13 @@
 #!/usr/bin/python3
-"""Wall time of one sweep run sequentially, on a process pool of 2, and on a Dask LocalCluster
-of 2 worker processes (grasp.sweep), with the results checked equal. Reports the speed-ups over
-sequential and the Dask path's cost per run against the plain process pool.
+"""Wall time of one sweep run sequentially, on a process pool of 2, and on Dask LocalClusters
+of 2 worker processes (grasp.sweep.local_cluster, with grasp.sweep.DASK_CONFIG; and one with
+Dask's default settings), with the results checked equal. Reports the speed-ups over
+sequential and each Dask path's cost per run against the plain process pool.
 
-usage: PYTHONPATH=build/python /usr/bin/python3 bench/sweep_bench.py [--runs N] [--repeat R]
-The medians of R repetitions of each are printed (bench/RESULTS.md quotes one such run).
+usage: PYTHONPATH=build/python /usr/bin/python3 bench/sweep_bench.py [--runs N] [--repeat R] [--views V]
+Every executor is warmed by one sweep first, and only one Dask cluster exists at a time; the
+medians of R repetitions are printed, the executors alternating within each repetition
+(bench/RESULTS.md quotes one such run).
 """
 import argparse
 import concurrent.futures
@@ -21,8 +24,9 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--runs", type=int, default=8)
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--views", type=int, default=12, help="views per object of each run (its size)")
     a = p.parse_args()
-    spec = {"base": {"objects": ["mug", "coffee_can", "drill"], "views": 12, "demo_stride": 3, "demo_scale": 0.1,
+    spec = {"base": {"objects": ["mug", "coffee_can", "drill"], "views": a.views, "demo_stride": 3, "demo_scale": 0.1,
                      "experiments": ["classification"]},
             "grid": {"seed": list(range(1, a.runs + 1))}}
 
@@ -32,26 +36,40 @@ def main():
             rows = sweep.run_sweep(spec, out, executor, progress=False)
             return time.perf_counter() - t0, rows["classification_accuracy"].tolist()
 
-    times = {"sequential": [], "process pool (2)": [], "dask LocalCluster (2)": []}
+    tuned, default = "dask, grasp.sweep settings", "dask, Dask's defaults"
+    clusters = {tuned: lambda: sweep.local_cluster(2),
+                default: lambda: distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                                          host="127.0.0.1", dashboard_address=None)}
+    times = {"sequential": [], "process pool (2)": [], tuned: [], default: []}
     reference = None
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c, \
-            distributed.Client(c) as client, concurrent.futures.ProcessPoolExecutor(2) as pool:
-        timed(pool)  # warm: the pool's processes import grasp once
-        client.run(lambda: __import__("grasp.sweep"))
+
+    def record(name, executor):
+        nonlocal reference
+        t, values = timed(executor)
+        if reference is None:
+            reference = values
+        assert values == reference, f"{name} gave other numbers"
+        times[name].append(t)
+
+    with concurrent.futures.ProcessPoolExecutor(2) as pool:
+        timed(pool)  # warm: the pool's processes import grasp and run once
         for _ in range(a.repeat):
-            for name, executor in (("sequential", None), ("process pool (2)", pool), ("dask LocalCluster (2)", client)):
-                t, values = timed(executor)
-                if reference is None:
-                    reference = values
-                assert values == reference, f"{name} gave other numbers"
-                times[name].append(t)
+            record("sequential", None)
+            record("process pool (2)", pool)
+            # One cluster at a time: an idle cluster's own work would slow the other's runs.
+            for name, make in clusters.items():
+                with make() as cluster, distributed.Client(cluster) as client:
+                    timed(client)  # warm, as the pool
+                    record(name, client)
     med = {k: statistics.median(v) for k, v in times.items()}
     seq = med["sequential"]
-    print(f"sweep of {a.runs} runs (3 objects x 12 views, leave-one-out), medians of {a.repeat}:")
+    print(f"sweep of {a.runs} runs (3 objects x {a.views} views, leave-one-out), {seq / a.runs:.2f} s per run "
+          f"sequentially; medians of {a.repeat}:")
     for name, t in med.items():
-        print(f"  {name:24s} {t:7.2f} s   {seq / t:5.2f}x sequential")
-    extra = (med["dask LocalCluster (2)"] - med["process pool (2)"]) / a.runs
-    print(f"  Dask's cost per run against the process pool: {extra * 1e3:+.1f} ms")
+        print(f"  {name:28s} {t:7.2f} s   {seq / t:5.2f}x sequential")
+    for name in (tuned, default):
+        extra = (med[name] - med["process pool (2)"]) / a.runs
+        print(f"  {name}: cost per run against the process pool: {extra * 1e3:+.1f} ms")
 
 
 if __name__ == "__main__":

@@ -388,7 +388,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
                   x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
                   standoff: Optional[float] = None, arm=None, progress: bool = True,
                   judge: Optional[str] = None, physics_hand: str = "parallel_jaw",
-                  physics_collision: str = "hull") -> GraspSuccessResult:
+                  physics_collision: str = "hull", noise=None) -> GraspSuccessResult:
     """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
     ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
     visible surface; execute the pose as an arm moving in until contact would
@@ -402,7 +402,8 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     (grasp.sim.HAVE_PHYSICS). ``physics_hand``: MuJoCo's hand, "parallel_jaw" (``hand``'s
     geometry, as the check) or "barrett" (the BH8-280's three fingers; ``grasp demo
     --physics-hand barrett``); ``physics_collision``: "hull" or "decomposed" (``grasp demo
-    --physics-collision``)."""
+    --physics-collision``). The frames are rendered by ``scene``'s camera (default
+    grasp.sim.Scene()'s) with ``noise`` (grasp.sim.NoiseParams; None: the default)."""
     from . import sim
     if judge is None:
         judge = "physics" if sim.HAVE_PHYSICS else "geometric"
@@ -423,7 +424,8 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     errors = _grasp_errors()
     for obj, k in jobs:
         theta = 2 * np.pi * k / rotations
-        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, sim.NoiseParams(), seed * 7919 + k, base)
+        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, noise if noise is not None else sim.NoiseParams(),
+                                                  seed * 7919 + k, base)
         rec = {"object": obj.name, "group": _group_of(obj), "theta": theta, "class": None, "ok": False}
         if physics is not None:
             rec["physics_ok"], rec["physics_reason"] = False, "not executed"

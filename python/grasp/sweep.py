@@ -27,6 +27,7 @@ Command line::
 """
 
 import copy
+import functools
 import hashlib
 import itertools
 import json
@@ -42,11 +43,22 @@ import numpy as np
 
 from . import _grasp
 
-#: The keys of a run and their defaults. objects: built-in simulator objects (grasp.sim
-#: builtin_names(); None: the six training objects). camera: a preset name (grasp.sim
-#: camera_preset), or {"preset": name, "height": metres above the table, "pitch": degrees
-#: down} for a camera looking along +x at the object's place (0.6, 0). views, demo_stride,
-#: demo_scale, noisy, seed: grasp.sim.generate_training_set's (seed also seeds the context).
+#: The keys of a run and their defaults.
+#: objects: built-in simulator objects (grasp.sim builtin_names(); None: the six training
+#: objects), or with mesh_dir, meshes of that folder (grasp.sim.mesh_folder; None: all of it).
+#: mesh_dir: a folder of meshes every worker can read at the same path (e.g. the repository's
+#: data/meshes/ycb); each worker process loads a mesh once, however many runs use it.
+#: camera: a preset name (grasp.sim camera_preset), or a mapping of: preset; like, a capture
+#: (an RGB-D folder or a file the camera_files driver reads) whose camera is measured
+#: (grasp.sim.camera_like; the preset then defaults to realsense_d435); height (metres above
+#: the table) with pitch (degrees down): the camera placed there looking along +x at the
+#: object's place (0.6, 0) on the table.
+#: noise: the stereo noise model of the simulated frames: a grasp.sim noise_preset name or a
+#: mapping of preset and NoiseParams fields (sigma_disparity, dropout, ...); None: the
+#: camera's, active_stereo for a realsense_d435 or a camera like an RGB-D capture,
+#: passive_stereo otherwise. noisy: false renders ideal frames (noise is then unused).
+#: views, demo_stride, demo_scale, seed: grasp.sim.generate_training_set's (seed also seeds
+#: the context and the experiments).
 #: svm: fields of TrainOptions.svm (degrees, cs, coef0s, folds, ...). experiments: any of
 #: "classification" (cross-validation accuracy, `folds` folds, 0: leave-one-out),
 #: "real_captures" (accuracy on the labelled captures of `captures`, default the repository's)
@@ -54,7 +66,9 @@ from . import _grasp
 #: objects, judged by `judge`).
 RUN_KEYS = {
     "objects": None,
+    "mesh_dir": None,
     "camera": "bumblebee2_head",
+    "noise": None,
     "views": 36,
     "demo_stride": 3,
     "demo_scale": 1.0,
@@ -68,7 +82,9 @@ RUN_KEYS = {
     "judge": "geometric",
 }
 EXPERIMENTS = ("classification", "real_captures", "grasp_success")
-CAMERA_KEYS = ("preset", "height", "pitch")
+CAMERA_KEYS = ("preset", "like", "height", "pitch")
+#: The keys whose fields a dotted key sets (camera.height, svm.cs, noise.sigma_disparity).
+NESTED_KEYS = ("camera", "noise", "svm")
 #: Where the simulated objects stand (generate_training_set's default position).
 OBJECT_PLACE = (0.6, 0.0)
 
@@ -103,22 +119,42 @@ def _check_run(run: dict, where: str) -> dict:
         need(isinstance(out[key], int) and not isinstance(out[key], bool) and out[key] >= low, key,
              f"an integer >= {low}")
 
+    if out["mesh_dir"] is not None:
+        need(isinstance(out["mesh_dir"], str) and Path(out["mesh_dir"]).is_dir(), "mesh_dir",
+             "a folder of meshes that every worker can read")
+        try:
+            known = sim.mesh_folder_names(out["mesh_dir"])
+        except Exception as e:
+            raise SweepError(f"{where}: 'mesh_dir': {e}") from None
+        what = f"a mesh of {out['mesh_dir']}"
+    else:
+        known = sim.builtin_names()
+        what = "a built-in object"
     if out["objects"] is not None:
         need(isinstance(out["objects"], list) and out["objects"] and all(isinstance(o, str) for o in out["objects"]),
              "objects", "a non-empty list of names")
-        known = sim.builtin_names()
         for o in out["objects"]:
             if o not in known:
-                raise SweepError(f"{where}: 'objects' names '{o}', not a built-in object (known: {', '.join(known)})")
+                raise SweepError(f"{where}: 'objects' names '{o}', not {what} (known: {', '.join(known)})")
+        if len(set(out["objects"])) != len(out["objects"]):
+            raise SweepError(f"{where}: 'objects' names an object twice")
     cam = out["camera"]
     if isinstance(cam, str):
         cam = {"preset": cam}
-    need(isinstance(cam, dict), "camera", "a preset name or {preset, height, pitch}")
+    need(isinstance(cam, dict), "camera", "a preset name or a mapping of preset, like, height, pitch")
     for k in cam:
         if k not in CAMERA_KEYS:
             raise SweepError(f"{where}: unknown key 'camera.{k}' (known: {', '.join('camera.' + c for c in CAMERA_KEYS)})")
+    if "like" in cam:
+        if not (isinstance(cam["like"], str) and Path(cam["like"]).exists()):
+            raise SweepError(f"{where}: 'camera.like' must be a capture that every worker can read (it is {cam['like']!r})")
+        try:
+            _capture(cam["like"])
+        except Exception as e:
+            raise SweepError(f"{where}: 'camera.like': {e}") from None
+    cam.setdefault("preset", "realsense_d435" if "like" in cam else RUN_KEYS["camera"])
     try:
-        sim.camera_preset(cam.get("preset", RUN_KEYS["camera"]))
+        sim.camera_preset(cam["preset"])
     except Exception as e:
         raise SweepError(f"{where}: 'camera.preset': {e}") from None
     if ("height" in cam) != ("pitch" in cam):
@@ -129,6 +165,19 @@ def _check_run(run: dict, where: str) -> dict:
             if not (isinstance(v, (int, float)) and not isinstance(v, bool) and low <= v <= high):
                 raise SweepError(f"{where}: 'camera.{k}' must be a number in [{low}, {high}] (it is {v!r})")
     out["camera"] = cam
+    noise = {} if out["noise"] is None else out["noise"]
+    if isinstance(noise, str):
+        noise = {"preset": noise}
+    need(isinstance(noise, dict), "noise", "a noise preset name or a mapping of preset and NoiseParams fields")
+    active = cam["preset"] == "realsense_d435" or ("like" in cam and Path(cam["like"]).is_dir())
+    noise.setdefault("preset", "active_stereo" if active else "passive_stereo")  # the camera's
+    try:
+        _noise(noise)
+    except KeyError as e:
+        raise SweepError(f"{where}: unknown key 'noise.{e.args[0]}'") from None
+    except Exception as e:
+        raise SweepError(f"{where}: 'noise': {e}") from None
+    out["noise"] = noise
     integer("views", 1)
     integer("demo_stride", 1)
     integer("seed", 0)
@@ -163,10 +212,12 @@ def _set_dotted(run: dict, key: str, value, where: str):
     if not field:
         run[key] = value
         return
-    if head != "camera" and head != "svm":
-        raise SweepError(f"{where}: '{key}': only camera.* and svm.* keys have fields")
-    if head == "camera" and isinstance(run.get("camera"), str):
-        run["camera"] = {"preset": run["camera"]}
+    if head not in NESTED_KEYS:
+        raise SweepError(f"{where}: '{key}': only {', '.join(k + '.*' for k in NESTED_KEYS)} keys have fields")
+    if head in ("camera", "noise") and isinstance(run.get(head), str):
+        run[head] = {"preset": run[head]}
+    if run.get(head) is None:
+        run.pop(head, None)
     run.setdefault(head, {})
     if not isinstance(run[head], dict):
         raise SweepError(f"{where}: '{key}' needs '{head}' to be a mapping")
@@ -198,9 +249,12 @@ def expand(sweep) -> List[dict]:
             raise SweepError(f"unknown key '{k}' in the sweep (known: base, grid, runs)")
     if "grid" in sweep and "runs" in sweep:
         raise SweepError("a sweep has a 'grid' or a list of 'runs', not both")
-    base = sweep.get("base") or {}
-    if not isinstance(base, dict):
+    given = sweep.get("base") or {}
+    if not isinstance(given, dict):
         raise SweepError("'base' must be a mapping of run keys")
+    base: dict = {}
+    for k, v in given.items():
+        _set_dotted(base, k, copy.deepcopy(v), "base")
     changes: List[dict] = [{}]
     if "grid" in sweep:
         grid = sweep["grid"]
@@ -237,9 +291,50 @@ def run_id(run: dict) -> str:
 # ---- one run --------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=None)
+def _capture(path: str):
+    """The frame of capture `path` (read once per process)."""
+    with _grasp.Camera.open("camera_files", {"path": path}) as cam:
+        return cam.capture()
+
+
+@functools.lru_cache(maxsize=None)
+def _mesh(mesh_dir: str, name: str):
+    """Mesh `name` of `mesh_dir` (loaded once per process: a worker keeps the meshes its runs use)."""
+    from . import sim
+    return sim.mesh_folder(mesh_dir, [name])[0]
+
+
+def _objects(config: dict):
+    from . import sim
+    if config["mesh_dir"] is not None:
+        names = config["objects"] or sim.mesh_folder_names(config["mesh_dir"])
+        return [_mesh(config["mesh_dir"], n) for n in names]
+    return [sim.builtin(n) for n in config["objects"]] if config["objects"] else sim.training_objects()
+
+
+def _noise(spec: dict):
+    """NoiseParams of a checked noise mapping; KeyError(field) for a field NoiseParams lacks."""
+    from . import sim
+    noise = sim.noise_preset(spec["preset"])
+    for k, v in spec.items():
+        if k == "preset":
+            continue
+        if k.startswith("_") or not hasattr(noise, k) or callable(getattr(noise, k)):
+            raise KeyError(k)
+        setattr(noise, k, v)
+    noise.validate()
+    return noise
+
+
 def _camera(spec: dict):
     from . import sim
-    cam = sim.camera_preset(spec.get("preset", RUN_KEYS["camera"]))
+    cam = sim.camera_preset(spec["preset"])
+    if "like" in spec:
+        preset = cam
+        cam = sim.camera_like(_capture(spec["like"]), position=np.array(OBJECT_PLACE), base=preset)
+        if "height" in spec:  # placed elsewhere: the preset's depth range, not the capture's
+            cam.min_depth, cam.max_depth = preset.min_depth, preset.max_depth
     if "height" in spec:
         h, pitch = float(spec["height"]), math.radians(float(spec["pitch"]))
         target = np.array([OBJECT_PLACE[0], OBJECT_PLACE[1], 0.0])
@@ -256,15 +351,18 @@ def run(config: dict) -> dict:
     from . import sim
     t0 = time.perf_counter()
     seed = config["seed"]
-    objects = [sim.builtin(n) for n in config["objects"]] if config["objects"] else sim.training_objects()
+    objects = _objects(config)
     dataset = _grasp.Dataset()
-    sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
-                              demo_scale=float(config["demo_scale"]), noisy=config["noisy"], seed=seed,
-                              camera=_camera(config["camera"]), position=np.array(OBJECT_PLACE), threads=1)
+    camera, noise = _camera(config["camera"]), _noise(config["noise"])
+    made = sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
+                                     demo_scale=float(config["demo_scale"]), noisy=config["noisy"], seed=seed,
+                                     camera=camera, position=np.array(OBJECT_PLACE), threads=1, noise=noise)
     options = _grasp.TrainOptions()
     for k, v in config["svm"].items():
         setattr(options.svm, k, v)
-    metrics: Dict[str, float] = {}
+    demonstrated = len(objects) * len(range(0, config["views"], config["demo_stride"]))
+    metrics: Dict[str, float] = {"views": made.views, "demonstrations": made.demonstrations,
+                                 "demonstrations_per_view": made.demonstrations / demonstrated}
     experiments = config["experiments"]
     if "classification" in experiments:
         cv = ev.cross_validation(dataset, options, _grasp.Context(seed=seed), folds=config["folds"], progress=False)
@@ -277,12 +375,18 @@ def run(config: dict) -> dict:
             metrics.update(real_captures_accuracy=float(r.accuracy), real_captures_correct=int(r.correct),
                            real_captures_judged=int(r.judged))
         if "grasp_success" in experiments:
+            scene = sim.Scene()
+            scene.camera = camera  # the frames of the robot's camera, as trained for
             g = ev.grasp_success(context, objects, rotations=config["rotations"], seed=seed, progress=False,
-                                 judge=config["judge"])
+                                 judge=config["judge"], scene=scene,
+                                 noise=noise)
             trials = len(g.trials)
             metrics["grasp_success"] = sum(t["ok"] for t in g.trials) / trials if trials else float("nan")
             for group, rate in g.rates.items():
                 metrics["grasp_success_" + group.replace(" ", "_")] = float(rate)
+            if g.physics_rates is not None:
+                metrics["grasp_success_physics"] = (sum(t["physics_ok"] for t in g.trials) / trials
+                                                    if trials else float("nan"))
     return {"id": run_id(config), "config": config, "metrics": metrics,
             "seconds": time.perf_counter() - t0, "host": f"{socket.gethostname()}:{os.getpid()}"}
 
@@ -321,6 +425,61 @@ def table(records: Iterable[dict]):
     except ImportError:
         return rows
     return pandas.DataFrame(rows)
+
+
+#: Dask settings for sweeps. A run is one CPU-bound task of seconds to minutes on a worker of
+#: one thread per core, so:
+#: - malloc: Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which fixes glibc's
+#:   mmap threshold at 128 KiB, so every frame-sized buffer a run allocates is a fresh mmap,
+#:   page-faulted in and unmapped again. Measured on this project's 2-core machine, one run of
+#:   3 objects × 36 views, twice each: 0.35–0.45 s system time with glibc's defaults, 0.83–1.00
+#:   s with Dask's setting, 0.38–0.44 s with these two (a 128 MiB trim and a 32 MiB mmap
+#:   threshold: big buffers are reused, memory still returned beyond 128 MiB free).
+#: - Dask's own periodic work is slowed: the worker's statistical profiler (a stack sample
+#:   every 10 ms, off), the event-loop tick (20 ms), the system monitor (500 ms) and the memory
+#:   monitor (100 ms; it still pauses or restarts a worker within a second). An idle
+#:   LocalCluster of 2 workers used 15 % of one core with Dask's defaults, 3 % with these.
+#: local_cluster() uses them; for dask-scheduler and dask-worker on other machines,
+#: ``python -m grasp.sweep --dask-config`` prints them as a Dask YAML configuration file.
+#: bench/sweep_bench.py measures the speed-up with and without them.
+DASK_CONFIG = {
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 << 20,
+    "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 32 << 20,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "200ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
+def _nested_dask_config() -> dict:
+    nested: dict = {}
+    for dotted, value in DASK_CONFIG.items():
+        node = nested
+        *path, last = dotted.split(".")
+        for part in path:
+            node = node.setdefault(part, {})
+        node[last] = value
+    return nested
+
+
+def dask_config_yaml() -> str:
+    """DASK_CONFIG as a Dask configuration file (e.g. ~/.config/dask/grasp.yaml)."""
+    import yaml
+    return yaml.safe_dump(_nested_dask_config(), sort_keys=True)
+
+
+def local_cluster(n_workers: int):
+    """A Dask LocalCluster for sweeps: `n_workers` worker processes of one thread each, on
+    127.0.0.1 only, no dashboard, with DASK_CONFIG. Use it as a context manager, with
+    ``distributed.Client(cluster)``."""
+    import dask
+    import distributed
+    with dask.config.set(DASK_CONFIG):  # the scheduler's, in this process
+        # The nannies' own (deep) copy of the whole configuration: a worker they start again
+        # after a crash gets it too, not the defaults this process returns to.
+        return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                        dashboard_address=None, config=copy.deepcopy(dask.config.config))
 
 
 def _is_dask_client(executor) -> bool:
@@ -408,14 +567,27 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
 
 def main(argv=None) -> int:
     import argparse
-    p = argparse.ArgumentParser(prog="python -m grasp.sweep", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="python -m grasp.sweep", description=__doc__.split("\n\n")[0],
+                                epilog="python -m grasp.sweep --dask-config prints the Dask settings for sweeps "
+                                       "(DASK_CONFIG) as a YAML file, for ~/.config/dask/ on the machines of "
+                                       "dask-scheduler and dask-worker.")
+    if argv is None:
+        argv = sys.argv[1:]
+    if list(argv) == ["--dask-config"]:
+        sys.stdout.write(dask_config_yaml())
+        return 0
     p.add_argument("sweep", help="the sweep: a YAML or JSON file")
     p.add_argument("--out", required=True, help="results folder (runs/*.json, results.jsonl); reused to resume")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--scheduler", help="a Dask scheduler's address, e.g. tcp://host:8786")
     where.add_argument("--local", type=int, metavar="N", help="a local Dask cluster of N worker processes")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--plot", nargs="+", metavar=("FILE", "METRIC"),
+                   help="at the end, draw FILE (PNG, SVG, PDF) with grasp.plot.sweep: FILE METRIC X [HUE], "
+                        "e.g. camera.png real_captures_accuracy camera.height camera.pitch")
     a = p.parse_args(argv)
+    if a.plot is not None and len(a.plot) not in (3, 4):
+        p.error("--plot takes FILE METRIC X [HUE]")
     try:
         expand(a.sweep)  # a bad sweep is refused before any cluster starts
     except (SweepError, OSError, ValueError) as e:
@@ -427,8 +599,7 @@ def main(argv=None) -> int:
         if a.scheduler or a.local:
             import distributed
             if a.local:
-                cluster = distributed.LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                                   dashboard_address=None)
+                cluster = local_cluster(a.local)
                 client = distributed.Client(cluster)
             else:
                 client = distributed.Client(a.scheduler)
@@ -448,6 +619,17 @@ def main(argv=None) -> int:
         values = [r["metrics"][m] for r in records if not math.isnan(r["metrics"].get(m, math.nan))]
         if values:
             print(f"  {m}: mean {np.mean(values):.4g}, min {min(values):.4g}, max {max(values):.4g}")
+    if a.plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        from . import plot
+        try:
+            fig = plot.sweep(table(records), *a.plot[1:])
+        except KeyError as e:
+            print(f"grasp.sweep: --plot: {e.args[0]}", file=sys.stderr)
+            return 2
+        fig.savefig(a.plot[0], dpi=110, bbox_inches="tight")
+        print(f"plot in {a.plot[0]}")
     return 0
 
 

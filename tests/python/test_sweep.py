@@ -15,6 +15,9 @@ import grasp.sweep as sweep
 distributed = pytest.importorskip("distributed")
 pytestmark = pytest.mark.skipif(not grasp.HAVE_SIM, reason="grasp was built without the simulator")
 
+YCB = grasp.datasets.data_dir() / "meshes" / "ycb"
+CAPTURES = grasp.datasets.data_dir() / "captures" / "realsense_tabletop"
+
 # Four small runs: two seeds × two camera heights.
 SMALL = {"base": {"objects": ["mug", "coffee_can", "drill"], "views": 6, "demo_stride": 3, "demo_scale": 0.1,
                   "camera": {"preset": "bumblebee2_head", "pitch": 45}, "experiments": ["classification"]},
@@ -33,8 +36,7 @@ def sequential(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as c, distributed.Client(c) as client:
+    with sweep.local_cluster(2) as c, distributed.Client(c) as client:
         yield c, client
 
 
@@ -50,6 +52,14 @@ def cluster():
     ({"grid": {"seed": [1, 1]}}, "run 2 repeats an earlier run"),
     ({"base": {}, "grd": {}}, "unknown key 'grd' in the sweep"),
     ({"base": {"experiments": ["real_captures"], "captures": "/nonexistent"}}, "'captures' must be a folder"),
+    ({"base": {"mesh_dir": "/nonexistent"}}, "'mesh_dir' must be a folder of meshes"),
+    ({"base": {"mesh_dir": str(YCB), "objects": ["025_mug", "mug"]}}, "'objects' names 'mug', not a mesh of"),
+    ({"base": {"objects": ["mug", "mug"]}}, "'objects' names an object twice"),
+    ({"base": {"camera": {"like": "/nonexistent"}}}, "'camera.like' must be a capture"),
+    ({"base": {"noise": "sunny"}}, "'noise': "),
+    ({"grid": {"noise.sigma": [0.1]}}, "unknown key 'noise.sigma'"),
+    ({"grid": {"noise.dropout": [2.0]}}, "'noise': "),
+    ({"grid": {"objects.mug": [1]}}, "only camera.*, noise.*, svm.* keys have fields"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
     with pytest.raises(sweep.SweepError) as e:
@@ -115,3 +125,59 @@ def test_plot_of_a_metric_against_swept_parameters(sequential):
     assert len(fig.axes[0].lines) == 2 and len(plot.to_png(fig)) > 1000
     with pytest.raises(KeyError, match="no column 'camera.pitchh'"):
         plot.sweep(seq, "classification_accuracy", "camera.pitchh")
+
+
+def test_mesh_objects_a_camera_like_a_capture_and_a_noise_model_are_what_a_run_simulates():
+    """A run with YCB meshes, a camera like a RealSense capture and a noise field set simulates
+    with them: the defaults it resolves are in its configuration, its numbers are those of the
+    same simulation written out by hand, and each worker loads a mesh once."""
+    import grasp.eval
+    import grasp.sim as sim
+    spec = {"base": {"mesh_dir": str(YCB), "objects": ["025_mug", "004_sugar_box"], "views": 4, "demo_scale": 0.05,
+                     "camera": {"like": str(CAPTURES / "blue_mug")}, "noise.sigma_disparity": 0.3,
+                     "experiments": ["classification"], "folds": 2}}
+    config, = sweep.expand(spec)
+    assert config["camera"]["preset"] == "realsense_d435"
+    assert config["noise"] == {"preset": "active_stereo", "sigma_disparity": 0.3}
+    record = sweep.run(config)
+    noise = sim.noise_preset("active_stereo")
+    noise.sigma_disparity = 0.3
+    with grasp.Camera.open("camera_files", {"path": str(CAPTURES / "blue_mug")}) as cam:
+        camera = sim.camera_like(cam.capture(), base=sim.camera_preset("realsense_d435"))
+    ds = grasp.Dataset()
+    sim.generate_training_set(ds, sim.mesh_folder(str(YCB), ["025_mug", "004_sugar_box"]), views=4, demo_scale=0.05,
+                              camera=camera, noise=noise, seed=1, threads=1)
+    cv = grasp.eval.cross_validation(ds, grasp.TrainOptions(), grasp.Context(seed=1), folds=2, progress=False)
+    assert record["metrics"]["classification_accuracy"] == cv.accuracy
+    assert ds.camera.fx == camera.fx and abs(camera.fx - 616.28) < 0.1  # the capture's, not the preset's 615
+    # Another noise gives other frames (the key is used, not only recorded).
+    other = sweep.expand({"base": dict(spec["base"], **{"noise.sigma_disparity": 0.0, "noisy": True})})[0]
+    assert sweep.run_id(other) != sweep.run_id(config)
+    # A mesh is loaded once per process.
+    sweep._mesh.cache_clear()
+    sweep.run(config)
+    sweep.run(config)
+    assert sweep._mesh.cache_info().misses == 2 and sweep._mesh.cache_info().hits == 2
+
+
+def test_the_dask_settings_reach_the_workers_and_a_configuration_file(cluster, tmp_path):
+    """local_cluster's workers run with DASK_CONFIG; --dask-config prints a file Dask reads the
+    same settings from (as dask-worker on another machine would)."""
+    import subprocess
+    import sys
+    _, client = cluster
+    import dask
+    keys = list(sweep.DASK_CONFIG)
+    seen = client.run(lambda: {k: dask.config.get(k) for k in keys})
+    assert len(seen) == 2 and all(v == sweep.DASK_CONFIG for v in seen.values())
+    # glibc reads its settings from the environment the nanny gives the worker process.
+    env = client.run(lambda: {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_")})
+    assert all(v == {"MALLOC_TRIM_THRESHOLD_": str(128 << 20), "MALLOC_MMAP_THRESHOLD_": str(32 << 20)}
+               for v in env.values())
+    printed = subprocess.run([sys.executable, "-m", "grasp.sweep", "--dask-config"], capture_output=True, text=True,
+                             check=True, env=dict(os.environ)).stdout
+    (tmp_path / "grasp.yaml").write_text(printed)
+    code = ("import dask, distributed, json; print(json.dumps({k: dask.config.get(k) for k in %r}))" % keys)
+    got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env=dict(os.environ, DASK_CONFIG=str(tmp_path))).stdout
+    assert json.loads(got) == sweep.DASK_CONFIG
