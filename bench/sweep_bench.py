@@ -39,7 +39,8 @@ def main():
     tuned, default = "dask, grasp.sweep settings", "dask, Dask's defaults"
     clusters = {tuned: lambda: sweep.local_cluster(2),
                 default: lambda: distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                                          host="127.0.0.1", dashboard_address=None)}
+                                                          host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                                                          worker_dashboard_address="127.0.0.1:0")}
     times = {"sequential": [], "process pool (2)": [], tuned: [], default: []}
     reference = None
 

@@ -132,36 +132,43 @@ def reliability(result, ax=None, label: Optional[str] = None) -> Figure:
     return fig
 
 
-def sweep(table, metric: str, x: str, hue: Optional[str] = None, ax=None, title: Optional[str] = None) -> Figure:
+def sweep(table, metric, x: str, hue: Optional[str] = None, ax=None, title: Optional[str] = None,
+          logx: bool = False) -> Figure:
     """A metric of a sweep (grasp.sweep.run_sweep's table: a DataFrame or a list of dicts)
     against one swept parameter ``x``, one line per value of a second one ``hue``: the mean
-    over the runs that share the point (e.g. seeds), and their range as a band."""
+    over the runs that share the point (e.g. seeds), and their range as a band. ``metric``:
+    a column, or several (a list or "a,b"), one line each. ``logx``: a logarithmic x axis."""
+    metrics = metric.split(",") if isinstance(metric, str) else list(metric)
     rows = table.to_dict("records") if hasattr(table, "to_dict") else list(table)
-    for key in [metric, x] + ([hue] if hue else []):
+    for key in metrics + [x] + ([hue] if hue else []):
         if not rows or key not in rows[0]:
             known = ", ".join(rows[0]) if rows else "none: the table is empty"
             raise KeyError(f"the sweep's table has no column '{key}' (columns: {known})")
     fig, ax = _axes(ax, (5.0, 3.4))
     groups = sorted({r[hue] for r in rows}, key=str) if hue else [None]
-    for g in groups:
-        points = {}
-        for r in rows:
-            if (hue is None or r[hue] == g) and r[metric] is not None and not (
-                    isinstance(r[metric], float) and math.isnan(r[metric])):
-                points.setdefault(r[x], []).append(float(r[metric]))
-        xs = sorted(points)
-        if not xs:
-            continue
-        mean = [np.mean(points[v]) for v in xs]
-        ax.plot(xs, mean, marker="o", label=None if hue is None else f"{hue} = {g}")
-        if any(len(points[v]) > 1 for v in xs):
-            ax.fill_between(xs, [min(points[v]) for v in xs], [max(points[v]) for v in xs], alpha=0.2)
+    for m in metrics:
+        for g in groups:
+            points = {}
+            for r in rows:
+                if (hue is None or r[hue] == g) and r[m] is not None and not (
+                        isinstance(r[m], float) and math.isnan(r[m])):
+                    points.setdefault(r[x], []).append(float(r[m]))
+            xs = sorted(points)
+            if not xs:
+                continue
+            parts = ([m.replace("_", " ")] if len(metrics) > 1 else []) + ([f"{hue} = {g}"] if hue else [])
+            mean = [np.mean(points[v]) for v in xs]
+            ax.plot(xs, mean, marker="o", label=", ".join(parts) or None)
+            if any(len(points[v]) > 1 for v in xs):
+                ax.fill_between(xs, [min(points[v]) for v in xs], [max(points[v]) for v in xs], alpha=0.2)
+    if logx:
+        ax.set_xscale("log")
     ax.set_xlabel(x)
-    ax.set_ylabel(metric.replace("_", " "))
-    if hue:
+    ax.set_ylabel(metrics[0].replace("_", " ") if len(metrics) == 1 else "")
+    if hue or len(metrics) > 1:
         ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    ax.set_title(title or f"{metric.replace('_', ' ')} against {x}")
+    ax.set_title(title or f"{' and '.join(m.replace('_', ' ') for m in metrics)} against {x}")
     return fig
 
 

@@ -470,16 +470,19 @@ def dask_config_yaml() -> str:
 
 
 def local_cluster(n_workers: int):
-    """A Dask LocalCluster for sweeps: `n_workers` worker processes of one thread each, on
-    127.0.0.1 only, no dashboard, with DASK_CONFIG. Use it as a context manager, with
-    ``distributed.Client(cluster)``."""
+    """A Dask LocalCluster for sweeps: `n_workers` worker processes of one thread each, with
+    DASK_CONFIG, every server of it (scheduler, nannies, workers and their HTTP endpoints) on
+    127.0.0.1 at a free port. Use it as a context manager, with ``distributed.Client(cluster)``."""
     import dask
     import distributed
     with dask.config.set(DASK_CONFIG):  # the scheduler's, in this process
         # The nannies' own (deep) copy of the whole configuration: a worker they start again
         # after a crash gets it too, not the defaults this process returns to.
+        # dashboard_address=None would still serve HTTP on every interface at :8787 (Dask
+        # 2022.12), the workers' on every interface too: both are pinned to loopback.
         return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                        dashboard_address=None, config=copy.deepcopy(dask.config.config))
+                                        dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
+                                        config=copy.deepcopy(dask.config.config))
 
 
 def _is_dask_client(executor) -> bool:
@@ -487,14 +490,17 @@ def _is_dask_client(executor) -> bool:
 
 
 def run_sweep(sweep, out, executor=None, progress: bool = True,
-              on_result: Optional[Callable[[dict], None]] = None, retries: int = 3):
+              on_result: Optional[Callable[[dict], None]] = None):
     """Runs every run of `sweep` (a dict or a file, see :func:`expand`) not already in `out`.
 
     executor: None (one after the other, here), a concurrent.futures.Executor (e.g. a
     ProcessPoolExecutor), or a dask.distributed.Client: each run is one task, and a task whose
-    worker dies is run again on another (up to `retries` times). on_result(record) is called
-    for each run as it is written. Returns the table of all the sweep's runs (:func:`table`);
-    raises SweepError naming the runs that failed, after writing every one that finished."""
+    worker dies is run again on another by the scheduler (up to its
+    ``distributed.scheduler.allowed-failures``, 3 by default); a run that raises is not run
+    again. on_result(record) is called for each run as it is written. Returns the table of all
+    the sweep's runs (:func:`table`). When runs raised, every one that finished is written,
+    the ones that raised are listed in ``OUT/failures.jsonl`` ({"id", "config", "error"}; they
+    are computed again when the sweep is run again), and SweepError names them."""
     runs = expand(sweep)
     out = Path(out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
@@ -521,8 +527,11 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
         if on_result:
             on_result(record)
 
+    failed_records: List[dict] = []
+
     def failed(config, error):
         failures.append(f"{run_id(config)} ({error})")
+        failed_records.append({"id": run_id(config), "config": config, "error": f"{type(error).__name__}: {error}"})
         if bar:
             bar.update(1)
 
@@ -538,7 +547,7 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
         else:
             if _is_dask_client(executor):
                 import distributed
-                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False, retries=retries): c
+                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False): c
                            for c in pending}
                 completed = distributed.as_completed(futures)
             else:
@@ -557,6 +566,7 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
             bar.close()
         ordered = [done[run_id(c)] for c in runs if run_id(c) in done]
         _write_atomically(out / "results.jsonl", "".join(json.dumps(r, allow_nan=True) + "\n" for r in ordered))
+        _write_atomically(out / "failures.jsonl", "".join(json.dumps(r) + "\n" for r in failed_records))
     if failures:
         raise SweepError(f"{len(failures)} of {len(runs)} runs failed: " + "; ".join(failures))
     return table(ordered)
@@ -584,7 +594,9 @@ def main(argv=None) -> int:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--plot", nargs="+", metavar=("FILE", "METRIC"),
                    help="at the end, draw FILE (PNG, SVG, PDF) with grasp.plot.sweep: FILE METRIC X [HUE], "
-                        "e.g. camera.png real_captures_accuracy camera.height camera.pitch")
+                        "e.g. camera.png real_captures_accuracy camera.height camera.pitch (METRIC: one "
+                        "column or several, comma-separated)")
+    p.add_argument("--plot-logx", action="store_true", help="--plot with a logarithmic x axis")
     a = p.parse_args(argv)
     if a.plot is not None and len(a.plot) not in (3, 4):
         p.error("--plot takes FILE METRIC X [HUE]")
@@ -604,9 +616,10 @@ def main(argv=None) -> int:
             else:
                 client = distributed.Client(a.scheduler)
         run_sweep(a.sweep, a.out, client, progress=not a.no_progress)
-    except SweepError as e:
+        status = 0
+    except SweepError as e:  # the finished runs are written: summarised and drawn below
         print(f"grasp.sweep: {e}", file=sys.stderr)
-        return 1
+        status = 1
     finally:
         if client:
             client.close()
@@ -624,13 +637,13 @@ def main(argv=None) -> int:
         matplotlib.use("Agg")
         from . import plot
         try:
-            fig = plot.sweep(table(records), *a.plot[1:])
+            fig = plot.sweep(table(records), *a.plot[1:], logx=a.plot_logx)
         except KeyError as e:
             print(f"grasp.sweep: --plot: {e.args[0]}", file=sys.stderr)
             return 2
         fig.savefig(a.plot[0], dpi=110, bbox_inches="tight")
         print(f"plot in {a.plot[0]}")
-    return 0
+    return status
 
 
 if __name__ == "__main__":

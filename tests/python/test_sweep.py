@@ -125,6 +125,31 @@ def test_plot_of_a_metric_against_swept_parameters(sequential):
     assert len(fig.axes[0].lines) == 2 and len(plot.to_png(fig)) > 1000
     with pytest.raises(KeyError, match="no column 'camera.pitchh'"):
         plot.sweep(seq, "classification_accuracy", "camera.pitchh")
+    two = plot.sweep(seq, "classification_accuracy,seconds", "camera.height", logx=True)
+    assert len(two.axes[0].lines) == 2 and two.axes[0].get_xscale() == "log"
+    assert [t.get_text() for t in two.axes[0].get_legend().get_texts()] == ["classification accuracy", "seconds"]
+
+
+def test_the_command_line_refuses_a_bad_sweep_and_draws_a_finished_one(sequential, tmp_path):
+    import subprocess
+    import sys
+    out, _ = sequential
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"base": {"veiws": 3}}))
+    r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(bad), "--out", str(tmp_path / "o"), "--local", "2"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "unknown key 'veiws'" in r.stderr and not (tmp_path / "o").exists()
+    good = tmp_path / "small.json"
+    good.write_text(json.dumps(SMALL))
+    png = tmp_path / "acc.png"
+    r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(out), "--no-progress",
+                        "--plot", str(png), "classification_accuracy", "camera.height", "seed"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "4 runs in" in r.stdout and png.stat().st_size > 1000  # resumed: nothing recomputed, then drawn
+    r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(out), "--no-progress",
+                        "--plot", str(png), "accuracy", "camera.height"], capture_output=True, text=True)
+    assert r.returncode == 2 and "no column 'accuracy'" in r.stderr
 
 
 def test_mesh_objects_a_camera_like_a_capture_and_a_noise_model_are_what_a_run_simulates():
@@ -181,3 +206,37 @@ def test_the_dask_settings_reach_the_workers_and_a_configuration_file(cluster, t
     got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env=dict(os.environ, DASK_CONFIG=str(tmp_path))).stdout
     assert json.loads(got) == sweep.DASK_CONFIG
+
+
+def test_a_run_that_raises_is_reported_once_and_the_others_finish(cluster, tmp_path):
+    """A camera 5 cm above the table sees no table: that run raises; on Dask it is not run again
+    (only a lost worker's task is), the other runs finish and are written, and the failure is
+    in failures.jsonl with its configuration and error."""
+    _, client = cluster
+    spec = {"base": {"objects": ["box"], "views": 4, "demo_scale": 0.02, "camera": {"pitch": 45},
+                     "experiments": ["classification"], "folds": 2},
+            "grid": {"camera.height": [0.05, 0.7]}}
+    seen = []
+    with pytest.raises(sweep.SweepError, match=r"1 of 2 runs failed: .*no support plane"):
+        sweep.run_sweep(spec, tmp_path / "out", client, progress=False, on_result=seen.append)
+    assert [r["config"]["camera"]["height"] for r in seen] == [0.7]
+    failures = [json.loads(line) for line in (tmp_path / "out" / "failures.jsonl").read_text().splitlines()]
+    assert len(failures) == 1 and failures[0]["config"]["camera"]["height"] == 0.05
+    assert failures[0]["error"].startswith("NoObjectError: ")
+    results = (tmp_path / "out" / "results.jsonl").read_text().splitlines()
+    assert len(results) == 1
+    # Dask ran the failing task once: one execution on a worker, one error at the scheduler.
+    story = [t[:4] for t in client.story(f"grasp-run-{failures[0]['id']}")]
+    assert sum(t[3] == "executing" for t in story) == 1, story
+    assert sum(t[0] == "scheduler" and t[3] == "erred" for t in story) == 1, story
+
+
+def test_the_local_cluster_listens_on_loopback_only(cluster):
+    """Scheduler, nannies, workers and their HTTP endpoints: every listening socket of the
+    cluster's processes is on 127.0.0.1."""
+    import psutil
+    me = psutil.Process()
+    listening = [(p.pid, c.laddr) for p in [me] + me.children(recursive=True)
+                 for c in p.connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+    assert len(listening) >= 5, listening  # scheduler + HTTP, 2 workers + HTTP, nannies
+    assert all(addr.ip == "127.0.0.1" for _, addr in listening), listening
