@@ -388,7 +388,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
                   x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
                   standoff: Optional[float] = None, arm=None, progress: bool = True,
                   judge: Optional[str] = None, physics_hand: str = "parallel_jaw",
-                  physics_collision: str = "hull", noise=None) -> GraspSuccessResult:
+                  physics_collision: str = "hull", noise=None, fit_check: bool = False) -> GraspSuccessResult:
     """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
     ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
     visible surface; execute the pose as an arm moving in until contact would
@@ -403,7 +403,9 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     geometry, as the check) or "barrett" (the BH8-280's three fingers; ``grasp demo
     --physics-hand barrett``); ``physics_collision``: "hull" or "decomposed" (``grasp demo
     --physics-collision``). The frames are rendered by ``scene``'s camera (default
-    grasp.sim.Scene()'s) with ``noise`` (grasp.sim.NoiseParams; None: the default)."""
+    grasp.sim.Scene()'s) with ``noise`` (grasp.sim.NoiseParams; None: the default).
+    ``fit_check``: orient with layer 3's fit check for ``hand`` (a grasp.HandFit of its
+    geometry and friction), as ``grasp demo`` does unless --no-fit-check."""
     from . import sim
     if judge is None:
         judge = "physics" if sim.HAVE_PHYSICS else "geometric"
@@ -415,6 +417,11 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     physics = (sim.PhysicsJudge(hand=hand, hand_model=physics_hand, collision=physics_collision)
                if judge == "physics" else None)
     standoff = sim.EXECUTE_STANDOFF if standoff is None else standoff
+    fit = None
+    if fit_check:  # the hand the grasps are checked with
+        fit = _grasp.HandFit()
+        for k in ("max_aperture", "finger_length", "finger_width", "palm_width", "friction"):
+            setattr(fit, k, getattr(hand, k))
     base = scene if scene is not None else sim.Scene()
     jobs = [(o, k) for o in objects for k in range(rotations)]
     if progress:
@@ -432,8 +439,10 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         try:
             if p_g is None:
                 raise errors.NoObjectError("the object is not visible")
-            r = context.orient(_grasp.Frame(xyz), p_g, arm=arm)
+            r = context.orient(_grasp.Frame(xyz), p_g, arm=arm, hand=fit)
             rec["class"] = r.class_name
+            if fit is not None:
+                rec["fits"] = bool(r.fits)
             if arm is not None and not r.reachable:
                 reason = "unreachable"
             else:

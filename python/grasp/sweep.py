@@ -63,7 +63,8 @@ from . import _grasp
 #: "classification" (cross-validation accuracy, `folds` folds, 0: leave-one-out),
 #: "real_captures" (accuracy on the labelled captures of `captures`, default the repository's)
 #: and "grasp_success" (grasp.eval.grasp_success over `rotations` rotations of the trained
-#: objects, judged by `judge`).
+#: objects, judged by `judge`: "geometric", the grasp check, or "physics", MuJoCo too; with
+#: `fit_check`, layer 3's fit check for the simulated hand, as `grasp demo` does).
 RUN_KEYS = {
     "objects": None,
     "mesh_dir": None,
@@ -80,6 +81,7 @@ RUN_KEYS = {
     "captures": None,
     "rotations": 10,
     "judge": "geometric",
+    "fit_check": True,
 }
 EXPERIMENTS = ("classification", "real_captures", "grasp_success")
 CAMERA_KEYS = ("preset", "like", "height", "pitch")
@@ -199,6 +201,9 @@ def _check_run(run: dict, where: str) -> dict:
         if e not in EXPERIMENTS:
             raise SweepError(f"{where}: 'experiments' names '{e}' (known: {', '.join(EXPERIMENTS)})")
     need(out["judge"] in ("geometric", "physics"), "judge", '"geometric" or "physics"')
+    need(isinstance(out["fit_check"], bool), "fit_check", "true or false")
+    if out["judge"] == "physics" and not getattr(sim, "HAVE_PHYSICS", False):
+        raise SweepError(f"{where}: 'judge' is \"physics\" but grasp was built without MuJoCo")
     if "real_captures" in out["experiments"]:
         if out["captures"] is None:
             out["captures"] = _default_captures()
@@ -378,8 +383,7 @@ def run(config: dict) -> dict:
             scene = sim.Scene()
             scene.camera = camera  # the frames of the robot's camera, as trained for
             g = ev.grasp_success(context, objects, rotations=config["rotations"], seed=seed, progress=False,
-                                 judge=config["judge"], scene=scene,
-                                 noise=noise)
+                                 judge=config["judge"], scene=scene, noise=noise, fit_check=config["fit_check"])
             trials = len(g.trials)
             metrics["grasp_success"] = sum(t["ok"] for t in g.trials) / trials if trials else float("nan")
             for group, rate in g.rates.items():

@@ -60,6 +60,7 @@ def cluster():
     ({"grid": {"noise.sigma": [0.1]}}, "unknown key 'noise.sigma'"),
     ({"grid": {"noise.dropout": [2.0]}}, "'noise': "),
     ({"grid": {"objects.mug": [1]}}, "only camera.*, noise.*, svm.* keys have fields"),
+    ({"base": {"fit_check": "yes"}}, "'fit_check' must be true or false"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
     with pytest.raises(sweep.SweepError) as e:
