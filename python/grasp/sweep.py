@@ -121,9 +121,12 @@ def _check_run(run: dict, where: str) -> dict:
         need(isinstance(out[key], int) and not isinstance(out[key], bool) and out[key] >= low, key,
              f"an integer >= {low}")
 
+    # Paths are made absolute here, where the sweep is read: a worker elsewhere has another
+    # working directory, and a run's id should not depend on where the sweep was started.
     if out["mesh_dir"] is not None:
         need(isinstance(out["mesh_dir"], str) and Path(out["mesh_dir"]).is_dir(), "mesh_dir",
              "a folder of meshes that every worker can read")
+        out["mesh_dir"] = str(Path(out["mesh_dir"]).resolve())
         try:
             known = sim.mesh_folder_names(out["mesh_dir"])
         except Exception as e:
@@ -150,6 +153,7 @@ def _check_run(run: dict, where: str) -> dict:
     if "like" in cam:
         if not (isinstance(cam["like"], str) and Path(cam["like"]).exists()):
             raise SweepError(f"{where}: 'camera.like' must be a capture that every worker can read (it is {cam['like']!r})")
+        cam["like"] = str(Path(cam["like"]).resolve())
         try:
             _capture(cam["like"])
         except Exception as e:
@@ -209,6 +213,7 @@ def _check_run(run: dict, where: str) -> dict:
             out["captures"] = _default_captures()
         need(isinstance(out["captures"], str) and Path(out["captures"]).is_dir(), "captures",
              "a folder of labelled captures that every worker can read")
+        out["captures"] = str(Path(out["captures"]).resolve())
     return out
 
 

@@ -164,6 +164,14 @@ def test_mesh_objects_a_camera_like_a_capture_and_a_noise_model_are_what_a_run_s
                      "experiments": ["classification"], "folds": 2}}
     config, = sweep.expand(spec)
     assert config["camera"]["preset"] == "realsense_d435"
+    # Relative paths are resolved where the sweep is read (a worker's working directory differs).
+    here = os.getcwd()
+    try:
+        os.chdir(YCB.parent)
+        relative, = sweep.expand({"base": dict(spec["base"], mesh_dir="ycb")})
+    finally:
+        os.chdir(here)
+    assert relative == config and sweep.run_id(relative) == sweep.run_id(config)
     assert config["noise"] == {"preset": "active_stereo", "sigma_disparity": 0.3}
     record = sweep.run(config)
     noise = sim.noise_preset("active_stereo")
