@@ -59,7 +59,9 @@ from . import _grasp
 #: passive_stereo otherwise. noisy: false renders ideal frames (noise is then unused).
 #: views, demo_stride, demo_scale, seed: grasp.sim.generate_training_set's (seed also seeds
 #: the context and the experiments).
-#: svm: fields of TrainOptions.svm (degrees, cs, coef0s, folds, ...). experiments: any of
+#: svm: fields of TrainOptions.svm (degrees, cs, coef0s, folds, ...); preprocess: fields of
+#: TrainOptions.preprocess (the model keeps them for orienting too); grid_size: the grid
+#: feature's cells per side (the paper's 50). experiments: any of
 #: "classification" (cross-validation accuracy, `folds` folds, 0: leave-one-out),
 #: "real_captures" (accuracy on the labelled captures of `captures`, default the repository's)
 #: and "grasp_success" (grasp.eval.grasp_success over `rotations` rotations of the trained
@@ -76,6 +78,8 @@ RUN_KEYS = {
     "noisy": True,
     "seed": 1,
     "svm": {},
+    "preprocess": {},
+    "grid_size": 50,
     "experiments": ["classification"],
     "folds": 0,
     "captures": None,
@@ -86,7 +90,7 @@ RUN_KEYS = {
 EXPERIMENTS = ("classification", "real_captures", "grasp_success")
 CAMERA_KEYS = ("preset", "like", "height", "pitch")
 #: The keys whose fields a dotted key sets (camera.height, svm.cs, noise.sigma_disparity).
-NESTED_KEYS = ("camera", "noise", "svm")
+NESTED_KEYS = ("camera", "noise", "svm", "preprocess")
 #: Where the simulated objects stand (generate_training_set's default position).
 OBJECT_PLACE = (0.6, 0.0)
 
@@ -191,15 +195,8 @@ def _check_run(run: dict, where: str) -> dict:
     integer("rotations", 1)
     need(isinstance(out["demo_scale"], (int, float)) and out["demo_scale"] > 0, "demo_scale", "a positive number")
     need(isinstance(out["noisy"], bool), "noisy", "true or false")
-    need(isinstance(out["svm"], dict), "svm", "a mapping of TrainOptions.svm fields")
-    svm = _grasp.TrainOptions().svm
-    for k, v in out["svm"].items():
-        if k.startswith("_") or not hasattr(svm, k) or callable(getattr(svm, k)):
-            raise SweepError(f"{where}: unknown key 'svm.{k}'")
-        try:
-            setattr(svm, k, v)
-        except Exception as e:
-            raise SweepError(f"{where}: 'svm.{k}': {e}") from None
+    integer("grid_size", 1)
+    _train_options(out, where)
     need(isinstance(out["experiments"], list) and out["experiments"], "experiments", "a non-empty list")
     for e in out["experiments"]:
         if e not in EXPERIMENTS:
@@ -215,6 +212,30 @@ def _check_run(run: dict, where: str) -> dict:
              "a folder of labelled captures that every worker can read")
         out["captures"] = str(Path(out["captures"]).resolve())
     return out
+
+
+def _train_options(config: dict, where: str = "run"):
+    """The TrainOptions of a run: grid_size and its svm and preprocess fields set, each checked
+    by the options themselves (SweepError naming the key)."""
+    options = _grasp.TrainOptions()
+    options.grid_size = config["grid_size"]
+    for head in ("svm", "preprocess"):
+        fields = config[head]
+        if not isinstance(fields, dict):
+            raise SweepError(f"{where}: '{head}' must be a mapping of TrainOptions.{head} fields (it is {fields!r})")
+        target = getattr(options, head)
+        for k, v in fields.items():
+            if k.startswith("_") or not hasattr(target, k) or callable(getattr(target, k)):
+                raise SweepError(f"{where}: unknown key '{head}.{k}'")
+            try:
+                setattr(target, k, v)
+            except Exception as e:
+                raise SweepError(f"{where}: '{head}.{k}': {e}") from None
+    try:
+        options.validate()
+    except Exception as e:
+        raise SweepError(f"{where}: the training options: {e}") from None
+    return options
 
 
 def _set_dotted(run: dict, key: str, value, where: str):
@@ -367,9 +388,7 @@ def run(config: dict) -> dict:
     made = sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
                                      demo_scale=float(config["demo_scale"]), noisy=config["noisy"], seed=seed,
                                      camera=camera, position=np.array(OBJECT_PLACE), threads=1, noise=noise)
-    options = _grasp.TrainOptions()
-    for k, v in config["svm"].items():
-        setattr(options.svm, k, v)
+    options = _train_options(config)
     demonstrated = len(objects) * len(range(0, config["views"], config["demo_stride"]))
     metrics: Dict[str, float] = {"views": made.views, "demonstrations": made.demonstrations,
                                  "demonstrations_per_view": made.demonstrations / demonstrated}

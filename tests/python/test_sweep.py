@@ -59,8 +59,11 @@ def cluster():
     ({"base": {"noise": "sunny"}}, "'noise': "),
     ({"grid": {"noise.sigma": [0.1]}}, "unknown key 'noise.sigma'"),
     ({"grid": {"noise.dropout": [2.0]}}, "'noise': "),
-    ({"grid": {"objects.mug": [1]}}, "only camera.*, noise.*, svm.* keys have fields"),
+    ({"grid": {"objects.mug": [1]}}, "only camera.*, noise.*, svm.*, preprocess.* keys have fields"),
     ({"base": {"fit_check": "yes"}}, "'fit_check' must be true or false"),
+    ({"grid": {"preprocess.iqr_stepp": [2.0]}}, "unknown key 'preprocess.iqr_stepp'"),
+    ({"grid": {"preprocess.iqr_step": [-1.0]}}, "the training options: "),
+    ({"base": {"grid_size": 0}}, "'grid_size' must be an integer >= 1"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
     with pytest.raises(sweep.SweepError) as e:
@@ -249,3 +252,23 @@ def test_the_local_cluster_listens_on_loopback_only(cluster):
                  for c in p.connections(kind="inet") if c.status == psutil.CONN_LISTEN]
     assert len(listening) >= 5, listening  # scheduler + HTTP, 2 workers + HTTP, nannies
     assert all(addr.ip == "127.0.0.1" for _, addr in listening), listening
+
+
+def test_training_options_of_a_run_are_those_it_trains_with():
+    """grid_size and preprocess.* reach training: the run's accuracy is that of the same
+    training written by hand."""
+    import grasp.eval
+    import grasp.sim as sim
+    spec = {"base": {"objects": ["mug", "box"], "views": 4, "demo_scale": 0.05, "grid_size": 25,
+                     "preprocess.iqr_step": 2.0, "experiments": ["classification"], "folds": 2, "seed": 3}}
+    config, = sweep.expand(spec)
+    options = grasp.TrainOptions()
+    options.grid_size = 25
+    options.preprocess.iqr_step = 2.0
+    ds = grasp.Dataset()
+    sim.generate_training_set(ds, [sim.builtin("mug"), sim.builtin("box")], views=4, demo_scale=0.05, seed=3,
+                              threads=1)
+    cv = grasp.eval.cross_validation(ds, options, grasp.Context(seed=3), folds=2, progress=False)
+    assert sweep.run(config)["metrics"]["classification_accuracy"] == cv.accuracy
+    made = sweep._train_options(config)
+    assert made.grid_size == 25 and made.preprocess.iqr_step == 2.0 and made.svm.select == options.svm.select
