@@ -161,15 +161,17 @@ GRASP_API int grasp_sim_object_mass(const grasp_sim_object *object, double *out_
  * Meshes named *power_drill* are stood up (+90° about x: the YCB drill lies on its side);
  * every mesh is rested on z = 0 with its footprint centred (GRASP_SIM_LOAD_RECENTER).
  * DIR/masses.csv ("name,mass_kg" lines; '#' comments and a "name,..." header skipped) gives
- * the objects it names their masses (grasp_sim_object_set_mass).
+ * the objects it names their masses (grasp_sim_object_set_mass); it may name only meshes of
+ * the folder.
  * The folder's listing and masses are read once, at open; meshes are read at load. A handle
  * is immutable: any number of threads may use one at once. */
 typedef struct grasp_sim_mesh_folder grasp_sim_mesh_folder;
 
 /* Read folder `dir`. The caller owns *out (grasp_sim_mesh_folder_close).
- * Errors: GRASP_E_INVALID_ARGUMENT (NULL), GRASP_E_IO (the folder cannot be read, holds no
- *         mesh or two meshes of one name, or has a masses.csv line it cannot read: the message
- *         names the file and line), GRASP_E_NO_MEMORY. */
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL), GRASP_E_IO (the folder cannot be read or listed,
+ *         holds no mesh, two meshes of one name or a name longer than GRASP_MAX_NAME_LENGTH,
+ *         or has a masses.csv line it cannot read (the message names the file and line) or
+ *         naming no mesh of the folder), GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_sim_mesh_folder_open(grasp_sim_mesh_folder **out, const char *dir);
 
 /* Release a folder. NULL is a no-op; once per handle, like free(). Objects loaded from it
@@ -187,8 +189,8 @@ GRASP_API int grasp_sim_mesh_folder_name(const grasp_sim_mesh_folder *folder, ui
 /* Load the mesh named `name` as an object (stood up where the rules above say, rested, its
  * mass set). The caller owns *out (grasp_sim_object_destroy).
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL; no mesh of that name: the message lists the
- *         folder's names), GRASP_E_IO (the mesh file cannot be read or holds no triangles),
- *         GRASP_E_NO_MEMORY. */
+ *         folder's names; a mesh with a non-finite vertex), GRASP_E_IO (the mesh file cannot
+ *         be read or holds no triangles), GRASP_E_NO_MEMORY. */
 GRASP_API int grasp_sim_mesh_folder_load(const grasp_sim_mesh_folder *folder, const char *name,
                                          grasp_sim_object **out);
 

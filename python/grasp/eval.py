@@ -377,9 +377,10 @@ class GraspSuccessResult(_Result):
                 f"\n\nfailures: {fails}\n")
 
 
-def _group_of(obj) -> str:
-    from . import sim
-    if obj.set == sim.ObjectSet.TRAINING:
+def _group_of(obj, trained) -> str:
+    """"trained" for an object of a trained class (a name the model knows), else the group its
+    similar_to gives."""
+    if obj.name in trained:
         return "trained"
     return "similar novel" if obj.similar_to else "completely novel"
 
@@ -394,7 +395,8 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     visible surface; execute the pose as an arm moving in until contact would
     (grasp.sim.approach, stopping ``standoff`` metres before touching; None: grasp.sim's
     EXECUTE_STANDOFF, as ``grasp demo`` does); success is the grasp check.
-    Objects are grouped as trained, similar novel (``similar_to`` set) and completely novel.
+    Objects are grouped as trained (of a class the context was trained on), similar novel
+    (``similar_to`` set) and completely novel.
     With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable").
     ``judge``: "physics" also tries each oriented, reachable pose in MuJoCo
     (grasp.sim.PhysicsJudge, as ``grasp demo --judge physics``) and gives physics_rates and the
@@ -423,6 +425,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         for k in ("max_aperture", "finger_length", "finger_width", "palm_width", "friction"):
             setattr(fit, k, getattr(hand, k))
     base = scene if scene is not None else sim.Scene()
+    trained = set(context.class_names)
     jobs = [(o, k) for o in objects for k in range(rotations)]
     if progress:
         from tqdm.auto import tqdm
@@ -433,7 +436,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         theta = 2 * np.pi * k / rotations
         xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, noise if noise is not None else sim.NoiseParams(),
                                                   seed * 7919 + k, base)
-        rec = {"object": obj.name, "group": _group_of(obj), "theta": theta, "class": None, "ok": False}
+        rec = {"object": obj.name, "group": _group_of(obj, trained), "theta": theta, "class": None, "ok": False}
         if physics is not None:
             rec["physics_ok"], rec["physics_reason"] = False, "not executed"
         try:

@@ -21,9 +21,14 @@ run again with the same OUT computes only what is missing. At the end ``OUT/resu
 holds every run of the sweep, in the sweep's order. :func:`run_sweep` returns them as a table
 (a pandas DataFrame; a list of dicts without pandas).
 
+A run that raises is not run again: the others finish and it is listed, with its error, in
+``OUT/failures.jsonl``.
+
 Command line::
 
     python -m grasp.sweep SWEEP.yaml --out DIR [--scheduler tcp://HOST:8786 | --local N]
+                          [--plot FILE METRIC[,METRIC] X [HUE] [--plot-logx]] [--no-progress]
+    python -m grasp.sweep --dask-config      # DASK_CONFIG as a Dask YAML file, for other machines
 """
 
 import copy
@@ -47,16 +52,18 @@ from . import _grasp
 #: objects: built-in simulator objects (grasp.sim builtin_names(); None: the six training
 #: objects), or with mesh_dir, meshes of that folder (grasp.sim.mesh_folder; None: all of it).
 #: mesh_dir: a folder of meshes every worker can read at the same path (e.g. the repository's
-#: data/meshes/ycb); each worker process loads a mesh once, however many runs use it.
+#: data/meshes/ycb); each worker process loads a mesh once, however many runs use it, and keeps
+#: it (restart long-lived dask-workers after changing a mesh or a capture in place).
 #: camera: a preset name (grasp.sim camera_preset), or a mapping of: preset; like, a capture
 #: (an RGB-D folder or a file the camera_files driver reads) whose camera is measured
-#: (grasp.sim.camera_like; the preset then defaults to realsense_d435); height (metres above
+#: (grasp.sim.camera_like; the preset then defaults to realsense_d435 for an RGB-D folder, as
+#: `grasp simulate --camera-like` does); height (metres above
 #: the table) with pitch (degrees down): the camera placed there looking along +x at the
 #: object's place (0.6, 0) on the table.
 #: noise: the stereo noise model of the simulated frames: a grasp.sim noise_preset name or a
 #: mapping of preset and NoiseParams fields (sigma_disparity, dropout, ...); None: the
 #: camera's, active_stereo for a realsense_d435 or a camera like an RGB-D capture,
-#: passive_stereo otherwise. noisy: false renders ideal frames (noise is then unused).
+#: passive_stereo otherwise. noisy: false renders ideal frames, for training and trials.
 #: views, demo_stride, demo_scale, seed: grasp.sim.generate_training_set's (seed also seeds
 #: the context and the experiments).
 #: svm: fields of TrainOptions.svm (degrees, cs, coef0s, folds, ...); preprocess: fields of
@@ -125,12 +132,13 @@ def _check_run(run: dict, where: str) -> dict:
         need(isinstance(out[key], int) and not isinstance(out[key], bool) and out[key] >= low, key,
              f"an integer >= {low}")
 
-    # Paths are made absolute here, where the sweep is read: a worker elsewhere has another
-    # working directory, and a run's id should not depend on where the sweep was started.
+    # Paths are made absolute here, where the sweep is read (relative to its working
+    # directory; symbolic links kept, as other machines may mount the data elsewhere beneath
+    # the same path): a worker has another working directory.
     if out["mesh_dir"] is not None:
         need(isinstance(out["mesh_dir"], str) and Path(out["mesh_dir"]).is_dir(), "mesh_dir",
              "a folder of meshes that every worker can read")
-        out["mesh_dir"] = str(Path(out["mesh_dir"]).resolve())
+        out["mesh_dir"] = os.path.abspath(out["mesh_dir"])
         try:
             known = sim.mesh_folder_names(out["mesh_dir"])
         except Exception as e:
@@ -139,6 +147,8 @@ def _check_run(run: dict, where: str) -> dict:
     else:
         known = sim.builtin_names()
         what = "a built-in object"
+    if out["objects"] is None and out["mesh_dir"] is not None:
+        out["objects"] = list(known)  # what this machine's folder holds, so the run's id says it
     if out["objects"] is not None:
         need(isinstance(out["objects"], list) and out["objects"] and all(isinstance(o, str) for o in out["objects"]),
              "objects", "a non-empty list of names")
@@ -157,12 +167,13 @@ def _check_run(run: dict, where: str) -> dict:
     if "like" in cam:
         if not (isinstance(cam["like"], str) and Path(cam["like"]).exists()):
             raise SweepError(f"{where}: 'camera.like' must be a capture that every worker can read (it is {cam['like']!r})")
-        cam["like"] = str(Path(cam["like"]).resolve())
+        cam["like"] = os.path.abspath(cam["like"])
         try:
             _capture(cam["like"])
         except Exception as e:
             raise SweepError(f"{where}: 'camera.like': {e}") from None
-    cam.setdefault("preset", "realsense_d435" if "like" in cam else RUN_KEYS["camera"])
+    rgbd = "like" in cam and Path(cam["like"]).is_dir()  # an RGB-D capture folder (as grasp simulate)
+    cam.setdefault("preset", "realsense_d435" if rgbd else RUN_KEYS["camera"])
     try:
         sim.camera_preset(cam["preset"])
     except Exception as e:
@@ -179,7 +190,7 @@ def _check_run(run: dict, where: str) -> dict:
     if isinstance(noise, str):
         noise = {"preset": noise}
     need(isinstance(noise, dict), "noise", "a noise preset name or a mapping of preset and NoiseParams fields")
-    active = cam["preset"] == "realsense_d435" or ("like" in cam and Path(cam["like"]).is_dir())
+    active = cam["preset"] == "realsense_d435" or rgbd
     noise.setdefault("preset", "active_stereo" if active else "passive_stereo")  # the camera's
     try:
         _noise(noise)
@@ -210,7 +221,7 @@ def _check_run(run: dict, where: str) -> dict:
             out["captures"] = _default_captures()
         need(isinstance(out["captures"], str) and Path(out["captures"]).is_dir(), "captures",
              "a folder of labelled captures that every worker can read")
-        out["captures"] = str(Path(out["captures"]).resolve())
+        out["captures"] = os.path.abspath(out["captures"])
     return out
 
 
@@ -259,11 +270,17 @@ def load(path) -> dict:
     """A sweep file: YAML (.yaml, .yml) or JSON."""
     path = Path(path)
     text = path.read_text()
-    if path.suffix in (".yaml", ".yml"):
-        import yaml
-        spec = yaml.safe_load(text)
-    else:
-        spec = json.loads(text)
+    try:
+        if path.suffix in (".yaml", ".yml"):
+            import yaml
+            try:
+                spec = yaml.safe_load(text)
+            except yaml.YAMLError as e:
+                raise SweepError(f"{path}: not YAML: {e}") from None
+        else:
+            spec = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise SweepError(f"{path}: not JSON: {e}") from None
     if not isinstance(spec, dict):
         raise SweepError(f"{path}: a sweep is a mapping with 'base' and 'grid' or 'runs'")
     return spec
@@ -374,20 +391,31 @@ def _camera(spec: dict):
     return cam
 
 
+def simulate(config: dict):
+    """A run's world and training set (a configuration from :func:`expand`), on the calling
+    thread: (dataset, objects, camera, noise, summary), noise None for ideal frames
+    (noisy false). The same configuration gives the same dataset anywhere."""
+    from . import sim
+    objects = _objects(config)
+    dataset = _grasp.Dataset()
+    camera = _camera(config["camera"])
+    noise = _noise(config["noise"]) if config["noisy"] else None
+    made = sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
+                                     demo_scale=float(config["demo_scale"]), noisy=config["noisy"],
+                                     seed=config["seed"], camera=camera, position=np.array(OBJECT_PLACE), threads=1,
+                                     noise=noise)
+    return dataset, objects, camera, noise, made
+
+
 def run(config: dict) -> dict:
-    """One run (a configuration from :func:`expand`): simulates its dataset, trains, runs its
-    experiments. Returns {"id", "config", "metrics", "seconds", "host"}. Everything random is
-    seeded by the configuration, and the work runs on the calling thread."""
+    """One run (a configuration from :func:`expand`): simulates its dataset (:func:`simulate`),
+    trains, runs its experiments. Returns {"id", "config", "metrics", "seconds", "host"}.
+    Everything random is seeded by the configuration, and the work runs on the calling thread."""
     from . import eval as ev
     from . import sim
     t0 = time.perf_counter()
     seed = config["seed"]
-    objects = _objects(config)
-    dataset = _grasp.Dataset()
-    camera, noise = _camera(config["camera"]), _noise(config["noise"])
-    made = sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
-                                     demo_scale=float(config["demo_scale"]), noisy=config["noisy"], seed=seed,
-                                     camera=camera, position=np.array(OBJECT_PLACE), threads=1, noise=noise)
+    dataset, objects, camera, noise, made = simulate(config)
     options = _train_options(config)
     demonstrated = len(objects) * len(range(0, config["views"], config["demo_stride"]))
     metrics: Dict[str, float] = {"views": made.views, "demonstrations": made.demonstrations,
@@ -405,7 +433,10 @@ def run(config: dict) -> dict:
                            real_captures_judged=int(r.judged))
         if "grasp_success" in experiments:
             scene = sim.Scene()
-            scene.camera = camera  # the frames of the robot's camera, as trained for
+            scene.camera = camera  # the frames of the robot's camera and noise, as trained for
+            if noise is None:
+                noise = sim.NoiseParams()
+                noise.enabled = False
             g = ev.grasp_success(context, objects, rotations=config["rotations"], seed=seed, progress=False,
                                  judge=config["judge"], scene=scene, noise=noise, fit_check=config["fit_check"])
             trials = len(g.trials)
@@ -527,7 +558,8 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
     ``distributed.scheduler.allowed-failures``, 3 by default); a run that raises is not run
     again. on_result(record) is called for each run as it is written. Returns the table of all
     the sweep's runs (:func:`table`). When runs raised, every one that finished is written,
-    the ones that raised are listed in ``OUT/failures.jsonl`` ({"id", "config", "error"}; they
+    the ones that raised are listed in ``OUT/failures.jsonl`` ({"id", "config", "error", "task":
+    the Dask key, for client.story}; they
     are computed again when the sweep is run again), and SweepError names them."""
     runs = expand(sweep)
     out = Path(out)
@@ -557,9 +589,10 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
 
     failed_records: List[dict] = []
 
-    def failed(config, error):
+    def failed(config, error, task=None):
         failures.append(f"{run_id(config)} ({error})")
-        failed_records.append({"id": run_id(config), "config": config, "error": f"{type(error).__name__}: {error}"})
+        failed_records.append({"id": run_id(config), "config": config, "error": f"{type(error).__name__}: {error}",
+                               "task": task})
         if bar:
             bar.update(1)
 
@@ -575,7 +608,10 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
         else:
             if _is_dask_client(executor):
                 import distributed
-                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}", pure=False): c
+                # One key per run and call: the same run submitted again to a client that still
+                # holds its erred future (a notebook's traceback does) is computed again.
+                token = os.urandom(4).hex()
+                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}-{token}", pure=False): c
                            for c in pending}
                 completed = distributed.as_completed(futures)
             else:
@@ -586,7 +622,7 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
                 try:
                     record = future.result()
                 except Exception as e:  # noqa: BLE001
-                    failed(futures[future], e)
+                    failed(futures[future], e, getattr(future, "key", None))
                 else:
                     finished(record)
     finally:
@@ -629,10 +665,17 @@ def main(argv=None) -> int:
     if a.plot is not None and len(a.plot) not in (3, 4):
         p.error("--plot takes FILE METRIC X [HUE]")
     try:
-        expand(a.sweep)  # a bad sweep is refused before any cluster starts
+        runs = expand(a.sweep)  # a bad sweep is refused before any cluster starts
     except (SweepError, OSError, ValueError) as e:
         print(f"grasp.sweep: {e}", file=sys.stderr)
         return 2
+    if a.plot:  # X and HUE are configuration columns: known now (a metric only after the runs)
+        columns = {k for r in runs for k in _flatten({"id": "", "config": r, "metrics": {}, "seconds": 0.0})}
+        for key in a.plot[2:]:
+            if key not in columns:
+                print(f"grasp.sweep: --plot: no configuration column '{key}' (columns: {', '.join(sorted(columns))})",
+                      file=sys.stderr)
+                return 2
     client = cluster = None
     t0 = time.perf_counter()
     try:
@@ -668,11 +711,14 @@ def main(argv=None) -> int:
             fig = plot.sweep(table(records), *a.plot[1:], logx=a.plot_logx)
         except KeyError as e:
             print(f"grasp.sweep: --plot: {e.args[0]}", file=sys.stderr)
-            return 2
+            return status or 2
         fig.savefig(a.plot[0], dpi=110, bbox_inches="tight")
         print(f"plot in {a.plot[0]}")
     return status
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run from the importable module, not this __main__ copy: a task's function is pickled by
+    # reference to grasp.sweep, which a dask-worker process can import (it cannot this script).
+    from grasp.sweep import main as _main
+    sys.exit(_main())

@@ -377,10 +377,6 @@ GRASP_API int grasp_sim_mesh_folder_open(grasp_sim_mesh_folder** out, const char
   auto folder = std::make_unique<grasp_sim_mesh_folder>();
   folder->dir = dir;
   folder->entries = sim::read_mesh_folder(dir);
-  for (const auto& e : folder->entries)
-    grasp::require(e.name.size() <= GRASP_MAX_NAME_LENGTH, "mesh name \"" + e.name + "\" in " + folder->dir +
-                                                               " is longer than " +
-                                                               std::to_string(GRASP_MAX_NAME_LENGTH) + " bytes");
   *out = folder.release();
   return GRASP_OK;
   GRASP_CAPI_END

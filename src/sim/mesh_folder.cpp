@@ -4,10 +4,14 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 
+#include "core/dataset.h"
 #include "core/error.h"
 #include "sim/mesh_io.h"
 
@@ -57,13 +61,18 @@ std::map<std::string, double> read_masses(const std::string& dir) {
 
 std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir) {
   std::vector<std::string> names;
-  DIR* d = ::opendir(dir.c_str());
-  if (!d) fail(Status::kIo, "cannot read folder " + dir);
-  while (dirent* e = ::readdir(d)) {
+  const std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir(dir.c_str()), ::closedir);
+  if (!d) fail(Status::kIo, "cannot read folder " + dir + ": " + std::strerror(errno));
+  for (;;) {
+    errno = 0;  // readdir returns NULL at the end and on an error, which only errno tells apart
+    const dirent* e = ::readdir(d.get());
+    if (!e) {
+      if (errno != 0) fail(Status::kIo, "cannot list folder " + dir + ": " + std::strerror(errno));
+      break;
+    }
     const std::string n = e->d_name;
     if (n[0] != '.') names.push_back(n);
   }
-  ::closedir(d);
   std::sort(names.begin(), names.end());
   std::vector<MeshFolderEntry> out;
   for (const auto& n : names) {
@@ -75,6 +84,9 @@ std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir) {
       if (ext == ".obj" || ext == ".ply" || ext == ".stl") e.path = dir + "/" + n, e.name = n.substr(0, n.size() - 4);
     }
     if (e.path.empty()) continue;
+    if (e.name.size() > kMaxNameLength)
+      fail(Status::kIo, "mesh name \"" + e.name + "\" in " + dir + " is longer than " +
+                            std::to_string(kMaxNameLength) + " bytes (a class name)");
     for (const auto& o : out)
       if (o.name == e.name) fail(Status::kIo, "two meshes named \"" + e.name + "\" in " + dir + ": " + o.path + " and " + e.path);
     e.stand_up = stands_up(e.name);
@@ -82,10 +94,11 @@ std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir) {
   }
   if (out.empty())
     fail(Status::kIo, "no meshes (NAME/textured.obj, NAME/google_16k/textured.obj, *.obj, *.ply, *.stl) in " + dir);
-  const std::map<std::string, double> masses = read_masses(dir);
-  for (auto& e : out) {
-    const auto m = masses.find(e.name);
-    if (m != masses.end()) e.mass = m->second;
+  for (const auto& [name, kg] : read_masses(dir)) {
+    const auto e = std::find_if(out.begin(), out.end(), [&](const MeshFolderEntry& m) { return m.name == name; });
+    if (e == out.end())  // a typo would leave that object's mass unknown without a word
+      fail(Status::kIo, dir + "/masses.csv names \"" + name + "\", which is no mesh of the folder");
+    e->mass = kg;
   }
   return out;
 }

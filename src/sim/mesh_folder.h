@@ -22,8 +22,9 @@ struct MeshFolderEntry {
 // DIR/NAME/google_16k/textured.obj, a YCB scan as downloaded) and DIR/NAME.obj|.ply|.stl.
 // Meshes named *power_drill* are stood up. DIR/masses.csv ("name,mass_kg" lines; '#' comments
 // and a "name,..." header skipped) gives the objects it names their masses.
-// Throws Error(kIo) when the folder cannot be read, holds no mesh, holds two meshes of one
-// name, or has a masses.csv line it cannot read (naming the file and line).
+// Throws Error(kIo) when the folder cannot be read or listed, holds no mesh, two meshes of
+// one name or a name longer than kMaxNameLength, or has a masses.csv line it cannot read
+// (naming the file and line) or one naming no mesh of the folder.
 std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir);
 
 // The entry of `name`; Error(kInvalidArgument) listing the folder's names when there is none.

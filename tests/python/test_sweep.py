@@ -146,20 +146,34 @@ def test_the_command_line_refuses_a_bad_sweep_and_draws_a_finished_one(sequentia
     good = tmp_path / "small.json"
     good.write_text(json.dumps(SMALL))
     png = tmp_path / "acc.png"
+    before = {f.name: f.stat().st_mtime_ns for f in (out / "runs").iterdir()}
     r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(out), "--no-progress",
                         "--plot", str(png), "classification_accuracy", "camera.height", "seed"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert "4 runs in" in r.stdout and png.stat().st_size > 1000  # resumed: nothing recomputed, then drawn
+    assert "4 runs in" in r.stdout and png.stat().st_size > 1000
+    assert {f.name: f.stat().st_mtime_ns for f in (out / "runs").iterdir()} == before  # resumed: none recomputed
     r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(out), "--no-progress",
                         "--plot", str(png), "accuracy", "camera.height"], capture_output=True, text=True)
     assert r.returncode == 2 and "no column 'accuracy'" in r.stderr
+    # A parameter column is checked before any run (here: before any cluster would start).
+    r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(tmp_path / "p"), "--local", "2",
+                        "--plot", str(png), "classification_accuracy", "camera.hieght"], capture_output=True, text=True)
+    assert r.returncode == 2 and "no configuration column 'camera.hieght'" in r.stderr
+    assert not (tmp_path / "p").exists()
+    yml = tmp_path / "broken.yaml"
+    yml.write_text("base: {views: [1, 2\n")
+    r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(yml), "--out", str(tmp_path / "q")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "not YAML" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_mesh_objects_a_camera_like_a_capture_and_a_noise_model_are_what_a_run_simulates():
     """A run with YCB meshes, a camera like a RealSense capture and a noise field set simulates
-    with them: the defaults it resolves are in its configuration, its numbers are those of the
-    same simulation written out by hand, and each worker loads a mesh once."""
+    with them: the defaults it resolves are in its configuration, its frames are those of the
+    same simulation written out by hand (and another noise gives other frames), its numbers
+    are those of that dataset, and a process loads a mesh once."""
+    import numpy as np
     import grasp.eval
     import grasp.sim as sim
     spec = {"base": {"mesh_dir": str(YCB), "objects": ["025_mug", "004_sugar_box"], "views": 4, "demo_scale": 0.05,
@@ -176,21 +190,26 @@ def test_mesh_objects_a_camera_like_a_capture_and_a_noise_model_are_what_a_run_s
         os.chdir(here)
     assert relative == config and sweep.run_id(relative) == sweep.run_id(config)
     assert config["noise"] == {"preset": "active_stereo", "sigma_disparity": 0.3}
-    record = sweep.run(config)
     noise = sim.noise_preset("active_stereo")
     noise.sigma_disparity = 0.3
     with grasp.Camera.open("camera_files", {"path": str(CAPTURES / "blue_mug")}) as cam:
         camera = sim.camera_like(cam.capture(), base=sim.camera_preset("realsense_d435"))
-    ds = grasp.Dataset()
-    sim.generate_training_set(ds, sim.mesh_folder(str(YCB), ["025_mug", "004_sugar_box"]), views=4, demo_scale=0.05,
-                              camera=camera, noise=noise, seed=1, threads=1)
-    cv = grasp.eval.cross_validation(ds, grasp.TrainOptions(), grasp.Context(seed=1), folds=2, progress=False)
+    by_hand = grasp.Dataset()
+    sim.generate_training_set(by_hand, sim.mesh_folder(str(YCB), ["025_mug", "004_sugar_box"]), views=4,
+                              demo_scale=0.05, camera=camera, noise=noise, seed=1, threads=1)
+    assert abs(camera.fx - 616.28) < 0.1  # the capture's focal length, not the preset's 615
+
+    def frames(ds):
+        return [ds.view(i).frame.xyz for i in range(ds.view_count)]
+
+    swept = sweep.simulate(config)[0]
+    assert swept.view_count == by_hand.view_count == 8 and swept.camera.fx == camera.fx
+    assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(frames(swept), frames(by_hand)))
+    calm, = sweep.expand({"base": dict(spec["base"], **{"noise.sigma_disparity": 0.0})})
+    assert not all(np.array_equal(a, b, equal_nan=True) for a, b in zip(frames(sweep.simulate(calm)[0]), frames(swept)))
+    record = sweep.run(config)
+    cv = grasp.eval.cross_validation(by_hand, grasp.TrainOptions(), grasp.Context(seed=1), folds=2, progress=False)
     assert record["metrics"]["classification_accuracy"] == cv.accuracy
-    assert ds.camera.fx == camera.fx and abs(camera.fx - 616.28) < 0.1  # the capture's, not the preset's 615
-    # Another noise gives other frames (the key is used, not only recorded).
-    other = sweep.expand({"base": dict(spec["base"], **{"noise.sigma_disparity": 0.0, "noisy": True})})[0]
-    assert sweep.run_id(other) != sweep.run_id(config)
-    # A mesh is loaded once per process.
     sweep._mesh.cache_clear()
     sweep.run(config)
     sweep.run(config)
@@ -213,11 +232,16 @@ def test_the_dask_settings_reach_the_workers_and_a_configuration_file(cluster, t
                for v in env.values())
     printed = subprocess.run([sys.executable, "-m", "grasp.sweep", "--dask-config"], capture_output=True, text=True,
                              check=True, env=dict(os.environ)).stdout
-    (tmp_path / "grasp.yaml").write_text(printed)
-    code = ("import dask, distributed, json; print(json.dumps({k: dask.config.get(k) for k in %r}))" % keys)
+    (tmp_path / "conf").mkdir()
+    (tmp_path / "conf" / "grasp.yaml").write_text(printed)
+    code = ("import dask, distributed, json; print(json.dumps({k: dask.config.get(k, None) for k in %r}))" % keys)
+    # HOME elsewhere: only this file can set them (not a ~/.config/dask/grasp.yaml of this machine).
+    env = dict(os.environ, HOME=str(tmp_path / "home"))
+    env.pop("DASK_CONFIG", None)
+    without = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
     got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         env=dict(os.environ, DASK_CONFIG=str(tmp_path))).stdout
-    assert json.loads(got) == sweep.DASK_CONFIG
+                         env=dict(env, DASK_CONFIG=str(tmp_path / "conf"))).stdout
+    assert json.loads(got) == sweep.DASK_CONFIG and json.loads(without) != sweep.DASK_CONFIG
 
 
 def test_a_run_that_raises_is_reported_once_and_the_others_finish(cluster, tmp_path):
@@ -238,7 +262,7 @@ def test_a_run_that_raises_is_reported_once_and_the_others_finish(cluster, tmp_p
     results = (tmp_path / "out" / "results.jsonl").read_text().splitlines()
     assert len(results) == 1
     # Dask ran the failing task once: one execution on a worker, one error at the scheduler.
-    story = [t[:4] for t in client.story(f"grasp-run-{failures[0]['id']}")]
+    story = [t[:4] for t in client.story(failures[0]["task"])]
     assert sum(t[3] == "executing" for t in story) == 1, story
     assert sum(t[0] == "scheduler" and t[3] == "erred" for t in story) == 1, story
 
@@ -272,3 +296,60 @@ def test_training_options_of_a_run_are_those_it_trains_with():
     assert sweep.run(config)["metrics"]["classification_accuracy"] == cv.accuracy
     made = sweep._train_options(config)
     assert made.grid_size == 25 and made.preprocess.iqr_step == 2.0 and made.svm.select == options.svm.select
+
+
+def test_a_sweep_on_dask_scheduler_and_dask_worker_processes_as_the_readme_starts_them(sequential, tmp_path):
+    """The README's several-machines recipe on this one, on loopback: dask-scheduler and
+    dask-worker (2 processes of 1 thread) started with DASK_CONFIG pointing at the printed
+    settings, `python -m grasp.sweep --scheduler`: the sequential numbers, computed by those
+    workers, with the malloc settings in their environment. Both processes are stopped."""
+    import subprocess
+    import sys
+    import time
+    (tmp_path / "conf").mkdir()
+    printed = subprocess.run([sys.executable, "-m", "grasp.sweep", "--dask-config"], capture_output=True, text=True,
+                             check=True).stdout
+    (tmp_path / "conf" / "grasp.yaml").write_text(printed)
+    env = dict(os.environ, DASK_CONFIG=str(tmp_path / "conf"))
+    sched_file = tmp_path / "scheduler.json"
+    # The console scripts' own modules, run by this interpreter (the one that imports grasp).
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--dashboard-address", "127.0.0.1:0", "--scheduler-file",
+                                  str(sched_file)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        deadline = time.time() + 60
+        while not sched_file.exists() and time.time() < deadline:
+            time.sleep(0.2)
+        assert sched_file.exists(), "dask-scheduler did not start"
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
+                                   str(sched_file), "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1",
+                                   "--dashboard-address", "127.0.0.1:0"], env=env, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL)
+        address = json.loads(sched_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        with distributed.Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+            env_seen = client.run(lambda: os.environ.get("MALLOC_MMAP_THRESHOLD_"))
+            pids = client.run(os.getpid)
+        assert list(env_seen.values()) == [str(32 << 20)] * 2
+        spec = tmp_path / "small.json"
+        spec.write_text(json.dumps(SMALL))
+        r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(spec), "--out", str(tmp_path / "out"),
+                            "--scheduler", address, "--no-progress"], capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr[-2000:]
+        records = [json.loads(line) for line in (tmp_path / "out" / "results.jsonl").read_text().splitlines()]
+        _, seq = sequential
+        assert {x["id"]: (x["metrics"]["classification_accuracy"],) for x in records} == metrics(seq)
+        assert {int(x["host"].split(":")[1]) for x in records} <= set(pids.values())
+    finally:
+        for p in (worker, scheduler):
+            if p is not None:
+                p.terminate()
+        for p in (worker, scheduler):
+            if p is not None:
+                try:
+                    p.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()

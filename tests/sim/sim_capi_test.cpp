@@ -808,6 +808,8 @@ TEST(SimCapi, MeshFolderListsStandsUpAndWeighsItsMeshes) {
   refused(dir / "empty", "no meshes");
   write(dir / "masses.csv", "name,mass_kg\na_power_drill,heavy\n");
   refused(dir, "masses.csv:2");
+  write(dir / "masses.csv", "a_power_drill,1.5\na_power_dril,1.5\n");  // a typo: no such mesh
+  refused(dir, "masses.csv names \"a_power_dril\", which is no mesh");
   write(dir / "masses.csv", "a_power_drill,1.5\n");
   fs::create_directories(dir / "b_box");
   ASSERT_EQ(grasp_sim_object_save_obj(box.get(), (dir / "b_box/textured.obj").c_str()), GRASP_OK);
