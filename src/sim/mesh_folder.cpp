@@ -94,11 +94,12 @@ std::vector<MeshFolderEntry> read_mesh_folder(const std::string& dir) {
   }
   if (out.empty())
     fail(Status::kIo, "no meshes (NAME/textured.obj, NAME/google_16k/textured.obj, *.obj, *.ply, *.stl) in " + dir);
-  for (const auto& [name, kg] : read_masses(dir)) {
+  for (const auto& listed : read_masses(dir)) {
+    const std::string& name = listed.first;  // (a structured binding cannot be captured in C++17)
     const auto e = std::find_if(out.begin(), out.end(), [&](const MeshFolderEntry& m) { return m.name == name; });
     if (e == out.end())  // a typo would leave that object's mass unknown without a word
       fail(Status::kIo, dir + "/masses.csv names \"" + name + "\", which is no mesh of the folder");
-    e->mass = kg;
+    e->mass = listed.second;
   }
   return out;
 }
