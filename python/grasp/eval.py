@@ -434,8 +434,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     errors = _grasp_errors()
     for obj, k in jobs:
         theta = 2 * np.pi * k / rotations
-        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, noise if noise is not None else sim.NoiseParams(),
-                                                  seed * 7919 + k, base)
+        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, noise, seed * 7919 + k, base)
         rec = {"object": obj.name, "group": _group_of(obj, trained), "theta": theta, "class": None, "ok": False}
         if physics is not None:
             rec["physics_ok"], rec["physics_reason"] = False, "not executed"

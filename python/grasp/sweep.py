@@ -192,12 +192,7 @@ def _check_run(run: dict, where: str) -> dict:
     need(isinstance(noise, dict), "noise", "a noise preset name or a mapping of preset and NoiseParams fields")
     active = cam["preset"] == "realsense_d435" or rgbd
     noise.setdefault("preset", "active_stereo" if active else "passive_stereo")  # the camera's
-    try:
-        _noise(noise)
-    except KeyError as e:
-        raise SweepError(f"{where}: unknown key 'noise.{e.args[0]}'") from None
-    except Exception as e:
-        raise SweepError(f"{where}: 'noise': {e}") from None
+    _noise(noise, where)
     out["noise"] = noise
     integer("views", 1)
     integer("demo_stride", 1)
@@ -225,23 +220,29 @@ def _check_run(run: dict, where: str) -> dict:
     return out
 
 
+def _set_fields(target, fields: dict, head: str, where: str, skip=()):
+    """Sets the fields of an options object (NoiseParams, TrainOptions.svm, ...) from a run's
+    mapping `head`; SweepError naming 'head.field' for a field it lacks or a value it refuses."""
+    for k, v in fields.items():
+        if k in skip:
+            continue
+        if k.startswith("_") or not hasattr(target, k) or callable(getattr(target, k)):
+            raise SweepError(f"{where}: unknown key '{head}.{k}'")
+        try:
+            setattr(target, k, v)
+        except Exception as e:
+            raise SweepError(f"{where}: '{head}.{k}': {e}") from None
+
+
 def _train_options(config: dict, where: str = "run"):
     """The TrainOptions of a run: grid_size and its svm and preprocess fields set, each checked
     by the options themselves (SweepError naming the key)."""
     options = _grasp.TrainOptions()
     options.grid_size = config["grid_size"]
     for head in ("svm", "preprocess"):
-        fields = config[head]
-        if not isinstance(fields, dict):
-            raise SweepError(f"{where}: '{head}' must be a mapping of TrainOptions.{head} fields (it is {fields!r})")
-        target = getattr(options, head)
-        for k, v in fields.items():
-            if k.startswith("_") or not hasattr(target, k) or callable(getattr(target, k)):
-                raise SweepError(f"{where}: unknown key '{head}.{k}'")
-            try:
-                setattr(target, k, v)
-            except Exception as e:
-                raise SweepError(f"{where}: '{head}.{k}': {e}") from None
+        if not isinstance(config[head], dict):
+            raise SweepError(f"{where}: '{head}' must be a mapping of TrainOptions.{head} fields (it is {config[head]!r})")
+        _set_fields(getattr(options, head), config[head], head, where)
     try:
         options.validate()
     except Exception as e:
@@ -355,23 +356,23 @@ def _mesh(mesh_dir: str, name: str):
 
 def _objects(config: dict):
     from . import sim
-    if config["mesh_dir"] is not None:
-        names = config["objects"] or sim.mesh_folder_names(config["mesh_dir"])
-        return [_mesh(config["mesh_dir"], n) for n in names]
+    if config["mesh_dir"] is not None:  # expand() has listed the folder's meshes in objects
+        return [_mesh(config["mesh_dir"], n) for n in config["objects"]]
     return [sim.builtin(n) for n in config["objects"]] if config["objects"] else sim.training_objects()
 
 
-def _noise(spec: dict):
-    """NoiseParams of a checked noise mapping; KeyError(field) for a field NoiseParams lacks."""
+def _noise(spec: dict, where: str = "run"):
+    """NoiseParams of a noise mapping (its preset, then its fields); SweepError naming the key."""
     from . import sim
-    noise = sim.noise_preset(spec["preset"])
-    for k, v in spec.items():
-        if k == "preset":
-            continue
-        if k.startswith("_") or not hasattr(noise, k) or callable(getattr(noise, k)):
-            raise KeyError(k)
-        setattr(noise, k, v)
-    noise.validate()
+    try:
+        noise = sim.noise_preset(spec["preset"])
+    except Exception as e:
+        raise SweepError(f"{where}: 'noise': {e}") from None
+    _set_fields(noise, spec, "noise", where, skip=("preset",))
+    try:
+        noise.validate()
+    except Exception as e:
+        raise SweepError(f"{where}: 'noise': {e}") from None
     return noise
 
 
@@ -393,13 +394,15 @@ def _camera(spec: dict):
 
 def simulate(config: dict):
     """A run's world and training set (a configuration from :func:`expand`), on the calling
-    thread: (dataset, objects, camera, noise, summary), noise None for ideal frames
+    thread: (dataset, objects, camera, noise, summary), the noise disabled for ideal frames
     (noisy false). The same configuration gives the same dataset anywhere."""
     from . import sim
     objects = _objects(config)
     dataset = _grasp.Dataset()
     camera = _camera(config["camera"])
-    noise = _noise(config["noise"]) if config["noisy"] else None
+    noise = _noise(config["noise"])
+    if not config["noisy"]:
+        noise.enabled = False
     made = sim.generate_training_set(dataset, objects, views=config["views"], demo_stride=config["demo_stride"],
                                      demo_scale=float(config["demo_scale"]), noisy=config["noisy"],
                                      seed=config["seed"], camera=camera, position=np.array(OBJECT_PLACE), threads=1,
@@ -434,9 +437,6 @@ def run(config: dict) -> dict:
         if "grasp_success" in experiments:
             scene = sim.Scene()
             scene.camera = camera  # the frames of the robot's camera and noise, as trained for
-            if noise is None:
-                noise = sim.NoiseParams()
-                noise.enabled = False
             g = ev.grasp_success(context, objects, rotations=config["rotations"], seed=seed, progress=False,
                                  judge=config["judge"], scene=scene, noise=noise, fit_check=config["fit_check"])
             trials = len(g.trials)
