@@ -147,8 +147,9 @@ set_tests_properties(grasp_bench_json PROPERTIES LABELS "tools;heavy" TIMEOUT ${
 
 # The physics judge (libgrasp_physics, MuJoCo) through its C ABI and libgrasp's.
 if(TARGET grasp_physics)
-  add_executable(physics_tests physics/physics_test.cpp)
-  target_link_libraries(physics_tests PRIVATE grasp_physics grasp GTest::gtest_main)
+  add_executable(physics_tests physics/physics_test.cpp physics/calibration_test.cpp)
+  target_link_libraries(physics_tests PRIVATE grasp_physics grasp nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(physics_tests PRIVATE GRASP_PHYSICS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/physics/data")
   grasp_target_warnings(physics_tests)
   gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics;capi")
 endif()

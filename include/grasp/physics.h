@@ -2,14 +2,31 @@
  *
  * A judge that shares no assumption with the planner: the table, the scene's object (its mesh,
  * the one the simulator renders; a rigid free body) and the hand as a MuJoCo model the library
- * generates, and one trial of a planned tool pose as a robot would execute it:
- *   1. the open hand starts `approach_back` behind the planned pose along its approach (tool
- *      z) and moves in along it at `approach_speed`, stopping at its first contact with the
- *      object (or the table), or `approach_overshoot` past the planned pose;
+ * generates, and one trial of a planned tool pose executed as a robot executes a grasp:
+ *   0. the object rests on the table (it settles for 50 ms: soft contacts sink it a few
+ *      micrometres); the open hand is at the stand-off pose, `approach_back` behind the
+ *      planned pose along its approach (tool z);
+ *   1. the arm moves the hand in along the approach, through free space to 3 mm before the
+ *      first thing it would touch, then in a guarded move at `approach_speed` that stops as
+ *      soon as the contact force on the hand (palm or fingers, from the object or the table)
+ *      exceeds `contact_force`, or `approach_overshoot` past the planned pose. At the stop the
+ *      arm backs off until the hand rests on what it touched with less than contact_force,
+ *      and holds it there: nothing presses on after it. The arm carries the hand's own weight.
+ *      The free-space part is not simulated step by step — nothing touches the object there,
+ *      so stepping it would change nothing but the cost — the hand is placed where it comes
+ *      within 3 mm;
  *   2. the fingers close, each pushed by `grip_force`, until they stop (at most `close_time`);
- *   3. the hand lifts `lift` straight up at `lift_speed` and holds for `hold` seconds;
- *   4. success: the object rose with the hand (by at least lift − max_slip) and moved less than
- *      max_slip relative to the hand between the closed grip and the end.
+ *   3. the arm lifts the hand `lift` straight up on a trapezoidal profile (`lift_accel` up to
+ *      `lift_speed`, then down to rest) and holds it still for `hold` seconds.
+ * Two verdicts, both in grasp_physics_result:
+ *   closed (the paper's criterion, "any form-closed grasp"): when the fingers stopped, they
+ *     pressed on the object from both sides — each of the jaw's two fingers, or the
+ *     Barrett's finger 3 and finger 1 or 2, with a contact force of at least a quarter of
+ *     `grip_force` — and the object was not pushed over (tilted past its tipping angle, the
+ *     angle at which its centre of mass passes over the edge of what it stands on);
+ *   held (the practical one): after the lift and the hold the object is off the table and the
+ *     point of it the fingers closed on has moved less than `max_slip` in the hand. An object
+ *     that turns about the fingers but stays in them is held; `turn` says how far it turned.
  * A trial is deterministic: the same model, object pose, tool pose and options give the same
  * result, bit for bit, on one machine and build.
  *
@@ -18,27 +35,42 @@
  * C ABI (grasp/sim.h) to read the scene.
  *
  * The model. Metres, kilograms, seconds, newtons; the base frame is MuJoCo's world frame,
- * gravity −9.81 m/s² along z.
- *   - The table: a static box, its top at the scene's table height.
+ * gravity −9.81 m/s² along z. Every parameter below says which physical fact or which test of
+ * tests/physics (a fact whose answer physics gives: a friction limit, a torque capacity)
+ * chose it. None was chosen by watching grasp success rates.
+ *   - The table: a plane at the scene's table height. A plane gives a resting object several
+ *     contacts, a box a mesh one, on which it rocks between its corners: on a box, the
+ *     untouched objects of tests/physics moved up to 2.6 mm and turned up to 5° in 2 s; on
+ *     the plane, under 0.003 mm and 0.005°. Object–table
+ *     friction μ 0.5 (cardboard or plastic on wood or laminate, 0.3–0.5).
  *   - The object: the scene's mesh on a free joint, at the scene's object pose. It collides as
  *     the convex hull of its vertices (MuJoCo's mesh collision), which fills a mug's handle
- *     opening and a bowl's inside; its mass is the object's own (grasp_sim_object_mass: the
- *     YCB scans' come from the YCB paper, data/meshes/ycb/masses.csv) or, when that is not
- *     known (0), density × the volume the mesh's triangles enclose; inertia that of the hull
- *     with that mass. A mesh whose triangles enclose a negative
- *     volume (wound clockwise seen from outside: inverted normals) is refused.
+ *     opening and a bowl's inside, or as convex pieces (`collision`); its mass is the object's
+ *     own (grasp_sim_object_mass: the YCB scans' come from the YCB paper,
+ *     data/meshes/ycb/masses.csv) or, when that is not known (0), density × the volume the
+ *     mesh's triangles enclose; inertia that of the hull with that mass. A mesh whose
+ *     triangles enclose a negative volume (wound clockwise seen from outside: inverted
+ *     normals) is refused.
+ *   - The pads: every finger's inner face is a rubber pad, μ `pad_friction` against the object
+ *     (rubber on cardboard or plastic: 0.8–1.5; VGN's PyBullet judge takes 1.0). A pad is a
+ *     grid of small spheres standing 1 mm proud of the finger, one at the centre of each of
+ *     its equal cells, so that a face pressed flat on it loads every sphere alike, as a
+ *     uniform pressure loads each cell. Its torsional capacity — the torque about the closing
+ *     axis that the two pads resist before the object turns — is then
+ *     pad_friction × grip_force × (the mean distance of a pad's spheres from its centre) per
+ *     pad; grasp_physics_pad_capacity() gives it for the jaw. The spheres' soft contact is
+ *     the pads' compliance: under 15 N they sink 0.016 mm into a flat face.
  *   - The hand (GRASP_PHYSICS_HAND_PARALLEL_JAW): the grasp_sim_hand geometry — the palm box
  *     (1 kg) behind the palm face, two finger plates (0.05 kg) on slide joints along the
  *     closing axis (tool y), open at ±max_aperture/2 (held there by a tenth of the motor's
- *     force against a joint limit as stiff as the contacts), each pushed closed by a motor of grip_force,
- *     damped so that a free finger closes at 0.15 m/s (taken as the BH8-280 closing its range
- *     in about a second; not measured). Each plate's pad is four spheres at its corners
- *     standing 1 mm proud of it: MuJoCo gives two convex geoms one contact point, about which
- *     the box of tests/physics pivoted and crept 1.5 cm in the 1 s hold; with the pads it
- *     slipped 0.0 mm (measured on that trial). The hand is a free
- *     body held at the arm's commanded pose (a mocap body) by a stiff weld — a
- *     position-controlled arm far stronger than the object — so that it moves with a velocity
- *     friction acts on (a mocap hand itself drags nothing by friction).
+ *     force against a joint limit as stiff as the contacts), each pushed closed by a motor of
+ *     grip_force, damped so that a free finger closes at 0.15 m/s (taken as the BH8-280
+ *     closing its range in about a second; not measured), with 0.1 kg of its drive's inertia
+ *     (a geared finger carries its motor's; without it the 50 g plate chattered on a stiff
+ *     contact at 2 ms steps and a held box crept 5 mm in the hold, tests/physics). Each
+ *     plate's pad is 2 × 2 spheres. The hand is a free body held at the arm's commanded pose
+ *     (a mocap body) by a stiff weld — a position-controlled arm far stronger than the
+ *     object — so that it moves with a velocity friction acts on.
  *   - The hand (GRASP_PHYSICS_HAND_BARRETT, the paper's): the BH8-280 from GraspIt's
  *     Barrett.xml (data/arms/README.md) — a palm disc (r 45 mm, 1.2 kg); fingers 1 and 2 on
  *     spread joints 25 mm either side of the palm centre along tool x, coupled with opposite
@@ -46,18 +78,18 @@
  *     50 mm along −y; each finger a proximal link (70 mm, 5° inward when open, range 0–144°)
  *     and a distal link (55 mm, 40° further in) whose joint an equality constraint keeps at a
  *     third of the proximal angle (the BH8's coupling; its breakaway clutch is not modelled);
- *     links 25 mm wide with four pad spheres each; a torque-limited motor per finger of
+ *     links 25 mm wide, each with a 2 × 2 pad; a torque-limited motor per finger of
  *     grip_force × 0.125 m (the straight finger's length), damped so that a free finger closes
  *     in about a second. At spread 0 fingers 1+2 close along +y onto finger 3 along −y: the
  *     planner's parallel-jaw grasp, the tool frame's origin at the palm face's centre. Link
  *     masses (0.06, 0.04 kg) are estimates.
- *   - Contacts: Coulomb friction μ = the hand's `friction` on every pair, torsional friction
- *     0.005 m (a soft pad: condim 4), elliptic cones; solref 0.004 s (critically damped) and
- *     solimp 0.95 0.99 1 mm — stiffer than MuJoCo's default 0.02 s, under which a 15 N grip
- *     sank the plates 1 cm into a 0.17 kg box; 0.004 s is the stiffest MuJoCo keeps stable at
- *     the 2 ms step (twice the step). Newton solver, 30 iterations, tolerance 1e-6.
- * Every default below says where it comes from.
- *
+ *   - Contacts and solver: elliptic friction cones with impratio 10 (MuJoCo's advice against
+ *     slip in grasps; at impratio 1 a box held at 80 % of its friction limit slipped 1–2 mm
+ *     and a bar held at half the pads' torsional capacity turned 3–5°, tests/physics);
+ *     solref 0.004 s (critically damped) and solimp 0.95 0.99 1 mm —
+ *     stiffer than MuJoCo's default 0.02 s, under which a 15 N grip sank the plates 1 cm into
+ *     a 0.17 kg box; 0.004 s is the stiffest MuJoCo keeps stable at the 2 ms step (twice the
+ *     step). Newton solver, 30 iterations, tolerance 1e-6.
  * Threading: a grasp_physics handle is not thread-safe; use one per thread. Handles on
  * different threads are independent.
  * Errors: as in grasp.h — a GRASP_E_* status, with grasp_physics_error_message() (this
@@ -83,10 +115,17 @@ extern "C" {
 #endif
 
 /* Version of this header's API (grows when functions or fields are appended). */
-#define GRASP_PHYSICS_API_MINOR 5 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
+#define GRASP_PHYSICS_API_MINOR 6 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
                                      3: grasp_physics_filter_* (the teacher's filter);
                                      4: GRASP_PHYSICS_HAND_BARRETT, options.spread;
-                                     5: options.collision, collision_parts */
+                                     5: options.collision, collision_parts;
+                                     6: the guarded approach and the smooth lift
+                                        (options.contact_force, lift_accel), rubber pads
+                                        (pad_friction), the closed verdict and what the
+                                        trial did to the object (result.closed_reason,
+                                        tilt, tipping_angle, turn, approach_push,
+                                        approach_peak, approach_load),
+                                        grasp_physics_pad_capacity */
 
 /* The hand model. */
 #define GRASP_PHYSICS_HAND_PARALLEL_JAW 0u /* two plates, the grasp_sim_hand geometry (its
@@ -96,9 +135,10 @@ extern "C" {
 typedef struct grasp_physics_options {
   uint32_t struct_size;        /* sizeof(grasp_physics_options) */
   uint32_t hand_model;         /* GRASP_PHYSICS_HAND_PARALLEL_JAW (default) or _BARRETT */
-  const grasp_sim_hand *hand;  /* geometry and μ; NULL (default): GRASP_SIM_HAND_INIT (the
-                                  BH8-280 as a parallel jaw, μ 0.5); copied. The Barrett
-                                  model takes only its μ (its geometry is its own) */
+  const grasp_sim_hand *hand;  /* geometry, and μ of the palm and the fingers' backs and
+                                  edges; NULL (default): GRASP_SIM_HAND_INIT (the BH8-280 as
+                                  a parallel jaw, μ 0.5); copied. The Barrett model takes only
+                                  its μ (its geometry is its own). The pads' μ is pad_friction */
   double grip_force;           /* N pushing each finger closed; default 15, taken as the BH8
                                   hand's fingertip force (a recollection of Barrett's data
                                   sheet, not checked against it here) */
@@ -110,14 +150,22 @@ typedef struct grasp_physics_options {
                                   on a light object needs less: a 0.17 kg box in the Franka
                                   Hand's jaw held at 30 and 50 N, and was ejected at 70 N with
                                   2 ms steps; held at 70 N with 1 ms (tests/physics) */
-  double approach_back;        /* m behind the planned pose the hand starts; default 0.10 */
-  double approach_overshoot;   /* m past the planned pose the hand may go; default 0.05 */
-  double approach_speed;       /* m/s; default 0.25 */
+  double approach_back;        /* m behind the planned pose the hand stands off before it moves
+                                  in (the arm's pre-grasp pose); default 0.10 */
+  double approach_overshoot;   /* m past the planned pose the guarded move may go; default 0.05 */
+  double approach_speed;       /* m/s of the guarded move, (0, 5]; default 0.01: the last
+                                  millimetres of a grasp are approached at about a centimetre a
+                                  second. The first touch's impact, one step long, grows with
+                                  it: on 48 of the teacher's grasps of the built-in objects a
+                                  mean of 9.7 N at 1 cm/s (29 N at most: a palm landing on an
+                                  object the table holds), 18 N at 2 cm/s. (Before API minor 6,
+                                  0.25: the speed of the whole approach) */
   double close_time;           /* s the fingers get to close; default 0.5 */
   double lift;                 /* m; default 0.10 */
-  double lift_speed;           /* m/s; default 0.20 */
-  double hold;                 /* s held after the lift; default 1.0 */
-  double max_slip;             /* m; default 0.02 */
+  double lift_speed;           /* m/s, the lift's top speed; default 0.20 */
+  double hold;                 /* s held still after the lift; default 1.0 */
+  double max_slip;             /* m the gripped point may move in the hand, lift and hold;
+                                  default 0.02 */
   double spread;               /* rad, [0, π], GRASP_PHYSICS_HAND_BARRETT only: the spread of
                                   fingers 1 and 2; 0 (default): side by side, opposing finger
                                   3 along the closing axis, as the parallel-jaw planner assumes.
@@ -126,6 +174,18 @@ typedef struct grasp_physics_options {
                                   (default) or _DECOMPOSED. Added in API minor 5 */
   uint32_t collision_parts;    /* _DECOMPOSED: at most this many convex pieces, [1, 64];
                                   0 (default): 24 */
+  /* Added in API minor 6 (an older, shorter struct gets the defaults): */
+  double contact_force;        /* N, (0, 100]: the guarded move stops when the contact force on
+                                  the hand exceeds it, and backs off until it is below; default
+                                  0.2 — a few times a wrist force-torque sensor's resolution,
+                                  and less than the friction that holds the lightest built-in
+                                  object (the 57 g mug, 0.28 N) on the table, so that the
+                                  approach stops at it instead of pushing it along */
+  double lift_accel;           /* m/s², (0, 50]: the lift's acceleration and deceleration;
+                                  default 1.5 — an arm accelerates its tool at about 1–2 m/s²
+                                  in a pick */
+  double pad_friction;         /* Coulomb μ of the pads against the object, (0, 5]; default 1.0:
+                                  rubber on cardboard or plastic is 0.8–1.5 */
 } grasp_physics_options;
 
 /* How the object collides (grasp_physics_options.collision, API minor 5). */
@@ -139,37 +199,75 @@ typedef struct grasp_physics_options {
 
 #define GRASP_PHYSICS_OPTIONS_INIT                                                             \
   {sizeof(grasp_physics_options), GRASP_PHYSICS_HAND_PARALLEL_JAW, NULL, 15.0, 400.0, 0.002,  \
-   0.10, 0.05, 0.25, 0.5, 0.10, 0.20, 1.0, 0.02, 0.0, GRASP_PHYSICS_COLLISION_HULL, 0u}
+   0.10, 0.05, 0.01, 0.5, 0.10, 0.20, 1.0, 0.02, 0.0, GRASP_PHYSICS_COLLISION_HULL, 0u, 0.2,  \
+   1.5, 1.0}
 
-/* Why a trial failed (grasp_physics_result.reason). */
-#define GRASP_PHYSICS_OK 0          /* the object rose with the hand and held */
-#define GRASP_PHYSICS_NO_CONTACT 1  /* the approach met nothing and the fingers closed on air */
-#define GRASP_PHYSICS_DROPPED 2     /* the object did not rise with the hand */
-#define GRASP_PHYSICS_SLIPPED 3     /* it rose but moved max_slip or more in the hand */
-#define GRASP_PHYSICS_UNSTABLE 4    /* the simulation diverged (a state not finite) */
+/* Why a trial was not held (grasp_physics_result.reason): the practical verdict. */
+#define GRASP_PHYSICS_OK 0          /* held: lifted, and held through the hold */
+#define GRASP_PHYSICS_NO_CONTACT 1  /* the fingers closed without touching the object */
+#define GRASP_PHYSICS_DROPPED 2     /* the object stayed on, or fell back to, the table */
+#define GRASP_PHYSICS_SLIPPED 3     /* off the table, but the gripped point moved max_slip or
+                                       more in the hand */
+#define GRASP_PHYSICS_UNSTABLE 4    /* the simulation diverged (a state not finite) or ran out
+                                       of contact slots */
+
+/* Why a trial was not closed (grasp_physics_result.closed_reason, API minor 6): the paper's
+ * verdict, taken when the fingers stopped. */
+#define GRASP_PHYSICS_CLOSED 0             /* closed: pressed from both sides, standing */
+#define GRASP_PHYSICS_CLOSED_NO_CONTACT 1  /* no finger presses on the object */
+#define GRASP_PHYSICS_CLOSED_ONE_SIDE 2    /* fingers press on it from one side only */
+#define GRASP_PHYSICS_CLOSED_PUSHED_OVER 3 /* the approach or the closing tilted it past its
+                                              tipping angle */
+#define GRASP_PHYSICS_CLOSED_UNSTABLE 4    /* the simulation diverged before the fingers stopped */
 
 /* What the approach stopped at (grasp_physics_result.touched). */
 #define GRASP_PHYSICS_TOUCHED_NOTHING 0u /* nothing: it went approach_overshoot past the pose */
-#define GRASP_PHYSICS_TOUCHED_OBJECT 1u  /* a hand geom touched the object */
-#define GRASP_PHYSICS_TOUCHED_TABLE 2u   /* a hand geom touched the table (and not the object) */
+#define GRASP_PHYSICS_TOUCHED_OBJECT 1u  /* the hand pressed on the object */
+#define GRASP_PHYSICS_TOUCHED_TABLE 2u   /* the hand pressed on the table (and not the object) */
 
 /* Symbolic name of a reason ("ok", "no_contact", ...); "unknown" otherwise. Static. */
 GRASP_API const char *grasp_physics_reason_name(int reason);
 
+/* Symbolic name of a closed_reason ("closed", "no_contact", "one_side", "pushed_over",
+ * "unstable"); "unknown" otherwise. Static. API minor 6. */
+GRASP_API const char *grasp_physics_closed_reason_name(int closed_reason);
+
 typedef struct grasp_physics_result {
-  uint32_t struct_size;   /* sizeof(grasp_physics_result), set by the caller */
-  int reason;             /* GRASP_PHYSICS_* */
+  uint32_t struct_size;   /* sizeof(grasp_physics_result) or an older size (API minor 5's ends
+                             after message), set by the caller; only that much is written */
+  int reason;             /* GRASP_PHYSICS_*: held when GRASP_PHYSICS_OK */
   double rise;            /* m the object's centre of mass rose, start to end */
-  double slip;            /* m the object moved relative to the hand, grip closed to end */
-  double approach_travel; /* m the hand moved in before it stopped */
+  double slip;            /* m the gripped point (the centre of the fingers' contacts with the
+                             object when they stopped) moved in the hand, closed to end */
+  double approach_travel; /* m the hand moved in from the stand-off pose before it stopped */
   double opening;         /* m between the finger plates' inner faces when closed */
   double mass;            /* kg of the object as simulated (its own, or density × volume) */
   uint32_t steps;         /* simulation steps taken */
   uint32_t touched;       /* what the approach stopped at: GRASP_PHYSICS_TOUCHED_* */
-  char message[192];      /* one line, NUL-terminated; "" on success */
+  char message[192];      /* one line, NUL-terminated, why it was not held; "" when held */
+  /* Added in API minor 6: */
+  int closed_reason;      /* GRASP_PHYSICS_CLOSED (0: closed) or why not, see above */
+  double tilt;            /* rad the object's vertical axis had tilted when the fingers stopped */
+  double tipping_angle;   /* rad it stands up to: tilted further, it would fall over */
+  double turn;            /* rad the object turned in the hand, closed to end */
+  double approach_push;   /* m the approach moved the object's centre of mass */
+  double approach_peak;   /* N, the largest contact force on the hand during the approach: the
+                             impact of the first touch, which lasts a step */
+  double approach_load;   /* N the hand rests on the object and the table with when the fingers
+                             begin to close */
 } grasp_physics_result;
 
-#define GRASP_PHYSICS_RESULT_INIT {sizeof(grasp_physics_result), 0, 0, 0, 0, 0, 0, 0u, 0u, {0}}
+#define GRASP_PHYSICS_RESULT_INIT                                                              \
+  {sizeof(grasp_physics_result), 0, 0, 0, 0, 0, 0, 0u, 0u, {0}, 0, 0, 0, 0, 0, 0, 0}
+
+/* The parallel jaw's torsional capacity, N·m (API minor 6): the torque about the closing axis
+ * its two pads resist, with `options` (NULL: defaults), when a flat face covers both pads and
+ * carries no other load: 2 × pad_friction × grip_force × the mean distance of a pad's spheres
+ * from its centre. A gravity torque beyond it turns a held object about the closing axis;
+ * the weight, which the same friction must carry, lowers it. tests/physics checks the model
+ * against it.
+ * Errors: GRASP_E_INVALID_ARGUMENT (out NULL, bad options), GRASP_E_VERSION. */
+GRASP_API int grasp_physics_pad_capacity(const grasp_physics_options *options, double *out_newton_metres);
 
 typedef struct grasp_physics grasp_physics;
 
@@ -187,7 +285,7 @@ GRASP_API void grasp_physics_destroy(grasp_physics *physics);
  * approach, y the closing axis, origin at the palm face's centre) on `scene`'s object at the
  * scene's object pose. The scene is read, not modified. *out is written on GRASP_OK (a failed
  * grasp is GRASP_OK with out->reason set).
- * Cost: about 1,200 steps of timestep with the defaults (bench/physics_bench.cpp measures a
+ * Cost: about 1,100 steps of timestep with the defaults (bench/physics_bench.cpp measures a
  * trial); building the model for a new object takes longer (its convex hull, MuJoCo's data).
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, a pose that is not rigid, an object mesh with
  *         inverted triangles or no volume; the message says which), GRASP_E_NO_OBJECT (no
@@ -197,7 +295,7 @@ GRASP_API int grasp_physics_trial(grasp_physics *physics, const grasp_sim_scene 
                                   const double tool_pose[16], grasp_physics_result *out);
 
 /* The phases of a trial (grasp_physics_state.phase), in order. */
-#define GRASP_PHYSICS_PHASE_APPROACH 0u /* moving in along the approach */
+#define GRASP_PHYSICS_PHASE_APPROACH 0u /* settling, and moving in along the approach */
 #define GRASP_PHYSICS_PHASE_CLOSE 1u    /* the fingers closing */
 #define GRASP_PHYSICS_PHASE_LIFT 2u     /* lifting */
 #define GRASP_PHYSICS_PHASE_HOLD 3u     /* holding still */

@@ -1,6 +1,8 @@
 // The C ABI of libgrasp_physics (include/grasp/physics.h) over the judge (physics.h): argument
 // checks, the scene read through libgrasp's public C ABI, failures turned into statuses.
+#include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <new>
@@ -73,6 +75,12 @@ Eigen::Isometry3d object_pose_of(const grasp_sim_scene* scene) {
   return rigid_pose(m, "the object's pose");
 }
 
+// grasp_physics_result up to API minor 5: it ended with message.
+constexpr uint32_t kResultSizeMinor5 = offsetof(grasp_physics_result, message) + sizeof(grasp_physics_result::message);
+static_assert(kResultSizeMinor5 == 248, "grasp_physics_result's minor-5 layout is frozen");
+static_assert(offsetof(grasp_physics_result, closed_reason) == kResultSizeMinor5, "minor-6 fields are appended");
+static_assert(offsetof(grasp_physics_options, contact_force) == 120, "grasp_physics_options's minor-5 layout is frozen");
+
 // What a trial call reads, checked: the scene's geometry and object pose, the tool pose
 // (read_input); for grasp_physics_trial*, *out must be a result of this library's size too.
 struct TrialInput {
@@ -90,10 +98,18 @@ TrialInput trial_input(const grasp_physics* physics, const grasp_sim_scene* scen
                        const grasp_physics_result* out) {
   if (!physics) fail(GRASP_E_INVALID_ARGUMENT, "physics is NULL");
   if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
-  if (out->struct_size != sizeof(grasp_physics_result))
+  if (out->struct_size != kResultSizeMinor5 && out->struct_size != sizeof(grasp_physics_result))
     fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not " +
-                              std::to_string(sizeof(grasp_physics_result)));
+                              std::to_string(sizeof(grasp_physics_result)) + " (or API minor 5's " +
+                              std::to_string(kResultSizeMinor5) + ")");
   return read_input(scene, tool_pose);
+}
+
+// A result written into the caller's struct, as much of it as its struct_size holds.
+void write_result(const grasp_physics_result& r, grasp_physics_result* out) {
+  const uint32_t size = out->struct_size;
+  std::memcpy(out, &r, size);
+  out->struct_size = size;
 }
 
 }  // namespace
@@ -101,6 +117,15 @@ TrialInput trial_input(const grasp_physics* physics, const grasp_sim_scene* scen
 extern "C" {
 
 GRASP_API const char* grasp_physics_reason_name(int reason) { return reason_name(reason); }
+
+GRASP_API const char* grasp_physics_closed_reason_name(int closed_reason) { return closed_reason_name(closed_reason); }
+
+GRASP_API int grasp_physics_pad_capacity(const grasp_physics_options* options, double* out_newton_metres) {
+  return guarded([&] {
+    if (!out_newton_metres) fail(GRASP_E_INVALID_ARGUMENT, "out_newton_metres is NULL");
+    *out_newton_metres = pad_capacity(checked_options(options));
+  });
+}
 
 GRASP_API const char* grasp_physics_error_message(void) { return t_error.c_str(); }
 
@@ -117,7 +142,7 @@ GRASP_API int grasp_physics_trial(grasp_physics* physics, const grasp_sim_scene*
                                   grasp_physics_result* out) {
   return guarded([&] {
     const TrialInput in = trial_input(physics, scene, tool_pose, out);
-    *out = physics->judge.trial(in.geometry, in.object, in.tool);
+    write_result(physics->judge.trial(in.geometry, in.object, in.tool), out);
   });
 }
 
@@ -132,7 +157,7 @@ GRASP_API int grasp_physics_trial_recorded(grasp_physics* physics, const grasp_s
     const grasp_physics_result r = physics->judge.trial(in.geometry, in.object, in.tool, &record, interval);
     std::copy_n(record.begin(), std::min<size_t>(capacity, record.size()), states);
     *out_count = uint32_t(record.size());
-    *out = r;
+    write_result(r, out);
   });
 }
 

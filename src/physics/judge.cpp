@@ -58,7 +58,9 @@ struct Judge::Model {
     int joint = -1, qpos = -1, qvel = -1, motor = -1, site[3] = {-1, -1, -1}, distal_qpos = -1;
   };
   std::vector<Finger> fingers;
-  std::vector<bool> finger_body;  // by body id: a finger's (any link)
+  std::vector<int> body_finger;  // by body id: the finger (0-based) whose link it is, or -1
+  std::vector<int> hand_geoms;   // the palm's and the fingers' geoms
+  double tipping = 0;            // rad, tipping_angle of the object
   int spread_actuator = -1, spread_qpos[2] = {-1, -1};  // the Barrett's spread (fingers 1, 2)
   bool built = false;
 
@@ -121,12 +123,19 @@ struct Judge::Model {
       for (int p = 0; p < 3; ++p) fi.site[p] = mj_name2id(M, mjOBJ_SITE, (f + suffix[p]).c_str());
       fingers.push_back(fi);
     }
-    // A finger's body: a descendant of the hand whose name starts with "f".
-    finger_body.assign(M->nbody, false);
+    // A finger's bodies: the hand's descendants named "fK..." (K = 1, 2, 3), finger K − 1.
+    body_finger.assign(M->nbody, -1);
     for (int b = 0; b < M->nbody; ++b) {
       const char* n = mj_id2name(M, mjOBJ_BODY, b);
-      finger_body[b] = n && n[0] == 'f' && M->body_rootid[b] == M->body_rootid[mj_name2id(M, mjOBJ_BODY, "hand")];
+      if (n && n[0] == 'f' && n[1] >= '1' && n[1] <= '9' && M->body_rootid[b] == M->body_rootid[hand_body])
+        body_finger[b] = n[1] - '1';
     }
+    hand_geoms.clear();
+    for (int gi = 0; gi < M->ngeom; ++gi)
+      if (is_hand(gi)) hand_geoms.push_back(gi);
+    // What the object stands up to, from its centre of mass (MuJoCo's, of its hull or pieces).
+    tipping = tipping_angle(g, Eigen::Vector3d(M->body_ipos[3 * object_body], M->body_ipos[3 * object_body + 1],
+                                               M->body_ipos[3 * object_body + 2]));
     spread_actuator = mj_name2id(M, mjOBJ_ACTUATOR, "spread");
     const char* spread_joints[2] = {"f1_spread", "f2_spread"};
     for (int k = 0; k < 2; ++k) {
@@ -141,16 +150,11 @@ struct Judge::Model {
   }
 
   // Geoms by the body they belong to: the palm's, or a finger's (its plate and pad).
-  bool is_finger(int geom) const { return finger_body[model->geom_bodyid[geom]]; }
+  int finger_of(int geom) const { return body_finger[model->geom_bodyid[geom]]; }
+  bool is_finger(int geom) const { return finger_of(geom) >= 0; }
   bool is_hand(int geom) const { return model->geom_bodyid[geom] == hand_body || is_finger(geom); }
   bool is_object(int geom) const { return model->geom_bodyid[geom] == object_body; }
   bool is_table(int geom) const { return geom == table_geom; }
-  // What a hand geom touches: GRASP_PHYSICS_TOUCHED_OBJECT (before the table, when both),
-  // GRASP_PHYSICS_TOUCHED_TABLE, or GRASP_PHYSICS_TOUCHED_NOTHING.
-  uint32_t hand_contact() const {
-    if (touching(&Model::is_hand, &Model::is_object)) return GRASP_PHYSICS_TOUCHED_OBJECT;
-    return touching(&Model::is_hand, &Model::is_table) ? GRASP_PHYSICS_TOUCHED_TABLE : GRASP_PHYSICS_TOUCHED_NOTHING;
-  }
   // Whether a geom for which `mine` holds touches one for which `theirs` does (a contact at
   // distance <= 0).
   bool touching(bool (Model::*mine)(int) const, bool (Model::*theirs)(int) const) const {
@@ -163,6 +167,53 @@ struct Judge::Model {
     }
     return false;
   }
+  // Contact i's normal force, N (0 for one the solver does not hold).
+  double normal_force(int i) const {
+    if (data->contact[i].efc_address < 0) return 0;
+    mjtNum f[6];
+    mj_contactForce(model.get(), data.get(), i, f);
+    return f[0];
+  }
+  // The other geom of contact i when one of its geoms is the hand's, else -1.
+  int other_than_hand(int i) const {
+    const mjContact& c = data->contact[i];
+    return is_hand(c.geom1) && !is_hand(c.geom2) ? c.geom2 : is_hand(c.geom2) && !is_hand(c.geom1) ? c.geom1 : -1;
+  }
+  // The contact force on the hand from the object and from the table, N.
+  void hand_forces(double* from_object, double* from_table) const {
+    *from_object = *from_table = 0;
+    for (int i = 0; i < data->ncon; ++i) {
+      const int o = other_than_hand(i);
+      if (o >= 0 && is_object(o)) *from_object += normal_force(i);
+      else if (o >= 0 && is_table(o)) *from_table += normal_force(i);
+    }
+  }
+  // Each finger's contact force with the object, N, and the force-weighted centre of those
+  // contacts (base frame; false when no finger presses on it).
+  bool finger_forces(std::vector<double>* force, Eigen::Vector3d* centre) const {
+    force->assign(fingers.size(), 0.0);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& c = data->contact[i];
+      const int finger = is_object(c.geom2) ? finger_of(c.geom1) : is_object(c.geom1) ? finger_of(c.geom2) : -1;
+      if (finger < 0 || size_t(finger) >= force->size()) continue;
+      const double f = normal_force(i);
+      (*force)[size_t(finger)] += f;
+      sum += f * Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
+      total += f;
+    }
+    if (total > 0) *centre = sum / total;
+    return total > 0;
+  }
+  // A body's pose in the base frame, as simulated.
+  Eigen::Isometry3d body_pose(int body) const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(data->xmat + 9 * body);
+    T.translation() = Eigen::Map<const Eigen::Vector3d>(data->xpos + 3 * body);
+    return T;
+  }
+  Eigen::Vector3d object_com() const { return Eigen::Map<const Eigen::Vector3d>(data->xipos + 3 * object_body); }
 
   // The state now, in phase `phase`, at `t` s since the trial began.
   grasp_physics_state state(uint32_t phase, double t) const {
@@ -202,29 +253,61 @@ struct Judge::Model {
     return (tip(2) - (tip(0) + tip(1)) / 2).norm();
   }
 
+  // The hand (its free joint and the arm's target) at `position` and orientation `q`, at rest.
+  void place_hand(const Eigen::Vector3d& position, const Eigen::Quaterniond& q) {
+    const int mocap = model->body_mocapid[target_body];
+    mjtNum* hp = data->mocap_pos + 3 * mocap;
+    mjtNum* hq = data->mocap_quat + 4 * mocap;
+    hp[0] = position.x(), hp[1] = position.y(), hp[2] = position.z();
+    hq[0] = q.w(), hq[1] = q.x(), hq[2] = q.y(), hq[3] = q.z();
+    mjtNum* hand = data->qpos + hand_qpos;
+    hand[0] = position.x(), hand[1] = position.y(), hand[2] = position.z();
+    std::copy(hq, hq + 4, hand + 3);
+    std::fill_n(data->qvel + model->jnt_dofadr[model->body_jntadr[hand_body]], 6, 0.0);
+  }
+
+  // The free-space part of the approach: how far (m, at kSweepStep steps, at most travel_max)
+  // the hand moves from `start` along `z` before any of its geoms comes within kGuardDistance
+  // of the object or the table, its pose (and nothing else) swept through collision detection
+  // alone, with the object as it rests now.
+  double free_travel(const Eigen::Vector3d& start, const Eigen::Vector3d& z, const Eigen::Quaterniond& q,
+                     double travel_max) {
+    mjModel* M = model.get();
+    mjData* d = data.get();
+    for (const int gi : hand_geoms) M->geom_margin[gi] = kGuardDistance;
+    double s = 0;
+    for (;; s = std::min(travel_max, s + kSweepStep)) {
+      place_hand(start + s * z, q);
+      mj_kinematics(M, d);
+      mj_collision(M, d);
+      bool near = false;
+      for (int i = 0; i < d->ncon && !near; ++i) near = other_than_hand(i) >= 0 && d->contact[i].dist < kGuardDistance;
+      if (near || s >= travel_max) break;
+    }
+    for (const int gi : hand_geoms) M->geom_margin[gi] = 0;
+    return s;
+  }
+
   grasp_physics_result trial(const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool,
                              std::vector<grasp_physics_state>* record, double interval) {
     const grasp_physics_options& o = options.o;
     mjModel* M = model.get();
     mjData* d = data.get();
     mj_resetData(M, d);
-    // The object at its pose, 0.5 mm above where it rests (no initial penetration).
+    // The object at its pose, resting on the table.
     const Eigen::Quaterniond qo(object_pose.linear());
-    const Eigen::Vector3d po = object_pose.translation() + Eigen::Vector3d(0, 0, 0.0005);
+    const Eigen::Vector3d po = object_pose.translation();
     mjtNum* q = d->qpos + object_qpos;
     q[0] = po.x(), q[1] = po.y(), q[2] = po.z(), q[3] = qo.w(), q[4] = qo.x(), q[5] = qo.y(), q[6] = qo.z();
+    // The open hand at the stand-off pose.
     const Eigen::Quaterniond qh(tool.linear());
+    const Eigen::Vector3d z = tool.linear().col(2);
+    const Eigen::Vector3d start = tool.translation() - o.approach_back * z;
+    place_hand(start, qh);
     const int mocap = M->body_mocapid[target_body];
     mjtNum* hp = d->mocap_pos + 3 * mocap;
     mjtNum* hq = d->mocap_quat + 4 * mocap;
-    hq[0] = qh.w(), hq[1] = qh.x(), hq[2] = qh.y(), hq[3] = qh.z();
-    const Eigen::Vector3d z = tool.linear().col(2);
-    auto place = [&](const Eigen::Vector3d& p) { hp[0] = p.x(), hp[1] = p.y(), hp[2] = p.z(); };
-    const Eigen::Vector3d start = tool.translation() - o.approach_back * z;
-    place(start);
-    mjtNum* hand = d->qpos + hand_qpos;  // the hand starts where the arm holds it
-    hand[0] = start.x(), hand[1] = start.y(), hand[2] = start.z();
-    std::copy(hq, hq + 4, hand + 3);
+    auto target = [&](const Eigen::Vector3d& p) { hp[0] = p.x(), hp[1] = p.y(), hp[2] = p.z(); };
     auto drive = [&](double u) {
       for (const Finger& f : fingers) d->ctrl[f.motor] = u;
     };
@@ -238,38 +321,84 @@ struct Judge::Model {
       d->ctrl[spread_actuator] = o.spread;
       d->qpos[spread_qpos[0]] = d->qpos[spread_qpos[1]] = o.spread;
     }
+    // The arm carries the hand's weight (a robot's controller compensates its payload): each
+    // hand body pushed up by its own weight, at its centre of mass.
+    for (int b = 0; b < M->nbody; ++b)
+      if (M->body_rootid[b] == M->body_rootid[hand_body])
+        for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * b + k] = -M->body_mass[b] * M->opt.gravity[k];
     grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
     r.mass = mass;
+    r.tipping_angle = tipping;
     uint32_t steps = 0;
     bool finite = true;
     uint32_t phase = GRASP_PHYSICS_PHASE_APPROACH;
-    const uint32_t every = record ? std::max<uint32_t>(1, uint32_t(std::lround(interval / M->opt.timestep))) : 0;
+    const double dt = M->opt.timestep;
+    const uint32_t every = record ? std::max<uint32_t>(1, uint32_t(std::lround(interval / dt))) : 0;
     auto step = [&] {
       mj_step(M, d);
       ++steps;
-      if (!std::isfinite(d->qpos[object_qpos + 2]) || !std::isfinite(d->qpos[fingers[0].qpos])) finite = false;
-      if (record && finite && steps % every == 0) record->push_back(state(phase, steps * M->opt.timestep));
+      if (!std::isfinite(d->qpos[object_qpos + 2]) || !std::isfinite(d->qpos[fingers[0].qpos]) ||
+          !std::isfinite(d->qpos[hand_qpos + 2]))
+        finite = false;
+      if (record && finite && steps % every == 0) record->push_back(state(phase, steps * dt));
       return finite;
     };
     // The phase's last state (unless the interval just recorded it), then the next phase.
     auto end_phase = [&](uint32_t next) {
-      if (record && finite && (record->empty() || record->back().time != steps * M->opt.timestep))
-        record->push_back(state(phase, steps * M->opt.timestep));
+      if (record && finite && (record->empty() || record->back().time != steps * dt)) record->push_back(state(phase, steps * dt));
       phase = next;
+    };
+    auto run_for = [&](double seconds) {
+      for (double t = 0; t < seconds - dt / 2 && finite; t += dt) step();
     };
     mj_forward(M, d);
     if (record) record->push_back(state(phase, 0));
-    const double z0 = d->xipos[3 * object_body + 2];
-    // 1. In along the approach until the hand touches the object or the table.
-    const double dt = M->opt.timestep, travel_max = o.approach_back + o.approach_overshoot;
-    double travel = 0;
-    while (travel < travel_max && finite) {
+    // 0. The object settles on the table.
+    run_for(kSettleTime);
+    const Eigen::Vector3d rest = object_com();
+    const double z0 = rest.z();
+    // 1. Free space to the guard distance, then the guarded move until the hand presses on
+    // something; there the arm holds it.
+    const double travel_max = o.approach_back + o.approach_overshoot;
+    double travel = finite ? free_travel(start, z, qh, travel_max) : 0;
+    place_hand(start + travel * z, qh);
+    mj_forward(M, d);
+    while (finite && travel < travel_max) {
       travel = std::min(travel_max, travel + o.approach_speed * dt);
-      place(start + travel * z);
+      target(start + travel * z);
       if (!step()) break;
-      if ((r.touched = hand_contact()) != GRASP_PHYSICS_TOUCHED_NOTHING) break;
+      double from_object = 0, from_table = 0;
+      hand_forces(&from_object, &from_table);
+      r.approach_peak = std::max(r.approach_peak, from_object + from_table);
+      if (from_object + from_table > o.contact_force) {
+        r.touched = from_object > 0 ? GRASP_PHYSICS_TOUCHED_OBJECT : GRASP_PHYSICS_TOUCHED_TABLE;
+        break;
+      }
     }
-    r.approach_travel = travel;
+    // The stop: the arm backs off along the approach until the hand rests on what it touched
+    // with less than contact_force (at most kGuardDistance), and holds it there.
+    auto hand_load = [&] {
+      double from_object = 0, from_table = 0;
+      hand_forces(&from_object, &from_table);
+      return from_object + from_table;
+    };
+    if (r.touched != GRASP_PHYSICS_TOUCHED_NOTHING) {
+      const double stop = travel;
+      while (finite && travel > stop - kGuardDistance && hand_load() > o.contact_force) {
+        travel -= o.approach_speed * dt;
+        target(start + travel * z);
+        step();
+      }
+    }
+    {
+      const Eigen::Isometry3d at = body_pose(hand_body);
+      const Eigen::Quaterniond qa(at.linear());
+      target(at.translation());
+      hq[0] = qa.w(), hq[1] = qa.x(), hq[2] = qa.y(), hq[3] = qa.z();
+      r.approach_travel = (at.translation() - start).dot(z);
+    }
+    r.approach_push = (object_com() - rest).norm();
+    r.approach_load = hand_load();
     end_phase(GRASP_PHYSICS_PHASE_CLOSE);
     // 2. Close until the fingers stop.
     drive(1);
@@ -284,44 +413,68 @@ struct Judge::Model {
     }
     r.opening = opening();
     end_phase(GRASP_PHYSICS_PHASE_LIFT);
-    const bool gripping = touching(&Model::is_finger, &Model::is_object);
-    const Eigen::Vector3d hand_at_grip(hp[0], hp[1], hp[2]);
-    // The object's centre of mass in the hand's frame (the hand body as simulated).
-    auto object_in_hand = [&] {
-      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * hand_body);
-      const Eigen::Vector3d c(d->xipos[3 * object_body], d->xipos[3 * object_body + 1], d->xipos[3 * object_body + 2]);
-      const Eigen::Vector3d h(d->xpos[3 * hand_body], d->xpos[3 * hand_body + 1], d->xpos[3 * hand_body + 2]);
-      return Eigen::Vector3d(R.transpose() * (c - h));
+    // The paper's verdict, now: pressed from both sides, and standing.
+    std::vector<double> pressing;
+    Eigen::Vector3d grip = Eigen::Vector3d::Zero();
+    const bool gripping = finger_forces(&pressing, &grip);
+    auto presses = [&](size_t k) { return k < pressing.size() && pressing[k] >= kPressingShare * o.grip_force; };
+    const bool any = std::any_of(pressing.begin(), pressing.end(), [&](double f) { return f >= kPressingShare * o.grip_force; });
+    const bool both = fingers.size() == 2 ? presses(0) && presses(1) : presses(2) && (presses(0) || presses(1));
+    const Eigen::Isometry3d hand_closed = body_pose(hand_body), object_closed = body_pose(object_body);
+    r.tilt = std::acos(std::clamp(object_closed.linear()(2, 2), -1.0, 1.0));
+    r.closed_reason = !finite                  ? GRASP_PHYSICS_CLOSED_UNSTABLE
+                      : r.tilt > tipping       ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
+                      : !any                   ? GRASP_PHYSICS_CLOSED_NO_CONTACT
+                      : !both                  ? GRASP_PHYSICS_CLOSED_ONE_SIDE
+                                               : GRASP_PHYSICS_CLOSED;
+    // The point gripped (the fingers' contacts' centre; between the fingertips when none), in
+    // the object's frame and the hand's.
+    if (!gripping) {
+      grip = Eigen::Vector3d::Zero();
+      for (const Finger& f : fingers) grip += Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * f.site[1]);
+      grip /= double(fingers.size());
+    }
+    const Eigen::Vector3d grip_in_object = object_closed.inverse() * grip, grip_in_hand = hand_closed.inverse() * grip;
+    const Eigen::Matrix3d held_rotation = hand_closed.linear().transpose() * object_closed.linear();
+    // 3. Lift on a trapezoidal profile, then hold still.
+    const Eigen::Vector3d lift_from(hp[0], hp[1], hp[2]);
+    const double v = std::min(o.lift_speed, std::sqrt(o.lift_accel * o.lift)), t_ramp = v / o.lift_accel;
+    const double t_lift = o.lift / v + t_ramp;  // ramp up, cruise, ramp down
+    auto lifted = [&](double t) {
+      if (t >= t_lift) return o.lift;
+      if (t < t_ramp) return 0.5 * o.lift_accel * t * t;
+      if (t > t_lift - t_ramp) return o.lift - 0.5 * o.lift_accel * (t_lift - t) * (t_lift - t);
+      return 0.5 * o.lift_accel * t_ramp * t_ramp + v * (t - t_ramp);
     };
-    const Eigen::Vector3d held = object_in_hand();
-    // 3. Lift and hold.
-    double lifted = 0;
-    while (lifted < o.lift && finite) {
-      lifted = std::min(o.lift, lifted + o.lift_speed * dt);
-      place(hand_at_grip + Eigen::Vector3d(0, 0, lifted));
+    for (double t = dt; t < t_lift + dt / 2 && finite; t += dt) {
+      target(lift_from + Eigen::Vector3d(0, 0, lifted(t)));
       if (!step()) break;
     }
     end_phase(GRASP_PHYSICS_PHASE_HOLD);
-    for (double t = 0; t < o.hold && finite; t += dt)
-      if (!step()) break;
+    target(lift_from + Eigen::Vector3d(0, 0, o.lift));
+    run_for(o.hold);
     end_phase(GRASP_PHYSICS_PHASE_HOLD);
     r.steps = steps;
     // Each message's format takes exactly the arguments given (no format-argument mismatch).
     const int full = d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number;
-    if (full > 0) {
+    if (full > 0 || !finite) {
       r.reason = GRASP_PHYSICS_UNSTABLE;
-      std::snprintf(r.message, sizeof r.message, "MuJoCo ran out of contact or constraint slots (%d, %d): not simulated faithfully",
-                    kMaxContacts, kMaxConstraintRows);
+      r.closed_reason = GRASP_PHYSICS_CLOSED_UNSTABLE;
+      if (full > 0)
+        std::snprintf(r.message, sizeof r.message,
+                      "MuJoCo ran out of contact or constraint slots (%d, %d): not simulated faithfully", kMaxContacts,
+                      kMaxConstraintRows);
+      else
+        std::snprintf(r.message, sizeof r.message, "the simulation diverged after %u steps", steps);
       return r;
     }
-    if (!finite) {
-      r.reason = GRASP_PHYSICS_UNSTABLE;
-      std::snprintf(r.message, sizeof r.message, "the simulation diverged after %u steps", steps);
-      return r;
-    }
-    r.rise = d->xipos[3 * object_body + 2] - z0;
-    r.slip = (object_in_hand() - held).norm();
-    if (!gripping && r.rise < o.lift - o.max_slip) {
+    // The practical verdict, after the hold: off the table, the gripped point still in the hand.
+    const Eigen::Isometry3d hand_end = body_pose(hand_body), object_end = body_pose(object_body);
+    r.rise = object_com().z() - z0;
+    r.slip = (hand_end.inverse() * (object_end * grip_in_object) - grip_in_hand).norm();
+    r.turn = Eigen::AngleAxisd(held_rotation.transpose() * hand_end.linear().transpose() * object_end.linear()).angle();
+    const bool on_table = touching(&Model::is_object, &Model::is_table);
+    if (!gripping && on_table) {
       r.reason = GRASP_PHYSICS_NO_CONTACT;
       std::snprintf(r.message, sizeof r.message,
                     r.touched == GRASP_PHYSICS_TOUCHED_OBJECT
@@ -330,13 +483,15 @@ struct Judge::Model {
                         ? "the approach stopped at the table; the fingers closed without touching the object (%.3f m apart)"
                         : "the approach met nothing; the fingers closed on air (%.3f m apart)",
                     r.opening);
-    } else if (r.rise < o.lift - o.max_slip) {
+    } else if (on_table) {
       r.reason = GRASP_PHYSICS_DROPPED;
-      std::snprintf(r.message, sizeof r.message, "the object rose %.3f m of the hand's %.3f m: it was not held", r.rise,
-                    o.lift);
+      std::snprintf(r.message, sizeof r.message,
+                    "the object is on the table after the hand rose %.3f m (its centre rose %.3f m): it was not held", o.lift,
+                    r.rise);
     } else if (r.slip >= o.max_slip) {
       r.reason = GRASP_PHYSICS_SLIPPED;
-      std::snprintf(r.message, sizeof r.message, "the object moved %.3f m in the hand (limit %.3f m)", r.slip, o.max_slip);
+      std::snprintf(r.message, sizeof r.message, "the gripped point moved %.3f m in the hand (limit %.3f m)", r.slip,
+                    o.max_slip);
     }
     return r;
   }

@@ -25,6 +25,80 @@ void require_range(double v, double lo, double hi, const char* name, bool open_l
 
 }  // namespace
 
+const char* closed_reason_name(int closed_reason) {
+  switch (closed_reason) {
+    case GRASP_PHYSICS_CLOSED: return "closed";
+    case GRASP_PHYSICS_CLOSED_NO_CONTACT: return "no_contact";
+    case GRASP_PHYSICS_CLOSED_ONE_SIDE: return "one_side";
+    case GRASP_PHYSICS_CLOSED_PUSHED_OVER: return "pushed_over";
+    case GRASP_PHYSICS_CLOSED_UNSTABLE: return "unstable";
+    default: return "unknown";
+  }
+}
+
+std::vector<Eigen::Vector2d> pad_cells(PadGrid grid, double width, double length) {
+  std::vector<Eigen::Vector2d> c;
+  for (int j = 0; j < grid.along; ++j)
+    for (int i = 0; i < grid.across; ++i)
+      c.emplace_back(((i + 0.5) / grid.across - 0.5) * width, ((j + 0.5) / grid.along - 0.5) * length);
+  return c;
+}
+
+double pad_radius(PadGrid grid, double width) { return std::min(0.004, 0.3 * width / grid.across); }
+
+double pad_lever(PadGrid grid, double width, double length) {
+  const std::vector<Eigen::Vector2d> c = pad_cells(grid, width, length);
+  double sum = 0;
+  for (const auto& p : c) sum += p.norm();
+  return sum / double(c.size());
+}
+
+double pad_capacity(const Options& o) {
+  return 2 * o.o.pad_friction * o.o.grip_force * pad_lever(kJawPad, o.hand.finger_width, o.hand.finger_length);
+}
+
+double tipping_angle(const SceneGeometry& g, const Eigen::Vector3d& com) {
+  double low = INFINITY;
+  for (const auto& v : g.vertices) low = std::min(low, v.z());
+  // The points it stands on, and their convex hull (Andrew's monotone chain, counter-clockwise).
+  std::vector<Eigen::Vector2d> p;
+  for (const auto& v : g.vertices)
+    if (v.z() <= low + 0.002) p.emplace_back(v.x(), v.y());
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return 0;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  if (h.size() < 3) return 0;
+  // The nearest edge to the centre's foot; the foot outside an edge: it stands on nothing.
+  const Eigen::Vector2d c(com.x(), com.y());
+  double nearest = INFINITY;
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d a = h[i], b = h[(i + 1) % h.size()];
+    const double len = (b - a).norm();
+    if (len <= 0) continue;
+    const double inside = cross(a, b, c) / len;  // > 0: left of a→b, inside a counter-clockwise hull
+    if (inside <= 0) return 0;
+    nearest = std::min(nearest, inside);
+  }
+  const double height = com.z() - low;
+  return height > 0 ? std::atan2(nearest, height) : M_PI / 2;
+}
+
 const char* reason_name(int reason) {
   switch (reason) {
     case GRASP_PHYSICS_OK: return "ok";
@@ -53,11 +127,14 @@ Options checked_options(const grasp_physics_options* options) {
   static const grasp_physics_options kDefaults = GRASP_PHYSICS_OPTIONS_INIT;
   Options out{kDefaults, {}};
   if (options) {
+    // Every size from API minor 1's (ending at max_slip) on: the fields an older caller's struct
+    // lacks keep their defaults.
     if (options->struct_size < offsetof(grasp_physics_options, max_slip) + sizeof(double) ||
         options->struct_size > sizeof(grasp_physics_options))
       fail(GRASP_E_VERSION, "options->struct_size " + std::to_string(options->struct_size) + " is not one this library knows (" +
                                 std::to_string(sizeof(grasp_physics_options)) + ")");
-    out.o = *options;
+    std::memcpy(&out.o, options, options->struct_size);
+    out.o.struct_size = sizeof(grasp_physics_options);
   }
   const grasp_physics_options& o = out.o;
   if (o.hand_model != GRASP_PHYSICS_HAND_PARALLEL_JAW && o.hand_model != GRASP_PHYSICS_HAND_BARRETT)
@@ -74,6 +151,9 @@ Options checked_options(const grasp_physics_options* options) {
   require_range(o.hold, 0, 60, "hold", false);
   require_range(o.max_slip, 0, 1, "max_slip");
   require_range(o.spread, 0, M_PI, "spread", false);
+  require_range(o.contact_force, 0, 100, "contact_force");
+  require_range(o.lift_accel, 0, 50, "lift_accel");
+  require_range(o.pad_friction, 0, 5, "pad_friction");
   if (o.collision != GRASP_PHYSICS_COLLISION_HULL && o.collision != GRASP_PHYSICS_COLLISION_DECOMPOSED)
     fail(GRASP_E_INVALID_ARGUMENT, "options->collision " + std::to_string(o.collision) + " is not a known collision model");
   if (o.collision_parts > 64)
@@ -111,9 +191,22 @@ Eigen::Isometry3d rigid_pose(const double m[16], const char* what) {
 
 namespace {
 
-// The parallel jaw (grasp_sim_hand): palm box, two plates on slide joints, each with a pad of
-// four spheres; sites fK_base/fK_knuckle/fK_tip on each plate's inner face (K = 1 the +y
-// plate, 2 the −y plate).
+// The pad on a finger face: spheres (class "pad") at the centres of `grid`'s cells, standing
+// kPadProud in front of the face. `at(across, along)` gives a sphere centre's position in the
+// finger body's frame from its offset on the face (pad_cells).
+template <class At>
+void pad(std::ostringstream& x, const char* indent, PadGrid grid, double width, double length, At at) {
+  const double r = pad_radius(grid, width);
+  for (const Eigen::Vector2d& c : pad_cells(grid, width, length)) {
+    const Eigen::Vector3d p = at(c.x(), c.y(), r);
+    x << indent << "<geom class=\"pad\" type=\"sphere\" mass=\"0.001\" size=\"" << r << "\" pos=\"" << p.x() << ' '
+      << p.y() << ' ' << p.z() << "\"/>\n";
+  }
+}
+
+// The parallel jaw (grasp_sim_hand): palm box, two plates on slide joints, each with its pad
+// (kJawPad over the plate's inner face); sites fK_base/fK_knuckle/fK_tip on each plate's inner
+// face (K = 1 the +y plate, 2 the −y plate).
 void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_physics_options& o) {
   const double a2 = h.max_aperture / 2, t2 = h.finger_thickness / 2, L2 = h.finger_length / 2;
   // A free finger closes at 0.15 m/s under grip_force (taken as the BH8-280 closing its range in about
@@ -125,17 +218,12 @@ void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_ph
     const char* name = side > 0 ? "f1" : "f2";
     x << "      <body name=\"" << name << "\">\n"
       << "        <joint name=\"" << name << "_close\" type=\"slide\" axis=\"0 " << -side << " 0\" limited=\"true\" range=\"0 " << a2
-      << "\" damping=\"" << damping << "\"/>\n"
+      << "\" damping=\"" << damping << "\" armature=\"" << kJawArmature << "\"/>\n"
       << "        <geom type=\"box\" mass=\"0.05\" pos=\"0 " << side * (a2 + t2) << ' ' << L2
       << "\" size=\"" << h.finger_width / 2 << ' ' << t2 << ' ' << L2 << "\"/>\n";
-    // The pad: MuJoCo gives a pair of convex geoms one contact point, about which a held
-    // object pivots and creeps; four spheres at the pad's corners, standing 1 mm proud of the
-    // plate, make the contact a patch.
-    const double r = std::min(0.004, h.finger_width / 4);
-    for (const double px : {-h.finger_width / 2 + r, h.finger_width / 2 - r})
-      for (const double pz : {0.15 * h.finger_length, 0.85 * h.finger_length})
-        x << "        <geom type=\"sphere\" mass=\"0.001\" size=\"" << r << "\" pos=\"" << px << ' '
-          << side * (a2 + r - 0.001) << ' ' << pz << "\"/>\n";
+    pad(x, "        ", kJawPad, h.finger_width, h.finger_length, [&](double across, double along, double r) {
+      return Eigen::Vector3d(across, side * (a2 + r - kPadProud), L2 + along);
+    });
     x << "        <site name=\"" << name << "_base\" pos=\"0 " << side * a2 << " 0\"/>\n"
       << "        <site name=\"" << name << "_knuckle\" pos=\"0 " << side * a2 << ' ' << L2 << "\"/>\n"
       << "        <site name=\"" << name << "_tip\" pos=\"0 " << side * a2 << ' ' << h.finger_length << "\"/>\n"
@@ -149,7 +237,7 @@ void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_ph
 // the distal link (55 mm) 40° further closed and turning a third of the proximal angle
 // (GraspIt's Barrett.xml, data/arms/README.md). Pads face the object (local −y).
 void barrett_finger(std::ostringstream& x, const std::string& k, double damping) {
-  const double w2 = 0.0125, t = 0.009, L1 = 0.070, L2 = 0.055, r = 0.004;
+  const double w2 = 0.0125, t = 0.009, L1 = 0.070, L2 = 0.055;
   auto quat_x = [&](double angle) {
     std::ostringstream q;
     q.precision(17);
@@ -157,10 +245,9 @@ void barrett_finger(std::ostringstream& x, const std::string& k, double damping)
     return q.str();
   };
   auto pads = [&](double len) {
-    for (const double px : {-w2 + r, w2 - r})
-      for (const double pz : {0.25 * len, 0.8 * len})
-        x << "            <geom type=\"sphere\" mass=\"0.001\" size=\"" << r << "\" pos=\"" << px << ' ' << -(t + r - 0.001)
-          << ' ' << pz << "\"/>\n";
+    pad(x, "            ", kBarrettPad, 2 * w2, len, [&](double across, double along, double r) {
+      return Eigen::Vector3d(across, -(t + r - kPadProud), len / 2 + along);
+    });
   };
   x << "          <body name=\"" << k << "_prox\" pos=\"0 0.05 0\" quat=\"" << quat_x(kBarrettOpenTilt - M_PI / 2) << "\">\n"
     << "            <joint name=\"" << k << "_close\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"" << kBarrettPreshape
@@ -217,10 +304,17 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
   x.precision(17);
   x << "<mujoco model=\"grasp_trial\">\n"
     << "  <compiler angle=\"radian\"/>\n"
-    << "  <option timestep=\"" << o.timestep << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"1\" noslip_iterations=\"0\" iterations=\"30\" tolerance=\"1e-6\"/>\n"
+    << "  <option timestep=\"" << o.timestep << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"" << kImpratio
+    << "\" noslip_iterations=\"0\" iterations=\"30\" tolerance=\"1e-6\"/>\n"
     << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n"
+    // A pair's μ is the larger of its two geoms' (MuJoCo's rule), and the object's is 0: so the
+    // pads' μ, the hand's and the table's are each what that surface has against the object.
+    // condim 3 (no torsional friction at a point): a pad resists torsion by its spread of
+    // spheres, a resting object by its several table contacts.
     << "  <default>\n"
-    << "    <geom condim=\"4\" friction=\"" << h.friction << " 0.005 0.0001\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/>\n"
+    << "    <geom condim=\"3\" friction=\"" << h.friction << " 0 0\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/>\n"
+    << "    <default class=\"pad\"><geom friction=\"" << o.pad_friction << " 0 0\"/></default>\n"
+    << "    <default class=\"object\"><geom friction=\"0 0 0\"/></default>\n"
     // Joint limits as stiff as the contacts: at MuJoCo's default (0.02 s) a 70 N grip held
     // open pushed the Franka Hand's plates 1.2 cm past their open limit, around a box wider
     // than the opening.
@@ -239,13 +333,14 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
   for (size_t k = 0; k < parts.size(); ++k) mesh("object_part" + std::to_string(k), parts[k].vertices);
   x << "  </asset>\n"
     << "  <worldbody>\n"
-    << "    <geom name=\"table\" type=\"box\" pos=\"" << g.table_center.x() << ' ' << g.table_center.y() << ' '
-    << g.table_height - 0.025 << "\" size=\"" << g.table_size.x() / 2 << ' ' << g.table_size.y() / 2 << " 0.025\"/>\n"
+    << "    <geom name=\"table\" type=\"plane\" friction=\"" << kTableFriction << " 0 0\" pos=\"" << g.table_center.x() << ' '
+    << g.table_center.y() << ' ' << g.table_height << "\" size=\"" << g.table_size.x() / 2 << ' ' << g.table_size.y() / 2
+    << " 0.05\"/>\n"
     << "    <body name=\"object\">\n"
     << "      <freejoint name=\"object\"/>\n";
-  if (parts.empty()) x << "      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"" << mass << "\"/>\n";
+  if (parts.empty()) x << "      <geom name=\"object\" class=\"object\" type=\"mesh\" mesh=\"object\" mass=\"" << mass << "\"/>\n";
   for (size_t k = 0; k < parts.size(); ++k)
-    x << "      <geom name=\"object_part" << k << "\" type=\"mesh\" mesh=\"object_part" << k << "\" mass=\""
+    x << "      <geom name=\"object_part" << k << "\" class=\"object\" type=\"mesh\" mesh=\"object_part" << k << "\" mass=\""
       << mass * parts[k].share << "\"/>\n";
   x << "    </body>\n"
     << "    <body name=\"target\" mocap=\"true\"/>\n"

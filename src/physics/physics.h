@@ -55,8 +55,56 @@ struct ConvexPart {
 // nothing is inside. Deterministic.
 std::vector<ConvexPart> decompose(const SceneGeometry& g, uint32_t parts);
 
-// Symbolic name of a trial's reason (GRASP_PHYSICS_*: "ok", "no_contact", ...; "unknown").
+// Symbolic name of a trial's reason (GRASP_PHYSICS_*: "ok", "no_contact", ...; "unknown"),
+// and of its closed_reason (GRASP_PHYSICS_CLOSED*: "closed", "one_side", ...).
 const char* reason_name(int reason);
+const char* closed_reason_name(int closed_reason);
+
+// The trial's procedure (include/grasp/physics.h), its fixed parts.
+// The object settles on the table this long before the hand moves: critically damped soft
+// contacts of 0.004 s come to rest within a few time constants.
+constexpr double kSettleTime = 0.05;
+// The free-space part of the approach ends this far (m) before the first thing the hand would
+// touch, found by sweeping the hand along its approach in kSweepStep steps (m) with this
+// detection margin; the guarded move takes it from there.
+constexpr double kGuardDistance = 0.003;
+constexpr double kSweepStep = 0.002;
+// A finger presses on the object when its contact force with it is at least this share of
+// grip_force: a finger stopped by something else (the table, its limit) and brushing the
+// object does not count as closing on it.
+constexpr double kPressingShare = 0.25;
+// Object–table Coulomb μ: cardboard or plastic on wood or laminate, 0.3–0.5.
+constexpr double kTableFriction = 0.5;
+// MuJoCo's ratio of frictional to normal impedance (elliptic cones): 1 is its default, at
+// which a box held at 80 % of its friction limit crept down the pads (tests/physics).
+constexpr double kImpratio = 10;
+
+// The inertia a jaw finger's drive adds to its slide, kg: a geared finger carries its motor's
+// rotor inertia times the square of the reduction (the BH8's 125:1 makes a rotor of about
+// 1e-6 kg m² weigh about 1 kg at its fingertip). Without it a 50 g plate chatters on a stiff
+// contact at 2 ms steps and a box held at half its friction limit crept 5 mm in the hold;
+// with 0.1 kg (twice the plate) 0.1 mm, and more changes little (tests/physics).
+constexpr double kJawArmature = 0.1;
+
+// A pad: small spheres standing kPadProud (m) proud of a finger's inner face, one at the
+// centre of each of `across` × `along` equal cells of the face (width × length), so that a
+// flat face pressed on the pad loads every sphere alike, as a uniform pressure loads each
+// cell. Offsets from the face's centre, (across, along), m.
+constexpr double kPadProud = 0.001;
+struct PadGrid {
+  int across, along;
+};
+// 2 × 2 on the jaw's 2.5 × 7 cm plate: a lever of 18.6 mm against the continuous pad's 19.4 mm
+// (2 × 3: 18.2 mm, and a trial a quarter dearer: each sphere is a contact pair to test).
+constexpr PadGrid kJawPad{2, 2};
+constexpr PadGrid kBarrettPad{2, 2};  // each Barrett link (2.5 × 7 and 2.5 × 5.5 cm)
+std::vector<Eigen::Vector2d> pad_cells(PadGrid grid, double width, double length);
+// The spheres' radius on a face `width` wide: 4 mm, or less on a narrow finger.
+double pad_radius(PadGrid grid, double width);
+// The mean distance of a pad's spheres from its centre, m: its torsional lever. The pad
+// resists pad_friction × (normal force) × this about its normal before it turns.
+double pad_lever(PadGrid grid, double width, double length);
+// The jaw's torsional capacity with these options (grasp_physics_pad_capacity), N·m.
 
 // Volume the mesh's triangles enclose (signed: negative for inward-wound triangles), m³.
 double enclosed_volume(const SceneGeometry& g);
@@ -69,6 +117,13 @@ struct Options {
   grasp_sim_hand hand;
 };
 Options checked_options(const grasp_physics_options* options);
+double pad_capacity(const Options& o);
+
+// The angle (rad) the mesh `g`, standing on its lowest points (within 2 mm of them), can be
+// tilted before its centre of mass `com` (object frame) passes over the edge of what it stands
+// on: atan(the centre's horizontal distance to the nearest edge of those points' convex hull /
+// its height). 0 when the centre is not over them.
+double tipping_angle(const SceneGeometry& g, const Eigen::Vector3d& com);
 
 // MuJoCo's preallocated contact and constraint-row capacity (<size nconmax njmax>). MuJoCo
 // 2.2 sizes dense constraint matrices by njmax² and clears them on every mj_resetData, so

@@ -11,74 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "grasp/physics.h"
+#include "physics_scenes.h"
 
-namespace {
-
-struct ObjectDeleter {
-  void operator()(grasp_sim_object* o) const { grasp_sim_object_destroy(o); }
-};
-struct SceneDeleter {
-  void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
-};
-struct PhysicsDeleter {
-  void operator()(grasp_physics* p) const { grasp_physics_destroy(p); }
-};
-using ObjectPtr = std::unique_ptr<grasp_sim_object, ObjectDeleter>;
-using ScenePtr = std::unique_ptr<grasp_sim_scene, SceneDeleter>;
-using PhysicsPtr = std::unique_ptr<grasp_physics, PhysicsDeleter>;
-
-// A box sx × sy × sz standing on z = 0, centred on the origin in x–y, triangles wound
-// counter-clockwise seen from outside (or clockwise: `inverted`).
-ObjectPtr box(double sx, double sy, double sz, bool inverted = false) {
-  std::vector<double> v;
-  for (int i = 0; i < 8; ++i) {
-    v.push_back((i & 1 ? 0.5 : -0.5) * sx);
-    v.push_back((i & 2 ? 0.5 : -0.5) * sy);
-    v.push_back(i & 4 ? sz : 0.0);
-  }
-  // Outward faces: -z, +z, -y, +y, -x, +x.
-  std::vector<uint32_t> t = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                             2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-  if (inverted)
-    for (size_t i = 0; i < t.size(); i += 3) std::swap(t[i + 1], t[i + 2]);
-  grasp_sim_object* o = nullptr;
-  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "box", v.data(), 8, t.data(), 12), GRASP_OK) << grasp_error_message();
-  return ObjectPtr(o);
-}
-
-ScenePtr scene_with(const grasp_sim_object* o) {
-  grasp_sim_scene* s = nullptr;
-  EXPECT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK) << grasp_error_message();
-  EXPECT_EQ(grasp_sim_scene_set_object(s, o, 0.6, 0.0, 0.0), GRASP_OK) << grasp_error_message();
-  return ScenePtr(s);
-}
-
-PhysicsPtr judge(const grasp_physics_options* o = nullptr) {
-  grasp_physics* p = nullptr;
-  EXPECT_EQ(grasp_physics_create(&p, o), GRASP_OK) << grasp_physics_error_message();
-  return PhysicsPtr(p);
-}
-
-// A side grasp: the hand coming in along +x (the tool's z) toward the object at (0.6, y), the
-// closing axis along the base's y, the palm face `back` metres before x = 0.6 − depth/2, at
-// height z.
-void side_pose(double depth, double y, double z, double back, double out[16]) {
-  // tool x = y × z = (0,1,0) × (1,0,0) = (0,0,−1).
-  const double m[16] = {0, 0, 1, 0.6 - depth / 2 - back,  //
-                        0, 1, 0, y,                       //
-                        -1, 0, 0, z,                      //
-                        0, 0, 0, 1};
-  std::memcpy(out, m, sizeof m);
-}
-
-grasp_physics_result run(grasp_physics* p, const grasp_sim_scene* s, const double pose[16]) {
-  grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
-  EXPECT_EQ(grasp_physics_trial(p, s, pose, &r), GRASP_OK) << grasp_physics_error_message();
-  return r;
-}
-
-}  // namespace
+using namespace physics_scenes;
 
 TEST(Physics, ABoxSquarelyBetweenTheJawsIsLiftedAndHeld) {
   auto b = box(0.06, 0.06, 0.12);
@@ -140,7 +75,7 @@ TEST(Physics, TheSameTrialGivesTheSameResultAndAWeakGripDropsAHeavyBox) {
   auto fresh = judge();
   const grasp_physics_result d = run(fresh.get(), s.get(), pose);
   EXPECT_EQ(std::memcmp(&a, &d, sizeof a), 0);
-  // 0.17 kg at μ 0.5 needs 1.7 N per finger; 0.5 N cannot hold it.
+  // 0.17 kg weighs 1.7 N; two pads at 0.5 N and μ 1 carry 1 N.
   grasp_physics_options weak = GRASP_PHYSICS_OPTIONS_INIT;
   weak.grip_force = 0.5;
   auto w = judge(&weak);
@@ -151,8 +86,8 @@ TEST(Physics, TheSameTrialGivesTheSameResultAndAWeakGripDropsAHeavyBox) {
 TEST(Physics, AnObjectsOwnMassReplacesTheDensitysAndTooHeavyIsNotHeld) {
   auto b = box(0.06, 0.06, 0.12);
   auto light = scene_with(b.get());
-  // 2.5 kg weighs 24.5 N; two plates at 15 N and μ 0.5 carry at most 15 N.
-  ASSERT_EQ(grasp_sim_object_set_mass(b.get(), 2.5), GRASP_OK) << grasp_error_message();
+  // 3.5 kg weighs 34.3 N; two pads at 15 N and μ 1 carry at most 30 N.
+  ASSERT_EQ(grasp_sim_object_set_mass(b.get(), 3.5), GRASP_OK) << grasp_error_message();
   auto heavy = scene_with(b.get());
   auto p = judge();  // one judge: the model is rebuilt when only the mass differs
   double pose[16];
@@ -161,7 +96,7 @@ TEST(Physics, AnObjectsOwnMassReplacesTheDensitysAndTooHeavyIsNotHeld) {
   EXPECT_EQ(held.reason, GRASP_PHYSICS_OK) << held.message;
   EXPECT_NEAR(held.mass, 400 * 0.06 * 0.06 * 0.12, 1e-9);
   const grasp_physics_result dropped = run(p.get(), heavy.get(), pose);
-  EXPECT_EQ(dropped.mass, 2.5);
+  EXPECT_EQ(dropped.mass, 3.5);
   EXPECT_TRUE(dropped.reason == GRASP_PHYSICS_DROPPED || dropped.reason == GRASP_PHYSICS_SLIPPED) << dropped.message;
 }
 
@@ -196,11 +131,11 @@ TEST(Physics, ARecordedTrialIsTheSameTrialWithItsStatesInOrder) {
     }
   }
   EXPECT_TRUE(saw[0] && saw[1] && saw[2] && saw[3]);
-  // The box started 0.5 mm above the table (its frame at its base) and ended lifted with the
-  // hand; the last closing state is where the plates stopped on its 6 cm.
+  // The box started on the table (its frame at its base) and ended lifted with the hand; the
+  // last closing state is where the plates stopped on its 6 cm.
   double table = -1;
   ASSERT_EQ(grasp_sim_scene_table(s.get(), &table, nullptr, nullptr), GRASP_OK);
-  EXPECT_NEAR(states[0].object_pose[11], table + 0.0005, 1e-12);
+  EXPECT_NEAR(states[0].object_pose[11], table, 1e-12);
   EXPECT_NEAR(states[count - 1].object_pose[11] - states[0].object_pose[11], r.rise, 0.01);
   uint32_t closed = 0;
   while (states[closed + 1].phase <= GRASP_PHYSICS_PHASE_CLOSE) ++closed;

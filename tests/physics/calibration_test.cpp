@@ -1,0 +1,299 @@
+// The physics judge's calibration (include/grasp/physics.h): each test is a physical fact whose
+// answer is known without looking at any grasp score — a friction limit, a torque capacity, an
+// object left alone, a gentle approach, a smooth lift, a verdict that does not depend on the
+// time step. The judge's parameters were chosen by these and by the physical sources its header
+// cites, never by the success rates it gives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "physics_scenes.h"
+
+using namespace physics_scenes;
+
+namespace {
+
+constexpr double kG = 9.81;
+
+// A grasp from above: the tool's z straight down, the closing axis along the base's y, the
+// palm face at (x, y, z).
+void top_pose(double x, double y, double z, double out[16]) {
+  // tool x = y × z = (0,1,0) × (0,0,−1) = (−1,0,0).
+  const double m[16] = {-1, 0, 0, x,  //
+                        0, 1, 0, y,   //
+                        0, 0, -1, z,  //
+                        0, 0, 0, 1};
+  std::memcpy(out, m, sizeof m);
+}
+
+// A trial with its states every `interval` s.
+struct Recorded {
+  grasp_physics_result result = GRASP_PHYSICS_RESULT_INIT;
+  std::vector<grasp_physics_state> states;
+};
+Recorded recorded(grasp_physics* p, const grasp_sim_scene* s, const double pose[16], double interval) {
+  Recorded r;
+  uint32_t n = 0;
+  EXPECT_EQ(grasp_physics_trial_recorded(p, s, pose, interval, nullptr, 0, &n, &r.result), GRASP_OK)
+      << grasp_physics_error_message();
+  r.states.resize(n);
+  EXPECT_EQ(grasp_physics_trial_recorded(p, s, pose, interval, r.states.data(), n, &n, &r.result), GRASP_OK);
+  return r;
+}
+
+// The angle between two poses' rotations, rad, and the distance between their origins, m.
+double angle_between(const double a[16], const double b[16]) {
+  double trace = 0;  // trace(Ra^T Rb)
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) trace += a[4 * r + c] * b[4 * r + c];
+  return std::acos(std::max(-1.0, std::min(1.0, (trace - 1) / 2)));
+}
+double distance_between(const double a[16], const double b[16]) {
+  return std::sqrt(std::pow(a[3] - b[3], 2) + std::pow(a[7] - b[7], 2) + std::pow(a[11] - b[11], 2));
+}
+
+grasp_physics_options with_pads(double mu) {
+  grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+  o.pad_friction = mu;
+  return o;
+}
+
+}  // namespace
+
+// A box 7 cm deep (the fingers' reach, so that its centre of mass lies on the closing axis
+// through the pads' centres) held square between the jaws carries what friction carries: its
+// weight under 2 μ F is held with under 2 mm of slip up to 80 % of that limit, and it falls
+// beyond 110 %.
+TEST(PhysicsCalibration, ACentredBoxIsHeldUpTo80PercentOfItsFrictionLimitAndFallsBeyond110) {
+  for (const double mu : {0.5, 1.0}) {
+    const grasp_physics_options o = with_pads(mu);
+    auto p = judge(&o);
+    for (const double share : {0.5, 0.8, 1.1}) {
+      auto b = box(0.07, 0.06, 0.12);
+      const double mass = share * 2 * mu * o.grip_force / kG;
+      ASSERT_EQ(grasp_sim_object_set_mass(b.get(), mass), GRASP_OK);
+      auto s = scene_with(b.get());
+      double pose[16];
+      side_pose(0.07, 0.0, 0.06, 0.0, pose);
+      const grasp_physics_result r = run(p.get(), s.get(), pose);
+      std::printf("mu %.1f, %3.0f%% of the friction limit (%.2f kg): %s, slip %.2f mm, closed %s\n", mu, share * 100, mass,
+                  grasp_physics_reason_name(r.reason), r.slip * 1e3, grasp_physics_closed_reason_name(r.closed_reason));
+      EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED) << "mu " << mu << " share " << share;
+      if (share <= 0.8) {
+        EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << "mu " << mu << " share " << share << ": " << r.message;
+        EXPECT_LT(r.slip, 0.002) << "mu " << mu << " share " << share;
+      } else {
+        EXPECT_NE(r.reason, GRASP_PHYSICS_OK) << "mu " << mu << " share " << share;
+      }
+    }
+  }
+}
+
+// A bar lying on the table gripped from above 10 cm from its centre of mass: gravity's torque
+// about the closing axis, W × 10 cm, against the pads' torsional capacity
+// (grasp_physics_pad_capacity). Under half of it the bar turns less than 2°; over 1.5× it turns
+// more than 20°.
+TEST(PhysicsCalibration, AnOffCentreGripTurnsOnlyWhenGravitysTorqueExceedsThePadsCapacity) {
+  const double lever = 0.10;
+  for (const double mu : {0.5, 1.0}) {
+    // Only the pads hold it: the palm stops 1 cm above the bar (the hand goes no further than
+    // the planned pose) and is no wider than the fingers, so that the bar's top edge, turning,
+    // passes under it (the default 6 cm palm stops the bar at 23°). Lifted 25 cm, so that the
+    // bar swings free of the table.
+    grasp_sim_hand narrow = GRASP_SIM_HAND_INIT;
+    narrow.palm_width = narrow.finger_width;
+    grasp_physics_options o = with_pads(mu);
+    o.hand = &narrow;
+    o.approach_overshoot = 0;
+    o.lift = 0.25;
+    double capacity = 0;
+    ASSERT_EQ(grasp_physics_pad_capacity(&o, &capacity), GRASP_OK) << grasp_physics_error_message();
+    auto p = judge(&o);
+    for (const double share : {0.5, 1.5}) {
+      auto b = box(0.30, 0.05, 0.08);
+      const double mass = share * capacity / (lever * kG);
+      ASSERT_EQ(grasp_sim_object_set_mass(b.get(), mass), GRASP_OK);
+      auto s = scene_with(b.get());
+      double pose[16];
+      top_pose(0.6 + lever, 0.0, 0.09, pose);
+      const grasp_physics_result r = run(p.get(), s.get(), pose);
+      std::printf("mu %.1f: capacity %.3f N m; torque %.0f%% of it (%.3f kg): %s, turned %.2f deg, slip %.1f mm\n", mu,
+                  capacity, share * 100, mass, grasp_physics_reason_name(r.reason), r.turn * 180 / M_PI, r.slip * 1e3);
+      EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
+      if (share < 1) {
+        EXPECT_LT(r.turn, 2 * M_PI / 180) << "mu " << mu;
+        EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << r.message;
+      } else {
+        EXPECT_GT(r.turn, 20 * M_PI / 180) << "mu " << mu;
+      }
+    }
+  }
+}
+
+// The capacity is what the pad's spheres give: 2 μ F × their mean distance from the pad's
+// centre, 2 × 2 of them at the centres of the quarters of the 2.5 × 7 cm plate.
+TEST(PhysicsCalibration, ThePadsCapacityIsTwiceMuTimesGripForceTimesTheirMeanLever) {
+  grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+  double c = 0;
+  ASSERT_EQ(grasp_physics_pad_capacity(&o, &c), GRASP_OK);
+  const double lever = std::hypot(0.025 / 4, 0.07 / 4);
+  EXPECT_NEAR(c, 2 * 1.0 * 15 * lever, 1e-12);
+  o.pad_friction = 0.5;
+  o.grip_force = 30;
+  ASSERT_EQ(grasp_physics_pad_capacity(&o, &c), GRASP_OK);
+  EXPECT_NEAR(c, 2 * 0.5 * 30 * lever, 1e-12);
+  o.pad_friction = -1;
+  EXPECT_EQ(grasp_physics_pad_capacity(&o, &c), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_pad_capacity(nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+}
+
+// Objects nobody touches stay where they were put: from the end of the settling (the first
+// state at or after 50 ms) to the end of a whole trial that passes beside them, less than
+// 0.1 mm and 0.1°.
+TEST(PhysicsCalibration, AnUntouchedObjectStaysWhereItRests) {
+  std::vector<ObjectPtr> objects;
+  objects.push_back(box(0.07, 0.06, 0.12));
+  for (const char* name : {"mug", "plastic_bottle", "drill", "coffee_can", "detergent"}) {
+    grasp_sim_object* o = nullptr;
+    ASSERT_EQ(grasp_sim_object_create_builtin(&o, name), GRASP_OK);
+    objects.emplace_back(o);
+  }
+  auto p = judge();
+  for (const auto& object : objects) {
+    auto s = scene_with(object.get());
+    double pose[16];
+    side_pose(0.10, 0.30, 0.06, 0.0, pose);  // 30 cm to the side: the hand passes it
+    const Recorded rec = recorded(p.get(), s.get(), pose, 0.01);
+    ASSERT_GT(rec.states.size(), 10u);
+    size_t settled = 0;
+    while (rec.states[settled].time < 0.05 - 1e-9) ++settled;
+    const grasp_physics_state &a = rec.states[settled], &e = rec.states.back();
+    const double moved = distance_between(a.object_pose, e.object_pose), turned = angle_between(a.object_pose, e.object_pose);
+    std::printf("untouched %.2f s: moved %.4f mm, turned %.4f deg (sank %.4f mm settling)\n", e.time - a.time, moved * 1e3,
+                turned * 180 / M_PI, (rec.states[0].object_pose[11] - a.object_pose[11]) * 1e3);
+    EXPECT_GT(e.time - a.time, 1.0);
+    EXPECT_LT(moved, 1e-4);
+    EXPECT_LT(turned, 0.1 * M_PI / 180);
+    EXPECT_EQ(rec.result.reason, GRASP_PHYSICS_NO_CONTACT);
+  }
+}
+
+// The guarded approach stops on contact: until the fingers close, the palm's first touch
+// moves a resting object less than 1 mm and loads the hand less than 5 N — a light box met
+// square by the palm, and the teacher's demonstrations of the built-in objects.
+TEST(PhysicsCalibration, TheApproachStopsOnContactWithoutPushing) {
+  auto p = judge();
+  auto b = box(0.07, 0.06, 0.12);
+  ASSERT_EQ(grasp_sim_object_set_mass(b.get(), 0.1), GRASP_OK);
+  auto s = scene_with(b.get());
+  double pose[16];
+  side_pose(0.07, 0.0, 0.06, 0.0, pose);
+  const grasp_physics_result r = run(p.get(), s.get(), pose);
+  std::printf("box 0.1 kg: pushed %.3f mm, impact %.2f N, load %.2f N\n", r.approach_push * 1e3, r.approach_peak,
+              r.approach_load);
+  EXPECT_EQ(r.touched, GRASP_PHYSICS_TOUCHED_OBJECT);
+  EXPECT_LT(r.approach_push, 0.001);
+  EXPECT_LT(r.approach_load, 5.0);
+  EXPECT_NEAR(r.approach_travel, 0.10, 0.002);  // it stopped at the box's face
+  size_t touched = 0;
+  for (const char* name : {"mug", "plastic_bottle", "drill", "coffee_can", "mouthwash", "detergent"}) {
+    grasp_sim_object* o = nullptr;
+    ASSERT_EQ(grasp_sim_object_create_builtin(&o, name), GRASP_OK);
+    ObjectPtr object(o);
+    auto sc = scene_with(object.get());
+    grasp_sim_teacher_options t = GRASP_SIM_TEACHER_OPTIONS_INIT;
+    t.count = 8;
+    std::vector<double> poses(16 * 8);
+    uint32_t n = 0;
+    ASSERT_EQ(grasp_sim_teach(sc.get(), &t, poses.data(), 8, &n), GRASP_OK) << grasp_error_message();
+    double worst_push = 0, worst_load = 0, worst_peak = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      const grasp_physics_result d = run(p.get(), sc.get(), poses.data() + 16 * i);
+      if (d.touched != GRASP_PHYSICS_TOUCHED_OBJECT) continue;
+      ++touched;
+      worst_push = std::max(worst_push, d.approach_push);
+      worst_load = std::max(worst_load, d.approach_load);
+      worst_peak = std::max(worst_peak, d.approach_peak);
+    }
+    std::printf("%s: %u demonstrations, the worst push %.3f mm, load %.2f N (impact %.2f N)\n", name, n, worst_push * 1e3,
+                worst_load, worst_peak);
+    EXPECT_LT(worst_push, 0.001) << name;
+    EXPECT_LT(worst_load, 5.0) << name;
+  }
+  EXPECT_GT(touched, 10u);
+}
+
+// The lift is an arm's: the hand's acceleration, from its recorded heights every step, stays
+// within lift_accel, and it ends at rest lift above where it closed.
+TEST(PhysicsCalibration, TheLiftAcceleratesNoHarderThanAnArm) {
+  auto p = judge();
+  auto b = box(0.07, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  double pose[16];
+  side_pose(0.07, 0.0, 0.06, 0.0, pose);
+  const grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+  const Recorded rec = recorded(p.get(), s.get(), pose, o.timestep);
+  std::vector<double> z;
+  for (const auto& st : rec.states)
+    if (st.phase >= GRASP_PHYSICS_PHASE_LIFT) z.push_back(st.hand_pose[11]);
+  ASSERT_GT(z.size(), 100u);
+  double peak = 0;
+  for (size_t i = 2; i < z.size(); ++i)
+    peak = std::max(peak, std::abs(z[i] - 2 * z[i - 1] + z[i - 2]) / (o.timestep * o.timestep));
+  std::printf("lift: peak acceleration %.2f m/s^2 (limit %.1f), rose %.4f m\n", peak, o.lift_accel, z.back() - z.front());
+  EXPECT_LT(peak, 1.2 * o.lift_accel);
+  EXPECT_NEAR(z.back() - z.front(), o.lift, 0.003);
+  EXPECT_EQ(rec.result.reason, GRASP_PHYSICS_OK) << rec.result.message;
+}
+
+// A verdict is the physics', not the time step's: the planned grasps of
+// tests/physics/data/planned_trials.json (70 of them, scripts/record_physics_trials.py: layer 3's
+// poses for every built-in object) judged at 2 ms and at 1 ms agree on at least 95 % of both
+// verdicts.
+TEST(PhysicsCalibration, VerdictsDoNotDependOnTheTimeStep) {
+  std::ifstream f(GRASP_PHYSICS_TEST_DATA "/planned_trials.json");
+  ASSERT_TRUE(f) << "no " GRASP_PHYSICS_TEST_DATA "/planned_trials.json";
+  const nlohmann::json doc = nlohmann::json::parse(f);
+  const auto& trials = doc.at("trials");
+  ASSERT_GE(trials.size(), 50u);
+  grasp_physics_options fine = GRASP_PHYSICS_OPTIONS_INIT;
+  fine.timestep /= 2;
+  auto coarse_judge = judge(), fine_judge = judge(&fine);
+  size_t same_held = 0, same_closed = 0, held = 0, closed = 0;
+  for (const auto& t : trials) {
+    grasp_sim_object* raw = nullptr;
+    ASSERT_EQ(grasp_sim_object_create_builtin(&raw, t.at("object").get<std::string>().c_str()), GRASP_OK);
+    ObjectPtr object(raw);
+    grasp_sim_scene* s = nullptr;
+    ASSERT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK);
+    ScenePtr scene(s);
+    ASSERT_EQ(grasp_sim_scene_set_object(s, raw, 0.6, 0.0, t.at("theta").get<double>()), GRASP_OK);
+    const std::vector<double> pose = t.at("tool_pose").get<std::vector<double>>();
+    ASSERT_EQ(pose.size(), 16u);
+    const grasp_physics_result a = run(coarse_judge.get(), s, pose.data()), b = run(fine_judge.get(), s, pose.data());
+    same_held += (a.reason == GRASP_PHYSICS_OK) == (b.reason == GRASP_PHYSICS_OK);
+    same_closed += (a.closed_reason == GRASP_PHYSICS_CLOSED) == (b.closed_reason == GRASP_PHYSICS_CLOSED);
+    held += a.reason == GRASP_PHYSICS_OK;
+    closed += a.closed_reason == GRASP_PHYSICS_CLOSED;
+    if ((a.reason == GRASP_PHYSICS_OK) != (b.reason == GRASP_PHYSICS_OK) ||
+        (a.closed_reason == GRASP_PHYSICS_CLOSED) != (b.closed_reason == GRASP_PHYSICS_CLOSED))
+      std::printf("%s at %.0f deg: 2 ms %s/%s, 1 ms %s/%s\n", t.at("object").get<std::string>().c_str(),
+                  t.at("theta").get<double>() * 180 / M_PI, grasp_physics_reason_name(a.reason),
+                  grasp_physics_closed_reason_name(a.closed_reason), grasp_physics_reason_name(b.reason),
+                  grasp_physics_closed_reason_name(b.closed_reason));
+  }
+  const double n = double(trials.size());
+  std::printf("%zu trials: held %zu, closed %zu at 2 ms; the same held verdict at 1 ms %zu, closed %zu\n", trials.size(), held,
+              closed, same_held, same_closed);
+  EXPECT_GE(same_held / n, 0.95);
+  EXPECT_GE(same_closed / n, 0.95);
+  EXPECT_GT(held, 0u);
+  EXPECT_LT(held, trials.size());  // both verdicts occur: agreement is not trivial
+}
