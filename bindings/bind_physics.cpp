@@ -47,8 +47,14 @@ auto guarded(F&& f) {
 
 ph::Options options_of(const std::optional<sim::Hand>& hand, double grip_force, double density, double timestep,
                        double lift, double hold, double max_slip, const std::string& hand_model = "parallel_jaw",
-                       double spread = 0, const std::string& collision = "hull", uint32_t collision_parts = 0) {
+                       double spread = 0, const std::string& collision = "hull", uint32_t collision_parts = 0,
+                       double pad_friction = kDefaults.pad_friction, double contact_force = kDefaults.contact_force,
+                       double approach_speed = kDefaults.approach_speed, double lift_accel = kDefaults.lift_accel) {
   grasp_physics_options o = kDefaults;
+  o.pad_friction = pad_friction;
+  o.contact_force = contact_force;
+  o.approach_speed = approach_speed;
+  o.lift_accel = lift_accel;
   if (collision == "decomposed") o.collision = GRASP_PHYSICS_COLLISION_DECOMPOSED;
   else if (collision != "hull")
     fail(Status::kInvalidArgument, "collision is \"hull\" or \"decomposed\", not \"" + collision + "\"");
@@ -71,6 +77,8 @@ ph::Options options_of(const std::optional<sim::Hand>& hand, double grip_force, 
 
 py::dict result_dict(const grasp_physics_result& r) {
   py::dict d;
+  d["closed"] = r.closed_reason == GRASP_PHYSICS_CLOSED;
+  d["closed_reason"] = ph::closed_reason_name(r.closed_reason);
   d["held"] = r.reason == GRASP_PHYSICS_OK;
   d["reason"] = ph::reason_name(r.reason);
   d["message"] = std::string(r.message);
@@ -81,6 +89,12 @@ py::dict result_dict(const grasp_physics_result& r) {
   d["mass"] = r.mass;
   d["steps"] = r.steps;
   d["touched"] = r.touched == GRASP_PHYSICS_TOUCHED_OBJECT ? "object" : r.touched == GRASP_PHYSICS_TOUCHED_TABLE ? "table" : "";
+  d["tilt"] = r.tilt;
+  d["tipping_angle"] = r.tipping_angle;
+  d["turn"] = r.turn;
+  d["approach_push"] = r.approach_push;
+  d["approach_peak"] = r.approach_peak;
+  d["approach_load"] = r.approach_load;
   return d;
 }
 
@@ -134,15 +148,19 @@ template <class T>
 void def_options_init(py::class_<T, std::unique_ptr<T>>& c) {
   c.def(py::init([](const std::optional<sim::Hand>& hand, double grip_force, double density, double timestep, double lift,
                     double hold, double max_slip, const std::string& hand_model, double spread,
-                    const std::string& collision, uint32_t collision_parts) {
+                    const std::string& collision, uint32_t collision_parts, double pad_friction, double contact_force,
+                    double approach_speed, double lift_accel) {
           return std::make_unique<T>(options_of(hand, grip_force, density, timestep, lift, hold, max_slip, hand_model,
-                                                spread, collision, collision_parts));
+                                                spread, collision, collision_parts, pad_friction, contact_force,
+                                                approach_speed, lift_accel));
         }),
         py::arg("hand") = py::none(), py::arg("grip_force") = kDefaults.grip_force,
         py::arg("density") = kDefaults.density, py::arg("timestep") = kDefaults.timestep,
         py::arg("lift") = kDefaults.lift, py::arg("hold") = kDefaults.hold, py::arg("max_slip") = kDefaults.max_slip,
         py::arg("hand_model") = "parallel_jaw", py::arg("spread") = kDefaults.spread, py::arg("collision") = "hull",
-        py::arg("collision_parts") = 0);
+        py::arg("collision_parts") = 0, py::arg("pad_friction") = kDefaults.pad_friction,
+        py::arg("contact_force") = kDefaults.contact_force, py::arg("approach_speed") = kDefaults.approach_speed,
+        py::arg("lift_accel") = kDefaults.lift_accel);
 }
 
 }  // namespace
@@ -150,10 +168,14 @@ void def_options_init(py::class_<T, std::unique_ptr<T>>& c) {
 void bind_physics(py::module_& m) {
   m.attr("HAVE_PHYSICS") = true;
   py::class_<ph::Judge, std::unique_ptr<ph::Judge>> judge_class(m, "PhysicsJudge", R"doc(
-Grasp trials in MuJoCo (include/grasp/physics.h documents the model): the open hand starts
-10 cm back along its approach, moves in until it touches, closes with ``grip_force`` newtons
-per finger, lifts ``lift`` metres and holds ``hold`` seconds; the grasp holds when the object
-rose with the hand and moved less than ``max_slip`` in it. ``hand_model``: "parallel_jaw"
+Grasp trials in MuJoCo, executed as a robot executes them (include/grasp/physics.h documents
+the model and where each default comes from): the open hand starts 10 cm back along its
+approach and moves in, the last millimetres in a guarded move at ``approach_speed`` m/s that
+stops at ``contact_force`` newtons; it closes with ``grip_force`` newtons per finger on rubber
+pads of μ ``pad_friction``, lifts ``lift`` metres at up to ``lift_accel`` m/s² and holds
+``hold`` seconds. Two verdicts: closed (the paper's: the fingers closed on the object from
+both sides, the object not pushed over) and held (off the table, the gripped point moved less
+than ``max_slip`` in the hand). ``hand_model``: "parallel_jaw"
 (the ``hand`` geometry, default) or "barrett" (the BH8-280's three fingers, ``spread``
 radians between fingers 1 and 2; of ``hand`` only its friction). ``collision``: "hull" (the
 object's convex hull, default) or "decomposed" (``collision_parts`` convex pieces, 0: 24;
@@ -165,9 +187,12 @@ thread.
   judge_class
       .def("trial", &run_trial, py::arg("scene"), py::arg("pose"), R"doc(
 One trial of the planned ``pose`` (4×4 tool pose, base frame; z approach, y closing, the
-origin at the palm face) on the scene's object. Returns a dict: held, reason ("ok",
-"no_contact", "dropped", "slipped", "unstable"), message, rise and slip (m), approach_travel
-(m), opening (m between the plates), mass (kg), steps, touched (what the approach stopped at:
+origin at the palm face) on the scene's object. Returns a dict: closed and closed_reason
+("closed", "no_contact", "one_side", "pushed_over", "unstable"); held and reason ("ok",
+"no_contact", "dropped", "slipped", "unstable"), message; rise (m the centre of mass rose),
+slip (m the gripped point moved in the hand), turn (rad the object turned in it), tilt and
+tipping_angle (rad), approach_travel, approach_push (m), approach_peak and approach_load (N),
+opening (m between the plates), mass (kg), steps, touched (what the approach stopped at:
 "object", "table" or "" for nothing). Raises InvalidArgumentError for
 a pose that is not rigid or a mesh with inverted triangles, NoObjectError without an object.
 Releases the GIL.
@@ -186,7 +211,7 @@ state, ``scene.set_object_pose(scene.object, s["object_pose"])`` and render.
         return guarded([&] { return judge.mjcf(g); });
       }, py::arg("scene"), "The MJCF (MuJoCo XML) of the model for the scene's object, object and hand at the origin.");
   py::class_<ph::JudgePool, std::unique_ptr<ph::JudgePool>> filter_class(m, "PhysicsFilter", R"doc(
-The teacher's physics filter: ``filter(scene, pose)`` is True when the pose holds in a MuJoCo
+The teacher's physics filter: ``filter(scene, pose)`` is True when the pose is held in a MuJoCo
 trial (PhysicsJudge's, with the same options). Thread-safe (a pool of judges; the GIL is
 released during a trial), so that ``generate_training_set(..., demo_filter=PhysicsFilter())``
 teaches on every core only grasps that hold. ``trials`` and ``held`` count its calls.

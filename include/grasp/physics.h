@@ -22,8 +22,9 @@
  *   closed (the paper's criterion, "any form-closed grasp"): when the fingers stopped, they
  *     pressed on the object from both sides — each of the jaw's two fingers, or the
  *     Barrett's finger 3 and finger 1 or 2, with a contact force of at least a quarter of
- *     `grip_force` — and the object was not pushed over (tilted past its tipping angle, the
- *     angle at which its centre of mass passes over the edge of what it stands on);
+ *     `grip_force` — and the object was not pushed over: the approach did not tilt it past
+ *     its tipping angle (the angle at which its centre of mass passes over the edge of what it
+ *     stands on), nor did the closing without taking it from both sides;
  *   held (the practical one): after the lift and the hold the object is off the table and the
  *     point of it the fingers closed on has moved less than `max_slip` in the hand. An object
  *     that turns about the fingers but stays in them is held; `turn` says how far it turned.
@@ -216,8 +217,9 @@ typedef struct grasp_physics_options {
 #define GRASP_PHYSICS_CLOSED 0             /* closed: pressed from both sides, standing */
 #define GRASP_PHYSICS_CLOSED_NO_CONTACT 1  /* no finger presses on the object */
 #define GRASP_PHYSICS_CLOSED_ONE_SIDE 2    /* fingers press on it from one side only */
-#define GRASP_PHYSICS_CLOSED_PUSHED_OVER 3 /* the approach or the closing tilted it past its
-                                              tipping angle */
+#define GRASP_PHYSICS_CLOSED_PUSHED_OVER 3 /* the approach tilted it past its tipping angle,
+                                              or the closing did and did not take it from
+                                              both sides */
 #define GRASP_PHYSICS_CLOSED_UNSTABLE 4    /* the simulation diverged before the fingers stopped */
 
 /* What the approach stopped at (grasp_physics_result.touched). */

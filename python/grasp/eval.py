@@ -353,23 +353,33 @@ class GraspSuccessResult(_Result):
     trials: List[dict]                     # per trial: object, group, theta, class, ok, reason, ...
     failures: Dict[str, int]               # grasp-check failure reason -> count
     paper: Dict[str, float] = field(default_factory=lambda: dict(PAPER["grasp_success"]))
-    # judge="physics": group -> share held in MuJoCo (trials' physics_ok, physics_reason), and
-    # group -> the 2x2 agreement with the check {both_hold, geometric_only, physics_only, neither}
+    # judge="physics": group -> share held in MuJoCo (trials' physics_ok, physics_reason) and
+    # share closed, the paper's verdict (physics_closed, physics_closed_reason); group -> the 2x2
+    # agreement of the check with held and with closed {both_hold, geometric_only, physics_only,
+    # neither}
     physics_rates: Optional[Dict[str, float]] = None
     agreement: Optional[Dict[str, Dict[str, int]]] = None
+    physics_closed_rates: Optional[Dict[str, float]] = None
+    closed_agreement: Optional[Dict[str, Dict[str, int]]] = None
     name = "grasp_success"
 
     def to_markdown(self) -> str:
         phys = self.physics_rates is not None
-        rows = ["| objects | trials | success | " + ("in physics | agreement | " if phys else "") + "paper |",
-                "|---|---|---|" + ("---|---|" if phys else "") + "---|"]
+        rows = ["| objects | trials | success | " +
+                ("physics closed | physics held | agreement with closed | agreement with held | " if phys else "") +
+                "paper |",
+                "|---|---|---|" + ("---|---|---|---|" if phys else "") + "---|"]
+
+        def share(a, n):
+            return f"{(a['both_hold'] + a['neither']) / max(1, n):.1%}"
+
         for g, rate in self.rates.items():
             n = sum(t["group"] == g for t in self.trials)
             paper = self.paper.get(g)
             extra = ""
             if phys:
-                a = self.agreement[g]
-                extra = f"{self.physics_rates[g]:.1%} | {(a['both_hold'] + a['neither']) / max(1, n):.1%} | "
+                extra = (f"{self.physics_closed_rates[g]:.1%} | {self.physics_rates[g]:.1%} | "
+                         f"{share(self.closed_agreement[g], n)} | {share(self.agreement[g], n)} | ")
             rows.append(f"| {g} | {n} | {rate:.1%} | {extra}{'' if paper is None else f'{paper:.2%}'} |")
         fails = ", ".join(f"{k}: {v}" for k, v in sorted(self.failures.items())) or "none"
         title = "simulator grasp check" + (", and MuJoCo" if phys else "")
@@ -399,8 +409,9 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     (``similar_to`` set) and completely novel.
     With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable").
     ``judge``: "physics" also tries each oriented, reachable pose in MuJoCo
-    (grasp.sim.PhysicsJudge, as ``grasp demo --judge physics``) and gives physics_rates and the
-    agreement with the check; "geometric" the check alone; None: physics when the build has it
+    (grasp.sim.PhysicsJudge, as ``grasp demo --judge physics``) and gives both its verdicts,
+    physics_closed_rates (the paper's criterion) and physics_rates (held), each with the check's
+    agreement; "geometric" the check alone; None: physics when the build has it
     (grasp.sim.HAVE_PHYSICS). ``physics_hand``: MuJoCo's hand, "parallel_jaw" (``hand``'s
     geometry, as the check) or "barrett" (the BH8-280's three fingers; ``grasp demo
     --physics-hand barrett``); ``physics_collision``: "hull" or "decomposed" (``grasp demo
@@ -438,6 +449,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         rec = {"object": obj.name, "group": _group_of(obj, trained), "theta": theta, "class": None, "ok": False}
         if physics is not None:
             rec["physics_ok"], rec["physics_reason"] = False, "not executed"
+            rec["physics_closed"], rec["physics_closed_reason"] = False, "not executed"
         try:
             if p_g is None:
                 raise errors.NoObjectError("the object is not visible")
@@ -451,6 +463,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
                 if physics is not None:
                     trial = physics.trial(sc, r.pose)
                     rec["physics_ok"], rec["physics_reason"] = trial["held"], trial["reason"]
+                    rec["physics_closed"], rec["physics_closed_reason"] = trial["closed"], trial["closed_reason"]
                 executed = sim.approach(sc, r.pose, standoff=standoff, hand=hand)
                 if executed is None:
                     reason = "approach misses the object"
@@ -471,15 +484,22 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
     rates = {g: float(np.mean([r["ok"] for r in records if r["group"] == g])) for g in groups}
     if physics is None:
         return GraspSuccessResult(rates, records, failures)
-    physics_rates = {g: float(np.mean([r["physics_ok"] for r in records if r["group"] == g])) for g in groups}
-    agreement = {}
-    for g in groups:
-        mine = [r for r in records if r["group"] == g]
-        agreement[g] = {"both_hold": sum(r["ok"] and r["physics_ok"] for r in mine),
-                        "geometric_only": sum(r["ok"] and not r["physics_ok"] for r in mine),
-                        "physics_only": sum(not r["ok"] and r["physics_ok"] for r in mine),
-                        "neither": sum(not r["ok"] and not r["physics_ok"] for r in mine)}
-    return GraspSuccessResult(rates, records, failures, physics_rates=physics_rates, agreement=agreement)
+    def rates_of(key):
+        return {g: float(np.mean([r[key] for r in records if r["group"] == g])) for g in groups}
+
+    def agreement_of(key):
+        out = {}
+        for g in groups:
+            mine = [r for r in records if r["group"] == g]
+            out[g] = {"both_hold": sum(r["ok"] and r[key] for r in mine),
+                      "geometric_only": sum(r["ok"] and not r[key] for r in mine),
+                      "physics_only": sum(not r["ok"] and r[key] for r in mine),
+                      "neither": sum(not r["ok"] and not r[key] for r in mine)}
+        return out
+
+    return GraspSuccessResult(rates, records, failures, physics_rates=rates_of("physics_ok"),
+                              agreement=agreement_of("physics_ok"), physics_closed_rates=rates_of("physics_closed"),
+                              closed_agreement=agreement_of("physics_closed"))
 
 
 def _grasp_errors():

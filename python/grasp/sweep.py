@@ -443,9 +443,10 @@ def run(config: dict) -> dict:
             metrics["grasp_success"] = sum(t["ok"] for t in g.trials) / trials if trials else float("nan")
             for group, rate in g.rates.items():
                 metrics["grasp_success_" + group.replace(" ", "_")] = float(rate)
-            if g.physics_rates is not None:
-                metrics["grasp_success_physics"] = (sum(t["physics_ok"] for t in g.trials) / trials
-                                                    if trials else float("nan"))
+            if g.physics_rates is not None:  # held, and closed (the paper's verdict)
+                for key, metric in (("physics_ok", "grasp_success_physics"),
+                                    ("physics_closed", "grasp_success_physics_closed")):
+                    metrics[metric] = sum(t[key] for t in g.trials) / trials if trials else float("nan")
     return {"id": run_id(config), "config": config, "metrics": metrics,
             "seconds": time.perf_counter() - t0, "host": f"{socket.gethostname()}:{os.getpid()}"}
 

@@ -213,6 +213,8 @@ struct Judge::Model {
     T.translation() = Eigen::Map<const Eigen::Vector3d>(data->xpos + 3 * body);
     return T;
   }
+  // How far a pose's z axis is tilted from the vertical, rad.
+  static double tilt_of(const Eigen::Isometry3d& pose) { return std::acos(std::clamp(pose.linear()(2, 2), -1.0, 1.0)); }
   Eigen::Vector3d object_com() const { return Eigen::Map<const Eigen::Vector3d>(data->xipos + 3 * object_body); }
 
   // The state now, in phase `phase`, at `t` s since the trial began.
@@ -399,6 +401,7 @@ struct Judge::Model {
     }
     r.approach_push = (object_com() - rest).norm();
     r.approach_load = hand_load();
+    const double approach_tilt = tilt_of(body_pose(object_body));
     end_phase(GRASP_PHYSICS_PHASE_CLOSE);
     // 2. Close until the fingers stop.
     drive(1);
@@ -421,12 +424,15 @@ struct Judge::Model {
     const bool any = std::any_of(pressing.begin(), pressing.end(), [&](double f) { return f >= kPressingShare * o.grip_force; });
     const bool both = fingers.size() == 2 ? presses(0) && presses(1) : presses(2) && (presses(0) || presses(1));
     const Eigen::Isometry3d hand_closed = body_pose(hand_body), object_closed = body_pose(object_body);
-    r.tilt = std::acos(std::clamp(object_closed.linear()(2, 2), -1.0, 1.0));
-    r.closed_reason = !finite                  ? GRASP_PHYSICS_CLOSED_UNSTABLE
-                      : r.tilt > tipping       ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
-                      : !any                   ? GRASP_PHYSICS_CLOSED_NO_CONTACT
-                      : !both                  ? GRASP_PHYSICS_CLOSED_ONE_SIDE
-                                               : GRASP_PHYSICS_CLOSED;
+    // Pushed over: the approach left it past its tipping angle, or the closing tipped it over
+    // without taking it from both sides (tilted in a grip from both sides, it is held there).
+    r.tilt = tilt_of(object_closed);
+    r.closed_reason = !finite                               ? GRASP_PHYSICS_CLOSED_UNSTABLE
+                      : approach_tilt > tipping             ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
+                      : both                                ? GRASP_PHYSICS_CLOSED
+                      : r.tilt > tipping                    ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
+                      : any                                 ? GRASP_PHYSICS_CLOSED_ONE_SIDE
+                                                            : GRASP_PHYSICS_CLOSED_NO_CONTACT;
     // The point gripped (the fingers' contacts' centre; between the fingertips when none), in
     // the object's frame and the hand's.
     if (!gripping) {

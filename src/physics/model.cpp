@@ -219,7 +219,7 @@ void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_ph
     x << "      <body name=\"" << name << "\">\n"
       << "        <joint name=\"" << name << "_close\" type=\"slide\" axis=\"0 " << -side << " 0\" limited=\"true\" range=\"0 " << a2
       << "\" damping=\"" << damping << "\" armature=\"" << kJawArmature << "\"/>\n"
-      << "        <geom type=\"box\" mass=\"0.05\" pos=\"0 " << side * (a2 + t2) << ' ' << L2
+      << "        <geom class=\"finger\" type=\"box\" mass=\"0.05\" pos=\"0 " << side * (a2 + t2) << ' ' << L2
       << "\" size=\"" << h.finger_width / 2 << ' ' << t2 << ' ' << L2 << "\"/>\n";
     pad(x, "        ", kJawPad, h.finger_width, h.finger_length, [&](double across, double along, double r) {
       return Eigen::Vector3d(across, side * (a2 + r - kPadProud), L2 + along);
@@ -237,7 +237,7 @@ void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_ph
 // the distal link (55 mm) 40° further closed and turning a third of the proximal angle
 // (GraspIt's Barrett.xml, data/arms/README.md). Pads face the object (local −y).
 void barrett_finger(std::ostringstream& x, const std::string& k, double damping) {
-  const double w2 = 0.0125, t = 0.009, L1 = 0.070, L2 = 0.055;
+  const double w2 = kBarrettFingerWidth / 2, t = 0.009, L1 = 0.070, L2 = 0.055;
   auto quat_x = [&](double angle) {
     std::ostringstream q;
     q.precision(17);
@@ -252,7 +252,7 @@ void barrett_finger(std::ostringstream& x, const std::string& k, double damping)
   x << "          <body name=\"" << k << "_prox\" pos=\"0 0.05 0\" quat=\"" << quat_x(kBarrettOpenTilt - M_PI / 2) << "\">\n"
     << "            <joint name=\"" << k << "_close\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"" << kBarrettPreshape
     << ' ' << kBarrettProximalRange << "\" damping=\"" << damping << "\" armature=\"0.001\"/>\n"
-    << "            <geom type=\"box\" mass=\"0.06\" pos=\"0 0 " << L1 / 2 << "\" size=\"" << w2 << ' ' << t << ' ' << L1 / 2
+    << "            <geom class=\"finger\" type=\"box\" mass=\"0.06\" pos=\"0 0 " << L1 / 2 << "\" size=\"" << w2 << ' ' << t << ' ' << L1 / 2
     << "\"/>\n";
   pads(L1);
   x << "            <site name=\"" << k << "_base\" pos=\"0 " << -t << " 0\"/>\n"
@@ -260,7 +260,7 @@ void barrett_finger(std::ostringstream& x, const std::string& k, double damping)
     << "            <body name=\"" << k << "_dist\" pos=\"0 0 " << L1 << "\" quat=\"" << quat_x(kBarrettDistalOffset) << "\">\n"
     << "              <joint name=\"" << k << "_dist\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"0 "
     << kBarrettProximalRange / 3 << "\" armature=\"0.001\"/>\n"
-    << "              <geom type=\"box\" mass=\"0.04\" pos=\"0 0 " << L2 / 2 << "\" size=\"" << w2 << ' ' << t * 0.9 << ' '
+    << "              <geom class=\"finger\" type=\"box\" mass=\"0.04\" pos=\"0 0 " << L2 / 2 << "\" size=\"" << w2 << ' ' << t * 0.9 << ' '
     << L2 / 2 << "\"/>\n";
   pads(L2);
   x << "              <site name=\"" << k << "_tip\" pos=\"0 " << -t << ' ' << L2 << "\"/>\n"
@@ -314,6 +314,11 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
     << "  <default>\n"
     << "    <geom condim=\"3\" friction=\"" << h.friction << " 0 0\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/>\n"
     << "    <default class=\"pad\"><geom friction=\"" << o.pad_friction << " 0 0\"/></default>\n"
+    // The finger itself is rubber-faced too: what touches it between the pad's spheres (a
+    // cylinder's line of contact) meets pad_friction, and the line's torsional friction, that
+    // of a line across the finger (mean lever width / 4), at its one contact point.
+    << "    <default class=\"finger\"><geom condim=\"4\" friction=\"" << o.pad_friction << ' '
+    << o.pad_friction * (barrett_hand ? kBarrettFingerWidth : h.finger_width) / 4 << " 0\"/></default>\n"
     << "    <default class=\"object\"><geom friction=\"0 0 0\"/></default>\n"
     // Joint limits as stiff as the contacts: at MuJoCo's default (0.02 s) a 70 N grip held
     // open pushed the Franka Hand's plates 1.2 cm past their open limit, around a box wider

@@ -147,6 +147,7 @@ constexpr double kBarrettDistalOffset = 40.0 * M_PI / 180.0;
 constexpr double kBarrettProximalRange = 144.0 * M_PI / 180.0;
 constexpr double kBarrettPreshape = 45.0 * M_PI / 180.0;
 constexpr double kBarrettLever = 0.125;
+constexpr double kBarrettFingerWidth = 0.025;
 
 // The MJCF text of the trial model: table, object (mass `mass`), the hand at the origin (its
 // pose is set per trial). Names the trial uses: bodies "object", "hand", "target"; joints

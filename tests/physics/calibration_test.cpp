@@ -96,6 +96,35 @@ TEST(PhysicsCalibration, ACentredBoxIsHeldUpTo80PercentOfItsFrictionLimitAndFall
   }
 }
 
+// The same limit on a cylinder, which touches each finger along a line between the pad's
+// spheres: the built-in plastic bottle (6.8 cm across) gripped from the side at mid-height.
+TEST(PhysicsCalibration, ACylinderIsHeldUpTo80PercentOfItsFrictionLimitAndFallsBeyond110) {
+  for (const double mu : {0.5, 1.0}) {
+    const grasp_physics_options o = with_pads(mu);
+    auto p = judge(&o);
+    for (const double share : {0.8, 1.1}) {
+      grasp_sim_object* raw = nullptr;
+      ASSERT_EQ(grasp_sim_object_create_builtin(&raw, "plastic_bottle"), GRASP_OK);
+      ObjectPtr bottle(raw);
+      const double mass = share * 2 * mu * o.grip_force / kG;
+      ASSERT_EQ(grasp_sim_object_set_mass(raw, mass), GRASP_OK);
+      auto s = scene_with(raw);
+      double pose[16];
+      side_pose(0.068, 0.0, 0.10, 0.0, pose);
+      const grasp_physics_result r = run(p.get(), s.get(), pose);
+      std::printf("cylinder, mu %.1f, %3.0f%% of the friction limit (%.2f kg): %s, slip %.2f mm\n", mu, share * 100, mass,
+                  grasp_physics_reason_name(r.reason), r.slip * 1e3);
+      EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
+      if (share <= 0.8) {
+        EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << "mu " << mu << ": " << r.message;
+        EXPECT_LT(r.slip, 0.002) << "mu " << mu;
+      } else {
+        EXPECT_NE(r.reason, GRASP_PHYSICS_OK) << "mu " << mu;
+      }
+    }
+  }
+}
+
 // A bar lying on the table gripped from above 10 cm from its centre of mass: gravity's torque
 // about the closing axis, W × 10 cm, against the pads' torsional capacity
 // (grasp_physics_pad_capacity). Under half of it the bar turns less than 2°; over 1.5× it turns

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -29,6 +30,12 @@ TEST(Physics, ABoxSquarelyBetweenTheJawsIsLiftedAndHeld) {
   EXPECT_NEAR(r.opening, 0.06, 0.005);  // the plates closed on the box's 6 cm
   EXPECT_NEAR(r.mass, 400 * 0.06 * 0.06 * 0.12, 1e-9);
   EXPECT_STREQ(r.message, "");
+  // Closed, the paper's verdict, too; the box stands up to atan(3 cm / 6 cm) of tilt.
+  EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
+  EXPECT_STREQ(grasp_physics_closed_reason_name(r.closed_reason), "closed");
+  EXPECT_NEAR(r.tipping_angle, std::atan(0.5), 1e-6);
+  EXPECT_LT(r.tilt, 0.01);
+  EXPECT_LT(r.turn, 0.01);
 }
 
 TEST(Physics, ClosingOnAirBesideTheBoxFails) {
@@ -39,6 +46,9 @@ TEST(Physics, ClosingOnAirBesideTheBoxFails) {
   side_pose(0.06, 0.20, 0.06, 0.01, pose);  // 20 cm to the side: the hand passes it
   const grasp_physics_result r = run(p.get(), s.get(), pose);
   EXPECT_EQ(r.reason, GRASP_PHYSICS_NO_CONTACT) << r.message;
+  EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED_NO_CONTACT);
+  EXPECT_STREQ(grasp_physics_closed_reason_name(r.closed_reason), "no_contact");
+  EXPECT_STREQ(grasp_physics_closed_reason_name(99), "unknown");
   EXPECT_EQ(r.touched, GRASP_PHYSICS_TOUCHED_NOTHING);
   EXPECT_LT(std::abs(r.rise), 0.005);
   EXPECT_STREQ(grasp_physics_reason_name(r.reason), "no_contact");
@@ -384,6 +394,35 @@ TEST(Physics, RefusesInvertedMeshesBadPosesAndBadOptions) {
     EXPECT_NE(std::string(grasp_physics_error_message()).find(b2.field), std::string::npos) << grasp_physics_error_message();
     EXPECT_EQ(out, reinterpret_cast<grasp_physics*>(&o));  // untouched
   }
+}
+
+// A caller built against API minor 5 passes shorter structs: its options get the new fields'
+// defaults, and its result is written only as far as its struct_size.
+TEST(Physics, StructsOfAnOlderMinorAreAcceptedAndOnlyTheirBytesWritten) {
+  auto b = box(0.06, 0.06, 0.12);
+  auto s = scene_with(b.get());
+  double pose[16];
+  side_pose(0.06, 0.0, 0.06, 0.01, pose);
+  grasp_physics_options old_options = GRASP_PHYSICS_OPTIONS_INIT;
+  old_options.struct_size = uint32_t(offsetof(grasp_physics_options, contact_force));
+  old_options.contact_force = -1;  // beyond the old struct: not read
+  auto p = judge(&old_options);
+  ASSERT_TRUE(p);
+  struct {
+    grasp_physics_result r;
+    unsigned char guard[8];
+  } out;
+  std::memset(&out, 0xAB, sizeof out);
+  out.r.struct_size = uint32_t(offsetof(grasp_physics_result, closed_reason));
+  ASSERT_EQ(grasp_physics_trial(p.get(), s.get(), pose, &out.r), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(out.r.struct_size, offsetof(grasp_physics_result, closed_reason));
+  EXPECT_EQ(out.r.reason, GRASP_PHYSICS_OK) << out.r.message;
+  const auto* tail = reinterpret_cast<const unsigned char*>(&out.r) + offsetof(grasp_physics_result, closed_reason);
+  for (size_t i = 0; i < sizeof(grasp_physics_result) - offsetof(grasp_physics_result, closed_reason); ++i)
+    ASSERT_EQ(tail[i], 0xAB) << "byte " << i << " past the old struct was written";
+  // The same trial as with today's structs.
+  const grasp_physics_result now = run(judge().get(), s.get(), pose);
+  EXPECT_EQ(std::memcmp(&now.reason, &out.r.reason, offsetof(grasp_physics_result, closed_reason) - sizeof(uint32_t)), 0);
 }
 
 TEST(Physics, WritesTheTrialModelAsMjcf) {

@@ -28,7 +28,9 @@ def test_a_bottle_squarely_between_the_jaws_is_held_the_same_every_time():
     judge = sim.PhysicsJudge()
     r = judge.trial(sc, pose)
     assert r["held"] and r["reason"] == "ok", r
+    assert r["closed"] and r["closed_reason"] == "closed", r
     assert r["touched"] == "object" and r["rise"] > 0.08 and r["slip"] < 0.02
+    assert r["approach_push"] < 0.001 and r["approach_load"] < 1.0 and 0 < r["tilt"] < r["tipping_angle"]
     assert abs(r["opening"] - 0.068) < 0.01
     assert r["mass"] > 0
     assert judge.trial(sc, pose) == r
@@ -49,6 +51,12 @@ def test_closing_on_air_beside_it_fails_and_a_weak_grip_drops_it():
     sc = scene_with(sim.builtin("plastic_bottle"))
     r = sim.physics_trial(sc, side_pose(0.6 - 0.034 - 0.01, 0.25, 0.10))
     assert not r["held"] and r["reason"] == "no_contact" and not r["touched"], r
+    assert not r["closed"] and r["closed_reason"] == "no_contact", r
+    # The options of the trial are the C ABI's: a lower pad friction is a weaker grip.
+    slippery = sim.PhysicsJudge(pad_friction=0.05, grip_force=5).trial(sc, side_pose(0.6 - 0.034 - 0.01, 0.0, 0.10))
+    assert slippery["reason"] in ("dropped", "slipped") and slippery["closed"], slippery
+    with pytest.raises(grasp.InvalidArgumentError, match="contact_force"):
+        sim.PhysicsJudge(contact_force=0)
     weak = sim.PhysicsJudge(grip_force=0.3).trial(sc, side_pose(0.6 - 0.034 - 0.01, 0.0, 0.10))
     assert weak["reason"] in ("dropped", "slipped"), weak
 
@@ -56,13 +64,13 @@ def test_closing_on_air_beside_it_fails_and_a_weak_grip_drops_it():
 def test_an_objects_own_mass_is_simulated_and_too_heavy_is_not_held(tmp_path):
     bottle = sim.builtin("plastic_bottle")
     assert bottle.mass == 0  # not known: the density's
-    heavy = bottle.with_mass(3.0)  # 29 N against the plates' 2 x 0.5 x 15 N
-    assert heavy.mass == 3.0 and bottle.mass == 0 and heavy.triangle_count == bottle.triangle_count
+    heavy = bottle.with_mass(4.0)  # 39 N against the pads' 2 x 1.0 x 15 N
+    assert heavy.mass == 4.0 and bottle.mass == 0 and heavy.triangle_count == bottle.triangle_count
     pose = side_pose(0.6 - 0.034 - 0.01, 0.0, 0.10)
     judge = sim.PhysicsJudge()
     assert judge.trial(scene_with(bottle), pose)["held"]
     r = judge.trial(scene_with(heavy), pose)
-    assert r["mass"] == 3.0 and r["reason"] in ("dropped", "slipped"), r
+    assert r["mass"] == 4.0 and r["reason"] in ("dropped", "slipped"), r
     with pytest.raises(grasp.InvalidArgumentError, match="mass"):
         bottle.with_mass(-1.0)
     mesh = tmp_path / "bottle.obj"

@@ -113,7 +113,13 @@ def test_end_to_end_grasp_success_on_a_simulated_training_set():
             assert sum(a.values()) == len(mine)
             assert a["both_hold"] + a["geometric_only"] == sum(t["ok"] for t in mine)
             assert a["both_hold"] + a["physics_only"] == sum(t["physics_ok"] for t in mine)
-        assert "in physics" in res.to_markdown()
+            c = res.closed_agreement[g]  # and the paper's verdict, closed
+            assert sum(c.values()) == len(mine)
+            assert c["both_hold"] + c["physics_only"] == sum(t["physics_closed"] for t in mine)
+            assert res.physics_closed_rates[g] == sum(t["physics_closed"] for t in mine) / len(mine)
+        assert all(t["physics_closed_reason"] in ("closed", "no_contact", "one_side", "pushed_over", "unstable",
+                                                  "not executed") for t in res.trials)
+        assert "physics closed" in res.to_markdown() and "agreement with held" in res.to_markdown()
         geometric = ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="geometric")
         assert geometric.physics_rates is None and "physics_ok" not in geometric.trials[0]
         barrett = ge.grasp_success(ctx, objs, rotations=1, progress=False, physics_hand="barrett")

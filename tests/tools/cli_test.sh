@@ -352,6 +352,12 @@ for s in ("trained", "similar_novel", "completely_novel"):
     assert a["both_hold"] + a["physics_only"] == p["successes"], (s, a)
     assert sum(p["failures"].values()) == p["trials"] - p["successes"], (s, p["failures"])
     assert sum(p["per_object_successes"].values()) == p["successes"]
+    # The paper's verdict beside it: closed, with its own agreement and reasons.
+    c = p["closed"]
+    assert sum(c["agreement"].values()) == e["trials"], (s, c)
+    assert c["agreement"]["both_hold"] + c["agreement"]["physics_only"] == c["successes"], (s, c)
+    assert sum(c["failures"].values()) == p["trials"] - c["successes"], (s, c["failures"])
+    assert sum(c["per_object_successes"].values()) == c["successes"]
     # The first held and the first failed trial of each object, recorded: a strip and the
     # states to replay it, the same verdict as the trial counted.
     import os
@@ -362,6 +368,7 @@ for s in ("trained", "similar_novel", "completely_novel"):
             assert os.path.getsize(os.path.join(out, "trials", e["png"])) > 1000
             t = json.load(open(os.path.join(out, "trials", e["json"])))
             assert t["held"] == e["held"] and t["reason"] == e["reason"], (t["reason"], e)
+            assert t["closed"] == (t["closed_reason"] == "closed"), t["closed_reason"]
             assert [s["phase"] for s in t["states"]][0] == "approach" and t["states"][-1]["phase"] == "hold"
             assert len(t["states"][0]["object_pose"]) == 16 and t["states"][-1]["t"] > 1.0
     assert (p["successes"] > 0) == any(e["held"] for recs in p["recorded"].values() for e in recs)
@@ -370,7 +377,7 @@ PYEOF
 if grep -q '"judge": "physics"' "$T/demo/results.json"; then
   grep -q "## 5b. End-to-end grasps judged in physics" "$T/demo/report.md" && grep -q "| trained | " "$T/demo/report.md" &&
     grep -q "### Trials as MuJoCo ran them" "$T/demo/report.md" && grep -q "](trials/.*_held.png)" "$T/demo/report.md" &&
-    grep -q "grasp success in physics, trained objects" "$T/demo/report.md" ||
+    grep -q "physics closed, trained objects" "$T/demo/report.md" && grep -q "physics held, trained objects" "$T/demo/report.md" ||
     { echo "FAIL: report.md lacks the physics table" >&2; failures=$((failures + 1)); }
   expect 0 "$G" demo --quick --judge geometric --out "$T/demo_geo" --json
   grep -q '"judge": "geometric"' "$T/demo_geo/results.json" && ! grep -q '"agreement"' "$T/demo_geo/results.json" &&

@@ -475,6 +475,7 @@ struct Trial {
   double p_g[3] = {0, 0, 0};
   uint32_t pixel = 0;
   int physics = -1;  // GRASP_PHYSICS_* of the MuJoCo trial; -1: not tried (no physics, not oriented, unreachable)
+  int physics_closed = -1;  // its GRASP_PHYSICS_CLOSED* (0: closed); -1: not tried
   std::string physics_message;
   double physics_mass = 0;  // kg the object had in MuJoCo (its own, or density × volume)
   double pose[16] = {0};    // the planned tool pose (when oriented)
@@ -569,6 +570,7 @@ class TrialRunner {
       if (grasp_physics_trial(physics_.get(), world_.scene(), r.pose, &pr) != GRASP_OK)
         throw Failure(std::string("physics trial: ") + grasp_physics_error_message());
       t.physics = pr.reason;
+      t.physics_closed = pr.closed_reason;
       t.physics_message = pr.message;
       t.physics_mass = pr.mass;
     }
@@ -633,8 +635,12 @@ class TrialRunner {
                     {"fingers", fingers_of(st)}});
     const nlohmann::json doc = {{"format", "grasp physics trial 1"}, {"frame", "base: z up, metres, 4x4 row-major poses"},
                                 {"tool_pose", std::vector<double>(t.pose, t.pose + 16)}, {"theta_deg", theta * 180 / M_PI},
+                                {"closed", pr.closed_reason == GRASP_PHYSICS_CLOSED},
+                                {"closed_reason", grasp_physics_closed_reason_name(pr.closed_reason)},
                                 {"held", pr.reason == GRASP_PHYSICS_OK}, {"reason", grasp_physics_reason_name(pr.reason)},
                                 {"message", pr.message}, {"mass_kg", pr.mass}, {"rise_m", pr.rise}, {"slip_m", pr.slip},
+                                {"turn_deg", pr.turn * 180 / M_PI}, {"tilt_deg", pr.tilt * 180 / M_PI},
+                                {"approach_push_m", pr.approach_push}, {"approach_load_n", pr.approach_load},
                                 {"interval_s", interval}, {"states", js}};
     {
       std::ofstream f(dir + "/" + stem + ".json");
@@ -792,12 +798,19 @@ void novel_objects(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& 
                               {"paper_association_accuracy", paper::kNovelAssociation}};
 }
 
-// The name of a MuJoCo trial's reason (GRASP_PHYSICS_*).
+// The name of a MuJoCo trial's reason (GRASP_PHYSICS_*) and of its closed_reason.
 std::string physics_reason(int reason) {
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   return grasp_physics_reason_name(reason);
 #else
   return "reason " + std::to_string(reason);
+#endif
+}
+std::string physics_closed_reason(int closed_reason) {
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  return grasp_physics_closed_reason_name(closed_reason);
+#else
+  return "closed reason " + std::to_string(closed_reason);
 #endif
 }
 
@@ -814,14 +827,19 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
   // MuJoCo's verdicts (when it judges): successes, failures by reason, per object, and the
   // agreement with the geometric check over every trial (a trial not executed fails both).
   const bool physics = runner.judges_physics();
-  size_t phys_ok = 0;
-  std::map<std::string, int> phys_failures;
+  size_t phys_ok = 0, phys_closed = 0;
+  std::map<std::string, int> phys_failures, closed_failures;
   nlohmann::json phys_per = nlohmann::json::object(), phys_held = nlohmann::json::object(),
-                 disagree = nlohmann::json::object(), phys_examples = nlohmann::json::array(),
-                 phys_mass = nlohmann::json::object(), recorded = nlohmann::json::object();
-  uint64_t agree[2][2] = {{0, 0}, {0, 0}};  // [geometric holds][physics holds]
+                 closed_per = nlohmann::json::object(), disagree = nlohmann::json::object(),
+                 phys_examples = nlohmann::json::array(), phys_mass = nlohmann::json::object(),
+                 recorded = nlohmann::json::object();
+  uint64_t agree[2][2] = {{0, 0}, {0, 0}};         // [geometric holds][physics held]
+  uint64_t agree_closed[2][2] = {{0, 0}, {0, 0}};  // [geometric holds][physics closed]
+  auto agreement = [](const uint64_t a[2][2]) {
+    return nlohmann::json{{"both_hold", a[1][1]}, {"geometric_only", a[1][0]}, {"physics_only", a[0][1]}, {"neither", a[0][0]}};
+  };
   for (size_t o = 0; o < objects.size(); ++o) {
-    int obj_ok = 0, obj_phys = 0, obj_disagree = 0;
+    int obj_ok = 0, obj_phys = 0, obj_closed = 0, obj_disagree = 0;
     for (int k = 0; k < rotations; ++k) {
       const double theta = (k + 0.5) * 2 * M_PI / rotations;
       const Trial t = runner.run(objects[o], 0.6, 0.0, theta, true, k == 0 && runner.snapshots().size() < 8 ? names[o] : "");
@@ -830,11 +848,18 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
       ok += success;
       obj_ok += success;
       if (physics) {
-        const bool held = t.physics == 0;
+        const bool held = t.physics == 0, closed = t.physics_closed == 0;
         phys_ok += held;
         obj_phys += held;
+        phys_closed += closed;
+        obj_closed += closed;
         ++agree[success][held];
+        ++agree_closed[success][closed];
         obj_disagree += success != held;
+        if (!closed)
+          ++closed_failures[t.physics_closed > 0 ? physics_closed_reason(t.physics_closed)
+                            : !t.oriented         ? "no orientation"
+                                                  : "unreachable"];
         if (t.physics >= 0) phys_mass[names[o]] = t.physics_mass;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
         auto& mine = recorded[names[o]];
@@ -870,6 +895,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
     per_held[names[o]] = obj_ok;
     phys_per[names[o]] = double(obj_phys) / rotations;
     phys_held[names[o]] = obj_phys;
+    closed_per[names[o]] = obj_closed;
     disagree[names[o]] = obj_disagree;
   }
   nlohmann::json out{{"trials", total},           {"successes", ok},           {"success", total ? double(ok) / double(total) : 0.0},
@@ -883,8 +909,14 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
                       {"failed_trials", phys_examples},
                       {"per_object", phys_per},
                       {"per_object_successes", phys_held},
-                      {"agreement", {{"both_hold", agree[1][1]}, {"geometric_only", agree[1][0]},
-                                     {"physics_only", agree[0][1]}, {"neither", agree[0][0]}}},
+                      {"agreement", agreement(agree)},
+                      // The paper's verdict: the fingers closed on the object from both sides,
+                      // the object standing (grasp_physics_result.closed_reason).
+                      {"closed", {{"successes", phys_closed},
+                                  {"success", total ? double(phys_closed) / double(total) : 0.0},
+                                  {"failures", closed_failures},
+                                  {"per_object_successes", closed_per},
+                                  {"agreement", agreement(agree_closed)}}},
                       {"disagreements_per_object", disagree},
                       {"mass_kg_per_object", phys_mass}};
   if (physics && !record_dir.empty()) out["physics"]["recorded"] = recorded;
@@ -1023,8 +1055,10 @@ nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool fig
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (opt.physics) {
     const grasp_physics_options p = physics_options(opt);
-    results["physics_trial"] = {{"approach_back_m", p.approach_back}, {"grip_force_n", p.grip_force},
-                                {"lift_m", p.lift},                   {"hold_s", p.hold},
+    results["physics_trial"] = {{"approach_back_m", p.approach_back}, {"approach_speed_m_s", p.approach_speed},
+                                {"contact_force_n", p.contact_force}, {"grip_force_n", p.grip_force},
+                                {"pad_friction", p.pad_friction},     {"lift_m", p.lift},
+                                {"lift_accel_m_s2", p.lift_accel},    {"hold_s", p.hold},
                                 {"max_slip_m", p.max_slip},           {"density_kg_m3", p.density},
                                 {"hand", opt.physics_barrett ? "barrett" : "parallel_jaw"},
                                 {"collision", opt.physics_decomposed ? "decomposed" : "hull"}};

@@ -16,11 +16,25 @@ namespace cli {
 
 namespace {
 
-// The summary's rows of end-to-end grasps judged in MuJoCo (grasp demo --judge physics).
-const std::pair<const char*, const char*> kPhysicsRows[] = {
-    {"trained", "5. grasp success in physics, trained objects"},
-    {"similar_novel", "5. grasp success in physics, similar novel objects"},
-    {"completely_novel", "5. grasp success in physics, completely novel objects"}};
+// The summary's rows of end-to-end grasps judged in MuJoCo (grasp demo --judge physics): per
+// set, the paper's verdict (closed: the fingers closed on the object from both sides, the
+// object standing) and the practical one (held: lifted and held).
+struct PhysicsRow {
+  const char* set;
+  bool closed;
+  const char* name;
+};
+const PhysicsRow kPhysicsRows[] = {{"trained", true, "5. physics closed, trained objects"},
+                                   {"similar_novel", true, "5. physics closed, similar novel objects"},
+                                   {"completely_novel", true, "5. physics closed, completely novel objects"},
+                                   {"trained", false, "5. physics held, trained objects"},
+                                   {"similar_novel", false, "5. physics held, similar novel objects"},
+                                   {"completely_novel", false, "5. physics held, completely novel objects"}};
+// A set's physics verdict of a row: results["grasp_success"][set]["physics"] (held) or its
+// "closed" (closed).
+const nlohmann::json& physics_verdict(const nlohmann::json& set, bool closed) {
+  return closed ? set["physics"]["closed"] : set["physics"];
+}
 
 struct Row {
   std::string experiment, ours, paper, target;
@@ -78,9 +92,9 @@ std::vector<Row> rows(const nlohmann::json& r) {
     const auto& e = r["grasp_success"][set];
     add(name, e["success"], e["paper"], e["target"]);
   }
-  for (const auto& [set, name] : kPhysicsRows) {
-    const auto& e = r["grasp_success"][set];
-    if (e.contains("physics")) add(name, e["physics"]["success"], e["paper"], e["target"]);
+  for (const PhysicsRow& p : kPhysicsRows) {
+    const auto& e = r["grasp_success"][p.set];
+    if (e.contains("physics")) add(p.name, physics_verdict(e, p.closed)["success"], e["paper"], e["target"]);
   }
   const auto& t = r["timing_ms"];
   const double target_ms = grasp::paper::target::kTotalMs;
@@ -174,11 +188,11 @@ std::vector<RateCount> rate_counts(const nlohmann::json& r) {
     const auto& e = r["grasp_success"][set];
     out.push_back({name, e["successes"].get<uint64_t>(), e["trials"].get<uint64_t>(), e["paper"], e["target"]});
   }
-  for (const auto& [set, name] : kPhysicsRows) {
-    const auto& e = r["grasp_success"][set];
+  for (const PhysicsRow& p : kPhysicsRows) {
+    const auto& e = r["grasp_success"][p.set];
     if (e.contains("physics"))
-      out.push_back({name, e["physics"]["successes"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(), e["paper"],
-                     e["target"]});
+      out.push_back({p.name, physics_verdict(e, p.closed)["successes"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(),
+                     e["paper"], e["target"]});
   }
   return out;
 }
@@ -350,35 +364,47 @@ static std::string physics_section(const nlohmann::json& r) {
     return md.str();
   }
   const auto& pt = r["physics_trial"];
-  char trial[640];
+  char trial[900];
   std::snprintf(trial, sizeof trial,
-                "Each executed grasp's planned pose tried in MuJoCo (include/grasp/physics.h) with %s: the open hand %g cm back "
-                "along its approach moves in until it touches, closes with %g N per finger, lifts %g cm and holds %g s; "
-                "it holds when the object rose with the hand and moved less than %g cm in it (objects of their measured mass "
-                "where the mesh folder's masses.csv gives one, else %g kg/m³ of their volume). ",
+                "Each executed grasp's planned pose tried in MuJoCo (include/grasp/physics.h) with %s, as a robot "
+                "executes it: the open hand %g cm back along its approach moves in, the last millimetres in a guarded "
+                "move at %g cm/s that stops at %g N of contact; the fingers close with %g N each on rubber pads (μ %g); "
+                "the arm lifts %g cm at up to %g m/s² and holds %g s (objects of their measured mass where the mesh "
+                "folder's masses.csv gives one, else %g kg/m³ of their volume). Two verdicts: **closed**, the paper's "
+                "criterion (\"any form-closed grasp\": the fingers closed on the object from both sides, the object "
+                "not pushed over), and **held** (lifted and held: off the table, the gripped point moved less than %g "
+                "cm in the hand). ",
                 (std::string(pt.value("hand", std::string("parallel_jaw")) == "barrett" ? "the Barrett BH8-280 (three fingers)"
                                                                                         : "the parallel jaw") +
                  (pt.value("collision", std::string("hull")) == "decomposed" ? ", objects as convex pieces"
                                                                              : ", objects as their convex hulls"))
                     .c_str(),
-                100 * pt["approach_back_m"].get<double>(), pt["grip_force_n"].get<double>(),
-                100 * pt["lift_m"].get<double>(), pt["hold_s"].get<double>(), 100 * pt["max_slip_m"].get<double>(),
-                pt["density_kg_m3"].get<double>());
+                100 * pt["approach_back_m"].get<double>(), 100 * pt["approach_speed_m_s"].get<double>(),
+                pt["contact_force_n"].get<double>(), pt["grip_force_n"].get<double>(), pt["pad_friction"].get<double>(),
+                100 * pt["lift_m"].get<double>(), pt["lift_accel_m_s2"].get<double>(), pt["hold_s"].get<double>(),
+                pt["density_kg_m3"].get<double>(), 100 * pt["max_slip_m"].get<double>());
   md << trial
-     << "A trial that was not executed (no orientation, unreachable) fails both judges.\n\n"
-        "| set | physics | geometric check | both hold | geometric only | physics only | neither | agreement |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+     << "A trial that was not executed (no orientation, unreachable) fails every judge. The geometric check's "
+        "agreement with each verdict is the share of trials on which they say the same.\n\n"
+        "| set | physics closed | physics held | geometric check | check and held: both | check only | held only | "
+        "neither | agreement with held | agreement with closed |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, uint64_t> disagree;
+  auto agreement_share = [](const nlohmann::json& a) {
+    const uint64_t both = a["both_hold"], geo = a["geometric_only"], phys = a["physics_only"], none = a["neither"];
+    const uint64_t n = both + geo + phys + none;
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f%%", n ? 100.0 * double(both + none) / double(n) : 0.0);
+    return std::string(b);
+  };
   for (const char* set : {"trained", "similar_novel", "completely_novel"}) {
     const auto& e = r["grasp_success"][set];
     const auto& p = e["physics"];
     const auto& a = p["agreement"];
-    const uint64_t both = a["both_hold"], geo = a["geometric_only"], phys = a["physics_only"], none = a["neither"];
-    const uint64_t n = both + geo + phys + none;
-    char agreement[32];
-    std::snprintf(agreement, sizeof agreement, "%.1f%%", n ? 100.0 * double(both + none) / double(n) : 0.0);
-    md << "| " << set << " | " << pct(p["success"]) << " | " << pct(e["success"]) << " | " << both << " | " << geo << " | "
-       << phys << " | " << none << " | " << agreement << " |\n";
+    md << "| " << set << " | " << pct(p["closed"]["success"]) << " | " << pct(p["success"]) << " | " << pct(e["success"])
+       << " | " << a["both_hold"].get<uint64_t>() << " | " << a["geometric_only"].get<uint64_t>() << " | "
+       << a["physics_only"].get<uint64_t>() << " | " << a["neither"].get<uint64_t>() << " | " << agreement_share(a) << " | "
+       << agreement_share(p["closed"]["agreement"]) << " |\n";
     for (const auto& [name, k] : p["disagreements_per_object"].items()) disagree[name] += k.get<uint64_t>();
   }
   std::vector<std::pair<uint64_t, std::string>> worst;
@@ -386,13 +412,16 @@ static std::string physics_section(const nlohmann::json& r) {
     if (k > 0) worst.push_back({k, name});
   std::sort(worst.begin(), worst.end(), [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); });
   if (!worst.empty()) {
-    md << "\nWhere the judges disagree most (trials):";
+    md << "\nWhere the check and held disagree most (trials):";
     for (size_t i = 0; i < worst.size() && i < 5; ++i) md << (i ? ", " : " ") << worst[i].second << " " << worst[i].first;
     md << ".\n";
   }
-  md << "\nFailures in physics by reason:";
+  md << "\nNot held, by reason:";
   for (const char* set : {"trained", "similar_novel", "completely_novel"})
     md << " " << set << " " << r["grasp_success"][set]["physics"]["failures"].dump() << ";";
+  md << "\nNot closed, by reason:";
+  for (const char* set : {"trained", "similar_novel", "completely_novel"})
+    md << " " << set << " " << r["grasp_success"][set]["physics"]["closed"]["failures"].dump() << ";";
   md << "\n";
   if (r["grasp_success"]["trained"]["physics"].contains("recorded")) {
     md << "\n### Trials as MuJoCo ran them\n\n"
