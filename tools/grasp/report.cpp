@@ -144,7 +144,7 @@ std::string matrix_md(const nlohmann::json& m, const std::vector<std::string>& r
 
 // ---- over several seeds -------------------------------------------------------------------
 
-// One rate of one run: k of n, with the paper's figure and the target (target < 0: none).
+// One rate of one run: k of n, with the paper's figure and the target (either < 0: none).
 struct RateCount {
   std::string name;
   uint64_t k = 0, n = 0;
@@ -193,6 +193,16 @@ std::vector<RateCount> rate_counts(const nlohmann::json& r) {
     if (e.contains("physics"))
       out.push_back({p.name, physics_verdict(e, p.closed)["successes"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(),
                      e["paper"], e["target"]});
+  }
+  // How often the geometric check says what each physics verdict says (no paper figure).
+  for (const PhysicsRow& p : kPhysicsRows) {
+    const auto& e = r["grasp_success"][p.set];
+    if (!e.contains("physics")) continue;
+    const auto& a = physics_verdict(e, p.closed)["agreement"];
+    std::string name = p.name;
+    name.replace(0, std::string("5. physics").size(), "5. check's agreement with");
+    out.push_back({name, a["both_hold"].get<uint64_t>() + a["neither"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(),
+                   -1, -1});
   }
   return out;
 }
@@ -261,24 +271,25 @@ std::string seeds_table(const nlohmann::json& r, bool markdown) {
     s << "| experiment | pooled | 95 % interval | trials | per seed | paper | target | at the lower bound |\n"
          "|---|---|---|---|---|---|---|---|\n";
   else {
-    std::snprintf(line, sizeof line, "%-50s %9s %16s %7s %9s %10s\n", "experiment", "pooled", "95% interval", "trials",
+    std::snprintf(line, sizeof line, "%-58s %9s %16s %7s %9s %10s\n", "experiment", "pooled", "95% interval", "trials",
                   "paper", "target");
     s << line;
   }
   for (const auto& row : os["rows"]) {
     std::string per_seed;
     for (const auto& x : row["per_seed"]) per_seed += (per_seed.empty() ? "" : " ") + (x.is_null() ? "n/a" : pct(x));
+    const std::string paper = row["paper"].is_null() ? "—" : pct(row["paper"]);
     const bool has_target = !row["target"].is_null();
     const std::string target = has_target ? "≥ " + pct(row["target"]) : "—";
     const std::string verdict = !has_target ? "" : row["met"].get<bool>() ? "met" : "**missed**";
     if (markdown)
       s << "| " << row["experiment"].get<std::string>() << " | " << pct(row["rate"]) << " | " << interval_text(row)
-        << " | " << row["trials"].get<uint64_t>() << " | " << per_seed << " | " << pct(row["paper"]) << " | " << target
+        << " | " << row["trials"].get<uint64_t>() << " | " << per_seed << " | " << paper << " | " << target
         << " | " << verdict << " |\n";
     else {
-      std::snprintf(line, sizeof line, "%-50s %9s %16s %7llu %9s %10s %s\n", row["experiment"].get<std::string>().c_str(),
+      std::snprintf(line, sizeof line, "%-58s %9s %16s %7llu %9s %10s %s\n", row["experiment"].get<std::string>().c_str(),
                     pct(row["rate"]).c_str(), interval_text(row).c_str(),
-                    static_cast<unsigned long long>(row["trials"].get<uint64_t>()), pct(row["paper"]).c_str(),
+                    static_cast<unsigned long long>(row["trials"].get<uint64_t>()), paper.c_str(),
                     target.c_str(), has_target && !row["met"].get<bool>() ? "  (missed at the lower bound)" : "");
       s << line;
     }
@@ -323,7 +334,7 @@ nlohmann::json over_seeds(const std::vector<nlohmann::json>& runs) {
   for (size_t i = 0; i < pooled.size(); ++i) {
     nlohmann::json row = rate_json(pooled[i].k, pooled[i].n);
     row["experiment"] = pooled[i].name;
-    row["paper"] = pooled[i].paper;
+    row["paper"] = pooled[i].paper >= 0 ? nlohmann::json(pooled[i].paper) : nlohmann::json();
     row["target"] = pooled[i].target >= 0 ? nlohmann::json(pooled[i].target) : nlohmann::json();
     row["met"] = pooled[i].target < 0 || (pooled[i].n > 0 && row["interval"][0].get<double>() >= pooled[i].target);
     row["per_seed"] = per_seed[i];
