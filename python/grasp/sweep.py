@@ -72,8 +72,10 @@ from . import _grasp
 #: "classification" (cross-validation accuracy, `folds` folds, 0: leave-one-out),
 #: "real_captures" (accuracy on the labelled captures of `captures`, default the repository's)
 #: and "grasp_success" (grasp.eval.grasp_success over `rotations` rotations of the trained
-#: objects, judged by `judge`: "geometric", the grasp check, or "physics", MuJoCo too; with
-#: `fit_check`, layer 3's fit check for the simulated hand, as `grasp demo` does).
+#: objects, judged by `judge`: "geometric", the grasp check, or "physics", MuJoCo too, whose
+#: two verdicts are the metrics grasp_success_physics_closed (the paper's criterion) and
+#: grasp_success_physics (held); with `fit_check`, layer 3's fit check for the simulated hand,
+#: as `grasp demo` does).
 RUN_KEYS = {
     "objects": None,
     "mesh_dir": None,

@@ -128,7 +128,7 @@ std::vector<ConvexPart> decompose(const SceneGeometry& g, uint32_t parts) {
     if (best >= 0) out[label[best]].vertices.push_back(p);
   }
   // A part MuJoCo could not make a hull of (fewer than 4 points, or all in one plane) is left
-  // out and its share of the mass given to the others.
+  // out (the object's mass properties are its solid's, whatever its parts).
   auto solid = [](const std::vector<Eigen::Vector3d>& pts) {
     if (pts.size() < 4) return false;
     Eigen::Vector3d m = Eigen::Vector3d::Zero();
@@ -139,14 +139,8 @@ std::vector<ConvexPart> decompose(const SceneGeometry& g, uint32_t parts) {
     return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C / double(pts.size())).eigenvalues().minCoeff() > 1e-8;  // > 0.1 mm rms
   };
   std::vector<ConvexPart> kept;
-  size_t kept_voxels = 0;
   for (size_t c = 0; c < K; ++c)
-    if (count[c] && solid(out[c].vertices)) {
-      out[c].share = double(count[c]);
-      kept_voxels += count[c];
-      kept.push_back(std::move(out[c]));
-    }
-  for (auto& part : kept) part.share /= double(kept_voxels);
+    if (count[c] && solid(out[c].vertices)) kept.push_back(std::move(out[c]));
   return kept;
 }
 

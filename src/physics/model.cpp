@@ -110,17 +110,31 @@ const char* reason_name(int reason) {
   }
 }
 
-double enclosed_volume(const SceneGeometry& g) {
-  // Divergence theorem over the triangles, about the vertices' mean (less cancellation).
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : g.vertices) c += p;
-  c /= double(g.vertices.size());
-  double six_v = 0;
+SolidProperties solid_properties(const SceneGeometry& g) {
+  // Each triangle (a, b, c) with the vertices' mean o (less cancellation) spans a tetrahedron of
+  // signed volume a·(b×c)/6 (o at the origin); its first moment is v (a + b + c) / 4 and its
+  // second moment ∫ x xᵀ = v/20 (a aᵀ + b bᵀ + c cᵀ + s sᵀ), s = a + b + c.
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (const auto& p : g.vertices) o += p;
+  o /= double(g.vertices.size());
+  double volume = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
   for (const auto& t : g.triangles) {
-    const Eigen::Vector3d a = g.vertices[t[0]] - c, b = g.vertices[t[1]] - c, d = g.vertices[t[2]] - c;
-    six_v += a.dot(b.cross(d));
+    const Eigen::Vector3d a = g.vertices[t[0]] - o, b = g.vertices[t[1]] - o, c = g.vertices[t[2]] - o, sum = a + b + c;
+    const double v = a.dot(b.cross(c)) / 6;
+    volume += v;
+    first += v * sum / 4;
+    second += v / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
   }
-  return six_v / 6;
+  SolidProperties out;
+  out.volume = volume;
+  if (!(volume > 0)) return out;
+  const Eigen::Vector3d centre = first / volume;  // relative to o
+  const Eigen::Matrix3d about_centre = second / volume - centre * centre.transpose();  // per unit volume, then mass
+  out.centroid = o + centre;
+  out.inertia_per_kg = about_centre.trace() * Eigen::Matrix3d::Identity() - about_centre;
+  return out;
 }
 
 Options checked_options(const grasp_physics_options* options) {
@@ -343,10 +357,15 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
     << " 0.05\"/>\n"
     << "    <body name=\"object\">\n"
     << "      <freejoint name=\"object\"/>\n";
-  if (parts.empty()) x << "      <geom name=\"object\" class=\"object\" type=\"mesh\" mesh=\"object\" mass=\"" << mass << "\"/>\n";
+  // The solid's mass properties (solid_properties), not those of the shape it collides as.
+  const SolidProperties solid = solid_properties(g);
+  const Eigen::Matrix3d I = mass * solid.inertia_per_kg;
+  x << "      <inertial pos=\"" << solid.centroid.x() << ' ' << solid.centroid.y() << ' ' << solid.centroid.z() << "\" mass=\""
+    << mass << "\" fullinertia=\"" << I(0, 0) << ' ' << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' '
+    << I(1, 2) << "\"/>\n";
+  if (parts.empty()) x << "      <geom name=\"object\" class=\"object\" type=\"mesh\" mesh=\"object\"/>\n";
   for (size_t k = 0; k < parts.size(); ++k)
-    x << "      <geom name=\"object_part" << k << "\" class=\"object\" type=\"mesh\" mesh=\"object_part" << k << "\" mass=\""
-      << mass * parts[k].share << "\"/>\n";
+    x << "      <geom name=\"object_part" << k << "\" class=\"object\" type=\"mesh\" mesh=\"object_part" << k << "\"/>\n";
   x << "    </body>\n"
     << "    <body name=\"target\" mocap=\"true\"/>\n"
     << "    <body name=\"hand\">\n"

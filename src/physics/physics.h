@@ -39,11 +39,9 @@ struct SceneGeometry {
   }
 };
 
-// One convex piece of an object (decompose): points whose convex hull is the piece, and its
-// share of the object's volume (the shares sum to 1).
+// One convex piece of an object (decompose): points whose convex hull is the piece.
 struct ConvexPart {
   std::vector<Eigen::Vector3d> vertices;
-  double share = 0;
 };
 
 // An approximate convex decomposition of the closed mesh `g` into at most `parts` pieces:
@@ -106,8 +104,18 @@ double pad_radius(PadGrid grid, double width);
 double pad_lever(PadGrid grid, double width, double length);
 // The jaw's torsional capacity with these options (grasp_physics_pad_capacity), N·m.
 
-// Volume the mesh's triangles enclose (signed: negative for inward-wound triangles), m³.
-double enclosed_volume(const SceneGeometry& g);
+// What the mesh's triangles enclose, as a solid of uniform density: its volume (m³, signed:
+// negative for inward-wound triangles), centroid (object frame, m) and inertia about the
+// centroid per kilogram (m²), by the divergence theorem over the tetrahedra the triangles span
+// with the vertices' mean. The simulated object has these mass properties whichever shape it
+// collides as: the convex hull's own would put a drill's centre of mass in its filled-in
+// trigger guard.
+struct SolidProperties {
+  double volume = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_per_kg = Eigen::Matrix3d::Zero();
+};
+SolidProperties solid_properties(const SceneGeometry& g);
 
 // The options checked (fail(GRASP_E_INVALID_ARGUMENT) naming the first bad field, GRASP_E_VERSION
 // for a struct_size this library does not know) and the hand filled in (GRASP_SIM_HAND_INIT
@@ -156,8 +164,8 @@ constexpr double kBarrettFingerWidth = 0.025;
 // "fK" (ctrl −1 open, +1 closing), the finger's bodies named "fK..." and sites "fK_base",
 // "fK_knuckle", "fK_tip" along its inner face; the Barrett's spread joint "f1_spread" held by
 // position actuator "spread".
-// `parts` not empty: the object collides as those convex pieces (each its share of the mass)
-// instead of its hull.
+// `parts` not empty: the object collides as those convex pieces instead of its hull. Either
+// way its mass properties are its solid's (solid_properties).
 std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, const std::vector<ConvexPart>& parts = {});
 
 // Rigid transform from a row-major 4x4 (fail(GRASP_E_INVALID_ARGUMENT) naming `what` otherwise).

@@ -5,6 +5,7 @@
 // cites, never by the success rates it gives.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -181,6 +182,53 @@ TEST(PhysicsCalibration, ThePadsCapacityIsTwiceMuTimesGripForceTimesTheirMeanLev
   o.pad_friction = -1;
   EXPECT_EQ(grasp_physics_pad_capacity(&o, &c), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_physics_pad_capacity(nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+}
+
+// Closed boxes, one mesh: the union of boxes that touch but do not overlap (x0, x1, y0, y1, z0,
+// z1 each).
+ObjectPtr boxes(const std::vector<std::array<double, 6>>& parts) {
+  std::vector<double> v;
+  std::vector<uint32_t> t;
+  const uint32_t faces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                              2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+  for (const auto& b : parts) {
+    const uint32_t base = uint32_t(v.size() / 3);
+    for (int i = 0; i < 8; ++i) {
+      v.push_back(i & 1 ? b[1] : b[0]);
+      v.push_back(i & 2 ? b[3] : b[2]);
+      v.push_back(i & 4 ? b[5] : b[4]);
+    }
+    for (const uint32_t f : faces) t.push_back(base + f);
+  }
+  grasp_sim_object* o = nullptr;
+  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "boxes", v.data(), uint32_t(v.size() / 3), t.data(), uint32_t(t.size() / 3)),
+            GRASP_OK)
+      << grasp_error_message();
+  return ObjectPtr(o);
+}
+
+// The object weighs as its solid, whatever shape it collides as: a flagpole (2 × 2 × 20 cm) at
+// a corner of a 10 × 10 × 2 cm base has its centre of mass (1.14, 1.14, 4.14) cm from the base's
+// centre, where its convex hull's would be far higher. Its tipping angle, from that centre to
+// the base's nearest edge, is atan(3.86 / 4.14) = 43.0°, as the hull and as convex pieces.
+TEST(PhysicsCalibration, AnObjectWeighsAsItsSolidNotAsItsHull) {
+  auto flagpole = boxes({{-0.05, 0.05, -0.05, 0.05, 0.0, 0.02}, {0.03, 0.05, 0.03, 0.05, 0.02, 0.22}});
+  auto s = scene_with(flagpole.get());
+  const double base = 10 * 10 * 2, pole = 2 * 2 * 20;
+  const double cx = 4 * pole / (base + pole), cz = (1 * base + 12 * pole) / (base + pole);  // cm
+  const double expected = std::atan2(5 - cx, cz);
+  for (const uint32_t collision : {GRASP_PHYSICS_COLLISION_HULL, GRASP_PHYSICS_COLLISION_DECOMPOSED}) {
+    grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+    o.collision = collision;
+    auto p = judge(&o);
+    double pose[16];
+    side_pose(0.10, 0.30, 0.06, 0.0, pose);  // beside it: only its standing is judged
+    const grasp_physics_result r = run(p.get(), s.get(), pose);
+    std::printf("flagpole as %s: tipping angle %.2f deg (the solid's %.2f deg)\n", collision ? "pieces" : "its hull",
+                r.tipping_angle * 180 / M_PI, expected * 180 / M_PI);
+    EXPECT_NEAR(r.tipping_angle, expected, 1e-6);
+    EXPECT_NEAR(r.mass, 400 * (base + pole) * 1e-6, 1e-9);
+  }
 }
 
 // Objects nobody touches stay where they were put: from the end of the settling (the first

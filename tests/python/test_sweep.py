@@ -353,3 +353,18 @@ def test_a_sweep_on_dask_scheduler_and_dask_worker_processes_as_the_readme_start
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
+
+
+def test_a_grasp_success_run_judged_in_physics_reports_both_verdicts():
+    """With judge "physics", a run's metrics hold MuJoCo's two verdicts — closed (the paper's
+    criterion) and held — each the share of the run's trials grasp.eval.grasp_success counts."""
+    import grasp.sim as sim
+    if not getattr(sim, "HAVE_PHYSICS", False):
+        pytest.skip("grasp was built without the physics judge (MuJoCo, libmujoco-dev, not found)")
+    spec = {"base": {"objects": ["mug", "coffee_can"], "views": 6, "demo_stride": 3, "demo_scale": 0.1,
+                     "experiments": ["grasp_success"], "rotations": 2, "judge": "physics", "seed": 2}}
+    config, = sweep.expand(spec)
+    m = sweep.run(config)["metrics"]
+    assert 0 <= m["grasp_success_physics"] <= 1 and 0 <= m["grasp_success_physics_closed"] <= 1, m
+    for key in ("grasp_success_physics", "grasp_success_physics_closed"):
+        assert m[key] * 4 == round(m[key] * 4), (key, m[key])  # a share of the run's 4 trials
