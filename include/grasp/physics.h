@@ -6,15 +6,15 @@
  *   0. the object rests on the table (it settles for 50 ms: soft contacts sink it a few
  *      micrometres); the open hand is at the stand-off pose, `approach_back` behind the
  *      planned pose along its approach (tool z);
- *   1. the arm moves the hand in along the approach, through free space to 3 mm before the
- *      first thing it would touch, then in a guarded move at `approach_speed` that stops as
+ *   1. the arm moves the hand in along the approach, through free space to 2 mm before its
+ *      first touch on its way in, then in a guarded move at `approach_speed` that stops as
  *      soon as the contact force on the hand (palm or fingers, from the object or the table)
  *      exceeds `contact_force`, or `approach_overshoot` past the planned pose. At the stop the
- *      arm backs off until the hand rests on what it touched with less than contact_force,
- *      and holds it there: nothing presses on after it. The arm carries the hand's own weight.
+ *      arm backs off (at most 2 mm) until the hand rests on what it touched with less than
+ *      contact_force, and holds it there: nothing presses on after it. The arm carries the hand's own weight.
  *      The free-space part is not simulated step by step — nothing touches the object there,
- *      so stepping it would change nothing but the cost — the hand is placed where it comes
- *      within 3 mm;
+ *      so stepping it would change nothing but the cost — the hand is placed 2 mm before where
+ *      a collision sweep along its path (4 mm steps, then 0.5 mm) finds its first touch;
  *   2. the fingers close, each pushed by `grip_force`, until they stop (at most `close_time`);
  *   3. the arm lifts the hand `lift` straight up on a trapezoidal profile (`lift_accel` up to
  *      `lift_speed`, then down to rest) and holds it still for `hold` seconds.
@@ -42,25 +42,30 @@
  *   - The table: a plane at the scene's table height. A plane gives a resting object several
  *     contacts, a box a mesh one, on which it rocks between its corners: on a box, the
  *     untouched objects of tests/physics moved up to 2.6 mm and turned up to 5° in 2 s; on
- *     the plane, under 0.003 mm and 0.005°. Object–table
+ *     the plane, under 0.003 mm and 0.005° (tests/physics prints both). Object–table
  *     friction μ 0.5 (cardboard or plastic on wood or laminate, 0.3–0.5).
  *   - The object: the scene's mesh on a free joint, at the scene's object pose. It collides as
  *     the convex hull of its vertices (MuJoCo's mesh collision), which fills a mug's handle
  *     opening and a bowl's inside, or as convex pieces (`collision`); its mass is the object's
  *     own (grasp_sim_object_mass: the YCB scans' come from the YCB paper,
  *     data/meshes/ycb/masses.csv) or, when that is not known (0), density × the volume the
- *     mesh's triangles enclose; inertia that of the hull with that mass. A mesh whose
+ *     mesh's triangles enclose. It weighs as that solid, whatever shape it collides as: its
+ *     centre of mass and inertia are those of the volume the triangles enclose (a hull
+ *     would fill a drill's trigger guard and move its centre of mass), or its hull's when
+ *     those are implausible (a mesh wound inconsistently). A mesh whose
  *     triangles enclose a negative volume (wound clockwise seen from outside: inverted
  *     normals) is refused.
  *   - The pads: every finger's inner face is a rubber pad, μ `pad_friction` against the object
  *     (rubber on cardboard or plastic: 0.8–1.5; VGN's PyBullet judge takes 1.0). A pad is a
- *     grid of small spheres standing 1 mm proud of the finger, one at the centre of each of
+ *     grid of small spheres standing 1 mm proud of the finger's face, one at the centre of each of
  *     its equal cells, so that a face pressed flat on it loads every sphere alike, as a
  *     uniform pressure loads each cell. Its torsional capacity — the torque about the closing
  *     axis that the two pads resist before the object turns — is then
  *     pad_friction × grip_force × (the mean distance of a pad's spheres from its centre) per
- *     pad; grasp_physics_pad_capacity() gives it for the jaw. The spheres' soft contact is
- *     the pads' compliance: under 15 N they sink 0.016 mm into a flat face.
+ *     pad; grasp_physics_pad_capacity() gives it for the jaw. The finger's face between the
+ *     spheres is rubber too (μ pad_friction, and the torsional friction of a line across the
+ *     finger, pad_friction × width / 4): a cylinder touches a finger along a line that can
+ *     fall between the spheres. The spheres' soft contact is the pads' compliance.
  *   - The hand (GRASP_PHYSICS_HAND_PARALLEL_JAW): the grasp_sim_hand geometry — the palm box
  *     (1 kg) behind the palm face, two finger plates (0.05 kg) on slide joints along the
  *     closing axis (tool y), open at ±max_aperture/2 (held there by a tenth of the motor's
@@ -126,6 +131,7 @@ extern "C" {
                                         trial did to the object (result.closed_reason,
                                         tilt, tipping_angle, turn, approach_push,
                                         approach_peak, approach_load),
+                                        grasp_physics_closed_reason_name,
                                         grasp_physics_pad_capacity */
 
 /* The hand model. */
@@ -136,10 +142,11 @@ extern "C" {
 typedef struct grasp_physics_options {
   uint32_t struct_size;        /* sizeof(grasp_physics_options) */
   uint32_t hand_model;         /* GRASP_PHYSICS_HAND_PARALLEL_JAW (default) or _BARRETT */
-  const grasp_sim_hand *hand;  /* geometry, and μ of the palm and the fingers' backs and
-                                  edges; NULL (default): GRASP_SIM_HAND_INIT (the BH8-280 as
-                                  a parallel jaw, μ 0.5); copied. The Barrett model takes only
-                                  its μ (its geometry is its own). The pads' μ is pad_friction */
+  const grasp_sim_hand *hand;  /* geometry, and μ of the palm; NULL (default):
+                                  GRASP_SIM_HAND_INIT (the BH8-280 as a parallel jaw, μ 0.5);
+                                  copied. The Barrett model takes only its μ (its geometry is
+                                  its own). The fingers and their pads are rubber:
+                                  pad_friction */
   double grip_force;           /* N pushing each finger closed; default 15, taken as the BH8
                                   hand's fingertip force (a recollection of Barrett's data
                                   sheet, not checked against it here) */
@@ -158,9 +165,10 @@ typedef struct grasp_physics_options {
                                   millimetres of a grasp are approached at about a centimetre a
                                   second. The first touch's impact, one step long, grows with
                                   it: on 48 of the teacher's grasps of the built-in objects a
-                                  mean of 9.7 N at 1 cm/s (29 N at most: a palm landing on an
-                                  object the table holds), 18 N at 2 cm/s. (Before API minor 6,
-                                  0.25: the speed of the whole approach) */
+                                  mean of 9.4 N at 1 cm/s, at most 30 N (a palm landing on an
+                                  object the table holds; tests/physics prints both). (Before
+                                  API minor 6, 0.25: the speed of the whole approach; an older
+                                  caller's value is the guarded move's speed) */
   double close_time;           /* s the fingers get to close; default 0.5 */
   double lift;                 /* m; default 0.10 */
   double lift_speed;           /* m/s, the lift's top speed; default 0.20 */
@@ -220,7 +228,8 @@ typedef struct grasp_physics_options {
 #define GRASP_PHYSICS_CLOSED_PUSHED_OVER 3 /* the approach tilted it past its tipping angle,
                                               or the closing did and did not take it from
                                               both sides */
-#define GRASP_PHYSICS_CLOSED_UNSTABLE 4    /* the simulation diverged before the fingers stopped */
+#define GRASP_PHYSICS_CLOSED_UNSTABLE 4    /* the simulation diverged, or ran out of contact
+                                              slots, before the fingers stopped */
 
 /* What the approach stopped at (grasp_physics_result.touched). */
 #define GRASP_PHYSICS_TOUCHED_NOTHING 0u /* nothing: it went approach_overshoot past the pose */
@@ -249,18 +258,23 @@ typedef struct grasp_physics_result {
   char message[192];      /* one line, NUL-terminated, why it was not held; "" when held */
   /* Added in API minor 6: */
   int closed_reason;      /* GRASP_PHYSICS_CLOSED (0: closed) or why not, see above */
-  double tilt;            /* rad the object's vertical axis had tilted when the fingers stopped */
-  double tipping_angle;   /* rad it stands up to: tilted further, it would fall over */
+  uint32_t reserved;      /* 0 */
+  double tilt;            /* rad the object had tilted, from how it rested, when the fingers
+                             stopped */
+  double tipping_angle;   /* rad it stands up to (standing on its frame's lowest points, its
+                             frame's z up, as the scene places objects): tilted further, it
+                             would fall over; 0 when it has no base to stand on */
   double turn;            /* rad the object turned in the hand, closed to end */
   double approach_push;   /* m the approach moved the object's centre of mass */
-  double approach_peak;   /* N, the largest contact force on the hand during the approach: the
-                             impact of the first touch, which lasts a step */
-  double approach_load;   /* N the hand rests on the object and the table with when the fingers
-                             begin to close */
+  double approach_peak;   /* N, the largest contact force on the hand (the sum of its contacts'
+                             normal forces) during the approach: the impact of the first touch,
+                             which lasts a step */
+  double approach_load;   /* N the hand rests on the object and the table with (likewise) when
+                             the fingers begin to close */
 } grasp_physics_result;
 
 #define GRASP_PHYSICS_RESULT_INIT                                                              \
-  {sizeof(grasp_physics_result), 0, 0, 0, 0, 0, 0, 0u, 0u, {0}, 0, 0, 0, 0, 0, 0, 0}
+  {sizeof(grasp_physics_result), 0, 0, 0, 0, 0, 0, 0u, 0u, {0}, 0, 0u, 0, 0, 0, 0, 0, 0}
 
 /* The parallel jaw's torsional capacity, N·m (API minor 6): the torque about the closing axis
  * its two pads resist, with `options` (NULL: defaults), when a flat face covers both pads and
@@ -325,7 +339,7 @@ typedef struct grasp_physics_state {
  * `states` (caller-owned, `capacity` entries; NULL with capacity 0 to count only) receives
  * the first min(capacity, count) states and *out_count the count the trial produced
  * (ask again with a larger buffer to get them all). With the defaults a trial of about
- * 2.4 s gives about 125 states at interval 0.02.
+ * 2.2 s gives about 112 states at interval 0.02.
  * Errors: as grasp_physics_trial, and GRASP_E_INVALID_ARGUMENT (out_count NULL, interval not
  *         in (0, 10] s, states NULL with capacity > 0). */
 GRASP_API int grasp_physics_trial_recorded(grasp_physics *physics, const grasp_sim_scene *scene,

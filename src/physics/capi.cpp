@@ -77,9 +77,11 @@ Eigen::Isometry3d object_pose_of(const grasp_sim_scene* scene) {
 
 // grasp_physics_result up to API minor 5: it ended with message.
 constexpr uint32_t kResultSizeMinor5 = offsetof(grasp_physics_result, message) + sizeof(grasp_physics_result::message);
-static_assert(kResultSizeMinor5 == 248, "grasp_physics_result's minor-5 layout is frozen");
+static_assert(offsetof(grasp_physics_result, message) == 56 && kResultSizeMinor5 == 248,
+              "grasp_physics_result's minor-5 layout is frozen");
 static_assert(offsetof(grasp_physics_result, closed_reason) == kResultSizeMinor5, "minor-6 fields are appended");
-static_assert(offsetof(grasp_physics_options, contact_force) == 120, "grasp_physics_options's minor-5 layout is frozen");
+static_assert(offsetof(grasp_physics_options, contact_force) == offsetof(grasp_physics_options, collision_parts) + sizeof(uint32_t),
+              "minor-6 options are appended");
 
 // What a trial call reads, checked: the scene's geometry and object pose, the tool pose
 // (read_input); for grasp_physics_trial*, *out must be a result of this library's size too.

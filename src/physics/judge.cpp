@@ -48,6 +48,7 @@ struct Judge::Model {
   const Options& options;  // the Judge's
   SceneGeometry geometry;
   double mass = 0;
+  SolidProperties solid;  // of `geometry`
   std::unique_ptr<mjModel, ModelDeleter> model;
   std::unique_ptr<mjData, DataDeleter> data;
   int object_body = -1, hand_body = -1, target_body = -1, object_qpos = -1, hand_qpos = -1;
@@ -72,7 +73,8 @@ struct Judge::Model {
     for (const auto& t : g.triangles)
       if (t[0] >= g.vertices.size() || t[1] >= g.vertices.size() || t[2] >= g.vertices.size())
         fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has a triangle with a vertex index out of range");
-    const double volume = solid_properties(g).volume;
+    const SolidProperties solid_props = solid_properties(g);
+    const double volume = solid_props.volume;
     if (!(volume > 0)) {
       char m[200];
       std::snprintf(m, sizeof m,
@@ -87,7 +89,7 @@ struct Judge::Model {
       pieces = decompose(g, options.o.collision_parts ? options.o.collision_parts : 24);
       if (pieces.empty()) fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh encloses no voxel: it cannot be decomposed");
     }
-    const std::string xml = trial_mjcf(g, options, m, pieces);
+    const std::string xml = trial_mjcf(g, options, m, solid_props, pieces);
     std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
     mj_defaultVFS(vfs.get());
     const char* kFile = "grasp_trial.xml";
@@ -133,7 +135,8 @@ struct Judge::Model {
     hand_geoms.clear();
     for (int gi = 0; gi < M->ngeom; ++gi)
       if (is_hand(gi)) hand_geoms.push_back(gi);
-    // What the object stands up to, from its centre of mass (MuJoCo's, of its hull or pieces).
+    // What the object stands up to, from its centre of mass as simulated (its solid's, or its
+    // hull's when the solid's are not to be trusted: solid_trusted).
     tipping = tipping_angle(g, Eigen::Vector3d(M->body_ipos[3 * object_body], M->body_ipos[3 * object_body + 1],
                                                M->body_ipos[3 * object_body + 2]));
     spread_actuator = mj_name2id(M, mjOBJ_ACTUATOR, "spread");
@@ -145,6 +148,7 @@ struct Judge::Model {
     table_geom = mj_name2id(M, mjOBJ_GEOM, "table");
     geometry = g;
     mass = m;
+    solid = solid_props;
     parts = std::move(pieces);
     built = true;
   }
@@ -179,7 +183,7 @@ struct Judge::Model {
     const mjContact& c = data->contact[i];
     return is_hand(c.geom1) && !is_hand(c.geom2) ? c.geom2 : is_hand(c.geom2) && !is_hand(c.geom1) ? c.geom1 : -1;
   }
-  // The contact force on the hand from the object and from the table, N.
+  // The normal forces of the hand's contacts with the object and with the table, summed, N.
   void hand_forces(double* from_object, double* from_table) const {
     *from_object = *from_table = 0;
     for (int i = 0; i < data->ncon; ++i) {
@@ -187,6 +191,12 @@ struct Judge::Model {
       if (o >= 0 && is_object(o)) *from_object += normal_force(i);
       else if (o >= 0 && is_table(o)) *from_table += normal_force(i);
     }
+  }
+  // The sum of the normal forces of the hand's contacts with the object and the table, N.
+  double hand_load() const {
+    double from_object = 0, from_table = 0;
+    hand_forces(&from_object, &from_table);
+    return from_object + from_table;
   }
   // Each finger's contact force with the object, N, and the force-weighted centre of those
   // contacts (base frame; false when no finger presses on it).
@@ -213,8 +223,6 @@ struct Judge::Model {
     T.translation() = Eigen::Map<const Eigen::Vector3d>(data->xpos + 3 * body);
     return T;
   }
-  // How far a pose's z axis is tilted from the vertical, rad.
-  static double tilt_of(const Eigen::Isometry3d& pose) { return std::acos(std::clamp(pose.linear()(2, 2), -1.0, 1.0)); }
   Eigen::Vector3d object_com() const { return Eigen::Map<const Eigen::Vector3d>(data->xipos + 3 * object_body); }
 
   // The state now, in phase `phase`, at `t` s since the trial began.
@@ -268,26 +276,41 @@ struct Judge::Model {
     std::fill_n(data->qvel + model->jnt_dofadr[model->body_jntadr[hand_body]], 6, 0.0);
   }
 
-  // The free-space part of the approach: how far (m, at kSweepStep steps, at most travel_max)
-  // the hand moves from `start` along `z` before any of its geoms comes within kGuardDistance
-  // of the object or the table, its pose (and nothing else) swept through collision detection
-  // alone, with the object as it rests now.
-  double free_travel(const Eigen::Vector3d& start, const Eigen::Vector3d& z, const Eigen::Quaterniond& q,
-                     double travel_max) {
+  // Whether the hand, posed at `start` + s `z` (orientation `q`, the fingers as they are and the
+  // object as it rests now), would touch the object or the table: collision detection alone.
+  bool touches_at(const Eigen::Vector3d& start, const Eigen::Vector3d& z, const Eigen::Quaterniond& q, double s) {
     mjModel* M = model.get();
     mjData* d = data.get();
-    for (const int gi : hand_geoms) M->geom_margin[gi] = kGuardDistance;
-    double s = 0;
-    for (;; s = std::min(travel_max, s + kSweepStep)) {
-      place_hand(start + s * z, q);
-      mj_kinematics(M, d);
-      mj_collision(M, d);
-      bool near = false;
-      for (int i = 0; i < d->ncon && !near; ++i) near = other_than_hand(i) >= 0 && d->contact[i].dist < kGuardDistance;
-      if (near || s >= travel_max) break;
+    place_hand(start + s * z, q);
+    mj_kinematics(M, d);
+    mj_collision(M, d);
+    for (int i = 0; i < d->ncon; ++i)
+      if (other_than_hand(i) >= 0 && d->contact[i].dist < 0) return true;
+    return false;
+  }
+
+  // The free-space part of the approach: how far (m, at most travel_max) the hand moves from
+  // `start` along `z` before it is kGuardDistance from its first touch on its way in — found
+  // at kSweepStep, then refined to kSweepFine — or travel_max when it touches nothing. Only the
+  // hand's pose is changed (and the contact list, recomputed by the next step); a sweep that
+  // fills MuJoCo's contact slots leaves no warning behind (the trial's own steps are what
+  // count).
+  double free_travel(const Eigen::Vector3d& start, const Eigen::Vector3d& z, const Eigen::Quaterniond& q,
+                     double travel_max) {
+    mjData* d = data.get();
+    const mjWarningStat full = d->warning[mjWARN_CONTACTFULL];
+    double free = 0, hit = 0;
+    bool touched = false;
+    for (;; hit = std::min(travel_max, hit + kSweepStep)) {
+      if ((touched = touches_at(start, z, q, hit)) || hit >= travel_max) break;
+      free = hit;
     }
-    for (const int gi : hand_geoms) M->geom_margin[gi] = 0;
-    return s;
+    if (touched && hit > 0) {  // refine between the last free sample and the first touching one
+      while (free + kSweepFine < hit && !touches_at(start, z, q, free + kSweepFine)) free += kSweepFine;
+      hit = std::min(hit, free + kSweepFine);
+    }
+    d->warning[mjWARN_CONTACTFULL] = full;
+    return touched ? std::max(0.0, hit - kGuardDistance) : travel_max;
   }
 
   grasp_physics_result trial(const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool,
@@ -358,6 +381,11 @@ struct Judge::Model {
     // 0. The object settles on the table.
     run_for(kSettleTime);
     const Eigen::Vector3d rest = object_com();
+    // The object's vertical as it rests, in its own frame: its tilt is measured from there.
+    const Eigen::Vector3d up_in_object = body_pose(object_body).linear().transpose() * Eigen::Vector3d::UnitZ();
+    auto tilt_now = [&] {
+      return std::acos(std::clamp((body_pose(object_body).linear() * up_in_object).z(), -1.0, 1.0));
+    };
     const double z0 = rest.z();
     // 1. Free space to the guard distance, then the guarded move until the hand presses on
     // something; there the arm holds it.
@@ -372,18 +400,13 @@ struct Judge::Model {
       double from_object = 0, from_table = 0;
       hand_forces(&from_object, &from_table);
       r.approach_peak = std::max(r.approach_peak, from_object + from_table);
-      if (from_object + from_table > o.contact_force) {
+      if (from_object + from_table > o.contact_force) {  // touched: the object's, when both press
         r.touched = from_object > 0 ? GRASP_PHYSICS_TOUCHED_OBJECT : GRASP_PHYSICS_TOUCHED_TABLE;
         break;
       }
     }
     // The stop: the arm backs off along the approach until the hand rests on what it touched
     // with less than contact_force (at most kGuardDistance), and holds it there.
-    auto hand_load = [&] {
-      double from_object = 0, from_table = 0;
-      hand_forces(&from_object, &from_table);
-      return from_object + from_table;
-    };
     if (r.touched != GRASP_PHYSICS_TOUCHED_NOTHING) {
       const double stop = travel;
       while (finite && travel > stop - kGuardDistance && hand_load() > o.contact_force) {
@@ -401,7 +424,7 @@ struct Judge::Model {
     }
     r.approach_push = (object_com() - rest).norm();
     r.approach_load = hand_load();
-    const double approach_tilt = tilt_of(body_pose(object_body));
+    const double approach_tilt = tilt_now();
     end_phase(GRASP_PHYSICS_PHASE_CLOSE);
     // 2. Close until the fingers stop.
     drive(1);
@@ -421,18 +444,22 @@ struct Judge::Model {
     Eigen::Vector3d grip = Eigen::Vector3d::Zero();
     const bool gripping = finger_forces(&pressing, &grip);
     auto presses = [&](size_t k) { return k < pressing.size() && pressing[k] >= kPressingShare * o.grip_force; };
-    const bool any = std::any_of(pressing.begin(), pressing.end(), [&](double f) { return f >= kPressingShare * o.grip_force; });
+    bool any = false;
+    for (size_t k = 0; k < fingers.size(); ++k) any = any || presses(k);
     const bool both = fingers.size() == 2 ? presses(0) && presses(1) : presses(2) && (presses(0) || presses(1));
     const Eigen::Isometry3d hand_closed = body_pose(hand_body), object_closed = body_pose(object_body);
     // Pushed over: the approach left it past its tipping angle, or the closing tipped it over
     // without taking it from both sides (tilted in a grip from both sides, it is held there).
-    r.tilt = tilt_of(object_closed);
-    r.closed_reason = !finite                               ? GRASP_PHYSICS_CLOSED_UNSTABLE
-                      : approach_tilt > tipping             ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
-                      : both                                ? GRASP_PHYSICS_CLOSED
-                      : r.tilt > tipping                    ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
-                      : any                                 ? GRASP_PHYSICS_CLOSED_ONE_SIDE
-                                                            : GRASP_PHYSICS_CLOSED_NO_CONTACT;
+    // An object with no base to stand on (tipping angle 0: a ball) cannot be pushed over.
+    r.tilt = tilt_now();
+    const bool stands = tipping > 0;
+    const bool full_at_close = d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number > 0;
+    r.closed_reason = !finite || full_at_close                ? GRASP_PHYSICS_CLOSED_UNSTABLE
+                      : stands && approach_tilt > tipping      ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
+                      : both                                   ? GRASP_PHYSICS_CLOSED
+                      : stands && r.tilt > tipping             ? GRASP_PHYSICS_CLOSED_PUSHED_OVER
+                      : any                                    ? GRASP_PHYSICS_CLOSED_ONE_SIDE
+                                                               : GRASP_PHYSICS_CLOSED_NO_CONTACT;
     // The point gripped (the fingers' contacts' centre; between the fingertips when none), in
     // the object's frame and the hand's.
     if (!gripping) {
@@ -463,9 +490,8 @@ struct Judge::Model {
     r.steps = steps;
     // Each message's format takes exactly the arguments given (no format-argument mismatch).
     const int full = d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number;
-    if (full > 0 || !finite) {
+    if (full > 0 || !finite) {  // the closed verdict stands as it was when the fingers stopped
       r.reason = GRASP_PHYSICS_UNSTABLE;
-      r.closed_reason = GRASP_PHYSICS_CLOSED_UNSTABLE;
       if (full > 0)
         std::snprintf(r.message, sizeof r.message,
                       "MuJoCo ran out of contact or constraint slots (%d, %d): not simulated faithfully", kMaxContacts,
@@ -522,7 +548,7 @@ grasp_physics_result Judge::trial(const SceneGeometry& g, const Eigen::Isometry3
 
 std::string Judge::mjcf(const SceneGeometry& g) {
   build(g);
-  return trial_mjcf(g, options_, model_->mass, model_->parts);
+  return trial_mjcf(g, options_, model_->mass, model_->solid, model_->parts);
 }
 
 grasp_physics_result JudgePool::trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose,

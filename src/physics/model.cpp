@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <iterator>
 #include <sstream>
+
+#include <Eigen/Eigenvalues>
 
 #include "physics/physics.h"
 
@@ -137,16 +140,26 @@ SolidProperties solid_properties(const SceneGeometry& g) {
   return out;
 }
 
+bool solid_trusted(const SceneGeometry& g, const SolidProperties& solid) {
+  if (!(solid.volume > 0) || !solid.centroid.allFinite() || !solid.inertia_per_kg.allFinite()) return false;
+  Eigen::Vector3d lo = g.vertices.front(), hi = g.vertices.front();
+  for (const auto& v : g.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  if ((solid.centroid.array() < lo.array()).any() || (solid.centroid.array() > hi.array()).any()) return false;
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(solid.inertia_per_kg).eigenvalues();
+  return e.minCoeff() > 0 && e(2) <= e(0) + e(1) * (1 + 1e-9);  // a body's principal moments: each at most the others' sum
+}
+
 Options checked_options(const grasp_physics_options* options) {
   static const grasp_physics_options kDefaults = GRASP_PHYSICS_OPTIONS_INIT;
   Options out{kDefaults, {}};
   if (options) {
-    // Every size from API minor 1's (ending at max_slip) on: the fields an older caller's struct
-    // lacks keep their defaults.
-    if (options->struct_size < offsetof(grasp_physics_options, max_slip) + sizeof(double) ||
-        options->struct_size > sizeof(grasp_physics_options))
+    // The sizes of API minors 1 (ending at max_slip), 4 (spread), 5 (collision_parts) and 6:
+    // the fields an older caller's struct lacks keep their defaults.
+    const size_t known[] = {offsetof(grasp_physics_options, spread), offsetof(grasp_physics_options, collision),
+                            offsetof(grasp_physics_options, contact_force), sizeof(grasp_physics_options)};
+    if (std::find(std::begin(known), std::end(known), size_t(options->struct_size)) == std::end(known))
       fail(GRASP_E_VERSION, "options->struct_size " + std::to_string(options->struct_size) + " is not one this library knows (" +
-                                std::to_string(sizeof(grasp_physics_options)) + ")");
+                                std::to_string(sizeof(grasp_physics_options)) + ", or an older minor's)");
     std::memcpy(&out.o, options, options->struct_size);
     out.o.struct_size = sizeof(grasp_physics_options);
   }
@@ -260,7 +273,7 @@ void barrett_finger(std::ostringstream& x, const std::string& k, double damping)
   };
   auto pads = [&](double len) {
     pad(x, "            ", kBarrettPad, 2 * w2, len, [&](double across, double along, double r) {
-      return Eigen::Vector3d(across, -(t + r - kPadProud), len / 2 + along);
+      return Eigen::Vector3d(across, -(t - r + kPadProud), len / 2 + along);
     });
   };
   x << "          <body name=\"" << k << "_prox\" pos=\"0 0.05 0\" quat=\"" << quat_x(kBarrettOpenTilt - M_PI / 2) << "\">\n"
@@ -310,7 +323,8 @@ void barrett(std::ostringstream& x, const grasp_physics_options& o) {
 
 }  // namespace
 
-std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, const std::vector<ConvexPart>& parts) {
+std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, const SolidProperties& solid,
+                       const std::vector<ConvexPart>& parts) {
   const grasp_sim_hand& h = opt.hand;
   const grasp_physics_options& o = opt.o;
   const bool barrett_hand = o.hand_model == GRASP_PHYSICS_HAND_BARRETT;
@@ -357,15 +371,21 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
     << " 0.05\"/>\n"
     << "    <body name=\"object\">\n"
     << "      <freejoint name=\"object\"/>\n";
-  // The solid's mass properties (solid_properties), not those of the shape it collides as.
-  const SolidProperties solid = solid_properties(g);
-  const Eigen::Matrix3d I = mass * solid.inertia_per_kg;
-  x << "      <inertial pos=\"" << solid.centroid.x() << ' ' << solid.centroid.y() << ' ' << solid.centroid.z() << "\" mass=\""
-    << mass << "\" fullinertia=\"" << I(0, 0) << ' ' << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' '
-    << I(1, 2) << "\"/>\n";
-  if (parts.empty()) x << "      <geom name=\"object\" class=\"object\" type=\"mesh\" mesh=\"object\"/>\n";
+  // The solid's mass properties (solid_properties), not those of the shape it collides as;
+  // the hull's (MuJoCo's from the geoms, the mass shared by volume) when the solid's are not to
+  // be trusted.
+  const bool own = solid_trusted(g, solid);
+  if (own) {
+    const Eigen::Matrix3d I = mass * solid.inertia_per_kg;
+    x << "      <inertial pos=\"" << solid.centroid.x() << ' ' << solid.centroid.y() << ' ' << solid.centroid.z()
+      << "\" mass=\"" << mass << "\" fullinertia=\"" << I(0, 0) << ' ' << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' '
+      << I(0, 2) << ' ' << I(1, 2) << "\"/>\n";
+  }
+  const std::string geom_mass = own || !parts.empty() ? "" : " mass=\"" + std::to_string(mass) + "\"";
+  if (parts.empty()) x << "      <geom name=\"object\" class=\"object\" type=\"mesh\" mesh=\"object\"" << geom_mass << "/>\n";
   for (size_t k = 0; k < parts.size(); ++k)
-    x << "      <geom name=\"object_part" << k << "\" class=\"object\" type=\"mesh\" mesh=\"object_part" << k << "\"/>\n";
+    x << "      <geom name=\"object_part" << k << "\" class=\"object\" type=\"mesh\" mesh=\"object_part" << k << "\""
+      << (own ? "" : " mass=\"" + std::to_string(mass / double(parts.size())) + "\"") << "/>\n";
   x << "    </body>\n"
     << "    <body name=\"target\" mocap=\"true\"/>\n"
     << "    <body name=\"hand\">\n"

@@ -62,11 +62,13 @@ const char* closed_reason_name(int closed_reason);
 // The object settles on the table this long before the hand moves: critically damped soft
 // contacts of 0.004 s come to rest within a few time constants.
 constexpr double kSettleTime = 0.05;
-// The free-space part of the approach ends this far (m) before the first thing the hand would
-// touch, found by sweeping the hand along its approach in kSweepStep steps (m) with this
-// detection margin; the guarded move takes it from there.
-constexpr double kGuardDistance = 0.003;
-constexpr double kSweepStep = 0.002;
+// The free-space part of the approach ends this far (m) before the hand's first touch on its
+// way in, found by sweeping the hand along its approach in kSweepStep steps, then kSweepFine
+// (m): no part of it is thinner than a coarse step along the approach. The guarded move takes
+// it from there.
+constexpr double kGuardDistance = 0.002;
+constexpr double kSweepStep = 0.004;
+constexpr double kSweepFine = 0.0005;
 // A finger presses on the object when its contact force with it is at least this share of
 // grip_force: a finger stopped by something else (the table, its limit) and brushing the
 // object does not count as closing on it.
@@ -116,6 +118,11 @@ struct SolidProperties {
   Eigen::Matrix3d inertia_per_kg = Eigen::Matrix3d::Zero();
 };
 SolidProperties solid_properties(const SceneGeometry& g);
+// Whether `solid` is plausibly `g`'s: a positive volume, the centroid within the vertices' box,
+// principal moments positive and each at most the sum of the other two. A mesh wound
+// inconsistently or not closed can fail it; its object then weighs as its hull (MuJoCo's mass
+// properties of the convex shapes it collides as).
+bool solid_trusted(const SceneGeometry& g, const SolidProperties& solid);
 
 // The options checked (fail(GRASP_E_INVALID_ARGUMENT) naming the first bad field, GRASP_E_VERSION
 // for a struct_size this library does not know) and the hand filled in (GRASP_SIM_HAND_INIT
@@ -166,7 +173,8 @@ constexpr double kBarrettFingerWidth = 0.025;
 // position actuator "spread".
 // `parts` not empty: the object collides as those convex pieces instead of its hull. Either
 // way its mass properties are its solid's (solid_properties).
-std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, const std::vector<ConvexPart>& parts = {});
+std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, const SolidProperties& solid,
+                       const std::vector<ConvexPart>& parts = {});
 
 // Rigid transform from a row-major 4x4 (fail(GRASP_E_INVALID_ARGUMENT) naming `what` otherwise).
 Eigen::Isometry3d rigid_pose(const double m[16], const char* what);

@@ -22,6 +22,7 @@ using namespace physics_scenes;
 namespace {
 
 constexpr double kG = 9.81;
+const double GRASP_PHYSICS_OPTIONS_INIT_CONTACT_FORCE = grasp_physics_options GRASP_PHYSICS_OPTIONS_INIT.contact_force;
 
 // A grasp from above: the tool's z straight down, the closing axis along the base's y, the
 // palm face at (x, y, z).
@@ -184,29 +185,6 @@ TEST(PhysicsCalibration, ThePadsCapacityIsTwiceMuTimesGripForceTimesTheirMeanLev
   EXPECT_EQ(grasp_physics_pad_capacity(nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
 }
 
-// Closed boxes, one mesh: the union of boxes that touch but do not overlap (x0, x1, y0, y1, z0,
-// z1 each).
-ObjectPtr boxes(const std::vector<std::array<double, 6>>& parts) {
-  std::vector<double> v;
-  std::vector<uint32_t> t;
-  const uint32_t faces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                              2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-  for (const auto& b : parts) {
-    const uint32_t base = uint32_t(v.size() / 3);
-    for (int i = 0; i < 8; ++i) {
-      v.push_back(i & 1 ? b[1] : b[0]);
-      v.push_back(i & 2 ? b[3] : b[2]);
-      v.push_back(i & 4 ? b[5] : b[4]);
-    }
-    for (const uint32_t f : faces) t.push_back(base + f);
-  }
-  grasp_sim_object* o = nullptr;
-  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "boxes", v.data(), uint32_t(v.size() / 3), t.data(), uint32_t(t.size() / 3)),
-            GRASP_OK)
-      << grasp_error_message();
-  return ObjectPtr(o);
-}
-
 // The object weighs as its solid, whatever shape it collides as: a flagpole (2 × 2 × 20 cm) at
 // a corner of a 10 × 10 × 2 cm base has its centre of mass (1.14, 1.14, 4.14) cm from the base's
 // centre, where its convex hull's would be far higher. Its tipping angle, from that centre to
@@ -228,7 +206,60 @@ TEST(PhysicsCalibration, AnObjectWeighsAsItsSolidNotAsItsHull) {
                 r.tipping_angle * 180 / M_PI, expected * 180 / M_PI);
     EXPECT_NEAR(r.tipping_angle, expected, 1e-6);
     EXPECT_NEAR(r.mass, 400 * (base + pole) * 1e-6, 1e-9);
+    // And it turns as that solid: the model's inertia about the centre of mass, about z, is the
+    // two boxes' (each m (a² + b²) / 12, moved to the common centre by m d²).
+    const std::string path = ::testing::TempDir() + "grasp_flagpole.xml";
+    ASSERT_EQ(grasp_physics_save_mjcf(p.get(), s.get(), path.c_str()), GRASP_OK) << grasp_physics_error_message();
+    std::ifstream f(path);
+    std::stringstream text;
+    text << f.rdbuf();
+    std::remove(path.c_str());
+    const size_t at = text.str().find("fullinertia=\"");
+    ASSERT_NE(at, std::string::npos);
+    double ixx = 0, iyy = 0, izz = 0;
+    std::istringstream(text.str().substr(at + 13)) >> ixx >> iyy >> izz;
+    const double rho = 400, mb = rho * base * 1e-6, mp = rho * pole * 1e-6, c = cx / 100;
+    const double izz_solid = mb * (0.1 * 0.1 + 0.1 * 0.1) / 12 + mb * 2 * c * c + mp * (0.02 * 0.02 * 2) / 12 +
+                             mp * 2 * (0.04 - c) * (0.04 - c);
+    EXPECT_NEAR(izz, izz_solid, 1e-9 + 1e-6 * izz_solid);
   }
+}
+
+// The paper's verdict sees what a closing did. A box too heavy to slide (100 kg) standing
+// wholly on the +y side of the hand's closing axis: only the +y finger reaches it (each finger
+// closes to the axis) — one side. A light panel (1 × 10 × 30 cm, tipping angle 1.9°) met near
+// its top by the palm, square, is caught by the fingers even when it is struck at 25 cm/s
+// (closed; the guarded 1 cm/s leaves it standing). Struck there by the tip of one finger, the
+// hand beside it, it topples and the fingers close on air — pushed over.
+TEST(PhysicsCalibration, TheClosedVerdictSeesOneSideAndPushedOver) {
+  auto p = judge();
+  auto heavy = box(0.07, 0.04, 0.12);
+  ASSERT_EQ(grasp_sim_object_set_mass(heavy.get(), 100.0), GRASP_OK);
+  auto s = scene_with(heavy.get());
+  double pose[16];
+  side_pose(0.07, -0.035, 0.06, 0.0, pose);  // the box's 4 cm from y = +1.5 to +5.5 cm of the hand
+  const grasp_physics_result one = run(p.get(), s.get(), pose);
+  std::printf("heavy box beside the axis: %s, %s\n", grasp_physics_closed_reason_name(one.closed_reason),
+              grasp_physics_reason_name(one.reason));
+  EXPECT_EQ(one.closed_reason, GRASP_PHYSICS_CLOSED_ONE_SIDE);
+  EXPECT_NE(one.reason, GRASP_PHYSICS_OK);
+  auto panel = box(0.01, 0.10, 0.30);
+  auto sp = scene_with(panel.get());
+  side_pose(0.01, 0.0, 0.26, 0.0, pose);
+  const grasp_physics_result square = run(p.get(), sp.get(), pose);
+  EXPECT_EQ(square.closed_reason, GRASP_PHYSICS_CLOSED);
+  EXPECT_LT(square.tilt, square.tipping_angle);
+  grasp_physics_options fast = GRASP_PHYSICS_OPTIONS_INIT;
+  fast.approach_speed = 0.25;
+  auto pf = judge(&fast);
+  EXPECT_EQ(run(pf.get(), sp.get(), pose).closed_reason, GRASP_PHYSICS_CLOSED);
+  side_pose(0.01, 0.12, 0.26, 0.0, pose);  // the −y finger 4.5 cm from the panel's centre line
+  const grasp_physics_result over = run(pf.get(), sp.get(), pose);
+  std::printf("panel met near its top: tipping angle %.2f deg, %s (tilted %.1f deg), %s\n", over.tipping_angle * 180 / M_PI,
+              grasp_physics_closed_reason_name(over.closed_reason), over.tilt * 180 / M_PI,
+              grasp_physics_reason_name(over.reason));
+  EXPECT_NEAR(over.tipping_angle, std::atan(0.005 / 0.15), 1e-6);
+  EXPECT_EQ(over.closed_reason, GRASP_PHYSICS_CLOSED_PUSHED_OVER);
 }
 
 // Objects nobody touches stay where they were put: from the end of the settling (the first
@@ -278,8 +309,10 @@ TEST(PhysicsCalibration, TheApproachStopsOnContactWithoutPushing) {
   EXPECT_EQ(r.touched, GRASP_PHYSICS_TOUCHED_OBJECT);
   EXPECT_LT(r.approach_push, 0.001);
   EXPECT_LT(r.approach_load, 5.0);
+  EXPECT_LE(r.approach_load, GRASP_PHYSICS_OPTIONS_INIT_CONTACT_FORCE);
   EXPECT_NEAR(r.approach_travel, 0.10, 0.002);  // it stopped at the box's face
   size_t touched = 0;
+  double impact_sum = 0;
   for (const char* name : {"mug", "plastic_bottle", "drill", "coffee_can", "mouthwash", "detergent"}) {
     grasp_sim_object* o = nullptr;
     ASSERT_EQ(grasp_sim_object_create_builtin(&o, name), GRASP_OK);
@@ -295,6 +328,7 @@ TEST(PhysicsCalibration, TheApproachStopsOnContactWithoutPushing) {
       const grasp_physics_result d = run(p.get(), sc.get(), poses.data() + 16 * i);
       if (d.touched != GRASP_PHYSICS_TOUCHED_OBJECT) continue;
       ++touched;
+      impact_sum += d.approach_peak;
       worst_push = std::max(worst_push, d.approach_push);
       worst_load = std::max(worst_load, d.approach_load);
       worst_peak = std::max(worst_peak, d.approach_peak);
@@ -303,8 +337,10 @@ TEST(PhysicsCalibration, TheApproachStopsOnContactWithoutPushing) {
                 worst_load, worst_peak);
     EXPECT_LT(worst_push, 0.001) << name;
     EXPECT_LT(worst_load, 5.0) << name;
+    EXPECT_LE(worst_load, GRASP_PHYSICS_OPTIONS_INIT_CONTACT_FORCE) << name;  // the back-off's doing
   }
   EXPECT_GT(touched, 10u);
+  std::printf("first touch over %zu grasps: a mean impact of %.2f N\n", touched, impact_sum / double(touched));
 }
 
 // The lift is an arm's: the hand's acceleration, from its recorded heights every step, stays
@@ -373,6 +409,9 @@ TEST(PhysicsCalibration, VerdictsDoNotDependOnTheTimeStep) {
               closed, same_held, same_closed);
   EXPECT_GE(same_held / n, 0.95);
   EXPECT_GE(same_closed / n, 0.95);
+  // Both outcomes of both verdicts occur: agreement is not trivial.
   EXPECT_GT(held, 0u);
-  EXPECT_LT(held, trials.size());  // both verdicts occur: agreement is not trivial
+  EXPECT_LT(held, trials.size());
+  EXPECT_GT(closed, 0u);
+  EXPECT_LT(closed, trials.size());
 }

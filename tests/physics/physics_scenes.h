@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -25,23 +26,37 @@ using ObjectPtr = std::unique_ptr<grasp_sim_object, ObjectDeleter>;
 using ScenePtr = std::unique_ptr<grasp_sim_scene, SceneDeleter>;
 using PhysicsPtr = std::unique_ptr<grasp_physics, PhysicsDeleter>;
 
-// A box sx × sy × sz standing on z = 0, centred on the origin in x–y, triangles wound
-// counter-clockwise seen from outside (or clockwise: `inverted`).
-inline ObjectPtr box(double sx, double sy, double sz, bool inverted = false) {
+// A closed box's triangles over its 8 corners (corner i: x from bit 0, y from bit 1, z from
+// bit 2), wound counter-clockwise seen from outside; faces -z, +z, -y, +y, -x, +x.
+constexpr uint32_t kBoxFaces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                                    2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+
+// One mesh of closed boxes, each {x0, x1, y0, y1, z0, z1} (m); boxes that touch and do not
+// overlap make their union. `inverted`: every triangle wound the other way.
+inline ObjectPtr boxes(const std::vector<std::array<double, 6>>& parts, bool inverted = false) {
   std::vector<double> v;
-  for (int i = 0; i < 8; ++i) {
-    v.push_back((i & 1 ? 0.5 : -0.5) * sx);
-    v.push_back((i & 2 ? 0.5 : -0.5) * sy);
-    v.push_back(i & 4 ? sz : 0.0);
+  std::vector<uint32_t> t;
+  for (const auto& b : parts) {
+    const uint32_t base = uint32_t(v.size() / 3);
+    for (int i = 0; i < 8; ++i) {
+      v.push_back(i & 1 ? b[1] : b[0]);
+      v.push_back(i & 2 ? b[3] : b[2]);
+      v.push_back(i & 4 ? b[5] : b[4]);
+    }
+    for (const uint32_t f : kBoxFaces) t.push_back(base + f);
   }
-  // Outward faces: -z, +z, -y, +y, -x, +x.
-  std::vector<uint32_t> t = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                             2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
   if (inverted)
     for (size_t i = 0; i < t.size(); i += 3) std::swap(t[i + 1], t[i + 2]);
   grasp_sim_object* o = nullptr;
-  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "box", v.data(), 8, t.data(), 12), GRASP_OK) << grasp_error_message();
+  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "boxes", v.data(), uint32_t(v.size() / 3), t.data(), uint32_t(t.size() / 3)),
+            GRASP_OK)
+      << grasp_error_message();
   return ObjectPtr(o);
+}
+
+// A box sx × sy × sz standing on z = 0, centred on the origin in x–y.
+inline ObjectPtr box(double sx, double sy, double sz, bool inverted = false) {
+  return boxes({{-sx / 2, sx / 2, -sy / 2, sy / 2, 0.0, sz}}, inverted);
 }
 
 inline ScenePtr scene_with(const grasp_sim_object* o) {

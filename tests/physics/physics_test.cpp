@@ -226,6 +226,7 @@ TEST(Physics, TheBarrettHandWrapsABoxAndFailsOnAirAndOnTooWide) {
   side_pose(0.10, 0.0, 0.06, 0.01, pose);
   const grasp_physics_result r = run(p.get(), s.get(), pose);
   EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << r.message;
+  EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
   EXPECT_GT(r.rise, 0.08);
   EXPECT_NEAR(r.opening, 0.06, 0.02);
   // Recorded: three fingers, the spread 0, fingers 1 and 2 closing from +y, finger 3 from −y.
@@ -280,26 +281,8 @@ TEST(Physics, ThePandaHandsJawHoldsWhatFitsItsEightCentimetres) {
 // A square ring standing on z = 0: outer 12 x 12 cm, a 6 x 6 cm hole through it, 3 cm tall,
 // as four closed boxes (the mesh is their union).
 ObjectPtr ring() {
-  std::vector<double> v;
-  std::vector<uint32_t> t;
-  const std::vector<uint32_t> faces = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                                       2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-  const double bars[4][4] = {{-0.06, -0.03, -0.06, 0.06}, {0.03, 0.06, -0.06, 0.06},  // x0 x1 y0 y1
-                             {-0.03, 0.03, -0.06, -0.03}, {-0.03, 0.03, 0.03, 0.06}};
-  for (const auto& b : bars) {
-    const uint32_t base = uint32_t(v.size() / 3);
-    for (int i = 0; i < 8; ++i) {
-      v.push_back(i & 1 ? b[1] : b[0]);
-      v.push_back(i & 2 ? b[3] : b[2]);
-      v.push_back(i & 4 ? 0.03 : 0.0);
-    }
-    for (const uint32_t f : faces) t.push_back(base + f);
-  }
-  grasp_sim_object* o = nullptr;
-  EXPECT_EQ(grasp_sim_object_create_mesh(&o, "ring", v.data(), uint32_t(v.size() / 3), t.data(), uint32_t(t.size() / 3)),
-            GRASP_OK)
-      << grasp_error_message();
-  return ObjectPtr(o);
+  return boxes({{-0.06, -0.03, -0.06, 0.06, 0.0, 0.03}, {0.03, 0.06, -0.06, 0.06, 0.0, 0.03},
+                {-0.03, 0.03, -0.06, -0.03, 0.0, 0.03}, {-0.03, 0.03, 0.03, 0.06, 0.0, 0.03}});
 }
 
 TEST(Physics, ADecomposedObjectKeepsTheOpeningItsHullFills) {
@@ -420,6 +403,7 @@ TEST(Physics, StructsOfAnOlderMinorAreAcceptedAndOnlyTheirBytesWritten) {
   const auto* tail = reinterpret_cast<const unsigned char*>(&out.r) + offsetof(grasp_physics_result, closed_reason);
   for (size_t i = 0; i < sizeof(grasp_physics_result) - offsetof(grasp_physics_result, closed_reason); ++i)
     ASSERT_EQ(tail[i], 0xAB) << "byte " << i << " past the old struct was written";
+  for (const unsigned char g : out.guard) ASSERT_EQ(g, 0xAB);
   // The same trial as with today's structs.
   const grasp_physics_result now = run(judge().get(), s.get(), pose);
   EXPECT_EQ(std::memcmp(&now.reason, &out.r.reason, offsetof(grasp_physics_result, closed_reason) - sizeof(uint32_t)), 0);

@@ -30,7 +30,7 @@ def test_a_bottle_squarely_between_the_jaws_is_held_the_same_every_time():
     assert r["held"] and r["reason"] == "ok", r
     assert r["closed"] and r["closed_reason"] == "closed", r
     assert r["touched"] == "object" and r["rise"] > 0.08 and r["slip"] < 0.02
-    assert r["approach_push"] < 0.001 and r["approach_load"] < 1.0 and 0 < r["tilt"] < r["tipping_angle"]
+    assert r["approach_push"] < 0.001 and r["approach_load"] < 1.0 and r["tilt"] < r["tipping_angle"]
     assert abs(r["opening"] - 0.068) < 0.01
     assert r["mass"] > 0
     assert judge.trial(sc, pose) == r

@@ -798,19 +798,15 @@ void novel_objects(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& 
                               {"paper_association_accuracy", paper::kNovelAssociation}};
 }
 
-// The name of a MuJoCo trial's reason (GRASP_PHYSICS_*) and of its closed_reason.
-std::string physics_reason(int reason) {
+// Why trial `t` was not held (closed: not closed) in MuJoCo: the trial's reason
+// (GRASP_PHYSICS_*, or its closed_reason), or why it was not tried.
+std::string physics_failure(const Trial& t, bool closed) {
+  const int reason = closed ? t.physics_closed : t.physics;
+  if (reason <= 0) return !t.oriented ? "no orientation" : "unreachable";
 #ifdef GRASP_TOOL_HAVE_PHYSICS
-  return grasp_physics_reason_name(reason);
+  return closed ? grasp_physics_closed_reason_name(reason) : grasp_physics_reason_name(reason);
 #else
   return "reason " + std::to_string(reason);
-#endif
-}
-std::string physics_closed_reason(int closed_reason) {
-#ifdef GRASP_TOOL_HAVE_PHYSICS
-  return grasp_physics_closed_reason_name(closed_reason);
-#else
-  return "closed reason " + std::to_string(closed_reason);
 #endif
 }
 
@@ -856,10 +852,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
         ++agree[success][held];
         ++agree_closed[success][closed];
         obj_disagree += success != held;
-        if (!closed)
-          ++closed_failures[t.physics_closed > 0 ? physics_closed_reason(t.physics_closed)
-                            : !t.oriented         ? "no orientation"
-                                                  : "unreachable"];
+        if (!closed) ++closed_failures[physics_failure(t, true)];
         if (t.physics >= 0) phys_mass[names[o]] = t.physics_mass;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
         auto& mine = recorded[names[o]];
@@ -869,7 +862,7 @@ nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_s
           mine.push_back(runner.record(objects[o], theta, t, record_dir, names[o] + (held ? "_held" : "_failed")));
 #endif
         if (!held) {
-          const std::string why = t.physics > 0 ? physics_reason(t.physics) : !t.oriented ? "no orientation" : "unreachable";
+          const std::string why = physics_failure(t, false);
           ++phys_failures[why];
           phys_examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
                                    {"reason", why}, {"message", t.physics_message}, {"geometric_holds", success}});

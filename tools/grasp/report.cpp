@@ -19,17 +19,23 @@ namespace {
 // The summary's rows of end-to-end grasps judged in MuJoCo (grasp demo --judge physics): per
 // set, the paper's verdict (closed: the fingers closed on the object from both sides, the
 // object standing) and the practical one (held: lifted and held).
+// The paper's figures compare with closed only (its criterion); held has the project's target.
 struct PhysicsRow {
   const char* set;
   bool closed;
   const char* name;
+  const char* agreement;  // the row of the check's agreement with this verdict
 };
-const PhysicsRow kPhysicsRows[] = {{"trained", true, "5. physics closed, trained objects"},
-                                   {"similar_novel", true, "5. physics closed, similar novel objects"},
-                                   {"completely_novel", true, "5. physics closed, completely novel objects"},
-                                   {"trained", false, "5. physics held, trained objects"},
-                                   {"similar_novel", false, "5. physics held, similar novel objects"},
-                                   {"completely_novel", false, "5. physics held, completely novel objects"}};
+const PhysicsRow kPhysicsRows[] = {
+    {"trained", true, "5. physics closed, trained objects", "5. check's agreement with closed, trained objects"},
+    {"similar_novel", true, "5. physics closed, similar novel objects",
+     "5. check's agreement with closed, similar novel objects"},
+    {"completely_novel", true, "5. physics closed, completely novel objects",
+     "5. check's agreement with closed, completely novel objects"},
+    {"trained", false, "5. physics held, trained objects", "5. check's agreement with held, trained objects"},
+    {"similar_novel", false, "5. physics held, similar novel objects", "5. check's agreement with held, similar novel objects"},
+    {"completely_novel", false, "5. physics held, completely novel objects",
+     "5. check's agreement with held, completely novel objects"}};
 // A set's physics verdict of a row: results["grasp_success"][set]["physics"] (held) or its
 // "closed" (closed).
 const nlohmann::json& physics_verdict(const nlohmann::json& set, bool closed) {
@@ -94,7 +100,9 @@ std::vector<Row> rows(const nlohmann::json& r) {
   }
   for (const PhysicsRow& p : kPhysicsRows) {
     const auto& e = r["grasp_success"][p.set];
-    if (e.contains("physics")) add(p.name, physics_verdict(e, p.closed)["success"], e["paper"], e["target"]);
+    if (!e.contains("physics")) continue;
+    add(p.name, physics_verdict(e, p.closed)["success"], e["paper"], e["target"]);
+    if (!p.closed) out.back().paper = "—";
   }
   const auto& t = r["timing_ms"];
   const double target_ms = grasp::paper::target::kTotalMs;
@@ -192,17 +200,15 @@ std::vector<RateCount> rate_counts(const nlohmann::json& r) {
     const auto& e = r["grasp_success"][p.set];
     if (e.contains("physics"))
       out.push_back({p.name, physics_verdict(e, p.closed)["successes"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(),
-                     e["paper"], e["target"]});
+                     p.closed ? e["paper"].get<double>() : -1, e["target"]});
   }
   // How often the geometric check says what each physics verdict says (no paper figure).
   for (const PhysicsRow& p : kPhysicsRows) {
     const auto& e = r["grasp_success"][p.set];
     if (!e.contains("physics")) continue;
     const auto& a = physics_verdict(e, p.closed)["agreement"];
-    std::string name = p.name;
-    name.replace(0, std::string("5. physics").size(), "5. check's agreement with");
-    out.push_back({name, a["both_hold"].get<uint64_t>() + a["neither"].get<uint64_t>(), e["physics"]["trials"].get<uint64_t>(),
-                   -1, -1});
+    out.push_back({p.agreement, a["both_hold"].get<uint64_t>() + a["neither"].get<uint64_t>(),
+                   e["physics"]["trials"].get<uint64_t>(), -1, -1});
   }
   return out;
 }
