@@ -61,7 +61,6 @@ struct Judge::Model {
   std::vector<Finger> fingers;
   std::vector<int> body_finger;  // by body id: the finger (0-based) whose link it is, or -1
   std::vector<int> hand_geoms;   // the palm's and the fingers' geoms
-  double tipping = 0;            // rad, tipping_angle of the object
   int spread_actuator = -1, spread_qpos[2] = {-1, -1};  // the Barrett's spread (fingers 1, 2)
   bool built = false;
 
@@ -135,10 +134,6 @@ struct Judge::Model {
     hand_geoms.clear();
     for (int gi = 0; gi < M->ngeom; ++gi)
       if (is_hand(gi)) hand_geoms.push_back(gi);
-    // What the object stands up to, from its centre of mass as simulated (its solid's, or its
-    // hull's when the solid's are not to be trusted: solid_trusted).
-    tipping = tipping_angle(g, Eigen::Vector3d(M->body_ipos[3 * object_body], M->body_ipos[3 * object_body + 1],
-                                               M->body_ipos[3 * object_body + 2]));
     spread_actuator = mj_name2id(M, mjOBJ_ACTUATOR, "spread");
     const char* spread_joints[2] = {"f1_spread", "f2_spread"};
     for (int k = 0; k < 2; ++k) {
@@ -353,7 +348,7 @@ struct Judge::Model {
         for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * b + k] = -M->body_mass[b] * M->opt.gravity[k];
     grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
     r.mass = mass;
-    r.tipping_angle = tipping;
+
     uint32_t steps = 0;
     bool finite = true;
     uint32_t phase = GRASP_PHYSICS_PHASE_APPROACH;
@@ -381,8 +376,17 @@ struct Judge::Model {
     // 0. The object settles on the table.
     run_for(kSettleTime);
     const Eigen::Vector3d rest = object_com();
-    // The object's vertical as it rests, in its own frame: its tilt is measured from there.
-    const Eigen::Vector3d up_in_object = body_pose(object_body).linear().transpose() * Eigen::Vector3d::UnitZ();
+    // The object's vertical as it rests, in its own frame: its tilt is measured from there; and
+    // what it stands up to, resting so, from its centre of mass as simulated (its solid's, or
+    // its hull's when the solid's are not to be trusted: solid_trusted).
+    const Eigen::Isometry3d resting = body_pose(object_body);
+    const Eigen::Vector3d up_in_object = resting.linear().transpose() * Eigen::Vector3d::UnitZ();
+    {
+      std::vector<Eigen::Vector3d> placed(geometry.vertices.size());
+      for (size_t i = 0; i < placed.size(); ++i) placed[i] = resting * geometry.vertices[i];
+      r.tipping_angle = tipping_angle(placed, object_com());
+    }
+    const double tipping = r.tipping_angle;
     auto tilt_now = [&] {
       return std::acos(std::clamp((body_pose(object_body).linear() * up_in_object).z(), -1.0, 1.0));
     };

@@ -60,12 +60,12 @@ double pad_capacity(const Options& o) {
   return 2 * o.o.pad_friction * o.o.grip_force * pad_lever(kJawPad, o.hand.finger_width, o.hand.finger_length);
 }
 
-double tipping_angle(const SceneGeometry& g, const Eigen::Vector3d& com) {
+double tipping_angle(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector3d& com) {
   double low = INFINITY;
-  for (const auto& v : g.vertices) low = std::min(low, v.z());
+  for (const auto& v : vertices) low = std::min(low, v.z());
   // The points it stands on, and their convex hull (Andrew's monotone chain, counter-clockwise).
   std::vector<Eigen::Vector2d> p;
-  for (const auto& v : g.vertices)
+  for (const auto& v : vertices)
     if (v.z() <= low + 0.002) p.emplace_back(v.x(), v.y());
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());

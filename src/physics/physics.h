@@ -104,8 +104,6 @@ double pad_radius(PadGrid grid, double width);
 // The mean distance of a pad's spheres from its centre, m: its torsional lever. The pad
 // resists pad_friction × (normal force) × this about its normal before it turns.
 double pad_lever(PadGrid grid, double width, double length);
-// The jaw's torsional capacity with these options (grasp_physics_pad_capacity), N·m.
-
 // What the mesh's triangles enclose, as a solid of uniform density: its volume (m³, signed:
 // negative for inward-wound triangles), centroid (object frame, m) and inertia about the
 // centroid per kilogram (m²), by the divergence theorem over the tetrahedra the triangles span
@@ -132,13 +130,16 @@ struct Options {
   grasp_sim_hand hand;
 };
 Options checked_options(const grasp_physics_options* options);
+// The jaw's torsional capacity with these options (grasp_physics_pad_capacity), N·m.
 double pad_capacity(const Options& o);
 
-// The angle (rad) the mesh `g`, standing on its lowest points (within 2 mm of them), can be
-// tilted before its centre of mass `com` (object frame) passes over the edge of what it stands
-// on: atan(the centre's horizontal distance to the nearest edge of those points' convex hull /
-// its height). 0 when the centre is not over them.
-double tipping_angle(const SceneGeometry& g, const Eigen::Vector3d& com);
+// The angle (rad) an object whose vertices are `vertices` (in a frame whose z is up), standing
+// on its lowest points (within 2 mm of them), can be tilted before its centre of mass `com`
+// (the same frame) passes over the edge of what it stands on: atan(the centre's horizontal
+// distance to the nearest edge of those points' convex hull / its height). 0 when the centre
+// is not over them. The trial takes the vertices as the object rests on the table: a scan
+// whose base is not level in its own frame stands on its rim, not on its lowest points there.
+double tipping_angle(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector3d& com);
 
 // MuJoCo's preallocated contact and constraint-row capacity (<size nconmax njmax>). MuJoCo
 // 2.2 sizes dense constraint matrices by njmax² and clears them on every mj_resetData, so

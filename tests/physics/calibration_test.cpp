@@ -204,7 +204,7 @@ TEST(PhysicsCalibration, AnObjectWeighsAsItsSolidNotAsItsHull) {
     const grasp_physics_result r = run(p.get(), s.get(), pose);
     std::printf("flagpole as %s: tipping angle %.2f deg (the solid's %.2f deg)\n", collision ? "pieces" : "its hull",
                 r.tipping_angle * 180 / M_PI, expected * 180 / M_PI);
-    EXPECT_NEAR(r.tipping_angle, expected, 1e-6);
+    EXPECT_NEAR(r.tipping_angle, expected, 1e-4);  // as it rests: sunk a few micrometres
     EXPECT_NEAR(r.mass, 400 * (base + pole) * 1e-6, 1e-9);
     // And it turns as that solid: the model's inertia about the centre of mass, about z, is the
     // two boxes' (each m (a² + b²) / 12, moved to the common centre by m d²).
@@ -258,8 +258,33 @@ TEST(PhysicsCalibration, TheClosedVerdictSeesOneSideAndPushedOver) {
   std::printf("panel met near its top: tipping angle %.2f deg, %s (tilted %.1f deg), %s\n", over.tipping_angle * 180 / M_PI,
               grasp_physics_closed_reason_name(over.closed_reason), over.tilt * 180 / M_PI,
               grasp_physics_reason_name(over.reason));
-  EXPECT_NEAR(over.tipping_angle, std::atan(0.005 / 0.15), 1e-6);
+  EXPECT_NEAR(over.tipping_angle, std::atan(0.005 / 0.15), 1e-4);
   EXPECT_EQ(over.closed_reason, GRASP_PHYSICS_CLOSED_PUSHED_OVER);
+}
+
+// What an object stands up to is measured as it rests on the table: a 6 × 6 × 12 cm box whose
+// mesh is turned 3° about x in its own frame (a scan not levelled) settles onto its face and
+// stands up to atan(3 / 6) = 26.6°, as an upright one does. In its own frame only one edge of
+// its base lies within 2 mm of its lowest point.
+TEST(PhysicsCalibration, ATiltedMeshStandsOnItsBaseAsItRests) {
+  const double sx = 0.06, sy = 0.06, sz = 0.12, a = 3 * M_PI / 180;
+  std::vector<double> v;
+  for (int i = 0; i < 8; ++i) {
+    const double x = (i & 1 ? 0.5 : -0.5) * sx, y = (i & 2 ? 0.5 : -0.5) * sy, z = i & 4 ? sz : 0.0;
+    v.push_back(x);
+    v.push_back(std::cos(a) * y - std::sin(a) * z);
+    v.push_back(std::sin(a) * y + std::cos(a) * z + 0.5 * sy * std::sin(a));  // its lowest corner at z = 0
+  }
+  grasp_sim_object* raw = nullptr;
+  ASSERT_EQ(grasp_sim_object_create_mesh(&raw, "tilted", v.data(), 8, kBoxFaces, 12), GRASP_OK) << grasp_error_message();
+  ObjectPtr tilted(raw);
+  auto s = scene_with(raw);
+  auto p = judge();
+  double pose[16];
+  side_pose(0.10, 0.30, 0.06, 0.0, pose);  // beside it
+  const grasp_physics_result r = run(p.get(), s.get(), pose);
+  std::printf("box turned 3 deg in its frame: tipping angle %.2f deg\n", r.tipping_angle * 180 / M_PI);
+  EXPECT_NEAR(r.tipping_angle, std::atan(0.5), 0.2 * M_PI / 180);
 }
 
 // Objects nobody touches stay where they were put: from the end of the settling (the first

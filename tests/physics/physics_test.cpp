@@ -33,7 +33,7 @@ TEST(Physics, ABoxSquarelyBetweenTheJawsIsLiftedAndHeld) {
   // Closed, the paper's verdict, too; the box stands up to atan(3 cm / 6 cm) of tilt.
   EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
   EXPECT_STREQ(grasp_physics_closed_reason_name(r.closed_reason), "closed");
-  EXPECT_NEAR(r.tipping_angle, std::atan(0.5), 1e-6);
+  EXPECT_NEAR(r.tipping_angle, std::atan(0.5), 1e-4);  // as it rests: sunk a few micrometres
   EXPECT_LT(r.tilt, 0.01);
   EXPECT_LT(r.turn, 0.01);
 }
