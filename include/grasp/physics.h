@@ -261,9 +261,9 @@ typedef struct grasp_physics_result {
   uint32_t reserved;      /* 0 */
   double tilt;            /* rad the object had tilted, from how it rested, when the fingers
                              stopped */
-  double tipping_angle;   /* rad it stands up to (standing on its frame's lowest points, its
-                             frame's z up, as the scene places objects): tilted further, it
-                             would fall over; 0 when it has no base to stand on */
+  double tipping_angle;   /* rad it stands up to, as it rested on the table (its points within
+                             2 mm of the table): tilted further, it would fall over; 0 when it
+                             has no base to stand on */
   double turn;            /* rad the object turned in the hand, closed to end */
   double approach_push;   /* m the approach moved the object's centre of mass */
   double approach_peak;   /* N, the largest contact force on the hand (the sum of its contacts'

@@ -365,6 +365,14 @@ def test_a_grasp_success_run_judged_in_physics_reports_both_verdicts():
                      "experiments": ["grasp_success"], "rotations": 2, "judge": "physics", "seed": 2}}
     config, = sweep.expand(spec)
     m = sweep.run(config)["metrics"]
-    assert 0 <= m["grasp_success_physics"] <= 1 and 0 <= m["grasp_success_physics_closed"] <= 1, m
-    for key in ("grasp_success_physics", "grasp_success_physics_closed"):
-        assert m[key] * 4 == round(m[key] * 4), (key, m[key])  # a share of the run's 4 trials
+    # The same experiment written by hand: the run's simulation, model and trials.
+    import grasp.eval as ev
+    dataset, objects, camera, noise, _ = sweep.simulate(config)
+    context = grasp.Context(seed=2)
+    context.train(dataset, sweep._train_options(config))
+    scene = sim.Scene()
+    scene.camera = camera
+    g = ev.grasp_success(context, objects, rotations=2, seed=2, progress=False, judge="physics", scene=scene,
+                         noise=noise, fit_check=True)
+    assert m["grasp_success_physics"] == sum(t["physics_ok"] for t in g.trials) / len(g.trials) == g.physics_rates["trained"]
+    assert m["grasp_success_physics_closed"] == g.physics_closed_rates["trained"]
