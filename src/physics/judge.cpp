@@ -348,7 +348,6 @@ struct Judge::Model {
         for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * b + k] = -M->body_mass[b] * M->opt.gravity[k];
     grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
     r.mass = mass;
-
     uint32_t steps = 0;
     bool finite = true;
     uint32_t phase = GRASP_PHYSICS_PHASE_APPROACH;
