@@ -57,6 +57,15 @@ install(TARGETS grasp_driver_host RUNTIME DESTINATION ${GRASP_PLUGIN_INSTALL_DIR
 
 add_subdirectory(sim)
 
+# grasp_eval: the paper's experiments in the simulator (the trial, its rules, the experiments
+# and their results documents), static PIC, linked into libgrasp (include/grasp/eval.h) and the
+# Python module (grasp.eval).
+add_library(grasp_eval STATIC eval/trial.cpp eval/experiments.cpp)
+target_include_directories(grasp_eval PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(grasp_eval PUBLIC grasp_sim grasp_core nlohmann_json::nlohmann_json)
+set_target_properties(grasp_eval PROPERTIES POSITION_INDEPENDENT_CODE ON)
+grasp_target_warnings(grasp_eval)
+
 add_library(grasp SHARED
   capi/capi.cpp
   capi/drivers.cpp
@@ -65,12 +74,13 @@ add_library(grasp SHARED
   capi/dataset.cpp
   capi/pipeline.cpp
   capi/sim.cpp
+  capi/eval.cpp
 )
 target_include_directories(grasp PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(grasp PRIVATE $<BUILD_INTERFACE:grasp_plugins> $<BUILD_INTERFACE:grasp_core>
-  $<BUILD_INTERFACE:grasp_sim>)
+  $<BUILD_INTERFACE:grasp_sim> $<BUILD_INTERFACE:grasp_eval>)
 target_link_options(grasp PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/grasp.map"
   ${GRASP_NO_UNDEFINED} "LINKER:--exclude-libs,ALL")

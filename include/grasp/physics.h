@@ -113,6 +113,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "grasp/eval.h"
 #include "grasp/grasp.h"
 #include "grasp/sim.h"
 
@@ -121,7 +122,7 @@ extern "C" {
 #endif
 
 /* Version of this header's API (grows when functions or fields are appended). */
-#define GRASP_PHYSICS_API_MINOR 6 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
+#define GRASP_PHYSICS_API_MINOR 7 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
                                      3: grasp_physics_filter_* (the teacher's filter);
                                      4: GRASP_PHYSICS_HAND_BARRETT, options.spread;
                                      5: options.collision, collision_parts;
@@ -132,7 +133,9 @@ extern "C" {
                                         tilt, tipping_angle, turn, approach_push,
                                         approach_peak, approach_load),
                                         grasp_physics_closed_reason_name,
-                                        grasp_physics_pad_capacity */
+                                        grasp_physics_pad_capacity
+                                     7: grasp_physics_eval_judge (the judge of grasp/eval.h's
+                                        experiments) */
 
 /* The hand model. */
 #define GRASP_PHYSICS_HAND_PARALLEL_JAW 0u /* two plates, the grasp_sim_hand geometry (its
@@ -377,6 +380,15 @@ GRASP_API int grasp_physics_filter_keep(void *filter, const grasp_sim_scene *sce
  * NULL. Errors: GRASP_E_INVALID_ARGUMENT (filter NULL). */
 GRASP_API int grasp_physics_filter_counts(const grasp_physics_filter *filter, uint64_t *out_trials,
                                           uint64_t *out_held);
+
+/* The grasp_eval_judge_fn of grasp/eval.h (API minor 7): `physics` a grasp_physics; one trial
+ * (grasp_physics_trial) of the planned pose on the scene's object, its verdicts in *out — held
+ * (reason), closed (closed_reason), their names, the object's mass and the message. Pass it as
+ * grasp_eval_runner_options.judge with the grasp_physics as judge_user_data; the runner's
+ * trials then run on the runner's thread with that judge. Errors: as grasp_physics_trial
+ * (grasp_physics_error_message on the calling thread says why). */
+GRASP_API int grasp_physics_eval_judge(void *physics, const grasp_sim_scene *scene, const double tool_pose[16],
+                                       grasp_eval_verdict *out);
 
 /* Write the model for `scene` as the trials use it — an MJCF file (MuJoCo XML, the object's
  * mesh inline) that MuJoCo's own `simulate` viewer opens, with the object and the hand at the

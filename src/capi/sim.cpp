@@ -12,6 +12,7 @@
 #include "capi/handles.h"
 #include "capi/camera_geometry.h"
 #include "capi/sim_hand.h"
+#include "capi/sim_handles.h"
 #include "capi/structs.h"
 #include "core/evaluation.h"
 #include "grasp/sim.h"
@@ -21,14 +22,6 @@
 #include "sim/render.h"
 #include "sim/teacher.h"
 #include "sim/training_set.h"
-
-struct grasp_sim_object {
-  std::shared_ptr<const grasp::sim::ObjectModel> model;
-};
-
-struct grasp_sim_scene {
-  grasp::sim::Scene impl;
-};
 
 struct grasp_sim_mesh_folder {
   std::string dir;

@@ -7,6 +7,7 @@
 
 #include "capi/capi.h"
 #include "core/frame.h"
+#include "grasp/eval.h"
 #include "grasp/sim.h"
 
 namespace grasp::capi {
@@ -98,6 +99,14 @@ template <>
 constexpr size_t first_version_size<grasp_sim_dataset_options>() {
   return offsetof(grasp_sim_dataset_options, progress_user_data) + sizeof(void*);
 }
+
+// eval.h (API minor 12).
+template <>
+constexpr size_t first_version_size<grasp_eval_runner_options>() { return sizeof(grasp_eval_runner_options); }
+template <>
+constexpr size_t first_version_size<grasp_eval_verdict>() { return sizeof(grasp_eval_verdict); }
+template <>
+constexpr size_t first_version_size<grasp_eval_trial>() { return sizeof(grasp_eval_trial); }
 
 }  // namespace grasp::capi
 

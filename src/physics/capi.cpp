@@ -184,6 +184,28 @@ GRASP_API int grasp_physics_filter_keep(void* user, const grasp_sim_scene* scene
   return rc != GRASP_OK ? rc : held ? 1 : 0;
 }
 
+GRASP_API int grasp_physics_eval_judge(void* physics, const grasp_sim_scene* scene, const double tool_pose[16],
+                                       grasp_eval_verdict* out) {
+  return guarded([&] {
+    auto* p = static_cast<grasp_physics*>(physics);
+    grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
+    const TrialInput in = trial_input(p, scene, tool_pose, &r);
+    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
+    if (out->struct_size != sizeof(grasp_eval_verdict))
+      fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not sizeof(grasp_eval_verdict), " +
+                                std::to_string(sizeof(grasp_eval_verdict)));
+    r = p->judge.trial(in.geometry, in.object, in.tool);
+    grasp_eval_verdict v = GRASP_EVAL_VERDICT_INIT;
+    v.held = r.reason;
+    v.closed = r.closed_reason;
+    v.mass = r.mass;
+    std::snprintf(v.held_name, sizeof v.held_name, "%s", reason_name(r.reason));
+    std::snprintf(v.closed_name, sizeof v.closed_name, "%s", closed_reason_name(r.closed_reason));
+    std::snprintf(v.message, sizeof v.message, "%s", r.message);
+    *out = v;
+  });
+}
+
 GRASP_API int grasp_physics_filter_counts(const grasp_physics_filter* filter, uint64_t* out_trials, uint64_t* out_held) {
   return guarded([&] {
     if (!filter) fail(GRASP_E_INVALID_ARGUMENT, "filter is NULL");

@@ -19,6 +19,7 @@
 #ifdef GRASP_TOOL_HAVE_PHYSICS
 #include "grasp/physics.h"
 #endif
+#include "grasp/eval.h"
 #include "figures.h"
 #include "report.h"
 #include "sim_objects.h"
@@ -28,35 +29,6 @@ namespace cli {
 namespace paper = grasp::paper;
 
 namespace {
-
-// Rotational symmetry about the vertical axis: 0 = a solid of revolution (rotation is
-// meaningless), n ≥ 2 = a turn by 360°/n maps the shape onto itself, 1 = none. The built-ins
-// report theirs (grasp_sim_builtin_info::symmetry, from their geometry); the YCB scans of
-// data/meshes/ycb by inspection of the objects (cans, cups and the bowl are round;
-// the boxes, the brick and the wood block map onto themselves by a half turn, the Rubik's cube
-// by a quarter turn; the mustard bottle's body does too — only its small spout does not, and
-// leave-one-out picks the view half a turn away for 34 of its 36 views).
-// Other meshes count as asymmetric.
-int symmetry_order(const std::string& name) {
-  static const std::map<std::string, int> table = [] {
-    std::map<std::string, int> t = {
-        {"002_master_chef_can", 0}, {"005_tomato_soup_can", 0}, {"007_tuna_fish_can", 0},
-        {"010_potted_meat_can", 2}, {"065-d_cups", 0},          {"024_bowl", 0},
-        {"006_mustard_bottle", 2},  {"003_cracker_box", 2},     {"004_sugar_box", 2},
-        {"008_pudding_box", 2},     {"009_gelatin_box", 2},     {"036_wood_block", 2},
-        {"061_foam_brick", 2},      {"077_rubiks_cube", 4}};
-    uint32_t n = 0;
-    check(grasp_sim_builtin_count(&n), "built-ins");
-    for (uint32_t i = 0; i < n; ++i) {
-      grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
-      check(grasp_sim_builtin_info_get(i, &bi), "built-ins");
-      t[bi.name] = int(bi.symmetry);
-    }
-    return t;
-  }();
-  const auto it = table.find(name);
-  return it == table.end() ? 1 : it->second;
-}
 
 // The objects of a run: the training objects, and the novel ones with the training class each
 // resembles ("" for a completely novel object).
@@ -114,33 +86,11 @@ ObjectSets mesh_sets(const std::string& dir, const std::string& train, const std
   return s;
 }
 
-// Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
-double rotation_error_deg(const std::string& name, double estimate, double truth) {
-  const double e = grasp_sim_rotation_error(estimate, truth, uint32_t(symmetry_order(name)));
-  return e < 0 ? -1 : e * 180 / M_PI;
-}
-
-// paper::kTimingMs as results.json keys them ("outlier removal" → "outlier_removal").
-nlohmann::json paper_timing_ms() {
-  nlohmann::json t;
-  for (const paper::StageMs& s : paper::kTimingMs) {
-    std::string key = s.stage;
-    for (char& c : key) c = c == ' ' ? '_' : char(std::tolower(static_cast<unsigned char>(c)));
-    t[key] = s.ms;
-  }
-  return t;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 struct SceneDeleter {
   void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
 };
-// One simulated scene with its frame buffers.
+// The demo's own simulated scene, beside the trial runner's: the figures' frames and the
+// recorded physics trials are rendered here.
 class World {
  public:
   explicit World(const std::string& arm_preset) {
@@ -149,127 +99,37 @@ class World {
     grasp_sim_scene* s = nullptr;
     check(grasp_sim_scene_create(&s, &o), "scene");
     scene_.reset(s);
-    grasp_sim_camera cam = GRASP_SIM_CAMERA_INIT;
-    check(grasp_sim_scene_get_camera(s, &cam), "camera");
-    width_ = cam.width;
-    height_ = cam.height;
-    xyz_.resize(size_t(width_) * height_ * 3);
-    rgb_.resize(size_t(width_) * height_ * 3);
-    label_.resize(size_t(width_) * height_);
+    check(grasp_sim_scene_get_camera(s, &camera_), "camera");
+    xyz_.resize(size_t(camera_.width) * camera_.height * 3);
   }
   grasp_sim_scene* scene() const { return scene_.get(); }
-  uint32_t width() const { return width_; }
-  uint32_t height() const { return height_; }
-  const std::vector<uint8_t>& rgb() const { return rgb_; }
-  const std::vector<uint8_t>& label() const { return label_; }
+  const grasp_sim_camera& camera() const { return camera_; }
 
-  // Places `object` and renders a noisy frame.
-  grasp_frame render(const grasp_sim_object* object, double x, double y, double theta, uint64_t seed) {
-    check(grasp_sim_scene_set_object(scene_.get(), object, x, y, theta), "placing the object");
+  // The colour image at the scene's current state (noise with `seed`, or none).
+  Snapshot render(bool noisy, uint64_t seed) {
+    Snapshot snap;
+    snap.width = camera_.width;
+    snap.height = camera_.height;
+    snap.rgb.resize(size_t(snap.width) * snap.height * 3);
     grasp_sim_image img = GRASP_SIM_IMAGE_INIT;
-    img.width = width_;
-    img.height = height_;
-    img.xyz = xyz_.data();
-    img.xyz_stride = size_t(width_) * 12;
-    img.rgb = rgb_.data();
-    img.rgb_stride = size_t(width_) * 3;
-    img.label = label_.data();
-    img.label_stride = width_;
-    grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
-    grasp_frame f = GRASP_FRAME_INIT;
-    check(grasp_sim_render(scene_.get(), &noise, seed, &img, &f), "rendering");
-    return f;
-  }
-
-  // Share of the object's pixels with a stereo measurement: low where the object stands
-  // outside the part of the table both cameras see (the right camera's view ends ~12 cm
-  // before the left one's on the +y side).
-  double measured_share(const grasp_frame& f) const {
-    size_t object = 0, measured = 0;
-    for (uint32_t i = 0; i < width_ * height_; ++i) {
-      if (label_[i] != GRASP_SIM_LABEL_OBJECT) continue;
-      ++object;
-      const float* q = f.xyz + 3 * size_t(i);
-      measured += std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
-    }
-    return object ? double(measured) / double(object) : 0.0;
-  }
-
-  // p_g as a user would click it: the object pixel nearest the centre of the object's pixels,
-  // its point read as a viewer reads the depth under a cursor — the per-axis median of the
-  // measured object points in the 5 × 5 pixels around it, so that a click on a stray stereo
-  // match (one point thrown far along its ray) still lands on the surface. False when the
-  // object is not visible.
-  bool grasp_point(const grasp_frame& f, double p[3], uint32_t* pixel) const {
-    double su = 0, sv = 0, n = 0;
-    for (uint32_t i = 0; i < width_ * height_; ++i)
-      if (label_[i] == GRASP_SIM_LABEL_OBJECT) su += i % width_, sv += i / width_, n += 1;
-    if (n == 0) return false;
-    su /= n;
-    sv /= n;
-    auto measured = [&](uint32_t i) {
-      const float* q = f.xyz + 3 * size_t(i);
-      return label_[i] == GRASP_SIM_LABEL_OBJECT && std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
-    };
-    double best = INFINITY;
-    for (uint32_t i = 0; i < width_ * height_; ++i) {
-      if (!measured(i)) continue;
-      const double du = double(i % width_) - su, dv = double(i / width_) - sv, d = du * du + dv * dv;
-      if (d < best) best = d, *pixel = i;
-    }
-    if (!std::isfinite(best)) return false;
-    std::vector<float> axis[3];
-    const int u0 = int(*pixel % width_), v0 = int(*pixel / width_);
-    for (int dv = -2; dv <= 2; ++dv)
-      for (int du = -2; du <= 2; ++du) {
-        const int u = u0 + du, v = v0 + dv;
-        if (u < 0 || v < 0 || u >= int(width_) || v >= int(height_)) continue;
-        const uint32_t i = uint32_t(v) * width_ + uint32_t(u);
-        if (!measured(i)) continue;
-        for (int k = 0; k < 3; ++k) axis[k].push_back(f.xyz[3 * size_t(i) + size_t(k)]);
-      }
-    for (int k = 0; k < 3; ++k) {
-      std::nth_element(axis[k].begin(), axis[k].begin() + long(axis[k].size() / 2), axis[k].end());
-      p[k] = axis[k][axis[k].size() / 2];
-    }
-    return true;
+    img.width = snap.width;
+    img.height = snap.height;
+    img.xyz = xyz_.data();  // the renderer's, not drawn
+    img.xyz_stride = size_t(snap.width) * 12;
+    img.rgb = snap.rgb.data();
+    img.rgb_stride = size_t(snap.width) * 3;
+    const grasp_sim_noise noise = GRASP_SIM_NOISE_INIT;
+    check(grasp_sim_render(scene_.get(), noisy ? &noise : nullptr, seed, &img, nullptr), "rendering");
+    snap.fx = camera_.fx, snap.fy = camera_.fy, snap.cx = camera_.cx, snap.cy = camera_.cy;
+    std::copy(camera_.pose, camera_.pose + 16, snap.camera_pose);
+    return snap;
   }
 
  private:
   std::unique_ptr<grasp_sim_scene, SceneDeleter> scene_;
-  uint32_t width_ = 0, height_ = 0;
+  grasp_sim_camera camera_ = GRASP_SIM_CAMERA_INIT;
   std::vector<float> xyz_;
-  std::vector<uint8_t> rgb_, label_;
 };
-
-struct Timings {
-  std::vector<double> pre, cls, rot, app, ik, total;
-  void add(const grasp_orient_result& r) {
-    pre.push_back(r.ns_preprocess / 1e6);
-    cls.push_back(r.ns_classify / 1e6);
-    rot.push_back(r.ns_rotation / 1e6);
-    app.push_back(r.ns_approach / 1e6);
-    if (r.dof > 0) ik.push_back(r.ns_ik / 1e6);
-    total.push_back(r.ns_total / 1e6);
-  }
-};
-
-// Deterministic placements: a tiny generator of our own (the library's is internal).
-struct Lcg {
-  uint64_t s;
-  double next() {
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    return double(s >> 11) * 0x1.0p-53;
-  }
-};
-
-// A placement counts as seen by the stereo camera when this share of the object's pixels has a
-// measurement (inside both cameras' views 0.8–0.95 of them do, with the default noise's
-// dropouts; at the +y edge of the table 0.03–0.6).
-constexpr double kInView = 0.75;
-
-const char* kReasonNames[] = {"ok", "table_collision", "object_collision", "too_wide", "no_contact",
-                              "too_thin", "friction_cone"};
 
 // What `grasp demo` was asked to do.
 // The judges of end-to-end grasps: the geometric grasp check always; MuJoCo beside it with
@@ -326,18 +186,6 @@ struct Trained {
 // Seconds since `start`.
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Share of rotation errors within one view step (the true view or a neighbour); null when no
-// object of the kind was in the run.
-size_t count_within_step(const std::vector<double>& errors_deg, double step_deg) {
-  size_t k = 0;
-  for (double e : errors_deg) k += e < 1.5 * step_deg;
-  return k;
-}
-nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
-  if (errors_deg.empty()) return nlohmann::json();
-  return nlohmann::json(double(count_within_step(errors_deg, step_deg)) / double(errors_deg.size()));
 }
 
 // Simulates the training set of `sets.train`. Writes results["training_set"].
@@ -419,6 +267,18 @@ void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
   t.class_names = class_names(t.ctx.get());
 }
 
+// How many rotation errors (degrees) are right within one view step, by the library's rule;
+// their share, null when no object of the kind was in the run.
+size_t count_within_step(const std::vector<double>& errors_deg, double step_deg) {
+  size_t k = 0;
+  for (double e : errors_deg) k += size_t(grasp_eval_within_step(e, step_deg));
+  return k;
+}
+nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
+  if (errors_deg.empty()) return nlohmann::json();
+  return nlohmann::json(double(count_within_step(errors_deg, step_deg)) / double(errors_deg.size()));
+}
+
 // Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
 // each view is given by the others. Writes results["leave_one_out"] and results["rotation"].
 void leave_one_out(const Trained& t, nlohmann::json& results) {
@@ -438,10 +298,10 @@ void leave_one_out(const Trained& t, nlohmann::json& results) {
     double alpha = 0;
     check(grasp_dataset_get_view(t.ds.get(), i, &c, &alpha, nullptr), "view");
     ++confusion[c][predicted[i]];
-    const double e = rotation_error_deg(t.class_names[c], estimated[i], alpha);
+    const double e = grasp_eval_rotation_error_deg(t.class_names[c].c_str(), estimated[i], alpha);
     if (e < 0) continue;
     per_class[t.class_names[c]].push_back(e);
-    (symmetry_order(t.class_names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
+    (grasp_eval_symmetry_order(t.class_names[c].c_str()) == 1 ? rot_asym : rot_partial).push_back(e);
   }
   nlohmann::json rot_per_class = nlohmann::json::object();
   for (auto& [name, v] : per_class) rot_per_class[name] = v;
@@ -461,32 +321,13 @@ void leave_one_out(const Trained& t, nlohmann::json& results) {
                                      {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
 }
 
-// What one trial came to.
-struct Trial {
-  bool oriented = false;
-  std::string cls;
-  double alpha_g = 0;
-  uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
-  double fit_width = 0, fit_yaw = 0;
-  int ik = GRASP_E_INTERNAL;
-  int grasp = -1;
-  std::string failure;
-  bool out_of_view = false;  // fewer than kInView of the object's pixels measured
-  double p_g[3] = {0, 0, 0};
-  uint32_t pixel = 0;
-  int physics = -1;  // GRASP_PHYSICS_* of the MuJoCo trial; -1: not tried (no physics, not oriented, unreachable)
-  int physics_closed = -1;  // its GRASP_PHYSICS_CLOSED* (0: closed); -1: not tried
-  std::string physics_message;
-  double physics_mass = 0;  // kg the object had in MuJoCo (its own, or density × volume)
-  double pose[16] = {0};    // the planned tool pose (when oriented)
-};
-
-// Runs trials in one simulated scene with the trained model and the simulated arm: render,
-// orient (with IK), and where asked execute the pose in the simulator and check the grasp. One
-// generator draws every placement and noise seed, so a run is a function of --seed.
-class TrialRunner {
+// The experiments that run trials, through the library's trial runner (grasp/eval.h): one
+// runner per seed, so that its generator draws every placement and noise seed of the run as
+// the protocol says. The demo adds what only a report needs: the figures' frames and the
+// recorded physics trials.
+class Trials {
  public:
-  TrialRunner(const DemoOptions& opt, grasp_ctx* ctx) : ctx_(ctx), fit_check_(opt.fit_check), world_(opt.sim_arm), rng_{opt.seed * 7919 + 17} {
+  Trials(const DemoOptions& opt, grasp_ctx* ctx) : world_(opt.sim_arm) {
     const char* preset = nullptr;
     double base[16];
     check(grasp_sim_scene_arm(world_.scene(), &preset, base), "arm placement");
@@ -494,7 +335,10 @@ class TrialRunner {
     grasp_arm* arm_raw = nullptr;
     check(grasp_arm_open("arm_dh", arm_config.dump().c_str(), &arm_raw), "cannot open the arm_dh driver");
     arm_.reset(arm_raw);
-    check(grasp_sim_scene_get_camera(world_.scene(), &camera_), "camera");
+    grasp_eval_runner_options ro = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+    ro.seed = opt.seed;
+    ro.fit_check = opt.fit_check ? 1 : 0;
+    ro.arm = arm_.get();
 #ifdef GRASP_TOOL_HAVE_PHYSICS
     if (opt.physics) {
       grasp_physics* p = nullptr;
@@ -502,108 +346,43 @@ class TrialRunner {
       if (grasp_physics_create(&p, &po) != GRASP_OK)
         throw Failure(std::string("cannot create the physics judge: ") + grasp_physics_error_message());
       physics_.reset(p);
+      ro.judge = grasp_physics_eval_judge;
+      ro.judge_user_data = p;
     }
 #endif
+    grasp_eval_runner* r = nullptr;
+    check(grasp_eval_runner_create(&r, ctx, world_.scene(), &ro), "the trial runner");
+    runner_.reset(r);
   }
 
-  // The object at (x, y) m turned by theta rad. `execute`: with IK, executed and checked.
-  // `snapshot_name`: keep a picture of the executed trial under that caption. `need_view`: give
-  // up (out_of_view) when fewer than kInView of the object's pixels are measured.
-  Trial run(const grasp_sim_object* object, double x, double y, double theta, bool execute,
-            const std::string& snapshot_name = "", bool need_view = false) {
-    Trial t;
-    grasp_frame f = world_.render(object, x, y, theta, rng_.s);
-    if (need_view && world_.measured_share(f) < kInView) {
-      t.out_of_view = true;
-      t.failure = "outside the stereo view";
-      return t;
-    }
-    double p[3];
-    uint32_t pixel = 0;
-    if (!world_.grasp_point(f, p, &pixel)) {
-      t.failure = "object not visible";
-      return t;
-    }
-    std::copy(p, p + 3, t.p_g);
-    t.pixel = pixel;
-    grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
-    oo.arm = execute ? arm_.get() : nullptr;
-    if (fit_check_) {  // the hand the grasps are checked with (grasp_sim_check_grasp's default)
-      oo.hand_aperture = hand_.max_aperture;
-      oo.hand_finger_length = hand_.finger_length;
-      oo.hand_finger_width = hand_.finger_width;
-      oo.hand_palm_width = hand_.palm_width;
-      oo.hand_friction = hand_.friction;
-    }
-    grasp_orient_result r = {};
-    r.struct_size = sizeof r;
-    if (grasp_orient(ctx_, &f, p, &oo, &r) != GRASP_OK) {
-      t.failure = grasp_error_message();
-      return t;
-    }
-    timings_.add(r);
-    t.oriented = true;
-    std::copy(r.pose, r.pose + 16, t.pose);
-    t.cls = r.class_name;
-    t.alpha_g = r.alpha_g;
-    t.fit_tried = r.fit_tried;
-    t.fits = r.fits;
-    t.fit_width = r.fit_width;
-    t.fit_yaw = r.fit_yaw;
-    if (!execute) return t;
-    t.ik = r.ik_status;
-    double exec_pose[16];
-    grasp_sim_grasp_result g = GRASP_SIM_GRASP_RESULT_INIT;
-    if (grasp_sim_approach(world_.scene(), nullptr, r.pose, GRASP_SIM_EXECUTE_STANDOFF, exec_pose) != GRASP_OK) {
-      t.failure = "approach misses the object";
-    } else if (grasp_sim_check_grasp(world_.scene(), nullptr, exec_pose, &g) != GRASP_OK) {
-      t.failure = grasp_error_message();
-    } else {
-      t.grasp = g.reason;
-      if (g.reason != GRASP_SIM_GRASP_OK) t.failure = g.message;
-    }
-    if (t.ik != GRASP_OK && t.failure.empty()) t.failure = "unreachable for the arm";
+  grasp_eval_runner* runner() const { return runner_.get(); }
+  const std::vector<Snapshot>& snapshots() const { return snapshots_; }
 #ifdef GRASP_TOOL_HAVE_PHYSICS
-    // The same planned pose in MuJoCo, executed as the trial does (its own guarded approach).
-    if (physics_ && t.ik == GRASP_OK) {
-      grasp_physics_result pr = GRASP_PHYSICS_RESULT_INIT;
-      if (grasp_physics_trial(physics_.get(), world_.scene(), r.pose, &pr) != GRASP_OK)
-        throw Failure(std::string("physics trial: ") + grasp_physics_error_message());
-      t.physics = pr.reason;
-      t.physics_closed = pr.closed_reason;
-      t.physics_message = pr.message;
-      t.physics_mass = pr.mass;
-    }
+  bool judges_physics() const { return physics_ != nullptr; }
+#else
+  bool judges_physics() const { return false; }
 #endif
-    if (!snapshot_name.empty()) keep_snapshot(snapshot_name, t, r.pose);
-    return t;
+
+  // Keeps the frame of trial `t` of `object` (named `name`) with its planned hand, for the
+  // report's figures: the same frame the trial saw, rendered again from its seed.
+  void keep_snapshot(const grasp_sim_object* object, const std::string& name, const grasp_eval_trial& t) {
+    check(grasp_sim_scene_set_object(world_.scene(), object, t.x, t.y, t.theta), "placing the object");
+    Snapshot snap = world_.render(true, t.render_seed);
+    std::copy(t.pose, t.pose + 16, snap.tool_pose);
+    std::string why = t.success ? "grasp holds" : t.failure;
+    if (why.size() > 34) why = why.substr(0, 31) + "...";
+    snap.caption = name + " -> " + t.class_name + ": " + why;
+    snapshots_.push_back(std::move(snap));
   }
 
-  // A random placement on the table in front of the robot (x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m,
-  // any θ, returned in *theta) that the stereo camera sees: a draw with fewer than kInView of the
-  // object's pixels measured is drawn again (counted in redrawn()), as an operator would put the
-  // object where the robot can see it. At most 50 draws.
-  Trial placed(const grasp_sim_object* object, double* theta) {
-    Trial t;
-    for (int draw = 0; draw < 50; ++draw) {
-      const double x = 0.45 + 0.3 * rng_.next(), y = -0.2 + 0.4 * rng_.next();
-      *theta = 2 * M_PI * rng_.next();
-      t = run(object, x, y, *theta, false, "", true);
-      if (!t.out_of_view) break;
-      ++redrawn_;
-    }
-    return t;
-  }
-
-  size_t redrawn() const { return redrawn_; }
 #ifdef GRASP_TOOL_HAVE_PHYSICS
-  // Tries trial `t` (just run on `object` at (0.6, 0) turned by theta) in MuJoCo again,
-  // recording it, and writes DIR/STEM.json (the planned pose, the result and every state at
-  // 20 ms) and DIR/STEM.png (the project's renderer at the physics state: the end of the
-  // approach, closed, lifted, the hand drawn over it). Returns the files' names and the result.
-  nlohmann::json record(const grasp_sim_object* object, double theta, const Trial& t, const std::string& dir,
+  // Tries trial `t` (of `object` at (t.x, t.y) turned by t.theta) in MuJoCo again, recording
+  // it, and writes DIR/STEM.json (the planned pose, the result and every state at 20 ms) and
+  // DIR/STEM.png (the project's renderer at the physics state: the end of the approach,
+  // closed, lifted, the hand drawn over it). Returns the files' names and the result.
+  nlohmann::json record(const grasp_sim_object* object, const grasp_eval_trial& t, const std::string& dir,
                         const std::string& stem) {
-    check(grasp_sim_scene_set_object(world_.scene(), object, 0.6, 0.0, theta), "placing the object");
+    check(grasp_sim_scene_set_object(world_.scene(), object, t.x, t.y, t.theta), "placing the object");
     const double interval = 0.02;
     // Room for a default trial's states (about 125 at 20 ms); a longer one is run again.
     std::vector<grasp_physics_state> states(256);
@@ -633,8 +412,9 @@ class TrialRunner {
                     {"hand_pose", std::vector<double>(st.hand_pose, st.hand_pose + 16)},
                     {"joints", std::vector<double>(st.joints, st.joints + 4)},
                     {"fingers", fingers_of(st)}});
+    const double theta_deg = t.theta * 180 / M_PI;
     const nlohmann::json doc = {{"format", "grasp physics trial 1"}, {"frame", "base: z up, metres, 4x4 row-major poses"},
-                                {"tool_pose", std::vector<double>(t.pose, t.pose + 16)}, {"theta_deg", theta * 180 / M_PI},
+                                {"tool_pose", std::vector<double>(t.pose, t.pose + 16)}, {"theta_deg", theta_deg},
                                 {"closed", pr.closed_reason == GRASP_PHYSICS_CLOSED},
                                 {"closed_reason", grasp_physics_closed_reason_name(pr.closed_reason)},
                                 {"held", pr.reason == GRASP_PHYSICS_OK}, {"reason", grasp_physics_reason_name(pr.reason)},
@@ -649,7 +429,6 @@ class TrialRunner {
     }
     // The last state of the approach, of the closing, and the end.
     std::vector<Snapshot> panels;
-    std::vector<float> xyz;
     const char* captions[] = {"approach", "closed", "lifted"};
     for (int k = 0; k < 3; ++k) {
       const uint32_t phase = k == 0 ? GRASP_PHYSICS_PHASE_APPROACH : k == 1 ? GRASP_PHYSICS_PHASE_CLOSE : GRASP_PHYSICS_PHASE_HOLD;
@@ -658,21 +437,7 @@ class TrialRunner {
         if (states[j].phase == phase) i = j;
       const grasp_physics_state& st = states[i];
       check(grasp_sim_scene_set_object_pose(world_.scene(), object, st.object_pose), "posing the object");
-      grasp_sim_image img = GRASP_SIM_IMAGE_INIT;
-      Snapshot snap;
-      snap.width = world_.width();
-      snap.height = world_.height();
-      snap.rgb.resize(size_t(snap.width) * snap.height * 3);
-      xyz.resize(size_t(snap.width) * snap.height * 3);  // the renderer's, not drawn
-      img.xyz = xyz.data();
-      img.xyz_stride = size_t(snap.width) * 3 * sizeof(float);
-      img.width = snap.width;
-      img.height = snap.height;
-      img.rgb = snap.rgb.data();
-      img.rgb_stride = size_t(snap.width) * 3;
-      check(grasp_sim_render(world_.scene(), nullptr, 0, &img, nullptr), "rendering the physics state");
-      snap.fx = camera_.fx, snap.fy = camera_.fy, snap.cx = camera_.cx, snap.cy = camera_.cy;
-      std::copy(camera_.pose, camera_.pose + 16, snap.camera_pose);
+      Snapshot snap = world_.render(false, 0);
       std::copy(st.hand_pose, st.hand_pose + 16, snap.tool_pose);
       snap.aperture = hand_.max_aperture;
       snap.finger_length = hand_.finger_length;
@@ -686,243 +451,143 @@ class TrialRunner {
     // Centred between the planned grasp and where it was lifted to.
     const double centre[3] = {t.pose[3], t.pose[7], t.pose[11] + 0.05};
     write_strip(panels, centre, dir + "/" + stem + ".png");
-    check(grasp_sim_scene_set_object(world_.scene(), object, 0.6, 0.0, theta), "placing the object");
     return {{"png", stem + ".png"}, {"json", stem + ".json"}, {"held", pr.reason == GRASP_PHYSICS_OK},
-            {"reason", grasp_physics_reason_name(pr.reason)}, {"theta_deg", theta * 180 / M_PI}};
+            {"reason", grasp_physics_reason_name(pr.reason)}, {"theta_deg", theta_deg}};
   }
-
-  bool judges_physics() const { return physics_ != nullptr; }
-#else
-  bool judges_physics() const { return false; }
 #endif
-  const Timings& timings() const { return timings_; }
-  const std::vector<Snapshot>& snapshots() const { return snapshots_; }
-  uint32_t image_width() const { return world_.width(); }
 
  private:
-  void keep_snapshot(const std::string& name, const Trial& t, const double tool_pose[16]) {
-    Snapshot snap;
-    snap.width = world_.width();
-    snap.height = world_.height();
-    snap.rgb = world_.rgb();
-    snap.fx = camera_.fx;
-    snap.fy = camera_.fy;
-    snap.cx = camera_.cx;
-    snap.cy = camera_.cy;
-    std::copy(camera_.pose, camera_.pose + 16, snap.camera_pose);
-    std::copy(tool_pose, tool_pose + 16, snap.tool_pose);
-    std::string why = t.failure.empty() ? "grasp holds" : t.failure;
-    if (why.size() > 34) why = why.substr(0, 31) + "...";
-    snap.caption = name + " -> " + t.cls + ": " + why;
-    snapshots_.push_back(std::move(snap));
-  }
-
-  grasp_ctx* ctx_;
-  bool fit_check_;
+  struct RunnerDeleter {
+    void operator()(grasp_eval_runner* r) const { grasp_eval_runner_destroy(r); }
+  };
   World world_;
   Arm arm_;
-  Lcg rng_;
-  grasp_sim_camera camera_ = GRASP_SIM_CAMERA_INIT;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   struct PhysicsDeleter {
     void operator()(grasp_physics* p) const { grasp_physics_destroy(p); }
   };
   std::unique_ptr<grasp_physics, PhysicsDeleter> physics_;
 #endif
-  // The hand the grasps are executed and checked with (NULL in the grasp_sim_* calls).
+  std::unique_ptr<grasp_eval_runner, RunnerDeleter> runner_;  // after physics_: destroyed before it
+  // The hand the grasps are executed and checked with (the library's default).
   const grasp_sim_hand hand_ = GRASP_SIM_HAND_INIT;
-  Timings timings_;
   std::vector<Snapshot> snapshots_;
-  size_t redrawn_ = 0;
 };
+
+// The library's objects of a list, named.
+std::vector<grasp_eval_object> eval_objects(const std::vector<const grasp_sim_object*>& objects,
+                                            const std::vector<std::string>& names,
+                                            const std::map<std::string, std::string>* similar_of = nullptr) {
+  std::vector<grasp_eval_object> out;
+  for (size_t i = 0; i < objects.size(); ++i)
+    out.push_back({objects[i], names[i].c_str(), similar_of ? similar_of->at(names[i]).c_str() : ""});
+  return out;
+}
+
+// A results document of the library, parsed; its failure message when there is none.
+nlohmann::json document(int status, grasp_eval_document* doc, const std::string& what) {
+  std::unique_ptr<grasp_eval_document, void (*)(grasp_eval_document*)> owned(doc, grasp_eval_document_destroy);
+  if (status != GRASP_OK) {
+    std::string message = grasp_error_message();
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+    const char* physics = grasp_physics_error_message();
+    if (physics && *physics) message += std::string(" (") + physics + ")";
+#endif
+    throw Failure(what + ": " + message);
+  }
+  return nlohmann::json::parse(grasp_eval_document_json(doc));
+}
+
+std::vector<const grasp_sim_object*> pointers(const std::vector<SimObject>& objects) {
+  std::vector<const grasp_sim_object*> out;
+  for (const auto& o : objects) out.push_back(o.get());
+  return out;
+}
 
 // Experiment 2: random placements of the trained objects, classified and turned. Writes
 // results["random_placements"].
-void random_placements(const DemoOptions& opt, const ObjectSets& sets, const Trained& trained, TrialRunner& runner,
+void random_placements(const DemoOptions& opt, const ObjectSets& sets, const Trained& trained, Trials& trials,
                        nlohmann::json& results) {
-  const int placements = opt.quick ? 5 : 30;
-  const uint32_t classes = uint32_t(trained.class_names.size());
-  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes + 1, 0));
-  size_t right = 0, total = 0;
-  std::vector<double> rot_asym, rot_partial;
-  for (size_t o = 0; o < sets.train.size(); ++o) {
-    for (int k = 0; k < placements; ++k) {
-      double theta = 0;
-      const Trial t = runner.placed(sets.train[o].get(), &theta);
-      uint32_t got = classes;  // "none"
-      for (uint32_t c = 0; c < classes; ++c)
-        if (t.oriented && trained.class_names[c] == t.cls) got = c;
-      ++confusion[o][got];
-      ++total;
-      right += got == o;
-      if (got == o) {
-        const double e = rotation_error_deg(sets.train_names[o], t.alpha_g, theta);
-        if (e >= 0) (symmetry_order(sets.train_names[o]) == 1 ? rot_asym : rot_partial).push_back(e);
-      }
-    }
-  }
-  const double step_deg = 360.0 / trained.view_count;
-  results["random_placements"] = {{"trials", total},
-                                  {"redrawn_outside_stereo_view", runner.redrawn()},
-                                  {"in_view_share", kInView},
-                                  {"accuracy", double(right) / double(total)},
-                                  {"confusion", confusion},
-                                  {"rotation_asymmetric_within_one_step", within_step(rot_asym, step_deg)},
-                                  {"rotation_partially_symmetric_within_one_step", within_step(rot_partial, step_deg)},
-                                  {"paper", paper::kPlacementAccuracy},
-                                  {"target", paper::target::kPlacementAccuracy}};
+  const auto objects = eval_objects(pointers(sets.train), sets.train_names);
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_random_placements(trials.runner(), objects.data(), uint32_t(objects.size()),
+                                              opt.quick ? 5 : 30, 360.0 / trained.view_count, &doc);
+  results["random_placements"] = document(rc, doc, "random placements");
 }
 
 // Experiment 3: which class each novel object is taken for. Writes results["novel_objects"].
-void novel_objects(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& runner, nlohmann::json& results) {
-  const int trials = opt.quick ? 3 : 30;
-  nlohmann::json association = nlohmann::json::object();
-  size_t matched = 0, with_similar = 0;
-  for (size_t o = 0; o < sets.novel.size(); ++o) {
-    const std::string& similar = sets.similar_of.at(sets.novel_names[o]);
-    std::map<std::string, int> counts;
-    for (int k = 0; k < trials; ++k) {
-      double theta = 0;
-      const Trial t = runner.placed(sets.novel[o].get(), &theta);
-      ++counts[t.oriented ? t.cls : "none"];
-      if (!similar.empty()) {
-        ++with_similar;
-        matched += t.cls == similar;
-      }
-    }
-    association[sets.novel_names[o]] = {{"similar_to", similar}, {"taken_for", counts}};
-  }
-  results["novel_objects"] = {{"trials_per_object", trials},
-                              {"association", association},
-                              {"similar_taken_for_their_class", with_similar ? double(matched) / with_similar : 0.0},
-                              {"paper_association_accuracy", paper::kNovelAssociation}};
+void novel_objects(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, nlohmann::json& results) {
+  const auto objects = eval_objects(pointers(sets.novel), sets.novel_names, &sets.similar_of);
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_novel_objects(trials.runner(), objects.data(), uint32_t(objects.size()),
+                                          opt.quick ? 3 : 30, &doc);
+  results["novel_objects"] = document(rc, doc, "novel objects");
 }
 
-// Why trial `t` was not held (closed: not closed) in MuJoCo: the trial's reason
-// (GRASP_PHYSICS_*, or its closed_reason), or why it was not tried.
-std::string physics_failure(const Trial& t, bool closed) {
-  const int reason = closed ? t.physics_closed : t.physics;
-  if (reason <= 0) return !t.oriented ? "no orientation" : "unreachable";
+// What the demo keeps of a group's end-to-end trials: the figures' frames (the first angle of
+// each object, up to 8 frames in all) and, when `record_dir` is set, the first held and the
+// first failed physics trial of each object recorded there (Trials::record).
+struct TrialKeeper {
+  Trials* trials = nullptr;
+  const std::vector<const grasp_sim_object*>* objects = nullptr;
+  const std::vector<std::string>* names = nullptr;
+  std::string record_dir;
+  nlohmann::json recorded = nlohmann::json::object();
+  std::string error;  // what went wrong inside the callback
+
+  static int observe(void* user, const grasp_eval_trial* t) {
+    auto* self = static_cast<TrialKeeper*>(user);
+    try {
+      self->keep(*t);
+      return 0;
+    } catch (const std::exception& e) {
+      self->error = e.what();
+      return 1;
+    }
+  }
+  void keep(const grasp_eval_trial& t) {
+    const std::string& name = (*names)[t.object];
+    if (t.index == 0 && t.oriented && trials->snapshots().size() < 8)
+      trials->keep_snapshot((*objects)[t.object], name, t);
 #ifdef GRASP_TOOL_HAVE_PHYSICS
-  return closed ? grasp_physics_closed_reason_name(reason) : grasp_physics_reason_name(reason);
-#else
-  return "reason " + std::to_string(reason);
+    if (record_dir.empty()) return;
+    auto& mine = recorded[name];  // every object judged is listed, even with no trial tried
+    if (t.held < 0) return;
+    const bool held = t.held == 0;
+    for (const auto& e : mine)
+      if (e["held"].get<bool>() == held) return;
+    mine.push_back(trials->record((*objects)[t.object], t, record_dir, name + (held ? "_held" : "_failed")));
 #endif
-}
+  }
+};
 
 // End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
-// angles at (0.6, 0) m: success rate, failures by reason and every failed trial.
-// `record_dir` (not ""): the first held and the first failed physics trial of each object
-// recorded there (TrialRunner::record) and listed in physics.recorded.
-nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<const grasp_sim_object*>& objects,
+// angles (the library's grasp_eval_grasp_trials), with the demo's frames and recordings.
+nlohmann::json grasp_trials(Trials& trials, const std::vector<const grasp_sim_object*>& objects,
                             const std::vector<std::string>& names, int rotations, const std::string& record_dir) {
-  size_t ok = 0, total = 0;
-  std::map<std::string, int> failures;
-  nlohmann::json examples = nlohmann::json::array();  // every failed trial, with its message
-  nlohmann::json per = nlohmann::json::object(), per_held = nlohmann::json::object();
-  // MuJoCo's verdicts (when it judges): successes, failures by reason, per object, and the
-  // agreement with the geometric check over every trial (a trial not executed fails both).
-  const bool physics = runner.judges_physics();
-  size_t phys_ok = 0, phys_closed = 0;
-  std::map<std::string, int> phys_failures, closed_failures;
-  nlohmann::json phys_per = nlohmann::json::object(), phys_held = nlohmann::json::object(),
-                 closed_per = nlohmann::json::object(), disagree = nlohmann::json::object(),
-                 phys_examples = nlohmann::json::array(), phys_mass = nlohmann::json::object(),
-                 recorded = nlohmann::json::object();
-  uint64_t agree[2][2] = {{0, 0}, {0, 0}};         // [geometric holds][physics held]
-  uint64_t agree_closed[2][2] = {{0, 0}, {0, 0}};  // [geometric holds][physics closed]
-  auto agreement = [](const uint64_t a[2][2]) {
-    return nlohmann::json{{"both_hold", a[1][1]}, {"geometric_only", a[1][0]}, {"physics_only", a[0][1]}, {"neither", a[0][0]}};
-  };
-  for (size_t o = 0; o < objects.size(); ++o) {
-    int obj_ok = 0, obj_phys = 0, obj_closed = 0, obj_disagree = 0;
-    for (int k = 0; k < rotations; ++k) {
-      const double theta = (k + 0.5) * 2 * M_PI / rotations;
-      const Trial t = runner.run(objects[o], 0.6, 0.0, theta, true, k == 0 && runner.snapshots().size() < 8 ? names[o] : "");
-      const bool success = t.oriented && t.ik == GRASP_OK && t.grasp == GRASP_SIM_GRASP_OK;
-      ++total;
-      ok += success;
-      obj_ok += success;
-      if (physics) {
-        const bool held = t.physics == 0, closed = t.physics_closed == 0;
-        phys_ok += held;
-        obj_phys += held;
-        phys_closed += closed;
-        obj_closed += closed;
-        ++agree[success][held];
-        ++agree_closed[success][closed];
-        obj_disagree += success != held;
-        if (!closed) ++closed_failures[physics_failure(t, true)];
-        if (t.physics >= 0) phys_mass[names[o]] = t.physics_mass;
-#ifdef GRASP_TOOL_HAVE_PHYSICS
-        auto& mine = recorded[names[o]];
-        bool have = false;
-        for (const auto& e : mine) have = have || e["held"].get<bool>() == held;
-        if (!record_dir.empty() && t.physics >= 0 && !have)
-          mine.push_back(runner.record(objects[o], theta, t, record_dir, names[o] + (held ? "_held" : "_failed")));
-#endif
-        if (!held) {
-          const std::string why = physics_failure(t, false);
-          ++phys_failures[why];
-          phys_examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
-                                   {"reason", why}, {"message", t.physics_message}, {"geometric_holds", success}});
-        }
-      }
-      if (success) continue;
-      const std::string why = !t.oriented                  ? "no orientation"
-                              : t.grasp > 0 && t.grasp < 7 ? kReasonNames[t.grasp]
-                              : t.ik != GRASP_OK           ? "unreachable"
-                                                           : "approach missed";
-      ++failures[why];
-      // Layer 2's error, where the object was taken for its own class (a trained object).
-      const double e = t.oriented && t.cls == names[o] ? rotation_error_deg(names[o], t.alpha_g, theta) : -1;
-      const nlohmann::json rot_error = e >= 0 ? nlohmann::json(e) : nlohmann::json(nullptr);
-      examples.push_back({{"object", names[o]}, {"theta_deg", theta * 180 / M_PI}, {"class", t.cls},
-                          {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
-                          {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
-                          {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width},
-                                   {"yaw_deg", t.fit_yaw * 180 / M_PI}}},
-                          {"pixel", {t.pixel % runner.image_width(), t.pixel / runner.image_width()}}});
-    }
-    per[names[o]] = double(obj_ok) / rotations;
-    per_held[names[o]] = obj_ok;
-    phys_per[names[o]] = double(obj_phys) / rotations;
-    phys_held[names[o]] = obj_phys;
-    closed_per[names[o]] = obj_closed;
-    disagree[names[o]] = obj_disagree;
+  const auto eval = eval_objects(objects, names);
+  TrialKeeper keeper;
+  keeper.trials = &trials;
+  keeper.objects = &objects;
+  keeper.names = &names;
+  if (trials.judges_physics()) keeper.record_dir = record_dir;
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_grasp_trials(trials.runner(), eval.data(), uint32_t(eval.size()), uint32_t(rotations),
+                                         &TrialKeeper::observe, &keeper, &doc);
+  if (!keeper.error.empty()) {
+    grasp_eval_document_destroy(doc);
+    throw Failure(keeper.error);
   }
-  nlohmann::json out{{"trials", total},           {"successes", ok},           {"success", total ? double(ok) / double(total) : 0.0},
-                     {"failures", failures},      {"failed_trials", examples}, {"per_object", per},
-                     {"trials_per_object", rotations}, {"per_object_successes", per_held}};
-  if (physics)
-    out["physics"] = {{"trials", total},
-                      {"successes", phys_ok},
-                      {"success", total ? double(phys_ok) / double(total) : 0.0},
-                      {"failures", phys_failures},
-                      {"failed_trials", phys_examples},
-                      {"per_object", phys_per},
-                      {"per_object_successes", phys_held},
-                      {"agreement", agreement(agree)},
-                      // The paper's verdict: the fingers closed on the object from both sides,
-                      // the object standing (grasp_physics_result.closed_reason).
-                      {"closed", {{"successes", phys_closed},
-                                  {"success", total ? double(phys_closed) / double(total) : 0.0},
-                                  {"failures", closed_failures},
-                                  {"per_object_successes", closed_per},
-                                  {"agreement", agreement(agree_closed)}}},
-                      {"disagreements_per_object", disagree},
-                      {"mass_kg_per_object", phys_mass}};
-  if (physics && !record_dir.empty()) out["physics"]["recorded"] = recorded;
+  nlohmann::json out = document(rc, doc, "end-to-end grasps");
+  if (trials.judges_physics() && !record_dir.empty()) out["physics"]["recorded"] = keeper.recorded;
   return out;
 }
 
 // Experiment 5: end-to-end grasp success with IK, for the trained objects, the novel ones like
 // a trained one and the completely novel ones. Writes results["grasp_success"].
-void grasp_success(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& runner, bool record,
-                   nlohmann::json& results) {
-  std::vector<const grasp_sim_object*> trained, similar, completely;
+void grasp_success(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, bool record, nlohmann::json& results) {
+  std::vector<const grasp_sim_object*> similar, completely;
   std::vector<std::string> similar_names, completely_names;
-  for (const auto& o : sets.train) trained.push_back(o.get());
   for (size_t o = 0; o < sets.novel.size(); ++o) {
     const bool like = !sets.similar_of.at(sets.novel_names[o]).empty();
     (like ? similar : completely).push_back(sets.novel[o].get());
@@ -931,27 +596,27 @@ void grasp_success(const DemoOptions& opt, const ObjectSets& sets, TrialRunner& 
   nlohmann::json e2e;
   // The first seed's run (the one with figures) records trials for the report to show.
   std::string rec;
-  if (record && runner.judges_physics()) {
+  if (record && trials.judges_physics()) {
     rec = opt.out + "/trials";
     if (::mkdir(rec.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + rec);
   }
-  e2e["trained"] = grasp_trials(runner, trained, sets.train_names, opt.grasp_trials, rec);
+  e2e["trained"] = grasp_trials(trials, pointers(sets.train), sets.train_names, opt.grasp_trials, rec);
   e2e["trained"]["paper"] = paper::kGraspTrained;
   e2e["trained"]["target"] = paper::target::kGraspTrained;
-  e2e["similar_novel"] = grasp_trials(runner, similar, similar_names, opt.grasp_trials, rec);
+  e2e["similar_novel"] = grasp_trials(trials, similar, similar_names, opt.grasp_trials, rec);
   e2e["similar_novel"]["paper"] = paper::kGraspSimilarNovel;
   e2e["similar_novel"]["target"] = paper::target::kGraspSimilarNovel;
-  e2e["completely_novel"] = grasp_trials(runner, completely, completely_names, opt.grasp_trials, rec);
+  e2e["completely_novel"] = grasp_trials(trials, completely, completely_names, opt.grasp_trials, rec);
   e2e["completely_novel"]["paper"] = paper::kGraspCompletelyNovel;
   e2e["completely_novel"]["target"] = paper::target::kGraspCompletelyNovel;
   results["grasp_success"] = e2e;
 }
 
-// Experiment 6: median stage times of every orient of the run, beside the paper's.
-nlohmann::json timing_ms(const Timings& t) {
-  return {{"orients", t.total.size()},  {"preprocess", median(t.pre)}, {"classify", median(t.cls)},
-          {"rotation", median(t.rot)},  {"approach", median(t.app)},   {"ik", median(t.ik)},
-          {"total", median(t.total)},   {"paper", paper_timing_ms()}};
+// Experiment 6: the median stage times of every orient of the run (the library's document).
+nlohmann::json timing_ms(const Trials& trials) {
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_timing(trials.runner(), &doc);
+  return document(rc, doc, "timing");
 }
 
 // --seeds: "N" the N seeds 2..N+1 (seed 1, the one the demo's constants were chosen on, held
@@ -1064,16 +729,16 @@ nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool fig
   train(opt, trained, results);
   log("leave-one-out");
   leave_one_out(trained, results);
-  TrialRunner runner(opt, trained.ctx.get());
+  Trials trials(opt, trained.ctx.get());
   log("random placements");
-  random_placements(opt, sets, trained, runner, results);
+  random_placements(opt, sets, trained, trials, results);
   log("novel objects");
-  novel_objects(opt, sets, runner, results);
+  novel_objects(opt, sets, trials, results);
   log("end-to-end grasps");
-  grasp_success(opt, sets, runner, figures, results);
-  results["timing_ms"] = timing_ms(runner.timings());
+  grasp_success(opt, sets, trials, figures, results);
+  results["timing_ms"] = timing_ms(trials);
   results["seconds"] = seconds_since(t_start);
-  if (figures) results["figures"] = write_figures(results, runner.snapshots(), opt.out);
+  if (figures) results["figures"] = write_figures(results, trials.snapshots(), opt.out);
   return results;
 }
 

@@ -1,0 +1,140 @@
+// One grasp trial of the paper's protocol, and the rules every experiment shares: where an
+// object is placed, where the grasp point p_g is taken, which seeds a trial's frame is rendered
+// with, how a grasp is judged. The C ABI (include/grasp/eval.h), `grasp demo` and Python's
+// grasp.eval all run trials through TrialRunner, so each rule is written here once.
+//
+// A trial: place the object in the simulated scene, render a noisy stereo frame, take p_g as a
+// user clicking the object would (grasp_point), orient on it (with the fit check for the hand
+// the grasps are checked with, unless asked not to), and where asked execute the pose — IK on
+// the arm, the hand moved in along its approach until contact, the geometric grasp check — and
+// try the same planned pose in physics when a judge is given. A runner's one generator draws
+// every placement and noise seed, so a run is a function of its seed.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/arm.h"
+#include "core/model.h"
+#include "sim/grasp_check.h"
+#include "sim/hand.h"
+#include "sim/noise.h"
+#include "sim/scene.h"
+
+namespace grasp::eval {
+
+// A placement counts as seen by the stereo camera when this share of the object's pixels has a
+// measurement (inside both cameras' views 0.8–0.95 of them do, with the default noise's
+// dropouts; at the +y edge of the table 0.03–0.6).
+inline constexpr double kInView = 0.75;
+// Random placements: x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m in front of the robot, any θ; a draw
+// the camera does not see is drawn again, at most kMaxDraws times.
+inline constexpr double kPlaceX0 = 0.45, kPlaceXSpan = 0.3, kPlaceY0 = -0.2, kPlaceYSpan = 0.4;
+inline constexpr int kMaxDraws = 50;
+// End-to-end grasps stand the object here (m), turned to evenly spaced angles.
+inline constexpr double kGraspX = 0.6, kGraspY = 0.0;
+
+// Rotational symmetry of an object about the vertical, by name: 0 a solid of revolution
+// (rotation is meaningless), n ≥ 2 a turn by 360°/n maps it onto itself, 1 none. The built-ins
+// report theirs; the YCB scans of data/meshes/ycb by inspection (trial.cpp); other names 1.
+int symmetry_order(const std::string& name);
+// Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
+double rotation_error_deg(const std::string& name, double estimate, double truth);
+// A rotation estimate is right within one view step when its error is below 1.5 steps (the
+// true view or a neighbour): how many of `errors_deg` are.
+size_t count_within_step(const std::vector<double>& errors_deg, double step_deg);
+
+// Angle of end-to-end trial k of `rotations` (rad): evenly spaced, half a step off zero.
+double grasp_angle(int k, int rotations);
+
+// What a physics judge says of one planned pose: its reasons (0: held / closed) and their
+// names, the object's mass (kg) and a one-line message.
+struct PhysicsVerdict {
+  int held = -1, closed = -1;
+  std::string held_name, closed_name, message;
+  double mass = 0;
+};
+// A judge: the scene (its object placed) and the planned tool pose (base frame). Throws
+// grasp::Error when the trial cannot run.
+using PhysicsJudge = std::function<PhysicsVerdict(const sim::Scene& scene, const Eigen::Matrix4d& tool_pose)>;
+
+struct RunnerOptions {
+  uint64_t seed = 1;       // the run's seed: every placement and noise seed follows from it
+  bool fit_check = true;   // layer 3's fit check for `hand` (grasp demo --no-fit-check: off)
+  const Arm* arm = nullptr;  // borrowed: IK of executed trials; null: executed without IK
+  sim::Hand hand;          // executes and checks the grasps (and the fit check's hand)
+  sim::NoiseParams noise;  // the stereo noise frames are rendered with
+  double standoff = sim::kExecuteStandoff;  // the executing arm stops this far before contact (m)
+  PhysicsJudge physics;    // empty: the geometric check alone
+};
+
+// What one trial came to.
+struct Trial {
+  double x = 0, y = 0, theta = 0;  // the placement (m, m, rad)
+  uint64_t render_seed = 0;        // the noise seed of its frame (sim::render)
+  bool out_of_view = false;        // fewer than kInView of the object's pixels measured
+  bool oriented = false;
+  std::string cls;                 // the class orient gave ("" when not oriented)
+  double alpha_g = 0;
+  uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
+  double fit_width = 0, fit_yaw = 0;
+  double p_g[3] = {0, 0, 0};
+  uint32_t pixel = 0;              // p_g's pixel, v·width + u
+  double pose[16] = {0};           // the planned tool pose, row-major (when oriented)
+  Status ik = Status::kInternal;   // kOk / kUnreachable when executed; kInternal: not executed
+  int grasp = -1;                  // sim::GraspFailure of the check; -1: not checked
+  std::string failure;             // why the trial failed ("" when the check holds)
+  PhysicsVerdict physics;          // held/closed -1: not tried (no judge, not oriented, unreachable)
+  // The check's verdict: oriented, reachable, and the grasp check holds.
+  bool success() const { return oriented && ik == Status::kOk && grasp == int(sim::GraspFailure::kNone); }
+};
+
+// Orient-stage times of every trial a runner oriented (ms each).
+struct Timings {
+  std::vector<double> pre, cls, rot, app, ik, total;
+};
+
+class TrialRunner {
+ public:
+  // `model` trained; `scene` borrowed (its camera, table and arm placement; the runner places
+  // its object), it must outlive the runner.
+  TrialRunner(std::shared_ptr<const Model> model, sim::Scene& scene, RunnerOptions options);
+
+  // The object at (x, y) m turned by theta rad. `execute`: with IK, executed, checked and
+  // judged. `need_view`: give up (out_of_view) when fewer than kInView of the object's pixels
+  // are measured.
+  Trial run(std::shared_ptr<const sim::ObjectModel> object, double x, double y, double theta, bool execute,
+            bool need_view = false);
+  // A random placement the stereo camera sees (kPlace*, kMaxDraws), not executed.
+  Trial placed(std::shared_ptr<const sim::ObjectModel> object);
+
+  size_t redrawn() const { return redrawn_; }  // placements drawn again, outside the view
+  bool judges_physics() const { return bool(options_.physics); }
+  const Timings& timings() const { return timings_; }
+  const Model& model() const { return *model_; }
+  uint32_t image_width() const { return scene_.camera.width; }
+  // The last rendered colour image (camera width × height × 3 bytes).
+  const std::vector<uint8_t>& rgb() const { return rgb_; }
+
+ private:
+  bool grasp_point(double p[3], uint32_t* pixel) const;
+  double measured_share() const;
+  double next();
+
+  std::shared_ptr<const Model> model_;
+  sim::Scene& scene_;
+  RunnerOptions options_;
+  uint64_t state_;
+  std::vector<float> xyz_;
+  std::vector<uint8_t> rgb_, label_;
+  OrientWorkspace ws_;
+  OrientResult r_;
+  Timings timings_;
+  size_t redrawn_ = 0;
+};
+
+}  // namespace grasp::eval
