@@ -19,8 +19,8 @@ pybind11_add_module(_grasp NO_EXTRAS
 target_link_libraries(_grasp PRIVATE grasp_plugins grasp_core)
 # The simulator's bindings (grasp.sim) when the build has the simulator.
 if(TARGET grasp_sim)
-  target_sources(_grasp PRIVATE bind_sim.cpp)
-  target_link_libraries(_grasp PRIVATE grasp_sim)
+  target_sources(_grasp PRIVATE bind_sim.cpp bind_eval.cpp)
+  target_link_libraries(_grasp PRIVATE grasp_eval grasp_sim)
   target_compile_definitions(_grasp PRIVATE GRASP_PY_WITH_SIM)
   # grasp.sim.PhysicsJudge when the build has the physics judge (MuJoCo).
   if(TARGET grasp_physics_core)

@@ -20,20 +20,6 @@ namespace grasp::py_bind {
 
 namespace {
 
-struct PyContext {
-  explicit PyContext(ContextOptions o) : impl(std::move(o)) {}
-  Context impl;
-  std::shared_ptr<const Model> model;
-
-  std::shared_ptr<const Model> current() const { return std::atomic_load(&model); }
-  void replace(std::shared_ptr<const Model> m) { std::atomic_store(&model, std::move(m)); }
-  std::shared_ptr<const Model> trained() const {
-    auto m = current();
-    if (!m) fail(Status::kNotTrained, "the context has no model: call train() or load() first");
-    return m;
-  }
-};
-
 struct PyOrientResult {
   OrientResult r;
   std::string class_name;

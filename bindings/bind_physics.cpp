@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "capi/sim_hand.h"
 #include "core/error.h"
+#include "eval_judge.h"
 #include "physics/physics.h"
 #include "sim/hand.h"
 #include "sim/scene.h"
@@ -164,6 +165,25 @@ void def_options_init(py::class_<T, std::unique_ptr<T>>& c) {
 }
 
 }  // namespace
+
+eval::PhysicsJudge physics_judge_of(const py::object& judge) {
+  if (!py::isinstance<ph::Judge>(judge)) fail(Status::kInvalidArgument, "physics must be a grasp.sim.PhysicsJudge");
+  ph::Judge* j = judge.cast<ph::Judge*>();
+  // Called with the GIL released (the experiments release it): reads the scene, runs the trial.
+  return [j](const sim::Scene& scene, const Eigen::Matrix4d& pose) {
+    const ph::SceneGeometry g = geometry_of(scene);
+    const grasp_physics_result r =
+        guarded([&] { return j->trial(g, scene.object_pose(), isometry_of(pose, "pose")); });
+    eval::PhysicsVerdict v;
+    v.held = r.reason;
+    v.closed = r.closed_reason;
+    v.held_name = ph::reason_name(r.reason);
+    v.closed_name = ph::closed_reason_name(r.closed_reason);
+    v.message = r.message;
+    v.mass = r.mass;
+    return v;
+  };
+}
 
 void bind_physics(py::module_& m) {
   m.attr("HAVE_PHYSICS") = true;

@@ -559,6 +559,7 @@ default; ``noise_preset("active_stereo")`` for a RealSense-like camera).
 progress(stage, fraction) as for Context.train; raising cancels (the dataset is then
 unchanged) and is re-raised. Releases the GIL.
 )doc");
+  bind_eval(m);  // the trial runner, over the types above
 }
 
 }  // namespace grasp::py_bind

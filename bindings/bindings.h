@@ -14,8 +14,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/context.h"
 #include "core/error.h"
 #include "core/frame.h"
+#include "core/model.h"
 
 namespace grasp::py_bind {
 
@@ -30,6 +32,23 @@ void bind_plugins(py::module_& m);
 void bind_context(py::module_& m);
 void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
 void bind_physics(py::module_& sim);  // into grasp.sim, when built with MuJoCo (GRASP_PY_WITH_PHYSICS)
+void bind_eval(py::module_& sim);     // into grasp.sim, after the simulator's types
+
+// grasp.Context: the context and its trained model, replaced whole by train/load (atomic),
+// read by orient and the trial runner.
+struct PyContext {
+  explicit PyContext(ContextOptions o) : impl(std::move(o)) {}
+  Context impl;
+  std::shared_ptr<const Model> model;
+
+  std::shared_ptr<const Model> current() const { return std::atomic_load(&model); }
+  void replace(std::shared_ptr<const Model> m) { std::atomic_store(&model, std::move(m)); }
+  std::shared_ptr<const Model> trained() const {
+    auto m = current();
+    if (!m) fail(Status::kNotTrained, "the context has no model: call train() or load() first");
+    return m;
+  }
+};
 
 // A 4x4 pose as a rigid transform; grasp's InvalidArgumentError naming `what` otherwise
 // (validate_rigid_pose). Defined with the simulator's bindings.

@@ -57,8 +57,9 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 add_executable(sim_capi_tests
   sim/sim_capi_test.cpp
   sim/camera_like_test.cpp
+  sim/eval_capi_test.cpp
 )
-target_link_libraries(sim_capi_tests PRIVATE grasp GTest::gtest_main)
+target_link_libraries(sim_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main)
 grasp_target_warnings(sim_capi_tests)
 gtest_discover_tests(sim_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim;capi")
 
@@ -124,6 +125,14 @@ add_test(NAME grasp_cli_demo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:grasp_tool>
           ${CMAKE_CURRENT_BINARY_DIR}/cli-demo-scratch ${PROJECT_SOURCE_DIR}/data demo)
 set_tests_properties(grasp_cli_demo PROPERTIES LABELS "tools;heavy" TIMEOUT ${_grasp_heavy_timeout})
+# grasp demo and grasp.eval run one protocol: the demo's experiments written by hand in Python
+# over its model give its results.json's numbers (tests/tools/demo_vs_python_test.py).
+if(TARGET _grasp)
+  add_test(NAME grasp_demo_and_python_agree
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/demo_vs_python_test.py $<TARGET_FILE:grasp_tool>
+            ${PROJECT_BINARY_DIR}/python ${CMAKE_CURRENT_BINARY_DIR}/demo-vs-python-scratch)
+  set_tests_properties(grasp_demo_and_python_agree PROPERTIES LABELS "tools;python" TIMEOUT 600)
+endif()
 # MuJoCo absent: the tool built without the physics judge.
 if(TARGET grasp_tool_without_physics)
   add_test(NAME grasp_cli_without_physics

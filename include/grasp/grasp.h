@@ -111,8 +111,11 @@ extern "C" {
  *      grasp_sim_teacher_options and grasp_sim_dataset_options .demo_filter and
  *      .demo_filter_user_data appended).
  *  10: grasp_arm_joint_name (arm drivers of plugin API minor 2 name their joints).
- *  11: sim.h's folders of meshes (grasp_sim_mesh_folder_open, _close, _count, _name, _load). */
-#define GRASP_API_MINOR 11
+ *  11: sim.h's folders of meshes (grasp_sim_mesh_folder_open, _close, _count, _name, _load).
+ *  12: eval.h, the paper's experiments in the simulator (grasp_eval_runner_*, the experiments
+ *      and their results documents, grasp_eval_symmetry_order, _rotation_error_deg,
+ *      _within_step). */
+#define GRASP_API_MINOR 12
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

@@ -253,17 +253,6 @@ class PlacementResult(_Result):
         return "\n".join(out) + "\n"
 
 
-def _visible_grasp_point(xyz: np.ndarray, labels: np.ndarray, object_label: int = 2) -> Optional[np.ndarray]:
-    """The measured object point nearest the centroid of the object's measured points (the
-    centre of its visible surface), or None when none is visible."""
-    pts = xyz.reshape(-1, 3).astype(float)
-    ok = np.isfinite(pts).all(axis=1) & (labels.reshape(-1) == object_label)
-    if not ok.any():
-        return None
-    cand = pts[ok]
-    return cand[np.argmin(np.linalg.norm(cand - cand.mean(axis=0), axis=1))]
-
-
 def _is_sim_object(obj) -> bool:
     return not hasattr(obj, "placed")
 
@@ -276,14 +265,16 @@ def render_placement(obj, x: float, y: float, theta: float,
     Simulator objects (grasp.sim.Object) are rendered by grasp.sim in a copy of ``scene``
     (default grasp.sim.Scene(); the returned scene holds the placed object, for the grasp
     check); synthetic ones (grasp.synthetic.SceneObject) by the ray-caster through ``camera``
-    (scene None). The grasp point is the centre of the object's visible surface (None when
-    it is not visible)."""
+    (scene None). The grasp point: on a simulator frame the protocol's (grasp.sim.grasp_point,
+    where a user would click the object), on a ray-cast one grasp.synthetic.grasp_point; None
+    when the object is not visible."""
     if _is_sim_object(obj):
         from . import sim
         scene = scene.copy() if scene is not None else sim.Scene()
         scene.set_object(obj, x, y, theta)
         shot = sim.render(scene, noise if noise is not None else sim.NoiseParams(), seed)
-        return shot.xyz, shot.label, _visible_grasp_point(shot.xyz, shot.label, sim.LABEL_OBJECT), scene
+        clicked = sim.grasp_point(shot.xyz, shot.label)
+        return shot.xyz, shot.label, None if clicked is None else clicked[0], scene
     o = obj.placed(x=x, y=y, theta=theta)
     noise = noise if noise is not None else synthetic.Noise(0.0015, 0.002)
     xyz, labels = synthetic.render(o, camera, synthetic.Noise(noise.sigma, noise.outliers, seed), labels=True)
@@ -297,7 +288,7 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
                name: str = "random_placements", paper_accuracy: Optional[float] = None,
                scene=None, progress: bool = True) -> PlacementResult:
     """Place each object `trials` times at a random (x, y, θ) on the table, render it, and
-    orient at a grasp point on it (the centre of its visible surface). A trial is right when
+    orient at a grasp point on it (render_placement's). A trial is right when
     the predicted class is ``expected[object]`` (default: the object's own name — the
     trained-objects experiment, Table 3; give the similar trained class for novel objects, the
     association table of Table 4). Objects whose expected class is None or "" (completely
@@ -395,111 +386,76 @@ def _group_of(obj, trained) -> str:
     return "similar novel" if obj.similar_to else "completely novel"
 
 
-def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 10,
-                  x: float = 0.6, y: float = 0.0, seed: int = 0, scene=None, hand=None,
-                  standoff: Optional[float] = None, arm=None, progress: bool = True,
+def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 10, seed: int = 1,
+                  scene=None, hand=None, standoff: Optional[float] = None, arm=None, progress: bool = True,
                   judge: Optional[str] = None, physics_hand: str = "parallel_jaw",
-                  physics_collision: str = "hull", noise=None, fit_check: bool = False) -> GraspSuccessResult:
-    """The paper's end-to-end experiment in the simulator: each object (grasp.sim.Object) at
-    ``rotations`` rotations about z, rendered with stereo noise; orient at the centre of its
-    visible surface; execute the pose as an arm moving in until contact would
-    (grasp.sim.approach, stopping ``standoff`` metres before touching; None: grasp.sim's
-    EXECUTE_STANDOFF, as ``grasp demo`` does); success is the grasp check.
+                  physics_collision: str = "hull", noise=None, fit_check: bool = True,
+                  runner=None) -> GraspSuccessResult:
+    """The paper's end-to-end experiment in the simulator, by the library's protocol
+    (grasp.sim.TrialRunner, the code ``grasp demo`` runs): each object (grasp.sim.Object) at
+    (0.6, 0) m turned to ``rotations`` angles 2π(k + ½)/rotations, rendered with stereo noise;
+    orient at the grasp point a user would click (the measured object pixel nearest the centre
+    of the object's pixels); execute the pose as an arm moving in until contact would, stopping
+    ``standoff`` metres before touching (None: grasp.sim.EXECUTE_STANDOFF); success is the
+    grasp check with ``hand`` (default grasp.sim.Hand()).
     Objects are grouped as trained (of a class the context was trained on), similar novel
     (``similar_to`` set) and completely novel.
-    With ``arm``, a pose the arm cannot reach counts as a failure ("unreachable").
+    With ``arm``, IK: a pose the arm cannot reach counts as a failure ("unreachable").
     ``judge``: "physics" also tries each oriented, reachable pose in MuJoCo
     (grasp.sim.PhysicsJudge, as ``grasp demo --judge physics``) and gives both its verdicts,
     physics_closed_rates (the paper's criterion) and physics_rates (held), each with the check's
     agreement; "geometric" the check alone; None: physics when the build has it
     (grasp.sim.HAVE_PHYSICS). ``physics_hand``: MuJoCo's hand, "parallel_jaw" (``hand``'s
-    geometry, as the check) or "barrett" (the BH8-280's three fingers; ``grasp demo
-    --physics-hand barrett``); ``physics_collision``: "hull" or "decomposed" (``grasp demo
-    --physics-collision``). The frames are rendered by ``scene``'s camera (default
-    grasp.sim.Scene()'s) with ``noise`` (grasp.sim.NoiseParams; None: the default).
-    ``fit_check``: orient with layer 3's fit check for ``hand`` (a grasp.HandFit of its
-    geometry and friction), as ``grasp demo`` does unless --no-fit-check."""
+    geometry, as the check) or "barrett" (``grasp demo --physics-hand barrett``);
+    ``physics_collision``: "hull" or "decomposed" (``grasp demo --physics-collision``).
+    The frames are rendered by ``scene``'s camera (default grasp.sim.Scene()'s) with ``noise``
+    (grasp.sim.NoiseParams; None: the default), every noise seed drawn from ``seed`` as
+    ``grasp demo --seed`` draws them. ``fit_check``: orient with layer 3's fit check for
+    ``hand``, as ``grasp demo`` does unless --no-fit-check.
+
+    ``runner``: run on this grasp.sim.TrialRunner instead of a new one (its scene, seed, arm,
+    hand, noise, fit check and judge; the other arguments are then not used). Its generator
+    continues from the experiments run on it before: the runner the random placements and the
+    novel objects ran on gives ``grasp demo``'s numbers for the same model and seed."""
     from . import sim
-    if judge is None:
-        judge = "physics" if sim.HAVE_PHYSICS else "geometric"
-    if judge not in ("physics", "geometric"):
-        raise ValueError(f"judge must be 'physics' or 'geometric', not {judge!r}")
-    if judge == "physics" and not sim.HAVE_PHYSICS:
-        raise ValueError("judge='physics': grasp was built without the physics judge (MuJoCo not found)")
-    hand = hand if hand is not None else sim.Hand()
-    physics = (sim.PhysicsJudge(hand=hand, hand_model=physics_hand, collision=physics_collision)
-               if judge == "physics" else None)
-    standoff = sim.EXECUTE_STANDOFF if standoff is None else standoff
-    fit = None
-    if fit_check:  # the hand the grasps are checked with
-        fit = _grasp.HandFit()
-        for k in ("max_aperture", "finger_length", "finger_width", "palm_width", "friction"):
-            setattr(fit, k, getattr(hand, k))
-    base = scene if scene is not None else sim.Scene()
+    if runner is None:
+        if judge is None:
+            judge = "physics" if sim.HAVE_PHYSICS else "geometric"
+        if judge not in ("physics", "geometric"):
+            raise ValueError(f"judge must be 'physics' or 'geometric', not {judge!r}")
+        if judge == "physics" and not sim.HAVE_PHYSICS:
+            raise ValueError("judge='physics': grasp was built without the physics judge (MuJoCo not found)")
+        hand = hand if hand is not None else sim.Hand()
+        physics = (sim.PhysicsJudge(hand=hand, hand_model=physics_hand, collision=physics_collision)
+                   if judge == "physics" else None)
+        runner = sim.TrialRunner(context, scene=scene, seed=seed, arm=arm, hand=hand, noise=noise,
+                                 fit_check=fit_check, physics=physics,
+                                 standoff=sim.EXECUTE_STANDOFF if standoff is None else standoff)
     trained = set(context.class_names)
-    jobs = [(o, k) for o in objects for k in range(rotations)]
+    groups: Dict[str, list] = {}
+    for obj in objects:
+        groups.setdefault(_group_of(obj, trained), []).append(obj)
+    jobs = list(groups.items())
     if progress:
         from tqdm.auto import tqdm
         jobs = tqdm(jobs, desc="grasp success", leave=False)
-    records, failures = [], {}
-    errors = _grasp_errors()
-    for obj, k in jobs:
-        theta = 2 * np.pi * k / rotations
-        xyz, labels, p_g, sc = render_placement(obj, x, y, theta, None, noise, seed * 7919 + k, base)
-        rec = {"object": obj.name, "group": _group_of(obj, trained), "theta": theta, "class": None, "ok": False}
-        if physics is not None:
-            rec["physics_ok"], rec["physics_reason"] = False, "not executed"
-            rec["physics_closed"], rec["physics_closed_reason"] = False, "not executed"
-        try:
-            if p_g is None:
-                raise errors.NoObjectError("the object is not visible")
-            r = context.orient(_grasp.Frame(xyz), p_g, arm=arm, hand=fit)
-            rec["class"] = r.class_name
-            if fit is not None:
-                rec["fits"] = bool(r.fits)
-            if arm is not None and not r.reachable:
-                reason = "unreachable"
-            else:
-                if physics is not None:
-                    trial = physics.trial(sc, r.pose)
-                    rec["physics_ok"], rec["physics_reason"] = trial["held"], trial["reason"]
-                    rec["physics_closed"], rec["physics_closed_reason"] = trial["closed"], trial["closed_reason"]
-                executed = sim.approach(sc, r.pose, standoff=standoff, hand=hand)
-                if executed is None:
-                    reason = "approach misses the object"
-                else:
-                    check = sim.check_grasp(sc, executed, hand)
-                    rec["ok"] = bool(check.ok)
-                    reason = "" if check.ok else str(check.reason.name).lower()
-        except errors.NoObjectError:
-            reason = "no object found"
-        rec["reason"] = reason
-        if reason:
-            failures[reason] = failures.get(reason, 0) + 1
-        records.append(rec)
-    groups = []
-    for r in records:
-        if r["group"] not in groups:
-            groups.append(r["group"])
-    rates = {g: float(np.mean([r["ok"] for r in records if r["group"] == g])) for g in groups}
-    if physics is None:
+    records, failures, docs = [], {}, {}
+    for group, objs in jobs:
+        doc, trials = runner.grasp_trials(objs, rotations)
+        docs[group] = doc
+        for t in trials:
+            t["group"] = group
+        records.extend(trials)
+        for reason, n in doc["failures"].items():
+            failures[reason] = failures.get(reason, 0) + n
+    rates = {g: float(d["success"]) for g, d in docs.items()}
+    if not runner.judges_physics:
         return GraspSuccessResult(rates, records, failures)
-    def rates_of(key):
-        return {g: float(np.mean([r[key] for r in records if r["group"] == g])) for g in groups}
-
-    def agreement_of(key):
-        out = {}
-        for g in groups:
-            mine = [r for r in records if r["group"] == g]
-            out[g] = {"both_hold": sum(r["ok"] and r[key] for r in mine),
-                      "geometric_only": sum(r["ok"] and not r[key] for r in mine),
-                      "physics_only": sum(not r["ok"] and r[key] for r in mine),
-                      "neither": sum(not r["ok"] and not r[key] for r in mine)}
-        return out
-
-    return GraspSuccessResult(rates, records, failures, physics_rates=rates_of("physics_ok"),
-                              agreement=agreement_of("physics_ok"), physics_closed_rates=rates_of("physics_closed"),
-                              closed_agreement=agreement_of("physics_closed"))
+    return GraspSuccessResult(rates, records, failures,
+                              physics_rates={g: float(d["physics"]["success"]) for g, d in docs.items()},
+                              agreement={g: dict(d["physics"]["agreement"]) for g, d in docs.items()},
+                              physics_closed_rates={g: float(d["physics"]["closed"]["success"]) for g, d in docs.items()},
+                              closed_agreement={g: dict(d["physics"]["closed"]["agreement"]) for g, d in docs.items()})
 
 
 def _grasp_errors():

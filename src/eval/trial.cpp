@@ -77,23 +77,18 @@ double TrialRunner::measured_share() const {
   return object ? double(measured) / double(object) : 0.0;
 }
 
-// p_g as a user would click it: the object pixel nearest the centre of the object's pixels, its
-// point read as a viewer reads the depth under a cursor — the per-axis median of the measured
-// object points in the 5 × 5 pixels around it, so that a click on a stray stereo match (one
-// point thrown far along its ray) still lands on the surface. False when the object is not
-// visible.
-bool TrialRunner::grasp_point(double p[3], uint32_t* pixel) const {
-  const uint32_t width = scene_.camera.width, height = scene_.camera.height;
+bool grasp_point(const float* xyz, const uint8_t* label, uint32_t width, uint32_t height, double p[3],
+                 uint32_t* pixel) {
   const uint8_t object = sim::kLabelObject;
   double su = 0, sv = 0, n = 0;
   for (uint32_t i = 0; i < width * height; ++i)
-    if (label_[i] == object) su += i % width, sv += i / width, n += 1;
+    if (label[i] == object) su += i % width, sv += i / width, n += 1;
   if (n == 0) return false;
   su /= n;
   sv /= n;
   auto measured = [&](uint32_t i) {
-    const float* q = xyz_.data() + 3 * size_t(i);
-    return label_[i] == object && std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+    const float* q = xyz + 3 * size_t(i);
+    return label[i] == object && std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
   };
   double best = INFINITY;
   for (uint32_t i = 0; i < width * height; ++i) {
@@ -110,7 +105,7 @@ bool TrialRunner::grasp_point(double p[3], uint32_t* pixel) const {
       if (u < 0 || v < 0 || u >= int(width) || v >= int(height)) continue;
       const uint32_t i = uint32_t(v) * width + uint32_t(u);
       if (!measured(i)) continue;
-      for (int k = 0; k < 3; ++k) axis[k].push_back(xyz_[3 * size_t(i) + size_t(k)]);
+      for (int k = 0; k < 3; ++k) axis[k].push_back(xyz[3 * size_t(i) + size_t(k)]);
     }
   for (int k = 0; k < 3; ++k) {
     std::nth_element(axis[k].begin(), axis[k].begin() + long(axis[k].size() / 2), axis[k].end());
@@ -141,7 +136,7 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   }
   double p[3];
   uint32_t pixel = 0;
-  if (!grasp_point(p, &pixel)) {
+  if (!grasp_point(xyz_.data(), label_.data(), width, height, p, &pixel)) {
     t.failure = "object not visible";
     return t;
   }

@@ -48,6 +48,16 @@ double rotation_error_deg(const std::string& name, double estimate, double truth
 // true view or a neighbour): how many of `errors_deg` are.
 size_t count_within_step(const std::vector<double>& errors_deg, double step_deg);
 
+// p_g as a user would click it on an organized frame of width × height pixels (`xyz` 3 floats
+// per pixel, packed; `label` the renderer's truth, sim::kLabelObject on the object): the
+// measured object pixel nearest the centre of the object's pixels (*pixel = v·width + u), its
+// point read as a viewer reads the depth under a cursor — the per-axis median of the measured
+// object points in the 5 × 5 pixels around it, so that a click on a stray stereo match (one
+// point thrown far along its ray) still lands on the surface. False when no object pixel is
+// measured.
+bool grasp_point(const float* xyz, const uint8_t* label, uint32_t width, uint32_t height, double p[3],
+                 uint32_t* pixel);
+
 // Angle of end-to-end trial k of `rotations` (rad): evenly spaced, half a step off zero.
 double grasp_angle(int k, int rotations);
 
@@ -121,7 +131,6 @@ class TrialRunner {
   const std::vector<uint8_t>& rgb() const { return rgb_; }
 
  private:
-  bool grasp_point(double p[3], uint32_t* pixel) const;
   double measured_share() const;
   double next();
 

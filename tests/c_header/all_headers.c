@@ -3,10 +3,12 @@
 #include <grasp/plugin.h>
 #include <grasp/sim.h>
 #include <grasp/physics.h>
+#include <grasp/eval.h>
 #include <grasp/grasp.h>
 #include <grasp/plugin.h>
 #include <grasp/sim.h>
 #include <grasp/physics.h>
+#include <grasp/eval.h>
 
 /* Every *_INIT macro is a valid C initialiser. */
 int grasp_all_headers_init_macros(void);
@@ -28,9 +30,11 @@ int grasp_all_headers_init_macros(void) {
   grasp_sim_dataset_options dataset = GRASP_SIM_DATASET_OPTIONS_INIT;
   grasp_physics_options physics = GRASP_PHYSICS_OPTIONS_INIT;
   grasp_physics_result trial = GRASP_PHYSICS_RESULT_INIT;
+  grasp_eval_runner_options runner = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  grasp_eval_verdict verdict = GRASP_EVAL_VERDICT_INIT;
   return (int)(frame.struct_size + options.struct_size + demo.struct_size + camera.struct_size +
                arm.struct_size + plugin_frame.struct_size + info.struct_size +
                sim_camera.struct_size + scene.struct_size + noise.struct_size + image.struct_size +
                hand.struct_size + result.struct_size + teacher.struct_size + dataset.struct_size +
-               physics.struct_size + trial.struct_size);
+               physics.struct_size + trial.struct_size + runner.struct_size + verdict.struct_size);
 }

@@ -136,12 +136,13 @@ def test_end_to_end_grasp_success_on_a_simulated_training_set():
             ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="physics")
     with pytest.raises(ValueError, match="judge"):
         ge.grasp_success(ctx, objs, rotations=1, progress=False, judge="dice")
-    # With the fit check (grasp demo's default) every trial says whether the hand fit; the
-    # grasps it moves are checked by the same hand.
-    fitted = ge.grasp_success(ctx, objs, rotations=2, progress=False, judge="geometric", fit_check=True)
-    plain = ge.grasp_success(ctx, objs, rotations=2, progress=False, judge="geometric")
-    assert all("fits" in t for t in fitted.trials if t["class"] is not None)
-    assert sum(t.get("fits", False) for t in fitted.trials) >= 3 and "fits" not in plain.trials[0]
+    # With the fit check (grasp demo's default, and grasp.eval's) every oriented trial tried
+    # the hand's fit; the grasps it moves are checked by the same hand. Without it none did.
+    fitted = ge.grasp_success(ctx, objs, rotations=2, progress=False, judge="geometric")
+    plain = ge.grasp_success(ctx, objs, rotations=2, progress=False, judge="geometric", fit_check=False)
+    assert all(t["fit_tried"] > 0 for t in fitted.trials if t["class"] is not None)
+    assert sum(t["fits"] for t in fitted.trials) >= 3
+    assert all(t["fit_tried"] == 0 and not t["fits"] for t in plain.trials)
     pl = ge.placements(ctx, {o.name: o for o in objs}, trials=2, progress=False)
     assert pl.table.sum() + pl.failures == 4
 

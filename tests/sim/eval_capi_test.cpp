@@ -1,0 +1,253 @@
+// The experiments' C ABI (grasp/eval.h) against the public headers and libgrasp.so only: the
+// options' _INIT equals _init(), bad arguments are refused with outputs untouched, a run is a
+// function of its seed, the judge callback's verdicts and failures reach the document, the
+// observer sees every trial and can stop the run.
+#include <grasp/eval.h>
+#include <grasp/grasp.h>
+#include <grasp/sim.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string last_error() { return grasp_error_message(); }
+
+struct Deleters {
+  void operator()(grasp_sim_object* o) const { grasp_sim_object_destroy(o); }
+  void operator()(grasp_sim_scene* s) const { grasp_sim_scene_destroy(s); }
+  void operator()(grasp_dataset* d) const { grasp_dataset_destroy(d); }
+  void operator()(grasp_ctx* c) const { grasp_ctx_destroy(c); }
+  void operator()(grasp_eval_runner* r) const { grasp_eval_runner_destroy(r); }
+  void operator()(grasp_eval_document* d) const { grasp_eval_document_destroy(d); }
+};
+template <class T>
+using Ptr = std::unique_ptr<T, Deleters>;
+
+// Two built-ins, 12 views each, trained once for every test.
+struct World {
+  Ptr<grasp_sim_object> mug, can;
+  Ptr<grasp_sim_scene> scene;
+  Ptr<grasp_ctx> ctx, untrained;
+  World() {
+    grasp_sim_object* o = nullptr;
+    EXPECT_EQ(grasp_sim_object_create_builtin(&o, "mug"), GRASP_OK) << last_error();
+    mug.reset(o);
+    EXPECT_EQ(grasp_sim_object_create_builtin(&o, "coffee_can"), GRASP_OK) << last_error();
+    can.reset(o);
+    grasp_sim_scene* s = nullptr;
+    EXPECT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK) << last_error();
+    scene.reset(s);
+    grasp_dataset* d = nullptr;
+    EXPECT_EQ(grasp_dataset_create(&d), GRASP_OK);
+    Ptr<grasp_dataset> ds(d);
+    const grasp_sim_object* objects[] = {mug.get(), can.get()};
+    grasp_sim_dataset_options so = GRASP_SIM_DATASET_OPTIONS_INIT;
+    so.view_count = 12;
+    so.demo_stride = 1;
+    so.demo_scale = 0.05;
+    EXPECT_EQ(grasp_sim_generate_dataset(d, objects, nullptr, 2, &so, nullptr, nullptr), GRASP_OK) << last_error();
+    grasp_ctx* c = nullptr;
+    EXPECT_EQ(grasp_ctx_create(&c, GRASP_API_VERSION, nullptr), GRASP_OK) << last_error();
+    ctx.reset(c);
+    EXPECT_EQ(grasp_train(c, d, nullptr, nullptr, nullptr), GRASP_OK) << last_error();
+    EXPECT_EQ(grasp_ctx_create(&c, GRASP_API_VERSION, nullptr), GRASP_OK) << last_error();
+    untrained.reset(c);
+  }
+  std::vector<grasp_eval_object> objects() const {
+    return {{mug.get(), "mug", nullptr}, {can.get(), "coffee_can", ""}};
+  }
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+Ptr<grasp_eval_runner> runner(const grasp_eval_runner_options* o = nullptr) {
+  grasp_eval_runner* r = nullptr;
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), o), GRASP_OK) << last_error();
+  return Ptr<grasp_eval_runner>(r);
+}
+
+// The document an experiment returned (call the experiment first: `doc` is its output).
+nlohmann::json parsed(int status, grasp_eval_document* doc) {
+  EXPECT_EQ(status, GRASP_OK) << last_error();
+  Ptr<grasp_eval_document> owned(doc);
+  return doc ? nlohmann::json::parse(grasp_eval_document_json(doc)) : nlohmann::json();
+}
+
+nlohmann::json placements(grasp_eval_runner* r, uint32_t n) {
+  const auto objects = world().objects();
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_random_placements(r, objects.data(), uint32_t(objects.size()), n, 30.0, &doc);
+  return parsed(rc, doc);
+}
+
+TEST(EvalCapi, RunnerOptionsInitEqualsTheMacro) {
+  const grasp_eval_runner_options macro = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  grasp_eval_runner_options o;
+  std::memset(&o, 0x5a, sizeof o);
+  ASSERT_EQ(grasp_eval_runner_options_init(&o, sizeof o), GRASP_OK);
+  EXPECT_EQ(std::memcmp(&o, &macro, sizeof o), 0);
+  EXPECT_EQ(o.fit_check, 1u);
+  EXPECT_EQ(o.seed, 1u);
+  EXPECT_EQ(grasp_eval_runner_options_init(&o, sizeof o + 8), GRASP_E_VERSION);
+}
+
+TEST(EvalCapi, BadArgumentsAreRefusedAndLeaveTheOutputAlone) {
+  grasp_eval_runner* r = reinterpret_cast<grasp_eval_runner*>(0x1);
+  EXPECT_EQ(grasp_eval_runner_create(&r, nullptr, world().scene.get(), nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().untrained.get(), world().scene.get(), nullptr), GRASP_E_NOT_TRAINED);
+  EXPECT_NE(last_error().find("grasp_eval_runner_create"), std::string::npos) << last_error();
+  grasp_eval_runner_options o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  o.fit_check = 2;
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(r, reinterpret_cast<grasp_eval_runner*>(0x1));
+
+  auto run = runner();
+  const auto objects = world().objects();
+  grasp_eval_document* doc = reinterpret_cast<grasp_eval_document*>(0x2);
+  EXPECT_EQ(grasp_eval_random_placements(run.get(), nullptr, 2, 1, 30, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_random_placements(run.get(), objects.data(), 2, 0, 30, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_random_placements(run.get(), objects.data(), 2, 1, 0, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_novel_objects(nullptr, objects.data(), 2, 1, &doc), GRASP_E_INVALID_ARGUMENT);
+  const grasp_eval_object unnamed[] = {{world().mug.get(), "", nullptr}};
+  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), unnamed, 1, 1, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("objects[0].name"), std::string::npos) << last_error();
+  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), objects.data(), 2, 0, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_timing(nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x2));
+  EXPECT_EQ(grasp_eval_document_json(nullptr), nullptr);
+  grasp_eval_document_destroy(nullptr);
+  grasp_eval_runner_destroy(nullptr);
+}
+
+TEST(EvalCapi, ARunIsAFunctionOfItsSeed) {
+  auto a = runner(), b = runner();
+  const nlohmann::json pa = placements(a.get(), 4), pb = placements(b.get(), 4);
+  EXPECT_EQ(pa, pb);
+  EXPECT_EQ(pa["trials"], 8);
+  EXPECT_EQ(pa["confusion"].size(), 2u);
+  EXPECT_EQ(pa["paper"], 0.90);
+  grasp_eval_document* doc = nullptr;
+  ASSERT_EQ(grasp_eval_timing(a.get(), &doc), GRASP_OK);
+  const nlohmann::json ta = parsed(GRASP_OK, doc);
+  EXPECT_EQ(ta["orients"], 8);
+  EXPECT_EQ(ta["paper"]["outlier_removal"], 361.3);
+}
+
+struct Judged {
+  int calls = 0;
+  int status = GRASP_OK;
+};
+
+int judge(void* user, const grasp_sim_scene* scene, const double pose[16], grasp_eval_verdict* out) {
+  auto* j = static_cast<Judged*>(user);
+  ++j->calls;
+  EXPECT_NE(scene, nullptr);
+  EXPECT_TRUE(pose[15] == 1.0);
+  if (j->status != GRASP_OK) return j->status;
+  out->held = j->calls % 2 ? 0 : 3;  // every other trial held
+  out->closed = 0;
+  out->mass = 0.25;
+  std::strcpy(out->held_name, out->held == 0 ? "ok" : "slipped");
+  std::strcpy(out->closed_name, "closed");
+  return GRASP_OK;
+}
+
+struct Seen {
+  std::vector<grasp_eval_trial> trials;
+  size_t stop_after = 1000;
+};
+
+int observe(void* user, const grasp_eval_trial* t) {
+  auto* s = static_cast<Seen*>(user);
+  s->trials.push_back(*t);
+  return s->trials.size() >= s->stop_after ? 1 : 0;
+}
+
+TEST(EvalCapi, TheJudgeAndTheObserverSeeEveryTrial) {
+  Judged j;
+  grasp_eval_runner_options o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  o.judge = judge;
+  o.judge_user_data = &j;
+  auto r = runner(&o);
+  const auto objects = world().objects();
+  Seen seen;
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_grasp_trials(r.get(), objects.data(), 2, 3, observe, &seen, &doc);
+  const nlohmann::json g = parsed(rc, doc);
+  ASSERT_EQ(seen.trials.size(), 6u);
+  EXPECT_EQ(g["trials"], 6);
+  int executed = 0;
+  for (size_t k = 0; k < seen.trials.size(); ++k) {
+    const grasp_eval_trial& t = seen.trials[k];
+    EXPECT_EQ(t.object, k / 3);
+    EXPECT_EQ(t.index, k % 3);
+    EXPECT_NEAR(t.theta, (double(k % 3) + 0.5) * 2 * M_PI / 3, 1e-12);
+    EXPECT_DOUBLE_EQ(t.x, 0.6);
+    executed += t.held >= 0;
+  }
+  // Without an arm every oriented trial is executed and judged.
+  EXPECT_EQ(executed, j.calls);
+  ASSERT_TRUE(g.contains("physics"));
+  EXPECT_EQ(g["physics"]["successes"], (j.calls + 1) / 2);
+  EXPECT_EQ(g["physics"]["closed"]["successes"], j.calls);
+  ASSERT_GE(j.calls, 2);
+  EXPECT_EQ(g["physics"]["failures"]["slipped"], j.calls / 2);
+  size_t successes = 0;
+  for (const auto& t : seen.trials) successes += t.success;
+  EXPECT_EQ(g["successes"], successes);
+
+  // A judge that fails fails the experiment with its status; an observer can stop it.
+  j.status = GRASP_E_INTERNAL;
+  doc = reinterpret_cast<grasp_eval_document*>(0x3);
+  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), objects.data(), 2, 1, nullptr, nullptr, &doc), GRASP_E_INTERNAL);
+  EXPECT_NE(last_error().find("physics judge"), std::string::npos) << last_error();
+  EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x3));
+  j.status = GRASP_OK;
+  Seen stopper;
+  stopper.stop_after = 2;
+  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), objects.data(), 2, 3, observe, &stopper, &doc), GRASP_E_CANCELLED);
+  EXPECT_EQ(stopper.trials.size(), 2u);
+}
+
+TEST(EvalCapi, NoObjectsGiveTheDocumentOfNoTrials) {
+  auto r = runner();
+  grasp_eval_document* doc = nullptr;
+  int rc = grasp_eval_grasp_trials(r.get(), nullptr, 0, 2, nullptr, nullptr, &doc);
+  const nlohmann::json g = parsed(rc, doc);
+  EXPECT_EQ(g["trials"], 0);
+  EXPECT_EQ(g["success"], 0.0);
+  EXPECT_FALSE(g.contains("physics"));
+  rc = grasp_eval_novel_objects(r.get(), nullptr, 0, 3, &doc);
+  const nlohmann::json n = parsed(rc, doc);
+  EXPECT_TRUE(n["association"].empty());
+}
+
+TEST(EvalCapi, TheProtocolsSmallRules) {
+  uint32_t n = 0;
+  ASSERT_EQ(grasp_sim_builtin_count(&n), GRASP_OK);
+  for (uint32_t i = 0; i < n; ++i) {
+    grasp_sim_builtin_info bi = GRASP_SIM_BUILTIN_INFO_INIT;
+    ASSERT_EQ(grasp_sim_builtin_info_get(i, &bi), GRASP_OK);
+    EXPECT_EQ(grasp_eval_symmetry_order(bi.name), bi.symmetry) << bi.name;
+  }
+  EXPECT_EQ(grasp_eval_symmetry_order("002_master_chef_can"), 0u);
+  EXPECT_EQ(grasp_eval_symmetry_order("077_rubiks_cube"), 4u);
+  EXPECT_EQ(grasp_eval_symmetry_order("no such object"), 1u);
+  EXPECT_EQ(grasp_eval_symmetry_order(nullptr), 1u);
+  EXPECT_DOUBLE_EQ(grasp_eval_rotation_error_deg("077_rubiks_cube", 0.0, M_PI / 2), 0.0);
+  EXPECT_DOUBLE_EQ(grasp_eval_rotation_error_deg("002_master_chef_can", 0.0, 1.0), -1.0);
+  EXPECT_NEAR(grasp_eval_rotation_error_deg("no such object", 0.0, M_PI / 2), 90.0, 1e-9);
+  EXPECT_EQ(grasp_eval_within_step(14.9, 10.0), 1);
+  EXPECT_EQ(grasp_eval_within_step(15.0, 10.0), 0);
+}
+
+}  // namespace
