@@ -191,7 +191,11 @@ paper's.)doc")
         "onto itself, 1 none (and for names it does not know).");
   m.def("rotation_error_deg", &ev::rotation_error_deg, py::arg("name"), py::arg("estimate"), py::arg("truth"),
         "Rotation error (degrees) modulo the named object's symmetry; -1 when rotation is meaningless for it.");
+  // The protocol's placements (grasp/eval.h's GRASP_EVAL_*): metres, base frame.
   m.attr("IN_VIEW_SHARE") = ev::kInView;
+  m.attr("PLACEMENT_X") = py::make_tuple(ev::kPlaceX0, ev::kPlaceX0 + ev::kPlaceXSpan);
+  m.attr("PLACEMENT_Y") = py::make_tuple(ev::kPlaceY0, ev::kPlaceY0 + ev::kPlaceYSpan);
+  m.attr("GRASP_POSITION") = py::make_tuple(ev::kGraspX, ev::kGraspY);
   m.def(
       "grasp_point",
       [](const py::array_t<float, py::array::c_style | py::array::forcecast>& xyz,

@@ -35,6 +35,20 @@
 extern "C" {
 #endif
 
+/* The protocol's placements (m, base frame): random placements stand the object at
+ * x ∈ [X_MIN, X_MIN + X_SPAN], y ∈ [Y_MIN, Y_MIN + Y_SPAN], any θ, drawn again while fewer
+ * than IN_VIEW_SHARE of its pixels have a stereo measurement (inside both cameras' views
+ * 0.8–0.95 of them do with the default noise's dropouts; at the +y edge of the table 0.03–0.6),
+ * at most MAX_DRAWS draws; end-to-end grasps stand it at (GRASP_X, GRASP_Y). */
+#define GRASP_EVAL_PLACE_X_MIN 0.45
+#define GRASP_EVAL_PLACE_X_SPAN 0.3
+#define GRASP_EVAL_PLACE_Y_MIN (-0.2)
+#define GRASP_EVAL_PLACE_Y_SPAN 0.4
+#define GRASP_EVAL_IN_VIEW_SHARE 0.75
+#define GRASP_EVAL_MAX_DRAWS 50
+#define GRASP_EVAL_GRASP_X 0.6
+#define GRASP_EVAL_GRASP_Y 0.0
+
 /* A physics judge's verdicts on one planned pose (filled by a grasp_eval_judge_fn). */
 typedef struct grasp_eval_verdict {
   uint32_t struct_size;     /* sizeof(grasp_eval_verdict) */

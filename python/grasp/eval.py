@@ -284,7 +284,7 @@ def render_placement(obj, x: float, y: float, theta: float,
 def placements(context: _grasp.Context, objects: Mapping[str, object],
                trials: int = 30, expected: Optional[Mapping[str, str]] = None,
                camera: "synthetic.Camera" = synthetic.Camera(), noise=None,
-               x_range=(0.45, 0.75), y_range=(-0.2, 0.2), seed: int = 0,
+               x_range=None, y_range=None, seed: int = 0,
                name: str = "random_placements", paper_accuracy: Optional[float] = None,
                scene=None, progress: bool = True) -> PlacementResult:
     """Place each object `trials` times at a random (x, y, θ) on the table, render it, and
@@ -297,7 +297,15 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
     ``objects`` maps names to grasp.sim.Object (rendered by the simulator, in ``scene``'s
     table and camera, default grasp.sim.Scene()) or to grasp.synthetic.SceneObject (rendered
     by the ray-caster through ``camera``). ``noise``: the renderer's noise (None: its default).
+    ``x_range``, ``y_range`` (m): where objects are placed (None: the protocol's,
+    grasp.sim.PLACEMENT_X and PLACEMENT_Y, as ``grasp demo`` places them). The draws are
+    numpy's from ``seed``, not the demo's runner (grasp.sim.TrialRunner.random_placements is
+    the demo's experiment).
     """
+    if x_range is None or y_range is None:  # the protocol's (grasp.sim.PLACEMENT_X, _Y)
+        from . import sim
+        x_range = sim.PLACEMENT_X if x_range is None else x_range
+        y_range = sim.PLACEMENT_Y if y_range is None else y_range
     expected = dict(expected or {n: n for n in objects})
     names = list(context.class_names)
     rng = np.random.default_rng(seed)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/arm.h"
+#include "grasp/eval.h"
 #include "core/model.h"
 #include "sim/grasp_check.h"
 #include "sim/hand.h"
@@ -27,16 +28,15 @@
 
 namespace grasp::eval {
 
-// A placement counts as seen by the stereo camera when this share of the object's pixels has a
-// measurement (inside both cameras' views 0.8–0.95 of them do, with the default noise's
-// dropouts; at the +y edge of the table 0.03–0.6).
-inline constexpr double kInView = 0.75;
-// Random placements: x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m in front of the robot, any θ; a draw
-// the camera does not see is drawn again, at most kMaxDraws times.
-inline constexpr double kPlaceX0 = 0.45, kPlaceXSpan = 0.3, kPlaceY0 = -0.2, kPlaceYSpan = 0.4;
-inline constexpr int kMaxDraws = 50;
-// End-to-end grasps stand the object here (m), turned to evenly spaced angles.
-inline constexpr double kGraspX = 0.6, kGraspY = 0.0;
+// The protocol's placements, grasp/eval.h's GRASP_EVAL_* (there with their reasons): random
+// placements at x ∈ [kPlaceX0, kPlaceX0 + kPlaceXSpan], y ∈ [kPlaceY0, kPlaceY0 + kPlaceYSpan],
+// any θ, drawn again while under kInView of the object's pixels are measured (at most
+// kMaxDraws draws); end-to-end grasps at (kGraspX, kGraspY), turned to evenly spaced angles.
+inline constexpr double kInView = GRASP_EVAL_IN_VIEW_SHARE;
+inline constexpr double kPlaceX0 = GRASP_EVAL_PLACE_X_MIN, kPlaceXSpan = GRASP_EVAL_PLACE_X_SPAN;
+inline constexpr double kPlaceY0 = GRASP_EVAL_PLACE_Y_MIN, kPlaceYSpan = GRASP_EVAL_PLACE_Y_SPAN;
+inline constexpr int kMaxDraws = GRASP_EVAL_MAX_DRAWS;
+inline constexpr double kGraspX = GRASP_EVAL_GRASP_X, kGraspY = GRASP_EVAL_GRASP_Y;
 
 // Rotational symmetry of an object about the vertical, by name: 0 a solid of revolution
 // (rotation is meaningless), n ≥ 2 a turn by 360°/n maps it onto itself, 1 none. The built-ins

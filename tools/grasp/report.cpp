@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "core/intervals.h"
 #include "core/paper.h"
+#include "grasp/eval.h"
 
 namespace cli {
 
@@ -52,6 +53,14 @@ std::string pct(double x) {
   std::snprintf(b, sizeof b, "%.2f%%", 100 * x);
   return b;
 }
+
+// A number as the report writes it, a negative one with a minus sign (−), not a hyphen.
+std::string signed_number(double x) {
+  std::ostringstream o;
+  o << std::fabs(x);
+  return (x < 0 ? "\u2212" : "") + o.str();
+}
+
 std::string pct(const nlohmann::json& x) { return x.is_null() ? "n/a" : pct(x.get<double>()); }
 std::string ms(double x) {
   char b[32];
@@ -249,7 +258,7 @@ void add_failures_by_layer(const nlohmann::json& r, std::map<std::string, std::m
         expected = r["novel_objects"]["association"][object]["similar_to"];
       std::string layer;
       if (!expected.empty() && cls != expected) layer = "layer 1 (taken for " + cls + ")";
-      else if (!t["rotation_error_deg"].is_null() && t["rotation_error_deg"].get<double>() > 1.5 * step)
+      else if (!t["rotation_error_deg"].is_null() && !grasp_eval_within_step(t["rotation_error_deg"].get<double>(), step))
         layer = "layer 2 (rotation)";
       else layer = "layer 3 / execution (" + t["reason"].get<std::string>() + ")";
       ++out[object][layer];
@@ -500,7 +509,9 @@ void write_report(const nlohmann::json& r, const std::string& folder) {
   std::vector<std::string> classes = r["leave_one_out"]["classes"];
   md << "## 1. Leave-one-out classification (paper Table 2)\n\n" << matrix_md(r["leave_one_out"]["confusion"], classes, classes)
      << "\n## 2. Random placements (paper Table 3)\n\n"
-     << "Each object at random (x, y, θ) on the table, x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m, where the stereo camera "
+     << "Each object at random (x, y, θ) on the table, x ∈ [" << GRASP_EVAL_PLACE_X_MIN << ", "
+     << GRASP_EVAL_PLACE_X_MIN + GRASP_EVAL_PLACE_X_SPAN << "] m, y ∈ [" << signed_number(GRASP_EVAL_PLACE_Y_MIN) << ", "
+     << signed_number(GRASP_EVAL_PLACE_Y_MIN + GRASP_EVAL_PLACE_Y_SPAN) << "] m, where the stereo camera "
      << "sees it: " << r["random_placements"]["redrawn_outside_stereo_view"].get<int>() << " draws (of these and the "
      << "novel objects') had fewer than " << pct(r["random_placements"]["in_view_share"])
      << " of the object's pixels measured — partly outside the right camera's view — and were drawn again.\n\n";
