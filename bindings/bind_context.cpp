@@ -628,6 +628,22 @@ void bind_context(py::module_& m) {
   bind_preprocess_result(m);
   bind_cross_validation(m);
   bind_context_class(m);
+  m.def(
+      "capture_grasp_point",
+      [](const PyContext& c, const FrameArg& frame) {
+        const PyFrame f = frame.get();
+        const auto mdl = c.current();
+        const PreprocessOptions po = mdl ? mdl->options.preprocess : PreprocessOptions();
+        py::gil_scoped_release nogil;
+        return capture_grasp_point(f.view(), po, c.impl.options().seed);
+      },
+      py::arg("context"), py::arg("frame"), R"doc(
+The grasp point of a real capture whose label names none, as ``grasp eval --captures`` takes
+it (the C ABI's grasp_eval_capture_point): the mean of the object nearest the image centre —
+preprocessing (the context's model's options) finds the table; of the measured pixels 2 cm to
+0.5 m above it, the one nearest the image centre picks the object; preprocessing at that point
+isolates it. Frame coordinates. NoObjectError "no object stands on the table" when nothing
+does. Releases the GIL.)doc");
 }
 
 }  // namespace grasp::py_bind

@@ -186,6 +186,15 @@ GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner *runner, const grasp_eva
  * Errors: GRASP_E_INVALID_ARGUMENT. */
 GRASP_API int grasp_eval_timing(const grasp_eval_runner *runner, grasp_eval_document **out);
 
+/* The grasp point of a real capture whose label names none (grasp eval --captures, Python's
+ * grasp.eval.real_captures): the mean of the object nearest the image centre — preprocessing
+ * (the ctx's model's options, or the defaults untrained) finds the table; of the measured
+ * pixels 2 cm to 0.5 m above it, the one nearest the image centre picks the object;
+ * preprocessing at that point isolates it. Frame coordinates, in *out_point (3 doubles).
+ * Thread-safe on one ctx. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_NO_OBJECT ("no object
+ * stands on the table", or none found), preprocessing's. */
+GRASP_API int grasp_eval_capture_point(const grasp_ctx *ctx, const grasp_frame *frame, double out_point[3]);
+
 /* Rotational symmetry about the vertical of the object named `name`: 0 a solid of revolution,
  * n ≥ 2 a turn by 360°/n maps it onto itself, 1 none (also for names it does not know). The
  * built-ins report theirs; the YCB scans of data/meshes/ycb are known by name. Never fails;

@@ -573,25 +573,6 @@ def labelled_captures(folder) -> List[dict]:
     return out
 
 
-def _point_nearest_centre(context: _grasp.Context, frame) -> Optional[np.ndarray]:
-    """The object nearest the image centre, as ``grasp eval --captures`` picks it: of the pixels
-    2 cm to 0.5 m above the table preprocessing finds, the one nearest the centre."""
-    try:
-        pre = context.preprocess(frame)
-    except errors.NoObjectError:
-        return None
-    xyz = np.asarray(frame.xyz, float)
-    h = xyz @ np.asarray(pre.table_plane[:3], float) + pre.table_plane[3]
-    ok = np.isfinite(h) & (h >= 0.02) & (h <= 0.5)
-    if not ok.any():
-        return None
-    v, u = np.nonzero(ok)
-    d = (u - 0.5 * (frame.width - 1)) ** 2 + (v - 0.5 * (frame.height - 1)) ** 2
-    k = np.flatnonzero(d == d.min())
-    k = k[np.lexsort((u[k], v[k]))][0]  # the first in row-major order, as the CLI scans
-    return xyz[v[k], u[k]].copy()
-
-
 @dataclass
 class RealCapturesResult(_Result):
     """A model judged on labelled real captures (``grasp eval --captures``)."""
@@ -644,11 +625,7 @@ def real_captures(context: _grasp.Context, folder, progress: bool = False,
             # A capture that cannot be read is that capture's failure, not the evaluation's.
             with _grasp.Camera.open("camera_files", {"path": item["path"]}) as cam:
                 frame = cam.capture()
-            p = point if point is not None else _point_nearest_centre(context, frame)
-            if p is None:
-                raise errors.NoObjectError("no object stands on the table")
-            if point is None:
-                p = context.preprocess(frame, p).object_mean
+            p = point if point is not None else _grasp.capture_grasp_point(context, frame)
             r = context.orient(frame, p, min_class_probability=min_class_probability)
         except errors.UnknownObjectError as e:
             entry.update(predicted=None, unknown=str(e))

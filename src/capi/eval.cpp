@@ -8,6 +8,7 @@
 #include "capi/handles.h"
 #include "capi/sim_handles.h"
 #include "capi/structs.h"
+#include "core/evaluation.h"
 #include "eval/experiments.h"
 #include "grasp/eval.h"
 #include "plugins/host.h"
@@ -208,6 +209,19 @@ GRASP_API int grasp_eval_timing(const grasp_eval_runner* runner, grasp_eval_docu
   require_arg(runner, "runner");
   require_arg(out, "out");
   give(ev::timing(*runner->impl), out);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_eval_capture_point(const grasp_ctx* ctx, const grasp_frame* frame, double out_point[3]) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(out_point, "out_point");
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
+  const auto model = ctx->current();
+  const grasp::PreprocessOptions po = model ? model->options.preprocess : grasp::PreprocessOptions();
+  const Eigen::Vector3d p = grasp::capture_grasp_point(view, po, ctx->impl.options().seed);
+  for (int i = 0; i < 3; ++i) out_point[i] = p[i];
   return GRASP_OK;
   GRASP_CAPI_END
 }

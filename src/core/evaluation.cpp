@@ -126,4 +126,33 @@ CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, u
   return cv;
 }
 
+std::optional<Eigen::Vector3d> point_nearest_centre(const FrameRef& frame, const Eigen::Vector4d& n) {
+  const double cu = 0.5 * (frame.width() - 1), cv = 0.5 * (frame.height() - 1);
+  double best = -1;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (uint32_t v = 0; v < frame.height(); ++v)
+    for (uint32_t u = 0; u < frame.width(); ++u) {
+      const float* q = frame.point(u, v);
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
+      const double h = n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + n[3];
+      if (h < 0.02 || h > 0.5) continue;
+      const double d = (u - cu) * (u - cu) + (v - cv) * (v - cv);
+      if (best >= 0 && d >= best) continue;
+      best = d;
+      p = Eigen::Vector3d(q[0], q[1], q[2]);
+    }
+  if (best < 0) return std::nullopt;
+  return p;
+}
+
+Eigen::Vector3d capture_grasp_point(const FrameRef& frame, const PreprocessOptions& options, uint64_t seed) {
+  thread_local PreprocessWorkspace ws;
+  thread_local PreprocessResult r;
+  preprocess(frame, nullptr, options, seed, ws, r);
+  const std::optional<Eigen::Vector3d> centre = point_nearest_centre(frame, table_plane_in_input(r));
+  if (!centre) fail(Status::kNoObject, "no object stands on the table");
+  preprocess(frame, &*centre, options, seed, ws, r);
+  return object_mean_in_input(r);
+}
+
 }  // namespace grasp

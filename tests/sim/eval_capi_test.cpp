@@ -231,6 +231,41 @@ TEST(EvalCapi, NoObjectsGiveTheDocumentOfNoTrials) {
   EXPECT_TRUE(n["association"].empty());
 }
 
+// A frame of `scene` (noiseless), its buffers owned by the caller.
+struct Rendered {
+  std::vector<float> xyz = std::vector<float>(640 * 480 * 3);
+  grasp_frame frame = GRASP_FRAME_INIT;
+  explicit Rendered(const grasp_sim_scene* scene) {
+    grasp_sim_image image = GRASP_SIM_IMAGE_INIT;
+    image.width = 640;
+    image.height = 480;
+    image.xyz = xyz.data();
+    EXPECT_EQ(grasp_sim_render(scene, nullptr, 0, &image, &frame), GRASP_OK) << last_error();
+  }
+};
+
+TEST(EvalCapi, ACapturesGraspPointIsTheObjectNearestTheImageCentre) {
+  Ptr<grasp_sim_scene> scene;
+  grasp_sim_scene* s = nullptr;
+  ASSERT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK);
+  scene.reset(s);
+  double p[3] = {7, 7, 7};
+  {
+    const Rendered empty(s);  // the table alone
+    EXPECT_EQ(grasp_eval_capture_point(world().ctx.get(), &empty.frame, p), GRASP_E_NO_OBJECT);
+    EXPECT_EQ(p[0], 7.0);
+  }
+  ASSERT_EQ(grasp_sim_scene_set_object(s, world().can.get(), 0.6, 0.0, 0.0), GRASP_OK);
+  const Rendered can(s);
+  ASSERT_EQ(grasp_eval_capture_point(world().ctx.get(), &can.frame, p), GRASP_OK) << last_error();
+  // The mean of the can's visible points: near its axis, below its top.
+  EXPECT_NEAR(p[0], 0.6, 0.06);
+  EXPECT_NEAR(p[1], 0.0, 0.03);
+  EXPECT_GT(p[2], 0.01);
+  EXPECT_EQ(grasp_eval_capture_point(nullptr, &can.frame, p), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_capture_point(world().ctx.get(), &can.frame, nullptr), GRASP_E_INVALID_ARGUMENT);
+}
+
 TEST(EvalCapi, TheProtocolsSmallRules) {
   uint32_t n = 0;
   ASSERT_EQ(grasp_sim_builtin_count(&n), GRASP_OK);

@@ -7,6 +7,7 @@
 
 #include "camera_rig.h"
 #include "cli.h"
+#include "grasp/eval.h"
 
 namespace cli {
 
@@ -128,33 +129,6 @@ std::vector<LabelledCapture> labelled_captures(const std::string& dir) {
   return out;
 }
 
-// The object nearest the image centre: preprocessing finds the table; of the pixels standing
-// 2 cm to 0.5 m above it, the one nearest the centre is the grasp point that picks the object.
-// False when there is none.
-bool point_nearest_centre(grasp_ctx* ctx, const grasp_frame& f, double p[3]) {
-  grasp_preprocess_result pre = {};
-  pre.struct_size = sizeof pre;
-  if (grasp_preprocess(ctx, &f, nullptr, nullptr, &pre, nullptr) != GRASP_OK) return false;
-  const double* n = pre.table_plane;
-  const double cu = 0.5 * (f.width - 1), cv = 0.5 * (f.height - 1);
-  const size_t stride = f.xyz_stride ? f.xyz_stride : size_t(f.width) * 12;
-  double best = -1;
-  for (uint32_t v = 0; v < f.height; ++v) {
-    const float* row = reinterpret_cast<const float*>(reinterpret_cast<const char*>(f.xyz) + stride * v);
-    for (uint32_t u = 0; u < f.width; ++u) {
-      const float* q = row + 3 * u;
-      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
-      const double h = n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + n[3];
-      if (h < 0.02 || h > 0.5) continue;
-      const double d = (u - cu) * (u - cu) + (v - cv) * (v - cv);
-      if (best >= 0 && d >= best) continue;
-      best = d;
-      for (int k = 0; k < 3; ++k) p[k] = q[k];
-    }
-  }
-  return best >= 0;
-}
-
 int eval_captures(const Args& a) {
   const std::string dir = a.get("--captures");
   if (!a.has("--model")) throw UsageError("--captures needs --model MODEL (the model to judge)");
@@ -195,16 +169,12 @@ int eval_captures(const Args& a) {
     bool unknown = false;
     grasp_orient_result r = {};
     r.struct_size = sizeof r;
-    grasp_preprocess_result pre = {};
-    pre.struct_size = sizeof pre;
     if (!error.empty()) {
       // reported below
-    } else if (!c.has_point && !point_nearest_centre(ctx.get(), f, p)) {
-      error = "no object stands on the table";
-    } else if (grasp_preprocess(ctx.get(), &f, p, nullptr, &pre, nullptr) != GRASP_OK) {
+    } else if (!c.has_point && grasp_eval_capture_point(ctx.get(), &f, p) != GRASP_OK) {
       error = grasp_error_message();
     } else {
-      const int rc = grasp_orient(ctx.get(), &f, c.has_point ? p : pre.object_mean, &oo, &r);
+      const int rc = grasp_orient(ctx.get(), &f, p, &oo, &r);
       if (rc == GRASP_E_UNKNOWN_OBJECT) unknown = true;
       else if (rc != GRASP_OK) error = grasp_error_message();
     }
