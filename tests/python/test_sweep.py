@@ -299,7 +299,7 @@ def test_training_options_of_a_run_are_those_it_trains_with():
 
 
 def test_a_sweep_on_dask_scheduler_and_dask_worker_processes_as_the_readme_starts_them(sequential, tmp_path):
-    """The README's several-machines recipe on this one, on loopback: dask-scheduler and
+    """docs/sweeps.md's several-machines recipe on this one, on loopback: dask-scheduler and
     dask-worker (2 processes of 1 thread) started with DASK_CONFIG pointing at the printed
     settings, `python -m grasp.sweep --scheduler`: the sequential numbers, computed by those
     workers, with the malloc settings in their environment. Both processes are stopped."""
