@@ -20,10 +20,11 @@ namespace grasp::py_bind {
 
 namespace {
 
+// Python's OrientResult: the core's record (read by the properties below), the class name
+// copied out of the model, and whether an arm was given.
 struct PyOrientResult {
   OrientResult r;
   std::string class_name;
-  uint32_t kept_points = 0;
   bool has_arm = false;
 };
 
@@ -233,25 +234,25 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
         return matrix_copy<3, 1>(o.r.demonstrated_position);
       }, "The chosen demonstration's hand position brought back (3,): the pose's position unless "
          "paper_position was set or the fit check shifted the hand (fit_shift).")
-      .def_property_readonly("view_alpha", [](const PyOrientResult& o) { return o.r.approach.view_alpha; },
+      .def_property_readonly("view_alpha", [](const PyOrientResult& o) { return o.r.view_alpha; },
                              "Layer 3: α_d of the demonstrated view used, [0, 2π).")
-      .def_property_readonly("alpha_t", [](const PyOrientResult& o) { return o.r.approach.alpha_t; },
+      .def_property_readonly("alpha_t", [](const PyOrientResult& o) { return o.r.alpha_t; },
                              "α_d − α_g wrapped into (−π, π].")
-      .def_property_readonly("demonstration", [](const PyOrientResult& o) { return o.r.approach.demonstration; },
+      .def_property_readonly("demonstration", [](const PyOrientResult& o) { return o.r.demonstration; },
                              "Dataset index of the demonstration used.")
-      .def_property_readonly("demonstration_distance", [](const PyOrientResult& o) { return o.r.approach.distance; },
+      .def_property_readonly("demonstration_distance", [](const PyOrientResult& o) { return o.r.demonstration_distance; },
                              "Distance between p_p and the demonstrated position, metres.")
-      .def_property_readonly("fit_tried", [](const PyOrientResult& o) { return o.r.approach.fit_tried; },
+      .def_property_readonly("fit_tried", [](const PyOrientResult& o) { return o.r.fit_tried; },
                              "With a hand: demonstrations the fit check examined, nearest first; 0 without.")
-      .def_property_readonly("fits", [](const PyOrientResult& o) { return o.r.approach.fits; },
+      .def_property_readonly("fits", [](const PyOrientResult& o) { return o.r.fits; },
                              "With a hand: whether it fits around the observed object at the returned "
                              "demonstration (False: none tried did, the nearest is returned).")
-      .def_property_readonly("fit_width", [](const PyOrientResult& o) { return o.r.approach.fit_width; },
+      .def_property_readonly("fit_width", [](const PyOrientResult& o) { return o.r.fit_width; },
                              "With a hand: the observed extent along the closing axis between the plates, metres.")
-      .def_property_readonly("fit_shift", [](const PyOrientResult& o) { return o.r.approach.fit_shift; },
+      .def_property_readonly("fit_shift", [](const PyOrientResult& o) { return o.r.fit_shift; },
                              "With a hand: metres along the closing axis (rotation[:, 1]) by which the pose's "
                              "position was moved from demonstrated_position to fit the hand; 0 unshifted.")
-      .def_property_readonly("fit_yaw", [](const PyOrientResult& o) { return o.r.approach.fit_yaw; },
+      .def_property_readonly("fit_yaw", [](const PyOrientResult& o) { return o.r.fit_yaw; },
                              "With a hand: radians about the vertical through the object's mean by which the "
                              "returned demonstration was turned to fit (rotation, pose and demonstrated_position "
                              "include it); 0 when it fits as demonstrated, or none fits.")
@@ -263,7 +264,8 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                              "R_g (3, 3): columns are the tool axes x, y (closing), z (approach).")
       .def_property_readonly("pose", [](const PyOrientResult& o) { return matrix_copy<4, 4>(o.r.pose); },
                              "T = [R_g | p] (4, 4): p the demonstrated position, or p_g with paper_position.")
-      .def_readonly("kept_points", &PyOrientResult::kept_points, "Object points after preprocessing.")
+      .def_property_readonly("kept_points", [](const PyOrientResult& o) { return o.r.kept_points; },
+                             "Object points after preprocessing.")
       .def_property_readonly("truncated", [](const PyOrientResult& o) { return o.r.truncated; },
                              "True when the object's pixel box touches the image border: the object may be "
                              "cut, and class and rotation then describe the part in view (re-capture with "
@@ -291,7 +293,7 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
       .def("__repr__", [](const PyOrientResult& o) {
         return "OrientResult(class '" + o.class_name + "', confidence " + std::to_string(o.r.confidence) +
                ", alpha_g " + std::to_string(o.r.alpha_g) + ", demonstration " +
-               std::to_string(o.r.approach.demonstration) + ")";
+               std::to_string(o.r.demonstration) + ")";
       });
 }
 
@@ -380,7 +382,6 @@ auto context_orient(const PyContext& c, const FrameArg& frame, const Eigen::Vect
     py::gil_scoped_release nogil;
     thread_local OrientWorkspace ws;
     orient(*mdl, f.view(), gp, oo, ws, out.r);
-    out.kept_points = uint32_t(ws.object.points.size());
   }
   out.class_name = mdl->class_names[out.r.class_id];
   out.has_arm = arm != nullptr;

@@ -81,6 +81,59 @@ void to_row_major(const Eigen::Matrix<double, R, C>& m, double* out) {
   dst = m;
 }
 
+// The C result of an orient (its class name borrowed from `model`, which the caller keeps
+// alive as long as the result is read).
+grasp_orient_result to_c(const grasp::OrientResult& r, const grasp::Model& model) {
+  grasp_orient_result o;
+  std::memset(&o, 0, sizeof o);
+  o.class_id = r.class_id;
+  o.class_name = model.class_names[r.class_id].c_str();
+  o.confidence = r.confidence;
+  o.class_probability = r.class_probability;
+  o.most_probable_class = r.most_probable_class;
+  o.votes = r.votes;
+  o.candidate_count = r.rotation.candidate_count;
+  for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {
+    o.candidate_view[c] = r.rotation.candidates[c].view;
+    o.candidate_normal_angle[c] = r.rotation.candidates[c].normal_angle;
+    o.candidate_score[c] = r.rotation.candidates[c].score;
+  }
+  o.rotation_view = r.rotation.view;
+  o.demonstration = r.demonstration;
+  o.alpha_g = r.alpha_g;
+  o.view_alpha = r.view_alpha;
+  o.alpha_t = r.alpha_t;
+  o.demonstration_distance = r.demonstration_distance;
+  for (int i = 0; i < 3; ++i) {
+    o.projected_point[i] = r.projected_point[i];
+    o.object_mean[i] = r.object_mean[i];
+  }
+  to_row_major<3, 3>(Eigen::Matrix3d(r.pose.topLeftCorner<3, 3>()), o.rotation);
+  to_row_major<4, 4>(r.pose, o.pose);
+  o.kept_points = r.kept_points;
+  o.ns_preprocess = r.ns_preprocess;
+  o.ns_classify = r.ns_classify;
+  o.ns_rotation = r.ns_rotation;
+  o.ns_approach = r.ns_approach;
+  o.ns_total = r.ns_total;
+  o.ik_status = static_cast<int32_t>(r.ik_status);
+  o.dof = r.dof;
+  for (uint32_t j = 0; j < r.dof && j < GRASP_MAX_DOF; ++j) o.q[j] = r.q[j];
+  o.ns_ik = r.ns_ik;
+  for (int i = 0; i < 3; ++i) {
+    o.grasp_point[i] = r.grasp_point[i];
+    o.demonstrated_position[i] = r.demonstrated_position[i];
+  }
+  o.fit_tried = r.fit_tried;
+  o.fits = r.fits ? 1u : 0u;
+  o.fit_width = r.fit_width;
+  o.fit_shift = r.fit_shift;
+  o.fit_yaw = r.fit_yaw;
+  o.truncated = r.truncated ? 1u : 0u;
+  o.border_fraction = r.border_fraction;
+  return o;
+}
+
 }  // namespace
 
 extern "C" {
@@ -323,53 +376,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
                                                         oo_c.paper_position != 0, hand, oo_c.min_class_probability);
   grasp::orient(model, view, gp, oo, ws, r);
 
-  grasp_orient_result o;
-  std::memset(&o, 0, sizeof o);
-  o.class_id = r.class_id;
-  o.class_name = model.class_names[r.class_id].c_str();
-  o.confidence = r.confidence;
-  o.class_probability = r.class_probability;
-  o.most_probable_class = r.most_probable_class;
-  o.votes = r.votes;
-  o.candidate_count = r.rotation.candidate_count;
-  for (uint32_t c = 0; c < r.rotation.candidate_count; ++c) {
-    o.candidate_view[c] = r.rotation.candidates[c].view;
-    o.candidate_normal_angle[c] = r.rotation.candidates[c].normal_angle;
-    o.candidate_score[c] = r.rotation.candidates[c].score;
-  }
-  o.rotation_view = r.rotation.view;
-  o.demonstration = r.approach.demonstration;
-  o.alpha_g = r.alpha_g;
-  o.view_alpha = r.approach.view_alpha;
-  o.alpha_t = r.approach.alpha_t;
-  o.demonstration_distance = r.approach.distance;
-  for (int i = 0; i < 3; ++i) {
-    o.projected_point[i] = r.projected_point[i];
-    o.object_mean[i] = r.object_mean[i];
-  }
-  to_row_major<3, 3>(Eigen::Matrix3d(r.pose.topLeftCorner<3, 3>()), o.rotation);
-  to_row_major<4, 4>(r.pose, o.pose);
-  o.kept_points = uint32_t(ws.object.points.size());
-  o.ns_preprocess = r.ns_preprocess;
-  o.ns_classify = r.ns_classify;
-  o.ns_rotation = r.ns_rotation;
-  o.ns_approach = r.ns_approach;
-  o.ns_total = r.ns_total;
-  o.ik_status = static_cast<int32_t>(r.ik_status);
-  o.dof = r.dof;
-  for (uint32_t j = 0; j < r.dof && j < GRASP_MAX_DOF; ++j) o.q[j] = r.q[j];
-  o.ns_ik = r.ns_ik;
-  for (int i = 0; i < 3; ++i) {
-    o.grasp_point[i] = gp[i];
-    o.demonstrated_position[i] = r.demonstrated_position[i];
-  }
-  o.fit_tried = r.approach.fit_tried;
-  o.fits = r.approach.fits ? 1u : 0u;
-  o.fit_width = r.approach.fit_width;
-  o.fit_shift = r.approach.fit_shift;
-  o.fit_yaw = r.approach.fit_yaw;
-  o.truncated = r.truncated ? 1u : 0u;
-  o.border_fraction = r.border_fraction;
+  const grasp_orient_result o = to_c(r, model);
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END

@@ -128,23 +128,42 @@ struct OrientOptions {
   double min_class_probability = 0;
 };
 
+// What orient answers, the one record of it: every field in the caller's (input) coordinates
+// — layer 3 works in the working frame (PreprocessResult::working_from_input) and its answer
+// is brought back once, in orient(). The C ABI's grasp_orient_result and Python's OrientResult
+// are each filled from this by one function.
 struct OrientResult {
+  // Layer 1.
   uint32_t class_id = 0;
   uint32_t votes = 0;
   double confidence = 0;
   double class_probability = -1;  // SvmPrediction::probability
   uint32_t most_probable_class = 0;
-  RotationEstimate rotation;  // candidate views as dataset view indices, α in this camera's bearing
+  // Layer 2: candidate views as dataset view indices, α in this camera's bearing.
+  RotationEstimate rotation;
   double alpha_g = 0;
-  ApproachResult approach;    // layer 3, in the working frame
-  // The answer in the caller's (input) coordinates: T = [R_g | p] (R_g is its rotation), p_p,
-  // where the demonstrated hand was, and p_m.
+  // Layer 3: the demonstration taken (dataset index), its view's α_d, α_t (radians, (−π, π]),
+  // |demonstrated relative position − (p_p − p_m)| (metres).
+  uint32_t demonstration = 0;
+  double view_alpha = 0, alpha_t = 0, demonstration_distance = 0;
+  // The fit check (HandFit; zeros when off): candidates examined, whether the returned one
+  // fits, the observed width between its plates (m), the shift along its closing axis (m) and
+  // the turn about the vertical (rad) it was fitted with (ApproachResult).
+  uint32_t fit_tried = 0;
+  bool fits = false;
+  double fit_width = 0, fit_shift = 0, fit_yaw = 0;
+  // The answer: T = [R_g | p] (R_g is its rotation; p the hand's position, or p_g with the
+  // paper's position), p_g as given, p_p, where the demonstrated hand was, and p_m.
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  Eigen::Vector3d grasp_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d projected_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d demonstrated_position = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_mean = Eigen::Vector3d::Zero();
-  bool truncated = false;      // the object touches the image border (PreprocessResult)
-  double border_fraction = 0;  // share of its pixel box's outline on the border
+  // The object: points kept by preprocessing; it touches the image border (PreprocessResult),
+  // and the share of its pixel box's outline on the border.
+  uint32_t kept_points = 0;
+  bool truncated = false;
+  double border_fraction = 0;
   // Joint angles (arm set): ik_status is kOk and q[0..dof) holds them, or kUnreachable.
   Status ik_status = Status::kOk;
   uint32_t dof = 0;

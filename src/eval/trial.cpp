@@ -173,10 +173,10 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   for (int i = 0; i < 16; ++i) t.pose[i] = r_.pose(i / 4, i % 4);
   t.cls = model_->class_names[r_.class_id];
   t.alpha_g = r_.alpha_g;
-  t.fit_tried = r_.approach.fit_tried;
-  t.fits = r_.approach.fits ? 1 : 0;
-  t.fit_width = r_.approach.fit_width;
-  t.fit_yaw = r_.approach.fit_yaw;
+  t.fit_tried = r_.fit_tried;
+  t.fits = r_.fits ? 1 : 0;
+  t.fit_width = r_.fit_width;
+  t.fit_yaw = r_.fit_yaw;
   if (!execute) return t;
   t.ik = r_.ik_status;
   const Eigen::Isometry3d planned(r_.pose);

@@ -119,7 +119,7 @@ TEST(ModelFile, SaveLoadGivesIdenticalResults) {
     orient(*loaded, f.view(), gp, OrientOptions{}, ws, b);
     EXPECT_EQ(a.class_id, b.class_id);
     EXPECT_EQ(a.alpha_g, b.alpha_g);
-    EXPECT_EQ(a.approach.demonstration, b.approach.demonstration);
+    EXPECT_EQ(a.demonstration, b.demonstration);
     EXPECT_EQ(a.pose, b.pose);
   }
   std::remove(path.c_str());
