@@ -70,6 +70,15 @@ py::dict trial_dict(const ev::Trial& t, const std::string& object, bool judged) 
   return d;
 }
 
+// grasp.eval's name of a group of objects.
+ev::Group group_of(const std::string& group) {
+  if (group == "trained") return ev::Group::kTrained;
+  if (group == "similar novel") return ev::Group::kSimilarNovel;
+  if (group == "completely novel") return ev::Group::kCompletelyNovel;
+  fail(Status::kInvalidArgument,
+       "group must be \"trained\", \"similar novel\" or \"completely novel\", not \"" + group + "\"");
+}
+
 }  // namespace
 
 #ifndef GRASP_PY_WITH_PHYSICS
@@ -157,22 +166,24 @@ placements; ``similar_to`` the training class each resembles ("" none; default e
 own similar_to). The document of results.json's novel_objects.)doc")
       .def(
           "grasp_trials",
-          [](PyTrialRunner& r, const std::vector<ObjectPtr>& objects, int rotations) {
+          [](PyTrialRunner& r, const std::vector<ObjectPtr>& objects, int rotations, const std::string& group) {
             if (rotations < 1 || rotations > 3600) fail(Status::kInvalidArgument, "rotations must be 1..3600");
+            const ev::Group g = group_of(group);
             const auto objs = named(objects, std::nullopt);
             std::vector<std::pair<size_t, ev::Trial>> seen;
             nlohmann::json doc;
             {
               py::gil_scoped_release nogil;
-              doc = ev::grasp_trials(*r.impl, objs, rotations,
+              doc = ev::grasp_trials(*r.impl, g, objs, rotations,
                                      [&](size_t o, int, const ev::Trial& t) { seen.emplace_back(o, t); });
             }
             py::list trials;
             for (const auto& [o, t] : seen) trials.append(trial_dict(t, objs[o].name, r.impl->judges_physics()));
             return py::make_tuple(to_python(doc), trials);
           },
-          py::arg("objects"), py::arg("rotations") = 10, R"doc(
-Experiment 5 (§IV) for one group of objects: each at (0.6, 0) m turned to ``rotations`` angles
+          py::arg("objects"), py::arg("rotations") = 10, py::arg("group") = "trained", R"doc(
+Experiment 5 (§IV) for one ``group`` of objects ("trained", "similar novel" or "completely
+novel": the paper's figure and target the document carries): each at (0.6, 0) m turned to ``rotations`` angles
 2π(k + ½)/rotations, oriented, executed, checked and judged. Returns (document, trials): the
 document of results.json's grasp_success group (success, failures, failed_trials, per object;
 "physics" with a judge), and one dict per trial (object, x, y, theta, render_seed, oriented,

@@ -121,6 +121,18 @@ GRASP_API const char *grasp_eval_document_json(const grasp_eval_document *docume
 /* Release a document. NULL is a no-op. */
 GRASP_API void grasp_eval_document_destroy(grasp_eval_document *document);
 
+/* Experiments 1 and 4 (Table 2, Fig. 9): leave-one-out over `dataset`'s views, trained with
+ * the default grasp_train_options and ctx's seed (as grasp_cross_validate with folds 0): each
+ * held-out view's class, and the rotation the other views of its class give it, its error taken
+ * modulo its class's symmetry (grasp_eval_symmetry_order by class name). The document:
+ * {"leave_one_out": {accuracy, confusion (true × predicted), classes, paper, target},
+ *  "rotation": {step_deg, asymmetric_within_one_step, partially_symmetric_within_one_step
+ *  (below 1.5 × view_step_deg; null when none), counts, errors_deg per class, paper, target}}.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL ctx, dataset or out; view_step_deg outside (0, 360]),
+ * training's (an unusable dataset). */
+GRASP_API int grasp_eval_leave_one_out(const grasp_ctx *ctx, const grasp_dataset *dataset, double view_step_deg,
+                                       grasp_eval_document **out);
+
 /* Experiment 2 (Table 3): each of `objects` (training objects, named by their classes)
  * `placements` times at a random placement — x ∈ [0.45, 0.75] m, y ∈ [−0.2, 0.2] m, any θ,
  * drawn again (at most 50 draws) while fewer than 75 % of the object's pixels have a stereo
@@ -169,15 +181,22 @@ typedef struct grasp_eval_trial {
 /* Called after each end-to-end trial; return nonzero to stop (GRASP_E_CANCELLED). */
 typedef int (*grasp_eval_trial_fn)(void *user_data, const grasp_eval_trial *trial);
 
-/* Experiment 5 (§IV) for one group of objects: each at (0.6, 0) m turned to `rotations` angles
+/* The paper's groups of objects in experiment 5 (the figure and target each document carries). */
+#define GRASP_EVAL_TRAINED 0u          /* objects of the trained classes (paper 81.66 %) */
+#define GRASP_EVAL_SIMILAR_NOVEL 1u    /* novel objects like a trained one (76.66 %) */
+#define GRASP_EVAL_COMPLETELY_NOVEL 2u /* completely novel objects (83.33 %) */
+
+/* Experiment 5 (§IV) for one `group` of objects: each at (0.6, 0) m turned to `rotations` angles
  * (2π (k + ½) / rotations), oriented with IK on the runner's arm, executed and checked, and
  * judged by the runner's judge. Keys: trials, successes, success, failures (reason → count),
  * failed_trials (each with object, theta_deg, class, alpha_g_deg, rotation_error_deg, reason,
  * message, grasp_point, fit, pixel), per_object, trials_per_object, per_object_successes; with
  * a judge "physics": the same for held, closed (the paper's verdict) and the check's agreement
- * with each, disagreements_per_object, mass_kg_per_object. `observer` (may be NULL) sees each
- * trial. Errors: as grasp_eval_random_placements; GRASP_E_CANCELLED; a judge's status. */
-GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner *runner, const grasp_eval_object *objects, uint32_t count,
+ * with each, disagreements_per_object, mass_kg_per_object; paper and target, the group's.
+ * `observer` (may be NULL) sees each trial. Errors: as grasp_eval_random_placements (and a
+ * group that is none of GRASP_EVAL_*); GRASP_E_CANCELLED; a judge's status. */
+GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner *runner, uint32_t group, const grasp_eval_object *objects,
+                                      uint32_t count,
                                       uint32_t rotations, grasp_eval_trial_fn observer, void *user_data,
                                       grasp_eval_document **out);
 

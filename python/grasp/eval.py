@@ -449,7 +449,7 @@ def grasp_success(context: _grasp.Context, objects: Sequence, rotations: int = 1
         jobs = tqdm(jobs, desc="grasp success", leave=False)
     records, failures, docs = [], {}, {}
     for group, objs in jobs:
-        doc, trials = runner.grasp_trials(objs, rotations)
+        doc, trials = runner.grasp_trials(objs, rotations, group=group)
         docs[group] = doc
         for t in trials:
             t["group"] = group

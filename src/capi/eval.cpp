@@ -143,6 +143,18 @@ GRASP_API const char* grasp_eval_document_json(const grasp_eval_document* docume
 
 GRASP_API void grasp_eval_document_destroy(grasp_eval_document* document) { delete document; }
 
+GRASP_API int grasp_eval_leave_one_out(const grasp_ctx* ctx, const grasp_dataset* dataset, double view_step_deg,
+                                       grasp_eval_document** out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(dataset, "dataset");
+  require_arg(out, "out");
+  grasp::require(view_step_deg > 0 && view_step_deg <= 360, "view_step_deg must be in (0, 360]");
+  give(ev::leave_one_out(dataset->impl, grasp::TrainOptions(), ctx->impl.options().seed, view_step_deg), out);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 GRASP_API int grasp_eval_random_placements(grasp_eval_runner* runner, const grasp_eval_object* objects, uint32_t count,
                                            uint32_t placements, double view_step_deg, grasp_eval_document** out) {
   GRASP_CAPI_BEGIN
@@ -168,7 +180,8 @@ GRASP_API int grasp_eval_novel_objects(grasp_eval_runner* runner, const grasp_ev
   GRASP_CAPI_END
 }
 
-GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner* runner, const grasp_eval_object* objects, uint32_t count,
+GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner* runner, uint32_t group, const grasp_eval_object* objects,
+                                      uint32_t count,
                                       uint32_t rotations, grasp_eval_trial_fn observer, void* user_data,
                                       grasp_eval_document** out) {
   GRASP_CAPI_BEGIN
@@ -176,6 +189,8 @@ GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner* runner, const grasp_eva
   require_arg(out, "out");
   const auto named = objects_of(objects, count);
   grasp::require(rotations >= 1 && rotations <= 3600, "rotations must be 1..3600");
+  grasp::require(group <= GRASP_EVAL_COMPLETELY_NOVEL,
+                 "group must be GRASP_EVAL_TRAINED, _SIMILAR_NOVEL or _COMPLETELY_NOVEL");
   ev::TrialObserver watch;
   if (observer)
     watch = [&](size_t object, int k, const ev::Trial& t) {
@@ -199,7 +214,7 @@ GRASP_API int grasp_eval_grasp_trials(grasp_eval_runner* runner, const grasp_eva
       c.failure = t.failure.c_str();
       if (observer(user_data, &c) != 0) grasp::fail(grasp::Status::kCancelled, "the trial observer stopped the run");
     };
-  give(ev::grasp_trials(r, named, int(rotations), watch), out);
+  give(ev::grasp_trials(r, ev::Group(group), named, int(rotations), watch), out);
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/evaluation.h"
 #include "core/paper.h"
 
 namespace grasp::eval {
@@ -45,6 +46,40 @@ json agreement(const uint64_t a[2][2]) {
 }
 
 }  // namespace
+
+json leave_one_out(const Dataset& dataset, const TrainOptions& options, uint64_t seed, double view_step_deg) {
+  const CrossValidation cv = cross_validate(dataset, options, seed, 0, {});
+  const size_t classes = dataset.class_count();
+  std::vector<std::string> names;
+  for (size_t c = 0; c < classes; ++c) names.push_back(dataset.class_name(c));
+  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes, 0));
+  std::vector<double> rot_asym, rot_partial;
+  std::map<std::string, std::vector<double>> per_class;
+  for (size_t i = 0; i < cv.true_class.size(); ++i) {
+    const uint32_t c = cv.true_class[i];
+    ++confusion[c][cv.predicted_class[i]];
+    const double e = rotation_error_deg(names[c], cv.estimated_alpha[i], cv.true_alpha[i]);
+    if (e < 0) continue;
+    per_class[names[c]].push_back(e);
+    (symmetry_order(names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
+  }
+  json rot_per_class = json::object();
+  for (auto& [name, v] : per_class) rot_per_class[name] = v;
+  const double step = view_step_deg;
+  json loo = {{"accuracy", cv.accuracy()}, {"confusion", confusion}, {"classes", names},
+              {"paper", paper::kLeaveOneOutAccuracy}, {"target", paper::target::kLeaveOneOutAccuracy}};
+  json rotation = {{"step_deg", step},
+                   {"asymmetric_within_one_step", within_step(rot_asym, step)},
+                   {"partially_symmetric_within_one_step", within_step(rot_partial, step)},
+                   {"counts", {{"asymmetric", {count_within_step(rot_asym, step), rot_asym.size()}},
+                               {"partially_symmetric", {count_within_step(rot_partial, step), rot_partial.size()}}}},
+                   {"errors_deg", rot_per_class},
+                   {"paper", {{"asymmetric", paper::kRotationAsymmetric},
+                              {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
+                   {"target", {{"asymmetric", paper::target::kRotationAsymmetric},
+                               {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
+  return {{"leave_one_out", loo}, {"rotation", rotation}};
+}
 
 json random_placements(TrialRunner& runner, const std::vector<NamedObject>& objects, int placements,
                        double view_step_deg) {
@@ -99,7 +134,7 @@ json novel_objects(TrialRunner& runner, const std::vector<NamedObject>& objects,
           {"paper_association_accuracy", paper::kNovelAssociation}};
 }
 
-json grasp_trials(TrialRunner& runner, const std::vector<NamedObject>& objects, int rotations,
+json grasp_trials(TrialRunner& runner, Group group, const std::vector<NamedObject>& objects, int rotations,
                   const TrialObserver& observer) {
   size_t ok = 0, total = 0;
   std::map<std::string, int> failures;
@@ -185,6 +220,11 @@ json grasp_trials(TrialRunner& runner, const std::vector<NamedObject>& objects, 
                                   {"agreement", agreement(agree_closed)}}},
                       {"disagreements_per_object", disagree},
                       {"mass_kg_per_object", phys_mass}};
+  const double paper[] = {paper::kGraspTrained, paper::kGraspSimilarNovel, paper::kGraspCompletelyNovel};
+  const double target[] = {paper::target::kGraspTrained, paper::target::kGraspSimilarNovel,
+                           paper::target::kGraspCompletelyNovel};
+  out["paper"] = paper[int(group)];
+  out["target"] = target[int(group)];
   return out;
 }
 

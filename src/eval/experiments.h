@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset.h"
 #include "eval/trial.h"
 #include "sim/object.h"
 
@@ -22,6 +23,15 @@ struct NamedObject {
   std::shared_ptr<const sim::ObjectModel> model;
   std::string name, similar_to;
 };
+
+// Experiments 1 and 4 (Table 2, Fig. 9): leave-one-out over `dataset`'s views, trained with
+// `options` and `seed` (core/evaluation.h's cross_validate): each held-out view's class, and the
+// rotation the others give it, scored modulo its class's symmetry (symmetry_order by class
+// name) within one `view_step_deg` step. Returns {"leave_one_out": {accuracy, confusion,
+// classes, paper, target}, "rotation": {step_deg, the shares within one step, counts,
+// errors_deg per class, paper, target}}.
+nlohmann::json leave_one_out(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
+                             double view_step_deg);
 
 // Experiment 2: each training object `placements` times at a random placement (placed()),
 // classified and turned. A trial is right when the class is the object's name; the confusion
@@ -37,12 +47,15 @@ nlohmann::json novel_objects(TrialRunner& runner, const std::vector<NamedObject>
 // Called after each end-to-end trial: the object's index in the list, the trial's index k.
 using TrialObserver = std::function<void(size_t object, int k, const Trial& trial)>;
 
+// The paper's three groups of objects in experiment 5.
+enum class Group { kTrained = 0, kSimilarNovel = 1, kCompletelyNovel = 2 };
+
 // Experiment 5 for one group of objects: each at (kGraspX, kGraspY) turned to `rotations`
 // angles (grasp_angle), oriented with IK, executed and checked — and judged in physics when
 // the runner has a judge: success rates, failures by reason, every failed trial, per object;
 // with a judge both its verdicts (held, and closed: the paper's), and the agreement of the
-// check with each.
-nlohmann::json grasp_trials(TrialRunner& runner, const std::vector<NamedObject>& objects, int rotations,
+// check with each; the paper's figure and the target for `group`.
+nlohmann::json grasp_trials(TrialRunner& runner, Group group, const std::vector<NamedObject>& objects, int rotations,
                             const TrialObserver& observer = {});
 
 // Experiment 6: the median stage times (ms) of every orient the runner ran, beside the paper's

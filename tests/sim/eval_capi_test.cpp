@@ -33,6 +33,7 @@ struct World {
   Ptr<grasp_sim_object> mug, can;
   Ptr<grasp_sim_scene> scene;
   Ptr<grasp_ctx> ctx, untrained;
+  Ptr<grasp_dataset> dataset;
   World() {
     grasp_sim_object* o = nullptr;
     EXPECT_EQ(grasp_sim_object_create_builtin(&o, "mug"), GRASP_OK) << last_error();
@@ -44,7 +45,7 @@ struct World {
     scene.reset(s);
     grasp_dataset* d = nullptr;
     EXPECT_EQ(grasp_dataset_create(&d), GRASP_OK);
-    Ptr<grasp_dataset> ds(d);
+    dataset.reset(d);
     const grasp_sim_object* objects[] = {mug.get(), can.get()};
     grasp_sim_dataset_options so = GRASP_SIM_DATASET_OPTIONS_INIT;
     so.view_count = 12;
@@ -118,9 +119,11 @@ TEST(EvalCapi, BadArgumentsAreRefusedAndLeaveTheOutputAlone) {
   EXPECT_EQ(grasp_eval_random_placements(run.get(), objects.data(), 2, 1, 0, &doc), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_eval_novel_objects(nullptr, objects.data(), 2, 1, &doc), GRASP_E_INVALID_ARGUMENT);
   const grasp_eval_object unnamed[] = {{world().mug.get(), "", nullptr}};
-  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), unnamed, 1, 1, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), GRASP_EVAL_TRAINED, unnamed, 1, 1, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(last_error().find("objects[0].name"), std::string::npos) << last_error();
-  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), objects.data(), 2, 0, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), GRASP_EVAL_TRAINED, objects.data(), 2, 0, nullptr, nullptr, &doc),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_grasp_trials(run.get(), 3, objects.data(), 2, 1, nullptr, nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_eval_timing(nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x2));
   EXPECT_EQ(grasp_eval_document_json(nullptr), nullptr);
@@ -181,10 +184,11 @@ TEST(EvalCapi, TheJudgeAndTheObserverSeeEveryTrial) {
   const auto objects = world().objects();
   Seen seen;
   grasp_eval_document* doc = nullptr;
-  const int rc = grasp_eval_grasp_trials(r.get(), objects.data(), 2, 3, observe, &seen, &doc);
+  const int rc = grasp_eval_grasp_trials(r.get(), GRASP_EVAL_TRAINED, objects.data(), 2, 3, observe, &seen, &doc);
   const nlohmann::json g = parsed(rc, doc);
   ASSERT_EQ(seen.trials.size(), 6u);
   EXPECT_EQ(g["trials"], 6);
+  EXPECT_EQ(g["paper"], 0.8166);
   int executed = 0;
   for (size_t k = 0; k < seen.trials.size(); ++k) {
     const grasp_eval_trial& t = seen.trials[k];
@@ -208,20 +212,44 @@ TEST(EvalCapi, TheJudgeAndTheObserverSeeEveryTrial) {
   // A judge that fails fails the experiment with its status; an observer can stop it.
   j.status = GRASP_E_INTERNAL;
   doc = reinterpret_cast<grasp_eval_document*>(0x3);
-  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), objects.data(), 2, 1, nullptr, nullptr, &doc), GRASP_E_INTERNAL);
+  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), GRASP_EVAL_TRAINED, objects.data(), 2, 1, nullptr, nullptr, &doc), GRASP_E_INTERNAL);
   EXPECT_NE(last_error().find("physics judge"), std::string::npos) << last_error();
   EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x3));
   j.status = GRASP_OK;
   Seen stopper;
   stopper.stop_after = 2;
-  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), objects.data(), 2, 3, observe, &stopper, &doc), GRASP_E_CANCELLED);
+  EXPECT_EQ(grasp_eval_grasp_trials(r.get(), GRASP_EVAL_TRAINED, objects.data(), 2, 3, observe, &stopper, &doc), GRASP_E_CANCELLED);
   EXPECT_EQ(stopper.trials.size(), 2u);
+}
+
+TEST(EvalCapi, LeaveOneOutScoresEveryViewAndTheRotationsModuloSymmetry) {
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_leave_one_out(world().ctx.get(), world().dataset.get(), 30.0, &doc);
+  const nlohmann::json d = parsed(rc, doc);
+  const nlohmann::json& loo = d["leave_one_out"];
+  EXPECT_EQ(loo["classes"], nlohmann::json({"mug", "coffee_can"}));
+  uint32_t views = 0;
+  for (const auto& row : loo["confusion"])
+    for (const auto& n : row) views += n.get<uint32_t>();
+  EXPECT_EQ(views, 24u);
+  EXPECT_GE(loo["accuracy"].get<double>(), 0.0);
+  EXPECT_EQ(loo["paper"], 0.9769);
+  // The can is round: its rotation is not scored; the mug's 12 views are, as asymmetric.
+  const nlohmann::json& rot = d["rotation"];
+  EXPECT_FALSE(rot["errors_deg"].contains("coffee_can"));
+  EXPECT_EQ(rot["errors_deg"]["mug"].size(), 12u);
+  EXPECT_EQ(rot["counts"]["asymmetric"][1], 12);
+  EXPECT_TRUE(rot["partially_symmetric_within_one_step"].is_null());
+  doc = reinterpret_cast<grasp_eval_document*>(0x4);
+  EXPECT_EQ(grasp_eval_leave_one_out(world().ctx.get(), nullptr, 30.0, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_leave_one_out(world().ctx.get(), world().dataset.get(), 0.0, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x4));
 }
 
 TEST(EvalCapi, NoObjectsGiveTheDocumentOfNoTrials) {
   auto r = runner();
   grasp_eval_document* doc = nullptr;
-  int rc = grasp_eval_grasp_trials(r.get(), nullptr, 0, 2, nullptr, nullptr, &doc);
+  int rc = grasp_eval_grasp_trials(r.get(), GRASP_EVAL_TRAINED, nullptr, 0, 2, nullptr, nullptr, &doc);
   const nlohmann::json g = parsed(rc, doc);
   EXPECT_EQ(g["trials"], 0);
   EXPECT_EQ(g["success"], 0.0);

@@ -180,7 +180,6 @@ struct Trained {
   Ctx ctx;
   uint32_t views = 0;          // in the dataset
   uint32_t view_count = 0;     // views per object (one every 360°/view_count)
-  std::vector<std::string> class_names;
 };
 
 // Seconds since `start`.
@@ -218,7 +217,7 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, nl
 #endif
   grasp_dataset* raw = nullptr;
   check(grasp_dataset_create(&raw), "dataset");
-  Trained t{Dataset(raw), Ctx(), 0, so.view_count, {}};
+  Trained t{Dataset(raw), Ctx(), 0, so.view_count};
   uint32_t n_demos = 0;
   check(grasp_sim_generate_dataset(t.ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &t.views, &n_demos),
         "simulating the training set");
@@ -264,61 +263,6 @@ void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
   results["training"] = {{"seconds", train_s}, {"svm_degree", info.svm_degree}, {"svm_c", info.svm_c},
                          {"svm_coef0", info.svm_coef0}, {"cv_accuracy", info.cv_accuracy},
                          {"support_vectors", info.support_vectors}};
-  t.class_names = class_names(t.ctx.get());
-}
-
-// How many rotation errors (degrees) are right within one view step, by the library's rule;
-// their share, null when no object of the kind was in the run.
-size_t count_within_step(const std::vector<double>& errors_deg, double step_deg) {
-  size_t k = 0;
-  for (double e : errors_deg) k += size_t(grasp_eval_within_step(e, step_deg));
-  return k;
-}
-nlohmann::json within_step(const std::vector<double>& errors_deg, double step_deg) {
-  if (errors_deg.empty()) return nlohmann::json();
-  return nlohmann::json(double(count_within_step(errors_deg, step_deg)) / double(errors_deg.size()));
-}
-
-// Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
-// each view is given by the others. Writes results["leave_one_out"] and results["rotation"].
-void leave_one_out(const Trained& t, nlohmann::json& results) {
-  const uint32_t classes = uint32_t(t.class_names.size());
-  std::vector<uint32_t> predicted(t.views);
-  std::vector<double> estimated(t.views);
-  grasp_cv_result cv = {};
-  cv.struct_size = sizeof cv;
-  check(grasp_cross_validate(t.ctx.get(), t.ds.get(), nullptr, 0, predicted.data(), nullptr, estimated.data(), &cv,
-                             nullptr, nullptr),
-        "leave-one-out");
-  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes, 0));
-  std::vector<double> rot_asym, rot_partial;
-  std::map<std::string, std::vector<double>> per_class;
-  for (uint32_t i = 0; i < t.views; ++i) {
-    uint32_t c = 0;
-    double alpha = 0;
-    check(grasp_dataset_get_view(t.ds.get(), i, &c, &alpha, nullptr), "view");
-    ++confusion[c][predicted[i]];
-    const double e = grasp_eval_rotation_error_deg(t.class_names[c].c_str(), estimated[i], alpha);
-    if (e < 0) continue;
-    per_class[t.class_names[c]].push_back(e);
-    (grasp_eval_symmetry_order(t.class_names[c].c_str()) == 1 ? rot_asym : rot_partial).push_back(e);
-  }
-  nlohmann::json rot_per_class = nlohmann::json::object();
-  for (auto& [name, v] : per_class) rot_per_class[name] = v;
-  const double step_deg = 360.0 / t.view_count;
-  results["leave_one_out"] = {{"accuracy", cv.accuracy}, {"confusion", confusion}, {"classes", t.class_names},
-                              {"paper", paper::kLeaveOneOutAccuracy}, {"target", paper::target::kLeaveOneOutAccuracy}};
-  results["rotation"] = {{"step_deg", step_deg},
-                         {"asymmetric_within_one_step", within_step(rot_asym, step_deg)},
-                         {"partially_symmetric_within_one_step", within_step(rot_partial, step_deg)},
-                         {"counts", {{"asymmetric", {count_within_step(rot_asym, step_deg), rot_asym.size()}},
-                                     {"partially_symmetric",
-                                      {count_within_step(rot_partial, step_deg), rot_partial.size()}}}},
-                         {"errors_deg", rot_per_class},
-                         {"paper", {{"asymmetric", paper::kRotationAsymmetric},
-                                    {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
-                         {"target", {{"asymmetric", paper::target::kRotationAsymmetric},
-                                     {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
 }
 
 // The experiments that run trials, through the library's trial runner (grasp/eval.h): one
@@ -498,6 +442,17 @@ nlohmann::json document(int status, grasp_eval_document* doc, const std::string&
   return nlohmann::json::parse(grasp_eval_document_json(doc));
 }
 
+// Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
+// each view is given by the others (the library's grasp_eval_leave_one_out). Writes
+// results["leave_one_out"] and results["rotation"].
+void leave_one_out(const Trained& t, nlohmann::json& results) {
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_leave_one_out(t.ctx.get(), t.ds.get(), 360.0 / t.view_count, &doc);
+  const nlohmann::json d = document(rc, doc, "leave-one-out");
+  results["leave_one_out"] = d["leave_one_out"];
+  results["rotation"] = d["rotation"];
+}
+
 std::vector<const grasp_sim_object*> pointers(const std::vector<SimObject>& objects) {
   std::vector<const grasp_sim_object*> out;
   for (const auto& o : objects) out.push_back(o.get());
@@ -563,7 +518,7 @@ struct TrialKeeper {
 
 // End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
 // angles (the library's grasp_eval_grasp_trials), with the demo's frames and recordings.
-nlohmann::json grasp_trials(Trials& trials, const std::vector<const grasp_sim_object*>& objects,
+nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<const grasp_sim_object*>& objects,
                             const std::vector<std::string>& names, int rotations, const std::string& record_dir) {
   const auto eval = eval_objects(objects, names);
   TrialKeeper keeper;
@@ -572,7 +527,7 @@ nlohmann::json grasp_trials(Trials& trials, const std::vector<const grasp_sim_ob
   keeper.names = &names;
   if (trials.judges_physics()) keeper.record_dir = record_dir;
   grasp_eval_document* doc = nullptr;
-  const int rc = grasp_eval_grasp_trials(trials.runner(), eval.data(), uint32_t(eval.size()), uint32_t(rotations),
+  const int rc = grasp_eval_grasp_trials(trials.runner(), group, eval.data(), uint32_t(eval.size()), uint32_t(rotations),
                                          &TrialKeeper::observe, &keeper, &doc);
   if (!keeper.error.empty()) {
     grasp_eval_document_destroy(doc);
@@ -600,15 +555,10 @@ void grasp_success(const DemoOptions& opt, const ObjectSets& sets, Trials& trial
     rec = opt.out + "/trials";
     if (::mkdir(rec.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + rec);
   }
-  e2e["trained"] = grasp_trials(trials, pointers(sets.train), sets.train_names, opt.grasp_trials, rec);
-  e2e["trained"]["paper"] = paper::kGraspTrained;
-  e2e["trained"]["target"] = paper::target::kGraspTrained;
-  e2e["similar_novel"] = grasp_trials(trials, similar, similar_names, opt.grasp_trials, rec);
-  e2e["similar_novel"]["paper"] = paper::kGraspSimilarNovel;
-  e2e["similar_novel"]["target"] = paper::target::kGraspSimilarNovel;
-  e2e["completely_novel"] = grasp_trials(trials, completely, completely_names, opt.grasp_trials, rec);
-  e2e["completely_novel"]["paper"] = paper::kGraspCompletelyNovel;
-  e2e["completely_novel"]["target"] = paper::target::kGraspCompletelyNovel;
+  e2e["trained"] = grasp_trials(trials, GRASP_EVAL_TRAINED, pointers(sets.train), sets.train_names, opt.grasp_trials, rec);
+  e2e["similar_novel"] = grasp_trials(trials, GRASP_EVAL_SIMILAR_NOVEL, similar, similar_names, opt.grasp_trials, rec);
+  e2e["completely_novel"] =
+      grasp_trials(trials, GRASP_EVAL_COMPLETELY_NOVEL, completely, completely_names, opt.grasp_trials, rec);
   results["grasp_success"] = e2e;
 }
 
