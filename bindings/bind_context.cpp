@@ -28,11 +28,10 @@ struct PyOrientResult {
   bool has_arm = false;
 };
 
+// Python's PreprocessResult: the core's record (its counts and flags; its points and pixels
+// moved into the arrays), and its arrays in the frame's coordinates.
 struct PyPreprocessResult {
-  uint32_t measured = 0, removed_table = 0, removed_isolation = 0, removed_outliers = 0,
-           neighbourhoods_tried = 0;
-  bool truncated = false;
-  double border_fraction = 0;
+  PreprocessResult r;
   py::array bbox, table_plane, object_mean, working_from_frame, pixels, points, mask;
 };
 
@@ -303,14 +302,14 @@ void bind_preprocess_result(py::module_& m) {
 Step 1 alone: what table removal, isolation and the outlier rule kept. Coordinates are the
 frame's own (metres).
 )doc")
-      .def_readonly("measured", &PyPreprocessResult::measured, "Finite points in the frame.")
-      .def_readonly("removed_table", &PyPreprocessResult::removed_table, "Points within ε_T of the table, or below it.")
-      .def_readonly("removed_isolation", &PyPreprocessResult::removed_isolation, "Points above the table in other clusters.")
-      .def_readonly("removed_outliers", &PyPreprocessResult::removed_outliers, "Points removed by the IQR rule.")
-      .def_readonly("neighbourhoods_tried", &PyPreprocessResult::neighbourhoods_tried)
-      .def_readonly("truncated", &PyPreprocessResult::truncated,
+      .def_property_readonly("measured", [](const PyPreprocessResult& o) { return o.r.measured; }, "Finite points in the frame.")
+      .def_property_readonly("removed_table", [](const PyPreprocessResult& o) { return o.r.removed_table; }, "Points within ε_T of the table, or below it.")
+      .def_property_readonly("removed_isolation", [](const PyPreprocessResult& o) { return o.r.removed_isolation; }, "Points above the table in other clusters.")
+      .def_property_readonly("removed_outliers", [](const PyPreprocessResult& o) { return o.r.removed_outliers; }, "Points removed by the IQR rule.")
+      .def_property_readonly("neighbourhoods_tried", [](const PyPreprocessResult& o) { return o.r.neighbourhoods_tried; })
+      .def_property_readonly("truncated", [](const PyPreprocessResult& o) { return o.r.truncated; },
                     "True when the object's pixel box touches the image border (it may be cut).")
-      .def_readonly("border_fraction", &PyPreprocessResult::border_fraction,
+      .def_property_readonly("border_fraction", [](const PyPreprocessResult& o) { return o.r.border_fraction; },
                     "Share of the object box's outline on the image border, [0, 1].")
       .def_property_readonly("kept", [](const PyPreprocessResult& r) { return r.pixels.shape(0); }, "Object points.")
       .def_readonly("bbox", &PyPreprocessResult::bbox, "Object pixel box (u_min, v_min, u_max, v_max), inclusive.")
@@ -324,7 +323,7 @@ frame's own (metres).
       .def_readonly("points", &PyPreprocessResult::points, "Object points (kept, 3), float32, same order.")
       .def_readonly("mask", &PyPreprocessResult::mask, "Object mask (height, width), bool.")
       .def("__repr__", [](const PyPreprocessResult& r) {
-        return "PreprocessResult(measured " + std::to_string(r.measured) + ", kept " +
+        return "PreprocessResult(measured " + std::to_string(r.r.measured) + ", kept " +
                std::to_string(r.pixels.shape(0)) + ")";
       });
 }
@@ -409,13 +408,6 @@ auto context_preprocess(const PyContext& c, const FrameArg& frame, const std::op
       for (auto& p : r.points) p = in_from_w * p;
   }
   PyPreprocessResult o;
-  o.measured = r.measured;
-  o.removed_table = r.removed_table;
-  o.removed_isolation = r.removed_isolation;
-  o.removed_outliers = r.removed_outliers;
-  o.neighbourhoods_tried = r.neighbourhoods_tried;
-  o.truncated = r.truncated;
-  o.border_fraction = r.border_fraction;
   o.bbox = owned_array(std::vector<uint32_t>(r.bbox, r.bbox + 4), {4});
   const Eigen::Vector4d plane = table_plane_in_input(r);
   o.table_plane = owned_array(std::vector<double>{plane[0], plane[1], plane[2], plane[3]}, {4});
@@ -432,6 +424,8 @@ auto context_preprocess(const PyContext& c, const FrameArg& frame, const std::op
   for (py::ssize_t i = 0; i < kept; ++i)
     for (int k = 0; k < 3; ++k) pts[size_t(i) * 3 + size_t(k)] = r.points[size_t(i)][k];
   o.points = owned_array(std::move(pts), {kept, 3});
+  r.points.clear();
+  o.r = std::move(r);
   return o;
 }
 
