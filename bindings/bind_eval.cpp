@@ -51,7 +51,11 @@ py::dict trial_dict(const ev::Trial& t, const std::string& object, bool judged) 
   d["render_seed"] = t.render_seed;
   d["oriented"] = t.oriented;
   d["class"] = t.oriented ? py::object(py::str(t.cls)) : py::object(py::none());
+  d["confidence"] = t.confidence;
+  d["class_probability"] = t.class_probability;
   d["alpha_g"] = t.alpha_g;
+  d["ms_total"] = t.ms_total;
+  d["failure"] = t.failure;
   d["grasp_point"] = std::vector<double>(t.p_g, t.p_g + 3);
   d["fit_tried"] = t.fit_tried;
   d["fits"] = t.fits != 0;
@@ -190,6 +194,23 @@ document of results.json's grasp_success group (success, failures, failed_trials
 class, alpha_g, grasp_point, fit_tried, fits, reachable, ok, reason, pose; with a judge
 physics_ok, physics_reason, physics_closed, physics_closed_reason, physics_message,
 physics_mass).)doc")
+      .def(
+          "placed",
+          [](PyTrialRunner& r, const ObjectPtr& object) {
+            if (!object) fail(Status::kInvalidArgument, "object is None");
+            ev::Trial t;
+            {
+              py::gil_scoped_release nogil;
+              t = r.impl->placed(object);
+            }
+            return trial_dict(t, object->name, false);
+          },
+          py::arg("object"), R"doc(
+One random placement of ``object`` the camera sees (the protocol's draw: PLACEMENT_X,
+PLACEMENT_Y, any θ, drawn again while under IN_VIEW_SHARE of its pixels are measured),
+rendered, its grasp point taken and oriented, not executed: the trial as a dict (as
+grasp_trials gives them, with confidence, class_probability, ms_total and failure).
+random_placements is these trials for a list of objects, counted.)doc")
       .def("timing", [](const PyTrialRunner& r) { return to_python(ev::timing(*r.impl)); }, R"doc(
 Experiment 6 (Table 5): median stage times (ms) of every orient this runner ran, beside the
 paper's.)doc")

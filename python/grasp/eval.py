@@ -297,16 +297,22 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
     ``objects`` maps names to grasp.sim.Object (rendered by the simulator, in ``scene``'s
     table and camera, default grasp.sim.Scene()) or to grasp.synthetic.SceneObject (rendered
     by the ray-caster through ``camera``). ``noise``: the renderer's noise (None: its default).
-    ``x_range``, ``y_range`` (m): where objects are placed (None: the protocol's,
-    grasp.sim.PLACEMENT_X and PLACEMENT_Y, as ``grasp demo`` places them). The draws are
-    numpy's from ``seed``, not the demo's runner (grasp.sim.TrialRunner.random_placements is
-    the demo's experiment).
+    ``x_range``, ``y_range`` (m): where objects are placed. Both None (the default) with
+    simulator objects: the protocol's placements, drawn as ``grasp demo`` draws them
+    (grasp.sim.TrialRunner.placed from ``seed``: the region grasp.sim.PLACEMENT_X and
+    PLACEMENT_Y, a placement the camera barely sees drawn again, the grasp point where a user
+    would click). Otherwise uniform draws from numpy's generator seeded with ``seed`` in the
+    ranges given (the protocol's region for a range left None), the grasp point
+    render_placement's.
     """
-    if x_range is None or y_range is None:  # the protocol's (grasp.sim.PLACEMENT_X, _Y)
+    expected = dict(expected or {n: n for n in objects})
+    if x_range is None and y_range is None and all(_is_sim_object(o) for o in objects.values()):
+        return _placed_by_the_protocol(context, objects, trials, expected, noise, seed, name, paper_accuracy, scene,
+                                       progress)
+    if x_range is None or y_range is None:  # the protocol's region (grasp.sim.PLACEMENT_X, _Y)
         from . import sim
         x_range = sim.PLACEMENT_X if x_range is None else x_range
         y_range = sim.PLACEMENT_Y if y_range is None else y_range
-    expected = dict(expected or {n: n for n in objects})
     names = list(context.class_names)
     rng = np.random.default_rng(seed)
     table = np.zeros((len(objects), len(names)), dtype=np.int64)
@@ -334,6 +340,42 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
                         "correct": (r.class_name == expected[obj_name]) if expected.get(obj_name) else None,
                         "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, theta)),
                         "ms_total": r.timings["total"] * 1e3})
+    judged = [t["correct"] for t in records if t["correct"] is not None]
+    acc = float(np.mean(judged)) if judged else float("nan")
+    if paper_accuracy is None:
+        paper_accuracy = PAPER["novel_objects_accuracy"] if any(k != v for k, v in expected.items()) \
+            else PAPER["random_placements_accuracy"]
+    res = PlacementResult(list(objects), names, table, expected, acc, records, failures, paper_accuracy)
+    res.name = name
+    return res
+
+
+def _placed_by_the_protocol(context, objects, trials, expected, noise, seed, name, paper_accuracy, scene, progress):
+    """placements() of simulator objects in the protocol's region: the library's trial runner
+    (grasp.sim.TrialRunner.placed, the draws ``grasp demo`` makes, from ``seed``)."""
+    from . import sim
+    runner = sim.TrialRunner(context, scene=scene, seed=seed, noise=noise, fit_check=False)
+    eye = np.asarray((scene if scene is not None else sim.Scene()).camera.pose)[:3, 3]
+    names = list(context.class_names)
+    table = np.zeros((len(objects), len(names)), dtype=np.int64)
+    records, failures = [], 0
+    jobs = [(i, n, s, k) for i, (n, s) in enumerate(objects.items()) for k in range(trials)]
+    if progress:
+        from tqdm.auto import tqdm
+        jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
+    for i, obj_name, shape, k in jobs:
+        t = runner.placed(shape)
+        if not t["oriented"]:
+            failures += 1
+            continue
+        table[i, names.index(t["class"])] += 1
+        records.append({"object": obj_name, "x": t["x"], "y": t["y"], "theta": t["theta"],
+                        "distance": float(np.linalg.norm(np.array([t["x"], t["y"], 0.0]) - eye)),
+                        "predicted": t["class"], "confidence": t["confidence"],
+                        "class_probability": t["class_probability"],
+                        "correct": (t["class"] == expected[obj_name]) if expected.get(obj_name) else None,
+                        "alpha_g": t["alpha_g"], "alpha_error": float(rotation_error(t["alpha_g"], t["theta"])),
+                        "ms_total": t["ms_total"]})
     judged = [t["correct"] for t in records if t["correct"] is not None]
     acc = float(np.mean(judged)) if judged else float("nan")
     if paper_accuracy is None:

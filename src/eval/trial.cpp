@@ -172,7 +172,10 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   t.oriented = true;
   for (int i = 0; i < 16; ++i) t.pose[i] = r_.pose(i / 4, i % 4);
   t.cls = model_->class_names[r_.class_id];
+  t.confidence = r_.confidence;
+  t.class_probability = r_.class_probability;
   t.alpha_g = r_.alpha_g;
+  t.ms_total = double(r_.ns_total) / 1e6;
   t.fit_tried = r_.fit_tried;
   t.fits = r_.fits ? 1 : 0;
   t.fit_width = r_.fit_width;

@@ -89,7 +89,9 @@ struct Trial {
   bool out_of_view = false;        // fewer than kInView of the object's pixels measured
   bool oriented = false;
   std::string cls;                 // the class orient gave ("" when not oriented)
+  double confidence = 0, class_probability = -1;  // layer 1's (OrientResult)
   double alpha_g = 0;
+  double ms_total = 0;             // orient's time
   uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
   double fit_width = 0, fit_yaw = 0;
   double p_g[3] = {0, 0, 0};

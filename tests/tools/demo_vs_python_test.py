@@ -1,7 +1,8 @@
 """grasp demo and grasp.eval run one protocol: the experiments of `grasp demo --quick --seed S`
 written by hand in Python over the demo's own model — the library's trial runner with the same
 seed, arm and judge, random placements and novel objects first, then grasp.eval.grasp_success
-on that runner — give the numbers in the demo's results.json, exactly.
+on that runner; and grasp.eval.placements with the seed — give the numbers in the demo's
+results.json, exactly.
 
 Usage: demo_vs_python_test.py GRASP_TOOL PYTHON_PACKAGE_DIR SCRATCH"""
 import json
@@ -45,6 +46,10 @@ views_per_object = demo["training_set"]["views"] // len(train)
 placements = runner.random_placements(train, placements=5, view_step_deg=360.0 / views_per_object)
 same("random placements", placements, demo["random_placements"])
 same("novel objects", runner.novel_objects(novel, trials=3), demo["novel_objects"])
+# grasp.eval.placements draws the demo's placements too (a runner of its own from the seed).
+table = ev.placements(context, {o.name: o for o in train}, trials=5, seed=SEED, progress=False)
+same("grasp.eval.placements", [list(map(int, row)) for row in table.table],
+     [row[:-1] for row in demo["random_placements"]["confusion"]])
 g = ev.grasp_success(context, train + novel, rotations=3, runner=runner, progress=False)
 for group, key in (("trained", "trained"), ("similar novel", "similar_novel"), ("completely novel", "completely_novel")):
     theirs = demo["grasp_success"][key]
