@@ -306,76 +306,51 @@ def placements(context: _grasp.Context, objects: Mapping[str, object],
     render_placement's.
     """
     expected = dict(expected or {n: n for n in objects})
-    if x_range is None and y_range is None and all(_is_sim_object(o) for o in objects.values()):
-        return _placed_by_the_protocol(context, objects, trials, expected, noise, seed, name, paper_accuracy, scene,
-                                       progress)
-    if x_range is None or y_range is None:  # the protocol's region (grasp.sim.PLACEMENT_X, _Y)
-        from . import sim
+    names = list(context.class_names)
+    table = np.zeros((len(objects), len(names)), dtype=np.int64)
+    records, failures = [], 0
+    jobs = [(i, n, s, k) for i, (n, s) in enumerate(objects.items()) for k in range(trials)]
+    if progress:
+        from tqdm.auto import tqdm
+        jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
+    from . import sim
+    protocol = x_range is None and y_range is None and all(_is_sim_object(o) for o in objects.values())
+    if protocol:  # the library's trial runner draws them, as grasp demo does
+        runner = sim.TrialRunner(context, scene=scene, seed=seed, noise=noise, fit_check=False)
+        eye = np.asarray((scene if scene is not None else sim.Scene()).camera.pose)[:3, 3]
+    else:
         x_range = sim.PLACEMENT_X if x_range is None else x_range
         y_range = sim.PLACEMENT_Y if y_range is None else y_range
-    names = list(context.class_names)
-    rng = np.random.default_rng(seed)
-    table = np.zeros((len(objects), len(names)), dtype=np.int64)
-    records, failures = [], 0
-    jobs = [(i, n, s, k) for i, (n, s) in enumerate(objects.items()) for k in range(trials)]
-    if progress:
-        from tqdm.auto import tqdm
-        jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
+        rng = np.random.default_rng(seed)
     for i, obj_name, shape, k in jobs:
-        x, y, theta = rng.uniform(*x_range), rng.uniform(*y_range), rng.uniform(0, 2 * np.pi)
-        xyz, labels, p_g, sc = render_placement(shape, x, y, theta, camera, noise, seed * 100003 + i * 1009 + k, scene)
-        eye = (np.asarray(sc.camera.pose)[:3, 3] if sc is not None else np.asarray(camera.eye, float))
-        try:
-            if p_g is None:
-                raise _grasp_errors().NoObjectError("the object is not visible")
-            r = context.orient(_grasp.Frame(xyz), p_g)
-        except _grasp_errors().NoObjectError:
-            failures += 1
-            continue
-        table[i, r.class_id] += 1
+        if protocol:
+            t = runner.placed(shape)
+            x, y, theta = t["x"], t["y"], t["theta"]
+            if not t["oriented"]:
+                failures += 1
+                continue
+            cls, confidence, probability, alpha_g, ms = (t["class"], t["confidence"], t["class_probability"],
+                                                         t["alpha_g"], t["ms_total"])
+        else:
+            x, y, theta = rng.uniform(*x_range), rng.uniform(*y_range), rng.uniform(0, 2 * np.pi)
+            xyz, labels, p_g, sc = render_placement(shape, x, y, theta, camera, noise, seed * 100003 + i * 1009 + k,
+                                                    scene)
+            eye = (np.asarray(sc.camera.pose)[:3, 3] if sc is not None else np.asarray(camera.eye, float))
+            try:
+                if p_g is None:
+                    raise _grasp_errors().NoObjectError("the object is not visible")
+                r = context.orient(_grasp.Frame(xyz), p_g)
+            except _grasp_errors().NoObjectError:
+                failures += 1
+                continue
+            cls, confidence, probability, alpha_g, ms = (r.class_name, r.confidence, r.class_probability, r.alpha_g,
+                                                         r.timings["total"] * 1e3)
+        table[i, names.index(cls)] += 1
         records.append({"object": obj_name, "x": x, "y": y, "theta": theta,
                         "distance": float(np.linalg.norm(np.array([x, y, 0.0]) - eye)),
-                        "predicted": r.class_name, "confidence": r.confidence,
-                        "class_probability": r.class_probability,
-                        "correct": (r.class_name == expected[obj_name]) if expected.get(obj_name) else None,
-                        "alpha_g": r.alpha_g, "alpha_error": float(rotation_error(r.alpha_g, theta)),
-                        "ms_total": r.timings["total"] * 1e3})
-    judged = [t["correct"] for t in records if t["correct"] is not None]
-    acc = float(np.mean(judged)) if judged else float("nan")
-    if paper_accuracy is None:
-        paper_accuracy = PAPER["novel_objects_accuracy"] if any(k != v for k, v in expected.items()) \
-            else PAPER["random_placements_accuracy"]
-    res = PlacementResult(list(objects), names, table, expected, acc, records, failures, paper_accuracy)
-    res.name = name
-    return res
-
-
-def _placed_by_the_protocol(context, objects, trials, expected, noise, seed, name, paper_accuracy, scene, progress):
-    """placements() of simulator objects in the protocol's region: the library's trial runner
-    (grasp.sim.TrialRunner.placed, the draws ``grasp demo`` makes, from ``seed``)."""
-    from . import sim
-    runner = sim.TrialRunner(context, scene=scene, seed=seed, noise=noise, fit_check=False)
-    eye = np.asarray((scene if scene is not None else sim.Scene()).camera.pose)[:3, 3]
-    names = list(context.class_names)
-    table = np.zeros((len(objects), len(names)), dtype=np.int64)
-    records, failures = [], 0
-    jobs = [(i, n, s, k) for i, (n, s) in enumerate(objects.items()) for k in range(trials)]
-    if progress:
-        from tqdm.auto import tqdm
-        jobs = tqdm(jobs, desc=name.replace("_", " "), leave=False)
-    for i, obj_name, shape, k in jobs:
-        t = runner.placed(shape)
-        if not t["oriented"]:
-            failures += 1
-            continue
-        table[i, names.index(t["class"])] += 1
-        records.append({"object": obj_name, "x": t["x"], "y": t["y"], "theta": t["theta"],
-                        "distance": float(np.linalg.norm(np.array([t["x"], t["y"], 0.0]) - eye)),
-                        "predicted": t["class"], "confidence": t["confidence"],
-                        "class_probability": t["class_probability"],
-                        "correct": (t["class"] == expected[obj_name]) if expected.get(obj_name) else None,
-                        "alpha_g": t["alpha_g"], "alpha_error": float(rotation_error(t["alpha_g"], t["theta"])),
-                        "ms_total": t["ms_total"]})
+                        "predicted": cls, "confidence": confidence, "class_probability": probability,
+                        "correct": (cls == expected[obj_name]) if expected.get(obj_name) else None,
+                        "alpha_g": alpha_g, "alpha_error": float(rotation_error(alpha_g, theta)), "ms_total": ms})
     judged = [t["correct"] for t in records if t["correct"] is not None]
     acc = float(np.mean(judged)) if judged else float("nan")
     if paper_accuracy is None:
