@@ -413,8 +413,11 @@ class Trials {
   std::unique_ptr<grasp_physics, PhysicsDeleter> physics_;
 #endif
   std::unique_ptr<grasp_eval_runner, RunnerDeleter> runner_;  // after physics_: destroyed before it
-  // The hand the grasps are executed and checked with (the library's default).
+#ifdef GRASP_TOOL_HAVE_PHYSICS
+  // The hand the grasps are executed and checked with (the library's default), drawn in the
+  // recorded trials.
   const grasp_sim_hand hand_ = GRASP_SIM_HAND_INIT;
+#endif
   std::vector<Snapshot> snapshots_;
 };
 
