@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "bindings.h"
+#include "core/captures.h"
 #include "core/context.h"
 #include "core/evaluation.h"
 #include "core/model.h"
@@ -623,6 +624,26 @@ void bind_context(py::module_& m) {
   bind_preprocess_result(m);
   bind_cross_validation(m);
   bind_context_class(m);
+  m.def(
+      "labelled_captures",
+      [](const std::string& dir) {
+        std::vector<std::string> unlabelled;
+        py::list captures;
+        for (const LabelledCapture& c : labelled_captures(dir, &unlabelled)) {
+          py::dict d;
+          d["name"] = c.name;
+          d["path"] = c.path;
+          d["label"] = c.label;
+          d["grasp_point"] = c.has_point ? py::object(py::cast(c.point)) : py::object(py::none());
+          captures.append(d);
+        }
+        return py::make_tuple(captures, unlabelled);
+      },
+      py::arg("dir"), R"doc(
+The labelled real captures of folder ``dir`` (docs/captures-format.md), in name order, as the
+C ABI's grasp_eval_labelled_captures reads them: (captures, unlabelled) — a dict per capture
+(name, path, label, grasp_point: (3,) or None) and a line per capture without a label.
+InvalidArgumentError (a ValueError) naming a malformed label file or a folder with none.)doc");
   m.def(
       "capture_grasp_point",
       [](const PyContext& c, const FrameArg& frame) {

@@ -20,6 +20,7 @@ add_library(grasp_core STATIC
   core/file_io.cpp
   core/dataset_io.cpp
   core/evaluation.cpp
+  core/captures.cpp
 )
 target_include_directories(grasp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -214,6 +214,16 @@ GRASP_API int grasp_eval_timing(const grasp_eval_runner *runner, grasp_eval_docu
  * stands on the table", or none found), preprocessing's. */
 GRASP_API int grasp_eval_capture_point(const grasp_ctx *ctx, const grasp_frame *frame, double out_point[3]);
 
+/* The labelled real captures of folder `dir` (docs/captures-format.md: sub-folders holding
+ * label.json, FILE.pcd beside FILE.label.json), in name order, as a document:
+ * {"captures": [{"name", "path" (what the camera_files driver opens), "label", "grasp_point"
+ * (3 numbers, the capture's coordinates, or null)}], "unlabelled": ["NAME has no label.json",
+ * ...]}. Label files are read strictly: a JSON object of "class" (a non-empty string),
+ * optional "grasp_point" (3 finite numbers) and "note"; an unknown or repeated key, a file that
+ * is not regular or over 1 MiB is refused. Errors: GRASP_E_INVALID_ARGUMENT (NULL dir or out; a
+ * malformed label file, named with its cause; not a folder; no labelled capture), GRASP_E_IO. */
+GRASP_API int grasp_eval_labelled_captures(const char *dir, grasp_eval_document **out);
+
 /* Rotational symmetry about the vertical of the object named `name`: 0 a solid of revolution,
  * n ≥ 2 a turn by 360°/n maps it onto itself, 1 none (also for names it does not know). The
  * built-ins report theirs; the YCB scans of data/meshes/ycb are known by name. Never fails;

@@ -546,48 +546,15 @@ def timing(context: _grasp.Context, scenes: Sequence, repeat: int = 5,
 
 # ---- 7. real captures ---------------------------------------------------------------------
 
-_LABEL_KEYS = ("class", "grasp_point", "note")
-
-
-def _read_label(name: str, capture: Path, label_file: Path) -> dict:
-    try:
-        j = json.loads(label_file.read_text())
-    except ValueError as e:
-        raise ValueError(f"{label_file}: not JSON: {e}") from None
-    if not isinstance(j, dict):
-        raise ValueError(f"{label_file}: must hold a JSON object")
-    for k in j:
-        if k not in _LABEL_KEYS:
-            raise ValueError(f'{label_file}: unknown key "{k}" (there are: {", ".join(_LABEL_KEYS)})')
-    if not isinstance(j.get("class"), str) or not j["class"]:
-        raise ValueError(f'{label_file}: needs "class", the object\'s class name')
-    point = j.get("grasp_point")
-    if point is not None:
-        if (not isinstance(point, list) or len(point) != 3
-                or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in point)):
-            raise ValueError(f'{label_file}: "grasp_point" must hold 3 finite numbers (metres, the capture\'s coordinates)')
-        point = np.array(point, float)
-    return {"name": name, "path": str(capture), "label": j["class"], "grasp_point": point}
-
-
 def labelled_captures(folder) -> List[dict]:
     """The labelled captures of ``folder``, by name (docs/captures-format.md): sub-folders
-    holding label.json (RGB-D capture folders) and FILE.pcd files beside FILE.label.json.
-    Each: {"name", "path", "label", "grasp_point" (None or (3,))}. ValueError when none is
-    labelled or a label file is malformed (naming it)."""
-    folder = Path(folder)
-    if not folder.is_dir():
-        raise ValueError(f"{folder}: not a folder")
-    out = []
-    for e in sorted(folder.iterdir()):
-        if e.is_dir() and (e / "label.json").exists():
-            out.append(_read_label(e.name, e, e / "label.json"))
-        elif e.suffix == ".pcd" and (e.parent / (e.stem + ".label.json")).exists():
-            out.append(_read_label(e.name, e, e.parent / (e.stem + ".label.json")))
-    if not out:
-        raise ValueError(f"{folder} holds no labelled capture (a folder with label.json, or FILE.pcd beside "
-                         "FILE.label.json: docs/captures-format.md)")
-    return out
+    holding label.json (RGB-D capture folders) and FILE.pcd files beside FILE.label.json, read
+    by the library's reader (``grasp eval --captures``'s). Each: {"name", "path", "label",
+    "grasp_point" (None or (3,))}. grasp.InvalidArgumentError (a ValueError) when none is
+    labelled or a label file is malformed (naming it: an unknown or repeated key, no "class",
+    a "grasp_point" that is not 3 finite numbers)."""
+    captures, _ = _grasp.labelled_captures(str(folder))
+    return captures
 
 
 @dataclass

@@ -8,6 +8,7 @@
 #include "capi/handles.h"
 #include "capi/sim_handles.h"
 #include "capi/structs.h"
+#include "core/captures.h"
 #include "core/evaluation.h"
 #include "eval/experiments.h"
 #include "grasp/eval.h"
@@ -237,6 +238,23 @@ GRASP_API int grasp_eval_capture_point(const grasp_ctx* ctx, const grasp_frame* 
   const grasp::PreprocessOptions po = model ? model->options.preprocess : grasp::PreprocessOptions();
   const Eigen::Vector3d p = grasp::capture_grasp_point(view, po, ctx->impl.options().seed);
   for (int i = 0; i < 3; ++i) out_point[i] = p[i];
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_eval_labelled_captures(const char* dir, grasp_eval_document** out) {
+  GRASP_CAPI_BEGIN
+  require_arg(dir, "dir");
+  require_arg(out, "out");
+  std::vector<std::string> unlabelled;
+  nlohmann::json captures = nlohmann::json::array();
+  for (const grasp::LabelledCapture& c : grasp::labelled_captures(dir, &unlabelled))
+    captures.push_back({{"name", c.name},
+                        {"path", c.path},
+                        {"label", c.label},
+                        {"grasp_point", c.has_point ? nlohmann::json({c.point[0], c.point[1], c.point[2]})
+                                                    : nlohmann::json(nullptr)}});
+  give({{"captures", captures}, {"unlabelled", unlabelled}}, out);
   return GRASP_OK;
   GRASP_CAPI_END
 }

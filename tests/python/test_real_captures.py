@@ -2,6 +2,7 @@
 `grasp eval --captures` is compared with it in tests/tools/cli_test.sh)."""
 
 import json
+import os
 import shutil
 from pathlib import Path
 
@@ -58,6 +59,17 @@ def test_bad_label_files_are_refused_naming_the_file(tmp_path, label, message):
     with pytest.raises(ValueError, match=message) as e:
         ev.labelled_captures(tmp_path)
     assert "label.json" in str(e.value)
+
+
+def test_a_repeated_key_or_a_fifo_is_refused_not_read(tmp_path):
+    (tmp_path / "cap").mkdir()
+    (tmp_path / "cap" / "label.json").write_text('{"class": "mug", "class": "drill"}')
+    with pytest.raises(ValueError, match="the key 'class' appears twice"):
+        ev.labelled_captures(tmp_path)
+    (tmp_path / "cap" / "label.json").unlink()
+    os.mkfifo(tmp_path / "cap" / "label.json")  # would block an open() forever
+    with pytest.raises(ValueError, match="not a regular file"):
+        ev.labelled_captures(tmp_path)
 
 
 def test_an_unreadable_capture_fails_alone(trained, tmp_path):

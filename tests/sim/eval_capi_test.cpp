@@ -6,8 +6,11 @@
 #include <grasp/grasp.h>
 #include <grasp/sim.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -292,6 +295,45 @@ TEST(EvalCapi, ACapturesGraspPointIsTheObjectNearestTheImageCentre) {
   EXPECT_GT(p[2], 0.01);
   EXPECT_EQ(grasp_eval_capture_point(nullptr, &can.frame, p), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_eval_capture_point(world().ctx.get(), &can.frame, nullptr), GRASP_E_INVALID_ARGUMENT);
+}
+
+TEST(EvalCapi, LabelledCapturesAreReadStrictly) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("grasp_eval_captures_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder");
+  auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p) << text; };
+  write(dir / "a.pcd", "");  // listed, not read
+  write(dir / "a.label.json", R"({"class": "mug", "grasp_point": [0.5, 0, 0.1], "note": "x"})");
+  write(dir / "b.pcd", "");
+  write(dir / "folder" / "label.json", R"({"class": "coffee_can"})");
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_labelled_captures(dir.c_str(), &doc);
+  const nlohmann::json d = parsed(rc, doc);
+  ASSERT_EQ(d["captures"].size(), 2u);
+  EXPECT_EQ(d["captures"][0]["name"], "a.pcd");
+  EXPECT_EQ(d["captures"][0]["grasp_point"], nlohmann::json({0.5, 0.0, 0.1}));
+  EXPECT_EQ(d["captures"][1]["label"], "coffee_can");
+  EXPECT_TRUE(d["captures"][1]["grasp_point"].is_null());
+  EXPECT_EQ(d["unlabelled"], nlohmann::json({"b.pcd has no b.label.json"}));
+  const std::pair<const char*, const char*> bad[] = {
+      {R"({"class": "mug", "class": "drill"})", "appears twice"},
+      {R"({"class": "mug", "colour": "red"})", "unknown key"},
+      {R"({"grasp_point": [0, 0, 1]})", "needs \"class\""},
+      {R"({"class": "mug", "grasp_point": [0, 1]})", "3 finite numbers"},
+      {"[1, 2]", "JSON object"}};
+  for (const auto& [text, why] : bad) {
+    write(dir / "a.label.json", text);
+    doc = reinterpret_cast<grasp_eval_document*>(0x5);
+    EXPECT_EQ(grasp_eval_labelled_captures(dir.c_str(), &doc), GRASP_E_INVALID_ARGUMENT) << text;
+    EXPECT_NE(last_error().find(why), std::string::npos) << last_error();
+    EXPECT_NE(last_error().find("a.label.json"), std::string::npos) << last_error();
+    EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x5));
+  }
+  fs::remove_all(dir);
+  EXPECT_EQ(grasp_eval_labelled_captures(dir.c_str(), &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("not a folder"), std::string::npos) << last_error();
+  EXPECT_EQ(grasp_eval_labelled_captures(nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
 }
 
 TEST(EvalCapi, TheProtocolsSmallRules) {

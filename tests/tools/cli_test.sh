@@ -224,7 +224,10 @@ expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
 reason 'unknown key "colour"'
 printf '{"class": "mug", "grasp_point": [0, 1]}' >"$T/caps/mug_stereo.label.json"
 expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
-reason '"grasp_point" must hold 3 numbers'
+reason '"grasp_point" must hold 3 finite numbers'
+printf '{"class": "mug", "class": "drill"}' >"$T/caps/mug_stereo.label.json"
+expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps"
+reason "the key 'class' appears twice"
 expect 2 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps/notes"
 reason "holds no labelled capture"
 # A labelled capture that cannot be read fails alone; the others are still judged.

@@ -72,60 +72,26 @@ struct LabelledCapture {
   double point[3] = {0, 0, 0};  // the capture's own coordinates, metres
 };
 
-LabelledCapture read_label(const std::string& name, const std::string& capture, const std::string& label_file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text(label_file));
-  } catch (const nlohmann::json::exception& e) {
-    throw UsageError(label_file + ": not JSON: " + e.what());
-  }
-  if (!j.is_object()) throw UsageError(label_file + ": must hold a JSON object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (it.key() != "class" && it.key() != "grasp_point" && it.key() != "note")
-      throw UsageError(label_file + ": unknown key \"" + it.key() + "\" (there are: class, grasp_point, note)");
-  if (!j.contains("class") || !j["class"].is_string() || j["class"].get<std::string>().empty())
-    throw UsageError(label_file + ": needs \"class\", the object's class name");
-  LabelledCapture c;
-  c.name = name;
-  c.path = capture;
-  c.label = j["class"].get<std::string>();
-  if (j.contains("grasp_point")) {
-    const auto& p = j["grasp_point"];
-    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-      throw UsageError(label_file + ": \"grasp_point\" must hold 3 numbers (metres, the capture's coordinates)");
-    for (int k = 0; k < 3; ++k) c.point[k] = p[k].get<double>();
-    if (!std::isfinite(c.point[0]) || !std::isfinite(c.point[1]) || !std::isfinite(c.point[2]))
-      throw UsageError(label_file + ": \"grasp_point\" must be finite");
-    c.has_point = true;
-  }
-  return c;
-}
-
-// The labelled captures of `dir`, by name: sub-folders holding label.json (an RGB-D capture
-// folder) and FILE.pcd files beside FILE.label.json. Unlabelled captures are named on stderr.
+// The labelled captures of `dir`, by name (the library's reader, grasp_eval_labelled_captures);
+// unlabelled captures are named on stderr. A malformed label or folder is a usage error.
 std::vector<LabelledCapture> labelled_captures(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw UsageError("--captures " + dir + ": not a folder");
-  std::vector<fs::path> entries;
-  for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path());
-  if (ec) throw Failure("cannot list " + dir + ": " + ec.message(), GRASP_E_IO);
-  std::sort(entries.begin(), entries.end());
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_labelled_captures(dir.c_str(), &doc);
+  if (rc == GRASP_E_IO) throw Failure(std::string("--captures: ") + grasp_error_message(), GRASP_E_IO);
+  if (rc != GRASP_OK) throw UsageError(std::string("--captures: ") + grasp_error_message());
+  const nlohmann::json j = nlohmann::json::parse(grasp_eval_document_json(doc));
+  grasp_eval_document_destroy(doc);
+  for (const auto& u : j["unlabelled"]) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.get<std::string>().c_str());
   std::vector<LabelledCapture> out;
-  for (const auto& e : entries) {
-    const std::string name = e.filename().string();
-    if (fs::is_directory(e)) {
-      if (fs::exists(e / "label.json")) out.push_back(read_label(name, e.string(), (e / "label.json").string()));
-      else if (fs::exists(e / "depth.png")) std::fprintf(stderr, "grasp eval: %s has no label.json: skipped\n", name.c_str());
-    } else if (e.extension() == ".pcd") {
-      const fs::path label = e.parent_path() / (e.stem().string() + ".label.json");
-      if (fs::exists(label)) out.push_back(read_label(name, e.string(), label.string()));
-      else std::fprintf(stderr, "grasp eval: %s has no %s: skipped\n", name.c_str(), label.filename().c_str());
-    }
+  for (const auto& e : j["captures"]) {
+    LabelledCapture c;
+    c.name = e["name"];
+    c.path = e["path"];
+    c.label = e["label"];
+    c.has_point = !e["grasp_point"].is_null();
+    for (int k = 0; k < 3 && c.has_point; ++k) c.point[k] = e["grasp_point"][k].get<double>();
+    out.push_back(c);
   }
-  if (out.empty())
-    throw UsageError("--captures " + dir + " holds no labelled capture (a folder with label.json, or FILE.pcd beside "
-                     "FILE.label.json: docs/captures-format.md)");
   return out;
 }
 
