@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "core/arm.h"
 #include "eval/experiments.h"
+#include "eval/real_captures.h"
 #include "eval_judge.h"
 
 namespace grasp::py_bind {
@@ -247,6 +248,25 @@ grasp.sim.render gives them): where a user would click the object — the measur
 nearest the centre of the object's pixels, the per-axis median of the measured object points
 in the 5 × 5 pixels around it. Returns (point (3,), (u, v)), or None when no object pixel is
 measured.)doc");
+}
+
+void bind_real_captures(py::module_& m) {
+  m.def(
+      "real_captures",
+      [](const PyContext& context, const std::string& dir, double min_class_probability, const py::object& progress) {
+        if (!(min_class_probability >= 0 && min_class_probability < 1))
+          fail(Status::kInvalidArgument, "min_class_probability must be in [0, 1)");
+        const auto model = context.trained();
+        std::function<void(size_t, size_t)> report;
+        if (!progress.is_none()) report = [&](size_t done, size_t total) { progress(done, total); };
+        return to_python(eval::real_captures(*model, dir, min_class_probability, context.impl.options().seed, report));
+      },
+      py::arg("context"), py::arg("dir"), py::arg("min_class_probability") = 0.0, py::arg("progress") = py::none(),
+      R"doc(
+A trained context judged on the labelled real captures of ``dir``, as ``grasp eval --captures``
+judges it (the C ABI's grasp_eval_real_captures): the document as a dict (classes, rows,
+confusion, judged, correct, failed, accuracy, captures, unlabelled). ``progress(done, total)``
+is called after each capture (with the GIL held). grasp.eval.real_captures wraps it.)doc");
 }
 
 }  // namespace grasp::py_bind

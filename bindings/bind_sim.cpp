@@ -560,6 +560,7 @@ progress(stage, fraction) as for Context.train; raising cancels (the dataset is 
 unchanged) and is re-raised. Releases the GIL.
 )doc");
   bind_eval(m);  // the trial runner, over the types above
+  bind_real_captures(parent);
 }
 
 }  // namespace grasp::py_bind

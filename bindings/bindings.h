@@ -33,6 +33,7 @@ void bind_context(py::module_& m);
 void bind_sim(py::module_& m);  // when built with the simulator (GRASP_PY_WITH_SIM)
 void bind_physics(py::module_& sim);  // into grasp.sim, when built with MuJoCo (GRASP_PY_WITH_PHYSICS)
 void bind_eval(py::module_& sim);     // into grasp.sim, after the simulator's types
+void bind_real_captures(py::module_& m);  // grasp._grasp.real_captures (the eval library's)
 
 // grasp.Context: the context and its trained model, replaced whole by train/load (atomic),
 // read by orient and the trial runner.

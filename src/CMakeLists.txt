@@ -61,9 +61,9 @@ add_subdirectory(sim)
 # grasp_eval: the paper's experiments in the simulator (the trial, its rules, the experiments
 # and their results documents), static PIC, linked into libgrasp (include/grasp/eval.h) and the
 # Python module (grasp.eval).
-add_library(grasp_eval STATIC eval/trial.cpp eval/experiments.cpp)
+add_library(grasp_eval STATIC eval/trial.cpp eval/experiments.cpp eval/real_captures.cpp)
 target_include_directories(grasp_eval PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(grasp_eval PUBLIC grasp_sim grasp_core nlohmann_json::nlohmann_json)
+target_link_libraries(grasp_eval PUBLIC grasp_sim grasp_plugins grasp_core nlohmann_json::nlohmann_json)
 set_target_properties(grasp_eval PROPERTIES POSITION_INDEPENDENT_CODE ON)
 grasp_target_warnings(grasp_eval)
 

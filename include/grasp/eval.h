@@ -12,9 +12,10 @@
  * these functions, so a rule of the protocol is written once.
  *
  * The experiments return their results as a JSON document (the keys `grasp demo` writes into
- * results.json for that experiment, the paper's figure beside the run's): random placements
- * (Table 3), novel objects (Table 4), end-to-end grasp success (§IV) and the stage timings
- * (Table 5).
+ * results.json for that experiment, the paper's figure beside the run's): leave-one-out
+ * classification and rotation (Table 2, Fig. 9), random placements (Table 3), novel objects
+ * (Table 4), end-to-end grasp success (§IV), the stage timings (Table 5), and a model judged on
+ * labelled real captures (with the one reader of their folders and their grasp point rule).
  *
  * Units: metres, radians (degrees where a key says _deg), seconds, milliseconds in timings.
  * Poses 4 × 4 row-major, base frame (z up).
@@ -223,6 +224,23 @@ GRASP_API int grasp_eval_capture_point(const grasp_ctx *ctx, const grasp_frame *
  * is not regular or over 1 MiB is refused. Errors: GRASP_E_INVALID_ARGUMENT (NULL dir or out; a
  * malformed label file, named with its cause; not a folder; no labelled capture), GRASP_E_IO. */
 GRASP_API int grasp_eval_labelled_captures(const char *dir, grasp_eval_document **out);
+
+/* A trained model judged on the labelled real captures of folder `dir` (as
+ * grasp_eval_labelled_captures reads them; `grasp eval --captures`): each read by the
+ * camera_files driver, its object the one nearest the label's grasp point or, without one,
+ * grasp_eval_capture_point's; oriented with `min_class_probability` ([0, 1); 0: off). A capture
+ * that cannot be read or oriented is that capture's failure, one refused as unlike every class
+ * "unknown"; where the model knows its training camera, a capture taken from far elsewhere is
+ * noted (grasp_camera_mismatch). The document: protocol, captures_folder, classes, rows (the
+ * classes, then labels of no trained class), confusion (rows × classes + unknown + failed),
+ * judged, correct, failed, min_class_probability, accuracy (null when no capture is of a
+ * trained class), captures [{capture, label, trained, and predicted, confidence,
+ * class_probability, time_ms, truncated, camera_mismatch — or unknown, or error}], unlabelled
+ * (as grasp_eval_labelled_captures lists them). Thread-safe on one ctx. Errors: GRASP_E_INVALID_ARGUMENT (NULL; min_class_probability out of
+ * range; the folder's or a label's, as grasp_eval_labelled_captures), GRASP_E_NOT_TRAINED,
+ * GRASP_E_IO. */
+GRASP_API int grasp_eval_real_captures(const grasp_ctx *ctx, const char *dir, double min_class_probability,
+                                       grasp_eval_document **out);
 
 /* Rotational symmetry about the vertical of the object named `name`: 0 a solid of revolution,
  * n ≥ 2 a turn by 360°/n maps it onto itself, 1 none (also for names it does not know). The

@@ -114,7 +114,8 @@ extern "C" {
  *  11: sim.h's folders of meshes (grasp_sim_mesh_folder_open, _close, _count, _name, _load).
  *  12: eval.h, the paper's experiments in the simulator (grasp_eval_runner_*, the experiments
  *      and their results documents, grasp_eval_symmetry_order, _rotation_error_deg,
- *      _within_step). */
+ *      _within_step; real captures: grasp_eval_labelled_captures, _capture_point,
+ *      _real_captures); grasp_camera_mismatch. */
 #define GRASP_API_MINOR 12
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -339,6 +340,18 @@ GRASP_API int grasp_camera_geometry_init(grasp_camera_geometry *geometry, uint32
  *         GRASP_E_VERSION, GRASP_E_NO_MEMORY. On error *out is untouched. */
 GRASP_API int grasp_measure_camera(grasp_ctx *ctx, const grasp_frame *frame,
                                    const double *grasp_point, grasp_camera_geometry *out);
+
+/* Whether a capture's camera is far from the camera a model was trained for (API minor 12):
+ * writes "" when it is like it (or either source is GRASP_CAMERA_SOURCE_NONE), else one line
+ * of what differs — e.g. "taken from 0.30 m above the table (trained at 0.70 m)" — into `out`
+ * (NUL-terminated, cut to `size` bytes; 256 hold every line). Far means heights apart by more
+ * than 5 cm and 20 %, pitches or rolls by more than 10°, or the object's apparent size (focal
+ * length over distance) by more than 25 %: judgement, beyond which the views the model learned
+ * from look unlike the capture. `trained` from grasp_ctx_training_camera, `capture` from
+ * grasp_measure_camera. Thread-safe. Errors: GRASP_E_INVALID_ARGUMENT (NULL, size 0, a
+ * source that is none of GRASP_CAMERA_SOURCE_*), GRASP_E_VERSION. */
+GRASP_API int grasp_camera_mismatch(const grasp_camera_geometry *trained, const grasp_camera_geometry *capture,
+                                    char *out, size_t size);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Datasets: what training learns from                                                         */

@@ -590,46 +590,26 @@ class RealCapturesResult(_Result):
 def real_captures(context: _grasp.Context, folder, progress: bool = False,
                   min_class_probability: float = 0.0) -> RealCapturesResult:
     """Judge the trained ``context`` on the labelled captures of ``folder`` (see
-    :func:`labelled_captures`), as ``grasp eval --model M --captures DIR`` does: each capture is
-    read by the camera_files driver, its object is the one nearest the label's grasp point or,
-    without one, the one nearest the image centre; a capture orient fails on is counted in the
+    :func:`labelled_captures`) by the library's experiment, the one ``grasp eval --model M
+    --captures DIR`` runs: each capture is read by the camera_files driver, its object is the
+    one nearest the label's grasp point or, without one, the one nearest the image centre
+    (_grasp.capture_grasp_point); a capture that cannot be read or oriented is counted in the
     "failed" column with its error; with ``min_class_probability``, one refused as unlike every
-    trained class in the "unknown" column. :func:`grasp.plot.confusion_matrix` draws the result."""
-    items = labelled_captures(folder)
-    classes = list(context.class_names)
-    rows = classes + [c for c in dict.fromkeys(i["label"] for i in items) if c not in classes]
-    m = np.zeros((len(rows), len(classes) + 2), int)
-    out, judged, correct = [], 0, 0
+    trained class in the "unknown" column; a capture taken far from the training camera is
+    noted (``camera_mismatch``). :func:`grasp.plot.confusion_matrix` draws the result."""
     bar, close = _progress_bar(progress, "captures")
-    for n, item in enumerate(items):
-        trained = item["label"] in classes
-        entry = {"name": item["name"], "label": item["label"], "trained": trained}
-        point = item["grasp_point"]
-        try:
-            # A capture that cannot be read is that capture's failure, not the evaluation's.
-            with _grasp.Camera.open("camera_files", {"path": item["path"]}) as cam:
-                frame = cam.capture()
-            p = point if point is not None else _grasp.capture_grasp_point(context, frame)
-            r = context.orient(frame, p, min_class_probability=min_class_probability)
-        except errors.UnknownObjectError as e:
-            entry.update(predicted=None, unknown=str(e))
-            m[rows.index(item["label"]), len(classes)] += 1
-        except errors.GraspError as e:
-            entry["error"] = str(e)
-            m[rows.index(item["label"]), len(classes) + 1] += 1
-        else:
-            entry.update(predicted=r.class_name, class_probability=float(r.class_probability),
-                         confidence=float(r.confidence),
-                         time_ms=1e3 * r.timings["total"], truncated=bool(r.truncated))
-            m[rows.index(item["label"]), r.class_id] += 1
-            correct += trained and r.class_name == item["label"]
-        judged += trained
-        out.append(entry)
-        if bar:
-            bar(None, (n + 1) / len(items))
-    close()
-    return RealCapturesResult(classes, rows, m, out, judged, correct,
-                              correct / judged if judged else float("nan"))
+    try:
+        doc = _grasp.real_captures(context, str(folder), min_class_probability,
+                                   (lambda done, total: bar(None, done / total)) if bar else None)
+    finally:
+        close()
+    captures = []
+    for c in doc["captures"]:
+        entry = {("name" if k == "capture" else k): v for k, v in c.items()}
+        captures.append(entry)
+    accuracy = doc["accuracy"]
+    return RealCapturesResult(list(doc["classes"]), list(doc["rows"]), np.asarray(doc["confusion"], int), captures,
+                              int(doc["judged"]), int(doc["correct"]), float("nan") if accuracy is None else accuracy)
 
 
 # ---- calibration of class probabilities ---------------------------------------------------

@@ -11,6 +11,7 @@
 #include "core/captures.h"
 #include "core/evaluation.h"
 #include "eval/experiments.h"
+#include "eval/real_captures.h"
 #include "grasp/eval.h"
 #include "plugins/host.h"
 
@@ -255,6 +256,20 @@ GRASP_API int grasp_eval_labelled_captures(const char* dir, grasp_eval_document*
                         {"grasp_point", c.has_point ? nlohmann::json({c.point[0], c.point[1], c.point[2]})
                                                     : nlohmann::json(nullptr)}});
   give({{"captures", captures}, {"unlabelled", unlabelled}}, out);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_eval_real_captures(const grasp_ctx* ctx, const char* dir, double min_class_probability,
+                                       grasp_eval_document** out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(dir, "dir");
+  require_arg(out, "out");
+  grasp::require(min_class_probability >= 0 && min_class_probability < 1, "min_class_probability must be in [0, 1)");
+  const auto model = ctx->current();
+  if (!model) grasp::fail(grasp::Status::kNotTrained, "the context has no model: train or load one first");
+  give(ev::real_captures(*model, dir, min_class_probability, ctx->impl.options().seed), out);
   return GRASP_OK;
   GRASP_CAPI_END
 }

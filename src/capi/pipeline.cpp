@@ -348,6 +348,22 @@ GRASP_API int grasp_measure_camera(grasp_ctx* ctx, const grasp_frame* frame, con
   GRASP_CAPI_END
 }
 
+GRASP_API int grasp_camera_mismatch(const grasp_camera_geometry* trained, const grasp_camera_geometry* capture,
+                                    char* out, size_t size) {
+  GRASP_CAPI_BEGIN
+  require_arg(out, "out");
+  grasp::require(size >= 1, "size must be at least 1");
+  const grasp_camera_geometry defaults = grasp::capi::to_c(grasp::CameraGeometry());
+  const grasp::CameraGeometry t = grasp::capi::recorded_from_c(read_versioned(trained, defaults, "trained"));
+  const grasp::CameraGeometry c = grasp::capi::recorded_from_c(read_versioned(capture, defaults, "capture"));
+  const std::string note = grasp::camera_mismatch(t, c);
+  const size_t n = std::min(note.size(), size - 1);
+  std::memcpy(out, note.data(), n);
+  out[n] = '\0';
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const double* grasp_point,
                            const grasp_orient_options* options, grasp_orient_result* out) {
   GRASP_CAPI_BEGIN

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 
 #include "core/frame.h"
 #include "core/preprocess.h"
@@ -46,6 +47,13 @@ void validate_recorded(const CameraGeometry& g);
 // The recorded fields of `g` alone (camera_pose, table_plane, object_mean reset): what a
 // dataset or a model keeps.
 CameraGeometry recorded_part(const CameraGeometry& g);
+
+// "" when a capture's camera is like the training camera (either of source kNone: ""); else
+// what differs, e.g. "taken from 0.30 m above the table (trained at 0.70 m)". Far means:
+// heights apart by more than 5 cm and 20 %, pitches or rolls by more than 10°, or an object's
+// apparent size (focal length over distance) by more than 25 % — judgement, not measurement:
+// beyond these the views the model learned from look unlike the capture.
+std::string camera_mismatch(const CameraGeometry& trained, const CameraGeometry& capture);
 
 // Measures `frame`'s camera. The object is the one preprocessing keeps for `grasp_point`
 // (frame coordinates; null: the largest cluster). Throws Error(kInvalidArgument) when fewer

@@ -336,6 +336,56 @@ TEST(EvalCapi, LabelledCapturesAreReadStrictly) {
   EXPECT_EQ(grasp_eval_labelled_captures(nullptr, &doc), GRASP_E_INVALID_ARGUMENT);
 }
 
+TEST(EvalCapi, AModelIsJudgedOnTheRepositorysRealCaptures) {
+  // The built-in mug and can model on the ten RealSense captures: none is of its classes (their
+  // labels are YCB names), so none is judged; every capture is read, oriented and counted once.
+  const std::string dir = std::string(GRASP_TEST_DATA) + "/captures/realsense_tabletop";
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_real_captures(world().ctx.get(), dir.c_str(), 0.0, &doc);
+  const nlohmann::json d = parsed(rc, doc);
+  ASSERT_EQ(d["captures"].size(), 10u);
+  EXPECT_EQ(d["judged"], 0);
+  EXPECT_TRUE(d["accuracy"].is_null());
+  EXPECT_EQ(d["rows"][0], "mug");
+  uint32_t counted = 0;
+  for (const auto& row : d["confusion"])
+    for (const auto& n : row) counted += n.get<uint32_t>();
+  EXPECT_EQ(counted, 10u);
+  for (const auto& c : d["captures"]) EXPECT_TRUE(c.contains("predicted") || c.contains("error")) << c.dump();
+  doc = reinterpret_cast<grasp_eval_document*>(0x6);
+  EXPECT_EQ(grasp_eval_real_captures(world().untrained.get(), dir.c_str(), 0.0, &doc), GRASP_E_NOT_TRAINED);
+  EXPECT_EQ(grasp_eval_real_captures(world().ctx.get(), dir.c_str(), 1.0, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_eval_real_captures(world().ctx.get(), "/nonexistent", 0.0, &doc), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(doc, reinterpret_cast<grasp_eval_document*>(0x6));
+}
+
+TEST(EvalCapi, ACameraFarFromTheTrainingCameraIsNamed) {
+  grasp_camera_geometry trained, capture;
+  ASSERT_EQ(grasp_camera_geometry_init(&trained, sizeof trained), GRASP_OK);
+  char note[256] = "x";
+  // Unknown cameras are not compared.
+  ASSERT_EQ(grasp_camera_mismatch(&trained, &trained, note, sizeof note), GRASP_OK) << last_error();
+  EXPECT_STREQ(note, "");
+  trained.source = GRASP_CAMERA_SOURCE_GIVEN;
+  trained.width = 640, trained.height = 480;
+  trained.fx = trained.fy = 600, trained.cx = 320, trained.cy = 240;
+  trained.height_above_table = 0.7, trained.pitch = 45 * M_PI / 180, trained.object_distance = 0.9;
+  for (int i = 0; i < 16; ++i) trained.camera_in_object[i] = i % 5 == 0 ? 1.0 : 0.0;
+  capture = trained;
+  capture.source = GRASP_CAMERA_SOURCE_MEASURED;
+  ASSERT_EQ(grasp_camera_mismatch(&trained, &capture, note, sizeof note), GRASP_OK) << last_error();
+  EXPECT_STREQ(note, "");
+  capture.height_above_table = 0.3;
+  ASSERT_EQ(grasp_camera_mismatch(&trained, &capture, note, sizeof note), GRASP_OK) << last_error();
+  EXPECT_STREQ(note, "taken from 0.30 m above the table (trained at 0.70 m)");
+  char small[8];
+  ASSERT_EQ(grasp_camera_mismatch(&trained, &capture, small, sizeof small), GRASP_OK);
+  EXPECT_STREQ(small, "taken f");
+  EXPECT_EQ(grasp_camera_mismatch(&trained, &capture, small, 0), GRASP_E_INVALID_ARGUMENT);
+  capture.source = 7;
+  EXPECT_EQ(grasp_camera_mismatch(&trained, &capture, note, sizeof note), GRASP_E_INVALID_ARGUMENT);
+}
+
 TEST(EvalCapi, TheProtocolsSmallRules) {
   uint32_t n = 0;
   ASSERT_EQ(grasp_sim_builtin_count(&n), GRASP_OK);

@@ -49,34 +49,10 @@ nlohmann::json camera_json(const grasp_camera_geometry& g) {
           {"camera_in_object", std::vector<double>(g.camera_in_object, g.camera_in_object + 16)}};
 }
 
-std::string camera_mismatch(const grasp_camera_geometry& t, const grasp_camera_geometry& c) {
-  if (t.source == GRASP_CAMERA_SOURCE_NONE || c.source == GRASP_CAMERA_SOURCE_NONE) return "";
-  std::string out;
-  char buf[160];
-  auto add = [&](const char* text) { out += (out.empty() ? "" : ", ") + std::string(text); };
-  const double dh = std::abs(c.height_above_table - t.height_above_table);
-  if (dh > 0.05 && dh > 0.2 * t.height_above_table) {
-    std::snprintf(buf, sizeof buf, "taken from %.2f m above the table (trained at %.2f m)", c.height_above_table,
-                  t.height_above_table);
-    add(buf);
-  }
-  if (std::abs(c.pitch - t.pitch) > 10 * M_PI / 180) {
-    std::snprintf(buf, sizeof buf, "looking %.0f° down (trained %.0f°)", c.pitch * 180 / M_PI, t.pitch * 180 / M_PI);
-    add(buf);
-  }
-  if (std::abs(std::remainder(c.roll - t.roll, 2 * M_PI)) > 10 * M_PI / 180) {
-    std::snprintf(buf, sizeof buf, "rolled %.0f° (trained %.0f°)", c.roll * 180 / M_PI, t.roll * 180 / M_PI);
-    add(buf);
-  }
-  if (t.object_distance > 0 && c.object_distance > 0) {
-    const double scale = (0.5 * (c.fx + c.fy) / c.object_distance) / (0.5 * (t.fx + t.fy) / t.object_distance);
-    if (std::abs(std::log(scale)) > std::log(1.25)) {
-      std::snprintf(buf, sizeof buf, "the object appears %.2fx the size it had in training (f %.0f px at %.2f m; trained f %.0f px at %.2f m)",
-                    scale, 0.5 * (c.fx + c.fy), c.object_distance, 0.5 * (t.fx + t.fy), t.object_distance);
-      add(buf);
-    }
-  }
-  return out;
+std::string camera_mismatch(const grasp_camera_geometry& trained, const grasp_camera_geometry& capture) {
+  char note[512];
+  check(grasp_camera_mismatch(&trained, &capture, note, sizeof note), "comparing the cameras");
+  return note;
 }
 
 grasp_sim_camera sim_camera_from_file(const std::string& path) {

@@ -27,11 +27,8 @@ std::string camera_line(const grasp_camera_geometry& g);
 // The recorded fields as JSON (null for source NONE).
 nlohmann::json camera_json(const grasp_camera_geometry& g);
 
-// "" when a capture's camera is like the training camera; else what differs, e.g. "taken
-// from 0.30 m above the table (trained at 0.70 m)". Far means: heights apart by more than
-// 5 cm and 20 %, pitches or rolls by more than 10°, or an object's apparent size (focal
-// length over distance) by more than 25 % — judgement, not measurement: beyond these the
-// views the model learned from look unlike the capture.
+// "" when a capture's camera is like the training camera; else what differs
+// (grasp_camera_mismatch, which says what "far" means).
 std::string camera_mismatch(const grasp_camera_geometry& trained, const grasp_camera_geometry& capture);
 
 // A simulated camera from a JSON file: {"width", "height", "fx", "fy", "cx", "cy"} and a pose,

@@ -2,10 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <vector>
 
-#include "camera_rig.h"
 #include "cli.h"
 #include "grasp/eval.h"
 
@@ -63,127 +61,27 @@ void print_text(const nlohmann::json& j) {
 
 // ---- grasp eval --captures: a model judged on labelled real captures -----------------------
 
-// One labelled capture of a --captures folder (docs/captures-format.md).
-struct LabelledCapture {
-  std::string name;    // the folder's or the file's name
-  std::string path;    // what the camera_files driver opens
-  std::string label;   // the object's class name
-  bool has_point = false;
-  double point[3] = {0, 0, 0};  // the capture's own coordinates, metres
-};
-
-// The labelled captures of `dir`, by name (the library's reader, grasp_eval_labelled_captures);
-// unlabelled captures are named on stderr. A malformed label or folder is a usage error.
-std::vector<LabelledCapture> labelled_captures(const std::string& dir) {
-  grasp_eval_document* doc = nullptr;
-  const int rc = grasp_eval_labelled_captures(dir.c_str(), &doc);
-  if (rc == GRASP_E_IO) throw Failure(std::string("--captures: ") + grasp_error_message(), GRASP_E_IO);
-  if (rc != GRASP_OK) throw UsageError(std::string("--captures: ") + grasp_error_message());
-  const nlohmann::json j = nlohmann::json::parse(grasp_eval_document_json(doc));
-  grasp_eval_document_destroy(doc);
-  for (const auto& u : j["unlabelled"]) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.get<std::string>().c_str());
-  std::vector<LabelledCapture> out;
-  for (const auto& e : j["captures"]) {
-    LabelledCapture c;
-    c.name = e["name"];
-    c.path = e["path"];
-    c.label = e["label"];
-    c.has_point = !e["grasp_point"].is_null();
-    for (int k = 0; k < 3 && c.has_point; ++k) c.point[k] = e["grasp_point"][k].get<double>();
-    out.push_back(c);
-  }
-  return out;
-}
-
 int eval_captures(const Args& a) {
   const std::string dir = a.get("--captures");
   if (!a.has("--model")) throw UsageError("--captures needs --model MODEL (the model to judge)");
   if (a.has("--dataset") || a.has("--folds")) throw UsageError("--captures judges a model: not with --dataset or --folds");
-  const std::vector<LabelledCapture> captures = labelled_captures(dir);
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   const std::string model = a.get("--model");
   check(grasp_model_load(ctx.get(), model.c_str()), "cannot load " + model);
-  const std::vector<std::string> classes = class_names(ctx.get());
-  grasp_camera_geometry trained;
-  check(grasp_camera_geometry_init(&trained, sizeof trained), "camera geometry");
-  check(grasp_ctx_training_camera(ctx.get(), &trained), "training camera");
-  // Rows of the confusion matrix: the model's classes, then the labels it was not trained on.
-  std::vector<std::string> rows = classes;
-  for (const auto& c : captures)
-    if (std::find(rows.begin(), rows.end(), c.label) == rows.end()) rows.push_back(c.label);
-  // Columns: the model's classes, "unknown" (below --min-probability), "failed".
-  std::vector<std::vector<uint32_t>> confusion(rows.size(), std::vector<uint32_t>(classes.size() + 2, 0));
-  grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;
-  oo.min_class_probability = min_probability_option(a);
-  nlohmann::json list = nlohmann::json::array();
-  size_t judged = 0, right = 0, failed = 0;
-  for (const auto& c : captures) {
-    nlohmann::json e = {{"capture", c.name}, {"label", c.label},
-                        {"trained", std::find(classes.begin(), classes.end(), c.label) != classes.end()}};
-    const size_t row = size_t(std::find(rows.begin(), rows.end(), c.label) - rows.begin());
-    // A capture that cannot be read is that capture's failure, not the evaluation's.
-    std::string error;
-    Camera cam;  // owns the frame's buffers until the next capture
-    grasp_frame f = GRASP_FRAME_INIT;
-    try {
-      cam = open_file_camera(c.path);
-      check(grasp_camera_capture(cam.get(), &f), "cannot read " + c.path);
-    } catch (const std::exception& x) {
-      error = x.what();
-    }
-    double p[3] = {c.point[0], c.point[1], c.point[2]};
-    bool unknown = false;
-    grasp_orient_result r = {};
-    r.struct_size = sizeof r;
-    if (!error.empty()) {
-      // reported below
-    } else if (!c.has_point && grasp_eval_capture_point(ctx.get(), &f, p) != GRASP_OK) {
-      error = grasp_error_message();
-    } else {
-      const int rc = grasp_orient(ctx.get(), &f, p, &oo, &r);
-      if (rc == GRASP_E_UNKNOWN_OBJECT) unknown = true;
-      else if (rc != GRASP_OK) error = grasp_error_message();
-    }
-    if (unknown) {
-      e["predicted"] = nullptr;
-      e["unknown"] = grasp_error_message();
-      ++confusion[row][classes.size()];
-    } else if (!error.empty()) {
-      e["error"] = error;
-      ++confusion[row][classes.size() + 1];
-      ++failed;
-    } else {
-      e["predicted"] = classes[r.class_id];
-      e["confidence"] = r.confidence;
-      e["class_probability"] = r.class_probability;
-      e["time_ms"] = double(r.ns_total) * 1e-6;
-      e["truncated"] = r.truncated != 0;
-      ++confusion[row][r.class_id];
-      grasp_camera_geometry g;
-      check(grasp_camera_geometry_init(&g, sizeof g), "camera geometry");
-      if (trained.source != GRASP_CAMERA_SOURCE_NONE && grasp_measure_camera(ctx.get(), &f, p, &g) == GRASP_OK) {
-        const std::string note = camera_mismatch(trained, g);
-        if (!note.empty()) e["camera_mismatch"] = note;
-      }
-    }
-    if (e["trained"].get<bool>()) {
-      ++judged;
-      right += e.contains("predicted") && e["predicted"].is_string() && e["predicted"] == c.label;
-    }
-    list.push_back(e);
-  }
-  nlohmann::json j = {{"protocol", "captures"},
-                      {"captures_folder", dir},
-                      {"model", model},
-                      {"classes", classes},
-                      {"rows", rows},
-                      {"confusion", confusion},
-                      {"judged", judged},
-                      {"correct", right},
-                      {"failed", failed},
-                      {"min_class_probability", oo.min_class_probability},
-                      {"accuracy", judged ? nlohmann::json(double(right) / double(judged)) : nlohmann::json(nullptr)},
-                      {"captures", list}};
+  // The library's experiment (grasp_eval_real_captures): the folder's labels, each capture read,
+  // its object picked and oriented, counted.
+  grasp_eval_document* doc = nullptr;
+  const int rc = grasp_eval_real_captures(ctx.get(), dir.c_str(), min_probability_option(a), &doc);
+  if (rc == GRASP_E_INVALID_ARGUMENT) throw UsageError(std::string("--captures: ") + grasp_error_message());
+  if (rc != GRASP_OK) throw Failure(std::string("--captures: ") + grasp_error_message(), rc);
+  nlohmann::json j = nlohmann::json::parse(grasp_eval_document_json(doc));
+  grasp_eval_document_destroy(doc);
+  j["model"] = model;
+  for (const auto& u : j["unlabelled"]) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.get<std::string>().c_str());
+  const std::vector<std::string> classes = j["classes"], rows = j["rows"];
+  const nlohmann::json& list = j["captures"];
+  const std::vector<std::vector<uint32_t>> confusion = j["confusion"];
+  const size_t judged = j["judged"], right = j["correct"];
   if (a.has("--json")) {
     print_json(j);
     return kExitOk;
