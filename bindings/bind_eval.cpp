@@ -222,6 +222,11 @@ paper's.)doc")
   m.def("symmetry_order", &ev::symmetry_order, py::arg("name"),
         "Rotational symmetry of the named object about the vertical: 0 round, n a turn by 360°/n maps it "
         "onto itself, 1 none (and for names it does not know).");
+  m.def(
+      "within_step", [](double error_deg, double step_deg) { return ev::count_within_step({error_deg}, step_deg) == 1; },
+      py::arg("error_deg"), py::arg("step_deg"),
+      "True when a rotation error counts as right within one view step (below 1.5 steps: the true view or a "
+      "neighbour), the protocol's rule.");
   m.def("rotation_error_deg", &ev::rotation_error_deg, py::arg("name"), py::arg("estimate"), py::arg("truth"),
         "Rotation error (degrees) modulo the named object's symmetry; -1 when rotation is meaningless for it.");
   // The protocol's placements (grasp/eval.h's GRASP_EVAL_*): metres, base frame.
@@ -251,6 +256,24 @@ measured.)doc");
 }
 
 void bind_real_captures(py::module_& m) {
+  m.def(
+      "leave_one_out",
+      [](const Dataset& dataset, const std::optional<TrainOptions>& options, uint64_t seed, double view_step_deg) {
+        if (!(view_step_deg > 0 && view_step_deg <= 360)) fail(Status::kInvalidArgument, "view_step_deg must be in (0, 360]");
+        nlohmann::json doc;
+        {
+          py::gil_scoped_release nogil;
+          doc = eval::leave_one_out(dataset, options.value_or(TrainOptions()), seed, view_step_deg);
+        }
+        return to_python(doc);
+      },
+      py::arg("dataset"), py::arg("options") = py::none(), py::arg("seed") = 1, py::arg("view_step_deg") = 10.0,
+      R"doc(
+Experiments 1 and 4 as ``grasp demo`` runs them (the C ABI's grasp_eval_leave_one_out):
+leave-one-out over the dataset's views, each view's rotation scored modulo its class's symmetry
+(grasp.sim.symmetry_order) within one ``view_step_deg`` step. The document as a dict:
+{"leave_one_out": {accuracy, confusion, classes, paper, target}, "rotation": {...}}. Releases
+the GIL.)doc");
   m.def(
       "real_captures",
       [](const PyContext& context, const std::string& dir, double min_class_probability, const py::object& progress) {

@@ -38,7 +38,7 @@ __all__ = ["PAPER", "cross_validation", "confusion_matrix", "ClassificationResul
            "classification", "RotationResult", "rotation_errors", "rotation_error",
            "PlacementResult", "placements", "GraspSuccessResult", "grasp_success", "TimingResult",
            "timing", "PAPER_TIMING_MS", "render_placement", "RealCapturesResult", "real_captures",
-           "labelled_captures", "CalibrationResult", "calibration"]
+           "labelled_captures", "CalibrationResult", "calibration", "leave_one_out"]
 
 #: the paper's figures (Balaguer & Carpin), for comparison: Tables 2 (leave-one-out), 3 (random
 #: placements), 4 (novel objects), Fig. 9 (rotation) and §IV (grasp success); one table for the
@@ -192,11 +192,16 @@ class RotationResult(_Result):
                 "observable.\n\n" + "\n".join(rows) + "\n")
 
 
-def rotation_errors(cv: _grasp.CrossValidation, symmetry: Mapping[str, int],
+def rotation_errors(cv: _grasp.CrossValidation, symmetry: Optional[Mapping[str, int]] = None,
                     step: Optional[float] = None) -> RotationResult:
     """Errors of layer 2's α per view, grouped by symmetry order (1 asymmetric, 2 partially
     symmetric, 0 symmetric). A partially symmetric object's error counts its half-turn as
-    equal. ``step`` defaults to the smallest spacing of the training α (10° for 36 views)."""
+    equal. ``symmetry`` maps class names to their order (None: the protocol's table,
+    grasp.sim.symmetry_order: the built-ins' and the YCB scans'). ``step`` defaults to the
+    smallest spacing of the training α (10° for 36 views). Within one step is the protocol's
+    rule (grasp.sim.within_step: under 1.5 steps). :func:`leave_one_out` is the demo's whole
+    experiment."""
+    from . import sim
     names = list(cv.class_names)
     if step is None:
         alphas = np.unique(np.round(np.asarray(cv.true_alpha), 9))
@@ -204,9 +209,9 @@ def rotation_errors(cv: _grasp.CrossValidation, symmetry: Mapping[str, int],
     errors: Dict[str, list] = {}
     classes: Dict[str, list] = {}
     for cid, name in enumerate(names):
-        if name not in symmetry:
+        if symmetry is not None and name not in symmetry:
             raise KeyError(f"rotation_errors: no symmetry given for class '{name}'")
-        order = int(symmetry[name])
+        order = int(symmetry[name]) if symmetry is not None else sim.symmetry_order(name)
         group = _GROUP.get(order, f"{order}-fold symmetric")
         sel = np.asarray(cv.true_class) == cid
         e = rotation_error(np.asarray(cv.estimated_alpha)[sel], np.asarray(cv.true_alpha)[sel],
@@ -214,9 +219,20 @@ def rotation_errors(cv: _grasp.CrossValidation, symmetry: Mapping[str, int],
         errors.setdefault(group, []).append(e)
         classes.setdefault(group, []).append(name)
     errs = {g: np.concatenate(v) for g, v in errors.items()}
-    # Within one step: the true view or a neighbour (an error under 1.5 steps).
-    within = {g: float(np.mean(e < 1.5 * step)) if len(e) else float("nan") for g, e in errs.items()}
+    within = {g: float(np.mean([sim.within_step(math.degrees(x), math.degrees(step)) for x in e])) if len(e)
+              else float("nan") for g, e in errs.items()}
     return RotationResult(step, errs, classes, within)
+
+
+def leave_one_out(dataset: _grasp.Dataset, options: Optional[_grasp.TrainOptions] = None, seed: int = 1,
+                  view_step_deg: float = 10.0) -> dict:
+    """Experiments 1 and 4 exactly as ``grasp demo`` runs them (the library's
+    grasp_eval_leave_one_out): the results document {"leave_one_out": {accuracy, confusion,
+    classes, paper, target}, "rotation": {step_deg, the shares within one step, counts,
+    errors_deg per class, paper, target}} that results.json holds. :func:`cross_validation`,
+    :func:`classification` and :func:`rotation_errors` give the same analysis as typed results
+    with plots."""
+    return _grasp.leave_one_out(dataset, options, seed, view_step_deg)
 
 
 @dataclass

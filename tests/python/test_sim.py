@@ -166,3 +166,22 @@ def test_the_repository_ycb_folder_as_the_cli_reads_it():
         sim.mesh_folder(ycb, ["025_mug", "025_mug"])
     with pytest.raises(grasp.GraspIOError, match="cannot read folder"):
         sim.mesh_folder_names("/nonexistent")
+
+
+def test_leave_one_out_by_the_protocol_and_rotation_errors_by_its_symmetry_table():
+    """grasp.eval.leave_one_out is the demo's experiment; rotation_errors without a symmetry
+    mapping takes the protocol's table (the round can is symmetric, the mug is not) and its
+    within-one-step shares agree with the document's."""
+    import grasp.eval as ge
+    objs = [sim.builtin("mug"), sim.builtin("coffee_can")]
+    ds = grasp.Dataset()
+    sim.generate_training_set(ds, objects=objs, views=12, demo_stride=1, demo_scale=0.05)
+    doc = ge.leave_one_out(ds, seed=1, view_step_deg=30)
+    assert doc["leave_one_out"]["classes"] == ["mug", "coffee_can"]
+    assert "coffee_can" not in doc["rotation"]["errors_deg"] and len(doc["rotation"]["errors_deg"]["mug"]) == 12
+    cv = ge.cross_validation(ds, None, grasp.Context(seed=1), progress=False)
+    rot = ge.rotation_errors(cv)
+    assert rot.classes["asymmetric"] == ["mug"] and rot.classes["symmetric"] == ["coffee_can"]
+    assert rot.within_one_step["asymmetric"] == doc["rotation"]["asymmetric_within_one_step"]
+    with pytest.raises(KeyError, match="no symmetry given"):
+        ge.rotation_errors(cv, {"mug": 1})

@@ -43,6 +43,13 @@ def same(what, mine, theirs):
 
 
 views_per_object = demo["training_set"]["views"] // len(train)
+# Experiments 1 and 4: the demo's quick training set simulated again from the seed, and
+# grasp.eval.leave_one_out on it (the library's experiment) gives the demo's documents.
+dataset = grasp.Dataset()
+sim.generate_training_set(dataset, objects=train, views=views_per_object, demo_stride=1, demo_scale=0.25, seed=SEED)
+loo = ev.leave_one_out(dataset, seed=SEED, view_step_deg=360.0 / views_per_object)
+same("leave-one-out", loo["leave_one_out"], demo["leave_one_out"])
+same("rotation", loo["rotation"], demo["rotation"])
 placements = runner.random_placements(train, placements=5, view_step_deg=360.0 / views_per_object)
 same("random placements", placements, demo["random_placements"])
 same("novel objects", runner.novel_objects(novel, trials=3), demo["novel_objects"])
