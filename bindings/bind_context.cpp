@@ -392,10 +392,7 @@ auto context_orient(const PyContext& c, const FrameArg& frame, const Eigen::Vect
 auto context_preprocess(const PyContext& c, const FrameArg& frame, const std::optional<Eigen::Vector3d>& grasp_point, const std::optional<PreprocessOptions>& options) {
   const PyFrame f = frame.get();
   const FrameRef& view = f.view();
-  PreprocessOptions po;
-  const auto mdl = c.current();
-  if (options) po = *options;
-  else if (mdl) po = mdl->options.preprocess;
+  const PreprocessOptions po = options ? *options : c.preprocess_options();
   Eigen::Vector3d gp;
   if (grasp_point) gp = grasp_point_arg(*grasp_point);
   PreprocessResult r;
@@ -648,8 +645,7 @@ InvalidArgumentError (a ValueError) naming a malformed label file or a folder wi
       "capture_grasp_point",
       [](const PyContext& c, const FrameArg& frame) {
         const PyFrame f = frame.get();
-        const auto mdl = c.current();
-        const PreprocessOptions po = mdl ? mdl->options.preprocess : PreprocessOptions();
+        const PreprocessOptions po = c.preprocess_options();
         py::gil_scoped_release nogil;
         return capture_grasp_point(f.view(), po, c.impl.options().seed);
       },

@@ -56,7 +56,6 @@ py::dict trial_dict(const ev::Trial& t, const std::string& object, bool judged) 
   d["class_probability"] = t.class_probability;
   d["alpha_g"] = t.alpha_g;
   d["ms_total"] = t.ms_total;
-  d["failure"] = t.failure;
   d["grasp_point"] = std::vector<double>(t.p_g, t.p_g + 3);
   d["fit_tried"] = t.fit_tried;
   d["fits"] = t.fits != 0;
@@ -210,7 +209,7 @@ physics_mass).)doc")
 One random placement of ``object`` the camera sees (the protocol's draw: PLACEMENT_X,
 PLACEMENT_Y, any θ, drawn again while under IN_VIEW_SHARE of its pixels are measured),
 rendered, its grasp point taken and oriented, not executed: the trial as a dict (as
-grasp_trials gives them, with confidence, class_probability, ms_total and failure).
+grasp_trials gives them, with confidence, class_probability and ms_total).
 random_placements is these trials for a list of objects, counted.)doc")
       .def("timing", [](const PyTrialRunner& r) { return to_python(ev::timing(*r.impl)); }, R"doc(
 Experiment 6 (Table 5): median stage times (ms) of every orient this runner ran, beside the
@@ -223,7 +222,7 @@ paper's.)doc")
         "Rotational symmetry of the named object about the vertical: 0 round, n a turn by 360°/n maps it "
         "onto itself, 1 none (and for names it does not know).");
   m.def(
-      "within_step", [](double error_deg, double step_deg) { return ev::count_within_step({error_deg}, step_deg) == 1; },
+      "within_step", &ev::within_one_step,
       py::arg("error_deg"), py::arg("step_deg"),
       "True when a rotation error counts as right within one view step (below 1.5 steps: the true view or a "
       "neighbour), the protocol's rule.");

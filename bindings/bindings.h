@@ -49,6 +49,11 @@ struct PyContext {
     if (!m) fail(Status::kNotTrained, "the context has no model: call train() or load() first");
     return m;
   }
+  // Preprocessing as the model does it; the defaults while untrained.
+  PreprocessOptions preprocess_options() const {
+    const auto m = current();
+    return m ? m->options.preprocess : PreprocessOptions();
+  }
 };
 
 // A 4x4 pose as a rigid transform; grasp's InvalidArgumentError naming `what` otherwise

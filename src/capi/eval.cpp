@@ -121,8 +121,7 @@ GRASP_API int grasp_eval_runner_create(grasp_eval_runner** out, const grasp_ctx*
   const grasp_eval_runner_options o =
       options ? read_versioned(options, kDefaultRunnerOptions, "options") : kDefaultRunnerOptions;
   grasp::require(o.fit_check <= 1, "options->fit_check must be 0 or 1");
-  auto model = ctx->current();
-  if (!model) grasp::fail(grasp::Status::kNotTrained, "the context has no model: train or load one first");
+  auto model = ctx->trained();
   auto r = std::make_unique<grasp_eval_runner>();
   r->scene.impl = scene->impl;
   r->scene.impl.clear_object();
@@ -235,9 +234,7 @@ GRASP_API int grasp_eval_capture_point(const grasp_ctx* ctx, const grasp_frame* 
   require_arg(ctx, "ctx");
   require_arg(out_point, "out_point");
   const grasp::FrameRef view = grasp::capi::frame_view(frame);
-  const auto model = ctx->current();
-  const grasp::PreprocessOptions po = model ? model->options.preprocess : grasp::PreprocessOptions();
-  const Eigen::Vector3d p = grasp::capture_grasp_point(view, po, ctx->impl.options().seed);
+  const Eigen::Vector3d p = grasp::capture_grasp_point(view, ctx->preprocess_options(), ctx->impl.options().seed);
   for (int i = 0; i < 3; ++i) out_point[i] = p[i];
   return GRASP_OK;
   GRASP_CAPI_END
@@ -267,9 +264,7 @@ GRASP_API int grasp_eval_real_captures(const grasp_ctx* ctx, const char* dir, do
   require_arg(dir, "dir");
   require_arg(out, "out");
   grasp::require(min_class_probability >= 0 && min_class_probability < 1, "min_class_probability must be in [0, 1)");
-  const auto model = ctx->current();
-  if (!model) grasp::fail(grasp::Status::kNotTrained, "the context has no model: train or load one first");
-  give(ev::real_captures(*model, dir, min_class_probability, ctx->impl.options().seed), out);
+  give(ev::real_captures(*ctx->trained(), dir, min_class_probability, ctx->impl.options().seed), out);
   return GRASP_OK;
   GRASP_CAPI_END
 }
@@ -291,7 +286,7 @@ GRASP_API double grasp_eval_rotation_error_deg(const char* name, double estimate
 }
 
 GRASP_API int grasp_eval_within_step(double error_deg, double step_deg) {
-  return ev::count_within_step({error_deg}, step_deg) == 1 ? 1 : 0;
+  return ev::within_one_step(error_deg, step_deg) ? 1 : 0;
 }
 
 }  // extern "C"

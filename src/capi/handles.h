@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/context.h"
+#include "core/error.h"
 #include "core/dataset.h"
 #include "core/model.h"
 #include "grasp/grasp.h"
@@ -17,6 +18,17 @@ struct grasp_ctx {
 
   std::shared_ptr<const grasp::Model> current() const { return std::atomic_load(&model); }
   void replace(std::shared_ptr<const grasp::Model> m) { std::atomic_store(&model, std::move(m)); }
+  // The model, or Error(kNotTrained).
+  std::shared_ptr<const grasp::Model> trained() const {
+    auto m = current();
+    if (!m) grasp::fail(grasp::Status::kNotTrained, "the context has no model: call grasp_train or grasp_model_load first");
+    return m;
+  }
+  // Preprocessing as the model does it; the defaults while untrained.
+  grasp::PreprocessOptions preprocess_options() const {
+    const auto m = current();
+    return m ? m->options.preprocess : grasp::PreprocessOptions();
+  }
 };
 
 struct grasp_dataset {

@@ -70,11 +70,6 @@ Eigen::Vector3d point3(const double* p) {
   return v;
 }
 
-const grasp::Model& trained(const std::shared_ptr<const grasp::Model>& m) {
-  if (!m) grasp::fail(grasp::Status::kNotTrained, "the context has no model: call grasp_train or grasp_model_load first");
-  return *m;
-}
-
 template <int R, int C>
 void to_row_major(const Eigen::Matrix<double, R, C>& m, double* out) {
   Eigen::Map<Eigen::Matrix<double, R, C, Eigen::RowMajor>> dst(out);
@@ -167,12 +162,8 @@ GRASP_API int grasp_preprocess(grasp_ctx* ctx, const grasp_frame* frame, const d
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_preprocess_result>(out->struct_size, "out");
   const grasp::FrameRef view = grasp::capi::frame_view(frame);
-  grasp::PreprocessOptions po;
-  const auto model = ctx->current();
-  if (options)
-    po = to_core(read_versioned(options, kDefaultPreprocess, "options"));
-  else if (model)
-    po = model->options.preprocess;
+  const grasp::PreprocessOptions po =
+      options ? to_core(read_versioned(options, kDefaultPreprocess, "options")) : ctx->preprocess_options();
   Eigen::Vector3d gp;
   if (grasp_point) gp = point3(grasp_point);
   thread_local grasp::PreprocessWorkspace ws;
@@ -301,8 +292,8 @@ GRASP_API int grasp_ctx_class_name(const grasp_ctx* ctx, uint32_t index, const c
   GRASP_CAPI_BEGIN
   require_arg(ctx, "ctx");
   require_arg(out_name, "out_name");
-  const auto m = ctx->current();
-  const grasp::Model& model = trained(m);
+  const auto m = ctx->trained();
+  const grasp::Model& model = *m;
   grasp::require(index < model.class_count(), "class index " + std::to_string(index) +
                                                   " is out of range (the model has " +
                                                   std::to_string(model.class_count()) + ")");
@@ -316,8 +307,7 @@ GRASP_API int grasp_ctx_training_camera(const grasp_ctx* ctx, grasp_camera_geome
   require_arg(ctx, "ctx");
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_camera_geometry>(out->struct_size, "out");
-  const auto m = ctx->current();
-  const grasp_camera_geometry o = grasp::capi::to_c(trained(m).training_camera);
+  const grasp_camera_geometry o = grasp::capi::to_c(ctx->trained()->training_camera);
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
@@ -338,8 +328,7 @@ GRASP_API int grasp_measure_camera(grasp_ctx* ctx, const grasp_frame* frame, con
   require_arg(out, "out");
   grasp::capi::check_out_size<grasp_camera_geometry>(out->struct_size, "out");
   const grasp::FrameRef view = grasp::capi::frame_view(frame);
-  const auto model = ctx->current();
-  const grasp::PreprocessOptions po = model ? model->options.preprocess : grasp::PreprocessOptions();
+  const grasp::PreprocessOptions po = ctx->preprocess_options();
   Eigen::Vector3d gp;
   if (grasp_point) gp = point3(grasp_point);
   const grasp::CameraGeometry g = grasp::measure_camera(view, grasp_point ? &gp : nullptr, po, ctx->impl.options().seed);
@@ -374,8 +363,8 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   const grasp_orient_options oo_c = options ? read_versioned(options, kDefaultOrient, "options") : kDefaultOrient;
   const grasp::FrameRef view = grasp::capi::frame_view(frame);
   const Eigen::Vector3d gp = point3(grasp_point);
-  const auto m = ctx->current();
-  const grasp::Model& model = trained(m);
+  const auto m = ctx->trained();
+  const grasp::Model& model = *m;
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
   // The C struct's zeros mean the hand's defaults.
@@ -402,8 +391,7 @@ GRASP_API int grasp_model_save(const grasp_ctx* ctx, const char* path) {
   GRASP_CAPI_BEGIN
   require_arg(ctx, "ctx");
   require_arg(path, "path");
-  const auto m = ctx->current();
-  grasp::save_model(trained(m), path);
+  grasp::save_model(*ctx->trained(), path);
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -103,10 +103,6 @@ constexpr size_t first_version_size<grasp_sim_dataset_options>() {
 // eval.h (API minor 12).
 template <>
 constexpr size_t first_version_size<grasp_eval_runner_options>() { return sizeof(grasp_eval_runner_options); }
-template <>
-constexpr size_t first_version_size<grasp_eval_verdict>() { return sizeof(grasp_eval_verdict); }
-template <>
-constexpr size_t first_version_size<grasp_eval_trial>() { return sizeof(grasp_eval_trial); }
 
 }  // namespace grasp::capi
 

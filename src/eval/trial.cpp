@@ -40,7 +40,7 @@ double rotation_error_deg(const std::string& name, double estimate, double truth
 
 size_t count_within_step(const std::vector<double>& errors_deg, double step_deg) {
   size_t k = 0;
-  for (double e : errors_deg) k += e < 1.5 * step_deg;
+  for (double e : errors_deg) k += within_one_step(e, step_deg);
   return k;
 }
 
@@ -142,16 +142,13 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   }
   std::copy(p, p + 3, t.p_g);
   t.pixel = pixel;
-  HandFit hand;  // off unless the fit check is on: the hand the grasps are checked with
+  HandFit hand;  // off (max_aperture 0) unless the fit check is on: the hand the grasps are checked with
   if (options_.fit_check) {
     hand.max_aperture = options_.hand.max_aperture;
     hand.finger_length = options_.hand.finger_length;
     hand.finger_width = options_.hand.finger_width;
     hand.palm_width = options_.hand.palm_width;
     hand.friction = options_.hand.friction;
-  } else {
-    hand.max_aperture = 0;
-    hand.friction = 0;
   }
   const Arm* arm = execute ? options_.arm : nullptr;
   const OrientOptions oo = orient_options(arm, nullptr, 0, false, hand);

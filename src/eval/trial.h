@@ -45,7 +45,8 @@ int symmetry_order(const std::string& name);
 // Rotation error modulo the object's symmetry, degrees; -1 when rotation is meaningless.
 double rotation_error_deg(const std::string& name, double estimate, double truth);
 // A rotation estimate is right within one view step when its error is below 1.5 steps (the
-// true view or a neighbour): how many of `errors_deg` are.
+// true view or a neighbour); count_within_step: how many of `errors_deg` are.
+inline bool within_one_step(double error_deg, double step_deg) { return error_deg < 1.5 * step_deg; }
 size_t count_within_step(const std::vector<double>& errors_deg, double step_deg);
 
 // p_g as a user would click it on an organized frame of width × height pixels (`xyz` 3 floats
@@ -129,8 +130,6 @@ class TrialRunner {
   const Timings& timings() const { return timings_; }
   const Model& model() const { return *model_; }
   uint32_t image_width() const { return scene_.camera.width; }
-  // The last rendered colour image (camera width × height × 3 bytes).
-  const std::vector<uint8_t>& rgb() const { return rgb_; }
 
  private:
   double measured_share() const;

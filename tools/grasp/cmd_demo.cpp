@@ -520,7 +520,8 @@ struct TrialKeeper {
 };
 
 // End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
-// angles (the library's grasp_eval_grasp_trials), with the demo's frames and recordings.
+// angles (the library's grasp_eval_grasp_trials), with the demo's frames and, when
+// `record_dir` is set (only where physics judges), its recordings.
 nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<const grasp_sim_object*>& objects,
                             const std::vector<std::string>& names, int rotations, const std::string& record_dir) {
   const auto eval = eval_objects(objects, names);
@@ -528,7 +529,7 @@ nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<co
   keeper.trials = &trials;
   keeper.objects = &objects;
   keeper.names = &names;
-  if (trials.judges_physics()) keeper.record_dir = record_dir;
+  keeper.record_dir = record_dir;
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_grasp_trials(trials.runner(), group, eval.data(), uint32_t(eval.size()), uint32_t(rotations),
                                          &TrialKeeper::observe, &keeper, &doc);
@@ -537,7 +538,7 @@ nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<co
     throw Failure(keeper.error);
   }
   nlohmann::json out = document(rc, doc, "end-to-end grasps");
-  if (trials.judges_physics() && !record_dir.empty()) out["physics"]["recorded"] = keeper.recorded;
+  if (!record_dir.empty()) out["physics"]["recorded"] = keeper.recorded;
   return out;
 }
 
