@@ -61,6 +61,8 @@ add_executable(sim_capi_tests
 )
 target_link_libraries(sim_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sim_capi_tests PRIVATE GRASP_TEST_DATA="${PROJECT_SOURCE_DIR}/data")
+# eval/results.h (header-only): the records the documents read into.
+target_include_directories(sim_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_dependencies(sim_capi_tests grasp_camera_files)
 grasp_target_warnings(sim_capi_tests)
 gtest_discover_tests(sim_capi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim;capi")

@@ -12,12 +12,8 @@ namespace grasp::eval {
 
 namespace {
 
-using nlohmann::json;
-
-// Share of errors within one view step; null when no object of the kind was in the run.
-json within_step(const std::vector<double>& errors_deg, double step_deg) {
-  if (errors_deg.empty()) return json();
-  return json(double(count_within_step(errors_deg, step_deg)) / double(errors_deg.size()));
+Count within_step(const std::vector<double>& errors_deg, double step_deg) {
+  return {count_within_step(errors_deg, step_deg), errors_deg.size()};
 }
 
 double median(std::vector<double> v) {
@@ -41,52 +37,44 @@ std::string check_failure(const Trial& t) {
   return t.ik != Status::kOk ? "unreachable" : "approach missed";
 }
 
-json agreement(const uint64_t a[2][2]) {
-  return {{"both_hold", a[1][1]}, {"geometric_only", a[1][0]}, {"physics_only", a[0][1]}, {"neither", a[0][0]}};
+// Counts one trial into `a`: the check's verdict `geometric`, the physics one `physics`.
+void tally(Agreement& a, bool geometric, bool physics) {
+  ++(geometric ? (physics ? a.both_hold : a.geometric_only) : (physics ? a.physics_only : a.neither));
 }
 
 }  // namespace
 
-json leave_one_out(const Dataset& dataset, const TrainOptions& options, uint64_t seed, double view_step_deg) {
+LeaveOneOut leave_one_out(const Dataset& dataset, const TrainOptions& options, uint64_t seed, double view_step_deg) {
   const CrossValidation cv = cross_validate(dataset, options, seed, 0, {});
   const size_t classes = dataset.class_count();
-  std::vector<std::string> names;
-  for (size_t c = 0; c < classes; ++c) names.push_back(dataset.class_name(c));
-  std::vector<std::vector<uint32_t>> confusion(classes, std::vector<uint32_t>(classes, 0));
+  LeaveOneOut out;
+  Classification& loo = out.leave_one_out;
+  for (size_t c = 0; c < classes; ++c) loo.classes.push_back(dataset.class_name(c));
+  loo.confusion.assign(classes, std::vector<uint32_t>(classes, 0));
   std::vector<double> rot_asym, rot_partial;
-  std::map<std::string, std::vector<double>> per_class;
   for (size_t i = 0; i < cv.true_class.size(); ++i) {
     const uint32_t c = cv.true_class[i];
-    ++confusion[c][cv.predicted_class[i]];
-    const double e = rotation_error_deg(names[c], cv.estimated_alpha[i], cv.true_alpha[i]);
+    ++loo.confusion[c][cv.predicted_class[i]];
+    const std::string& name = loo.classes[c];
+    const double e = rotation_error_deg(name, cv.estimated_alpha[i], cv.true_alpha[i]);
     if (e < 0) continue;
-    per_class[names[c]].push_back(e);
-    (symmetry_order(names[c]) == 1 ? rot_asym : rot_partial).push_back(e);
+    out.rotation.errors_deg[name].push_back(e);
+    (symmetry_order(name) == 1 ? rot_asym : rot_partial).push_back(e);
   }
-  json rot_per_class = json::object();
-  for (auto& [name, v] : per_class) rot_per_class[name] = v;
-  const double step = view_step_deg;
-  json loo = {{"accuracy", cv.accuracy()}, {"confusion", confusion}, {"classes", names},
-              {"paper", paper::kLeaveOneOutAccuracy}, {"target", paper::target::kLeaveOneOutAccuracy}};
-  json rotation = {{"step_deg", step},
-                   {"asymmetric_within_one_step", within_step(rot_asym, step)},
-                   {"partially_symmetric_within_one_step", within_step(rot_partial, step)},
-                   {"counts", {{"asymmetric", {count_within_step(rot_asym, step), rot_asym.size()}},
-                               {"partially_symmetric", {count_within_step(rot_partial, step), rot_partial.size()}}}},
-                   {"errors_deg", rot_per_class},
-                   {"paper", {{"asymmetric", paper::kRotationAsymmetric},
-                              {"partially_symmetric", paper::kRotationPartiallySymmetric}}},
-                   {"target", {{"asymmetric", paper::target::kRotationAsymmetric},
-                               {"partially_symmetric", paper::target::kRotationPartiallySymmetric}}}};
-  return {{"leave_one_out", loo}, {"rotation", rotation}};
+  loo.accuracy = cv.accuracy();
+  out.rotation.step_deg = view_step_deg;
+  out.rotation.asymmetric = within_step(rot_asym, view_step_deg);
+  out.rotation.partially_symmetric = within_step(rot_partial, view_step_deg);
+  return out;
 }
 
-json random_placements(TrialRunner& runner, const std::vector<NamedObject>& objects, int placements,
-                       double view_step_deg) {
+Placements random_placements(TrialRunner& runner, const std::vector<NamedObject>& objects, int placements,
+                             double view_step_deg) {
   const std::vector<std::string>& classes = runner.model().class_names;
   const size_t n_classes = classes.size();
-  std::vector<std::vector<uint32_t>> confusion(objects.size(), std::vector<uint32_t>(n_classes + 1, 0));
-  size_t right = 0, total = 0;
+  Placements out;
+  out.confusion.assign(objects.size(), std::vector<uint32_t>(n_classes + 1, 0));
+  size_t right = 0;
   std::vector<double> rot_asym, rot_partial;
   for (size_t o = 0; o < objects.size(); ++o) {
     for (int k = 0; k < placements; ++k) {
@@ -94,61 +82,52 @@ json random_placements(TrialRunner& runner, const std::vector<NamedObject>& obje
       size_t got = n_classes;  // "none"
       for (size_t c = 0; c < n_classes; ++c)
         if (t.oriented && classes[c] == t.cls) got = c;
-      ++confusion[o][got];
-      ++total;
+      ++out.confusion[o][got];
+      ++out.trials;
       if (got == n_classes || classes[got] != objects[o].name) continue;
       ++right;
       const double e = rotation_error_deg(objects[o].name, t.alpha_g, t.theta);
       if (e >= 0) (symmetry_order(objects[o].name) == 1 ? rot_asym : rot_partial).push_back(e);
     }
   }
-  return {{"trials", total},
-          {"redrawn_outside_stereo_view", runner.redrawn()},
-          {"in_view_share", kInView},
-          {"accuracy", total ? double(right) / double(total) : 0.0},
-          {"confusion", confusion},
-          {"rotation_asymmetric_within_one_step", within_step(rot_asym, view_step_deg)},
-          {"rotation_partially_symmetric_within_one_step", within_step(rot_partial, view_step_deg)},
-          {"paper", paper::kPlacementAccuracy},
-          {"target", paper::target::kPlacementAccuracy}};
+  out.redrawn_outside_stereo_view = runner.redrawn();
+  out.in_view_share = kInView;
+  out.accuracy = out.trials ? double(right) / double(out.trials) : 0.0;
+  out.rotation_asymmetric = within_step(rot_asym, view_step_deg).share();
+  out.rotation_partially_symmetric = within_step(rot_partial, view_step_deg).share();
+  return out;
 }
 
-json novel_objects(TrialRunner& runner, const std::vector<NamedObject>& objects, int trials) {
-  json association = json::object();
+Novel novel_objects(TrialRunner& runner, const std::vector<NamedObject>& objects, int trials) {
+  Novel out;
+  out.trials_per_object = trials;
   size_t matched = 0, with_similar = 0;
   for (const NamedObject& object : objects) {
-    std::map<std::string, int> counts;
+    NovelObject& mine = out.association[object.name];
+    mine.similar_to = object.similar_to;
     for (int k = 0; k < trials; ++k) {
       const Trial t = runner.placed(object.model);
-      ++counts[t.oriented ? t.cls : "none"];
+      ++mine.taken_for[t.oriented ? t.cls : "none"];
       if (!object.similar_to.empty()) {
         ++with_similar;
         matched += t.cls == object.similar_to;
       }
     }
-    association[object.name] = {{"similar_to", object.similar_to}, {"taken_for", counts}};
   }
-  return {{"trials_per_object", trials},
-          {"association", association},
-          {"similar_taken_for_their_class", with_similar ? double(matched) / double(with_similar) : 0.0},
-          {"paper_association_accuracy", paper::kNovelAssociation}};
+  out.similar_taken_for_their_class = with_similar ? double(matched) / double(with_similar) : 0.0;
+  return out;
 }
 
-json grasp_trials(TrialRunner& runner, Group group, const std::vector<NamedObject>& objects, int rotations,
-                  const TrialObserver& observer) {
-  size_t ok = 0, total = 0;
-  std::map<std::string, int> failures;
-  json examples = json::array();  // every failed trial, with its message
-  json per = json::object(), per_held = json::object();
+GraspTrials grasp_trials(TrialRunner& runner, Group group, const std::vector<NamedObject>& objects, int rotations,
+                         const TrialObserver& observer) {
+  GraspTrials out;
+  out.for_group(group);
+  out.trials_per_object = rotations;
   // The judge's verdicts (when it judges): successes, failures by reason, per object, and the
   // agreement with the geometric check over every trial (a trial not executed fails both).
   const bool physics = runner.judges_physics();
-  size_t phys_ok = 0, phys_closed = 0;
-  std::map<std::string, int> phys_failures, closed_failures;
-  json phys_per = json::object(), phys_held = json::object(), closed_per = json::object(),
-       disagree = json::object(), phys_examples = json::array(), phys_mass = json::object();
-  uint64_t agree[2][2] = {{0, 0}, {0, 0}};         // [geometric holds][physics held]
-  uint64_t agree_closed[2][2] = {{0, 0}, {0, 0}};  // [geometric holds][physics closed]
+  PhysicsVerdicts phys;
+  const uint32_t width = runner.image_width();
   for (size_t o = 0; o < objects.size(); ++o) {
     const std::string& name = objects[o].name;
     int obj_ok = 0, obj_phys = 0, obj_closed = 0, obj_disagree = 0;
@@ -156,89 +135,80 @@ json grasp_trials(TrialRunner& runner, Group group, const std::vector<NamedObjec
       const Trial t = runner.run(objects[o].model, kGraspX, kGraspY, grasp_angle(k, rotations), true);
       if (observer) observer(o, k, t);
       const bool success = t.success();
-      ++total;
-      ok += success;
+      ++out.trials;
+      out.successes += success;
       obj_ok += success;
       if (physics) {
         const bool held = t.physics.held == 0, closed = t.physics.closed == 0;
-        phys_ok += held;
+        phys.successes += held;
         obj_phys += held;
-        phys_closed += closed;
+        phys.closed.successes += closed;
         obj_closed += closed;
-        ++agree[success][held];
-        ++agree_closed[success][closed];
+        tally(phys.agreement, success, held);
+        tally(phys.closed.agreement, success, closed);
         obj_disagree += success != held;
-        if (!closed) ++closed_failures[physics_failure(t, true)];
-        if (t.physics.held >= 0) phys_mass[name] = t.physics.mass;
+        if (!closed) ++phys.closed.failures[physics_failure(t, true)];
+        if (t.physics.held >= 0) phys.mass_kg_per_object[name] = t.physics.mass;
         if (!held) {
           const std::string why = physics_failure(t, false);
-          ++phys_failures[why];
-          phys_examples.push_back({{"object", name}, {"theta_deg", t.theta * 180 / M_PI}, {"class", t.cls},
-                                   {"reason", why}, {"message", t.physics.message}, {"geometric_holds", success}});
+          ++phys.failures[why];
+          phys.failed_trials.push_back({name, t.cls, t.theta * 180 / M_PI, why, t.physics.message, success});
         }
       }
       if (success) continue;
-      const std::string why = check_failure(t);
-      ++failures[why];
+      FailedTrial f;
+      f.object = name;
+      f.class_name = t.cls;
+      f.theta_deg = t.theta * 180 / M_PI;
+      f.alpha_g_deg = t.alpha_g * 180 / M_PI;
       // Layer 2's error, where the object was taken for its own class (a trained object).
       const double e = t.oriented && t.cls == name ? rotation_error_deg(name, t.alpha_g, t.theta) : -1;
-      const json rot_error = e >= 0 ? json(e) : json(nullptr);
-      const uint32_t width = runner.image_width();
-      examples.push_back({{"object", name}, {"theta_deg", t.theta * 180 / M_PI}, {"class", t.cls},
-                          {"alpha_g_deg", t.alpha_g * 180 / M_PI}, {"rotation_error_deg", rot_error},
-                          {"reason", why}, {"message", t.failure}, {"grasp_point", t.p_g},
-                          {"fit", {{"tried", t.fit_tried}, {"fits", t.fits != 0}, {"width", t.fit_width},
-                                   {"yaw_deg", t.fit_yaw * 180 / M_PI}}},
-                          {"pixel", {t.pixel % width, t.pixel / width}}});
+      if (e >= 0) f.rotation_error_deg = e;
+      f.reason = check_failure(t);
+      f.message = t.failure;
+      std::copy(t.p_g, t.p_g + 3, f.grasp_point.begin());
+      f.fit_tried = t.fit_tried;
+      f.fits = t.fits != 0;
+      f.fit_width = t.fit_width;
+      f.fit_yaw_deg = t.fit_yaw * 180 / M_PI;
+      f.pixel = {t.pixel % width, t.pixel / width};
+      ++out.failures[f.reason];
+      out.failed_trials.push_back(std::move(f));
     }
-    per[name] = double(obj_ok) / rotations;
-    per_held[name] = obj_ok;
-    phys_per[name] = double(obj_phys) / rotations;
-    phys_held[name] = obj_phys;
-    closed_per[name] = obj_closed;
-    disagree[name] = obj_disagree;
+    out.per_object[name] = double(obj_ok) / rotations;
+    out.per_object_successes[name] = obj_ok;
+    phys.per_object[name] = double(obj_phys) / rotations;
+    phys.per_object_successes[name] = obj_phys;
+    phys.closed.per_object_successes[name] = obj_closed;
+    phys.disagreements_per_object[name] = obj_disagree;
   }
-  const auto share = [&](size_t k) { return total ? double(k) / double(total) : 0.0; };
-  json out{{"trials", total},           {"successes", ok},           {"success", share(ok)},
-           {"failures", failures},      {"failed_trials", examples}, {"per_object", per},
-           {"trials_per_object", rotations}, {"per_object_successes", per_held}};
-  if (physics)
-    out["physics"] = {{"trials", total},
-                      {"successes", phys_ok},
-                      {"success", share(phys_ok)},
-                      {"failures", phys_failures},
-                      {"failed_trials", phys_examples},
-                      {"per_object", phys_per},
-                      {"per_object_successes", phys_held},
-                      {"agreement", agreement(agree)},
-                      // The paper's verdict: the fingers closed on the object from both sides,
-                      // the object standing.
-                      {"closed", {{"successes", phys_closed},
-                                  {"success", share(phys_closed)},
-                                  {"failures", closed_failures},
-                                  {"per_object_successes", closed_per},
-                                  {"agreement", agreement(agree_closed)}}},
-                      {"disagreements_per_object", disagree},
-                      {"mass_kg_per_object", phys_mass}};
-  const double paper[] = {paper::kGraspTrained, paper::kGraspSimilarNovel, paper::kGraspCompletelyNovel};
-  const double target[] = {paper::target::kGraspTrained, paper::target::kGraspSimilarNovel,
-                           paper::target::kGraspCompletelyNovel};
-  out["paper"] = paper[int(group)];
-  out["target"] = target[int(group)];
+  const auto share = [&](uint64_t k) { return out.trials ? double(k) / double(out.trials) : 0.0; };
+  out.success = share(out.successes);
+  if (physics) {
+    phys.trials = out.trials;
+    phys.success = share(phys.successes);
+    phys.closed.success = share(phys.closed.successes);
+    out.physics = std::move(phys);
+  }
   return out;
 }
 
-json timing(const TrialRunner& runner) {
+Timing timing(const TrialRunner& runner) {
   const Timings& t = runner.timings();
-  json paper_ms;
+  Timing out;
   for (const paper::StageMs& s : paper::kTimingMs) {
     std::string key = s.stage;
     for (char& c : key) c = c == ' ' ? '_' : char(std::tolower(static_cast<unsigned char>(c)));
-    paper_ms[key] = s.ms;
+    out.paper[key] = s.ms;
   }
-  return {{"orients", t.total.size()},  {"preprocess", median(t.pre)}, {"classify", median(t.cls)},
-          {"rotation", median(t.rot)},  {"approach", median(t.app)},   {"ik", median(t.ik)},
-          {"total", median(t.total)},   {"paper", paper_ms}};
+  out.orients = t.total.size();
+  out.preprocess = median(t.pre);
+  out.classify = median(t.cls);
+  out.rotation = median(t.rot);
+  out.approach = median(t.app);
+  out.ik = median(t.ik);
+  out.total = median(t.total);
+  return out;
 }
 
 }  // namespace grasp::eval

@@ -1,7 +1,9 @@
 // The experiments' C ABI (grasp/eval.h) against the public headers and libgrasp.so only: the
 // options' _INIT equals _init(), bad arguments are refused with outputs untouched, a run is a
 // function of its seed, the judge callback's verdicts and failures reach the document, the
-// observer sees every trial and can stop the run.
+// observer sees every trial and can stop the run. And every document reads back into its typed
+// record (src/eval/results.h, the header-only types `grasp demo` reads the documents into) and
+// that record writes the same document.
 #include <grasp/eval.h>
 #include <grasp/grasp.h>
 #include <grasp/sim.h>
@@ -15,6 +17,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "eval/results.h"
 
 namespace {
 
@@ -85,6 +89,15 @@ nlohmann::json parsed(int status, grasp_eval_document* doc) {
   return doc ? nlohmann::json::parse(grasp_eval_document_json(doc)) : nlohmann::json();
 }
 
+// `doc` read into its record and written again is `doc`: the reader and the writer of
+// eval/results.h agree with each other and with the library's documents.
+template <class Record>
+void expect_round_trip(const nlohmann::json& doc) {
+  Record record;
+  ASSERT_NO_THROW(record = doc.get<Record>()) << doc.dump();
+  EXPECT_EQ(nlohmann::json(record), doc);
+}
+
 nlohmann::json placements(grasp_eval_runner* r, uint32_t n) {
   const auto objects = world().objects();
   grasp_eval_document* doc = nullptr;
@@ -146,6 +159,13 @@ TEST(EvalCapi, ARunIsAFunctionOfItsSeed) {
   const nlohmann::json ta = parsed(GRASP_OK, doc);
   EXPECT_EQ(ta["orients"], 8);
   EXPECT_EQ(ta["paper"]["outlier_removal"], 361.3);
+  expect_round_trip<grasp::eval::Placements>(pa);
+  expect_round_trip<grasp::eval::Timing>(ta);
+  // A document of another shape is refused by the reader, not half read.
+  nlohmann::json short_of_one = pa;
+  short_of_one.erase("confusion");
+  EXPECT_THROW(short_of_one.get<grasp::eval::Placements>(), nlohmann::json::exception);
+  EXPECT_THROW(ta.get<grasp::eval::Placements>(), nlohmann::json::exception);
 }
 
 struct Judged {
@@ -211,6 +231,8 @@ TEST(EvalCapi, TheJudgeAndTheObserverSeeEveryTrial) {
   size_t successes = 0;
   for (const auto& t : seen.trials) successes += t.success;
   EXPECT_EQ(g["successes"], successes);
+  expect_round_trip<grasp::eval::GraspTrials>(g);
+  EXPECT_EQ(g["physics"]["failed_trials"].size(), size_t(j.calls / 2) + (6 - size_t(executed)));
 
   // A judge that fails fails the experiment with its status; an observer can stop it.
   j.status = GRASP_E_INTERNAL;
@@ -243,6 +265,7 @@ TEST(EvalCapi, LeaveOneOutScoresEveryViewAndTheRotationsModuloSymmetry) {
   EXPECT_EQ(rot["errors_deg"]["mug"].size(), 12u);
   EXPECT_EQ(rot["counts"]["asymmetric"][1], 12);
   EXPECT_TRUE(rot["partially_symmetric_within_one_step"].is_null());
+  expect_round_trip<grasp::eval::LeaveOneOut>(d);
   doc = reinterpret_cast<grasp_eval_document*>(0x4);
   EXPECT_EQ(grasp_eval_leave_one_out(world().ctx.get(), nullptr, 30.0, &doc), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_eval_leave_one_out(world().ctx.get(), world().dataset.get(), 0.0, &doc), GRASP_E_INVALID_ARGUMENT);
@@ -257,9 +280,16 @@ TEST(EvalCapi, NoObjectsGiveTheDocumentOfNoTrials) {
   EXPECT_EQ(g["trials"], 0);
   EXPECT_EQ(g["success"], 0.0);
   EXPECT_FALSE(g.contains("physics"));
+  expect_round_trip<grasp::eval::GraspTrials>(g);
   rc = grasp_eval_novel_objects(r.get(), nullptr, 0, 3, &doc);
   const nlohmann::json n = parsed(rc, doc);
   EXPECT_TRUE(n["association"].empty());
+  expect_round_trip<grasp::eval::Novel>(n);
+  const auto objects = world().objects();
+  rc = grasp_eval_novel_objects(r.get(), objects.data(), uint32_t(objects.size()), 2, &doc);
+  const nlohmann::json taken = parsed(rc, doc);
+  EXPECT_EQ(taken["association"].size(), 2u);
+  expect_round_trip<grasp::eval::Novel>(taken);
 }
 
 // A frame of `scene` (noiseless), its buffers owned by the caller.
@@ -352,6 +382,7 @@ TEST(EvalCapi, AModelIsJudgedOnTheRepositorysRealCaptures) {
     for (const auto& n : row) counted += n.get<uint32_t>();
   EXPECT_EQ(counted, 10u);
   for (const auto& c : d["captures"]) EXPECT_TRUE(c.contains("predicted") || c.contains("error")) << c.dump();
+  expect_round_trip<grasp::eval::RealCaptures>(d);
   doc = reinterpret_cast<grasp_eval_document*>(0x6);
   EXPECT_EQ(grasp_eval_real_captures(world().untrained.get(), dir.c_str(), 0.0, &doc), GRASP_E_NOT_TRAINED);
   EXPECT_EQ(grasp_eval_real_captures(world().ctx.get(), dir.c_str(), 1.0, &doc), GRASP_E_INVALID_ARGUMENT);

@@ -1,5 +1,6 @@
-# The `grasp` command-line tool: written against the public C ABI only (and the table of the
-# paper's figures, src/core/paper.h, header-only constants).
+# The `grasp` command-line tool: written against the public C ABI only (and two header-only
+# parts of src: the paper's figures, core/paper.h, and the experiments' result types with their
+# JSON form, eval/results.h, into which it reads the C ABI's documents).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # Everything but cmd_demo.cpp, the one source that differs with and without the physics judge.
 add_library(grasp_tool_common OBJECT main.cpp cli.cpp cmd_model.cpp cmd_eval.cpp cmd_capture.cpp cmd_simulate.cpp

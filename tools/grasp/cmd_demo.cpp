@@ -187,8 +187,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Simulates the training set of `sets.train`. Writes results["training_set"].
-Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, nlohmann::json& results) {
+// Simulates the training set of `sets.train`. Writes results.training_set.
+Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, DemoResults& results) {
   std::vector<const grasp_sim_object*> ptrs;
   for (const auto& o : sets.train) ptrs.push_back(o.get());
   grasp_sim_scene_options scene_options = GRASP_SIM_SCENE_OPTIONS_INIT;
@@ -221,14 +221,16 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, nl
   uint32_t n_demos = 0;
   check(grasp_sim_generate_dataset(t.ds.get(), ptrs.data(), nullptr, uint32_t(ptrs.size()), &so, &t.views, &n_demos),
         "simulating the training set");
-  results["training_set"] = {{"objects", sets.train_names}, {"views", t.views}, {"demonstrations", n_demos},
-                             {"paper", {{"views", paper::kViews}, {"demonstrations", paper::kDemonstrations}}},
-                             {"teacher_judge", opt.teacher_physics ? "physics" : "geometric"}};
+  TrainingSet& ts = results.training_set;
+  ts.objects = sets.train_names;
+  ts.views = t.views;
+  ts.demonstrations = n_demos;
+  ts.teacher_judge = opt.teacher_physics ? "physics" : "geometric";
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (filter) {
     uint64_t trials = 0, held = 0;
     check(grasp_physics_filter_counts(filter.get(), &trials, &held), "the physics filter's counts");
-    results["training_set"]["physics_filter"] = {{"trials", trials}, {"held", held}};
+    ts.physics_filter = std::array<uint64_t, 2>{trials, held};
     // A class none of whose demonstrations held cannot be taught under this judge: say so
     // before training refuses it.
     std::map<std::string, uint32_t> per_class;
@@ -250,8 +252,8 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, nl
   return t;
 }
 
-// Trains t.ctx on t.ds and saves the model as OUT/model.grasp. Writes results["training"].
-void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
+// Trains t.ctx on t.ds and saves the model as OUT/model.grasp. Writes results.training.
+void train(const DemoOptions& opt, Trained& t, DemoResults& results) {
   t.ctx = make_context(opt.seed);
   const auto t_train = std::chrono::steady_clock::now();
   check(grasp_train(t.ctx.get(), t.ds.get(), nullptr, nullptr, nullptr), "training");
@@ -260,9 +262,13 @@ void train(const DemoOptions& opt, Trained& t, nlohmann::json& results) {
   grasp_model_info info = {};
   info.struct_size = sizeof info;
   check(grasp_ctx_model_info(t.ctx.get(), &info), "model info");
-  results["training"] = {{"seconds", train_s}, {"svm_degree", info.svm_degree}, {"svm_c", info.svm_c},
-                         {"svm_coef0", info.svm_coef0}, {"cv_accuracy", info.cv_accuracy},
-                         {"support_vectors", info.support_vectors}};
+  Training& tr = results.training;
+  tr.seconds = train_s;
+  tr.svm_degree = info.svm_degree;
+  tr.support_vectors = info.support_vectors;
+  tr.svm_c = info.svm_c;
+  tr.svm_coef0 = info.svm_coef0;
+  tr.cv_accuracy = info.cv_accuracy;
 }
 
 // The experiments that run trials, through the library's trial runner (grasp/eval.h): one
@@ -324,7 +330,7 @@ class Trials {
   // it, and writes DIR/STEM.json (the planned pose, the result and every state at 20 ms) and
   // DIR/STEM.png (the project's renderer at the physics state: the end of the approach,
   // closed, lifted, the hand drawn over it). Returns the files' names and the result.
-  nlohmann::json record(const grasp_sim_object* object, const grasp_eval_trial& t, const std::string& dir,
+  ev::RecordedTrial record(const grasp_sim_object* object, const grasp_eval_trial& t, const std::string& dir,
                         const std::string& stem) {
     check(grasp_sim_scene_set_object(world_.scene(), object, t.x, t.y, t.theta), "placing the object");
     const double interval = 0.02;
@@ -395,8 +401,7 @@ class Trials {
     // Centred between the planned grasp and where it was lifted to.
     const double centre[3] = {t.pose[3], t.pose[7], t.pose[11] + 0.05};
     write_strip(panels, centre, dir + "/" + stem + ".png");
-    return {{"png", stem + ".png"}, {"json", stem + ".json"}, {"held", pr.reason == GRASP_PHYSICS_OK},
-            {"reason", grasp_physics_reason_name(pr.reason)}, {"theta_deg", theta_deg}};
+    return {stem + ".png", stem + ".json", pr.reason == GRASP_PHYSICS_OK, grasp_physics_reason_name(pr.reason), theta_deg};
   }
 #endif
 
@@ -431,8 +436,10 @@ std::vector<grasp_eval_object> eval_objects(const std::vector<const grasp_sim_ob
   return out;
 }
 
-// A results document of the library, parsed; its failure message when there is none.
-nlohmann::json document(int status, grasp_eval_document* doc, const std::string& what) {
+// A results document of the library as its record (eval/results.h); its failure message when
+// there is none.
+template <class Record>
+Record document(int status, grasp_eval_document* doc, const std::string& what) {
   std::unique_ptr<grasp_eval_document, void (*)(grasp_eval_document*)> owned(doc, grasp_eval_document_destroy);
   if (status != GRASP_OK) {
     std::string message = grasp_error_message();
@@ -442,18 +449,22 @@ nlohmann::json document(int status, grasp_eval_document* doc, const std::string&
 #endif
     throw Failure(what + ": " + message);
   }
-  return nlohmann::json::parse(grasp_eval_document_json(doc));
+  try {
+    return nlohmann::json::parse(grasp_eval_document_json(doc)).get<Record>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Failure(what + ": the library's document is not of this grasp's version (" + e.what() + ")");
+  }
 }
 
 // Experiments 1 and 4: leave-one-out classification of the training views, and the rotation
 // each view is given by the others (the library's grasp_eval_leave_one_out). Writes
-// results["leave_one_out"] and results["rotation"].
-void leave_one_out(const Trained& t, nlohmann::json& results) {
+// results.leave_one_out and results.rotation.
+void leave_one_out(const Trained& t, DemoResults& results) {
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_leave_one_out(t.ctx.get(), t.ds.get(), 360.0 / t.view_count, &doc);
-  const nlohmann::json d = document(rc, doc, "leave-one-out");
-  results["leave_one_out"] = d["leave_one_out"];
-  results["rotation"] = d["rotation"];
+  ev::LeaveOneOut d = document<ev::LeaveOneOut>(rc, doc, "leave-one-out");
+  results.leave_one_out = std::move(d.leave_one_out);
+  results.rotation = std::move(d.rotation);
 }
 
 std::vector<const grasp_sim_object*> pointers(const std::vector<SimObject>& objects) {
@@ -463,23 +474,23 @@ std::vector<const grasp_sim_object*> pointers(const std::vector<SimObject>& obje
 }
 
 // Experiment 2: random placements of the trained objects, classified and turned. Writes
-// results["random_placements"].
+// results.random_placements.
 void random_placements(const DemoOptions& opt, const ObjectSets& sets, const Trained& trained, Trials& trials,
-                       nlohmann::json& results) {
+                       DemoResults& results) {
   const auto objects = eval_objects(pointers(sets.train), sets.train_names);
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_random_placements(trials.runner(), objects.data(), uint32_t(objects.size()),
                                               opt.quick ? 5 : 30, 360.0 / trained.view_count, &doc);
-  results["random_placements"] = document(rc, doc, "random placements");
+  results.random_placements = document<ev::Placements>(rc, doc, "random placements");
 }
 
-// Experiment 3: which class each novel object is taken for. Writes results["novel_objects"].
-void novel_objects(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, nlohmann::json& results) {
+// Experiment 3: which class each novel object is taken for. Writes results.novel_objects.
+void novel_objects(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, DemoResults& results) {
   const auto objects = eval_objects(pointers(sets.novel), sets.novel_names, &sets.similar_of);
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_novel_objects(trials.runner(), objects.data(), uint32_t(objects.size()),
                                           opt.quick ? 3 : 30, &doc);
-  results["novel_objects"] = document(rc, doc, "novel objects");
+  results.novel_objects = document<ev::Novel>(rc, doc, "novel objects");
 }
 
 // What the demo keeps of a group's end-to-end trials: the figures' frames (the first angle of
@@ -490,7 +501,7 @@ struct TrialKeeper {
   const std::vector<const grasp_sim_object*>* objects = nullptr;
   const std::vector<std::string>* names = nullptr;
   std::string record_dir;
-  nlohmann::json recorded = nlohmann::json::object();
+  std::map<std::string, std::vector<ev::RecordedTrial>> recorded;
   std::string error;  // what went wrong inside the callback
 
   static int observe(void* user, const grasp_eval_trial* t) {
@@ -513,7 +524,7 @@ struct TrialKeeper {
     if (t.held < 0) return;
     const bool held = t.held == 0;
     for (const auto& e : mine)
-      if (e["held"].get<bool>() == held) return;
+      if (e.held == held) return;
     mine.push_back(trials->record((*objects)[t.object], t, record_dir, name + (held ? "_held" : "_failed")));
 #endif
   }
@@ -522,7 +533,7 @@ struct TrialKeeper {
 // End-to-end grasps of `objects` (named `names`), each turned to `rotations` evenly spaced
 // angles (the library's grasp_eval_grasp_trials), with the demo's frames and, when
 // `record_dir` is set (only where physics judges), its recordings.
-nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<const grasp_sim_object*>& objects,
+ev::GraspTrials grasp_trials(Trials& trials, uint32_t group, const std::vector<const grasp_sim_object*>& objects,
                             const std::vector<std::string>& names, int rotations, const std::string& record_dir) {
   const auto eval = eval_objects(objects, names);
   TrialKeeper keeper;
@@ -537,14 +548,14 @@ nlohmann::json grasp_trials(Trials& trials, uint32_t group, const std::vector<co
     grasp_eval_document_destroy(doc);
     throw Failure(keeper.error);
   }
-  nlohmann::json out = document(rc, doc, "end-to-end grasps");
-  if (!record_dir.empty()) out["physics"]["recorded"] = keeper.recorded;
+  ev::GraspTrials out = document<ev::GraspTrials>(rc, doc, "end-to-end grasps");
+  if (!record_dir.empty() && out.physics) out.physics->recorded = std::move(keeper.recorded);
   return out;
 }
 
 // Experiment 5: end-to-end grasp success with IK, for the trained objects, the novel ones like
-// a trained one and the completely novel ones. Writes results["grasp_success"].
-void grasp_success(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, bool record, nlohmann::json& results) {
+// a trained one and the completely novel ones. Writes results.grasp_success.
+void grasp_success(const DemoOptions& opt, const ObjectSets& sets, Trials& trials, bool record, DemoResults& results) {
   std::vector<const grasp_sim_object*> similar, completely;
   std::vector<std::string> similar_names, completely_names;
   for (size_t o = 0; o < sets.novel.size(); ++o) {
@@ -552,25 +563,24 @@ void grasp_success(const DemoOptions& opt, const ObjectSets& sets, Trials& trial
     (like ? similar : completely).push_back(sets.novel[o].get());
     (like ? similar_names : completely_names).push_back(sets.novel_names[o]);
   }
-  nlohmann::json e2e;
+  GraspSuccess& e2e = results.grasp_success;
   // The first seed's run (the one with figures) records trials for the report to show.
   std::string rec;
   if (record && trials.judges_physics()) {
     rec = opt.out + "/trials";
     if (::mkdir(rec.c_str(), 0755) != 0 && errno != EEXIST) throw Failure("cannot create " + rec);
   }
-  e2e["trained"] = grasp_trials(trials, GRASP_EVAL_TRAINED, pointers(sets.train), sets.train_names, opt.grasp_trials, rec);
-  e2e["similar_novel"] = grasp_trials(trials, GRASP_EVAL_SIMILAR_NOVEL, similar, similar_names, opt.grasp_trials, rec);
-  e2e["completely_novel"] =
+  e2e.trained = grasp_trials(trials, GRASP_EVAL_TRAINED, pointers(sets.train), sets.train_names, opt.grasp_trials, rec);
+  e2e.similar_novel = grasp_trials(trials, GRASP_EVAL_SIMILAR_NOVEL, similar, similar_names, opt.grasp_trials, rec);
+  e2e.completely_novel =
       grasp_trials(trials, GRASP_EVAL_COMPLETELY_NOVEL, completely, completely_names, opt.grasp_trials, rec);
-  results["grasp_success"] = e2e;
 }
 
 // Experiment 6: the median stage times of every orient of the run (the library's document).
-nlohmann::json timing_ms(const Trials& trials) {
+ev::Timing timing_ms(const Trials& trials) {
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_timing(trials.runner(), &doc);
-  return document(rc, doc, "timing");
+  return document<ev::Timing>(rc, doc, "timing");
 }
 
 // --seeds: "N" the N seeds 2..N+1 (seed 1, the one the demo's constants were chosen on, held
@@ -653,31 +663,38 @@ DemoOptions demo_options(int argc, char** argv) {
 
 }  // namespace
 
-// Every experiment with opt.seed: the results document of one seed. With `figures`, the
-// figures of the run are drawn into opt.out and listed in results["figures"].
-nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool figures,
-                        const std::function<void(const std::string&)>& log) {
+// Every experiment with opt.seed: the results of one seed. With `figures`, the figures of the
+// run are drawn into opt.out and listed in results.figures.
+DemoResults run_seed(const DemoOptions& opt, const ObjectSets& sets, bool figures,
+                     const std::function<void(const std::string&)>& log) {
   const auto t_start = std::chrono::steady_clock::now();
-  nlohmann::json results;
-  results["quick"] = opt.quick;
-  results["arm"] = opt.arm_name;
-  results["seed"] = opt.seed;
-  results["fit_check"] = opt.fit_check;
-  results["judge"] = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
+  DemoResults results;
+  results.quick = opt.quick;
+  results.arm = opt.arm_name;
+  results.seed = opt.seed;
+  results.fit_check = opt.fit_check;
+  results.judge = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (opt.physics) {
     const grasp_physics_options p = physics_options(opt);
-    results["physics_trial"] = {{"approach_back_m", p.approach_back}, {"approach_speed_m_s", p.approach_speed},
-                                {"contact_force_n", p.contact_force}, {"grip_force_n", p.grip_force},
-                                {"pad_friction", p.pad_friction},     {"lift_m", p.lift},
-                                {"lift_accel_m_s2", p.lift_accel},    {"hold_s", p.hold},
-                                {"max_slip_m", p.max_slip},           {"density_kg_m3", p.density},
-                                {"hand", opt.physics_barrett ? "barrett" : "parallel_jaw"},
-                                {"collision", opt.physics_decomposed ? "decomposed" : "hull"}};
+    PhysicsTrial pt;
+    pt.approach_back_m = p.approach_back;
+    pt.approach_speed_m_s = p.approach_speed;
+    pt.contact_force_n = p.contact_force;
+    pt.grip_force_n = p.grip_force;
+    pt.pad_friction = p.pad_friction;
+    pt.lift_m = p.lift;
+    pt.lift_accel_m_s2 = p.lift_accel;
+    pt.hold_s = p.hold;
+    pt.max_slip_m = p.max_slip;
+    pt.density_kg_m3 = p.density;
+    pt.hand = opt.physics_barrett ? "barrett" : "parallel_jaw";
+    pt.collision = opt.physics_decomposed ? "decomposed" : "hull";
+    results.physics_trial = pt;
   }
 #endif
   log("simulating the training set");
-  results["objects"] = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
+  results.objects = opt.mesh_dir.empty() ? std::string("builtin") : opt.mesh_dir;
   Trained trained = simulate_training_set(opt, sets, results);
   log("training");
   train(opt, trained, results);
@@ -690,9 +707,9 @@ nlohmann::json run_seed(const DemoOptions& opt, const ObjectSets& sets, bool fig
   novel_objects(opt, sets, trials, results);
   log("end-to-end grasps");
   grasp_success(opt, sets, trials, figures, results);
-  results["timing_ms"] = timing_ms(trials);
-  results["seconds"] = seconds_since(t_start);
-  if (figures) results["figures"] = write_figures(results, trials.snapshots(), opt.out);
+  results.timing_ms = timing_ms(trials);
+  results.seconds = seconds_since(t_start);
+  if (figures) results.figures = write_figures(results, trials.snapshots(), opt.out);
   return results;
 }
 
@@ -703,7 +720,7 @@ int cmd_demo(int argc, char** argv) {
   const ObjectSets sets = object_sets(opt);
   // The first seed's run is the report's detailed one (its figures, its model file); with
   // more seeds, every seed's figures are kept and the table gives them over all seeds.
-  std::vector<nlohmann::json> runs;
+  std::vector<DemoResults> runs;
   for (size_t k = 0; k < opt.seeds.size(); ++k) {
     DemoOptions o = opt;
     o.seed = opt.seeds[k];
@@ -714,21 +731,21 @@ int cmd_demo(int argc, char** argv) {
     };
     runs.push_back(run_seed(o, sets, k == 0, log));
   }
-  nlohmann::json results = runs.front();
+  DemoResults results = runs.front();
   if (runs.size() > 1) {
-    results["seeds"] = opt.seeds;
-    results["over_seeds"] = over_seeds(runs);
-    results["per_seed"] = runs;
-    results["seconds"] = seconds_since(t_start);
+    results.over_seeds = over_seeds(runs);
+    results.per_seed = runs;
+    results.seconds = seconds_since(t_start);
   }
   std::fprintf(stderr, "[%6.1f s] writing the report\n", seconds_since(t_start));
   write_report(results, opt.out);
+  const nlohmann::json results_json = results;
   {
     std::ofstream j(opt.out + "/results.json");
-    j << results.dump(2) << "\n";
+    j << results_json.dump(2) << "\n";
     if (!j) throw Failure("cannot write " + opt.out + "/results.json");
   }
-  if (opt.json) print_json(results);
+  if (opt.json) print_json(results_json);
   else print_summary(results, opt.out);
   return kExitOk;
 }

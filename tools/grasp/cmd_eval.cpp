@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "eval/results.h"
 #include "grasp/eval.h"
 
 namespace cli {
@@ -76,43 +77,42 @@ int eval_captures(const Args& a) {
   if (rc != GRASP_OK) throw Failure(std::string("--captures: ") + grasp_error_message(), rc);
   nlohmann::json j = nlohmann::json::parse(grasp_eval_document_json(doc));
   grasp_eval_document_destroy(doc);
-  j["model"] = model;
-  for (const auto& u : j["unlabelled"]) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.get<std::string>().c_str());
-  const std::vector<std::string> classes = j["classes"], rows = j["rows"];
-  const nlohmann::json& list = j["captures"];
-  const std::vector<std::vector<uint32_t>> confusion = j["confusion"];
-  const size_t judged = j["judged"], right = j["correct"];
+  grasp::eval::RealCaptures r;
+  try {
+    r = j.get<grasp::eval::RealCaptures>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Failure(std::string("--captures: the library's document is not of this grasp's version (") + e.what() + ")");
+  }
+  for (const auto& u : r.unlabelled) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.c_str());
   if (a.has("--json")) {
+    j["model"] = model;
     print_json(j);
     return kExitOk;
   }
+  using Outcome = grasp::eval::CaptureResult::Outcome;
   std::printf("%-16s %-20s %-20s %11s %10s %8s\n", "capture", "label", "predicted", "probability", "vote share", "ms");
-  for (const auto& e : list) {
-    const std::string label = e["label"].get<std::string>() + (e["trained"].get<bool>() ? "" : " (untrained)");
-    if (e.contains("error")) {
-      std::printf("%-16s %-20s failed: %s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
-                  e["error"].get<std::string>().c_str());
+  for (const auto& e : r.captures) {
+    const std::string label = e.label + (e.trained ? "" : " (untrained)");
+    if (e.outcome != Outcome::kOriented) {
+      std::printf("%-16s %-20s %s: %s\n", e.capture.c_str(), label.c_str(),
+                  e.outcome == Outcome::kFailed ? "failed" : "unknown", e.why.c_str());
       continue;
     }
-    if (e.contains("unknown")) {
-      std::printf("%-16s %-20s unknown: %s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
-                  e["unknown"].get<std::string>().c_str());
-      continue;
-    }
-    std::printf("%-16s %-20s %-20s %11.2f %10.2f %8.2f%s\n", e["capture"].get<std::string>().c_str(), label.c_str(),
-                e["predicted"].get<std::string>().c_str(), e["class_probability"].get<double>(),
-                e["confidence"].get<double>(), e["time_ms"].get<double>(),
-                e.contains("camera_mismatch") ? "  (camera unlike the training camera)" : "");
+    std::printf("%-16s %-20s %-20s %11.2f %10.2f %8.2f%s\n", e.capture.c_str(), label.c_str(), e.predicted.c_str(),
+                e.class_probability, e.confidence, e.time_ms, e.camera_mismatch ? "  (camera unlike the training camera)" : "");
   }
+  const std::vector<std::string>& classes = r.classes;
+  const size_t judged = r.judged, right = r.correct;
   std::printf("\n%zu of %zu captures of trained classes right", right, judged);
   if (judged) std::printf(" (%.1f%%)", 100.0 * double(right) / double(judged));
-  std::printf("; %zu of untrained classes\n", list.size() - judged);
+  std::printf("; %zu of untrained classes\n", r.captures.size() - judged);
   std::printf("confusion (rows: label, columns: predicted)\n%22s", "");
   for (size_t c = 0; c < classes.size(); ++c) std::printf(" %4zu", c);
   std::printf("  unkn fail\n");
-  for (size_t r = 0; r < rows.size(); ++r) {
-    std::printf("%2s %-19.19s", r < classes.size() ? std::to_string(r).c_str() : "-", rows[r].c_str());
-    for (size_t c = 0; c < classes.size() + 2; ++c) std::printf(c == classes.size() ? "  %4u" : " %4u", confusion[r][c]);
+  for (size_t row = 0; row < r.rows.size(); ++row) {
+    std::printf("%2s %-19.19s", row < classes.size() ? std::to_string(row).c_str() : "-", r.rows[row].c_str());
+    for (size_t c = 0; c < classes.size() + 2; ++c)
+      std::printf(c == classes.size() ? "  %4u" : " %4u", r.confusion.at(row).at(c));
     std::printf("\n");
   }
   return kExitOk;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cli.h"
+#include "grasp/eval.h"
 
 namespace cli {
 
@@ -22,16 +24,16 @@ void save(const cv::Mat& m, const std::string& path, std::vector<std::string>& w
   written.push_back(path.substr(path.find_last_of('/') + 1));
 }
 
-cv::Mat confusion(const nlohmann::json& m, const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+cv::Mat confusion(const ev::Confusion& m, const std::vector<std::string>& rows, const std::vector<std::string>& cols,
                   const std::string& title) {
   const int cell = 56, left = 150, top = 150;
   cv::Mat img(top + cell * int(rows.size()) + 30, left + cell * int(cols.size()) + 30, CV_8UC3, cv::Scalar(255, 255, 255));
   text(img, title, {10, 25}, 0.6, kInk, 1);
   for (size_t r = 0; r < rows.size(); ++r) {
     int total = 0;
-    for (size_t c = 0; c < cols.size(); ++c) total += m[r][c].get<int>();
+    for (size_t c = 0; c < cols.size(); ++c) total += int(m.at(r).at(c));
     for (size_t c = 0; c < cols.size(); ++c) {
-      const int v = m[r][c].get<int>();
+      const int v = int(m.at(r).at(c));
       const double f = total ? double(v) / total : 0;
       const cv::Rect box(left + int(c) * cell, top + int(r) * cell, cell - 2, cell - 2);
       cv::rectangle(img, box, cv::Scalar(255 - 200 * f, 255 - 120 * f, 255 - 40 * f), cv::FILLED);
@@ -49,12 +51,13 @@ cv::Mat confusion(const nlohmann::json& m, const std::vector<std::string>& rows,
   return img;
 }
 
-cv::Mat histogram(const nlohmann::json& errors, double step, const std::string& title) {
-  // Two series: asymmetric (drill, mug...) and half-turn symmetric objects, 10° bins to 180°.
+cv::Mat histogram(const std::map<std::string, std::vector<double>>& errors, double step, const std::string& title) {
+  // Two series: asymmetric classes (the protocol's symmetry table: order 1) and partially
+  // symmetric ones, 10° bins to 180°.
   const int bins = 18, w = 640, h = 360, left = 60, bottom = 300, right = 620;
   std::vector<int> a(bins, 0), p(bins, 0);
-  for (const auto& [name, v] : errors.items()) {
-    const bool asym = name == "drill" || name == "mug" || name == "drill2" || name == "mug2";
+  for (const auto& [name, v] : errors) {
+    const bool asym = grasp_eval_symmetry_order(name.c_str()) == 1;
     for (double e : v) (asym ? a : p)[std::min(bins - 1, int(e / 10))]++;
   }
   const int peak = std::max(1, std::max(*std::max_element(a.begin(), a.end()), *std::max_element(p.begin(), p.end())));
@@ -80,14 +83,14 @@ cv::Mat histogram(const nlohmann::json& errors, double step, const std::string& 
   return img;
 }
 
-cv::Mat timing(const nlohmann::json& t) {
+cv::Mat timing(const ev::Timing& t) {
   const std::vector<std::pair<std::string, std::pair<double, double>>> rows = {
-      {"preprocessing", {t["preprocess"], t["paper"]["outlier_removal"]}},
-      {"classification", {t["classify"], t["paper"]["classification"]}},
-      {"rotation (wrist)", {t["rotation"], t["paper"]["wrist"]}},
-      {"nearest neighbour", {t["approach"], t["paper"]["nearest_neighbour"]}},
-      {"inverse kinematics", {t["ik"], t["paper"]["ik"]}},
-      {"total", {t["total"], t["paper"]["total"]}}};
+      {"preprocessing", {t.preprocess, t.paper.at("outlier_removal")}},
+      {"classification", {t.classify, t.paper.at("classification")}},
+      {"rotation (wrist)", {t.rotation, t.paper.at("wrist")}},
+      {"nearest neighbour", {t.approach, t.paper.at("nearest_neighbour")}},
+      {"inverse kinematics", {t.ik, t.paper.at("ik")}},
+      {"total", {t.total, t.paper.at("total")}}};
   const int w = 720, left = 170, right = 700, row = 46;
   cv::Mat img(70 + row * int(rows.size()), w, CV_8UC3, cv::Scalar(255, 255, 255));
   text(img, "time per grasp, ms (log scale): ours (blue) vs the paper's Matlab (orange)", {10, 22}, 0.5);
@@ -179,19 +182,19 @@ void write_strip(const std::vector<Snapshot>& panels, const double centre[3], co
   if (!cv::imwrite(path, strip)) throw Failure("cannot write " + path);
 }
 
-std::vector<std::string> write_figures(const nlohmann::json& r, const std::vector<Snapshot>& snapshots,
+std::vector<std::string> write_figures(const DemoResults& r, const std::vector<Snapshot>& snapshots,
                                        const std::string& folder) {
   std::vector<std::string> written;
-  const std::vector<std::string> classes = r["leave_one_out"]["classes"];
-  save(confusion(r["leave_one_out"]["confusion"], classes, classes, "leave-one-out classification"),
+  const std::vector<std::string>& classes = r.leave_one_out.classes;
+  save(confusion(r.leave_one_out.confusion, classes, classes, "leave-one-out classification"),
        folder + "/confusion_loo.png", written);
   std::vector<std::string> with_none = classes;
   with_none.push_back("none");
-  save(confusion(r["random_placements"]["confusion"], classes, with_none, "random placements"),
+  save(confusion(r.random_placements.confusion, classes, with_none, "random placements"),
        folder + "/confusion_placements.png", written);
-  save(histogram(r["rotation"]["errors_deg"], r["rotation"]["step_deg"], "rotation error, leave-one-out"),
+  save(histogram(r.rotation.errors_deg, r.rotation.step_deg, "rotation error, leave-one-out"),
        folder + "/rotation_errors.png", written);
-  save(timing(r["timing_ms"]), folder + "/timing.png", written);
+  save(timing(r.timing_ms), folder + "/timing.png", written);
   for (size_t k = 0; k < snapshots.size(); ++k) save(frame(snapshots[k]), folder + "/frame_" + std::to_string(k) + ".png", written);
   return written;
 }

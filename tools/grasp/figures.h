@@ -4,9 +4,10 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "demo_results.h"
 
 namespace cli {
 
@@ -33,7 +34,7 @@ void write_strip(const std::vector<Snapshot>& panels, const double centre[3], co
 
 // Writes confusion_loo.png, confusion_placements.png, rotation_errors.png, timing.png and
 // frame_<k>.png into `folder`; returns the file names written.
-std::vector<std::string> write_figures(const nlohmann::json& results, const std::vector<Snapshot>& snapshots,
+std::vector<std::string> write_figures(const DemoResults& results, const std::vector<Snapshot>& snapshots,
                                        const std::string& folder);
 
 }  // namespace cli
