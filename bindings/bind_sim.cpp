@@ -315,6 +315,10 @@ else a geometry does not describe come from ``base`` (default Camera()).
       .def_readwrite("friction", &sim::Hand::friction, "Coulomb μ.")
       .def_readwrite("table_clearance", &sim::Hand::table_clearance)
       .def_readwrite("contact_tolerance", &sim::Hand::contact_tolerance)
+      .def_readwrite("grip_force", &sim::Hand::grip_force,
+                     "N each finger presses with (the check's weight rule; 0: the weight is not checked).")
+      .def_readwrite("pad_friction", &sim::Hand::pad_friction, "μ of the finger pads against the object (the weight rule's).")
+      .def_readwrite("lift_accel", &sim::Hand::lift_accel, "m/s² of the lift the grip carries with gravity.")
       .def("validate", &sim::Hand::validate);
   m.def("hand_preset", &sim::hand_preset, py::arg("name") = "barrett", "\"barrett\" (default, BH8-280) or \"panda\".");
 
@@ -448,7 +452,9 @@ MuJoCo); called at most 3 × count times, fewer demonstrations when they run out
       .value("TOO_WIDE", sim::GraspFailure::kTooWide)
       .value("NO_CONTACT", sim::GraspFailure::kNoContact)
       .value("TOO_THIN", sim::GraspFailure::kTooThin)
-      .value("FRICTION_CONE", sim::GraspFailure::kFrictionCone);
+      .value("FRICTION_CONE", sim::GraspFailure::kFrictionCone)
+      .value("TOO_HEAVY", sim::GraspFailure::kTooHeavy)
+      .value("TURNS", sim::GraspFailure::kTurns);
   py::class_<PyGraspCheck>(m, "GraspCheck", "The outcome of check_grasp.")
       .def_property_readonly("ok", [](const PyGraspCheck& g) { return g.r.ok(); })
       .def("__bool__", [](const PyGraspCheck& g) { return g.r.ok(); })
@@ -468,6 +474,18 @@ MuJoCo); called at most 3 × count times, fewer demonstrations when they run out
         return c;
       })
       .def_property_readonly("angles", [](const PyGraspCheck& g) { return Eigen::Vector2d(g.r.angle[0], g.r.angle[1]); })
+      .def_property_readonly("mass", [](const PyGraspCheck& g) { return g.r.mass; },
+                             "kg of the object whose weight the grip carries (the weight rule; 0 when not reached).")
+      .def_property_readonly("centre_of_mass", [](const PyGraspCheck& g) { return Eigen::Vector3d(g.r.centre_of_mass); },
+                             "The object's centre of mass, base frame (m).")
+      .def_property_readonly("load_share", [](const PyGraspCheck& g) { return g.r.load_share; },
+                             "(W_t / 2μF)² + (τ / μF(r₊ + r₋))²: the grip's load against its capacity (fails above 1).")
+      .def_property_readonly("torque", [](const PyGraspCheck& g) { return g.r.torque; },
+                             "N·m of gravity's and the lift's torque about the closing axis.")
+      .def_property_readonly("torque_capacity", [](const PyGraspCheck& g) { return g.r.torque_capacity; },
+                             "N·m the two contact patches resist by torsional friction alone.")
+      .def_property_readonly("lever", [](const PyGraspCheck& g) { return g.r.lever; },
+                             "m from the closing axis to the centre of mass.")
       .def("__repr__", [](const PyGraspCheck& g) {
         return g.r.ok() ? std::string("GraspCheck(ok, width ") + std::to_string(g.r.width) + ")"
                         : "GraspCheck(" + std::string(sim::failure_name(g.r.reason)) + ": " + g.r.message + ")";
@@ -482,8 +500,10 @@ MuJoCo); called at most 3 × count times, fewer demonstrations when they run out
       }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), R"doc(
 Would the hand at ``pose`` (4×4 tool pose, base frame; z approach, y closing) grasp the scene's
 object? Checks the swept open hand against table and object, both plates touching, width
-within the aperture and contact normals within the friction cone; the first rule broken is
-reported.
+within the aperture, contact normals within the friction cone and (``hand.grip_force`` > 0)
+the object's weight carried: its part across the closing axis by the pads' friction and its
+torque about the closing axis by their torsional friction (grasp/sim.h, rule 7); the first
+rule broken is reported.
 
 Returns:
     GraspCheck (truthy when the grasp holds).

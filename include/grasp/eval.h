@@ -76,16 +76,19 @@ typedef int (*grasp_eval_judge_fn)(void *user_data, const grasp_sim_scene *scene
 typedef struct grasp_eval_runner_options {
   uint32_t struct_size;  /* sizeof(grasp_eval_runner_options) */
   uint32_t fit_check;    /* 1 (default): orient with layer 3's fit check for the hand the grasps
-                            are checked with (GRASP_SIM_HAND_INIT); 0: the paper's nearest
+                            are checked with (`hand` below); 0: the paper's nearest
                             demonstration (grasp demo --no-fit-check) */
   uint64_t seed;         /* the run's seed (default 1): placements and noise seeds follow from it */
   grasp_arm *arm;        /* borrowed, outlives the runner: IK of executed trials (a pose it cannot
                             reach fails as "unreachable"); NULL: executed without IK */
   grasp_eval_judge_fn judge;  /* NULL (default): the geometric check alone */
   void *judge_user_data;      /* passed to judge; outlives the runner */
+  /* API minor 13 (a shorter, older struct gets the default): */
+  const grasp_sim_hand *hand; /* the hand the grasps are executed and checked with, and the fit
+                                 check's; NULL (default): GRASP_SIM_HAND_INIT. Copied */
 } grasp_eval_runner_options;
 
-#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL}
+#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL, NULL}
 
 /* Set *options to GRASP_EVAL_RUNNER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -115,8 +115,12 @@ extern "C" {
  *  12: eval.h, the paper's experiments in the simulator (grasp_eval_runner_*, the experiments
  *      and their results documents, grasp_eval_symmetry_order, _rotation_error_deg,
  *      _within_step; real captures: grasp_eval_labelled_captures, _capture_point,
- *      _real_captures); grasp_camera_mismatch. */
-#define GRASP_API_MINOR 12
+ *      _real_captures); grasp_camera_mismatch.
+ *  13: sim.h's grasp check knows the object's weight (rule 7: GRASP_SIM_GRASP_TOO_HEAVY,
+ *      _TURNS; grasp_sim_hand.grip_force, pad_friction, lift_accel and grasp_sim_grasp_result's
+ *      mass, centre_of_mass, load_share, torque, torque_capacity appended; the shared facts
+ *      GRASP_SIM_GRIP_FORCE, _PAD_FRICTION, _LIFT_ACCEL, _ASSUMED_DENSITY, _GRAVITY). */
+#define GRASP_API_MINOR 13
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

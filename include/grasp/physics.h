@@ -150,12 +150,11 @@ typedef struct grasp_physics_options {
                                   copied. The Barrett model takes only its μ (its geometry is
                                   its own). The fingers and their pads are rubber:
                                   pad_friction */
-  double grip_force;           /* N pushing each finger closed; default 15, taken as the BH8
-                                  hand's fingertip force (a recollection of Barrett's data
-                                  sheet, not checked against it here) */
+  double grip_force;           /* N pushing each finger closed; default GRASP_SIM_GRIP_FORCE
+                                  (15, sim.h: the fact's source), as the grasp check's hand */
   double density;              /* kg/m³ of an object whose mass is not known (uniform, filling
-                                  the volume its mesh encloses); default 400, an assumed bulk
-                                  density of packaged groceries (README: what it gives the YCB
+                                  the volume its mesh encloses); default
+                                  GRASP_SIM_ASSUMED_DENSITY (400; README: what it gives the YCB
                                   scans against their measured masses) */
   double timestep;             /* s, (0, 0.01]; default 0.002 (MuJoCo's default). A stiff grip
                                   on a light object needs less: a 0.17 kg box in the Franka
@@ -194,10 +193,9 @@ typedef struct grasp_physics_options {
                                   object (the 57 g mug, 0.28 N) on the table, so that the
                                   approach stops at it instead of pushing it along */
   double lift_accel;           /* m/s², (0, 50]: the lift's acceleration and deceleration;
-                                  default 1.5 — an arm accelerates its tool at about 1–2 m/s²
-                                  in a pick */
-  double pad_friction;         /* Coulomb μ of the pads against the object, (0, 5]; default 1.0:
-                                  rubber on cardboard or plastic is 0.8–1.5 */
+                                  default GRASP_SIM_LIFT_ACCEL (1.5) */
+  double pad_friction;         /* Coulomb μ of the pads against the object, (0, 5]; default
+                                  GRASP_SIM_PAD_FRICTION (1.0) */
 } grasp_physics_options;
 
 /* How the object collides (grasp_physics_options.collision, API minor 5). */
@@ -210,9 +208,9 @@ typedef struct grasp_physics_options {
                                                  wider than a few voxels stay open */
 
 #define GRASP_PHYSICS_OPTIONS_INIT                                                             \
-  {sizeof(grasp_physics_options), GRASP_PHYSICS_HAND_PARALLEL_JAW, NULL, 15.0, 400.0, 0.002,  \
-   0.10, 0.05, 0.01, 0.5, 0.10, 0.20, 1.0, 0.02, 0.0, GRASP_PHYSICS_COLLISION_HULL, 0u, 0.2,  \
-   1.5, 1.0}
+  {sizeof(grasp_physics_options), GRASP_PHYSICS_HAND_PARALLEL_JAW, NULL, GRASP_SIM_GRIP_FORCE,   \
+   GRASP_SIM_ASSUMED_DENSITY, 0.002, 0.10, 0.05, 0.01, 0.5, 0.10, 0.20, 1.0, 0.02, 0.0,         \
+   GRASP_PHYSICS_COLLISION_HULL, 0u, 0.2, GRASP_SIM_LIFT_ACCEL, GRASP_SIM_PAD_FRICTION}
 
 /* Why a trial was not held (grasp_physics_result.reason): the practical verdict. */
 #define GRASP_PHYSICS_OK 0          /* held: lifted, and held through the hold */

@@ -500,6 +500,22 @@ GRASP_API int grasp_sim_render(const grasp_sim_scene *scene, const grasp_sim_noi
 /* Grasp check                                                                                */
 /* ------------------------------------------------------------------------------------------ */
 
+/* What a grip has to carry: the physical facts the two judges of a grasp share — the grasp
+ * check's weight rule (grasp_sim_hand.grip_force, pad_friction, lift_accel, and an object's
+ * mass) and the physics judge's defaults (grasp/physics.h). */
+#define GRASP_SIM_GRIP_FORCE 15.0      /* N each finger presses with: taken as the BH8-280's
+                                          fingertip force (a recollection of Barrett's data
+                                          sheet, not checked against it here) */
+#define GRASP_SIM_PAD_FRICTION 1.0     /* Coulomb μ of rubber finger pads on cardboard or
+                                          plastic (0.8–1.5; VGN's PyBullet judge takes 1.0) */
+#define GRASP_SIM_LIFT_ACCEL 1.5       /* m/s² an arm accelerates its tool with in a pick
+                                          (about 1–2), carried by the grip with gravity */
+#define GRASP_SIM_ASSUMED_DENSITY 400.0 /* kg/m³ of an object whose mass is not known
+                                           (grasp_sim_object_mass 0), filling the volume its
+                                           mesh encloses: an assumed bulk density of packaged
+                                           groceries */
+#define GRASP_SIM_GRAVITY 9.81         /* m/s² */
+
 /* The hand: a parallel-jaw gripper in the tool frame. Two finger plates (finger_width along
  * x, finger_thickness along y) reach from the palm face (z = 0) to z = finger_length; open,
  * their inner faces are at y = ±max_aperture/2. The palm is a box behind the palm face
@@ -518,14 +534,31 @@ typedef struct grasp_sim_hand {
   double friction;          /* Coulomb μ: contact normals within atan(μ) of the closing axis */
   double table_clearance;   /* the hand must stay this far above the table top */
   double contact_tolerance; /* surface within this of a plate's first touch is in contact, > 0 */
+  /* API minor 13 (a shorter, older struct gets the defaults): what the grip carries, the
+   * grasp check's rule (7). */
+  double grip_force;        /* N each finger presses the object with, >= 0; 0 (default): the
+                               weight is not checked (rule 7 off: the check as before API
+                               minor 13). GRASP_SIM_GRIP_FORCE: the physics judge's grip */
+  double pad_friction;      /* Coulomb μ of the finger pads against the object, > 0 (the
+                               weight rule's; `friction` above is the friction cone's).
+                               Default GRASP_SIM_PAD_FRICTION */
+  double lift_accel;        /* m/s² of the lift the grip carries with gravity, >= 0. Default
+                               GRASP_SIM_LIFT_ACCEL */
 } grasp_sim_hand;
 
 /* The default, preset "barrett": the Barrett BH8-280 as a parallel jaw (fingers 1+2 against
  * finger 3): 15 cm opening, 7 cm reach, 2.5 cm wide and 2 cm thick fingers, 6 cm x 8 cm palm,
- * 10 cm approach, μ = 0.5, 2 mm table clearance, 2 mm contact tolerance. */
+ * 10 cm approach, μ = 0.5, 2 mm table clearance, 2 mm contact tolerance; the weight not
+ * checked (grip_force 0), pads of GRASP_SIM_PAD_FRICTION lifted at GRASP_SIM_LIFT_ACCEL when
+ * it is. (Checking it by default was measured and is not the default: on `grasp demo`'s seed 1
+ * it made the check agree less with the physics judge's held verdict — built-in objects
+ * trained / similar / completely novel 90.0 / 90.0 / 100 % → 83.3 / 78.3 / 95.0 %, YCB scans
+ * 81.7 / 90.0 / 95.0 % → 81.7 / 90.0 / 75.0 % — refusing grips that turn 7–20° in MuJoCo's
+ * hand but stay within its 2 cm of slip, while the drills MuJoCo drops are lost on the
+ * approach, not to torque.) */
 #define GRASP_SIM_HAND_INIT                                                                    \
   {sizeof(grasp_sim_hand), 0u, 0.15, 0.003, 0.07, 0.025, 0.02, 0.06, 0.08, 0.10, 0.5, 0.002,     \
-   0.002}
+   0.002, 0.0, GRASP_SIM_PAD_FRICTION, GRASP_SIM_LIFT_ACCEL}
 
 /* Set *hand to GRASP_SIM_HAND_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
@@ -545,6 +578,11 @@ GRASP_API int grasp_sim_hand_preset(grasp_sim_hand *hand, const char *name);
 #define GRASP_SIM_GRASP_NO_CONTACT 4       /* nothing of the object between the fingers */
 #define GRASP_SIM_GRASP_TOO_THIN 5         /* thinner than min_width between the fingers */
 #define GRASP_SIM_GRASP_FRICTION_CONE 6    /* a contact normal lies outside the friction cone */
+#define GRASP_SIM_GRASP_TOO_HEAVY 7        /* API minor 13: the pads' friction does not carry the
+                                              object's weight (and the lift's) */
+#define GRASP_SIM_GRASP_TURNS 8            /* API minor 13: gravity's torque about the closing
+                                              axis, with the weight, exceeds what the pads hold:
+                                              the object turns out of the grip */
 
 /* Symbolic name of a reason ("ok", "table_collision", ...); "unknown" otherwise. Static. */
 GRASP_API const char *grasp_sim_grasp_reason_name(int reason);
@@ -557,11 +595,20 @@ typedef struct grasp_sim_grasp_result {
   double normal[2][3];  /* unit contact normals (out of the object, towards the plate), base */
   double normal_angle[2]; /* angle between each normal and the closing axis, radians */
   char message[256];    /* one line saying why it fails (NUL-terminated, "" when it holds) */
+  /* API minor 13 (an older, shorter struct is filled up to its size): the weight rule's
+   * figures, when the check reached it (rule 7; else 0). */
+  double mass;          /* kg: the object's own (grasp_sim_object_mass), else
+                           GRASP_SIM_ASSUMED_DENSITY × the volume its mesh encloses */
+  double centre_of_mass[3]; /* base frame, m: the solid's its mesh encloses */
+  double load_share;    /* the grip's load against its capacity (rule 7 fails above 1):
+                           (W_t / 2μF)² + (τ / μF(r₊ + r₋))², see grasp_sim_check_grasp */
+  double torque;        /* N·m: gravity's and the lift's torque about the closing axis */
+  double torque_capacity; /* N·m: μF(r₊ + r₋), what the two contact patches resist alone */
 } grasp_sim_grasp_result;
 
 #define GRASP_SIM_GRASP_RESULT_INIT                                                            \
   {sizeof(grasp_sim_grasp_result), 0, 0.0, {{0, 0, 0}, {0, 0, 0}}, {{0, 0, 0}, {0, 0, 0}},      \
-   {0, 0}, {0}}
+   {0, 0}, {0}, 0.0, {0, 0, 0}, 0.0, 0.0, 0.0}
 
 /* Set *result to GRASP_SIM_GRASP_RESULT_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
@@ -572,7 +619,19 @@ GRASP_API int grasp_sim_grasp_result_init(grasp_sim_grasp_result *result, uint32
  * approach axis stays above the table; (2) the object's cross-section between the plates
  * fits the aperture and lies between the open fingers; (3) the swept palm and fingers do not
  * penetrate the object; (4) closing, both plates touch it; (5) it is at least min_width thick
- * there; (6) each plate's mean contact normal lies within atan(μ) of the closing axis.
+ * there; (6) each plate's mean contact normal lies within atan(μ) of the closing axis;
+ * (7, API minor 13, when hand->grip_force > 0: off by default) the grip carries the object's weight: each
+ * finger pressing with F = grip_force on pads of μ = pad_friction, the object of mass m
+ * (result.mass) lifted at a = lift_accel, its weight W = m (g + a) has a part W_t across the
+ * closing axis, which the pads' friction carries, and a torque τ about the closing axis (the
+ * line along the tool's y through the middle of the two contact patches) from the centre of
+ * mass (result.centre_of_mass), which the patches resist by torsional friction μ F r on each,
+ * r the mean distance of the patch's contact points from their centre (uniform pressure; at
+ * least that of one sampled cell, a few millimetres). Friction and torsion share each contact
+ * (a soft finger's limit surface, taken as an ellipse): the grip holds when
+ * (W_t / 2μF)² + (τ / μF(r₊ + r₋))² <= 1 (result.load_share); W_t > 2μF alone is
+ * GRASP_SIM_GRASP_TOO_HEAVY, else GRASP_SIM_GRASP_TURNS. A grip 6 cm from a 0.9 kg drill's
+ * centre of mass (τ ≈ 0.6 N·m) turns; the same grip through it holds.
  * A failing grasp is a successful check: the function returns GRASP_OK with
  * out_result->reason != GRASP_SIM_GRASP_OK and a message.
  *   hand  NULL: GRASP_SIM_HAND_INIT.

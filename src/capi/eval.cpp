@@ -41,7 +41,8 @@ static_assert(sizeof(grasp_eval_verdict) == 280);
 static_assert(offsetof(grasp_eval_runner_options, seed) == 8);
 static_assert(offsetof(grasp_eval_runner_options, arm) == 16);
 static_assert(offsetof(grasp_eval_runner_options, judge) == 24);
-static_assert(sizeof(grasp_eval_runner_options) == 40);
+static_assert(offsetof(grasp_eval_runner_options, hand) == 40);
+static_assert(sizeof(grasp_eval_runner_options) == 48);
 static_assert(offsetof(grasp_eval_trial, x) == 16);
 static_assert(offsetof(grasp_eval_trial, render_seed) == 40);
 static_assert(offsetof(grasp_eval_trial, class_name) == 48);
@@ -129,6 +130,7 @@ GRASP_API int grasp_eval_runner_create(grasp_eval_runner** out, const grasp_ctx*
   ro.seed = o.seed;
   ro.fit_check = o.fit_check != 0;
   ro.arm = o.arm ? &grasp::plugins::arm_impl(o.arm) : nullptr;
+  ro.hand = grasp::capi::read_hand(o.hand);
   ro.physics = judge_of(o.judge, o.judge_user_data, &r->scene);
   r->impl = std::make_unique<ev::TrialRunner>(std::move(model), r->scene.impl, std::move(ro));
   *out = r.release();

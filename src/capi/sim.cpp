@@ -151,14 +151,7 @@ grasp_sim_noise from_noise(const sim::NoiseParams& n) {
 #undef GRASP_COPY_FIELD
 #undef GRASP_SIM_NOISE_SAME_FIELDS
 
-sim::Hand to_hand(const grasp_sim_hand* in) {
-  if (in == nullptr) in = &kDefaultHand;
-  const grasp_sim_hand h = read_versioned(in, kDefaultHand, "hand");
-  require_reserved(h.reserved, "hand");
-  sim::Hand out = grasp::capi::hand_of(h);
-  out.validate();
-  return out;
-}
+sim::Hand to_hand(const grasp_sim_hand* in) { return grasp::capi::read_hand(in); }
 
 // Table and arm of scene options (NULL: defaults).
 void apply_scene_options(const grasp_sim_scene_options* in, sim::Table* table, sim::ArmPlacement* arm) {
@@ -195,6 +188,15 @@ void copy_message(const std::string& msg, char* out, size_t size) {
 }
 
 }  // namespace
+
+grasp::sim::Hand grasp::capi::read_hand(const grasp_sim_hand* in) {
+  if (in == nullptr) in = &kDefaultHand;
+  const grasp_sim_hand h = read_versioned(in, kDefaultHand, "hand");
+  require_reserved(h.reserved, "hand");
+  grasp::sim::Hand out = hand_of(h);
+  out.validate();
+  return out;
+}
 
 extern "C" {
 
@@ -679,7 +681,7 @@ GRASP_API int grasp_sim_hand_preset(grasp_sim_hand* hand, const char* name) {
 }
 
 GRASP_API const char* grasp_sim_grasp_reason_name(int reason) {
-  if (reason < 0 || reason > GRASP_SIM_GRASP_FRICTION_CONE) return "unknown";
+  if (reason < 0 || reason > GRASP_SIM_GRASP_TURNS) return "unknown";
   return sim::failure_name(static_cast<sim::GraspFailure>(reason));
 }
 
@@ -712,6 +714,11 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene* scene, const grasp_si
     o.normal_angle[k] = r.angle[k];
   }
   copy_message(r.message, o.message, sizeof(o.message));
+  o.mass = r.mass;
+  for (int i = 0; i < 3; ++i) o.centre_of_mass[i] = r.centre_of_mass[i];
+  o.load_share = r.load_share;
+  o.torque = r.torque;
+  o.torque_capacity = r.torque_capacity;
   write_out(out_result, o, "out_result");
   return GRASP_OK;
   GRASP_CAPI_END

@@ -11,7 +11,8 @@ namespace grasp::capi {
 // Every dimension of the hand: the same name and type in both structs.
 #define GRASP_SIM_HAND_FIELDS(X)                                                                    \
   X(max_aperture) X(min_width) X(finger_length) X(finger_width) X(finger_thickness) X(palm_width) \
-  X(palm_depth) X(approach_distance) X(friction) X(table_clearance) X(contact_tolerance)
+  X(palm_depth) X(approach_distance) X(friction) X(table_clearance) X(contact_tolerance) X(grip_force) \
+  X(pad_friction) X(lift_accel)
 
 // A grasp_sim_hand (this header's struct_size, reserved 0) with h's dimensions.
 inline grasp_sim_hand from_hand(const sim::Hand& h) {

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "grasp/sim.h"
+#include "sim/hand.h"
 #include "sim/object.h"
 #include "sim/scene.h"
 
@@ -15,3 +16,9 @@ struct grasp_sim_object {
 struct grasp_sim_scene {
   grasp::sim::Scene impl;
 };
+
+namespace grasp::capi {
+// The hand of a caller's grasp_sim_hand (NULL: GRASP_SIM_HAND_INIT), read at its struct_size
+// and validated (src/capi/sim.cpp). Throws kInvalidArgument, kVersion.
+sim::Hand read_hand(const grasp_sim_hand* in);
+}  // namespace grasp::capi

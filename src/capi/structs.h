@@ -90,7 +90,9 @@ constexpr size_t first_version_size<grasp_sim_hand>() {
   return offsetof(grasp_sim_hand, contact_tolerance) + sizeof(double);
 }
 template <>
-constexpr size_t first_version_size<grasp_sim_grasp_result>() { return sizeof(grasp_sim_grasp_result); }
+constexpr size_t first_version_size<grasp_sim_grasp_result>() {
+  return offsetof(grasp_sim_grasp_result, message) + 256;
+}
 template <>
 constexpr size_t first_version_size<grasp_sim_teacher_options>() {
   return offsetof(grasp_sim_teacher_options, hand) + sizeof(void*);
@@ -102,7 +104,9 @@ constexpr size_t first_version_size<grasp_sim_dataset_options>() {
 
 // eval.h (API minor 12).
 template <>
-constexpr size_t first_version_size<grasp_eval_runner_options>() { return sizeof(grasp_eval_runner_options); }
+constexpr size_t first_version_size<grasp_eval_runner_options>() {
+  return offsetof(grasp_eval_runner_options, judge_user_data) + sizeof(void*);
+}
 
 }  // namespace grasp::capi
 
@@ -284,7 +288,8 @@ static_assert(offsetof(grasp_sim_hand, approach_distance) == 64);
 static_assert(offsetof(grasp_sim_hand, friction) == 72);
 static_assert(offsetof(grasp_sim_hand, table_clearance) == 80);
 static_assert(offsetof(grasp_sim_hand, contact_tolerance) == 88);
-static_assert(sizeof(grasp_sim_hand) == 96);
+static_assert(offsetof(grasp_sim_hand, grip_force) == 96);
+static_assert(sizeof(grasp_sim_hand) == 120);
 
 static_assert(offsetof(grasp_sim_grasp_result, reason) == 4);
 static_assert(offsetof(grasp_sim_grasp_result, width) == 8);
@@ -292,7 +297,8 @@ static_assert(offsetof(grasp_sim_grasp_result, contact) == 16);
 static_assert(offsetof(grasp_sim_grasp_result, normal) == 64);
 static_assert(offsetof(grasp_sim_grasp_result, normal_angle) == 112);
 static_assert(offsetof(grasp_sim_grasp_result, message) == 128);
-static_assert(sizeof(grasp_sim_grasp_result) == 384);
+static_assert(offsetof(grasp_sim_grasp_result, mass) == 384);
+static_assert(sizeof(grasp_sim_grasp_result) == 440);
 
 static_assert(offsetof(grasp_sim_teacher_options, count) == 4);
 static_assert(offsetof(grasp_sim_teacher_options, seed) == 8);

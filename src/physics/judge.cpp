@@ -72,7 +72,7 @@ struct Judge::Model {
     for (const auto& t : g.triangles)
       if (t[0] >= g.vertices.size() || t[1] >= g.vertices.size() || t[2] >= g.vertices.size())
         fail(GRASP_E_INVALID_ARGUMENT, "the object's mesh has a triangle with a vertex index out of range");
-    const SolidProperties solid_props = solid_properties(g);
+    const SolidProperties solid_props = sim::solid_properties(g.vertices, g.triangles);
     const double volume = solid_props.volume;
     if (!(volume > 0)) {
       char m[200];

@@ -113,42 +113,6 @@ const char* reason_name(int reason) {
   }
 }
 
-SolidProperties solid_properties(const SceneGeometry& g) {
-  // Each triangle (a, b, c) with the vertices' mean o (less cancellation) spans a tetrahedron of
-  // signed volume a·(b×c)/6 (o at the origin); its first moment is v (a + b + c) / 4 and its
-  // second moment ∫ x xᵀ = v/20 (a aᵀ + b bᵀ + c cᵀ + s sᵀ), s = a + b + c.
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  for (const auto& p : g.vertices) o += p;
-  o /= double(g.vertices.size());
-  double volume = 0;
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (const auto& t : g.triangles) {
-    const Eigen::Vector3d a = g.vertices[t[0]] - o, b = g.vertices[t[1]] - o, c = g.vertices[t[2]] - o, sum = a + b + c;
-    const double v = a.dot(b.cross(c)) / 6;
-    volume += v;
-    first += v * sum / 4;
-    second += v / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
-  }
-  SolidProperties out;
-  out.volume = volume;
-  if (!(volume > 0)) return out;
-  const Eigen::Vector3d centre = first / volume;  // relative to o
-  const Eigen::Matrix3d about_centre = second / volume - centre * centre.transpose();  // per unit volume, then mass
-  out.centroid = o + centre;
-  out.inertia_per_kg = about_centre.trace() * Eigen::Matrix3d::Identity() - about_centre;
-  return out;
-}
-
-bool solid_trusted(const SceneGeometry& g, const SolidProperties& solid) {
-  if (!(solid.volume > 0) || !solid.centroid.allFinite() || !solid.inertia_per_kg.allFinite()) return false;
-  Eigen::Vector3d lo = g.vertices.front(), hi = g.vertices.front();
-  for (const auto& v : g.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  if ((solid.centroid.array() < lo.array()).any() || (solid.centroid.array() > hi.array()).any()) return false;
-  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(solid.inertia_per_kg).eigenvalues();
-  return e.minCoeff() > 0 && e(2) <= e(0) + e(1) * (1 + 1e-9);  // a body's principal moments: each at most the others' sum
-}
-
 Options checked_options(const grasp_physics_options* options) {
   static const grasp_physics_options kDefaults = GRASP_PHYSICS_OPTIONS_INIT;
   Options out{kDefaults, {}};
@@ -374,7 +338,7 @@ std::string trial_mjcf(const SceneGeometry& g, const Options& opt, double mass, 
   // The solid's mass properties (solid_properties), not those of the shape it collides as;
   // the hull's (MuJoCo's from the geoms, the mass shared by volume) when the solid's are not to
   // be trusted.
-  const bool own = solid_trusted(g, solid);
+  const bool own = sim::solid_trusted(g.vertices, solid);
   if (own) {
     const Eigen::Matrix3d I = mass * solid.inertia_per_kg;
     x << "      <inertial pos=\"" << solid.centroid.x() << ' ' << solid.centroid.y() << ' ' << solid.centroid.z()

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "grasp/physics.h"
+#include "sim/solid.h"
 
 namespace grasp::physics {
 
@@ -104,23 +105,12 @@ double pad_radius(PadGrid grid, double width);
 // The mean distance of a pad's spheres from its centre, m: its torsional lever. The pad
 // resists pad_friction × (normal force) × this about its normal before it turns.
 double pad_lever(PadGrid grid, double width, double length);
-// What the mesh's triangles enclose, as a solid of uniform density: its volume (m³, signed:
-// negative for inward-wound triangles), centroid (object frame, m) and inertia about the
-// centroid per kilogram (m²), by the divergence theorem over the tetrahedra the triangles span
-// with the vertices' mean. The simulated object has these mass properties whichever shape it
-// collides as: the convex hull's own would put a drill's centre of mass in its filled-in
-// trigger guard.
-struct SolidProperties {
-  double volume = 0;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia_per_kg = Eigen::Matrix3d::Zero();
-};
-SolidProperties solid_properties(const SceneGeometry& g);
-// Whether `solid` is plausibly `g`'s: a positive volume, the centroid within the vertices' box,
-// principal moments positive and each at most the sum of the other two. A mesh wound
-// inconsistently or not closed can fail it; its object then weighs as its hull (MuJoCo's mass
-// properties of the convex shapes it collides as).
-bool solid_trusted(const SceneGeometry& g, const SolidProperties& solid);
+// The object's mass properties are its mesh's as a solid of uniform density (sim/solid.h, the
+// grasp check's formula too), whichever shape it collides as: the convex hull's own would put
+// a drill's centre of mass in its filled-in trigger guard. A solid that is not to be trusted
+// (sim::solid_trusted: a mesh wound inconsistently or not closed) weighs as its hull
+// (MuJoCo's mass properties of the convex shapes it collides as).
+using sim::SolidProperties;
 
 // The options checked (fail(GRASP_E_INVALID_ARGUMENT) naming the first bad field, GRASP_E_VERSION
 // for a struct_size this library does not know) and the hand filled in (GRASP_SIM_HAND_INIT

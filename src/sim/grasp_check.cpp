@@ -156,6 +156,8 @@ const char* failure_name(GraspFailure f) {
     case GraspFailure::kNoContact: return "no_contact";
     case GraspFailure::kTooThin: return "too_thin";
     case GraspFailure::kFrictionCone: return "friction_cone";
+    case GraspFailure::kTooHeavy: return "too_heavy";
+    case GraspFailure::kTurns: return "turns";
   }
   return "unknown";
 }
@@ -261,6 +263,68 @@ std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, cons
   return start;
 }
 
+namespace {
+
+// Torsional lever of one cell of the closing profile's grid (sample_profile: 5 lines across
+// the finger, 15 along it), the least a patch that touches at all has: the mean distance
+// from its centre of a uniform rectangle, ≈ 0.383 × its side for a square.
+double cell_lever(const Hand& hand) {
+  const double across = hand.finger_width / 4, along = (hand.finger_length - 0.001) / 14;
+  return 0.3826 * (across + along) / 2;
+}
+
+// Mean distance of a patch's points from their centre (uniform pressure over the points).
+double patch_lever(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* centre) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : points) c += p;
+  c /= double(std::max<size_t>(points.size(), 1));
+  double sum = 0;
+  for (const auto& p : points) sum += (p - c).norm();
+  *centre = c;
+  return points.empty() ? 0 : sum / double(points.size());
+}
+
+// Rule 7 (grasp_check.h): fills r's weight figures and fails it when the grip does not carry
+// the object. `patch`: each plate's contact points, tool frame (x, z).
+void check_weight(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose,
+                  const std::vector<Eigen::Vector2d> (&patch)[2], GraspCheckResult& r) {
+  Eigen::Vector2d centre[2];
+  double lever[2];
+  for (int side = 0; side < 2; ++side)
+    lever[side] = std::max(patch_lever(patch[side], &centre[side]), cell_lever(hand));
+  const Eigen::Vector2d mid = (centre[0] + centre[1]) / 2;
+  const Vector3d axis_point = tool_pose * Vector3d(mid.x(), 0, mid.y());
+  const Vector3d axis = tool_pose.linear().col(1);
+  r.mass = scene.object_mass();
+  r.centre_of_mass = scene.centre_of_mass();
+  const Vector3d weight = r.mass * (GRASP_SIM_GRAVITY + hand.lift_accel) * Vector3d(0, 0, -1);
+  const Vector3d arm = r.centre_of_mass - axis_point;
+  r.lever = (arm - arm.dot(axis) * axis).norm();
+  r.torque = std::abs(axis.dot(arm.cross(weight)));
+  r.weight_across = (weight - weight.dot(axis) * axis).norm();
+  const double muF = hand.pad_friction * hand.grip_force;
+  r.friction_capacity = 2 * muF;
+  r.torque_capacity = muF * (lever[0] + lever[1]);
+  const double f = r.weight_across / r.friction_capacity, t = r.torque / r.torque_capacity;
+  r.load_share = f * f + t * t;
+  if (r.load_share <= 1) return;
+  const std::string load = "its " + fmt(r.mass) + " kg lifted at " + fmt(hand.lift_accel) + " m/s² weigh " +
+                           fmt(r.weight_across) + " N across the closing axis";
+  if (f > 1) {
+    r.reason = GraspFailure::kTooHeavy;
+    r.message = load + ", more than the pads' friction carries (2 × μ " + fmt(hand.pad_friction) + " × " +
+                fmt(hand.grip_force) + " N = " + fmt(r.friction_capacity) + " N): it slips out";
+  } else {
+    r.reason = GraspFailure::kTurns;
+    r.message = "gripped " + fmt(100 * r.lever) + " cm from its centre of mass: gravity's torque about the closing axis, " +
+                fmt(r.torque) + " N·m, with " + load + " (of " + fmt(r.friction_capacity) +
+                " N), is more than the pads' torsional friction holds (" + fmt(r.torque_capacity) +
+                " N·m alone; load " + fmt(r.load_share) + " of 1): it turns out of the grip";
+  }
+}
+
+}  // namespace
+
 GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
   hand.validate();
   require(scene.has_object(), "the scene has no object to grasp");
@@ -344,6 +408,7 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
   // 6. Contact normals within the friction cone.
   const double cone = std::atan(hand.friction);
   const Eigen::Matrix3d R = tool_pose.linear();
+  std::vector<Eigen::Vector2d> patch[2];  // each plate's contact points, tool (x, z)
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 0 ? 1.0 : -1.0;
     Vector3d n_sum = Vector3d::Zero(), p_sum = Vector3d::Zero();
@@ -357,6 +422,7 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
       if (n.y() * sign < 0) n = -n;  // out of the object, towards this plate
       n_sum += n;
       p_sum += Vector3d(s.p, y, s.q);
+      patch[side].emplace_back(s.p, s.q);
       ++count;
     }
     const Vector3d n = n_sum.norm() > 0 ? Vector3d(n_sum.normalized()) : Vector3d(0, sign, 0);
@@ -370,6 +436,7 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
                     std::string(side == 0 ? "the +y" : "the -y") + " contact normal is " +
                         fmt(r.angle[side] * 180 / M_PI) + "° off the closing axis, outside the friction cone of " +
                         fmt(cone * 180 / M_PI) + "° (μ = " + fmt(hand.friction) + ")");
+  if (hand.grip_force > 0) check_weight(scene, hand, tool_pose, patch, r);
   return r;
 }
 

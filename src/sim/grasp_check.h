@@ -10,7 +10,19 @@
 //  4. closing, both plates touch the object (their first contacts, within contact_tolerance);
 //  5. the object is wider than min_width there;
 //  6. the mean contact normal of each plate lies within the friction cone, atan(μ), of the
-//     closing axis (antipodal within friction).
+//     closing axis (antipodal within friction);
+//  7. with hand.grip_force > 0, the grip carries the object's weight: each finger pressing
+//     with F = grip_force on pads of μ = pad_friction, the object's weight W = m (g + a)
+//     (m: Scene::object_mass, a: lift_accel) has a part W_t across the closing axis, carried
+//     by the pads' friction (2μF at most), and a torque τ about the closing axis — the line
+//     along tool y through the middle of the two contact patches — from the object's centre
+//     of mass (Scene::centre_of_mass), resisted by each patch's torsional friction μ F r, r
+//     the mean distance of its contact points from their centre (a uniform pressure over the
+//     patch; at least one sampled cell's). Each contact's friction is shared between the two
+//     (a soft finger's limit surface, taken as an ellipse): the grip holds when
+//     (W_t / 2μF)² + (τ / μF(r₊ + r₋))² <= 1. The same facts as the physics judge's pads
+//     (grasp/physics.h: pad_friction × grip_force × the pad's mean lever), computed from the
+//     contact the check finds instead of a simulated one.
 // The first rule broken is reported, with a message saying why.
 #pragma once
 
@@ -31,6 +43,8 @@ enum class GraspFailure : int {
   kNoContact = 4,
   kTooThin = 5,
   kFrictionCone = 6,
+  kTooHeavy = 7,  // the pads' friction does not carry the weight across the closing axis
+  kTurns = 8,     // the torque about the closing axis, with the weight, exceeds what the pads hold
 };
 
 const char* failure_name(GraspFailure f);
@@ -44,6 +58,15 @@ struct GraspCheckResult {
   Eigen::Vector3d contact[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d normal[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double angle[2] = {0, 0};
+  // Rule 7's figures, when the check reached it (else 0): the object's mass (kg) and centre of
+  // mass (base frame), the grip's load share (the ellipse's left side: above 1 fails), the
+  // torque about the closing axis and what the patches resist of it alone (N·m), the weight
+  // across the closing axis and what the pads' friction carries (N), and the centre of mass's
+  // distance from the closing axis (m).
+  double mass = 0;
+  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+  double load_share = 0, torque = 0, torque_capacity = 0, weight_across = 0, friction_capacity = 0;
+  double lever = 0;
   bool ok() const { return reason == GraspFailure::kNone; }
 };
 

@@ -18,6 +18,9 @@ void Hand::validate() const {
   require(std::isfinite(friction) && friction >= 0, "hand friction must be >= 0");
   require(std::isfinite(table_clearance) && table_clearance >= 0, "hand table_clearance must be >= 0");
   require(pos(contact_tolerance), "hand contact_tolerance must be > 0");
+  require(std::isfinite(grip_force) && grip_force >= 0, "hand grip_force must be >= 0 (0: the weight is not checked)");
+  require(pos(pad_friction), "hand pad_friction must be > 0");
+  require(std::isfinite(lift_accel) && lift_accel >= 0, "hand lift_accel must be >= 0");
 }
 
 Hand hand_preset(const std::string& name) {

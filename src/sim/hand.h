@@ -10,6 +10,8 @@
 
 #include <string>
 
+#include "grasp/sim.h"
+
 namespace grasp::sim {
 
 struct Hand {
@@ -24,6 +26,12 @@ struct Hand {
   double friction = 0.5;           // Coulomb μ: contact normals within atan(μ) of the closing axis
   double table_clearance = 0.002;  // the hand stays this far above the table top
   double contact_tolerance = 0.002;  // surface within this of a plate's first touch is in contact
+  // What the grip carries (the grasp check's weight rule, grasp_check.h; the physics judge's
+  // defaults are the same facts, sim.h's GRASP_SIM_*). Off by default (grip_force 0; sim.h
+  // GRASP_SIM_HAND_INIT says why); GRASP_SIM_GRIP_FORCE: the physics judge's grip.
+  double grip_force = 0;                         // N each finger presses with; 0: weight not checked
+  double pad_friction = GRASP_SIM_PAD_FRICTION;  // μ of the pads against the object (the cone's is `friction`)
+  double lift_accel = GRASP_SIM_LIFT_ACCEL;      // m/s² of the lift, carried with gravity
 
   // Throws kInvalidArgument naming the first bad field.
   void validate() const;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "sim/solid.h"
 
 namespace grasp::sim {
 
@@ -46,6 +47,7 @@ void Scene::set_object(std::shared_ptr<const ObjectModel> object, double x, doub
   y_ = y;
   theta_ = theta;
   world_ = std::move(world);
+  update_solid();
 }
 
 void Scene::set_object_pose(std::shared_ptr<const ObjectModel> object, const Eigen::Isometry3d& pose) {
@@ -60,10 +62,42 @@ void Scene::set_object_pose(std::shared_ptr<const ObjectModel> object, const Eig
   y_ = pose.translation().y();
   theta_ = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
   world_ = std::move(world);
+  update_solid();
+}
+
+void Scene::update_solid() {
+  if (solid_of_ == object_.get()) return;
+  const TriangleMesh& m = object_->mesh;
+  const SolidProperties solid = solid_properties(m.vertices, m.triangles);
+  // An inward-wound mesh encloses a negative volume with the same centroid and inertia.
+  SolidProperties unsigned_solid = solid;
+  unsigned_solid.volume = std::abs(solid.volume);
+  volume_ = unsigned_solid.volume;
+  if (solid_trusted(m.vertices, unsigned_solid)) {
+    centroid_ = solid.centroid;
+  } else {
+    centroid_ = Eigen::Vector3d::Zero();
+    for (const auto& v : m.vertices) centroid_ += v;
+    centroid_ /= double(m.vertices.size());
+  }
+  solid_of_ = object_.get();
+}
+
+Eigen::Vector3d Scene::centre_of_mass() const { return object_pose_ * centroid_; }
+
+double Scene::enclosed_volume() const {
+  require(has_object(), "the scene has no object");
+  return volume_;
+}
+
+double Scene::object_mass(double density) const {
+  require(has_object(), "the scene has no object");
+  return object_->mass > 0 ? object_->mass : density * volume_;
 }
 
 void Scene::clear_object() {
   object_.reset();
+  solid_of_ = nullptr;
   world_ = TriangleMesh();
   object_pose_ = Eigen::Isometry3d::Identity();
 }

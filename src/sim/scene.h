@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "grasp/sim.h"
 #include "sim/camera.h"
 #include "sim/object.h"
 
@@ -62,12 +63,25 @@ class Scene {
   double object_theta() const { return theta_; }
   // The object's mesh in the base frame (empty without an object).
   const TriangleMesh& world_mesh() const { return world_; }
+  // The object as a solid of uniform density (sim/solid.h, the physics judge's formula): its
+  // centre of mass in the base frame, and the volume its mesh encloses (m³, >= 0). A mesh
+  // whose solid is implausible (solid_trusted: wound inconsistently, not closed) has its
+  // vertices' mean as its centre. Requires has_object().
+  Eigen::Vector3d centre_of_mass() const;
+  double enclosed_volume() const;
+  // kg: the object's own mass (ObjectModel::mass), else `density` × enclosed_volume().
+  double object_mass(double density = GRASP_SIM_ASSUMED_DENSITY) const;
 
  private:
   std::shared_ptr<const ObjectModel> object_;
   Eigen::Isometry3d object_pose_ = Eigen::Isometry3d::Identity();
   double x_ = 0, y_ = 0, theta_ = 0;
   TriangleMesh world_;
+  // The object's solid, object frame (computed when another object is placed).
+  void update_solid();
+  const ObjectModel* solid_of_ = nullptr;
+  Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();
+  double volume_ = 0;
 };
 
 }  // namespace grasp::sim

@@ -168,6 +168,48 @@ TEST(PhysicsCalibration, AnOffCentreGripTurnsOnlyWhenGravitysTorqueExceedsThePad
   }
 }
 
+// The grasp check's weight rule (grasp/sim.h, rule 7) and MuJoCo on the same grips of a 30 × 5
+// × 10 cm bar from above, the palm 5 mm over it: what the pads carry by friction (a 3 kg bar
+// through its centre of mass, 34 N against 2 × μ 1 × 15 N) and by torsion (1 kg gripped 12 cm
+// from its centre, 1.36 N·m against the contact patches' 0.6 N·m) both judges refuse, and a
+// 0.5 kg bar through its centre both hold. Between them they differ, and the check is the
+// stricter: 1 kg 6–9 cm off centre turns 0.5–7° in MuJoCo's hand, its top edge against the
+// palm, and stays within the held verdict's 2 cm of slip; the check, weighing the pads alone,
+// calls it turning.
+TEST(PhysicsCalibration, TheChecksWeightRuleAndThePhysicsAgreeOnWhatThePadsCannotCarry) {
+  auto p = judge();
+  grasp_sim_hand weighing = GRASP_SIM_HAND_INIT;
+  weighing.grip_force = GRASP_SIM_GRIP_FORCE;
+  struct Case {
+    double kg, offset;
+    int check;  // GRASP_SIM_GRASP_*
+    bool held;
+  };
+  for (const Case& c : {Case{0.5, 0.0, GRASP_SIM_GRASP_OK, true}, Case{3.0, 0.0, GRASP_SIM_GRASP_TOO_HEAVY, false},
+                        Case{1.0, 0.12, GRASP_SIM_GRASP_TURNS, false}}) {
+    auto b = box(0.30, 0.05, 0.10);
+    ASSERT_EQ(grasp_sim_object_set_mass(b.get(), c.kg), GRASP_OK);
+    auto s = scene_with(b.get());
+    double planned[16], pose[16];
+    top_pose(0.6 + c.offset, 0.0, 0.4, planned);
+    ASSERT_EQ(grasp_sim_approach(s.get(), &weighing, planned, GRASP_SIM_EXECUTE_STANDOFF, pose), GRASP_OK)
+        << grasp_error_message();
+    grasp_sim_grasp_result g = GRASP_SIM_GRASP_RESULT_INIT;
+    ASSERT_EQ(grasp_sim_check_grasp(s.get(), &weighing, pose, &g), GRASP_OK) << grasp_error_message();
+    const grasp_physics_result r = run(p.get(), s.get(), pose);
+    std::printf("%.1f kg, %2.0f cm off centre: check %s (load %.2f of 1, torque %.2f of %.2f N m); physics %s, "
+                "turned %.1f deg\n",
+                c.kg, 100 * c.offset, grasp_sim_grasp_reason_name(g.reason), g.load_share, g.torque, g.torque_capacity,
+                grasp_physics_reason_name(r.reason), r.turn * 180 / M_PI);
+    EXPECT_EQ(g.reason, c.check) << g.message;
+    EXPECT_EQ(r.reason == GRASP_PHYSICS_OK, c.held) << r.message;
+    EXPECT_NEAR(g.mass, c.kg, 1e-12);
+    // Both weigh the same solid: the bar's centre.
+    EXPECT_NEAR(g.centre_of_mass[0], 0.6, 1e-9);
+    EXPECT_NEAR(g.centre_of_mass[2], 0.05, 1e-9);
+  }
+}
+
 // The capacity is what the pad's spheres give: 2 μ F × their mean distance from the pad's
 // centre, 2 × 2 of them at the centres of the quarters of the 2.5 × 7 cm plate.
 TEST(PhysicsCalibration, ThePadsCapacityIsTwiceMuTimesGripForceTimesTheirMeanLever) {

@@ -185,3 +185,41 @@ def test_leave_one_out_by_the_protocol_and_rotation_errors_by_its_symmetry_table
     assert rot.within_one_step["asymmetric"] == doc["rotation"]["asymmetric_within_one_step"]
     with pytest.raises(KeyError, match="no symmetry given"):
         ge.rotation_errors(cv, {"mug": 1})
+
+
+def _bar_obj(path, kg):
+    """A 30 x 5 x 10 cm box lying along x on z = 0, as an OBJ (outward-wound), of mass kg."""
+    sx, sy, sz = 0.30, 0.05, 0.10
+    corners = [(x * sx / 2, y * sy / 2, z) for x in (-1, 1) for y in (-1, 1) for z in (0.0, sz)]
+
+    def i(x, y, z):
+        return corners.index((x * sx / 2, y * sy / 2, z)) + 1
+    faces = [(i(-1, -1, 0), i(-1, 1, 0), i(1, 1, 0)), (i(-1, -1, 0), i(1, 1, 0), i(1, -1, 0)),
+             (i(-1, -1, sz), i(1, -1, sz), i(1, 1, sz)), (i(-1, -1, sz), i(1, 1, sz), i(-1, 1, sz)),
+             (i(-1, -1, 0), i(1, -1, 0), i(1, -1, sz)), (i(-1, -1, 0), i(1, -1, sz), i(-1, -1, sz)),
+             (i(-1, 1, 0), i(-1, 1, sz), i(1, 1, sz)), (i(-1, 1, 0), i(1, 1, sz), i(1, 1, 0)),
+             (i(-1, -1, 0), i(-1, -1, sz), i(-1, 1, sz)), (i(-1, -1, 0), i(-1, 1, sz), i(-1, 1, 0)),
+             (i(1, -1, 0), i(1, 1, 0), i(1, 1, sz)), (i(1, -1, 0), i(1, 1, sz), i(1, -1, sz))]
+    path.write_text("".join("v %g %g %g\n" % c for c in corners) + "".join("f %d %d %d\n" % f for f in faces))
+    return sim.load_mesh(str(path), "bar", mass=kg)
+
+
+def test_the_check_weighs_the_object_when_the_hand_has_a_grip(tmp_path):
+    sc = sim.Scene()
+    sc.set_object(_bar_obj(tmp_path / "bar.obj", 1.0), x=0.6, y=0.0, theta=0.0)
+
+    def top(offset):  # from above, closing along the base's y, `offset` along the bar
+        pose = np.array([[-1.0, 0, 0, 0.6 + offset], [0, 1, 0, 0], [0, 0, -1, 0.4], [0, 0, 0, 1]])
+        return sim.approach(sc, pose, sim.EXECUTE_STANDOFF)
+    assert sim.Hand().grip_force == 0  # the paper's check by default: the weight is not weighed
+    assert sim.check_grasp(sc, top(0.12)).ok
+    hand = sim.Hand()
+    hand.grip_force = 15.0
+    centred, far = sim.check_grasp(sc, top(0.0), hand), sim.check_grasp(sc, top(0.12), hand)
+    assert centred.ok and abs(centred.mass - 1.0) < 1e-12 and centred.load_share < 0.2
+    assert np.allclose(centred.centre_of_mass, [0.6, 0.0, 0.05])
+    assert far.reason == sim.GraspFailure.TURNS and far.load_share > 1, far
+    assert abs(far.torque - 1.0 * (9.81 + hand.lift_accel) * 0.12) < 0.02 and 0.4 < far.torque_capacity < 0.7
+    hand.grip_force = -1.0
+    with pytest.raises(grasp.InvalidArgumentError, match="grip_force"):
+        sim.check_grasp(sc, top(0.0), hand)

@@ -1,5 +1,7 @@
 // The grasp check on a cylinder: a known antipodal grasp holds; grasps that hit the table,
-// are too wide, or squeeze outside the friction cone are rejected with their reason.
+// are too wide, or squeeze outside the friction cone are rejected with their reason. On a
+// bar: a grip through its centre of mass holds, one far from it turns out of the hand, an
+// object heavier than the pads carry slips out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -146,6 +148,93 @@ TEST(GraspCheck, AGuardedApproachStopsBeforeThePalmTouches) {
   EXPECT_GT(approached, 100);
 }
 
+// A top grasp (approach straight down, closing along base y) of a 30 × 5 × 10 cm box lying
+// along x, `offset` along the box from its middle, the palm 5 mm above its top.
+Eigen::Isometry3d top_grasp(const Scene& s, double offset) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = Eigen::Vector3d(-1, 0, 0);  // x = y × z
+  pose.linear().col(1) = Eigen::Vector3d(0, 1, 0);   // closing
+  pose.linear().col(2) = Eigen::Vector3d(0, 0, -1);  // approach
+  pose.translation() = Eigen::Vector3d(0.6 + offset, 0, 0.4);
+  const auto placed = approach_until_contact(s, Hand(), pose, 0.005);
+  EXPECT_TRUE(placed.has_value());
+  return placed.value_or(pose);
+}
+
+Scene bar_scene(double kg) {
+  Scene s;
+  s.set_object(with_mass(*testing::box_object(0.30, 0.05, 0.10), kg), 0.6, 0.0, 0.0);
+  return s;
+}
+
+TEST(GraspCheck, AGripFarFromTheCentreOfMassTurnsOutOfTheHand) {
+  // 1 kg lifted at 1.5 m/s²: 11.3 N. Gripped through its centre of mass the pads (2 × μ 1 ×
+  // 15 N = 30 N) carry it; 12 cm along the bar gravity's torque about the closing axis is
+  // 11.3 N × 0.12 m = 1.36 N·m, more than the two 2.5 × 6.5 cm contact patches resist
+  // (μ F (r₊ + r₋), r about 1.8 cm: about 0.55 N·m).
+  const Scene s = bar_scene(1.0);
+  Hand hand;
+  hand.grip_force = GRASP_SIM_GRIP_FORCE;
+  const GraspCheckResult centred = check_grasp(s, hand, top_grasp(s, 0.0));
+  ASSERT_TRUE(centred.ok()) << failure_name(centred.reason) << ": " << centred.message;
+  EXPECT_DOUBLE_EQ(centred.mass, 1.0);
+  EXPECT_NEAR(centred.centre_of_mass.x(), 0.6, 1e-9);
+  EXPECT_NEAR(centred.centre_of_mass.z(), 0.05, 1e-9);
+  EXPECT_NEAR(centred.weight_across, 1.0 * (9.81 + 1.5), 1e-9);
+  EXPECT_NEAR(centred.friction_capacity, 30.0, 1e-9);
+  EXPECT_LT(centred.torque, 1e-9);
+  EXPECT_NEAR(centred.load_share, std::pow(11.31 / 30, 2), 1e-6);
+  EXPECT_GT(centred.torque_capacity, 0.4);
+  EXPECT_LT(centred.torque_capacity, 0.7);
+
+  const GraspCheckResult far = check_grasp(s, hand, top_grasp(s, 0.12));
+  EXPECT_EQ(far.reason, GraspFailure::kTurns) << far.message;
+  EXPECT_NEAR(far.lever, 0.12, 0.005);  // with the patches' middle 2 cm above the centre
+  EXPECT_NEAR(far.torque, 11.31 * 0.12, 0.02);
+  EXPECT_GT(far.load_share, 1.0);
+  EXPECT_NE(far.message.find("centre of mass"), std::string::npos) << far.message;
+  // 3 cm off centre: 0.34 N·m, within what the patches hold with the weight.
+  const GraspCheckResult near = check_grasp(s, hand, top_grasp(s, 0.03));
+  EXPECT_TRUE(near.ok()) << near.message;
+  EXPECT_LT(near.load_share, 1.0);
+  EXPECT_GT(near.load_share, centred.load_share);
+
+  // The weight rule off (the default: the paper's check): the far grip passes, unweighed.
+  const GraspCheckResult unweighed = check_grasp(s, Hand(), top_grasp(s, 0.12));
+  EXPECT_TRUE(unweighed.ok()) << unweighed.message;
+  EXPECT_EQ(unweighed.mass, 0.0);
+  // A firmer grip holds it: 50 N per finger.
+  Hand firm = hand;
+  firm.grip_force = 50;
+  EXPECT_TRUE(check_grasp(s, firm, top_grasp(s, 0.12)).ok());
+}
+
+TEST(GraspCheck, AnObjectHeavierThanThePadsCarrySlipsOut) {
+  // 3 kg: 33.9 N, more than 2 × μ 1 × 15 N even through its centre of mass.
+  const Scene s = bar_scene(3.0);
+  Hand hand;
+  hand.grip_force = GRASP_SIM_GRIP_FORCE;
+  const GraspCheckResult r = check_grasp(s, hand, top_grasp(s, 0.0));
+  EXPECT_EQ(r.reason, GraspFailure::kTooHeavy) << r.message;
+  EXPECT_NE(r.message.find("slips"), std::string::npos) << r.message;
+}
+
+TEST(GraspCheck, AnObjectOfUnknownMassWeighsItsVolumeAtTheAssumedDensity) {
+  // 30 × 5 × 10 cm = 1.5 l at 400 kg/m³: 0.6 kg, its centre of mass the box's centre (the
+  // scene turned: the centre turns with it).
+  Scene s;
+  s.set_object(testing::box_object(0.30, 0.05, 0.10), 0.6, 0.1, 0.7);
+  EXPECT_NEAR(s.enclosed_volume(), 0.0015, 1e-9);
+  EXPECT_NEAR(s.object_mass(), 0.0015 * GRASP_SIM_ASSUMED_DENSITY, 1e-9);
+  EXPECT_LT((s.centre_of_mass() - Eigen::Vector3d(0.6, 0.1, 0.05)).norm(), 1e-9);
+  // An inward-wound mesh encloses the same solid.
+  TriangleMesh inverted = testing::box_object(0.30, 0.05, 0.10)->mesh;
+  for (auto& t : inverted.triangles) std::swap(t[1], t[2]);
+  s.set_object(std::make_shared<const ObjectModel>(make_mesh_object("inverted", inverted)), 0.6, 0.0, 0.0);
+  EXPECT_NEAR(s.enclosed_volume(), 0.0015, 1e-9);
+  EXPECT_LT((s.centre_of_mass() - Eigen::Vector3d(0.6, 0.0, 0.05)).norm(), 1e-9);
+}
+
 TEST(GraspCheck, RefusesMisuse) {
   Scene empty;
   EXPECT_THROW(check_grasp(empty, Hand(), side_grasp(0.04, 0.1)), Error);
@@ -156,6 +245,13 @@ TEST(GraspCheck, RefusesMisuse) {
   Hand bad;
   bad.max_aperture = -1;
   EXPECT_THROW(check_grasp(s, bad, side_grasp(0.04, 0.1)), Error);
+  for (double Hand::*field : {&Hand::grip_force, &Hand::pad_friction, &Hand::lift_accel}) {
+    Hand h;
+    h.*field = -1;
+    EXPECT_THROW(check_grasp(s, h, side_grasp(0.04, 0.1)), Error);
+    h.*field = std::nan("");
+    EXPECT_THROW(check_grasp(s, h, side_grasp(0.04, 0.1)), Error);
+  }
 }
 
 }  // namespace

@@ -142,12 +142,22 @@ constexpr grasp_physics_options kPhysicsOptions = GRASP_PHYSICS_OPTIONS_INIT;
 constexpr bool kHavePhysics = false;
 #endif
 
+// The hand the teacher demonstrates with and the trials are checked with.
+grasp_sim_hand checked_hand(bool check_weight) {
+  grasp_sim_hand h = GRASP_SIM_HAND_INIT;
+  if (check_weight) h.grip_force = GRASP_SIM_GRIP_FORCE;
+  return h;
+}
+
 struct DemoOptions {
   bool quick = false, fit_check = true, json = false;
   bool physics = kHavePhysics;  // --judge physics: every executed grasp also tried in MuJoCo
   bool teacher_physics = false;  // --teacher-judge physics: demonstrations kept only when they hold in MuJoCo
   bool physics_barrett = false;  // --physics-hand barrett: MuJoCo's hand the BH8-280 (else the parallel jaw)
   bool physics_decomposed = false;  // --physics-collision decomposed: objects collide as convex pieces
+  // --check-weight: the grasp check (the teacher's and the trials') also weighs the object
+  // (grasp_sim_hand.grip_force = GRASP_SIM_GRIP_FORCE: rule 7, its torque about the closing axis)
+  bool check_weight = false;
   int grasp_trials = 10;
   std::string out, arm_name, sim_arm;
   std::string mesh_dir, train, novel;  // mesh_dir "": the built-in objects
@@ -197,6 +207,8 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, De
   so.seed = opt.seed;
   so.scene = &scene_options;
   so.threads = opt.threads;
+  const grasp_sim_hand hand = checked_hand(opt.check_weight);
+  so.hand = &hand;
   if (opt.quick) {
     so.view_count = 12;
     so.demo_stride = 1;
@@ -277,7 +289,7 @@ void train(const DemoOptions& opt, Trained& t, DemoResults& results) {
 // recorded physics trials.
 class Trials {
  public:
-  Trials(const DemoOptions& opt, grasp_ctx* ctx) : world_(opt.sim_arm) {
+  Trials(const DemoOptions& opt, grasp_ctx* ctx) : world_(opt.sim_arm), hand_checked_(checked_hand(opt.check_weight)) {
     const char* preset = nullptr;
     double base[16];
     check(grasp_sim_scene_arm(world_.scene(), &preset, base), "arm placement");
@@ -289,6 +301,7 @@ class Trials {
     ro.seed = opt.seed;
     ro.fit_check = opt.fit_check ? 1 : 0;
     ro.arm = arm_.get();
+    ro.hand = &hand_checked_;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
     if (opt.physics) {
       grasp_physics* p = nullptr;
@@ -389,8 +402,8 @@ class Trials {
       check(grasp_sim_scene_set_object_pose(world_.scene(), object, st.object_pose), "posing the object");
       Snapshot snap = world_.render(false, 0);
       std::copy(st.hand_pose, st.hand_pose + 16, snap.tool_pose);
-      snap.aperture = hand_.max_aperture;
-      snap.finger_length = hand_.finger_length;
+      snap.aperture = hand_checked_.max_aperture;
+      snap.finger_length = hand_checked_.finger_length;
       snap.fingers = fingers_of(st);
       char cap[96];
       std::snprintf(cap, sizeof cap, "%s t=%.2f s%s%s", captions[k], st.time, k == 2 ? ": " : "",
@@ -410,6 +423,7 @@ class Trials {
     void operator()(grasp_eval_runner* r) const { grasp_eval_runner_destroy(r); }
   };
   World world_;
+  const grasp_sim_hand hand_checked_;  // the runner's (checked_hand), drawn in the recorded trials
   Arm arm_;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   struct PhysicsDeleter {
@@ -418,11 +432,6 @@ class Trials {
   std::unique_ptr<grasp_physics, PhysicsDeleter> physics_;
 #endif
   std::unique_ptr<grasp_eval_runner, RunnerDeleter> runner_;  // after physics_: destroyed before it
-#ifdef GRASP_TOOL_HAVE_PHYSICS
-  // The hand the grasps are executed and checked with (the library's default), drawn in the
-  // recorded trials.
-  const grasp_sim_hand hand_ = GRASP_SIM_HAND_INIT;
-#endif
   std::vector<Snapshot> snapshots_;
 };
 
@@ -617,12 +626,13 @@ std::vector<uint64_t> parse_seeds(const std::string& text) {
 }
 
 DemoOptions demo_options(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check"},
+  const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check", "--check-weight"},
                {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel", "--judge",
                 "--teacher-judge", "--physics-hand", "--physics-collision", "--threads"});
   DemoOptions o;
   o.quick = a.has("--quick");
   o.fit_check = !a.has("--no-fit-check");
+  o.check_weight = a.has("--check-weight");
   // physics and both are one mode: the check always runs, MuJoCo's verdicts go beside it.
   const std::string judge = a.get("--judge", kHavePhysics ? "physics" : "geometric");
   if (judge != "physics" && judge != "both" && judge != "geometric") throw UsageError("--judge is physics, both or geometric");
@@ -673,6 +683,7 @@ DemoResults run_seed(const DemoOptions& opt, const ObjectSets& sets, bool figure
   results.arm = opt.arm_name;
   results.seed = opt.seed;
   results.fit_check = opt.fit_check;
+  results.check_weight = opt.check_weight;
   results.judge = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (opt.physics) {

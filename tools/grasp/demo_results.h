@@ -88,6 +88,7 @@ struct OverSeeds {
 
 struct DemoResults {
   bool quick = false, fit_check = true;
+  bool check_weight = false;  // --check-weight: the grasp check weighs the object (rule 7)
   std::string arm, judge, objects;  // objects: "builtin" or the mesh folder
   uint64_t seed = 0;
   std::optional<PhysicsTrial> physics_trial;  // with a physics judge
@@ -177,6 +178,7 @@ inline void to_json(nlohmann::json& j, const DemoResults& r) {
        {"arm", r.arm},
        {"seed", r.seed},
        {"fit_check", r.fit_check},
+       {"check_weight", r.check_weight},
        {"judge", r.judge},
        {"objects", r.objects},
        {"training_set", r.training_set},

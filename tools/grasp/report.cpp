@@ -526,6 +526,9 @@ void write_report(const DemoResults& r, const std::string& folder) {
                "aperture and meets contact patches facing the plates); `--no-fit-check` runs the paper's "
                "nearest demonstration."
              : "Layer 3 took the nearest demonstration, as the paper does (`--no-fit-check`).")
+     << (r.check_weight ? " The check (the teacher's too) also weighs the object (`--check-weight`): the pads' friction "
+                          "carries its weight and resists its torque about the closing axis (grasp/sim.h, rule 7)."
+                        : "")
      << "\n\n| set | success | failures |\n|---|---|---|\n";
   for (const NamedGroup& g : groups(r.grasp_success))
     md << "| " << g.name << " | " << pct(g.trials.success) << " of " << g.trials.trials << " | "
