@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "bindings.h"
+#include "core/centre_of_mass.h"
 #include "core/captures.h"
 #include "core/context.h"
 #include "core/evaluation.h"
@@ -641,6 +642,25 @@ The labelled real captures of folder ``dir`` (docs/captures-format.md), in name 
 C ABI's grasp_eval_labelled_captures reads them: (captures, unlabelled) — a dict per capture
 (name, path, label, grasp_point: (3,) or None) and a line per capture without a label.
 InvalidArgumentError (a ValueError) naming a malformed label file or a folder with none.)doc");
+  m.attr("CENTRE_DEPTH_SHARE") = kCentreDepthShare;
+  m.def(
+      "estimate_centre_of_mass",
+      [](const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>& points, const std::optional<Eigen::Vector3d>& viewpoint,
+         double depth_share) {
+        if (points.rows() == 0) fail(Status::kInvalidArgument, "points is empty");
+        if (!points.allFinite()) fail(Status::kInvalidArgument, "points must be finite");
+        if (viewpoint && !viewpoint->allFinite()) fail(Status::kInvalidArgument, "viewpoint must be finite");
+        if (!(std::isfinite(depth_share) && depth_share >= 0)) fail(Status::kInvalidArgument, "depth_share must be >= 0");
+        std::vector<Eigen::Vector3f> p(size_t(points.rows()));
+        for (size_t i = 0; i < p.size(); ++i) p[i] = points.row(Eigen::Index(i)).transpose();
+        return estimate_centre_of_mass(p.data(), p.size(), viewpoint ? &*viewpoint : nullptr, depth_share);
+      },
+      py::arg("points"), py::arg("viewpoint") = py::none(), py::arg("depth_share") = kCentreDepthShare, R"doc(
+The centre of mass of an observed object, estimated from its points ((n, 3), z up: a
+PreprocessResult's for a base-frame frame) and the camera centre ``viewpoint`` (None: the
+points' mean): the object taken as deep along the line of sight as it is wide across it, the
+centre ``depth_share`` × half that width beyond the nearest point (src/core/centre_of_mass.h).
+scripts/centre_of_mass_error.py measures it against the simulator's true centres.)doc");
   m.def(
       "capture_grasp_point",
       [](const PyContext& c, const FrameArg& frame) {

@@ -362,6 +362,11 @@ A value: copying is cheap (the object is shared).
       .def_property_readonly("object_x", &sim::Scene::object_x)
       .def_property_readonly("object_y", &sim::Scene::object_y)
       .def_property_readonly("object_theta", &sim::Scene::object_theta)
+      .def_property_readonly("centre_of_mass", &sim::Scene::centre_of_mass,
+                             "The object's centre of mass, base frame (m): its mesh's solid of uniform density.")
+      .def_property_readonly("enclosed_volume", &sim::Scene::enclosed_volume, "m³ the object's mesh encloses.")
+      .def("object_mass", &sim::Scene::object_mass, py::arg("density") = GRASP_SIM_ASSUMED_DENSITY,
+           "kg: the object's own mass, else ``density`` × its enclosed volume.")
       .def("__copy__", [](const sim::Scene& s) { return sim::Scene(s); })
       .def("copy", [](const sim::Scene& s) { return sim::Scene(s); });
 

@@ -15,6 +15,7 @@ add_library(grasp_core STATIC
   core/kdtree.cpp
   core/approach.cpp
   core/hand_fit.cpp
+  core/centre_of_mass.cpp
   core/model.cpp
   core/model_io.cpp
   core/file_io.cpp

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(core_tests
   core/frame_test.cpp
   core/intervals_test.cpp
+  core/centre_of_mass_test.cpp
   core/dataset_test.cpp
   core/preprocess_test.cpp
   core/feature_test.cpp

@@ -223,3 +223,23 @@ def test_the_check_weighs_the_object_when_the_hand_has_a_grip(tmp_path):
     hand.grip_force = -1.0
     with pytest.raises(grasp.InvalidArgumentError, match="grip_force"):
         sim.check_grasp(sc, top(0.0), hand)
+
+
+def test_the_centre_of_mass_of_what_the_camera_sees(tmp_path):
+    sc = sim.Scene()
+    sc.set_object(_bar_obj(tmp_path / "bar.obj", 0.0), x=0.6, y=0.1, theta=0.0)
+    assert np.allclose(sc.centre_of_mass, [0.6, 0.1, 0.05])
+    assert abs(sc.enclosed_volume - 0.0015) < 1e-8 and abs(sc.object_mass() - 0.6) < 1e-6  # 400 kg/m³
+    # The estimate takes the object as deep as it is wide (a bar side-on is not): a round can.
+    sc.set_object(sim.builtin("coffee_can"), x=0.6, y=0.1, theta=0.0)
+    frame = sim.render(sc, seed=3)
+    clicked, _ = sim.grasp_point(frame.xyz, frame.label)
+    points = np.asarray(grasp.Context().preprocess(frame.frame, grasp_point=clicked).points)
+    camera = sc.camera.pose[:3, 3]
+    estimate = grasp.estimate_centre_of_mass(points, camera)
+    assert np.hypot(*(estimate - sc.centre_of_mass)[:2]) < 0.03, estimate
+    assert np.allclose(grasp.estimate_centre_of_mass(points), points.mean(axis=0), atol=1e-6)
+    with pytest.raises(grasp.InvalidArgumentError):
+        grasp.estimate_centre_of_mass(np.zeros((0, 3), np.float32))
+    with pytest.raises(grasp.InvalidArgumentError):
+        grasp.estimate_centre_of_mass(points, camera, depth_share=-1)
