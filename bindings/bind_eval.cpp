@@ -105,14 +105,19 @@ in the 5 × 5 pixels around it), orients — with layer 3's fit check for ``hand
 ``fit_check`` is False — and for an end-to-end trial executes the pose: IK on ``arm`` (None:
 no IK), the hand moved in until contact stopping ``standoff`` m before (default
 EXECUTE_STANDOFF), the grasp check with ``hand`` (default Hand()); and with ``physics`` (a
-PhysicsJudge) the same planned pose tried in MuJoCo.
+PhysicsJudge) the same planned pose tried in MuJoCo. ``prefer_centred`` N > 0 (with the fit
+check): of the first N demonstrations that fit, layer 3 takes the one whose closing axis passes
+nearest the object's estimated centre of mass (``grasp demo --prefer-centred N``).
 
 Not thread-safe: one thread at a time per runner. The experiments release the GIL.
 )doc")
       .def(py::init([](const PyContext& context, const std::optional<sim::Scene>& scene, uint64_t seed,
                        const Arm* arm, const std::optional<sim::Hand>& hand,
                        const std::optional<sim::NoiseParams>& noise, bool fit_check, py::object physics,
-                       double standoff) {
+                       double standoff, uint32_t prefer_centred) {
+             if (prefer_centred > HandFit().candidates)
+               fail(Status::kInvalidArgument, "prefer_centred must be 0.." + std::to_string(HandFit().candidates));
+             if (prefer_centred && !fit_check) fail(Status::kInvalidArgument, "prefer_centred needs fit_check");
              auto r = std::make_unique<PyTrialRunner>();
              if (scene) r->scene = *scene;
              r->scene.clear_object();
@@ -123,13 +128,14 @@ Not thread-safe: one thread at a time per runner. The experiments release the GI
              if (hand) o.hand = *hand;
              if (noise) o.noise = *noise;
              o.standoff = standoff;
+             o.prefer_centred = prefer_centred;
              if (!physics.is_none()) o.physics = physics_judge_of(physics);
              r->impl = std::make_unique<ev::TrialRunner>(context.trained(), r->scene, std::move(o));
              return r;
            }),
            py::arg("context"), py::arg("scene") = py::none(), py::arg("seed") = 1, py::arg("arm") = nullptr,
            py::arg("hand") = py::none(), py::arg("noise") = py::none(), py::arg("fit_check") = true,
-           py::arg("physics") = py::none(), py::arg("standoff") = sim::kExecuteStandoff,
+           py::arg("physics") = py::none(), py::arg("standoff") = sim::kExecuteStandoff, py::arg("prefer_centred") = 0,
            // The runner calls the arm and the judge on every trial: both live as long as it.
            py::keep_alive<1, 5>(), py::keep_alive<1, 9>())
       .def(

@@ -86,9 +86,14 @@ typedef struct grasp_eval_runner_options {
   /* API minor 13 (a shorter, older struct gets the default): */
   const grasp_sim_hand *hand; /* the hand the grasps are executed and checked with, and the fit
                                  check's; NULL (default): GRASP_SIM_HAND_INIT. Copied */
+  uint32_t prefer_centred;    /* with fit_check: 0 (default) the first demonstration that fits,
+                                 nearest first; N in 1..32: of the first N that fit, the one whose
+                                 closing axis passes nearest the object's estimated centre of
+                                 mass (the least lever for gravity's torque about it) */
+  uint32_t reserved;          /* must be 0 */
 } grasp_eval_runner_options;
 
-#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL, NULL}
+#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL, NULL, 0u, 0u}
 
 /* Set *options to GRASP_EVAL_RUNNER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -10,6 +10,7 @@
 #include "capi/structs.h"
 #include "core/captures.h"
 #include "core/evaluation.h"
+#include "core/hand_fit.h"
 #include "eval/experiments.h"
 #include "eval/real_captures.h"
 #include "grasp/eval.h"
@@ -42,7 +43,8 @@ static_assert(offsetof(grasp_eval_runner_options, seed) == 8);
 static_assert(offsetof(grasp_eval_runner_options, arm) == 16);
 static_assert(offsetof(grasp_eval_runner_options, judge) == 24);
 static_assert(offsetof(grasp_eval_runner_options, hand) == 40);
-static_assert(sizeof(grasp_eval_runner_options) == 48);
+static_assert(offsetof(grasp_eval_runner_options, prefer_centred) == 48);
+static_assert(sizeof(grasp_eval_runner_options) == 56);
 static_assert(offsetof(grasp_eval_trial, x) == 16);
 static_assert(offsetof(grasp_eval_trial, render_seed) == 40);
 static_assert(offsetof(grasp_eval_trial, class_name) == 48);
@@ -131,6 +133,11 @@ GRASP_API int grasp_eval_runner_create(grasp_eval_runner** out, const grasp_ctx*
   ro.fit_check = o.fit_check != 0;
   ro.arm = o.arm ? &grasp::plugins::arm_impl(o.arm) : nullptr;
   ro.hand = grasp::capi::read_hand(o.hand);
+  // At most the fit check's candidates (HandFit's default, the runner's).
+  grasp::require(o.prefer_centred <= grasp::HandFit().candidates,
+                 "options->prefer_centred must be 0.." + std::to_string(grasp::HandFit().candidates));
+  grasp::require(o.reserved == 0, "options->reserved must be 0");
+  ro.prefer_centred = o.prefer_centred;
   ro.physics = judge_of(o.judge, o.judge_user_data, &r->scene);
   r->impl = std::make_unique<ev::TrialRunner>(std::move(model), r->scene.impl, std::move(ro));
   *out = r.release();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/centre_of_mass.h"
 #include "core/error.h"
 
 namespace grasp {
@@ -23,6 +24,7 @@ void HandFit::validate() const {
     fail(Status::kInvalidArgument, "a hand with max_aperture > 0 needs finger_length, finger_width and palm_width > 0");
   if (candidates < 1 || candidates > kMaxFitCandidates)
     fail(Status::kInvalidArgument, "hand fit candidates must be 1.." + std::to_string(kMaxFitCandidates));
+  if (prefer_centred > candidates) fail(Status::kInvalidArgument, "hand fit prefer_centred must be 0..candidates");
 }
 
 namespace {
@@ -213,10 +215,31 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
     }
     return false;
   };
+  // With prefer_centred, of the first that many fitting, the least lever about the estimate.
+  const bool prefer = hand.prefer_centred > 0;
+  const Eigen::Vector3d centre = prefer ? estimate_centre_of_mass(points, count, surface.viewpoint) : object_mean;
+  const auto lever = [&](const ApproachResult& a) {
+    const Eigen::Vector3d grip = a.hand_position + a.rotation.col(2) * (hand.finger_length / 2);
+    return std::abs(a.rotation.col(1).dot((centre - grip).cross(Eigen::Vector3d::UnitZ())));
+  };
+  ApproachResult best;
+  double best_lever = INFINITY;
+  uint32_t fitting = 0;
   for (size_t i = 0; i < n; ++i) {
     take(i);
     out.fit_tried = uint32_t(i + 1);
-    if (fit_here()) return out;
+    if (!fit_here()) continue;
+    if (!prefer) return out;
+    const double l = lever(out);
+    if (l < best_lever) {
+      best = out;
+      best_lever = l;
+    }
+    if (++fitting >= hand.prefer_centred) break;
+  }
+  if (fitting > 0) {
+    best.fit_tried = out.fit_tried;
+    return best;
   }
   // None fits as demonstrated: the kYawCandidates nearest turned about the vertical through
   // the object's mean, kYawStep at a time (+ before −) up to kMaxYaw, where the camera sees

@@ -58,10 +58,16 @@ struct HandFit {
   // along y, with a normal) must face the plate within atan(μ) at its median normal.
   double friction = 0;
   uint32_t candidates = 32;     // demonstrations tried, nearest first (1..kMaxFitCandidates)
+  // 0 (default): the first candidate that fits. N > 0: of the first N candidates that fit as
+  // demonstrated (unturned), the one whose closing axis passes nearest the object's estimated
+  // centre of mass (core/centre_of_mass.h): the least horizontal lever for gravity's torque
+  // about the closing axis, through the middle of the plates (finger_length / 2 from the palm).
+  uint32_t prefer_centred = 0;
   static constexpr uint32_t kMaxFitCandidates = uint32_t(NearestDemonstrations::kMax);
   bool enabled() const { return max_aperture > 0; }
   // Throws Error(kInvalidArgument) naming the first bad field (non-finite, negative, a zero
-  // finger or palm size with max_aperture > 0, candidates outside 1..kMaxFitCandidates).
+  // finger or palm size with max_aperture > 0, candidates outside 1..kMaxFitCandidates,
+  // prefer_centred above candidates).
   void validate() const;
 };
 

@@ -149,6 +149,7 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
     hand.finger_width = options_.hand.finger_width;
     hand.palm_width = options_.hand.palm_width;
     hand.friction = options_.hand.friction;
+    hand.prefer_centred = options_.prefer_centred;
   }
   const Arm* arm = execute ? options_.arm : nullptr;
   const OrientOptions oo = orient_options(arm, nullptr, 0, false, hand);

@@ -76,6 +76,7 @@ using PhysicsJudge = std::function<PhysicsVerdict(const sim::Scene& scene, const
 struct RunnerOptions {
   uint64_t seed = 1;       // the run's seed: every placement and noise seed follows from it
   bool fit_check = true;   // layer 3's fit check for `hand` (grasp demo --no-fit-check: off)
+  uint32_t prefer_centred = 0;  // with the fit check: HandFit::prefer_centred (grasp demo --prefer-centred)
   const Arm* arm = nullptr;  // borrowed: IK of executed trials; null: executed without IK
   sim::Hand hand;          // executes and checks the grasps (and the fit check's hand)
   sim::NoiseParams noise;  // the stereo noise frames are rendered with

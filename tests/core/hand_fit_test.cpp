@@ -112,6 +112,38 @@ TEST(HandFit, TheFitCheckTakesTheNearestDemonstrationTheHandSpans) {
   EXPECT_EQ(approach(table, {0, 0.0, p_g, mean}, barrett, {dense.data(), dense.size(), nullptr, nullptr}).demonstration, 2u);
 }
 
+TEST(HandFit, PreferringCentredGripsTakesTheClosingAxisNearestTheCentreOfMass) {
+  // A bar 6 cm deep (x), 30 cm long (y), 10 cm tall, seen from +x; top grasps closing across
+  // its depth. Demonstration 1, at p_g, grips it 10 cm from its middle; demonstration 2, 10 cm
+  // from p_g, at its middle. Both fit.
+  const std::vector<Eigen::Vector3f> bar = box_front_and_top(0.06, 0.30, 0.10);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : bar) mean += p.cast<double>();
+  mean /= double(bar.size());
+  const Eigen::Vector3d down(0, 0, -1), top = Eigen::Vector3d(0, 0, 0.15) - mean;
+  std::vector<ApproachRecord> recs;
+  recs.push_back({0, 0.0, top + Eigen::Vector3d(0, 0.10, 0), tool_rotation(down, Eigen::Vector3d::UnitX()), 1});
+  recs.push_back({0, 0.0, top, tool_rotation(down, Eigen::Vector3d::UnitX()), 2});
+  const ApproachTable table(recs, 1);
+  const ApproachQuery query{0, 0.0, mean + recs[0].relative_position, mean};
+  HandFit hand;
+  hand.max_aperture = 0.15;
+  const ObservedSurface surface{bar.data(), bar.size(), nullptr, nullptr};
+  const ApproachResult first = approach(table, query, hand, surface);
+  EXPECT_EQ(first.demonstration, 1u);  // the default: the first that fits
+  EXPECT_TRUE(first.fits);
+  hand.prefer_centred = 2;
+  const ApproachResult centred = approach(table, query, hand, surface);
+  EXPECT_EQ(centred.demonstration, 2u);
+  EXPECT_TRUE(centred.fits);
+  EXPECT_EQ(centred.fit_tried, 2u);
+  EXPECT_NEAR(centred.distance, 0.10, 1e-6);
+  hand.prefer_centred = 1;  // of one, the first
+  EXPECT_EQ(approach(table, query, hand, surface).demonstration, 1u);
+  hand.prefer_centred = 33;
+  EXPECT_THROW(hand.validate(), Error);
+}
+
 TEST(HandFit, TheFitCheckLeavesTheUnseenSideTheRestOfTheAperture) {
   // Only the front face of a box is seen (x = 0.03, 16 cm wide, 20 cm tall), from a camera
   // on +x: how deep the box is, the camera does not see. The hand comes from above closing

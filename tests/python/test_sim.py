@@ -243,3 +243,16 @@ def test_the_centre_of_mass_of_what_the_camera_sees(tmp_path):
         grasp.estimate_centre_of_mass(np.zeros((0, 3), np.float32))
     with pytest.raises(grasp.InvalidArgumentError):
         grasp.estimate_centre_of_mass(points, camera, depth_share=-1)
+
+
+def test_a_runner_can_prefer_grips_through_the_centre_of_mass(trained):
+    """TrialRunner(prefer_centred=N): of the first N demonstrations that fit, layer 3 takes the
+    one nearest the estimated centre of mass (grasp demo --prefer-centred); refused out of range
+    or without the fit check, which it chooses among."""
+    can = sim.builtin("coffee_can")
+    doc, trials = sim.TrialRunner(trained, prefer_centred=4).grasp_trials([can], rotations=2)
+    assert doc["trials"] == 2 and len(trials) == 2
+    with pytest.raises(grasp.InvalidArgumentError):
+        sim.TrialRunner(trained, prefer_centred=33)
+    with pytest.raises(grasp.InvalidArgumentError):
+        sim.TrialRunner(trained, prefer_centred=4, fit_check=False)

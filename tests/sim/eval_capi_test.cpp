@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -125,7 +126,25 @@ TEST(EvalCapi, BadArgumentsAreRefusedAndLeaveTheOutputAlone) {
   grasp_eval_runner_options o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
   o.fit_check = 2;
   EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_E_INVALID_ARGUMENT);
+  o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  o.prefer_centred = 33;  // more than the fit check's 32 candidates
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("prefer_centred"), std::string::npos) << last_error();
+  o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  o.reserved = 1;
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_E_INVALID_ARGUMENT);
+  o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  grasp_sim_hand bad_hand = GRASP_SIM_HAND_INIT;
+  bad_hand.grip_force = -1;
+  o.hand = &bad_hand;
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(r, reinterpret_cast<grasp_eval_runner*>(0x1));
+  // A struct of API minor 12 (no hand, no prefer_centred) is read with their defaults.
+  o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  o.struct_size = uint32_t(offsetof(grasp_eval_runner_options, hand));
+  EXPECT_EQ(grasp_eval_runner_create(&r, world().ctx.get(), world().scene.get(), &o), GRASP_OK) << last_error();
+  grasp_eval_runner_destroy(r);
+  r = reinterpret_cast<grasp_eval_runner*>(0x1);
 
   auto run = runner();
   const auto objects = world().objects();

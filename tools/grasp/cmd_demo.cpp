@@ -158,6 +158,9 @@ struct DemoOptions {
   // --check-weight: the grasp check (the teacher's and the trials') also weighs the object
   // (grasp_sim_hand.grip_force = GRASP_SIM_GRIP_FORCE: rule 7, its torque about the closing axis)
   bool check_weight = false;
+  // --prefer-centred N: layer 3 takes, of the first N demonstrations that fit, the one whose
+  // closing axis passes nearest the estimated centre of mass (grasp_eval_runner_options)
+  uint32_t prefer_centred = 0;
   int grasp_trials = 10;
   std::string out, arm_name, sim_arm;
   std::string mesh_dir, train, novel;  // mesh_dir "": the built-in objects
@@ -302,6 +305,7 @@ class Trials {
     ro.fit_check = opt.fit_check ? 1 : 0;
     ro.arm = arm_.get();
     ro.hand = &hand_checked_;
+    ro.prefer_centred = opt.prefer_centred;
 #ifdef GRASP_TOOL_HAVE_PHYSICS
     if (opt.physics) {
       grasp_physics* p = nullptr;
@@ -628,11 +632,15 @@ std::vector<uint64_t> parse_seeds(const std::string& text) {
 DemoOptions demo_options(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check", "--check-weight"},
                {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel", "--judge",
+                "--prefer-centred",
                 "--teacher-judge", "--physics-hand", "--physics-collision", "--threads"});
   DemoOptions o;
   o.quick = a.has("--quick");
   o.fit_check = !a.has("--no-fit-check");
   o.check_weight = a.has("--check-weight");
+  o.prefer_centred = uint32_t(a.integer("--prefer-centred", 0));
+  if (o.prefer_centred > 32) throw UsageError("--prefer-centred is 0..32");
+  if (o.prefer_centred && !o.fit_check) throw UsageError("--prefer-centred chooses among what the fit check passes: not with --no-fit-check");
   // physics and both are one mode: the check always runs, MuJoCo's verdicts go beside it.
   const std::string judge = a.get("--judge", kHavePhysics ? "physics" : "geometric");
   if (judge != "physics" && judge != "both" && judge != "geometric") throw UsageError("--judge is physics, both or geometric");
@@ -684,6 +692,7 @@ DemoResults run_seed(const DemoOptions& opt, const ObjectSets& sets, bool figure
   results.seed = opt.seed;
   results.fit_check = opt.fit_check;
   results.check_weight = opt.check_weight;
+  results.prefer_centred = opt.prefer_centred;
   results.judge = opt.physics ? "physics" : kHavePhysics ? "geometric" : "geometric (built without MuJoCo)";
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (opt.physics) {

@@ -89,6 +89,7 @@ struct OverSeeds {
 struct DemoResults {
   bool quick = false, fit_check = true;
   bool check_weight = false;  // --check-weight: the grasp check weighs the object (rule 7)
+  uint32_t prefer_centred = 0;  // --prefer-centred N (0: off)
   std::string arm, judge, objects;  // objects: "builtin" or the mesh folder
   uint64_t seed = 0;
   std::optional<PhysicsTrial> physics_trial;  // with a physics judge
@@ -179,6 +180,7 @@ inline void to_json(nlohmann::json& j, const DemoResults& r) {
        {"seed", r.seed},
        {"fit_check", r.fit_check},
        {"check_weight", r.check_weight},
+       {"prefer_centred", r.prefer_centred},
        {"judge", r.judge},
        {"objects", r.objects},
        {"training_set", r.training_set},

@@ -526,6 +526,10 @@ void write_report(const DemoResults& r, const std::string& folder) {
                "aperture and meets contact patches facing the plates); `--no-fit-check` runs the paper's "
                "nearest demonstration."
              : "Layer 3 took the nearest demonstration, as the paper does (`--no-fit-check`).")
+     << (r.prefer_centred ? " Of the first " + std::to_string(r.prefer_centred) +
+                                " demonstrations that fit, layer 3 took the one whose closing axis passes nearest the "
+                                "object's estimated centre of mass (`--prefer-centred`)."
+                          : std::string())
      << (r.check_weight ? " The check (the teacher's too) also weighs the object (`--check-weight`): the pads' friction "
                           "carries its weight and resists its torque about the closing axis (grasp/sim.h, rule 7)."
                         : "")
