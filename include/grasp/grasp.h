@@ -376,8 +376,15 @@ typedef struct grasp_dataset grasp_dataset;
 #define GRASP_MAX_CLASSES 1024
 #define GRASP_MAX_VIEWS 100000
 #define GRASP_MAX_DEMONSTRATIONS 10000000
-/* Longest class name, in bytes (UTF-8, without the terminating NUL). */
+/* Longest class name, in bytes (UTF-8, without the terminating NUL). A class name is valid
+ * UTF-8 without control characters (NUL, newline, tab, DEL, ...): a dataset refuses another
+ * (GRASP_E_INVALID_ARGUMENT), a dataset folder or model file holding one is GRASP_E_CORRUPT. */
 #define GRASP_MAX_NAME_LENGTH 255
+/* Farthest a demonstration's hand (its pose's translation) or object mean may lie from the
+ * base frame's origin, metres: a dataset refuses a farther one (GRASP_E_INVALID_ARGUMENT), a
+ * model file holding one is GRASP_E_CORRUPT. No arm reaches that far; an absurd distance
+ * would overflow layer 3's nearest-neighbour search. */
+#define GRASP_MAX_DEMO_DISTANCE 1000.0
 
 /* Create an empty dataset. The caller owns *out (grasp_dataset_destroy).
  * Errors: GRASP_E_INVALID_ARGUMENT (out NULL), GRASP_E_NO_MEMORY. */
@@ -433,7 +440,8 @@ GRASP_API int grasp_demonstration_init(grasp_demonstration *demo, uint32_t struc
 /* Append a demonstration (copied; demo need not outlive the call).
  *   out_index  optional (NULL): receives its index (0-based, in insertion order).
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, bad name, non-finite numbers, a pose that is not a
- *         rigid transform, unknown reference), GRASP_E_VERSION, GRASP_E_NO_MEMORY.
+ *         rigid transform or lies beyond GRASP_MAX_DEMO_DISTANCE, unknown reference),
+ *         GRASP_E_VERSION, GRASP_E_NO_MEMORY.
  * On error the dataset is unchanged. */
 GRASP_API int grasp_dataset_add_demonstration(grasp_dataset *dataset,
                                               const grasp_demonstration *demo,

@@ -23,13 +23,34 @@ int Dataset::find_class(std::string_view name) const {
   return -1;
 }
 
-uint32_t Dataset::intern(std::string_view name, bool* created) {
+void validate_class_name(std::string_view name) {
   require(!name.empty(), "class name is empty");
   require(name.size() <= kMaxNameLength, "class name is longer than " +
                                              std::to_string(kMaxNameLength) + " bytes");
   for (char c : name)
     require(static_cast<unsigned char>(c) >= 0x20 && c != 0x7f,
             "class name contains a control character (NUL, newline, tab, ...)");
+  // UTF-8: a lead byte, then as many continuation bytes as it says; no overlong forms,
+  // surrogates or code points beyond U+10FFFF.
+  for (size_t i = 0; i < name.size();) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = n > 0 && i + n <= name.size();
+    uint32_t cp = n == 1 ? c : n == 2 ? (c & 0x1fu) : n == 3 ? (c & 0x0fu) : (c & 0x07u);
+    for (size_t k = 1; ok && k < n; ++k) {
+      const unsigned char d = static_cast<unsigned char>(name[i + k]);
+      ok = (d >> 6) == 0x2;
+      cp = (cp << 6) | (d & 0x3fu);
+    }
+    const uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+    ok = ok && cp >= least[n] && cp <= 0x10ffff && !(cp >= 0xd800 && cp <= 0xdfff);
+    require(ok, "class name is not valid UTF-8 (at byte " + std::to_string(i) + ")");
+    i += n;
+  }
+}
+
+uint32_t Dataset::intern(std::string_view name, bool* created) {
+  validate_class_name(name);
   const int id = find_class(name);
   *created = id < 0;
   if (id >= 0) return static_cast<uint32_t>(id);
@@ -89,6 +110,11 @@ uint32_t Dataset::add_demonstration(std::string_view class_name, double alpha,
               " is neither GRASP_DEMO_REF_VIEW nor GRASP_DEMO_REF_MEAN");
   require(reference != DemoReference::kMean || object_mean.allFinite(),
           "demonstration object_mean is not finite");
+  require(pose.topRightCorner<3, 1>().norm() <= kMaxDemoDistance,
+          "demonstration pose lies " + std::to_string(pose.topRightCorner<3, 1>().norm()) +
+              " m from the base frame's origin, farther than GRASP_MAX_DEMO_DISTANCE (1000 m)");
+  require(reference != DemoReference::kMean || object_mean.norm() <= kMaxDemoDistance,
+          "demonstration object_mean lies farther than GRASP_MAX_DEMO_DISTANCE (1000 m) from the base frame's origin");
   require(demos_.size() < kMaxDemonstrations, "dataset already has the maximum of " +
                                                   std::to_string(kMaxDemonstrations) +
                                                   " demonstrations");

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "core/angles.h"
+#include "grasp/grasp.h"
 #include "core/camera_geometry.h"
 #include "core/frame.h"
 
@@ -24,6 +25,11 @@ inline constexpr uint32_t kMaxClasses = 1024;
 inline constexpr uint32_t kMaxViews = 100000;
 inline constexpr uint32_t kMaxDemonstrations = 10000000;
 inline constexpr size_t kMaxNameLength = 255;
+inline constexpr double kMaxDemoDistance = GRASP_MAX_DEMO_DISTANCE;
+
+// Throws kInvalidArgument unless `name` is a class name (grasp.h GRASP_MAX_NAME_LENGTH): not
+// empty, at most kMaxNameLength bytes, valid UTF-8, no control character.
+void validate_class_name(std::string_view name);
 
 struct ViewRecord {
   uint32_t class_id = 0;

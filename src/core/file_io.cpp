@@ -69,13 +69,16 @@ void remove_stale_temporaries(const std::string& folder) {
 }
 
 std::string read_file(const std::string& path, uint64_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // Opened without blocking: opening a FIFO for reading would wait for a writer forever. Its
+  // type is checked before any read; a regular file then reads as usual.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
   struct stat st;
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
     fail(Status::kIo, "cannot read " + path + ": not a regular file");
   }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   if (uint64_t(st.st_size) > max_bytes) {
     ::close(fd);
     fail(Status::kCorrupt, path + " is " + std::to_string(st.st_size) + " bytes, more than the " +

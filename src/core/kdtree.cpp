@@ -42,7 +42,9 @@ void KdTree3::search(int32_t node, const Eigen::Vector3f& q, int64_t* best, floa
   const Node& n = nodes_[size_t(node)];
   const Eigen::Vector3f& p = points_[n.index];
   const float d2 = (p - q).squaredNorm();
-  if (d2 < *best_d2 || (d2 == *best_d2 && int64_t(n.index) < *best)) {
+  // The first point visited is the best so far even when its distance overflows to infinity
+  // (points ~1e20 m apart): a non-empty tree always answers.
+  if (*best < 0 || d2 < *best_d2 || (d2 == *best_d2 && int64_t(n.index) < *best)) {
     *best_d2 = d2;
     *best = n.index;
   }

@@ -14,8 +14,9 @@ class KdTree3 {
   // Builds over `points`; query results are indices into this array.
   explicit KdTree3(std::vector<Eigen::Vector3f> points);
 
-  // Index of the point nearest q (ties: the lower index), or -1 when empty. Squared distance
-  // in *dist2 when non-null.
+  // Index of the point nearest q (ties: the lower index), or -1 when empty (never otherwise,
+  // even when every squared distance overflows float). Squared distance in *dist2 when
+  // non-null.
   int64_t nearest(const Eigen::Vector3f& q, float* dist2 = nullptr) const;
 
   // The min(k, size()) points nearest q, nearest first (ties: the lower index): their indices

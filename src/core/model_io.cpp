@@ -312,7 +312,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     r.check(classes >= 1, "no classes");
     for (uint32_t c = 0; c < classes; ++c) {
       m->class_names.push_back(r.get_string(kMaxNameLength));
-      r.check(!m->class_names.back().empty(), "empty class name");
+      validate_class_name(m->class_names.back());  // kInvalidArgument: refused as kCorrupt below
     }
     m->report.svm.cv_accuracy = r.get<double>();
     m->report.svm.candidates_tried = r.get<uint32_t>();
@@ -406,6 +406,8 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
       r.get_bytes(rec.relative_position.data(), sizeof(double) * 3);
       r.get_bytes(rec.rotation.data(), sizeof(double) * 9);
       r.check(rec.relative_position.allFinite() && rec.rotation.allFinite(), "non-finite demonstration");
+      // Both ends within GRASP_MAX_DEMO_DISTANCE of the origin: at most twice that apart.
+      r.check(rec.relative_position.norm() <= 2 * kMaxDemoDistance, "a demonstration farther than GRASP_MAX_DEMO_DISTANCE");
       r.check((rec.rotation.transpose() * rec.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
                   rec.rotation.determinant() > 0,
               "demonstration rotation is not a rotation");

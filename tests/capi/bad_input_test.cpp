@@ -308,6 +308,53 @@ TEST(BadInput, DegenerateFramesAndObjects) {
   expect_refused(grasp_train(c.ctx, d.ds, &o, nullptr, nullptr), GRASP_E_NO_OBJECT, "grasp_train", "view 0");
 }
 
+TEST(BadInput, FifosDevicesFarDemonstrationsAndBadClassNames) {
+  // A FIFO or a device given as a model or a dataset's index is refused at once, not read (a
+  // FIFO's open would wait for a writer forever; /dev/zero never ends).
+  const std::string dir = scratch("fifo");
+  const std::string fifo = dir + "/model.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Ctx c;
+  expect_refused(grasp_model_load(c.ctx, fifo.c_str()), GRASP_E_IO, "grasp_model_load", "not a regular file");
+  expect_refused(grasp_model_load(c.ctx, "/dev/zero"), GRASP_E_IO, "grasp_model_load", "not a regular file");
+  const std::string ds_dir = dir + "/dataset";
+  ASSERT_EQ(::mkdir(ds_dir.c_str(), 0755), 0);
+  ASSERT_EQ(::mkfifo((ds_dir + "/dataset.json").c_str(), 0600), 0);
+  grasp_dataset* loaded = nullptr;
+  const int rc = grasp_dataset_load(ds_dir.c_str(), &loaded);
+  EXPECT_NE(rc, GRASP_OK);
+  EXPECT_NE(err().find("not a regular file"), std::string::npos) << err();
+  EXPECT_EQ(loaded, nullptr);
+
+  // A demonstration 1e15 m away (whose squared distance overflows float in layer 3's search)
+  // is refused where it enters; the dataset is unchanged.
+  Ds d;
+  grasp_demonstration demo = GRASP_DEMONSTRATION_INIT;
+  demo.class_name = "mug";
+  for (const double far : {1e15, 1e20, 1001.0}) {
+    demo.pose[3] = far;
+    expect_refused(grasp_dataset_add_demonstration(d.ds, &demo, nullptr), GRASP_E_INVALID_ARGUMENT,
+                   "grasp_dataset_add_demonstration", "GRASP_MAX_DEMO_DISTANCE");
+  }
+  demo.pose[3] = 999.0;
+  EXPECT_EQ(grasp_dataset_add_demonstration(d.ds, &demo, nullptr), GRASP_OK) << err();
+  demo.pose[3] = 0.5;
+  demo.reference = GRASP_DEMO_REF_MEAN;
+  demo.object_mean[1] = -2e3;
+  expect_refused(grasp_dataset_add_demonstration(d.ds, &demo, nullptr), GRASP_E_INVALID_ARGUMENT,
+                 "grasp_dataset_add_demonstration", "object_mean");
+  // Class names: valid UTF-8 without control characters.
+  demo = GRASP_DEMONSTRATION_INIT;
+  for (const char* bad : {"mug\nforged", "mug\xff", "\xc0\xafmug", "tab\there"}) {
+    demo.class_name = bad;
+    expect_refused(grasp_dataset_add_demonstration(d.ds, &demo, nullptr), GRASP_E_INVALID_ARGUMENT,
+                   "grasp_dataset_add_demonstration", "class name");
+  }
+  uint32_t demos = 0;
+  ASSERT_EQ(grasp_dataset_demonstration_count(d.ds, &demos), GRASP_OK);
+  EXPECT_EQ(demos, 1u);
+}
+
 TEST(BadInput, UnusableDatasets) {
   const grasp_train_options o = fast_training();
   Ctx c;

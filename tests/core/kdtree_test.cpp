@@ -29,6 +29,19 @@ TEST(KdTree, MatchesBruteForce) {
   EXPECT_EQ(KdTree3().nearest(Eigen::Vector3f::Zero()), -1);
 }
 
+TEST(KdTree, PointsWhoseDistancesOverflowStillHaveANearest) {
+  // 1e20 m away every squared distance is +inf in float: the tree still answers with an index
+  // (the lowest of the ties), never -1.
+  const KdTree3 t({Eigen::Vector3f(1e20f, 0, 0), Eigen::Vector3f(-1e20f, 0, 0), Eigen::Vector3f(0, 1e20f, 0)});
+  float d2 = 0;
+  EXPECT_EQ(t.nearest(Eigen::Vector3f::Zero(), &d2), 0);
+  EXPECT_TRUE(std::isinf(d2));
+  uint32_t index[3];
+  float dist2[3];
+  EXPECT_EQ(t.nearest_k(Eigen::Vector3f::Zero(), 3, index, dist2), 3u);
+  EXPECT_EQ(KdTree3().nearest(Eigen::Vector3f::Zero()), -1);
+}
+
 TEST(KdTree, KNearestMatchesASortOfAllDistances) {
   Rng rng(9);
   std::vector<Eigen::Vector3f> pts;

@@ -168,6 +168,27 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
   EXPECT_EQ(status_of([&] { save_model(*trained_model(), "/nonexistent/dir/model"); }), Status::kIo);
 }
 
+TEST(ModelFile, ClassNamesAreCheckedWhereTheyEnter) {
+  // A model file whose checksums are right but whose class names could forge lines of output
+  // (a newline), truncate a C string (NUL) or break a JSON writer (invalid UTF-8) is corrupt.
+  for (const std::string& name : {std::string("mug\ngrasp info: forged"), std::string("mu\0g", 4),
+                                  std::string("mug\xff"), std::string("\xc0\xafmug"), std::string("\xed\xa0\x80")}) {
+    Model m = *trained_model();
+    m.class_names[0] = name;
+    const std::string bytes = serialize_model(m);
+    try {
+      deserialize_model(bytes);
+      ADD_FAILURE() << "accepted a class name of " << name.size() << " bytes";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), Status::kCorrupt);
+      EXPECT_NE(std::string(e.what()).find("class name"), std::string::npos) << e.what();
+    }
+  }
+  Model m = *trained_model();
+  m.class_names[0] = "mug \xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80";  // é € 😀: valid UTF-8 is a name
+  EXPECT_EQ(deserialize_model(serialize_model(m))->class_names[0], m.class_names[0]);
+}
+
 TEST(CrossValidation, LeaveOneOutMatchesThePapersProtocol) {
   const CrossValidation cv = cross_validate(dataset(), TrainOptions{}, 1, 0, nullptr);
   EXPECT_EQ(cv.folds, dataset().view_count());
