@@ -70,12 +70,27 @@ std::vector<LabelledCapture> labelled_captures(const std::string& dir, std::vect
   std::vector<LabelledCapture> out;
   for (const auto& e : entries) {
     const std::string name = e.filename().string();
+    // An entry that cannot be examined (a symlink loop, no permission) is that entry's
+    // problem, listed with the unlabelled ones; the others are still read.
+    (void)fs::status(e, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+      if (unlabelled) unlabelled->push_back(name + " cannot be read: " + ec.message());
+      continue;
+    }
+    // A label that cannot be examined (a symlink loop) is named too, not taken for a missing one.
+    const auto unreadable = [&](const fs::path& label) {
+      if (!ec || ec == std::errc::no_such_file_or_directory) return false;
+      if (unlabelled) unlabelled->push_back(name + ": " + label.filename().string() + " cannot be read: " + ec.message());
+      return true;
+    };
     if (fs::is_directory(e, ec)) {
       if (fs::exists(e / "label.json", ec)) out.push_back(read_label(name, e.string(), (e / "label.json").string()));
+      else if (unreadable(e / "label.json")) continue;
       else if (unlabelled && fs::exists(e / "depth.png", ec)) unlabelled->push_back(name + " has no label.json");
     } else if (e.extension() == ".pcd") {
       const fs::path label = e.parent_path() / (e.stem().string() + ".label.json");
       if (fs::exists(label, ec)) out.push_back(read_label(name, e.string(), label.string()));
+      else if (unreadable(label)) continue;
       else if (unlabelled) unlabelled->push_back(name + " has no " + label.filename().string());
     }
   }

@@ -4,15 +4,16 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <memory>
 
 #include "core/dataset.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "sim/mesh_io.h"
 
 namespace grasp::sim {
@@ -33,25 +34,58 @@ std::string ycb_scan(const std::string& folder) {
   return "";
 }
 
-// DIR/masses.csv as name → kg (empty when there is no such file).
+// The masses a masses.csv may give, kg: a tenth of a gram to a tonne.
+constexpr double kMinMass = 1e-4, kMaxMass = 1000;
+// The largest masses.csv read: one line per mesh of a large folder.
+constexpr uint64_t kMaxMassesBytes = uint64_t(1) << 20;
+
+// `line` as a message quotes it: at most 80 bytes, control characters shown as '?'.
+std::string quoted(const std::string& line) {
+  std::string q = line.substr(0, 80);
+  for (char& c : q)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return "\"" + q + (line.size() > 80 ? "...\" (" + std::to_string(line.size()) + " bytes)" : "\"");
+}
+
+// DIR/masses.csv as name → kg (empty when there is no such file). Anything else at that path
+// (a FIFO, a device, a folder) is refused, as is a mass that is not a plain decimal number of
+// kilograms in [kMinMass, kMaxMass] (0 is no mass: a mesh left out weighs its volume).
 std::map<std::string, double> read_masses(const std::string& dir) {
   std::map<std::string, double> out;
   const std::string path = dir + "/masses.csv";
-  if (!is_file(path)) return out;
-  std::ifstream in(path);
-  if (!in) fail(Status::kIo, "cannot read " + path);
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return out;
+    fail(Status::kIo, "cannot read " + path + ": " + std::strerror(errno));
+  }
+  std::string text;
+  try {
+    text = read_file(path, kMaxMassesBytes);  // a regular file, bounded, checked before reading
+  } catch (const Error& e) {
+    fail(Status::kIo, e.what());
+  }
   int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
+  for (size_t start = 0; start < text.size();) {
+    const size_t stop = std::min(text.find('\n', start), text.size());
+    std::string line = text.substr(start, stop - start);
+    start = stop + 1;
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0) continue;
+    const auto bad = [&](const std::string& why) {
+      fail(Status::kIo, path + ":" + std::to_string(line_no) + ": " + why + ": " + quoted(line));
+    };
     const size_t comma = line.find(',');
+    if (comma == 0 || comma == std::string::npos) bad("not \"name,mass_kg\"");
+    const std::string value = line.substr(comma + 1);
+    // A plain decimal number: strtod alone would read "0x10" as 16 and "inf" as infinite.
+    const bool decimal = !value.empty() && value.find_first_not_of("0123456789.eE+-") == std::string::npos &&
+                         (std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '.');
     char* end = nullptr;
-    const std::string value = comma == std::string::npos ? "" : line.substr(comma + 1);
-    const double kg = value.empty() ? -1 : std::strtod(value.c_str(), &end);
-    if (comma == 0 || comma == std::string::npos || !end || *end != '\0' || !(kg >= 0 && kg <= 1000))
-      fail(Status::kIo, path + ":" + std::to_string(line_no) +
-                            ": not \"name,mass_kg\" with a mass in [0, 1000] kg: \"" + line + "\"");
+    const double kg = decimal ? std::strtod(value.c_str(), &end) : -1;
+    if (!decimal || !end || *end != '\0') bad("the mass is not a decimal number of kilograms");
+    if (kg == 0) bad("0 kg is no mass (leave the line out: the mesh then weighs its volume at the assumed density)");
+    if (!(kg >= kMinMass && kg <= kMaxMass)) bad("the mass is outside [0.0001, 1000] kg");
     out[line.substr(0, comma)] = kg;
   }
   return out;

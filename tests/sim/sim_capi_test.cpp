@@ -4,6 +4,7 @@
 #include <grasp/grasp.h>
 #include <grasp/sim.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <atomic>
@@ -808,6 +809,28 @@ TEST(SimCapi, MeshFolderListsStandsUpAndWeighsItsMeshes) {
   refused(dir / "empty", "no meshes");
   write(dir / "masses.csv", "name,mass_kg\na_power_drill,heavy\n");
   refused(dir, "masses.csv:2");
+  // Strict masses: hexadecimal, infinity, zero, absurdly small, and a huge line (quoted short).
+  for (const auto& [line, reason] : std::vector<std::pair<std::string, std::string>>{
+           {"a_power_drill,0x10", "not a decimal number"},
+           {"a_power_drill,inf", "not a decimal number"},
+           {"a_power_drill,0", "0 kg is no mass"},
+           {"a_power_drill,1e-300", "outside [0.0001, 1000] kg"},
+           {"a_power_drill,1e30", "outside [0.0001, 1000] kg"},
+           {"a_power_drill," + std::string(1 << 20, '9'), "bytes, more than"}}) {
+    write(dir / "masses.csv", (line + "\n").c_str());
+    refused(dir, reason);
+    EXPECT_LT(last_error().size(), 400u) << "the message quotes a long line whole";
+  }
+  write(dir / "masses.csv", ("a_power_drill," + std::string(5000, '1') + "x\n").c_str());
+  refused(dir, "(5015 bytes)");
+  // Not a regular file: refused, not ignored (a FIFO would block, /dev/zero never end).
+  fs::remove(dir / "masses.csv");
+  ASSERT_EQ(::mkfifo((dir / "masses.csv").c_str(), 0600), 0);
+  refused(dir, "not a regular file");
+  fs::remove(dir / "masses.csv");
+  fs::create_symlink("/dev/zero", dir / "masses.csv");
+  refused(dir, "not a regular file");
+  fs::remove(dir / "masses.csv");
   write(dir / "masses.csv", "a_power_drill,1.5\na_power_dril,1.5\n");  // a typo: no such mesh
   refused(dir, "masses.csv names \"a_power_dril\", which is no mesh");
   write(dir / "masses.csv", "a_power_drill,1.5\n");

@@ -237,6 +237,20 @@ cp -r "$R/sugar" "$T/caps2/sugar"
 expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps2" --json
 tr -d ' \n' <"$T/out" | grep -q '"failed":1' && grep -q '"predicted": "' "$T/out" ||
   { echo "FAIL: eval --captures stops at an unreadable capture" >&2; cat "$T/out" >&2; failures=$((failures + 1)); }
+# A symlink loop among the captures is that entry's problem, listed; the others are judged.
+ln -s loop "$T/caps2/loop"
+expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps2"
+reason "loop cannot be read: Too many levels of symbolic links"
+mkdir -p "$T/caps2/looped" && ln -s label.json "$T/caps2/looped/label.json"
+expect 0 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps2"
+reason "looped: label.json cannot be read: Too many levels of symbolic links"
+rm -rf "$T/caps2/looped"
+# Every capture failed: exit 1, saying so (the document still printed with --json).
+rm -rf "$T/caps3" && mkdir -p "$T/caps3/broken" && printf '{"class": "mug"}' >"$T/caps3/broken/label.json"
+expect 1 "$G" eval --model "$T/camfile.grasp" --captures "$T/caps3" --json
+reason "every capture of $T/caps3 failed"
+tr -d ' \n' <"$T/out" | grep -q '"failed":1' ||
+  { echo "FAIL: eval --captures --json prints the document when every capture failed" >&2; failures=$((failures + 1)); }
 expect 2 "$G" eval --captures "$R"
 reason "needs --model"
 expect 2 "$G" simulate --out "$T/x" --camera-like "$R/blue_mug" --camera "$T/cam.json"

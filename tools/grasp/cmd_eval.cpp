@@ -84,10 +84,13 @@ int eval_captures(const Args& a) {
     throw Failure(std::string("--captures: the library's document is not of this grasp's version (") + e.what() + ")");
   }
   for (const auto& u : r.unlabelled) std::fprintf(stderr, "grasp eval: %s: skipped\n", u.c_str());
+  // Every capture failed: nothing was judged, and the exit status says so.
+  const bool all_failed = r.failed == r.captures.size();
+  if (all_failed) std::fprintf(stderr, "grasp eval: every capture of %s failed (see each one's error)\n", dir.c_str());
   if (a.has("--json")) {
     j["model"] = model;
     print_json(j);
-    return kExitOk;
+    return all_failed ? kExitFailure : kExitOk;
   }
   using Outcome = grasp::eval::CaptureResult::Outcome;
   std::printf("%-16s %-20s %-20s %11s %10s %8s\n", "capture", "label", "predicted", "probability", "vote share", "ms");
@@ -115,7 +118,7 @@ int eval_captures(const Args& a) {
       std::printf(c == classes.size() ? "  %4u" : " %4u", r.confusion.at(row).at(c));
     std::printf("\n");
   }
-  return kExitOk;
+  return all_failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace
