@@ -62,6 +62,10 @@ struct HandFit {
   // demonstrated (unturned), the one whose closing axis passes nearest the object's estimated
   // centre of mass (core/centre_of_mass.h): the least horizontal lever for gravity's torque
   // about the closing axis, through the middle of the plates (finger_length / 2 from the palm).
+  // Off by default: on `grasp demo`'s held-out seeds 2-6 with N = 4 (chosen on seed 1) physics
+  // held built-in 88.3 / 83.7 / 98.0 % -> 88.3 / 84.3 / 98.0 %, YCB 86.0 / 84.0 / 88.0 % ->
+  // 84.0 / 84.7 / 90.0 % (trained / similar / completely novel), and the check's YCB similar
+  // novel fell 80.7 -> 72.0 %: farther demonstrations meet the surface off the friction cone.
   uint32_t prefer_centred = 0;
   static constexpr uint32_t kMaxFitCandidates = uint32_t(NearestDemonstrations::kMax);
   bool enabled() const { return max_aperture > 0; }

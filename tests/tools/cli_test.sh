@@ -52,6 +52,10 @@ reason "integer"
 expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2
 reason "x,y,z"
 expect 2 "$G" demo --arm robot
+expect 2 "$G" demo --prefer-centred 40 --out "$T/never"
+reason "prefer-centred is 0..32"
+expect 2 "$G" demo --prefer-centred 4 --no-fit-check --out "$T/never"
+reason "not with --no-fit-check"
 # A trailing unknown option is unknown, not "needs a value"; repeated options and extra
 # positional arguments are refused; a range names both ends.
 expect 2 "$G" orient --model "$T/m" --cloud "$T/c.pcd" --point 1,2,3 --bogus
