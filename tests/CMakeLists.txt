@@ -60,7 +60,7 @@ add_executable(sim_capi_tests
   sim/camera_like_test.cpp
   sim/eval_capi_test.cpp
 )
-target_link_libraries(sim_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(sim_capi_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
 target_compile_definitions(sim_capi_tests PRIVATE GRASP_TEST_DATA="${PROJECT_SOURCE_DIR}/data")
 # eval/results.h (header-only): the records the documents read into.
 target_include_directories(sim_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -4,10 +4,13 @@
 #include <grasp/grasp.h>
 #include <grasp/sim.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -257,6 +261,73 @@ TEST(SimCapi, MeshSavedAndLoadedRendersLikeTheBuiltin) {
       ASSERT_NEAR(a.xyz[i], b.xyz[i], 1e-5);
     }
   }
+}
+
+TEST(SimCapi, AMeshLoadsItsOwnFileAndNothingElse) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "grasp_sim_capi_mtllib";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "meshes");
+  // The OBJ names a material library outside its folder; the library is a FIFO, so that a
+  // reader opening it is seen (a writer's non-blocking open succeeds only while one reads).
+  const fs::path outside = dir / "outside.mtl";
+  ASSERT_EQ(::mkfifo(outside.c_str(), 0600), 0);
+  const fs::path obj = dir / "meshes" / "tetra.obj";
+  {
+    FILE* f = std::fopen(obj.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("mtllib ../outside.mtl\nusemtl any\nv 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n"
+               "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+               f);
+    std::fclose(f);
+  }
+  std::atomic<bool> done{false}, opened{false};
+  std::thread watcher([&] {
+    while (!done) {
+      const int fd = ::open(outside.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) {  // someone reads it: say so, and let them go on (EOF)
+        opened = true;
+        ::close(fd);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  grasp_sim_object* loaded = nullptr;
+  const int rc = grasp_sim_object_load(&loaded, obj.c_str(), nullptr, nullptr, 0);
+  done = true;
+  watcher.join();
+  EXPECT_EQ(rc, GRASP_OK) << last_error();  // the geometry, without the material
+  ObjectPtr owner(loaded);
+  EXPECT_FALSE(opened) << "the OBJ's mtllib outside its folder was opened";
+  // The mesh path itself: a FIFO or a device is refused, not opened.
+  grasp_sim_object* none = reinterpret_cast<grasp_sim_object*>(0x1);
+  EXPECT_EQ(grasp_sim_object_load(&none, outside.c_str(), "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_NE(last_error().find("not a regular file"), std::string::npos) << last_error();
+  EXPECT_EQ(grasp_sim_object_load(&none, "/dev/zero", "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_EQ(none, reinterpret_cast<grasp_sim_object*>(0x1));
+  // A file that is no mesh: the error quotes no control character of it.
+  const auto write_file = [](const fs::path& p, const char* text) {
+    FILE* f = std::fopen(p.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text, f);
+    std::fclose(f);
+  };
+  const fs::path junk = dir / "junk.stl";
+  write_file(junk, "solid x\nfacet normal SECRET\x01\x1b[2J\n");
+  EXPECT_EQ(grasp_sim_object_load(&none, junk.c_str(), "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_EQ(last_error().find('\x1b'), std::string::npos) << last_error();
+  EXPECT_EQ(last_error().find('\x01'), std::string::npos) << last_error();
+  EXPECT_LT(last_error().size(), 400u);
+  // PLY headers the importer would loop on forever: refused before it reads them.
+  const fs::path bad_count = dir / "count.ply", endless = dir / "endless.ply";
+  write_file(bad_count, "ply\nformat ascii 1.0\nelement vertex SECRET\nend_header\n");
+  EXPECT_EQ(grasp_sim_object_load(&none, bad_count.c_str(), "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_NE(last_error().find("element line"), std::string::npos) << last_error();
+  write_file(endless, "ply\nformat ascii 1.0\nelement vertex 3\n");
+  EXPECT_EQ(grasp_sim_object_load(&none, endless.c_str(), "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_NE(last_error().find("no end_header"), std::string::npos) << last_error();
+  EXPECT_EQ(none, reinterpret_cast<grasp_sim_object*>(0x1));
+  fs::remove_all(dir);
 }
 
 TEST(SimCapi, ObjectMassIsCopiedOnWriteAndReachesTheScene) {
