@@ -55,6 +55,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
   return model;
 }
 
+// Farthest a joint's origin may lie from its parent link's frame, metres.
+constexpr double kMaxJointOffset = 100.0;
+
 Eigen::Matrix4d matrix(const urdf::Pose& p) {
   double x, y, z, w;
   p.rotation.getQuaternion(x, y, z, w);
@@ -118,6 +121,10 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
   for (auto it = path.rbegin(); it != path.rend(); ++it) {
     const urdf::Joint& j = **it;
     const Eigen::Matrix4d origin = matrix(j.parent_to_joint_origin_transform);
+    // A link of an arm is metres long, not 1e308 m: refused here, not at the first FK.
+    if (!origin.allFinite() || origin.topRightCorner<3, 1>().norm() > kMaxJointOffset)
+      bad("joint '" + j.name + "' has an origin that is not finite or lies farther than " +
+          std::to_string(int(kMaxJointOffset)) + " m from its parent link");
     if (j.type == urdf::Joint::FIXED) {
       pending = pending * origin;
       continue;
@@ -131,8 +138,14 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
     c.origin = pending * origin;
     pending.setIdentity();
     c.prismatic = j.type == urdf::Joint::PRISMATIC;
-    const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-    if (!(axis.norm() > 1e-9) || !axis.allFinite()) bad(where + " has a zero axis");
+    // Scaled before normalizing: an axis of (1e308, 0, 0) is the x axis (its norm would
+    // overflow, and the normalized axis be zero).
+    Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+    if (!axis.allFinite()) bad(where + " has an axis that is not finite");
+    const double largest = axis.cwiseAbs().maxCoeff();
+    if (!(largest > 0)) bad(where + " has a zero axis");
+    axis /= largest;
+    if (!(axis.norm() > 1e-9)) bad(where + " has a zero axis");
     c.axis = axis.normalized();
     if (j.type == urdf::Joint::CONTINUOUS) {
       c.lower = -2 * M_PI;

@@ -251,6 +251,10 @@ TEST(ArmUrdf, RefusesBadUrdfsAndConfigurationsNamingTheProblem) {
        "lower < upper"},
       {nlohmann::json{{"urdf_xml", joint(R"(<joint name="my joint" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)")}}.dump(),
        "the URDF's moving joints[0] 'my joint' has a character other than printable ASCII without spaces"},
+      {nlohmann::json{{"urdf_xml", joint(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="1e308 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)")}}.dump(),
+       "joint 'j' has an origin that is not finite or lies farther than 100 m"},
+      {nlohmann::json{{"urdf_xml", joint(R"(<joint name="f" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 -1e5"/></joint>)")}}.dump(),
+       "joint 'f' has an origin"},
       {urdf_config("ur5", ", \"tip_link\": \"nowhere\""), "tip_link 'nowhere' is not a link"},
       {urdf_config("ur5", ", \"base_link\": \"nowhere\""), "base_link 'nowhere' is not a link"},
       {urdf_config("ur5", ", \"tip_link\": 3"), "'tip_link' must be a non-empty string"},
@@ -264,6 +268,19 @@ TEST(ArmUrdf, RefusesBadUrdfsAndConfigurationsNamingTheProblem) {
     EXPECT_EQ(grasp_arm_open("arm_urdf", config.c_str(), &arm), GRASP_E_INVALID_ARGUMENT) << config;
     EXPECT_EQ(arm, nullptr);
     EXPECT_NE(message().find(says), std::string::npos) << config << "\n  said: " << message();
+  }
+  // An axis of (1e308, 0, 0) is the x axis: the arm opens and its forward kinematics are finite.
+  {
+    const std::string huge_axis = joint(
+        R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1e308 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)");
+    grasp_arm* a = nullptr;
+    ASSERT_EQ(grasp_arm_open("arm_urdf", nlohmann::json{{"urdf_xml", huge_axis}}.dump().c_str(), &a), GRASP_OK) << message();
+    ArmHandle h{a};
+    const double q[1] = {0.5};
+    double pose[16];
+    ASSERT_EQ(grasp_arm_fk(a, q, 1, pose), GRASP_OK) << message();
+    for (double v : pose) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_NEAR(pose[5], std::cos(0.5), 1e-12);  // turned about x
   }
   // A mimic joint (as parallel grippers have) is refused by name.
   const std::string mimic = R"(<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
