@@ -85,8 +85,18 @@ bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& f
   for (const rosbag::MessageInstance& m : tf) {
     const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;
-    for (const auto& t : msg->transforms)
+    for (const auto& t : msg->transforms) {
+      // A rotation's quaternion has norm 1 (tf2 refuses one further off than 1 % in its
+      // square); a zero one would be normalized to nothing and taken as the identity.
+      const auto& r = t.transform.rotation;
+      const double n2 = r.x * r.x + r.y * r.y + r.z * r.z + r.w * r.w;
+      const auto& p = t.transform.translation;
+      if (!std::isfinite(n2) || std::abs(n2 - 1) > 0.01 || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw Failure(GRASP_PLUGIN_E_IO, "the bag's /tf_static transform '" + t.header.frame_id + "' -> '" + t.child_frame_id +
+                                             "' is no rigid transform: its quaternion's norm is " +
+                                             std::to_string(std::sqrt(n2)) + " (a rotation's is 1), or it is not finite");
       parent[strip_slash(t.child_frame_id)] = {strip_slash(t.header.frame_id), grasp_orienter::matrix(t.transform)};
+    }
   }
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
   std::string f = frame;

@@ -112,6 +112,22 @@ def main():
             failures += 1
         else:
             print("%s: refused: %s" % (name, r.stderr.strip().splitlines()[-1]))
+    # A /tf_static transform whose quaternion is zero is refused, not taken as the identity.
+    from geometry_msgs.msg import TransformStamped
+    from tf2_msgs.msg import TFMessage
+    image_frame = next(msg.header.frame_id for topic, msg, t in messages if topic == IMAGE)
+    stamp = next(t for topic, msg, t in messages if topic == IMAGE)
+    bad = TransformStamped()
+    bad.header.frame_id = "base"
+    bad.child_frame_id = image_frame
+    bad.transform.rotation.w = 0.0  # x, y, z are 0 too
+    path = write("zero_quaternion", messages + [("/tf_static", TFMessage(transforms=[bad]), stamp)])
+    r = segment(path, {"base_frame": "base"})
+    if r.returncode != 1 or "quaternion's norm is 0" not in r.stderr:
+        print("FAIL: zero_quaternion: exit %d, said: %s" % (r.returncode, r.stderr.strip()))
+        failures += 1
+    else:
+        print("zero_quaternion: refused: %s" % r.stderr.strip().splitlines()[-1])
     print("PASS" if failures == 0 else "%d failure(s)" % failures)
     return 1 if failures else 0
 
