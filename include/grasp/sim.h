@@ -630,8 +630,9 @@ GRASP_API int grasp_sim_grasp_result_init(grasp_sim_grasp_result *result, uint32
  * least that of one sampled cell, a few millimetres). Friction and torsion share each contact
  * (a soft finger's limit surface, taken as an ellipse): the grip holds when
  * (W_t / 2μF)² + (τ / μF(r₊ + r₋))² <= 1 (result.load_share); W_t > 2μF alone is
- * GRASP_SIM_GRASP_TOO_HEAVY, else GRASP_SIM_GRASP_TURNS. A grip 6 cm from a 0.9 kg drill's
- * centre of mass (τ ≈ 0.6 N·m) turns; the same grip through it holds.
+ * GRASP_SIM_GRASP_TOO_HEAVY, else GRASP_SIM_GRASP_TURNS. A 1 kg bar gripped from above 12 cm
+ * from its centre of mass (τ 1.36 N·m against the patches' 0.60) turns, through it holds; a
+ * 3 kg one slips out either way (tests/physics, where MuJoCo agrees on all three).
  * A failing grasp is a successful check: the function returns GRASP_OK with
  * out_result->reason != GRASP_SIM_GRASP_OK and a message.
  *   hand  NULL: GRASP_SIM_HAND_INIT.
