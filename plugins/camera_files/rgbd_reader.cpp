@@ -1,4 +1,5 @@
 // RGB-D capture folders: depth.png + color.png (png_reader.cpp), intrinsics.json.
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -24,15 +25,28 @@ struct Intrinsics {
   double depth_unit = 0.001;
 };
 
+// The most an intrinsics.json may hold: a few numbers.
+constexpr off_t kMaxIntrinsicsBytes = 64 * 1024;
+
 Intrinsics read_intrinsics(const std::string& folder) {
   const std::string file = folder + "/intrinsics.json";
+  // A regular file of a sane size, checked before reading: /dev/zero (or a link to it) was
+  // read until 2 GB, a FIFO would block.
+  struct stat st;
+  if (::stat(file.c_str(), &st) != 0) throw ReadError("cannot open '" + file + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw ReadError("'" + file + "' is a device, FIFO or socket, not a file");
+  if (st.st_size > kMaxIntrinsicsBytes)
+    throw FormatError("'" + file + "' is " + std::to_string(st.st_size) + " bytes, more than the " +
+                      std::to_string(kMaxIntrinsicsBytes) + " an intrinsics.json may hold");
   std::ifstream in(file);
   if (!in) throw ReadError("cannot open '" + file + "'");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text(size_t(kMaxIntrinsicsBytes) + 1, '\0');
+  in.read(&text[0], std::streamsize(text.size()));
+  text.resize(size_t(in.gcount()));
+  if (text.size() > size_t(kMaxIntrinsicsBytes)) throw FormatError("'" + file + "' grew past its size while read");
   nlohmann::json j;
   try {
-    j = json::parse_strict(text.str());
+    j = json::parse_strict(text);
   } catch (const nlohmann::json::exception& e) {
     throw FormatError("'" + file + "' is not valid JSON: " + e.what());
   } catch (const json::DuplicateKey& e) {

@@ -5,6 +5,7 @@
 
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -245,6 +246,20 @@ TEST(CameraFiles, RefusesAPngLargerThanItsIntrinsicsBeforeDecoding) {
   grasp_camera* other = nullptr;
   EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &other), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(message().find("the key 'fx' appears twice"), std::string::npos) << message();
+  // intrinsics.json that is /dev/zero, or far too long: refused at once, not read (it was read
+  // until 2 GB).
+  const std::string intrinsics = folder + "/intrinsics.json";
+  ::unlink(intrinsics.c_str());
+  ASSERT_EQ(::symlink("/dev/zero", intrinsics.c_str()), 0);
+  const size_t before_zero = peak_rss();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &other), GRASP_E_IO);
+  EXPECT_NE(message().find("not a file"), std::string::npos) << message();
+  EXPECT_LT(peak_rss() - before_zero, size_t(16) << 20);
+  ::unlink(intrinsics.c_str());
+  write_temp("huge_png/intrinsics.json", std::string(100 * 1024, ' ') + "{}");
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &other), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("an intrinsics.json may hold"), std::string::npos) << message();
+  EXPECT_EQ(other, nullptr);
 }
 
 // A damaged file is reported in the driver's message (libpng's and PCL's own complaints among
