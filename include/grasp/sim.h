@@ -537,8 +537,8 @@ typedef struct grasp_sim_hand {
   /* API minor 13 (a shorter, older struct gets the defaults): what the grip carries, the
    * grasp check's rule (7). */
   double grip_force;        /* N each finger presses the object with, >= 0; 0 (default): the
-                               weight is not checked (rule 7 off: the check as before API
-                               minor 13). GRASP_SIM_GRIP_FORCE: the physics judge's grip */
+                               weight is not checked (rule 7 off: rules 1-6, the paper's
+                               criterion). GRASP_SIM_GRIP_FORCE: the physics judge's grip */
   double pad_friction;      /* Coulomb μ of the finger pads against the object, > 0 (the
                                weight rule's; `friction` above is the friction cone's).
                                Default GRASP_SIM_PAD_FRICTION */
@@ -550,10 +550,10 @@ typedef struct grasp_sim_hand {
  * finger 3): 15 cm opening, 7 cm reach, 2.5 cm wide and 2 cm thick fingers, 6 cm x 8 cm palm,
  * 10 cm approach, μ = 0.5, 2 mm table clearance, 2 mm contact tolerance; the weight not
  * checked (grip_force 0), pads of GRASP_SIM_PAD_FRICTION lifted at GRASP_SIM_LIFT_ACCEL when
- * it is. (Checking it by default was measured and is not the default: on `grasp demo`'s seed 1
- * it made the check agree less with the physics judge's held verdict — built-in objects
+ * it is. (Off by default because on `grasp demo`'s seed 1 weighing makes the check agree less
+ * with the physics judge's held verdict — built-in objects
  * trained / similar / completely novel 90.0 / 90.0 / 100 % → 83.3 / 78.3 / 95.0 %, YCB scans
- * 81.7 / 90.0 / 95.0 % → 81.7 / 90.0 / 75.0 % — refusing grips that turn 7–20° in MuJoCo's
+ * 81.7 / 90.0 / 95.0 % → 81.7 / 90.0 / 75.0 % — it refuses grips that turn 7–20° in MuJoCo's
  * hand but stay within its 2 cm of slip, while the drills MuJoCo drops are lost on the
  * approach, not to torque.) */
 #define GRASP_SIM_HAND_INIT                                                                    \

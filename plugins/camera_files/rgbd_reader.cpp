@@ -30,8 +30,8 @@ constexpr off_t kMaxIntrinsicsBytes = 64 * 1024;
 
 Intrinsics read_intrinsics(const std::string& folder) {
   const std::string file = folder + "/intrinsics.json";
-  // A regular file of a sane size, checked before reading: /dev/zero (or a link to it) was
-  // read until 2 GB, a FIFO would block.
+  // A regular file of a sane size, checked before reading: a device (/dev/zero, or a link to
+  // it) never ends, a FIFO would block.
   struct stat st;
   if (::stat(file.c_str(), &st) != 0) throw ReadError("cannot open '" + file + "': " + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) throw ReadError("'" + file + "' is a device, FIFO or socket, not a file");

@@ -215,6 +215,9 @@ struct RealCaptures {
 };
 
 // ---- JSON -----------------------------------------------------------------------------------
+// A record whose keys are its members' names is converted by nlohmann's macro (from_json reads
+// each key with at(): a missing one throws); the others, whose keys differ or that hold
+// optional parts, by hand.
 
 namespace json_detail {
 using nlohmann::json;
@@ -231,17 +234,7 @@ inline json count_pair(const Count& c) { return json::array({c.k, c.n}); }
 inline Count count_pair(const json& j) { return {j.at(0).get<uint64_t>(), j.at(1).get<uint64_t>()}; }
 }  // namespace json_detail
 
-inline void to_json(nlohmann::json& j, const Classification& r) {
-  j = {{"accuracy", r.accuracy}, {"confusion", r.confusion}, {"classes", r.classes},
-       {"paper", r.paper},       {"target", r.target}};
-}
-inline void from_json(const nlohmann::json& j, Classification& r) {
-  j.at("accuracy").get_to(r.accuracy);
-  j.at("confusion").get_to(r.confusion);
-  j.at("classes").get_to(r.classes);
-  j.at("paper").get_to(r.paper);
-  j.at("target").get_to(r.target);
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Classification, accuracy, confusion, classes, paper, target)
 
 inline void to_json(nlohmann::json& j, const Rotation& r) {
   using namespace json_detail;
@@ -296,11 +289,7 @@ inline void from_json(const nlohmann::json& j, Placements& r) {
   j.at("target").get_to(r.target);
 }
 
-inline void to_json(nlohmann::json& j, const NovelObject& r) { j = {{"similar_to", r.similar_to}, {"taken_for", r.taken_for}}; }
-inline void from_json(const nlohmann::json& j, NovelObject& r) {
-  j.at("similar_to").get_to(r.similar_to);
-  j.at("taken_for").get_to(r.taken_for);
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NovelObject, similar_to, taken_for)
 
 inline void to_json(nlohmann::json& j, const Novel& r) {
   j = {{"trials_per_object", r.trials_per_object},
@@ -359,39 +348,9 @@ inline void from_json(const nlohmann::json& j, PhysicsFailedTrial& r) {
   j.at("geometric_holds").get_to(r.geometric_holds);
 }
 
-inline void to_json(nlohmann::json& j, const Agreement& r) {
-  j = {{"both_hold", r.both_hold}, {"geometric_only", r.geometric_only}, {"physics_only", r.physics_only},
-       {"neither", r.neither}};
-}
-inline void from_json(const nlohmann::json& j, Agreement& r) {
-  j.at("both_hold").get_to(r.both_hold);
-  j.at("geometric_only").get_to(r.geometric_only);
-  j.at("physics_only").get_to(r.physics_only);
-  j.at("neither").get_to(r.neither);
-}
-
-inline void to_json(nlohmann::json& j, const RecordedTrial& r) {
-  j = {{"png", r.png}, {"json", r.json}, {"held", r.held}, {"reason", r.reason}, {"theta_deg", r.theta_deg}};
-}
-inline void from_json(const nlohmann::json& j, RecordedTrial& r) {
-  j.at("png").get_to(r.png);
-  j.at("json").get_to(r.json);
-  j.at("held").get_to(r.held);
-  j.at("reason").get_to(r.reason);
-  j.at("theta_deg").get_to(r.theta_deg);
-}
-
-inline void to_json(nlohmann::json& j, const ClosedVerdict& r) {
-  j = {{"successes", r.successes}, {"success", r.success}, {"failures", r.failures},
-       {"per_object_successes", r.per_object_successes}, {"agreement", r.agreement}};
-}
-inline void from_json(const nlohmann::json& j, ClosedVerdict& r) {
-  j.at("successes").get_to(r.successes);
-  j.at("success").get_to(r.success);
-  j.at("failures").get_to(r.failures);
-  j.at("per_object_successes").get_to(r.per_object_successes);
-  j.at("agreement").get_to(r.agreement);
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Agreement, both_hold, geometric_only, physics_only, neither)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RecordedTrial, png, json, held, reason, theta_deg)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClosedVerdict, successes, success, failures, per_object_successes, agreement)
 
 inline void to_json(nlohmann::json& j, const PhysicsVerdicts& r) {
   j = {{"trials", r.trials},
@@ -451,20 +410,7 @@ inline void from_json(const nlohmann::json& j, GraspTrials& r) {
   if (j.contains("physics")) r.physics = j.at("physics").get<PhysicsVerdicts>();
 }
 
-inline void to_json(nlohmann::json& j, const Timing& r) {
-  j = {{"orients", r.orients}, {"preprocess", r.preprocess}, {"classify", r.classify}, {"rotation", r.rotation},
-       {"approach", r.approach}, {"ik", r.ik}, {"total", r.total}, {"paper", r.paper}};
-}
-inline void from_json(const nlohmann::json& j, Timing& r) {
-  j.at("orients").get_to(r.orients);
-  j.at("preprocess").get_to(r.preprocess);
-  j.at("classify").get_to(r.classify);
-  j.at("rotation").get_to(r.rotation);
-  j.at("approach").get_to(r.approach);
-  j.at("ik").get_to(r.ik);
-  j.at("total").get_to(r.total);
-  j.at("paper").get_to(r.paper);
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Timing, orients, preprocess, classify, rotation, approach, ik, total, paper)
 
 inline void to_json(nlohmann::json& j, const CaptureResult& r) {
   j = {{"capture", r.capture}, {"label", r.label}, {"trained", r.trained}};

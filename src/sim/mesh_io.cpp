@@ -63,8 +63,8 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }
 
 // A PLY file's header checked before the importer reads it: Debian's assimp 5.2 loops forever
-// on a header whose element count is not a number or that never ends (a 60-byte file hung the
-// host). The header must end (end_header) within its first 64 KiB, and every element line
+// on a header whose element count is not a number or that never ends (a 60-byte file would
+// hang the host). The header must end (end_header) within its first 64 KiB, and every element line
 // be "element NAME COUNT" with COUNT a decimal number. Files not starting "ply" are not PLY.
 void check_ply_header(const std::string& path) {
   FILE* f = std::fopen(path.c_str(), "rb");

@@ -83,7 +83,10 @@ void Scene::update_solid() {
   solid_of_ = object_.get();
 }
 
-Eigen::Vector3d Scene::centre_of_mass() const { return object_pose_ * centroid_; }
+Eigen::Vector3d Scene::centre_of_mass() const {
+  require(has_object(), "the scene has no object");
+  return object_pose_ * centroid_;
+}
 
 double Scene::enclosed_volume() const {
   require(has_object(), "the scene has no object");

@@ -246,8 +246,7 @@ TEST(CameraFiles, RefusesAPngLargerThanItsIntrinsicsBeforeDecoding) {
   grasp_camera* other = nullptr;
   EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &other), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(message().find("the key 'fx' appears twice"), std::string::npos) << message();
-  // intrinsics.json that is /dev/zero, or far too long: refused at once, not read (it was read
-  // until 2 GB).
+  // intrinsics.json that is /dev/zero, or far too long: refused at once, not read.
   const std::string intrinsics = folder + "/intrinsics.json";
   ::unlink(intrinsics.c_str());
   ASSERT_EQ(::symlink("/dev/zero", intrinsics.c_str()), 0);

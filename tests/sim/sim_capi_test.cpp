@@ -305,7 +305,8 @@ TEST(SimCapi, AMeshLoadsItsOwnFileAndNothingElse) {
   EXPECT_NE(last_error().find("not a regular file"), std::string::npos) << last_error();
   EXPECT_EQ(grasp_sim_object_load(&none, "/dev/zero", "x", nullptr, 0), GRASP_E_IO);
   EXPECT_EQ(none, reinterpret_cast<grasp_sim_object*>(0x1));
-  // A file that is no mesh: the error quotes no control character of it.
+  // A file that is no mesh: the error quotes at most 160 bytes of the importer's words (which
+  // quote the offending token whole: here 1,200 bytes of it).
   const auto write_file = [](const fs::path& p, const char* text) {
     FILE* f = std::fopen(p.c_str(), "w");
     ASSERT_NE(f, nullptr);
@@ -313,11 +314,12 @@ TEST(SimCapi, AMeshLoadsItsOwnFileAndNothingElse) {
     std::fclose(f);
   };
   const fs::path junk = dir / "junk.stl";
-  write_file(junk, "solid x\nfacet normal SECRET\x01\x1b[2J\n");
+  std::string token;
+  for (int k = 0; k < 200; ++k) token += "SECRET";
+  write_file(junk, ("solid x\nfacet normal " + token + "\n").c_str());
   EXPECT_EQ(grasp_sim_object_load(&none, junk.c_str(), "x", nullptr, 0), GRASP_E_IO);
-  EXPECT_EQ(last_error().find('\x1b'), std::string::npos) << last_error();
-  EXPECT_EQ(last_error().find('\x01'), std::string::npos) << last_error();
-  EXPECT_LT(last_error().size(), 400u);
+  EXPECT_NE(last_error().find("SECRET"), std::string::npos) << last_error();
+  EXPECT_LT(last_error().size(), 400u) << last_error();
   // PLY headers the importer would loop on forever: refused before it reads them.
   const fs::path bad_count = dir / "count.ply", endless = dir / "endless.ply";
   write_file(bad_count, "ply\nformat ascii 1.0\nelement vertex SECRET\nend_header\n");

@@ -38,7 +38,7 @@ struct Training {
   double svm_c = 0, svm_coef0 = 0, cv_accuracy = 0;
 };
 
-// How each executed grasp was tried in MuJoCo (grasp_physics_options).
+// How each executed grasp is tried in MuJoCo (grasp_physics_options).
 struct PhysicsTrial {
   double approach_back_m = 0, approach_speed_m_s = 0, contact_force_n = 0, grip_force_n = 0, pad_friction = 0,
          lift_m = 0, lift_accel_m_s2 = 0, hold_s = 0, max_slip_m = 0, density_kg_m3 = 0;
