@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -38,7 +39,65 @@ class Collect : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
+// Deepest element nesting a URDF may have. A robot description nests five deep
+// (robot > link > visual > geometry > mesh); xacro output and simulator extensions add a few.
+// urdfdom's XML parser (TinyXML) descends recursively, one stack frame chain per level, so a
+// document nested 100,000 deep (700 kB) overflows any thread's stack: the depth is counted
+// before the parser sees it.
+constexpr int kMaxXmlDepth = 64;
+
+// How deep `xml`'s elements nest, counted as far as the first level over `limit` (comments,
+// CDATA, processing instructions and the DOCTYPE skipped; quoted attribute values may hold '>').
+// Malformed text is not judged here: the parser refuses it with its own reason.
+int xml_depth(const std::string& xml, int limit) {
+  int depth = 0, deepest = 0;
+  const size_t n = xml.size();
+  auto skip_past = [&](size_t from, const char* end) {
+    const size_t at = xml.find(end, from);
+    return at == std::string::npos ? n : at + std::char_traits<char>::length(end);
+  };
+  for (size_t i = 0; i < n && deepest <= limit;) {
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i + 9, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      i = skip_past(i + 2, "?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {  // DOCTYPE, its internal subset in [...]
+      bool subset = false;
+      for (i += 2; i < n && (subset || xml[i] != '>'); ++i) {
+        if (xml[i] == '[') subset = true;
+        else if (xml[i] == ']') subset = false;
+      }
+      ++i;
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skip_past(i + 2, ">");
+    } else {  // a start tag: to its '>', past quoted values; "/>" closes it at once
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < n && (quote || xml[j] != '>'); ++j) {
+        if (quote) {
+          if (xml[j] == quote) quote = 0;
+        } else if (xml[j] == '"' || xml[j] == '\'') {
+          quote = xml[j];
+        }
+      }
+      if (j < n && xml[j - 1] != '/') deepest = std::max(deepest, ++depth);
+      i = j + 1;
+    }
+  }
+  return deepest;
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
+  if (xml_depth(xml, kMaxXmlDepth) > kMaxXmlDepth)
+    bad("the URDF nests its elements more than " + std::to_string(kMaxXmlDepth) +
+        " deep; a robot description needs fewer than ten levels");
   static std::mutex lock;
   std::lock_guard<std::mutex> hold(lock);
   Collect collect;
@@ -93,11 +152,20 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
   const std::string base = base_link.empty() ? model->getRoot()->name : base_link;
   if (!model->getLink(base)) bad("base_link '" + base + "' is not a link of robot '" + model->getName() + "'");
 
+  // urdfdom refuses a cycle only when it leaves no root: links that are each other's parents
+  // below (or beside) a valid root pass. A walk through a tree of N links takes fewer than N
+  // steps, so both walks below stop at N and name the cycle.
+  const size_t links = model->links_.size();
+  auto cycle = [](const std::string& at) {
+    bad("the URDF's joints form a cycle through link '" + at + "': a robot description is a tree");
+  };
+
   std::string tip = tip_link;
   if (tip.empty()) {
     // Walk down from the base while the tree does not branch.
     urdf::LinkConstSharedPtr link = model->getLink(base);
-    while (!link->child_links.empty()) {
+    for (size_t steps = 0; !link->child_links.empty(); ++steps) {
+      if (steps >= links) cycle(link->name);
       if (link->child_links.size() > 1)
         bad("the URDF branches at link '" + link->name + "' (" + link->child_links[0]->name + ", " +
             link->child_links[1]->name + ", ...): say which link ends the arm with 'tip_link'");
@@ -110,10 +178,12 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
 
   std::vector<urdf::JointConstSharedPtr> path;
   while (link->name != base) {
+    if (path.size() >= links) cycle(link->name);
     const urdf::JointConstSharedPtr joint = link->parent_joint;
     if (!joint) bad("tip_link '" + tip + "' is not below base_link '" + base + "'");
     path.push_back(joint);
     link = model->getLink(joint->parent_link_name);
+    if (!link) bad("joint '" + joint->name + "' names a parent link that is not in the URDF");
   }
 
   SerialChain chain;

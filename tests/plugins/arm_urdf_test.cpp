@@ -3,7 +3,10 @@
 // message that names the problem.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -291,6 +294,56 @@ TEST(ArmUrdf, RefusesBadUrdfsAndConfigurationsNamingTheProblem) {
   EXPECT_EQ(grasp_arm_open("arm_urdf", nlohmann::json{{"urdf_xml", mimic}}.dump().c_str(), &arm),
             GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(message().find("joint 'j2' mimics joint 'j1'"), std::string::npos) << message();
+}
+
+// urdfdom accepts links that are each other's parents when a valid root remains; the chain walks
+// (down from base_link, up from tip_link) span at most the URDF's links and name the cycle.
+TEST(ArmUrdf, RefusesAJointCycleBelowAValidRoot) {
+  const std::string xml = R"(<robot name="loop"><link name="root"/><link name="a"/><link name="b"/>
+    <joint name="ab" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
+    <joint name="ba" type="continuous"><parent link="b"/><child link="a"/><axis xyz="0 0 1"/></joint>
+  </robot>)";
+  for (const nlohmann::json& config : {nlohmann::json{{"urdf_xml", xml}, {"base_link", "a"}},
+                                       nlohmann::json{{"urdf_xml", xml}, {"tip_link", "b"}}}) {
+    grasp_arm* arm = nullptr;
+    EXPECT_EQ(grasp_arm_open("arm_urdf", config.dump().c_str(), &arm), GRASP_E_INVALID_ARGUMENT) << config;
+    EXPECT_EQ(arm, nullptr);
+    EXPECT_NE(message().find("the URDF's joints form a cycle through link '"), std::string::npos) << message();
+  }
+}
+
+// TinyXML parses recursively: a document nested 100,000 deep overflowed the stack (SIGSEGV),
+// from a file and inline, under the configuration's 1 MB limit. The depth is counted first.
+TEST(ArmUrdf, RefusesXmlNestedDeeperThanARobotDescription) {
+  auto nested = [](int depth) {
+    std::string xml = "<robot name=\"deep\"><link name=\"a\"/>";
+    for (int i = 0; i < depth; ++i) xml += "<x>";
+    for (int i = 0; i < depth; ++i) xml += "</x>";
+    return xml + "</robot>";
+  };
+  const std::string file = testing::TempDir() + "grasp_deep_" + std::to_string(::getpid()) + ".urdf";
+  {
+    std::ofstream out(file);
+    out << nested(100000);
+  }
+  for (const nlohmann::json& config : {nlohmann::json{{"urdf", file}}, nlohmann::json{{"urdf_xml", nested(50000)}}}) {
+    grasp_arm* arm = nullptr;
+    EXPECT_EQ(grasp_arm_open("arm_urdf", config.dump().c_str(), &arm), GRASP_E_INVALID_ARGUMENT);
+    EXPECT_NE(message().find("the URDF nests its elements more than 64 deep"), std::string::npos) << message();
+  }
+  std::remove(file.c_str());
+  // Depth is counted past comments, CDATA and quoted '>': a real arm with all three still opens.
+  std::ifstream in(urdf_path("ur5"));
+  std::string ur5((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t robot = ur5.find("<robot");
+  ASSERT_NE(robot, std::string::npos);
+  const size_t robot_end = ur5.find('>', robot);
+  ur5.insert(robot_end + 1, "<![CDATA[<<<<]]><!-- > -->");
+  ur5.insert(robot_end, " note=\"<a><b>\"");
+  ur5.insert(robot, "<!-- <a><b><c> --><?note x?>");
+  grasp_arm* arm = nullptr;
+  ASSERT_EQ(grasp_arm_open("arm_urdf", nlohmann::json{{"urdf_xml", ur5}}.dump().c_str(), &arm), GRASP_OK) << message();
+  grasp_arm_close(arm);
 }
 
 }  // namespace
