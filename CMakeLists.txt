@@ -17,7 +17,7 @@ option(GRASP_BUILD_FUZZERS "Build the libFuzzer targets (clang only; tests/fuzz)
 set(GRASP_BUILD_PHYSICS AUTO CACHE STRING "Build libgrasp_physics (MuJoCo): ON, OFF or AUTO")
 # Robot-stack integrations, each AUTO (built when its Debian packages are found), ON or OFF:
 # the arm_urdf driver (liburdfdom-dev), the ROS 1 node grasp_ros and the camera_rosbag driver
-# (libroscpp-dev, librosbag-dev, ...).
+# (libroscpp-dev, libsensor-msgs-dev, libbz2-dev, liblz4-dev, ...).
 set(GRASP_BUILD_URDF AUTO CACHE STRING "Build the arm_urdf driver (urdfdom): ON, OFF or AUTO")
 set(GRASP_BUILD_ROS AUTO CACHE STRING "Build grasp_ros and camera_rosbag (ROS 1): ON, OFF or AUTO")
 set(GRASP_SANITIZE "" CACHE STRING "Sanitizer build: address, thread, undefined, or empty")

@@ -25,7 +25,7 @@ add_custom_target(grasp_ros_messages DEPENDS ${_gen}/cpp/grasp_ros/Orient.h ${_g
 
 
 # The cloud conversion (no libgrasp: the camera_rosbag driver links it too), the core, the node.
-add_library(grasp_ros_cloud STATIC src/cloud.cpp)
+add_library(grasp_ros_cloud STATIC src/cloud.cpp src/wire.cpp)
 target_include_directories(grasp_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_ros_cloud PUBLIC Eigen3::Eigen)
@@ -63,18 +63,18 @@ add_custom_command(TARGET grasp_ros POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/grasp_ros)
 
 # camera_rosbag: a camera driver that plays PointCloud2 messages from a bag file (no master).
-# rosbag_storage's .pc names pluginlib, which Debian 12 ships without a .pc: link its libraries
-# by name.
-find_library(GRASP_ROSBAG_STORAGE rosbag_storage)
-find_library(GRASP_ROS_CLASS_LOADER class_loader)
-if(GRASP_ROSBAG_STORAGE AND GRASP_ROS_CLASS_LOADER AND EXISTS /usr/include/rosbag/view.h
-   AND EXISTS /usr/include/pluginlib/pluginlib/class_loader.hpp)
-  pkg_check_modules(GRASP_ROSBAG_DEPS REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common
-    console_bridge tf2_msgs sensor_msgs)
-  grasp_add_plugin(grasp_camera_rosbag ${PROJECT_SOURCE_DIR}/plugins/camera_rosbag/camera_rosbag.cpp)
-  target_include_directories(grasp_camera_rosbag SYSTEM PRIVATE ${GRASP_ROSBAG_DEPS_INCLUDE_DIRS} /usr/include/pluginlib /usr/include/class_loader
-    /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp)
-  target_link_libraries(grasp_camera_rosbag PRIVATE grasp_ros_cloud ${GRASP_ROSBAG_STORAGE} ${GRASP_ROS_CLASS_LOADER}
+# The bag is read by its own reader (plugins/camera_rosbag/bag_reader.h: every length checked
+# against the file), not rosbag_storage; chunks are decompressed with libbz2 and liblz4's frame
+# API; messages are deserialized with roscpp_serialization after wire.h's checks.
+find_library(GRASP_BZ2 bz2)
+find_library(GRASP_LZ4 lz4)
+if(GRASP_BZ2 AND GRASP_LZ4 AND EXISTS /usr/include/bzlib.h AND EXISTS /usr/include/lz4frame.h
+   AND EXISTS /usr/include/tf2_msgs/TFMessage.h)
+  pkg_check_modules(GRASP_ROSBAG_DEPS REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common tf2_msgs sensor_msgs)
+  grasp_add_plugin(grasp_camera_rosbag ${PROJECT_SOURCE_DIR}/plugins/camera_rosbag/camera_rosbag.cpp
+    ${PROJECT_SOURCE_DIR}/plugins/camera_rosbag/bag_reader.cpp)
+  target_include_directories(grasp_camera_rosbag SYSTEM PRIVATE ${GRASP_ROSBAG_DEPS_INCLUDE_DIRS})
+  target_link_libraries(grasp_camera_rosbag PRIVATE grasp_ros_cloud ${GRASP_BZ2} ${GRASP_LZ4}
     PkgConfig::GRASP_ROSBAG_DEPS nlohmann_json::nlohmann_json)
   message(STATUS "grasp: the camera_rosbag driver is built")
 endif()

@@ -15,14 +15,16 @@
 //                 else in the camera's (GRASP_PLUGIN_COORDS_SENSOR, "up" found from the table)
 //   "loop":       true (default): start again after the last message; false: then refuse
 // Every cloud must be organized, little-endian, FLOAT32 x y z (optional rgb/rgba), of one size.
+// The bag is read by bag_reader.h, which checks every length the file claims, and each
+// message's lengths are checked (wire.h) before it is deserialized: a bad message fails its
+// capture with the reason, and the next capture plays the next message.
 // Depth images follow REP 118: 16UC1 (or mono16) in millimetres with 0 for no measurement, or
 // 32FC1 in metres with NaN (or 0) for none; little-endian, one size. They are deprojected with
 // the pinhole K of the first CameraInfo on info_topic (described as the camera's intrinsics),
 // as camera_files deprojects an RGB-D capture (driver_support.h's deproject): the image is taken
 // as rectified — its distortion D is not applied, as for the registered and rectified depth
 // images RealSense and Kinect drivers publish. No colour is read with a depth image.
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
+#include <ros/serialization.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -37,7 +39,9 @@
 #include <set>
 #include <string>
 
+#include "bag_reader.h"
 #include "ros_messages.h"
+#include "wire.h"
 #include "common/driver_support.h"
 #include "common/driver_config.h"
 #include "grasp/plugin.h"
@@ -45,15 +49,18 @@
 namespace {
 
 using grasp::driver::Failure;
+using grasp::rosbag_reader::BagReader;
+using grasp::rosbag_reader::Entry;
+using grasp_orienter::Wire;
 
 constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
 constexpr const char* kImageType = "sensor_msgs/Image";
 constexpr const char* kInfoType = "sensor_msgs/CameraInfo";
 
 struct Camera {
-  std::unique_ptr<rosbag::Bag> bag;
-  std::unique_ptr<rosbag::View> view;
-  rosbag::View::iterator next;
+  std::unique_ptr<BagReader> bag;
+  std::vector<Entry> messages;  // on `topic`, in time order
+  size_t next = 0;
   std::string topic;
   bool depth = false;                 // depth Images (else PointCloud2)
   double fx = 0, fy = 0, cx = 0, cy = 0;  // depth: the CameraInfo's K
@@ -77,15 +84,50 @@ int guarded(void* handle, F&& body) {
 
 std::string strip_slash(std::string frame) { return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame; }
 
+// Whether `e` came through a connection of Message's type and definition (its md5sum).
+template <class Message>
+bool is(const BagReader& bag, const Entry& e) {
+  const grasp::rosbag_reader::Connection& c = bag.connection(e);
+  return c.type == ros::message_traits::DataType<Message>::value() &&
+         c.md5sum == ros::message_traits::MD5Sum<Message>::value();
+}
+
+// The message at `e`, its lengths checked before it is deserialized.
+template <class Message>
+Message message_at(BagReader& bag, const Entry& e, Wire wire) {
+  const char* type = ros::message_traits::DataType<Message>::value();
+  const std::string& topic = bag.connection(e).topic;
+  if (!is<Message>(bag, e)) throw Failure(GRASP_PLUGIN_E_IO, "a message on " + topic + " is not a " + type);
+  try {
+    size_t size = 0;
+    const uint8_t* data = bag.read(e, size);
+    grasp_orienter::check_wire(data, size, wire);
+    Message m;
+    ros::serialization::IStream stream(const_cast<uint8_t*>(data), uint32_t(size));
+    ros::serialization::deserialize(stream, m);
+    return m;
+  } catch (const grasp::rosbag_reader::BagError& err) {
+    throw Failure(GRASP_PLUGIN_E_IO, err.what());
+  } catch (const std::exception& err) {  // WireError, ros::serialization's StreamOverrunException
+    throw Failure(GRASP_PLUGIN_E_IO, std::string("a ") + type + " on " + topic + " is malformed: " + err.what());
+  }
+}
+
+// Topic → datatype of every connection in the bag.
+std::map<std::string, std::string> topic_types(const BagReader& bag) {
+  std::map<std::string, std::string> types;
+  for (const grasp::rosbag_reader::Connection& c : bag.connections()) types[c.topic] = c.type;
+  return types;
+}
+
 // The pose of `frame` in `base` from the bag's /tf_static (parent → child edges), if the chain
 // from base down to frame is there.
-bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& frame, Eigen::Matrix4d& out) {
+bool static_pose(BagReader& bag, const std::string& base, const std::string& frame, Eigen::Matrix4d& out) {
   std::map<std::string, std::pair<std::string, Eigen::Matrix4d>> parent;  // child → (parent, pose in parent)
-  rosbag::View tf(bag, rosbag::TopicQuery("/tf_static"));
-  for (const rosbag::MessageInstance& m : tf) {
-    const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
-    if (!msg) continue;
-    for (const auto& t : msg->transforms) {
+  for (const Entry& e : bag.messages("/tf_static")) {
+    if (!is<tf2_msgs::TFMessage>(bag, e)) continue;
+    const tf2_msgs::TFMessage msg = message_at<tf2_msgs::TFMessage>(bag, e, Wire::kTFMessage);
+    for (const auto& t : msg.transforms) {
       // A rotation's quaternion has norm 1 (tf2 refuses one further off than 1 % in its
       // square); a zero one would be normalized to nothing and taken as the identity.
       const auto& r = t.transform.rotation;
@@ -110,20 +152,6 @@ bool static_pose(rosbag::Bag& bag, const std::string& base, const std::string& f
   return true;
 }
 
-template <class Message>
-typename Message::ConstPtr message_at(const rosbag::MessageInstance& m, const char* type) {
-  const typename Message::ConstPtr c = m.template instantiate<Message>();
-  if (!c) throw Failure(GRASP_PLUGIN_E_IO, "a message on " + m.getTopic() + " is not a " + type);
-  return c;
-}
-
-// Topic → datatype of every connection in the bag.
-std::map<std::string, std::string> topic_types(rosbag::Bag& bag) {
-  std::map<std::string, std::string> types;
-  rosbag::View all(bag);
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
-  return types;
-}
 
 // "/camera/depth/image_rect_raw" → "/camera/depth/camera_info".
 std::string sibling_info_topic(const std::string& image_topic) {
@@ -138,11 +166,10 @@ int depth_bytes(const std::string& encoding) {
   return 0;
 }
 
-bool is_depth_image_topic(rosbag::Bag& bag, const std::string& topic) {
-  rosbag::View view(bag, rosbag::TopicQuery(topic));
-  if (view.size() == 0) return false;
-  const sensor_msgs::Image::ConstPtr image = view.begin()->instantiate<sensor_msgs::Image>();
-  return image && depth_bytes(image->encoding) != 0;
+bool is_depth_image_topic(BagReader& bag, const std::string& topic) {
+  const std::vector<Entry> messages = bag.messages(topic);
+  if (messages.empty() || !is<sensor_msgs::Image>(bag, messages[0])) return false;
+  return depth_bytes(message_at<sensor_msgs::Image>(bag, messages[0], Wire::kImage).encoding) != 0;
 }
 
 // Checks a depth image (encoding, size, layout) and fills cam.frame with its points in the
@@ -196,11 +223,12 @@ void depth_points(Camera& cam, const sensor_msgs::Image& image) {
 // The depth image's intrinsics: K of the first CameraInfo on `info_topic`, checked against
 // the image's size.
 void read_intrinsics(Camera& cam, const std::string& info_topic, const sensor_msgs::Image& image) {
-  rosbag::View view(*cam.bag, rosbag::TopicQuery(info_topic));
-  if (view.size() == 0)
+  const std::vector<Entry> infos = cam.bag->messages(info_topic);
+  if (infos.empty())
     throw std::invalid_argument("depth images need their sensor_msgs/CameraInfo: the bag has no message on '" +
                                 info_topic + "' (say where it is with 'info_topic')");
-  const sensor_msgs::CameraInfo::ConstPtr info = message_at<sensor_msgs::CameraInfo>(*view.begin(), kInfoType);
+  const sensor_msgs::CameraInfo message = message_at<sensor_msgs::CameraInfo>(*cam.bag, infos[0], Wire::kCameraInfo);
+  const sensor_msgs::CameraInfo* info = &message;
   const std::string where = "the CameraInfo on " + info_topic;
   if ((info->width != 0 || info->height != 0) && (info->width != image.width || info->height != image.height))
     throw Failure(GRASP_PLUGIN_E_IO, where + " is for " + std::to_string(info->width) + "x" +
@@ -232,11 +260,10 @@ int camera_open(const char* config_json, void** out_handle) {
     if (!problem.empty()) throw Failure(GRASP_PLUGIN_E_IO, "bag '" + path + "' " + problem);
     auto cam = std::make_unique<Camera>();
     cam->loop = grasp::driver::flag(config, "loop", cam->loop);
-    cam->bag = std::make_unique<rosbag::Bag>();
     try {
-      cam->bag->open(path, rosbag::bagmode::Read);
-    } catch (const rosbag::BagException& e) {
-      throw Failure(GRASP_PLUGIN_E_IO, "bag '" + path + "' cannot be read: " + e.what());
+      cam->bag = std::make_unique<BagReader>(path);
+    } catch (const grasp::rosbag_reader::BagError& e) {
+      throw Failure(GRASP_PLUGIN_E_IO, e.what());
     }
     const std::map<std::string, std::string> types = topic_types(*cam->bag);
     cam->topic = text("topic", "");
@@ -263,29 +290,29 @@ int camera_open(const char* config_json, void** out_handle) {
     cam->depth = type != types.end() && type->second == kImageType;
     if (config.contains("info_topic") && !cam->depth)
       throw std::invalid_argument("'info_topic' is for depth image topics; '" + cam->topic + "' is a " + kCloudType);
-    cam->view = std::make_unique<rosbag::View>(*cam->bag, rosbag::TopicQuery(cam->topic));
-    cam->count = cam->view->size();
+    cam->messages = cam->bag->messages(cam->topic);
+    cam->count = uint32_t(cam->messages.size());
     if (cam->count == 0) throw std::invalid_argument("bag '" + path + "' has no message on '" + cam->topic + "'");
     // The first message is checked now, so that a bad bag fails at open.
     std::string frame;
     if (cam->depth) {
-      const sensor_msgs::Image::ConstPtr first = message_at<sensor_msgs::Image>(*cam->view->begin(), kImageType);
-      read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic)), *first);
-      depth_points(*cam, *first);
-      cam->width = first->width;
-      cam->height = first->height;
-      frame = first->header.frame_id;
+      const sensor_msgs::Image first = message_at<sensor_msgs::Image>(*cam->bag, cam->messages[0], Wire::kImage);
+      read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic)), first);
+      depth_points(*cam, first);
+      cam->width = first.width;
+      cam->height = first.height;
+      frame = first.header.frame_id;
     } else {
-      const sensor_msgs::PointCloud2::ConstPtr first =
-          message_at<sensor_msgs::PointCloud2>(*cam->view->begin(), kCloudType);
-      grasp_orienter::convert(grasp_orienter::cloud_view(*first), Eigen::Matrix4d::Identity(), false);
-      cam->width = first->width;
-      cam->height = first->height;
-      frame = first->header.frame_id;
+      const sensor_msgs::PointCloud2 first =
+          message_at<sensor_msgs::PointCloud2>(*cam->bag, cam->messages[0], Wire::kPointCloud2);
+      grasp_orienter::convert(grasp_orienter::cloud_view(first), Eigen::Matrix4d::Identity(), false);
+      cam->width = first.width;
+      cam->height = first.height;
+      frame = first.header.frame_id;
     }
     frame = strip_slash(frame);
     cam->has_extrinsics = static_pose(*cam->bag, text("base_frame", "base_link"), frame, cam->extrinsics);
-    cam->next = cam->view->begin();
+    cam->next = 0;
     *out_handle = cam.release();
     return GRASP_PLUGIN_OK;
   });
@@ -324,12 +351,14 @@ int camera_describe(void* handle, grasp_plugin_camera_info* info) {
 int camera_capture(void* handle, grasp_plugin_frame* out) {
   return guarded(handle, [&](Camera& cam) {
     if (out == nullptr) return fail(cam, GRASP_PLUGIN_E_INVALID_ARGUMENT, "frame is NULL");
-    if (cam.next == cam.view->end()) {
+    if (cam.next == cam.messages.size()) {
       if (!cam.loop)
         return fail(cam, GRASP_PLUGIN_E_STATE,
                     "all " + std::to_string(cam.count) + " messages on " + cam.topic + " were played (\"loop\": false)");
-      cam.next = cam.view->begin();
+      cam.next = 0;
     }
+    // Taken before it is read: a bad message fails this capture, and the next plays the next one.
+    const Entry& message = cam.messages[cam.next++];
     auto same_size = [&](uint32_t width, uint32_t height, const char* what) {
       if (width != cam.width || height != cam.height)
         throw Failure(GRASP_PLUGIN_E_IO, std::string("a ") + what + " on " + cam.topic + " is " + std::to_string(width) +
@@ -339,26 +368,25 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
     };
     double stamp = 0;
     if (cam.depth) {
-      const sensor_msgs::Image::ConstPtr image = message_at<sensor_msgs::Image>(*cam.next, kImageType);
-      same_size(image->width, image->height, "depth image");
-      depth_points(cam, *image);
+      const sensor_msgs::Image image = message_at<sensor_msgs::Image>(*cam.bag, message, Wire::kImage);
+      same_size(image.width, image.height, "depth image");
+      depth_points(cam, image);
       if (cam.has_extrinsics) {
         double m[16];
         for (int k = 0; k < 16; ++k) m[k] = cam.extrinsics(k / 4, k % 4);
         grasp::driver::transform_points(m, cam.frame.xyz.data(), size_t(cam.width) * cam.height);
       }
-      stamp = image->header.stamp.toSec();
+      stamp = image.header.stamp.toSec();
     } else {
-      const sensor_msgs::PointCloud2::ConstPtr c = message_at<sensor_msgs::PointCloud2>(*cam.next, kCloudType);
-      same_size(c->width, c->height, "cloud");
+      const sensor_msgs::PointCloud2 c = message_at<sensor_msgs::PointCloud2>(*cam.bag, message, Wire::kPointCloud2);
+      same_size(c.width, c.height, "cloud");
       try {
-        cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(*c), cam.extrinsics, cam.has_extrinsics);
+        cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(c), cam.extrinsics, cam.has_extrinsics);
       } catch (const grasp_orienter::OrientError& e) {
         throw Failure(GRASP_PLUGIN_E_IO, "a cloud on " + cam.topic + ": " + e.what());
       }
-      stamp = c->header.stamp.toSec();
+      stamp = c.header.stamp.toSec();
     }
-    ++cam.next;
     grasp::driver::write_frame(cam.width, cam.height,
                                cam.has_extrinsics ? GRASP_PLUGIN_COORDS_BASE : GRASP_PLUGIN_COORDS_SENSOR,
                                cam.frame.xyz.data(), cam.frame.rgb.empty() ? nullptr : cam.frame.rgb.data(), stamp,

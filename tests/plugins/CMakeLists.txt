@@ -161,3 +161,14 @@ set_tests_properties(
   plugin_check_camera_files_pcd plugin_check_template_arm plugin_check_template_camera
   plugin_check_detects_a_broken_driver driver_template_builds_standalone
   PROPERTIES LABELS plugins)
+
+# camera_rosbag (built with the ROS message headers): bags written byte by byte, hostile lengths.
+if(TARGET grasp_camera_rosbag)
+  add_executable(camera_rosbag_tests camera_rosbag_test.cpp)
+  target_link_libraries(camera_rosbag_tests PRIVATE grasp nlohmann_json::nlohmann_json GTest::gtest_main
+    ${GRASP_BZ2} ${GRASP_LZ4})
+  target_compile_definitions(camera_rosbag_tests PRIVATE ${_plugin_test_defs})
+  add_dependencies(camera_rosbag_tests grasp_camera_rosbag)
+  grasp_target_warnings(camera_rosbag_tests)
+  gtest_discover_tests(camera_rosbag_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "plugins;ros")
+endif()

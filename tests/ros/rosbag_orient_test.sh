@@ -63,7 +63,7 @@ failures=0
 [ $? -eq 1 ] && grep -q "carries sensor_msgs/CameraInfo, not a" "$T/e" || { echo "FAIL: a topic of another type"; cat "$T/e"; failures=$((failures + 1)); }
 printf 'not a bag' >"$T/not.bag"
 "$G" orient --model "$T/model.grasp" --camera camera_rosbag --camera-config "{\"path\": \"$T/not.bag\"}" --point "$P" >"$T/o" 2>"$T/e"
-[ $? -eq 1 ] && grep -q "cannot be read" "$T/e" || { echo "FAIL: a file that is not a bag"; cat "$T/e"; failures=$((failures + 1)); }
+[ $? -eq 1 ] && grep -q "is not a ROS bag" "$T/e" || { echo "FAIL: a file that is not a bag"; cat "$T/e"; failures=$((failures + 1)); }
 "$G" orient --model "$T/model.grasp" --camera camera_rosbag --camera-config "{\"path\": \"$BAG\", \"topic\": \"/nothing\"}" --point "$P" >"$T/o" 2>"$T/e"
 [ $? -eq 1 ] && grep -q "no message on '/nothing'" "$T/e" || { echo "FAIL: a bag without the topic"; cat "$T/e"; failures=$((failures + 1)); }
 [ $failures -eq 0 ] && echo PASS
