@@ -10,7 +10,8 @@
 // Frames come from tf2: the cloud's header.frame_id and the point's are transformed into
 // ~base_frame (empty: the cloud's own frame, and the pipeline finds "up" from the table).
 // A bad message is logged (ROS_ERROR, and Result.error on ~result or in the service's
-// response) and dropped; the node keeps serving.
+// response) and dropped; the node keeps serving. Clouds and requests are received as
+// checked_message.h's Checked: their lengths are checked before they are deserialized.
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "grasp_ros/Orient.h"
+#include "checked_message.h"
 #include "grasp_ros/Result.h"
 #include "orienter.h"
 #include "ros_messages.h"
@@ -33,6 +35,8 @@
 namespace {
 
 using grasp_orienter::OrientError;
+using CheckedCloud = grasp_orienter::Checked<sensor_msgs::PointCloud2, grasp_orienter::Wire::kPointCloud2>;
+using CheckedRequest = grasp_orienter::Checked<grasp_ros::Orient::Request, grasp_orienter::Wire::kOrientRequest>;
 
 class Node {
  public:
@@ -74,7 +78,9 @@ class Node {
   }
 
  private:
-  void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) { latest_ = cloud; }
+  void on_cloud(const boost::shared_ptr<const CheckedCloud>& cloud) {
+    latest_ = sensor_msgs::PointCloud2::ConstPtr(cloud, &cloud->message);  // shares the message's ownership
+  }
 
   void on_point(const geometry_msgs::PointStamped::ConstPtr& point) {
     if (!latest_) {
@@ -85,8 +91,8 @@ class Node {
     publish(r);
   }
 
-  bool on_service(grasp_ros::Orient::Request& req, grasp_ros::Orient::Response& res) {
-    res.result = run(req.cloud, req.point);
+  bool on_service(CheckedRequest& req, grasp_ros::Orient::Response& res) {
+    res.result = run(req.message.cloud, req.message.point);
     publish(res.result);
     return true;  // failures are in result.success / result.error: the caller sees why
   }

@@ -302,6 +302,44 @@ def main():
         log = open(work + "/node.log").read()
         if "not organized" not in log:
             fail("the node's log has no error for the unorganized cloud")
+
+        # 4. A cloud whose data claims 1.5 GB in a message of a few hundred bytes: roscpp sized the
+        #    vector from the claim (the node reached 1.5 GB); the node refuses it from its lengths.
+        import io
+        class ClaimingCloud(PointCloud2):
+            """Serializes as the bytes given: a PointCloud2 on the wire, whatever they say."""
+            __slots__ = ["raw"]
+            def serialize(self, buff):
+                buff.write(self.raw)
+        small = cloud_msg(height=2, width=2, row_step=2 * cloud.point_step,
+                          data=bytes(4 * cloud.point_step))
+        buff = io.BytesIO()
+        small.serialize(buff)
+        raw = bytearray(buff.getvalue())
+        at = len(raw) - 1 - len(small.data) - 4  # the data's length field, before is_dense
+        raw[at:at + 4] = (1500000000).to_bytes(4, "little")
+        claiming = ClaimingCloud()
+        claiming.header = small.header
+        claiming.raw = bytes(raw)
+        def peak_kb():
+            with open("/proc/%d/status" % node.pid) as f:
+                return int(next(line.split()[1] for line in f if line.startswith("VmHWM:")))
+        before = peak_kb()
+        cloud_pub.publish(claiming)
+        deadline = time.time() + TIMEOUT
+        while "claims 1500000000 bytes" not in open(work + "/node.log").read() and time.time() < deadline:
+            time.sleep(0.05)
+        after = peak_kb()
+        print("a %d-byte cloud claiming 1.5 GB: node peak %d -> %d MB" % (len(raw), before // 1024, after // 1024),
+              flush=True)
+        if "claims 1500000000 bytes" not in open(work + "/node.log").read():
+            fail("the node's log does not refuse the cloud that claims 1.5 GB")
+        if not LAUNCH and after - before > 100 * 1024:  # the node itself (roslaunch's pid in --launch)
+            fail("the node's peak memory grew by %d MB on a %d-byte message" % ((after - before) // 1024, len(raw)))
+        res = orient(cloud_msg(), pt).result
+        if node.poll() is not None or not res.success:
+            fail("after the cloud that claims 1.5 GB the node no longer serves: %s" % res.error)
+        cloud_pub.publish(cloud_msg())
         if BENCH:
             bench(BENCH, markers_sub, cloud_pub, point_pub, cloud_msg, pb, got, wait_for)
     finally:
