@@ -17,17 +17,24 @@ whose metrics depend only on the configuration (same seeds: same numbers, whoeve
 
 Results: each finished run is written at once to ``OUT/runs/<id>.json`` (atomically: a
 temporary file renamed), so a sweep stopped by a crash or Ctrl-C loses no finished run, and
-run again with the same OUT computes only what is missing. At the end ``OUT/results.jsonl``
+run again with the same OUT computes only what is missing (a record that is not its run's is
+computed again). At the end ``OUT/results.jsonl``
 holds every run of the sweep, in the sweep's order. :func:`run_sweep` returns them as a table
 (a pandas DataFrame; a list of dicts without pandas).
 
 A run that raises is not run again: the others finish and it is listed, with its error, in
-``OUT/failures.jsonl``.
+``OUT/failures.jsonl``. With a per-run time limit (``run_timeout``, ``--run-timeout``) each run
+has a process of its own, stopped at the limit: a run that hangs or crashes fails alone.
+
+Input is bounded before anything is built from it: a sweep file of at most 1 MiB, 64 levels and
+100,000 values with its YAML aliases expanded, no key twice in a mapping; at most 100,000 runs
+(a grid is counted first); every integer key within INTEGER_RANGES.
 
 Command line::
 
     python -m grasp.sweep SWEEP.yaml --out DIR [--scheduler tcp://HOST:8786 | --local N]
                           [--plot FILE METRIC[,METRIC] X [HUE] [--plot-logx]] [--no-progress]
+                          [--run-timeout SECONDS]
     python -m grasp.sweep --dask-config      # DASK_CONFIG as a Dask YAML file, for other machines
 """
 
@@ -96,6 +103,22 @@ RUN_KEYS = {
     "judge": "geometric",
     "fit_check": True,
 }
+#: The integer keys' ranges, checked before any run (a value the library cannot take, such as
+#: views: 1e30, is refused here, not at run time): 3600 views or rotations is one per 0.1 degree;
+#: seed is the library's 64-bit seed; grid_size is the grid feature's (kMaxGridSize, 256).
+INTEGER_RANGES = {"views": (1, 3600), "demo_stride": (1, 3600), "seed": (0, 2 ** 64 - 1), "folds": (0, 100000),
+                  "rotations": (1, 3600), "grid_size": (1, 256)}
+#: demo_scale multiplies the demonstrations per view (the objects' own counts at 1).
+MAX_DEMO_SCALE = 100.0
+#: The most runs one sweep may have: a grid's product is computed before any run is made.
+MAX_RUNS = 100000
+#: The most nodes a sweep file may hold once its YAML aliases are expanded (a grid of a few
+#: hundred values holds about a thousand); a 1 KB alias bomb expands to billions.
+MAX_FILE_NODES = 100000
+#: The most levels a sweep file may nest (a sweep needs four or five).
+MAX_FILE_DEPTH = 64
+#: The largest sweep file read.
+MAX_FILE_BYTES = 1 << 20
 EXPERIMENTS = ("classification", "real_captures", "grasp_success")
 CAMERA_KEYS = ("preset", "like", "height", "pitch")
 #: The keys whose fields a dotted key sets (camera.height, svm.cs, noise.sigma_disparity).
@@ -130,9 +153,9 @@ def _check_run(run: dict, where: str) -> dict:
         if not ok:
             raise SweepError(f"{where}: '{key}' must be {what} (it is {out[key]!r})")
 
-    def integer(key, low):
-        need(isinstance(out[key], int) and not isinstance(out[key], bool) and out[key] >= low, key,
-             f"an integer >= {low}")
+    def integer(key, low, high):
+        need(isinstance(out[key], int) and not isinstance(out[key], bool) and low <= out[key] <= high, key,
+             f"an integer in [{low}, {high}]")
 
     # Paths are made absolute here, where the sweep is read (relative to its working
     # directory; symbolic links kept, as other machines may mount the data elsewhere beneath
@@ -196,14 +219,11 @@ def _check_run(run: dict, where: str) -> dict:
     noise.setdefault("preset", "active_stereo" if active else "passive_stereo")  # the camera's
     _noise(noise, where)
     out["noise"] = noise
-    integer("views", 1)
-    integer("demo_stride", 1)
-    integer("seed", 0)
-    integer("folds", 0)
-    integer("rotations", 1)
-    need(isinstance(out["demo_scale"], (int, float)) and out["demo_scale"] > 0, "demo_scale", "a positive number")
+    for key, (low, high) in INTEGER_RANGES.items():
+        integer(key, low, high)
+    need(isinstance(out["demo_scale"], (int, float)) and not isinstance(out["demo_scale"], bool)
+         and 0 < out["demo_scale"] <= MAX_DEMO_SCALE, "demo_scale", f"a number in (0, {MAX_DEMO_SCALE}]")
     need(isinstance(out["noisy"], bool), "noisy", "true or false")
-    integer("grid_size", 1)
     _train_options(out, where)
     need(isinstance(out["experiments"], list) and out["experiments"], "experiments", "a non-empty list")
     for e in out["experiments"]:
@@ -269,30 +289,97 @@ def _set_dotted(run: dict, key: str, value, where: str):
     run[head][field] = value
 
 
+def _refuse_duplicates(pairs, where):
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise SweepError(f"{where}: key '{k}' appears twice in one mapping")
+        out[k] = v
+    return out
+
+
+def _check_yaml_nodes(root, where):
+    """Counts the nodes the YAML document holds with its aliases expanded (each node counted
+    as often as it is reached; an alias names a node, not a copy, so nothing is expanded to
+    count) and refuses duplicate keys, a nesting deeper than MAX_FILE_DEPTH and more than
+    MAX_FILE_NODES nodes."""
+    import yaml
+    sizes = {}
+
+    def size(node, depth):
+        if depth > MAX_FILE_DEPTH:
+            raise SweepError(f"{where}: nests deeper than {MAX_FILE_DEPTH} levels")
+        if id(node) in sizes:
+            return sizes[id(node)]
+        n = 1
+        if isinstance(node, yaml.SequenceNode):
+            n += sum(size(child, depth + 1) for child in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            keys = set()
+            for k, _ in node.value:
+                if isinstance(k, yaml.ScalarNode):
+                    if k.value in keys:
+                        raise SweepError(f"{where}: key '{k.value}' appears twice in one mapping")
+                    keys.add(k.value)
+            n += sum(size(k, depth + 1) + size(v, depth + 1) for k, v in node.value)
+        if n > MAX_FILE_NODES:
+            raise SweepError(f"{where}: holds more than {MAX_FILE_NODES} values once its aliases are expanded")
+        sizes[id(node)] = n
+        return n
+
+    if root is not None:
+        size(root, 0)
+
+
 def load(path) -> dict:
-    """A sweep file: YAML (.yaml, .yml) or JSON."""
+    """A sweep file: YAML (.yaml, .yml) or JSON, a regular file of at most MAX_FILE_BYTES. A
+    key twice in one mapping, YAML aliases that expand past MAX_FILE_NODES values and nesting
+    past MAX_FILE_DEPTH are refused (SweepError), before anything is built from the file."""
     path = Path(path)
-    text = path.read_text()
+    try:
+        if not path.is_file():
+            raise SweepError(f"{path}: not a file" + ("" if path.exists() else " (it does not exist)"))
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise SweepError(f"{path}: larger than {MAX_FILE_BYTES >> 20} MiB; a sweep file is a few kB")
+        with open(path, "rb") as f:
+            raw = f.read(MAX_FILE_BYTES + 1)
+    except OSError as e:
+        raise SweepError(f"{path}: cannot be read: {e.strerror or e}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise SweepError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
     try:
         if path.suffix in (".yaml", ".yml"):
             import yaml
             try:
+                _check_yaml_nodes(yaml.compose(text, Loader=yaml.SafeLoader), str(path))
                 spec = yaml.safe_load(text)
             except yaml.YAMLError as e:
                 raise SweepError(f"{path}: not YAML: {e}") from None
         else:
-            spec = json.loads(text)
+            spec = json.loads(text, object_pairs_hook=lambda pairs: _refuse_duplicates(pairs, str(path)))
     except json.JSONDecodeError as e:
         raise SweepError(f"{path}: not JSON: {e}") from None
+    except RecursionError:
+        raise SweepError(f"{path}: nests deeper than {MAX_FILE_DEPTH} levels") from None
     if not isinstance(spec, dict):
         raise SweepError(f"{path}: a sweep is a mapping with 'base' and 'grid' or 'runs'")
     return spec
 
 
+class Runs(list):
+    """The checked runs of a sweep, as :func:`expand` returns them (run_sweep takes them as they
+    are, without checking them again)."""
+
+
 def expand(sweep) -> List[dict]:
-    """The sweep's runs, each complete and checked (SweepError naming the key otherwise), in
-    the sweep's order: the grid's combinations with its last key varying fastest, or the
-    list's runs, each over `base`. A path is read with :func:`load`."""
+    """The sweep's runs (:class:`Runs`), each complete and checked (SweepError naming the key
+    otherwise), in the sweep's order: the grid's combinations with its last key varying
+    fastest, or the list's runs, each over `base`. A path is read with :func:`load`. A grid is
+    counted before any of its runs is made: more than MAX_RUNS is refused."""
+    if isinstance(sweep, Runs):
+        return sweep
     if not isinstance(sweep, dict):
         sweep = load(sweep)
     for k in sweep:
@@ -314,12 +401,18 @@ def expand(sweep) -> List[dict]:
         for k, values in grid.items():
             if not isinstance(values, list) or not values:
                 raise SweepError(f"grid: '{k}' must be a non-empty list of values")
-        changes = [dict(zip(grid, combo)) for combo in itertools.product(*grid.values())]
+        count = math.prod(len(v) for v in grid.values())
+        if count > MAX_RUNS:
+            raise SweepError(f"the grid makes {count:,} runs (the product of its lists' lengths); a sweep has at most "
+                             f"{MAX_RUNS:,}")
+        changes = (dict(zip(grid, combo)) for combo in itertools.product(*grid.values()))
     elif "runs" in sweep:
         if not isinstance(sweep["runs"], list) or not all(isinstance(r, dict) for r in sweep["runs"]):
             raise SweepError("'runs' must be a list of mappings")
+        if len(sweep["runs"]) > MAX_RUNS:
+            raise SweepError(f"the sweep lists {len(sweep['runs']):,} runs; a sweep has at most {MAX_RUNS:,}")
         changes = sweep["runs"]
-    runs, seen = [], set()
+    runs, seen = Runs(), set()
     for i, change in enumerate(changes):
         where = f"run {i + 1}"
         run = copy.deepcopy(base)
@@ -457,12 +550,129 @@ def run(config: dict) -> dict:
 
 
 def _write_atomically(path: Path, text: str):
+    """Writes `text` to a temporary file beside `path` and renames it there; SweepError naming
+    `path` when it cannot be written, and no temporary left behind."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
+        raise SweepError(f"{path} cannot be written: {e.strerror or e}") from None
+
+
+#: The keys of a run's record (OUT/runs/<id>.json).
+RECORD_KEYS = ("id", "config", "metrics", "seconds", "host")
+#: The largest run record read when a sweep resumes.
+MAX_RECORD_BYTES = 16 << 20
+
+
+def _number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def _record_problem(record, config: dict) -> str:
+    """Why `record` is not the record of run `config` ('' when it is)."""
+    if not isinstance(record, dict) or sorted(record) != sorted(RECORD_KEYS):
+        return f"it is not a run record (a mapping of {', '.join(RECORD_KEYS)})"
+    if record["config"] != json.loads(json.dumps(config)) or record["id"] != run_id(config):
+        return "it is the record of another configuration"
+    metrics = record["metrics"]
+    if not isinstance(metrics, dict) or not all(isinstance(k, str) and _number(v) for k, v in metrics.items()):
+        return "its metrics are not a mapping of names to numbers"
+    if not (_number(record["seconds"]) and record["seconds"] >= 0) or not isinstance(record["host"], str):
+        return "its seconds or host are not a duration and a name"
+    return ""
+
+
+def _resumed(path: Path, config: dict):
+    """The record at `path` when it is run `config`'s, else None (the run is computed again, and
+    stderr says why); SweepError when something other than a file is in its place."""
+    if not os.path.lexists(path):
+        return None
+    if not path.is_file():
+        raise SweepError(f"{path} is not a file; the record of run {run_id(config)} goes there: remove it")
+    try:
+        if path.stat().st_size > MAX_RECORD_BYTES:
+            raise ValueError(f"larger than {MAX_RECORD_BYTES >> 20} MiB")
+        record = json.loads(path.read_text())
+        problem = _record_problem(record, config)
+    except (OSError, ValueError) as e:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        problem = f"it cannot be read ({e})"
+    if problem:
+        print(f"grasp.sweep: {path}: {problem}: the run is computed again", file=sys.stderr)
+        return None
+    return record
+
+
+def _results_folder(out: Path):
+    """Makes OUT/runs and checks that it can be written; SweepError naming OUT otherwise."""
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"the results folder {out} is a file, not a folder")
+    try:
+        (out / "runs").mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise SweepError(f"the results folder {out} cannot be made: {e.strerror or e}") from None
+    probe = out / "runs" / f".probe.{os.getpid()}"
+    _write_atomically(probe, "")
+    probe.unlink()
+
+
+class RunFailed(RuntimeError):
+    """A run in its own process (run_timeout) that raised, took longer than its limit, or whose
+    process died; the message says which."""
+
+
+def run_limited(config: dict, timeout: Optional[float] = None) -> dict:
+    """:func:`run`, here (timeout None), or in a process of its own that is stopped after
+    `timeout` seconds: a run that hangs, or crashes its process, fails alone (RunFailed) and the
+    sweep goes on. The process is this interpreter running ``python -m grasp.sweep --run-one``:
+    it loads its own meshes and captures (a worker's cache does not reach it)."""
+    if timeout is None:
+        return run(config)
+    import signal
+    import subprocess
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    p = subprocess.Popen([sys.executable, "-m", "grasp.sweep", "--run-one"], stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, env=env, start_new_session=True)
+    try:
+        out, _ = p.communicate(json.dumps(config).encode(), timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        raise RunFailed(f"the run took longer than its limit of {timeout:g} s (run_timeout): stopped") from None
+    except BaseException:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        raise
+    if p.returncode != 0:
+        how = f"signal {-p.returncode}" if p.returncode < 0 else f"status {p.returncode}"
+        raise RunFailed(f"the run's process ended with {how}")
+    result = json.loads(out)
+    if list(result) == ["error"]:
+        raise RunFailed(result["error"])
+    return result
+
+
+def _run_one() -> int:
+    """``--run-one``: a run's configuration (JSON) on stdin, its record (or {"error"}) on stdout;
+    what the run itself prints goes to stderr."""
+    record_out = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)
+    config = json.loads(sys.stdin.read())
+    try:
+        record = run(config)
+    except Exception as e:  # noqa: BLE001  (the parent reports it as the run's failure)
+        record = {"error": f"{type(e).__name__}: {e}"}
+    record_out.write(json.dumps(record, allow_nan=True))
+    record_out.close()
+    return 0
 
 
 def _flatten(record: dict) -> dict:
@@ -552,8 +762,8 @@ def _is_dask_client(executor) -> bool:
 
 
 def run_sweep(sweep, out, executor=None, progress: bool = True,
-              on_result: Optional[Callable[[dict], None]] = None):
-    """Runs every run of `sweep` (a dict or a file, see :func:`expand`) not already in `out`.
+              on_result: Optional[Callable[[dict], None]] = None, run_timeout: Optional[float] = None):
+    """Runs every run of `sweep` (a dict, a file, or :func:`expand`'s runs) not already in `out`.
 
     executor: None (one after the other, here), a concurrent.futures.Executor (e.g. a
     ProcessPoolExecutor), or a dask.distributed.Client: each run is one task, and a task whose
@@ -563,18 +773,22 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
     the sweep's runs (:func:`table`). When runs raised, every one that finished is written,
     the ones that raised are listed in ``OUT/failures.jsonl`` ({"id", "config", "error", "task":
     the Dask key, for client.story}; they
-    are computed again when the sweep is run again), and SweepError names them."""
+    are computed again when the sweep is run again), and SweepError names them.
+
+    A record already in OUT/runs is used only when it is that run's (its configuration, id and
+    the shape of a record); any other is computed again, and stderr says why. run_timeout
+    (seconds, None: no limit): each run in a process of its own (:func:`run_limited`), stopped
+    and failed after that long. SweepError before any run when OUT cannot be written."""
+    if run_timeout is not None and not (_number(run_timeout) and 0 < run_timeout < math.inf):
+        raise SweepError(f"run_timeout must be a positive number of seconds (it is {run_timeout!r})")
     runs = expand(sweep)
     out = Path(out)
-    (out / "runs").mkdir(parents=True, exist_ok=True)
+    _results_folder(out)
     done: Dict[str, dict] = {}
     for config in runs:
-        f = out / "runs" / f"{run_id(config)}.json"
-        if f.is_file():
-            try:
-                done[run_id(config)] = json.loads(f.read_text())
-            except ValueError:
-                pass  # unreadable: computed again
+        record = _resumed(out / "runs" / f"{run_id(config)}.json", config)
+        if record is not None:
+            done[run_id(config)] = record
     pending = [c for c in runs if run_id(c) not in done]
     failures: List[str] = []
     bar = None
@@ -603,7 +817,7 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
         if executor is None:
             for config in pending:
                 try:
-                    record = run(config)
+                    record = run_limited(config, run_timeout)
                 except Exception as e:  # noqa: BLE001  (a run's failure is reported with the others)
                     failed(config, e)
                 else:
@@ -614,12 +828,12 @@ def run_sweep(sweep, out, executor=None, progress: bool = True,
                 # One key per run and call: the same run submitted again to a client that still
                 # holds its erred future (a notebook's traceback does) is computed again.
                 token = os.urandom(4).hex()
-                futures = {executor.submit(run, c, key=f"grasp-run-{run_id(c)}-{token}", pure=False): c
-                           for c in pending}
+                futures = {executor.submit(run_limited, c, run_timeout, key=f"grasp-run-{run_id(c)}-{token}",
+                                           pure=False): c for c in pending}
                 completed = distributed.as_completed(futures)
             else:
                 import concurrent.futures as cf
-                futures = {executor.submit(run, c): c for c in pending}
+                futures = {executor.submit(run_limited, c, run_timeout): c for c in pending}
                 completed = cf.as_completed(futures)
             for future in completed:
                 try:
@@ -653,12 +867,16 @@ def main(argv=None) -> int:
     if list(argv) == ["--dask-config"]:
         sys.stdout.write(dask_config_yaml())
         return 0
+    if list(argv) == ["--run-one"]:  # run_limited's child process
+        return _run_one()
     p.add_argument("sweep", help="the sweep: a YAML or JSON file")
     p.add_argument("--out", required=True, help="results folder (runs/*.json, results.jsonl); reused to resume")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--scheduler", help="a Dask scheduler's address, e.g. tcp://host:8786")
     where.add_argument("--local", type=int, metavar="N", help="a local Dask cluster of N worker processes")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--run-timeout", type=float, metavar="SECONDS",
+                   help="each run in a process of its own, stopped and failed after SECONDS (default: no limit)")
     p.add_argument("--plot", nargs="+", metavar=("FILE", "METRIC"),
                    help="at the end, draw FILE (PNG, SVG, PDF) with grasp.plot.sweep: FILE METRIC X [HUE], "
                         "e.g. camera.png real_captures_accuracy camera.height camera.pitch (METRIC: one "
@@ -667,6 +885,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.plot is not None and len(a.plot) not in (3, 4):
         p.error("--plot takes FILE METRIC X [HUE]")
+    if a.run_timeout is not None and not 0 < a.run_timeout < math.inf:
+        p.error("--run-timeout takes a positive number of seconds")
     try:
         runs = expand(a.sweep)  # a bad sweep is refused before any cluster starts
     except (SweepError, OSError, ValueError) as e:
@@ -679,6 +899,11 @@ def main(argv=None) -> int:
                 print(f"grasp.sweep: --plot: no configuration column '{key}' (columns: {', '.join(sorted(columns))})",
                       file=sys.stderr)
                 return 2
+    try:
+        _results_folder(Path(a.out))  # and a results folder that cannot be written
+    except SweepError as e:
+        print(f"grasp.sweep: {e}", file=sys.stderr)
+        return 2
     client = cluster = None
     t0 = time.perf_counter()
     try:
@@ -689,7 +914,7 @@ def main(argv=None) -> int:
                 client = distributed.Client(cluster)
             else:
                 client = distributed.Client(a.scheduler)
-        run_sweep(a.sweep, a.out, client, progress=not a.no_progress)
+        run_sweep(runs, a.out, client, progress=not a.no_progress, run_timeout=a.run_timeout)
         status = 0
     except SweepError as e:  # the finished runs are written: summarised and drawn below
         print(f"grasp.sweep: {e}", file=sys.stderr)
@@ -700,6 +925,8 @@ def main(argv=None) -> int:
         if cluster:
             cluster.close()
     results = Path(a.out) / "results.jsonl"
+    if not results.is_file():  # the sweep stopped before its results could be written
+        return status or 1
     records = [json.loads(line) for line in results.read_text().splitlines()]
     print(f"{len(records)} runs in {time.perf_counter() - t0:.1f} s; results in {results}")
     for m in sorted({k for r in records for k in r["metrics"]}):

@@ -6,6 +6,7 @@ import concurrent.futures
 import json
 import os
 import signal
+from pathlib import Path
 
 import pytest
 
@@ -48,7 +49,14 @@ def cluster():
     ({"base": {"camera": {"height": 9, "pitch": 45}}}, "'camera.height' must be a number in"),
     ({"base": {"svm": {"degree": 3}}}, "unknown key 'svm.degree'"),
     ({"base": {"experiments": ["accuracy"]}}, "'experiments' names 'accuracy'"),
-    ({"base": {"views": 0}}, "'views' must be an integer >= 1"),
+    ({"base": {"views": 0}}, "'views' must be an integer in [1, 3600]"),
+    ({"base": {"views": 10 ** 30}}, "'views' must be an integer in [1, 3600]"),
+    ({"base": {"seed": 10 ** 30}}, "'seed' must be an integer in [0, 18446744073709551615]"),
+    ({"base": {"rotations": 10 ** 30}}, "'rotations' must be an integer in [1, 3600]"),
+    ({"base": {"grid_size": 10 ** 30}}, "'grid_size' must be an integer in [1, 256]"),
+    ({"base": {"demo_scale": 1e30}}, "'demo_scale' must be a number in (0, 100.0]"),
+    ({"grid": {"seed": list(range(1000)), "views": list(range(1, 1001))}}, "the grid makes 1,000,000 runs"),
+    ({"grid": {f"svm.k{i}": list(range(100)) for i in range(30)}}, "the grid makes 1,000,000,000,000"),
     ({"grid": {"seed": [1, 1]}}, "run 2 repeats an earlier run"),
     ({"base": {}, "grd": {}}, "unknown key 'grd' in the sweep"),
     ({"base": {"experiments": ["real_captures"], "captures": "/nonexistent"}}, "'captures' must be a folder"),
@@ -63,7 +71,7 @@ def cluster():
     ({"base": {"fit_check": "yes"}}, "'fit_check' must be true or false"),
     ({"grid": {"preprocess.iqr_stepp": [2.0]}}, "unknown key 'preprocess.iqr_stepp'"),
     ({"grid": {"preprocess.iqr_step": [-1.0]}}, "the training options: "),
-    ({"base": {"grid_size": 0}}, "'grid_size' must be an integer >= 1"),
+    ({"base": {"grid_size": 0}}, "'grid_size' must be an integer in [1, 256]"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
     with pytest.raises(sweep.SweepError) as e:
@@ -376,3 +384,109 @@ def test_a_grasp_success_run_judged_in_physics_reports_both_verdicts():
                          noise=noise, fit_check=True)
     assert m["grasp_success_physics"] == sum(t["physics_ok"] for t in g.trials) / len(g.trials) == g.physics_rates["trained"]
     assert m["grasp_success_physics_closed"] == g.physics_closed_rates["trained"]
+
+
+@pytest.mark.parametrize("name, text, says", [
+    # 1 KB: nine levels of ten aliases each expand to 10^9 values; never expanded here.
+    ("bomb.yaml", "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"{chr(98 + i)}: &{chr(98 + i)} [" + ", ".join(["*" + chr(97 + i)] * 10) + "]\n" for i in range(8)),
+     "holds more than 100000 values once its aliases are expanded"),
+    ("twice.yaml", "base: {views: 6}\nbase: {views: 7}\n", "key 'base' appears twice"),
+    ("twice.json", '{"base": {"views": 6, "views": 7}}', "key 'views' appears twice"),
+    ("deep.yaml", "base: " + "[" * 100000 + "]" * 100000 + "\n", "nests deeper than 64 levels"),
+    ("deep.json", '{"base": ' + "[" * 100000 + "]" * 100000 + "}", "nests deeper than 64 levels"),
+    ("binary.yaml", b"base: \xff\xfe\n", "not UTF-8 text"),
+])
+def test_a_sweep_file_is_bounded_before_anything_is_built_from_it(tmp_path, name, text, says):
+    import resource
+    import time
+    f = tmp_path / name
+    (f.write_bytes if isinstance(text, bytes) else f.write_text)(text)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    t0 = time.perf_counter()
+    with pytest.raises(sweep.SweepError) as e:
+        sweep.expand(f)
+    assert says in str(e.value)
+    grown_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
+    assert grown_mb < 200, f"reading {name} raised the peak memory by {grown_mb:.0f} MB"
+    assert time.perf_counter() - t0 < 60
+
+
+def test_a_fifo_or_a_device_is_not_read_as_a_sweep(tmp_path):
+    fifo = tmp_path / "s.yaml"
+    os.mkfifo(fifo)
+    for path in (fifo, "/dev/zero"):
+        with pytest.raises(sweep.SweepError, match="not a file"):
+            sweep.expand(path)
+
+
+# The first run of SMALL, as a one-run sweep: cheap to compute again.
+ONE = {"base": SMALL["base"], "grid": {"camera.height": [0.6], "seed": [1]}}
+
+
+def test_a_record_that_is_not_its_runs_is_computed_again(sequential, tmp_path, capfd):
+    out, seq = sequential
+    config = sweep.expand(ONE)[0]
+    rid = sweep.run_id(config)
+    good = json.loads((out / "runs" / f"{rid}.json").read_text())
+    other = dict(good, config=dict(good["config"], views=7))
+    cases = {"wrong shape": ["a", "list"], "forged": dict(other, metrics={"classification_accuracy": 1.0}),
+             "metrics not numbers": dict(good, metrics={"classification_accuracy": "high"})}
+    for what, record in cases.items():
+        target = tmp_path / what.replace(" ", "_")
+        (target / "runs").mkdir(parents=True)
+        (target / "runs" / f"{rid}.json").write_text(json.dumps(record))
+        computed = []
+        rows = sweep.run_sweep(ONE, target, progress=False, on_result=computed.append)
+        assert [r["id"] for r in computed] == [rid], what
+        assert rows["classification_accuracy"].tolist() == [good["metrics"]["classification_accuracy"]], what
+        assert "the run is computed again" in capfd.readouterr().err
+    # Something other than a file in a record's place: refused before any run, nothing left behind.
+    target = tmp_path / "folder"
+    (target / "runs" / f"{rid}.json").mkdir(parents=True)
+    with pytest.raises(sweep.SweepError, match=f"{rid}.json is not a file"):
+        sweep.run_sweep(ONE, target, progress=False)
+    assert sorted(p.name for p in (target / "runs").iterdir()) == [f"{rid}.json"]
+
+
+def test_a_results_folder_that_cannot_be_written_is_one_line(tmp_path):
+    import subprocess
+    import sys
+    good = tmp_path / "one.json"
+    good.write_text(json.dumps(ONE))
+    a_file = tmp_path / "file"
+    a_file.write_text("x")
+    for out, says in ((a_file, "is a file, not a folder"), (a_file / "sub", "cannot be made"),
+                      (Path("/proc/grasp-sweep"), "cannot be made")):
+        with pytest.raises(sweep.SweepError, match=says):
+            sweep.run_sweep(ONE, out, progress=False)
+        r = subprocess.run([sys.executable, "-m", "grasp.sweep", str(good), "--out", str(out), "--no-progress"],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and says in r.stderr and "Traceback" not in r.stderr, r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_a_run_over_its_time_limit_is_stopped_and_the_others_finish(sequential, tmp_path):
+    import time
+    out, seq = sequential
+    # With a generous limit a run in its own process gives the numbers of a run here.
+    limited = sweep.run_sweep(ONE, tmp_path / "limited", progress=False, run_timeout=600)
+    config = sweep.expand(ONE)[0]
+    assert limited["classification_accuracy"].tolist() == \
+        [json.loads((out / "runs" / f"{sweep.run_id(config)}.json").read_text())["metrics"]["classification_accuracy"]]
+    host = json.loads((tmp_path / "limited" / "results.jsonl").read_text())["host"]
+    assert int(host.split(":")[1]) != os.getpid()  # its own process ran it
+    # A run of 360 views takes half a minute: at a limit of 5 s it is stopped; the small one
+    # (under a second, its process's start included) finishes.
+    slow = {"base": dict(SMALL["base"], views=360, demo_stride=1), "runs": [{}, {"views": 6, "demo_stride": 3}]}
+    slow["base"].pop("camera")
+    t0 = time.perf_counter()
+    with pytest.raises(sweep.SweepError, match="1 of 2 runs failed") as e:
+        sweep.run_sweep(slow, tmp_path / "slow", progress=False, run_timeout=5)
+    assert "took longer than its limit of 5 s" in str(e.value)
+    assert time.perf_counter() - t0 < 120
+    failures = [json.loads(line) for line in (tmp_path / "slow" / "failures.jsonl").read_text().splitlines()]
+    assert len(failures) == 1 and failures[0]["config"]["views"] == 360
+    assert len(list((tmp_path / "slow" / "runs").glob("*.json"))) == 1
+    with pytest.raises(sweep.SweepError, match="run_timeout must be a positive number"):
+        sweep.run_sweep(ONE, tmp_path / "x", progress=False, run_timeout=-1)
