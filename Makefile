@@ -99,11 +99,16 @@ test-tsan: deps
 
 # Every fuzzer for SECONDS seconds (default 60), one after the other; prints executions each.
 # New inputs stay in $(ASAN_DIR)/fuzz/<name>/corpus, crashes in $(ASAN_DIR)/fuzz/<name>/artifacts.
+# The C++ fuzzers (the ASan tree; one whose driver is not built there is skipped), then the
+# sweep-file fuzzer on the plain build's Python package (findings in $(BUILD_DIR)/fuzz-sweep).
 SECONDS ?= 60
 FUZZERS := $(patsubst tests/fuzz/fuzz_%.cpp,%,$(wildcard tests/fuzz/fuzz_*.cpp))
-fuzz: asan-build
-	@status=0; for f in $(FUZZERS); do $(SANITIZER_ENV) sh tests/fuzz/run.sh $(ASAN_DIR)/tests/fuzz/fuzz_$$f \
-	  tests/fuzz/corpus/$$f $(ASAN_DIR)/fuzz/$$f $(SECONDS) || status=1; done; exit $$status
+fuzz: asan-build build
+	@status=0; for f in $(FUZZERS); do if [ -x $(ASAN_DIR)/tests/fuzz/fuzz_$$f ]; then \
+	  $(SANITIZER_ENV) sh tests/fuzz/run.sh $(ASAN_DIR)/tests/fuzz/fuzz_$$f \
+	  tests/fuzz/corpus/$$f $(ASAN_DIR)/fuzz/$$f $(SECONDS) || status=1; fi; done; \
+	PYTHONPATH=$(abspath $(BUILD_DIR))/python $(PYTHON) tests/fuzz/fuzz_sweep.py tests/fuzz/corpus/sweep \
+	  $(BUILD_DIR)/fuzz-sweep $(SECONDS) || status=1; exit $$status
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR)

@@ -208,3 +208,17 @@ if(TARGET grasp_camera_rosbag)
   set_tests_properties(rosbag_camera_orients_as_the_pcd plugin_check_camera_rosbag plugin_check_camera_rosbag_depth
     rosbag_depth_images_are_read_or_refused PROPERTIES LABELS "ros;plugins")
 endif()
+
+# The sweep-file fuzzer (tests/fuzz/fuzz_sweep.py, Python: grasp.sweep.expand), on the build
+# tree's package: its seeds and regression inputs replayed, then GRASP_FUZZ_SECONDS of mutations.
+if(GRASP_BUILD_PYTHON)
+  add_test(NAME fuzz_sweep_corpus
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_sweep.py ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/sweep
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz-sweep 0)
+  add_test(NAME fuzz_sweep_run
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_sweep.py ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/sweep
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz-sweep 5)
+  set_tests_properties(fuzz_sweep_corpus fuzz_sweep_run PROPERTIES LABELS "fuzz;python")
+endif()

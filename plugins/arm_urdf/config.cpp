@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <map>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "arm_dh/config.h"
@@ -94,10 +96,43 @@ int xml_depth(const std::string& xml, int limit) {
   return deepest;
 }
 
+// urdfdom links every joint's child under its parent before it looks for the one root, and its
+// links hold their children by shared_ptr: a document whose joints give a link two parents or
+// close a cycle, refused then ("Two root links found"), leaks the cyclic tree it built. The
+// joints' graph is checked here first (with urdfdom's own XML parser), so urdfdom only ever
+// builds a forest. What this does not judge (a joint without parent or child) urdfdom refuses.
+void check_joint_graph(const std::string& xml) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
+  if (robot == nullptr) return;
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child → (parent, joint)
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    const char* parent = p ? p->Attribute("link") : nullptr;
+    const char* child = c ? c->Attribute("link") : nullptr;
+    const char* name = j->Attribute("name");
+    if (!parent || !child || !name) continue;
+    const auto [it, fresh] = parent_of.emplace(child, std::make_pair(std::string(parent), std::string(name)));
+    if (!fresh)
+      bad("link '" + std::string(child) + "' is the child of two joints ('" + it->second.second + "' and '" + name +
+          "'): a robot description is a tree");
+  }
+  for (const auto& [start, up] : parent_of) {
+    std::string link = start;
+    for (size_t steps = 0; parent_of.count(link); ++steps) {
+      if (steps > parent_of.size()) bad("the URDF's joints form a cycle through link '" + start + "': a robot description is a tree");
+      link = parent_of.at(link).first;
+    }
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
   if (xml_depth(xml, kMaxXmlDepth) > kMaxXmlDepth)
     bad("the URDF nests its elements more than " + std::to_string(kMaxXmlDepth) +
         " deep; a robot description needs fewer than ten levels");
+  check_joint_graph(xml);
   static std::mutex lock;
   std::lock_guard<std::mutex> hold(lock);
   Collect collect;
@@ -156,6 +191,14 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
   // below (or beside) a valid root pass. A walk through a tree of N links takes fewer than N
   // steps, so both walks below stop at N and name the cycle.
   const size_t links = model->links_.size();
+  // Links hold their children by shared_ptr: a cycle would keep its links alive after the model
+  // is dropped. Once the chain is read (or refused) the tree's child lists are not needed.
+  struct Untangle {
+    urdf::ModelInterface& m;
+    ~Untangle() {
+      for (auto& [name, link] : m.links_) link->child_links.clear();
+    }
+  } untangle{*model};
   auto cycle = [](const std::string& at) {
     bad("the URDF's joints form a cycle through link '" + at + "': a robot description is a tree");
   };

@@ -248,7 +248,7 @@ def _set_fields(target, fields: dict, head: str, where: str, skip=()):
     for k, v in fields.items():
         if k in skip:
             continue
-        if k.startswith("_") or not hasattr(target, k) or callable(getattr(target, k)):
+        if not isinstance(k, str) or k.startswith("_") or not hasattr(target, k) or callable(getattr(target, k)):
             raise SweepError(f"{where}: unknown key '{head}.{k}'")
         try:
             setattr(target, k, v)
@@ -273,6 +273,8 @@ def _train_options(config: dict, where: str = "run"):
 
 
 def _set_dotted(run: dict, key: str, value, where: str):
+    if not isinstance(key, str):
+        raise SweepError(f"{where}: the key {key!r} is not a name (keys are run keys, as text)")
     head, _, field = key.partition(".")
     if not field:
         run[key] = value
@@ -357,6 +359,8 @@ def load(path) -> dict:
                 spec = yaml.safe_load(text)
             except yaml.YAMLError as e:
                 raise SweepError(f"{path}: not YAML: {e}") from None
+            except (ValueError, TypeError) as e:  # a tag its value does not fit: !!float runs
+                raise SweepError(f"{path}: not YAML: a tagged value: {e}") from None
         else:
             spec = json.loads(text, object_pairs_hook=lambda pairs: _refuse_duplicates(pairs, str(path)))
     except json.JSONDecodeError as e:

@@ -296,8 +296,9 @@ TEST(ArmUrdf, RefusesBadUrdfsAndConfigurationsNamingTheProblem) {
   EXPECT_NE(message().find("joint 'j2' mimics joint 'j1'"), std::string::npos) << message();
 }
 
-// urdfdom accepts links that are each other's parents when a valid root remains; the chain walks
-// (down from base_link, up from tip_link) span at most the URDF's links and name the cycle.
+// urdfdom accepts links that are each other's parents when a valid root remains, and then walking
+// the chain (down from base_link, up from tip_link) spun forever; the joints' graph is checked
+// before urdfdom sees the document, and the walks span at most the URDF's links.
 TEST(ArmUrdf, RefusesAJointCycleBelowAValidRoot) {
   const std::string xml = R"(<robot name="loop"><link name="root"/><link name="a"/><link name="b"/>
     <joint name="ab" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
@@ -310,6 +311,17 @@ TEST(ArmUrdf, RefusesAJointCycleBelowAValidRoot) {
     EXPECT_EQ(arm, nullptr);
     EXPECT_NE(message().find("the URDF's joints form a cycle through link '"), std::string::npos) << message();
   }
+  // A link with two parents: urdfdom refused it ("Two root links found") and leaked the cyclic
+  // tree it had built (found by fuzz_arm_urdf); it is refused before urdfdom builds anything.
+  const std::string two_parents = R"(<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+    <joint name="ab" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
+    <joint name="bc" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/></joint>
+    <joint name="cb" type="continuous"><parent link="c"/><child link="b"/><axis xyz="0 0 1"/></joint>
+  </robot>)";
+  grasp_arm* arm = nullptr;
+  EXPECT_EQ(grasp_arm_open("arm_urdf", nlohmann::json{{"urdf_xml", two_parents}}.dump().c_str(), &arm),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("link 'b' is the child of two joints ('ab' and 'cb')"), std::string::npos) << message();
 }
 
 // TinyXML parses recursively: a document nested 100,000 deep overflowed the stack (SIGSEGV),

@@ -1,0 +1,2 @@
+base: {views: 6}
+base: {views: 7}

@@ -1,0 +1,8 @@
+base: &base
+  objects: [mug, drill]
+  views: 6
+  svm: {folds: 3}
+runs:
+  - {seed: 1}
+  - {seed: 2, noise: {preset: active_stereo,0.1}}
+  - {preprocess.iqr_step: 2.0, camera: realsense_d435}
