@@ -7,10 +7,16 @@
 #include <assimp/Importer.hpp>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -63,30 +69,49 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }
 
 // A PLY file's header checked before the importer reads it: Debian's assimp 5.2 loops forever
-// on a header whose element count is not a number or that never ends (a 60-byte file would
-// hang the host). The header must end (end_header) within its first 64 KiB, and every element line
-// be "element NAME COUNT" with COUNT a decimal number. Files not starting "ply" are not PLY.
+// on headers it does not understand (an element count that is not a number, a header that never
+// ends, a garbled keyword: 40-byte files hang the host). A .ply file, or any file starting with
+// "ply", must open with the PLY header grammar, line by line, within its first 64 KiB: "ply",
+// "format ascii|binary_little_endian|binary_big_endian 1.0", then "comment ...", "obj_info ...",
+// "element NAME COUNT" (COUNT decimal), "property TYPE NAME", "property list TYPE TYPE NAME",
+// up to "end_header".
 void check_ply_header(const std::string& path) {
   FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) fail(Status::kIo, "cannot read mesh \"" + path + "\": " + std::strerror(errno));
   std::string head(64 * 1024, '\0');
   head.resize(std::fread(&head[0], 1, head.size(), f));
   std::fclose(f);
-  if (head.compare(0, 3, "ply") != 0 || (head.size() > 3 && head[3] != '\n' && head[3] != '\r')) return;
+  const bool ply_name = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".ply") == 0 ||
+                                             path.compare(path.size() - 4, 4, ".PLY") == 0);
+  if (!ply_name && head.compare(0, 3, "ply") != 0) return;
   const auto refuse = [&](const std::string& why) { fail(Status::kIo, "cannot read mesh \"" + path + "\": " + why); };
-  for (size_t start = 0;;) {
+  static const std::set<std::string> kTypes = {"char",  "uchar", "short",   "ushort",  "int",     "uint",
+                                               "float", "double", "int8",   "uint8",   "int16",   "uint16",
+                                               "int32", "uint32", "float32", "float64"};
+  const auto word = [](const std::string& w) {
+    return !w.empty() && std::all_of(w.begin(), w.end(), [](char c) { return std::isgraph(static_cast<unsigned char>(c)); });
+  };
+  for (size_t start = 0, n = 0;; ++n) {
     const size_t stop = head.find('\n', start);
     if (stop == std::string::npos) refuse("its PLY header has no end_header within 64 KiB");
     std::string line = head.substr(start, stop - start);
     start = stop + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line == "end_header") return;
-    if (line.rfind("element ", 0) == 0) {
-      const size_t space = line.find_last_of(' ');
-      const std::string count = line.substr(space + 1);
-      if (space <= 8 || count.empty() || count.size() > 18 || count.find_first_not_of("0123456789") != std::string::npos)
-        refuse("its PLY header's element line does not end in a count");
-    }
+    std::istringstream in(line);
+    std::vector<std::string> w;
+    for (std::string t; in >> t;) w.push_back(t);
+    bool ok = false;
+    if (n == 0) ok = line == "ply";
+    else if (n == 1)
+      ok = w.size() == 3 && w[0] == "format" && w[2] == "1.0" &&
+           (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+    else if (line == "end_header") return;
+    else if (!w.empty() && (w[0] == "comment" || w[0] == "obj_info")) ok = true;
+    else if (w.size() == 3 && w[0] == "element")
+      ok = word(w[1]) && w[2].size() <= 18 && w[2].find_first_not_of("0123456789") == std::string::npos;
+    else if (w.size() == 3 && w[0] == "property") ok = kTypes.count(w[1]) && word(w[2]);
+    else if (w.size() == 5 && w[0] == "property" && w[1] == "list") ok = kTypes.count(w[2]) && kTypes.count(w[3]) && word(w[4]);
+    if (!ok) refuse("its PLY header's line " + std::to_string(n + 1) + " is not PLY header syntax");
   }
 }
 
@@ -106,9 +131,27 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   // Drop normals/UVs/materials we do not use; keep the file's vertices as they are otherwise.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
                                                           aiComponent_COLORS | aiComponent_MATERIALS);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_RemoveComponent |
-                aiProcess_SortByPType);
+  // Read and validated first, post-processed after: assimp's post-processing steps assert (and
+  // abort the host) on scenes its importers build from malformed files — a face indexing past
+  // the vertices (refused by the validation), a face of no vertices (refused here), a mesh whose
+  // primitive types claim polygons it does not have (Triangulate's assert: recomputed here from
+  // the faces themselves).
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (scene == nullptr || scene->mRootNode == nullptr)
+    fail(Status::kIo, "cannot read mesh \"" + path + "\": " + sanitized(importer.GetErrorString()));
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh* mesh = scene->mMeshes[m];
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const unsigned n = mesh->mFaces[f].mNumIndices;
+      if (n == 0) fail(Status::kIo, "cannot read mesh \"" + path + "\": face " + std::to_string(f) + " has no vertices");
+      types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE : n == 3 ? aiPrimitiveType_TRIANGLE
+                                                                                    : aiPrimitiveType_POLYGON;
+    }
+    mesh->mPrimitiveTypes = types;
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_RemoveComponent | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr)
     fail(Status::kIo, "cannot read mesh \"" + path + "\": " + sanitized(importer.GetErrorString()));
   TriangleMesh mesh;

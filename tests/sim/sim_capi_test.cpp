@@ -324,10 +324,18 @@ TEST(SimCapi, AMeshLoadsItsOwnFileAndNothingElse) {
   const fs::path bad_count = dir / "count.ply", endless = dir / "endless.ply";
   write_file(bad_count, "ply\nformat ascii 1.0\nelement vertex SECRET\nend_header\n");
   EXPECT_EQ(grasp_sim_object_load(&none, bad_count.c_str(), "x", nullptr, 0), GRASP_E_IO);
-  EXPECT_NE(last_error().find("element line"), std::string::npos) << last_error();
+  EXPECT_NE(last_error().find("line 3 is not PLY header syntax"), std::string::npos) << last_error();
   write_file(endless, "ply\nformat ascii 1.0\nelement vertex 3\n");
   EXPECT_EQ(grasp_sim_object_load(&none, endless.c_str(), "x", nullptr, 0), GRASP_E_IO);
   EXPECT_NE(last_error().find("no end_header"), std::string::npos) << last_error();
+  // A face indexing past the vertices: the importer's later steps asserted and aborted the host
+  // (found by fuzz_mesh_folder); the scene is validated first and refused.
+  const fs::path past = dir / "past.ply";
+  write_file(past, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                   "0 0 0\n0.1 0 0\n0 0.1 0\n3 0 1 3\n");
+  EXPECT_EQ(grasp_sim_object_load(&none, past.c_str(), "x", nullptr, 0), GRASP_E_IO);
+  EXPECT_NE(last_error().find("cannot read mesh"), std::string::npos) << last_error();
   EXPECT_EQ(none, reinterpret_cast<grasp_sim_object*>(0x1));
   fs::remove_all(dir);
 }
