@@ -1,6 +1,6 @@
 // camera_rosbag: plays a ROS 1 bag file as a grasp camera (plugin.h): organized
 // sensor_msgs/PointCloud2 messages, or depth sensor_msgs/Image messages with their
-// sensor_msgs/CameraInfo. No ROS master is needed: the bag is read with rosbag_storage.
+// sensor_msgs/CameraInfo. No ROS master is needed: the bag is read by bag_reader.h.
 //
 // Configuration (JSON):
 //   "path":       the .bag file (required)

@@ -301,36 +301,42 @@ def _refuse_duplicates(pairs, where):
 
 
 def _check_yaml_nodes(root, where):
-    """Counts the nodes the YAML document holds with its aliases expanded (each node counted
-    as often as it is reached; an alias names a node, not a copy, so nothing is expanded to
-    count) and refuses duplicate keys, a nesting deeper than MAX_FILE_DEPTH and more than
-    MAX_FILE_NODES nodes."""
+    """Measures the YAML document as it is with its aliases expanded — how many nodes, how
+    deep — without expanding it (an alias names a node, not a copy: each node is measured once)
+    and refuses duplicate keys, more than MAX_FILE_NODES nodes and a nesting deeper than
+    MAX_FILE_DEPTH (an alias counted as deep as what it names)."""
     import yaml
-    sizes = {}
+    measured = {}  # id(node) -> (nodes, height)
 
-    def size(node, depth):
-        if depth > MAX_FILE_DEPTH:
+    def measure(node, depth):
+        if depth > MAX_FILE_DEPTH:  # also ends an alias of a node inside itself
             raise SweepError(f"{where}: nests deeper than {MAX_FILE_DEPTH} levels")
-        if id(node) in sizes:
-            return sizes[id(node)]
-        n = 1
+        if id(node) in measured:
+            return measured[id(node)]
+        children = []
         if isinstance(node, yaml.SequenceNode):
-            n += sum(size(child, depth + 1) for child in node.value)
+            children = node.value
         elif isinstance(node, yaml.MappingNode):
             keys = set()
-            for k, _ in node.value:
+            for k, v in node.value:
                 if isinstance(k, yaml.ScalarNode):
                     if k.value in keys:
                         raise SweepError(f"{where}: key '{k.value}' appears twice in one mapping")
                     keys.add(k.value)
-            n += sum(size(k, depth + 1) + size(v, depth + 1) for k, v in node.value)
+                children += [k, v]
+        n, height = 1, 1
+        for child in children:
+            cn, ch = measure(child, depth + 1)
+            n, height = n + cn, max(height, ch + 1)
         if n > MAX_FILE_NODES:
             raise SweepError(f"{where}: holds more than {MAX_FILE_NODES} values once its aliases are expanded")
-        sizes[id(node)] = n
-        return n
+        if height > MAX_FILE_DEPTH:
+            raise SweepError(f"{where}: nests deeper than {MAX_FILE_DEPTH} levels")
+        measured[id(node)] = (n, height)
+        return n, height
 
     if root is not None:
-        size(root, 0)
+        measure(root, 0)
 
 
 def load(path) -> dict:
@@ -359,6 +365,8 @@ def load(path) -> dict:
                 spec = yaml.safe_load(text)
             except yaml.YAMLError as e:
                 raise SweepError(f"{path}: not YAML: {e}") from None
+            except SweepError:
+                raise
             except (ValueError, TypeError) as e:  # a tag its value does not fit: !!float runs
                 raise SweepError(f"{path}: not YAML: a tagged value: {e}") from None
         else:
