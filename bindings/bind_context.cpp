@@ -153,6 +153,13 @@ void bind_reports(py::module_& m) {
       .def_readonly("classes", &TrainReport::classes)
       .def_readonly("views", &TrainReport::views)
       .def_readonly("demonstrations", &TrainReport::demonstrations)
+      .def_property_readonly("skipped_views", [](const TrainReport& r) {
+        py::list out;
+        for (const SkippedView& s : r.skipped_views) out.append(py::make_tuple(s.view, s.reason));
+        return out;
+      }, "The views left out (TrainOptions.skip_unusable_views): (dataset view index, reason) each.")
+      .def_readonly("skipped_demonstrations", &TrainReport::skipped_demonstrations,
+                    "Demonstrations left out with their views.")
       .def_property_readonly("seconds", [](const TrainReport& r) {
         py::dict d;
         d["views"] = double(r.ns_views) * 1e-9;

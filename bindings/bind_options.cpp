@@ -203,7 +203,8 @@ grid feature size, the SVM and the rotation layer.
 
 Nested options are edited in place: ``opts.svm.select = False``.
 )doc");
-  def_fields(train, "TrainOptions", {"preprocess", "grid_size", "svm", "rotation", "view_match_tolerance"});
+  def_fields(train, "TrainOptions",
+             {"preprocess", "grid_size", "svm", "rotation", "view_match_tolerance", "skip_unusable_views"});
   train.def_readwrite("preprocess", &TrainOptions::preprocess, "PreprocessOptions.")
       .def_readwrite("grid_size", &TrainOptions::grid_size,
                      "Feature grid side G, 2..256; features = 3·G². Default 50 (paper: 7500 features).")
@@ -212,6 +213,10 @@ Nested options are edited in place: ``opts.svm.select = False``.
       .def_readwrite("view_match_tolerance", &TrainOptions::view_match_tolerance,
                      "A demonstration referring to its view matches the view of its class within this "
                      "α, radians. Default 0.001.")
+      .def_readwrite("skip_unusable_views", &TrainOptions::skip_unusable_views,
+                     "False (default): a view whose object is not found fails training (NoObjectError, "
+                     "the view named). True: it is left out with the demonstrations at its α, and "
+                     "TrainReport.skipped_views lists it. Training only: cross-validation refuses it.")
       .def("validate", &TrainOptions::validate, "Raise InvalidArgumentError naming the first field out of range.");
 }
 

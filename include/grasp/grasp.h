@@ -119,8 +119,11 @@ extern "C" {
  *  13: sim.h's grasp check knows the object's weight (rule 7: GRASP_SIM_GRASP_TOO_HEAVY,
  *      _TURNS; grasp_sim_hand.grip_force, pad_friction, lift_accel and grasp_sim_grasp_result's
  *      mass, centre_of_mass, load_share, torque, torque_capacity appended; the shared facts
- *      GRASP_SIM_GRIP_FORCE, _PAD_FRICTION, _LIFT_ACCEL, _ASSUMED_DENSITY, _GRAVITY). */
-#define GRASP_API_MINOR 13
+ *      GRASP_SIM_GRIP_FORCE, _PAD_FRICTION, _LIFT_ACCEL, _ASSUMED_DENSITY, _GRAVITY).
+ *  14: training that leaves out the views whose object is not found
+ *      (grasp_train_options.skip_unusable_views and a reserved field appended;
+ *      grasp_model_info.skipped_views, skipped_demonstrations appended; grasp_ctx_skipped_view). */
+#define GRASP_API_MINOR 14
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -635,6 +638,15 @@ typedef struct grasp_train_options {
                                  μ00, μ11 */
   uint32_t rotation_method;  /* how layer 2 compares the candidate views with the query:
                                 GRASP_ROTATION_FEATURE (default) or GRASP_ROTATION_MOMENTS */
+  /* API minor 14. */
+  uint32_t skip_unusable_views; /* 0 (default): a view whose object is not found fails
+                                   training (GRASP_E_NO_OBJECT, the view named). Nonzero: such
+                                   a view is left out, with the GRASP_DEMO_REF_VIEW
+                                   demonstrations at its α; grasp_model_info.skipped_views and
+                                   grasp_ctx_skipped_view list them. A class left without views
+                                   or demonstrations still fails. grasp_train only:
+                                   grasp_cross_validate refuses it (GRASP_E_INVALID_ARGUMENT) */
+  uint32_t reserved;         /* must be 0 */
 } grasp_train_options;
 
 /* How layer 2 picks the training view whose rotation it returns. */
@@ -649,7 +661,7 @@ typedef struct grasp_train_options {
                                     RotationOptions::method in src/core/rotation.h) */
 
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
-  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1}
+  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1, 0, 0}
 
 /* Set *options to GRASP_TRAIN_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -688,11 +700,24 @@ typedef struct grasp_model_info {
   uint32_t class_probabilities; /* 1: orient reports class_probability (model format 5);
                                    0: an older model file (retrain to get them) */
   uint32_t reserved;        /* 0 */
+  /* API minor 14: what training left out (skip_unusable_views), as trained in this context;
+     0 for a loaded model (a model file does not record them). views and demonstrations above
+     count what the model holds. */
+  uint32_t skipped_views;
+  uint32_t skipped_demonstrations;
 } grasp_model_info;
 
 /* Describe the context's model. out->struct_size set by the caller (a caller built before API
  * minor 7 gets the fields it knows). Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
 GRASP_API int grasp_ctx_model_info(const grasp_ctx *ctx, grasp_model_info *out);
+
+/* API minor 14: skipped view `index` (0 .. grasp_model_info.skipped_views − 1) of the context's
+ * training: *out_view its index in the dataset, *out_reason why (e.g. "view 7 (class \"mug\",
+ * α 70.000000°): no object of at least ..."; borrowed: valid until the context is trained again,
+ * loads a model, or is destroyed). Either out pointer may be NULL.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL ctx, index out of range), GRASP_E_NOT_TRAINED. */
+GRASP_API int grasp_ctx_skipped_view(const grasp_ctx *ctx, uint32_t index, uint32_t *out_view,
+                                     const char **out_reason);
 
 /* Name of class `index` of the trained model. *out_name is borrowed: valid until the context is
  * trained again, loads a model, or is destroyed.

@@ -82,7 +82,11 @@ from . import _grasp
 #: objects, judged by `judge`: "geometric", the grasp check, or "physics", MuJoCo too, whose
 #: two verdicts are the metrics grasp_success_physics_closed (the paper's criterion) and
 #: grasp_success_physics (held); with `fit_check`, layer 3's fit check for the simulated hand,
-#: as `grasp demo` does).
+#: as `grasp demo` does). skip_unusable_views: train without the views whose object is not
+#: found (TrainOptions.skip_unusable_views; the metric skipped_views counts them), for the
+#: experiments that train (real_captures, grasp_success; classification cross-validates every
+#: view). A run's configuration holds the key only when true, so the ids of runs without it
+#: stay what they were.
 RUN_KEYS = {
     "objects": None,
     "mesh_dir": None,
@@ -102,6 +106,7 @@ RUN_KEYS = {
     "rotations": 10,
     "judge": "geometric",
     "fit_check": True,
+    "skip_unusable_views": False,
 }
 #: The integer keys' ranges, checked before any run (a value the library cannot take, such as
 #: views: 1e30, is refused here, not at run time): 3600 views or rotations is one per 0.1 degree;
@@ -224,11 +229,17 @@ def _check_run(run: dict, where: str) -> dict:
     need(isinstance(out["demo_scale"], (int, float)) and not isinstance(out["demo_scale"], bool)
          and 0 < out["demo_scale"] <= MAX_DEMO_SCALE, "demo_scale", f"a number in (0, {MAX_DEMO_SCALE}]")
     need(isinstance(out["noisy"], bool), "noisy", "true or false")
+    need(isinstance(out["skip_unusable_views"], bool), "skip_unusable_views", "true or false")
     _train_options(out, where)
     need(isinstance(out["experiments"], list) and out["experiments"], "experiments", "a non-empty list")
     for e in out["experiments"]:
         if e not in EXPERIMENTS:
             raise SweepError(f"{where}: 'experiments' names '{e}' (known: {', '.join(EXPERIMENTS)})")
+    if out["skip_unusable_views"] and "classification" in out["experiments"]:
+        raise SweepError(f"{where}: 'skip_unusable_views' is for the experiments that train (real_captures, "
+                         "grasp_success); 'classification' cross-validates every view")
+    if not out["skip_unusable_views"]:
+        del out["skip_unusable_views"]  # absent when false: the ids of earlier sweeps' runs hold
     need(out["judge"] in ("geometric", "physics"), "judge", '"geometric" or "physics"')
     need(isinstance(out["fit_check"], bool), "fit_check", "true or false")
     if out["judge"] == "physics" and not getattr(sim, "HAVE_PHYSICS", False):
@@ -261,6 +272,7 @@ def _train_options(config: dict, where: str = "run"):
     by the options themselves (SweepError naming the key)."""
     options = _grasp.TrainOptions()
     options.grid_size = config["grid_size"]
+    options.skip_unusable_views = config.get("skip_unusable_views", False)
     for head in ("svm", "preprocess"):
         if not isinstance(config[head], dict):
             raise SweepError(f"{where}: '{head}' must be a mapping of TrainOptions.{head} fields (it is {config[head]!r})")
@@ -536,7 +548,8 @@ def run(config: dict) -> dict:
         metrics["classification_accuracy"] = float(cv.accuracy)
     if "real_captures" in experiments or "grasp_success" in experiments:
         context = _grasp.Context(seed=seed)
-        context.train(dataset, options)
+        report = context.train(dataset, options)
+        metrics["skipped_views"] = len(report.skipped_views)
         if "real_captures" in experiments:
             r = ev.real_captures(context, config["captures"])
             metrics.update(real_captures_accuracy=float(r.accuracy), real_captures_correct=int(r.correct),

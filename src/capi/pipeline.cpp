@@ -60,6 +60,8 @@ grasp::TrainOptions to_core(const grasp_train_options& o) {
   t.rotation.candidates = o.rotation_candidates;
   t.rotation.normalize_moments = o.normalize_moments != 0;
   t.rotation.method = static_cast<grasp::RotationMethod>(o.rotation_method);
+  t.skip_unusable_views = o.skip_unusable_views != 0;
+  grasp::require(o.reserved == 0, "options->reserved must be 0");
   t.validate();
   return t;
 }
@@ -215,7 +217,12 @@ GRASP_API int grasp_train(grasp_ctx* ctx, const grasp_dataset* dataset,
     ctx->impl.log(grasp::LogLevel::kInfo,
                   "grasp_train: " + std::to_string(report.classes) + " classes, " +
                       std::to_string(report.views) + " views, " + std::to_string(report.demonstrations) +
-                      " demonstrations; SVM degree " + std::to_string(report.svm.chosen.degree) +
+                      " demonstrations" +
+                      (report.skipped_views.empty()
+                           ? std::string()
+                           : " (" + std::to_string(report.skipped_views.size()) + " unusable views and " +
+                                 std::to_string(report.skipped_demonstrations) + " of their demonstrations left out)") +
+                      "; SVM degree " + std::to_string(report.svm.chosen.degree) +
                       ", C " + std::to_string(report.svm.chosen.c) + ", coef0 " +
                       std::to_string(report.svm.chosen.coef0) + ", cross-validated accuracy " +
                       std::to_string(report.svm.cv_accuracy));
@@ -282,6 +289,8 @@ GRASP_API int grasp_ctx_model_info(const grasp_ctx* ctx, grasp_model_info* out) 
     o.support_vectors = uint32_t(m->classifier.support_vector_count());
     o.cv_accuracy = m->report.svm.cv_accuracy;
     o.class_probabilities = m->classifier.has_probability() ? 1u : 0u;
+    o.skipped_views = uint32_t(m->report.skipped_views.size());
+    o.skipped_demonstrations = m->report.skipped_demonstrations;
   }
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
@@ -298,6 +307,20 @@ GRASP_API int grasp_ctx_class_name(const grasp_ctx* ctx, uint32_t index, const c
                                                   " is out of range (the model has " +
                                                   std::to_string(model.class_count()) + ")");
   *out_name = model.class_names[index].c_str();
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_ctx_skipped_view(const grasp_ctx* ctx, uint32_t index, uint32_t* out_view,
+                                     const char** out_reason) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  const auto m = ctx->trained();
+  const std::vector<grasp::SkippedView>& skipped = m->report.skipped_views;
+  grasp::require(index < skipped.size(), "skipped view index " + std::to_string(index) + " is out of range (" +
+                                             std::to_string(skipped.size()) + " views were left out)");
+  if (out_view) *out_view = skipped[index].view;
+  if (out_reason) *out_reason = skipped[index].reason.c_str();
   return GRASP_OK;
   GRASP_CAPI_END
 }

@@ -31,7 +31,9 @@ constexpr size_t first_version_size<grasp_preprocess_result>() {
   return offsetof(grasp_preprocess_result, working_from_frame) + 16 * sizeof(double);
 }
 template <>
-constexpr size_t first_version_size<grasp_train_options>() { return sizeof(grasp_train_options); }
+constexpr size_t first_version_size<grasp_train_options>() {
+  return offsetof(grasp_train_options, rotation_method) + sizeof(uint32_t);
+}
 template <>
 constexpr size_t first_version_size<grasp_model_info>() { return offsetof(grasp_model_info, class_probabilities); }
 template <>
@@ -150,10 +152,12 @@ static_assert(sizeof(grasp_preprocess_result) == 248);
 static_assert(offsetof(grasp_train_options, preprocess) == 8);
 static_assert(offsetof(grasp_train_options, svm_c) == 32);
 static_assert(offsetof(grasp_train_options, normalize_moments) == 56);
-static_assert(sizeof(grasp_train_options) == 64);
+static_assert(offsetof(grasp_train_options, skip_unusable_views) == 64);  // API minor 14
+static_assert(sizeof(grasp_train_options) == 72);
 static_assert(offsetof(grasp_model_info, svm_c) == 32);
 static_assert(offsetof(grasp_model_info, class_probabilities) == 64);  // API minor 7
-static_assert(sizeof(grasp_model_info) == 72);
+static_assert(offsetof(grasp_model_info, skipped_views) == 72);        // API minor 14
+static_assert(sizeof(grasp_model_info) == 80);
 static_assert(offsetof(grasp_orient_options, arm) == 8);
 static_assert(offsetof(grasp_orient_options, ik_seed) == 16);
 static_assert(offsetof(grasp_orient_options, paper_position) == 24);

@@ -26,6 +26,9 @@ double CrossValidation::accuracy() const {
 CrossValidation cross_validate(const Dataset& ds, const TrainOptions& options, uint64_t seed,
                                uint32_t folds, const std::function<bool(double)>& progress) {
   options.validate();
+  require(!options.skip_unusable_views,
+          "skip_unusable_views is for training: cross-validation judges every view (the one whose object "
+          "is not found is named)");
   const size_t n = ds.view_count();
   require(n >= 2, "cross-validation needs at least two views");
   const uint32_t classes = uint32_t(ds.class_count());

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -39,21 +40,35 @@ TrainingViews process_views(const Dataset& ds, const TrainOptions& options, uint
   PreprocessResult obj;
   CanonicalView view;
   std::vector<uint32_t> counts;
+  size_t kept = 0;
   for (size_t i = 0; i < n; ++i) {
     const ViewRecord& v = ds.view(i);
     const FrameRef fv = v.frame.view();
     try {
       preprocess(fv, nullptr, options.preprocess, seed + i, pws, obj);
     } catch (const Error& e) {
-      fail(e.status(), describe_view(ds, i) + ": " + e.what());
+      if (!(options.skip_unusable_views && e.status() == Status::kNoObject))
+        fail(e.status(), describe_view(ds, i) + ": " + e.what());
+      vd.skipped.push_back({uint32_t(i), describe_view(ds, i) + ": " + e.what()});
+      if (progress) progress(double(i + 1) / double(n));
+      continue;
     }
     object_view(fv, obj, view);
-    grid_feature(view, options.grid_size, vd.features.row(Eigen::Index(i)).data(), counts);
-    vd.shapes[i] = shape_signature(view, options.rotation.normalize_moments);
-    vd.bearings[i] = view.bearing;
-    vd.means[i] = obj.mean;
-    vd.labels[i] = v.class_id;
+    grid_feature(view, options.grid_size, vd.features.row(Eigen::Index(kept)).data(), counts);
+    vd.shapes[kept] = shape_signature(view, options.rotation.normalize_moments);
+    vd.bearings[kept] = view.bearing;
+    vd.means[kept] = obj.mean;
+    vd.labels[kept] = v.class_id;
+    vd.dataset_index.push_back(uint32_t(i));
+    ++kept;
     if (progress) progress(double(i + 1) / double(n));
+  }
+  if (kept < n) {
+    vd.features.conservativeResize(Eigen::Index(kept), Eigen::NoChange);
+    vd.shapes.resize(kept);
+    vd.bearings.resize(kept);
+    vd.means.resize(kept);
+    vd.labels.resize(kept);
   }
   return vd;
 }
@@ -124,12 +139,14 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
              std::to_string(options.grid_size) + " could reach " + std::to_string(bound >> 20) +
              " MiB, more than GRASP_MAX_MODEL_BYTES (" + std::to_string(kMaxModelBytes >> 20) +
              " MiB): use fewer views or a smaller grid_size");
-  std::vector<uint32_t> views_per_class(classes, 0), demos_per_class(classes, 0);
-  for (const ViewRecord& v : ds.views()) ++views_per_class[v.class_id];
-  for (const Demonstration& d : ds.demonstrations()) ++demos_per_class[d.class_id];
-  for (uint32_t c = 0; c < classes; ++c) {
-    require(views_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has demonstrations but no views");
-    require(demos_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has views but no demonstrations");
+  {
+    std::vector<uint32_t> views_per_class(classes, 0), demos_per_class(classes, 0);
+    for (const ViewRecord& v : ds.views()) ++views_per_class[v.class_id];
+    for (const Demonstration& d : ds.demonstrations()) ++demos_per_class[d.class_id];
+    for (uint32_t c = 0; c < classes; ++c) {
+      require(views_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has demonstrations but no views");
+      require(demos_per_class[c] > 0, "class \"" + ds.class_name(c) + "\" has views but no demonstrations");
+    }
   }
   auto report = [&](TrainStage stage, double fraction) {
     if (progress && !progress(stage, fraction))
@@ -143,18 +160,28 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   model->training_camera = training_camera(ds, options.preprocess, seed);
   TrainReport rep;
   rep.classes = classes;
-  rep.views = uint32_t(ds.view_count());
-  rep.demonstrations = uint32_t(ds.demonstration_count());
 
-  // Views: preprocess, feature, shape signature, cloud mean.
+  // Views: preprocess, feature, shape signature, cloud mean (the usable ones, with
+  // skip_unusable_views).
   uint64_t t0 = now_ns();
-  const size_t n = ds.view_count();
   TrainingViews vd = process_views(ds, options, seed, [&](double f) { report(TrainStage::kViews, 0.3 * f); });
+  const size_t n = vd.dataset_index.size();
   const auto& features = vd.features;
   const auto& shapes = vd.shapes;
   const auto& means = vd.means;
   const auto& labels = vd.labels;
   rep.ns_views = now_ns() - t0;
+  rep.views = uint32_t(n);
+  rep.skipped_views = vd.skipped;
+  std::vector<uint32_t> views_per_class(classes, 0);
+  for (uint32_t label : labels) ++views_per_class[label];
+  for (uint32_t c = 0; c < classes; ++c)
+    if (views_per_class[c] == 0) {
+      std::string first;
+      for (const SkippedView& s : vd.skipped)
+        if (ds.view(s.view).class_id == c && first.empty()) first = s.reason;
+      fail(Status::kNoObject, "class \"" + ds.class_name(c) + "\" has no usable view: every one was left out (" + first + ")");
+    }
 
   // Layer 1.
   t0 = now_ns();
@@ -177,9 +204,9 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   for (size_t i = 0; i < n; ++i) {
     const uint32_t slot = fill[labels[i]]++;
     model->view_shapes[slot] = shapes[i];
-    model->view_alphas[slot] = ds.view(i).alpha;
+    model->view_alphas[slot] = ds.view(vd.dataset_index[i]).alpha;
     model->view_bearings[slot] = vd.bearings[i];
-    model->view_dataset_index[slot] = uint32_t(i);
+    model->view_dataset_index[slot] = vd.dataset_index[i];
     model->view_features.row(slot) = features.row(Eigen::Index(i));
   }
   model->index_views();
@@ -188,15 +215,23 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
   t0 = now_ns();
   std::vector<ApproachRecord> records;
   records.reserve(ds.demonstration_count());
+  auto at_alpha = [&](uint32_t view, const Demonstration& d) {
+    return ds.view(view).class_id == d.class_id &&
+           std::abs(wrap_angle_pi(ds.view(view).alpha - d.alpha)) <= options.view_match_tolerance;
+  };
+  std::vector<uint32_t> demos_per_class(classes, 0);
   for (size_t k = 0; k < ds.demonstration_count(); ++k) {
     const Demonstration& d = ds.demonstration(k);
     Eigen::Vector3d mean = d.object_mean;
     if (d.reference == DemoReference::kView) {
       long match = -1;
       for (size_t i = 0; i < n && match < 0; ++i)
-        if (labels[i] == d.class_id &&
-            std::abs(wrap_angle_pi(ds.view(i).alpha - d.alpha)) <= options.view_match_tolerance)
-          match = long(i);
+        if (at_alpha(vd.dataset_index[i], d)) match = long(i);
+      if (match < 0 && std::any_of(vd.skipped.begin(), vd.skipped.end(),
+                                   [&](const SkippedView& s) { return at_alpha(s.view, d); })) {
+        ++rep.skipped_demonstrations;  // its view was left out
+        continue;
+      }
       require(match >= 0, "demonstration " + std::to_string(k) + " (class \"" +
                               ds.class_name(d.class_id) + "\", α " +
                               std::to_string(d.alpha * 180 / M_PI) +
@@ -210,7 +245,13 @@ std::shared_ptr<const Model> train(const Dataset& ds, const TrainOptions& option
     r.rotation = d.pose.topLeftCorner<3, 3>();
     r.demonstration = uint32_t(k);
     records.push_back(r);
+    ++demos_per_class[d.class_id];
   }
+  for (uint32_t c = 0; c < classes; ++c)
+    if (demos_per_class[c] == 0)
+      fail(Status::kNoObject, "class \"" + ds.class_name(c) + "\" has no demonstration left: each referred to a view "
+                              "that was left out");
+  rep.demonstrations = uint32_t(records.size());
   model->approach = ApproachTable(std::move(records), classes);
   rep.ns_demonstrations = now_ns() - t0;
   report(TrainStage::kDemonstrations, 1.0);

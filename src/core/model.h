@@ -31,7 +31,18 @@ struct TrainOptions {
   // A GRASP_DEMO_REF_VIEW demonstration belongs to the view of its class whose α is within
   // this of its own (radians).
   double view_match_tolerance = 1e-3;
+  // false (the default): a view whose object is not found fails training, named. true: such a
+  // view is left out, with the demonstrations that refer to it, and the report lists it (a
+  // class left without views or demonstrations still fails). Training only: cross-validation
+  // judges every view.
+  bool skip_unusable_views = false;
   void validate() const;
+};
+
+// A view training left out (TrainOptions::skip_unusable_views): its dataset index and why.
+struct SkippedView {
+  uint32_t view = 0;
+  std::string reason;
 };
 
 // Training stages reported to the progress callback.
@@ -42,7 +53,9 @@ using TrainProgress = std::function<bool(TrainStage, double)>;
 
 struct TrainReport {
   SvmReport svm;
-  uint32_t classes = 0, views = 0, demonstrations = 0;
+  uint32_t classes = 0, views = 0, demonstrations = 0;  // what the model holds
+  std::vector<SkippedView> skipped_views;                // skip_unusable_views: left out
+  uint32_t skipped_demonstrations = 0;                   // ... with their views
   uint64_t ns_views = 0, ns_classifier = 0, ns_demonstrations = 0;
 };
 
@@ -93,10 +106,14 @@ struct TrainingViews {
   std::vector<double> bearings;
   std::vector<Eigen::Vector3d> means;
   std::vector<uint32_t> labels;
+  std::vector<uint32_t> dataset_index;  // row i is dataset view dataset_index[i]
+  std::vector<SkippedView> skipped;     // options.skip_unusable_views: the views left out
 };
 
 // Preprocesses every view (the largest object above its table; view i seeded with seed + i).
-// Throws Error naming the view that failed. progress(fraction) after each view.
+// Throws Error naming the view that failed — unless options.skip_unusable_views, when a view
+// whose object is not found (kNoObject) is left out and listed. progress(fraction) after each
+// view.
 TrainingViews process_views(const Dataset& dataset, const TrainOptions& options, uint64_t seed,
                        const std::function<void(double)>& progress);
 

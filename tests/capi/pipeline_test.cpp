@@ -695,3 +695,78 @@ TEST(Pipeline, ClassProbabilityAndUnknownObjects) {
     EXPECT_NE(err().find("min_class_probability"), std::string::npos) << err();
   }
 }
+
+// A view whose object is not found (a bare table, as a camera that missed the object sees it)
+// fails training, named; with skip_unusable_views it is left out with the demonstrations at its
+// α, and the model lists it. A sweep lost whole runs to one such view of 252.
+TEST(Pipeline, AnUnusableViewFailsTrainingNamedOrIsLeftOutWhenAsked) {
+  Ds ds;
+  ASSERT_EQ(fill(ds.ds), GRASP_OK);
+  const Shape bare = {"tower", 0.06, 0.06, 0.0, false, false};  // height 0: only the table
+  const double alpha = M_PI / 12;
+  Scene table(bare, alpha);
+  ASSERT_EQ(grasp_dataset_add_view(ds.ds, "tower", alpha, &table.frame, nullptr), GRASP_OK);
+  for (int k = 0; k < 2; ++k) {
+    grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+    d.class_name = "tower";
+    d.alpha = alpha;
+    const double pose[16] = {1, 0, 0, 0.6, 0, 1, 0, 0.01 * k, 0, 0, 1, 0.1, 0, 0, 0, 1};
+    std::memcpy(d.pose, pose, sizeof pose);
+    ASSERT_EQ(grasp_dataset_add_demonstration(ds.ds, &d, nullptr), GRASP_OK);
+  }
+  grasp_train_options to = GRASP_TRAIN_OPTIONS_INIT;
+  to.svm_select = 0;
+  Ctx ctx;
+  EXPECT_EQ(grasp_train(ctx.ctx, ds.ds, &to, nullptr, nullptr), GRASP_E_NO_OBJECT);
+  EXPECT_NE(std::string(grasp_error_message()).find("view 36 (class \"tower\", α 15.000000°)"), std::string::npos)
+      << grasp_error_message();
+  // A caller built before API minor 14 (the struct without the field) gets the same refusal.
+  grasp_train_options old = to;
+  old.struct_size = offsetof(grasp_train_options, skip_unusable_views);
+  EXPECT_EQ(grasp_train(ctx.ctx, ds.ds, &old, nullptr, nullptr), GRASP_E_NO_OBJECT);
+
+  to.skip_unusable_views = 1;
+  ASSERT_EQ(grasp_train(ctx.ctx, ds.ds, &to, nullptr, nullptr), GRASP_OK) << grasp_error_message();
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(ctx.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.views, 36u);
+  EXPECT_EQ(info.demonstrations, 144u);
+  EXPECT_EQ(info.skipped_views, 1u);
+  EXPECT_EQ(info.skipped_demonstrations, 2u);
+  uint32_t view = 0;
+  const char* reason = nullptr;
+  ASSERT_EQ(grasp_ctx_skipped_view(ctx.ctx, 0, &view, &reason), GRASP_OK);
+  EXPECT_EQ(view, 36u);
+  EXPECT_NE(std::string(reason).find("view 36 (class \"tower\""), std::string::npos) << reason;
+  EXPECT_EQ(grasp_ctx_skipped_view(ctx.ctx, 1, &view, &reason), GRASP_E_INVALID_ARGUMENT);
+  // The model orients as one trained without the view.
+  Scene tower(kShapes[1], M_PI / 6);
+  const double gp[3] = {0.6, 0.0, 0.12};
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_orient(ctx.ctx, &tower.frame, gp, nullptr, &r), GRASP_OK) << grasp_error_message();
+  EXPECT_STREQ(r.class_name, "tower");
+
+  // Every view of a class unusable: refused, naming the class. Cross-validation judges every view.
+  grasp_dataset* bare_ds = nullptr;
+  ASSERT_EQ(grasp_dataset_create(&bare_ds), GRASP_OK);
+  for (const Shape& s : {kShapes[0], bare}) {
+    Scene scene(s, 0.0);
+    ASSERT_EQ(grasp_dataset_add_view(bare_ds, s.name, 0.0, &scene.frame, nullptr), GRASP_OK);
+    grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+    d.class_name = s.name;
+    const double pose[16] = {1, 0, 0, 0.6, 0, 1, 0, 0, 0, 0, 1, 0.1, 0, 0, 0, 1};
+    std::memcpy(d.pose, pose, sizeof pose);
+    ASSERT_EQ(grasp_dataset_add_demonstration(bare_ds, &d, nullptr), GRASP_OK);
+  }
+  EXPECT_EQ(grasp_train(ctx.ctx, bare_ds, &to, nullptr, nullptr), GRASP_E_NO_OBJECT);
+  EXPECT_NE(std::string(grasp_error_message()).find("class \"tower\" has no usable view"), std::string::npos)
+      << grasp_error_message();
+  grasp_cv_result cv = {};
+  cv.struct_size = sizeof cv;
+  EXPECT_EQ(grasp_cross_validate(ctx.ctx, ds.ds, &to, 0, nullptr, nullptr, nullptr, &cv, nullptr, nullptr),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_error_message()).find("skip_unusable_views is for training"), std::string::npos);
+  grasp_dataset_destroy(bare_ds);
+}

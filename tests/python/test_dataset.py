@@ -56,3 +56,26 @@ def test_folder_round_trip(tmp_path):
     np.testing.assert_allclose(back.demonstration(0).pose, pose)
     with pytest.raises(grasp.GraspIOError):
         grasp.Dataset.load(str(tmp_path / "nothing"))
+
+
+def test_a_view_without_its_object_fails_training_or_is_left_out_when_asked():
+    import grasp.synthetic as gs
+    from conftest import CAMERA, train_options
+    ds = gs.training_set(views=6, demo_views=6, camera=CAMERA)
+    n = ds.view_count
+    v, u = np.mgrid[0:120, 0:160]
+    table = np.zeros((120, 160, 3), np.float32)  # a bare table: the camera missed the object
+    table[..., 0] = 0.4 + 0.002 * v
+    table[..., 1] = -0.16 + 0.002 * u
+    ds.add_view("mug", 0.1, grasp.Frame(table))
+    ctx = grasp.Context(seed=3)
+    options = train_options()
+    assert options.skip_unusable_views is False
+    with pytest.raises(grasp.NoObjectError, match=f"view {n} \\(class \"mug\""):
+        ctx.train(ds, options)
+    options.skip_unusable_views = True
+    report = ctx.train(ds, options)
+    assert report.views == n and [v for v, _ in report.skipped_views] == [n]
+    assert f"view {n} (class \"mug\"" in report.skipped_views[0][1]
+    with pytest.raises(grasp.InvalidArgumentError, match="skip_unusable_views is for training"):
+        ctx.cross_validate(ds, options)

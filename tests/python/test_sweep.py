@@ -72,6 +72,9 @@ def cluster():
     ({"grid": {"preprocess.iqr_stepp": [2.0]}}, "unknown key 'preprocess.iqr_stepp'"),
     ({"grid": {"preprocess.iqr_step": [-1.0]}}, "the training options: "),
     ({"base": {"grid_size": 0}}, "'grid_size' must be an integer in [1, 256]"),
+    ({"base": {"skip_unusable_views": True}}, "'skip_unusable_views' is for the experiments that train"),
+    ({"base": {"skip_unusable_views": "yes", "experiments": ["real_captures"]}},
+     "'skip_unusable_views' must be true or false"),
 ])
 def test_a_bad_configuration_is_refused_before_any_run_naming_the_key(tmp_path, bad, says):
     with pytest.raises(sweep.SweepError) as e:
@@ -490,3 +493,11 @@ def test_a_run_over_its_time_limit_is_stopped_and_the_others_finish(sequential, 
     assert len(list((tmp_path / "slow" / "runs").glob("*.json"))) == 1
     with pytest.raises(sweep.SweepError, match="run_timeout must be a positive number"):
         sweep.run_sweep(ONE, tmp_path / "x", progress=False, run_timeout=-1)
+
+
+def test_skip_unusable_views_reaches_training_and_leaves_other_runs_ids_alone():
+    plain, skipping = sweep.expand({"base": {"experiments": ["real_captures"]},
+                                    "runs": [{}, {"skip_unusable_views": True}]})
+    assert "skip_unusable_views" not in plain  # a run without it has the id it always had
+    assert sweep._train_options(plain).skip_unusable_views is False
+    assert sweep._train_options(skipping).skip_unusable_views is True

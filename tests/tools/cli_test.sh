@@ -114,6 +114,26 @@ grep -q '"protocol": "leave-one-out"' "$T/out" || { echo "FAIL: eval --json" >&2
 expect 0 "$G" eval --dataset "$T/ds" --model "$T/model.grasp"
 expect 0 "$G" info "$T/model.grasp"
 grep -q "3 classes" "$T/out" || { echo "FAIL: info" >&2; failures=$((failures + 1)); }
+# A view whose object is not found (a bare table, added to a copy of the dataset): training
+# fails naming it; --skip-unusable-views leaves it out and lists it.
+cp -r "$T/ds" "$T/bare"
+/usr/bin/python3 - "$T/bare" <<'PY' || { echo "FAIL: adding a bare view" >&2; failures=$((failures + 1)); }
+import json, sys
+folder = sys.argv[1]
+d = json.load(open(folder + "/dataset.json"))
+w, h = 80, 60
+head = ["VERSION 0.7", "FIELDS x y z", "SIZE 4 4 4", "TYPE F F F", "COUNT 1 1 1", f"WIDTH {w}", f"HEIGHT {h}",
+        "VIEWPOINT 0 0 0 1 0 0 0", f"POINTS {w * h}", "DATA ascii"]
+body = [f"{0.4 + 0.005 * v:.4f} {-0.2 + 0.005 * u:.4f} 0" for v in range(h) for u in range(w)]
+open(folder + "/views/bare.pcd", "w").write("\n".join(head + body) + "\n")
+d["views"].append({"alpha": 0.3, "class": d["classes"][0], "file": "views/bare.pcd"})
+json.dump(d, open(folder + "/dataset.json", "w"))
+PY
+expect 1 "$G" train --dataset "$T/bare" --out "$T/bare.grasp"
+reason "α 17.188734°): only 0 points are left above the table"
+expect 0 "$G" train --dataset "$T/bare" --out "$T/bare.grasp" --skip-unusable-views --json
+tr -d ' \n' <"$T/out" | grep -q '"skipped_views":\[{"reason":"view[0-9]*(class' ||
+  { echo "FAIL: train --skip-unusable-views does not list the view it left out" >&2; sed 's/^/  out: /' "$T/out" >&2; failures=$((failures + 1)); }
 
 # Objects are named as users name them: YCB scans by their folder, NAME=PATH explicitly; a
 # name two files would share implicitly is refused; --mesh-dir with --objects selects in it.

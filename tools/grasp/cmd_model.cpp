@@ -72,9 +72,11 @@ grasp_train_options train_options(const Args& a) {
 }
 
 int cmd_train(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json"}, {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
+  const Args a(argc, argv, 2, {"--json", "--skip-unusable-views"},
+               {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
   const std::string dataset = a.require("--dataset"), out = a.require("--out");
-  const grasp_train_options o = train_options(a);
+  grasp_train_options o = train_options(a);
+  o.skip_unusable_views = a.has("--skip-unusable-views") ? 1u : 0u;
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   Dataset ds = load_dataset(dataset);
   {
@@ -85,14 +87,27 @@ int cmd_train(int argc, char** argv) {
   grasp_model_info info = {};
   info.struct_size = sizeof info;
   check(grasp_ctx_model_info(ctx.get(), &info), "model info");
+  nlohmann::json skipped = nlohmann::json::array();
+  for (uint32_t i = 0; i < info.skipped_views; ++i) {
+    uint32_t view = 0;
+    const char* reason = nullptr;
+    check(grasp_ctx_skipped_view(ctx.get(), i, &view, &reason), "skipped view");
+    skipped.push_back({{"view", view}, {"reason", reason}});
+  }
   if (a.has("--json")) {
     print_json({{"model", out}, {"classes", info.classes}, {"views", info.views},
-                {"demonstrations", info.demonstrations},
+                {"demonstrations", info.demonstrations}, {"skipped_views", skipped},
+                {"skipped_demonstrations", info.skipped_demonstrations},
                 {"svm", {{"degree", info.svm_degree}, {"c", info.svm_c}, {"coef0", info.svm_coef0},
                          {"cv_accuracy", info.cv_accuracy}}}});
   } else {
     std::printf("trained on %u views and %u demonstrations of %u classes → %s\n", info.views, info.demonstrations,
                 info.classes, out.c_str());
+    if (info.skipped_views > 0) {
+      std::printf("left out %u unusable views and %u of their demonstrations:\n", info.skipped_views,
+                  info.skipped_demonstrations);
+      for (const auto& s : skipped) std::printf("  %s\n", s["reason"].get<std::string>().c_str());
+    }
     std::printf("SVM: degree %u, C %g, coef0 %g", info.svm_degree, info.svm_c, info.svm_coef0);
     if (info.cv_accuracy >= 0) std::printf(" (cross-validated accuracy %.2f%%)", 100 * info.cv_accuracy);
     std::printf("\n");

@@ -100,10 +100,12 @@ const Command kCommands[] = {
      "  drivers in child processes: one that crashes or hangs fails the command with a message.\n"},
     {"train", cli::cmd_train, "train a model on a dataset folder",
      "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
-     "                   [--folds K] [--seed N] [--json]\n"
+     "                   [--folds K] [--seed N] [--skip-unusable-views] [--json]\n"
      "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
      "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
-     "  giving any of --degree/--c/--coef0 fixes them instead.\n"},
+     "  giving any of --degree/--c/--coef0 fixes them instead. A view whose object is not\n"
+     "  found fails training, named; --skip-unusable-views leaves such views out (with the\n"
+     "  demonstrations at their α) and lists them.\n"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
      "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
      "       grasp eval --model MODEL --captures DIR [--min-probability P] [--json]\n"
