@@ -622,7 +622,9 @@ typedef struct grasp_train_options {
                                                  and used again when orienting */
   uint32_t svm_select;       /* nonzero (default): choose degree ∈ {1,2,3,4}, C ∈ {0.1, 1, 10,
                                 100, 1000}, coef0 ∈ {0, 1} by stratified k-fold
-                                cross-validation; 0: use the three fields below */
+                                cross-validation (best held-out accuracy; among equals, the
+                                best held-out hinge score: mean min(1, y·f) over the pair
+                                machines); 0: use the three fields below */
   uint32_t svm_folds;        /* folds for selection, 2..100 (capped at the smallest class's
                                 view count). Default 5 */
   uint32_t svm_degree;       /* polynomial degree, 1..10. Default 3 */

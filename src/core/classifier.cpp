@@ -378,7 +378,15 @@ SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
       for (size_t i = 0; i < members.size(); ++i) fold[members[i]] = uint32_t(i % folds);
     }
     const size_t total = o.degrees.size() * o.cs.size() * o.coef0s.size();
-    double best_acc = -1;
+    // Candidates are ranked by held-out accuracy, then by held-out hinge score: the mean over
+    // held-out samples and the pair machines of their class of min(1, y·f), f in units of the
+    // machine's margin (free support vectors have y·f = 1). On small sets most candidates reach
+    // the same accuracy; the most regularised of them (degree 1, C 0.1) can hold every α at its
+    // bound, its decisions then set by the bias, i.e. by class counts: it classified perfectly
+    // under stratified folds and every view wrongly under leave-one-out (mug, coffee_can, drill;
+    // 12 views; head camera 0.5 m, 45°: 0 %, and 100 % with the hinge score, which chose
+    // degree 1, C 10, coef0 1 there on seeds 1-3).
+    double best_acc = -1, best_hinge = -std::numeric_limits<double>::infinity();
     Eigen::MatrixXd kernel(n, n);
     std::vector<std::vector<uint32_t>> pair_idx;
     std::vector<double> decisions;
@@ -392,7 +400,8 @@ SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
           for (Eigen::Index cc = 0; cc < kernel.cols(); ++cc) kernel(r, cc) = poly_kernel(dots(r, cc), p);
         for (double c : o.cs) {
           p.c = c;
-          size_t correct = 0;
+          size_t correct = 0, judged = 0;
+          double hinge = 0;
           for (uint32_t f = 0; f < folds; ++f) {
             std::vector<uint32_t> train_set;
             for (uint32_t s = 0; s < n; ++s)
@@ -404,12 +413,22 @@ SvmClassifier SvmClassifier::train(const Eigen::Ref<const RowMatrixF>& x,
               for (size_t m = 0; m < machines.size(); ++m)
                 decisions[m] = decision_value(machines[m], pair_idx[m], kernel, t);
               if (vote(decisions, classes, votes) == labels[t]) ++correct;
+              size_t m = 0;
+              for (uint32_t a = 0; a < classes; ++a)
+                for (uint32_t b = a + 1; b < classes; ++b, ++m)
+                  if (labels[t] == a || labels[t] == b) {
+                    hinge += std::min(1.0, (labels[t] == a ? 1.0 : -1.0) * decisions[m]);
+                    ++judged;
+                  }
             }
           }
           const double acc = double(correct) / double(n);
+          hinge /= double(std::max<size_t>(judged, 1));
           ++rep.candidates_tried;
-          if (acc > best_acc) {  // strict: ties keep the earlier (simpler) candidate
+          // Strict: of candidates equal in both, the earlier (simpler) one is kept.
+          if (acc > best_acc || (acc == best_acc && hinge > best_hinge)) {
             best_acc = acc;
+            best_hinge = hinge;
             chosen = p;
           }
           if (progress && !progress(0.95 * rep.candidates_tried / double(total)))

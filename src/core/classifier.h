@@ -35,7 +35,8 @@ struct SvmParams {
 
 struct SvmOptions {
   // Choose degree, C and coef0 by stratified k-fold cross-validation on the training set
-  // (grids below); otherwise use `params` as given.
+  // (grids below): the best held-out accuracy, ties broken by the held-out hinge score
+  // (classifier.cpp); otherwise use `params` as given.
   bool select = true;
   uint32_t folds = 5;
   std::vector<uint32_t> degrees = {1, 2, 3, 4};

@@ -501,3 +501,14 @@ def test_skip_unusable_views_reaches_training_and_leaves_other_runs_ids_alone():
     assert "skip_unusable_views" not in plain  # a run without it has the id it always had
     assert sweep._train_options(plain).skip_unusable_views is False
     assert sweep._train_options(skipping).skip_unusable_views is True
+
+
+def test_model_selection_does_not_fall_to_zero_under_leave_one_out():
+    # Every candidate scored 100 % under the selection's stratified folds; the first of them, the
+    # most regularised (degree 1, C 0.1), held every α at its bound and predicted each
+    # held-out view of leave-one-out as another class: 0 %. Ties are broken by held-out hinge.
+    for seed in (1, 2):
+        config = sweep.expand({"base": {"objects": ["mug", "coffee_can", "drill"], "views": 12, "seed": seed,
+                                        "camera": {"preset": "bumblebee2_head", "height": 0.5, "pitch": 45},
+                                        "experiments": ["classification"]}})[0]
+        assert sweep.run(config)["metrics"]["classification_accuracy"] >= 0.9
