@@ -9,9 +9,10 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
-#include <map>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -96,11 +97,16 @@ int xml_depth(const std::string& xml, int limit) {
   return deepest;
 }
 
+[[noreturn]] void refuse_cycle(const std::string& link) {
+  bad("the URDF's joints form a cycle through link '" + link + "': a robot description is a tree");
+}
+
 // urdfdom links every joint's child under its parent before it looks for the one root, and its
 // links hold their children by shared_ptr: a document whose joints give a link two parents or
-// close a cycle, refused then ("Two root links found"), leaks the cyclic tree it built. The
-// joints' graph is checked here first (with urdfdom's own XML parser), so urdfdom only ever
-// builds a forest. What this does not judge (a joint without parent or child) urdfdom refuses.
+// close a cycle is either refused then ("Two root links found"), leaking the cyclic tree it
+// built, or accepted when a valid root remains. The joints' graph is checked here first (with
+// urdfdom's own XML parser, in time linear in the joints), so urdfdom only ever builds a forest.
+// What this does not judge (a joint without parent or child) urdfdom refuses.
 void check_joint_graph(const std::string& xml) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
@@ -119,12 +125,20 @@ void check_joint_graph(const std::string& xml) {
       bad("link '" + std::string(child) + "' is the child of two joints ('" + it->second.second + "' and '" + name +
           "'): a robot description is a tree");
   }
-  for (const auto& [start, up] : parent_of) {
-    std::string link = start;
-    for (size_t steps = 0; parent_of.count(link); ++steps) {
-      if (steps > parent_of.size()) bad("the URDF's joints form a cycle through link '" + start + "': a robot description is a tree");
-      link = parent_of.at(link).first;
+  // Each link's walk up to a root stops at the first link already known to reach one: every
+  // link is walked once. Meeting a link of the walk itself is a cycle.
+  std::set<std::string> reaches_root;
+  for (const auto& entry : parent_of) {
+    std::vector<const std::string*> walk;
+    std::set<std::string> on_walk;
+    for (const std::string* link = &entry.first; !reaches_root.count(*link);) {
+      if (!on_walk.insert(*link).second) refuse_cycle(*link);
+      walk.push_back(link);
+      const auto up = parent_of.find(*link);
+      if (up == parent_of.end()) break;  // a root
+      link = &up->second.first;
     }
+    for (const std::string* link : walk) reaches_root.insert(*link);
   }
 }
 
@@ -187,28 +201,16 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
   const std::string base = base_link.empty() ? model->getRoot()->name : base_link;
   if (!model->getLink(base)) bad("base_link '" + base + "' is not a link of robot '" + model->getName() + "'");
 
-  // urdfdom refuses a cycle only when it leaves no root: links that are each other's parents
-  // below (or beside) a valid root pass. A walk through a tree of N links takes fewer than N
-  // steps, so both walks below stop at N and name the cycle.
+  // check_joint_graph has made the links a forest, so a walk through N links takes fewer than N
+  // steps; the walks below still stop at N, should urdfdom ever read a document otherwise.
   const size_t links = model->links_.size();
-  // Links hold their children by shared_ptr: a cycle would keep its links alive after the model
-  // is dropped. Once the chain is read (or refused) the tree's child lists are not needed.
-  struct Untangle {
-    urdf::ModelInterface& m;
-    ~Untangle() {
-      for (auto& [name, link] : m.links_) link->child_links.clear();
-    }
-  } untangle{*model};
-  auto cycle = [](const std::string& at) {
-    bad("the URDF's joints form a cycle through link '" + at + "': a robot description is a tree");
-  };
 
   std::string tip = tip_link;
   if (tip.empty()) {
     // Walk down from the base while the tree does not branch.
     urdf::LinkConstSharedPtr link = model->getLink(base);
     for (size_t steps = 0; !link->child_links.empty(); ++steps) {
-      if (steps >= links) cycle(link->name);
+      if (steps >= links) refuse_cycle(link->name);
       if (link->child_links.size() > 1)
         bad("the URDF branches at link '" + link->name + "' (" + link->child_links[0]->name + ", " +
             link->child_links[1]->name + ", ...): say which link ends the arm with 'tip_link'");
@@ -221,7 +223,7 @@ SerialChain chain_from_urdf(const std::string& urdf_xml, const std::string& base
 
   std::vector<urdf::JointConstSharedPtr> path;
   while (link->name != base) {
-    if (path.size() >= links) cycle(link->name);
+    if (path.size() >= links) refuse_cycle(link->name);
     const urdf::JointConstSharedPtr joint = link->parent_joint;
     if (!joint) bad("tip_link '" + tip + "' is not below base_link '" + base + "'");
     path.push_back(joint);

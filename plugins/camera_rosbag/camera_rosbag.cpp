@@ -40,8 +40,8 @@
 #include <string>
 
 #include "bag_reader.h"
+#include "checked_message.h"
 #include "ros_messages.h"
-#include "wire.h"
 #include "common/driver_support.h"
 #include "common/driver_config.h"
 #include "grasp/plugin.h"
@@ -92,20 +92,19 @@ bool is(const BagReader& bag, const Entry& e) {
          c.md5sum == ros::message_traits::MD5Sum<Message>::value();
 }
 
-// The message at `e`, its lengths checked before it is deserialized.
-template <class Message>
-Message message_at(BagReader& bag, const Entry& e, Wire wire) {
+// The message at `e`, its lengths checked before it is deserialized (checked_message.h).
+template <class Message, Wire W>
+Message message_at(BagReader& bag, const Entry& e) {
   const char* type = ros::message_traits::DataType<Message>::value();
   const std::string& topic = bag.connection(e).topic;
   if (!is<Message>(bag, e)) throw Failure(GRASP_PLUGIN_E_IO, "a message on " + topic + " is not a " + type);
   try {
     size_t size = 0;
     const uint8_t* data = bag.read(e, size);
-    grasp_orienter::check_wire(data, size, wire);
-    Message m;
+    grasp_orienter::Checked<Message, W> m;
     ros::serialization::IStream stream(const_cast<uint8_t*>(data), uint32_t(size));
     ros::serialization::deserialize(stream, m);
-    return m;
+    return std::move(m.message);
   } catch (const grasp::rosbag_reader::BagError& err) {
     throw Failure(GRASP_PLUGIN_E_IO, err.what());
   } catch (const std::exception& err) {  // WireError, ros::serialization's StreamOverrunException
@@ -126,7 +125,7 @@ bool static_pose(BagReader& bag, const std::string& base, const std::string& fra
   std::map<std::string, std::pair<std::string, Eigen::Matrix4d>> parent;  // child → (parent, pose in parent)
   for (const Entry& e : bag.messages("/tf_static")) {
     if (!is<tf2_msgs::TFMessage>(bag, e)) continue;
-    const tf2_msgs::TFMessage msg = message_at<tf2_msgs::TFMessage>(bag, e, Wire::kTFMessage);
+    const tf2_msgs::TFMessage msg = message_at<tf2_msgs::TFMessage, Wire::kTFMessage>(bag, e);
     for (const auto& t : msg.transforms) {
       // A rotation's quaternion has norm 1 (tf2 refuses one further off than 1 % in its
       // square); a zero one would be normalized to nothing and taken as the identity.
@@ -169,7 +168,7 @@ int depth_bytes(const std::string& encoding) {
 bool is_depth_image_topic(BagReader& bag, const std::string& topic) {
   const std::vector<Entry> messages = bag.messages(topic);
   if (messages.empty() || !is<sensor_msgs::Image>(bag, messages[0])) return false;
-  return depth_bytes(message_at<sensor_msgs::Image>(bag, messages[0], Wire::kImage).encoding) != 0;
+  return depth_bytes(message_at<sensor_msgs::Image, Wire::kImage>(bag, messages[0]).encoding) != 0;
 }
 
 // Checks a depth image (encoding, size, layout) and fills cam.frame with its points in the
@@ -227,7 +226,7 @@ void read_intrinsics(Camera& cam, const std::string& info_topic, const sensor_ms
   if (infos.empty())
     throw std::invalid_argument("depth images need their sensor_msgs/CameraInfo: the bag has no message on '" +
                                 info_topic + "' (say where it is with 'info_topic')");
-  const sensor_msgs::CameraInfo message = message_at<sensor_msgs::CameraInfo>(*cam.bag, infos[0], Wire::kCameraInfo);
+  const sensor_msgs::CameraInfo message = message_at<sensor_msgs::CameraInfo, Wire::kCameraInfo>(*cam.bag, infos[0]);
   const sensor_msgs::CameraInfo* info = &message;
   const std::string where = "the CameraInfo on " + info_topic;
   if ((info->width != 0 || info->height != 0) && (info->width != image.width || info->height != image.height))
@@ -296,7 +295,7 @@ int camera_open(const char* config_json, void** out_handle) {
     // The first message is checked now, so that a bad bag fails at open.
     std::string frame;
     if (cam->depth) {
-      const sensor_msgs::Image first = message_at<sensor_msgs::Image>(*cam->bag, cam->messages[0], Wire::kImage);
+      const sensor_msgs::Image first = message_at<sensor_msgs::Image, Wire::kImage>(*cam->bag, cam->messages[0]);
       read_intrinsics(*cam, text("info_topic", sibling_info_topic(cam->topic)), first);
       depth_points(*cam, first);
       cam->width = first.width;
@@ -304,7 +303,7 @@ int camera_open(const char* config_json, void** out_handle) {
       frame = first.header.frame_id;
     } else {
       const sensor_msgs::PointCloud2 first =
-          message_at<sensor_msgs::PointCloud2>(*cam->bag, cam->messages[0], Wire::kPointCloud2);
+          message_at<sensor_msgs::PointCloud2, Wire::kPointCloud2>(*cam->bag, cam->messages[0]);
       grasp_orienter::convert(grasp_orienter::cloud_view(first), Eigen::Matrix4d::Identity(), false);
       cam->width = first.width;
       cam->height = first.height;
@@ -368,7 +367,7 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
     };
     double stamp = 0;
     if (cam.depth) {
-      const sensor_msgs::Image image = message_at<sensor_msgs::Image>(*cam.bag, message, Wire::kImage);
+      const sensor_msgs::Image image = message_at<sensor_msgs::Image, Wire::kImage>(*cam.bag, message);
       same_size(image.width, image.height, "depth image");
       depth_points(cam, image);
       if (cam.has_extrinsics) {
@@ -378,7 +377,7 @@ int camera_capture(void* handle, grasp_plugin_frame* out) {
       }
       stamp = image.header.stamp.toSec();
     } else {
-      const sensor_msgs::PointCloud2 c = message_at<sensor_msgs::PointCloud2>(*cam.bag, message, Wire::kPointCloud2);
+      const sensor_msgs::PointCloud2 c = message_at<sensor_msgs::PointCloud2, Wire::kPointCloud2>(*cam.bag, message);
       same_size(c.width, c.height, "cloud");
       try {
         cam.frame = grasp_orienter::convert(grasp_orienter::cloud_view(c), cam.extrinsics, cam.has_extrinsics);

@@ -373,8 +373,13 @@ def load(path) -> dict:
         if path.suffix in (".yaml", ".yml"):
             import yaml
             try:
-                _check_yaml_nodes(yaml.compose(text, Loader=yaml.SafeLoader), str(path))
-                spec = yaml.safe_load(text)
+                loader = yaml.SafeLoader(text)  # composed once: measured, then built
+                try:
+                    root = loader.get_single_node()
+                    _check_yaml_nodes(root, str(path))
+                    spec = loader.construct_document(root) if root is not None else None
+                finally:
+                    loader.dispose()
             except yaml.YAMLError as e:
                 raise SweepError(f"{path}: not YAML: {e}") from None
             except SweepError:

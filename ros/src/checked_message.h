@@ -4,7 +4,8 @@
 // Overrun"); subscribed or served as Checked<M, wire>, a message whose lengths do not fit is
 // refused by the deserializer, which roscpp logs (ROS_ERROR) and drops, allocating nothing.
 // On the wire a Checked<M> is M: the same datatype, md5sum and definition, so publishers and
-// clients of M connect unchanged.
+// clients of M connect unchanged. The camera_rosbag driver deserializes a bag's messages as
+// Checked<M> too: one place checks a message before roscpp reads it.
 #pragma once
 
 #include <ros/message_traits.h>
@@ -22,26 +23,31 @@ struct Checked {
 
 }  // namespace grasp_orienter
 
+namespace grasp_orienter {
+
+// A trait of Checked<M, W> that is M's trait `Trait` (its static value()).
+template <template <class> class Trait, class M>
+struct SameAs {
+  static const char* value() { return Trait<M>::value(); }
+  template <class T>
+  static const char* value(const T&) {
+    return value();
+  }
+};
+
+}  // namespace grasp_orienter
+
 namespace ros {
 namespace message_traits {
 
 template <class M, grasp_orienter::Wire W>
 struct IsMessage<grasp_orienter::Checked<M, W>> : TrueType {};
 template <class M, grasp_orienter::Wire W>
-struct MD5Sum<grasp_orienter::Checked<M, W>> {
-  static const char* value() { return MD5Sum<M>::value(); }
-  static const char* value(const grasp_orienter::Checked<M, W>&) { return value(); }
-};
+struct MD5Sum<grasp_orienter::Checked<M, W>> : grasp_orienter::SameAs<MD5Sum, M> {};
 template <class M, grasp_orienter::Wire W>
-struct DataType<grasp_orienter::Checked<M, W>> {
-  static const char* value() { return DataType<M>::value(); }
-  static const char* value(const grasp_orienter::Checked<M, W>&) { return value(); }
-};
+struct DataType<grasp_orienter::Checked<M, W>> : grasp_orienter::SameAs<DataType, M> {};
 template <class M, grasp_orienter::Wire W>
-struct Definition<grasp_orienter::Checked<M, W>> {
-  static const char* value() { return Definition<M>::value(); }
-  static const char* value(const grasp_orienter::Checked<M, W>&) { return value(); }
-};
+struct Definition<grasp_orienter::Checked<M, W>> : grasp_orienter::SameAs<Definition, M> {};
 
 }  // namespace message_traits
 
@@ -49,15 +55,9 @@ namespace service_traits {
 
 // A Checked service request or response is the service's own.
 template <class M, grasp_orienter::Wire W>
-struct MD5Sum<grasp_orienter::Checked<M, W>> {
-  static const char* value() { return MD5Sum<M>::value(); }
-  static const char* value(const grasp_orienter::Checked<M, W>&) { return value(); }
-};
+struct MD5Sum<grasp_orienter::Checked<M, W>> : grasp_orienter::SameAs<MD5Sum, M> {};
 template <class M, grasp_orienter::Wire W>
-struct DataType<grasp_orienter::Checked<M, W>> {
-  static const char* value() { return DataType<M>::value(); }
-  static const char* value(const grasp_orienter::Checked<M, W>&) { return value(); }
-};
+struct DataType<grasp_orienter::Checked<M, W>> : grasp_orienter::SameAs<DataType, M> {};
 
 }  // namespace service_traits
 
