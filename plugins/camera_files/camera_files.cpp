@@ -8,6 +8,13 @@
 //                                frames come in the base frame (GRASP_PLUGIN_COORDS_BASE);
 //                                without, in the camera frame (GRASP_PLUGIN_COORDS_SENSOR), and
 //                                the pipeline estimates "up" from the dominant plane.
+//    "intrinsics": {"width", "height", "fx", "fy", "cx", "cy"},
+//                                optional, for .pcd files: the camera's pinhole intrinsics
+//                                (pixels; an RGB-D capture's intrinsics.json holds the same
+//                                keys). An unorganized cloud (HEIGHT 1) is projected through
+//                                them into their image and cannot be read without them; an
+//                                organized one must have their size. An RGB-D folder has its
+//                                own intrinsics.json: with one in the path they are refused.
 //    "loop": true}               after the last capture start again (default); false: capture
 //                                fails with GRASP_PLUGIN_E_STATE after the last one.
 // Every capture of a sequence must have the same size (checked at open from the headers).
@@ -42,6 +49,8 @@ struct Recording {
 struct CameraFiles {
   std::vector<Recording> recordings;
   CaptureHeader header;
+  bool has_config_intrinsics = false;
+  CaptureHeader config_intrinsics;  // "intrinsics", for .pcd files
   bool has_extrinsics = false;
   double extrinsics[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   bool loop = true;
@@ -100,7 +109,7 @@ std::vector<Recording> find_recordings(const std::string& path) {
 
 CameraFiles* open_camera(const std::string& config_text) {
   const nlohmann::json config = grasp::driver::parse_config(config_text);
-  grasp::driver::only_keys(config, {"path", "extrinsics", "loop"}, "the configuration");
+  grasp::driver::only_keys(config, {"path", "extrinsics", "intrinsics", "loop"}, "the configuration");
   if (!config.contains("path") || !config["path"].is_string() || config["path"].get<std::string>().empty())
     throw std::invalid_argument("the configuration needs \"path\": a .pcd file or a capture folder");
   auto cam = std::make_unique<CameraFiles>();
@@ -127,11 +136,20 @@ CameraFiles* open_camera(const std::string& config_text) {
       throw std::invalid_argument("'extrinsics' is not a rigid transform (det -1 or last row not 0 0 0 1)");
     cam->has_extrinsics = true;
   }
+  if (config.contains("intrinsics")) {
+    cam->config_intrinsics = grasp::camera_files::intrinsics_from_json(config["intrinsics"], "'intrinsics'");
+    cam->has_config_intrinsics = true;
+  }
   cam->recordings = find_recordings(config["path"].get<std::string>());
+  const CaptureHeader* intrinsics = cam->has_config_intrinsics ? &cam->config_intrinsics : nullptr;
+  for (const Recording& r : cam->recordings)
+    if (!r.pcd && intrinsics)
+      throw std::invalid_argument("'intrinsics' is for .pcd files; '" + r.path +
+                                  "' is an RGB-D capture with its own intrinsics.json");
   bool same_intrinsics = true;
   for (size_t i = 0; i < cam->recordings.size(); ++i) {
     const Recording& r = cam->recordings[i];
-    const CaptureHeader h = r.pcd ? grasp::camera_files::read_pcd_header(r.path)
+    const CaptureHeader h = r.pcd ? grasp::camera_files::read_pcd_header(r.path, intrinsics)
                                   : grasp::camera_files::read_rgbd_header(r.path);
     if (i == 0) {
       cam->header = h;
@@ -205,7 +223,7 @@ int camera_capture(void* handle, grasp_plugin_frame* frame) {
       cam.next = 0;
     }
     const Recording& r = cam.recordings[cam.next];
-    if (r.pcd) grasp::camera_files::read_pcd(r.path, cam.pixels);
+    if (r.pcd) grasp::camera_files::read_pcd(r.path, cam.has_config_intrinsics ? &cam.config_intrinsics : nullptr, cam.pixels);
     else grasp::camera_files::read_rgbd(r.path, cam.pixels);
     if (cam.pixels.width != cam.header.width || cam.pixels.height != cam.header.height)
       throw FormatError("'" + r.path + "' changed size since the camera was opened");

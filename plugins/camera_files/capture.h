@@ -1,7 +1,11 @@
 // One recorded capture of the camera_files driver, and the readers for each kind of recording.
 //
-//   PCD     an organized .pcd file (x y z, optional rgb or rgba; ascii, binary or
+//   PCD     a .pcd file (x y z, optional rgb or rgba, other fields ignored; ascii, binary or
 //           binary_compressed), read with PCL (pcd_reader.cpp, the only file including PCL).
+//           An organized cloud (WIDTH and HEIGHT ≥ 2) is the image. An unorganized one
+//           (HEIGHT 1) is projected through the camera's intrinsics (given with the
+//           configuration) into their width × height image, the nearest point per pixel; its
+//           points must then be in the camera's optical frame.
 //   RGB-D   a folder holding color.png (8-bit RGB, optional), depth.png (16-bit, depth_unit_m
 //           per count, 0 = no measurement) and intrinsics.json (width, height, fx, fy, cx, cy,
 //           depth_unit_m), as data/captures/realsense_tabletop/*; read with libpng
@@ -12,6 +16,8 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+
 #include "common/driver_support.h"
 #include <string>
 #include <vector>
@@ -41,8 +47,16 @@ struct FormatError : driver::Failure {
   explicit FormatError(const std::string& message) : driver::Failure(GRASP_PLUGIN_E_INVALID_ARGUMENT, message) {}
 };
 
-CaptureHeader read_pcd_header(const std::string& file);
-void read_pcd(const std::string& file, CapturePixels& out);
+// A camera's pinhole intrinsics from a JSON object {"width", "height", "fx", "fy", "cx", "cy"}
+// (pixels; other keys ignored, so an RGB-D capture's intrinsics.json is one); `where` names the
+// object in the messages. Throws FormatError for a missing or invalid value.
+CaptureHeader intrinsics_from_json(const nlohmann::json& j, const std::string& where);
+
+// `intrinsics` (null: none given) are the camera's: an unorganized cloud is projected through
+// them, and an organized one must have their size (its header then carries them). Without
+// them an unorganized cloud is refused, saying what is needed.
+CaptureHeader read_pcd_header(const std::string& file, const CaptureHeader* intrinsics);
+void read_pcd(const std::string& file, const CaptureHeader* intrinsics, CapturePixels& out);
 
 CaptureHeader read_rgbd_header(const std::string& folder);
 void read_rgbd(const std::string& folder, CapturePixels& out);

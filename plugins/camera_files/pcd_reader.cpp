@@ -43,12 +43,72 @@ bool has_field(const pcl::PCLPointCloud2& cloud, const char* name) {
   return false;
 }
 
-void require_organized(const pcl::PCLPointCloud2& cloud, const std::string& file) {
+void require_xyz(const pcl::PCLPointCloud2& cloud, const std::string& file) {
   if (!has_field(cloud, "x") || !has_field(cloud, "y") || !has_field(cloud, "z"))
     throw FormatError("'" + file + "' has no x y z fields");
-  if (cloud.height < 2 || cloud.width < 2)
-    throw FormatError("'" + file + "' is not an organized cloud (" + std::to_string(cloud.width) + "x" +
-                      std::to_string(cloud.height) + "); camera_files replays organized clouds only");
+}
+
+// PCD's own convention: a cloud of HEIGHT 1 is unorganized (a list of points); a cloud of one
+// column is no image either.
+bool organized(const pcl::PCLPointCloud2& cloud) { return cloud.width >= 2 && cloud.height >= 2; }
+
+// The image a cloud is read into: its own for an organized one, the intrinsics' for an
+// unorganized one (refused without them, saying what is needed).
+CaptureHeader image_of(const pcl::PCLPointCloud2& cloud, const std::string& file, const CaptureHeader* intrinsics) {
+  const std::string size = std::to_string(cloud.width) + "x" + std::to_string(cloud.height);
+  if (!organized(cloud)) {
+    if (intrinsics == nullptr)
+      throw FormatError("'" + file + "' is an unorganized cloud (" + size + " points): the pipeline works on the "
+                        "camera's image, so the camera's intrinsics are needed to project it (camera_files "
+                        "\"intrinsics\": {\"width\", \"height\", \"fx\", \"fy\", \"cx\", \"cy\"}; grasp "
+                        "--intrinsics FILE), with its points in the camera's optical frame");
+    return *intrinsics;
+  }
+  CaptureHeader h;
+  h.width = cloud.width;
+  h.height = cloud.height;
+  if (intrinsics != nullptr) {
+    if (intrinsics->width != h.width || intrinsics->height != h.height)
+      throw FormatError("'" + file + "' is an organized " + size + " cloud but the intrinsics are for a " +
+                        std::to_string(intrinsics->width) + "x" + std::to_string(intrinsics->height) + " image");
+    h = *intrinsics;
+  }
+  return h;
+}
+
+// An unorganized cloud's points (packed xyz, NaN where unmeasured; rgb packed or empty) into
+// the intrinsics' image: pixel (round(fx x / z + cx), round(fy y / z + cy)), the nearest point
+// where several fall on one pixel (what the camera would have seen), points at z ≤ 0 or outside
+// the image left out. Pixel centres as camera_files' RGB-D deprojection: a point deprojected
+// from pixel (u, v) projects back onto it. Fewer than half the measured points inside the
+// image means the intrinsics or the frame are not the cloud's: refused, saying so.
+void project(const std::vector<float>& xyz, const std::vector<uint8_t>& rgb, const CaptureHeader& k,
+             const std::string& file, CapturePixels& out) {
+  const size_t n = xyz.size() / 3, pixels = size_t(k.width) * k.height;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  out.width = k.width;
+  out.height = k.height;
+  out.xyz.assign(3 * pixels, nan);
+  out.rgb.assign(rgb.empty() ? 0 : 3 * pixels, 0);
+  size_t measured = 0, inside = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float* p = &xyz[3 * i];
+    if (std::isnan(p[0])) continue;
+    ++measured;
+    if (!(p[2] > 0)) continue;
+    const double u = std::round(k.fx * p[0] / p[2] + k.cx), v = std::round(k.fy * p[1] / p[2] + k.cy);
+    if (!(u >= 0 && u < k.width && v >= 0 && v < k.height)) continue;
+    ++inside;
+    const size_t j = size_t(v) * k.width + size_t(u);
+    float* q = &out.xyz[3 * j];
+    if (!std::isnan(q[0]) && q[2] <= p[2]) continue;
+    std::copy(p, p + 3, q);
+    if (!rgb.empty()) std::copy(&rgb[3 * i], &rgb[3 * i] + 3, &out.rgb[3 * j]);
+  }
+  if (2 * inside < measured)
+    throw FormatError("only " + std::to_string(inside) + " of the " + std::to_string(measured) + " points of '" + file +
+                      "' project into the intrinsics' " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+                      " image: are they the camera's, and the points in its optical frame (z forward)?");
 }
 
 // The header keyword PCL 1.13's reader takes a line's first token for: it matches keywords by
@@ -125,14 +185,21 @@ void require_wellformed_header(const std::string& file) {
   each("SIZE", true, [](const std::string& x) { return x == "1" || x == "2" || x == "4" || x == "8"; });
   each("TYPE", true, [](const std::string& x) { return x == "I" || x == "U" || x == "F"; });
   each("COUNT", false, [&](const std::string& x) { return integer(x, 1, 1 << 16); });
-  constexpr long kSide = GRASP_PLUGIN_MAX_FRAME_SIDE;
+  // The limits are on what they protect: the points (and so the bytes) a file may make the
+  // reader allocate, and an image's sides; an unorganized cloud's WIDTH is its point count.
+  constexpr long kSide = GRASP_PLUGIN_MAX_FRAME_SIDE, kMaxPoints = kSide * kSide;
   for (const char* key : {"WIDTH", "HEIGHT"})
-    if (!keys.count(key) || keys[key].size() != 1 || !integer(keys[key][0], 1, kSide))
-      throw bad(std::string(key) + " is not one integer in 1.." + std::to_string(kSide));
+    if (!keys.count(key) || keys[key].size() != 1 || !integer(keys[key][0], 1, kMaxPoints))
+      throw bad(std::string(key) + " is not one integer in 1.." + std::to_string(kMaxPoints));
   const uint64_t width = std::stoul(keys["WIDTH"][0]), height = std::stoul(keys["HEIGHT"][0]);
   const uint64_t points = width * height;
+  if (points > uint64_t(kMaxPoints))
+    throw bad("WIDTH x HEIGHT is " + std::to_string(points) + " points, more than " + std::to_string(kMaxPoints));
+  if (width >= 2 && height >= 2 && (width > uint64_t(kSide) || height > uint64_t(kSide)))
+    throw bad("an organized cloud's WIDTH and HEIGHT are an image's sides, at most " + std::to_string(kSide) +
+              " (this one is " + std::to_string(width) + "x" + std::to_string(height) + ")");
   if (keys.count("POINTS") &&
-      (keys["POINTS"].size() != 1 || !integer(keys["POINTS"][0], 0, kSide * kSide) ||
+      (keys["POINTS"].size() != 1 || !integer(keys["POINTS"][0], 0, kMaxPoints) ||
        uint64_t(std::stol(keys["POINTS"][0])) != points))
     throw bad("POINTS is not WIDTH x HEIGHT = " + std::to_string(points));
   uint64_t values = 0, point_size = 0;
@@ -207,7 +274,7 @@ void require_consistent(const pcl::PCLPointCloud2& cloud, const std::string& fil
 
 }  // namespace
 
-CaptureHeader read_pcd_header(const std::string& file) {
+CaptureHeader read_pcd_header(const std::string& file, const CaptureHeader* intrinsics) {
   pcl::PCLPointCloud2 cloud;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -218,14 +285,11 @@ CaptureHeader read_pcd_header(const std::string& file) {
   const QuietPcl quiet;
   if (reader.readHeader(file, cloud, origin, orientation, version, data_type, data_index) != 0)
     throw ReadError("cannot read the PCD header of '" + file + "'");
-  require_organized(cloud, file);
-  CaptureHeader h;
-  h.width = cloud.width;
-  h.height = cloud.height;
-  return h;
+  require_xyz(cloud, file);
+  return image_of(cloud, file, intrinsics);
 }
 
-void read_pcd(const std::string& file, CapturePixels& out) {
+void read_pcd(const std::string& file, const CaptureHeader* intrinsics, CapturePixels& out) {
   pcl::PCLPointCloud2 blob;
   require_wellformed_header(file);
   pcl::PCDReader reader;
@@ -235,36 +299,44 @@ void read_pcd(const std::string& file, CapturePixels& out) {
       throw FormatError("cannot read PCD file '" + file + "': PCL could not decode its body (an ascii line with "
                         "another number of values than the fields, or compressed data that does not unpack)");
   }
-  require_organized(blob, file);
+  require_xyz(blob, file);
+  const CaptureHeader image = image_of(blob, file, intrinsics);
   require_consistent(blob, file);
+  // The points as the file holds them (an organized cloud's are its image's pixels).
   const size_t n = size_t(blob.width) * blob.height;
-  out.width = blob.width;
-  out.height = blob.height;
-  out.xyz.resize(3 * n);
+  std::vector<float> xyz(3 * n);
+  std::vector<uint8_t> rgb;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   auto store = [&](size_t i, float x, float y, float z) {
     const bool ok = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
-    out.xyz[3 * i] = ok ? x : nan;
-    out.xyz[3 * i + 1] = ok ? y : nan;
-    out.xyz[3 * i + 2] = ok ? z : nan;
+    xyz[3 * i] = ok ? x : nan;
+    xyz[3 * i + 1] = ok ? y : nan;
+    xyz[3 * i + 2] = ok ? z : nan;
   };
   if (has_field(blob, "rgb") || has_field(blob, "rgba")) {
     pcl::PointCloud<pcl::PointXYZRGBA> cloud;
     pcl::fromPCLPointCloud2(blob, cloud);
-    out.rgb.resize(3 * n);
+    rgb.resize(3 * n);
     for (size_t i = 0; i < n; ++i) {
       const auto& p = cloud.points[i];
       store(i, p.x, p.y, p.z);
-      out.rgb[3 * i] = p.r;
-      out.rgb[3 * i + 1] = p.g;
-      out.rgb[3 * i + 2] = p.b;
+      rgb[3 * i] = p.r;
+      rgb[3 * i + 1] = p.g;
+      rgb[3 * i + 2] = p.b;
     }
   } else {
     pcl::PointCloud<pcl::PointXYZ> cloud;
     pcl::fromPCLPointCloud2(blob, cloud);
-    out.rgb.clear();
     for (size_t i = 0; i < n; ++i) store(i, cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
   }
+  if (!organized(blob)) {
+    project(xyz, rgb, image, file, out);
+    return;
+  }
+  out.width = blob.width;
+  out.height = blob.height;
+  out.xyz = std::move(xyz);
+  out.rgb = std::move(rgb);
 }
 
 }  // namespace grasp::camera_files

@@ -52,37 +52,43 @@ Intrinsics read_intrinsics(const std::string& folder) {
   } catch (const json::DuplicateKey& e) {
     throw FormatError("'" + file + "': " + e.what());
   }
-  if (!j.is_object()) throw FormatError("'" + file + "' must hold a JSON object");
   Intrinsics out;
-  auto num = [&](const char* key, bool required, double fallback) {
-    if (!j.contains(key)) {
-      if (required) throw FormatError("'" + file + "' has no '" + key + "'");
-      return fallback;
-    }
-    if (!j[key].is_number()) throw FormatError("'" + file + "': '" + key + "' must be a number");
-    return j[key].get<double>();
-  };
-  const double w = num("width", true, 0), h = num("height", true, 0);
-  constexpr double kSide = GRASP_PLUGIN_MAX_FRAME_SIDE;
-  if (!(w >= 1 && w <= kSide && h >= 1 && h <= kSide && w == std::floor(w) && h == std::floor(h)))
-    throw FormatError("'" + file + "': width and height must be integers in 1.." + std::to_string(int(kSide)));
-  out.header.width = uint32_t(w);
-  out.header.height = uint32_t(h);
-  out.header.fx = num("fx", true, 0);
-  out.header.fy = num("fy", true, 0);
-  out.header.cx = num("cx", true, 0);
-  out.header.cy = num("cy", true, 0);
-  out.header.has_intrinsics = true;
-  out.depth_unit = num("depth_unit_m", false, 0.001);
-  if (!(out.header.fx > 0 && out.header.fy > 0 && std::isfinite(out.header.fx) && std::isfinite(out.header.fy) &&
-        std::isfinite(out.header.cx) && std::isfinite(out.header.cy)))
-    throw FormatError("'" + file + "': fx, fy must be positive and cx, cy finite");
+  out.header = intrinsics_from_json(j, "'" + file + "'");
+  if (j.contains("depth_unit_m")) {
+    if (!j["depth_unit_m"].is_number()) throw FormatError("'" + file + "': 'depth_unit_m' must be a number");
+    out.depth_unit = j["depth_unit_m"].get<double>();
+  }
   if (!(out.depth_unit > 0 && std::isfinite(out.depth_unit)))
     throw FormatError("'" + file + "': depth_unit_m must be positive");
   return out;
 }
 
 }  // namespace
+
+CaptureHeader intrinsics_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw FormatError(where + " must hold a JSON object");
+  auto num = [&](const char* key) {
+    if (!j.contains(key)) throw FormatError(where + " has no '" + key + "'");
+    if (!j[key].is_number()) throw FormatError(where + ": '" + key + "' must be a number");
+    return j[key].get<double>();
+  };
+  const double w = num("width"), h = num("height");
+  constexpr double kSide = GRASP_PLUGIN_MAX_FRAME_SIDE;
+  if (!(w >= 1 && w <= kSide && h >= 1 && h <= kSide && w == std::floor(w) && h == std::floor(h)))
+    throw FormatError(where + ": width and height must be integers in 1.." + std::to_string(int(kSide)));
+  CaptureHeader out;
+  out.width = uint32_t(w);
+  out.height = uint32_t(h);
+  out.fx = num("fx");
+  out.fy = num("fy");
+  out.cx = num("cx");
+  out.cy = num("cy");
+  out.has_intrinsics = true;
+  if (!(out.fx > 0 && out.fy > 0 && std::isfinite(out.fx) && std::isfinite(out.fy) && std::isfinite(out.cx) &&
+        std::isfinite(out.cy)))
+    throw FormatError(where + ": fx, fy must be positive and cx, cy finite");
+  return out;
+}
 
 CaptureHeader read_rgbd_header(const std::string& folder) {
   if (!exists(folder + "/depth.png")) throw ReadError("'" + folder + "' has no depth.png");

@@ -7,10 +7,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 #include "grasp/grasp.h"
 #include "test_support.h"
@@ -149,6 +154,11 @@ size_t peak_rss() {
 
 std::string le32(uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
 
+std::string read_text(const std::string& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 // Files of a few hundred bytes whose headers claim what their bodies cannot hold: each is
 // refused at open, naming the claim, without allocating for it (a compressed body unpacking
 // to 0 bytes crashed PCL's reader; POINTS 999999999 took 11.8 GB before failing).
@@ -176,8 +186,13 @@ TEST(CameraFiles, RefusesHeaderClaimsTheFileCannotHoldBeforeAllocating) {
       {"compressed_past_the_file", head + "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA binary_compressed\n" + le32(4000) +
                                        le32(48) + "0123",
        "claims 4000 bytes of 4 in the file"},
-      {"width_over_limit", head + "WIDTH 10000\nHEIGHT 10000\nPOINTS 100000000\nDATA binary\n" + std::string(64, '\0'),
-       "WIDTH is not one integer in 1..8192"},
+      {"points_over_limit", head + "WIDTH 10000\nHEIGHT 10000\nPOINTS 100000000\nDATA binary\n" + std::string(64, '\0'),
+       "WIDTH x HEIGHT is 100000000 points, more than 67108864"},
+      {"image_side_over_limit", head + "WIDTH 10000\nHEIGHT 2\nPOINTS 20000\nDATA binary\n" + std::string(64, '\0'),
+       "an organized cloud's WIDTH and HEIGHT are an image's sides, at most 8192"},
+      {"unorganized_short_binary", head + "WIDTH 60000000\nHEIGHT 1\nPOINTS 60000000\nDATA binary\n" +
+                                       std::string(64, '\0'),
+       "holds 64 bytes of points, not 720000000"},
   };
   const size_t before = peak_rss();
   for (const Case& c : cases) {
@@ -419,6 +434,96 @@ TEST(CameraFiles, RealRgbdCaptureBackProjectsToItsPixels) {
   grasp_frame f = GRASP_FRAME_INIT;
   ASSERT_EQ(grasp_camera_capture(c.camera, &f), GRASP_OK) << message();
   check_rgbd_frame(f, info, folder);
+}
+
+// An unorganized cloud (HEIGHT 1) is projected through the camera's intrinsics: the real
+// RGB-D capture's measured points, written in another order as a list with extra fields (a
+// label and an intensity before and after x y z), come back at the pixels they were measured
+// at, to the bit; without intrinsics, or with intrinsics that are not the camera's, it is
+// refused, saying what is needed.
+TEST(CameraFiles, AnUnorganizedCloudIsProjectedThroughTheIntrinsics) {
+  const std::string folder = grasp_test::real_data() + "/captures/realsense_tabletop/blue_mug";
+  Camera organized;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(folder).c_str(), &organized.camera), GRASP_OK) << message();
+  grasp_frame f = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(organized.camera, &f), GRASP_OK) << message();
+  std::vector<uint32_t> order;
+  for (uint32_t i = 0; i < f.width * f.height; ++i)
+    if (!std::isnan(point(f, i % f.width, i / f.width)[0])) order.push_back(i);
+  ASSERT_GT(order.size(), 100000u);
+  // Reversed: the list's order is not the image's.
+  std::reverse(order.begin(), order.end());
+  std::string body;
+  for (uint32_t i : order) {
+    const float* p = point(f, i % f.width, i / f.width);
+    const uint8_t* c = f.rgb + (i / f.width) * f.rgb_stride + 3 * (i % f.width);
+    const uint32_t label = i % 7, rgb = uint32_t(c[0]) << 16 | uint32_t(c[1]) << 8 | c[2];
+    const float intensity = 0.5f;
+    body.append(reinterpret_cast<const char*>(&label), 4);
+    body.append(reinterpret_cast<const char*>(p), 12);
+    body.append(reinterpret_cast<const char*>(&rgb), 4);
+    body.append(reinterpret_cast<const char*>(&intensity), 4);
+  }
+  const std::string n = std::to_string(order.size());
+  const std::string file = write_temp(
+      "unorganized.pcd", "VERSION 0.7\nFIELDS label x y z rgb intensity\nSIZE 4 4 4 4 4 4\nTYPE U F F F U F\n"
+                         "COUNT 1 1 1 1 1 1\nWIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n +
+                             "\nDATA binary\n" + body);
+  const std::string intrinsics = ", \"intrinsics\": " + read_text(folder + "/intrinsics.json");
+
+  grasp_camera* refused = nullptr;
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(file).c_str(), &refused), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("is an unorganized cloud (" + n + "x1 points)"), std::string::npos) << message();
+  EXPECT_NE(message().find("intrinsics are needed to project it"), std::string::npos) << message();
+
+  Camera c;
+  ASSERT_EQ(grasp_camera_open("camera_files", config_for(file, intrinsics).c_str(), &c.camera), GRASP_OK) << message();
+  grasp_camera_info info = GRASP_CAMERA_INFO_INIT;
+  ASSERT_EQ(grasp_camera_describe(c.camera, &info), GRASP_OK);
+  EXPECT_EQ(info.width, f.width);
+  EXPECT_EQ(info.height, f.height);
+  EXPECT_EQ(info.has_intrinsics, 1u);
+  EXPECT_NEAR(info.fx, 616.3652954101562, 1e-9);
+  grasp_frame g = GRASP_FRAME_INIT;
+  ASSERT_EQ(grasp_camera_capture(c.camera, &g), GRASP_OK) << message();
+  ASSERT_EQ(g.width, f.width);
+  ASSERT_EQ(g.height, f.height);
+  ASSERT_NE(g.rgb, nullptr);
+  size_t same = 0, differ = 0;
+  for (uint32_t v = 0; v < f.height; ++v)
+    for (uint32_t u = 0; u < f.width; ++u) {
+      const float *a = point(f, u, v), *b = point(g, u, v);
+      const bool both_nan = std::isnan(a[0]) && std::isnan(b[0]);
+      const bool equal = both_nan || std::memcmp(a, b, 12) == 0;
+      const bool rgb_equal = both_nan || std::memcmp(f.rgb + v * f.rgb_stride + 3 * u, g.rgb + v * g.rgb_stride + 3 * u, 3) == 0;
+      (equal && rgb_equal ? same : differ) += 1;
+    }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(same, size_t(f.width) * f.height);
+
+  // Intrinsics of another camera: most points fall outside their image.
+  std::string wrong = read_text(folder + "/intrinsics.json");
+  wrong.replace(wrong.find("\"fx\""), 4, "\"fx_was\"");
+  wrong.insert(wrong.find('{') + 1, "\"fx\": 6000, ");
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(file, ", \"intrinsics\": " + wrong).c_str(), &refused), GRASP_OK)
+      << message();
+  grasp_frame h = GRASP_FRAME_INIT;
+  EXPECT_EQ(grasp_camera_capture(refused, &h), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("project into the intrinsics' 640x480 image"), std::string::npos) << message();
+  grasp_camera_close(refused);
+  refused = nullptr;
+
+  // An organized cloud must have the intrinsics' size; an RGB-D folder keeps its own.
+  const std::string tiny = std::string(GRASP_TEST_DATA_DIR) + "/tiny_organized.pcd";
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(tiny, intrinsics).c_str(), &refused), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("is an organized 4x3 cloud but the intrinsics are for a 640x480 image"), std::string::npos)
+      << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(folder, intrinsics).c_str(), &refused), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("'intrinsics' is for .pcd files"), std::string::npos) << message();
+  EXPECT_EQ(grasp_camera_open("camera_files", config_for(tiny, ", \"intrinsics\": {\"width\": 4}").c_str(), &refused),
+            GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(message().find("'intrinsics' has no 'height'"), std::string::npos) << message();
+  EXPECT_EQ(refused, nullptr);
 }
 
 TEST(CameraFiles, FolderOfCapturesIsPlayedInOrderAndLoops) {

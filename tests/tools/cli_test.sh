@@ -333,6 +333,39 @@ reason "camera_sim"
   reason "extrinsics"
 }
 
+# An unorganized PCD (HEIGHT 1; the capture's points as a list with an extra field) is refused
+# without the camera's intrinsics, saying so, and with them isolates what the capture does.
+if /usr/bin/python3 -c "import numpy, PIL" 2>/dev/null; then
+  CAP="$DATA/captures/realsense_tabletop/blue_mug"
+  /usr/bin/python3 - "$CAP" "$T/unorganized.pcd" <<'PYEOF' || { echo "FAIL: writing an unorganized PCD" >&2; failures=$((failures + 1)); }
+import json, sys
+import numpy as np
+from PIL import Image
+cap, out = sys.argv[1:]
+k = json.load(open(cap + "/intrinsics.json"))
+depth = np.asarray(Image.open(cap + "/depth.png"), dtype=np.float64) * k["depth_unit_m"]
+v, u = np.nonzero(depth)
+z = depth[v, u]
+pts = np.stack([(u - k["cx"]) * z / k["fx"], (v - k["cy"]) * z / k["fy"], z], axis=1).astype(np.float32)[::-1]
+with open(out, "w") as f:
+    f.write("VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n")
+    f.write("WIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n" % (len(pts), len(pts)))
+    for p in pts:
+        f.write("%.9g %.9g %.9g 7\n" % tuple(p))
+PYEOF
+  expect 0 "$G" segment --capture "$CAP" --point 0.016,0.005,0.469 --frame camera --json
+  KEPT=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kept'])" "$T/out")
+  expect 1 "$G" segment --cloud "$T/unorganized.pcd" --point 0.016,0.005,0.469 --frame camera
+  reason "is an unorganized cloud"
+  expect 0 "$G" segment --cloud "$T/unorganized.pcd" --intrinsics "$CAP/intrinsics.json" --point 0.016,0.005,0.469 \
+    --frame camera --json
+  KEPT2=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kept'])" "$T/out")
+  [ "$KEPT" -gt 1000 ] && [ "$KEPT" = "$KEPT2" ] ||
+    { echo "FAIL: the unorganized capture kept $KEPT2 points, the capture $KEPT" >&2; failures=$((failures + 1)); }
+  expect 2 "$G" segment --camera camera_sim --intrinsics "$CAP/intrinsics.json"
+  reason "--intrinsics is for --cloud and --capture"
+fi
+
 # record, scripted, against the file camera (with the extrinsics its table implies) and the DH
 # arm; the dataset it writes trains.
 {

@@ -14,8 +14,10 @@ namespace cli {
 namespace {
 
 // The camera a command line names: --cloud FILE.pcd, --capture DIR, or --camera PLUGIN with
-// --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) applies to the
-// file camera (--cloud, --capture) only: with --camera it is refused, not ignored.
+// --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) and --intrinsics
+// FILE (JSON: width, height, fx, fy, cx, cy, as an RGB-D capture's intrinsics.json; what an
+// unorganized PCD is projected through) apply to the file camera (--cloud, --capture) only:
+// with --camera they are refused, not ignored.
 Camera open_camera(const Args& a) {
   const int sources = int(a.has("--cloud")) + int(a.has("--capture")) + int(a.has("--camera"));
   if (sources != 1) throw UsageError("give exactly one of --cloud FILE.pcd, --capture DIR, --camera PLUGIN");
@@ -24,11 +26,15 @@ Camera open_camera(const Args& a) {
     if (a.has("--extrinsics"))
       throw UsageError("--extrinsics is for --cloud and --capture; a --camera driver takes its pose in --camera-config "
                        "(camera_files: \"extrinsics\")");
+    if (a.has("--intrinsics"))
+      throw UsageError("--intrinsics is for --cloud and --capture; a --camera driver takes them in --camera-config "
+                       "(camera_files: \"intrinsics\")");
     plugin = a.get("--camera");
     config = config_argument(a, "--camera-config");
   } else {
     nlohmann::json c = {{"path", a.has("--cloud") ? a.get("--cloud") : a.get("--capture")}};
     if (a.has("--extrinsics")) c["extrinsics"] = nlohmann::json::parse(read_text(a.get("--extrinsics")));
+    if (a.has("--intrinsics")) c["intrinsics"] = nlohmann::json::parse(read_text(a.get("--intrinsics")));
     config = c.dump();
   }
   grasp_camera* cam = nullptr;
@@ -73,7 +79,8 @@ nlohmann::json preprocess_json(const grasp_preprocess_result& r) {
           {"working_from_frame", std::vector<double>(r.working_from_frame, r.working_from_frame + 16)}};
 }
 
-const std::vector<std::string> kCameraFlags = {"--cloud", "--capture", "--camera", "--camera-config", "--extrinsics"};
+const std::vector<std::string> kCameraFlags = {"--cloud",         "--capture",    "--camera",
+                                               "--camera-config", "--extrinsics", "--intrinsics"};
 
 // One line on stderr when the object touches the image border (grasp.h: what to do about it).
 void warn_if_truncated(uint32_t truncated, double border_fraction) {

@@ -124,9 +124,10 @@ const Command kCommands[] = {
      "  \"unknown\" (grasp_orient_options.min_class_probability). docs/captures-format.md.\n"},
     {"orient", cli::cmd_orient, "the approach for an object in a capture (and joints with an arm)",
      "usage: grasp orient --model MODEL (--cloud FILE.pcd | --capture DIR | --camera PLUGIN\n"
-     "                    [--camera-config F]) [--extrinsics F] --point X,Y,Z [--frame base|camera]\n"
-     "                    [--arm PLUGIN [--arm-config F]] [--hand-aperture M [--hand-friction MU]]\n"
-     "                    [--min-probability P] [--isolate] [--json]\n"
+     "                    [--camera-config F]) [--extrinsics F] [--intrinsics F] --point X,Y,Z\n"
+     "                    [--frame base|camera] [--arm PLUGIN [--arm-config F]]\n"
+     "                    [--hand-aperture M [--hand-friction MU]] [--min-probability P]\n"
+     "                    [--isolate] [--json]\n"
      "  The approach for grasping the object at --point: class, its probability and vote\n"
      "  share, rotation α,\n"
      "  the hand pose T = [R | p], and joint angles with --arm (e.g. --arm arm_dh\n"
@@ -134,15 +135,19 @@ const Command kCommands[] = {
      "  --hand-aperture: layer 3's fit check for a hand that opens M metres (the Barrett:\n"
      "  0.15), with --hand-friction its pads' μ (grasp_orient_options.hand_*).\n"
      "  --isolate: the drivers run in child processes (grasp.h, \"Drivers\").\n"
+     "  --intrinsics F (JSON: width, height, fx, fy, cx, cy; an RGB-D capture's\n"
+     "  intrinsics.json): the camera's, which an unorganized PCD (HEIGHT 1) is projected\n"
+     "  through into an image; its points must be in the camera's optical frame.\n"
      "  --min-probability P: an object whose class probability is below P is refused as\n"
      "  unknown (exit 1, GRASP_E_UNKNOWN_OBJECT) instead of given a grasp.\n"},
     {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object",
      "usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
-     "                     [--extrinsics F] [--point X,Y,Z [--frame base|camera]] [--out FILE.pcd]\n"
-     "                     [--isolate] [--json]\n"
+     "                     [--extrinsics F] [--intrinsics F] [--point X,Y,Z [--frame base|camera]]\n"
+     "                     [--out FILE.pcd] [--isolate] [--json]\n"
      "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
      "  object isolated near --point (the largest object without it). --out writes the object\n"
-     "  as an organized PCD (other pixels NaN). --isolate runs the camera driver in a child\n"
+     "  as an organized PCD (other pixels NaN). --intrinsics as for orient (an unorganized\n"
+     "  PCD needs them). --isolate runs the camera driver in a child\n"
      "  process (a driver that crashes or hangs fails the command with a message).\n"},
     {"info", cli::cmd_info, "describe a model file",
      "usage: grasp info MODEL [--json]\n  Classes, views, demonstrations and SVM parameters of a model file.\n"},
