@@ -1,7 +1,9 @@
 # The two commands: `make demo` (the main job) and `make test` (every test). Both install the
 # Debian dependencies first when any is missing, configure a Release build in build/ with Ninja,
 # and build with two jobs. `make test` then also builds build-asan/ and runs the ASan+UBSan
-# pass (test-asan-ci below; ASAN=0 skips it). Also: make build, make bench, make clean.
+# pass (test-asan-ci below; ASAN=0 skips it). Also: make build, make bench, make clean, and
+# make segment-scenes (isolation on the labelled real scenes of ../shared/data/clouds/mosd, or
+# SCENES=FOLDER, beside PCL's LCCP; bench/segment_scenes.cpp).
 BUILD_DIR ?= build
 JOBS ?= 2
 PYTHON := /usr/bin/python3
@@ -16,7 +18,7 @@ VENV := $(BUILD_DIR)/venv
 VENV_PYTHON := $(VENV)/bin/python
 NOTEBOOKS := examples/notebooks/train_and_evaluate.ipynb
 
-.PHONY: all deps configure build test python-test demo bench clean asan-build test-asan test-asan-ci test-tsan fuzz
+.PHONY: all deps configure build test python-test demo bench segment-scenes clean asan-build test-asan test-asan-ci test-tsan fuzz
 ASAN ?= 1
 
 all: build
@@ -53,6 +55,10 @@ bench: build
 	$(BUILD_DIR)/bench/grasp_orient_rss $(BUILD_DIR)/bench/paper.model
 	@if [ -x $(BUILD_DIR)/bench/grasp_physics_bench ]; then $(BUILD_DIR)/bench/grasp_physics_bench; fi
 	MPLBACKEND=Agg $(PYTHON) bench/plot_scaling.py $(BUILD_DIR)/bench/grasp_bench.json $(BUILD_DIR)/bench/scaling.png
+
+SCENES ?= ../shared/data/clouds/mosd
+segment-scenes: build
+	$(BUILD_DIR)/bench/grasp_segment_scenes $(SCENES) --json $(BUILD_DIR)/bench/segment_scenes.json
 
 # Sanitizer suites in their own build trees (no Python module, no benchmarks).
 # build-asan: clang with AddressSanitizer + UndefinedBehaviorSanitizer (leaks checked at exit)

@@ -45,13 +45,20 @@ target_link_libraries(grasp_svm_export PRIVATE grasp_core)
 grasp_target_warnings(grasp_svm_export)
 
 # Side by side with PCL (optional: built when PCL is installed). PCL stays out of libgrasp.
-find_package(PCL QUIET COMPONENTS common io filters sample_consensus segmentation)
+find_package(PCL QUIET COMPONENTS common io filters sample_consensus segmentation octree search kdtree features)
 if(PCL_FOUND)
   add_executable(grasp_pcl_compare pcl_compare.cpp)
   target_include_directories(grasp_pcl_compare SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_link_libraries(grasp_pcl_compare PRIVATE grasp ${PCL_LIBRARIES})
   target_compile_definitions(grasp_pcl_compare PRIVATE GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   grasp_target_warnings(grasp_pcl_compare)
+  # Isolation in clutter on labelled real scenes (mOSD), beside PCL's LCCP: `make segment-scenes`.
+  add_executable(grasp_segment_scenes segment_scenes.cpp)
+  target_include_directories(grasp_segment_scenes SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(grasp_segment_scenes PRIVATE grasp ${PCL_LIBRARIES})
+  target_compile_definitions(grasp_segment_scenes PRIVATE GRASP_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  grasp_target_warnings(grasp_segment_scenes)
+  add_dependencies(grasp_segment_scenes grasp_camera_files)
 endif()
 
 # grasp_physics_bench: the MuJoCo grasp trial (libgrasp_physics), when it is built.
