@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <thread>
 #include <time.h>
@@ -105,6 +106,84 @@ void BM_Preprocess_RealCloud(benchmark::State& state) {
   state.counters["measured"] = r.measured;
 }
 BENCHMARK(BM_Preprocess_RealCloud)->Unit(benchmark::kMillisecond);
+
+// The concavity cut (isolation in clutter, GRASP_CLUTTER_CONCAVITY_ANGLE): on the simulated frames (one
+// object each), and on a real cluttered Kinect scene when ../shared's mOSD scenes are present
+// (test57: 640 × 480, 16 objects; p_g on the box at pixel (460, 370)).
+constexpr double kCut = GRASP_CLUTTER_CONCAVITY_ANGLE;
+
+void BM_Preprocess_Sim640x480_ConcavityCut(benchmark::State& state) {
+  auto& P = paper();
+  std::vector<grasp_frame> frames;
+  for (const Query& q : P.queries) frames.push_back(q.frame());
+  grasp_preprocess_options o = GRASP_PREPROCESS_OPTIONS_INIT;
+  o.concavity_angle = kCut;
+  grasp_preprocess_result r;
+  r.struct_size = sizeof r;
+  size_t i = 0;
+  uint64_t kept = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % frames.size();
+    bench::check(grasp_preprocess(P.ctx, &frames[k], P.queries[k].grasp_point, &o, &r, nullptr), "grasp_preprocess");
+    kept += r.kept;
+  }
+  state.counters["kept_points"] = double(kept) / double(state.iterations());
+}
+BENCHMARK(BM_Preprocess_Sim640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
+
+// The cluttered scene, read as `grasp segment --cloud` reads it; null (the reason in *why)
+// when absent.
+const Query* clutter_scene(std::string* why) {
+  static std::string reason;
+  static Query* q = []() -> Query* {
+    const std::string path = GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/mosd/test57.pcd";
+    grasp_camera* cam = nullptr;
+    const std::string cfg = "{\"path\": \"" + path + "\"}";
+    grasp_frame f = GRASP_FRAME_INIT;
+    if (grasp_camera_open("camera_files", cfg.c_str(), &cam) != GRASP_OK || grasp_camera_capture(cam, &f) != GRASP_OK) {
+      reason = path + ": " + grasp_error_message();
+      grasp_camera_close(cam);
+      return nullptr;
+    }
+    auto* out = new Query;
+    out->name = "mosd_test57";
+    out->width = f.width;
+    out->height = f.height;
+    out->coords = f.coords;
+    out->xyz.resize(size_t(f.width) * f.height * 3);
+    for (uint32_t v = 0; v < f.height; ++v)
+      std::memcpy(&out->xyz[size_t(v) * f.width * 3], reinterpret_cast<const char*>(f.xyz) + v * f.xyz_stride,
+                  size_t(f.width) * 12);
+    const float* p = &out->xyz[(size_t(370) * f.width + 460) * 3];
+    for (int k = 0; k < 3; ++k) out->grasp_point[k] = p[k];
+    grasp_camera_close(cam);
+    return out;
+  }();
+  if (!q && why) *why = reason;
+  return q;
+}
+
+void preprocess_clutter(benchmark::State& state, double cut) {
+  std::string why;
+  const Query* q = clutter_scene(&why);
+  if (!q) {
+    state.SkipWithError(("clutter scene " + why).c_str());
+    return;
+  }
+  auto& P = paper();
+  const grasp_frame f = q->frame();
+  grasp_preprocess_options o = GRASP_PREPROCESS_OPTIONS_INIT;
+  o.concavity_angle = cut;
+  grasp_preprocess_result r;
+  r.struct_size = sizeof r;
+  for (auto _ : state) bench::check(grasp_preprocess(P.ctx, &f, q->grasp_point, &o, &r, nullptr), "grasp_preprocess");
+  state.counters["kept_points"] = r.kept;
+  state.counters["measured"] = r.measured;
+}
+void BM_Preprocess_Clutter640x480(benchmark::State& state) { preprocess_clutter(state, 0); }
+BENCHMARK(BM_Preprocess_Clutter640x480)->Unit(benchmark::kMillisecond);
+void BM_Preprocess_Clutter640x480_ConcavityCut(benchmark::State& state) { preprocess_clutter(state, kCut); }
+BENCHMARK(BM_Preprocess_Clutter640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
 
 void BM_Feature(benchmark::State& state) {
   const auto& pr = prepared();
@@ -346,8 +425,26 @@ BENCHMARK(BM_IK_Wam7_UnreachableCap)->Unit(benchmark::kMillisecond)->Iterations(
 // ---------------------------------------------------------------------------------------------
 // End to end
 
-void orient_loop(benchmark::State& state, const std::vector<const Query*>& qs, const grasp_orient_options* oo) {
+// The paper-size model trained with the concavity cut (orient uses the model's preprocessing).
+grasp_ctx* cut_ctx() {
+  static grasp_ctx* ctx = [] {
+    auto& P = paper();
+    grasp_ctx* c = nullptr;
+    bench::check(grasp_ctx_create(&c, GRASP_API_VERSION, nullptr), "grasp_ctx_create");
+    grasp_preprocess_options pre = GRASP_PREPROCESS_OPTIONS_INIT;
+    pre.concavity_angle = kCut;
+    grasp_train_options t = GRASP_TRAIN_OPTIONS_INIT;
+    t.preprocess = &pre;
+    bench::check(grasp_train(c, P.dataset, &t, nullptr, nullptr), "grasp_train (concavity cut)");
+    return c;
+  }();
+  return ctx;
+}
+
+void orient_loop(benchmark::State& state, const std::vector<const Query*>& qs, const grasp_orient_options* oo,
+                 grasp_ctx* ctx = nullptr) {
   auto& P = paper();
+  if (!ctx) ctx = P.ctx;
   std::vector<grasp_frame> frames;
   for (const Query* q : qs) frames.push_back(q->frame());
   grasp_orient_result r;
@@ -356,7 +453,7 @@ void orient_loop(benchmark::State& state, const std::vector<const Query*>& qs, c
   uint64_t pre = 0, cls = 0, rot = 0, app = 0, ik = 0;
   for (auto _ : state) {
     const size_t k = i++ % frames.size();
-    bench::check(grasp_orient(P.ctx, &frames[k], qs[k]->grasp_point, oo, &r), "grasp_orient");
+    bench::check(grasp_orient(ctx, &frames[k], qs[k]->grasp_point, oo, &r), "grasp_orient");
     pre += r.ns_preprocess, cls += r.ns_classify, rot += r.ns_rotation, app += r.ns_approach, ik += r.ns_ik;
   }
   const double n = double(state.iterations()) * 1e3;  // → µs per call
@@ -375,6 +472,22 @@ std::vector<const Query*> sim_queries() {
 
 void BM_Orient_Sim640x480(benchmark::State& state) { orient_loop(state, sim_queries(), nullptr); }
 BENCHMARK(BM_Orient_Sim640x480)->Unit(benchmark::kMillisecond);
+
+void BM_Orient_Sim640x480_ConcavityCut(benchmark::State& state) {
+  orient_loop(state, sim_queries(), nullptr, cut_ctx());
+}
+BENCHMARK(BM_Orient_Sim640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
+
+void BM_Orient_Clutter640x480_ConcavityCut(benchmark::State& state) {
+  std::string why;
+  const Query* q = clutter_scene(&why);
+  if (!q) {
+    state.SkipWithError(("clutter scene " + why).c_str());
+    return;
+  }
+  orient_loop(state, {q}, nullptr, cut_ctx());
+}
+BENCHMARK(BM_Orient_Clutter640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
 
 void BM_Orient_Sim640x480_Wam7(benchmark::State& state) {
   grasp_orient_options oo = GRASP_ORIENT_OPTIONS_INIT;

@@ -2,6 +2,7 @@
 // segmentation on the same scenes in the same run.
 //
 //   grasp_segment_scenes [FOLDER] [--repetitions N] [--no-pcl] [--json FILE]
+//                        [--concavity-angle DEG] [--normal-radius N]
 //
 // FOLDER holds labelled PCD scenes in the convention of the Object Segmentation Database
 // (OSD; A. Richtsfeld, TU Wien) as modified by S. Alexandrov (mOSD, distributed with PCL's data
@@ -13,10 +14,11 @@
 // `grasp segment --intrinsics` would with the same numbers.
 //
 // Per object k: p_g is the object's point nearest the mean of its points ("a point on the object
-// near its centre", camera frame); grasp_preprocess (default options, the frame through the
-// camera_files driver as `grasp segment --cloud` reads it) returns the object mask; against
-// the pixels labelled k: precision, recall, IoU. A scene whose preprocessing fails scores 0 for
-// that object. PCL: SupervoxelClustering + LCCPSegmentation with the parameters of PCL's own
+// near its centre", camera frame); grasp_preprocess (the frame through the camera_files driver
+// as `grasp segment --cloud` reads it) returns the object mask, with the default options (no
+// concavity cut) and with the cut for clutter (GRASP_CLUTTER_CONCAVITY_ANGLE and the default
+// normal_radius, or as given: `grasp segment --concavity-angle 40`); against the pixels labelled k: precision, recall,
+// IoU. An object whose preprocessing fails scores 0. PCL: SupervoxelClustering + LCCPSegmentation with the parameters of PCL's own
 // example (example_lccp_segmentation.cpp: voxel 0.0075 m, seed 0.03 m, colour 0, spatial 1,
 // normal 4, concavity tolerance 10°, the single-camera transform), over all the scene's measured
 // points, plain and with the example's extended convexity and sanity criterion (-ec -sc: k 1,
@@ -89,13 +91,21 @@ Score score(const std::vector<uint8_t>& predicted, const std::vector<int>& objec
   return s;
 }
 
+// A time for JSON: null when the call failed (NaN is not JSON).
+std::string ms_text(double ms) {
+  if (std::isnan(ms)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", ms);
+  return b;
+}
+
 struct Row {
   std::string scene, category, set;
   int object = 0;
   size_t points = 0;
-  Score ours, pcl, pcl_ec;
-  std::string failure;  // ours
-  double ms_ours = NAN;
+  Score plain, ours, pcl, pcl_ec;  // grasp without and with the cut, LCCP plain and -ec -sc
+  std::string failure;             // ours (with the cut)
+  double ms_plain = NAN, ms_ours = NAN;
 };
 
 }  // namespace
@@ -104,14 +114,19 @@ int main(int argc, char** argv) {
   std::string folder = GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/mosd", json_out;
   int reps = 5;
   bool with_pcl = true;
+  double cut_deg = GRASP_CLUTTER_CONCAVITY_ANGLE * 180 / M_PI;
+  uint32_t normal_radius = grasp_preprocess_options(GRASP_PREPROCESS_OPTIONS_INIT).normal_radius;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repetitions" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--no-pcl") with_pcl = false;
     else if (a == "--json" && i + 1 < argc) json_out = argv[++i];
+    else if (a == "--concavity-angle" && i + 1 < argc) cut_deg = std::atof(argv[++i]);
+    else if (a == "--normal-radius" && i + 1 < argc) normal_radius = uint32_t(std::atoi(argv[++i]));
     else if (!a.empty() && a[0] != '-') folder = a;
     else {
-      std::fprintf(stderr, "usage: grasp_segment_scenes [FOLDER] [--repetitions N] [--no-pcl] [--json FILE]\n");
+      std::fprintf(stderr, "usage: grasp_segment_scenes [FOLDER] [--repetitions N] [--no-pcl] [--json FILE] "
+                           "[--concavity-angle DEG] [--normal-radius N]\n");
       return 2;
     }
   }
@@ -269,22 +284,31 @@ int main(int argc, char** argv) {
       row.set = name.compare(0, 5, "learn") == 0 ? "learn" : name.compare(0, 4, "test") == 0 ? "test" : "other";
       row.object = k;
       row.points = members[k].size();
-      std::vector<uint8_t> mask(pixels, 0);
-      std::vector<double> t;
-      for (int r = 0; r <= reps; ++r) {
-        grasp_preprocess_result res;
-        res.struct_size = sizeof res;
-        const double t0 = now_ms();
-        const int st = grasp_preprocess(ctx, &frame, g.data(), nullptr, &res, mask.data());
-        if (r > 0) t.push_back(now_ms() - t0);
-        if (st != GRASP_OK) {
-          row.failure = grasp_error_message();
-          std::fill(mask.begin(), mask.end(), 0);
-          break;
+      for (int cut = 0; cut < 2; ++cut) {
+        grasp_preprocess_options options = GRASP_PREPROCESS_OPTIONS_INIT;
+        if (cut) {
+          options.concavity_angle = cut_deg * M_PI / 180;
+          options.normal_radius = normal_radius;
         }
+        std::vector<uint8_t> mask(pixels, 0);
+        std::vector<double> t;
+        std::string failure;
+        for (int r = 0; r <= reps; ++r) {
+          grasp_preprocess_result res;
+          res.struct_size = sizeof res;
+          const double t0 = now_ms();
+          const int st = grasp_preprocess(ctx, &frame, g.data(), &options, &res, mask.data());
+          if (r > 0) t.push_back(now_ms() - t0);
+          if (st != GRASP_OK) {
+            failure = grasp_error_message();
+            std::fill(mask.begin(), mask.end(), 0);
+            break;
+          }
+        }
+        (cut ? row.ms_ours : row.ms_plain) = median(t);
+        (cut ? row.ours : row.plain) = score(mask, object_of, k);
+        if (cut) row.failure = failure;
       }
-      row.ms_ours = median(t);
-      row.ours = score(mask, object_of, k);
       if (with_pcl) {
         row.pcl = score(pcl_masks[0][k], object_of, k);
         row.pcl_ec = score(pcl_masks[1][k], object_of, k);
@@ -299,27 +323,33 @@ int main(int argc, char** argv) {
               "%d\n\n",
               folder.c_str(), scenes.size(), rows.size(), PCL_MAJOR_VERSION, PCL_MINOR_VERSION, PCL_REVISION_VERSION,
               reps);
-  std::printf("| scene | object | points | grasp P | R | IoU | ms | LCCP P | R | IoU | LCCP-ec P | R | IoU |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| scene | object | points | plain IoU | grasp P | R | IoU | ms | LCCP P | R | IoU | LCCP-ec P | R | IoU |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
-    std::printf("| %s | %d | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |%s%s\n",
-                r.scene.c_str(), r.object, r.points, r.ours.precision, r.ours.recall, r.ours.iou, r.ms_ours,
-                r.pcl.precision, r.pcl.recall, r.pcl.iou, r.pcl_ec.precision, r.pcl_ec.recall, r.pcl_ec.iou,
-                r.failure.empty() ? "" : " failed: ", r.failure.c_str());
-  std::printf("\nMedians per object:\n\n| scenes | objects | grasp P | R | IoU | ms | LCCP P | R | IoU | ms | "
-              "LCCP-ec P | R | IoU |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| %s | %d | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |%s%s\n",
+                r.scene.c_str(), r.object, r.points, r.plain.iou, r.ours.precision, r.ours.recall, r.ours.iou,
+                r.ms_ours, r.pcl.precision, r.pcl.recall, r.pcl.iou, r.pcl_ec.precision, r.pcl_ec.recall,
+                r.pcl_ec.iou, r.failure.empty() ? "" : " failed: ", r.failure.c_str());
+  std::printf("\nMedians per object (plain: grasp's default isolation; grasp: with the concavity cut, %g°, normal "
+              "radius %u):\n\n"
+              "| scenes | objects | plain P | R | IoU | ms | grasp P | R | IoU | ms | LCCP P | R | IoU | ms | "
+              "LCCP-ec P | R | IoU |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+              cut_deg, normal_radius);
   std::vector<std::string> order;
   for (const Row& r : rows)
     if (std::find(order.begin(), order.end(), r.category) == order.end()) order.push_back(r.category);
   order.insert(order.end(), {"learn", "test", "all"});
   for (const std::string& c : order) {
-    std::vector<double> v[10], lms;
+    constexpr int kColumns = 14;
+    std::vector<double> v[kColumns], lms;
     std::vector<std::string> seen;
     for (const Row& r : rows) {
       if (c != "all" && r.category != c && r.set != c) continue;
-      const double x[10] = {r.ours.precision, r.ours.recall, r.ours.iou, r.ms_ours, r.pcl.precision,
-                            r.pcl.recall,     r.pcl.iou,     r.pcl_ec.precision, r.pcl_ec.recall, r.pcl_ec.iou};
-      for (int k = 0; k < 10; ++k) v[k].push_back(x[k]);
+      const double x[kColumns] = {r.plain.precision, r.plain.recall, r.plain.iou,   r.ms_plain,
+                                  r.ours.precision,  r.ours.recall,  r.ours.iou,    r.ms_ours,
+                                  r.pcl.precision,   r.pcl.recall,   r.pcl.iou,     r.pcl_ec.precision,
+                                  r.pcl_ec.recall,   r.pcl_ec.iou};
+      for (int k = 0; k < kColumns; ++k) v[k].push_back(x[k]);
       if (std::find(seen.begin(), seen.end(), r.scene) == seen.end()) {
         seen.push_back(r.scene);
         if (with_pcl) lms.push_back(median(pcl_ms[r.scene + ".pcd"]));
@@ -327,9 +357,11 @@ int main(int argc, char** argv) {
     }
     if (v[0].empty()) continue;
     const std::string label = c == "learn" ? "learn (tuned on)" : c == "test" ? "test (held out)" : c;
-    std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.2f | %.2f | %.2f |\n",
-                label.c_str(), v[0].size(), median(v[0]), median(v[1]), median(v[2]), median(v[3]), median(v[4]),
-                median(v[5]), median(v[6]), median(lms), median(v[7]), median(v[8]), median(v[9]));
+    std::printf("| %s | %zu |", label.c_str(), v[0].size());
+    for (int k = 0; k < 11; ++k) std::printf(k == 3 || k == 7 ? " %.2f |" : " %.2f |", median(v[k]));
+    std::printf(" %.0f |", median(lms));
+    for (int k = 11; k < kColumns; ++k) std::printf(" %.2f |", median(v[k]));
+    std::printf("\n");
   }
   if (!json_out.empty()) {
     std::ofstream out(json_out);
@@ -338,11 +370,12 @@ int main(int argc, char** argv) {
       const Row& r = rows[i];
       char line[512];
       std::snprintf(line, sizeof line,
-                    "  {\"scene\": \"%s\", \"category\": \"%s\", \"object\": %d, \"points\": %zu, \"precision\": %.4f, "
-                    "\"recall\": %.4f, \"iou\": %.4f, \"ms\": %.3f, \"lccp_precision\": %.4f, \"lccp_recall\": %.4f, "
+                    "  {\"scene\": \"%s\", \"category\": \"%s\", \"object\": %d, \"points\": %zu, \"plain_iou\": %.4f, "
+                    "\"precision\": %.4f, "
+                    "\"recall\": %.4f, \"iou\": %.4f, \"ms\": %s, \"lccp_precision\": %.4f, \"lccp_recall\": %.4f, "
                     "\"lccp_iou\": %.4f, \"lccp_ec_iou\": %.4f, \"failed\": %s}%s\n",
-                    r.scene.c_str(), r.category.c_str(), r.object, r.points, r.ours.precision, r.ours.recall, r.ours.iou,
-                    r.ms_ours, r.pcl.precision, r.pcl.recall, r.pcl.iou, r.pcl_ec.iou, r.failure.empty() ? "false" : "true",
+                    r.scene.c_str(), r.category.c_str(), r.object, r.points, r.plain.iou, r.ours.precision, r.ours.recall, r.ours.iou,
+                    ms_text(r.ms_ours).c_str(), r.pcl.precision, r.pcl.recall, r.pcl.iou, r.pcl_ec.iou, r.failure.empty() ? "false" : "true",
                     i + 1 < rows.size() ? "," : "");
       out << line;
     }

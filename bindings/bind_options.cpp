@@ -105,6 +105,14 @@ The IQR step is the paper's; the others were measured (see src/core/preprocess.h
       .def_readwrite("cluster_gap", &PreprocessOptions::cluster_gap,
                      with_default("Isolation: pixels up to this many apart along a row, column or diagonal are "
                      "neighbours, so small holes do not split an object (1..16).", d.cluster_gap).c_str())
+      .def_readwrite("concavity_angle", &PreprocessOptions::concavity_angle,
+                     with_default("Isolation in clutter: a pixel where the surface folds concavely by more than this "
+                     "angle (radians; where objects touch or stand on each other) joins no object; 0: no cut. It also "
+                     "cuts an object's parts that meet at concave edges (a handle). For clutter: "
+                     "grasp.CLUTTER_CONCAVITY_ANGLE (40°, measured on real tabletop scenes).", d.concavity_angle).c_str())
+      .def_readwrite("normal_radius", &PreprocessOptions::normal_radius,
+                     with_default("Isolation in clutter: the fold at a pixel is measured between the normals this many "
+                     "pixels either side of it (1..16).", d.normal_radius).c_str())
       .def_readwrite("max_grasp_point_distance", &PreprocessOptions::max_grasp_point_distance,
                      with_default("A p_g farther than this from every remaining point finds no object, metres.", d.max_grasp_point_distance).c_str())
       .def_readwrite("iqr_step", &PreprocessOptions::iqr_step,
@@ -119,6 +127,7 @@ The IQR step is the paper's; the others were measured (see src/core/preprocess.h
                      "pixels.", d.min_object_pixels).c_str())
       .def("validate", &PreprocessOptions::validate,
            "Raise InvalidArgumentError naming the first field out of range.");
+  m.attr("CLUTTER_CONCAVITY_ANGLE") = grasp::kClutterConcavityAngle;
 
   py::class_<SvmParams> params(m, "SvmParams",
                                "Polynomial kernel K(x, y) = (γ·xᵀy + coef0)^degree and box constraint C.");

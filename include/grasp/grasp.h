@@ -122,8 +122,10 @@ extern "C" {
  *      GRASP_SIM_GRIP_FORCE, _PAD_FRICTION, _LIFT_ACCEL, _ASSUMED_DENSITY, _GRAVITY).
  *  14: training that leaves out the views whose object is not found
  *      (grasp_train_options.skip_unusable_views and a reserved field appended;
- *      grasp_model_info.skipped_views, skipped_demonstrations appended; grasp_ctx_skipped_view). */
-#define GRASP_API_MINOR 14
+ *      grasp_model_info.skipped_views, skipped_demonstrations appended; grasp_ctx_skipped_view).
+ *  15: isolation in clutter (grasp_preprocess_options.concavity_angle, normal_radius and a
+ *      reserved field appended; model file format 6 stores them). */
+#define GRASP_API_MINOR 15
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -549,11 +551,26 @@ typedef struct grasp_preprocess_options {
   uint32_t min_object_pixels;    /* the shorter side of the object's pixel box, 1..
                                     GRASP_MAX_FRAME_SIDE. Default 8 */
   uint32_t reserved0;            /* 0 */
+  /* API minor 15: isolation in clutter. With concavity_angle > 0, a pixel where the surface
+   * folds concavely by more than it — where an object touches another or stands on it — is a
+   * seam and joins no object; the object at p_g takes back the seam pixels on its side. It
+   * separates touching and stacked objects, and cuts an object made of parts that meet at
+   * concave edges (a drill's handle, a mug's handle) at those edges: off by default. For a
+   * cluttered table use GRASP_CLUTTER_CONCAVITY_ANGLE with the default normal_radius (measured
+   * on real Kinect tabletop scenes: README, "Isolation in clutter"). A model stores both;
+   * train with the cut to orient with it. */
+  double concavity_angle;        /* radians, [0, π); 0: no cut. Default 0 */
+  uint32_t normal_radius;        /* the fold at a pixel is measured between the normals this
+                                    many pixels either side of it, 1..16. Default 5 */
+  uint32_t reserved1;            /* 0 */
 } grasp_preprocess_options;
 
 #define GRASP_PREPROCESS_OPTIONS_INIT                                                          \
   {sizeof(grasp_preprocess_options), 9, 0.17453292519943295, 0.01, 200, 1, 0.6, 0.015, 0.05,  \
-   1.5, 30, 4, 0.025, 8, 0}
+   1.5, 30, 4, 0.025, 8, 0, 0.0, 5, 0}
+
+/* grasp_preprocess_options.concavity_angle for a cluttered table: 40° in radians. */
+#define GRASP_CLUTTER_CONCAVITY_ANGLE 0.6981317007977318
 
 /* Set *options to GRASP_PREPROCESS_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */
@@ -972,7 +989,9 @@ GRASP_API int grasp_model_save(const grasp_ctx *ctx, const char *path);
  * corrupted or foreign file is refused and the context keeps its previous model. Files of
  * older formats load: format 4 (before API minor 7) without class probabilities
  * (grasp_orient_result.class_probability −1), format 3 also without a training camera,
- * format 2 also with the smallest object's defaults; grasp_model_save writes format 5.
+ * format 2 also with the smallest object's defaults; formats before 6 without the concavity
+ * cut (grasp_preprocess_options.concavity_angle 0, as they were trained); grasp_model_save
+ * writes format 6.
  * Thread safety: must not overlap any other call on the same context.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (cannot open or read), GRASP_E_CORRUPT
  *         (truncated, checksum mismatch, impossible value), GRASP_E_VERSION (a newer format,

@@ -43,7 +43,7 @@ from ._grasp import (Arm, ArmInterface, Camera, CameraGeometry, CameraSource, Co
                      Frame, HandFit, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
                      TrainOptions, TrainReport, TrainStage, View, measure_camera, read_pcd, status_name,
-                     write_pcd, estimate_centre_of_mass, CENTRE_DEPTH_SHARE)
+                     write_pcd, estimate_centre_of_mass, CENTRE_DEPTH_SHARE, CLUTTER_CONCAVITY_ANGLE)
 from ._grasp import __version__
 from . import _grasp as _module
 
@@ -56,7 +56,7 @@ __all__ = [
     "HandFit", "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
     "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TrainOptions",
     "TrainReport", "TrainStage", "View", "measure_camera", "read_pcd", "status_name", "write_pcd",
-    "estimate_centre_of_mass", "CENTRE_DEPTH_SHARE",
+    "estimate_centre_of_mass", "CENTRE_DEPTH_SHARE", "CLUTTER_CONCAVITY_ANGLE",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",
     "GraspIOError", "CorruptFileError", "VersionError", "PluginError", "CancelledError",
     "OutOfMemoryError", "InternalError", "UnknownObjectError", "errors", "__version__", "HAVE_SIM", "datasets", "synthetic",

@@ -25,6 +25,8 @@ constexpr grasp::PreprocessOptions kCorePreprocess{};
                 "GRASP_PREPROCESS_OPTIONS_INIT's " #field " is not the core's default");
 GRASP_PREPROCESS_OPTION_FIELDS(GRASP_SAME_DEFAULT)
 #undef GRASP_SAME_DEFAULT
+static_assert(GRASP_CLUTTER_CONCAVITY_ANGLE == grasp::kClutterConcavityAngle,
+              "GRASP_CLUTTER_CONCAVITY_ANGLE is not the core's kClutterConcavityAngle");
 // TrainOptions itself is not a literal type (its SVM grids are vectors): its literal parts here,
 // the rest by tests/core/model_test.cpp (TrainOptions.CMacroDefaultsAreTheCores).
 constexpr grasp::SvmParams kCoreSvm{};

@@ -141,7 +141,9 @@ static_assert(offsetof(grasp_preprocess_options, min_object_points) == 64);
 static_assert(grasp::capi::first_version_size<grasp_preprocess_options>() == 72);
 static_assert(offsetof(grasp_preprocess_options, min_object_height) == 72);  // API minor 5
 static_assert(offsetof(grasp_preprocess_options, min_object_pixels) == 80);
-static_assert(sizeof(grasp_preprocess_options) == 88);
+static_assert(offsetof(grasp_preprocess_options, concavity_angle) == 88);  // API minor 15
+static_assert(offsetof(grasp_preprocess_options, normal_radius) == 96);
+static_assert(sizeof(grasp_preprocess_options) == 104);
 static_assert(offsetof(grasp_preprocess_result, bbox) == 28);
 static_assert(offsetof(grasp_preprocess_result, table_plane) == 48);
 static_assert(offsetof(grasp_preprocess_result, working_from_frame) == 104);

@@ -1,7 +1,9 @@
-// Model file format, version 5 (all integers and floats little-endian):
+// Model file format, version 6 (all integers and floats little-endian):
 //
 //   "GRASPMDL"            8 bytes magic
-//   u32 format_version    5 (4: the same without the probability sigmoids at the end of SVM —
+//   u32 format_version    6 (5: the same without the concavity cut's two options at the end of
+//                            META's preprocessing options — read with the cut off, as trained;
+//                            4: also without the probability sigmoids at the end of SVM —
 //                            read without class probabilities; 3: also without the training camera at the end of META —
 //                            read as unknown; 2: also without the smallest object's height and
 //                            pixels in META's preprocessing options — read with their defaults; 1: before
@@ -30,7 +32,7 @@ namespace grasp {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'S', 'P', 'M', 'D', 'L'};
-constexpr uint32_t kFormatVersion = 5;
+constexpr uint32_t kFormatVersion = 6;
 enum Tag : uint32_t { kMeta = 1, kSvm = 2, kViews = 3, kDemos = 4 };
 
 // CRC-32 (IEEE, reflected), slicing by 8 on little-endian hosts: eight table lookups per 8

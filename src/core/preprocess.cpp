@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -31,6 +32,9 @@ void PreprocessOptions::validate() const {
   require(std::isfinite(cluster_distance) && cluster_distance > 0 && cluster_distance < 1,
           "preprocess cluster_distance must be in (0, 1) metres");
   require(cluster_gap >= 1 && cluster_gap <= 16, "preprocess cluster_gap must be in 1..16 pixels");
+  require(std::isfinite(concavity_angle) && concavity_angle >= 0 && concavity_angle < M_PI,
+          "preprocess concavity_angle must be in [0, π) radians (0: no cut)");
+  require(normal_radius >= 1 && normal_radius <= 16, "preprocess normal_radius must be in 1..16 pixels");
   require(std::isfinite(max_grasp_point_distance) && max_grasp_point_distance > 0,
           "preprocess max_grasp_point_distance must be positive");
   require(std::isfinite(iqr_step) && iqr_step > 0, "preprocess iqr_step must be positive");
@@ -444,6 +448,140 @@ FrameRef remove_table(const FrameRef& input, const PreprocessOptions& o, Rng& rn
 
 }
 
+// The concavity cut's geometry (PreprocessOptions::concavity_angle), evaluated lazily: a pixel's
+// normal and whether it lies on a fold are computed when region growing first reaches it.
+class Folds {
+ public:
+  Folds(const FrameRef& f, const PreprocessOptions& o, PreprocessWorkspace& ws)
+      : f_(f), w_(int(f.width())), h_(int(f.height())), r_(int(o.normal_radius)),
+        reach2_(float(o.cluster_distance * o.cluster_distance) * float(o.normal_radius * o.normal_radius)),
+        cos_cut_(float(std::cos(o.concavity_angle))), keep_(ws.keep.data()), ws_(ws) {
+    ws.normals.resize(3 * f.pixel_count());
+    ws.normal_known.assign(f.pixel_count(), 0);
+    ws.folds.clear();
+    // Which way the normals face: the grid's tangents give tv × tu towards a camera whose
+    // rows run down and columns right; a frame stored otherwise (mirrored) turns them away.
+    // The camera looks down at the objects, so their normals face up on the whole: decided on
+    // up to 256 above-table pixels spread over the frame.
+    double up = 0;
+    const size_t step = std::max<size_t>(1, ws.above.size() / 256);
+    for (size_t k = 0; k < ws.above.size(); k += step) up += tangent_normal(ws.above[k]).z();
+    sign_ = up < 0 ? -1.f : 1.f;
+  }
+
+  // True when pixel i (above the table) lies on a concave fold sharper than the cut: the
+  // normals r pixels either side of it, along its row, column or a diagonal, both above the
+  // table and within reach of each other, differ by more than the angle and turn towards each
+  // other ((n_a − n_b) · (p_a − p_b) < 0). The fold pixels found are listed in ws.folds.
+  bool fold(uint32_t i) {
+    static const int du[4] = {1, 0, 1, 1}, dv[4] = {0, 1, 1, -1};
+    const int u = int(i % uint32_t(w_)), v = int(i / uint32_t(w_));
+    for (int d = 0; d < 4; ++d) {
+      const int ua = u - r_ * du[d], va = v - r_ * dv[d], ub = u + r_ * du[d], vb = v + r_ * dv[d];
+      if (!above(ua, va) || !above(ub, vb)) continue;
+      const float *pa = f_.point(uint32_t(ua), uint32_t(va)), *pb = f_.point(uint32_t(ub), uint32_t(vb));
+      const float dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+      if (dx * dx + dy * dy + dz * dz >= 4 * reach2_) continue;  // another surface, not a fold
+      const float* na = normal(uint32_t(va * w_ + ua));
+      const float* nb = normal(uint32_t(vb * w_ + ub));
+      const float cos_nn = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
+      const float convexity = (na[0] - nb[0]) * dx + (na[1] - nb[1]) * dy + (na[2] - nb[2]) * dz;
+      if (cos_nn < cos_cut_ && convexity < 0) {
+        ws_.folds.push_back(i);
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  bool above(int u, int v) const { return u >= 0 && v >= 0 && u < w_ && v < h_ && keep_[size_t(v) * size_t(w_) + size_t(u)]; }
+
+  // The unnormalised normal tv × tu of pixel i: central differences r pixels either side
+  // along the row (tu) and the column (tv); a side that is not above the table, or farther
+  // from the pixel than cluster_distance per pixel (another surface), is the pixel itself.
+  Eigen::Vector3f tangent_normal(uint32_t i) const {
+    const int u = int(i % uint32_t(w_)), v = int(i / uint32_t(w_));
+    const Eigen::Map<const Eigen::Vector3f> p(f_.point(uint32_t(u), uint32_t(v)));
+    auto side = [&](int uu, int vv) -> Eigen::Vector3f {
+      if (!above(uu, vv)) return p;
+      const Eigen::Map<const Eigen::Vector3f> q(f_.point(uint32_t(uu), uint32_t(vv)));
+      return (q - p).squaredNorm() < reach2_ ? Eigen::Vector3f(q) : Eigen::Vector3f(p);
+    };
+    const Eigen::Vector3f tu = side(u + r_, v) - side(u - r_, v), tv = side(u, v + r_) - side(u, v - r_);
+    return tv.cross(tu);
+  }
+
+  // The unit normal of pixel i, facing the camera; (0, 0, 0) where no tangent is usable (no
+  // fold is found against it).
+  const float* normal(uint32_t i) {
+    float* n = ws_.normals.data() + 3 * size_t(i);
+    if (!ws_.normal_known[i]) {
+      Eigen::Vector3f t = tangent_normal(i);
+      const float norm = t.norm();
+      t = norm > 0 ? Eigen::Vector3f(t * (sign_ / norm)) : Eigen::Vector3f::Zero();
+      std::copy(t.data(), t.data() + 3, n);
+      ws_.normal_known[i] = 1;
+    }
+    return n;
+  }
+
+  const FrameRef& f_;
+  const int w_, h_, r_;
+  const float reach2_, cos_cut_;
+  const uint8_t* keep_;
+  PreprocessWorkspace& ws_;
+  float sign_ = 1;
+};
+
+// Gives cluster `chosen` the fold pixels on its side of a seam: those reached from it through
+// fold pixels (keep 3) in at most normal_radius steps, about half the seam's band (the other
+// half is the neighbour's), each step to one of the 8 neighbours nearer than cluster_distance.
+// Fold speckles inside the object (noise, a sharp inner corner) are filled the same way.
+void take_back_folds(const FrameRef& f, const PreprocessOptions& o, int32_t chosen, PreprocessWorkspace& ws) {
+  const int w = int(f.width()), h = int(f.height());
+  const float cd2 = float(o.cluster_distance * o.cluster_distance);
+  uint8_t* keep = ws.keep.data();
+  int32_t* labels = ws.labels.data();
+  static const int du[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  auto near = [&](uint32_t a, uint32_t b) {
+    const float *p = f.point(a % uint32_t(w), a / uint32_t(w)), *q = f.point(b % uint32_t(w), b / uint32_t(w));
+    const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+    return dx * dx + dy * dy + dz * dz < cd2;
+  };
+  // Breadth first from the fold pixels next to the cluster; the queue holds (pixel, steps).
+  ws.queue.clear();
+  auto take = [&](uint32_t j, uint32_t steps) {
+    keep[j] = 2;
+    labels[j] = chosen;
+    ws.queue.push_back(j);
+    ws.queue.push_back(steps);
+  };
+  for (const uint32_t i : ws.folds) {
+    const int u = int(i % uint32_t(w)), v = int(i / uint32_t(w));
+    for (int d = 0; d < 8; ++d) {
+      const int uu = u + du[d], vv = v + dv[d];
+      if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
+      const uint32_t j = uint32_t(vv * w + uu);
+      if (keep[j] == 2 && labels[j] == chosen && near(i, j)) {
+        take(i, 1);
+        break;
+      }
+    }
+  }
+  for (size_t qi = 0; qi < ws.queue.size(); qi += 2) {
+    const uint32_t i = ws.queue[qi], steps = ws.queue[qi + 1];
+    if (steps >= o.normal_radius) continue;
+    const int u = int(i % uint32_t(w)), v = int(i / uint32_t(w));
+    for (int d = 0; d < 8; ++d) {
+      const int uu = u + du[d], vv = v + dv[d];
+      if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
+      const uint32_t j = uint32_t(vv * w + uu);
+      if (keep[j] == 3 && near(i, j)) take(j, steps + 1);
+    }
+  }
+}
+
 void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const PreprocessOptions& o,
                     PreprocessWorkspace& ws, PreprocessResult& out) {
   const uint32_t w = f.width(), h = f.height();
@@ -451,7 +589,8 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
   const float cd2 = float(o.cluster_distance * o.cluster_distance);
   const int gap = int(o.cluster_gap);
   // keep[] from here: 0 not above the table, 1 above and not yet in a cluster, 2 in a cluster
-  // (labels[] then holds which; it is read only for those pixels).
+  // (labels[] then holds which; it is read only for those pixels), 3 on a fold (the concavity
+  // cut: in no cluster).
   ws.labels.resize(n);
   // 8 directions, 1..gap pixels away: bridges holes in the depth image. Per direction the
   // step in keep[] / labels[] and in the frame's floats, and per step the squared distance
@@ -470,9 +609,16 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
   // A cluster holds at most the `kept` above-table pixels: the queue is an array of that size
   // (no capacity checks while growing).
   const uint32_t kept = uint32_t(ws.above.size());
+  std::optional<Folds> folds;
+  if (o.concavity_angle > 0) folds.emplace(f, o, ws);
+  Folds* const cut = folds ? &*folds : nullptr;
   ws.queue.resize(kept);
   uint32_t* const queue = ws.queue.data();
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
+    if (cut && cut->fold(start)) {
+      keep[start] = 3;
+      return 0;
+    }
     size_t tail = 0;
     queue[tail++] = start;
     keep[start] = 2;
@@ -487,6 +633,10 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
         if (keep[j] != 1) return;  // not above the table, or already in a cluster
         const float dx = px - q[0], dy = py - q[1], dz = pz - q[2];
         if (dx * dx + dy * dy + dz * dz >= limit[step]) return;
+        if (cut && cut->fold(uint32_t(j))) {
+          keep[j] = 3;
+          return;
+        }
         keep[j] = 2;
         labels[j] = label;
         queue[tail++] = uint32_t(j);
@@ -557,6 +707,7 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
       ++next;
     }
   }
+  if (cut) take_back_folds(f, o, chosen, ws);
   // The chosen cluster's pixels, ascending (in place of `above`).
   size_t in_cluster = 0;
   for (uint32_t i : ws.above)

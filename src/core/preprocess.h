@@ -11,7 +11,10 @@
 //     "up" is its normal turned towards the camera, and the frame it implies is reported.
 //  2. object isolation (an extension of the paper): connected clusters over the pixel grid,
 //     neighbours joined when closer than `cluster_distance`; keep the cluster of the point
-//     nearest p_g (or the largest cluster when no p_g is given).
+//     nearest p_g (or the largest cluster when no p_g is given). With `concavity_angle` set
+//     (for clutter), pixels on a concave fold sharper than it — where an object touches
+//     another or stands on it — join no cluster, and the chosen cluster takes back the fold
+//     pixels on its side of the seam.
 //  3. outliers (paper §III-A): per axis, drop points outside [Q1 − k·IQR, Q3 + k·IQR],
 //     k = `iqr_step`.
 #pragma once
@@ -25,6 +28,14 @@
 #include "core/random.h"
 
 namespace grasp {
+
+// The concavity cut for cluttered tables (PreprocessOptions::concavity_angle), 40°: chosen
+// with normal_radius 5 on the 33 objects of the 13 learn scenes of mOSD, real Kinect
+// tabletops (make segment-scenes), by their mean IoU: 0.68 without the cut, 0.78 with it
+// (0.74 to 0.78 over 30°–60° and radii 4–7; from 45° up the occluded objects merge again,
+// their median 0.82 → 0.58; radius 3 finds no fold), and judged on its 7 held-out test
+// scenes (README, "Isolation in clutter").
+constexpr double kClutterConcavityAngle = 40.0 * M_PI / 180.0;
 
 struct PreprocessOptions {
   // Largest angle between a table candidate's normal and "up", radians. 10° keeps tables
@@ -49,6 +60,18 @@ struct PreprocessOptions {
   // Measured on the RealSense blue_mug capture of data/: recall of the reference
   // segmentation 0.77 with 2, 0.95 with 4; precision 1.00 with both.
   uint32_t cluster_gap = 4;
+  // Isolation in clutter: a pixel where the surface folds concavely by more than this angle
+  // (radians) is a seam between objects and joins no cluster; 0 turns the cut off. The fold
+  // at a pixel is the angle between the normals `normal_radius` pixels either side of it
+  // (along its row, its column and both diagonals), concave when they turn towards each
+  // other. Off by default: it separates objects that touch, and it also cuts an object made of
+  // parts meeting at concave edges (a drill's handle under its body, a mug's handle) at those
+  // edges (see docs/ARCHITECTURE.md, "Isolation in clutter", for what that costs the
+  // simulator's objects). For clutter: kClutterConcavityAngle.
+  double concavity_angle = 0.0;
+  // The pixels either side of a pixel its fold is measured between (1..16); the normals there
+  // are cross products of the image's row and column tangents over the same reach.
+  uint32_t normal_radius = 5;
   // Isolation: a p_g farther than this from every remaining point finds no object (metres).
   double max_grasp_point_distance = 0.05;
   // IQR rule step k (paper: 1.5).
@@ -88,7 +111,9 @@ struct PreprocessOptions {
   X(iqr_step, 2)                          \
   X(min_object_points, 2)                 \
   X(min_object_height, 3)                 \
-  X(min_object_pixels, 3)
+  X(min_object_pixels, 3)                 \
+  X(concavity_angle, 6)                   \
+  X(normal_radius, 6)
 
 struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; points up (towards the object)
@@ -134,6 +159,9 @@ struct PreprocessWorkspace {
   std::vector<double> sample_xyz;            // their points: all x, then all y, then all z
   std::vector<uint32_t> above;               // above-table pixels, then the object's, ascending
   std::vector<int32_t> labels;               // cluster label per pixel
+  std::vector<float> normals;                // concavity cut: a pixel's unit normal, 3 floats,
+  std::vector<uint8_t> normal_known;         //   computed when first needed (then 1 here)
+  std::vector<uint32_t> folds;               // concavity cut: the fold pixels met
   std::vector<uint32_t> queue;
   std::vector<uint32_t> cluster_sizes;
   std::vector<float> axis;                   // IQR scratch
@@ -152,7 +180,9 @@ struct PreprocessWorkspace {
 FrameRef remove_table(const FrameRef& input, const PreprocessOptions& options, Rng& rng, PreprocessWorkspace& ws,
                        PreprocessResult& out);
 // 2. isolate_object: keeps the cluster of the above-table point nearest `grasp_point` (working
-//    frame; null: the largest cluster) in ws.above, and sets out.removed_isolation.
+//    frame; null: the largest cluster) in ws.above, and sets out.removed_isolation. With the
+//    concavity cut, normals and folds are computed only at the pixels the clusters grown
+//    reach (for one object on a table, its own).
 void isolate_object(const FrameRef& working, const Eigen::Vector3d* grasp_point, const PreprocessOptions& options,
                     PreprocessWorkspace& ws, PreprocessResult& out);
 // 3. remove_outliers: the IQR rule per axis over ws.above's points (paper §III-A): drop a

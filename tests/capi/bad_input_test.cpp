@@ -456,7 +456,7 @@ TEST(BadInput, DamagedModelFilesAreRefusedAndTheModelKept) {
   }
   // A newer format version, and the older one whose features are of another kind.
   std::string future = bytes;
-  future[8] = 6;
+  future[8] = 7;
   write_bytes(bad, future);
   expect_refused(grasp_model_load(other.ctx, bad.c_str()), GRASP_E_VERSION, "grasp_model_load", "newer");
   future[8] = 1;

@@ -260,6 +260,33 @@ TEST(Pipeline, PreprocessReportsTheTableAndTheMask) {
   o.iqr_step = -1;
   EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &o, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_NE(err().find("iqr_step"), std::string::npos) << err();
+  // The concavity cut (API minor 15): off by default, its options checked.
+  ASSERT_EQ(grasp_preprocess_options_init(&o, sizeof o), GRASP_OK);
+  EXPECT_EQ(o.concavity_angle, 0.0);
+  EXPECT_EQ(o.normal_radius, 5u);
+  o.concavity_angle = -0.1;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &o, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("concavity_angle must be in [0, π)"), std::string::npos) << err();
+  o.concavity_angle = GRASP_CLUTTER_CONCAVITY_ANGLE;
+  o.normal_radius = 0;
+  EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &o, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("normal_radius must be in 1..16"), std::string::npos) << err();
+  // With the cut, a single box keeps what it keeps without (a convex object has no concave fold).
+  o.normal_radius = 5;
+  grasp_preprocess_result cut = {};
+  cut.struct_size = sizeof cut;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &o, &cut, nullptr), GRASP_OK) << err();
+  EXPECT_NEAR(double(cut.kept), double(r.kept), 0.03 * double(r.kept));
+  // A caller built before API minor 15 passes the struct without the cut's fields: no cut.
+  grasp_preprocess_options before = {};
+  ASSERT_EQ(grasp_preprocess_options_init(&before, uint32_t(offsetof(grasp_preprocess_options, concavity_angle))),
+            GRASP_OK);
+  before.normal_radius = 0;  // beyond its struct_size: not read
+  grasp_preprocess_result old = {};
+  old.struct_size = sizeof old;
+  ASSERT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, &before, &old, nullptr), GRASP_OK) << err();
+  EXPECT_EQ(old.kept, r.kept);
+  o.iqr_step = -1;
   EXPECT_EQ(grasp_preprocess(nullptr, &scene.frame, nullptr, nullptr, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_preprocess(c.ctx, nullptr, nullptr, nullptr, &r, nullptr), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_preprocess(c.ctx, &scene.frame, nullptr, nullptr, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT);

@@ -102,6 +102,18 @@ TEST(Model, RefusesUnusableDatasets) {
             Status::kCancelled);
 }
 
+// A model keeps the preprocessing it was trained with, the concavity cut's options included
+// (format 6), and orients with them.
+TEST(ModelFile, KeepsTheConcavityCut) {
+  TrainOptions t;
+  t.preprocess.concavity_angle = kClutterConcavityAngle;
+  t.preprocess.normal_radius = 5;
+  const auto m = train(dataset(), t, 1, nullptr);
+  const auto loaded = deserialize_model(serialize_model(*m));
+  EXPECT_EQ(loaded->options.preprocess.concavity_angle, t.preprocess.concavity_angle);
+  EXPECT_EQ(loaded->options.preprocess.normal_radius, 5u);
+}
+
 TEST(ModelFile, SaveLoadGivesIdenticalResults) {
   const auto m = trained_model();
   const std::string path = testing::TempDir() + "/grasp_model_test.graspmodel";
@@ -138,9 +150,11 @@ TEST(ModelFile, Format2LoadsWithTheDefaultsOfLaterOptions) {
   EXPECT_EQ(m->training_camera.source, CameraSource::kNone);
   // Nor class probabilities (format 5 does): orient reports −1, and refuses a threshold.
   EXPECT_FALSE(m->classifier.has_probability());
-  // Written again, it is format 5 and reads back the same.
+  // Nor the concavity cut (format 6 does): it isolates as it was trained, without.
+  EXPECT_EQ(m->options.preprocess.concavity_angle, 0.0);
+  // Written again, it is format 6 and reads back the same.
   const std::string bytes = serialize_model(*m);
-  EXPECT_EQ(bytes[8], 5);
+  EXPECT_EQ(bytes[8], 6);
   EXPECT_EQ(serialize_model(*deserialize_model(bytes)), bytes);
 }
 
@@ -157,7 +171,7 @@ TEST(ModelFile, TruncatedAndCorruptedFilesAreRefused) {
     EXPECT_TRUE(s == Status::kCorrupt || s == Status::kVersion) << pos;
   }
   std::string future = bytes;
-  future[8] = 6;  // format version 6
+  future[8] = 7;  // format version 7
   EXPECT_EQ(status_of([&] { deserialize_model(future); }), Status::kVersion);
   std::string old = bytes;
   old[8] = 1;  // format version 1: features of another kind, refused with a request to retrain

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "synthetic_scene.h"
+#include "training_set.h"
 
 using namespace grasp;
 using grasp::test::render;
@@ -136,6 +137,95 @@ TEST(Preprocess, IsolatesTheObjectNearTheGraspPoint) {
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), Status::kNoObject);
   }
+}
+
+// The concavity cut (isolation in clutter): objects that touch or stand on each other are one
+// cluster by distance; cutting concave folds (kClutterConcavityAngle) keeps the object at p_g alone,
+// and an object alone keeps its points with the cut. Exact renderings, so which object a
+// point belongs to is known from its position.
+namespace {
+
+struct Isolated {
+  size_t kept = 0, of_target = 0;
+};
+template <class OnTarget>
+Isolated isolate(const Frame& f, const Eigen::Vector3d& p_g, bool cut, OnTarget on_target) {
+  PreprocessOptions o;
+  o.concavity_angle = cut ? kClutterConcavityAngle : 0.0;
+  PreprocessWorkspace ws;
+  PreprocessResult r;
+  preprocess(f.view(), &p_g, o, 1, ws, r);
+  Isolated out;
+  out.kept = r.points.size();
+  for (const auto& p : r.points) out.of_target += on_target(p.cast<double>());
+  return out;
+}
+
+}  // namespace
+
+TEST(Preprocess, TheConcavityCutKeepsTouchingAndStackedObjectsApart) {
+  // A can touching the side of a box (radius 5 cm at y 8 cm, the box's face at y 3 cm).
+  test::SceneObject touching = test::box();
+  test::Part can = test::can().parts[0];
+  can.center.y() = 0.08;
+  touching.parts.push_back(can);
+  const Frame side_by_side = render(touching, test::vga_camera());
+  const Eigen::Vector3d on_can(0.6, 0.08, 0.14);
+  auto is_can = [](const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.6, p.y() - 0.08) < 0.052; };
+  const Isolated merged = isolate(side_by_side, on_can, false, is_can);
+  const Isolated cut = isolate(side_by_side, on_can, true, is_can);
+  EXPECT_LT(double(merged.of_target) / double(merged.kept), 0.8) << "without the cut the box is in the can's cluster";
+  EXPECT_GT(double(cut.of_target) / double(cut.kept), 0.99);
+  // Recall against the can rendered alone.
+  test::SceneObject can_alone;
+  can_alone.parts = {can};
+  const Isolated alone = isolate(render(can_alone, test::vga_camera()), on_can, true, is_can);
+  EXPECT_GT(double(cut.of_target), 0.85 * double(alone.of_target));
+
+  // A small box standing on a larger one (its faces inset from the larger one's).
+  test::SceneObject stacked;
+  stacked.parts = {test::Part{false, {0, 0, 0.04}, {0.08, 0.06, 0.04}}, test::Part{false, {0, 0, 0.11}, {0.04, 0.03, 0.03}}};
+  const Frame pile = render(stacked, test::vga_camera());
+  auto is_top = [](const Eigen::Vector3d& p) { return p.z() > 0.0805; };
+  const Eigen::Vector3d on_top(0.6, 0.0, 0.14);
+  EXPECT_LT(double(isolate(pile, on_top, false, is_top).of_target) / double(isolate(pile, on_top, false, is_top).kept), 0.8);
+  const Isolated top = isolate(pile, on_top, true, is_top);
+  EXPECT_GT(double(top.of_target) / double(top.kept), 0.99);
+  // And p_g on the lower box keeps the lower box without the one on it.
+  auto is_bottom = [](const Eigen::Vector3d& p) { return p.z() < 0.0815; };
+  const Isolated bottom = isolate(pile, Eigen::Vector3d(0.6, -0.05, 0.08), true, is_bottom);
+  EXPECT_GT(double(bottom.of_target) / double(bottom.kept), 0.99);
+
+  // A convex object alone keeps its points.
+  for (const test::SceneObject& o : {test::can(), test::box()}) {
+    const Frame f = render(o, test::vga_camera());
+    const Eigen::Vector3d on(0.6, 0.0, 0.1);
+    auto any = [](const Eigen::Vector3d&) { return true; };
+    EXPECT_GT(double(isolate(f, on, true, any).kept), 0.97 * double(isolate(f, on, false, any).kept));
+  }
+}
+
+// A frame stored mirrored (its columns reversed) turns the grid's tangent normals away from
+// the camera; the cut still finds the same object (the table's sampling differs with the pixel
+// order, so the points kept may differ by a few).
+TEST(Preprocess, TheConcavityCutDoesNotDependOnTheImagesHandedness) {
+  test::SceneObject touching = test::box();
+  test::Part can = test::can().parts[0];
+  can.center.y() = 0.08;
+  touching.parts.push_back(can);
+  const Frame f = render(touching, test::vga_camera());
+  std::vector<float> mirrored(f.xyz().size());
+  const uint32_t w = f.width(), h = f.height();
+  for (uint32_t v = 0; v < h; ++v)
+    for (uint32_t u = 0; u < w; ++u)
+      for (int k = 0; k < 3; ++k)
+        mirrored[3 * (size_t(v) * w + (w - 1 - u)) + size_t(k)] = f.xyz()[3 * (size_t(v) * w + u) + size_t(k)];
+  const Frame m(w, h, f.coords(), std::move(mirrored));
+  const Eigen::Vector3d on_can(0.6, 0.08, 0.14);
+  auto is_can = [](const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.6, p.y() - 0.08) < 0.052; };
+  const Isolated a = isolate(f, on_can, true, is_can), b = isolate(m, on_can, true, is_can);
+  EXPECT_GT(double(b.of_target) / double(b.kept), 0.99);
+  EXPECT_NEAR(double(b.kept), double(a.kept), 0.01 * double(a.kept));
 }
 
 TEST(Preprocess, SensorFrameCaptureEstimatesUp) {

@@ -364,6 +364,13 @@ PYEOF
     { echo "FAIL: the unorganized capture kept $KEPT2 points, the capture $KEPT" >&2; failures=$((failures + 1)); }
   expect 2 "$G" segment --camera camera_sim --intrinsics "$CAP/intrinsics.json"
   reason "--intrinsics is for --cloud and --capture"
+  # Isolation in clutter: the mug alone loses no more than its seam pixels to the cut.
+  expect 0 "$G" segment --capture "$CAP" --point 0.016,0.005,0.469 --frame camera --concavity-angle 40 --json
+  KEPT3=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kept'])" "$T/out")
+  [ "$KEPT3" -gt $((KEPT * 9 / 10)) ] ||
+    { echo "FAIL: with the concavity cut the capture kept $KEPT3 points of $KEPT" >&2; failures=$((failures + 1)); }
+  expect 2 "$G" segment --capture "$CAP" --concavity-angle 200
+  reason "--concavity-angle is the fold angle in degrees"
 fi
 
 # record, scripted, against the file camera (with the extrinsics its table implies) and the DH

@@ -135,6 +135,15 @@ std::vector<std::string> class_names(const grasp_ctx* ctx) {
   return out;
 }
 
+grasp_preprocess_options preprocess_options(const Args& a) {
+  grasp_preprocess_options o = GRASP_PREPROCESS_OPTIONS_INIT;
+  const double deg = a.number("--concavity-angle", 0.0);
+  if (!(deg >= 0 && deg < 180))
+    throw UsageError("--concavity-angle is the fold angle in degrees, [0, 180) (0: no cut; 40 for clutter)");
+  o.concavity_angle = deg * M_PI / 180;
+  return o;
+}
+
 double min_probability_option(const Args& a) {
   const double p = a.number("--min-probability", 0.0);
   if (!(p >= 0 && p < 1)) throw UsageError("--min-probability is a class probability in [0, 1)");

@@ -119,8 +119,14 @@ double min_probability_option(const Args& a);
 // Writes `doc` to stdout when --json was given (one document, then a newline).
 void print_json(const nlohmann::json& doc);
 
-// Training options from --grid, --degree, --c, --coef0, --folds (any SVM value fixes the SVM).
-grasp_train_options train_options(const Args& a);
+// Preprocessing options: the defaults, and --concavity-angle DEG (isolation in clutter,
+// grasp_preprocess_options.concavity_angle; a value outside [0, 180) is a UsageError).
+grasp_preprocess_options preprocess_options(const Args& a);
+
+// Training options from --grid, --degree, --c, --coef0, --folds (any SVM value fixes the SVM)
+// and the preprocessing options above, written to *preprocess (which the result points to:
+// it must outlive the result's use).
+grasp_train_options train_options(const Args& a, grasp_preprocess_options* preprocess);
 
 // Subcommands: argc/argv are the whole command line; argv[1] is the subcommand.
 int cmd_version(int argc, char** argv);

@@ -98,7 +98,9 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 }  // namespace
 
 int cmd_segment(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"--json", "--isolate"}, with(kCameraFlags, {"--point", "--frame", "--out", "--seed"}));
+  const Args a(argc, argv, 2, {"--json", "--isolate"},
+               with(kCameraFlags, {"--point", "--frame", "--out", "--seed", "--concavity-angle"}));
+  const grasp_preprocess_options options = preprocess_options(a);
   auto cam = open_camera(a);
   grasp_frame f = GRASP_FRAME_INIT;
   check(grasp_camera_capture(cam.get(), &f), "capture");
@@ -109,7 +111,7 @@ int cmd_segment(int argc, char** argv) {
   grasp_preprocess_result r = {};
   r.struct_size = sizeof r;
   std::vector<uint8_t> mask(size_t(f.width) * f.height);
-  check(grasp_preprocess(ctx.get(), &f, has_point ? p : nullptr, nullptr, &r, mask.data()), "preprocessing");
+  check(grasp_preprocess(ctx.get(), &f, has_point ? p : nullptr, &options, &r, mask.data()), "preprocessing");
   if (a.has("--out")) check(grasp_frame_write_pcd(&f, mask.data(), a.get("--out").c_str()), "cannot write " + a.get("--out"));
   nlohmann::json j = preprocess_json(r);
   j["frame"] = f.coords == GRASP_COORDS_BASE ? "base" : "camera";

@@ -126,7 +126,7 @@ int eval_captures(const Args& a) {
 int cmd_eval(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json"},
                {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0", "--captures",
-                "--min-probability"});
+                "--min-probability", "--concavity-angle"});
   if (a.has("--captures")) return eval_captures(a);
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
@@ -146,7 +146,8 @@ int cmd_eval(int argc, char** argv) {
     check(grasp_dataset_get_view(ds.get(), i, &s.truth[i], &alpha[i], nullptr), "dataset view");
   std::string protocol;
   if (!a.has("--model")) {
-    const grasp_train_options o = train_options(a);
+    grasp_preprocess_options pre;
+    const grasp_train_options o = train_options(a, &pre);
     const uint32_t folds = uint32_t(a.integer("--folds", 0));
     s.predicted.resize(views);
     std::vector<double> estimated(views);

@@ -60,8 +60,10 @@ int cmd_info(int argc, char** argv) {
 }
 
 // Training options from the command line (shared by train and eval).
-grasp_train_options train_options(const Args& a) {
+grasp_train_options train_options(const Args& a, grasp_preprocess_options* preprocess) {
   grasp_train_options o = GRASP_TRAIN_OPTIONS_INIT;
+  *preprocess = preprocess_options(a);
+  o.preprocess = preprocess;
   o.grid_size = uint32_t(a.integer("--grid", o.grid_size));
   if (a.has("--degree") || a.has("--c") || a.has("--coef0")) o.svm_select = 0;
   o.svm_degree = uint32_t(a.integer("--degree", o.svm_degree));
@@ -73,9 +75,10 @@ grasp_train_options train_options(const Args& a) {
 
 int cmd_train(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--skip-unusable-views"},
-               {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed"});
+               {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed", "--concavity-angle"});
   const std::string dataset = a.require("--dataset"), out = a.require("--out");
-  grasp_train_options o = train_options(a);
+  grasp_preprocess_options pre;
+  grasp_train_options o = train_options(a, &pre);
   o.skip_unusable_views = a.has("--skip-unusable-views") ? 1u : 0u;
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));
   Dataset ds = load_dataset(dataset);

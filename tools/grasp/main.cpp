@@ -100,14 +100,19 @@ const Command kCommands[] = {
      "  drivers in child processes: one that crashes or hangs fails the command with a message.\n"},
     {"train", cli::cmd_train, "train a model on a dataset folder",
      "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
-     "                   [--folds K] [--seed N] [--skip-unusable-views] [--json]\n"
+     "                   [--folds K] [--seed N] [--skip-unusable-views] [--concavity-angle DEG]\n"
+     "                   [--json]\n"
      "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
      "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
      "  giving any of --degree/--c/--coef0 fixes them instead. A view whose object is not\n"
      "  found fails training, named; --skip-unusable-views leaves such views out (with the\n"
-     "  demonstrations at their α) and lists them.\n"},
+     "  demonstrations at their α) and lists them. --concavity-angle DEG: isolation in\n"
+     "  clutter (preprocessing cuts concave folds sharper than DEG, where objects touch or\n"
+     "  stand on each other; 40 measured best on real scenes; it also cuts parts that meet\n"
+     "  at concave edges, such as a handle); the model keeps it, and orient uses it.\n"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
-     "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N] [--json]\n"
+     "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N]\n"
+     "                  [--concavity-angle DEG] [--json]\n"
      "       grasp eval --model MODEL --captures DIR [--min-probability P] [--json]\n"
      "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
      "  classified by an SVM trained on the others, its rotation estimated among the\n"
@@ -143,11 +148,12 @@ const Command kCommands[] = {
     {"segment", cli::cmd_segment, "preprocessing alone: table, removed points, the isolated object",
      "usage: grasp segment (--cloud FILE.pcd | --capture DIR | --camera PLUGIN [--camera-config F|JSON])\n"
      "                     [--extrinsics F] [--intrinsics F] [--point X,Y,Z [--frame base|camera]]\n"
-     "                     [--out FILE.pcd] [--isolate] [--json]\n"
+     "                     [--out FILE.pcd] [--concavity-angle DEG] [--isolate] [--json]\n"
      "  Preprocessing alone: the table plane found, the points removed at each step, and the\n"
      "  object isolated near --point (the largest object without it). --out writes the object\n"
      "  as an organized PCD (other pixels NaN). --intrinsics as for orient (an unorganized\n"
-     "  PCD needs them). --isolate runs the camera driver in a child\n"
+     "  PCD needs them). --concavity-angle DEG: isolation in clutter, as for train.\n"
+     "  --isolate runs the camera driver in a child\n"
      "  process (a driver that crashes or hangs fails the command with a message).\n"},
     {"info", cli::cmd_info, "describe a model file",
      "usage: grasp info MODEL [--json]\n  Classes, views, demonstrations and SVM parameters of a model file.\n"},
