@@ -362,6 +362,14 @@ PYEOF
   KEPT2=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kept'])" "$T/out")
   [ "$KEPT" -gt 1000 ] && [ "$KEPT" = "$KEPT2" ] ||
     { echo "FAIL: the unorganized capture kept $KEPT2 points, the capture $KEPT" >&2; failures=$((failures + 1)); }
+  # and orients as the capture does.
+  expect 0 "$G" orient --model "$T/model.grasp" --capture "$CAP" --point 0.016,0.005,0.469 --frame camera --json
+  POSE=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['pose'])" "$T/out")
+  expect 0 "$G" orient --model "$T/model.grasp" --cloud "$T/unorganized.pcd" --intrinsics "$CAP/intrinsics.json" \
+    --point 0.016,0.005,0.469 --frame camera --json
+  POSE2=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['pose'])" "$T/out")
+  [ "$POSE" = "$POSE2" ] ||
+    { echo "FAIL: the unorganized capture oriented to $POSE2, the capture to $POSE" >&2; failures=$((failures + 1)); }
   expect 2 "$G" segment --camera camera_sim --intrinsics "$CAP/intrinsics.json"
   reason "--intrinsics is for --cloud and --capture"
   # Isolation in clutter: the mug alone loses no more than its seam pixels to the cut.
