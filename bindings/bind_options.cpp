@@ -213,7 +213,8 @@ grid feature size, the SVM and the rotation layer.
 Nested options are edited in place: ``opts.svm.select = False``.
 )doc");
   def_fields(train, "TrainOptions",
-             {"preprocess", "grid_size", "svm", "rotation", "view_match_tolerance", "skip_unusable_views"});
+             {"preprocess", "grid_size", "svm", "rotation", "view_match_tolerance", "skip_unusable_views",
+              "size_weight"});
   train.def_readwrite("preprocess", &TrainOptions::preprocess, "PreprocessOptions.")
       .def_readwrite("grid_size", &TrainOptions::grid_size,
                      "Feature grid side G, 2..256; features = 3·G². Default 50 (paper: 7500 features).")
@@ -226,6 +227,11 @@ Nested options are edited in place: ``opts.svm.select = False``.
                      "False (default): a view whose object is not found fails training (NoObjectError, "
                      "the view named). True: it is left out with the demonstrations at its α, and "
                      "TrainReport.skipped_views lists it. Training only: cross-validation refuses it.")
+      .def_readwrite("size_weight", &TrainOptions::size_weight,
+                     "Layer 1's metric-size extension (not the paper's): > 0 appends the object's extents in "
+                     "metres (height, width across the view, depth along it) times this weight to the grid "
+                     "feature, so objects of one shape and different sizes are told apart. 0 (default): the "
+                     "paper's feature.")
       .def("validate", &TrainOptions::validate, "Raise InvalidArgumentError naming the first field out of range.");
 }
 

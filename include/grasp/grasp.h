@@ -124,7 +124,9 @@ extern "C" {
  *      (grasp_train_options.skip_unusable_views and a reserved field appended;
  *      grasp_model_info.skipped_views, skipped_demonstrations appended; grasp_ctx_skipped_view).
  *  15: isolation in clutter (grasp_preprocess_options.concavity_angle, normal_radius and a
- *      reserved field appended; model file format 6 stores them). */
+ *      reserved field appended; GRASP_CLUTTER_CONCAVITY_ANGLE); layer 1's metric-size
+ *      extension (grasp_train_options.size_weight appended); model file format 6 stores
+ *      both. */
 #define GRASP_API_MINOR 15
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -666,6 +668,12 @@ typedef struct grasp_train_options {
                                    or demonstrations still fails. grasp_train only:
                                    grasp_cross_validate refuses it (GRASP_E_INVALID_ARGUMENT) */
   uint32_t reserved;         /* must be 0 */
+  /* API minor 15: layer 1 and size (an extension, not the paper's). The grid feature is laid
+   * over the object's own box, so objects of one shape and different sizes (a cracker box
+   * and a sugar box) look alike to it. size_weight > 0 appends the object's extents in metres
+   * (height, width across the view, depth along it) times the weight; the model keeps it.
+   * Measurements: docs/ARCHITECTURE.md, "Layer 1 and size". */
+  double size_weight;        /* [0, 1e6]; 0 (default): the paper's feature */
 } grasp_train_options;
 
 /* How layer 2 picks the training view whose rotation it returns. */
@@ -680,7 +688,7 @@ typedef struct grasp_train_options {
                                     RotationOptions::method in src/core/rotation.h) */
 
 #define GRASP_TRAIN_OPTIONS_INIT                                                               \
-  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1, 0, 0}
+  {sizeof(grasp_train_options), 50, NULL, 1, 5, 3, 6, 10.0, 1.0, 0.0, 1, 1, 0, 0, 0.0}
 
 /* Set *options to GRASP_TRAIN_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION (see grasp_frame_init). */

@@ -63,6 +63,7 @@ grasp::TrainOptions to_core(const grasp_train_options& o) {
   t.rotation.normalize_moments = o.normalize_moments != 0;
   t.rotation.method = static_cast<grasp::RotationMethod>(o.rotation_method);
   t.skip_unusable_views = o.skip_unusable_views != 0;
+  t.size_weight = o.size_weight;
   grasp::require(o.reserved == 0, "options->reserved must be 0");
   t.validate();
   return t;

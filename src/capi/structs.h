@@ -155,7 +155,8 @@ static_assert(offsetof(grasp_train_options, preprocess) == 8);
 static_assert(offsetof(grasp_train_options, svm_c) == 32);
 static_assert(offsetof(grasp_train_options, normalize_moments) == 56);
 static_assert(offsetof(grasp_train_options, skip_unusable_views) == 64);  // API minor 14
-static_assert(sizeof(grasp_train_options) == 72);
+static_assert(offsetof(grasp_train_options, size_weight) == 72);          // API minor 15
+static_assert(sizeof(grasp_train_options) == 80);
 static_assert(offsetof(grasp_model_info, svm_c) == 32);
 static_assert(offsetof(grasp_model_info, class_probabilities) == 64);  // API minor 7
 static_assert(offsetof(grasp_model_info, skipped_views) == 72);        // API minor 14

@@ -45,4 +45,18 @@ void grid_feature(const CanonicalView& object, uint32_t grid_size, float* out, s
     }
 }
 
+void size_feature(const CanonicalView& object, double height, double size_weight, float* out) {
+  require(!object.offsets.empty(), "feature of an empty object");
+  Eigen::Vector3f lo = object.offsets[0], hi = object.offsets[0];
+  for (const Eigen::Vector3f& d : object.offsets) {
+    lo = lo.cwiseMin(d);
+    hi = hi.cwiseMax(d);
+  }
+  const Eigen::Vector3f extent = hi - lo;
+  const float w = float(size_weight);
+  out[0] = w * float(height);
+  out[1] = w * extent.y();
+  out[2] = w * extent.x();
+}
+
 }  // namespace grasp

@@ -23,11 +23,30 @@ namespace grasp {
 
 inline constexpr uint32_t kMaxGridSize = 256;
 
-// Length of the feature for grid size g.
+// Length of the grid feature for grid size g.
 inline size_t feature_length(uint32_t grid_size) { return size_t(3) * grid_size * grid_size; }
 
 // Writes feature_length(grid_size) floats to `out` for the canonical view of an object.
 // `counts` is scratch (resized to G², reused across calls).
 void grid_feature(const CanonicalView& object, uint32_t grid_size, float* out, std::vector<uint32_t>& counts);
+
+// The metric-size extension (TrainOptions::size_weight > 0; not the paper's). The grid
+// feature is laid over the object's own box, so two objects of one shape and different sizes
+// give features that differ by a scale factor, which a polynomial kernel with coef0 near 0
+// hardly tells apart (the cracker box taken for the sugar box on every camera tried). Appended
+// after the grid, in metres times the weight: the height of the object's top above the table
+// (PreprocessResult::height: the outlier rule trims a box's side faces from the points, not
+// its top), and its width across the view (y) and depth along it (x), max − min of its
+// offsets in the canonical view (the camera looking along +x).
+inline constexpr size_t kSizeFeatures = 3;
+
+// Length of layer 1's feature: the grid's, and the size block when size_weight > 0.
+inline size_t feature_length(uint32_t grid_size, double size_weight) {
+  return feature_length(grid_size) + (size_weight > 0 ? kSizeFeatures : 0);
+}
+
+// Writes the kSizeFeatures values of the size block to `out`; `height` is the object's top
+// above the table, metres.
+void size_feature(const CanonicalView& object, double height, double size_weight, float* out);
 
 }  // namespace grasp

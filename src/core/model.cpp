@@ -29,7 +29,7 @@ std::string describe_view(const Dataset& ds, size_t i) {
 
 TrainingViews process_views(const Dataset& ds, const TrainOptions& options, uint64_t seed,
                        const std::function<void(double)>& progress) {
-  const size_t n = ds.view_count(), dim = feature_length(options.grid_size);
+  const size_t n = ds.view_count(), dim = options.feature_length();
   TrainingViews vd;
   vd.features.resize(Eigen::Index(n), Eigen::Index(dim));
   vd.shapes.resize(n);
@@ -54,7 +54,10 @@ TrainingViews process_views(const Dataset& ds, const TrainOptions& options, uint
       continue;
     }
     object_view(fv, obj, view);
-    grid_feature(view, options.grid_size, vd.features.row(Eigen::Index(kept)).data(), counts);
+    float* const row = vd.features.row(Eigen::Index(kept)).data();
+    grid_feature(view, options.grid_size, row, counts);
+    if (options.size_weight > 0)
+      size_feature(view, obj.height, options.size_weight, row + feature_length(options.grid_size));
     vd.shapes[kept] = shape_signature(view, options.rotation.normalize_moments);
     vd.bearings[kept] = view.bearing;
     vd.means[kept] = obj.mean;
@@ -101,6 +104,8 @@ void TrainOptions::validate() const {
   rotation.validate();
   require(std::isfinite(view_match_tolerance) && view_match_tolerance > 0 && view_match_tolerance < M_PI,
           "view_match_tolerance must be in (0, π) radians");
+  require(std::isfinite(size_weight) && size_weight >= 0 && size_weight <= 1e6,
+          "size_weight must be in [0, 1e6] (0: the paper's feature)");
 }
 
 CameraGeometry training_camera(const Dataset& ds, const PreprocessOptions& options, uint64_t seed) {
@@ -322,9 +327,12 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   const uint64_t t_pre = now_ns();
 
   // Layer 1: the class, from the grid feature of the object as the virtual camera sees it.
-  ws.feature.resize(feature_length(m.options.grid_size));
+  ws.feature.resize(m.options.feature_length());
   object_view(frame, ws.object, ws.view);
   grid_feature(ws.view, m.options.grid_size, ws.feature.data(), ws.counts);
+  if (m.options.size_weight > 0)
+    size_feature(ws.view, ws.object.height, m.options.size_weight,
+                 ws.feature.data() + feature_length(m.options.grid_size));
   const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
   const uint64_t t_cls = now_ns();
   if (options.min_class_probability > 0) {

@@ -36,7 +36,14 @@ struct TrainOptions {
   // class left without views or demonstrations still fails). Training only: cross-validation
   // judges every view.
   bool skip_unusable_views = false;
+  // The metric-size extension of layer 1's feature (core/feature.h, size_feature): 0 (the
+  // default) is the paper's grid feature alone; > 0 appends the object's extents in metres
+  // times this weight, so that objects of one shape and different sizes are told apart.
+  // Measurements: docs/ARCHITECTURE.md, "Layer 1 and size".
+  double size_weight = 0;
   void validate() const;
+  // Layer 1's feature length with these options.
+  size_t feature_length() const { return grasp::feature_length(grid_size, size_weight); }
 };
 
 // A view training left out (TrainOptions::skip_unusable_views): its dataset index and why.

@@ -2,7 +2,9 @@
 //
 //   "GRASPMDL"            8 bytes magic
 //   u32 format_version    6 (5: the same without the concavity cut's two options at the end of
-//                            META's preprocessing options — read with the cut off, as trained;
+//                            META's preprocessing options and the size weight after the view
+//                            match tolerance — read with the cut off and the paper's feature,
+//                            as trained;
 //                            4: also without the probability sigmoids at the end of SVM —
 //                            read without class probabilities; 3: also without the training camera at the end of META —
 //                            read as unknown; 2: also without the smallest object's height and
@@ -208,6 +210,7 @@ std::string serialize_model(const Model& m) {
   meta.put<uint8_t>(m.options.rotation.normalize_moments);
   meta.put<uint32_t>(static_cast<uint32_t>(m.options.rotation.method));
   meta.put(m.options.view_match_tolerance);
+  meta.put(m.options.size_weight);
   meta.put<uint32_t>(m.class_count());
   for (const std::string& name : m.class_names) meta.put_string(name);
   meta.put(m.report.svm.cv_accuracy);
@@ -308,6 +311,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     m->options.rotation.normalize_moments = r.get<uint8_t>() != 0;
     m->options.rotation.method = static_cast<RotationMethod>(r.get<uint32_t>());
     m->options.view_match_tolerance = r.get_finite();
+    if (version >= 6) m->options.size_weight = r.get_finite();
     m->options.svm.select = false;
     m->options.validate();
     const uint32_t classes = r.get_count(kMaxClasses, 4);
@@ -336,7 +340,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
     s.classes = r.get<uint32_t>();
     r.check(s.classes == classes, "class count differs from META");
     const uint32_t rows = r.get_count(kMaxViews, 1), cols = r.get<uint32_t>();
-    r.check(cols == feature_length(m->options.grid_size), "feature length differs from the grid size");
+    r.check(cols == m->options.feature_length(), "feature length differs from the grid size");
     r.check(uint64_t(rows) * cols * 4 <= payload[1].size(), "support vectors larger than the section");
     s.support.resize(rows, cols);
     r.get_bytes(s.support.data(), sizeof(float) * size_t(rows) * cols);
@@ -388,7 +392,7 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
       r.check(std::abs(m->view_bearings[i]) <= M_PI + 1e-9, "view bearing outside [−π, π]");
       m->view_dataset_index[i] = r.get<uint32_t>();
     }
-    const size_t dim = feature_length(m->options.grid_size);
+    const size_t dim = m->options.feature_length();
     r.check(uint64_t(n) * dim * 4 <= payload[2].size(), "view features larger than the section");
     m->view_features.resize(n, Eigen::Index(dim));
     r.get_bytes(m->view_features.data(), sizeof(float) * size_t(n) * dim);
@@ -427,7 +431,8 @@ std::shared_ptr<const Model> deserialize_model(const std::string& bytes) {
 }
 
 uint64_t model_bytes_bound(uint64_t classes, uint64_t views, uint64_t demonstrations, uint32_t grid_size) {
-  const uint64_t dim = feature_length(grid_size), pairs = classes * (classes > 0 ? classes - 1 : 0) / 2;
+  // The size block's values counted whether or not the model has them: still a bound.
+  const uint64_t dim = feature_length(grid_size) + kSizeFeatures, pairs = classes * (classes > 0 ? classes - 1 : 0) / 2;
   // META: seed, options and counts under 200 bytes, the training camera 204.
   const uint64_t header = 16 + 4 * 16, meta = 512 + classes * (4 + kMaxNameLength);
   const uint64_t svm = 64 + views * dim * 4 + pairs * (8 + views * 8);  // every view a support vector

@@ -797,3 +797,39 @@ TEST(Pipeline, AnUnusableViewFailsTrainingNamedOrIsLeftOutWhenAsked) {
   EXPECT_NE(std::string(grasp_error_message()).find("skip_unusable_views is for training"), std::string::npos);
   grasp_dataset_destroy(bare_ds);
 }
+
+// Layer 1's metric-size extension (API minor 15): off by default and for a caller built before
+// it; trained with, a model orients; out of range, refused and the context keeps its model.
+TEST(Pipeline, TheSizeBlockIsOptInAndChecked) {
+  grasp_train_options o;
+  ASSERT_EQ(grasp_train_options_init(&o, sizeof o), GRASP_OK);
+  EXPECT_EQ(o.size_weight, 0.0);
+  Ds ds;
+  ASSERT_EQ(fill(ds.ds), GRASP_OK);
+  o.svm_select = 0;
+  o.size_weight = 10;
+  Ctx c;
+  ASSERT_EQ(grasp_train(c.ctx, ds.ds, &o, nullptr, nullptr), GRASP_OK) << err();
+  Scene scene(kShapes[0], 0.3);
+  const double p[3] = {0.6, 0.0, 0.04};
+  grasp_orient_result r = {};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &r), GRASP_OK) << err();
+  EXPECT_STREQ(r.class_name, kShapes[0].name);
+  for (double bad : {-1.0, 2e6, std::nan("")}) {
+    o.size_weight = bad;
+    EXPECT_EQ(grasp_train(c.ctx, ds.ds, &o, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT) << bad;
+    EXPECT_NE(err().find("size_weight must be in [0, 1e6]"), std::string::npos) << err();
+  }
+  grasp_orient_result again = {};
+  again.struct_size = sizeof again;
+  ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &again), GRASP_OK) << err();
+  EXPECT_EQ(again.class_id, r.class_id);
+  // A caller built before API minor 15 passes the struct without size_weight: the paper's feature.
+  grasp_train_options before;
+  ASSERT_EQ(grasp_train_options_init(&before, uint32_t(offsetof(grasp_train_options, size_weight))), GRASP_OK);
+  before.svm_select = 0;
+  before.size_weight = -1;  // beyond its struct_size: not read
+  Ctx old;
+  EXPECT_EQ(grasp_train(old.ctx, ds.ds, &before, nullptr, nullptr), GRASP_OK) << err();
+}

@@ -8,7 +8,7 @@ using namespace grasp;
 
 namespace {
 
-std::vector<float> feature_of(const Frame& f, uint32_t grid, CanonicalView* keep = nullptr) {
+std::vector<float> feature_of(const Frame& f, uint32_t grid, CanonicalView* keep = nullptr, double* height = nullptr) {
   PreprocessWorkspace ws;
   PreprocessResult r;
   preprocess(f.view(), nullptr, PreprocessOptions{}, 1, ws, r);
@@ -18,12 +18,31 @@ std::vector<float> feature_of(const Frame& f, uint32_t grid, CanonicalView* keep
   std::vector<uint32_t> counts;
   grid_feature(view, grid, out.data(), counts);
   if (keep) *keep = view;
+  if (height) *height = r.height;
   return out;
 }
 
 }  // namespace
 
 TEST(Feature, LengthIsThreeGridSquared) { EXPECT_EQ(feature_length(50), 7500u); }
+
+// The size block: the object's extents in metres (height, width across the view, depth along
+// it) times the weight; the grid feature before it is the paper's.
+TEST(Feature, TheSizeBlockIsTheObjectsExtents) {
+  EXPECT_EQ(feature_length(50, 0), 7500u);
+  EXPECT_EQ(feature_length(50, 2.5), 7500u + kSizeFeatures);
+  // A box 0.16 wide (x), 0.06 deep (y), 0.10 high, seen from the camera at x ≈ 0 looking
+  // along +x: across the view it is about 0.06, its height 0.10.
+  CanonicalView view;
+  double height = 0;
+  feature_of(render(test::box()), 20, &view, &height);
+  float size[kSizeFeatures];
+  size_feature(view, height, 2.5, size);
+  EXPECT_NEAR(size[0] / 2.5, 0.10, 0.002);
+  EXPECT_NEAR(size[1] / 2.5, 0.06, 0.01);
+  EXPECT_GT(size[2] / 2.5, 0.02);  // depth: the visible part of 0.16
+  EXPECT_LT(size[2] / 2.5, 0.17);
+}
 
 TEST(Feature, InvariantUnderTranslation) {
   const Frame f = test::render(test::mug());

@@ -114,6 +114,56 @@ TEST(ModelFile, KeepsTheConcavityCut) {
   EXPECT_EQ(loaded->options.preprocess.normal_radius, 5u);
 }
 
+// A model keeps the size block's weight (format 6), and its features have the block's length.
+TEST(ModelFile, KeepsTheSizeWeight) {
+  TrainOptions t;
+  t.size_weight = 10;
+  const auto m = train(dataset(), t, 1, nullptr);
+  EXPECT_EQ(size_t(m->view_features.cols()), feature_length(t.grid_size) + kSizeFeatures);
+  const auto loaded = deserialize_model(serialize_model(*m));
+  EXPECT_EQ(loaded->options.size_weight, 10.0);
+  EXPECT_EQ(serialize_model(*loaded), serialize_model(*m));
+}
+
+// Layer 1's metric-size extension trains and classifies: two boxes of one shape, one 1.6 times
+// the other, on placements between the training views. (On these clean renders the paper's
+// feature tells them apart too; where it does not — real captures against a simulated
+// training set — is measured in docs/ARCHITECTURE.md, "Layer 1 and size".)
+TEST(LayerOne, TheSizeBlockTrainsAndClassifies) {
+  const test::SceneObject small = {{test::Part{false, {0, 0, 0.06}, {0.05, 0.03, 0.06}}}};
+  const test::SceneObject large = {{test::Part{false, {0, 0, 0.096}, {0.08, 0.048, 0.096}}}};
+  Dataset ds;
+  for (const auto& [name, shape] : {std::pair<std::string, test::SceneObject>{"small", small}, {"large", large}}) {
+    for (int i = 0; i < 12; ++i) {
+      test::SceneObject o = shape;
+      o.theta = i * M_PI / 6;
+      ds.add_view(name, o.theta, test::render(o, test::vga_camera(), test::Noise{0.0015, 0.002, uint64_t(i + 1)}));
+      ds.add_demonstration(name, o.theta, test::side_grasp(o, o.theta, 0.05, 0.05), DemoReference::kView,
+                           Eigen::Vector3d::Zero());
+    }
+  }
+  auto accuracy = [&](double size_weight) {
+    TrainOptions t;
+    t.size_weight = size_weight;
+    const auto m = train(ds, t, 1, nullptr);
+    OrientWorkspace ws;
+    OrientResult r;
+    int right = 0, n = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < 12; ++i) {
+        test::SceneObject o = k == 0 ? small : large;
+        o.theta = i * M_PI / 6 + M_PI / 12;
+        const Frame f = test::render(o, test::vga_camera(), test::Noise{0.0015, 0.002, uint64_t(100 + i)});
+        orient(*m, f.view(), Eigen::Vector3d(0.6, 0, 0.05), OrientOptions{}, ws, r);
+        right += m->class_names[r.class_id] == (k == 0 ? "small" : "large");
+        ++n;
+      }
+    return double(right) / n;
+  };
+  EXPECT_GE(accuracy(0), 0.95);
+  EXPECT_GE(accuracy(10), 0.95);
+}
+
 TEST(ModelFile, SaveLoadGivesIdenticalResults) {
   const auto m = trained_model();
   const std::string path = testing::TempDir() + "/grasp_model_test.graspmodel";

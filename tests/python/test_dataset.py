@@ -79,3 +79,28 @@ def test_a_view_without_its_object_fails_training_or_is_left_out_when_asked():
     assert f"view {n} (class \"mug\"" in report.skipped_views[0][1]
     with pytest.raises(grasp.InvalidArgumentError, match="skip_unusable_views is for training"):
         ctx.cross_validate(ds, options)
+
+
+def test_the_options_of_issue_34_train_and_are_checked():
+    """Layer 1's metric-size block and the concavity cut: off by default, trained with, refused
+    out of range."""
+    import grasp.synthetic as gs
+    from conftest import CAMERA, train_options
+    ds = gs.training_set(views=6, demo_views=6, camera=CAMERA)
+    options = train_options()
+    assert options.size_weight == 0.0 and options.preprocess.concavity_angle == 0.0
+    options.size_weight = 10.0
+    options.preprocess.concavity_angle = grasp.CLUTTER_CONCAVITY_ANGLE
+    ctx = grasp.Context(seed=3)
+    report = ctx.train(ds, options)
+    assert report.views == ds.view_count
+    frame = ds.view(0).frame
+    r = ctx.orient(frame, ctx.preprocess(frame).object_mean)
+    assert r.class_name in ds.class_names
+    options.size_weight = -1.0
+    with pytest.raises(grasp.InvalidArgumentError, match="size_weight"):
+        grasp.Context(seed=3).train(ds, options)
+    options.size_weight = 0.0
+    options.preprocess.normal_radius = 0
+    with pytest.raises(grasp.InvalidArgumentError, match="normal_radius"):
+        grasp.Context(seed=3).train(ds, options)

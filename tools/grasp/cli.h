@@ -123,8 +123,8 @@ void print_json(const nlohmann::json& doc);
 // grasp_preprocess_options.concavity_angle; a value outside [0, 180) is a UsageError).
 grasp_preprocess_options preprocess_options(const Args& a);
 
-// Training options from --grid, --degree, --c, --coef0, --folds (any SVM value fixes the SVM)
-// and the preprocessing options above, written to *preprocess (which the result points to:
+// Training options from --grid, --degree, --c, --coef0, --folds (any SVM value fixes the SVM),
+// --size-weight W (layer 1's metric-size extension) and the preprocessing options above, written to *preprocess (which the result points to:
 // it must outlive the result's use).
 grasp_train_options train_options(const Args& a, grasp_preprocess_options* preprocess);
 

@@ -126,7 +126,7 @@ int eval_captures(const Args& a) {
 int cmd_eval(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json"},
                {"--dataset", "--model", "--folds", "--seed", "--grid", "--degree", "--c", "--coef0", "--captures",
-                "--min-probability", "--concavity-angle"});
+                "--min-probability", "--concavity-angle", "--size-weight"});
   if (a.has("--captures")) return eval_captures(a);
   const std::string folder = a.require("--dataset");
   Ctx ctx = make_context(uint64_t(a.integer("--seed", 1)));

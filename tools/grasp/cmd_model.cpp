@@ -70,12 +70,16 @@ grasp_train_options train_options(const Args& a, grasp_preprocess_options* prepr
   o.svm_c = a.number("--c", o.svm_c);
   o.svm_coef0 = a.number("--coef0", o.svm_coef0);
   o.svm_folds = uint32_t(a.integer("--folds", o.svm_folds));
+  o.size_weight = a.number("--size-weight", 0.0);
+  if (!(o.size_weight >= 0 && o.size_weight <= 1e6))
+    throw UsageError("--size-weight is the metric-size block's weight, [0, 1e6] (0: the paper's feature)");
   return o;
 }
 
 int cmd_train(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--skip-unusable-views"},
-               {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed", "--concavity-angle"});
+               {"--dataset", "--out", "--grid", "--degree", "--c", "--coef0", "--folds", "--seed", "--concavity-angle",
+                "--size-weight"});
   const std::string dataset = a.require("--dataset"), out = a.require("--out");
   grasp_preprocess_options pre;
   grasp_train_options o = train_options(a, &pre);

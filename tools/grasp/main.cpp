@@ -101,7 +101,7 @@ const Command kCommands[] = {
     {"train", cli::cmd_train, "train a model on a dataset folder",
      "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
      "                   [--folds K] [--seed N] [--skip-unusable-views] [--concavity-angle DEG]\n"
-     "                   [--json]\n"
+     "                   [--size-weight W] [--json]\n"
      "  Trains on every view and demonstration of a dataset folder and writes the model.\n"
      "  By default the SVM's degree, C and coef0 are chosen by K-fold cross-validation;\n"
      "  giving any of --degree/--c/--coef0 fixes them instead. A view whose object is not\n"
@@ -109,10 +109,12 @@ const Command kCommands[] = {
      "  demonstrations at their α) and lists them. --concavity-angle DEG: isolation in\n"
      "  clutter (preprocessing cuts concave folds sharper than DEG, where objects touch or\n"
      "  stand on each other; 40 measured best on real scenes; it also cuts parts that meet\n"
-     "  at concave edges, such as a handle); the model keeps it, and orient uses it.\n"},
+     "  at concave edges, such as a handle); the model keeps it, and orient uses it.\n"
+     "  --size-weight W: layer 1 also sees the object's size in metres (an extension, not the\n"
+     "  paper's feature: its extents times W appended to the grid feature).\n"},
     {"eval", cli::cmd_eval, "the paper's protocol on a labelled dataset (leave-one-out or a model)",
      "usage: grasp eval --dataset DATASET [--model MODEL] [--folds K] [--seed N]\n"
-     "                  [--concavity-angle DEG] [--json]\n"
+     "                  [--concavity-angle DEG] [--size-weight W] [--json]\n"
      "       grasp eval --model MODEL --captures DIR [--min-probability P] [--json]\n"
      "  Without --model: the paper's leave-one-out protocol on the dataset (each view\n"
      "  classified by an SVM trained on the others, its rotation estimated among the\n"
