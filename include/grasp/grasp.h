@@ -126,7 +126,7 @@ extern "C" {
  *  15: isolation in clutter (grasp_preprocess_options.concavity_angle, normal_radius and a
  *      reserved field appended; GRASP_CLUTTER_CONCAVITY_ANGLE); layer 1's metric-size
  *      extension (grasp_train_options.size_weight appended); model file format 6 stores
- *      both. */
+ *      both, and grasp_model_info.concavity_angle, size_weight (appended) report them. */
 #define GRASP_API_MINOR 15
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -732,6 +732,9 @@ typedef struct grasp_model_info {
      count what the model holds. */
   uint32_t skipped_views;
   uint32_t skipped_demonstrations;
+  /* API minor 15: the extensions the model was trained with (0: off). */
+  double concavity_angle;   /* grasp_preprocess_options.concavity_angle, radians */
+  double size_weight;       /* grasp_train_options.size_weight */
 } grasp_model_info;
 
 /* Describe the context's model. out->struct_size set by the caller (a caller built before API

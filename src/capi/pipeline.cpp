@@ -294,6 +294,8 @@ GRASP_API int grasp_ctx_model_info(const grasp_ctx* ctx, grasp_model_info* out) 
     o.class_probabilities = m->classifier.has_probability() ? 1u : 0u;
     o.skipped_views = uint32_t(m->report.skipped_views.size());
     o.skipped_demonstrations = m->report.skipped_demonstrations;
+    o.concavity_angle = m->options.preprocess.concavity_angle;
+    o.size_weight = m->options.size_weight;
   }
   grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;

@@ -160,7 +160,9 @@ static_assert(sizeof(grasp_train_options) == 80);
 static_assert(offsetof(grasp_model_info, svm_c) == 32);
 static_assert(offsetof(grasp_model_info, class_probabilities) == 64);  // API minor 7
 static_assert(offsetof(grasp_model_info, skipped_views) == 72);        // API minor 14
-static_assert(sizeof(grasp_model_info) == 80);
+static_assert(offsetof(grasp_model_info, concavity_angle) == 80);       // API minor 15
+static_assert(offsetof(grasp_model_info, size_weight) == 88);
+static_assert(sizeof(grasp_model_info) == 96);
 static_assert(offsetof(grasp_orient_options, arm) == 8);
 static_assert(offsetof(grasp_orient_options, ik_seed) == 16);
 static_assert(offsetof(grasp_orient_options, paper_position) == 24);

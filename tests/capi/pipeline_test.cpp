@@ -816,6 +816,11 @@ TEST(Pipeline, TheSizeBlockIsOptInAndChecked) {
   r.struct_size = sizeof r;
   ASSERT_EQ(grasp_orient(c.ctx, &scene.frame, p, nullptr, &r), GRASP_OK) << err();
   EXPECT_STREQ(r.class_name, kShapes[0].name);
+  grasp_model_info info = {};
+  info.struct_size = sizeof info;
+  ASSERT_EQ(grasp_ctx_model_info(c.ctx, &info), GRASP_OK);
+  EXPECT_EQ(info.size_weight, 10.0);
+  EXPECT_EQ(info.concavity_angle, 0.0);
   for (double bad : {-1.0, 2e6, std::nan("")}) {
     o.size_weight = bad;
     EXPECT_EQ(grasp_train(c.ctx, ds.ds, &o, nullptr, nullptr), GRASP_E_INVALID_ARGUMENT) << bad;

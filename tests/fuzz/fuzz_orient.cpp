@@ -1,7 +1,9 @@
 // Fuzz target: grasp_orient on arbitrary frames, on a context trained once at start-up on the
 // height-map scenes of tests/capi/height_map_scenes.h. An input is
 //   byte 0      shape (mod 3); bit 2: sensor coords; bit 3: paper_position; bit 4: layer 3's
-//               fit check for the Barrett (μ = 0.5); bit 5 with it: a 1 cm hand (most fail)
+//               fit check for the Barrett (μ = 0.5); bit 5 with it: a 1 cm hand (most fail);
+//               bit 6: the context trained with the concavity cut (isolation in clutter) and
+//               the metric-size block
 //   byte 1      object rotation, × 2π/256
 //   bytes 2–3   window width − 1 and height − 1 (mod the scene's; the row stride stays the
 //               scene's, so windows exercise strides)
@@ -17,11 +19,17 @@
 
 namespace {
 
-grasp_ctx* trained_context() {
+grasp_ctx* trained_context(bool clutter) {
   grasp_test::Ds d;
   grasp_ctx* ctx = nullptr;
   grasp_train_options o = GRASP_TRAIN_OPTIONS_INIT;
   o.svm_select = 0;  // fixed SVM parameters: start-up in seconds, not minutes
+  grasp_preprocess_options pre = GRASP_PREPROCESS_OPTIONS_INIT;
+  if (clutter) {
+    pre.concavity_angle = GRASP_CLUTTER_CONCAVITY_ANGLE;
+    o.preprocess = &pre;
+    o.size_weight = 10;
+  }
   if (d.ds == nullptr || grasp_test::fill(d.ds) != GRASP_OK || grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr) != GRASP_OK ||
       grasp_train(ctx, d.ds, &o, nullptr, nullptr) != GRASP_OK) {
     std::fprintf(stderr, "fuzz_orient: training failed: %s\n", grasp_error_message());
@@ -41,8 +49,9 @@ bool is_rotation(const double* r) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static grasp_ctx* ctx = trained_context();
+  static grasp_ctx* const contexts[2] = {trained_context(false), trained_context(true)};
   if (size < 16) return -1;
+  grasp_ctx* const ctx = contexts[(data[0] & 64) ? 1 : 0];
   using grasp_test::kH;
   using grasp_test::kW;
   grasp_test::Scene scene(grasp_test::kShapes[data[0] % 3], data[1] * (2 * M_PI / 256));

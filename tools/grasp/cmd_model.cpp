@@ -41,7 +41,9 @@ int cmd_info(int argc, char** argv) {
                 {"svm", {{"degree", info.svm_degree}, {"c", info.svm_c}, {"coef0", info.svm_coef0},
                          {"gamma", info.svm_gamma}, {"support_vectors", info.support_vectors},
                          {"cv_accuracy", info.cv_accuracy}}},
-                {"class_probabilities", info.class_probabilities != 0}});
+                {"class_probabilities", info.class_probabilities != 0},
+                {"concavity_angle_deg", info.concavity_angle * 180 / M_PI},
+                {"size_weight", info.size_weight}});
   } else {
     std::printf("%s: %u classes, %u views, %u demonstrations, grid %u×%u\n", path.c_str(), info.classes,
                 info.views, info.demonstrations, info.grid_size, info.grid_size);
@@ -55,6 +57,9 @@ int cmd_info(int argc, char** argv) {
                                                   : "no (a model file older than format 5: retrain it for "
                                                     "class_probability and --min-probability)");
     std::printf("  training camera: %s\n", camera_line(camera).c_str());
+    if (info.concavity_angle > 0)
+      std::printf("  isolation in clutter: concave folds sharper than %.1f° cut\n", info.concavity_angle * 180 / M_PI);
+    if (info.size_weight > 0) std::printf("  layer 1 sees size: extents × %g appended to the grid feature\n", info.size_weight);
   }
   return kExitOk;
 }
