@@ -112,9 +112,9 @@ void project(const std::vector<float>& xyz, const std::vector<uint8_t>& rgb, con
 }
 
 // The header keyword PCL 1.13's reader takes a line's first token for: it matches keywords by
-// prefix (a "COUNTx" line sets COUNT); nullptr when none.
+// prefix (a "COUNTx" line sets COUNT, a "COLUMNS>" line the fields); nullptr when none.
 const char* pcl_keyword(const std::string& token) {
-  if (token == "FIELDS" || token == "COLUMNS") return "FIELDS";
+  if (token.compare(0, 6, "FIELDS") == 0 || token.compare(0, 7, "COLUMNS") == 0) return "FIELDS";
   static const char* const kPrefixed[] = {"VERSION", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   for (const char* k : kPrefixed)
     if (token.compare(0, std::char_traits<char>::length(k), k) == 0) return k;
@@ -129,8 +129,10 @@ const char* pcl_keyword(const std::string& token) {
 // whose uncompressed size is 0 crashed readBodyBinary (SIGSEGV); and POINTS, WIDTH × HEIGHT or a
 // compressed body's uncompressed size are allocated before the body is read, so a 200-byte file
 // claiming 10^9 points took gigabytes. The lines are read as PCL reads them: keywords by
-// prefix, the last of a repeated one counting, and on past the DATA line while lines start
-// with a keyword. Such a line after DATA, or a line before it that is no keyword, is refused.
+// prefix, and on past the DATA line while lines start with a keyword. Such a line after DATA,
+// a line before it that is no keyword, or a keyword given twice is refused: PCL acts on each
+// line as it comes (a first POINTS 10000000 made it allocate 680 MB before the last POINTS 6
+// replaced it; found by fuzz_camera_pcd), so every occurrence would need checking.
 //
 // What the body must then hold, as the file's size bounds it:
 //   ascii              at least 2 bytes per value (a digit and a separator) of every point;
@@ -138,7 +140,11 @@ const char* pcl_keyword(const std::string& token) {
 //   binary_compressed  the 8-byte sizes, a compressed size within the file, and an uncompressed
 //                      size of exactly points × point size and at most 88 times the compressed
 //                      one (LZF's largest expansion: a 3-byte back reference yields 264 bytes).
-void require_wellformed_header(const std::string& file) {
+struct HeaderSize {
+  uint64_t width = 0, height = 0;
+};
+
+HeaderSize require_wellformed_header(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ReadError("cannot open '" + file + "'");
   auto bad = [&](const std::string& why) { return FormatError("'" + file + "' has a malformed PCD header: " + why); };
@@ -159,6 +165,7 @@ void require_wellformed_header(const std::string& file) {
     if (!key) throw bad("line " + std::to_string(n + 1) + " ('" + token + "') is not a PCD header line");
     std::vector<std::string> values;
     while (words >> w) values.push_back(w);
+    if (keys.count(key)) throw bad("the header repeats " + std::string(key));
     keys[key] = values;
     if (std::strcmp(key, "DATA") == 0) body = in.tellg();
   }
@@ -246,14 +253,27 @@ void require_wellformed_header(const std::string& file) {
       throw short_body(std::to_string(compressed) + " compressed bytes cannot unpack to " +
                        std::to_string(uncompressed) + " (LZF expands at most 88 times)");
   }
+  return {width, height};
+}
+
+// PCL's header reader and ours must agree on the cloud's size: a header ours accepts may be
+// read by PCL's otherwise (found by fuzz_camera_pcd: lines holding a lone carriage return
+// between SIZE and TYPE made PCL's cloud 0 points where ours was 3 × 2, and converting 0
+// points read through a null pointer).
+void require_same_size(const pcl::PCLPointCloud2& cloud, const HeaderSize& header, const std::string& file) {
+  if (cloud.width != header.width || cloud.height != header.height || uint64_t(cloud.width) * cloud.height == 0)
+    throw FormatError("'" + file + "' is malformed: its header reads as " + std::to_string(header.width) + "x" +
+                      std::to_string(header.height) + " points but PCL's reader made it " +
+                      std::to_string(cloud.width) + "x" + std::to_string(cloud.height));
 }
 
 // The blob PCL's reader returns is not checked against its own header: a malformed file (a
 // SIZE that does not parse, ASCII lines with missing values) can leave fields that overrun the
 // point or a buffer shorter than width × height points, and pcl::fromPCLPointCloud2 then reads
 // past its end (found by tests/fuzz/fuzz_camera_pcd under AddressSanitizer).
-void require_consistent(const pcl::PCLPointCloud2& cloud, const std::string& file) {
+void require_consistent(const pcl::PCLPointCloud2& cloud, const HeaderSize& header, const std::string& file) {
   auto bad = [&](const std::string& why) { return FormatError("'" + file + "' is malformed: " + why); };
+  require_same_size(cloud, header, file);
   if (cloud.point_step == 0) throw bad("its points have no size");
   for (const auto& f : cloud.fields) {
     const uint64_t size = pcl::getFieldSize(f.datatype);
@@ -280,18 +300,19 @@ CaptureHeader read_pcd_header(const std::string& file, const CaptureHeader* intr
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
-  require_wellformed_header(file);
+  const HeaderSize size = require_wellformed_header(file);
   pcl::PCDReader reader;
   const QuietPcl quiet;
   if (reader.readHeader(file, cloud, origin, orientation, version, data_type, data_index) != 0)
     throw ReadError("cannot read the PCD header of '" + file + "'");
   require_xyz(cloud, file);
+  require_same_size(cloud, size, file);
   return image_of(cloud, file, intrinsics);
 }
 
 void read_pcd(const std::string& file, const CaptureHeader* intrinsics, CapturePixels& out) {
   pcl::PCLPointCloud2 blob;
-  require_wellformed_header(file);
+  const HeaderSize size = require_wellformed_header(file);
   pcl::PCDReader reader;
   {
     const QuietPcl quiet;
@@ -300,8 +321,8 @@ void read_pcd(const std::string& file, const CaptureHeader* intrinsics, CaptureP
                         "another number of values than the fields, or compressed data that does not unpack)");
   }
   require_xyz(blob, file);
+  require_consistent(blob, size, file);
   const CaptureHeader image = image_of(blob, file, intrinsics);
-  require_consistent(blob, file);
   // The points as the file holds them (an organized cloud's are its image's pixels).
   const size_t n = size_t(blob.width) * blob.height;
   std::vector<float> xyz(3 * n);

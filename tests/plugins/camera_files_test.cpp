@@ -130,8 +130,25 @@ TEST(CameraFiles, RefusesPcdHeadersPclWouldMisread) {
   EXPECT_NE(open(head + "DATA ascii\nFIELDS x y z a b c\n" + body, "fields_after_data"), GRASP_OK);
   EXPECT_NE(message().find("a header line ('FIELDS') after DATA"), std::string::npos) << message();
   // "COUNTS" is COUNT to PCL: its 0 is checked like COUNT's.
-  EXPECT_NE(open(head + "COUNTS 1 1 0\nDATA ascii\n" + body, "prefixed_count"), GRASP_OK);
+  std::string counts = head;
+  counts.replace(counts.find("COUNT 1 1 1"), 11, "COUNTS 1 1 0");
+  EXPECT_NE(open(counts + "DATA ascii\n" + body, "prefixed_count"), GRASP_OK);
   EXPECT_NE(message().find("COUNT value '0' is not valid"), std::string::npos) << message();
+  // Lines of a lone carriage return between SIZE and TYPE: PCL reads a cloud of no points (0x1)
+  // where the header says 2x2, and converting it read through a null pointer (fuzz_camera_pcd;
+  // corpus/camera_pcd/regression-cr-lines-pcl-reads-as-no-points).
+  std::string cr = head;
+  cr.insert(cr.find("TYPE"), "\n\r\n\r\n\n");
+  EXPECT_NE(open(cr + "DATA ascii\n" + body, "lone_carriage_returns"), GRASP_OK);
+  EXPECT_NE(message().find("its header reads as 2x2 points but PCL's reader made it"), std::string::npos) << message();
+  // A keyword given twice: PCL acts on the first as well (an earlier POINTS 10000000 was
+  // allocated before the last POINTS replaced it; corpus/camera_pcd/regression-repeated-points-allocates).
+  EXPECT_NE(open("VERSION 0.7\nPOINTS 10000000\n" + head.substr(12) + "DATA ascii\n" + body, "repeated_points"), GRASP_OK);
+  EXPECT_NE(message().find("the header repeats POINTS"), std::string::npos) << message();
+  // "COLUMNS>" is FIELDS to PCL too: after DATA it began a second header
+  // (corpus/camera_pcd/regression-prefixed-columns-after-data).
+  EXPECT_NE(open(head + "DATA ascii\nCOLUMNS> x y z\n" + body, "prefixed_columns"), GRASP_OK);
+  EXPECT_NE(message().find("a header line ('COLUMNS>') after DATA"), std::string::npos) << message();
   EXPECT_NE(open("WIDE 4\n" + head + "DATA ascii\n" + body, "unknown_line"), GRASP_OK);
   EXPECT_NE(message().find("line 1 ('WIDE') is not a PCD header line"), std::string::npos) << message();
 }
