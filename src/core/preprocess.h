@@ -31,10 +31,10 @@ namespace grasp {
 
 // The concavity cut for cluttered tables (PreprocessOptions::concavity_angle), 40°: chosen
 // with normal_radius 5 on the 33 objects of the 13 learn scenes of mOSD, real Kinect
-// tabletops (make segment-scenes), by their mean IoU: 0.68 without the cut, 0.78 with it
-// (0.74 to 0.78 over 30°–60° and radii 4–7; from 45° up the occluded objects merge again,
-// their median 0.82 → 0.58; radius 3 finds no fold), and judged on its 7 held-out test
-// scenes (README, "Isolation in clutter").
+// tabletops (make segment-scenes), by their mean IoU: 0.67 without the cut, 0.78 with it
+// (0.73 to 0.78 over 30°–60° and radii 4–7; from 45° up the occluded objects merge again,
+// their median 0.82 → 0.58; radius 3 at 50°–70° changed nothing), and judged on its 7
+// held-out test scenes (README, "Isolation in clutter").
 constexpr double kClutterConcavityAngle = 40.0 * M_PI / 180.0;
 
 struct PreprocessOptions {
