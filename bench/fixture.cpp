@@ -162,46 +162,54 @@ std::string real_cloud_path() {
   return env ? env : GRASP_BENCH_SOURCE_DIR "/data/clouds/pcl/table_scene_mug_stereo_textured.pcd";
 }
 
+bool capture_query(const std::string& path, const std::string& name, Query* out, std::string* why) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    *why = "absent: " + path;
+    return false;
+  }
+  grasp_camera* cam = nullptr;
+  const std::string cfg = "{\"path\": \"" + path + "\"}";
+  if (grasp_camera_open("camera_files", cfg.c_str(), &cam) != GRASP_OK) {
+    *why = std::string("camera_files: ") + grasp_error_message();
+    return false;
+  }
+  grasp_frame f = GRASP_FRAME_INIT;
+  if (grasp_camera_capture(cam, &f) != GRASP_OK) {
+    *why = std::string("capture: ") + grasp_error_message();
+    grasp_camera_close(cam);
+    return false;
+  }
+  out->name = name;
+  out->width = f.width;
+  out->height = f.height;
+  out->coords = f.coords;
+  out->xyz.resize(size_t(f.width) * f.height * 3);
+  for (uint32_t v = 0; v < f.height; ++v) {
+    const float* row = reinterpret_cast<const float*>(reinterpret_cast<const char*>(f.xyz) +
+                                                       v * (f.xyz_stride ? f.xyz_stride : f.width * 12));
+    std::copy(row, row + 3 * f.width, out->xyz.begin() + 3 * size_t(v) * f.width);
+  }
+  out->rgb.clear();
+  if (f.rgb) {
+    out->rgb.resize(size_t(f.width) * f.height * 3);
+    for (uint32_t v = 0; v < f.height; ++v) {
+      const uint8_t* row = f.rgb + v * (f.rgb_stride ? f.rgb_stride : f.width * 3);
+      std::copy(row, row + 3 * f.width, out->rgb.begin() + 3 * size_t(v) * f.width);
+    }
+  }
+  grasp_camera_close(cam);
+  return true;
+}
+
 const Query* real_cloud(std::string* why) {
   static std::string reason;
   static Query* q = []() -> Query* {
-    const std::string path = real_cloud_path();
-    struct stat st;
-    if (::stat(path.c_str(), &st) != 0) {
-      reason = "absent: " + path;
-      return nullptr;
-    }
-    grasp_camera* cam = nullptr;
-    const std::string cfg = "{\"path\": \"" + path + "\"}";
-    if (grasp_camera_open("camera_files", cfg.c_str(), &cam) != GRASP_OK) {
-      reason = std::string("camera_files: ") + grasp_error_message();
-      return nullptr;
-    }
-    grasp_frame f = GRASP_FRAME_INIT;
-    if (grasp_camera_capture(cam, &f) != GRASP_OK) {
-      reason = std::string("capture: ") + grasp_error_message();
-      grasp_camera_close(cam);
-      return nullptr;
-    }
     auto* out = new Query;
-    out->name = "table_scene_mug_stereo_textured";
-    out->width = f.width;
-    out->height = f.height;
-    out->coords = f.coords;
-    out->xyz.resize(size_t(f.width) * f.height * 3);
-    for (uint32_t v = 0; v < f.height; ++v) {
-      const float* row = reinterpret_cast<const float*>(reinterpret_cast<const char*>(f.xyz) +
-                                                         v * (f.xyz_stride ? f.xyz_stride : f.width * 12));
-      std::copy(row, row + 3 * f.width, out->xyz.begin() + 3 * size_t(v) * f.width);
+    if (!capture_query(real_cloud_path(), "table_scene_mug_stereo_textured", out, &reason)) {
+      delete out;
+      return nullptr;
     }
-    if (f.rgb) {
-      out->rgb.resize(size_t(f.width) * f.height * 3);
-      for (uint32_t v = 0; v < f.height; ++v) {
-        const uint8_t* row = f.rgb + v * (f.rgb_stride ? f.rgb_stride : f.width * 3);
-        std::copy(row, row + 3 * f.width, out->rgb.begin() + 3 * size_t(v) * f.width);
-      }
-    }
-    grasp_camera_close(cam);
     // Grasp point: the object point nearest the mean of the largest object.
     grasp_ctx* ctx = nullptr;
     check(grasp_ctx_create(&ctx, GRASP_API_VERSION, nullptr), "grasp_ctx_create");

@@ -49,6 +49,11 @@ Paper& paper();
 bool render_query(const char* object, double alpha, uint32_t width, uint32_t height,
                   uint64_t seed, Query* out);
 
+// The recording at `path` (a .pcd file or an RGB-D capture folder) read through the camera_files
+// driver as `grasp segment` reads it, into *out (its grasp point untouched); false with the
+// reason in *why when it is absent or cannot be read.
+bool capture_query(const std::string& path, const std::string& name, Query* out, std::string* why);
+
 // The real stereo cloud read through the camera_files driver; null when the file is absent or
 // the pipeline finds no object in it (the reason in *why).
 const Query* real_cloud(std::string* why);

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <thread>
 #include <time.h>
@@ -73,7 +72,8 @@ const std::vector<Prepared>& prepared() {
 // ---------------------------------------------------------------------------------------------
 // Stages
 
-void BM_Preprocess_Sim640x480(benchmark::State& state) {
+// Preprocessing of the simulated frames, in turn, with `options` (null: the model's).
+void preprocess_sim(benchmark::State& state, const grasp_preprocess_options* options) {
   auto& P = paper();
   std::vector<grasp_frame> frames;
   for (const Query& q : P.queries) frames.push_back(q.frame());
@@ -83,11 +83,13 @@ void BM_Preprocess_Sim640x480(benchmark::State& state) {
   uint64_t kept = 0;
   for (auto _ : state) {
     const size_t k = i++ % frames.size();
-    bench::check(grasp_preprocess(P.ctx, &frames[k], P.queries[k].grasp_point, nullptr, &r, nullptr), "grasp_preprocess");
+    bench::check(grasp_preprocess(P.ctx, &frames[k], P.queries[k].grasp_point, options, &r, nullptr), "grasp_preprocess");
     kept += r.kept;
   }
   state.counters["kept_points"] = double(kept) / double(state.iterations());
 }
+
+void BM_Preprocess_Sim640x480(benchmark::State& state) { preprocess_sim(state, nullptr); }
 BENCHMARK(BM_Preprocess_Sim640x480)->Unit(benchmark::kMillisecond);
 
 void BM_Preprocess_RealCloud(benchmark::State& state) {
@@ -113,21 +115,9 @@ BENCHMARK(BM_Preprocess_RealCloud)->Unit(benchmark::kMillisecond);
 constexpr double kCut = GRASP_CLUTTER_CONCAVITY_ANGLE;
 
 void BM_Preprocess_Sim640x480_ConcavityCut(benchmark::State& state) {
-  auto& P = paper();
-  std::vector<grasp_frame> frames;
-  for (const Query& q : P.queries) frames.push_back(q.frame());
   grasp_preprocess_options o = GRASP_PREPROCESS_OPTIONS_INIT;
   o.concavity_angle = kCut;
-  grasp_preprocess_result r;
-  r.struct_size = sizeof r;
-  size_t i = 0;
-  uint64_t kept = 0;
-  for (auto _ : state) {
-    const size_t k = i++ % frames.size();
-    bench::check(grasp_preprocess(P.ctx, &frames[k], P.queries[k].grasp_point, &o, &r, nullptr), "grasp_preprocess");
-    kept += r.kept;
-  }
-  state.counters["kept_points"] = double(kept) / double(state.iterations());
+  preprocess_sim(state, &o);
 }
 BENCHMARK(BM_Preprocess_Sim640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
 
@@ -136,27 +126,14 @@ BENCHMARK(BM_Preprocess_Sim640x480_ConcavityCut)->Unit(benchmark::kMillisecond);
 const Query* clutter_scene(std::string* why) {
   static std::string reason;
   static Query* q = []() -> Query* {
-    const std::string path = GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/mosd/test57.pcd";
-    grasp_camera* cam = nullptr;
-    const std::string cfg = "{\"path\": \"" + path + "\"}";
-    grasp_frame f = GRASP_FRAME_INIT;
-    if (grasp_camera_open("camera_files", cfg.c_str(), &cam) != GRASP_OK || grasp_camera_capture(cam, &f) != GRASP_OK) {
-      reason = path + ": " + grasp_error_message();
-      grasp_camera_close(cam);
+    auto* out = new Query;
+    if (!bench::capture_query(GRASP_BENCH_SOURCE_DIR "/../shared/data/clouds/mosd/test57.pcd", "mosd_test57", out,
+                              &reason)) {
+      delete out;
       return nullptr;
     }
-    auto* out = new Query;
-    out->name = "mosd_test57";
-    out->width = f.width;
-    out->height = f.height;
-    out->coords = f.coords;
-    out->xyz.resize(size_t(f.width) * f.height * 3);
-    for (uint32_t v = 0; v < f.height; ++v)
-      std::memcpy(&out->xyz[size_t(v) * f.width * 3], reinterpret_cast<const char*>(f.xyz) + v * f.xyz_stride,
-                  size_t(f.width) * 12);
-    const float* p = &out->xyz[(size_t(370) * f.width + 460) * 3];
+    const float* p = &out->xyz[(size_t(370) * out->width + 460) * 3];
     for (int k = 0; k < 3; ++k) out->grasp_point[k] = p[k];
-    grasp_camera_close(cam);
     return out;
   }();
   if (!q && why) *why = reason;

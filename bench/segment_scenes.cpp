@@ -168,7 +168,6 @@ int main(int argc, char** argv) {
     const size_t pixels = size_t(kWidth) * kHeight;
     std::vector<int> object_of(pixels, -1);  // object id, 0 table, -1 nothing
     std::vector<float> depth(pixels, INFINITY);
-    std::vector<int> pixel_of(cloud->size(), -1);
     for (size_t i = 0; i < cloud->size(); ++i) {
       const auto& p = (*cloud)[i];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || p.label == 0) continue;
@@ -182,13 +181,14 @@ int main(int argc, char** argv) {
       }
       depth[j] = p.z;
       object_of[j] = p.label >= 10 ? int(p.label / 10) : 0;
-      pixel_of[i] = int(j);
     }
     // The frame, as `grasp segment --cloud` reads it.
     grasp_camera* cam = nullptr;
     std::string cfg = "{\"path\": \"" + path + "\"";
     if (!organized)
-      cfg += ", \"intrinsics\": {\"width\": 640, \"height\": 480, \"fx\": 525, \"fy\": 525, \"cx\": 319.5, \"cy\": 239.5}";
+      cfg += ", \"intrinsics\": {\"width\": " + std::to_string(kWidth) + ", \"height\": " + std::to_string(kHeight) +
+             ", \"fx\": " + std::to_string(kFx) + ", \"fy\": " + std::to_string(kFy) + ", \"cx\": " + std::to_string(kCx) +
+             ", \"cy\": " + std::to_string(kCy) + "}";
     cfg += "}";
     grasp_frame frame = GRASP_FRAME_INIT;
     if (grasp_camera_open("camera_files", cfg.c_str(), &cam) != GRASP_OK || grasp_camera_capture(cam, &frame) != GRASP_OK) {

@@ -49,8 +49,8 @@ struct Recording {
 struct CameraFiles {
   std::vector<Recording> recordings;
   CaptureHeader header;
-  bool has_config_intrinsics = false;
-  CaptureHeader config_intrinsics;  // "intrinsics", for .pcd files
+  CaptureHeader config_intrinsics;  // "intrinsics", for .pcd files (has_intrinsics: given)
+  const CaptureHeader* pcd_intrinsics() const { return config_intrinsics.has_intrinsics ? &config_intrinsics : nullptr; }
   bool has_extrinsics = false;
   double extrinsics[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   bool loop = true;
@@ -138,10 +138,9 @@ CameraFiles* open_camera(const std::string& config_text) {
   }
   if (config.contains("intrinsics")) {
     cam->config_intrinsics = grasp::camera_files::intrinsics_from_json(config["intrinsics"], "'intrinsics'");
-    cam->has_config_intrinsics = true;
   }
   cam->recordings = find_recordings(config["path"].get<std::string>());
-  const CaptureHeader* intrinsics = cam->has_config_intrinsics ? &cam->config_intrinsics : nullptr;
+  const CaptureHeader* intrinsics = cam->pcd_intrinsics();
   for (const Recording& r : cam->recordings)
     if (!r.pcd && intrinsics)
       throw std::invalid_argument("'intrinsics' is for .pcd files; '" + r.path +
@@ -223,7 +222,7 @@ int camera_capture(void* handle, grasp_plugin_frame* frame) {
       cam.next = 0;
     }
     const Recording& r = cam.recordings[cam.next];
-    if (r.pcd) grasp::camera_files::read_pcd(r.path, cam.has_config_intrinsics ? &cam.config_intrinsics : nullptr, cam.pixels);
+    if (r.pcd) grasp::camera_files::read_pcd(r.path, cam.pcd_intrinsics(), cam.pixels);
     else grasp::camera_files::read_rgbd(r.path, cam.pixels);
     if (cam.pixels.width != cam.header.width || cam.pixels.height != cam.header.height)
       throw FormatError("'" + r.path + "' changed size since the camera was opened");

@@ -59,4 +59,10 @@ void size_feature(const CanonicalView& object, double height, double size_weight
   out[2] = w * extent.x();
 }
 
+void object_feature(const CanonicalView& object, double height, uint32_t grid_size, double size_weight, float* out,
+                    std::vector<uint32_t>& counts) {
+  grid_feature(object, grid_size, out, counts);
+  if (size_weight > 0) size_feature(object, height, size_weight, out + feature_length(grid_size));
+}
+
 }  // namespace grasp

@@ -49,4 +49,9 @@ inline size_t feature_length(uint32_t grid_size, double size_weight) {
 // above the table, metres.
 void size_feature(const CanonicalView& object, double height, double size_weight, float* out);
 
+// Layer 1's feature of an object, what training and orient classify: the grid feature, then the
+// size block when size_weight > 0 (feature_length(grid_size, size_weight) floats to `out`).
+void object_feature(const CanonicalView& object, double height, uint32_t grid_size, double size_weight, float* out,
+                    std::vector<uint32_t>& counts);
+
 }  // namespace grasp

@@ -54,10 +54,8 @@ TrainingViews process_views(const Dataset& ds, const TrainOptions& options, uint
       continue;
     }
     object_view(fv, obj, view);
-    float* const row = vd.features.row(Eigen::Index(kept)).data();
-    grid_feature(view, options.grid_size, row, counts);
-    if (options.size_weight > 0)
-      size_feature(view, obj.height, options.size_weight, row + feature_length(options.grid_size));
+    object_feature(view, obj.height, options.grid_size, options.size_weight,
+                   vd.features.row(Eigen::Index(kept)).data(), counts);
     vd.shapes[kept] = shape_signature(view, options.rotation.normalize_moments);
     vd.bearings[kept] = view.bearing;
     vd.means[kept] = obj.mean;
@@ -329,10 +327,8 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   // Layer 1: the class, from the grid feature of the object as the virtual camera sees it.
   ws.feature.resize(m.options.feature_length());
   object_view(frame, ws.object, ws.view);
-  grid_feature(ws.view, m.options.grid_size, ws.feature.data(), ws.counts);
-  if (m.options.size_weight > 0)
-    size_feature(ws.view, ws.object.height, m.options.size_weight,
-                 ws.feature.data() + feature_length(m.options.grid_size));
+  object_feature(ws.view, ws.object.height, m.options.grid_size, m.options.size_weight, ws.feature.data(),
+                 ws.counts);
   const SvmPrediction pred = m.classifier.predict(ws.feature.data(), ws.kernel, ws.votes);
   const uint64_t t_cls = now_ns();
   if (options.min_class_probability > 0) {

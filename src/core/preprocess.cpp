@@ -472,7 +472,8 @@ class Folds {
   // True when pixel i (above the table) lies on a concave fold sharper than the cut: the
   // normals r pixels either side of it, along its row, column or a diagonal, both above the
   // table and within reach of each other, differ by more than the angle and turn towards each
-  // other ((n_a − n_b) · (p_a − p_b) < 0). The fold pixels found are listed in ws.folds.
+  // other ((n_a − n_b) · (p_a − p_b) < 0). A fold pixel is marked (keep 3: in no cluster) and
+  // listed in ws.folds.
   bool fold(uint32_t i) {
     static const int du[4] = {1, 0, 1, 1}, dv[4] = {0, 1, 1, -1};
     const int u = int(i % uint32_t(w_)), v = int(i / uint32_t(w_));
@@ -487,6 +488,7 @@ class Folds {
       const float cos_nn = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
       const float convexity = (na[0] - nb[0]) * dx + (na[1] - nb[1]) * dy + (na[2] - nb[2]) * dz;
       if (cos_nn < cos_cut_ && convexity < 0) {
+        keep_[i] = 3;
         ws_.folds.push_back(i);
         return true;
       }
@@ -529,7 +531,7 @@ class Folds {
   const FrameRef& f_;
   const int w_, h_, r_;
   const float reach2_, cos_cut_;
-  const uint8_t* keep_;
+  uint8_t* const keep_;
   PreprocessWorkspace& ws_;
   float sign_ = 1;
 };
@@ -549,6 +551,15 @@ void take_back_folds(const FrameRef& f, const PreprocessOptions& o, int32_t chos
     const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
     return dx * dx + dy * dy + dz * dz < cd2;
   };
+  // Calls visit(j) for pixel i's neighbours j (8 directions, inside the image) while it
+  // returns true.
+  auto neighbours = [&](uint32_t i, auto visit) {
+    const int u = int(i % uint32_t(w)), v = int(i / uint32_t(w));
+    for (int d = 0; d < 8; ++d) {
+      const int uu = u + du[d], vv = v + dv[d];
+      if (uu >= 0 && vv >= 0 && uu < w && vv < h && !visit(uint32_t(vv * w + uu))) return;
+    }
+  };
   // Breadth first from the fold pixels next to the cluster; the queue holds (pixel, steps).
   ws.queue.clear();
   auto take = [&](uint32_t j, uint32_t steps) {
@@ -557,28 +568,19 @@ void take_back_folds(const FrameRef& f, const PreprocessOptions& o, int32_t chos
     ws.queue.push_back(j);
     ws.queue.push_back(steps);
   };
-  for (const uint32_t i : ws.folds) {
-    const int u = int(i % uint32_t(w)), v = int(i / uint32_t(w));
-    for (int d = 0; d < 8; ++d) {
-      const int uu = u + du[d], vv = v + dv[d];
-      if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-      const uint32_t j = uint32_t(vv * w + uu);
-      if (keep[j] == 2 && labels[j] == chosen && near(i, j)) {
-        take(i, 1);
-        break;
-      }
-    }
-  }
+  for (const uint32_t i : ws.folds)
+    neighbours(i, [&](uint32_t j) {
+      if (!(keep[j] == 2 && labels[j] == chosen && near(i, j))) return true;
+      take(i, 1);
+      return false;
+    });
   for (size_t qi = 0; qi < ws.queue.size(); qi += 2) {
     const uint32_t i = ws.queue[qi], steps = ws.queue[qi + 1];
     if (steps >= o.normal_radius) continue;
-    const int u = int(i % uint32_t(w)), v = int(i / uint32_t(w));
-    for (int d = 0; d < 8; ++d) {
-      const int uu = u + du[d], vv = v + dv[d];
-      if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-      const uint32_t j = uint32_t(vv * w + uu);
+    neighbours(i, [&](uint32_t j) {
       if (keep[j] == 3 && near(i, j)) take(j, steps + 1);
-    }
+      return true;
+    });
   }
 }
 
@@ -609,16 +611,12 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
   // A cluster holds at most the `kept` above-table pixels: the queue is an array of that size
   // (no capacity checks while growing).
   const uint32_t kept = uint32_t(ws.above.size());
-  std::optional<Folds> folds;
-  if (o.concavity_angle > 0) folds.emplace(f, o, ws);
-  Folds* const cut = folds ? &*folds : nullptr;
+  std::optional<Folds> cut;
+  if (o.concavity_angle > 0) cut.emplace(f, o, ws);
   ws.queue.resize(kept);
   uint32_t* const queue = ws.queue.data();
   auto grow = [&](uint32_t start, int32_t label) -> uint32_t {
-    if (cut && cut->fold(start)) {
-      keep[start] = 3;
-      return 0;
-    }
+    if (cut && cut->fold(start)) return 0;
     size_t tail = 0;
     queue[tail++] = start;
     keep[start] = 2;
@@ -633,10 +631,7 @@ void isolate_object(const FrameRef& f, const Eigen::Vector3d* grasp_point, const
         if (keep[j] != 1) return;  // not above the table, or already in a cluster
         const float dx = px - q[0], dy = py - q[1], dz = pz - q[2];
         if (dx * dx + dy * dy + dz * dz >= limit[step]) return;
-        if (cut && cut->fold(uint32_t(j))) {
-          keep[j] = 3;
-          return;
-        }
+        if (cut && cut->fold(uint32_t(j))) return;
         keep[j] = 2;
         labels[j] = label;
         queue[tail++] = uint32_t(j);

@@ -147,6 +147,7 @@ namespace {
 
 struct Isolated {
   size_t kept = 0, of_target = 0;
+  double share() const { return double(of_target) / double(kept); }  // precision
 };
 template <class OnTarget>
 Isolated isolate(const Frame& f, const Eigen::Vector3d& p_g, bool cut, OnTarget on_target) {
@@ -161,25 +162,32 @@ Isolated isolate(const Frame& f, const Eigen::Vector3d& p_g, bool cut, OnTarget 
   return out;
 }
 
+// A can touching the side of a box (radius 5 cm at y 8 cm, the box's face at y 3 cm), a grasp
+// point on the can, and which points are the can's.
+test::Part touching_can() {
+  test::Part can = test::can().parts[0];
+  can.center.y() = 0.08;
+  return can;
+}
+test::SceneObject can_touching_a_box() {
+  test::SceneObject touching = test::box();
+  touching.parts.push_back(touching_can());
+  return touching;
+}
+const Eigen::Vector3d kOnCan(0.6, 0.08, 0.14);
+bool is_can(const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.6, p.y() - 0.08) < 0.052; }
+
 }  // namespace
 
 TEST(Preprocess, TheConcavityCutKeepsTouchingAndStackedObjectsApart) {
-  // A can touching the side of a box (radius 5 cm at y 8 cm, the box's face at y 3 cm).
-  test::SceneObject touching = test::box();
-  test::Part can = test::can().parts[0];
-  can.center.y() = 0.08;
-  touching.parts.push_back(can);
-  const Frame side_by_side = render(touching, test::vga_camera());
-  const Eigen::Vector3d on_can(0.6, 0.08, 0.14);
-  auto is_can = [](const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.6, p.y() - 0.08) < 0.052; };
-  const Isolated merged = isolate(side_by_side, on_can, false, is_can);
-  const Isolated cut = isolate(side_by_side, on_can, true, is_can);
-  EXPECT_LT(double(merged.of_target) / double(merged.kept), 0.8) << "without the cut the box is in the can's cluster";
-  EXPECT_GT(double(cut.of_target) / double(cut.kept), 0.99);
+  const Frame side_by_side = render(can_touching_a_box(), test::vga_camera());
+  const Isolated cut = isolate(side_by_side, kOnCan, true, is_can);
+  EXPECT_LT(isolate(side_by_side, kOnCan, false, is_can).share(), 0.8) << "without the cut the box is in the can's cluster";
+  EXPECT_GT(cut.share(), 0.99);
   // Recall against the can rendered alone.
   test::SceneObject can_alone;
-  can_alone.parts = {can};
-  const Isolated alone = isolate(render(can_alone, test::vga_camera()), on_can, true, is_can);
+  can_alone.parts = {touching_can()};
+  const Isolated alone = isolate(render(can_alone, test::vga_camera()), kOnCan, true, is_can);
   EXPECT_GT(double(cut.of_target), 0.85 * double(alone.of_target));
 
   // A small box standing on a larger one (its faces inset from the larger one's).
@@ -188,13 +196,11 @@ TEST(Preprocess, TheConcavityCutKeepsTouchingAndStackedObjectsApart) {
   const Frame pile = render(stacked, test::vga_camera());
   auto is_top = [](const Eigen::Vector3d& p) { return p.z() > 0.0805; };
   const Eigen::Vector3d on_top(0.6, 0.0, 0.14);
-  EXPECT_LT(double(isolate(pile, on_top, false, is_top).of_target) / double(isolate(pile, on_top, false, is_top).kept), 0.8);
-  const Isolated top = isolate(pile, on_top, true, is_top);
-  EXPECT_GT(double(top.of_target) / double(top.kept), 0.99);
+  EXPECT_LT(isolate(pile, on_top, false, is_top).share(), 0.8);
+  EXPECT_GT(isolate(pile, on_top, true, is_top).share(), 0.99);
   // And p_g on the lower box keeps the lower box without the one on it.
   auto is_bottom = [](const Eigen::Vector3d& p) { return p.z() < 0.0815; };
-  const Isolated bottom = isolate(pile, Eigen::Vector3d(0.6, -0.05, 0.08), true, is_bottom);
-  EXPECT_GT(double(bottom.of_target) / double(bottom.kept), 0.99);
+  EXPECT_GT(isolate(pile, Eigen::Vector3d(0.6, -0.05, 0.08), true, is_bottom).share(), 0.99);
 
   // A convex object alone keeps its points.
   for (const test::SceneObject& o : {test::can(), test::box()}) {
@@ -209,11 +215,7 @@ TEST(Preprocess, TheConcavityCutKeepsTouchingAndStackedObjectsApart) {
 // the camera; the cut still finds the same object (the table's sampling differs with the pixel
 // order, so the points kept may differ by a few).
 TEST(Preprocess, TheConcavityCutDoesNotDependOnTheImagesHandedness) {
-  test::SceneObject touching = test::box();
-  test::Part can = test::can().parts[0];
-  can.center.y() = 0.08;
-  touching.parts.push_back(can);
-  const Frame f = render(touching, test::vga_camera());
+  const Frame f = render(can_touching_a_box(), test::vga_camera());
   std::vector<float> mirrored(f.xyz().size());
   const uint32_t w = f.width(), h = f.height();
   for (uint32_t v = 0; v < h; ++v)
@@ -221,10 +223,8 @@ TEST(Preprocess, TheConcavityCutDoesNotDependOnTheImagesHandedness) {
       for (int k = 0; k < 3; ++k)
         mirrored[3 * (size_t(v) * w + (w - 1 - u)) + size_t(k)] = f.xyz()[3 * (size_t(v) * w + u) + size_t(k)];
   const Frame m(w, h, f.coords(), std::move(mirrored));
-  const Eigen::Vector3d on_can(0.6, 0.08, 0.14);
-  auto is_can = [](const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.6, p.y() - 0.08) < 0.052; };
-  const Isolated a = isolate(f, on_can, true, is_can), b = isolate(m, on_can, true, is_can);
-  EXPECT_GT(double(b.of_target) / double(b.kept), 0.99);
+  const Isolated a = isolate(f, kOnCan, true, is_can), b = isolate(m, kOnCan, true, is_can);
+  EXPECT_GT(b.share(), 0.99);
   EXPECT_NEAR(double(b.kept), double(a.kept), 0.01 * double(a.kept));
 }
 
