@@ -105,6 +105,8 @@ success criterion of end-to-end evaluation. Base frame: z up, metres.
   m.attr("LABEL_OBJECT") = int(sim::kLabelObject);
   // metres: the standoff grasp demo and grasp.eval execute a grasp with (sim.approach)
   m.attr("EXECUTE_STANDOFF") = sim::kExecuteStandoff;
+  m.attr("GRIP_FORCE") = GRASP_SIM_GRIP_FORCE;
+  m.attr("DEMO_FILTER_CERTAIN_LOAD") = sim::kCertainLoad;
 
   py::class_<ObjectModel, ObjectPtr>(m, "Object", R"doc(
 A simulated object: a triangle mesh in its object frame (z up, resting on z = 0, origin at the
@@ -417,9 +419,12 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
 
   m.def("teach", [](const sim::Scene& scene, uint32_t count, uint64_t seed, uint32_t max_attempts,
                     double max_heading, const std::optional<sim::Hand>& hand, double cone_share,
-                    const std::optional<double>& yaw_margin, const py::object& demo_filter) {
+                    const std::optional<double>& yaw_margin, const py::object& demo_filter, double certain_load,
+                    uint32_t demo_filter_calls) {
         sim::TeacherOptions o;
         o.keep = keep_of(demo_filter);
+        o.certain_load = certain_load;
+        o.keep_calls = demo_filter_calls;
         o.count = count;
         o.seed = seed;
         o.max_attempts = max_attempts;
@@ -439,6 +444,7 @@ stride, packed pixels, writeable — anything else is a TypeError. Releases the 
       }, py::arg("scene"), py::arg("count") = 0, py::arg("seed") = 1, py::arg("max_attempts") = 0,
       py::arg("max_heading") = 100.0 * M_PI / 180.0, py::arg("hand") = py::none(), py::arg("cone_share") = 0.7,
       py::arg("yaw_margin") = py::none(), py::arg("demo_filter") = py::none(),
+      py::arg("certain_load") = sim::kCertainLoad, py::arg("demo_filter_calls") = 0,
       R"doc(
 Demonstrations like the paper's operator: tool poses (n, 4, 4) in the base frame around the
 scene's object, each passing the grasp check with both contact normals within cone_share of
@@ -447,7 +453,12 @@ holding with the object turned ±yaw_margin radians (None: the default, 5°; 0: 
 count 0: the object's demos_per_view; fewer when the attempts run out. Deterministic for a
 seed; releases the GIL. ``demo_filter``: optional callable(scene, pose) -> bool, the last judge
 of each pose that passed every check (e.g. ``PhysicsFilter()``: keep only grasps that hold in
-MuJoCo); called at most 3 × count times, fewer demonstrations when they run out.
+MuJoCo). Cheap checks first: a pose whose weight rule (check_grasp with the hand's grip facts,
+``GRIP_FORCE`` when its grip_force is 0) gives a load share at most ``certain_load`` is kept
+without asking ``demo_filter`` (0: every pose is asked; default ``DEMO_FILTER_CERTAIN_LOAD``).
+``demo_filter`` is called at most ``demo_filter_calls`` times (0: 3 × count); once they are
+spent, undecided poses are dropped and teaching stops when as many more were dropped, so an
+object whose grasps the filter must judge gets fewer demonstrations.
 )doc");
 
   py::enum_<sim::GraspFailure>(m, "GraspFailure", "Why a grasp check failed (the first rule broken).")
@@ -543,7 +554,8 @@ Returns:
                                     uint32_t views, uint32_t demo_stride, double demo_scale, bool noisy, uint64_t seed,
                                     const std::optional<sim::Camera>& camera, const Eigen::Vector2d& position,
                                     const py::object& progress, uint32_t threads, const py::object& demo_filter,
-                                    const std::optional<sim::NoiseParams>& noise) {
+                                    const std::optional<sim::NoiseParams>& noise, double certain_load,
+                                    uint32_t demo_filter_calls) {
         std::vector<sim::TrainingObject> objs;
         if (objects) {
           for (const auto& o : *objects) objs.push_back({o, o->name});
@@ -559,6 +571,8 @@ Returns:
         o.position = position;
         o.threads = threads;
         o.keep = keep_of(demo_filter);
+        o.certain_load = certain_load;
+        o.keep_calls = demo_filter_calls;
         if (camera) o.camera = *camera;
         if (noise) o.noise = *noise;
         ProgressBridge bridge(progress);
@@ -570,14 +584,16 @@ Returns:
       }, py::arg("dataset"), py::arg("objects") = py::none(), py::arg("views") = 36, py::arg("demo_stride") = 3,
       py::arg("demo_scale") = 1.0, py::arg("noisy") = true, py::arg("seed") = 1, py::arg("camera") = py::none(),
       py::arg("position") = Eigen::Vector2d(0.6, 0.0), py::arg("progress") = py::none(),
-      py::arg("threads") = 0, py::arg("demo_filter") = py::none(), py::arg("noise") = py::none(), R"doc(
+      py::arg("threads") = 0, py::arg("demo_filter") = py::none(), py::arg("noise") = py::none(),
+      py::arg("certain_load") = sim::kCertainLoad, py::arg("demo_filter_calls") = 0, R"doc(
 Append the paper's training set to ``dataset``: each object at ``views`` rotations (36 at 10°)
 rendered by the stereo camera, and teacher demonstrations at every ``demo_stride``-th view (12
 at 30°), DemoReference.VIEW. ``objects`` defaults to the six built-in training objects.
 ``demo_scale`` scales the demonstrations per view (the objects' demos_per_view). ``threads``
 render and teach the views (0: one per core; 1: on the calling thread); the dataset is the
 same for any count. ``demo_filter``: the teacher's last judge, as for ``teach`` (called from
-the generating threads, so it must be thread-safe: ``PhysicsFilter`` is). ``noise``: the
+the generating threads, so it must be thread-safe: ``PhysicsFilter`` is), with ``certain_load``
+and ``demo_filter_calls`` per demonstrated view as for ``teach``. ``noise``: the
 stereo noise model of the frames when ``noisy`` (None: NoiseParams(), the passive-stereo
 default; ``noise_preset("active_stereo")`` for a RealSense-like camera).
 

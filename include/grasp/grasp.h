@@ -126,8 +126,11 @@ extern "C" {
  *  15: isolation in clutter (grasp_preprocess_options.concavity_angle, normal_radius and a
  *      reserved field appended; GRASP_CLUTTER_CONCAVITY_ANGLE); layer 1's metric-size
  *      extension (grasp_train_options.size_weight appended); model file format 6 stores
- *      both, and grasp_model_info.concavity_angle, size_weight (appended) report them. */
-#define GRASP_API_MINOR 15
+ *      both, and grasp_model_info.concavity_angle, size_weight (appended) report them.
+ *  16: the teacher's cheap checks before its demo_filter (grasp/sim.h:
+ *      grasp_sim_teacher_options and grasp_sim_dataset_options .demo_filter_certain_load,
+ *      .demo_filter_calls, a reserved field appended; GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD). */
+#define GRASP_API_MINOR 16
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */

@@ -671,8 +671,15 @@ GRASP_API int grasp_sim_approach(const grasp_sim_scene *scene, const grasp_sim_h
 typedef int (*grasp_sim_demo_filter_fn)(void *user_data, const grasp_sim_scene *scene,
                                         const double tool_pose[16]);
 
-/* Calls of a demo_filter per demonstration wanted, at most. */
+/* Calls of a demo_filter per demonstration wanted, at most, when demo_filter_calls is 0. */
 #define GRASP_SIM_DEMO_FILTER_CALLS_PER_DEMO 3u
+
+/* demo_filter_certain_load's default: a pose whose weight rule (rule 7 of
+ * grasp_sim_check_grasp) finds a load share at most this is kept without calling demo_filter.
+ * Measured with the physics judge's parallel jaw on 25 random demonstrations per demonstrated
+ * view of the built-in and the YCB training objects: below 0.1, 2052 of 2052 held on seed 1
+ * (where 0.1 was chosen; 0.1-0.2: 332 of 435) and 2044 of 2046 on seed 2. */
+#define GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD 0.1
 
 typedef struct grasp_sim_teacher_options {
   uint32_t struct_size;  /* sizeof(grasp_sim_teacher_options) */
@@ -701,15 +708,28 @@ typedef struct grasp_sim_teacher_options {
   grasp_sim_demo_filter_fn demo_filter; /* optional (NULL, default): a last judge of each pose
                             that passed every check above (see grasp_sim_demo_filter_fn), e.g.
                             grasp_physics_filter_keep of grasp/physics.h to keep only grasps
-                            that hold in physics. Called at most 3 × count times per call
-                            (GRASP_SIM_DEMO_FILTER_CALLS_PER_DEMO): an object whose grasps
-                            rarely pass gets fewer demonstrations. Added in API minor 9 */
+                            that hold in physics; cheap checks first (demo_filter_certain_load).
+                            Added in API minor 9 */
   void *demo_filter_user_data;          /* passed to demo_filter */
+  /* API minor 16 (a shorter, older struct gets the defaults): */
+  double demo_filter_certain_load; /* [0, 1): with demo_filter, a pose the weight rule finds
+                            carrying its load with room to spare — load share at most this,
+                            weighed with the hand's grip_force, pad_friction and lift_accel
+                            (GRASP_SIM_GRIP_FORCE when its grip_force is 0: the physics judge's
+                            grip; give the hand the filter's facts when they differ) — is kept
+                            without calling demo_filter. 0: every pose is judged. Default
+                            GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD */
+  uint32_t demo_filter_calls; /* demo_filter calls per teaching call at most; 0 (default):
+                            GRASP_SIM_DEMO_FILTER_CALLS_PER_DEMO × count. Once spent, a pose the
+                            certain load does not decide is dropped, and teaching stops when as
+                            many more were dropped: an object whose grasps the filter must judge
+                            gets fewer demonstrations rather than unbounded trials */
+  uint32_t reserved2;       /* must be 0 */
 } grasp_sim_teacher_options;
 
 #define GRASP_SIM_TEACHER_OPTIONS_INIT                                                         \
   {sizeof(grasp_sim_teacher_options), 0u, 1u, 0u, 0u, 1.7453292519943295, NULL, 0.7,        \
-   0.087266462599716478, NULL, NULL}
+   0.087266462599716478, NULL, NULL, GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD, 0u, 0u}
 
 /* Set *options to GRASP_SIM_TEACHER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
@@ -767,11 +787,17 @@ typedef struct grasp_sim_dataset_options {
                              demonstration (grasp_sim_teacher_options.demo_filter), called from
                              the generating threads at once. Added in API minor 9 */
   void *demo_filter_user_data;
+  /* API minor 16 (a shorter, older struct gets the defaults): the teacher's
+   * demo_filter_certain_load and demo_filter_calls (grasp_sim_teacher_options), per
+   * demonstrated view. */
+  double demo_filter_certain_load; /* default GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD */
+  uint32_t demo_filter_calls;      /* default 0: GRASP_SIM_DEMO_FILTER_CALLS_PER_DEMO × count */
+  uint32_t reserved2;              /* must be 0 */
 } grasp_sim_dataset_options;
 
 #define GRASP_SIM_DATASET_OPTIONS_INIT                                                         \
   {sizeof(grasp_sim_dataset_options), 36u, 3u, 1u, {0.6, 0.0}, 1u, 1.0, NULL, NULL, NULL, NULL, \
-   NULL, NULL, 0u, 0u, NULL, NULL}
+   NULL, NULL, 0u, 0u, NULL, NULL, GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD, 0u, 0u}
 
 /* Set *options to GRASP_SIM_DATASET_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -768,6 +768,9 @@ GRASP_API int grasp_sim_teach(const grasp_sim_scene* scene, const grasp_sim_teac
   t.yaw_margin = o.yaw_margin;
   t.hand = to_hand(o.hand);
   t.keep = keep_of(o.demo_filter, o.demo_filter_user_data);
+  require_reserved(o.reserved2, "options");
+  t.certain_load = o.demo_filter_certain_load;
+  t.keep_calls = o.demo_filter_calls;
   require_object(s);
   const uint32_t wanted = t.count ? t.count : s.object().demos_per_view;
   t.count = std::min(wanted, capacity);
@@ -812,6 +815,9 @@ GRASP_API int grasp_sim_generate_dataset(grasp_dataset* dataset, const grasp_sim
   t.hand = to_hand(o.hand);
   t.threads = o.threads;
   t.keep = keep_of(o.demo_filter, o.demo_filter_user_data);
+  require_reserved(o.reserved2, "options");
+  t.certain_load = o.demo_filter_certain_load;
+  t.keep_calls = o.demo_filter_calls;
   if (o.progress) {
     const grasp_sim_progress_fn fn = o.progress;
     void* user = o.progress_user_data;

@@ -92,6 +92,8 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
           "teacher cone_share must be in (0, 1]");
   require(std::isfinite(options.yaw_margin) && options.yaw_margin >= 0 && options.yaw_margin <= M_PI / 4,
           "teacher yaw_margin must be in [0, pi/4] radians");
+  require(std::isfinite(options.certain_load) && options.certain_load >= 0 && options.certain_load < 1,
+          "teacher certain_load must be in [0, 1)");
   const double max_normal_angle = options.cone_share * std::atan(options.hand.friction);
   const uint32_t wanted = options.count ? options.count : object.demos_per_view;
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
@@ -132,9 +134,20 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
     return true;
   };
 
-  // The keep judge's calls so far, and their cap.
-  uint64_t judged = 0;
-  const uint64_t judge_cap = uint64_t(kKeepCallsPerDemo) * wanted;
+  // The keep judge's calls so far and their cap, and poses left undecided once the calls ran
+  // out; `call_limit` is the cap for the hint being demonstrated (each hint's quota gets its
+  // weight's share of the calls, so the first hint does not spend them all).
+  uint64_t judged = 0, undecided = 0;
+  const uint64_t judge_cap = options.keep_calls ? options.keep_calls : uint64_t(kKeepCallsPerDemo) * wanted;
+  uint64_t call_limit = judge_cap;
+  // The hand the weight rule weighs with, to decide a pose without `keep`.
+  Hand weighing = options.hand;
+  if (!(weighing.grip_force > 0)) weighing.grip_force = GRASP_SIM_GRIP_FORCE;
+  auto certain = [&](const Eigen::Isometry3d& pose) {
+    if (!(options.certain_load > 0)) return false;
+    const GraspCheckResult w = check_grasp(scene, weighing, pose);
+    return w.ok() && w.load_share <= options.certain_load;
+  };
 
   // One candidate from hint h: aim, move in until the palm nearly touches (a rim grasp: until
   // the finger tips are just past the pinched point, the palm clear above the rim), centre,
@@ -159,8 +172,11 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
     if (!g.ok() || std::max(g.angle[0], g.angle[1]) > max_normal_angle) return false;
     // (A rim grasp is placed, not approached until contact: it is not turned.)
     if (h.kind != GraspHint::Kind::kRim && !holds_turned(pose)) return false;
-    if (options.keep) {
-      if (judged >= judge_cap) return false;
+    if (options.keep && !certain(pose)) {
+      if (judged >= call_limit) {
+        ++undecided;
+        return false;
+      }
       ++judged;
       if (!options.keep(scene, pose)) return false;
     }
@@ -178,15 +194,20 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
     double weight = 0;
     for (const auto& h : family) weight += h.weight;
     if (family.empty() || !(weight > 0)) return;
-    auto hopeless = [&] { return (poses.empty() && used >= give_up) || (options.keep && judged >= judge_cap); };
+    auto hopeless = [&] { return (poses.empty() && used >= give_up) || (options.keep && undecided >= judge_cap); };
     for (const auto& h : family) {
       const uint32_t quota = uint32_t(std::round(wanted * h.weight / weight));
+      const uint64_t share = std::max<uint64_t>(1, uint64_t(std::round(double(judge_cap) * h.weight / weight)));
+      call_limit = std::min(judge_cap, judged + share);
+      const uint64_t undecided_before = undecided;
       uint32_t got = 0;
       for (uint64_t k = 0; k < per_demo * quota && got < quota && poses.size() < wanted && used < budget; ++k, ++used) {
         if (hopeless()) return;
+        if (options.keep && undecided - undecided_before >= share) break;
         got += attempt(h);
       }
     }
+    call_limit = judge_cap;
     for (; used < budget && poses.size() < wanted && !hopeless(); ++used) {
       double pick = rng.uniform(0, weight);
       size_t hi = 0;

@@ -24,6 +24,12 @@
 
 namespace grasp::sim {
 
+// TeacherOptions::certain_load's default (grasp/sim.h gives its measurement).
+constexpr double kCertainLoad = GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD;
+
+// Calls of TeacherOptions::keep per demonstration wanted, at most, when keep_calls is 0.
+constexpr uint32_t kKeepCallsPerDemo = 3;
+
 struct TeacherOptions {
   uint32_t count = 0;         // demonstrations wanted; 0: the object's demos_per_view
   uint64_t seed = 1;
@@ -56,15 +62,21 @@ struct TeacherOptions {
   Hand hand;
   // Optional: a last judge of a pose that passed every check above — e.g. the MuJoCo trial of
   // libgrasp_physics (grasp_physics_filter_keep), so that only demonstrations that hold in
-  // physics are kept; false drops the pose. Called at most kKeepCallsPerDemo × count times per
-  // teach() (an object whose grasps rarely hold gets fewer demonstrations rather than an
-  // unbounded number of trials), from the thread calling teach() — training sets teach on
-  // several threads at once, so it must be thread-safe. An exception it throws ends teach().
+  // physics are kept; false drops the pose. Called from the thread calling teach() — training
+  // sets teach on several threads at once, so it must be thread-safe. An exception it throws
+  // ends teach().
   std::function<bool(const Scene&, const Eigen::Isometry3d&)> keep;
+  // Cheap checks first: with `keep`, a pose the grasp check's weight rule (rule 7) finds
+  // carrying its load with room to spare — load share at most certain_load, weighed with the
+  // hand's grip facts (GRASP_SIM_GRIP_FORCE when hand.grip_force is 0: the physics judge's
+  // grip) — is kept without asking `keep`. 0: every pose is judged by `keep`.
+  double certain_load = kCertainLoad;
+  // Calls of `keep` per teach() at most; 0: kKeepCallsPerDemo × count. Once they are spent, a
+  // pose certain_load does not decide is dropped, and teaching stops when as many more have
+  // been dropped so: an object whose grasps `keep` must judge gets fewer demonstrations
+  // rather than an unbounded number of trials.
+  uint32_t keep_calls = 0;
 };
-
-// Calls of TeacherOptions::keep per demonstration wanted, at most.
-constexpr uint32_t kKeepCallsPerDemo = 3;
 
 // Tool poses in the base frame, each passing check_grasp(scene, options.hand, pose). Fewer
 // than wanted when the attempts run out. Deterministic for a seed. Throws kInvalidArgument for

@@ -38,6 +38,8 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   options.hand.validate();
   if (options.noisy) options.noise.validate();
   for (const auto& o : objects) require(o.model != nullptr, "an object is NULL");
+  require(std::isfinite(options.certain_load) && options.certain_load >= 0 && options.certain_load < 1,
+          "certain_load must be in [0, 1)");
 
   struct PendingView {
     std::string name;
@@ -84,6 +86,8 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
       TeacherOptions t;
       t.hand = options.hand;
       t.keep = options.keep;
+      t.certain_load = options.certain_load;
+      t.keep_calls = options.keep_calls;
       t.seed = rng.next();
       t.count = uint32_t(std::max(1.0, std::round(obj.model->demos_per_view * options.demo_scale *
                                                   (0.75 + 0.5 * rng.uniform()))));

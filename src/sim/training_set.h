@@ -46,6 +46,9 @@ struct TrainingSetOptions {
   // The teacher's last judge of each demonstration (TeacherOptions::keep); called from the
   // generating threads at once, so it must be thread-safe.
   std::function<bool(const Scene&, const Eigen::Isometry3d&)> keep;
+  // TeacherOptions::certain_load and keep_calls for each demonstrated view.
+  double certain_load = kCertainLoad;
+  uint32_t keep_calls = 0;
 };
 
 struct TrainingSetSummary {

@@ -59,10 +59,11 @@ inline ObjectPtr box(double sx, double sy, double sz, bool inverted = false) {
   return boxes({{-sx / 2, sx / 2, -sy / 2, sy / 2, 0.0, sz}}, inverted);
 }
 
-inline ScenePtr scene_with(const grasp_sim_object* o) {
+// The default scene with `o` at (0.6, 0), turned `theta` radians (a training set's placement).
+inline ScenePtr scene_with(const grasp_sim_object* o, double theta = 0.0) {
   grasp_sim_scene* s = nullptr;
   EXPECT_EQ(grasp_sim_scene_create(&s, nullptr), GRASP_OK) << grasp_error_message();
-  EXPECT_EQ(grasp_sim_scene_set_object(s, o, 0.6, 0.0, 0.0), GRASP_OK) << grasp_error_message();
+  EXPECT_EQ(grasp_sim_scene_set_object(s, o, 0.6, 0.0, theta), GRASP_OK) << grasp_error_message();
   return ScenePtr(s);
 }
 

@@ -175,6 +175,7 @@ TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) 
   o.count = 6;
   o.demo_filter = grasp_physics_filter_keep;
   o.demo_filter_user_data = f;
+  o.demo_filter_certain_load = 0;  // every pose judged in a trial (the bottle's grips the rule decides)
   std::vector<double> poses(16 * 6);
   uint32_t n = 0;
   ASSERT_EQ(grasp_sim_teach(s.get(), &o, poses.data(), 6, &n), GRASP_OK) << grasp_error_message();
@@ -199,6 +200,7 @@ TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) 
     d.threads = threads;
     d.demo_filter = grasp_physics_filter_keep;
     d.demo_filter_user_data = f;
+    d.demo_filter_certain_load = 0;
     const grasp_sim_object* objects[] = {bottle.get()};
     uint32_t views = 0, count = 0;
     ASSERT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 1, &d, &views, &count), GRASP_OK) << grasp_error_message();
@@ -212,6 +214,57 @@ TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) 
   EXPECT_EQ(demos[0], demos[1]);
   EXPECT_EQ(grasp_physics_filter_keep(nullptr, s.get(), poses.data()), GRASP_E_INVALID_ARGUMENT);
   EXPECT_EQ(grasp_physics_filter_counts(nullptr, &trials, &held), GRASP_E_INVALID_ARGUMENT);
+}
+
+// The teacher as `grasp demo` runs it by default (cheap checks first, then at most 8 trials a
+// view): a sample of its demonstrations re-judged in physics all hold — where the geometric
+// teacher's drill grips often fail (on the handle, turning about the closing axis).
+TEST(Physics, TheDefaultTeachersDemonstrationsHoldWhenJudgedAgain) {
+  grasp_physics_filter* f = nullptr;
+  ASSERT_EQ(grasp_physics_filter_create(&f, nullptr), GRASP_OK) << grasp_physics_error_message();
+  std::unique_ptr<grasp_physics_filter, void (*)(grasp_physics_filter*)> owner(f, grasp_physics_filter_destroy);
+  auto p = judge();
+  for (const char* name : {"drill", "detergent", "coffee_can"}) {
+    grasp_sim_object* raw = nullptr;
+    ASSERT_EQ(grasp_sim_object_create_builtin(&raw, name), GRASP_OK);
+    ObjectPtr object(raw);
+    for (const bool filtered : {true, false}) {
+      if (!filtered && std::string(name) != "drill") continue;
+      grasp_dataset* ds = nullptr;
+      ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
+      std::unique_ptr<grasp_dataset, void (*)(grasp_dataset*)> ds_owner(ds, grasp_dataset_destroy);
+      grasp_sim_dataset_options d = GRASP_SIM_DATASET_OPTIONS_INIT;
+      d.view_count = 12;  // demonstrated views at 0°, 90°, 180°, 270°
+      d.seed = 3;
+      if (filtered) {
+        d.demo_filter = grasp_physics_filter_keep;
+        d.demo_filter_user_data = f;
+        d.demo_filter_calls = 8;
+      }
+      const grasp_sim_object* objects[] = {object.get()};
+      uint32_t views = 0, count = 0;
+      ASSERT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 1, &d, &views, &count), GRASP_OK) << grasp_error_message();
+      ASSERT_GT(count, 0u) << name;
+      // About 16 of them, spread over the views.
+      const uint32_t stride = std::max(1u, count / 16);
+      uint32_t judged = 0, failed = 0;
+      for (uint32_t i = 0; i < count; i += stride) {
+        grasp_demonstration dm = GRASP_DEMONSTRATION_INIT;
+        ASSERT_EQ(grasp_dataset_get_demonstration(ds, i, &dm), GRASP_OK);
+        auto s = scene_with(object.get(), dm.alpha);
+        const grasp_physics_result r = run(p.get(), s.get(), dm.pose);
+        ++judged;
+        if (r.reason != GRASP_PHYSICS_OK) {
+          ++failed;
+          if (filtered) ADD_FAILURE() << name << " demonstration " << i << " of " << count << ": " << r.message;
+        }
+      }
+      EXPECT_GE(judged, 8u) << name;
+      if (!filtered) {
+        EXPECT_GE(failed, judged / 5) << "the geometric teacher's drill grips: " << failed << " of " << judged;
+      }
+    }
+  }
 }
 
 TEST(Physics, TheBarrettHandWrapsABoxAndFailsOnAirAndOnTooWide) {

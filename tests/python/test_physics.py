@@ -109,7 +109,7 @@ def test_the_model_as_mjcf():
 def test_the_teachers_physics_filter_keeps_only_what_holds_on_any_thread_count():
     sc = scene_with(sim.builtin("plastic_bottle"))
     f = sim.PhysicsFilter()
-    poses = sim.teach(sc, count=5, demo_filter=f)
+    poses = sim.teach(sc, count=5, demo_filter=f, certain_load=0)  # every pose tried in MuJoCo
     assert 0 < len(poses) <= 5 and f.held == len(poses) and len(poses) <= f.trials <= 15
     judge = sim.PhysicsJudge()
     assert all(judge.trial(sc, p)["held"] for p in poses)
@@ -117,12 +117,28 @@ def test_the_teachers_physics_filter_keeps_only_what_holds_on_any_thread_count()
     for threads in (1, 2):
         ds = grasp.Dataset()
         sim.generate_training_set(ds, objects=[sim.builtin("plastic_bottle")], views=4, demo_stride=1,
-                                  demo_scale=0.02, threads=threads, demo_filter=sim.PhysicsFilter())
+                                  demo_scale=0.02, threads=threads, demo_filter=sim.PhysicsFilter(), certain_load=0)
         demos.append(ds.demonstration_poses())
     assert len(demos[0]) > 0 and np.array_equal(demos[0], demos[1])
     with pytest.raises(ZeroDivisionError):  # the filter's error ends the teaching, re-raised
-        sim.teach(sc, count=2, demo_filter=lambda scene, pose: 1 / 0)
-    assert len(sim.teach(sc, count=3, demo_filter=lambda scene, pose: False)) == 0
+        sim.teach(sc, count=2, demo_filter=lambda scene, pose: 1 / 0, certain_load=0)
+    assert len(sim.teach(sc, count=3, demo_filter=lambda scene, pose: False, certain_load=0)) == 0
+
+
+def test_the_teacher_asks_its_filter_only_what_the_weight_rule_cannot_decide():
+    # The bottle gripped across its middle: the rule decides every grip, no filter call.
+    calls = []
+    def refuse(scene, pose):
+        calls.append(1)
+        return False
+    bottle = scene_with(sim.builtin("plastic_bottle"))
+    assert sim.DEMO_FILTER_CERTAIN_LOAD == 0.1
+    assert len(sim.teach(bottle, count=10, demo_filter=refuse)) == 10 and not calls
+    # The drill's handle grips are the filter's to decide, at most demo_filter_calls of them.
+    drill = scene_with(sim.builtin("drill"))
+    assert len(sim.teach(drill, count=10, demo_filter=refuse, demo_filter_calls=4)) == 0 and len(calls) == 4
+    with pytest.raises(grasp.InvalidArgumentError, match="certain_load"):
+        sim.teach(drill, count=1, demo_filter=refuse, certain_load=1.0)
 
 
 def test_a_decomposed_object_is_the_same_object_in_pieces():

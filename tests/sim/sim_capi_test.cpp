@@ -653,11 +653,35 @@ TEST(SimCapi, TheTeachersDemoFilterIsTheLastJudgeAndIsBounded) {
   NotFromAbove f;
   o.demo_filter = keep_not_from_above;
   o.demo_filter_user_data = &f;
+  EXPECT_DOUBLE_EQ(o.demo_filter_certain_load, GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD);
+  o.demo_filter_certain_load = 0;  // every pose to the filter (the rule would decide the bottle's)
   ASSERT_EQ(grasp_sim_teach(scene.get(), &o, kept.data(), 20, &n_kept), GRASP_OK) << last_error();
   EXPECT_GT(n_kept, 0u);
   for (uint32_t i = 0; i < n_kept; ++i) EXPECT_GT(kept[16 * i + 10], -0.5);  // every kept pose passed it
   EXPECT_LE(f.calls.load(), int(GRASP_SIM_DEMO_FILTER_CALLS_PER_DEMO * 20));
   EXPECT_GE(f.calls.load(), int(n_kept));
+  // At most demo_filter_calls calls; with the certain load, the bottle's grips gripped across
+  // its middle are kept without asking the filter.
+  NotFromAbove few;
+  o.demo_filter_user_data = &few;
+  o.demo_filter_calls = 5;
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &o, kept.data(), 20, &n_kept), GRASP_OK) << last_error();
+  EXPECT_EQ(few.calls.load(), 5);
+  EXPECT_LE(n_kept, 5u);
+  NotFromAbove decided;
+  o.demo_filter_user_data = &decided;
+  o.demo_filter_certain_load = GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD;
+  ASSERT_EQ(grasp_sim_teach(scene.get(), &o, kept.data(), 20, &n_kept), GRASP_OK) << last_error();
+  EXPECT_EQ(n_kept, 20u);
+  EXPECT_LT(decided.calls.load(), 5);
+  o.reserved2 = 1;
+  EXPECT_EQ(grasp_sim_teach(scene.get(), &o, kept.data(), 20, &n_kept), GRASP_E_INVALID_ARGUMENT);
+  o.reserved2 = 0;
+  o.demo_filter_certain_load = 1;
+  EXPECT_EQ(grasp_sim_teach(scene.get(), &o, kept.data(), 20, &n_kept), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("certain_load"), std::string::npos) << last_error();
+  o.demo_filter_certain_load = 0;
+  o.demo_filter_calls = 0;
   // A filter that fails ends the call with its status, writing nothing.
   NotFromAbove failing;
   failing.fail = true;

@@ -2,6 +2,7 @@
 // frames, approaches come from the robot's side, and the result is deterministic.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -83,6 +84,50 @@ TEST(Teacher, SameSeedSamePoses) {
   o.seed = 2;
   const auto c = teach(s, o);
   EXPECT_NE(a[0].matrix(), c[0].matrix());
+}
+
+// Cheap checks first: a pose the weight rule finds carrying its load with room to spare is
+// kept without asking the judge; the judge is asked at most keep_calls times, each hint
+// getting its share, and teaching stops once as many more undecided poses were dropped.
+TEST(Teacher, TheJudgeIsAskedOnlyWhatTheWeightRuleCannotDecideAndAtMostKeepCallsTimes) {
+  for (const char* name : {"coffee_can", "drill"}) {
+    Scene s;
+    s.set_object(std::make_shared<const ObjectModel>(make_builtin(name)), 0.6, 0.0, 0.4);
+    TeacherOptions o;
+    o.count = 60;
+    o.seed = 5;
+    std::atomic<uint32_t> asked{0};
+    o.keep = [&](const Scene&, const Eigen::Isometry3d&) {
+      ++asked;
+      return false;  // a judge that keeps nothing: every kept pose was decided by the rule
+    };
+    o.keep_calls = 7;
+    const std::vector<Eigen::Isometry3d> poses = teach(s, o);
+    EXPECT_LE(asked.load(), 7u) << name;
+    Hand weighing = o.hand;
+    weighing.grip_force = GRASP_SIM_GRIP_FORCE;
+    for (const auto& T : poses) {
+      const GraspCheckResult w = check_grasp(s, weighing, T);
+      ASSERT_TRUE(w.ok()) << name << ": " << w.message;
+      ASSERT_LE(w.load_share, o.certain_load) << name;
+    }
+    if (std::string(name) == "coffee_can") {
+      EXPECT_EQ(poses.size(), 60u);  // gripped across its middle: the rule decides them all
+    } else {
+      EXPECT_EQ(poses.size(), 0u);  // the drill's grips are all the judge's to decide
+      EXPECT_EQ(asked.load(), 7u);
+    }
+    // Without the rule every pose is the judge's: none is kept.
+    o.certain_load = 0;
+    asked = 0;
+    EXPECT_TRUE(teach(s, o).empty()) << name;
+    EXPECT_EQ(asked.load(), 7u) << name;
+  }
+  TeacherOptions bad;
+  bad.certain_load = 1;
+  Scene s;
+  s.set_object(std::make_shared<const ObjectModel>(make_builtin("mug")), 0.6, 0.0, 0.0);
+  EXPECT_THROW(teach(s, bad), Error);
 }
 
 TEST(TrainingSet, ViewsAndDemonstrationsForEachObject) {

@@ -468,6 +468,9 @@ if grep -q '"judge": "physics"' "$T/demo/results.json"; then
     grep -q "### Trials as MuJoCo ran them" "$T/demo/report.md" && grep -q "](trials/.*_held.png)" "$T/demo/report.md" &&
     grep -q "physics closed, trained objects" "$T/demo/report.md" && grep -q "physics held, trained objects" "$T/demo/report.md" ||
     { echo "FAIL: report.md lacks the physics table" >&2; failures=$((failures + 1)); }
+  # Built with MuJoCo, the teacher's default is the physics filter, cheap checks first.
+  grep -q '"teacher_judge": "physics"' "$T/demo/results.json" && grep -q '"physics_filter"' "$T/demo/results.json" ||
+    { echo "FAIL: the demo's default teacher is not the physics filter" >&2; failures=$((failures + 1)); }
   expect 0 "$G" demo --quick --judge geometric --out "$T/demo_geo" --json
   grep -q '"judge": "geometric"' "$T/demo_geo/results.json" && ! grep -q '"agreement"' "$T/demo_geo/results.json" &&
     grep -q "Not judged in physics (\`--judge geometric\`)" "$T/demo_geo/report.md" ||
@@ -481,6 +484,10 @@ expect 2 "$G" demo --judge dice
 reason "physics, both or geometric"
 expect 2 "$G" demo --teacher-judge dice
 reason "physics or geometric"
+expect 2 "$G" demo --teacher-trials 0
+reason "1..100000"
+expect 2 "$G" demo --teacher-judge geometric --teacher-trials 5
+reason "with --teacher-judge physics only"
 expect 2 "$G" demo --physics-hand octopus
 reason "jaw or barrett"
 expect 2 "$G" demo --physics-collision voxels

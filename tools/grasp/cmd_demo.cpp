@@ -149,10 +149,20 @@ grasp_sim_hand checked_hand(bool check_weight) {
   return h;
 }
 
+// MuJoCo trials the teacher's physics filter may run per demonstrated view
+// (grasp_sim_dataset_options.demo_filter_calls): chosen for the cost, the training set with the
+// filter within about twice its time without (`grasp simulate`-equivalent runs, seed 1:
+// built-in 3.9 s alone, 8.2 s with 8 trials, 10.0 s with 12; the YCB scans 36.3 s alone, less
+// with the filter, whose undecided objects stop early).
+constexpr uint32_t kTeacherTrials = 8;
+
 struct DemoOptions {
   bool quick = false, fit_check = true, json = false;
   bool physics = kHavePhysics;  // --judge physics: every executed grasp also tried in MuJoCo
-  bool teacher_physics = false;  // --teacher-judge physics: demonstrations kept only when they hold in MuJoCo
+  // --teacher-judge physics (the default when built with MuJoCo): demonstrations kept only
+  // when they hold in MuJoCo, cheap checks first (grasp_sim_dataset_options)
+  bool teacher_physics = kHavePhysics;
+  uint32_t teacher_trials = kTeacherTrials;  // --teacher-trials: MuJoCo trials per demonstrated view
   bool physics_barrett = false;  // --physics-hand barrett: MuJoCo's hand the BH8-280 (else the parallel jaw)
   bool physics_decomposed = false;  // --physics-collision decomposed: objects collide as convex pieces
   // --check-weight: the grasp check (the teacher's and the trials') also weighs the object
@@ -228,6 +238,7 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, De
     filter.reset(f);
     so.demo_filter = grasp_physics_filter_keep;
     so.demo_filter_user_data = f;
+    so.demo_filter_calls = opt.teacher_trials;
   }
 #endif
   grasp_dataset* raw = nullptr;
@@ -241,6 +252,12 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, De
   ts.views = t.views;
   ts.demonstrations = n_demos;
   ts.teacher_judge = opt.teacher_physics ? "physics" : "geometric";
+  std::map<std::string, uint32_t>& per_class = ts.demonstrations_per_class;
+  for (uint32_t i = 0; i < n_demos; ++i) {
+    grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
+    check(grasp_dataset_get_demonstration(t.ds.get(), i, &d), "demonstration");
+    ++per_class[d.class_name];
+  }
 #ifdef GRASP_TOOL_HAVE_PHYSICS
   if (filter) {
     uint64_t trials = 0, held = 0;
@@ -248,12 +265,6 @@ Trained simulate_training_set(const DemoOptions& opt, const ObjectSets& sets, De
     ts.physics_filter = std::array<uint64_t, 2>{trials, held};
     // A class none of whose demonstrations held cannot be taught under this judge: say so
     // before training refuses it.
-    std::map<std::string, uint32_t> per_class;
-    for (uint32_t i = 0; i < n_demos; ++i) {
-      grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
-      check(grasp_dataset_get_demonstration(t.ds.get(), i, &d), "demonstration");
-      ++per_class[d.class_name];
-    }
     std::string none;
     for (const auto& n : sets.train_names)
       if (!per_class.count(n)) none += (none.empty() ? "" : ", ") + n;
@@ -633,7 +644,7 @@ DemoOptions demo_options(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--json", "--quick", "--no-fit-check", "--check-weight"},
                {"--grasp-trials", "--out", "--arm", "--seed", "--seeds", "--mesh-dir", "--train", "--novel", "--judge",
                 "--prefer-centred",
-                "--teacher-judge", "--physics-hand", "--physics-collision", "--threads"});
+                "--teacher-judge", "--teacher-trials", "--physics-hand", "--physics-collision", "--threads"});
   DemoOptions o;
   o.quick = a.has("--quick");
   o.fit_check = !a.has("--no-fit-check");
@@ -647,11 +658,14 @@ DemoOptions demo_options(int argc, char** argv) {
   if (judge != "geometric" && !kHavePhysics)
     throw UsageError("--judge " + judge + ": this grasp was built without the physics judge (MuJoCo, libmujoco-dev, not found)");
   o.physics = judge != "geometric";
-  const std::string teacher = a.get("--teacher-judge", "geometric");
+  const std::string teacher = a.get("--teacher-judge", kHavePhysics ? "physics" : "geometric");
   if (teacher != "physics" && teacher != "geometric") throw UsageError("--teacher-judge is physics or geometric");
   if (teacher == "physics" && !kHavePhysics)
     throw UsageError("--teacher-judge physics: this grasp was built without the physics judge (MuJoCo, libmujoco-dev, not found)");
   o.teacher_physics = teacher == "physics";
+  o.teacher_trials = uint32_t(a.integer("--teacher-trials", kTeacherTrials));
+  if (o.teacher_trials < 1 || o.teacher_trials > 100000) throw UsageError("--teacher-trials is 1..100000");
+  if (a.has("--teacher-trials") && !o.teacher_physics) throw UsageError("--teacher-trials: with --teacher-judge physics only");
   const std::string hand = a.get("--physics-hand", "jaw");
   if (hand != "jaw" && hand != "barrett") throw UsageError("--physics-hand is jaw or barrett");
   o.physics_barrett = hand == "barrett";

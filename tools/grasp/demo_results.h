@@ -29,6 +29,7 @@ struct TrainingSet {
   std::string teacher_judge;  // "physics" or "geometric"
   // --teacher-judge physics: the demonstrations tried in MuJoCo, and those that held.
   std::optional<std::array<uint64_t, 2>> physics_filter;
+  std::map<std::string, uint32_t> demonstrations_per_class;
 };
 
 // The model trained on it (grasp_model_info).
@@ -115,7 +116,8 @@ inline void to_json(nlohmann::json& j, const TrainingSet& r) {
        {"views", r.views},
        {"demonstrations", r.demonstrations},
        {"paper", {{"views", r.paper_views}, {"demonstrations", r.paper_demonstrations}}},
-       {"teacher_judge", r.teacher_judge}};
+       {"teacher_judge", r.teacher_judge},
+       {"demonstrations_per_class", r.demonstrations_per_class}};
   if (r.physics_filter) j["physics_filter"] = {{"trials", (*r.physics_filter)[0]}, {"held", (*r.physics_filter)[1]}};
 }
 

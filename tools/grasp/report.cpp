@@ -491,7 +491,14 @@ void write_report(const DemoResults& r, const std::string& folder) {
      << " objects (paper: " << ts.paper_views << " views, " << thousands(ts.paper_demonstrations)
      << " demonstrations); trained in " << tr.seconds << " s. SVM chosen by cross-validation: polynomial degree "
      << tr.svm_degree << ", C " << tr.svm_c << ", coef0 " << tr.svm_coef0 << " (cross-validated accuracy "
-     << pct(tr.cv_accuracy) << ", " << tr.support_vectors << " support vectors).\n\n";
+     << pct(tr.cv_accuracy) << ", " << tr.support_vectors << " support vectors).";
+  if (ts.physics_filter)
+    md << " The teacher kept only demonstrations that hold (`--teacher-judge physics`): those the weight rule "
+          "decides with room to spare, and of the rest those held in a MuJoCo trial ("
+       << (*ts.physics_filter)[1] << " of " << (*ts.physics_filter)[0] << " trials).";
+  md << " Demonstrations per class:";
+  for (const auto& [name, n] : ts.demonstrations_per_class) md << " " << name << " " << n << ";";
+  md << "\n\n";
   const std::vector<std::string>& classes = r.leave_one_out.classes;
   const ev::Placements& rp = r.random_placements;
   md << "## 1. Leave-one-out classification (paper Table 2)\n\n" << matrix_md(r.leave_one_out.confusion, classes, classes)
