@@ -84,6 +84,10 @@ Eigen::Isometry3d pose_from(const Vector3d& approach, const Vector3d& closing, c
 
 }  // namespace
 
+void require_certain_load(double load) {
+  require(std::isfinite(load) && load >= 0 && load < 1, "teacher certain_load must be in [0, 1)");
+}
+
 std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& options) {
   const ObjectModel& object = scene.object();
   options.hand.validate();
@@ -92,8 +96,7 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
           "teacher cone_share must be in (0, 1]");
   require(std::isfinite(options.yaw_margin) && options.yaw_margin >= 0 && options.yaw_margin <= M_PI / 4,
           "teacher yaw_margin must be in [0, pi/4] radians");
-  require(std::isfinite(options.certain_load) && options.certain_load >= 0 && options.certain_load < 1,
-          "teacher certain_load must be in [0, 1)");
+  require_certain_load(options.certain_load);
   const double max_normal_angle = options.cone_share * std::atan(options.hand.friction);
   const uint32_t wanted = options.count ? options.count : object.demos_per_view;
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;

@@ -78,6 +78,9 @@ struct TeacherOptions {
   uint32_t keep_calls = 0;
 };
 
+// Throws kInvalidArgument unless `load` is a valid TeacherOptions::certain_load, [0, 1).
+void require_certain_load(double load);
+
 // Tool poses in the base frame, each passing check_grasp(scene, options.hand, pose). Fewer
 // than wanted when the attempts run out. Deterministic for a seed. Throws kInvalidArgument for
 // a scene without object or invalid options.

@@ -38,8 +38,7 @@ TrainingSetSummary generate_training_set(Dataset& out, const std::vector<Trainin
   options.hand.validate();
   if (options.noisy) options.noise.validate();
   for (const auto& o : objects) require(o.model != nullptr, "an object is NULL");
-  require(std::isfinite(options.certain_load) && options.certain_load >= 0 && options.certain_load < 1,
-          "certain_load must be in [0, 1)");
+  require_certain_load(options.certain_load);
 
   struct PendingView {
     std::string name;

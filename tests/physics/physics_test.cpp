@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "physics_scenes.h"
@@ -163,6 +164,26 @@ TEST(Physics, ARecordedTrialIsTheSameTrialWithItsStatesInOrder) {
   EXPECT_EQ(grasp_physics_trial_recorded(p.get(), s.get(), pose, 0.02, nullptr, 0, nullptr, &r), GRASP_E_INVALID_ARGUMENT);
 }
 
+namespace {
+// `object`'s simulated training set with options `d`: each demonstration's α and pose.
+std::vector<std::pair<double, std::vector<double>>> training_demonstrations(const grasp_sim_object* object,
+                                                                           const grasp_sim_dataset_options& d) {
+  std::vector<std::pair<double, std::vector<double>>> out;
+  grasp_dataset* ds = nullptr;
+  EXPECT_EQ(grasp_dataset_create(&ds), GRASP_OK);
+  std::unique_ptr<grasp_dataset, void (*)(grasp_dataset*)> owner(ds, grasp_dataset_destroy);
+  const grasp_sim_object* objects[] = {object};
+  uint32_t views = 0, count = 0;
+  EXPECT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 1, &d, &views, &count), GRASP_OK) << grasp_error_message();
+  for (uint32_t i = 0; i < count; ++i) {
+    grasp_demonstration dm = GRASP_DEMONSTRATION_INIT;
+    EXPECT_EQ(grasp_dataset_get_demonstration(ds, i, &dm), GRASP_OK);
+    out.emplace_back(dm.alpha, std::vector<double>(dm.pose, dm.pose + 16));
+  }
+  return out;
+}
+}  // namespace
+
 TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) {
   grasp_sim_object* raw = nullptr;
   ASSERT_EQ(grasp_sim_object_create_builtin(&raw, "plastic_bottle"), GRASP_OK);
@@ -188,11 +209,8 @@ TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) 
   auto p = judge();
   for (uint32_t i = 0; i < n; ++i) EXPECT_EQ(run(p.get(), s.get(), poses.data() + 16 * i).reason, GRASP_PHYSICS_OK);
   // A training set filtered on two threads is the one filtered on one.
-  std::vector<std::vector<double>> demos[2];
+  std::vector<std::pair<double, std::vector<double>>> demos[2];
   for (const uint32_t threads : {1u, 2u}) {
-    grasp_dataset* ds = nullptr;
-    ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
-    std::unique_ptr<grasp_dataset, void (*)(grasp_dataset*)> ds_owner(ds, grasp_dataset_destroy);
     grasp_sim_dataset_options d = GRASP_SIM_DATASET_OPTIONS_INIT;
     d.view_count = 4;
     d.demo_stride = 1;
@@ -201,15 +219,8 @@ TEST(Physics, TheTeachersFilterKeepsOnlyDemonstrationsThatHoldOnAnyThreadCount) 
     d.demo_filter = grasp_physics_filter_keep;
     d.demo_filter_user_data = f;
     d.demo_filter_certain_load = 0;
-    const grasp_sim_object* objects[] = {bottle.get()};
-    uint32_t views = 0, count = 0;
-    ASSERT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 1, &d, &views, &count), GRASP_OK) << grasp_error_message();
-    EXPECT_GT(count, 0u);
-    for (uint32_t i = 0; i < count; ++i) {
-      grasp_demonstration dm = GRASP_DEMONSTRATION_INIT;
-      ASSERT_EQ(grasp_dataset_get_demonstration(ds, i, &dm), GRASP_OK);
-      demos[threads - 1].emplace_back(dm.pose, dm.pose + 16);
-    }
+    demos[threads - 1] = training_demonstrations(bottle.get(), d);
+    EXPECT_GT(demos[threads - 1].size(), 0u);
   }
   EXPECT_EQ(demos[0], demos[1]);
   EXPECT_EQ(grasp_physics_filter_keep(nullptr, s.get(), poses.data()), GRASP_E_INVALID_ARGUMENT);
@@ -230,9 +241,6 @@ TEST(Physics, TheDefaultTeachersDemonstrationsHoldWhenJudgedAgain) {
     ObjectPtr object(raw);
     for (const bool filtered : {true, false}) {
       if (!filtered && std::string(name) != "drill") continue;
-      grasp_dataset* ds = nullptr;
-      ASSERT_EQ(grasp_dataset_create(&ds), GRASP_OK);
-      std::unique_ptr<grasp_dataset, void (*)(grasp_dataset*)> ds_owner(ds, grasp_dataset_destroy);
       grasp_sim_dataset_options d = GRASP_SIM_DATASET_OPTIONS_INIT;
       d.view_count = 12;  // demonstrated views at 0°, 90°, 180°, 270°
       d.seed = 3;
@@ -241,18 +249,15 @@ TEST(Physics, TheDefaultTeachersDemonstrationsHoldWhenJudgedAgain) {
         d.demo_filter_user_data = f;
         d.demo_filter_calls = 8;
       }
-      const grasp_sim_object* objects[] = {object.get()};
-      uint32_t views = 0, count = 0;
-      ASSERT_EQ(grasp_sim_generate_dataset(ds, objects, nullptr, 1, &d, &views, &count), GRASP_OK) << grasp_error_message();
+      const auto demos = training_demonstrations(object.get(), d);
+      const uint32_t count = uint32_t(demos.size());
       ASSERT_GT(count, 0u) << name;
       // About 16 of them, spread over the views.
       const uint32_t stride = std::max(1u, count / 16);
       uint32_t judged = 0, failed = 0;
       for (uint32_t i = 0; i < count; i += stride) {
-        grasp_demonstration dm = GRASP_DEMONSTRATION_INIT;
-        ASSERT_EQ(grasp_dataset_get_demonstration(ds, i, &dm), GRASP_OK);
-        auto s = scene_with(object.get(), dm.alpha);
-        const grasp_physics_result r = run(p.get(), s.get(), dm.pose);
+        auto s = scene_with(object.get(), demos[i].first);
+        const grasp_physics_result r = run(p.get(), s.get(), demos[i].second.data());
         ++judged;
         if (r.reason != GRASP_PHYSICS_OK) {
           ++failed;

@@ -151,9 +151,10 @@ grasp_sim_hand checked_hand(bool check_weight) {
 
 // MuJoCo trials the teacher's physics filter may run per demonstrated view
 // (grasp_sim_dataset_options.demo_filter_calls): chosen for the cost, the training set with the
-// filter within about twice its time without (`grasp simulate`-equivalent runs, seed 1:
-// built-in 3.9 s alone, 8.2 s with 8 trials, 10.0 s with 12; the YCB scans 36.3 s alone, less
-// with the filter, whose undecided objects stop early).
+// filter within twice its time without. Seed 1, built-in: 3.9 s alone, 8.2 s with 8 trials,
+// 10.0 s with 12 (Python's generate_training_set); in this demo (two runs at a time) 7.9 s
+// alone and 14.4 s with 8 trials built-in, 76.9 s and 61.1 s with the YCB scans (objects the
+// weight rule cannot decide stop early).
 constexpr uint32_t kTeacherTrials = 8;
 
 struct DemoOptions {
