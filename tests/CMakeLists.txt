@@ -37,6 +37,7 @@ add_executable(capi_tests
   capi/pipeline_test.cpp
   capi/bad_input_test.cpp
   capi/crash_safety_test.cpp
+  capi/teach_test.cpp
 )
 target_link_libraries(capi_tests PRIVATE grasp GTest::gtest_main)
 grasp_target_warnings(capi_tests)

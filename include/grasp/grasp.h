@@ -129,8 +129,11 @@ extern "C" {
  *      both, and grasp_model_info.concavity_angle, size_weight (appended) report them.
  *  16: the teacher's cheap checks before its demo_filter (grasp/sim.h:
  *      grasp_sim_teacher_options and grasp_sim_dataset_options .demo_filter_certain_load,
- *      .demo_filter_calls, a reserved field appended; GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD). */
-#define GRASP_API_MINOR 16
+ *      .demo_filter_calls, a reserved field appended; GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD).
+ *  17: teaching sessions on a dataset folder (grasp_teach_open, _close, _add_view,
+ *      _add_demonstration, _undo, _dataset, _view_demonstrations; GRASP_TEACH_UNDID_*), and
+ *      grasp_dataset_save's refusal of a folder a session holds. */
+#define GRASP_API_MINOR 17
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -493,7 +496,8 @@ GRASP_API int grasp_dataset_get_demonstration(const grasp_dataset *dataset, uint
  * so an interrupted save leaves the previous dataset or the new one, complete. What crashed
  * or failed saves left (their view files and temporaries) is removed by the next save into
  * the folder; a save that fails removes the views it wrote. Saves into one folder take turns
- * (a file lock; a save waits up to 10 s for another, then fails with GRASP_E_IO).
+ * (a file lock; a save waits up to 10 s for another, then fails with GRASP_E_IO). A folder a
+ * teaching session holds (grasp_teach_open, API minor 17) is refused with GRASP_E_IO.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_IO (naming the path). */
 GRASP_API int grasp_dataset_save(const grasp_dataset *dataset, const char *folder);
 
@@ -516,6 +520,76 @@ GRASP_API int grasp_dataset_set_camera(grasp_dataset *dataset, const grasp_camer
 /* *out receives the recorded camera, or source NONE (the rest zero) when there is none.
  * out->struct_size set by the caller. Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */
 GRASP_API int grasp_dataset_get_camera(const grasp_dataset *dataset, grasp_camera_geometry *out);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Teaching sessions (API minor 17)                                                           */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A person teaching the robot (the paper's demonstrations: grasp_ros_teach on a ROS robot in
+ * its freedrive mode, `grasp teach`): views captured and demonstrations recorded into a dataset
+ * folder (grasp_dataset_save's format; `grasp train --dataset` reads it) one at a time, each on
+ * disk when its call returns.
+ *   - Durable: a view's PCD is written once, when it is captured; each change then replaces
+ *     dataset.json atomically (written beside it, synced, renamed), so a process killed at any
+ *     moment leaves every change whose call had returned, and nothing half-written.
+ *   - Exclusive: the session holds the folder's teaching lock (folder/teach.lock, an flock that
+ *     the kernel releases when the process dies, the holder's pid inside) from open to close;
+ *     a second grasp_teach_open of the folder, by any process or this one, and
+ *     grasp_dataset_save into it fail with GRASP_E_IO naming the holder's pid.
+ *   - Resumable: opening a folder that holds a dataset continues it (its views and
+ *     demonstrations read, grasp_dataset_load's checks; a corrupt one fails the open).
+ * Threading: a session is not thread-safe (one thread at a time); sessions on different
+ * folders are independent. Errors as everywhere: a negative GRASP_E_* with
+ * grasp_error_message(); a failed call changes neither the session nor the folder. */
+typedef struct grasp_teach grasp_teach;
+
+/* Open `folder` (created if missing) for teaching; the caller owns *out (grasp_teach_close).
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL or empty), GRASP_E_IO (cannot create or lock; taught
+ *         by another session), GRASP_E_CORRUPT / GRASP_E_VERSION (the dataset there),
+ *         GRASP_E_NO_MEMORY. */
+GRASP_API int grasp_teach_open(const char *folder, grasp_teach **out);
+
+/* End the session and release the folder's lock (everything is already on disk). NULL is a
+ * no-op. */
+GRASP_API void grasp_teach_close(grasp_teach *teach);
+
+/* Capture a view: `frame` (copied; in GRASP_COORDS_BASE, z up) shows object `class_name` turned
+ * `alpha` radians about the vertical from its reference orientation (the paper's α; stored in
+ * [0, 2π)). It becomes the current view: demonstrations are recorded for it until the next.
+ *   out_index  optional (NULL): its view index.
+ * Errors: as grasp_dataset_add_view; GRASP_E_IO (writing the folder). */
+GRASP_API int grasp_teach_add_view(grasp_teach *teach, const char *class_name, double alpha, const grasp_frame *frame,
+                                   uint32_t *out_index);
+
+/* Record a demonstration of the current view: `pose` the tool pose now (row-major 4×4 rigid
+ * transform, base frame, metres; grasp's tool frame: z the approach, y the closing axis), as
+ * `grasp record` records the arm's FK (reference GRASP_DEMO_REF_VIEW, the view's class and α).
+ *   out_index  optional (NULL): its demonstration index.
+ * Errors: GRASP_E_INVALID_ARGUMENT (no view captured yet; a pose that is not a rigid transform
+ *         or lies beyond GRASP_MAX_DEMO_DISTANCE), GRASP_E_IO. */
+GRASP_API int grasp_teach_add_demonstration(grasp_teach *teach, const double pose[16], uint32_t *out_index);
+
+/* What grasp_teach_undo removed. */
+#define GRASP_TEACH_UNDID_NOTHING 0u       /* no view: nothing to undo */
+#define GRASP_TEACH_UNDID_DEMONSTRATION 1u /* the current view's last demonstration */
+#define GRASP_TEACH_UNDID_VIEW 2u          /* the current view, which had no demonstration (its
+                                              file removed; the previous view is current) */
+
+/* Undo the last step of the current view: its last demonstration, or the view itself when it
+ * has none. Repeated, it walks back through the session (and through a resumed dataset's
+ * views). *out_undid (optional) receives a GRASP_TEACH_UNDID_* value.
+ * Errors: GRASP_E_INVALID_ARGUMENT (NULL teach), GRASP_E_IO. */
+GRASP_API int grasp_teach_undo(grasp_teach *teach, uint32_t *out_undid);
+
+/* The session's dataset, to read (grasp_dataset_*_count, _get_view, _get_demonstration,
+ * _class_name; the last view is the current one). *out is borrowed: valid until the session
+ * is closed; what it returns (names, frames) until the session's next change.
+ * Errors: GRASP_E_INVALID_ARGUMENT. */
+GRASP_API int grasp_teach_dataset(const grasp_teach *teach, const grasp_dataset **out);
+
+/* *out_count receives the number of demonstrations recorded for view `view` (those of its
+ * class and α). Errors: GRASP_E_INVALID_ARGUMENT (NULL, view out of range). */
+GRASP_API int grasp_teach_view_demonstrations(const grasp_teach *teach, uint32_t view, uint32_t *out_count);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Preprocessing (step 1 alone)                                                               */

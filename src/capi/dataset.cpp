@@ -218,4 +218,68 @@ GRASP_API int grasp_dataset_load(const char* folder, grasp_dataset** out) {
   GRASP_CAPI_END
 }
 
+GRASP_API int grasp_teach_open(const char* folder, grasp_teach** out) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(folder, "folder");
+  grasp::capi::require_arg(out, "out");
+  *out = new grasp_teach(folder);
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API void grasp_teach_close(grasp_teach* teach) { delete teach; }
+
+GRASP_API int grasp_teach_add_view(grasp_teach* teach, const char* class_name, double alpha, const grasp_frame* frame,
+                                   uint32_t* out_index) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(teach, "teach");
+  grasp::capi::require_arg(class_name, "class_name");
+  const uint32_t index = teach->folder.add_view(class_name, alpha, grasp::capi::frame_view(frame));
+  if (out_index) *out_index = index;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_teach_add_demonstration(grasp_teach* teach, const double pose[16], uint32_t* out_index) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(teach, "teach");
+  grasp::capi::require_arg(pose, "pose");
+  const uint32_t index = teach->folder.add_demonstration(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose));
+  if (out_index) *out_index = index;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_teach_undo(grasp_teach* teach, uint32_t* out_undid) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(teach, "teach");
+  const grasp::TeachFolder::Undone u = teach->folder.undo();
+  if (out_undid)
+    *out_undid = u == grasp::TeachFolder::Undone::kDemonstration ? GRASP_TEACH_UNDID_DEMONSTRATION
+                 : u == grasp::TeachFolder::Undone::kView        ? GRASP_TEACH_UNDID_VIEW
+                                                                 : GRASP_TEACH_UNDID_NOTHING;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_teach_dataset(const grasp_teach* teach, const grasp_dataset** out) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(teach, "teach");
+  grasp::capi::require_arg(out, "out");
+  *out = &teach->dataset;
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_teach_view_demonstrations(const grasp_teach* teach, uint32_t view, uint32_t* out_count) {
+  GRASP_CAPI_BEGIN
+  grasp::capi::require_arg(teach, "teach");
+  grasp::capi::require_arg(out_count, "out_count");
+  const std::vector<uint32_t> n = teach->folder.demonstrations_per_view();
+  check_index(view, n.size(), "view");
+  *out_count = n[view];
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
 }  // extern "C"

@@ -6,6 +6,7 @@
 #include "core/context.h"
 #include "core/error.h"
 #include "core/dataset.h"
+#include "core/dataset_io.h"
 #include "core/model.h"
 #include "grasp/grasp.h"
 
@@ -33,4 +34,11 @@ struct grasp_ctx {
 
 struct grasp_dataset {
   grasp::Dataset impl;
+};
+
+// A teaching session: its dataset (what grasp_teach_dataset lends) and the folder holding it.
+struct grasp_teach {
+  explicit grasp_teach(const std::string& path) : folder(path, dataset.impl) {}
+  grasp_dataset dataset;
+  grasp::TeachFolder folder;
 };

@@ -74,6 +74,29 @@ void Dataset::rollback_class(bool created) {
   if (created) classes_.pop_back();
 }
 
+void Dataset::drop_class_if_unused(uint32_t id) {
+  if (id + 1 != classes_.size()) return;
+  for (const ViewRecord& v : views_)
+    if (v.class_id == id) return;
+  for (const Demonstration& d : demos_)
+    if (d.class_id == id) return;
+  classes_.pop_back();
+}
+
+void Dataset::remove_last_view() {
+  require(!views_.empty(), "the dataset has no view to remove");
+  const uint32_t id = views_.back().class_id;
+  views_.pop_back();
+  drop_class_if_unused(id);
+}
+
+void Dataset::remove_last_demonstration() {
+  require(!demos_.empty(), "the dataset has no demonstration to remove");
+  const uint32_t id = demos_.back().class_id;
+  demos_.pop_back();
+  drop_class_if_unused(id);
+}
+
 uint32_t Dataset::add_view(std::string_view class_name, double alpha, const FrameRef& frame) {
   // Validate everything before copying the pixels.
   require(std::isfinite(alpha), "view alpha is not finite");

@@ -68,6 +68,13 @@ class Dataset {
   // existing name returns its index. Throws kInvalidArgument (bad name, limits).
   uint32_t add_class(std::string_view class_name);
 
+  // Remove the last view, or the last demonstration (teaching's undo); the class it named goes
+  // too when no other record names it and it was the last class added, so that a class is
+  // always some record's (what a saved index must hold). Throws kInvalidArgument when there is
+  // none.
+  void remove_last_view();
+  void remove_last_demonstration();
+
   size_t class_count() const { return classes_.size(); }
   size_t view_count() const { return views_.size(); }
   size_t demonstration_count() const { return demos_.size(); }
@@ -90,6 +97,8 @@ class Dataset {
   // checks limits before anything changes.
   uint32_t intern(std::string_view name, bool* created);
   void rollback_class(bool created);
+  // Removes class `id` when it is the last class and no record names it.
+  void drop_class_if_unused(uint32_t id);
 
   std::deque<std::string> classes_;
   std::deque<ViewRecord> views_;

@@ -351,16 +351,8 @@ CameraGeometry camera_from_json(const nlohmann::json& j) {
   return g;
 }
 
-}  // namespace
-
-void save_dataset(const Dataset& ds, const std::string& folder) {
-  require(!folder.empty(), "dataset folder is empty");
-  make_folder(folder);
-  make_folder(folder + "/views");
-  const FolderLock lock(folder);
-  remove_leftovers(folder);
-  // The previous generation, removed once the new one is in place.
-  const std::string gen = generation_token();
+// The index of `ds` (the format at the top of dataset_io.h), its views in `files`.
+nlohmann::json index_json(const Dataset& ds, const std::string& gen, const std::vector<std::string>& files) {
   nlohmann::json j;
   j["format"] = "grasp-dataset";
   j["version"] = 1;
@@ -370,17 +362,9 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   j["classes"] = nlohmann::json::array();
   for (size_t c = 0; c < ds.class_count(); ++c) j["classes"].push_back(ds.class_name(c));
   j["views"] = nlohmann::json::array();
-  char name[64];
-  try {
-    for (size_t i = 0; i < ds.view_count(); ++i) {
-      const ViewRecord& v = ds.view(i);
-      std::snprintf(name, sizeof name, "views/%s-%06zu.pcd", gen.c_str(), i);
-      write_pcd(v.frame.view(), folder + "/" + name);
-      j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", name}});
-    }
-  } catch (...) {
-    remove_generation(folder, gen);  // a failed save (a full disk) leaves the previous dataset only
-    throw;
+  for (size_t i = 0; i < ds.view_count(); ++i) {
+    const ViewRecord& v = ds.view(i);
+    j["views"].push_back({{"class", ds.class_name(v.class_id)}, {"alpha", v.alpha}, {"file", files.at(i)}});
   }
   if (ds.camera().source != CameraSource::kNone) j["camera"] = camera_to_json(ds.camera());
   j["demonstrations"] = nlohmann::json::array();
@@ -396,10 +380,55 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
       rec["object_mean"] = {d.object_mean.x(), d.object_mean.y(), d.object_mean.z()};
     j["demonstrations"].push_back(std::move(rec));
   }
+  return j;
+}
+
+// The name of view `i` of generation `gen`, as the index lists it.
+std::string view_file(const std::string& gen, size_t i) {
+  char name[64];
+  std::snprintf(name, sizeof name, "views/%s-%06zu.pcd", gen.c_str(), i);
+  return name;
+}
+
+// The teaching session's lock: folder/teach.lock, flock()ed exclusively by a TeachFolder for its
+// life. Its content is the holder's pid, for the message another process gets.
+const char* const kTeachLock = "teach.lock";
+
+// Fails with kIo when a teaching session (of any process, this one's included) holds `folder`:
+// a save there would replace the dataset under it.
+void refuse_if_taught(const std::string& folder) {
+  const std::string path = folder + "/" + kTeachLock;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // never taught here
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  char pid[32] = {0};
+  if (held) (void)!::read(fd, pid, sizeof pid - 1);
+  ::close(fd);
+  if (held)
+    fail(Status::kIo, folder + " is being taught (grasp teach or grasp_ros_teach, pid " + std::string(pid) +
+                          "): its dataset is saved by that session; stop it first");
+}
+
+}  // namespace
+
+void save_dataset(const Dataset& ds, const std::string& folder) {
+  require(!folder.empty(), "dataset folder is empty");
+  make_folder(folder);
+  make_folder(folder + "/views");
+  const FolderLock lock(folder);
+  refuse_if_taught(folder);
+  remove_leftovers(folder);
+  // The previous generation, removed once the new one is in place.
+  const std::string gen = generation_token();
+  std::vector<std::string> files;
   try {
-    write_file_atomically(folder + "/dataset.json", j.dump(1) + "\n");  // the commit point
+    for (size_t i = 0; i < ds.view_count(); ++i) {
+      files.push_back(view_file(gen, i));
+      write_pcd(ds.view(i).frame.view(), folder + "/" + files.back());
+    }
+    write_file_atomically(folder + "/dataset.json", index_json(ds, gen, files).dump(1) + "\n");  // the commit point
   } catch (...) {
-    remove_generation(folder, gen);
+    remove_generation(folder, gen);  // a failed save (a full disk) leaves the previous dataset only
     throw;
   }
 
@@ -415,7 +444,130 @@ void save_dataset(const Dataset& ds, const std::string& folder) {
   }
 }
 
-Dataset load_dataset(const std::string& folder) {
+TeachFolder::TeachFolder(const std::string& folder, Dataset& dataset) : folder_(folder), ds_(dataset) {
+  require(!folder.empty(), "dataset folder is empty");
+  make_folder(folder);
+  make_folder(folder + "/views");
+  const std::string path = folder + "/" + kTeachLock;
+  lock_fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    (void)!::read(lock_fd_, pid, sizeof pid - 1);
+    ::close(lock_fd_);
+    fail(Status::kIo, folder + " is being taught by another session (pid " + std::string(pid) +
+                          "); one teaching session per dataset folder");
+  }
+  try {
+    const std::string me = std::to_string(::getpid());
+    if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) != ssize_t(me.size()))
+      fail(Status::kIo, "cannot write " + path + ": " + std::strerror(errno));
+    struct stat st;
+    Dataset read;
+    if (::stat((folder + "/dataset.json").c_str(), &st) == 0) read = load_dataset(folder, &files_);
+    ds_ = std::move(read);
+    const FolderLock lock(folder);
+    remove_leftovers(folder);
+  } catch (...) {
+    ::close(lock_fd_);
+    throw;
+  }
+}
+
+TeachFolder::~TeachFolder() { ::close(lock_fd_); }  // releases the teaching lock
+
+void TeachFolder::commit() {
+  const FolderLock lock(folder_);
+  write_file_atomically(folder_ + "/dataset.json", index_json(ds_, generation_token(), files_).dump(1) + "\n");
+}
+
+uint32_t TeachFolder::add_view(std::string_view class_name, double alpha, const FrameRef& frame) {
+  const uint32_t index = ds_.add_view(class_name, alpha, frame);
+  const std::string file = view_file(generation_token(), index);
+  try {
+    write_pcd(frame, folder_ + "/" + file);
+    files_.push_back(file);
+    try {
+      commit();
+    } catch (...) {
+      files_.pop_back();
+      ::unlink((folder_ + "/" + file).c_str());
+      throw;
+    }
+  } catch (...) {
+    ds_.remove_last_view();
+    throw;
+  }
+  return index;
+}
+
+int TeachFolder::current_view() const { return int(ds_.view_count()) - 1; }
+
+uint32_t TeachFolder::add_demonstration(const Eigen::Matrix4d& pose) {
+  require(current_view() >= 0, "capture a view before recording a demonstration");
+  const ViewRecord& v = ds_.view(size_t(current_view()));
+  const uint32_t index =
+      ds_.add_demonstration(ds_.class_name(v.class_id), v.alpha, pose, DemoReference::kView, Eigen::Vector3d::Zero());
+  try {
+    commit();
+  } catch (...) {
+    ds_.remove_last_demonstration();
+    throw;
+  }
+  return index;
+}
+
+bool TeachFolder::of_view(const Demonstration& d, size_t view) const {
+  const ViewRecord& v = ds_.view(view);
+  return d.class_id == v.class_id && d.alpha == v.alpha;
+}
+
+std::vector<uint32_t> TeachFolder::demonstrations_per_view() const {
+  std::vector<uint32_t> n(ds_.view_count(), 0);
+  for (const Demonstration& d : ds_.demonstrations())
+    for (size_t i = 0; i < n.size(); ++i)
+      if (of_view(d, i)) {
+        ++n[i];
+        break;
+      }
+  return n;
+}
+
+TeachFolder::Undone TeachFolder::undo() {
+  const int view = current_view();
+  if (view < 0) return Undone::kNothing;
+  if (ds_.demonstration_count() > 0 && of_view(ds_.demonstrations().back(), size_t(view))) {
+    const Demonstration d = ds_.demonstrations().back();
+    const std::string cls = ds_.class_name(d.class_id);
+    ds_.remove_last_demonstration();
+    try {
+      commit();
+    } catch (...) {
+      ds_.add_demonstration(cls, d.alpha, d.pose, d.reference, d.object_mean);
+      throw;
+    }
+    return Undone::kDemonstration;
+  }
+  // The view has no demonstration: the view itself. Its frame is kept until the index no
+  // longer lists it, then its file goes.
+  const std::string cls = ds_.class_name(ds_.view(size_t(view)).class_id);
+  const double alpha = ds_.view(size_t(view)).alpha;
+  Frame frame = ds_.view(size_t(view)).frame;
+  const std::string file = files_.back();
+  ds_.remove_last_view();
+  files_.pop_back();
+  try {
+    commit();
+  } catch (...) {
+    ds_.add_view(cls, alpha, std::move(frame));
+    files_.push_back(file);
+    throw;
+  }
+  ::unlink((folder_ + "/" + file).c_str());
+  return Undone::kView;
+}
+
+Dataset load_dataset(const std::string& folder, std::vector<std::string>* files) {
   require(!folder.empty(), "dataset folder is empty");
   const std::string index = folder + "/dataset.json";
   nlohmann::json j;
@@ -489,6 +641,7 @@ Dataset load_dataset(const std::string& folder) {
         corrupt(where + ": file " + file + " is outside the dataset");
       const std::string name = known_class(field(v, "class"), where);
       ds.add_view(name, field(v, "alpha").get<double>(), read_pcd(folder + "/" + file, Coords::kBase));
+      if (files) files->push_back(file);
     }
     size_t k = 0;
     for (const auto& d : j["demonstrations"]) {
