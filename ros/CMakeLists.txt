@@ -1,27 +1,44 @@
 # grasp_ros: the ROS 1 node (docs/ros.md), against Debian's ROS 1 packages through pkg-config
-# (no catkin). Its two message types (msg/Result.msg, srv/Orient.srv, built from standard
-# messages) are generated here with ROS's own generators, gencpp and genpy, as catkin would.
+# (no catkin). Its message and service types (msg/, srv/, built from standard messages) are
+# generated here with ROS's own generators, gencpp and genpy, as catkin would.
 # PkgConfig::GRASP_ROS_DEPS comes from the top-level CMakeLists.txt, which found ROS.
 
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(GRASP_ROS_PYTHON_DIR ${_gen}/py CACHE INTERNAL "generated grasp_ros Python messages")
 set(_inc -I std_msgs:/usr/share/std_msgs/msg -I sensor_msgs:/usr/share/sensor_msgs/msg
          -I geometry_msgs:/usr/share/geometry_msgs/msg -I grasp_ros:${CMAKE_CURRENT_SOURCE_DIR}/msg)
-set(_msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/Result.msg)
-set(_srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/Orient.srv)
+set(_msgs Result TeachStatus)
+set(_srvs Orient TeachCapture TeachCommand)
+set(_outputs ${_gen}/py/grasp_ros/__init__.py)
+set(_commands)
+set(_sources)
+foreach(_m ${_msgs})
+  list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_m}.msg)
+  list(APPEND _outputs ${_gen}/cpp/grasp_ros/${_m}.h ${_gen}/py/grasp_ros/msg/_${_m}.py)
+  list(APPEND _commands
+    COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_m}.msg -p grasp_ros
+            -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
+    COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/genmsg_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/msg ${_inc}
+            ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_m}.msg)
+endforeach()
+foreach(_s ${_srvs})
+  list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/srv/${_s}.srv)
+  list(APPEND _outputs ${_gen}/cpp/grasp_ros/${_s}.h ${_gen}/py/grasp_ros/srv/_${_s}.py)
+  list(APPEND _commands
+    COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${CMAKE_CURRENT_SOURCE_DIR}/srv/${_s}.srv -p grasp_ros
+            -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
+    COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/gensrv_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/srv ${_inc}
+            ${CMAKE_CURRENT_SOURCE_DIR}/srv/${_s}.srv)
+endforeach()
 add_custom_command(
-  OUTPUT ${_gen}/cpp/grasp_ros/Result.h ${_gen}/cpp/grasp_ros/Orient.h
-         ${_gen}/py/grasp_ros/__init__.py ${_gen}/py/grasp_ros/msg/_Result.py ${_gen}/py/grasp_ros/srv/_Orient.py
-  COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${_msg} -p grasp_ros -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
-  COMMAND ${Python3_EXECUTABLE} /usr/lib/gencpp/gen_cpp.py ${_srv} -p grasp_ros -o ${_gen}/cpp/grasp_ros -e /usr/share/gencpp ${_inc}
-  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/genmsg_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/msg ${_inc} ${_msg}
-  COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/gensrv_py.py -p grasp_ros -o ${_gen}/py/grasp_ros/srv ${_inc} ${_srv}
+  OUTPUT ${_outputs}
+  ${_commands}
   COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/genmsg_py.py --initpy -p grasp_ros -o ${_gen}/py/grasp_ros/msg
   COMMAND ${Python3_EXECUTABLE} /usr/lib/genpy/gensrv_py.py --initpy -p grasp_ros -o ${_gen}/py/grasp_ros/srv
   COMMAND ${CMAKE_COMMAND} -E touch ${_gen}/py/grasp_ros/__init__.py
-  DEPENDS ${_msg} ${_srv}
-  COMMENT "grasp_ros: generating the Result message and the Orient service (gencpp, genpy)")
-add_custom_target(grasp_ros_messages DEPENDS ${_gen}/cpp/grasp_ros/Orient.h ${_gen}/py/grasp_ros/__init__.py)
+  DEPENDS ${_sources}
+  COMMENT "grasp_ros: generating its messages and services (gencpp, genpy)")
+add_custom_target(grasp_ros_messages DEPENDS ${_outputs})
 
 
 # The cloud conversion (no libgrasp: the camera_rosbag driver links it too), the core, the node.
@@ -30,7 +47,7 @@ target_include_directories(grasp_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sr
   PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(grasp_ros_cloud PUBLIC Eigen3::Eigen)
 grasp_target_warnings(grasp_ros_cloud)
-add_library(grasp_ros_core STATIC src/orienter.cpp)
+add_library(grasp_ros_core STATIC src/orienter.cpp src/teacher.cpp)
 target_include_directories(grasp_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(grasp_ros_core PUBLIC grasp grasp_ros_cloud Eigen3::Eigen)
 grasp_target_warnings(grasp_ros_core)
@@ -42,12 +59,19 @@ target_include_directories(grasp_ros PRIVATE ${_gen}/cpp)
 target_include_directories(grasp_ros SYSTEM PRIVATE ${GRASP_ROS_DEPS_INCLUDE_DIRS})
 target_link_libraries(grasp_ros PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS)
 grasp_target_warnings(grasp_ros)
+# grasp_ros_teach: people teaching on a ROS robot in its freedrive mode (docs/ros.md).
+add_executable(grasp_ros_teach src/teach_node.cpp)
+add_dependencies(grasp_ros_teach grasp_ros_messages)
+target_include_directories(grasp_ros_teach PRIVATE ${_gen}/cpp)
+target_include_directories(grasp_ros_teach SYSTEM PRIVATE ${GRASP_ROS_DEPS_INCLUDE_DIRS})
+target_link_libraries(grasp_ros_teach PRIVATE grasp_ros_core PkgConfig::GRASP_ROS_DEPS)
+grasp_target_warnings(grasp_ros_teach)
 # The ROS package grasp_ros, laid out as Debian's ROS packages are: the manifest, launch/ and
 # config/ in share/grasp_ros (the launch file finds the YAML as ../config), the node in
 # lib/grasp_ros (where roslaunch and rosrun look for a package's nodes), and on PATH.
 configure_file(package.xml.in ${CMAKE_CURRENT_BINARY_DIR}/package.xml @ONLY)
-install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS grasp_ros RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/grasp_ros)
+install(TARGETS grasp_ros grasp_ros_teach RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS grasp_ros grasp_ros_teach RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/grasp_ros)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros)
 install(FILES launch/grasp_ros.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros/launch)
 install(FILES config/grasp_ros.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/grasp_ros/config)
@@ -61,6 +85,8 @@ foreach(_dir launch config)
 endforeach()
 add_custom_command(TARGET grasp_ros POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/grasp_ros)
+add_custom_command(TARGET grasp_ros_teach POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:grasp_ros_teach> ${GRASP_ROS_PACKAGE_DIR}/grasp_ros/grasp_ros_teach)
 
 # camera_rosbag: a camera driver that plays PointCloud2 messages from a bag file (no master).
 # The bag is read by its own reader (plugins/camera_rosbag/bag_reader.h: every length checked

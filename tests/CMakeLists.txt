@@ -183,8 +183,14 @@ if(TARGET grasp_ros AND TARGET grasp_arm_urdf)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
             $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
             ${GRASP_PLUGIN_BUILD_DIR} --launch ${GRASP_ROS_PACKAGE_DIR})
-  set_tests_properties(ros_node_end_to_end ros_launch_file_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300
-    RUN_SERIAL TRUE)
+  # grasp_ros_teach: a teaching session replayed (tests/ros/ros_teach_test.py), its folders equal
+  # to `grasp record --script`'s from the same bag and poses.
+  add_test(NAME ros_teach_end_to_end
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_teach_test.py $<TARGET_FILE:grasp_tool>
+            $<TARGET_FILE:grasp_ros_teach> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
+            ${GRASP_PLUGIN_BUILD_DIR})
+  set_tests_properties(ros_node_end_to_end ros_launch_file_end_to_end ros_teach_end_to_end PROPERTIES LABELS "ros;tools"
+    TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   add_test(NAME ros_node_end_to_end
     COMMAND sh -c "echo 'skipped: grasp_ros or arm_urdf was not built (ROS 1 or urdfdom not found; scripts/install-deps installs them)'; exit 77")

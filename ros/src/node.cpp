@@ -29,6 +29,7 @@
 #include "grasp_ros/Orient.h"
 #include "checked_message.h"
 #include "grasp_ros/Result.h"
+#include "markers.h"
 #include "orienter.h"
 #include "ros_messages.h"
 
@@ -186,45 +187,10 @@ class Node {
   void markers(const std_msgs::Header& header, const geometry_msgs::Pose& pose,
                const std::vector<Eigen::Vector3f>& object_points) {
     visualization_msgs::MarkerArray array;
-    auto marker = [&](int id, int type) {
-      visualization_msgs::Marker m;
-      m.header = header;
-      m.ns = "grasp";
-      m.id = id;
-      m.type = type;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1;
-      m.color.a = 1;
-      return m;
-    };
+    array.markers = grasp_markers::hand(header, "grasp", 0, pose, marker_aperture_);
     const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
     const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
-    auto at = [&](const Eigen::Vector3d& local) {
-      geometry_msgs::Pose moved = pose;
-      const Eigen::Vector3d w = p + q * local;
-      moved.position.x = w.x();
-      moved.position.y = w.y();
-      moved.position.z = w.z();
-      return moved;
-    };
-    const double half = marker_aperture_ / 2, finger = 0.05, thick = 0.01;
-    visualization_msgs::Marker palm = marker(0, visualization_msgs::Marker::CUBE);
-    palm.pose = at({0, 0, -finger});
-    palm.scale.x = 0.02;
-    palm.scale.y = marker_aperture_ + 2 * thick;
-    palm.scale.z = thick;
-    palm.color.r = palm.color.g = palm.color.b = 0.6f;
-    array.markers.push_back(palm);
-    for (int side = 0; side < 2; ++side) {
-      visualization_msgs::Marker f = marker(1 + side, visualization_msgs::Marker::CUBE);
-      f.pose = at({0, side ? half + thick / 2 : -half - thick / 2, -finger / 2});
-      f.scale.x = 0.02;
-      f.scale.y = thick;
-      f.scale.z = finger;
-      f.color.r = f.color.g = f.color.b = 0.6f;
-      array.markers.push_back(f);
-    }
-    visualization_msgs::Marker arrow = marker(3, visualization_msgs::Marker::ARROW);
+    visualization_msgs::Marker arrow = grasp_markers::marker(header, "grasp", 3, visualization_msgs::Marker::ARROW);
     const Eigen::Vector3d from = p - q * Eigen::Vector3d(0, 0, 0.15);
     geometry_msgs::Point a, b;
     a.x = from.x(), a.y = from.y(), a.z = from.z();
@@ -235,15 +201,7 @@ class Node {
     arrow.scale.z = 0.02;
     arrow.color.r = 1;
     array.markers.push_back(arrow);
-    visualization_msgs::Marker points = marker(4, visualization_msgs::Marker::POINTS);
-    points.scale.x = points.scale.y = 0.003;
-    points.color.g = 1;
-    for (const Eigen::Vector3f& v : object_points) {
-      geometry_msgs::Point pt;
-      pt.x = v.x(), pt.y = v.y(), pt.z = v.z();
-      points.points.push_back(pt);
-    }
-    array.markers.push_back(points);
+    array.markers.push_back(grasp_markers::points(header, "grasp", 4, object_points));
     markers_pub_.publish(array);
   }
 
@@ -265,6 +223,9 @@ class Node {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "grasp_ros");
+  // Started before the node: a node whose constructor throws destroys its own handles, and the
+  // last handle's end shuts ROS (and its logging) down before the message below is written.
+  ros::NodeHandle started;
   try {
     Node node;
     ros::spin();
