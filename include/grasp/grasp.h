@@ -132,7 +132,8 @@ extern "C" {
  *      .demo_filter_calls, a reserved field appended; GRASP_SIM_DEMO_FILTER_CERTAIN_LOAD).
  *  17: teaching sessions on a dataset folder (grasp_teach_open, _close, _add_view,
  *      _add_demonstration, _undo, _dataset, _view_demonstrations; GRASP_TEACH_UNDID_*), and
- *      grasp_dataset_save's refusal of a folder a session holds. */
+ *      grasp_dataset_save's refusal of a folder a session holds; layer 3's fit check at a
+ *      pose a person placed (grasp_fit_check, grasp_fit_result). */
 #define GRASP_API_MINOR 17
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
@@ -1052,6 +1053,42 @@ typedef struct grasp_orient_result {
  *         failed), GRASP_E_NO_MEMORY. On error *out is untouched. */
 GRASP_API int grasp_orient(grasp_ctx *ctx, const grasp_frame *frame, const double *grasp_point,
                            const grasp_orient_options *options, grasp_orient_result *out);
+
+/* API minor 17: layer 3's fit check at one pose a person placed (`grasp teach` shows it live as
+ * the hand is moved): the hand is not moved along its closing axis nor turned, no model is
+ * needed. The object nearest the point between the plates (hand_finger_length / 2 ahead of
+ * the pose along tool z) is isolated as grasp_orient isolates p_g's (the context's
+ * preprocessing options and seed); the hand at `pose` is moved along its approach until its
+ * palm face meets the object's points; the points then between the plates must lie within
+ * ±hand_aperture / 2 along tool y and, with hand_friction, each plate's contact patch must face
+ * it within the friction cone (as for grasp_orient_options.hand_aperture above).
+ *   pose   row-major 4×4 rigid transform, the tool frame (z approach, y closing) in the
+ *          frame's coordinates, metres.
+ *   hand   the hand_* fields are read (hand_aperture > 0 required; the rest as orient's
+ *          zeros-are-defaults); the others are ignored. Copied.
+ *   out    out->struct_size set by the caller.
+ * Thread safety: as grasp_preprocess. Errors: GRASP_E_INVALID_ARGUMENT (NULL, hand_aperture 0
+ *         or a bad hand field, a pose that is not rigid), GRASP_E_VERSION, GRASP_E_NO_OBJECT
+ *         (no object near the hand). On error *out is untouched. */
+typedef struct grasp_fit_result {
+  uint32_t struct_size;    /* set by the caller: sizeof(grasp_fit_result) */
+  uint32_t fits;           /* 1: touches, the points between the plates within the aperture, and
+                              facing */
+  uint32_t touches;        /* 1: the palm, moved along the approach, meets an object point */
+  uint32_t facing;         /* 1: every contact patch seen faces its plate within the cone (or
+                              hand_friction 0) */
+  uint32_t points_between; /* object points between the plates where the palm meets the object */
+  uint32_t object_points;  /* the isolated object's points */
+  double advance;          /* m along tool z from the pose to where the palm meets the object
+                              (negative: object points in the palm's footprint behind it) */
+  double y_min, y_max;     /* m, tool y: the extent of the points between the plates (0, 0:
+                              none); the plates stand at ±hand_aperture / 2 */
+  double width;            /* y_max − y_min */
+  double object_mean[3];   /* the isolated object's mean, frame coordinates */
+} grasp_fit_result;
+
+GRASP_API int grasp_fit_check(grasp_ctx *ctx, const grasp_frame *frame, const double pose[16],
+                              const grasp_orient_options *hand, grasp_fit_result *out);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Model files                                                                                */

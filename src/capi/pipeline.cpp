@@ -136,6 +136,23 @@ grasp_orient_result to_c(const grasp::OrientResult& r, const grasp::Model& model
 
 }  // namespace
 
+namespace {
+
+// The fit check's hand of an orient options struct: the C struct's zeros mean the defaults.
+grasp::HandFit hand_of(const grasp_orient_options& o) {
+  grasp::HandFit hand;
+  const auto or_default = [](double v, double d) { return v == 0 ? d : v; };
+  hand.max_aperture = o.hand_aperture;
+  hand.finger_length = or_default(o.hand_finger_length, hand.finger_length);
+  hand.finger_width = or_default(o.hand_finger_width, hand.finger_width);
+  hand.palm_width = or_default(o.hand_palm_width, hand.palm_width);
+  hand.friction = o.hand_friction;
+  if (o.fit_candidates != 0) hand.candidates = o.fit_candidates;
+  return hand;
+}
+
+}  // namespace
+
 extern "C" {
 
 GRASP_API int grasp_preprocess_options_init(grasp_preprocess_options* options, uint32_t struct_size) {
@@ -395,15 +412,7 @@ GRASP_API int grasp_orient(grasp_ctx* ctx, const grasp_frame* frame, const doubl
   const grasp::Model& model = *m;
   thread_local grasp::OrientWorkspace ws;
   thread_local grasp::OrientResult r;
-  // The C struct's zeros mean the hand's defaults.
-  grasp::HandFit hand;
-  const auto or_default = [](double v, double d) { return v == 0 ? d : v; };
-  hand.max_aperture = oo_c.hand_aperture;
-  hand.finger_length = or_default(oo_c.hand_finger_length, hand.finger_length);
-  hand.finger_width = or_default(oo_c.hand_finger_width, hand.finger_width);
-  hand.palm_width = or_default(oo_c.hand_palm_width, hand.palm_width);
-  hand.friction = oo_c.hand_friction;
-  if (oo_c.fit_candidates != 0) hand.candidates = oo_c.fit_candidates;
+  const grasp::HandFit hand = hand_of(oo_c);
   const grasp::Arm* arm = oo_c.arm ? &grasp::plugins::arm_impl(oo_c.arm) : nullptr;
   const grasp::OrientOptions oo = grasp::orient_options(arm, arm ? oo_c.ik_seed : nullptr, oo_c.ik_seed_count,
                                                         oo_c.paper_position != 0, hand, oo_c.min_class_probability);
@@ -429,6 +438,38 @@ GRASP_API int grasp_model_load(grasp_ctx* ctx, const char* path) {
   require_arg(ctx, "ctx");
   require_arg(path, "path");
   ctx->replace(grasp::load_model(path));
+  return GRASP_OK;
+  GRASP_CAPI_END
+}
+
+GRASP_API int grasp_fit_check(grasp_ctx* ctx, const grasp_frame* frame, const double pose[16],
+                              const grasp_orient_options* hand, grasp_fit_result* out) {
+  GRASP_CAPI_BEGIN
+  require_arg(ctx, "ctx");
+  require_arg(pose, "pose");
+  require_arg(hand, "hand");
+  require_arg(out, "out");
+  grasp::capi::check_out_size<grasp_fit_result>(out->struct_size, "out");
+  const grasp_orient_options h = read_versioned(hand, kDefaultOrient, "hand");
+  const grasp::FrameRef view = grasp::capi::frame_view(frame);
+  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose);
+  thread_local grasp::OrientWorkspace ws;
+  const grasp::PoseFit f = grasp::fit_check(view, m, hand_of(h), ctx->preprocess_options(), ctx->impl.options().seed, ws);
+  grasp_fit_result o;
+  std::memset(&o, 0, sizeof o);
+  o.struct_size = out->struct_size;
+  o.fits = f.fits ? 1u : 0u;
+  o.touches = f.touches ? 1u : 0u;
+  o.facing = f.facing ? 1u : 0u;
+  o.points_between = f.between;
+  o.object_points = uint32_t(ws.object.points.size());
+  o.advance = f.advance;
+  o.y_min = f.y_min;
+  o.y_max = f.y_max;
+  o.width = f.y_max - f.y_min;
+  const Eigen::Vector3d mean = grasp::object_mean_in_input(ws.object);
+  for (int i = 0; i < 3; ++i) o.object_mean[i] = mean[i];
+  grasp::capi::write_versioned(o, out, out->struct_size);
   return GRASP_OK;
   GRASP_CAPI_END
 }

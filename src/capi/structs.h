@@ -50,6 +50,10 @@ constexpr size_t first_version_size<grasp_orient_result>() {
 // API minor 6.
 template <>
 constexpr size_t first_version_size<grasp_camera_geometry>() { return sizeof(grasp_camera_geometry); }
+// API minor 17.
+template <>
+constexpr size_t first_version_size<grasp_fit_result>() { return sizeof(grasp_fit_result); }
+static_assert(sizeof(grasp_fit_result) == 80, "grasp_fit_result's layout is part of the ABI");
 
 // A validated view of a caller's frame (versioned struct, sizes, strides, pointers).
 inline FrameRef frame_view(const grasp_frame* frame) {

@@ -39,6 +39,8 @@ struct FitMeasure {
   bool touches = false;  // the palm path meets a point
   float y_min = INFINITY, y_max = -INFINITY;  // of the points between the plates
   bool facing = true;    // each contact patch with normals faces its plate within the cone
+  float z0 = 0;          // where the palm meets the points, along z from the position
+  uint32_t between = 0;  // points between the plates (of the last extent read)
   bool fits(const HandFit& h) const {
     const float half = float(h.max_aperture / 2);
     return touches && y_min <= y_max && y_max <= half && y_min >= -half && facing;
@@ -65,15 +67,18 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
   FitMeasure m;
   if (!(z0 < INFINITY)) return m;
   m.touches = true;
+  m.z0 = z0;
   const auto extent = [&](size_t step) {
     m.y_min = INFINITY;
     m.y_max = -INFINITY;
+    m.between = 0;
     for (size_t i = 0; i < count; i += step) {
       const Eigen::Vector3f q = rt * (points[i] - c);
       const float z = q.z() - z0;
       if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
       m.y_min = std::min(m.y_min, q.y());
       m.y_max = std::max(m.y_max, q.y());
+      ++m.between;
     }
   };
   if (stride > 1) {
@@ -262,6 +267,23 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
     }
   take(0);  // none fits: the nearest, as without the check
   out.fit_width = nearest_width;
+  return out;
+}
+
+PoseFit fit_at_pose(const HandFit& hand, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
+                    const ObservedSurface& surface) {
+  PoseFit out;
+  if (!hand.enabled() || !surface.points || surface.count == 0) return out;
+  const FitMeasure m = measure_fit(hand, rotation, position, surface.points, surface.count, surface.normals);
+  out.touches = m.touches;
+  out.fits = m.fits(hand);
+  out.facing = m.facing;
+  out.advance = m.z0;
+  out.between = m.between;
+  if (m.y_min <= m.y_max) {
+    out.y_min = m.y_min;
+    out.y_max = m.y_max;
+  }
   return out;
 }
 

@@ -164,6 +164,22 @@ struct ObservedSurface {
 ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& nearest,
                               const Eigen::Vector3d& object_mean, const ObservedSurface& surface);
 
+// The fit check at one pose, unshifted and unturned (a person placing the hand: grasp_fit_check,
+// `grasp teach`): the hand at (rotation, position) moved along its approach until the palm
+// face meets the observed points, and the test above there. Off (!hand.enabled()) or no
+// points: nothing touches, nothing fits.
+struct PoseFit {
+  bool touches = false;  // the palm path meets an observed point
+  bool fits = false;     // touches, the points between the plates within ±max_aperture/2, facing
+  bool facing = true;    // with friction: every contact patch seen faces its plate within the cone
+  double advance = 0;    // m along the approach from `position` to where the palm meets the points
+                         // (negative: points within the palm's footprint behind the palm face)
+  double y_min = 0, y_max = 0;  // m, tool y: the points between the plates (0, 0 when none)
+  uint32_t between = 0;  // how many points are between the plates
+};
+PoseFit fit_at_pose(const HandFit& hand, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
+                    const ObservedSurface& surface);
+
 // Layer 3 with the fit check: ApproachTable::nearest (hand.candidates of them when the check
 // is on, else the paper's one) and choose_fitting.
 ApproachResult approach(const ApproachTable& table, const ApproachQuery& query, const HandFit& hand = {},

@@ -414,4 +414,21 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   out.ns_ik = t_ik - t_app;
   out.ns_total = t_ik - t_start;
 }
+PoseFit fit_check(const FrameRef& frame, const Eigen::Matrix4d& pose, const HandFit& hand,
+                  const PreprocessOptions& options, uint64_t seed, OrientWorkspace& ws) {
+  hand.validate();
+  require(hand.enabled(), "the fit check needs a hand: hand_aperture must be > 0");
+  validate_rigid_pose(pose, "the hand's pose");
+  const Eigen::Vector3d grip = pose.topRightCorner<3, 1>() + pose.block<3, 1>(0, 2) * (hand.finger_length / 2);
+  preprocess(frame, &grip, options, seed, ws.pre, ws.object);
+  object_view(frame, ws.object, ws.view);
+  const Eigen::Vector3d* viewpoint = ws.view.from_viewpoint ? &ws.view.viewpoint : nullptr;
+  const FitCloud cloud = fit_samples(ws.object, ws.fit_points, ws.fit_pixels);
+  const FrameNormals normals(frame, ws.object, viewpoint, cloud.points, cloud.pixels);
+  const Eigen::Isometry3d& working_from_input = ws.object.working_from_input;
+  const Eigen::Matrix3d rotation = working_from_input.linear() * pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d position = working_from_input * Eigen::Vector3d(pose.topRightCorner<3, 1>());
+  return fit_at_pose(hand, rotation, position, ObservedSurface{cloud.points, cloud.count, &normals, viewpoint});
+}
+
 }  // namespace grasp

@@ -222,6 +222,15 @@ OrientOptions orient_options(const Arm* arm, const double* ik_seed, size_t ik_se
 void orient(const Model& model, const FrameRef& frame, const Eigen::Vector3d& grasp_point,
             const OrientOptions& options, OrientWorkspace& ws, OrientResult& out);
 
+// The fit check at a pose a person placed (grasp_fit_check, `grasp teach`), no model needed:
+// the object nearest the point between the plates (hand.finger_length / 2 ahead of the pose
+// along its approach) isolated as orient isolates p_g's (`options`, `seed`), its points and
+// normals as layer 3 reads them, and fit_at_pose there. `pose` in the frame's coordinates.
+// ws.object holds the object afterwards. Throws kInvalidArgument (the hand off or invalid, a
+// pose that is not rigid), kNoObject (nothing there).
+PoseFit fit_check(const FrameRef& frame, const Eigen::Matrix4d& pose, const HandFit& hand,
+                  const PreprocessOptions& options, uint64_t seed, OrientWorkspace& ws);
+
 // Model files: one file, magic + format version + CRC-32-checked sections; written to a
 // temporary file in the same folder, fsync'ed and renamed over `path`, so a crash leaves the
 // old file or the new one. load validates every field: kIo (cannot read), kCorrupt

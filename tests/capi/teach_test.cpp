@@ -289,3 +289,70 @@ TEST(Teach, KilledAnywhereKeepsEveryRecordedDemonstration) {
   RecordProperty("most_demonstrations_before_a_kill", int(most));
   std::system(("rm -rf '" + dir + "'").c_str());
 }
+
+// grasp_fit_check: the fit check at a pose a person placed, on the 6 × 6 × 12 cm tower.
+TEST(FitCheck, JudgesTheHandWhereItIsPlaced) {
+  Ctx ctx;
+  ASSERT_NE(ctx.ctx, nullptr);
+  Scene scene(kShapes[1], 0);
+  // Straight down over the tower, closing along base x, 8 cm above its top.
+  const double above[16] = {-0.0, 1, 0, 0.6, 1, 0, 0, 0, 0, 0, -1, 0.20, 0, 0, 0, 1};
+  grasp_orient_options hand = GRASP_ORIENT_OPTIONS_INIT;
+  hand.hand_aperture = 0.08;
+  grasp_fit_result r{};
+  r.struct_size = sizeof r;
+  ASSERT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, above, &hand, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.fits, 1u);
+  EXPECT_EQ(r.touches, 1u);
+  EXPECT_NEAR(r.advance, 0.08, 0.005);         // down to the top face
+  EXPECT_NEAR(r.width, 0.06, 0.01);            // the tower's width between the plates
+  EXPECT_NEAR(r.object_mean[0], 0.6, 0.01);
+  EXPECT_GT(r.points_between, 10u);
+  EXPECT_GT(r.object_points, r.points_between);
+  // A hand opening 5 cm does not pass around it.
+  hand.hand_aperture = 0.05;
+  ASSERT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, above, &hand, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.fits, 0u);
+  EXPECT_EQ(r.touches, 1u);
+  EXPECT_NEAR(r.width, 0.06, 0.01);
+  // Moved 1 cm along its closing axis, 5 cm over the top: the tower is off centre between the
+  // plates, and fits; moved 6 cm, the −y plate would come down on the tower's top.
+  hand.hand_aperture = 0.08;
+  double off[16];
+  std::memcpy(off, above, sizeof off);
+  off[3] = 0.61;
+  off[11] = 0.17;
+  ASSERT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, off, &hand, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.fits, 1u);
+  EXPECT_NEAR(r.advance, 0.05, 0.005);
+  EXPECT_NEAR(r.y_min, -0.04, 0.006);
+  EXPECT_NEAR(r.y_max, 0.02, 0.006);
+  off[3] = 0.66;
+  ASSERT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, off, &hand, &r), GRASP_OK) << err();
+  EXPECT_EQ(r.touches, 1u);
+  EXPECT_EQ(r.fits, 0u);
+  EXPECT_LT(r.y_min, -0.08);
+  // 15 cm off, no object is near the hand.
+  grasp_fit_result kept = r;
+  off[3] = 0.75;
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, off, &hand, &r), GRASP_E_NO_OBJECT);
+  EXPECT_EQ(std::memcmp(&r, &kept, sizeof r), 0);
+  // Bad input: refused, *out untouched.
+  grasp_fit_result untouched = r;
+  hand.hand_aperture = 0;
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, above, &hand, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(err().find("hand_aperture"), std::string::npos) << err();
+  hand.hand_aperture = 0.08;
+  double skew[16];
+  std::memcpy(skew, above, sizeof skew);
+  skew[0] = 1;  // not a rotation
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, skew, &hand, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_fit_check(nullptr, &scene.frame, above, &hand, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, nullptr, above, &hand, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, nullptr, &hand, &r), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, above, nullptr, &r), GRASP_E_INVALID_ARGUMENT);
+  r.struct_size = sizeof r + 8;
+  EXPECT_EQ(grasp_fit_check(ctx.ctx, &scene.frame, above, &hand, &r), GRASP_E_VERSION);
+  r.struct_size = sizeof r;
+  EXPECT_EQ(std::memcmp(&r, &untouched, sizeof r), 0);
+}
