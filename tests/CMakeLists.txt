@@ -169,6 +169,13 @@ if(TARGET grasp_physics)
   gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics;capi")
 endif()
 
+# grasp teach in a real browser (tests/web/teach_test.sh: Debian's chromium headless, driven by
+# puppeteer-core from web/node_modules), its folder continued, trained, oriented and evaluated.
+add_test(NAME web_teach_end_to_end
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/web/teach_test.sh $<TARGET_FILE:grasp_tool> ${PROJECT_SOURCE_DIR}/web
+          ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(web_teach_end_to_end PROPERTIES LABELS "web;tools" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 # grasp_ros against a real roscore on a free loopback port (tests/ros/ros_node_test.py), with
 # the real mug cloud and the UR5 of data/arms/urdf. Where ROS 1 is absent the test reports why
 # and is skipped (scripts/install-deps installs ROS, so CI runs it).

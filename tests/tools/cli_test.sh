@@ -381,6 +381,22 @@ PYEOF
   reason "--concavity-angle is the fold angle in degrees"
 fi
 
+# teach: refused before it serves anything (the page itself: ctest web_teach_end_to_end).
+{
+  CAP="$DATA/captures/realsense_tabletop/blue_mug"
+  expect 2 "$G" teach --capture "$CAP"
+  reason "--dataset"
+  expect 2 "$G" teach --dataset "$T/taught" --capture "$CAP" --cloud "$DATA/clouds/pcl/table_scene_mug_stereo_textured.pcd"
+  reason "exactly one of"
+  expect 2 "$G" teach --dataset "$T/taught" --capture "$CAP" --port 70000
+  reason "--port"
+  expect 1 "$G" teach --dataset "$T/taught" --capture "$CAP" --web-dir "$T/no-web"
+  reason "three.js"
+  expect 1 "$G" teach --dataset "$T/taught" --capture "$CAP" --hand no_such_hand
+  reason "no_such_hand"
+  [ ! -e "$T/taught" ] || { echo "FAIL: a refused grasp teach created its folder" >&2; failures=$((failures + 1)); }
+}
+
 # record, scripted, against the file camera (with the extrinsics its table implies) and the DH
 # arm; the dataset it writes trains.
 {

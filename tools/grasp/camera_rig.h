@@ -8,6 +8,7 @@
 #include <grasp/sim.h>
 
 #include <string>
+#include <vector>
 
 #include "cli.h"
 
@@ -16,6 +17,14 @@ namespace cli {
 // The camera_files driver on a capture: an organized PCD file or an RGB-D capture folder
 // (color.png, depth.png, intrinsics.json).
 Camera open_file_camera(const std::string& path, const grasp_driver_options* drivers = nullptr);
+
+// The camera a command line names (orient, segment, plugin check, teach): --cloud FILE.pcd,
+// --capture DIR, or --camera PLUGIN with --camera-config FILE (JSON). --extrinsics FILE (JSON
+// 4x4, camera-to-base) and --intrinsics FILE apply to the file camera only: with --camera they
+// are refused (UsageError), not ignored.
+Camera open_camera(const Args& a);
+// Those flags, for a command's Args.
+extern const std::vector<std::string> kCameraFlags;
 
 // The camera of a capture file or folder, measured (grasp_measure_camera) on its largest
 // object.

@@ -139,6 +139,7 @@ int cmd_plugin(int argc, char** argv);
 int cmd_simulate(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
 int cmd_record(int argc, char** argv);
+int cmd_teach(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 
 }  // namespace cli

@@ -13,36 +13,6 @@ namespace cli {
 
 namespace {
 
-// The camera a command line names: --cloud FILE.pcd, --capture DIR, or --camera PLUGIN with
-// --camera-config FILE (JSON). --extrinsics FILE (JSON 4x4, camera-to-base) and --intrinsics
-// FILE (JSON: width, height, fx, fy, cx, cy, as an RGB-D capture's intrinsics.json; what an
-// unorganized PCD is projected through) apply to the file camera (--cloud, --capture) only:
-// with --camera they are refused, not ignored.
-Camera open_camera(const Args& a) {
-  const int sources = int(a.has("--cloud")) + int(a.has("--capture")) + int(a.has("--camera"));
-  if (sources != 1) throw UsageError("give exactly one of --cloud FILE.pcd, --capture DIR, --camera PLUGIN");
-  std::string plugin = "camera_files", config;
-  if (a.has("--camera")) {
-    if (a.has("--extrinsics"))
-      throw UsageError("--extrinsics is for --cloud and --capture; a --camera driver takes its pose in --camera-config "
-                       "(camera_files: \"extrinsics\")");
-    if (a.has("--intrinsics"))
-      throw UsageError("--intrinsics is for --cloud and --capture; a --camera driver takes them in --camera-config "
-                       "(camera_files: \"intrinsics\")");
-    plugin = a.get("--camera");
-    config = config_argument(a, "--camera-config");
-  } else {
-    nlohmann::json c = {{"path", a.has("--cloud") ? a.get("--cloud") : a.get("--capture")}};
-    if (a.has("--extrinsics")) c["extrinsics"] = nlohmann::json::parse(read_text(a.get("--extrinsics")));
-    if (a.has("--intrinsics")) c["intrinsics"] = nlohmann::json::parse(read_text(a.get("--intrinsics")));
-    config = c.dump();
-  }
-  grasp_camera* cam = nullptr;
-  const grasp_driver_options drivers = driver_options(a);
-  check(grasp_camera_open_v2(plugin.c_str(), config.c_str(), &drivers, &cam), "cannot open camera " + plugin);
-  return Camera(cam);
-}
-
 // p_g in the frame's coordinates: --frame base (default) or camera.
 void grasp_point_in_frame(const Args& a, grasp_camera* cam, const grasp_frame& f, double p[3]) {
   parse_point(a.require("--point"), p);
@@ -79,8 +49,6 @@ nlohmann::json preprocess_json(const grasp_preprocess_result& r) {
           {"working_from_frame", std::vector<double>(r.working_from_frame, r.working_from_frame + 16)}};
 }
 
-const std::vector<std::string> kCameraFlags = {"--cloud",         "--capture",    "--camera",
-                                               "--camera-config", "--extrinsics", "--intrinsics"};
 
 // One line on stderr when the object touches the image border (grasp.h: what to do about it).
 void warn_if_truncated(uint32_t truncated, double border_fraction) {

@@ -101,6 +101,19 @@ const Command kCommands[] = {
      "    save                write the dataset so far; quit (or end of input) saves and stops\n"
      "  Captures must be in base coordinates (give the camera its extrinsics). --isolate runs the\n"
      "  drivers in child processes: one that crashes or hangs fails the command with a message.\n"},
+    {"teach", cli::cmd_teach, "teach in a browser, without a robot: place the hand on a capture's points",
+     "usage: grasp teach --dataset DATASET (--capture DIR | --cloud FILE.pcd | --camera PLUGIN [--camera-config F|JSON])\n"
+     "                   [--extrinsics FILE] [--intrinsics FILE] [--hand barrett|panda] [--port N] [--seed N]\n"
+     "                   [--web-dir DIR]\n"
+     "  Serves a page on 127.0.0.1 (the port it prints; --port 0, the default, takes a free one):\n"
+     "  the view's points in 3D and the hand (the --hand preset's geometry) to place with the\n"
+     "  mouse (drag the gizmo; W move, E rotate) and the keyboard (arrows, PageUp/PageDown move\n"
+     "  5 mm; [ ] , . ; ' turn 5 degrees; Enter records), judged live by the library's fit check.\n"
+     "  Capture the view (its class and rotation in degrees), record demonstrations, undo, take\n"
+     "  the next view. Every step is in DATASET when the page shows it (grasp train --dataset\n"
+     "  reads it); several tabs or a reload see the same session; a second grasp teach (or\n"
+     "  grasp_ros_teach) on DATASET is refused while this one runs. A capture without extrinsics\n"
+     "  is kept in the frame its table implies (z up). Ctrl-C stops.\n"},
     {"train", cli::cmd_train, "train a model on a dataset folder",
      "usage: grasp train --dataset DATASET --out MODEL [--grid N] [--degree D --c C --coef0 X]\n"
      "                   [--folds K] [--seed N] [--skip-unusable-views] [--concavity-angle DEG]\n"
