@@ -172,32 +172,37 @@ endif()
 # grasp teach in a real browser (tests/web/teach_test.sh: Debian's chromium headless, driven by
 # puppeteer-core from web/node_modules), its folder continued, trained, oriented and evaluated.
 add_test(NAME web_teach_end_to_end
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/web/teach_test.sh $<TARGET_FILE:grasp_tool> ${PROJECT_SOURCE_DIR}/web
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only.sh sh ${CMAKE_CURRENT_SOURCE_DIR}/web/teach_test.sh $<TARGET_FILE:grasp_tool> ${PROJECT_SOURCE_DIR}/web
           ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(web_teach_end_to_end PROPERTIES LABELS "web;tools" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # grasp_ros against a real roscore on a free loopback port (tests/ros/ros_node_test.py), with
 # the real mug cloud and the UR5 of data/arms/urdf. Where ROS 1 is absent the test reports why
-# and is skipped (scripts/install-deps installs ROS, so CI runs it).
+# and is skipped (scripts/install-deps installs ROS, so CI runs it). Each runs in a network
+# namespace whose only interface is loopback (loopback_only.sh).
 if(TARGET grasp_ros AND TARGET grasp_arm_urdf)
   add_test(NAME ros_node_end_to_end
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
             $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
             ${GRASP_PLUGIN_BUILD_DIR})
   # The same through the shipped launch file and YAML (roslaunch, grasp_ros found as a ROS
   # package in the build tree).
   add_test(NAME ros_launch_file_end_to_end
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_node_test.py $<TARGET_FILE:grasp_tool>
             $<TARGET_FILE:grasp_ros> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
             ${GRASP_PLUGIN_BUILD_DIR} --launch ${GRASP_ROS_PACKAGE_DIR})
+  set_tests_properties(ros_node_end_to_end ros_launch_file_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300
+    RUN_SERIAL TRUE)
   # grasp_ros_teach: a teaching session replayed (tests/ros/ros_teach_test.py), its folders equal
-  # to `grasp record --script`'s from the same bag and poses.
-  add_test(NAME ros_teach_end_to_end
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_teach_test.py $<TARGET_FILE:grasp_tool>
-            $<TARGET_FILE:grasp_ros_teach> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
-            ${GRASP_PLUGIN_BUILD_DIR})
-  set_tests_properties(ros_node_end_to_end ros_launch_file_end_to_end ros_teach_end_to_end PROPERTIES LABELS "ros;tools"
-    TIMEOUT 300 RUN_SERIAL TRUE)
+  # to `grasp record --script`'s from the same bag (the camera_rosbag driver) and poses.
+  if(TARGET grasp_camera_rosbag)
+    add_test(NAME ros_teach_end_to_end
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only.sh ${Python3_EXECUTABLE}
+              ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_teach_test.py $<TARGET_FILE:grasp_tool>
+              $<TARGET_FILE:grasp_ros_teach> ${GRASP_ROS_PYTHON_DIR} ${PROJECT_SOURCE_DIR}/data
+              ${GRASP_PLUGIN_BUILD_DIR})
+    set_tests_properties(ros_teach_end_to_end PROPERTIES LABELS "ros;tools" TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
 else()
   add_test(NAME ros_node_end_to_end
     COMMAND sh -c "echo 'skipped: grasp_ros or arm_urdf was not built (ROS 1 or urdfdom not found; scripts/install-deps installs them)'; exit 77")

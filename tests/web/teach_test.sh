@@ -26,7 +26,7 @@ TEACH=$!
 for i in $(seq 100); do grep -q 'http://127.0.0.1:' "$T/teach.out" && break; sleep 0.1; done
 URL=$(grep -o 'http://127.0.0.1:[0-9]*/' "$T/teach.out")
 /usr/bin/python3 - "$URL" <<'PY'
-import json, sys, urllib.request
+import json, sys, urllib.error, urllib.request
 url = sys.argv[1]
 def post(path, body):
     req = urllib.request.Request(url + path, data=json.dumps(body).encode(), method="POST",
@@ -34,6 +34,17 @@ def post(path, body):
     return json.load(urllib.request.urlopen(req))
 state = json.load(urllib.request.urlopen(url + "api/state"))
 assert state["demonstrations"] == 3 and len(state["views"]) == 1, state  # the first session's, resumed
+# Only this machine's pages: a POST that is not JSON (what another origin's page may send
+# without asking) and a request naming another host (DNS rebinding) are refused, nothing changed.
+def refused(path, data, headers):
+    try:
+        urllib.request.urlopen(urllib.request.Request(url + path, data=data, headers=headers))
+    except urllib.error.HTTPError as e:
+        return e.code == 403
+    return False
+assert refused("api/undo", b"{}", {"Content-Type": "text/plain"})
+assert refused("api/state", None, {"Host": "attacker.example:80"})
+assert json.load(urllib.request.urlopen(url + "api/state"))["demonstrations"] == 3
 post("api/capture", {"class": "003_cracker_box", "alpha_deg": 0})
 # A top grasp over the middle of what stands on the table.
 import struct

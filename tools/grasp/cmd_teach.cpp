@@ -308,6 +308,20 @@ int cmd_teach(int argc, char** argv) {
     res.status = status;
     res.set_content(j.dump(), "application/json");
   };
+  // Only this machine's pages talk to the session: a request must name this server as its Host
+  // (a page elsewhere reaching 127.0.0.1 through a DNS name it controls names that name), and a
+  // POST must carry JSON (a page of another origin cannot send that without the browser first
+  // asking this server, which grants nothing).
+  int bound = 0;
+  server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+    const std::string host = req.get_header_value("Host"), here_port = ":" + std::to_string(bound);
+    const bool here = host == "127.0.0.1" + here_port || host == "localhost" + here_port;
+    const bool json = req.method != "POST" || req.get_header_value("Content-Type").rfind("application/json", 0) == 0;
+    if (here && json) return httplib::Server::HandlerResponse::Unhandled;
+    json_reply(res, {{"error", here ? "a POST must be application/json" : "this server answers 127.0.0.1" + here_port + " only"}},
+               403);
+    return httplib::Server::HandlerResponse::Handled;
+  });
   // Every API request: the body parsed (POST), the handler under the lock, errors as JSON.
   auto api = [&](auto handler) {
     return [&, handler](const httplib::Request& req, httplib::Response& res) {
@@ -369,7 +383,7 @@ int cmd_teach(int argc, char** argv) {
   server.Post("/api/save", api([&](const nlohmann::json&, httplib::Response& res) { json_reply(res, teaching.save()); }));
 
   // Loopback only: nothing listens on another interface.
-  const int bound = port == 0 ? server.bind_to_any_port("127.0.0.1") : (server.bind_to_port("127.0.0.1", int(port)) ? int(port) : -1);
+  bound = port == 0 ? server.bind_to_any_port("127.0.0.1") : (server.bind_to_port("127.0.0.1", int(port)) ? int(port) : -1);
   if (bound <= 0) throw Failure("cannot listen on 127.0.0.1:" + std::to_string(port));
   // SIGINT / SIGTERM stop the server (everything is already on disk).
   sigset_t stop_signals;
