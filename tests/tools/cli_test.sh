@@ -425,6 +425,15 @@ SCRIPT
   expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
     --arm-config '{"preset": "wam7"}' --out "$T/r2" --script "$T/bad.txt"
   reason "view first"
+  # What was recorded before a script's error is kept, and the next run continues the folder.
+  printf 'class mug\nview 60\njoints 0 0.6 0 1.3 0 0.5 0\npose\nbogus\n' >"$T/stops.txt"
+  expect 2 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
+    --arm-config '{"preset": "wam7"}' --out "$T/recorded" --script "$T/stops.txt"
+  reason "unknown command"
+  printf 'save\n' >"$T/save.txt"
+  expect 0 "$G" record --camera camera_files --camera-config "$T/camera.json" --arm arm_dh \
+    --arm-config '{"preset": "wam7"}' --out "$T/recorded" --script "$T/save.txt"
+  reason "holds 3 views and 4 demonstrations"
 }
 
 fi

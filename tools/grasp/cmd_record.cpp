@@ -1,23 +1,22 @@
 // grasp record: the paper's teaching workflow on a robot. For each view the camera captures the
 // object, the arm goes into teach (gravity-compensation) mode, and every pose the operator
 // shows is recorded as a demonstration of that view. Interactive on a terminal, or scripted.
+// The dataset is a teaching session (grasp_teach_*): every view and pose is on disk as soon as
+// it is recorded, an existing dataset in the folder is continued, and the folder is locked
+// while the command runs.
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <vector>
 
 #include "cli.h"
 
 namespace cli {
-
-namespace {
-
-
-}  // namespace
 
 int cmd_record(int argc, char** argv) {
   const Args a(argc, argv, 2, {"--isolate"},
@@ -36,9 +35,9 @@ int cmd_record(int argc, char** argv) {
   grasp_arm_info info = GRASP_ARM_INFO_INIT;
   check(grasp_arm_describe(arm.get(), &info), "arm describe");
 
-  grasp_dataset* ds_raw = nullptr;
-  check(grasp_dataset_create(&ds_raw), "dataset");
-  Dataset ds(ds_raw);
+  grasp_teach* session_raw = nullptr;
+  check(grasp_teach_open(out.c_str(), &session_raw), "cannot record into " + out);
+  const std::unique_ptr<grasp_teach, void (*)(grasp_teach*)> session(session_raw, grasp_teach_close);
   std::ifstream script;
   if (a.has("--script")) {
     script.open(a.get("--script"));
@@ -49,9 +48,16 @@ int cmd_record(int argc, char** argv) {
   std::string cls;
   double alpha = NAN;
   uint32_t views = 0, poses = 0, line_no = 0;
+  // Everything is on disk already: read the folder back and say what it holds.
   auto save = [&] {
-    check(grasp_dataset_save(ds.get(), out.c_str()), "cannot write " + out);
-    std::fprintf(stderr, "saved %u views and %u demonstrations to %s\n", views, poses, out.c_str());
+    grasp_dataset* read = nullptr;
+    check(grasp_dataset_load(out.c_str(), &read), "reading " + out + " back");
+    uint32_t on_disk_views = 0, on_disk_poses = 0;
+    grasp_dataset_view_count(read, &on_disk_views);
+    grasp_dataset_demonstration_count(read, &on_disk_poses);
+    grasp_dataset_destroy(read);
+    std::fprintf(stderr, "%s holds %u views and %u demonstrations (%u and %u of them recorded now)\n", out.c_str(),
+                 on_disk_views, on_disk_poses, views, poses);
   };
   for (std::string line;;) {
     if (interactive) std::fprintf(stderr, "record> ");
@@ -77,7 +83,7 @@ int cmd_record(int argc, char** argv) {
         if (f.coords != GRASP_COORDS_BASE)
           throw Failure("the capture is in camera coordinates: give the camera its extrinsics (camera to base)");
         alpha = deg * M_PI / 180;
-        check(grasp_dataset_add_view(ds.get(), cls.c_str(), alpha, &f, nullptr), "adding the view");
+        check(grasp_teach_add_view(session.get(), cls.c_str(), alpha, &f, nullptr), "adding the view");
         check(grasp_arm_teach(arm.get(), 1), "teach mode");
         ++views;
         std::fprintf(stderr, "view %u: %s at %.1f°; move the arm to each grasp and record it\n", views, cls.c_str(), deg);
@@ -86,11 +92,7 @@ int cmd_record(int argc, char** argv) {
         double q[GRASP_MAX_DOF], pose[16];
         check(grasp_arm_read_joints(arm.get(), q, info.dof), "reading the joints");
         check(grasp_arm_fk(arm.get(), q, info.dof, pose), "forward kinematics");
-        grasp_demonstration d = GRASP_DEMONSTRATION_INIT;
-        d.class_name = cls.c_str();
-        d.alpha = alpha;
-        for (int i = 0; i < 16; ++i) d.pose[i] = pose[i];
-        check(grasp_dataset_add_demonstration(ds.get(), &d, nullptr), "adding the demonstration");
+        check(grasp_teach_add_demonstration(session.get(), pose, nullptr), "adding the demonstration");
         ++poses;
         std::fprintf(stderr, "demonstration %u: tool at (%.3f, %.3f, %.3f) m\n", poses, pose[3], pose[7], pose[11]);
       } else if (cmd == "joints") {

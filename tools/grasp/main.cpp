@@ -98,9 +98,11 @@ const Command kCommands[] = {
      "                        the arm in teach mode\n"
      "    pose  (or Enter)    record the arm's current tool pose as a demonstration of that view\n"
      "    joints Q1 .. Qn     move a simulated arm's joints as an operator would (teach mode)\n"
-     "    save                write the dataset so far; quit (or end of input) saves and stops\n"
-     "  Captures must be in base coordinates (give the camera its extrinsics). --isolate runs the\n"
-     "  drivers in child processes: one that crashes or hangs fails the command with a message.\n"},
+     "    save                read DATASET back and say what it holds; quit (or end of input) stops\n"
+     "  Every view and pose is in DATASET as soon as it is recorded (a dataset there is continued;\n"
+     "  DATASET is locked while the command runs). Captures must be in base coordinates (give the\n"
+     "  camera its extrinsics). --isolate runs the drivers in child processes: one that crashes or\n"
+     "  hangs fails the command with a message.\n"},
     {"teach", cli::cmd_teach, "teach in a browser, without a robot: place the hand on a capture's points",
      "usage: grasp teach --dataset DATASET (--capture DIR | --cloud FILE.pcd | --camera PLUGIN [--camera-config F|JSON])\n"
      "                   [--extrinsics FILE] [--intrinsics FILE] [--hand barrett|panda] [--port N] [--seed N]\n"
