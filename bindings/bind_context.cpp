@@ -549,6 +549,53 @@ Releases the GIL while it runs.
       .def("orient", &context_orient, py::arg("frame"), py::arg("grasp_point"), py::arg("arm") = nullptr, py::arg("ik_seed") = py::none(),
            py::arg("paper_position") = false, py::arg("hand") = py::none(), py::arg("min_class_probability") = 0.0,
            kOrientDoc)
+      .def("fit_check", [](const PyContext& c, const FrameArg& frame, const Eigen::Matrix4d& pose, const HandFit& hand) {
+             const PyFrame f = frame.get();
+             PoseFit r;
+             Eigen::Vector3d mean;
+             size_t kept = 0;
+             {
+               py::gil_scoped_release nogil;
+               thread_local OrientWorkspace ws;
+               r = fit_check(f.view(), pose, hand, c.preprocess_options(), c.impl.options().seed, ws);
+               mean = object_mean_in_input(ws.object);
+               kept = ws.object.points.size();
+             }
+             py::dict d;
+             d["fits"] = r.fits;
+             d["touches"] = r.touches;
+             d["facing"] = r.facing;
+             d["advance"] = r.advance;
+             d["y_min"] = r.y_min;
+             d["y_max"] = r.y_max;
+             d["width"] = r.y_max - r.y_min;
+             d["points_between"] = r.between;
+             d["object_points"] = kept;
+             d["object_mean"] = matrix_copy<3, 1>(mean);
+             return d;
+           }, py::arg("frame"), py::arg("pose"), py::arg("hand"), R"doc(
+Layer 3's fit check at one pose a person placed (the C ABI's grasp_fit_check; `grasp teach`
+shows it live): the object nearest the point between the plates isolated as orient isolates
+p_g's, the hand at `pose` moved along its approach until the palm meets it, and judged there —
+the points between the plates within ±hand.max_aperture/2 and, with hand.friction, the contact
+patches within the friction cone. Not shifted, not turned; no model needed.
+
+Args:
+    frame: a Frame or a float32 (H, W, 3) xyz array.
+    pose: 4x4 tool pose (z approach, y closing), the frame's coordinates, metres.
+    hand: grasp.HandFit with max_aperture > 0.
+
+Returns:
+    dict: fits, touches, facing (bools); advance (m from the pose to where the palm meets the
+    object), y_min, y_max, width (m, tool y: the points between the plates; 0 when none),
+    points_between, object_points, object_mean (frame coordinates).
+
+Raises:
+    InvalidArgumentError: the hand off or invalid, a pose that is not rigid.
+    NoObjectError: no object near the hand.
+
+Releases the GIL.
+)doc")
       .def("preprocess", &context_preprocess, py::arg("frame"), py::arg("grasp_point") = py::none(), py::arg("options") = py::none(), R"doc(
 Run step 1 of the pipeline alone: table removal, isolation of the object nearest grasp_point
 (the largest object when None) and the IQR outlier rule.

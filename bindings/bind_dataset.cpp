@@ -11,6 +11,16 @@ namespace grasp::py_bind {
 
 namespace {
 
+// A teaching session (core/dataset_io.h's TeachFolder) and its dataset.
+struct PyTeach {
+  Dataset dataset;
+  std::unique_ptr<TeachFolder> folder;
+  TeachFolder& open() {
+    if (!folder) fail(Status::kInvalidArgument, "the teaching session is closed");
+    return *folder;
+  }
+};
+
 // One view read back: class, α and the dataset's own pixels (read-only arrays, no copy).
 struct PyView {
   uint32_t index = 0, class_id = 0;
@@ -230,6 +240,53 @@ Raises:
         return "Dataset(" + std::to_string(ds.class_count()) + " classes, " + std::to_string(ds.view_count()) +
                " views, " + std::to_string(ds.demonstration_count()) + " demonstrations)";
       });
+
+  py::class_<PyTeach>(m, "TeachSession", R"doc(
+A person teaching: views and demonstrations recorded into a dataset folder one at a time, each
+on disk when its call returns (the C ABI's grasp_teach_*; what `grasp teach`, grasp_ros_teach
+and `grasp record` use). A view's PCD is written once, when captured; each step replaces
+dataset.json atomically, so a process killed at any moment keeps every step that returned. The
+session holds the folder's teaching lock until close() (or the end of a `with` block): a second
+session, from any process, and Dataset.save into the folder raise GraspIOError naming the
+holder. A folder holding a dataset is continued. Not thread-safe.
+)doc")
+      .def(py::init([](const std::string& folder) {
+             auto t = std::make_unique<PyTeach>();
+             py::gil_scoped_release nogil;
+             t->folder = std::make_unique<TeachFolder>(folder, t->dataset);
+             return t;
+           }), py::arg("folder"), "Open `folder` (created if missing) for teaching. Raises GraspIOError "
+                                  "(cannot create or lock it), CorruptFileError / VersionError (the dataset there).")
+      .def("add_view", [](PyTeach& t, const std::string& class_name, double alpha, const FrameArg& frame) {
+             const PyFrame f = frame.get();
+             TeachFolder& folder = t.open();
+             py::gil_scoped_release nogil;
+             return folder.add_view(class_name, alpha, f.view());
+           }, py::arg("class_name"), py::arg("alpha"), py::arg("frame"),
+           "Capture a view (Dataset.add_view's arguments and checks: a frame in base coordinates); it "
+           "becomes the current view. Returns its index.")
+      .def("add_demonstration", [](PyTeach& t, const Eigen::Matrix4d& pose) {
+             TeachFolder& folder = t.open();
+             py::gil_scoped_release nogil;
+             return folder.add_demonstration(pose);
+           }, py::arg("pose"),
+           "Record a demonstration of the current view: the 4x4 tool pose (base frame, metres; z the "
+           "approach, y the closing axis). Returns its index. InvalidArgumentError without a view or for a "
+           "pose that is not rigid.")
+      .def("undo", [](PyTeach& t) {
+             const TeachFolder::Undone u = t.open().undo();
+             return std::string(u == TeachFolder::Undone::kDemonstration ? "demonstration"
+                                : u == TeachFolder::Undone::kView        ? "view"
+                                                                         : "nothing");
+           }, "Undo the current view's last demonstration, or the view itself when it has none: returns "
+              "'demonstration', 'view' or 'nothing'.")
+      .def_property_readonly("dataset", [](const PyTeach& t) { return t.dataset; },
+                             "A copy of the session's dataset (its last view is the current one).")
+      .def_property_readonly("demonstrations_per_view", [](PyTeach& t) { return t.open().demonstrations_per_view(); },
+                             "Per view, the demonstrations recorded for it.")
+      .def("close", [](PyTeach& t) { t.folder.reset(); }, "End the session and release the folder (idempotent).")
+      .def("__enter__", [](PyTeach& t) -> PyTeach& { return t; }, py::return_value_policy::reference)
+      .def("__exit__", [](PyTeach& t, const py::object&, const py::object&, const py::object&) { t.folder.reset(); });
 }
 
 }  // namespace grasp::py_bind

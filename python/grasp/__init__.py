@@ -42,7 +42,7 @@ from .errors import (CancelledError, CorruptFileError, GraspError, GraspIOError,
 from ._grasp import (Arm, ArmInterface, Camera, CameraGeometry, CameraSource, Context, Coords, CrossValidation, Dataset, Demonstration, DemoReference,
                      Frame, HandFit, LogLevel, ModelInfo, OrientResult, PreprocessOptions,
                      PreprocessResult, RotationOptions, Status, SvmOptions, SvmParams, SvmReport,
-                     TrainOptions, TrainReport, TrainStage, View, measure_camera, read_pcd, status_name,
+                     TeachSession, TrainOptions, TrainReport, TrainStage, View, measure_camera, read_pcd, status_name,
                      write_pcd, estimate_centre_of_mass, CENTRE_DEPTH_SHARE, CLUTTER_CONCAVITY_ANGLE)
 from ._grasp import __version__
 from . import _grasp as _module
@@ -54,7 +54,7 @@ from . import datasets, synthetic  # noqa: E402  (eval and plot import matplotli
 __all__ = [
     "Arm", "ArmInterface", "Camera", "CameraGeometry", "CameraSource", "Context", "Coords", "CrossValidation", "Dataset", "Demonstration", "DemoReference", "Frame",
     "HandFit", "LogLevel", "ModelInfo", "OrientResult", "PreprocessOptions", "PreprocessResult",
-    "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TrainOptions",
+    "RotationOptions", "Status", "SvmOptions", "SvmParams", "SvmReport", "TeachSession", "TrainOptions",
     "TrainReport", "TrainStage", "View", "measure_camera", "read_pcd", "status_name", "write_pcd",
     "estimate_centre_of_mass", "CENTRE_DEPTH_SHARE", "CLUTTER_CONCAVITY_ANGLE",
     "GraspError", "InvalidArgumentError", "NotTrainedError", "NoObjectError", "UnreachableError",

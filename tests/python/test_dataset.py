@@ -104,3 +104,60 @@ def test_the_options_of_issue_34_train_and_are_checked():
     options.preprocess.normal_radius = 0
     with pytest.raises(grasp.InvalidArgumentError, match="normal_radius"):
         grasp.Context(seed=3).train(ds, options)
+
+
+def test_a_teaching_session_writes_every_step_and_holds_its_folder(tmp_path):
+    """grasp.TeachSession: each view and demonstration is in the folder as soon as it is
+    recorded; undo walks back; the folder is locked while the session is open and continued
+    when reopened."""
+    import conftest
+    folder = str(tmp_path / "taught")
+    xyz, p_g = conftest.scene("mug", theta=0.0)
+    pose = np.eye(4)
+    pose[:3, :3] = [[-1, 0, 0], [0, 1, 0], [0, 0, -1]]  # straight down, closing along y
+    pose[:3, 3] = [p_g[0], p_g[1], p_g[2] + 0.05]
+    with grasp.TeachSession(folder) as t:
+        with pytest.raises(grasp.InvalidArgumentError):
+            t.add_demonstration(pose)  # no view yet
+        assert t.add_view("mug", 0.0, xyz) == 0
+        for k in range(3):
+            moved = pose.copy()
+            moved[0, 3] += 0.01 * k
+            assert t.add_demonstration(moved) == k
+        assert grasp.Dataset.load(folder).demonstration_count == 3  # on disk already
+        with pytest.raises(grasp.GraspIOError, match="being taught"):
+            grasp.TeachSession(folder)
+        with pytest.raises(grasp.GraspIOError, match="being taught"):
+            t.dataset.save(folder)
+        assert t.undo() == "demonstration"
+        assert t.demonstrations_per_view == [2]
+    with grasp.TeachSession(folder) as t:  # continued
+        assert t.dataset.demonstration_count == 2
+        assert t.add_view("box", 0.5, conftest.scene("box", theta=0.5)[0]) == 1
+        assert t.undo() == "view"
+        assert t.undo() == "demonstration"
+    t.close()
+    with pytest.raises(grasp.InvalidArgumentError, match="closed"):
+        t.undo()
+    ds = grasp.Dataset.load(folder)
+    assert (ds.view_count, ds.demonstration_count, ds.class_names) == (1, 1, ["mug"])
+
+
+def test_the_fit_check_judges_a_placed_hand(trained):
+    """Context.fit_check: the hand over the mug fits with a wide opening, not with a narrow one;
+    far from it there is no object."""
+    import conftest
+    xyz, p_g = conftest.scene("mug", theta=0.0)
+    pose = np.eye(4)
+    pose[:3, :3] = [[-1, 0, 0], [0, 1, 0], [0, 0, -1]]
+    pose[:3, 3] = [p_g[0], p_g[1], p_g[2] + 0.03]
+    wide = trained.fit_check(xyz, pose, grasp.HandFit(max_aperture=0.15))
+    assert wide["touches"] and wide["fits"] and 0 < wide["width"] < 0.15, wide
+    narrow = trained.fit_check(xyz, pose, grasp.HandFit(max_aperture=0.02))
+    assert narrow["touches"] and not narrow["fits"], narrow
+    with pytest.raises(grasp.InvalidArgumentError):
+        trained.fit_check(xyz, pose, grasp.HandFit())  # the hand off
+    far = pose.copy()
+    far[:3, 3] += [0.0, 0.5, 0.0]
+    with pytest.raises(grasp.NoObjectError):
+        trained.fit_check(xyz, far, grasp.HandFit(max_aperture=0.15))
