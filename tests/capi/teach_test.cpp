@@ -242,7 +242,7 @@ TEST(Teach, KilledAnywhereKeepsEveryRecordedDemonstration) {
   const std::string dir = fresh_folder("kill");
   std::mt19937 rng(20261225);
   std::uniform_int_distribution<int> delay_us(0, 30000);
-  uint32_t most = 0;  // kills must also land after demonstrations, not only before the first
+  uint32_t most = 0;  // the most demonstrations acknowledged before a kill
   for (int iteration = 0; iteration < 12; ++iteration) {
     std::system(("rm -rf '" + dir + "'").c_str());
     int acks[2];
@@ -267,12 +267,15 @@ TEST(Teach, KilledAnywhereKeepsEveryRecordedDemonstration) {
     ::close(acks[1]);
     char c = 0;
     ASSERT_EQ(::read(acks[0], &c, 1), 1);  // the view is captured
+    // Some kills after a few demonstrations whatever the disk's speed, then at a random moment.
+    uint32_t early = 0;
+    for (int k = 0; k < iteration % 4; ++k) early += ::read(acks[0], &c, 1) == 1 ? 1 : 0;
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
     ::kill(child, SIGKILL);
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status)) << "the teaching child exited by itself";
-    uint32_t acknowledged = 0;
+    uint32_t acknowledged = early;
     while (::read(acks[0], &c, 1) == 1) ++acknowledged;
     ::close(acks[0]);
     most = std::max(most, acknowledged);

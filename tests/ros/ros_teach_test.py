@@ -257,7 +257,7 @@ def main():
             qx, qy, qz, qw = quaternion(f)
             t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = qx, qy, qz, qw
             moving.sendTransform(t)
-            time.sleep(0.3)  # both reach the nodes (the tf listener keeps the latest)
+            time.sleep(1.0)  # both reach the nodes (the tf listener keeps the latest), on a loaded machine too
 
         def each(service, *args):
             return {k: services[k, service](*args).status for k in names}
