@@ -32,6 +32,7 @@
 #include "markers.h"
 #include "orienter.h"
 #include "ros_messages.h"
+#include "tf_lookup.h"
 
 namespace {
 
@@ -99,13 +100,7 @@ class Node {
   }
 
   Eigen::Matrix4d lookup(const std::string& target, const std::string& source) const {
-    if (source.empty()) throw OrientError("a message has an empty frame_id");
-    if (target == source) return Eigen::Matrix4d::Identity();
-    try {
-      return grasp_orienter::matrix(tf_.lookupTransform(target, source, ros::Time(0), ros::Duration(tf_timeout_)).transform);
-    } catch (const tf2::TransformException& e) {
-      throw OrientError("no transform from '" + source + "' to '" + target + "': " + e.what());
-    }
+    return grasp_orienter::lookup(tf_, target, source, ros::Time(0), tf_timeout_);
   }
 
   grasp_ros::Result run(const sensor_msgs::PointCloud2& cloud, const geometry_msgs::PointStamped& point) {

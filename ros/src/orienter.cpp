@@ -9,11 +9,31 @@ namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw OrientError(message); }
 
+}  // namespace
+
 void check(int status, const std::string& what) {
   if (status != GRASP_OK) fail(what + ": " + grasp_status_name(status) + ": " + grasp_error_message());
 }
 
-}  // namespace
+std::vector<std::string> open_arm(const std::string& name, const std::string& config, grasp_arm** arm) {
+  *arm = nullptr;
+  check(grasp_arm_open(name.c_str(), config.c_str(), arm), "cannot open the arm '" + name + "'");
+  try {
+    grasp_arm_info info = GRASP_ARM_INFO_INIT;
+    check(grasp_arm_describe(*arm, &info), "arm describe");
+    std::vector<std::string> names;
+    for (uint32_t i = 0; i < info.dof; ++i) {
+      const char* joint = nullptr;
+      check(grasp_arm_joint_name(*arm, i, &joint), "arm joint name");
+      names.push_back(joint);
+    }
+    return names;
+  } catch (...) {
+    grasp_arm_close(*arm);
+    *arm = nullptr;
+    throw;
+  }
+}
 
 Orienter::Orienter(const Options& options) : options_(options) {
   grasp_ctx_options o = GRASP_CTX_OPTIONS_INIT;
@@ -22,15 +42,8 @@ Orienter::Orienter(const Options& options) : options_(options) {
   try {
     check(grasp_model_load(ctx_, options.model.c_str()), "cannot load the model '" + options.model + "'");
     if (!options.arm.empty()) {
-      check(grasp_arm_open(options.arm.c_str(), options.arm_config.c_str(), &arm_), "cannot open the arm '" + options.arm + "'");
-      grasp_arm_info info = GRASP_ARM_INFO_INIT;
-      check(grasp_arm_describe(arm_, &info), "arm describe");
-      dof_ = info.dof;
-      for (uint32_t i = 0; i < dof_; ++i) {
-        const char* name = nullptr;
-        check(grasp_arm_joint_name(arm_, i, &name), "arm joint name");
-        joint_names_.push_back(name);
-      }
+      joint_names_ = open_arm(options.arm, options.arm_config, &arm_);
+      dof_ = uint32_t(joint_names_.size());
     }
   } catch (...) {
     grasp_arm_close(arm_);

@@ -17,6 +17,15 @@
 
 namespace grasp_orienter {
 
+// Throws OrientError "what: STATUS: message" unless `status` is GRASP_OK (the grasp C ABI's
+// status and thread-local message).
+void check(int status, const std::string& what);
+
+// Opens arm driver `name` with its JSON configuration into *arm (the caller closes it) and
+// returns its joint names (grasp_arm_joint_name), one per joint. Throws OrientError; *arm is
+// then closed and null.
+std::vector<std::string> open_arm(const std::string& name, const std::string& config, grasp_arm** arm);
+
 struct Options {
   std::string model;            // model file (grasp_model_load)
   uint64_t seed = 1;            // the context's seed (as `grasp orient --seed`)

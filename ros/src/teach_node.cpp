@@ -38,6 +38,7 @@
 #include "orienter.h"
 #include "ros_messages.h"
 #include "teacher.h"
+#include "tf_lookup.h"
 
 namespace {
 
@@ -167,13 +168,7 @@ class TeachNode {
   }
 
   Eigen::Matrix4d lookup(const std::string& target, const std::string& source, const ros::Time& when) const {
-    if (source.empty()) throw OrientError("a message has an empty frame_id");
-    if (target == source) return Eigen::Matrix4d::Identity();
-    try {
-      return grasp_orienter::matrix(tf_.lookupTransform(target, source, when, ros::Duration(tf_timeout_)).transform);
-    } catch (const tf2::TransformException& e) {
-      throw OrientError("no transform from '" + source + "' to '" + target + "': " + e.what());
-    }
+    return grasp_orienter::lookup(tf_, target, source, when, tf_timeout_);
   }
 
   // The current view's points and a hand at each of its demonstrations (the previous drawing

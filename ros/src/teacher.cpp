@@ -4,14 +4,12 @@
 #include <cmath>
 #include <cstring>
 
+#include "orienter.h"
+
 namespace grasp_orienter {
 namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw OrientError(message); }
-
-void check(int status, const std::string& what) {
-  if (status != GRASP_OK) fail(what + ": " + grasp_status_name(status) + ": " + grasp_error_message());
-}
 
 Eigen::Matrix4d offset_matrix(const std::vector<double>& o) {
   if (o.size() != 7) fail("the tool offset needs 7 numbers (x y z qx qy qz qw), not " + std::to_string(o.size()));
@@ -31,18 +29,8 @@ Teacher::Teacher(const TeachOptions& options) : options_(options), offset_(offse
   if (options.dataset.empty()) fail("the dataset folder is required");
   check(grasp_teach_open(options.dataset.c_str(), &teach_), "cannot teach into '" + options.dataset + "'");
   try {
-    if (!options.arm.empty()) {
-      check(grasp_arm_open(options.arm.c_str(), options.arm_config.c_str(), &arm_), "cannot open the arm '" + options.arm + "'");
-      grasp_arm_info info = GRASP_ARM_INFO_INIT;
-      check(grasp_arm_describe(arm_, &info), "arm describe");
-      for (uint32_t i = 0; i < info.dof; ++i) {
-        const char* name = nullptr;
-        check(grasp_arm_joint_name(arm_, i, &name), "arm joint name");
-        joint_names_.push_back(name);
-      }
-    }
+    if (!options.arm.empty()) joint_names_ = open_arm(options.arm, options.arm_config, &arm_);
   } catch (...) {
-    grasp_arm_close(arm_);
     grasp_teach_close(teach_);
     throw;
   }

@@ -134,10 +134,6 @@ grasp_orient_result to_c(const grasp::OrientResult& r, const grasp::Model& model
   return o;
 }
 
-}  // namespace
-
-namespace {
-
 // The fit check's hand of an orient options struct: the C struct's zeros mean the defaults.
 grasp::HandFit hand_of(const grasp_orient_options& o) {
   grasp::HandFit hand;

@@ -394,6 +394,13 @@ std::string view_file(const std::string& gen, size_t i) {
 // life. Its content is the holder's pid, for the message another process gets.
 const char* const kTeachLock = "teach.lock";
 
+// The pid a teaching lock file holds (its holder wrote it), read from its start.
+std::string lock_holder(int fd) {
+  char pid[32] = {0};
+  (void)!::pread(fd, pid, sizeof pid - 1, 0);
+  return pid;
+}
+
 // Fails with kIo when a teaching session (of any process, this one's included) holds `folder`:
 // a save there would replace the dataset under it.
 void refuse_if_taught(const std::string& folder) {
@@ -401,11 +408,10 @@ void refuse_if_taught(const std::string& folder) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return;  // never taught here
   const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  char pid[32] = {0};
-  if (held) (void)!::read(fd, pid, sizeof pid - 1);
+  const std::string holder = held ? lock_holder(fd) : "";
   ::close(fd);
   if (held)
-    fail(Status::kIo, folder + " is being taught (grasp teach or grasp_ros_teach, pid " + std::string(pid) +
+    fail(Status::kIo, folder + " is being taught (grasp teach or grasp_ros_teach, pid " + holder +
                           "): its dataset is saved by that session; stop it first");
 }
 
@@ -452,10 +458,9 @@ TeachFolder::TeachFolder(const std::string& folder, Dataset& dataset) : folder_(
   lock_fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) fail(Status::kIo, "cannot open " + path + ": " + std::strerror(errno));
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    char pid[32] = {0};
-    (void)!::read(lock_fd_, pid, sizeof pid - 1);
+    const std::string holder = lock_holder(lock_fd_);
     ::close(lock_fd_);
-    fail(Status::kIo, folder + " is being taught by another session (pid " + std::string(pid) +
+    fail(Status::kIo, folder + " is being taught by another session (pid " + holder +
                           "); one teaching session per dataset folder");
   }
   try {

@@ -414,6 +414,7 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   out.ns_ik = t_ik - t_app;
   out.ns_total = t_ik - t_start;
 }
+
 PoseFit fit_check(const FrameRef& frame, const Eigen::Matrix4d& pose, const HandFit& hand,
                   const PreprocessOptions& options, uint64_t seed, OrientWorkspace& ws) {
   hand.validate();

@@ -21,13 +21,12 @@ pose instead of the test's.
 import json
 import math
 import os
-import shutil
-import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import time
+
+from ros_test_support import TIMEOUT, fail, finish, free_port, ros_env, rotation, run, start_roscore, stop, wait_for_master
 import xml.etree.ElementTree as ElementTree
 
 TOOL, NODE, GEN_PY, DATA, PLUGINS = sys.argv[1:6]
@@ -39,49 +38,10 @@ PCD = os.path.join(DATA, "clouds/pcl/table_scene_mug_stereo_textured.pcd")
 BAG = os.path.join(DATA, "bags/mug_stereo.bag")  # the PCD's points, and the camera's pose
 URDF = os.path.join(DATA, "arms/urdf/ur5.urdf")
 POINT_CAMERA = (0.063, 0.064, 0.755)  # on the mug, camera frame (as tests/tools/cli_test.sh)
-TIMEOUT = 30.0
-failures = []
-
-
-def fail(message):
-    print("FAIL: " + message, flush=True)
-    failures.append(message)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def run(*args):
-    r = subprocess.run(args, capture_output=True, text=True, timeout=120)
-    if r.returncode != 0:
-        sys.exit("command failed: %s\n%s" % (" ".join(args), r.stderr))
-    return r.stdout
-
-
-def rotation(q):
-    """3x3 rotation of a unit quaternion (x, y, z, w), as Eigen computes it."""
-    x, y, z, w = q
-    n = math.sqrt(x * x + y * y + z * z + w * w)
-    x, y, z, w = x / n, y / n, z / n, w / n
-    tx, ty, tz = 2 * x, 2 * y, 2 * z
-    twx, twy, twz = tx * w, ty * w, tz * w
-    txx, txy, txz = tx * x, ty * x, tz * x
-    tyy, tyz, tzz = ty * y, tz * y, tz * z
-    return [[1 - (tyy + tzz), txy - twz, txz + twy],
-            [txy + twz, 1 - (txx + tzz), tyz - twx],
-            [txz - twy, tyz + twx, 1 - (txx + tyy)]]
-
-
 def main():
     work = tempfile.mkdtemp(prefix="grasp-ros-test-")
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-               ROS_HOME=os.path.join(work, "ros_home"), ROS_LOG_DIR=os.path.join(work, "log"),
-               GRASP_PLUGIN_PATH=PLUGINS)
-    os.environ.update(env)
+    env = ros_env(work, port, PLUGINS)
     procs = []
     try:
         # A model (three simulated objects, small); the bag's cloud and camera pose, and the matrix
@@ -129,14 +89,8 @@ def main():
                 start_new_session=True))
         else:
             # roscore on the free port (its own ROS_HOME and log folder).
-            procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                                          stderr=subprocess.DEVNULL, start_new_session=True))
-        import rosgraph
-        deadline = time.time() + TIMEOUT
-        while not rosgraph.is_master_online():
-            if time.time() > deadline:
-                sys.exit("roscore did not start within %g s" % TIMEOUT)
-            time.sleep(0.2)
+            procs.append(start_roscore(port, env))
+        wait_for_master()
 
         import copy
         import rospy
@@ -343,21 +297,8 @@ def main():
         if BENCH:
             bench(BENCH, markers_sub, cloud_pub, point_pub, cloud_msg, pb, got, wait_for)
     finally:
-        for p in reversed(procs):
-            if p.poll() is None:
-                os.killpg(p.pid, signal.SIGINT)
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    os.killpg(p.pid, signal.SIGKILL)
-                    p.wait()
-        if failures:
-            print("node log kept in " + work)
-        else:
-            shutil.rmtree(work, ignore_errors=True)
-    if failures:
-        sys.exit("%d check(s) failed" % len(failures))
-    print("PASS")
+        stop(procs)
+    finish(work)
 
 
 def bench(rounds, markers_sub, cloud_pub, point_pub, cloud_msg, pb, got, wait_for):

@@ -18,14 +18,14 @@ usage: ros_teach_test.py GRASP_TOOL GRASP_ROS_TEACH GEN_PY_DIR DATA_DIR PLUGIN_D
 import json
 import math
 import os
-import shutil
 import signal
-import socket
 import struct
 import subprocess
 import sys
 import tempfile
 import time
+
+from ros_test_support import TIMEOUT, fail, finish, free_port, ros_env, rotation, run, start_roscore, stop, wait_for_master
 
 TOOL, NODE, GEN_PY, DATA, PLUGINS = sys.argv[1:6]
 sys.path.insert(0, GEN_PY)
@@ -38,28 +38,6 @@ WAM_JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_ya
               "wam/wrist_yaw_joint", "wam/wrist_pitch_joint", "wam/palm_yaw_joint"]  # arm_dh's wam7
 WRONG = [0.1, 0.9, 0, 1.0, 0, 0.3, 0]  # recorded and undone
 GRIPPER = {"xyz": [0.01, -0.02, 0.12], "rpy": [0.1, -0.2, 0.7]}  # flange -> grasp's tool frame
-TIMEOUT = 30.0
-failures = []
-
-
-def fail(message):
-    print("FAIL: " + message, flush=True)
-    failures.append(message)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def run(*args):
-    r = subprocess.run(args, capture_output=True, text=True, timeout=300)
-    if r.returncode != 0:
-        sys.exit("command failed: %s\n%s" % (" ".join(args), r.stderr))
-    return r.stdout
-
-
 def matmul(a, b):
     return [[sum(a[i][k] * b[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
 
@@ -140,10 +118,7 @@ def compare(folder, ref_folder, tolerance, what):
 def main():
     work = tempfile.mkdtemp(prefix="grasp-ros-teach-test-")
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-               ROS_HOME=os.path.join(work, "ros_home"), ROS_LOG_DIR=os.path.join(work, "log"),
-               GRASP_PLUGIN_PATH=PLUGINS)
-    os.environ.update(env)
+    env = ros_env(work, port, PLUGINS)
     procs = []
     try:
         # The reference: `grasp record` from the bag's cloud and the WAM's FK, with and without
@@ -169,14 +144,8 @@ def main():
         q = quaternion(offset)
         tool_offset = [offset[0][3], offset[1][3], offset[2][3], q[0], q[1], q[2], q[3]]
 
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.DEVNULL, start_new_session=True))
-        import rosgraph
-        deadline = time.time() + TIMEOUT
-        while not rosgraph.is_master_online():
-            if time.time() > deadline:
-                sys.exit("roscore did not start within %g s" % TIMEOUT)
-            time.sleep(0.2)
+        procs.append(start_roscore(port, env))
+        wait_for_master()
 
         import rosbag
         import rospy
@@ -338,10 +307,7 @@ def main():
         model = work + "/taught.grasp"
         run(TOOL, "train", "--dataset", work + "/taught_tf", "--out", model)
         r = camera_tf.transform.rotation
-        x, y, z, w = r.x, r.y, r.z, r.w
-        rot = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-               [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-               [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+        rot = rotation((r.x, r.y, r.z, r.w))
         t = camera_tf.transform.translation
         ext = [rot[0] + [t.x], rot[1] + [t.y], rot[2] + [t.z], [0, 0, 0, 1]]
         with open(work + "/extrinsics.json", "w") as f:
@@ -352,21 +318,8 @@ def main():
         if result.get("class") != "mug":
             fail("the taught model's orient: %s" % result)
     finally:
-        for p in reversed(procs):
-            if p.poll() is None:
-                os.killpg(p.pid, signal.SIGINT)
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    os.killpg(p.pid, signal.SIGKILL)
-                    p.wait()
-        if failures:
-            print("logs kept in " + work)
-        else:
-            shutil.rmtree(work, ignore_errors=True)
-    if failures:
-        sys.exit("%d check(s) failed" % len(failures))
-    print("PASS")
+        stop(procs)
+    finish(work)
 
 
 if __name__ == "__main__":

@@ -156,6 +156,20 @@ Dataset load_dataset(const std::string& folder) {
   return Dataset(d);
 }
 
+Teach open_teaching(const std::string& folder) {
+  grasp_teach* t = nullptr;
+  check(grasp_teach_open(folder.c_str(), &t), "cannot teach into " + folder);
+  return Teach(t);
+}
+
+std::pair<uint32_t, uint32_t> dataset_counts(const std::string& folder) {
+  const Dataset ds = load_dataset(folder);
+  uint32_t views = 0, demos = 0;
+  check(grasp_dataset_view_count(ds.get(), &views), "views");
+  check(grasp_dataset_demonstration_count(ds.get(), &demos), "demonstrations");
+  return {views, demos};
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Failure("cannot read " + path);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cli {
@@ -87,10 +88,14 @@ struct CameraDeleter {
 struct ArmDeleter {
   void operator()(grasp_arm* a) const { grasp_arm_close(a); }
 };
+struct TeachDeleter {
+  void operator()(grasp_teach* t) const { grasp_teach_close(t); }
+};
 using Ctx = std::unique_ptr<grasp_ctx, CtxDeleter>;
 using Dataset = std::unique_ptr<grasp_dataset, DatasetDeleter>;
 using Camera = std::unique_ptr<grasp_camera, CameraDeleter>;
 using Arm = std::unique_ptr<grasp_arm, ArmDeleter>;
+using Teach = std::unique_ptr<grasp_teach, TeachDeleter>;
 
 // The contents of a text file (Failure naming it when unreadable).
 std::string read_text(const std::string& path);
@@ -108,6 +113,11 @@ double wrap_pi(double a);
 
 Ctx make_context(uint64_t seed);
 Dataset load_dataset(const std::string& folder);
+// A teaching session on `folder` (grasp_teach_open; Failure naming the folder, e.g. when another
+// session holds it).
+Teach open_teaching(const std::string& folder);
+// The folder read back (load_dataset): its views and demonstrations.
+std::pair<uint32_t, uint32_t> dataset_counts(const std::string& folder);
 
 // The class names of the context's trained model, by class id.
 std::vector<std::string> class_names(const grasp_ctx* ctx);

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -35,9 +34,7 @@ int cmd_record(int argc, char** argv) {
   grasp_arm_info info = GRASP_ARM_INFO_INIT;
   check(grasp_arm_describe(arm.get(), &info), "arm describe");
 
-  grasp_teach* session_raw = nullptr;
-  check(grasp_teach_open(out.c_str(), &session_raw), "cannot record into " + out);
-  const std::unique_ptr<grasp_teach, void (*)(grasp_teach*)> session(session_raw, grasp_teach_close);
+  const Teach session = open_teaching(out);
   std::ifstream script;
   if (a.has("--script")) {
     script.open(a.get("--script"));
@@ -50,12 +47,7 @@ int cmd_record(int argc, char** argv) {
   uint32_t views = 0, poses = 0, line_no = 0;
   // Everything is on disk already: read the folder back and say what it holds.
   auto save = [&] {
-    grasp_dataset* read = nullptr;
-    check(grasp_dataset_load(out.c_str(), &read), "reading " + out + " back");
-    uint32_t on_disk_views = 0, on_disk_poses = 0;
-    grasp_dataset_view_count(read, &on_disk_views);
-    grasp_dataset_demonstration_count(read, &on_disk_poses);
-    grasp_dataset_destroy(read);
+    const auto [on_disk_views, on_disk_poses] = dataset_counts(out);
     std::fprintf(stderr, "%s holds %u views and %u demonstrations (%u and %u of them recorded now)\n", out.c_str(),
                  on_disk_views, on_disk_poses, views, poses);
   };

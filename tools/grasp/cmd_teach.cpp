@@ -74,10 +74,6 @@ struct OwnedFrame {
   }
 };
 
-struct TeachDeleter {
-  void operator()(grasp_teach* t) const { grasp_teach_close(t); }
-};
-
 // A request the page got wrong: 400 with the message.
 struct BadRequest : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -85,8 +81,8 @@ struct BadRequest : std::runtime_error {
 
 class Teaching {
  public:
-  Teaching(Camera camera, grasp_teach* teach, const grasp_sim_hand& hand, const std::string& folder, uint64_t seed)
-      : camera_(std::move(camera)), teach_(teach), hand_(hand), folder_(folder), ctx_(make_context(seed)) {
+  Teaching(Camera camera, Teach teach, const grasp_sim_hand& hand, const std::string& folder, uint64_t seed)
+      : camera_(std::move(camera)), teach_(std::move(teach)), hand_(hand), folder_(folder), ctx_(make_context(seed)) {
     next_view();
   }
 
@@ -238,12 +234,8 @@ class Teaching {
 
   // Reads the folder back and checks it holds what the session does.
   nlohmann::json save() const {
-    grasp_dataset* read = nullptr;
-    check(grasp_dataset_load(folder_.c_str(), &read), "reading " + folder_ + " back");
-    uint32_t views = 0, demos = 0, v = 0, d = 0;
-    grasp_dataset_view_count(read, &views);
-    grasp_dataset_demonstration_count(read, &demos);
-    grasp_dataset_destroy(read);
+    const auto [views, demos] = dataset_counts(folder_);
+    uint32_t v = 0, d = 0;
     check(grasp_dataset_view_count(dataset(), &v), "views");
     check(grasp_dataset_demonstration_count(dataset(), &d), "demonstrations");
     if (views != v || demos != d) throw Failure("the folder holds other counts than the session");
@@ -258,7 +250,7 @@ class Teaching {
     return ds;
   }
   Camera camera_;
-  std::unique_ptr<grasp_teach, TeachDeleter> teach_;
+  Teach teach_;
   grasp_sim_hand hand_;
   std::string folder_;
   Ctx ctx_;
@@ -297,9 +289,7 @@ int cmd_teach(int argc, char** argv) {
                     "web/package-lock.json; scripts/install-deps installs it) must be there (--web-dir)");
   }
   Camera camera = open_camera(a);
-  grasp_teach* teach = nullptr;
-  check(grasp_teach_open(folder.c_str(), &teach), "cannot teach into " + folder);
-  Teaching teaching(std::move(camera), teach, hand, folder, uint64_t(a.integer("--seed", 1)));
+  Teaching teaching(std::move(camera), open_teaching(folder), hand, folder, uint64_t(a.integer("--seed", 1)));
   std::mutex lock;
 
   httplib::Server server;
