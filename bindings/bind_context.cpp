@@ -257,6 +257,9 @@ numpy float64 arrays in the frame's coordinates, times in seconds.
                              "demonstration (False: none tried did, the nearest is returned).")
       .def_property_readonly("fit_width", [](const PyOrientResult& o) { return o.r.fit_width; },
                              "With a hand: the observed extent along the closing axis between the plates, metres.")
+      .def_property_readonly("fit_depth", [](const PyOrientResult& o) { return o.r.fit_depth; },
+                             "With a hand: how far beyond where the palm meets them the observed points over the "
+                             "palm reach along the approach, metres (the unseen far side not counted).")
       .def_property_readonly("fit_shift", [](const PyOrientResult& o) { return o.r.fit_shift; },
                              "With a hand: metres along the closing axis (rotation[:, 1]) by which the pose's "
                              "position was moved from demonstrated_position to fit the hand; 0 unshifted.")

@@ -59,6 +59,8 @@ py::dict trial_dict(const ev::Trial& t, const std::string& object, bool judged) 
   d["grasp_point"] = std::vector<double>(t.p_g, t.p_g + 3);
   d["fit_tried"] = t.fit_tried;
   d["fits"] = t.fits != 0;
+  d["fit_width"] = t.fit_width;
+  d["fit_depth"] = t.fit_depth;
   d["reachable"] = t.ik == Status::kOk;
   d["ok"] = t.success();
   d["reason"] = t.failure;
@@ -197,7 +199,8 @@ novel": the paper's figure and target the document carries): each at (0.6, 0) m 
 2π(k + ½)/rotations, oriented, executed, checked and judged. Returns (document, trials): the
 document of results.json's grasp_success group (success, failures, failed_trials, per object;
 "physics" with a judge), and one dict per trial (object, x, y, theta, render_seed, oriented,
-class, alpha_g, grasp_point, fit_tried, fits, reachable, ok, reason, pose; with a judge
+class, alpha_g, grasp_point, fit_tried, fits, fit_width and fit_depth (m, what the fit check saw
+between the plates and over the palm), reachable, ok, reason, pose; with a judge
 physics_ok, physics_reason, physics_closed, physics_closed_reason, physics_message,
 physics_mass).)doc")
       .def(

@@ -110,9 +110,11 @@ grasp_physics_result without_gil(const sim::Scene& scene, const Eigen::Matrix4d&
   return guarded([&] { return trial(g, object, tool); });
 }
 
-py::dict run_trial(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matrix4d& pose) {
+py::dict run_trial(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matrix4d& pose, double width,
+                   double depth) {
+  const ph::TrialPlan plan = guarded([&] { return ph::checked_plan(width, depth); });
   return result_dict(without_gil(scene, pose, [&](const auto& g, const auto& object, const auto& tool) {
-    return judge.trial(g, object, tool);
+    return judge.trial(g, object, tool, plan);
   }));
 }
 
@@ -121,7 +123,7 @@ py::dict run_trial(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matri
 py::dict run_recorded(ph::Judge& judge, const sim::Scene& scene, const Eigen::Matrix4d& pose, double interval) {
   std::vector<grasp_physics_state> states;
   const grasp_physics_result r = without_gil(scene, pose, [&](const auto& g, const auto& object, const auto& tool) {
-    return judge.trial(g, object, tool, &states, interval);
+    return judge.trial(g, object, tool, {}, &states, interval);
   });
   py::dict d = result_dict(r);
   static const char* kPhases[] = {"approach", "close", "lift", "hold"};
@@ -169,11 +171,13 @@ void def_options_init(py::class_<T, std::unique_ptr<T>>& c) {
 eval::PhysicsJudge physics_judge_of(const py::object& judge) {
   if (!py::isinstance<ph::Judge>(judge)) fail(Status::kInvalidArgument, "physics must be a grasp.sim.PhysicsJudge");
   ph::Judge* j = judge.cast<ph::Judge*>();
-  // Called with the GIL released (the experiments release it): reads the scene, runs the trial.
-  return [j](const sim::Scene& scene, const Eigen::Matrix4d& pose) {
+  // Called with the GIL released (the experiments release it): reads the scene, runs the
+  // plan's trial.
+  return [j](const sim::Scene& scene, const eval::Plan& plan) {
     const ph::SceneGeometry g = geometry_of(scene);
+    const ph::TrialPlan tp{plan.width, plan.depth};
     const grasp_physics_result r =
-        guarded([&] { return j->trial(g, scene.object_pose(), isometry_of(pose, "pose")); });
+        guarded([&] { return j->trial(g, scene.object_pose(), isometry_of(plan.pose, "pose"), tp); });
     eval::PhysicsVerdict v;
     v.held = r.reason;
     v.closed = r.closed_reason;
@@ -205,9 +209,12 @@ thread.
 )doc");
   def_options_init(judge_class);
   judge_class
-      .def("trial", &run_trial, py::arg("scene"), py::arg("pose"), R"doc(
+      .def("trial", &run_trial, py::arg("scene"), py::arg("pose"), py::arg("width") = 0.0, py::arg("depth") = 0.0, R"doc(
 One trial of the planned ``pose`` (4×4 tool pose, base frame; z approach, y closing, the
-origin at the palm face) on the scene's object. Returns a dict: closed and closed_reason
+origin at the palm face) on the scene's object; ``width`` and ``depth`` (m) what the plan saw
+of the object between the fingers and beyond where the palm meets it, 0 not known
+(grasp_physics_trial_plan: the Barrett is spread for an object narrower than 8.0 cm and
+seen less than 6.5 cm deep, ``barrett_spread``). Returns a dict: closed and closed_reason
 ("closed", "no_contact", "one_side", "pushed_over", "unstable"); held and reason ("ok",
 "no_contact", "dropped", "slipped", "unstable"), message; rise (m the centre of mass rose),
 slip (m the gripped point moved in the hand), turn (rad the object turned in it), tilt and
@@ -249,10 +256,21 @@ teaches on every core only grasps that hold. ``trials`` and ``held`` count its c
                             double grip_force) {
         ph::Judge judge(options_of(hand, grip_force, kDefaults.density, kDefaults.timestep, kDefaults.lift,
                                    kDefaults.hold, kDefaults.max_slip));
-        return run_trial(judge, scene, pose);
+        return run_trial(judge, scene, pose, 0.0, 0.0);
       }, py::arg("scene"), py::arg("pose"), py::arg("hand") = py::none(), py::arg("grip_force") = kDefaults.grip_force, R"doc(
 One MuJoCo trial with a judge of its own (PhysicsJudge(...).trial(scene, pose)): the model is
 built for this call, so use a PhysicsJudge for many trials on one object.
+)doc");
+  m.def("barrett_spread", [](double width, double depth, double spread) {
+        grasp_physics_options o = kDefaults;
+        o.hand_model = GRASP_PHYSICS_HAND_BARRETT;
+        o.spread = spread;
+        return guarded([&] { return ph::barrett_spread(ph::checked_options(&o), ph::checked_plan(width, depth)); });
+      }, py::arg("width"), py::arg("depth"), py::arg("spread") = 0.0, R"doc(
+The spread (rad) the Barrett is pre-shaped to for an object ``width`` m wide between its
+fingers and ``depth`` m deep beyond where its palm meets it (grasp_physics_barrett_spread):
+0.8 for an object narrower than the 8.0 cm its proximal links leave when its fingertips meet
+at spread 0 and seen less than 6.5 cm deep, else ``spread`` (the judge's).
 )doc");
 }
 

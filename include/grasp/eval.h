@@ -72,6 +72,31 @@ typedef struct grasp_eval_verdict {
 typedef int (*grasp_eval_judge_fn)(void *user_data, const grasp_sim_scene *scene, const double tool_pose[16],
                                    grasp_eval_verdict *out);
 
+/* A planned grasp as a hand executes it (API minor 18): the tool pose and what the planner saw
+ * of the object in the hand, so that a hand whose execution depends on the object — the
+ * Barrett's spread for a thin, shallow object (grasp/physics.h, grasp_physics_barrett_spread)
+ * — is pre-shaped for it, as a robot's grasp executor pre-shapes its hand from the plan. What
+ * layer 3's fit check saw of one view: the unseen side can only add to both figures. */
+typedef struct grasp_eval_plan {
+  uint32_t struct_size;  /* sizeof(grasp_eval_plan) */
+  uint32_t fits;         /* 1: layer 3's fit check found the hand fits around the observed
+                            object (grasp_orient_result.fits); 0: it did not, or it is off */
+  double pose[16];       /* the planned tool pose, 4x4 row-major, base frame */
+  double width;          /* m: the observed object's extent along the closing axis between the
+                            fingers (grasp_orient_result.fit_width); 0: not known (the fit
+                            check off, or nothing seen between them) */
+  double depth;          /* m: how far the observed points over the palm face reach along the
+                            approach beyond where the palm meets them; 0: not known (as
+                            width) */
+} grasp_eval_plan;
+
+#define GRASP_EVAL_PLAN_INIT {sizeof(grasp_eval_plan), 0u, {0}, 0.0, 0.0}
+
+/* A physics judge of a plan (API minor 18): as grasp_eval_judge_fn, with the whole plan
+ * (borrowed for the call) instead of its pose alone. */
+typedef int (*grasp_eval_plan_judge_fn)(void *user_data, const grasp_sim_scene *scene, const grasp_eval_plan *plan,
+                                        grasp_eval_verdict *out);
+
 /* How a runner runs its trials. */
 typedef struct grasp_eval_runner_options {
   uint32_t struct_size;  /* sizeof(grasp_eval_runner_options) */
@@ -91,9 +116,13 @@ typedef struct grasp_eval_runner_options {
                                  closing axis passes nearest the object's estimated centre of
                                  mass (the least lever for gravity's torque about it) */
   uint32_t reserved;          /* must be 0 */
+  /* API minor 18 (a shorter, older struct gets NULL): */
+  grasp_eval_plan_judge_fn plan_judge; /* NULL (default), or the physics judge given each
+                                          trial's plan (pose, fit, observed width and depth), called with
+                                          judge_user_data; at most one of judge and plan_judge */
 } grasp_eval_runner_options;
 
-#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL, NULL, 0u, 0u}
+#define GRASP_EVAL_RUNNER_OPTIONS_INIT {sizeof(grasp_eval_runner_options), 1u, 1u, NULL, NULL, NULL, NULL, 0u, 0u, NULL}
 
 /* Set *options to GRASP_EVAL_RUNNER_OPTIONS_INIT for the given struct_size.
  * Errors: GRASP_E_INVALID_ARGUMENT, GRASP_E_VERSION. */

@@ -133,8 +133,11 @@ extern "C" {
  *  17: teaching sessions on a dataset folder (grasp_teach_open, _close, _add_view,
  *      _add_demonstration, _undo, _dataset, _view_demonstrations; GRASP_TEACH_UNDID_*), and
  *      grasp_dataset_save's refusal of a folder a session holds; layer 3's fit check at a
- *      pose a person placed (grasp_fit_check, grasp_fit_result). */
-#define GRASP_API_MINOR 17
+ *      pose a person placed (grasp_fit_check, grasp_fit_result).
+ *  18: plans for the hand that executes them (grasp/eval.h: grasp_eval_plan,
+ *      grasp_eval_plan_judge_fn, grasp_eval_runner_options.plan_judge appended;
+ *      grasp_orient_result.fit_depth appended). */
+#define GRASP_API_MINOR 18
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded
  * as major * 1000 + minor. */
@@ -1021,6 +1024,13 @@ typedef struct grasp_orient_result {
   uint32_t most_probable_class; /* argmax of the class probabilities; class_id when they are
                                    absent. Nearly always class_id (the vote winner) */
   uint32_t reserved2;       /* 0 */
+  /* API minor 18: what an executor pre-shapes a hand from (grasp/physics.h,
+   * grasp_physics_barrett_spread, with fit_width). */
+  double fit_depth;         /* metres: how far beyond where the palm meets them the observed
+                               points over the returned demonstration's palm face reach along
+                               its approach (tool z) — the depth of the object in the hand that
+                               the one view shows, the unseen far side not counted; 0 when the
+                               fit check is off or no point is over the palm */
 } grasp_orient_result;
 
 /* Orient: the approach for grasping the object at grasp_point in frame.

@@ -122,7 +122,7 @@ extern "C" {
 #endif
 
 /* Version of this header's API (grows when functions or fields are appended). */
-#define GRASP_PHYSICS_API_MINOR 7 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
+#define GRASP_PHYSICS_API_MINOR 8 /* 2: grasp_physics_trial_recorded, grasp_physics_state;
                                      3: grasp_physics_filter_* (the teacher's filter);
                                      4: GRASP_PHYSICS_HAND_BARRETT, options.spread;
                                      5: options.collision, collision_parts;
@@ -135,7 +135,10 @@ extern "C" {
                                         grasp_physics_closed_reason_name,
                                         grasp_physics_pad_capacity
                                      7: grasp_physics_eval_judge (the judge of grasp/eval.h's
-                                        experiments) */
+                                        experiments)
+                                     8: plans (grasp_physics_trial_plan,
+                                        grasp_physics_eval_plan_judge): the Barrett's spread
+                                        for a thin object, grasp_physics_barrett_spread */
 
 /* The hand model. */
 #define GRASP_PHYSICS_HAND_PARALLEL_JAW 0u /* two plates, the grasp_sim_hand geometry (its
@@ -387,6 +390,41 @@ GRASP_API int grasp_physics_filter_counts(const grasp_physics_filter *filter, ui
  * (grasp_physics_error_message on the calling thread says why). */
 GRASP_API int grasp_physics_eval_judge(void *physics, const grasp_sim_scene *scene, const double tool_pose[16],
                                        grasp_eval_verdict *out);
+
+/* One trial of a plan (API minor 8): grasp_physics_trial of plan->pose, the hand pre-shaped
+ * for what the plan says of the object — the Barrett's spread is
+ * grasp_physics_barrett_spread(options, plan->width, plan->depth); the parallel jaw opens
+ * fully whatever the plan, as the Franka Hand does. `plan` is borrowed for the call.
+ * Errors: as grasp_physics_trial, and GRASP_E_INVALID_ARGUMENT (plan NULL, plan->fits not 0
+ *         or 1, plan->width or plan->depth not in [0, 10] m), GRASP_E_VERSION
+ *         (plan->struct_size). */
+GRASP_API int grasp_physics_trial_plan(grasp_physics *physics, const grasp_sim_scene *scene,
+                                       const grasp_eval_plan *plan, grasp_physics_result *out);
+
+/* The grasp_eval_plan_judge_fn of grasp/eval.h (API minor 8): as grasp_physics_eval_judge, one
+ * trial of the plan (grasp_physics_trial_plan). Pass it as grasp_eval_runner_options
+ * .plan_judge with the grasp_physics as judge_user_data (`grasp demo --judge physics` does).
+ * Errors: as grasp_physics_trial_plan. */
+GRASP_API int grasp_physics_eval_plan_judge(void *physics, const grasp_sim_scene *scene, const grasp_eval_plan *plan,
+                                            grasp_eval_verdict *out);
+
+/* The spread (rad) the Barrett is pre-shaped to for an object `width` m wide between its
+ * fingers and `depth` m deep beyond where its palm meets it (a grasp_eval_plan's; API minor
+ * 8), the rule a robot executing the plan on a BH8-280 can follow too. At spread 0 the
+ * opposing fingertips meet at the palm's centre line, their inner faces 8.5 cm from the palm,
+ * the proximal links' inner faces then 8.0 cm apart (the kinematics above): an object
+ * narrower and shallower than that, gripped with the palm on it, lies between the proximal
+ * links, the distal links close behind it and the fingers stop against each other without
+ * pressing on it. Such an object — width in (0, 8.0 cm), and seen less than 6.5 cm deep (one
+ * view sees the near part of it) — is gripped with fingers 1 and 2 spread 0.8 rad, where
+ * they close past finger 3 and wrap it; a figure of 0 (not observed), or a wider object or
+ * one seen deeper, keeps options->spread (spread on a deep object the hand does worse).
+ * 0.8 rad and 6.5 cm were chosen on seed 1's end-to-end grasps (src/physics/physics.h,
+ * kBarrettThinSpread and kBarrettShallowSeen, has the figures). `options` NULL: defaults.
+ * Errors: GRASP_E_INVALID_ARGUMENT (out_spread NULL, width or depth not in [0, 10] m, bad
+ * options), GRASP_E_VERSION. */
+GRASP_API int grasp_physics_barrett_spread(const grasp_physics_options *options, double width, double depth,
+                                           double *out_spread);
 
 /* Write the model for `scene` as the trials use it — an MJCF file (MuJoCo XML, the object's
  * mesh inline) that MuJoCo's own `simulate` viewer opens, with the object and the hand at the

@@ -44,7 +44,12 @@ static_assert(offsetof(grasp_eval_runner_options, arm) == 16);
 static_assert(offsetof(grasp_eval_runner_options, judge) == 24);
 static_assert(offsetof(grasp_eval_runner_options, hand) == 40);
 static_assert(offsetof(grasp_eval_runner_options, prefer_centred) == 48);
-static_assert(sizeof(grasp_eval_runner_options) == 56);
+static_assert(offsetof(grasp_eval_runner_options, plan_judge) == 56);
+static_assert(sizeof(grasp_eval_runner_options) == 64);
+static_assert(offsetof(grasp_eval_plan, pose) == 8);
+static_assert(offsetof(grasp_eval_plan, width) == 136);
+static_assert(offsetof(grasp_eval_plan, depth) == 144);
+static_assert(sizeof(grasp_eval_plan) == 152);
 static_assert(offsetof(grasp_eval_trial, x) == 16);
 static_assert(offsetof(grasp_eval_trial, render_seed) == 40);
 static_assert(offsetof(grasp_eval_trial, class_name) == 48);
@@ -56,14 +61,19 @@ static_assert(sizeof(grasp_eval_trial) == 248);
 // A NUL-terminated copy of a fixed-size C string field.
 std::string field(const char* s, size_t size) { return std::string(s, strnlen(s, size)); }
 
-// The caller's judge as the runner's: the callback sees the runner's scene handle.
-ev::PhysicsJudge judge_of(grasp_eval_judge_fn fn, void* user, const grasp_sim_scene* handle) {
-  if (!fn) return {};
-  return [fn, user, handle](const grasp::sim::Scene&, const Eigen::Matrix4d& pose) {
-    double m[16];
-    for (int i = 0; i < 16; ++i) m[i] = pose(i / 4, i % 4);
+// The caller's judge as the runner's: the callback sees the runner's scene handle, and the
+// plan (plan_fn) or its pose (fn).
+ev::PhysicsJudge judge_of(grasp_eval_judge_fn fn, grasp_eval_plan_judge_fn plan_fn, void* user,
+                          const grasp_sim_scene* handle) {
+  if (!fn && !plan_fn) return {};
+  return [fn, plan_fn, user, handle](const grasp::sim::Scene&, const ev::Plan& plan) {
+    grasp_eval_plan p = GRASP_EVAL_PLAN_INIT;
+    for (int i = 0; i < 16; ++i) p.pose[i] = plan.pose(i / 4, i % 4);
+    p.fits = plan.fits ? 1u : 0u;
+    p.width = plan.width;
+    p.depth = plan.depth;
     grasp_eval_verdict v = GRASP_EVAL_VERDICT_INIT;
-    const int rc = fn(user, handle, m, &v);
+    const int rc = plan_fn ? plan_fn(user, handle, &p, &v) : fn(user, handle, p.pose, &v);
     if (rc < 0) {
       const bool known = rc >= int(grasp::Status::kUnknownObject);
       grasp::fail(known ? grasp::Status(rc) : grasp::Status::kInternal,
@@ -138,7 +148,8 @@ GRASP_API int grasp_eval_runner_create(grasp_eval_runner** out, const grasp_ctx*
                  "options->prefer_centred must be 0.." + std::to_string(grasp::HandFit().candidates));
   grasp::require(o.reserved == 0, "options->reserved must be 0");
   ro.prefer_centred = o.prefer_centred;
-  ro.physics = judge_of(o.judge, o.judge_user_data, &r->scene);
+  grasp::require(!(o.judge && o.plan_judge), "options->judge and options->plan_judge are both set: give one");
+  ro.physics = judge_of(o.judge, o.plan_judge, o.judge_user_data, &r->scene);
   r->impl = std::make_unique<ev::TrialRunner>(std::move(model), r->scene.impl, std::move(ro));
   *out = r.release();
   return GRASP_OK;

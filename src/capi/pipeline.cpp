@@ -127,6 +127,7 @@ grasp_orient_result to_c(const grasp::OrientResult& r, const grasp::Model& model
   o.fit_tried = r.fit_tried;
   o.fits = r.fits ? 1u : 0u;
   o.fit_width = r.fit_width;
+  o.fit_depth = r.fit_depth;
   o.fit_shift = r.fit_shift;
   o.fit_yaw = r.fit_yaw;
   o.truncated = r.truncated ? 1u : 0u;

@@ -195,7 +195,8 @@ static_assert(offsetof(grasp_orient_result, truncated) == 912);  // API minor 5
 static_assert(offsetof(grasp_orient_result, border_fraction) == 920);
 static_assert(offsetof(grasp_orient_result, class_probability) == 928);  // API minor 7
 static_assert(offsetof(grasp_orient_result, most_probable_class) == 936);
-static_assert(sizeof(grasp_orient_result) == 944);
+static_assert(offsetof(grasp_orient_result, fit_depth) == 944);
+static_assert(sizeof(grasp_orient_result) == 952);
 static_assert(grasp::capi::first_version_size<grasp_orient_result>() == 880);
 static_assert(offsetof(grasp_cv_result, svm_c) == 16);
 static_assert(sizeof(grasp_cv_result) == 48);

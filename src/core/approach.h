@@ -72,6 +72,9 @@ struct ApproachResult {
   uint32_t fit_tried = 0;
   bool fits = false;
   double fit_width = 0;
+  // How far beyond where the palm meets them the observed points over the palm face reach
+  // along the approach (metres; 0 when off): what is seen of the object's depth in the hand.
+  double fit_depth = 0;
   // Where the hand goes: demonstrated_position moved fit_shift metres along the closing axis
   // (R_g's y; 0 unless the check fitted the hand by shifting it, see above).
   double fit_shift = 0;

@@ -41,6 +41,7 @@ struct FitMeasure {
   bool facing = true;    // each contact patch with normals faces its plate within the cone
   float z0 = 0;          // where the palm meets the points, along z from the position
   uint32_t between = 0;  // points between the plates (of the last extent read)
+  float depth = 0;       // how far beyond z0 the points over the palm face reach along z
   bool fits(const HandFit& h) const {
     const float half = float(h.max_aperture / 2);
     return touches && y_min <= y_max && y_max <= half && y_min >= -half && facing;
@@ -72,9 +73,11 @@ FitMeasure measure_fit(const HandFit& h, const Eigen::Matrix3d& rotation, const 
     m.y_min = INFINITY;
     m.y_max = -INFINITY;
     m.between = 0;
+    m.depth = 0;
     for (size_t i = 0; i < count; i += step) {
       const Eigen::Vector3f q = rt * (points[i] - c);
       const float z = q.z() - z0;
+      if (std::abs(q.x()) <= palm_x && std::abs(q.y()) <= palm_y) m.depth = std::max(m.depth, z);
       if (z < 0 || z > reach || std::abs(q.x()) > finger_x) continue;
       m.y_min = std::min(m.y_min, q.y());
       m.y_max = std::max(m.y_max, q.y());
@@ -185,11 +188,14 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
     out.fit_tried = tried;
   };
   const size_t n = nearest.count;
-  double nearest_width = 0;  // reported when none fits
+  double nearest_width = 0, nearest_depth = 0;  // reported when none fits
   // The hand at out's pose: true, with out's fit fields set, when it fits there or shifted.
   const auto fit_here = [&]() {
     const FitMeasure m = measure_fit(hand, out.rotation, out.demonstrated_position, points, count, normals);
-    if (out.fit_tried == 1 && m.y_min <= m.y_max) nearest_width = double(m.y_max - m.y_min);
+    if (out.fit_tried == 1 && m.y_min <= m.y_max) {
+      nearest_width = double(m.y_max - m.y_min);
+      nearest_depth = double(m.depth);
+    }
     if (m.touches && m.y_min <= m.y_max && m.y_max - m.y_min <= float(hand.max_aperture) && m.facing) {
       // Along the closing axis: centred on what is seen between the plates, or, as far as the
       // line of sight runs along that axis, with the camera-side plate kNearClearance from the
@@ -208,6 +214,7 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
       if (at.fits(hand)) {
         out.fits = true;
         out.fit_width = double(at.y_max - at.y_min);
+        out.fit_depth = double(at.depth);
         out.fit_shift = shift;
         out.hand_position = moved;
         return true;
@@ -216,6 +223,7 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
     if (m.fits(hand)) {
       out.fits = true;
       out.fit_width = double(m.y_max - m.y_min);
+      out.fit_depth = double(m.depth);
       return true;
     }
     return false;
@@ -267,6 +275,7 @@ ApproachResult choose_fitting(const HandFit& hand, const NearestDemonstrations& 
     }
   take(0);  // none fits: the nearest, as without the check
   out.fit_width = nearest_width;
+  out.fit_depth = nearest_depth;
   return out;
 }
 

@@ -380,6 +380,7 @@ void orient(const Model& m, const FrameRef& frame, const Eigen::Vector3d& grasp_
   out.fit_tried = approach.fit_tried;
   out.fits = approach.fits;
   out.fit_width = approach.fit_width;
+  out.fit_depth = approach.fit_depth;
   out.fit_shift = approach.fit_shift;
   out.fit_yaw = approach.fit_yaw;
   out.pose = input_from_working.matrix() * pose_working;

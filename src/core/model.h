@@ -171,11 +171,12 @@ struct OrientResult {
   uint32_t demonstration = 0;
   double view_alpha = 0, alpha_t = 0, demonstration_distance = 0;
   // The fit check (HandFit; zeros when off): candidates examined, whether the returned one
-  // fits, the observed width between its plates (m), the shift along its closing axis (m) and
-  // the turn about the vertical (rad) it was fitted with (ApproachResult).
+  // fits, the observed width between its plates and depth over its palm (m), the shift along
+  // its closing axis (m) and the turn about the vertical (rad) it was fitted with
+  // (ApproachResult).
   uint32_t fit_tried = 0;
   bool fits = false;
-  double fit_width = 0, fit_shift = 0, fit_yaw = 0;
+  double fit_width = 0, fit_depth = 0, fit_shift = 0, fit_yaw = 0;
   // The answer: T = [R_g | p] (R_g is its rotation; p the hand's position, or p_g with the
   // paper's position), p_g as given, p_p, where the demonstrated hand was, and p_m.
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();

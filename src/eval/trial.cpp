@@ -177,6 +177,7 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   t.fit_tried = r_.fit_tried;
   t.fits = r_.fits ? 1 : 0;
   t.fit_width = r_.fit_width;
+  t.fit_depth = r_.fit_depth;
   t.fit_yaw = r_.fit_yaw;
   if (!execute) return t;
   t.ik = r_.ik_status;
@@ -192,7 +193,14 @@ Trial TrialRunner::run(std::shared_ptr<const sim::ObjectModel> object, double x,
   }
   if (t.ik != Status::kOk && t.failure.empty()) t.failure = "unreachable for the arm";
   // The same planned pose in physics, executed as its trial does (its own guarded approach).
-  if (options_.physics && t.ik == Status::kOk) t.physics = options_.physics(scene_, r_.pose);
+  if (options_.physics && t.ik == Status::kOk) {
+    Plan plan;
+    plan.pose = r_.pose;
+    plan.fits = r_.fits;
+    plan.width = r_.fit_width;
+    plan.depth = r_.fit_depth;
+    t.physics = options_.physics(scene_, plan);
+  }
   return t;
 }
 

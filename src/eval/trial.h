@@ -69,9 +69,17 @@ struct PhysicsVerdict {
   std::string held_name, closed_name, message;
   double mass = 0;
 };
-// A judge: the scene (its object placed) and the planned tool pose (base frame). Throws
-// grasp::Error when the trial cannot run.
-using PhysicsJudge = std::function<PhysicsVerdict(const sim::Scene& scene, const Eigen::Matrix4d& tool_pose)>;
+// What the executing hand is told (grasp/eval.h's grasp_eval_plan): the planned tool pose
+// (base frame), whether layer 3's fit check found the hand fits, and the observed object's
+// width between the fingers and depth over the palm (m; 0: not known).
+struct Plan {
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  bool fits = false;
+  double width = 0, depth = 0;
+};
+// A judge: the scene (its object placed) and the plan. Throws grasp::Error when the trial
+// cannot run.
+using PhysicsJudge = std::function<PhysicsVerdict(const sim::Scene& scene, const Plan& plan)>;
 
 struct RunnerOptions {
   uint64_t seed = 1;       // the run's seed: every placement and noise seed follows from it
@@ -95,7 +103,7 @@ struct Trial {
   double alpha_g = 0;
   double ms_total = 0;             // orient's time
   uint32_t fit_tried = 0, fits = 0;  // layer 3's fit check (0 when off)
-  double fit_width = 0, fit_yaw = 0;
+  double fit_width = 0, fit_depth = 0, fit_yaw = 0;
   double p_g[3] = {0, 0, 0};
   uint32_t pixel = 0;              // p_g's pixel, v·width + u
   double pose[16] = {0};           // the planned tool pose, row-major (when oriented)

@@ -1,5 +1,6 @@
 // The C ABI of libgrasp_physics (include/grasp/physics.h) over the judge (physics.h): argument
 // checks, the scene read through libgrasp's public C ABI, failures turned into statuses.
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -107,6 +108,40 @@ TrialInput trial_input(const grasp_physics* physics, const grasp_sim_scene* scen
   return read_input(scene, tool_pose);
 }
 
+// A plan's trial input, checked: its pose as trial_input reads a tool pose, its width.
+struct PlanInput {
+  TrialInput trial;
+  TrialPlan plan;
+};
+PlanInput plan_input(const grasp_physics* physics, const grasp_sim_scene* scene, const grasp_eval_plan* plan,
+                     const grasp_physics_result* out) {
+  if (!plan) fail(GRASP_E_INVALID_ARGUMENT, "plan is NULL");
+  if (plan->struct_size != sizeof(grasp_eval_plan))
+    fail(GRASP_E_VERSION, "plan->struct_size " + std::to_string(plan->struct_size) + " is not sizeof(grasp_eval_plan), " +
+                              std::to_string(sizeof(grasp_eval_plan)));
+  if (plan->fits > 1) fail(GRASP_E_INVALID_ARGUMENT, "plan->fits must be 0 or 1");
+  PlanInput in{trial_input(physics, scene, plan->pose, out), checked_plan(plan->width, plan->depth)};
+  return in;
+}
+
+// An eval verdict's struct checked, and a trial's result as its verdict.
+void check_verdict(const grasp_eval_verdict* out) {
+  if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
+  if (out->struct_size != sizeof(grasp_eval_verdict))
+    fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not sizeof(grasp_eval_verdict), " +
+                              std::to_string(sizeof(grasp_eval_verdict)));
+}
+grasp_eval_verdict verdict_of(const grasp_physics_result& r) {
+  grasp_eval_verdict v = GRASP_EVAL_VERDICT_INIT;
+  v.held = r.reason;
+  v.closed = r.closed_reason;
+  v.mass = r.mass;
+  std::snprintf(v.held_name, sizeof v.held_name, "%s", reason_name(r.reason));
+  std::snprintf(v.closed_name, sizeof v.closed_name, "%s", closed_reason_name(r.closed_reason));
+  std::snprintf(v.message, sizeof v.message, "%s", r.message);
+  return v;
+}
+
 // A result written into the caller's struct, as much of it as its struct_size holds.
 void write_result(const grasp_physics_result& r, grasp_physics_result* out) {
   const uint32_t size = out->struct_size;
@@ -156,7 +191,7 @@ GRASP_API int grasp_physics_trial_recorded(grasp_physics* physics, const grasp_s
     if (!states && capacity > 0) fail(GRASP_E_INVALID_ARGUMENT, "states is NULL with a capacity of " + std::to_string(capacity));
     const TrialInput in = trial_input(physics, scene, tool_pose, out);
     std::vector<grasp_physics_state> record;
-    const grasp_physics_result r = physics->judge.trial(in.geometry, in.object, in.tool, &record, interval);
+    const grasp_physics_result r = physics->judge.trial(in.geometry, in.object, in.tool, {}, &record, interval);
     std::copy_n(record.begin(), std::min<size_t>(capacity, record.size()), states);
     *out_count = uint32_t(record.size());
     write_result(r, out);
@@ -190,19 +225,35 @@ GRASP_API int grasp_physics_eval_judge(void* physics, const grasp_sim_scene* sce
     auto* p = static_cast<grasp_physics*>(physics);
     grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
     const TrialInput in = trial_input(p, scene, tool_pose, &r);
-    if (!out) fail(GRASP_E_INVALID_ARGUMENT, "out is NULL");
-    if (out->struct_size != sizeof(grasp_eval_verdict))
-      fail(GRASP_E_VERSION, "out->struct_size " + std::to_string(out->struct_size) + " is not sizeof(grasp_eval_verdict), " +
-                                std::to_string(sizeof(grasp_eval_verdict)));
-    r = p->judge.trial(in.geometry, in.object, in.tool);
-    grasp_eval_verdict v = GRASP_EVAL_VERDICT_INIT;
-    v.held = r.reason;
-    v.closed = r.closed_reason;
-    v.mass = r.mass;
-    std::snprintf(v.held_name, sizeof v.held_name, "%s", reason_name(r.reason));
-    std::snprintf(v.closed_name, sizeof v.closed_name, "%s", closed_reason_name(r.closed_reason));
-    std::snprintf(v.message, sizeof v.message, "%s", r.message);
-    *out = v;
+    check_verdict(out);
+    *out = verdict_of(p->judge.trial(in.geometry, in.object, in.tool));
+  });
+}
+
+GRASP_API int grasp_physics_trial_plan(grasp_physics* physics, const grasp_sim_scene* scene, const grasp_eval_plan* plan,
+                                       grasp_physics_result* out) {
+  return guarded([&] {
+    const PlanInput in = plan_input(physics, scene, plan, out);
+    write_result(physics->judge.trial(in.trial.geometry, in.trial.object, in.trial.tool, in.plan), out);
+  });
+}
+
+GRASP_API int grasp_physics_eval_plan_judge(void* physics, const grasp_sim_scene* scene, const grasp_eval_plan* plan,
+                                            grasp_eval_verdict* out) {
+  return guarded([&] {
+    auto* p = static_cast<grasp_physics*>(physics);
+    grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
+    const PlanInput in = plan_input(p, scene, plan, &r);
+    check_verdict(out);
+    *out = verdict_of(p->judge.trial(in.trial.geometry, in.trial.object, in.trial.tool, in.plan));
+  });
+}
+
+GRASP_API int grasp_physics_barrett_spread(const grasp_physics_options* options, double width, double depth,
+                                           double* out_spread) {
+  return guarded([&] {
+    if (!out_spread) fail(GRASP_E_INVALID_ARGUMENT, "out_spread is NULL");
+    *out_spread = barrett_spread(checked_options(options), checked_plan(width, depth));
   });
 }
 

@@ -308,7 +308,7 @@ struct Judge::Model {
     return touched ? std::max(0.0, hit - kGuardDistance) : travel_max;
   }
 
-  grasp_physics_result trial(const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool,
+  grasp_physics_result trial(const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool, const TrialPlan& plan,
                              std::vector<grasp_physics_state>* record, double interval) {
     const grasp_physics_options& o = options.o;
     mjModel* M = model.get();
@@ -333,13 +333,15 @@ struct Judge::Model {
     };
     drive(-0.1);  // held open (a tenth of the force, against the open limit)
     if (spread_actuator >= 0) {
-      // The Barrett pre-shaped (its proximal joints at their lower limit, the distal coupled).
+      // The Barrett pre-shaped (its proximal joints at their lower limit, the distal coupled;
+      // the spread for the object the plan describes).
       for (const Finger& f : fingers) {
         d->qpos[f.qpos] = M->jnt_range[2 * f.joint];
         d->qpos[f.distal_qpos] = M->jnt_range[2 * f.joint] / 3;
       }
-      d->ctrl[spread_actuator] = o.spread;
-      d->qpos[spread_qpos[0]] = d->qpos[spread_qpos[1]] = o.spread;
+      const double spread = barrett_spread(options, plan);
+      d->ctrl[spread_actuator] = spread;
+      d->qpos[spread_qpos[0]] = d->qpos[spread_qpos[1]] = spread;
     }
     // The arm carries the hand's weight (a robot's controller compensates its payload): each
     // hand body pushed up by its own weight, at its centre of mass.
@@ -541,12 +543,13 @@ Judge::~Judge() = default;
 void Judge::build(const SceneGeometry& g) { model_->build(g); }
 
 grasp_physics_result Judge::trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose,
-                                  const Eigen::Isometry3d& tool, std::vector<grasp_physics_state>* record,
-                                  double interval) {
+                                  const Eigen::Isometry3d& tool, const TrialPlan& plan,
+                                  std::vector<grasp_physics_state>* record, double interval) {
   if (record && !(std::isfinite(interval) && interval > 0 && interval <= 10))
     fail(GRASP_E_INVALID_ARGUMENT, "interval must be in (0, 10] s");
+  checked_plan(plan.width, plan.depth);
   build(g);
-  return model_->trial(object_pose, tool, record, interval);
+  return model_->trial(object_pose, tool, plan, record, interval);
 }
 
 std::string Judge::mjcf(const SceneGeometry& g) {

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <iterator>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -58,6 +60,45 @@ double pad_lever(PadGrid grid, double width, double length) {
 
 double pad_capacity(const Options& o) {
   return 2 * o.o.pad_friction * o.o.grip_force * pad_lever(kJawPad, o.hand.finger_width, o.hand.finger_length);
+}
+
+double barrett_meeting_gap() {
+  // One finger in its closing plane at spread 0 (y from the palm's centre line outward, z the
+  // palm normal): the proximal link at kBarrettOpenTilt + q from the palm plane, the distal a
+  // further kBarrettDistalOffset + q / 3; the inner faces (pads included) offset toward the
+  // object. The proximal angle q at which the tip's inner face reaches the centre line, where
+  // the opposing finger's does too, found by bisection; there the gap is twice the nearest the
+  // proximal link's inner face (base or knuckle) comes to the centre line.
+  const double inner = kBarrettLinkThickness / 2 + kPadProud;
+  struct Inner {
+    double base, knuckle, tip;  // y of the inner face's points
+  };
+  const auto at = [&](double q) {
+    const double p1 = kBarrettOpenTilt + q, p2 = p1 + kBarrettDistalOffset + q / 3;
+    const double knuckle = kBarrettBase + kBarrettProximal * std::cos(p1);
+    return Inner{kBarrettBase - inner * std::sin(p1), knuckle - inner * std::sin(p1),
+                 knuckle + kBarrettDistal * std::cos(p2) - inner * std::sin(p2)};
+  };
+  double lo = kBarrettPreshape, hi = kBarrettProximalRange;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = (lo + hi) / 2;
+    (at(mid).tip > 0 ? lo : hi) = mid;
+  }
+  const Inner meet = at(lo);
+  return 2 * std::min(meet.base, meet.knuckle);
+}
+
+TrialPlan checked_plan(double width, double depth) {
+  for (const auto& [value, name] : {std::pair{width, "width"}, std::pair{depth, "depth"}})
+    if (!(std::isfinite(value) && value >= 0 && value <= 10))
+      fail(GRASP_E_INVALID_ARGUMENT, std::string("the plan's ") + name + " must be in [0, 10] m");
+  return {width, depth};
+}
+
+double barrett_spread(const Options& o, const TrialPlan& plan) {
+  static const double gap = barrett_meeting_gap();
+  const bool thin = plan.width > 0 && plan.width < gap && plan.depth > 0 && plan.depth < kBarrettShallowSeen;
+  return thin ? kBarrettThinSpread : o.o.spread;
 }
 
 double tipping_angle(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector3d& com) {
@@ -228,7 +269,7 @@ void parallel_jaw(std::ostringstream& x, const grasp_sim_hand& h, const grasp_ph
 // the distal link (55 mm) 40° further closed and turning a third of the proximal angle
 // (GraspIt's Barrett.xml, data/arms/README.md). Pads face the object (local −y).
 void barrett_finger(std::ostringstream& x, const std::string& k, double damping) {
-  const double w2 = kBarrettFingerWidth / 2, t = 0.009, L1 = 0.070, L2 = 0.055;
+  const double w2 = kBarrettFingerWidth / 2, t = kBarrettLinkThickness / 2, L1 = kBarrettProximal, L2 = kBarrettDistal;
   auto quat_x = [&](double angle) {
     std::ostringstream q;
     q.precision(17);
@@ -240,7 +281,7 @@ void barrett_finger(std::ostringstream& x, const std::string& k, double damping)
       return Eigen::Vector3d(across, -(t - r + kPadProud), len / 2 + along);
     });
   };
-  x << "          <body name=\"" << k << "_prox\" pos=\"0 0.05 0\" quat=\"" << quat_x(kBarrettOpenTilt - M_PI / 2) << "\">\n"
+  x << "          <body name=\"" << k << "_prox\" pos=\"0 " << kBarrettBase << " 0\" quat=\"" << quat_x(kBarrettOpenTilt - M_PI / 2) << "\">\n"
     << "            <joint name=\"" << k << "_close\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"" << kBarrettPreshape
     << ' ' << kBarrettProximalRange << "\" damping=\"" << damping << "\" armature=\"0.001\"/>\n"
     << "            <geom class=\"finger\" type=\"box\" mass=\"0.06\" pos=\"0 0 " << L1 / 2 << "\" size=\"" << w2 << ' ' << t << ' ' << L1 / 2

@@ -154,6 +154,49 @@ constexpr double kBarrettProximalRange = 144.0 * M_PI / 180.0;
 constexpr double kBarrettPreshape = 45.0 * M_PI / 180.0;
 constexpr double kBarrettLever = 0.125;
 constexpr double kBarrettFingerWidth = 0.025;
+// The finger's proximal joint kBarrettBase from the palm's centre in the palm plane; its
+// links kBarrettProximal and kBarrettDistal long, kBarrettLinkThickness / 2 from the link's
+// centre line to its inner face (the pads stand kPadProud proud of it).
+constexpr double kBarrettBase = 0.05;
+constexpr double kBarrettProximal = 0.070;
+constexpr double kBarrettDistal = 0.055;
+constexpr double kBarrettLinkThickness = 0.018;
+
+// What the executor is told beyond the tool pose (grasp/eval.h's grasp_eval_plan): the
+// object's observed width between the fingers (m, along the closing axis) and depth over the
+// palm (m, along the approach beyond where the palm meets it); 0: not known.
+struct TrialPlan {
+  double width = 0, depth = 0;
+};
+
+// The Barrett pre-shaped for an object (grasp_physics_barrett_spread). At spread 0 the
+// opposing fingertips meet at the palm's centre line, their inner faces 8.5 cm from the palm,
+// with the proximal links' inner faces barrett_meeting_gap() apart (8.0 cm; both from the
+// kinematics above). An object narrower than that gap and ending before that depth, gripped
+// with the palm on it, lies between the proximal links; the distal links close behind it and
+// the fingers stop against each other without pressing on it (a recorded trial of the
+// 6.4 cm water bottle). Such an object is gripped with fingers 1 and 2 spread
+// kBarrettThinSpread, where they close past finger 3 and wrap it. Spread on a deep object the
+// hand does worse than at 0, so the depth decides too; one view sees the near part of it, and
+// the plan's depth is what was seen: below kBarrettShallowSeen it is taken as shallow.
+// Both constants were chosen on seed 1's end-to-end grasps (grasp demo's placements):
+//   - kBarrettThinSpread on the built-in plastic and water bottles (20 trials): held 1 of 20
+//     at spread 0, 9 at 0.6, 11 at 0.7, 18 at 0.75, 20 at 0.8, 16 at 0.85, 14 at 0.9, 8 at
+//     1.0, 0 at 1.2 rad;
+//   - kBarrettShallowSeen on 11 built-in and 7 YCB objects (180 trials, each judged at spread
+//     0 and 0.8 and the rule applied): held 128 at spread 0 always, 138 with the kinematic
+//     depth (8.5 cm), 145 at 7 cm, 147 at 6.5 cm, 145 at 6 cm, 140 at 5.5 cm. The built-in
+//     bottles were seen 3.7-5.8 cm deep (6.4-6.8 cm round), the YCB bleach, windex and
+//     mustard bottles, held at spread 0, 6.3 cm and more.
+// A width or depth of 0 (not observed), or an object wider or seen deeper, keeps
+// options.spread.
+constexpr double kBarrettThinSpread = 0.8;
+constexpr double kBarrettShallowSeen = 0.065;
+double barrett_meeting_gap();
+double barrett_spread(const Options& o, const TrialPlan& plan);
+// A plan of that width and depth, checked (fail(GRASP_E_INVALID_ARGUMENT) naming the figure
+// not in [0, 10] m).
+TrialPlan checked_plan(double width, double depth);
 
 // The MJCF text of the trial model: table, object (mass `mass`), the hand at the origin (its
 // pose is set per trial). Names the trial uses: bodies "object", "hand", "target"; joints
@@ -184,8 +227,10 @@ class Judge {
   // With `record`: the states of the trial (include/grasp/physics.h, grasp_physics_state) at
   // its start, every `interval` seconds (at least one step) and at the end of each phase,
   // appended; recording does not change the trial.
+  // `plan`: what the executor knows of the object (the Barrett's spread follows from it).
   grasp_physics_result trial(const SceneGeometry& g, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool,
-                             std::vector<grasp_physics_state>* record = nullptr, double interval = 0.02);
+                             const TrialPlan& plan = {}, std::vector<grasp_physics_state>* record = nullptr,
+                             double interval = 0.02);
   // The MJCF of the model for `g` (built if needed, so that its mass is known).
   std::string mjcf(const SceneGeometry& g);
 

@@ -582,6 +582,11 @@ TEST(Pipeline, TheFitCheckTakesADemonstrationTheHandSpans) {
     EXPECT_FALSE(along_length(on)) << "alpha " << alpha;
     EXPECT_GT(on.fit_width, 0.03);
     EXPECT_LE(on.fit_width, 0.15);
+    // Seen from above, closed across it: what is seen over the palm is the slab's top and the
+    // upper edges of its sides, no deeper than the slab; nothing without the check.
+    EXPECT_GE(on.fit_depth, 0.0);
+    EXPECT_LE(on.fit_depth, slab.height + 0.005);
+    EXPECT_EQ(off.fit_depth, 0.0);
     // A hand 24 cm wide spans the length even 2 cm off its centre, where the demonstrations
     // hold the hand: the nearest demonstration, on the first try.
     o.hand_aperture = 0.24;

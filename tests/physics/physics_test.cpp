@@ -316,6 +316,98 @@ TEST(Physics, TheBarrettHandWrapsABoxAndFailsOnAirAndOnTooWide) {
   EXPECT_NE(std::string(grasp_physics_error_message()).find("spread"), std::string::npos);
 }
 
+// The Barrett's plan: an object narrower than the 8.0 cm its proximal links leave when the
+// fingertips meet at spread 0, and seen less than 6.5 cm deep, is gripped spread
+// (grasp_physics_barrett_spread).
+TEST(Physics, TheBarrettIsSpreadForAThinBottleAndThenHoldsIt) {
+  grasp_physics_options o = GRASP_PHYSICS_OPTIONS_INIT;
+  o.hand_model = GRASP_PHYSICS_HAND_BARRETT;
+  double spread = -1;
+  ASSERT_EQ(grasp_physics_barrett_spread(&o, 0.064, 0.064, &spread), GRASP_OK);
+  EXPECT_EQ(spread, 0.8);
+  ASSERT_EQ(grasp_physics_barrett_spread(&o, 0.079, 0.064, &spread), GRASP_OK);
+  EXPECT_EQ(spread, 0.8);
+  // At or beyond the gap (from the kinematics) or the depth, and unknown (0): the options'.
+  o.spread = 0.3;
+  for (const auto& [w, d] : {std::pair{0.0, 0.05}, {0.05, 0.0}, {0.081, 0.05}, {0.05, 0.066}, {0.2, 0.2}}) {
+    ASSERT_EQ(grasp_physics_barrett_spread(&o, w, d, &spread), GRASP_OK);
+    EXPECT_EQ(spread, 0.3) << w << " " << d;
+  }
+  o.spread = 0;
+  EXPECT_EQ(grasp_physics_barrett_spread(&o, -0.01, 0.05, &spread), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("width"), std::string::npos);
+  EXPECT_EQ(grasp_physics_barrett_spread(&o, 0.05, NAN, &spread), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("depth"), std::string::npos);
+  EXPECT_EQ(grasp_physics_barrett_spread(&o, 0.05, 0.05, nullptr), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_barrett_spread(nullptr, 0.05, 0.05, &spread), GRASP_OK);  // defaults
+  EXPECT_EQ(spread, 0.8);
+
+  // The built-in water bottle (6.4 cm, 25 cm tall) gripped from the side at half its height.
+  grasp_sim_object* raw = nullptr;
+  ASSERT_EQ(grasp_sim_object_create_builtin(&raw, "water_bottle"), GRASP_OK) << grasp_error_message();
+  ObjectPtr bottle(raw);
+  auto s = scene_with(bottle.get());
+  auto p = judge(&o);
+  grasp_eval_plan plan = GRASP_EVAL_PLAN_INIT;
+  side_pose(0.064, 0.0, 0.126, 0.01, plan.pose);
+  // Without the width (and so with grasp_physics_trial): the palm stops on it, the fingers
+  // close behind it and stop against each other.
+  const grasp_physics_result plain = run(p.get(), s.get(), plan.pose);
+  EXPECT_EQ(plain.reason, GRASP_PHYSICS_NO_CONTACT) << plain.message;
+  EXPECT_EQ(plain.touched, GRASP_PHYSICS_TOUCHED_OBJECT);
+  grasp_physics_result r = GRASP_PHYSICS_RESULT_INIT;
+  ASSERT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &plan, &r), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(std::memcmp(&r, &plain, sizeof r), 0);
+  // Seen as wide but deep (a box's narrow side): not spread, the same trial.
+  plan.width = 0.064;
+  plan.depth = 0.12;
+  ASSERT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &plan, &r), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(std::memcmp(&r, &plain, sizeof r), 0);
+  // As it is, 6.4 cm wide and deep: spread, the fingers pass finger 3 and wrap it; closed and
+  // held.
+  plan.depth = 0.064;
+  plan.fits = 1;
+  ASSERT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &plan, &r), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(r.closed_reason, GRASP_PHYSICS_CLOSED);
+  EXPECT_EQ(r.reason, GRASP_PHYSICS_OK) << r.message;
+  EXPECT_GT(r.rise, 0.08);
+  // As the experiments' judge: the same verdicts.
+  grasp_eval_verdict v = GRASP_EVAL_VERDICT_INIT;
+  ASSERT_EQ(grasp_physics_eval_plan_judge(p.get(), s.get(), &plan, &v), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(v.held, GRASP_PHYSICS_OK);
+  EXPECT_EQ(v.closed, GRASP_PHYSICS_CLOSED);
+  EXPECT_STREQ(v.held_name, "ok");
+  // The parallel jaw opens fully whatever the width: the same trial with and without it.
+  auto jaw = judge(nullptr);
+  const grasp_physics_result jaw_plain = run(jaw.get(), s.get(), plan.pose);
+  ASSERT_EQ(grasp_physics_trial_plan(jaw.get(), s.get(), &plan, &r), GRASP_OK) << grasp_physics_error_message();
+  EXPECT_EQ(std::memcmp(&r, &jaw_plain, sizeof r), 0);
+  // Bad plans are refused and write nothing.
+  grasp_physics_result untouched = GRASP_PHYSICS_RESULT_INIT;
+  untouched.rise = 42;
+  grasp_eval_plan bad = plan;
+  bad.width = -0.01;
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &bad, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("width"), std::string::npos);
+  bad = plan;
+  bad.depth = INFINITY;
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &bad, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(grasp_physics_error_message()).find("depth"), std::string::npos);
+  bad = plan;
+  bad.fits = 2;
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &bad, &untouched), GRASP_E_INVALID_ARGUMENT);
+  bad = plan;
+  bad.struct_size = 8;
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &bad, &untouched), GRASP_E_VERSION);
+  bad = plan;
+  bad.pose[0] = 2;  // not rigid
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), &bad, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_trial_plan(p.get(), s.get(), nullptr, &untouched), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_eval_plan_judge(p.get(), s.get(), nullptr, &v), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(grasp_physics_eval_plan_judge(nullptr, s.get(), &plan, &v), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_EQ(untouched.rise, 42);
+}
+
 TEST(Physics, ThePandaHandsJawHoldsWhatFitsItsEightCentimetres) {
   grasp_sim_hand panda = GRASP_SIM_HAND_INIT;
   ASSERT_EQ(grasp_sim_hand_preset(&panda, "panda"), GRASP_OK);

@@ -255,6 +255,7 @@ def test_the_fit_check_is_identical(lib, c_context, py_context):
     assert 1 <= r.fit_tried <= 16 + 4 * 12 and out.fit_tried == r.fit_tried  # the 16, then 4 turned 12 ways
     assert bool(out.fits) == r.fits and out.fit_width == r.fit_width and out.demonstration == r.demonstration
     assert out.fit_shift == r.fit_shift and out.fit_yaw == r.fit_yaw
+    assert r.fit_depth >= 0 and (r.fit_depth > 0 or not r.fits)  # a hand that fits has points over its palm
     np.testing.assert_allclose(r.pose[:3, 3], r.demonstrated_position + r.fit_shift * r.rotation[:, 1], atol=1e-9)
     np.testing.assert_array_equal(r.pose, np.array(out.pose[:]).reshape(4, 4))
     if r.fits:

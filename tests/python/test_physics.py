@@ -150,3 +150,25 @@ def test_a_decomposed_object_is_the_same_object_in_pieces():
     assert abs(a["mass"] - b["mass"]) < 1e-12
     with pytest.raises(grasp.InvalidArgumentError, match="collision"):
         sim.PhysicsJudge(collision="voxels")
+
+
+def test_the_barrett_is_spread_for_a_thin_bottle_its_plan_says_is_thin():
+    # At spread 0 the fingertips meet with the proximal links 8.0 cm apart: a thinner object
+    # seen less than 6.5 cm deep is gripped spread 0.8 rad; unknown (0), wider or deeper keeps
+    # the judge's spread.
+    assert sim.barrett_spread(0.064, 0.064) == 0.8
+    assert sim.barrett_spread(0.0, 0.05) == 0.0 and sim.barrett_spread(0.081, 0.05, spread=0.3) == 0.3
+    assert sim.barrett_spread(0.064, 0.12) == 0.0
+    with pytest.raises(grasp.InvalidArgumentError, match="width"):
+        sim.barrett_spread(-0.01, 0.05)
+    sc = scene_with(sim.builtin("plastic_bottle"))  # 6.8 cm across, 22.7 cm tall
+    pose = side_pose(0.6 - 0.034 - 0.01, 0.0, 0.114)
+    judge = sim.PhysicsJudge(hand_model="barrett")
+    plain = judge.trial(sc, pose)
+    assert not plain["held"] and plain["reason"] == "no_contact", plain
+    assert judge.trial(sc, pose, width=0.068) == plain  # its depth not known
+    assert judge.trial(sc, pose, width=0.068, depth=0.12) == plain  # deep: not spread
+    planned = judge.trial(sc, pose, width=0.068, depth=0.05)
+    assert planned["held"] and planned["closed"], planned
+    with pytest.raises(grasp.InvalidArgumentError, match="depth"):
+        judge.trial(sc, pose, width=0.068, depth=float("nan"))

@@ -266,6 +266,80 @@ TEST(EvalCapi, TheJudgeAndTheObserverSeeEveryTrial) {
   EXPECT_EQ(stopper.trials.size(), 2u);
 }
 
+struct Planned {
+  std::vector<grasp_eval_plan> plans;
+};
+
+int plan_judge(void* user, const grasp_sim_scene* scene, const grasp_eval_plan* plan, grasp_eval_verdict* out) {
+  EXPECT_NE(scene, nullptr);
+  static_cast<Planned*>(user)->plans.push_back(*plan);
+  out->held = 0;
+  out->closed = 0;
+  std::strcpy(out->held_name, "ok");
+  std::strcpy(out->closed_name, "closed");
+  return GRASP_OK;
+}
+
+TEST(EvalCapi, APlanJudgeIsGivenThePlanOfEachExecutedTrial) {
+  const auto objects = world().objects();
+  for (const uint32_t fit_check : {1u, 0u}) {
+    Planned planned;
+    grasp_eval_runner_options o = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+    o.fit_check = fit_check;
+    o.plan_judge = plan_judge;
+    o.judge_user_data = &planned;
+    auto r = runner(&o);
+    Seen seen;
+    grasp_eval_document* doc = nullptr;
+    const int rc = grasp_eval_grasp_trials(r.get(), GRASP_EVAL_TRAINED, objects.data(), 2, 3, observe, &seen, &doc);
+    const nlohmann::json g = parsed(rc, doc);
+    ASSERT_FALSE(planned.plans.empty());
+    EXPECT_EQ(g["physics"]["trials"], planned.plans.size());
+    // The plans in the trials' order: each the pose the observer saw of a judged trial.
+    size_t k = 0;
+    for (const grasp_eval_trial& t : seen.trials) {
+      if (t.held < 0) continue;
+      ASSERT_LT(k, planned.plans.size());
+      const grasp_eval_plan& p = planned.plans[k++];
+      EXPECT_EQ(p.struct_size, sizeof(grasp_eval_plan));
+      for (int i = 0; i < 16; ++i) EXPECT_EQ(p.pose[i], t.pose[i]);
+      EXPECT_LE(p.fits, 1u);
+      EXPECT_GE(p.width, 0.0);
+      EXPECT_GE(p.depth, 0.0);
+      // The fit check measures the object in the hand; without it nothing is known.
+      if (fit_check == 0) {
+        EXPECT_EQ(p.fits, 0u);
+        EXPECT_EQ(p.width, 0.0);
+        EXPECT_EQ(p.depth, 0.0);
+      }
+      if (p.fits) {
+        EXPECT_GT(p.width, 0.0);
+        EXPECT_GT(p.depth, 0.0);
+      }
+    }
+    EXPECT_EQ(k, planned.plans.size());
+    if (fit_check == 1) {
+      size_t fitted = 0;
+      for (const auto& p : planned.plans) fitted += p.fits;
+      EXPECT_GT(fitted, 0u);  // the mug and the can fit the default hand
+    }
+  }
+  // One judge or the other, not both.
+  Judged j;
+  grasp_eval_runner_options both = GRASP_EVAL_RUNNER_OPTIONS_INIT;
+  both.judge = judge;
+  both.plan_judge = plan_judge;
+  both.judge_user_data = &j;
+  grasp_eval_runner* raw = reinterpret_cast<grasp_eval_runner*>(0x5);
+  EXPECT_EQ(grasp_eval_runner_create(&raw, world().ctx.get(), world().scene.get(), &both), GRASP_E_INVALID_ARGUMENT);
+  EXPECT_NE(last_error().find("plan_judge"), std::string::npos) << last_error();
+  EXPECT_EQ(raw, reinterpret_cast<grasp_eval_runner*>(0x5));
+  // A struct of API minor 17 ends before plan_judge: what lies beyond it is not read.
+  both.struct_size = uint32_t(offsetof(grasp_eval_runner_options, plan_judge));
+  ASSERT_EQ(grasp_eval_runner_create(&raw, world().ctx.get(), world().scene.get(), &both), GRASP_OK) << last_error();
+  grasp_eval_runner_destroy(raw);
+}
+
 TEST(EvalCapi, LeaveOneOutScoresEveryViewAndTheRotationsModuloSymmetry) {
   grasp_eval_document* doc = nullptr;
   const int rc = grasp_eval_leave_one_out(world().ctx.get(), world().dataset.get(), 30.0, &doc);

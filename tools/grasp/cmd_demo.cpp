@@ -325,7 +325,7 @@ class Trials {
       if (grasp_physics_create(&p, &po) != GRASP_OK)
         throw Failure(std::string("cannot create the physics judge: ") + grasp_physics_error_message());
       physics_.reset(p);
-      ro.judge = grasp_physics_eval_judge;
+      ro.plan_judge = grasp_physics_eval_plan_judge;  // the plan: the Barrett is pre-shaped for it
       ro.judge_user_data = p;
     }
 #endif
