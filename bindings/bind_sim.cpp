@@ -539,12 +539,15 @@ Returns:
       }, py::arg("scene"), py::arg("pose"), py::arg("standoff") = sim::kExecuteStandoff, py::arg("hand") = py::none(),
       py::arg("back") = 0.5, R"doc(
 A guarded approach, as an arm moving in until contact executes a grasp: ``pose`` (4×4 tool
-pose, base frame) slid along its own approach axis z so that the palm face stops ``standoff``
-metres before it would first touch the object, coming in from ``back`` metres behind ``pose``.
-Use it to execute a Context.orient pose (palm at p_g, on the surface) before check_grasp.
+pose, base frame) slid along its own approach axis z so that the hand stops ``standoff``
+metres before its first contact — the palm face or a finger plate's tip on the object, or,
+coming down, a corner of the hand within the hand's table_clearance of the table — coming in
+from ``back`` metres behind ``pose`` (grasp_sim_approach). Use it to execute a Context.orient
+pose (palm at p_g, on the surface) before check_grasp.
 
 Returns:
-    The executed 4×4 pose, or None when the palm's path misses the object.
+    The executed 4×4 pose, or None when neither the palm's nor the fingers' path meets the
+    object.
 )doc");
 
   py::class_<sim::TrainingSetSummary>(m, "TrainingSetSummary")

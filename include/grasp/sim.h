@@ -642,14 +642,18 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene *scene, const grasp_si
                                     const double pose[16], grasp_sim_grasp_result *out_result);
 
 /* A guarded approach, as an arm moving in until contact executes a grasp: `pose` (4x4
- * row-major tool pose, base frame) slid along its own approach axis z so that the palm face
- * stops `standoff` metres (>= 0) before it would first touch the object, coming in from 0.5 m
- * behind `pose`. The rotation and the line of approach are kept. Use it to execute the pose a
- * grasp_orient result gives (palm at the grasp point p_g, on the object's surface) before
- * grasp_sim_check_grasp; the teacher places its hands this way with standoffs of 3-15 mm.
+ * row-major tool pose, base frame) slid along its own approach axis z so that the hand stops
+ * `standoff` metres (>= 0) before its first contact, coming in from 0.5 m behind `pose`: the
+ * palm face or the tip of a finger plate (open, at ±max_aperture/2) on the object, or, coming
+ * down, a corner of the palm or a finger within hand->table_clearance of the table top
+ * (API minor 18; before, the palm face on the object alone: a rim grasp's fingers were pushed
+ * through the container's bottom). The rotation and the line of approach are kept. Use it to
+ * execute the pose a grasp_orient result gives (palm at the grasp point p_g, on the object's
+ * surface) before grasp_sim_check_grasp; the teacher places its hands this way with
+ * standoffs of 3-15 mm.
  * Errors: GRASP_E_INVALID_ARGUMENT (NULL, invalid hand, pose not rigid, bad standoff),
- *         GRASP_E_NO_OBJECT (no object in the scene, or the palm's path misses it; out_pose
- *         untouched), GRASP_E_VERSION. */
+ *         GRASP_E_NO_OBJECT (no object in the scene, or neither the palm's nor the fingers'
+ *         path meets it; out_pose untouched), GRASP_E_VERSION. */
 GRASP_API int grasp_sim_approach(const grasp_sim_scene *scene, const grasp_sim_hand *hand,
                                  const double pose[16], double standoff, double out_pose[16]);
 

@@ -250,6 +250,24 @@ double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometr
   return nearest;
 }
 
+double fingers_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  const ToolMesh tm = to_tool(scene, tool_pose);
+  const double half_x = hand.finger_width / 2, a2 = hand.max_aperture / 2, t = hand.finger_thickness;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& tri : tm.mesh->triangles) {
+    const Vector3d& p0 = tm.v[tri[0]];
+    const Vector3d& p1 = tm.v[tri[1]];
+    const Vector3d& p2 = tm.v[tri[2]];
+    const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
+    if (hi.x() < -half_x || lo.x() > half_x || lo.z() - hand.finger_length >= nearest) continue;
+    if (hi.y() >= a2 && lo.y() <= a2 + t)
+      nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, a2, a2 + t) - hand.finger_length);
+    if (hi.y() >= -a2 - t && lo.y() <= -a2)
+      nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, -a2 - t, -a2) - hand.finger_length);
+  }
+  return nearest;
+}
+
 std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
                                                         const Eigen::Isometry3d& pose, double standoff, double back) {
   require(std::isfinite(standoff) && standoff >= 0, "standoff must be >= 0");
@@ -257,8 +275,23 @@ std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, cons
   const Vector3d z = pose.linear().col(2);
   Eigen::Isometry3d start = pose;
   start.translation() -= back * z;
-  const double clearance = palm_clearance(scene, hand, start);
+  double clearance = std::min(palm_clearance(scene, hand, start), fingers_clearance(scene, hand, start));
   if (!std::isfinite(clearance)) return std::nullopt;
+  // Coming down, the table stops it too: where the lowest corner of the palm or a finger
+  // comes within table_clearance of the table top.
+  if (z.z() < 0) {
+    const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
+    const Vector3d lo[3] = {Vector3d(-w2, a2, 0), Vector3d(-w2, -a2 - t, 0),
+                            Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth)};
+    const Vector3d hi[3] = {Vector3d(w2, a2 + t, hand.finger_length), Vector3d(w2, -a2, hand.finger_length),
+                            Vector3d(hand.palm_width / 2, a2 + t, 0)};
+    const double table_z = scene.table.height + hand.table_clearance;
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 8; ++c) {
+        const Vector3d corner(c & 1 ? hi[b].x() : lo[b].x(), c & 2 ? hi[b].y() : lo[b].y(), c & 4 ? hi[b].z() : lo[b].z());
+        clearance = std::min(clearance, ((start * corner).z() - table_z) / -z.z());
+      }
+  }
   start.translation() += (clearance - standoff) * z;
   return start;
 }

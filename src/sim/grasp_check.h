@@ -89,11 +89,21 @@ ClosingProfile closing_profile(const Scene& scene, const Hand& hand, const Eigen
 // object); +inf when nothing is ahead of the palm.
 double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
 
-// A guarded approach: the pose slid along its own z axis so that the palm face stops `standoff`
-// before it would first touch the object, coming in from `back` metres behind `pose`
-// (rotation and the line of approach kept). Empty when the palm's path misses the object.
-// Used by the teacher, and by evaluation to execute a computed grasp the way an arm moving in
-// until contact would.
+// How far the open hand's finger plates can move along +z before either touches the object:
+// the smallest tool-frame z of the object's surface over a plate's footprint (finger_width
+// along x, finger_thickness beyond ±max_aperture/2 along y), less finger_length; exact over
+// the triangles, as palm_clearance; +inf when nothing is ahead of them.
+double fingers_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose);
+
+// A guarded approach: the pose slid along its own z axis so that the hand stops `standoff`
+// before its first contact — the palm face or a finger plate's tip on the object
+// (palm_clearance, fingers_clearance), or, coming down, a corner of the palm or a finger
+// within table_clearance of the table top — coming in from `back` metres behind `pose`
+// (rotation and the line of approach kept), as an arm's guarded move stops at any contact
+// (a rim grasp's fingers stop on the container's bottom or the table, not pushed through
+// them by a palm still above the rim). Empty when neither the palm's nor the fingers' path
+// meets the object. Used by the teacher, and by evaluation to execute a computed grasp the
+// way an arm moving in until contact would.
 std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
                                                         const Eigen::Isometry3d& pose, double standoff,
                                                         double back = 0.5);

@@ -102,12 +102,12 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
   const std::vector<GraspHint> all_hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
   // Rim grasps are the fallback of an object no other hint demonstrates (a bowl too wide and
-  // too shallow for the hand): an arm executing a grasp by moving in until its palm touches
-  // (approach_until_contact, as grasp_sim_approach does) would push a rim grasp's fingers
-  // past the rim into the container, so they are not mixed in where side and top grasps
-  // work. Measured on `grasp demo --mesh-dir data/meshes/ycb`: rim grasps as one more hint
-  // of the mug and the cup took grasp success from 91.7 / 86.7 % to 90.0 / 83.3 % (trained /
-  // similar novel).
+  // too shallow for the hand), not mixed in where side and top grasps work: as one more hint
+  // of the mug and the cup they took `grasp demo --mesh-dir data/meshes/ycb`'s grasp success
+  // from 91.7 / 86.7 % to 90.0 / 83.3 % (trained / similar novel), measured when the
+  // executing approach stopped at the palm alone, pushing a rim grasp's fingers into the
+  // container; approach_until_contact now stops at the first contact of palm, finger or
+  // table, and the mix has not been measured again.
   std::vector<GraspHint> hints, fallback;
   for (const auto& h : all_hints) (h.kind == GraspHint::Kind::kRim ? fallback : hints).push_back(h);
   double total_weight = 0;

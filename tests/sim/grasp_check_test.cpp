@@ -119,10 +119,10 @@ TEST(GraspCheck, PandaHandIsNarrowerThanTheBarrett) {
 
 TEST(GraspCheck, AGuardedApproachStopsBeforeThePalmTouches) {
   // Side and oblique approaches at many headings, tilts and offsets onto a cylinder's rim and a
-  // box's edges: the palm face stops `standoff` before the object, so the swept palm never hits
-  // it (a finger may still land on the object: that is the pose's fault, not the approach's).
+  // box's edges: the hand stops `standoff` before its first contact with the object, so the
+  // swept palm never hits it.
   const Hand hand;
-  int approached = 0;
+  int approached = 0, at_object = 0;
   for (const Scene& s : {cylinder_scene(0.05, 0.14), [] {
          Scene b;
          b.set_object(testing::box_object(0.09, 0.06, 0.2), 0.6, 0.0, 0.4);
@@ -140,12 +140,77 @@ TEST(GraspCheck, AGuardedApproachStopsBeforeThePalmTouches) {
       const auto placed = approach_until_contact(s, hand, pose, 0.005);
       if (!placed) continue;
       ++approached;
-      EXPECT_NEAR(palm_clearance(s, hand, *placed), 0.005, 1e-9) << k;
+      // Stopped 5 mm before its first contact with the object (or sooner, at the table).
+      const double first = std::min(palm_clearance(s, hand, *placed), fingers_clearance(s, hand, *placed));
+      EXPECT_GE(first, 0.005 - 1e-9) << k;
+      at_object += std::abs(first - 0.005) < 1e-9;
       const GraspCheckResult r = check_grasp(s, hand, *placed);
       EXPECT_EQ(r.message.find("the palm hits"), std::string::npos) << k << ": " << r.message;
     }
   }
   EXPECT_GT(approached, 100);
+  EXPECT_GT(at_object, approached * 3 / 4);
+}
+
+// Straight down, closing along base x, the palm centred at (x, 0) 40 cm up.
+Eigen::Isometry3d down_at(double x) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = Eigen::Vector3d(0, 1, 0);  // x = y × z
+  pose.linear().col(1) = Eigen::Vector3d(1, 0, 0);   // closing
+  pose.linear().col(2) = Eigen::Vector3d(0, 0, -1);  // approach
+  pose.translation() = Eigen::Vector3d(x, 0, 0.4);
+  return pose;
+}
+
+TEST(GraspCheck, TheGuardedApproachStopsAtTheHandsFirstContactPalmFingerOrTable) {
+  const Hand hand;  // 15 cm open, 7 cm fingers, 2 mm table clearance
+  // A rim grasp of an open tray (20 × 20 cm, its bottom 1 cm thick, walls 1 cm thick and 5 cm
+  // tall) across its +x wall: the inner finger is over the tray's bottom, the outer over the
+  // table. The palm alone would stop 5 mm over the rim, the fingertips 1.5 cm under the table.
+  TriangleMesh tray;
+  tray.append(make_box(0.20, 0.20, 0.01, {200, 200, 200}), translation(0, 0, 0.005));
+  for (const double side : {-1.0, 1.0}) {
+    tray.append(make_box(0.01, 0.20, 0.05, {200, 200, 200}), translation(side * 0.095, 0, 0.025));
+    tray.append(make_box(0.20, 0.01, 0.05, {200, 200, 200}), translation(0, side * 0.095, 0.025));
+  }
+  Scene s;
+  s.set_object(std::make_shared<const ObjectModel>(make_mesh_object("tray", std::move(tray))), 0.6, 0.0, 0.0);
+  const Eigen::Isometry3d rim = down_at(0.6 + 0.095);
+  ASSERT_NEAR(palm_clearance(s, hand, rim), 0.4 - 0.05, 1e-9);
+  ASSERT_NEAR(fingers_clearance(s, hand, rim), 0.4 - 0.01 - hand.finger_length, 1e-9);
+  auto placed = approach_until_contact(s, hand, rim, 0.005);
+  ASSERT_TRUE(placed);
+  // The inner fingertip 5 mm over the bottom; the palm clear of the rim.
+  EXPECT_NEAR(placed->translation().z(), 0.01 + hand.finger_length + 0.005, 1e-9);
+  EXPECT_GT(palm_clearance(s, hand, *placed), 0.02);
+  // Above the table, unlike the palm's stop: its fingertips 1.5 cm under the table top.
+  EXPECT_NE(check_grasp(s, hand, *placed).reason, GraspFailure::kTableCollision);
+  Eigen::Isometry3d palm_stop = rim;
+  palm_stop.translation().z() = 0.05 + 0.005;
+  EXPECT_EQ(check_grasp(s, hand, palm_stop).reason, GraspFailure::kTableCollision);
+
+  // A 4 × 4 × 3 cm block from above: the fingers reach the table before the palm the block's
+  // top; the approach stops with the fingertips table_clearance + 5 mm over the table.
+  Scene block;
+  block.set_object(testing::box_object(0.04, 0.04, 0.03), 0.6, 0.0, 0.0);
+  placed = approach_until_contact(block, hand, down_at(0.6), 0.005);
+  ASSERT_TRUE(placed);
+  EXPECT_NEAR(placed->translation().z(), block.table.height + hand.table_clearance + 0.005 + hand.finger_length, 1e-9);
+  const GraspCheckResult b = check_grasp(block, hand, *placed);
+  EXPECT_TRUE(b.ok()) << b.message;
+
+  // A finger first: a side grasp whose +y finger meets a post beside the cylinder's path.
+  TriangleMesh post;
+  post.append(make_cylinder(0.03, 0.2, 48, {200, 200, 200}), translation(0, 0, 0.1));
+  post.append(make_box(0.02, 0.02, 0.2, {200, 200, 200}), translation(-0.03, 0.085, 0.1));
+  Scene side;
+  side.set_object(std::make_shared<const ObjectModel>(make_mesh_object("post", std::move(post))), 0.6, 0.0, 0.0);
+  placed = approach_until_contact(side, hand, side_grasp(0.03, 0.1, 0.3), 0.005);
+  ASSERT_TRUE(placed);
+  EXPECT_NEAR(fingers_clearance(side, hand, *placed), 0.005, 1e-9);
+  EXPECT_GT(palm_clearance(side, hand, *placed), 0.02);
+  // Nothing in the path of the palm or the fingers: no approach, whatever the table.
+  EXPECT_FALSE(approach_until_contact(block, hand, down_at(0.9), 0.005));
 }
 
 // A top grasp (approach straight down, closing along base y) of a 30 × 5 × 10 cm box lying
