@@ -102,12 +102,11 @@ std::vector<Eigen::Isometry3d> teach(const Scene& scene, const TeacherOptions& o
   const uint64_t attempts = options.max_attempts ? options.max_attempts : uint64_t(60) * wanted;
   const std::vector<GraspHint> all_hints = object.hints.empty() ? generic_hints(object.mesh) : object.hints;
   // Rim grasps are the fallback of an object no other hint demonstrates (a bowl too wide and
-  // too shallow for the hand), not mixed in where side and top grasps work: as one more hint
-  // of the mug and the cup they took `grasp demo --mesh-dir data/meshes/ycb`'s grasp success
-  // from 91.7 / 86.7 % to 90.0 / 83.3 % (trained / similar novel), measured when the
-  // executing approach stopped at the palm alone, pushing a rim grasp's fingers into the
-  // container; approach_until_contact now stops at the first contact of palm, finger or
-  // table, and the mix has not been measured again.
+  // too shallow for the hand), not mixed in where side and top grasps work: mixed in (every
+  // rim hint one more hint of its object), `grasp demo --seed 1 --grasp-trials 30 --mesh-dir
+  // data/meshes/ycb` gave the same figures but one trial more of 180 kept by the check
+  // (trained 96.67 → 97.22 %; physics closed and held unchanged), so they do not earn a share
+  // of the mug's and the cup's demonstrations.
   std::vector<GraspHint> hints, fallback;
   for (const auto& h : all_hints) (h.kind == GraspHint::Kind::kRim ? fallback : hints).push_back(h);
   double total_weight = 0;
