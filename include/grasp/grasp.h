@@ -137,7 +137,7 @@ extern "C" {
  *  18: plans for the hand that executes them (grasp/eval.h: grasp_eval_plan,
  *      grasp_eval_plan_judge_fn, grasp_eval_runner_options.plan_judge appended;
  *      grasp_orient_result.fit_depth appended); grasp_sim_approach stops at the hand's
- *      first contact (palm, finger or table), not the palm's alone. */
+ *      first contact (palm, finger or table). */
 #define GRASP_API_MINOR 18
 
 /* The value to pass to grasp_ctx_create() as `api_version`: ABI major and API minor, encoded

@@ -646,8 +646,8 @@ GRASP_API int grasp_sim_check_grasp(const grasp_sim_scene *scene, const grasp_si
  * `standoff` metres (>= 0) before its first contact, coming in from 0.5 m behind `pose`: the
  * palm face or the tip of a finger plate (open, at ±max_aperture/2) on the object, or, coming
  * down, a corner of the palm or a finger within hand->table_clearance of the table top
- * (API minor 18; before, the palm face on the object alone: a rim grasp's fingers were pushed
- * through the container's bottom). The rotation and the line of approach are kept. Use it to
+ * (API minor 18), as an arm's guarded move stops at any contact: a rim grasp's fingers stop on
+ * the container's bottom. The rotation and the line of approach are kept. Use it to
  * execute the pose a grasp_orient result gives (palm at the grasp point p_g, on the object's
  * surface) before grasp_sim_check_grasp; the teacher places its hands this way with
  * standoffs of 3-15 mm.

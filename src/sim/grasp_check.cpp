@@ -1,6 +1,7 @@
 #include "sim/grasp_check.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -19,6 +20,23 @@ struct Box {
   Vector3d lo, hi;
   const char* name;
 };
+
+// The open hand as boxes in the tool frame: the +y and −y finger plates and the palm, each
+// reaching `sweep` metres further back along −z (0: the hand itself; approach_distance: the
+// hand swept over its approach, as the check tests it against the table).
+std::array<Box, 3> hand_boxes(const Hand& hand, double sweep) {
+  const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
+  const double L = hand.finger_length;
+  return {{{Vector3d(-w2, a2, -sweep), Vector3d(w2, a2 + t, L), "the +y finger"},
+           {Vector3d(-w2, -a2 - t, -sweep), Vector3d(w2, -a2, L), "the -y finger"},
+           {Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth - sweep), Vector3d(hand.palm_width / 2, a2 + t, 0),
+            "the palm"}}};
+}
+
+// A box's corner c (bit 0: x, bit 1: y, bit 2: z at the box's high end).
+Vector3d corner(const Box& b, int c) {
+  return Vector3d(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), c & 4 ? b.hi.z() : b.lo.z());
+}
 
 // Akenine-Möller's separating-axis test of a triangle against an axis-aligned box.
 bool triangle_overlaps_box(const Vector3d& center, const Vector3d& half, const Vector3d& a, const Vector3d& b,
@@ -232,40 +250,49 @@ double lowest_over_rectangle(const Vector3d& a, const Vector3d& b, const Vector3
   return lowest;
 }
 
-}  // namespace
-
-double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
-  const ToolMesh tm = to_tool(scene, tool_pose);
+// A face of the hand that leads it along +z: its footprint [x0, x1] × [y0, y1] (tool frame)
+// and how far ahead of the palm face it is (`lead`, m).
+struct Face {
+  double x0, x1, y0, y1, lead;
+};
+Face palm_face(const Hand& hand) {
   const double half_x = hand.palm_width / 2, half_y = hand.max_aperture / 2 + hand.finger_thickness;
+  return {-half_x, half_x, -half_y, half_y, 0};
+}
+// The tip faces of the open finger plates (+y, then −y).
+std::array<Face, 2> finger_faces(const Hand& hand) {
+  const double half_x = hand.finger_width / 2, a2 = hand.max_aperture / 2, t = hand.finger_thickness;
+  return {{{-half_x, half_x, a2, a2 + t, hand.finger_length}, {-half_x, half_x, -a2 - t, -a2, hand.finger_length}}};
+}
+
+// How far the faces can move along +z before the first meets the object: the smallest z of the
+// object's surface over any face's footprint, less its lead, exact over the mesh's triangles;
+// +inf when nothing is ahead of them. One pass over the triangles.
+template <size_t N>
+double clearance(const ToolMesh& tm, const std::array<Face, N>& faces) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& t : tm.mesh->triangles) {
     const Vector3d& p0 = tm.v[t[0]];
     const Vector3d& p1 = tm.v[t[1]];
     const Vector3d& p2 = tm.v[t[2]];
-    // Rejection first: most triangles are beside the palm's path or behind what is found.
+    // Rejection first: most triangles are beside the faces' paths or behind what is found.
     const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
-    if (hi.x() < -half_x || lo.x() > half_x || hi.y() < -half_y || lo.y() > half_y || lo.z() >= nearest) continue;
-    nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, -half_y, half_y));
+    for (const Face& f : faces) {
+      if (hi.x() < f.x0 || lo.x() > f.x1 || hi.y() < f.y0 || lo.y() > f.y1 || lo.z() - f.lead >= nearest) continue;
+      nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, f.x0, f.x1, f.y0, f.y1) - f.lead);
+    }
   }
   return nearest;
 }
 
+}  // namespace
+
+double palm_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
+  return clearance(to_tool(scene, tool_pose), std::array<Face, 1>{palm_face(hand)});
+}
+
 double fingers_clearance(const Scene& scene, const Hand& hand, const Eigen::Isometry3d& tool_pose) {
-  const ToolMesh tm = to_tool(scene, tool_pose);
-  const double half_x = hand.finger_width / 2, a2 = hand.max_aperture / 2, t = hand.finger_thickness;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& tri : tm.mesh->triangles) {
-    const Vector3d& p0 = tm.v[tri[0]];
-    const Vector3d& p1 = tm.v[tri[1]];
-    const Vector3d& p2 = tm.v[tri[2]];
-    const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
-    if (hi.x() < -half_x || lo.x() > half_x || lo.z() - hand.finger_length >= nearest) continue;
-    if (hi.y() >= a2 && lo.y() <= a2 + t)
-      nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, a2, a2 + t) - hand.finger_length);
-    if (hi.y() >= -a2 - t && lo.y() <= -a2)
-      nearest = std::min(nearest, lowest_over_rectangle(p0, p1, p2, -half_x, half_x, -a2 - t, -a2) - hand.finger_length);
-  }
-  return nearest;
+  return clearance(to_tool(scene, tool_pose), finger_faces(hand));
 }
 
 std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, const Hand& hand,
@@ -275,24 +302,17 @@ std::optional<Eigen::Isometry3d> approach_until_contact(const Scene& scene, cons
   const Vector3d z = pose.linear().col(2);
   Eigen::Isometry3d start = pose;
   start.translation() -= back * z;
-  double clearance = std::min(palm_clearance(scene, hand, start), fingers_clearance(scene, hand, start));
-  if (!std::isfinite(clearance)) return std::nullopt;
+  const std::array<Face, 2> fingers = finger_faces(hand);
+  double travel = clearance(to_tool(scene, start), std::array<Face, 3>{palm_face(hand), fingers[0], fingers[1]});
+  if (!std::isfinite(travel)) return std::nullopt;
   // Coming down, the table stops it too: where the lowest corner of the palm or a finger
   // comes within table_clearance of the table top.
   if (z.z() < 0) {
-    const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
-    const Vector3d lo[3] = {Vector3d(-w2, a2, 0), Vector3d(-w2, -a2 - t, 0),
-                            Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth)};
-    const Vector3d hi[3] = {Vector3d(w2, a2 + t, hand.finger_length), Vector3d(w2, -a2, hand.finger_length),
-                            Vector3d(hand.palm_width / 2, a2 + t, 0)};
     const double table_z = scene.table.height + hand.table_clearance;
-    for (int b = 0; b < 3; ++b)
-      for (int c = 0; c < 8; ++c) {
-        const Vector3d corner(c & 1 ? hi[b].x() : lo[b].x(), c & 2 ? hi[b].y() : lo[b].y(), c & 4 ? hi[b].z() : lo[b].z());
-        clearance = std::min(clearance, ((start * corner).z() - table_z) / -z.z());
-      }
+    for (const Box& b : hand_boxes(hand, 0))
+      for (int c = 0; c < 8; ++c) travel = std::min(travel, ((start * corner(b, c)).z() - table_z) / -z.z());
   }
-  start.translation() += (clearance - standoff) * z;
+  start.translation() += (travel - standoff) * z;
   return start;
 }
 
@@ -368,21 +388,14 @@ GraspCheckResult check_grasp(const Scene& scene, const Hand& hand, const Eigen::
     r.message = std::move(msg);
     return r;
   };
-  const double a2 = hand.max_aperture / 2, t = hand.finger_thickness, w2 = hand.finger_width / 2;
-  const double L = hand.finger_length, D = hand.approach_distance;
-  const Box boxes[3] = {
-      {Vector3d(-w2, a2, -D), Vector3d(w2, a2 + t, L), "the +y finger"},
-      {Vector3d(-w2, -a2 - t, -D), Vector3d(w2, -a2, L), "the -y finger"},
-      {Vector3d(-hand.palm_width / 2, -a2 - t, -hand.palm_depth - D), Vector3d(hand.palm_width / 2, a2 + t, 0),
-       "the palm"},
-  };
+  const double a2 = hand.max_aperture / 2, L = hand.finger_length;
+  const std::array<Box, 3> boxes = hand_boxes(hand, hand.approach_distance);
 
   // 1. The swept hand stays above the table (convex boxes: their corners suffice).
   const double table_z = scene.table.height + hand.table_clearance;
   for (const Box& b : boxes)
     for (int c = 0; c < 8; ++c) {
-      const Vector3d corner(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), c & 4 ? b.hi.z() : b.lo.z());
-      const Vector3d p = tool_pose * corner;
+      const Vector3d p = tool_pose * corner(b, c);
       if (p.z() < table_z)
         return failed(GraspFailure::kTableCollision,
                       std::string(b.name) + " reaches z = " + fmt(p.z()) + " m, below the table top at " +
